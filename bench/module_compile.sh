@@ -2,15 +2,14 @@
 # Release compile time of each committed generated module, alone (BENCHMARKS.md,
 # "Module compile times (release)").
 #
-# For each module in kane-runtime/src/models/ and robots/src/, a throwaway crate under
+# For each module in zoo/src/ and robots/src/, a throwaway crate under
 # target/module-compile/<name>/ (never in the source tree) holds the module as `pub mod m` in a
-# `#![no_std]` lib, with the dependencies the module needs: libm, and kane-runtime
-# (default-features = false) for the `kane_runtime::Model` impl. The robots' files are included
-# by `#[path]`; the runtime's zoo models use `crate::` paths, so a copy with `crate::` replaced by
-# `kane_runtime::` is compiled instead. The dependencies are built once (one shared target dir);
-# then `touch src/lib.rs && cargo build --release` is timed, best of $RUNS, so only the module's
-# own compile counts. Plain release profile (opt-level 3, no target-cpu). Last row: the whole
-# kane-runtime crate (its 16 models together, no_std), rebuilt after `cargo clean -p`.
+# `#![no_std]` lib (included by `#[path]`), with the dependencies the module needs: libm, and
+# kane-runtime (default-features = false) for the `kane_runtime::Model` impl. The dependencies
+# are built once (one shared target dir); then `touch src/lib.rs && cargo build --release` is
+# timed, best of $RUNS, so only the module's own compile counts. Plain release profile
+# (opt-level 3, no target-cpu). Last rows: the kane-runtime crate alone and the whole kane-zoo
+# crate (its 16 models together), no_std, each rebuilt after `cargo clean -p`.
 #
 # Usage: nice bash bench/module_compile.sh          (RUNS=2, CARGO_BUILD_JOBS=1 by default)
 set -euo pipefail
@@ -40,6 +39,10 @@ publish = false
 [dependencies]
 libm = "0.2"
 kane-runtime = { path = "$ROOT/kane-runtime", default-features = false }
+kane-zoo = { path = "$ROOT/zoo", optional = true }
+
+[features]
+zoo = ["dep:kane-zoo"]
 EOF
     # The workspace's lock file: the same libm, and no index lookup.
     cp "$ROOT/Cargo.lock" "$dir/Cargo.lock"
@@ -47,10 +50,11 @@ EOF
     echo "$dir"
 }
 
-# build DIR: cargo build --release, quiet unless it fails.
+# build DIR [FLAGS..]: cargo build --release, quiet unless it fails.
 build() {
-    local log
-    if ! log=$(cd "$1" && cargo build --release --quiet 2>&1); then
+    local log dir=$1
+    shift
+    if ! log=$(cd "$dir" && cargo build --release --quiet "$@" 2>&1); then
         echo "$log" >&2
         return 1
     fi
@@ -75,7 +79,7 @@ deps=$(make_crate deps)
 build "$deps"
 
 modules=()
-for f in "$ROOT"/kane-runtime/src/models/*.rs "$ROOT"/robots/src/*.rs; do
+for f in "$ROOT"/zoo/src/models/*.rs "$ROOT"/robots/src/*.rs; do
     case "$(basename "$f")" in mod.rs | lib.rs) continue ;; esac
     modules+=("$f")
 done
@@ -84,14 +88,9 @@ printf '| module | crate | lines | KiB | release compile (s) |\n'
 printf '|---|---|---:|---:|---:|\n'
 for f in "${modules[@]}"; do
     name=$(basename "$f" .rs)
-    case "$f" in */kane-runtime/*) crate=kane-runtime ;; */robots/*) crate=kane-robots ;; esac
+    case "$f" in */zoo/*) crate=kane-zoo ;; */robots/*) crate=kane-robots ;; esac
     dir=$(make_crate "$name")
-    if [[ $crate == kane-runtime ]]; then
-        sed 's/\bcrate::/kane_runtime::/g' "$f" >"$dir/src/m.rs"
-        printf '#![no_std]\n#[rustfmt::skip]\npub mod m;\n' >"$dir/src/lib.rs"
-    else
-        printf '#![no_std]\n#[rustfmt::skip]\n#[path = "%s"]\npub mod m;\n' "$f" >"$dir/src/lib.rs"
-    fi
+    printf '#![no_std]\n#[rustfmt::skip]\n#[path = "%s"]\npub mod m;\n' "$f" >"$dir/src/lib.rs"
     lines=$(wc -l <"$f")
     bytes=$(wc -c <"$f")
     kib=$(echo "$bytes / 1024" | bc -l)
@@ -99,16 +98,22 @@ for f in "${modules[@]}"; do
     printf '| `%s` | %s | %d | %.0f | %s |\n' "$name" "$crate" "$lines" "$kib" "$secs"
 done
 
-# The whole kane-runtime crate (all its models), no_std, as a dependent compiles it.
-best=""
-for _ in $(seq "$RUNS"); do
-    (cd "$deps" && cargo clean --release --quiet -p kane-runtime)
-    t0=$(now)
-    build "$deps"
-    t1=$(now)
-    s=$(echo "$t1 - $t0" | bc -l)
-    if [[ -z $best ]] || (($(echo "$s < $best" | bc -l))); then best=$s; fi
-done
-lines=$(find "$ROOT/kane-runtime/src" -name '*.rs' -exec cat {} + | wc -l)
-bytes=$(find "$ROOT/kane-runtime/src" -name '*.rs' -exec cat {} + | wc -c)
-printf '| *whole crate, no_std* | kane-runtime | %d | %.0f | %.1f |\n' "$lines" "$(echo "$bytes / 1024" | bc -l)" "$best"
+# A whole crate, no_std, as a dependent compiles it: kane-runtime alone (what a controller
+# links), then kane-zoo (all its models).
+whole() {
+    local package=$1 src=$2 best="" t0 t1 s
+    shift 2
+    for _ in $(seq "$RUNS"); do
+        (cd "$deps" && cargo clean --release --quiet -p "$package")
+        t0=$(now)
+        build "$deps" "$@"
+        t1=$(now)
+        s=$(echo "$t1 - $t0" | bc -l)
+        if [[ -z $best ]] || (($(echo "$s < $best" | bc -l))); then best=$s; fi
+    done
+    lines=$(find "$src" -name '*.rs' -exec cat {} + | wc -l)
+    bytes=$(find "$src" -name '*.rs' -exec cat {} + | wc -c)
+    printf '| *whole crate, no_std* | %s | %d | %.0f | %.1f |\n' "$package" "$lines" "$(echo "$bytes / 1024" | bc -l)" "$best"
+}
+whole kane-runtime "$ROOT/kane-runtime/src"
+whole kane-zoo "$ROOT/zoo/src" --features zoo

@@ -4,8 +4,8 @@
 //! constraints (for `u_D`), exactly as the elimination in `linearize` assumes.
 
 use kane_runtime::Model;
-use kane_runtime::models;
 use kane_tests::Rng;
+use kane_zoo as models;
 use nalgebra::{DMatrix, DVector};
 
 struct Case {

@@ -1,6 +1,7 @@
 //! Simulating the compiled paper models: constraint drift stays small, bad inputs are named.
 
-use kane_runtime::{Method, SimError, Simulation, models, simulate};
+use kane_runtime::{Method, SimError, Simulation, simulate};
+use kane_zoo as models;
 
 /// Example 3 from a consistent state: the ellipse a (x-x0)^2 + b y^2 = c with u2 = -eps u1.
 fn ex3_run(method: Method, t_end: f64) -> kane_runtime::Record {
@@ -474,5 +475,85 @@ fn rk4_converges_at_fourth_order_to_an_independent_decimal_trajectory() {
                 "{formulation}: error ratio {r} per halving, expected 16 (errors {errors:?})"
             );
         }
+    }
+}
+
+/// The driver's bounds and its progress, on Example 3 (moved from kane-runtime's unit tests
+/// when the zoo left the runtime crate).
+mod driver {
+    use kane_runtime::{MAX_RECORD_BYTES, Method, Model, SimError, Simulation, Stabilization, simulate, simulate_with};
+
+    /// Example 3 for one second, RK4 at `dt`, recording `samples` samples.
+    fn ex3(dt: f64, samples: usize) -> (&'static dyn Model, Simulation) {
+        let sim = Simulation {
+            params: vec![1.0, 2.0, 1.0, 2.0, 1.0, 0.5],
+            inputs: vec![],
+            q0: vec![1.2, 0.4],
+            u0: vec![0.3, -0.21],
+            t0: 0.0,
+            t_end: 1.0,
+            samples,
+            method: Method::Rk4 { dt },
+            stabilization: Stabilization::None,
+        };
+        (kane_zoo::by_name("paper_ex3").expect("compiled in"), sim)
+    }
+
+    #[test]
+    fn an_rk4_step_below_the_resolution_of_t_is_refused() {
+        // The case: at t = 1, f64 resolves steps above 2.2e-16, so 1e-17 never moves t.
+        let (m, sim) = ex3(1e-17, 2);
+        let err = simulate(m, &sim, &|_, _| {}).unwrap_err();
+        assert_eq!(err, SimError::StepBelowResolution { t: 1.0, dt: 1e-17 });
+        assert!(err.to_string().contains("cannot advance time at t = 1"), "{err}");
+    }
+
+    #[test]
+    fn an_rk4_run_beyond_the_step_bound_is_refused() {
+        // 1 s at 1e-9 is 1e9 steps, ten times MAX_STEPS (ceil of the quotient, exact to a step).
+        let (m, sim) = ex3(1e-9, 2);
+        let err = simulate(m, &sim, &|_, _| {}).unwrap_err();
+        assert!(matches!(err, SimError::TooManySteps { t: 0.0, steps } if (steps - 1e9).abs() <= 1.0), "{err:?}");
+        assert!(err.to_string().contains("more than the bound of 100000000"), "{err}");
+    }
+
+    #[test]
+    fn a_record_beyond_its_bound_is_refused_before_allocating() {
+        let (m, mut sim) = ex3(0.01, usize::MAX);
+        // usize::MAX samples would take ~2^72 bytes: refused by arithmetic, nothing allocated.
+        let err = simulate(m, &sim, &|_, _| {}).unwrap_err();
+        assert!(matches!(err, SimError::RecordTooLarge { samples: usize::MAX, bytes } if bytes > 1 << 70), "{err:?}");
+        assert!(err.to_string().contains("more than the bound of 1073741824"), "{err}");
+        // The bound is exact: the largest count that fits is accepted, one more is not.
+        sim.samples = 1;
+        let per_sample = sim.record_bytes(m);
+        sim.samples = (u128::from(MAX_RECORD_BYTES) / per_sample) as usize;
+        assert_eq!(sim.validate(m), Ok(()));
+        sim.samples += 1;
+        assert!(matches!(sim.validate(m), Err(SimError::RecordTooLarge { .. })));
+    }
+
+    #[test]
+    fn samples_closer_than_time_resolves_are_refused() {
+        // Near t = 1e9 f64 resolves 2.2e-7 (by the integrator's rule): 1001 samples over 1e-6
+        // are 1e-9 apart.
+        let (m, mut sim) = ex3(1e-3, 1001);
+        (sim.t0, sim.t_end) = (1e9, 1e9 + 1e-6);
+        let err = simulate(m, &sim, &|_, _| {}).unwrap_err().to_string();
+        assert!(err.contains("closer than time resolves"), "{err}");
+    }
+
+    #[test]
+    fn progress_sees_every_step_and_sample_in_order() {
+        let (m, sim) = ex3(0.01, 11);
+        let mut seen = Vec::new();
+        let rec = simulate_with(m, &sim, &|_, _| {}, Some(&mut |t| seen.push(t))).unwrap();
+        // RK4 starts each step once (4 calls per step) and each of the 10 intervals ends in a
+        // sample, reported too; times never go back, and the last is the end, exactly.
+        assert_eq!(seen.len(), rec.rhs_calls / 4 + 10);
+        assert!(seen.windows(2).all(|p| p[0] <= p[1]), "in order");
+        assert_eq!((seen[0], *seen.last().unwrap()), (0.0, 1.0));
+        // Without an observer the run is the same run.
+        assert_eq!(simulate(m, &sim, &|_, _| {}).unwrap().q, rec.q);
     }
 }

@@ -7,7 +7,8 @@
 //!   acceleration form the paper builds `T` from).
 //! - The bicycle's linearization at upright has the benchmark's structure for random speeds.
 
-use kane_runtime::{Method, Model, Simulation, Stabilization, models, project, simulate};
+use kane_runtime::{Method, Model, Simulation, Stabilization, project, simulate};
+use kane_zoo as models;
 use proptest::prelude::*;
 
 fn config() -> ProptestConfig {

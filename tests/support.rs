@@ -78,7 +78,7 @@ pub fn compare_with_reference(model_name: &str, doc: &Value, script: &str, toler
 
 /// [`compare_with_reference`] with an explicit [`Metric`].
 pub fn compare_with_reference_by(model_name: &str, doc: &Value, script: &str, tolerance: f64, metric: Metric) -> f64 {
-    let model = kane_runtime::models::by_name(model_name).unwrap_or_else(|| panic!("{model_name} is not compiled in"));
+    let model = kane_zoo::by_name(model_name).unwrap_or_else(|| panic!("{model_name} is not compiled in"));
     let mut input = doc.clone();
     input.as_object_mut().unwrap().remove("model");
     let parsed = parse_cases(model, &input).unwrap();

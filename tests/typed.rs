@@ -177,7 +177,7 @@ fn the_contact_and_constraint_traits_hand_out_the_functions_values() {
     assert_eq!(m.impact(0.0, &q, &u, &p).unwrap(), SVector::from(after));
     assert_eq!(m.contact_impulses(0.0, &q, &u, &p).unwrap(), SVector::from(impulses));
 
-    use kane_runtime::models::four_bar as bar;
+    use kane_zoo::four_bar as bar;
     let q = SVector::<f64, 3>::from([0.4, 1.1, -0.7]);
     let u = SVector::<f64, 3>::from([0.3, -0.2, 0.5]);
     let a = SVector::<f64, 3>::from([1.0, 2.0, -1.0]);
@@ -194,7 +194,7 @@ fn the_contact_and_constraint_traits_hand_out_the_functions_values() {
 /// array form must then hand out the nalgebra form's entries exactly (one computation).
 #[test]
 fn the_linearization_is_the_dynamics_jacobian() {
-    use kane_runtime::models::pendulum_cart_1 as cart;
+    use kane_zoo::pendulum_cart_1 as cart;
     let (m, mut rng) = (cart::Model, Rng(0x11ea));
     let p = SVector::<f64, 4>::from([1.5, 0.7, 0.9, 9.81]);
     let (q, u) = state::<2, 2>(&mut rng);

@@ -155,7 +155,7 @@ fn rolling_disc_matches_newton_euler() {
 /// at random angles and masses in [0.5, 2] stays below ~1e4, hence 1e-11.
 #[test]
 fn ldlt_solve_matches_general_lu() {
-    use kane_runtime::models::{pendulum_cart_3 as p3, pendulum_cart_10 as p10, pendulum_cart_20 as p20};
+    use kane_zoo::{pendulum_cart_3 as p3, pendulum_cart_10 as p10, pendulum_cart_20 as p20};
     let mut rng = Rng(0xc401_e5a7);
     macro_rules! check {
         ($m:ident) => {{

@@ -53,7 +53,7 @@ fn u_dot(c: &mut Criterion) {
 
 /// kane-runtime's models, then the benchmark-only variants.
 fn every_model() -> impl Iterator<Item = &'static dyn Model> {
-    kane_runtime::models::ALL.iter().chain(bench_models::ALL).copied()
+    kane_zoo::ALL.iter().chain(bench_models::ALL).copied()
 }
 
 /// ns per lane and iteration of `step` applied to eight independent lanes for `n`
@@ -171,7 +171,7 @@ fn best_ns(mut f: impl FnMut()) -> f64 {
 /// links it: no `Model` trait, no slice checks) for the chains kane-runtime compiles in, at
 /// the same state: the figure comparable with a peer's C function.
 fn direct_chain_ns() -> serde_json::Map<String, serde_json::Value> {
-    use kane_runtime::models::{
+    use kane_zoo::{
         pendulum_cart_1, pendulum_cart_2, pendulum_cart_3, pendulum_cart_5, pendulum_cart_10, pendulum_cart_20,
     };
     let mut rows = serde_json::Map::new();

@@ -10,7 +10,7 @@
 //! `M^-1` is the block of `B` mapping the two torques to the two accelerations, and
 //! `K(v) = -M A_(u,q)`, `C(v) = -M A_(u,u)` on the lean and steer rows and columns.
 
-use kane_runtime::models::whipple_bicycle as bike;
+use kane_zoo::whipple_bicycle as bike;
 
 /// The benchmark's parameters in the generated model's order, with `lambda = pi/10`.
 pub fn benchmark_parameters() -> Result<[f64; bike::NP], String> {

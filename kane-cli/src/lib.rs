@@ -58,7 +58,7 @@ pub mod progress;
 pub mod scenarios;
 
 /// Where the committed runtime models live, relative to the workspace root.
-pub const COMMITTED_DIR: &str = "kane-runtime/src/models";
+pub const COMMITTED_DIR: &str = "zoo/src/models";
 
 /// The workspace root (the parent of this package's directory): the Python references of
 /// `work-precision` live there, and the default `out/` directories.

@@ -1,7 +1,8 @@
 //! The motions the work-precision and drift commands run: a model, parameters, a consistent
 //! start and an end time each.
 
-use kane_runtime::{Method, Model, Partitioned, Record, Simulation, Stabilization, models};
+use kane_runtime::{Method, Model, Partitioned, Record, Simulation, Stabilization};
+use kane_zoo as models;
 
 /// The error of a run's record against an exact solution.
 pub type ErrorOf = Box<dyn Fn(&Record) -> f64>;

@@ -2,7 +2,7 @@
 //!
 //! An unlicensed Symbolica allows one thread per user machine-wide: a second *process* of the
 //! same user that touches it while another is alive aborts (SIGABRT), whatever its environment
-//! says. Cargo runs build scripts in parallel and users start several `kane-derive` runs at
+//! says. Cargo runs build scripts in parallel and users start several `kane derive` runs at
 //! once, so every kane entry point that can reach Symbolica ([`System::new`](crate::System::new),
 //! [`number`](crate::number), [`Number::to_atom`](crate::Number::to_atom), a tree's dense
 //! form, the zoo through them) calls [`acquire`] first: an exclusive OS file lock, held until the

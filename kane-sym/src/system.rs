@@ -586,7 +586,7 @@ impl System {
 
     /// Name a quantity of the model for printed closed forms: wherever an intermediate of the
     /// closed form (an entry of `A`, of `A' u_I + B'`, of `F - L`, ...) equals `expr` or
-    /// `-expr`, the printed forms (the generated docs, `kane-derive --markdown`, the
+    /// `-expr`, the printed forms (the generated docs, `kane derive --markdown`, the
     /// snapshots) call it `name` and build on it, the way the paper writes Example 3 over
     /// `eps`. The generated code computes the same values either way.
     ///

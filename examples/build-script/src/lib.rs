@@ -35,7 +35,7 @@ mod tests {
         let mut a = [0.0; 3];
         let mut b = [0.0; 3];
         super::paper_ex1::Model.u_dot(0.0, &q, &u, &p, &w, &mut a).unwrap();
-        kane_runtime::models::paper_ex1::Model.u_dot(0.0, &q, &u, &p, &w, &mut b).unwrap();
+        kane_zoo::paper_ex1::Model.u_dot(0.0, &q, &u, &p, &w, &mut b).unwrap();
         assert_eq!(a, b);
     }
 }

@@ -46,7 +46,7 @@ mod tests {
     fn f32_matches_f64() {
         let (q, u, p, w) = ([0.1f64, -0.2, 0.7], [0.3, -0.5, 0.41], [1.7], [0.2, -0.4, 0.9, 0.2, 0.35]);
         let mut ref64 = [0.0; 3];
-        kane_runtime::models::paper_ex2::Model.u_dot(0.0, &q, &u, &p, &w, &mut ref64).unwrap();
+        kane_zoo::paper_ex2::Model.u_dot(0.0, &q, &u, &p, &w, &mut ref64).unwrap();
         let f = |a: &[f64]| a.iter().map(|x| *x as f32).collect::<std::vec::Vec<f32>>();
         extern crate std;
         let (q32, u32_, p32, w32) = (f(&q), f(&u), f(&p), f(&w));
@@ -89,7 +89,7 @@ mod tests {
                     let (q32, u32_, p32, w32) = (r32(&q), r32(&u), r32(&p), r32(&w));
                     let back = |v: &[f32]| v.iter().map(|x| *x as f64).collect::<Vec<f64>>();
                     let mut reference = [0.0f64; m::NU];
-                    if kane_runtime::models::$m64::Model
+                    if kane_zoo::$m64::Model
                         .u_dot(0.0, &back(&q32), &back(&u32_), &back(&p32), &back(&w32), &mut reference)
                         .is_err()
                     {

@@ -8,8 +8,8 @@
 //! integrated (DOPRI5, rtol 1e-10) between samples with the force held, from a start 0.4 rad
 //! off upright. Prints a JSON summary and writes `out/cart_pole_lqr.svg` (or `--out <dir>`).
 
-use kane_runtime::models::pendulum_cart_1 as cp;
 use kane_runtime::{Method, Simulation, Stabilization, simulate};
+use kane_zoo::pendulum_cart_1 as cp;
 use nalgebra::{DMatrix, DVector};
 use serde_json::json;
 

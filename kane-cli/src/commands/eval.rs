@@ -40,8 +40,8 @@ pub struct Args {
 
 /// The compiled model `name`; an unknown name is a usage error that lists the known ones.
 fn model(name: &str) -> Result<&'static dyn Model, Failure> {
-    kane_runtime::models::by_name(name).ok_or_else(|| {
-        let names: Vec<&str> = kane_runtime::models::ALL.iter().map(|m| m.name()).collect();
+    kane_zoo::by_name(name).ok_or_else(|| {
+        let names: Vec<&str> = kane_zoo::ALL.iter().map(|m| m.name()).collect();
         Failure::usage(format!("unknown model `{name}`; known: {}", names.join(", ")))
     })
 }
@@ -122,7 +122,7 @@ fn cases(name: &str) -> Result<String, Failure> {
 /// Run `kane eval`: the JSON for stdout.
 pub fn run(a: Args, quiet: bool) -> Result<(), Failure> {
     let text = match (&a.model, a.list, a.describe, &a.time) {
-        (_, true, _, _) => Ok(kane_runtime::models::ALL.iter().map(|m| m.name().to_string() + "\n").collect()),
+        (_, true, _, _) => Ok(kane_zoo::ALL.iter().map(|m| m.name().to_string() + "\n").collect()),
         (Some(name), _, true, _) => Ok(serde_json::to_string_pretty(&describe(model(name)?)).expect("json") + "\n"),
         (Some(name), _, _, Some(iters)) => time(iters, name, quiet),
         (Some(name), ..) => cases(name),

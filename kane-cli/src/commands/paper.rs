@@ -9,7 +9,8 @@
 //! --bin paper`). The derivations' stages show on stderr on a terminal.
 
 use crate::exit::Failure;
-use kane_runtime::{Method, Record, Simulation, models, simulate};
+use kane_runtime::{Method, Record, Simulation, simulate};
+use kane_zoo as models;
 use std::path::{Path, PathBuf};
 
 /// `kane paper`'s command line.

@@ -25,8 +25,8 @@ use std::time::Instant;
 /// The model's partitions, where it has alternatives to switch between at toggle positions.
 fn partitions(name: &str) -> Option<&'static [&'static dyn Model]> {
     match name {
-        "chaplygin_sleigh" => Some(kane_runtime::models::CHAPLYGIN_SLEIGH_PARTITIONS),
-        "four_bar" => Some(kane_runtime::models::FOUR_BAR_PARTITIONS),
+        "chaplygin_sleigh" => Some(kane_zoo::CHAPLYGIN_SLEIGH_PARTITIONS),
+        "four_bar" => Some(kane_zoo::FOUR_BAR_PARTITIONS),
         _ => None,
     }
 }
@@ -237,8 +237,8 @@ pub fn run(args: Args, quiet: bool) -> Result<(), Failure> {
             partitioned = Partitioned::new(p)?;
             &partitioned
         }
-        None => kane_runtime::models::by_name(&args.model).ok_or_else(|| {
-            let names: Vec<&str> = kane_runtime::models::ALL.iter().map(|m| m.name()).collect();
+        None => kane_zoo::by_name(&args.model).ok_or_else(|| {
+            let names: Vec<&str> = kane_zoo::ALL.iter().map(|m| m.name()).collect();
             Failure::usage(format!("unknown model `{}`; known: {}", args.model, names.join(", ")))
         })?,
     };

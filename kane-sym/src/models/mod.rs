@@ -1,4 +1,4 @@
-//! The model zoo: canonical systems shared by tests, examples, benchmarks and `kane-derive`.
+//! The model zoo: canonical systems shared by tests, examples, benchmarks and `kane derive`.
 
 mod bicycle;
 mod linkages;

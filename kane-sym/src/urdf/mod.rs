@@ -261,7 +261,7 @@ impl Import {
                 format!("joint `{}`", j.name),
                 format!(
                     "mimics joint `{}` (<mimic>): kane does not tie the two together; import with \
-                     `Mimic::Independent` (kane-derive `--mimic independent`) to give it a coordinate of its \
+                     `Mimic::Independent` (`kane derive --mimic independent`) to give it a coordinate of its \
                      own, as Pinocchio's default reading does",
                     j.mimic.as_deref().unwrap_or("?")
                 ),

@@ -61,7 +61,7 @@ pub const INPUTS: [&str; NW] = [];
 
 /// Errors a generated function reports.
 #[allow(unused_imports)]
-pub use crate::EvalError;
+pub use kane_runtime::EvalError;
 
 /// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
 #[inline]
@@ -77,7 +77,7 @@ fn commit<const N: usize>(
 }
 
 #[allow(unused_imports)]
-use crate::support::{check_finite, fixed, fixed_mut};
+use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
 ///
@@ -526,7 +526,7 @@ pub const U_DOT_OPS: usize = 29;
 #[allow(dead_code)]
 pub struct Model;
 
-impl crate::Model for Model {
+impl kane_runtime::Model for Model {
     fn name(&self) -> &'static str {
         NAME
     }
@@ -557,52 +557,52 @@ impl crate::Model for Model {
     fn has_energy(&self) -> bool {
         true
     }
-    fn uses(&self, output: crate::Output) -> crate::Uses {
+    fn uses(&self, output: kane_runtime::Output) -> kane_runtime::Uses {
         match output {
-            crate::Output::QDot => {
-                crate::Uses {
+            kane_runtime::Output::QDot => {
+                kane_runtime::Uses {
                     parameters: &Q_DOT_PARAMETERS,
                     inputs: &Q_DOT_INPUTS,
                 }
             }
-            crate::Output::UDot => {
-                crate::Uses {
+            kane_runtime::Output::UDot => {
+                kane_runtime::Uses {
                     parameters: &U_DOT_PARAMETERS,
                     inputs: &U_DOT_INPUTS,
                 }
             }
-            crate::Output::ConstraintForces => {
-                crate::Uses {
+            kane_runtime::Output::ConstraintForces => {
+                kane_runtime::Uses {
                     parameters: &CONSTRAINT_FORCES_PARAMETERS,
                     inputs: &CONSTRAINT_FORCES_INPUTS,
                 }
             }
-            crate::Output::ConstraintMatrix => {
-                crate::Uses {
+            kane_runtime::Output::ConstraintMatrix => {
+                kane_runtime::Uses {
                     parameters: &CONSTRAINT_MATRIX_PARAMETERS,
                     inputs: &CONSTRAINT_MATRIX_INPUTS,
                 }
             }
-            crate::Output::ResidualPosition => {
-                crate::Uses {
+            kane_runtime::Output::ResidualPosition => {
+                kane_runtime::Uses {
                     parameters: &RESIDUAL_POSITION_PARAMETERS,
                     inputs: &RESIDUAL_POSITION_INPUTS,
                 }
             }
-            crate::Output::ResidualVelocity => {
-                crate::Uses {
+            kane_runtime::Output::ResidualVelocity => {
+                kane_runtime::Uses {
                     parameters: &RESIDUAL_VELOCITY_PARAMETERS,
                     inputs: &RESIDUAL_VELOCITY_INPUTS,
                 }
             }
-            crate::Output::PositionJacobian => {
-                crate::Uses {
+            kane_runtime::Output::PositionJacobian => {
+                kane_runtime::Uses {
                     parameters: &POSITION_JACOBIAN_PARAMETERS,
                     inputs: &POSITION_JACOBIAN_INPUTS,
                 }
             }
-            crate::Output::Energy => {
-                crate::Uses {
+            kane_runtime::Output::Energy => {
+                kane_runtime::Uses {
                     parameters: &ENERGY_PARAMETERS,
                     inputs: &ENERGY_INPUTS,
                 }
@@ -771,11 +771,11 @@ impl crate::Model for Model {
     }
 }
 
-impl crate::typed::Precision for Model {
+impl kane_runtime::typed::Precision for Model {
     type Real = f64;
 }
 
-impl crate::typed::Dynamics<NQ, NU, NP, NW> for Model {
+impl kane_runtime::typed::Dynamics<NQ, NU, NP, NW> for Model {
     fn q_dot_into(
         &self,
         t: f64,
@@ -800,7 +800,7 @@ impl crate::typed::Dynamics<NQ, NU, NP, NW> for Model {
     }
 }
 
-impl crate::typed::ConstraintForces<NQ, NU, NP, NW> for Model {
+impl kane_runtime::typed::ConstraintForces<NQ, NU, NP, NW> for Model {
     fn constraint_forces_into(
         &self,
         t: f64,

@@ -102,7 +102,7 @@ pub const INPUTS: [&str; NW] = ["F"];
 
 /// Errors a generated function reports.
 #[allow(unused_imports)]
-pub use crate::EvalError;
+pub use kane_runtime::EvalError;
 
 /// Hand the computed `values` out if every one is finite; on `Err`, `out` keeps what it held.
 #[inline]
@@ -118,7 +118,7 @@ fn commit<const N: usize>(
 }
 
 #[allow(unused_imports)]
-use crate::support::{check_finite, fixed, fixed_mut};
+use kane_runtime::support::{check_finite, fixed, fixed_mut};
 
 /// Kinematic differential equations `q' = C(q, t) u + D(q, t)`.
 ///
@@ -1003,7 +1003,7 @@ pub const U_DOT_OPS: usize = 1584;
 #[allow(dead_code)]
 pub struct Model;
 
-impl crate::Model for Model {
+impl kane_runtime::Model for Model {
     fn name(&self) -> &'static str {
         NAME
     }
@@ -1034,52 +1034,52 @@ impl crate::Model for Model {
     fn has_energy(&self) -> bool {
         true
     }
-    fn uses(&self, output: crate::Output) -> crate::Uses {
+    fn uses(&self, output: kane_runtime::Output) -> kane_runtime::Uses {
         match output {
-            crate::Output::QDot => {
-                crate::Uses {
+            kane_runtime::Output::QDot => {
+                kane_runtime::Uses {
                     parameters: &Q_DOT_PARAMETERS,
                     inputs: &Q_DOT_INPUTS,
                 }
             }
-            crate::Output::UDot => {
-                crate::Uses {
+            kane_runtime::Output::UDot => {
+                kane_runtime::Uses {
                     parameters: &U_DOT_PARAMETERS,
                     inputs: &U_DOT_INPUTS,
                 }
             }
-            crate::Output::ConstraintForces => {
-                crate::Uses {
+            kane_runtime::Output::ConstraintForces => {
+                kane_runtime::Uses {
                     parameters: &[],
                     inputs: &[],
                 }
             }
-            crate::Output::ConstraintMatrix => {
-                crate::Uses {
+            kane_runtime::Output::ConstraintMatrix => {
+                kane_runtime::Uses {
                     parameters: &[],
                     inputs: &[],
                 }
             }
-            crate::Output::ResidualPosition => {
-                crate::Uses {
+            kane_runtime::Output::ResidualPosition => {
+                kane_runtime::Uses {
                     parameters: &[],
                     inputs: &[],
                 }
             }
-            crate::Output::ResidualVelocity => {
-                crate::Uses {
+            kane_runtime::Output::ResidualVelocity => {
+                kane_runtime::Uses {
                     parameters: &[],
                     inputs: &[],
                 }
             }
-            crate::Output::PositionJacobian => {
-                crate::Uses {
+            kane_runtime::Output::PositionJacobian => {
+                kane_runtime::Uses {
                     parameters: &[],
                     inputs: &[],
                 }
             }
-            crate::Output::Energy => {
-                crate::Uses {
+            kane_runtime::Output::Energy => {
+                kane_runtime::Uses {
                     parameters: &ENERGY_PARAMETERS,
                     inputs: &ENERGY_INPUTS,
                 }
@@ -1202,11 +1202,11 @@ impl crate::Model for Model {
     }
 }
 
-impl crate::typed::Precision for Model {
+impl kane_runtime::typed::Precision for Model {
     type Real = f64;
 }
 
-impl crate::typed::Dynamics<NQ, NU, NP, NW> for Model {
+impl kane_runtime::typed::Dynamics<NQ, NU, NP, NW> for Model {
     fn q_dot_into(
         &self,
         t: f64,
