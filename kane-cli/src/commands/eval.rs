@@ -6,7 +6,7 @@
 //!   (the calls made show on a terminal's stderr).
 //!
 //! Errors go to stderr as one line with a non-zero exit and nothing on stdout ([`crate::exit`]).
-//! This subcommand never runs Symbolica: it only calls the models compiled into kane-runtime.
+//! This subcommand never runs Symbolica: it only calls the models compiled into kane-zoo.
 
 use crate::eval::{describe, evaluate, parse_cases};
 use crate::exit::Failure;
@@ -24,7 +24,7 @@ use std::time::Instant;
     "kane eval paper_ex3 --time 1000000 < cases.json",
 ]))]
 pub struct Args {
-    /// A model compiled into kane-runtime (--list lists them).
+    /// A model compiled into kane-zoo (--list lists them).
     #[arg(value_name = "MODEL", required_unless_present = "list")]
     model: Option<String>,
     /// List the compiled models' names.

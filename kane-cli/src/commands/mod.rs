@@ -35,7 +35,7 @@ pub fn after_help(examples: &[&str]) -> String {
     about = "Closed-form equations of motion by Kane's method, emitted as standalone Rust",
     long_about = "Closed-form equations of motion by Kane's method, emitted as standalone Rust.\n\n\
                   Derive a model (a zoo model or a URDF robot) into a Rust module, evaluate and \
-                  simulate the models compiled into kane-runtime, compare integrators, and run \
+                  simulate the models compiled into kane-zoo, compare integrators, and run \
                   the paper's walkthrough. Results go to stdout or to files; progress goes to \
                   stderr, only on a terminal.",
     after_help = after_help(&[

@@ -39,7 +39,7 @@ fn partitions(name: &str) -> Option<&'static [&'static dyn Model]> {
     "kane sim four_bar --method dopri5 --rtol 1e-10 --stabilize baumgarte --alpha 20 --beta 20 < start.json",
 ]))]
 pub struct Args {
-    /// A model compiled into kane-runtime (`kane eval --list` lists them).
+    /// A model compiled into kane-zoo (`kane eval --list` lists them).
     #[arg(value_name = "MODEL")]
     model: String,
     /// The integrator: fixed-step RK4 (needs --dt) or Dormand-Prince 5(4).
