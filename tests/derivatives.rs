@@ -3,7 +3,8 @@
 //! derivatives (`computeMinverse`, `computeRNEADerivatives`, `computeABADerivatives`: the
 //! derivative recursions of Carpentier and Mansard, an independent formulation), on the 100
 //! random states of each committed fixture (`tests/reference/derivatives/<robot>.json`, from
-//! `tests/reference/derivatives_pinocchio.py`), fixed and floating base, both tree forms.
+//! `tests/reference/derivatives_pinocchio.py`), fixed and floating base, both tree forms, and
+//! the dense form's (a `System`'s) `M^{-1}` and `∇τ` on the UR5.
 //!
 //! Bounds, norm-wise per matrix:
 //! - `∂τ/∂q`, `∂τ/∂u`, `∂τ/∂u'`: [`DIRECT`] = 1e-12. No solve: each side sums a few thousand
@@ -28,33 +29,38 @@ fn solved(m: &[f64]) -> f64 {
     DIRECT.max(4.0 * condition_number(m) * f64::EPSILON)
 }
 
-/// The derivative functions of `eqs` against fixture `f` on every state; the worst relative
-/// error of each, after checking each state against its bound.
+/// The derivative functions of `eqs` against fixture `f` on every state (those `eqs` has: a
+/// `System` solved numerically has no `u_dot_derivatives`); the worst relative error of each,
+/// after checking each state against its bound.
 fn matches_fixture(label: &str, eqs: &Equations, f: &Value) -> Vec<(&'static str, f64)> {
     let names = f["coordinates"].as_array().unwrap().iter().map(|j| j.as_str().unwrap());
     let coordinates: Vec<String> = names.map(kane_sym::tree::coordinate_name).collect();
     assert_eq!(eqs.coordinates, coordinates, "{label}: the coordinates are Pinocchio's joints, in order");
     let output = |name: &str| &eqs.outputs.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("{name}")).entries;
+    let forward = eqs.outputs.iter().any(|o| o.name == "u_dot_derivatives");
     let n = eqs.speeds.len();
     let mut worst: Vec<(&'static str, f64)> = vec![];
     for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
         let m = numbers(s, "dtau_da");
         let (value, by_solve) = (at_state(s, vec![]), solved(&m));
         let id = eqs.graph.eval(output("inverse_dynamics_derivatives"), &value);
-        let fd = eqs.graph.eval(output("u_dot_derivatives"), &value);
         let minv = eqs.graph.eval(output("mass_matrix_inverse"), &value);
         let blocks = |x: &[f64]| -> Vec<Vec<f64>> { x.chunks(n * n).map(<[f64]>::to_vec).collect() };
-        let (id, fd) = (blocks(&id), blocks(&fd));
-        let checks: [(&'static str, &[f64], &str, f64); 7] = [
-            ("dtau_dq vs computeRNEADerivatives", &id[0], "dtau_dq", DIRECT),
-            ("dtau_du vs computeRNEADerivatives", &id[1], "dtau_dv", DIRECT),
-            ("dtau_da vs computeRNEADerivatives", &id[2], "dtau_da", DIRECT),
-            ("du_dq vs computeABADerivatives", &fd[0], "ddq_dq", by_solve),
-            ("du_du vs computeABADerivatives", &fd[1], "ddq_dv", by_solve),
-            ("du_dw vs computeABADerivatives", &fd[2], "ddq_dtau", by_solve),
-            ("mass_matrix_inverse vs computeMinverse", &minv, "ddq_dtau", by_solve),
+        let id = blocks(&id);
+        let mut checks: Vec<(&'static str, Vec<f64>, &str, f64)> = vec![
+            ("dtau_dq vs computeRNEADerivatives", id[0].clone(), "dtau_dq", DIRECT),
+            ("dtau_du vs computeRNEADerivatives", id[1].clone(), "dtau_dv", DIRECT),
+            ("dtau_da vs computeRNEADerivatives", id[2].clone(), "dtau_da", DIRECT),
+            ("mass_matrix_inverse vs computeMinverse", minv, "ddq_dtau", by_solve),
         ];
+        if forward {
+            let fd = blocks(&eqs.graph.eval(output("u_dot_derivatives"), &value));
+            checks.push(("du_dq vs computeABADerivatives", fd[0].clone(), "ddq_dq", by_solve));
+            checks.push(("du_du vs computeABADerivatives", fd[1].clone(), "ddq_dv", by_solve));
+            checks.push(("du_dw vs computeABADerivatives", fd[2].clone(), "ddq_dtau", by_solve));
+        }
         for (what, x, key, bound) in checks {
+            let x = &x;
             let e = relative(x, &numbers(s, key));
             assert!(e <= bound, "{label} state {k}: {what}: {e:.2e} > {bound:.1e}");
             match worst.iter_mut().find(|(w, _)| *w == what) {
@@ -127,15 +133,37 @@ fn unseen_robots_derivatives_match_pinocchio() {
     assert!(!checked.is_empty(), "no robot checked (refused: {refused:#?})");
 }
 
-/// The derivatives are refused by name where they are not derived: on a `System` (the dense
-/// form) and for a contact set.
+/// A `System`'s `M^{-1}` (a dense `L^T D L` in the generated code) and `∇τ` (forward mode on
+/// its inverse dynamics): the UR5's dense form, Kane's method on the whole arm, against the
+/// same Pinocchio fixture and bounds as the trees'. Its `u'` is solved numerically (six
+/// speeds), so its `u_dot_derivatives` are refused by name, as the next test checks.
+#[test]
+fn a_system_s_inverse_and_inverse_dynamics_derivatives_match_pinocchio() {
+    let file = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
+    let tree = xtask::robot_import().tree_file(&file).expect("reads");
+    let joint_space =
+        kane_sym::JointSpace { mass_matrix_inverse: true, inverse_dynamics_derivatives: true, ..Default::default() };
+    let options = kane_sym::generate::Options { joint_space, ..Default::default() };
+    let derived = tree.derive(Form::Dense, &options).expect("derives");
+    let names: Vec<&str> = derived.equations().outputs.iter().map(|o| o.name.as_str()).collect();
+    // The mass matrix and inverse dynamics they are formed from are not emitted unasked.
+    assert_eq!(names, ["mass_matrix_inverse", "inverse_dynamics_derivatives"]);
+    let source = derived.emit(&options.codegen).expect("emits").source;
+    assert!(source.contains("dtau_dq: &mut [f64; NU * NQ]") && source.contains("pub fn mass_matrix_inverse("));
+    let path = format!("{}/reference/derivatives/ur5.json", env!("CARGO_MANIFEST_DIR"));
+    let worst = matches_fixture("ur5 (dense)", derived.equations(), &fixture(std::path::Path::new(&path)));
+    eprintln!("ur5 (dense): worst {worst:?}");
+}
+
+/// The derivatives are refused by name where they are not derived: `u_dot_derivatives` of a
+/// `System` solved numerically, and for a contact set.
 #[test]
 fn derivatives_are_refused_by_name_where_not_derived() {
     let file = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
     let tree = xtask::robot_import().tree_file(&file).expect("reads");
     let Err(err) = tree.derive(Form::Dense, &options()) else { panic!("the dense form refuses the derivatives") };
     let err = err.to_string();
-    assert!(err.contains("u_dot_derivatives") && err.contains("not yet on a `System`"), "{err}");
+    assert!(err.contains("u_dot_derivatives") && err.contains("solved numerically"), "{err}");
     // Form::Auto picks among the forms that have them.
     let auto = tree.derive(Form::Auto, &options()).expect("derives");
     assert!(auto.equations().outputs.iter().any(|o| o.name == "u_dot_derivatives"));

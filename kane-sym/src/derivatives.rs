@@ -1,7 +1,8 @@
 //! The derivatives a controller calls, as functions of the generated module: their shapes
-//! and names (shared by every form), and a `System`'s `u_dot_derivatives` by exact forward
-//! mode on its closed-form `u'`. A tree's recursive forms build theirs from the inverse
-//! dynamics instead (`tree/derivatives.rs`).
+//! and names (shared by every form), and a `System`'s: `u_dot_derivatives` by exact forward
+//! mode on its closed-form `u'`, `inverse_dynamics_derivatives` by forward mode on its inverse
+//! dynamics, `mass_matrix_inverse` by a dense `L^T D L` of its mass matrix. A tree's recursive
+//! forms build theirs from the recursions instead (`tree/derivatives.rs`).
 
 #[cfg(feature = "cas")]
 use crate::error::{KaneError, Result};
@@ -43,6 +44,78 @@ pub(crate) fn system_u_dot_derivatives(eqs: &mut Equations) -> Result<Output> {
     ];
     let reads = Reads { u: true, u_dot: false, w: true };
     Ok(several("u_dot_derivatives", SYSTEM_U_DOT_DERIVATIVES_DOC, reads, entries, names, arrays))
+}
+
+#[cfg(feature = "cas")]
+const SYSTEM_MASS_MATRIX_INVERSE_DOC: &str = "The inverse of the mass matrix, `M(q)^{-1}`, row-major over [`SPEEDS`] (symmetric), by an\n`L^T D L` factorization of [`mass_matrix`] in the generated code.";
+#[cfg(feature = "cas")]
+const SYSTEM_INVERSE_DYNAMICS_DERIVATIVES_DOC: &str = "The inverse dynamics' Jacobians at `(q, u, u_dot)`: `∂τ/∂q` (`NU × NQ`), `∂τ/∂u` and\n`∂τ/∂u' = M` (`NU × NU`), row-major (row: the input, in the order of [`INPUTS`]; column: the\ncoordinate, the speed or the acceleration): exact derivatives of [`inverse_dynamics`].";
+
+/// The entries of the output `name` of `eqs` (derived for the derivatives if not asked for).
+#[cfg(feature = "cas")]
+fn entries_of(eqs: &Equations, name: &str) -> Vec<NodeId> {
+    let output = eqs.outputs.iter().find(|o| o.name == name);
+    output.expect("derived for the derivatives").entries.clone()
+}
+
+/// `mass_matrix_inverse` of a `System` without constraints: `M^{-1}`'s columns, each a solve
+/// of a unit vector by one `L^T D L` of [`mass_matrix`](crate::JointSpace::mass_matrix) (the
+/// tree's factorization with every speed the child of the one before: a dense `M`). `M` is
+/// positive definite (the model passed the regularity check), so no pivoting is needed.
+#[cfg(feature = "cas")]
+pub(crate) fn system_mass_matrix_inverse(eqs: &mut Equations) -> Output {
+    let n = eqs.speeds.len();
+    let m = entries_of(eqs, "mass_matrix");
+    let chain: Vec<Option<usize>> = (0..n).map(|k| k.checked_sub(1)).collect();
+    let g = &mut eqs.graph;
+    let factors = crate::tree::tree_factor(g, &chain, &m);
+    let (zero, one) = (g.int(0), g.int(1));
+    let inverse: Vec<Vec<NodeId>> = (0..n)
+        .map(|k| {
+            let unit: Vec<NodeId> = (0..n).map(|i| if i == k { one } else { zero }).collect();
+            crate::tree::tree_solve_factored(g, &chain, &factors, &unit)
+        })
+        .collect();
+    // Symmetric: each entry from the upper triangle, so the two halves share their nodes.
+    let entries = (0..n * n).map(|k| (k / n, k % n)).map(|(r, c)| inverse[r.max(c)][r.min(c)]).collect();
+    let names = eqs.speeds.iter().flat_map(|r| eqs.speeds.iter().map(move |c| format!("Minv[{r}][{c}]"))).collect();
+    Output {
+        name: "mass_matrix_inverse".into(),
+        doc: SYSTEM_MASS_MATRIX_INVERSE_DOC.into(),
+        reads: Reads::default(),
+        len: "NU * NU".into(),
+        entries,
+        entry_names: names,
+        arrays: vec![],
+    }
+}
+
+/// `inverse_dynamics_derivatives` of a `System` whose inputs are its speeds' efforts: each
+/// column the exact derivative of [`inverse_dynamics`](crate::JointSpace::inverse_dynamics) by
+/// one coordinate, speed or acceleration (forward mode on the graph).
+#[cfg(feature = "cas")]
+pub(crate) fn system_inverse_dynamics_derivatives(eqs: &mut Equations) -> Output {
+    let tau = entries_of(eqs, "inverse_dynamics");
+    let (nq, nu) = (eqs.coordinates.len(), eqs.speeds.len());
+    let mut columns = |kind: VarKind, count: usize| -> Vec<Vec<NodeId>> {
+        (0..count).map(|index| eqs.graph.derivatives(&tau, Var { kind, index })).collect()
+    };
+    let (dq, du, da) =
+        (columns(VarKind::Coordinate, nq), columns(VarKind::Speed, nu), columns(VarKind::Acceleration, nu));
+    let rows = tau.len();
+    let entries = [dq, du, da].iter().flat_map(|c| row_major(c, rows)).collect();
+    let accelerations: Vec<String> = eqs.speeds.iter().map(|s| format!("{s}'")).collect();
+    let names = [("q", &eqs.coordinates), ("u", &eqs.speeds), ("u_dot", &accelerations)]
+        .iter()
+        .flat_map(|(by, cols)| pairs_by(&eqs.inputs, cols, by))
+        .collect();
+    let arrays = vec![
+        array("dtau_dq", "NU * NQ", nu * nq, "`∂τ/∂q`"),
+        array("dtau_du", "NU * NU", nu * nu, "`∂τ/∂u`"),
+        array("dtau_da", "NU * NU", nu * nu, "`∂τ/∂u'`, the mass matrix"),
+    ];
+    let reads = Reads { u: true, u_dot: true, w: false };
+    several("inverse_dynamics_derivatives", SYSTEM_INVERSE_DYNAMICS_DERIVATIVES_DOC, reads, entries, names, arrays)
 }
 
 /// Columns (each `rows` long) as one row-major matrix.

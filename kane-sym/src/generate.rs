@@ -163,7 +163,15 @@ fn derive_observed(system: &System, options: &Options) -> Result<Derived> {
     if options.joint_space.any() {
         stage(Stage::JointSpace);
     }
-    let joint_space = crate::joint_space::derive(system, &eqs, options.joint_space)?;
+    // The derivatives are formed from the mass matrix and the inverse dynamics: derived for
+    // them, emitted only if asked for.
+    let wanted = options.joint_space;
+    let with_helpers = crate::JointSpace {
+        mass_matrix: wanted.mass_matrix || wanted.mass_matrix_inverse,
+        inverse_dynamics: wanted.inverse_dynamics || wanted.inverse_dynamics_derivatives,
+        ..wanted
+    };
+    let joint_space = crate::joint_space::derive(system, &eqs, with_helpers)?;
     let derive_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let frames: Vec<String> = if options.joint_space.kinematics() {
@@ -177,14 +185,37 @@ fn derive_observed(system: &System, options: &Options) -> Result<Derived> {
         equations.linearization = Some(eqs.dependent_coordinates()?);
     }
     equations.unit_norm = system.unit_norm.clone();
-    if options.joint_space.u_dot_derivatives {
-        stage(Stage::Derivatives);
-        let output = crate::derivatives::system_u_dot_derivatives(&mut equations)?;
-        equations.outputs.push(output);
-    }
+    system_derivatives(&mut equations, wanted)?;
     let closed_form = matches!(sol.u_dot, kane::Accelerations::Explicit(_));
     let lower_seconds = t1.elapsed().as_secs_f64();
     Ok(Derived { equations, derive_seconds, lower_seconds, closed_form, progress: Progress::none() })
+}
+
+/// A `System`'s derivatives that `wanted` asks for, after its other outputs; the mass matrix
+/// and inverse dynamics they were formed from are dropped unless asked for too.
+#[cfg(feature = "cas")]
+fn system_derivatives(equations: &mut Equations, wanted: crate::JointSpace) -> Result<()> {
+    if !wanted.any_derivative() {
+        return Ok(());
+    }
+    stage(Stage::Derivatives);
+    let mut derived = vec![];
+    if wanted.mass_matrix_inverse {
+        derived.push(crate::derivatives::system_mass_matrix_inverse(equations));
+    }
+    if wanted.inverse_dynamics_derivatives {
+        derived.push(crate::derivatives::system_inverse_dynamics_derivatives(equations));
+    }
+    if wanted.u_dot_derivatives {
+        derived.push(crate::derivatives::system_u_dot_derivatives(equations)?);
+    }
+    equations.outputs.retain(|o| match o.name.as_str() {
+        "mass_matrix" => wanted.mass_matrix,
+        "inverse_dynamics" => wanted.inverse_dynamics,
+        _ => true,
+    });
+    equations.outputs.extend(derived);
+    Ok(())
 }
 
 /// Refuse `u_dot_derivatives` of `system` before deriving where they would not be defined:

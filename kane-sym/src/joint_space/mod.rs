@@ -67,7 +67,8 @@ impl JointSpace {
         }
     }
     /// The derivatives a controller calls: `mass_matrix_inverse`,
-    /// `inverse_dynamics_derivatives` and `u_dot_derivatives` (a tree's recursive forms).
+    /// `inverse_dynamics_derivatives` and `u_dot_derivatives` (every form of a tree; a
+    /// `System` without constraints, `u_dot_derivatives` when its `u'` has a closed form).
     pub fn derivatives() -> Self {
         JointSpace {
             mass_matrix_inverse: true,

@@ -52,20 +52,13 @@ pub(crate) fn derive(system: &crate::System, eqs: &KaneEquations, wanted: JointS
     Ok(out)
 }
 
-/// Refuse, before any derivation, what `wanted` cannot give for `system`: the derivatives (the
-/// recursive forms of a tree derive them), and kinematics
-/// without kinematic frames.
+/// Refuse, before any derivation, what `wanted` cannot give for `system`: the derivatives of
+/// a constrained one, and kinematics without kinematic frames.
 pub(crate) fn check(system: &crate::System, wanted: JointSpace) -> Result<()> {
     let refuse = |what: String| Err(KaneError::Unsupported { what });
-    if wanted.mass_matrix_inverse || wanted.inverse_dynamics_derivatives {
+    if wanted.any_derivative() && !system.constraints.is_empty() {
         return refuse(format!(
-            "`mass_matrix_inverse` and `inverse_dynamics_derivatives` of `{}`: they are derived on a tree's recursive forms (`kane_sym::tree::Tree`, `Form::Recursive` or `Form::Articulated`), not yet on a `System` (`u_dot_derivatives` is)",
-            system.name()
-        ));
-    }
-    if wanted.u_dot_derivatives && !system.constraints.is_empty() {
-        return refuse(format!(
-            "`u_dot_derivatives` of `{}`: it has constraints, so its speeds are not free to vary one at a time; its linearization (`Options::linearization`) gives the derivatives along the constraints",
+            "`u_dot_derivatives`, `mass_matrix_inverse` and `inverse_dynamics_derivatives` of `{}`: it has constraints, so its speeds are not free to vary one at a time (the mass matrix of all of them need not be invertible, and the constraint forces share the work with the inputs); its linearization (`Options::linearization`) gives the derivatives along the constraints",
             system.name()
         ));
     }

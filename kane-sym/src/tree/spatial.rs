@@ -14,7 +14,7 @@
 use kane_codegen::{Graph, NodeId};
 
 /// The arithmetic the algebra is written in.
-pub(super) trait Ring {
+pub(crate) trait Ring {
     /// A scalar: a graph node, or a number.
     type T: Copy;
     fn int(&mut self, n: i64) -> Self::T;
