@@ -20,6 +20,8 @@ pub mod support;
 pub mod typed;
 
 #[cfg(feature = "std")]
+pub mod hybrid;
+#[cfg(feature = "std")]
 pub mod integrate;
 #[cfg(feature = "std")]
 mod partition;
