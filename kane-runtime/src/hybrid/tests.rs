@@ -94,3 +94,19 @@ fn bad_runs_and_families_are_refused_by_name() {
         Some(HybridError::Size { what: "frames", expected: 1, found: 2 })
     );
 }
+
+/// The same drop under Dormand–Prince (checked every 10 ms, its steps its own): order five is
+/// exact on the quadratic fall too, so the touchdown is at the free-fall time to the bracket
+/// plus rounding, as under RK4.
+#[test]
+fn the_adaptive_integrator_locates_the_touchdown_as_well() {
+    let r = HybridRun {
+        method: crate::Method::Dopri5 { rtol: 1e-10, atol: 1e-12 },
+        event_gap: 1e-2,
+        ..run("flight", 1.0, 1.0)
+    };
+    let rec = simulate_hybrid(&ball(), &r, &|_, _, _, _| {}).unwrap();
+    let t_star = (2.0 / G).sqrt();
+    assert_eq!(rec.events.len(), 1);
+    assert!((rec.events[0].t - t_star).abs() <= 1e-12 + 1e-15, "{} vs {t_star}", rec.events[0].t);
+}
