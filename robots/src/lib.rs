@@ -32,3 +32,18 @@ pub mod solo12_floating_four_feet;
 /// Solo-12, floating, on a diagonal pair of feet (`FL_FOOT`, `HR_FOOT`).
 #[rustfmt::skip]
 pub mod solo12_floating_diagonal;
+/// Solo-12, floating, on the other diagonal pair (`FR_FOOT`, `HL_FOOT`).
+#[rustfmt::skip]
+pub mod solo12_floating_diagonal_fr_hl;
+/// Solo-12, floating, on three feet: all but `FL_FOOT`.
+#[rustfmt::skip]
+pub mod solo12_floating_without_fl;
+/// Solo-12, floating, on three feet: all but `FR_FOOT`.
+#[rustfmt::skip]
+pub mod solo12_floating_without_fr;
+/// Solo-12, floating, on three feet: all but `HL_FOOT`.
+#[rustfmt::skip]
+pub mod solo12_floating_without_hl;
+/// Solo-12, floating, on three feet: all but `HR_FOOT`.
+#[rustfmt::skip]
+pub mod solo12_floating_without_hr;
