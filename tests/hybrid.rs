@@ -9,7 +9,9 @@ use kane_robots::{
     solo12_floating_without_fr as without_fr, solo12_floating_without_hl as without_hl,
     solo12_floating_without_hr as without_hr,
 };
-use kane_runtime::hybrid::{ContactSet, Family, FreeModel, HybridError, HybridRecord, HybridRun, simulate_hybrid};
+use kane_runtime::hybrid::{
+    ContactSet, Control, Family, FreeModel, HybridError, HybridRecord, HybridRun, simulate_hybrid,
+};
 use kane_runtime::{Method, Model};
 use nalgebra::{DMatrix, DVector};
 
@@ -138,7 +140,12 @@ fn solo12_dropped_onto_its_feet_lands_at_the_free_fall_time_and_stands() {
     let run = drop_from(0.05, [0.0, 0.0, 0.0, 1.0], 1.0);
     let family = family();
     let rec = simulate_hybrid(&family, &run, &pd(8.0, 0.15)).unwrap();
-    assert_eq!(rec.events.len(), 1, "{:#?}", rec.events.iter().map(|e| (e.t, &e.touchdown, &e.liftoff)).collect::<Vec<_>>());
+    assert_eq!(
+        rec.events.len(),
+        1,
+        "{:#?}",
+        rec.events.iter().map(|e| (e.t, &e.touchdown, &e.liftoff)).collect::<Vec<_>>()
+    );
     let e = &rec.events[0];
     let t_star = (2.0 * 0.05 / G).sqrt();
     eprintln!("touchdown at {:.15} s, free fall {t_star:.15} s, bracket {:.1e}", e.t, e.bracket);
@@ -273,7 +280,10 @@ fn folding_a_diagonal_pair_of_legs_lifts_those_feet_when_their_normal_forces_van
             drift = drift.max(max_abs((0..3).map(|i| at[f][i] - standing[f][i])));
         }
     }
-    eprintln!("FR and HL within {drift:.1e} m of where they stood; FL, HR at {:?} m at the end", [rec.heights[last][0], rec.heights[last][3]]);
+    eprintln!(
+        "FR and HL within {drift:.1e} m of where they stood; FL, HR at {:?} m at the end",
+        [rec.heights[last][0], rec.heights[last][3]]
+    );
     assert!(drift <= 1e-9, "{drift:e}");
     assert!(rec.heights[last][0] > 0.0 && rec.heights[last][3] > 0.0, "{:?}", rec.heights[last]);
     let t = rec.events[0].t;
@@ -303,7 +313,7 @@ struct Reference<'a> {
     anchors: Vec<f64>,
     /// `perm[i]`: where the free model's speed `i` is in the four-foot module's `u`.
     perm: Vec<usize>,
-    control: &'a dyn Fn(f64, &[f64], &[f64], &mut [f64]),
+    control: Control<'a>,
 }
 
 impl Reference<'_> {
@@ -357,4 +367,3 @@ impl Reference<'_> {
         (0..4).map(|k| f[3 * k + 2]).fold(f64::INFINITY, f64::min)
     }
 }
-

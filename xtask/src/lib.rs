@@ -107,19 +107,18 @@ pub const FLOATING_ROBOTS: &[&str] = &["solo12"];
 
 /// The contact sets kane-robots commits, as `<robot>_floating_<set>`: the floating robot, the
 /// set's name and its contacts (`frame`, or `frame:6d`).
-pub const CONTACT_SETS: &[(&str, &str, &str)] =
-    &[
-        ("solo12", "four_feet", "FL_FOOT,FR_FOOT,HL_FOOT,HR_FOOT"),
-        ("solo12", "diagonal", "FL_FOOT,HR_FOOT"),
-        // The other diagonal pair, for a trot's other half (tests/hybrid.rs).
-        ("solo12", "diagonal_fr_hl", "FR_FOOT,HL_FOOT"),
-        // Three feet, one lifted: what a diagonal pair passes through when its two feet lift
-        // or land one after the other (kane_runtime::hybrid switches sets at each).
-        ("solo12", "without_fl", "FR_FOOT,HL_FOOT,HR_FOOT"),
-        ("solo12", "without_fr", "FL_FOOT,HL_FOOT,HR_FOOT"),
-        ("solo12", "without_hl", "FL_FOOT,FR_FOOT,HR_FOOT"),
-        ("solo12", "without_hr", "FL_FOOT,FR_FOOT,HL_FOOT"),
-    ];
+pub const CONTACT_SETS: &[(&str, &str, &str)] = &[
+    ("solo12", "four_feet", "FL_FOOT,FR_FOOT,HL_FOOT,HR_FOOT"),
+    ("solo12", "diagonal", "FL_FOOT,HR_FOOT"),
+    // The other diagonal pair, for a trot's other half (tests/hybrid.rs).
+    ("solo12", "diagonal_fr_hl", "FR_FOOT,HL_FOOT"),
+    // Three feet, one lifted: what a diagonal pair passes through when its two feet lift
+    // or land one after the other (kane_runtime::hybrid switches sets at each).
+    ("solo12", "without_fl", "FR_FOOT,HL_FOOT,HR_FOOT"),
+    ("solo12", "without_fr", "FL_FOOT,HL_FOOT,HR_FOOT"),
+    ("solo12", "without_hl", "FL_FOOT,FR_FOOT,HR_FOOT"),
+    ("solo12", "without_hr", "FL_FOOT,FR_FOOT,HL_FOOT"),
+];
 
 /// Where kane-robots keeps the URDF files and the generated modules, relative to the root.
 pub const ROBOTS_DIR: &str = "robots";

@@ -71,7 +71,7 @@ pub mod doc_ball;
 pub use error::HybridError;
 pub use events::{Event, locate_bracket};
 pub use family::{ContactSet, Family, FreeModel};
-pub use run::{HybridRecord, HybridRun, MAX_EVENTS, simulate_hybrid};
+pub use run::{Control, HybridRecord, HybridRun, MAX_EVENTS, simulate_hybrid};
 
 #[cfg(test)]
 mod tests;
