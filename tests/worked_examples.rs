@@ -100,3 +100,27 @@ fn the_old_command_names_run_the_kane_subcommands() {
     let bad = run(env!("CARGO_BIN_EXE_kane-sim"), &["--bogus"], "");
     assert_eq!(bad.status.code(), Some(2), "{}", String::from_utf8_lossy(&bad.stderr));
 }
+
+#[test]
+fn solo12_drop_lands_stands_and_trots_with_the_feet_pushing() {
+    let dir = std::env::temp_dir().join(format!("kane-solo12-drop-{}", std::process::id()));
+    let out = run(env!("CARGO_BIN_EXE_solo12-drop"), &["--out", dir.to_str().unwrap()], "");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    // The landing is the first event, on all four feet together; each trot step lifts a pair.
+    let first = stderr.lines().find(|l| l.starts_with("t = ")).unwrap_or_default();
+    assert!(first.contains("flight -> four_feet"), "{stderr}");
+    assert!(stderr.contains("-> diagonal_fr_hl") && stderr.contains("-> diagonal "), "{stderr}");
+    for plot in ["base_height.svg", "normal_forces.svg", "energy.svg"] {
+        assert!(std::fs::metadata(dir.join(plot)).is_ok_and(|m| m.len() > 1000), "{plot}");
+    }
+    let csv = std::fs::read_to_string(dir.join("solo12_drop.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2001);
+    // No foot pulls the ground (to the CSV's 1e-5 N), and the robot ends standing on four feet.
+    for r in &rows {
+        assert!(r[3..7].iter().all(|f| f.parse::<f64>().unwrap() >= 0.0), "{r:?}");
+    }
+    assert_eq!(rows.last().unwrap()[1], "four_feet");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
