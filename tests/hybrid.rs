@@ -125,12 +125,14 @@ fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
 /// rounding (heights of 0.05 m to 1e-16 over a landing speed near 1 m/s: 1e-15 s) of it, and
 /// be one event of all four feet (their heights agree to rounding).
 ///
-/// The impact: the speeds after it move no foot (the free module's foot Jacobians `J`,
-/// `J u+ = 0` to 1e-12 of `|u-|`: the rounding of a solve through `C^T M C`, condition ~1e5,
-/// on speeds of order 1); the change of momentum `M (u+ - u-)` is an impulse at the feet, in
-/// the range of `J^T` (least-squares residual 1e-10 of its size); and, the impact being the
-/// inertia metric's orthogonal projection, the energy lost is `½ |u- - u+|_M^2 ≥ 0`, to 1e-10
-/// of the energy before (the mass matrix here is the free module's, not the impact's).
+/// The impact, checked with the free module's functions (not the set's `impact`): the speeds
+/// after it move no foot (the foot Jacobians `J`, `J u+ = 0`); the change of momentum
+/// `M (u+ - u-)` is an impulse at the feet, in the range of `J^T` (least-squares residual);
+/// and, the plastic impact being the inertia metric's orthogonal projection onto `J u = 0`,
+/// the energy lost is `½ |u- - u+|_M^2 ≥ 0`. These three determine `u+`. Each to 1e-13 of its
+/// scale (`|u-|`, the impulse, the energy before): round-off, measured 3e-16 to 6e-16 here,
+/// the bound leaving a few hundred ulps for the solve through `C^T M C` (light legs on a heavy
+/// base) to round differently elsewhere.
 ///
 /// Then, standing under the PD: at every sample the normal forces are non-negative (bound:
 /// 0, none may pull) and each foot is where it landed to 1e-9 m (projection at every sample,
@@ -155,21 +157,30 @@ fn solo12_dropped_onto_its_feet_lands_at_the_free_fall_time_and_stands() {
     let (um, up) = (DVector::from_column_slice(&e.u_before), DVector::from_column_slice(&e.u_after));
     let j = feet_jacobian(&e.q);
     let foot_speed = (&j * &up).amax();
-    assert!(foot_speed <= 1e-12 * um.amax(), "feet move after the impact: {foot_speed:e}");
+    assert!(foot_speed <= 1e-13 * um.amax(), "feet move after the impact: {foot_speed:e}");
     let m = mass_matrix(&e.q);
     let impulse = &m * (&up - &um);
     let lambda = (&j * j.transpose()).lu().solve(&(&j * &impulse)).unwrap();
     let off_feet = (&impulse - j.transpose() * lambda).amax();
-    assert!(off_feet <= 1e-10 * impulse.amax(), "momentum changed off the feet: {off_feet:e}");
+    assert!(off_feet <= 1e-13 * impulse.amax(), "momentum changed off the feet: {off_feet:e}");
     let lost = 0.5 * (&um - &up).dot(&(&m * (&um - &up)));
     assert!(e.energy_lost() >= 0.0, "{}", e.energy_lost());
-    assert!((e.energy_lost() - lost).abs() <= 1e-10 * e.kinetic_before, "{} vs {lost}", e.energy_lost());
-    // In rigid free fall every point moves at g t: the energy before is ½ m (g t)².
-    let free_fall = 0.5 * total_mass() * (G * t_star).powi(2);
-    assert!((e.kinetic_before - free_fall).abs() <= 1e-9 * free_fall, "{} vs {free_fall}", e.kinetic_before);
+    assert!((e.energy_lost() - lost).abs() <= 1e-13 * e.kinetic_before, "{} vs {lost}", e.energy_lost());
     eprintln!(
-        "kinetic energy {:.6} J before (free fall: {free_fall:.6} J), {:.6} J after: {:.6} J lost",
+        "impact: feet at {:.1e} of |u-|, momentum off the feet {:.1e} of the impulse, energy lost off ½|Δu|²_M by {:.1e} of the energy",
+        foot_speed / um.amax(),
+        off_feet / impulse.amax(),
+        (e.energy_lost() - lost).abs() / e.kinetic_before
+    );
+    // In rigid free fall every point moves at g t: the energy just before the impact, at the
+    // located time, is ½ m (g t)², m the URDF's masses summed (the mass matrix's total mass
+    // being checked against Pinocchio elsewhere): to 1e-12 relative, round-off of the sums.
+    let free_fall = 0.5 * total_mass() * (G * e.t).powi(2);
+    assert!((e.kinetic_before - free_fall).abs() <= 1e-12 * free_fall, "{} vs {free_fall}", e.kinetic_before);
+    eprintln!(
+        "kinetic energy {:.6} J before (free fall: {free_fall:.6} J, {:.1e} relative off), {:.6} J after: {:.6} J lost",
         e.kinetic_before,
+        (e.kinetic_before - free_fall).abs() / free_fall,
         e.kinetic_after,
         e.energy_lost()
     );
