@@ -22,7 +22,11 @@
 //! start (one shortened step for RK4, an adaptive advance for Dormand–Prince), so the event
 //! time is found to the bracket width [`HybridRun::event_tol`] plus what the integrator's
 //! error in the state moves the event function by; contacts that cross within one `event_tol`
-//! of the located time switch together (a symmetric landing is one event, not four).
+//! of the located time switch together (a symmetric landing is one event, not four). A
+//! stance foot that already pulls the ground when its set becomes active lifts off at once
+//! (an event of zero width): a foot's lift-off can unload another's. An event that asks for a
+//! set of contacts the family lacks stops the run with [`HybridError::NoContactSet`]. The
+//! controller is called at every stage, the inputs zeroed before each call.
 //!
 //! The state is full order in every set (`q`, and `u` in the free module's speed order, each
 //! set's order mapped by name), so switching moves nothing but the speeds at an impact. With
@@ -63,7 +67,9 @@
 mod error;
 pub mod events;
 mod family;
+mod phase;
 mod run;
+mod switch;
 
 #[doc(hidden)]
 pub mod doc_ball;
