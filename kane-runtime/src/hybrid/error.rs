@@ -79,10 +79,12 @@ pub enum HybridError {
         /// Its height.
         height: f64,
     },
-    /// More than [`MAX_EVENTS`](super::MAX_EVENTS) events: a motion chattering between sets.
+    /// More events than the run's `max_events`: a motion chattering between sets.
     TooManyEvents {
-        /// When the bound was reached.
+        /// When the bound was passed.
         t: f64,
+        /// The events by then.
+        events: usize,
     },
     /// A generated function failed.
     Eval {
@@ -131,8 +133,8 @@ impl fmt::Display for HybridError {
             HybridError::StartsBelowGround { contact, height } => {
                 write!(f, "contact `{contact}` starts at height {height}, not above the ground, and not held")
             }
-            HybridError::TooManyEvents { t } => {
-                write!(f, "more than {} events by t = {t}: the contacts chatter", super::MAX_EVENTS)
+            HybridError::TooManyEvents { t, events } => {
+                write!(f, "{events} events by t = {t}, more than the run's max_events: the contacts chatter")
             }
             HybridError::Eval { t, set, error } => write!(f, "at t = {t} in set `{set}`: {error}"),
             HybridError::Step { t, why } => write!(f, "the integration stopped at t = {t}: {why}"),

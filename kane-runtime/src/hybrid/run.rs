@@ -11,9 +11,9 @@ use std::string::{String, ToString};
 use std::vec;
 use std::vec::Vec;
 
-/// The most events one run may have (touchdowns and lift-offs together): a motion that
-/// switches more often chatters between sets, and is stopped with
-/// [`HybridError::TooManyEvents`].
+/// The most events a run may have by default ([`HybridRun::max_events`]; touchdowns and
+/// lift-offs together): a motion that switches more often chatters between sets, and is
+/// stopped with [`HybridError::TooManyEvents`].
 pub const MAX_EVENTS: usize = 10_000;
 
 /// The controller: `control(t, q, u, w)` writes the inputs `w` (zeroed before each call) at
@@ -44,6 +44,8 @@ pub struct HybridRun {
     pub event_gap: f64,
     /// The width to which an event's time is bracketed (s).
     pub event_tol: f64,
+    /// The most events the run may have ([`MAX_EVENTS`] from [`HybridRun::new`]).
+    pub max_events: usize,
 }
 
 impl HybridRun {
@@ -61,6 +63,7 @@ impl HybridRun {
             method: Method::Rk4 { dt: 1e-3 },
             event_gap: 1e-3,
             event_tol: 1e-12,
+            max_events: MAX_EVENTS,
         }
     }
 
@@ -170,6 +173,7 @@ pub fn simulate_hybrid(family: &Family, run: &HybridRun, control: Control<'_>) -
     };
     let mut t = run.t0;
     cx.project(&phase, t, &mut x)?;
+    cx.release_pulling_feet(&mut phase, t, &mut x, &mut rec)?;
     cx.record(&phase, t, &x, &mut rec)?;
     let sample_time = |k: usize| run.t0 + (run.t_end - run.t0) * k as f64 / (run.samples - 1) as f64;
     let mut at_start = None;

@@ -5,7 +5,7 @@
 use super::HybridError;
 use super::events::{Event, crossed, locate_bracket, switching};
 use super::phase::{Context, Phase, Stepper};
-use super::run::{HybridRecord, MAX_EVENTS};
+use super::run::HybridRecord;
 use std::vec;
 use std::vec::Vec;
 
@@ -57,8 +57,9 @@ impl Context<'_> {
         Ok(hi)
     }
 
-    /// Stance feet that pull the ground as a set starts lift off at once (a zero-width event).
-    fn release_pulling_feet(
+    /// Stance feet that pull the ground as a set starts (the run's start set too) lift off at
+    /// once (a zero-width event).
+    pub(super) fn release_pulling_feet(
         &self,
         phase: &mut Phase,
         t: f64,
@@ -134,8 +135,8 @@ impl Context<'_> {
             kinetic_before,
             kinetic_after,
         });
-        if rec.events.len() > MAX_EVENTS {
-            return Err(HybridError::TooManyEvents { t });
+        if rec.events.len() > self.run.max_events {
+            return Err(HybridError::TooManyEvents { t, events: rec.events.len() });
         }
         Ok(())
     }

@@ -110,3 +110,31 @@ fn the_adaptive_integrator_locates_the_touchdown_as_well() {
     assert_eq!(rec.events.len(), 1);
     assert!((rec.events[0].t - t_star).abs() <= 1e-12 + 1e-15, "{} vs {t_star}", rec.events[0].t);
 }
+
+/// Held but pulled up by `fz = 2 g` from the start, the mass pulls the ground at once: it
+/// lifts off at t0 (a zero-width event, no energy lost) and rises at `z'' = g`, so
+/// `z(1) = g / 2` (RK4 exact on the quadratic, to 1e-12).
+#[test]
+fn a_start_set_whose_foot_already_pulls_lets_it_go_at_once() {
+    let r = HybridRun { u0: vec![0.0; 3], ..run("held", 0.0, 1.0) };
+    let rec = simulate_hybrid(&ball(), &r, &|_, _, _, w| w[0] = 2.0 * G).unwrap();
+    assert_eq!(rec.events.len(), 1, "{:?}", rec.events);
+    let e = &rec.events[0];
+    assert_eq!((e.t, e.bracket, e.to, e.energy_lost()), (0.0, 0.0, "flight", 0.0));
+    assert!((rec.q.last().unwrap()[2] - G / 2.0).abs() <= 1e-12, "{:?}", rec.q.last());
+}
+
+/// Kicked up by `fz = 1.5 g` for the first 20 ms of every 0.1 s, the mass hops: it lifts off
+/// when a kick starts (the first at t0, where the held mass already pulls), rises, falls and
+/// lands (a plastic touchdown) before the next. Two events a hop: a bound of 5 events stops
+/// the run with the named error at the sixth, the third hop's landing, after 0.2 s.
+#[test]
+fn a_chattering_motion_is_stopped_at_its_event_bound() {
+    let r = HybridRun { u0: vec![0.0; 3], max_events: 5, ..run("held", 0.0, 1.0) };
+    let kick = |t: f64, _: &[f64], _: &[f64], w: &mut [f64]| w[0] = if (t / 0.1).fract() < 0.2 { 1.5 * G } else { 0.0 };
+    let err = simulate_hybrid(&ball(), &r, &kick).unwrap_err();
+    assert!(matches!(err, HybridError::TooManyEvents { events: 6, t } if t > 0.2 && t < 0.3), "{err:?}");
+    // Unbounded, it hops on: eleven kicks (the last at t_end) and ten landings between.
+    let rec = simulate_hybrid(&ball(), &HybridRun { max_events: MAX_EVENTS, ..r }, &kick).unwrap();
+    assert_eq!(rec.events.len(), 21, "{:?}", rec.events.iter().map(|e| e.t).collect::<Vec<_>>());
+}
