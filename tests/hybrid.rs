@@ -154,6 +154,11 @@ fn solo12_dropped_onto_its_feet_lands_at_the_free_fall_time_and_stands() {
     assert!((e.t - t_star).abs() <= 1e-12 + 1e-15, "touchdown {} vs free fall {t_star}", e.t);
     assert_eq!((e.from, e.to, e.touchdown.as_slice()), ("flight", "four_feet", &FEET[..]));
 
+    if let Some(path) = std::env::var_os("KANE_HYBRID_IMPACT_JSON") {
+        // For tests/reference/hybrid_impact_pinocchio.py: Pinocchio's impulseDynamics here.
+        let json = serde_json::json!({ "q": e.q, "u_minus": e.u_before, "u_plus": e.u_after });
+        std::fs::write(path, json.to_string()).unwrap();
+    }
     let (um, up) = (DVector::from_column_slice(&e.u_before), DVector::from_column_slice(&e.u_after));
     let j = feet_jacobian(&e.q);
     let foot_speed = (&j * &up).amax();
