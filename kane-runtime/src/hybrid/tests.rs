@@ -22,7 +22,10 @@ fn run(start: &str, z0: f64, t_end: f64) -> HybridRun {
 /// integrates exactly (to rounding), so the touchdown must be at sqrt(2 h / g) to the
 /// bracket (1e-12 s) plus rounding (1e-15 s: heights of order 1 over speeds of order 4 m/s);
 /// the plastic impact stops the mass (the held set has no speed left) and takes all of its
-/// kinetic energy, ½ (0.5² + (g t)²), to the same relative rounding.
+/// kinetic energy, ½ (0.5² + (g t)²) at t = sqrt(2 h / g), to 1e-11 relative (the located
+/// time is up to 1e-12 s late, where the speed 4.4 m/s has grown by 1e-11 m/s, 2e-12 of it,
+/// so of the energy 5e-12). Held, it stays exactly where it landed (no speed, no
+/// acceleration: 1e-15 m allows for nothing but rounding).
 #[test]
 fn a_dropped_mass_lands_when_free_fall_says_and_loses_its_kinetic_energy() {
     let rec = simulate_hybrid(&ball(), &run("flight", 1.0, 1.0), &|_, _, _, _| {}).unwrap();
