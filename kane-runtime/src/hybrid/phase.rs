@@ -11,7 +11,7 @@ use crate::stabilize::project;
 use std::vec;
 use std::vec::Vec;
 
-/// The integrator a [`Method`] names, kept between steps (Dormand–Prince's step size).
+/// The integrator the run's `Method` names, kept between steps (Dormand–Prince's step size).
 #[derive(Clone)]
 pub(super) enum Stepper {
     Rk4(Rk4),
@@ -91,8 +91,9 @@ impl Context<'_> {
         HybridError::Eval { t, set: self.family.members[set].name, error }
     }
 
-    /// Advance `x` from `ta` to `tb` in `set`; a stretch shorter than time resolves is left as
-    /// it is (its change is rounding).
+    /// Advance `x` from `ta` to `tb` in `set`; a stretch shorter than the integrators resolve
+    /// (1e-13 of `|t|`, Dormand–Prince's floor being 1e-14) is left as it is (its change is
+    /// rounding).
     pub(super) fn advance(
         &self,
         stepper: &mut Stepper,
@@ -150,7 +151,7 @@ impl Phase {
 
 impl Context<'_> {
     /// Normalize and project `x` onto the active set's constraints.
-    pub(super) fn project(&self, phase: &Phase, t: f64, x: &mut [f64]) -> Result<(), HybridError> {
+    pub(super) fn project(&self, phase: &Phase, t: f64, x: &mut [f64]) {
         let nw = self.family.free_model().inputs().len();
         let n = x.len();
         let mut f = PhaseRhs {
@@ -162,7 +163,6 @@ impl Context<'_> {
             dxm: vec![0.0; n],
         };
         f.begin_step(t, x);
-        Ok(())
     }
 
     /// Each contact's event function at `(t, x)`: its height in swing, its normal force in

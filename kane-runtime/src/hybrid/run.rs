@@ -172,7 +172,7 @@ pub fn simulate_hybrid(family: &Family, run: &HybridRun, control: Control<'_>) -
         Method::Dopri5 { rtol, atol } => Stepper::Dopri5(Dopri5::new(rtol, atol)),
     };
     let mut t = run.t0;
-    cx.project(&phase, t, &mut x)?;
+    cx.project(&phase, t, &mut x);
     cx.release_pulling_feet(&mut phase, t, &mut x, &mut rec)?;
     cx.record(&phase, t, &x, &mut rec)?;
     let sample_time = |k: usize| run.t0 + (run.t_end - run.t0) * k as f64 / (run.samples - 1) as f64;
@@ -184,7 +184,7 @@ pub fn simulate_hybrid(family: &Family, run: &HybridRun, control: Control<'_>) -
             let tb = if t + run.event_gap >= ts - 1e-9 * run.event_gap { ts } else { t + run.event_gap };
             t = cx.step(&mut stepper, &mut phase, (t, tb), &mut x, &mut at_start, &mut rec)?;
         }
-        cx.project(&phase, ts, &mut x)?;
+        cx.project(&phase, ts, &mut x);
         cx.record(&phase, ts, &x, &mut rec)?;
     }
     Ok(rec)
