@@ -383,3 +383,80 @@ impl Reference<'_> {
         (0..4).map(|k| f[3 * k + 2]).fold(f64::INFINITY, f64::min)
     }
 }
+
+/// A step in place: FL and HR fold their knees and unfold them (0.6 rad and back over
+/// 0.1–0.5 s), so those feet lift off and land again, one after the other, through the
+/// three-foot sets, back onto four feet. At every touchdown the plastic impact is checked as
+/// at the drop, with the free module's functions: the feet of the new set still (`J u+ = 0`
+/// over its feet, 1e-13 of `|u-|`), the momentum change an impulse at those feet (1e-13 of
+/// it), the energy lost `½ |u- - u+|_M^2 ≥ 0` (1e-13 of the energy before): round-off, with
+/// room, as there. Every recorded normal force is non-negative.
+#[test]
+fn a_diagonal_pair_steps_and_lands_through_the_three_foot_sets() {
+    let q0 = posture(0.0);
+    let z = -feet(&q0).iter().map(|f| f[2]).fold(f64::INFINITY, f64::min);
+    let q0 = posture(z);
+    let control = {
+        let pd = pd(8.0, 0.15);
+        move |t: f64, q: &[f64], u: &[f64], w: &mut [f64]| {
+            pd(t, q, u, w);
+            let s = ((t - 0.1) / 0.4).clamp(0.0, 1.0);
+            let fold = 0.6 * (std::f64::consts::PI * s).sin().powi(2);
+            w[6 + 2] -= 8.0 * fold;
+            w[6 + 11] += 8.0 * fold;
+        }
+    };
+    let run = HybridRun {
+        q0: q0.to_vec(),
+        u0: vec![0.0; free::NU],
+        t_end: 0.9,
+        samples: 181,
+        method: Method::Rk4 { dt: DT },
+        event_gap: DT,
+        ..HybridRun::new("four_feet")
+    };
+    let rec = simulate_hybrid(&family(), &run, &control).unwrap();
+    let steps: Vec<_> = rec.events.iter().map(|e| (e.t, e.to, e.touchdown.clone(), e.liftoff.clone())).collect();
+    eprintln!("{steps:#?}");
+    let landed: Vec<&str> = rec.events.iter().flat_map(|e| e.touchdown.clone()).collect();
+    assert!(landed.len() == 2 && landed.contains(&"FL_FOOT") && landed.contains(&"HR_FOOT"), "{steps:?}");
+    assert_eq!(rec.set_names[*rec.set.last().unwrap()], "four_feet");
+    for e in rec.events.iter().filter(|e| !e.touchdown.is_empty()) {
+        let held: Vec<usize> = (0..4).filter(|&f| family_set_holds(e.to, FEET[f])).collect();
+        let j = feet_jacobian(&e.q);
+        let rows: Vec<usize> = held.iter().flat_map(|&f| 3 * f..3 * f + 3).collect();
+        let j = j.select_rows(&rows);
+        let (um, up) = (DVector::from_column_slice(&e.u_before), DVector::from_column_slice(&e.u_after));
+        let m = mass_matrix(&e.q);
+        let impulse = &m * (&up - &um);
+        let lambda = (&j * j.transpose()).lu().solve(&(&j * &impulse)).unwrap();
+        let (foot_speed, off_feet) = ((&j * &up).amax(), (&impulse - j.transpose() * lambda).amax());
+        let lost = 0.5 * (&um - &up).dot(&(&m * (&um - &up)));
+        eprintln!(
+            "touchdown of {:?} at {:.6} s into {}: feet {:.1e} of |u-|, off the feet {:.1e}, {:.2e} J lost",
+            e.touchdown,
+            e.t,
+            e.to,
+            foot_speed / um.amax(),
+            off_feet / impulse.amax(),
+            e.energy_lost()
+        );
+        assert!(foot_speed <= 1e-13 * um.amax(), "{foot_speed:e}");
+        assert!(off_feet <= 1e-13 * impulse.amax(), "{off_feet:e}");
+        assert!(e.energy_lost() >= 0.0 && (e.energy_lost() - lost).abs() <= 1e-13 * e.kinetic_before);
+    }
+    for k in 0..rec.t.len() {
+        assert!(rec.forces[k].chunks(3).all(|f| f[2] >= 0.0), "t = {}: {:?}", rec.t[k], rec.forces[k]);
+    }
+}
+
+/// Whether the family's set `set` holds `foot` (the sets' names say it).
+fn family_set_holds(set: &str, foot: &str) -> bool {
+    let short = foot.trim_end_matches("_FOOT").to_lowercase();
+    match set {
+        "four_feet" => true,
+        "diagonal" => ["fl", "hr"].contains(&short.as_str()),
+        "diagonal_fr_hl" => ["fr", "hl"].contains(&short.as_str()),
+        s => s.strip_prefix("without_").is_some_and(|lifted| lifted != short),
+    }
+}
