@@ -125,14 +125,9 @@ fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
 /// rounding (heights of 0.05 m to 1e-16 over a landing speed near 1 m/s: 1e-15 s) of it, and
 /// be one event of all four feet (their heights agree to rounding).
 ///
-/// The impact, checked with the free module's functions (not the set's `impact`): the speeds
-/// after it move no foot (the foot Jacobians `J`, `J u+ = 0`); the change of momentum
-/// `M (u+ - u-)` is an impulse at the feet, in the range of `J^T` (least-squares residual);
-/// and, the plastic impact being the inertia metric's orthogonal projection onto `J u = 0`,
-/// the energy lost is `½ |u- - u+|_M^2 ≥ 0`. These three determine `u+`. Each to 1e-13 of its
-/// scale (`|u-|`, the impulse, the energy before): round-off, measured 3e-16 to 6e-16 here,
-/// the bound leaving a few hundred ulps for the solve through `C^T M C` (light legs on a heavy
-/// base) to round differently elsewhere.
+/// The impact is checked by [`check_impact`] (Pinocchio's `impulseDynamics` with restitution
+/// 0 gives the same `u+` to 3.1e-16 relative: `tests/reference/hybrid_impact_pinocchio.py`,
+/// optional), and the energy before it against free fall.
 ///
 /// Then, standing under the PD: at every sample the normal forces are non-negative (bound:
 /// 0, none may pull) and each foot is where it landed to 1e-9 m (projection at every sample,
@@ -159,24 +154,7 @@ fn solo12_dropped_onto_its_feet_lands_at_the_free_fall_time_and_stands() {
         let json = serde_json::json!({ "q": e.q, "u_minus": e.u_before, "u_plus": e.u_after });
         std::fs::write(path, json.to_string()).unwrap();
     }
-    let (um, up) = (DVector::from_column_slice(&e.u_before), DVector::from_column_slice(&e.u_after));
-    let j = feet_jacobian(&e.q);
-    let foot_speed = (&j * &up).amax();
-    assert!(foot_speed <= 1e-13 * um.amax(), "feet move after the impact: {foot_speed:e}");
-    let m = mass_matrix(&e.q);
-    let impulse = &m * (&up - &um);
-    let lambda = (&j * j.transpose()).lu().solve(&(&j * &impulse)).unwrap();
-    let off_feet = (&impulse - j.transpose() * lambda).amax();
-    assert!(off_feet <= 1e-13 * impulse.amax(), "momentum changed off the feet: {off_feet:e}");
-    let lost = 0.5 * (&um - &up).dot(&(&m * (&um - &up)));
-    assert!(e.energy_lost() >= 0.0, "{}", e.energy_lost());
-    assert!((e.energy_lost() - lost).abs() <= 1e-13 * e.kinetic_before, "{} vs {lost}", e.energy_lost());
-    eprintln!(
-        "impact: feet at {:.1e} of |u-|, momentum off the feet {:.1e} of the impulse, energy lost off ½|Δu|²_M by {:.1e} of the energy",
-        foot_speed / um.amax(),
-        off_feet / impulse.amax(),
-        (e.energy_lost() - lost).abs() / e.kinetic_before
-    );
+    check_impact(e, &[0, 1, 2, 3]);
     // In rigid free fall every point moves at g t: the energy just before the impact, at the
     // located time, is ½ m (g t)², m the URDF's masses summed (the mass matrix's total mass
     // being checked against Pinocchio elsewhere): to 1e-12 relative, round-off of the sums.
@@ -190,6 +168,41 @@ fn solo12_dropped_onto_its_feet_lands_at_the_free_fall_time_and_stands() {
         e.energy_lost()
     );
     check_stance(&rec, e.t, &feet(&e.q));
+}
+
+/// The plastic impact of a touchdown `e` onto a set holding the feet `held` (indices into
+/// [`FEET`]), checked with the free module's Jacobians and mass matrix (not the set's
+/// `impact`): the held feet still after it (`J u+ = 0`), the change of momentum an impulse at
+/// them (in the range of `J^T`: the least-squares residual), and the energy lost
+/// `½ |u- - u+|_M^2 ≥ 0` (the plastic impact is the inertia metric's orthogonal projection
+/// onto `J u = 0`). These three determine `u+`. Each to 1e-13 of its scale (`|u-|`, the
+/// impulse, the energy before): round-off, measured 4e-18 to 1.4e-15, the bound leaving a
+/// few hundred ulps for the solve through `C^T M C` (light legs on a heavy base) to round
+/// differently elsewhere.
+fn check_impact(e: &kane_runtime::hybrid::Event, held: &[usize]) {
+    let rows: Vec<usize> = held.iter().flat_map(|&f| 3 * f..3 * f + 3).collect();
+    let j = feet_jacobian(&e.q).select_rows(&rows);
+    let (um, up) = (DVector::from_column_slice(&e.u_before), DVector::from_column_slice(&e.u_after));
+    let m = mass_matrix(&e.q);
+    let impulse = &m * (&up - &um);
+    let lambda = (&j * j.transpose()).lu().solve(&(&j * &impulse)).unwrap();
+    let (foot_speed, off_feet) = ((&j * &up).amax(), (&impulse - j.transpose() * lambda).amax());
+    let lost = 0.5 * (&um - &up).dot(&(&m * (&um - &up)));
+    eprintln!(
+        "touchdown of {:?} at {:.9} s into {}: feet at {:.1e} of |u-|, momentum off the feet {:.1e} of the impulse, \
+         energy lost {:.3e} J, off ½|Δu|²_M by {:.1e} of the energy",
+        e.touchdown,
+        e.t,
+        e.to,
+        foot_speed / um.amax(),
+        off_feet / impulse.amax(),
+        e.energy_lost(),
+        (e.energy_lost() - lost).abs() / e.kinetic_before
+    );
+    assert!(foot_speed <= 1e-13 * um.amax(), "feet move after the impact: {foot_speed:e}");
+    assert!(off_feet <= 1e-13 * impulse.amax(), "momentum changed off the feet: {off_feet:e}");
+    assert!(e.energy_lost() >= 0.0, "{}", e.energy_lost());
+    assert!((e.energy_lost() - lost).abs() <= 1e-13 * e.kinetic_before, "{} vs {lost}", e.energy_lost());
 }
 
 /// The normal forces non-negative and the stance feet at their landing points, at every
@@ -386,11 +399,9 @@ impl Reference<'_> {
 
 /// A step in place: FL and HR fold their knees and unfold them (0.6 rad and back over
 /// 0.1–0.5 s), so those feet lift off and land again, one after the other, through the
-/// three-foot sets, back onto four feet. At every touchdown the plastic impact is checked as
-/// at the drop, with the free module's functions: the feet of the new set still (`J u+ = 0`
-/// over its feet, 1e-13 of `|u-|`), the momentum change an impulse at those feet (1e-13 of
-/// it), the energy lost `½ |u- - u+|_M^2 ≥ 0` (1e-13 of the energy before): round-off, with
-/// room, as there. Every recorded normal force is non-negative.
+/// three-foot sets, back onto four feet. Every touchdown's plastic impact is checked by
+/// [`check_impact`] over the feet of its new set; every recorded normal force is
+/// non-negative.
 #[test]
 fn a_diagonal_pair_steps_and_lands_through_the_three_foot_sets() {
     let q0 = posture(0.0);
@@ -423,27 +434,7 @@ fn a_diagonal_pair_steps_and_lands_through_the_three_foot_sets() {
     assert_eq!(rec.set_names[*rec.set.last().unwrap()], "four_feet");
     for e in rec.events.iter().filter(|e| !e.touchdown.is_empty()) {
         let held: Vec<usize> = (0..4).filter(|&f| family_set_holds(e.to, FEET[f])).collect();
-        let j = feet_jacobian(&e.q);
-        let rows: Vec<usize> = held.iter().flat_map(|&f| 3 * f..3 * f + 3).collect();
-        let j = j.select_rows(&rows);
-        let (um, up) = (DVector::from_column_slice(&e.u_before), DVector::from_column_slice(&e.u_after));
-        let m = mass_matrix(&e.q);
-        let impulse = &m * (&up - &um);
-        let lambda = (&j * j.transpose()).lu().solve(&(&j * &impulse)).unwrap();
-        let (foot_speed, off_feet) = ((&j * &up).amax(), (&impulse - j.transpose() * lambda).amax());
-        let lost = 0.5 * (&um - &up).dot(&(&m * (&um - &up)));
-        eprintln!(
-            "touchdown of {:?} at {:.6} s into {}: feet {:.1e} of |u-|, off the feet {:.1e}, {:.2e} J lost",
-            e.touchdown,
-            e.t,
-            e.to,
-            foot_speed / um.amax(),
-            off_feet / impulse.amax(),
-            e.energy_lost()
-        );
-        assert!(foot_speed <= 1e-13 * um.amax(), "{foot_speed:e}");
-        assert!(off_feet <= 1e-13 * impulse.amax(), "{off_feet:e}");
-        assert!(e.energy_lost() >= 0.0 && (e.energy_lost() - lost).abs() <= 1e-13 * e.kinetic_before);
+        check_impact(e, &held);
     }
     for k in 0..rec.t.len() {
         assert!(rec.forces[k].chunks(3).all(|f| f[2] >= 0.0), "t = {}: {:?}", rec.t[k], rec.forces[k]);
