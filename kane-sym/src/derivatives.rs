@@ -8,7 +8,7 @@
 use crate::error::{KaneError, Result};
 #[cfg(feature = "cas")]
 use kane_codegen::{Accelerations, Equations, Var, VarKind};
-use kane_codegen::{NodeId, OutArray, Output, Reads};
+use kane_codegen::{Graph, NodeId, OutArray, Output, Reads};
 
 #[cfg(feature = "cas")]
 const SYSTEM_U_DOT_DERIVATIVES_DOC: &str = "The forward dynamics' Jacobians at `(q, u, w)`: `∂u'/∂q` (`NU × NQ`), `∂u'/∂u` (`NU × NU`) and\n`∂u'/∂w` (`NU × NW`), row-major (row: the acceleration, in the order of [`SPEEDS`]; column: the\ncoordinate, the speed or the input): exact derivatives of the closed-form [`u_dot`].";
@@ -58,36 +58,40 @@ fn entries_of(eqs: &Equations, name: &str) -> Vec<NodeId> {
     output.expect("derived for the derivatives").entries.clone()
 }
 
-/// `mass_matrix_inverse` of a `System` without constraints: `M^{-1}`'s columns, each a solve
-/// of a unit vector by one `L^T D L` of [`mass_matrix`](crate::JointSpace::mass_matrix) (the
-/// tree's factorization with every speed the child of the one before: a dense `M`). `M` is
-/// positive definite (the model passed the regularity check), so no pivoting is needed.
+/// `mass_matrix_inverse` of a `System` without constraints, by one `L^T D L` of its
+/// [`mass_matrix`](crate::JointSpace::mass_matrix) (the tree's factorization with every speed
+/// the child of the one before: a dense `M`). `M` is positive definite (the model passed the
+/// regularity check), so no pivoting is needed.
 #[cfg(feature = "cas")]
 pub(crate) fn system_mass_matrix_inverse(eqs: &mut Equations) -> Output {
-    let n = eqs.speeds.len();
     let m = entries_of(eqs, "mass_matrix");
-    let chain: Vec<Option<usize>> = (0..n).map(|k| k.checked_sub(1)).collect();
-    let g = &mut eqs.graph;
-    let factors = crate::tree::tree_factor(g, &chain, &m);
+    let chain: Vec<Option<usize>> = (0..eqs.speeds.len()).map(|k| k.checked_sub(1)).collect();
+    let inverse = inverse_columns(&mut eqs.graph, &chain, &m);
+    mass_matrix_inverse(&inverse, &eqs.speeds, SYSTEM_MASS_MATRIX_INVERSE_DOC)
+}
+
+/// `M^{-1}`'s columns: unit vectors solved by the `L^T D L` factors of `m` over the tree of
+/// speeds `parents` (a chain for a dense `M`), one factorization for every column.
+pub(crate) fn inverse_columns(g: &mut Graph, parents: &[Option<usize>], m: &[NodeId]) -> Vec<Vec<NodeId>> {
+    let n = parents.len();
     let (zero, one) = (g.int(0), g.int(1));
-    let inverse: Vec<Vec<NodeId>> = (0..n)
+    let factors = crate::tree::tree_factor(g, parents, m);
+    (0..n)
         .map(|k| {
             let unit: Vec<NodeId> = (0..n).map(|i| if i == k { one } else { zero }).collect();
-            crate::tree::tree_solve_factored(g, &chain, &factors, &unit)
+            crate::tree::tree_solve_factored(g, parents, &factors, &unit)
         })
-        .collect();
-    // Symmetric: each entry from the upper triangle, so the two halves share their nodes.
+        .collect()
+}
+
+/// The `mass_matrix_inverse` function from `M^{-1}`'s columns: symmetric, so each entry is
+/// taken from the upper triangle and the two halves share their nodes.
+pub(crate) fn mass_matrix_inverse(inverse: &[Vec<NodeId>], speeds: &[String], doc: &str) -> Output {
+    let n = speeds.len();
     let entries = (0..n * n).map(|k| (k / n, k % n)).map(|(r, c)| inverse[r.max(c)][r.min(c)]).collect();
-    let names = eqs.speeds.iter().flat_map(|r| eqs.speeds.iter().map(move |c| format!("Minv[{r}][{c}]"))).collect();
-    Output {
-        name: "mass_matrix_inverse".into(),
-        doc: SYSTEM_MASS_MATRIX_INVERSE_DOC.into(),
-        reads: Reads::default(),
-        len: "NU * NU".into(),
-        entries,
-        entry_names: names,
-        arrays: vec![],
-    }
+    let names = speeds.iter().flat_map(|r| speeds.iter().map(move |c| format!("Minv[{r}][{c}]"))).collect();
+    let (name, len) = ("mass_matrix_inverse".into(), "NU * NU".into());
+    Output { name, doc: doc.into(), reads: Reads::default(), len, entries, entry_names: names, arrays: vec![] }
 }
 
 /// `inverse_dynamics_derivatives` of a `System` whose inputs are its speeds' efforts: each

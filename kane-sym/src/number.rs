@@ -151,16 +151,7 @@ impl Number {
     #[cfg(feature = "cas")]
     pub fn to_atom(&self) -> Atom {
         crate::allowance::acquire_or_warn();
-        // The digits in chunks of up to 18, each exact in an i64.
-        let mut value = Atom::num(0);
-        for chunk in self.digits.as_bytes().chunks(18) {
-            let c: i64 = std::str::from_utf8(chunk).expect("ascii digits").parse().expect("at most 18 digits");
-            value = value * pow10(chunk.len() as u32) + Atom::num(c);
-        }
-        let scale = pow10(self.exponent.unsigned_abs());
-        let value = if self.exponent >= 0 { value * scale } else { value / scale };
-        let value = value / Atom::num(self.denominator);
-        if self.negative { -value } else { value }
+        self.to_exact().to_atom()
     }
 }
 
@@ -176,15 +167,6 @@ fn exponent(text: &str) -> std::result::Result<i32, &'static str> {
         Ok(e) if e.abs() <= bound => Ok(e),
         _ => Err("the exponent is beyond ±1400 (no number of up to 1000 characters within 1e-400 ..= 1e400 needs it)"),
     }
-}
-
-#[cfg(feature = "cas")]
-fn pow10(k: u32) -> Atom {
-    let mut p = Atom::num(1);
-    for _ in 0..k / 18 {
-        p *= Atom::num(1_000_000_000_000_000_000i64);
-    }
-    p * Atom::num(10i64.pow(k % 18))
 }
 
 impl PartialEq for Number {
@@ -319,6 +301,16 @@ mod tests {
         let expected = BigInt::from(123456789012345678i64) * BigInt::from(1_000_000_000_000i64) + 901234567890i64;
         assert_eq!(big, BigRational::from_integer(expected));
         assert_eq!(1e-30f64.into_number().unwrap().to_rational(), BigRational::new(1.into(), BigInt::from(10).pow(30)));
+    }
+
+    /// `10^k` built from i64 factors, independently of `Exact`.
+    #[cfg(feature = "cas")]
+    fn pow10(k: u32) -> Atom {
+        let mut p = Atom::num(1);
+        for _ in 0..k / 18 {
+            p *= Atom::num(1_000_000_000_000_000_000i64);
+        }
+        p * Atom::num(10i64.pow(k % 18))
     }
 
     /// The symbolic constant is the same rational.

@@ -25,7 +25,7 @@ use super::local::Local;
 use super::ltdl::{tree_factor, tree_solve_factored};
 use super::recursive::Vars;
 use super::rnea::rnea;
-use crate::derivatives::{array, pairs_by, row_major, several};
+use crate::derivatives::{array, inverse_columns, mass_matrix_inverse, pairs_by, row_major, several};
 use crate::error::Result;
 use crate::joint_space::JointSpace;
 use kane_codegen::{Graph, Node, NodeId, Output, Reads, Var};
@@ -54,12 +54,9 @@ pub(super) fn outputs(g: &mut Graph, wanted: JointSpace, x: &Parts) -> Result<Ve
         return Ok(out);
     }
     let n = x.vars.u.len();
-    let inverse = inverse_columns(g, x);
+    let inverse = inverse_columns(g, x.parents, x.mass);
     if wanted.mass_matrix_inverse {
-        // Symmetric: each entry from the upper triangle, so the two halves share their nodes.
-        let entries = (0..n * n).map(|k| (k / n, k % n)).map(|(r, c)| inverse[r.max(c)][r.min(c)]).collect();
-        let names = pairs(&x.vars.speeds, &x.vars.speeds, "Minv");
-        out.push(single("mass_matrix_inverse", MASS_MATRIX_INVERSE_DOC, Reads::default(), "NU * NU", entries, names));
+        out.push(mass_matrix_inverse(&inverse, &x.vars.speeds, MASS_MATRIX_INVERSE_DOC));
     }
     let tau = rnea(g, x.bodies, x.kin, &x.vars.u, &x.vars.u_dot)?;
     let columns = columns(g, &tau, x)?;
@@ -138,19 +135,6 @@ fn u_dot_derivatives(g: &mut Graph, x: &Parts, columns: &Columns, inverse: &[Vec
     ];
     let reads = Reads { u: true, u_dot: false, w: true };
     several("u_dot_derivatives", U_DOT_DERIVATIVES_DOC, reads, entries, names, arrays)
-}
-
-/// `M^{-1}`'s columns, each a solve by the tree's factors (those `u'` has) of a unit vector.
-fn inverse_columns(g: &mut Graph, x: &Parts) -> Vec<Vec<NodeId>> {
-    let n = x.vars.u.len();
-    let (zero, one) = (g.int(0), g.int(1));
-    let factors = tree_factor(g, x.parents, x.mass);
-    (0..n)
-        .map(|k| {
-            let unit: Vec<NodeId> = (0..n).map(|i| if i == k { one } else { zero }).collect();
-            tree_solve_factored(g, x.parents, &factors, &unit)
-        })
-        .collect()
 }
 
 /// `∂τ/∂q` (tangent space) and `∂τ/∂u`, column by column: by forward mode, but for a free
@@ -252,15 +236,6 @@ fn var_of(g: &Graph, id: NodeId) -> Var {
         Node::Var(v) => *v,
         other => unreachable!("a declared variable is a variable node, not {other:?}"),
     }
-}
-
-/// `{what}[{r}][{c}]` for every pair, row-major.
-fn pairs(rows: &[String], cols: &[String], what: &str) -> Vec<String> {
-    rows.iter().flat_map(|r| cols.iter().map(move |c| format!("{what}[{r}][{c}]"))).collect()
-}
-
-fn single(name: &str, doc: &str, reads: Reads, len: &str, entries: Vec<NodeId>, entry_names: Vec<String>) -> Output {
-    Output { name: name.into(), doc: doc.into(), reads, len: len.into(), entries, entry_names, arrays: vec![] }
 }
 
 #[cfg(test)]

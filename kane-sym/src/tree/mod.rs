@@ -50,7 +50,6 @@ pub(crate) mod spatial;
 mod verdict;
 
 pub use contact::{Contact, ContactKind, ContactSet};
-#[cfg(feature = "cas")]
 pub(crate) use ltdl::{tree_factor, tree_solve_factored};
 pub(crate) use model::Value;
 pub use model::{Inertial, JointType, LinkId, MAX_DEPTH, MAX_LINKS, Origin, Tree, coordinate_name};
