@@ -108,6 +108,46 @@ fn committed_robots_match_pinocchio_s_derivatives() {
     }
 }
 
+/// Ball joints (`tests/reference/mjcf/balls.xml`, fixed base; `ragdoll.xml`, a free torso on
+/// balls) against Pinocchio reading the same files with its own MJCF parser
+/// (`tests/reference/spherical_pinocchio.py`): the derivatives (the tangent space of each
+/// ball's quaternion is Pinocchio's, `q ⊕ exp(δ)` with `δ` in the child's axes), and the mass
+/// matrix, bias, inverse dynamics and `u'` at the same states, in both tree forms. The bounds
+/// are the derivatives' (module doc): the dynamics are the same sums and solves as the
+/// derivatives' blocks `∂τ/∂u'` and `∂u'/∂w`.
+#[test]
+fn ball_joints_match_pinocchio_s_derivatives() {
+    for model in ["balls", "ragdoll"] {
+        let file = format!("{}/reference/mjcf/{model}.xml", env!("CARGO_MANIFEST_DIR"));
+        let tree = kane_sym::mjcf::Import::new().ignore_passive(true).tree_file(&file).expect("reads");
+        let path = format!("{}/reference/spherical/{model}.json", env!("CARGO_MANIFEST_DIR"));
+        let f = fixture(std::path::Path::new(&path));
+        for form in [Form::Recursive, Form::Articulated] {
+            let options =
+                kane_sym::generate::Options { joint_space: kane_sym::JointSpace::all(), ..Default::default() };
+            let derived = tree.derive(form, &options).expect("derives");
+            let eqs = derived.equations();
+            let mut worst = [0.0f64; 4];
+            for s in f["states"].as_array().unwrap() {
+                let (value, m) = (at_state(s, vec![]), numbers(s, "mass_matrix"));
+                let ours = [
+                    ("mass_matrix", kane_tests::output(eqs, "mass_matrix", &value), DIRECT),
+                    ("bias", kane_tests::output(eqs, "bias", &value), DIRECT),
+                    ("inverse_dynamics", kane_tests::output(eqs, "inverse_dynamics", &value), DIRECT),
+                    ("u_dot", kane_tests::u_dot(eqs, &value), solved(&m)),
+                ];
+                for ((name, x, bound), w) in ours.iter().zip(&mut worst) {
+                    let e = relative(x, &numbers(s, name));
+                    assert!(e <= *bound, "{model} ({form:?}): {name}: {e:.2e} > {bound:.1e}");
+                    *w = w.max(e);
+                }
+            }
+            eprintln!("{model} ({form:?}): M, bias, inverse dynamics, u' worst {worst:?}");
+        }
+        check_tree(model, &tree, &f).expect("derives");
+    }
+}
+
 /// The same on robots kane has never seen: each robot of
 /// `$KANE_DERIVATIVE_FIXTURES/manifest.tsv` (name, `fixed` or `floating`, the URDF's path) with
 /// its `<name>.json`, both written by `tests/reference/derivatives_pinocchio.py --urdf`

@@ -39,14 +39,15 @@ fn seed(name: &str) -> u64 {
     name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
-/// A state as `mjcf_mujoco.py` draws it: coordinates (a free base's unit quaternion x y z w),
-/// speeds, accelerations, efforts.
-fn draw(rng: &mut Rng, floating: bool, nq: usize, nu: usize) -> State {
+/// A state as `mjcf_mujoco.py` draws it: coordinates (each unit quaternion x y z w, a free
+/// base's and then each ball joint's, starting where `quaternions` says), speeds,
+/// accelerations, efforts.
+fn draw(rng: &mut Rng, quaternions: &[usize], nq: usize, nu: usize) -> State {
     let mut q: Vec<f64> = (0..nq).map(|_| rng.range(-1.5, 1.5)).collect();
-    if floating {
+    for &i in quaternions {
         let quat: Vec<f64> = (0..4).map(|_| rng.range(-1.0, 1.0)).collect();
         let norm = (quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]).sqrt();
-        q.splice(3..7, quat.iter().map(|c| c / norm));
+        q.splice(i..i + 4, quat.iter().map(|c| c / norm));
     }
     let mut draw = |a: f64, b: f64| (0..nu).map(|_| rng.range(a, b)).collect::<Vec<f64>>();
     let (u, a, w) = (draw(-2.0, 2.0), draw(-3.0, 3.0), draw(-4.0, 4.0));
@@ -75,17 +76,32 @@ fn against_mujoco_from(model: &str, file: &str) {
     let options = Options { joint_space: JointSpace::all(), inversion: Inversion::Numeric, ..Options::default() };
     let derived = tree.derive(Form::Recursive, &options).unwrap();
     let eqs = derived.equations();
-    let floating = eqs.coordinates.len() > eqs.speeds.len();
-    let joints: Vec<String> =
-        fixture["coordinates"].as_array().unwrap().iter().map(|j| j.as_str().unwrap().into()).collect();
-    let named: Vec<String> =
-        joints.iter().skip(usize::from(floating)).map(|j| kane_sym::tree::coordinate_name(j)).collect();
+    let names = |key: &str| -> Vec<String> {
+        fixture[key].as_array().unwrap().iter().map(|j| j.as_str().unwrap().into()).collect()
+    };
+    let (joints, balls) = (names("coordinates"), names("balls"));
+    // Each unit quaternion is one coordinate more than speeds: a ball's, and a free joint's.
+    let floating = eqs.coordinates.len() - eqs.speeds.len() > balls.len();
+    let named: Vec<String> = joints
+        .iter()
+        .skip(usize::from(floating))
+        .flat_map(|j| {
+            let c = kane_sym::tree::coordinate_name(j);
+            if balls.contains(j) { ["qx", "qy", "qz", "qw"].map(|s| format!("{c}_{s}")).to_vec() } else { vec![c] }
+        })
+        .collect();
     assert_eq!(tree.coordinate_names(), named, "{model}: MuJoCo's joint order (after a free joint's seven)");
     let (nq, nu) = (eqs.coordinates.len(), eqs.speeds.len());
+    let quaternions: Vec<usize> = eqs.unit_norm.iter().map(|block| block[0]).collect();
+    assert_eq!(
+        quaternions.len(),
+        usize::from(floating) + balls.len(),
+        "{model}: a unit quaternion per ball and free joint"
+    );
     let mut rng = Rng(seed(model));
     let (mut worst, mut total) = (vec![("M", 0.0f64), ("bias", 0.0), ("id", 0.0), ("u_dot", 0.0)], 0.0);
     for (k, s) in fixture["states"].as_array().unwrap().iter().enumerate() {
-        let state = draw(&mut rng, floating, nq, nu);
+        let state = draw(&mut rng, &quaternions, nq, nu);
         total += sum(&state);
         let value = |v: Var| state.value(v);
         let mass = output(eqs, "mass_matrix", &value);
@@ -166,6 +182,19 @@ fn every_geom_shape_matches_mujoco() {
     against_mujoco("shapes");
 }
 
+/// kane's own model of ball joints (`balls.xml`: a fixed-base chain and a branch, a ball
+/// through a joint `pos` in a rotated body, beside a hinge in one body, under a skew gravity).
+#[test]
+fn ball_joints_match_mujoco() {
+    against_mujoco("balls");
+}
+
+/// kane's own ragdoll (`ragdoll.xml`): a free torso, shoulders and hips on ball joints.
+#[test]
+fn a_free_body_on_ball_joints_matches_mujoco() {
+    against_mujoco("ragdoll");
+}
+
 /// kane's own model of `<frame>`s (`frames.xml`: nested, rotated, with a `childclass`, placing
 /// bodies and geoms).
 #[test]
@@ -183,7 +212,7 @@ fn dynamics(xml: &str) -> Vec<f64> {
     let mut rng = Rng(7);
     let mut out = vec![];
     for _ in 0..5 {
-        let state = draw(&mut rng, false, eqs.coordinates.len(), eqs.speeds.len());
+        let state = draw(&mut rng, &[], eqs.coordinates.len(), eqs.speeds.len());
         let value = |v: Var| state.value(v);
         out.extend(output(eqs, "mass_matrix", &value));
         out.extend(output(eqs, "bias", &value));
@@ -284,7 +313,7 @@ fn a_pendulum_is_what_the_hand_derivation_says() {
     let tree = Import::new().tree_text("pendulum.xml", xml).unwrap();
     assert_eq!(tree.coordinate_names(), ["hinge"]);
     let mut rng = Rng(7);
-    let q = draw(&mut rng, false, 1, 1).q[0];
+    let q = draw(&mut rng, &[], 1, 1).q[0];
     assert!((d[0] - 0.28).abs() <= 1e-15, "J = {}", d[0]);
     let gravity = -2.0 * 9.81 * 0.3 * q.cos();
     assert!((d[1] - gravity).abs() <= 1e-14, "bias {} against {gravity}", d[1]);
@@ -294,7 +323,7 @@ fn a_pendulum_is_what_the_hand_derivation_says() {
     let options = Options { joint_space: JointSpace::all(), inversion: Inversion::Numeric, ..Options::default() };
     let derived = tree.derive(Form::Recursive, &options).unwrap();
     let mut rng = Rng(7);
-    let state = draw(&mut rng, false, 1, 1);
+    let state = draw(&mut rng, &[], 1, 1);
     let bias = output(derived.equations(), "bias", &|v| state.value(v))[0];
     assert!((bias - (gravity + 0.3 * state.u[0])).abs() <= 1e-14, "damped bias {bias}");
 }
@@ -325,7 +354,6 @@ fn bad_files_are_refused_by_name() {
         &refused(&with(r#"type="slide""#, r#"type="screw""#)),
         &["joint `elbow`", "`screw` is not an MJCF joint type"],
     );
-    says(&refused(&with(r#"type="slide""#, r#"type="ball""#)), &["joint `elbow`", "ball", "no spherical joint yet"]);
     says(
         &refused(&with(r#"<joint name="elbow" type="slide" axis="1 0 0.5"/>"#, "<freejoint/>")),
         &["lower", "free joint below"],

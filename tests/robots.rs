@@ -352,3 +352,98 @@ fn named_inertial_parameters_give_pinocchio_s_dynamics() {
     let err = import.file(&file).unwrap_err().to_string();
     assert!(err.contains("symbolic_inertia") && err.contains("recursive form"), "{err}");
 }
+
+/// The committed ragdoll (`kane_robots::ragdoll`, from MJCF: a free torso, four ball joints),
+/// compiled, against Pinocchio reading the same file (`tests/reference/spherical/ragdoll.json`,
+/// `spherical_pinocchio.py`) at its 25 states: `u'`, the mass matrix, the bias, inverse
+/// dynamics and `∂u'/∂q`, `∂u'/∂u` (a ball's tangent space Pinocchio's). Bounds: `BOUND` for
+/// the mass matrix, 1e-12 for the bias and inverse dynamics (the fixture's numbers have 15
+/// digits, and these sum gravity and inertia terms that cancel; observed 2.4e-15 on the
+/// graph, `tests/derivatives.rs`), [`solve_bound`] for what solves with `M`; the compiled code
+/// is the graph's arithmetic in another order.
+#[test]
+fn the_ragdoll_on_ball_joints_matches_pinocchio() {
+    use kane_robots::ragdoll as m;
+    let path = format!("{}/reference/spherical/ragdoll.json", env!("CARGO_MANIFEST_DIR"));
+    let f: Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("fixture")).expect("JSON");
+    let coordinates: Vec<&str> = f["coordinates"].as_array().unwrap().iter().map(|c| c.as_str().unwrap()).collect();
+    assert_eq!(m::COORDINATES.to_vec(), coordinates, "Pinocchio's configuration, in order");
+    let mut worst = Worst { robot: "ragdoll", worst: vec![] };
+    for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
+        let (q, u): ([f64; m::NQ], [f64; m::NU]) = (vector(&s["q"]), vector(&s["v"]));
+        let (a, w): ([f64; m::NU], [f64; m::NW]) = (vector(&s["a"]), vector(&s["tau"]));
+        let mut mass = [0.0; m::NU * m::NU];
+        m::mass_matrix(0.0, &q, &[], &mut mass).unwrap();
+        let by_solve = solve_bound(&mass);
+        worst.check("mass_matrix", k, &mass, &numbers(s, "mass_matrix"));
+        let mut out = [0.0; m::NU];
+        m::bias(0.0, &q, &u, &[], &mut out).unwrap();
+        worst.check_within("bias", k, &out, &numbers(s, "bias"), 1e-12);
+        m::inverse_dynamics(0.0, &q, &u, &a, &[], &mut out).unwrap();
+        worst.check_within("inverse_dynamics", k, &out, &numbers(s, "inverse_dynamics"), 1e-12);
+        m::u_dot(0.0, &q, &u, &[], &w, &mut out).unwrap();
+        worst.check_within("u_dot", k, &out, &numbers(s, "u_dot"), by_solve);
+        let (mut dq, mut du) = ([0.0; m::NU * m::NU], [0.0; m::NU * m::NU]);
+        let mut dw = [0.0; m::NU * m::NW];
+        m::u_dot_derivatives(0.0, &q, &u, &[], &w, &mut dq, &mut du, &mut dw).unwrap();
+        worst.check_within("du_dq", k, &dq, &numbers(s, "ddq_dq"), by_solve);
+        worst.check_within("du_du", k, &du, &numbers(s, "ddq_dv"), by_solve);
+    }
+}
+
+/// The ragdoll tumbling in free flight for 2 s (kane-runtime's DOPRI5 at rtol 1e-11, no
+/// efforts, gravity on), from a spin and a toss: its energy `T + V` is conserved and every
+/// ball's quaternion stays unit (normalized before each step). Bounds: the energy to 1e-9 of
+/// its scale (the integrator's local tolerance 1e-11 over some 10³ steps, were every error to
+/// add up, is 1e-8; observed 3e-12, as they do not), where a wrong velocity-product term or
+/// quaternion rate of a ball loses 1e-3 or more; `|q|² - 1` of each quaternion to 1e-12 (a
+/// step's drift, at the integrator's tolerance, is removed before the next; observed 2e-14).
+#[test]
+fn the_ragdoll_tumbles_with_its_energy_conserved() {
+    use kane_robots::ragdoll as m;
+    let mut q0 = [0.0; m::NQ];
+    q0[2] = 2.0;
+    for group in m::UNIT_NORM {
+        q0[group[3]] = 1.0;
+    }
+    // A shoulder and a hip turned out of line.
+    let turned = [(m::UNIT_NORM[1][0], [0.2, -0.1, 0.3]), (m::UNIT_NORM[3][0], [-0.3, 0.2, 0.1])];
+    for (at, v) in turned {
+        let n = (1.0 + v.iter().map(|x| x * x).sum::<f64>()).sqrt();
+        q0[at..at + 4].copy_from_slice(&[v[0] / n, v[1] / n, v[2] / n, 1.0 / n]);
+    }
+    let mut u0 = [0.0; m::NU];
+    u0[..6].copy_from_slice(&[0.5, -0.2, 3.0, 2.0, -1.0, 4.0]);
+    for (k, x) in u0.iter_mut().enumerate().skip(6) {
+        *x = 0.7 * ((k as f64) * 1.3).sin();
+    }
+    let sim = kane_runtime::Simulation {
+        params: vec![],
+        inputs: vec![0.0; m::NW],
+        q0: q0.to_vec(),
+        u0: u0.to_vec(),
+        t0: 0.0,
+        t_end: 2.0,
+        samples: 201,
+        method: kane_runtime::Method::Dopri5 { rtol: 1e-11, atol: 1e-11 },
+        stabilization: kane_runtime::Stabilization::None,
+    };
+    let rec = kane_runtime::simulate(&m::Model, &sim, &|_, _| {}).unwrap();
+    let total = |e: &[f64]| e[0] + e[1];
+    let start = total(&rec.energy[0]);
+    let scale = rec.energy[0][0].abs().max(rec.energy[0][1].abs());
+    let (mut drift, mut norm) = (0.0f64, 0.0f64);
+    for (e, q) in rec.energy.iter().zip(&rec.q) {
+        drift = drift.max((total(e) - start).abs() / scale);
+        let q: [f64; m::NQ] = q.clone().try_into().unwrap();
+        let mut residuals = [0.0; 5];
+        m::unit_norm_residuals(&q, &mut residuals);
+        norm = residuals.iter().fold(norm, |w, r| w.max(r.abs()));
+    }
+    eprintln!(
+        "ragdoll, 2 s of flight: energy drift {drift:.1e} of {scale:.1} J, worst |q|² - 1 {norm:.1e}, {} rhs calls",
+        rec.rhs_calls
+    );
+    assert!(drift <= 1e-9, "energy drift {drift:e}");
+    assert!(norm <= 1e-12, "quaternion norm drift {norm:e}");
+}

@@ -327,6 +327,46 @@ fn bad_trees_are_refused_where_they_are_declared() {
     says(e, &["more than 64 movable joints"]);
 }
 
+/// A ball joint (`Tree::spherical`): declared only so, its symbols kept apart from every other
+/// joint's, refused by name where a form or use does not take it yet, and a ball that moves no
+/// mass (a point mass at its centre) refused at the joint. (Its dynamics and derivatives are
+/// checked against MuJoCo in `tests/mjcf.rs` and against Pinocchio in `tests/derivatives.rs`.)
+#[test]
+fn ball_joints_are_declared_by_name_and_refused_where_not_built() {
+    let says = |e: KaneError, words: &[&str]| {
+        let text = e.to_string();
+        for w in words {
+            assert!(text.contains(w), "`{text}` does not say `{w}`");
+        }
+    };
+    let mut t = Tree::new("ball", "base").unwrap();
+    let (root, o) = (t.root(), Origin::identity);
+    let e = t.joint("b", JointType::Spherical, root, o(), [0, 0, 1], "l").unwrap_err();
+    says(e, &["joint `b`", "no axis", "Tree::spherical"]);
+    let arm = t.spherical("b", root, o(), "arm").unwrap();
+    says(t.joint("b_qx", JointType::Revolute, arm, o(), [0, 0, 1], "l").unwrap_err(), &["joint `b_qx`", "`b_qx`"]);
+    says(t.joint("u_b_y", JointType::Revolute, arm, o(), [0, 0, 1], "l").unwrap_err(), &["joint `u_b_y`", "`u_b_y`"]);
+    t.joint("q", JointType::Revolute, arm, o(), [0, 0, 1], "l").unwrap();
+    says(t.spherical("q", arm, o(), "m").unwrap_err(), &["joint `q`", "twice"]);
+    assert_eq!(t.coordinate_names(), ["b_qx", "b_qy", "b_qz", "b_qw", "q"]);
+    assert_eq!(t.speed_names(), ["u_b_x", "u_b_y", "u_b_z", "u_q"]);
+    let mut point = Tree::new("point", "base").unwrap();
+    let root = point.root();
+    let bob = point.spherical("pivot", root, o(), "bob").unwrap();
+    point.inertial(bob, Inertial::point(1, o()).unwrap()).unwrap();
+    says(point.check().unwrap_err(), &["joint `pivot`", "moves no mass"]);
+    let mut pendulum = Tree::new("spherical_pendulum", "base").unwrap();
+    let root = pendulum.root();
+    let bob = pendulum.spherical("pivot", root, o(), "bob").unwrap();
+    let inertia = [0.01, 0.0, 0.0, 0.02, 0.0, 0.03];
+    pendulum.inertial(bob, Inertial::new(1, Origin::xyz([0.1, 0.0, -1.0]).unwrap(), inertia).unwrap()).unwrap();
+    says(pendulum.derive(Form::Dense, &Options::default()).unwrap_err(), &["joint `pivot`", "spherical", "dense form"]);
+    let contact = kane_sym::tree::Contact::point("bob");
+    says(pendulum.contact_set("held", &[contact]).unwrap_err(), &["joint `pivot`", "spherical", "contact set"]);
+    let derived = pendulum.derive(Form::Auto, &Options::default()).expect("the automatic form is a tree form");
+    assert_eq!(derived.equations().unit_norm, vec![vec![0, 1, 2, 3]], "the ball's quaternion is kept unit");
+}
+
 /// Options that do not apply to the form asked for are refused by name, not ignored; a tree
 /// that moves no mass is refused by both forms with one error.
 #[test]

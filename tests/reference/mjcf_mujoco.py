@@ -17,6 +17,10 @@ The states are not stored: both sides draw them from the same xorshift generator
 their norm), v in [-2, 2], a in [-3, 3], tau in [-4, 4]; the fixture keeps their sum, which the
 test checks it reproduces.
 
+A ball joint's quaternion is drawn as a free joint's (after it, in joint order) and is x y z w
+in kane, w x y z in MuJoCo; its speeds are the body's angular velocity relative to its parent in
+the body's axes in both.
+
 kane's free joint against MuJoCo's (derived, see kane-sym/src/mjcf/mod.rs): the same position;
 the quaternion x y z w (kane) is w x y z (MuJoCo); kane's linear speed is the body origin's
 velocity in the body's axes, MuJoCo's in the world's, v_mj = R v (R: body to world), the angular
@@ -36,7 +40,7 @@ import mujoco
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-MODELS = ["ur5", "panda", "solo12", "cheetah", "walker", "humanoid", "shapes", "frames"]
+MODELS = ["ur5", "panda", "solo12", "cheetah", "walker", "humanoid", "shapes", "frames", "balls", "ragdoll"]
 STATES = 100
 FULL_M = 10
 MASK = (1 << 64) - 1
@@ -68,12 +72,12 @@ def seed(name):
     return h
 
 
-def state(rng, free, nq, nv):
+def state(rng, quaternions, nq, nv):
     q = [rng.range(-1.5, 1.5) for _ in range(nq)]
-    if free:
+    for i in quaternions:
         quat = [rng.range(-1.0, 1.0) for _ in range(4)]
         norm = math.sqrt(quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3])
-        q[3:7] = [c / norm for c in quat]
+        q[i:i + 4] = [c / norm for c in quat]
     v = [rng.range(-2.0, 2.0) for _ in range(nv)]
     a = [rng.range(-3.0, 3.0) for _ in range(nv)]
     tau = [rng.range(-4.0, 4.0) for _ in range(nv)]
@@ -98,23 +102,33 @@ def record(name):
     free = model.njnt > 0 and model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
     assert all(t != mujoco.mjtJoint.mjJNT_FREE for t in model.jnt_type[1:])
     nq, nv = model.nq, model.nv
+    # Where each unit quaternion's x y z w (kane's order) starts: a free joint's at 3, a ball's
+    # at its qposadr.
+    quaternions = [3] if free else []
+    balls = [int(model.jnt_qposadr[j]) for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_BALL]
+    quaternions += balls
     rng = Rng(seed(name))
-    out = {"model": name, "seed": seed(name), "coordinates": [], "states": [], "input_sum": 0.0}
+    out = {"model": name, "seed": seed(name), "coordinates": [], "balls": [], "states": [], "input_sum": 0.0}
     for j in range(model.njnt):
-        out["coordinates"].append(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"joint{j}")
+        joint = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"joint{j}"
+        out["coordinates"].append(joint)
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_BALL:
+            out["balls"].append(joint)
     total = 0.0
     for k in range(STATES):
-        q, v, a, tau = state(rng, free, nq, nv)
+        q, v, a, tau = state(rng, quaternions, nq, nv)
         total += sum(q) + sum(v) + sum(a) + sum(tau)
-        out["states"].append(evaluate(model, data, free, *map(np.array, (q, v, a, tau)), k < FULL_M))
+        out["states"].append(evaluate(model, data, free, balls, *map(np.array, (q, v, a, tau)), k < FULL_M))
     out["input_sum"] = total
     return out
 
 
-def evaluate(model, data, free, q, v, a, tau, full):
+def evaluate(model, data, free, balls, q, v, a, tau, full):
     nv = model.nv
     T = np.eye(nv)
     qpos = q.copy()
+    for i in balls:
+        qpos[i:i + 4] = [q[i + 3], q[i], q[i + 1], q[i + 2]]  # x y z w -> w x y z
     Tdot_u = np.zeros(nv)
     if free:
         qpos[3:7] = [q[6], q[3], q[4], q[5]]  # x y z w -> w x y z

@@ -120,6 +120,12 @@ pub const CONTACT_SETS: &[(&str, &str, &str)] = &[
     ("solo12", "without_hr", "FL_FOOT,FR_FOOT,HL_FOOT"),
 ];
 
+/// The MJCF models kane-robots also commits, with their files relative to the root: kane's own
+/// ragdoll (a free torso, shoulders and hips on ball joints), which `tests/mjcf.rs` checks
+/// against MuJoCo and `tests/derivatives.rs` against Pinocchio, and `tests/robots.rs`
+/// simulates; with its energies.
+pub const MJCF_ROBOTS: &[(&str, &str)] = &[("ragdoll", "tests/reference/mjcf/ragdoll.xml")];
+
 /// Where kane-robots keeps the URDF files and the generated modules, relative to the root.
 pub const ROBOTS_DIR: &str = "robots";
 
@@ -174,6 +180,11 @@ pub fn refresh_robots(root: &Path) -> Result<Vec<PathBuf>> {
         let mut import = robot_import();
         import.floating_base(true).name(&format!("{name}_floating"));
         generator.derived(import.derive_file(robot_file(root, name), &robot_options())?, robot_options());
+    }
+    for (name, file) in MJCF_ROBOTS {
+        let options = Options { energy: true, ..robot_options() };
+        let tree = kane_sym::mjcf::Import::new().name(name).tree_file(root.join(file))?;
+        generator.derived(tree.derive(kane_sym::tree::Form::Auto, &options)?, options);
     }
     for (name, set, contacts) in CONTACT_SETS {
         let mut import = robot_import();

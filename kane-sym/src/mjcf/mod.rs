@@ -49,6 +49,11 @@
 //!   first in file order, each body's joints in file order). A joint's class's `<default>`
 //!   attributes apply under its own: its `class`, else the nearest enclosing body's
 //!   `childclass`, else the top-level class `main`; a nested class inherits its parent's.
+//! - **Ball joint** (`type="ball"`): a spherical joint ([`JointType::Spherical`]) through
+//!   `pos` (its `axis` is not used, as in MuJoCo): four coordinates `<joint>_qx, _qy, _qz,
+//!   _qw`, MuJoCo's `qpos` quaternion with the scalar last, and three speeds `u_<joint>_x ..`,
+//!   the body's angular velocity relative to its parent in the body's axes, as MuJoCo's
+//!   `qvel` has it, with efforts `tau_<joint>_x ..`, its `qfrc_applied`.
 //! - **Free joint** (`<freejoint>` or `type="free"`): on a child of `<worldbody>`, the only one
 //!   that moves, it floats the tree's root, which is that body: coordinates `base_x, base_y,
 //!   base_z, base_qx, base_qy, base_qz, base_qw`, speeds `base_vx .. base_wz` both in the
@@ -84,8 +89,8 @@
 //! Refused with [`KaneError::Mjcf`] naming the element, body, joint or attribute, before anything
 //! is derived ([`Import::check_file`] runs only the checks): malformed XML, a root element
 //! other than `<mujoco>`, `<include>` (one self-contained file is read), a `<frame>` holding a
-//! joint or an inertial element, `<replicate>`, `<composite>`, `<flexcomp>`, `<attach>`, a nonempty `<equality>`, a `ball`
-//! joint (the tree has no spherical joint yet), an unknown joint type, a free joint below the
+//! joint or an inertial element, `<replicate>`, `<composite>`, `<flexcomp>`, `<attach>`, a nonempty `<equality>`,
+//! an unknown joint type, a free joint below the
 //! world, beside other joints in its body or beside another moving body, an undeclared class, a
 //! joint with a nonzero `ref`, a moving body without `<inertial>` whose mass MuJoCo would take
 //! from a `mesh`, `plane`, `hfield` or `sdf` geom (give it an `<inertial>`), a geom with
@@ -325,6 +330,7 @@ impl<'a> Translation<'a> {
             let kind = match joint.kind {
                 Kind::Hinge => JointType::Revolute,
                 Kind::Slide => JointType::Prismatic,
+                Kind::Ball => JointType::Spherical,
                 Kind::Free => return Err(self.free_below_the_world(body)),
             };
             let origin = match at {

@@ -15,6 +15,7 @@ use roxmltree::Node;
 pub(crate) enum Kind {
     Hinge,
     Slide,
+    Ball,
     Free,
 }
 
@@ -374,11 +375,7 @@ impl Reader<'_> {
             "hinge" => Kind::Hinge,
             "slide" => Kind::Slide,
             "free" => Kind::Free,
-            "ball" => {
-                let problem =
-                    "is a ball joint: kane's tree has no spherical joint yet (hinge, slide and free are read)";
-                return Err(self.error(at, problem));
-            }
+            "ball" => Kind::Ball,
             other => return Err(self.error(at, format!("`{other}` is not an MJCF joint type"))),
         };
         let vector = |a: &str, default: &str| self.numbers(get(a).unwrap_or(default), &format!("{at}, {a}"));

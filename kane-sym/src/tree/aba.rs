@@ -178,10 +178,12 @@ pub(crate) fn accelerations(
         (Some(Articulated::rigid(g, i)), v.cross_force(g, &h))
     };
     (inertia[0], bias[0]) = at(g, 0, &root.velocity);
+    let mut received = super::kinematics::Received::new(root.velocity);
     for (k, j) in bodies.joints.iter().enumerate() {
         let su = local.subspace[k].scale(g, ju[k]);
-        let v = velocity[j.parent].to_child(g, &local.axes[k], &local.offset[k]).add(g, &su);
-        product.push(v.cross_motion(g, &su));
+        let carried = velocity[j.parent].to_child(g, &local.axes[k], &local.offset[k]);
+        let v = carried.add(g, &su);
+        product.push(received.velocity_product(g, j, carried, &v, &su));
         (inertia[k + 1], bias[k + 1]) = at(g, k + 1, &v);
         velocity.push(v);
     }

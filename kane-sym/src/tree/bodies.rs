@@ -1,5 +1,15 @@
 //! The tree as rigid bodies: links welded by fixed joints merged into one body (their
 //! inertias by the parallel-axis theorem, exactly), movable joint `k` carrying body `k + 1`.
+//!
+//! Each joint of the recursion has one speed. A spherical joint is three of them, one per
+//! axis of its child, in a row: the first turns the child's axes by the joint's quaternion
+//! (`R_pj R(Q)`), the other two are the identity, and the two bodies between them are
+//! massless. The three together have the motion subspace `S = [1; 0]` of one ball joint
+//! (the unit twists about the child's axes), so the composite inertias, the subtree wrenches
+//! and the articulated-body elimination over the three are those of the one joint (the
+//! articulated form's three scalar pivots are the `L D L^T` of its `3 × 3` one). Only the
+//! velocity-product acceleration is the joint's, not each step's: `(X V_parent) ×m S ω`,
+//! from the twist the joint's first step receives ([`Joint::column`], `kinematics::motion`).
 
 use super::mass::{MassProperties, Matrix, Vector, add, apply, identity, matmul, zero};
 use super::model::{JointType, Tree};
@@ -7,7 +17,6 @@ use crate::exact::Exact;
 
 /// A movable joint as the recursion needs it: where it sits in its parent body, how it moves.
 pub(crate) struct Joint {
-    pub(crate) name: String,
     pub(crate) kind: JointType,
     /// The body it is mounted on (0: the ground).
     pub(crate) parent: usize,
@@ -17,6 +26,23 @@ pub(crate) struct Joint {
     /// Its unit axis, in the joint frame.
     pub(crate) axis: Vector,
     pub(crate) damping: Option<Exact>,
+    /// Which of a spherical joint's three speeds it is (about its child's `x`, `y`, `z`);
+    /// 0 for a one-speed joint.
+    pub(crate) column: usize,
+    /// Its coordinates' names (a spherical joint's four on its first step, none on the two
+    /// after), and the name its speed and effort are formed from (`u_<speed>`, `tau_<speed>`).
+    pub(crate) coordinates: Vec<String>,
+    pub(crate) speed: String,
+    /// Where its joint's first coordinate stands among the joints' (after a free root's).
+    pub(crate) q_at: usize,
+}
+
+impl Joint {
+    /// A spherical joint's second or third step: its speed's twist added to the first's,
+    /// its velocity-product acceleration from the twist the first received.
+    pub(crate) fn continues(&self) -> bool {
+        self.column > 0
+    }
 }
 
 /// The tree as bodies: movable joint `k` carries body `k + 1`; body 0 is the root link (the
@@ -41,7 +67,7 @@ impl Tree {
     pub(crate) fn bodies(&self) -> Bodies {
         let floating = self.floating;
         let mut at: Vec<(usize, Matrix, Vector)> = vec![(0, identity(), zero())];
-        let mut joints = Vec::new();
+        let (mut joints, mut q_at) = (Vec::new(), 0);
         for (j, joint) in self.joints.iter().enumerate() {
             let (body, r, p) = at[joint.parent].clone();
             let moved = apply(&r, &joint.origin.xyz.clone().map(|v| v.exact));
@@ -51,9 +77,21 @@ impl Tree {
                 at.push((body, rotation, offset));
                 continue;
             }
-            let (axis, name) = (joint.axis.clone(), joint.coordinate.clone());
             let damping = joint.damping.as_ref().map(|v| v.exact.clone());
-            joints.push(Joint { name, kind: joint.kind, parent: body, rotation, offset, axis, damping });
+            let (coordinates, speeds) = (joint.coordinates(), joint.speed_names());
+            let columns = speeds.len();
+            for (column, speed) in speeds.into_iter().enumerate() {
+                let first = column == 0;
+                let kind = joint.kind;
+                let (parent, rotation, offset) =
+                    if first { (body, rotation.clone(), offset.clone()) } else { (joints.len(), identity(), zero()) };
+                let axis = if joint.kind == JointType::Spherical { unit(column) } else { joint.axis.clone() };
+                let coordinates = if first { coordinates.clone() } else { vec![] };
+                let damping = damping.clone();
+                joints.push(Joint { kind, parent, rotation, offset, axis, damping, column, coordinates, speed, q_at });
+            }
+            debug_assert!(columns > 0, "a movable joint has a speed");
+            q_at += coordinates.len();
             at.push((joints.len(), identity(), zero()));
         }
         let mut mass = vec![MassProperties::none(); joints.len() + 1];
@@ -72,5 +110,22 @@ impl Tree {
         }
         let up = self.gravity.clone().map(|v| -v.exact);
         Bodies { floating, up, joints, mass, links: placed, link_masses }
+    }
+}
+
+/// The unit vector along axis `i`.
+fn unit(i: usize) -> Vector {
+    std::array::from_fn(|k| Exact::int(i64::from(k == i)))
+}
+
+impl Bodies {
+    /// Where each unit quaternion stands among the coordinates (its `x`; `y z w` follow): a
+    /// free root's, then each spherical joint's, in order. What the module's
+    /// `normalize_coordinates` keeps unit.
+    pub(crate) fn quaternions(&self) -> Vec<usize> {
+        let nq_base = super::local::base_sizes(self).1;
+        let base = self.floating.then_some(super::quaternion::BASE_QUATERNION);
+        let joints = self.joints.iter().filter(|j| j.kind == JointType::Spherical && j.column == 0);
+        base.into_iter().chain(joints.map(|j| nq_base + j.q_at)).collect()
     }
 }

@@ -164,7 +164,7 @@ impl Tree {
         let outputs = impact_outputs(&mut g, &reduction, &rows, &mass, &vars.u, &position, set, &speeds);
         let residual_velocity = velocity_residuals(&mut g, &a, &vars.u, &independent, dependent);
         let residual_position = position_residuals(&mut g, &bodies, &kin, set, &vars.parameters)?;
-        let q_dot = q_dot(&mut g, &kin, &vars.q, &vars.u);
+        let q_dot = q_dot(&mut g, &bodies, &kin, &vars.q, &vars.u);
         let undamped = bodies.joints.iter().all(|j| j.damping.is_none());
         let energy = if options.energy && undamped { Some(energies(&mut g, &bodies, &kin, &vars.u)?) } else { None };
         Ok(Equations {
@@ -188,7 +188,7 @@ impl Tree {
             residual_velocity,
             linearization: None,
             energy,
-            unit_norm: if self.floating { vec![super::quaternion::COORDINATES.to_vec()] } else { vec![] },
+            unit_norm: bodies.quaternions().into_iter().map(|i| (i..i + 4).collect()).collect(),
             frames: vec![],
             outputs,
             contacts: Some(contacts),

@@ -100,6 +100,7 @@ impl Tree {
     /// The tree as a [`System`] (the dense form), after the checks every form runs
     /// ([`Tree::check`]).
     pub fn system(&self) -> Result<System> {
+        self.refuse_spherical("the dense form")?;
         crate::allowance::acquire()?;
         if self.named_inertia {
             let what = format!(

@@ -142,7 +142,8 @@ fn u_dot_derivatives(g: &mut Graph, x: &Parts, columns: &Columns, inverse: &[Vec
 /// ([`base_columns`]).
 fn columns(g: &mut Graph, tau: &[NodeId], x: &Parts) -> Result<Columns> {
     let n = x.vars.u.len();
-    let quaternion = |i: usize| x.bodies.floating && super::quaternion::COORDINATES.contains(&i);
+    let base = super::quaternion::BASE_QUATERNION;
+    let quaternion = |i: usize| x.bodies.floating && (base..base + 4).contains(&i);
     let mut out = Columns {
         dq: tangent_columns(g, tau, x, &quaternion),
         du: speed_columns(g, tau, &x.vars.u, x.bodies.floating),

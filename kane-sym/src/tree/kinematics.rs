@@ -8,6 +8,7 @@
 
 use super::bodies::Bodies;
 use super::local::{Local, base_sizes, matrix, vector};
+use super::model::JointType;
 use super::spatial::{M3, Ring, Spatial, V3, add3, apply, cross, matmul};
 use crate::error::Result;
 use kane_codegen::{Graph, NodeId};
@@ -20,7 +21,7 @@ pub(crate) type Motions<T> = (Vec<Spatial<T>>, Vec<Spatial<T>>);
 
 /// Every body's twist and acceleration in its axes about its origin, from the root's
 /// (`root`: its twist and acceleration): `V_k = X_k V_parent + S_k u_k` and
-/// `A_k = X_k A_parent + S_k u'_k + V_k ×m S_k u_k`.
+/// `A_k = X_k A_parent + S_k u'_k + V_k ×m S_k u_k` ([`Received::velocity_product`]).
 pub(crate) fn motion<R: Ring>(
     g: &mut R,
     bodies: &Bodies,
@@ -31,17 +32,49 @@ pub(crate) fn motion<R: Ring>(
 ) -> Motions<R::T> {
     let nb = base_sizes(bodies).0;
     let (mut velocity, mut acceleration) = (vec![root.0], vec![root.1]);
+    let mut received = Received::new(root.0);
     for (k, j) in bodies.joints.iter().enumerate() {
         let (m, r, s) = (&local.axes[k], &local.offset[k], local.subspace[k]);
         let su = s.scale(g, u[nb + k]);
-        let v = velocity[j.parent].to_child(g, m, r).add(g, &su);
+        let carried = velocity[j.parent].to_child(g, m, r);
+        let v = carried.add(g, &su);
         let su_dot = s.scale(g, u_dot[nb + k]);
-        let rate = v.cross_motion(g, &su);
+        let rate = received.velocity_product(g, j, carried, &v, &su);
         let a = acceleration[j.parent].to_child(g, m, r).add(g, &su_dot).add(g, &rate);
         velocity.push(v);
         acceleration.push(a);
     }
     (velocity, acceleration)
+}
+
+/// The twist each body's joint step received from its parent (`X V_parent`), kept where a
+/// spherical joint's later steps need it: their velocity-product acceleration is the joint's,
+/// from the twist its first step received.
+pub(crate) struct Received<T>(Vec<Spatial<T>>);
+
+impl<T: Copy> Received<T> {
+    /// From the root's twist.
+    pub(crate) fn new(root: Spatial<T>) -> Self {
+        Received(vec![root])
+    }
+
+    /// Joint `k`'s velocity-product acceleration `V_k ×m S_k u_k` (`su`), with its child's
+    /// twist `V_k` (`v`, the `carried` twist plus `su`); for a spherical joint's steps
+    /// `(X V_parent) ×m S_k u_k`, from the twist the joint's first step received. (For one
+    /// speed the two are equal, `S u ×m S u` being zero; over a ball's three steps only the
+    /// latter is the joint's, `(X V_parent + S ω) ×m S ω`.)
+    pub(crate) fn velocity_product<R: Ring<T = T>>(
+        &mut self,
+        g: &mut R,
+        joint: &super::bodies::Joint,
+        carried: Spatial<T>,
+        v: &Spatial<T>,
+        su: &Spatial<T>,
+    ) -> Spatial<T> {
+        let entry = if joint.continues() { self.0[joint.parent] } else { carried };
+        self.0.push(entry);
+        if joint.kind == JointType::Spherical { entry.cross_motion(g, su) } else { v.cross_motion(g, su) }
+    }
 }
 
 /// Every body's axes and origin in the world (the root's are the world's).

@@ -19,7 +19,7 @@ pub(crate) struct Local<T = NodeId> {
     pub(crate) axes: Vec<M3<T>>,
     pub(crate) offset: Vec<V3<T>>,
     /// `S_k` of joint `k` in its child's axes: `(a, 0)` for a revolute joint, `(0, a)` for a
-    /// prismatic one.
+    /// prismatic one, `(e_i, 0)` for step `i` of a spherical one.
     pub(crate) subspace: Vec<Spatial<T>>,
     /// Body `b`'s inertia about its origin in its axes (none for a massless body or the ground).
     pub(crate) inertia: Vec<Option<SpatialInertia<T>>>,
@@ -86,14 +86,18 @@ fn combination(g: &mut Graph, terms: &[(Exact, NodeId)]) -> Result<NodeId> {
     Ok(g.add(parts))
 }
 
-/// Joint `j`'s child axes in its parent body's: `R_pj Rot(axis, q)` with `Rot = a a^T +
-/// cos q (1 - a a^T) + sin q [a]x` for a revolute joint (each entry one combination of `1`,
-/// `cos q`, `sin q` with exact coefficients), `R_pj` for a prismatic one.
-fn child_axes(g: &mut Graph, j: &Joint, q: NodeId) -> Result<M3> {
+/// Joint `j`'s child axes in its parent body's (`q`: the joints' coordinates): `R_pj Rot(axis,
+/// q)` with `Rot = a a^T + cos q (1 - a a^T) + sin q [a]x` for a revolute joint (each entry
+/// one combination of `1`, `cos q`, `sin q` with exact coefficients), `R_pj` for a prismatic
+/// one, `R_pj R(Q)` for a spherical joint's first step and the identity for its others.
+fn child_axes(g: &mut Graph, j: &Joint, q: &[NodeId]) -> Result<M3> {
     let one = g.int(1);
-    if j.kind != JointType::Revolute {
-        return matrix(g, &j.rotation);
+    match j.kind {
+        JointType::Revolute => {}
+        JointType::Spherical if !j.continues() => return turned(g, &j.rotation, &q[j.q_at..j.q_at + 4]),
+        _ => return matrix(g, &j.rotation),
     }
+    let q = q[j.q_at];
     let (c, s) = (g.call(Func::Cos, q), g.call(Func::Sin, q));
     let a = &j.axis;
     let delta = |i: usize, k: usize| Exact::int(i64::from(i == k));
@@ -124,6 +128,21 @@ fn child_axes(g: &mut Graph, j: &Joint, q: NodeId) -> Result<M3> {
     Ok(m)
 }
 
+/// A spherical joint's child axes in its parent body's: `R_pj R(Q)`, the quaternion `Q`
+/// the four coordinates from `q[j.q_at]`, each entry one combination of `R(Q)`'s with exact
+/// coefficients.
+fn turned(g: &mut Graph, r: &Matrix, q: &[NodeId]) -> Result<M3> {
+    let rq = super::quaternion::rotation(g, q);
+    let mut m = rq;
+    for (i, row) in m.iter_mut().enumerate() {
+        for (k, entry) in row.iter_mut().enumerate() {
+            let terms: Vec<(Exact, NodeId)> = (0..3).map(|l| (r[i][l].clone(), rq[l][k])).collect();
+            *entry = combination(g, &terms)?;
+        }
+    }
+    Ok(m)
+}
+
 /// Every joint's place and motion and every body's inertia, in the bodies' own axes.
 pub(crate) fn local(g: &mut Graph, bodies: &Bodies, q: &[NodeId], parameters: &[NodeId]) -> Result<Local> {
     let zero = g.int(0);
@@ -134,19 +153,19 @@ pub(crate) fn local(g: &mut Graph, bodies: &Bodies, q: &[NodeId], parameters: &[
     });
     let q = &q[nq_base..];
     let mut local = Local { axes: vec![], offset: vec![], subspace: vec![], inertia: vec![], root };
-    for (k, j) in bodies.joints.iter().enumerate() {
+    for j in &bodies.joints {
         let axis = vector(g, &j.axis)?;
         let mut offset = vector(g, &j.offset)?;
         let subspace = match j.kind {
-            JointType::Revolute => Spatial { angular: axis, linear: [zero; 3] },
+            JointType::Revolute | JointType::Spherical => Spatial { angular: axis, linear: [zero; 3] },
             _ => {
                 let along = vector(g, &apply_exact(&j.rotation, &j.axis))?;
-                let slide = scale3(g, q[k], &along);
+                let slide = scale3(g, q[j.q_at], &along);
                 offset = add3(g, &offset, &slide);
                 Spatial { angular: [zero; 3], linear: axis }
             }
         };
-        local.axes.push(child_axes(g, j, q[k])?);
+        local.axes.push(child_axes(g, j, q)?);
         local.offset.push(offset);
         local.subspace.push(subspace);
     }

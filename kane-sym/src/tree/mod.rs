@@ -1,6 +1,6 @@
 //! Kinematic trees: the model a robot is, and the engine that derives it.
 //!
-//! A [`Tree`] is links joined by revolute, prismatic and fixed joints from a root that is the
+//! A [`Tree`] is links joined by revolute, prismatic, fixed and spherical joints from a root that is the
 //! ground or floats free, each link's inertial element exact (or its ten inertial parameters
 //! named), under gravity. A user builds one in Rust (a `build.rs` deriving an arm); the URDF
 //! importer ([`crate::urdf`]) is a parser that translates a file into one. A tree has two
@@ -57,7 +57,6 @@ pub use model::{Inertial, JointType, LinkId, MAX_DEPTH, MAX_LINKS, Origin, Tree,
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
 use crate::inversion::Inversion;
-use local::BASE_SPEEDS;
 
 /// How much more an operation of the articulated-body form's `u'` costs than one of the
 /// recursive form's, as [`Form::Auto`] weighs them: 1.3. Measured on the pendulum on a cart
@@ -131,9 +130,13 @@ impl Tree {
         }
         crate::progress::stage(crate::progress::Stage::Checking);
         self.check()?;
-        let speeds = self.movable().count() + if self.floating { BASE_SPEEDS.len() } else { 0 };
+        let speeds = self.speed_count();
         let closed = options.inversion != Inversion::Numeric && speeds <= Inversion::AUTO_MAX_DOF;
-        let dense = cfg!(feature = "cas") && closed && !self.named_inertia && !options.joint_space.any_derivative();
+        let dense = cfg!(feature = "cas")
+            && closed
+            && !self.named_inertia
+            && !options.joint_space.any_derivative()
+            && self.refuse_spherical("").is_ok();
         let mut best: Option<(usize, Derived)> = None;
         let candidates = if dense { 3 } else { 2 };
         for (k, (form, name)) in

@@ -11,6 +11,7 @@ use super::mass::Matrix;
 use crate::error::{KaneError, Result};
 use crate::exact::Exact;
 use crate::number::IntoNumber;
+use std::borrow::Cow;
 
 /// A number of the model: exact, and as `f64` for the checks that need an order.
 #[derive(Clone, Debug)]
@@ -186,6 +187,24 @@ pub enum JointType {
     /// No motion: the child is welded to the parent (one rigid body; each link stays a
     /// frame, so a tool point or a foot is a massless link on a fixed joint).
     Fixed,
+    /// A ball joint: the child turns freely about the joint's origin, as Pinocchio's
+    /// `JointModelSpherical` and MuJoCo's `ball`. Four coordinates, the unit quaternion
+    /// `x y z w` of the child's axes in the joint frame's (`<name>_qx` .. `<name>_qw`), and
+    /// three speeds, the child's angular velocity relative to the parent in the child's own
+    /// axes (`u_<name>_x`, `u_<name>_y`, `u_<name>_z`), each with an effort, the torque
+    /// about that axis (`tau_<name>_x` ..). Declared with [`Tree::spherical`].
+    Spherical,
+}
+
+impl JointType {
+    /// How many speeds (and efforts) a joint of this type has: 0, 1 or 3.
+    pub fn speeds(self) -> usize {
+        match self {
+            JointType::Fixed => 0,
+            JointType::Revolute | JointType::Prismatic => 1,
+            JointType::Spherical => 3,
+        }
+    }
 }
 
 /// A link of the tree, by the index [`Tree`] gives it (the root is [`Tree::root`]). It is an
@@ -216,11 +235,55 @@ pub(crate) struct Joint {
     pub(crate) axis: super::mass::Vector,
     /// A viscous damping coefficient `d` (effort `-d u`), when given.
     pub(crate) damping: Option<Value>,
-    /// Its coordinate's name ([`coordinate_name`]).
+    /// Its coordinate's name ([`coordinate_name`]); a spherical joint's four coordinates
+    /// and three speeds are named from it ([`Joint::symbols`]).
     pub(crate) coordinate: String,
 }
 
-/// A kinematic tree: links joined by revolute, prismatic and fixed joints, under gravity
+/// The suffixes of a spherical joint's coordinates (its quaternion, scalar last) and of the
+/// names its speeds and efforts are formed from (`u_<c>_x`, `tau_<c>_x`, ..).
+const SPHERICAL_COORDINATES: [&str; 4] = ["qx", "qy", "qz", "qw"];
+const SPHERICAL_SPEEDS: [&str; 3] = ["x", "y", "z"];
+
+impl Joint {
+    /// Its coordinates' names, in order (none for a fixed joint).
+    pub(crate) fn coordinates(&self) -> Vec<String> {
+        match self.kind {
+            JointType::Fixed => vec![],
+            JointType::Spherical => SPHERICAL_COORDINATES.map(|s| format!("{}_{s}", self.coordinate)).to_vec(),
+            _ => vec![self.coordinate.clone()],
+        }
+    }
+
+    /// The names its speeds and efforts are formed from (`u_<name>`, `tau_<name>`): its
+    /// coordinate's for a one-speed joint, `<c>_x`, `<c>_y`, `<c>_z` for a spherical one.
+    pub(crate) fn speed_names(&self) -> Vec<String> {
+        match self.kind {
+            JointType::Spherical => SPHERICAL_SPEEDS.map(|s| format!("{}_{s}", self.coordinate)).to_vec(),
+            _ => self.coordinates(),
+        }
+    }
+
+    /// Every name a symbol of its is formed from ([`symbols`]).
+    fn symbols(&self) -> impl Iterator<Item = Cow<'_, str>> {
+        symbols(self.kind, &self.coordinate)
+    }
+}
+
+/// Every name a symbol of a joint of type `kind` with coordinate `c` is formed from: `c` has
+/// the symbols `c`, `u_c` and `tau_c`, and each of a spherical joint's coordinates and speed
+/// names is treated as one (a few names it does not use are kept free with them). None for a
+/// fixed joint; no string is built for a one-speed joint.
+fn symbols(kind: JointType, c: &str) -> impl Iterator<Item = Cow<'_, str>> {
+    let one = matches!(kind, JointType::Revolute | JointType::Prismatic).then_some(Cow::Borrowed(c));
+    let spherical = (kind == JointType::Spherical).then(|| {
+        let suffixes = SPHERICAL_COORDINATES.iter().chain(&SPHERICAL_SPEEDS);
+        suffixes.map(move |s| Cow::Owned(format!("{c}_{s}")))
+    });
+    one.into_iter().chain(spherical.into_iter().flatten())
+}
+
+/// A kinematic tree: links joined by revolute, prismatic, fixed and spherical joints, under gravity
 /// (9.81 m/s² along the world's −z unless [`Tree::set_gravity`]), each movable joint driven
 /// by an effort of its own.
 ///
@@ -325,7 +388,28 @@ impl Tree {
         child: &str,
     ) -> Result<LinkId> {
         let axis = Value::triple(axis, &format!("joint `{name}` axis"))?;
+        if kind == JointType::Spherical {
+            let problem = "is spherical, which has no axis: declare it with `Tree::spherical`";
+            return Err(self.error(format!("joint `{name}`"), problem));
+        }
         self.attach(name, kind, parent.0, origin, &axis, child)
+    }
+
+    /// Hang a new link `child` from `parent` by the ball joint `name` ([`JointType::Spherical`])
+    /// at `origin` in the parent's frame: the child's axes are the joint frame's turned by the
+    /// joint's unit quaternion, about the joint's origin.
+    ///
+    /// ```
+    /// use kane_sym::tree::{Inertial, Origin, Tree};
+    /// let mut tree = Tree::new("spherical_pendulum", "ground").unwrap();
+    /// let bob = tree.spherical("pivot", tree.root(), Origin::identity(), "bob").unwrap();
+    /// tree.inertial(bob, Inertial::new(1, Origin::xyz([0.0, 0.0, -1.0]).unwrap(), [0.01, 0, 0, 0.01, 0, 0.01]).unwrap()).unwrap();
+    /// assert_eq!(tree.coordinate_names(), ["pivot_qx", "pivot_qy", "pivot_qz", "pivot_qw"]);
+    /// assert_eq!(tree.speed_names(), ["u_pivot_x", "u_pivot_y", "u_pivot_z"]);
+    /// ```
+    pub fn spherical(&mut self, name: &str, parent: LinkId, origin: Origin, child: &str) -> Result<LinkId> {
+        let axis = [Value::one(), Value::zero(), Value::zero()];
+        self.attach(name, JointType::Spherical, parent.0, origin, &axis, child)
     }
 
     /// A massless link `name` welded to `link` at `origin`: a named frame (a tool, a foot, a
@@ -366,9 +450,22 @@ impl Tree {
         Ok(())
     }
 
-    /// The movable joints' coordinates, in order.
+    /// The movable joints' coordinates, in order (a spherical joint's four; a free root's
+    /// seven, which come first, are not among them).
     pub fn coordinate_names(&self) -> Vec<String> {
-        self.movable().map(|j| self.joints[j].coordinate.clone()).collect()
+        self.movable().flat_map(|j| self.joints[j].coordinates()).collect()
+    }
+
+    /// The movable joints' speeds, in order (a spherical joint's three; a free root's six,
+    /// which come first, are not among them).
+    pub fn speed_names(&self) -> Vec<String> {
+        self.movable().flat_map(|j| self.joints[j].speed_names()).map(|s| format!("u_{s}")).collect()
+    }
+
+    /// The number of speeds: a free root's six and each movable joint's.
+    pub(crate) fn speed_count(&self) -> usize {
+        let base = if self.floating { super::local::BASE_SPEEDS.len() } else { 0 };
+        base + self.joints.iter().map(|j| j.kind.speeds()).sum::<usize>()
     }
 
     /// The link called `name`.
@@ -395,16 +492,15 @@ impl Tree {
             return Err(self.error(format!("link `{child}`"), "is declared twice"));
         }
         let coordinate = coordinate_name(name);
-        let movable = usize::from(kind != JointType::Fixed);
-        if movable == 1 {
-            let same = self.joints.iter().find(|j| j.kind != JointType::Fixed && j.coordinate == coordinate);
+        for symbol in symbols(kind, &coordinate) {
+            let same = self.joints.iter().find(|j| j.symbols().any(|s| s == symbol));
             if let Some(other) = same {
-                let problem =
-                    format!("its name and joint `{}`'s both become the coordinate `{coordinate}`", other.name);
+                let problem = format!("its name and joint `{}`'s both become the coordinate `{symbol}`", other.name);
                 return Err(self.error(at, problem));
             }
-            self.check_symbols(&coordinate, &at)?;
+            self.check_symbols(&symbol, &at)?;
         }
+        let movable = kind.speeds();
         if self.links.len() >= MAX_LINKS {
             return Err(self.error(at, format!("would be link {} of the tree: at most {MAX_LINKS}", MAX_LINKS + 1)));
         }
@@ -414,7 +510,7 @@ impl Tree {
             return Err(self.error(format!("link `{child}`"), problem));
         }
         let axis = match kind {
-            JointType::Fixed => [Exact::int(1), Exact::zero(), Exact::zero()],
+            JointType::Fixed | JointType::Spherical => [Exact::int(1), Exact::zero(), Exact::zero()],
             _ => super::axis::unit(axis).ok_or_else(|| self.error(&at, "its axis is the zero vector"))?,
         };
         self.links.push(Link { name: child.into(), inertial: None, depth });
@@ -433,20 +529,22 @@ impl Tree {
         }
         let is = |name: &str, prefix: &str, c: &str| name.strip_prefix(prefix) == Some(c);
         for other in self.joints.iter().filter(|j| j.kind != JointType::Fixed) {
-            let c = other.coordinate.as_str();
-            // The two sets share a name when one coordinate is the other's, or the other's
-            // with `u_` or `tau_` before it (`u_c = tau_q` cannot be). No string is built
-            // per pair: a tree of a thousand joints checks half a million of them.
-            let clash = if c == q || is(c, "u_", q) || is(c, "tau_", q) {
-                Some(c)
-            } else if is(q, "u_", c) || is(q, "tau_", c) {
-                Some(q)
-            } else {
-                None
-            };
-            if let Some(clash) = clash {
-                let problem = format!("its symbols and joint `{}`'s are both named `{clash}`", other.name);
-                return Err(self.error(at, problem));
+            for c in other.symbols() {
+                let c = c.as_ref();
+                // The two sets share a name when one coordinate is the other's, or the other's
+                // with `u_` or `tau_` before it (`u_c = tau_q` cannot be). No string is built
+                // per pair: a tree of a thousand joints checks half a million of them.
+                let clash = if c == q || is(c, "u_", q) || is(c, "tau_", q) {
+                    Some(c)
+                } else if is(q, "u_", c) || is(q, "tau_", c) {
+                    Some(q)
+                } else {
+                    None
+                };
+                if let Some(clash) = clash {
+                    let problem = format!("its symbols and joint `{}`'s are both named `{clash}`", other.name);
+                    return Err(self.error(at, problem));
+                }
             }
         }
         Ok(())
@@ -469,6 +567,18 @@ impl Tree {
             }
             Some(source) => KaneError::Urdf { source_name: source.clone(), at: at.into(), problem: problem.into() },
             None => KaneError::Tree { model: self.name.clone(), at: at.into(), problem: problem.into() },
+        }
+    }
+
+    /// Refuse `what` (a form or a use not yet built for ball joints), naming the first
+    /// spherical joint, if the tree has one.
+    pub(crate) fn refuse_spherical(&self, what: &str) -> Result<()> {
+        match self.joints.iter().find(|j| j.kind == JointType::Spherical) {
+            Some(j) => Err(self.error(
+                format!("joint `{}`", j.name),
+                format!("is spherical, and {what} does not take ball joints yet (the recursive and articulated-body forms do)"),
+            )),
+            None => Ok(()),
         }
     }
 

@@ -173,9 +173,9 @@ pub(crate) fn configuration(nq: usize, floating: bool, seed: u64) -> Vec<f64> {
         })
         .collect();
     if floating {
-        let quaternion = super::quaternion::COORDINATES;
-        let norm = quaternion.iter().map(|&i| q[i] * q[i]).sum::<f64>().sqrt();
-        quaternion.iter().for_each(|&i| q[i] /= norm);
+        let quaternion = super::quaternion::BASE_QUATERNION..super::quaternion::BASE_QUATERNION + 4;
+        let norm = quaternion.clone().map(|i| q[i] * q[i]).sum::<f64>().sqrt();
+        quaternion.for_each(|i| q[i] /= norm);
     }
     q
 }

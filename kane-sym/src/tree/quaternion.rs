@@ -1,8 +1,11 @@
-//! The unit quaternion of a free root (Hamilton, `x y z w`, scalar last, base to world): its
-//! rotation `R(q)` and its kinematics `q' = q ⊗ (0, ω) / 2`, with `p' = R v` for the origin.
-//! (The dense form's free-flyer, `dense.rs`, writes the same two in atoms.)
+//! The unit quaternion of a free root (Hamilton, `x y z w`, scalar last, base to world) or of
+//! a spherical joint (child to joint frame): its rotation `R(q)` and its kinematics
+//! `q' = q ⊗ (0, ω) / 2` (`ω` in the axes it turns to), with `p' = R v` for a free root's
+//! origin. (The dense form's free-flyer, `dense.rs`, writes the same two in atoms.)
 
+use super::bodies::Bodies;
 use super::local::Local;
+use super::model::JointType;
 use super::spatial::{M3, apply};
 use kane_codegen::{Graph, NodeId};
 
@@ -30,20 +33,40 @@ pub(crate) fn rotation(g: &mut Graph, q: &[NodeId]) -> M3 {
     [[d0, xy_m, xz_p], [xy_p, d1, yz_m], [xz_m, yz_p, d2]]
 }
 
-/// `q' = u` for the joints; for a free base `p' = R v` and `q' = q ⊗ (0, ω) / 2`, which keeps
-/// the quaternion's norm (the dense form's kinematics; [`crate::urdf`], "Floating base").
-pub(crate) fn q_dot(g: &mut Graph, local: &Local, q: &[NodeId], u: &[NodeId]) -> Vec<NodeId> {
-    let Some((r, _)) = &local.root else { return u.to_vec() };
-    let mut out = apply(g, r, &[u[0], u[1], u[2]]).to_vec();
-    let (x, y, z, w) = (q[3], q[4], q[5], q[6]);
-    let (wx, wy, wz) = (u[3], u[4], u[5]);
+/// `q' = u` for the one-speed joints; for a free base `p' = R v` and `q' = q ⊗ (0, ω) / 2`,
+/// which keeps the quaternion's norm (the dense form's kinematics; [`crate::urdf`], "Floating
+/// base"), and the same quaternion rate for each spherical joint, `ω` its three speeds.
+pub(crate) fn q_dot(g: &mut Graph, bodies: &Bodies, local: &Local, q: &[NodeId], u: &[NodeId]) -> Vec<NodeId> {
+    let (nb, nq_base) = super::local::base_sizes(bodies);
+    let mut out = Vec::with_capacity(q.len());
+    if let Some((r, _)) = &local.root {
+        out.extend(apply(g, r, &[u[0], u[1], u[2]]));
+        out.extend(rate(g, &q[3..7], &u[3..6]));
+    }
+    for (k, j) in bodies.joints.iter().enumerate().filter(|(_, j)| !j.coordinates.is_empty()) {
+        if j.kind == JointType::Spherical {
+            let at = nq_base + j.q_at;
+            out.extend(rate(g, &q[at..at + 4], &u[nb + k..nb + k + 3]));
+        } else {
+            out.push(u[nb + k]);
+        }
+    }
+    out
+}
+
+/// `q ⊗ (0, ω) / 2` for the unit quaternion `q` (`x y z w`) and the angular velocity `ω` in
+/// the axes it turns to.
+fn rate(g: &mut Graph, q: &[NodeId], w: &[NodeId]) -> [NodeId; 4] {
+    let (x, y, z, qw) = (q[0], q[1], q[2], q[3]);
+    let (wx, wy, wz) = (w[0], w[1], w[2]);
     let half = kane_codegen::Rational::new(1, 2).expect("a rational");
-    for terms in [
-        [(w, wx, 1), (y, wz, 1), (z, wy, -1)],
-        [(w, wy, 1), (z, wx, 1), (x, wz, -1)],
-        [(w, wz, 1), (x, wy, 1), (y, wx, -1)],
+    [
+        [(qw, wx, 1), (y, wz, 1), (z, wy, -1)],
+        [(qw, wy, 1), (z, wx, 1), (x, wz, -1)],
+        [(qw, wz, 1), (x, wy, 1), (y, wx, -1)],
         [(x, wx, -1), (y, wy, -1), (z, wz, -1)],
-    ] {
+    ]
+    .map(|terms| {
         let parts: Vec<NodeId> = terms
             .iter()
             .map(|&(a, b, sign)| {
@@ -52,12 +75,10 @@ pub(crate) fn q_dot(g: &mut Graph, local: &Local, q: &[NodeId], u: &[NodeId]) ->
             })
             .collect();
         let sum = g.add(parts);
-        out.push(g.scale(half, sum));
-    }
-    out.extend_from_slice(&u[6..]);
-    out
+        g.scale(half, sum)
+    })
 }
 
-/// The quaternion's coordinates among a free root's seven (position first): what the module's
-/// `normalize_coordinates` keeps unit.
-pub(crate) const COORDINATES: [usize; 4] = [3, 4, 5, 6];
+/// Where a free root's quaternion stands among its seven coordinates (position first): its
+/// `x`, then `y z w`.
+pub(crate) const BASE_QUATERNION: usize = 3;

@@ -114,7 +114,7 @@ impl Tree {
             Some(m) if factored => tree_solve(&mut g, &parents, m, &rhs),
             _ => self.articulated(&mut g, &bodies, &kin, &vars)?,
         };
-        let q_dot = q_dot(&mut g, &kin, &vars.q, &vars.u);
+        let q_dot = q_dot(&mut g, &bodies, &kin, &vars.q, &vars.u);
         let mut outputs: Vec<Output> =
             dynamics.iter().map(|e| crate::joint_space::output(&mut g, e, &q_dot, n)).collect();
         if let Some(mass) = mass.as_deref().filter(|_| wanted.any_derivative()) {
@@ -173,7 +173,7 @@ impl Tree {
             residual_velocity: vec![],
             linearization: linearization.then(Vec::new),
             energy,
-            unit_norm: if self.floating { vec![super::quaternion::COORDINATES.to_vec()] } else { vec![] },
+            unit_norm: bodies.quaternions().into_iter().map(|i| (i..i + 4).collect()).collect(),
             frames: if wanted.kinematics() { frames } else { vec![] },
             outputs,
             contacts: None,
@@ -249,8 +249,8 @@ pub(super) fn declare(g: &mut Graph, bodies: &Bodies, parameters: &[String], ord
         );
     }
     for j in &bodies.joints {
-        coordinates.push(j.name.clone());
-        speeds.push((format!("u_{}", j.name), format!("tau_{}", j.name)));
+        coordinates.extend(j.coordinates.iter().cloned());
+        speeds.push((format!("u_{}", j.speed), format!("tau_{}", j.speed)));
     }
     for (i, c) in coordinates.into_iter().enumerate() {
         vars.q.push(named(g, VarKind::Coordinate, i, &c));

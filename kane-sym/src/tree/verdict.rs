@@ -129,11 +129,12 @@ impl Tree {
     /// The mass matrix and gravity finite at every sample, and the mass matrix regular at one.
     fn check_mass_matrix(&self, bodies: super::bodies::Bodies) -> Result<()> {
         let floating = self.floating;
+        let quaternions = bodies.quaternions();
         let tree = mass_and_gravity(bodies)?;
         let (n, speeds, parents) = (tree.n, &tree.speeds, &tree.parents);
         let mut first = None;
         for sample in 0..SAMPLES {
-            let values = tree.at(&|v: Var| self.sample(v, sample, floating))?;
+            let values = tree.at(&|v: Var| sample_value(v, sample, &quaternions))?;
             if let Some(k) = values.iter().position(|v| !(v.abs() <= LARGEST)) {
                 let what = if k < n * n { "the mass matrix" } else { "gravity's generalized forces" };
                 return Err(self.overflow(what, values[k]));
@@ -175,7 +176,8 @@ impl Tree {
         if k < base {
             return format!("the floating base (link `{}`)", self.links[0].name);
         }
-        let j = self.movable().nth(k - base).expect("one speed per movable joint");
+        let mut j = self.movable().flat_map(|j| std::iter::repeat_n(j, self.joints[j].kind.speeds()));
+        let j = j.nth(k - base).expect("each movable joint's speeds");
         format!("joint `{}`", self.joints[j].name)
     }
 
@@ -206,18 +208,20 @@ impl Tree {
         );
         self.error(self.speed_place(k, floating), problem)
     }
+}
 
-    /// Variable `v` at sample `k`: coordinates in ±1.5 rad or m, a free base's quaternion made
-    /// unit, speeds and inputs generic (`regularity`'s values).
-    fn sample(&self, v: Var, k: usize, floating: bool) -> f64 {
-        let value = |v: Var| crate::regularity::generic_value(v, k);
-        match (v.kind, floating, v.index) {
-            (VarKind::Coordinate, true, 3..=6) => {
-                let q = [3, 4, 5, 6].map(|i| value(Var { kind: VarKind::Coordinate, index: i }));
-                value(v) / q.iter().map(|x| x * x).sum::<f64>().sqrt()
-            }
-            _ => value(v),
+/// Variable `v` at sample `k`: coordinates in ±1.5 rad or m, each unit quaternion (a free
+/// base's, a spherical joint's: where `quaternions` says) made unit, speeds and inputs generic
+/// (`regularity`'s values).
+fn sample_value(v: Var, k: usize, quaternions: &[usize]) -> f64 {
+    let value = |v: Var| crate::regularity::generic_value(v, k);
+    let block = quaternions.iter().find(|&&i| v.kind == VarKind::Coordinate && (i..i + 4).contains(&v.index));
+    match block {
+        Some(&i) => {
+            let q = [i, i + 1, i + 2, i + 3].map(|i| value(Var { kind: VarKind::Coordinate, index: i }));
+            value(v) / q.iter().map(|x| x * x).sum::<f64>().sqrt()
         }
+        None => value(v),
     }
 }
 
