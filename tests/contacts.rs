@@ -10,7 +10,8 @@
 //!   held rigidly (a 6-D contact, fixed base), the UR5's tool pinned (a point contact), and
 //!   closed chains (`tests/reference/closed_chains/`: a planar four-bar knee closed by a
 //!   revolute closure, two arms joined at their tips by a point and by a weld; Pinocchio's
-//!   loop constraints between two joints): committed fixtures in `tests/reference/contacts/`.
+//!   loop constraints between two joints), MJCF models with ball joints (a chain pinned, a free
+//!   ragdoll kneeling): committed fixtures in `tests/reference/contacts/`.
 //! - Robots kane has not seen (humanoids on two soles, quadrupeds of example-robot-data): the
 //!   ignored `unseen_contact_sets_match_pinocchio`.
 //!
@@ -127,7 +128,8 @@ fn fixture(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("the fixture")).expect("JSON")
 }
 
-/// The committed fixture `name` of the robot in `urdf` (relative to the workspace).
+/// The committed fixture `name` of the robot in `urdf` (relative to the workspace; an MJCF
+/// model for a `.xml`).
 fn committed(name: &str, urdf: &str, floating: bool) {
     let root = xtask::workspace_root();
     let f = fixture(&root.join(format!("tests/reference/contacts/{name}.json")));
@@ -148,8 +150,34 @@ fn committed(name: &str, urdf: &str, floating: bool) {
             }
         })
         .collect();
-    let tree = xtask::robot_import().floating_base(floating).tree_file(root.join(urdf)).unwrap();
+    let tree = if urdf.ends_with(".xml") {
+        let tree = kane_sym::mjcf::Import::new().ignore_passive(true).tree_file(root.join(urdf)).unwrap();
+        assert_eq!(tree.coordinate_names().len() < f["coordinates"].as_array().unwrap().len(), floating);
+        tree
+    } else {
+        xtask::robot_import().floating_base(floating).tree_file(root.join(urdf)).unwrap()
+    };
     check_set(name, &tree, &contacts, None, &f);
+}
+
+/// A delta robot (`tests/reference/mjcf/delta.xml`, kane's own): three actuated arms, each
+/// with a parallelogram of two rods on ball joints at both ends down to the platform, which
+/// rides on one rod's ball; the tree is cut at five rods' lower ends and closed there by point
+/// closures (15 rows of 24 speeds: the 3 motors' degrees of freedom and each rod's spin about
+/// its own axis). `u'`, the rods' forces on the platform (the passive ball joints' constraint
+/// forces) and the impact, against Pinocchio's `constraintDynamics` and the KKT solution.
+#[test]
+fn a_delta_robot_matches_pinocchio() {
+    committed("delta", "tests/reference/mjcf/delta.xml", false);
+}
+
+/// Ball joints held by contacts (MJCF models, `tests/reference/mjcf/`): the fixed-base chain
+/// with its hand pinned (a loop through three balls), and the free ragdoll on a knee (a point)
+/// and a shin (rigid), each ball's quaternion and three speeds partitioned like any speeds.
+#[test]
+fn ball_joints_held_by_contacts_match_pinocchio() {
+    committed("balls_hand_pinned", "tests/reference/mjcf/balls.xml", false);
+    committed("ragdoll_kneeling", "tests/reference/mjcf/ragdoll.xml", true);
 }
 
 #[test]

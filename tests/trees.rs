@@ -7,7 +7,7 @@
 //!   particles, `T u' = rhs` solved here by nalgebra's LU): a second model written
 //!   independently, through a change of coordinates.
 //! - A branched 3-D tree (skew and prismatic axes, `rpy` placements, a welded link with an
-//!   inertia of its own, a named frame), fixed and floating, in the recursive and the
+//!   inertia of its own, a named frame, a ball joint), fixed and floating, in the recursive and the
 //!   articulated-body forms against its own dense form (`Tree::system`: the frames, points and bodies of a `System`, Kane's
 //!   partial velocities), function by function; and the committed robots (panda, UR5,
 //!   Solo-12 fixed and floating) in every form against their dense form.
@@ -51,13 +51,13 @@ impl Random {
     }
 }
 
-/// A random state of `eqs`: coordinates in ±1.5 (a free base's quaternion made unit), speeds,
-/// accelerations and inputs.
-fn random_state(random: &mut Random, eqs: &Equations, floating: bool) -> State {
+/// A random state of `eqs`: coordinates in ±1.5 (each unit quaternion, a free base's or a
+/// ball joint's, made unit), speeds, accelerations and inputs.
+fn random_state(random: &mut Random, eqs: &Equations) -> State {
     let mut q = random.vector(eqs.coordinates.len(), -1.5, 1.5);
-    if floating {
-        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-        q[3..7].iter_mut().for_each(|x| *x /= norm);
+    for group in &eqs.unit_norm {
+        let norm = group.iter().map(|&i| q[i] * q[i]).sum::<f64>().sqrt();
+        group.iter().for_each(|&i| q[i] /= norm);
     }
     let n = eqs.speeds.len();
     let (u, a, w) = (random.vector(n, -2.0, 2.0), random.vector(n, -3.0, 3.0), random.vector(n, -4.0, 4.0));
@@ -170,6 +170,9 @@ fn branched(name: &str, floating: bool) -> Tree {
     let at = Origin::xyz_rpy([-0.1, 0.1, 0.2], [0.0, 0.4, 0.0]).unwrap();
     let side = t.joint("side", JointType::Revolute, turntable, at, [0, 1, 0], "side").unwrap();
     t.inertial(side, inertial(0.5, [0.0, 0.0, 0.25], diagonal(0.01, 0.012, 0.003))).unwrap();
+    let at = Origin::xyz_rpy([0.05, 0.0, 0.5], [0.3, -0.2, 0.6]).unwrap();
+    let foot = t.spherical("ankle", side, at, "foot").unwrap();
+    t.inertial(foot, inertial(0.35, [0.04, -0.02, 0.1], diagonal(0.004, 0.005, 0.002))).unwrap();
     t
 }
 
@@ -189,7 +192,7 @@ fn every_form_of_the_committed_robots_is_their_dense_form() {
             assert_eq!((&r.coordinates, &r.speeds, &r.frames), (&d.coordinates, &d.speeds, &d.frames));
             let mut random = Random(11);
             for _ in 0..10 {
-                let state = random_state(&mut random, r, floating);
+                let state = random_state(&mut random, r);
                 let value = |v: Var| state.value(v);
                 let mut pairs = vec![(u_dot(r, &value), u_dot(d, &value))];
                 for o in &d.outputs {
@@ -225,8 +228,10 @@ fn the_recursive_form_of_a_tree_is_its_dense_form() {
     for (floating, damped) in [(false, true), (false, false), (true, true), (true, false)] {
         let mut tree = branched(if floating { "branched_floating" } else { "branched" }, floating);
         if damped {
-            let side = tree.link_named("side").expect("declared");
-            tree.damping(side, 0.3).unwrap();
+            for (link, d) in [("side", 0.3), ("foot", 0.2)] {
+                let link = tree.link_named(link).expect("declared");
+                tree.damping(link, d).unwrap();
+            }
         }
         let recursive = tree.derive(Form::Recursive, &options).unwrap();
         let articulated = tree.derive(Form::Articulated, &options).unwrap();
@@ -238,12 +243,12 @@ fn the_recursive_form_of_a_tree_is_its_dense_form() {
         assert_eq!(r.speeds, d.speeds);
         assert_eq!(r.inputs, d.inputs);
         assert_eq!(r.frames, d.frames);
-        assert_eq!(r.frames.last().map(String::as_str), Some("side"), "every link a frame, in the joints' order");
+        assert_eq!(r.frames.last().map(String::as_str), Some("foot"), "every link a frame, in the joints' order");
         assert_eq!(d.energy.is_some(), !damped, "the dense form's energies are defined without damping");
         let mut random = Random(0x2545_f491_4f6c_dd1d ^ u64::from(floating));
         let mut worst: Vec<(&str, f64)> = vec![];
         for _ in 0..20 {
-            let state = random_state(&mut random, r, floating);
+            let state = random_state(&mut random, r);
             let value = |v: Var| state.value(v);
             let mut check = |what: &'static str, x: Vec<f64>, reference: Vec<f64>| {
                 let e = relative(&x, &reference);
@@ -328,11 +333,12 @@ fn bad_trees_are_refused_where_they_are_declared() {
 }
 
 /// A ball joint (`Tree::spherical`): declared only so, its symbols kept apart from every other
-/// joint's, refused by name where a form or use does not take it yet, and a ball that moves no
-/// mass (a point mass at its centre) refused at the joint. (Its dynamics and derivatives are
-/// checked against MuJoCo in `tests/mjcf.rs` and against Pinocchio in `tests/derivatives.rs`.)
+/// joint's, and a ball that moves no mass (a point mass at its centre) refused at the joint.
+/// (Its dynamics and derivatives are checked against the dense form in
+/// `the_recursive_form_of_a_tree_is_its_dense_form`, against MuJoCo in `tests/mjcf.rs`, against
+/// Pinocchio in `tests/derivatives.rs`, and held by contacts in `tests/contacts.rs`.)
 #[test]
-fn ball_joints_are_declared_by_name_and_refused_where_not_built() {
+fn ball_joints_are_declared_by_name() {
     let says = |e: KaneError, words: &[&str]| {
         let text = e.to_string();
         for w in words {
@@ -360,9 +366,6 @@ fn ball_joints_are_declared_by_name_and_refused_where_not_built() {
     let bob = pendulum.spherical("pivot", root, o(), "bob").unwrap();
     let inertia = [0.01, 0.0, 0.0, 0.02, 0.0, 0.03];
     pendulum.inertial(bob, Inertial::new(1, Origin::xyz([0.1, 0.0, -1.0]).unwrap(), inertia).unwrap()).unwrap();
-    says(pendulum.derive(Form::Dense, &Options::default()).unwrap_err(), &["joint `pivot`", "spherical", "dense form"]);
-    let contact = kane_sym::tree::Contact::point("bob");
-    says(pendulum.contact_set("held", &[contact]).unwrap_err(), &["joint `pivot`", "spherical", "contact set"]);
     let derived = pendulum.derive(Form::Auto, &Options::default()).expect("the automatic form is a tree form");
     assert_eq!(derived.equations().unit_norm, vec![vec![0, 1, 2, 3]], "the ball's quaternion is kept unit");
 }

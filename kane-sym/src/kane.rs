@@ -186,7 +186,7 @@ fn derive_at_level(system: &System, want_energy: bool) -> Result<KaneEquations> 
         position_residuals: c.position_residuals,
         velocity_residuals: c.velocity_residuals,
     };
-    crate::regularity::check(&eqs)?;
+    crate::regularity::check(&eqs, &system.unit_norm)?;
     Ok(eqs)
 }
 

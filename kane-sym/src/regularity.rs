@@ -29,7 +29,7 @@ pub(crate) const RELATIVE_PIVOT: f64 = 1e-10;
 /// Refuse a model whose `A2 Q A2ᵀ` is singular at every sampled state, naming a combination
 /// of independent speeds that carries no mass.
 #[cfg(feature = "cas")]
-pub(crate) fn check(eqs: &KaneEquations) -> Result<()> {
+pub(crate) fn check(eqs: &KaneEquations, unit_norm: &[Vec<usize>]) -> Result<()> {
     let (n, p) = (eqs.n_speeds(), eqs.n_independent);
     if p == 0 {
         return Ok(());
@@ -39,7 +39,7 @@ pub(crate) fn check(eqs: &KaneEquations) -> Result<()> {
     let (graph, roots) = crate::lower::lower_atoms(eqs, &atoms)?;
     let mut null = None;
     for sample in 0..SAMPLES {
-        let value = |v: Var| generic_value(v, sample);
+        let value = |v: Var| generic_value_on(v, sample, unit_norm);
         let x = graph.eval(&roots, &value);
         if x.iter().any(|v| !v.is_finite()) {
             return Ok(()); // a special configuration after all: nothing is claimed
@@ -57,6 +57,20 @@ pub(crate) fn check(eqs: &KaneEquations) -> Result<()> {
         matrix: if n == p { "the mass matrix Q" } else { "the reduced mass matrix A2 Q A2^T" },
         null_combination: combination(&null.expect("set at sample 0"), &names[..p]),
     })
+}
+
+/// [`generic_value`], with each group of coordinates of unit norm (`groups`: a quaternion's
+/// four, as coordinate indices) divided by its norm, so the sample is a configuration the
+/// model can be in.
+pub(crate) fn generic_value_on(v: Var, k: usize, groups: &[Vec<usize>]) -> f64 {
+    let group = groups.iter().find(|g| v.kind == VarKind::Coordinate && g.contains(&v.index));
+    match group {
+        Some(g) => {
+            let norm = g.iter().map(|&i| generic_value(Var { kind: VarKind::Coordinate, index: i }, k).powi(2));
+            generic_value(v, k) / norm.sum::<f64>().sqrt()
+        }
+        None => generic_value(v, k),
+    }
 }
 
 /// A value for variable `v` at sample `k`: coordinates and time in ±1.5, parameters and

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Pinocchio's constrained dynamics of robots held by contacts, as fixtures for tests/contacts.rs.
 
-For each contact set (a URDF robot, fixed or floating base, frames held as point contacts
+For each contact set (a URDF robot or an MJCF model with ball joints, fixed or floating base, frames held as point contacts
 (CONTACT_3D) or rigid ones (CONTACT_6D), in LOCAL_WORLD_ALIGNED) and N random consistent states
 (coordinates as robots_pinocchio.py draws them; velocities projected onto the null space of the
 contact Jacobian, so every contact frame is at rest; random efforts) it records
@@ -38,8 +38,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 from robots_pinocchio import BASE, configuration, joint_values  # noqa: E402
+import spherical_pinocchio  # noqa: E402
 
-# (fixture name, URDF of robots/urdf, floating base, contacts)
+# (fixture name, the robot's file (a URDF file without its extension, or an MJCF .xml), floating
+# base, contacts)
 SETS = [
     ("solo12_four_feet", "robots/urdf/solo12", True, "FL_FOOT,FR_FOOT,HL_FOOT,HR_FOOT"),
     ("solo12_diagonal", "robots/urdf/solo12", True, "FL_FOOT,HR_FOOT"),
@@ -48,7 +50,17 @@ SETS = [
     ("four_bar_knee", "tests/reference/closed_chains/four_bar_knee", False, "coupler_end=rocker_end:5d"),
     ("two_arms_joined", "tests/reference/closed_chains/two_arms", False, "a_tip=b_tip"),
     ("two_arms_welded", "tests/reference/closed_chains/two_arms", False, "a_tip=b_tip:6d"),
+    # MJCF models with ball joints (tests/reference/mjcf/, read as spherical_pinocchio.py reads
+    # them): the fixed-base chain with its hand pinned, the free ragdoll on a knee and a shin.
+    ("balls_hand_pinned", "tests/reference/mjcf/balls.xml", False, "hand"),
+    ("ragdoll_kneeling", "tests/reference/mjcf/ragdoll.xml", True, "left_shin,right_shin:6d"),
+    # A delta robot: five of its six rods' lower ends closed on the platform's seats (the sixth
+    # carries the platform on a ball).
+    ("delta", "tests/reference/mjcf/delta.xml", False, "endb1=seatb1,enda2=seata2,endb2=seatb2,enda3=seata3,endb3=seatb3"),
 ]
+# Sets whose loops close only near the model's assembled pose (q = neutral): drawn as
+# integrate(neutral, dv) with dv ~ N(0, 0.2), then closed.
+NEAR_NEUTRAL = {"delta"}
 STATES = 100
 AGREE = 1e-9
 
@@ -121,7 +133,17 @@ def relative(x, ref):
 
 
 def record(name, path, floating, contacts, out_dir, count):
-    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
+    mjcf = path.endswith(".xml")
+    if mjcf:
+        model, coordinates = spherical_pinocchio.load(path)
+        assert (model.joints[1].shortname() == "JointModelFreeFlyer") == floating, f"{name}: floating"
+        draw = lambda: spherical_pinocchio.draw(model, rng)  # noqa: E731
+        if name in NEAR_NEUTRAL:
+            draw = lambda: pin.integrate(model, pin.neutral(model), rng.normal(0, 0.2, model.nv))  # noqa: E731
+    else:
+        model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
+        coordinates = BASE + list(model.names[2:]) if floating else list(model.names[1:])
+        draw = lambda: configuration(model, np.array(joint_values(model, rng, floating)))  # noqa: E731
     data = model.createData()
     frame_id = lambda f: model.getFrameId(f, pin.FrameType.BODY)  # noqa: E731
     frames = [(frame_id(f), None if o is None else frame_id(o)) for f, o, _ in contacts]
@@ -146,8 +168,7 @@ def record(name, path, floating, contacts, out_dir, count):
         tries += 1
         if tries > 50 * count:
             raise SystemExit(f"{name}: could not close the loops")
-        q = close_loops(model, data, configuration(model, np.array(joint_values(model, rng, floating))), frames,
-                        contacts)
+        q = close_loops(model, data, draw(), frames, contacts)
         if q is None:
             continue
         theta = coordinates_of(model, q, floating)
@@ -210,7 +231,6 @@ def record(name, path, floating, contacts, out_dir, count):
                        "kkt_condition": float(np.linalg.cond(kkt))})
     if not worst <= AGREE:
         raise SystemExit(f"{name}: constraintDynamics and the dense KKT solve differ by {worst:.1e}")
-    coordinates = BASE + list(model.names[2:]) if floating else list(model.names[1:])
     out = {"set": name, "pinocchio": pin.__version__, "floating": floating, "coordinates": coordinates,
            "contacts": [{"frame": f, "other": o, "rows": k} for f, o, k in contacts],
            "kkt_vs_constraint_dynamics": worst, "states": states}
@@ -223,8 +243,8 @@ def record(name, path, floating, contacts, out_dir, count):
 
 
 def coordinates_of(model, q, floating):
-    """kane's coordinates (one per joint, a free base's seven) from Pinocchio's q: every joint
-    here is revolute or prismatic with one coordinate (robots_pinocchio.py refuses others)."""
+    """kane's coordinates from Pinocchio's q: the same (every joint here is revolute or
+    prismatic with one coordinate, a ball's or a free base's quaternion x y z w in both)."""
     return np.array(q[:model.nq])
 
 
@@ -239,7 +259,8 @@ def main():
     args = parser.parse_args()
     if args.urdf is None:
         for name, urdf, floating, contacts in SETS:
-            record(name, os.path.join(ROOT, urdf + ".urdf"), floating, parse(contacts),
+            path = os.path.join(ROOT, urdf if urdf.endswith(".xml") else urdf + ".urdf")
+            record(name, path, floating, parse(contacts),
                    os.path.join(HERE, "contacts"), STATES)
         return
     if not (args.name and args.out and args.contacts):

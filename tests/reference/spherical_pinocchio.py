@@ -119,8 +119,9 @@ def tangent_check(model, data, q, v, a, dtau_dq):
     assert error < 1e-6, f"computeRNEADerivatives' dtau_dq is off its central differences by {error:.1e}"
 
 
-def record(name):
-    path = os.path.join(HERE, "mjcf", name + ".xml")
+def load(path):
+    """Pinocchio's model of the MJCF file at `path` (a body of several joints split first, the
+    file's gravity set) and kane's coordinate names."""
     root = ET.parse(path).getroot()
     with tempfile.NamedTemporaryFile("w", suffix=".xml") as split:
         split.write(ET.tostring(one_joint_per_body(ET.parse(path).getroot()), encoding="unicode"))
@@ -129,6 +130,11 @@ def record(name):
     option = root.find("option")
     gravity = [float(x) for x in (option.get("gravity") if option is not None else "0 0 -9.81").split()]
     model.gravity = pin.Motion(np.array(gravity), np.zeros(3))
+    return model, kane_coordinates(root)
+
+
+def record(name):
+    model, coordinates = load(os.path.join(HERE, "mjcf", name + ".xml"))
     data = model.createData()
     rng = np.random.default_rng(20261221)
     states = []
@@ -148,7 +154,6 @@ def record(name):
             "dtau_dq": flat(dtau_dq), "dtau_dv": flat(dtau_dv), "dtau_da": flat(symmetric(dtau_da)),
             "ddq_dq": flat(ddq_dq), "ddq_dv": flat(ddq_dv), "ddq_dtau": flat(symmetric(ddq_dtau)),
         })
-    coordinates = kane_coordinates(root)
     assert len(coordinates) == model.nq, (coordinates, model.nq)
     out = {"robot": name, "pinocchio": pin.__version__, "coordinates": coordinates, "states": states}
     target = os.path.join(HERE, "spherical", name + ".json")

@@ -119,6 +119,31 @@ fn unit(i: usize) -> Vector {
 }
 
 impl Bodies {
+    /// The mass properties of the root's body and of each movable joint's child body (a
+    /// spherical joint's last step's: the two bodies between its steps are massless).
+    #[cfg(feature = "cas")]
+    pub(crate) fn joint_masses(&self) -> Vec<MassProperties> {
+        let last = |b: &usize| *b == 0 || self.joints.get(*b).is_none_or(|next| !next.continues());
+        (0..self.mass.len()).filter(last).map(|b| self.mass[b].clone()).collect()
+    }
+
+    /// Move the joints' coordinates `q` (after a free root's) by the joints' speeds `step`
+    /// for unit time: `q + step` for a one-speed joint, `Q ⊗ exp(δ)` for a spherical one
+    /// (`δ` its three, in the child's axes: the quaternion stays unit). Newton's steps on
+    /// closed loops take this path (`closure.rs`).
+    pub(crate) fn retract(&self, q: &mut [f64], step: &[f64]) {
+        for (k, j) in self.joints.iter().enumerate() {
+            match j.kind {
+                JointType::Spherical if j.continues() => {}
+                JointType::Spherical => {
+                    let turned = super::quaternion::exp_times(&q[j.q_at..j.q_at + 4], &step[k..k + 3]);
+                    q[j.q_at..j.q_at + 4].copy_from_slice(&turned);
+                }
+                _ => q[j.q_at] += step[k],
+            }
+        }
+    }
+
     /// Where each unit quaternion stands among the coordinates (its `x`; `y z w` follow): a
     /// free root's, then each spherical joint's, in order. What the module's
     /// `normalize_coordinates` keeps unit.

@@ -125,20 +125,22 @@ impl Closure {
     }
 
     /// A configuration near `start` (or near another generic one) where every closure holds:
-    /// `jacobian(q)` gives every velocity row of the set at `q`; `base` is a free base's
-    /// `(speeds, coordinates)` (`(0, 0)` without one), which stay put.
+    /// `jacobian(q)` gives every velocity row of the set at `q`; a free base stays put.
     pub(crate) fn close(
         &self,
         g: &Graph,
         start: Vec<f64>,
         jacobian: &dyn Fn(&[f64]) -> Vec<Vec<f64>>,
-        base: (usize, usize),
+        bodies: &Bodies,
     ) -> Option<Vec<f64>> {
-        let floating = base.0 > 0;
+        let quaternions = bodies.quaternions();
         for seed in 0..STARTS {
-            let q =
-                if seed == 0 { start.clone() } else { super::partition::configuration(start.len(), floating, seed) };
-            if let Some(q) = self.newton(g, q, jacobian, base) {
+            let q = if seed == 0 {
+                start.clone()
+            } else {
+                super::partition::configuration(start.len(), &quaternions, seed)
+            };
+            if let Some(q) = self.newton(g, q, jacobian, bodies) {
                 return Some(q);
             }
         }
@@ -150,8 +152,9 @@ impl Closure {
         g: &Graph,
         mut q: Vec<f64>,
         jacobian: &dyn Fn(&[f64]) -> Vec<Vec<f64>>,
-        (nb, nqb): (usize, usize),
+        bodies: &Bodies,
     ) -> Option<Vec<f64>> {
+        let (nb, nqb) = super::local::base_sizes(bodies);
         for _ in 0..STEPS {
             let r = g.eval(&self.residual, &|v: Var| if v.kind == VarKind::Coordinate { q[v.index] } else { 0.0 });
             if r.iter().all(|x| x.abs() < CLOSED) {
@@ -174,9 +177,8 @@ impl Closure {
             let step = minimum_norm_step(&j, &rm)?;
             let largest = step.iter().fold(0.0f64, |s, x| s.max(x.abs()));
             let scale = if largest > LARGEST_STEP { LARGEST_STEP / largest } else { 1.0 };
-            for (k, d) in step.iter().enumerate() {
-                q[nqb + k] -= scale * d;
-            }
+            let step: Vec<f64> = step.iter().map(|d| -scale * d).collect();
+            bodies.retract(&mut q[nqb..], &step);
         }
         None
     }

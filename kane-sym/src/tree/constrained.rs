@@ -211,8 +211,7 @@ impl Tree {
             }
             names.extend(suffixes.into_iter().map(|s| format!("{frame}_{s}")));
         }
-        let taken: Vec<String> =
-            self.coordinate_names().iter().flat_map(|c| [c.clone(), format!("u_{c}"), format!("tau_{c}")]).collect();
+        let taken = self.symbol_names();
         if let Some(clash) = names.iter().find(|n| taken.contains(n) || n.as_str() == "t") {
             let problem =
                 format!("the parameter `{clash}` that says where a contact is held is a name the tree has already");

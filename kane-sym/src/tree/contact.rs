@@ -245,7 +245,6 @@ impl Tree {
             return Err(self.error(format!("contact set `{name}`"), "has no contacts"));
         }
         self.check()?;
-        self.refuse_spherical("a contact set")?;
         let bodies = self.bodies();
         let body = |l: usize| bodies.links[l].1;
         for (c, &(held, by)) in contacts.iter().zip(&links) {

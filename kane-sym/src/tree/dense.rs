@@ -4,7 +4,9 @@
 //!
 //! Every link is a frame and a point of the system at its origin; the links welded by fixed
 //! joints are one rigid body (their inertias merged exactly, parallel axes); a revolute joint
-//! is a rotation about its axis ([`System::orient_about`]), a prismatic one a point along it;
+//! is a rotation about its axis ([`System::orient_about`]), a prismatic one a point along it,
+//! a spherical one a rotation by its quaternion with its speeds the angular velocity in the
+//! child's axes ([`System::orient_free`]);
 //! each movable joint's effort acts between its child's body and its parent's (a torque pair,
 //! or a force pair along the axis). A floating root is Pinocchio's free-flyer through
 //! [`System::orient_free`] and [`System::point_tracked`], so the partial velocities stay in
@@ -41,14 +43,7 @@ fn free_base(s: &mut System, root: &str) -> Result<FreeBase> {
     let w = declare(s, &BASE_SPEEDS[3..], System::speed)?;
     let force = declare(s, &BASE_INPUTS[..3], System::input)?;
     let torque = declare(s, &BASE_INPUTS[3..], System::input)?;
-    let (one, two) = (Atom::num(1), Atom::num(2));
-    // R(q): the columns are the base's axes in world coordinates.
-    let r = [
-        [&one - &two * &(&y * &y + &z * &z), &two * &(&x * &y - &z * &qw), &two * &(&x * &z + &y * &qw)],
-        [&two * &(&x * &y + &z * &qw), &one - &two * &(&x * &x + &z * &z), &two * &(&y * &z - &x * &qw)],
-        [&two * &(&x * &z - &y * &qw), &two * &(&y * &z + &x * &qw), &one - &two * &(&x * &x + &y * &y)],
-    ]
-    .map(|row| row.map(|e| e.expand()));
+    let r = quaternion_rotation(&[x.clone(), y.clone(), z.clone(), qw.clone()]);
     let n = s.inertial_frame();
     let frame = s.orient_free(root, n, transpose(&r), w.clone())?;
     let (origin, at) = (s.origin(), Vector::from_components(n, p.clone()));
@@ -57,18 +52,37 @@ fn free_base(s: &mut System, root: &str) -> Result<FreeBase> {
         let rate = (0..3).fold(Atom::num(0), |acc, j| acc + &r[i][j] * &v[j]);
         s.kinematic(&p[i], rate.expand())?;
     }
-    // q' = q ⊗ (0, ω) / 2, with q = (x, y, z, w).
+    quaternion_kinematics(s, &[x, y, z, qw], &w)?;
+    Ok(FreeBase { frame, point, force, torque })
+}
+
+/// `R(q)` of the unit quaternion `q = (x, y, z, w)`: its columns are the turned axes in the
+/// reference axes (`quaternion.rs` writes the same on the graph).
+fn quaternion_rotation(q: &[Atom; 4]) -> [[Atom; 3]; 3] {
+    let [x, y, z, qw] = q;
+    let (one, two) = (Atom::num(1), Atom::num(2));
+    [
+        [&one - &two * &(y * y + z * z), &two * &(x * y - z * qw), &two * &(x * z + y * qw)],
+        [&two * &(x * y + z * qw), &one - &two * &(x * x + z * z), &two * &(y * z - x * qw)],
+        [&two * &(x * z - y * qw), &two * &(y * z + x * qw), &one - &two * &(x * x + y * y)],
+    ]
+    .map(|row| row.map(|e| e.expand()))
+}
+
+/// `q' = q ⊗ (0, ω) / 2` for the unit quaternion `q = (x, y, z, w)` (`ω` in the axes it turns
+/// to) as the system's kinematic equations, and `q` a unit-norm group.
+fn quaternion_kinematics(s: &mut System, q: &[Atom; 4], w: &[Atom; 3]) -> Result<()> {
+    let [x, y, z, qw] = q;
     let rates = [
-        &qw * &w[0] + &y * &w[2] - &z * &w[1],
-        &qw * &w[1] + &z * &w[0] - &x * &w[2],
-        &qw * &w[2] + &x * &w[1] - &y * &w[0],
-        -(&x * &w[0] + &y * &w[1] + &z * &w[2]),
+        qw * &w[0] + y * &w[2] - z * &w[1],
+        qw * &w[1] + z * &w[0] - x * &w[2],
+        qw * &w[2] + x * &w[1] - y * &w[0],
+        -(x * &w[0] + y * &w[1] + z * &w[2]),
     ];
-    for (qi, rate) in [&x, &y, &z, &qw].into_iter().zip(rates) {
+    for (qi, rate) in q.iter().zip(rates) {
         s.kinematic(qi, (rate / Atom::num(2)).expand())?;
     }
-    s.unit_norm(&[&x, &y, &z, &qw])?;
-    Ok(FreeBase { frame, point, force, torque })
+    s.unit_norm(&[x, y, z, qw])
 }
 
 /// Where a link is: its frame and origin, and the rigid body it belongs to.
@@ -89,18 +103,18 @@ struct Body {
     mass: MassProperties,
 }
 
-/// Symbols of one movable joint.
+/// Symbols of one movable joint: one of each, or a spherical joint's quaternion `x y z w`
+/// and three speeds and efforts (about its child's axes).
 struct JointSymbols {
-    q: Atom,
-    u: Atom,
-    tau: Atom,
+    q: Vec<Atom>,
+    u: Vec<Atom>,
+    tau: Vec<Atom>,
 }
 
 impl Tree {
     /// The tree as a [`System`] (the dense form), after the checks every form runs
     /// ([`Tree::check`]).
     pub fn system(&self) -> Result<System> {
-        self.refuse_spherical("the dense form")?;
         crate::allowance::acquire()?;
         if self.named_inertia {
             let what = format!(
@@ -129,8 +143,8 @@ impl Tree {
             placed.push(child);
         }
         // The welded links' inertias, merged into their bodies by the one merge (`bodies.rs`):
-        // body `k + 1` is movable joint `k`'s, in both.
-        for (body, mass) in bodies.iter_mut().zip(self.bodies().mass) {
+        // a body per movable joint, in both.
+        for (body, mass) in bodies.iter_mut().zip(self.bodies().joint_masses()) {
             body.mass = mass;
         }
         // On a fixed base the root's body is the ground; on a floating one it moves.
@@ -166,11 +180,18 @@ impl Tree {
     fn declare(&self, s: &mut System) -> Result<Vec<Option<JointSymbols>>> {
         let mut symbols: Vec<Option<JointSymbols>> = (0..self.joints.len()).map(|_| None).collect();
         for j in self.movable() {
-            let name = &self.joints[j].coordinate;
-            let q = s.coordinate(name)?;
-            let u = s.speed(&format!("u_{name}"))?;
-            s.kinematic(&q, u.clone())?;
-            let tau = s.input(&format!("tau_{name}"))?;
+            let joint = &self.joints[j];
+            let q = joint.coordinates().iter().map(|c| s.coordinate(c)).collect::<Result<Vec<_>>>()?;
+            let speeds = joint.speed_names();
+            let u = speeds.iter().map(|c| s.speed(&format!("u_{c}"))).collect::<Result<Vec<_>>>()?;
+            let tau = speeds.iter().map(|c| s.input(&format!("tau_{c}"))).collect::<Result<Vec<_>>>()?;
+            match joint.kind {
+                JointType::Spherical => {
+                    let q: [Atom; 4] = std::array::from_fn(|i| q[i].clone());
+                    quaternion_kinematics(s, &q, &std::array::from_fn(|i| u[i].clone()))?;
+                }
+                _ => s.kinematic(&q[0], u[0].clone())?,
+            }
             symbols[j] = Some(JointSymbols { q, u, tau });
         }
         Ok(symbols)
@@ -209,9 +230,14 @@ impl Tree {
         };
         let anchor = point;
         let (frame, point) = match joint.kind {
-            JointType::Revolute => (s.orient_about(child_name, frame, atoms(&joint.axis), &sym.q)?, point),
+            JointType::Revolute => (s.orient_about(child_name, frame, atoms(&joint.axis), &sym.q[0])?, point),
+            JointType::Spherical => {
+                let r = quaternion_rotation(&std::array::from_fn(|i| sym.q[i].clone()));
+                let omega = std::array::from_fn(|i| sym.u[i].clone());
+                (s.orient_free(child_name, frame, transpose(&r), omega)?, point)
+            }
             _ => {
-                let along = Vector::from_components(frame, atoms(&joint.axis).map(|k| &k * &sym.q));
+                let along = Vector::from_components(frame, atoms(&joint.axis).map(|k| &k * &sym.q[0]));
                 (frame, s.point_at(child_name, point, along)?)
             }
         };
@@ -225,15 +251,25 @@ impl Tree {
     fn efforts(&self, s: &mut System, j: usize, sym: &JointSymbols, placed: &[Placed], bodies: &[Body]) -> Result<()> {
         let joint = &self.joints[j];
         let (child, parent) = (&placed[joint.child], &placed[joint.parent]);
-        let mut effort = sym.tau.clone();
-        if let Some(d) = &joint.damping {
-            effort -= &d.exact.to_atom() * &sym.u;
-        }
-        // The axis's components are the same in the joint frame and the child's frame.
-        let on_child = Vector::from_components(child.frame, atoms(&joint.axis).map(|k| (&k * &effort).expand()));
+        let effort: Vec<Atom> = sym
+            .tau
+            .iter()
+            .zip(&sym.u)
+            .map(|(tau, u)| match &joint.damping {
+                Some(d) => tau - &d.exact.to_atom() * u,
+                None => tau.clone(),
+            })
+            .collect();
+        // The axis's components are the same in the joint frame and the child's frame; a
+        // spherical joint's efforts are the torque's components in the child's axes.
+        let components = match joint.kind {
+            JointType::Spherical => std::array::from_fn(|i| effort[i].clone()),
+            _ => atoms(&joint.axis).map(|k| (&k * &effort[0]).expand()),
+        };
+        let on_child = Vector::from_components(child.frame, components);
         let grounded = parent.body == 0 && !self.floating;
         match joint.kind {
-            JointType::Revolute => {
+            JointType::Revolute | JointType::Spherical => {
                 s.torque(child.frame, on_child.clone())?;
                 if !grounded {
                     s.torque(bodies[parent.body].frame, on_child * &Atom::num(-1))?;

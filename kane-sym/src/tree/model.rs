@@ -403,7 +403,7 @@ impl Tree {
     /// use kane_sym::tree::{Inertial, Origin, Tree};
     /// let mut tree = Tree::new("spherical_pendulum", "ground").unwrap();
     /// let bob = tree.spherical("pivot", tree.root(), Origin::identity(), "bob").unwrap();
-    /// tree.inertial(bob, Inertial::new(1, Origin::xyz([0.0, 0.0, -1.0]).unwrap(), [0.01, 0, 0, 0.01, 0, 0.01]).unwrap()).unwrap();
+    /// tree.inertial(bob, Inertial::new(1, Origin::xyz([0.0, 0.0, -1.0]).unwrap(), [0.01, 0.0, 0.0, 0.01, 0.0, 0.01]).unwrap()).unwrap();
     /// assert_eq!(tree.coordinate_names(), ["pivot_qx", "pivot_qy", "pivot_qz", "pivot_qw"]);
     /// assert_eq!(tree.speed_names(), ["u_pivot_x", "u_pivot_y", "u_pivot_z"]);
     /// ```
@@ -570,16 +570,16 @@ impl Tree {
         }
     }
 
-    /// Refuse `what` (a form or a use not yet built for ball joints), naming the first
-    /// spherical joint, if the tree has one.
-    pub(crate) fn refuse_spherical(&self, what: &str) -> Result<()> {
-        match self.joints.iter().find(|j| j.kind == JointType::Spherical) {
-            Some(j) => Err(self.error(
-                format!("joint `{}`", j.name),
-                format!("is spherical, and {what} does not take ball joints yet (the recursive and articulated-body forms do)"),
-            )),
-            None => Ok(()),
-        }
+    /// Every name the tree's variables have: a free root's coordinates, speeds and inputs,
+    /// then each movable joint's.
+    pub(crate) fn symbol_names(&self) -> Vec<String> {
+        use super::local::{BASE_COORDINATES, BASE_INPUTS, BASE_SPEEDS};
+        let base = BASE_COORDINATES.iter().chain(&BASE_SPEEDS).chain(&BASE_INPUTS).map(|s| s.to_string());
+        let mut names: Vec<String> = if self.floating { base.collect() } else { vec![] };
+        names.extend(self.coordinate_names());
+        let speeds = self.movable().flat_map(|j| self.joints[j].speed_names());
+        names.extend(speeds.flat_map(|s| [format!("u_{s}"), format!("tau_{s}")]));
+        names
     }
 
     /// Each movable joint's index into `joints`, in order.

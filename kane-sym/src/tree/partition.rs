@@ -146,23 +146,23 @@ fn rows_at_generic_state(
         let values = g.eval(&rows, &|v: Var| if v.kind == VarKind::Coordinate { q[v.index] } else { 0.0 });
         values.chunks(n.max(1)).map(<[f64]>::to_vec).collect()
     };
-    let mut q = generic_configuration(vars.q.len(), bodies.floating);
+    let mut q = generic_configuration(vars.q.len(), &bodies.quaternions());
     if let Some(closure) = closure {
-        let (nb, nq_base) = if bodies.floating { (6, 7) } else { (0, 0) };
-        q = closure.close(&g, q, &|q| evaluate(q), (nb, nq_base)).ok_or_else(|| crate::KaneError::Unsupported {
+        q = closure.close(&g, q, &|q| evaluate(q), bodies).ok_or_else(|| crate::KaneError::Unsupported {
             what: "the set's loops could not be closed from a generic configuration (Newton's method did not converge): can the frames meet?".into(),
         })?;
     }
     Ok(evaluate(&q))
 }
 
-/// `nq` coordinates in ±1.2 from a fixed xorshift sequence, a free base's quaternion made unit.
-pub(crate) fn generic_configuration(nq: usize, floating: bool) -> Vec<f64> {
-    configuration(nq, floating, 0)
+/// `nq` coordinates in ±1.2 from a fixed xorshift sequence, each unit quaternion (starting
+/// where `quaternions` says: a free base's, a ball joint's) made unit.
+pub(crate) fn generic_configuration(nq: usize, quaternions: &[usize]) -> Vec<f64> {
+    configuration(nq, quaternions, 0)
 }
 
 /// [`generic_configuration`] from the xorshift sequence numbered `seed`.
-pub(crate) fn configuration(nq: usize, floating: bool, seed: u64) -> Vec<f64> {
+pub(crate) fn configuration(nq: usize, quaternions: &[usize], seed: u64) -> Vec<f64> {
     let mut state = 0x9e37_79b9_7f4a_7c15u64 ^ seed.wrapping_mul(0xbf58_476d_1ce4_e5b9);
     let mut q: Vec<f64> = (0..nq)
         .map(|_| {
@@ -172,10 +172,9 @@ pub(crate) fn configuration(nq: usize, floating: bool, seed: u64) -> Vec<f64> {
             -1.2 + 2.4 * ((state >> 11) as f64 / (1u64 << 53) as f64)
         })
         .collect();
-    if floating {
-        let quaternion = super::quaternion::BASE_QUATERNION..super::quaternion::BASE_QUATERNION + 4;
-        let norm = quaternion.clone().map(|i| q[i] * q[i]).sum::<f64>().sqrt();
-        quaternion.for_each(|i| q[i] /= norm);
+    for &i in quaternions {
+        let norm = q[i..i + 4].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[i..i + 4].iter_mut().for_each(|x| *x /= norm);
     }
     q
 }

@@ -82,3 +82,20 @@ fn rate(g: &mut Graph, q: &[NodeId], w: &[NodeId]) -> [NodeId; 4] {
 /// Where a free root's quaternion stands among its seven coordinates (position first): its
 /// `x`, then `y z w`.
 pub(crate) const BASE_QUATERNION: usize = 3;
+
+/// `q ⊗ exp(δ)` for the unit quaternion `q` (`x y z w`) and the rotation vector `δ` in the axes
+/// it turns to (`exp(δ) = (sin(|δ|/2) δ/|δ|, cos(|δ|/2))`): `q` turned by `δ` for unit time, in
+/// `f64`.
+pub(crate) fn exp_times(q: &[f64], delta: &[f64]) -> [f64; 4] {
+    let angle = (delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2]).sqrt();
+    // sin(a/2)/a, whose series holds to rounding below 1e-4.
+    let s = if angle > 1e-4 { (angle / 2.0).sin() / angle } else { 0.5 - angle * angle / 48.0 };
+    let p = [s * delta[0], s * delta[1], s * delta[2], (angle / 2.0).cos()];
+    let (x, y, z, w) = (q[0], q[1], q[2], q[3]);
+    [
+        w * p[0] + x * p[3] + y * p[2] - z * p[1],
+        w * p[1] - x * p[2] + y * p[3] + z * p[0],
+        w * p[2] + x * p[1] - y * p[0] + z * p[3],
+        w * p[3] - x * p[0] - y * p[1] - z * p[2],
+    ]
+}

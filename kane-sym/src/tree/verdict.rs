@@ -29,7 +29,7 @@ use super::model::{JointType, Tree};
 use super::recursive::mass_and_gravity;
 use super::spatial::Real;
 use crate::error::{KaneError, Result};
-use kane_codegen::{Var, VarKind};
+use kane_codegen::Var;
 
 /// Samples of the configuration; the mass matrix must be singular at every one to be refused.
 const SAMPLES: usize = 3;
@@ -129,12 +129,14 @@ impl Tree {
     /// The mass matrix and gravity finite at every sample, and the mass matrix regular at one.
     fn check_mass_matrix(&self, bodies: super::bodies::Bodies) -> Result<()> {
         let floating = self.floating;
-        let quaternions = bodies.quaternions();
+        let quaternions: Vec<Vec<usize>> = bodies.quaternions().into_iter().map(|i| (i..i + 4).collect()).collect();
         let tree = mass_and_gravity(bodies)?;
         let (n, speeds, parents) = (tree.n, &tree.speeds, &tree.parents);
         let mut first = None;
         for sample in 0..SAMPLES {
-            let values = tree.at(&|v: Var| sample_value(v, sample, &quaternions))?;
+            // Coordinates in ±1.5 rad or m, each unit quaternion made unit, speeds and inputs
+            // generic.
+            let values = tree.at(&|v: Var| crate::regularity::generic_value_on(v, sample, &quaternions))?;
             if let Some(k) = values.iter().position(|v| !(v.abs() <= LARGEST)) {
                 let what = if k < n * n { "the mass matrix" } else { "gravity's generalized forces" };
                 return Err(self.overflow(what, values[k]));
@@ -207,21 +209,6 @@ impl Tree {
              inertias this small need other units)"
         );
         self.error(self.speed_place(k, floating), problem)
-    }
-}
-
-/// Variable `v` at sample `k`: coordinates in ±1.5 rad or m, each unit quaternion (a free
-/// base's, a spherical joint's: where `quaternions` says) made unit, speeds and inputs generic
-/// (`regularity`'s values).
-fn sample_value(v: Var, k: usize, quaternions: &[usize]) -> f64 {
-    let value = |v: Var| crate::regularity::generic_value(v, k);
-    let block = quaternions.iter().find(|&&i| v.kind == VarKind::Coordinate && (i..i + 4).contains(&v.index));
-    match block {
-        Some(&i) => {
-            let q = [i, i + 1, i + 2, i + 3].map(|i| value(Var { kind: VarKind::Coordinate, index: i }));
-            value(v) / q.iter().map(|x| x * x).sum::<f64>().sqrt()
-        }
-        None => value(v),
     }
 }
 
