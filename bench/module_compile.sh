@@ -11,7 +11,8 @@
 # (opt-level 3, no target-cpu). Last rows: the kane-runtime crate alone and the whole kane-zoo
 # crate (its 16 models together), no_std, each rebuilt after `cargo clean -p`.
 #
-# Usage: nice bash bench/module_compile.sh          (RUNS=2, CARGO_BUILD_JOBS=1 by default)
+# Usage: nice bash bench/module_compile.sh [MODULE..]   (RUNS=2, CARGO_BUILD_JOBS=1 by default)
+# With module names, only those modules are timed (and not the whole crates).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -81,6 +82,7 @@ build "$deps"
 modules=()
 for f in "$ROOT"/zoo/src/models/*.rs "$ROOT"/robots/src/*.rs; do
     case "$(basename "$f")" in mod.rs | lib.rs) continue ;; esac
+    if (($# > 0)) && [[ ! " $* " == *" $(basename "$f" .rs) "* ]]; then continue; fi
     modules+=("$f")
 done
 
@@ -115,5 +117,6 @@ whole() {
     bytes=$(find "$src" -name '*.rs' -exec cat {} + | wc -c)
     printf '| *whole crate, no_std* | %s | %d | %.0f | %.1f |\n' "$package" "$lines" "$(echo "$bytes / 1024" | bc -l)" "$best"
 }
+if (($# > 0)); then exit 0; fi
 whole kane-runtime "$ROOT/kane-runtime/src"
 whole kane-zoo "$ROOT/zoo/src" --features zoo

@@ -80,11 +80,6 @@ pub(crate) fn call(f: Expr, args: Vec<Expr>) -> Expr {
     })
 }
 
-/// `(a, b)`.
-pub(crate) fn tuple(elems: Vec<Expr>) -> Expr {
-    Expr::Tuple(syn::ExprTuple { attrs: vec![], paren_token: Default::default(), elems: elems.into_iter().collect() })
-}
-
 /// The binary operators the printer writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Op {
@@ -191,32 +186,42 @@ impl Splices {
         quote!(#name!(#n);)
     }
 
-    /// Replace every placeholder among the top-level functions' statements by its statements.
-    /// Fails if a placeholder is not at the top level of a function (or is unknown), since the
-    /// module would then lose a body.
+    /// Replace every placeholder among the top-level functions' statements (and those of the
+    /// functions nested in them) by its statements. Fails if a placeholder is elsewhere (or is
+    /// unknown), since the module would then lose a body.
     pub(crate) fn fill(&self, file: &mut syn::File) -> Result<(), String> {
         let mut held = self.held.borrow_mut();
         for item in &mut file.items {
             let syn::Item::Fn(f) = item else { continue };
-            let stmts = std::mem::take(&mut f.block.stmts);
-            for stmt in stmts {
-                match placeholder(&stmt) {
-                    Some(k) => {
-                        let body = held
-                            .get_mut(k)
-                            .and_then(Option::take)
-                            .ok_or_else(|| format!("body placeholder {k} is unknown or used twice"))?;
-                        f.block.stmts.extend(body);
-                    }
-                    None => f.block.stmts.push(stmt),
-                }
-            }
+            fill_block(&mut held, &mut f.block)?;
         }
         match held.iter().position(Option::is_some) {
             Some(k) => Err(format!("body placeholder {k} is not at the top level of a function")),
             None => Ok(()),
         }
     }
+}
+
+/// [`Splices::fill`] in one function's body, and in the functions nested in it (a large body's
+/// parts).
+fn fill_block(held: &mut [Option<Vec<Stmt>>], block: &mut syn::Block) -> Result<(), String> {
+    let stmts = std::mem::take(&mut block.stmts);
+    for mut stmt in stmts {
+        if let Stmt::Item(syn::Item::Fn(f)) = &mut stmt {
+            fill_block(held, &mut f.block)?;
+        }
+        match placeholder(&stmt) {
+            Some(k) => {
+                let body = held
+                    .get_mut(k)
+                    .and_then(Option::take)
+                    .ok_or_else(|| format!("body placeholder {k} is unknown or used twice"))?;
+                block.stmts.extend(body);
+            }
+            None => block.stmts.push(stmt),
+        }
+    }
+    Ok(())
 }
 
 /// The index `k` of a placeholder statement `__kane_splice!(k);`.
@@ -276,18 +281,15 @@ mod tests {
     }
 
     #[test]
-    fn let_statements_and_tuples() {
+    fn let_statements_and_assignments() {
         let stmts = vec![
             let_stmt(&["k0"], ident("q1")),
             let_stmt(&["k1", "k2"], call(path(true, &["libm", "sincos"]), vec![ident("q1")])),
-            assign_stmt(
-                tuple(vec![index(ident("kk"), 0), index(ident("kk"), 1)]),
-                call(path(false, &["f64", "sin_cos"]), vec![ident("q2")]),
-            ),
+            assign_stmt(index(ident("kk"), 0), call(path(false, &["f64", "sin"]), vec![ident("q2")])),
         ];
         assert_eq!(
             print(stmts),
-            "fn f() {\n    let k0 = q1;\n    let (k1, k2) = ::libm::sincos(q1);\n    (kk[0], kk[1]) = f64::sin_cos(q2);\n}\n"
+            "fn f() {\n    let k0 = q1;\n    let (k1, k2) = ::libm::sincos(q1);\n    kk[0] = f64::sin(q2);\n}\n"
         );
     }
 

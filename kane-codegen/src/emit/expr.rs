@@ -15,13 +15,16 @@ use syn::{Expr, Stmt};
 
 /// A function body: `let` bindings, then one expression per root.
 pub(crate) struct Body {
-    /// The temporaries, in order: `let k3 = ...;` (or `let (k4, k5) = sincos(..);`), or
-    /// `kk[3] = ...;` when they live in an array.
+    /// The temporaries, in order: `let k3 = ...;` (or `let (k4, k5) = sincos(..);`).
     pub lets: Vec<Stmt>,
-    /// The temporaries live in one array (`kk[i]`) rather than `let` bindings: bodies with
-    /// more than [`MAX_LETS`] temporaries, whose thousands of nested `let` scopes overflow
-    /// the compiler's stack.
+    /// A large body (more than [`MAX_LETS`] temporaries, whose thousands of nested `let`
+    /// scopes would overflow the compiler's stack and whose length its optimizer takes time
+    /// faster than linear in) is computed by parts ([`super::function`]): the temporaries
+    /// each part defines and reads (by number, statement by statement), the roots reading
+    /// theirs from one array (`kk[i]`).
     pub array: bool,
+    pub defines: Vec<Vec<usize>>,
+    pub reads: Vec<Vec<usize>>,
     /// Number of temporaries (a `sincos` pair binds two in one `let`).
     pub n_temps: usize,
     pub roots: Vec<Expr>,
@@ -51,6 +54,9 @@ struct Printer<'a> {
     cfg: &'a Config,
     idents: &'a HashMap<Var, String>,
     temps: HashMap<NodeId, Expr>,
+    /// Each temporary's number, and the numbers the expression being printed reads.
+    numbers: HashMap<NodeId, usize>,
+    read: Vec<usize>,
     counts: OpCounts,
 }
 
@@ -68,53 +74,70 @@ pub(crate) fn body(
     let (uses, reached) = reach(graph, roots);
     let partner = sincos_partners(graph, &reached);
     let bound = to_bind(graph, &post_order(graph, roots), &uses, &reached, &partner);
-    let mut p = Printer { graph, cfg, idents, temps: HashMap::new(), counts: OpCounts::default() };
-    let mut lets = Vec::new();
+    let mut p = Printer {
+        graph,
+        cfg,
+        idents,
+        temps: HashMap::new(),
+        numbers: HashMap::new(),
+        read: vec![],
+        counts: OpCounts::default(),
+    };
+    let (mut lets, mut defines, mut reads) = (Vec::new(), Vec::new(), Vec::new());
     let array = bound.len() > MAX_LETS;
     let mut n_temps = 0;
     let mut fresh = || {
         n_temps += 1;
         n_temps - 1
     };
-    // Temporary `i`: `k3` (named by `prefix`), or `kk[3]` in the array.
+    // Temporary `i`: `k3` (named by `prefix`); in the roots of a large body, `kk[3]`.
     let name = |i: usize| format!("{prefix}{i}");
-    let temp = |i: usize| if array { ast::index(ast::ident(TEMP_ARRAY), i) } else { ast::ident(&name(i)) };
-    // `let k3 = value;` / `let (k4, k5) = value;`, or `kk[3] = value;` / `(kk[4], kk[5]) = value;`.
+    // `let k3 = value;` / `let (k4, k5) = value;`.
     let bind = |temps: &[usize], value: Expr| -> Stmt {
-        if array {
-            let mut targets: Vec<Expr> = temps.iter().map(|&i| temp(i)).collect();
-            let target = if targets.len() == 1 { targets.remove(0) } else { ast::tuple(targets) };
-            ast::assign_stmt(target, value)
-        } else {
-            let names: Vec<String> = temps.iter().map(|&i| name(i)).collect();
-            ast::let_stmt(&names.iter().map(String::as_str).collect::<Vec<_>>(), value)
-        }
+        let names: Vec<String> = temps.iter().map(|&i| name(i)).collect();
+        ast::let_stmt(&names.iter().map(String::as_str).collect::<Vec<_>>(), value)
     };
     for id in bound {
         if p.temps.contains_key(&id) {
             continue; // bound with its sincos partner
         }
-        if let Some(&other) = partner.get(&id) {
+        p.read.clear();
+        let (value, temps) = if let Some(&other) = partner.get(&id) {
             let (sin, cos) = if matches!(graph.node(id), Node::Call(Func::Sin, _)) { (id, other) } else { (other, id) };
             let Node::Call(_, x) = *graph.node(sin) else { unreachable!("partners are calls") };
             let x = p.expr(x)?.0;
             *p.counts.calls.entry("sincos").or_default() += 1;
             let (s, c) = (fresh(), fresh());
-            p.temps.insert(sin, temp(s));
-            p.temps.insert(cos, temp(c));
-            lets.push(bind(&[s, c], ast::call(p.sincos_path(), vec![x])));
-            continue;
+            (ast::call(p.sincos_path(), vec![x]), vec![(sin, s), (cos, c)])
+        } else {
+            (p.print_node(id)?.0, vec![(id, fresh())])
+        };
+        for &(node, t) in &temps {
+            p.temps.insert(node, ast::ident(&name(t)));
+            p.numbers.insert(node, t);
         }
-        let (value, _) = p.print_node(id)?;
-        let t = fresh();
-        p.temps.insert(id, temp(t));
-        lets.push(bind(&[t], value));
+        let numbers: Vec<usize> = temps.iter().map(|&(_, t)| t).collect();
+        lets.push(bind(&numbers, value));
+        if array {
+            defines.push(numbers);
+            reads.push(std::mem::take(&mut p.read));
+        }
     }
+    if array {
+        for (node, &t) in &p.numbers {
+            p.temps.insert(*node, ast::index(ast::ident(TEMP_ARRAY), t));
+        }
+    }
+    p.read.clear();
     let mut out = Vec::new();
     for r in roots {
         out.push(p.expr(*r)?.0);
     }
-    Ok(Body { lets, array, n_temps, roots: out, counts: p.counts, vars: graph.vars_used(roots) })
+    if array {
+        reads.push(std::mem::take(&mut p.read));
+    }
+    let vars = graph.vars_used(roots);
+    Ok(Body { lets, array, defines, reads, n_temps, roots: out, counts: p.counts, vars })
 }
 
 /// How often each node is used over the sub-DAG the roots reach (a root counts once), and
@@ -225,6 +248,7 @@ impl Printer<'_> {
     /// An operand: a temporary's name, or the node printed inline.
     fn expr(&mut self, id: NodeId) -> Result<(Expr, u8), EmitError> {
         if let Some(t) = self.temps.get(&id) {
+            self.read.push(self.numbers[&id]);
             return Ok((t.clone(), ATOM));
         }
         self.print_node(id)

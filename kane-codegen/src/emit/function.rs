@@ -14,6 +14,12 @@ use std::fmt::Write as _;
 /// The prefix of a body's temporaries (`_k0`, `_k1`, ...): a leading `_` no declared name has.
 const TEMP_PREFIX: &str = "_k";
 
+/// The array of a large body's variables, which its parts read ([`Function::parts`]).
+const VARS_ARRAY: &str = "_kv";
+
+/// The most statements of a large body computed in one function ([`Function::parts`]).
+const PART: usize = 250;
+
 /// An unsuffixed integer literal (`3`, not `3usize`).
 pub(super) fn lit(n: usize) -> proc_macro2::Literal {
     proc_macro2::Literal::usize_unsuffixed(n)
@@ -76,7 +82,80 @@ impl Function {
             let n = lit(self.body.n_temps);
             ts.extend(quote!(let mut #arr = [0.0; #n];));
         }
-        ts.extend(ctx.splices.hold(std::mem::take(&mut self.body.lets)));
+        let lets = std::mem::take(&mut self.body.lets);
+        if self.body.array {
+            ts.extend(self.parts(ctx, lets));
+        } else {
+            ts.extend(ctx.splices.hold(lets));
+        }
+        ts
+    }
+
+    /// A large body's temporaries computed by parts: each [`PART`] statements a function of
+    /// its own (`_part0`, `_part1`, .. nested in the body, never inlined), its temporaries
+    /// `let` bindings, reading the body's variables from one array (`_kv`) and the
+    /// temporaries of earlier parts from the temporaries' array, and storing there those a
+    /// later part or a root reads. The compiler's optimizer takes time faster than linear in
+    /// a function's length (the bicycle's 19 000-statement Jacobian in one function took
+    /// minutes); parts of a bounded length take time linear in the body's.
+    fn parts(&self, ctx: &Context<'_>, lets: Vec<syn::Stmt>) -> TokenStream {
+        let ty = &ctx.ty;
+        let (arr, kv) = (format_ident!("{}", super::expr::TEMP_ARRAY), format_ident!("{}", VARS_ARRAY));
+        let (n, nv) = (lit(self.body.n_temps), lit(self.body.vars.len()));
+        let names: Vec<Ident> = self.body.vars.iter().map(|v| format_ident!("{}", ctx.idents[v])).collect();
+        let mut ts = quote!(let #kv: [#ty; #nv] = [#(#names),*];);
+        let variables: Vec<TokenStream> = names
+            .iter()
+            .enumerate()
+            .map(|(i, name)| {
+                let i = lit(i);
+                quote!(let #name = #kv[#i];)
+            })
+            .collect();
+        let (defines, reads) = (&self.body.defines, &self.body.reads);
+        let part_of = |statement: usize| statement / PART;
+        let mut defined_in = vec![0; self.body.n_temps];
+        for (k, temps) in defines.iter().enumerate() {
+            temps.iter().for_each(|&t| defined_in[t] = part_of(k));
+        }
+        // A temporary is stored if a later part, or a root (the last entry of `reads`), reads it.
+        let mut stored = vec![false; self.body.n_temps];
+        for (k, temps) in reads.iter().enumerate() {
+            temps.iter().filter(|&&t| k == lets.len() || defined_in[t] < part_of(k)).for_each(|&t| stored[t] = true);
+        }
+        let temp = |t: usize| format_ident!("{}{}", TEMP_PREFIX, t);
+        let mut lets = lets.into_iter().enumerate().peekable();
+        let mut k = 0usize;
+        while lets.peek().is_some() {
+            let statements: Vec<(usize, syn::Stmt)> = lets.by_ref().take(PART).collect();
+            let range = statements[0].0..statements[statements.len() - 1].0 + 1;
+            let mut earlier: Vec<usize> =
+                reads[range.clone()].iter().flatten().copied().filter(|&t| defined_in[t] < k).collect();
+            earlier.sort_unstable();
+            earlier.dedup();
+            let loads = earlier.iter().map(|&t| {
+                let (name, i) = (temp(t), lit(t));
+                quote!(let #name = #arr[#i];)
+            });
+            let stores = defines[range].iter().flatten().filter(|&&t| stored[t]).map(|&t| {
+                let (name, i) = (temp(t), lit(t));
+                quote!(#arr[#i] = #name;)
+            });
+            let part = format_ident!("_part{}", k);
+            let body = ctx.splices.hold(statements.into_iter().map(|(_, s)| s).collect());
+            ts.extend(quote! {
+                #[inline(never)]
+                #[allow(unused_variables, non_snake_case, clippy::all)]
+                fn #part(#kv: &[#ty; #nv], #arr: &mut [#ty; #n]) {
+                    #(#variables)*
+                    #(#loads)*
+                    #body
+                    #(#stores)*
+                }
+                #part(&#kv, &mut #arr);
+            });
+            k += 1;
+        }
         ts
     }
 
