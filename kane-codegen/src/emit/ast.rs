@@ -80,6 +80,11 @@ pub(crate) fn call(f: Expr, args: Vec<Expr>) -> Expr {
     })
 }
 
+/// `(a, b)`.
+pub(crate) fn tuple(elems: Vec<Expr>) -> Expr {
+    Expr::Tuple(syn::ExprTuple { attrs: vec![], paren_token: Default::default(), elems: elems.into_iter().collect() })
+}
+
 /// The binary operators the printer writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Op {

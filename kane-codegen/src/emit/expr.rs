@@ -15,14 +15,20 @@ use syn::{Expr, Stmt};
 
 /// A function body: `let` bindings, then one expression per root.
 pub(crate) struct Body {
-    /// The temporaries, in order: `let k3 = ...;` (or `let (k4, k5) = sincos(..);`).
+    /// The temporaries, in order: `let k3 = ...;` (or `let (k4, k5) = sincos(..);`), or
+    /// `kk[3] = ...;` when they live in an array (and are not computed by parts).
     pub lets: Vec<Stmt>,
-    /// A large body (more than [`MAX_LETS`] temporaries, whose thousands of nested `let`
-    /// scopes would overflow the compiler's stack and whose length its optimizer takes time
-    /// faster than linear in) is computed by parts ([`super::function`]): the temporaries
-    /// each part defines and reads (by number, statement by statement), the roots reading
-    /// theirs from one array (`kk[i]`).
+    /// The temporaries live in one array (`kk[i]`): bodies with more than [`MAX_LETS`]
+    /// temporaries, whose thousands of nested `let` scopes would overflow the compiler's
+    /// stack. Past [`MAX_IN_ONE`], whose one function the compiler's optimizer takes minutes
+    /// over (it takes time faster than linear in a function's length), the body is computed
+    /// by parts ([`super::function`]): `lets` are `let` bindings, with the temporaries each
+    /// defines and reads (by number; `reads` has one entry more, the roots'), and the roots
+    /// read theirs from the array.
     pub array: bool,
+    /// Computed by parts (more than [`MAX_IN_ONE`] temporaries); otherwise a large body's
+    /// temporaries are assigned in the array (`kk[3] = ..;`) in one function.
+    pub parts: bool,
     pub defines: Vec<Vec<usize>>,
     pub reads: Vec<Vec<usize>>,
     /// Number of temporaries (a `sincos` pair binds two in one `let`).
@@ -34,6 +40,13 @@ pub(crate) struct Body {
 
 /// The most temporaries bound with `let` in one function.
 pub(crate) const MAX_LETS: usize = 2000;
+
+/// The most temporaries of a body computed in one function: past it, by parts. Parts cost
+/// run time (the temporaries a part passes on go through memory, and the optimizer no
+/// longer sees the whole: the panda's derivatives, 3,200 and 3,800 temporaries, ran 34-40 %
+/// slower by parts) and save compile time (the same took 3-4 s instead of 10-14 s): a body
+/// this large compiles in minutes in one function (BENCHMARKS.md, "Module compile times").
+pub(crate) const MAX_IN_ONE: usize = 5000;
 
 /// The array that holds the temporaries of a large body.
 pub(crate) const TEMP_ARRAY: &str = "_kk";
@@ -84,18 +97,27 @@ pub(crate) fn body(
         counts: OpCounts::default(),
     };
     let (mut lets, mut defines, mut reads) = (Vec::new(), Vec::new(), Vec::new());
-    let array = bound.len() > MAX_LETS;
+    let (array, parts) = (bound.len() > MAX_LETS, bound.len() > MAX_IN_ONE);
     let mut n_temps = 0;
     let mut fresh = || {
         n_temps += 1;
         n_temps - 1
     };
-    // Temporary `i`: `k3` (named by `prefix`); in the roots of a large body, `kk[3]`.
+    // Temporary `i`: `k3` (named by `prefix`), or `kk[3]` in the array (in a body computed
+    // by parts, only in its roots).
     let name = |i: usize| format!("{prefix}{i}");
-    // `let k3 = value;` / `let (k4, k5) = value;`.
+    let in_array = array && !parts;
+    let temp = |i: usize| if in_array { ast::index(ast::ident(TEMP_ARRAY), i) } else { ast::ident(&name(i)) };
+    // `let k3 = value;` / `let (k4, k5) = value;`, or `kk[3] = value;` / `(kk[4], kk[5]) = value;`.
     let bind = |temps: &[usize], value: Expr| -> Stmt {
-        let names: Vec<String> = temps.iter().map(|&i| name(i)).collect();
-        ast::let_stmt(&names.iter().map(String::as_str).collect::<Vec<_>>(), value)
+        if in_array {
+            let mut targets: Vec<Expr> = temps.iter().map(|&i| temp(i)).collect();
+            let target = if targets.len() == 1 { targets.remove(0) } else { ast::tuple(targets) };
+            ast::assign_stmt(target, value)
+        } else {
+            let names: Vec<String> = temps.iter().map(|&i| name(i)).collect();
+            ast::let_stmt(&names.iter().map(String::as_str).collect::<Vec<_>>(), value)
+        }
     };
     for id in bound {
         if p.temps.contains_key(&id) {
@@ -113,17 +135,17 @@ pub(crate) fn body(
             (p.print_node(id)?.0, vec![(id, fresh())])
         };
         for &(node, t) in &temps {
-            p.temps.insert(node, ast::ident(&name(t)));
+            p.temps.insert(node, temp(t));
             p.numbers.insert(node, t);
         }
         let numbers: Vec<usize> = temps.iter().map(|&(_, t)| t).collect();
         lets.push(bind(&numbers, value));
-        if array {
+        if parts {
             defines.push(numbers);
             reads.push(std::mem::take(&mut p.read));
         }
     }
-    if array {
+    if parts {
         for (node, &t) in &p.numbers {
             p.temps.insert(*node, ast::index(ast::ident(TEMP_ARRAY), t));
         }
@@ -133,11 +155,11 @@ pub(crate) fn body(
     for r in roots {
         out.push(p.expr(*r)?.0);
     }
-    if array {
+    if parts {
         reads.push(std::mem::take(&mut p.read));
     }
     let vars = graph.vars_used(roots);
-    Ok(Body { lets, array, defines, reads, n_temps, roots: out, counts: p.counts, vars })
+    Ok(Body { lets, array, parts, defines, reads, n_temps, roots: out, counts: p.counts, vars })
 }
 
 /// How often each node is used over the sub-DAG the roots reach (a root counts once), and

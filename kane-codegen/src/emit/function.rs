@@ -83,7 +83,7 @@ impl Function {
             ts.extend(quote!(let mut #arr = [0.0; #n];));
         }
         let lets = std::mem::take(&mut self.body.lets);
-        if self.body.array {
+        if self.body.parts {
             ts.extend(self.parts(ctx, lets));
         } else {
             ts.extend(ctx.splices.hold(lets));
@@ -91,7 +91,8 @@ impl Function {
         ts
     }
 
-    /// A large body's temporaries computed by parts: each [`PART`] statements a function of
+    /// A very large body's temporaries computed by parts (past [`super::expr::MAX_IN_ONE`]):
+    /// each [`PART`] statements a function of
     /// its own (`_part0`, `_part1`, .. nested in the body, never inlined), its temporaries
     /// `let` bindings, reading the body's variables from one array (`_kv`) and the
     /// temporaries of earlier parts from the temporaries' array, and storing there those a
