@@ -277,15 +277,17 @@ fn the_recursive_form_of_a_tree_is_its_dense_form() {
     }
 }
 
+/// Fails unless the error's text has every one of `words`.
+fn says(e: KaneError, words: &[&str]) {
+    let text = e.to_string();
+    for w in words {
+        assert!(text.contains(w), "`{text}` does not say `{w}`");
+    }
+}
+
 /// A problem in a tree is refused by the call that declares it, naming the joint or link.
 #[test]
 fn bad_trees_are_refused_where_they_are_declared() {
-    let says = |e: KaneError, words: &[&str]| {
-        let text = e.to_string();
-        for w in words {
-            assert!(text.contains(w), "`{text}` does not say `{w}`");
-        }
-    };
     let mut t = Tree::new("arm", "base").unwrap();
     let root = t.root();
     let o = Origin::identity;
@@ -339,12 +341,6 @@ fn bad_trees_are_refused_where_they_are_declared() {
 /// Pinocchio in `tests/derivatives.rs`, and held by contacts in `tests/contacts.rs`.)
 #[test]
 fn ball_joints_are_declared_by_name() {
-    let says = |e: KaneError, words: &[&str]| {
-        let text = e.to_string();
-        for w in words {
-            assert!(text.contains(w), "`{text}` does not say `{w}`");
-        }
-    };
     let mut t = Tree::new("ball", "base").unwrap();
     let (root, o) = (t.root(), Origin::identity);
     let e = t.joint("b", JointType::Spherical, root, o(), [0, 0, 1], "l").unwrap_err();
