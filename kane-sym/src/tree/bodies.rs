@@ -9,7 +9,7 @@
 //! and the articulated-body elimination over the three are those of the one joint (the
 //! articulated form's three scalar pivots are the `L D L^T` of its `3 × 3` one). Only the
 //! velocity-product acceleration is the joint's, not each step's: `(X V_parent) ×m S ω`,
-//! from the twist the joint's first step receives ([`Joint::column`], `kinematics::motion`).
+//! from the twist the joint's first step receives ([`Joint::continues`], `kinematics::Received`).
 
 use super::mass::{MassProperties, Matrix, Vector, add, apply, identity, matmul, zero};
 use super::model::{JointType, Tree};
@@ -79,7 +79,6 @@ impl Tree {
             }
             let damping = joint.damping.as_ref().map(|v| v.exact.clone());
             let (coordinates, speeds) = (joint.coordinates(), joint.speed_names());
-            let columns = speeds.len();
             for (column, speed) in speeds.into_iter().enumerate() {
                 let first = column == 0;
                 let kind = joint.kind;
@@ -90,7 +89,6 @@ impl Tree {
                 let damping = damping.clone();
                 joints.push(Joint { kind, parent, rotation, offset, axis, damping, column, coordinates, speed, q_at });
             }
-            debug_assert!(columns > 0, "a movable joint has a speed");
             q_at += coordinates.len();
             at.push((joints.len(), identity(), zero()));
         }
@@ -150,7 +148,13 @@ impl Bodies {
     pub(crate) fn quaternions(&self) -> Vec<usize> {
         let nq_base = super::local::base_sizes(self).1;
         let base = self.floating.then_some(super::quaternion::BASE_QUATERNION);
-        let joints = self.joints.iter().filter(|j| j.kind == JointType::Spherical && j.column == 0);
+        let joints = self.joints.iter().filter(|j| j.kind == JointType::Spherical && !j.continues());
         base.into_iter().chain(joints.map(|j| nq_base + j.q_at)).collect()
+    }
+
+    /// The unit quaternions' coordinates, four to a group ([`Bodies::quaternions`]): the
+    /// module's unit-norm groups.
+    pub(crate) fn unit_norm(&self) -> Vec<Vec<usize>> {
+        self.quaternions().into_iter().map(|i| (i..i + 4).collect()).collect()
     }
 }

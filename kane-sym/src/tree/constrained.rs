@@ -188,7 +188,7 @@ impl Tree {
             residual_velocity,
             linearization: None,
             energy,
-            unit_norm: bodies.quaternions().into_iter().map(|i| (i..i + 4).collect()).collect(),
+            unit_norm: bodies.unit_norm(),
             frames: vec![],
             outputs,
             contacts: Some(contacts),

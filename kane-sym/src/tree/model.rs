@@ -11,7 +11,6 @@ use super::mass::Matrix;
 use crate::error::{KaneError, Result};
 use crate::exact::Exact;
 use crate::number::IntoNumber;
-use std::borrow::Cow;
 
 /// A number of the model: exact, and as `f64` for the checks that need an order.
 #[derive(Clone, Debug)]
@@ -265,20 +264,45 @@ impl Joint {
     }
 
     /// Every name a symbol of its is formed from ([`symbols`]).
-    fn symbols(&self) -> impl Iterator<Item = Cow<'_, str>> {
+    fn symbols(&self) -> impl Iterator<Item = Name<'_>> {
         symbols(self.kind, &self.coordinate)
+    }
+}
+
+/// A name a joint's symbols are formed from: its coordinate `c`, or `c_<suffix>` for a
+/// spherical joint's, compared without building the string (a tree of a thousand joints
+/// checks half a million pairs).
+#[derive(Clone, Copy)]
+struct Name<'a> {
+    base: &'a str,
+    suffix: &'static str,
+}
+
+impl<'a> Name<'a> {
+    fn bytes(self) -> impl Iterator<Item = u8> + 'a {
+        let separator: &'static str = if self.suffix.is_empty() { "" } else { "_" };
+        self.base.bytes().chain(separator.bytes()).chain(self.suffix.bytes())
+    }
+
+    /// Whether this name is `prefix` followed by `other`.
+    fn is(self, prefix: &str, other: Name<'_>) -> bool {
+        self.bytes().eq(prefix.bytes().chain(other.bytes()))
+    }
+
+    fn text(self) -> String {
+        String::from_utf8(self.bytes().collect()).expect("joined from strings")
     }
 }
 
 /// Every name a symbol of a joint of type `kind` with coordinate `c` is formed from: `c` has
 /// the symbols `c`, `u_c` and `tau_c`, and each of a spherical joint's coordinates and speed
 /// names is treated as one (a few names it does not use are kept free with them). None for a
-/// fixed joint; no string is built for a one-speed joint.
-fn symbols(kind: JointType, c: &str) -> impl Iterator<Item = Cow<'_, str>> {
-    let one = matches!(kind, JointType::Revolute | JointType::Prismatic).then_some(Cow::Borrowed(c));
+/// fixed joint.
+fn symbols(kind: JointType, c: &str) -> impl Iterator<Item = Name<'_>> {
+    let one = matches!(kind, JointType::Revolute | JointType::Prismatic).then_some(Name { base: c, suffix: "" });
     let spherical = (kind == JointType::Spherical).then(|| {
         let suffixes = SPHERICAL_COORDINATES.iter().chain(&SPHERICAL_SPEEDS);
-        suffixes.map(move |s| Cow::Owned(format!("{c}_{s}")))
+        suffixes.map(move |&suffix| Name { base: c, suffix })
     });
     one.into_iter().chain(spherical.into_iter().flatten())
 }
@@ -493,12 +517,13 @@ impl Tree {
         }
         let coordinate = coordinate_name(name);
         for symbol in symbols(kind, &coordinate) {
-            let same = self.joints.iter().find(|j| j.symbols().any(|s| s == symbol));
+            let same = self.joints.iter().find(|j| j.symbols().any(|s| s.is("", symbol)));
             if let Some(other) = same {
-                let problem = format!("its name and joint `{}`'s both become the coordinate `{symbol}`", other.name);
+                let problem =
+                    format!("its name and joint `{}`'s both become the coordinate `{}`", other.name, symbol.text());
                 return Err(self.error(at, problem));
             }
-            self.check_symbols(&symbol, &at)?;
+            self.check_symbols(symbol, &at)?;
         }
         let movable = kind.speeds();
         if self.links.len() >= MAX_LINKS {
@@ -521,28 +546,26 @@ impl Tree {
 
     /// The coordinate `q` of a new joint, its speed `u_q` and effort `tau_q` are no name the
     /// tree's other joints' symbols (or time, `t`) have.
-    fn check_symbols(&self, q: &str, at: &str) -> Result<()> {
+    fn check_symbols(&self, q: Name<'_>, at: &str) -> Result<()> {
         // A coordinate `c` has the symbols `c`, `u_c` and `tau_c`; of the new ones only `q`
         // itself can be `t`.
-        if q == "t" {
+        if q.is("t", Name { base: "", suffix: "" }) {
             return Err(self.error(at, "its coordinate would be `t`, the name of time"));
         }
-        let is = |name: &str, prefix: &str, c: &str| name.strip_prefix(prefix) == Some(c);
         for other in self.joints.iter().filter(|j| j.kind != JointType::Fixed) {
             for c in other.symbols() {
-                let c = c.as_ref();
                 // The two sets share a name when one coordinate is the other's, or the other's
                 // with `u_` or `tau_` before it (`u_c = tau_q` cannot be). No string is built
                 // per pair: a tree of a thousand joints checks half a million of them.
-                let clash = if c == q || is(c, "u_", q) || is(c, "tau_", q) {
+                let clash = if c.is("", q) || c.is("u_", q) || c.is("tau_", q) {
                     Some(c)
-                } else if is(q, "u_", c) || is(q, "tau_", c) {
+                } else if q.is("u_", c) || q.is("tau_", c) {
                     Some(q)
                 } else {
                     None
                 };
                 if let Some(clash) = clash {
-                    let problem = format!("its symbols and joint `{}`'s are both named `{clash}`", other.name);
+                    let problem = format!("its symbols and joint `{}`'s are both named `{}`", other.name, clash.text());
                     return Err(self.error(at, problem));
                 }
             }

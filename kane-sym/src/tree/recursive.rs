@@ -173,7 +173,7 @@ impl Tree {
             residual_velocity: vec![],
             linearization: linearization.then(Vec::new),
             energy,
-            unit_norm: bodies.quaternions().into_iter().map(|i| (i..i + 4).collect()).collect(),
+            unit_norm: bodies.unit_norm(),
             frames: if wanted.kinematics() { frames } else { vec![] },
             outputs,
             contacts: None,

@@ -129,7 +129,7 @@ impl Tree {
     /// The mass matrix and gravity finite at every sample, and the mass matrix regular at one.
     fn check_mass_matrix(&self, bodies: super::bodies::Bodies) -> Result<()> {
         let floating = self.floating;
-        let quaternions: Vec<Vec<usize>> = bodies.quaternions().into_iter().map(|i| (i..i + 4).collect()).collect();
+        let quaternions = bodies.unit_norm();
         let tree = mass_and_gravity(bodies)?;
         let (n, speeds, parents) = (tree.n, &tree.speeds, &tree.parents);
         let mut first = None;
