@@ -463,6 +463,7 @@ fn usage_errors_have_their_code_and_help_lists_the_codes() {
         (vec!["--urdf", &urdf, "--mjcf", &mjcf, "--out", "/nonexistent"], "cannot be used with"),
         (vec!["--urdf", &urdf, "--out", "/nonexistent", "--contact-set", "held"], "give --contacts too"),
         (vec!["--urdf", &urdf, "--out", "/nonexistent", "--spare", "tool0"], "give --contacts too"),
+        (vec!["--urdf", &urdf, "--out", "/nonexistent", "--actuated", "shoulder_pan_joint"], "give --contacts too"),
         (
             vec!["--urdf", &urdf, "--out", "/nonexistent", "--contacts", "tool0", "--form", "dense"],
             "do not apply with --contacts",
@@ -814,4 +815,25 @@ fn derive_reads_a_mujoco_model() {
     assert!(source.contains("pub fn mass_matrix("), "the outputs asked for");
     assert!(source.contains(&format!("kane derive --mjcf {walker}")), "the banner names the command");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `kane derive --contacts ... --actuated`: a closed chain driven by some of its joints gets
+/// `actuator_efforts`, and the banner gives the whole command; a joint the set cannot drive
+/// is refused by name, as an input error, with nothing written.
+#[test]
+fn derive_drives_a_closed_chain_by_its_actuated_joints() {
+    let knee = format!("{}/../tests/reference/closed_chains/four_bar_knee.urdf", env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("kane-derive-actuated-{}", std::process::id()));
+    let closure = ["--urdf", &knee, "--contacts", "coupler_end=rocker_end:5d"];
+    let out = kane("derive").args(closure).args(["--actuated", "crank", "--out"]).arg(&dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let source = std::fs::read_to_string(dir.join("four_bar_knee_contacts.rs")).unwrap();
+    assert!(source.contains("pub fn actuator_efforts("), "actuator_efforts");
+    assert!(source.contains("--contacts coupler_end=rocker_end:5d --actuated crank"), "the banner names the command");
+    std::fs::remove_dir_all(&dir).ok();
+    let out = kane("derive").args(closure).args(["--actuated", "crank,rocker", "--out"]).arg(&dir).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), exit_code(kane_cli::exit::INPUT), "{stderr}");
+    assert!(stderr.contains("cannot all be driven independently"), "{stderr}");
+    assert!(!dir.exists(), "nothing written");
 }

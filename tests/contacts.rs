@@ -14,6 +14,11 @@
 //!   ragdoll kneeling): committed fixtures in `tests/reference/contacts/`.
 //! - Robots kane has not seen (humanoids on two soles, quadrupeds of example-robot-data): the
 //!   ignored `unseen_contact_sets_match_pinocchio`.
+//! - Closed chains driven by some of their joints (`Tree::actuate`: the delta's three motors,
+//!   the knee's crank, one arm of the two joined): `actuator_efforts`, the efforts those joints
+//!   need for random accelerations of theirs and every `u'` that results, against the KKT
+//!   solution's (affine in the efforts: the script solves for them, and checks them in
+//!   `constraintDynamics`). The delta is also built in Rust through the tree API.
 //!
 //! Bound: 1e-10 relative, norm-wise (the figure), or `4 ε cond(KKT)` where the KKT
 //! matrix is worse conditioned than 1e5: both sides solve in `f64` (kane: `J_D^{-1}` in closed
@@ -47,6 +52,10 @@ fn check_set(label: &str, tree: &Tree, contacts: &[Contact], spare: Option<&str>
         None => tree.contact_set("held", contacts),
     };
     let set = set.expect("the set is accepted");
+    let actuated: Vec<&str> =
+        fixture["actuated"].as_array().map_or(vec![], |a| a.iter().map(|j| j.as_str().expect("a joint")).collect());
+    let set =
+        if actuated.is_empty() { set } else { tree.actuate(&set, &actuated).expect("the actuators are accepted") };
     let eqs = tree.derive_contacts(&set, &Options::default()).expect("derived").equations().clone();
     // The generated u is [u_I; u_D]: SPEEDS say which tree speed stands where.
     let tree_speeds = tree.derive(Form::Recursive, &Options::default()).unwrap().equations().speeds.clone();
@@ -55,7 +64,7 @@ fn check_set(label: &str, tree: &Tree, contacts: &[Contact], spare: Option<&str>
     assert_eq!(eqs.n_independent + set.rows(), order.len());
     let states = fixture["states"].as_array().expect("states");
     assert!(states.len() >= 20, "{label}: too few states");
-    let (mut worst_a, mut worst_f, mut worst_i) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut worst_a, mut worst_f, mut worst_i, mut worst_e) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for (k, s) in states.iter().enumerate() {
         let (q, v, tau) = (numbers(&s["q"]), numbers(&s["v"]), numbers(&s["tau"]));
         let none = vec![0.0; v.len()];
@@ -92,11 +101,41 @@ fn check_set(label: &str, tree: &Tree, contacts: &[Contact], spare: Option<&str>
         let (ei, ej) = (relative(&v_plus, &numbers(&s["v_plus"])), relative(&impulse, &numbers(&s["impulse"])));
         assert!(ei <= bound && ej <= bound, "{label}, state {k}: impact off by {ei:e}, impulses by {ej:e}");
         worst_i = worst_i.max(ei.max(ej));
+        if let Some(actuation) = s.get("actuation") {
+            let e = check_actuation(&eqs, &set.actuated_speeds(), &order, (&q, &u, &tau), actuation);
+            assert!(e <= bound, "{label}, state {k}: the actuators' efforts or u' off by {e:e} (bound {bound:e})");
+            worst_e = worst_e.max(e);
+        }
     }
     eprintln!(
-        "{label}: worst relative error u' {worst_a:.1e}, contact forces {worst_f:.1e}, impact and impulses {worst_i:.1e}"
+        "{label}: worst relative error u' {worst_a:.1e}, contact forces {worst_f:.1e}, impact and impulses {worst_i:.1e}, actuators {worst_e:.1e}"
     );
     (worst_a, worst_f)
+}
+
+/// The worst relative error of `actuator_efforts` against the fixture's `actuation` (the
+/// efforts, and every `u'` in the tree's order) at one state (`q`, the module's `u`, the
+/// inputs): the accelerations it is given are the fixture's at the actuated speeds and NaN
+/// everywhere else, so reading one it should not shows as NaN.
+fn check_actuation(
+    eqs: &Equations,
+    actuated: &[usize],
+    order: &[usize],
+    state: (&[f64], &[f64], &[f64]),
+    actuation: &Value,
+) -> f64 {
+    let (q, u, tau) = state;
+    let (wanted, efforts, ddq) = (numbers(&actuation["a"]), numbers(&actuation["tau"]), numbers(&actuation["ddq"]));
+    let mut u_dot = vec![f64::NAN; u.len()];
+    for (&k, &a) in actuated.iter().zip(&wanted) {
+        u_dot[order.iter().position(|&i| i == k).expect("an actuated speed of the module")] = a;
+    }
+    let output = eqs.outputs.iter().find(|o| o.name == "actuator_efforts").expect("actuator_efforts emitted");
+    let values = eqs.graph.eval(&output.entries, &at(q, u, &u_dot, tau));
+    let (got, solved) = values.split_at(actuated.len());
+    let mut tree_order = vec![0.0; solved.len()];
+    order.iter().zip(solved).for_each(|(&i, &a)| tree_order[i] = a);
+    relative(got, &efforts).max(relative(&tree_order, &ddq))
 }
 
 fn at<'a>(q: &'a [f64], u: &'a [f64], u_dot: &'a [f64], w: &'a [f64]) -> impl Fn(Var) -> f64 + 'a {
@@ -169,6 +208,78 @@ fn committed(name: &str, urdf: &str, floating: bool) {
 #[test]
 fn a_delta_robot_matches_pinocchio() {
     committed("delta", "tests/reference/mjcf/delta.xml", false);
+}
+
+/// The same delta robot built in Rust through the tree API, link by link as the MJCF file
+/// describes it (the joints in the file's order, so the fixture's coordinates are this tree's):
+/// a user's own parallel robot, checked against Pinocchio's reading of the file, and driven
+/// by its three motors (`Tree::actuate`: `actuator_efforts`, their inverse dynamics, against
+/// the KKT solution's efforts for the same motor accelerations).
+#[test]
+fn a_delta_robot_built_in_rust_matches_pinocchio() {
+    let f = fixture(&xtask::workspace_root().join("tests/reference/contacts/delta.json"));
+    let closures: Vec<Contact> = ["endb1=seatb1", "enda2=seata2", "endb2=seatb2", "enda3=seata3", "endb3=seatb3"]
+        .into_iter()
+        .map(|c| Contact::parse(c).unwrap())
+        .collect();
+    check_set("delta built in Rust", &delta(), &closures, None, &f);
+}
+
+/// The delta of `tests/reference/mjcf/delta.xml`, through [`Tree`]'s API.
+fn delta() -> Tree {
+    use kane_sym::tree::{Inertial, JointType, Origin};
+    let xyz = |x: &str, y: &str, z: &str| Origin::xyz([x, y, z]).unwrap();
+    // MuJoCo's fullinertia is `ixx iyy izz ixy ixz iyz`; kane's order is `ixx ixy ixz iyy iyz izz`.
+    let rod = || {
+        Inertial::new(
+            "0.08",
+            xyz("-0.2", "0", "-0.15"),
+            ["0.0006064", "0", "-0.0007952", "0.00166666667", "0", "0.00107026667"],
+        )
+    };
+    let arm = || Inertial::new("0.3", xyz("0.125", "0", "0"), ["0.0002", "0", "0", "0.0015625", "0", "0.0015625"]);
+    let mut tree = Tree::new("delta", "base").unwrap();
+    let arms = [
+        ("0.2", "0", "0"),
+        ("-0.1", "0.173205080757", "2.0943951023932"),
+        ("-0.1", "-0.173205080757", "4.18879020478639"),
+    ];
+    for (k, (x, y, yaw)) in arms.into_iter().enumerate() {
+        let n = k + 1;
+        let at = Origin::xyz_rpy([x, y, "0"], ["0", "0", yaw]).unwrap();
+        let link = tree
+            .joint(&format!("motor{n}"), JointType::Revolute, tree.root(), at, [0, 1, 0], &format!("arm{n}"))
+            .unwrap();
+        tree.inertial(link, arm().unwrap()).unwrap();
+        for (side, y) in [("a", "-0.025"), ("b", "0.025")] {
+            let r = tree
+                .spherical(&format!("elbow{side}{n}"), link, xyz("0.25", y, "0"), &format!("rod{side}{n}"))
+                .unwrap();
+            tree.inertial(r, rod().unwrap()).unwrap();
+            if (n, side) == (1, "a") {
+                let platform = tree.spherical("wrist", r, xyz("-0.4", "0", "-0.3"), "platform").unwrap();
+                tree.inertial(
+                    platform,
+                    Inertial::new("0.4", xyz("-0.05", "0.025", "0"), ["0.0004", "0", "0", "0.0004", "0", "0.0007"])
+                        .unwrap(),
+                )
+                .unwrap();
+                let seats = [
+                    ("seatb1", "0", "0.05"),
+                    ("seata2", "-0.0533493649054", "0.0808012701892"),
+                    ("seatb2", "-0.0966506350946", "0.0558012701892"),
+                    ("seata3", "-0.0966506350946", "-0.00580127018922"),
+                    ("seatb3", "-0.0533493649054", "-0.0308012701892"),
+                ];
+                for (name, x, y) in seats {
+                    tree.frame(name, platform, xyz(x, y, "0")).unwrap();
+                }
+            } else {
+                tree.frame(&format!("end{side}{n}"), r, xyz("-0.4", "0", "-0.3")).unwrap();
+            }
+        }
+    }
+    tree
 }
 
 /// Ball joints held by contacts (MJCF models, `tests/reference/mjcf/`): the fixed-base chain
@@ -341,6 +452,39 @@ fn bad_contact_sets_are_refused_where_declared() {
     // A set declared on one tree is not derived on another.
     let e = fixed.derive_contacts(&set, &Options::default()).unwrap_err().to_string();
     assert!(e.contains("declared on another tree"), "{e}");
+}
+
+/// Actuated joints (`Tree::actuate`) are refused where they are named, each by name: one the
+/// tree does not have, a fixed one, one named twice, none; and more than the set leaves free
+/// (the four-bar knee closed has one degree of freedom: its crank and its rocker cannot both
+/// be driven).
+#[test]
+fn bad_actuators_are_refused_by_name() {
+    let root = xtask::workspace_root();
+    let knee =
+        kane_sym::urdf::Import::new().tree_file(root.join("tests/reference/closed_chains/four_bar_knee.urdf")).unwrap();
+    let set =
+        knee.contact_set("closed", &[Contact::closure(ContactKind::Revolute, "coupler_end", "rocker_end")]).unwrap();
+    let refused = |joints: &[&str]| knee.actuate(&set, joints).unwrap_err().to_string();
+    let e = refused(&["no_such_joint"]);
+    assert!(e.contains("actuated joint `no_such_joint`") && e.contains("no joint of the tree"), "{e}");
+    let e = refused(&["coupler_end_joint"]);
+    assert!(e.contains("actuated joint `coupler_end_joint`") && e.contains("is fixed"), "{e}");
+    let e = refused(&["crank", "crank"]);
+    assert!(e.contains("actuated joint `crank`") && e.contains("named twice"), "{e}");
+    assert!(refused(&[]).contains("actuated by no joint"));
+    let e = refused(&["crank", "rocker"]);
+    assert!(e.contains("actuated joint") && e.contains("cannot all be driven independently"), "{e}");
+    // Accepted: the crank's speed is kept independent, and the module has the efforts.
+    let driven = knee.actuate(&set, &["crank"]).unwrap();
+    assert!(!driven.dependent_speeds().contains(&driven.actuated_speeds()[0]));
+    let options = Options::default();
+    let module = knee.derive_contacts(&driven, &options).unwrap().emit(&options.codegen).unwrap();
+    assert!(module.source.contains("pub const ACTUATED: [&str; N_ACTUATED] = [\"tau_crank\"];"), "ACTUATED");
+    assert!(module.source.contains("pub fn actuator_efforts("), "actuator_efforts");
+    // Without actuators, none of it.
+    let module = knee.derive_contacts(&set, &options).unwrap().emit(&options.codegen).unwrap();
+    assert!(!module.source.contains("actuator_efforts") && !module.source.contains("N_ACTUATED"));
 }
 
 /// A UR5 whose tool is held rigidly has no motion left: every speed is dependent (`p = 0`),

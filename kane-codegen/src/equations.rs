@@ -177,4 +177,8 @@ pub struct ContactForces {
     /// The friction-cone ratio `|f_t| / f_n` (tangential over normal force) of each point
     /// contact with the ground, by its name, in closed form too.
     pub friction_cone_ratios: Vec<(String, NodeId)>,
+    /// The efforts of the set's actuated joints, by name (`tau_<speed>`, emitted as
+    /// `N_ACTUATED` and `ACTUATED` when not empty): a closed chain's motors, whose efforts
+    /// its `actuator_efforts` output returns.
+    pub actuated: Vec<String>,
 }

@@ -123,6 +123,7 @@ fn reduced(q: &[f64], a: &[f64], n: usize, p: usize) -> Vec<f64> {
 /// diagonal (`D^-1/2 m D^-1/2`), so speeds of very different scales (a heavy base, a light
 /// finger) do not look singular; then symmetric elimination pivots on the largest remaining
 /// diagonal entry (pivoted Cholesky's order).
+#[cfg(feature = "cas")]
 pub(crate) fn null_vector(m: &[f64], p: usize) -> Option<Vec<f64>> {
     let d: Vec<f64> = (0..p).map(|i| m[i * p + i]).collect();
     if let Some(k) = d.iter().position(|&v| v <= 0.0) {
@@ -157,6 +158,7 @@ pub(crate) fn null_vector(m: &[f64], p: usize) -> Option<Vec<f64>> {
 }
 
 /// The null vector with `x[j] = 1` and the pivot entries solving `m[piv][piv] x = -m[piv][j]`.
+#[cfg(feature = "cas")]
 fn back_solve(m: &[f64], p: usize, pivots: &[usize], j: usize) -> Vec<f64> {
     let r = pivots.len();
     // Dense Gaussian elimination with partial pivoting on the small r × r system.
@@ -211,7 +213,7 @@ pub(crate) fn combination(x: &[f64], names: &[String]) -> String {
     out
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "cas"))]
 mod tests {
     use super::*;
 
@@ -230,7 +232,6 @@ mod tests {
         assert_eq!(combination(&x, &names[..2]), "0.001*u1 - u2");
     }
 
-    #[cfg(feature = "cas")]
     #[test]
     fn the_reduction_follows_a2() {
         // n = 2, p = 1, A = [2]: A2 = [1 2], A2 Q A2^T = q00 + 4 q01 + 4 q11 with q01 = q10.

@@ -12,6 +12,8 @@ contact Jacobian, so every contact frame is at rest; random efforts) it records
   v_minus, v_plus,     a plastic impact onto the set from random velocities v_minus: the dense
   impulse              solve of M (v+ - v-) = J^T impulse, J v+ = 0 (cross-checked against
                        pin.impulseDynamics with r_coeff = 0);
+  actuation            for sets driven by some joints (ACTUATED): their efforts for random
+                       accelerations of theirs, and the ddq that results;
   pin_ddq, pin_lambda  pin.constraintDynamics with RigidConstraintModel and
                        ProximalSettings(1e-14, 1e-12, 20) (no Baumgarte terms), as a cross-check:
                        the script refuses to write fixtures where the two differ by more than
@@ -58,6 +60,15 @@ SETS = [
     # carries the platform on a ball).
     ("delta", "tests/reference/mjcf/delta.xml", False, "endb1=seatb1,enda2=seata2,endb2=seatb2,enda3=seata3,endb3=seatb3"),
 ]
+# Sets driven by some of their joints (kane's `Tree::actuate`): each state also records the
+# actuated joints' efforts for random accelerations of theirs (the KKT solution is affine in
+# those efforts; the other joints carry only `tau`).
+ACTUATED = {
+    "delta": "motor1,motor2,motor3",
+    "four_bar_knee": "crank",
+    "two_arms_joined": "a1,a2,a3,a4,a5,a6",
+    "two_arms_welded": "a1,a2,a3,a4,a5,a6",
+}
 # Sets whose loops close only near the model's assembled pose (q = neutral): drawn as
 # integrate(neutral, dv) with dv ~ N(0, 0.2), then closed.
 NEAR_NEUTRAL = {"delta"}
@@ -163,6 +174,9 @@ def record(name, path, floating, contacts, out_dir, count):
     pin.initConstraintDynamics(model, data, cmodels, cdatas)
     settings = pin.ProximalSettings(1e-14, 1e-12, 20)
     rng = np.random.default_rng(20261220)
+    # The actuation's own stream, so the other fields do not depend on whether a set is driven.
+    arng = np.random.default_rng(20261221)
+    actuated = [model.joints[model.getJointId(j)].idx_v for j in ACTUATED.get(name, "").split(",") if j]
     states, worst, tries = [], 0.0, 0
     while len(states) < count:
         tries += 1
@@ -225,7 +239,13 @@ def record(name, path, floating, contacts, out_dir, count):
                 at += width
             return out
         out = laid_out(lam)
-        states.append({"q": theta.tolist(), "v": v.tolist(), "tau": tau.tolist(), "ddq": ddq.tolist(),
+        if actuated:
+            actuation = actuate(model, data, q, v, tau, kkt, nc, ddq, actuated, arng, cmodels, cdatas, settings)
+            worst = max(worst, actuation.pop("agreement"))
+            extra = {"actuation": actuation}
+        else:
+            extra = {}
+        states.append({**extra, "q": theta.tolist(), "v": v.tolist(), "tau": tau.tolist(), "ddq": ddq.tolist(),
                        "lambda": out, "pin_ddq": pin_ddq.tolist(), "pin_lambda": pin_lam.tolist(),
                        "v_minus": v_minus.tolist(), "v_plus": v_plus.tolist(), "impulse": laid_out(imp),
                        "kkt_condition": float(np.linalg.cond(kkt))})
@@ -233,6 +253,7 @@ def record(name, path, floating, contacts, out_dir, count):
         raise SystemExit(f"{name}: constraintDynamics and the dense KKT solve differ by {worst:.1e}")
     out = {"set": name, "pinocchio": pin.__version__, "floating": floating, "coordinates": coordinates,
            "contacts": [{"frame": f, "other": o, "rows": k} for f, o, k in contacts],
+           "actuated": [j for j in ACTUATED.get(name, "").split(",") if j],
            "kkt_vs_constraint_dynamics": worst, "states": states}
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, name + ".json"), "w") as f:
@@ -240,6 +261,26 @@ def record(name, path, floating, contacts, out_dir, count):
         f.write("\n")
     print(name, model.nv, "speeds,", sum(k for _, _, k in contacts), "constraint rows; KKT vs constraintDynamics",
           f"{worst:.1e}")
+
+
+def actuate(model, data, q, v, tau, kkt, nc, ddq, actuated, arng, cmodels, cdatas, settings):
+    """The actuated joints' efforts `tau_act` (beyond `tau`) for accelerations `a` of theirs: the
+    KKT solution is `ddq + G tau_act` (`G`'s columns: the KKT solve with a unit effort at one
+    actuated speed), so `tau_act = G_act^{-1} (a - ddq_act)`; cross-checked against
+    constraintDynamics with `tau + S^T tau_act`."""
+    nv = model.nv
+    a = arng.normal(0, 1, len(actuated))
+    unit = np.zeros((nv + nc, len(actuated)))
+    for col, k in enumerate(actuated):
+        unit[k, col] = 1.0
+    g = np.linalg.solve(kkt, unit)[:nv]
+    tau_act = np.linalg.solve(g[actuated], a - ddq[actuated])
+    ddq_act = ddq + g @ tau_act
+    total = tau.copy()
+    total[actuated] += tau_act
+    pin_ddq = pin.constraintDynamics(model, data, q, v, total, cmodels, cdatas, settings).copy()
+    return {"a": a.tolist(), "tau": tau_act.tolist(), "ddq": ddq_act.tolist(),
+            "agreement": max(relative(pin_ddq, ddq_act), relative(ddq_act[actuated], a))}
 
 
 def coordinates_of(model, q, floating):

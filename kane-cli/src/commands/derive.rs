@@ -130,6 +130,10 @@ pub struct Args {
     /// Give the contact set the partition that spares this contact's leg.
     #[arg(long, value_name = "FRAME")]
     spare: Option<String>,
+    /// The joints that drive the contact set (a closed chain's motors, a comma list): the
+    /// module gains `actuator_efforts`, their inverse dynamics.
+    #[arg(long, value_name = "JOINTS")]
+    actuated: Option<String>,
 }
 
 /// `--form`'s values.
@@ -272,8 +276,8 @@ fn check_contact_flags(a: &Args, form: Option<Form>) -> Result<(), String> {
     if a.contacts.is_some() && (form.is_some() || a.symbolic || a.check) {
         return Err("--form, --recursive, --symbolic-inertia and --check do not apply with --contacts".into());
     }
-    if (a.contact_set.is_some() || a.spare.is_some()) && a.contacts.is_none() {
-        return Err("--contact-set and --spare go with --contacts: give --contacts too".into());
+    if (a.contact_set.is_some() || a.spare.is_some() || a.actuated.is_some()) && a.contacts.is_none() {
+        return Err("--contact-set, --spare and --actuated go with --contacts: give --contacts too".into());
     }
     if let (Some(_), Some(list)) = (&a.contacts, &a.list) {
         let other = list.split(',').map(str::trim).find(|n| !n.is_empty() && !CONTACT_OUTPUTS.contains(n));
@@ -339,7 +343,13 @@ fn derive_contacts(
         options.energy = list.split(',').any(|n| n.trim() == "energy");
     }
     let set_name = a.contact_set.as_deref().unwrap_or("contacts");
-    options.codegen.command(format!("kane derive {} --contacts {spec}", robot.flag()));
+    let mut command = format!("kane derive {} --contacts {spec}", robot.flag());
+    for (flag, value) in [("--contact-set", &a.contact_set), ("--spare", &a.spare), ("--actuated", &a.actuated)] {
+        if let Some(value) = value {
+            command.push_str(&format!(" {flag} {value}"));
+        }
+    }
+    options.codegen.command(command);
     let contacts: Result<Vec<_>, _> = spec.split(',').map(str::trim).map(kane_sym::tree::Contact::parse).collect();
     let contacts = contacts.map_err(|e| e.to_string())?;
     let tree = tree(a, robot)?;
@@ -347,6 +357,11 @@ fn derive_contacts(
         let set = match &a.spare {
             Some(frame) => tree.contact_set_sparing(set_name, &contacts, frame),
             None => tree.contact_set(set_name, &contacts),
+        };
+        let joints: Option<Vec<&str>> = a.actuated.as_deref().map(|list| list.split(',').map(str::trim).collect());
+        let set = match joints {
+            Some(joints) => set.and_then(|set| tree.actuate(&set, &joints)),
+            None => set,
         };
         set.and_then(|set| tree.derive_contacts(&set, &options))
     };

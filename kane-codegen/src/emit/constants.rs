@@ -74,6 +74,15 @@ pub(super) fn constants(eqs: &Equations) -> TokenStream {
             /// Number of point contacts with the ground (the entries of [`friction_cone_ratios`]).
             pub const N_POINT_CONTACTS: usize = #np;
         });
+        if !c.actuated.is_empty() {
+            let (na, names) = (lit(c.actuated.len()), strs(&c.actuated));
+            items.extend(quote! {
+                /// Number of actuated speeds (the efforts `actuator_efforts` returns).
+                pub const N_ACTUATED: usize = #na;
+                /// The actuated speeds' efforts, in the order of `actuator_efforts`' `efforts`.
+                pub const ACTUATED: [&str; N_ACTUATED] = #names;
+            });
+        }
     }
     items
 }

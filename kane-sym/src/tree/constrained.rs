@@ -159,9 +159,14 @@ impl Tree {
         let solved: Vec<NodeId> = (0..n).map(|k| u_dot[position[k]]).collect();
         let fc_solved = residual_forces(&mut g, &mass, &force, &solved);
         let lambda = forces_of(&mut g, &rows, &fc_solved);
-        let contacts = contact_forces(&mut g, set, lambda);
+        let mut contacts = contact_forces(&mut g, set, lambda);
+        contacts.actuated = set.actuated_speeds().iter().map(|&k| vars.speeds[k].replacen("u_", "tau_", 1)).collect();
         let speeds: Vec<String> = order.iter().map(|&k| vars.speeds[k].clone()).collect();
-        let outputs = impact_outputs(&mut g, &reduction, &rows, &mass, &vars.u, &position, set, &speeds);
+        let mut outputs = impact_outputs(&mut g, &reduction, &rows, &mass, &vars.u, &position, set, &speeds);
+        if !set.actuated.is_empty() {
+            let actuation = &set.actuated;
+            outputs.push(super::actuation::output(&mut g, &reduction, &e, actuation, &vars.u_dot, &position, &speeds));
+        }
         let residual_velocity = velocity_residuals(&mut g, &a, &vars.u, &independent, dependent);
         let residual_position = position_residuals(&mut g, &bodies, &kin, set, &vars.parameters)?;
         let q_dot = q_dot(&mut g, &bodies, &kin, &vars.q, &vars.u);
@@ -364,6 +369,7 @@ fn contact_forces(g: &mut Graph, set: &ContactSet, kept: Vec<NodeId>) -> Contact
         contacts: set.contacts.iter().map(|c| (c.name(), c.kind.rows())).collect(),
         forces: lambda,
         friction_cone_ratios: ratios,
+        actuated: vec![],
     }
 }
 

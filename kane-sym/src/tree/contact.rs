@@ -157,6 +157,11 @@ pub struct ContactSet {
     /// Each contact's link and the link that holds it (`None`: the ground), by index into the
     /// tree's links.
     pub(crate) links: Vec<(usize, Option<usize>)>,
+    /// The contact whose leg [`Tree::contact_set_sparing`] spares, by index into `contacts`.
+    pub(crate) spare: Option<usize>,
+    /// The actuated joints ([`Tree::actuate`]) by name, and their speeds, by index into the
+    /// tree's speeds, in the order named.
+    pub(crate) actuated: Vec<(String, Vec<usize>)>,
     pub(crate) partition: Partition,
 }
 
@@ -180,6 +185,12 @@ impl ContactSet {
     /// speeds (one per constraint row, in row order).
     pub fn dependent_speeds(&self) -> &[usize] {
         &self.partition.dependent
+    }
+
+    /// The actuated speeds ([`Tree::actuate`]), by index into the tree's speeds, in the order
+    /// their joints were named: what the module's `actuator_efforts` returns efforts for.
+    pub fn actuated_speeds(&self) -> Vec<usize> {
+        self.actuated.iter().flat_map(|(_, speeds)| speeds.iter().copied()).collect()
     }
 }
 
@@ -206,7 +217,7 @@ impl Tree {
     /// assert!(err.to_string().contains("`shank` row `fx`"), "{err}");
     /// ```
     pub fn contact_set(&self, name: &str, contacts: &[Contact]) -> Result<ContactSet> {
-        self.contact_set_with(name, contacts, None)
+        self.contact_set_with(name, contacts, None, vec![])
     }
 
     /// [`Tree::contact_set`] with another partition: the rows of the contact at `spare` (a
@@ -220,10 +231,69 @@ impl Tree {
             let problem = format!("spares `{spare}`, which none of its contacts holds");
             return Err(self.error(format!("contact set `{name}`"), problem));
         };
-        self.contact_set_with(name, contacts, Some(k))
+        self.contact_set_with(name, contacts, Some(k), vec![])
     }
 
-    fn contact_set_with(&self, name: &str, contacts: &[Contact], spare: Option<usize>) -> Result<ContactSet> {
+    /// The set `set` with the joints `joints` driven (a closed chain's motors): their speeds
+    /// are kept among the independent ones (the partition is chosen again without them as
+    /// pivots), and the set's module gains `actuator_efforts`, the efforts those joints need
+    /// for accelerations of theirs a caller asks for, the other independent speeds moving as
+    /// the dynamics make them. Refused, naming the joint, where one is not a movable joint of
+    /// the tree or is named twice, and where the set cannot be held without moving one of them
+    /// as a dependent speed (the actuated joints are not independent under the set).
+    ///
+    /// ```
+    /// use kane_sym::tree::{Contact, ContactKind, Inertial, JointType, Origin, Tree};
+    /// // A planar four-bar: a crank and a coupler on one side, a rocker on the other, the
+    /// // coupler's end closed on the rocker's by a revolute closure.
+    /// let mut tree = Tree::new("four_bar", "ground").unwrap();
+    /// let o = |x: f64, z: f64| Origin::xyz([x, 0.0, z]).unwrap();
+    /// let crank = tree.joint("crank", JointType::Revolute, tree.root(), o(0.0, 0.0), [0, 1, 0], "l1").unwrap();
+    /// tree.inertial(crank, Inertial::point(1, o(0.0, 0.1)).unwrap()).unwrap();
+    /// let coupler = tree.joint("coupler", JointType::Revolute, crank, o(0.0, 0.2), [0, 1, 0], "l2").unwrap();
+    /// tree.inertial(coupler, Inertial::point(1, o(0.25, 0.0)).unwrap()).unwrap();
+    /// tree.frame("coupler_end", coupler, o(0.45, 0.0)).unwrap();
+    /// let rocker = tree.joint("rocker", JointType::Revolute, tree.root(), o(0.4, 0.0), [0, 1, 0], "l3").unwrap();
+    /// tree.inertial(rocker, Inertial::point(1, o(0.0, 0.15)).unwrap()).unwrap();
+    /// tree.frame("rocker_end", rocker, o(0.0, 0.3)).unwrap();
+    /// let closed = tree.contact_set("closed", &[Contact::closure(ContactKind::Point, "coupler_end", "rocker_end")]).unwrap();
+    /// let driven = tree.actuate(&closed, &["crank"]).unwrap();
+    /// assert_eq!(driven.actuated_speeds(), vec![0]);
+    /// let err = tree.actuate(&closed, &["crank", "rocker"]).unwrap_err();
+    /// assert!(err.to_string().contains("actuated"), "{err}");
+    /// ```
+    pub fn actuate(&self, set: &ContactSet, joints: &[&str]) -> Result<ContactSet> {
+        let at = |joint: &str| format!("contact set `{}`: actuated joint `{joint}`", set.name);
+        if joints.is_empty() {
+            return Err(self.error(format!("contact set `{}`", set.name), "is actuated by no joint: name one at least"));
+        }
+        let base = if self.floating { super::local::BASE_SPEEDS.len() } else { 0 };
+        let speeds = self.speed_names();
+        let mut actuated: Vec<(String, Vec<usize>)> = vec![];
+        for &name in joints {
+            let Some(joint) = self.joints.iter().find(|j| j.name == name) else {
+                return Err(self.error(at(name), "is no joint of the tree"));
+            };
+            if joint.kind == super::model::JointType::Fixed {
+                return Err(self.error(at(name), "is fixed: it has no speed to drive"));
+            }
+            if actuated.iter().any(|(n, _)| n == name) {
+                return Err(self.error(at(name), "is named twice"));
+            }
+            let own = joint.speed_names().into_iter().map(|s| format!("u_{s}"));
+            let indices = own.map(|s| base + speeds.iter().position(|t| *t == s).expect("a movable joint's speeds"));
+            actuated.push((name.to_string(), indices.collect()));
+        }
+        self.contact_set_with(&set.name, &set.contacts, set.spare, actuated)
+    }
+
+    fn contact_set_with(
+        &self,
+        name: &str,
+        contacts: &[Contact],
+        spare: Option<usize>,
+        actuated: Vec<(String, Vec<usize>)>,
+    ) -> Result<ContactSet> {
         crate::names::check_model_name(name)?;
         let at = |c: &Contact| format!("contact set `{name}`: contact `{}`", c.name());
         let mut links = Vec::with_capacity(contacts.len());
@@ -252,7 +322,8 @@ impl Tree {
                 return Err(self.error(at(c), "closes a loop within one rigid body (the frames are welded together)"));
             }
         }
-        let partition = partition(&bodies, contacts, &links, spare).map_err(|(k, row, problem)| {
+        let driven: Vec<usize> = actuated.iter().flat_map(|(_, s)| s.iter().copied()).collect();
+        let partition = partition(&bodies, contacts, &links, spare, &driven).map_err(|(k, row, problem)| {
             let c = &contacts[k];
             let at = match row {
                 Some(row) => format!("contact set `{name}`: contact `{}` row `{row}`", c.name()),
@@ -261,7 +332,7 @@ impl Tree {
             self.error(at, problem)
         })?;
         let tree = (self.name.clone(), self.links.len(), self.joints.len(), self.floating);
-        Ok(ContactSet { name: name.into(), tree, contacts: contacts.to_vec(), links, partition })
+        Ok(ContactSet { name: name.into(), tree, contacts: contacts.to_vec(), links, spare, actuated, partition })
     }
 }
 

@@ -5,6 +5,7 @@
 
 use super::bodies::Bodies;
 use super::local::{Local, base_sizes};
+use super::ltdl::TreeMatrix;
 use super::spatial::{Ring, Spatial, SpatialInertia};
 
 /// The free base's six unit twists, in the order of its speeds: `v_x, v_y, v_z, ω_x, ω_y, ω_z`.
@@ -23,6 +24,13 @@ pub(crate) fn base_columns<R: Ring>(g: &mut R) -> [Spatial<R::T>; 6] {
 /// `M` row-major: `M_rs = S_r · (I^c_s S_s)`, the wrench carried from `s`'s axes up to `r`'s,
 /// for `r` an ancestor of `s` or `s` itself.
 pub(crate) fn mass_matrix<R: Ring>(g: &mut R, bodies: &Bodies, local: &Local<R::T>) -> Vec<R::T> {
+    let zero = g.int(0);
+    mass_matrix_on_tree(g, bodies, local).dense(zero)
+}
+
+/// [`mass_matrix`]'s entries that are not zero by the tree's structure, kept as the tree's
+/// `L^T D L` reads them ([`TreeMatrix`]): what the checks before a derivation evaluate.
+pub(crate) fn mass_matrix_on_tree<R: Ring>(g: &mut R, bodies: &Bodies, local: &Local<R::T>) -> TreeMatrix<R::T> {
     let (nb, nj) = (base_sizes(bodies).0, bodies.joints.len());
     let n = nb + nj;
     let zero = g.int(0);
@@ -37,11 +45,9 @@ pub(crate) fn mass_matrix<R: Ring>(g: &mut R, bodies: &Bodies, local: &Local<R::
         }
     }
     let base = base_columns(g);
-    let mut m = vec![zero; n * n];
-    let mut set = |row: usize, col: usize, entry: R::T| {
-        m[row * n + col] = entry;
-        m[col * n + row] = entry;
-    };
+    let mut m = TreeMatrix::new(&super::ltdl::parents(bodies), zero);
+    debug_assert_eq!(m.len(), n);
+    let mut set = |row: usize, col: usize, entry: R::T| m.set(row, col, entry);
     for s in 0..nj {
         let Some(ic) = composite[s + 1] else { continue };
         let mut f = ic.times(g, &local.subspace[s]);

@@ -25,6 +25,7 @@
 //! for the checks), one set of exact mass properties (`mass.rs`).
 
 mod aba;
+mod actuation;
 mod axis;
 mod bodies;
 mod closure;

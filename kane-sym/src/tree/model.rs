@@ -264,33 +264,8 @@ impl Joint {
     }
 
     /// Every name a symbol of its is formed from ([`symbols`]).
-    fn symbols(&self) -> impl Iterator<Item = Name<'_>> {
+    fn symbols(&self) -> Vec<String> {
         symbols(self.kind, &self.coordinate)
-    }
-}
-
-/// A name a joint's symbols are formed from: its coordinate `c`, or `c_<suffix>` for a
-/// spherical joint's, compared without building the string (a tree of a thousand joints
-/// checks half a million pairs).
-#[derive(Clone, Copy)]
-struct Name<'a> {
-    base: &'a str,
-    suffix: &'static str,
-}
-
-impl<'a> Name<'a> {
-    fn bytes(self) -> impl Iterator<Item = u8> + 'a {
-        let separator: &'static str = if self.suffix.is_empty() { "" } else { "_" };
-        self.base.bytes().chain(separator.bytes()).chain(self.suffix.bytes())
-    }
-
-    /// Whether this name is `prefix` followed by `other`.
-    fn is(self, prefix: &str, other: Name<'_>) -> bool {
-        self.bytes().eq(prefix.bytes().chain(other.bytes()))
-    }
-
-    fn text(self) -> String {
-        String::from_utf8(self.bytes().collect()).expect("joined from strings")
     }
 }
 
@@ -298,13 +273,19 @@ impl<'a> Name<'a> {
 /// the symbols `c`, `u_c` and `tau_c`, and each of a spherical joint's coordinates and speed
 /// names is treated as one (a few names it does not use are kept free with them). None for a
 /// fixed joint.
-fn symbols(kind: JointType, c: &str) -> impl Iterator<Item = Name<'_>> {
-    let one = matches!(kind, JointType::Revolute | JointType::Prismatic).then_some(Name { base: c, suffix: "" });
-    let spherical = (kind == JointType::Spherical).then(|| {
-        let suffixes = SPHERICAL_COORDINATES.iter().chain(&SPHERICAL_SPEEDS);
-        suffixes.map(move |&suffix| Name { base: c, suffix })
-    });
-    one.into_iter().chain(spherical.into_iter().flatten())
+fn symbols(kind: JointType, c: &str) -> Vec<String> {
+    match kind {
+        JointType::Revolute | JointType::Prismatic => vec![c.to_string()],
+        JointType::Spherical => {
+            SPHERICAL_COORDINATES.iter().chain(&SPHERICAL_SPEEDS).map(|s| format!("{c}_{s}")).collect()
+        }
+        JointType::Fixed => vec![],
+    }
+}
+
+/// The symbols a name `c` of [`symbols`] stands for: `c`, `u_c`, `tau_c`.
+fn symbols_of(c: &str) -> [String; 3] {
+    [c.to_string(), format!("u_{c}"), format!("tau_{c}")]
 }
 
 /// A kinematic tree: links joined by revolute, prismatic, fixed and spherical joints, under gravity
@@ -336,6 +317,10 @@ pub struct Tree {
     pub(crate) gravity: [Value; 3],
     pub(crate) links: Vec<Link>,
     pub(crate) joints: Vec<Joint>,
+    /// Every symbol of the movable joints ([`symbols_of`] each name of [`symbols`]), with the
+    /// joint's index: a new joint's names are checked against it in time of its own size, so
+    /// a tree of a thousand joints is declared in linear time.
+    symbols: std::collections::HashMap<String, usize>,
 }
 
 impl Tree {
@@ -353,6 +338,7 @@ impl Tree {
             gravity: [Value::zero(), Value::zero(), Value::of((-981, 100), "gravity")?],
             links: vec![Link { name: root.into(), inertial: None, depth: 0 }],
             joints: vec![],
+            symbols: std::collections::HashMap::new(),
         })
     }
 
@@ -516,13 +502,8 @@ impl Tree {
             return Err(self.error(format!("link `{child}`"), "is declared twice"));
         }
         let coordinate = coordinate_name(name);
-        for symbol in symbols(kind, &coordinate) {
-            let same = self.joints.iter().find(|j| j.symbols().any(|s| s.is("", symbol)));
-            if let Some(other) = same {
-                let problem =
-                    format!("its name and joint `{}`'s both become the coordinate `{}`", other.name, symbol.text());
-                return Err(self.error(at, problem));
-            }
+        let own = symbols(kind, &coordinate);
+        for symbol in &own {
             self.check_symbols(symbol, &at)?;
         }
         let movable = kind.speeds();
@@ -541,34 +522,28 @@ impl Tree {
         self.links.push(Link { name: child.into(), inertial: None, depth });
         let child = self.links.len() - 1;
         self.joints.push(Joint { name: name.into(), kind, parent, child, origin, axis, damping: None, coordinate });
+        let joint = self.joints.len() - 1;
+        self.symbols.extend(own.iter().flat_map(|c| symbols_of(c)).map(|s| (s, joint)));
         Ok(LinkId(child))
     }
 
     /// The coordinate `q` of a new joint, its speed `u_q` and effort `tau_q` are no name the
-    /// tree's other joints' symbols (or time, `t`) have.
-    fn check_symbols(&self, q: Name<'_>, at: &str) -> Result<()> {
-        // A coordinate `c` has the symbols `c`, `u_c` and `tau_c`; of the new ones only `q`
-        // itself can be `t`.
-        if q.is("t", Name { base: "", suffix: "" }) {
+    /// tree's other joints' symbols (or time, `t`) have. (Two joints' symbols `{c, u_c, tau_c}`
+    /// and `{q, u_q, tau_q}` meet exactly when one of `q`, `u_q`, `tau_q` is one of the
+    /// other's: `u_c = tau_q` cannot be.)
+    fn check_symbols(&self, q: &str, at: &str) -> Result<()> {
+        if q == "t" {
             return Err(self.error(at, "its coordinate would be `t`, the name of time"));
         }
-        for other in self.joints.iter().filter(|j| j.kind != JointType::Fixed) {
-            for c in other.symbols() {
-                // The two sets share a name when one coordinate is the other's, or the other's
-                // with `u_` or `tau_` before it (`u_c = tau_q` cannot be). No string is built
-                // per pair: a tree of a thousand joints checks half a million of them.
-                let clash = if c.is("", q) || c.is("u_", q) || c.is("tau_", q) {
-                    Some(c)
-                } else if q.is("u_", c) || q.is("tau_", c) {
-                    Some(q)
-                } else {
-                    None
-                };
-                if let Some(clash) = clash {
-                    let problem = format!("its symbols and joint `{}`'s are both named `{}`", other.name, clash.text());
-                    return Err(self.error(at, problem));
-                }
-            }
+        for symbol in symbols_of(q) {
+            let Some(&j) = self.symbols.get(&symbol) else { continue };
+            let other = &self.joints[j];
+            let problem = if symbol == q && other.symbols().iter().any(|c| c == q) {
+                format!("its name and joint `{}`'s both become the coordinate `{symbol}`", other.name)
+            } else {
+                format!("its symbols and joint `{}`'s are both named `{symbol}`", other.name)
+            };
+            return Err(self.error(at, problem));
         }
         Ok(())
     }

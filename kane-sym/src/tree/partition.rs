@@ -47,12 +47,14 @@ pub(crate) type Refusal = (usize, Option<&'static str>, String);
 /// The partition of `contacts` (held at `links`) on the tree's `bodies`, or the first problem. The rows of
 /// contact `spare`, if given, prefer the opposite way (a free base's speeds first, then the
 /// shallowest joints): that partition's toggle positions are not where the contact's own leg
-/// folds or stretches, so it can take over there.
+/// folds or stretches, so it can take over there. The speeds `driven` (actuated joints') are
+/// never pivots: a row that only they could take is refused.
 pub(crate) fn partition(
     bodies: &Bodies,
     contacts: &[Contact],
     links: &[(usize, Option<usize>)],
     spare: Option<usize>,
+    driven: &[usize],
 ) -> Result<Partition, Refusal> {
     let jacobian = rows_at_generic_state(bodies, contacts, links).map_err(|e| (0, None, e.to_string()))?;
     let (nb, n) = (base_sizes(bodies).0, base_sizes(bodies).0 + bodies.joints.len());
@@ -91,7 +93,7 @@ pub(crate) fn partition(
             [&preference[..n - nb], &preference[n - nb..]]
         };
         for tier in tiers {
-            let free = || tier.iter().copied().filter(|c| !dependent.contains(c));
+            let free = || tier.iter().copied().filter(|c| !dependent.contains(c) && !driven.contains(c));
             let largest = free().fold(0.0f64, |s, c| s.max(row[c].abs()));
             if largest > DEPENDENT * scale {
                 col = free().find(|&c| row[c].abs() >= PIVOT_FRACTION * largest);
@@ -99,6 +101,10 @@ pub(crate) fn partition(
             }
         }
         let Some(col) = col else {
+            if driven.iter().any(|&c| !dependent.contains(&c) && row[c].abs() > DEPENDENT * scale) {
+                let problem = "can be held only by moving an actuated joint as a dependent speed: the actuated joints cannot all be driven independently under this set (name fewer, or others)";
+                return Err((k, Some(name), problem.into()));
+            }
             let problem = "is a combination of the set's rows before it (at a generic configuration): the set is redundant, and its contact forces would not be unique";
             return Err((k, Some(name), problem.into()));
         };

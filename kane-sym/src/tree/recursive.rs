@@ -280,8 +280,7 @@ pub(crate) fn mass_and_gravity(bodies: Bodies) -> Result<MassAndGravity> {
     let vars = declare(&mut graph, &bodies, &[], None);
     let local = local(&mut graph, &bodies, &vars.q, &vars.parameters)?;
     let n = vars.u.len();
-    let parents = parents(&bodies);
-    Ok(MassAndGravity { graph, bodies, local, n, speeds: vars.speeds, parents })
+    Ok(MassAndGravity { graph, bodies, local, n, speeds: vars.speeds })
 }
 
 /// The tree's quantities for [`Tree::check`] ([`mass_and_gravity`]).
@@ -293,14 +292,12 @@ pub(crate) struct MassAndGravity {
     pub(crate) n: usize,
     /// The speeds' names, in order.
     pub(crate) speeds: Vec<String>,
-    /// Each speed's parent in the tree.
-    pub(crate) parents: Vec<Option<usize>>,
 }
 
 impl MassAndGravity {
-    /// `M` (row-major, `n × n`), then gravity's generalized forces, with the variables'
-    /// values from `value`.
-    pub(crate) fn at(&self, value: &dyn Fn(Var) -> f64) -> Result<Vec<f64>> {
+    /// `M` (its entries the tree's structure does not make zero), and gravity's generalized
+    /// forces, with the variables' values from `value`.
+    pub(crate) fn at(&self, value: &dyn Fn(Var) -> f64) -> Result<(super::ltdl::TreeMatrix<f64>, Vec<f64>)> {
         let mut nodes = vec![];
         self.local.map(&mut |id| {
             nodes.push(id);
@@ -309,9 +306,8 @@ impl MassAndGravity {
         let values = self.graph.eval(&nodes, value);
         let mut it = values.into_iter();
         let local = self.local.map(&mut |_| it.next().expect("one value per node"));
-        let mut out = mass_matrix(&mut Real, &self.bodies, &local);
+        let mass = super::crba::mass_matrix_on_tree(&mut Real, &self.bodies, &local);
         let rest = vec![0.0; self.n];
-        out.extend(rnea(&mut Real, &self.bodies, &local, &rest, &rest)?);
-        Ok(out)
+        Ok((mass, rnea(&mut Real, &self.bodies, &local, &rest, &rest)?))
     }
 }

@@ -47,7 +47,7 @@ impl Reduction<'_> {
     }
 
     /// `(M x)_row`, structural zeros skipped.
-    fn mass_times(&self, g: &mut Graph, row: usize, x: &[NodeId]) -> NodeId {
+    pub(crate) fn mass_times(&self, g: &mut Graph, row: usize, x: &[NodeId]) -> NodeId {
         let n = x.len();
         let mut terms = vec![];
         for (col, &v) in x.iter().enumerate() {
@@ -95,7 +95,7 @@ impl Reduction<'_> {
     }
 
     /// `(C^T v)_i = v[I_i] + Σ_r A_ri v[D_r]` for `v` given by the tree's speed.
-    fn c_transpose(&self, g: &mut Graph, i: usize, v: &dyn Fn(usize) -> NodeId) -> NodeId {
+    pub(crate) fn c_transpose(&self, g: &mut Graph, i: usize, v: &dyn Fn(usize) -> NodeId) -> NodeId {
         let mut terms = vec![v(self.independent[i])];
         for (r, &d) in self.dependent.iter().enumerate() {
             if !super::inverse::is_zero(g, self.a[r][i]) {

@@ -24,7 +24,7 @@
 //! every committed robot). (What is a URDF file's own, `<mimic>` and Coulomb friction, the
 //! importer refuses before the tree is built; names and depths are checked as the tree is.)
 
-use super::ltdl::tree_factor;
+use super::ltdl::{TreeMatrix, factor};
 use super::model::{JointType, Tree};
 use super::recursive::mass_and_gravity;
 use super::spatial::Real;
@@ -131,36 +131,34 @@ impl Tree {
         let floating = self.floating;
         let quaternions = bodies.unit_norm();
         let tree = mass_and_gravity(bodies)?;
-        let (n, speeds, parents) = (tree.n, &tree.speeds, &tree.parents);
+        let (n, speeds) = (tree.n, &tree.speeds);
         let mut first = None;
         for sample in 0..SAMPLES {
             // Coordinates in ±1.5 rad or m, each unit quaternion made unit, speeds and inputs
             // generic.
-            let values = tree.at(&|v: Var| crate::regularity::generic_value_on(v, sample, &quaternions))?;
-            if let Some(k) = values.iter().position(|v| !(v.abs() <= LARGEST)) {
-                let what = if k < n * n { "the mass matrix" } else { "gravity's generalized forces" };
-                return Err(self.overflow(what, values[k]));
+            let (mass, gravity) = tree.at(&|v: Var| crate::regularity::generic_value_on(v, sample, &quaternions))?;
+            if let Some(v) = mass.kept().iter().find(|v| !(v.abs() <= LARGEST)) {
+                return Err(self.overflow("the mass matrix", *v));
+            }
+            if let Some(v) = gravity.iter().find(|v| !(v.abs() <= LARGEST)) {
+                return Err(self.overflow("gravity's generalized forces", *v));
             }
             // A zero diagonal is a speed that moves no mass: the singular case below.
-            if let Some(k) = (0..n).find(|&k| values[k * n + k] > 0.0 && values[k * n + k] < SMALLEST) {
-                return Err(self.underflow(k, values[k * n + k], floating));
+            if let Some(k) = (0..n).find(|&k| mass.get(k, k) > 0.0 && mass.get(k, k) < SMALLEST) {
+                return Err(self.underflow(k, mass.get(k, k), floating));
             }
-            match tree_singular(&values[..n * n], parents) {
+            let mut factors = mass.clone();
+            factor(&mut Real, &mut factors);
+            match singular(&mass, &factors) {
                 None => return Ok(()),
                 Some(k) => {
-                    first.get_or_insert((values, k));
+                    first.get_or_insert((factors, k));
                 }
             }
         }
-        // Singular at every sample: the dense elimination names a motion that moves no mass;
-        // where it finds none (the two eliminations disagree at the margin), the speed whose
-        // pivot vanished stands for it. Either way the robot is refused, by both forms.
-        let (values, k) = first.expect("set at sample 0");
-        let null = crate::regularity::null_vector(&values[..n * n], n).unwrap_or_else(|| {
-            let mut x = vec![0.0; n];
-            x[k] = 1.0;
-            x
-        });
+        // Singular at every sample: the motion that moves no mass, from the factors.
+        let (factors, k) = first.expect("set at sample 0");
+        let null = null_motion(&factors, k);
         let lead = null.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).map_or(0, |(k, _)| k);
         let at = self.speed_place(lead, floating);
         let problem = format!(
@@ -213,14 +211,33 @@ impl Tree {
 }
 
 /// The first speed (from the leaves) whose pivot vanishes, if the symmetric positive
-/// semi-definite `m` (`n × n`, row-major) with the sparsity of a tree (`parent` giving each
-/// speed's) is singular: the tree's `L^T D L` factorization, the one the generated `u'` solves
-/// with ([`tree_factor`]), every pivot above `RELATIVE_PIVOT` of its diagonal entry. The
-/// ratio is the pivot of the unit-diagonal scaled matrix, which `regularity` tests against the
-/// same bound. (A vanishing pivot makes the ones after it, nearer the root, not finite; the
-/// first in elimination order is the one named.)
-fn tree_singular(m: &[f64], parent: &[Option<usize>]) -> Option<usize> {
-    let n = parent.len();
-    let (h, _) = tree_factor(&mut Real, parent, m);
-    (0..n).rev().find(|&k| !(h[k * n + k] > crate::regularity::RELATIVE_PIVOT * m[k * n + k]))
+/// semi-definite `m` (with the sparsity of a tree) is singular: `factors` are its tree
+/// `L^T D L` factorization, the one the generated `u'` solves with ([`factor`]), and every
+/// pivot must be above `RELATIVE_PIVOT` of its diagonal entry. The ratio is the pivot of the
+/// unit-diagonal scaled matrix, which `regularity` tests against the same bound. (A vanishing
+/// pivot makes the ones after it, nearer the root, not finite; the first in elimination order
+/// is the one named.)
+fn singular(m: &TreeMatrix<f64>, factors: &TreeMatrix<f64>) -> Option<usize> {
+    (0..m.len()).rev().find(|&k| !(factors.get(k, k) > crate::regularity::RELATIVE_PIVOT * m.get(k, k)))
+}
+
+/// The motion that moves no mass where speed `k`'s pivot vanishes first: `x` with `L x = e_k`
+/// (`L` the unit factor, entries at each speed's ancestors), so `M x = L^T D e_k`, which is
+/// zero as `D_k` is. `x` is zero but at `k` and the speeds below it, whose rows of `L` were
+/// eliminated before `k` and are finite; scaled to a largest entry of 1.
+fn null_motion(factors: &TreeMatrix<f64>, k: usize) -> Vec<f64> {
+    let n = factors.len();
+    let mut x = vec![0.0; n];
+    x[k] = 1.0;
+    for i in k + 1..n {
+        let mut sum = 0.0;
+        let mut j = factors.parent(i);
+        while let Some(jj) = j.filter(|&jj| jj >= k) {
+            sum += factors.get(i, jj) * x[jj];
+            j = factors.parent(jj);
+        }
+        x[i] = -sum;
+    }
+    let largest = x.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    x.iter().map(|v| v / largest).collect()
 }
