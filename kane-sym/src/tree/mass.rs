@@ -159,6 +159,13 @@ impl MassProperties {
         if mass.is_zero() {
             return self.clone();
         }
+        // One of the two massless (a body's first link, most often): the other's centre, the
+        // inertias summed, what the general case gives without its rational divisions.
+        if self.mass.is_zero() || other.mass.is_zero() {
+            let center = if self.mass.is_zero() { &other.center } else { &self.center };
+            let inertia = std::array::from_fn(|i| std::array::from_fn(|j| &self.inertia[i][j] + &other.inertia[i][j]));
+            return MassProperties { mass, center: center.clone(), inertia };
+        }
         let center: Vector =
             std::array::from_fn(|i| (&self.mass * &self.center[i] + &other.mass * &other.center[i]) / &mass);
         let about = |b: &MassProperties| -> Matrix {

@@ -280,7 +280,8 @@ pub(crate) fn mass_and_gravity(bodies: Bodies) -> Result<MassAndGravity> {
     let vars = declare(&mut graph, &bodies, &[], None);
     let local = local(&mut graph, &bodies, &vars.q, &vars.parameters)?;
     let n = vars.u.len();
-    Ok(MassAndGravity { graph, bodies, local, n, speeds: vars.speeds })
+    let nq = vars.q.len();
+    Ok(MassAndGravity { graph, bodies, local, n, nq, speeds: vars.speeds })
 }
 
 /// The tree's quantities for [`Tree::check`] ([`mass_and_gravity`]).
@@ -290,6 +291,8 @@ pub(crate) struct MassAndGravity {
     local: Local,
     /// The number of speeds.
     pub(crate) n: usize,
+    /// The number of coordinates.
+    pub(crate) nq: usize,
     /// The speeds' names, in order.
     pub(crate) speeds: Vec<String>,
 }

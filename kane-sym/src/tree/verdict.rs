@@ -29,7 +29,7 @@ use super::model::{JointType, Tree};
 use super::recursive::mass_and_gravity;
 use super::spatial::Real;
 use crate::error::{KaneError, Result};
-use kane_codegen::Var;
+use kane_codegen::{Var, VarKind};
 
 /// Samples of the configuration; the mass matrix must be singular at every one to be refused.
 const SAMPLES: usize = 3;
@@ -131,12 +131,20 @@ impl Tree {
         let floating = self.floating;
         let quaternions = bodies.unit_norm();
         let tree = mass_and_gravity(bodies)?;
-        let (n, speeds) = (tree.n, &tree.speeds);
+        let (n, speeds, nq) = (tree.n, &tree.speeds, tree.nq);
         let mut first = None;
         for sample in 0..SAMPLES {
             // Coordinates in ±1.5 rad or m, each unit quaternion made unit, speeds and inputs
             // generic.
-            let (mass, gravity) = tree.at(&|v: Var| crate::regularity::generic_value_on(v, sample, &quaternions))?;
+            let q: Vec<f64> = (0..nq)
+                .map(|index| crate::regularity::generic_value(Var { kind: VarKind::Coordinate, index }, sample))
+                .collect();
+            let q = normalized(q, &quaternions);
+            let value = |v: Var| match v.kind {
+                VarKind::Coordinate => q[v.index],
+                _ => crate::regularity::generic_value(v, sample),
+            };
+            let (mass, gravity) = tree.at(&value)?;
             if let Some(v) = mass.kept().iter().find(|v| !(v.abs() <= LARGEST)) {
                 return Err(self.overflow("the mass matrix", *v));
             }
@@ -208,6 +216,17 @@ impl Tree {
         );
         self.error(self.speed_place(k, floating), problem)
     }
+}
+
+/// The coordinates `q` with each group of `groups` (a unit quaternion's four) divided by its
+/// norm: what [`crate::regularity::generic_value_on`] gives one by one, for every coordinate
+/// at once (a fan of a thousand ball joints has a thousand groups).
+fn normalized(mut q: Vec<f64>, groups: &[Vec<usize>]) -> Vec<f64> {
+    for group in groups {
+        let norm = group.iter().map(|&i| q[i] * q[i]).sum::<f64>().sqrt();
+        group.iter().for_each(|&i| q[i] /= norm);
+    }
+    q
 }
 
 /// The first speed (from the leaves) whose pivot vanishes, if the symmetric positive
