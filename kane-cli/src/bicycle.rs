@@ -19,7 +19,7 @@ pub fn benchmark_parameters() -> Result<[f64; bike::NP], String> {
         p[k] = if *name == "lambda" {
             std::f64::consts::PI / 10.0
         } else {
-            let (_, num, den) = kane_sym::models::BENCHMARK_PARAMETERS
+            let (_, num, den) = kane_sym::bicycle_benchmark::BENCHMARK_PARAMETERS
                 .iter()
                 .find(|(n, _, _)| n == name)
                 .ok_or_else(|| format!("the benchmark table has no parameter `{name}`"))?;

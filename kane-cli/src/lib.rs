@@ -17,6 +17,11 @@
 //! (`kane eval --list` lists the compiled ones), `--out <dir>` the directory written to,
 //! `-q`/`--quiet` hides the progress shown on stderr. `kane <subcommand> --help` has examples.
 //!
+//! The `cas` feature (on by default) brings in the computer-algebra system (Symbolica) that
+//! `kane derive <zoo model>` and `kane paper` need. Built without it (`cargo install --path
+//! kane-cli --no-default-features`), `kane` derives robots (`--urdf`, `--mjcf`, contact sets)
+//! with the tree engine alone and says what needs the CAS when asked for it.
+//!
 //! ## Output and progress
 //!
 //! Results go to stdout (JSON, or Markdown tables), or to files (`derive`, whose Symbolica

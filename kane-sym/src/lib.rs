@@ -45,6 +45,7 @@
 pub mod allowance;
 #[cfg(feature = "cas")]
 mod arith;
+pub mod bicycle_benchmark;
 #[cfg(feature = "cas")]
 mod coefficients;
 #[cfg(feature = "cas")]

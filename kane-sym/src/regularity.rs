@@ -62,6 +62,7 @@ pub(crate) fn check(eqs: &KaneEquations, unit_norm: &[Vec<usize>]) -> Result<()>
 /// [`generic_value`], with each group of coordinates of unit norm (`groups`: a quaternion's
 /// four, as coordinate indices) divided by its norm, so the sample is a configuration the
 /// model can be in.
+#[cfg(feature = "cas")]
 pub(crate) fn generic_value_on(v: Var, k: usize, groups: &[Vec<usize>]) -> f64 {
     let group = groups.iter().find(|g| v.kind == VarKind::Coordinate && g.contains(&v.index));
     match group {

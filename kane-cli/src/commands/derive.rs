@@ -29,7 +29,7 @@
 //! ([`crate::progress`]).
 
 use crate::exit::Failure;
-use kane_sym::generate::{Derived, Generated, Options, derive};
+use kane_sym::generate::{Derived, Generated, Options};
 use kane_sym::tree::Form;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -172,7 +172,7 @@ fn after_help() -> String {
     format!(
         "Every output is computed before the first is written; nothing goes to stdout.\n\n\
          Models: {}\nOutputs (--outputs): {}\n\n{examples}",
-        kane_sym::models::NAMES.join(", "),
+        zoo_models(),
         OUTPUTS.join(",")
     )
 }
@@ -252,6 +252,7 @@ fn check_flags(a: &Args) -> Result<(), String> {
             "--outputs, --floating, --form, --recursive, --symbolic-inertia and --mimic apply to --urdf and --mjcf robots"
                 .into(),
         ),
+        (Some(model), None) if !cfg!(feature = "cas") => Err(without_cas(&format!("deriving the zoo model `{model}`"))),
         _ => Ok(()),
     }
 }
@@ -306,12 +307,7 @@ fn check_outputs(a: &Args) -> Result<(), String> {
 /// the model's name, the options.
 fn derive_model(a: &Args, progress: kane_sym::progress::Progress) -> Result<(Derived, String, Options), String> {
     if let Some(model) = &a.model {
-        let system = kane_sym::models::by_module_name(model)
-            .ok_or_else(|| format!("unknown model `{model}`; known: {}", kane_sym::models::NAMES.join(", ")))?
-            .map_err(|e| e.to_string())?;
-        let mut options = Options { progress, ..Options::default() };
-        options.codegen.command(format!("kane derive {model}"));
-        return Ok((derive(&system, &options).map_err(|e| e.to_string())?, system.name().to_string(), options));
+        return derive_zoo(model, progress);
     }
     let robot = a.robot().expect("check_flags asks for a model or a robot file");
     if let Some(spec) = &a.contacts {
@@ -326,6 +322,39 @@ fn derive_model(a: &Args, progress: kane_sym::progress::Progress) -> Result<(Der
     let derived = tree(a, robot)?.derive(form.unwrap_or_default(), &options).map_err(|e| e.to_string())?;
     let model = derived.equations().name.clone();
     Ok((derived, model, options))
+}
+
+/// The zoo model `model` derived by Kane's method (the CAS).
+#[cfg(feature = "cas")]
+fn derive_zoo(model: &str, progress: kane_sym::progress::Progress) -> Result<(Derived, String, Options), String> {
+    let system = kane_sym::models::by_module_name(model)
+        .ok_or_else(|| format!("unknown model `{model}`; known: {}", zoo_models()))?
+        .map_err(|e| e.to_string())?;
+    let mut options = Options { progress, ..Options::default() };
+    options.codegen.command(format!("kane derive {model}"));
+    let derived = kane_sym::generate::derive(&system, &options).map_err(|e| e.to_string())?;
+    Ok((derived, system.name().to_string(), options))
+}
+
+/// Without the CAS there is no zoo model to derive ([`check_flags`] refuses them first).
+#[cfg(not(feature = "cas"))]
+fn derive_zoo(model: &str, _: kane_sym::progress::Progress) -> Result<(Derived, String, Options), String> {
+    Err(without_cas(&format!("deriving the zoo model `{model}`")))
+}
+
+/// The zoo's models `kane derive` knows (none without the CAS).
+fn zoo_models() -> String {
+    #[cfg(feature = "cas")]
+    return kane_sym::models::NAMES.join(", ");
+    #[cfg(not(feature = "cas"))]
+    return "none in this build (built without the `cas` feature: robots only, --urdf and --mjcf)".into();
+}
+
+/// What a command without the CAS says of `what` it cannot do.
+pub(crate) fn without_cas(what: &str) -> String {
+    format!(
+        "{what} needs the computer-algebra system, and this `kane` was built without it (its `cas` feature is off): robots (--urdf, --mjcf) need none; `cargo install --path kane-cli` builds it in"
+    )
 }
 
 /// The outputs `--outputs` may list with `--contacts` (`u_dot` is always emitted).

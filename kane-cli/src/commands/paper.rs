@@ -9,9 +9,13 @@
 //! --bin paper`). The derivations' stages show on stderr on a terminal.
 
 use crate::exit::Failure;
+#[cfg(feature = "cas")]
 use kane_runtime::{Method, Record, Simulation, simulate};
+#[cfg(feature = "cas")]
 use kane_zoo as models;
-use std::path::{Path, PathBuf};
+#[cfg(feature = "cas")]
+use std::path::Path;
+use std::path::PathBuf;
 
 /// `kane paper`'s command line.
 #[derive(clap::Args, Debug)]
@@ -26,7 +30,14 @@ pub struct Args {
     out: Option<PathBuf>,
 }
 
+/// Without the CAS there are no examples to derive: refused before anything is written.
+#[cfg(not(feature = "cas"))]
+pub fn run(_: Args, _: bool) -> Result<(), Failure> {
+    Err(Failure::usage(super::derive::without_cas("`kane paper` (it derives the paper's examples)")))
+}
+
 /// Run `kane paper`: derive, simulate, compare, report.
+#[cfg(feature = "cas")]
 pub fn run(a: Args, quiet: bool) -> Result<(), Failure> {
     let out = a.out.unwrap_or_else(|| crate::workspace_root().join("out/paper"));
     std::fs::create_dir_all(&out).map_err(|e| Failure::output_to(&out, &e))?;
@@ -39,6 +50,7 @@ pub fn run(a: Args, quiet: bool) -> Result<(), Failure> {
 
 /// Step 1: derive and emit the three examples (this process runs Symbolica: its notice appears),
 /// then write their modules and pages as one batch.
+#[cfg(feature = "cas")]
 fn derive_examples(out: &Path, quiet: bool) -> Result<(), Failure> {
     let bar = crate::progress::spinner(quiet, "kane paper");
     let mut files = Vec::new();
@@ -70,10 +82,12 @@ fn derive_examples(out: &Path, quiet: bool) -> Result<(), Failure> {
 }
 
 /// Example 3's parameters `m, K, a, b, c, x0`.
+#[cfg(feature = "cas")]
 const EX3_PARAMETERS: [f64; 6] = [1.0, 2.0, 1.0, 2.0, 1.0, 0.5];
 
 /// Step 2: Example 3 simulated with the compiled model (the paper does not print its numbers;
 /// these are representative: m = 1, K = 2, ellipse (x - 0.5)^2 + 2 y^2 = 1), and its plots.
+#[cfg(feature = "cas")]
 fn simulate_ex3(out: &Path) -> Result<Record, Failure> {
     let [m, k, a, b, c, x0] = EX3_PARAMETERS;
     let th: f64 = 0.7;
@@ -97,9 +111,11 @@ fn simulate_ex3(out: &Path) -> Result<Record, Failure> {
 }
 
 /// A figure: its file, its title, the record's rows it plots and the two columns' names.
+#[cfg(feature = "cas")]
 type Figure<'a> = (&'a str, &'a str, &'a [Vec<f64>], [&'a str; 2]);
 
 /// Figs. 3-5 of Example 3's run `rec`, in `out`.
+#[cfg(feature = "cas")]
 fn plots(rec: &Record, out: &Path) -> Result<(), Box<dyn std::error::Error>> {
     let figures: [Figure; 3] = [
         ("ex3_coordinates.svg", "generalized coordinates (Fig. 3)", &rec.q, ["x", "y"]),
@@ -116,6 +132,7 @@ fn plots(rec: &Record, out: &Path) -> Result<(), Box<dyn std::error::Error>> {
 
 /// Step 3: Eq. 139 (auxiliary generalized speed along the normal), evaluated independently along
 /// the run `rec`, against Eq. 123's forces; the drift of Eqs. 97 and 99: the report.
+#[cfg(feature = "cas")]
 fn compare(rec: &Record, out: &Path) -> String {
     let [m, k, a, b, _, x0] = EX3_PARAMETERS;
     let mut max_diff = 0.0f64;

@@ -5,7 +5,8 @@ mod linkages;
 mod paper;
 mod pendulum_cart;
 
-pub use bicycle::{BENCHMARK_PARAMETERS, whipple_bicycle};
+pub use crate::bicycle_benchmark::BENCHMARK_PARAMETERS;
+pub use bicycle::whipple_bicycle;
 pub use linkages::{chaplygin_sleigh, four_bar, rolling_disc};
 pub use paper::{paper_ex1, paper_ex2, paper_ex3};
 pub use pendulum_cart::{pendulum_cart, pendulum_cart_tree};

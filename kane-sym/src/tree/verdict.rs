@@ -219,7 +219,7 @@ impl Tree {
 }
 
 /// The coordinates `q` with each group of `groups` (a unit quaternion's four) divided by its
-/// norm: what [`crate::regularity::generic_value_on`] gives one by one, for every coordinate
+/// norm: what `regularity::generic_value_on` gives one by one, for every coordinate
 /// at once (a fan of a thousand ball joints has a thousand groups).
 fn normalized(mut q: Vec<f64>, groups: &[Vec<usize>]) -> Vec<f64> {
     for group in groups {
