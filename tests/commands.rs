@@ -837,3 +837,25 @@ fn derive_drives_a_closed_chain_by_its_actuated_joints() {
     assert!(stderr.contains("cannot all be driven independently"), "{stderr}");
     assert!(!dir.exists(), "nothing written");
 }
+
+/// `kane derive --symbolic-inertia-of`: only the links named keep their ten inertial
+/// parameters named (the module's `PARAMETERS`), the rest folded in; a link the robot does
+/// not have is refused by name, with nothing written.
+#[test]
+fn derive_names_the_inertia_of_the_links_asked_for() {
+    let ur5 = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("kane-derive-named-{}", std::process::id()));
+    let args = ["--urdf", &ur5, "--symbolic-inertia-of", "wrist_3_link", "--outputs", "u_dot", "--out"];
+    let out = kane("derive").args(args).arg(&dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let source = std::fs::read_to_string(dir.join("ur5.rs")).unwrap();
+    assert!(source.contains("pub const NP: usize = 10;"), "ten parameters");
+    assert!(source.contains("\"wrist_3_link_m\""), "named after the link");
+    std::fs::remove_dir_all(&dir).ok();
+    let args = ["--urdf", &ur5, "--symbolic-inertia-of", "no_such_link", "--out"];
+    let out = kane("derive").args(args).arg(&dir).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), exit_code(kane_cli::exit::INPUT), "{stderr}");
+    assert!(stderr.contains("`no_such_link` is no link of the robot"), "{stderr}");
+    assert!(!dir.exists(), "nothing written");
+}

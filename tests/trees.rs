@@ -429,9 +429,14 @@ fn arm_links() -> Vec<ArmLink> {
 
 /// The arm built through the tree's API, as a user's `build.rs` would.
 fn hand_built_arm() -> Tree {
+    arm_of(&arm_links())
+}
+
+/// The arm of `links`.
+fn arm_of(links: &[ArmLink]) -> Tree {
     let mut t = Tree::new("arm7", "arm_link0").unwrap();
     let mut parent = t.root();
-    for (i, l) in arm_links().iter().enumerate() {
+    for (i, l) in links.iter().enumerate() {
         let at = Origin::xyz_rpy(l.xyz, l.rpy).unwrap();
         let link = t.joint(
             &format!("arm_joint{}", i + 1),
@@ -492,6 +497,70 @@ fn a_hand_built_arm_is_the_same_arm_read_from_urdf() {
         _ => 0.5,
     };
     assert_eq!(u_dot(ea, &value), u_dot(eb, &value), "the same numbers, to the bit");
+}
+
+/// One link's inertia named alone (`Tree::name_inertial_parameters_of`), the rest folded in:
+/// the arm with a payload welded to its last link, the payload and the fourth link named,
+/// evaluated with the parameters 1.7 and 0.6 times their nominal values (each link that much
+/// heavier, its centre where it was), is the arm with those numbers folded in, to round-off
+/// (two graphs of one model in `f64`: the bound of the module, 1e-12). Nominal values give
+/// the nominal arm.
+#[test]
+fn one_link_s_inertia_named_is_that_link_s_numbers() {
+    let with_payload = |links: &[ArmLink], payload: f64| {
+        let mut t = arm_of(links);
+        let last = t.link_named("arm_link7").unwrap();
+        let held = Origin::xyz([0.0, 0.0, 0.15]).unwrap();
+        let p = t.joint("grip", JointType::Fixed, last, held, [1, 0, 0], "payload").unwrap();
+        let inertia = [0.002 * payload, 0.0, 0.0, 0.003 * payload, 0.0, 0.001 * payload];
+        t.inertial(p, Inertial::new(0.8 * payload, Origin::xyz([0.01, -0.02, 0.03]).unwrap(), inertia).unwrap())
+            .unwrap();
+        t
+    };
+    let (k4, kp) = (1.7, 0.6);
+    let mut named = with_payload(&arm_links(), 1.0);
+    for link in ["arm_link4", "payload"] {
+        let id = named.link_named(link).unwrap();
+        named.name_inertial_parameters_of(id).unwrap();
+    }
+    let nominal = named.inertial_parameters().unwrap();
+    assert_eq!(nominal.len(), 20, "ten for each named link, none for the others");
+    let scaled: Vec<f64> = nominal.iter().map(|(n, v)| v * if n.starts_with("arm_link4_") { k4 } else { kp }).collect();
+    let mut links = arm_links();
+    links[3].mass *= k4;
+    links[3].inertia = links[3].inertia.map(|x| x * k4);
+    let folded = with_payload(&links, kp);
+    let options = Options::default();
+    let (a, b) = (named.derive(Form::Recursive, &options).unwrap(), folded.derive(Form::Recursive, &options).unwrap());
+    let (ea, eb) = (a.equations(), b.equations());
+    assert_eq!(ea.parameters, nominal.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>());
+    assert!(eb.parameters.is_empty());
+    let plain = with_payload(&arm_links(), 1.0).derive(Form::Recursive, &options).unwrap();
+    let values: Vec<f64> = nominal.iter().map(|(_, v)| *v).collect();
+    let mut random = Random(11);
+    for _ in 0..20 {
+        let State { q, u, w, .. } = random_state(&mut random, ea);
+        let at = |p: &[f64]| {
+            let (q, u, w, p) = (q.clone(), u.clone(), w.clone(), p.to_vec());
+            move |v: Var| match v.kind {
+                VarKind::Coordinate => q[v.index],
+                VarKind::Speed => u[v.index],
+                VarKind::Input => w[v.index],
+                VarKind::Parameter => p[v.index],
+                _ => 0.0,
+            }
+        };
+        let e = relative(&u_dot(ea, &at(&scaled)), &u_dot(eb, &at(&[])));
+        assert!(e <= BOUND, "named and folded differ by {e:e}");
+        let e = relative(&u_dot(ea, &at(&values)), &u_dot(plain.equations(), &at(&[])));
+        assert!(e <= BOUND, "nominal parameters and the nominal arm differ by {e:e}");
+    }
+    // Refused by name: a link without an inertial element, the dense form.
+    let mut bare = hand_built_arm();
+    let tool = bare.link_named("arm_tool").unwrap();
+    says(bare.name_inertial_parameters_of(tool).map(|_| ()).unwrap_err(), &["link `arm_tool`", "no inertial element"]);
+    let e = named.derive(Form::Dense, &options).unwrap_err().to_string();
+    assert!(e.contains("named inertial parameters") && e.contains("recursive form"), "{e}");
 }
 
 /// `Form::Auto` picks by the measured rule (BENCHMARKS.md, "Trees: which form"): on the

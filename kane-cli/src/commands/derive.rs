@@ -6,7 +6,8 @@
 //! (fixed base, or `--floating`), the module named after the robot, in the form
 //! `--form auto|recursive|articulated|dense` (`kane_sym::tree::Form`; default `auto`, the form
 //! whose `u'` takes the fewest operations; `--recursive` is `--form recursive`);
-//! `--symbolic-inertia` (recursive forms) keeps each link's ten inertial parameters named.
+//! `--symbolic-inertia` (recursive forms) keeps each link's ten inertial parameters named,
+//! `--symbolic-inertia-of payload,tool` only those links'.
 //! `--mimic independent` gives a `<mimic>` joint a coordinate of its own (Pinocchio's default
 //! reading; without it such a file is refused). `--check` runs only the checks every form
 //! runs before deriving (`Import::check_file`) and writes nothing.
@@ -115,6 +116,9 @@ pub struct Args {
     /// Keep each link's ten inertial parameters named (recursive forms).
     #[arg(long = "symbolic-inertia")]
     symbolic: bool,
+    /// Keep only these links' ten inertial parameters named (a comma list: a payload, a tool).
+    #[arg(long = "symbolic-inertia-of", value_name = "LINKS", conflicts_with = "symbolic")]
+    symbolic_of: Option<String>,
     /// A `<mimic>` joint: refused, or given a coordinate of its own.
     #[arg(long, value_enum, value_name = "HOW")]
     mimic: Option<MimicArg>,
@@ -195,6 +199,11 @@ impl Robot<'_> {
 }
 
 impl Args {
+    /// Whether inertial parameters are named, every link's or some.
+    fn any_symbolic(&self) -> bool {
+        self.symbolic || self.symbolic_of.is_some()
+    }
+
     /// The robot file, if one is given (`--urdf` and `--mjcf` exclude each other).
     fn robot(&self) -> Option<Robot<'_>> {
         let urdf = self.urdf.as_deref().map(Robot::Urdf);
@@ -231,9 +240,9 @@ impl Args {
 fn check_flags(a: &Args) -> Result<(), String> {
     let form = a.form()?;
     let writes = a.out.is_some() || a.markdown.is_some() || a.report.is_some();
-    if a.check && (writes || a.list.is_some() || form.is_some() || a.symbolic || a.robot().is_none()) {
+    if a.check && (writes || a.list.is_some() || form.is_some() || a.any_symbolic() || a.robot().is_none()) {
         return Err("--check runs on a --urdf or --mjcf file the checks every form shares and writes nothing: \
-                    --out, --markdown, --report, --outputs, --form, --recursive and --symbolic-inertia do not apply"
+                    --out, --markdown, --report, --outputs, --form, --recursive and --symbolic-inertia(-of) do not apply"
             .into());
     }
     if !a.check && a.out.is_none() && a.markdown.is_none() {
@@ -248,8 +257,8 @@ fn check_flags(a: &Args) -> Result<(), String> {
         (Some(_), None) if a.contacts.is_some() => Err("--contacts applies to --urdf and --mjcf robots".into()),
         (Some(_), Some(_)) => Err("give a zoo model or a robot file (--urdf, --mjcf), not both".into()),
         (None, None) => Err("give a zoo model, --urdf <file> or --mjcf <file> (kane derive --help lists the usage)".into()),
-        (Some(_), None) if a.list.is_some() || a.floating || form.is_some() || a.symbolic || a.mimic.is_some() => Err(
-            "--outputs, --floating, --form, --recursive, --symbolic-inertia and --mimic apply to --urdf and --mjcf robots"
+        (Some(_), None) if a.list.is_some() || a.floating || form.is_some() || a.any_symbolic() || a.mimic.is_some() => Err(
+            "--outputs, --floating, --form, --recursive, --symbolic-inertia(-of) and --mimic apply to --urdf and --mjcf robots"
                 .into(),
         ),
         (Some(model), None) if !cfg!(feature = "cas") => Err(without_cas(&format!("deriving the zoo model `{model}`"))),
@@ -274,8 +283,8 @@ fn check_mjcf_flags(a: &Args) -> Result<(), String> {
 
 /// The flags that go with `--contacts`, and those that do not.
 fn check_contact_flags(a: &Args, form: Option<Form>) -> Result<(), String> {
-    if a.contacts.is_some() && (form.is_some() || a.symbolic || a.check) {
-        return Err("--form, --recursive, --symbolic-inertia and --check do not apply with --contacts".into());
+    if a.contacts.is_some() && (form.is_some() || a.any_symbolic() || a.check) {
+        return Err("--form, --recursive, --symbolic-inertia(-of) and --check do not apply with --contacts".into());
     }
     if (a.contact_set.is_some() || a.spare.is_some() || a.actuated.is_some()) && a.contacts.is_none() {
         return Err("--contact-set, --spare and --actuated go with --contacts: give --contacts too".into());
@@ -433,7 +442,13 @@ fn tree(a: &Args, robot: Robot<'_>) -> Result<kane_sym::tree::Tree, String> {
             tree
         }),
     };
-    tree.map_err(|e| e.to_string())
+    let mut tree = tree.map_err(|e| e.to_string())?;
+    for link in a.symbolic_of.iter().flat_map(|list| list.split(',').map(str::trim)) {
+        let id =
+            tree.link_named(link).ok_or_else(|| format!("--symbolic-inertia-of: `{link}` is no link of the robot"))?;
+        tree.name_inertial_parameters_of(id).map_err(|e| e.to_string())?;
+    }
+    Ok(tree)
 }
 
 /// The JSON report of the module `g` written to `path` (timings up to now, operation counts).

@@ -60,7 +60,7 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Derive a model and write its generated Rust module, report and equations.
-    Derive(derive::Args),
+    Derive(Box<derive::Args>),
     /// Evaluate a compiled model on JSON cases from stdin.
     Eval(eval::Args),
     /// Simulate a compiled model from a JSON start state on stdin.
@@ -92,7 +92,7 @@ impl Command {
     /// Run the subcommand; `quiet` hides its progress.
     pub fn run(self, quiet: bool) -> Result<(), Failure> {
         match self {
-            Command::Derive(a) => derive::run(a, quiet),
+            Command::Derive(a) => derive::run(*a, quiet),
             Command::Eval(a) => eval::run(a, quiet),
             Command::Sim(a) => sim::run(a, quiet),
             Command::WorkPrecision(a) => work_precision::run(a, quiet),

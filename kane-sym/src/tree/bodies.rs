@@ -56,9 +56,13 @@ pub(crate) struct Bodies {
     pub(crate) mass: Vec<MassProperties>,
     /// Every link in the frames' order (root, then depth-first): its body and its pose in it.
     pub(crate) links: Vec<(String, usize, Matrix, Vector)>,
-    /// Every massive link that moves, its own mass properties (in its axes), by index into
-    /// `links`: the unmerged inertial elements, for named inertial parameters.
+    /// Every massive link that moves and whose inertial element is named
+    /// ([`Tree::name_inertial_parameters`], [`Tree::name_inertial_parameters_of`]), its own
+    /// mass properties (in its axes), by index into `links`: the unmerged inertial elements.
     pub(crate) link_masses: Vec<(usize, MassProperties)>,
+    /// Each body's mass properties from its links whose numbers are folded in (all but the
+    /// named ones): what the named parameters are added to.
+    pub(crate) folded: Vec<MassProperties>,
 }
 
 impl Tree {
@@ -93,21 +97,25 @@ impl Tree {
             at.push((joints.len(), identity(), zero()));
         }
         let mut mass = vec![MassProperties::none(); joints.len() + 1];
+        let mut folded = mass.clone();
         let (mut placed, mut link_masses) = (Vec::new(), Vec::new());
         for (l, link) in self.links.iter().enumerate() {
             let (body, r, p) = at[l].clone();
             if let Some(inertial) = &link.inertial {
                 let own = MassProperties::of(inertial);
-                mass[body] = mass[body].merged(&own.moved(&r, &p));
+                let moved = own.moved(&r, &p);
+                mass[body] = mass[body].merged(&moved);
                 // The ground's links do not move: their parameters would change nothing.
-                if !own.mass.is_zero() && (body > 0 || floating) {
+                if self.named(l) && !own.mass.is_zero() && (body > 0 || floating) {
                     link_masses.push((placed.len(), own));
+                } else {
+                    folded[body] = folded[body].merged(&moved);
                 }
             }
             placed.push((link.name.clone(), body, r, p));
         }
         let up = self.gravity.clone().map(|v| -v.exact);
-        Bodies { floating, up, joints, mass, links: placed, link_masses }
+        Bodies { floating, up, joints, mass, links: placed, link_masses, folded }
     }
 }
 

@@ -116,9 +116,9 @@ impl Tree {
     /// ([`Tree::check`]).
     pub fn system(&self) -> Result<System> {
         crate::allowance::acquire()?;
-        if self.named_inertia {
+        if self.any_named() {
             let what = format!(
-                "named inertial parameters of `{}` (`Import::symbolic_inertia`, `Tree::name_inertial_parameters`): \
+                "named inertial parameters of `{}` (`Import::symbolic_inertia`, `Tree::name_inertial_parameters`, `_of`): \
                  they are in the recursive form (`Import::derive_file`, `Tree::derive`)",
                 self.name
             );

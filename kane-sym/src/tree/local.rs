@@ -210,10 +210,14 @@ pub(crate) fn parameter_names(bodies: &Bodies) -> Vec<String> {
     links.flat_map(|link| suffixes.map(|x| format!("{link}_{x}"))).collect()
 }
 
-/// Every body's inertia over the named parameters: each massive link's ten, carried from its
-/// axes into its body's and summed.
+/// Every body's inertia over the named parameters: each named link's ten, carried from its
+/// axes into its body's and summed, with the numbers of the body's other links.
 fn named_inertias(g: &mut Graph, bodies: &Bodies, parameters: &[NodeId]) -> Result<Vec<Option<SpatialInertia>>> {
-    let mut out: Vec<Option<SpatialInertia>> = vec![None; bodies.mass.len()];
+    let mut out: Vec<Option<SpatialInertia>> = Vec::with_capacity(bodies.folded.len());
+    for (b, props) in bodies.folded.iter().enumerate() {
+        let moving = (b > 0 || bodies.floating) && !props.mass.is_zero();
+        out.push(if moving { Some(body_inertia(g, props)?) } else { None });
+    }
     for (k, (l, _)) in bodies.link_masses.iter().enumerate() {
         let p = &parameters[10 * k..10 * k + 10];
         let about = [[p[4], p[5], p[6]], [p[5], p[7], p[8]], [p[6], p[8], p[9]]];

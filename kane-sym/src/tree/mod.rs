@@ -133,7 +133,7 @@ impl Tree {
         self.check()?;
         let speeds = self.speed_count();
         let closed = options.inversion != Inversion::Numeric && speeds <= Inversion::AUTO_MAX_DOF;
-        let dense = cfg!(feature = "cas") && closed && !self.named_inertia && !options.joint_space.any_derivative();
+        let dense = cfg!(feature = "cas") && closed && !self.any_named() && !options.joint_space.any_derivative();
         let mut best: Option<(usize, Derived)> = None;
         let candidates = if dense { 3 } else { 2 };
         for (k, (form, name)) in

@@ -219,6 +219,8 @@ pub(crate) struct Link {
     pub(crate) inertial: Option<Inertial>,
     /// The movable joints between the root and it.
     depth: usize,
+    /// Its inertial element kept as ten named parameters ([`Tree::name_inertial_parameters_of`]).
+    named: bool,
 }
 
 /// A joint: where it sits in its parent, how it moves its child.
@@ -336,7 +338,7 @@ impl Tree {
             floating: false,
             named_inertia: false,
             gravity: [Value::zero(), Value::zero(), Value::of((-981, 100), "gravity")?],
-            links: vec![Link { name: root.into(), inertial: None, depth: 0 }],
+            links: vec![Link { name: root.into(), inertial: None, depth: 0, named: false }],
             joints: vec![],
             symbols: std::collections::HashMap::new(),
         })
@@ -381,6 +383,54 @@ impl Tree {
     pub fn name_inertial_parameters(&mut self, on: bool) -> &mut Self {
         self.named_inertia = on;
         self
+    }
+
+    /// Keep `link`'s inertial element alone as ten named parameters (as
+    /// [`Tree::name_inertial_parameters`] keeps every link's), the other links' numbers folded
+    /// in: a payload or a tool whose mass a controller estimates, the rest of the robot as
+    /// the file gives it. The parameters are the link's own (`<link>_m`, `<link>_mcx`, ..,
+    /// about its origin in its axes), whatever it is welded to. Refused, naming the link,
+    /// where it has no inertial element yet or does not move (on a fixed base, a link welded
+    /// to the ground). The recursive forms only.
+    ///
+    /// ```
+    /// use kane_sym::tree::{Inertial, JointType, Origin, Tree};
+    /// let mut tree = Tree::new("arm", "ground").unwrap();
+    /// let o = |z: f64| Origin::xyz([0.0, 0.0, z]).unwrap();
+    /// let upper = tree.joint("shoulder", JointType::Revolute, tree.root(), o(0.0), [0, 1, 0], "upper").unwrap();
+    /// tree.inertial(upper, Inertial::point(2, o(-0.25)).unwrap()).unwrap();
+    /// let payload = tree.joint("grip", JointType::Fixed, upper, o(-0.5), [1, 0, 0], "payload").unwrap();
+    /// tree.inertial(payload, Inertial::point(1, o(0.0)).unwrap()).unwrap();
+    /// tree.name_inertial_parameters_of(payload).unwrap();
+    /// let names: Vec<String> = tree.inertial_parameters().unwrap().into_iter().map(|(n, _)| n).collect();
+    /// assert_eq!(names[0], "payload_m");
+    /// assert_eq!(names.len(), 10);
+    /// let root = tree.root();
+    /// assert!(tree.name_inertial_parameters_of(root).is_err(), "the ground does not move");
+    /// ```
+    pub fn name_inertial_parameters_of(&mut self, link: LinkId) -> Result<&mut Self> {
+        let l = self.link(link)?;
+        let at = format!("link `{}`", self.links[l].name);
+        if self.links[l].inertial.is_none() {
+            return Err(self.error(at, "has no inertial element to name (give it one first, Tree::inertial)"));
+        }
+        if self.links[l].depth == 0 && !self.floating {
+            return Err(
+                self.error(at, "does not move (it is welded to the fixed ground): its parameters would change nothing")
+            );
+        }
+        self.links[l].named = true;
+        Ok(self)
+    }
+
+    /// Whether link `l`'s inertial element is kept as named parameters.
+    pub(crate) fn named(&self, l: usize) -> bool {
+        self.named_inertia || self.links[l].named
+    }
+
+    /// Whether any link's is.
+    pub(crate) fn any_named(&self) -> bool {
+        (0..self.links.len()).any(|l| self.named(l))
     }
 
     /// Hang a new link `child` from `parent` by the joint `name` of type `kind`, placed at
@@ -519,7 +569,7 @@ impl Tree {
             JointType::Fixed | JointType::Spherical => [Exact::int(1), Exact::zero(), Exact::zero()],
             _ => super::axis::unit(axis).ok_or_else(|| self.error(&at, "its axis is the zero vector"))?,
         };
-        self.links.push(Link { name: child.into(), inertial: None, depth });
+        self.links.push(Link { name: child.into(), inertial: None, depth, named: false });
         let child = self.links.len() - 1;
         self.joints.push(Joint { name: name.into(), kind, parent, child, origin, axis, damping: None, coordinate });
         let joint = self.joints.len() - 1;

@@ -44,7 +44,7 @@ use crate::joint_space::{Form as EntryForm, JointSpace, Quantity};
 use kane_codegen::{Accelerations, Equations, Graph, NodeId, Output, Var, VarKind};
 
 impl Tree {
-    /// The values of the parameters [`Tree::name_inertial_parameters`] names, in order, as
+    /// The values of the parameters [`Tree::name_inertial_parameters`] (or `_of`) names, in order, as
     /// the shortest `f64` of each exact value.
     pub fn inertial_parameters(&self) -> Result<Vec<(String, f64)>> {
         let bodies = self.bodies();
@@ -77,7 +77,7 @@ impl Tree {
         self.check()?;
         let bodies = self.bodies();
         let mut g = Graph::new();
-        let parameters = if self.named_inertia { parameter_names(&bodies) } else { vec![] };
+        let parameters = if self.any_named() { parameter_names(&bodies) } else { vec![] };
         let vars = declare(&mut g, &bodies, &parameters, None);
         stage(Stage::Kinematics);
         let kin = local(&mut g, &bodies, &vars.q, &vars.parameters)?;
