@@ -198,9 +198,11 @@ pub(super) fn doc_list(eqs: &Equations, roots: &[NodeId], names: &[String]) -> S
     } else {
         let left_out = program.n_names();
         writeln!(s, "First levels ({left_out} named quantities left out; `ClosedForms` prints them all):\n").unwrap();
-        for (r, n) in roots.iter().zip(names) {
-            writeln!(s, "- `{n} = {}`", first_levels(&eqs.graph, *r)).unwrap();
-        }
+        crate::print::remembering_ops(|| {
+            for (r, n) in roots.iter().zip(names) {
+                writeln!(s, "- `{n} = {}`", first_levels(&eqs.graph, *r)).unwrap();
+            }
+        });
     }
     s
 }

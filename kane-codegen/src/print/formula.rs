@@ -4,7 +4,7 @@
 use super::style::{Label, Style};
 use crate::ir::{Graph, Node, NodeId, VarKind};
 use crate::rational::Rational;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 /// Binding strength of a printed form: sums 1, products and quotients 2, negations 3, atoms 4.
 type Prec = u8;
@@ -159,18 +159,75 @@ pub(crate) fn wrap((s, p): (String, Prec), min: Prec) -> String {
 
 /// The arithmetic operations of `id` counted once per distinct node, not entering named nodes:
 /// a sum or product of `k` operands is `k - 1`, a quotient, multiple, root or call one.
+///
+/// A doc's first levels ask this of every node they elide, each a walk of all below it: on a
+/// robot's derivatives, thousands of walks of a hundred thousand nodes. So the walk marks
+/// nodes in a buffer kept for the thread (a node is seen when its mark is this walk's number)
+/// instead of a hash set it fills and frees each time, and pushes children without a `Vec`
+/// per node.
 pub(crate) fn ops<T>(graph: &Graph, id: NodeId, names: &HashMap<NodeId, T>) -> usize {
-    let mut seen = HashSet::new();
-    let mut stack = vec![id];
-    let mut n = 0;
-    while let Some(x) = stack.pop() {
-        if !seen.insert(x) || (x != id && names.contains_key(&x)) {
-            continue;
+    if names.is_empty() {
+        if let Some(n) = MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(&id).copied())) {
+            return n;
         }
-        n += own_ops(graph.node(x));
-        stack.extend(graph.children(x));
+    }
+    let n = walk(graph, id, names);
+    if names.is_empty() {
+        MEMO.with(|m| m.borrow_mut().as_mut().map(|m| m.insert(id, n)));
     }
     n
+}
+
+thread_local! {
+    /// [`ops`] without names, by node, while [`remembering_ops`] runs.
+    static MEMO: std::cell::RefCell<Option<HashMap<NodeId, usize>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Run `f` with [`ops`] remembering its counts without names, by node: for many formulas of
+/// one graph that does not change meanwhile (a doc's first levels of every output, whose
+/// elided parts recur from one output to the next).
+pub(crate) fn remembering_ops<R>(f: impl FnOnce() -> R) -> R {
+    struct Forget;
+    impl Drop for Forget {
+        fn drop(&mut self) {
+            MEMO.with(|m| *m.borrow_mut() = None);
+        }
+    }
+    MEMO.with(|m| *m.borrow_mut() = Some(HashMap::new()));
+    let _forget = Forget;
+    f()
+}
+
+/// [`ops`]'s walk.
+fn walk<T>(graph: &Graph, id: NodeId, names: &HashMap<NodeId, T>) -> usize {
+    thread_local! {
+        /// Each node's mark and the last walk's number.
+        static SEEN: std::cell::RefCell<(Vec<u32>, u32)> = const { std::cell::RefCell::new((Vec::new(), 0)) };
+    }
+    SEEN.with(|cell| {
+        let (marks, walk) = &mut *cell.borrow_mut();
+        if *walk == u32::MAX || marks.len() < graph.nodes().len() {
+            *marks = vec![0; graph.nodes().len()];
+            *walk = 0;
+        }
+        *walk += 1;
+        let mut stack = vec![id];
+        let mut n = 0;
+        while let Some(x) = stack.pop() {
+            if std::mem::replace(&mut marks[x.index()], *walk) == *walk || (x != id && names.contains_key(&x)) {
+                continue;
+            }
+            let node = graph.node(x);
+            n += own_ops(node);
+            match node {
+                Node::Num(_) | Node::Float(_) | Node::Var(_) => {}
+                Node::Add(xs) | Node::Mul(xs) => stack.extend_from_slice(xs),
+                Node::Scale(_, y) | Node::PowRational(y, _) | Node::Call(_, y) => stack.push(*y),
+                Node::Div(a, b) => stack.extend([*a, *b]),
+            }
+        }
+        n
+    })
 }
 
 /// The operations of one node, its children aside.

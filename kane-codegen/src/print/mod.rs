@@ -13,6 +13,7 @@ mod style;
 
 use crate::equations::{Accelerations, Equations};
 use crate::ir::NodeId;
+pub(crate) use formula::remembering_ops;
 use program::Line;
 pub(crate) use program::{DOC_LINES, Program, Section, first_levels};
 use std::fmt::Write as _;
