@@ -177,14 +177,30 @@ impl Function {
     }
 }
 
+/// A function with more outputs than this lists none of them in its docs when its program is
+/// too long to list: a robot's derivatives (three matrices of `n²` entries), its frame
+/// Jacobians, a large mass matrix, whose first levels took most of a module's bytes (3.3 of
+/// the ragdoll's 5.1 MB) and most of its emission, and read as noise.
+const FIRST_LEVELS_MAX: usize = 128;
+
 /// The closed forms of one function's outputs for its docs: the named program
 /// ([`crate::ClosedForms`]'s lines for these outputs), or, past [`crate::print::DOC_LINES`]
-/// lines, each output by its first levels.
+/// lines, each output by its first levels (up to [`FIRST_LEVELS_MAX`] outputs).
 pub(super) fn doc_list(eqs: &Equations, roots: &[NodeId], names: &[String]) -> String {
     use crate::print::{DOC_LINES, Label, Program, Section, Style, first_levels};
     let mut s = String::new();
     if roots.is_empty() {
         s.push_str("(none)\n");
+    }
+    if roots.len() > FIRST_LEVELS_MAX {
+        // Each output is a line of the program at least, so it would not fit either.
+        let n = roots.len();
+        writeln!(
+            s,
+            "{n} outputs, too many to list even by their first levels here (`ClosedForms`, `kane derive --markdown`, prints them all)."
+        )
+        .unwrap();
+        return s;
     }
     let outputs: Vec<_> = names.iter().map(|n| Label::Name(n.clone())).zip(roots.iter().copied()).collect();
     let program = Program::new(&eqs.graph, &eqs.intermediates, vec![Section { title: String::new(), outputs }]);
