@@ -166,10 +166,10 @@ pub(crate) fn wrap((s, p): (String, Prec), min: Prec) -> String {
 /// instead of a hash set it fills and frees each time, and pushes children without a `Vec`
 /// per node.
 pub(crate) fn ops<T>(graph: &Graph, id: NodeId, names: &HashMap<NodeId, T>) -> usize {
-    if names.is_empty() {
-        if let Some(n) = MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(&id).copied())) {
-            return n;
-        }
+    if names.is_empty()
+        && let Some(n) = MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(&id).copied()))
+    {
+        return n;
     }
     let n = walk(graph, id, names);
     if names.is_empty() {
