@@ -62,7 +62,8 @@ impl Tree {
     /// `SPEEDS` say which), the module is named `<tree>_<set>`. Every contact set's module also
     /// has `impact(t, q, u, p, out)` (the speeds just after a plastic impact onto the set, the
     /// closest ones the set allows in the inertia metric: a touchdown) and `contact_impulses`
-    /// (what each contact takes in it). Options that do not apply here are
+    /// (what each contact takes in it), and a set [`Tree::actuate`] drives has
+    /// `actuator_efforts` (its actuated joints' inverse dynamics). Options that do not apply here are
     /// refused by name: a scene, `Inversion::Symbolic`, the linearization, and the joint-space
     /// functions (the tree's own module has them, in the tree's order of speeds).
     ///
