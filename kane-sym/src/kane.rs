@@ -10,7 +10,7 @@
 //! (Eq. 19): full order, one `u'` per equation after inverting `T`, no Lagrange multipliers.
 //! Constraint forces follow as `F^c = -F + Q u' + L` (Eq. 96).
 //!
-//! The stages: kinematic equations `q' = C u + D` ([`derive`] solves them from the speed
+//! The stages: kinematic equations `q' = C u + D` ([`derive`](fn@derive) solves them from the speed
 //! definitions), velocities and partial velocities (coefficients of the speeds), constraint
 //! matrices, generalized active forces `F`, `Q` and `L` from accelerations (as the paper
 //! recommends, not from kinetic energy), then [`KaneEquations::solve`].
@@ -138,7 +138,7 @@ pub fn derive(system: &System) -> Result<KaneEquations> {
     derive_for(system, Outputs::default())
 }
 
-/// [`derive`], with the energies when `outputs` asks for them.
+/// [`derive`](fn@derive), with the energies when `outputs` asks for them.
 pub fn derive_for(system: &System, outputs: Outputs) -> Result<KaneEquations> {
     crate::error::guarded("deriving the equations of motion", || {
         crate::simplify::with_level(system.simplification, || derive_at_level(system, outputs.energy))
