@@ -838,6 +838,29 @@ fn derive_drives_a_closed_chain_by_its_actuated_joints() {
     assert!(!dir.exists(), "nothing written");
 }
 
+/// `kane derive --contacts ... --outputs manifold_derivatives`: the set's derivatives along its
+/// constraints, in its independent directions; without `--contacts` refused by name, with
+/// nothing written.
+#[test]
+fn derive_emits_a_contact_set_s_derivatives_along_its_constraints() {
+    let ur5 = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("kane-derive-manifold-{}", std::process::id()));
+    let args = ["--urdf", &ur5, "--contacts", "tool0", "--outputs", "u_dot,manifold_derivatives", "--out"];
+    let out = kane("derive").args(args).arg(&dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let source = std::fs::read_to_string(dir.join("ur5_contacts.rs")).unwrap();
+    assert!(source.contains("pub fn manifold_derivatives("), "manifold_derivatives");
+    assert!(source.contains("du_dq: &mut [f64; NU * N_INDEPENDENT]"), "its position block's shape");
+    assert!(source.contains("dforce_dw: &mut [f64; N_CONTACT_FORCES * NW]"), "its forces' input block's shape");
+    std::fs::remove_dir_all(&dir).ok();
+    let out =
+        kane("derive").args(["--urdf", &ur5, "--outputs", "manifold_derivatives", "--out"]).arg(&dir).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "refused");
+    assert!(stderr.contains("`manifold_derivatives`") && stderr.contains("contact set"), "{stderr}");
+    assert!(!dir.exists(), "nothing written");
+}
+
 /// `kane derive --symbolic-inertia-of`: only the links named keep their ten inertial
 /// parameters named (the module's `PARAMETERS`), the rest folded in; a link the robot does
 /// not have is refused by name, with nothing written.

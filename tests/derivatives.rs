@@ -196,7 +196,8 @@ fn a_system_s_inverse_and_inverse_dynamics_derivatives_match_pinocchio() {
 }
 
 /// The derivatives are refused by name where they are not derived: `u_dot_derivatives` of a
-/// `System` solved numerically, and for a contact set.
+/// `System` solved numerically or of a contact set, `manifold_derivatives` of anything but a
+/// contact set.
 #[test]
 fn derivatives_are_refused_by_name_where_not_derived() {
     let file = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
@@ -207,6 +208,17 @@ fn derivatives_are_refused_by_name_where_not_derived() {
     // Form::Auto picks among the forms that have them.
     let auto = tree.derive(Form::Auto, &options()).expect("derives");
     assert!(auto.equations().outputs.iter().any(|o| o.name == "u_dot_derivatives"));
+    // A contact set's derivatives are `manifold_derivatives`: refused on the free tree, and the
+    // free tree's on the set, each error naming the other.
+    let manifold = kane_sym::generate::Options { manifold_derivatives: true, ..Default::default() };
+    for form in [Form::Auto, Form::Recursive, Form::Articulated, Form::Dense] {
+        let Err(err) = tree.derive(form, &manifold) else { panic!("{form:?} refuses manifold_derivatives") };
+        let err = err.to_string();
+        assert!(err.contains("`manifold_derivatives`") && err.contains("derive_contacts"), "{form:?}: {err}");
+    }
+    let set = tree.contact_set("pinned", &[kane_sym::tree::Contact::point("tool0")]).unwrap();
+    let Err(err) = tree.derive_contacts(&set, &options()) else { panic!("a contact set refuses u_dot_derivatives") };
+    assert!(err.to_string().contains("manifold_derivatives"), "{err}");
 }
 
 /// A `System`'s `u_dot_derivatives` (the zoo's double pendulum on a cart, `u'` in closed form)
@@ -279,4 +291,148 @@ fn a_system_s_u_dot_derivatives_are_those_of_its_u_dot() {
         };
         assert!(err.to_string().contains(why), "{model}: {err}");
     }
+}
+
+/// A contact set's `manifold_derivatives` (the derivatives of `u'` and of the contact forces
+/// along the set's constraint manifold) against Pinocchio's `computeConstraintDynamicsDerivatives`
+/// (`tests/reference/manifold/<set>.json`, from `tests/reference/manifold_pinocchio.py`, which
+/// checks them against central differences of `constraintDynamics` along the set first): solo12
+/// floating on four feet and on a diagonal pair, the panda's hand held rigidly, the UR5's tool
+/// pinned.
+///
+/// Pinocchio's are the KKT solution's derivatives in `q` and `v` everywhere; kane's are along
+/// its own directions on the manifold: column `k` of a position block is the tangent direction
+/// `δ = [e_k; -J_D^{-1} J_I e_k]` (`J` Pinocchio's, kane's partition: the module's first
+/// `N_INDEPENDENT` speeds), the speeds changing by `δv` (`δv_I = 0`, `J_D δv_D = -(∂(J v)/∂q) δ`,
+/// Pinocchio's `v_partial_dq`) to keep the contacts at rest, so the reference is
+/// `∂a/∂q δ + ∂a/∂v δv`; a speed direction is `∂a/∂v δ`; the inputs' block is `∂a/∂τ`.
+///
+/// Bound, norm-wise per matrix: `max(1e-10, 4 ε cond(KKT))`, as `tests/contacts.rs` holds the
+/// set's `u'` and forces: each side solves the constrained system in `f64` (kane: `J_D^{-1}` in
+/// closed form and the reduced solve, differentiated; Pinocchio: its KKT Cholesky), so each is
+/// within about `ε cond` of the exact derivatives; a missed chain-rule term (the dependent
+/// speeds not following `q`), a tangent convention other than Pinocchio's, or a wrong sign
+/// shows as 1e-2 or more.
+#[test]
+fn contact_sets_derivatives_along_their_manifolds_match_pinocchio() {
+    for (set, urdf, floating) in [
+        ("solo12_four_feet", "solo12", true),
+        ("solo12_diagonal", "solo12", true),
+        ("panda_hand_held", "panda", false),
+        ("ur5_tool_pinned", "ur5", false),
+    ] {
+        let file = format!("{}/../robots/urdf/{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
+        let tree = xtask::robot_import().floating_base(floating).tree_file(&file).expect("reads");
+        let path = format!("{}/reference/manifold/{set}.json", env!("CARGO_MANIFEST_DIR"));
+        let worst = manifold_matches_fixture(set, &tree, &fixture(std::path::Path::new(&path)));
+        let worst: Vec<String> = worst.iter().map(|(w, e)| format!("{w} {e:.1e}")).collect();
+        eprintln!("{set}: worst {}", worst.join(", "));
+    }
+}
+
+/// The same on robots kane has never seen: each set of `$KANE_MANIFOLD_FIXTURES/manifest.tsv`
+/// (name, `fixed` or `floating`, the contacts, the URDF's path) with its `<name>.json`, both
+/// written by `tests/reference/manifold_pinocchio.py --urdf` (`tests/reference/unseen_contacts.sh
+/// --derivatives` makes them from example-robot-data's quadrupeds and humanoids). A robot or set
+/// kane refuses with a named error is listed, not a failure.
+#[test]
+#[ignore = "needs $KANE_MANIFOLD_FIXTURES, fixtures made by manifold_pinocchio.py --urdf"]
+fn unseen_manifold_derivatives_match_pinocchio() {
+    let dir = std::env::var("KANE_MANIFOLD_FIXTURES").expect("KANE_MANIFOLD_FIXTURES: a directory of fixtures");
+    let dir = std::path::Path::new(&dir);
+    let manifest = std::fs::read_to_string(dir.join("manifest.tsv")).expect("the fixtures' manifest.tsv");
+    let (mut checked, mut refused) = (vec![], vec![]);
+    for line in manifest.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#')) {
+        let [name, base, _, urdf] = line.split('\t').collect::<Vec<_>>()[..] else { panic!("manifest line {line:?}") };
+        let tree = xtask::robot_import().floating_base(base == "floating").tree_file(urdf);
+        match tree {
+            Ok(tree) => {
+                let worst = manifold_matches_fixture(name, &tree, &fixture(&dir.join(format!("{name}.json"))));
+                let worst: Vec<String> = worst.iter().map(|(w, e)| format!("{w} {e:.1e}")).collect();
+                eprintln!("{name}: worst {}", worst.join(", "));
+                checked.push(name);
+            }
+            Err(e) => refused.push(format!("{name}: {e}")),
+        }
+    }
+    eprintln!("matched Pinocchio: {checked:?}\nrefused by kane: {refused:#?}");
+    assert!(!checked.is_empty(), "no set checked (refused: {refused:#?})");
+}
+
+/// The worst relative error of each block of `manifold_derivatives` of `tree` held as fixture
+/// `f` says, each state held to its bound.
+fn manifold_matches_fixture(label: &str, tree: &Tree, f: &Value) -> Vec<(&'static str, f64)> {
+    let contacts: Vec<kane_sym::tree::Contact> = f["contacts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            let kind =
+                if c["rows"] == 6 { kane_sym::tree::ContactKind::Rigid } else { kane_sym::tree::ContactKind::Point };
+            kane_sym::tree::Contact::new(kind, c["frame"].as_str().unwrap())
+        })
+        .collect();
+    let set = tree.contact_set("held", &contacts).expect("the set is accepted");
+    let options = kane_sym::generate::Options { manifold_derivatives: true, ..Default::default() };
+    let eqs = tree.derive_contacts(&set, &options).expect("derived").equations().clone();
+    let tree_speeds = tree.derive(Form::Recursive, &Default::default()).unwrap().equations().speeds.clone();
+    let order: Vec<usize> = eqs.speeds.iter().map(|s| tree_speeds.iter().position(|t| t == s).unwrap()).collect();
+    let (n, p, m) = (order.len(), eqs.n_independent, set.rows());
+    let mut worst: Vec<(&'static str, f64)> = vec![];
+    for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
+        let (q, v, tau) = (numbers(s, "q"), numbers(s, "v"), numbers(s, "tau"));
+        let u: Vec<f64> = order.iter().map(|&i| v[i]).collect();
+        let state = kane_tests::State { q, u, a: vec![0.0; n], w: tau };
+        let got = kane_tests::output(&eqs, "manifold_derivatives", &|x| state.value(x));
+        let reference = manifold_reference(s, &order, p, m);
+        let bound = 1e-10f64.max(4.0 * f64::EPSILON * s["kkt_condition"].as_f64().unwrap());
+        let names = ["du_dq", "du_du", "du_dw", "dforce_dq", "dforce_du", "dforce_dw"];
+        let mut at = 0;
+        for (b, (name, expected)) in names.iter().zip(reference).enumerate() {
+            let e = relative(&got[at..at + expected.len()], &expected);
+            at += expected.len();
+            assert!(e <= bound, "{label}, state {k}: {name} off by {e:e} (bound {bound:e})");
+            match worst.get_mut(b) {
+                Some((_, w)) => *w = w.max(e),
+                None => worst.push((name, e)),
+            }
+        }
+        assert_eq!(at, got.len(), "{label}: the blocks fill manifold_derivatives");
+    }
+    worst
+}
+
+/// Pinocchio's derivatives of state `s` along kane's directions (module doc of the test), as
+/// `manifold_derivatives` lays them out: rows in the module's order of speeds (`order[i]`: the
+/// tree speed at `i`), `p` independent directions, `m` constraint rows.
+fn manifold_reference(s: &Value, order: &[usize], p: usize, m: usize) -> Vec<Vec<f64>> {
+    use nalgebra::{DMatrix, DVector};
+    let n = order.len();
+    let matrix = |key: &str, rows: usize| DMatrix::from_row_slice(rows, n, &numbers(s, key));
+    let (jac, vq) = (matrix("jac", m), matrix("vq", m));
+    let jd = DMatrix::from_fn(m, m, |r, c| jac[(r, order[p + c])]).lu();
+    // δ: unit independent speed k, the dependent ones as J δ = 0 makes them; δv: J δv = -vq δ.
+    let followed = |rhs: DVector<f64>, k: Option<usize>| -> DVector<f64> {
+        let dependent = jd.solve(&(-rhs)).expect("J_D is regular");
+        let mut x = DVector::zeros(n);
+        if let Some(k) = k {
+            x[order[k]] = 1.0;
+        }
+        (0..m).for_each(|r| x[order[p + r]] = dependent[r]);
+        x
+    };
+    let deltas: Vec<DVector<f64>> = (0..p).map(|k| followed(jac.column(order[k]).into_owned(), Some(k))).collect();
+    let rates: Vec<DVector<f64>> = deltas.iter().map(|d| followed(&vq * d, None)).collect();
+    let blocks = |by_q: &str, by_v: &str, by_tau: &str, rows: usize, reorder: bool| -> [Vec<f64>; 3] {
+        let (dq, dv, dtau) = (matrix(by_q, rows), matrix(by_v, rows), matrix(by_tau, rows));
+        let row = |i: usize| if reorder { order[i] } else { i };
+        let position: Vec<DVector<f64>> = deltas.iter().zip(&rates).map(|(d, r)| &dq * d + &dv * r).collect();
+        let speed: Vec<DVector<f64>> = deltas.iter().map(|d| &dv * d).collect();
+        let laid = |cols: &[DVector<f64>]| (0..rows).flat_map(|i| cols.iter().map(move |c| c[row(i)])).collect();
+        let inputs = (0..rows).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| dtau[(row(i), j)]).collect();
+        [laid(&position), laid(&speed), inputs]
+    };
+    let [uq, uu, uw] = blocks("ddq_dq", "ddq_dv", "ddq_dtau", n, true);
+    let [fq, fu, fw] = blocks("dlambda_dq", "dlambda_dv", "dlambda_dtau", m, false);
+    vec![uq, uu, uw, fq, fu, fw]
 }

@@ -6,7 +6,10 @@
 #
 # Sets: solo12 (robots/urdf/solo12.urdf) floating, standing on four point contacts (FL_FOOT,
 # FR_FOOT, HL_FOOT, HR_FOOT); talos_reduced (example-robot-data) floating, on two rigid 6-D soles
-# (left_sole_link, right_sole_link).
+# (left_sole_link, right_sole_link). solo12's module also has `manifold_derivatives` (the
+# derivatives of u' and of the contact forces along the set's constraints), timed against
+# constraintDynamics followed by computeConstraintDynamicsDerivatives (Pinocchio's derivatives
+# need its constraintDynamics on the same data first).
 #
 # Environment:
 #   ERD=<dir>               example-robot-data's robots directory
@@ -45,7 +48,7 @@ rounds="${ROUNDS:-3}"
 # name | URDF | contacts (frame[:6d],...) | kane-derive's other flags (talos' gripper joints mimic
 # others: independent coordinates, as Pinocchio's buildModelFromUrdf reads them)
 sets=(
-  "solo12_four_feet|$root/robots/urdf/solo12.urdf|FL_FOOT,FR_FOOT,HL_FOOT,HR_FOOT|--contact-set four_feet"
+  "solo12_four_feet|$root/robots/urdf/solo12.urdf|FL_FOOT,FR_FOOT,HL_FOOT,HR_FOOT|--contact-set four_feet --outputs u_dot,manifold_derivatives"
   "talos_reduced_two_soles|$erd/talos_data/robots/talos_reduced.urdf|left_sole_link:6d,right_sole_link:6d|--contact-set two_soles --mimic independent"
 )
 mkdir -p "$work/fixtures" "$work/modules" "$crate/src"
@@ -142,16 +145,20 @@ best() { python3 -c 'import sys; print("%.1f" % min(float(x) for x in sys.argv[1
 for s in "${sets[@]}"; do
   IFS='|' read -r name _ _ _ <<<"$s"
   # Both sides in turn, ROUNDS times; the best of each (the machine may be loaded).
-  pa=(); pc=(); ku=(); kc=()
+  pa=(); pc=(); pd=(); ku=(); kc=(); kd=()
   for _ in $(seq "$rounds"); do
     pin_out="$("$pin" <"$work/$name.model")"
     kane_out="$("$bin" "$name" "$work/fixtures/$name.json")"
-    read -r _ a _ c <<<"$(sed -n 1p <<<"$pin_out")"; pa+=("$a"); pc+=("$c")
-    read -r _ u _ f <<<"$(sed -n 1p <<<"$kane_out")"; ku+=("$u"); kc+=("$f")
+    read -r _ a _ c _ d <<<"$(sed -n 1p <<<"$pin_out")"; pa+=("$a"); pc+=("$c"); pd+=("$d")
+    read -r _ u _ f _ g <<<"$(sed -n 1p <<<"$kane_out")"; ku+=("$u"); kc+=("$f"); kd+=("$g")
   done
-  pa="$(best "${pa[@]}")"; pc="$(best "${pc[@]}")"; ku="$(best "${ku[@]}")"; kc="$(best "${kc[@]}")"
-  for row in "u' and contact forces: contact_forces/constraintDynamics|$kc|$pc" \
-    "u' alone: u_dot/constraintDynamics|$ku|$pc" "u' alone: u_dot/aba (no contacts)|$ku|$pa"; do
+  pa="$(best "${pa[@]}")"; pc="$(best "${pc[@]}")"; pd="$(best "${pd[@]}")"
+  ku="$(best "${ku[@]}")"; kc="$(best "${kc[@]}")"; kd="$(best "${kd[@]}")"
+  rows=("u' and contact forces: contact_forces/constraintDynamics|$kc|$pc" \
+    "u' alone: u_dot/constraintDynamics|$ku|$pc" "u' alone: u_dot/aba (no contacts)|$ku|$pa")
+  # The derivatives where the module has them (a NaN time otherwise).
+  [ "$kd" = nan ] || rows+=("derivatives: manifold_derivatives/constraintDynamics+computeConstraintDynamicsDerivatives|$kd|$pd")
+  for row in "${rows[@]}"; do
     IFS='|' read -r f k p <<<"$row"
     printf '%-24s %-56s %9s %13s %8.2f\n' "$name" "$f" "$k" "$p" "$(echo "$p / $k" | bc -l)"
   done

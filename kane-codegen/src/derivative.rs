@@ -25,15 +25,38 @@ impl Graph {
     /// assert!((g.eval(&d, &at)[0] - exact).abs() < 4.0 * f64::EPSILON);
     /// ```
     pub fn derivatives(&mut self, roots: &[NodeId], var: Var) -> Vec<NodeId> {
+        let one = self.int(1);
+        self.directional(roots, &[(var, one)])
+    }
+
+    /// The derivative of every root along a direction: each variable of `seeds` moves at the
+    /// rate its node gives (a node of this graph, itself a function of the state), the others
+    /// stay. `Σ_v (d root / d v) seed_v`, in one pass: what a derivative along a curve of
+    /// states costs, where one column per variable would take a pass each.
+    ///
+    /// ```
+    /// use kane_codegen::{Graph, Var, VarKind};
+    /// let mut g = Graph::new();
+    /// let (x, y) = (Var { kind: VarKind::Coordinate, index: 0 }, Var { kind: VarKind::Speed, index: 0 });
+    /// let (xn, yn) = (g.var(x), g.var(y));
+    /// let e = g.mul([xn, xn, yn]); // x² y
+    /// let rate = g.mul([xn, yn]); // x moves at x y, y at 3
+    /// let three = g.int(3);
+    /// let d = g.directional(&[e], &[(x, rate), (y, three)]);
+    /// // 2 x y (x y) + x² 3 at x = 2, y = 0.5: exact in binary.
+    /// assert_eq!(g.eval(&d, &|v| if v == x { 2.0 } else { 0.5 }), vec![2.0 * 2.0 * 0.5 * 1.0 + 4.0 * 3.0]);
+    /// ```
+    pub fn directional(&mut self, roots: &[NodeId], seeds: &[(Var, NodeId)]) -> Vec<NodeId> {
         let Some(top) = roots.iter().map(|r| r.index()).max() else { return vec![] };
         let zero = self.int(0);
+        let seed = |v: &Var| seeds.iter().find(|(s, _)| s == v).map(|(_, rate)| *rate);
         // Node ids are topological, so one ascending pass sees children before parents.
         let mut d: Vec<NodeId> = vec![zero; top + 1];
         let mut reads = vec![false; top + 1];
         for i in 0..=top {
             let id = NodeId(i as u32);
             let read = match self.node(id) {
-                Node::Var(v) => *v == var,
+                Node::Var(v) => seed(v).is_some(),
                 _ => self.any_child(id, |c| reads[c.index()]),
             };
             reads[i] = read;
@@ -43,7 +66,7 @@ impl Graph {
             let node = self.node(id).clone();
             d[i] = match node {
                 Node::Num(_) | Node::Float(_) => zero,
-                Node::Var(_) => self.int(1),
+                Node::Var(v) => seed(&v).expect("a variable read is seeded"),
                 Node::Add(xs) => {
                     let terms: Vec<NodeId> = xs.iter().map(|x| d[x.index()]).collect();
                     self.add(terms)

@@ -60,6 +60,10 @@ pub struct Options {
     pub constraint_forces: bool,
     /// Emit the linearization `x' = A x + B w` in the independent states.
     pub linearization: bool,
+    /// Emit `manifold_derivatives`: a contact set's derivatives of `u'` and of the contact
+    /// forces along its constraint manifold ([`crate::tree::Tree::derive_contacts`]; refused
+    /// by name elsewhere, where `JointSpace::u_dot_derivatives` is the derivatives' form).
+    pub manifold_derivatives: bool,
     /// Emit kinetic and potential energy, where the model defines them.
     pub energy: bool,
     /// Emit `u_dot_corrected` (u' with the acceleration-level constraints shifted by a
@@ -90,6 +94,7 @@ impl Default for Options {
             inversion: Inversion::Auto,
             constraint_forces: true,
             linearization: false,
+            manifold_derivatives: false,
             energy: false,
             stabilization: false,
             joint_space: crate::JointSpace::default(),
@@ -156,6 +161,13 @@ fn derive_observed(system: &System, options: &Options) -> Result<Derived> {
     };
     crate::joint_space::check(system, options.joint_space)?;
     check_derivatives(system, options)?;
+    if options.manifold_derivatives {
+        let what = format!(
+            "`manifold_derivatives` of `{}`: they are a tree's contact set's (`Tree::derive_contacts`); a `System`'s derivatives along its constraints are its linearization (`Options::linearization`)",
+            system.name()
+        );
+        return Err(KaneError::Unsupported { what });
+    }
     let eqs = kane::derive_for(system, options.outputs())?;
     let constraint_forces = options.constraint_forces && eqs.n_independent < eqs.n_speeds();
     stage(Stage::Solving);

@@ -289,20 +289,22 @@ def coordinates_of(model, q, floating):
     return np.array(q[:model.nq])
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def main(record=record, sets=SETS, committed=os.path.join(HERE, "contacts"), states=STATES, description=__doc__):
+    """The command line: every set of `sets` into `committed` (`states` each, a number or a
+    dict by set), or the one robot --urdf names into --out, recorded in its manifest.tsv."""
+    parser = argparse.ArgumentParser(description=description, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--urdf")
     parser.add_argument("--name")
     parser.add_argument("--floating", action="store_true")
     parser.add_argument("--contacts")
     parser.add_argument("--out")
-    parser.add_argument("--states", type=int, default=STATES)
+    parser.add_argument("--states", type=int, default=states if isinstance(states, int) else STATES)
     args = parser.parse_args()
     if args.urdf is None:
-        for name, urdf, floating, contacts in SETS:
+        for name, urdf, floating, contacts in sets:
             path = os.path.join(ROOT, urdf if urdf.endswith(".xml") else urdf + ".urdf")
-            record(name, path, floating, parse(contacts),
-                   os.path.join(HERE, "contacts"), STATES)
+            count = states if isinstance(states, int) else states[name]
+            record(name, path, floating, parse(contacts), committed, count)
         return
     if not (args.name and args.out and args.contacts):
         parser.error("--urdf needs --name, --contacts and --out")

@@ -8,6 +8,12 @@
 #   python3 -m venv /tmp/pin && /tmp/pin/bin/pip install pin==4.1.0
 #   tests/reference/unseen_contacts.sh          # from the workspace root
 #
+#   tests/reference/unseen_contacts.sh --derivatives
+#
+# With --derivatives the fixtures are Pinocchio's derivatives of its constrained dynamics
+# (manifold_pinocchio.py, into /tmp/kane-manifold, 20 states) and the test is
+# tests/derivatives.rs's ignored `unseen_manifold_derivatives_match_pinocchio`.
+#
 # Environment: PYTHON (with Pinocchio 4.1.0; bench/peers/.venv's if there, else /tmp/pin's),
 # ROBOTS (example-robot-data's robots directory), OUT (/tmp/kane-contacts), STATES (100).
 set -euo pipefail
@@ -17,6 +23,14 @@ if [[ -z "${PYTHON:-}" ]]; then
     [[ -x bench/peers/.venv/bin/python ]] && PYTHON=bench/peers/.venv/bin/python
 fi
 ROBOTS=${ROBOTS:-/tmp/erd/lib/python3.11/site-packages/cmeel.prefix/share/example-robot-data/robots}
+SCRIPT=contacts_pinocchio.py TEST=(contacts unseen_contact_sets_match_pinocchio) FIXTURES=KANE_CONTACT_FIXTURES
+if [[ "${1:-}" == --derivatives ]]; then
+    SCRIPT=manifold_pinocchio.py TEST=(derivatives unseen_manifold_derivatives_match_pinocchio)
+    FIXTURES=KANE_MANIFOLD_FIXTURES OUT=${OUT:-/tmp/kane-manifold} STATES=${STATES:-20}
+elif [[ -n "${1:-}" ]]; then
+    echo "usage: $0 [--derivatives]" >&2
+    exit 2
+fi
 OUT=${OUT:-/tmp/kane-contacts}
 STATES=${STATES:-100}
 
@@ -38,8 +52,7 @@ mkdir -p "$OUT"
 rm -f "$OUT/manifest.tsv"
 while read -r name urdf contacts; do
     [[ -z "$name" ]] && continue
-    "$PYTHON" tests/reference/contacts_pinocchio.py --urdf "$ROBOTS/$urdf" --name "$name" --floating \
+    "$PYTHON" "tests/reference/$SCRIPT" --urdf "$ROBOTS/$urdf" --name "$name" --floating \
         --contacts "$contacts" --out "$OUT" --states "$STATES"
 done <<< "$SETS"
-KANE_CONTACT_FIXTURES="$OUT" cargo test -q -p kane-tests --test contacts unseen_contact_sets_match_pinocchio \
-    -- --ignored --nocapture
+env "$FIXTURES=$OUT" cargo test -q -p kane-tests --test "${TEST[0]}" "${TEST[1]}" -- --ignored --nocapture

@@ -20,7 +20,9 @@ fn main() {
         // The title, the generated file's second line: "// Model `..`: <robot> (from URDF, ...)".
         let title = source.lines().find(|l| l.starts_with("// Model `")).unwrap_or("").trim();
         writeln!(modules, "#[allow(clippy::all, unused)] pub mod {name} {{ include!({file:?}); }}").unwrap();
-        writeln!(table, "    Entry {{ name: {name:?}, title: {title:?}, run: run!({name}) }},").unwrap();
+        // Modules with `manifold_derivatives` have them timed too.
+        let derivatives = if source.contains("pub fn manifold_derivatives(") { ", derivatives" } else { "" };
+        writeln!(table, "    Entry {{ name: {name:?}, title: {title:?}, run: run!({name}{derivatives}) }},").unwrap();
     }
     table.push_str("];\n");
     std::fs::write(out.join("contacts.rs"), format!("{modules}{table}")).expect("contacts.rs");

@@ -3,8 +3,9 @@
 //! crate under `target/peers/contacts/`).
 //!
 //! usage: contacts <module> <fixture.json>
-//!   -> "u_dot <ns> contact_forces <ns>" (ns per call, the mean over the states, best of 5;
-//!      contact_forces calls u_dot), then "ddq_error <e> lambda_error <e>" (the worst over the
+//!   -> "u_dot <ns> contact_forces <ns> manifold_derivatives <ns>" (ns per call, the mean over
+//!      the states, best of 5; contact_forces calls u_dot; NaN for a module without
+//!      manifold_derivatives), then "ddq_error <e> lambda_error <e>" (the worst over the
 //!      states of |x - x_ref| / |x_ref| against the fixture's dense KKT solve), then the title
 //!
 //! Timed as `pinocchio_contacts.cpp` times Pinocchio: every state in turn is one batch,
@@ -23,8 +24,28 @@ fn tree_names(coordinates: &[String], base: [&str; 6], prefix: &str) -> Vec<Stri
     base.into_iter().map(String::from).chain(coordinates[7..].iter().map(|c| format!("{prefix}{c}"))).collect()
 }
 
+/// `manifold_derivatives` of module `m`, ns per call over `states` (the module has it).
+macro_rules! derivatives_ns {
+    ($m:ident, $states:expr, $p:expr) => {{
+        let (mut uq, mut uu, mut uw) = ([0.0; $m::NU * $m::N_INDEPENDENT], [0.0; $m::NU * $m::N_INDEPENDENT], [0.0; $m::NU * $m::NW]);
+        let (mut fq, mut fu, mut fw) = (
+            [0.0; $m::N_CONTACT_FORCES * $m::N_INDEPENDENT],
+            [0.0; $m::N_CONTACT_FORCES * $m::N_INDEPENDENT],
+            [0.0; $m::N_CONTACT_FORCES * $m::NW],
+        );
+        best_ns($states.len(), |k| {
+            let (q, u, w) = &$states[k];
+            let out = (&mut uq, &mut uu, &mut uw, &mut fq, &mut fu, &mut fw);
+            $m::manifold_derivatives(0.0, black_box(q), black_box(u), &$p, black_box(w), out.0, out.1, out.2, out.3, out.4, out.5).unwrap();
+            black_box((&uq, &fw));
+        })
+    }};
+}
+
 macro_rules! run {
-    ($module:ident) => {{
+    (@derivatives $m:ident, $states:ident, $p:ident) => { f64::NAN };
+    (@derivatives $m:ident, $states:ident, $p:ident, derivatives) => { derivatives_ns!($m, $states, $p) };
+    ($module:ident $(, $derivatives:ident)?) => {{
         fn run(f: &Value) {
             use crate::modules::$module as m;
             let coordinates: Vec<String> =
@@ -69,7 +90,8 @@ macro_rules! run {
                 e_ddq = e_ddq.max(relative(&ddq, &numbers(&s["ddq"])));
                 e_lambda = e_lambda.max(relative(&forces, &numbers(&s["lambda"])));
             }
-            println!("u_dot {fd:.1} contact_forces {cf:.1}");
+            let md = run!(@derivatives m, states, p $(, $derivatives)?);
+            println!("u_dot {fd:.1} contact_forces {cf:.1} manifold_derivatives {md:.1}");
             println!("ddq_error {e_ddq:.3e} lambda_error {e_lambda:.3e}");
         }
         run as fn(&Value)

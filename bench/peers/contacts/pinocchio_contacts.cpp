@@ -5,12 +5,14 @@
 // contacts/export.py's numbers with the header-only API (as pinocchio_robot.cpp), so the whole
 // harness is compiled alike.
 // usage: pinocchio_contacts < contacts.model
-//   -> "aba <ns> constraint_dynamics <ns>" (ns per call, the mean over the states, best of 5)
+//   -> "aba <ns> constraint_dynamics <ns> derivatives <ns>" (ns per call, the mean over the states,
+//      best of 5; "derivatives": constraintDynamics then computeConstraintDynamicsDerivatives)
 //      then "ddq_error <e> lambda_error <e>": the worst over the states of |x - x_ref| / |x_ref|
 //      against the fixture's dense KKT solve
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/constrained-dynamics.hpp>
+#include <pinocchio/algorithm/constrained-dynamics-derivatives.hpp>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -119,13 +121,18 @@ int main() {
   const double t_cd = best_ns(nstates, [&](int k) {
     constraintDynamics(model, data, q[k], v[k], tau[k], cmodels, cdatas, settings);
   });
+  // The derivatives need constraintDynamics on the same data first: timed together.
+  const double t_derivatives = best_ns(nstates, [&](int k) {
+    constraintDynamics(model, data, q[k], v[k], tau[k], cmodels, cdatas, settings);
+    computeConstraintDynamicsDerivatives(model, data, cmodels, cdatas, settings);
+  });
   double e_ddq = 0, e_lambda = 0;
   for (int k = 0; k < nstates; k++) {
     constraintDynamics(model, data, q[k], v[k], tau[k], cmodels, cdatas, settings);
     e_ddq = std::max(e_ddq, relative(data.ddq, ddq_ref[k]));
     e_lambda = std::max(e_lambda, relative(data.lambda_c, lambda_ref[k]));
   }
-  std::printf("aba %.1f constraint_dynamics %.1f\n", t_aba, t_cd);
+  std::printf("aba %.1f constraint_dynamics %.1f derivatives %.1f\n", t_aba, t_cd, t_derivatives);
   std::printf("ddq_error %.3e lambda_error %.3e\n", e_ddq, e_lambda);
   return 0;
 }

@@ -109,7 +109,7 @@ impl Tree {
         }
         if options.joint_space.any() {
             return refuse(
-                "joint-space functions (the mass matrix, bias, inverse dynamics and frame functions do not depend on the contacts: the tree's own module has them)",
+                "joint-space functions (the mass matrix, bias, inverse dynamics and frame functions do not depend on the contacts: the tree's own module has them; the derivatives along the set's constraints are `Options::manifold_derivatives`)",
             );
         }
         let t0 = std::time::Instant::now();
@@ -137,7 +137,7 @@ impl Tree {
         let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
         let mass = mass_matrix(&mut g, &bodies, &kin);
         let (rows, rates) = kept_rows(&mut g, &bodies, set, &kin, &vars.u)?;
-        let (a, e) = constraint_matrix(&mut g, &rows, &rates, &independent, dependent);
+        let (a, e, jd_inverse) = constraint_matrix(&mut g, &rows, &rates, &independent, dependent);
         let force = difference(&mut g, &vars.w, &bias);
 
         let p = independent.len();
@@ -160,7 +160,7 @@ impl Tree {
         let solved: Vec<NodeId> = (0..n).map(|k| u_dot[position[k]]).collect();
         let fc_solved = residual_forces(&mut g, &mass, &force, &solved);
         let lambda = forces_of(&mut g, &rows, &fc_solved);
-        let mut contacts = contact_forces(&mut g, set, lambda);
+        let mut contacts = contact_forces(&mut g, set, lambda.clone());
         contacts.actuated = set.actuated_speeds().iter().map(|&k| vars.speeds[k].replacen("u_", "tau_", 1)).collect();
         let speeds: Vec<String> = order.iter().map(|&k| vars.speeds[k].clone()).collect();
         let mut outputs = impact_outputs(&mut g, &reduction, &rows, &mass, &vars.u, &position, set, &speeds);
@@ -171,6 +171,23 @@ impl Tree {
         let residual_velocity = velocity_residuals(&mut g, &a, &vars.u, &independent, dependent);
         let residual_position = position_residuals(&mut g, &bodies, &kin, set, &vars.parameters)?;
         let q_dot = q_dot(&mut g, &bodies, &kin, &vars.q, &vars.u);
+        if options.manifold_derivatives {
+            let manifold = super::manifold::Manifold {
+                vars: &vars,
+                q_dot: &q_dot,
+                reduction: &reduction,
+                rows: &rows,
+                rates: &rates,
+                jd_inverse: &jd_inverse,
+                inverse_dynamics: &id,
+                u_dot: &u_dot,
+                lambda: &lambda,
+                position: &position,
+            };
+            let lay_out = |g: &mut Graph, kept: Vec<NodeId>| laid_out(g, set, kept);
+            let names = force_names(set, "");
+            outputs.push(super::manifold::output(&mut g, &manifold, &lay_out, &speeds, &names));
+        }
         let undamped = bodies.joints.iter().all(|j| j.damping.is_none());
         let energy = if options.energy && undamped { Some(energies(&mut g, &bodies, &kin, &vars.u)?) } else { None };
         Ok(Equations {
@@ -259,20 +276,20 @@ fn position_residuals(
 }
 
 /// `A = -J_D^{-1} J_I` (`m × p`) and the constraints' right-hand side `e = -J_D^{-1} J' u`,
-/// with `J_D^{-1}` block by block ([`super::inverse`]).
+/// with `J_D^{-1}` block by block ([`super::inverse`]), and `J_D^{-1}` itself.
 fn constraint_matrix(
     g: &mut Graph,
     rows: &[Vec<NodeId>],
     rates: &[NodeId],
     independent: &[usize],
     dependent: &[usize],
-) -> (Vec<Vec<NodeId>>, Vec<NodeId>) {
+) -> (Vec<Vec<NodeId>>, Vec<NodeId>, Vec<Vec<NodeId>>) {
     let jd: Vec<Vec<NodeId>> = rows.iter().map(|row| dependent.iter().map(|&k| row[k]).collect()).collect();
     let inv = super::inverse::inverse(g, &jd);
     let column = |k: usize| rows.iter().map(|row| row[k]).collect::<Vec<_>>();
     let a = inv.iter().map(|inv_r| independent.iter().map(|&k| neg_dot(g, inv_r, &column(k))).collect()).collect();
     let e = inv.iter().map(|inv_r| neg_dot(g, inv_r, rates)).collect();
-    (a, e)
+    (a, e, inv)
 }
 
 /// `u'` with the constraints' right-hand side shifted by `shift` (the correction variables):
@@ -293,7 +310,7 @@ fn difference(g: &mut Graph, x: &[NodeId], y: &[NodeId]) -> Vec<NodeId> {
 }
 
 /// `M u' - f` (`M` row-major), structural zeros skipped.
-fn residual_forces(g: &mut Graph, mass: &[NodeId], force: &[NodeId], u_dot: &[NodeId]) -> Vec<NodeId> {
+pub(super) fn residual_forces(g: &mut Graph, mass: &[NodeId], force: &[NodeId], u_dot: &[NodeId]) -> Vec<NodeId> {
     let n = force.len();
     (0..n)
         .map(|k| {
@@ -352,10 +369,7 @@ fn kept_rows(
 fn contact_forces(g: &mut Graph, set: &ContactSet, kept: Vec<NodeId>) -> ContactForces {
     let offsets: Vec<usize> =
         set.contacts.iter().scan(0, |at, c| Some(std::mem::replace(at, *at + c.kind.rows()))).collect();
-    let mut lambda = vec![g.int(0); set.contacts.iter().map(|c| c.kind.rows()).sum()];
-    for (&(k, r), f) in set.partition.rows.iter().zip(kept) {
-        lambda[offsets[k] + r] = f;
-    }
+    let lambda = laid_out(g, set, kept);
     let mut ratios = vec![];
     for (c, &at) in set.contacts.iter().zip(&offsets) {
         if c.kind == super::contact::ContactKind::Point && c.other.is_none() {
@@ -404,12 +418,6 @@ fn impact_outputs(
         .collect();
     let lambda = forces_of(g, rows, &momentum);
     let impulses = contact_forces(g, set, lambda).forces;
-    let names = |prefix: &str| -> Vec<String> {
-        set.contacts
-            .iter()
-            .flat_map(|c| c.kind.row_names().iter().map(move |r| format!("{prefix}{r}_{}", c.name())))
-            .collect()
-    };
     let reads = kane_codegen::Reads { u: true, u_dot: false, w: false };
     vec![
         kane_codegen::Output {
@@ -427,10 +435,30 @@ fn impact_outputs(
             reads,
             len: "N_CONTACT_FORCES".into(),
             entries: impulses,
-            entry_names: names("impulse_"),
+            entry_names: force_names(set, "impulse_"),
             arrays: vec![],
         },
     ]
+}
+
+/// `λ` of the kept rows laid out contact by contact (a row left out carries none).
+fn laid_out(g: &mut Graph, set: &ContactSet, kept: Vec<NodeId>) -> Vec<NodeId> {
+    let offsets: Vec<usize> =
+        set.contacts.iter().scan(0, |at, c| Some(std::mem::replace(at, *at + c.kind.rows()))).collect();
+    let mut lambda = vec![g.int(0); set.contacts.iter().map(|c| c.kind.rows()).sum()];
+    for (&(k, r), f) in set.partition.rows.iter().zip(kept) {
+        lambda[offsets[k] + r] = f;
+    }
+    lambda
+}
+
+/// Each component of the set's forces (as `contact_forces` lays them out) by name: `fx_<contact>`
+/// .. `mz_<contact>`, after `prefix`.
+fn force_names(set: &ContactSet, prefix: &str) -> Vec<String> {
+    set.contacts
+        .iter()
+        .flat_map(|c| c.kind.row_names().iter().map(move |r| format!("{prefix}{r}_{}", c.name())))
+        .collect()
 }
 
 /// `λ` with `J^T λ = F^c`: `F^c` is in the range of `J^T` and `J` has full row rank, so this
@@ -438,7 +466,7 @@ fn impact_outputs(
 /// definite: no pivoting needed). Every row of `F^c` takes part: the dependent rows alone,
 /// `λ = J_D^{-T} F^c_D`, give the same `λ` in exact arithmetic but multiply round-off by
 /// `J_D`'s condition near a toggle position of the partition (a leg nearly folded).
-fn forces_of(g: &mut Graph, rows: &[Vec<NodeId>], fc: &[NodeId]) -> Vec<NodeId> {
+pub(super) fn forces_of(g: &mut Graph, rows: &[Vec<NodeId>], fc: &[NodeId]) -> Vec<NodeId> {
     let m = rows.len();
     let dot = |g: &mut Graph, x: &[NodeId], y: &[NodeId]| {
         let minus = neg_dot(g, x, y);

@@ -232,7 +232,7 @@ fn speed_columns(g: &mut Graph, f: &[NodeId], u: &[NodeId], skip_base: bool) -> 
 }
 
 /// The variable a node of [`Vars`] is.
-fn var_of(g: &Graph, id: NodeId) -> Var {
+pub(super) fn var_of(g: &Graph, id: NodeId) -> Var {
     match g.node(id) {
         Node::Var(v) => *v,
         other => unreachable!("a declared variable is a variable node, not {other:?}"),

@@ -40,6 +40,7 @@ mod inverse;
 mod kinematics;
 mod local;
 mod ltdl;
+mod manifold;
 pub(crate) mod mass;
 mod model;
 mod partition;
@@ -115,6 +116,14 @@ impl Tree {
 
     /// [`Tree::derive`], its stages reported to the observer in scope.
     fn derive_form(&self, form: Form, options: &Options) -> Result<Derived> {
+        if options.manifold_derivatives {
+            return Err(KaneError::Unsupported {
+                what: format!(
+                    "`manifold_derivatives` of `{}`: they are a contact set's (`Tree::derive_contacts`); a free tree's derivatives are `JointSpace::u_dot_derivatives`",
+                    self.name
+                ),
+            });
+        }
         match form {
             Form::Dense => self.derive_dense(options),
             Form::Auto => self.cheapest(options),

@@ -60,7 +60,7 @@ impl Reduction<'_> {
 
     /// `u = C x + [0; e]` with `C^T M C x = C^T (f - M [0; e])`, refined once against
     /// `C^T (f - M u)`, in the order `[u_I; u_D]`.
-    fn solve(&self, g: &mut Graph, f: &[NodeId], e: &[NodeId]) -> Vec<NodeId> {
+    pub(crate) fn solve(&self, g: &mut Graph, f: &[NodeId], e: &[NodeId]) -> Vec<NodeId> {
         let (n, p) = (f.len(), self.independent.len());
         let mc = self.mass_times_c(g);
         let mut k = Vec::with_capacity(p * p);
