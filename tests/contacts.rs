@@ -475,6 +475,10 @@ fn bad_actuators_are_refused_by_name() {
     assert!(refused(&[]).contains("actuated by no joint"));
     let e = refused(&["crank", "rocker"]);
     assert!(e.contains("actuated joint") && e.contains("cannot all be driven independently"), "{e}");
+    // A set of another tree, refused before anything is chosen for it.
+    let ur5 = xtask::robot_import().tree_file(root.join("robots/urdf/ur5.urdf")).unwrap();
+    let e = ur5.actuate(&set, &["crank"]).unwrap_err().to_string();
+    assert!(e.contains("contact set `closed`") && e.contains("declared on another tree"), "{e}");
     // Accepted: the crank's speed is kept independent, and the module has the efforts.
     let driven = knee.actuate(&set, &["crank"]).unwrap();
     assert!(!driven.dependent_speeds().contains(&driven.actuated_speeds()[0]));

@@ -330,6 +330,41 @@ fn contact_sets_derivatives_along_their_manifolds_match_pinocchio() {
     }
 }
 
+/// The compiled function: kane-robots' `ur5_tool_pinned::manifold_derivatives` (the module
+/// `cargo xtask refresh` commits) against the same fixture and bound as the graph above, so
+/// what the emitter prints is checked too, not only what it was given.
+#[test]
+fn the_committed_manifold_derivatives_match_pinocchio() {
+    use kane_robots::ur5_tool_pinned as m;
+    let file = format!("{}/../robots/urdf/ur5.urdf", env!("CARGO_MANIFEST_DIR"));
+    let tree = xtask::robot_import().tree_file(&file).expect("reads");
+    let tree_speeds = tree.derive(Form::Recursive, &Default::default()).unwrap().equations().speeds.clone();
+    let order: Vec<usize> = m::SPEEDS.iter().map(|s| tree_speeds.iter().position(|t| t == s).unwrap()).collect();
+    let path = format!("{}/reference/manifold/ur5_tool_pinned.json", env!("CARGO_MANIFEST_DIR"));
+    let f = fixture(std::path::Path::new(&path));
+    let mut worst = 0.0f64;
+    for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
+        let (v, tau) = (numbers(s, "v"), numbers(s, "tau"));
+        let q: [f64; m::NQ] = numbers(s, "q").try_into().unwrap();
+        let u: [f64; m::NU] = std::array::from_fn(|i| v[order[i]]);
+        let w: [f64; m::NW] = tau.try_into().unwrap();
+        let (mut uq, mut uu, mut uw) =
+            ([0.0; m::NU * m::N_INDEPENDENT], [0.0; m::NU * m::N_INDEPENDENT], [0.0; m::NU * m::NW]);
+        let mut fq = [0.0; m::N_CONTACT_FORCES * m::N_INDEPENDENT];
+        let (mut fu, mut fw) = ([0.0; m::N_CONTACT_FORCES * m::N_INDEPENDENT], [0.0; m::N_CONTACT_FORCES * m::NW]);
+        m::manifold_derivatives(0.0, &q, &u, &[0.0; m::NP], &w, &mut uq, &mut uu, &mut uw, &mut fq, &mut fu, &mut fw)
+            .unwrap();
+        let bound = 1e-10f64.max(4.0 * f64::EPSILON * s["kkt_condition"].as_f64().unwrap());
+        let got: [&[f64]; 6] = [&uq, &uu, &uw, &fq, &fu, &fw];
+        for (b, expected) in manifold_reference(s, &order, m::N_INDEPENDENT, m::N_CONTACT_FORCES).iter().enumerate() {
+            let e = relative(got[b], expected);
+            assert!(e <= bound, "state {k}, block {b}: off by {e:e} (bound {bound:e})");
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("ur5_tool_pinned, compiled: worst {worst:.1e}");
+}
+
 /// The same on robots kane has never seen: each set of `$KANE_MANIFOLD_FIXTURES/manifest.tsv`
 /// (name, `fixed` or `floating`, the contacts, the URDF's path) with its `<name>.json`, both
 /// written by `tests/reference/manifold_pinocchio.py --urdf` (`tests/reference/unseen_contacts.sh

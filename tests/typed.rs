@@ -155,8 +155,8 @@ fn one_controller_runs_on_every_robot() {
     check_round_trip(&solo12_floating::Model, 3);
 }
 
-/// A contact set's functions (Eq. 96's forces in closed form, the cones, the impact) and a
-/// constrained zoo model's generalized constraint forces, at the nalgebra boundary: what the
+/// A contact set's functions (Eq. 96's forces in closed form, the cones, the impact, the
+/// derivatives along the set) and a constrained zoo model's generalized constraint forces, at the nalgebra boundary: what the
 /// module's functions compute, exactly (the same computation).
 #[test]
 fn the_contact_and_constraint_traits_hand_out_the_functions_values() {
@@ -176,6 +176,29 @@ fn the_contact_and_constraint_traits_hand_out_the_functions_values() {
     assert_eq!(m.friction_cone_ratios(0.0, &q, &u, &p, &w).unwrap(), SVector::from(ratios));
     assert_eq!(m.impact(0.0, &q, &u, &p).unwrap(), SVector::from(after));
     assert_eq!(m.contact_impulses(0.0, &q, &u, &p).unwrap(), SVector::from(impulses));
+
+    // The derivatives along a set's constraints (the UR5 with its tool pinned), named.
+    use kane_robots::ur5_tool_pinned as tool;
+    use kane_runtime::typed::ManifoldDerivatives;
+    let (q, u) = state::<6, 6>(&mut rng);
+    // The parameters are where the tool is held, which the derivatives do not read.
+    let (p, w) = (SVector::<f64, { tool::NP }>::zeros(), SVector::<f64, 6>::from_fn(|_, _| rng.range(-2.0, 2.0)));
+    let d = tool::Model.manifold_derivatives(0.0, &q, &u, &p, &w).unwrap();
+    let (mut uq, mut uu, mut uw, mut fq, mut fu, mut fw) =
+        ([0.0; 18], [0.0; 18], [0.0; 36], [0.0; 9], [0.0; 9], [0.0; 18]);
+    let (qa, ua, wa): ([f64; 6], [f64; 6], [f64; 6]) = (q.into(), u.into(), w.into());
+    tool::manifold_derivatives(0.0, &qa, &ua, &p.into(), &wa, &mut uq, &mut uu, &mut uw, &mut fq, &mut fu, &mut fw)
+        .unwrap();
+    let same = |m: &dyn Fn(usize, usize) -> f64, flat: &[f64], cols: usize| {
+        (0..flat.len() / cols).all(|i| (0..cols).all(|j| m(i, j) == at(flat, cols, i, j)))
+    };
+    let ni = tool::N_INDEPENDENT;
+    assert!(same(&|i, j| d.du_dq[(i, j)], &uq, ni), "du_dq");
+    assert!(same(&|i, j| d.du_du[(i, j)], &uu, ni), "du_du");
+    assert!(same(&|i, j| d.du_dw[(i, j)], &uw, 6), "du_dw");
+    assert!(same(&|i, j| d.dforce_dq[(i, j)], &fq, ni), "dforce_dq");
+    assert!(same(&|i, j| d.dforce_du[(i, j)], &fu, ni), "dforce_du");
+    assert!(same(&|i, j| d.dforce_dw[(i, j)], &fw, 6), "dforce_dw");
 
     use kane_zoo::four_bar as bar;
     let q = SVector::<f64, 3>::from([0.4, 1.1, -0.7]);

@@ -138,6 +138,11 @@ pub(crate) fn array(name: &str, len: &str, count: usize, doc: &str) -> OutArray 
     OutArray { name: name.into(), len: len.into(), count, doc: format!("{doc}, row-major, `{len}`") }
 }
 
+/// One output array that is a vector: as [`array`], without a layout to state.
+pub(crate) fn vector(name: &str, len: &str, count: usize, doc: &str) -> OutArray {
+    OutArray { name: name.into(), len: len.into(), count, doc: doc.into() }
+}
+
 /// A function writing several arrays, `entries` holding them one after another.
 pub(crate) fn several(
     name: &str,

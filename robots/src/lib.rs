@@ -53,3 +53,8 @@ pub mod solo12_floating_without_hl;
 /// Solo-12, floating, on three feet: all but `HR_FOOT`.
 #[rustfmt::skip]
 pub mod solo12_floating_without_hr;
+/// UR5 with its tool's origin pinned (a point contact at `tool0`): the paper's form, with
+/// `manifold_derivatives`, the derivatives of `u'` and of the contact force along the
+/// constraint (`tests/derivatives.rs` checks the compiled function against Pinocchio).
+#[rustfmt::skip]
+pub mod ur5_tool_pinned;

@@ -120,6 +120,12 @@ pub const CONTACT_SETS: &[(&str, &str, &str)] = &[
     ("solo12", "without_hr", "FL_FOOT,FR_FOOT,HL_FOOT"),
 ];
 
+/// The fixed-base contact sets kane-robots commits with their derivatives along the set's
+/// constraints (`manifold_derivatives`), as `<robot>_<set>`: the robot, the set's name and its
+/// contacts. The UR5 with its tool pinned is small enough to compile in every test run
+/// (`tests/typed.rs`, `tests/derivatives.rs` call its compiled functions).
+pub const MANIFOLD_SETS: &[(&str, &str, &str)] = &[("ur5", "tool_pinned", "tool0")];
+
 /// The MJCF models kane-robots also commits, with their files relative to the root: kane's own
 /// ragdoll (a free torso, shoulders and hips on ball joints), which `tests/mjcf.rs` checks
 /// against MuJoCo and `tests/derivatives.rs` against Pinocchio, and `tests/robots.rs`
@@ -192,6 +198,13 @@ pub fn refresh_robots(root: &Path) -> Result<Vec<PathBuf>> {
         let contacts: Vec<_> = contacts.split(',').map(kane_sym::tree::Contact::parse).collect::<Result<_>>()?;
         let set = tree.contact_set(set, &contacts)?;
         generator.derived(tree.derive_contacts(&set, &contact_set_options())?, contact_set_options());
+    }
+    for (name, set, contacts) in MANIFOLD_SETS {
+        let tree = robot_import().tree_file(robot_file(root, name))?;
+        let contacts: Vec<_> = contacts.split(',').map(kane_sym::tree::Contact::parse).collect::<Result<_>>()?;
+        let set = tree.contact_set(set, &contacts)?;
+        let options = Options { manifold_derivatives: true, ..contact_set_options() };
+        generator.derived(tree.derive_contacts(&set, &options)?, options);
     }
     written(generator)
 }

@@ -125,6 +125,14 @@ fn backings(ty: &Ident, flat: &TokenStream, flat3: &TokenStream) -> Vec<Backing>
             },
         ),
         one(
+            "manifold_derivatives",
+            quote! {
+                fn manifold_derivatives_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], w: &[#ty; NW], du_dq: &mut [[#ty; N_INDEPENDENT]; NU], du_du: &mut [[#ty; N_INDEPENDENT]; NU], du_dw: &mut [[#ty; NW]; NU], dforce_dq: &mut [[#ty; N_INDEPENDENT]; N_CONTACT_FORCES], dforce_du: &mut [[#ty; N_INDEPENDENT]; N_CONTACT_FORCES], dforce_dw: &mut [[#ty; NW]; N_CONTACT_FORCES]) -> Result<(), EvalError> {
+                    manifold_derivatives(t, q, u, p, w, #flat(du_dq, "du_dq")?, #flat(du_du, "du_du")?, #flat(du_dw, "du_dw")?, #flat(dforce_dq, "dforce_dq")?, #flat(dforce_du, "dforce_du")?, #flat(dforce_dw, "dforce_dw")?)
+                }
+            },
+        ),
+        one(
             "contact_impulses",
             quote! {
                 fn contact_impulses_into(&self, t: #ty, q: &[#ty; NQ], u: &[#ty; NU], p: &[#ty; NP], out: &mut [#ty; N_CONTACT_FORCES]) -> Result<(), EvalError> { contact_impulses(t, q, u, p, out) }
@@ -134,23 +142,24 @@ fn backings(ty: &Ident, flat: &TokenStream, flat3: &TokenStream) -> Vec<Backing>
 }
 
 /// Each trait, with the functions it needs (all of them, or it is not implemented) and the
-/// module constant its last size is, if it has one beyond `NQ, NU, NP, NW`.
-const TRAITS: [(&str, &[&str], Option<&str>); 15] = [
-    ("Dynamics", &["q_dot", "u_dot"], None),
-    ("MassMatrix", &["mass_matrix"], None),
-    ("MassMatrixInverse", &["mass_matrix_inverse"], None),
-    ("Bias", &["bias"], None),
-    ("Gravity", &["gravity"], None),
-    ("InverseDynamics", &["inverse_dynamics"], None),
-    ("InverseDynamicsDerivatives", &["inverse_dynamics_derivatives"], None),
-    ("UDotDerivatives", &["u_dot_derivatives"], None),
-    ("Linearization", &["linearize"], Some("N_STATES")),
-    ("ForwardKinematics", &["forward_kinematics"], Some("NF")),
-    ("FrameJacobian", &["frame_jacobian", "frame_acceleration_bias"], Some("NF")),
-    ("ConstraintForces", &["constraint_forces"], None),
-    ("ContactForces", &["contact_forces"], Some("N_CONTACT_FORCES")),
-    ("FrictionConeRatios", &["friction_cone_ratios"], Some("N_POINT_CONTACTS")),
-    ("Impact", &["impact", "contact_impulses"], Some("N_CONTACT_FORCES")),
+/// module constants its sizes beyond `NQ, NU, NP, NW` are.
+const TRAITS: [(&str, &[&str], &[&str]); 16] = [
+    ("Dynamics", &["q_dot", "u_dot"], &[]),
+    ("MassMatrix", &["mass_matrix"], &[]),
+    ("MassMatrixInverse", &["mass_matrix_inverse"], &[]),
+    ("Bias", &["bias"], &[]),
+    ("Gravity", &["gravity"], &[]),
+    ("InverseDynamics", &["inverse_dynamics"], &[]),
+    ("InverseDynamicsDerivatives", &["inverse_dynamics_derivatives"], &[]),
+    ("UDotDerivatives", &["u_dot_derivatives"], &[]),
+    ("Linearization", &["linearize"], &["N_STATES"]),
+    ("ForwardKinematics", &["forward_kinematics"], &["NF"]),
+    ("FrameJacobian", &["frame_jacobian", "frame_acceleration_bias"], &["NF"]),
+    ("ConstraintForces", &["constraint_forces"], &[]),
+    ("ContactForces", &["contact_forces"], &["N_CONTACT_FORCES"]),
+    ("FrictionConeRatios", &["friction_cone_ratios"], &["N_POINT_CONTACTS"]),
+    ("Impact", &["impact", "contact_impulses"], &["N_CONTACT_FORCES"]),
+    ("ManifoldDerivatives", &["manifold_derivatives"], &["N_INDEPENDENT", "N_CONTACT_FORCES"]),
 ];
 
 /// `impl Precision` and the impl of every trait whose functions are all among `fns` (and
@@ -163,16 +172,14 @@ pub(super) fn typed_impls(rt: &TokenStream, ty: &Ident, fns: &[EmittedFn], linea
     let mut items = quote! {
         impl #rt::typed::Precision for Model { type Real = #ty; }
     };
-    for (name, functions, last) in TRAITS {
+    for (name, functions, beyond) in TRAITS {
         if !functions.iter().all(|f| has(f)) {
             continue;
         }
         let methods = functions.iter().map(|f| &backings.iter().find(|b| b.function == *f).expect("a backing").method);
         let trait_ = quote::format_ident!("{name}");
-        let sizes = match last.map(|c| quote::format_ident!("{c}")) {
-            Some(c) => quote!(NQ, NU, NP, NW, #c),
-            None => quote!(NQ, NU, NP, NW),
-        };
+        let extra = beyond.iter().map(|c| quote::format_ident!("{c}"));
+        let sizes = quote!(NQ, NU, NP, NW #(, #extra)*);
         items.extend(quote! {
             impl #rt::typed::#trait_<#sizes> for Model { #(#methods)* }
         });

@@ -13,7 +13,8 @@
 //!
 //! Every trait takes the module's sizes as its const parameters in one order,
 //! `<NQ, NU, NP, NW>` (coordinates, speeds, parameters, inputs; the frame traits add `NF`, a
-//! contact set's `N_CONTACT_FORCES` or `N_POINT_CONTACTS`, [`Linearization`] `N_STATES`), so
+//! contact set's `N_CONTACT_FORCES` or `N_POINT_CONTACTS`, [`Linearization`] `N_STATES`,
+//! [`ManifoldDerivatives`] `N_INDEPENDENT` and `N_CONTACT_FORCES`), so
 //! bounds read alike: `M: Dynamics<7, 7, 0, 7> + MassMatrix<7, 7, 0, 7>`.
 //!
 //! Each method comes in two forms:
@@ -111,7 +112,9 @@ mod joint_space;
 #[cfg(feature = "nalgebra")]
 mod nalgebra;
 
-pub use contacts::{ConstraintForces, ContactForces, FrictionConeRatios, Impact};
+#[cfg(feature = "nalgebra")]
+pub use contacts::ManifoldJacobians;
+pub use contacts::{ConstraintForces, ContactForces, FrictionConeRatios, Impact, ManifoldDerivatives};
 pub use derivatives::{InverseDynamicsDerivatives, Linearization, UDotDerivatives};
 pub use frames::{ForwardKinematics, FrameJacobian};
 pub use joint_space::{Bias, Gravity, InverseDynamics, MassMatrix, MassMatrixInverse};

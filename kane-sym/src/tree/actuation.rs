@@ -24,6 +24,7 @@
 //! constraints' alone and `τ` is the whole of `K a - r`.
 
 use super::reduced::Reduction;
+use crate::derivatives::vector;
 use kane_codegen::{Graph, NodeId};
 
 /// The actuators' efforts `τ` (one per actuated speed, in `actuated`'s order) and every
@@ -74,41 +75,35 @@ pub(crate) fn inverse_dynamics(
 }
 
 /// The module's `actuator_efforts` for the set's actuated joints (`actuated`: each joint's
-/// name and speeds, tree indices): it reads `u_dot` at the actuated speeds (`u_dot[k]` the
-/// tree speed `k`'s acceleration variable) and writes the efforts, then every `u'` in the
-/// module's order (`position[k]`: where the tree's speed `k` stands; `speeds`: the module's
-/// speed names).
+/// name and speeds, tree indices): it reads `u_dot` at the actuated speeds (`vars.u_dot[k]`
+/// the tree speed `k`'s acceleration variable) and writes the efforts (named as the tree's
+/// inputs, one per speed), then every `u'` in the module's order (`position[k]`: where the
+/// tree's speed `k` stands; `speeds`: the module's speed names).
 pub(crate) fn output(
     g: &mut Graph,
     reduction: &Reduction<'_>,
     e: &[NodeId],
     actuated: &[(String, Vec<usize>)],
-    u_dot: &[NodeId],
+    vars: &super::recursive::Vars,
     position: &[usize],
     speeds: &[String],
 ) -> kane_codegen::Output {
     let driven: Vec<usize> = actuated.iter().flat_map(|(_, s)| s.iter().copied()).collect();
-    let wanted: Vec<NodeId> = driven.iter().map(|&s| u_dot[s]).collect();
+    let wanted: Vec<NodeId> = driven.iter().map(|&s| vars.u_dot[s]).collect();
     let (efforts, accelerations) = inverse_dynamics(g, reduction, e, &driven, &wanted);
     let mut ordered = accelerations.clone();
     for (k, &x) in accelerations.iter().enumerate() {
         ordered[position[k]] = x;
     }
-    let names: Vec<String> = driven.iter().map(|&s| speeds[position[s]].replacen("u_", "tau_", 1)).collect();
-    let array = |name: &str, len: &str, count: usize, doc: &str| kane_codegen::OutArray {
-        name: name.into(),
-        len: len.into(),
-        count,
-        doc: doc.into(),
-    };
+    let names: Vec<String> = driven.iter().map(|&s| vars.inputs[s].clone()).collect();
     let arrays = vec![
-        array(
+        vector(
             "efforts",
             "N_ACTUATED",
             names.len(),
             "the actuated joints' efforts, beyond their inputs in `w`, in the order of [`ACTUATED`]",
         ),
-        array("accelerations", "NU", ordered.len(), "every speed's `u'` that results, in the order of [`SPEEDS`]"),
+        vector("accelerations", "NU", ordered.len(), "every speed's `u'` that results, in the order of [`SPEEDS`]"),
     ];
     let doc = "The inverse dynamics of the closed chain: the efforts its actuated joints ([`ACTUATED`]) need, beyond their\ninputs in `w`, for the accelerations `u_dot` asks of their speeds, while every other independent speed\nmoves as the dynamics make it (no effort of its own beyond `w`) and the dependent ones as the constraints\nmake them. It reads `u_dot` at the actuated speeds only (the rest of `u_dot` is what this function\nsolves for, written to `accelerations`). The efforts are Eq. 96's generalized constraint forces along\nthe actuated speeds, `(C^T (M u' - f))_α`; with them added to `w`, [`u_dot`] gives `accelerations`.";
     let entry_names = names.iter().cloned().chain(speeds.iter().map(|s| format!("{s}'"))).collect();

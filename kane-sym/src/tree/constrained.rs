@@ -161,12 +161,12 @@ impl Tree {
         let fc_solved = residual_forces(&mut g, &mass, &force, &solved);
         let lambda = forces_of(&mut g, &rows, &fc_solved);
         let mut contacts = contact_forces(&mut g, set, lambda.clone());
-        contacts.actuated = set.actuated_speeds().iter().map(|&k| vars.speeds[k].replacen("u_", "tau_", 1)).collect();
+        contacts.actuated = set.actuated_speeds().iter().map(|&k| vars.inputs[k].clone()).collect();
         let speeds: Vec<String> = order.iter().map(|&k| vars.speeds[k].clone()).collect();
         let mut outputs = impact_outputs(&mut g, &reduction, &rows, &mass, &vars.u, &position, set, &speeds);
         if !set.actuated.is_empty() {
             let actuation = &set.actuated;
-            outputs.push(super::actuation::output(&mut g, &reduction, &e, actuation, &vars.u_dot, &position, &speeds));
+            outputs.push(super::actuation::output(&mut g, &reduction, &e, actuation, &vars, &position, &speeds));
         }
         let residual_velocity = velocity_residuals(&mut g, &a, &vars.u, &independent, dependent);
         let residual_position = position_residuals(&mut g, &bodies, &kin, set, &vars.parameters)?;

@@ -240,7 +240,9 @@ impl Tree {
     /// for accelerations of theirs a caller asks for, the other independent speeds moving as
     /// the dynamics make them. Refused, naming the joint, where one is not a movable joint of
     /// the tree or is named twice, and where the set cannot be held without moving one of them
-    /// as a dependent speed (the actuated joints are not independent under the set).
+    /// as a dependent speed (the actuated joints are not independent under the set), and where
+    /// the set was declared on another tree. `joints` are all the set's actuators: a set
+    /// already actuated gets these instead of its own.
     ///
     /// ```
     /// use kane_sym::tree::{Contact, ContactKind, Inertial, JointType, Origin, Tree};
@@ -264,6 +266,10 @@ impl Tree {
     /// ```
     pub fn actuate(&self, set: &ContactSet, joints: &[&str]) -> Result<ContactSet> {
         let at = |joint: &str| format!("contact set `{}`: actuated joint `{joint}`", set.name);
+        if set.tree != (self.name.clone(), self.links.len(), self.joints.len(), self.floating) {
+            let problem = "was declared on another tree (or on this one before it changed)";
+            return Err(self.error(format!("contact set `{}`", set.name), problem));
+        }
         if joints.is_empty() {
             return Err(self.error(format!("contact set `{}`", set.name), "is actuated by no joint: name one at least"));
         }

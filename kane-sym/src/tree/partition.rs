@@ -101,7 +101,8 @@ pub(crate) fn partition(
             }
         }
         let Some(col) = col else {
-            if driven.iter().any(|&c| !dependent.contains(&c) && row[c].abs() > DEPENDENT * scale) {
+            // (Actuated speeds are never pivots, so none of them is among `dependent`.)
+            if driven.iter().any(|&c| row[c].abs() > DEPENDENT * scale) {
                 let problem = "can be held only by moving an actuated joint as a dependent speed: the actuated joints cannot all be driven independently under this set (name fewer, or others)";
                 return Err((k, Some(name), problem.into()));
             }
