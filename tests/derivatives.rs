@@ -298,7 +298,9 @@ fn a_system_s_u_dot_derivatives_are_those_of_its_u_dot() {
 /// (`tests/reference/manifold/<set>.json`, from `tests/reference/manifold_pinocchio.py`, which
 /// checks them against central differences of `constraintDynamics` along the set first): solo12
 /// floating on four feet and on a diagonal pair, the panda's hand held rigidly, the UR5's tool
-/// pinned.
+/// pinned, and two arms closed at their tips (a closed chain: Pinocchio's 6-D and 3-D
+/// constraints between two frames; its derivatives of the 3-D one disagree with its own
+/// central differences, 2.6 relative, so that fixture holds those differences instead).
 ///
 /// Pinocchio's are the KKT solution's derivatives in `q` and `v` everywhere; kane's are along
 /// its own directions on the manifold: column `k` of a position block is the tangent direction
@@ -312,16 +314,21 @@ fn a_system_s_u_dot_derivatives_are_those_of_its_u_dot() {
 /// closed form and the reduced solve, differentiated; Pinocchio: its KKT Cholesky), so each is
 /// within about `ε cond` of the exact derivatives; a missed chain-rule term (the dependent
 /// speeds not following `q`), a tangent convention other than Pinocchio's, or a wrong sign
-/// shows as 1e-2 or more.
+/// shows as 1e-2 or more. Where the fixture's derivatives are central differences of
+/// Pinocchio's `constraintDynamics` (Richardson's extrapolation at `h = 1e-4`: rounding
+/// `ε |u'| / h` dominates, measured at 3e-8 against the analytic ones on solo12), the bound is
+/// [`DIFFERENCED`], 30 times that.
 #[test]
 fn contact_sets_derivatives_along_their_manifolds_match_pinocchio() {
     for (set, urdf, floating) in [
-        ("solo12_four_feet", "solo12", true),
-        ("solo12_diagonal", "solo12", true),
-        ("panda_hand_held", "panda", false),
-        ("ur5_tool_pinned", "ur5", false),
+        ("solo12_four_feet", "robots/urdf/solo12", true),
+        ("solo12_diagonal", "robots/urdf/solo12", true),
+        ("panda_hand_held", "robots/urdf/panda", false),
+        ("ur5_tool_pinned", "robots/urdf/ur5", false),
+        ("two_arms_welded", "tests/reference/closed_chains/two_arms", false),
+        ("two_arms_joined", "tests/reference/closed_chains/two_arms", false),
     ] {
-        let file = format!("{}/../robots/urdf/{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
+        let file = format!("{}/../{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
         let tree = xtask::robot_import().floating_base(floating).tree_file(&file).expect("reads");
         let path = format!("{}/reference/manifold/{set}.json", env!("CARGO_MANIFEST_DIR"));
         let worst = manifold_matches_fixture(set, &tree, &fixture(std::path::Path::new(&path)));
@@ -394,6 +401,9 @@ fn unseen_manifold_derivatives_match_pinocchio() {
     assert!(!checked.is_empty(), "no set checked (refused: {refused:#?})");
 }
 
+/// The bound against a fixture of central differences (`contact_sets_derivatives_along_their_manifolds_match_pinocchio`).
+const DIFFERENCED: f64 = 1e-6;
+
 /// The worst relative error of each block of `manifold_derivatives` of `tree` held as fixture
 /// `f` says, each state held to its bound.
 fn manifold_matches_fixture(label: &str, tree: &Tree, f: &Value) -> Vec<(&'static str, f64)> {
@@ -404,7 +414,10 @@ fn manifold_matches_fixture(label: &str, tree: &Tree, f: &Value) -> Vec<(&'stati
         .map(|c| {
             let kind =
                 if c["rows"] == 6 { kane_sym::tree::ContactKind::Rigid } else { kane_sym::tree::ContactKind::Point };
-            kane_sym::tree::Contact::new(kind, c["frame"].as_str().unwrap())
+            match c["other"].as_str() {
+                Some(other) => kane_sym::tree::Contact::closure(kind, c["frame"].as_str().unwrap(), other),
+                None => kane_sym::tree::Contact::new(kind, c["frame"].as_str().unwrap()),
+            }
         })
         .collect();
     let set = tree.contact_set("held", &contacts).expect("the set is accepted");
@@ -420,7 +433,8 @@ fn manifold_matches_fixture(label: &str, tree: &Tree, f: &Value) -> Vec<(&'stati
         let state = kane_tests::State { q, u, a: vec![0.0; n], w: tau };
         let got = kane_tests::output(&eqs, "manifold_derivatives", &|x| state.value(x));
         let reference = manifold_reference(s, &order, p, m);
-        let bound = 1e-10f64.max(4.0 * f64::EPSILON * s["kkt_condition"].as_f64().unwrap());
+        let solved = 1e-10f64.max(4.0 * f64::EPSILON * s["kkt_condition"].as_f64().unwrap());
+        let bound = if f["derivatives"] == "central differences" { DIFFERENCED } else { solved };
         let names = ["du_dq", "du_du", "du_dw", "dforce_dq", "dforce_du", "dforce_dw"];
         let mut at = 0;
         for (b, (name, expected)) in names.iter().zip(reference).enumerate() {

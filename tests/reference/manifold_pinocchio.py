@@ -2,16 +2,28 @@
 """Pinocchio's derivatives of its constrained dynamics, as fixtures for tests/derivatives.rs.
 
 For each contact set (robots held by the ground: point contacts (CONTACT_3D) and rigid ones
-(CONTACT_6D), in LOCAL_WORLD_ALIGNED, as contacts_pinocchio.py declares them) and N random
-consistent states (every contact frame at rest, random efforts) it records, row-major:
+(CONTACT_6D); loops closed at a point or by a weld (CONTACT_3D, CONTACT_6D between two frames); in
+LOCAL_WORLD_ALIGNED, as contacts_pinocchio.py declares them) and N random consistent states
+(every contact frame at rest, loops closed, random efforts) it records, row-major:
   ddq_dq, ddq_dv, ddq_dtau        pin.computeConstraintDynamicsDerivatives after
   dlambda_dq, dlambda_dv,         pin.constraintDynamics (ProximalSettings(1e-14, 1e-12, 20), no
   dlambda_dtau                    Baumgarte terms): the KKT solution's derivatives, `dq` in the
-                                  tangent space (pin.integrate), off the manifold too;
-  jac                             the contacts' rows of getFrameJacobian (LOCAL_WORLD_ALIGNED);
+                                  tangent space (pin.integrate), off the manifold too. Where
+                                  a loop is closed at a point, Pinocchio 4.1's derivatives
+                                  disagree with central differences of its own
+                                  constraintDynamics (2.6 relative, measured; the point
+                                  closure moves both frames, where the term
+                                  `velocity_derivatives` adds does not vanish): there these
+                                  are those differences, by each direction (Richardson, as
+                                  below; 3e-8 relative against the analytic ones where both
+                                  exist, solo12 on four feet), and "derivatives" says so;
+  jac                             the contacts' rows of getFrameJacobian (LOCAL_WORLD_ALIGNED; a
+                                  closure's, the first frame's less the second's);
   vq                              d(J v)/dq at fixed v: the rows of getFrameVelocityDerivatives'
-                                  v_partial_dq (LOCAL_WORLD_ALIGNED), after
-                                  computeForwardKinematicsDerivatives;
+                                  v_partial_dq (LOCAL_WORLD_ALIGNED, after
+                                  computeForwardKinematicsDerivatives) with the frame origin's
+                                  own motion added (`velocity_derivatives`); a closure's, the
+                                  difference;
   kkt_condition                   the 2-norm condition of [[M, -J^T], [J, 0]].
 A motion on the set that moves `q` along a tangent direction `dq` with `J dq = 0` must change
 the speeds by `dv` with `J dv + vq dq = 0` to keep the contacts at rest; along it the
@@ -44,8 +56,10 @@ import contacts_pinocchio  # noqa: E402
 from contacts_pinocchio import relative  # noqa: E402
 from robots_pinocchio import BASE, configuration, joint_values  # noqa: E402
 
-# The sets (contacts_pinocchio.py's with the ground, URDF robots) and the states of each.
-STATES = {"solo12_four_feet": 30, "solo12_diagonal": 30, "panda_hand_held": 50, "ur5_tool_pinned": 50}
+# The sets (contacts_pinocchio.py's of URDF robots: held by the ground, or closed by a weld or at
+# a point) and the states of each.
+STATES = {"solo12_four_feet": 30, "solo12_diagonal": 30, "panda_hand_held": 50, "ur5_tool_pinned": 50,
+          "two_arms_welded": 50, "two_arms_joined": 50}
 SETS = [s for s in contacts_pinocchio.SETS if s[0] in STATES]
 STEP = 1e-4
 AGREE = 1e-7
@@ -63,18 +77,55 @@ def null_space(jac):
     return vt[rank:].T
 
 
+def constraint_model(model, kind, fa, fb):
+    """Pinocchio's constraint holding frame `fa` on the ground, or on frame `fb`."""
+    a = model.frames[fa]
+    if fb is None:
+        return pin.RigidConstraintModel(kind, model, a.parentJoint, a.placement, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+    b = model.frames[fb]
+    return pin.RigidConstraintModel(kind, model, a.parentJoint, a.placement, b.parentJoint, b.placement,
+                                    pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+
+
+def central_columns(model, q, v, tau, dynamics):
+    """The derivatives of `dynamics(q, v, tau)` (a pair: ddq, lambda) by every tangent direction
+    of `q`, every `v` and every `tau`, as Richardson's extrapolation of central differences at
+    steps STEP and STEP / 2, in the keys of computeConstraintDynamicsDerivatives."""
+    def column(move):
+        def central(h):
+            plus, minus = dynamics(*move(h)), dynamics(*move(-h))
+            return [(x - y) / (2 * h) for x, y in zip(plus, minus)]
+        wide, narrow = central(STEP), central(STEP / 2)
+        return [(4 * y - x) / 3 for x, y in zip(wide, narrow)]
+    unit = np.eye(model.nv)
+    by = {
+        "dq": [column(lambda h, e=e: (pin.integrate(model, q, h * e), v, tau)) for e in unit],
+        "dv": [column(lambda h, e=e: (q, v + h * e, tau)) for e in unit],
+        "dtau": [column(lambda h, e=e: (q, v, tau + h * e)) for e in unit],
+    }
+    out = {}
+    for by_what, columns in by.items():
+        out["ddq_" + by_what] = np.array([c[0] for c in columns]).T
+        out["dlambda_" + by_what] = np.array([c[1] for c in columns]).T
+    return out
+
+
 def record(name, path, floating, contacts, out_dir, count):
-    if any(o is not None for _, o, _ in contacts) or any(k == 5 for _, _, k in contacts):
-        raise SystemExit(f"{name}: contacts with the ground only (3d or 6d)")
+    # Pinocchio 4.1's derivatives of a point-on-point (3-D) closure disagree with central
+    # differences of its own constraintDynamics (2.6 relative, measured): there the fixture's
+    # derivatives are those central differences (`"derivatives": "central differences"`).
+    # Revolute (5-D) closures Pinocchio has no constraint for.
+    if any(k == 5 for _, _, k in contacts):
+        raise SystemExit(f"{name}: contacts with the ground (3d, 6d) and closures (3d, 6d) only")
+    differenced = any(k == 3 and o is not None for _, o, k in contacts)
     model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
     coordinates = BASE + list(model.names[2:]) if floating else list(model.names[1:])
     data = model.createData()
-    frames = [model.getFrameId(f, pin.FrameType.BODY) for f, _, _ in contacts]
-    cmodels = pin.StdVec_RigidConstraintModel([
-        pin.RigidConstraintModel(pin.ContactType.CONTACT_6D if k == 6 else pin.ContactType.CONTACT_3D, model,
-                                 model.frames[f].parentJoint, model.frames[f].placement,
-                                 pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        for f, (_, _, k) in zip(frames, contacts)])
+    frame_id = lambda f: model.getFrameId(f, pin.FrameType.BODY)  # noqa: E731
+    frames = [(frame_id(f), None if o is None else frame_id(o)) for f, o, _ in contacts]
+    kind = lambda k: pin.ContactType.CONTACT_6D if k == 6 else pin.ContactType.CONTACT_3D  # noqa: E731
+    cmodels = pin.StdVec_RigidConstraintModel(
+        [constraint_model(model, kind(k), fa, fb) for (fa, fb), (_, _, k) in zip(frames, contacts)])
     cdatas = pin.StdVec_RigidConstraintData([c.createData() for c in cmodels])
     pin.initConstraintDynamics(model, data, cmodels, cdatas)
     settings = pin.ProximalSettings(1e-14, 1e-12, 20)
@@ -87,11 +138,29 @@ def record(name, path, floating, contacts, out_dir, count):
     def jacobian(q):
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
-        return rows([pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED) for f in frames], contacts)
+        return rows(contacts_pinocchio.relative_rows(model, data, frames, contacts), contacts)
+
+    def velocity_derivatives(q, v, f):
+        """d/dq of frame f's velocity (its origin's, then its angular velocity; world axes) at
+        fixed v. Pinocchio's v_partial_dq in LOCAL_WORLD_ALIGNED holds the point where the
+        linear velocity is taken fixed in space; the origin moves by J_lin dq, where the
+        velocity field differs by ω × J_lin dq (checked against central differences: 2.8
+        relative without the term, 1.4e-10 with it; it vanishes at a frame at rest along a
+        motion that keeps it there, the ground contacts' case)."""
+        pin.computeForwardKinematicsDerivatives(model, data, q, v, np.zeros(model.nv))
+        d = pin.getFrameVelocityDerivatives(model, data, f, pin.LOCAL_WORLD_ALIGNED)[0].copy()
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        j = pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)
+        d[:3] += pin.skew(j[3:] @ v) @ j[:3]
+        return d
 
     states, worst = [], 0.0
-    for _ in range(count):
-        q = configuration(model, np.array(joint_values(model, rng, floating)))
+    while len(states) < count:
+        drawn = configuration(model, np.array(joint_values(model, rng, floating)))
+        q = contacts_pinocchio.close_loops(model, data, drawn, frames, contacts)
+        if q is None:
+            continue
         jac = jacobian(q)
         v = rng.normal(0, 1, model.nv)
         v = v - np.linalg.pinv(jac) @ (jac @ v)
@@ -100,9 +169,12 @@ def record(name, path, floating, contacts, out_dir, count):
         pin.computeConstraintDynamicsDerivatives(model, data, cmodels, cdatas, settings)
         d = {k: getattr(data, k).copy() for k in
              ("ddq_dq", "ddq_dv", "ddq_dtau", "dlambda_dq", "dlambda_dv", "dlambda_dtau")}
-        pin.computeForwardKinematicsDerivatives(model, data, q, v, np.zeros(model.nv))
-        vq = rows([pin.getFrameVelocityDerivatives(model, data, f, pin.LOCAL_WORLD_ALIGNED)[0] for f in frames],
-                  contacts)
+        if differenced or os.environ.get("MANIFOLD_DIFFERENCES"):
+            d = central_columns(model, q, v, tau, dynamics)
+        # The first frame's less the second's, as the Jacobian's rows.
+        moved = [velocity_derivatives(q, v, fa) - (0 if fb is None else velocity_derivatives(q, v, fb))
+                 for fa, fb in frames]
+        vq = rows(moved, contacts)
         # A random motion along the set: dq in J's null space, dv keeping the contacts at rest.
         basis = null_space(jac)
         dq = basis @ rng.normal(0, 1, basis.shape[1])
@@ -124,8 +196,10 @@ def record(name, path, floating, contacts, out_dir, count):
         states.append({**state, "kkt_condition": float(np.linalg.cond(kkt))})
     if not worst <= AGREE:
         raise SystemExit(f"{name}: the derivatives and central differences along the set differ by {worst:.1e}")
+    derivatives = "central differences" if differenced else "computeConstraintDynamicsDerivatives"
     out = {"set": name, "pinocchio": pin.__version__, "floating": floating, "coordinates": coordinates,
-           "contacts": [{"frame": f, "rows": k} for f, _, k in contacts],
+           "derivatives": derivatives,
+           "contacts": [{"frame": f, "other": o, "rows": k} for f, o, k in contacts],
            "derivatives_vs_central_differences": worst, "states": states}
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, name + ".json"), "w") as f:
