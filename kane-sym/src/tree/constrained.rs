@@ -63,9 +63,12 @@ impl Tree {
     /// has `impact(t, q, u, p, out)` (the speeds just after a plastic impact onto the set, the
     /// closest ones the set allows in the inertia metric: a touchdown) and `contact_impulses`
     /// (what each contact takes in it), and a set [`Tree::actuate`] drives has
-    /// `actuator_efforts` (its actuated joints' inverse dynamics). Options that do not apply here are
-    /// refused by name: a scene, `Inversion::Symbolic`, the linearization, and the joint-space
-    /// functions (the tree's own module has them, in the tree's order of speeds).
+    /// `actuator_efforts` (its actuated joints' inverse dynamics). With
+    /// `options.manifold_derivatives` it has `manifold_derivatives`, the derivatives of `u'` and
+    /// of the contact forces along the set's constraints (`tree/manifold.rs`). Options that do
+    /// not apply here are refused by name: a scene, `Inversion::Symbolic`, the linearization,
+    /// and the joint-space functions (the tree's own module has them, in the tree's order of
+    /// speeds).
     ///
     /// ```
     /// use kane_sym::tree::{Contact, Inertial, JointType, Origin, Tree};
