@@ -350,7 +350,9 @@ fn the_committed_manifold_derivatives_match_pinocchio() {
     let path = format!("{}/reference/manifold/ur5_tool_pinned.json", env!("CARGO_MANIFEST_DIR"));
     let f = fixture(std::path::Path::new(&path));
     let mut worst = 0.0f64;
-    for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
+    let states = f["states"].as_array().unwrap();
+    assert!(states.len() >= 20, "too few states");
+    for (k, s) in states.iter().enumerate() {
         let (v, tau) = (numbers(s, "v"), numbers(s, "tau"));
         let q: [f64; m::NQ] = numbers(s, "q").try_into().unwrap();
         let u: [f64; m::NU] = std::array::from_fn(|i| v[order[i]]);
@@ -427,7 +429,9 @@ fn manifold_matches_fixture(label: &str, tree: &Tree, f: &Value) -> Vec<(&'stati
     let order: Vec<usize> = eqs.speeds.iter().map(|s| tree_speeds.iter().position(|t| t == s).unwrap()).collect();
     let (n, p, m) = (order.len(), eqs.n_independent, set.rows());
     let mut worst: Vec<(&'static str, f64)> = vec![];
-    for (k, s) in f["states"].as_array().unwrap().iter().enumerate() {
+    let states = f["states"].as_array().unwrap();
+    assert!(states.len() >= 20, "{label}: too few states");
+    for (k, s) in states.iter().enumerate() {
         let (q, v, tau) = (numbers(s, "q"), numbers(s, "v"), numbers(s, "tau"));
         let u: Vec<f64> = order.iter().map(|&i| v[i]).collect();
         let state = kane_tests::State { q, u, a: vec![0.0; n], w: tau };

@@ -94,7 +94,7 @@ pub(super) fn output(
     let (uq, fq) = columns(g, &|g, k| x.along_position(g, k), p);
     let (uu, fu) = columns(g, &|g, k| x.along_speed(g, k), p);
     let (uw, fw) = columns(g, &|g, j| x.along_input(g, j), nw);
-    let (n, nf) = (x.u_dot.len(), fq.first().or(fw.first()).map_or(0, Vec::len));
+    let (n, nf) = (x.u_dot.len(), force_names.len());
     let entries = [
         row_major(&uq, n),
         row_major(&uu, n),
@@ -138,6 +138,7 @@ impl Manifold<'_> {
         let coordinates = self.vars.q.iter().map(|&q| var_of(g, q));
         let mut seeds: Vec<(Var, NodeId)> =
             coordinates.zip(q_rates).filter(|&(_, r)| !super::inverse::is_zero(g, r)).collect();
+        // The rows read `q` only: their change along the coordinates' seeds is all of it.
         let d_rows = self.rows_along(g, &seeds);
         let moved: Vec<NodeId> = d_rows.iter().map(|row| dot(g, row, &self.vars.u)).collect();
         let followed = self.jd_solve(g, &moved);
@@ -146,26 +147,27 @@ impl Manifold<'_> {
             rates[d] = g.neg(r);
         }
         seeds.extend(self.speed_seeds(g, &rates));
-        self.change(g, &seeds, None)
+        self.change(g, &seeds, &d_rows, None)
     }
 
-    /// Speed direction `k`: `u_I` by `e_k`, `u_D` by `A e_k`.
+    /// Speed direction `k`: `u_I` by `e_k`, `u_D` by `A e_k` (the rows do not change).
     fn along_speed(&self, g: &mut Graph, k: usize) -> Change {
         let delta = self.direction(g, k);
         let seeds = self.speed_seeds(g, &delta);
-        self.change(g, &seeds, None)
+        let still = self.still_rows(g);
+        self.change(g, &seeds, &still, None)
     }
 
     /// Input `j`: its speed's generalized force by one (one input per speed, the tree's order).
     fn along_input(&self, g: &mut Graph, j: usize) -> Change {
-        self.change(g, &[], Some(j))
+        let still = self.still_rows(g);
+        self.change(g, &[], &still, Some(j))
     }
 
-    /// `δu'` and `δλ` along the direction `seeds` (and input `input` by one): the module doc's
-    /// system, solved by the set's reduction.
-    fn change(&self, g: &mut Graph, seeds: &[(Var, NodeId)], input: Option<usize>) -> Change {
+    /// `δu'` and `δλ` along the direction `seeds` (and input `input` by one), the contact rows
+    /// changing by `d_rows` along it: the module doc's system, solved by the set's reduction.
+    fn change(&self, g: &mut Graph, seeds: &[(Var, NodeId)], d_rows: &[Vec<NodeId>], input: Option<usize>) -> Change {
         let n = self.vars.u.len();
-        let d_rows = self.rows_along(g, seeds);
         let u_dot = &self.u_dot;
         let at_solution = |v: Var| (v.kind == VarKind::Acceleration).then(|| u_dot[v.index]);
         let d_tau = g.directional(self.inverse_dynamics, seeds);
@@ -210,6 +212,12 @@ impl Manifold<'_> {
         let flat: Vec<NodeId> = self.rows.iter().flatten().copied().collect();
         let d = g.directional(&flat, seeds);
         d.chunks(n).map(<[NodeId]>::to_vec).collect()
+    }
+
+    /// The contact rows' change along a direction that holds `q`: none.
+    fn still_rows(&self, g: &mut Graph) -> Vec<Vec<NodeId>> {
+        let zero = g.int(0);
+        self.rows.iter().map(|row| vec![zero; row.len()]).collect()
     }
 
     /// `J_D^{-1} x`.
