@@ -65,16 +65,33 @@ fn make(quiet: bool, prefix: &str, bar: ProgressBar) -> Bar {
 }
 
 /// A derivation's stages ([`kane_sym::progress`]) as a spinner's message, e.g.
-/// `paper_ex3: partial velocities`, with the candidate count of `--form auto`.
+/// `paper_ex3: partial velocities`, and in a stage that counts its items (bodies, derivative
+/// directions, functions, `--form auto`'s candidates) how far it is, with an ETA from the
+/// items done so far: `talos: derivatives (12 of 39, ETA 3s)`. A count is shown at most every
+/// [`REDRAW`] (a quick stage shows its name alone), so the terminal's redraws go to the
+/// stages that take time.
 pub struct Stages {
     bar: ProgressBar,
     label: String,
+    current: std::sync::Mutex<Current>,
 }
+
+/// The stage being shown: its message, when its counted items began, when the bar last
+/// changed.
+struct Current {
+    message: String,
+    counting: Option<std::time::Instant>,
+    shown: std::time::Instant,
+}
+
+/// The least time between two counts shown.
+pub const REDRAW: Duration = Duration::from_millis(100);
 
 impl Stages {
     /// Show the stages of deriving `label` on `bar`.
     pub fn new(bar: ProgressBar, label: impl Into<String>) -> Self {
-        Stages { bar, label: label.into() }
+        let current = Current { message: String::new(), counting: None, shown: std::time::Instant::now() };
+        Stages { bar, label: label.into(), current: std::sync::Mutex::new(current) }
     }
 
     /// The observer to carry in the derivation's options.
@@ -85,14 +102,34 @@ impl Stages {
 
 impl kane_sym::progress::Observer for Stages {
     fn stage(&self, stage: kane_sym::progress::Stage) {
-        self.bar.set_message(format!("{}: {stage}", self.label));
+        let message = format!("{}: {stage}", self.label);
+        self.bar.set_message(message.clone());
+        let now = std::time::Instant::now();
+        *self.current.lock().unwrap_or_else(|e| e.into_inner()) = Current { message, counting: None, shown: now };
     }
 
     fn items(&self, done: usize, total: usize) {
-        let message = self.bar.message();
-        let stage = message.split(" (").next().unwrap_or_default().to_string();
-        self.bar.set_message(format!("{stage} ({} of {total})", done + 1));
+        let mut current = self.current.lock().unwrap_or_else(|e| e.into_inner());
+        let started = *current.counting.get_or_insert_with(std::time::Instant::now);
+        if current.shown.elapsed() < REDRAW {
+            return;
+        }
+        current.shown = std::time::Instant::now();
+        self.bar.set_message(counted(&current.message, done, total, started.elapsed()));
     }
+}
+
+/// `message` with item `done + 1` of `total` and, once one is done, the ETA at the pace of the
+/// `done` that took `elapsed`: `talos: derivatives (12 of 39, ETA 3 seconds)`.
+fn counted(message: &str, done: usize, total: usize, elapsed: Duration) -> String {
+    let eta = remaining(elapsed, done, total).map(|d| format!(", ETA {}", indicatif::HumanDuration(d)));
+    format!("{message} ({} of {total}{})", done + 1, eta.unwrap_or_default())
+}
+
+/// The time `total - done` more items take at the pace of the `done` that took `elapsed`
+/// (none before the first is done).
+fn remaining(elapsed: Duration, done: usize, total: usize) -> Option<Duration> {
+    (done > 0).then(|| elapsed.mul_f64(total.saturating_sub(done) as f64 / done as f64))
 }
 
 #[cfg(test)]
@@ -104,5 +141,35 @@ mod tests {
         assert!(!shown(true));
         assert!(bar(true, "kane test", 10).is_hidden());
         assert!(spinner(true, "kane test").is_hidden());
+    }
+
+    #[test]
+    fn the_eta_is_the_pace_so_far_times_what_is_left() {
+        assert_eq!(remaining(Duration::from_secs(3), 0, 10), None);
+        // 2 items in 4 s: 8 left take 16 s; none left take none.
+        assert_eq!(remaining(Duration::from_secs(4), 2, 10), Some(Duration::from_secs(16)));
+        assert_eq!(remaining(Duration::from_secs(4), 10, 10), Some(Duration::ZERO));
+    }
+
+    #[test]
+    fn a_count_follows_the_stage_with_its_eta() {
+        assert_eq!(counted("talos: derivatives", 0, 39, Duration::ZERO), "talos: derivatives (1 of 39)");
+        let later = counted("talos: derivatives", 3, 39, Duration::from_secs(1));
+        assert_eq!(later, "talos: derivatives (4 of 39, ETA 12 seconds)");
+    }
+
+    #[test]
+    fn a_quick_stage_shows_its_name_and_a_slow_one_its_count() {
+        use kane_sym::progress::{Observer, Stage};
+        let bar = ProgressBar::hidden();
+        let stages = Stages::new(bar.clone(), "talos");
+        stages.stage(Stage::Derivatives);
+        stages.items(0, 39);
+        assert_eq!(bar.message(), "talos: derivatives");
+        std::thread::sleep(REDRAW);
+        stages.items(1, 39);
+        assert!(bar.message().starts_with("talos: derivatives (2 of 39, ETA "), "{}", bar.message());
+        stages.stage(Stage::Emitting);
+        assert_eq!(bar.message(), "talos: emitting");
     }
 }

@@ -22,7 +22,7 @@ mod rational;
 mod substitute;
 
 pub use comment::{comment_text, is_unsafe as is_unsafe_in_comment};
-pub use emit::{Config, EmitError, Emitted, MathBackend, OpCounts, emit, emit_with_counts};
+pub use emit::{Config, EmitError, Emitted, MathBackend, OpCounts, emit, emit_reporting, emit_with_counts};
 pub use equations::{Accelerations, ContactForces, Corrected, Equations, OutArray, Output, Pattern, Reads};
 pub use ir::{Func, Graph, Node, NodeId, Var, VarKind};
 pub use names::{NAME_RULE, is_keyword, is_valid_name};

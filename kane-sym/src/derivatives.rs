@@ -27,10 +27,8 @@ pub(crate) fn system_u_dot_derivatives(eqs: &mut Equations) -> Result<Output> {
     };
     let u_dot = u_dot.clone();
     let (nq, nu, nw) = (eqs.coordinates.len(), eqs.speeds.len(), eqs.inputs.len());
-    let mut columns = |kind: VarKind, count: usize| -> Vec<Vec<NodeId>> {
-        (0..count).map(|index| eqs.graph.derivatives(&u_dot, Var { kind, index })).collect()
-    };
-    let (dq, du, dw) = (columns(VarKind::Coordinate, nq), columns(VarKind::Speed, nu), columns(VarKind::Input, nw));
+    let kinds = [(VarKind::Coordinate, nq), (VarKind::Speed, nu), (VarKind::Input, nw)];
+    let [dq, du, dw] = columns_by(&mut eqs.graph, &u_dot, kinds);
     let entries = [dq, du, dw].iter().flat_map(|c| row_major(c, nu)).collect();
     let rows: Vec<String> = eqs.speeds.iter().map(|s| format!("{s}'")).collect();
     let names = [("q", &eqs.coordinates), ("u", &eqs.speeds), ("w", &eqs.inputs)]
@@ -94,6 +92,20 @@ pub(crate) fn mass_matrix_inverse(inverse: &[Vec<NodeId>], speeds: &[String], do
     Output { name, doc: doc.into(), reads: Reads::default(), len, entries, entry_names: names, arrays: vec![] }
 }
 
+/// The derivatives of `f` by every variable of each `(kind, count)`, a column per variable
+/// (forward mode on the graph), each variable one item of the stage's progress count.
+#[cfg(feature = "cas")]
+fn columns_by(g: &mut Graph, f: &[NodeId], kinds: [(VarKind, usize); 3]) -> [Vec<Vec<NodeId>>; 3] {
+    let mut count = crate::progress::Count::of(kinds.iter().map(|(_, n)| n).sum());
+    kinds.map(|(kind, n)| {
+        let mut column = |index| {
+            count.next();
+            g.derivatives(f, Var { kind, index })
+        };
+        (0..n).map(&mut column).collect()
+    })
+}
+
 /// `inverse_dynamics_derivatives` of a `System` whose inputs are its speeds' efforts: each
 /// column the exact derivative of [`inverse_dynamics`](crate::JointSpace::inverse_dynamics) by
 /// one coordinate, speed or acceleration (forward mode on the graph).
@@ -101,11 +113,8 @@ pub(crate) fn mass_matrix_inverse(inverse: &[Vec<NodeId>], speeds: &[String], do
 pub(crate) fn system_inverse_dynamics_derivatives(eqs: &mut Equations) -> Output {
     let tau = entries_of(eqs, "inverse_dynamics");
     let (nq, nu) = (eqs.coordinates.len(), eqs.speeds.len());
-    let mut columns = |kind: VarKind, count: usize| -> Vec<Vec<NodeId>> {
-        (0..count).map(|index| eqs.graph.derivatives(&tau, Var { kind, index })).collect()
-    };
-    let (dq, du, da) =
-        (columns(VarKind::Coordinate, nq), columns(VarKind::Speed, nu), columns(VarKind::Acceleration, nu));
+    let kinds = [(VarKind::Coordinate, nq), (VarKind::Speed, nu), (VarKind::Acceleration, nu)];
+    let [dq, du, da] = columns_by(&mut eqs.graph, &tau, kinds);
     let rows = tau.len();
     let entries = [dq, du, da].iter().flat_map(|c| row_major(c, rows)).collect();
     let accelerations: Vec<String> = eqs.speeds.iter().map(|s| format!("{s}'")).collect();

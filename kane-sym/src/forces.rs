@@ -64,7 +64,9 @@ pub(crate) fn generalized_forces(m: &mut Motion<'_>) -> Result<GeneralizedForces
     let n = m.n();
     let system = m.system;
     let mut t = Terms { f: vec![vec![]; n], q: vec![vec![vec![]; n]; n], l: vec![vec![]; n] };
+    let mut count = crate::progress::Count::of(system.loads.len() + system.bodies.len());
     for load in &system.loads {
+        count.next();
         let (vr, along) = match load {
             Load::Force { point, force } => {
                 let ctx = format!("the velocity of point `{}`", system.points[point.0].name);
@@ -81,6 +83,7 @@ pub(crate) fn generalized_forces(m: &mut Motion<'_>) -> Result<GeneralizedForces
         }
     }
     for body in &system.bodies {
+        count.next();
         let (name, point, mass) = body.mass_point();
         let v = m.velocity(point)?;
         let vr = m.partials(&v, &format!("the velocity of `{name}`"))?;

@@ -281,9 +281,13 @@ impl Derived {
 
     /// Emit the module with `config`.
     pub fn emit(&self, config: &Config) -> Result<Generated> {
-        self.progress.scope(|| stage(Stage::Emitting));
         let t = Instant::now();
-        let emitted = kane_codegen::emit_with_counts(&self.equations, config)
+        let emitted = self
+            .progress
+            .scope(|| {
+                stage(Stage::Emitting);
+                kane_codegen::emit_reporting(&self.equations, config, &mut crate::progress::items)
+            })
             .map_err(|source| KaneError::Emit { model: self.equations.name.clone(), source })?;
         Ok(Generated {
             name: self.equations.name.clone(),

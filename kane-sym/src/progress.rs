@@ -1,6 +1,10 @@
 //! Progress of a derivation, for whoever shows it: the stages of [`crate::generate::derive`],
 //! [`crate::tree::Tree::derive`] and [`crate::tree::Tree::derive_contacts`] in the order they
-//! run, and counts where a stage has them (the candidate forms of [`crate::tree::Form::Auto`]).
+//! run, and counts where a stage has them: the candidate forms of [`crate::tree::Form::Auto`],
+//! the bodies and loads of a dense derivation's [`Stage::Forces`] (Kane's sums, the part that
+//! takes the CAS's time), the directions of [`Stage::Derivatives`] (one pass over the graph
+//! each) and the functions of [`Stage::Emitting`]. A tree's own passes go uncounted: each is
+//! one walk over the bodies on the code generator's graph, milliseconds for a humanoid.
 //!
 //! An [`Observer`] is carried by [`crate::generate::Options::progress`]; the default carries
 //! none, and then reporting costs one thread-local read per stage (a handful per derivation).
@@ -48,7 +52,8 @@ pub enum Stage {
     Kinematics,
     /// Velocities, angular velocities and the partial velocities.
     PartialVelocities,
-    /// The generalized forces `F`, `Q`, `L` (a tree: the recursive Newton-Euler bias).
+    /// The generalized forces `F`, `Q`, `L` (a tree: the recursive Newton-Euler bias); a
+    /// dense derivation counts its loads and bodies.
     Forces,
     /// The constraint matrices `A`, `B` and their rates.
     Constraints,
@@ -60,11 +65,12 @@ pub enum Stage {
     Solving,
     /// The joint-space functions (mass matrix, bias, gravity, inverse dynamics, frames).
     JointSpace,
-    /// Derivatives of `u'` or of the inverse dynamics.
+    /// Derivatives of `u'`, of the inverse dynamics or along a contact set's constraints,
+    /// counted by direction (a coordinate, a speed, an input).
     Derivatives,
     /// Lowering the expressions to the code generator's graph.
     Lowering,
-    /// Emitting the Rust module.
+    /// Emitting the Rust module, counted by function (the last item prints the module).
     Emitting,
 }
 
@@ -173,5 +179,26 @@ pub(crate) fn stage(stage: Stage) {
 pub(crate) fn items(done: usize, total: usize) {
     if let Some(o) = current() {
         o.items(done, total)
+    }
+}
+
+/// The items of a stage that counts them (the bodies of a dense derivation, the directions
+/// of a derivative, the functions of an emission), told to the observer in scope as each
+/// begins: [`Count::next`] reports `done` of `total`, then counts one more done.
+pub(crate) struct Count {
+    done: usize,
+    total: usize,
+}
+
+impl Count {
+    /// A stage of `total` items, none done.
+    pub(crate) fn of(total: usize) -> Count {
+        Count { done: 0, total }
+    }
+
+    /// The next item begins.
+    pub(crate) fn next(&mut self) {
+        items(self.done, self.total);
+        self.done = (self.done + 1).min(self.total);
     }
 }

@@ -493,7 +493,10 @@ pub fn run(a: Args, quiet: bool) -> Result<(), Failure> {
     check_outputs(&a).map_err(unwritable)?;
     let bar = crate::progress::spinner(quiet, "kane derive");
     let file = a.urdf.as_ref().or(a.mjcf.as_ref());
-    let label = a.model.clone().unwrap_or_else(|| file.map(|f| f.display().to_string()).unwrap_or_default());
+    // The file's name, not its path: a long path would push the stage off a terminal's line.
+    let name =
+        |f: &PathBuf| f.file_name().map_or_else(|| f.display().to_string(), |n| n.to_string_lossy().into_owned());
+    let label = a.model.clone().unwrap_or_else(|| file.map(name).unwrap_or_default());
     bar.set_message(format!("{label}: starting"));
     let (derived, model, options) = derive_model(&a, crate::progress::Stages::progress(&bar, label))?;
     let mut files: Vec<(PathBuf, String)> = Vec::new();

@@ -20,7 +20,7 @@ mod typed_impl;
 mod unit_norm;
 
 pub use counts::OpCounts;
-pub use module::{Emitted, emit, emit_with_counts};
+pub use module::{Emitted, emit, emit_reporting, emit_with_counts};
 
 use crate::rational::Precision;
 

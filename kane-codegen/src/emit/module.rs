@@ -135,6 +135,39 @@ pub struct Emitted {
 
 /// [`emit`], also returning operation counts.
 pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitError> {
+    emit_reporting(eqs, cfg, &mut |_, _| {})
+}
+
+/// [`emit_with_counts`], calling `report(done, total)` as each of its `total` steps begins:
+/// one per function, then printing the module (the longest single step of a large one), so
+/// a caller can show how far a long emission is.
+///
+/// ```
+/// # use kane_codegen::{Accelerations, Config, Equations, Graph, Var, VarKind};
+/// # let mut g = Graph::new();
+/// # let v = Var { kind: VarKind::Speed, index: 0 };
+/// # g.name_var(v, "v");
+/// # let vn = g.var(v);
+/// # let zero = g.int(0);
+/// # let eqs = Equations {
+/// #     name: "drift".into(), title: "x' = v, v' = 0".into(),
+/// #     coordinates: vec!["x".into()], speeds: vec!["v".into()], n_independent: 1,
+/// #     parameters: vec![], inputs: vec![], graph: g,
+/// #     q_dot: vec![vn], u_dot: Accelerations::Explicit(vec![zero]), u_dot_corrected: None,
+/// #     constraint_forces: None, constraint_matrix: vec![], constraint_offset: vec![], intermediates: vec![], patterns: vec![],
+/// #     residual_position: vec![], residual_velocity: vec![],
+/// #     linearization: None, energy: None, unit_norm: vec![], frames: vec![], outputs: vec![], contacts: None,
+/// # };
+/// let mut steps = vec![];
+/// kane_codegen::emit_reporting(&eqs, &Config::new(), &mut |done, total| steps.push((done, total))).unwrap();
+/// // `q_dot`, `u_dot`, then printing.
+/// assert_eq!(steps, [(0, 3), (1, 3), (2, 3)]);
+/// ```
+pub fn emit_reporting(
+    eqs: &Equations,
+    cfg: &Config,
+    report: &mut dyn FnMut(usize, usize),
+) -> Result<Emitted, EmitError> {
     check_shapes(eqs)?;
     let idents = identifiers(eqs)?;
     let rt = runtime_path(cfg)?;
@@ -149,11 +182,15 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         Accelerations::Linear { t, rhs } => Some(Numeric::new(eqs, &ctx, t, rhs)?),
     };
     let mut fns = Vec::new();
-    for f in table::builtin(eqs, numeric.as_ref())? {
+    let builtin = table::builtin(eqs, numeric.as_ref())?;
+    let (n_builtin, linearization) = (builtin.len(), usize::from(eqs.linearization.is_some()));
+    let steps = n_builtin + eqs.outputs.len() + linearization + 1;
+    for f in builtin {
+        report(fns.len(), steps);
         fns.push(f.emit(eqs, &ctx)?);
     }
-    let n_builtin = fns.len();
     for o in &eqs.outputs {
+        report(fns.len(), steps);
         fns.push(table::further(o)?.emit(eqs, &ctx)?);
     }
     for f in &fns[..n_builtin] {
@@ -169,6 +206,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
     items.extend(fns[n_builtin..].iter().map(|f| f.item.clone()));
     let mut counts: Vec<(String, OpCounts)> = fns.iter().map(|f| (f.counts_label.clone(), f.counts.clone())).collect();
     if let Some(dep_q) = &eqs.linearization {
+        report(fns.len(), steps);
         items.extend(super::solve::lu_solve_fn(&ctx.ty));
         let (f, c) = super::linearize::linearization(eqs, dep_q, &ctx)?;
         items.extend(f);
@@ -189,6 +227,7 @@ pub fn emit_with_counts(eqs: &Equations, cfg: &Config) -> Result<Emitted, EmitEr
         }
         items.extend(typed_impls(rt, &ctx.ty, &fns, eqs.linearization.is_some()));
     }
+    report(steps - 1, steps);
     let source = module_source(items, &splices, eqs, cfg, &counts)?;
     Ok(Emitted { source, counts })
 }

@@ -174,8 +174,10 @@ impl Method {
 pub(super) enum Compute {
     /// Entries of the model's graph.
     Roots(Vec<NodeId>),
-    /// Entries of a graph of their own (the model's, extended by derivatives).
-    RootsOf(Graph, Vec<NodeId>),
+    /// The Jacobian of these entries of the model's graph by its coordinates, row-major
+    /// (entry, coordinate), differentiated on a copy of the graph as the function is emitted
+    /// (an emission reports its functions one by one: the work belongs to this one).
+    Jacobian(Vec<NodeId>),
     /// A numeric solve of `linear_system` into `_out` ([`super::solve`]): its statements, its
     /// operation count and the parameters and inputs it reads.
     Solve { body: TokenStream, counts: OpCounts, reads: (Vec<usize>, Vec<usize>) },
@@ -242,7 +244,7 @@ impl StateFn {
     /// The function's item, counts and what it reads.
     pub(super) fn emit(self, eqs: &Equations, ctx: &Context<'_>) -> Result<EmittedFn, EmitError> {
         let mut doc = format!("{}\n", self.summary);
-        if let (Some(names), Compute::Roots(roots) | Compute::RootsOf(_, roots)) = (&self.entry_names, &self.compute) {
+        if let (Some(names), Compute::Roots(roots)) = (&self.entry_names, &self.compute) {
             doc.push('\n');
             doc.push_str(&doc_list(eqs, roots, names));
         }
@@ -255,7 +257,10 @@ impl StateFn {
         let (ident, name, sig) = (format_ident!("{}", self.name), &self.name, self.args.signature(ty));
         let (allow, body, counts, (parameters, inputs)) = match self.compute {
             Compute::Roots(roots) => roots_body(ctx, &eqs.graph, &roots, &self.name, self.args)?,
-            Compute::RootsOf(graph, roots) => roots_body(ctx, &graph, &roots, &self.name, self.args)?,
+            Compute::Jacobian(of) => {
+                let (graph, roots) = jacobian(&eqs.graph, &of, eqs.coordinates.len());
+                roots_body(ctx, &graph, &roots, &self.name, self.args)?
+            }
             Compute::Solve { body, counts, reads } => (quote!(), body, counts, reads),
         };
         let (outs, hand_out) = hand_out(&self.arrays, name, ty, len)?;
@@ -425,15 +430,11 @@ fn corrected_fn(eqs: &Equations, corrected: &Corrected, numeric: Option<&Numeric
 
 /// `constraint_matrix`, the residuals and `position_jacobian` of a constrained model.
 fn constraint_fns(eqs: &Equations) -> Result<Vec<StateFn>, EmitError> {
-    let (nq, nu, ni) = (eqs.coordinates.len(), eqs.speeds.len(), eqs.n_independent);
+    let (nu, ni) = (eqs.speeds.len(), eqs.n_independent);
     let nd = nu - ni;
     check_len("entries of A", eqs.constraint_matrix.len(), nd * ni, &format!("{nd} x {ni}"))?;
     let a_names = (0..nd * ni).map(|k| format!("A_{}_{}", k / ni.max(1) + 1, k % ni.max(1) + 1)).collect();
     let residual_names = |name: &str, n: usize| -> Vec<String> { (0..n).map(|i| format!("{name}[{i}]")).collect() };
-    let mut g = eqs.graph.clone();
-    let coordinate = |i| Var { kind: VarKind::Coordinate, index: i };
-    let d: Vec<Vec<NodeId>> = (0..nq).map(|i| g.derivatives(&eqs.residual_position, coordinate(i))).collect();
-    let jacobian = (0..eqs.residual_position.len()).flat_map(|r| d.iter().map(move |di| di[r])).collect();
     Ok(vec![
         StateFn::backing(
             Method::ConstraintMatrix,
@@ -460,9 +461,18 @@ fn constraint_fns(eqs: &Equations) -> Result<Vec<StateFn>, EmitError> {
             Method::PositionJacobian,
             "`df/dq` of the configuration constraints, row-major (constraint, coordinate): exact\nderivatives of [`residual_position`], for projecting a state back onto the constraints.",
             quote!(N_POSITION_CONSTRAINTS * NQ),
-            Compute::RootsOf(g, jacobian),
+            Compute::Jacobian(eqs.residual_position.clone()),
         ),
     ])
+}
+
+/// `∂f/∂q` of the entries `f` of `graph` by its `nq` coordinates, row-major, on a copy of it.
+fn jacobian(graph: &Graph, f: &[NodeId], nq: usize) -> (Graph, Vec<NodeId>) {
+    let mut g = graph.clone();
+    let coordinate = |i| Var { kind: VarKind::Coordinate, index: i };
+    let d: Vec<Vec<NodeId>> = (0..nq).map(|i| g.derivatives(f, coordinate(i))).collect();
+    let roots = (0..f.len()).flat_map(|r| d.iter().map(move |di| di[r])).collect();
+    (g, roots)
 }
 
 /// One of the model's further outputs ([`Equations::outputs`]: mass matrix, bias, inverse

@@ -46,6 +46,7 @@ use super::rnea::rnea;
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
 use crate::inversion::Inversion;
+use crate::progress::{Stage, stage};
 use kane_codegen::{Accelerations, ContactForces, Corrected, Equations, Func, Graph, NodeId};
 
 impl Tree {
@@ -116,6 +117,7 @@ impl Tree {
             );
         }
         let t0 = std::time::Instant::now();
+        stage(Stage::Checking);
         let equations = self.constrained(set, options)?;
         Ok(Derived::of(equations, t0.elapsed().as_secs_f64()))
     }
@@ -126,19 +128,20 @@ impl Tree {
         let n = base_sizes(&bodies).0 + bodies.joints.len();
         let m = set.rows();
         let dependent = &set.partition.dependent;
-        let independent: Vec<usize> = (0..n).filter(|k| !dependent.contains(k)).collect();
-        let order: Vec<usize> = independent.iter().chain(dependent).copied().collect();
-        let mut position = vec![0; n];
-        order.iter().enumerate().for_each(|(i, &k)| position[k] = i);
+        let (independent, order, position) = speed_order(n, dependent);
 
         let mut g = Graph::new();
         let parameters = self.anchor_names(set)?;
         let vars = declare(&mut g, &bodies, &parameters, Some(&position));
         // The parameters are the anchors, not inertial ones: the inertias are the tree's numbers.
+        stage(Stage::Kinematics);
         let kin = local(&mut g, &bodies, &vars.q, &[])?;
         let zero = vec![g.int(0); n];
+        stage(Stage::Forces);
         let bias = rnea(&mut g, &bodies, &kin, &vars.u, &zero)?;
+        stage(Stage::MassMatrix);
         let mass = mass_matrix(&mut g, &bodies, &kin);
+        stage(Stage::Constraints);
         let (rows, rates) = kept_rows(&mut g, &bodies, set, &kin, &vars.u)?;
         let (a, e, jd_inverse) = constraint_matrix(&mut g, &rows, &rates, &independent, dependent);
         let force = difference(&mut g, &vars.w, &bias);
@@ -153,6 +156,7 @@ impl Tree {
             dependent,
             parents: &parents,
         };
+        stage(Stage::Solving);
         let u_dot = reduction.accelerations(&mut g, &e);
         let u_dot_corrected = options.stabilization.then(|| corrected(&mut g, &reduction, &e));
         // F^c (Eq. 96): inverse dynamics less w in the accelerations for `constraint_forces`
@@ -175,6 +179,7 @@ impl Tree {
         let residual_position = position_residuals(&mut g, &bodies, &kin, set, &vars.parameters)?;
         let q_dot = q_dot(&mut g, &bodies, &kin, &vars.q, &vars.u);
         if options.manifold_derivatives {
+            stage(Stage::Derivatives);
             let manifold = super::manifold::Manifold {
                 vars: &vars,
                 q_dot: &q_dot,
@@ -442,6 +447,16 @@ fn impact_outputs(
             arrays: vec![],
         },
     ]
+}
+
+/// The independent speeds (of `n`, those not `dependent`), the module's order of the speeds
+/// (the independent ones, then the dependent ones), and each speed's position in that order.
+fn speed_order(n: usize, dependent: &[usize]) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
+    let independent: Vec<usize> = (0..n).filter(|k| !dependent.contains(k)).collect();
+    let order: Vec<usize> = independent.iter().chain(dependent).copied().collect();
+    let mut position = vec![0; n];
+    order.iter().enumerate().for_each(|(i, &k)| position[k] = i);
+    (independent, order, position)
 }
 
 /// `λ` of the kept rows laid out contact by contact (a row left out carries none).

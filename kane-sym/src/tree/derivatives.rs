@@ -28,6 +28,7 @@ use super::rnea::rnea;
 use crate::derivatives::{array, inverse_columns, mass_matrix_inverse, pairs_by, row_major, several};
 use crate::error::Result;
 use crate::joint_space::JointSpace;
+use crate::progress::Count;
 use kane_codegen::{Graph, Node, NodeId, Output, Reads, Var};
 
 const MASS_MATRIX_INVERSE_DOC: &str = "The inverse of the mass matrix, `M(q)^{-1}`, row-major over [`SPEEDS`] (symmetric): `∂u'/∂w`\nfor joint efforts, by the tree's `L^T D L` factors (Pinocchio's `computeMinverse`).";
@@ -144,9 +145,10 @@ fn columns(g: &mut Graph, tau: &[NodeId], x: &Parts) -> Result<Columns> {
     let n = x.vars.u.len();
     let base = super::quaternion::BASE_QUATERNION;
     let quaternion = |i: usize| x.bodies.floating && (base..base + 4).contains(&i);
+    let mut count = crate::progress::Count::of(x.vars.q.len() + n);
     let mut out = Columns {
-        dq: tangent_columns(g, tau, x, &quaternion),
-        du: speed_columns(g, tau, &x.vars.u, x.bodies.floating),
+        dq: tangent_columns(g, tau, x, &quaternion, &mut count),
+        du: speed_columns(g, tau, &x.vars.u, x.bodies.floating, &mut count),
         shift_q: vec![None; n],
         shift_u: vec![None; n],
     };
@@ -201,14 +203,24 @@ fn base_columns(g: &mut Graph, mass: &[NodeId], c: [NodeId; 3]) -> [(Vec<NodeId>
 
 /// `∂f/∂q` along each speed's tangent direction: column `k` is `Σ_i ∂f/∂q_i C_ik` with
 /// `C_ik = ∂q'_i/∂u_k` (the kinematic equations are linear in the speeds). Coordinates
-/// `skip` names are left out (their columns are made otherwise: [`columns`]).
-fn tangent_columns(g: &mut Graph, f: &[NodeId], x: &Parts, skip: &dyn Fn(usize) -> bool) -> Vec<Vec<NodeId>> {
+/// `skip` names are left out (their columns are made otherwise: [`columns`]). Each
+/// coordinate is one item of `count`.
+fn tangent_columns(
+    g: &mut Graph,
+    f: &[NodeId],
+    x: &Parts,
+    skip: &dyn Fn(usize) -> bool,
+    count: &mut Count,
+) -> Vec<Vec<NodeId>> {
     let coordinates: Vec<Var> = x.vars.q.iter().map(|q| var_of(g, *q)).collect();
     let zero = vec![g.int(0); f.len()];
     let by_coordinate: Vec<Vec<NodeId>> = coordinates
         .into_iter()
         .enumerate()
-        .map(|(i, v)| if skip(i) { zero.clone() } else { g.derivatives(f, v) })
+        .map(|(i, v)| {
+            count.next();
+            if skip(i) { zero.clone() } else { g.derivatives(f, v) }
+        })
         .collect();
     let mut columns = vec![];
     for u in &x.vars.u {
@@ -225,10 +237,14 @@ fn tangent_columns(g: &mut Graph, f: &[NodeId], x: &Parts, skip: &dyn Fn(usize) 
 }
 
 /// `∂f/∂u`, one column per speed (a free base's linear speeds left empty when `skip_base`:
-/// [`columns`] makes them).
-fn speed_columns(g: &mut Graph, f: &[NodeId], u: &[NodeId], skip_base: bool) -> Vec<Vec<NodeId>> {
+/// [`columns`] makes them). Each speed is one item of `count`.
+fn speed_columns(g: &mut Graph, f: &[NodeId], u: &[NodeId], skip_base: bool, count: &mut Count) -> Vec<Vec<NodeId>> {
     let speeds: Vec<Var> = u.iter().map(|u| var_of(g, *u)).collect();
-    speeds.into_iter().enumerate().map(|(k, v)| if skip_base && k < 3 { vec![] } else { g.derivatives(f, v) }).collect()
+    let column = |(k, v): (usize, Var)| {
+        count.next();
+        if skip_base && k < 3 { vec![] } else { g.derivatives(f, v) }
+    };
+    speeds.into_iter().enumerate().map(column).collect()
 }
 
 /// The variable a node of [`Vars`] is.

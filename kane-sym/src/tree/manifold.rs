@@ -85,8 +85,14 @@ pub(super) fn output(
 ) -> Output {
     let p = x.reduction.independent.len();
     let nw = x.vars.w.len();
-    let columns = |g: &mut Graph, change: &dyn Fn(&mut Graph, usize) -> Change, count: usize| {
-        let changes: Vec<Change> = (0..count).map(|k| change(g, k)).collect();
+    let mut directions = crate::progress::Count::of(2 * p + nw);
+    let mut columns = |g: &mut Graph, change: &dyn Fn(&mut Graph, usize) -> Change, count: usize| {
+        let changes: Vec<Change> = (0..count)
+            .map(|k| {
+                directions.next();
+                change(g, k)
+            })
+            .collect();
         let accelerations: Vec<Vec<NodeId>> = changes.iter().map(|c| c.u_dot.clone()).collect();
         let forces: Vec<Vec<NodeId>> = changes.into_iter().map(|c| lay_out(g, c.lambda)).collect();
         (accelerations, forces)
