@@ -298,9 +298,13 @@ fn a_system_s_u_dot_derivatives_are_those_of_its_u_dot() {
 /// (`tests/reference/manifold/<set>.json`, from `tests/reference/manifold_pinocchio.py`, which
 /// checks them against central differences of `constraintDynamics` along the set first): solo12
 /// floating on four feet and on a diagonal pair, the panda's hand held rigidly, the UR5's tool
-/// pinned, and two arms closed at their tips (a closed chain: Pinocchio's 6-D and 3-D
-/// constraints between two frames; its derivatives of the 3-D one disagree with its own
-/// central differences, 2.6 relative, so that fixture holds those differences instead).
+/// pinned, two arms closed at their tips (a closed chain: Pinocchio's 6-D and 3-D constraints
+/// between two frames) and the delta robot (MJCF, ball joints, five point closures). Pinocchio's
+/// derivatives of a 3-D closure between two frames disagree with central differences of its own
+/// `constraintDynamics` (2.6 relative), so for the point closures the fixture holds the KKT
+/// system differentiated instead (`"derivatives": "differentiated KKT"`: Pinocchio's RNEA
+/// derivatives, the Jacobian's and the constraints' accelerations' by Richardson differences,
+/// one KKT solve per direction), a formulation with multipliers where kane's has none.
 ///
 /// Pinocchio's are the KKT solution's derivatives in `q` and `v` everywhere; kane's are along
 /// its own directions on the manifold: column `k` of a position block is the tangent direction
@@ -314,10 +318,10 @@ fn a_system_s_u_dot_derivatives_are_those_of_its_u_dot() {
 /// closed form and the reduced solve, differentiated; Pinocchio: its KKT Cholesky), so each is
 /// within about `ε cond` of the exact derivatives; a missed chain-rule term (the dependent
 /// speeds not following `q`), a tangent convention other than Pinocchio's, or a wrong sign
-/// shows as 1e-2 or more. Where the fixture's derivatives are central differences of
-/// Pinocchio's `constraintDynamics` (Richardson's extrapolation at `h = 1e-4`: rounding
-/// `ε |u'| / h` dominates, measured at 3e-8 against the analytic ones on solo12), the bound is
-/// [`DIFFERENCED`], 30 times that.
+/// shows as 1e-2 or more. Against a differentiated KKT the reference's right-hand side carries
+/// the differences' rounding (`ε / h`, 2.2e-12 relative at `h = 1e-4`), which its solve
+/// amplifies by up to `cond(KKT)`: the bound is `max(1e-10, KKT_ROUNDING cond)`, 4.5 times that
+/// (the delta's condition is 3e5: 3e-6; measured 2.9e-9).
 #[test]
 fn contact_sets_derivatives_along_their_manifolds_match_pinocchio() {
     for (set, urdf, floating) in [
@@ -327,9 +331,15 @@ fn contact_sets_derivatives_along_their_manifolds_match_pinocchio() {
         ("ur5_tool_pinned", "robots/urdf/ur5", false),
         ("two_arms_welded", "tests/reference/closed_chains/two_arms", false),
         ("two_arms_joined", "tests/reference/closed_chains/two_arms", false),
+        ("delta", "tests/reference/mjcf/delta.xml", false),
     ] {
-        let file = format!("{}/../{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
-        let tree = xtask::robot_import().floating_base(floating).tree_file(&file).expect("reads");
+        let tree = if urdf.ends_with(".xml") {
+            let file = format!("{}/../{urdf}", env!("CARGO_MANIFEST_DIR"));
+            kane_sym::mjcf::Import::new().ignore_passive(true).tree_file(&file).expect("reads")
+        } else {
+            let file = format!("{}/../{urdf}.urdf", env!("CARGO_MANIFEST_DIR"));
+            xtask::robot_import().floating_base(floating).tree_file(&file).expect("reads")
+        };
         let path = format!("{}/reference/manifold/{set}.json", env!("CARGO_MANIFEST_DIR"));
         let worst = manifold_matches_fixture(set, &tree, &fixture(std::path::Path::new(&path)));
         let worst: Vec<String> = worst.iter().map(|(w, e)| format!("{w} {e:.1e}")).collect();
@@ -403,8 +413,9 @@ fn unseen_manifold_derivatives_match_pinocchio() {
     assert!(!checked.is_empty(), "no set checked (refused: {refused:#?})");
 }
 
-/// The bound against a fixture of central differences (`contact_sets_derivatives_along_their_manifolds_match_pinocchio`).
-const DIFFERENCED: f64 = 1e-6;
+/// The bound per unit of `cond(KKT)` against a differentiated KKT
+/// (`contact_sets_derivatives_along_their_manifolds_match_pinocchio`).
+const KKT_ROUNDING: f64 = 1e-11;
 
 /// The worst relative error of each block of `manifold_derivatives` of `tree` held as fixture
 /// `f` says, each state held to its bound.
@@ -437,8 +448,9 @@ fn manifold_matches_fixture(label: &str, tree: &Tree, f: &Value) -> Vec<(&'stati
         let state = kane_tests::State { q, u, a: vec![0.0; n], w: tau };
         let got = kane_tests::output(&eqs, "manifold_derivatives", &|x| state.value(x));
         let reference = manifold_reference(s, &order, p, m);
-        let solved = 1e-10f64.max(4.0 * f64::EPSILON * s["kkt_condition"].as_f64().unwrap());
-        let bound = if f["derivatives"] == "central differences" { DIFFERENCED } else { solved };
+        let condition = s["kkt_condition"].as_f64().unwrap();
+        let per_condition = if f["derivatives"] == "differentiated KKT" { KKT_ROUNDING } else { 4.0 * f64::EPSILON };
+        let bound = 1e-10f64.max(per_condition * condition);
         let names = ["du_dq", "du_du", "du_dw", "dforce_dq", "dforce_du", "dforce_dw"];
         let mut at = 0;
         for (b, (name, expected)) in names.iter().zip(reference).enumerate() {

@@ -143,18 +143,24 @@ def relative(x, ref):
     return np.linalg.norm(x - ref) / n if n > 0 else np.linalg.norm(x - ref)
 
 
-def record(name, path, floating, contacts, out_dir, count):
-    mjcf = path.endswith(".xml")
-    if mjcf:
+def load(name, path, floating):
+    """Pinocchio's model of the set's robot (a URDF file, or an MJCF .xml as
+    spherical_pinocchio.py reads it), kane's coordinate names, and `draw(rng)`: a random
+    configuration to close the loops from (near the assembled pose for NEAR_NEUTRAL sets)."""
+    if path.endswith(".xml"):
         model, coordinates = spherical_pinocchio.load(path)
         assert (model.joints[1].shortname() == "JointModelFreeFlyer") == floating, f"{name}: floating"
-        draw = lambda: spherical_pinocchio.draw(model, rng)  # noqa: E731
         if name in NEAR_NEUTRAL:
-            draw = lambda: pin.integrate(model, pin.neutral(model), rng.normal(0, 0.2, model.nv))  # noqa: E731
-    else:
-        model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
-        coordinates = BASE + list(model.names[2:]) if floating else list(model.names[1:])
-        draw = lambda: configuration(model, np.array(joint_values(model, rng, floating)))  # noqa: E731
+            return model, coordinates, lambda rng: pin.integrate(model, pin.neutral(model), rng.normal(0, 0.2, model.nv))
+        return model, coordinates, lambda rng: spherical_pinocchio.draw(model, rng)
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
+    coordinates = BASE + list(model.names[2:]) if floating else list(model.names[1:])
+    return model, coordinates, lambda rng: configuration(model, np.array(joint_values(model, rng, floating)))
+
+
+def record(name, path, floating, contacts, out_dir, count):
+    model, coordinates, draw_from = load(name, path, floating)
+    draw = lambda: draw_from(rng)  # noqa: E731
     data = model.createData()
     frame_id = lambda f: model.getFrameId(f, pin.FrameType.BODY)  # noqa: E731
     frames = [(frame_id(f), None if o is None else frame_id(o)) for f, o, _ in contacts]

@@ -14,9 +14,9 @@ LOCAL_WORLD_ALIGNED, as contacts_pinocchio.py declares them) and N random consis
                                   constraintDynamics (2.6 relative, measured; the point
                                   closure moves both frames, where the term
                                   `velocity_derivatives` adds does not vanish): there these
-                                  are those differences, by each direction (Richardson, as
-                                  below; 3e-8 relative against the analytic ones where both
-                                  exist, solo12 on four feet), and "derivatives" says so;
+                                  are the KKT system differentiated (`kkt_columns`: RNEA
+                                  derivatives, Richardson differences of the kinematics, one
+                                  KKT solve per direction), and "derivatives" says so;
   jac                             the contacts' rows of getFrameJacobian (LOCAL_WORLD_ALIGNED; a
                                   closure's, the first frame's less the second's);
   vq                              d(J v)/dq at fixed v: the rows of getFrameVelocityDerivatives'
@@ -31,8 +31,8 @@ accelerations change by `ddq_dq dq + ddq_dv dv` (and the forces likewise), which
 `manifold_derivatives` gives along its own directions (tests/derivatives.rs forms them from `jac`,
 `vq` and kane's partition). Before writing, the script checks each state's derivatives along a
 random such direction against central differences of pin.constraintDynamics (steps 1e-4 and
-5e-5, Richardson's extrapolation: truncation 1e-16, rounding eps/h 1e-12 times the state's
-conditioning; agreement to 1e-7 relative; a wrong convention shows as 1e-1).
+5e-5, Richardson's extrapolation: truncation 1e-16, rounding eps/h 2.2e-12 times the state's
+KKT condition; agreement to max(1e-7, ROUNDING cond) relative; a wrong convention shows as 1e-1).
 Numbers are written in full (the position columns are sums that cancel: rounding the inputs shows).
 
 Regenerate the committed fixtures (tests/reference/manifold/):
@@ -54,15 +54,15 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 import contacts_pinocchio  # noqa: E402
 from contacts_pinocchio import relative  # noqa: E402
-from robots_pinocchio import BASE, configuration, joint_values  # noqa: E402
 
 # The sets (contacts_pinocchio.py's of URDF robots: held by the ground, or closed by a weld or at
 # a point) and the states of each.
 STATES = {"solo12_four_feet": 30, "solo12_diagonal": 30, "panda_hand_held": 50, "ur5_tool_pinned": 50,
-          "two_arms_welded": 50, "two_arms_joined": 50}
+          "two_arms_welded": 50, "two_arms_joined": 50, "delta": 20}
 SETS = [s for s in contacts_pinocchio.SETS if s[0] in STATES]
 STEP = 1e-4
 AGREE = 1e-7
+ROUNDING = 1e-11
 
 
 def rows(x, contacts):
@@ -110,6 +110,52 @@ def central_columns(model, q, v, tau, dynamics):
     return out
 
 
+def richardson(f):
+    """The derivative of the smooth map `f(h)` at 0: Richardson's extrapolation of central
+    differences at STEP and STEP / 2 (truncation O(h^4); rounding eps |f| / h, 1e-12 relative)."""
+    def central(h):
+        return (f(h) - f(-h)) / (2 * h)
+    return (4 * central(STEP / 2) - central(STEP)) / 3
+
+
+def kkt_columns(model, data, q, v, tau, ddq, lam, jacobian, acceleration):
+    """The KKT solution's derivatives by every tangent direction of q, every v and every tau, in
+    the keys of computeConstraintDynamicsDerivatives, by differentiating the KKT system itself:
+    with RNEA(q, v, a) - J^T lambda = tau and c(q, v, a) = 0 (c the contacts' relative classical
+    acceleration, J a + J' v), a direction (dq, dv, dtau) moves the solution by
+        [[M, -J^T], [J, 0]] [da; dlambda] = [dtau - dRNEA + (dJ)^T lambda; -dc],
+    dRNEA from Pinocchio's computeRNEADerivatives at the solution (analytic), dJ and dc (at fixed
+    a) by `richardson` of the kinematic maps `jacobian(q)` and `acceleration(q, v, a)`. No solve
+    is differenced, so the rounding is eps |c| / h and then the solve's eps cond(KKT), where
+    central differences of constraintDynamics itself carry eps cond(KKT) / h (the delta's KKT
+    condition is 3e5: 7e-7)."""
+    # A data of its own: on the data constraintDynamics used, Pinocchio 4.1's
+    # computeRNEADerivatives returns a wrong dtau_dv (0.25 relative on the two arms, measured
+    # against central differences of rnea; right on a fresh data).
+    fresh = model.createData()
+    dtau_dq, dtau_dv, _ = (x.copy() for x in pin.computeRNEADerivatives(model, fresh, q, v, ddq))
+    jac = jacobian(q)
+    m = pin.crba(model, data, q).copy()
+    m = np.triu(m) + np.triu(m, 1).T
+    nc = len(jac)
+    kkt = np.block([[m, -jac.T], [jac, np.zeros((nc, nc))]])
+    unit, n = np.eye(model.nv), model.nv
+    columns = {"dq": [], "dv": [], "dtau": []}
+    for e in unit:
+        dj = richardson(lambda h: jacobian(pin.integrate(model, q, h * e)))
+        dc = richardson(lambda h: acceleration(pin.integrate(model, q, h * e), v, ddq))
+        columns["dq"].append(np.linalg.solve(kkt, np.concatenate([-dtau_dq @ e + dj.T @ lam, -dc])))
+        # c is quadratic in v: a central difference of unit step is exact, rounding eps |c|.
+        dc = (acceleration(q, v + e, ddq) - acceleration(q, v - e, ddq)) / 2
+        columns["dv"].append(np.linalg.solve(kkt, np.concatenate([-dtau_dv @ e, -dc])))
+        columns["dtau"].append(np.linalg.solve(kkt, np.concatenate([e, np.zeros(nc)])))
+    out = {}
+    for by_what, cs in columns.items():
+        out["ddq_" + by_what] = np.array([c[:n] for c in cs]).T
+        out["dlambda_" + by_what] = np.array([c[n:] for c in cs]).T
+    return out
+
+
 def record(name, path, floating, contacts, out_dir, count):
     # Pinocchio 4.1's derivatives of a point-on-point (3-D) closure disagree with central
     # differences of its own constraintDynamics (2.6 relative, measured): there the fixture's
@@ -118,8 +164,7 @@ def record(name, path, floating, contacts, out_dir, count):
     if any(k == 5 for _, _, k in contacts):
         raise SystemExit(f"{name}: contacts with the ground (3d, 6d) and closures (3d, 6d) only")
     differenced = any(k == 3 and o is not None for _, o, k in contacts)
-    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
-    coordinates = BASE + list(model.names[2:]) if floating else list(model.names[1:])
+    model, coordinates, draw = contacts_pinocchio.load(name, path, floating)
     data = model.createData()
     frame_id = lambda f: model.getFrameId(f, pin.FrameType.BODY)  # noqa: E731
     frames = [(frame_id(f), None if o is None else frame_id(o)) for f, o, _ in contacts]
@@ -140,6 +185,15 @@ def record(name, path, floating, contacts, out_dir, count):
         pin.updateFramePlacements(model, data)
         return rows(contacts_pinocchio.relative_rows(model, data, frames, contacts), contacts)
 
+    def acceleration(q, v, a):
+        """The contacts' relative classical accelerations (LOCAL_WORLD_ALIGNED), their rows."""
+        pin.forwardKinematics(model, data, q, v, a)
+        pin.updateFramePlacements(model, data)
+        def classical(f):
+            x = pin.getFrameClassicalAcceleration(model, data, f, pin.LOCAL_WORLD_ALIGNED)
+            return np.concatenate([x.linear, x.angular])
+        return rows([classical(fa) - (0 if fb is None else classical(fb)) for fa, fb in frames], contacts).ravel()
+
     def velocity_derivatives(q, v, f):
         """d/dq of frame f's velocity (its origin's, then its angular velocity; world axes) at
         fixed v. Pinocchio's v_partial_dq in LOCAL_WORLD_ALIGNED holds the point where the
@@ -155,21 +209,22 @@ def record(name, path, floating, contacts, out_dir, count):
         d[:3] += pin.skew(j[3:] @ v) @ j[:3]
         return d
 
-    states, worst = [], 0.0
+    states, worst, excess = [], 0.0, 0.0
     while len(states) < count:
-        drawn = configuration(model, np.array(joint_values(model, rng, floating)))
-        q = contacts_pinocchio.close_loops(model, data, drawn, frames, contacts)
+        q = contacts_pinocchio.close_loops(model, data, draw(rng), frames, contacts)
         if q is None:
             continue
         jac = jacobian(q)
         v = rng.normal(0, 1, model.nv)
         v = v - np.linalg.pinv(jac) @ (jac @ v)
         tau = rng.normal(0, 5, model.nv)
-        dynamics(q, v, tau)
+        ddq, lam = dynamics(q, v, tau)
         pin.computeConstraintDynamicsDerivatives(model, data, cmodels, cdatas, settings)
         d = {k: getattr(data, k).copy() for k in
              ("ddq_dq", "ddq_dv", "ddq_dtau", "dlambda_dq", "dlambda_dv", "dlambda_dtau")}
-        if differenced or os.environ.get("MANIFOLD_DIFFERENCES"):
+        if differenced:
+            d = kkt_columns(model, data, q, v, tau, ddq, lam, jacobian, acceleration)
+        if os.environ.get("MANIFOLD_DIFFERENCES"):
             d = central_columns(model, q, v, tau, dynamics)
         # The first frame's less the second's, as the Jacobian's rows.
         moved = [velocity_derivatives(q, v, fa) - (0 if fb is None else velocity_derivatives(q, v, fb))
@@ -183,20 +238,23 @@ def record(name, path, floating, contacts, out_dir, count):
             plus = dynamics(pin.integrate(model, q, h * dq), v + h * dv, tau)
             minus = dynamics(pin.integrate(model, q, -h * dq), v - h * dv, tau)
             return [(x - y) / (2 * h) for x, y in zip(plus, minus)]
-        # Richardson's extrapolation of two central differences: truncation O(h^4).
+        m = pin.crba(model, data, q).copy()
+        m = np.triu(m) + np.triu(m, 1).T
+        condition = float(np.linalg.cond(np.block([[m, -jac.T], [jac, np.zeros((len(jac), len(jac)))]])))
+        # Richardson's extrapolation of two central differences: truncation O(h^4), rounding
+        # eps cond / h (2.2e-12 cond at h = 1e-4; ROUNDING allows 4.5 times that).
         wide, narrow = central(STEP), central(STEP / 2)
         for k, (x, y) in enumerate(zip(wide, narrow)):
             analytic = d[("ddq_dq", "dlambda_dq")[k]] @ dq + d[("ddq_dv", "dlambda_dv")[k]] @ dv
-            worst = max(worst, relative(analytic, (4 * y - x) / 3))
-        m = pin.crba(model, data, q).copy()
-        m = np.triu(m) + np.triu(m, 1).T
-        kkt = np.block([[m, -jac.T], [jac, np.zeros((len(jac), len(jac)))]])
+            error = relative(analytic, (4 * y - x) / 3)
+            worst, excess = max(worst, error), max(excess, error / max(AGREE, ROUNDING * condition))
         state = {"q": q[:model.nq].tolist(), "v": v.tolist(), "tau": tau.tolist(), "jac": jac, "vq": vq, **d}
         state = {k: np.ravel(x).tolist() for k, x in state.items()}
-        states.append({**state, "kkt_condition": float(np.linalg.cond(kkt))})
-    if not worst <= AGREE:
-        raise SystemExit(f"{name}: the derivatives and central differences along the set differ by {worst:.1e}")
-    derivatives = "central differences" if differenced else "computeConstraintDynamicsDerivatives"
+        states.append({**state, "kkt_condition": condition})
+    if not excess <= 1:
+        raise SystemExit(f"{name}: the derivatives and central differences along the set differ by {worst:.1e}"
+                         f" ({excess:.1f} times the bound)")
+    derivatives = "differentiated KKT" if differenced else "computeConstraintDynamicsDerivatives"
     out = {"set": name, "pinocchio": pin.__version__, "floating": floating, "coordinates": coordinates,
            "derivatives": derivatives,
            "contacts": [{"frame": f, "other": o, "rows": k} for f, o, k in contacts],
