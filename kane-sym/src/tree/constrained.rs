@@ -486,10 +486,6 @@ fn force_names(set: &ContactSet, prefix: &str) -> Vec<String> {
 /// `J_D`'s condition near a toggle position of the partition (a leg nearly folded).
 pub(super) fn forces_of(g: &mut Graph, rows: &[Vec<NodeId>], fc: &[NodeId]) -> Vec<NodeId> {
     let m = rows.len();
-    let dot = |g: &mut Graph, x: &[NodeId], y: &[NodeId]| {
-        let minus = neg_dot(g, x, y);
-        g.neg(minus)
-    };
     let mut gram = vec![g.int(0); m * m];
     for r in 0..m {
         for s in r..m {
@@ -504,12 +500,17 @@ pub(super) fn forces_of(g: &mut Graph, rows: &[Vec<NodeId>], fc: &[NodeId]) -> V
 
 /// `-(x · y)`, its products summed as kept terms, structural zeros dropped.
 fn neg_dot(g: &mut Graph, x: &[NodeId], y: &[NodeId]) -> NodeId {
+    let sum = dot(g, x, y);
+    g.neg(sum)
+}
+
+/// `x · y`, its products summed as kept terms, structural zeros dropped.
+pub(super) fn dot(g: &mut Graph, x: &[NodeId], y: &[NodeId]) -> NodeId {
     let mut terms = Vec::with_capacity(x.len());
     for (&a, &b) in x.iter().zip(y) {
         if !super::inverse::is_zero(g, a) && !super::inverse::is_zero(g, b) {
             terms.push(g.mul([a, b]));
         }
     }
-    let sum = g.add_kept(terms);
-    g.neg(sum)
+    g.add_kept(terms)
 }

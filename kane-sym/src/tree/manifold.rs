@@ -41,6 +41,7 @@
 //! manifold the functions differ (kane's reads `u_D` where the KKT solution projects), and so
 //! do their derivatives across it, which a motion on the set never sees.
 
+use super::constrained::dot;
 use super::derivatives::var_of;
 use super::recursive::Vars;
 use super::reduced::Reduction;
@@ -246,15 +247,4 @@ impl Manifold<'_> {
         let moving = |&(_, r): &(Var, NodeId)| !super::inverse::is_zero(g, r);
         self.vars.u.iter().map(|&u| var_of(g, u)).zip(rates.iter().copied()).filter(moving).collect()
     }
-}
-
-/// `x · y`, structural zeros dropped.
-fn dot(g: &mut Graph, x: &[NodeId], y: &[NodeId]) -> NodeId {
-    let mut terms = vec![];
-    for (&a, &b) in x.iter().zip(y) {
-        if !super::inverse::is_zero(g, a) && !super::inverse::is_zero(g, b) {
-            terms.push(g.mul([a, b]));
-        }
-    }
-    g.add_kept(terms)
 }
