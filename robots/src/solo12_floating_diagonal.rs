@@ -2,17 +2,17 @@
 // Model `solo12_floating_diagonal`: solo (from URDF, floating base, on the contact set `diagonal`)
 // Operation counts per call:
 //   q_dot: 26 adds, 43 muls, 0 divs (69 total)
-//   u_dot: 3418 adds, 3315 muls, 13 divs, 12 sincos (6758 total)
+//   u_dot: 3418 adds, 3321 muls, 13 divs, 12 sincos (6764 total)
 //   constraint_forces: 1243 adds, 1130 muls, 0 divs, 12 sincos (2385 total)
 //   constraint_matrix: 424 adds, 446 muls, 2 divs, 6 sincos (878 total)
 //   residual_position: 90 adds, 138 muls, 0 divs, 6 sincos (234 total)
 //   residual_velocity: 460 adds, 482 muls, 2 divs, 6 sincos (950 total)
 //   position_jacobian: 319 adds, 554 muls, 0 divs, 6 sincos (879 total)
-//   contact_forces: 3816 adds, 3728 muls, 19 divs, 12 sincos (7575 total)
-//   friction_cone_ratios: 3818 adds, 3733 muls, 21 divs, 12 sincos, 2 sqrt (7586 total)
+//   contact_forces: 3730 adds, 3660 muls, 19 divs, 12 sincos (7421 total)
+//   friction_cone_ratios: 3732 adds, 3665 muls, 21 divs, 12 sincos, 2 sqrt (7432 total)
 //   energy: 461 adds, 569 muls, 0 divs, 12 sincos (1042 total)
-//   impact: 2349 adds, 2292 muls, 13 divs, 12 sincos (4666 total)
-//   contact_impulses: 2753 adds, 2705 muls, 19 divs, 12 sincos (5489 total)
+//   impact: 2355 adds, 2298 muls, 13 divs, 12 sincos (4678 total)
+//   contact_impulses: 2673 adds, 2637 muls, 19 divs, 12 sincos (5341 total)
 
 /// Model name.
 #[allow(dead_code)]
@@ -271,26 +271,26 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
-/// First levels (795 named quantities left out; `ClosedForms` prints them all):
+/// First levels (807 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `base_vx' = (-[71 ops]*[100 ops]*[6385 ops] - [6284 ops]*[272 ops] - [2573 ops]*[2822 ops]*[7022 ops] - [6284 ops]*[272 ops] - [6279 ops]*[272 ops] + [13 more terms, 84766 ops])*1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops]) + 1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])*(-[1956 ops]*[4196 ops]*[1821 ops] - [642 ops]*[272 ops] - [15 ops]*[23 ops]*[259 ops] - [2573 ops]*[2822 ops]*[5145 ops] - [550 ops]*[272 ops] + [13 more terms, 21294 ops])`
-/// - `base_vy' = (-(-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops]) + 1/[2960 ops]*(-[6280 ops] - [6285 ops] - [6285 ops] - [7024 ops] - [6353 ops] + [12 more terms, 77736 ops])) + ((-[561 ops] + [1793 ops] + [170 ops] - [561 ops] - [653 ops] + [12 more terms, 23309 ops])*1/[2960 ops] - 1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]))`
-/// - `base_vz' = (-(-[7175 ops] + [7105 ops])*1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops]) - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops] + 1/[2572 ops]*(-[6875 ops] - [6319 ops] - [6285 ops] - [6387 ops] - [6280 ops] + [11 more terms, 70792 ops])) + (1/[2572 ops]*(-[556 ops] - [3995 ops] - [557 ops] - [290 ops] - [653 ops] + [11 more terms, 15457 ops]) - 1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]) - 1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops])*([5670 ops] - [6172 ops]))`
-/// - `base_wx' = (-(-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*([5206 ops] - [6172 ops] - [6176 ops]) - 1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]) - 1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])*([5670 ops] - [6172 ops]) + (-[568 ops] - [688 ops] - [596 ops] - [4601 ops] - [869 ops] + [10 more terms, 10363 ops])*1/[2226 ops]) + (-(-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops]) - (-[7175 ops] + [7105 ops])*1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops]) + 1/[2226 ops]*(-[6285 ops] - [6318 ops] - [6318 ops] - [6387 ops] - [6875 ops] + [10 more terms, 63817 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*(-[7179 ops] - [7175 ops] + [7023 ops]))`
-/// - `base_wy' = (-(-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops])*1/[1820 ops] - (-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*([5206 ops] - [6172 ops] - [6176 ops])*1/[1820 ops] + (-[596 ops] + [2833 ops] - [869 ops] - [193 ops] - [603 ops] + [9 more terms, 8421 ops])*1/[1820 ops] - 1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*1/[1820 ops] - (-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*([5670 ops] - [6172 ops])*1/[1820 ops]) + (-(-[7175 ops] + [7105 ops])*(-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*1/[1820 ops] - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*(-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops])*1/[1820 ops] - (-[7179 ops] - [7175 ops] + [7023 ops])*(-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*1/[1820 ops] + (-[6285 ops] + [6487 ops] - [6387 ops] - [6387 ops] - [6807 ops] + [9 more terms, 56766 ops])*1/[1820 ops])`
-/// - `base_wz' = (-(-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*(-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops]) - (-[7179 ops] - [7175 ops] + [7023 ops])*(-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops] - (-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops]*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops]) - (-[7175 ops] + [7105 ops])*(-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops] - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[3375 ops]*1/[1457 ops]*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) + (-[6285 ops] + [6489 ops] - [6387 ops] - [6318 ops] - [6285 ops] + [8 more terms, 50549 ops])*1/[1457 ops]) + (([2882 ops] - [338 ops] - [195 ops] - [195 ops] - [596 ops] + [8 more terms, 5270 ops])*1/[1457 ops] - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops]*([5670 ops] - [6172 ops]) - 1/[3375 ops]*1/[1457 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops]*([5206 ops] - [6172 ops] - [6176 ops]) - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) - (-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*(-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops])`
-/// - `u_FR_HAA' = ((tau_FR_HAA - [180 ops] - [388 ops] - [309 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3375 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*1/[99 ops] - ([5670 ops] - [6172 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] - (-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] + [2 more terms, 12412 ops]) + (-(-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])*1/[99 ops] + ([389 ops] - [6353 ops] - [6323 ops] - [6318 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[3375 ops]*1/[99 ops] - (-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] + [2 more terms, 14368 ops])`
-/// - `u_FR_HFE' = (-1/[14 ops]*([538 ops] - [6172 ops] - [6209 ops] - [6176 ops] - [6195 ops] + [2 more terms, 12412 ops])*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops]) - 1/[14 ops]*(-[16 ops] + [14 ops])*([5206 ops] - [6172 ops] - [6176 ops]) - 1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops])*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - 1/[14 ops]*(-[14 ops] + [16 ops])*([5670 ops] - [6172 ops]) - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + [3 more terms, 12655 ops]) + (-1/[14 ops]*(-(973/5000)*[14 ops] - [38 ops] - [28 ops] + [11 ops])*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops]) - (-[7175 ops] + [7105 ops])*1/[14 ops]*(-[14 ops] + [16 ops]) - 1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*(-[7198 ops] - [7212 ops] + [6386 ops] - [7175 ops] - [7229 ops] + [2 more terms, 14368 ops]) - (-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops])*1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) - (-[7179 ops] - [7175 ops] + [7023 ops])*1/[14 ops]*(-[16 ops] + [14 ops]) + [3 more terms, 20728 ops])`
-/// - `u_FR_KFE' = (-1/0.0005426192213171667*(-[7198 ops] - [7212 ops] + [6386 ops] - [7175 ops] - [7229 ops] + [2 more terms, 14368 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/0.0005426192213171667*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*1/[3375 ops] + 1/0.0005426192213171667*(-[6315 ops] + [161 ops]) - 1/0.0005426192213171667*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])*([5 ops] - (973/5000)*[11 ops] - [22 ops]) + [4 more terms, 28873 ops]) + (-1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - 1/0.0005426192213171667*([4 ops] + [4 ops])*cos(FR_HAA)*([5206 ops] - [6172 ops] - [6176 ops]) - 1/0.0005426192213171667*([538 ops] - [6172 ops] - [6209 ops] - [6176 ops] - [6195 ops] + [2 more terms, 12412 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - (-[6246 ops] - [6184 ops] - [6226 ops] - [6176 ops] - [6195 ops] + [3 more terms, 12655 ops])*1/0.0005426192213171667*(0.0005426192213171667 + [2 ops]) + 1/0.0005426192213171667*(tau_FR_KFE - [160 ops]) + [4 more terms, 24757 ops])`
-/// - `u_HL_HAA' = (-(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] - [29 ops] + [27 ops] + [2 more terms, 50 ops])*1/[99 ops]*(-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops]) - (-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops])*(-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*1/[99 ops] + 1/[99 ops]*(-[6323 ops] - [6318 ops] - [6353 ops] + [388 ops]) - (-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])*1/[99 ops] - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/[3375 ops]*(-[28 ops] - [68 ops])*1/[99 ops] + [2 more terms, 14368 ops]) + (-(-(86740799087429/10000000000000000)*[1 ops] - [14 ops] - [63 ops] + [25 ops])*1/[99 ops]*([5670 ops] - [6172 ops]) - (-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*1/[99 ops]*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - 1/[3375 ops]*(-[28 ops] - [68 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*1/[99 ops] - (-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*1/[99 ops] - 1/[99 ops]*([5206 ops] - [6172 ops] - [6176 ops])*([2 ops] - [63 ops] - [14 ops] - [25 ops]) + [2 more terms, 6734 ops])`
-/// - `u_HL_HFE' = (-(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops]) - 1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops])*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - (-[14 ops] + [16 ops])*1/[14 ops]*([5670 ops] - [6172 ops]) - ([13 ops] + [8 ops] + [7 ops] - [25 ops])*1/[14 ops]*(-[6176 ops] - [6226 ops] - [6172 ops] - [6209 ops] - [6184 ops] + [2 more terms, 6734 ops]) - (-[14 ops] - [5 ops] + [6 ops])*1/[14 ops]*1/[3375 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]) + [3 more terms, 12653 ops]) + (-1/[14 ops]*(-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])*([11 ops] - [28 ops] - [38 ops] + [15 ops]) - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*(-[14 ops] - [5 ops] + [6 ops])*1/[14 ops]*1/[3375 ops] - ([14 ops] - [16 ops])*(-[7179 ops] - [7175 ops] + [7023 ops])*1/[14 ops] + 1/[14 ops]*([246 ops] - [6318 ops] - [6325 ops]) - (-[7175 ops] + [7105 ops])*(-[14 ops] + [16 ops])*1/[14 ops] + [3 more terms, 21679 ops])`
-/// - `u_HL_KFE' = (-1/0.0005426192213171667*(-[6209 ops] - [6226 ops] - [6176 ops] - [6246 ops] - [6172 ops] + [3 more terms, 12653 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*([6 ops] + [10 ops] + [6 ops])*(-[6176 ops] - [6226 ops] - [6172 ops] - [6209 ops] - [6184 ops] + [2 more terms, 6734 ops]) - 1/0.0005426192213171667*(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*(-[22 ops] + [5 ops] + [12 ops]) + 1/0.0005426192213171667*(tau_HL_KFE - [160 ops]) - 1/0.0005426192213171667*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops])*([12 ops] + [6 ops] + [10 ops] + [6 ops]) + [4 more terms, 24764 ops]) + (-1/0.0005426192213171667*(-[7198 ops] - [7229 ops] + [6386 ops] - [7212 ops] - [7175 ops] + [2 more terms, 14368 ops])*([6 ops] + [10 ops] + [6 ops]) - (-[6387 ops] - [6285 ops] - [7024 ops] - [6285 ops] - [6280 ops] + [13 more terms, 84766 ops])*1/0.0005426192213171667*([4 ops] - (38482516772413/10000000000000000)*[3 ops])*1/[3375 ops] + 1/0.0005426192213171667*(-[6315 ops] + [161 ops]) + ([4 ops] + [4 ops])*1/0.0005426192213171667*(-[7175 ops] + [7105 ops])*sin(HL_HAA) - (-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops])*1/0.0005426192213171667*(-(7/80)*[9 ops] + [12 ops] + [5 ops] + [22 ops]) + [4 more terms, 28874 ops])`
-/// - `u_FL_KFE' = -(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops])*((-[7179 ops] - [7175 ops] + [7023 ops]) + ([5206 ops] - [6172 ops] - [6176 ops])) - ([7172 ops]*[3376 ops] + [3376 ops]*[6115 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - ((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops]))*([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops]) - (-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops])*((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops])) - (1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[158 ops] + [158 ops]) - 1/[255 ops]*(-[159 ops] + [158 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*([158 ops] - [159 ops])*([145 ops] + [145 ops] + [105 ops])) + [2 more terms, 14429 ops]`
-/// - `u_FL_HFE' = -(-1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([162 ops] - [163 ops]) + 1/[255 ops]*([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops]) - 1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[162 ops] + [162 ops])) - (-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops])*((-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops])) - (-[256 ops]*[97 ops]*[195 ops] - [256 ops]*[98 ops]*[194 ops] + [256 ops]*[195 ops]*[97 ops])*((-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])*((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops])) - (-[256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[3 ops]*[194 ops] + 2*[261 ops])*((-[7179 ops] - [7175 ops] + [7023 ops]) + ([5206 ops] - [6172 ops] - [6176 ops])) + [2 more terms, 14389 ops]`
-/// - `u_FL_HAA' = -((-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops]))*([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops]) - (1/[255 ops]*([163 ops] - [163 ops])*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*(-[163 ops] + [163 ops])*([104 ops] + [144 ops] + [144 ops])) - ((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) - ((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops]))*([97 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[195 ops]*[98 ops]) - ((-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops]) + [2 more terms, 14364 ops]`
-/// - `u_HR_HAA' = -((-[163 ops] + [163 ops])*1/[255 ops]*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([163 ops] - [163 ops])) - ([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops])*((-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops])) - (2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops])*((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops])) - ([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops])*((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])) - ([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops])*((-[7179 ops] - [7175 ops] + [7023 ops]) + ([5206 ops] - [6172 ops] - [6176 ops])) + [2 more terms, 14375 ops]`
-/// - `u_HR_HFE' = -(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops])*((-[7179 ops] - [7175 ops] + [7023 ops]) + ([5206 ops] - [6172 ops] - [6176 ops])) - (-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*((-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops])) - ((-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] + [6944 ops] - [7187 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops]) - (-1/[255 ops]*(-[162 ops] + [163 ops])*([145 ops] + [145 ops] + [105 ops]) + 1/[255 ops]*([163 ops] - [162 ops])*([145 ops] + [105 ops] + [145 ops]) - ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([162 ops] - [162 ops])) - (-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops])*((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops])) + [2 more terms, 14389 ops]`
-/// - `u_HR_KFE' = -([256 ops]*[97 ops]*[188 ops] - [256 ops]*[189 ops]*[98 ops] + [256 ops]*[97 ops]*[189 ops])*((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7179 ops] - [7175 ops] - [7198 ops] - [7187 ops] + [6874 ops])) - ([7172 ops]*[3376 ops] + [3376 ops]*[6115 ops])*(-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops]) - (([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[158 ops] + [158 ops]) + 1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([159 ops] - [158 ops]) - 1/[255 ops]*([159 ops] - [158 ops])*([145 ops] + [105 ops] + [145 ops])) - (-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops])*((-[7175 ops] + [7105 ops]) + ([5670 ops] - [6172 ops])) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[7198 ops] - [7187 ops] - [7212 ops] - [7179 ops] - [7175 ops] + [6806 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops])) + [2 more terms, 14387 ops]`
+/// - `base_vx' = 1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])*(-[1956 ops]*[4196 ops]*[1821 ops] - [642 ops]*[272 ops] - [15 ops]*[23 ops]*[259 ops] - [2573 ops]*[2822 ops]*[5145 ops] - [550 ops]*[272 ops] + [13 more terms, 21294 ops]) + 1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])*(-[272 ops]*[6237 ops] - [6237 ops]*[272 ops] - [2573 ops]*[6951 ops]*[2822 ops] - [1458 ops]*[6679 ops]*[1428 ops] - [71 ops]*[100 ops]*[6385 ops] + [13 more terms, 83793 ops])`
+/// - `base_vy' = (-1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops])*(-[6238 ops] - [6238 ops] - [6953 ops] - [6681 ops] - [6387 ops] + [13 more terms, 83793 ops]) + 1/[2960 ops]*(-[6953 ops] - [6238 ops] + [6457 ops] - [6238 ops] - [6681 ops] + [12 more terms, 76669 ops])) + ((-[561 ops] + [1793 ops] + [170 ops] - [561 ops] - [653 ops] + [12 more terms, 23309 ops])*1/[2960 ops] - 1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]))`
+/// - `base_vz' = (1/[2572 ops]*(-[556 ops] - [3995 ops] - [557 ops] - [290 ops] - [653 ops] + [11 more terms, 15457 ops]) - 1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]) - 1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops])*([5670 ops] - [6172 ops])) + (1/[2572 ops]*(-[6319 ops] - [6238 ops] - [6238 ops] - [6387 ops] - [6238 ops] + [11 more terms, 70847 ops]) - 1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops])*(-[7192 ops] + [7087 ops]) - 1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops]*(-[6238 ops] - [6238 ops] - [6953 ops] - [6681 ops] - [6387 ops] + [13 more terms, 83793 ops]))`
+/// - `base_wx' = (-(-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*([5206 ops] - [6172 ops] - [6176 ops]) - 1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]) - 1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])*([5670 ops] - [6172 ops]) + (-[568 ops] - [688 ops] - [596 ops] - [4601 ops] - [869 ops] + [10 more terms, 10363 ops])*1/[2226 ops]) + ((-[6318 ops] - [6238 ops] - [6238 ops] - [6318 ops] - [6751 ops] + [10 more terms, 63552 ops])*1/[2226 ops] - 1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops])*(-[6238 ops] - [6238 ops] - [6953 ops] - [6681 ops] - [6387 ops] + [13 more terms, 83793 ops]) - 1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])*(-[7192 ops] + [7087 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*([6952 ops] - [7196 ops] - [7192 ops]))`
+/// - `base_wy' = (-(-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops])*1/[1820 ops] - (-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*([5206 ops] - [6172 ops] - [6176 ops])*1/[1820 ops] + (-[596 ops] + [2833 ops] - [869 ops] - [193 ops] - [603 ops] + [9 more terms, 8421 ops])*1/[1820 ops] - 1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*1/[1820 ops] - (-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*([5670 ops] - [6172 ops])*1/[1820 ops]) + (-(-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*([6835 ops] - [7192 ops] - [7196 ops] - [7204 ops])*1/[1820 ops] - 1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*(-[6238 ops] - [6238 ops] - [6953 ops] - [6681 ops] - [6387 ops] + [13 more terms, 83793 ops])*1/[1820 ops] - (-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*1/[1820 ops]*([6952 ops] - [7196 ops] - [7192 ops]) + (-[6387 ops] - [6387 ops] - [6238 ops] - [6353 ops] - [6238 ops] + [9 more terms, 57042 ops])*1/[1820 ops] - (-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*(-[7192 ops] + [7087 ops])*1/[1820 ops])`
+/// - `base_wz' = (-(-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops]*([6952 ops] - [7196 ops] - [7192 ops]) - (-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops]*(-[7215 ops] - [7192 ops] - [7204 ops] + [6750 ops] - [7196 ops]) - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*([6835 ops] - [7192 ops] - [7196 ops] - [7204 ops]) + 1/[1457 ops]*(-[6238 ops] - [6238 ops] - [6387 ops] - [6318 ops] - [6238 ops] + [8 more terms, 50534 ops]) - 1/[3375 ops]*1/[1457 ops]*(-[6238 ops] - [6238 ops] - [6953 ops] - [6681 ops] - [6387 ops] + [13 more terms, 83793 ops])*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops]*(-[7192 ops] + [7087 ops])) + (([2882 ops] - [338 ops] - [195 ops] - [195 ops] - [596 ops] + [8 more terms, 5270 ops])*1/[1457 ops] - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops]*([5670 ops] - [6172 ops]) - 1/[3375 ops]*1/[1457 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops]*([5206 ops] - [6172 ops] - [6176 ops]) - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) - (-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*(-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops])`
+/// - `u_FR_HAA' = (-(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*(-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3375 ops]*(-[6238 ops] - [6238 ops] - [6953 ops] - [6681 ops] - [6387 ops] + [13 more terms, 83793 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [63 ops] - [14 ops] - [25 ops])*([6952 ops] - [7196 ops] - [7192 ops])*1/[99 ops] + ([389 ops] - [6353 ops] - [6323 ops] - [6318 ops])*1/[99 ops] - (411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*([6835 ops] - [7192 ops] - [7196 ops] - [7204 ops])*1/[99 ops] + [2 more terms, 14427 ops]) + ((tau_FR_HAA - [180 ops] - [388 ops] - [309 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3375 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*1/[99 ops] - ([5670 ops] - [6172 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] - (-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] + [2 more terms, 12412 ops])`
+/// - `u_FR_HFE' = (-1/[14 ops]*([538 ops] - [6172 ops] - [6209 ops] - [6176 ops] - [6195 ops] + [2 more terms, 12412 ops])*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops]) - 1/[14 ops]*(-[16 ops] + [14 ops])*([5206 ops] - [6172 ops] - [6176 ops]) - 1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops])*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - 1/[14 ops]*(-[14 ops] + [16 ops])*([5670 ops] - [6172 ops]) - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + [3 more terms, 12655 ops]) + (-1/[14 ops]*(-[14 ops] + [16 ops])*(-[7192 ops] + [7087 ops]) - 1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops])*(-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) - 1/[14 ops]*(-[7246 ops] - [7192 ops] - [7204 ops] + [6386 ops] - [7215 ops] + [2 more terms, 14427 ops])*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops]) - 1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3375 ops]*(-[6238 ops] - [6238 ops] - [6953 ops] - [6681 ops] - [6387 ops] + [13 more terms, 83793 ops]) - 1/[14 ops]*(-[16 ops] + [14 ops])*([6952 ops] - [7196 ops] - [7192 ops]) + [3 more terms, 20799 ops])`
+/// - `u_FR_KFE' = (-1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*(-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) - 1/0.0005426192213171667*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops])*([6835 ops] - [7192 ops] - [7196 ops] - [7204 ops]) - 1/0.0005426192213171667*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*1/[3375 ops]*(-[6238 ops] - [6238 ops] - [6953 ops] - [6681 ops] - [6387 ops] + [13 more terms, 83793 ops]) - 1/0.0005426192213171667*(-[7196 ops] - [7246 ops] - [7266 ops] - [7192 ops] - [7204 ops] + [3 more terms, 20799 ops])*(0.0005426192213171667 + [2 ops]) + 1/0.0005426192213171667*([4 ops] + [4 ops])*(-[7192 ops] + [7087 ops])*sin(FR_HAA) + [4 more terms, 28021 ops]) + (-1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - 1/0.0005426192213171667*([4 ops] + [4 ops])*cos(FR_HAA)*([5206 ops] - [6172 ops] - [6176 ops]) - 1/0.0005426192213171667*([538 ops] - [6172 ops] - [6209 ops] - [6176 ops] - [6195 ops] + [2 more terms, 12412 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - (-[6246 ops] - [6184 ops] - [6226 ops] - [6176 ops] - [6195 ops] + [3 more terms, 12655 ops])*1/0.0005426192213171667*(0.0005426192213171667 + [2 ops]) + 1/0.0005426192213171667*(tau_FR_KFE - [160 ops]) + [4 more terms, 24757 ops])`
+/// - `u_HL_HAA' = (-(-(86740799087429/10000000000000000)*[1 ops] - [14 ops] - [63 ops] + [25 ops])*1/[99 ops]*([5670 ops] - [6172 ops]) - (-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*1/[99 ops]*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - 1/[3375 ops]*(-[28 ops] - [68 ops])*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops])*1/[99 ops] - (-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*1/[99 ops] - 1/[99 ops]*([5206 ops] - [6172 ops] - [6176 ops])*([2 ops] - [63 ops] - [14 ops] - [25 ops]) + [2 more terms, 6734 ops]) + (-(-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*(-[7215 ops] - [7192 ops] - [7204 ops] + [6750 ops] - [7196 ops])*1/[99 ops] - 1/[3375 ops]*(-[28 ops] - [68 ops])*(-[6238 ops] - [6238 ops] - [6953 ops] - [6681 ops] - [6387 ops] + [13 more terms, 83793 ops])*1/[99 ops] + 1/[99 ops]*(-[6323 ops] - [6318 ops] - [6353 ops] + [388 ops]) - 1/[99 ops]*([2 ops] - [63 ops] - [14 ops] - [25 ops])*([6952 ops] - [7196 ops] - [7192 ops]) - (-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*1/[99 ops]*(-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) + [2 more terms, 14413 ops])`
+/// - `u_HL_HFE' = (-(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops]) - 1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops])*([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]) - (-[14 ops] + [16 ops])*1/[14 ops]*([5670 ops] - [6172 ops]) - ([13 ops] + [8 ops] + [7 ops] - [25 ops])*1/[14 ops]*(-[6176 ops] - [6226 ops] - [6172 ops] - [6209 ops] - [6184 ops] + [2 more terms, 6734 ops]) - (-[14 ops] - [5 ops] + [6 ops])*1/[14 ops]*1/[3375 ops]*(-[4497 ops] - [653 ops] - [288 ops] - [5516 ops] - [561 ops] + [13 more terms, 21294 ops]) + [3 more terms, 12653 ops]) + (-([14 ops] - [16 ops])*1/[14 ops]*([6952 ops] - [7196 ops] - [7192 ops]) - (-[29 ops] + [15 ops] + [13 ops] + [8 ops] + [7 ops])*1/[14 ops]*([6835 ops] - [7192 ops] - [7196 ops] - [7204 ops]) + 1/[14 ops]*([246 ops] - [6318 ops] - [6325 ops]) - 1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops])*(-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) - 1/[14 ops]*(-[7215 ops] - [7192 ops] - [7204 ops] + [6750 ops] - [7196 ops])*([11 ops] - [28 ops] - [38 ops] + [15 ops]) + [3 more terms, 21657 ops])`
+/// - `u_HL_KFE' = (-1/0.0005426192213171667*(-[6209 ops] - [6226 ops] - [6176 ops] - [6246 ops] - [6172 ops] + [3 more terms, 12653 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*([6 ops] + [10 ops] + [6 ops])*(-[6176 ops] - [6226 ops] - [6172 ops] - [6209 ops] - [6184 ops] + [2 more terms, 6734 ops]) - 1/0.0005426192213171667*(-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops])*(-[22 ops] + [5 ops] + [12 ops]) + 1/0.0005426192213171667*(tau_HL_KFE - [160 ops]) - 1/0.0005426192213171667*(-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops])*([12 ops] + [6 ops] + [10 ops] + [6 ops]) + [4 more terms, 24764 ops]) + (-1/0.0005426192213171667*([4 ops] - (38482516772413/10000000000000000)*[3 ops])*1/[3375 ops]*(-[6238 ops] - [6238 ops] - [6953 ops] - [6681 ops] - [6387 ops] + [13 more terms, 83793 ops]) - 1/0.0005426192213171667*(-(7/80)*[9 ops] + [12 ops] + [5 ops] + [22 ops])*(-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) + ([4 ops] + [4 ops])*1/0.0005426192213171667*(-[7192 ops] + [7087 ops])*sin(HL_HAA) - 1/0.0005426192213171667*([12 ops] + [6 ops] + [10 ops] + [6 ops])*([6835 ops] - [7192 ops] - [7196 ops] - [7204 ops]) + 1/0.0005426192213171667*(-[6315 ops] + [161 ops]) + [4 more terms, 28993 ops])`
+/// - `u_FL_KFE' = -(-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops])*((-[7192 ops] + [7087 ops]) + ([5670 ops] - [6172 ops])) - ((-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]))*([256 ops]*[189 ops]*[98 ops] + [256 ops]*[188 ops]*[97 ops] - [256 ops]*[97 ops]*[189 ops]) - (([5206 ops] - [6172 ops] - [6176 ops]) + ([6952 ops] - [7196 ops] - [7192 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - (1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[158 ops] + [158 ops]) - 1/[255 ops]*(-[159 ops] + [158 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*([158 ops] - [159 ops])*([145 ops] + [145 ops] + [105 ops])) - ((-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + ([6835 ops] - [7192 ops] - [7196 ops] - [7204 ops]))*(-[256 ops]*[189 ops]*[97 ops] + [256 ops]*[98 ops]*[188 ops] + [256 ops]*[97 ops]*[189 ops]) + [2 more terms, 14424 ops]`
+/// - `u_FL_HFE' = -(-[256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[3 ops]*[194 ops] + 2*[261 ops])*(([5206 ops] - [6172 ops] - [6176 ops]) + ([6952 ops] - [7196 ops] - [7192 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])*((-[7192 ops] + [7087 ops]) + ([5670 ops] - [6172 ops])) - ((-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]))*(-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops]) - ((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7215 ops] - [7192 ops] - [7204 ops] + [6750 ops] - [7196 ops]))*(-[97 ops]*[256 ops]*[194 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[97 ops]*[195 ops]) - (-1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([162 ops] - [163 ops]) + 1/[255 ops]*([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops]) - 1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[162 ops] + [162 ops])) + [2 more terms, 14410 ops]`
+/// - `u_FL_HAA' = -(([5206 ops] - [6172 ops] - [6176 ops]) + ([6952 ops] - [7196 ops] - [7192 ops]))*(-2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops] + 2*[258 ops]) - (1/[255 ops]*([163 ops] - [163 ops])*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*(-[163 ops] + [163 ops])*([104 ops] + [144 ops] + [144 ops])) - ([3376 ops]*[6115 ops] + [3376 ops]*[7189 ops])*([256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[195 ops]*[3 ops] + 2*[261 ops]) - ((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7215 ops] - [7192 ops] - [7204 ops] + [6750 ops] - [7196 ops]))*([97 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[195 ops]*[98 ops]) - ((-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops]) + [2 more terms, 14413 ops]`
+/// - `u_HR_HAA' = -((-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + ([6835 ops] - [7192 ops] - [7196 ops] - [7204 ops]))*([195 ops]*[256 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] - [256 ops]*[195 ops]*[97 ops]) - ((-[7192 ops] + [7087 ops]) + ([5670 ops] - [6172 ops]))*(2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops]) - ((-[163 ops] + [163 ops])*1/[255 ops]*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([163 ops] - [163 ops])) - ((-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops]))*([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops]) - ([3376 ops]*[6115 ops] + [3376 ops]*[7189 ops])*(2*[261 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[5 ops]*[195 ops]) + [2 more terms, 14435 ops]`
+/// - `u_HR_HFE' = -((-[6184 ops] - [6172 ops] - [6176 ops] + [4787 ops]) + ([6835 ops] - [7192 ops] - [7196 ops] - [7204 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops]) - (-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*((-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops])) - (-1/[255 ops]*(-[162 ops] + [163 ops])*([145 ops] + [145 ops] + [105 ops]) + 1/[255 ops]*([163 ops] - [162 ops])*([145 ops] + [105 ops] + [145 ops]) - ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([162 ops] - [162 ops])) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[194 ops]*[97 ops])*((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7215 ops] - [7192 ops] - [7204 ops] + [6750 ops] - [7196 ops])) - (([5206 ops] - [6172 ops] - [6176 ops]) + ([6952 ops] - [7196 ops] - [7192 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops]) + [2 more terms, 14391 ops]`
+/// - `u_HR_KFE' = -([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[7204 ops] - [7229 ops] - [7215 ops] + [6680 ops] - [7192 ops] - [7196 ops]) + ([3825 ops] - [6176 ops] - [6172 ops] - [6184 ops] - [6195 ops] - [6209 ops])) - ([256 ops]*[97 ops]*[188 ops] - [256 ops]*[189 ops]*[98 ops] + [256 ops]*[97 ops]*[189 ops])*((-[6195 ops] - [6184 ops] + [4279 ops] - [6172 ops] - [6176 ops]) + (-[7215 ops] - [7192 ops] - [7204 ops] + [6750 ops] - [7196 ops])) - (-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops])*((-[7192 ops] + [7087 ops]) + ([5670 ops] - [6172 ops])) - (([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[158 ops] + [158 ops]) + 1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([159 ops] - [158 ops]) - 1/[255 ops]*([159 ops] - [158 ops])*([145 ops] + [105 ops] + [145 ops])) - (([5206 ops] - [6172 ops] - [6176 ops]) + ([6952 ops] - [7196 ops] - [7192 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) + [2 more terms, 14410 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -878,1512 +878,1517 @@ pub fn u_dot(
     let _k469 = 0.0001636201578415 - 0.014 * (_k106 + _k108) + _k104 + _k114;
     let _k470 = _k3 * _k469;
     let _k471 = 0.1946 * _k467 + _k468 * _k4 + _k470;
-    let _k472 = _k410 * _k130 + _k413;
-    let _k473 = _k472 * _k130;
-    let _k474 = _k406 + _k131 * _k412;
-    let _k475 = _k474 * _k131;
-    let _k476 = 0.0001647932655248012 + 4.5093845e-5 + _k473 + _k475;
-    let _k477 = -(_k211 * _k121);
-    let _k478 = -(0.0086740799087429 * _k122);
-    let _k479 = _k477 + _k478;
-    let _k480 = 0.1946 * _k479;
-    let _k481 = _k464 * _k122;
-    let _k482 = _k480 + _k481 - _k462 * _k121;
-    let _k483 = -(_k201 * _k235) - _k476 * _k231 + _k482 - _k347 * _k227;
-    let _k484 = -(_k350 * _k230) + _k349 * _k228 + _k351 * _k229;
-    let _k485 = _k285 * _k286;
-    let _k486 = _k270 * _k286;
-    let _k487 = 0.1946 * _k486;
-    let _k488 = -(0.0875 * _k295);
-    let _k489 = _k485 + _k437 - _k364 * _k277 + _k487 + _k488;
-    let _k490 = -(_k361 * _k92) + _k90 * _k360 + _k91 * _k359;
-    let _k491 = _k381 * _k387;
-    let _k492 = _k380 * _k385;
-    let _k493 = -_k491 - _k492;
-    let _k494 = -(0.014 * _k493);
-    let _k495 = 0.0038482516772413 * _k381 * _k375 + 0.0038482516772413 * _k380 * _k376;
-    let _k496 = -(0.014 * _k495);
-    let _k497 = _k390 + _k391;
-    let _k498 = _k380 * _k497;
-    let _k499 = _k382 + _k383;
-    let _k500 = _k499 * _k381;
-    let _k501 = _k496 + _k498 + _k500;
-    let _k502 = _k252 * _k501;
-    let _k503 = 0.0005426192213171667 + _k377;
-    let _k504 = _k380 * _k392;
-    let _k505 = _k381 * _k384;
-    let _k506 = _k494 - _k502 * _k503 + _k504 + _k505;
-    let _k507 = _k252 * _k503;
-    let _k508 = 1.0
+    let _k472 = -(_k367 * _k331) - _k201 * _k370 - _k372 * _k227 + _k459 - _k461 * _k322
+        - _k466 * _k231 - _k471 * _k330;
+    let _k473 = _k410 * _k130 + _k413;
+    let _k474 = _k473 * _k130;
+    let _k475 = _k406 + _k131 * _k412;
+    let _k476 = _k475 * _k131;
+    let _k477 = 0.0001647932655248012 + 4.5093845e-5 + _k474 + _k476;
+    let _k478 = -(_k211 * _k121);
+    let _k479 = -(0.0086740799087429 * _k122);
+    let _k480 = _k478 + _k479;
+    let _k481 = 0.1946 * _k480;
+    let _k482 = _k464 * _k122;
+    let _k483 = _k481 + _k482 - _k462 * _k121;
+    let _k484 = -(_k201 * _k235) - _k477 * _k231 + _k483 - _k347 * _k227;
+    let _k485 = -(_k350 * _k230) + _k349 * _k228 + _k351 * _k229;
+    let _k486 = _k285 * _k286;
+    let _k487 = _k270 * _k286;
+    let _k488 = 0.1946 * _k487;
+    let _k489 = -(0.0875 * _k295);
+    let _k490 = _k486 + _k437 - _k364 * _k277 + _k488 + _k489;
+    let _k491 = -(_k361 * _k92) + _k90 * _k360 + _k91 * _k359;
+    let _k492 = _k381 * _k387;
+    let _k493 = _k380 * _k385;
+    let _k494 = -_k492 - _k493;
+    let _k495 = -(0.014 * _k494);
+    let _k496 = 0.0038482516772413 * _k381 * _k375 + 0.0038482516772413 * _k380 * _k376;
+    let _k497 = -(0.014 * _k496);
+    let _k498 = _k390 + _k391;
+    let _k499 = _k380 * _k498;
+    let _k500 = _k382 + _k383;
+    let _k501 = _k500 * _k381;
+    let _k502 = _k497 + _k499 + _k501;
+    let _k503 = _k252 * _k502;
+    let _k504 = 0.0005426192213171667 + _k377;
+    let _k505 = _k380 * _k392;
+    let _k506 = _k381 * _k384;
+    let _k507 = _k495 - _k503 * _k504 + _k505 + _k506;
+    let _k508 = _k252 * _k504;
+    let _k509 = 1.0
         / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117 + _k117
-            + _k378 - _k507 * _k503);
-    let _k509 = _k506 * _k508;
-    let _k510 = _k450 + _k381 * _k448;
-    let _k511 = _k510 * _k381;
-    let _k512 = _k445 + _k380 * _k452;
-    let _k513 = _k380 * _k512;
-    let _k514 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k506 * _k509 + _k511 + _k513
-            - _k502 * _k501);
-    let _k515 = 0.0875 * _k389;
-    let _k516 = _k493 * _k373;
-    let _k517 = -(0.1946 * _k516);
-    let _k518 = _k495 * _k373;
-    let _k519 = -(0.0038482516772413 * _k381 * _k376)
+            + _k378 - _k508 * _k504);
+    let _k510 = _k507 * _k509;
+    let _k511 = _k450 + _k381 * _k448;
+    let _k512 = _k511 * _k381;
+    let _k513 = _k445 + _k380 * _k452;
+    let _k514 = _k380 * _k513;
+    let _k515 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k507 * _k510 + _k512 + _k514
+            - _k503 * _k502);
+    let _k516 = 0.0875 * _k389;
+    let _k517 = _k494 * _k373;
+    let _k518 = -(0.1946 * _k517);
+    let _k519 = _k496 * _k373;
+    let _k520 = -(0.0038482516772413 * _k381 * _k376)
         + 0.0038482516772413 * _k380 * _k375;
-    let _k520 = 0.014 * _k519 + _k381 * _k497 - _k499 * _k380;
-    let _k521 = -(0.1946 * _k518) + 0.0875 * _k519 + _k374 * _k520 + _k503 * _k373;
-    let _k522 = _k252 * _k521;
-    let _k523 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117
+    let _k521 = 0.014 * _k520 + _k381 * _k498 - _k500 * _k380;
+    let _k522 = -(0.1946 * _k519) + 0.0875 * _k520 + _k374 * _k521 + _k504 * _k373;
+    let _k523 = _k252 * _k522;
+    let _k524 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k117
         + _k117 + _k378;
-    let _k524 = _k523 * _k373;
-    let _k525 = _k515 + _k517 - _k503 * _k522 + _k455 + _k524;
-    let _k526 = 0.0086740799087429 * _k373;
-    let _k527 = -_k441;
-    let _k528 = _k526 + _k527;
-    let _k529 = 0.1946 * _k528;
-    let _k530 = _k381 * _k449 + _k380 * _k453;
-    let _k531 = _k374 * _k530;
-    let _k532 = -0.0001636201578415 + 0.014 * (_k491 + _k492) + _k504 + _k505;
-    let _k533 = _k532 * _k373;
-    let _k534 = -(_k509 * _k525) + _k529 + _k531 - _k501 * _k522 + _k533;
-    let _k535 = _k514 * _k534;
-    let _k536 = _k374 * _k532;
-    let _k537 = _k495 * _k374;
-    let _k538 = _k374 * _k503 - 0.1946 * _k537 - _k520 * _k373;
-    let _k539 = -(_k530 * _k373);
-    let _k540 = _k374 * _k493;
-    let _k541 = -(0.1946 * _k540);
-    let _k542 = _k252 * _k538;
-    let _k543 = _k374 * _k523;
-    let _k544 = _k541 + _k395 - _k542 * _k503 + _k543;
-    let _k545 = -(0.0086740799087429 * _k374);
-    let _k546 = -(_k389 * _k373);
-    let _k547 = _k545 + _k546;
-    let _k548 = -(0.1946 * _k547);
-    let _k549 = _k536 - _k502 * _k538 + _k539 - _k509 * _k544 + _k548;
-    let _k550 = _k508 * _k544;
-    let _k551 = _k287 * _k309;
-    let _k552 = -(0.0086740799087429 * _k286);
-    let _k553 = -_k397;
-    let _k554 = _k552 + _k553;
-    let _k555 = -(0.1946 * _k554);
-    let _k556 = _k489 * _k278;
-    let _k557 = _k286 * _k311;
-    let _k558 = _k551 + _k555 - _k364 * _k253 - _k276 * _k556 + _k557;
-    let _k559 = -(_k361 * _k97) + _k98 * _k359 + _k96 * _k360;
-    let _k560 = 0.0086740799087429 * _k4;
-    let _k561 = -(_k116 * _k3);
-    let _k562 = _k560 + _k561;
-    let _k563 = -(0.1946 * _k562);
-    let _k564 = _k4 * _k469;
-    let _k565 = _k563 - _k468 * _k3 + _k564;
-    let _k566 = _k11 * _k423 + _k426;
-    let _k567 = _k11 * _k566;
-    let _k568 = _k420 + _k12 * _k425;
-    let _k569 = _k12 * _k568;
-    let _k570 = 0.0001647932655248012 + 4.5093845e-5 + _k567 + _k569;
-    let _k571 = _k565 - _k570 * _k330 - _k329 * _k322 - _k115 * _k331;
-    let _k572 = -(_k349 * _k195) + _k199 * _k350 - _k189 * _k351;
-    let _k573 = -(_k348 * _k352) - _k358 * _k362 - _k364 * _k315
-        + (-(_k367 * _k331) - _k201 * _k370 - _k372 * _k227 + _k459 - _k461 * _k322
-            - _k466 * _k231 - _k471 * _k330) - _k483 * _k484 - _k489 * _k302
-        - _k490 * _k336 - _k535 * _k549 - _k525 * _k550 - _k314 * _k558 - _k538 * _k522
-        - _k559 * _k571 - _k236 * _k572;
-    let _k574 = 0.01169101578415 + _k267 + _k269;
-    let _k575 = 0.0875 * _k305;
-    let _k576 = 2.0 * (-(0.1946 * _k574) + _k575);
-    let _k577 = -0.01169101578415 + _k491 + _k492;
-    let _k578 = -(0.0875 * _k547);
-    let _k579 = 2.0 * (0.1946 * _k577 + _k578);
-    let _k580 = -0.01169101578415 + _k106 + _k108;
-    let _k581 = 0.0875 * _k562;
+    let _k525 = _k524 * _k373;
+    let _k526 = _k516 + _k518 - _k504 * _k523 + _k455 + _k525;
+    let _k527 = 0.0086740799087429 * _k373;
+    let _k528 = -_k441;
+    let _k529 = _k527 + _k528;
+    let _k530 = 0.1946 * _k529;
+    let _k531 = _k381 * _k449 + _k380 * _k453;
+    let _k532 = _k374 * _k531;
+    let _k533 = -0.0001636201578415 + 0.014 * (_k492 + _k493) + _k505 + _k506;
+    let _k534 = _k533 * _k373;
+    let _k535 = -(_k510 * _k526) + _k530 + _k532 - _k502 * _k523 + _k534;
+    let _k536 = _k515 * _k535;
+    let _k537 = _k374 * _k533;
+    let _k538 = _k496 * _k374;
+    let _k539 = _k374 * _k504 - 0.1946 * _k538 - _k521 * _k373;
+    let _k540 = -(_k531 * _k373);
+    let _k541 = _k374 * _k494;
+    let _k542 = -(0.1946 * _k541);
+    let _k543 = _k252 * _k539;
+    let _k544 = _k374 * _k524;
+    let _k545 = _k542 + _k395 - _k543 * _k504 + _k544;
+    let _k546 = -(0.0086740799087429 * _k374);
+    let _k547 = -(_k389 * _k373);
+    let _k548 = _k546 + _k547;
+    let _k549 = -(0.1946 * _k548);
+    let _k550 = _k537 - _k503 * _k539 + _k540 - _k510 * _k545 + _k549;
+    let _k551 = _k509 * _k545;
+    let _k552 = _k287 * _k309;
+    let _k553 = -(0.0086740799087429 * _k286);
+    let _k554 = -_k397;
+    let _k555 = _k553 + _k554;
+    let _k556 = -(0.1946 * _k555);
+    let _k557 = _k490 * _k278;
+    let _k558 = _k286 * _k311;
+    let _k559 = _k552 + _k556 - _k364 * _k253 - _k276 * _k557 + _k558;
+    let _k560 = -(_k361 * _k97) + _k98 * _k359 + _k96 * _k360;
+    let _k561 = 0.0086740799087429 * _k4;
+    let _k562 = -(_k116 * _k3);
+    let _k563 = _k561 + _k562;
+    let _k564 = -(0.1946 * _k563);
+    let _k565 = _k4 * _k469;
+    let _k566 = _k564 - _k468 * _k3 + _k565;
+    let _k567 = _k11 * _k423 + _k426;
+    let _k568 = _k11 * _k567;
+    let _k569 = _k420 + _k12 * _k425;
+    let _k570 = _k12 * _k569;
+    let _k571 = 0.0001647932655248012 + 4.5093845e-5 + _k568 + _k570;
+    let _k572 = _k566 - _k571 * _k330 - _k329 * _k322 - _k115 * _k331;
+    let _k573 = -(_k349 * _k195) + _k199 * _k350 - _k189 * _k351;
+    let _k574 = -(_k348 * _k352) - _k358 * _k362 - _k364 * _k315 + _k472 - _k484 * _k485
+        - _k490 * _k302 - _k491 * _k336 - _k536 * _k550 - _k526 * _k551 - _k314 * _k559
+        - _k539 * _k523 - _k560 * _k572 - _k236 * _k573;
+    let _k575 = _k471 - _k491 * _k329 - _k560 * _k571 - _k115 * _k362;
+    let _k576 = -(_k223 * _k573) + _k372 - _k347 * _k485 - 0.0005426192213171667 * _k352;
+    let _k577 = 0.01169101578415 + _k267 + _k269;
+    let _k578 = 0.0875 * _k305;
+    let _k579 = 2.0 * (-(0.1946 * _k577) + _k578);
+    let _k580 = -0.01169101578415 + _k492 + _k493;
+    let _k581 = -(0.0875 * _k548);
     let _k582 = 2.0 * (0.1946 * _k580 + _k581);
-    let _k583 = -(0.0875 * _k479);
-    let _k584 = 0.01169101578415 + _k219 + _k218;
-    let _k585 = 2.0 * (_k583 - 0.1946 * _k584);
-    let _k586 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k576 + (_k428 * _k4 + _k355) * _k4
-        + (_k430 * _k3 + _k365) * _k3 + _k579 + _k287 * (_k438 * _k287 + _k297)
-        + (_k216 + _k415 * _k122) * _k122 + _k286 * (_k437 + _k286 * _k435)
-        + (_k379 * _k373 + _k455) * _k373 + _k582 + _k585
-        + (_k368 + _k457 * _k121) * _k121) + (_k374 * (_k394 + _k374 * _k454));
-    let _k587 = _k284 * _k558;
-    let _k588 = _k252 * _k364;
-    let _k589 = _k508 * _k525;
-    let _k590 = 1.0
-        / (-(_k559 * (_k471 - _k490 * _k329 - _k559 * _k570 - _k115 * _k362))
-            - (-(_k223 * _k572) + _k372 - _k347 * _k484 - 0.0005426192213171667 * _k352)
-                * _k352
-            + (-(_k559 * _k471) - _k370 * _k572 + _k586 - _k367 * _k362 - _k461 * _k490
-                - _k372 * _k352 - _k484 * _k466) - _k558 * _k587 - _k588 * _k364
-            - (_k367 - _k559 * _k115 - _k490 * _k95 - _k362 * _k119) * _k362
-            - (-(_k223 * _k352) + _k370 - _k204 * _k572 - _k484 * _k235) * _k572
-            - _k589 * _k525
-            - _k484 * (-(_k484 * _k476) + _k466 - _k347 * _k352 - _k572 * _k235)
-            - _k535 * _k534 - _k521 * _k522
-            - _k490
-                * (_k461 - _k95 * _k362 - 0.0005426192213171667 * _k490 - _k559 * _k329)
-            - _k489 * _k556);
-    let _k591 = _k573 * _k590;
-    let _k592 = 0.0875 * _k547;
-    let _k593 = -(0.0875 * _k305);
-    let _k594 = -(0.0875 * _k562);
-    let _k595 = 0.0875 * _k479;
-    let _k596 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k576 - _k456 * _k373 + _k592 + _k592
-        - _k416 * _k121 + _k396 * _k374 + _k579 + _k4 * _k431 - _k429 * _k3 + _k593
-        + _k593)
-        + (-(_k439 * _k286) + _k582 + _k585 + _k287 * _k436 + _k594 + _k594 + _k595
-            + _k595 + _k458 * _k122);
-    let _k597 = _k514 * _k549;
-    let _k598 = 1.0
+    let _k583 = -0.01169101578415 + _k106 + _k108;
+    let _k584 = 0.0875 * _k563;
+    let _k585 = 2.0 * (0.1946 * _k583 + _k584);
+    let _k586 = -(0.0875 * _k480);
+    let _k587 = 0.01169101578415 + _k219 + _k218;
+    let _k588 = 2.0 * (_k586 - 0.1946 * _k587);
+    let _k589 = -(_k560 * _k471) - _k370 * _k573
+        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+            + 0.0152379451915677 + 0.02476124 + _k579 + (_k428 * _k4 + _k355) * _k4
+            + (_k430 * _k3 + _k365) * _k3 + _k582 + _k287 * (_k438 * _k287 + _k297)
+            + (_k216 + _k415 * _k122) * _k122 + _k286 * (_k437 + _k286 * _k435)
+            + (_k379 * _k373 + _k455) * _k373 + _k585 + _k588
+            + (_k368 + _k457 * _k121) * _k121) + (_k374 * (_k394 + _k374 * _k454)))
+        - _k367 * _k362 - _k461 * _k491 - _k372 * _k352 - _k485 * _k466;
+    let _k590 = _k284 * _k559;
+    let _k591 = _k252 * _k364;
+    let _k592 = _k367 - _k560 * _k115 - _k491 * _k95 - _k362 * _k119;
+    let _k593 = -(_k223 * _k352) + _k370 - _k204 * _k573 - _k485 * _k235;
+    let _k594 = _k509 * _k526;
+    let _k595 = -(_k485 * _k477) + _k466 - _k347 * _k352 - _k573 * _k235;
+    let _k596 = _k461 - _k95 * _k362 - 0.0005426192213171667 * _k491 - _k560 * _k329;
+    let _k597 = 1.0
+        / (-(_k560 * _k575) - _k576 * _k352 + _k589 - _k559 * _k590 - _k591 * _k364
+            - _k592 * _k362 - _k593 * _k573 - _k594 * _k526 - _k485 * _k595
+            - _k536 * _k535 - _k522 * _k523 - _k491 * _k596 - _k490 * _k557);
+    let _k598 = _k574 * _k597;
+    let _k599 = 0.0875 * _k548;
+    let _k600 = -(0.0875 * _k305);
+    let _k601 = -(0.0875 * _k563);
+    let _k602 = 0.0875 * _k480;
+    let _k603 = -(_k335 * _k322)
+        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+            + 0.0126752990150052 + 0.01938108 + _k579 - _k456 * _k373 + _k599 + _k599
+            - _k416 * _k121 + _k396 * _k374 + _k582 + _k4 * _k431 - _k429 * _k3 + _k600
+            + _k600)
+            + (-(_k439 * _k286) + _k585 + _k588 + _k287 * _k436 + _k601 + _k601 + _k602
+                + _k602 + _k458 * _k122)) - _k231 * _k483 - _k357 * _k331 - _k201 * _k222
+        - _k343 * _k227 - _k566 * _k330;
+    let _k604 = _k515 * _k550;
+    let _k605 = 1.0
         / (-(_k201 * _k236) - _k314 * _k313 - _k315 * _k292 - _k336 * _k322
-            - _k573 * _k591 - _k544 * _k550 - _k227 * _k348
-            + (-(_k335 * _k322) + _k596 - _k231 * _k482 - _k357 * _k331 - _k201 * _k222
-                - _k343 * _k227 - _k565 * _k330) - _k483 * _k231 - _k302 * _k301
-            - _k542 * _k538 - _k597 * _k549 - _k571 * _k330 - _k358 * _k331);
-    let _k599 = 2.0 * _k224 * _k13 - 2.0 * _k56 * _k225 + _k226 * _k38;
-    let _k600 = 2.0 * _k199 * _k56 - _k189 * _k38 - 2.0 * _k195 * _k13;
-    let _k601 = _k38 * _k229 - 2.0 * _k56 * _k230 + 2.0 * _k228 * _k13;
-    let _k602 = _k211 - _k223 * _k599 - _k600 * _k204 - _k601 * _k235;
-    let _k603 = _k440 + _k397 + _k400 + _k432 + _k441 + _k398 + _k433 + _k401;
-    let _k604 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k477 + _k303 + _k545 + _k560 + _k478 + _k546 + _k561 + _k304;
-    let _k605 = _k252 * _k519;
-    let _k606 = -(_k605 * _k503) + _k386 + _k388;
-    let _k607 = _k508 * _k606;
-    let _k608 = -(_k509 * _k606) - _k519 * _k502;
-    let _k609 = _k514 * _k608;
-    let _k610 = -(_k289 * _k277) + _k293 + _k294;
-    let _k611 = _k278 * _k610;
-    let _k612 = -(_k289 * _k253) - _k276 * _k611;
-    let _k613 = -(_k600 * _k223) - 0.0005426192213171667 * _k599 + _k339 - _k347 * _k601;
-    let _k614 = _k252 * _k289;
-    let _k615 = -(_k89 * _k115) - _k329 * _k93 - _k570 * _k99;
-    let _k616 = -(_k476 * _k601) - _k347 * _k599 - _k600 * _k235;
-    let _k617 = -(_k329 * _k99) - 0.0005426192213171667 * _k93 - _k95 * _k89 + _k332;
-    let _k618 = -(_k600 * _k370) - _k604 - _k466 * _k601 - _k471 * _k99 - _k461 * _k93
-        - _k372 * _k599 - _k367 * _k89 - _k602 * _k572 - _k607 * _k525 - _k609 * _k534
-        - _k362 * _k120 - _k612 * _k587 - _k613 * _k352 - _k364 * _k614 - _k559 * _k615
-        - _k484 * _k616 - _k490 * _k617 - _k556 * _k610 - _k519 * _k522;
-    let _k619 = _k618 * _k590;
-    let _k620 = -(_k289 * _k315) - _k602 * _k201
-        + (-(_k357 * _k89) - _k565 * _k99 + _k603 - _k601 * _k482 - _k93 * _k335
-            - _k600 * _k222 - _k343 * _k599) - _k331 * _k120 - _k573 * _k619
-        - _k613 * _k227 - _k616 * _k231 - _k314 * _k612 - _k605 * _k538 - _k617 * _k322
-        - _k330 * _k615 - _k606 * _k550 - _k302 * _k610 - _k549 * _k609;
-    let _k621 = _k598 * _k620;
-    let _k622 = _k252 * _k495;
-    let _k623 = _k622 * _k374;
-    let _k624 = -(_k623 * _k503) + _k540;
-    let _k625 = -(_k623 * _k501) - _k624 * _k509 + _k545 + _k546;
-    let _k626 = _k514 * _k625;
-    let _k627 = 2.0 * _k226 * _k7 - 2.0 * _k53 * _k225 + _k224 * _k20;
-    let _k628 = -(2.0 * _k53 * _k230) + 2.0 * _k7 * _k229 + _k228 * _k20;
-    let _k629 = -(2.0 * _k189 * _k7) - _k195 * _k20 + 2.0 * _k199 * _k53;
-    let _k630 = -(_k347 * _k628) - 0.0005426192213171667 * _k627 - _k629 * _k223 + _k338;
-    let _k631 = _k496 - 0.0875 * _k537 + _k498 + _k500;
-    let _k632 = -(_k38 * _k193) + 2.0 * _k197 * _k13;
-    let _k633 = -(2.0 * _k191 * _k13) + 2.0 * _k56 * _k193;
-    let _k634 = -(2.0 * _k197 * _k56) + _k191 * _k38;
-    let _k635 = _k199 * _k632 - _k633 * _k189 - _k195 * _k634;
-    let _k636 = -(_k628 * _k235) - _k204 * _k629 - _k627 * _k223 + _k221;
-    let _k637 = -(_k225 * _k632) + _k224 * _k634 + _k226 * _k633;
-    let _k638 = _k252 * _k631;
-    let _k639 = -(0.0875 * _k540);
-    let _k640 = _k639 + _k494 - _k638 * _k503 + _k504 + _k505;
-    let _k641 = 0.0001647932655248012 + 4.5093845e-5 + _k511 + _k513 - _k638 * _k501
-        - _k509 * _k640 + _k578;
-    let _k642 = _k514 * _k641;
-    let _k643 = 2.0 * _k316 * _k13 - _k38 * _k317;
-    let _k644 = -(2.0 * _k316 * _k56) + _k319 * _k38;
-    let _k645 = 2.0 * _k56 * _k317 - 2.0 * _k319 * _k13;
-    let _k646 = _k643 * _k88 - _k644 * _k86 - _k645 * _k87;
-    let _k647 = _k90 * _k20 - 2.0 * _k53 * _k92 + 2.0 * _k91 * _k7;
-    let _k648 = 2.0 * _k53 * _k88 - 2.0 * _k7 * _k87 - _k86 * _k20;
-    let _k649 = _k96 * _k20 - 2.0 * _k97 * _k53 + 2.0 * _k7 * _k98;
-    let _k650 = _k353 - _k647 * _k95 - _k648 * _k119 - _k649 * _k115;
-    let _k651 = _k245 * _k252;
-    let _k652 = _k651 * _k287;
-    let _k653 = _k299 - _k652 * _k265;
-    let _k654 = _k653 * _k278;
-    let _k655 = 0.0875 * _k299;
-    let _k656 = 0.0875 * _k291 + _k244 + _k246 + _k250;
-    let _k657 = _k655 + _k271 + _k273 - _k277 * _k656 + _k275;
-    let _k658 = _k633 * _k229 - _k632 * _k230 + _k228 * _k634;
-    let _k659 = -(_k643 * _k92) + _k91 * _k645 + _k90 * _k644;
-    let _k660 = -(_k97 * _k643) + _k644 * _k96 + _k645 * _k98;
-    let _k661 = _k472 * _k131 - _k474 * _k130;
-    let _k662 = _k238 * _k263 - _k282 * _k237;
-    let _k663 = _k566 * _k12 - _k11 * _k568;
-    let _k664 = _k381 * _k512 - _k380 * _k510;
-    let _k665 = _k661 * _k122 + _k287 * _k662 - 0.1946 * _k402 + _k470 + _k663 * _k4
-        + 0.1946 * _k399 + 0.1946 * _k434 + _k533 + _k465 - 0.1946 * _k442
-        + _k664 * _k374 + _k557;
-    let _k666 = _k252 * _k656;
-    let _k667 = _k104 + 0.0875 * _k353 + _k110 + _k114;
-    let _k668 = _k667 - _k660 * _k115 - _k646 * _k119 - _k95 * _k659;
-    let _k669 = -(0.0875 * _k221) + _k232 + _k233 + _k234;
-    let _k670 = -(_k204 * _k635) - _k658 * _k235 - _k637 * _k223 + _k669;
-    let _k671 = _k324 + _k326 + 0.0875 * _k334 + _k328;
-    let _k672 = -(_k329 * _k660) + _k671 - _k646 * _k95 - 0.0005426192213171667 * _k659;
-    let _k673 = _k344 - 0.0875 * _k338 + _k345 + _k346;
-    let _k674 = -(0.0005426192213171667 * _k637) - _k658 * _k347 + _k673 - _k635 * _k223;
-    let _k675 = 0.0001647932655248012 + 4.5093845e-5 + _k583 + _k473 + _k475;
-    let _k676 = -(_k658 * _k476) - _k635 * _k235 - _k347 * _k637 + _k675;
-    let _k677 = _k278 * _k657;
-    let _k678 = 0.0001647932655248012 + 4.5093845e-5 - _k656 * _k253 - _k677 * _k276
-        + _k264 + _k283 + _k575;
-    let _k679 = _k678 * _k284;
-    let _k680 = 0.0001647932655248012 + 4.5093845e-5 + _k567 + _k569 + _k581;
-    let _k681 = _k680 - _k570 * _k660 - _k646 * _k115 - _k329 * _k659;
-    let _k682 = -(_k658 * _k466) - _k461 * _k659 - _k471 * _k660 - _k646 * _k367 + _k665
-        - _k372 * _k637 - _k635 * _k370 - _k364 * _k666 - _k668 * _k362 - _k589 * _k640
-        - _k642 * _k534 - _k572 * _k670 - _k490 * _k672 - _k674 * _k352 - _k522 * _k631
-        - _k484 * _k676 - _k679 * _k558 - _k559 * _k681 - _k556 * _k657;
-    let _k683 = _k590 * _k682;
-    let _k684 = _k334 - _k648 * _k95 - _k329 * _k649 - 0.0005426192213171667 * _k647;
-    let _k685 = -(_k329 * _k647) + _k562 - _k648 * _k115 - _k649 * _k570;
-    let _k686 = _k624 * _k508;
-    let _k687 = _k303 + _k304 - _k654 * _k276 - _k652 * _k251;
-    let _k688 = _k687 * _k284;
-    let _k689 = _k479 - _k629 * _k235 - _k347 * _k627 - _k476 * _k628;
-    let _k690 = -(_k490 * _k684) - _k559 * _k685 - _k525 * _k686
-        + (-(_k372 * _k627) - _k461 * _k647 - _k628 * _k466 - _k629 * _k370
-            - _k471 * _k649 - _k648 * _k367) - _k630 * _k352 - _k364 * _k652
-        - _k688 * _k558 - _k653 * _k556 - _k535 * _k625 - _k521 * _k623 - _k650 * _k362
-        - _k484 * _k689 - _k636 * _k572;
-    let _k691 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k577 + _k536 + _k563 + _k480 - _k661 * _k121
-        + _k481 - 0.0875 * _k580 + _k306 - _k286 * _k662 + _k548 + 0.0875 * _k584
-        + _k564) + (-(_k663 * _k3) - 0.0875 * _k574 + _k312 - _k664 * _k373);
-    let _k692 = -(_k638 * _k538) - _k302 * _k657
-        + (-(_k658 * _k482) + _k691 - _k635 * _k222 - _k565 * _k660 - _k335 * _k659
-            - _k343 * _k637 - _k357 * _k646) - _k201 * _k670 - _k672 * _k322
-        - _k227 * _k674 - _k550 * _k640 - _k668 * _k331 - _k549 * _k642 - _k591 * _k682
-        - _k315 * _k656 - _k313 * _k679 - _k330 * _k681 - _k676 * _k231;
-    let _k693 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+            - _k574 * _k598 - _k545 * _k551 - _k227 * _k348 + _k603 - _k484 * _k231
+            - _k302 * _k301 - _k543 * _k539 - _k604 * _k550 - _k572 * _k330
+            - _k358 * _k331);
+    let _k606 = 2.0 * _k224 * _k13 - 2.0 * _k56 * _k225 + _k226 * _k38;
+    let _k607 = 2.0 * _k199 * _k56 - _k189 * _k38 - 2.0 * _k195 * _k13;
+    let _k608 = _k38 * _k229 - 2.0 * _k56 * _k230 + 2.0 * _k228 * _k13;
+    let _k609 = _k211 - _k223 * _k606 - _k607 * _k204 - _k608 * _k235;
+    let _k610 = _k440 + _k397 + _k400 + _k432 + _k441 + _k398 + _k433 + _k401;
+    let _k611 = -(_k357 * _k89) - _k566 * _k99 + _k610 - _k608 * _k483 - _k93 * _k335
+        - _k607 * _k222 - _k343 * _k606;
+    let _k612 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k478 + _k303 + _k546 + _k561 + _k479 + _k547 + _k562 + _k304;
+    let _k613 = -_k612;
+    let _k614 = -(_k607 * _k370) + _k613 - _k466 * _k608 - _k471 * _k99 - _k461 * _k93
+        - _k372 * _k606 - _k367 * _k89;
+    let _k615 = _k252 * _k520;
+    let _k616 = -(_k615 * _k504) + _k386 + _k388;
+    let _k617 = _k509 * _k616;
+    let _k618 = -(_k510 * _k616) - _k520 * _k503;
+    let _k619 = _k515 * _k618;
+    let _k620 = -(_k289 * _k277) + _k293 + _k294;
+    let _k621 = _k278 * _k620;
+    let _k622 = -(_k289 * _k253) - _k276 * _k621;
+    let _k623 = -(_k607 * _k223) - 0.0005426192213171667 * _k606 + _k339 - _k347 * _k608;
+    let _k624 = _k252 * _k289;
+    let _k625 = -(_k89 * _k115) - _k329 * _k93 - _k571 * _k99;
+    let _k626 = -(_k477 * _k608) - _k347 * _k606 - _k607 * _k235;
+    let _k627 = -(_k329 * _k99) - 0.0005426192213171667 * _k93 - _k95 * _k89 + _k332;
+    let _k628 = _k614 - _k609 * _k573 - _k617 * _k526 - _k619 * _k535 - _k362 * _k120
+        - _k622 * _k590 - _k623 * _k352 - _k364 * _k624 - _k560 * _k625 - _k485 * _k626
+        - _k491 * _k627 - _k557 * _k620 - _k520 * _k523;
+    let _k629 = _k628 * _k597;
+    let _k630 = -(_k289 * _k315) - _k609 * _k201 + _k611 - _k331 * _k120 - _k574 * _k629
+        - _k623 * _k227 - _k626 * _k231 - _k314 * _k622 - _k615 * _k539 - _k627 * _k322
+        - _k330 * _k625 - _k616 * _k551 - _k302 * _k620 - _k550 * _k619;
+    let _k631 = _k605 * _k630;
+    let _k632 = _k252 * _k496;
+    let _k633 = _k632 * _k374;
+    let _k634 = -(_k633 * _k504) + _k541;
+    let _k635 = -(_k633 * _k502) - _k634 * _k510 + _k546 + _k547;
+    let _k636 = _k515 * _k635;
+    let _k637 = 2.0 * _k226 * _k7 - 2.0 * _k53 * _k225 + _k224 * _k20;
+    let _k638 = -(2.0 * _k53 * _k230) + 2.0 * _k7 * _k229 + _k228 * _k20;
+    let _k639 = -(2.0 * _k189 * _k7) - _k195 * _k20 + 2.0 * _k199 * _k53;
+    let _k640 = -(_k347 * _k638) - 0.0005426192213171667 * _k637 - _k639 * _k223 + _k338;
+    let _k641 = _k497 - 0.0875 * _k538 + _k499 + _k501;
+    let _k642 = -(_k38 * _k193) + 2.0 * _k197 * _k13;
+    let _k643 = -(2.0 * _k191 * _k13) + 2.0 * _k56 * _k193;
+    let _k644 = -(2.0 * _k197 * _k56) + _k191 * _k38;
+    let _k645 = _k199 * _k642 - _k643 * _k189 - _k195 * _k644;
+    let _k646 = -(_k638 * _k235) - _k204 * _k639 - _k637 * _k223 + _k221;
+    let _k647 = -(_k225 * _k642) + _k224 * _k644 + _k226 * _k643;
+    let _k648 = _k252 * _k641;
+    let _k649 = -(0.0875 * _k541);
+    let _k650 = _k649 + _k495 - _k648 * _k504 + _k505 + _k506;
+    let _k651 = 0.0001647932655248012 + 4.5093845e-5 + _k512 + _k514 - _k648 * _k502
+        - _k510 * _k650 + _k581;
+    let _k652 = _k515 * _k651;
+    let _k653 = 2.0 * _k316 * _k13 - _k38 * _k317;
+    let _k654 = -(2.0 * _k316 * _k56) + _k319 * _k38;
+    let _k655 = 2.0 * _k56 * _k317 - 2.0 * _k319 * _k13;
+    let _k656 = _k653 * _k88 - _k654 * _k86 - _k655 * _k87;
+    let _k657 = _k90 * _k20 - 2.0 * _k53 * _k92 + 2.0 * _k91 * _k7;
+    let _k658 = 2.0 * _k53 * _k88 - 2.0 * _k7 * _k87 - _k86 * _k20;
+    let _k659 = _k96 * _k20 - 2.0 * _k97 * _k53 + 2.0 * _k7 * _k98;
+    let _k660 = _k353 - _k657 * _k95 - _k658 * _k119 - _k659 * _k115;
+    let _k661 = _k245 * _k252;
+    let _k662 = _k661 * _k287;
+    let _k663 = _k299 - _k662 * _k265;
+    let _k664 = _k663 * _k278;
+    let _k665 = 0.0875 * _k299;
+    let _k666 = 0.0875 * _k291 + _k244 + _k246 + _k250;
+    let _k667 = _k665 + _k271 + _k273 - _k277 * _k666 + _k275;
+    let _k668 = _k643 * _k229 - _k642 * _k230 + _k228 * _k644;
+    let _k669 = -(_k653 * _k92) + _k91 * _k655 + _k90 * _k654;
+    let _k670 = -(_k97 * _k653) + _k654 * _k96 + _k655 * _k98;
+    let _k671 = _k473 * _k131 - _k475 * _k130;
+    let _k672 = _k238 * _k263 - _k282 * _k237;
+    let _k673 = _k567 * _k12 - _k11 * _k569;
+    let _k674 = _k381 * _k513 - _k380 * _k511;
+    let _k675 = _k671 * _k122 + _k287 * _k672 - 0.1946 * _k402 + _k470 + _k673 * _k4
+        + 0.1946 * _k399 + 0.1946 * _k434 + _k534 + _k465 - 0.1946 * _k442
+        + _k674 * _k374 + _k558;
+    let _k676 = -(_k668 * _k466) - _k461 * _k669 - _k471 * _k670 - _k656 * _k367 + _k675
+        - _k372 * _k647 - _k645 * _k370;
+    let _k677 = _k252 * _k666;
+    let _k678 = _k104 + 0.0875 * _k353 + _k110 + _k114;
+    let _k679 = _k678 - _k670 * _k115 - _k656 * _k119 - _k95 * _k669;
+    let _k680 = -(0.0875 * _k221) + _k232 + _k233 + _k234;
+    let _k681 = -(_k204 * _k645) - _k668 * _k235 - _k647 * _k223 + _k680;
+    let _k682 = _k324 + _k326 + 0.0875 * _k334 + _k328;
+    let _k683 = -(_k329 * _k670) + _k682 - _k656 * _k95 - 0.0005426192213171667 * _k669;
+    let _k684 = _k344 - 0.0875 * _k338 + _k345 + _k346;
+    let _k685 = -(0.0005426192213171667 * _k647) - _k668 * _k347 + _k684 - _k645 * _k223;
+    let _k686 = 0.0001647932655248012 + 4.5093845e-5 + _k586 + _k474 + _k476;
+    let _k687 = -(_k668 * _k477) - _k645 * _k235 - _k347 * _k647 + _k686;
+    let _k688 = _k278 * _k667;
+    let _k689 = 0.0001647932655248012 + 4.5093845e-5 - _k666 * _k253 - _k688 * _k276
+        + _k264 + _k283 + _k578;
+    let _k690 = _k689 * _k284;
+    let _k691 = 0.0001647932655248012 + 4.5093845e-5 + _k568 + _k570 + _k584;
+    let _k692 = _k691 - _k571 * _k670 - _k656 * _k115 - _k329 * _k669;
+    let _k693 = _k676 - _k364 * _k677 - _k679 * _k362 - _k594 * _k650 - _k652 * _k535
+        - _k573 * _k681 - _k491 * _k683 - _k685 * _k352 - _k523 * _k641 - _k485 * _k687
+        - _k690 * _k559 - _k560 * _k692 - _k557 * _k667;
+    let _k694 = _k597 * _k693;
+    let _k695 = _k334 - _k658 * _k95 - _k329 * _k659 - 0.0005426192213171667 * _k657;
+    let _k696 = -(_k329 * _k657) + _k563 - _k658 * _k115 - _k659 * _k571;
+    let _k697 = _k634 * _k509;
+    let _k698 = -(_k372 * _k637) - _k461 * _k657 - _k638 * _k466 - _k639 * _k370
+        - _k471 * _k659 - _k658 * _k367;
+    let _k699 = _k303 + _k304 - _k664 * _k276 - _k662 * _k251;
+    let _k700 = _k699 * _k284;
+    let _k701 = _k480 - _k639 * _k235 - _k347 * _k637 - _k477 * _k638;
+    let _k702 = -(_k491 * _k695) - _k560 * _k696 - _k526 * _k697 + _k698 - _k640 * _k352
+        - _k364 * _k662 - _k700 * _k559 - _k663 * _k557 - _k536 * _k635 - _k522 * _k633
+        - _k660 * _k362 - _k485 * _k701 - _k646 * _k573;
+    let _k703 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k580 + _k537 + _k564 + _k481 - _k671 * _k121
+        + _k482 - 0.0875 * _k583 + _k306 - _k286 * _k672 + _k549 + 0.0875 * _k587
+        + _k565) + (-(_k673 * _k3) - 0.0875 * _k577 + _k312 - _k674 * _k373);
+    let _k704 = -(_k668 * _k483) + _k703 - _k645 * _k222 - _k566 * _k670 - _k335 * _k669
+        - _k343 * _k647 - _k357 * _k656;
+    let _k705 = -(_k648 * _k539) - _k302 * _k667 + _k704 - _k201 * _k681 - _k683 * _k322
+        - _k227 * _k685 - _k551 * _k650 - _k679 * _k331 - _k550 * _k652 - _k598 * _k693
+        - _k315 * _k666 - _k313 * _k690 - _k330 * _k692 - _k687 * _k231;
+    let _k706 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
         + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k219
-        + _k218 + _k106 + _k108 + _k491 + _k267 + _k269 + _k492;
-    let _k694 = -(_k624 * _k550) - _k231 * _k689 - _k302 * _k653 - _k623 * _k538
-        - _k650 * _k331 - _k314 * _k687 - _k652 * _k292 - _k626 * _k549 - _k591 * _k690
-        - _k684 * _k322 - _k201 * _k636 - _k630 * _k227 - _k685 * _k330
-        + (-(_k343 * _k627) - _k693 - _k649 * _k565 - _k357 * _k648 - _k222 * _k629
-            - _k647 * _k335 - _k628 * _k482);
-    let _k695 = _k598 * _k694;
-    let _k696 = -(_k623 * _k631) - _k635 * _k636 - _k637 * _k630 - _k625 * _k642
-        - _k646 * _k650 - _k654 * _k657 - _k683 * _k690 - _k687 * _k679 - _k684 * _k659
-        - _k658 * _k689 - _k686 * _k640 - _k692 * _k695 - _k652 * _k656
-        + (-(_k667 * _k648) - _k647 * _k671 - _k627 * _k673 - _k669 * _k629
-            - _k649 * _k680 - _k628 * _k675 + _k604) - _k685 * _k660;
-    let _k697 = _k508 * _k640;
-    let _k698 = _k598 * _k692;
-    let _k699 = -(0.1946 * _k577);
-    let _k700 = -(0.1946 * _k580);
-    let _k701 = 0.1946 * _k584;
-    let _k702 = 0.1946 * _k574;
-    let _k703 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
-        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
-        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k576 + _k699
-        + _k699)
-        + (_k511 + _k567 + _k579 + _k264 + _k513 + _k473 + _k700 + _k700 + _k701 + _k701
-            + _k569 + _k582 + _k702 + _k702 + _k475 + _k585) + (_k283);
-    let _k704 = -(_k683 * _k682) - _k637 * _k674 - _k677 * _k657 - _k638 * _k631
-        - _k678 * _k679 - _k697 * _k640 - _k658 * _k676 - _k692 * _k698 - _k672 * _k659
-        - _k641 * _k642 - _k666 * _k656
-        + (-(_k671 * _k659) - _k669 * _k635 + _k703 - _k667 * _k646 - _k637 * _k673
-            - _k680 * _k660 - _k658 * _k675) - _k635 * _k670 - _k668 * _k646
-        - _k660 * _k681;
-    let _k705 = 1.0 / _k704;
-    let _k706 = _k696 * _k705;
-    let _k707 = _k590 * _k690;
-    let _k708 = -(_k626 * _k625) - _k627 * _k630 - _k696 * _k706 - _k688 * _k687
-        - _k629 * _k636 - _k707 * _k690 - _k537 * _k623 - _k694 * _k695
-        + (2.50000279 - _k647 * _k334 - _k479 * _k628 - _k353 * _k648 - _k649 * _k562
-            - _k629 * _k221 - _k627 * _k338) - _k647 * _k684 - _k628 * _k689
-        - _k685 * _k649 - _k291 * _k652 - _k624 * _k686 - _k648 * _k650 - _k654 * _k653;
-    let _k709 = 1.0 / _k708;
-    let _k710 = -(_k289 * _k666) - _k658 * _k616 - _k615 * _k660 - _k607 * _k640
-        - _k619 * _k682 - _k657 * _k611 - _k602 * _k635 - _k519 * _k638 - _k613 * _k637
-        - _k642 * _k608 - _k617 * _k659
-        + (-(_k600 * _k669) - _k93 * _k671 - _k667 * _k89 - _k680 * _k99 - _k673 * _k599
-            - _k601 * _k675) - _k692 * _k621 - _k612 * _k679 - _k646 * _k120;
-    let _k711 = -(_k607 * _k624) - _k649 * _k615 - _k695 * _k620 - _k602 * _k629
-        - _k653 * _k611 - _k647 * _k617 - _k619 * _k690 - _k706 * _k710 - _k648 * _k120
-        - _k625 * _k609 - _k613 * _k627 - _k289 * _k652 - _k628 * _k616 - _k688 * _k612
-        + (-(_k93 * _k334) - _k599 * _k338 - _k353 * _k89 - _k600 * _k221 - _k562 * _k99
-            - _k479 * _k601) - _k519 * _k623;
-    let _k712 = _k709 * _k711;
-    let _k713 = -(_k52 * _k92) + 2.0 * _k90 * _k16 + 2.0 * _k91 * _k2;
-    let _k714 = 2.0 * _k16 * _k96 + 2.0 * _k2 * _k98 - _k97 * _k52;
-    let _k715 = -(2.0 * _k2 * _k87) + _k52 * _k88 - 2.0 * _k16 * _k86;
-    let _k716 = _k467 - _k329 * _k713 - _k570 * _k714 - _k715 * _k115;
-    let _k717 = _k622 * _k373;
-    let _k718 = -(2.0 * _k16 * _k195) + _k199 * _k52 - 2.0 * _k189 * _k2;
-    let _k719 = 2.0 * _k2 * _k229 + 2.0 * _k16 * _k228 - _k52 * _k230;
-    let _k720 = -(_k52 * _k225) + 2.0 * _k226 * _k2 + 2.0 * _k16 * _k224;
-    let _k721 = _k503 * _k717 - _k516;
-    let _k722 = _k721 * _k508;
-    let _k723 = -_k371 - _k347 * _k719 - _k718 * _k223 - 0.0005426192213171667 * _k720;
-    let _k724 = _k651 * _k286;
-    let _k725 = -_k486 + _k724 * _k265;
-    let _k726 = _k278 * _k725;
-    let _k727 = -(_k718 * _k235) + _k463 - _k720 * _k347 - _k476 * _k719;
-    let _k728 = -_k369 - _k718 * _k204 - _k720 * _k223 - _k235 * _k719;
-    let _k729 = _k501 * _k717 + _k526 + _k527 - _k509 * _k721;
-    let _k730 = _k514 * _k729;
-    let _k731 = -(_k715 * _k119) - _k115 * _k714 - _k713 * _k95 - _k366;
-    let _k732 = _k552 + _k724 * _k251 + _k553 - _k276 * _k726;
-    let _k733 = _k732 * _k284;
-    let _k734 = -(_k329 * _k714) - 0.0005426192213171667 * _k713 - _k715 * _k95 - _k460;
-    let _k735 = -(_k559 * _k716) - _k525 * _k722 - _k723 * _k352 - _k489 * _k726
-        + _k521 * _k717 - _k727 * _k484
-        + (-(_k718 * _k370) + _k693 - _k466 * _k719 - _k461 * _k713 - _k715 * _k367
-            - _k471 * _k714 - _k372 * _k720) + _k724 * _k364 - _k728 * _k572
-        - _k534 * _k730 - _k731 * _k362 - _k733 * _k558 - _k734 * _k490;
-    let _k736 = _k590 * _k735;
-    let _k737 = -(_k549 * _k730) - _k591 * _k735 - _k727 * _k231 - _k728 * _k201
-        - _k314 * _k732 - _k734 * _k322
-        + (-(_k715 * _k357) - _k343 * _k720 - _k565 * _k714 - _k718 * _k222
-            - _k482 * _k719 - _k335 * _k713) - _k721 * _k550 + _k724 * _k292
-        - _k731 * _k331 - _k302 * _k725 + _k538 * _k717 - _k227 * _k723 - _k716 * _k330;
-    let _k738 = _k598 * _k737;
-    let _k739 = -(_k657 * _k726) - _k734 * _k659 - _k729 * _k642 - _k637 * _k723
-        + _k717 * _k631 - _k731 * _k646 - _k716 * _k660 - _k737 * _k698 - _k728 * _k635
-        - _k732 * _k679 - _k722 * _k640 - _k736 * _k682
-        + (-(_k671 * _k713) - _k680 * _k714 - _k720 * _k673 - _k675 * _k719
-            - _k718 * _k669 - _k715 * _k667 - _k603) - _k658 * _k727 + _k724 * _k656;
-    let _k740 = _k705 * _k739;
-    let _k741 = -(_k728 * _k629) - _k733 * _k687 - _k627 * _k723 - _k653 * _k726
-        - _k695 * _k737 - _k649 * _k716
-        + (-(_k479 * _k719) - _k718 * _k221 - _k334 * _k713 - _k715 * _k353
-            - _k562 * _k714 - _k720 * _k338) - _k625 * _k730 - _k706 * _k739
-        - _k727 * _k628 + _k652 * _k363 - _k624 * _k722 + _k537 * _k717 - _k736 * _k690
-        - _k734 * _k647 - _k731 * _k648;
-    let _k742 = _k741 * _k709;
-    let _k743 = (-(_k716 * _k714) - _k518 * _k717
-        + (2.50000279 + _k718 * _k369 - _k463 * _k719 - _k467 * _k714 + _k460 * _k713
-            + _k371 * _k720 + _k715 * _k366) - _k736 * _k735 - _k720 * _k723
-        - _k738 * _k737 - _k734 * _k713 - _k715 * _k731 - _k728 * _k718 - _k721 * _k722
-        - _k725 * _k726 - _k739 * _k740 - _k727 * _k719 - _k732 * _k733 - _k724 * _k363
-        - _k729 * _k730) + (-(_k741 * _k742));
-    let _k744 = 1.0 / _k743;
-    let _k745 = (-(_k610 * _k726) - _k621 * _k737 - _k612 * _k733 - _k713 * _k617
-        - _k602 * _k718 - _k616 * _k719 - _k740 * _k710 - _k607 * _k721 - _k741 * _k712
-        - _k729 * _k609 - _k715 * _k120 - _k613 * _k720 + _k519 * _k717
-        + (_k600 * _k369 - _k463 * _k601 - _k467 * _k99 + _k371 * _k599 + _k93 * _k460
-            + _k366 * _k89) + _k724 * _k289 - _k615 * _k714) + (-(_k619 * _k735));
-    let _k746 = _k744 * _k745;
-    let _k747 = _k705 * _k710;
-    let _k748 = _k612 * _k284;
-    let _k749 = 1.0
-        / ((-(_k89 * _k120) - _k621 * _k620 - _k712 * _k711 - _k746 * _k745
-            - _k600 * _k602 - _k747 * _k710 - _k99 * _k615 - _k612 * _k748
-            - _k289 * _k614 - _k619 * _k618 - _k610 * _k611 - _k607 * _k606
-            + (2.50000279 - _k93 * _k332 - _k600 * _k211 - _k116 * _k89 - _k339 * _k599)
-            - _k613 * _k599 - _k601 * _k616 - _k519 * _k605)
-            + (-(_k609 * _k608) - _k93 * _k617));
-    let _k750 = base_wy * _k287;
-    let _k751 = base_wz * _k286;
-    let _k752 = _k750 + _k751;
-    let _k753 = u_HL_HAA * _k752;
-    let _k754 = base_wx + u_HL_HAA;
-    let _k755 = base_wz * _k287 - base_wy * _k286;
-    let _k756 = _k754 * _k237 + _k238 * _k755;
-    let _k757 = _k753 * _k237 - u_HL_HFE * _k756;
-    let _k758 = -(_k755 * _k237) + _k238 * _k754;
-    let _k759 = -(_k238 * _k753) + u_HL_HFE * _k758;
-    let _k760 = _k240 * _k758 - _k756 * _k239;
-    let _k761 = _k757 * _k239 + _k240 * _k759 + u_HL_KFE * _k760;
-    let _k762 = 3.3497340042275575e-5 * _k761;
-    let _k763 = base_vy - 0.1946 * base_wz;
-    let _k764 = _k763 * _k287;
-    let _k765 = -(0.0875 * base_wx);
-    let _k766 = -(0.1946 * base_wy);
-    let _k767 = base_vz - (_k765 + _k766);
-    let _k768 = _k767 * _k286;
-    let _k769 = _k764 + 0.16 * _k758 + _k768;
-    let _k770 = _k767 * _k287;
-    let _k771 = -(_k763 * _k286);
-    let _k772 = _k770 + _k771 + 0.014 * _k754;
-    let _k773 = -(_k772 * _k237);
-    let _k774 = -(0.0875 * base_wz);
-    let _k775 = base_vx + _k774 - 0.014 * _k755;
-    let _k776 = _k238 * _k775;
-    let _k777 = u_HL_HFE + _k750 + _k751;
-    let _k778 = _k773 + _k776 - (0.16 * _k777 + 0.03745 * _k756);
-    let _k779 = _k775 * _k237;
-    let _k780 = _k238 * _k772;
-    let _k781 = _k779 + 0.03745 * _k758 + _k780;
-    let _k782 = _k239 * _k778 + _k240 * _k781;
-    let _k783 = 0.0005446477058047093 * _k760 + 0.0038482516772413 * _k769
-        + 0.0002972952667644 * _k782;
-    let _k784 = _k758 * _k239 + _k756 * _k240;
-    let _k785 = _k783 * _k784;
-    let _k786 = 19.62 * _k13;
-    let _k787 = 0.014 * _k753 + _k786;
-    let _k788 = _k238 * _k787;
-    let _k789 = _k764 + _k768;
-    let _k790 = -(u_HL_HAA * _k789) + 9.81 * _k287 * _k20 - 19.62 * _k16 * _k286;
-    let _k791 = -(_k790 * _k237);
-    let _k792 = u_HL_HAA * _k755;
-    let _k793 = _k779 + _k780;
-    let _k794 = -(u_HL_HFE * _k793);
-    let _k795 = _k788 + _k791 - (0.03745 * _k759 + 0.16 * _k792) + _k794;
-    let _k796 = _k773 + _k776;
-    let _k797 = u_HL_HFE * _k796;
-    let _k798 = _k787 * _k237;
-    let _k799 = _k238 * _k790;
-    let _k800 = _k797 + _k798 + 0.03745 * _k757 + _k799;
-    let _k801 = -(u_HL_KFE * _k782) + _k240 * _k795 - _k800 * _k239;
-    let _k802 = -(0.0038482516772413 * _k801);
-    let _k803 = 0.03763607 * _k782 + 0.0002972952667644 * _k760;
-    let _k804 = -(_k239 * _k781) + _k240 * _k778;
-    let _k805 = -(_k803 * _k804);
-    let _k806 = u_HL_HFE + u_HL_KFE + _k750 + _k751;
-    let _k807 = -(0.0002972952667644 * _k804) + 3.3497340042275575e-5 * _k806
-        + 5.03848448754259e-6 * _k784;
-    let _k808 = -(_k807 * _k760);
-    let _k809 = 0.0005426192213171667 * _k792;
-    let _k810 = -(0.0002972952667644 * _k784) + 0.03763607 * _k804
-        - 0.0038482516772413 * _k806;
-    let _k811 = _k810 * _k782;
-    let _k812 = tau_HL_KFE - (_k762 + _k785 + _k802 + _k805 + _k808 + _k809 + _k811);
-    let _k813 = base_wy * _k4;
-    let _k814 = base_wz * _k3;
-    let _k815 = u_FL_KFE + u_FL_HFE + _k813 + _k814;
-    let _k816 = base_wz * _k4 - base_wy * _k3;
-    let _k817 = base_wx + u_FL_HAA;
-    let _k818 = _k12 * _k816 + _k11 * _k817;
-    let _k819 = -(_k11 * _k816) + _k12 * _k817;
-    let _k820 = _k10 * _k818 + _k9 * _k819;
-    let _k821 = base_vx + _k774 - 0.014 * _k816;
-    let _k822 = _k12 * _k821;
-    let _k823 = u_FL_HFE + _k813 + _k814;
-    let _k824 = base_vy + 0.1946 * base_wz;
-    let _k825 = -(_k824 * _k3);
-    let _k826 = 0.1946 * base_wy;
-    let _k827 = base_vz - (_k765 + _k826);
-    let _k828 = _k827 * _k4;
-    let _k829 = _k825 + 0.014 * _k817 + _k828;
-    let _k830 = -(_k11 * _k829);
-    let _k831 = _k822 - (0.03745 * _k818 + 0.16 * _k823) + _k830;
-    let _k832 = _k831 * _k10;
-    let _k833 = _k12 * _k829;
-    let _k834 = _k11 * _k821;
-    let _k835 = 0.03745 * _k819 + _k833 + _k834;
-    let _k836 = -(_k835 * _k9);
-    let _k837 = -(0.16 * _k815) - 0.008 * _k820 + _k832 + _k836;
-    let _k838 = _k813 + _k814;
-    let _k839 = u_FL_HAA * _k838;
-    let _k840 = _k12 * _k839;
-    let _k841 = -_k840 + u_FL_HFE * _k819;
-    let _k842 = _k11 * _k839;
-    let _k843 = -(u_FL_HFE * _k818) + _k842;
-    let _k844 = -(_k841 * _k9) + _k843 * _k10 - u_FL_KFE * _k820;
-    let _k845 = _k822 + _k830;
-    let _k846 = u_FL_HFE * _k845;
-    let _k847 = _k824 * _k4;
-    let _k848 = _k827 * _k3;
-    let _k849 = _k847 + _k848;
-    let _k850 = u_FL_HAA * _k849;
-    let _k851 = 0.03745 * _k843;
-    let _k852 = _k846 + 0.014 * _k842 - _k12 * _k850 + _k851;
-    let _k853 = u_FL_HAA * _k816;
-    let _k854 = -(0.16 * _k853 + 0.03745 * _k841);
-    let _k855 = _k833 + _k834;
-    let _k856 = -(u_FL_HFE * _k855);
-    let _k857 = _k11 * _k850 + 0.014 * _k840 + _k854 + _k856;
-    let _k858 = _k832 + _k836;
-    let _k859 = u_FL_KFE * _k858;
-    let _k860 = 0.16 * _k819;
-    let _k861 = _k10 * _k819 - _k9 * _k818;
-    let _k862 = _k847 + _k848 + _k860 + 0.16 * _k861;
-    let _k863 = -(_k837 * _k815) + 0.008 * _k844 + _k10 * _k852 + _k857 * _k9 + _k859
-        + _k862 * _k861;
-    let _k864 = _k843 * _k9 + u_FL_KFE * _k861 + _k841 * _k10;
-    let _k865 = _k835 * _k10;
-    let _k866 = _k831 * _k9;
-    let _k867 = 0.008 * _k861 + _k865 + _k866;
-    let _k868 = _k865 + _k866;
-    let _k869 = -(u_FL_KFE * _k868);
-    let _k870 = -(0.16 * _k853) - 0.008 * _k864 + _k867 * _k815 + _k10 * _k857
-        - _k852 * _k9 - _k862 * _k820 + _k869;
-    let _k871 = 0.16 * _k843;
-    let _k872 = _k825 + _k828;
-    let _k873 = u_FL_HAA * _k872;
-    let _k874 = _k837 * _k820 + _k871 + 0.16 * _k844 - _k861 * _k867 + _k873;
-    let _k875 = _k25 * _k863 + (-(_k24 * _k9) + _k10 * _k23) * _k870 + _k30 * _k874;
-    let _k876 = _k8 * _k874 + _k44 * _k863 + (_k10 * _k43 - _k42 * _k9) * _k870;
-    let _k877 = _k54 * _k874 + (_k64 * _k10 - _k60 * _k9) * _k870 + _k863 * _k65;
-    let _k878 = _k90 * _k875 + _k91 * _k876 - _k92 * _k877;
-    let _k879 = -(_k86 * _k875) - _k876 * _k87 + _k88 * _k877;
-    let _k880 = base_wz * _k122 - base_wy * _k121;
-    let _k881 = u_HR_HAA * _k880;
-    let _k882 = base_wy * _k122;
-    let _k883 = base_wz * _k121;
-    let _k884 = u_HR_HFE + _k882 + _k883;
-    let _k885 = base_wx + u_HR_HAA;
-    let _k886 = _k131 * _k880 + _k885 * _k130;
-    let _k887 = 0.0875 * base_wz;
-    let _k888 = base_vx + 0.014 * _k880 + _k887;
-    let _k889 = _k888 * _k131;
-    let _k890 = 0.0875 * base_wx;
-    let _k891 = base_vz - (_k890 + _k766);
-    let _k892 = _k891 * _k122;
-    let _k893 = -(_k763 * _k121);
-    let _k894 = _k892 - 0.014 * _k885 + _k893;
-    let _k895 = -(_k894 * _k130);
-    let _k896 = -(0.16 * _k884 - 0.03745 * _k886) + _k889 + _k895;
-    let _k897 = _k139 * _k896;
-    let _k898 = -(_k130 * _k880) + _k885 * _k131;
-    let _k899 = _k140 * _k898 - _k139 * _k886;
-    let _k900 = _k894 * _k131;
-    let _k901 = _k888 * _k130;
-    let _k902 = -(0.03745 * _k898) + _k900 + _k901;
-    let _k903 = _k140 * _k902;
-    let _k904 = _k897 - 0.008 * _k899 + _k903;
-    let _k905 = u_HR_HFE + u_HR_KFE + _k882 + _k883;
-    let _k906 = _k882 + _k883;
-    let _k907 = u_HR_HAA * _k906;
-    let _k908 = _k130 * _k907;
-    let _k909 = -(u_HR_HFE * _k886) + _k908;
-    let _k910 = _k131 * _k907;
-    let _k911 = u_HR_HFE * _k898 - _k910;
-    let _k912 = u_HR_KFE * _k899 + _k139 * _k909 + _k140 * _k911;
-    let _k913 = _k897 + _k903;
-    let _k914 = -(u_HR_KFE * _k913);
-    let _k915 = 0.16 * _k898;
-    let _k916 = _k891 * _k121;
-    let _k917 = _k763 * _k122;
-    let _k918 = _k915 + 0.16 * _k899 + _k916 + _k917;
-    let _k919 = _k886 * _k140 + _k139 * _k898;
-    let _k920 = -(0.16 * _k881 - 0.03745 * _k911);
-    let _k921 = _k900 + _k901;
-    let _k922 = -(u_HR_HFE * _k921);
-    let _k923 = _k916 + _k917;
-    let _k924 = u_HR_HAA * _k923;
-    let _k925 = -(0.014 * _k910) + _k920 + _k922 + _k130 * _k924;
-    let _k926 = _k889 + _k895;
-    let _k927 = u_HR_HFE * _k926;
-    let _k928 = -(0.03745 * _k909);
-    let _k929 = -(0.014 * _k908) + _k927 - _k131 * _k924 + _k928;
-    let _k930 = -(0.16 * _k881) + _k904 * _k905 + 0.008 * _k912 + _k914 - _k918 * _k919
-        + _k140 * _k925 - _k139 * _k929;
-    let _k931 = -(_k139 * _k902);
-    let _k932 = _k140 * _k896;
-    let _k933 = _k931 - 0.16 * _k905 + _k932 + 0.008 * _k919;
-    let _k934 = -(u_HR_KFE * _k919) + _k909 * _k140 - _k139 * _k911;
-    let _k935 = _k931 + _k932;
-    let _k936 = u_HR_KFE * _k935;
-    let _k937 = -(_k933 * _k905) - 0.008 * _k934 + _k140 * _k929 + _k936 + _k918 * _k899
-        + _k139 * _k925;
-    let _k938 = _k892 + _k893;
-    let _k939 = u_HR_HAA * _k938;
-    let _k940 = 0.16 * _k909;
-    let _k941 = _k939 - _k904 * _k899 + _k940 + 0.16 * _k934 + _k933 * _k919;
-    let _k942 = _k930 * (_k140 * _k141 - _k139 * _k135) + _k142 * _k937 + _k941 * _k127;
-    let _k943 = _k937 * _k153 + _k941 * _k123 + _k930 * (_k152 * _k140 - _k139 * _k150);
-    let _k944 = _k941 * _k159 + _k930 * (-(_k139 * _k163) + _k140 * _k168)
-        + _k169 * _k937;
-    let _k945 = -(_k942 * _k195) + _k199 * _k943 - _k189 * _k944;
-    let _k946 = _k942 * _k224 + _k226 * _k944 - _k225 * _k943;
-    let _k947 = base_wz * _k374 - base_wy * _k373;
-    let _k948 = base_vz - (_k890 + _k826);
-    let _k949 = _k948 * _k373;
-    let _k950 = _k374 * _k824;
-    let _k951 = _k949 + _k950;
-    let _k952 = 0.14853845 * _k951;
-    let _k953 = _k952 - 0.01169101578415 * _k947;
-    let _k954 = -(_k947 * _k953);
-    let _k955 = -(0.014 * _k907) + _k786;
-    let _k956 = _k130 * _k955;
-    let _k957 = 9.81 * _k132 - _k924 - 19.62 * _k133;
-    let _k958 = _k131 * _k957;
-    let _k959 = _k956 + _k927 + _k958;
-    let _k960 = 0.14853845 * _k923;
-    let _k961 = _k960 + 0.01169101578415 * _k898 - 2.0453744565e-6 * _k886;
-    let _k962 = -(0.0002972952667644 * _k899) + 0.03763607 * _k913;
-    let _k963 = _k915 + _k916 + _k917;
-    let _k964 = 0.03763607 * _k963 + 0.0038482516772413 * _k899;
-    let _k965 = _k956 + _k927 + _k958 + _k928;
-    let _k966 = -(_k130 * _k957);
-    let _k967 = _k131 * _k955;
-    let _k968 = _k920 + _k966 + _k922 + _k967;
-    let _k969 = -(_k139 * _k965) + _k914 + _k140 * _k968;
-    let _k970 = _k905 * _k962 + 0.0002972952667644 * _k912 - 0.0038482516772413 * _k881
-        - _k964 * _k919 + 0.03763607 * _k969;
-    let _k971 = -(_k139 * _k970);
-    let _k972 = 0.0028754860404785 * _k886 + 0.14853845 * _k926
-        - 0.01169101578415 * _k884;
-    let _k973 = 0.0002972952667644 * _k919 + 0.03763607 * _k935
-        - 0.0038482516772413 * _k905;
-    let _k974 = _k140 * _k965 + _k139 * _k968 + _k936;
-    let _k975 = -(0.0002972952667644 * _k934) + _k899 * _k964 - _k905 * _k973
-        + 0.03763607 * _k974;
-    let _k976 = _k975 * _k140;
-    let _k977 = 0.14853845 * _k959 + _k961 * _k898 - 0.0028754860404785 * _k909 + _k971
-        - _k972 * _k884 + _k976 + 2.0453744565e-6 * _k881;
-    let _k978 = _k977 * _k130;
-    let _k979 = 2.914324389 * _k13;
-    let _k980 = 0.0014853845 * _k753;
-    let _k981 = 9.81 * _k374 * _k20 - 19.62 * _k16 * _k373 - u_FR_HAA * _k951;
-    let _k982 = -(_k380 * _k981);
-    let _k983 = -(_k824 * _k373);
-    let _k984 = base_wx + u_FR_HAA;
-    let _k985 = _k948 * _k374;
-    let _k986 = _k983 - 0.014 * _k984 + _k985;
-    let _k987 = _k986 * _k381;
-    let _k988 = base_vx + 0.014 * _k947 + _k887;
-    let _k989 = _k380 * _k988;
-    let _k990 = _k987 + _k989;
-    let _k991 = -(u_FR_HFE * _k990);
-    let _k992 = base_wy * _k374;
-    let _k993 = base_wz * _k373;
-    let _k994 = _k992 + _k993;
-    let _k995 = u_FR_HAA * _k994;
-    let _k996 = _k786 - 0.014 * _k995;
-    let _k997 = _k381 * _k996;
-    let _k998 = _k982 + _k991 + _k997;
-    let _k999 = u_FR_HFE + _k992 + _k993;
-    let _k1000 = _k381 * _k984 - _k947 * _k380;
-    let _k1001 = 0.14853845 * _k990 - 0.0028754860404785 * _k1000
-        + 2.0453744565e-6 * _k999;
-    let _k1002 = u_FR_HAA * _k947;
-    let _k1003 = -(_k381 * _k995) + u_FR_HFE * _k1000;
-    let _k1004 = _k380 * _k984 + _k947 * _k381;
-    let _k1005 = _k380 * _k995 - u_FR_HFE * _k1004;
-    let _k1006 = _k1000 * _k375 + _k1004 * _k376;
-    let _k1007 = -(_k1003 * _k375) + _k376 * _k1005 - u_FR_KFE * _k1006;
-    let _k1008 = _k949 + _k950 + 0.16 * _k1000;
-    let _k1009 = _k1000 * _k376 - _k375 * _k1004;
-    let _k1010 = 0.03763607 * _k1008 + 0.0038482516772413 * _k1009;
-    let _k1011 = u_FR_HFE + u_FR_KFE + _k992 + _k993;
-    let _k1012 = _k987 + _k989 - 0.03745 * _k1000;
-    let _k1013 = -(_k380 * _k986);
-    let _k1014 = _k381 * _k988;
-    let _k1015 = _k1013 - (0.16 * _k999 - 0.03745 * _k1004) + _k1014;
-    let _k1016 = -(_k375 * _k1012) + _k1015 * _k376;
-    let _k1017 = 0.0002972952667644 * _k1006 - 0.0038482516772413 * _k1011
-        + 0.03763607 * _k1016;
-    let _k1018 = _k1013 + _k1014;
-    let _k1019 = u_FR_HFE * _k1018;
-    let _k1020 = _k380 * _k996;
-    let _k1021 = _k381 * _k981;
-    let _k1022 = _k1019 + _k1020 - 0.03745 * _k1005 + _k1021;
-    let _k1023 = _k982 + _k991 - (-(0.03745 * _k1003) + 0.16 * _k1002) + _k997;
-    let _k1024 = _k1022 * _k376 + u_FR_KFE * _k1016 + _k1023 * _k375;
-    let _k1025 = -(0.0002972952667644 * _k1007) + _k1010 * _k1009 - _k1017 * _k1011
-        + 0.03763607 * _k1024;
-    let _k1026 = _k375 * _k1025;
-    let _k1027 = _k1003 * _k376 + _k375 * _k1005 + u_FR_KFE * _k1009;
-    let _k1028 = _k1012 * _k376 + _k1015 * _k375;
-    let _k1029 = 0.03763607 * _k1028 - 0.0002972952667644 * _k1009;
-    let _k1030 = _k1023 * _k376 - u_FR_KFE * _k1028 - _k375 * _k1022;
-    let _k1031 = 0.0002972952667644 * _k1027 + _k1029 * _k1011 + 0.03763607 * _k1030
-        - 0.0038482516772413 * _k1002 - _k1006 * _k1010;
-    let _k1032 = _k376 * _k1031;
-    let _k1033 = _k952 - 2.0453744565e-6 * _k1004 + 0.01169101578415 * _k1000;
-    let _k1034 = 0.14853845 * _k998 + _k999 * _k1001 - 0.01169101578415 * _k1002 + _k1026
-        + 0.0028754860404785 * _k1003 + _k1032 - _k1004 * _k1033;
-    let _k1035 = _k381 * _k1034;
-    let _k1036 = 0.01169101578415 * _k880 + _k960;
-    let _k1037 = -(_k1036 * _k880);
-    let _k1038 = 0.14853845 * _k849;
-    let _k1039 = _k1038 + 0.01169101578415 * _k819 + 2.0453744565e-6 * _k818;
-    let _k1040 = 9.81 * _k21 - _k850 - 19.62 * _k17;
-    let _k1041 = _k1040 * _k12;
-    let _k1042 = 0.014 * _k839 + _k786;
-    let _k1043 = _k11 * _k1042;
-    let _k1044 = _k846 + _k1041 + _k1043 + _k851;
-    let _k1045 = _k12 * _k1042;
-    let _k1046 = -(_k11 * _k1040);
-    let _k1047 = _k1045 + _k1046 + _k854 + _k856;
-    let _k1048 = -(_k1044 * _k9) + _k1047 * _k10 + _k869;
-    let _k1049 = _k847 + _k848 + _k860;
-    let _k1050 = 0.0038482516772413 * _k861 + 0.03763607 * _k1049;
-    let _k1051 = 0.0002972952667644 * _k861 + 0.03763607 * _k868;
-    let _k1052 = 0.03763607 * _k1048 - 0.0002972952667644 * _k864 - _k1050 * _k820
-        - 0.0038482516772413 * _k853 + _k1051 * _k815;
-    let _k1053 = -(_k1052 * _k9);
-    let _k1054 = -(0.01169101578415 * _k823) - 0.0028754860404785 * _k818
-        + 0.14853845 * _k845;
-    let _k1055 = _k846 + _k1041 + _k1043;
-    let _k1056 = -(0.0002972952667644 * _k820) + 0.03763607 * _k858
-        - 0.0038482516772413 * _k815;
-    let _k1057 = _k1047 * _k9 + _k859 + _k10 * _k1044;
-    let _k1058 = -(_k1056 * _k815) + 0.0002972952667644 * _k844 + 0.03763607 * _k1057
-        + _k1050 * _k861;
-    let _k1059 = _k10 * _k1058;
-    let _k1060 = _k1039 * _k819 - 2.0453744565e-6 * _k853 + _k1053
-        + 0.0028754860404785 * _k843 - _k823 * _k1054 + 0.14853845 * _k1055 + _k1059;
-    let _k1061 = _k11 * _k1060;
-    let _k1062 = -(0.0014853845 * _k907);
-    let _k1063 = -(0.0014853845 * _k995);
-    let _k1064 = _k1038 - 0.01169101578415 * _k816;
-    let _k1065 = -(_k816 * _k1064);
-    let _k1066 = 0.03763607 * _k769 + 0.0038482516772413 * _k760;
-    let _k1067 = -(0.0002972952667644 * _k761) + _k803 * _k806 - _k784 * _k1066
-        - 0.0038482516772413 * _k792 + 0.03763607 * _k801;
-    let _k1068 = -(_k1067 * _k239);
-    let _k1069 = _k795 * _k239 + _k800 * _k240 + u_HL_KFE * _k804;
-    let _k1070 = -(_k239 * _k759) - u_HL_KFE * _k784 + _k757 * _k240;
-    let _k1071 = 0.03763607 * _k1069 + _k760 * _k1066 + 0.0002972952667644 * _k1070
-        - _k810 * _k806;
-    let _k1072 = _k1071 * _k240;
-    let _k1073 = 0.14853845 * _k789;
-    let _k1074 = 0.01169101578415 * _k758 + 2.0453744565e-6 * _k756 + _k1073;
-    let _k1075 = _k797 + _k798 + _k799;
-    let _k1076 = -(0.01169101578415 * _k777) - 0.0028754860404785 * _k756
-        + 0.14853845 * _k796;
-    let _k1077 = _k1068 + 0.0028754860404785 * _k757 + _k1072 + _k1074 * _k758
-        - 2.0453744565e-6 * _k792 + 0.14853845 * _k1075 - _k777 * _k1076;
-    let _k1078 = _k1077 * _k237;
-    let _k1079 = _k770 + _k771;
-    let _k1080 = -(0.01169101578415 * _k752) + 0.0014853845 * _k754
-        + 0.14853845 * _k1079;
-    let _k1081 = _k752 * _k1080;
-    let _k1082 = _k983 + _k985;
-    let _k1083 = 0.01169101578415 * _k994 + 0.14853845 * _k1082 - 0.0014853845 * _k984;
-    let _k1084 = _k1083 * _k994;
-    let _k1085 = _k1019 + _k1020 + _k1021;
-    let _k1086 = -(_k375 * _k1031);
-    let _k1087 = _k376 * _k1025;
-    let _k1088 = -(0.01169101578415 * _k999) + 0.0028754860404785 * _k1004
-        + 0.14853845 * _k1018;
-    let _k1089 = 0.14853845 * _k1085 + 2.0453744565e-6 * _k1002 + _k1086 + _k1087
-        + _k1000 * _k1033 - 0.0028754860404785 * _k1005 - _k999 * _k1088;
-    let _k1090 = _k380 * _k1089;
-    let _k1091 = 0.0014853845 * _k817 + 0.01169101578415 * _k838 + 0.14853845 * _k872;
-    let _k1092 = _k838 * _k1091;
-    let _k1093 = _k1045 + _k1046 + _k856;
-    let _k1094 = _k10 * _k1052;
-    let _k1095 = -(2.0453744565e-6 * _k823) + 0.0028754860404785 * _k819
-        + 0.14853845 * _k855;
-    let _k1096 = _k9 * _k1058;
-    let _k1097 = 0.14853845 * _k1093 + _k1094 - 0.01169101578415 * _k853 - _k1039 * _k818
-        + _k1095 * _k823 + _k1096 - 0.0028754860404785 * _k841;
-    let _k1098 = _k12 * _k1097;
-    let _k1099 = 0.0014853845 * _k839;
-    let _k1100 = -(0.0014853845 * _k885) + 0.14853845 * _k938 - 0.01169101578415 * _k906;
-    let _k1101 = _k906 * _k1100;
-    let _k1102 = _k1071 * _k239;
-    let _k1103 = _k240 * _k1067;
-    let _k1104 = _k788 + _k791 + _k794;
-    let _k1105 = -(2.0453744565e-6 * _k777) + 0.14853845 * _k793
-        + 0.0028754860404785 * _k758;
-    let _k1106 = -(0.01169101578415 * _k792);
-    let _k1107 = -(0.0028754860404785 * _k759) + _k1102 + _k1103 + 0.14853845 * _k1104
-        - _k1074 * _k756 + _k777 * _k1105 + _k1106;
-    let _k1108 = _k238 * _k1107;
-    let _k1109 = _k1073 + 0.01169101578415 * _k755;
-    let _k1110 = -(_k1109 * _k755);
-    let _k1111 = 0.14853845 * _k921 + 2.0453744565e-6 * _k884
-        - 0.0028754860404785 * _k898;
-    let _k1112 = -(0.01169101578415 * _k881);
-    let _k1113 = _k966 + _k922 + _k967;
-    let _k1114 = _k139 * _k975;
-    let _k1115 = _k970 * _k140;
-    let _k1116 = _k1111 * _k884 + 0.0028754860404785 * _k911 + _k1112
-        + 0.14853845 * _k1113 - _k886 * _k961 + _k1114 + _k1115;
-    let _k1117 = _k131 * _k1116;
-    let _k1118 = base_fx
-        - ((_k954 + _k978 + 22.7817808542 * _k13 + _k979 + _k979 + _k979 + _k979 + _k980
-            + _k1035 + _k1037 + _k1061 + _k1062 + _k1063 + 1.16115091 * base_vz * base_wy
-            + _k1065 + _k1078)
-            + (-(1.16115091 * base_vy * base_wz) + _k1081 + _k1084 + _k1090 + _k1092
-                + _k1098 + _k1099 + _k1101 + _k1108 + _k1110 + _k1117));
-    let _k1119 = -(0.0038482516772413 * _k1030);
-    let _k1120 = 0.0005426192213171667 * _k1002;
-    let _k1121 = _k1017 * _k1028;
-    let _k1122 = -(0.0002972952667644 * _k1028) + 0.0005446477058047093 * _k1009
-        + 0.0038482516772413 * _k1008;
-    let _k1123 = _k1006 * _k1122;
-    let _k1124 = -(3.3497340042275575e-5 * _k1027);
-    let _k1125 = -(3.3497340042275575e-5 * _k1011) + 5.03848448754259e-6 * _k1006
-        + 0.0002972952667644 * _k1016;
-    let _k1126 = -(_k1009 * _k1125);
-    let _k1127 = -(_k1029 * _k1016);
-    let _k1128 = tau_FR_KFE
-        - (_k1119 + _k1120 + _k1121 + _k1123 + _k1124 + _k1126 + _k1127);
-    let _k1129 = -(0.0028754860404785 * _k990) + 0.0013868999621022783 * _k1000
-        - 3.9595442777388946e-8 * _k999 + 0.01169101578415 * _k951
-        - 1.609852873477455e-7 * _k1004;
-    let _k1130 = _k1004 * _k1129;
-    let _k1131 = 0.0013320948074879001 * _k1002;
-    let _k1132 = _k1088 * _k990;
-    let _k1133 = -(_k1018 * _k1001);
-    let _k1134 = 2.0453744565e-6 * _k1085;
-    let _k1135 = -(3.9595442777388946e-8 * _k1005);
-    let _k1136 = 8.590521094399053e-5 * _k1004 - 2.0453744565e-6 * _k951
-        + 0.0028754860404785 * _k1018 - 0.0002730308797879413 * _k999
-        - 1.609852873477455e-7 * _k1000;
-    let _k1137 = -(_k1000 * _k1136);
-    let _k1138 = -(0.0002730308797879413 * _k1003);
-    let _k1139 = _k1026 + _k1032;
-    let _k1140 = -(0.16 * _k1139);
-    let _k1141 = -(0.01169101578415 * _k998);
-    let _k1142 = -((_k1119 + _k1130 + _k1120 + _k1121 + _k1123 + _k1131 + _k1132 + _k1124
-        + _k1133 + _k1126 + _k1127 + _k1134 + _k1135 + _k1137 + _k1138 + _k1140)
-        + (_k1141));
-    let _k1143 = tau_FR_HFE - _k507 * _k1128 + _k1142;
-    let _k1144 = base_vx + _k887;
-    let _k1145 = 0.0014853845 * _k1144;
-    let _k1146 = 0.001346088624323094 * _k947 + _k1145 - 0.01169101578415 * _k951;
-    let _k1147 = _k994 * _k1146;
-    let _k1148 = _k381 * _k1089;
-    let _k1149 = -(_k380 * _k1034);
-    let _k1150 = -(0.014 * (_k1148 + _k1149));
-    let _k1151 = -(_k1082 * _k953);
-    let _k1152 = 0.01169101578415 * _k1082 + 0.001332094779323094 * _k994
-        - 0.0001636201578415 * _k984;
-    let _k1153 = -(_k947 * _k1152);
-    let _k1154 = -(3.9595442777388946e-8 * _k1000) + 2.0453744565e-6 * _k990
-        + 0.0013320948074879001 * _k999 - 0.01169101578415 * _k1018
-        - 0.0002730308797879413 * _k1004;
-    let _k1155 = 9.81 * _k373 * _k20;
-    let _k1156 = u_FR_HAA * _k1082;
-    let _k1157 = 19.62 * _k16 * _k374;
-    let _k1158 = _k1155 + _k1156 + _k1157 + 0.16 * _k1005;
-    let _k1159 = 0.0005426192213171667 * _k1011 - 0.0038482516772413 * _k1016
-        - 3.3497340042275575e-5 * _k1006;
-    let _k1160 = -(_k1028 * _k1010) + 0.0005446477058047093 * _k1007
-        - 0.0002972952667644 * _k1024 + 0.0038482516772413 * _k1158 + _k1008 * _k1029
-        + _k1011 * _k1125 - _k1159 * _k1006;
-    let _k1161 = _k1010 * _k1016 + 0.0002972952667644 * _k1030
-        + 5.03848448754259e-6 * _k1027 - _k1008 * _k1017 - 3.3497340042275575e-5 * _k1002
-        - _k1011 * _k1122 + _k1159 * _k1009;
-    let _k1162 = _k1017 * _k1006;
-    let _k1163 = 0.0038482516772413 * _k1007;
-    let _k1164 = -(_k1029 * _k1009);
-    let _k1165 = 0.03763607 * _k1158;
-    let _k1166 = _k1155 + _k1156 + _k1157;
-    let _k1167 = -(0.0028754860404785 * _k1085) - _k1154 * _k1004
-        - 1.609852873477455e-7 * _k1003 + _k1001 * _k951 - 3.9595442777388946e-8 * _k1002
-        + _k376 * _k1160 + _k375 * _k1161 + 0.0013868999621022783 * _k1005
-        + 0.16 * (_k1162 + _k1163 + _k1164 + _k1165) - 0.03745 * (_k1086 + _k1087)
-        - _k1033 * _k990 + _k999 * _k1136 + 0.01169101578415 * _k1166;
-    let _k1168 = _k381 * _k1167;
-    let _k1169 = _k1083 * _k951;
-    let _k1170 = 0.03745 * _k1139 - _k375 * _k1160 + _k1018 * _k1033 + _k1161 * _k376
-        - 0.0002730308797879413 * _k1002 + 8.590521094399053e-5 * _k1003 - _k999 * _k1129
-        - 2.0453744565e-6 * _k1166 + _k1000 * _k1154 - _k951 * _k1088
-        - 1.609852873477455e-7 * _k1005 + 0.0028754860404785 * _k998;
-    let _k1171 = _k380 * _k1170;
-    let _k1172 = -(0.0001636201578415 * _k1002);
-    let _k1173 = -(0.0014853845 * _k981);
-    let _k1174 = -(_k1147 + _k1150 + _k1151 + _k1153 + _k1168 + _k1169 + _k1171 + _k1172
-        + _k1173);
-    let _k1175 = tau_FR_HAA - _k509 * _k1143 + _k1174 - _k1128 * _k502;
-    let _k1176 = -(_k1051 * _k858);
-    let _k1177 = _k868 * _k1056;
-    let _k1178 = -(0.0002972952667644 * _k858) + 5.03848448754259e-6 * _k820
-        + 3.3497340042275575e-5 * _k815;
-    let _k1179 = -(_k1178 * _k861);
-    let _k1180 = 3.3497340042275575e-5 * _k864;
-    let _k1181 = -(0.0038482516772413 * _k1048);
-    let _k1182 = 0.0002972952667644 * _k868 + 0.0038482516772413 * _k1049
-        + 0.0005446477058047093 * _k861;
-    let _k1183 = _k1182 * _k820;
-    let _k1184 = 0.0005426192213171667 * _k853;
-    let _k1185 = tau_FL_KFE
-        - (_k1176 + _k1177 + _k1179 + _k1180 + _k1181 + _k1183 + _k1184);
-    let _k1186 = _k876 * _k98 - _k97 * _k877 + _k96 * _k875;
-    let _k1187 = _k1185
-        - (-(_k329 * _k1186) - 0.0005426192213171667 * _k878 - _k879 * _k95);
-    let _k1188 = _k913 * _k973;
-    let _k1189 = -(0.0038482516772413 * _k969);
-    let _k1190 = -(0.0002730308797879413 * _k884) + 0.0028754860404785 * _k926
-        - 1.609852873477455e-7 * _k898 - 2.0453744565e-6 * _k923
-        + 8.590521094399053e-5 * _k886;
-    let _k1191 = -(_k1190 * _k898);
-    let _k1192 = -(0.0002972952667644 * _k913) + 0.0005446477058047093 * _k899
-        + 0.0038482516772413 * _k963;
-    let _k1193 = _k1192 * _k919;
-    let _k1194 = 0.01169101578415 * _k923;
-    let _k1195 = -(1.609852873477455e-7 * _k886) + _k1194 + 0.0013868999621022783 * _k898
-        - 0.0028754860404785 * _k921 - 3.9595442777388946e-8 * _k884;
-    let _k1196 = _k886 * _k1195;
-    let _k1197 = _k1114 + _k1115;
-    let _k1198 = -(0.16 * _k1197);
-    let _k1199 = -(3.9595442777388946e-8 * _k909);
-    let _k1200 = -(_k935 * _k962);
-    let _k1201 = _k972 * _k921;
-    let _k1202 = -(0.0002730308797879413 * _k911);
-    let _k1203 = 0.0005426192213171667 * _k881;
-    let _k1204 = -(_k926 * _k1111);
-    let _k1205 = -(3.3497340042275575e-5 * _k912);
-    let _k1206 = -(0.01169101578415 * _k1113);
-    let _k1207 = 0.0002972952667644 * _k935 - 3.3497340042275575e-5 * _k905
-        + 5.03848448754259e-6 * _k919;
-    let _k1208 = -(_k899 * _k1207);
-    let _k1209 = 0.0013320948074879001 * _k881;
-    let _k1210 = 2.0453744565e-6 * _k959;
-    let _k1211 = tau_HR_HFE
-        - ((_k1188 + _k1189 + _k1191 + _k1193 + _k1196 + _k1198 + _k1199 + _k1200
-            + _k1201 + _k1202 + _k1203 + _k1204 + _k1205 + _k1206 + _k1208 + _k1209)
-            + (_k1210));
-    let _k1212 = -(_k943 * _k230) + _k944 * _k229 + _k942 * _k228;
-    let _k1213 = _k1211 - (-(_k946 * _k223) - _k1212 * _k235 - _k204 * _k945);
-    let _k1214 = _k1102 + _k1103;
-    let _k1215 = -(0.16 * _k1214);
-    let _k1216 = 0.01169101578415 * _k789;
-    let _k1217 = 1.609852873477455e-7 * _k756 + 0.0028754860404785 * _k793
-        + 0.0013868999621022783 * _k758 - 3.9595442777388946e-8 * _k777 + _k1216;
-    let _k1218 = _k756 * _k1217;
-    let _k1219 = -(2.0453744565e-6 * _k1075);
-    let _k1220 = -(0.01169101578415 * _k1104);
-    let _k1221 = 0.0002730308797879413 * _k759;
-    let _k1222 = 1.609852873477455e-7 * _k758 + 2.0453744565e-6 * _k789
-        + 8.590521094399053e-5 * _k756 + 0.0002730308797879413 * _k777
-        - 0.0028754860404785 * _k796;
-    let _k1223 = -(_k758 * _k1222);
-    let _k1224 = _k1076 * _k793;
-    let _k1225 = -(_k1105 * _k796);
-    let _k1226 = 0.0013320948074879001 * _k792;
-    let _k1227 = -(3.9595442777388946e-8 * _k757);
-    let _k1228 = -((_k1215 + _k1218 + _k1219 + _k762 + _k785 + _k1220 + _k802 + _k805
-        + _k808 + _k1221 + _k809 + _k1223 + _k1224 + _k1225 + _k1226 + _k811)
-        + (_k1227));
-    let _k1229 = tau_HL_HFE - _k277 * _k812 + _k1228;
-    let _k1230 = _k12 * _k1060;
-    let _k1231 = -(_k11 * _k1097);
-    let _k1232 = 0.014 * (_k1230 + _k1231);
-    let _k1233 = 0.0001636201578415 * _k853;
-    let _k1234 = base_vx + _k774;
-    let _k1235 = -(0.0014853845 * _k1234);
-    let _k1236 = _k1235 - 0.01169101578415 * _k849 + 0.001346088624323094 * _k816;
-    let _k1237 = _k1236 * _k838;
-    let _k1238 = 0.01169101578415 * _k872 + 0.001332094779323094 * _k838
-        + 0.0001636201578415 * _k817;
-    let _k1239 = -(_k1238 * _k816);
-    let _k1240 = 3.3497340042275575e-5 * _k820 + 0.0005426192213171667 * _k815
-        - 0.0038482516772413 * _k858;
-    let _k1241 = -(_k1049 * _k1056) + 3.3497340042275575e-5 * _k853 - _k1182 * _k815
-        + _k1240 * _k861 - 0.0002972952667644 * _k1048 + 5.03848448754259e-6 * _k864
-        + _k858 * _k1050;
-    let _k1242 = 0.0038482516772413 * _k844;
-    let _k1243 = -(_k1051 * _k861);
-    let _k1244 = _k820 * _k1056;
-    let _k1245 = 19.62 * _k28;
-    let _k1246 = 9.81 * _k29;
-    let _k1247 = _k1245 + _k1246 + _k871 + _k873;
-    let _k1248 = 0.03763607 * _k1247;
-    let _k1249 = _k1178 * _k815 - _k868 * _k1050 - _k1240 * _k820
-        + 0.0038482516772413 * _k1247 + _k1051 * _k1049 + 0.0005446477058047093 * _k844
-        + 0.0002972952667644 * _k1057;
-    let _k1250 = 0.0002730308797879413 * _k823 + 1.609852873477455e-7 * _k819
-        + 2.0453744565e-6 * _k849 + 8.590521094399053e-5 * _k818
-        - 0.0028754860404785 * _k845;
-    let _k1251 = -(0.01169101578415 * _k845) - 3.9595442777388946e-8 * _k819
-        + 0.0013320948074879001 * _k823 - 2.0453744565e-6 * _k855
-        + 0.0002730308797879413 * _k818;
-    let _k1252 = _k1245 + _k1246 + _k873;
-    let _k1253 = _k1095 * _k849 + _k1241 * _k9
-        + 0.16 * (_k1242 + _k1243 + _k1244 + _k1248) + _k10 * _k1249
-        + 0.0028754860404785 * _k1055 + _k1250 * _k823 - _k855 * _k1039 - _k1251 * _k818
-        + 0.03745 * (_k1053 + _k1059) + 0.01169101578415 * _k1252
-        + 1.609852873477455e-7 * _k841 + 0.0013868999621022783 * _k843
-        - 3.9595442777388946e-8 * _k853;
-    let _k1254 = _k12 * _k1253;
-    let _k1255 = 1.609852873477455e-7 * _k818 + 0.0013868999621022783 * _k819
-        - 3.9595442777388946e-8 * _k823 + 0.01169101578415 * _k849
-        + 0.0028754860404785 * _k855;
-    let _k1256 = _k1094 + _k1096;
-    let _k1257 = _k1251 * _k819 - _k849 * _k1054 + 1.609852873477455e-7 * _k843
-        + 8.590521094399053e-5 * _k841 - 0.0028754860404785 * _k1093 + _k10 * _k1241
-        - _k1249 * _k9 - _k823 * _k1255 + 2.0453744565e-6 * _k1252 + _k1039 * _k845
-        + 0.0002730308797879413 * _k853 - 0.03745 * _k1256;
-    let _k1258 = _k11 * _k1257;
-    let _k1259 = 0.0014853845 * _k1040;
-    let _k1260 = _k849 * _k1091;
-    let _k1261 = -(_k872 * _k1064);
-    let _k1262 = tau_FL_HAA
-        - (_k1232 + _k1233 + _k1237 + _k1239 + _k1254 + _k1258 + _k1259 + _k1260
-            + _k1261);
-    let _k1263 = -(-(_k570 * _k1186) - _k878 * _k329 - _k879 * _k115) + _k1262;
-    let _k1264 = -(_k1250 * _k819);
-    let _k1265 = -(3.9595442777388946e-8 * _k843);
-    let _k1266 = -(_k1095 * _k845);
-    let _k1267 = -(0.01169101578415 * _k1093);
-    let _k1268 = 0.0002730308797879413 * _k841;
-    let _k1269 = _k855 * _k1054;
-    let _k1270 = -(0.16 * _k1256);
-    let _k1271 = -(2.0453744565e-6 * _k1055);
-    let _k1272 = 0.0013320948074879001 * _k853;
-    let _k1273 = _k818 * _k1255;
-    let _k1274 = tau_FL_HFE
-        - ((_k1264 + _k1265 + _k1266 + _k1176 + _k1267 + _k1177 + _k1268 + _k1269
-            + _k1179 + _k1270 + _k1271 + _k1180 + _k1272 + _k1181 + _k1273 + _k1183)
-            + (_k1184));
-    let _k1275 = -(-(_k115 * _k1186) - _k878 * _k95 - _k879 * _k119) + _k1274;
-    let _k1276 = -(0.0014853845 * _k957);
-    let _k1277 = 9.81 * _k126;
-    let _k1278 = 19.62 * _k125;
-    let _k1279 = _k939 + _k1277 + _k940 + _k1278;
-    let _k1280 = -(3.3497340042275575e-5 * _k919) - 0.0038482516772413 * _k935
-        + 0.0005426192213171667 * _k905;
-    let _k1281 = -(0.0002972952667644 * _k974) - _k913 * _k964 + _k905 * _k1207
-        + 0.0005446477058047093 * _k934 + 0.0038482516772413 * _k1279 - _k1280 * _k919
-        + _k963 * _k962;
-    let _k1282 = _k935 * _k964 + 5.03848448754259e-6 * _k912 + _k899 * _k1280
-        - _k1192 * _k905 - 3.3497340042275575e-5 * _k881 + 0.0002972952667644 * _k969
-        - _k963 * _k973;
-    let _k1283 = -(0.0002730308797879413 * _k886) + 2.0453744565e-6 * _k921
-        - 3.9595442777388946e-8 * _k898 - 0.01169101578415 * _k926
-        + 0.0013320948074879001 * _k884;
-    let _k1284 = _k939 + _k1277 + _k1278;
-    let _k1285 = -(_k139 * _k1281) + _k1282 * _k140 + _k1283 * _k898
-        - 1.609852873477455e-7 * _k909 - 0.0002730308797879413 * _k881 - _k972 * _k923
-        + 0.03745 * _k1197 + _k926 * _k961 - _k884 * _k1195 - 2.0453744565e-6 * _k1284
-        + 8.590521094399053e-5 * _k911 + 0.0028754860404785 * _k1113;
-    let _k1286 = _k1285 * _k130;
-    let _k1287 = _k923 * _k1100;
-    let _k1288 = -(_k938 * _k1036);
-    let _k1289 = _k977 * _k131;
-    let _k1290 = -(_k130 * _k1116);
-    let _k1291 = -(0.014 * (_k1289 + _k1290));
-    let _k1292 = 0.001332094779323094 * _k906 - 0.01169101578415 * _k938
-        + 7.02001578415e-5 * _k885;
-    let _k1293 = -(_k880 * _k1292);
-    let _k1294 = 0.001346088624323094 * _k880 + _k1145 + _k1194;
-    let _k1295 = _k906 * _k1294;
-    let _k1296 = 0.01169101578415 * _k1284;
-    let _k1297 = _k919 * _k973;
-    let _k1298 = 0.03763607 * _k1279;
-    let _k1299 = 0.0038482516772413 * _k934;
-    let _k1300 = -(_k899 * _k962);
-    let _k1301 = _k140 * _k1281 + _k1296 - 0.0028754860404785 * _k959
-        - 0.03745 * (_k971 + _k976) + _k1111 * _k923 - _k961 * _k921
-        - 3.9595442777388946e-8 * _k881 - _k1283 * _k886 + _k1190 * _k884
-        + _k139 * _k1282 + 0.0013868999621022783 * _k909
-        + 0.16 * (_k1297 + _k1298 + _k1299 + _k1300) - 1.609852873477455e-7 * _k911;
-    let _k1302 = _k131 * _k1301;
-    let _k1303 = 7.02001578415e-5 * _k881;
-    let _k1304 = tau_HR_HAA
-        - (_k1276 + _k1286 + _k1287 + _k1288 + _k1291 + _k1293 + _k1295 + _k1302
-            + _k1303);
-    let _k1305 = -(-(_k476 * _k1212) - _k347 * _k946 - _k235 * _k945) + _k1304;
-    let _k1306 = _k238 * _k1077;
-    let _k1307 = -(_k1107 * _k237);
-    let _k1308 = 0.014 * (_k1306 + _k1307);
-    let _k1309 = _k1080 * _k789;
-    let _k1310 = 0.001332094779323094 * _k752 - 7.02001578415e-5 * _k754
-        - 0.01169101578415 * _k1079;
-    let _k1311 = -(_k1310 * _k755);
-    let _k1312 = 0.0002730308797879413 * _k756 - 2.0453744565e-6 * _k793
-        - 0.01169101578415 * _k796 + 0.0013320948074879001 * _k777
-        - 3.9595442777388946e-8 * _k758;
-    let _k1313 = -(0.0038482516772413 * _k804) + 0.0005426192213171667 * _k806
-        + 3.3497340042275575e-5 * _k784;
-    let _k1314 = u_HL_HAA * _k1079;
-    let _k1315 = 19.62 * _k16 * _k287;
-    let _k1316 = 9.81 * _k286 * _k20;
-    let _k1317 = _k1314 + 0.16 * _k757 + _k1315 + _k1316;
-    let _k1318 = -(_k784 * _k1313) + _k807 * _k806 + _k803 * _k769
-        + 0.0002972952667644 * _k1069 + 0.0005446477058047093 * _k1070
-        + 0.0038482516772413 * _k1317 - _k782 * _k1066;
-    let _k1319 = -(_k769 * _k810) + 3.3497340042275575e-5 * _k792 + _k1066 * _k804
-        - _k783 * _k806 + 5.03848448754259e-6 * _k761 - 0.0002972952667644 * _k801
-        + _k760 * _k1313;
-    let _k1320 = _k1314 + _k1315 + _k1316;
-    let _k1321 = _k758 * _k1312 + _k1074 * _k796 - 0.0028754860404785 * _k1104
-        - _k1076 * _k789 - _k1318 * _k239 - 0.03745 * _k1214 + _k240 * _k1319
-        + 8.590521094399053e-5 * _k759 - _k777 * _k1217 + 2.0453744565e-6 * _k1320
-        + 0.0002730308797879413 * _k792 + 1.609852873477455e-7 * _k757;
-    let _k1322 = _k237 * _k1321;
-    let _k1323 = -(7.02001578415e-5 * _k792);
-    let _k1324 = 0.001346088624323094 * _k755 + _k1235 + _k1216;
-    let _k1325 = _k752 * _k1324;
-    let _k1326 = -(_k1079 * _k1109);
-    let _k1327 = 0.0014853845 * _k790;
-    let _k1328 = 0.03763607 * _k1317;
-    let _k1329 = -(_k803 * _k760);
-    let _k1330 = 0.0038482516772413 * _k1070;
-    let _k1331 = _k784 * _k810;
-    let _k1332 = 0.01169101578415 * _k1320;
-    let _k1333 = 0.0028754860404785 * _k1075 + _k1105 * _k789
-        + 0.0013868999621022783 * _k757 - _k1074 * _k793 + 0.03745 * (_k1068 + _k1072)
-        + _k239 * _k1319 - 3.9595442777388946e-8 * _k792 + 1.609852873477455e-7 * _k759
-        + _k1318 * _k240 + 0.16 * (_k1328 + _k1329 + _k1330 + _k1331) + _k1332
-        - _k756 * _k1312 + _k777 * _k1222;
-    let _k1334 = _k238 * _k1333;
-    let _k1335 = -(_k1308 + _k1309 + _k1311 + _k1322 + _k1323 + _k1325 + _k1326 + _k1327
-        + _k1334);
-    let _k1336 = tau_HL_HAA - _k812 * _k253 + _k1335 - _k1229 * _k279;
-    let _k1337 = tau_HR_KFE
-        - (_k1188 + _k1189 + _k1193 + _k1200 + _k1203 + _k1205 + _k1208);
-    let _k1338 = -(-(_k347 * _k1212) - 0.0005426192213171667 * _k946 - _k223 * _k945)
-        + _k1337;
-    let _k1339 = 0.14853845 * _k1144;
-    let _k1340 = _k1339 + 0.0014853845 * _k880;
-    let _k1341 = 7.02001578415e-5 * _k906 - 0.0014853845 * _k938 + 4.5093845e-5 * _k885;
-    let _k1342 = (_k1188 + _k1189 + _k1191 + _k1340 * _k938 + _k1193 + _k1196 + _k1198
-        + _k1199 - _k1144 * _k1100 - _k885 * _k1294 + _k1200 + _k1201 + _k1202
-        + 0.001332094779323094 * _k881 + _k1203 + _k1204)
-        + (_k1205 + _k1206 + _k1341 * _k880 - 0.01169101578415 * _k957 + _k1208 + _k1209
-            + _k1210);
-    let _k1343 = _k1339 + 0.0014853845 * _k947;
-    let _k1344 = -(0.0001636201578415 * _k994) + 4.5093845e-5 * _k984
-        - 0.0014853845 * _k1082;
-    let _k1345 = (_k1119 + _k1130 - _k1144 * _k1083 + _k1120 + _k1121 + _k1123
-        - _k984 * _k1146 + 0.01169101578415 * _k981 + _k1131 + _k1132 + _k1124 + _k1133
-        + _k1126 + _k1082 * _k1343 + _k1127 + _k1134)
-        + (_k1135 + _k1137 + _k1138 + 0.001332094779323094 * _k1002 + _k1140
-            + _k947 * _k1344 + _k1141);
-    let _k1346 = base_wx * base_wy;
-    let _k1347 = -(0.02914324389 * _k13);
-    let _k1348 = 4.5093845e-5 * _k754 - 7.02001578415e-5 * _k752 + 0.0014853845 * _k1079;
-    let _k1349 = 0.14853845 * _k1234;
-    let _k1350 = -(0.0014853845 * _k755) + _k1349;
-    let _k1351 = -(0.001346088624323094 * _k753) - 0.014 * (_k1078 + _k1108) + _k1347
-        + _k1109 * _k1234 - _k1348 * _k752 + _k238 * _k1321 - _k1333 * _k237
-        + _k754 * _k1310 - _k1350 * _k789 + _k1332;
-    let _k1352 = base_vx * base_vy;
-    let _k1353 = 0.14853845 * _k1320;
-    let _k1354 = _k1353 + _k1353 + _k1328 + _k1329 + 2.0453744565e-6 * _k759
-        + 0.01169101578415 * _k757 - _k1105 * _k758 - 0.01169101578415 * _k753
-        - _k754 * _k1080 + _k1076 * _k756 + _k1350 * _k755 + _k1330 + _k1331;
-    let _k1355 = _k287 * _k1354;
-    let _k1356 = _k1306 + _k1307 + 0.14853845 * _k790 - _k752 * _k1350 + _k1106
-        + _k1109 * _k754;
-    let _k1357 = -(_k1356 * _k286);
-    let _k1358 = (_k1215 + _k1218 + _k1219 - _k1080 * _k1234 + _k762 + _k785 + _k1220
-        + _k1079 * _k1350 + _k802 + _k805 + _k808 - _k754 * _k1324 + _k1221 + _k809
-        + _k1348 * _k755 + 0.001332094779323094 * _k792)
-        + (_k1223 + _k1224 + _k1225 - 0.01169101578415 * _k790 + _k1226 + _k811
-            + _k1227);
-    let _k1359 = 0.02914324389 * _k13;
-    let _k1360 = _k1296 - _k130 * _k1301 - _k1341 * _k906 - _k1340 * _k923
-        + _k885 * _k1292 + _k1285 * _k131 + _k1144 * _k1036 + _k1359
-        - 0.001346088624323094 * _k907 + 0.014 * (_k978 + _k1117);
-    let _k1361 = 0.0014853845 * _k872 + 0.0001636201578415 * _k838
-        + 4.5093845e-5 * _k817;
-    let _k1362 = -(0.0014853845 * _k816) + _k1349;
-    let _k1363 = (_k1264 + _k1265 + _k1266 + _k1176 - _k1234 * _k1091
-        + 0.01169101578415 * _k1040 + _k1361 * _k816 + _k1267 + _k1177 + _k1268 + _k1269
-        + _k1179 + _k1270 + 0.001332094779323094 * _k853 + _k1271 + _k872 * _k1362)
-        + (_k1180 + _k1272 + _k1181 + _k1273 + _k1183 + _k1184 - _k1236 * _k817);
-    let _k1364 = 0.14853845 * _k1252;
-    let _k1365 = -(_k817 * _k1091) + _k1242 + 0.01169101578415 * _k839 - _k1095 * _k819
-        + _k1243 + _k816 * _k1362 + 2.0453744565e-6 * _k841 + _k1364 + _k1364
-        + _k818 * _k1054 + _k1244 + 0.01169101578415 * _k843 + _k1248;
-    let _k1366 = _k1365 * _k4;
-    let _k1367 = _k1230 + 0.01169101578415 * _k853 + _k1231 + _k817 * _k1064
-        - _k838 * _k1362 + 0.14853845 * _k1040;
-    let _k1368 = -(_k1367 * _k3);
-    let _k1369 = -(0.01169101578415 * _k1166) - _k380 * _k1167 + _k1144 * _k953
-        - 0.001346088624323094 * _k995 - _k1343 * _k951 + 0.014 * (_k1035 + _k1090)
-        + _k984 * _k1152 + _k381 * _k1170 + _k1359 - _k994 * _k1344;
-    let _k1370 = _k1148 + _k1149 - _k1343 * _k994 + 0.14853845 * _k981 + _k984 * _k953
-        + 0.01169101578415 * _k1002;
-    let _k1371 = -(_k1370 * _k373);
-    let _k1372 = 0.14853845 * _k1166;
-    let _k1373 = _k1004 * _k1088 + 0.01169101578415 * _k1005 + _k1372 + _k1372
-        - _k1083 * _k984 + 0.01169101578415 * _k995 + _k1162 + _k1163 + _k1164
-        - _k1000 * _k1001 + _k947 * _k1343 - 2.0453744565e-6 * _k1003 + _k1165;
-    let _k1374 = _k374 * _k1373;
-    let _k1375 = _k1234 * _k1064 - _k849 * _k1362 - 0.01169101578415 * _k1252
-        + _k1257 * _k12 + _k1347 + _k1238 * _k817 - 0.014 * (_k1061 + _k1098)
-        - 0.001346088624323094 * _k839 - _k1361 * _k838 - _k11 * _k1253;
-    let _k1376 = _k1112 + _k1289 - _k1340 * _k906 + 0.14853845 * _k957 + _k1290
-        + _k885 * _k1036;
-    let _k1377 = -(_k121 * _k1376);
-    let _k1378 = 0.14853845 * _k1284;
-    let _k1379 = _k886 * _k972 + _k1297 - 2.0453744565e-6 * _k911 + _k1340 * _k880
-        + _k1298 + _k1299 + _k1300 - 0.01169101578415 * _k907 - _k1111 * _k898
-        - _k885 * _k1100 + 0.01169101578415 * _k909 + _k1378 + _k1378;
-    let _k1380 = _k1379 * _k122;
-    let _k1381 = base_mz
-        - ((_k1342 * _k121 + _k1345 * _k373 - 0.00578574 * _k1346 + _k1351 * _k287
-            - 1.16115091 * _k1352 - 0.1946 * (_k1355 + _k1357)
-            - 0.0875 * (_k979 + _k1061 + _k1065 + _k1092 + _k1098 + _k1099)
-            - 0.0875 * (_k979 + _k980 + _k1078 + _k1081 + _k1108 + _k1110)
-            + 0.01938108 * _k1346 + _k1358 * _k286 + _k122 * _k1360 + _k3 * _k1363
-            + 0.0875 * (_k978 + _k979 + _k1037 + _k1062 + _k1101 + _k1117)
-            + 1.16115091 * _k1352 + 0.1946 * (_k1366 + _k1368) + _k1369 * _k374)
-            + (0.1946 * (_k1371 + _k1374) + _k4 * _k1375
-                + 0.0875 * (_k954 + _k979 + _k1035 + _k1063 + _k1084 + _k1090)
-                - 0.1946 * (_k1377 + _k1380)));
-    let _k1382 = -(_k1128 * _k522) - _k1338 * _k352 - _k1275 * _k362 - _k589 * _k1143
-        - _k1229 * _k556
-        + (_k1381
-            - (-(_k372 * _k946) - _k466 * _k1212 - _k471 * _k1186 - _k878 * _k461
-                - _k370 * _k945 - _k879 * _k367)) - _k1305 * _k484 - _k535 * _k1175
-        - _k1336 * _k587 - _k1213 * _k572 - _k559 * _k1263 - _k490 * _k1187
-        - _k588 * _k812;
-    let _k1383 = base_wx * base_wz;
-    let _k1384 = _k286 * _k1354;
-    let _k1385 = _k1356 * _k287;
-    let _k1386 = _k1384 + _k1385;
-    let _k1387 = _k1373 * _k373;
-    let _k1388 = _k374 * _k1370;
-    let _k1389 = _k1387 + _k1388;
-    let _k1390 = _k1379 * _k121;
-    let _k1391 = _k122 * _k1376;
-    let _k1392 = _k1390 + _k1391;
-    let _k1393 = _k1365 * _k3;
-    let _k1394 = _k1367 * _k4;
-    let _k1395 = _k1393 + _k1394;
-    let _k1396 = base_vx * base_vz;
-    let _k1397 = base_my
-        - (-(0.02476124 * _k1383) - _k3 * _k1375 + 0.1946 * _k1386 - 0.1946 * _k1389
-            + _k1363 * _k4 + 0.1946 * _k1392 - _k1351 * _k286 - 0.1946 * _k1395
-            - 1.16115091 * _k1396 - _k1369 * _k373 + _k1358 * _k287 + 0.00578574 * _k1383
-            - _k121 * _k1360 + _k374 * _k1345 + 1.16115091 * _k1396 + _k1342 * _k122);
-    let _k1398 = -(_k1143 * _k550) - _k1275 * _k331 - _k330 * _k1263 - _k302 * _k1229
-        - _k1187 * _k322 - _k1305 * _k231 - _k1128 * _k542 - _k314 * _k1336
-        - _k591 * _k1382 - _k597 * _k1175
-        + (_k1397
-            - (-(_k878 * _k335) - _k1212 * _k482 - _k565 * _k1186 - _k343 * _k946
-                - _k222 * _k945 - _k357 * _k879)) - _k201 * _k1213 - _k1338 * _k227
-        - _k315 * _k812;
-    let _k1399 = base_vy * base_vz;
-    let _k1400 = base_wy * base_wz;
-    let _k1401 = base_mx
-        - ((_k1147 + _k1308 + _k1232 + _k1309 + _k1311 + _k1150 + 0.0875 * _k1386
-            + _k1322 - 1.16115091 * _k1399 + _k1151 + _k1276 + _k1233 + _k1237 + _k1286
-            + _k1323 + _k1325)
-            + (_k1153 + _k1239 - 0.01938108 * _k1400 + _k1168 + _k1326 + _k1169 + _k1287
-                + _k1288 - 0.0875 * _k1392 + _k1327 + 0.02476124 * _k1400 + _k1334
-                + _k1254 + _k1171 + 0.0875 * _k1395 + 1.16115091 * _k1399)
-            + (_k1291 + _k1258 + _k1293 + _k1259 + _k1260 + _k1295 + _k1302 + _k1172
-                + _k1261 - 0.0875 * _k1389 + _k1303 + _k1173));
-    let _k1402 = -(_k1398 * _k698) - _k637 * _k1338 - _k658 * _k1305 - _k660 * _k1263
-        - _k677 * _k1229 - _k697 * _k1143 - _k642 * _k1175 - _k666 * _k812
-        + (_k1401
-            - (-(_k680 * _k1186) - _k878 * _k671 - _k669 * _k945 - _k667 * _k879
-                - _k946 * _k673 - _k1212 * _k675)) - _k1187 * _k659 - _k1275 * _k646
-        - _k1336 * _k679 - _k1128 * _k638 - _k1213 * _k635 - _k683 * _k1382;
-    let _k1403 = base_fz
-        - (_k1393 + _k1384 + _k1390 + _k1387 + _k1388 + _k1394
-            + 1.16115091 * base_vy * base_wx + _k1391 + _k1385
-            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k20);
-    let _k1404 = -(_k649 * _k1263) - _k706 * _k1402 - _k1398 * _k695 - _k1305 * _k628
-        - _k654 * _k1229 - _k1213 * _k629 - _k652 * _k812 - _k1143 * _k686
-        - _k1128 * _k623 - _k627 * _k1338 - _k647 * _k1187 - _k688 * _k1336
-        - _k1382 * _k707 - _k1275 * _k648 - _k626 * _k1175
-        + (_k1403
-            - (-(_k946 * _k338) - _k479 * _k1212 - _k562 * _k1186 - _k878 * _k334
-                - _k353 * _k879 - _k221 * _k945));
-    let _k1405 = base_fy
-        - (_k1366 - 1.16115091 * base_vz * base_wx + _k1368 + _k1377 + _k1355 + _k1371
-            + _k1374 + _k1357 + _k1380 + 22.7817808542 * _k16
-            + 1.16115091 * base_vx * base_wz);
-    let _k1406 = (-(_k1143 * _k722) - _k1336 * _k733 + _k1128 * _k717
-        + (-(_k371 * _k946 + _k878 * _k460 - _k467 * _k1186 + _k369 * _k945
-            - _k463 * _k1212 + _k879 * _k366) + _k1405) - _k1187 * _k713 - _k715 * _k1275
-        - _k1213 * _k718 - _k720 * _k1338 + _k724 * _k812 - _k1175 * _k730
-        - _k1229 * _k726 - _k714 * _k1263 - _k742 * _k1404 - _k740 * _k1402
-        - _k1305 * _k719 - _k736 * _k1382) + (-(_k738 * _k1398));
-    let _k1407 = (-(_k614 * _k812)
-        + (-(-(_k878 * _k332) - _k879 * _k116 - _k211 * _k945 - _k339 * _k946) + _k1118)
-        - _k609 * _k1175 - _k93 * _k1187 - _k600 * _k1213 - _k1229 * _k611
-        - _k99 * _k1263 - _k1275 * _k89 - _k1128 * _k605 - _k712 * _k1404
-        - _k1338 * _k599 - _k1398 * _k621 - _k747 * _k1402 - _k1305 * _k601
-        - _k746 * _k1406 - _k619 * _k1382) + (-(_k1336 * _k748) - _k607 * _k1143);
-    let _k1408 = _k749 * _k1407;
-    let _k1409 = _k744 * _k1406 - _k746 * _k1408;
-    let _k1410 = -(_k712 * _k1408) + _k709 * _k1404 - _k1409 * _k742;
-    let _k1411 = -(_k747 * _k1408) - _k1410 * _k706 - _k1409 * _k740 + _k705 * _k1402;
-    let _k1412 = -_k879;
-    let _k1413 = -(_k1409 * _k738) - _k1408 * _k621 - _k1410 * _k695 - _k1411 * _k698
-        + _k1398 * _k598;
-    let _k1414 = -(_k1410 * _k707) - _k683 * _k1411 - _k736 * _k1409 + _k590 * _k1382
-        - _k619 * _k1408 - _k1413 * _k591;
-    let _k1415 = -(_k646 * _k1411) + _k1412 - _k715 * _k1409 - _k1408 * _k89
-        - _k1413 * _k331 - _k1414 * _k362 - _k1410 * _k648;
-    let _k1416 = -_k1186;
-    let _k1417 = -(_k559 * _k1414) - _k1413 * _k330 - _k1410 * _k649 + _k1416
-        - _k1411 * _k660 - _k99 * _k1408 - _k1409 * _k714;
-    let _k1418 = -_k878;
-    let _k1419 = -(_k1413 * _k322) - _k1409 * _k713 - _k490 * _k1414 - _k93 * _k1408
-        + _k1418 - _k1411 * _k659 - _k647 * _k1410;
-    let _k1420 = _k1274
-        - (_k1415 * _k119 + _k353 * _k1410 + _k1414 * _k367 + _k115 * _k1417
-            + _k1408 * _k116 + _k667 * _k1411 - _k1409 * _k366 + _k95 * _k1419
-            + _k357 * _k1413);
-    let _k1421 = -_k946;
-    let _k1422 = -(_k1410 * _k627) - _k1414 * _k352 - _k1413 * _k227 - _k1409 * _k720
-        - _k637 * _k1411 + _k1421 - _k1408 * _k599;
-    let _k1423 = -_k1212;
-    let _k1424 = -(_k658 * _k1411) - _k1408 * _k601 - _k1410 * _k628 - _k1413 * _k231
-        - _k484 * _k1414 + _k1423 - _k1409 * _k719;
-    let _k1425 = -_k945;
-    let _k1426 = -(_k201 * _k1413) - _k1414 * _k572 - _k1409 * _k718 - _k635 * _k1411
-        - _k1410 * _k629 - _k600 * _k1408 + _k1425;
-    let _k1427 = _k1304
-        - (_k1413 * _k482 + _k466 * _k1414 + _k347 * _k1422 + _k1411 * _k675
-            + _k1424 * _k476 + _k1409 * _k463 + _k1426 * _k235 + _k479 * _k1410);
-    let _k1428 = -(_k748 * _k1408) - _k679 * _k1411 - _k1414 * _k587 - _k1409 * _k733
-        + _k1336 * _k284 - _k688 * _k1410 - _k314 * _k1413;
-    let _k1429 = -(_k654 * _k1410) - _k1409 * _k726 - _k556 * _k1414 - _k677 * _k1411
-        + _k278 * _k1229 - _k302 * _k1413 - _k1428 * _k279 - _k1408 * _k611;
-    let _k1430 = -(_k588 * _k1414) - _k1429 * _k277 - _k1413 * _k315 - _k1410 * _k652
-        - _k666 * _k1411 - _k614 * _k1408 + _k252 * _k812 + _k1409 * _k724
-        - _k1428 * _k253;
-    let _k1431 = -(-(_k1409 * _k363) + _k1411 * _k656 + _k1429 * _k265 + _k291 * _k1410
-        + _k1413 * _k292 + _k251 * _k1428 + 0.0005426192213171667 * _k1430
-        + _k289 * _k1408 + _k364 * _k1414) + _k812;
-    let _k1432 = _k288 + _k298 + _k300;
-    let _k1433 = _k655 + _k271 + _k273 + _k275;
-    let _k1434 = _k271 + _k273 + _k275;
-    let _k1435 = _k485 + _k437 + _k487 + _k488;
-    let _k1436 = -(_k1431 * _k277)
-        - (_k1429 * _k285 + _k1413 * _k1432 - _k1409 * _k486 + _k1411 * _k1433
-            + _k265 * _k1430 + _k295 * _k1408 + _k1428 * _k1434 + _k1410 * _k299
-            + _k1414 * _k1435) + (tau_HL_HFE + _k1228);
-    let _k1437 = _k551 + _k555 + _k557;
-    let _k1438 = _k306 + _k310 + _k312;
-    let _k1439 = 0.0001647932655248012 + 4.5093845e-5 + _k264 + _k283 + _k575;
-    let _k1440 = -(_k1436 * _k279)
-        - (_k1428 * (0.0001647932655248012 + 4.5093845e-5 + _k264 + _k283)
-            + _k554 * _k1409 + _k1410 * _k305 + _k1437 * _k1414 + _k1429 * _k1434
-            + _k1413 * _k1438 + _k1439 * _k1411 + _k251 * _k1430) - _k1431 * _k253
-        + (tau_HL_HAA + _k1335);
-    let _k1441 = _k639 + _k494 + _k504 + _k505;
-    let _k1442 = _k515 + _k517 + _k455 + _k524;
-    let _k1443 = -(_k1408 * _k609) - _k1411 * _k642 - _k1409 * _k730 - _k1410 * _k626
-        - _k1413 * _k597 + _k514 * _k1175 - _k535 * _k1414;
-    let _k1444 = -(_k589 * _k1414) - _k607 * _k1408 - _k697 * _k1411 + _k508 * _k1143
-        - _k1413 * _k550 - _k1409 * _k722 - _k1443 * _k509 - _k1410 * _k686;
-    let _k1445 = _k1409 * _k717 - _k542 * _k1413 - _k1443 * _k502 - _k605 * _k1408
-        - _k1410 * _k623 - _k638 * _k1411 - _k507 * _k1444 - _k1414 * _k522
-        + _k252 * _k1128;
-    let _k1446 = _k541 + _k395 + _k543;
-    let _k1447 = _k494 + _k504 + _k505;
-    let _k1448 = _k1128
-        - (_k521 * _k1414 + _k519 * _k1408 + _k1443 * _k501
-            + 0.0005426192213171667 * _k1445 + _k537 * _k1410 + _k1413 * _k538
-            + _k1411 * _k631 + _k1444 * _k503 - _k1409 * _k518);
-    let _k1449 = -(-(_k516 * _k1409) + _k1441 * _k1411 + _k1414 * _k1442 + _k1445 * _k503
-        + _k1413 * _k1446 + _k1443 * _k1447 + _k389 * _k1408 + _k1410 * _k540
-        + _k523 * _k1444) - _k507 * _k1448 + (tau_FR_HFE + _k1142);
-    let _k1450 = -(_k471 * _k1414 + _k680 * _k1411 + _k570 * _k1417 + _k1415 * _k115
-        + _k1409 * _k467 + _k1413 * _k565 + _k329 * _k1419 + _k1410 * _k562) + _k1262;
-    let _k1451 = -(_k671 * _k1411 + _k1408 * _k332 + _k1410 * _k334 + _k329 * _k1417
-        - _k1409 * _k460 + _k1413 * _k335 + 0.0005426192213171667 * _k1419
-        + _k461 * _k1414 + _k1415 * _k95) + _k1185;
-    let _k1452 = _k529 + _k531 + _k533;
-    let _k1453 = _k536 + _k539 + _k548;
-    let _k1454 = 0.0001647932655248012 + 4.5093845e-5 + _k511 + _k513 + _k578;
-    let _k1455 = -(_k502 * _k1448) + (tau_FR_HAA + _k1174) - _k1449 * _k509
-        - (_k1410 * _k547 + _k1447 * _k1444 + _k1409 * _k528 + _k1445 * _k501
-            + _k1453 * _k1413 + _k1454 * _k1411
-            + _k1443 * (0.0001647932655248012 + 4.5093845e-5 + _k511 + _k513)
-            + _k1452 * _k1414);
-    let _k1456 = _k1211
-        - (_k211 * _k1408 + _k1414 * _k370 + _k669 * _k1411 + _k1410 * _k221
-            + _k1424 * _k235 + _k223 * _k1422 + _k1413 * _k222 + _k204 * _k1426
-            - _k1409 * _k369);
-    let _k1457 = -(_k372 * _k1414 + _k343 * _k1413 + _k673 * _k1411 + _k339 * _k1408
-        + _k1410 * _k338 - _k1409 * _k371 + 0.0005426192213171667 * _k1422
-        + _k1424 * _k347 + _k223 * _k1426) + _k1337;
-    let _k1458 = -(_k1420 * _k362) - _k1427 * _k484 - _k1440 * _k587 - _k589 * _k1449
-        - _k1448 * _k522 - _k1436 * _k556 - _k559 * _k1450 - _k1451 * _k490
-        - _k588 * _k1431
-        + (-((_k1437 * _k1428 + _k1415 * _k367 + _k1443 * _k1452 + _k1429 * _k1435
-            + _k1411 * _k665 + _k1442 * _k1444 - _k1408 * _k604 + _k461 * _k1419
-            + _k693 * _k1409 + _k586 * _k1414 + _k471 * _k1417 + _k1413 * _k459
-            + _k372 * _k1422 + _k1445 * _k521 + _k364 * _k1430 + _k1424 * _k466)
-            + (_k370 * _k1426)) + _k1381) - _k535 * _k1455 - _k572 * _k1456
-        - _k1457 * _k352;
-    let _k1459 = -(_k201 * _k1456) - _k542 * _k1448 - _k1427 * _k231 - _k591 * _k1458
-        - _k1431 * _k315 - _k314 * _k1440 - _k1450 * _k330
-        + (_k1397
-            - ((_k222 * _k1426 + _k691 * _k1411 - _k693 * _k1410 + _k1428 * _k1438
-                + _k335 * _k1419 + _k459 * _k1414 + _k1408 * _k603 + _k1424 * _k482
-                + _k357 * _k1415 + _k1446 * _k1444 + _k1429 * _k1432 + _k565 * _k1417
-                + _k343 * _k1422 + _k292 * _k1430 + _k1443 * _k1453 + _k1445 * _k538)
-                + (_k1413 * _k596))) - _k597 * _k1455 - _k302 * _k1436 - _k1457 * _k227
-        - _k1451 * _k322 - _k331 * _k1420 - _k1449 * _k550;
-    let _k1460 = -(_k637 * _k1457) - _k635 * _k1456 - _k677 * _k1436 - _k1440 * _k679
-        + (-((_k673 * _k1422 + _k703 * _k1411 + _k1445 * _k631 + _k671 * _k1419
-            + _k1413 * _k691 + _k1443 * _k1454 + _k1439 * _k1428 + _k667 * _k1415
-            + _k669 * _k1426 + _k1429 * _k1433 + _k656 * _k1430 + _k1424 * _k675
-            + _k1410 * _k604 - _k1409 * _k603 + _k1441 * _k1444 + _k680 * _k1417)
-            + (_k1414 * _k665)) + _k1401) - _k658 * _k1427 - _k1451 * _k659
-        - _k1450 * _k660 - _k666 * _k1431 - _k1455 * _k642 - _k638 * _k1448
-        - _k683 * _k1458 - _k1449 * _k697 - _k1459 * _k698 - _k646 * _k1420;
-    let _k1461 = -(_k1460 * _k706) - _k1451 * _k647 - _k627 * _k1457 - _k629 * _k1456
-        + (-(_k1445 * _k537 + _k291 * _k1430 + _k479 * _k1424 + _k1443 * _k547
-            + _k562 * _k1417 - _k693 * _k1413 + _k1426 * _k221 + _k305 * _k1428
-            + _k1411 * _k604 + _k353 * _k1415 + _k1422 * _k338 + 2.50000279 * _k1410
-            + _k1444 * _k540 + _k334 * _k1419 + _k1429 * _k299) + _k1403)
-        - _k695 * _k1459 - _k626 * _k1455 - _k707 * _k1458 - _k652 * _k1431
-        - _k688 * _k1440 - _k623 * _k1448 - _k1427 * _k628 - _k654 * _k1436
-        - _k648 * _k1420 - _k649 * _k1450 - _k1449 * _k686;
-    let _k1462 = (_k724 * _k1431 - _k720 * _k1457 - _k1455 * _k730 - _k715 * _k1420
-        - _k718 * _k1456 - _k1427 * _k719 - _k738 * _k1459 - _k1450 * _k714
-        - _k1436 * _k726 - _k733 * _k1440 - _k1451 * _k713 - _k1449 * _k722
-        - _k736 * _k1458 + _k1448 * _k717 - _k1461 * _k742
-        + (-(-(_k460 * _k1419) - _k516 * _k1444 + _k554 * _k1428 + _k693 * _k1414
-            + _k1424 * _k463 - _k366 * _k1415 - _k603 * _k1411 - _k1430 * _k363
-            + 2.50000279 * _k1409 + _k1443 * _k528 + _k467 * _k1417 - _k1445 * _k518
-            - _k1429 * _k486 - _k369 * _k1426 - _k371 * _k1422) + _k1405))
-        + (-(_k1460 * _k740));
-    let _k1463 = (-(_k619 * _k1458) - _k89 * _k1420 - _k605 * _k1448 - _k1460 * _k747
-        - _k614 * _k1431 - _k748 * _k1440 - _k1451 * _k93 - _k1449 * _k607
-        - _k621 * _k1459 - _k1455 * _k609
-        + (_k1118
-            - (_k295 * _k1429 + _k332 * _k1419 - _k1414 * _k604 + _k1413 * _k603
-                + _k289 * _k1430 + _k339 * _k1422 + _k389 * _k1444 + _k1415 * _k116
-                + _k1445 * _k519 + _k211 * _k1426 + 2.50000279 * _k1408)) - _k1450 * _k99
-        - _k1436 * _k611 - _k1427 * _k601 - _k600 * _k1456 - _k712 * _k1461)
-        + (-(_k1457 * _k599) - _k1462 * _k746);
-    let _k1464 = _k749 * _k1463;
-    let _k1465 = _k1408 + _k1464;
-    let _k1466 = -(_k746 * _k1464) + _k1462 * _k744;
-    let _k1467 = _k1409 + _k1466;
-    let _k1468 = -(_k712 * _k1464) + _k1461 * _k709 - _k742 * _k1466;
-    let _k1469 = _k1468 + _k1410;
-    let _k1470 = _k1460 * _k705 - _k1468 * _k706 - _k747 * _k1464 - _k740 * _k1466;
-    let _k1471 = _k1470 + _k1411;
-    let _k1472 = _k598 * _k1459 - _k738 * _k1466 - _k1464 * _k621 - _k1470 * _k698
-        - _k1468 * _k695;
-    let _k1473 = _k1472 + _k1413;
-    let _k1474 = -(_k619 * _k1464) - _k1470 * _k683 - _k1468 * _k707 - _k1472 * _k591
-        + _k590 * _k1458 - _k736 * _k1466;
-    let _k1475 = _k1474 + _k1414;
-    let _k1476 = -(_k1466 * _k730) - _k1468 * _k626 - _k1470 * _k642 - _k1474 * _k535
-        + _k514 * _k1455 - _k1464 * _k609 - _k1472 * _k597;
-    let _k1477 = -(_k1476 * _k509) - _k1470 * _k697 + _k1449 * _k508 - _k1468 * _k686
-        - _k722 * _k1466 - _k1472 * _k550 - _k589 * _k1474 - _k607 * _k1464;
-    let _k1478 = -(_k688 * _k1468) - _k314 * _k1472 - _k733 * _k1466 - _k1470 * _k679
-        + _k1440 * _k284 - _k1474 * _k587 - _k748 * _k1464;
-    let _k1479 = _k1436 * _k278 - _k1478 * _k279 - _k677 * _k1470 - _k1468 * _k654
-        - _k1474 * _k556 - _k1472 * _k302 - _k1464 * _k611 - _k726 * _k1466;
-    _out[0] = _k1465;
-    _out[1] = _k1467;
-    _out[2] = _k1469;
-    _out[3] = _k1471;
-    _out[4] = _k1473;
-    _out[5] = _k1475;
-    _out[6] = _k1476 + _k1443;
-    _out[7] = _k1477 + _k1444;
-    _out[8] = _k1445
-        + (-(_k1472 * _k542) + _k252 * _k1448 - _k1476 * _k502 + _k717 * _k1466
-            - _k1474 * _k522 - _k507 * _k1477 - _k1468 * _k623 - _k605 * _k1464
-            - _k1470 * _k638);
-    _out[9] = _k1478 + _k1428;
-    _out[10] = _k1479 + _k1429;
-    _out[11] = _k252 * _k1431 - _k614 * _k1464 + _k724 * _k1466 - _k1479 * _k277
-        - _k1468 * _k652 - _k588 * _k1474 - _k1478 * _k253 - _k1470 * _k666
-        - _k1472 * _k315 + _k1430;
-    _out[12] = -(_k1473 * _k322) - _k1471 * _k659 - _k1465 * _k93 - _k713 * _k1467
-        - _k647 * _k1469 + _k1418 - _k490 * _k1475;
-    _out[13] = -(_k715 * _k1467) - _k648 * _k1469 - _k1471 * _k646 + _k1412
-        - _k1475 * _k362 - _k1465 * _k89 - _k1473 * _k331;
-    _out[14] = -(_k1471 * _k660) - _k1473 * _k330 + _k1416 - _k1467 * _k714
-        - _k1465 * _k99 - _k649 * _k1469 - _k559 * _k1475;
-    _out[15] = -(_k658 * _k1471) - _k1473 * _k231 - _k628 * _k1469 - _k484 * _k1475
-        - _k1467 * _k719 - _k1465 * _k601 + _k1423;
-    _out[16] = -(_k572 * _k1475) - _k1471 * _k635 - _k201 * _k1473 - _k718 * _k1467
-        - _k629 * _k1469 - _k600 * _k1465 + _k1425;
-    _out[17] = -(_k637 * _k1471) - _k1475 * _k352 - _k1473 * _k227 - _k1465 * _k599
-        - _k720 * _k1467 + _k1421 - _k627 * _k1469;
+        + _k218 + _k106 + _k108 + _k492 + _k267 + _k269 + _k493;
+    let _k707 = -_k706;
+    let _k708 = -(_k343 * _k637) + _k707 - _k659 * _k566 - _k357 * _k658 - _k222 * _k639
+        - _k657 * _k335 - _k638 * _k483;
+    let _k709 = -(_k634 * _k551) - _k231 * _k701 - _k302 * _k663 - _k633 * _k539
+        - _k660 * _k331 - _k314 * _k699 - _k662 * _k292 - _k636 * _k550 - _k598 * _k702
+        - _k695 * _k322 - _k201 * _k646 - _k640 * _k227 - _k696 * _k330 + _k708;
+    let _k710 = _k605 * _k709;
+    let _k711 = -(_k678 * _k658) - _k657 * _k682 - _k637 * _k684 - _k680 * _k639
+        - _k659 * _k691 - _k638 * _k686 + _k612;
+    let _k712 = -(_k633 * _k641) - _k645 * _k646 - _k647 * _k640 - _k635 * _k652
+        - _k656 * _k660 - _k664 * _k667 - _k694 * _k702 - _k699 * _k690 - _k695 * _k669
+        - _k668 * _k701 - _k697 * _k650 - _k705 * _k710 - _k662 * _k666 + _k711
+        - _k696 * _k670;
+    let _k713 = _k509 * _k650;
+    let _k714 = _k605 * _k705;
+    let _k715 = -(0.1946 * _k580);
+    let _k716 = -(0.1946 * _k583);
+    let _k717 = 0.1946 * _k587;
+    let _k718 = 0.1946 * _k577;
+    let _k719 = -(_k682 * _k669) - _k680 * _k645
+        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+            + 4.5093845e-5 + 4.5093845e-5 + _k579 + _k715 + _k715)
+            + (_k512 + _k568 + _k582 + _k264 + _k514 + _k474 + _k716 + _k716 + _k717
+                + _k717 + _k570 + _k585 + _k718 + _k718 + _k476 + _k588) + (_k283))
+        - _k678 * _k656 - _k647 * _k684 - _k691 * _k670 - _k668 * _k686;
+    let _k720 = 1.0
+        / (-(_k694 * _k693) - _k647 * _k685 - _k688 * _k667 - _k648 * _k641
+            - _k689 * _k690 - _k713 * _k650 - _k668 * _k687 - _k705 * _k714
+            - _k683 * _k669 - _k651 * _k652 - _k677 * _k666 + _k719 - _k645 * _k681
+            - _k679 * _k656 - _k670 * _k692);
+    let _k721 = _k712 * _k720;
+    let _k722 = _k597 * _k702;
+    let _k723 = 2.50000279 - _k657 * _k334 - _k480 * _k638 - _k353 * _k658
+        - _k659 * _k563 - _k639 * _k221 - _k637 * _k338;
+    let _k724 = 1.0
+        / (-(_k636 * _k635) - _k637 * _k640 - _k712 * _k721 - _k700 * _k699
+            - _k639 * _k646 - _k722 * _k702 - _k538 * _k633 - _k709 * _k710 + _k723
+            - _k657 * _k695 - _k638 * _k701 - _k696 * _k659 - _k291 * _k662
+            - _k634 * _k697 - _k658 * _k660 - _k664 * _k663);
+    let _k725 = -(_k607 * _k680) - _k93 * _k682 - _k678 * _k89 - _k691 * _k99
+        - _k684 * _k606 - _k608 * _k686;
+    let _k726 = -(_k289 * _k677) - _k668 * _k626 - _k625 * _k670 - _k617 * _k650
+        - _k629 * _k693 - _k667 * _k621 - _k609 * _k645 - _k520 * _k648 - _k623 * _k647
+        - _k652 * _k618 - _k627 * _k669 + _k725 - _k705 * _k631 - _k622 * _k690
+        - _k656 * _k120;
+    let _k727 = -(_k93 * _k334) - _k606 * _k338 - _k353 * _k89 - _k607 * _k221
+        - _k563 * _k99 - _k480 * _k608;
+    let _k728 = -(_k617 * _k634) - _k659 * _k625 - _k710 * _k630 - _k609 * _k639
+        - _k663 * _k621 - _k657 * _k627 - _k629 * _k702 - _k721 * _k726 - _k658 * _k120
+        - _k635 * _k619 - _k623 * _k637 - _k289 * _k662 - _k638 * _k626 - _k700 * _k622
+        + _k727 - _k520 * _k633;
+    let _k729 = _k724 * _k728;
+    let _k730 = -(_k52 * _k92) + 2.0 * _k90 * _k16 + 2.0 * _k91 * _k2;
+    let _k731 = 2.0 * _k16 * _k96 + 2.0 * _k2 * _k98 - _k97 * _k52;
+    let _k732 = -(2.0 * _k2 * _k87) + _k52 * _k88 - 2.0 * _k16 * _k86;
+    let _k733 = _k467 - _k329 * _k730 - _k571 * _k731 - _k732 * _k115;
+    let _k734 = _k632 * _k373;
+    let _k735 = -(2.0 * _k16 * _k195) + _k199 * _k52 - 2.0 * _k189 * _k2;
+    let _k736 = 2.0 * _k2 * _k229 + 2.0 * _k16 * _k228 - _k52 * _k230;
+    let _k737 = -(_k52 * _k225) + 2.0 * _k226 * _k2 + 2.0 * _k16 * _k224;
+    let _k738 = 2.50000279 + _k735 * _k369 - _k463 * _k736 - _k467 * _k731
+        + _k460 * _k730 + _k371 * _k737 + _k732 * _k366;
+    let _k739 = _k504 * _k734 - _k517;
+    let _k740 = _k739 * _k509;
+    let _k741 = -_k371 - _k347 * _k736 - _k735 * _k223 - 0.0005426192213171667 * _k737;
+    let _k742 = _k661 * _k286;
+    let _k743 = -_k487 + _k742 * _k265;
+    let _k744 = _k278 * _k743;
+    let _k745 = -(_k735 * _k235) + _k463 - _k737 * _k347 - _k477 * _k736;
+    let _k746 = -(_k735 * _k370) + _k706 - _k466 * _k736 - _k461 * _k730 - _k732 * _k367
+        - _k471 * _k731 - _k372 * _k737;
+    let _k747 = -_k369 - _k735 * _k204 - _k737 * _k223 - _k235 * _k736;
+    let _k748 = _k502 * _k734 + _k527 + _k528 - _k510 * _k739;
+    let _k749 = _k515 * _k748;
+    let _k750 = -(_k732 * _k119) - _k115 * _k731 - _k730 * _k95 - _k366;
+    let _k751 = _k553 + _k742 * _k251 + _k554 - _k276 * _k744;
+    let _k752 = _k751 * _k284;
+    let _k753 = -(_k329 * _k731) - 0.0005426192213171667 * _k730 - _k732 * _k95 - _k460;
+    let _k754 = -(_k560 * _k733) - _k526 * _k740 - _k741 * _k352 - _k490 * _k744
+        + _k522 * _k734 - _k745 * _k485 + _k746 + _k742 * _k364 - _k747 * _k573
+        - _k535 * _k749 - _k750 * _k362 - _k752 * _k559 - _k753 * _k491;
+    let _k755 = _k597 * _k754;
+    let _k756 = -(_k732 * _k357) - _k343 * _k737 - _k566 * _k731 - _k735 * _k222
+        - _k483 * _k736 - _k335 * _k730;
+    let _k757 = -(_k550 * _k749) - _k598 * _k754 - _k745 * _k231 - _k747 * _k201
+        - _k314 * _k751 - _k753 * _k322 + _k756 - _k739 * _k551 + _k742 * _k292
+        - _k750 * _k331 - _k302 * _k743 + _k539 * _k734 - _k227 * _k741 - _k733 * _k330;
+    let _k758 = _k605 * _k757;
+    let _k759 = -_k610;
+    let _k760 = -(_k682 * _k730) - _k691 * _k731 - _k737 * _k684 - _k686 * _k736
+        - _k735 * _k680 - _k732 * _k678 + _k759;
+    let _k761 = -(_k667 * _k744) - _k753 * _k669 - _k748 * _k652 - _k647 * _k741
+        + _k734 * _k641 - _k750 * _k656 - _k733 * _k670 - _k757 * _k714 - _k747 * _k645
+        - _k751 * _k690 - _k740 * _k650 - _k755 * _k693 + _k760 - _k668 * _k745
+        + _k742 * _k666;
+    let _k762 = _k720 * _k761;
+    let _k763 = -(_k480 * _k736) - _k735 * _k221 - _k334 * _k730 - _k732 * _k353
+        - _k563 * _k731 - _k737 * _k338;
+    let _k764 = -(_k747 * _k639) - _k752 * _k699 - _k637 * _k741 - _k663 * _k744
+        - _k710 * _k757 - _k659 * _k733 + _k763 - _k635 * _k749 - _k721 * _k761
+        - _k745 * _k638 + _k662 * _k363 - _k634 * _k740 + _k538 * _k734 - _k755 * _k702
+        - _k753 * _k657 - _k750 * _k658;
+    let _k765 = _k764 * _k724;
+    let _k766 = 1.0
+        / ((-(_k733 * _k731) - _k519 * _k734 + _k738 - _k755 * _k754 - _k737 * _k741
+            - _k758 * _k757 - _k753 * _k730 - _k732 * _k750 - _k747 * _k735
+            - _k739 * _k740 - _k743 * _k744 - _k761 * _k762 - _k745 * _k736
+            - _k751 * _k752 - _k742 * _k363 - _k748 * _k749) + (-(_k764 * _k765)));
+    let _k767 = _k607 * _k369 - _k463 * _k608 - _k467 * _k99 + _k371 * _k606
+        + _k93 * _k460 + _k366 * _k89;
+    let _k768 = (-(_k620 * _k744) - _k631 * _k757 - _k622 * _k752 - _k730 * _k627
+        - _k609 * _k735 - _k626 * _k736 - _k762 * _k726 - _k617 * _k739 - _k764 * _k729
+        - _k748 * _k619 - _k732 * _k120 - _k623 * _k737 + _k520 * _k734 + _k767
+        + _k742 * _k289 - _k625 * _k731) + (-(_k629 * _k754));
+    let _k769 = _k766 * _k768;
+    let _k770 = _k720 * _k726;
+    let _k771 = _k622 * _k284;
+    let _k772 = 2.50000279 - _k93 * _k332 - _k607 * _k211 - _k116 * _k89 - _k339 * _k606;
+    let _k773 = 1.0
+        / ((-(_k89 * _k120) - _k631 * _k630 - _k729 * _k728 - _k769 * _k768
+            - _k607 * _k609 - _k770 * _k726 - _k99 * _k625 - _k622 * _k771
+            - _k289 * _k624 - _k629 * _k628 - _k620 * _k621 - _k617 * _k616 + _k772
+            - _k623 * _k606 - _k608 * _k626 - _k520 * _k615)
+            + (-(_k619 * _k618) - _k93 * _k627));
+    let _k774 = base_wy * _k287;
+    let _k775 = base_wz * _k286;
+    let _k776 = _k774 + _k775;
+    let _k777 = u_HL_HAA * _k776;
+    let _k778 = base_wx + u_HL_HAA;
+    let _k779 = base_wz * _k287 - base_wy * _k286;
+    let _k780 = _k778 * _k237 + _k238 * _k779;
+    let _k781 = _k777 * _k237 - u_HL_HFE * _k780;
+    let _k782 = -(_k779 * _k237) + _k238 * _k778;
+    let _k783 = -(_k238 * _k777) + u_HL_HFE * _k782;
+    let _k784 = _k240 * _k782 - _k780 * _k239;
+    let _k785 = _k781 * _k239 + _k240 * _k783 + u_HL_KFE * _k784;
+    let _k786 = 3.3497340042275575e-5 * _k785;
+    let _k787 = base_vy - 0.1946 * base_wz;
+    let _k788 = _k787 * _k287;
+    let _k789 = -(0.0875 * base_wx);
+    let _k790 = -(0.1946 * base_wy);
+    let _k791 = base_vz - (_k789 + _k790);
+    let _k792 = _k791 * _k286;
+    let _k793 = _k788 + 0.16 * _k782 + _k792;
+    let _k794 = _k791 * _k287;
+    let _k795 = -(_k787 * _k286);
+    let _k796 = _k794 + _k795 + 0.014 * _k778;
+    let _k797 = -(_k796 * _k237);
+    let _k798 = -(0.0875 * base_wz);
+    let _k799 = base_vx + _k798 - 0.014 * _k779;
+    let _k800 = _k238 * _k799;
+    let _k801 = u_HL_HFE + _k774 + _k775;
+    let _k802 = _k797 + _k800 - (0.16 * _k801 + 0.03745 * _k780);
+    let _k803 = _k799 * _k237;
+    let _k804 = _k238 * _k796;
+    let _k805 = _k803 + 0.03745 * _k782 + _k804;
+    let _k806 = _k239 * _k802 + _k240 * _k805;
+    let _k807 = 0.0005446477058047093 * _k784 + 0.0038482516772413 * _k793
+        + 0.0002972952667644 * _k806;
+    let _k808 = _k782 * _k239 + _k780 * _k240;
+    let _k809 = _k807 * _k808;
+    let _k810 = 19.62 * _k13;
+    let _k811 = 0.014 * _k777 + _k810;
+    let _k812 = _k238 * _k811;
+    let _k813 = _k788 + _k792;
+    let _k814 = -(u_HL_HAA * _k813) + 9.81 * _k287 * _k20 - 19.62 * _k16 * _k286;
+    let _k815 = -(_k814 * _k237);
+    let _k816 = u_HL_HAA * _k779;
+    let _k817 = _k803 + _k804;
+    let _k818 = -(u_HL_HFE * _k817);
+    let _k819 = _k812 + _k815 - (0.03745 * _k783 + 0.16 * _k816) + _k818;
+    let _k820 = _k797 + _k800;
+    let _k821 = u_HL_HFE * _k820;
+    let _k822 = _k811 * _k237;
+    let _k823 = _k238 * _k814;
+    let _k824 = _k821 + _k822 + 0.03745 * _k781 + _k823;
+    let _k825 = -(u_HL_KFE * _k806) + _k240 * _k819 - _k824 * _k239;
+    let _k826 = -(0.0038482516772413 * _k825);
+    let _k827 = 0.03763607 * _k806 + 0.0002972952667644 * _k784;
+    let _k828 = -(_k239 * _k805) + _k240 * _k802;
+    let _k829 = -(_k827 * _k828);
+    let _k830 = u_HL_HFE + u_HL_KFE + _k774 + _k775;
+    let _k831 = -(0.0002972952667644 * _k828) + 3.3497340042275575e-5 * _k830
+        + 5.03848448754259e-6 * _k808;
+    let _k832 = -(_k831 * _k784);
+    let _k833 = 0.0005426192213171667 * _k816;
+    let _k834 = -(0.0002972952667644 * _k808) + 0.03763607 * _k828
+        - 0.0038482516772413 * _k830;
+    let _k835 = _k834 * _k806;
+    let _k836 = tau_HL_KFE - (_k786 + _k809 + _k826 + _k829 + _k832 + _k833 + _k835);
+    let _k837 = base_wy * _k4;
+    let _k838 = base_wz * _k3;
+    let _k839 = u_FL_KFE + u_FL_HFE + _k837 + _k838;
+    let _k840 = base_wz * _k4 - base_wy * _k3;
+    let _k841 = base_wx + u_FL_HAA;
+    let _k842 = _k12 * _k840 + _k11 * _k841;
+    let _k843 = -(_k11 * _k840) + _k12 * _k841;
+    let _k844 = _k10 * _k842 + _k9 * _k843;
+    let _k845 = base_vx + _k798 - 0.014 * _k840;
+    let _k846 = _k12 * _k845;
+    let _k847 = u_FL_HFE + _k837 + _k838;
+    let _k848 = base_vy + 0.1946 * base_wz;
+    let _k849 = -(_k848 * _k3);
+    let _k850 = 0.1946 * base_wy;
+    let _k851 = base_vz - (_k789 + _k850);
+    let _k852 = _k851 * _k4;
+    let _k853 = _k849 + 0.014 * _k841 + _k852;
+    let _k854 = -(_k11 * _k853);
+    let _k855 = _k846 - (0.03745 * _k842 + 0.16 * _k847) + _k854;
+    let _k856 = _k855 * _k10;
+    let _k857 = _k12 * _k853;
+    let _k858 = _k11 * _k845;
+    let _k859 = 0.03745 * _k843 + _k857 + _k858;
+    let _k860 = -(_k859 * _k9);
+    let _k861 = -(0.16 * _k839) - 0.008 * _k844 + _k856 + _k860;
+    let _k862 = _k837 + _k838;
+    let _k863 = u_FL_HAA * _k862;
+    let _k864 = _k12 * _k863;
+    let _k865 = -_k864 + u_FL_HFE * _k843;
+    let _k866 = _k11 * _k863;
+    let _k867 = -(u_FL_HFE * _k842) + _k866;
+    let _k868 = -(_k865 * _k9) + _k867 * _k10 - u_FL_KFE * _k844;
+    let _k869 = _k846 + _k854;
+    let _k870 = u_FL_HFE * _k869;
+    let _k871 = _k848 * _k4;
+    let _k872 = _k851 * _k3;
+    let _k873 = _k871 + _k872;
+    let _k874 = u_FL_HAA * _k873;
+    let _k875 = 0.03745 * _k867;
+    let _k876 = _k870 + 0.014 * _k866 - _k12 * _k874 + _k875;
+    let _k877 = u_FL_HAA * _k840;
+    let _k878 = -(0.16 * _k877 + 0.03745 * _k865);
+    let _k879 = _k857 + _k858;
+    let _k880 = -(u_FL_HFE * _k879);
+    let _k881 = _k11 * _k874 + 0.014 * _k864 + _k878 + _k880;
+    let _k882 = _k856 + _k860;
+    let _k883 = u_FL_KFE * _k882;
+    let _k884 = 0.16 * _k843;
+    let _k885 = _k10 * _k843 - _k9 * _k842;
+    let _k886 = _k871 + _k872 + _k884 + 0.16 * _k885;
+    let _k887 = -(_k861 * _k839) + 0.008 * _k868 + _k10 * _k876 + _k881 * _k9 + _k883
+        + _k886 * _k885;
+    let _k888 = _k867 * _k9 + u_FL_KFE * _k885 + _k865 * _k10;
+    let _k889 = _k859 * _k10;
+    let _k890 = _k855 * _k9;
+    let _k891 = 0.008 * _k885 + _k889 + _k890;
+    let _k892 = _k889 + _k890;
+    let _k893 = -(u_FL_KFE * _k892);
+    let _k894 = -(0.16 * _k877) - 0.008 * _k888 + _k891 * _k839 + _k10 * _k881
+        - _k876 * _k9 - _k886 * _k844 + _k893;
+    let _k895 = 0.16 * _k867;
+    let _k896 = _k849 + _k852;
+    let _k897 = u_FL_HAA * _k896;
+    let _k898 = _k861 * _k844 + _k895 + 0.16 * _k868 - _k885 * _k891 + _k897;
+    let _k899 = _k25 * _k887 + (-(_k24 * _k9) + _k10 * _k23) * _k894 + _k30 * _k898;
+    let _k900 = _k8 * _k898 + _k44 * _k887 + (_k10 * _k43 - _k42 * _k9) * _k894;
+    let _k901 = _k54 * _k898 + (_k64 * _k10 - _k60 * _k9) * _k894 + _k887 * _k65;
+    let _k902 = _k90 * _k899 + _k91 * _k900 - _k92 * _k901;
+    let _k903 = -(_k86 * _k899) - _k900 * _k87 + _k88 * _k901;
+    let _k904 = base_wz * _k122 - base_wy * _k121;
+    let _k905 = u_HR_HAA * _k904;
+    let _k906 = base_wy * _k122;
+    let _k907 = base_wz * _k121;
+    let _k908 = u_HR_HFE + _k906 + _k907;
+    let _k909 = base_wx + u_HR_HAA;
+    let _k910 = _k131 * _k904 + _k909 * _k130;
+    let _k911 = 0.0875 * base_wz;
+    let _k912 = base_vx + 0.014 * _k904 + _k911;
+    let _k913 = _k912 * _k131;
+    let _k914 = 0.0875 * base_wx;
+    let _k915 = base_vz - (_k914 + _k790);
+    let _k916 = _k915 * _k122;
+    let _k917 = -(_k787 * _k121);
+    let _k918 = _k916 - 0.014 * _k909 + _k917;
+    let _k919 = -(_k918 * _k130);
+    let _k920 = -(0.16 * _k908 - 0.03745 * _k910) + _k913 + _k919;
+    let _k921 = _k139 * _k920;
+    let _k922 = -(_k130 * _k904) + _k909 * _k131;
+    let _k923 = _k140 * _k922 - _k139 * _k910;
+    let _k924 = _k918 * _k131;
+    let _k925 = _k912 * _k130;
+    let _k926 = -(0.03745 * _k922) + _k924 + _k925;
+    let _k927 = _k140 * _k926;
+    let _k928 = _k921 - 0.008 * _k923 + _k927;
+    let _k929 = u_HR_HFE + u_HR_KFE + _k906 + _k907;
+    let _k930 = _k906 + _k907;
+    let _k931 = u_HR_HAA * _k930;
+    let _k932 = _k130 * _k931;
+    let _k933 = -(u_HR_HFE * _k910) + _k932;
+    let _k934 = _k131 * _k931;
+    let _k935 = u_HR_HFE * _k922 - _k934;
+    let _k936 = u_HR_KFE * _k923 + _k139 * _k933 + _k140 * _k935;
+    let _k937 = _k921 + _k927;
+    let _k938 = -(u_HR_KFE * _k937);
+    let _k939 = 0.16 * _k922;
+    let _k940 = _k915 * _k121;
+    let _k941 = _k787 * _k122;
+    let _k942 = _k939 + 0.16 * _k923 + _k940 + _k941;
+    let _k943 = _k910 * _k140 + _k139 * _k922;
+    let _k944 = -(0.16 * _k905 - 0.03745 * _k935);
+    let _k945 = _k924 + _k925;
+    let _k946 = -(u_HR_HFE * _k945);
+    let _k947 = _k940 + _k941;
+    let _k948 = u_HR_HAA * _k947;
+    let _k949 = -(0.014 * _k934) + _k944 + _k946 + _k130 * _k948;
+    let _k950 = _k913 + _k919;
+    let _k951 = u_HR_HFE * _k950;
+    let _k952 = -(0.03745 * _k933);
+    let _k953 = -(0.014 * _k932) + _k951 - _k131 * _k948 + _k952;
+    let _k954 = -(0.16 * _k905) + _k928 * _k929 + 0.008 * _k936 + _k938 - _k942 * _k943
+        + _k140 * _k949 - _k139 * _k953;
+    let _k955 = -(_k139 * _k926);
+    let _k956 = _k140 * _k920;
+    let _k957 = _k955 - 0.16 * _k929 + _k956 + 0.008 * _k943;
+    let _k958 = -(u_HR_KFE * _k943) + _k933 * _k140 - _k139 * _k935;
+    let _k959 = _k955 + _k956;
+    let _k960 = u_HR_KFE * _k959;
+    let _k961 = -(_k957 * _k929) - 0.008 * _k958 + _k140 * _k953 + _k960 + _k942 * _k923
+        + _k139 * _k949;
+    let _k962 = _k916 + _k917;
+    let _k963 = u_HR_HAA * _k962;
+    let _k964 = 0.16 * _k933;
+    let _k965 = _k963 - _k928 * _k923 + _k964 + 0.16 * _k958 + _k957 * _k943;
+    let _k966 = _k954 * (_k140 * _k141 - _k139 * _k135) + _k142 * _k961 + _k965 * _k127;
+    let _k967 = _k961 * _k153 + _k965 * _k123 + _k954 * (_k152 * _k140 - _k139 * _k150);
+    let _k968 = _k965 * _k159 + _k954 * (-(_k139 * _k163) + _k140 * _k168)
+        + _k169 * _k961;
+    let _k969 = -(_k966 * _k195) + _k199 * _k967 - _k189 * _k968;
+    let _k970 = _k966 * _k224 + _k226 * _k968 - _k225 * _k967;
+    let _k971 = base_wz * _k374 - base_wy * _k373;
+    let _k972 = base_vz - (_k914 + _k850);
+    let _k973 = _k972 * _k373;
+    let _k974 = _k374 * _k848;
+    let _k975 = _k973 + _k974;
+    let _k976 = 0.14853845 * _k975;
+    let _k977 = _k976 - 0.01169101578415 * _k971;
+    let _k978 = -(_k971 * _k977);
+    let _k979 = -(0.014 * _k931) + _k810;
+    let _k980 = _k130 * _k979;
+    let _k981 = 9.81 * _k132 - _k948 - 19.62 * _k133;
+    let _k982 = _k131 * _k981;
+    let _k983 = _k980 + _k951 + _k982;
+    let _k984 = 0.14853845 * _k947;
+    let _k985 = _k984 + 0.01169101578415 * _k922 - 2.0453744565e-6 * _k910;
+    let _k986 = -(0.0002972952667644 * _k923) + 0.03763607 * _k937;
+    let _k987 = _k939 + _k940 + _k941;
+    let _k988 = 0.03763607 * _k987 + 0.0038482516772413 * _k923;
+    let _k989 = _k980 + _k951 + _k982 + _k952;
+    let _k990 = -(_k130 * _k981);
+    let _k991 = _k131 * _k979;
+    let _k992 = _k944 + _k990 + _k946 + _k991;
+    let _k993 = -(_k139 * _k989) + _k938 + _k140 * _k992;
+    let _k994 = _k929 * _k986 + 0.0002972952667644 * _k936 - 0.0038482516772413 * _k905
+        - _k988 * _k943 + 0.03763607 * _k993;
+    let _k995 = -(_k139 * _k994);
+    let _k996 = 0.0028754860404785 * _k910 + 0.14853845 * _k950
+        - 0.01169101578415 * _k908;
+    let _k997 = 0.0002972952667644 * _k943 + 0.03763607 * _k959
+        - 0.0038482516772413 * _k929;
+    let _k998 = _k140 * _k989 + _k139 * _k992 + _k960;
+    let _k999 = -(0.0002972952667644 * _k958) + _k923 * _k988 - _k929 * _k997
+        + 0.03763607 * _k998;
+    let _k1000 = _k999 * _k140;
+    let _k1001 = 0.14853845 * _k983 + _k985 * _k922 - 0.0028754860404785 * _k933 + _k995
+        - _k996 * _k908 + _k1000 + 2.0453744565e-6 * _k905;
+    let _k1002 = _k1001 * _k130;
+    let _k1003 = 2.914324389 * _k13;
+    let _k1004 = 0.0014853845 * _k777;
+    let _k1005 = 9.81 * _k374 * _k20 - 19.62 * _k16 * _k373 - u_FR_HAA * _k975;
+    let _k1006 = -(_k380 * _k1005);
+    let _k1007 = -(_k848 * _k373);
+    let _k1008 = base_wx + u_FR_HAA;
+    let _k1009 = _k972 * _k374;
+    let _k1010 = _k1007 - 0.014 * _k1008 + _k1009;
+    let _k1011 = _k1010 * _k381;
+    let _k1012 = base_vx + 0.014 * _k971 + _k911;
+    let _k1013 = _k380 * _k1012;
+    let _k1014 = _k1011 + _k1013;
+    let _k1015 = -(u_FR_HFE * _k1014);
+    let _k1016 = base_wy * _k374;
+    let _k1017 = base_wz * _k373;
+    let _k1018 = _k1016 + _k1017;
+    let _k1019 = u_FR_HAA * _k1018;
+    let _k1020 = _k810 - 0.014 * _k1019;
+    let _k1021 = _k381 * _k1020;
+    let _k1022 = _k1006 + _k1015 + _k1021;
+    let _k1023 = u_FR_HFE + _k1016 + _k1017;
+    let _k1024 = _k381 * _k1008 - _k971 * _k380;
+    let _k1025 = 0.14853845 * _k1014 - 0.0028754860404785 * _k1024
+        + 2.0453744565e-6 * _k1023;
+    let _k1026 = u_FR_HAA * _k971;
+    let _k1027 = -(_k381 * _k1019) + u_FR_HFE * _k1024;
+    let _k1028 = _k380 * _k1008 + _k971 * _k381;
+    let _k1029 = _k380 * _k1019 - u_FR_HFE * _k1028;
+    let _k1030 = _k1024 * _k375 + _k1028 * _k376;
+    let _k1031 = -(_k1027 * _k375) + _k376 * _k1029 - u_FR_KFE * _k1030;
+    let _k1032 = _k973 + _k974 + 0.16 * _k1024;
+    let _k1033 = _k1024 * _k376 - _k375 * _k1028;
+    let _k1034 = 0.03763607 * _k1032 + 0.0038482516772413 * _k1033;
+    let _k1035 = u_FR_HFE + u_FR_KFE + _k1016 + _k1017;
+    let _k1036 = _k1011 + _k1013 - 0.03745 * _k1024;
+    let _k1037 = -(_k380 * _k1010);
+    let _k1038 = _k381 * _k1012;
+    let _k1039 = _k1037 - (0.16 * _k1023 - 0.03745 * _k1028) + _k1038;
+    let _k1040 = -(_k375 * _k1036) + _k1039 * _k376;
+    let _k1041 = 0.0002972952667644 * _k1030 - 0.0038482516772413 * _k1035
+        + 0.03763607 * _k1040;
+    let _k1042 = _k1037 + _k1038;
+    let _k1043 = u_FR_HFE * _k1042;
+    let _k1044 = _k380 * _k1020;
+    let _k1045 = _k381 * _k1005;
+    let _k1046 = _k1043 + _k1044 - 0.03745 * _k1029 + _k1045;
+    let _k1047 = _k1006 + _k1015 - (-(0.03745 * _k1027) + 0.16 * _k1026) + _k1021;
+    let _k1048 = _k1046 * _k376 + u_FR_KFE * _k1040 + _k1047 * _k375;
+    let _k1049 = -(0.0002972952667644 * _k1031) + _k1034 * _k1033 - _k1041 * _k1035
+        + 0.03763607 * _k1048;
+    let _k1050 = _k375 * _k1049;
+    let _k1051 = _k1027 * _k376 + _k375 * _k1029 + u_FR_KFE * _k1033;
+    let _k1052 = _k1036 * _k376 + _k1039 * _k375;
+    let _k1053 = 0.03763607 * _k1052 - 0.0002972952667644 * _k1033;
+    let _k1054 = _k1047 * _k376 - u_FR_KFE * _k1052 - _k375 * _k1046;
+    let _k1055 = 0.0002972952667644 * _k1051 + _k1053 * _k1035 + 0.03763607 * _k1054
+        - 0.0038482516772413 * _k1026 - _k1030 * _k1034;
+    let _k1056 = _k376 * _k1055;
+    let _k1057 = _k976 - 2.0453744565e-6 * _k1028 + 0.01169101578415 * _k1024;
+    let _k1058 = 0.14853845 * _k1022 + _k1023 * _k1025 - 0.01169101578415 * _k1026
+        + _k1050 + 0.0028754860404785 * _k1027 + _k1056 - _k1028 * _k1057;
+    let _k1059 = _k381 * _k1058;
+    let _k1060 = 0.01169101578415 * _k904 + _k984;
+    let _k1061 = -(_k1060 * _k904);
+    let _k1062 = 0.14853845 * _k873;
+    let _k1063 = _k1062 + 0.01169101578415 * _k843 + 2.0453744565e-6 * _k842;
+    let _k1064 = 9.81 * _k21 - _k874 - 19.62 * _k17;
+    let _k1065 = _k1064 * _k12;
+    let _k1066 = 0.014 * _k863 + _k810;
+    let _k1067 = _k11 * _k1066;
+    let _k1068 = _k870 + _k1065 + _k1067 + _k875;
+    let _k1069 = _k12 * _k1066;
+    let _k1070 = -(_k11 * _k1064);
+    let _k1071 = _k1069 + _k1070 + _k878 + _k880;
+    let _k1072 = -(_k1068 * _k9) + _k1071 * _k10 + _k893;
+    let _k1073 = _k871 + _k872 + _k884;
+    let _k1074 = 0.0038482516772413 * _k885 + 0.03763607 * _k1073;
+    let _k1075 = 0.0002972952667644 * _k885 + 0.03763607 * _k892;
+    let _k1076 = 0.03763607 * _k1072 - 0.0002972952667644 * _k888 - _k1074 * _k844
+        - 0.0038482516772413 * _k877 + _k1075 * _k839;
+    let _k1077 = -(_k1076 * _k9);
+    let _k1078 = -(0.01169101578415 * _k847) - 0.0028754860404785 * _k842
+        + 0.14853845 * _k869;
+    let _k1079 = _k870 + _k1065 + _k1067;
+    let _k1080 = -(0.0002972952667644 * _k844) + 0.03763607 * _k882
+        - 0.0038482516772413 * _k839;
+    let _k1081 = _k1071 * _k9 + _k883 + _k10 * _k1068;
+    let _k1082 = -(_k1080 * _k839) + 0.0002972952667644 * _k868 + 0.03763607 * _k1081
+        + _k1074 * _k885;
+    let _k1083 = _k10 * _k1082;
+    let _k1084 = _k1063 * _k843 - 2.0453744565e-6 * _k877 + _k1077
+        + 0.0028754860404785 * _k867 - _k847 * _k1078 + 0.14853845 * _k1079 + _k1083;
+    let _k1085 = _k11 * _k1084;
+    let _k1086 = -(0.0014853845 * _k931);
+    let _k1087 = -(0.0014853845 * _k1019);
+    let _k1088 = _k1062 - 0.01169101578415 * _k840;
+    let _k1089 = -(_k840 * _k1088);
+    let _k1090 = 0.03763607 * _k793 + 0.0038482516772413 * _k784;
+    let _k1091 = -(0.0002972952667644 * _k785) + _k827 * _k830 - _k808 * _k1090
+        - 0.0038482516772413 * _k816 + 0.03763607 * _k825;
+    let _k1092 = -(_k1091 * _k239);
+    let _k1093 = _k819 * _k239 + _k824 * _k240 + u_HL_KFE * _k828;
+    let _k1094 = -(_k239 * _k783) - u_HL_KFE * _k808 + _k781 * _k240;
+    let _k1095 = 0.03763607 * _k1093 + _k784 * _k1090 + 0.0002972952667644 * _k1094
+        - _k834 * _k830;
+    let _k1096 = _k1095 * _k240;
+    let _k1097 = 0.14853845 * _k813;
+    let _k1098 = 0.01169101578415 * _k782 + 2.0453744565e-6 * _k780 + _k1097;
+    let _k1099 = _k821 + _k822 + _k823;
+    let _k1100 = -(0.01169101578415 * _k801) - 0.0028754860404785 * _k780
+        + 0.14853845 * _k820;
+    let _k1101 = _k1092 + 0.0028754860404785 * _k781 + _k1096 + _k1098 * _k782
+        - 2.0453744565e-6 * _k816 + 0.14853845 * _k1099 - _k801 * _k1100;
+    let _k1102 = _k1101 * _k237;
+    let _k1103 = _k794 + _k795;
+    let _k1104 = -(0.01169101578415 * _k776) + 0.0014853845 * _k778
+        + 0.14853845 * _k1103;
+    let _k1105 = _k776 * _k1104;
+    let _k1106 = _k1007 + _k1009;
+    let _k1107 = 0.01169101578415 * _k1018 + 0.14853845 * _k1106 - 0.0014853845 * _k1008;
+    let _k1108 = _k1107 * _k1018;
+    let _k1109 = _k1043 + _k1044 + _k1045;
+    let _k1110 = -(_k375 * _k1055);
+    let _k1111 = _k376 * _k1049;
+    let _k1112 = -(0.01169101578415 * _k1023) + 0.0028754860404785 * _k1028
+        + 0.14853845 * _k1042;
+    let _k1113 = 0.14853845 * _k1109 + 2.0453744565e-6 * _k1026 + _k1110 + _k1111
+        + _k1024 * _k1057 - 0.0028754860404785 * _k1029 - _k1023 * _k1112;
+    let _k1114 = _k380 * _k1113;
+    let _k1115 = 0.0014853845 * _k841 + 0.01169101578415 * _k862 + 0.14853845 * _k896;
+    let _k1116 = _k862 * _k1115;
+    let _k1117 = _k1069 + _k1070 + _k880;
+    let _k1118 = _k10 * _k1076;
+    let _k1119 = -(2.0453744565e-6 * _k847) + 0.0028754860404785 * _k843
+        + 0.14853845 * _k879;
+    let _k1120 = _k9 * _k1082;
+    let _k1121 = 0.14853845 * _k1117 + _k1118 - 0.01169101578415 * _k877 - _k1063 * _k842
+        + _k1119 * _k847 + _k1120 - 0.0028754860404785 * _k865;
+    let _k1122 = _k12 * _k1121;
+    let _k1123 = 0.0014853845 * _k863;
+    let _k1124 = -(0.0014853845 * _k909) + 0.14853845 * _k962 - 0.01169101578415 * _k930;
+    let _k1125 = _k930 * _k1124;
+    let _k1126 = _k1095 * _k239;
+    let _k1127 = _k240 * _k1091;
+    let _k1128 = _k812 + _k815 + _k818;
+    let _k1129 = -(2.0453744565e-6 * _k801) + 0.14853845 * _k817
+        + 0.0028754860404785 * _k782;
+    let _k1130 = -(0.01169101578415 * _k816);
+    let _k1131 = -(0.0028754860404785 * _k783) + _k1126 + _k1127 + 0.14853845 * _k1128
+        - _k1098 * _k780 + _k801 * _k1129 + _k1130;
+    let _k1132 = _k238 * _k1131;
+    let _k1133 = _k1097 + 0.01169101578415 * _k779;
+    let _k1134 = -(_k1133 * _k779);
+    let _k1135 = 0.14853845 * _k945 + 2.0453744565e-6 * _k908
+        - 0.0028754860404785 * _k922;
+    let _k1136 = -(0.01169101578415 * _k905);
+    let _k1137 = _k990 + _k946 + _k991;
+    let _k1138 = _k139 * _k999;
+    let _k1139 = _k994 * _k140;
+    let _k1140 = _k1135 * _k908 + 0.0028754860404785 * _k935 + _k1136
+        + 0.14853845 * _k1137 - _k910 * _k985 + _k1138 + _k1139;
+    let _k1141 = _k131 * _k1140;
+    let _k1142 = -(-(_k902 * _k332) - _k903 * _k116 - _k211 * _k969 - _k339 * _k970)
+        + (base_fx
+            - ((_k978 + _k1002 + 22.7817808542 * _k13 + _k1003 + _k1003 + _k1003 + _k1003
+                + _k1004 + _k1059 + _k1061 + _k1085 + _k1086 + _k1087
+                + 1.16115091 * base_vz * base_wy + _k1089 + _k1102)
+                + (-(1.16115091 * base_vy * base_wz) + _k1105 + _k1108 + _k1114 + _k1116
+                    + _k1122 + _k1123 + _k1125 + _k1132 + _k1134 + _k1141)));
+    let _k1143 = -(0.0038482516772413 * _k1054);
+    let _k1144 = 0.0005426192213171667 * _k1026;
+    let _k1145 = _k1041 * _k1052;
+    let _k1146 = -(0.0002972952667644 * _k1052) + 0.0005446477058047093 * _k1033
+        + 0.0038482516772413 * _k1032;
+    let _k1147 = _k1030 * _k1146;
+    let _k1148 = -(3.3497340042275575e-5 * _k1051);
+    let _k1149 = -(3.3497340042275575e-5 * _k1035) + 5.03848448754259e-6 * _k1030
+        + 0.0002972952667644 * _k1040;
+    let _k1150 = -(_k1033 * _k1149);
+    let _k1151 = -(_k1053 * _k1040);
+    let _k1152 = tau_FR_KFE
+        - (_k1143 + _k1144 + _k1145 + _k1147 + _k1148 + _k1150 + _k1151);
+    let _k1153 = -(0.0028754860404785 * _k1014) + 0.0013868999621022783 * _k1024
+        - 3.9595442777388946e-8 * _k1023 + 0.01169101578415 * _k975
+        - 1.609852873477455e-7 * _k1028;
+    let _k1154 = _k1028 * _k1153;
+    let _k1155 = 0.0013320948074879001 * _k1026;
+    let _k1156 = _k1112 * _k1014;
+    let _k1157 = -(_k1042 * _k1025);
+    let _k1158 = 2.0453744565e-6 * _k1109;
+    let _k1159 = -(3.9595442777388946e-8 * _k1029);
+    let _k1160 = 8.590521094399053e-5 * _k1028 - 2.0453744565e-6 * _k975
+        + 0.0028754860404785 * _k1042 - 0.0002730308797879413 * _k1023
+        - 1.609852873477455e-7 * _k1024;
+    let _k1161 = -(_k1024 * _k1160);
+    let _k1162 = -(0.0002730308797879413 * _k1027);
+    let _k1163 = _k1050 + _k1056;
+    let _k1164 = -(0.16 * _k1163);
+    let _k1165 = -(0.01169101578415 * _k1022);
+    let _k1166 = -((_k1143 + _k1154 + _k1144 + _k1145 + _k1147 + _k1155 + _k1156 + _k1148
+        + _k1157 + _k1150 + _k1151 + _k1158 + _k1159 + _k1161 + _k1162 + _k1164)
+        + (_k1165));
+    let _k1167 = tau_FR_HFE - _k508 * _k1152 + _k1166;
+    let _k1168 = base_vx + _k911;
+    let _k1169 = 0.0014853845 * _k1168;
+    let _k1170 = 0.001346088624323094 * _k971 + _k1169 - 0.01169101578415 * _k975;
+    let _k1171 = _k1018 * _k1170;
+    let _k1172 = _k381 * _k1113;
+    let _k1173 = -(_k380 * _k1058);
+    let _k1174 = -(0.014 * (_k1172 + _k1173));
+    let _k1175 = -(_k1106 * _k977);
+    let _k1176 = 0.01169101578415 * _k1106 + 0.001332094779323094 * _k1018
+        - 0.0001636201578415 * _k1008;
+    let _k1177 = -(_k971 * _k1176);
+    let _k1178 = -(3.9595442777388946e-8 * _k1024) + 2.0453744565e-6 * _k1014
+        + 0.0013320948074879001 * _k1023 - 0.01169101578415 * _k1042
+        - 0.0002730308797879413 * _k1028;
+    let _k1179 = 9.81 * _k373 * _k20;
+    let _k1180 = u_FR_HAA * _k1106;
+    let _k1181 = 19.62 * _k16 * _k374;
+    let _k1182 = _k1179 + _k1180 + _k1181 + 0.16 * _k1029;
+    let _k1183 = 0.0005426192213171667 * _k1035 - 0.0038482516772413 * _k1040
+        - 3.3497340042275575e-5 * _k1030;
+    let _k1184 = -(_k1052 * _k1034) + 0.0005446477058047093 * _k1031
+        - 0.0002972952667644 * _k1048 + 0.0038482516772413 * _k1182 + _k1032 * _k1053
+        + _k1035 * _k1149 - _k1183 * _k1030;
+    let _k1185 = _k1034 * _k1040 + 0.0002972952667644 * _k1054
+        + 5.03848448754259e-6 * _k1051 - _k1032 * _k1041 - 3.3497340042275575e-5 * _k1026
+        - _k1035 * _k1146 + _k1183 * _k1033;
+    let _k1186 = _k1041 * _k1030;
+    let _k1187 = 0.0038482516772413 * _k1031;
+    let _k1188 = -(_k1053 * _k1033);
+    let _k1189 = 0.03763607 * _k1182;
+    let _k1190 = _k1179 + _k1180 + _k1181;
+    let _k1191 = -(0.0028754860404785 * _k1109) - _k1178 * _k1028
+        - 1.609852873477455e-7 * _k1027 + _k1025 * _k975 - 3.9595442777388946e-8 * _k1026
+        + _k376 * _k1184 + _k375 * _k1185 + 0.0013868999621022783 * _k1029
+        + 0.16 * (_k1186 + _k1187 + _k1188 + _k1189) - 0.03745 * (_k1110 + _k1111)
+        - _k1057 * _k1014 + _k1023 * _k1160 + 0.01169101578415 * _k1190;
+    let _k1192 = _k381 * _k1191;
+    let _k1193 = _k1107 * _k975;
+    let _k1194 = 0.03745 * _k1163 - _k375 * _k1184 + _k1042 * _k1057 + _k1185 * _k376
+        - 0.0002730308797879413 * _k1026 + 8.590521094399053e-5 * _k1027
+        - _k1023 * _k1153 - 2.0453744565e-6 * _k1190 + _k1024 * _k1178 - _k975 * _k1112
+        - 1.609852873477455e-7 * _k1029 + 0.0028754860404785 * _k1022;
+    let _k1195 = _k380 * _k1194;
+    let _k1196 = -(0.0001636201578415 * _k1026);
+    let _k1197 = -(0.0014853845 * _k1005);
+    let _k1198 = -(_k1171 + _k1174 + _k1175 + _k1177 + _k1192 + _k1193 + _k1195 + _k1196
+        + _k1197);
+    let _k1199 = tau_FR_HAA - _k510 * _k1167 + _k1198 - _k1152 * _k503;
+    let _k1200 = -(_k1075 * _k882);
+    let _k1201 = _k892 * _k1080;
+    let _k1202 = -(0.0002972952667644 * _k882) + 5.03848448754259e-6 * _k844
+        + 3.3497340042275575e-5 * _k839;
+    let _k1203 = -(_k1202 * _k885);
+    let _k1204 = 3.3497340042275575e-5 * _k888;
+    let _k1205 = -(0.0038482516772413 * _k1072);
+    let _k1206 = 0.0002972952667644 * _k892 + 0.0038482516772413 * _k1073
+        + 0.0005446477058047093 * _k885;
+    let _k1207 = _k1206 * _k844;
+    let _k1208 = 0.0005426192213171667 * _k877;
+    let _k1209 = _k900 * _k98 - _k97 * _k901 + _k96 * _k899;
+    let _k1210 = tau_FL_KFE
+        - (_k1200 + _k1201 + _k1203 + _k1204 + _k1205 + _k1207 + _k1208)
+        - (-(_k329 * _k1209) - 0.0005426192213171667 * _k902 - _k903 * _k95);
+    let _k1211 = _k937 * _k997;
+    let _k1212 = -(0.0038482516772413 * _k993);
+    let _k1213 = -(0.0002730308797879413 * _k908) + 0.0028754860404785 * _k950
+        - 1.609852873477455e-7 * _k922 - 2.0453744565e-6 * _k947
+        + 8.590521094399053e-5 * _k910;
+    let _k1214 = -(_k1213 * _k922);
+    let _k1215 = -(0.0002972952667644 * _k937) + 0.0005446477058047093 * _k923
+        + 0.0038482516772413 * _k987;
+    let _k1216 = _k1215 * _k943;
+    let _k1217 = 0.01169101578415 * _k947;
+    let _k1218 = -(1.609852873477455e-7 * _k910) + _k1217 + 0.0013868999621022783 * _k922
+        - 0.0028754860404785 * _k945 - 3.9595442777388946e-8 * _k908;
+    let _k1219 = _k910 * _k1218;
+    let _k1220 = _k1138 + _k1139;
+    let _k1221 = -(0.16 * _k1220);
+    let _k1222 = -(3.9595442777388946e-8 * _k933);
+    let _k1223 = -(_k959 * _k986);
+    let _k1224 = _k996 * _k945;
+    let _k1225 = -(0.0002730308797879413 * _k935);
+    let _k1226 = 0.0005426192213171667 * _k905;
+    let _k1227 = -(_k950 * _k1135);
+    let _k1228 = -(3.3497340042275575e-5 * _k936);
+    let _k1229 = -(0.01169101578415 * _k1137);
+    let _k1230 = 0.0002972952667644 * _k959 - 3.3497340042275575e-5 * _k929
+        + 5.03848448754259e-6 * _k943;
+    let _k1231 = -(_k923 * _k1230);
+    let _k1232 = 0.0013320948074879001 * _k905;
+    let _k1233 = 2.0453744565e-6 * _k983;
+    let _k1234 = -(_k967 * _k230) + _k968 * _k229 + _k966 * _k228;
+    let _k1235 = tau_HR_HFE
+        - ((_k1211 + _k1212 + _k1214 + _k1216 + _k1219 + _k1221 + _k1222 + _k1223
+            + _k1224 + _k1225 + _k1226 + _k1227 + _k1228 + _k1229 + _k1231 + _k1232)
+            + (_k1233)) - (-(_k970 * _k223) - _k1234 * _k235 - _k204 * _k969);
+    let _k1236 = _k1126 + _k1127;
+    let _k1237 = -(0.16 * _k1236);
+    let _k1238 = 0.01169101578415 * _k813;
+    let _k1239 = 1.609852873477455e-7 * _k780 + 0.0028754860404785 * _k817
+        + 0.0013868999621022783 * _k782 - 3.9595442777388946e-8 * _k801 + _k1238;
+    let _k1240 = _k780 * _k1239;
+    let _k1241 = -(2.0453744565e-6 * _k1099);
+    let _k1242 = -(0.01169101578415 * _k1128);
+    let _k1243 = 0.0002730308797879413 * _k783;
+    let _k1244 = 1.609852873477455e-7 * _k782 + 2.0453744565e-6 * _k813
+        + 8.590521094399053e-5 * _k780 + 0.0002730308797879413 * _k801
+        - 0.0028754860404785 * _k820;
+    let _k1245 = -(_k782 * _k1244);
+    let _k1246 = _k1100 * _k817;
+    let _k1247 = -(_k1129 * _k820);
+    let _k1248 = 0.0013320948074879001 * _k816;
+    let _k1249 = -(3.9595442777388946e-8 * _k781);
+    let _k1250 = -((_k1237 + _k1240 + _k1241 + _k786 + _k809 + _k1242 + _k826 + _k829
+        + _k832 + _k1243 + _k833 + _k1245 + _k1246 + _k1247 + _k1248 + _k835)
+        + (_k1249));
+    let _k1251 = tau_HL_HFE - _k277 * _k836 + _k1250;
+    let _k1252 = _k12 * _k1084;
+    let _k1253 = -(_k11 * _k1121);
+    let _k1254 = 0.014 * (_k1252 + _k1253);
+    let _k1255 = 0.0001636201578415 * _k877;
+    let _k1256 = base_vx + _k798;
+    let _k1257 = -(0.0014853845 * _k1256);
+    let _k1258 = _k1257 - 0.01169101578415 * _k873 + 0.001346088624323094 * _k840;
+    let _k1259 = _k1258 * _k862;
+    let _k1260 = 0.01169101578415 * _k896 + 0.001332094779323094 * _k862
+        + 0.0001636201578415 * _k841;
+    let _k1261 = -(_k1260 * _k840);
+    let _k1262 = 3.3497340042275575e-5 * _k844 + 0.0005426192213171667 * _k839
+        - 0.0038482516772413 * _k882;
+    let _k1263 = -(_k1073 * _k1080) + 3.3497340042275575e-5 * _k877 - _k1206 * _k839
+        + _k1262 * _k885 - 0.0002972952667644 * _k1072 + 5.03848448754259e-6 * _k888
+        + _k882 * _k1074;
+    let _k1264 = 0.0038482516772413 * _k868;
+    let _k1265 = -(_k1075 * _k885);
+    let _k1266 = _k844 * _k1080;
+    let _k1267 = 19.62 * _k28;
+    let _k1268 = 9.81 * _k29;
+    let _k1269 = _k1267 + _k1268 + _k895 + _k897;
+    let _k1270 = 0.03763607 * _k1269;
+    let _k1271 = _k1202 * _k839 - _k892 * _k1074 - _k1262 * _k844
+        + 0.0038482516772413 * _k1269 + _k1075 * _k1073 + 0.0005446477058047093 * _k868
+        + 0.0002972952667644 * _k1081;
+    let _k1272 = 0.0002730308797879413 * _k847 + 1.609852873477455e-7 * _k843
+        + 2.0453744565e-6 * _k873 + 8.590521094399053e-5 * _k842
+        - 0.0028754860404785 * _k869;
+    let _k1273 = -(0.01169101578415 * _k869) - 3.9595442777388946e-8 * _k843
+        + 0.0013320948074879001 * _k847 - 2.0453744565e-6 * _k879
+        + 0.0002730308797879413 * _k842;
+    let _k1274 = _k1267 + _k1268 + _k897;
+    let _k1275 = _k1119 * _k873 + _k1263 * _k9
+        + 0.16 * (_k1264 + _k1265 + _k1266 + _k1270) + _k10 * _k1271
+        + 0.0028754860404785 * _k1079 + _k1272 * _k847 - _k879 * _k1063 - _k1273 * _k842
+        + 0.03745 * (_k1077 + _k1083) + 0.01169101578415 * _k1274
+        + 1.609852873477455e-7 * _k865 + 0.0013868999621022783 * _k867
+        - 3.9595442777388946e-8 * _k877;
+    let _k1276 = _k12 * _k1275;
+    let _k1277 = 1.609852873477455e-7 * _k842 + 0.0013868999621022783 * _k843
+        - 3.9595442777388946e-8 * _k847 + 0.01169101578415 * _k873
+        + 0.0028754860404785 * _k879;
+    let _k1278 = _k1118 + _k1120;
+    let _k1279 = _k1273 * _k843 - _k873 * _k1078 + 1.609852873477455e-7 * _k867
+        + 8.590521094399053e-5 * _k865 - 0.0028754860404785 * _k1117 + _k10 * _k1263
+        - _k1271 * _k9 - _k847 * _k1277 + 2.0453744565e-6 * _k1274 + _k1063 * _k869
+        + 0.0002730308797879413 * _k877 - 0.03745 * _k1278;
+    let _k1280 = _k11 * _k1279;
+    let _k1281 = 0.0014853845 * _k1064;
+    let _k1282 = _k873 * _k1115;
+    let _k1283 = -(_k896 * _k1088);
+    let _k1284 = -(-(_k571 * _k1209) - _k902 * _k329 - _k903 * _k115)
+        + (tau_FL_HAA
+            - (_k1254 + _k1255 + _k1259 + _k1261 + _k1276 + _k1280 + _k1281 + _k1282
+                + _k1283));
+    let _k1285 = -(_k1272 * _k843);
+    let _k1286 = -(3.9595442777388946e-8 * _k867);
+    let _k1287 = -(_k1119 * _k869);
+    let _k1288 = -(0.01169101578415 * _k1117);
+    let _k1289 = 0.0002730308797879413 * _k865;
+    let _k1290 = _k879 * _k1078;
+    let _k1291 = -(0.16 * _k1278);
+    let _k1292 = -(2.0453744565e-6 * _k1079);
+    let _k1293 = 0.0013320948074879001 * _k877;
+    let _k1294 = _k842 * _k1277;
+    let _k1295 = -(-(_k115 * _k1209) - _k902 * _k95 - _k903 * _k119)
+        + (tau_FL_HFE
+            - ((_k1285 + _k1286 + _k1287 + _k1200 + _k1288 + _k1201 + _k1289 + _k1290
+                + _k1203 + _k1291 + _k1292 + _k1204 + _k1293 + _k1205 + _k1294 + _k1207)
+                + (_k1208)));
+    let _k1296 = -(0.0014853845 * _k981);
+    let _k1297 = 9.81 * _k126;
+    let _k1298 = 19.62 * _k125;
+    let _k1299 = _k963 + _k1297 + _k964 + _k1298;
+    let _k1300 = -(3.3497340042275575e-5 * _k943) - 0.0038482516772413 * _k959
+        + 0.0005426192213171667 * _k929;
+    let _k1301 = -(0.0002972952667644 * _k998) - _k937 * _k988 + _k929 * _k1230
+        + 0.0005446477058047093 * _k958 + 0.0038482516772413 * _k1299 - _k1300 * _k943
+        + _k987 * _k986;
+    let _k1302 = _k959 * _k988 + 5.03848448754259e-6 * _k936 + _k923 * _k1300
+        - _k1215 * _k929 - 3.3497340042275575e-5 * _k905 + 0.0002972952667644 * _k993
+        - _k987 * _k997;
+    let _k1303 = -(0.0002730308797879413 * _k910) + 2.0453744565e-6 * _k945
+        - 3.9595442777388946e-8 * _k922 - 0.01169101578415 * _k950
+        + 0.0013320948074879001 * _k908;
+    let _k1304 = _k963 + _k1297 + _k1298;
+    let _k1305 = -(_k139 * _k1301) + _k1302 * _k140 + _k1303 * _k922
+        - 1.609852873477455e-7 * _k933 - 0.0002730308797879413 * _k905 - _k996 * _k947
+        + 0.03745 * _k1220 + _k950 * _k985 - _k908 * _k1218 - 2.0453744565e-6 * _k1304
+        + 8.590521094399053e-5 * _k935 + 0.0028754860404785 * _k1137;
+    let _k1306 = _k1305 * _k130;
+    let _k1307 = _k947 * _k1124;
+    let _k1308 = -(_k962 * _k1060);
+    let _k1309 = _k1001 * _k131;
+    let _k1310 = -(_k130 * _k1140);
+    let _k1311 = -(0.014 * (_k1309 + _k1310));
+    let _k1312 = 0.001332094779323094 * _k930 - 0.01169101578415 * _k962
+        + 7.02001578415e-5 * _k909;
+    let _k1313 = -(_k904 * _k1312);
+    let _k1314 = 0.001346088624323094 * _k904 + _k1169 + _k1217;
+    let _k1315 = _k930 * _k1314;
+    let _k1316 = 0.01169101578415 * _k1304;
+    let _k1317 = _k943 * _k997;
+    let _k1318 = 0.03763607 * _k1299;
+    let _k1319 = 0.0038482516772413 * _k958;
+    let _k1320 = -(_k923 * _k986);
+    let _k1321 = _k140 * _k1301 + _k1316 - 0.0028754860404785 * _k983
+        - 0.03745 * (_k995 + _k1000) + _k1135 * _k947 - _k985 * _k945
+        - 3.9595442777388946e-8 * _k905 - _k1303 * _k910 + _k1213 * _k908
+        + _k139 * _k1302 + 0.0013868999621022783 * _k933
+        + 0.16 * (_k1317 + _k1318 + _k1319 + _k1320) - 1.609852873477455e-7 * _k935;
+    let _k1322 = _k131 * _k1321;
+    let _k1323 = 7.02001578415e-5 * _k905;
+    let _k1324 = -(-(_k477 * _k1234) - _k347 * _k970 - _k235 * _k969)
+        + (tau_HR_HAA
+            - (_k1296 + _k1306 + _k1307 + _k1308 + _k1311 + _k1313 + _k1315 + _k1322
+                + _k1323));
+    let _k1325 = _k238 * _k1101;
+    let _k1326 = -(_k1131 * _k237);
+    let _k1327 = 0.014 * (_k1325 + _k1326);
+    let _k1328 = _k1104 * _k813;
+    let _k1329 = 0.001332094779323094 * _k776 - 7.02001578415e-5 * _k778
+        - 0.01169101578415 * _k1103;
+    let _k1330 = -(_k1329 * _k779);
+    let _k1331 = 0.0002730308797879413 * _k780 - 2.0453744565e-6 * _k817
+        - 0.01169101578415 * _k820 + 0.0013320948074879001 * _k801
+        - 3.9595442777388946e-8 * _k782;
+    let _k1332 = -(0.0038482516772413 * _k828) + 0.0005426192213171667 * _k830
+        + 3.3497340042275575e-5 * _k808;
+    let _k1333 = u_HL_HAA * _k1103;
+    let _k1334 = 19.62 * _k16 * _k287;
+    let _k1335 = 9.81 * _k286 * _k20;
+    let _k1336 = _k1333 + 0.16 * _k781 + _k1334 + _k1335;
+    let _k1337 = -(_k808 * _k1332) + _k831 * _k830 + _k827 * _k793
+        + 0.0002972952667644 * _k1093 + 0.0005446477058047093 * _k1094
+        + 0.0038482516772413 * _k1336 - _k806 * _k1090;
+    let _k1338 = -(_k793 * _k834) + 3.3497340042275575e-5 * _k816 + _k1090 * _k828
+        - _k807 * _k830 + 5.03848448754259e-6 * _k785 - 0.0002972952667644 * _k825
+        + _k784 * _k1332;
+    let _k1339 = _k1333 + _k1334 + _k1335;
+    let _k1340 = _k782 * _k1331 + _k1098 * _k820 - 0.0028754860404785 * _k1128
+        - _k1100 * _k813 - _k1337 * _k239 - 0.03745 * _k1236 + _k240 * _k1338
+        + 8.590521094399053e-5 * _k783 - _k801 * _k1239 + 2.0453744565e-6 * _k1339
+        + 0.0002730308797879413 * _k816 + 1.609852873477455e-7 * _k781;
+    let _k1341 = _k237 * _k1340;
+    let _k1342 = -(7.02001578415e-5 * _k816);
+    let _k1343 = 0.001346088624323094 * _k779 + _k1257 + _k1238;
+    let _k1344 = _k776 * _k1343;
+    let _k1345 = -(_k1103 * _k1133);
+    let _k1346 = 0.0014853845 * _k814;
+    let _k1347 = 0.03763607 * _k1336;
+    let _k1348 = -(_k827 * _k784);
+    let _k1349 = 0.0038482516772413 * _k1094;
+    let _k1350 = _k808 * _k834;
+    let _k1351 = 0.01169101578415 * _k1339;
+    let _k1352 = 0.0028754860404785 * _k1099 + _k1129 * _k813
+        + 0.0013868999621022783 * _k781 - _k1098 * _k817 + 0.03745 * (_k1092 + _k1096)
+        + _k239 * _k1338 - 3.9595442777388946e-8 * _k816 + 1.609852873477455e-7 * _k783
+        + _k1337 * _k240 + 0.16 * (_k1347 + _k1348 + _k1349 + _k1350) + _k1351
+        - _k780 * _k1331 + _k801 * _k1244;
+    let _k1353 = _k238 * _k1352;
+    let _k1354 = -(_k1327 + _k1328 + _k1330 + _k1341 + _k1342 + _k1344 + _k1345 + _k1346
+        + _k1353);
+    let _k1355 = tau_HL_HAA - _k836 * _k253 + _k1354 - _k1251 * _k279;
+    let _k1356 = -(-(_k347 * _k1234) - 0.0005426192213171667 * _k970 - _k223 * _k969)
+        + (tau_HR_KFE - (_k1211 + _k1212 + _k1216 + _k1223 + _k1226 + _k1228 + _k1231));
+    let _k1357 = 0.14853845 * _k1168;
+    let _k1358 = _k1357 + 0.0014853845 * _k904;
+    let _k1359 = 7.02001578415e-5 * _k930 - 0.0014853845 * _k962 + 4.5093845e-5 * _k909;
+    let _k1360 = (_k1211 + _k1212 + _k1214 + _k1358 * _k962 + _k1216 + _k1219 + _k1221
+        + _k1222 - _k1168 * _k1124 - _k909 * _k1314 + _k1223 + _k1224 + _k1225
+        + 0.001332094779323094 * _k905 + _k1226 + _k1227)
+        + (_k1228 + _k1229 + _k1359 * _k904 - 0.01169101578415 * _k981 + _k1231 + _k1232
+            + _k1233);
+    let _k1361 = _k1357 + 0.0014853845 * _k971;
+    let _k1362 = -(0.0001636201578415 * _k1018) + 4.5093845e-5 * _k1008
+        - 0.0014853845 * _k1106;
+    let _k1363 = (_k1143 + _k1154 - _k1168 * _k1107 + _k1144 + _k1145 + _k1147
+        - _k1008 * _k1170 + 0.01169101578415 * _k1005 + _k1155 + _k1156 + _k1148 + _k1157
+        + _k1150 + _k1106 * _k1361 + _k1151 + _k1158)
+        + (_k1159 + _k1161 + _k1162 + 0.001332094779323094 * _k1026 + _k1164
+            + _k971 * _k1362 + _k1165);
+    let _k1364 = base_wx * base_wy;
+    let _k1365 = -(0.02914324389 * _k13);
+    let _k1366 = 4.5093845e-5 * _k778 - 7.02001578415e-5 * _k776 + 0.0014853845 * _k1103;
+    let _k1367 = 0.14853845 * _k1256;
+    let _k1368 = -(0.0014853845 * _k779) + _k1367;
+    let _k1369 = -(0.001346088624323094 * _k777) - 0.014 * (_k1102 + _k1132) + _k1365
+        + _k1133 * _k1256 - _k1366 * _k776 + _k238 * _k1340 - _k1352 * _k237
+        + _k778 * _k1329 - _k1368 * _k813 + _k1351;
+    let _k1370 = base_vx * base_vy;
+    let _k1371 = 0.14853845 * _k1339;
+    let _k1372 = _k1371 + _k1371 + _k1347 + _k1348 + 2.0453744565e-6 * _k783
+        + 0.01169101578415 * _k781 - _k1129 * _k782 - 0.01169101578415 * _k777
+        - _k778 * _k1104 + _k1100 * _k780 + _k1368 * _k779 + _k1349 + _k1350;
+    let _k1373 = _k287 * _k1372;
+    let _k1374 = _k1325 + _k1326 + 0.14853845 * _k814 - _k776 * _k1368 + _k1130
+        + _k1133 * _k778;
+    let _k1375 = -(_k1374 * _k286);
+    let _k1376 = (_k1237 + _k1240 + _k1241 - _k1104 * _k1256 + _k786 + _k809 + _k1242
+        + _k1103 * _k1368 + _k826 + _k829 + _k832 - _k778 * _k1343 + _k1243 + _k833
+        + _k1366 * _k779 + 0.001332094779323094 * _k816)
+        + (_k1245 + _k1246 + _k1247 - 0.01169101578415 * _k814 + _k1248 + _k835
+            + _k1249);
+    let _k1377 = 0.02914324389 * _k13;
+    let _k1378 = _k1316 - _k130 * _k1321 - _k1359 * _k930 - _k1358 * _k947
+        + _k909 * _k1312 + _k1305 * _k131 + _k1168 * _k1060 + _k1377
+        - 0.001346088624323094 * _k931 + 0.014 * (_k1002 + _k1141);
+    let _k1379 = 0.0014853845 * _k896 + 0.0001636201578415 * _k862
+        + 4.5093845e-5 * _k841;
+    let _k1380 = -(0.0014853845 * _k840) + _k1367;
+    let _k1381 = (_k1285 + _k1286 + _k1287 + _k1200 - _k1256 * _k1115
+        + 0.01169101578415 * _k1064 + _k1379 * _k840 + _k1288 + _k1201 + _k1289 + _k1290
+        + _k1203 + _k1291 + 0.001332094779323094 * _k877 + _k1292 + _k896 * _k1380)
+        + (_k1204 + _k1293 + _k1205 + _k1294 + _k1207 + _k1208 - _k1258 * _k841);
+    let _k1382 = 0.14853845 * _k1274;
+    let _k1383 = -(_k841 * _k1115) + _k1264 + 0.01169101578415 * _k863 - _k1119 * _k843
+        + _k1265 + _k840 * _k1380 + 2.0453744565e-6 * _k865 + _k1382 + _k1382
+        + _k842 * _k1078 + _k1266 + 0.01169101578415 * _k867 + _k1270;
+    let _k1384 = _k1383 * _k4;
+    let _k1385 = _k1252 + 0.01169101578415 * _k877 + _k1253 + _k841 * _k1088
+        - _k862 * _k1380 + 0.14853845 * _k1064;
+    let _k1386 = -(_k1385 * _k3);
+    let _k1387 = -(0.01169101578415 * _k1190) - _k380 * _k1191 + _k1168 * _k977
+        - 0.001346088624323094 * _k1019 - _k1361 * _k975 + 0.014 * (_k1059 + _k1114)
+        + _k1008 * _k1176 + _k381 * _k1194 + _k1377 - _k1018 * _k1362;
+    let _k1388 = _k1172 + _k1173 - _k1361 * _k1018 + 0.14853845 * _k1005 + _k1008 * _k977
+        + 0.01169101578415 * _k1026;
+    let _k1389 = -(_k1388 * _k373);
+    let _k1390 = 0.14853845 * _k1190;
+    let _k1391 = _k1028 * _k1112 + 0.01169101578415 * _k1029 + _k1390 + _k1390
+        - _k1107 * _k1008 + 0.01169101578415 * _k1019 + _k1186 + _k1187 + _k1188
+        - _k1024 * _k1025 + _k971 * _k1361 - 2.0453744565e-6 * _k1027 + _k1189;
+    let _k1392 = _k374 * _k1391;
+    let _k1393 = _k1256 * _k1088 - _k873 * _k1380 - 0.01169101578415 * _k1274
+        + _k1279 * _k12 + _k1365 + _k1260 * _k841 - 0.014 * (_k1085 + _k1122)
+        - 0.001346088624323094 * _k863 - _k1379 * _k862 - _k11 * _k1275;
+    let _k1394 = _k1136 + _k1309 - _k1358 * _k930 + 0.14853845 * _k981 + _k1310
+        + _k909 * _k1060;
+    let _k1395 = -(_k121 * _k1394);
+    let _k1396 = 0.14853845 * _k1304;
+    let _k1397 = _k910 * _k996 + _k1317 - 2.0453744565e-6 * _k935 + _k1358 * _k904
+        + _k1318 + _k1319 + _k1320 - 0.01169101578415 * _k931 - _k1135 * _k922
+        - _k909 * _k1124 + 0.01169101578415 * _k933 + _k1396 + _k1396;
+    let _k1398 = _k1397 * _k122;
+    let _k1399 = base_mz
+        - ((_k1360 * _k121 + _k1363 * _k373 - 0.00578574 * _k1364 + _k1369 * _k287
+            - 1.16115091 * _k1370 - 0.1946 * (_k1373 + _k1375)
+            - 0.0875 * (_k1003 + _k1085 + _k1089 + _k1116 + _k1122 + _k1123)
+            - 0.0875 * (_k1003 + _k1004 + _k1102 + _k1105 + _k1132 + _k1134)
+            + 0.01938108 * _k1364 + _k1376 * _k286 + _k122 * _k1378 + _k3 * _k1381
+            + 0.0875 * (_k1002 + _k1003 + _k1061 + _k1086 + _k1125 + _k1141)
+            + 1.16115091 * _k1370 + 0.1946 * (_k1384 + _k1386) + _k1387 * _k374)
+            + (0.1946 * (_k1389 + _k1392) + _k4 * _k1393
+                + 0.0875 * (_k978 + _k1003 + _k1059 + _k1087 + _k1108 + _k1114)
+                - 0.1946 * (_k1395 + _k1398)));
+    let _k1400 = _k1399
+        - (-(_k372 * _k970) - _k466 * _k1234 - _k471 * _k1209 - _k902 * _k461
+            - _k370 * _k969 - _k903 * _k367);
+    let _k1401 = -(_k1152 * _k523) - _k1356 * _k352 - _k1295 * _k362 - _k594 * _k1167
+        - _k1251 * _k557 + _k1400 - _k1324 * _k485 - _k536 * _k1199 - _k1355 * _k590
+        - _k1235 * _k573 - _k560 * _k1284 - _k491 * _k1210 - _k591 * _k836;
+    let _k1402 = base_wx * base_wz;
+    let _k1403 = _k286 * _k1372;
+    let _k1404 = _k1374 * _k287;
+    let _k1405 = _k1403 + _k1404;
+    let _k1406 = _k1391 * _k373;
+    let _k1407 = _k374 * _k1388;
+    let _k1408 = _k1406 + _k1407;
+    let _k1409 = _k1397 * _k121;
+    let _k1410 = _k122 * _k1394;
+    let _k1411 = _k1409 + _k1410;
+    let _k1412 = _k1383 * _k3;
+    let _k1413 = _k1385 * _k4;
+    let _k1414 = _k1412 + _k1413;
+    let _k1415 = base_vx * base_vz;
+    let _k1416 = base_my
+        - (-(0.02476124 * _k1402) - _k3 * _k1393 + 0.1946 * _k1405 - 0.1946 * _k1408
+            + _k1381 * _k4 + 0.1946 * _k1411 - _k1369 * _k286 - 0.1946 * _k1414
+            - 1.16115091 * _k1415 - _k1387 * _k373 + _k1376 * _k287 + 0.00578574 * _k1402
+            - _k121 * _k1378 + _k374 * _k1363 + 1.16115091 * _k1415 + _k1360 * _k122)
+        - (-(_k902 * _k335) - _k1234 * _k483 - _k566 * _k1209 - _k343 * _k970
+            - _k222 * _k969 - _k357 * _k903);
+    let _k1417 = -(_k1167 * _k551) - _k1295 * _k331 - _k330 * _k1284 - _k302 * _k1251
+        - _k1210 * _k322 - _k1324 * _k231 - _k1152 * _k543 - _k314 * _k1355
+        - _k598 * _k1401 - _k604 * _k1199 + _k1416 - _k201 * _k1235 - _k1356 * _k227
+        - _k315 * _k836;
+    let _k1418 = base_vy * base_vz;
+    let _k1419 = base_wy * base_wz;
+    let _k1420 = base_mx
+        - ((_k1171 + _k1327 + _k1254 + _k1328 + _k1330 + _k1174 + 0.0875 * _k1405
+            + _k1341 - 1.16115091 * _k1418 + _k1175 + _k1296 + _k1255 + _k1259 + _k1306
+            + _k1342 + _k1344)
+            + (_k1177 + _k1261 - 0.01938108 * _k1419 + _k1192 + _k1345 + _k1193 + _k1307
+                + _k1308 - 0.0875 * _k1411 + _k1346 + 0.02476124 * _k1419 + _k1353
+                + _k1276 + _k1195 + 0.0875 * _k1414 + 1.16115091 * _k1418)
+            + (_k1311 + _k1280 + _k1313 + _k1281 + _k1282 + _k1315 + _k1322 + _k1196
+                + _k1283 - 0.0875 * _k1408 + _k1323 + _k1197))
+        - (-(_k691 * _k1209) - _k902 * _k682 - _k680 * _k969 - _k678 * _k903
+            - _k970 * _k684 - _k1234 * _k686);
+    let _k1421 = -(_k1417 * _k714) - _k647 * _k1356 - _k668 * _k1324 - _k670 * _k1284
+        - _k688 * _k1251 - _k713 * _k1167 - _k652 * _k1199 - _k677 * _k836 + _k1420
+        - _k1210 * _k669 - _k1295 * _k656 - _k1355 * _k690 - _k1152 * _k648
+        - _k1235 * _k645 - _k694 * _k1401;
+    let _k1422 = base_fz
+        - (_k1412 + _k1403 + _k1409 + _k1406 + _k1407 + _k1413
+            + 1.16115091 * base_vy * base_wx + _k1410 + _k1404
+            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k20)
+        - (-(_k970 * _k338) - _k480 * _k1234 - _k563 * _k1209 - _k902 * _k334
+            - _k353 * _k903 - _k221 * _k969);
+    let _k1423 = -(_k659 * _k1284) - _k721 * _k1421 - _k1417 * _k710 - _k1324 * _k638
+        - _k664 * _k1251 - _k1235 * _k639 - _k662 * _k836 - _k1167 * _k697
+        - _k1152 * _k633 - _k637 * _k1356 - _k657 * _k1210 - _k700 * _k1355
+        - _k1401 * _k722 - _k1295 * _k658 - _k636 * _k1199 + _k1422;
+    let _k1424 = -(_k371 * _k970 + _k902 * _k460 - _k467 * _k1209 + _k369 * _k969
+        - _k463 * _k1234 + _k903 * _k366)
+        + (base_fy
+            - (_k1384 - 1.16115091 * base_vz * base_wx + _k1386 + _k1395 + _k1373
+                + _k1389 + _k1392 + _k1375 + _k1398 + 22.7817808542 * _k16
+                + 1.16115091 * base_vx * base_wz));
+    let _k1425 = (-(_k1167 * _k740) - _k1355 * _k752 + _k1152 * _k734 + _k1424
+        - _k1210 * _k730 - _k732 * _k1295 - _k1235 * _k735 - _k737 * _k1356
+        + _k742 * _k836 - _k1199 * _k749 - _k1251 * _k744 - _k731 * _k1284
+        - _k765 * _k1423 - _k762 * _k1421 - _k1324 * _k736 - _k755 * _k1401)
+        + (-(_k758 * _k1417));
+    let _k1426 = _k773
+        * ((-(_k624 * _k836) + _k1142 - _k619 * _k1199 - _k93 * _k1210 - _k607 * _k1235
+            - _k1251 * _k621 - _k99 * _k1284 - _k1295 * _k89 - _k1152 * _k615
+            - _k729 * _k1423 - _k1356 * _k606 - _k1417 * _k631 - _k770 * _k1421
+            - _k1324 * _k608 - _k769 * _k1425 - _k629 * _k1401)
+            + (-(_k1355 * _k771) - _k617 * _k1167));
+    let _k1427 = _k766 * _k1425 - _k769 * _k1426;
+    let _k1428 = -(_k729 * _k1426) + _k724 * _k1423 - _k1427 * _k765;
+    let _k1429 = -(_k770 * _k1426) - _k1428 * _k721 - _k1427 * _k762 + _k720 * _k1421;
+    let _k1430 = -(_k1427 * _k758) - _k1426 * _k631 - _k1428 * _k710 - _k1429 * _k714
+        + _k1417 * _k605;
+    let _k1431 = -(_k1428 * _k722) - _k694 * _k1429 - _k755 * _k1427 + _k597 * _k1401
+        - _k629 * _k1426 - _k1430 * _k598;
+    let _k1432 = -(_k683 * _k1429 + _k336 * _k1430 + _k1427 * _k753 + _k596 * _k1431
+        + _k1426 * _k627 + _k1428 * _k695) + _k1210;
+    let _k1433 = -(_k1426 * _k619) - _k1429 * _k652 - _k1427 * _k749 - _k1428 * _k636
+        - _k1430 * _k604 + _k515 * _k1199 - _k536 * _k1431;
+    let _k1434 = -(_k594 * _k1431) - _k617 * _k1426 - _k713 * _k1429 + _k509 * _k1167
+        - _k1430 * _k551 - _k1427 * _k740 - _k1433 * _k510 - _k1428 * _k697;
+    let _k1435 = _k1427 * _k734 - _k543 * _k1430 - _k1433 * _k503 - _k615 * _k1426
+        - _k1428 * _k633 - _k648 * _k1429 - _k508 * _k1434 - _k1431 * _k523
+        + _k252 * _k1152;
+    let _k1436 = _k1152
+        - (_k522 * _k1431 + _k520 * _k1426 + _k1433 * _k502
+            + 0.0005426192213171667 * _k1435 + _k538 * _k1428 + _k1430 * _k539
+            + _k1429 * _k641 + _k1434 * _k504 - _k1427 * _k519);
+    let _k1437 = -(_k747 * _k1427 + _k1428 * _k646 + _k1429 * _k681 + _k593 * _k1431
+        + _k236 * _k1430 + _k609 * _k1426) + _k1235;
+    let _k1438 = -(_k771 * _k1426) - _k690 * _k1429 - _k1431 * _k590 - _k1427 * _k752
+        + _k1355 * _k284 - _k700 * _k1428 - _k314 * _k1430;
+    let _k1439 = -(_k664 * _k1428) - _k1427 * _k744 - _k557 * _k1431 - _k688 * _k1429
+        + _k278 * _k1251 - _k302 * _k1430 - _k1438 * _k279 - _k1426 * _k621;
+    let _k1440 = -(_k591 * _k1431) - _k1439 * _k277 - _k1430 * _k315 - _k1428 * _k662
+        - _k677 * _k1429 - _k624 * _k1426 + _k252 * _k836 + _k1427 * _k742
+        - _k1438 * _k253;
+    let _k1441 = -(-(_k1427 * _k363) + _k1429 * _k666 + _k1439 * _k265 + _k291 * _k1428
+        + _k1430 * _k292 + _k251 * _k1438 + 0.0005426192213171667 * _k1440
+        + _k289 * _k1426 + _k364 * _k1431) + _k836;
+    let _k1442 = _k288 + _k298 + _k300;
+    let _k1443 = _k665 + _k271 + _k273 + _k275;
+    let _k1444 = _k271 + _k273 + _k275;
+    let _k1445 = _k486 + _k437 + _k488 + _k489;
+    let _k1446 = -(_k1441 * _k277)
+        - (_k1439 * _k285 + _k1430 * _k1442 - _k1427 * _k487 + _k1429 * _k1443
+            + _k265 * _k1440 + _k295 * _k1426 + _k1438 * _k1444 + _k1428 * _k299
+            + _k1431 * _k1445) + (tau_HL_HFE + _k1250);
+    let _k1447 = _k552 + _k556 + _k558;
+    let _k1448 = _k306 + _k310 + _k312;
+    let _k1449 = 0.0001647932655248012 + 4.5093845e-5 + _k264 + _k283 + _k578;
+    let _k1450 = -(_k1446 * _k279)
+        - (_k1438 * (0.0001647932655248012 + 4.5093845e-5 + _k264 + _k283)
+            + _k555 * _k1427 + _k1428 * _k305 + _k1447 * _k1431 + _k1439 * _k1444
+            + _k1430 * _k1448 + _k1449 * _k1429 + _k251 * _k1440) - _k1441 * _k253
+        + (tau_HL_HAA + _k1354);
+    let _k1451 = -(_k576 * _k1431 + _k623 * _k1426 + _k1428 * _k640 + _k1427 * _k741
+        + _k1430 * _k348 + _k1429 * _k685) + _k1356;
+    let _k1452 = _k542 + _k395 + _k544;
+    let _k1453 = _k537 + _k540 + _k549;
+    let _k1454 = -(_k1430 * _k603 + _k1438 * _k1448 + _k1428 * _k708 + _k704 * _k1429
+        + (-(_k343 * _k352) - _k222 * _k573 - _k491 * _k335 + _k459 - _k357 * _k362
+            - _k485 * _k483 - _k560 * _k566) * _k1431 + _k1452 * _k1434 + _k1439 * _k1442
+        + _k1427 * _k756 + _k292 * _k1440 + _k611 * _k1426 + _k1433 * _k1453
+        + _k1435 * _k539);
+    let _k1455 = -(_k679 * _k1429 + _k358 * _k1430 + _k1431 * _k592 + _k1426 * _k120
+        + _k1427 * _k750 + _k1428 * _k660) + _k1295;
+    let _k1456 = _k649 + _k495 + _k505 + _k506;
+    let _k1457 = _k516 + _k518 + _k455 + _k525;
+    let _k1458 = _k495 + _k505 + _k506;
+    let _k1459 = -(-(_k517 * _k1427) + _k1456 * _k1429 + _k1431 * _k1457 + _k1435 * _k504
+        + _k1430 * _k1452 + _k1433 * _k1458 + _k389 * _k1426 + _k1428 * _k541
+        + _k524 * _k1434) - _k508 * _k1436 + (tau_FR_HFE + _k1166);
+    let _k1460 = 0.0001647932655248012 + 4.5093845e-5 + _k512 + _k514 + _k581;
+    let _k1461 = _k530 + _k532 + _k534;
+    let _k1462 = -(_k503 * _k1436) + (tau_FR_HAA + _k1198) - _k1459 * _k510
+        - (_k1428 * _k548 + _k1458 * _k1434 + _k1427 * _k529 + _k1435 * _k502
+            + _k1453 * _k1430 + _k1460 * _k1429
+            + _k1433 * (0.0001647932655248012 + 4.5093845e-5 + _k512 + _k514)
+            + _k1461 * _k1431);
+    let _k1463 = _k1324
+        - (_k1426 * _k626 + _k1427 * _k745 + _k484 * _k1430 + _k687 * _k1429
+            + _k1428 * _k701 + _k1431 * _k595);
+    let _k1464 = -(_k1427 * _k733 + _k1430 * _k572 + _k575 * _k1431 + _k1429 * _k692
+        + _k696 * _k1428 + _k1426 * _k625) + _k1284;
+    let _k1465 = -(_k560 * _k1464) - _k1463 * _k485
+        + (-(_k698 * _k1428 + _k1447 * _k1438 + _k676 * _k1429 + _k1433 * _k1461
+            + _k1439 * _k1445 + _k1457 * _k1434 + _k589 * _k1431 + _k614 * _k1426
+            + _k1430 * _k472 + _k1435 * _k522 + _k1427 * _k746 + _k364 * _k1440)
+            + _k1400) - _k1450 * _k590 - _k1455 * _k362 - _k594 * _k1459 - _k1436 * _k523
+        - _k1446 * _k557 - _k491 * _k1432 - _k591 * _k1441 - _k1437 * _k573
+        - _k536 * _k1462 - _k1451 * _k352;
+    let _k1466 = -(_k543 * _k1436) - _k1451 * _k227 - _k1441 * _k315 - _k1432 * _k322
+        - _k201 * _k1437 + (_k1416 + _k1454) - _k1455 * _k331 - _k314 * _k1450
+        - _k604 * _k1462 - _k1463 * _k231 - _k302 * _k1446 - _k1459 * _k551
+        - _k1464 * _k330 - _k598 * _k1465;
+    let _k1467 = -(_k1426 * _k725 + _k1435 * _k641
+        + (-(_k684 * _k352) - _k560 * _k691 - _k491 * _k682 + _k675 - _k485 * _k686
+            - _k680 * _k573 - _k678 * _k362) * _k1431 + _k1428 * _k711 + _k1433 * _k1460
+        + _k1427 * _k760 + _k1449 * _k1438 + _k1439 * _k1443 + _k666 * _k1440
+        + _k1456 * _k1434
+        + _k1430
+            * (-(_k201 * _k680) - _k682 * _k322 - _k678 * _k331 + _k703 - _k691 * _k330
+                - _k231 * _k686 - _k684 * _k227) + _k1429 * _k719);
+    let _k1468 = -(_k1437 * _k645) - _k688 * _k1446 - _k1450 * _k690 - _k714 * _k1466
+        - _k1432 * _k669 - _k647 * _k1451 - _k677 * _k1441 - _k656 * _k1455
+        - _k668 * _k1463 - _k1462 * _k652 - _k694 * _k1465 - _k648 * _k1436
+        + (_k1420 + _k1467) - _k1459 * _k713 - _k1464 * _k670;
+    let _k1469 = -(_k1435 * _k538 + _k291 * _k1440 + _k1427 * _k763 + _k1433 * _k548
+        + _k305 * _k1438
+        + (-(_k563 * _k330) - _k201 * _k221 + _k707 - _k480 * _k231 - _k227 * _k338
+            - _k334 * _k322 - _k353 * _k331) * _k1430 + _k1428 * _k723
+        + (-(_k560 * _k563) - _k352 * _k338 - _k353 * _k362 - _k491 * _k334
+            - _k573 * _k221 - _k480 * _k485) * _k1431 + _k1426 * _k727 + _k1434 * _k541
+        + _k1439 * _k299
+        + _k1429
+            * (-(_k668 * _k480) - _k334 * _k669 - _k647 * _k338 - _k645 * _k221
+                - _k353 * _k656 + _k612 - _k563 * _k670));
+    let _k1470 = -(_k658 * _k1455) - _k1464 * _k659 - _k721 * _k1468 - _k636 * _k1462
+        - _k1463 * _k638 - _k1437 * _k639 - _k662 * _k1441 - _k710 * _k1466
+        - _k722 * _k1465 - _k637 * _k1451 - _k700 * _k1450 - _k633 * _k1436
+        - _k664 * _k1446 - _k1459 * _k697 - _k657 * _k1432 + (_k1469 + _k1422);
+    let _k1471 = -(_k1428
+        * (_k371 * _k637 - _k638 * _k463 + _k366 * _k658 + _k657 * _k460 + _k639 * _k369
+            - _k467 * _k659)
+        + _k1431
+            * (_k706 + _k371 * _k352 + _k491 * _k460 + _k369 * _k573 - _k485 * _k463
+                + _k366 * _k362 - _k560 * _k467) - _k517 * _k1434 + _k555 * _k1438
+        + _k1429
+            * (_k645 * _k369 + _k460 * _k669 + _k371 * _k647 - _k467 * _k670
+                + _k366 * _k656 + _k759 - _k668 * _k463) + _k738 * _k1427
+        - _k1440 * _k363 + _k1433 * _k529 + _k1426 * _k767 - _k1435 * _k519
+        - _k1439 * _k487
+        + (-(_k467 * _k330) + _k201 * _k369 + _k366 * _k331 + _k460 * _k322
+            - _k463 * _k231 + _k371 * _k227) * _k1430);
+    let _k1472 = (_k742 * _k1441 - _k1462 * _k749 - _k755 * _k1465 - _k1470 * _k765
+        - _k1463 * _k736 - _k732 * _k1455 - _k758 * _k1466 - _k1464 * _k731
+        - _k1446 * _k744 - _k1432 * _k730 + (_k1424 + _k1471) - _k752 * _k1450
+        - _k737 * _k1451 - _k1459 * _k740 - _k762 * _k1468 + _k1436 * _k734)
+        + (-(_k735 * _k1437));
+    let _k1473 = (-(_k93 * _k1432) - _k615 * _k1436 - _k770 * _k1468
+        + (_k1142
+            - ((-(_k332 * _k669) - _k647 * _k339 - _k116 * _k656 - _k211 * _k645)
+                * _k1429 + _k295 * _k1439 + _k289 * _k1440
+                + _k1428
+                    * (-(_k637 * _k339) - _k116 * _k658 - _k211 * _k639 - _k657 * _k332)
+                + _k1427
+                    * (-(_k332 * _k730) - _k211 * _k735 - _k737 * _k339 - _k732 * _k116)
+                + _k1426 * _k772 + _k389 * _k1434
+                + _k1431
+                    * (_k613 - _k116 * _k362 - _k339 * _k352 - _k491 * _k332
+                        - _k211 * _k573)
+                + (-(_k201 * _k211) - _k116 * _k331 - _k332 * _k322 + _k610
+                    - _k339 * _k227) * _k1430 + _k1435 * _k520)) - _k624 * _k1441
+        - _k771 * _k1450 - _k1455 * _k89 - _k629 * _k1465 - _k1459 * _k617
+        - _k1462 * _k619 - _k1470 * _k729 - _k607 * _k1437 - _k1464 * _k99
+        - _k769 * _k1472 - _k631 * _k1466 - _k1451 * _k606)
+        + (-(_k1446 * _k621) - _k1463 * _k608);
+    let _k1474 = _k773 * _k1473;
+    let _k1475 = _k1474 + _k1426;
+    let _k1476 = _k766 * _k1472 - _k1474 * _k769;
+    let _k1477 = _k1427 + _k1476;
+    let _k1478 = _k1470 * _k724 - _k1474 * _k729 - _k1476 * _k765;
+    let _k1479 = _k1478 + _k1428;
+    let _k1480 = -(_k1478 * _k721) - _k1474 * _k770 + _k720 * _k1468 - _k1476 * _k762;
+    let _k1481 = _k1429 + _k1480;
+    let _k1482 = -(_k758 * _k1476) - _k1480 * _k714 - _k1474 * _k631 - _k1478 * _k710
+        + _k605 * _k1466;
+    let _k1483 = _k1430 + _k1482;
+    let _k1484 = -(_k755 * _k1476) - _k598 * _k1482 + _k597 * _k1465 - _k1478 * _k722
+        - _k694 * _k1480 - _k629 * _k1474;
+    let _k1485 = _k1484 + _k1431;
+    let _k1486 = -(_k1478 * _k636) - _k604 * _k1482 - _k652 * _k1480 - _k536 * _k1484
+        - _k1474 * _k619 + _k515 * _k1462 - _k1476 * _k749;
+    let _k1487 = -(_k510 * _k1486) - _k594 * _k1484 - _k617 * _k1474 + _k1459 * _k509
+        - _k551 * _k1482 - _k1476 * _k740 - _k713 * _k1480 - _k1478 * _k697;
+    let _k1488 = -(_k700 * _k1478) - _k752 * _k1476 - _k1474 * _k771 + _k1450 * _k284
+        - _k690 * _k1480 - _k1484 * _k590 - _k314 * _k1482;
+    let _k1489 = _k1446 * _k278 - _k557 * _k1484 - _k1474 * _k621 - _k688 * _k1480
+        - _k1478 * _k664 - _k302 * _k1482 - _k1488 * _k279 - _k1476 * _k744;
+    _out[0] = _k1475;
+    _out[1] = _k1477;
+    _out[2] = _k1479;
+    _out[3] = _k1481;
+    _out[4] = _k1483;
+    _out[5] = _k1485;
+    _out[6] = _k1433 + _k1486;
+    _out[7] = _k1434 + _k1487;
+    _out[8] = _k1435
+        + (-(_k648 * _k1480) + _k252 * _k1436 - _k1484 * _k523 - _k508 * _k1487
+            - _k543 * _k1482 + _k1476 * _k734 - _k503 * _k1486 - _k1474 * _k615
+            - _k1478 * _k633);
+    _out[9] = _k1488 + _k1438;
+    _out[10] = _k1439 + _k1489;
+    _out[11] = _k252 * _k1441 - _k677 * _k1480 - _k1488 * _k253 - _k277 * _k1489
+        - _k591 * _k1484 + _k742 * _k1476 - _k315 * _k1482 - _k1478 * _k662
+        - _k1474 * _k624 + _k1440;
+    _out[12] = -(_k1475 * _k93) - _k730 * _k1477 - _k1483 * _k322 - _k1479 * _k657
+        - _k902 - _k1481 * _k669 - _k491 * _k1485;
+    _out[13] = -(_k1485 * _k362) - _k1481 * _k656 - _k903 - _k1479 * _k658
+        - _k1483 * _k331 - _k1475 * _k89 - _k732 * _k1477;
+    _out[14] = -(_k1481 * _k670) - _k1209 - _k1479 * _k659 - _k1475 * _k99
+        - _k1477 * _k731 - _k560 * _k1485 - _k1483 * _k330;
+    _out[15] = -(_k1477 * _k736) - _k1475 * _k608 - _k485 * _k1485 - _k1479 * _k638
+        - _k668 * _k1481 - _k1483 * _k231 - _k1234;
+    _out[16] = -(_k607 * _k1475) - _k1485 * _k573 - _k1479 * _k639 - _k735 * _k1477
+        - _k201 * _k1483 - _k1481 * _k645 - _k969;
+    _out[17] = -(_k737 * _k1477) - _k1479 * _k637 - _k1481 * _k647 - _k1485 * _k352
+        - _k1483 * _k227 - _k970 - _k1475 * _k606;
     commit(_out, out, "u_dot")
 }
 
@@ -4545,14 +4550,14 @@ pub fn position_jacobian(
 /// `F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of
 /// [`u_dot`].
 ///
-/// First levels (841 named quantities left out; `ClosedForms` prints them all):
+/// First levels (867 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `fx_FL_FOOT = (-(-[7771 ops] + [7291 ops] + [7494 ops] + [7489 ops] + [7291 ops] + [6 more terms, 45075 ops])*([6 ops] + [176 ops] + [5 ops] + [176 ops] + [5 ops] + [3 more terms, 1117 ops])*1/[435 ops] - ([7493 ops] - [7943 ops] + [7291 ops] + [7287 ops] + [7489 ops] + [8 more terms, 60925 ops])*([8 ops] + [10 ops] + [154 ops] - [638 ops] + [142 ops] + [8 more terms, 2386 ops])*1/[831 ops] + 2*[3 ops]*[7492 ops] + (-2*[57 ops] + [58 ops])*([7229 ops] + [7198 ops] + [7212 ops] - [389 ops] + [7187 ops] + [4 more terms, 28924 ops]) - ([7287 ops] + [7493 ops] + [7291 ops] + [7291 ops] + [7489 ops] + [5 more terms, 37700 ops])*([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops] + [9 more terms, 67870 ops])*1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 - [911 ops]^2*[832 ops] + [9 more terms, 2352 ops])`
-/// - `fy_FL_FOOT = ([5 ops]*[7492 ops] - [7882 ops]*[436 ops]*[530 ops] + [102 ops]*[7290 ops] + [101 ops]*[7286 ops] + [98 ops]*[7488 ops] + [8 more terms, 60925 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops]) - (4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [8 more terms, 2386 ops])*(-[7882 ops]*[535 ops]*[436 ops] - [8126 ops]*[911 ops]*[832 ops] + 2*[7493 ops] + [102 ops]*[7286 ops] - [7791 ops]*[438 ops]*[343 ops] + [9 more terms, 67870 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops])`
-/// - `fz_FL_FOOT = -1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(-[7882 ops]*[535 ops]*[436 ops] - [8126 ops]*[911 ops]*[832 ops] + 2*[7493 ops] + [102 ops]*[7286 ops] - [7791 ops]*[438 ops]*[343 ops] + [9 more terms, 67870 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + 2*[9 ops] + [7 more terms, 1755 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [7 more terms, 1982 ops])*([8126 ops]*[832 ops] - [911 ops]*[8264 ops]*[968 ops]*[832 ops]) + 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*([97 ops]*[7488 ops] - [7729 ops]*[211 ops]*[209 ops] + [97 ops]*[7488 ops] - [7882 ops]*[436 ops]*[530 ops] - [7791 ops]*[343 ops]*[426 ops] + [7 more terms, 51804 ops])`
-/// - `fx_HR_FOOT = -(-[658 ops]*[8264 ops]*[968 ops]*[782 ops] - [658 ops]*[781 ops]*[8299 ops] + [658 ops]*[8020 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) - (-[7882 ops]*[535 ops]*[436 ops] - [8126 ops]*[911 ops]*[832 ops] + 2*[7493 ops] + [102 ops]*[7286 ops] - [7791 ops]*[438 ops]*[343 ops] + [9 more terms, 67870 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([8126 ops]*[832 ops] - [911 ops]*[8264 ops]*[968 ops]*[832 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops]) + (-[7729 ops]*[209 ops]*[301 ops] + [7290 ops]*[106 ops] + 2*[7493 ops] + [97 ops]*[7488 ops] + [102 ops]*[7290 ops] + [6 more terms, 45075 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])`
-/// - `fy_HR_FOOT = ([101 ops]*[7286 ops] + [5 ops]*[7492 ops] + [106 ops]*[7290 ops] + [7290 ops]*[102 ops] + [7488 ops]*[97 ops] + [5 more terms, 37700 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([8126 ops]*[832 ops] - [911 ops]*[8264 ops]*[968 ops]*[832 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[658 ops]*[8264 ops]*[968 ops]*[782 ops] - [658 ops]*[781 ops]*[8299 ops] + [658 ops]*[8020 ops])*([97 ops]*[98 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 600 ops]) - (4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[7882 ops]*[535 ops]*[436 ops] - [8126 ops]*[911 ops]*[832 ops] + 2*[7493 ops] + [102 ops]*[7286 ops] - [7791 ops]*[438 ops]*[343 ops] + [9 more terms, 67870 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[8307 ops]*[436 ops]*[530 ops] - [8264 ops]*[968 ops]*[535 ops]*[436 ops] - [436 ops]*[8299 ops]*[530 ops] + [7882 ops]*[436 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops])`
-/// - `fz_HR_FOOT = ([7290 ops]*[102 ops] + [7290 ops]*[106 ops] + [98 ops]*[7488 ops] + [7492 ops]*[5 ops] + [101 ops]*[7286 ops] + [4 more terms, 29928 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops])*([8126 ops]*[832 ops] - [911 ops]*[8264 ops]*[968 ops]*[832 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2)*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[658 ops]*[8264 ops]*[968 ops]*[782 ops] - [658 ops]*[781 ops]*[8299 ops] + [658 ops]*[8020 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[7882 ops]*[535 ops]*[436 ops] - [8126 ops]*[911 ops]*[832 ops] + 2*[7493 ops] + [102 ops]*[7286 ops] - [7791 ops]*[438 ops]*[343 ops] + [9 more terms, 67870 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops]) - ([7791 ops]*[343 ops] - [431 ops]*[343 ops]*[8299 ops] - [343 ops]*[8307 ops]*[426 ops] - [438 ops]*[343 ops]*[8264 ops]*[968 ops] - [343 ops]*[8318 ops]*[387 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[8307 ops]*[436 ops]*[530 ops] - [8264 ops]*[968 ops]*[535 ops]*[436 ops] - [436 ops]*[8299 ops]*[530 ops] + [7882 ops]*[436 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops])`
+/// - `fx_FL_FOOT = 1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 - [911 ops]^2*[832 ops] + [9 more terms, 2352 ops])*(-(2*[7416 ops] + [97 ops]*[7411 ops] + [7257 ops]*[102 ops] + [7407 ops]*[5 ops] + [7257 ops]*[102 ops] + [4 more terms, 29503 ops]) - ([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops]*([7640 ops] - [7598 ops]) - ([8 ops] + [10 ops] + [154 ops] - [638 ops] + [142 ops] + [8 more terms, 2386 ops])*(-[7812 ops] - [7954 ops] - [7598 ops] - [7704 ops] + [7634 ops])*1/[831 ops] - 1/[657 ops]*(-[7704 ops] + [7628 ops] - [7812 ops] - [7598 ops])*([148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 ops] + [7 more terms, 1755 ops]) + 1/[208 ops]*([7258 ops] + [7409 ops] + [7412 ops] + [7258 ops] + [7417 ops] + [4 more terms, 29502 ops])*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops]) - ([6 ops] + [176 ops] + [5 ops] + [176 ops] + [5 ops] + [3 more terms, 1117 ops])*1/[435 ops]*(-[7728 ops] + [7640 ops] - [7598 ops]))`
+/// - `fy_FL_FOOT = -(4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [8 more terms, 2386 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops])*(-([7417 ops] + [7412 ops] + [7258 ops] + [7408 ops] + [7258 ops] + [4 more terms, 29503 ops]) - [438 ops]*[343 ops]*[7660 ops] - [911 ops]*[7978 ops]*[832 ops] - [658 ops]*[7872 ops]*[782 ops] + [209 ops]*[7598 ops]*[212 ops] - [535 ops]*[436 ops]*[7751 ops]) + (-[436 ops]*[7751 ops]*[530 ops] - [658 ops]*[781 ops]*[7872 ops] - ([7417 ops] + [7258 ops] + [7258 ops] + [7409 ops] + [7416 ops] + [4 more terms, 29498 ops]) - [431 ops]*[343 ops]*[7660 ops] + [209 ops]*[212 ops]*[7598 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops])`
+/// - `fz_FL_FOOT = 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(-[343 ops]*[7660 ops]*[426 ops] + [211 ops]*[209 ops]*[7598 ops] - [436 ops]*[7751 ops]*[530 ops] - ([7409 ops] + [7258 ops] + [7417 ops] + [7258 ops] + [7412 ops] + [4 more terms, 29502 ops])) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + 2*[9 ops] + [7 more terms, 1755 ops])*(-([7417 ops] + [7412 ops] + [7258 ops] + [7408 ops] + [7258 ops] + [4 more terms, 29503 ops]) - [438 ops]*[343 ops]*[7660 ops] - [911 ops]*[7978 ops]*[832 ops] - [658 ops]*[7872 ops]*[782 ops] + [209 ops]*[7598 ops]*[212 ops] - [535 ops]*[436 ops]*[7751 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [7 more terms, 1982 ops])*(-[911 ops]*[968 ops]*[832 ops]*[8116 ops] + [7978 ops]*[832 ops])`
+/// - `fx_HR_FOOT = -1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(-([7417 ops] + [7412 ops] + [7258 ops] + [7408 ops] + [7258 ops] + [4 more terms, 29503 ops]) - [438 ops]*[343 ops]*[7660 ops] - [911 ops]*[7978 ops]*[832 ops] - [658 ops]*[7872 ops]*[782 ops] + [209 ops]*[7598 ops]*[212 ops] - [535 ops]*[436 ops]*[7751 ops]) - 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([658 ops]*[7872 ops] - [658 ops]*[968 ops]*[782 ops]*[8116 ops] - [658 ops]*[781 ops]*[8151 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) - 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops])*(-[911 ops]*[968 ops]*[832 ops]*[8116 ops] + [7978 ops]*[832 ops]) + 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(-[343 ops]*[7660 ops]*[387 ops] + [209 ops]*[7598 ops]*[301 ops] - ([7258 ops] + [7417 ops] + [7412 ops] + [7412 ops] + [7408 ops] + [4 more terms, 29349 ops]))`
+/// - `fy_HR_FOOT = 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([209 ops]*[7598 ops]*[300 ops] - ([7417 ops] + [7258 ops] + [7412 ops] + [7409 ops] + [7416 ops] + [4 more terms, 29344 ops])) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([97 ops]*[98 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 600 ops])*([658 ops]*[7872 ops] - [658 ops]*[968 ops]*[782 ops]*[8116 ops] - [658 ops]*[781 ops]*[8151 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[968 ops]*[535 ops]*[436 ops]*[8116 ops] - [436 ops]*[8159 ops]*[530 ops] - [436 ops]*[530 ops]*[8151 ops] + [436 ops]*[7751 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[911 ops]*[968 ops]*[832 ops]*[8116 ops] + [7978 ops]*[832 ops]) - (4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*(-([7417 ops] + [7412 ops] + [7258 ops] + [7408 ops] + [7258 ops] + [4 more terms, 29503 ops]) - [438 ops]*[343 ops]*[7660 ops] - [911 ops]*[7978 ops]*[832 ops] - [658 ops]*[7872 ops]*[782 ops] + [209 ops]*[7598 ops]*[212 ops] - [535 ops]*[436 ops]*[7751 ops])`
+/// - `fz_HR_FOOT = -1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops])*(-[911 ops]*[968 ops]*[832 ops]*[8116 ops] + [7978 ops]*[832 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([343 ops]*[7660 ops] - [343 ops]*[426 ops]*[8159 ops] - [343 ops]*[8170 ops]*[387 ops] - [431 ops]*[343 ops]*[8151 ops] - [438 ops]*[343 ops]*[968 ops]*[8116 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*(-([7417 ops] + [7412 ops] + [7258 ops] + [7408 ops] + [7258 ops] + [4 more terms, 29503 ops]) - [438 ops]*[343 ops]*[7660 ops] - [911 ops]*[7978 ops]*[832 ops] - [658 ops]*[7872 ops]*[782 ops] + [209 ops]*[7598 ops]*[212 ops] - [535 ops]*[436 ops]*[7751 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([7257 ops]*[106 ops] + 2*[7408 ops] + [7411 ops]*[97 ops] + [101 ops]*[7257 ops] + 2*[7416 ops] + [4 more terms, 29502 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[968 ops]*[535 ops]*[436 ops]*[8116 ops] - [436 ops]*[8159 ops]*[530 ops] - [436 ops]*[530 ops]*[8151 ops] + [436 ops]*[7751 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2)*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([658 ops]*[7872 ops] - [658 ops]*[968 ops]*[782 ops]*[8116 ops] - [658 ops]*[781 ops]*[8151 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -4898,1918 +4903,1901 @@ pub fn contact_forces(
             + _k152 + _k209 * _k209 + _k210 * _k210 + _k218 * _k218 - _k219 * _k220
             - _k214 * _k223 + _k215 * _k215);
     let _k225 = _k221 * _k224;
-    let _k226 = 0.000615720268358608 * _k71;
-    let _k227 = 0.0005426192213171667 + _k226;
-    let _k228 = -(_k217 * _k200) + _k215 * _k195;
-    let _k229 = -(_k218 * _k195) + _k217 * _k202;
-    let _k230 = -(_k218 * _k200) + _k215 * _k202;
-    let _k231 = 1.0 / (_k228 * _k174 + _k198 * _k229 - _k230 * _k157);
-    let _k232 = _k231 * _k230;
-    let _k233 = _k231 * (_k198 * _k202 - _k174 * _k200);
-    let _k234 = _k231 * (_k198 * _k218 - _k215 * _k174);
-    let _k235 = -(2.0 * _k7 * _k232) + _k32 * _k233 - 2.0 * _k50 * _k234;
-    let _k236 = 2.0453744565e-6 - 0.0038482516772413 * _k70;
-    let _k237 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k71;
-    let _k238 = -(_k72 * _k236) + _k237 * _k73;
-    let _k239 = _k238 * _k75;
-    let _k240 = -_k239 - 0.0086740799087429 * _k74;
-    let _k241 = 0.00014411702531268668 * _k70;
-    let _k242 = 3.3497340042275575e-5 * _k70;
-    let _k243 = _k241 + _k242;
-    let _k244 = _k73 * _k243;
-    let _k245 = 0.00014411702531268668 * _k71;
-    let _k246 = 3.3497340042275575e-5 * _k71;
-    let _k247 = _k245 + _k246;
-    let _k248 = _k72 * _k247;
-    let _k249 = 0.0038482516772413 * _k72 * _k71 + 0.0038482516772413 * _k73 * _k70;
-    let _k250 = 0.014 * _k249;
-    let _k251 = _k244 + _k248 + _k250;
-    let _k252 = _k231 * (-(_k174 * _k195) + _k202 * _k157);
-    let _k253 = _k231 * (_k218 * _k157 - _k217 * _k174);
-    let _k254 = _k231 * _k229;
-    let _k255 = -(_k32 * _k252) + 2.0 * _k253 * _k50 + 2.0 * _k254 * _k7;
-    let _k256 = 0.0005446477058047093 * _k70;
-    let _k257 = -(0.000615720268358608 * _k71);
-    let _k258 = _k71 * _k71;
-    let _k259 = 2.0 * (1.113370774032678e-5 + _k226);
-    let _k260 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k256 * _k70 + _k257 + _k257
-        + 5.03848448754259e-6 * _k258 + _k259;
-    let _k261 = 5.03848448754259e-6 * _k70;
-    let _k262 = 1.609852873477455e-7 + _k71 * _k261 - _k256 * _k71
+    let _k226 = base_wx * base_wz;
+    let _k227 = -(0.0875 * base_wz);
+    let _k228 = base_vx + _k227;
+    let _k229 = base_vy + 0.1946 * base_wz;
+    let _k230 = _k229 * _k75;
+    let _k231 = -(0.0875 * base_wx);
+    let _k232 = 0.1946 * base_wy;
+    let _k233 = base_vz - (_k231 + _k232);
+    let _k234 = _k233 * _k74;
+    let _k235 = _k230 + _k234;
+    let _k236 = 0.14853845 * _k235;
+    let _k237 = base_wz * _k75 - base_wy * _k74;
+    let _k238 = _k236 - 0.01169101578415 * _k237;
+    let _k239 = 0.14853845 * _k228;
+    let _k240 = -(0.0014853845 * _k237) + _k239;
+    let _k241 = 19.62 * _k84;
+    let _k242 = 9.81 * _k85;
+    let _k243 = -(_k229 * _k74);
+    let _k244 = _k233 * _k75;
+    let _k245 = _k243 + _k244;
+    let _k246 = u_FL_HAA * _k245;
+    let _k247 = _k241 + _k242 + _k246;
+    let _k248 = base_vx + _k227 - 0.014 * _k237;
+    let _k249 = _k73 * _k248;
+    let _k250 = base_wx + u_FL_HAA;
+    let _k251 = _k243 + 0.014 * _k250 + _k244;
+    let _k252 = -(_k72 * _k251);
+    let _k253 = _k249 + _k252;
+    let _k254 = -(_k72 * _k237) + _k73 * _k250;
+    let _k255 = base_wy * _k75;
+    let _k256 = base_wz * _k74;
+    let _k257 = u_FL_HFE + _k255 + _k256;
+    let _k258 = _k73 * _k251;
+    let _k259 = _k72 * _k248;
+    let _k260 = _k258 + _k259;
+    let _k261 = _k73 * _k237 + _k72 * _k250;
+    let _k262 = -(0.01169101578415 * _k253) - 3.9595442777388946e-8 * _k254
+        + 0.0013320948074879001 * _k257 - 2.0453744565e-6 * _k260
+        + 0.0002730308797879413 * _k261;
+    let _k263 = -(0.01169101578415 * _k257) - 0.0028754860404785 * _k261
+        + 0.14853845 * _k253;
+    let _k264 = _k255 + _k256;
+    let _k265 = u_FL_HAA * _k264;
+    let _k266 = _k72 * _k265;
+    let _k267 = -(u_FL_HFE * _k261) + _k266;
+    let _k268 = _k73 * _k265;
+    let _k269 = -_k268 + u_FL_HFE * _k254;
+    let _k270 = 19.62 * _k58;
+    let _k271 = 0.014 * _k265 + _k270;
+    let _k272 = _k73 * _k271;
+    let _k273 = u_FL_HAA * _k235;
+    let _k274 = 9.81 * _k77 - _k273 - 19.62 * _k76;
+    let _k275 = -(_k72 * _k274);
+    let _k276 = -(u_FL_HFE * _k260);
+    let _k277 = _k272 + _k275 + _k276;
+    let _k278 = 0.16 * _k254;
+    let _k279 = _k230 + _k234 + _k278;
+    let _k280 = _k71 * _k261 + _k70 * _k254;
+    let _k281 = _k249 - (0.03745 * _k261 + 0.16 * _k257) + _k252;
+    let _k282 = _k281 * _k71;
+    let _k283 = 0.03745 * _k254 + _k258 + _k259;
+    let _k284 = -(_k283 * _k70);
+    let _k285 = _k282 + _k284;
+    let _k286 = u_FL_KFE + u_FL_HFE + _k255 + _k256;
+    let _k287 = -(0.0002972952667644 * _k280) + 0.03763607 * _k285
+        - 0.0038482516772413 * _k286;
+    let _k288 = u_FL_HAA * _k237;
+    let _k289 = _k283 * _k71;
+    let _k290 = _k281 * _k70;
+    let _k291 = _k289 + _k290;
+    let _k292 = _k71 * _k254 - _k70 * _k261;
+    let _k293 = 0.0002972952667644 * _k291 + 0.0038482516772413 * _k279
+        + 0.0005446477058047093 * _k292;
+    let _k294 = 3.3497340042275575e-5 * _k280 + 0.0005426192213171667 * _k286
+        - 0.0038482516772413 * _k285;
+    let _k295 = u_FL_HFE * _k253;
+    let _k296 = _k274 * _k73;
+    let _k297 = _k72 * _k271;
+    let _k298 = 0.03745 * _k267;
+    let _k299 = _k295 + _k296 + _k297 + _k298;
+    let _k300 = -(0.16 * _k288 + 0.03745 * _k269);
+    let _k301 = _k272 + _k275 + _k300 + _k276;
+    let _k302 = -(u_FL_KFE * _k291);
+    let _k303 = -(_k299 * _k70) + _k301 * _k71 + _k302;
+    let _k304 = _k267 * _k70 + u_FL_KFE * _k292 + _k269 * _k71;
+    let _k305 = 0.0038482516772413 * _k292 + 0.03763607 * _k279;
+    let _k306 = -(_k279 * _k287) + 3.3497340042275575e-5 * _k288 - _k293 * _k286
+        + _k294 * _k292 - 0.0002972952667644 * _k303 + 5.03848448754259e-6 * _k304
+        + _k285 * _k305;
+    let _k307 = -(0.0002972952667644 * _k285) + 5.03848448754259e-6 * _k280
+        + 3.3497340042275575e-5 * _k286;
+    let _k308 = 0.16 * _k267;
+    let _k309 = _k241 + _k242 + _k308 + _k246;
+    let _k310 = 0.0002972952667644 * _k292 + 0.03763607 * _k291;
+    let _k311 = -(_k269 * _k70) + _k267 * _k71 - u_FL_KFE * _k280;
+    let _k312 = u_FL_KFE * _k285;
+    let _k313 = _k301 * _k70 + _k312 + _k71 * _k299;
+    let _k314 = _k307 * _k286 - _k291 * _k305 - _k294 * _k280
+        + 0.0038482516772413 * _k309 + _k310 * _k279 + 0.0005446477058047093 * _k311
+        + 0.0002972952667644 * _k313;
+    let _k315 = 1.609852873477455e-7 * _k261 + 0.0013868999621022783 * _k254
+        - 3.9595442777388946e-8 * _k257 + 0.01169101578415 * _k235
+        + 0.0028754860404785 * _k260;
+    let _k316 = _k236 + 0.01169101578415 * _k254 + 2.0453744565e-6 * _k261;
+    let _k317 = 0.03763607 * _k303 - 0.0002972952667644 * _k304 - _k305 * _k280
+        - 0.0038482516772413 * _k288 + _k310 * _k286;
+    let _k318 = _k71 * _k317;
+    let _k319 = -(_k287 * _k286) + 0.0002972952667644 * _k311 + 0.03763607 * _k313
+        + _k305 * _k292;
+    let _k320 = _k70 * _k319;
+    let _k321 = _k318 + _k320;
+    let _k322 = _k262 * _k254 - _k235 * _k263 + 1.609852873477455e-7 * _k267
+        + 8.590521094399053e-5 * _k269 - 0.0028754860404785 * _k277 + _k71 * _k306
+        - _k314 * _k70 - _k257 * _k315 + 2.0453744565e-6 * _k247 + _k316 * _k253
+        + 0.0002730308797879413 * _k288 - 0.03745 * _k321;
+    let _k323 = -(0.02914324389 * _k58);
+    let _k324 = 0.01169101578415 * _k245 + 0.001332094779323094 * _k264
+        + 0.0001636201578415 * _k250;
+    let _k325 = -(_k317 * _k70);
+    let _k326 = _k295 + _k296 + _k297;
+    let _k327 = _k71 * _k319;
+    let _k328 = _k316 * _k254 - 2.0453744565e-6 * _k288 + _k325
+        + 0.0028754860404785 * _k267 - _k257 * _k263 + 0.14853845 * _k326 + _k327;
+    let _k329 = _k72 * _k328;
+    let _k330 = -(2.0453744565e-6 * _k257) + 0.0028754860404785 * _k254
+        + 0.14853845 * _k260;
+    let _k331 = 0.14853845 * _k277 + _k318 - 0.01169101578415 * _k288 - _k316 * _k261
+        + _k330 * _k257 + _k320 - 0.0028754860404785 * _k269;
+    let _k332 = _k73 * _k331;
+    let _k333 = 0.0014853845 * _k245 + 0.0001636201578415 * _k264 + 4.5093845e-5 * _k250;
+    let _k334 = 0.0038482516772413 * _k311;
+    let _k335 = -(_k310 * _k292);
+    let _k336 = _k280 * _k287;
+    let _k337 = 0.03763607 * _k309;
+    let _k338 = 0.0002730308797879413 * _k257 + 1.609852873477455e-7 * _k254
+        + 2.0453744565e-6 * _k235 + 8.590521094399053e-5 * _k261
+        - 0.0028754860404785 * _k253;
+    let _k339 = _k330 * _k235 + _k306 * _k70 + 0.16 * (_k334 + _k335 + _k336 + _k337)
+        + _k71 * _k314 + 0.0028754860404785 * _k326 + _k338 * _k257 - _k260 * _k316
+        - _k262 * _k261 + 0.03745 * (_k325 + _k327) + 0.01169101578415 * _k247
+        + 1.609852873477455e-7 * _k269 + 0.0013868999621022783 * _k267
+        - 3.9595442777388946e-8 * _k288;
+    let _k340 = _k228 * _k238 - _k235 * _k240 - 0.01169101578415 * _k247 + _k322 * _k73
+        + _k323 + _k324 * _k250 - 0.014 * (_k329 + _k332) - 0.001346088624323094 * _k265
+        - _k333 * _k264 - _k72 * _k339;
+    let (_k341, _k342) = ::libm::sincos(HL_HAA);
+    let _k343 = -(0.1946 * base_wy);
+    let _k344 = base_vz - (_k231 + _k343);
+    let _k345 = _k344 * _k342;
+    let _k346 = base_vy - 0.1946 * base_wz;
+    let _k347 = -(_k346 * _k341);
+    let _k348 = _k345 + _k347;
+    let _k349 = u_HL_HAA * _k348;
+    let _k350 = 19.62 * _k50 * _k342;
+    let _k351 = 9.81 * _k341 * _k65;
+    let _k352 = _k349 + _k350 + _k351;
+    let _k353 = 0.14853845 * _k352;
+    let _k354 = base_wy * _k342;
+    let _k355 = base_wz * _k341;
+    let _k356 = _k354 + _k355;
+    let _k357 = u_HL_HAA * _k356;
+    let (_k358, _k359) = ::libm::sincos(HL_HFE);
+    let _k360 = base_wx + u_HL_HAA;
+    let _k361 = base_wz * _k342 - base_wy * _k341;
+    let _k362 = _k360 * _k358 + _k359 * _k361;
+    let _k363 = _k357 * _k358 - u_HL_HFE * _k362;
+    let _k364 = _k349 + 0.16 * _k363 + _k350 + _k351;
+    let _k365 = 0.03763607 * _k364;
+    let (_k366, _k367) = ::libm::sincos(HL_KFE);
+    let _k368 = _k345 + _k347 + 0.014 * _k360;
+    let _k369 = -(_k368 * _k358);
+    let _k370 = base_vx + _k227 - 0.014 * _k361;
+    let _k371 = _k359 * _k370;
+    let _k372 = u_HL_HFE + _k354 + _k355;
+    let _k373 = _k369 + _k371 - (0.16 * _k372 + 0.03745 * _k362);
+    let _k374 = _k370 * _k358;
+    let _k375 = -(_k361 * _k358) + _k359 * _k360;
+    let _k376 = _k359 * _k368;
+    let _k377 = _k374 + 0.03745 * _k375 + _k376;
+    let _k378 = _k366 * _k373 + _k367 * _k377;
+    let _k379 = _k367 * _k375 - _k362 * _k366;
+    let _k380 = 0.03763607 * _k378 + 0.0002972952667644 * _k379;
+    let _k381 = -(_k380 * _k379);
+    let _k382 = -(_k359 * _k357) + u_HL_HFE * _k375;
+    let _k383 = _k374 + _k376;
+    let _k384 = -(2.0453744565e-6 * _k372) + 0.14853845 * _k383
+        + 0.0028754860404785 * _k375;
+    let _k385 = -(0.01169101578415 * _k356) + 0.0014853845 * _k360 + 0.14853845 * _k348;
+    let _k386 = _k369 + _k371;
+    let _k387 = -(0.01169101578415 * _k372) - 0.0028754860404785 * _k362
+        + 0.14853845 * _k386;
+    let _k388 = -(0.0014853845 * _k361) + _k239;
+    let _k389 = _k375 * _k366 + _k362 * _k367;
+    let _k390 = -(_k366 * _k382) - u_HL_KFE * _k389 + _k363 * _k367;
+    let _k391 = 0.0038482516772413 * _k390;
+    let _k392 = -(_k366 * _k377) + _k367 * _k373;
+    let _k393 = u_HL_HFE + u_HL_KFE + _k354 + _k355;
+    let _k394 = -(0.0002972952667644 * _k389) + 0.03763607 * _k392
+        - 0.0038482516772413 * _k393;
+    let _k395 = _k389 * _k394;
+    let _k396 = _k353 + _k353 + _k365 + _k381 + 2.0453744565e-6 * _k382
+        + 0.01169101578415 * _k363 - _k384 * _k375 - 0.01169101578415 * _k357
+        - _k360 * _k385 + _k387 * _k362 + _k388 * _k361 + _k391 + _k395;
+    let _k397 = _k341 * _k396;
+    let _k398 = _k363 * _k366 + _k367 * _k382 + u_HL_KFE * _k379;
+    let _k399 = _k346 * _k342;
+    let _k400 = _k344 * _k341;
+    let _k401 = _k399 + 0.16 * _k375 + _k400;
+    let _k402 = 0.03763607 * _k401 + 0.0038482516772413 * _k379;
+    let _k403 = u_HL_HAA * _k361;
+    let _k404 = 0.014 * _k357 + _k270;
+    let _k405 = _k359 * _k404;
+    let _k406 = _k399 + _k400;
+    let _k407 = -(u_HL_HAA * _k406) + 9.81 * _k342 * _k65 - 19.62 * _k50 * _k341;
+    let _k408 = -(_k407 * _k358);
+    let _k409 = -(u_HL_HFE * _k383);
+    let _k410 = _k405 + _k408 - (0.03745 * _k382 + 0.16 * _k403) + _k409;
+    let _k411 = u_HL_HFE * _k386;
+    let _k412 = _k404 * _k358;
+    let _k413 = _k359 * _k407;
+    let _k414 = _k411 + _k412 + 0.03745 * _k363 + _k413;
+    let _k415 = -(u_HL_KFE * _k378) + _k367 * _k410 - _k414 * _k366;
+    let _k416 = -(0.0002972952667644 * _k398) + _k380 * _k393 - _k389 * _k402
+        - 0.0038482516772413 * _k403 + 0.03763607 * _k415;
+    let _k417 = -(_k416 * _k366);
+    let _k418 = _k410 * _k366 + _k414 * _k367 + u_HL_KFE * _k392;
+    let _k419 = 0.03763607 * _k418 + _k379 * _k402 + 0.0002972952667644 * _k390
+        - _k394 * _k393;
+    let _k420 = _k419 * _k367;
+    let _k421 = 0.14853845 * _k406;
+    let _k422 = 0.01169101578415 * _k375 + 2.0453744565e-6 * _k362 + _k421;
+    let _k423 = _k411 + _k412 + _k413;
+    let _k424 = _k417 + 0.0028754860404785 * _k363 + _k420 + _k422 * _k375
+        - 2.0453744565e-6 * _k403 + 0.14853845 * _k423 - _k372 * _k387;
+    let _k425 = _k359 * _k424;
+    let _k426 = _k419 * _k366;
+    let _k427 = _k367 * _k416;
+    let _k428 = _k405 + _k408 + _k409;
+    let _k429 = -(0.01169101578415 * _k403);
+    let _k430 = -(0.0028754860404785 * _k382) + _k426 + _k427 + 0.14853845 * _k428
+        - _k422 * _k362 + _k372 * _k384 + _k429;
+    let _k431 = -(_k430 * _k358);
+    let _k432 = _k421 + 0.01169101578415 * _k361;
+    let _k433 = _k425 + _k431 + 0.14853845 * _k407 - _k356 * _k388 + _k429
+        + _k432 * _k360;
+    let _k434 = _k433 * _k342;
+    let _k435 = _k397 + _k434;
+    let (_k436, _k437) = ::libm::sincos(FR_HFE);
+    let _k438 = base_wx + u_FR_HAA;
+    let (_k439, _k440) = ::libm::sincos(FR_HAA);
+    let _k441 = base_wz * _k440 - base_wy * _k439;
+    let _k442 = _k436 * _k438 + _k441 * _k437;
+    let _k443 = base_wy * _k440;
+    let _k444 = base_wz * _k439;
+    let _k445 = u_FR_HFE + _k443 + _k444;
+    let _k446 = -(_k229 * _k439);
+    let _k447 = 0.0875 * base_wx;
+    let _k448 = base_vz - (_k447 + _k232);
+    let _k449 = _k448 * _k440;
+    let _k450 = _k446 - 0.014 * _k438 + _k449;
+    let _k451 = -(_k436 * _k450);
+    let _k452 = 0.0875 * base_wz;
+    let _k453 = base_vx + 0.014 * _k441 + _k452;
+    let _k454 = _k437 * _k453;
+    let _k455 = _k451 + _k454;
+    let _k456 = -(0.01169101578415 * _k445) + 0.0028754860404785 * _k442
+        + 0.14853845 * _k455;
+    let _k457 = _k443 + _k444;
+    let _k458 = u_FR_HAA * _k457;
+    let _k459 = _k436 * _k458 - u_FR_HFE * _k442;
+    let _k460 = 9.81 * _k439 * _k65;
+    let _k461 = _k446 + _k449;
+    let _k462 = u_FR_HAA * _k461;
+    let _k463 = 19.62 * _k50 * _k440;
+    let _k464 = _k460 + _k462 + _k463;
+    let _k465 = 0.14853845 * _k464;
+    let _k466 = 0.01169101578415 * _k457 + 0.14853845 * _k461 - 0.0014853845 * _k438;
+    let _k467 = _k437 * _k438 - _k441 * _k436;
+    let (_k468, _k469) = ::libm::sincos(FR_KFE);
+    let _k470 = _k467 * _k468 + _k442 * _k469;
+    let _k471 = u_FR_HFE + u_FR_KFE + _k443 + _k444;
+    let _k472 = _k450 * _k437;
+    let _k473 = _k436 * _k453;
+    let _k474 = _k472 + _k473 - 0.03745 * _k467;
+    let _k475 = _k451 - (0.16 * _k445 - 0.03745 * _k442) + _k454;
+    let _k476 = -(_k468 * _k474) + _k475 * _k469;
+    let _k477 = 0.0002972952667644 * _k470 - 0.0038482516772413 * _k471
+        + 0.03763607 * _k476;
+    let _k478 = _k477 * _k470;
+    let _k479 = -(_k437 * _k458) + u_FR_HFE * _k467;
+    let _k480 = -(_k479 * _k468) + _k469 * _k459 - u_FR_KFE * _k470;
+    let _k481 = 0.0038482516772413 * _k480;
+    let _k482 = _k474 * _k469 + _k475 * _k468;
+    let _k483 = _k467 * _k469 - _k468 * _k442;
+    let _k484 = 0.03763607 * _k482 - 0.0002972952667644 * _k483;
+    let _k485 = -(_k484 * _k483);
+    let _k486 = _k472 + _k473;
+    let _k487 = 0.14853845 * _k486 - 0.0028754860404785 * _k467
+        + 2.0453744565e-6 * _k445;
+    let _k488 = base_vx + _k452;
+    let _k489 = 0.14853845 * _k488;
+    let _k490 = _k489 + 0.0014853845 * _k441;
+    let _k491 = _k460 + _k462 + _k463 + 0.16 * _k459;
+    let _k492 = 0.03763607 * _k491;
+    let _k493 = _k442 * _k456 + 0.01169101578415 * _k459 + _k465 + _k465 - _k466 * _k438
+        + 0.01169101578415 * _k458 + _k478 + _k481 + _k485 - _k467 * _k487
+        + _k441 * _k490 - 2.0453744565e-6 * _k479 + _k492;
+    let _k494 = _k493 * _k439;
+    let _k495 = u_FR_HFE * _k455;
+    let _k496 = _k270 - 0.014 * _k458;
+    let _k497 = _k436 * _k496;
+    let _k498 = _k448 * _k439;
+    let _k499 = _k440 * _k229;
+    let _k500 = _k498 + _k499;
+    let _k501 = 9.81 * _k440 * _k65 - 19.62 * _k50 * _k439 - u_FR_HAA * _k500;
+    let _k502 = _k437 * _k501;
+    let _k503 = _k495 + _k497 + _k502;
+    let _k504 = u_FR_HAA * _k441;
+    let _k505 = _k479 * _k469 + _k468 * _k459 + u_FR_KFE * _k483;
+    let _k506 = -(_k436 * _k501);
+    let _k507 = -(u_FR_HFE * _k486);
+    let _k508 = _k437 * _k496;
+    let _k509 = _k506 + _k507 - (-(0.03745 * _k479) + 0.16 * _k504) + _k508;
+    let _k510 = _k495 + _k497 - 0.03745 * _k459 + _k502;
+    let _k511 = _k509 * _k469 - u_FR_KFE * _k482 - _k468 * _k510;
+    let _k512 = _k498 + _k499 + 0.16 * _k467;
+    let _k513 = 0.03763607 * _k512 + 0.0038482516772413 * _k483;
+    let _k514 = 0.0002972952667644 * _k505 + _k484 * _k471 + 0.03763607 * _k511
+        - 0.0038482516772413 * _k504 - _k470 * _k513;
+    let _k515 = -(_k468 * _k514);
+    let _k516 = _k510 * _k469 + u_FR_KFE * _k476 + _k509 * _k468;
+    let _k517 = -(0.0002972952667644 * _k480) + _k513 * _k483 - _k477 * _k471
+        + 0.03763607 * _k516;
+    let _k518 = _k469 * _k517;
+    let _k519 = 0.14853845 * _k500;
+    let _k520 = _k519 - 2.0453744565e-6 * _k442 + 0.01169101578415 * _k467;
+    let _k521 = 0.14853845 * _k503 + 2.0453744565e-6 * _k504 + _k515 + _k518
+        + _k467 * _k520 - 0.0028754860404785 * _k459 - _k445 * _k456;
+    let _k522 = _k437 * _k521;
+    let _k523 = _k506 + _k507 + _k508;
+    let _k524 = _k468 * _k517;
+    let _k525 = _k469 * _k514;
+    let _k526 = 0.14853845 * _k523 + _k445 * _k487 - 0.01169101578415 * _k504 + _k524
+        + 0.0028754860404785 * _k479 + _k525 - _k442 * _k520;
+    let _k527 = -(_k436 * _k526);
+    let _k528 = _k519 - 0.01169101578415 * _k441;
+    let _k529 = _k522 + _k527 - _k490 * _k457 + 0.14853845 * _k501 + _k438 * _k528
+        + 0.01169101578415 * _k504;
+    let _k530 = _k440 * _k529;
+    let _k531 = _k494 + _k530;
+    let _k532 = -(_k338 * _k254);
+    let _k533 = -(3.9595442777388946e-8 * _k267);
+    let _k534 = -(_k330 * _k253);
+    let _k535 = -(_k310 * _k285);
+    let _k536 = 0.0014853845 * _k250 + 0.01169101578415 * _k264 + 0.14853845 * _k245;
+    let _k537 = -(0.01169101578415 * _k277);
+    let _k538 = _k291 * _k287;
+    let _k539 = 0.0002730308797879413 * _k269;
+    let _k540 = _k260 * _k263;
+    let _k541 = -(_k307 * _k292);
+    let _k542 = -(0.16 * _k321);
+    let _k543 = -(2.0453744565e-6 * _k326);
+    let _k544 = 3.3497340042275575e-5 * _k304;
+    let _k545 = 0.0013320948074879001 * _k288;
+    let _k546 = -(0.0038482516772413 * _k303);
+    let _k547 = _k261 * _k315;
+    let _k548 = _k293 * _k280;
+    let _k549 = 0.0005426192213171667 * _k288;
+    let _k550 = -(0.0014853845 * _k228);
+    let _k551 = _k550 - 0.01169101578415 * _k235 + 0.001346088624323094 * _k237;
+    let _k552 = (_k532 + _k533 + _k534 + _k535 - _k228 * _k536 + 0.01169101578415 * _k274
+        + _k333 * _k237 + _k537 + _k538 + _k539 + _k540 + _k541 + _k542
+        + 0.001332094779323094 * _k288 + _k543 + _k245 * _k240)
+        + (_k544 + _k545 + _k546 + _k547 + _k548 + _k549 - _k551 * _k250);
+    let _k553 = base_wz * _k4 - base_wy * _k3;
+    let _k554 = base_wx + u_HR_HAA;
+    let _k555 = _k16 * _k553 + _k554 * _k15;
+    let _k556 = base_vx + 0.014 * _k553 + _k452;
+    let _k557 = _k556 * _k16;
+    let _k558 = base_vz - (_k447 + _k343);
+    let _k559 = _k558 * _k4;
+    let _k560 = -(_k346 * _k3);
+    let _k561 = _k559 - 0.014 * _k554 + _k560;
+    let _k562 = -(_k561 * _k15);
+    let _k563 = _k557 + _k562;
+    let _k564 = base_wy * _k4;
+    let _k565 = base_wz * _k3;
+    let _k566 = u_HR_HFE + _k564 + _k565;
+    let _k567 = 0.0028754860404785 * _k555 + 0.14853845 * _k563
+        - 0.01169101578415 * _k566;
+    let _k568 = -(_k15 * _k553) + _k554 * _k16;
+    let _k569 = _k555 * _k23 + _k22 * _k568;
+    let _k570 = _k561 * _k16;
+    let _k571 = _k556 * _k15;
+    let _k572 = -(0.03745 * _k568) + _k570 + _k571;
+    let _k573 = -(_k22 * _k572);
+    let _k574 = -(0.16 * _k566 - 0.03745 * _k555) + _k557 + _k562;
+    let _k575 = _k23 * _k574;
+    let _k576 = _k573 + _k575;
+    let _k577 = u_HR_HFE + u_HR_KFE + _k564 + _k565;
+    let _k578 = 0.0002972952667644 * _k569 + 0.03763607 * _k576
+        - 0.0038482516772413 * _k577;
+    let _k579 = _k569 * _k578;
+    let _k580 = _k564 + _k565;
+    let _k581 = u_HR_HAA * _k580;
+    let _k582 = _k16 * _k581;
+    let _k583 = u_HR_HFE * _k568 - _k582;
+    let _k584 = _k489 + 0.0014853845 * _k553;
+    let _k585 = _k559 + _k560;
+    let _k586 = u_HR_HAA * _k585;
+    let _k587 = 9.81 * _k119;
+    let _k588 = _k15 * _k581;
+    let _k589 = -(u_HR_HFE * _k555) + _k588;
+    let _k590 = 0.16 * _k589;
+    let _k591 = 19.62 * _k118;
+    let _k592 = _k586 + _k587 + _k590 + _k591;
+    let _k593 = 0.03763607 * _k592;
+    let _k594 = -(u_HR_KFE * _k569) + _k589 * _k23 - _k22 * _k583;
+    let _k595 = 0.0038482516772413 * _k594;
+    let _k596 = _k23 * _k568 - _k22 * _k555;
+    let _k597 = _k22 * _k574;
+    let _k598 = _k23 * _k572;
+    let _k599 = _k597 + _k598;
+    let _k600 = -(0.0002972952667644 * _k596) + 0.03763607 * _k599;
+    let _k601 = -(_k596 * _k600);
+    let _k602 = _k570 + _k571;
+    let _k603 = 0.14853845 * _k602 + 2.0453744565e-6 * _k566
+        - 0.0028754860404785 * _k568;
+    let _k604 = -(0.0014853845 * _k554) + 0.14853845 * _k585 - 0.01169101578415 * _k580;
+    let _k605 = _k586 + _k587 + _k591;
+    let _k606 = 0.14853845 * _k605;
+    let _k607 = _k555 * _k567 + _k579 - 2.0453744565e-6 * _k583 + _k584 * _k553 + _k593
+        + _k595 + _k601 - 0.01169101578415 * _k581 - _k603 * _k568 - _k554 * _k604
+        + 0.01169101578415 * _k589 + _k606 + _k606;
+    let _k608 = _k607 * _k3;
+    let _k609 = u_HR_HAA * _k553;
+    let _k610 = -(0.01169101578415 * _k609);
+    let _k611 = -(0.014 * _k581) + _k270;
+    let _k612 = _k15 * _k611;
+    let _k613 = u_HR_HFE * _k563;
+    let _k614 = _k558 * _k3;
+    let _k615 = _k346 * _k4;
+    let _k616 = _k614 + _k615;
+    let _k617 = u_HR_HAA * _k616;
+    let _k618 = 9.81 * _k123 - _k617 - 19.62 * _k124;
+    let _k619 = _k16 * _k618;
+    let _k620 = _k612 + _k613 + _k619;
+    let _k621 = 0.14853845 * _k616;
+    let _k622 = _k621 + 0.01169101578415 * _k568 - 2.0453744565e-6 * _k555;
+    let _k623 = u_HR_KFE * _k596 + _k22 * _k589 + _k23 * _k583;
+    let _k624 = 0.16 * _k568;
+    let _k625 = _k624 + _k614 + _k615;
+    let _k626 = 0.03763607 * _k625 + 0.0038482516772413 * _k596;
+    let _k627 = -(0.03745 * _k589);
+    let _k628 = _k612 + _k613 + _k619 + _k627;
+    let _k629 = -(u_HR_KFE * _k599);
+    let _k630 = -(0.16 * _k609 - 0.03745 * _k583);
+    let _k631 = -(_k15 * _k618);
+    let _k632 = -(u_HR_HFE * _k602);
+    let _k633 = _k16 * _k611;
+    let _k634 = _k630 + _k631 + _k632 + _k633;
+    let _k635 = -(_k22 * _k628) + _k629 + _k23 * _k634;
+    let _k636 = _k577 * _k600 + 0.0002972952667644 * _k623 - 0.0038482516772413 * _k609
+        - _k626 * _k569 + 0.03763607 * _k635;
+    let _k637 = -(_k22 * _k636);
+    let _k638 = u_HR_KFE * _k576;
+    let _k639 = _k23 * _k628 + _k22 * _k634 + _k638;
+    let _k640 = -(0.0002972952667644 * _k594) + _k596 * _k626 - _k577 * _k578
+        + 0.03763607 * _k639;
+    let _k641 = _k640 * _k23;
+    let _k642 = 0.14853845 * _k620 + _k622 * _k568 - 0.0028754860404785 * _k589 + _k637
+        - _k567 * _k566 + _k641 + 2.0453744565e-6 * _k609;
+    let _k643 = _k642 * _k16;
+    let _k644 = _k631 + _k632 + _k633;
+    let _k645 = _k22 * _k640;
+    let _k646 = _k636 * _k23;
+    let _k647 = _k603 * _k566 + 0.0028754860404785 * _k583 + _k610 + 0.14853845 * _k644
+        - _k555 * _k622 + _k645 + _k646;
+    let _k648 = -(_k15 * _k647);
+    let _k649 = 0.01169101578415 * _k553 + _k621;
+    let _k650 = _k610 + _k643 - _k584 * _k580 + 0.14853845 * _k618 + _k648
+        + _k554 * _k649;
+    let _k651 = _k4 * _k650;
+    let _k652 = _k608 + _k651;
+    let _k653 = _k424 * _k358;
+    let _k654 = _k359 * _k430;
+    let _k655 = 4.5093845e-5 * _k360 - 7.02001578415e-5 * _k356 + 0.0014853845 * _k348;
+    let _k656 = 0.0002730308797879413 * _k362 - 2.0453744565e-6 * _k383
+        - 0.01169101578415 * _k386 + 0.0013320948074879001 * _k372
+        - 3.9595442777388946e-8 * _k375;
+    let _k657 = -(0.0038482516772413 * _k392) + 0.0005426192213171667 * _k393
+        + 3.3497340042275575e-5 * _k389;
+    let _k658 = -(0.0002972952667644 * _k392) + 3.3497340042275575e-5 * _k393
+        + 5.03848448754259e-6 * _k389;
+    let _k659 = -(_k389 * _k657) + _k658 * _k393 + _k380 * _k401
+        + 0.0002972952667644 * _k418 + 0.0005446477058047093 * _k390
+        + 0.0038482516772413 * _k364 - _k378 * _k402;
+    let _k660 = _k426 + _k427;
+    let _k661 = 0.0005446477058047093 * _k379 + 0.0038482516772413 * _k401
+        + 0.0002972952667644 * _k378;
+    let _k662 = -(_k401 * _k394) + 3.3497340042275575e-5 * _k403 + _k402 * _k392
+        - _k661 * _k393 + 5.03848448754259e-6 * _k398 - 0.0002972952667644 * _k415
+        + _k379 * _k657;
+    let _k663 = 0.01169101578415 * _k406;
+    let _k664 = 1.609852873477455e-7 * _k362 + 0.0028754860404785 * _k383
+        + 0.0013868999621022783 * _k375 - 3.9595442777388946e-8 * _k372 + _k663;
+    let _k665 = _k375 * _k656 + _k422 * _k386 - 0.0028754860404785 * _k428
+        - _k387 * _k406 - _k659 * _k366 - 0.03745 * _k660 + _k367 * _k662
+        + 8.590521094399053e-5 * _k382 - _k372 * _k664 + 2.0453744565e-6 * _k352
+        + 0.0002730308797879413 * _k403 + 1.609852873477455e-7 * _k363;
+    let _k666 = 0.01169101578415 * _k352;
+    let _k667 = 1.609852873477455e-7 * _k375 + 2.0453744565e-6 * _k406
+        + 8.590521094399053e-5 * _k362 + 0.0002730308797879413 * _k372
+        - 0.0028754860404785 * _k386;
+    let _k668 = 0.0028754860404785 * _k423 + _k384 * _k406
+        + 0.0013868999621022783 * _k363 - _k422 * _k383 + 0.03745 * (_k417 + _k420)
+        + _k366 * _k662 - 3.9595442777388946e-8 * _k403 + 1.609852873477455e-7 * _k382
+        + _k659 * _k367 + 0.16 * (_k365 + _k381 + _k391 + _k395) + _k666 - _k362 * _k656
+        + _k372 * _k667;
+    let _k669 = 0.001332094779323094 * _k356 - 7.02001578415e-5 * _k360
+        - 0.01169101578415 * _k348;
+    let _k670 = -(0.001346088624323094 * _k357) - 0.014 * (_k653 + _k654) + _k323
+        + _k432 * _k228 - _k655 * _k356 + _k359 * _k665 - _k668 * _k358 + _k360 * _k669
+        - _k388 * _k406 + _k666;
+    let _k671 = 0.14853845 * _k247;
+    let _k672 = -(_k250 * _k536) + _k334 + 0.01169101578415 * _k265 - _k330 * _k254
+        + _k335 + _k237 * _k240 + 2.0453744565e-6 * _k269 + _k671 + _k671 + _k261 * _k263
+        + _k336 + 0.01169101578415 * _k267 + _k337;
+    let _k673 = _k672 * _k74;
+    let _k674 = _k73 * _k328;
+    let _k675 = -(_k72 * _k331);
+    let _k676 = _k674 + 0.01169101578415 * _k288 + _k675 + _k250 * _k238 - _k264 * _k240
+        + 0.14853845 * _k274;
+    let _k677 = _k676 * _k75;
+    let _k678 = _k673 + _k677;
+    let _k679 = base_vx * base_vz;
+    let _k680 = -(3.9595442777388946e-8 * _k467) + 2.0453744565e-6 * _k486
+        + 0.0013320948074879001 * _k445 - 0.01169101578415 * _k455
+        - 0.0002730308797879413 * _k442;
+    let _k681 = -(3.3497340042275575e-5 * _k471) + 5.03848448754259e-6 * _k470
+        + 0.0002972952667644 * _k476;
+    let _k682 = 0.0005426192213171667 * _k471 - 0.0038482516772413 * _k476
+        - 3.3497340042275575e-5 * _k470;
+    let _k683 = -(_k482 * _k513) + 0.0005446477058047093 * _k480
+        - 0.0002972952667644 * _k516 + 0.0038482516772413 * _k491 + _k512 * _k484
+        + _k471 * _k681 - _k682 * _k470;
+    let _k684 = -(0.0002972952667644 * _k482) + 0.0005446477058047093 * _k483
+        + 0.0038482516772413 * _k512;
+    let _k685 = _k513 * _k476 + 0.0002972952667644 * _k511 + 5.03848448754259e-6 * _k505
+        - _k512 * _k477 - 3.3497340042275575e-5 * _k504 - _k471 * _k684 + _k682 * _k483;
+    let _k686 = 8.590521094399053e-5 * _k442 - 2.0453744565e-6 * _k500
+        + 0.0028754860404785 * _k455 - 0.0002730308797879413 * _k445
+        - 1.609852873477455e-7 * _k467;
+    let _k687 = -(0.0028754860404785 * _k503) - _k680 * _k442
+        - 1.609852873477455e-7 * _k479 + _k487 * _k500 - 3.9595442777388946e-8 * _k504
+        + _k469 * _k683 + _k468 * _k685 + 0.0013868999621022783 * _k459
+        + 0.16 * (_k478 + _k481 + _k485 + _k492) - 0.03745 * (_k515 + _k518)
+        - _k520 * _k486 + _k445 * _k686 + 0.01169101578415 * _k464;
+    let _k688 = _k437 * _k526;
+    let _k689 = _k436 * _k521;
+    let _k690 = 0.01169101578415 * _k461 + 0.001332094779323094 * _k457
+        - 0.0001636201578415 * _k438;
+    let _k691 = _k524 + _k525;
+    let _k692 = -(0.0028754860404785 * _k486) + 0.0013868999621022783 * _k467
+        - 3.9595442777388946e-8 * _k445 + 0.01169101578415 * _k500
+        - 1.609852873477455e-7 * _k442;
+    let _k693 = 0.03745 * _k691 - _k468 * _k683 + _k455 * _k520 + _k685 * _k469
+        - 0.0002730308797879413 * _k504 + 8.590521094399053e-5 * _k479 - _k445 * _k692
+        - 2.0453744565e-6 * _k464 + _k467 * _k680 - _k500 * _k456
+        - 1.609852873477455e-7 * _k459 + 0.0028754860404785 * _k523;
+    let _k694 = 0.02914324389 * _k58;
+    let _k695 = -(0.0001636201578415 * _k457) + 4.5093845e-5 * _k438
+        - 0.0014853845 * _k461;
+    let _k696 = -(0.01169101578415 * _k464) - _k436 * _k687 + _k488 * _k528
+        - 0.001346088624323094 * _k458 - _k490 * _k500 + 0.014 * (_k688 + _k689)
+        + _k438 * _k690 + _k437 * _k693 + _k694 - _k457 * _k695;
+    let _k697 = -(0.16 * _k660);
+    let _k698 = _k362 * _k664;
+    let _k699 = -(2.0453744565e-6 * _k423);
+    let _k700 = 3.3497340042275575e-5 * _k398;
+    let _k701 = _k661 * _k389;
+    let _k702 = -(0.01169101578415 * _k428);
+    let _k703 = -(0.0038482516772413 * _k415);
+    let _k704 = -(_k380 * _k392);
+    let _k705 = -(_k658 * _k379);
+    let _k706 = 0.001346088624323094 * _k361 + _k550 + _k663;
+    let _k707 = 0.0002730308797879413 * _k382;
+    let _k708 = 0.0005426192213171667 * _k403;
+    let _k709 = -(_k375 * _k667);
+    let _k710 = _k387 * _k383;
+    let _k711 = -(_k384 * _k386);
+    let _k712 = 0.0013320948074879001 * _k403;
+    let _k713 = _k394 * _k378;
+    let _k714 = -(3.9595442777388946e-8 * _k363);
+    let _k715 = (_k697 + _k698 + _k699 - _k385 * _k228 + _k700 + _k701 + _k702
+        + _k348 * _k388 + _k703 + _k704 + _k705 - _k360 * _k706 + _k707 + _k708
+        + _k655 * _k361 + 0.001332094779323094 * _k403)
+        + (_k709 + _k710 + _k711 - 0.01169101578415 * _k407 + _k712 + _k713 + _k714);
+    let _k716 = 0.01169101578415 * _k605;
+    let _k717 = 0.0002972952667644 * _k576 - 3.3497340042275575e-5 * _k577
+        + 5.03848448754259e-6 * _k569;
+    let _k718 = -(3.3497340042275575e-5 * _k569) - 0.0038482516772413 * _k576
+        + 0.0005426192213171667 * _k577;
+    let _k719 = -(0.0002972952667644 * _k639) - _k599 * _k626 + _k577 * _k717
+        + 0.0005446477058047093 * _k594 + 0.0038482516772413 * _k592 - _k718 * _k569
+        + _k625 * _k600;
+    let _k720 = -(0.0002730308797879413 * _k555) + 2.0453744565e-6 * _k602
+        - 3.9595442777388946e-8 * _k568 - 0.01169101578415 * _k563
+        + 0.0013320948074879001 * _k566;
+    let _k721 = -(0.0002730308797879413 * _k566) + 0.0028754860404785 * _k563
+        - 1.609852873477455e-7 * _k568 - 2.0453744565e-6 * _k616
+        + 8.590521094399053e-5 * _k555;
+    let _k722 = -(0.0002972952667644 * _k599) + 0.0005446477058047093 * _k596
+        + 0.0038482516772413 * _k625;
+    let _k723 = _k576 * _k626 + 5.03848448754259e-6 * _k623 + _k596 * _k718
+        - _k722 * _k577 - 3.3497340042275575e-5 * _k609 + 0.0002972952667644 * _k635
+        - _k625 * _k578;
+    let _k724 = _k23 * _k719 + _k716 - 0.0028754860404785 * _k620
+        - 0.03745 * (_k637 + _k641) + _k603 * _k616 - _k622 * _k602
+        - 3.9595442777388946e-8 * _k609 - _k720 * _k555 + _k721 * _k566 + _k22 * _k723
+        + 0.0013868999621022783 * _k589 + 0.16 * (_k579 + _k593 + _k595 + _k601)
+        - 1.609852873477455e-7 * _k583;
+    let _k725 = 7.02001578415e-5 * _k580 - 0.0014853845 * _k585 + 4.5093845e-5 * _k554;
+    let _k726 = 0.001332094779323094 * _k580 - 0.01169101578415 * _k585
+        + 7.02001578415e-5 * _k554;
+    let _k727 = _k645 + _k646;
+    let _k728 = 0.01169101578415 * _k616;
+    let _k729 = -(1.609852873477455e-7 * _k555) + _k728 + 0.0013868999621022783 * _k568
+        - 0.0028754860404785 * _k602 - 3.9595442777388946e-8 * _k566;
+    let _k730 = -(_k22 * _k719) + _k723 * _k23 + _k720 * _k568
+        - 1.609852873477455e-7 * _k589 - 0.0002730308797879413 * _k609 - _k567 * _k616
+        + 0.03745 * _k727 + _k563 * _k622 - _k566 * _k729 - 2.0453744565e-6 * _k605
+        + 8.590521094399053e-5 * _k583 + 0.0028754860404785 * _k644;
+    let _k731 = _k642 * _k15;
+    let _k732 = _k16 * _k647;
+    let _k733 = _k716 - _k15 * _k724 - _k725 * _k580 - _k584 * _k616 + _k554 * _k726
+        + _k730 * _k16 + _k488 * _k649 + _k694 - 0.001346088624323094 * _k581
+        + 0.014 * (_k731 + _k732);
+    let _k734 = -(0.0038482516772413 * _k511);
+    let _k735 = _k442 * _k692;
+    let _k736 = 0.0005426192213171667 * _k504;
+    let _k737 = _k477 * _k482;
+    let _k738 = _k470 * _k684;
+    let _k739 = 0.0014853845 * _k488;
+    let _k740 = 0.001346088624323094 * _k441 + _k739 - 0.01169101578415 * _k500;
+    let _k741 = 0.0013320948074879001 * _k504;
+    let _k742 = _k456 * _k486;
+    let _k743 = -(3.3497340042275575e-5 * _k505);
+    let _k744 = -(_k455 * _k487);
+    let _k745 = -(_k483 * _k681);
+    let _k746 = -(_k484 * _k476);
+    let _k747 = 2.0453744565e-6 * _k503;
+    let _k748 = -(3.9595442777388946e-8 * _k459);
+    let _k749 = -(_k467 * _k686);
+    let _k750 = -(0.0002730308797879413 * _k479);
+    let _k751 = -(0.16 * _k691);
+    let _k752 = -(0.01169101578415 * _k523);
+    let _k753 = (_k734 + _k735 - _k488 * _k466 + _k736 + _k737 + _k738 - _k438 * _k740
+        + 0.01169101578415 * _k501 + _k741 + _k742 + _k743 + _k744 + _k745
+        + _k461 * _k490 + _k746 + _k747)
+        + (_k748 + _k749 + _k750 + 0.001332094779323094 * _k504 + _k751 + _k441 * _k695
+            + _k752);
+    let _k754 = _k599 * _k578;
+    let _k755 = -(0.0038482516772413 * _k635);
+    let _k756 = -(_k721 * _k568);
+    let _k757 = _k722 * _k569;
+    let _k758 = _k555 * _k729;
+    let _k759 = -(0.16 * _k727);
+    let _k760 = -(3.9595442777388946e-8 * _k589);
+    let _k761 = 0.001346088624323094 * _k553 + _k739 + _k728;
+    let _k762 = -(_k576 * _k600);
+    let _k763 = _k567 * _k602;
+    let _k764 = -(0.0002730308797879413 * _k583);
+    let _k765 = 0.0005426192213171667 * _k609;
+    let _k766 = -(_k563 * _k603);
+    let _k767 = -(3.3497340042275575e-5 * _k623);
+    let _k768 = -(0.01169101578415 * _k644);
+    let _k769 = -(_k596 * _k717);
+    let _k770 = 0.0013320948074879001 * _k609;
+    let _k771 = 2.0453744565e-6 * _k620;
+    let _k772 = (_k754 + _k755 + _k756 + _k584 * _k585 + _k757 + _k758 + _k759 + _k760
+        - _k488 * _k604 - _k554 * _k761 + _k762 + _k763 + _k764
+        + 0.001332094779323094 * _k609 + _k765 + _k766)
+        + (_k767 + _k768 + _k725 * _k553 - 0.01169101578415 * _k618 + _k769 + _k770
+            + _k771);
+    let _k773 = -(_k217 * _k200) + _k215 * _k195;
+    let _k774 = -(_k218 * _k195) + _k217 * _k202;
+    let _k775 = -(_k218 * _k200) + _k215 * _k202;
+    let _k776 = 1.0 / (_k773 * _k174 + _k198 * _k774 - _k775 * _k157);
+    let _k777 = _k776 * (_k218 * _k157 - _k217 * _k174);
+    let _k778 = -(0.16 * _k286) - 0.008 * _k280 + _k282 + _k284;
+    let _k779 = _k295 + 0.014 * _k266 - _k73 * _k273 + _k298;
+    let _k780 = _k72 * _k273 + 0.014 * _k268 + _k300 + _k276;
+    let _k781 = _k230 + _k234 + _k278 + 0.16 * _k292;
+    let _k782 = -(_k778 * _k286) + 0.008 * _k311 + _k71 * _k779 + _k780 * _k70 + _k312
+        + _k781 * _k292;
+    let _k783 = 0.008 * _k292 + _k289 + _k290;
+    let _k784 = -(0.16 * _k288) - 0.008 * _k304 + _k783 * _k286 + _k71 * _k780
+        - _k779 * _k70 - _k781 * _k280 + _k302;
+    let _k785 = _k778 * _k280 + _k308 + 0.16 * _k311 - _k292 * _k783 + _k246;
+    let _k786 = _k81 * _k782 + (-(_k80 * _k70) + _k71 * _k79) * _k784 + _k86 * _k785;
+    let _k787 = _k776 * _k774;
+    let _k788 = _k183 * _k785 + _k180 * _k782 + (_k71 * _k179 - _k178 * _k70) * _k784;
+    let _k789 = _k776 * (-(_k174 * _k195) + _k202 * _k157);
+    let _k790 = _k99 * _k785 + (_k101 * _k71 - _k97 * _k70) * _k784 + _k782 * _k102;
+    let _k791 = _k777 * _k786 + _k787 * _k788 - _k789 * _k790;
+    let _k792 = 0.00014411702531268668 * _k71;
+    let _k793 = 3.3497340042275575e-5 * _k71;
+    let _k794 = _k792 + _k793;
+    let _k795 = 0.0038482516772413 * _k72 * _k70 - 0.0038482516772413 * _k73 * _k71;
+    let _k796 = 0.00014411702531268668 * _k70;
+    let _k797 = 3.3497340042275575e-5 * _k70;
+    let _k798 = _k796 + _k797;
+    let _k799 = _k73 * _k794 - 0.014 * _k795 - _k72 * _k798;
+    let _k800 = 0.000615720268358608 * _k71;
+    let _k801 = 0.0005426192213171667 + _k800;
+    let _k802 = 0.0038482516772413 * _k72 * _k71 + 0.0038482516772413 * _k73 * _k70;
+    let _k803 = _k802 * _k75;
+    let _k804 = -(_k74 * _k799) + _k75 * _k801 - 0.1946 * _k803;
+    let _k805 = _k573 - 0.16 * _k577 + _k575 + 0.008 * _k569;
+    let _k806 = -(0.014 * _k588) + _k613 - _k16 * _k617 + _k627;
+    let _k807 = _k624 + 0.16 * _k596 + _k614 + _k615;
+    let _k808 = -(0.014 * _k582) + _k630 + _k632 + _k15 * _k617;
+    let _k809 = -(_k805 * _k577) - 0.008 * _k594 + _k23 * _k806 + _k638 + _k807 * _k596
+        + _k22 * _k808;
+    let _k810 = _k597 - 0.008 * _k596 + _k598;
+    let _k811 = _k586 - _k810 * _k596 + _k590 + 0.16 * _k594 + _k805 * _k569;
+    let _k812 = -(0.16 * _k609) + _k810 * _k577 + 0.008 * _k623 + _k629 - _k807 * _k569
+        + _k23 * _k808 - _k22 * _k806;
+    let _k813 = _k809 * _k41 + _k811 * _k36 + _k812 * (_k39 * _k23 - _k22 * _k40);
+    let _k814 = -(_k63 * _k145) + _k54 * _k141;
+    let _k815 = _k145 * _k57 - _k137 * _k54;
+    let _k816 = _k141 * _k57 - _k137 * _k63;
+    let _k817 = 1.0 / (_k161 * _k814 + _k160 * _k815 - _k158 * _k816);
+    let _k818 = _k817 * (-(_k54 * _k161) + _k158 * _k57);
+    let _k819 = _k811 * _k8 + _k812 * (-(_k22 * _k17) + _k23 * _k24) + _k25 * _k809;
+    let _k820 = _k817 * _k815;
+    let _k821 = _k812 * (_k23 * _k130 - _k22 * _k126) + _k131 * _k809 + _k811 * _k120;
+    let _k822 = (-(_k145 * _k161) + _k158 * _k137) * _k817;
+    let _k823 = -(_k813 * _k818) + _k819 * _k820 + _k821 * _k822;
+    let _k824 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
+    let _k825 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
+    let _k826 = _k16 * _k824 - _k825 * _k15;
+    let _k827 = -(_k826 * _k3);
+    let _k828 = -(0.0086740799087429 * _k4);
+    let _k829 = _k827 + _k828;
+    let _k830 = 0.1946 * _k829;
+    let _k831 = _k825 * _k16;
+    let _k832 = _k15 * _k824;
+    let _k833 = -(3.3497340042275575e-5 * _k22);
+    let _k834 = -3.9595442777388946e-8;
+    let _k835 = -(0.00014411702531268668 * _k22);
+    let _k836 = _k833 + _k834 + _k835;
+    let _k837 = _k16 * _k836;
+    let _k838 = -(3.3497340042275575e-5 * _k23);
+    let _k839 = -(0.00014411702531268668 * _k23);
+    let _k840 = -0.0002730308797879413;
+    let _k841 = -0.000273082574122304 + _k838 + _k839 + _k840;
+    let _k842 = _k15 * _k841;
+    let _k843 = 7.02001578415e-5 + 0.014 * (_k831 + _k832) + _k837 + _k842;
+    let _k844 = _k843 * _k4;
+    let _k845 = _k22 * _k22;
+    let _k846 = _k23 * _k23;
+    let _k847 = 0.000615720268358608 * _k23;
+    let _k848 = 2.0 * (1.113370774032678e-5 + _k847);
+    let _k849 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k845 + 0.0005446477058047093 * _k846 + _k848;
+    let _k850 = _k22 * _k23;
+    let _k851 = -1.609852873477455e-7;
+    let _k852 = -(0.0005446477058047093 * _k850) - 0.000615720268358608 * _k22 + _k851
+        + 5.03848448754259e-6 * _k850;
+    let _k853 = _k852 * _k16;
+    let _k854 = -(_k15 * _k849) + _k853;
+    let _k855 = _k852 * _k15;
+    let _k856 = -(0.000615720268358608 * _k23);
+    let _k857 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k846
+        + _k856 + _k856 + 0.0005446477058047093 * _k845 + _k848;
+    let _k858 = -_k855 + _k857 * _k16;
+    let _k859 = _k854 * _k16 + _k15 * _k858;
+    let _k860 = _k830 + _k844 - _k859 * _k3;
+    let _k861 = 0.0086740799087429 * _k75;
+    let _k862 = 2.0453744565e-6 - 0.0038482516772413 * _k70;
+    let _k863 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k71;
+    let _k864 = -(_k72 * _k862) + _k863 * _k73;
+    let _k865 = -(_k864 * _k74);
+    let _k866 = _k861 + _k865;
+    let _k867 = -(0.1946 * _k866);
+    let _k868 = _k71 * _k71;
+    let _k869 = 2.0 * (1.113370774032678e-5 + _k800);
+    let _k870 = 5.03848448754259e-6 * _k70;
+    let _k871 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k868 + _k869 + _k870 * _k70;
+    let _k872 = 0.0005446477058047093 * _k70;
+    let _k873 = 1.609852873477455e-7 + _k71 * _k870 - _k872 * _k71
         - 0.000615720268358608 * _k70;
-    let _k263 = _k73 * _k262;
-    let _k264 = _k72 * _k260 + _k263;
-    let _k265 = _k72 * _k264;
-    let _k266 = _k72 * _k262;
-    let _k267 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k258 + _k259 + _k261 * _k70;
-    let _k268 = _k266 + _k73 * _k267;
-    let _k269 = _k73 * _k268;
-    let _k270 = 0.0001647932655248012 + 4.5093845e-5 + _k265 + _k269;
-    let _k271 = _k231 * (_k198 * _k217 - _k215 * _k157);
-    let _k272 = _k231 * _k228;
-    let _k273 = _k231 * (-(_k157 * _k200) + _k198 * _k195);
-    let _k274 = 2.0 * _k50 * _k271 + 2.0 * _k7 * _k272 - _k273 * _k32;
-    let _k275 = -3.9595442777388946e-8;
-    let _k276 = _k241 + _k275 + _k242;
-    let _k277 = _k73 * _k276;
-    let _k278 = _k73 * _k236;
-    let _k279 = _k72 * _k237;
-    let _k280 = -_k278 - _k279;
-    let _k281 = 0.014 * _k280;
-    let _k282 = 0.000273082574122304 + 0.0002730308797879413 + _k245 + _k246;
-    let _k283 = _k72 * _k282;
-    let _k284 = _k277 + _k281 + _k283;
-    let _k285 = _k240 - _k251 * _k255 - _k270 * _k274 - _k235 * _k284;
-    let (_k286, _k287) = ::libm::sincos(FR_HFE);
-    let (_k288, _k289) = ::libm::sincos(FR_KFE);
-    let _k290 = 0.0038482516772413 * _k287 * _k288 + 0.0038482516772413 * _k286 * _k289;
-    let (_k291, _k292) = ::libm::sincos(FR_HAA);
-    let _k293 = _k290 * _k291;
-    let _k294 = 1.0 / 0.0005426192213171667;
-    let _k295 = _k294 * _k290;
-    let _k296 = _k295 * _k291;
-    let _k297 = -(_k63 * _k145) + _k54 * _k141;
-    let _k298 = _k145 * _k57 - _k137 * _k54;
-    let _k299 = _k141 * _k57 - _k137 * _k63;
-    let _k300 = 1.0 / (_k161 * _k297 + _k160 * _k298 - _k158 * _k299);
-    let _k301 = _k300 * (-(_k141 * _k161) + _k160 * _k137);
-    let _k302 = _k300 * (_k160 * _k57 - _k63 * _k161);
-    let _k303 = _k300 * _k299;
-    let _k304 = -(2.0 * _k50 * _k301) + _k302 * _k32 - 2.0 * _k303 * _k7;
-    let _k305 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
-    let _k306 = _k15 * _k305;
-    let _k307 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
-    let _k308 = _k307 * _k16;
-    let _k309 = -_k306 - _k308;
-    let _k310 = _k309 * _k3;
-    let _k311 = _k16 * _k305 - _k307 * _k15;
-    let _k312 = _k311 * _k4;
-    let _k313 = 0.0086740799087429 * _k3 - _k312;
-    let _k314 = _k300 * _k298;
-    let _k315 = (-(_k145 * _k161) + _k158 * _k137) * _k300;
-    let _k316 = _k300 * (-(_k54 * _k161) + _k158 * _k57);
-    let _k317 = 2.0 * _k7 * _k314 + 2.0 * _k50 * _k315 - _k32 * _k316;
-    let _k318 = _k249 * _k74;
-    let _k319 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
-    let _k320 = _k319 * _k3;
-    let _k321 = _k300 * (_k160 * _k54 - _k158 * _k63);
-    let _k322 = _k300 * _k297;
-    let _k323 = _k300 * (_k160 * _k145 - _k158 * _k141);
-    let _k324 = -(_k32 * _k321) + 2.0 * _k322 * _k7 + 2.0 * _k50 * _k323;
-    let _k325 = _k74 * _k280;
-    let _k326 = -(_k210 * _k273) + _k272 * _k108 + _k271 * _k188;
-    let _k327 = -(_k72 * _k267) + _k263;
-    let _k328 = -_k266 + _k73 * _k260;
-    let _k329 = _k73 * _k327 + _k72 * _k328;
-    let _k330 = 0.0001636201578415 - 0.014 * (_k278 + _k279) + _k277 + _k283;
-    let _k331 = _k74 * _k330;
-    let _k332 = 0.1946 * _k240 + _k329 * _k75 + _k331;
-    let _k333 = -(_k210 * _k252) + _k253 * _k188 + _k254 * _k108;
-    let _k334 = -(_k232 * _k108) - _k234 * _k188 + _k210 * _k233;
-    let _k335 = 0.000615720268358608 * _k23;
-    let _k336 = 0.0005426192213171667 + _k335;
-    let _k337 = -(_k64 * _k301) + _k302 * _k146 - _k303 * _k162;
-    let _k338 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
-    let _k339 = -(3.3497340042275575e-5 * _k22);
-    let _k340 = -(0.00014411702531268668 * _k22);
-    let _k341 = _k339 + _k340;
-    let _k342 = -(3.3497340042275575e-5 * _k23);
-    let _k343 = -(0.00014411702531268668 * _k23);
-    let _k344 = _k342 + _k343;
-    let _k345 = 0.014 * _k338 - _k15 * _k341 + _k16 * _k344;
-    let _k346 = 0.1946 * _k320 + _k336 * _k3 + 0.0875 * _k338 + _k345 * _k4;
-    let _k347 = -(0.014 * _k319);
-    let _k348 = _k16 * _k341;
-    let _k349 = _k15 * _k344;
-    let _k350 = _k347 + _k348 + _k349;
-    let _k351 = -(_k146 * _k316) + _k64 * _k315 + _k162 * _k314;
-    let _k352 = _k64 * _k323 - _k146 * _k321 + _k322 * _k162;
-    let _k353 = -0.0002730308797879413;
-    let _k354 = -0.000273082574122304 + _k342 + _k343 + _k353;
-    let _k355 = _k339 + _k275 + _k340;
-    let _k356 = _k16 * _k354 + 0.014 * _k311 - _k15 * _k355;
-    let _k357 = _k356 * _k4;
-    let _k358 = -1.113370774032678e-5;
-    let _k359 = 2.0 * (1.113370774032678e-5 + _k335);
-    let _k360 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358
-        + _k358 + _k359;
-    let _k361 = _k357 + _k360 * _k3 + 0.1946 * _k310 + 0.0875 * _k311;
-    let (_k362, _k363) = ::libm::sincos(HL_HFE);
-    let (_k364, _k365) = ::libm::sincos(HL_KFE);
-    let _k366 = 2.0453744565e-6 - 0.0038482516772413 * _k364;
-    let _k367 = _k363 * _k366;
-    let _k368 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k365;
-    let _k369 = _k368 * _k362;
-    let _k370 = 0.01169101578415 + _k367 + _k369;
-    let (_k371, _k372) = ::libm::sincos(HL_HAA);
-    let _k373 = 0.0086740799087429 * _k372;
-    let _k374 = -(_k366 * _k362);
-    let _k375 = _k363 * _k368;
-    let _k376 = _k374 + _k375;
-    let _k377 = -(_k376 * _k371);
-    let _k378 = _k373 + _k377;
-    let _k379 = 0.0875 * _k378;
-    let _k380 = 2.0 * (-(0.1946 * _k370) + _k379);
-    let _k381 = 0.0001647932655248012 + 0.001346088624323094 + _k73 * _k328
-        - _k72 * _k327;
-    let _k382 = -(_k72 * _k276) + _k73 * _k282 - 0.014 * _k238;
-    let _k383 = _k382 * _k74;
-    let _k384 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k358 + _k358 + _k259;
-    let _k385 = _k382 * _k75;
-    let _k386 = -2.0453744565e-6 - 0.0038482516772413 * _k288;
-    let _k387 = _k287 * _k386;
-    let _k388 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k289;
-    let _k389 = _k286 * _k388;
-    let _k390 = -0.01169101578415 + _k387 + _k389;
-    let _k391 = -(0.0086740799087429 * _k292);
-    let _k392 = _k287 * _k388;
-    let _k393 = -(_k286 * _k386);
-    let _k394 = _k392 + _k393;
-    let _k395 = -(_k394 * _k291);
-    let _k396 = _k391 + _k395;
-    let _k397 = -(0.0875 * _k396);
-    let _k398 = 2.0 * (0.1946 * _k390 + _k397);
-    let _k399 = 5.03848448754259e-6 * _k365;
-    let _k400 = 0.000615720268358608 * _k365;
-    let _k401 = 2.0 * (1.113370774032678e-5 + _k400);
-    let _k402 = -(0.000615720268358608 * _k365);
-    let _k403 = _k364 * _k364;
-    let _k404 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k399 * _k365 + _k401 + _k402
-        + _k402 + 0.0005446477058047093 * _k403;
-    let _k405 = 0.0005446477058047093 * _k365;
-    let _k406 = 1.609852873477455e-7 + _k399 * _k364 - _k405 * _k364
-        - 0.000615720268358608 * _k364;
-    let _k407 = _k362 * _k406;
-    let _k408 = _k363 * _k404 - _k407;
-    let _k409 = 0.001016268074265175 + 0.0013868999621022783 + _k365 * _k405 + _k401
-        + 5.03848448754259e-6 * _k403;
-    let _k410 = _k363 * _k406;
-    let _k411 = -(_k409 * _k362) + _k410;
-    let _k412 = 0.0001647932655248012 + 0.001346088624323094 + _k363 * _k408
-        - _k411 * _k362;
-    let _k413 = 3.3497340042275575e-5 * _k364;
-    let _k414 = 0.00014411702531268668 * _k364;
-    let _k415 = _k413 + _k275 + _k414;
-    let _k416 = 0.00014411702531268668 * _k365;
-    let _k417 = 3.3497340042275575e-5 * _k365;
-    let _k418 = 0.000273082574122304 + 0.0002730308797879413 + _k416 + _k417;
-    let _k419 = -(_k415 * _k362) - 0.014 * _k376 + _k363 * _k418;
-    let _k420 = _k419 * _k371;
-    let _k421 = _k356 * _k3;
-    let _k422 = _k22 * _k23;
-    let _k423 = -1.609852873477455e-7;
-    let _k424 = -(0.0005446477058047093 * _k422) - 0.000615720268358608 * _k22 + _k423
-        + 5.03848448754259e-6 * _k422;
-    let _k425 = _k424 * _k15;
-    let _k426 = _k23 * _k23;
-    let _k427 = -(0.000615720268358608 * _k23);
-    let _k428 = _k22 * _k22;
-    let _k429 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k426
-        + _k427 + _k427 + 0.0005446477058047093 * _k428 + _k359;
-    let _k430 = -_k425 + _k429 * _k16;
-    let _k431 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k428 + 0.0005446477058047093 * _k426 + _k359;
-    let _k432 = _k424 * _k16;
-    let _k433 = -(_k15 * _k431) + _k432;
-    let _k434 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k430
-        - _k433 * _k15;
-    let _k435 = _k419 * _k372;
-    let _k436 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k358 + _k358 + _k401;
-    let _k437 = 0.000615720268358608 * _k289;
-    let _k438 = 2.0 * (1.113370774032678e-5 + _k437);
-    let _k439 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k358 + _k358 + _k438;
-    let _k440 = -(3.3497340042275575e-5 * _k288);
-    let _k441 = -(0.00014411702531268668 * _k288);
-    let _k442 = _k440 + _k275 + _k441;
-    let _k443 = -(3.3497340042275575e-5 * _k289);
-    let _k444 = -(0.00014411702531268668 * _k289);
-    let _k445 = -0.000273082574122304 + _k443 + _k444 + _k353;
-    let _k446 = -(_k286 * _k442) + 0.014 * _k394 + _k287 * _k445;
-    let _k447 = _k292 * _k446;
-    let _k448 = -0.01169101578415 + _k278 + _k279;
-    let _k449 = 0.0086740799087429 * _k75;
-    let _k450 = -(_k238 * _k74);
-    let _k451 = _k449 + _k450;
-    let _k452 = 0.0875 * _k451;
-    let _k453 = 2.0 * (0.1946 * _k448 + _k452);
-    let _k454 = -(_k311 * _k3);
-    let _k455 = -(0.0086740799087429 * _k4);
-    let _k456 = _k454 + _k455;
-    let _k457 = -(0.0875 * _k456);
-    let _k458 = 0.01169101578415 + _k308 + _k306;
-    let _k459 = 2.0 * (_k457 - 0.1946 * _k458);
-    let _k460 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k358 + _k358 + _k359;
-    let _k461 = _k446 * _k291;
-    let _k462 = _k288 * _k289;
-    let _k463 = -(0.0005446477058047093 * _k462) - 0.000615720268358608 * _k288 + _k423
-        + 5.03848448754259e-6 * _k462;
-    let _k464 = _k287 * _k463;
-    let _k465 = _k289 * _k289;
-    let _k466 = _k288 * _k288;
-    let _k467 = 0.001016268074265175 + 0.0013868999621022783 + _k438
-        + 0.0005446477058047093 * _k465 + 5.03848448754259e-6 * _k466;
-    let _k468 = _k464 - _k286 * _k467;
-    let _k469 = _k286 * _k463;
-    let _k470 = -(0.000615720268358608 * _k289);
-    let _k471 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k438 + _k470 + _k470
-        + 0.0005446477058047093 * _k466 + 5.03848448754259e-6 * _k465;
-    let _k472 = -_k469 + _k287 * _k471;
-    let _k473 = 0.0001647932655248012 + 0.001346088624323094 - _k286 * _k468
-        + _k287 * _k472;
-    let _k474 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k380 + (_k381 * _k75 + _k383) * _k75
-        + (_k384 * _k74 + _k385) * _k74 + _k398 + _k372 * (_k412 * _k372 + _k420)
-        + (_k421 + _k434 * _k4) * _k4 + _k371 * (_k435 + _k371 * _k436)
-        + (_k439 * _k291 + _k447) * _k291 + _k453 + _k459 + (_k357 + _k460 * _k3) * _k3)
-        + (_k292 * (_k461 + _k292 * _k473));
-    let _k475 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358
-        + _k358 + _k259;
-    let _k476 = -(0.0875 * _k238) + _k74 * _k475 + _k385 - 0.1946 * _k325;
-    let _k477 = 0.0038482516772413 * _k72 * _k70 - 0.0038482516772413 * _k73 * _k71;
-    let _k478 = _k73 * _k247 - 0.014 * _k477 - _k72 * _k243;
-    let _k479 = _k74 * _k227 - 0.0875 * _k477 - 0.1946 * _k318 + _k75 * _k478;
-    let _k480 = _k433 * _k16 + _k15 * _k430;
-    let _k481 = _k16 * _k355;
-    let _k482 = _k15 * _k354;
-    let _k483 = 7.02001578415e-5 + 0.014 * (_k308 + _k306) + _k481 + _k482;
-    let _k484 = _k483 * _k3;
-    let _k485 = _k480 * _k4 - 0.1946 * _k313 + _k484;
-    let _k486 = _k362 * _k408 + _k363 * _k411;
-    let _k487 = _k372 * _k486;
-    let _k488 = -(0.0086740799087429 * _k371);
-    let _k489 = _k376 * _k372;
-    let _k490 = -_k489;
-    let _k491 = _k488 + _k490;
-    let _k492 = -(0.1946 * _k491);
-    let _k493 = 0.0038482516772413 * _k362 * _k364 - 0.0038482516772413 * _k363 * _k365;
-    let _k494 = 0.0038482516772413 * _k365 * _k362 + 0.0038482516772413 * _k363 * _k364;
-    let _k495 = _k494 * _k371;
-    let _k496 = 0.0005426192213171667 + _k400;
-    let _k497 = _k413 + _k414;
-    let _k498 = _k416 + _k417;
-    let _k499 = -(_k497 * _k362) + _k363 * _k498 - 0.014 * _k493;
-    let _k500 = -(0.0875 * _k493) + 0.1946 * _k495 + _k371 * _k496 + _k372 * _k499;
-    let _k501 = _k362 * _k498;
-    let _k502 = 0.014 * _k494;
-    let _k503 = _k363 * _k497;
-    let _k504 = _k501 + _k502 + _k503;
-    let _k505 = _k294 * _k504;
-    let _k506 = -_k367 - _k369;
-    let _k507 = 0.014 * _k506;
-    let _k508 = _k418 * _k362;
-    let _k509 = _k415 * _k363;
-    let _k510 = -(_k496 * _k505) + _k507 + _k508 + _k509;
-    let _k511 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358
-        + _k358 + _k401;
-    let _k512 = _k511 * _k371;
-    let _k513 = _k294 * _k496;
-    let _k514 = _k506 * _k371;
-    let _k515 = 0.1946 * _k514;
-    let _k516 = -(0.0875 * _k376);
-    let _k517 = _k512 + _k435 - _k500 * _k513 + _k515 + _k516;
-    let _k518 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358 + _k358
-            - _k513 * _k496 + _k401);
-    let _k519 = _k517 * _k518;
-    let _k520 = -7.02001578415e-5 + _k508 - 0.014 * (_k367 + _k369) + _k509;
-    let _k521 = _k371 * _k520;
-    let _k522 = _k487 + _k492 - _k500 * _k505 - _k510 * _k519 + _k521;
-    let _k523 = _k404 * _k362 + _k410;
-    let _k524 = _k523 * _k362;
-    let _k525 = _k518 * _k510;
-    let _k526 = _k407 + _k363 * _k409;
-    let _k527 = _k363 * _k526;
-    let _k528 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k504 * _k505 + _k524 - _k510 * _k525
-            + _k527);
-    let _k529 = _k528 * _k522;
-    let _k530 = _k294 * _k500;
-    let _k531 = -(0.014 * _k309);
-    let _k532 = _k531 + _k481 + _k482;
-    let _k533 = 0.0005426192213171667 + _k437;
-    let _k534 = _k294 * _k533;
-    let _k535 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358 + _k358
-            + _k438 - _k534 * _k533);
-    let _k536 = 0.0875 * _k394;
-    let _k537 = -_k387 - _k389;
-    let _k538 = _k537 * _k291;
-    let _k539 = -(0.1946 * _k538);
-    let _k540 = -(0.0038482516772413 * _k287 * _k289)
-        + 0.0038482516772413 * _k286 * _k288;
-    let _k541 = _k443 + _k444;
-    let _k542 = _k440 + _k441;
-    let _k543 = 0.014 * _k540 + _k287 * _k541 - _k542 * _k286;
-    let _k544 = -(0.1946 * _k293) + 0.0875 * _k540 + _k292 * _k543 + _k533 * _k291;
-    let _k545 = _k294 * _k544;
-    let _k546 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k358
-        + _k358 + _k438;
-    let _k547 = _k546 * _k291;
-    let _k548 = _k536 + _k539 - _k533 * _k545 + _k447 + _k547;
-    let _k549 = _k535 * _k548;
-    let _k550 = _k429 * _k15 + _k432;
-    let _k551 = _k550 * _k15;
-    let _k552 = _k425 + _k16 * _k431;
-    let _k553 = _k552 * _k16;
-    let _k554 = 0.0001647932655248012 + 4.5093845e-5 + _k551 + _k553;
-    let _k555 = -(0.014 * _k537);
-    let _k556 = -(0.014 * _k290);
-    let _k557 = _k286 * _k541;
-    let _k558 = _k542 * _k287;
-    let _k559 = _k556 + _k557 + _k558;
-    let _k560 = _k294 * _k559;
-    let _k561 = _k286 * _k445;
-    let _k562 = _k287 * _k442;
-    let _k563 = _k555 - _k560 * _k533 + _k561 + _k562;
-    let _k564 = _k563 * _k535;
-    let _k565 = _k469 + _k287 * _k467;
-    let _k566 = _k565 * _k287;
-    let _k567 = _k464 + _k286 * _k471;
-    let _k568 = _k286 * _k567;
-    let _k569 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k563 * _k564 + _k566 + _k568
-            - _k560 * _k559);
-    let _k570 = 0.0086740799087429 * _k291;
-    let _k571 = _k394 * _k292;
-    let _k572 = -_k571;
-    let _k573 = _k570 + _k572;
-    let _k574 = 0.1946 * _k573;
-    let _k575 = _k287 * _k468 + _k286 * _k472;
-    let _k576 = _k292 * _k575;
-    let _k577 = -0.0001636201578415 + 0.014 * (_k387 + _k389) + _k561 + _k562;
-    let _k578 = _k577 * _k291;
-    let _k579 = -(_k564 * _k548) + _k574 + _k576 - _k559 * _k545 + _k578;
-    let _k580 = _k569 * _k579;
-    let _k581 = 1.0
-        / (-(_k326 * (_k332 - _k333 * _k251 - _k326 * _k270 - _k284 * _k334))
-            - (-(_k336 * _k337) + _k346 - _k350 * _k351 - 0.0005426192213171667 * _k352)
-                * _k352
-            + (-(_k326 * _k332) - _k361 * _k337 + _k474 - _k476 * _k334 - _k479 * _k333
-                - _k346 * _k352 - _k351 * _k485) - _k522 * _k529 - _k530 * _k500
-            - (_k476 - _k326 * _k284 - _k333 * _k227 - _k334 * _k475) * _k334
-            - (-(_k336 * _k352) + _k361 - _k360 * _k337 - _k351 * _k532) * _k337
-            - _k549 * _k548
-            - _k351 * (-(_k351 * _k554) + _k485 - _k350 * _k352 - _k337 * _k532)
-            - _k580 * _k579 - _k544 * _k545
-            - _k333
-                * (_k479 - _k227 * _k334 - 0.0005426192213171667 * _k333 - _k326 * _k251)
-            - _k517 * _k519);
-    let _k582 = _k533 * _k296 - _k538;
-    let _k583 = _k582 * _k535;
-    let _k584 = -_k320 - _k350 * _k317 - _k304 * _k336 - 0.0005426192213171667 * _k324;
-    let _k585 = _k494 * _k294;
-    let _k586 = _k585 * _k371;
-    let _k587 = -_k514 + _k586 * _k496;
-    let _k588 = _k518 * _k587;
-    let _k589 = -(_k304 * _k532) + _k313 - _k324 * _k350 - _k554 * _k317;
-    let _k590 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k308
-        + _k306 + _k278 + _k279 + _k387 + _k367 + _k369 + _k389;
-    let _k591 = -_k310 - _k304 * _k360 - _k324 * _k336 - _k532 * _k317;
-    let _k592 = _k559 * _k296 + _k570 + _k572 - _k564 * _k582;
-    let _k593 = _k569 * _k592;
-    let _k594 = -(_k235 * _k475) - _k284 * _k274 - _k255 * _k227 - _k325;
-    let _k595 = _k488 + _k586 * _k504 + _k490 - _k510 * _k588;
-    let _k596 = _k595 * _k528;
-    let _k597 = -(_k251 * _k274) - 0.0005426192213171667 * _k255 - _k235 * _k227 - _k318;
-    let _k598 = -(_k326 * _k285) - _k548 * _k583 - _k584 * _k352 - _k517 * _k588
-        + _k544 * _k296 - _k589 * _k351
-        + (-(_k304 * _k361) + _k590 - _k485 * _k317 - _k479 * _k255 - _k235 * _k476
-            - _k332 * _k274 - _k346 * _k324) + _k586 * _k500 - _k591 * _k337
-        - _k579 * _k593 - _k594 * _k334 - _k596 * _k522 - _k597 * _k333;
-    let _k599 = _k581 * _k598;
-    let _k600 = -(_k303 * _k163) - _k301 * _k60 + _k302 * _k134;
-    let _k601 = -_k421;
-    let _k602 = _k309 * _k4;
-    let _k603 = _k360 * _k4 + _k601 + 0.1946 * _k602;
-    let _k604 = _k323 * _k60 - _k321 * _k134 + _k322 * _k163;
-    let _k605 = _k315 * _k60 + _k163 * _k314 - _k316 * _k134;
-    let _k606 = -(_k600 * _k360) + _k603 - _k336 * _k604 - _k605 * _k532;
-    let _k607 = _k511 * _k372;
-    let _k608 = _k494 * _k372;
-    let _k609 = -(_k371 * _k499) + _k372 * _k496 + 0.1946 * _k608;
-    let _k610 = -_k420;
-    let _k611 = _k506 * _k372;
-    let _k612 = 0.1946 * _k611;
-    let _k613 = _k607 - _k513 * _k609 + _k610 + _k612;
-    let _k614 = _k518 * _k613;
-    let _k615 = 0.1946 * _k378;
-    let _k616 = -(_k371 * _k486);
-    let _k617 = _k372 * _k520;
-    let _k618 = -(_k614 * _k510) + _k615 - _k609 * _k505 + _k616 + _k617;
-    let _k619 = _k528 * _k618;
-    let _k620 = _k294 * _k609;
-    let _k621 = -(_k209 * _k252) + _k254 * _k107 + _k253 * _k190;
-    let _k622 = -(_k273 * _k209) + _k107 * _k272 + _k190 * _k271;
-    let _k623 = _k209 * _k233 - _k107 * _k232 - _k190 * _k234;
-    let _k624 = _k249 * _k75;
-    let _k625 = -(_k74 * _k478) + _k75 * _k227 - 0.1946 * _k624;
-    let _k626 = -(0.0005426192213171667 * _k621) - _k251 * _k622 - _k227 * _k623 + _k625;
-    let _k627 = _k319 * _k4;
-    let _k628 = 0.1946 * _k627 + _k336 * _k4 - _k345 * _k3;
-    let _k629 = _k628 - 0.0005426192213171667 * _k604 - _k350 * _k605 - _k600 * _k336;
-    let _k630 = _k75 * _k280;
-    let _k631 = -_k383;
-    let _k632 = _k75 * _k475 - 0.1946 * _k630 + _k631;
-    let _k633 = -(_k227 * _k621) + _k632 - _k623 * _k475 - _k622 * _k284;
-    let _k634 = -_k461;
-    let _k635 = _k292 * _k439 + _k634;
-    let _k636 = 0.0086740799087429 * _k371;
-    let _k637 = _k489 + _k636;
-    let _k638 = 0.0086740799087429 * _k74;
-    let _k639 = _k638 + _k239;
-    let _k640 = -(_k434 * _k3) + _k357;
-    let _k641 = -(_k381 * _k74) + _k385;
-    let _k642 = _k384 * _k75 + _k631;
-    let _k643 = -(0.0086740799087429 * _k3);
-    let _k644 = _k312 + _k643;
-    let _k645 = _k610 + _k372 * _k436;
-    let _k646 = _k435 - _k412 * _k371;
-    let _k647 = -(0.0086740799087429 * _k291);
-    let _k648 = _k647 + _k571;
-    let _k649 = -(_k473 * _k291) + _k447;
-    let _k650 = _k601 + _k460 * _k4;
-    let _k651 = _k635 * _k291 - 0.0875 * _k637 - 0.0875 * _k639 + _k640 * _k4
-        + _k641 * _k75 + _k74 * _k642 + 0.0875 * _k644 + _k371 * _k645 + _k646 * _k372
-        + 0.0875 * _k648 + _k292 * _k649 + _k650 * _k3;
-    let _k652 = 0.1946 * _k456;
-    let _k653 = _k483 * _k4;
-    let _k654 = _k652 + _k653 - _k480 * _k3;
-    let _k655 = -(_k600 * _k532) - _k554 * _k605 + _k654 - _k350 * _k604;
-    let _k656 = _k292 * _k577;
-    let _k657 = _k290 * _k292;
-    let _k658 = _k292 * _k533 - 0.1946 * _k657 - _k543 * _k291;
-    let _k659 = -(_k575 * _k291);
-    let _k660 = _k292 * _k537;
-    let _k661 = -(0.1946 * _k660);
-    let _k662 = _k294 * _k658;
-    let _k663 = _k292 * _k546;
-    let _k664 = _k661 + _k634 - _k662 * _k533 + _k663;
-    let _k665 = -(0.1946 * _k396);
-    let _k666 = _k656 - _k560 * _k658 + _k659 - _k564 * _k664 + _k665;
-    let _k667 = _k535 * _k664;
-    let _k668 = -(0.1946 * _k451);
-    let _k669 = _k75 * _k330;
-    let _k670 = _k668 - _k329 * _k74 + _k669;
-    let _k671 = _k670 - _k270 * _k622 - _k251 * _k621 - _k284 * _k623;
-    let _k672 = -(_k629 * _k352) - _k633 * _k334 - _k500 * _k620
-        + (-(_k476 * _k623) - _k600 * _k361 - _k346 * _k604 + _k651 - _k479 * _k621
-            - _k485 * _k605 - _k332 * _k622) - _k655 * _k351 - _k517 * _k614
-        - _k333 * _k626 - _k580 * _k666 - _k548 * _k667 - _k619 * _k522 - _k658 * _k545
-        - _k326 * _k671 - _k606 * _k337;
-    let _k673 = _k672 * _k581;
-    let _k674 = 0.0875 * _k396;
-    let _k675 = -(0.0875 * _k378);
-    let _k676 = -(0.0875 * _k451);
-    let _k677 = 0.0875 * _k456;
-    let _k678 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k380 - _k649 * _k291 + _k674 + _k674
-        - _k640 * _k3 + _k635 * _k292 + _k398 + _k75 * _k642 - _k641 * _k74 + _k675
-        + _k675)
-        + (-(_k646 * _k371) + _k453 + _k459 + _k372 * _k645 + _k676 + _k676 + _k677
-            + _k677 + _k650 * _k4);
-    let _k679 = _k569 * _k666;
-    let _k680 = 1.0
-        / (-(_k600 * _k606) - _k619 * _k618 - _k620 * _k609 - _k626 * _k621
-            - _k672 * _k673 - _k664 * _k667 - _k604 * _k629
-            + (-(_k625 * _k621) + _k678 - _k605 * _k654 - _k632 * _k623 - _k600 * _k603
-                - _k628 * _k604 - _k670 * _k622) - _k655 * _k605 - _k614 * _k613
-            - _k662 * _k658 - _k679 * _k666 - _k671 * _k622 - _k633 * _k623);
-    let _k681 = -(_k666 * _k593) - _k673 * _k598 - _k589 * _k605 - _k591 * _k600
-        - _k619 * _k595 - _k597 * _k621
-        + (-(_k235 * _k632) - _k628 * _k324 - _k670 * _k274 - _k304 * _k603
-            - _k654 * _k317 - _k625 * _k255) - _k582 * _k667 + _k586 * _k609
-        - _k594 * _k623 - _k614 * _k587 + _k658 * _k296 - _k604 * _k584 - _k285 * _k622;
-    let _k682 = _k680 * _k681;
-    let _k683 = 0.0875 * _k611;
-    let _k684 = 0.0875 * _k608 + _k501 + _k502 + _k503;
-    let _k685 = _k683 + _k507 + _k508 - _k513 * _k684 + _k509;
-    let _k686 = -(_k211 * _k252) + _k254 * _k110 + _k253 * _k189;
-    let _k687 = _k556 - 0.0875 * _k657 + _k557 + _k558;
-    let _k688 = _k294 * _k687;
-    let _k689 = -(0.0875 * _k660);
-    let _k690 = _k689 + _k555 - _k688 * _k533 + _k561 + _k562;
-    let _k691 = 0.0001647932655248012 + 4.5093845e-5 + _k566 + _k568 - _k688 * _k559
-        - _k564 * _k690 + _k397;
-    let _k692 = _k569 * _k691;
-    let _k693 = -(_k321 * _k142) + _k323 * _k49 + _k322 * _k159;
-    let _k694 = _k211 * _k233 - _k189 * _k234 - _k110 * _k232;
-    let _k695 = -(_k273 * _k211) + _k189 * _k271 + _k110 * _k272;
-    let _k696 = _k159 * _k314 - _k142 * _k316 + _k315 * _k49;
-    let _k697 = _k550 * _k16 - _k552 * _k15;
-    let _k698 = _k363 * _k523 - _k526 * _k362;
-    let _k699 = _k264 * _k73 - _k72 * _k268;
-    let _k700 = _k287 * _k567 - _k286 * _k565;
-    let _k701 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k390 + _k656 + _k668 + _k652 - _k697 * _k3
-        + _k653 - 0.0875 * _k448 + _k615 - _k371 * _k698 + _k665 + 0.0875 * _k458
-        + _k669) + (-(_k699 * _k74) - 0.0875 * _k370 + _k617 - _k700 * _k291);
-    let _k702 = _k302 * _k142 - _k159 * _k303 - _k301 * _k49;
-    let _k703 = -(0.0875 * _k602) + _k531 + _k481 + _k482;
-    let _k704 = -(_k360 * _k702) - _k696 * _k532 - _k693 * _k336 + _k703;
-    let _k705 = _k244 + _k248 + 0.0875 * _k624 + _k250;
-    let _k706 = -(_k251 * _k695) + _k705 - _k694 * _k227 - 0.0005426192213171667 * _k686;
-    let _k707 = _k347 - 0.0875 * _k627 + _k348 + _k349;
-    let _k708 = -(0.0005426192213171667 * _k693) - _k696 * _k350 + _k707 - _k702 * _k336;
-    let _k709 = _k277 + 0.0875 * _k630 + _k281 + _k283;
-    let _k710 = _k709 - _k695 * _k284 - _k694 * _k475 - _k227 * _k686;
-    let _k711 = _k697 * _k4 + _k372 * _k698 - 0.1946 * _k639 + _k331 + _k699 * _k75
-        + 0.1946 * _k637 + 0.1946 * _k644 + _k578 + _k484 - 0.1946 * _k648
-        + _k700 * _k292 + _k521;
-    let _k712 = _k294 * _k684;
-    let _k713 = 0.0001647932655248012 + 4.5093845e-5 + _k457 + _k551 + _k553;
-    let _k714 = -(_k696 * _k554) - _k702 * _k532 - _k350 * _k693 + _k713;
-    let _k715 = _k518 * _k685;
-    let _k716 = 0.0001647932655248012 + 4.5093845e-5 - _k684 * _k505 - _k715 * _k510
-        + _k524 + _k527 + _k379;
-    let _k717 = _k716 * _k528;
-    let _k718 = 0.0001647932655248012 + 4.5093845e-5 + _k265 + _k269 + _k452;
-    let _k719 = _k718 - _k270 * _k695 - _k694 * _k284 - _k251 * _k686;
-    let _k720 = -(_k696 * _k485) - _k479 * _k686 - _k332 * _k695 - _k694 * _k476 + _k711
-        - _k346 * _k693 - _k702 * _k361 - _k500 * _k712 - _k710 * _k334 - _k549 * _k690
-        - _k692 * _k579 - _k337 * _k704 - _k333 * _k706 - _k708 * _k352 - _k545 * _k687
-        - _k351 * _k714 - _k717 * _k522 - _k326 * _k719 - _k519 * _k685;
-    let _k721 = -(_k688 * _k658) - _k614 * _k685
-        + (-(_k696 * _k654) + _k701 - _k702 * _k603 - _k670 * _k695 - _k625 * _k686
-            - _k628 * _k693 - _k632 * _k694) - _k600 * _k704 - _k706 * _k621
-        - _k604 * _k708 - _k667 * _k690 - _k710 * _k623 - _k666 * _k692 - _k673 * _k720
-        - _k620 * _k684 - _k618 * _k717 - _k622 * _k719 - _k714 * _k605;
-    let _k722 = _k680 * _k721;
-    let _k723 = _k647 + _k489 + _k638 + _k312 + _k571 + _k636 + _k643 + _k239;
-    let _k724 = -(_k685 * _k588) - _k597 * _k686 - _k592 * _k692 - _k693 * _k584
-        + _k296 * _k687 - _k594 * _k694 - _k285 * _k695 - _k681 * _k722 - _k591 * _k702
-        - _k595 * _k717 - _k583 * _k690 - _k599 * _k720
-        + (-(_k705 * _k255) - _k718 * _k274 - _k324 * _k707 - _k713 * _k317
-            - _k304 * _k703 - _k235 * _k709 - _k723) - _k696 * _k589 + _k586 * _k684;
-    let _k725 = _k581 * _k720;
-    let _k726 = _k535 * _k690;
-    let _k727 = -(0.1946 * _k390);
-    let _k728 = -(0.1946 * _k448);
-    let _k729 = 0.1946 * _k458;
-    let _k730 = 0.1946 * _k370;
-    let _k731 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
-        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
-        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k380 + _k727
-        + _k727)
-        + (_k566 + _k265 + _k398 + _k524 + _k568 + _k551 + _k728 + _k728 + _k729 + _k729
-            + _k269 + _k453 + _k730 + _k730 + _k553 + _k459) + (_k527);
-    let _k732 = -(_k725 * _k720) - _k693 * _k708 - _k715 * _k685 - _k688 * _k687
-        - _k716 * _k717 - _k726 * _k690 - _k696 * _k714 - _k721 * _k722 - _k706 * _k686
-        - _k691 * _k692 - _k712 * _k684
-        + (-(_k705 * _k686) - _k703 * _k702 + _k731 - _k709 * _k694 - _k693 * _k707
-            - _k718 * _k695 - _k696 * _k713) - _k702 * _k704 - _k710 * _k694
-        - _k695 * _k719;
-    let _k733 = 1.0 / _k732;
-    let _k734 = _k733 * _k724;
-    let _k735 = -(2.0 * _k303 * _k2) - _k301 * _k65 + 2.0 * _k302 * _k35;
-    let _k736 = _k585 * _k372;
-    let _k737 = _k611 - _k736 * _k496;
-    let _k738 = _k737 * _k518;
-    let _k739 = _k373 + _k377 - _k738 * _k510 - _k736 * _k504;
-    let _k740 = 2.0 * _k322 * _k2 - 2.0 * _k35 * _k321 + _k323 * _k65;
-    let _k741 = _k295 * _k292;
-    let _k742 = -(_k741 * _k533) + _k660;
-    let _k743 = -(2.0 * _k35 * _k316) + 2.0 * _k2 * _k314 + _k315 * _k65;
-    let _k744 = _k456 - _k735 * _k532 - _k350 * _k740 - _k554 * _k743;
-    let _k745 = _k253 * _k65 - 2.0 * _k35 * _k252 + 2.0 * _k254 * _k2;
-    let _k746 = 2.0 * _k35 * _k233 - 2.0 * _k2 * _k232 - _k234 * _k65;
-    let _k747 = _k271 * _k65 - 2.0 * _k273 * _k35 + 2.0 * _k2 * _k272;
-    let _k748 = _k630 - _k745 * _k227 - _k746 * _k475 - _k747 * _k284;
-    let _k749 = -(_k741 * _k559) - _k742 * _k564 + _k391 + _k395;
-    let _k750 = _k569 * _k749;
-    let _k751 = _k624 - _k746 * _k227 - _k251 * _k747 - 0.0005426192213171667 * _k745;
-    let _k752 = -(_k251 * _k745) + _k451 - _k746 * _k284 - _k747 * _k270;
-    let _k753 = _k742 * _k535;
-    let _k754 = -(_k350 * _k743) - 0.0005426192213171667 * _k740 - _k735 * _k336 + _k627;
-    let _k755 = _k739 * _k528;
-    let _k756 = -(_k743 * _k532) - _k360 * _k735 - _k740 * _k336 + _k602;
-    let _k757 = -(_k333 * _k751) - _k326 * _k752 - _k548 * _k753
-        + (-(_k346 * _k740) - _k479 * _k745 - _k743 * _k485 - _k735 * _k361
-            - _k332 * _k747 - _k746 * _k476) - _k754 * _k352 - _k500 * _k736
-        - _k755 * _k522 - _k737 * _k519 - _k580 * _k749 - _k544 * _k741 - _k748 * _k334
-        - _k351 * _k744 - _k756 * _k337;
-    let _k758 = -(_k742 * _k667) - _k605 * _k744 - _k614 * _k737 - _k741 * _k658
-        - _k748 * _k623 - _k619 * _k739 - _k736 * _k609 - _k750 * _k666 - _k673 * _k757
-        - _k751 * _k621 - _k600 * _k756 - _k754 * _k604 - _k752 * _k622
-        + (-(_k628 * _k740) - _k590 - _k747 * _k670 - _k632 * _k746 - _k603 * _k735
-            - _k745 * _k625 - _k743 * _k654);
-    let _k759 = _k680 * _k758;
-    let _k760 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k454 + _k373 + _k391 + _k449 + _k455 + _k395 + _k450 + _k377;
-    let _k761 = -(_k741 * _k687) - _k702 * _k756 - _k693 * _k754 - _k749 * _k692
-        - _k694 * _k748 - _k738 * _k685 - _k725 * _k757 - _k739 * _k717 - _k751 * _k686
-        - _k696 * _k744 - _k753 * _k690 - _k721 * _k759 - _k736 * _k684
-        + (-(_k709 * _k746) - _k745 * _k705 - _k740 * _k707 - _k703 * _k735
-            - _k747 * _k718 - _k743 * _k713 + _k760) - _k752 * _k695;
-    let _k762 = _k761 * _k733;
-    let _k763 = -(_k591 * _k735) - _k596 * _k739 - _k740 * _k584 - _k737 * _k588
-        - _k759 * _k681 - _k747 * _k285
-        + (-(_k456 * _k317) - _k304 * _k602 - _k624 * _k255 - _k235 * _k630
-            - _k451 * _k274 - _k324 * _k627) - _k749 * _k593 - _k762 * _k724
-        - _k589 * _k743 + _k736 * _k495 - _k742 * _k583 + _k657 * _k296 - _k599 * _k757
-        - _k597 * _k745 - _k594 * _k746;
-    let _k764 = _k581 * _k757;
-    let _k765 = -(_k750 * _k749) - _k740 * _k754 - _k761 * _k762 - _k755 * _k739
-        - _k735 * _k756 - _k764 * _k757 - _k657 * _k741 - _k758 * _k759
-        + (2.50000279 - _k745 * _k624 - _k456 * _k743 - _k630 * _k746 - _k747 * _k451
-            - _k735 * _k602 - _k740 * _k627) - _k745 * _k751 - _k743 * _k744
-        - _k752 * _k747 - _k608 * _k736 - _k742 * _k753 - _k746 * _k748 - _k738 * _k737;
-    let _k766 = 1.0 / _k765;
-    let _k767 = _k763 * _k766;
-    let _k768 = (-(_k285 * _k274) - _k293 * _k296
-        + (2.50000279 + _k304 * _k310 - _k313 * _k317 - _k240 * _k274 + _k318 * _k255
-            + _k320 * _k324 + _k235 * _k325) - _k599 * _k598 - _k324 * _k584
-        - _k682 * _k681 - _k597 * _k255 - _k235 * _k594 - _k591 * _k304 - _k582 * _k583
-        - _k587 * _k588 - _k724 * _k734 - _k589 * _k317 - _k595 * _k596 - _k586 * _k495
-        - _k592 * _k593) + (-(_k763 * _k767));
-    let _k769 = 1.0 / _k768;
-    let _k770 = 0.0875 * base_wx;
-    let _k771 = 0.1946 * base_wy;
-    let _k772 = base_vz - (_k770 + _k771);
-    let _k773 = _k772 * _k291;
-    let _k774 = base_vy + 0.1946 * base_wz;
-    let _k775 = _k292 * _k774;
-    let _k776 = _k773 + _k775;
-    let _k777 = 9.81 * _k292 * _k65 - 19.62 * _k50 * _k291 - u_FR_HAA * _k776;
-    let _k778 = -(_k286 * _k777);
-    let _k779 = -(_k774 * _k291);
-    let _k780 = base_wx + u_FR_HAA;
-    let _k781 = _k772 * _k292;
-    let _k782 = _k779 - 0.014 * _k780 + _k781;
-    let _k783 = _k782 * _k287;
-    let _k784 = base_wz * _k292 - base_wy * _k291;
-    let _k785 = 0.0875 * base_wz;
-    let _k786 = base_vx + 0.014 * _k784 + _k785;
-    let _k787 = _k286 * _k786;
-    let _k788 = _k783 + _k787;
-    let _k789 = -(u_FR_HFE * _k788);
-    let _k790 = base_wy * _k292;
-    let _k791 = base_wz * _k291;
-    let _k792 = _k790 + _k791;
-    let _k793 = u_FR_HAA * _k792;
-    let _k794 = _k287 * _k780 - _k784 * _k286;
-    let _k795 = -(_k287 * _k793) + u_FR_HFE * _k794;
-    let _k796 = u_FR_HAA * _k784;
-    let _k797 = 19.62 * _k58;
-    let _k798 = _k797 - 0.014 * _k793;
-    let _k799 = _k287 * _k798;
-    let _k800 = _k778 + _k789 - (-(0.03745 * _k795) + 0.16 * _k796) + _k799;
-    let _k801 = _k783 + _k787 - 0.03745 * _k794;
-    let _k802 = -(_k286 * _k782);
-    let _k803 = u_FR_HFE + _k790 + _k791;
-    let _k804 = _k286 * _k780 + _k784 * _k287;
-    let _k805 = _k287 * _k786;
-    let _k806 = _k802 - (0.16 * _k803 - 0.03745 * _k804) + _k805;
-    let _k807 = _k801 * _k289 + _k806 * _k288;
-    let _k808 = _k802 + _k805;
-    let _k809 = u_FR_HFE * _k808;
-    let _k810 = _k286 * _k798;
-    let _k811 = _k286 * _k793 - u_FR_HFE * _k804;
-    let _k812 = _k287 * _k777;
-    let _k813 = _k809 + _k810 - 0.03745 * _k811 + _k812;
-    let _k814 = _k800 * _k289 - u_FR_KFE * _k807 - _k288 * _k813;
-    let _k815 = -(0.0038482516772413 * _k814);
-    let _k816 = 0.0005426192213171667 * _k796;
-    let _k817 = _k794 * _k288 + _k804 * _k289;
-    let _k818 = u_FR_HFE + u_FR_KFE + _k790 + _k791;
-    let _k819 = -(_k288 * _k801) + _k806 * _k289;
-    let _k820 = 0.0002972952667644 * _k817 - 0.0038482516772413 * _k818
-        + 0.03763607 * _k819;
-    let _k821 = _k820 * _k807;
-    let _k822 = _k794 * _k289 - _k288 * _k804;
-    let _k823 = _k773 + _k775 + 0.16 * _k794;
-    let _k824 = -(0.0002972952667644 * _k807) + 0.0005446477058047093 * _k822
-        + 0.0038482516772413 * _k823;
-    let _k825 = _k817 * _k824;
-    let _k826 = _k795 * _k289 + _k288 * _k811 + u_FR_KFE * _k822;
-    let _k827 = -(3.3497340042275575e-5 * _k826);
-    let _k828 = -(3.3497340042275575e-5 * _k818) + 5.03848448754259e-6 * _k817
-        + 0.0002972952667644 * _k819;
-    let _k829 = -(_k822 * _k828);
-    let _k830 = 0.03763607 * _k807 - 0.0002972952667644 * _k822;
-    let _k831 = -(_k830 * _k819);
-    let _k832 = tau_FR_KFE - (_k815 + _k816 + _k821 + _k825 + _k827 + _k829 + _k831);
-    let _k833 = -(0.0028754860404785 * _k788) + 0.0013868999621022783 * _k794
-        - 3.9595442777388946e-8 * _k803 + 0.01169101578415 * _k776
-        - 1.609852873477455e-7 * _k804;
-    let _k834 = _k804 * _k833;
-    let _k835 = 0.0013320948074879001 * _k796;
-    let _k836 = -(0.01169101578415 * _k803) + 0.0028754860404785 * _k804
-        + 0.14853845 * _k808;
-    let _k837 = _k836 * _k788;
-    let _k838 = 0.14853845 * _k788 - 0.0028754860404785 * _k794
-        + 2.0453744565e-6 * _k803;
-    let _k839 = -(_k808 * _k838);
-    let _k840 = _k809 + _k810 + _k812;
-    let _k841 = 2.0453744565e-6 * _k840;
-    let _k842 = -(3.9595442777388946e-8 * _k811);
-    let _k843 = 8.590521094399053e-5 * _k804 - 2.0453744565e-6 * _k776
-        + 0.0028754860404785 * _k808 - 0.0002730308797879413 * _k803
-        - 1.609852873477455e-7 * _k794;
-    let _k844 = -(_k794 * _k843);
-    let _k845 = -(0.0002730308797879413 * _k795);
-    let _k846 = -(_k795 * _k288) + _k289 * _k811 - u_FR_KFE * _k817;
-    let _k847 = 0.03763607 * _k823 + 0.0038482516772413 * _k822;
-    let _k848 = _k813 * _k289 + u_FR_KFE * _k819 + _k800 * _k288;
-    let _k849 = -(0.0002972952667644 * _k846) + _k847 * _k822 - _k820 * _k818
-        + 0.03763607 * _k848;
-    let _k850 = _k288 * _k849;
-    let _k851 = 0.0002972952667644 * _k826 + _k830 * _k818 + 0.03763607 * _k814
-        - 0.0038482516772413 * _k796 - _k817 * _k847;
-    let _k852 = _k289 * _k851;
-    let _k853 = _k850 + _k852;
-    let _k854 = -(0.16 * _k853);
-    let _k855 = _k778 + _k789 + _k799;
-    let _k856 = -(0.01169101578415 * _k855);
-    let _k857 = -((_k815 + _k834 + _k816 + _k821 + _k825 + _k835 + _k837 + _k827 + _k839
-        + _k829 + _k831 + _k841 + _k842 + _k844 + _k845 + _k854) + (_k856));
-    let _k858 = tau_FR_HFE - _k534 * _k832 + _k857;
-    let _k859 = base_wy * _k372;
-    let _k860 = base_wz * _k371;
-    let _k861 = _k859 + _k860;
-    let _k862 = u_HL_HAA * _k861;
-    let _k863 = base_wx + u_HL_HAA;
-    let _k864 = base_wz * _k372 - base_wy * _k371;
-    let _k865 = _k863 * _k362 + _k363 * _k864;
-    let _k866 = _k862 * _k362 - u_HL_HFE * _k865;
-    let _k867 = -(_k864 * _k362) + _k363 * _k863;
-    let _k868 = -(_k363 * _k862) + u_HL_HFE * _k867;
-    let _k869 = _k365 * _k867 - _k865 * _k364;
-    let _k870 = _k866 * _k364 + _k365 * _k868 + u_HL_KFE * _k869;
-    let _k871 = 3.3497340042275575e-5 * _k870;
-    let _k872 = base_vy - 0.1946 * base_wz;
-    let _k873 = _k872 * _k372;
-    let _k874 = -(0.0875 * base_wx);
-    let _k875 = -(0.1946 * base_wy);
-    let _k876 = base_vz - (_k874 + _k875);
-    let _k877 = _k876 * _k371;
-    let _k878 = _k873 + 0.16 * _k867 + _k877;
-    let _k879 = _k876 * _k372;
-    let _k880 = -(_k872 * _k371);
-    let _k881 = _k879 + _k880 + 0.014 * _k863;
-    let _k882 = -(_k881 * _k362);
-    let _k883 = -(0.0875 * base_wz);
-    let _k884 = base_vx + _k883 - 0.014 * _k864;
-    let _k885 = _k363 * _k884;
-    let _k886 = u_HL_HFE + _k859 + _k860;
-    let _k887 = _k882 + _k885 - (0.16 * _k886 + 0.03745 * _k865);
-    let _k888 = _k884 * _k362;
-    let _k889 = _k363 * _k881;
-    let _k890 = _k888 + 0.03745 * _k867 + _k889;
-    let _k891 = _k364 * _k887 + _k365 * _k890;
-    let _k892 = 0.0005446477058047093 * _k869 + 0.0038482516772413 * _k878
-        + 0.0002972952667644 * _k891;
-    let _k893 = _k867 * _k364 + _k865 * _k365;
-    let _k894 = _k892 * _k893;
-    let _k895 = 0.014 * _k862 + _k797;
-    let _k896 = _k363 * _k895;
-    let _k897 = _k873 + _k877;
-    let _k898 = -(u_HL_HAA * _k897) + 9.81 * _k372 * _k65 - 19.62 * _k50 * _k371;
-    let _k899 = -(_k898 * _k362);
-    let _k900 = u_HL_HAA * _k864;
-    let _k901 = _k888 + _k889;
-    let _k902 = -(u_HL_HFE * _k901);
-    let _k903 = _k896 + _k899 - (0.03745 * _k868 + 0.16 * _k900) + _k902;
-    let _k904 = _k882 + _k885;
-    let _k905 = u_HL_HFE * _k904;
-    let _k906 = _k895 * _k362;
-    let _k907 = _k363 * _k898;
-    let _k908 = _k905 + _k906 + 0.03745 * _k866 + _k907;
-    let _k909 = -(u_HL_KFE * _k891) + _k365 * _k903 - _k908 * _k364;
-    let _k910 = -(0.0038482516772413 * _k909);
-    let _k911 = 0.03763607 * _k891 + 0.0002972952667644 * _k869;
-    let _k912 = -(_k364 * _k890) + _k365 * _k887;
-    let _k913 = -(_k911 * _k912);
-    let _k914 = u_HL_HFE + u_HL_KFE + _k859 + _k860;
-    let _k915 = -(0.0002972952667644 * _k912) + 3.3497340042275575e-5 * _k914
-        + 5.03848448754259e-6 * _k893;
-    let _k916 = -(_k915 * _k869);
-    let _k917 = 0.0005426192213171667 * _k900;
-    let _k918 = -(0.0002972952667644 * _k893) + 0.03763607 * _k912
-        - 0.0038482516772413 * _k914;
-    let _k919 = _k918 * _k891;
-    let _k920 = tau_HL_KFE - (_k871 + _k894 + _k910 + _k913 + _k916 + _k917 + _k919);
-    let _k921 = 0.03763607 * _k878 + 0.0038482516772413 * _k869;
-    let _k922 = -(0.0002972952667644 * _k870) + _k911 * _k914 - _k893 * _k921
-        - 0.0038482516772413 * _k900 + 0.03763607 * _k909;
-    let _k923 = -(_k922 * _k364);
-    let _k924 = _k903 * _k364 + _k908 * _k365 + u_HL_KFE * _k912;
-    let _k925 = -(_k364 * _k868) - u_HL_KFE * _k893 + _k866 * _k365;
-    let _k926 = 0.03763607 * _k924 + _k869 * _k921 + 0.0002972952667644 * _k925
-        - _k918 * _k914;
-    let _k927 = _k926 * _k365;
-    let _k928 = 0.14853845 * _k897;
-    let _k929 = 0.01169101578415 * _k867 + 2.0453744565e-6 * _k865 + _k928;
-    let _k930 = _k905 + _k906 + _k907;
-    let _k931 = -(0.01169101578415 * _k886) - 0.0028754860404785 * _k865
-        + 0.14853845 * _k904;
-    let _k932 = _k923 + 0.0028754860404785 * _k866 + _k927 + _k929 * _k867
-        - 2.0453744565e-6 * _k900 + 0.14853845 * _k930 - _k886 * _k931;
-    let _k933 = _k363 * _k932;
-    let _k934 = _k926 * _k364;
-    let _k935 = _k365 * _k922;
-    let _k936 = _k896 + _k899 + _k902;
-    let _k937 = -(2.0453744565e-6 * _k886) + 0.14853845 * _k901
-        + 0.0028754860404785 * _k867;
-    let _k938 = -(0.01169101578415 * _k900);
-    let _k939 = -(0.0028754860404785 * _k868) + _k934 + _k935 + 0.14853845 * _k936
-        - _k929 * _k865 + _k886 * _k937 + _k938;
-    let _k940 = -(_k939 * _k362);
-    let _k941 = 0.014 * (_k933 + _k940);
-    let _k942 = _k879 + _k880;
-    let _k943 = -(0.01169101578415 * _k861) + 0.0014853845 * _k863 + 0.14853845 * _k942;
-    let _k944 = _k943 * _k897;
-    let _k945 = 0.001332094779323094 * _k861 - 7.02001578415e-5 * _k863
-        - 0.01169101578415 * _k942;
-    let _k946 = -(_k945 * _k864);
-    let _k947 = 0.0002730308797879413 * _k865 - 2.0453744565e-6 * _k901
-        - 0.01169101578415 * _k904 + 0.0013320948074879001 * _k886
-        - 3.9595442777388946e-8 * _k867;
-    let _k948 = -(0.0038482516772413 * _k912) + 0.0005426192213171667 * _k914
-        + 3.3497340042275575e-5 * _k893;
-    let _k949 = u_HL_HAA * _k942;
-    let _k950 = 19.62 * _k50 * _k372;
-    let _k951 = 9.81 * _k371 * _k65;
-    let _k952 = _k949 + 0.16 * _k866 + _k950 + _k951;
-    let _k953 = -(_k893 * _k948) + _k915 * _k914 + _k911 * _k878
-        + 0.0002972952667644 * _k924 + 0.0005446477058047093 * _k925
-        + 0.0038482516772413 * _k952 - _k891 * _k921;
-    let _k954 = _k934 + _k935;
-    let _k955 = -(_k878 * _k918) + 3.3497340042275575e-5 * _k900 + _k921 * _k912
-        - _k892 * _k914 + 5.03848448754259e-6 * _k870 - 0.0002972952667644 * _k909
-        + _k869 * _k948;
-    let _k956 = 0.01169101578415 * _k897;
-    let _k957 = 1.609852873477455e-7 * _k865 + 0.0028754860404785 * _k901
-        + 0.0013868999621022783 * _k867 - 3.9595442777388946e-8 * _k886 + _k956;
-    let _k958 = _k949 + _k950 + _k951;
-    let _k959 = _k867 * _k947 + _k929 * _k904 - 0.0028754860404785 * _k936
-        - _k931 * _k897 - _k953 * _k364 - 0.03745 * _k954 + _k365 * _k955
-        + 8.590521094399053e-5 * _k868 - _k886 * _k957 + 2.0453744565e-6 * _k958
-        + 0.0002730308797879413 * _k900 + 1.609852873477455e-7 * _k866;
-    let _k960 = _k362 * _k959;
-    let _k961 = -(7.02001578415e-5 * _k900);
-    let _k962 = base_vx + _k883;
-    let _k963 = -(0.0014853845 * _k962);
-    let _k964 = 0.001346088624323094 * _k864 + _k963 + _k956;
-    let _k965 = _k861 * _k964;
-    let _k966 = _k928 + 0.01169101578415 * _k864;
-    let _k967 = -(_k942 * _k966);
-    let _k968 = 0.0014853845 * _k898;
-    let _k969 = 0.03763607 * _k952;
-    let _k970 = -(_k911 * _k869);
-    let _k971 = 0.0038482516772413 * _k925;
-    let _k972 = _k893 * _k918;
-    let _k973 = 0.01169101578415 * _k958;
-    let _k974 = 1.609852873477455e-7 * _k867 + 2.0453744565e-6 * _k897
-        + 8.590521094399053e-5 * _k865 + 0.0002730308797879413 * _k886
-        - 0.0028754860404785 * _k904;
-    let _k975 = 0.0028754860404785 * _k930 + _k937 * _k897
-        + 0.0013868999621022783 * _k866 - _k929 * _k901 + 0.03745 * (_k923 + _k927)
-        + _k364 * _k955 - 3.9595442777388946e-8 * _k900 + 1.609852873477455e-7 * _k868
-        + _k953 * _k365 + 0.16 * (_k969 + _k970 + _k971 + _k972) + _k973 - _k865 * _k947
-        + _k886 * _k974;
-    let _k976 = _k363 * _k975;
-    let _k977 = -(_k941 + _k944 + _k946 + _k960 + _k961 + _k965 + _k967 + _k968 + _k976);
-    let _k978 = -(0.16 * _k954);
-    let _k979 = _k865 * _k957;
-    let _k980 = -(2.0453744565e-6 * _k930);
-    let _k981 = -(0.01169101578415 * _k936);
-    let _k982 = 0.0002730308797879413 * _k868;
-    let _k983 = -(_k867 * _k974);
-    let _k984 = _k931 * _k901;
-    let _k985 = -(_k937 * _k904);
-    let _k986 = 0.0013320948074879001 * _k900;
-    let _k987 = -(3.9595442777388946e-8 * _k866);
-    let _k988 = -((_k978 + _k979 + _k980 + _k871 + _k894 + _k981 + _k910 + _k913 + _k916
-        + _k982 + _k917 + _k983 + _k984 + _k985 + _k986 + _k919) + (_k987));
-    let _k989 = tau_HL_HFE - _k513 * _k920 + _k988;
-    let _k990 = tau_HL_HAA - _k920 * _k505 + _k977 - _k989 * _k525;
-    let _k991 = base_wz * _k4 - base_wy * _k3;
-    let _k992 = u_HR_HAA * _k991;
-    let _k993 = base_wy * _k4;
-    let _k994 = base_wz * _k3;
-    let _k995 = u_HR_HFE + _k993 + _k994;
-    let _k996 = base_wx + u_HR_HAA;
-    let _k997 = _k16 * _k991 + _k996 * _k15;
-    let _k998 = base_vx + 0.014 * _k991 + _k785;
-    let _k999 = _k998 * _k16;
-    let _k1000 = base_vz - (_k770 + _k875);
-    let _k1001 = _k1000 * _k4;
-    let _k1002 = -(_k872 * _k3);
-    let _k1003 = _k1001 - 0.014 * _k996 + _k1002;
-    let _k1004 = -(_k1003 * _k15);
-    let _k1005 = -(0.16 * _k995 - 0.03745 * _k997) + _k999 + _k1004;
-    let _k1006 = _k22 * _k1005;
-    let _k1007 = -(_k15 * _k991) + _k996 * _k16;
-    let _k1008 = _k23 * _k1007 - _k22 * _k997;
-    let _k1009 = _k1003 * _k16;
-    let _k1010 = _k998 * _k15;
-    let _k1011 = -(0.03745 * _k1007) + _k1009 + _k1010;
-    let _k1012 = _k23 * _k1011;
-    let _k1013 = _k1006 - 0.008 * _k1008 + _k1012;
-    let _k1014 = u_HR_HFE + u_HR_KFE + _k993 + _k994;
-    let _k1015 = _k993 + _k994;
-    let _k1016 = u_HR_HAA * _k1015;
-    let _k1017 = _k15 * _k1016;
-    let _k1018 = -(u_HR_HFE * _k997) + _k1017;
-    let _k1019 = _k16 * _k1016;
-    let _k1020 = u_HR_HFE * _k1007 - _k1019;
-    let _k1021 = u_HR_KFE * _k1008 + _k22 * _k1018 + _k23 * _k1020;
-    let _k1022 = _k1006 + _k1012;
-    let _k1023 = -(u_HR_KFE * _k1022);
-    let _k1024 = 0.16 * _k1007;
-    let _k1025 = _k1000 * _k3;
-    let _k1026 = _k872 * _k4;
-    let _k1027 = _k1024 + 0.16 * _k1008 + _k1025 + _k1026;
-    let _k1028 = _k997 * _k23 + _k22 * _k1007;
-    let _k1029 = -(0.16 * _k992 - 0.03745 * _k1020);
-    let _k1030 = _k1009 + _k1010;
-    let _k1031 = -(u_HR_HFE * _k1030);
-    let _k1032 = _k1025 + _k1026;
-    let _k1033 = u_HR_HAA * _k1032;
-    let _k1034 = -(0.014 * _k1019) + _k1029 + _k1031 + _k15 * _k1033;
-    let _k1035 = _k999 + _k1004;
-    let _k1036 = u_HR_HFE * _k1035;
-    let _k1037 = -(0.03745 * _k1018);
-    let _k1038 = -(0.014 * _k1017) + _k1036 - _k16 * _k1033 + _k1037;
-    let _k1039 = -(0.16 * _k992) + _k1013 * _k1014 + 0.008 * _k1021 + _k1023
-        - _k1027 * _k1028 + _k23 * _k1034 - _k22 * _k1038;
-    let _k1040 = -(_k22 * _k1011);
-    let _k1041 = _k23 * _k1005;
-    let _k1042 = _k1040 - 0.16 * _k1014 + _k1041 + 0.008 * _k1028;
-    let _k1043 = -(u_HR_KFE * _k1028) + _k1018 * _k23 - _k22 * _k1020;
-    let _k1044 = _k1040 + _k1041;
-    let _k1045 = u_HR_KFE * _k1044;
-    let _k1046 = -(_k1042 * _k1014) - 0.008 * _k1043 + _k23 * _k1038 + _k1045
-        + _k1027 * _k1008 + _k22 * _k1034;
-    let _k1047 = _k1001 + _k1002;
-    let _k1048 = u_HR_HAA * _k1047;
-    let _k1049 = 0.16 * _k1018;
-    let _k1050 = _k1048 - _k1013 * _k1008 + _k1049 + 0.16 * _k1043 + _k1042 * _k1028;
-    let _k1051 = _k1039 * (_k23 * _k130 - _k22 * _k126) + _k131 * _k1046
-        + _k1050 * _k120;
-    let _k1052 = _k1050 * _k8 + _k1039 * (-(_k22 * _k17) + _k23 * _k24) + _k25 * _k1046;
-    let _k1053 = _k1046 * _k41 + _k1050 * _k36 + _k1039 * (_k39 * _k23 - _k22 * _k40);
-    let _k1054 = _k1051 * _k323 + _k322 * _k1052 - _k321 * _k1053;
-    let _k1055 = base_wy * _k75;
-    let _k1056 = base_wz * _k74;
-    let _k1057 = u_FL_KFE + u_FL_HFE + _k1055 + _k1056;
-    let _k1058 = base_wz * _k75 - base_wy * _k74;
-    let _k1059 = base_wx + u_FL_HAA;
-    let _k1060 = _k73 * _k1058 + _k72 * _k1059;
-    let _k1061 = -(_k72 * _k1058) + _k73 * _k1059;
-    let _k1062 = _k71 * _k1060 + _k70 * _k1061;
-    let _k1063 = base_vx + _k883 - 0.014 * _k1058;
-    let _k1064 = _k73 * _k1063;
-    let _k1065 = u_FL_HFE + _k1055 + _k1056;
-    let _k1066 = -(_k774 * _k74);
-    let _k1067 = base_vz - (_k874 + _k771);
-    let _k1068 = _k1067 * _k75;
-    let _k1069 = _k1066 + 0.014 * _k1059 + _k1068;
-    let _k1070 = -(_k72 * _k1069);
-    let _k1071 = _k1064 - (0.03745 * _k1060 + 0.16 * _k1065) + _k1070;
-    let _k1072 = _k1071 * _k71;
-    let _k1073 = _k73 * _k1069;
-    let _k1074 = _k72 * _k1063;
-    let _k1075 = 0.03745 * _k1061 + _k1073 + _k1074;
-    let _k1076 = -(_k1075 * _k70);
-    let _k1077 = -(0.16 * _k1057) - 0.008 * _k1062 + _k1072 + _k1076;
-    let _k1078 = _k1055 + _k1056;
-    let _k1079 = u_FL_HAA * _k1078;
-    let _k1080 = _k73 * _k1079;
-    let _k1081 = -_k1080 + u_FL_HFE * _k1061;
-    let _k1082 = _k72 * _k1079;
-    let _k1083 = -(u_FL_HFE * _k1060) + _k1082;
-    let _k1084 = -(_k1081 * _k70) + _k1083 * _k71 - u_FL_KFE * _k1062;
-    let _k1085 = _k1064 + _k1070;
-    let _k1086 = u_FL_HFE * _k1085;
-    let _k1087 = _k774 * _k75;
-    let _k1088 = _k1067 * _k74;
-    let _k1089 = _k1087 + _k1088;
-    let _k1090 = u_FL_HAA * _k1089;
-    let _k1091 = 0.03745 * _k1083;
-    let _k1092 = _k1086 + 0.014 * _k1082 - _k73 * _k1090 + _k1091;
-    let _k1093 = u_FL_HAA * _k1058;
-    let _k1094 = -(0.16 * _k1093 + 0.03745 * _k1081);
-    let _k1095 = _k1073 + _k1074;
-    let _k1096 = -(u_FL_HFE * _k1095);
-    let _k1097 = _k72 * _k1090 + 0.014 * _k1080 + _k1094 + _k1096;
-    let _k1098 = _k1072 + _k1076;
-    let _k1099 = u_FL_KFE * _k1098;
-    let _k1100 = 0.16 * _k1061;
-    let _k1101 = _k71 * _k1061 - _k70 * _k1060;
-    let _k1102 = _k1087 + _k1088 + _k1100 + 0.16 * _k1101;
-    let _k1103 = -(_k1077 * _k1057) + 0.008 * _k1084 + _k71 * _k1092 + _k1097 * _k70
-        + _k1099 + _k1102 * _k1101;
-    let _k1104 = _k1083 * _k70 + u_FL_KFE * _k1101 + _k1081 * _k71;
-    let _k1105 = _k1075 * _k71;
-    let _k1106 = _k1071 * _k70;
-    let _k1107 = 0.008 * _k1101 + _k1105 + _k1106;
-    let _k1108 = _k1105 + _k1106;
-    let _k1109 = -(u_FL_KFE * _k1108);
-    let _k1110 = -(0.16 * _k1093) - 0.008 * _k1104 + _k1107 * _k1057 + _k71 * _k1097
-        - _k1092 * _k70 - _k1102 * _k1062 + _k1109;
-    let _k1111 = 0.16 * _k1083;
-    let _k1112 = _k1066 + _k1068;
-    let _k1113 = u_FL_HAA * _k1112;
-    let _k1114 = _k1077 * _k1062 + _k1111 + 0.16 * _k1084 - _k1101 * _k1107 + _k1113;
-    let _k1115 = _k81 * _k1103 + (-(_k80 * _k70) + _k71 * _k79) * _k1110 + _k86 * _k1114;
-    let _k1116 = _k183 * _k1114 + _k180 * _k1103
-        + (_k71 * _k179 - _k178 * _k70) * _k1110;
-    let _k1117 = _k99 * _k1114 + (_k101 * _k71 - _k97 * _k70) * _k1110 + _k1103 * _k102;
-    let _k1118 = _k253 * _k1115 + _k254 * _k1116 - _k252 * _k1117;
-    let _k1119 = _k1116 * _k272 - _k273 * _k1117 + _k271 * _k1115;
-    let _k1120 = -(_k1051 * _k301) + _k302 * _k1053 - _k303 * _k1052;
-    let _k1121 = -(_k1053 * _k316) + _k1052 * _k314 + _k1051 * _k315;
-    let _k1122 = -(_k234 * _k1115) - _k1116 * _k232 + _k233 * _k1117;
-    let _k1123 = 0.0014853845 * _k1059 + 0.01169101578415 * _k1078 + 0.14853845 * _k1112;
-    let _k1124 = 0.0038482516772413 * _k1084;
-    let _k1125 = -(2.0453744565e-6 * _k1065) + 0.0028754860404785 * _k1061
-        + 0.14853845 * _k1095;
-    let _k1126 = 0.0002972952667644 * _k1101 + 0.03763607 * _k1108;
-    let _k1127 = -(_k1126 * _k1101);
-    let _k1128 = 0.14853845 * _k962;
-    let _k1129 = -(0.0014853845 * _k1058) + _k1128;
-    let _k1130 = 19.62 * _k84;
-    let _k1131 = 9.81 * _k85;
-    let _k1132 = _k1130 + _k1131 + _k1113;
-    let _k1133 = 0.14853845 * _k1132;
-    let _k1134 = -(0.01169101578415 * _k1065) - 0.0028754860404785 * _k1060
-        + 0.14853845 * _k1085;
-    let _k1135 = -(0.0002972952667644 * _k1062) + 0.03763607 * _k1098
-        - 0.0038482516772413 * _k1057;
-    let _k1136 = _k1062 * _k1135;
-    let _k1137 = _k1130 + _k1131 + _k1111 + _k1113;
-    let _k1138 = 0.03763607 * _k1137;
-    let _k1139 = -(_k1059 * _k1123) + _k1124 + 0.01169101578415 * _k1079
-        - _k1125 * _k1061 + _k1127 + _k1058 * _k1129 + 2.0453744565e-6 * _k1081 + _k1133
-        + _k1133 + _k1060 * _k1134 + _k1136 + 0.01169101578415 * _k1083 + _k1138;
-    let _k1140 = _k1139 * _k75;
-    let _k1141 = 0.14853845 * _k1089;
-    let _k1142 = _k1141 + 0.01169101578415 * _k1061 + 2.0453744565e-6 * _k1060;
-    let _k1143 = 9.81 * _k77 - _k1090 - 19.62 * _k76;
-    let _k1144 = _k1143 * _k73;
-    let _k1145 = 0.014 * _k1079 + _k797;
-    let _k1146 = _k72 * _k1145;
-    let _k1147 = _k1086 + _k1144 + _k1146 + _k1091;
-    let _k1148 = _k73 * _k1145;
-    let _k1149 = -(_k72 * _k1143);
-    let _k1150 = _k1148 + _k1149 + _k1094 + _k1096;
-    let _k1151 = -(_k1147 * _k70) + _k1150 * _k71 + _k1109;
-    let _k1152 = _k1087 + _k1088 + _k1100;
-    let _k1153 = 0.0038482516772413 * _k1101 + 0.03763607 * _k1152;
-    let _k1154 = 0.03763607 * _k1151 - 0.0002972952667644 * _k1104 - _k1153 * _k1062
-        - 0.0038482516772413 * _k1093 + _k1126 * _k1057;
-    let _k1155 = -(_k1154 * _k70);
-    let _k1156 = _k1086 + _k1144 + _k1146;
-    let _k1157 = _k1150 * _k70 + _k1099 + _k71 * _k1147;
-    let _k1158 = -(_k1135 * _k1057) + 0.0002972952667644 * _k1084 + 0.03763607 * _k1157
-        + _k1153 * _k1101;
-    let _k1159 = _k71 * _k1158;
-    let _k1160 = _k1142 * _k1061 - 2.0453744565e-6 * _k1093 + _k1155
-        + 0.0028754860404785 * _k1083 - _k1065 * _k1134 + 0.14853845 * _k1156 + _k1159;
-    let _k1161 = _k73 * _k1160;
-    let _k1162 = _k1148 + _k1149 + _k1096;
-    let _k1163 = _k71 * _k1154;
-    let _k1164 = _k70 * _k1158;
-    let _k1165 = 0.14853845 * _k1162 + _k1163 - 0.01169101578415 * _k1093
-        - _k1142 * _k1060 + _k1125 * _k1065 + _k1164 - 0.0028754860404785 * _k1081;
-    let _k1166 = -(_k72 * _k1165);
-    let _k1167 = _k1141 - 0.01169101578415 * _k1058;
-    let _k1168 = _k1161 + 0.01169101578415 * _k1093 + _k1166 + _k1059 * _k1167
-        - _k1078 * _k1129 + 0.14853845 * _k1143;
-    let _k1169 = -(_k1168 * _k74);
-    let _k1170 = -(0.01169101578415 * _k992);
-    let _k1171 = -(0.014 * _k1016) + _k797;
-    let _k1172 = _k15 * _k1171;
-    let _k1173 = 9.81 * _k123 - _k1033 - 19.62 * _k124;
-    let _k1174 = _k16 * _k1173;
-    let _k1175 = _k1172 + _k1036 + _k1174;
-    let _k1176 = 0.14853845 * _k1032;
-    let _k1177 = _k1176 + 0.01169101578415 * _k1007 - 2.0453744565e-6 * _k997;
-    let _k1178 = -(0.0002972952667644 * _k1008) + 0.03763607 * _k1022;
-    let _k1179 = _k1024 + _k1025 + _k1026;
-    let _k1180 = 0.03763607 * _k1179 + 0.0038482516772413 * _k1008;
-    let _k1181 = _k1172 + _k1036 + _k1174 + _k1037;
-    let _k1182 = -(_k15 * _k1173);
-    let _k1183 = _k16 * _k1171;
-    let _k1184 = _k1029 + _k1182 + _k1031 + _k1183;
-    let _k1185 = -(_k22 * _k1181) + _k1023 + _k23 * _k1184;
-    let _k1186 = _k1014 * _k1178 + 0.0002972952667644 * _k1021
-        - 0.0038482516772413 * _k992 - _k1180 * _k1028 + 0.03763607 * _k1185;
-    let _k1187 = -(_k22 * _k1186);
-    let _k1188 = 0.0028754860404785 * _k997 + 0.14853845 * _k1035
-        - 0.01169101578415 * _k995;
-    let _k1189 = 0.0002972952667644 * _k1028 + 0.03763607 * _k1044
-        - 0.0038482516772413 * _k1014;
-    let _k1190 = _k23 * _k1181 + _k22 * _k1184 + _k1045;
-    let _k1191 = -(0.0002972952667644 * _k1043) + _k1008 * _k1180 - _k1014 * _k1189
-        + 0.03763607 * _k1190;
-    let _k1192 = _k1191 * _k23;
-    let _k1193 = 0.14853845 * _k1175 + _k1177 * _k1007 - 0.0028754860404785 * _k1018
-        + _k1187 - _k1188 * _k995 + _k1192 + 2.0453744565e-6 * _k992;
-    let _k1194 = _k1193 * _k16;
-    let _k1195 = base_vx + _k785;
-    let _k1196 = 0.14853845 * _k1195;
-    let _k1197 = _k1196 + 0.0014853845 * _k991;
-    let _k1198 = 0.14853845 * _k1030 + 2.0453744565e-6 * _k995
-        - 0.0028754860404785 * _k1007;
-    let _k1199 = _k1182 + _k1031 + _k1183;
-    let _k1200 = _k22 * _k1191;
-    let _k1201 = _k1186 * _k23;
-    let _k1202 = _k1198 * _k995 + 0.0028754860404785 * _k1020 + _k1170
-        + 0.14853845 * _k1199 - _k997 * _k1177 + _k1200 + _k1201;
-    let _k1203 = -(_k15 * _k1202);
-    let _k1204 = 0.01169101578415 * _k991 + _k1176;
-    let _k1205 = _k1170 + _k1194 - _k1197 * _k1015 + 0.14853845 * _k1173 + _k1203
-        + _k996 * _k1204;
-    let _k1206 = -(_k3 * _k1205);
-    let _k1207 = 0.14853845 * _k958;
-    let _k1208 = -(0.0014853845 * _k864) + _k1128;
-    let _k1209 = _k1207 + _k1207 + _k969 + _k970 + 2.0453744565e-6 * _k868
-        + 0.01169101578415 * _k866 - _k937 * _k867 - 0.01169101578415 * _k862
-        - _k863 * _k943 + _k931 * _k865 + _k1208 * _k864 + _k971 + _k972;
-    let _k1210 = _k372 * _k1209;
-    let _k1211 = -(_k288 * _k851);
-    let _k1212 = _k289 * _k849;
-    let _k1213 = 0.14853845 * _k776;
-    let _k1214 = _k1213 - 2.0453744565e-6 * _k804 + 0.01169101578415 * _k794;
-    let _k1215 = 0.14853845 * _k840 + 2.0453744565e-6 * _k796 + _k1211 + _k1212
-        + _k794 * _k1214 - 0.0028754860404785 * _k811 - _k803 * _k836;
-    let _k1216 = _k287 * _k1215;
-    let _k1217 = 0.14853845 * _k855 + _k803 * _k838 - 0.01169101578415 * _k796 + _k850
-        + 0.0028754860404785 * _k795 + _k852 - _k804 * _k1214;
-    let _k1218 = -(_k286 * _k1217);
-    let _k1219 = _k1196 + 0.0014853845 * _k784;
-    let _k1220 = _k1213 - 0.01169101578415 * _k784;
-    let _k1221 = _k1216 + _k1218 - _k1219 * _k792 + 0.14853845 * _k777 + _k780 * _k1220
-        + 0.01169101578415 * _k796;
-    let _k1222 = -(_k1221 * _k291);
-    let _k1223 = 9.81 * _k291 * _k65;
-    let _k1224 = _k779 + _k781;
-    let _k1225 = u_FR_HAA * _k1224;
-    let _k1226 = 19.62 * _k50 * _k292;
-    let _k1227 = _k1223 + _k1225 + _k1226;
-    let _k1228 = 0.14853845 * _k1227;
-    let _k1229 = 0.01169101578415 * _k792 + 0.14853845 * _k1224 - 0.0014853845 * _k780;
-    let _k1230 = _k820 * _k817;
-    let _k1231 = 0.0038482516772413 * _k846;
-    let _k1232 = -(_k830 * _k822);
-    let _k1233 = _k1223 + _k1225 + _k1226 + 0.16 * _k811;
-    let _k1234 = 0.03763607 * _k1233;
-    let _k1235 = _k804 * _k836 + 0.01169101578415 * _k811 + _k1228 + _k1228
-        - _k1229 * _k780 + 0.01169101578415 * _k793 + _k1230 + _k1231 + _k1232
-        - _k794 * _k838 + _k784 * _k1219 - 2.0453744565e-6 * _k795 + _k1234;
-    let _k1236 = _k292 * _k1235;
-    let _k1237 = _k933 + _k940 + 0.14853845 * _k898 - _k861 * _k1208 + _k938
-        + _k966 * _k863;
-    let _k1238 = -(_k1237 * _k371);
-    let _k1239 = _k1028 * _k1189;
-    let _k1240 = 9.81 * _k119;
-    let _k1241 = 19.62 * _k118;
-    let _k1242 = _k1048 + _k1240 + _k1049 + _k1241;
-    let _k1243 = 0.03763607 * _k1242;
-    let _k1244 = 0.0038482516772413 * _k1043;
-    let _k1245 = -(_k1008 * _k1178);
-    let _k1246 = -(0.0014853845 * _k996) + 0.14853845 * _k1047
-        - 0.01169101578415 * _k1015;
-    let _k1247 = _k1048 + _k1240 + _k1241;
-    let _k1248 = 0.14853845 * _k1247;
-    let _k1249 = _k997 * _k1188 + _k1239 - 2.0453744565e-6 * _k1020 + _k1197 * _k991
-        + _k1243 + _k1244 + _k1245 - 0.01169101578415 * _k1016 - _k1198 * _k1007
-        - _k996 * _k1246 + 0.01169101578415 * _k1018 + _k1248 + _k1248;
-    let _k1250 = _k1249 * _k4;
-    let _k1251 = base_fy
-        - (_k1140 - 1.16115091 * base_vz * base_wx + _k1169 + _k1206 + _k1210 + _k1222
-            + _k1236 + _k1238 + _k1250 + 22.7817808542 * _k50
-            + 1.16115091 * base_vx * base_wz);
-    let _k1252 = -(_k1126 * _k1098);
-    let _k1253 = _k1108 * _k1135;
-    let _k1254 = -(0.0002972952667644 * _k1098) + 5.03848448754259e-6 * _k1062
-        + 3.3497340042275575e-5 * _k1057;
-    let _k1255 = -(_k1254 * _k1101);
-    let _k1256 = 3.3497340042275575e-5 * _k1104;
-    let _k1257 = -(0.0038482516772413 * _k1151);
-    let _k1258 = 0.0002972952667644 * _k1108 + 0.0038482516772413 * _k1152
-        + 0.0005446477058047093 * _k1101;
-    let _k1259 = _k1258 * _k1062;
-    let _k1260 = 0.0005426192213171667 * _k1093;
-    let _k1261 = tau_FL_KFE
-        - (_k1252 + _k1253 + _k1255 + _k1256 + _k1257 + _k1259 + _k1260);
-    let _k1262 = _k1261
-        - (-(_k251 * _k1119) - 0.0005426192213171667 * _k1118 - _k1122 * _k227);
-    let _k1263 = 0.0002730308797879413 * _k1065 + 1.609852873477455e-7 * _k1061
-        + 2.0453744565e-6 * _k1089 + 8.590521094399053e-5 * _k1060
-        - 0.0028754860404785 * _k1085;
-    let _k1264 = -(_k1263 * _k1061);
-    let _k1265 = -(3.9595442777388946e-8 * _k1083);
-    let _k1266 = -(_k1125 * _k1085);
-    let _k1267 = -(0.01169101578415 * _k1162);
-    let _k1268 = 0.0002730308797879413 * _k1081;
-    let _k1269 = _k1095 * _k1134;
-    let _k1270 = _k1163 + _k1164;
-    let _k1271 = -(0.16 * _k1270);
-    let _k1272 = -(2.0453744565e-6 * _k1156);
-    let _k1273 = 0.0013320948074879001 * _k1093;
-    let _k1274 = 1.609852873477455e-7 * _k1060 + 0.0013868999621022783 * _k1061
-        - 3.9595442777388946e-8 * _k1065 + 0.01169101578415 * _k1089
-        + 0.0028754860404785 * _k1095;
-    let _k1275 = _k1060 * _k1274;
-    let _k1276 = tau_FL_HFE
-        - ((_k1264 + _k1265 + _k1266 + _k1252 + _k1267 + _k1253 + _k1268 + _k1269
-            + _k1255 + _k1271 + _k1272 + _k1256 + _k1273 + _k1257 + _k1275 + _k1259)
-            + (_k1260));
-    let _k1277 = -(-(_k284 * _k1119) - _k1118 * _k227 - _k1122 * _k475) + _k1276;
-    let _k1278 = _k1022 * _k1189;
-    let _k1279 = -(0.0038482516772413 * _k1185);
-    let _k1280 = -(0.0002730308797879413 * _k995) + 0.0028754860404785 * _k1035
-        - 1.609852873477455e-7 * _k1007 - 2.0453744565e-6 * _k1032
-        + 8.590521094399053e-5 * _k997;
-    let _k1281 = -(_k1280 * _k1007);
-    let _k1282 = -(0.0002972952667644 * _k1022) + 0.0005446477058047093 * _k1008
-        + 0.0038482516772413 * _k1179;
-    let _k1283 = _k1282 * _k1028;
-    let _k1284 = 0.01169101578415 * _k1032;
-    let _k1285 = -(1.609852873477455e-7 * _k997) + _k1284
-        + 0.0013868999621022783 * _k1007 - 0.0028754860404785 * _k1030
-        - 3.9595442777388946e-8 * _k995;
-    let _k1286 = _k997 * _k1285;
-    let _k1287 = _k1200 + _k1201;
-    let _k1288 = -(0.16 * _k1287);
-    let _k1289 = -(3.9595442777388946e-8 * _k1018);
-    let _k1290 = -(_k1044 * _k1178);
-    let _k1291 = _k1188 * _k1030;
-    let _k1292 = -(0.0002730308797879413 * _k1020);
-    let _k1293 = 0.0005426192213171667 * _k992;
-    let _k1294 = -(_k1035 * _k1198);
-    let _k1295 = -(3.3497340042275575e-5 * _k1021);
-    let _k1296 = -(0.01169101578415 * _k1199);
-    let _k1297 = 0.0002972952667644 * _k1044 - 3.3497340042275575e-5 * _k1014
-        + 5.03848448754259e-6 * _k1028;
-    let _k1298 = -(_k1008 * _k1297);
-    let _k1299 = 0.0013320948074879001 * _k992;
-    let _k1300 = 2.0453744565e-6 * _k1175;
-    let _k1301 = tau_HR_HFE
-        - ((_k1278 + _k1279 + _k1281 + _k1283 + _k1286 + _k1288 + _k1289 + _k1290
-            + _k1291 + _k1292 + _k1293 + _k1294 + _k1295 + _k1296 + _k1298 + _k1299)
-            + (_k1300));
-    let _k1302 = _k1301 - (-(_k1054 * _k336) - _k1121 * _k532 - _k360 * _k1120);
-    let _k1303 = tau_HR_KFE
-        - (_k1278 + _k1279 + _k1283 + _k1290 + _k1293 + _k1295 + _k1298);
-    let _k1304 = -(-(_k350 * _k1121) - 0.0005426192213171667 * _k1054 - _k336 * _k1120)
-        + _k1303;
-    let _k1305 = 0.0014853845 * _k1195;
-    let _k1306 = 0.001346088624323094 * _k784 + _k1305 - 0.01169101578415 * _k776;
-    let _k1307 = _k792 * _k1306;
-    let _k1308 = -(0.014 * (_k1216 + _k1218));
-    let _k1309 = -(_k1224 * _k1220);
-    let _k1310 = 0.01169101578415 * _k1224 + 0.001332094779323094 * _k792
-        - 0.0001636201578415 * _k780;
-    let _k1311 = -(_k784 * _k1310);
-    let _k1312 = -(3.9595442777388946e-8 * _k794) + 2.0453744565e-6 * _k788
-        + 0.0013320948074879001 * _k803 - 0.01169101578415 * _k808
-        - 0.0002730308797879413 * _k804;
-    let _k1313 = 0.0005426192213171667 * _k818 - 0.0038482516772413 * _k819
-        - 3.3497340042275575e-5 * _k817;
-    let _k1314 = -(_k807 * _k847) + 0.0005446477058047093 * _k846
-        - 0.0002972952667644 * _k848 + 0.0038482516772413 * _k1233 + _k823 * _k830
-        + _k818 * _k828 - _k1313 * _k817;
-    let _k1315 = _k847 * _k819 + 0.0002972952667644 * _k814 + 5.03848448754259e-6 * _k826
-        - _k823 * _k820 - 3.3497340042275575e-5 * _k796 - _k818 * _k824 + _k1313 * _k822;
-    let _k1316 = -(0.0028754860404785 * _k840) - _k1312 * _k804
-        - 1.609852873477455e-7 * _k795 + _k838 * _k776 - 3.9595442777388946e-8 * _k796
-        + _k289 * _k1314 + _k288 * _k1315 + 0.0013868999621022783 * _k811
-        + 0.16 * (_k1230 + _k1231 + _k1232 + _k1234) - 0.03745 * (_k1211 + _k1212)
-        - _k1214 * _k788 + _k803 * _k843 + 0.01169101578415 * _k1227;
-    let _k1317 = _k287 * _k1316;
-    let _k1318 = _k1229 * _k776;
-    let _k1319 = 0.03745 * _k853 - _k288 * _k1314 + _k808 * _k1214 + _k1315 * _k289
-        - 0.0002730308797879413 * _k796 + 8.590521094399053e-5 * _k795 - _k803 * _k833
-        - 2.0453744565e-6 * _k1227 + _k794 * _k1312 - _k776 * _k836
-        - 1.609852873477455e-7 * _k811 + 0.0028754860404785 * _k855;
-    let _k1320 = _k286 * _k1319;
-    let _k1321 = -(0.0001636201578415 * _k796);
-    let _k1322 = -(0.0014853845 * _k777);
-    let _k1323 = -(_k1307 + _k1308 + _k1309 + _k1311 + _k1317 + _k1318 + _k1320 + _k1321
-        + _k1322);
-    let _k1324 = tau_FR_HAA - _k564 * _k858 + _k1323 - _k832 * _k560;
-    let _k1325 = 0.014 * (_k1161 + _k1166);
-    let _k1326 = 0.0001636201578415 * _k1093;
-    let _k1327 = _k963 - 0.01169101578415 * _k1089 + 0.001346088624323094 * _k1058;
-    let _k1328 = _k1327 * _k1078;
-    let _k1329 = 0.01169101578415 * _k1112 + 0.001332094779323094 * _k1078
-        + 0.0001636201578415 * _k1059;
-    let _k1330 = -(_k1329 * _k1058);
-    let _k1331 = 3.3497340042275575e-5 * _k1062 + 0.0005426192213171667 * _k1057
-        - 0.0038482516772413 * _k1098;
-    let _k1332 = -(_k1152 * _k1135) + 3.3497340042275575e-5 * _k1093 - _k1258 * _k1057
-        + _k1331 * _k1101 - 0.0002972952667644 * _k1151 + 5.03848448754259e-6 * _k1104
-        + _k1098 * _k1153;
-    let _k1333 = _k1254 * _k1057 - _k1108 * _k1153 - _k1331 * _k1062
-        + 0.0038482516772413 * _k1137 + _k1126 * _k1152 + 0.0005446477058047093 * _k1084
-        + 0.0002972952667644 * _k1157;
-    let _k1334 = -(0.01169101578415 * _k1085) - 3.9595442777388946e-8 * _k1061
-        + 0.0013320948074879001 * _k1065 - 2.0453744565e-6 * _k1095
-        + 0.0002730308797879413 * _k1060;
-    let _k1335 = _k1125 * _k1089 + _k1332 * _k70
-        + 0.16 * (_k1124 + _k1127 + _k1136 + _k1138) + _k71 * _k1333
-        + 0.0028754860404785 * _k1156 + _k1263 * _k1065 - _k1095 * _k1142
-        - _k1334 * _k1060 + 0.03745 * (_k1155 + _k1159) + 0.01169101578415 * _k1132
-        + 1.609852873477455e-7 * _k1081 + 0.0013868999621022783 * _k1083
-        - 3.9595442777388946e-8 * _k1093;
-    let _k1336 = _k73 * _k1335;
-    let _k1337 = _k1334 * _k1061 - _k1089 * _k1134 + 1.609852873477455e-7 * _k1083
-        + 8.590521094399053e-5 * _k1081 - 0.0028754860404785 * _k1162 + _k71 * _k1332
-        - _k1333 * _k70 - _k1065 * _k1274 + 2.0453744565e-6 * _k1132 + _k1142 * _k1085
-        + 0.0002730308797879413 * _k1093 - 0.03745 * _k1270;
-    let _k1338 = _k72 * _k1337;
-    let _k1339 = 0.0014853845 * _k1143;
-    let _k1340 = _k1089 * _k1123;
-    let _k1341 = -(_k1112 * _k1167);
-    let _k1342 = tau_FL_HAA
-        - (_k1325 + _k1326 + _k1328 + _k1330 + _k1336 + _k1338 + _k1339 + _k1340
-            + _k1341);
-    let _k1343 = -(-(_k270 * _k1119) - _k1118 * _k251 - _k1122 * _k284) + _k1342;
-    let _k1344 = -(0.0014853845 * _k1173);
-    let _k1345 = -(3.3497340042275575e-5 * _k1028) - 0.0038482516772413 * _k1044
-        + 0.0005426192213171667 * _k1014;
-    let _k1346 = -(0.0002972952667644 * _k1190) - _k1022 * _k1180 + _k1014 * _k1297
-        + 0.0005446477058047093 * _k1043 + 0.0038482516772413 * _k1242 - _k1345 * _k1028
-        + _k1179 * _k1178;
-    let _k1347 = _k1044 * _k1180 + 5.03848448754259e-6 * _k1021 + _k1008 * _k1345
-        - _k1282 * _k1014 - 3.3497340042275575e-5 * _k992 + 0.0002972952667644 * _k1185
-        - _k1179 * _k1189;
-    let _k1348 = -(0.0002730308797879413 * _k997) + 2.0453744565e-6 * _k1030
-        - 3.9595442777388946e-8 * _k1007 - 0.01169101578415 * _k1035
-        + 0.0013320948074879001 * _k995;
-    let _k1349 = -(_k22 * _k1346) + _k1347 * _k23 + _k1348 * _k1007
-        - 1.609852873477455e-7 * _k1018 - 0.0002730308797879413 * _k992 - _k1188 * _k1032
-        + 0.03745 * _k1287 + _k1035 * _k1177 - _k995 * _k1285 - 2.0453744565e-6 * _k1247
-        + 8.590521094399053e-5 * _k1020 + 0.0028754860404785 * _k1199;
-    let _k1350 = _k1349 * _k15;
-    let _k1351 = _k1032 * _k1246;
-    let _k1352 = -(_k1047 * _k1204);
-    let _k1353 = -(0.014 * (_k1194 + _k1203));
-    let _k1354 = 0.001332094779323094 * _k1015 - 0.01169101578415 * _k1047
-        + 7.02001578415e-5 * _k996;
-    let _k1355 = -(_k991 * _k1354);
-    let _k1356 = 0.001346088624323094 * _k991 + _k1305 + _k1284;
-    let _k1357 = _k1015 * _k1356;
-    let _k1358 = 0.01169101578415 * _k1247;
-    let _k1359 = _k23 * _k1346 + _k1358 - 0.0028754860404785 * _k1175
-        - 0.03745 * (_k1187 + _k1192) + _k1198 * _k1032 - _k1177 * _k1030
-        - 3.9595442777388946e-8 * _k992 - _k1348 * _k997 + _k1280 * _k995 + _k22 * _k1347
-        + 0.0013868999621022783 * _k1018 + 0.16 * (_k1239 + _k1243 + _k1244 + _k1245)
-        - 1.609852873477455e-7 * _k1020;
-    let _k1360 = _k16 * _k1359;
-    let _k1361 = 7.02001578415e-5 * _k992;
-    let _k1362 = tau_HR_HAA
-        - (_k1344 + _k1350 + _k1351 + _k1352 + _k1353 + _k1355 + _k1357 + _k1360
-            + _k1361);
-    let _k1363 = -(-(_k554 * _k1121) - _k350 * _k1054 - _k532 * _k1120) + _k1362;
-    let _k1364 = 7.02001578415e-5 * _k1015 - 0.0014853845 * _k1047
-        + 4.5093845e-5 * _k996;
-    let _k1365 = (_k1278 + _k1279 + _k1281 + _k1197 * _k1047 + _k1283 + _k1286 + _k1288
-        + _k1289 - _k1195 * _k1246 - _k996 * _k1356 + _k1290 + _k1291 + _k1292
-        + 0.001332094779323094 * _k992 + _k1293 + _k1294)
-        + (_k1295 + _k1296 + _k1364 * _k991 - 0.01169101578415 * _k1173 + _k1298 + _k1299
-            + _k1300);
-    let _k1366 = -(0.0001636201578415 * _k792) + 4.5093845e-5 * _k780
-        - 0.0014853845 * _k1224;
-    let _k1367 = (_k815 + _k834 - _k1195 * _k1229 + _k816 + _k821 + _k825
-        - _k780 * _k1306 + 0.01169101578415 * _k777 + _k835 + _k837 + _k827 + _k839
-        + _k829 + _k1224 * _k1219 + _k831 + _k841)
-        + (_k842 + _k844 + _k845 + 0.001332094779323094 * _k796 + _k854 + _k784 * _k1366
-            + _k856);
-    let _k1368 = base_wx * base_wy;
-    let _k1369 = _k932 * _k362;
-    let _k1370 = _k363 * _k939;
-    let _k1371 = -(0.02914324389 * _k58);
-    let _k1372 = 4.5093845e-5 * _k863 - 7.02001578415e-5 * _k861 + 0.0014853845 * _k942;
-    let _k1373 = -(0.001346088624323094 * _k862) - 0.014 * (_k1369 + _k1370) + _k1371
-        + _k966 * _k962 - _k1372 * _k861 + _k363 * _k959 - _k975 * _k362 + _k863 * _k945
-        - _k1208 * _k897 + _k973;
-    let _k1374 = base_vx * base_vy;
-    let _k1375 = 2.914324389 * _k58;
-    let _k1376 = _k72 * _k1160;
-    let _k1377 = -(_k1058 * _k1167);
-    let _k1378 = _k1078 * _k1123;
-    let _k1379 = _k73 * _k1165;
-    let _k1380 = 0.0014853845 * _k1079;
-    let _k1381 = 0.0014853845 * _k862;
-    let _k1382 = _k861 * _k943;
-    let _k1383 = -(_k966 * _k864);
-    let _k1384 = (_k978 + _k979 + _k980 - _k943 * _k962 + _k871 + _k894 + _k981
-        + _k942 * _k1208 + _k910 + _k913 + _k916 - _k863 * _k964 + _k982 + _k917
-        + _k1372 * _k864 + 0.001332094779323094 * _k900)
-        + (_k983 + _k984 + _k985 - 0.01169101578415 * _k898 + _k986 + _k919 + _k987);
-    let _k1385 = 0.02914324389 * _k58;
-    let _k1386 = _k1193 * _k15;
-    let _k1387 = _k16 * _k1202;
-    let _k1388 = _k1358 - _k15 * _k1359 - _k1364 * _k1015 - _k1197 * _k1032
-        + _k996 * _k1354 + _k1349 * _k16 + _k1195 * _k1204 + _k1385
-        - 0.001346088624323094 * _k1016 + 0.014 * (_k1386 + _k1387);
-    let _k1389 = 0.0014853845 * _k1112 + 0.0001636201578415 * _k1078
-        + 4.5093845e-5 * _k1059;
-    let _k1390 = (_k1264 + _k1265 + _k1266 + _k1252 - _k962 * _k1123
-        + 0.01169101578415 * _k1143 + _k1389 * _k1058 + _k1267 + _k1253 + _k1268 + _k1269
-        + _k1255 + _k1271 + 0.001332094779323094 * _k1093 + _k1272 + _k1112 * _k1129)
-        + (_k1256 + _k1273 + _k1257 + _k1275 + _k1259 + _k1260 - _k1327 * _k1059);
-    let _k1391 = -(_k1204 * _k991);
-    let _k1392 = -(0.0014853845 * _k1016);
-    let _k1393 = _k1015 * _k1246;
-    let _k1394 = _k287 * _k1217;
-    let _k1395 = _k286 * _k1215;
-    let _k1396 = -(0.01169101578415 * _k1227) - _k286 * _k1316 + _k1195 * _k1220
-        - 0.001346088624323094 * _k793 - _k1219 * _k776 + 0.014 * (_k1394 + _k1395)
-        + _k780 * _k1310 + _k287 * _k1319 + _k1385 - _k792 * _k1366;
-    let _k1397 = _k962 * _k1167 - _k1089 * _k1129 - 0.01169101578415 * _k1132
-        + _k1337 * _k73 + _k1371 + _k1329 * _k1059 - 0.014 * (_k1376 + _k1379)
-        - 0.001346088624323094 * _k1079 - _k1389 * _k1078 - _k72 * _k1335;
-    let _k1398 = -(_k784 * _k1220);
-    let _k1399 = -(0.0014853845 * _k793);
-    let _k1400 = _k1229 * _k792;
-    let _k1401 = base_mz
-        - ((_k1365 * _k3 + _k1367 * _k291 - 0.00578574 * _k1368 + _k1373 * _k372
-            - 1.16115091 * _k1374 - 0.1946 * (_k1210 + _k1238)
-            - 0.0875 * (_k1375 + _k1376 + _k1377 + _k1378 + _k1379 + _k1380)
-            - 0.0875 * (_k1375 + _k1381 + _k1369 + _k1382 + _k1370 + _k1383)
-            + 0.01938108 * _k1368 + _k1384 * _k371 + _k4 * _k1388 + _k74 * _k1390
-            + 0.0875 * (_k1386 + _k1375 + _k1391 + _k1392 + _k1393 + _k1387)
-            + 1.16115091 * _k1374 + 0.1946 * (_k1140 + _k1169) + _k1396 * _k292)
-            + (0.1946 * (_k1222 + _k1236) + _k75 * _k1397
-                + 0.0875 * (_k1398 + _k1375 + _k1394 + _k1399 + _k1400 + _k1395)
-                - 0.1946 * (_k1206 + _k1250)));
-    let _k1402 = -(_k832 * _k545) - _k1304 * _k352 - _k1277 * _k334 - _k549 * _k858
-        - _k989 * _k519
-        + (_k1401
-            - (-(_k346 * _k1054) - _k485 * _k1121 - _k332 * _k1119 - _k1118 * _k479
-                - _k361 * _k1120 - _k1122 * _k476)) - _k1363 * _k351 - _k580 * _k1324
-        - _k990 * _k529 - _k1302 * _k337 - _k326 * _k1343 - _k333 * _k1262
-        - _k530 * _k920;
-    let _k1403 = base_wx * base_wz;
-    let _k1404 = _k371 * _k1209;
-    let _k1405 = _k1237 * _k372;
-    let _k1406 = _k1404 + _k1405;
-    let _k1407 = _k1235 * _k291;
-    let _k1408 = _k292 * _k1221;
-    let _k1409 = _k1407 + _k1408;
-    let _k1410 = _k1249 * _k3;
-    let _k1411 = _k4 * _k1205;
-    let _k1412 = _k1410 + _k1411;
-    let _k1413 = _k1139 * _k74;
-    let _k1414 = _k1168 * _k75;
-    let _k1415 = _k1413 + _k1414;
-    let _k1416 = base_vx * base_vz;
-    let _k1417 = base_my
-        - (-(0.02476124 * _k1403) - _k74 * _k1397 + 0.1946 * _k1406 - 0.1946 * _k1409
-            + _k1390 * _k75 + 0.1946 * _k1412 - _k1373 * _k371 - 0.1946 * _k1415
-            - 1.16115091 * _k1416 - _k1396 * _k291 + _k1384 * _k372 + 0.00578574 * _k1403
-            - _k3 * _k1388 + _k292 * _k1367 + 1.16115091 * _k1416 + _k1365 * _k4);
-    let _k1418 = -(_k858 * _k667) - _k1277 * _k623 - _k622 * _k1343 - _k614 * _k989
-        - _k1262 * _k621 - _k1363 * _k605 - _k832 * _k662 - _k619 * _k990
-        - _k673 * _k1402 - _k679 * _k1324
-        + (_k1417
-            - (-(_k1118 * _k625) - _k1121 * _k654 - _k670 * _k1119 - _k628 * _k1054
-                - _k603 * _k1120 - _k632 * _k1122)) - _k600 * _k1302 - _k1304 * _k604
-        - _k620 * _k920;
-    let _k1419 = base_vy * base_vz;
-    let _k1420 = base_wy * base_wz;
-    let _k1421 = base_mx
-        - ((_k1307 + _k941 + _k1325 + _k944 + _k946 + _k1308 + 0.0875 * _k1406 + _k960
-            - 1.16115091 * _k1419 + _k1309 + _k1344 + _k1326 + _k1328 + _k1350 + _k961
-            + _k965)
-            + (_k1311 + _k1330 - 0.01938108 * _k1420 + _k1317 + _k967 + _k1318 + _k1351
-                + _k1352 - 0.0875 * _k1412 + _k968 + 0.02476124 * _k1420 + _k976 + _k1336
-                + _k1320 + 0.0875 * _k1415 + 1.16115091 * _k1419)
-            + (_k1353 + _k1338 + _k1355 + _k1339 + _k1340 + _k1357 + _k1360 + _k1321
-                + _k1341 - 0.0875 * _k1409 + _k1361 + _k1322));
-    let _k1422 = -(_k1418 * _k722) - _k693 * _k1304 - _k696 * _k1363 - _k695 * _k1343
-        - _k715 * _k989 - _k726 * _k858 - _k692 * _k1324 - _k712 * _k920
-        + (_k1421
-            - (-(_k718 * _k1119) - _k1118 * _k705 - _k703 * _k1120 - _k709 * _k1122
-                - _k1054 * _k707 - _k1121 * _k713)) - _k1262 * _k686 - _k1277 * _k694
-        - _k990 * _k717 - _k832 * _k688 - _k1302 * _k702 - _k725 * _k1402;
-    let _k1423 = base_fz
-        - (_k1413 + _k1404 + _k1410 + _k1407 + _k1408 + _k1414
-            + 1.16115091 * base_vy * base_wx + _k1411 + _k1405
-            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k65);
-    let _k1424 = -(_k747 * _k1343) - _k762 * _k1422 - _k1418 * _k759 - _k1363 * _k743
-        - _k738 * _k989 - _k1302 * _k735 - _k736 * _k920 - _k858 * _k753 - _k832 * _k741
-        - _k740 * _k1304 - _k745 * _k1262 - _k755 * _k990 - _k1402 * _k764
-        - _k1277 * _k746 - _k750 * _k1324
-        + (_k1423
-            - (-(_k1054 * _k627) - _k456 * _k1121 - _k451 * _k1119 - _k1118 * _k624
-                - _k630 * _k1122 - _k602 * _k1120));
-    let _k1425 = (-(_k858 * _k583) - _k990 * _k596 + _k832 * _k296
-        + (-(_k320 * _k1054 + _k1118 * _k318 - _k240 * _k1119 + _k310 * _k1120
-            - _k313 * _k1121 + _k1122 * _k325) + _k1251) - _k1262 * _k255
-        - _k235 * _k1277 - _k1302 * _k304 - _k324 * _k1304 + _k586 * _k920
-        - _k1324 * _k593 - _k989 * _k588 - _k274 * _k1343 - _k767 * _k1424
-        - _k734 * _k1422 - _k1363 * _k317 - _k599 * _k1402) + (-(_k682 * _k1418));
-    let _k1426 = -(_k493 * _k513) + _k374 + _k375;
-    let _k1427 = 2.0 * _k323 * _k58 - 2.0 * _k29 * _k321 + _k322 * _k12;
-    let _k1428 = 2.0 * _k302 * _k29 - _k303 * _k12 - 2.0 * _k301 * _k58;
-    let _k1429 = _k12 * _k314 - 2.0 * _k29 * _k316 + 2.0 * _k315 * _k58;
-    let _k1430 = _k311 - _k336 * _k1427 - _k1428 * _k360 - _k1429 * _k532;
-    let _k1431 = -(2.0 * _k234 * _k58) - _k12 * _k232 + 2.0 * _k29 * _k233;
-    let _k1432 = 2.0 * _k271 * _k58 - 2.0 * _k273 * _k29 + _k12 * _k272;
-    let _k1433 = 2.0 * _k253 * _k58 + _k254 * _k12 - 2.0 * _k29 * _k252;
-    let _k1434 = -(_k1433 * _k227) - _k1432 * _k284 + _k238 - _k1431 * _k475;
-    let _k1435 = _k294 * _k540;
-    let _k1436 = -(_k1435 * _k533) + _k392 + _k393;
-    let _k1437 = _k535 * _k1436;
-    let _k1438 = -(_k564 * _k1436) - _k540 * _k560;
-    let _k1439 = _k569 * _k1438;
-    let _k1440 = _k518 * _k1426;
-    let _k1441 = -(_k493 * _k505) - _k510 * _k1440;
-    let _k1442 = -(_k1428 * _k336) - 0.0005426192213171667 * _k1427 + _k338
-        - _k350 * _k1429;
-    let _k1443 = _k294 * _k493;
-    let _k1444 = -(_k1431 * _k284) - _k251 * _k1433 - _k270 * _k1432;
-    let _k1445 = -(_k554 * _k1429) - _k350 * _k1427 - _k1428 * _k532;
-    let _k1446 = -(_k251 * _k1432) - 0.0005426192213171667 * _k1433 - _k227 * _k1431
-        + _k477;
-    let _k1447 = -(_k1428 * _k361) - _k760 - _k485 * _k1429 - _k332 * _k1432
-        - _k479 * _k1433 - _k346 * _k1427 - _k476 * _k1431 - _k1430 * _k337
-        - _k1437 * _k548 - _k1439 * _k579 - _k334 * _k1434 - _k1441 * _k529
-        - _k1442 * _k352 - _k500 * _k1443 - _k326 * _k1444 - _k351 * _k1445
-        - _k333 * _k1446 - _k519 * _k1426 - _k540 * _k545;
-    let _k1448 = _k1447 * _k581;
-    let _k1449 = -(_k493 * _k620) - _k1430 * _k600
-        + (-(_k632 * _k1431) - _k670 * _k1432 + _k723 - _k1429 * _k654 - _k1433 * _k625
-            - _k1428 * _k603 - _k628 * _k1427) - _k623 * _k1434 - _k672 * _k1448
-        - _k1442 * _k604 - _k1445 * _k605 - _k619 * _k1441 - _k1435 * _k658
-        - _k1446 * _k621 - _k622 * _k1444 - _k1436 * _k667 - _k614 * _k1426
-        - _k666 * _k1439;
-    let _k1450 = _k680 * _k1449;
-    let _k1451 = -(_k493 * _k712) - _k696 * _k1445 - _k1444 * _k695 - _k1437 * _k690
-        - _k1448 * _k720 - _k685 * _k1440 - _k1430 * _k702 - _k540 * _k688
-        - _k1442 * _k693 - _k692 * _k1438 - _k1446 * _k686
-        + (-(_k1428 * _k703) - _k1433 * _k705 - _k709 * _k1431 - _k718 * _k1432
-            - _k707 * _k1427 - _k1429 * _k713) - _k721 * _k1450 - _k1441 * _k717
-        - _k694 * _k1434;
-    let _k1452 = -(_k1437 * _k742) - _k747 * _k1444 - _k759 * _k1449 - _k1430 * _k735
-        - _k737 * _k1440 - _k745 * _k1446 - _k1448 * _k757 - _k762 * _k1451
-        - _k746 * _k1434 - _k749 * _k1439 - _k1442 * _k740 - _k493 * _k736
-        - _k743 * _k1445 - _k755 * _k1441
-        + (-(_k1433 * _k624) - _k1427 * _k627 - _k630 * _k1431 - _k1428 * _k602
-            - _k451 * _k1432 - _k456 * _k1429) - _k540 * _k741;
-    let _k1453 = _k766 * _k1452;
-    let _k1454 = (-(_k1426 * _k588) - _k1450 * _k681 - _k1441 * _k596 - _k255 * _k1446
-        - _k1430 * _k304 - _k1445 * _k317 - _k734 * _k1451 - _k1437 * _k582
-        - _k763 * _k1453 - _k592 * _k1439 - _k235 * _k1434 - _k1442 * _k324
-        + _k540 * _k296
-        + (_k1428 * _k310 - _k313 * _k1429 - _k240 * _k1432 + _k320 * _k1427
-            + _k1433 * _k318 + _k325 * _k1431) + _k586 * _k493 - _k1444 * _k274)
-        + (-(_k1448 * _k598));
-    let _k1455 = _k769 * _k1454;
-    let _k1456 = _k733 * _k1451;
-    let _k1457 = _k1441 * _k528;
-    let _k1458 = 1.0
-        / ((-(_k1431 * _k1434) - _k1450 * _k1449 - _k1453 * _k1452 - _k1455 * _k1454
-            - _k1428 * _k1430 - _k1456 * _k1451 - _k1432 * _k1444 - _k1441 * _k1457
-            - _k493 * _k1443 - _k1448 * _k1447 - _k1426 * _k1440 - _k1437 * _k1436
-            + (2.50000279 - _k1433 * _k477 - _k1428 * _k311 - _k238 * _k1431
-                - _k338 * _k1427) - _k1442 * _k1427 - _k1429 * _k1445 - _k540 * _k1435)
-            + (-(_k1439 * _k1438) - _k1433 * _k1446));
-    let _k1459 = base_fx
-        - ((_k1398 + _k1386 + 22.7817808542 * _k58 + _k1375 + _k1375 + _k1375 + _k1375
-            + _k1381 + _k1394 + _k1391 + _k1376 + _k1392 + _k1399
-            + 1.16115091 * base_vz * base_wy + _k1377 + _k1369)
-            + (-(1.16115091 * base_vy * base_wz) + _k1382 + _k1400 + _k1395 + _k1378
-                + _k1379 + _k1380 + _k1393 + _k1370 + _k1383 + _k1387));
-    let _k1460 = (-(_k1443 * _k920)
-        + (-(-(_k1118 * _k477) - _k1122 * _k238 - _k311 * _k1120 - _k338 * _k1054)
-            + _k1459) - _k1439 * _k1324 - _k1433 * _k1262 - _k1428 * _k1302
-        - _k989 * _k1440 - _k1432 * _k1343 - _k1277 * _k1431 - _k832 * _k1435
-        - _k1453 * _k1424 - _k1304 * _k1427 - _k1418 * _k1450 - _k1456 * _k1422
-        - _k1363 * _k1429 - _k1455 * _k1425 - _k1448 * _k1402)
-        + (-(_k990 * _k1457) - _k1437 * _k858);
-    let _k1461 = _k1458 * _k1460;
-    let _k1462 = _k769 * _k1425 - _k1455 * _k1461;
-    let _k1463 = -(_k1453 * _k1461) + _k766 * _k1424 - _k1462 * _k767;
-    let _k1464 = -(_k1456 * _k1461) - _k1463 * _k762 - _k1462 * _k734 + _k733 * _k1422;
-    let _k1465 = -_k1122;
-    let _k1466 = -(_k1462 * _k682) - _k1461 * _k1450 - _k1463 * _k759 - _k1464 * _k722
-        + _k1418 * _k680;
-    let _k1467 = -(_k1463 * _k764) - _k725 * _k1464 - _k599 * _k1462 + _k581 * _k1402
-        - _k1448 * _k1461 - _k1466 * _k673;
-    let _k1468 = -(_k694 * _k1464) + _k1465 - _k235 * _k1462 - _k1461 * _k1431
-        - _k1466 * _k623 - _k1467 * _k334 - _k1463 * _k746;
-    let _k1469 = -_k1119;
-    let _k1470 = -(_k326 * _k1467) - _k1466 * _k622 - _k1463 * _k747 + _k1469
-        - _k1464 * _k695 - _k1432 * _k1461 - _k1462 * _k274;
-    let _k1471 = -_k1118;
-    let _k1472 = -(_k1466 * _k621) - _k1462 * _k255 - _k333 * _k1467 - _k1433 * _k1461
-        + _k1471 - _k1464 * _k686 - _k745 * _k1463;
-    let _k1473 = _k1276
-        - (_k1468 * _k475 + _k630 * _k1463 + _k1467 * _k476 + _k284 * _k1470
-            + _k1461 * _k238 + _k709 * _k1464 - _k1462 * _k325 + _k227 * _k1472
-            + _k632 * _k1466);
-    let _k1474 = -_k1054;
-    let _k1475 = -(_k1463 * _k740) - _k1467 * _k352 - _k1466 * _k604 - _k1462 * _k324
-        - _k693 * _k1464 + _k1474 - _k1461 * _k1427;
-    let _k1476 = -_k1121;
-    let _k1477 = -(_k696 * _k1464) - _k1461 * _k1429 - _k1463 * _k743 - _k1466 * _k605
-        - _k351 * _k1467 + _k1476 - _k1462 * _k317;
-    let _k1478 = -_k1120;
-    let _k1479 = -(_k600 * _k1466) - _k1467 * _k337 - _k1462 * _k304 - _k702 * _k1464
-        - _k1463 * _k735 - _k1428 * _k1461 + _k1478;
-    let _k1480 = _k1362
-        - (_k1466 * _k654 + _k485 * _k1467 + _k350 * _k1475 + _k1464 * _k713
-            + _k1477 * _k554 + _k1462 * _k313 + _k1479 * _k532 + _k456 * _k1463);
-    let _k1481 = -(_k1457 * _k1461) - _k717 * _k1464 - _k1467 * _k529 - _k1462 * _k596
-        + _k990 * _k528 - _k755 * _k1463 - _k619 * _k1466;
-    let _k1482 = -(_k738 * _k1463) - _k1462 * _k588 - _k519 * _k1467 - _k715 * _k1464
-        + _k518 * _k989 - _k614 * _k1466 - _k1481 * _k525 - _k1461 * _k1440;
-    let _k1483 = -(_k530 * _k1467) - _k1482 * _k513 - _k1466 * _k620 - _k1463 * _k736
-        - _k712 * _k1464 - _k1443 * _k1461 + _k294 * _k920 + _k1462 * _k586
-        - _k1481 * _k505;
-    let _k1484 = -(-(_k1462 * _k495) + _k1464 * _k684 + _k1482 * _k496 + _k608 * _k1463
-        + _k1466 * _k609 + _k504 * _k1481 + 0.0005426192213171667 * _k1483
-        + _k493 * _k1461 + _k500 * _k1467) + _k920;
-    let _k1485 = _k607 + _k610 + _k612;
-    let _k1486 = _k683 + _k507 + _k508 + _k509;
-    let _k1487 = _k507 + _k508 + _k509;
-    let _k1488 = _k512 + _k435 + _k515 + _k516;
-    let _k1489 = -(_k1484 * _k513)
-        - (_k1482 * _k511 + _k1466 * _k1485 - _k1462 * _k514 + _k1464 * _k1486
-            + _k496 * _k1483 + _k376 * _k1461 + _k1481 * _k1487 + _k1463 * _k611
-            + _k1467 * _k1488) + (tau_HL_HFE + _k988);
-    let _k1490 = _k487 + _k492 + _k521;
-    let _k1491 = _k615 + _k616 + _k617;
-    let _k1492 = 0.0001647932655248012 + 4.5093845e-5 + _k524 + _k527 + _k379;
-    let _k1493 = -(_k1489 * _k525)
-        - (_k1481 * (0.0001647932655248012 + 4.5093845e-5 + _k524 + _k527)
-            + _k491 * _k1462 + _k1463 * _k378 + _k1490 * _k1467 + _k1482 * _k1487
-            + _k1466 * _k1491 + _k1492 * _k1464 + _k504 * _k1483) - _k1484 * _k505
-        + (tau_HL_HAA + _k977);
-    let _k1494 = _k689 + _k555 + _k561 + _k562;
-    let _k1495 = _k536 + _k539 + _k447 + _k547;
-    let _k1496 = -(_k1461 * _k1439) - _k1464 * _k692 - _k1462 * _k593 - _k1463 * _k750
-        - _k1466 * _k679 + _k569 * _k1324 - _k580 * _k1467;
-    let _k1497 = -(_k549 * _k1467) - _k1437 * _k1461 - _k726 * _k1464 + _k535 * _k858
-        - _k1466 * _k667 - _k1462 * _k583 - _k1496 * _k564 - _k1463 * _k753;
-    let _k1498 = _k1462 * _k296 - _k662 * _k1466 - _k1496 * _k560 - _k1435 * _k1461
-        - _k1463 * _k741 - _k688 * _k1464 - _k534 * _k1497 - _k1467 * _k545
-        + _k294 * _k832;
-    let _k1499 = _k661 + _k634 + _k663;
-    let _k1500 = _k555 + _k561 + _k562;
-    let _k1501 = _k832
-        - (_k544 * _k1467 + _k540 * _k1461 + _k1496 * _k559
-            + 0.0005426192213171667 * _k1498 + _k657 * _k1463 + _k1466 * _k658
-            + _k1464 * _k687 + _k1497 * _k533 - _k1462 * _k293);
-    let _k1502 = -(-(_k538 * _k1462) + _k1494 * _k1464 + _k1467 * _k1495 + _k1498 * _k533
-        + _k1466 * _k1499 + _k1496 * _k1500 + _k394 * _k1461 + _k1463 * _k660
-        + _k546 * _k1497) - _k534 * _k1501 + (tau_FR_HFE + _k857);
-    let _k1503 = -(_k332 * _k1467 + _k718 * _k1464 + _k270 * _k1470 + _k1468 * _k284
-        + _k1462 * _k240 + _k1466 * _k670 + _k251 * _k1472 + _k1463 * _k451) + _k1342;
-    let _k1504 = -(_k705 * _k1464 + _k1461 * _k477 + _k1463 * _k624 + _k251 * _k1470
-        - _k1462 * _k318 + _k1466 * _k625 + 0.0005426192213171667 * _k1472
-        + _k479 * _k1467 + _k1468 * _k227) + _k1261;
-    let _k1505 = _k574 + _k576 + _k578;
-    let _k1506 = _k656 + _k659 + _k665;
-    let _k1507 = 0.0001647932655248012 + 4.5093845e-5 + _k566 + _k568 + _k397;
-    let _k1508 = -(_k560 * _k1501) + (tau_FR_HAA + _k1323) - _k1502 * _k564
-        - (_k1463 * _k396 + _k1500 * _k1497 + _k1462 * _k573 + _k1498 * _k559
-            + _k1506 * _k1466 + _k1507 * _k1464
-            + _k1496 * (0.0001647932655248012 + 4.5093845e-5 + _k566 + _k568)
-            + _k1505 * _k1467);
-    let _k1509 = _k1301
-        - (_k311 * _k1461 + _k1467 * _k361 + _k703 * _k1464 + _k1463 * _k602
-            + _k1477 * _k532 + _k336 * _k1475 + _k1466 * _k603 + _k360 * _k1479
-            - _k1462 * _k310);
-    let _k1510 = -(_k346 * _k1467 + _k628 * _k1466 + _k707 * _k1464 + _k338 * _k1461
-        + _k1463 * _k627 - _k1462 * _k320 + 0.0005426192213171667 * _k1475
-        + _k1477 * _k350 + _k336 * _k1479) + _k1303;
-    let _k1511 = -(_k1473 * _k334) - _k1480 * _k351 - _k1493 * _k529 - _k549 * _k1502
-        - _k1501 * _k545 - _k1489 * _k519 - _k326 * _k1503 - _k1504 * _k333
-        - _k530 * _k1484
-        + (-((_k1490 * _k1481 + _k1468 * _k476 + _k1496 * _k1505 + _k1482 * _k1488
-            + _k1464 * _k711 + _k1495 * _k1497 - _k1461 * _k760 + _k479 * _k1472
-            + _k590 * _k1462 + _k474 * _k1467 + _k332 * _k1470 + _k1466 * _k651
-            + _k346 * _k1475 + _k1498 * _k544 + _k500 * _k1483 + _k1477 * _k485)
-            + (_k361 * _k1479)) + _k1401) - _k580 * _k1508 - _k337 * _k1509
-        - _k1510 * _k352;
-    let _k1512 = -(_k600 * _k1509) - _k662 * _k1501 - _k1480 * _k605 - _k673 * _k1511
-        - _k1484 * _k620 - _k619 * _k1493 - _k1503 * _k622
-        + (_k1417
-            - ((_k603 * _k1479 + _k701 * _k1464 - _k590 * _k1463 + _k1481 * _k1491
-                + _k625 * _k1472 + _k651 * _k1467 + _k1461 * _k723 + _k1477 * _k654
-                + _k632 * _k1468 + _k1499 * _k1497 + _k1482 * _k1485 + _k670 * _k1470
-                + _k628 * _k1475 + _k609 * _k1483 + _k1496 * _k1506 + _k1498 * _k658)
-                + (_k1466 * _k678))) - _k679 * _k1508 - _k614 * _k1489 - _k1510 * _k604
-        - _k1504 * _k621 - _k623 * _k1473 - _k1502 * _k667;
-    let _k1513 = -(_k693 * _k1510) - _k702 * _k1509 - _k715 * _k1489 - _k1493 * _k717
-        + (-((_k707 * _k1475 + _k731 * _k1464 + _k1498 * _k687 + _k705 * _k1472
-            + _k1466 * _k701 + _k1496 * _k1507 + _k1492 * _k1481 + _k709 * _k1468
-            + _k703 * _k1479 + _k1482 * _k1486 + _k684 * _k1483 + _k1477 * _k713
-            + _k1463 * _k760 - _k1462 * _k723 + _k1494 * _k1497 + _k718 * _k1470)
-            + (_k1467 * _k711)) + _k1421) - _k696 * _k1480 - _k1504 * _k686
-        - _k1503 * _k695 - _k712 * _k1484 - _k1508 * _k692 - _k688 * _k1501
-        - _k725 * _k1511 - _k1502 * _k726 - _k1512 * _k722 - _k694 * _k1473;
-    let _k1514 = -(_k1513 * _k762) - _k1504 * _k745 - _k740 * _k1510 - _k735 * _k1509
-        + (-(_k1498 * _k657 + _k608 * _k1483 + _k456 * _k1477 + _k1496 * _k396
-            + _k451 * _k1470 - _k590 * _k1466 + _k1479 * _k602 + _k378 * _k1481
-            + _k1464 * _k760 + _k630 * _k1468 + _k1475 * _k627 + 2.50000279 * _k1463
-            + _k1497 * _k660 + _k624 * _k1472 + _k1482 * _k611) + _k1423)
-        - _k759 * _k1512 - _k750 * _k1508 - _k764 * _k1511 - _k736 * _k1484
-        - _k755 * _k1493 - _k741 * _k1501 - _k1480 * _k743 - _k738 * _k1489
-        - _k746 * _k1473 - _k747 * _k1503 - _k1502 * _k753;
-    let _k1515 = (_k586 * _k1484 - _k324 * _k1510 - _k1508 * _k593 - _k235 * _k1473
-        - _k304 * _k1509 - _k1480 * _k317 - _k682 * _k1512 - _k1503 * _k274
-        - _k1489 * _k588 - _k596 * _k1493 - _k1504 * _k255 - _k1502 * _k583
-        - _k599 * _k1511 + _k1501 * _k296 - _k1514 * _k767
-        + (-(-(_k318 * _k1472) - _k538 * _k1497 + _k491 * _k1481 + _k590 * _k1467
-            + _k1477 * _k313 - _k325 * _k1468 - _k723 * _k1464 - _k1483 * _k495
-            + 2.50000279 * _k1462 + _k1496 * _k573 + _k240 * _k1470 - _k1498 * _k293
-            - _k1482 * _k514 - _k310 * _k1479 - _k320 * _k1475) + _k1251))
-        + (-(_k1513 * _k734));
-    let _k1516 = (-(_k1448 * _k1511) - _k1431 * _k1473 - _k1435 * _k1501
-        - _k1513 * _k1456 - _k1443 * _k1484 - _k1457 * _k1493 - _k1504 * _k1433
-        - _k1502 * _k1437 - _k1450 * _k1512 - _k1508 * _k1439
-        + (_k1459
-            - (_k376 * _k1482 + _k477 * _k1472 - _k1467 * _k760 + _k1466 * _k723
-                + _k493 * _k1483 + _k338 * _k1475 + _k394 * _k1497 + _k1468 * _k238
-                + _k1498 * _k540 + _k311 * _k1479 + 2.50000279 * _k1461))
-        - _k1503 * _k1432 - _k1489 * _k1440 - _k1480 * _k1429 - _k1428 * _k1509
-        - _k1453 * _k1514) + (-(_k1510 * _k1427) - _k1515 * _k1455);
-    let _k1517 = _k1458 * _k1516;
-    let _k1518 = -(_k1455 * _k1517) + _k1515 * _k769;
-    let _k1519 = _k1462 + _k1518;
-    let _k1520 = -(_k1453 * _k1517) + _k1514 * _k766 - _k767 * _k1518;
-    let _k1521 = _k1520 + _k1463;
-    let _k1522 = _k1513 * _k733 - _k1520 * _k762 - _k1456 * _k1517 - _k734 * _k1518;
-    let _k1523 = _k1522 + _k1464;
-    let _k1524 = _k680 * _k1512 - _k682 * _k1518 - _k1517 * _k1450 - _k1522 * _k722
-        - _k1520 * _k759;
-    let _k1525 = -(_k1448 * _k1517) - _k1522 * _k725 - _k1520 * _k764 - _k1524 * _k673
-        + _k581 * _k1511 - _k599 * _k1518;
-    let _k1526 = _k1525 + _k1467;
-    let _k1527 = _k1461 + _k1517;
-    let _k1528 = _k1524 + _k1466;
-    let _k1529 = -(_k235 * _k1519) - _k746 * _k1521 - _k1523 * _k694 + _k1465
-        - _k1526 * _k334 - _k1527 * _k1431 - _k1528 * _k623;
-    let _k1530 = -(_k1528 * _k621) - _k1523 * _k686 - _k1527 * _k1433 - _k255 * _k1519
-        - _k745 * _k1521 + _k1471 - _k333 * _k1526;
-    let _k1531 = -(_k1523 * _k695) - _k1528 * _k622 + _k1469 - _k1519 * _k274
-        - _k1527 * _k1432 - _k747 * _k1521 - _k326 * _k1526;
-    let _k1532 = _k227 * _k1529 - _k318 * _k1519 + _k1527 * _k477 + _k479 * _k1526
-        + _k1528 * _k625 - _k1261 + 0.0005426192213171667 * _k1530 + _k251 * _k1531
-        + _k1523 * _k705 + _k624 * _k1521;
-    let _k1533 = -(_k1518 * _k593) - _k1520 * _k750 - _k1522 * _k692 - _k1525 * _k580
-        + _k569 * _k1508 - _k1517 * _k1439 - _k1524 * _k679;
-    let _k1534 = -(_k1533 * _k564) - _k1522 * _k726 + _k1502 * _k535 - _k1520 * _k753
-        - _k583 * _k1518 - _k1524 * _k667 - _k549 * _k1525 - _k1437 * _k1517;
-    let _k1535 = _k1498
-        + (-(_k1524 * _k662) + _k294 * _k1501 - _k1533 * _k560 + _k296 * _k1518
-            - _k1525 * _k545 - _k534 * _k1534 - _k1520 * _k741 - _k1435 * _k1517
-            - _k1522 * _k688);
-    let _k1536 = -(_k755 * _k1520) - _k619 * _k1524 - _k596 * _k1518 - _k1522 * _k717
-        + _k1493 * _k528 - _k1525 * _k529 - _k1457 * _k1517;
-    let _k1537 = _k1489 * _k518 - _k1536 * _k525 - _k715 * _k1522 - _k1520 * _k738
-        - _k1525 * _k519 - _k1524 * _k614 - _k1517 * _k1440 - _k588 * _k1518;
-    let _k1538 = _k294 * _k1484 - _k1443 * _k1517 + _k586 * _k1518 - _k1537 * _k513
-        - _k1520 * _k736 - _k530 * _k1525 - _k1536 * _k505 - _k1522 * _k712
-        - _k1524 * _k620 + _k1483;
-    let _k1539 = _k1537 + _k1482;
-    let _k1540 = -(_k337 * _k1526) - _k1523 * _k702 - _k600 * _k1528 - _k304 * _k1519
-        - _k735 * _k1521 - _k1428 * _k1527 + _k1478;
-    let _k1541 = -(_k696 * _k1523) - _k1528 * _k605 - _k743 * _k1521 - _k351 * _k1526
-        - _k1519 * _k317 - _k1527 * _k1429 + _k1476;
-    let _k1542 = _k1536 + _k1481;
-    let _k1543 = _k1533 + _k1496;
-    let _k1544 = -(_k693 * _k1523) - _k1526 * _k352 - _k1528 * _k604 - _k1527 * _k1427
-        - _k324 * _k1519 + _k1474 - _k740 * _k1521;
-    let _k1545 = _k1534 + _k1497;
-    let _k1546 = -(_k325 * _k1529) + _k240 * _k1531 - _k1535 * _k293 - _k1538 * _k495
-        - _k1251 - _k514 * _k1539 - _k1540 * _k310 + _k1541 * _k313 - _k1523 * _k723
-        + _k491 * _k1542 + _k573 * _k1543 - _k1544 * _k320 + _k590 * _k1526
-        + 2.50000279 * _k1519 - _k538 * _k1545 - _k1530 * _k318;
-    let _k1547 = _k1546 * _k32;
-    let _k1548 = -_k1303 + _k1527 * _k338 + 0.0005426192213171667 * _k1544
-        + _k1521 * _k627 + _k346 * _k1526 + _k1523 * _k707 + _k350 * _k1541
-        - _k320 * _k1519 + _k628 * _k1528 + _k1540 * _k336;
-    let _k1549 = _k1540 * _k532 + _k456 * _k1521 + _k485 * _k1526 + _k1528 * _k654
-        + _k1544 * _k350 + _k1541 * _k554 + _k313 * _k1519 - _k1362 + _k1523 * _k713;
-    let _k1550 = _k360 * _k1540 + _k1523 * _k703 + _k602 * _k1521 + _k361 * _k1526
-        - _k1301 + _k1528 * _k603 + _k1541 * _k532 - _k310 * _k1519 + _k1544 * _k336
-        + _k311 * _k1527;
-    let _k1551 = _k311 * _k1540 + _k1544 * _k338 + _k493 * _k1538 + _k1528 * _k723
-        + _k376 * _k1539 - _k1526 * _k760 + 2.50000279 * _k1527 + _k1535 * _k540
-        + _k238 * _k1529 + _k394 * _k1545 - _k1459 + _k1530 * _k477;
-    let _k1552 = 2.0 * _k29 * _k1551;
-    let _k1553 = _k1535 * _k657 + _k1544 * _k627 + _k396 * _k1543 + _k1530 * _k624
-        - _k590 * _k1528 + _k1542 * _k378 - _k1423 + _k1545 * _k660 + _k611 * _k1539
-        + _k630 * _k1529 + _k1540 * _k602 + _k456 * _k1541 + 2.50000279 * _k1521
-        + _k1523 * _k760 + _k608 * _k1538 + _k451 * _k1531;
-    let _k1554 = 2.0 * _k35 * _k1553;
-    let _k1555 = (_k1528 * _k701 + _k1494 * _k1545 + _k711 * _k1526 + _k1538 * _k684
-        + _k1544 * _k707 + _k1530 * _k705 + _k1507 * _k1543 + _k1540 * _k703
-        + _k1535 * _k687 + _k1539 * _k1486 + _k1492 * _k1542 - _k1421 + _k718 * _k1531
-        + _k1523 * _k731 - _k723 * _k1519 + _k760 * _k1521)
-        + (_k1541 * _k713 + _k709 * _k1529);
-    let _k1556 = (_k1499 * _k1545 + _k1535 * _k658 + _k1506 * _k1543 + _k1540 * _k603
-        + _k1528 * _k678 + _k651 * _k1526 + _k632 * _k1529 + _k1544 * _k628
-        - _k590 * _k1521 + _k1541 * _k654 + _k670 * _k1531 + _k1538 * _k609
-        + _k1527 * _k723 + _k1542 * _k1491 - _k1417 + _k1530 * _k625)
-        + (_k1485 * _k1539 + _k1523 * _k701);
-    let _k1557 = (_k474 * _k1526 + _k1535 * _k544 + _k1528 * _k651 + _k500 * _k1538
-        + _k1540 * _k361 + _k1541 * _k485 + _k1495 * _k1545 + _k332 * _k1531 - _k1401
-        + _k1544 * _k346 + _k1488 * _k1539 + _k1505 * _k1543 + _k1523 * _k711
-        + _k476 * _k1529 - _k1527 * _k760 + _k590 * _k1519)
-        + (_k479 * _k1530 + _k1490 * _k1542);
-    let _k1558 = 2.0 * _k50 * _k1546;
-    let _k1559 = _k1553 * _k65;
-    let _k1560 = 2.0 * _k58 * _k1551;
-    let _k1561 = _k1558 + _k54 * _k1550 + _k1559 + _k1549 * _k63 + _k64 * _k1557 + _k1560
-        + _k1548 * _k57 + _k1555 * _k49 + _k60 * _k1556;
-    let _k1562 = _k1547 + _k137 * _k1548 + _k1549 * _k141 + _k1550 * _k145 + _k1552
-        + _k1554 + _k1555 * _k142 + _k1556 * _k134 + _k146 * _k1557 - _k151 * _k1561;
-    let _k1563 = 2.0 * _k1546 * _k7;
-    let _k1564 = 2.0 * _k2 * _k1553;
-    let _k1565 = _k12 * _k1551;
-    let _k1566 = _k1563 - _k165 * _k1561 + _k1564 + _k1565 + _k158 * _k1550
-        + _k162 * _k1557 + _k159 * _k1555 - _k1562 * _k167 + _k1548 * _k161
-        + _k160 * _k1549 + _k163 * _k1556;
-    let _k1567 = _k451 * _k1521 + _k240 * _k1519 + _k1530 * _k251 - _k1342
-        + _k1528 * _k670 + _k332 * _k1526 + _k284 * _k1529 + _k270 * _k1531
-        + _k1523 * _k718;
-    let _k1568 = _k1529 * _k475 + _k284 * _k1531 - _k1276 - _k325 * _k1519
-        + _k1527 * _k238 + _k476 * _k1526 + _k632 * _k1528 + _k630 * _k1521
-        + _k1530 * _k227 + _k709 * _k1523;
-    let _k1569 = _k1558 - _k192 * _k1561 + _k1532 * _k200 + _k1559 + _k190 * _k1556
-        + _k1567 * _k202 + _k189 * _k1555 + _k195 * _k1568 - _k206 * _k1562 + _k1560
-        + _k188 * _k1557 - _k205 * _k1566;
-    let _k1570 = -(_k1562 * _k223) + _k1547 + _k210 * _k1557 + _k1555 * _k211
-        + _k1532 * _k215 + _k1552 - _k213 * _k1561 - _k222 * _k1566 - _k1569 * _k220
-        + _k1554 + _k209 * _k1556 + _k217 * _k1568 + _k1567 * _k218;
-    let _k1571 = 1.0
+    let _k874 = _k73 * _k873;
+    let _k875 = -(_k72 * _k871) + _k874;
+    let _k876 = _k72 * _k873;
+    let _k877 = -(0.000615720268358608 * _k71);
+    let _k878 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k872 * _k70 + _k877 + _k877
+        + 5.03848448754259e-6 * _k868 + _k869;
+    let _k879 = -_k876 + _k73 * _k878;
+    let _k880 = _k73 * _k875 + _k72 * _k879;
+    let _k881 = _k73 * _k862;
+    let _k882 = _k72 * _k863;
+    let _k883 = _k796 + _k834 + _k797;
+    let _k884 = _k73 * _k883;
+    let _k885 = 0.000273082574122304 + 0.0002730308797879413 + _k792 + _k793;
+    let _k886 = _k72 * _k885;
+    let _k887 = 0.0001636201578415 - 0.014 * (_k881 + _k882) + _k884 + _k886;
+    let _k888 = _k75 * _k887;
+    let _k889 = _k867 - _k880 * _k74 + _k888;
+    let _k890 = _k776 * _k773;
+    let _k891 = _k776 * (-(_k157 * _k200) + _k198 * _k195);
+    let _k892 = _k776 * (_k198 * _k217 - _k215 * _k157);
+    let _k893 = _k788 * _k890 - _k891 * _k790 + _k892 * _k786;
+    let _k894 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
+    let _k895 = _k894 * _k4;
+    let _k896 = 0.0005426192213171667 + _k847;
+    let _k897 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
+    let _k898 = _k833 + _k835;
+    let _k899 = _k838 + _k839;
+    let _k900 = 0.014 * _k897 - _k15 * _k898 + _k16 * _k899;
+    let _k901 = 0.1946 * _k895 + _k896 * _k4 - _k900 * _k3;
+    let _k902 = _k817 * (_k160 * _k145 - _k158 * _k141);
+    let _k903 = _k817 * _k814;
+    let _k904 = _k817 * (_k160 * _k54 - _k158 * _k63);
+    let _k905 = _k821 * _k902 + _k903 * _k819 - _k904 * _k813;
+    let _k906 = -1.113370774032678e-5;
+    let _k907 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k906
+        + _k906 + _k848;
+    let _k908 = _k16 * _k841 + 0.014 * _k826 - _k15 * _k836;
+    let _k909 = _k908 * _k3;
+    let _k910 = -_k909;
+    let _k911 = -_k832 - _k831;
+    let _k912 = _k911 * _k4;
+    let _k913 = _k907 * _k4 + _k910 + 0.1946 * _k912;
+    let _k914 = _k817 * (-(_k141 * _k161) + _k160 * _k137);
+    let _k915 = _k817 * (_k160 * _k57 - _k63 * _k161);
+    let _k916 = _k817 * _k816;
+    let _k917 = -(_k821 * _k914) + _k915 * _k813 - _k916 * _k819;
+    let _k918 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k906
+        + _k906 + _k869;
+    let _k919 = -_k881 - _k882;
+    let _k920 = _k75 * _k919;
+    let _k921 = -(_k72 * _k883) + _k73 * _k885 - 0.014 * _k864;
+    let _k922 = _k921 * _k74;
+    let _k923 = -_k922;
+    let _k924 = _k75 * _k918 - 0.1946 * _k920 + _k923;
+    let _k925 = _k776 * (_k198 * _k218 - _k215 * _k174);
+    let _k926 = _k776 * _k775;
+    let _k927 = _k776 * (_k198 * _k202 - _k174 * _k200);
+    let _k928 = -(_k925 * _k786) - _k788 * _k926 + _k927 * _k790;
+    let _k929 = base_my
+        - (-(0.02476124 * _k226) - _k74 * _k340 + 0.1946 * _k435 - 0.1946 * _k531
+            + _k552 * _k75 + 0.1946 * _k652 - _k670 * _k341 - 0.1946 * _k678
+            - 1.16115091 * _k679 - _k696 * _k439 + _k715 * _k342 + 0.00578574 * _k226
+            - _k3 * _k733 + _k440 * _k753 + 1.16115091 * _k679 + _k772 * _k4)
+        - (-(_k791 * _k804) - _k823 * _k860 - _k889 * _k893 - _k901 * _k905
+            - _k913 * _k917 - _k924 * _k928);
+    let _k930 = _k864 * _k75;
+    let _k931 = -_k930 - 0.0086740799087429 * _k74;
+    let _k932 = _k73 * _k798;
+    let _k933 = _k72 * _k794;
+    let _k934 = 0.014 * _k802;
+    let _k935 = _k932 + _k933 + _k934;
+    let _k936 = -(_k32 * _k789) + 2.0 * _k777 * _k50 + 2.0 * _k787 * _k7;
+    let _k937 = _k72 * _k878 + _k874;
+    let _k938 = _k72 * _k937;
+    let _k939 = _k876 + _k73 * _k871;
+    let _k940 = _k73 * _k939;
+    let _k941 = 0.0001647932655248012 + 4.5093845e-5 + _k938 + _k940;
+    let _k942 = 2.0 * _k50 * _k892 + 2.0 * _k7 * _k890 - _k891 * _k32;
+    let _k943 = -(2.0 * _k7 * _k926) + _k32 * _k927 - 2.0 * _k50 * _k925;
+    let _k944 = 0.014 * _k919;
+    let _k945 = _k884 + _k944 + _k886;
+    let _k946 = _k931 - _k935 * _k936 - _k941 * _k942 - _k943 * _k945;
+    let _k947 = 0.0038482516772413 * _k437 * _k468 + 0.0038482516772413 * _k436 * _k469;
+    let _k948 = _k947 * _k439;
+    let _k949 = 1.0 / 0.0005426192213171667;
+    let _k950 = _k949 * _k947;
+    let _k951 = _k950 * _k439;
+    let _k952 = -(2.0 * _k50 * _k914) + _k915 * _k32 - 2.0 * _k916 * _k7;
+    let _k953 = _k911 * _k3;
+    let _k954 = _k826 * _k4;
+    let _k955 = 0.0086740799087429 * _k3 - _k954;
+    let _k956 = 2.0 * _k7 * _k820 + 2.0 * _k50 * _k822 - _k32 * _k818;
+    let _k957 = _k802 * _k74;
+    let _k958 = _k894 * _k3;
+    let _k959 = -(_k32 * _k904) + 2.0 * _k903 * _k7 + 2.0 * _k50 * _k902;
+    let _k960 = _k74 * _k919;
+    let _k961 = 2.50000279 + _k952 * _k953 - _k955 * _k956 - _k931 * _k942
+        + _k957 * _k936 + _k958 * _k959 + _k943 * _k960;
+    let _k962 = -(_k210 * _k891) + _k890 * _k108 + _k892 * _k188;
+    let _k963 = _k74 * _k887;
+    let _k964 = 0.1946 * _k931 + _k880 * _k75 + _k963;
+    let _k965 = -(_k210 * _k789) + _k777 * _k188 + _k787 * _k108;
+    let _k966 = -(_k926 * _k108) - _k925 * _k188 + _k210 * _k927;
+    let _k967 = _k964 - _k965 * _k935 - _k962 * _k941 - _k945 * _k966;
+    let _k968 = -(_k64 * _k914) + _k915 * _k146 - _k916 * _k162;
+    let _k969 = 0.1946 * _k958 + _k896 * _k3 + 0.0875 * _k897 + _k900 * _k4;
+    let _k970 = -(0.014 * _k894);
+    let _k971 = _k16 * _k898;
+    let _k972 = _k15 * _k899;
+    let _k973 = _k970 + _k971 + _k972;
+    let _k974 = -(_k146 * _k818) + _k64 * _k822 + _k162 * _k820;
+    let _k975 = _k64 * _k902 - _k146 * _k904 + _k903 * _k162;
+    let _k976 = -(_k896 * _k968) + _k969 - _k973 * _k974 - 0.0005426192213171667 * _k975;
+    let _k977 = _k908 * _k4;
+    let _k978 = _k977 + _k907 * _k3 + 0.1946 * _k953 + 0.0875 * _k826;
+    let _k979 = 2.0453744565e-6 - 0.0038482516772413 * _k366;
+    let _k980 = _k359 * _k979;
+    let _k981 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k367;
+    let _k982 = _k981 * _k358;
+    let _k983 = 0.01169101578415 + _k980 + _k982;
+    let _k984 = 0.0086740799087429 * _k342;
+    let _k985 = -(_k979 * _k358);
+    let _k986 = _k359 * _k981;
+    let _k987 = _k985 + _k986;
+    let _k988 = -(_k987 * _k341);
+    let _k989 = _k984 + _k988;
+    let _k990 = 0.0875 * _k989;
+    let _k991 = 2.0 * (-(0.1946 * _k983) + _k990);
+    let _k992 = 0.0001647932655248012 + 0.001346088624323094 + _k73 * _k879
+        - _k72 * _k875;
+    let _k993 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k906 + _k906 + _k869;
+    let _k994 = _k921 * _k75;
+    let _k995 = -2.0453744565e-6 - 0.0038482516772413 * _k468;
+    let _k996 = _k437 * _k995;
+    let _k997 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k469;
+    let _k998 = _k436 * _k997;
+    let _k999 = -0.01169101578415 + _k996 + _k998;
+    let _k1000 = -(0.0086740799087429 * _k440);
+    let _k1001 = _k437 * _k997;
+    let _k1002 = -(_k436 * _k995);
+    let _k1003 = _k1001 + _k1002;
+    let _k1004 = -(_k1003 * _k439);
+    let _k1005 = _k1000 + _k1004;
+    let _k1006 = -(0.0875 * _k1005);
+    let _k1007 = 2.0 * (0.1946 * _k999 + _k1006);
+    let _k1008 = 5.03848448754259e-6 * _k367;
+    let _k1009 = 0.000615720268358608 * _k367;
+    let _k1010 = 2.0 * (1.113370774032678e-5 + _k1009);
+    let _k1011 = -(0.000615720268358608 * _k367);
+    let _k1012 = _k366 * _k366;
+    let _k1013 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k1008 * _k367 + _k1010
+        + _k1011 + _k1011 + 0.0005446477058047093 * _k1012;
+    let _k1014 = 0.0005446477058047093 * _k367;
+    let _k1015 = 1.609852873477455e-7 + _k1008 * _k366 - _k1014 * _k366
+        - 0.000615720268358608 * _k366;
+    let _k1016 = _k358 * _k1015;
+    let _k1017 = _k359 * _k1013 - _k1016;
+    let _k1018 = 0.001016268074265175 + 0.0013868999621022783 + _k367 * _k1014 + _k1010
+        + 5.03848448754259e-6 * _k1012;
+    let _k1019 = _k359 * _k1015;
+    let _k1020 = -(_k1018 * _k358) + _k1019;
+    let _k1021 = 0.0001647932655248012 + 0.001346088624323094 + _k359 * _k1017
+        - _k1020 * _k358;
+    let _k1022 = 3.3497340042275575e-5 * _k366;
+    let _k1023 = 0.00014411702531268668 * _k366;
+    let _k1024 = _k1022 + _k834 + _k1023;
+    let _k1025 = 0.00014411702531268668 * _k367;
+    let _k1026 = 3.3497340042275575e-5 * _k367;
+    let _k1027 = 0.000273082574122304 + 0.0002730308797879413 + _k1025 + _k1026;
+    let _k1028 = -(_k1024 * _k358) - 0.014 * _k987 + _k359 * _k1027;
+    let _k1029 = _k1028 * _k341;
+    let _k1030 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k858
+        - _k854 * _k15;
+    let _k1031 = _k1028 * _k342;
+    let _k1032 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k906 + _k906 + _k1010;
+    let _k1033 = 0.000615720268358608 * _k469;
+    let _k1034 = 2.0 * (1.113370774032678e-5 + _k1033);
+    let _k1035 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k906 + _k906 + _k1034;
+    let _k1036 = -(3.3497340042275575e-5 * _k468);
+    let _k1037 = -(0.00014411702531268668 * _k468);
+    let _k1038 = _k1036 + _k834 + _k1037;
+    let _k1039 = -(3.3497340042275575e-5 * _k469);
+    let _k1040 = -(0.00014411702531268668 * _k469);
+    let _k1041 = -0.000273082574122304 + _k1039 + _k1040 + _k840;
+    let _k1042 = -(_k436 * _k1038) + 0.014 * _k1003 + _k437 * _k1041;
+    let _k1043 = _k440 * _k1042;
+    let _k1044 = -0.01169101578415 + _k881 + _k882;
+    let _k1045 = 0.0875 * _k866;
+    let _k1046 = 2.0 * (0.1946 * _k1044 + _k1045);
+    let _k1047 = -(0.0875 * _k829);
+    let _k1048 = 0.01169101578415 + _k831 + _k832;
+    let _k1049 = 2.0 * (_k1047 - 0.1946 * _k1048);
+    let _k1050 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k906 + _k906 + _k848;
+    let _k1051 = _k1042 * _k439;
+    let _k1052 = _k468 * _k469;
+    let _k1053 = -(0.0005446477058047093 * _k1052) - 0.000615720268358608 * _k468 + _k851
+        + 5.03848448754259e-6 * _k1052;
+    let _k1054 = _k437 * _k1053;
+    let _k1055 = _k469 * _k469;
+    let _k1056 = _k468 * _k468;
+    let _k1057 = 0.001016268074265175 + 0.0013868999621022783 + _k1034
+        + 0.0005446477058047093 * _k1055 + 5.03848448754259e-6 * _k1056;
+    let _k1058 = _k1054 - _k436 * _k1057;
+    let _k1059 = _k436 * _k1053;
+    let _k1060 = -(0.000615720268358608 * _k469);
+    let _k1061 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k1034 + _k1060 + _k1060
+        + 0.0005446477058047093 * _k1056 + 5.03848448754259e-6 * _k1055;
+    let _k1062 = -_k1059 + _k437 * _k1061;
+    let _k1063 = 0.0001647932655248012 + 0.001346088624323094 - _k436 * _k1058
+        + _k437 * _k1062;
+    let _k1064 = -(0.0875 * _k864) + _k74 * _k918 + _k994 - 0.1946 * _k960;
+    let _k1065 = _k74 * _k801 - 0.0875 * _k795 - 0.1946 * _k957 + _k75 * _k799;
+    let _k1066 = _k843 * _k3;
+    let _k1067 = _k859 * _k4 - 0.1946 * _k955 + _k1066;
+    let _k1068 = -(_k962 * _k964) - _k978 * _k968
+        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+            + 0.0152379451915677 + 0.02476124 + _k991 + (_k992 * _k75 + _k922) * _k75
+            + (_k993 * _k74 + _k994) * _k74 + _k1007 + _k342 * (_k1021 * _k342 + _k1029)
+            + (_k909 + _k1030 * _k4) * _k4 + _k341 * (_k1031 + _k341 * _k1032)
+            + (_k1035 * _k439 + _k1043) * _k439 + _k1046 + _k1049
+            + (_k977 + _k1050 * _k3) * _k3) + (_k440 * (_k1051 + _k440 * _k1063)))
+        - _k1064 * _k966 - _k1065 * _k965 - _k969 * _k975 - _k974 * _k1067;
+    let _k1069 = _k358 * _k1017 + _k359 * _k1020;
+    let _k1070 = _k342 * _k1069;
+    let _k1071 = -(0.0086740799087429 * _k341);
+    let _k1072 = _k987 * _k342;
+    let _k1073 = -_k1072;
+    let _k1074 = _k1071 + _k1073;
+    let _k1075 = -(0.1946 * _k1074);
+    let _k1076 = 0.0038482516772413 * _k358 * _k366 - 0.0038482516772413 * _k359 * _k367;
+    let _k1077 = 0.0038482516772413 * _k367 * _k358 + 0.0038482516772413 * _k359 * _k366;
+    let _k1078 = _k1077 * _k341;
+    let _k1079 = 0.0005426192213171667 + _k1009;
+    let _k1080 = _k1022 + _k1023;
+    let _k1081 = _k1025 + _k1026;
+    let _k1082 = -(_k1080 * _k358) + _k359 * _k1081 - 0.014 * _k1076;
+    let _k1083 = -(0.0875 * _k1076) + 0.1946 * _k1078 + _k341 * _k1079 + _k342 * _k1082;
+    let _k1084 = _k358 * _k1081;
+    let _k1085 = 0.014 * _k1077;
+    let _k1086 = _k359 * _k1080;
+    let _k1087 = _k1084 + _k1085 + _k1086;
+    let _k1088 = _k949 * _k1087;
+    let _k1089 = -_k980 - _k982;
+    let _k1090 = 0.014 * _k1089;
+    let _k1091 = _k1027 * _k358;
+    let _k1092 = _k1024 * _k359;
+    let _k1093 = -(_k1079 * _k1088) + _k1090 + _k1091 + _k1092;
+    let _k1094 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k906
+        + _k906 + _k1010;
+    let _k1095 = _k1094 * _k341;
+    let _k1096 = _k949 * _k1079;
+    let _k1097 = _k1089 * _k341;
+    let _k1098 = 0.1946 * _k1097;
+    let _k1099 = -(0.0875 * _k987);
+    let _k1100 = _k1095 + _k1031 - _k1083 * _k1096 + _k1098 + _k1099;
+    let _k1101 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k906 + _k906
+            - _k1096 * _k1079 + _k1010);
+    let _k1102 = _k1100 * _k1101;
+    let _k1103 = -7.02001578415e-5 + _k1091 - 0.014 * (_k980 + _k982) + _k1092;
+    let _k1104 = _k341 * _k1103;
+    let _k1105 = _k1070 + _k1075 - _k1083 * _k1088 - _k1093 * _k1102 + _k1104;
+    let _k1106 = _k1013 * _k358 + _k1019;
+    let _k1107 = _k1106 * _k358;
+    let _k1108 = _k1101 * _k1093;
+    let _k1109 = _k1016 + _k359 * _k1018;
+    let _k1110 = _k359 * _k1109;
+    let _k1111 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k1087 * _k1088 + _k1107
+            - _k1093 * _k1108 + _k1110);
+    let _k1112 = _k1111 * _k1105;
+    let _k1113 = _k949 * _k1083;
+    let _k1114 = _k1064 - _k962 * _k945 - _k965 * _k801 - _k966 * _k918;
+    let _k1115 = -(0.014 * _k911);
+    let _k1116 = _k1115 + _k837 + _k842;
+    let _k1117 = -(_k896 * _k975) + _k978 - _k907 * _k968 - _k974 * _k1116;
+    let _k1118 = 0.0005426192213171667 + _k1033;
+    let _k1119 = _k949 * _k1118;
+    let _k1120 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k906 + _k906
+            + _k1034 - _k1119 * _k1118);
+    let _k1121 = 0.0875 * _k1003;
+    let _k1122 = -_k996 - _k998;
+    let _k1123 = _k1122 * _k439;
+    let _k1124 = -(0.1946 * _k1123);
+    let _k1125 = -(0.0038482516772413 * _k437 * _k469)
+        + 0.0038482516772413 * _k436 * _k468;
+    let _k1126 = _k1039 + _k1040;
+    let _k1127 = _k1036 + _k1037;
+    let _k1128 = 0.014 * _k1125 + _k437 * _k1126 - _k1127 * _k436;
+    let _k1129 = -(0.1946 * _k948) + 0.0875 * _k1125 + _k440 * _k1128 + _k1118 * _k439;
+    let _k1130 = _k949 * _k1129;
+    let _k1131 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k906
+        + _k906 + _k1034;
+    let _k1132 = _k1131 * _k439;
+    let _k1133 = _k1121 + _k1124 - _k1118 * _k1130 + _k1043 + _k1132;
+    let _k1134 = _k1120 * _k1133;
+    let _k1135 = _k857 * _k15 + _k853;
+    let _k1136 = _k1135 * _k15;
+    let _k1137 = _k855 + _k16 * _k849;
+    let _k1138 = _k1137 * _k16;
+    let _k1139 = 0.0001647932655248012 + 4.5093845e-5 + _k1136 + _k1138;
+    let _k1140 = -(_k974 * _k1139) + _k1067 - _k973 * _k975 - _k968 * _k1116;
+    let _k1141 = -(0.014 * _k1122);
+    let _k1142 = -(0.014 * _k947);
+    let _k1143 = _k436 * _k1126;
+    let _k1144 = _k1127 * _k437;
+    let _k1145 = _k1142 + _k1143 + _k1144;
+    let _k1146 = _k949 * _k1145;
+    let _k1147 = _k436 * _k1041;
+    let _k1148 = _k437 * _k1038;
+    let _k1149 = _k1141 - _k1146 * _k1118 + _k1147 + _k1148;
+    let _k1150 = _k1149 * _k1120;
+    let _k1151 = _k1059 + _k437 * _k1057;
+    let _k1152 = _k1151 * _k437;
+    let _k1153 = _k1054 + _k436 * _k1061;
+    let _k1154 = _k436 * _k1153;
+    let _k1155 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k1149 * _k1150 + _k1152 + _k1154
+            - _k1146 * _k1145);
+    let _k1156 = 0.0086740799087429 * _k439;
+    let _k1157 = _k1003 * _k440;
+    let _k1158 = -_k1157;
+    let _k1159 = _k1156 + _k1158;
+    let _k1160 = 0.1946 * _k1159;
+    let _k1161 = _k437 * _k1058 + _k436 * _k1062;
+    let _k1162 = _k440 * _k1161;
+    let _k1163 = -0.0001636201578415 + 0.014 * (_k996 + _k998) + _k1147 + _k1148;
+    let _k1164 = _k1163 * _k439;
+    let _k1165 = -(_k1150 * _k1133) + _k1160 + _k1162 - _k1145 * _k1130 + _k1164;
+    let _k1166 = _k1155 * _k1165;
+    let _k1167 = _k1065 - _k801 * _k966 - 0.0005426192213171667 * _k965 - _k962 * _k935;
+    let _k1168 = 1.0
+        / (-(_k962 * _k967) - _k976 * _k975 + _k1068 - _k1105 * _k1112 - _k1113 * _k1083
+            - _k1114 * _k966 - _k1117 * _k968 - _k1134 * _k1133 - _k974 * _k1140
+            - _k1166 * _k1165 - _k1129 * _k1130 - _k965 * _k1167 - _k1100 * _k1102);
+    let _k1169 = _k1118 * _k951 - _k1123;
+    let _k1170 = _k1169 * _k1120;
+    let _k1171 = -_k958 - _k973 * _k956 - _k952 * _k896 - 0.0005426192213171667 * _k959;
+    let _k1172 = _k1077 * _k949;
+    let _k1173 = _k1172 * _k341;
+    let _k1174 = -_k1097 + _k1173 * _k1079;
+    let _k1175 = _k1101 * _k1174;
+    let _k1176 = -(_k952 * _k1116) + _k955 - _k959 * _k973 - _k1139 * _k956;
+    let _k1177 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415
+        - 0.01169101578415 + 0.065135143962 + 0.065135143962 - 0.065135143962
+        - 0.065135143962 + _k831 + _k832 + _k881 + _k882 + _k996 + _k980 + _k982 + _k998;
+    let _k1178 = -(_k952 * _k978) + _k1177 - _k1067 * _k956 - _k1065 * _k936
+        - _k943 * _k1064 - _k964 * _k942 - _k969 * _k959;
+    let _k1179 = -_k953 - _k952 * _k907 - _k959 * _k896 - _k1116 * _k956;
+    let _k1180 = _k1145 * _k951 + _k1156 + _k1158 - _k1150 * _k1169;
+    let _k1181 = _k1155 * _k1180;
+    let _k1182 = -(_k943 * _k918) - _k945 * _k942 - _k936 * _k801 - _k960;
+    let _k1183 = _k1071 + _k1173 * _k1087 + _k1073 - _k1093 * _k1175;
+    let _k1184 = _k1183 * _k1111;
+    let _k1185 = -(_k935 * _k942) - 0.0005426192213171667 * _k936 - _k943 * _k801
+        - _k957;
+    let _k1186 = -(_k962 * _k946) - _k1133 * _k1170 - _k1171 * _k975 - _k1100 * _k1175
+        + _k1129 * _k951 - _k1176 * _k974 + _k1178 + _k1173 * _k1083 - _k1179 * _k968
+        - _k1165 * _k1181 - _k1182 * _k966 - _k1184 * _k1105 - _k1185 * _k965;
+    let _k1187 = _k1168 * _k1186;
+    let _k1188 = -(_k916 * _k163) - _k914 * _k60 + _k915 * _k134;
+    let _k1189 = _k902 * _k60 - _k904 * _k134 + _k903 * _k163;
+    let _k1190 = _k822 * _k60 + _k163 * _k820 - _k818 * _k134;
+    let _k1191 = -(_k1188 * _k907) + _k913 - _k896 * _k1189 - _k1190 * _k1116;
+    let _k1192 = _k1094 * _k342;
+    let _k1193 = _k1077 * _k342;
+    let _k1194 = -(_k341 * _k1082) + _k342 * _k1079 + 0.1946 * _k1193;
+    let _k1195 = -_k1029;
+    let _k1196 = _k1089 * _k342;
+    let _k1197 = 0.1946 * _k1196;
+    let _k1198 = _k1192 - _k1096 * _k1194 + _k1195 + _k1197;
+    let _k1199 = _k1101 * _k1198;
+    let _k1200 = 0.1946 * _k989;
+    let _k1201 = -(_k341 * _k1069);
+    let _k1202 = _k342 * _k1103;
+    let _k1203 = -(_k1199 * _k1093) + _k1200 - _k1194 * _k1088 + _k1201 + _k1202;
+    let _k1204 = _k1111 * _k1203;
+    let _k1205 = _k949 * _k1194;
+    let _k1206 = -(_k209 * _k789) + _k787 * _k107 + _k777 * _k190;
+    let _k1207 = -(_k891 * _k209) + _k107 * _k890 + _k190 * _k892;
+    let _k1208 = _k209 * _k927 - _k107 * _k926 - _k190 * _k925;
+    let _k1209 = -(0.0005426192213171667 * _k1206) - _k935 * _k1207 - _k801 * _k1208
+        + _k804;
+    let _k1210 = _k901 - 0.0005426192213171667 * _k1189 - _k973 * _k1190
+        - _k1188 * _k896;
+    let _k1211 = -(_k801 * _k1206) + _k924 - _k1208 * _k918 - _k1207 * _k945;
+    let _k1212 = -_k1051;
+    let _k1213 = _k440 * _k1035 + _k1212;
+    let _k1214 = 0.0086740799087429 * _k341;
+    let _k1215 = _k1072 + _k1214;
+    let _k1216 = 0.0086740799087429 * _k74;
+    let _k1217 = _k1216 + _k930;
+    let _k1218 = -(_k1030 * _k3) + _k977;
+    let _k1219 = -(_k992 * _k74) + _k994;
+    let _k1220 = _k993 * _k75 + _k923;
+    let _k1221 = -(0.0086740799087429 * _k3);
+    let _k1222 = _k954 + _k1221;
+    let _k1223 = _k1195 + _k342 * _k1032;
+    let _k1224 = _k1031 - _k1021 * _k341;
+    let _k1225 = -(0.0086740799087429 * _k439);
+    let _k1226 = _k1225 + _k1157;
+    let _k1227 = -(_k1063 * _k439) + _k1043;
+    let _k1228 = _k910 + _k1050 * _k4;
+    let _k1229 = _k1213 * _k439 - 0.0875 * _k1215 - 0.0875 * _k1217 + _k1218 * _k4
+        + _k1219 * _k75 + _k74 * _k1220 + 0.0875 * _k1222 + _k341 * _k1223
+        + _k1224 * _k342 + 0.0875 * _k1226 + _k440 * _k1227 + _k1228 * _k3;
+    let _k1230 = -(_k1064 * _k1208) - _k1188 * _k978 - _k969 * _k1189 + _k1229
+        - _k1065 * _k1206 - _k1067 * _k1190 - _k964 * _k1207;
+    let _k1231 = -(_k1188 * _k1116) - _k1139 * _k1190 + _k860 - _k973 * _k1189;
+    let _k1232 = _k440 * _k1163;
+    let _k1233 = _k947 * _k440;
+    let _k1234 = _k440 * _k1118 - 0.1946 * _k1233 - _k1128 * _k439;
+    let _k1235 = -(_k1161 * _k439);
+    let _k1236 = _k440 * _k1122;
+    let _k1237 = -(0.1946 * _k1236);
+    let _k1238 = _k949 * _k1234;
+    let _k1239 = _k440 * _k1131;
+    let _k1240 = _k1237 + _k1212 - _k1238 * _k1118 + _k1239;
+    let _k1241 = -(0.1946 * _k1005);
+    let _k1242 = _k1232 - _k1146 * _k1234 + _k1235 - _k1150 * _k1240 + _k1241;
+    let _k1243 = _k1120 * _k1240;
+    let _k1244 = _k889 - _k941 * _k1207 - _k935 * _k1206 - _k945 * _k1208;
+    let _k1245 = -(_k1210 * _k975) - _k1211 * _k966 - _k1083 * _k1205 + _k1230
+        - _k1231 * _k974 - _k1100 * _k1199 - _k965 * _k1209 - _k1166 * _k1242
+        - _k1133 * _k1243 - _k1204 * _k1105 - _k1234 * _k1130 - _k962 * _k1244
+        - _k1191 * _k968;
+    let _k1246 = _k1245 * _k1168;
+    let _k1247 = 0.0875 * _k1005;
+    let _k1248 = -(0.0875 * _k989);
+    let _k1249 = -(0.0875 * _k866);
+    let _k1250 = 0.0875 * _k829;
+    let _k1251 = -(_k804 * _k1206)
+        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+            + 0.0126752990150052 + 0.01938108 + _k991 - _k1227 * _k439 + _k1247 + _k1247
+            - _k1218 * _k3 + _k1213 * _k440 + _k1007 + _k75 * _k1220 - _k1219 * _k74
+            + _k1248 + _k1248)
+            + (-(_k1224 * _k341) + _k1046 + _k1049 + _k342 * _k1223 + _k1249 + _k1249
+                + _k1250 + _k1250 + _k1228 * _k4)) - _k1190 * _k860 - _k924 * _k1208
+        - _k1188 * _k913 - _k901 * _k1189 - _k889 * _k1207;
+    let _k1252 = _k1155 * _k1242;
+    let _k1253 = 1.0
+        / (-(_k1188 * _k1191) - _k1204 * _k1203 - _k1205 * _k1194 - _k1209 * _k1206
+            - _k1245 * _k1246 - _k1240 * _k1243 - _k1189 * _k1210 + _k1251
+            - _k1231 * _k1190 - _k1199 * _k1198 - _k1238 * _k1234 - _k1252 * _k1242
+            - _k1244 * _k1207 - _k1211 * _k1208);
+    let _k1254 = -(_k943 * _k924) - _k901 * _k959 - _k889 * _k942 - _k952 * _k913
+        - _k860 * _k956 - _k804 * _k936;
+    let _k1255 = -(_k1242 * _k1181) - _k1246 * _k1186 - _k1176 * _k1190 - _k1179 * _k1188
+        - _k1204 * _k1183 - _k1185 * _k1206 + _k1254 - _k1169 * _k1243 + _k1173 * _k1194
+        - _k1182 * _k1208 - _k1199 * _k1174 + _k1234 * _k951 - _k1189 * _k1171
+        - _k946 * _k1207;
+    let _k1256 = _k1253 * _k1255;
+    let _k1257 = 0.0875 * _k1196;
+    let _k1258 = 0.0875 * _k1193 + _k1084 + _k1085 + _k1086;
+    let _k1259 = _k1257 + _k1090 + _k1091 - _k1096 * _k1258 + _k1092;
+    let _k1260 = -(_k211 * _k789) + _k787 * _k110 + _k777 * _k189;
+    let _k1261 = _k1142 - 0.0875 * _k1233 + _k1143 + _k1144;
+    let _k1262 = _k949 * _k1261;
+    let _k1263 = -(0.0875 * _k1236);
+    let _k1264 = _k1263 + _k1141 - _k1262 * _k1118 + _k1147 + _k1148;
+    let _k1265 = 0.0001647932655248012 + 4.5093845e-5 + _k1152 + _k1154 - _k1262 * _k1145
+        - _k1150 * _k1264 + _k1006;
+    let _k1266 = _k1155 * _k1265;
+    let _k1267 = -(_k904 * _k142) + _k902 * _k49 + _k903 * _k159;
+    let _k1268 = _k211 * _k927 - _k189 * _k925 - _k110 * _k926;
+    let _k1269 = -(_k891 * _k211) + _k189 * _k892 + _k110 * _k890;
+    let _k1270 = _k159 * _k820 - _k142 * _k818 + _k822 * _k49;
+    let _k1271 = _k1135 * _k16 - _k1137 * _k15;
+    let _k1272 = _k359 * _k1106 - _k1109 * _k358;
+    let _k1273 = _k937 * _k73 - _k72 * _k939;
+    let _k1274 = _k437 * _k1153 - _k436 * _k1151;
+    let _k1275 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k999 + _k1232 + _k867 + _k830 - _k1271 * _k3
+        + _k844 - 0.0875 * _k1044 + _k1200 - _k341 * _k1272 + _k1241 + 0.0875 * _k1048
+        + _k888) + (-(_k1273 * _k74) - 0.0875 * _k983 + _k1202 - _k1274 * _k439);
+    let _k1276 = _k915 * _k142 - _k159 * _k916 - _k914 * _k49;
+    let _k1277 = -(_k1270 * _k860) + _k1275 - _k1276 * _k913 - _k889 * _k1269
+        - _k804 * _k1260 - _k901 * _k1267 - _k924 * _k1268;
+    let _k1278 = -(0.0875 * _k912) + _k1115 + _k837 + _k842;
+    let _k1279 = -(_k907 * _k1276) - _k1270 * _k1116 - _k1267 * _k896 + _k1278;
+    let _k1280 = _k932 + _k933 + 0.0875 * _k803 + _k934;
+    let _k1281 = -(_k935 * _k1269) + _k1280 - _k1268 * _k801
+        - 0.0005426192213171667 * _k1260;
+    let _k1282 = _k970 - 0.0875 * _k895 + _k971 + _k972;
+    let _k1283 = -(0.0005426192213171667 * _k1267) - _k1270 * _k973 + _k1282
+        - _k1276 * _k896;
+    let _k1284 = _k884 + 0.0875 * _k920 + _k944 + _k886;
+    let _k1285 = _k1284 - _k1269 * _k945 - _k1268 * _k918 - _k801 * _k1260;
+    let _k1286 = _k1271 * _k4 + _k342 * _k1272 - 0.1946 * _k1217 + _k963 + _k1273 * _k75
+        + 0.1946 * _k1215 + 0.1946 * _k1222 + _k1164 + _k1066 - 0.1946 * _k1226
+        + _k1274 * _k440 + _k1104;
+    let _k1287 = -(_k1270 * _k1067) - _k1065 * _k1260 - _k964 * _k1269 - _k1268 * _k1064
+        + _k1286 - _k969 * _k1267 - _k1276 * _k978;
+    let _k1288 = _k949 * _k1258;
+    let _k1289 = 0.0001647932655248012 + 4.5093845e-5 + _k1047 + _k1136 + _k1138;
+    let _k1290 = -(_k1270 * _k1139) - _k1276 * _k1116 - _k973 * _k1267 + _k1289;
+    let _k1291 = _k1101 * _k1259;
+    let _k1292 = 0.0001647932655248012 + 4.5093845e-5 - _k1258 * _k1088 - _k1291 * _k1093
+        + _k1107 + _k1110 + _k990;
+    let _k1293 = _k1292 * _k1111;
+    let _k1294 = 0.0001647932655248012 + 4.5093845e-5 + _k938 + _k940 + _k1045;
+    let _k1295 = _k1294 - _k941 * _k1269 - _k1268 * _k945 - _k935 * _k1260;
+    let _k1296 = _k1287 - _k1083 * _k1288 - _k1285 * _k966 - _k1134 * _k1264
+        - _k1266 * _k1165 - _k968 * _k1279 - _k965 * _k1281 - _k1283 * _k975
+        - _k1130 * _k1261 - _k974 * _k1290 - _k1293 * _k1105 - _k962 * _k1295
+        - _k1102 * _k1259;
+    let _k1297 = -(_k1262 * _k1234) - _k1199 * _k1259 + _k1277 - _k1188 * _k1279
+        - _k1281 * _k1206 - _k1189 * _k1283 - _k1243 * _k1264 - _k1285 * _k1208
+        - _k1242 * _k1266 - _k1246 * _k1296 - _k1205 * _k1258 - _k1203 * _k1293
+        - _k1207 * _k1295 - _k1290 * _k1190;
+    let _k1298 = _k1253 * _k1297;
+    let _k1299 = _k1225 + _k1072 + _k1216 + _k954 + _k1157 + _k1214 + _k1221 + _k930;
+    let _k1300 = -_k1299;
+    let _k1301 = -(_k1280 * _k936) - _k1294 * _k942 - _k959 * _k1282 - _k1289 * _k956
+        - _k952 * _k1278 - _k943 * _k1284 + _k1300;
+    let _k1302 = -(_k1259 * _k1175) - _k1185 * _k1260 - _k1180 * _k1266 - _k1267 * _k1171
+        + _k951 * _k1261 - _k1182 * _k1268 - _k946 * _k1269 - _k1255 * _k1298
+        - _k1179 * _k1276 - _k1183 * _k1293 - _k1170 * _k1264 - _k1187 * _k1296 + _k1301
+        - _k1270 * _k1176 + _k1173 * _k1258;
+    let _k1303 = _k1168 * _k1296;
+    let _k1304 = _k1120 * _k1264;
+    let _k1305 = -(0.1946 * _k999);
+    let _k1306 = -(0.1946 * _k1044);
+    let _k1307 = 0.1946 * _k1048;
+    let _k1308 = 0.1946 * _k983;
+    let _k1309 = -(_k1280 * _k1260) - _k1278 * _k1276
+        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+            + 4.5093845e-5 + 4.5093845e-5 + _k991 + _k1305 + _k1305)
+            + (_k1152 + _k938 + _k1007 + _k1107 + _k1154 + _k1136 + _k1306 + _k1306
+                + _k1307 + _k1307 + _k940 + _k1046 + _k1308 + _k1308 + _k1138 + _k1049)
+            + (_k1110)) - _k1284 * _k1268 - _k1267 * _k1282 - _k1294 * _k1269
+        - _k1270 * _k1289;
+    let _k1310 = 1.0
+        / (-(_k1303 * _k1296) - _k1267 * _k1283 - _k1291 * _k1259 - _k1262 * _k1261
+            - _k1292 * _k1293 - _k1304 * _k1264 - _k1270 * _k1290 - _k1297 * _k1298
+            - _k1281 * _k1260 - _k1265 * _k1266 - _k1288 * _k1258 + _k1309
+            - _k1276 * _k1279 - _k1285 * _k1268 - _k1269 * _k1295);
+    let _k1311 = _k1310 * _k1302;
+    let _k1312 = -(2.0 * _k916 * _k2) - _k914 * _k65 + 2.0 * _k915 * _k35;
+    let _k1313 = _k1172 * _k342;
+    let _k1314 = _k1196 - _k1313 * _k1079;
+    let _k1315 = _k1314 * _k1101;
+    let _k1316 = _k984 + _k988 - _k1315 * _k1093 - _k1313 * _k1087;
+    let _k1317 = 2.0 * _k903 * _k2 - 2.0 * _k35 * _k904 + _k902 * _k65;
+    let _k1318 = _k950 * _k440;
+    let _k1319 = -(_k1318 * _k1118) + _k1236;
+    let _k1320 = -(2.0 * _k35 * _k818) + 2.0 * _k2 * _k820 + _k822 * _k65;
+    let _k1321 = _k829 - _k1312 * _k1116 - _k973 * _k1317 - _k1139 * _k1320;
+    let _k1322 = _k777 * _k65 - 2.0 * _k35 * _k789 + 2.0 * _k787 * _k2;
+    let _k1323 = 2.0 * _k35 * _k927 - 2.0 * _k2 * _k926 - _k925 * _k65;
+    let _k1324 = _k892 * _k65 - 2.0 * _k891 * _k35 + 2.0 * _k2 * _k890;
+    let _k1325 = _k920 - _k1322 * _k801 - _k1323 * _k918 - _k1324 * _k945;
+    let _k1326 = -(_k1318 * _k1145) - _k1319 * _k1150 + _k1000 + _k1004;
+    let _k1327 = _k1155 * _k1326;
+    let _k1328 = _k803 - _k1323 * _k801 - _k935 * _k1324
+        - 0.0005426192213171667 * _k1322;
+    let _k1329 = -(_k935 * _k1322) + _k866 - _k1323 * _k945 - _k1324 * _k941;
+    let _k1330 = _k1319 * _k1120;
+    let _k1331 = -(_k969 * _k1317) - _k1065 * _k1322 - _k1320 * _k1067 - _k1312 * _k978
+        - _k964 * _k1324 - _k1323 * _k1064;
+    let _k1332 = -(_k973 * _k1320) - 0.0005426192213171667 * _k1317 - _k1312 * _k896
+        + _k895;
+    let _k1333 = _k1316 * _k1111;
+    let _k1334 = -(_k1320 * _k1116) - _k907 * _k1312 - _k1317 * _k896 + _k912;
+    let _k1335 = -(_k965 * _k1328) - _k962 * _k1329 - _k1133 * _k1330 + _k1331
+        - _k1332 * _k975 - _k1083 * _k1313 - _k1333 * _k1105 - _k1314 * _k1102
+        - _k1166 * _k1326 - _k1129 * _k1318 - _k1325 * _k966 - _k974 * _k1321
+        - _k1334 * _k968;
+    let _k1336 = -_k1177;
+    let _k1337 = -(_k901 * _k1317) + _k1336 - _k1324 * _k889 - _k924 * _k1323
+        - _k913 * _k1312 - _k1322 * _k804 - _k1320 * _k860;
+    let _k1338 = -(_k1319 * _k1243) - _k1190 * _k1321 - _k1199 * _k1314 - _k1318 * _k1234
+        - _k1325 * _k1208 - _k1204 * _k1316 - _k1313 * _k1194 - _k1327 * _k1242
+        - _k1246 * _k1335 - _k1328 * _k1206 - _k1188 * _k1334 - _k1332 * _k1189
+        - _k1329 * _k1207 + _k1337;
+    let _k1339 = _k1253 * _k1338;
+    let _k1340 = -(_k829 * _k956) - _k952 * _k912 - _k803 * _k936 - _k943 * _k920
+        - _k866 * _k942 - _k959 * _k895;
+    let _k1341 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k827 + _k984 + _k1000 + _k861 + _k828 + _k1004 + _k865 + _k988;
+    let _k1342 = -(_k1284 * _k1323) - _k1322 * _k1280 - _k1317 * _k1282 - _k1278 * _k1312
+        - _k1324 * _k1294 - _k1320 * _k1289 + _k1341;
+    let _k1343 = -(_k1318 * _k1261) - _k1276 * _k1334 - _k1267 * _k1332 - _k1326 * _k1266
+        - _k1268 * _k1325 - _k1315 * _k1259 - _k1303 * _k1335 - _k1316 * _k1293
+        - _k1328 * _k1260 - _k1270 * _k1321 - _k1330 * _k1264 - _k1297 * _k1339
+        - _k1313 * _k1258 + _k1342 - _k1329 * _k1269;
+    let _k1344 = _k1343 * _k1310;
+    let _k1345 = -(_k1179 * _k1312) - _k1184 * _k1316 - _k1317 * _k1171 - _k1314 * _k1175
+        - _k1339 * _k1255 - _k1324 * _k946 + _k1340 - _k1326 * _k1181 - _k1344 * _k1302
+        - _k1176 * _k1320 + _k1313 * _k1078 - _k1319 * _k1170 + _k1233 * _k951
+        - _k1187 * _k1335 - _k1185 * _k1322 - _k1182 * _k1323;
+    let _k1346 = _k1168 * _k1335;
+    let _k1347 = 2.50000279 - _k1322 * _k803 - _k829 * _k1320 - _k920 * _k1323
+        - _k1324 * _k866 - _k1312 * _k912 - _k1317 * _k895;
+    let _k1348 = 1.0
+        / (-(_k1327 * _k1326) - _k1317 * _k1332 - _k1343 * _k1344 - _k1333 * _k1316
+            - _k1312 * _k1334 - _k1346 * _k1335 - _k1233 * _k1318 - _k1338 * _k1339
+            + _k1347 - _k1322 * _k1328 - _k1320 * _k1321 - _k1329 * _k1324
+            - _k1193 * _k1313 - _k1319 * _k1330 - _k1323 * _k1325 - _k1315 * _k1314);
+    let _k1349 = _k1345 * _k1348;
+    let _k1350 = 1.0
+        / ((-(_k946 * _k942) - _k948 * _k951 + _k961 - _k1187 * _k1186 - _k959 * _k1171
+            - _k1256 * _k1255 - _k1185 * _k936 - _k943 * _k1182 - _k1179 * _k952
+            - _k1169 * _k1170 - _k1174 * _k1175 - _k1302 * _k1311 - _k1176 * _k956
+            - _k1183 * _k1184 - _k1173 * _k1078 - _k1180 * _k1181)
+            + (-(_k1345 * _k1349)));
+    let _k1351 = tau_FR_KFE - (_k734 + _k736 + _k737 + _k738 + _k743 + _k745 + _k746);
+    let _k1352 = -((_k734 + _k735 + _k736 + _k737 + _k738 + _k741 + _k742 + _k743 + _k744
+        + _k745 + _k746 + _k747 + _k748 + _k749 + _k750 + _k751) + (_k752));
+    let _k1353 = tau_FR_HFE - _k1119 * _k1351 + _k1352;
+    let _k1354 = tau_HL_KFE - (_k700 + _k701 + _k703 + _k704 + _k705 + _k708 + _k713);
+    let _k1355 = 0.014 * (_k425 + _k431);
+    let _k1356 = _k385 * _k406;
+    let _k1357 = -(_k669 * _k361);
+    let _k1358 = _k358 * _k665;
+    let _k1359 = -(7.02001578415e-5 * _k403);
+    let _k1360 = _k356 * _k706;
+    let _k1361 = -(_k348 * _k432);
+    let _k1362 = 0.0014853845 * _k407;
+    let _k1363 = _k359 * _k668;
+    let _k1364 = -(_k1355 + _k1356 + _k1357 + _k1358 + _k1359 + _k1360 + _k1361 + _k1362
+        + _k1363);
+    let _k1365 = -((_k697 + _k698 + _k699 + _k700 + _k701 + _k702 + _k703 + _k704 + _k705
+        + _k707 + _k708 + _k709 + _k710 + _k711 + _k712 + _k713) + (_k714));
+    let _k1366 = tau_HL_HFE - _k1096 * _k1354 + _k1365;
+    let _k1367 = tau_HL_HAA - _k1354 * _k1088 + _k1364 - _k1366 * _k1108;
+    let _k1368 = _k672 * _k75;
+    let _k1369 = -(_k676 * _k74);
+    let _k1370 = -(_k3 * _k650);
+    let _k1371 = _k342 * _k396;
+    let _k1372 = -(_k529 * _k439);
+    let _k1373 = _k440 * _k493;
+    let _k1374 = -(_k433 * _k341);
+    let _k1375 = _k607 * _k4;
+    let _k1376 = -(_k958 * _k905 + _k791 * _k957 - _k931 * _k893 + _k953 * _k917
+        - _k955 * _k823 + _k928 * _k960)
+        + (base_fy
+            - (_k1368 - 1.16115091 * base_vz * base_wx + _k1369 + _k1370 + _k1371
+                + _k1372 + _k1373 + _k1374 + _k1375 + 22.7817808542 * _k50
+                + 1.16115091 * base_vx * base_wz));
+    let _k1377 = tau_FL_KFE - (_k535 + _k538 + _k541 + _k544 + _k546 + _k548 + _k549)
+        - (-(_k935 * _k893) - 0.0005426192213171667 * _k791 - _k928 * _k801);
+    let _k1378 = -(-(_k945 * _k893) - _k791 * _k801 - _k928 * _k918)
+        + (tau_FL_HFE
+            - ((_k532 + _k533 + _k534 + _k535 + _k537 + _k538 + _k539 + _k540 + _k541
+                + _k542 + _k543 + _k544 + _k545 + _k546 + _k547 + _k548) + (_k549)));
+    let _k1379 = tau_HR_HFE
+        - ((_k754 + _k755 + _k756 + _k757 + _k758 + _k759 + _k760 + _k762 + _k763 + _k764
+            + _k765 + _k766 + _k767 + _k768 + _k769 + _k770) + (_k771))
+        - (-(_k905 * _k896) - _k823 * _k1116 - _k907 * _k917);
+    let _k1380 = -(-(_k973 * _k823) - 0.0005426192213171667 * _k905 - _k896 * _k917)
+        + (tau_HR_KFE - (_k754 + _k755 + _k757 + _k762 + _k765 + _k767 + _k769));
+    let _k1381 = _k457 * _k740;
+    let _k1382 = -(0.014 * (_k522 + _k527));
+    let _k1383 = -(_k461 * _k528);
+    let _k1384 = -(_k441 * _k690);
+    let _k1385 = _k437 * _k687;
+    let _k1386 = _k466 * _k500;
+    let _k1387 = _k436 * _k693;
+    let _k1388 = -(0.0001636201578415 * _k504);
+    let _k1389 = -(0.0014853845 * _k501);
+    let _k1390 = -(_k1381 + _k1382 + _k1383 + _k1384 + _k1385 + _k1386 + _k1387 + _k1388
+        + _k1389);
+    let _k1391 = tau_FR_HAA - _k1150 * _k1353 + _k1390 - _k1351 * _k1146;
+    let _k1392 = 0.014 * (_k674 + _k675);
+    let _k1393 = 0.0001636201578415 * _k288;
+    let _k1394 = _k551 * _k264;
+    let _k1395 = -(_k324 * _k237);
+    let _k1396 = _k73 * _k339;
+    let _k1397 = _k72 * _k322;
+    let _k1398 = 0.0014853845 * _k274;
+    let _k1399 = _k235 * _k536;
+    let _k1400 = -(_k245 * _k238);
+    let _k1401 = -(-(_k941 * _k893) - _k791 * _k935 - _k928 * _k945)
+        + (tau_FL_HAA
+            - (_k1392 + _k1393 + _k1394 + _k1395 + _k1396 + _k1397 + _k1398 + _k1399
+                + _k1400));
+    let _k1402 = -(0.0014853845 * _k618);
+    let _k1403 = _k730 * _k15;
+    let _k1404 = _k616 * _k604;
+    let _k1405 = -(_k585 * _k649);
+    let _k1406 = -(0.014 * (_k643 + _k648));
+    let _k1407 = -(_k553 * _k726);
+    let _k1408 = _k580 * _k761;
+    let _k1409 = _k16 * _k724;
+    let _k1410 = 7.02001578415e-5 * _k609;
+    let _k1411 = -(-(_k1139 * _k823) - _k973 * _k905 - _k1116 * _k917)
+        + (tau_HR_HAA
+            - (_k1402 + _k1403 + _k1404 + _k1405 + _k1406 + _k1407 + _k1408 + _k1409
+                + _k1410));
+    let _k1412 = base_wx * base_wy;
+    let _k1413 = base_vx * base_vy;
+    let _k1414 = 2.914324389 * _k58;
+    let _k1415 = -(_k237 * _k238);
+    let _k1416 = _k264 * _k536;
+    let _k1417 = 0.0014853845 * _k265;
+    let _k1418 = 0.0014853845 * _k357;
+    let _k1419 = _k356 * _k385;
+    let _k1420 = -(_k432 * _k361);
+    let _k1421 = -(_k649 * _k553);
+    let _k1422 = -(0.0014853845 * _k581);
+    let _k1423 = _k580 * _k604;
+    let _k1424 = -(_k441 * _k528);
+    let _k1425 = -(0.0014853845 * _k458);
+    let _k1426 = _k466 * _k457;
+    let _k1427 = base_mz
+        - ((_k772 * _k3 + _k753 * _k439 - 0.00578574 * _k1412 + _k670 * _k342
+            - 1.16115091 * _k1413 - 0.1946 * (_k1371 + _k1374)
+            - 0.0875 * (_k1414 + _k329 + _k1415 + _k1416 + _k332 + _k1417)
+            - 0.0875 * (_k1414 + _k1418 + _k653 + _k1419 + _k654 + _k1420)
+            + 0.01938108 * _k1412 + _k715 * _k341 + _k4 * _k733 + _k74 * _k552
+            + 0.0875 * (_k731 + _k1414 + _k1421 + _k1422 + _k1423 + _k732)
+            + 1.16115091 * _k1413 + 0.1946 * (_k1368 + _k1369) + _k696 * _k440)
+            + (0.1946 * (_k1372 + _k1373) + _k75 * _k340
+                + 0.0875 * (_k1424 + _k1414 + _k688 + _k1425 + _k1426 + _k689)
+                - 0.1946 * (_k1370 + _k1375)));
+    let _k1428 = _k1427
+        - (-(_k969 * _k905) - _k1067 * _k823 - _k964 * _k893 - _k791 * _k1065
+            - _k978 * _k917 - _k928 * _k1064);
+    let _k1429 = -(_k1351 * _k1130) - _k1380 * _k975 - _k1378 * _k966 - _k1134 * _k1353
+        - _k1366 * _k1102 + _k1428 - _k1411 * _k974 - _k1166 * _k1391 - _k1367 * _k1112
+        - _k1379 * _k968 - _k962 * _k1401 - _k965 * _k1377 - _k1113 * _k1354;
+    let _k1430 = -(_k1353 * _k1243) - _k1378 * _k1208 - _k1207 * _k1401 - _k1199 * _k1366
+        - _k1377 * _k1206 - _k1411 * _k1190 - _k1351 * _k1238 - _k1204 * _k1367
+        - _k1246 * _k1429 - _k1252 * _k1391 + _k929 - _k1188 * _k1379 - _k1380 * _k1189
+        - _k1205 * _k1354;
+    let _k1431 = base_vy * base_vz;
+    let _k1432 = base_wy * base_wz;
+    let _k1433 = base_mx
+        - ((_k1381 + _k1355 + _k1392 + _k1356 + _k1357 + _k1382 + 0.0875 * _k435 + _k1358
+            - 1.16115091 * _k1431 + _k1383 + _k1402 + _k1393 + _k1394 + _k1403 + _k1359
+            + _k1360)
+            + (_k1384 + _k1395 - 0.01938108 * _k1432 + _k1385 + _k1361 + _k1386 + _k1404
+                + _k1405 - 0.0875 * _k652 + _k1362 + 0.02476124 * _k1432 + _k1363
+                + _k1396 + _k1387 + 0.0875 * _k678 + 1.16115091 * _k1431)
+            + (_k1406 + _k1397 + _k1407 + _k1398 + _k1399 + _k1408 + _k1409 + _k1388
+                + _k1400 - 0.0875 * _k531 + _k1410 + _k1389))
+        - (-(_k1294 * _k893) - _k791 * _k1280 - _k1278 * _k917 - _k1284 * _k928
+            - _k905 * _k1282 - _k823 * _k1289);
+    let _k1434 = -(_k1430 * _k1298) - _k1267 * _k1380 - _k1270 * _k1411 - _k1269 * _k1401
+        - _k1291 * _k1366 - _k1304 * _k1353 - _k1266 * _k1391 - _k1288 * _k1354 + _k1433
+        - _k1377 * _k1260 - _k1378 * _k1268 - _k1367 * _k1293 - _k1351 * _k1262
+        - _k1379 * _k1276 - _k1303 * _k1429;
+    let _k1435 = base_fz
+        - (_k673 + _k397 + _k608 + _k494 + _k530 + _k677 + 1.16115091 * base_vy * base_wx
+            + _k651 + _k434 - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k65)
+        - (-(_k905 * _k895) - _k829 * _k823 - _k866 * _k893 - _k791 * _k803
+            - _k920 * _k928 - _k912 * _k917);
+    let _k1436 = -(_k1324 * _k1401) - _k1344 * _k1434 - _k1430 * _k1339 - _k1411 * _k1320
+        - _k1315 * _k1366 - _k1379 * _k1312 - _k1313 * _k1354 - _k1353 * _k1330
+        - _k1351 * _k1318 - _k1317 * _k1380 - _k1322 * _k1377 - _k1333 * _k1367
+        - _k1429 * _k1346 - _k1378 * _k1323 - _k1327 * _k1391 + _k1435;
+    let _k1437 = (-(_k1353 * _k1170) - _k1367 * _k1184 + _k1351 * _k951 + _k1376
+        - _k1377 * _k936 - _k943 * _k1378 - _k1379 * _k952 - _k959 * _k1380
+        + _k1173 * _k1354 - _k1391 * _k1181 - _k1366 * _k1175 - _k942 * _k1401
+        - _k1349 * _k1436 - _k1311 * _k1434 - _k1411 * _k956 - _k1187 * _k1429)
+        + (-(_k1256 * _k1430));
+    let _k1438 = -(_k1076 * _k1096) + _k985 + _k986;
+    let _k1439 = 2.0 * _k902 * _k58 - 2.0 * _k29 * _k904 + _k903 * _k12;
+    let _k1440 = 2.0 * _k915 * _k29 - _k916 * _k12 - 2.0 * _k914 * _k58;
+    let _k1441 = _k12 * _k820 - 2.0 * _k29 * _k818 + 2.0 * _k822 * _k58;
+    let _k1442 = _k826 - _k896 * _k1439 - _k1440 * _k907 - _k1441 * _k1116;
+    let _k1443 = -(2.0 * _k925 * _k58) - _k12 * _k926 + 2.0 * _k29 * _k927;
+    let _k1444 = 2.0 * _k892 * _k58 - 2.0 * _k891 * _k29 + _k12 * _k890;
+    let _k1445 = 2.0 * _k777 * _k58 + _k787 * _k12 - 2.0 * _k29 * _k789;
+    let _k1446 = -(_k924 * _k1443) - _k889 * _k1444 + _k1299 - _k1441 * _k860
+        - _k1445 * _k804 - _k1440 * _k913 - _k901 * _k1439;
+    let _k1447 = -(_k1445 * _k801) - _k1444 * _k945 + _k864 - _k1443 * _k918;
+    let _k1448 = -_k1341;
+    let _k1449 = -(_k1440 * _k978) + _k1448 - _k1067 * _k1441 - _k964 * _k1444
+        - _k1065 * _k1445 - _k969 * _k1439 - _k1064 * _k1443;
+    let _k1450 = _k949 * _k1125;
+    let _k1451 = -(_k1450 * _k1118) + _k1001 + _k1002;
+    let _k1452 = _k1120 * _k1451;
+    let _k1453 = -(_k1150 * _k1451) - _k1125 * _k1146;
+    let _k1454 = _k1155 * _k1453;
+    let _k1455 = _k1101 * _k1438;
+    let _k1456 = -(_k1076 * _k1088) - _k1093 * _k1455;
+    let _k1457 = -(_k1440 * _k896) - 0.0005426192213171667 * _k1439 + _k897
+        - _k973 * _k1441;
+    let _k1458 = _k949 * _k1076;
+    let _k1459 = -(_k1443 * _k945) - _k935 * _k1445 - _k941 * _k1444;
+    let _k1460 = -(_k1139 * _k1441) - _k973 * _k1439 - _k1440 * _k1116;
+    let _k1461 = -(_k935 * _k1444) - 0.0005426192213171667 * _k1445 - _k801 * _k1443
+        + _k795;
+    let _k1462 = _k1449 - _k1442 * _k968 - _k1452 * _k1133 - _k1454 * _k1165
+        - _k966 * _k1447 - _k1456 * _k1112 - _k1457 * _k975 - _k1083 * _k1458
+        - _k962 * _k1459 - _k974 * _k1460 - _k965 * _k1461 - _k1102 * _k1438
+        - _k1125 * _k1130;
+    let _k1463 = _k1462 * _k1168;
+    let _k1464 = -(_k1076 * _k1205) - _k1442 * _k1188 + _k1446 - _k1208 * _k1447
+        - _k1245 * _k1463 - _k1457 * _k1189 - _k1460 * _k1190 - _k1204 * _k1456
+        - _k1450 * _k1234 - _k1461 * _k1206 - _k1207 * _k1459 - _k1451 * _k1243
+        - _k1199 * _k1438 - _k1242 * _k1454;
+    let _k1465 = _k1253 * _k1464;
+    let _k1466 = -(_k1440 * _k1278) - _k1445 * _k1280 - _k1284 * _k1443 - _k1294 * _k1444
+        - _k1282 * _k1439 - _k1441 * _k1289;
+    let _k1467 = -(_k1076 * _k1288) - _k1270 * _k1460 - _k1459 * _k1269 - _k1452 * _k1264
+        - _k1463 * _k1296 - _k1259 * _k1455 - _k1442 * _k1276 - _k1125 * _k1262
+        - _k1457 * _k1267 - _k1266 * _k1453 - _k1461 * _k1260 + _k1466 - _k1297 * _k1465
+        - _k1456 * _k1293 - _k1268 * _k1447;
+    let _k1468 = -(_k1445 * _k803) - _k1439 * _k895 - _k920 * _k1443 - _k1440 * _k912
+        - _k866 * _k1444 - _k829 * _k1441;
+    let _k1469 = -(_k1452 * _k1319) - _k1324 * _k1459 - _k1339 * _k1464 - _k1442 * _k1312
+        - _k1314 * _k1455 - _k1322 * _k1461 - _k1463 * _k1335 - _k1344 * _k1467
+        - _k1323 * _k1447 - _k1326 * _k1454 - _k1457 * _k1317 - _k1076 * _k1313
+        - _k1320 * _k1460 - _k1333 * _k1456 + _k1468 - _k1125 * _k1318;
+    let _k1470 = _k1348 * _k1469;
+    let _k1471 = _k1440 * _k953 - _k955 * _k1441 - _k931 * _k1444 + _k958 * _k1439
+        + _k1445 * _k957 + _k960 * _k1443;
+    let _k1472 = (-(_k1438 * _k1175) - _k1465 * _k1255 - _k1456 * _k1184 - _k936 * _k1461
+        - _k1442 * _k952 - _k1460 * _k956 - _k1311 * _k1467 - _k1452 * _k1169
+        - _k1345 * _k1470 - _k1180 * _k1454 - _k943 * _k1447 - _k1457 * _k959
+        + _k1125 * _k951 + _k1471 + _k1173 * _k1076 - _k1459 * _k942)
+        + (-(_k1463 * _k1186));
+    let _k1473 = _k1350 * _k1472;
+    let _k1474 = _k1310 * _k1467;
+    let _k1475 = _k1456 * _k1111;
+    let _k1476 = 2.50000279 - _k1445 * _k795 - _k1440 * _k826 - _k864 * _k1443
+        - _k897 * _k1439;
+    let _k1477 = 1.0
+        / ((-(_k1443 * _k1447) - _k1465 * _k1464 - _k1470 * _k1469 - _k1473 * _k1472
+            - _k1440 * _k1442 - _k1474 * _k1467 - _k1444 * _k1459 - _k1456 * _k1475
+            - _k1076 * _k1458 - _k1463 * _k1462 - _k1438 * _k1455 - _k1452 * _k1451
+            + _k1476 - _k1457 * _k1439 - _k1441 * _k1460 - _k1125 * _k1450)
+            + (-(_k1454 * _k1453) - _k1445 * _k1461));
+    let _k1478 = -(-(_k791 * _k795) - _k928 * _k864 - _k826 * _k917 - _k897 * _k905)
+        + (base_fx
+            - ((_k1424 + _k731 + 22.7817808542 * _k58 + _k1414 + _k1414 + _k1414 + _k1414
+                + _k1418 + _k688 + _k1421 + _k329 + _k1422 + _k1425
+                + 1.16115091 * base_vz * base_wy + _k1415 + _k653)
+                + (-(1.16115091 * base_vy * base_wz) + _k1419 + _k1426 + _k689 + _k1416
+                    + _k332 + _k1417 + _k1423 + _k654 + _k1420 + _k732)));
+    let _k1479 = _k1477
+        * ((-(_k1458 * _k1354) + _k1478 - _k1454 * _k1391 - _k1445 * _k1377
+            - _k1440 * _k1379 - _k1366 * _k1455 - _k1444 * _k1401 - _k1378 * _k1443
+            - _k1351 * _k1450 - _k1470 * _k1436 - _k1380 * _k1439 - _k1430 * _k1465
+            - _k1474 * _k1434 - _k1411 * _k1441 - _k1473 * _k1437 - _k1463 * _k1429)
+            + (-(_k1367 * _k1475) - _k1452 * _k1353));
+    let _k1480 = _k1350 * _k1437 - _k1473 * _k1479;
+    let _k1481 = -(_k1470 * _k1479) + _k1348 * _k1436 - _k1480 * _k1349;
+    let _k1482 = -(_k1474 * _k1479) - _k1481 * _k1344 - _k1480 * _k1311
+        + _k1310 * _k1434;
+    let _k1483 = -(_k1480 * _k1256) - _k1479 * _k1465 - _k1481 * _k1339 - _k1482 * _k1298
+        + _k1430 * _k1253;
+    let _k1484 = -(_k1481 * _k1346) - _k1303 * _k1482 - _k1187 * _k1480 + _k1168 * _k1429
+        - _k1463 * _k1479 - _k1483 * _k1246;
+    let _k1485 = -(_k1475 * _k1479) - _k1293 * _k1482 - _k1484 * _k1112 - _k1480 * _k1184
+        + _k1367 * _k1111 - _k1333 * _k1481 - _k1204 * _k1483;
+    let _k1486 = _k1200 + _k1201 + _k1202;
+    let _k1487 = -(_k901 * _k975) - _k913 * _k968 - _k965 * _k804 + _k1229
+        - _k924 * _k966 - _k974 * _k860 - _k962 * _k889;
+    let _k1488 = _k1237 + _k1212 + _k1239;
+    let _k1489 = -(_k1479 * _k1454) - _k1482 * _k1266 - _k1480 * _k1181 - _k1481 * _k1327
+        - _k1483 * _k1252 + _k1155 * _k1391 - _k1166 * _k1484;
+    let _k1490 = -(_k1134 * _k1484) - _k1452 * _k1479 - _k1304 * _k1482 + _k1120 * _k1353
+        - _k1483 * _k1243 - _k1480 * _k1170 - _k1489 * _k1150 - _k1481 * _k1330;
+    let _k1491 = -(_k1315 * _k1481) - _k1480 * _k1175 - _k1102 * _k1484 - _k1291 * _k1482
+        + _k1101 * _k1366 - _k1199 * _k1483 - _k1485 * _k1108 - _k1479 * _k1455;
+    let _k1492 = _k1192 + _k1195 + _k1197;
+    let _k1493 = -(_k1113 * _k1484) - _k1491 * _k1096 - _k1483 * _k1205 - _k1481 * _k1313
+        - _k1288 * _k1482 - _k1458 * _k1479 + _k949 * _k1354 + _k1480 * _k1173
+        - _k1485 * _k1088;
+    let _k1494 = _k1232 + _k1235 + _k1241;
+    let _k1495 = _k1480 * _k951 - _k1238 * _k1483 - _k1489 * _k1146 - _k1450 * _k1479
+        - _k1481 * _k1318 - _k1262 * _k1482 - _k1119 * _k1490 - _k1484 * _k1130
+        + _k949 * _k1351;
+    let _k1496 = _k929
+        - (_k1483 * _k1251 + _k1485 * _k1486 + _k1481 * _k1337 + _k1277 * _k1482
+            + _k1487 * _k1484 + _k1488 * _k1490 + _k1491 * _k1492 + _k1480 * _k1254
+            + _k1194 * _k1493 + _k1446 * _k1479 + _k1489 * _k1494 + _k1495 * _k1234);
+    let _k1497 = -(_k1281 * _k1482 + _k1209 * _k1483 + _k1480 * _k1185 + _k1167 * _k1484
+        + _k1479 * _k1461 + _k1481 * _k1328) + _k1377;
+    let _k1498 = _k1351
+        - (_k1129 * _k1484 + _k1125 * _k1479 + _k1489 * _k1145
+            + 0.0005426192213171667 * _k1495 + _k1233 * _k1481 + _k1483 * _k1234
+            + _k1482 * _k1261 + _k1490 * _k1118 - _k1480 * _k948);
+    let _k1499 = -(_k1179 * _k1480 + _k1481 * _k1334 + _k1482 * _k1279 + _k1117 * _k1484
+        + _k1191 * _k1483 + _k1442 * _k1479) + _k1379;
+    let _k1500 = -(-(_k1480 * _k1078) + _k1482 * _k1258 + _k1491 * _k1079
+        + _k1193 * _k1481 + _k1483 * _k1194 + _k1087 * _k1485
+        + 0.0005426192213171667 * _k1493 + _k1076 * _k1479 + _k1083 * _k1484) + _k1354;
+    let _k1501 = _k1257 + _k1090 + _k1091 + _k1092;
+    let _k1502 = _k1090 + _k1091 + _k1092;
+    let _k1503 = _k1095 + _k1031 + _k1098 + _k1099;
+    let _k1504 = -(_k1500 * _k1096)
+        - (_k1491 * _k1094 + _k1483 * _k1492 - _k1480 * _k1097 + _k1482 * _k1501
+            + _k1079 * _k1493 + _k987 * _k1479 + _k1485 * _k1502 + _k1481 * _k1196
+            + _k1484 * _k1503) + (tau_HL_HFE + _k1365);
+    let _k1505 = _k1070 + _k1075 + _k1104;
+    let _k1506 = 0.0001647932655248012 + 4.5093845e-5 + _k1107 + _k1110 + _k990;
+    let _k1507 = -(_k1504 * _k1108)
+        - (_k1485 * (0.0001647932655248012 + 4.5093845e-5 + _k1107 + _k1110)
+            + _k1074 * _k1480 + _k1481 * _k989 + _k1505 * _k1484 + _k1491 * _k1502
+            + _k1483 * _k1486 + _k1506 * _k1482 + _k1087 * _k1493) - _k1500 * _k1088
+        + (tau_HL_HAA + _k1364);
+    let _k1508 = -(_k976 * _k1484 + _k1457 * _k1479 + _k1481 * _k1332 + _k1480 * _k1171
+        + _k1483 * _k1210 + _k1482 * _k1283) + _k1380;
+    let _k1509 = -(_k1285 * _k1482 + _k1211 * _k1483 + _k1484 * _k1114 + _k1479 * _k1447
+        + _k1480 * _k1182 + _k1481 * _k1325) + _k1378;
+    let _k1510 = _k1263 + _k1141 + _k1147 + _k1148;
+    let _k1511 = _k1121 + _k1124 + _k1043 + _k1132;
+    let _k1512 = _k1141 + _k1147 + _k1148;
+    let _k1513 = -(-(_k1123 * _k1480) + _k1510 * _k1482 + _k1484 * _k1511
+        + _k1495 * _k1118 + _k1483 * _k1488 + _k1489 * _k1512 + _k1003 * _k1479
+        + _k1481 * _k1236 + _k1131 * _k1490) - _k1119 * _k1498 + (tau_FR_HFE + _k1352);
+    let _k1514 = 0.0001647932655248012 + 4.5093845e-5 + _k1152 + _k1154 + _k1006;
+    let _k1515 = _k1160 + _k1162 + _k1164;
+    let _k1516 = -(_k1146 * _k1498) + (tau_FR_HAA + _k1390) - _k1513 * _k1150
+        - (_k1481 * _k1005 + _k1512 * _k1490 + _k1480 * _k1159 + _k1495 * _k1145
+            + _k1494 * _k1483 + _k1514 * _k1482
+            + _k1489 * (0.0001647932655248012 + 4.5093845e-5 + _k1152 + _k1154)
+            + _k1515 * _k1484);
+    let _k1517 = _k1411
+        - (_k1479 * _k1460 + _k1480 * _k1176 + _k1231 * _k1483 + _k1290 * _k1482
+            + _k1481 * _k1321 + _k1484 * _k1140);
+    let _k1518 = -(_k1480 * _k946 + _k1483 * _k1244 + _k967 * _k1484 + _k1482 * _k1295
+        + _k1329 * _k1481 + _k1479 * _k1459) + _k1401;
+    let _k1519 = -(_k1331 * _k1481 + _k1505 * _k1485 + _k1287 * _k1482 + _k1489 * _k1515
+        + _k1491 * _k1503 + _k1511 * _k1490 + _k1068 * _k1484 + _k1449 * _k1479
+        + _k1483 * _k1230 + _k1495 * _k1129 + _k1480 * _k1178 + _k1083 * _k1493)
+        + _k1428;
+    let _k1520 = -(_k962 * _k1518) - _k1517 * _k974 + _k1519 - _k1507 * _k1112
+        - _k1509 * _k966 - _k1134 * _k1513 - _k1498 * _k1130 - _k1504 * _k1102
+        - _k965 * _k1497 - _k1113 * _k1500 - _k1499 * _k968 - _k1166 * _k1516
+        - _k1508 * _k975;
+    let _k1521 = -(_k1238 * _k1498) - _k1508 * _k1189 - _k1500 * _k1205 - _k1497 * _k1206
+        - _k1188 * _k1499 + _k1496 - _k1509 * _k1208 - _k1204 * _k1507 - _k1252 * _k1516
+        - _k1517 * _k1190 - _k1199 * _k1504 - _k1513 * _k1243 - _k1518 * _k1207
+        - _k1246 * _k1520;
+    let _k1522 = -(_k1282 * _k975) - _k962 * _k1294 - _k965 * _k1280 + _k1286
+        - _k974 * _k1289 - _k1278 * _k968 - _k1284 * _k966;
+    let _k1523 = -(_k1188 * _k1278) - _k1280 * _k1206 - _k1284 * _k1208 + _k1275
+        - _k1294 * _k1207 - _k1190 * _k1289 - _k1282 * _k1189;
+    let _k1524 = _k1433
+        - (_k1479 * _k1466 + _k1495 * _k1261 + _k1522 * _k1484 + _k1481 * _k1342
+            + _k1489 * _k1514 + _k1480 * _k1301 + _k1506 * _k1485 + _k1491 * _k1501
+            + _k1258 * _k1493 + _k1510 * _k1490 + _k1483 * _k1523 + _k1482 * _k1309);
+    let _k1525 = -(_k1499 * _k1276) - _k1291 * _k1504 - _k1507 * _k1293 - _k1298 * _k1521
+        - _k1497 * _k1260 - _k1267 * _k1508 - _k1288 * _k1500 - _k1268 * _k1509
+        - _k1270 * _k1517 - _k1516 * _k1266 - _k1303 * _k1520 - _k1262 * _k1498 + _k1524
+        - _k1513 * _k1304 - _k1518 * _k1269;
+    let _k1526 = -(_k795 * _k1260) - _k1267 * _k897 - _k864 * _k1268 - _k826 * _k1276;
+    let _k1527 = -(_k1317 * _k897) - _k864 * _k1323 - _k826 * _k1312 - _k1322 * _k795;
+    let _k1528 = -(_k795 * _k936) - _k826 * _k952 - _k959 * _k897 - _k943 * _k864;
+    let _k1529 = _k1448 - _k864 * _k966 - _k897 * _k975 - _k965 * _k795 - _k826 * _k968;
+    let _k1530 = -(_k1188 * _k826) - _k864 * _k1208 - _k795 * _k1206 + _k1299
+        - _k897 * _k1189;
+    let _k1531 = _k1478
+        - (_k1526 * _k1482 + _k987 * _k1491 + _k1076 * _k1493 + _k1481 * _k1527
+            + _k1480 * _k1528 + _k1479 * _k1476 + _k1003 * _k1490 + _k1484 * _k1529
+            + _k1530 * _k1483 + _k1495 * _k1125);
+    let _k1532 = -(_k866 * _k1207) - _k1188 * _k912 + _k1336 - _k829 * _k1190
+        - _k1189 * _k895 - _k803 * _k1206 - _k920 * _k1208;
+    let _k1533 = -(_k962 * _k866) - _k975 * _k895 - _k920 * _k966 - _k965 * _k803
+        - _k968 * _k912 - _k829 * _k974;
+    let _k1534 = -(_k1270 * _k829) - _k803 * _k1260 - _k1267 * _k895 - _k1276 * _k912
+        - _k920 * _k1268 + _k1341 - _k866 * _k1269;
+    let _k1535 = -(_k1495 * _k1233 + _k1193 * _k1493 + _k1480 * _k1340 + _k1489 * _k1005
+        + _k989 * _k1485 + _k1532 * _k1483 + _k1481 * _k1347 + _k1533 * _k1484
+        + _k1479 * _k1468 + _k1490 * _k1236 + _k1491 * _k1196 + _k1482 * _k1534)
+        + _k1435;
+    let _k1536 = -(_k1323 * _k1509) - _k1518 * _k1324 - _k1344 * _k1525 - _k1327 * _k1516
+        - _k1517 * _k1320 - _k1499 * _k1312 - _k1313 * _k1500 - _k1339 * _k1521
+        - _k1346 * _k1520 - _k1317 * _k1508 - _k1333 * _k1507 - _k1318 * _k1498
+        - _k1315 * _k1504 - _k1513 * _k1330 - _k1322 * _k1497 + _k1535;
+    let _k1537 = _k958 * _k1317 - _k1320 * _k955 + _k960 * _k1323 + _k1322 * _k957
+        + _k1312 * _k953 - _k931 * _k1324;
+    let _k1538 = _k1177 + _k958 * _k975 + _k965 * _k957 + _k953 * _k968 - _k974 * _k955
+        + _k960 * _k966 - _k962 * _k931;
+    let _k1539 = _k1276 * _k953 + _k957 * _k1260 + _k958 * _k1267 - _k931 * _k1269
+        + _k960 * _k1268 + _k1300 - _k1270 * _k955;
+    let _k1540 = -(_k931 * _k1207) + _k1188 * _k953 + _k960 * _k1208 + _k957 * _k1206
+        - _k955 * _k1190 + _k958 * _k1189;
+    let _k1541 = _k1376
+        - (_k1481 * _k1537 + _k1484 * _k1538 - _k1123 * _k1490 + _k1074 * _k1485
+            + _k1482 * _k1539 + _k961 * _k1480 - _k1493 * _k1078 + _k1489 * _k1159
+            + _k1479 * _k1471 - _k1495 * _k948 - _k1491 * _k1097 + _k1540 * _k1483);
+    let _k1542 = (_k1173 * _k1500 - _k1516 * _k1181 - _k1187 * _k1520 - _k1536 * _k1349
+        - _k1517 * _k956 - _k943 * _k1509 - _k1256 * _k1521 - _k1518 * _k942
+        - _k1504 * _k1175 - _k1497 * _k936 + _k1541 - _k1184 * _k1507 - _k959 * _k1508
+        - _k1513 * _k1170 - _k1311 * _k1525 + _k1498 * _k951) + (-(_k952 * _k1499));
+    let _k1543 = _k1477
+        * ((-(_k1445 * _k1497) - _k1450 * _k1498 - _k1474 * _k1525 + _k1531
+            - _k1458 * _k1500 - _k1475 * _k1507 - _k1509 * _k1443 - _k1463 * _k1520
+            - _k1513 * _k1452 - _k1516 * _k1454 - _k1536 * _k1470 - _k1440 * _k1499
+            - _k1518 * _k1444 - _k1473 * _k1542 - _k1465 * _k1521 - _k1508 * _k1439)
+            + (-(_k1504 * _k1455) - _k1517 * _k1441));
+    let _k1544 = _k1350 * _k1542 - _k1543 * _k1473;
+    let _k1545 = _k1536 * _k1348 - _k1543 * _k1470 - _k1544 * _k1349;
+    let _k1546 = -(_k1545 * _k1344) - _k1543 * _k1474 + _k1310 * _k1525
+        - _k1544 * _k1311;
+    let _k1547 = -(_k1256 * _k1544) - _k1546 * _k1298 - _k1543 * _k1465 - _k1545 * _k1339
+        + _k1253 * _k1521;
+    let _k1548 = -(_k1187 * _k1544) - _k1246 * _k1547 + _k1168 * _k1520 - _k1545 * _k1346
+        - _k1303 * _k1546 - _k1463 * _k1543;
+    let _k1549 = -(_k1545 * _k1327) - _k1252 * _k1547 - _k1266 * _k1546 - _k1166 * _k1548
+        - _k1543 * _k1454 + _k1155 * _k1516 - _k1544 * _k1181;
+    let _k1550 = -(_k1150 * _k1549) - _k1134 * _k1548 - _k1452 * _k1543 + _k1513 * _k1120
+        - _k1243 * _k1547 - _k1544 * _k1170 - _k1304 * _k1546 - _k1545 * _k1330;
+    let _k1551 = -(_k1333 * _k1545) - _k1184 * _k1544 - _k1543 * _k1475 + _k1507 * _k1111
+        - _k1293 * _k1546 - _k1548 * _k1112 - _k1204 * _k1547;
+    let _k1552 = _k1504 * _k1101 - _k1102 * _k1548 - _k1543 * _k1455 - _k1291 * _k1546
+        - _k1545 * _k1315 - _k1199 * _k1547 - _k1551 * _k1108 - _k1544 * _k1175;
+    let _k1553 = _k949 * _k1500 - _k1288 * _k1546 - _k1551 * _k1088 - _k1096 * _k1552
+        - _k1113 * _k1548 + _k1173 * _k1544 - _k1205 * _k1547 - _k1545 * _k1313
+        - _k1543 * _k1458;
+    let _k1554 = -(_k1262 * _k1546) + _k949 * _k1498 - _k1548 * _k1130 - _k1119 * _k1550
+        - _k1238 * _k1547 + _k1544 * _k951 - _k1146 * _k1549 - _k1543 * _k1450
+        - _k1545 * _k1318;
+    let _k1555 = _k1496
+        - (_k1543 * _k1446 + _k1488 * _k1550 + _k1277 * _k1546 + _k1553 * _k1194
+            + _k1494 * _k1549 + _k1234 * _k1554 + _k1251 * _k1547 + _k1551 * _k1486
+            + _k1545 * _k1337 + _k1492 * _k1552 + _k1544 * _k1254 + _k1487 * _k1548);
+    let _k1556 = _k1517
+        - (_k1231 * _k1547 + _k1176 * _k1544 + _k1290 * _k1546 + _k1548 * _k1140
+            + _k1545 * _k1321 + _k1543 * _k1460);
+    let _k1557 = -(_k1179 * _k1544 + _k1279 * _k1546 + _k1191 * _k1547 + _k1545 * _k1334
+        + _k1442 * _k1543 + _k1117 * _k1548) + _k1499;
+    let _k1558 = -(_k1533 * _k1548 + _k1550 * _k1236 + _k1196 * _k1552 + _k1545 * _k1347
+        + _k1193 * _k1553 + _k1532 * _k1547 + _k1543 * _k1468 + _k1551 * _k989
+        + _k1233 * _k1554 + _k1549 * _k1005 + _k1340 * _k1544 + _k1546 * _k1534)
+        + _k1535;
+    let _k1559 = _k1558 * _k65;
+    let _k1560 = _k1519
+        - (_k1068 * _k1548 + _k1505 * _k1551 + _k1511 * _k1550 + _k1129 * _k1554
+            + _k1230 * _k1547 + _k1287 * _k1546 + _k1544 * _k1178 + _k1083 * _k1553
+            + _k1449 * _k1543 + _k1545 * _k1331 + _k1503 * _k1552 + _k1515 * _k1549);
+    let _k1561 = _k1531
+        - (_k1548 * _k1529 + _k1076 * _k1553 + _k1545 * _k1527 + _k1528 * _k1544
+            + _k1526 * _k1546 + _k1125 * _k1554 + _k1530 * _k1547 + _k1003 * _k1550
+            + _k1543 * _k1476 + _k987 * _k1552);
+    let _k1562 = 2.0 * _k1561 * _k58;
+    let _k1563 = _k1508
+        - (_k1545 * _k1332 + _k1457 * _k1543 + _k1546 * _k1283 + _k976 * _k1548
+            + _k1210 * _k1547 + _k1544 * _k1171);
+    let _k1564 = -(_k1523 * _k1547 + _k1549 * _k1514 + _k1506 * _k1551 + _k1522 * _k1548
+        + _k1552 * _k1501 + _k1544 * _k1301 + _k1546 * _k1309 + _k1510 * _k1550
+        + _k1543 * _k1466 + _k1553 * _k1258 + _k1554 * _k1261 + _k1545 * _k1342)
+        + _k1524;
+    let _k1565 = _k1541
+        - (_k961 * _k1544 - _k1097 * _k1552 + _k1543 * _k1471 - _k948 * _k1554
+            - _k1123 * _k1550 + _k1540 * _k1547 + _k1545 * _k1537 + _k1546 * _k1539
+            + _k1074 * _k1551 + _k1549 * _k1159 - _k1553 * _k1078 + _k1548 * _k1538);
+    let _k1566 = 2.0 * _k1565 * _k50;
+    let _k1567 = _k1555 * _k60 + _k1556 * _k63 + _k54 * _k1557 + _k1559 + _k64 * _k1560
+        + _k1562 + _k1563 * _k57 + _k1564 * _k49 + _k1566;
+    let _k1568 = _k1565 * _k32;
+    let _k1569 = 2.0 * _k35 * _k1558;
+    let _k1570 = 2.0 * _k1561 * _k29;
+    let _k1571 = _k151 * _k1567
+        - (_k1555 * _k134 + _k1568 + _k1557 * _k145 + _k1569 + _k146 * _k1560
+            + _k1556 * _k141 + _k1564 * _k142 + _k137 * _k1563 + _k1570);
+    let _k1572 = _k1561 * _k12;
+    let _k1573 = 2.0 * _k1565 * _k7;
+    let _k1574 = 2.0 * _k2 * _k1558;
+    let _k1575 = _k165 * _k1567
+        - (_k1572 + _k1573 + _k158 * _k1557 + _k159 * _k1564 + _k162 * _k1560
+            + _k1555 * _k163 + _k160 * _k1556 + _k1574 + _k1563 * _k161)
+        - _k167 * _k1571;
+    let _k1576 = -(_k967 * _k1548 + _k1543 * _k1459 + _k1545 * _k1329 + _k1546 * _k1295
+        + _k1544 * _k946 + _k1244 * _k1547) + _k1518;
+    let _k1577 = -(_k1545 * _k1328 + _k1167 * _k1548 + _k1543 * _k1461 + _k1281 * _k1546
+        + _k1185 * _k1544 + _k1209 * _k1547) + _k1497;
+    let _k1578 = -(_k1285 * _k1546 + _k1548 * _k1114 + _k1182 * _k1544 + _k1545 * _k1325
+        + _k1211 * _k1547 + _k1543 * _k1447) + _k1509;
+    let _k1579 = -(_k206 * _k1571) - _k205 * _k1575 + _k192 * _k1567
+        - (_k190 * _k1555 + _k1559 + _k1576 * _k202 + _k1577 * _k200 + _k188 * _k1560
+            + _k1562 + _k189 * _k1564 + _k1566 + _k1578 * _k195);
+    let _k1580 = _k213 * _k1567 - _k1579 * _k220 - _k223 * _k1571
+        - (_k210 * _k1560 + _k215 * _k1577 + _k1568 + _k1576 * _k218 + _k1569
+            + _k209 * _k1555 + _k1570 + _k1564 * _k211 + _k217 * _k1578)
+        - _k222 * _k1575;
+    let _k1581 = 1.0
         / (-(_k112 * _k111) + _k110 * _k110 + _k113 + _k114 - _k154 * _k148
             + _k157 * _k157 + _k108 * _k108 - _k169 * _k171 + _k174 * _k174 + _k168
             - _k208 * _k204 + _k198 * _k198 + _k107 * _k107 - _k225 * _k221)
-        * (_k198 * _k1532 - _k1570 * _k225 - _k112 * _k1561 - _k154 * _k1562 + _k1563
-            + _k157 * _k1568 + _k1564 - _k208 * _k1569 - _k171 * _k1566 + _k1565
-            + _k1567 * _k174 + _k110 * _k1555 + _k107 * _k1556 + _k1557 * _k108);
-    let _k1572 = -(_k1571 * _k225) + _k1570 * _k224;
-    let _k1573 = -(_k1572 * _k220) + _k1569 * _k207 - _k208 * _k1571;
-    let _k1574 = -(_k1571 * _k171) - _k205 * _k1573 + _k170 * _k1566 - _k1572 * _k222;
-    let _k1575 = -(_k1574 * _k167) - _k154 * _k1571 - _k1572 * _k223 + _k1562 * _k153
-        - _k206 * _k1573;
-    _out[0] = _k1571;
-    _out[1] = _k1572;
-    _out[2] = _k1573;
-    _out[3] = _k1574;
-    _out[4] = _k1575;
-    _out[5] = -(_k192 * _k1573) - _k1571 * _k112 + _k67 * _k1561 - _k165 * _k1574
-        - _k1572 * _k213 - _k151 * _k1575;
+        * (_k112 * _k1567 - _k154 * _k1571 - _k208 * _k1579
+            - (_k198 * _k1577 + _k1572 + _k1573 + _k1578 * _k157 + _k1574
+                + _k107 * _k1555 + _k1560 * _k108 + _k110 * _k1564 + _k1576 * _k174)
+            - _k225 * _k1580 - _k1575 * _k171);
+    let _k1582 = _k224 * _k1580 - _k1581 * _k225;
+    let _k1583 = _k1579 * _k207 - _k1582 * _k220 - _k208 * _k1581;
+    let _k1584 = -(_k205 * _k1583) - _k1581 * _k171 - _k1582 * _k222 + _k170 * _k1575;
+    let _k1585 = -(_k1582 * _k223) - _k1584 * _k167 + _k153 * _k1571 - _k206 * _k1583
+        - _k154 * _k1581;
+    _out[0] = _k1581;
+    _out[1] = _k1582;
+    _out[2] = _k1583;
+    _out[3] = _k1584;
+    _out[4] = _k1585;
+    _out[5] = -(_k151 * _k1585) - _k67 * _k1567 - _k1582 * _k213 - _k1581 * _k112
+        - _k1583 * _k192 - _k165 * _k1584;
     commit(_out, out, "contact_forces")
 }
 
@@ -6818,10 +6806,10 @@ pub fn contact_forces(
 /// contacts with the ground in [`CONTACTS`]: the contact holds without slipping while it stays below the
 /// friction coefficient and `f_n > 0`.
 ///
-/// First levels (841 named quantities left out; `ClosedForms` prints them all):
+/// First levels (867 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `mu_FL_FOOT = sqrt([8299 ops]^2 + [8264 ops]^2*[968 ops]^2)/(-1/[657 ops]*(-[7943 ops] - [8237 ops] + [7494 ops] + [7287 ops] - [7847 ops] + [9 more terms, 67870 ops])*1/[967 ops]*([148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 ops] + [7 more terms, 1755 ops]) - 1/[657 ops]*([8 ops] + [141 ops] + [142 ops] + [10 ops] + [148 ops] + [7 more terms, 1982 ops])*([8154 ops] - [8297 ops]) + 1/[657 ops]*([7489 ops] - [7759 ops] + [7489 ops] - [7943 ops] - [7835 ops] + [7 more terms, 51804 ops]))`
-/// - `mu_HR_FOOT = sqrt([8332 ops]^2 + [8318 ops]^2)/(([7291 ops] + [7291 ops] + [7489 ops] + [7493 ops] + [7287 ops] + [4 more terms, 29928 ops])*1/[208 ops] - 1/[208 ops]*([8 ops] + [182 ops] + [182 ops] + [10 ops] + [181 ops] + [10 ops])*([8154 ops] - [8297 ops]) - ([5 ops] + [5 ops] + [178 ops] + [176 ops] + [176 ops] + [6 ops])*1/[208 ops]*(-[8297 ops] - [8301 ops] + [8045 ops]) - 1/[208 ops]*(-[7943 ops] - [8237 ops] + [7494 ops] + [7287 ops] - [7847 ops] + [9 more terms, 67870 ops])*1/[967 ops]*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops]) - ([7815 ops] - [8301 ops] - [8309 ops] - [8297 ops] - [8320 ops])*1/[208 ops]*([154 ops] + [8 ops] + [142 ops] + [10 ops] + [147 ops] + [4 more terms, 445 ops]) - 1/[208 ops]*(-[8309 ops] - [8297 ops] - [8301 ops] + [7909 ops])*([148 ops] + [10 ops] + [10 ops] + [142 ops] + [148 ops] + [4 more terms, 449 ops]))`
+/// - `mu_FL_FOOT = sqrt([8151 ops]^2 + [968 ops]^2*[8116 ops]^2)/(1/[657 ops]*(-[7704 ops] + [7628 ops] - [7812 ops] - [7598 ops]) - 1/[657 ops]*1/[967 ops]*([148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 ops] + [7 more terms, 1755 ops])*(-[7598 ops] - [7716 ops] - [8089 ops] - [7954 ops] + [7634 ops] - [7812 ops]) - 1/[657 ops]*([8 ops] + [141 ops] + [142 ops] + [10 ops] + [148 ops] + [7 more terms, 1982 ops])*(-[8149 ops] + [8006 ops]))`
+/// - `mu_HR_FOOT = sqrt([8170 ops]^2 + [8184 ops]^2)/(-1/[208 ops]*([8 ops] + [182 ops] + [182 ops] + [10 ops] + [181 ops] + [10 ops])*(-[8149 ops] + [8006 ops]) - 1/[208 ops]*([7684 ops] - [8161 ops] - [8172 ops] - [8153 ops] - [8149 ops])*([154 ops] + [8 ops] + [142 ops] + [10 ops] + [147 ops] + [4 more terms, 445 ops]) - 1/[208 ops]*1/[967 ops]*(-[7598 ops] - [7716 ops] - [8089 ops] - [7954 ops] + [7634 ops] - [7812 ops])*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops]) - 1/[208 ops]*([7258 ops] + [7409 ops] + [7412 ops] + [7258 ops] + [7417 ops] + [4 more terms, 29502 ops]) - 1/[208 ops]*(-[8149 ops] - [8161 ops] - [8153 ops] + [7778 ops])*([148 ops] + [10 ops] + [10 ops] + [142 ops] + [148 ops] + [4 more terms, 449 ops]) - ([5 ops] + [5 ops] + [178 ops] + [176 ops] + [176 ops] + [6 ops])*1/[208 ops]*([7897 ops] - [8149 ops] - [8153 ops]))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -7171,1912 +7159,1895 @@ pub fn friction_cone_ratios(
         / (-(_k112 * _k111) + _k110 * _k110 + _k113 + _k114 - _k154 * _k148
             + _k157 * _k157 + _k108 * _k108 - _k169 * _k171 + _k174 * _k174 + _k168
             - _k208 * _k204 + _k198 * _k198 + _k107 * _k107 - _k225 * _k221);
-    let _k227 = 0.000615720268358608 * _k71;
-    let _k228 = 0.0005426192213171667 + _k227;
-    let _k229 = -(_k217 * _k200) + _k215 * _k195;
-    let _k230 = -(_k218 * _k195) + _k217 * _k202;
-    let _k231 = -(_k218 * _k200) + _k215 * _k202;
-    let _k232 = 1.0 / (_k229 * _k174 + _k198 * _k230 - _k231 * _k157);
-    let _k233 = _k232 * _k231;
-    let _k234 = _k232 * (_k198 * _k202 - _k174 * _k200);
-    let _k235 = _k232 * (_k198 * _k218 - _k215 * _k174);
-    let _k236 = -(2.0 * _k7 * _k233) + _k32 * _k234 - 2.0 * _k50 * _k235;
-    let _k237 = 2.0453744565e-6 - 0.0038482516772413 * _k70;
-    let _k238 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k71;
-    let _k239 = -(_k72 * _k237) + _k238 * _k73;
-    let _k240 = _k239 * _k75;
-    let _k241 = -_k240 - 0.0086740799087429 * _k74;
-    let _k242 = 0.00014411702531268668 * _k70;
-    let _k243 = 3.3497340042275575e-5 * _k70;
-    let _k244 = _k242 + _k243;
-    let _k245 = _k73 * _k244;
-    let _k246 = 0.00014411702531268668 * _k71;
-    let _k247 = 3.3497340042275575e-5 * _k71;
-    let _k248 = _k246 + _k247;
-    let _k249 = _k72 * _k248;
-    let _k250 = 0.0038482516772413 * _k72 * _k71 + 0.0038482516772413 * _k73 * _k70;
-    let _k251 = 0.014 * _k250;
-    let _k252 = _k245 + _k249 + _k251;
-    let _k253 = _k232 * (-(_k174 * _k195) + _k202 * _k157);
-    let _k254 = _k232 * (_k218 * _k157 - _k217 * _k174);
-    let _k255 = _k232 * _k230;
-    let _k256 = -(_k32 * _k253) + 2.0 * _k254 * _k50 + 2.0 * _k255 * _k7;
-    let _k257 = 0.0005446477058047093 * _k70;
-    let _k258 = -(0.000615720268358608 * _k71);
-    let _k259 = _k71 * _k71;
-    let _k260 = 2.0 * (1.113370774032678e-5 + _k227);
-    let _k261 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k257 * _k70 + _k258 + _k258
-        + 5.03848448754259e-6 * _k259 + _k260;
-    let _k262 = 5.03848448754259e-6 * _k70;
-    let _k263 = 1.609852873477455e-7 + _k71 * _k262 - _k257 * _k71
+    let _k227 = base_wx * base_wz;
+    let _k228 = -(0.0875 * base_wz);
+    let _k229 = base_vx + _k228;
+    let _k230 = base_vy + 0.1946 * base_wz;
+    let _k231 = _k230 * _k75;
+    let _k232 = -(0.0875 * base_wx);
+    let _k233 = 0.1946 * base_wy;
+    let _k234 = base_vz - (_k232 + _k233);
+    let _k235 = _k234 * _k74;
+    let _k236 = _k231 + _k235;
+    let _k237 = 0.14853845 * _k236;
+    let _k238 = base_wz * _k75 - base_wy * _k74;
+    let _k239 = _k237 - 0.01169101578415 * _k238;
+    let _k240 = 0.14853845 * _k229;
+    let _k241 = -(0.0014853845 * _k238) + _k240;
+    let _k242 = 19.62 * _k84;
+    let _k243 = 9.81 * _k85;
+    let _k244 = -(_k230 * _k74);
+    let _k245 = _k234 * _k75;
+    let _k246 = _k244 + _k245;
+    let _k247 = u_FL_HAA * _k246;
+    let _k248 = _k242 + _k243 + _k247;
+    let _k249 = base_vx + _k228 - 0.014 * _k238;
+    let _k250 = _k73 * _k249;
+    let _k251 = base_wx + u_FL_HAA;
+    let _k252 = _k244 + 0.014 * _k251 + _k245;
+    let _k253 = -(_k72 * _k252);
+    let _k254 = _k250 + _k253;
+    let _k255 = -(_k72 * _k238) + _k73 * _k251;
+    let _k256 = base_wy * _k75;
+    let _k257 = base_wz * _k74;
+    let _k258 = u_FL_HFE + _k256 + _k257;
+    let _k259 = _k73 * _k252;
+    let _k260 = _k72 * _k249;
+    let _k261 = _k259 + _k260;
+    let _k262 = _k73 * _k238 + _k72 * _k251;
+    let _k263 = -(0.01169101578415 * _k254) - 3.9595442777388946e-8 * _k255
+        + 0.0013320948074879001 * _k258 - 2.0453744565e-6 * _k261
+        + 0.0002730308797879413 * _k262;
+    let _k264 = -(0.01169101578415 * _k258) - 0.0028754860404785 * _k262
+        + 0.14853845 * _k254;
+    let _k265 = _k256 + _k257;
+    let _k266 = u_FL_HAA * _k265;
+    let _k267 = _k72 * _k266;
+    let _k268 = -(u_FL_HFE * _k262) + _k267;
+    let _k269 = _k73 * _k266;
+    let _k270 = -_k269 + u_FL_HFE * _k255;
+    let _k271 = 19.62 * _k58;
+    let _k272 = 0.014 * _k266 + _k271;
+    let _k273 = _k73 * _k272;
+    let _k274 = u_FL_HAA * _k236;
+    let _k275 = 9.81 * _k77 - _k274 - 19.62 * _k76;
+    let _k276 = -(_k72 * _k275);
+    let _k277 = -(u_FL_HFE * _k261);
+    let _k278 = _k273 + _k276 + _k277;
+    let _k279 = 0.16 * _k255;
+    let _k280 = _k231 + _k235 + _k279;
+    let _k281 = _k71 * _k262 + _k70 * _k255;
+    let _k282 = _k250 - (0.03745 * _k262 + 0.16 * _k258) + _k253;
+    let _k283 = _k282 * _k71;
+    let _k284 = 0.03745 * _k255 + _k259 + _k260;
+    let _k285 = -(_k284 * _k70);
+    let _k286 = _k283 + _k285;
+    let _k287 = u_FL_KFE + u_FL_HFE + _k256 + _k257;
+    let _k288 = -(0.0002972952667644 * _k281) + 0.03763607 * _k286
+        - 0.0038482516772413 * _k287;
+    let _k289 = u_FL_HAA * _k238;
+    let _k290 = _k284 * _k71;
+    let _k291 = _k282 * _k70;
+    let _k292 = _k290 + _k291;
+    let _k293 = _k71 * _k255 - _k70 * _k262;
+    let _k294 = 0.0002972952667644 * _k292 + 0.0038482516772413 * _k280
+        + 0.0005446477058047093 * _k293;
+    let _k295 = 3.3497340042275575e-5 * _k281 + 0.0005426192213171667 * _k287
+        - 0.0038482516772413 * _k286;
+    let _k296 = u_FL_HFE * _k254;
+    let _k297 = _k275 * _k73;
+    let _k298 = _k72 * _k272;
+    let _k299 = 0.03745 * _k268;
+    let _k300 = _k296 + _k297 + _k298 + _k299;
+    let _k301 = -(0.16 * _k289 + 0.03745 * _k270);
+    let _k302 = _k273 + _k276 + _k301 + _k277;
+    let _k303 = -(u_FL_KFE * _k292);
+    let _k304 = -(_k300 * _k70) + _k302 * _k71 + _k303;
+    let _k305 = _k268 * _k70 + u_FL_KFE * _k293 + _k270 * _k71;
+    let _k306 = 0.0038482516772413 * _k293 + 0.03763607 * _k280;
+    let _k307 = -(_k280 * _k288) + 3.3497340042275575e-5 * _k289 - _k294 * _k287
+        + _k295 * _k293 - 0.0002972952667644 * _k304 + 5.03848448754259e-6 * _k305
+        + _k286 * _k306;
+    let _k308 = -(0.0002972952667644 * _k286) + 5.03848448754259e-6 * _k281
+        + 3.3497340042275575e-5 * _k287;
+    let _k309 = 0.16 * _k268;
+    let _k310 = _k242 + _k243 + _k309 + _k247;
+    let _k311 = 0.0002972952667644 * _k293 + 0.03763607 * _k292;
+    let _k312 = -(_k270 * _k70) + _k268 * _k71 - u_FL_KFE * _k281;
+    let _k313 = u_FL_KFE * _k286;
+    let _k314 = _k302 * _k70 + _k313 + _k71 * _k300;
+    let _k315 = _k308 * _k287 - _k292 * _k306 - _k295 * _k281
+        + 0.0038482516772413 * _k310 + _k311 * _k280 + 0.0005446477058047093 * _k312
+        + 0.0002972952667644 * _k314;
+    let _k316 = 1.609852873477455e-7 * _k262 + 0.0013868999621022783 * _k255
+        - 3.9595442777388946e-8 * _k258 + 0.01169101578415 * _k236
+        + 0.0028754860404785 * _k261;
+    let _k317 = _k237 + 0.01169101578415 * _k255 + 2.0453744565e-6 * _k262;
+    let _k318 = 0.03763607 * _k304 - 0.0002972952667644 * _k305 - _k306 * _k281
+        - 0.0038482516772413 * _k289 + _k311 * _k287;
+    let _k319 = _k71 * _k318;
+    let _k320 = -(_k288 * _k287) + 0.0002972952667644 * _k312 + 0.03763607 * _k314
+        + _k306 * _k293;
+    let _k321 = _k70 * _k320;
+    let _k322 = _k319 + _k321;
+    let _k323 = _k263 * _k255 - _k236 * _k264 + 1.609852873477455e-7 * _k268
+        + 8.590521094399053e-5 * _k270 - 0.0028754860404785 * _k278 + _k71 * _k307
+        - _k315 * _k70 - _k258 * _k316 + 2.0453744565e-6 * _k248 + _k317 * _k254
+        + 0.0002730308797879413 * _k289 - 0.03745 * _k322;
+    let _k324 = -(0.02914324389 * _k58);
+    let _k325 = 0.01169101578415 * _k246 + 0.001332094779323094 * _k265
+        + 0.0001636201578415 * _k251;
+    let _k326 = -(_k318 * _k70);
+    let _k327 = _k296 + _k297 + _k298;
+    let _k328 = _k71 * _k320;
+    let _k329 = _k317 * _k255 - 2.0453744565e-6 * _k289 + _k326
+        + 0.0028754860404785 * _k268 - _k258 * _k264 + 0.14853845 * _k327 + _k328;
+    let _k330 = _k72 * _k329;
+    let _k331 = -(2.0453744565e-6 * _k258) + 0.0028754860404785 * _k255
+        + 0.14853845 * _k261;
+    let _k332 = 0.14853845 * _k278 + _k319 - 0.01169101578415 * _k289 - _k317 * _k262
+        + _k331 * _k258 + _k321 - 0.0028754860404785 * _k270;
+    let _k333 = _k73 * _k332;
+    let _k334 = 0.0014853845 * _k246 + 0.0001636201578415 * _k265 + 4.5093845e-5 * _k251;
+    let _k335 = 0.0038482516772413 * _k312;
+    let _k336 = -(_k311 * _k293);
+    let _k337 = _k281 * _k288;
+    let _k338 = 0.03763607 * _k310;
+    let _k339 = 0.0002730308797879413 * _k258 + 1.609852873477455e-7 * _k255
+        + 2.0453744565e-6 * _k236 + 8.590521094399053e-5 * _k262
+        - 0.0028754860404785 * _k254;
+    let _k340 = _k331 * _k236 + _k307 * _k70 + 0.16 * (_k335 + _k336 + _k337 + _k338)
+        + _k71 * _k315 + 0.0028754860404785 * _k327 + _k339 * _k258 - _k261 * _k317
+        - _k263 * _k262 + 0.03745 * (_k326 + _k328) + 0.01169101578415 * _k248
+        + 1.609852873477455e-7 * _k270 + 0.0013868999621022783 * _k268
+        - 3.9595442777388946e-8 * _k289;
+    let _k341 = _k229 * _k239 - _k236 * _k241 - 0.01169101578415 * _k248 + _k323 * _k73
+        + _k324 + _k325 * _k251 - 0.014 * (_k330 + _k333) - 0.001346088624323094 * _k266
+        - _k334 * _k265 - _k72 * _k340;
+    let (_k342, _k343) = ::libm::sincos(HL_HAA);
+    let _k344 = -(0.1946 * base_wy);
+    let _k345 = base_vz - (_k232 + _k344);
+    let _k346 = _k345 * _k343;
+    let _k347 = base_vy - 0.1946 * base_wz;
+    let _k348 = -(_k347 * _k342);
+    let _k349 = _k346 + _k348;
+    let _k350 = u_HL_HAA * _k349;
+    let _k351 = 19.62 * _k50 * _k343;
+    let _k352 = 9.81 * _k342 * _k65;
+    let _k353 = _k350 + _k351 + _k352;
+    let _k354 = 0.14853845 * _k353;
+    let _k355 = base_wy * _k343;
+    let _k356 = base_wz * _k342;
+    let _k357 = _k355 + _k356;
+    let _k358 = u_HL_HAA * _k357;
+    let (_k359, _k360) = ::libm::sincos(HL_HFE);
+    let _k361 = base_wx + u_HL_HAA;
+    let _k362 = base_wz * _k343 - base_wy * _k342;
+    let _k363 = _k361 * _k359 + _k360 * _k362;
+    let _k364 = _k358 * _k359 - u_HL_HFE * _k363;
+    let _k365 = _k350 + 0.16 * _k364 + _k351 + _k352;
+    let _k366 = 0.03763607 * _k365;
+    let (_k367, _k368) = ::libm::sincos(HL_KFE);
+    let _k369 = _k346 + _k348 + 0.014 * _k361;
+    let _k370 = -(_k369 * _k359);
+    let _k371 = base_vx + _k228 - 0.014 * _k362;
+    let _k372 = _k360 * _k371;
+    let _k373 = u_HL_HFE + _k355 + _k356;
+    let _k374 = _k370 + _k372 - (0.16 * _k373 + 0.03745 * _k363);
+    let _k375 = _k371 * _k359;
+    let _k376 = -(_k362 * _k359) + _k360 * _k361;
+    let _k377 = _k360 * _k369;
+    let _k378 = _k375 + 0.03745 * _k376 + _k377;
+    let _k379 = _k367 * _k374 + _k368 * _k378;
+    let _k380 = _k368 * _k376 - _k363 * _k367;
+    let _k381 = 0.03763607 * _k379 + 0.0002972952667644 * _k380;
+    let _k382 = -(_k381 * _k380);
+    let _k383 = -(_k360 * _k358) + u_HL_HFE * _k376;
+    let _k384 = _k375 + _k377;
+    let _k385 = -(2.0453744565e-6 * _k373) + 0.14853845 * _k384
+        + 0.0028754860404785 * _k376;
+    let _k386 = -(0.01169101578415 * _k357) + 0.0014853845 * _k361 + 0.14853845 * _k349;
+    let _k387 = _k370 + _k372;
+    let _k388 = -(0.01169101578415 * _k373) - 0.0028754860404785 * _k363
+        + 0.14853845 * _k387;
+    let _k389 = -(0.0014853845 * _k362) + _k240;
+    let _k390 = _k376 * _k367 + _k363 * _k368;
+    let _k391 = -(_k367 * _k383) - u_HL_KFE * _k390 + _k364 * _k368;
+    let _k392 = 0.0038482516772413 * _k391;
+    let _k393 = -(_k367 * _k378) + _k368 * _k374;
+    let _k394 = u_HL_HFE + u_HL_KFE + _k355 + _k356;
+    let _k395 = -(0.0002972952667644 * _k390) + 0.03763607 * _k393
+        - 0.0038482516772413 * _k394;
+    let _k396 = _k390 * _k395;
+    let _k397 = _k354 + _k354 + _k366 + _k382 + 2.0453744565e-6 * _k383
+        + 0.01169101578415 * _k364 - _k385 * _k376 - 0.01169101578415 * _k358
+        - _k361 * _k386 + _k388 * _k363 + _k389 * _k362 + _k392 + _k396;
+    let _k398 = _k342 * _k397;
+    let _k399 = _k364 * _k367 + _k368 * _k383 + u_HL_KFE * _k380;
+    let _k400 = _k347 * _k343;
+    let _k401 = _k345 * _k342;
+    let _k402 = _k400 + 0.16 * _k376 + _k401;
+    let _k403 = 0.03763607 * _k402 + 0.0038482516772413 * _k380;
+    let _k404 = u_HL_HAA * _k362;
+    let _k405 = 0.014 * _k358 + _k271;
+    let _k406 = _k360 * _k405;
+    let _k407 = _k400 + _k401;
+    let _k408 = -(u_HL_HAA * _k407) + 9.81 * _k343 * _k65 - 19.62 * _k50 * _k342;
+    let _k409 = -(_k408 * _k359);
+    let _k410 = -(u_HL_HFE * _k384);
+    let _k411 = _k406 + _k409 - (0.03745 * _k383 + 0.16 * _k404) + _k410;
+    let _k412 = u_HL_HFE * _k387;
+    let _k413 = _k405 * _k359;
+    let _k414 = _k360 * _k408;
+    let _k415 = _k412 + _k413 + 0.03745 * _k364 + _k414;
+    let _k416 = -(u_HL_KFE * _k379) + _k368 * _k411 - _k415 * _k367;
+    let _k417 = -(0.0002972952667644 * _k399) + _k381 * _k394 - _k390 * _k403
+        - 0.0038482516772413 * _k404 + 0.03763607 * _k416;
+    let _k418 = -(_k417 * _k367);
+    let _k419 = _k411 * _k367 + _k415 * _k368 + u_HL_KFE * _k393;
+    let _k420 = 0.03763607 * _k419 + _k380 * _k403 + 0.0002972952667644 * _k391
+        - _k395 * _k394;
+    let _k421 = _k420 * _k368;
+    let _k422 = 0.14853845 * _k407;
+    let _k423 = 0.01169101578415 * _k376 + 2.0453744565e-6 * _k363 + _k422;
+    let _k424 = _k412 + _k413 + _k414;
+    let _k425 = _k418 + 0.0028754860404785 * _k364 + _k421 + _k423 * _k376
+        - 2.0453744565e-6 * _k404 + 0.14853845 * _k424 - _k373 * _k388;
+    let _k426 = _k360 * _k425;
+    let _k427 = _k420 * _k367;
+    let _k428 = _k368 * _k417;
+    let _k429 = _k406 + _k409 + _k410;
+    let _k430 = -(0.01169101578415 * _k404);
+    let _k431 = -(0.0028754860404785 * _k383) + _k427 + _k428 + 0.14853845 * _k429
+        - _k423 * _k363 + _k373 * _k385 + _k430;
+    let _k432 = -(_k431 * _k359);
+    let _k433 = _k422 + 0.01169101578415 * _k362;
+    let _k434 = _k426 + _k432 + 0.14853845 * _k408 - _k357 * _k389 + _k430
+        + _k433 * _k361;
+    let _k435 = _k434 * _k343;
+    let _k436 = _k398 + _k435;
+    let (_k437, _k438) = ::libm::sincos(FR_HFE);
+    let _k439 = base_wx + u_FR_HAA;
+    let (_k440, _k441) = ::libm::sincos(FR_HAA);
+    let _k442 = base_wz * _k441 - base_wy * _k440;
+    let _k443 = _k437 * _k439 + _k442 * _k438;
+    let _k444 = base_wy * _k441;
+    let _k445 = base_wz * _k440;
+    let _k446 = u_FR_HFE + _k444 + _k445;
+    let _k447 = -(_k230 * _k440);
+    let _k448 = 0.0875 * base_wx;
+    let _k449 = base_vz - (_k448 + _k233);
+    let _k450 = _k449 * _k441;
+    let _k451 = _k447 - 0.014 * _k439 + _k450;
+    let _k452 = -(_k437 * _k451);
+    let _k453 = 0.0875 * base_wz;
+    let _k454 = base_vx + 0.014 * _k442 + _k453;
+    let _k455 = _k438 * _k454;
+    let _k456 = _k452 + _k455;
+    let _k457 = -(0.01169101578415 * _k446) + 0.0028754860404785 * _k443
+        + 0.14853845 * _k456;
+    let _k458 = _k444 + _k445;
+    let _k459 = u_FR_HAA * _k458;
+    let _k460 = _k437 * _k459 - u_FR_HFE * _k443;
+    let _k461 = 9.81 * _k440 * _k65;
+    let _k462 = _k447 + _k450;
+    let _k463 = u_FR_HAA * _k462;
+    let _k464 = 19.62 * _k50 * _k441;
+    let _k465 = _k461 + _k463 + _k464;
+    let _k466 = 0.14853845 * _k465;
+    let _k467 = 0.01169101578415 * _k458 + 0.14853845 * _k462 - 0.0014853845 * _k439;
+    let _k468 = _k438 * _k439 - _k442 * _k437;
+    let (_k469, _k470) = ::libm::sincos(FR_KFE);
+    let _k471 = _k468 * _k469 + _k443 * _k470;
+    let _k472 = u_FR_HFE + u_FR_KFE + _k444 + _k445;
+    let _k473 = _k451 * _k438;
+    let _k474 = _k437 * _k454;
+    let _k475 = _k473 + _k474 - 0.03745 * _k468;
+    let _k476 = _k452 - (0.16 * _k446 - 0.03745 * _k443) + _k455;
+    let _k477 = -(_k469 * _k475) + _k476 * _k470;
+    let _k478 = 0.0002972952667644 * _k471 - 0.0038482516772413 * _k472
+        + 0.03763607 * _k477;
+    let _k479 = _k478 * _k471;
+    let _k480 = -(_k438 * _k459) + u_FR_HFE * _k468;
+    let _k481 = -(_k480 * _k469) + _k470 * _k460 - u_FR_KFE * _k471;
+    let _k482 = 0.0038482516772413 * _k481;
+    let _k483 = _k475 * _k470 + _k476 * _k469;
+    let _k484 = _k468 * _k470 - _k469 * _k443;
+    let _k485 = 0.03763607 * _k483 - 0.0002972952667644 * _k484;
+    let _k486 = -(_k485 * _k484);
+    let _k487 = _k473 + _k474;
+    let _k488 = 0.14853845 * _k487 - 0.0028754860404785 * _k468
+        + 2.0453744565e-6 * _k446;
+    let _k489 = base_vx + _k453;
+    let _k490 = 0.14853845 * _k489;
+    let _k491 = _k490 + 0.0014853845 * _k442;
+    let _k492 = _k461 + _k463 + _k464 + 0.16 * _k460;
+    let _k493 = 0.03763607 * _k492;
+    let _k494 = _k443 * _k457 + 0.01169101578415 * _k460 + _k466 + _k466 - _k467 * _k439
+        + 0.01169101578415 * _k459 + _k479 + _k482 + _k486 - _k468 * _k488
+        + _k442 * _k491 - 2.0453744565e-6 * _k480 + _k493;
+    let _k495 = _k494 * _k440;
+    let _k496 = u_FR_HFE * _k456;
+    let _k497 = _k271 - 0.014 * _k459;
+    let _k498 = _k437 * _k497;
+    let _k499 = _k449 * _k440;
+    let _k500 = _k441 * _k230;
+    let _k501 = _k499 + _k500;
+    let _k502 = 9.81 * _k441 * _k65 - 19.62 * _k50 * _k440 - u_FR_HAA * _k501;
+    let _k503 = _k438 * _k502;
+    let _k504 = _k496 + _k498 + _k503;
+    let _k505 = u_FR_HAA * _k442;
+    let _k506 = _k480 * _k470 + _k469 * _k460 + u_FR_KFE * _k484;
+    let _k507 = -(_k437 * _k502);
+    let _k508 = -(u_FR_HFE * _k487);
+    let _k509 = _k438 * _k497;
+    let _k510 = _k507 + _k508 - (-(0.03745 * _k480) + 0.16 * _k505) + _k509;
+    let _k511 = _k496 + _k498 - 0.03745 * _k460 + _k503;
+    let _k512 = _k510 * _k470 - u_FR_KFE * _k483 - _k469 * _k511;
+    let _k513 = _k499 + _k500 + 0.16 * _k468;
+    let _k514 = 0.03763607 * _k513 + 0.0038482516772413 * _k484;
+    let _k515 = 0.0002972952667644 * _k506 + _k485 * _k472 + 0.03763607 * _k512
+        - 0.0038482516772413 * _k505 - _k471 * _k514;
+    let _k516 = -(_k469 * _k515);
+    let _k517 = _k511 * _k470 + u_FR_KFE * _k477 + _k510 * _k469;
+    let _k518 = -(0.0002972952667644 * _k481) + _k514 * _k484 - _k478 * _k472
+        + 0.03763607 * _k517;
+    let _k519 = _k470 * _k518;
+    let _k520 = 0.14853845 * _k501;
+    let _k521 = _k520 - 2.0453744565e-6 * _k443 + 0.01169101578415 * _k468;
+    let _k522 = 0.14853845 * _k504 + 2.0453744565e-6 * _k505 + _k516 + _k519
+        + _k468 * _k521 - 0.0028754860404785 * _k460 - _k446 * _k457;
+    let _k523 = _k438 * _k522;
+    let _k524 = _k507 + _k508 + _k509;
+    let _k525 = _k469 * _k518;
+    let _k526 = _k470 * _k515;
+    let _k527 = 0.14853845 * _k524 + _k446 * _k488 - 0.01169101578415 * _k505 + _k525
+        + 0.0028754860404785 * _k480 + _k526 - _k443 * _k521;
+    let _k528 = -(_k437 * _k527);
+    let _k529 = _k520 - 0.01169101578415 * _k442;
+    let _k530 = _k523 + _k528 - _k491 * _k458 + 0.14853845 * _k502 + _k439 * _k529
+        + 0.01169101578415 * _k505;
+    let _k531 = _k441 * _k530;
+    let _k532 = _k495 + _k531;
+    let _k533 = -(_k339 * _k255);
+    let _k534 = -(3.9595442777388946e-8 * _k268);
+    let _k535 = -(_k331 * _k254);
+    let _k536 = -(_k311 * _k286);
+    let _k537 = 0.0014853845 * _k251 + 0.01169101578415 * _k265 + 0.14853845 * _k246;
+    let _k538 = -(0.01169101578415 * _k278);
+    let _k539 = _k292 * _k288;
+    let _k540 = 0.0002730308797879413 * _k270;
+    let _k541 = _k261 * _k264;
+    let _k542 = -(_k308 * _k293);
+    let _k543 = -(0.16 * _k322);
+    let _k544 = -(2.0453744565e-6 * _k327);
+    let _k545 = 3.3497340042275575e-5 * _k305;
+    let _k546 = 0.0013320948074879001 * _k289;
+    let _k547 = -(0.0038482516772413 * _k304);
+    let _k548 = _k262 * _k316;
+    let _k549 = _k294 * _k281;
+    let _k550 = 0.0005426192213171667 * _k289;
+    let _k551 = -(0.0014853845 * _k229);
+    let _k552 = _k551 - 0.01169101578415 * _k236 + 0.001346088624323094 * _k238;
+    let _k553 = (_k533 + _k534 + _k535 + _k536 - _k229 * _k537 + 0.01169101578415 * _k275
+        + _k334 * _k238 + _k538 + _k539 + _k540 + _k541 + _k542 + _k543
+        + 0.001332094779323094 * _k289 + _k544 + _k246 * _k241)
+        + (_k545 + _k546 + _k547 + _k548 + _k549 + _k550 - _k552 * _k251);
+    let _k554 = base_wz * _k4 - base_wy * _k3;
+    let _k555 = base_wx + u_HR_HAA;
+    let _k556 = _k16 * _k554 + _k555 * _k15;
+    let _k557 = base_vx + 0.014 * _k554 + _k453;
+    let _k558 = _k557 * _k16;
+    let _k559 = base_vz - (_k448 + _k344);
+    let _k560 = _k559 * _k4;
+    let _k561 = -(_k347 * _k3);
+    let _k562 = _k560 - 0.014 * _k555 + _k561;
+    let _k563 = -(_k562 * _k15);
+    let _k564 = _k558 + _k563;
+    let _k565 = base_wy * _k4;
+    let _k566 = base_wz * _k3;
+    let _k567 = u_HR_HFE + _k565 + _k566;
+    let _k568 = 0.0028754860404785 * _k556 + 0.14853845 * _k564
+        - 0.01169101578415 * _k567;
+    let _k569 = -(_k15 * _k554) + _k555 * _k16;
+    let _k570 = _k556 * _k23 + _k22 * _k569;
+    let _k571 = _k562 * _k16;
+    let _k572 = _k557 * _k15;
+    let _k573 = -(0.03745 * _k569) + _k571 + _k572;
+    let _k574 = -(_k22 * _k573);
+    let _k575 = -(0.16 * _k567 - 0.03745 * _k556) + _k558 + _k563;
+    let _k576 = _k23 * _k575;
+    let _k577 = _k574 + _k576;
+    let _k578 = u_HR_HFE + u_HR_KFE + _k565 + _k566;
+    let _k579 = 0.0002972952667644 * _k570 + 0.03763607 * _k577
+        - 0.0038482516772413 * _k578;
+    let _k580 = _k570 * _k579;
+    let _k581 = _k565 + _k566;
+    let _k582 = u_HR_HAA * _k581;
+    let _k583 = _k16 * _k582;
+    let _k584 = u_HR_HFE * _k569 - _k583;
+    let _k585 = _k490 + 0.0014853845 * _k554;
+    let _k586 = _k560 + _k561;
+    let _k587 = u_HR_HAA * _k586;
+    let _k588 = 9.81 * _k119;
+    let _k589 = _k15 * _k582;
+    let _k590 = -(u_HR_HFE * _k556) + _k589;
+    let _k591 = 0.16 * _k590;
+    let _k592 = 19.62 * _k118;
+    let _k593 = _k587 + _k588 + _k591 + _k592;
+    let _k594 = 0.03763607 * _k593;
+    let _k595 = -(u_HR_KFE * _k570) + _k590 * _k23 - _k22 * _k584;
+    let _k596 = 0.0038482516772413 * _k595;
+    let _k597 = _k23 * _k569 - _k22 * _k556;
+    let _k598 = _k22 * _k575;
+    let _k599 = _k23 * _k573;
+    let _k600 = _k598 + _k599;
+    let _k601 = -(0.0002972952667644 * _k597) + 0.03763607 * _k600;
+    let _k602 = -(_k597 * _k601);
+    let _k603 = _k571 + _k572;
+    let _k604 = 0.14853845 * _k603 + 2.0453744565e-6 * _k567
+        - 0.0028754860404785 * _k569;
+    let _k605 = -(0.0014853845 * _k555) + 0.14853845 * _k586 - 0.01169101578415 * _k581;
+    let _k606 = _k587 + _k588 + _k592;
+    let _k607 = 0.14853845 * _k606;
+    let _k608 = _k556 * _k568 + _k580 - 2.0453744565e-6 * _k584 + _k585 * _k554 + _k594
+        + _k596 + _k602 - 0.01169101578415 * _k582 - _k604 * _k569 - _k555 * _k605
+        + 0.01169101578415 * _k590 + _k607 + _k607;
+    let _k609 = _k608 * _k3;
+    let _k610 = u_HR_HAA * _k554;
+    let _k611 = -(0.01169101578415 * _k610);
+    let _k612 = -(0.014 * _k582) + _k271;
+    let _k613 = _k15 * _k612;
+    let _k614 = u_HR_HFE * _k564;
+    let _k615 = _k559 * _k3;
+    let _k616 = _k347 * _k4;
+    let _k617 = _k615 + _k616;
+    let _k618 = u_HR_HAA * _k617;
+    let _k619 = 9.81 * _k123 - _k618 - 19.62 * _k124;
+    let _k620 = _k16 * _k619;
+    let _k621 = _k613 + _k614 + _k620;
+    let _k622 = 0.14853845 * _k617;
+    let _k623 = _k622 + 0.01169101578415 * _k569 - 2.0453744565e-6 * _k556;
+    let _k624 = u_HR_KFE * _k597 + _k22 * _k590 + _k23 * _k584;
+    let _k625 = 0.16 * _k569;
+    let _k626 = _k625 + _k615 + _k616;
+    let _k627 = 0.03763607 * _k626 + 0.0038482516772413 * _k597;
+    let _k628 = -(0.03745 * _k590);
+    let _k629 = _k613 + _k614 + _k620 + _k628;
+    let _k630 = -(u_HR_KFE * _k600);
+    let _k631 = -(0.16 * _k610 - 0.03745 * _k584);
+    let _k632 = -(_k15 * _k619);
+    let _k633 = -(u_HR_HFE * _k603);
+    let _k634 = _k16 * _k612;
+    let _k635 = _k631 + _k632 + _k633 + _k634;
+    let _k636 = -(_k22 * _k629) + _k630 + _k23 * _k635;
+    let _k637 = _k578 * _k601 + 0.0002972952667644 * _k624 - 0.0038482516772413 * _k610
+        - _k627 * _k570 + 0.03763607 * _k636;
+    let _k638 = -(_k22 * _k637);
+    let _k639 = u_HR_KFE * _k577;
+    let _k640 = _k23 * _k629 + _k22 * _k635 + _k639;
+    let _k641 = -(0.0002972952667644 * _k595) + _k597 * _k627 - _k578 * _k579
+        + 0.03763607 * _k640;
+    let _k642 = _k641 * _k23;
+    let _k643 = 0.14853845 * _k621 + _k623 * _k569 - 0.0028754860404785 * _k590 + _k638
+        - _k568 * _k567 + _k642 + 2.0453744565e-6 * _k610;
+    let _k644 = _k643 * _k16;
+    let _k645 = _k632 + _k633 + _k634;
+    let _k646 = _k22 * _k641;
+    let _k647 = _k637 * _k23;
+    let _k648 = _k604 * _k567 + 0.0028754860404785 * _k584 + _k611 + 0.14853845 * _k645
+        - _k556 * _k623 + _k646 + _k647;
+    let _k649 = -(_k15 * _k648);
+    let _k650 = 0.01169101578415 * _k554 + _k622;
+    let _k651 = _k611 + _k644 - _k585 * _k581 + 0.14853845 * _k619 + _k649
+        + _k555 * _k650;
+    let _k652 = _k4 * _k651;
+    let _k653 = _k609 + _k652;
+    let _k654 = _k425 * _k359;
+    let _k655 = _k360 * _k431;
+    let _k656 = 4.5093845e-5 * _k361 - 7.02001578415e-5 * _k357 + 0.0014853845 * _k349;
+    let _k657 = 0.0002730308797879413 * _k363 - 2.0453744565e-6 * _k384
+        - 0.01169101578415 * _k387 + 0.0013320948074879001 * _k373
+        - 3.9595442777388946e-8 * _k376;
+    let _k658 = -(0.0038482516772413 * _k393) + 0.0005426192213171667 * _k394
+        + 3.3497340042275575e-5 * _k390;
+    let _k659 = -(0.0002972952667644 * _k393) + 3.3497340042275575e-5 * _k394
+        + 5.03848448754259e-6 * _k390;
+    let _k660 = -(_k390 * _k658) + _k659 * _k394 + _k381 * _k402
+        + 0.0002972952667644 * _k419 + 0.0005446477058047093 * _k391
+        + 0.0038482516772413 * _k365 - _k379 * _k403;
+    let _k661 = _k427 + _k428;
+    let _k662 = 0.0005446477058047093 * _k380 + 0.0038482516772413 * _k402
+        + 0.0002972952667644 * _k379;
+    let _k663 = -(_k402 * _k395) + 3.3497340042275575e-5 * _k404 + _k403 * _k393
+        - _k662 * _k394 + 5.03848448754259e-6 * _k399 - 0.0002972952667644 * _k416
+        + _k380 * _k658;
+    let _k664 = 0.01169101578415 * _k407;
+    let _k665 = 1.609852873477455e-7 * _k363 + 0.0028754860404785 * _k384
+        + 0.0013868999621022783 * _k376 - 3.9595442777388946e-8 * _k373 + _k664;
+    let _k666 = _k376 * _k657 + _k423 * _k387 - 0.0028754860404785 * _k429
+        - _k388 * _k407 - _k660 * _k367 - 0.03745 * _k661 + _k368 * _k663
+        + 8.590521094399053e-5 * _k383 - _k373 * _k665 + 2.0453744565e-6 * _k353
+        + 0.0002730308797879413 * _k404 + 1.609852873477455e-7 * _k364;
+    let _k667 = 0.01169101578415 * _k353;
+    let _k668 = 1.609852873477455e-7 * _k376 + 2.0453744565e-6 * _k407
+        + 8.590521094399053e-5 * _k363 + 0.0002730308797879413 * _k373
+        - 0.0028754860404785 * _k387;
+    let _k669 = 0.0028754860404785 * _k424 + _k385 * _k407
+        + 0.0013868999621022783 * _k364 - _k423 * _k384 + 0.03745 * (_k418 + _k421)
+        + _k367 * _k663 - 3.9595442777388946e-8 * _k404 + 1.609852873477455e-7 * _k383
+        + _k660 * _k368 + 0.16 * (_k366 + _k382 + _k392 + _k396) + _k667 - _k363 * _k657
+        + _k373 * _k668;
+    let _k670 = 0.001332094779323094 * _k357 - 7.02001578415e-5 * _k361
+        - 0.01169101578415 * _k349;
+    let _k671 = -(0.001346088624323094 * _k358) - 0.014 * (_k654 + _k655) + _k324
+        + _k433 * _k229 - _k656 * _k357 + _k360 * _k666 - _k669 * _k359 + _k361 * _k670
+        - _k389 * _k407 + _k667;
+    let _k672 = 0.14853845 * _k248;
+    let _k673 = -(_k251 * _k537) + _k335 + 0.01169101578415 * _k266 - _k331 * _k255
+        + _k336 + _k238 * _k241 + 2.0453744565e-6 * _k270 + _k672 + _k672 + _k262 * _k264
+        + _k337 + 0.01169101578415 * _k268 + _k338;
+    let _k674 = _k673 * _k74;
+    let _k675 = _k73 * _k329;
+    let _k676 = -(_k72 * _k332);
+    let _k677 = _k675 + 0.01169101578415 * _k289 + _k676 + _k251 * _k239 - _k265 * _k241
+        + 0.14853845 * _k275;
+    let _k678 = _k677 * _k75;
+    let _k679 = _k674 + _k678;
+    let _k680 = base_vx * base_vz;
+    let _k681 = -(3.9595442777388946e-8 * _k468) + 2.0453744565e-6 * _k487
+        + 0.0013320948074879001 * _k446 - 0.01169101578415 * _k456
+        - 0.0002730308797879413 * _k443;
+    let _k682 = -(3.3497340042275575e-5 * _k472) + 5.03848448754259e-6 * _k471
+        + 0.0002972952667644 * _k477;
+    let _k683 = 0.0005426192213171667 * _k472 - 0.0038482516772413 * _k477
+        - 3.3497340042275575e-5 * _k471;
+    let _k684 = -(_k483 * _k514) + 0.0005446477058047093 * _k481
+        - 0.0002972952667644 * _k517 + 0.0038482516772413 * _k492 + _k513 * _k485
+        + _k472 * _k682 - _k683 * _k471;
+    let _k685 = -(0.0002972952667644 * _k483) + 0.0005446477058047093 * _k484
+        + 0.0038482516772413 * _k513;
+    let _k686 = _k514 * _k477 + 0.0002972952667644 * _k512 + 5.03848448754259e-6 * _k506
+        - _k513 * _k478 - 3.3497340042275575e-5 * _k505 - _k472 * _k685 + _k683 * _k484;
+    let _k687 = 8.590521094399053e-5 * _k443 - 2.0453744565e-6 * _k501
+        + 0.0028754860404785 * _k456 - 0.0002730308797879413 * _k446
+        - 1.609852873477455e-7 * _k468;
+    let _k688 = -(0.0028754860404785 * _k504) - _k681 * _k443
+        - 1.609852873477455e-7 * _k480 + _k488 * _k501 - 3.9595442777388946e-8 * _k505
+        + _k470 * _k684 + _k469 * _k686 + 0.0013868999621022783 * _k460
+        + 0.16 * (_k479 + _k482 + _k486 + _k493) - 0.03745 * (_k516 + _k519)
+        - _k521 * _k487 + _k446 * _k687 + 0.01169101578415 * _k465;
+    let _k689 = _k438 * _k527;
+    let _k690 = _k437 * _k522;
+    let _k691 = 0.01169101578415 * _k462 + 0.001332094779323094 * _k458
+        - 0.0001636201578415 * _k439;
+    let _k692 = _k525 + _k526;
+    let _k693 = -(0.0028754860404785 * _k487) + 0.0013868999621022783 * _k468
+        - 3.9595442777388946e-8 * _k446 + 0.01169101578415 * _k501
+        - 1.609852873477455e-7 * _k443;
+    let _k694 = 0.03745 * _k692 - _k469 * _k684 + _k456 * _k521 + _k686 * _k470
+        - 0.0002730308797879413 * _k505 + 8.590521094399053e-5 * _k480 - _k446 * _k693
+        - 2.0453744565e-6 * _k465 + _k468 * _k681 - _k501 * _k457
+        - 1.609852873477455e-7 * _k460 + 0.0028754860404785 * _k524;
+    let _k695 = 0.02914324389 * _k58;
+    let _k696 = -(0.0001636201578415 * _k458) + 4.5093845e-5 * _k439
+        - 0.0014853845 * _k462;
+    let _k697 = -(0.01169101578415 * _k465) - _k437 * _k688 + _k489 * _k529
+        - 0.001346088624323094 * _k459 - _k491 * _k501 + 0.014 * (_k689 + _k690)
+        + _k439 * _k691 + _k438 * _k694 + _k695 - _k458 * _k696;
+    let _k698 = -(0.16 * _k661);
+    let _k699 = _k363 * _k665;
+    let _k700 = -(2.0453744565e-6 * _k424);
+    let _k701 = 3.3497340042275575e-5 * _k399;
+    let _k702 = _k662 * _k390;
+    let _k703 = -(0.01169101578415 * _k429);
+    let _k704 = -(0.0038482516772413 * _k416);
+    let _k705 = -(_k381 * _k393);
+    let _k706 = -(_k659 * _k380);
+    let _k707 = 0.001346088624323094 * _k362 + _k551 + _k664;
+    let _k708 = 0.0002730308797879413 * _k383;
+    let _k709 = 0.0005426192213171667 * _k404;
+    let _k710 = -(_k376 * _k668);
+    let _k711 = _k388 * _k384;
+    let _k712 = -(_k385 * _k387);
+    let _k713 = 0.0013320948074879001 * _k404;
+    let _k714 = _k395 * _k379;
+    let _k715 = -(3.9595442777388946e-8 * _k364);
+    let _k716 = (_k698 + _k699 + _k700 - _k386 * _k229 + _k701 + _k702 + _k703
+        + _k349 * _k389 + _k704 + _k705 + _k706 - _k361 * _k707 + _k708 + _k709
+        + _k656 * _k362 + 0.001332094779323094 * _k404)
+        + (_k710 + _k711 + _k712 - 0.01169101578415 * _k408 + _k713 + _k714 + _k715);
+    let _k717 = 0.01169101578415 * _k606;
+    let _k718 = 0.0002972952667644 * _k577 - 3.3497340042275575e-5 * _k578
+        + 5.03848448754259e-6 * _k570;
+    let _k719 = -(3.3497340042275575e-5 * _k570) - 0.0038482516772413 * _k577
+        + 0.0005426192213171667 * _k578;
+    let _k720 = -(0.0002972952667644 * _k640) - _k600 * _k627 + _k578 * _k718
+        + 0.0005446477058047093 * _k595 + 0.0038482516772413 * _k593 - _k719 * _k570
+        + _k626 * _k601;
+    let _k721 = -(0.0002730308797879413 * _k556) + 2.0453744565e-6 * _k603
+        - 3.9595442777388946e-8 * _k569 - 0.01169101578415 * _k564
+        + 0.0013320948074879001 * _k567;
+    let _k722 = -(0.0002730308797879413 * _k567) + 0.0028754860404785 * _k564
+        - 1.609852873477455e-7 * _k569 - 2.0453744565e-6 * _k617
+        + 8.590521094399053e-5 * _k556;
+    let _k723 = -(0.0002972952667644 * _k600) + 0.0005446477058047093 * _k597
+        + 0.0038482516772413 * _k626;
+    let _k724 = _k577 * _k627 + 5.03848448754259e-6 * _k624 + _k597 * _k719
+        - _k723 * _k578 - 3.3497340042275575e-5 * _k610 + 0.0002972952667644 * _k636
+        - _k626 * _k579;
+    let _k725 = _k23 * _k720 + _k717 - 0.0028754860404785 * _k621
+        - 0.03745 * (_k638 + _k642) + _k604 * _k617 - _k623 * _k603
+        - 3.9595442777388946e-8 * _k610 - _k721 * _k556 + _k722 * _k567 + _k22 * _k724
+        + 0.0013868999621022783 * _k590 + 0.16 * (_k580 + _k594 + _k596 + _k602)
+        - 1.609852873477455e-7 * _k584;
+    let _k726 = 7.02001578415e-5 * _k581 - 0.0014853845 * _k586 + 4.5093845e-5 * _k555;
+    let _k727 = 0.001332094779323094 * _k581 - 0.01169101578415 * _k586
+        + 7.02001578415e-5 * _k555;
+    let _k728 = _k646 + _k647;
+    let _k729 = 0.01169101578415 * _k617;
+    let _k730 = -(1.609852873477455e-7 * _k556) + _k729 + 0.0013868999621022783 * _k569
+        - 0.0028754860404785 * _k603 - 3.9595442777388946e-8 * _k567;
+    let _k731 = -(_k22 * _k720) + _k724 * _k23 + _k721 * _k569
+        - 1.609852873477455e-7 * _k590 - 0.0002730308797879413 * _k610 - _k568 * _k617
+        + 0.03745 * _k728 + _k564 * _k623 - _k567 * _k730 - 2.0453744565e-6 * _k606
+        + 8.590521094399053e-5 * _k584 + 0.0028754860404785 * _k645;
+    let _k732 = _k643 * _k15;
+    let _k733 = _k16 * _k648;
+    let _k734 = _k717 - _k15 * _k725 - _k726 * _k581 - _k585 * _k617 + _k555 * _k727
+        + _k731 * _k16 + _k489 * _k650 + _k695 - 0.001346088624323094 * _k582
+        + 0.014 * (_k732 + _k733);
+    let _k735 = -(0.0038482516772413 * _k512);
+    let _k736 = _k443 * _k693;
+    let _k737 = 0.0005426192213171667 * _k505;
+    let _k738 = _k478 * _k483;
+    let _k739 = _k471 * _k685;
+    let _k740 = 0.0014853845 * _k489;
+    let _k741 = 0.001346088624323094 * _k442 + _k740 - 0.01169101578415 * _k501;
+    let _k742 = 0.0013320948074879001 * _k505;
+    let _k743 = _k457 * _k487;
+    let _k744 = -(3.3497340042275575e-5 * _k506);
+    let _k745 = -(_k456 * _k488);
+    let _k746 = -(_k484 * _k682);
+    let _k747 = -(_k485 * _k477);
+    let _k748 = 2.0453744565e-6 * _k504;
+    let _k749 = -(3.9595442777388946e-8 * _k460);
+    let _k750 = -(_k468 * _k687);
+    let _k751 = -(0.0002730308797879413 * _k480);
+    let _k752 = -(0.16 * _k692);
+    let _k753 = -(0.01169101578415 * _k524);
+    let _k754 = (_k735 + _k736 - _k489 * _k467 + _k737 + _k738 + _k739 - _k439 * _k741
+        + 0.01169101578415 * _k502 + _k742 + _k743 + _k744 + _k745 + _k746
+        + _k462 * _k491 + _k747 + _k748)
+        + (_k749 + _k750 + _k751 + 0.001332094779323094 * _k505 + _k752 + _k442 * _k696
+            + _k753);
+    let _k755 = _k600 * _k579;
+    let _k756 = -(0.0038482516772413 * _k636);
+    let _k757 = -(_k722 * _k569);
+    let _k758 = _k723 * _k570;
+    let _k759 = _k556 * _k730;
+    let _k760 = -(0.16 * _k728);
+    let _k761 = -(3.9595442777388946e-8 * _k590);
+    let _k762 = 0.001346088624323094 * _k554 + _k740 + _k729;
+    let _k763 = -(_k577 * _k601);
+    let _k764 = _k568 * _k603;
+    let _k765 = -(0.0002730308797879413 * _k584);
+    let _k766 = 0.0005426192213171667 * _k610;
+    let _k767 = -(_k564 * _k604);
+    let _k768 = -(3.3497340042275575e-5 * _k624);
+    let _k769 = -(0.01169101578415 * _k645);
+    let _k770 = -(_k597 * _k718);
+    let _k771 = 0.0013320948074879001 * _k610;
+    let _k772 = 2.0453744565e-6 * _k621;
+    let _k773 = (_k755 + _k756 + _k757 + _k585 * _k586 + _k758 + _k759 + _k760 + _k761
+        - _k489 * _k605 - _k555 * _k762 + _k763 + _k764 + _k765
+        + 0.001332094779323094 * _k610 + _k766 + _k767)
+        + (_k768 + _k769 + _k726 * _k554 - 0.01169101578415 * _k619 + _k770 + _k771
+            + _k772);
+    let _k774 = -(_k217 * _k200) + _k215 * _k195;
+    let _k775 = -(_k218 * _k195) + _k217 * _k202;
+    let _k776 = -(_k218 * _k200) + _k215 * _k202;
+    let _k777 = 1.0 / (_k774 * _k174 + _k198 * _k775 - _k776 * _k157);
+    let _k778 = _k777 * (_k218 * _k157 - _k217 * _k174);
+    let _k779 = -(0.16 * _k287) - 0.008 * _k281 + _k283 + _k285;
+    let _k780 = _k296 + 0.014 * _k267 - _k73 * _k274 + _k299;
+    let _k781 = _k72 * _k274 + 0.014 * _k269 + _k301 + _k277;
+    let _k782 = _k231 + _k235 + _k279 + 0.16 * _k293;
+    let _k783 = -(_k779 * _k287) + 0.008 * _k312 + _k71 * _k780 + _k781 * _k70 + _k313
+        + _k782 * _k293;
+    let _k784 = 0.008 * _k293 + _k290 + _k291;
+    let _k785 = -(0.16 * _k289) - 0.008 * _k305 + _k784 * _k287 + _k71 * _k781
+        - _k780 * _k70 - _k782 * _k281 + _k303;
+    let _k786 = _k779 * _k281 + _k309 + 0.16 * _k312 - _k293 * _k784 + _k247;
+    let _k787 = _k81 * _k783 + (-(_k80 * _k70) + _k71 * _k79) * _k785 + _k86 * _k786;
+    let _k788 = _k777 * _k775;
+    let _k789 = _k183 * _k786 + _k180 * _k783 + (_k71 * _k179 - _k178 * _k70) * _k785;
+    let _k790 = _k777 * (-(_k174 * _k195) + _k202 * _k157);
+    let _k791 = _k99 * _k786 + (_k101 * _k71 - _k97 * _k70) * _k785 + _k783 * _k102;
+    let _k792 = _k778 * _k787 + _k788 * _k789 - _k790 * _k791;
+    let _k793 = 0.00014411702531268668 * _k71;
+    let _k794 = 3.3497340042275575e-5 * _k71;
+    let _k795 = _k793 + _k794;
+    let _k796 = 0.0038482516772413 * _k72 * _k70 - 0.0038482516772413 * _k73 * _k71;
+    let _k797 = 0.00014411702531268668 * _k70;
+    let _k798 = 3.3497340042275575e-5 * _k70;
+    let _k799 = _k797 + _k798;
+    let _k800 = _k73 * _k795 - 0.014 * _k796 - _k72 * _k799;
+    let _k801 = 0.000615720268358608 * _k71;
+    let _k802 = 0.0005426192213171667 + _k801;
+    let _k803 = 0.0038482516772413 * _k72 * _k71 + 0.0038482516772413 * _k73 * _k70;
+    let _k804 = _k803 * _k75;
+    let _k805 = -(_k74 * _k800) + _k75 * _k802 - 0.1946 * _k804;
+    let _k806 = _k574 - 0.16 * _k578 + _k576 + 0.008 * _k570;
+    let _k807 = -(0.014 * _k589) + _k614 - _k16 * _k618 + _k628;
+    let _k808 = _k625 + 0.16 * _k597 + _k615 + _k616;
+    let _k809 = -(0.014 * _k583) + _k631 + _k633 + _k15 * _k618;
+    let _k810 = -(_k806 * _k578) - 0.008 * _k595 + _k23 * _k807 + _k639 + _k808 * _k597
+        + _k22 * _k809;
+    let _k811 = _k598 - 0.008 * _k597 + _k599;
+    let _k812 = _k587 - _k811 * _k597 + _k591 + 0.16 * _k595 + _k806 * _k570;
+    let _k813 = -(0.16 * _k610) + _k811 * _k578 + 0.008 * _k624 + _k630 - _k808 * _k570
+        + _k23 * _k809 - _k22 * _k807;
+    let _k814 = _k810 * _k41 + _k812 * _k36 + _k813 * (_k39 * _k23 - _k22 * _k40);
+    let _k815 = -(_k63 * _k145) + _k54 * _k141;
+    let _k816 = _k145 * _k57 - _k137 * _k54;
+    let _k817 = _k141 * _k57 - _k137 * _k63;
+    let _k818 = 1.0 / (_k161 * _k815 + _k160 * _k816 - _k158 * _k817);
+    let _k819 = _k818 * (-(_k54 * _k161) + _k158 * _k57);
+    let _k820 = _k812 * _k8 + _k813 * (-(_k22 * _k17) + _k23 * _k24) + _k25 * _k810;
+    let _k821 = _k818 * _k816;
+    let _k822 = _k813 * (_k23 * _k130 - _k22 * _k126) + _k131 * _k810 + _k812 * _k120;
+    let _k823 = (-(_k145 * _k161) + _k158 * _k137) * _k818;
+    let _k824 = -(_k814 * _k819) + _k820 * _k821 + _k822 * _k823;
+    let _k825 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
+    let _k826 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
+    let _k827 = _k16 * _k825 - _k826 * _k15;
+    let _k828 = -(_k827 * _k3);
+    let _k829 = -(0.0086740799087429 * _k4);
+    let _k830 = _k828 + _k829;
+    let _k831 = 0.1946 * _k830;
+    let _k832 = _k826 * _k16;
+    let _k833 = _k15 * _k825;
+    let _k834 = -(3.3497340042275575e-5 * _k22);
+    let _k835 = -3.9595442777388946e-8;
+    let _k836 = -(0.00014411702531268668 * _k22);
+    let _k837 = _k834 + _k835 + _k836;
+    let _k838 = _k16 * _k837;
+    let _k839 = -(3.3497340042275575e-5 * _k23);
+    let _k840 = -(0.00014411702531268668 * _k23);
+    let _k841 = -0.0002730308797879413;
+    let _k842 = -0.000273082574122304 + _k839 + _k840 + _k841;
+    let _k843 = _k15 * _k842;
+    let _k844 = 7.02001578415e-5 + 0.014 * (_k832 + _k833) + _k838 + _k843;
+    let _k845 = _k844 * _k4;
+    let _k846 = _k22 * _k22;
+    let _k847 = _k23 * _k23;
+    let _k848 = 0.000615720268358608 * _k23;
+    let _k849 = 2.0 * (1.113370774032678e-5 + _k848);
+    let _k850 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k846 + 0.0005446477058047093 * _k847 + _k849;
+    let _k851 = _k22 * _k23;
+    let _k852 = -1.609852873477455e-7;
+    let _k853 = -(0.0005446477058047093 * _k851) - 0.000615720268358608 * _k22 + _k852
+        + 5.03848448754259e-6 * _k851;
+    let _k854 = _k853 * _k16;
+    let _k855 = -(_k15 * _k850) + _k854;
+    let _k856 = _k853 * _k15;
+    let _k857 = -(0.000615720268358608 * _k23);
+    let _k858 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k847
+        + _k857 + _k857 + 0.0005446477058047093 * _k846 + _k849;
+    let _k859 = -_k856 + _k858 * _k16;
+    let _k860 = _k855 * _k16 + _k15 * _k859;
+    let _k861 = _k831 + _k845 - _k860 * _k3;
+    let _k862 = 0.0086740799087429 * _k75;
+    let _k863 = 2.0453744565e-6 - 0.0038482516772413 * _k70;
+    let _k864 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k71;
+    let _k865 = -(_k72 * _k863) + _k864 * _k73;
+    let _k866 = -(_k865 * _k74);
+    let _k867 = _k862 + _k866;
+    let _k868 = -(0.1946 * _k867);
+    let _k869 = _k71 * _k71;
+    let _k870 = 2.0 * (1.113370774032678e-5 + _k801);
+    let _k871 = 5.03848448754259e-6 * _k70;
+    let _k872 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k869 + _k870 + _k871 * _k70;
+    let _k873 = 0.0005446477058047093 * _k70;
+    let _k874 = 1.609852873477455e-7 + _k71 * _k871 - _k873 * _k71
         - 0.000615720268358608 * _k70;
-    let _k264 = _k73 * _k263;
-    let _k265 = _k72 * _k261 + _k264;
-    let _k266 = _k72 * _k265;
-    let _k267 = _k72 * _k263;
-    let _k268 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k259 + _k260 + _k262 * _k70;
-    let _k269 = _k267 + _k73 * _k268;
-    let _k270 = _k73 * _k269;
-    let _k271 = 0.0001647932655248012 + 4.5093845e-5 + _k266 + _k270;
-    let _k272 = _k232 * (_k198 * _k217 - _k215 * _k157);
-    let _k273 = _k232 * _k229;
-    let _k274 = _k232 * (-(_k157 * _k200) + _k198 * _k195);
-    let _k275 = 2.0 * _k50 * _k272 + 2.0 * _k7 * _k273 - _k274 * _k32;
-    let _k276 = -3.9595442777388946e-8;
-    let _k277 = _k242 + _k276 + _k243;
-    let _k278 = _k73 * _k277;
-    let _k279 = _k73 * _k237;
-    let _k280 = _k72 * _k238;
-    let _k281 = -_k279 - _k280;
-    let _k282 = 0.014 * _k281;
-    let _k283 = 0.000273082574122304 + 0.0002730308797879413 + _k246 + _k247;
-    let _k284 = _k72 * _k283;
-    let _k285 = _k278 + _k282 + _k284;
-    let _k286 = _k241 - _k252 * _k256 - _k271 * _k275 - _k236 * _k285;
-    let (_k287, _k288) = ::libm::sincos(FR_HFE);
-    let (_k289, _k290) = ::libm::sincos(FR_KFE);
-    let _k291 = 0.0038482516772413 * _k288 * _k289 + 0.0038482516772413 * _k287 * _k290;
-    let (_k292, _k293) = ::libm::sincos(FR_HAA);
-    let _k294 = _k291 * _k292;
-    let _k295 = 1.0 / 0.0005426192213171667;
-    let _k296 = _k295 * _k291;
-    let _k297 = _k296 * _k292;
-    let _k298 = -(_k63 * _k145) + _k54 * _k141;
-    let _k299 = _k145 * _k57 - _k137 * _k54;
-    let _k300 = _k141 * _k57 - _k137 * _k63;
-    let _k301 = 1.0 / (_k161 * _k298 + _k160 * _k299 - _k158 * _k300);
-    let _k302 = _k301 * (-(_k141 * _k161) + _k160 * _k137);
-    let _k303 = _k301 * (_k160 * _k57 - _k63 * _k161);
-    let _k304 = _k301 * _k300;
-    let _k305 = -(2.0 * _k50 * _k302) + _k303 * _k32 - 2.0 * _k304 * _k7;
-    let _k306 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
-    let _k307 = _k15 * _k306;
-    let _k308 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
-    let _k309 = _k308 * _k16;
-    let _k310 = -_k307 - _k309;
-    let _k311 = _k310 * _k3;
-    let _k312 = _k16 * _k306 - _k308 * _k15;
-    let _k313 = _k312 * _k4;
-    let _k314 = 0.0086740799087429 * _k3 - _k313;
-    let _k315 = _k301 * _k299;
-    let _k316 = (-(_k145 * _k161) + _k158 * _k137) * _k301;
-    let _k317 = _k301 * (-(_k54 * _k161) + _k158 * _k57);
-    let _k318 = 2.0 * _k7 * _k315 + 2.0 * _k50 * _k316 - _k32 * _k317;
-    let _k319 = _k250 * _k74;
-    let _k320 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
-    let _k321 = _k320 * _k3;
-    let _k322 = _k301 * (_k160 * _k54 - _k158 * _k63);
-    let _k323 = _k301 * _k298;
-    let _k324 = _k301 * (_k160 * _k145 - _k158 * _k141);
-    let _k325 = -(_k32 * _k322) + 2.0 * _k323 * _k7 + 2.0 * _k50 * _k324;
-    let _k326 = _k74 * _k281;
-    let _k327 = -(_k210 * _k274) + _k273 * _k108 + _k272 * _k188;
-    let _k328 = -(_k72 * _k268) + _k264;
-    let _k329 = -_k267 + _k73 * _k261;
-    let _k330 = _k73 * _k328 + _k72 * _k329;
-    let _k331 = 0.0001636201578415 - 0.014 * (_k279 + _k280) + _k278 + _k284;
-    let _k332 = _k74 * _k331;
-    let _k333 = 0.1946 * _k241 + _k330 * _k75 + _k332;
-    let _k334 = -(_k210 * _k253) + _k254 * _k188 + _k255 * _k108;
-    let _k335 = -(_k233 * _k108) - _k235 * _k188 + _k210 * _k234;
-    let _k336 = 0.000615720268358608 * _k23;
-    let _k337 = 0.0005426192213171667 + _k336;
-    let _k338 = -(_k64 * _k302) + _k303 * _k146 - _k304 * _k162;
-    let _k339 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
-    let _k340 = -(3.3497340042275575e-5 * _k22);
-    let _k341 = -(0.00014411702531268668 * _k22);
-    let _k342 = _k340 + _k341;
-    let _k343 = -(3.3497340042275575e-5 * _k23);
-    let _k344 = -(0.00014411702531268668 * _k23);
-    let _k345 = _k343 + _k344;
-    let _k346 = 0.014 * _k339 - _k15 * _k342 + _k16 * _k345;
-    let _k347 = 0.1946 * _k321 + _k337 * _k3 + 0.0875 * _k339 + _k346 * _k4;
-    let _k348 = -(0.014 * _k320);
-    let _k349 = _k16 * _k342;
-    let _k350 = _k15 * _k345;
-    let _k351 = _k348 + _k349 + _k350;
-    let _k352 = -(_k146 * _k317) + _k64 * _k316 + _k162 * _k315;
-    let _k353 = _k64 * _k324 - _k146 * _k322 + _k323 * _k162;
-    let _k354 = -0.0002730308797879413;
-    let _k355 = -0.000273082574122304 + _k343 + _k344 + _k354;
-    let _k356 = _k340 + _k276 + _k341;
-    let _k357 = _k16 * _k355 + 0.014 * _k312 - _k15 * _k356;
-    let _k358 = _k357 * _k4;
-    let _k359 = -1.113370774032678e-5;
-    let _k360 = 2.0 * (1.113370774032678e-5 + _k336);
-    let _k361 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359
-        + _k359 + _k360;
-    let _k362 = _k358 + _k361 * _k3 + 0.1946 * _k311 + 0.0875 * _k312;
-    let (_k363, _k364) = ::libm::sincos(HL_HFE);
-    let (_k365, _k366) = ::libm::sincos(HL_KFE);
-    let _k367 = 2.0453744565e-6 - 0.0038482516772413 * _k365;
-    let _k368 = _k364 * _k367;
-    let _k369 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k366;
-    let _k370 = _k369 * _k363;
-    let _k371 = 0.01169101578415 + _k368 + _k370;
-    let (_k372, _k373) = ::libm::sincos(HL_HAA);
-    let _k374 = 0.0086740799087429 * _k373;
-    let _k375 = -(_k367 * _k363);
-    let _k376 = _k364 * _k369;
-    let _k377 = _k375 + _k376;
-    let _k378 = -(_k377 * _k372);
-    let _k379 = _k374 + _k378;
-    let _k380 = 0.0875 * _k379;
-    let _k381 = 2.0 * (-(0.1946 * _k371) + _k380);
-    let _k382 = 0.0001647932655248012 + 0.001346088624323094 + _k73 * _k329
-        - _k72 * _k328;
-    let _k383 = -(_k72 * _k277) + _k73 * _k283 - 0.014 * _k239;
-    let _k384 = _k383 * _k74;
-    let _k385 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k359 + _k359 + _k260;
-    let _k386 = _k383 * _k75;
-    let _k387 = -2.0453744565e-6 - 0.0038482516772413 * _k289;
-    let _k388 = _k288 * _k387;
-    let _k389 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k290;
-    let _k390 = _k287 * _k389;
-    let _k391 = -0.01169101578415 + _k388 + _k390;
-    let _k392 = -(0.0086740799087429 * _k293);
-    let _k393 = _k288 * _k389;
-    let _k394 = -(_k287 * _k387);
-    let _k395 = _k393 + _k394;
-    let _k396 = -(_k395 * _k292);
-    let _k397 = _k392 + _k396;
-    let _k398 = -(0.0875 * _k397);
-    let _k399 = 2.0 * (0.1946 * _k391 + _k398);
-    let _k400 = 5.03848448754259e-6 * _k366;
-    let _k401 = 0.000615720268358608 * _k366;
-    let _k402 = 2.0 * (1.113370774032678e-5 + _k401);
-    let _k403 = -(0.000615720268358608 * _k366);
-    let _k404 = _k365 * _k365;
-    let _k405 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k400 * _k366 + _k402 + _k403
-        + _k403 + 0.0005446477058047093 * _k404;
-    let _k406 = 0.0005446477058047093 * _k366;
-    let _k407 = 1.609852873477455e-7 + _k400 * _k365 - _k406 * _k365
-        - 0.000615720268358608 * _k365;
-    let _k408 = _k363 * _k407;
-    let _k409 = _k364 * _k405 - _k408;
-    let _k410 = 0.001016268074265175 + 0.0013868999621022783 + _k366 * _k406 + _k402
-        + 5.03848448754259e-6 * _k404;
-    let _k411 = _k364 * _k407;
-    let _k412 = -(_k410 * _k363) + _k411;
-    let _k413 = 0.0001647932655248012 + 0.001346088624323094 + _k364 * _k409
-        - _k412 * _k363;
-    let _k414 = 3.3497340042275575e-5 * _k365;
-    let _k415 = 0.00014411702531268668 * _k365;
-    let _k416 = _k414 + _k276 + _k415;
-    let _k417 = 0.00014411702531268668 * _k366;
-    let _k418 = 3.3497340042275575e-5 * _k366;
-    let _k419 = 0.000273082574122304 + 0.0002730308797879413 + _k417 + _k418;
-    let _k420 = -(_k416 * _k363) - 0.014 * _k377 + _k364 * _k419;
-    let _k421 = _k420 * _k372;
-    let _k422 = _k357 * _k3;
-    let _k423 = _k22 * _k23;
-    let _k424 = -1.609852873477455e-7;
-    let _k425 = -(0.0005446477058047093 * _k423) - 0.000615720268358608 * _k22 + _k424
-        + 5.03848448754259e-6 * _k423;
-    let _k426 = _k425 * _k15;
-    let _k427 = _k23 * _k23;
-    let _k428 = -(0.000615720268358608 * _k23);
-    let _k429 = _k22 * _k22;
-    let _k430 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k427
-        + _k428 + _k428 + 0.0005446477058047093 * _k429 + _k360;
-    let _k431 = -_k426 + _k430 * _k16;
-    let _k432 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k429 + 0.0005446477058047093 * _k427 + _k360;
-    let _k433 = _k425 * _k16;
-    let _k434 = -(_k15 * _k432) + _k433;
-    let _k435 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k431
-        - _k434 * _k15;
-    let _k436 = _k420 * _k373;
-    let _k437 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k359 + _k359 + _k402;
-    let _k438 = 0.000615720268358608 * _k290;
-    let _k439 = 2.0 * (1.113370774032678e-5 + _k438);
-    let _k440 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k359 + _k359 + _k439;
-    let _k441 = -(3.3497340042275575e-5 * _k289);
-    let _k442 = -(0.00014411702531268668 * _k289);
-    let _k443 = _k441 + _k276 + _k442;
-    let _k444 = -(3.3497340042275575e-5 * _k290);
-    let _k445 = -(0.00014411702531268668 * _k290);
-    let _k446 = -0.000273082574122304 + _k444 + _k445 + _k354;
-    let _k447 = -(_k287 * _k443) + 0.014 * _k395 + _k288 * _k446;
-    let _k448 = _k293 * _k447;
-    let _k449 = -0.01169101578415 + _k279 + _k280;
-    let _k450 = 0.0086740799087429 * _k75;
-    let _k451 = -(_k239 * _k74);
-    let _k452 = _k450 + _k451;
-    let _k453 = 0.0875 * _k452;
-    let _k454 = 2.0 * (0.1946 * _k449 + _k453);
-    let _k455 = -(_k312 * _k3);
-    let _k456 = -(0.0086740799087429 * _k4);
-    let _k457 = _k455 + _k456;
-    let _k458 = -(0.0875 * _k457);
-    let _k459 = 0.01169101578415 + _k309 + _k307;
-    let _k460 = 2.0 * (_k458 - 0.1946 * _k459);
-    let _k461 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k359 + _k359 + _k360;
-    let _k462 = _k447 * _k292;
-    let _k463 = _k289 * _k290;
-    let _k464 = -(0.0005446477058047093 * _k463) - 0.000615720268358608 * _k289 + _k424
-        + 5.03848448754259e-6 * _k463;
-    let _k465 = _k288 * _k464;
-    let _k466 = _k290 * _k290;
-    let _k467 = _k289 * _k289;
-    let _k468 = 0.001016268074265175 + 0.0013868999621022783 + _k439
-        + 0.0005446477058047093 * _k466 + 5.03848448754259e-6 * _k467;
-    let _k469 = _k465 - _k287 * _k468;
-    let _k470 = _k287 * _k464;
-    let _k471 = -(0.000615720268358608 * _k290);
-    let _k472 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k439 + _k471 + _k471
-        + 0.0005446477058047093 * _k467 + 5.03848448754259e-6 * _k466;
-    let _k473 = -_k470 + _k288 * _k472;
-    let _k474 = 0.0001647932655248012 + 0.001346088624323094 - _k287 * _k469
-        + _k288 * _k473;
-    let _k475 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k381 + (_k382 * _k75 + _k384) * _k75
-        + (_k385 * _k74 + _k386) * _k74 + _k399 + _k373 * (_k413 * _k373 + _k421)
-        + (_k422 + _k435 * _k4) * _k4 + _k372 * (_k436 + _k372 * _k437)
-        + (_k440 * _k292 + _k448) * _k292 + _k454 + _k460 + (_k358 + _k461 * _k3) * _k3)
-        + (_k293 * (_k462 + _k293 * _k474));
-    let _k476 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359
-        + _k359 + _k260;
-    let _k477 = -(0.0875 * _k239) + _k74 * _k476 + _k386 - 0.1946 * _k326;
-    let _k478 = 0.0038482516772413 * _k72 * _k70 - 0.0038482516772413 * _k73 * _k71;
-    let _k479 = _k73 * _k248 - 0.014 * _k478 - _k72 * _k244;
-    let _k480 = _k74 * _k228 - 0.0875 * _k478 - 0.1946 * _k319 + _k75 * _k479;
-    let _k481 = _k434 * _k16 + _k15 * _k431;
-    let _k482 = _k16 * _k356;
-    let _k483 = _k15 * _k355;
-    let _k484 = 7.02001578415e-5 + 0.014 * (_k309 + _k307) + _k482 + _k483;
-    let _k485 = _k484 * _k3;
-    let _k486 = _k481 * _k4 - 0.1946 * _k314 + _k485;
-    let _k487 = _k363 * _k409 + _k364 * _k412;
-    let _k488 = _k373 * _k487;
-    let _k489 = -(0.0086740799087429 * _k372);
-    let _k490 = _k377 * _k373;
-    let _k491 = -_k490;
-    let _k492 = _k489 + _k491;
-    let _k493 = -(0.1946 * _k492);
-    let _k494 = 0.0038482516772413 * _k363 * _k365 - 0.0038482516772413 * _k364 * _k366;
-    let _k495 = 0.0038482516772413 * _k366 * _k363 + 0.0038482516772413 * _k364 * _k365;
-    let _k496 = _k495 * _k372;
-    let _k497 = 0.0005426192213171667 + _k401;
-    let _k498 = _k414 + _k415;
-    let _k499 = _k417 + _k418;
-    let _k500 = -(_k498 * _k363) + _k364 * _k499 - 0.014 * _k494;
-    let _k501 = -(0.0875 * _k494) + 0.1946 * _k496 + _k372 * _k497 + _k373 * _k500;
-    let _k502 = _k363 * _k499;
-    let _k503 = 0.014 * _k495;
-    let _k504 = _k364 * _k498;
-    let _k505 = _k502 + _k503 + _k504;
-    let _k506 = _k295 * _k505;
-    let _k507 = -_k368 - _k370;
-    let _k508 = 0.014 * _k507;
-    let _k509 = _k419 * _k363;
-    let _k510 = _k416 * _k364;
-    let _k511 = -(_k497 * _k506) + _k508 + _k509 + _k510;
-    let _k512 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359
-        + _k359 + _k402;
-    let _k513 = _k512 * _k372;
-    let _k514 = _k295 * _k497;
-    let _k515 = _k507 * _k372;
-    let _k516 = 0.1946 * _k515;
-    let _k517 = -(0.0875 * _k377);
-    let _k518 = _k513 + _k436 - _k501 * _k514 + _k516 + _k517;
-    let _k519 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359 + _k359
-            - _k514 * _k497 + _k402);
-    let _k520 = _k518 * _k519;
-    let _k521 = -7.02001578415e-5 + _k509 - 0.014 * (_k368 + _k370) + _k510;
-    let _k522 = _k372 * _k521;
-    let _k523 = _k488 + _k493 - _k501 * _k506 - _k511 * _k520 + _k522;
-    let _k524 = _k405 * _k363 + _k411;
-    let _k525 = _k524 * _k363;
-    let _k526 = _k519 * _k511;
-    let _k527 = _k408 + _k364 * _k410;
-    let _k528 = _k364 * _k527;
-    let _k529 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k505 * _k506 + _k525 - _k511 * _k526
-            + _k528);
-    let _k530 = _k529 * _k523;
-    let _k531 = _k295 * _k501;
-    let _k532 = -(0.014 * _k310);
-    let _k533 = _k532 + _k482 + _k483;
-    let _k534 = 0.0005426192213171667 + _k438;
-    let _k535 = _k295 * _k534;
-    let _k536 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359 + _k359
-            + _k439 - _k535 * _k534);
-    let _k537 = 0.0875 * _k395;
-    let _k538 = -_k388 - _k390;
-    let _k539 = _k538 * _k292;
-    let _k540 = -(0.1946 * _k539);
-    let _k541 = -(0.0038482516772413 * _k288 * _k290)
-        + 0.0038482516772413 * _k287 * _k289;
-    let _k542 = _k444 + _k445;
-    let _k543 = _k441 + _k442;
-    let _k544 = 0.014 * _k541 + _k288 * _k542 - _k543 * _k287;
-    let _k545 = -(0.1946 * _k294) + 0.0875 * _k541 + _k293 * _k544 + _k534 * _k292;
-    let _k546 = _k295 * _k545;
-    let _k547 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k359
-        + _k359 + _k439;
-    let _k548 = _k547 * _k292;
-    let _k549 = _k537 + _k540 - _k534 * _k546 + _k448 + _k548;
-    let _k550 = _k536 * _k549;
-    let _k551 = _k430 * _k15 + _k433;
-    let _k552 = _k551 * _k15;
-    let _k553 = _k426 + _k16 * _k432;
-    let _k554 = _k553 * _k16;
-    let _k555 = 0.0001647932655248012 + 4.5093845e-5 + _k552 + _k554;
-    let _k556 = -(0.014 * _k538);
-    let _k557 = -(0.014 * _k291);
-    let _k558 = _k287 * _k542;
-    let _k559 = _k543 * _k288;
-    let _k560 = _k557 + _k558 + _k559;
-    let _k561 = _k295 * _k560;
-    let _k562 = _k287 * _k446;
-    let _k563 = _k288 * _k443;
-    let _k564 = _k556 - _k561 * _k534 + _k562 + _k563;
-    let _k565 = _k564 * _k536;
-    let _k566 = _k470 + _k288 * _k468;
-    let _k567 = _k566 * _k288;
-    let _k568 = _k465 + _k287 * _k472;
-    let _k569 = _k287 * _k568;
-    let _k570 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k564 * _k565 + _k567 + _k569
-            - _k561 * _k560);
-    let _k571 = 0.0086740799087429 * _k292;
-    let _k572 = _k395 * _k293;
-    let _k573 = -_k572;
-    let _k574 = _k571 + _k573;
-    let _k575 = 0.1946 * _k574;
-    let _k576 = _k288 * _k469 + _k287 * _k473;
-    let _k577 = _k293 * _k576;
-    let _k578 = -0.0001636201578415 + 0.014 * (_k388 + _k390) + _k562 + _k563;
-    let _k579 = _k578 * _k292;
-    let _k580 = -(_k565 * _k549) + _k575 + _k577 - _k560 * _k546 + _k579;
-    let _k581 = _k570 * _k580;
-    let _k582 = 1.0
-        / (-(_k327 * (_k333 - _k334 * _k252 - _k327 * _k271 - _k285 * _k335))
-            - (-(_k337 * _k338) + _k347 - _k351 * _k352 - 0.0005426192213171667 * _k353)
-                * _k353
-            + (-(_k327 * _k333) - _k362 * _k338 + _k475 - _k477 * _k335 - _k480 * _k334
-                - _k347 * _k353 - _k352 * _k486) - _k523 * _k530 - _k531 * _k501
-            - (_k477 - _k327 * _k285 - _k334 * _k228 - _k335 * _k476) * _k335
-            - (-(_k337 * _k353) + _k362 - _k361 * _k338 - _k352 * _k533) * _k338
-            - _k550 * _k549
-            - _k352 * (-(_k352 * _k555) + _k486 - _k351 * _k353 - _k338 * _k533)
-            - _k581 * _k580 - _k545 * _k546
-            - _k334
-                * (_k480 - _k228 * _k335 - 0.0005426192213171667 * _k334 - _k327 * _k252)
-            - _k518 * _k520);
-    let _k583 = _k534 * _k297 - _k539;
-    let _k584 = _k583 * _k536;
-    let _k585 = -_k321 - _k351 * _k318 - _k305 * _k337 - 0.0005426192213171667 * _k325;
-    let _k586 = _k495 * _k295;
-    let _k587 = _k586 * _k372;
-    let _k588 = -_k515 + _k587 * _k497;
-    let _k589 = _k519 * _k588;
-    let _k590 = -(_k305 * _k533) + _k314 - _k325 * _k351 - _k555 * _k318;
-    let _k591 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k309
-        + _k307 + _k279 + _k280 + _k388 + _k368 + _k370 + _k390;
-    let _k592 = -_k311 - _k305 * _k361 - _k325 * _k337 - _k533 * _k318;
-    let _k593 = _k560 * _k297 + _k571 + _k573 - _k565 * _k583;
-    let _k594 = _k570 * _k593;
-    let _k595 = -(_k236 * _k476) - _k285 * _k275 - _k256 * _k228 - _k326;
-    let _k596 = _k489 + _k587 * _k505 + _k491 - _k511 * _k589;
-    let _k597 = _k596 * _k529;
-    let _k598 = -(_k252 * _k275) - 0.0005426192213171667 * _k256 - _k236 * _k228 - _k319;
-    let _k599 = -(_k327 * _k286) - _k549 * _k584 - _k585 * _k353 - _k518 * _k589
-        + _k545 * _k297 - _k590 * _k352
-        + (-(_k305 * _k362) + _k591 - _k486 * _k318 - _k480 * _k256 - _k236 * _k477
-            - _k333 * _k275 - _k347 * _k325) + _k587 * _k501 - _k592 * _k338
-        - _k580 * _k594 - _k595 * _k335 - _k597 * _k523 - _k598 * _k334;
-    let _k600 = _k582 * _k599;
-    let _k601 = -(_k304 * _k163) - _k302 * _k60 + _k303 * _k134;
-    let _k602 = -_k422;
-    let _k603 = _k310 * _k4;
-    let _k604 = _k361 * _k4 + _k602 + 0.1946 * _k603;
-    let _k605 = _k324 * _k60 - _k322 * _k134 + _k323 * _k163;
-    let _k606 = _k316 * _k60 + _k163 * _k315 - _k317 * _k134;
-    let _k607 = -(_k601 * _k361) + _k604 - _k337 * _k605 - _k606 * _k533;
-    let _k608 = _k512 * _k373;
-    let _k609 = _k495 * _k373;
-    let _k610 = -(_k372 * _k500) + _k373 * _k497 + 0.1946 * _k609;
-    let _k611 = -_k421;
-    let _k612 = _k507 * _k373;
-    let _k613 = 0.1946 * _k612;
-    let _k614 = _k608 - _k514 * _k610 + _k611 + _k613;
-    let _k615 = _k519 * _k614;
-    let _k616 = 0.1946 * _k379;
-    let _k617 = -(_k372 * _k487);
-    let _k618 = _k373 * _k521;
-    let _k619 = -(_k615 * _k511) + _k616 - _k610 * _k506 + _k617 + _k618;
-    let _k620 = _k529 * _k619;
-    let _k621 = _k295 * _k610;
-    let _k622 = -(_k209 * _k253) + _k255 * _k107 + _k254 * _k190;
-    let _k623 = -(_k274 * _k209) + _k107 * _k273 + _k190 * _k272;
-    let _k624 = _k209 * _k234 - _k107 * _k233 - _k190 * _k235;
-    let _k625 = _k250 * _k75;
-    let _k626 = -(_k74 * _k479) + _k75 * _k228 - 0.1946 * _k625;
-    let _k627 = -(0.0005426192213171667 * _k622) - _k252 * _k623 - _k228 * _k624 + _k626;
-    let _k628 = _k320 * _k4;
-    let _k629 = 0.1946 * _k628 + _k337 * _k4 - _k346 * _k3;
-    let _k630 = _k629 - 0.0005426192213171667 * _k605 - _k351 * _k606 - _k601 * _k337;
-    let _k631 = _k75 * _k281;
-    let _k632 = -_k384;
-    let _k633 = _k75 * _k476 - 0.1946 * _k631 + _k632;
-    let _k634 = -(_k228 * _k622) + _k633 - _k624 * _k476 - _k623 * _k285;
-    let _k635 = -_k462;
-    let _k636 = _k293 * _k440 + _k635;
-    let _k637 = 0.0086740799087429 * _k372;
-    let _k638 = _k490 + _k637;
-    let _k639 = 0.0086740799087429 * _k74;
-    let _k640 = _k639 + _k240;
-    let _k641 = -(_k435 * _k3) + _k358;
-    let _k642 = -(_k382 * _k74) + _k386;
-    let _k643 = _k385 * _k75 + _k632;
-    let _k644 = -(0.0086740799087429 * _k3);
-    let _k645 = _k313 + _k644;
-    let _k646 = _k611 + _k373 * _k437;
-    let _k647 = _k436 - _k413 * _k372;
-    let _k648 = -(0.0086740799087429 * _k292);
-    let _k649 = _k648 + _k572;
-    let _k650 = -(_k474 * _k292) + _k448;
-    let _k651 = _k602 + _k461 * _k4;
-    let _k652 = _k636 * _k292 - 0.0875 * _k638 - 0.0875 * _k640 + _k641 * _k4
-        + _k642 * _k75 + _k74 * _k643 + 0.0875 * _k645 + _k372 * _k646 + _k647 * _k373
-        + 0.0875 * _k649 + _k293 * _k650 + _k651 * _k3;
-    let _k653 = 0.1946 * _k457;
-    let _k654 = _k484 * _k4;
-    let _k655 = _k653 + _k654 - _k481 * _k3;
-    let _k656 = -(_k601 * _k533) - _k555 * _k606 + _k655 - _k351 * _k605;
-    let _k657 = _k293 * _k578;
-    let _k658 = _k291 * _k293;
-    let _k659 = _k293 * _k534 - 0.1946 * _k658 - _k544 * _k292;
-    let _k660 = -(_k576 * _k292);
-    let _k661 = _k293 * _k538;
-    let _k662 = -(0.1946 * _k661);
-    let _k663 = _k295 * _k659;
-    let _k664 = _k293 * _k547;
-    let _k665 = _k662 + _k635 - _k663 * _k534 + _k664;
-    let _k666 = -(0.1946 * _k397);
-    let _k667 = _k657 - _k561 * _k659 + _k660 - _k565 * _k665 + _k666;
-    let _k668 = _k536 * _k665;
-    let _k669 = -(0.1946 * _k452);
-    let _k670 = _k75 * _k331;
-    let _k671 = _k669 - _k330 * _k74 + _k670;
-    let _k672 = _k671 - _k271 * _k623 - _k252 * _k622 - _k285 * _k624;
-    let _k673 = -(_k630 * _k353) - _k634 * _k335 - _k501 * _k621
-        + (-(_k477 * _k624) - _k601 * _k362 - _k347 * _k605 + _k652 - _k480 * _k622
-            - _k486 * _k606 - _k333 * _k623) - _k656 * _k352 - _k518 * _k615
-        - _k334 * _k627 - _k581 * _k667 - _k549 * _k668 - _k620 * _k523 - _k659 * _k546
-        - _k327 * _k672 - _k607 * _k338;
-    let _k674 = _k673 * _k582;
-    let _k675 = 0.0875 * _k397;
-    let _k676 = -(0.0875 * _k379);
-    let _k677 = -(0.0875 * _k452);
-    let _k678 = 0.0875 * _k457;
-    let _k679 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k381 - _k650 * _k292 + _k675 + _k675
-        - _k641 * _k3 + _k636 * _k293 + _k399 + _k75 * _k643 - _k642 * _k74 + _k676
-        + _k676)
-        + (-(_k647 * _k372) + _k454 + _k460 + _k373 * _k646 + _k677 + _k677 + _k678
-            + _k678 + _k651 * _k4);
-    let _k680 = _k570 * _k667;
-    let _k681 = 1.0
-        / (-(_k601 * _k607) - _k620 * _k619 - _k621 * _k610 - _k627 * _k622
-            - _k673 * _k674 - _k665 * _k668 - _k605 * _k630
-            + (-(_k626 * _k622) + _k679 - _k606 * _k655 - _k633 * _k624 - _k601 * _k604
-                - _k629 * _k605 - _k671 * _k623) - _k656 * _k606 - _k615 * _k614
-            - _k663 * _k659 - _k680 * _k667 - _k672 * _k623 - _k634 * _k624);
-    let _k682 = -(_k667 * _k594) - _k674 * _k599 - _k590 * _k606 - _k592 * _k601
-        - _k620 * _k596 - _k598 * _k622
-        + (-(_k236 * _k633) - _k629 * _k325 - _k671 * _k275 - _k305 * _k604
-            - _k655 * _k318 - _k626 * _k256) - _k583 * _k668 + _k587 * _k610
-        - _k595 * _k624 - _k615 * _k588 + _k659 * _k297 - _k605 * _k585 - _k286 * _k623;
-    let _k683 = _k681 * _k682;
-    let _k684 = 0.0875 * _k612;
-    let _k685 = 0.0875 * _k609 + _k502 + _k503 + _k504;
-    let _k686 = _k684 + _k508 + _k509 - _k514 * _k685 + _k510;
-    let _k687 = -(_k211 * _k253) + _k255 * _k110 + _k254 * _k189;
-    let _k688 = _k557 - 0.0875 * _k658 + _k558 + _k559;
-    let _k689 = _k295 * _k688;
-    let _k690 = -(0.0875 * _k661);
-    let _k691 = _k690 + _k556 - _k689 * _k534 + _k562 + _k563;
-    let _k692 = 0.0001647932655248012 + 4.5093845e-5 + _k567 + _k569 - _k689 * _k560
-        - _k565 * _k691 + _k398;
-    let _k693 = _k570 * _k692;
-    let _k694 = -(_k322 * _k142) + _k324 * _k49 + _k323 * _k159;
-    let _k695 = _k211 * _k234 - _k189 * _k235 - _k110 * _k233;
-    let _k696 = -(_k274 * _k211) + _k189 * _k272 + _k110 * _k273;
-    let _k697 = _k159 * _k315 - _k142 * _k317 + _k316 * _k49;
-    let _k698 = _k551 * _k16 - _k553 * _k15;
-    let _k699 = _k364 * _k524 - _k527 * _k363;
-    let _k700 = _k265 * _k73 - _k72 * _k269;
-    let _k701 = _k288 * _k568 - _k287 * _k566;
-    let _k702 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k391 + _k657 + _k669 + _k653 - _k698 * _k3
-        + _k654 - 0.0875 * _k449 + _k616 - _k372 * _k699 + _k666 + 0.0875 * _k459
-        + _k670) + (-(_k700 * _k74) - 0.0875 * _k371 + _k618 - _k701 * _k292);
-    let _k703 = _k303 * _k142 - _k159 * _k304 - _k302 * _k49;
-    let _k704 = -(0.0875 * _k603) + _k532 + _k482 + _k483;
-    let _k705 = -(_k361 * _k703) - _k697 * _k533 - _k694 * _k337 + _k704;
-    let _k706 = _k245 + _k249 + 0.0875 * _k625 + _k251;
-    let _k707 = -(_k252 * _k696) + _k706 - _k695 * _k228 - 0.0005426192213171667 * _k687;
-    let _k708 = _k348 - 0.0875 * _k628 + _k349 + _k350;
-    let _k709 = -(0.0005426192213171667 * _k694) - _k697 * _k351 + _k708 - _k703 * _k337;
-    let _k710 = _k278 + 0.0875 * _k631 + _k282 + _k284;
-    let _k711 = _k710 - _k696 * _k285 - _k695 * _k476 - _k228 * _k687;
-    let _k712 = _k698 * _k4 + _k373 * _k699 - 0.1946 * _k640 + _k332 + _k700 * _k75
-        + 0.1946 * _k638 + 0.1946 * _k645 + _k579 + _k485 - 0.1946 * _k649
-        + _k701 * _k293 + _k522;
-    let _k713 = _k295 * _k685;
-    let _k714 = 0.0001647932655248012 + 4.5093845e-5 + _k458 + _k552 + _k554;
-    let _k715 = -(_k697 * _k555) - _k703 * _k533 - _k351 * _k694 + _k714;
-    let _k716 = _k519 * _k686;
-    let _k717 = 0.0001647932655248012 + 4.5093845e-5 - _k685 * _k506 - _k716 * _k511
-        + _k525 + _k528 + _k380;
-    let _k718 = _k717 * _k529;
-    let _k719 = 0.0001647932655248012 + 4.5093845e-5 + _k266 + _k270 + _k453;
-    let _k720 = _k719 - _k271 * _k696 - _k695 * _k285 - _k252 * _k687;
-    let _k721 = -(_k697 * _k486) - _k480 * _k687 - _k333 * _k696 - _k695 * _k477 + _k712
-        - _k347 * _k694 - _k703 * _k362 - _k501 * _k713 - _k711 * _k335 - _k550 * _k691
-        - _k693 * _k580 - _k338 * _k705 - _k334 * _k707 - _k709 * _k353 - _k546 * _k688
-        - _k352 * _k715 - _k718 * _k523 - _k327 * _k720 - _k520 * _k686;
-    let _k722 = -(_k689 * _k659) - _k615 * _k686
-        + (-(_k697 * _k655) + _k702 - _k703 * _k604 - _k671 * _k696 - _k626 * _k687
-            - _k629 * _k694 - _k633 * _k695) - _k601 * _k705 - _k707 * _k622
-        - _k605 * _k709 - _k668 * _k691 - _k711 * _k624 - _k667 * _k693 - _k674 * _k721
-        - _k621 * _k685 - _k619 * _k718 - _k623 * _k720 - _k715 * _k606;
-    let _k723 = _k681 * _k722;
-    let _k724 = _k648 + _k490 + _k639 + _k313 + _k572 + _k637 + _k644 + _k240;
-    let _k725 = -(_k686 * _k589) - _k598 * _k687 - _k593 * _k693 - _k694 * _k585
-        + _k297 * _k688 - _k595 * _k695 - _k286 * _k696 - _k682 * _k723 - _k592 * _k703
-        - _k596 * _k718 - _k584 * _k691 - _k600 * _k721
-        + (-(_k706 * _k256) - _k719 * _k275 - _k325 * _k708 - _k714 * _k318
-            - _k305 * _k704 - _k236 * _k710 - _k724) - _k697 * _k590 + _k587 * _k685;
-    let _k726 = _k582 * _k721;
-    let _k727 = _k536 * _k691;
-    let _k728 = -(0.1946 * _k391);
-    let _k729 = -(0.1946 * _k449);
-    let _k730 = 0.1946 * _k459;
-    let _k731 = 0.1946 * _k371;
-    let _k732 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
-        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
-        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k381 + _k728
-        + _k728)
-        + (_k567 + _k266 + _k399 + _k525 + _k569 + _k552 + _k729 + _k729 + _k730 + _k730
-            + _k270 + _k454 + _k731 + _k731 + _k554 + _k460) + (_k528);
-    let _k733 = -(_k726 * _k721) - _k694 * _k709 - _k716 * _k686 - _k689 * _k688
-        - _k717 * _k718 - _k727 * _k691 - _k697 * _k715 - _k722 * _k723 - _k707 * _k687
-        - _k692 * _k693 - _k713 * _k685
-        + (-(_k706 * _k687) - _k704 * _k703 + _k732 - _k710 * _k695 - _k694 * _k708
-            - _k719 * _k696 - _k697 * _k714) - _k703 * _k705 - _k711 * _k695
-        - _k696 * _k720;
-    let _k734 = 1.0 / _k733;
-    let _k735 = _k734 * _k725;
-    let _k736 = -(2.0 * _k304 * _k2) - _k302 * _k65 + 2.0 * _k303 * _k35;
-    let _k737 = _k586 * _k373;
-    let _k738 = _k612 - _k737 * _k497;
-    let _k739 = _k738 * _k519;
-    let _k740 = _k374 + _k378 - _k739 * _k511 - _k737 * _k505;
-    let _k741 = 2.0 * _k323 * _k2 - 2.0 * _k35 * _k322 + _k324 * _k65;
-    let _k742 = _k296 * _k293;
-    let _k743 = -(_k742 * _k534) + _k661;
-    let _k744 = -(2.0 * _k35 * _k317) + 2.0 * _k2 * _k315 + _k316 * _k65;
-    let _k745 = _k457 - _k736 * _k533 - _k351 * _k741 - _k555 * _k744;
-    let _k746 = _k254 * _k65 - 2.0 * _k35 * _k253 + 2.0 * _k255 * _k2;
-    let _k747 = 2.0 * _k35 * _k234 - 2.0 * _k2 * _k233 - _k235 * _k65;
-    let _k748 = _k272 * _k65 - 2.0 * _k274 * _k35 + 2.0 * _k2 * _k273;
-    let _k749 = _k631 - _k746 * _k228 - _k747 * _k476 - _k748 * _k285;
-    let _k750 = -(_k742 * _k560) - _k743 * _k565 + _k392 + _k396;
-    let _k751 = _k570 * _k750;
-    let _k752 = _k625 - _k747 * _k228 - _k252 * _k748 - 0.0005426192213171667 * _k746;
-    let _k753 = -(_k252 * _k746) + _k452 - _k747 * _k285 - _k748 * _k271;
-    let _k754 = _k743 * _k536;
-    let _k755 = -(_k351 * _k744) - 0.0005426192213171667 * _k741 - _k736 * _k337 + _k628;
-    let _k756 = _k740 * _k529;
-    let _k757 = -(_k744 * _k533) - _k361 * _k736 - _k741 * _k337 + _k603;
-    let _k758 = -(_k334 * _k752) - _k327 * _k753 - _k549 * _k754
-        + (-(_k347 * _k741) - _k480 * _k746 - _k744 * _k486 - _k736 * _k362
-            - _k333 * _k748 - _k747 * _k477) - _k755 * _k353 - _k501 * _k737
-        - _k756 * _k523 - _k738 * _k520 - _k581 * _k750 - _k545 * _k742 - _k749 * _k335
-        - _k352 * _k745 - _k757 * _k338;
-    let _k759 = -(_k743 * _k668) - _k606 * _k745 - _k615 * _k738 - _k742 * _k659
-        - _k749 * _k624 - _k620 * _k740 - _k737 * _k610 - _k751 * _k667 - _k674 * _k758
-        - _k752 * _k622 - _k601 * _k757 - _k755 * _k605 - _k753 * _k623
-        + (-(_k629 * _k741) - _k591 - _k748 * _k671 - _k633 * _k747 - _k604 * _k736
-            - _k746 * _k626 - _k744 * _k655);
-    let _k760 = _k681 * _k759;
-    let _k761 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k455 + _k374 + _k392 + _k450 + _k456 + _k396 + _k451 + _k378;
-    let _k762 = -(_k742 * _k688) - _k703 * _k757 - _k694 * _k755 - _k750 * _k693
-        - _k695 * _k749 - _k739 * _k686 - _k726 * _k758 - _k740 * _k718 - _k752 * _k687
-        - _k697 * _k745 - _k754 * _k691 - _k722 * _k760 - _k737 * _k685
-        + (-(_k710 * _k747) - _k746 * _k706 - _k741 * _k708 - _k704 * _k736
-            - _k748 * _k719 - _k744 * _k714 + _k761) - _k753 * _k696;
-    let _k763 = _k762 * _k734;
-    let _k764 = -(_k592 * _k736) - _k597 * _k740 - _k741 * _k585 - _k738 * _k589
-        - _k760 * _k682 - _k748 * _k286
-        + (-(_k457 * _k318) - _k305 * _k603 - _k625 * _k256 - _k236 * _k631
-            - _k452 * _k275 - _k325 * _k628) - _k750 * _k594 - _k763 * _k725
-        - _k590 * _k744 + _k737 * _k496 - _k743 * _k584 + _k658 * _k297 - _k600 * _k758
-        - _k598 * _k746 - _k595 * _k747;
-    let _k765 = _k582 * _k758;
-    let _k766 = -(_k751 * _k750) - _k741 * _k755 - _k762 * _k763 - _k756 * _k740
-        - _k736 * _k757 - _k765 * _k758 - _k658 * _k742 - _k759 * _k760
-        + (2.50000279 - _k746 * _k625 - _k457 * _k744 - _k631 * _k747 - _k748 * _k452
-            - _k736 * _k603 - _k741 * _k628) - _k746 * _k752 - _k744 * _k745
-        - _k753 * _k748 - _k609 * _k737 - _k743 * _k754 - _k747 * _k749 - _k739 * _k738;
-    let _k767 = 1.0 / _k766;
-    let _k768 = _k764 * _k767;
-    let _k769 = (-(_k286 * _k275) - _k294 * _k297
-        + (2.50000279 + _k305 * _k311 - _k314 * _k318 - _k241 * _k275 + _k319 * _k256
-            + _k321 * _k325 + _k236 * _k326) - _k600 * _k599 - _k325 * _k585
-        - _k683 * _k682 - _k598 * _k256 - _k236 * _k595 - _k592 * _k305 - _k583 * _k584
-        - _k588 * _k589 - _k725 * _k735 - _k590 * _k318 - _k596 * _k597 - _k587 * _k496
-        - _k593 * _k594) + (-(_k764 * _k768));
-    let _k770 = 1.0 / _k769;
-    let _k771 = 0.0875 * base_wx;
-    let _k772 = 0.1946 * base_wy;
-    let _k773 = base_vz - (_k771 + _k772);
-    let _k774 = _k773 * _k292;
-    let _k775 = base_vy + 0.1946 * base_wz;
-    let _k776 = _k293 * _k775;
-    let _k777 = _k774 + _k776;
-    let _k778 = 9.81 * _k293 * _k65 - 19.62 * _k50 * _k292 - u_FR_HAA * _k777;
-    let _k779 = -(_k287 * _k778);
-    let _k780 = -(_k775 * _k292);
-    let _k781 = base_wx + u_FR_HAA;
-    let _k782 = _k773 * _k293;
-    let _k783 = _k780 - 0.014 * _k781 + _k782;
-    let _k784 = _k783 * _k288;
-    let _k785 = base_wz * _k293 - base_wy * _k292;
-    let _k786 = 0.0875 * base_wz;
-    let _k787 = base_vx + 0.014 * _k785 + _k786;
-    let _k788 = _k287 * _k787;
-    let _k789 = _k784 + _k788;
-    let _k790 = -(u_FR_HFE * _k789);
-    let _k791 = base_wy * _k293;
-    let _k792 = base_wz * _k292;
-    let _k793 = _k791 + _k792;
-    let _k794 = u_FR_HAA * _k793;
-    let _k795 = _k288 * _k781 - _k785 * _k287;
-    let _k796 = -(_k288 * _k794) + u_FR_HFE * _k795;
-    let _k797 = u_FR_HAA * _k785;
-    let _k798 = 19.62 * _k58;
-    let _k799 = _k798 - 0.014 * _k794;
-    let _k800 = _k288 * _k799;
-    let _k801 = _k779 + _k790 - (-(0.03745 * _k796) + 0.16 * _k797) + _k800;
-    let _k802 = _k784 + _k788 - 0.03745 * _k795;
-    let _k803 = -(_k287 * _k783);
-    let _k804 = u_FR_HFE + _k791 + _k792;
-    let _k805 = _k287 * _k781 + _k785 * _k288;
-    let _k806 = _k288 * _k787;
-    let _k807 = _k803 - (0.16 * _k804 - 0.03745 * _k805) + _k806;
-    let _k808 = _k802 * _k290 + _k807 * _k289;
-    let _k809 = _k803 + _k806;
-    let _k810 = u_FR_HFE * _k809;
-    let _k811 = _k287 * _k799;
-    let _k812 = _k287 * _k794 - u_FR_HFE * _k805;
-    let _k813 = _k288 * _k778;
-    let _k814 = _k810 + _k811 - 0.03745 * _k812 + _k813;
-    let _k815 = _k801 * _k290 - u_FR_KFE * _k808 - _k289 * _k814;
-    let _k816 = -(0.0038482516772413 * _k815);
-    let _k817 = 0.0005426192213171667 * _k797;
-    let _k818 = _k795 * _k289 + _k805 * _k290;
-    let _k819 = u_FR_HFE + u_FR_KFE + _k791 + _k792;
-    let _k820 = -(_k289 * _k802) + _k807 * _k290;
-    let _k821 = 0.0002972952667644 * _k818 - 0.0038482516772413 * _k819
-        + 0.03763607 * _k820;
-    let _k822 = _k821 * _k808;
-    let _k823 = _k795 * _k290 - _k289 * _k805;
-    let _k824 = _k774 + _k776 + 0.16 * _k795;
-    let _k825 = -(0.0002972952667644 * _k808) + 0.0005446477058047093 * _k823
-        + 0.0038482516772413 * _k824;
-    let _k826 = _k818 * _k825;
-    let _k827 = _k796 * _k290 + _k289 * _k812 + u_FR_KFE * _k823;
-    let _k828 = -(3.3497340042275575e-5 * _k827);
-    let _k829 = -(3.3497340042275575e-5 * _k819) + 5.03848448754259e-6 * _k818
-        + 0.0002972952667644 * _k820;
-    let _k830 = -(_k823 * _k829);
-    let _k831 = 0.03763607 * _k808 - 0.0002972952667644 * _k823;
-    let _k832 = -(_k831 * _k820);
-    let _k833 = tau_FR_KFE - (_k816 + _k817 + _k822 + _k826 + _k828 + _k830 + _k832);
-    let _k834 = -(0.0028754860404785 * _k789) + 0.0013868999621022783 * _k795
-        - 3.9595442777388946e-8 * _k804 + 0.01169101578415 * _k777
-        - 1.609852873477455e-7 * _k805;
-    let _k835 = _k805 * _k834;
-    let _k836 = 0.0013320948074879001 * _k797;
-    let _k837 = -(0.01169101578415 * _k804) + 0.0028754860404785 * _k805
-        + 0.14853845 * _k809;
-    let _k838 = _k837 * _k789;
-    let _k839 = 0.14853845 * _k789 - 0.0028754860404785 * _k795
-        + 2.0453744565e-6 * _k804;
-    let _k840 = -(_k809 * _k839);
-    let _k841 = _k810 + _k811 + _k813;
-    let _k842 = 2.0453744565e-6 * _k841;
-    let _k843 = -(3.9595442777388946e-8 * _k812);
-    let _k844 = 8.590521094399053e-5 * _k805 - 2.0453744565e-6 * _k777
-        + 0.0028754860404785 * _k809 - 0.0002730308797879413 * _k804
-        - 1.609852873477455e-7 * _k795;
-    let _k845 = -(_k795 * _k844);
-    let _k846 = -(0.0002730308797879413 * _k796);
-    let _k847 = -(_k796 * _k289) + _k290 * _k812 - u_FR_KFE * _k818;
-    let _k848 = 0.03763607 * _k824 + 0.0038482516772413 * _k823;
-    let _k849 = _k814 * _k290 + u_FR_KFE * _k820 + _k801 * _k289;
-    let _k850 = -(0.0002972952667644 * _k847) + _k848 * _k823 - _k821 * _k819
-        + 0.03763607 * _k849;
-    let _k851 = _k289 * _k850;
-    let _k852 = 0.0002972952667644 * _k827 + _k831 * _k819 + 0.03763607 * _k815
-        - 0.0038482516772413 * _k797 - _k818 * _k848;
-    let _k853 = _k290 * _k852;
-    let _k854 = _k851 + _k853;
-    let _k855 = -(0.16 * _k854);
-    let _k856 = _k779 + _k790 + _k800;
-    let _k857 = -(0.01169101578415 * _k856);
-    let _k858 = -((_k816 + _k835 + _k817 + _k822 + _k826 + _k836 + _k838 + _k828 + _k840
-        + _k830 + _k832 + _k842 + _k843 + _k845 + _k846 + _k855) + (_k857));
-    let _k859 = tau_FR_HFE - _k535 * _k833 + _k858;
-    let _k860 = base_wy * _k373;
-    let _k861 = base_wz * _k372;
-    let _k862 = _k860 + _k861;
-    let _k863 = u_HL_HAA * _k862;
-    let _k864 = base_wx + u_HL_HAA;
-    let _k865 = base_wz * _k373 - base_wy * _k372;
-    let _k866 = _k864 * _k363 + _k364 * _k865;
-    let _k867 = _k863 * _k363 - u_HL_HFE * _k866;
-    let _k868 = -(_k865 * _k363) + _k364 * _k864;
-    let _k869 = -(_k364 * _k863) + u_HL_HFE * _k868;
-    let _k870 = _k366 * _k868 - _k866 * _k365;
-    let _k871 = _k867 * _k365 + _k366 * _k869 + u_HL_KFE * _k870;
-    let _k872 = 3.3497340042275575e-5 * _k871;
-    let _k873 = base_vy - 0.1946 * base_wz;
-    let _k874 = _k873 * _k373;
-    let _k875 = -(0.0875 * base_wx);
-    let _k876 = -(0.1946 * base_wy);
-    let _k877 = base_vz - (_k875 + _k876);
-    let _k878 = _k877 * _k372;
-    let _k879 = _k874 + 0.16 * _k868 + _k878;
-    let _k880 = _k877 * _k373;
-    let _k881 = -(_k873 * _k372);
-    let _k882 = _k880 + _k881 + 0.014 * _k864;
-    let _k883 = -(_k882 * _k363);
-    let _k884 = -(0.0875 * base_wz);
-    let _k885 = base_vx + _k884 - 0.014 * _k865;
-    let _k886 = _k364 * _k885;
-    let _k887 = u_HL_HFE + _k860 + _k861;
-    let _k888 = _k883 + _k886 - (0.16 * _k887 + 0.03745 * _k866);
-    let _k889 = _k885 * _k363;
-    let _k890 = _k364 * _k882;
-    let _k891 = _k889 + 0.03745 * _k868 + _k890;
-    let _k892 = _k365 * _k888 + _k366 * _k891;
-    let _k893 = 0.0005446477058047093 * _k870 + 0.0038482516772413 * _k879
-        + 0.0002972952667644 * _k892;
-    let _k894 = _k868 * _k365 + _k866 * _k366;
-    let _k895 = _k893 * _k894;
-    let _k896 = 0.014 * _k863 + _k798;
-    let _k897 = _k364 * _k896;
-    let _k898 = _k874 + _k878;
-    let _k899 = -(u_HL_HAA * _k898) + 9.81 * _k373 * _k65 - 19.62 * _k50 * _k372;
-    let _k900 = -(_k899 * _k363);
-    let _k901 = u_HL_HAA * _k865;
-    let _k902 = _k889 + _k890;
-    let _k903 = -(u_HL_HFE * _k902);
-    let _k904 = _k897 + _k900 - (0.03745 * _k869 + 0.16 * _k901) + _k903;
-    let _k905 = _k883 + _k886;
-    let _k906 = u_HL_HFE * _k905;
-    let _k907 = _k896 * _k363;
-    let _k908 = _k364 * _k899;
-    let _k909 = _k906 + _k907 + 0.03745 * _k867 + _k908;
-    let _k910 = -(u_HL_KFE * _k892) + _k366 * _k904 - _k909 * _k365;
-    let _k911 = -(0.0038482516772413 * _k910);
-    let _k912 = 0.03763607 * _k892 + 0.0002972952667644 * _k870;
-    let _k913 = -(_k365 * _k891) + _k366 * _k888;
-    let _k914 = -(_k912 * _k913);
-    let _k915 = u_HL_HFE + u_HL_KFE + _k860 + _k861;
-    let _k916 = -(0.0002972952667644 * _k913) + 3.3497340042275575e-5 * _k915
-        + 5.03848448754259e-6 * _k894;
-    let _k917 = -(_k916 * _k870);
-    let _k918 = 0.0005426192213171667 * _k901;
-    let _k919 = -(0.0002972952667644 * _k894) + 0.03763607 * _k913
-        - 0.0038482516772413 * _k915;
-    let _k920 = _k919 * _k892;
-    let _k921 = tau_HL_KFE - (_k872 + _k895 + _k911 + _k914 + _k917 + _k918 + _k920);
-    let _k922 = 0.03763607 * _k879 + 0.0038482516772413 * _k870;
-    let _k923 = -(0.0002972952667644 * _k871) + _k912 * _k915 - _k894 * _k922
-        - 0.0038482516772413 * _k901 + 0.03763607 * _k910;
-    let _k924 = -(_k923 * _k365);
-    let _k925 = _k904 * _k365 + _k909 * _k366 + u_HL_KFE * _k913;
-    let _k926 = -(_k365 * _k869) - u_HL_KFE * _k894 + _k867 * _k366;
-    let _k927 = 0.03763607 * _k925 + _k870 * _k922 + 0.0002972952667644 * _k926
-        - _k919 * _k915;
-    let _k928 = _k927 * _k366;
-    let _k929 = 0.14853845 * _k898;
-    let _k930 = 0.01169101578415 * _k868 + 2.0453744565e-6 * _k866 + _k929;
-    let _k931 = _k906 + _k907 + _k908;
-    let _k932 = -(0.01169101578415 * _k887) - 0.0028754860404785 * _k866
-        + 0.14853845 * _k905;
-    let _k933 = _k924 + 0.0028754860404785 * _k867 + _k928 + _k930 * _k868
-        - 2.0453744565e-6 * _k901 + 0.14853845 * _k931 - _k887 * _k932;
-    let _k934 = _k364 * _k933;
-    let _k935 = _k927 * _k365;
-    let _k936 = _k366 * _k923;
-    let _k937 = _k897 + _k900 + _k903;
-    let _k938 = -(2.0453744565e-6 * _k887) + 0.14853845 * _k902
-        + 0.0028754860404785 * _k868;
-    let _k939 = -(0.01169101578415 * _k901);
-    let _k940 = -(0.0028754860404785 * _k869) + _k935 + _k936 + 0.14853845 * _k937
-        - _k930 * _k866 + _k887 * _k938 + _k939;
-    let _k941 = -(_k940 * _k363);
-    let _k942 = 0.014 * (_k934 + _k941);
-    let _k943 = _k880 + _k881;
-    let _k944 = -(0.01169101578415 * _k862) + 0.0014853845 * _k864 + 0.14853845 * _k943;
-    let _k945 = _k944 * _k898;
-    let _k946 = 0.001332094779323094 * _k862 - 7.02001578415e-5 * _k864
-        - 0.01169101578415 * _k943;
-    let _k947 = -(_k946 * _k865);
-    let _k948 = 0.0002730308797879413 * _k866 - 2.0453744565e-6 * _k902
-        - 0.01169101578415 * _k905 + 0.0013320948074879001 * _k887
-        - 3.9595442777388946e-8 * _k868;
-    let _k949 = -(0.0038482516772413 * _k913) + 0.0005426192213171667 * _k915
-        + 3.3497340042275575e-5 * _k894;
-    let _k950 = u_HL_HAA * _k943;
-    let _k951 = 19.62 * _k50 * _k373;
-    let _k952 = 9.81 * _k372 * _k65;
-    let _k953 = _k950 + 0.16 * _k867 + _k951 + _k952;
-    let _k954 = -(_k894 * _k949) + _k916 * _k915 + _k912 * _k879
-        + 0.0002972952667644 * _k925 + 0.0005446477058047093 * _k926
-        + 0.0038482516772413 * _k953 - _k892 * _k922;
-    let _k955 = _k935 + _k936;
-    let _k956 = -(_k879 * _k919) + 3.3497340042275575e-5 * _k901 + _k922 * _k913
-        - _k893 * _k915 + 5.03848448754259e-6 * _k871 - 0.0002972952667644 * _k910
-        + _k870 * _k949;
-    let _k957 = 0.01169101578415 * _k898;
-    let _k958 = 1.609852873477455e-7 * _k866 + 0.0028754860404785 * _k902
-        + 0.0013868999621022783 * _k868 - 3.9595442777388946e-8 * _k887 + _k957;
-    let _k959 = _k950 + _k951 + _k952;
-    let _k960 = _k868 * _k948 + _k930 * _k905 - 0.0028754860404785 * _k937
-        - _k932 * _k898 - _k954 * _k365 - 0.03745 * _k955 + _k366 * _k956
-        + 8.590521094399053e-5 * _k869 - _k887 * _k958 + 2.0453744565e-6 * _k959
-        + 0.0002730308797879413 * _k901 + 1.609852873477455e-7 * _k867;
-    let _k961 = _k363 * _k960;
-    let _k962 = -(7.02001578415e-5 * _k901);
-    let _k963 = base_vx + _k884;
-    let _k964 = -(0.0014853845 * _k963);
-    let _k965 = 0.001346088624323094 * _k865 + _k964 + _k957;
-    let _k966 = _k862 * _k965;
-    let _k967 = _k929 + 0.01169101578415 * _k865;
-    let _k968 = -(_k943 * _k967);
-    let _k969 = 0.0014853845 * _k899;
-    let _k970 = 0.03763607 * _k953;
-    let _k971 = -(_k912 * _k870);
-    let _k972 = 0.0038482516772413 * _k926;
-    let _k973 = _k894 * _k919;
-    let _k974 = 0.01169101578415 * _k959;
-    let _k975 = 1.609852873477455e-7 * _k868 + 2.0453744565e-6 * _k898
-        + 8.590521094399053e-5 * _k866 + 0.0002730308797879413 * _k887
-        - 0.0028754860404785 * _k905;
-    let _k976 = 0.0028754860404785 * _k931 + _k938 * _k898
-        + 0.0013868999621022783 * _k867 - _k930 * _k902 + 0.03745 * (_k924 + _k928)
-        + _k365 * _k956 - 3.9595442777388946e-8 * _k901 + 1.609852873477455e-7 * _k869
-        + _k954 * _k366 + 0.16 * (_k970 + _k971 + _k972 + _k973) + _k974 - _k866 * _k948
-        + _k887 * _k975;
-    let _k977 = _k364 * _k976;
-    let _k978 = -(_k942 + _k945 + _k947 + _k961 + _k962 + _k966 + _k968 + _k969 + _k977);
-    let _k979 = -(0.16 * _k955);
-    let _k980 = _k866 * _k958;
-    let _k981 = -(2.0453744565e-6 * _k931);
-    let _k982 = -(0.01169101578415 * _k937);
-    let _k983 = 0.0002730308797879413 * _k869;
-    let _k984 = -(_k868 * _k975);
-    let _k985 = _k932 * _k902;
-    let _k986 = -(_k938 * _k905);
-    let _k987 = 0.0013320948074879001 * _k901;
-    let _k988 = -(3.9595442777388946e-8 * _k867);
-    let _k989 = -((_k979 + _k980 + _k981 + _k872 + _k895 + _k982 + _k911 + _k914 + _k917
-        + _k983 + _k918 + _k984 + _k985 + _k986 + _k987 + _k920) + (_k988));
-    let _k990 = tau_HL_HFE - _k514 * _k921 + _k989;
-    let _k991 = tau_HL_HAA - _k921 * _k506 + _k978 - _k990 * _k526;
-    let _k992 = base_wz * _k4 - base_wy * _k3;
-    let _k993 = u_HR_HAA * _k992;
-    let _k994 = base_wy * _k4;
-    let _k995 = base_wz * _k3;
-    let _k996 = u_HR_HFE + _k994 + _k995;
-    let _k997 = base_wx + u_HR_HAA;
-    let _k998 = _k16 * _k992 + _k997 * _k15;
-    let _k999 = base_vx + 0.014 * _k992 + _k786;
-    let _k1000 = _k999 * _k16;
-    let _k1001 = base_vz - (_k771 + _k876);
-    let _k1002 = _k1001 * _k4;
-    let _k1003 = -(_k873 * _k3);
-    let _k1004 = _k1002 - 0.014 * _k997 + _k1003;
-    let _k1005 = -(_k1004 * _k15);
-    let _k1006 = -(0.16 * _k996 - 0.03745 * _k998) + _k1000 + _k1005;
-    let _k1007 = _k22 * _k1006;
-    let _k1008 = -(_k15 * _k992) + _k997 * _k16;
-    let _k1009 = _k23 * _k1008 - _k22 * _k998;
-    let _k1010 = _k1004 * _k16;
-    let _k1011 = _k999 * _k15;
-    let _k1012 = -(0.03745 * _k1008) + _k1010 + _k1011;
-    let _k1013 = _k23 * _k1012;
-    let _k1014 = _k1007 - 0.008 * _k1009 + _k1013;
-    let _k1015 = u_HR_HFE + u_HR_KFE + _k994 + _k995;
-    let _k1016 = _k994 + _k995;
-    let _k1017 = u_HR_HAA * _k1016;
-    let _k1018 = _k15 * _k1017;
-    let _k1019 = -(u_HR_HFE * _k998) + _k1018;
-    let _k1020 = _k16 * _k1017;
-    let _k1021 = u_HR_HFE * _k1008 - _k1020;
-    let _k1022 = u_HR_KFE * _k1009 + _k22 * _k1019 + _k23 * _k1021;
-    let _k1023 = _k1007 + _k1013;
-    let _k1024 = -(u_HR_KFE * _k1023);
-    let _k1025 = 0.16 * _k1008;
-    let _k1026 = _k1001 * _k3;
-    let _k1027 = _k873 * _k4;
-    let _k1028 = _k1025 + 0.16 * _k1009 + _k1026 + _k1027;
-    let _k1029 = _k998 * _k23 + _k22 * _k1008;
-    let _k1030 = -(0.16 * _k993 - 0.03745 * _k1021);
-    let _k1031 = _k1010 + _k1011;
-    let _k1032 = -(u_HR_HFE * _k1031);
-    let _k1033 = _k1026 + _k1027;
-    let _k1034 = u_HR_HAA * _k1033;
-    let _k1035 = -(0.014 * _k1020) + _k1030 + _k1032 + _k15 * _k1034;
-    let _k1036 = _k1000 + _k1005;
-    let _k1037 = u_HR_HFE * _k1036;
-    let _k1038 = -(0.03745 * _k1019);
-    let _k1039 = -(0.014 * _k1018) + _k1037 - _k16 * _k1034 + _k1038;
-    let _k1040 = -(0.16 * _k993) + _k1014 * _k1015 + 0.008 * _k1022 + _k1024
-        - _k1028 * _k1029 + _k23 * _k1035 - _k22 * _k1039;
-    let _k1041 = -(_k22 * _k1012);
-    let _k1042 = _k23 * _k1006;
-    let _k1043 = _k1041 - 0.16 * _k1015 + _k1042 + 0.008 * _k1029;
-    let _k1044 = -(u_HR_KFE * _k1029) + _k1019 * _k23 - _k22 * _k1021;
-    let _k1045 = _k1041 + _k1042;
-    let _k1046 = u_HR_KFE * _k1045;
-    let _k1047 = -(_k1043 * _k1015) - 0.008 * _k1044 + _k23 * _k1039 + _k1046
-        + _k1028 * _k1009 + _k22 * _k1035;
-    let _k1048 = _k1002 + _k1003;
-    let _k1049 = u_HR_HAA * _k1048;
-    let _k1050 = 0.16 * _k1019;
-    let _k1051 = _k1049 - _k1014 * _k1009 + _k1050 + 0.16 * _k1044 + _k1043 * _k1029;
-    let _k1052 = _k1040 * (_k23 * _k130 - _k22 * _k126) + _k131 * _k1047
-        + _k1051 * _k120;
-    let _k1053 = _k1051 * _k8 + _k1040 * (-(_k22 * _k17) + _k23 * _k24) + _k25 * _k1047;
-    let _k1054 = _k1047 * _k41 + _k1051 * _k36 + _k1040 * (_k39 * _k23 - _k22 * _k40);
-    let _k1055 = _k1052 * _k324 + _k323 * _k1053 - _k322 * _k1054;
-    let _k1056 = base_wy * _k75;
-    let _k1057 = base_wz * _k74;
-    let _k1058 = u_FL_KFE + u_FL_HFE + _k1056 + _k1057;
-    let _k1059 = base_wz * _k75 - base_wy * _k74;
-    let _k1060 = base_wx + u_FL_HAA;
-    let _k1061 = _k73 * _k1059 + _k72 * _k1060;
-    let _k1062 = -(_k72 * _k1059) + _k73 * _k1060;
-    let _k1063 = _k71 * _k1061 + _k70 * _k1062;
-    let _k1064 = base_vx + _k884 - 0.014 * _k1059;
-    let _k1065 = _k73 * _k1064;
-    let _k1066 = u_FL_HFE + _k1056 + _k1057;
-    let _k1067 = -(_k775 * _k74);
-    let _k1068 = base_vz - (_k875 + _k772);
-    let _k1069 = _k1068 * _k75;
-    let _k1070 = _k1067 + 0.014 * _k1060 + _k1069;
-    let _k1071 = -(_k72 * _k1070);
-    let _k1072 = _k1065 - (0.03745 * _k1061 + 0.16 * _k1066) + _k1071;
-    let _k1073 = _k1072 * _k71;
-    let _k1074 = _k73 * _k1070;
-    let _k1075 = _k72 * _k1064;
-    let _k1076 = 0.03745 * _k1062 + _k1074 + _k1075;
-    let _k1077 = -(_k1076 * _k70);
-    let _k1078 = -(0.16 * _k1058) - 0.008 * _k1063 + _k1073 + _k1077;
-    let _k1079 = _k1056 + _k1057;
-    let _k1080 = u_FL_HAA * _k1079;
-    let _k1081 = _k73 * _k1080;
-    let _k1082 = -_k1081 + u_FL_HFE * _k1062;
-    let _k1083 = _k72 * _k1080;
-    let _k1084 = -(u_FL_HFE * _k1061) + _k1083;
-    let _k1085 = -(_k1082 * _k70) + _k1084 * _k71 - u_FL_KFE * _k1063;
-    let _k1086 = _k1065 + _k1071;
-    let _k1087 = u_FL_HFE * _k1086;
-    let _k1088 = _k775 * _k75;
-    let _k1089 = _k1068 * _k74;
-    let _k1090 = _k1088 + _k1089;
-    let _k1091 = u_FL_HAA * _k1090;
-    let _k1092 = 0.03745 * _k1084;
-    let _k1093 = _k1087 + 0.014 * _k1083 - _k73 * _k1091 + _k1092;
-    let _k1094 = u_FL_HAA * _k1059;
-    let _k1095 = -(0.16 * _k1094 + 0.03745 * _k1082);
-    let _k1096 = _k1074 + _k1075;
-    let _k1097 = -(u_FL_HFE * _k1096);
-    let _k1098 = _k72 * _k1091 + 0.014 * _k1081 + _k1095 + _k1097;
-    let _k1099 = _k1073 + _k1077;
-    let _k1100 = u_FL_KFE * _k1099;
-    let _k1101 = 0.16 * _k1062;
-    let _k1102 = _k71 * _k1062 - _k70 * _k1061;
-    let _k1103 = _k1088 + _k1089 + _k1101 + 0.16 * _k1102;
-    let _k1104 = -(_k1078 * _k1058) + 0.008 * _k1085 + _k71 * _k1093 + _k1098 * _k70
-        + _k1100 + _k1103 * _k1102;
-    let _k1105 = _k1084 * _k70 + u_FL_KFE * _k1102 + _k1082 * _k71;
-    let _k1106 = _k1076 * _k71;
-    let _k1107 = _k1072 * _k70;
-    let _k1108 = 0.008 * _k1102 + _k1106 + _k1107;
-    let _k1109 = _k1106 + _k1107;
-    let _k1110 = -(u_FL_KFE * _k1109);
-    let _k1111 = -(0.16 * _k1094) - 0.008 * _k1105 + _k1108 * _k1058 + _k71 * _k1098
-        - _k1093 * _k70 - _k1103 * _k1063 + _k1110;
-    let _k1112 = 0.16 * _k1084;
-    let _k1113 = _k1067 + _k1069;
-    let _k1114 = u_FL_HAA * _k1113;
-    let _k1115 = _k1078 * _k1063 + _k1112 + 0.16 * _k1085 - _k1102 * _k1108 + _k1114;
-    let _k1116 = _k81 * _k1104 + (-(_k80 * _k70) + _k71 * _k79) * _k1111 + _k86 * _k1115;
-    let _k1117 = _k183 * _k1115 + _k180 * _k1104
-        + (_k71 * _k179 - _k178 * _k70) * _k1111;
-    let _k1118 = _k99 * _k1115 + (_k101 * _k71 - _k97 * _k70) * _k1111 + _k1104 * _k102;
-    let _k1119 = _k254 * _k1116 + _k255 * _k1117 - _k253 * _k1118;
-    let _k1120 = _k1117 * _k273 - _k274 * _k1118 + _k272 * _k1116;
-    let _k1121 = -(_k1052 * _k302) + _k303 * _k1054 - _k304 * _k1053;
-    let _k1122 = -(_k1054 * _k317) + _k1053 * _k315 + _k1052 * _k316;
-    let _k1123 = -(_k235 * _k1116) - _k1117 * _k233 + _k234 * _k1118;
-    let _k1124 = 0.0014853845 * _k1060 + 0.01169101578415 * _k1079 + 0.14853845 * _k1113;
-    let _k1125 = 0.0038482516772413 * _k1085;
-    let _k1126 = -(2.0453744565e-6 * _k1066) + 0.0028754860404785 * _k1062
-        + 0.14853845 * _k1096;
-    let _k1127 = 0.0002972952667644 * _k1102 + 0.03763607 * _k1109;
-    let _k1128 = -(_k1127 * _k1102);
-    let _k1129 = 0.14853845 * _k963;
-    let _k1130 = -(0.0014853845 * _k1059) + _k1129;
-    let _k1131 = 19.62 * _k84;
-    let _k1132 = 9.81 * _k85;
-    let _k1133 = _k1131 + _k1132 + _k1114;
-    let _k1134 = 0.14853845 * _k1133;
-    let _k1135 = -(0.01169101578415 * _k1066) - 0.0028754860404785 * _k1061
-        + 0.14853845 * _k1086;
-    let _k1136 = -(0.0002972952667644 * _k1063) + 0.03763607 * _k1099
-        - 0.0038482516772413 * _k1058;
-    let _k1137 = _k1063 * _k1136;
-    let _k1138 = _k1131 + _k1132 + _k1112 + _k1114;
-    let _k1139 = 0.03763607 * _k1138;
-    let _k1140 = -(_k1060 * _k1124) + _k1125 + 0.01169101578415 * _k1080
-        - _k1126 * _k1062 + _k1128 + _k1059 * _k1130 + 2.0453744565e-6 * _k1082 + _k1134
-        + _k1134 + _k1061 * _k1135 + _k1137 + 0.01169101578415 * _k1084 + _k1139;
-    let _k1141 = _k1140 * _k75;
-    let _k1142 = 0.14853845 * _k1090;
-    let _k1143 = _k1142 + 0.01169101578415 * _k1062 + 2.0453744565e-6 * _k1061;
-    let _k1144 = 9.81 * _k77 - _k1091 - 19.62 * _k76;
-    let _k1145 = _k1144 * _k73;
-    let _k1146 = 0.014 * _k1080 + _k798;
-    let _k1147 = _k72 * _k1146;
-    let _k1148 = _k1087 + _k1145 + _k1147 + _k1092;
-    let _k1149 = _k73 * _k1146;
-    let _k1150 = -(_k72 * _k1144);
-    let _k1151 = _k1149 + _k1150 + _k1095 + _k1097;
-    let _k1152 = -(_k1148 * _k70) + _k1151 * _k71 + _k1110;
-    let _k1153 = _k1088 + _k1089 + _k1101;
-    let _k1154 = 0.0038482516772413 * _k1102 + 0.03763607 * _k1153;
-    let _k1155 = 0.03763607 * _k1152 - 0.0002972952667644 * _k1105 - _k1154 * _k1063
-        - 0.0038482516772413 * _k1094 + _k1127 * _k1058;
-    let _k1156 = -(_k1155 * _k70);
-    let _k1157 = _k1087 + _k1145 + _k1147;
-    let _k1158 = _k1151 * _k70 + _k1100 + _k71 * _k1148;
-    let _k1159 = -(_k1136 * _k1058) + 0.0002972952667644 * _k1085 + 0.03763607 * _k1158
-        + _k1154 * _k1102;
-    let _k1160 = _k71 * _k1159;
-    let _k1161 = _k1143 * _k1062 - 2.0453744565e-6 * _k1094 + _k1156
-        + 0.0028754860404785 * _k1084 - _k1066 * _k1135 + 0.14853845 * _k1157 + _k1160;
-    let _k1162 = _k73 * _k1161;
-    let _k1163 = _k1149 + _k1150 + _k1097;
-    let _k1164 = _k71 * _k1155;
-    let _k1165 = _k70 * _k1159;
-    let _k1166 = 0.14853845 * _k1163 + _k1164 - 0.01169101578415 * _k1094
-        - _k1143 * _k1061 + _k1126 * _k1066 + _k1165 - 0.0028754860404785 * _k1082;
-    let _k1167 = -(_k72 * _k1166);
-    let _k1168 = _k1142 - 0.01169101578415 * _k1059;
-    let _k1169 = _k1162 + 0.01169101578415 * _k1094 + _k1167 + _k1060 * _k1168
-        - _k1079 * _k1130 + 0.14853845 * _k1144;
-    let _k1170 = -(_k1169 * _k74);
-    let _k1171 = -(0.01169101578415 * _k993);
-    let _k1172 = -(0.014 * _k1017) + _k798;
-    let _k1173 = _k15 * _k1172;
-    let _k1174 = 9.81 * _k123 - _k1034 - 19.62 * _k124;
-    let _k1175 = _k16 * _k1174;
-    let _k1176 = _k1173 + _k1037 + _k1175;
-    let _k1177 = 0.14853845 * _k1033;
-    let _k1178 = _k1177 + 0.01169101578415 * _k1008 - 2.0453744565e-6 * _k998;
-    let _k1179 = -(0.0002972952667644 * _k1009) + 0.03763607 * _k1023;
-    let _k1180 = _k1025 + _k1026 + _k1027;
-    let _k1181 = 0.03763607 * _k1180 + 0.0038482516772413 * _k1009;
-    let _k1182 = _k1173 + _k1037 + _k1175 + _k1038;
-    let _k1183 = -(_k15 * _k1174);
-    let _k1184 = _k16 * _k1172;
-    let _k1185 = _k1030 + _k1183 + _k1032 + _k1184;
-    let _k1186 = -(_k22 * _k1182) + _k1024 + _k23 * _k1185;
-    let _k1187 = _k1015 * _k1179 + 0.0002972952667644 * _k1022
-        - 0.0038482516772413 * _k993 - _k1181 * _k1029 + 0.03763607 * _k1186;
-    let _k1188 = -(_k22 * _k1187);
-    let _k1189 = 0.0028754860404785 * _k998 + 0.14853845 * _k1036
-        - 0.01169101578415 * _k996;
-    let _k1190 = 0.0002972952667644 * _k1029 + 0.03763607 * _k1045
-        - 0.0038482516772413 * _k1015;
-    let _k1191 = _k23 * _k1182 + _k22 * _k1185 + _k1046;
-    let _k1192 = -(0.0002972952667644 * _k1044) + _k1009 * _k1181 - _k1015 * _k1190
-        + 0.03763607 * _k1191;
-    let _k1193 = _k1192 * _k23;
-    let _k1194 = 0.14853845 * _k1176 + _k1178 * _k1008 - 0.0028754860404785 * _k1019
-        + _k1188 - _k1189 * _k996 + _k1193 + 2.0453744565e-6 * _k993;
-    let _k1195 = _k1194 * _k16;
-    let _k1196 = base_vx + _k786;
-    let _k1197 = 0.14853845 * _k1196;
-    let _k1198 = _k1197 + 0.0014853845 * _k992;
-    let _k1199 = 0.14853845 * _k1031 + 2.0453744565e-6 * _k996
-        - 0.0028754860404785 * _k1008;
-    let _k1200 = _k1183 + _k1032 + _k1184;
-    let _k1201 = _k22 * _k1192;
-    let _k1202 = _k1187 * _k23;
-    let _k1203 = _k1199 * _k996 + 0.0028754860404785 * _k1021 + _k1171
-        + 0.14853845 * _k1200 - _k998 * _k1178 + _k1201 + _k1202;
-    let _k1204 = -(_k15 * _k1203);
-    let _k1205 = 0.01169101578415 * _k992 + _k1177;
-    let _k1206 = _k1171 + _k1195 - _k1198 * _k1016 + 0.14853845 * _k1174 + _k1204
-        + _k997 * _k1205;
-    let _k1207 = -(_k3 * _k1206);
-    let _k1208 = 0.14853845 * _k959;
-    let _k1209 = -(0.0014853845 * _k865) + _k1129;
-    let _k1210 = _k1208 + _k1208 + _k970 + _k971 + 2.0453744565e-6 * _k869
-        + 0.01169101578415 * _k867 - _k938 * _k868 - 0.01169101578415 * _k863
-        - _k864 * _k944 + _k932 * _k866 + _k1209 * _k865 + _k972 + _k973;
-    let _k1211 = _k373 * _k1210;
-    let _k1212 = -(_k289 * _k852);
-    let _k1213 = _k290 * _k850;
-    let _k1214 = 0.14853845 * _k777;
-    let _k1215 = _k1214 - 2.0453744565e-6 * _k805 + 0.01169101578415 * _k795;
-    let _k1216 = 0.14853845 * _k841 + 2.0453744565e-6 * _k797 + _k1212 + _k1213
-        + _k795 * _k1215 - 0.0028754860404785 * _k812 - _k804 * _k837;
-    let _k1217 = _k288 * _k1216;
-    let _k1218 = 0.14853845 * _k856 + _k804 * _k839 - 0.01169101578415 * _k797 + _k851
-        + 0.0028754860404785 * _k796 + _k853 - _k805 * _k1215;
-    let _k1219 = -(_k287 * _k1218);
-    let _k1220 = _k1197 + 0.0014853845 * _k785;
-    let _k1221 = _k1214 - 0.01169101578415 * _k785;
-    let _k1222 = _k1217 + _k1219 - _k1220 * _k793 + 0.14853845 * _k778 + _k781 * _k1221
-        + 0.01169101578415 * _k797;
-    let _k1223 = -(_k1222 * _k292);
-    let _k1224 = 9.81 * _k292 * _k65;
-    let _k1225 = _k780 + _k782;
-    let _k1226 = u_FR_HAA * _k1225;
-    let _k1227 = 19.62 * _k50 * _k293;
-    let _k1228 = _k1224 + _k1226 + _k1227;
-    let _k1229 = 0.14853845 * _k1228;
-    let _k1230 = 0.01169101578415 * _k793 + 0.14853845 * _k1225 - 0.0014853845 * _k781;
-    let _k1231 = _k821 * _k818;
-    let _k1232 = 0.0038482516772413 * _k847;
-    let _k1233 = -(_k831 * _k823);
-    let _k1234 = _k1224 + _k1226 + _k1227 + 0.16 * _k812;
-    let _k1235 = 0.03763607 * _k1234;
-    let _k1236 = _k805 * _k837 + 0.01169101578415 * _k812 + _k1229 + _k1229
-        - _k1230 * _k781 + 0.01169101578415 * _k794 + _k1231 + _k1232 + _k1233
-        - _k795 * _k839 + _k785 * _k1220 - 2.0453744565e-6 * _k796 + _k1235;
-    let _k1237 = _k293 * _k1236;
-    let _k1238 = _k934 + _k941 + 0.14853845 * _k899 - _k862 * _k1209 + _k939
-        + _k967 * _k864;
-    let _k1239 = -(_k1238 * _k372);
-    let _k1240 = _k1029 * _k1190;
-    let _k1241 = 9.81 * _k119;
-    let _k1242 = 19.62 * _k118;
-    let _k1243 = _k1049 + _k1241 + _k1050 + _k1242;
-    let _k1244 = 0.03763607 * _k1243;
-    let _k1245 = 0.0038482516772413 * _k1044;
-    let _k1246 = -(_k1009 * _k1179);
-    let _k1247 = -(0.0014853845 * _k997) + 0.14853845 * _k1048
-        - 0.01169101578415 * _k1016;
-    let _k1248 = _k1049 + _k1241 + _k1242;
-    let _k1249 = 0.14853845 * _k1248;
-    let _k1250 = _k998 * _k1189 + _k1240 - 2.0453744565e-6 * _k1021 + _k1198 * _k992
-        + _k1244 + _k1245 + _k1246 - 0.01169101578415 * _k1017 - _k1199 * _k1008
-        - _k997 * _k1247 + 0.01169101578415 * _k1019 + _k1249 + _k1249;
-    let _k1251 = _k1250 * _k4;
-    let _k1252 = base_fy
-        - (_k1141 - 1.16115091 * base_vz * base_wx + _k1170 + _k1207 + _k1211 + _k1223
-            + _k1237 + _k1239 + _k1251 + 22.7817808542 * _k50
-            + 1.16115091 * base_vx * base_wz);
-    let _k1253 = -(_k1127 * _k1099);
-    let _k1254 = _k1109 * _k1136;
-    let _k1255 = -(0.0002972952667644 * _k1099) + 5.03848448754259e-6 * _k1063
-        + 3.3497340042275575e-5 * _k1058;
-    let _k1256 = -(_k1255 * _k1102);
-    let _k1257 = 3.3497340042275575e-5 * _k1105;
-    let _k1258 = -(0.0038482516772413 * _k1152);
-    let _k1259 = 0.0002972952667644 * _k1109 + 0.0038482516772413 * _k1153
-        + 0.0005446477058047093 * _k1102;
-    let _k1260 = _k1259 * _k1063;
-    let _k1261 = 0.0005426192213171667 * _k1094;
-    let _k1262 = tau_FL_KFE
-        - (_k1253 + _k1254 + _k1256 + _k1257 + _k1258 + _k1260 + _k1261);
-    let _k1263 = _k1262
-        - (-(_k252 * _k1120) - 0.0005426192213171667 * _k1119 - _k1123 * _k228);
-    let _k1264 = 0.0002730308797879413 * _k1066 + 1.609852873477455e-7 * _k1062
-        + 2.0453744565e-6 * _k1090 + 8.590521094399053e-5 * _k1061
-        - 0.0028754860404785 * _k1086;
-    let _k1265 = -(_k1264 * _k1062);
-    let _k1266 = -(3.9595442777388946e-8 * _k1084);
-    let _k1267 = -(_k1126 * _k1086);
-    let _k1268 = -(0.01169101578415 * _k1163);
-    let _k1269 = 0.0002730308797879413 * _k1082;
-    let _k1270 = _k1096 * _k1135;
-    let _k1271 = _k1164 + _k1165;
-    let _k1272 = -(0.16 * _k1271);
-    let _k1273 = -(2.0453744565e-6 * _k1157);
-    let _k1274 = 0.0013320948074879001 * _k1094;
-    let _k1275 = 1.609852873477455e-7 * _k1061 + 0.0013868999621022783 * _k1062
-        - 3.9595442777388946e-8 * _k1066 + 0.01169101578415 * _k1090
-        + 0.0028754860404785 * _k1096;
-    let _k1276 = _k1061 * _k1275;
-    let _k1277 = tau_FL_HFE
-        - ((_k1265 + _k1266 + _k1267 + _k1253 + _k1268 + _k1254 + _k1269 + _k1270
-            + _k1256 + _k1272 + _k1273 + _k1257 + _k1274 + _k1258 + _k1276 + _k1260)
-            + (_k1261));
-    let _k1278 = -(-(_k285 * _k1120) - _k1119 * _k228 - _k1123 * _k476) + _k1277;
-    let _k1279 = _k1023 * _k1190;
-    let _k1280 = -(0.0038482516772413 * _k1186);
-    let _k1281 = -(0.0002730308797879413 * _k996) + 0.0028754860404785 * _k1036
-        - 1.609852873477455e-7 * _k1008 - 2.0453744565e-6 * _k1033
-        + 8.590521094399053e-5 * _k998;
-    let _k1282 = -(_k1281 * _k1008);
-    let _k1283 = -(0.0002972952667644 * _k1023) + 0.0005446477058047093 * _k1009
-        + 0.0038482516772413 * _k1180;
-    let _k1284 = _k1283 * _k1029;
-    let _k1285 = 0.01169101578415 * _k1033;
-    let _k1286 = -(1.609852873477455e-7 * _k998) + _k1285
-        + 0.0013868999621022783 * _k1008 - 0.0028754860404785 * _k1031
-        - 3.9595442777388946e-8 * _k996;
-    let _k1287 = _k998 * _k1286;
-    let _k1288 = _k1201 + _k1202;
-    let _k1289 = -(0.16 * _k1288);
-    let _k1290 = -(3.9595442777388946e-8 * _k1019);
-    let _k1291 = -(_k1045 * _k1179);
-    let _k1292 = _k1189 * _k1031;
-    let _k1293 = -(0.0002730308797879413 * _k1021);
-    let _k1294 = 0.0005426192213171667 * _k993;
-    let _k1295 = -(_k1036 * _k1199);
-    let _k1296 = -(3.3497340042275575e-5 * _k1022);
-    let _k1297 = -(0.01169101578415 * _k1200);
-    let _k1298 = 0.0002972952667644 * _k1045 - 3.3497340042275575e-5 * _k1015
-        + 5.03848448754259e-6 * _k1029;
-    let _k1299 = -(_k1009 * _k1298);
-    let _k1300 = 0.0013320948074879001 * _k993;
-    let _k1301 = 2.0453744565e-6 * _k1176;
-    let _k1302 = tau_HR_HFE
-        - ((_k1279 + _k1280 + _k1282 + _k1284 + _k1287 + _k1289 + _k1290 + _k1291
-            + _k1292 + _k1293 + _k1294 + _k1295 + _k1296 + _k1297 + _k1299 + _k1300)
-            + (_k1301));
-    let _k1303 = _k1302 - (-(_k1055 * _k337) - _k1122 * _k533 - _k361 * _k1121);
-    let _k1304 = tau_HR_KFE
-        - (_k1279 + _k1280 + _k1284 + _k1291 + _k1294 + _k1296 + _k1299);
-    let _k1305 = -(-(_k351 * _k1122) - 0.0005426192213171667 * _k1055 - _k337 * _k1121)
-        + _k1304;
-    let _k1306 = 0.0014853845 * _k1196;
-    let _k1307 = 0.001346088624323094 * _k785 + _k1306 - 0.01169101578415 * _k777;
-    let _k1308 = _k793 * _k1307;
-    let _k1309 = -(0.014 * (_k1217 + _k1219));
-    let _k1310 = -(_k1225 * _k1221);
-    let _k1311 = 0.01169101578415 * _k1225 + 0.001332094779323094 * _k793
-        - 0.0001636201578415 * _k781;
-    let _k1312 = -(_k785 * _k1311);
-    let _k1313 = -(3.9595442777388946e-8 * _k795) + 2.0453744565e-6 * _k789
-        + 0.0013320948074879001 * _k804 - 0.01169101578415 * _k809
-        - 0.0002730308797879413 * _k805;
-    let _k1314 = 0.0005426192213171667 * _k819 - 0.0038482516772413 * _k820
-        - 3.3497340042275575e-5 * _k818;
-    let _k1315 = -(_k808 * _k848) + 0.0005446477058047093 * _k847
-        - 0.0002972952667644 * _k849 + 0.0038482516772413 * _k1234 + _k824 * _k831
-        + _k819 * _k829 - _k1314 * _k818;
-    let _k1316 = _k848 * _k820 + 0.0002972952667644 * _k815 + 5.03848448754259e-6 * _k827
-        - _k824 * _k821 - 3.3497340042275575e-5 * _k797 - _k819 * _k825 + _k1314 * _k823;
-    let _k1317 = -(0.0028754860404785 * _k841) - _k1313 * _k805
-        - 1.609852873477455e-7 * _k796 + _k839 * _k777 - 3.9595442777388946e-8 * _k797
-        + _k290 * _k1315 + _k289 * _k1316 + 0.0013868999621022783 * _k812
-        + 0.16 * (_k1231 + _k1232 + _k1233 + _k1235) - 0.03745 * (_k1212 + _k1213)
-        - _k1215 * _k789 + _k804 * _k844 + 0.01169101578415 * _k1228;
-    let _k1318 = _k288 * _k1317;
-    let _k1319 = _k1230 * _k777;
-    let _k1320 = 0.03745 * _k854 - _k289 * _k1315 + _k809 * _k1215 + _k1316 * _k290
-        - 0.0002730308797879413 * _k797 + 8.590521094399053e-5 * _k796 - _k804 * _k834
-        - 2.0453744565e-6 * _k1228 + _k795 * _k1313 - _k777 * _k837
-        - 1.609852873477455e-7 * _k812 + 0.0028754860404785 * _k856;
-    let _k1321 = _k287 * _k1320;
-    let _k1322 = -(0.0001636201578415 * _k797);
-    let _k1323 = -(0.0014853845 * _k778);
-    let _k1324 = -(_k1308 + _k1309 + _k1310 + _k1312 + _k1318 + _k1319 + _k1321 + _k1322
-        + _k1323);
-    let _k1325 = tau_FR_HAA - _k565 * _k859 + _k1324 - _k833 * _k561;
-    let _k1326 = 0.014 * (_k1162 + _k1167);
-    let _k1327 = 0.0001636201578415 * _k1094;
-    let _k1328 = _k964 - 0.01169101578415 * _k1090 + 0.001346088624323094 * _k1059;
-    let _k1329 = _k1328 * _k1079;
-    let _k1330 = 0.01169101578415 * _k1113 + 0.001332094779323094 * _k1079
-        + 0.0001636201578415 * _k1060;
-    let _k1331 = -(_k1330 * _k1059);
-    let _k1332 = 3.3497340042275575e-5 * _k1063 + 0.0005426192213171667 * _k1058
-        - 0.0038482516772413 * _k1099;
-    let _k1333 = -(_k1153 * _k1136) + 3.3497340042275575e-5 * _k1094 - _k1259 * _k1058
-        + _k1332 * _k1102 - 0.0002972952667644 * _k1152 + 5.03848448754259e-6 * _k1105
-        + _k1099 * _k1154;
-    let _k1334 = _k1255 * _k1058 - _k1109 * _k1154 - _k1332 * _k1063
-        + 0.0038482516772413 * _k1138 + _k1127 * _k1153 + 0.0005446477058047093 * _k1085
-        + 0.0002972952667644 * _k1158;
-    let _k1335 = -(0.01169101578415 * _k1086) - 3.9595442777388946e-8 * _k1062
-        + 0.0013320948074879001 * _k1066 - 2.0453744565e-6 * _k1096
-        + 0.0002730308797879413 * _k1061;
-    let _k1336 = _k1126 * _k1090 + _k1333 * _k70
-        + 0.16 * (_k1125 + _k1128 + _k1137 + _k1139) + _k71 * _k1334
-        + 0.0028754860404785 * _k1157 + _k1264 * _k1066 - _k1096 * _k1143
-        - _k1335 * _k1061 + 0.03745 * (_k1156 + _k1160) + 0.01169101578415 * _k1133
-        + 1.609852873477455e-7 * _k1082 + 0.0013868999621022783 * _k1084
-        - 3.9595442777388946e-8 * _k1094;
-    let _k1337 = _k73 * _k1336;
-    let _k1338 = _k1335 * _k1062 - _k1090 * _k1135 + 1.609852873477455e-7 * _k1084
-        + 8.590521094399053e-5 * _k1082 - 0.0028754860404785 * _k1163 + _k71 * _k1333
-        - _k1334 * _k70 - _k1066 * _k1275 + 2.0453744565e-6 * _k1133 + _k1143 * _k1086
-        + 0.0002730308797879413 * _k1094 - 0.03745 * _k1271;
-    let _k1339 = _k72 * _k1338;
-    let _k1340 = 0.0014853845 * _k1144;
-    let _k1341 = _k1090 * _k1124;
-    let _k1342 = -(_k1113 * _k1168);
-    let _k1343 = tau_FL_HAA
-        - (_k1326 + _k1327 + _k1329 + _k1331 + _k1337 + _k1339 + _k1340 + _k1341
-            + _k1342);
-    let _k1344 = -(-(_k271 * _k1120) - _k1119 * _k252 - _k1123 * _k285) + _k1343;
-    let _k1345 = -(0.0014853845 * _k1174);
-    let _k1346 = -(3.3497340042275575e-5 * _k1029) - 0.0038482516772413 * _k1045
-        + 0.0005426192213171667 * _k1015;
-    let _k1347 = -(0.0002972952667644 * _k1191) - _k1023 * _k1181 + _k1015 * _k1298
-        + 0.0005446477058047093 * _k1044 + 0.0038482516772413 * _k1243 - _k1346 * _k1029
-        + _k1180 * _k1179;
-    let _k1348 = _k1045 * _k1181 + 5.03848448754259e-6 * _k1022 + _k1009 * _k1346
-        - _k1283 * _k1015 - 3.3497340042275575e-5 * _k993 + 0.0002972952667644 * _k1186
-        - _k1180 * _k1190;
-    let _k1349 = -(0.0002730308797879413 * _k998) + 2.0453744565e-6 * _k1031
-        - 3.9595442777388946e-8 * _k1008 - 0.01169101578415 * _k1036
-        + 0.0013320948074879001 * _k996;
-    let _k1350 = -(_k22 * _k1347) + _k1348 * _k23 + _k1349 * _k1008
-        - 1.609852873477455e-7 * _k1019 - 0.0002730308797879413 * _k993 - _k1189 * _k1033
-        + 0.03745 * _k1288 + _k1036 * _k1178 - _k996 * _k1286 - 2.0453744565e-6 * _k1248
-        + 8.590521094399053e-5 * _k1021 + 0.0028754860404785 * _k1200;
-    let _k1351 = _k1350 * _k15;
-    let _k1352 = _k1033 * _k1247;
-    let _k1353 = -(_k1048 * _k1205);
-    let _k1354 = -(0.014 * (_k1195 + _k1204));
-    let _k1355 = 0.001332094779323094 * _k1016 - 0.01169101578415 * _k1048
-        + 7.02001578415e-5 * _k997;
-    let _k1356 = -(_k992 * _k1355);
-    let _k1357 = 0.001346088624323094 * _k992 + _k1306 + _k1285;
-    let _k1358 = _k1016 * _k1357;
-    let _k1359 = 0.01169101578415 * _k1248;
-    let _k1360 = _k23 * _k1347 + _k1359 - 0.0028754860404785 * _k1176
-        - 0.03745 * (_k1188 + _k1193) + _k1199 * _k1033 - _k1178 * _k1031
-        - 3.9595442777388946e-8 * _k993 - _k1349 * _k998 + _k1281 * _k996 + _k22 * _k1348
-        + 0.0013868999621022783 * _k1019 + 0.16 * (_k1240 + _k1244 + _k1245 + _k1246)
-        - 1.609852873477455e-7 * _k1021;
-    let _k1361 = _k16 * _k1360;
-    let _k1362 = 7.02001578415e-5 * _k993;
-    let _k1363 = tau_HR_HAA
-        - (_k1345 + _k1351 + _k1352 + _k1353 + _k1354 + _k1356 + _k1358 + _k1361
-            + _k1362);
-    let _k1364 = -(-(_k555 * _k1122) - _k351 * _k1055 - _k533 * _k1121) + _k1363;
-    let _k1365 = 7.02001578415e-5 * _k1016 - 0.0014853845 * _k1048
-        + 4.5093845e-5 * _k997;
-    let _k1366 = (_k1279 + _k1280 + _k1282 + _k1198 * _k1048 + _k1284 + _k1287 + _k1289
-        + _k1290 - _k1196 * _k1247 - _k997 * _k1357 + _k1291 + _k1292 + _k1293
-        + 0.001332094779323094 * _k993 + _k1294 + _k1295)
-        + (_k1296 + _k1297 + _k1365 * _k992 - 0.01169101578415 * _k1174 + _k1299 + _k1300
-            + _k1301);
-    let _k1367 = -(0.0001636201578415 * _k793) + 4.5093845e-5 * _k781
-        - 0.0014853845 * _k1225;
-    let _k1368 = (_k816 + _k835 - _k1196 * _k1230 + _k817 + _k822 + _k826
-        - _k781 * _k1307 + 0.01169101578415 * _k778 + _k836 + _k838 + _k828 + _k840
-        + _k830 + _k1225 * _k1220 + _k832 + _k842)
-        + (_k843 + _k845 + _k846 + 0.001332094779323094 * _k797 + _k855 + _k785 * _k1367
-            + _k857);
-    let _k1369 = base_wx * base_wy;
-    let _k1370 = _k933 * _k363;
-    let _k1371 = _k364 * _k940;
-    let _k1372 = -(0.02914324389 * _k58);
-    let _k1373 = 4.5093845e-5 * _k864 - 7.02001578415e-5 * _k862 + 0.0014853845 * _k943;
-    let _k1374 = -(0.001346088624323094 * _k863) - 0.014 * (_k1370 + _k1371) + _k1372
-        + _k967 * _k963 - _k1373 * _k862 + _k364 * _k960 - _k976 * _k363 + _k864 * _k946
-        - _k1209 * _k898 + _k974;
-    let _k1375 = base_vx * base_vy;
-    let _k1376 = 2.914324389 * _k58;
-    let _k1377 = _k72 * _k1161;
-    let _k1378 = -(_k1059 * _k1168);
-    let _k1379 = _k1079 * _k1124;
-    let _k1380 = _k73 * _k1166;
-    let _k1381 = 0.0014853845 * _k1080;
-    let _k1382 = 0.0014853845 * _k863;
-    let _k1383 = _k862 * _k944;
-    let _k1384 = -(_k967 * _k865);
-    let _k1385 = (_k979 + _k980 + _k981 - _k944 * _k963 + _k872 + _k895 + _k982
-        + _k943 * _k1209 + _k911 + _k914 + _k917 - _k864 * _k965 + _k983 + _k918
-        + _k1373 * _k865 + 0.001332094779323094 * _k901)
-        + (_k984 + _k985 + _k986 - 0.01169101578415 * _k899 + _k987 + _k920 + _k988);
-    let _k1386 = 0.02914324389 * _k58;
-    let _k1387 = _k1194 * _k15;
-    let _k1388 = _k16 * _k1203;
-    let _k1389 = _k1359 - _k15 * _k1360 - _k1365 * _k1016 - _k1198 * _k1033
-        + _k997 * _k1355 + _k1350 * _k16 + _k1196 * _k1205 + _k1386
-        - 0.001346088624323094 * _k1017 + 0.014 * (_k1387 + _k1388);
-    let _k1390 = 0.0014853845 * _k1113 + 0.0001636201578415 * _k1079
-        + 4.5093845e-5 * _k1060;
-    let _k1391 = (_k1265 + _k1266 + _k1267 + _k1253 - _k963 * _k1124
-        + 0.01169101578415 * _k1144 + _k1390 * _k1059 + _k1268 + _k1254 + _k1269 + _k1270
-        + _k1256 + _k1272 + 0.001332094779323094 * _k1094 + _k1273 + _k1113 * _k1130)
-        + (_k1257 + _k1274 + _k1258 + _k1276 + _k1260 + _k1261 - _k1328 * _k1060);
-    let _k1392 = -(_k1205 * _k992);
-    let _k1393 = -(0.0014853845 * _k1017);
-    let _k1394 = _k1016 * _k1247;
-    let _k1395 = _k288 * _k1218;
-    let _k1396 = _k287 * _k1216;
-    let _k1397 = -(0.01169101578415 * _k1228) - _k287 * _k1317 + _k1196 * _k1221
-        - 0.001346088624323094 * _k794 - _k1220 * _k777 + 0.014 * (_k1395 + _k1396)
-        + _k781 * _k1311 + _k288 * _k1320 + _k1386 - _k793 * _k1367;
-    let _k1398 = _k963 * _k1168 - _k1090 * _k1130 - 0.01169101578415 * _k1133
-        + _k1338 * _k73 + _k1372 + _k1330 * _k1060 - 0.014 * (_k1377 + _k1380)
-        - 0.001346088624323094 * _k1080 - _k1390 * _k1079 - _k72 * _k1336;
-    let _k1399 = -(_k785 * _k1221);
-    let _k1400 = -(0.0014853845 * _k794);
-    let _k1401 = _k1230 * _k793;
-    let _k1402 = base_mz
-        - ((_k1366 * _k3 + _k1368 * _k292 - 0.00578574 * _k1369 + _k1374 * _k373
-            - 1.16115091 * _k1375 - 0.1946 * (_k1211 + _k1239)
-            - 0.0875 * (_k1376 + _k1377 + _k1378 + _k1379 + _k1380 + _k1381)
-            - 0.0875 * (_k1376 + _k1382 + _k1370 + _k1383 + _k1371 + _k1384)
-            + 0.01938108 * _k1369 + _k1385 * _k372 + _k4 * _k1389 + _k74 * _k1391
-            + 0.0875 * (_k1387 + _k1376 + _k1392 + _k1393 + _k1394 + _k1388)
-            + 1.16115091 * _k1375 + 0.1946 * (_k1141 + _k1170) + _k1397 * _k293)
-            + (0.1946 * (_k1223 + _k1237) + _k75 * _k1398
-                + 0.0875 * (_k1399 + _k1376 + _k1395 + _k1400 + _k1401 + _k1396)
-                - 0.1946 * (_k1207 + _k1251)));
-    let _k1403 = -(_k833 * _k546) - _k1305 * _k353 - _k1278 * _k335 - _k550 * _k859
-        - _k990 * _k520
-        + (_k1402
-            - (-(_k347 * _k1055) - _k486 * _k1122 - _k333 * _k1120 - _k1119 * _k480
-                - _k362 * _k1121 - _k1123 * _k477)) - _k1364 * _k352 - _k581 * _k1325
-        - _k991 * _k530 - _k1303 * _k338 - _k327 * _k1344 - _k334 * _k1263
-        - _k531 * _k921;
-    let _k1404 = base_wx * base_wz;
-    let _k1405 = _k372 * _k1210;
-    let _k1406 = _k1238 * _k373;
-    let _k1407 = _k1405 + _k1406;
-    let _k1408 = _k1236 * _k292;
-    let _k1409 = _k293 * _k1222;
-    let _k1410 = _k1408 + _k1409;
-    let _k1411 = _k1250 * _k3;
-    let _k1412 = _k4 * _k1206;
-    let _k1413 = _k1411 + _k1412;
-    let _k1414 = _k1140 * _k74;
-    let _k1415 = _k1169 * _k75;
-    let _k1416 = _k1414 + _k1415;
-    let _k1417 = base_vx * base_vz;
-    let _k1418 = base_my
-        - (-(0.02476124 * _k1404) - _k74 * _k1398 + 0.1946 * _k1407 - 0.1946 * _k1410
-            + _k1391 * _k75 + 0.1946 * _k1413 - _k1374 * _k372 - 0.1946 * _k1416
-            - 1.16115091 * _k1417 - _k1397 * _k292 + _k1385 * _k373 + 0.00578574 * _k1404
-            - _k3 * _k1389 + _k293 * _k1368 + 1.16115091 * _k1417 + _k1366 * _k4);
-    let _k1419 = -(_k859 * _k668) - _k1278 * _k624 - _k623 * _k1344 - _k615 * _k990
-        - _k1263 * _k622 - _k1364 * _k606 - _k833 * _k663 - _k620 * _k991
-        - _k674 * _k1403 - _k680 * _k1325
-        + (_k1418
-            - (-(_k1119 * _k626) - _k1122 * _k655 - _k671 * _k1120 - _k629 * _k1055
-                - _k604 * _k1121 - _k633 * _k1123)) - _k601 * _k1303 - _k1305 * _k605
-        - _k621 * _k921;
-    let _k1420 = base_vy * base_vz;
-    let _k1421 = base_wy * base_wz;
-    let _k1422 = base_mx
-        - ((_k1308 + _k942 + _k1326 + _k945 + _k947 + _k1309 + 0.0875 * _k1407 + _k961
-            - 1.16115091 * _k1420 + _k1310 + _k1345 + _k1327 + _k1329 + _k1351 + _k962
-            + _k966)
-            + (_k1312 + _k1331 - 0.01938108 * _k1421 + _k1318 + _k968 + _k1319 + _k1352
-                + _k1353 - 0.0875 * _k1413 + _k969 + 0.02476124 * _k1421 + _k977 + _k1337
-                + _k1321 + 0.0875 * _k1416 + 1.16115091 * _k1420)
-            + (_k1354 + _k1339 + _k1356 + _k1340 + _k1341 + _k1358 + _k1361 + _k1322
-                + _k1342 - 0.0875 * _k1410 + _k1362 + _k1323));
-    let _k1423 = -(_k1419 * _k723) - _k694 * _k1305 - _k697 * _k1364 - _k696 * _k1344
-        - _k716 * _k990 - _k727 * _k859 - _k693 * _k1325 - _k713 * _k921
-        + (_k1422
-            - (-(_k719 * _k1120) - _k1119 * _k706 - _k704 * _k1121 - _k710 * _k1123
-                - _k1055 * _k708 - _k1122 * _k714)) - _k1263 * _k687 - _k1278 * _k695
-        - _k991 * _k718 - _k833 * _k689 - _k1303 * _k703 - _k726 * _k1403;
-    let _k1424 = base_fz
-        - (_k1414 + _k1405 + _k1411 + _k1408 + _k1409 + _k1415
-            + 1.16115091 * base_vy * base_wx + _k1412 + _k1406
-            - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k65);
-    let _k1425 = -(_k748 * _k1344) - _k763 * _k1423 - _k1419 * _k760 - _k1364 * _k744
-        - _k739 * _k990 - _k1303 * _k736 - _k737 * _k921 - _k859 * _k754 - _k833 * _k742
-        - _k741 * _k1305 - _k746 * _k1263 - _k756 * _k991 - _k1403 * _k765
-        - _k1278 * _k747 - _k751 * _k1325
-        + (_k1424
-            - (-(_k1055 * _k628) - _k457 * _k1122 - _k452 * _k1120 - _k1119 * _k625
-                - _k631 * _k1123 - _k603 * _k1121));
-    let _k1426 = (-(_k859 * _k584) - _k991 * _k597 + _k833 * _k297
-        + (-(_k321 * _k1055 + _k1119 * _k319 - _k241 * _k1120 + _k311 * _k1121
-            - _k314 * _k1122 + _k1123 * _k326) + _k1252) - _k1263 * _k256
-        - _k236 * _k1278 - _k1303 * _k305 - _k325 * _k1305 + _k587 * _k921
-        - _k1325 * _k594 - _k990 * _k589 - _k275 * _k1344 - _k768 * _k1425
-        - _k735 * _k1423 - _k1364 * _k318 - _k600 * _k1403) + (-(_k683 * _k1419));
-    let _k1427 = -(_k494 * _k514) + _k375 + _k376;
-    let _k1428 = 2.0 * _k324 * _k58 - 2.0 * _k29 * _k322 + _k323 * _k12;
-    let _k1429 = 2.0 * _k303 * _k29 - _k304 * _k12 - 2.0 * _k302 * _k58;
-    let _k1430 = _k12 * _k315 - 2.0 * _k29 * _k317 + 2.0 * _k316 * _k58;
-    let _k1431 = _k312 - _k337 * _k1428 - _k1429 * _k361 - _k1430 * _k533;
-    let _k1432 = -(2.0 * _k235 * _k58) - _k12 * _k233 + 2.0 * _k29 * _k234;
-    let _k1433 = 2.0 * _k272 * _k58 - 2.0 * _k274 * _k29 + _k12 * _k273;
-    let _k1434 = 2.0 * _k254 * _k58 + _k255 * _k12 - 2.0 * _k29 * _k253;
-    let _k1435 = -(_k1434 * _k228) - _k1433 * _k285 + _k239 - _k1432 * _k476;
-    let _k1436 = _k295 * _k541;
-    let _k1437 = -(_k1436 * _k534) + _k393 + _k394;
-    let _k1438 = _k536 * _k1437;
-    let _k1439 = -(_k565 * _k1437) - _k541 * _k561;
-    let _k1440 = _k570 * _k1439;
-    let _k1441 = _k519 * _k1427;
-    let _k1442 = -(_k494 * _k506) - _k511 * _k1441;
-    let _k1443 = -(_k1429 * _k337) - 0.0005426192213171667 * _k1428 + _k339
-        - _k351 * _k1430;
-    let _k1444 = _k295 * _k494;
-    let _k1445 = -(_k1432 * _k285) - _k252 * _k1434 - _k271 * _k1433;
-    let _k1446 = -(_k555 * _k1430) - _k351 * _k1428 - _k1429 * _k533;
-    let _k1447 = -(_k252 * _k1433) - 0.0005426192213171667 * _k1434 - _k228 * _k1432
-        + _k478;
-    let _k1448 = -(_k1429 * _k362) - _k761 - _k486 * _k1430 - _k333 * _k1433
-        - _k480 * _k1434 - _k347 * _k1428 - _k477 * _k1432 - _k1431 * _k338
-        - _k1438 * _k549 - _k1440 * _k580 - _k335 * _k1435 - _k1442 * _k530
-        - _k1443 * _k353 - _k501 * _k1444 - _k327 * _k1445 - _k352 * _k1446
-        - _k334 * _k1447 - _k520 * _k1427 - _k541 * _k546;
-    let _k1449 = _k1448 * _k582;
-    let _k1450 = -(_k494 * _k621) - _k1431 * _k601
-        + (-(_k633 * _k1432) - _k671 * _k1433 + _k724 - _k1430 * _k655 - _k1434 * _k626
-            - _k1429 * _k604 - _k629 * _k1428) - _k624 * _k1435 - _k673 * _k1449
-        - _k1443 * _k605 - _k1446 * _k606 - _k620 * _k1442 - _k1436 * _k659
-        - _k1447 * _k622 - _k623 * _k1445 - _k1437 * _k668 - _k615 * _k1427
-        - _k667 * _k1440;
-    let _k1451 = _k681 * _k1450;
-    let _k1452 = -(_k494 * _k713) - _k697 * _k1446 - _k1445 * _k696 - _k1438 * _k691
-        - _k1449 * _k721 - _k686 * _k1441 - _k1431 * _k703 - _k541 * _k689
-        - _k1443 * _k694 - _k693 * _k1439 - _k1447 * _k687
-        + (-(_k1429 * _k704) - _k1434 * _k706 - _k710 * _k1432 - _k719 * _k1433
-            - _k708 * _k1428 - _k1430 * _k714) - _k722 * _k1451 - _k1442 * _k718
-        - _k695 * _k1435;
-    let _k1453 = -(_k1438 * _k743) - _k748 * _k1445 - _k760 * _k1450 - _k1431 * _k736
-        - _k738 * _k1441 - _k746 * _k1447 - _k1449 * _k758 - _k763 * _k1452
-        - _k747 * _k1435 - _k750 * _k1440 - _k1443 * _k741 - _k494 * _k737
-        - _k744 * _k1446 - _k756 * _k1442
-        + (-(_k1434 * _k625) - _k1428 * _k628 - _k631 * _k1432 - _k1429 * _k603
-            - _k452 * _k1433 - _k457 * _k1430) - _k541 * _k742;
-    let _k1454 = _k767 * _k1453;
-    let _k1455 = (-(_k1427 * _k589) - _k1451 * _k682 - _k1442 * _k597 - _k256 * _k1447
-        - _k1431 * _k305 - _k1446 * _k318 - _k735 * _k1452 - _k1438 * _k583
-        - _k764 * _k1454 - _k593 * _k1440 - _k236 * _k1435 - _k1443 * _k325
-        + _k541 * _k297
-        + (_k1429 * _k311 - _k314 * _k1430 - _k241 * _k1433 + _k321 * _k1428
-            + _k1434 * _k319 + _k326 * _k1432) + _k587 * _k494 - _k1445 * _k275)
-        + (-(_k1449 * _k599));
-    let _k1456 = _k770 * _k1455;
-    let _k1457 = _k734 * _k1452;
-    let _k1458 = _k1442 * _k529;
-    let _k1459 = 1.0
-        / ((-(_k1432 * _k1435) - _k1451 * _k1450 - _k1454 * _k1453 - _k1456 * _k1455
-            - _k1429 * _k1431 - _k1457 * _k1452 - _k1433 * _k1445 - _k1442 * _k1458
-            - _k494 * _k1444 - _k1449 * _k1448 - _k1427 * _k1441 - _k1438 * _k1437
-            + (2.50000279 - _k1434 * _k478 - _k1429 * _k312 - _k239 * _k1432
-                - _k339 * _k1428) - _k1443 * _k1428 - _k1430 * _k1446 - _k541 * _k1436)
-            + (-(_k1440 * _k1439) - _k1434 * _k1447));
-    let _k1460 = base_fx
-        - ((_k1399 + _k1387 + 22.7817808542 * _k58 + _k1376 + _k1376 + _k1376 + _k1376
-            + _k1382 + _k1395 + _k1392 + _k1377 + _k1393 + _k1400
-            + 1.16115091 * base_vz * base_wy + _k1378 + _k1370)
-            + (-(1.16115091 * base_vy * base_wz) + _k1383 + _k1401 + _k1396 + _k1379
-                + _k1380 + _k1381 + _k1394 + _k1371 + _k1384 + _k1388));
-    let _k1461 = (-(_k1444 * _k921)
-        + (-(-(_k1119 * _k478) - _k1123 * _k239 - _k312 * _k1121 - _k339 * _k1055)
-            + _k1460) - _k1440 * _k1325 - _k1434 * _k1263 - _k1429 * _k1303
-        - _k990 * _k1441 - _k1433 * _k1344 - _k1278 * _k1432 - _k833 * _k1436
-        - _k1454 * _k1425 - _k1305 * _k1428 - _k1419 * _k1451 - _k1457 * _k1423
-        - _k1364 * _k1430 - _k1456 * _k1426 - _k1449 * _k1403)
-        + (-(_k991 * _k1458) - _k1438 * _k859);
-    let _k1462 = _k1459 * _k1461;
-    let _k1463 = _k770 * _k1426 - _k1456 * _k1462;
-    let _k1464 = -(_k1454 * _k1462) + _k767 * _k1425 - _k1463 * _k768;
-    let _k1465 = -(_k1457 * _k1462) - _k1464 * _k763 - _k1463 * _k735 + _k734 * _k1423;
-    let _k1466 = -_k1123;
-    let _k1467 = -(_k1463 * _k683) - _k1462 * _k1451 - _k1464 * _k760 - _k1465 * _k723
-        + _k1419 * _k681;
-    let _k1468 = -(_k1464 * _k765) - _k726 * _k1465 - _k600 * _k1463 + _k582 * _k1403
-        - _k1449 * _k1462 - _k1467 * _k674;
-    let _k1469 = -(_k695 * _k1465) + _k1466 - _k236 * _k1463 - _k1462 * _k1432
-        - _k1467 * _k624 - _k1468 * _k335 - _k1464 * _k747;
-    let _k1470 = -_k1120;
-    let _k1471 = -(_k327 * _k1468) - _k1467 * _k623 - _k1464 * _k748 + _k1470
-        - _k1465 * _k696 - _k1433 * _k1462 - _k1463 * _k275;
-    let _k1472 = -_k1119;
-    let _k1473 = -(_k1467 * _k622) - _k1463 * _k256 - _k334 * _k1468 - _k1434 * _k1462
-        + _k1472 - _k1465 * _k687 - _k746 * _k1464;
-    let _k1474 = _k1277
-        - (_k1469 * _k476 + _k631 * _k1464 + _k1468 * _k477 + _k285 * _k1471
-            + _k1462 * _k239 + _k710 * _k1465 - _k1463 * _k326 + _k228 * _k1473
-            + _k633 * _k1467);
-    let _k1475 = -_k1055;
-    let _k1476 = -(_k1464 * _k741) - _k1468 * _k353 - _k1467 * _k605 - _k1463 * _k325
-        - _k694 * _k1465 + _k1475 - _k1462 * _k1428;
-    let _k1477 = -_k1122;
-    let _k1478 = -(_k697 * _k1465) - _k1462 * _k1430 - _k1464 * _k744 - _k1467 * _k606
-        - _k352 * _k1468 + _k1477 - _k1463 * _k318;
-    let _k1479 = -_k1121;
-    let _k1480 = -(_k601 * _k1467) - _k1468 * _k338 - _k1463 * _k305 - _k703 * _k1465
-        - _k1464 * _k736 - _k1429 * _k1462 + _k1479;
-    let _k1481 = _k1363
-        - (_k1467 * _k655 + _k486 * _k1468 + _k351 * _k1476 + _k1465 * _k714
-            + _k1478 * _k555 + _k1463 * _k314 + _k1480 * _k533 + _k457 * _k1464);
-    let _k1482 = -(_k1458 * _k1462) - _k718 * _k1465 - _k1468 * _k530 - _k1463 * _k597
-        + _k991 * _k529 - _k756 * _k1464 - _k620 * _k1467;
-    let _k1483 = -(_k739 * _k1464) - _k1463 * _k589 - _k520 * _k1468 - _k716 * _k1465
-        + _k519 * _k990 - _k615 * _k1467 - _k1482 * _k526 - _k1462 * _k1441;
-    let _k1484 = -(_k531 * _k1468) - _k1483 * _k514 - _k1467 * _k621 - _k1464 * _k737
-        - _k713 * _k1465 - _k1444 * _k1462 + _k295 * _k921 + _k1463 * _k587
-        - _k1482 * _k506;
-    let _k1485 = -(-(_k1463 * _k496) + _k1465 * _k685 + _k1483 * _k497 + _k609 * _k1464
-        + _k1467 * _k610 + _k505 * _k1482 + 0.0005426192213171667 * _k1484
-        + _k494 * _k1462 + _k501 * _k1468) + _k921;
-    let _k1486 = _k608 + _k611 + _k613;
-    let _k1487 = _k684 + _k508 + _k509 + _k510;
-    let _k1488 = _k508 + _k509 + _k510;
-    let _k1489 = _k513 + _k436 + _k516 + _k517;
-    let _k1490 = -(_k1485 * _k514)
-        - (_k1483 * _k512 + _k1467 * _k1486 - _k1463 * _k515 + _k1465 * _k1487
-            + _k497 * _k1484 + _k377 * _k1462 + _k1482 * _k1488 + _k1464 * _k612
-            + _k1468 * _k1489) + (tau_HL_HFE + _k989);
-    let _k1491 = _k488 + _k493 + _k522;
-    let _k1492 = _k616 + _k617 + _k618;
-    let _k1493 = 0.0001647932655248012 + 4.5093845e-5 + _k525 + _k528 + _k380;
-    let _k1494 = -(_k1490 * _k526)
-        - (_k1482 * (0.0001647932655248012 + 4.5093845e-5 + _k525 + _k528)
-            + _k492 * _k1463 + _k1464 * _k379 + _k1491 * _k1468 + _k1483 * _k1488
-            + _k1467 * _k1492 + _k1493 * _k1465 + _k505 * _k1484) - _k1485 * _k506
-        + (tau_HL_HAA + _k978);
-    let _k1495 = _k690 + _k556 + _k562 + _k563;
-    let _k1496 = _k537 + _k540 + _k448 + _k548;
-    let _k1497 = -(_k1462 * _k1440) - _k1465 * _k693 - _k1463 * _k594 - _k1464 * _k751
-        - _k1467 * _k680 + _k570 * _k1325 - _k581 * _k1468;
-    let _k1498 = -(_k550 * _k1468) - _k1438 * _k1462 - _k727 * _k1465 + _k536 * _k859
-        - _k1467 * _k668 - _k1463 * _k584 - _k1497 * _k565 - _k1464 * _k754;
-    let _k1499 = _k1463 * _k297 - _k663 * _k1467 - _k1497 * _k561 - _k1436 * _k1462
-        - _k1464 * _k742 - _k689 * _k1465 - _k535 * _k1498 - _k1468 * _k546
-        + _k295 * _k833;
-    let _k1500 = _k662 + _k635 + _k664;
-    let _k1501 = _k556 + _k562 + _k563;
-    let _k1502 = _k833
-        - (_k545 * _k1468 + _k541 * _k1462 + _k1497 * _k560
-            + 0.0005426192213171667 * _k1499 + _k658 * _k1464 + _k1467 * _k659
-            + _k1465 * _k688 + _k1498 * _k534 - _k1463 * _k294);
-    let _k1503 = -(-(_k539 * _k1463) + _k1495 * _k1465 + _k1468 * _k1496 + _k1499 * _k534
-        + _k1467 * _k1500 + _k1497 * _k1501 + _k395 * _k1462 + _k1464 * _k661
-        + _k547 * _k1498) - _k535 * _k1502 + (tau_FR_HFE + _k858);
-    let _k1504 = -(_k333 * _k1468 + _k719 * _k1465 + _k271 * _k1471 + _k1469 * _k285
-        + _k1463 * _k241 + _k1467 * _k671 + _k252 * _k1473 + _k1464 * _k452) + _k1343;
-    let _k1505 = -(_k706 * _k1465 + _k1462 * _k478 + _k1464 * _k625 + _k252 * _k1471
-        - _k1463 * _k319 + _k1467 * _k626 + 0.0005426192213171667 * _k1473
-        + _k480 * _k1468 + _k1469 * _k228) + _k1262;
-    let _k1506 = _k575 + _k577 + _k579;
-    let _k1507 = _k657 + _k660 + _k666;
-    let _k1508 = 0.0001647932655248012 + 4.5093845e-5 + _k567 + _k569 + _k398;
-    let _k1509 = -(_k561 * _k1502) + (tau_FR_HAA + _k1324) - _k1503 * _k565
-        - (_k1464 * _k397 + _k1501 * _k1498 + _k1463 * _k574 + _k1499 * _k560
-            + _k1507 * _k1467 + _k1508 * _k1465
-            + _k1497 * (0.0001647932655248012 + 4.5093845e-5 + _k567 + _k569)
-            + _k1506 * _k1468);
-    let _k1510 = _k1302
-        - (_k312 * _k1462 + _k1468 * _k362 + _k704 * _k1465 + _k1464 * _k603
-            + _k1478 * _k533 + _k337 * _k1476 + _k1467 * _k604 + _k361 * _k1480
-            - _k1463 * _k311);
-    let _k1511 = -(_k347 * _k1468 + _k629 * _k1467 + _k708 * _k1465 + _k339 * _k1462
-        + _k1464 * _k628 - _k1463 * _k321 + 0.0005426192213171667 * _k1476
-        + _k1478 * _k351 + _k337 * _k1480) + _k1304;
-    let _k1512 = -(_k1474 * _k335) - _k1481 * _k352 - _k1494 * _k530 - _k550 * _k1503
-        - _k1502 * _k546 - _k1490 * _k520 - _k327 * _k1504 - _k1505 * _k334
-        - _k531 * _k1485
-        + (-((_k1491 * _k1482 + _k1469 * _k477 + _k1497 * _k1506 + _k1483 * _k1489
-            + _k1465 * _k712 + _k1496 * _k1498 - _k1462 * _k761 + _k480 * _k1473
-            + _k591 * _k1463 + _k475 * _k1468 + _k333 * _k1471 + _k1467 * _k652
-            + _k347 * _k1476 + _k1499 * _k545 + _k501 * _k1484 + _k1478 * _k486)
-            + (_k362 * _k1480)) + _k1402) - _k581 * _k1509 - _k338 * _k1510
-        - _k1511 * _k353;
-    let _k1513 = -(_k601 * _k1510) - _k663 * _k1502 - _k1481 * _k606 - _k674 * _k1512
-        - _k1485 * _k621 - _k620 * _k1494 - _k1504 * _k623
-        + (_k1418
-            - ((_k604 * _k1480 + _k702 * _k1465 - _k591 * _k1464 + _k1482 * _k1492
-                + _k626 * _k1473 + _k652 * _k1468 + _k1462 * _k724 + _k1478 * _k655
-                + _k633 * _k1469 + _k1500 * _k1498 + _k1483 * _k1486 + _k671 * _k1471
-                + _k629 * _k1476 + _k610 * _k1484 + _k1497 * _k1507 + _k1499 * _k659)
-                + (_k1467 * _k679))) - _k680 * _k1509 - _k615 * _k1490 - _k1511 * _k605
-        - _k1505 * _k622 - _k624 * _k1474 - _k1503 * _k668;
-    let _k1514 = -(_k694 * _k1511) - _k703 * _k1510 - _k716 * _k1490 - _k1494 * _k718
-        + (-((_k708 * _k1476 + _k732 * _k1465 + _k1499 * _k688 + _k706 * _k1473
-            + _k1467 * _k702 + _k1497 * _k1508 + _k1493 * _k1482 + _k710 * _k1469
-            + _k704 * _k1480 + _k1483 * _k1487 + _k685 * _k1484 + _k1478 * _k714
-            + _k1464 * _k761 - _k1463 * _k724 + _k1495 * _k1498 + _k719 * _k1471)
-            + (_k1468 * _k712)) + _k1422) - _k697 * _k1481 - _k1505 * _k687
-        - _k1504 * _k696 - _k713 * _k1485 - _k1509 * _k693 - _k689 * _k1502
-        - _k726 * _k1512 - _k1503 * _k727 - _k1513 * _k723 - _k695 * _k1474;
-    let _k1515 = -(_k1514 * _k763) - _k1505 * _k746 - _k741 * _k1511 - _k736 * _k1510
-        + (-(_k1499 * _k658 + _k609 * _k1484 + _k457 * _k1478 + _k1497 * _k397
-            + _k452 * _k1471 - _k591 * _k1467 + _k1480 * _k603 + _k379 * _k1482
-            + _k1465 * _k761 + _k631 * _k1469 + _k1476 * _k628 + 2.50000279 * _k1464
-            + _k1498 * _k661 + _k625 * _k1473 + _k1483 * _k612) + _k1424)
-        - _k760 * _k1513 - _k751 * _k1509 - _k765 * _k1512 - _k737 * _k1485
-        - _k756 * _k1494 - _k742 * _k1502 - _k1481 * _k744 - _k739 * _k1490
-        - _k747 * _k1474 - _k748 * _k1504 - _k1503 * _k754;
-    let _k1516 = (_k587 * _k1485 - _k325 * _k1511 - _k1509 * _k594 - _k236 * _k1474
-        - _k305 * _k1510 - _k1481 * _k318 - _k683 * _k1513 - _k1504 * _k275
-        - _k1490 * _k589 - _k597 * _k1494 - _k1505 * _k256 - _k1503 * _k584
-        - _k600 * _k1512 + _k1502 * _k297 - _k1515 * _k768
-        + (-(-(_k319 * _k1473) - _k539 * _k1498 + _k492 * _k1482 + _k591 * _k1468
-            + _k1478 * _k314 - _k326 * _k1469 - _k724 * _k1465 - _k1484 * _k496
-            + 2.50000279 * _k1463 + _k1497 * _k574 + _k241 * _k1471 - _k1499 * _k294
-            - _k1483 * _k515 - _k311 * _k1480 - _k321 * _k1476) + _k1252))
-        + (-(_k1514 * _k735));
-    let _k1517 = (-(_k1449 * _k1512) - _k1432 * _k1474 - _k1436 * _k1502
-        - _k1514 * _k1457 - _k1444 * _k1485 - _k1458 * _k1494 - _k1505 * _k1434
-        - _k1503 * _k1438 - _k1451 * _k1513 - _k1509 * _k1440
-        + (_k1460
-            - (_k377 * _k1483 + _k478 * _k1473 - _k1468 * _k761 + _k1467 * _k724
-                + _k494 * _k1484 + _k339 * _k1476 + _k395 * _k1498 + _k1469 * _k239
-                + _k1499 * _k541 + _k312 * _k1480 + 2.50000279 * _k1462))
-        - _k1504 * _k1433 - _k1490 * _k1441 - _k1481 * _k1430 - _k1429 * _k1510
-        - _k1454 * _k1515) + (-(_k1511 * _k1428) - _k1516 * _k1456);
-    let _k1518 = _k1459 * _k1517;
-    let _k1519 = -(_k1456 * _k1518) + _k1516 * _k770;
-    let _k1520 = _k1463 + _k1519;
-    let _k1521 = -(_k1454 * _k1518) + _k1515 * _k767 - _k768 * _k1519;
-    let _k1522 = _k1521 + _k1464;
-    let _k1523 = _k1514 * _k734 - _k1521 * _k763 - _k1457 * _k1518 - _k735 * _k1519;
-    let _k1524 = _k1523 + _k1465;
-    let _k1525 = _k681 * _k1513 - _k683 * _k1519 - _k1518 * _k1451 - _k1523 * _k723
-        - _k1521 * _k760;
-    let _k1526 = -(_k1449 * _k1518) - _k1523 * _k726 - _k1521 * _k765 - _k1525 * _k674
-        + _k582 * _k1512 - _k600 * _k1519;
-    let _k1527 = _k1526 + _k1468;
-    let _k1528 = _k1462 + _k1518;
-    let _k1529 = _k1525 + _k1467;
-    let _k1530 = -(_k236 * _k1520) - _k747 * _k1522 - _k1524 * _k695 + _k1466
-        - _k1527 * _k335 - _k1528 * _k1432 - _k1529 * _k624;
-    let _k1531 = -(_k1529 * _k622) - _k1524 * _k687 - _k1528 * _k1434 - _k256 * _k1520
-        - _k746 * _k1522 + _k1472 - _k334 * _k1527;
-    let _k1532 = -(_k1524 * _k696) - _k1529 * _k623 + _k1470 - _k1520 * _k275
-        - _k1528 * _k1433 - _k748 * _k1522 - _k327 * _k1527;
-    let _k1533 = _k228 * _k1530 - _k319 * _k1520 + _k1528 * _k478 + _k480 * _k1527
-        + _k1529 * _k626 - _k1262 + 0.0005426192213171667 * _k1531 + _k252 * _k1532
-        + _k1524 * _k706 + _k625 * _k1522;
-    let _k1534 = -(_k1519 * _k594) - _k1521 * _k751 - _k1523 * _k693 - _k1526 * _k581
-        + _k570 * _k1509 - _k1518 * _k1440 - _k1525 * _k680;
-    let _k1535 = -(_k1534 * _k565) - _k1523 * _k727 + _k1503 * _k536 - _k1521 * _k754
-        - _k584 * _k1519 - _k1525 * _k668 - _k550 * _k1526 - _k1438 * _k1518;
-    let _k1536 = _k1499
-        + (-(_k1525 * _k663) + _k295 * _k1502 - _k1534 * _k561 + _k297 * _k1519
-            - _k1526 * _k546 - _k535 * _k1535 - _k1521 * _k742 - _k1436 * _k1518
-            - _k1523 * _k689);
-    let _k1537 = -(_k756 * _k1521) - _k620 * _k1525 - _k597 * _k1519 - _k1523 * _k718
-        + _k1494 * _k529 - _k1526 * _k530 - _k1458 * _k1518;
-    let _k1538 = _k1490 * _k519 - _k1537 * _k526 - _k716 * _k1523 - _k1521 * _k739
-        - _k1526 * _k520 - _k1525 * _k615 - _k1518 * _k1441 - _k589 * _k1519;
-    let _k1539 = _k295 * _k1485 - _k1444 * _k1518 + _k587 * _k1519 - _k1538 * _k514
-        - _k1521 * _k737 - _k531 * _k1526 - _k1537 * _k506 - _k1523 * _k713
-        - _k1525 * _k621 + _k1484;
-    let _k1540 = _k1538 + _k1483;
-    let _k1541 = -(_k338 * _k1527) - _k1524 * _k703 - _k601 * _k1529 - _k305 * _k1520
-        - _k736 * _k1522 - _k1429 * _k1528 + _k1479;
-    let _k1542 = -(_k697 * _k1524) - _k1529 * _k606 - _k744 * _k1522 - _k352 * _k1527
-        - _k1520 * _k318 - _k1528 * _k1430 + _k1477;
-    let _k1543 = _k1537 + _k1482;
-    let _k1544 = _k1534 + _k1497;
-    let _k1545 = -(_k694 * _k1524) - _k1527 * _k353 - _k1529 * _k605 - _k1528 * _k1428
-        - _k325 * _k1520 + _k1475 - _k741 * _k1522;
-    let _k1546 = _k1535 + _k1498;
-    let _k1547 = -(_k326 * _k1530) + _k241 * _k1532 - _k1536 * _k294 - _k1539 * _k496
-        - _k1252 - _k515 * _k1540 - _k1541 * _k311 + _k1542 * _k314 - _k1524 * _k724
-        + _k492 * _k1543 + _k574 * _k1544 - _k1545 * _k321 + _k591 * _k1527
-        + 2.50000279 * _k1520 - _k539 * _k1546 - _k1531 * _k319;
-    let _k1548 = _k1547 * _k32;
-    let _k1549 = -_k1304 + _k1528 * _k339 + 0.0005426192213171667 * _k1545
-        + _k1522 * _k628 + _k347 * _k1527 + _k1524 * _k708 + _k351 * _k1542
-        - _k321 * _k1520 + _k629 * _k1529 + _k1541 * _k337;
-    let _k1550 = _k1541 * _k533 + _k457 * _k1522 + _k486 * _k1527 + _k1529 * _k655
-        + _k1545 * _k351 + _k1542 * _k555 + _k314 * _k1520 - _k1363 + _k1524 * _k714;
-    let _k1551 = _k361 * _k1541 + _k1524 * _k704 + _k603 * _k1522 + _k362 * _k1527
-        - _k1302 + _k1529 * _k604 + _k1542 * _k533 - _k311 * _k1520 + _k1545 * _k337
-        + _k312 * _k1528;
-    let _k1552 = _k312 * _k1541 + _k1545 * _k339 + _k494 * _k1539 + _k1529 * _k724
-        + _k377 * _k1540 - _k1527 * _k761 + 2.50000279 * _k1528 + _k1536 * _k541
-        + _k239 * _k1530 + _k395 * _k1546 - _k1460 + _k1531 * _k478;
-    let _k1553 = 2.0 * _k29 * _k1552;
-    let _k1554 = _k1536 * _k658 + _k1545 * _k628 + _k397 * _k1544 + _k1531 * _k625
-        - _k591 * _k1529 + _k1543 * _k379 - _k1424 + _k1546 * _k661 + _k612 * _k1540
-        + _k631 * _k1530 + _k1541 * _k603 + _k457 * _k1542 + 2.50000279 * _k1522
-        + _k1524 * _k761 + _k609 * _k1539 + _k452 * _k1532;
-    let _k1555 = 2.0 * _k35 * _k1554;
-    let _k1556 = (_k1529 * _k702 + _k1495 * _k1546 + _k712 * _k1527 + _k1539 * _k685
-        + _k1545 * _k708 + _k1531 * _k706 + _k1508 * _k1544 + _k1541 * _k704
-        + _k1536 * _k688 + _k1540 * _k1487 + _k1493 * _k1543 - _k1422 + _k719 * _k1532
-        + _k1524 * _k732 - _k724 * _k1520 + _k761 * _k1522)
-        + (_k1542 * _k714 + _k710 * _k1530);
-    let _k1557 = (_k1500 * _k1546 + _k1536 * _k659 + _k1507 * _k1544 + _k1541 * _k604
-        + _k1529 * _k679 + _k652 * _k1527 + _k633 * _k1530 + _k1545 * _k629
-        - _k591 * _k1522 + _k1542 * _k655 + _k671 * _k1532 + _k1539 * _k610
-        + _k1528 * _k724 + _k1543 * _k1492 - _k1418 + _k1531 * _k626)
-        + (_k1486 * _k1540 + _k1524 * _k702);
-    let _k1558 = (_k475 * _k1527 + _k1536 * _k545 + _k1529 * _k652 + _k501 * _k1539
-        + _k1541 * _k362 + _k1542 * _k486 + _k1496 * _k1546 + _k333 * _k1532 - _k1402
-        + _k1545 * _k347 + _k1489 * _k1540 + _k1506 * _k1544 + _k1524 * _k712
-        + _k477 * _k1530 - _k1528 * _k761 + _k591 * _k1520)
-        + (_k480 * _k1531 + _k1491 * _k1543);
-    let _k1559 = 2.0 * _k50 * _k1547;
-    let _k1560 = _k1554 * _k65;
-    let _k1561 = 2.0 * _k58 * _k1552;
-    let _k1562 = _k1559 + _k54 * _k1551 + _k1560 + _k1550 * _k63 + _k64 * _k1558 + _k1561
-        + _k1549 * _k57 + _k1556 * _k49 + _k60 * _k1557;
-    let _k1563 = _k1548 + _k137 * _k1549 + _k1550 * _k141 + _k1551 * _k145 + _k1553
-        + _k1555 + _k1556 * _k142 + _k1557 * _k134 + _k146 * _k1558 - _k151 * _k1562;
-    let _k1564 = 2.0 * _k1547 * _k7;
-    let _k1565 = 2.0 * _k2 * _k1554;
-    let _k1566 = _k12 * _k1552;
-    let _k1567 = _k1564 - _k165 * _k1562 + _k1565 + _k1566 + _k158 * _k1551
-        + _k162 * _k1558 + _k159 * _k1556 - _k1563 * _k167 + _k1549 * _k161
-        + _k160 * _k1550 + _k163 * _k1557;
-    let _k1568 = _k452 * _k1522 + _k241 * _k1520 + _k1531 * _k252 - _k1343
-        + _k1529 * _k671 + _k333 * _k1527 + _k285 * _k1530 + _k271 * _k1532
-        + _k1524 * _k719;
-    let _k1569 = _k1530 * _k476 + _k285 * _k1532 - _k1277 - _k326 * _k1520
-        + _k1528 * _k239 + _k477 * _k1527 + _k633 * _k1529 + _k631 * _k1522
-        + _k1531 * _k228 + _k710 * _k1524;
-    let _k1570 = _k1559 - _k192 * _k1562 + _k1533 * _k200 + _k1560 + _k190 * _k1557
-        + _k1568 * _k202 + _k189 * _k1556 + _k195 * _k1569 - _k206 * _k1563 + _k1561
-        + _k188 * _k1558 - _k205 * _k1567;
-    let _k1571 = -(_k1563 * _k223) + _k1548 + _k210 * _k1558 + _k1556 * _k211
-        + _k1533 * _k215 + _k1553 - _k213 * _k1562 - _k222 * _k1567 - _k1570 * _k220
-        + _k1555 + _k209 * _k1557 + _k217 * _k1569 + _k1568 * _k218;
-    let _k1572 = _k198 * _k1533 - _k1571 * _k225 - _k112 * _k1562 - _k154 * _k1563
-        + _k1564 + _k157 * _k1569 + _k1565 - _k208 * _k1570 - _k171 * _k1567 + _k1566
-        + _k1568 * _k174 + _k110 * _k1556 + _k107 * _k1557 + _k1558 * _k108;
-    let _k1573 = _k226 * _k1572;
-    let _k1574 = -(_k1573 * _k225) + _k1571 * _k224;
-    let _k1575 = -(_k1574 * _k220) + _k1570 * _k207 - _k208 * _k1573;
-    let _k1576 = -(_k1573 * _k171) - _k205 * _k1575 + _k170 * _k1567 - _k1574 * _k222;
-    let _k1577 = -(_k1576 * _k167) - _k154 * _k1573 - _k1574 * _k223 + _k1563 * _k153
-        - _k206 * _k1575;
-    _out[0] = ::libm::sqrt(_k226 * _k1573 * _k1572 + _k1574 * _k1574) / _k1575;
-    _out[1] = ::libm::sqrt(_k1576 * _k1576 + _k1577 * _k1577)
-        / (-(_k192 * _k1575) - _k1573 * _k112 + _k67 * _k1562 - _k165 * _k1576
-            - _k1574 * _k213 - _k151 * _k1577);
+    let _k875 = _k73 * _k874;
+    let _k876 = -(_k72 * _k872) + _k875;
+    let _k877 = _k72 * _k874;
+    let _k878 = -(0.000615720268358608 * _k71);
+    let _k879 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k873 * _k70 + _k878 + _k878
+        + 5.03848448754259e-6 * _k869 + _k870;
+    let _k880 = -_k877 + _k73 * _k879;
+    let _k881 = _k73 * _k876 + _k72 * _k880;
+    let _k882 = _k73 * _k863;
+    let _k883 = _k72 * _k864;
+    let _k884 = _k797 + _k835 + _k798;
+    let _k885 = _k73 * _k884;
+    let _k886 = 0.000273082574122304 + 0.0002730308797879413 + _k793 + _k794;
+    let _k887 = _k72 * _k886;
+    let _k888 = 0.0001636201578415 - 0.014 * (_k882 + _k883) + _k885 + _k887;
+    let _k889 = _k75 * _k888;
+    let _k890 = _k868 - _k881 * _k74 + _k889;
+    let _k891 = _k777 * _k774;
+    let _k892 = _k777 * (-(_k157 * _k200) + _k198 * _k195);
+    let _k893 = _k777 * (_k198 * _k217 - _k215 * _k157);
+    let _k894 = _k789 * _k891 - _k892 * _k791 + _k893 * _k787;
+    let _k895 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
+    let _k896 = _k895 * _k4;
+    let _k897 = 0.0005426192213171667 + _k848;
+    let _k898 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
+    let _k899 = _k834 + _k836;
+    let _k900 = _k839 + _k840;
+    let _k901 = 0.014 * _k898 - _k15 * _k899 + _k16 * _k900;
+    let _k902 = 0.1946 * _k896 + _k897 * _k4 - _k901 * _k3;
+    let _k903 = _k818 * (_k160 * _k145 - _k158 * _k141);
+    let _k904 = _k818 * _k815;
+    let _k905 = _k818 * (_k160 * _k54 - _k158 * _k63);
+    let _k906 = _k822 * _k903 + _k904 * _k820 - _k905 * _k814;
+    let _k907 = -1.113370774032678e-5;
+    let _k908 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k907
+        + _k907 + _k849;
+    let _k909 = _k16 * _k842 + 0.014 * _k827 - _k15 * _k837;
+    let _k910 = _k909 * _k3;
+    let _k911 = -_k910;
+    let _k912 = -_k833 - _k832;
+    let _k913 = _k912 * _k4;
+    let _k914 = _k908 * _k4 + _k911 + 0.1946 * _k913;
+    let _k915 = _k818 * (-(_k141 * _k161) + _k160 * _k137);
+    let _k916 = _k818 * (_k160 * _k57 - _k63 * _k161);
+    let _k917 = _k818 * _k817;
+    let _k918 = -(_k822 * _k915) + _k916 * _k814 - _k917 * _k820;
+    let _k919 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k907
+        + _k907 + _k870;
+    let _k920 = -_k882 - _k883;
+    let _k921 = _k75 * _k920;
+    let _k922 = -(_k72 * _k884) + _k73 * _k886 - 0.014 * _k865;
+    let _k923 = _k922 * _k74;
+    let _k924 = -_k923;
+    let _k925 = _k75 * _k919 - 0.1946 * _k921 + _k924;
+    let _k926 = _k777 * (_k198 * _k218 - _k215 * _k174);
+    let _k927 = _k777 * _k776;
+    let _k928 = _k777 * (_k198 * _k202 - _k174 * _k200);
+    let _k929 = -(_k926 * _k787) - _k789 * _k927 + _k928 * _k791;
+    let _k930 = base_my
+        - (-(0.02476124 * _k227) - _k74 * _k341 + 0.1946 * _k436 - 0.1946 * _k532
+            + _k553 * _k75 + 0.1946 * _k653 - _k671 * _k342 - 0.1946 * _k679
+            - 1.16115091 * _k680 - _k697 * _k440 + _k716 * _k343 + 0.00578574 * _k227
+            - _k3 * _k734 + _k441 * _k754 + 1.16115091 * _k680 + _k773 * _k4)
+        - (-(_k792 * _k805) - _k824 * _k861 - _k890 * _k894 - _k902 * _k906
+            - _k914 * _k918 - _k925 * _k929);
+    let _k931 = _k865 * _k75;
+    let _k932 = -_k931 - 0.0086740799087429 * _k74;
+    let _k933 = _k73 * _k799;
+    let _k934 = _k72 * _k795;
+    let _k935 = 0.014 * _k803;
+    let _k936 = _k933 + _k934 + _k935;
+    let _k937 = -(_k32 * _k790) + 2.0 * _k778 * _k50 + 2.0 * _k788 * _k7;
+    let _k938 = _k72 * _k879 + _k875;
+    let _k939 = _k72 * _k938;
+    let _k940 = _k877 + _k73 * _k872;
+    let _k941 = _k73 * _k940;
+    let _k942 = 0.0001647932655248012 + 4.5093845e-5 + _k939 + _k941;
+    let _k943 = 2.0 * _k50 * _k893 + 2.0 * _k7 * _k891 - _k892 * _k32;
+    let _k944 = -(2.0 * _k7 * _k927) + _k32 * _k928 - 2.0 * _k50 * _k926;
+    let _k945 = 0.014 * _k920;
+    let _k946 = _k885 + _k945 + _k887;
+    let _k947 = _k932 - _k936 * _k937 - _k942 * _k943 - _k944 * _k946;
+    let _k948 = 0.0038482516772413 * _k438 * _k469 + 0.0038482516772413 * _k437 * _k470;
+    let _k949 = _k948 * _k440;
+    let _k950 = 1.0 / 0.0005426192213171667;
+    let _k951 = _k950 * _k948;
+    let _k952 = _k951 * _k440;
+    let _k953 = -(2.0 * _k50 * _k915) + _k916 * _k32 - 2.0 * _k917 * _k7;
+    let _k954 = _k912 * _k3;
+    let _k955 = _k827 * _k4;
+    let _k956 = 0.0086740799087429 * _k3 - _k955;
+    let _k957 = 2.0 * _k7 * _k821 + 2.0 * _k50 * _k823 - _k32 * _k819;
+    let _k958 = _k803 * _k74;
+    let _k959 = _k895 * _k3;
+    let _k960 = -(_k32 * _k905) + 2.0 * _k904 * _k7 + 2.0 * _k50 * _k903;
+    let _k961 = _k74 * _k920;
+    let _k962 = 2.50000279 + _k953 * _k954 - _k956 * _k957 - _k932 * _k943
+        + _k958 * _k937 + _k959 * _k960 + _k944 * _k961;
+    let _k963 = -(_k210 * _k892) + _k891 * _k108 + _k893 * _k188;
+    let _k964 = _k74 * _k888;
+    let _k965 = 0.1946 * _k932 + _k881 * _k75 + _k964;
+    let _k966 = -(_k210 * _k790) + _k778 * _k188 + _k788 * _k108;
+    let _k967 = -(_k927 * _k108) - _k926 * _k188 + _k210 * _k928;
+    let _k968 = _k965 - _k966 * _k936 - _k963 * _k942 - _k946 * _k967;
+    let _k969 = -(_k64 * _k915) + _k916 * _k146 - _k917 * _k162;
+    let _k970 = 0.1946 * _k959 + _k897 * _k3 + 0.0875 * _k898 + _k901 * _k4;
+    let _k971 = -(0.014 * _k895);
+    let _k972 = _k16 * _k899;
+    let _k973 = _k15 * _k900;
+    let _k974 = _k971 + _k972 + _k973;
+    let _k975 = -(_k146 * _k819) + _k64 * _k823 + _k162 * _k821;
+    let _k976 = _k64 * _k903 - _k146 * _k905 + _k904 * _k162;
+    let _k977 = -(_k897 * _k969) + _k970 - _k974 * _k975 - 0.0005426192213171667 * _k976;
+    let _k978 = _k909 * _k4;
+    let _k979 = _k978 + _k908 * _k3 + 0.1946 * _k954 + 0.0875 * _k827;
+    let _k980 = 2.0453744565e-6 - 0.0038482516772413 * _k367;
+    let _k981 = _k360 * _k980;
+    let _k982 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k368;
+    let _k983 = _k982 * _k359;
+    let _k984 = 0.01169101578415 + _k981 + _k983;
+    let _k985 = 0.0086740799087429 * _k343;
+    let _k986 = -(_k980 * _k359);
+    let _k987 = _k360 * _k982;
+    let _k988 = _k986 + _k987;
+    let _k989 = -(_k988 * _k342);
+    let _k990 = _k985 + _k989;
+    let _k991 = 0.0875 * _k990;
+    let _k992 = 2.0 * (-(0.1946 * _k984) + _k991);
+    let _k993 = 0.0001647932655248012 + 0.001346088624323094 + _k73 * _k880
+        - _k72 * _k876;
+    let _k994 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k907 + _k907 + _k870;
+    let _k995 = _k922 * _k75;
+    let _k996 = -2.0453744565e-6 - 0.0038482516772413 * _k469;
+    let _k997 = _k438 * _k996;
+    let _k998 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k470;
+    let _k999 = _k437 * _k998;
+    let _k1000 = -0.01169101578415 + _k997 + _k999;
+    let _k1001 = -(0.0086740799087429 * _k441);
+    let _k1002 = _k438 * _k998;
+    let _k1003 = -(_k437 * _k996);
+    let _k1004 = _k1002 + _k1003;
+    let _k1005 = -(_k1004 * _k440);
+    let _k1006 = _k1001 + _k1005;
+    let _k1007 = -(0.0875 * _k1006);
+    let _k1008 = 2.0 * (0.1946 * _k1000 + _k1007);
+    let _k1009 = 5.03848448754259e-6 * _k368;
+    let _k1010 = 0.000615720268358608 * _k368;
+    let _k1011 = 2.0 * (1.113370774032678e-5 + _k1010);
+    let _k1012 = -(0.000615720268358608 * _k368);
+    let _k1013 = _k367 * _k367;
+    let _k1014 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k1009 * _k368 + _k1011
+        + _k1012 + _k1012 + 0.0005446477058047093 * _k1013;
+    let _k1015 = 0.0005446477058047093 * _k368;
+    let _k1016 = 1.609852873477455e-7 + _k1009 * _k367 - _k1015 * _k367
+        - 0.000615720268358608 * _k367;
+    let _k1017 = _k359 * _k1016;
+    let _k1018 = _k360 * _k1014 - _k1017;
+    let _k1019 = 0.001016268074265175 + 0.0013868999621022783 + _k368 * _k1015 + _k1011
+        + 5.03848448754259e-6 * _k1013;
+    let _k1020 = _k360 * _k1016;
+    let _k1021 = -(_k1019 * _k359) + _k1020;
+    let _k1022 = 0.0001647932655248012 + 0.001346088624323094 + _k360 * _k1018
+        - _k1021 * _k359;
+    let _k1023 = 3.3497340042275575e-5 * _k367;
+    let _k1024 = 0.00014411702531268668 * _k367;
+    let _k1025 = _k1023 + _k835 + _k1024;
+    let _k1026 = 0.00014411702531268668 * _k368;
+    let _k1027 = 3.3497340042275575e-5 * _k368;
+    let _k1028 = 0.000273082574122304 + 0.0002730308797879413 + _k1026 + _k1027;
+    let _k1029 = -(_k1025 * _k359) - 0.014 * _k988 + _k360 * _k1028;
+    let _k1030 = _k1029 * _k342;
+    let _k1031 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k859
+        - _k855 * _k15;
+    let _k1032 = _k1029 * _k343;
+    let _k1033 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k907 + _k907 + _k1011;
+    let _k1034 = 0.000615720268358608 * _k470;
+    let _k1035 = 2.0 * (1.113370774032678e-5 + _k1034);
+    let _k1036 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k907 + _k907 + _k1035;
+    let _k1037 = -(3.3497340042275575e-5 * _k469);
+    let _k1038 = -(0.00014411702531268668 * _k469);
+    let _k1039 = _k1037 + _k835 + _k1038;
+    let _k1040 = -(3.3497340042275575e-5 * _k470);
+    let _k1041 = -(0.00014411702531268668 * _k470);
+    let _k1042 = -0.000273082574122304 + _k1040 + _k1041 + _k841;
+    let _k1043 = -(_k437 * _k1039) + 0.014 * _k1004 + _k438 * _k1042;
+    let _k1044 = _k441 * _k1043;
+    let _k1045 = -0.01169101578415 + _k882 + _k883;
+    let _k1046 = 0.0875 * _k867;
+    let _k1047 = 2.0 * (0.1946 * _k1045 + _k1046);
+    let _k1048 = -(0.0875 * _k830);
+    let _k1049 = 0.01169101578415 + _k832 + _k833;
+    let _k1050 = 2.0 * (_k1048 - 0.1946 * _k1049);
+    let _k1051 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k907 + _k907 + _k849;
+    let _k1052 = _k1043 * _k440;
+    let _k1053 = _k469 * _k470;
+    let _k1054 = -(0.0005446477058047093 * _k1053) - 0.000615720268358608 * _k469 + _k852
+        + 5.03848448754259e-6 * _k1053;
+    let _k1055 = _k438 * _k1054;
+    let _k1056 = _k470 * _k470;
+    let _k1057 = _k469 * _k469;
+    let _k1058 = 0.001016268074265175 + 0.0013868999621022783 + _k1035
+        + 0.0005446477058047093 * _k1056 + 5.03848448754259e-6 * _k1057;
+    let _k1059 = _k1055 - _k437 * _k1058;
+    let _k1060 = _k437 * _k1054;
+    let _k1061 = -(0.000615720268358608 * _k470);
+    let _k1062 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k1035 + _k1061 + _k1061
+        + 0.0005446477058047093 * _k1057 + 5.03848448754259e-6 * _k1056;
+    let _k1063 = -_k1060 + _k438 * _k1062;
+    let _k1064 = 0.0001647932655248012 + 0.001346088624323094 - _k437 * _k1059
+        + _k438 * _k1063;
+    let _k1065 = -(0.0875 * _k865) + _k74 * _k919 + _k995 - 0.1946 * _k961;
+    let _k1066 = _k74 * _k802 - 0.0875 * _k796 - 0.1946 * _k958 + _k75 * _k800;
+    let _k1067 = _k844 * _k3;
+    let _k1068 = _k860 * _k4 - 0.1946 * _k956 + _k1067;
+    let _k1069 = -(_k963 * _k965) - _k979 * _k969
+        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+            + 0.0152379451915677 + 0.02476124 + _k992 + (_k993 * _k75 + _k923) * _k75
+            + (_k994 * _k74 + _k995) * _k74 + _k1008 + _k343 * (_k1022 * _k343 + _k1030)
+            + (_k910 + _k1031 * _k4) * _k4 + _k342 * (_k1032 + _k342 * _k1033)
+            + (_k1036 * _k440 + _k1044) * _k440 + _k1047 + _k1050
+            + (_k978 + _k1051 * _k3) * _k3) + (_k441 * (_k1052 + _k441 * _k1064)))
+        - _k1065 * _k967 - _k1066 * _k966 - _k970 * _k976 - _k975 * _k1068;
+    let _k1070 = _k359 * _k1018 + _k360 * _k1021;
+    let _k1071 = _k343 * _k1070;
+    let _k1072 = -(0.0086740799087429 * _k342);
+    let _k1073 = _k988 * _k343;
+    let _k1074 = -_k1073;
+    let _k1075 = _k1072 + _k1074;
+    let _k1076 = -(0.1946 * _k1075);
+    let _k1077 = 0.0038482516772413 * _k359 * _k367 - 0.0038482516772413 * _k360 * _k368;
+    let _k1078 = 0.0038482516772413 * _k368 * _k359 + 0.0038482516772413 * _k360 * _k367;
+    let _k1079 = _k1078 * _k342;
+    let _k1080 = 0.0005426192213171667 + _k1010;
+    let _k1081 = _k1023 + _k1024;
+    let _k1082 = _k1026 + _k1027;
+    let _k1083 = -(_k1081 * _k359) + _k360 * _k1082 - 0.014 * _k1077;
+    let _k1084 = -(0.0875 * _k1077) + 0.1946 * _k1079 + _k342 * _k1080 + _k343 * _k1083;
+    let _k1085 = _k359 * _k1082;
+    let _k1086 = 0.014 * _k1078;
+    let _k1087 = _k360 * _k1081;
+    let _k1088 = _k1085 + _k1086 + _k1087;
+    let _k1089 = _k950 * _k1088;
+    let _k1090 = -_k981 - _k983;
+    let _k1091 = 0.014 * _k1090;
+    let _k1092 = _k1028 * _k359;
+    let _k1093 = _k1025 * _k360;
+    let _k1094 = -(_k1080 * _k1089) + _k1091 + _k1092 + _k1093;
+    let _k1095 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k907
+        + _k907 + _k1011;
+    let _k1096 = _k1095 * _k342;
+    let _k1097 = _k950 * _k1080;
+    let _k1098 = _k1090 * _k342;
+    let _k1099 = 0.1946 * _k1098;
+    let _k1100 = -(0.0875 * _k988);
+    let _k1101 = _k1096 + _k1032 - _k1084 * _k1097 + _k1099 + _k1100;
+    let _k1102 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k907 + _k907
+            - _k1097 * _k1080 + _k1011);
+    let _k1103 = _k1101 * _k1102;
+    let _k1104 = -7.02001578415e-5 + _k1092 - 0.014 * (_k981 + _k983) + _k1093;
+    let _k1105 = _k342 * _k1104;
+    let _k1106 = _k1071 + _k1076 - _k1084 * _k1089 - _k1094 * _k1103 + _k1105;
+    let _k1107 = _k1014 * _k359 + _k1020;
+    let _k1108 = _k1107 * _k359;
+    let _k1109 = _k1102 * _k1094;
+    let _k1110 = _k1017 + _k360 * _k1019;
+    let _k1111 = _k360 * _k1110;
+    let _k1112 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k1088 * _k1089 + _k1108
+            - _k1094 * _k1109 + _k1111);
+    let _k1113 = _k1112 * _k1106;
+    let _k1114 = _k950 * _k1084;
+    let _k1115 = _k1065 - _k963 * _k946 - _k966 * _k802 - _k967 * _k919;
+    let _k1116 = -(0.014 * _k912);
+    let _k1117 = _k1116 + _k838 + _k843;
+    let _k1118 = -(_k897 * _k976) + _k979 - _k908 * _k969 - _k975 * _k1117;
+    let _k1119 = 0.0005426192213171667 + _k1034;
+    let _k1120 = _k950 * _k1119;
+    let _k1121 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k907 + _k907
+            + _k1035 - _k1120 * _k1119);
+    let _k1122 = 0.0875 * _k1004;
+    let _k1123 = -_k997 - _k999;
+    let _k1124 = _k1123 * _k440;
+    let _k1125 = -(0.1946 * _k1124);
+    let _k1126 = -(0.0038482516772413 * _k438 * _k470)
+        + 0.0038482516772413 * _k437 * _k469;
+    let _k1127 = _k1040 + _k1041;
+    let _k1128 = _k1037 + _k1038;
+    let _k1129 = 0.014 * _k1126 + _k438 * _k1127 - _k1128 * _k437;
+    let _k1130 = -(0.1946 * _k949) + 0.0875 * _k1126 + _k441 * _k1129 + _k1119 * _k440;
+    let _k1131 = _k950 * _k1130;
+    let _k1132 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k907
+        + _k907 + _k1035;
+    let _k1133 = _k1132 * _k440;
+    let _k1134 = _k1122 + _k1125 - _k1119 * _k1131 + _k1044 + _k1133;
+    let _k1135 = _k1121 * _k1134;
+    let _k1136 = _k858 * _k15 + _k854;
+    let _k1137 = _k1136 * _k15;
+    let _k1138 = _k856 + _k16 * _k850;
+    let _k1139 = _k1138 * _k16;
+    let _k1140 = 0.0001647932655248012 + 4.5093845e-5 + _k1137 + _k1139;
+    let _k1141 = -(_k975 * _k1140) + _k1068 - _k974 * _k976 - _k969 * _k1117;
+    let _k1142 = -(0.014 * _k1123);
+    let _k1143 = -(0.014 * _k948);
+    let _k1144 = _k437 * _k1127;
+    let _k1145 = _k1128 * _k438;
+    let _k1146 = _k1143 + _k1144 + _k1145;
+    let _k1147 = _k950 * _k1146;
+    let _k1148 = _k437 * _k1042;
+    let _k1149 = _k438 * _k1039;
+    let _k1150 = _k1142 - _k1147 * _k1119 + _k1148 + _k1149;
+    let _k1151 = _k1150 * _k1121;
+    let _k1152 = _k1060 + _k438 * _k1058;
+    let _k1153 = _k1152 * _k438;
+    let _k1154 = _k1055 + _k437 * _k1062;
+    let _k1155 = _k437 * _k1154;
+    let _k1156 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k1150 * _k1151 + _k1153 + _k1155
+            - _k1147 * _k1146);
+    let _k1157 = 0.0086740799087429 * _k440;
+    let _k1158 = _k1004 * _k441;
+    let _k1159 = -_k1158;
+    let _k1160 = _k1157 + _k1159;
+    let _k1161 = 0.1946 * _k1160;
+    let _k1162 = _k438 * _k1059 + _k437 * _k1063;
+    let _k1163 = _k441 * _k1162;
+    let _k1164 = -0.0001636201578415 + 0.014 * (_k997 + _k999) + _k1148 + _k1149;
+    let _k1165 = _k1164 * _k440;
+    let _k1166 = -(_k1151 * _k1134) + _k1161 + _k1163 - _k1146 * _k1131 + _k1165;
+    let _k1167 = _k1156 * _k1166;
+    let _k1168 = _k1066 - _k802 * _k967 - 0.0005426192213171667 * _k966 - _k963 * _k936;
+    let _k1169 = 1.0
+        / (-(_k963 * _k968) - _k977 * _k976 + _k1069 - _k1106 * _k1113 - _k1114 * _k1084
+            - _k1115 * _k967 - _k1118 * _k969 - _k1135 * _k1134 - _k975 * _k1141
+            - _k1167 * _k1166 - _k1130 * _k1131 - _k966 * _k1168 - _k1101 * _k1103);
+    let _k1170 = _k1119 * _k952 - _k1124;
+    let _k1171 = _k1170 * _k1121;
+    let _k1172 = -_k959 - _k974 * _k957 - _k953 * _k897 - 0.0005426192213171667 * _k960;
+    let _k1173 = _k1078 * _k950;
+    let _k1174 = _k1173 * _k342;
+    let _k1175 = -_k1098 + _k1174 * _k1080;
+    let _k1176 = _k1102 * _k1175;
+    let _k1177 = -(_k953 * _k1117) + _k956 - _k960 * _k974 - _k1140 * _k957;
+    let _k1178 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415
+        - 0.01169101578415 + 0.065135143962 + 0.065135143962 - 0.065135143962
+        - 0.065135143962 + _k832 + _k833 + _k882 + _k883 + _k997 + _k981 + _k983 + _k999;
+    let _k1179 = -(_k953 * _k979) + _k1178 - _k1068 * _k957 - _k1066 * _k937
+        - _k944 * _k1065 - _k965 * _k943 - _k970 * _k960;
+    let _k1180 = -_k954 - _k953 * _k908 - _k960 * _k897 - _k1117 * _k957;
+    let _k1181 = _k1146 * _k952 + _k1157 + _k1159 - _k1151 * _k1170;
+    let _k1182 = _k1156 * _k1181;
+    let _k1183 = -(_k944 * _k919) - _k946 * _k943 - _k937 * _k802 - _k961;
+    let _k1184 = _k1072 + _k1174 * _k1088 + _k1074 - _k1094 * _k1176;
+    let _k1185 = _k1184 * _k1112;
+    let _k1186 = -(_k936 * _k943) - 0.0005426192213171667 * _k937 - _k944 * _k802
+        - _k958;
+    let _k1187 = -(_k963 * _k947) - _k1134 * _k1171 - _k1172 * _k976 - _k1101 * _k1176
+        + _k1130 * _k952 - _k1177 * _k975 + _k1179 + _k1174 * _k1084 - _k1180 * _k969
+        - _k1166 * _k1182 - _k1183 * _k967 - _k1185 * _k1106 - _k1186 * _k966;
+    let _k1188 = _k1169 * _k1187;
+    let _k1189 = -(_k917 * _k163) - _k915 * _k60 + _k916 * _k134;
+    let _k1190 = _k903 * _k60 - _k905 * _k134 + _k904 * _k163;
+    let _k1191 = _k823 * _k60 + _k163 * _k821 - _k819 * _k134;
+    let _k1192 = -(_k1189 * _k908) + _k914 - _k897 * _k1190 - _k1191 * _k1117;
+    let _k1193 = _k1095 * _k343;
+    let _k1194 = _k1078 * _k343;
+    let _k1195 = -(_k342 * _k1083) + _k343 * _k1080 + 0.1946 * _k1194;
+    let _k1196 = -_k1030;
+    let _k1197 = _k1090 * _k343;
+    let _k1198 = 0.1946 * _k1197;
+    let _k1199 = _k1193 - _k1097 * _k1195 + _k1196 + _k1198;
+    let _k1200 = _k1102 * _k1199;
+    let _k1201 = 0.1946 * _k990;
+    let _k1202 = -(_k342 * _k1070);
+    let _k1203 = _k343 * _k1104;
+    let _k1204 = -(_k1200 * _k1094) + _k1201 - _k1195 * _k1089 + _k1202 + _k1203;
+    let _k1205 = _k1112 * _k1204;
+    let _k1206 = _k950 * _k1195;
+    let _k1207 = -(_k209 * _k790) + _k788 * _k107 + _k778 * _k190;
+    let _k1208 = -(_k892 * _k209) + _k107 * _k891 + _k190 * _k893;
+    let _k1209 = _k209 * _k928 - _k107 * _k927 - _k190 * _k926;
+    let _k1210 = -(0.0005426192213171667 * _k1207) - _k936 * _k1208 - _k802 * _k1209
+        + _k805;
+    let _k1211 = _k902 - 0.0005426192213171667 * _k1190 - _k974 * _k1191
+        - _k1189 * _k897;
+    let _k1212 = -(_k802 * _k1207) + _k925 - _k1209 * _k919 - _k1208 * _k946;
+    let _k1213 = -_k1052;
+    let _k1214 = _k441 * _k1036 + _k1213;
+    let _k1215 = 0.0086740799087429 * _k342;
+    let _k1216 = _k1073 + _k1215;
+    let _k1217 = 0.0086740799087429 * _k74;
+    let _k1218 = _k1217 + _k931;
+    let _k1219 = -(_k1031 * _k3) + _k978;
+    let _k1220 = -(_k993 * _k74) + _k995;
+    let _k1221 = _k994 * _k75 + _k924;
+    let _k1222 = -(0.0086740799087429 * _k3);
+    let _k1223 = _k955 + _k1222;
+    let _k1224 = _k1196 + _k343 * _k1033;
+    let _k1225 = _k1032 - _k1022 * _k342;
+    let _k1226 = -(0.0086740799087429 * _k440);
+    let _k1227 = _k1226 + _k1158;
+    let _k1228 = -(_k1064 * _k440) + _k1044;
+    let _k1229 = _k911 + _k1051 * _k4;
+    let _k1230 = _k1214 * _k440 - 0.0875 * _k1216 - 0.0875 * _k1218 + _k1219 * _k4
+        + _k1220 * _k75 + _k74 * _k1221 + 0.0875 * _k1223 + _k342 * _k1224
+        + _k1225 * _k343 + 0.0875 * _k1227 + _k441 * _k1228 + _k1229 * _k3;
+    let _k1231 = -(_k1065 * _k1209) - _k1189 * _k979 - _k970 * _k1190 + _k1230
+        - _k1066 * _k1207 - _k1068 * _k1191 - _k965 * _k1208;
+    let _k1232 = -(_k1189 * _k1117) - _k1140 * _k1191 + _k861 - _k974 * _k1190;
+    let _k1233 = _k441 * _k1164;
+    let _k1234 = _k948 * _k441;
+    let _k1235 = _k441 * _k1119 - 0.1946 * _k1234 - _k1129 * _k440;
+    let _k1236 = -(_k1162 * _k440);
+    let _k1237 = _k441 * _k1123;
+    let _k1238 = -(0.1946 * _k1237);
+    let _k1239 = _k950 * _k1235;
+    let _k1240 = _k441 * _k1132;
+    let _k1241 = _k1238 + _k1213 - _k1239 * _k1119 + _k1240;
+    let _k1242 = -(0.1946 * _k1006);
+    let _k1243 = _k1233 - _k1147 * _k1235 + _k1236 - _k1151 * _k1241 + _k1242;
+    let _k1244 = _k1121 * _k1241;
+    let _k1245 = _k890 - _k942 * _k1208 - _k936 * _k1207 - _k946 * _k1209;
+    let _k1246 = -(_k1211 * _k976) - _k1212 * _k967 - _k1084 * _k1206 + _k1231
+        - _k1232 * _k975 - _k1101 * _k1200 - _k966 * _k1210 - _k1167 * _k1243
+        - _k1134 * _k1244 - _k1205 * _k1106 - _k1235 * _k1131 - _k963 * _k1245
+        - _k1192 * _k969;
+    let _k1247 = _k1246 * _k1169;
+    let _k1248 = 0.0875 * _k1006;
+    let _k1249 = -(0.0875 * _k990);
+    let _k1250 = -(0.0875 * _k867);
+    let _k1251 = 0.0875 * _k830;
+    let _k1252 = -(_k805 * _k1207)
+        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+            + 0.0126752990150052 + 0.01938108 + _k992 - _k1228 * _k440 + _k1248 + _k1248
+            - _k1219 * _k3 + _k1214 * _k441 + _k1008 + _k75 * _k1221 - _k1220 * _k74
+            + _k1249 + _k1249)
+            + (-(_k1225 * _k342) + _k1047 + _k1050 + _k343 * _k1224 + _k1250 + _k1250
+                + _k1251 + _k1251 + _k1229 * _k4)) - _k1191 * _k861 - _k925 * _k1209
+        - _k1189 * _k914 - _k902 * _k1190 - _k890 * _k1208;
+    let _k1253 = _k1156 * _k1243;
+    let _k1254 = 1.0
+        / (-(_k1189 * _k1192) - _k1205 * _k1204 - _k1206 * _k1195 - _k1210 * _k1207
+            - _k1246 * _k1247 - _k1241 * _k1244 - _k1190 * _k1211 + _k1252
+            - _k1232 * _k1191 - _k1200 * _k1199 - _k1239 * _k1235 - _k1253 * _k1243
+            - _k1245 * _k1208 - _k1212 * _k1209);
+    let _k1255 = -(_k944 * _k925) - _k902 * _k960 - _k890 * _k943 - _k953 * _k914
+        - _k861 * _k957 - _k805 * _k937;
+    let _k1256 = -(_k1243 * _k1182) - _k1247 * _k1187 - _k1177 * _k1191 - _k1180 * _k1189
+        - _k1205 * _k1184 - _k1186 * _k1207 + _k1255 - _k1170 * _k1244 + _k1174 * _k1195
+        - _k1183 * _k1209 - _k1200 * _k1175 + _k1235 * _k952 - _k1190 * _k1172
+        - _k947 * _k1208;
+    let _k1257 = _k1254 * _k1256;
+    let _k1258 = 0.0875 * _k1197;
+    let _k1259 = 0.0875 * _k1194 + _k1085 + _k1086 + _k1087;
+    let _k1260 = _k1258 + _k1091 + _k1092 - _k1097 * _k1259 + _k1093;
+    let _k1261 = -(_k211 * _k790) + _k788 * _k110 + _k778 * _k189;
+    let _k1262 = _k1143 - 0.0875 * _k1234 + _k1144 + _k1145;
+    let _k1263 = _k950 * _k1262;
+    let _k1264 = -(0.0875 * _k1237);
+    let _k1265 = _k1264 + _k1142 - _k1263 * _k1119 + _k1148 + _k1149;
+    let _k1266 = 0.0001647932655248012 + 4.5093845e-5 + _k1153 + _k1155 - _k1263 * _k1146
+        - _k1151 * _k1265 + _k1007;
+    let _k1267 = _k1156 * _k1266;
+    let _k1268 = -(_k905 * _k142) + _k903 * _k49 + _k904 * _k159;
+    let _k1269 = _k211 * _k928 - _k189 * _k926 - _k110 * _k927;
+    let _k1270 = -(_k892 * _k211) + _k189 * _k893 + _k110 * _k891;
+    let _k1271 = _k159 * _k821 - _k142 * _k819 + _k823 * _k49;
+    let _k1272 = _k1136 * _k16 - _k1138 * _k15;
+    let _k1273 = _k360 * _k1107 - _k1110 * _k359;
+    let _k1274 = _k938 * _k73 - _k72 * _k940;
+    let _k1275 = _k438 * _k1154 - _k437 * _k1152;
+    let _k1276 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k1000 + _k1233 + _k868 + _k831 - _k1272 * _k3
+        + _k845 - 0.0875 * _k1045 + _k1201 - _k342 * _k1273 + _k1242 + 0.0875 * _k1049
+        + _k889) + (-(_k1274 * _k74) - 0.0875 * _k984 + _k1203 - _k1275 * _k440);
+    let _k1277 = _k916 * _k142 - _k159 * _k917 - _k915 * _k49;
+    let _k1278 = -(_k1271 * _k861) + _k1276 - _k1277 * _k914 - _k890 * _k1270
+        - _k805 * _k1261 - _k902 * _k1268 - _k925 * _k1269;
+    let _k1279 = -(0.0875 * _k913) + _k1116 + _k838 + _k843;
+    let _k1280 = -(_k908 * _k1277) - _k1271 * _k1117 - _k1268 * _k897 + _k1279;
+    let _k1281 = _k933 + _k934 + 0.0875 * _k804 + _k935;
+    let _k1282 = -(_k936 * _k1270) + _k1281 - _k1269 * _k802
+        - 0.0005426192213171667 * _k1261;
+    let _k1283 = _k971 - 0.0875 * _k896 + _k972 + _k973;
+    let _k1284 = -(0.0005426192213171667 * _k1268) - _k1271 * _k974 + _k1283
+        - _k1277 * _k897;
+    let _k1285 = _k885 + 0.0875 * _k921 + _k945 + _k887;
+    let _k1286 = _k1285 - _k1270 * _k946 - _k1269 * _k919 - _k802 * _k1261;
+    let _k1287 = _k1272 * _k4 + _k343 * _k1273 - 0.1946 * _k1218 + _k964 + _k1274 * _k75
+        + 0.1946 * _k1216 + 0.1946 * _k1223 + _k1165 + _k1067 - 0.1946 * _k1227
+        + _k1275 * _k441 + _k1105;
+    let _k1288 = -(_k1271 * _k1068) - _k1066 * _k1261 - _k965 * _k1270 - _k1269 * _k1065
+        + _k1287 - _k970 * _k1268 - _k1277 * _k979;
+    let _k1289 = _k950 * _k1259;
+    let _k1290 = 0.0001647932655248012 + 4.5093845e-5 + _k1048 + _k1137 + _k1139;
+    let _k1291 = -(_k1271 * _k1140) - _k1277 * _k1117 - _k974 * _k1268 + _k1290;
+    let _k1292 = _k1102 * _k1260;
+    let _k1293 = 0.0001647932655248012 + 4.5093845e-5 - _k1259 * _k1089 - _k1292 * _k1094
+        + _k1108 + _k1111 + _k991;
+    let _k1294 = _k1293 * _k1112;
+    let _k1295 = 0.0001647932655248012 + 4.5093845e-5 + _k939 + _k941 + _k1046;
+    let _k1296 = _k1295 - _k942 * _k1270 - _k1269 * _k946 - _k936 * _k1261;
+    let _k1297 = _k1288 - _k1084 * _k1289 - _k1286 * _k967 - _k1135 * _k1265
+        - _k1267 * _k1166 - _k969 * _k1280 - _k966 * _k1282 - _k1284 * _k976
+        - _k1131 * _k1262 - _k975 * _k1291 - _k1294 * _k1106 - _k963 * _k1296
+        - _k1103 * _k1260;
+    let _k1298 = -(_k1263 * _k1235) - _k1200 * _k1260 + _k1278 - _k1189 * _k1280
+        - _k1282 * _k1207 - _k1190 * _k1284 - _k1244 * _k1265 - _k1286 * _k1209
+        - _k1243 * _k1267 - _k1247 * _k1297 - _k1206 * _k1259 - _k1204 * _k1294
+        - _k1208 * _k1296 - _k1291 * _k1191;
+    let _k1299 = _k1254 * _k1298;
+    let _k1300 = _k1226 + _k1073 + _k1217 + _k955 + _k1158 + _k1215 + _k1222 + _k931;
+    let _k1301 = -_k1300;
+    let _k1302 = -(_k1281 * _k937) - _k1295 * _k943 - _k960 * _k1283 - _k1290 * _k957
+        - _k953 * _k1279 - _k944 * _k1285 + _k1301;
+    let _k1303 = -(_k1260 * _k1176) - _k1186 * _k1261 - _k1181 * _k1267 - _k1268 * _k1172
+        + _k952 * _k1262 - _k1183 * _k1269 - _k947 * _k1270 - _k1256 * _k1299
+        - _k1180 * _k1277 - _k1184 * _k1294 - _k1171 * _k1265 - _k1188 * _k1297 + _k1302
+        - _k1271 * _k1177 + _k1174 * _k1259;
+    let _k1304 = _k1169 * _k1297;
+    let _k1305 = _k1121 * _k1265;
+    let _k1306 = -(0.1946 * _k1000);
+    let _k1307 = -(0.1946 * _k1045);
+    let _k1308 = 0.1946 * _k1049;
+    let _k1309 = 0.1946 * _k984;
+    let _k1310 = -(_k1281 * _k1261) - _k1279 * _k1277
+        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+            + 4.5093845e-5 + 4.5093845e-5 + _k992 + _k1306 + _k1306)
+            + (_k1153 + _k939 + _k1008 + _k1108 + _k1155 + _k1137 + _k1307 + _k1307
+                + _k1308 + _k1308 + _k941 + _k1047 + _k1309 + _k1309 + _k1139 + _k1050)
+            + (_k1111)) - _k1285 * _k1269 - _k1268 * _k1283 - _k1295 * _k1270
+        - _k1271 * _k1290;
+    let _k1311 = 1.0
+        / (-(_k1304 * _k1297) - _k1268 * _k1284 - _k1292 * _k1260 - _k1263 * _k1262
+            - _k1293 * _k1294 - _k1305 * _k1265 - _k1271 * _k1291 - _k1298 * _k1299
+            - _k1282 * _k1261 - _k1266 * _k1267 - _k1289 * _k1259 + _k1310
+            - _k1277 * _k1280 - _k1286 * _k1269 - _k1270 * _k1296);
+    let _k1312 = _k1311 * _k1303;
+    let _k1313 = -(2.0 * _k917 * _k2) - _k915 * _k65 + 2.0 * _k916 * _k35;
+    let _k1314 = _k1173 * _k343;
+    let _k1315 = _k1197 - _k1314 * _k1080;
+    let _k1316 = _k1315 * _k1102;
+    let _k1317 = _k985 + _k989 - _k1316 * _k1094 - _k1314 * _k1088;
+    let _k1318 = 2.0 * _k904 * _k2 - 2.0 * _k35 * _k905 + _k903 * _k65;
+    let _k1319 = _k951 * _k441;
+    let _k1320 = -(_k1319 * _k1119) + _k1237;
+    let _k1321 = -(2.0 * _k35 * _k819) + 2.0 * _k2 * _k821 + _k823 * _k65;
+    let _k1322 = _k830 - _k1313 * _k1117 - _k974 * _k1318 - _k1140 * _k1321;
+    let _k1323 = _k778 * _k65 - 2.0 * _k35 * _k790 + 2.0 * _k788 * _k2;
+    let _k1324 = 2.0 * _k35 * _k928 - 2.0 * _k2 * _k927 - _k926 * _k65;
+    let _k1325 = _k893 * _k65 - 2.0 * _k892 * _k35 + 2.0 * _k2 * _k891;
+    let _k1326 = _k921 - _k1323 * _k802 - _k1324 * _k919 - _k1325 * _k946;
+    let _k1327 = -(_k1319 * _k1146) - _k1320 * _k1151 + _k1001 + _k1005;
+    let _k1328 = _k1156 * _k1327;
+    let _k1329 = _k804 - _k1324 * _k802 - _k936 * _k1325
+        - 0.0005426192213171667 * _k1323;
+    let _k1330 = -(_k936 * _k1323) + _k867 - _k1324 * _k946 - _k1325 * _k942;
+    let _k1331 = _k1320 * _k1121;
+    let _k1332 = -(_k970 * _k1318) - _k1066 * _k1323 - _k1321 * _k1068 - _k1313 * _k979
+        - _k965 * _k1325 - _k1324 * _k1065;
+    let _k1333 = -(_k974 * _k1321) - 0.0005426192213171667 * _k1318 - _k1313 * _k897
+        + _k896;
+    let _k1334 = _k1317 * _k1112;
+    let _k1335 = -(_k1321 * _k1117) - _k908 * _k1313 - _k1318 * _k897 + _k913;
+    let _k1336 = -(_k966 * _k1329) - _k963 * _k1330 - _k1134 * _k1331 + _k1332
+        - _k1333 * _k976 - _k1084 * _k1314 - _k1334 * _k1106 - _k1315 * _k1103
+        - _k1167 * _k1327 - _k1130 * _k1319 - _k1326 * _k967 - _k975 * _k1322
+        - _k1335 * _k969;
+    let _k1337 = -_k1178;
+    let _k1338 = -(_k902 * _k1318) + _k1337 - _k1325 * _k890 - _k925 * _k1324
+        - _k914 * _k1313 - _k1323 * _k805 - _k1321 * _k861;
+    let _k1339 = -(_k1320 * _k1244) - _k1191 * _k1322 - _k1200 * _k1315 - _k1319 * _k1235
+        - _k1326 * _k1209 - _k1205 * _k1317 - _k1314 * _k1195 - _k1328 * _k1243
+        - _k1247 * _k1336 - _k1329 * _k1207 - _k1189 * _k1335 - _k1333 * _k1190
+        - _k1330 * _k1208 + _k1338;
+    let _k1340 = _k1254 * _k1339;
+    let _k1341 = -(_k830 * _k957) - _k953 * _k913 - _k804 * _k937 - _k944 * _k921
+        - _k867 * _k943 - _k960 * _k896;
+    let _k1342 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k828 + _k985 + _k1001 + _k862 + _k829 + _k1005 + _k866 + _k989;
+    let _k1343 = -(_k1285 * _k1324) - _k1323 * _k1281 - _k1318 * _k1283 - _k1279 * _k1313
+        - _k1325 * _k1295 - _k1321 * _k1290 + _k1342;
+    let _k1344 = -(_k1319 * _k1262) - _k1277 * _k1335 - _k1268 * _k1333 - _k1327 * _k1267
+        - _k1269 * _k1326 - _k1316 * _k1260 - _k1304 * _k1336 - _k1317 * _k1294
+        - _k1329 * _k1261 - _k1271 * _k1322 - _k1331 * _k1265 - _k1298 * _k1340
+        - _k1314 * _k1259 + _k1343 - _k1330 * _k1270;
+    let _k1345 = _k1344 * _k1311;
+    let _k1346 = -(_k1180 * _k1313) - _k1185 * _k1317 - _k1318 * _k1172 - _k1315 * _k1176
+        - _k1340 * _k1256 - _k1325 * _k947 + _k1341 - _k1327 * _k1182 - _k1345 * _k1303
+        - _k1177 * _k1321 + _k1314 * _k1079 - _k1320 * _k1171 + _k1234 * _k952
+        - _k1188 * _k1336 - _k1186 * _k1323 - _k1183 * _k1324;
+    let _k1347 = _k1169 * _k1336;
+    let _k1348 = 2.50000279 - _k1323 * _k804 - _k830 * _k1321 - _k921 * _k1324
+        - _k1325 * _k867 - _k1313 * _k913 - _k1318 * _k896;
+    let _k1349 = 1.0
+        / (-(_k1328 * _k1327) - _k1318 * _k1333 - _k1344 * _k1345 - _k1334 * _k1317
+            - _k1313 * _k1335 - _k1347 * _k1336 - _k1234 * _k1319 - _k1339 * _k1340
+            + _k1348 - _k1323 * _k1329 - _k1321 * _k1322 - _k1330 * _k1325
+            - _k1194 * _k1314 - _k1320 * _k1331 - _k1324 * _k1326 - _k1316 * _k1315);
+    let _k1350 = _k1346 * _k1349;
+    let _k1351 = 1.0
+        / ((-(_k947 * _k943) - _k949 * _k952 + _k962 - _k1188 * _k1187 - _k960 * _k1172
+            - _k1257 * _k1256 - _k1186 * _k937 - _k944 * _k1183 - _k1180 * _k953
+            - _k1170 * _k1171 - _k1175 * _k1176 - _k1303 * _k1312 - _k1177 * _k957
+            - _k1184 * _k1185 - _k1174 * _k1079 - _k1181 * _k1182)
+            + (-(_k1346 * _k1350)));
+    let _k1352 = tau_FR_KFE - (_k735 + _k737 + _k738 + _k739 + _k744 + _k746 + _k747);
+    let _k1353 = -((_k735 + _k736 + _k737 + _k738 + _k739 + _k742 + _k743 + _k744 + _k745
+        + _k746 + _k747 + _k748 + _k749 + _k750 + _k751 + _k752) + (_k753));
+    let _k1354 = tau_FR_HFE - _k1120 * _k1352 + _k1353;
+    let _k1355 = tau_HL_KFE - (_k701 + _k702 + _k704 + _k705 + _k706 + _k709 + _k714);
+    let _k1356 = 0.014 * (_k426 + _k432);
+    let _k1357 = _k386 * _k407;
+    let _k1358 = -(_k670 * _k362);
+    let _k1359 = _k359 * _k666;
+    let _k1360 = -(7.02001578415e-5 * _k404);
+    let _k1361 = _k357 * _k707;
+    let _k1362 = -(_k349 * _k433);
+    let _k1363 = 0.0014853845 * _k408;
+    let _k1364 = _k360 * _k669;
+    let _k1365 = -(_k1356 + _k1357 + _k1358 + _k1359 + _k1360 + _k1361 + _k1362 + _k1363
+        + _k1364);
+    let _k1366 = -((_k698 + _k699 + _k700 + _k701 + _k702 + _k703 + _k704 + _k705 + _k706
+        + _k708 + _k709 + _k710 + _k711 + _k712 + _k713 + _k714) + (_k715));
+    let _k1367 = tau_HL_HFE - _k1097 * _k1355 + _k1366;
+    let _k1368 = tau_HL_HAA - _k1355 * _k1089 + _k1365 - _k1367 * _k1109;
+    let _k1369 = _k673 * _k75;
+    let _k1370 = -(_k677 * _k74);
+    let _k1371 = -(_k3 * _k651);
+    let _k1372 = _k343 * _k397;
+    let _k1373 = -(_k530 * _k440);
+    let _k1374 = _k441 * _k494;
+    let _k1375 = -(_k434 * _k342);
+    let _k1376 = _k608 * _k4;
+    let _k1377 = -(_k959 * _k906 + _k792 * _k958 - _k932 * _k894 + _k954 * _k918
+        - _k956 * _k824 + _k929 * _k961)
+        + (base_fy
+            - (_k1369 - 1.16115091 * base_vz * base_wx + _k1370 + _k1371 + _k1372
+                + _k1373 + _k1374 + _k1375 + _k1376 + 22.7817808542 * _k50
+                + 1.16115091 * base_vx * base_wz));
+    let _k1378 = tau_FL_KFE - (_k536 + _k539 + _k542 + _k545 + _k547 + _k549 + _k550)
+        - (-(_k936 * _k894) - 0.0005426192213171667 * _k792 - _k929 * _k802);
+    let _k1379 = -(-(_k946 * _k894) - _k792 * _k802 - _k929 * _k919)
+        + (tau_FL_HFE
+            - ((_k533 + _k534 + _k535 + _k536 + _k538 + _k539 + _k540 + _k541 + _k542
+                + _k543 + _k544 + _k545 + _k546 + _k547 + _k548 + _k549) + (_k550)));
+    let _k1380 = tau_HR_HFE
+        - ((_k755 + _k756 + _k757 + _k758 + _k759 + _k760 + _k761 + _k763 + _k764 + _k765
+            + _k766 + _k767 + _k768 + _k769 + _k770 + _k771) + (_k772))
+        - (-(_k906 * _k897) - _k824 * _k1117 - _k908 * _k918);
+    let _k1381 = -(-(_k974 * _k824) - 0.0005426192213171667 * _k906 - _k897 * _k918)
+        + (tau_HR_KFE - (_k755 + _k756 + _k758 + _k763 + _k766 + _k768 + _k770));
+    let _k1382 = _k458 * _k741;
+    let _k1383 = -(0.014 * (_k523 + _k528));
+    let _k1384 = -(_k462 * _k529);
+    let _k1385 = -(_k442 * _k691);
+    let _k1386 = _k438 * _k688;
+    let _k1387 = _k467 * _k501;
+    let _k1388 = _k437 * _k694;
+    let _k1389 = -(0.0001636201578415 * _k505);
+    let _k1390 = -(0.0014853845 * _k502);
+    let _k1391 = -(_k1382 + _k1383 + _k1384 + _k1385 + _k1386 + _k1387 + _k1388 + _k1389
+        + _k1390);
+    let _k1392 = tau_FR_HAA - _k1151 * _k1354 + _k1391 - _k1352 * _k1147;
+    let _k1393 = 0.014 * (_k675 + _k676);
+    let _k1394 = 0.0001636201578415 * _k289;
+    let _k1395 = _k552 * _k265;
+    let _k1396 = -(_k325 * _k238);
+    let _k1397 = _k73 * _k340;
+    let _k1398 = _k72 * _k323;
+    let _k1399 = 0.0014853845 * _k275;
+    let _k1400 = _k236 * _k537;
+    let _k1401 = -(_k246 * _k239);
+    let _k1402 = -(-(_k942 * _k894) - _k792 * _k936 - _k929 * _k946)
+        + (tau_FL_HAA
+            - (_k1393 + _k1394 + _k1395 + _k1396 + _k1397 + _k1398 + _k1399 + _k1400
+                + _k1401));
+    let _k1403 = -(0.0014853845 * _k619);
+    let _k1404 = _k731 * _k15;
+    let _k1405 = _k617 * _k605;
+    let _k1406 = -(_k586 * _k650);
+    let _k1407 = -(0.014 * (_k644 + _k649));
+    let _k1408 = -(_k554 * _k727);
+    let _k1409 = _k581 * _k762;
+    let _k1410 = _k16 * _k725;
+    let _k1411 = 7.02001578415e-5 * _k610;
+    let _k1412 = -(-(_k1140 * _k824) - _k974 * _k906 - _k1117 * _k918)
+        + (tau_HR_HAA
+            - (_k1403 + _k1404 + _k1405 + _k1406 + _k1407 + _k1408 + _k1409 + _k1410
+                + _k1411));
+    let _k1413 = base_wx * base_wy;
+    let _k1414 = base_vx * base_vy;
+    let _k1415 = 2.914324389 * _k58;
+    let _k1416 = -(_k238 * _k239);
+    let _k1417 = _k265 * _k537;
+    let _k1418 = 0.0014853845 * _k266;
+    let _k1419 = 0.0014853845 * _k358;
+    let _k1420 = _k357 * _k386;
+    let _k1421 = -(_k433 * _k362);
+    let _k1422 = -(_k650 * _k554);
+    let _k1423 = -(0.0014853845 * _k582);
+    let _k1424 = _k581 * _k605;
+    let _k1425 = -(_k442 * _k529);
+    let _k1426 = -(0.0014853845 * _k459);
+    let _k1427 = _k467 * _k458;
+    let _k1428 = base_mz
+        - ((_k773 * _k3 + _k754 * _k440 - 0.00578574 * _k1413 + _k671 * _k343
+            - 1.16115091 * _k1414 - 0.1946 * (_k1372 + _k1375)
+            - 0.0875 * (_k1415 + _k330 + _k1416 + _k1417 + _k333 + _k1418)
+            - 0.0875 * (_k1415 + _k1419 + _k654 + _k1420 + _k655 + _k1421)
+            + 0.01938108 * _k1413 + _k716 * _k342 + _k4 * _k734 + _k74 * _k553
+            + 0.0875 * (_k732 + _k1415 + _k1422 + _k1423 + _k1424 + _k733)
+            + 1.16115091 * _k1414 + 0.1946 * (_k1369 + _k1370) + _k697 * _k441)
+            + (0.1946 * (_k1373 + _k1374) + _k75 * _k341
+                + 0.0875 * (_k1425 + _k1415 + _k689 + _k1426 + _k1427 + _k690)
+                - 0.1946 * (_k1371 + _k1376)));
+    let _k1429 = _k1428
+        - (-(_k970 * _k906) - _k1068 * _k824 - _k965 * _k894 - _k792 * _k1066
+            - _k979 * _k918 - _k929 * _k1065);
+    let _k1430 = -(_k1352 * _k1131) - _k1381 * _k976 - _k1379 * _k967 - _k1135 * _k1354
+        - _k1367 * _k1103 + _k1429 - _k1412 * _k975 - _k1167 * _k1392 - _k1368 * _k1113
+        - _k1380 * _k969 - _k963 * _k1402 - _k966 * _k1378 - _k1114 * _k1355;
+    let _k1431 = -(_k1354 * _k1244) - _k1379 * _k1209 - _k1208 * _k1402 - _k1200 * _k1367
+        - _k1378 * _k1207 - _k1412 * _k1191 - _k1352 * _k1239 - _k1205 * _k1368
+        - _k1247 * _k1430 - _k1253 * _k1392 + _k930 - _k1189 * _k1380 - _k1381 * _k1190
+        - _k1206 * _k1355;
+    let _k1432 = base_vy * base_vz;
+    let _k1433 = base_wy * base_wz;
+    let _k1434 = base_mx
+        - ((_k1382 + _k1356 + _k1393 + _k1357 + _k1358 + _k1383 + 0.0875 * _k436 + _k1359
+            - 1.16115091 * _k1432 + _k1384 + _k1403 + _k1394 + _k1395 + _k1404 + _k1360
+            + _k1361)
+            + (_k1385 + _k1396 - 0.01938108 * _k1433 + _k1386 + _k1362 + _k1387 + _k1405
+                + _k1406 - 0.0875 * _k653 + _k1363 + 0.02476124 * _k1433 + _k1364
+                + _k1397 + _k1388 + 0.0875 * _k679 + 1.16115091 * _k1432)
+            + (_k1407 + _k1398 + _k1408 + _k1399 + _k1400 + _k1409 + _k1410 + _k1389
+                + _k1401 - 0.0875 * _k532 + _k1411 + _k1390))
+        - (-(_k1295 * _k894) - _k792 * _k1281 - _k1279 * _k918 - _k1285 * _k929
+            - _k906 * _k1283 - _k824 * _k1290);
+    let _k1435 = -(_k1431 * _k1299) - _k1268 * _k1381 - _k1271 * _k1412 - _k1270 * _k1402
+        - _k1292 * _k1367 - _k1305 * _k1354 - _k1267 * _k1392 - _k1289 * _k1355 + _k1434
+        - _k1378 * _k1261 - _k1379 * _k1269 - _k1368 * _k1294 - _k1352 * _k1263
+        - _k1380 * _k1277 - _k1304 * _k1430;
+    let _k1436 = base_fz
+        - (_k674 + _k398 + _k609 + _k495 + _k531 + _k678 + 1.16115091 * base_vy * base_wx
+            + _k652 + _k435 - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k65)
+        - (-(_k906 * _k896) - _k830 * _k824 - _k867 * _k894 - _k792 * _k804
+            - _k921 * _k929 - _k913 * _k918);
+    let _k1437 = -(_k1325 * _k1402) - _k1345 * _k1435 - _k1431 * _k1340 - _k1412 * _k1321
+        - _k1316 * _k1367 - _k1380 * _k1313 - _k1314 * _k1355 - _k1354 * _k1331
+        - _k1352 * _k1319 - _k1318 * _k1381 - _k1323 * _k1378 - _k1334 * _k1368
+        - _k1430 * _k1347 - _k1379 * _k1324 - _k1328 * _k1392 + _k1436;
+    let _k1438 = (-(_k1354 * _k1171) - _k1368 * _k1185 + _k1352 * _k952 + _k1377
+        - _k1378 * _k937 - _k944 * _k1379 - _k1380 * _k953 - _k960 * _k1381
+        + _k1174 * _k1355 - _k1392 * _k1182 - _k1367 * _k1176 - _k943 * _k1402
+        - _k1350 * _k1437 - _k1312 * _k1435 - _k1412 * _k957 - _k1188 * _k1430)
+        + (-(_k1257 * _k1431));
+    let _k1439 = -(_k1077 * _k1097) + _k986 + _k987;
+    let _k1440 = 2.0 * _k903 * _k58 - 2.0 * _k29 * _k905 + _k904 * _k12;
+    let _k1441 = 2.0 * _k916 * _k29 - _k917 * _k12 - 2.0 * _k915 * _k58;
+    let _k1442 = _k12 * _k821 - 2.0 * _k29 * _k819 + 2.0 * _k823 * _k58;
+    let _k1443 = _k827 - _k897 * _k1440 - _k1441 * _k908 - _k1442 * _k1117;
+    let _k1444 = -(2.0 * _k926 * _k58) - _k12 * _k927 + 2.0 * _k29 * _k928;
+    let _k1445 = 2.0 * _k893 * _k58 - 2.0 * _k892 * _k29 + _k12 * _k891;
+    let _k1446 = 2.0 * _k778 * _k58 + _k788 * _k12 - 2.0 * _k29 * _k790;
+    let _k1447 = -(_k925 * _k1444) - _k890 * _k1445 + _k1300 - _k1442 * _k861
+        - _k1446 * _k805 - _k1441 * _k914 - _k902 * _k1440;
+    let _k1448 = -(_k1446 * _k802) - _k1445 * _k946 + _k865 - _k1444 * _k919;
+    let _k1449 = -_k1342;
+    let _k1450 = -(_k1441 * _k979) + _k1449 - _k1068 * _k1442 - _k965 * _k1445
+        - _k1066 * _k1446 - _k970 * _k1440 - _k1065 * _k1444;
+    let _k1451 = _k950 * _k1126;
+    let _k1452 = -(_k1451 * _k1119) + _k1002 + _k1003;
+    let _k1453 = _k1121 * _k1452;
+    let _k1454 = -(_k1151 * _k1452) - _k1126 * _k1147;
+    let _k1455 = _k1156 * _k1454;
+    let _k1456 = _k1102 * _k1439;
+    let _k1457 = -(_k1077 * _k1089) - _k1094 * _k1456;
+    let _k1458 = -(_k1441 * _k897) - 0.0005426192213171667 * _k1440 + _k898
+        - _k974 * _k1442;
+    let _k1459 = _k950 * _k1077;
+    let _k1460 = -(_k1444 * _k946) - _k936 * _k1446 - _k942 * _k1445;
+    let _k1461 = -(_k1140 * _k1442) - _k974 * _k1440 - _k1441 * _k1117;
+    let _k1462 = -(_k936 * _k1445) - 0.0005426192213171667 * _k1446 - _k802 * _k1444
+        + _k796;
+    let _k1463 = _k1450 - _k1443 * _k969 - _k1453 * _k1134 - _k1455 * _k1166
+        - _k967 * _k1448 - _k1457 * _k1113 - _k1458 * _k976 - _k1084 * _k1459
+        - _k963 * _k1460 - _k975 * _k1461 - _k966 * _k1462 - _k1103 * _k1439
+        - _k1126 * _k1131;
+    let _k1464 = _k1463 * _k1169;
+    let _k1465 = -(_k1077 * _k1206) - _k1443 * _k1189 + _k1447 - _k1209 * _k1448
+        - _k1246 * _k1464 - _k1458 * _k1190 - _k1461 * _k1191 - _k1205 * _k1457
+        - _k1451 * _k1235 - _k1462 * _k1207 - _k1208 * _k1460 - _k1452 * _k1244
+        - _k1200 * _k1439 - _k1243 * _k1455;
+    let _k1466 = _k1254 * _k1465;
+    let _k1467 = -(_k1441 * _k1279) - _k1446 * _k1281 - _k1285 * _k1444 - _k1295 * _k1445
+        - _k1283 * _k1440 - _k1442 * _k1290;
+    let _k1468 = -(_k1077 * _k1289) - _k1271 * _k1461 - _k1460 * _k1270 - _k1453 * _k1265
+        - _k1464 * _k1297 - _k1260 * _k1456 - _k1443 * _k1277 - _k1126 * _k1263
+        - _k1458 * _k1268 - _k1267 * _k1454 - _k1462 * _k1261 + _k1467 - _k1298 * _k1466
+        - _k1457 * _k1294 - _k1269 * _k1448;
+    let _k1469 = -(_k1446 * _k804) - _k1440 * _k896 - _k921 * _k1444 - _k1441 * _k913
+        - _k867 * _k1445 - _k830 * _k1442;
+    let _k1470 = -(_k1453 * _k1320) - _k1325 * _k1460 - _k1340 * _k1465 - _k1443 * _k1313
+        - _k1315 * _k1456 - _k1323 * _k1462 - _k1464 * _k1336 - _k1345 * _k1468
+        - _k1324 * _k1448 - _k1327 * _k1455 - _k1458 * _k1318 - _k1077 * _k1314
+        - _k1321 * _k1461 - _k1334 * _k1457 + _k1469 - _k1126 * _k1319;
+    let _k1471 = _k1349 * _k1470;
+    let _k1472 = _k1441 * _k954 - _k956 * _k1442 - _k932 * _k1445 + _k959 * _k1440
+        + _k1446 * _k958 + _k961 * _k1444;
+    let _k1473 = (-(_k1439 * _k1176) - _k1466 * _k1256 - _k1457 * _k1185 - _k937 * _k1462
+        - _k1443 * _k953 - _k1461 * _k957 - _k1312 * _k1468 - _k1453 * _k1170
+        - _k1346 * _k1471 - _k1181 * _k1455 - _k944 * _k1448 - _k1458 * _k960
+        + _k1126 * _k952 + _k1472 + _k1174 * _k1077 - _k1460 * _k943)
+        + (-(_k1464 * _k1187));
+    let _k1474 = _k1351 * _k1473;
+    let _k1475 = _k1311 * _k1468;
+    let _k1476 = _k1457 * _k1112;
+    let _k1477 = 2.50000279 - _k1446 * _k796 - _k1441 * _k827 - _k865 * _k1444
+        - _k898 * _k1440;
+    let _k1478 = 1.0
+        / ((-(_k1444 * _k1448) - _k1466 * _k1465 - _k1471 * _k1470 - _k1474 * _k1473
+            - _k1441 * _k1443 - _k1475 * _k1468 - _k1445 * _k1460 - _k1457 * _k1476
+            - _k1077 * _k1459 - _k1464 * _k1463 - _k1439 * _k1456 - _k1453 * _k1452
+            + _k1477 - _k1458 * _k1440 - _k1442 * _k1461 - _k1126 * _k1451)
+            + (-(_k1455 * _k1454) - _k1446 * _k1462));
+    let _k1479 = -(-(_k792 * _k796) - _k929 * _k865 - _k827 * _k918 - _k898 * _k906)
+        + (base_fx
+            - ((_k1425 + _k732 + 22.7817808542 * _k58 + _k1415 + _k1415 + _k1415 + _k1415
+                + _k1419 + _k689 + _k1422 + _k330 + _k1423 + _k1426
+                + 1.16115091 * base_vz * base_wy + _k1416 + _k654)
+                + (-(1.16115091 * base_vy * base_wz) + _k1420 + _k1427 + _k690 + _k1417
+                    + _k333 + _k1418 + _k1424 + _k655 + _k1421 + _k733)));
+    let _k1480 = _k1478
+        * ((-(_k1459 * _k1355) + _k1479 - _k1455 * _k1392 - _k1446 * _k1378
+            - _k1441 * _k1380 - _k1367 * _k1456 - _k1445 * _k1402 - _k1379 * _k1444
+            - _k1352 * _k1451 - _k1471 * _k1437 - _k1381 * _k1440 - _k1431 * _k1466
+            - _k1475 * _k1435 - _k1412 * _k1442 - _k1474 * _k1438 - _k1464 * _k1430)
+            + (-(_k1368 * _k1476) - _k1453 * _k1354));
+    let _k1481 = _k1351 * _k1438 - _k1474 * _k1480;
+    let _k1482 = -(_k1471 * _k1480) + _k1349 * _k1437 - _k1481 * _k1350;
+    let _k1483 = -(_k1475 * _k1480) - _k1482 * _k1345 - _k1481 * _k1312
+        + _k1311 * _k1435;
+    let _k1484 = -(_k1481 * _k1257) - _k1480 * _k1466 - _k1482 * _k1340 - _k1483 * _k1299
+        + _k1431 * _k1254;
+    let _k1485 = -(_k1482 * _k1347) - _k1304 * _k1483 - _k1188 * _k1481 + _k1169 * _k1430
+        - _k1464 * _k1480 - _k1484 * _k1247;
+    let _k1486 = -(_k1476 * _k1480) - _k1294 * _k1483 - _k1485 * _k1113 - _k1481 * _k1185
+        + _k1368 * _k1112 - _k1334 * _k1482 - _k1205 * _k1484;
+    let _k1487 = _k1201 + _k1202 + _k1203;
+    let _k1488 = -(_k902 * _k976) - _k914 * _k969 - _k966 * _k805 + _k1230
+        - _k925 * _k967 - _k975 * _k861 - _k963 * _k890;
+    let _k1489 = _k1238 + _k1213 + _k1240;
+    let _k1490 = -(_k1480 * _k1455) - _k1483 * _k1267 - _k1481 * _k1182 - _k1482 * _k1328
+        - _k1484 * _k1253 + _k1156 * _k1392 - _k1167 * _k1485;
+    let _k1491 = -(_k1135 * _k1485) - _k1453 * _k1480 - _k1305 * _k1483 + _k1121 * _k1354
+        - _k1484 * _k1244 - _k1481 * _k1171 - _k1490 * _k1151 - _k1482 * _k1331;
+    let _k1492 = -(_k1316 * _k1482) - _k1481 * _k1176 - _k1103 * _k1485 - _k1292 * _k1483
+        + _k1102 * _k1367 - _k1200 * _k1484 - _k1486 * _k1109 - _k1480 * _k1456;
+    let _k1493 = _k1193 + _k1196 + _k1198;
+    let _k1494 = -(_k1114 * _k1485) - _k1492 * _k1097 - _k1484 * _k1206 - _k1482 * _k1314
+        - _k1289 * _k1483 - _k1459 * _k1480 + _k950 * _k1355 + _k1481 * _k1174
+        - _k1486 * _k1089;
+    let _k1495 = _k1233 + _k1236 + _k1242;
+    let _k1496 = _k1481 * _k952 - _k1239 * _k1484 - _k1490 * _k1147 - _k1451 * _k1480
+        - _k1482 * _k1319 - _k1263 * _k1483 - _k1120 * _k1491 - _k1485 * _k1131
+        + _k950 * _k1352;
+    let _k1497 = _k930
+        - (_k1484 * _k1252 + _k1486 * _k1487 + _k1482 * _k1338 + _k1278 * _k1483
+            + _k1488 * _k1485 + _k1489 * _k1491 + _k1492 * _k1493 + _k1481 * _k1255
+            + _k1195 * _k1494 + _k1447 * _k1480 + _k1490 * _k1495 + _k1496 * _k1235);
+    let _k1498 = -(_k1282 * _k1483 + _k1210 * _k1484 + _k1481 * _k1186 + _k1168 * _k1485
+        + _k1480 * _k1462 + _k1482 * _k1329) + _k1378;
+    let _k1499 = _k1352
+        - (_k1130 * _k1485 + _k1126 * _k1480 + _k1490 * _k1146
+            + 0.0005426192213171667 * _k1496 + _k1234 * _k1482 + _k1484 * _k1235
+            + _k1483 * _k1262 + _k1491 * _k1119 - _k1481 * _k949);
+    let _k1500 = -(_k1180 * _k1481 + _k1482 * _k1335 + _k1483 * _k1280 + _k1118 * _k1485
+        + _k1192 * _k1484 + _k1443 * _k1480) + _k1380;
+    let _k1501 = -(-(_k1481 * _k1079) + _k1483 * _k1259 + _k1492 * _k1080
+        + _k1194 * _k1482 + _k1484 * _k1195 + _k1088 * _k1486
+        + 0.0005426192213171667 * _k1494 + _k1077 * _k1480 + _k1084 * _k1485) + _k1355;
+    let _k1502 = _k1258 + _k1091 + _k1092 + _k1093;
+    let _k1503 = _k1091 + _k1092 + _k1093;
+    let _k1504 = _k1096 + _k1032 + _k1099 + _k1100;
+    let _k1505 = -(_k1501 * _k1097)
+        - (_k1492 * _k1095 + _k1484 * _k1493 - _k1481 * _k1098 + _k1483 * _k1502
+            + _k1080 * _k1494 + _k988 * _k1480 + _k1486 * _k1503 + _k1482 * _k1197
+            + _k1485 * _k1504) + (tau_HL_HFE + _k1366);
+    let _k1506 = _k1071 + _k1076 + _k1105;
+    let _k1507 = 0.0001647932655248012 + 4.5093845e-5 + _k1108 + _k1111 + _k991;
+    let _k1508 = -(_k1505 * _k1109)
+        - (_k1486 * (0.0001647932655248012 + 4.5093845e-5 + _k1108 + _k1111)
+            + _k1075 * _k1481 + _k1482 * _k990 + _k1506 * _k1485 + _k1492 * _k1503
+            + _k1484 * _k1487 + _k1507 * _k1483 + _k1088 * _k1494) - _k1501 * _k1089
+        + (tau_HL_HAA + _k1365);
+    let _k1509 = -(_k977 * _k1485 + _k1458 * _k1480 + _k1482 * _k1333 + _k1481 * _k1172
+        + _k1484 * _k1211 + _k1483 * _k1284) + _k1381;
+    let _k1510 = -(_k1286 * _k1483 + _k1212 * _k1484 + _k1485 * _k1115 + _k1480 * _k1448
+        + _k1481 * _k1183 + _k1482 * _k1326) + _k1379;
+    let _k1511 = _k1264 + _k1142 + _k1148 + _k1149;
+    let _k1512 = _k1122 + _k1125 + _k1044 + _k1133;
+    let _k1513 = _k1142 + _k1148 + _k1149;
+    let _k1514 = -(-(_k1124 * _k1481) + _k1511 * _k1483 + _k1485 * _k1512
+        + _k1496 * _k1119 + _k1484 * _k1489 + _k1490 * _k1513 + _k1004 * _k1480
+        + _k1482 * _k1237 + _k1132 * _k1491) - _k1120 * _k1499 + (tau_FR_HFE + _k1353);
+    let _k1515 = 0.0001647932655248012 + 4.5093845e-5 + _k1153 + _k1155 + _k1007;
+    let _k1516 = _k1161 + _k1163 + _k1165;
+    let _k1517 = -(_k1147 * _k1499) + (tau_FR_HAA + _k1391) - _k1514 * _k1151
+        - (_k1482 * _k1006 + _k1513 * _k1491 + _k1481 * _k1160 + _k1496 * _k1146
+            + _k1495 * _k1484 + _k1515 * _k1483
+            + _k1490 * (0.0001647932655248012 + 4.5093845e-5 + _k1153 + _k1155)
+            + _k1516 * _k1485);
+    let _k1518 = _k1412
+        - (_k1480 * _k1461 + _k1481 * _k1177 + _k1232 * _k1484 + _k1291 * _k1483
+            + _k1482 * _k1322 + _k1485 * _k1141);
+    let _k1519 = -(_k1481 * _k947 + _k1484 * _k1245 + _k968 * _k1485 + _k1483 * _k1296
+        + _k1330 * _k1482 + _k1480 * _k1460) + _k1402;
+    let _k1520 = -(_k1332 * _k1482 + _k1506 * _k1486 + _k1288 * _k1483 + _k1490 * _k1516
+        + _k1492 * _k1504 + _k1512 * _k1491 + _k1069 * _k1485 + _k1450 * _k1480
+        + _k1484 * _k1231 + _k1496 * _k1130 + _k1481 * _k1179 + _k1084 * _k1494)
+        + _k1429;
+    let _k1521 = -(_k963 * _k1519) - _k1518 * _k975 + _k1520 - _k1508 * _k1113
+        - _k1510 * _k967 - _k1135 * _k1514 - _k1499 * _k1131 - _k1505 * _k1103
+        - _k966 * _k1498 - _k1114 * _k1501 - _k1500 * _k969 - _k1167 * _k1517
+        - _k1509 * _k976;
+    let _k1522 = -(_k1239 * _k1499) - _k1509 * _k1190 - _k1501 * _k1206 - _k1498 * _k1207
+        - _k1189 * _k1500 + _k1497 - _k1510 * _k1209 - _k1205 * _k1508 - _k1253 * _k1517
+        - _k1518 * _k1191 - _k1200 * _k1505 - _k1514 * _k1244 - _k1519 * _k1208
+        - _k1247 * _k1521;
+    let _k1523 = -(_k1283 * _k976) - _k963 * _k1295 - _k966 * _k1281 + _k1287
+        - _k975 * _k1290 - _k1279 * _k969 - _k1285 * _k967;
+    let _k1524 = -(_k1189 * _k1279) - _k1281 * _k1207 - _k1285 * _k1209 + _k1276
+        - _k1295 * _k1208 - _k1191 * _k1290 - _k1283 * _k1190;
+    let _k1525 = _k1434
+        - (_k1480 * _k1467 + _k1496 * _k1262 + _k1523 * _k1485 + _k1482 * _k1343
+            + _k1490 * _k1515 + _k1481 * _k1302 + _k1507 * _k1486 + _k1492 * _k1502
+            + _k1259 * _k1494 + _k1511 * _k1491 + _k1484 * _k1524 + _k1483 * _k1310);
+    let _k1526 = -(_k1500 * _k1277) - _k1292 * _k1505 - _k1508 * _k1294 - _k1299 * _k1522
+        - _k1498 * _k1261 - _k1268 * _k1509 - _k1289 * _k1501 - _k1269 * _k1510
+        - _k1271 * _k1518 - _k1517 * _k1267 - _k1304 * _k1521 - _k1263 * _k1499 + _k1525
+        - _k1514 * _k1305 - _k1519 * _k1270;
+    let _k1527 = -(_k796 * _k1261) - _k1268 * _k898 - _k865 * _k1269 - _k827 * _k1277;
+    let _k1528 = -(_k1318 * _k898) - _k865 * _k1324 - _k827 * _k1313 - _k1323 * _k796;
+    let _k1529 = -(_k796 * _k937) - _k827 * _k953 - _k960 * _k898 - _k944 * _k865;
+    let _k1530 = _k1449 - _k865 * _k967 - _k898 * _k976 - _k966 * _k796 - _k827 * _k969;
+    let _k1531 = -(_k1189 * _k827) - _k865 * _k1209 - _k796 * _k1207 + _k1300
+        - _k898 * _k1190;
+    let _k1532 = _k1479
+        - (_k1527 * _k1483 + _k988 * _k1492 + _k1077 * _k1494 + _k1482 * _k1528
+            + _k1481 * _k1529 + _k1480 * _k1477 + _k1004 * _k1491 + _k1485 * _k1530
+            + _k1531 * _k1484 + _k1496 * _k1126);
+    let _k1533 = -(_k867 * _k1208) - _k1189 * _k913 + _k1337 - _k830 * _k1191
+        - _k1190 * _k896 - _k804 * _k1207 - _k921 * _k1209;
+    let _k1534 = -(_k963 * _k867) - _k976 * _k896 - _k921 * _k967 - _k966 * _k804
+        - _k969 * _k913 - _k830 * _k975;
+    let _k1535 = -(_k1271 * _k830) - _k804 * _k1261 - _k1268 * _k896 - _k1277 * _k913
+        - _k921 * _k1269 + _k1342 - _k867 * _k1270;
+    let _k1536 = -(_k1496 * _k1234 + _k1194 * _k1494 + _k1481 * _k1341 + _k1490 * _k1006
+        + _k990 * _k1486 + _k1533 * _k1484 + _k1482 * _k1348 + _k1534 * _k1485
+        + _k1480 * _k1469 + _k1491 * _k1237 + _k1492 * _k1197 + _k1483 * _k1535)
+        + _k1436;
+    let _k1537 = -(_k1324 * _k1510) - _k1519 * _k1325 - _k1345 * _k1526 - _k1328 * _k1517
+        - _k1518 * _k1321 - _k1500 * _k1313 - _k1314 * _k1501 - _k1340 * _k1522
+        - _k1347 * _k1521 - _k1318 * _k1509 - _k1334 * _k1508 - _k1319 * _k1499
+        - _k1316 * _k1505 - _k1514 * _k1331 - _k1323 * _k1498 + _k1536;
+    let _k1538 = _k959 * _k1318 - _k1321 * _k956 + _k961 * _k1324 + _k1323 * _k958
+        + _k1313 * _k954 - _k932 * _k1325;
+    let _k1539 = _k1178 + _k959 * _k976 + _k966 * _k958 + _k954 * _k969 - _k975 * _k956
+        + _k961 * _k967 - _k963 * _k932;
+    let _k1540 = _k1277 * _k954 + _k958 * _k1261 + _k959 * _k1268 - _k932 * _k1270
+        + _k961 * _k1269 + _k1301 - _k1271 * _k956;
+    let _k1541 = -(_k932 * _k1208) + _k1189 * _k954 + _k961 * _k1209 + _k958 * _k1207
+        - _k956 * _k1191 + _k959 * _k1190;
+    let _k1542 = _k1377
+        - (_k1482 * _k1538 + _k1485 * _k1539 - _k1124 * _k1491 + _k1075 * _k1486
+            + _k1483 * _k1540 + _k962 * _k1481 - _k1494 * _k1079 + _k1490 * _k1160
+            + _k1480 * _k1472 - _k1496 * _k949 - _k1492 * _k1098 + _k1541 * _k1484);
+    let _k1543 = (_k1174 * _k1501 - _k1517 * _k1182 - _k1188 * _k1521 - _k1537 * _k1350
+        - _k1518 * _k957 - _k944 * _k1510 - _k1257 * _k1522 - _k1519 * _k943
+        - _k1505 * _k1176 - _k1498 * _k937 + _k1542 - _k1185 * _k1508 - _k960 * _k1509
+        - _k1514 * _k1171 - _k1312 * _k1526 + _k1499 * _k952) + (-(_k953 * _k1500));
+    let _k1544 = _k1478
+        * ((-(_k1446 * _k1498) - _k1451 * _k1499 - _k1475 * _k1526 + _k1532
+            - _k1459 * _k1501 - _k1476 * _k1508 - _k1510 * _k1444 - _k1464 * _k1521
+            - _k1514 * _k1453 - _k1517 * _k1455 - _k1537 * _k1471 - _k1441 * _k1500
+            - _k1519 * _k1445 - _k1474 * _k1543 - _k1466 * _k1522 - _k1509 * _k1440)
+            + (-(_k1505 * _k1456) - _k1518 * _k1442));
+    let _k1545 = _k1351 * _k1543 - _k1544 * _k1474;
+    let _k1546 = _k1537 * _k1349 - _k1544 * _k1471 - _k1545 * _k1350;
+    let _k1547 = -(_k1546 * _k1345) - _k1544 * _k1475 + _k1311 * _k1526
+        - _k1545 * _k1312;
+    let _k1548 = -(_k1257 * _k1545) - _k1547 * _k1299 - _k1544 * _k1466 - _k1546 * _k1340
+        + _k1254 * _k1522;
+    let _k1549 = -(_k1188 * _k1545) - _k1247 * _k1548 + _k1169 * _k1521 - _k1546 * _k1347
+        - _k1304 * _k1547 - _k1464 * _k1544;
+    let _k1550 = -(_k1546 * _k1328) - _k1253 * _k1548 - _k1267 * _k1547 - _k1167 * _k1549
+        - _k1544 * _k1455 + _k1156 * _k1517 - _k1545 * _k1182;
+    let _k1551 = -(_k1151 * _k1550) - _k1135 * _k1549 - _k1453 * _k1544 + _k1514 * _k1121
+        - _k1244 * _k1548 - _k1545 * _k1171 - _k1305 * _k1547 - _k1546 * _k1331;
+    let _k1552 = -(_k1334 * _k1546) - _k1185 * _k1545 - _k1544 * _k1476 + _k1508 * _k1112
+        - _k1294 * _k1547 - _k1549 * _k1113 - _k1205 * _k1548;
+    let _k1553 = _k1505 * _k1102 - _k1103 * _k1549 - _k1544 * _k1456 - _k1292 * _k1547
+        - _k1546 * _k1316 - _k1200 * _k1548 - _k1552 * _k1109 - _k1545 * _k1176;
+    let _k1554 = _k950 * _k1501 - _k1289 * _k1547 - _k1552 * _k1089 - _k1097 * _k1553
+        - _k1114 * _k1549 + _k1174 * _k1545 - _k1206 * _k1548 - _k1546 * _k1314
+        - _k1544 * _k1459;
+    let _k1555 = -(_k1263 * _k1547) + _k950 * _k1499 - _k1549 * _k1131 - _k1120 * _k1551
+        - _k1239 * _k1548 + _k1545 * _k952 - _k1147 * _k1550 - _k1544 * _k1451
+        - _k1546 * _k1319;
+    let _k1556 = _k1497
+        - (_k1544 * _k1447 + _k1489 * _k1551 + _k1278 * _k1547 + _k1554 * _k1195
+            + _k1495 * _k1550 + _k1235 * _k1555 + _k1252 * _k1548 + _k1552 * _k1487
+            + _k1546 * _k1338 + _k1493 * _k1553 + _k1545 * _k1255 + _k1488 * _k1549);
+    let _k1557 = _k1518
+        - (_k1232 * _k1548 + _k1177 * _k1545 + _k1291 * _k1547 + _k1549 * _k1141
+            + _k1546 * _k1322 + _k1544 * _k1461);
+    let _k1558 = -(_k1180 * _k1545 + _k1280 * _k1547 + _k1192 * _k1548 + _k1546 * _k1335
+        + _k1443 * _k1544 + _k1118 * _k1549) + _k1500;
+    let _k1559 = -(_k1534 * _k1549 + _k1551 * _k1237 + _k1197 * _k1553 + _k1546 * _k1348
+        + _k1194 * _k1554 + _k1533 * _k1548 + _k1544 * _k1469 + _k1552 * _k990
+        + _k1234 * _k1555 + _k1550 * _k1006 + _k1341 * _k1545 + _k1547 * _k1535)
+        + _k1536;
+    let _k1560 = _k1559 * _k65;
+    let _k1561 = _k1520
+        - (_k1069 * _k1549 + _k1506 * _k1552 + _k1512 * _k1551 + _k1130 * _k1555
+            + _k1231 * _k1548 + _k1288 * _k1547 + _k1545 * _k1179 + _k1084 * _k1554
+            + _k1450 * _k1544 + _k1546 * _k1332 + _k1504 * _k1553 + _k1516 * _k1550);
+    let _k1562 = _k1532
+        - (_k1549 * _k1530 + _k1077 * _k1554 + _k1546 * _k1528 + _k1529 * _k1545
+            + _k1527 * _k1547 + _k1126 * _k1555 + _k1531 * _k1548 + _k1004 * _k1551
+            + _k1544 * _k1477 + _k988 * _k1553);
+    let _k1563 = 2.0 * _k1562 * _k58;
+    let _k1564 = _k1509
+        - (_k1546 * _k1333 + _k1458 * _k1544 + _k1547 * _k1284 + _k977 * _k1549
+            + _k1211 * _k1548 + _k1545 * _k1172);
+    let _k1565 = -(_k1524 * _k1548 + _k1550 * _k1515 + _k1507 * _k1552 + _k1523 * _k1549
+        + _k1553 * _k1502 + _k1545 * _k1302 + _k1547 * _k1310 + _k1511 * _k1551
+        + _k1544 * _k1467 + _k1554 * _k1259 + _k1555 * _k1262 + _k1546 * _k1343)
+        + _k1525;
+    let _k1566 = _k1542
+        - (_k962 * _k1545 - _k1098 * _k1553 + _k1544 * _k1472 - _k949 * _k1555
+            - _k1124 * _k1551 + _k1541 * _k1548 + _k1546 * _k1538 + _k1547 * _k1540
+            + _k1075 * _k1552 + _k1550 * _k1160 - _k1554 * _k1079 + _k1549 * _k1539);
+    let _k1567 = 2.0 * _k1566 * _k50;
+    let _k1568 = _k1556 * _k60 + _k1557 * _k63 + _k54 * _k1558 + _k1560 + _k64 * _k1561
+        + _k1563 + _k1564 * _k57 + _k1565 * _k49 + _k1567;
+    let _k1569 = _k1566 * _k32;
+    let _k1570 = 2.0 * _k35 * _k1559;
+    let _k1571 = 2.0 * _k1562 * _k29;
+    let _k1572 = _k151 * _k1568
+        - (_k1556 * _k134 + _k1569 + _k1558 * _k145 + _k1570 + _k146 * _k1561
+            + _k1557 * _k141 + _k1565 * _k142 + _k137 * _k1564 + _k1571);
+    let _k1573 = _k1562 * _k12;
+    let _k1574 = 2.0 * _k1566 * _k7;
+    let _k1575 = 2.0 * _k2 * _k1559;
+    let _k1576 = _k165 * _k1568
+        - (_k1573 + _k1574 + _k158 * _k1558 + _k159 * _k1565 + _k162 * _k1561
+            + _k1556 * _k163 + _k160 * _k1557 + _k1575 + _k1564 * _k161)
+        - _k167 * _k1572;
+    let _k1577 = -(_k968 * _k1549 + _k1544 * _k1460 + _k1546 * _k1330 + _k1547 * _k1296
+        + _k1545 * _k947 + _k1245 * _k1548) + _k1519;
+    let _k1578 = -(_k1546 * _k1329 + _k1168 * _k1549 + _k1544 * _k1462 + _k1282 * _k1547
+        + _k1186 * _k1545 + _k1210 * _k1548) + _k1498;
+    let _k1579 = -(_k1286 * _k1547 + _k1549 * _k1115 + _k1183 * _k1545 + _k1546 * _k1326
+        + _k1212 * _k1548 + _k1544 * _k1448) + _k1510;
+    let _k1580 = -(_k206 * _k1572) - _k205 * _k1576 + _k192 * _k1568
+        - (_k190 * _k1556 + _k1560 + _k1577 * _k202 + _k1578 * _k200 + _k188 * _k1561
+            + _k1563 + _k189 * _k1565 + _k1567 + _k1579 * _k195);
+    let _k1581 = _k213 * _k1568 - _k1580 * _k220 - _k223 * _k1572
+        - (_k210 * _k1561 + _k215 * _k1578 + _k1569 + _k1577 * _k218 + _k1570
+            + _k209 * _k1556 + _k1571 + _k1565 * _k211 + _k217 * _k1579)
+        - _k222 * _k1576;
+    let _k1582 = _k112 * _k1568 - _k154 * _k1572 - _k208 * _k1580
+        - (_k198 * _k1578 + _k1573 + _k1574 + _k1579 * _k157 + _k1575 + _k107 * _k1556
+            + _k1561 * _k108 + _k110 * _k1565 + _k1577 * _k174) - _k225 * _k1581
+        - _k1576 * _k171;
+    let _k1583 = _k226 * _k1582;
+    let _k1584 = _k224 * _k1581 - _k1583 * _k225;
+    let _k1585 = _k1580 * _k207 - _k1584 * _k220 - _k208 * _k1583;
+    let _k1586 = -(_k205 * _k1585) - _k1583 * _k171 - _k1584 * _k222 + _k170 * _k1576;
+    let _k1587 = -(_k1584 * _k223) - _k1586 * _k167 + _k153 * _k1572 - _k206 * _k1585
+        - _k154 * _k1583;
+    _out[0] = ::libm::sqrt(_k226 * _k1583 * _k1582 + _k1584 * _k1584) / _k1585;
+    _out[1] = ::libm::sqrt(_k1587 * _k1587 + _k1586 * _k1586)
+        / (-(_k151 * _k1587) - _k67 * _k1568 - _k1584 * _k213 - _k1583 * _k112
+            - _k1585 * _k192 - _k165 * _k1586);
     commit(_out, out, "friction_cone_ratios")
 }
 
@@ -9576,26 +9547,26 @@ pub fn unit_norm_residuals(q: &[f64; NQ], out: &mut [f64; 1]) {
 /// inertia metric, `u+ = C (C^T M C)^{-1} C^T M u` with `C = [I; A]` (kinetic energy is lost,
 /// never gained); in the order of [`SPEEDS`]. Pinocchio's `impulseDynamics` with `r_coeff = 0`.
 ///
-/// First levels (483 named quantities left out; `ClosedForms` prints them all):
+/// First levels (504 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `base_vx+ = 1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])*(-[71 ops]*[272 ops] - [23 ops]*[15 ops]*[145 ops] - [1 ops]*[9 ops]*[71 ops] - [132 ops]*[272 ops] - [2227 ops]*[2681 ops]*[2406 ops] + [13 more terms, 14433 ops]) + (-[15 ops]*[23 ops]*[4250 ops] + (-[4338 ops] + [131 ops]) - [4753 ops]*[1956 ops]*[1821 ops] - [272 ops]*[4183 ops] - [4183 ops]*[272 ops] + [13 more terms, 57395 ops])*1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])`
-/// - `base_vy+ = (-1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops])*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) + (-[275 ops] - [399 ops] - [399 ops] - [160 ops] - [2153 ops] + [12 more terms, 11133 ops])*1/[2960 ops]) + (-1/[2960 ops]*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops]) + 1/[2960 ops]*(-[4755 ops] - [4179 ops] - [4184 ops] - [4252 ops] - [4179 ops] + [12 more terms, 52614 ops]))`
-/// - `base_vz+ = (-1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops] - 1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops])*(-[5055 ops] + [4985 ops]) + 1/[2572 ops]*(-[4184 ops] - [4825 ops] - [4184 ops] - [4755 ops] - [4687 ops] + [11 more terms, 46623 ops])) + (-1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) + (-[75 ops] - [338 ops] - [160 ops] - [2559 ops] - [275 ops] + [11 more terms, 7662 ops])*1/[2572 ops] - (-[4074 ops] + [3591 ops])*1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops]))`
-/// - `base_wx+ = (-1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops])*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*(-[4074 ops] + [3129 ops] - [4078 ops]) + 1/[2226 ops]*(-[2578 ops] - [2173 ops] - [434 ops] - [279 ops] - [74 ops] + [10 more terms, 3224 ops]) - 1/[2226 ops]*(-[4074 ops] + [3591 ops])*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])) + (1/[2226 ops]*(-[4252 ops] - [4184 ops] - [4179 ops] - [4220 ops] - [4220 ops] + [10 more terms, 43371 ops]) - 1/[2226 ops]*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*(-[5055 ops] - [5059 ops] + [4903 ops]) - 1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops])*(-[5055 ops] + [4985 ops]))`
-/// - `base_wy+ = (-(-[4074 ops] + [3591 ops])*(-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*1/[1820 ops] - 1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops])*1/[1820 ops] + (-[276 ops] - [373 ops] - [74 ops] - [373 ops] - [384 ops] + [9 more terms, 4849 ops])*1/[1820 ops] - (-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*(-[4074 ops] + [3129 ops] - [4078 ops])*1/[1820 ops]) + (-(-[5055 ops] - [5059 ops] + [4903 ops])*(-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*1/[1820 ops] + ([4375 ops] - [4220 ops] - [4184 ops] - [4687 ops] - [4281 ops] + [9 more terms, 37924 ops])*1/[1820 ops] - (-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops])*1/[1820 ops] - (-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*(-[5055 ops] + [4985 ops])*1/[1820 ops])`
-/// - `base_wz+ = (-1/[3375 ops]*1/[1457 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops])*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*(-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops] - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*(-[4074 ops] + [3591 ops])*1/[1457 ops] + (-[373 ops] - [277 ops] - [434 ops] - [434 ops] - [162 ops] + [8 more terms, 2509 ops])*1/[1457 ops] - (-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*(-[4074 ops] + [3129 ops] - [4078 ops])*1/[1457 ops] - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])) + (-(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*1/[1457 ops]*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops]*(-[5055 ops] + [4985 ops]) - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]) - (-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops]*(-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]) - (-[5055 ops] - [5059 ops] + [4903 ops])*(-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops] + (-[4252 ops] - [4184 ops] - [4184 ops] - [4220 ops] + [4375 ops] + [8 more terms, 33768 ops])*1/[1457 ops])`
-/// - `u_FR_HAA+ = (-(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3375 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops])*1/[99 ops] + (-[74 ops] - [161 ops] + [18 ops] + [18 ops] + [46 ops] + [5 more terms, 274 ops])*1/[99 ops] - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] - (-[4074 ops] + [3591 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + [2 more terms, 8199 ops]) + (-(-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] - ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - ([2 ops] + [25 ops] - [14 ops] - [63 ops])*(-[5055 ops] + [4985 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*1/[99 ops] + [2 more terms, 9349 ops])`
-/// - `u_FR_HFE+ = (-1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*(-[5109 ops] - [5078 ops] - [5059 ops] - [5092 ops] - [5055 ops] + [2 more terms, 9349 ops]) - 1/[14 ops]*(-(973/5000)*[14 ops] - [38 ops] - [28 ops] + [11 ops])*(-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]) - 1/[14 ops]*(-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]) - 1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops] + [3 more terms, 14380 ops]) + (-1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3375 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) + 1/[14 ops]*([46 ops] + [13 ops] + [10 ops] + [31 ops] - [74 ops] + [5 more terms, 114 ops]) - 1/[14 ops]*(-[4097 ops] - [4074 ops] + [262 ops] - [4128 ops] - [4078 ops] + [2 more terms, 8199 ops])*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops]) - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) + [3 more terms, 12278 ops])`
-/// - `u_FR_KFE+ = (1/0.0005426192213171667*(-[4217 ops] + [71 ops]) - 1/0.0005426192213171667*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*(-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops] - 1/0.0005426192213171667*(-[5055 ops] - [5059 ops] + [4903 ops])*([4 ops] + [4 ops])*cos(FR_HAA) - 1/0.0005426192213171667*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[5109 ops] - [5078 ops] - [5059 ops] - [5092 ops] - [5055 ops] + [2 more terms, 9349 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) + [4 more terms, 20417 ops]) + (1/0.0005426192213171667*([1 ops] + [36 ops] + [21 ops] + [25 ops] + [12 ops] + [4 more terms, 68 ops]) + 1/0.0005426192213171667*(-[4074 ops] + [3591 ops])*([4 ops] + [4 ops])*sin(FR_HAA) - 1/0.0005426192213171667*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[4097 ops] - [4074 ops] + [262 ops] - [4128 ops] - [4078 ops] + [2 more terms, 8199 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[4074 ops] + [3129 ops] - [4078 ops])*([4 ops] + [4 ops])*cos(FR_HAA) + [4 more terms, 16488 ops])`
-/// - `u_HL_HAA+ = (-(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] - [29 ops] + [27 ops] + [2 more terms, 50 ops])*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops])*1/[99 ops] - (-[5055 ops] - [5059 ops] + [4903 ops])*1/[99 ops]*([2 ops] - [63 ops] - [14 ops] - [25 ops]) + ([132 ops] - [4212 ops] - [4252 ops] - [4220 ops])*1/[99 ops] - (-[4252 ops] + [4339 ops] - [4755 ops] - [4184 ops] - [4184 ops] + [13 more terms, 57395 ops])*1/[3375 ops]*(-[28 ops] - [68 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [14 ops] - [63 ops] + [25 ops])*1/[99 ops]*(-[5055 ops] + [4985 ops]) + [2 more terms, 10203 ops]) + (-(-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*(-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*1/[99 ops] - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*(-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*1/[99 ops] - 1/[3375 ops]*(-[28 ops] - [68 ops])*1/[99 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) - (411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] - [29 ops] + [27 ops] + [2 more terms, 50 ops])*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*1/[99 ops] - (-[4074 ops] + [3129 ops] - [4078 ops])*1/[99 ops]*([2 ops] - [63 ops] - [14 ops] - [25 ops]) + [2 more terms, 4342 ops])`
-/// - `u_HL_HFE+ = (-([14 ops] - [16 ops])*1/[14 ops]*(-[4074 ops] + [3129 ops] - [4078 ops]) - (-[4074 ops] + [3591 ops])*(-[14 ops] + [16 ops])*1/[14 ops] - (-[29 ops] + [15 ops] + [13 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops]) - (-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops]) + [3 more terms, 8380 ops]) + (1/[14 ops]*(-[4220 ops] + [82 ops] - [4217 ops]) - 1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops])*(-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]) - (-[14 ops] + [16 ops])*1/[14 ops]*(-[5055 ops] + [4985 ops]) - ([14 ops] - [16 ops])*(-[5055 ops] - [5059 ops] + [4903 ops])*1/[14 ops] - (-[29 ops] + [15 ops] + [13 ops] + [8 ops] + [7 ops])*1/[14 ops]*([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]) + [3 more terms, 15296 ops])`
-/// - `u_HL_KFE+ = (-([4 ops] + [4 ops])*1/0.0005426192213171667*(-[5055 ops] - [5059 ops] + [4903 ops])*cos(HL_HAA) + ([4 ops] + [4 ops])*1/0.0005426192213171667*sin(HL_HAA)*(-[5055 ops] + [4985 ops]) - 1/0.0005426192213171667*([6 ops] + [10 ops] + [6 ops])*(-[5078 ops] - [5067 ops] + [4280 ops] - [5055 ops] - [5059 ops] + [2 more terms, 10203 ops]) - 1/0.0005426192213171667*(0.0005426192213171667 + [2 ops])*([4251 ops] - [5092 ops] - [5059 ops] - [5067 ops] - [5078 ops] + [3 more terms, 15296 ops]) - 1/0.0005426192213171667*(-(7/80)*[9 ops] + [12 ops] + [5 ops] + [22 ops])*(-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops]) + [4 more terms, 19448 ops]) + (-1/0.0005426192213171667*(-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*(-[22 ops] + [5 ops] + [12 ops]) + ([4 ops] + [4 ops])*1/0.0005426192213171667*(-[4074 ops] + [3591 ops])*sin(HL_HAA) + 1/0.0005426192213171667*([10 ops] - [12 ops] + [36 ops] + [12 ops] + [21 ops] + [4 more terms, 72 ops]) - 1/0.0005426192213171667*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*([12 ops] + [6 ops] + [10 ops] + [6 ops]) - ([4 ops] + [4 ops])*1/0.0005426192213171667*(-[4074 ops] + [3129 ops] - [4078 ops])*cos(HL_HAA) + [4 more terms, 16525 ops])`
-/// - `u_FL_KFE+ = -([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - ((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops]))*(-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops]) - ((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))*(-[256 ops]*[189 ops]*[97 ops] + [256 ops]*[98 ops]*[188 ops] + [256 ops]*[97 ops]*[189 ops]) - ([256 ops]*[189 ops]*[98 ops] + [256 ops]*[188 ops]*[97 ops] - [256 ops]*[97 ops]*[189 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])) - ((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]))`
-/// - `u_FL_HFE+ = -(-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])*((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops])) - (-[97 ops]*[256 ops]*[194 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[97 ops]*[195 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops])) - (-[256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[3 ops]*[194 ops] + 2*[261 ops])*((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - [256 ops]*[5 ops]*[194 ops] + 2*[261 ops])*([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops]) - (-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])) - (-[256 ops]*[97 ops]*[195 ops] - [256 ops]*[98 ops]*[194 ops] + [256 ops]*[195 ops]*[97 ops])*((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))`
-/// - `u_FL_HAA+ = -((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) - ((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops]) - ((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))*([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops]) - ([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops])*([256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[195 ops]*[3 ops] + 2*[261 ops]) - ((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops] + 2*[258 ops]) - ([97 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[195 ops]*[98 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]))`
-/// - `u_HR_HAA+ = -([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])) - ((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops]) - ((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))*([195 ops]*[256 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] - [256 ops]*[195 ops]*[97 ops]) - ((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops]))*(2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops]) - ([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops])) - ([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops])*(2*[261 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[5 ops]*[195 ops])`
-/// - `u_HR_HFE+ = -([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops])*(-2*[256 ops]*[195 ops]*[3 ops] - [256 ops]*[194 ops]*[5 ops] + 2*[261 ops]) - ((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops]) - (-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])) - ((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops]))*(-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops]) - ((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[194 ops]*[97 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops]))`
-/// - `u_HR_KFE+ = -(-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops])*((-[4074 ops] + [3591 ops]) + (-[5055 ops] + [4985 ops])) - ([256 ops]*[97 ops]*[188 ops] - [256 ops]*[189 ops]*[98 ops] + [256 ops]*[97 ops]*[189 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5067 ops] + [4754 ops] - [5055 ops] - [5078 ops] - [5059 ops])) - (-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops])*([3376 ops]*[4017 ops] + [5052 ops]*[3376 ops]) - ((-[5055 ops] - [5059 ops] + [4903 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5055 ops] - [5059 ops] - [5078 ops] - [5092 ops] - [5067 ops] + [4686 ops])) - ((-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) + ([4824 ops] - [5055 ops] - [5067 ops] - [5059 ops]))*([256 ops]*[97 ops]*[189 ops] + [256 ops]*[98 ops]*[188 ops] - [256 ops]*[189 ops]*[97 ops])`
+/// - `base_vx+ = 1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])*(-[71 ops]*[272 ops] - [23 ops]*[15 ops]*[145 ops] - [1 ops]*[9 ops]*[71 ops] - [132 ops]*[272 ops] - [2227 ops]*[2681 ops]*[2406 ops] + [13 more terms, 14433 ops]) + (-[15 ops]*[23 ops]*[4250 ops] - [4139 ops]*[272 ops] - [2573 ops]*[2822 ops]*[4837 ops] - [4139 ops]*[272 ops] - [1 ops]*[9 ops]*[4218 ops] + [13 more terms, 56833 ops])*1/([586 ops] - [12 ops] - [12 ops] - [334 ops] - [2040 ops] + [13 more terms, 12441 ops])`
+/// - `base_vy+ = (-1/[2960 ops]*(-[4252 ops] - [4140 ops] - [4839 ops] - [4140 ops] - [4220 ops] + [13 more terms, 56833 ops])*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops]) + 1/[2960 ops]*(-[4567 ops] - [4722 ops] - [4140 ops] - [4140 ops] - [4252 ops] + [12 more terms, 51663 ops])) + (-1/[2960 ops]*1/[3375 ops]*(-[355 ops] - [355 ops] + [19 ops] - [395 ops] - [2768 ops] + [12 more terms, 9394 ops])*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) + (-[275 ops] - [399 ops] - [399 ops] - [160 ops] - [2153 ops] + [12 more terms, 11133 ops])*1/[2960 ops])`
+/// - `base_vz+ = (1/[2572 ops]*([4344 ops] - [4140 ops] - [4281 ops] - [4281 ops] - [4140 ops] + [11 more terms, 47443 ops]) - 1/[2572 ops]*(-[4252 ops] - [4140 ops] - [4839 ops] - [4140 ops] - [4220 ops] + [13 more terms, 56833 ops])*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops] - (-[5078 ops] + [4973 ops])*1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops])) + (-1/[2572 ops]*(-[136 ops] - [355 ops] - [1794 ops] - [136 ops] - [395 ops] + [11 more terms, 7257 ops])*1/[3375 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) + (-[75 ops] - [338 ops] - [160 ops] - [2559 ops] - [275 ops] + [11 more terms, 7662 ops])*1/[2572 ops] - (-[4074 ops] + [3591 ops])*1/[2572 ops]*(-[340 ops] - [1808 ops] - [45 ops] + [637 ops] - [2782 ops] + [11 more terms, 4470 ops]))`
+/// - `base_wx+ = (-(-[5078 ops] + [4973 ops])*1/[2226 ops]*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*([4838 ops] - [5078 ops] - [5082 ops]) + 1/[2226 ops]*(-[4252 ops] - [4220 ops] - [4140 ops] - [4220 ops] - [4140 ops] + [10 more terms, 42905 ops]) - 1/[2226 ops]*(-[4252 ops] - [4140 ops] - [4839 ops] - [4140 ops] - [4220 ops] + [13 more terms, 56833 ops])*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops])) + (-1/[2226 ops]*1/[3375 ops]*(-[390 ops] - [379 ops] - [390 ops] - [32 ops] - [379 ops] + [10 more terms, 6372 ops])*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) - (-[437 ops] - [28 ops] - [1888 ops] + [817 ops] - [375 ops] + [10 more terms, 4423 ops])*1/[2226 ops]*(-[4074 ops] + [3129 ops] - [4078 ops]) + 1/[2226 ops]*(-[2578 ops] - [2173 ops] - [434 ops] - [279 ops] - [74 ops] + [10 more terms, 3224 ops]) - 1/[2226 ops]*(-[4074 ops] + [3591 ops])*(-[375 ops] - [2369 ops] - [149 ops] + [29 ops] - [437 ops] + [10 more terms, 4637 ops]))`
+/// - `base_wy+ = (-(-[4074 ops] + [3591 ops])*(-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*1/[1820 ops] - (-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*1/[1820 ops] - 1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops])*1/[1820 ops] + (-[276 ops] - [373 ops] - [74 ops] - [373 ops] - [384 ops] + [9 more terms, 4849 ops])*1/[1820 ops] - (-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*(-[4074 ops] + [3129 ops] - [4078 ops])*1/[1820 ops]) + (-([4838 ops] - [5078 ops] - [5082 ops])*(-[39 ops] - [375 ops] - [180 ops] - [388 ops] + [861 ops] + [9 more terms, 3945 ops])*1/[1820 ops] + (-[4140 ops] - [4220 ops] - [4281 ops] - [4281 ops] - [4140 ops] + [9 more terms, 38165 ops])*1/[1820 ops] - (-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops])*(-[45 ops] + [1087 ops] - [190 ops] - [449 ops] - [45 ops] + [9 more terms, 4410 ops])*1/[1820 ops] - (-[4252 ops] - [4140 ops] - [4839 ops] - [4140 ops] - [4220 ops] + [13 more terms, 56833 ops])*1/[3375 ops]*(-[88 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 4109 ops])*1/[1820 ops] - (-[5078 ops] + [4973 ops])*(-[388 ops] - [388 ops] - [437 ops] - [89 ops] - [375 ops] + [9 more terms, 4097 ops])*1/[1820 ops])`
+/// - `base_wz+ = (-1/[3375 ops]*1/[1457 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops])*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*(-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops] - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*(-[4074 ops] + [3591 ops])*1/[1457 ops] + (-[373 ops] - [277 ops] - [434 ops] - [434 ops] - [162 ops] + [8 more terms, 2509 ops])*1/[1457 ops] - (-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*(-[4074 ops] + [3129 ops] - [4078 ops])*1/[1457 ops] - (-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops]*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])) + (-([4838 ops] - [5078 ops] - [5082 ops])*(-[93 ops] - [41 ops] - [187 ops] - [375 ops] - [41 ops] + [8 more terms, 3144 ops])*1/[1457 ops] - (-[5078 ops] + [4973 ops])*(-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 2535 ops])*1/[1457 ops] - (-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops])*(-[199 ops] - [107 ops] - [48 ops] - [107 ops] - [399 ops] + [8 more terms, 3405 ops])*1/[1457 ops] - (-[4252 ops] - [4140 ops] - [4839 ops] - [4140 ops] - [4220 ops] + [13 more terms, 56833 ops])*1/[3375 ops]*1/[1457 ops]*(-[40 ops] - [379 ops] - [181 ops] - [181 ops] + [879 ops] + [8 more terms, 2251 ops]) - (-[46 ops] - [408 ops] - [201 ops] + [1121 ops] - [461 ops] + [8 more terms, 2124 ops])*1/[1457 ops]*(-[5090 ops] + [4636 ops] - [5101 ops] - [5078 ops] - [5082 ops]) + 1/[1457 ops]*([4293 ops] - [4140 ops] - [4252 ops] - [4140 ops] - [4140 ops] + [8 more terms, 33682 ops]))`
+/// - `u_FR_HAA+ = (-(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3375 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops])*1/[99 ops] + (-[74 ops] - [161 ops] + [18 ops] + [18 ops] + [46 ops] + [5 more terms, 274 ops])*1/[99 ops] - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] - (-[4074 ops] + [3591 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + [2 more terms, 8199 ops]) + (-(-[5078 ops] + [4973 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[5090 ops] + [4636 ops] - [5101 ops] - [5078 ops] - [5082 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [63 ops] - [14 ops] - [25 ops])*([4838 ops] - [5078 ops] - [5082 ops])*1/[99 ops] - (-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[4252 ops] - [4140 ops] - [4839 ops] - [4140 ops] - [4220 ops] + [13 more terms, 56833 ops])*1/[3375 ops]*1/[99 ops] + [2 more terms, 9414 ops])`
+/// - `u_FR_HFE+ = (-1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3375 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) + 1/[14 ops]*([46 ops] + [13 ops] + [10 ops] + [31 ops] - [74 ops] + [5 more terms, 114 ops]) - 1/[14 ops]*(-[4097 ops] - [4074 ops] + [262 ops] - [4128 ops] - [4078 ops] + [2 more terms, 8199 ops])*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops]) - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) + [3 more terms, 12278 ops]) + (-(-[5078 ops] + [4973 ops])*1/[14 ops]*(-[14 ops] + [16 ops]) - (-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops])*(-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops] - ([4838 ops] - [5078 ops] - [5082 ops])*1/[14 ops]*(-[16 ops] + [14 ops]) - 1/[14 ops]*(-[5090 ops] - [5082 ops] - [5101 ops] - [5078 ops] - [5115 ops] + [4566 ops])*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) - 1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*(-[5082 ops] - [5115 ops] - [5090 ops] - [5101 ops] - [5078 ops] + [2 more terms, 9414 ops]) + [3 more terms, 14447 ops])`
+/// - `u_FR_KFE+ = (1/0.0005426192213171667*([1 ops] + [36 ops] + [21 ops] + [25 ops] + [12 ops] + [4 more terms, 68 ops]) + 1/0.0005426192213171667*(-[4074 ops] + [3591 ops])*([4 ops] + [4 ops])*sin(FR_HAA) - 1/0.0005426192213171667*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[4097 ops] - [4074 ops] + [262 ops] - [4128 ops] - [4078 ops] + [2 more terms, 8199 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[4074 ops] + [3129 ops] - [4078 ops])*([4 ops] + [4 ops])*cos(FR_HAA) + [4 more terms, 16488 ops]) + (-1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*(-[5090 ops] - [5082 ops] - [5101 ops] - [5078 ops] - [5115 ops] + [4566 ops]) + 1/0.0005426192213171667*(-[4217 ops] + [71 ops]) - (-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops])*1/0.0005426192213171667*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-(7/500)*[9 ops] + [6 ops] + [6 ops])*(-[5082 ops] - [5115 ops] - [5090 ops] - [5101 ops] - [5078 ops] + [2 more terms, 9414 ops]) + 1/0.0005426192213171667*(-[5078 ops] + [4973 ops])*([4 ops] + [4 ops])*sin(FR_HAA) + [4 more terms, 20463 ops])`
+/// - `u_HL_HAA+ = (-(-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*1/[99 ops]*(-[5090 ops] + [4636 ops] - [5101 ops] - [5078 ops] - [5082 ops]) - (-[4252 ops] - [4140 ops] - [4839 ops] - [4140 ops] - [4220 ops] + [13 more terms, 56833 ops])*1/[3375 ops]*(-[28 ops] - [68 ops])*1/[99 ops] - (-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] - [29 ops] + [27 ops] + [2 more terms, 50 ops])*1/[99 ops] + ([132 ops] - [4212 ops] - [4252 ops] - [4220 ops])*1/[99 ops] - ([4838 ops] - [5078 ops] - [5082 ops])*1/[99 ops]*([2 ops] - [63 ops] - [14 ops] - [25 ops]) + [2 more terms, 10216 ops]) + (-(-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*(-[97 ops] + [18 ops] - [45 ops] + [29 ops] - [43 ops])*1/[99 ops] - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*(-[45 ops] - (973/5000)*[17 ops] - [101 ops] + [45 ops] + [29 ops])*1/[99 ops] - 1/[3375 ops]*(-[28 ops] - [68 ops])*1/[99 ops]*(-[338 ops] - [160 ops] - [74 ops] - [399 ops] - [2978 ops] + [13 more terms, 14433 ops]) - (411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] - [29 ops] + [27 ops] + [2 more terms, 50 ops])*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*1/[99 ops] - (-[4074 ops] + [3129 ops] - [4078 ops])*1/[99 ops]*([2 ops] - [63 ops] - [14 ops] - [25 ops]) + [2 more terms, 4342 ops])`
+/// - `u_HL_HFE+ = (-(-[5078 ops] + [4973 ops])*(-[14 ops] + [16 ops])*1/[14 ops] + 1/[14 ops]*(-[4220 ops] + [82 ops] - [4217 ops]) - 1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops])*(-[5090 ops] + [4636 ops] - [5101 ops] - [5078 ops] - [5082 ops]) - (-[29 ops] + [15 ops] + [13 ops] + [8 ops] + [7 ops])*(-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops])*1/[14 ops] - (-[4252 ops] - [4140 ops] - [4839 ops] - [4140 ops] - [4220 ops] + [13 more terms, 56833 ops])*(-[14 ops] - [5 ops] + [6 ops])*1/[14 ops]*1/[3375 ops] + [3 more terms, 15377 ops]) + (-([14 ops] - [16 ops])*1/[14 ops]*(-[4074 ops] + [3129 ops] - [4078 ops]) - (-[4074 ops] + [3591 ops])*(-[14 ops] + [16 ops])*1/[14 ops] - (-[29 ops] + [15 ops] + [13 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]) - (-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops])*1/[14 ops]*([11 ops] + [28 ops] - [40 ops] + [15 ops] - (7/80)*[12 ops]) - (-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*1/[14 ops]*([11 ops] - [28 ops] - [38 ops] + [15 ops]) + [3 more terms, 8380 ops])`
+/// - `u_HL_KFE+ = (-1/0.0005426192213171667*([6 ops] + [10 ops] + [6 ops])*(-[5115 ops] - [5078 ops] - [5101 ops] + [4280 ops] - [5090 ops] + [2 more terms, 10216 ops]) - ([4 ops] + [4 ops])*1/0.0005426192213171667*([4838 ops] - [5078 ops] - [5082 ops])*cos(HL_HAA) - 1/0.0005426192213171667*(-[5082 ops] + [4251 ops] - [5115 ops] - [5101 ops] - [5078 ops] + [3 more terms, 15377 ops])*(0.0005426192213171667 + [2 ops]) - (-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops])*1/0.0005426192213171667*([12 ops] + [6 ops] + [10 ops] + [6 ops]) + 1/0.0005426192213171667*([71 ops] - [4217 ops]) + [4 more terms, 20412 ops]) + (-1/0.0005426192213171667*(-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops])*(-[22 ops] + [5 ops] + [12 ops]) + ([4 ops] + [4 ops])*1/0.0005426192213171667*(-[4074 ops] + [3591 ops])*sin(HL_HAA) + 1/0.0005426192213171667*([10 ops] - [12 ops] + [36 ops] + [12 ops] + [21 ops] + [4 more terms, 72 ops]) - 1/0.0005426192213171667*(-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])*([12 ops] + [6 ops] + [10 ops] + [6 ops]) - ([4 ops] + [4 ops])*1/0.0005426192213171667*(-[4074 ops] + [3129 ops] - [4078 ops])*cos(HL_HAA) + [4 more terms, 16525 ops])`
+/// - `u_FL_KFE+ = -((-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops]) + (-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]))*(-[256 ops]*[189 ops]*[97 ops] + [256 ops]*[98 ops]*[188 ops] + [256 ops]*[97 ops]*[189 ops]) - ((-[5078 ops] + [4973 ops]) + (-[4074 ops] + [3591 ops]))*(-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops]) - ((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5090 ops] + [4636 ops] - [5101 ops] - [5078 ops] - [5082 ops]))*([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops]) - ([3376 ops]*[4017 ops] + [5075 ops]*[3376 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - ([256 ops]*[189 ops]*[98 ops] + [256 ops]*[188 ops]*[97 ops] - [256 ops]*[97 ops]*[189 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5090 ops] - [5082 ops] - [5101 ops] - [5078 ops] - [5115 ops] + [4566 ops])) - (([4838 ops] - [5078 ops] - [5082 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops])`
+/// - `u_FL_HFE+ = -(-2*[256 ops]*[3 ops]*[195 ops] - [256 ops]*[5 ops]*[194 ops] + 2*[261 ops])*([3376 ops]*[4017 ops] + [5075 ops]*[3376 ops]) - (-[256 ops]*[97 ops]*[195 ops] - [256 ops]*[98 ops]*[194 ops] + [256 ops]*[195 ops]*[97 ops])*((-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops]) + (-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops])) - (-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5090 ops] - [5082 ops] - [5101 ops] - [5078 ops] - [5115 ops] + [4566 ops])) - (-[256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[3 ops]*[194 ops] + 2*[261 ops])*(([4838 ops] - [5078 ops] - [5082 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops])) - ((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5090 ops] + [4636 ops] - [5101 ops] - [5078 ops] - [5082 ops]))*(-[97 ops]*[256 ops]*[194 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[97 ops]*[195 ops]) - ((-[5078 ops] + [4973 ops]) + (-[4074 ops] + [3591 ops]))*(-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])`
+/// - `u_FL_HAA+ = -((-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops]) + (-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]))*([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops]) - ((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5090 ops] - [5082 ops] - [5101 ops] - [5078 ops] - [5115 ops] + [4566 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops]) - ((-[5078 ops] + [4973 ops]) + (-[4074 ops] + [3591 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) - ([3376 ops]*[4017 ops] + [5075 ops]*[3376 ops])*([256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[195 ops]*[3 ops] + 2*[261 ops]) - (([4838 ops] - [5078 ops] - [5082 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops] + 2*[258 ops]) - ((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5090 ops] + [4636 ops] - [5101 ops] - [5078 ops] - [5082 ops]))*([97 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[195 ops]*[98 ops])`
+/// - `u_HR_HAA+ = -((-[5078 ops] + [4973 ops]) + (-[4074 ops] + [3591 ops]))*(2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops]) - ([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5090 ops] - [5082 ops] - [5101 ops] - [5078 ops] - [5115 ops] + [4566 ops])) - ([3376 ops]*[4017 ops] + [5075 ops]*[3376 ops])*(2*[261 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[5 ops]*[195 ops]) - ((-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops]) + (-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]))*([195 ops]*[256 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] - [256 ops]*[195 ops]*[97 ops]) - ([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5090 ops] + [4636 ops] - [5101 ops] - [5078 ops] - [5082 ops])) - (([4838 ops] - [5078 ops] - [5082 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops])`
+/// - `u_HR_HFE+ = -(-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5090 ops] - [5082 ops] - [5101 ops] - [5078 ops] - [5115 ops] + [4566 ops])) - (([4838 ops] - [5078 ops] - [5082 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops]) - ([3376 ops]*[4017 ops] + [5075 ops]*[3376 ops])*(-2*[256 ops]*[195 ops]*[3 ops] - [256 ops]*[194 ops]*[5 ops] + 2*[261 ops]) - ((-[5078 ops] + [4973 ops]) + (-[4074 ops] + [3591 ops]))*(-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops]) - ((-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops]) + (-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[194 ops]*[97 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5090 ops] + [4636 ops] - [5101 ops] - [5078 ops] - [5082 ops]))`
+/// - `u_HR_KFE+ = -([3376 ops]*[4017 ops] + [5075 ops]*[3376 ops])*(-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops]) - ((-[5082 ops] - [5090 ops] + [4721 ops] - [5078 ops]) + (-[4074 ops] - [4086 ops] + [2731 ops] - [4078 ops]))*([256 ops]*[97 ops]*[189 ops] + [256 ops]*[98 ops]*[188 ops] - [256 ops]*[189 ops]*[97 ops]) - (([4838 ops] - [5078 ops] - [5082 ops]) + (-[4074 ops] + [3129 ops] - [4078 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[4074 ops] - [4111 ops] - [4078 ops] + [1988 ops] - [4086 ops] - [4097 ops]) + (-[5090 ops] - [5082 ops] - [5101 ops] - [5078 ops] - [5115 ops] + [4566 ops])) - ([256 ops]*[97 ops]*[188 ops] - [256 ops]*[189 ops]*[98 ops] + [256 ops]*[97 ops]*[189 ops])*((-[4078 ops] - [4097 ops] - [4074 ops] + [2348 ops] - [4086 ops]) + (-[5090 ops] + [4636 ops] - [5101 ops] - [5078 ops] - [5082 ops])) - ((-[5078 ops] + [4973 ops]) + (-[4074 ops] + [3591 ops]))*(-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -10144,731 +10115,748 @@ pub fn impact(
     let _k449 = 0.0001636201578415 - 0.014 * (_k96 + _k98) + _k94 + _k104;
     let _k450 = _k3 * _k449;
     let _k451 = 0.1946 * _k447 + _k448 * _k4 + _k450;
-    let _k452 = _k390 * _k118 + _k393;
-    let _k453 = _k452 * _k118;
-    let _k454 = _k386 + _k119 * _k392;
-    let _k455 = _k454 * _k119;
-    let _k456 = 0.0001647932655248012 + 4.5093845e-5 + _k453 + _k455;
-    let _k457 = -(_k191 * _k111);
-    let _k458 = -(0.0086740799087429 * _k112);
-    let _k459 = _k457 + _k458;
-    let _k460 = 0.1946 * _k459;
-    let _k461 = _k444 * _k112;
-    let _k462 = _k460 + _k461 - _k442 * _k111;
-    let _k463 = -(_k181 * _k215) - _k456 * _k211 + _k462 - _k327 * _k207;
-    let _k464 = -(_k330 * _k210) + _k329 * _k208 + _k331 * _k209;
-    let _k465 = _k265 * _k266;
-    let _k466 = _k250 * _k266;
-    let _k467 = 0.1946 * _k466;
-    let _k468 = -(0.0875 * _k275);
-    let _k469 = _k465 + _k417 - _k344 * _k257 + _k467 + _k468;
-    let _k470 = -(_k341 * _k82) + _k80 * _k340 + _k81 * _k339;
-    let _k471 = _k361 * _k367;
-    let _k472 = _k360 * _k365;
-    let _k473 = -_k471 - _k472;
-    let _k474 = -(0.014 * _k473);
-    let _k475 = 0.0038482516772413 * _k361 * _k355 + 0.0038482516772413 * _k360 * _k356;
-    let _k476 = -(0.014 * _k475);
-    let _k477 = _k370 + _k371;
-    let _k478 = _k360 * _k477;
-    let _k479 = _k362 + _k363;
-    let _k480 = _k479 * _k361;
-    let _k481 = _k476 + _k478 + _k480;
-    let _k482 = _k232 * _k481;
-    let _k483 = 0.0005426192213171667 + _k357;
-    let _k484 = _k360 * _k372;
-    let _k485 = _k361 * _k364;
-    let _k486 = _k474 - _k482 * _k483 + _k484 + _k485;
-    let _k487 = _k232 * _k483;
-    let _k488 = 1.0
+    let _k452 = -(_k347 * _k311) - _k181 * _k350 - _k352 * _k207 + _k439 - _k441 * _k302
+        - _k446 * _k211 - _k451 * _k310;
+    let _k453 = _k390 * _k118 + _k393;
+    let _k454 = _k453 * _k118;
+    let _k455 = _k386 + _k119 * _k392;
+    let _k456 = _k455 * _k119;
+    let _k457 = 0.0001647932655248012 + 4.5093845e-5 + _k454 + _k456;
+    let _k458 = -(_k191 * _k111);
+    let _k459 = -(0.0086740799087429 * _k112);
+    let _k460 = _k458 + _k459;
+    let _k461 = 0.1946 * _k460;
+    let _k462 = _k444 * _k112;
+    let _k463 = _k461 + _k462 - _k442 * _k111;
+    let _k464 = -(_k181 * _k215) - _k457 * _k211 + _k463 - _k327 * _k207;
+    let _k465 = -(_k330 * _k210) + _k329 * _k208 + _k331 * _k209;
+    let _k466 = _k265 * _k266;
+    let _k467 = _k250 * _k266;
+    let _k468 = 0.1946 * _k467;
+    let _k469 = -(0.0875 * _k275);
+    let _k470 = _k466 + _k417 - _k344 * _k257 + _k468 + _k469;
+    let _k471 = -(_k341 * _k82) + _k80 * _k340 + _k81 * _k339;
+    let _k472 = _k361 * _k367;
+    let _k473 = _k360 * _k365;
+    let _k474 = -_k472 - _k473;
+    let _k475 = -(0.014 * _k474);
+    let _k476 = 0.0038482516772413 * _k361 * _k355 + 0.0038482516772413 * _k360 * _k356;
+    let _k477 = -(0.014 * _k476);
+    let _k478 = _k370 + _k371;
+    let _k479 = _k360 * _k478;
+    let _k480 = _k362 + _k363;
+    let _k481 = _k480 * _k361;
+    let _k482 = _k477 + _k479 + _k481;
+    let _k483 = _k232 * _k482;
+    let _k484 = 0.0005426192213171667 + _k357;
+    let _k485 = _k360 * _k372;
+    let _k486 = _k361 * _k364;
+    let _k487 = _k475 - _k483 * _k484 + _k485 + _k486;
+    let _k488 = _k232 * _k484;
+    let _k489 = 1.0
         / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k107 + _k107
-            + _k358 - _k487 * _k483);
-    let _k489 = _k486 * _k488;
-    let _k490 = _k430 + _k361 * _k428;
-    let _k491 = _k490 * _k361;
-    let _k492 = _k425 + _k360 * _k432;
-    let _k493 = _k360 * _k492;
-    let _k494 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k486 * _k489 + _k491 + _k493
-            - _k482 * _k481);
-    let _k495 = 0.0875 * _k369;
-    let _k496 = _k473 * _k353;
-    let _k497 = -(0.1946 * _k496);
-    let _k498 = _k475 * _k353;
-    let _k499 = -(0.0038482516772413 * _k361 * _k356)
+            + _k358 - _k488 * _k484);
+    let _k490 = _k487 * _k489;
+    let _k491 = _k430 + _k361 * _k428;
+    let _k492 = _k491 * _k361;
+    let _k493 = _k425 + _k360 * _k432;
+    let _k494 = _k360 * _k493;
+    let _k495 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k487 * _k490 + _k492 + _k494
+            - _k483 * _k482);
+    let _k496 = 0.0875 * _k369;
+    let _k497 = _k474 * _k353;
+    let _k498 = -(0.1946 * _k497);
+    let _k499 = _k476 * _k353;
+    let _k500 = -(0.0038482516772413 * _k361 * _k356)
         + 0.0038482516772413 * _k360 * _k355;
-    let _k500 = 0.014 * _k499 + _k361 * _k477 - _k479 * _k360;
-    let _k501 = -(0.1946 * _k498) + 0.0875 * _k499 + _k354 * _k500 + _k483 * _k353;
-    let _k502 = _k232 * _k501;
-    let _k503 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k107
+    let _k501 = 0.014 * _k500 + _k361 * _k478 - _k480 * _k360;
+    let _k502 = -(0.1946 * _k499) + 0.0875 * _k500 + _k354 * _k501 + _k484 * _k353;
+    let _k503 = _k232 * _k502;
+    let _k504 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k107
         + _k107 + _k358;
-    let _k504 = _k503 * _k353;
-    let _k505 = _k495 + _k497 - _k483 * _k502 + _k435 + _k504;
-    let _k506 = 0.0086740799087429 * _k353;
-    let _k507 = -_k421;
-    let _k508 = _k506 + _k507;
-    let _k509 = 0.1946 * _k508;
-    let _k510 = _k361 * _k429 + _k360 * _k433;
-    let _k511 = _k354 * _k510;
-    let _k512 = -0.0001636201578415 + 0.014 * (_k471 + _k472) + _k484 + _k485;
-    let _k513 = _k512 * _k353;
-    let _k514 = -(_k489 * _k505) + _k509 + _k511 - _k481 * _k502 + _k513;
-    let _k515 = _k494 * _k514;
-    let _k516 = _k354 * _k512;
-    let _k517 = _k475 * _k354;
-    let _k518 = _k354 * _k483 - 0.1946 * _k517 - _k500 * _k353;
-    let _k519 = -(_k510 * _k353);
-    let _k520 = _k354 * _k473;
-    let _k521 = -(0.1946 * _k520);
-    let _k522 = _k232 * _k518;
-    let _k523 = _k354 * _k503;
-    let _k524 = _k521 + _k375 - _k522 * _k483 + _k523;
-    let _k525 = -(0.0086740799087429 * _k354);
-    let _k526 = -(_k369 * _k353);
-    let _k527 = _k525 + _k526;
-    let _k528 = -(0.1946 * _k527);
-    let _k529 = _k516 - _k482 * _k518 + _k519 - _k489 * _k524 + _k528;
-    let _k530 = _k488 * _k524;
-    let _k531 = _k267 * _k289;
-    let _k532 = -(0.0086740799087429 * _k266);
-    let _k533 = -_k377;
-    let _k534 = _k532 + _k533;
-    let _k535 = -(0.1946 * _k534);
-    let _k536 = _k469 * _k258;
-    let _k537 = _k266 * _k291;
-    let _k538 = _k531 + _k535 - _k344 * _k233 - _k256 * _k536 + _k537;
-    let _k539 = -(_k341 * _k87) + _k88 * _k339 + _k86 * _k340;
-    let _k540 = 0.0086740799087429 * _k4;
-    let _k541 = -(_k106 * _k3);
-    let _k542 = _k540 + _k541;
-    let _k543 = -(0.1946 * _k542);
-    let _k544 = _k4 * _k449;
-    let _k545 = _k543 - _k448 * _k3 + _k544;
-    let _k546 = _k11 * _k403 + _k406;
-    let _k547 = _k11 * _k546;
-    let _k548 = _k400 + _k12 * _k405;
-    let _k549 = _k12 * _k548;
-    let _k550 = 0.0001647932655248012 + 4.5093845e-5 + _k547 + _k549;
-    let _k551 = _k545 - _k550 * _k310 - _k309 * _k302 - _k105 * _k311;
-    let _k552 = -(_k329 * _k175) + _k179 * _k330 - _k169 * _k331;
-    let _k553 = -(_k328 * _k332) - _k338 * _k342 - _k344 * _k295
-        + (-(_k347 * _k311) - _k181 * _k350 - _k352 * _k207 + _k439 - _k441 * _k302
-            - _k446 * _k211 - _k451 * _k310) - _k463 * _k464 - _k469 * _k282
-        - _k470 * _k316 - _k515 * _k529 - _k505 * _k530 - _k294 * _k538 - _k518 * _k502
-        - _k539 * _k551 - _k216 * _k552;
-    let _k554 = 0.01169101578415 + _k247 + _k249;
-    let _k555 = 0.0875 * _k285;
-    let _k556 = 2.0 * (-(0.1946 * _k554) + _k555);
-    let _k557 = -0.01169101578415 + _k471 + _k472;
-    let _k558 = -(0.0875 * _k527);
-    let _k559 = 2.0 * (0.1946 * _k557 + _k558);
-    let _k560 = -0.01169101578415 + _k96 + _k98;
-    let _k561 = 0.0875 * _k542;
+    let _k505 = _k504 * _k353;
+    let _k506 = _k496 + _k498 - _k484 * _k503 + _k435 + _k505;
+    let _k507 = 0.0086740799087429 * _k353;
+    let _k508 = -_k421;
+    let _k509 = _k507 + _k508;
+    let _k510 = 0.1946 * _k509;
+    let _k511 = _k361 * _k429 + _k360 * _k433;
+    let _k512 = _k354 * _k511;
+    let _k513 = -0.0001636201578415 + 0.014 * (_k472 + _k473) + _k485 + _k486;
+    let _k514 = _k513 * _k353;
+    let _k515 = -(_k490 * _k506) + _k510 + _k512 - _k482 * _k503 + _k514;
+    let _k516 = _k495 * _k515;
+    let _k517 = _k354 * _k513;
+    let _k518 = _k476 * _k354;
+    let _k519 = _k354 * _k484 - 0.1946 * _k518 - _k501 * _k353;
+    let _k520 = -(_k511 * _k353);
+    let _k521 = _k354 * _k474;
+    let _k522 = -(0.1946 * _k521);
+    let _k523 = _k232 * _k519;
+    let _k524 = _k354 * _k504;
+    let _k525 = _k522 + _k375 - _k523 * _k484 + _k524;
+    let _k526 = -(0.0086740799087429 * _k354);
+    let _k527 = -(_k369 * _k353);
+    let _k528 = _k526 + _k527;
+    let _k529 = -(0.1946 * _k528);
+    let _k530 = _k517 - _k483 * _k519 + _k520 - _k490 * _k525 + _k529;
+    let _k531 = _k489 * _k525;
+    let _k532 = _k267 * _k289;
+    let _k533 = -(0.0086740799087429 * _k266);
+    let _k534 = -_k377;
+    let _k535 = _k533 + _k534;
+    let _k536 = -(0.1946 * _k535);
+    let _k537 = _k470 * _k258;
+    let _k538 = _k266 * _k291;
+    let _k539 = _k532 + _k536 - _k344 * _k233 - _k256 * _k537 + _k538;
+    let _k540 = -(_k341 * _k87) + _k88 * _k339 + _k86 * _k340;
+    let _k541 = 0.0086740799087429 * _k4;
+    let _k542 = -(_k106 * _k3);
+    let _k543 = _k541 + _k542;
+    let _k544 = -(0.1946 * _k543);
+    let _k545 = _k4 * _k449;
+    let _k546 = _k544 - _k448 * _k3 + _k545;
+    let _k547 = _k11 * _k403 + _k406;
+    let _k548 = _k11 * _k547;
+    let _k549 = _k400 + _k12 * _k405;
+    let _k550 = _k12 * _k549;
+    let _k551 = 0.0001647932655248012 + 4.5093845e-5 + _k548 + _k550;
+    let _k552 = _k546 - _k551 * _k310 - _k309 * _k302 - _k105 * _k311;
+    let _k553 = -(_k329 * _k175) + _k179 * _k330 - _k169 * _k331;
+    let _k554 = -(_k328 * _k332) - _k338 * _k342 - _k344 * _k295 + _k452 - _k464 * _k465
+        - _k470 * _k282 - _k471 * _k316 - _k516 * _k530 - _k506 * _k531 - _k294 * _k539
+        - _k519 * _k503 - _k540 * _k552 - _k216 * _k553;
+    let _k555 = _k451 - _k471 * _k309 - _k540 * _k551 - _k105 * _k342;
+    let _k556 = -(_k203 * _k553) + _k352 - _k327 * _k465 - 0.0005426192213171667 * _k332;
+    let _k557 = 0.01169101578415 + _k247 + _k249;
+    let _k558 = 0.0875 * _k285;
+    let _k559 = 2.0 * (-(0.1946 * _k557) + _k558);
+    let _k560 = -0.01169101578415 + _k472 + _k473;
+    let _k561 = -(0.0875 * _k528);
     let _k562 = 2.0 * (0.1946 * _k560 + _k561);
-    let _k563 = -(0.0875 * _k459);
-    let _k564 = 0.01169101578415 + _k199 + _k198;
-    let _k565 = 2.0 * (_k563 - 0.1946 * _k564);
-    let _k566 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k556 + (_k408 * _k4 + _k335) * _k4
-        + (_k410 * _k3 + _k345) * _k3 + _k559 + _k267 * (_k418 * _k267 + _k277)
+    let _k563 = -0.01169101578415 + _k96 + _k98;
+    let _k564 = 0.0875 * _k543;
+    let _k565 = 2.0 * (0.1946 * _k563 + _k564);
+    let _k566 = -(0.0875 * _k460);
+    let _k567 = 0.01169101578415 + _k199 + _k198;
+    let _k568 = 2.0 * (_k566 - 0.1946 * _k567);
+    let _k569 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k559 + (_k408 * _k4 + _k335) * _k4
+        + (_k410 * _k3 + _k345) * _k3 + _k562 + _k267 * (_k418 * _k267 + _k277)
         + (_k196 + _k395 * _k112) * _k112 + _k266 * (_k417 + _k266 * _k415)
-        + (_k359 * _k353 + _k435) * _k353 + _k562 + _k565
+        + (_k359 * _k353 + _k435) * _k353 + _k565 + _k568
         + (_k348 + _k437 * _k111) * _k111) + (_k354 * (_k374 + _k354 * _k434));
-    let _k567 = _k264 * _k538;
-    let _k568 = _k232 * _k344;
-    let _k569 = _k488 * _k505;
-    let _k570 = 1.0
-        / (-(_k539 * (_k451 - _k470 * _k309 - _k539 * _k550 - _k105 * _k342))
-            - (-(_k203 * _k552) + _k352 - _k327 * _k464 - 0.0005426192213171667 * _k332)
-                * _k332
-            + (-(_k539 * _k451) - _k350 * _k552 + _k566 - _k347 * _k342 - _k441 * _k470
-                - _k352 * _k332 - _k464 * _k446) - _k538 * _k567 - _k568 * _k344
-            - (_k347 - _k539 * _k105 - _k470 * _k85 - _k342 * _k109) * _k342
-            - (-(_k203 * _k332) + _k350 - _k184 * _k552 - _k464 * _k215) * _k552
-            - _k569 * _k505
-            - _k464 * (-(_k464 * _k456) + _k446 - _k327 * _k332 - _k552 * _k215)
-            - _k515 * _k514 - _k501 * _k502
-            - _k470
-                * (_k441 - _k85 * _k342 - 0.0005426192213171667 * _k470 - _k539 * _k309)
-            - _k469 * _k536);
-    let _k571 = _k553 * _k570;
-    let _k572 = 0.0875 * _k527;
-    let _k573 = -(0.0875 * _k285);
-    let _k574 = -(0.0875 * _k542);
-    let _k575 = 0.0875 * _k459;
-    let _k576 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k556 - _k436 * _k353 + _k572 + _k572
-        - _k396 * _k111 + _k376 * _k354 + _k559 + _k4 * _k411 - _k409 * _k3 + _k573
-        + _k573)
-        + (-(_k419 * _k266) + _k562 + _k565 + _k267 * _k416 + _k574 + _k574 + _k575
-            + _k575 + _k438 * _k112);
-    let _k577 = _k494 * _k529;
+    let _k570 = -(_k540 * _k451) - _k350 * _k553 + _k569 - _k347 * _k342 - _k441 * _k471
+        - _k352 * _k332 - _k465 * _k446;
+    let _k571 = _k264 * _k539;
+    let _k572 = _k232 * _k344;
+    let _k573 = _k347 - _k540 * _k105 - _k471 * _k85 - _k342 * _k109;
+    let _k574 = -(_k203 * _k332) + _k350 - _k184 * _k553 - _k465 * _k215;
+    let _k575 = _k489 * _k506;
+    let _k576 = -(_k465 * _k457) + _k446 - _k327 * _k332 - _k553 * _k215;
+    let _k577 = _k441 - _k85 * _k342 - 0.0005426192213171667 * _k471 - _k540 * _k309;
     let _k578 = 1.0
+        / (-(_k540 * _k555) - _k556 * _k332 + _k570 - _k539 * _k571 - _k572 * _k344
+            - _k573 * _k342 - _k574 * _k553 - _k575 * _k506 - _k465 * _k576
+            - _k516 * _k515 - _k502 * _k503 - _k471 * _k577 - _k470 * _k537);
+    let _k579 = _k554 * _k578;
+    let _k580 = 0.0875 * _k528;
+    let _k581 = -(0.0875 * _k285);
+    let _k582 = -(0.0875 * _k543);
+    let _k583 = 0.0875 * _k460;
+    let _k584 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k559 - _k436 * _k353 + _k580 + _k580
+        - _k396 * _k111 + _k376 * _k354 + _k562 + _k4 * _k411 - _k409 * _k3 + _k581
+        + _k581)
+        + (-(_k419 * _k266) + _k565 + _k568 + _k267 * _k416 + _k582 + _k582 + _k583
+            + _k583 + _k438 * _k112);
+    let _k585 = -(_k315 * _k302) + _k584 - _k211 * _k463 - _k337 * _k311 - _k181 * _k202
+        - _k323 * _k207 - _k546 * _k310;
+    let _k586 = _k495 * _k530;
+    let _k587 = 1.0
         / (-(_k181 * _k216) - _k294 * _k293 - _k295 * _k272 - _k316 * _k302
-            - _k553 * _k571 - _k524 * _k530 - _k207 * _k328
-            + (-(_k315 * _k302) + _k576 - _k211 * _k462 - _k337 * _k311 - _k181 * _k202
-                - _k323 * _k207 - _k545 * _k310) - _k463 * _k211 - _k282 * _k281
-            - _k522 * _k518 - _k577 * _k529 - _k551 * _k310 - _k338 * _k311);
-    let _k579 = 2.0 * _k204 * _k13 - 2.0 * _k48 * _k205 + _k206 * _k32;
-    let _k580 = 2.0 * _k179 * _k48 - _k169 * _k32 - 2.0 * _k175 * _k13;
-    let _k581 = _k32 * _k209 - 2.0 * _k48 * _k210 + 2.0 * _k208 * _k13;
-    let _k582 = _k191 - _k203 * _k579 - _k580 * _k184 - _k581 * _k215;
-    let _k583 = _k420 + _k377 + _k380 + _k412 + _k421 + _k378 + _k413 + _k381;
-    let _k584 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k457 + _k283 + _k525 + _k540 + _k458 + _k526 + _k541 + _k284;
-    let _k585 = _k232 * _k499;
-    let _k586 = -(_k585 * _k483) + _k366 + _k368;
-    let _k587 = _k488 * _k586;
-    let _k588 = -(_k489 * _k586) - _k499 * _k482;
-    let _k589 = _k494 * _k588;
-    let _k590 = -(_k269 * _k257) + _k273 + _k274;
-    let _k591 = _k258 * _k590;
-    let _k592 = -(_k269 * _k233) - _k256 * _k591;
-    let _k593 = -(_k580 * _k203) - 0.0005426192213171667 * _k579 + _k319 - _k327 * _k581;
-    let _k594 = _k232 * _k269;
-    let _k595 = -(_k79 * _k105) - _k309 * _k83 - _k550 * _k89;
-    let _k596 = -(_k456 * _k581) - _k327 * _k579 - _k580 * _k215;
-    let _k597 = -(_k309 * _k89) - 0.0005426192213171667 * _k83 - _k85 * _k79 + _k312;
-    let _k598 = -(_k580 * _k350) - _k584 - _k446 * _k581 - _k451 * _k89 - _k441 * _k83
-        - _k352 * _k579 - _k347 * _k79 - _k582 * _k552 - _k587 * _k505 - _k589 * _k514
-        - _k342 * _k110 - _k592 * _k567 - _k593 * _k332 - _k344 * _k594 - _k539 * _k595
-        - _k464 * _k596 - _k470 * _k597 - _k536 * _k590 - _k499 * _k502;
-    let _k599 = _k598 * _k570;
-    let _k600 = -(_k269 * _k295) - _k582 * _k181
-        + (-(_k337 * _k79) - _k545 * _k89 + _k583 - _k581 * _k462 - _k83 * _k315
-            - _k580 * _k202 - _k323 * _k579) - _k311 * _k110 - _k553 * _k599
-        - _k593 * _k207 - _k596 * _k211 - _k294 * _k592 - _k585 * _k518 - _k597 * _k302
-        - _k310 * _k595 - _k586 * _k530 - _k282 * _k590 - _k529 * _k589;
-    let _k601 = _k578 * _k600;
-    let _k602 = _k232 * _k475;
-    let _k603 = _k602 * _k354;
-    let _k604 = -(_k603 * _k483) + _k520;
-    let _k605 = -(_k603 * _k481) - _k604 * _k489 + _k525 + _k526;
-    let _k606 = _k494 * _k605;
-    let _k607 = 2.0 * _k206 * _k7 - 2.0 * _k45 * _k205 + _k204 * _k19;
-    let _k608 = -(2.0 * _k45 * _k210) + 2.0 * _k7 * _k209 + _k208 * _k19;
-    let _k609 = -(2.0 * _k169 * _k7) - _k175 * _k19 + 2.0 * _k179 * _k45;
-    let _k610 = -(_k327 * _k608) - 0.0005426192213171667 * _k607 - _k609 * _k203 + _k318;
-    let _k611 = _k476 - 0.0875 * _k517 + _k478 + _k480;
-    let _k612 = -(_k32 * _k173) + 2.0 * _k177 * _k13;
-    let _k613 = -(2.0 * _k171 * _k13) + 2.0 * _k48 * _k173;
-    let _k614 = -(2.0 * _k177 * _k48) + _k171 * _k32;
-    let _k615 = _k179 * _k612 - _k613 * _k169 - _k175 * _k614;
-    let _k616 = -(_k608 * _k215) - _k184 * _k609 - _k607 * _k203 + _k201;
-    let _k617 = -(_k205 * _k612) + _k204 * _k614 + _k206 * _k613;
-    let _k618 = _k232 * _k611;
-    let _k619 = -(0.0875 * _k520);
-    let _k620 = _k619 + _k474 - _k618 * _k483 + _k484 + _k485;
-    let _k621 = 0.0001647932655248012 + 4.5093845e-5 + _k491 + _k493 - _k618 * _k481
-        - _k489 * _k620 + _k558;
-    let _k622 = _k494 * _k621;
-    let _k623 = 2.0 * _k296 * _k13 - _k32 * _k297;
-    let _k624 = -(2.0 * _k296 * _k48) + _k299 * _k32;
-    let _k625 = 2.0 * _k48 * _k297 - 2.0 * _k299 * _k13;
-    let _k626 = _k623 * _k78 - _k624 * _k76 - _k625 * _k77;
-    let _k627 = _k80 * _k19 - 2.0 * _k45 * _k82 + 2.0 * _k81 * _k7;
-    let _k628 = 2.0 * _k45 * _k78 - 2.0 * _k7 * _k77 - _k76 * _k19;
-    let _k629 = _k86 * _k19 - 2.0 * _k87 * _k45 + 2.0 * _k7 * _k88;
-    let _k630 = _k333 - _k627 * _k85 - _k628 * _k109 - _k629 * _k105;
-    let _k631 = _k225 * _k232;
-    let _k632 = _k631 * _k267;
-    let _k633 = _k279 - _k632 * _k245;
-    let _k634 = _k633 * _k258;
-    let _k635 = 0.0875 * _k279;
-    let _k636 = 0.0875 * _k271 + _k224 + _k226 + _k230;
-    let _k637 = _k635 + _k251 + _k253 - _k257 * _k636 + _k255;
-    let _k638 = _k613 * _k209 - _k612 * _k210 + _k208 * _k614;
-    let _k639 = -(_k623 * _k82) + _k81 * _k625 + _k80 * _k624;
-    let _k640 = -(_k87 * _k623) + _k624 * _k86 + _k625 * _k88;
-    let _k641 = _k452 * _k119 - _k454 * _k118;
-    let _k642 = _k218 * _k243 - _k262 * _k217;
-    let _k643 = _k546 * _k12 - _k11 * _k548;
-    let _k644 = _k361 * _k492 - _k360 * _k490;
-    let _k645 = _k641 * _k112 + _k267 * _k642 - 0.1946 * _k382 + _k450 + _k643 * _k4
-        + 0.1946 * _k379 + 0.1946 * _k414 + _k513 + _k445 - 0.1946 * _k422
-        + _k644 * _k354 + _k537;
-    let _k646 = _k232 * _k636;
-    let _k647 = _k94 + 0.0875 * _k333 + _k100 + _k104;
-    let _k648 = _k647 - _k640 * _k105 - _k626 * _k109 - _k85 * _k639;
-    let _k649 = -(0.0875 * _k201) + _k212 + _k213 + _k214;
-    let _k650 = -(_k184 * _k615) - _k638 * _k215 - _k617 * _k203 + _k649;
-    let _k651 = _k304 + _k306 + 0.0875 * _k314 + _k308;
-    let _k652 = -(_k309 * _k640) + _k651 - _k626 * _k85 - 0.0005426192213171667 * _k639;
-    let _k653 = _k324 - 0.0875 * _k318 + _k325 + _k326;
-    let _k654 = -(0.0005426192213171667 * _k617) - _k638 * _k327 + _k653 - _k615 * _k203;
-    let _k655 = 0.0001647932655248012 + 4.5093845e-5 + _k563 + _k453 + _k455;
-    let _k656 = -(_k638 * _k456) - _k615 * _k215 - _k327 * _k617 + _k655;
-    let _k657 = _k258 * _k637;
-    let _k658 = 0.0001647932655248012 + 4.5093845e-5 - _k636 * _k233 - _k657 * _k256
-        + _k244 + _k263 + _k555;
-    let _k659 = _k658 * _k264;
-    let _k660 = 0.0001647932655248012 + 4.5093845e-5 + _k547 + _k549 + _k561;
-    let _k661 = _k660 - _k550 * _k640 - _k626 * _k105 - _k309 * _k639;
-    let _k662 = -(_k638 * _k446) - _k441 * _k639 - _k451 * _k640 - _k626 * _k347 + _k645
-        - _k352 * _k617 - _k615 * _k350 - _k344 * _k646 - _k648 * _k342 - _k569 * _k620
-        - _k622 * _k514 - _k552 * _k650 - _k470 * _k652 - _k654 * _k332 - _k502 * _k611
-        - _k464 * _k656 - _k659 * _k538 - _k539 * _k661 - _k536 * _k637;
-    let _k663 = _k570 * _k662;
-    let _k664 = _k314 - _k628 * _k85 - _k309 * _k629 - 0.0005426192213171667 * _k627;
-    let _k665 = -(_k309 * _k627) + _k542 - _k628 * _k105 - _k629 * _k550;
-    let _k666 = _k604 * _k488;
-    let _k667 = _k283 + _k284 - _k634 * _k256 - _k632 * _k231;
-    let _k668 = _k667 * _k264;
-    let _k669 = _k459 - _k609 * _k215 - _k327 * _k607 - _k456 * _k608;
-    let _k670 = -(_k470 * _k664) - _k539 * _k665 - _k505 * _k666
-        + (-(_k352 * _k607) - _k441 * _k627 - _k608 * _k446 - _k609 * _k350
-            - _k451 * _k629 - _k628 * _k347) - _k610 * _k332 - _k344 * _k632
-        - _k668 * _k538 - _k633 * _k536 - _k515 * _k605 - _k501 * _k603 - _k630 * _k342
-        - _k464 * _k669 - _k616 * _k552;
-    let _k671 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k557 + _k516 + _k543 + _k460 - _k641 * _k111
-        + _k461 - 0.0875 * _k560 + _k286 - _k266 * _k642 + _k528 + 0.0875 * _k564
-        + _k544) + (-(_k643 * _k3) - 0.0875 * _k554 + _k292 - _k644 * _k353);
-    let _k672 = -(_k618 * _k518) - _k282 * _k637
-        + (-(_k638 * _k462) + _k671 - _k615 * _k202 - _k545 * _k640 - _k315 * _k639
-            - _k323 * _k617 - _k337 * _k626) - _k181 * _k650 - _k652 * _k302
-        - _k207 * _k654 - _k530 * _k620 - _k648 * _k311 - _k529 * _k622 - _k571 * _k662
-        - _k295 * _k636 - _k293 * _k659 - _k310 * _k661 - _k656 * _k211;
-    let _k673 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+            - _k554 * _k579 - _k525 * _k531 - _k207 * _k328 + _k585 - _k464 * _k211
+            - _k282 * _k281 - _k523 * _k519 - _k586 * _k530 - _k552 * _k310
+            - _k338 * _k311);
+    let _k588 = 2.0 * _k204 * _k13 - 2.0 * _k48 * _k205 + _k206 * _k32;
+    let _k589 = 2.0 * _k179 * _k48 - _k169 * _k32 - 2.0 * _k175 * _k13;
+    let _k590 = _k32 * _k209 - 2.0 * _k48 * _k210 + 2.0 * _k208 * _k13;
+    let _k591 = _k191 - _k203 * _k588 - _k589 * _k184 - _k590 * _k215;
+    let _k592 = _k420 + _k377 + _k380 + _k412 + _k421 + _k378 + _k413 + _k381;
+    let _k593 = -(_k337 * _k79) - _k546 * _k89 + _k592 - _k590 * _k463 - _k83 * _k315
+        - _k589 * _k202 - _k323 * _k588;
+    let _k594 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k458 + _k283 + _k526 + _k541 + _k459 + _k527 + _k542 + _k284;
+    let _k595 = -_k594;
+    let _k596 = -(_k589 * _k350) + _k595 - _k446 * _k590 - _k451 * _k89 - _k441 * _k83
+        - _k352 * _k588 - _k347 * _k79;
+    let _k597 = _k232 * _k500;
+    let _k598 = -(_k597 * _k484) + _k366 + _k368;
+    let _k599 = _k489 * _k598;
+    let _k600 = -(_k490 * _k598) - _k500 * _k483;
+    let _k601 = _k495 * _k600;
+    let _k602 = -(_k269 * _k257) + _k273 + _k274;
+    let _k603 = _k258 * _k602;
+    let _k604 = -(_k269 * _k233) - _k256 * _k603;
+    let _k605 = -(_k589 * _k203) - 0.0005426192213171667 * _k588 + _k319 - _k327 * _k590;
+    let _k606 = _k232 * _k269;
+    let _k607 = -(_k79 * _k105) - _k309 * _k83 - _k551 * _k89;
+    let _k608 = -(_k457 * _k590) - _k327 * _k588 - _k589 * _k215;
+    let _k609 = -(_k309 * _k89) - 0.0005426192213171667 * _k83 - _k85 * _k79 + _k312;
+    let _k610 = _k596 - _k591 * _k553 - _k599 * _k506 - _k601 * _k515 - _k342 * _k110
+        - _k604 * _k571 - _k605 * _k332 - _k344 * _k606 - _k540 * _k607 - _k465 * _k608
+        - _k471 * _k609 - _k537 * _k602 - _k500 * _k503;
+    let _k611 = _k610 * _k578;
+    let _k612 = -(_k269 * _k295) - _k591 * _k181 + _k593 - _k311 * _k110 - _k554 * _k611
+        - _k605 * _k207 - _k608 * _k211 - _k294 * _k604 - _k597 * _k519 - _k609 * _k302
+        - _k310 * _k607 - _k598 * _k531 - _k282 * _k602 - _k530 * _k601;
+    let _k613 = _k587 * _k612;
+    let _k614 = _k232 * _k476;
+    let _k615 = _k614 * _k354;
+    let _k616 = -(_k615 * _k484) + _k521;
+    let _k617 = -(_k615 * _k482) - _k616 * _k490 + _k526 + _k527;
+    let _k618 = _k495 * _k617;
+    let _k619 = 2.0 * _k206 * _k7 - 2.0 * _k45 * _k205 + _k204 * _k19;
+    let _k620 = -(2.0 * _k45 * _k210) + 2.0 * _k7 * _k209 + _k208 * _k19;
+    let _k621 = -(2.0 * _k169 * _k7) - _k175 * _k19 + 2.0 * _k179 * _k45;
+    let _k622 = -(_k327 * _k620) - 0.0005426192213171667 * _k619 - _k621 * _k203 + _k318;
+    let _k623 = _k477 - 0.0875 * _k518 + _k479 + _k481;
+    let _k624 = -(_k32 * _k173) + 2.0 * _k177 * _k13;
+    let _k625 = -(2.0 * _k171 * _k13) + 2.0 * _k48 * _k173;
+    let _k626 = -(2.0 * _k177 * _k48) + _k171 * _k32;
+    let _k627 = _k179 * _k624 - _k625 * _k169 - _k175 * _k626;
+    let _k628 = -(_k620 * _k215) - _k184 * _k621 - _k619 * _k203 + _k201;
+    let _k629 = -(_k205 * _k624) + _k204 * _k626 + _k206 * _k625;
+    let _k630 = _k232 * _k623;
+    let _k631 = -(0.0875 * _k521);
+    let _k632 = _k631 + _k475 - _k630 * _k484 + _k485 + _k486;
+    let _k633 = 0.0001647932655248012 + 4.5093845e-5 + _k492 + _k494 - _k630 * _k482
+        - _k490 * _k632 + _k561;
+    let _k634 = _k495 * _k633;
+    let _k635 = 2.0 * _k296 * _k13 - _k32 * _k297;
+    let _k636 = -(2.0 * _k296 * _k48) + _k299 * _k32;
+    let _k637 = 2.0 * _k48 * _k297 - 2.0 * _k299 * _k13;
+    let _k638 = _k635 * _k78 - _k636 * _k76 - _k637 * _k77;
+    let _k639 = _k80 * _k19 - 2.0 * _k45 * _k82 + 2.0 * _k81 * _k7;
+    let _k640 = 2.0 * _k45 * _k78 - 2.0 * _k7 * _k77 - _k76 * _k19;
+    let _k641 = _k86 * _k19 - 2.0 * _k87 * _k45 + 2.0 * _k7 * _k88;
+    let _k642 = _k333 - _k639 * _k85 - _k640 * _k109 - _k641 * _k105;
+    let _k643 = _k225 * _k232;
+    let _k644 = _k643 * _k267;
+    let _k645 = _k279 - _k644 * _k245;
+    let _k646 = _k645 * _k258;
+    let _k647 = 0.0875 * _k279;
+    let _k648 = 0.0875 * _k271 + _k224 + _k226 + _k230;
+    let _k649 = _k647 + _k251 + _k253 - _k257 * _k648 + _k255;
+    let _k650 = _k625 * _k209 - _k624 * _k210 + _k208 * _k626;
+    let _k651 = -(_k635 * _k82) + _k81 * _k637 + _k80 * _k636;
+    let _k652 = -(_k87 * _k635) + _k636 * _k86 + _k637 * _k88;
+    let _k653 = _k453 * _k119 - _k455 * _k118;
+    let _k654 = _k218 * _k243 - _k262 * _k217;
+    let _k655 = _k547 * _k12 - _k11 * _k549;
+    let _k656 = _k361 * _k493 - _k360 * _k491;
+    let _k657 = _k653 * _k112 + _k267 * _k654 - 0.1946 * _k382 + _k450 + _k655 * _k4
+        + 0.1946 * _k379 + 0.1946 * _k414 + _k514 + _k445 - 0.1946 * _k422
+        + _k656 * _k354 + _k538;
+    let _k658 = -(_k650 * _k446) - _k441 * _k651 - _k451 * _k652 - _k638 * _k347 + _k657
+        - _k352 * _k629 - _k627 * _k350;
+    let _k659 = _k232 * _k648;
+    let _k660 = _k94 + 0.0875 * _k333 + _k100 + _k104;
+    let _k661 = _k660 - _k652 * _k105 - _k638 * _k109 - _k85 * _k651;
+    let _k662 = -(0.0875 * _k201) + _k212 + _k213 + _k214;
+    let _k663 = -(_k184 * _k627) - _k650 * _k215 - _k629 * _k203 + _k662;
+    let _k664 = _k304 + _k306 + 0.0875 * _k314 + _k308;
+    let _k665 = -(_k309 * _k652) + _k664 - _k638 * _k85 - 0.0005426192213171667 * _k651;
+    let _k666 = _k324 - 0.0875 * _k318 + _k325 + _k326;
+    let _k667 = -(0.0005426192213171667 * _k629) - _k650 * _k327 + _k666 - _k627 * _k203;
+    let _k668 = 0.0001647932655248012 + 4.5093845e-5 + _k566 + _k454 + _k456;
+    let _k669 = -(_k650 * _k457) - _k627 * _k215 - _k327 * _k629 + _k668;
+    let _k670 = _k258 * _k649;
+    let _k671 = 0.0001647932655248012 + 4.5093845e-5 - _k648 * _k233 - _k670 * _k256
+        + _k244 + _k263 + _k558;
+    let _k672 = _k671 * _k264;
+    let _k673 = 0.0001647932655248012 + 4.5093845e-5 + _k548 + _k550 + _k564;
+    let _k674 = _k673 - _k551 * _k652 - _k638 * _k105 - _k309 * _k651;
+    let _k675 = _k658 - _k344 * _k659 - _k661 * _k342 - _k575 * _k632 - _k634 * _k515
+        - _k553 * _k663 - _k471 * _k665 - _k667 * _k332 - _k503 * _k623 - _k465 * _k669
+        - _k672 * _k539 - _k540 * _k674 - _k537 * _k649;
+    let _k676 = _k578 * _k675;
+    let _k677 = _k314 - _k640 * _k85 - _k309 * _k641 - 0.0005426192213171667 * _k639;
+    let _k678 = -(_k309 * _k639) + _k543 - _k640 * _k105 - _k641 * _k551;
+    let _k679 = _k616 * _k489;
+    let _k680 = -(_k352 * _k619) - _k441 * _k639 - _k620 * _k446 - _k621 * _k350
+        - _k451 * _k641 - _k640 * _k347;
+    let _k681 = _k283 + _k284 - _k646 * _k256 - _k644 * _k231;
+    let _k682 = _k681 * _k264;
+    let _k683 = _k460 - _k621 * _k215 - _k327 * _k619 - _k457 * _k620;
+    let _k684 = -(_k471 * _k677) - _k540 * _k678 - _k506 * _k679 + _k680 - _k622 * _k332
+        - _k344 * _k644 - _k682 * _k539 - _k645 * _k537 - _k516 * _k617 - _k502 * _k615
+        - _k642 * _k342 - _k465 * _k683 - _k628 * _k553;
+    let _k685 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k560 + _k517 + _k544 + _k461 - _k653 * _k111
+        + _k462 - 0.0875 * _k563 + _k286 - _k266 * _k654 + _k529 + 0.0875 * _k567
+        + _k545) + (-(_k655 * _k3) - 0.0875 * _k557 + _k292 - _k656 * _k353);
+    let _k686 = -(_k650 * _k463) + _k685 - _k627 * _k202 - _k546 * _k652 - _k315 * _k651
+        - _k323 * _k629 - _k337 * _k638;
+    let _k687 = -(_k630 * _k519) - _k282 * _k649 + _k686 - _k181 * _k663 - _k665 * _k302
+        - _k207 * _k667 - _k531 * _k632 - _k661 * _k311 - _k530 * _k634 - _k579 * _k675
+        - _k295 * _k648 - _k293 * _k672 - _k310 * _k674 - _k669 * _k211;
+    let _k688 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
         + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k199
-        + _k198 + _k96 + _k98 + _k471 + _k247 + _k249 + _k472;
-    let _k674 = -(_k604 * _k530) - _k211 * _k669 - _k282 * _k633 - _k603 * _k518
-        - _k630 * _k311 - _k294 * _k667 - _k632 * _k272 - _k606 * _k529 - _k571 * _k670
-        - _k664 * _k302 - _k181 * _k616 - _k610 * _k207 - _k665 * _k310
-        + (-(_k323 * _k607) - _k673 - _k629 * _k545 - _k337 * _k628 - _k202 * _k609
-            - _k627 * _k315 - _k608 * _k462);
-    let _k675 = _k578 * _k674;
-    let _k676 = -(_k603 * _k611) - _k615 * _k616 - _k617 * _k610 - _k605 * _k622
-        - _k626 * _k630 - _k634 * _k637 - _k663 * _k670 - _k667 * _k659 - _k664 * _k639
-        - _k638 * _k669 - _k666 * _k620 - _k672 * _k675 - _k632 * _k636
-        + (-(_k647 * _k628) - _k627 * _k651 - _k607 * _k653 - _k649 * _k609
-            - _k629 * _k660 - _k608 * _k655 + _k584) - _k665 * _k640;
-    let _k677 = _k488 * _k620;
-    let _k678 = _k578 * _k672;
-    let _k679 = -(0.1946 * _k557);
-    let _k680 = -(0.1946 * _k560);
-    let _k681 = 0.1946 * _k564;
-    let _k682 = 0.1946 * _k554;
-    let _k683 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+        + _k198 + _k96 + _k98 + _k472 + _k247 + _k249 + _k473;
+    let _k689 = -_k688;
+    let _k690 = -(_k323 * _k619) + _k689 - _k641 * _k546 - _k337 * _k640 - _k202 * _k621
+        - _k639 * _k315 - _k620 * _k463;
+    let _k691 = -(_k616 * _k531) - _k211 * _k683 - _k282 * _k645 - _k615 * _k519
+        - _k642 * _k311 - _k294 * _k681 - _k644 * _k272 - _k618 * _k530 - _k579 * _k684
+        - _k677 * _k302 - _k181 * _k628 - _k622 * _k207 - _k678 * _k310 + _k690;
+    let _k692 = _k587 * _k691;
+    let _k693 = -(_k660 * _k640) - _k639 * _k664 - _k619 * _k666 - _k662 * _k621
+        - _k641 * _k673 - _k620 * _k668 + _k594;
+    let _k694 = -(_k615 * _k623) - _k627 * _k628 - _k629 * _k622 - _k617 * _k634
+        - _k638 * _k642 - _k646 * _k649 - _k676 * _k684 - _k681 * _k672 - _k677 * _k651
+        - _k650 * _k683 - _k679 * _k632 - _k687 * _k692 - _k644 * _k648 + _k693
+        - _k678 * _k652;
+    let _k695 = _k489 * _k632;
+    let _k696 = _k587 * _k687;
+    let _k697 = -(0.1946 * _k560);
+    let _k698 = -(0.1946 * _k563);
+    let _k699 = 0.1946 * _k567;
+    let _k700 = 0.1946 * _k557;
+    let _k701 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
         + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
         + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k556 + _k679
-        + _k679)
-        + (_k491 + _k547 + _k559 + _k244 + _k493 + _k453 + _k680 + _k680 + _k681 + _k681
-            + _k549 + _k562 + _k682 + _k682 + _k455 + _k565) + (_k263);
-    let _k684 = -(_k663 * _k662) - _k617 * _k654 - _k657 * _k637 - _k618 * _k611
-        - _k658 * _k659 - _k677 * _k620 - _k638 * _k656 - _k672 * _k678 - _k652 * _k639
-        - _k621 * _k622 - _k646 * _k636
-        + (-(_k651 * _k639) - _k649 * _k615 + _k683 - _k647 * _k626 - _k617 * _k653
-            - _k660 * _k640 - _k638 * _k655) - _k615 * _k650 - _k648 * _k626
-        - _k640 * _k661;
-    let _k685 = 1.0 / _k684;
-    let _k686 = _k676 * _k685;
-    let _k687 = _k570 * _k670;
-    let _k688 = -(_k606 * _k605) - _k607 * _k610 - _k676 * _k686 - _k668 * _k667
-        - _k609 * _k616 - _k687 * _k670 - _k517 * _k603 - _k674 * _k675
-        + (2.50000279 - _k627 * _k314 - _k459 * _k608 - _k333 * _k628 - _k629 * _k542
-            - _k609 * _k201 - _k607 * _k318) - _k627 * _k664 - _k608 * _k669
-        - _k665 * _k629 - _k271 * _k632 - _k604 * _k666 - _k628 * _k630 - _k634 * _k633;
-    let _k689 = 1.0 / _k688;
-    let _k690 = -(_k269 * _k646) - _k638 * _k596 - _k595 * _k640 - _k587 * _k620
-        - _k599 * _k662 - _k637 * _k591 - _k582 * _k615 - _k499 * _k618 - _k593 * _k617
-        - _k622 * _k588 - _k597 * _k639
-        + (-(_k580 * _k649) - _k83 * _k651 - _k647 * _k79 - _k660 * _k89 - _k653 * _k579
-            - _k581 * _k655) - _k672 * _k601 - _k592 * _k659 - _k626 * _k110;
-    let _k691 = -(_k587 * _k604) - _k629 * _k595 - _k675 * _k600 - _k582 * _k609
-        - _k633 * _k591 - _k627 * _k597 - _k599 * _k670 - _k686 * _k690 - _k628 * _k110
-        - _k605 * _k589 - _k593 * _k607 - _k269 * _k632 - _k608 * _k596 - _k668 * _k592
-        + (-(_k83 * _k314) - _k579 * _k318 - _k333 * _k79 - _k580 * _k201 - _k542 * _k89
-            - _k459 * _k581) - _k499 * _k603;
-    let _k692 = _k689 * _k691;
-    let _k693 = -(_k44 * _k82) + 2.0 * _k80 * _k16 + 2.0 * _k81 * _k2;
-    let _k694 = 2.0 * _k16 * _k86 + 2.0 * _k2 * _k88 - _k87 * _k44;
-    let _k695 = -(2.0 * _k2 * _k77) + _k44 * _k78 - 2.0 * _k16 * _k76;
-    let _k696 = _k447 - _k309 * _k693 - _k550 * _k694 - _k695 * _k105;
-    let _k697 = _k602 * _k353;
-    let _k698 = -(2.0 * _k16 * _k175) + _k179 * _k44 - 2.0 * _k169 * _k2;
-    let _k699 = 2.0 * _k2 * _k209 + 2.0 * _k16 * _k208 - _k44 * _k210;
-    let _k700 = -(_k44 * _k205) + 2.0 * _k206 * _k2 + 2.0 * _k16 * _k204;
-    let _k701 = _k483 * _k697 - _k496;
-    let _k702 = _k701 * _k488;
-    let _k703 = -_k351 - _k327 * _k699 - _k698 * _k203 - 0.0005426192213171667 * _k700;
-    let _k704 = _k631 * _k266;
-    let _k705 = -_k466 + _k704 * _k245;
-    let _k706 = _k258 * _k705;
-    let _k707 = -(_k698 * _k215) + _k443 - _k700 * _k327 - _k456 * _k699;
-    let _k708 = -_k349 - _k698 * _k184 - _k700 * _k203 - _k215 * _k699;
-    let _k709 = _k481 * _k697 + _k506 + _k507 - _k489 * _k701;
-    let _k710 = _k494 * _k709;
-    let _k711 = -(_k695 * _k109) - _k105 * _k694 - _k693 * _k85 - _k346;
-    let _k712 = _k532 + _k704 * _k231 + _k533 - _k256 * _k706;
-    let _k713 = _k712 * _k264;
-    let _k714 = -(_k309 * _k694) - 0.0005426192213171667 * _k693 - _k695 * _k85 - _k440;
-    let _k715 = -(_k539 * _k696) - _k505 * _k702 - _k703 * _k332 - _k469 * _k706
-        + _k501 * _k697 - _k707 * _k464
-        + (-(_k698 * _k350) + _k673 - _k446 * _k699 - _k441 * _k693 - _k695 * _k347
-            - _k451 * _k694 - _k352 * _k700) + _k704 * _k344 - _k708 * _k552
-        - _k514 * _k710 - _k711 * _k342 - _k713 * _k538 - _k714 * _k470;
-    let _k716 = _k570 * _k715;
-    let _k717 = -(_k529 * _k710) - _k571 * _k715 - _k707 * _k211 - _k708 * _k181
-        - _k294 * _k712 - _k714 * _k302
-        + (-(_k695 * _k337) - _k323 * _k700 - _k545 * _k694 - _k698 * _k202
-            - _k462 * _k699 - _k315 * _k693) - _k701 * _k530 + _k704 * _k272
-        - _k711 * _k311 - _k282 * _k705 + _k518 * _k697 - _k207 * _k703 - _k696 * _k310;
-    let _k718 = _k578 * _k717;
-    let _k719 = -(_k637 * _k706) - _k714 * _k639 - _k709 * _k622 - _k617 * _k703
-        + _k697 * _k611 - _k711 * _k626 - _k696 * _k640 - _k717 * _k678 - _k708 * _k615
-        - _k712 * _k659 - _k702 * _k620 - _k716 * _k662
-        + (-(_k651 * _k693) - _k660 * _k694 - _k700 * _k653 - _k655 * _k699
-            - _k698 * _k649 - _k695 * _k647 - _k583) - _k638 * _k707 + _k704 * _k636;
-    let _k720 = _k685 * _k719;
-    let _k721 = -(_k708 * _k609) - _k713 * _k667 - _k607 * _k703 - _k633 * _k706
-        - _k675 * _k717 - _k629 * _k696
-        + (-(_k459 * _k699) - _k698 * _k201 - _k314 * _k693 - _k695 * _k333
-            - _k542 * _k694 - _k700 * _k318) - _k605 * _k710 - _k686 * _k719
-        - _k707 * _k608 + _k632 * _k343 - _k604 * _k702 + _k517 * _k697 - _k716 * _k670
-        - _k714 * _k627 - _k711 * _k628;
-    let _k722 = _k721 * _k689;
-    let _k723 = (-(_k696 * _k694) - _k498 * _k697
-        + (2.50000279 + _k698 * _k349 - _k443 * _k699 - _k447 * _k694 + _k440 * _k693
-            + _k351 * _k700 + _k695 * _k346) - _k716 * _k715 - _k700 * _k703
-        - _k718 * _k717 - _k714 * _k693 - _k695 * _k711 - _k708 * _k698 - _k701 * _k702
-        - _k705 * _k706 - _k719 * _k720 - _k707 * _k699 - _k712 * _k713 - _k704 * _k343
-        - _k709 * _k710) + (-(_k721 * _k722));
-    let _k724 = 1.0 / _k723;
-    let _k725 = (-(_k590 * _k706) - _k601 * _k717 - _k592 * _k713 - _k693 * _k597
-        - _k582 * _k698 - _k596 * _k699 - _k720 * _k690 - _k587 * _k701 - _k721 * _k692
-        - _k709 * _k589 - _k695 * _k110 - _k593 * _k700 + _k499 * _k697
-        + (_k580 * _k349 - _k443 * _k581 - _k447 * _k89 + _k351 * _k579 + _k83 * _k440
-            + _k346 * _k79) + _k704 * _k269 - _k595 * _k694) + (-(_k599 * _k715));
-    let _k726 = _k724 * _k725;
-    let _k727 = _k685 * _k690;
-    let _k728 = _k592 * _k264;
-    let _k729 = 1.0
-        / ((-(_k79 * _k110) - _k601 * _k600 - _k692 * _k691 - _k726 * _k725
-            - _k580 * _k582 - _k727 * _k690 - _k89 * _k595 - _k592 * _k728
-            - _k269 * _k594 - _k599 * _k598 - _k590 * _k591 - _k587 * _k586
-            + (2.50000279 - _k83 * _k312 - _k580 * _k191 - _k106 * _k79 - _k319 * _k579)
-            - _k593 * _k579 - _k581 * _k596 - _k499 * _k585)
-            + (-(_k589 * _k588) - _k83 * _k597));
-    let _k730 = _k251 + _k253 + _k255;
-    let _k731 = u_HL_HFE * _k730;
-    let _k732 = _k286 + _k290 + _k292;
-    let _k733 = base_wy * _k732;
-    let _k734 = u_HL_KFE * _k231;
-    let _k735 = base_vx * _k269 + base_wy * _k272 + base_vz * _k271 + u_HL_HAA * _k231
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k559 + _k697
+        + _k697)
+        + (_k492 + _k548 + _k562 + _k244 + _k494 + _k454 + _k698 + _k698 + _k699 + _k699
+            + _k550 + _k565 + _k700 + _k700 + _k456 + _k568) + (_k263);
+    let _k702 = -(_k664 * _k651) - _k662 * _k627 + _k701 - _k660 * _k638 - _k629 * _k666
+        - _k673 * _k652 - _k650 * _k668;
+    let _k703 = 1.0
+        / (-(_k676 * _k675) - _k629 * _k667 - _k670 * _k649 - _k630 * _k623
+            - _k671 * _k672 - _k695 * _k632 - _k650 * _k669 - _k687 * _k696
+            - _k665 * _k651 - _k633 * _k634 - _k659 * _k648 + _k702 - _k627 * _k663
+            - _k661 * _k638 - _k652 * _k674);
+    let _k704 = _k694 * _k703;
+    let _k705 = _k578 * _k684;
+    let _k706 = 2.50000279 - _k639 * _k314 - _k460 * _k620 - _k333 * _k640
+        - _k641 * _k543 - _k621 * _k201 - _k619 * _k318;
+    let _k707 = 1.0
+        / (-(_k618 * _k617) - _k619 * _k622 - _k694 * _k704 - _k682 * _k681
+            - _k621 * _k628 - _k705 * _k684 - _k518 * _k615 - _k691 * _k692 + _k706
+            - _k639 * _k677 - _k620 * _k683 - _k678 * _k641 - _k271 * _k644
+            - _k616 * _k679 - _k640 * _k642 - _k646 * _k645);
+    let _k708 = -(_k589 * _k662) - _k83 * _k664 - _k660 * _k79 - _k673 * _k89
+        - _k666 * _k588 - _k590 * _k668;
+    let _k709 = -(_k269 * _k659) - _k650 * _k608 - _k607 * _k652 - _k599 * _k632
+        - _k611 * _k675 - _k649 * _k603 - _k591 * _k627 - _k500 * _k630 - _k605 * _k629
+        - _k634 * _k600 - _k609 * _k651 + _k708 - _k687 * _k613 - _k604 * _k672
+        - _k638 * _k110;
+    let _k710 = -(_k83 * _k314) - _k588 * _k318 - _k333 * _k79 - _k589 * _k201
+        - _k543 * _k89 - _k460 * _k590;
+    let _k711 = -(_k599 * _k616) - _k641 * _k607 - _k692 * _k612 - _k591 * _k621
+        - _k645 * _k603 - _k639 * _k609 - _k611 * _k684 - _k704 * _k709 - _k640 * _k110
+        - _k617 * _k601 - _k605 * _k619 - _k269 * _k644 - _k620 * _k608 - _k682 * _k604
+        + _k710 - _k500 * _k615;
+    let _k712 = _k707 * _k711;
+    let _k713 = -(_k44 * _k82) + 2.0 * _k80 * _k16 + 2.0 * _k81 * _k2;
+    let _k714 = 2.0 * _k16 * _k86 + 2.0 * _k2 * _k88 - _k87 * _k44;
+    let _k715 = -(2.0 * _k2 * _k77) + _k44 * _k78 - 2.0 * _k16 * _k76;
+    let _k716 = _k447 - _k309 * _k713 - _k551 * _k714 - _k715 * _k105;
+    let _k717 = _k614 * _k353;
+    let _k718 = -(2.0 * _k16 * _k175) + _k179 * _k44 - 2.0 * _k169 * _k2;
+    let _k719 = 2.0 * _k2 * _k209 + 2.0 * _k16 * _k208 - _k44 * _k210;
+    let _k720 = -(_k44 * _k205) + 2.0 * _k206 * _k2 + 2.0 * _k16 * _k204;
+    let _k721 = 2.50000279 + _k718 * _k349 - _k443 * _k719 - _k447 * _k714
+        + _k440 * _k713 + _k351 * _k720 + _k715 * _k346;
+    let _k722 = _k484 * _k717 - _k497;
+    let _k723 = _k722 * _k489;
+    let _k724 = -_k351 - _k327 * _k719 - _k718 * _k203 - 0.0005426192213171667 * _k720;
+    let _k725 = _k643 * _k266;
+    let _k726 = -_k467 + _k725 * _k245;
+    let _k727 = _k258 * _k726;
+    let _k728 = -(_k718 * _k215) + _k443 - _k720 * _k327 - _k457 * _k719;
+    let _k729 = -(_k718 * _k350) + _k688 - _k446 * _k719 - _k441 * _k713 - _k715 * _k347
+        - _k451 * _k714 - _k352 * _k720;
+    let _k730 = -_k349 - _k718 * _k184 - _k720 * _k203 - _k215 * _k719;
+    let _k731 = _k482 * _k717 + _k507 + _k508 - _k490 * _k722;
+    let _k732 = _k495 * _k731;
+    let _k733 = -(_k715 * _k109) - _k105 * _k714 - _k713 * _k85 - _k346;
+    let _k734 = _k533 + _k725 * _k231 + _k534 - _k256 * _k727;
+    let _k735 = _k734 * _k264;
+    let _k736 = -(_k309 * _k714) - 0.0005426192213171667 * _k713 - _k715 * _k85 - _k440;
+    let _k737 = -(_k540 * _k716) - _k506 * _k723 - _k724 * _k332 - _k470 * _k727
+        + _k502 * _k717 - _k728 * _k465 + _k729 + _k725 * _k344 - _k730 * _k553
+        - _k515 * _k732 - _k733 * _k342 - _k735 * _k539 - _k736 * _k471;
+    let _k738 = _k578 * _k737;
+    let _k739 = -(_k715 * _k337) - _k323 * _k720 - _k546 * _k714 - _k718 * _k202
+        - _k463 * _k719 - _k315 * _k713;
+    let _k740 = -(_k530 * _k732) - _k579 * _k737 - _k728 * _k211 - _k730 * _k181
+        - _k294 * _k734 - _k736 * _k302 + _k739 - _k722 * _k531 + _k725 * _k272
+        - _k733 * _k311 - _k282 * _k726 + _k519 * _k717 - _k207 * _k724 - _k716 * _k310;
+    let _k741 = _k587 * _k740;
+    let _k742 = -_k592;
+    let _k743 = -(_k664 * _k713) - _k673 * _k714 - _k720 * _k666 - _k668 * _k719
+        - _k718 * _k662 - _k715 * _k660 + _k742;
+    let _k744 = -(_k649 * _k727) - _k736 * _k651 - _k731 * _k634 - _k629 * _k724
+        + _k717 * _k623 - _k733 * _k638 - _k716 * _k652 - _k740 * _k696 - _k730 * _k627
+        - _k734 * _k672 - _k723 * _k632 - _k738 * _k675 + _k743 - _k650 * _k728
+        + _k725 * _k648;
+    let _k745 = _k703 * _k744;
+    let _k746 = -(_k460 * _k719) - _k718 * _k201 - _k314 * _k713 - _k715 * _k333
+        - _k543 * _k714 - _k720 * _k318;
+    let _k747 = -(_k730 * _k621) - _k735 * _k681 - _k619 * _k724 - _k645 * _k727
+        - _k692 * _k740 - _k641 * _k716 + _k746 - _k617 * _k732 - _k704 * _k744
+        - _k728 * _k620 + _k644 * _k343 - _k616 * _k723 + _k518 * _k717 - _k738 * _k684
+        - _k736 * _k639 - _k733 * _k640;
+    let _k748 = _k747 * _k707;
+    let _k749 = 1.0
+        / ((-(_k716 * _k714) - _k499 * _k717 + _k721 - _k738 * _k737 - _k720 * _k724
+            - _k741 * _k740 - _k736 * _k713 - _k715 * _k733 - _k730 * _k718
+            - _k722 * _k723 - _k726 * _k727 - _k744 * _k745 - _k728 * _k719
+            - _k734 * _k735 - _k725 * _k343 - _k731 * _k732) + (-(_k747 * _k748)));
+    let _k750 = _k589 * _k349 - _k443 * _k590 - _k447 * _k89 + _k351 * _k588
+        + _k83 * _k440 + _k346 * _k79;
+    let _k751 = (-(_k602 * _k727) - _k613 * _k740 - _k604 * _k735 - _k713 * _k609
+        - _k591 * _k718 - _k608 * _k719 - _k745 * _k709 - _k599 * _k722 - _k747 * _k712
+        - _k731 * _k601 - _k715 * _k110 - _k605 * _k720 + _k500 * _k717 + _k750
+        + _k725 * _k269 - _k607 * _k714) + (-(_k611 * _k737));
+    let _k752 = _k749 * _k751;
+    let _k753 = _k703 * _k709;
+    let _k754 = _k604 * _k264;
+    let _k755 = 2.50000279 - _k83 * _k312 - _k589 * _k191 - _k106 * _k79 - _k319 * _k588;
+    let _k756 = 1.0
+        / ((-(_k79 * _k110) - _k613 * _k612 - _k712 * _k711 - _k752 * _k751
+            - _k589 * _k591 - _k753 * _k709 - _k89 * _k607 - _k604 * _k754
+            - _k269 * _k606 - _k611 * _k610 - _k602 * _k603 - _k599 * _k598 + _k755
+            - _k605 * _k588 - _k590 * _k608 - _k500 * _k597)
+            + (-(_k601 * _k600) - _k83 * _k609));
+    let _k757 = u_FL_HFE * _k105 + base_wx * _k673 + base_wz * _k451 + u_FL_KFE * _k309
+        + base_wy * _k546 + base_vz * _k543 + u_FL_HAA * _k551 + base_vy * _k447;
+    let _k758 = _k251 + _k253 + _k255;
+    let _k759 = u_HL_HFE * _k758;
+    let _k760 = _k286 + _k290 + _k292;
+    let _k761 = base_wy * _k760;
+    let _k762 = u_HL_KFE * _k231;
+    let _k763 = base_vx * _k269 + base_wy * _k272 + base_vz * _k271 + u_HL_HAA * _k231
         + 0.0005426192213171667 * u_HL_KFE + u_HL_HFE * _k245 - base_vy * _k343
-        + base_wz * _k344 + base_wx * _k636;
-    let _k736 = 0.0001647932655248012 + 4.5093845e-5 + _k244 + _k263 + _k555;
-    let _k737 = base_wx * _k736;
-    let _k738 = base_vy * _k534;
-    let _k739 = _k531 + _k535 + _k537;
-    let _k740 = base_wz * _k739;
-    let _k741 = 0.0001647932655248012 + 4.5093845e-5 + _k244 + _k263;
-    let _k742 = u_HL_HAA * _k741;
-    let _k743 = base_vz * _k279;
-    let _k744 = u_HL_KFE * _k245;
-    let _k745 = _k635 + _k251 + _k253 + _k255;
-    let _k746 = base_wx * _k745;
-    let _k747 = base_vx * _k275;
-    let _k748 = _k465 + _k417 + _k467 + _k468;
-    let _k749 = base_wz * _k748;
-    let _k750 = -(base_vy * _k466);
-    let _k751 = _k268 + _k278 + _k280;
-    let _k752 = base_wy * _k751;
-    let _k753 = u_HL_HFE * _k265;
-    let _k754 = u_HL_HAA * _k730;
-    let _k755 = _k743 + _k744 + _k746 + _k747 + _k749 + _k750 + _k752 + _k753
-        - _k257 * _k735 + _k754;
-    let _k756 = base_vz * _k285;
-    let _k757 = _k731 + _k733 + _k734 - _k735 * _k233 + _k737 + _k738 + _k740 + _k742
-        - _k755 * _k259 + _k756;
-    let _k758 = u_HR_HFE * _k203 + base_vz * _k318 + u_HR_HAA * _k327
+        + base_wz * _k344 + base_wx * _k648;
+    let _k764 = 0.0001647932655248012 + 4.5093845e-5 + _k244 + _k263 + _k558;
+    let _k765 = base_wx * _k764;
+    let _k766 = base_vy * _k535;
+    let _k767 = _k532 + _k536 + _k538;
+    let _k768 = base_wz * _k767;
+    let _k769 = 0.0001647932655248012 + 4.5093845e-5 + _k244 + _k263;
+    let _k770 = u_HL_HAA * _k769;
+    let _k771 = base_vz * _k279;
+    let _k772 = u_HL_KFE * _k245;
+    let _k773 = _k647 + _k251 + _k253 + _k255;
+    let _k774 = base_wx * _k773;
+    let _k775 = base_vx * _k275;
+    let _k776 = _k466 + _k417 + _k468 + _k469;
+    let _k777 = base_wz * _k776;
+    let _k778 = -(base_vy * _k467);
+    let _k779 = _k268 + _k278 + _k280;
+    let _k780 = base_wy * _k779;
+    let _k781 = u_HL_HFE * _k265;
+    let _k782 = u_HL_HAA * _k758;
+    let _k783 = _k771 + _k772 + _k774 + _k775 + _k777 + _k778 + _k780 + _k781
+        - _k257 * _k763 + _k782;
+    let _k784 = base_vz * _k285;
+    let _k785 = _k759 + _k761 + _k762 - _k763 * _k233 + _k765 + _k766 + _k768 + _k770
+        - _k783 * _k259 + _k784;
+    let _k786 = u_HR_HFE * _k203 + base_vz * _k318 + u_HR_HAA * _k327
         + 0.0005426192213171667 * u_HR_KFE - base_vy * _k351 + base_wy * _k323
-        + base_wx * _k653 + base_vx * _k319 + base_wz * _k352;
-    let _k759 = base_vx * _k106 + base_wz * _k347 + base_wy * _k337 - base_vy * _k346
-        + base_vz * _k333 + u_FL_HFE * _k109 + base_wx * _k647 + u_FL_HAA * _k105
+        + base_wx * _k666 + base_vx * _k319 + base_wz * _k352;
+    let _k787 = base_vx * _k106 + base_wz * _k347 + base_wy * _k337 - base_vy * _k346
+        + base_vz * _k333 + u_FL_HFE * _k109 + base_wx * _k660 + u_FL_HAA * _k105
         + u_FL_KFE * _k85;
-    let _k760 = -(base_vy * _k349) + base_wx * _k649 + base_wz * _k350 + u_HR_HAA * _k215
+    let _k788 = -(base_vy * _k349) + base_wx * _k662 + base_wz * _k350 + u_HR_HAA * _k215
         + u_HR_HFE * _k184 + base_vx * _k191 + u_HR_KFE * _k203 + base_vz * _k201
         + base_wy * _k202;
-    let _k761 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k518 + u_FR_HAA * _k481
-        - base_vy * _k498 + base_wx * _k611 + base_vz * _k517 + base_vx * _k499
-        + base_wz * _k501 + u_FR_HFE * _k483;
-    let _k762 = _k521 + _k375 + _k523;
-    let _k763 = base_wy * _k762;
-    let _k764 = base_vz * _k520;
-    let _k765 = -(base_vy * _k496);
-    let _k766 = base_vx * _k369;
-    let _k767 = u_FR_HFE * _k503;
-    let _k768 = _k619 + _k474 + _k484 + _k485;
-    let _k769 = base_wx * _k768;
-    let _k770 = u_FR_KFE * _k483;
-    let _k771 = _k474 + _k484 + _k485;
-    let _k772 = u_FR_HAA * _k771;
-    let _k773 = _k495 + _k497 + _k435 + _k504;
-    let _k774 = base_wz * _k773;
-    let _k775 = _k763 + _k764 + _k765 + _k766 + _k767 + _k769 - _k487 * _k761 + _k770
-        + _k772 + _k774;
-    let _k776 = u_FL_HFE * _k105 + base_wx * _k660 + base_wz * _k451 + u_FL_KFE * _k309
-        + base_wy * _k545 + base_vz * _k542 + u_FL_HAA * _k550 + base_vy * _k447;
-    let _k777 = base_wy * _k462 + u_HR_KFE * _k327 + base_wx * _k655 + u_HR_HFE * _k215
-        + base_vy * _k443 + base_wz * _k446 + u_HR_HAA * _k456 + base_vz * _k459;
-    let _k778 = base_wx * _k651 + u_FL_HFE * _k85 + base_wz * _k441 + u_FL_HAA * _k309
+    let _k789 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k519 + u_FR_HAA * _k482
+        - base_vy * _k499 + base_wx * _k623 + base_vz * _k518 + base_vx * _k500
+        + base_wz * _k502 + u_FR_HFE * _k484;
+    let _k790 = _k522 + _k375 + _k524;
+    let _k791 = base_wy * _k790;
+    let _k792 = base_vz * _k521;
+    let _k793 = -(base_vy * _k497);
+    let _k794 = base_vx * _k369;
+    let _k795 = u_FR_HFE * _k504;
+    let _k796 = _k631 + _k475 + _k485 + _k486;
+    let _k797 = base_wx * _k796;
+    let _k798 = u_FR_KFE * _k484;
+    let _k799 = _k475 + _k485 + _k486;
+    let _k800 = u_FR_HAA * _k799;
+    let _k801 = _k496 + _k498 + _k435 + _k505;
+    let _k802 = base_wz * _k801;
+    let _k803 = _k791 + _k792 + _k793 + _k794 + _k795 + _k797 - _k488 * _k789 + _k798
+        + _k800 + _k802;
+    let _k804 = base_wy * _k463 + u_HR_KFE * _k327 + base_wx * _k668 + u_HR_HFE * _k215
+        + base_vy * _k443 + base_wz * _k446 + u_HR_HAA * _k457 + base_vz * _k460;
+    let _k805 = base_wx * _k664 + u_FL_HFE * _k85 + base_wz * _k441 + u_FL_HAA * _k309
         + base_wy * _k315 + base_vx * _k312 + 0.0005426192213171667 * u_FL_KFE
         + base_vz * _k314 - base_vy * _k440;
-    let _k779 = _k516 + _k519 + _k528;
-    let _k780 = (base_wx * _k671 - base_vz * _k673 + u_FL_KFE * _k315 + u_FL_HFE * _k337
-        + u_HL_KFE * _k272 + u_FR_HFE * _k762 + u_FR_HAA * _k779 + u_HR_HFE * _k202
-        + u_FL_HAA * _k545 + base_vx * _k583 + base_wy * _k576 + u_HL_HFE * _k751
-        + u_HL_HAA * _k732 + u_HR_KFE * _k323 + u_HR_HAA * _k462 + base_wz * _k439)
-        + (u_FR_KFE * _k518);
-    let _k781 = 0.0001647932655248012 + 4.5093845e-5 + _k491 + _k493 + _k558;
-    let _k782 = base_wx * _k781;
-    let _k783 = base_vz * _k527;
-    let _k784 = base_vy * _k508;
-    let _k785 = base_wy * _k779;
-    let _k786 = u_FR_KFE * _k481;
-    let _k787 = _k509 + _k511 + _k513;
-    let _k788 = base_wz * _k787;
-    let _k789 = 0.0001647932655248012 + 4.5093845e-5 + _k491 + _k493;
-    let _k790 = u_FR_HAA * _k789;
-    let _k791 = u_FR_HFE * _k771;
-    let _k792 = -(_k482 * _k761) - _k489 * _k775 + _k782 + _k783 + _k784 + _k785 + _k786
-        + _k788 + _k790 + _k791;
-    let _k793 = (u_FR_KFE * _k501 + u_HR_KFE * _k352 + u_FR_HFE * _k773
-        + u_FL_HFE * _k347 + u_HL_HFE * _k748 + base_wx * _k645 + u_FL_KFE * _k441
-        + base_wz * _k566 + u_HR_HAA * _k446 + u_HR_HFE * _k350 - base_vx * _k584
-        + base_vy * _k673 + u_FL_HAA * _k451 + u_HL_HAA * _k739 + base_wy * _k439
-        + u_HL_KFE * _k344) + (u_FR_HAA * _k787);
-    let _k794 = -(_k755 * _k536) - _k761 * _k502 - _k515 * _k792 + _k793 - _k568 * _k735
-        - _k539 * _k776 - _k464 * _k777 - _k758 * _k332 - _k470 * _k778 - _k342 * _k759
-        - _k569 * _k775 - _k757 * _k567 - _k760 * _k552;
-    let _k795 = -(_k207 * _k758) - _k311 * _k759 - _k755 * _k282 - _k775 * _k530
-        - _k294 * _k757 - _k181 * _k760 - _k776 * _k310 - _k522 * _k761 - _k777 * _k211
-        - _k778 * _k302 + _k780 - _k295 * _k735 - _k794 * _k571 - _k792 * _k577;
-    let _k796 = (u_FL_KFE * _k651 + u_FR_HAA * _k781 + u_HR_HAA * _k655
-        + u_FL_HAA * _k660 + u_FR_HFE * _k768 + base_wx * _k683 + u_HR_KFE * _k653
-        + base_wy * _k671 + base_vz * _k584 + u_FR_KFE * _k611 + u_HR_HFE * _k649
-        + u_FL_HFE * _k647 + u_HL_KFE * _k636 + base_wz * _k645 + u_HL_HAA * _k736
-        - base_vy * _k583) + (u_HL_HFE * _k745);
-    let _k797 = -(_k794 * _k663) - _k792 * _k622 - _k617 * _k758 - _k618 * _k761
-        - _k659 * _k757 - _k760 * _k615 - _k626 * _k759 - _k638 * _k777 - _k646 * _k735
-        - _k677 * _k775 + _k796 - _k776 * _k640 - _k778 * _k639 - _k795 * _k678
-        - _k657 * _k755;
-    let _k798 = -(base_wy * _k673) + base_wx * _k584 + u_FL_HFE * _k333
-        + u_FR_HFE * _k520 + u_FL_HAA * _k542 + u_HL_KFE * _k271 + u_HR_KFE * _k318
-        + 2.50000279 * base_vz + u_HL_HFE * _k279 + u_HR_HAA * _k459 + u_HL_HAA * _k285
-        + u_HR_HFE * _k201 + u_FR_HAA * _k527 + u_FL_KFE * _k314 + u_FR_KFE * _k517;
-    let _k799 = -(_k775 * _k666) - _k761 * _k603 - _k675 * _k795 - _k606 * _k792
-        - _k634 * _k755 - _k632 * _k735 - _k686 * _k797 - _k668 * _k757 - _k760 * _k609
-        + _k798 - _k608 * _k777 - _k628 * _k759 - _k607 * _k758 - _k778 * _k627
-        - _k629 * _k776 - _k794 * _k687;
-    let _k800 = u_FR_HAA * _k508 - u_FL_KFE * _k440 - u_HR_KFE * _k351 + base_wz * _k673
-        + u_HL_HAA * _k534 - base_wx * _k583 - u_HL_KFE * _k343 - u_FR_HFE * _k496
-        + u_FL_HAA * _k447 + u_HR_HAA * _k443 + 2.50000279 * base_vy - u_HL_HFE * _k466
-        - u_FL_HFE * _k346 - u_FR_KFE * _k498 - u_HR_HFE * _k349;
-    let _k801 = (-(_k713 * _k757) - _k700 * _k758 - _k695 * _k759 - _k760 * _k698
-        - _k755 * _k706 + _k761 * _k697 - _k799 * _k722 - _k778 * _k693 - _k716 * _k794
-        + _k704 * _k735 + _k800 - _k720 * _k797 - _k792 * _k710 - _k777 * _k699
-        - _k718 * _k795 - _k776 * _k694) + (-(_k775 * _k702));
-    let _k802 = u_HR_KFE * _k319 + u_HL_KFE * _k269 + 2.50000279 * base_vx
-        + u_HL_HFE * _k275 - base_wz * _k584 + u_FR_HFE * _k369 + u_FL_KFE * _k312
-        + u_FR_KFE * _k499 + base_wy * _k583 + u_FL_HFE * _k106 + u_HR_HFE * _k191;
-    let _k803 = _k729
-        * ((-(_k728 * _k757) - _k726 * _k801 - _k755 * _k591 - _k580 * _k760
-            - _k601 * _k795 - _k587 * _k775 - _k594 * _k735 - _k777 * _k581
-            - _k585 * _k761 - _k799 * _k692 + _k802 - _k579 * _k758 - _k778 * _k83
-            - _k599 * _k794 - _k776 * _k89 - _k792 * _k589)
-            + (-(_k79 * _k759) - _k727 * _k797));
-    let _k804 = -(_k726 * _k803) + _k724 * _k801;
-    let _k805 = -(_k692 * _k803) - _k722 * _k804 + _k799 * _k689;
-    let _k806 = -(_k720 * _k804) - _k727 * _k803 + _k685 * _k797 - _k686 * _k805;
-    let _k807 = -(_k675 * _k805) + _k578 * _k795 - _k806 * _k678 - _k601 * _k803
-        - _k718 * _k804;
-    let _k808 = -(_k599 * _k803) - _k716 * _k804 - _k571 * _k807 + _k794 * _k570
-        - _k805 * _k687 - _k663 * _k806;
-    let _k809 = -(_k804 * _k699) - _k807 * _k211 - _k638 * _k806 - _k805 * _k608
-        - _k581 * _k803 - _k464 * _k808;
-    let _k810 = -(_k580 * _k803) - _k805 * _k609 - _k808 * _k552 - _k698 * _k804
-        - _k615 * _k806 - _k181 * _k807;
-    let _k811 = -(_k700 * _k804) - _k617 * _k806 - _k607 * _k805 - _k808 * _k332
-        - _k803 * _k579 - _k807 * _k207;
-    let _k812 = -(_k653 * _k806 + _k319 * _k803 + _k805 * _k318 + _k327 * _k809
-        + _k810 * _k203 + 0.0005426192213171667 * _k811 - _k351 * _k804 + _k352 * _k808
-        + _k323 * _k807) + _k758;
-    let _k813 = _k760
-        - (_k191 * _k803 + _k202 * _k807 + _k810 * _k184 + _k203 * _k811 - _k349 * _k804
-            + _k350 * _k808 + _k215 * _k809 + _k805 * _k201 + _k649 * _k806);
-    let _k814 = _k264 * _k757 - _k808 * _k567 - _k728 * _k803 - _k659 * _k806
-        - _k294 * _k807 - _k713 * _k804 - _k668 * _k805;
-    let _k815 = -(_k634 * _k805) - _k536 * _k808 + _k755 * _k258 - _k282 * _k807
-        - _k706 * _k804 - _k657 * _k806 - _k591 * _k803 - _k814 * _k259;
-    let _k816 = -(_k815 * _k257) - _k646 * _k806 - _k594 * _k803 - _k814 * _k233
-        + _k232 * _k735 - _k805 * _k632 + _k704 * _k804 - _k295 * _k807 - _k568 * _k808;
-    let _k817 = _k735
-        - (_k271 * _k805 + 0.0005426192213171667 * _k816 + _k807 * _k272 + _k815 * _k245
-            + _k269 * _k803 - _k804 * _k343 + _k344 * _k808 + _k231 * _k814
-            + _k636 * _k806);
-    let _k818 = _k743 + _k744 + _k746 + _k747 + _k749 + _k750 + _k752 + _k753 + _k754
-        - _k817 * _k257
-        - (_k748 * _k808 + _k745 * _k806 - _k466 * _k804 + _k275 * _k803 + _k807 * _k751
-            + _k805 * _k279 + _k814 * _k730 + _k815 * _k265 + _k816 * _k245);
-    let _k819 = -(_k803 * _k589) - _k807 * _k577 - _k515 * _k808 - _k805 * _k606
-        - _k804 * _k710 - _k622 * _k806 + _k494 * _k792;
-    let _k820 = -(_k489 * _k819) - _k587 * _k803 - _k677 * _k806 - _k702 * _k804
-        - _k569 * _k808 + _k775 * _k488 - _k807 * _k530 - _k805 * _k666;
-    let _k821 = -(_k522 * _k807) - _k805 * _k603 - _k585 * _k803 + _k232 * _k761
-        - _k618 * _k806 - _k482 * _k819 - _k808 * _k502 - _k487 * _k820 + _k804 * _k697;
-    let _k822 = _k761
-        - (_k819 * _k481 + _k501 * _k808 + _k517 * _k805 + _k806 * _k611 + _k499 * _k803
-            + _k807 * _k518 + 0.0005426192213171667 * _k821 + _k820 * _k483
-            - _k498 * _k804);
-    let _k823 = -(_k487 * _k822)
-        + (_k763 + _k764 + _k765 + _k766 + _k767 + _k769 + _k770 + _k772 + _k774)
-        - (_k503 * _k820 + _k821 * _k483 + _k768 * _k806 + _k771 * _k819 + _k762 * _k807
-            - _k496 * _k804 + _k773 * _k808 + _k805 * _k520 + _k369 * _k803);
-    let _k824 = -(_k693 * _k804) - _k627 * _k805 - _k639 * _k806 - _k470 * _k808
-        - _k807 * _k302 - _k83 * _k803;
-    let _k825 = -(_k539 * _k808) - _k310 * _k807 - _k629 * _k805 - _k804 * _k694
-        - _k640 * _k806 - _k89 * _k803;
-    let _k826 = -(_k808 * _k342) - _k695 * _k804 - _k803 * _k79 - _k626 * _k806
-        - _k807 * _k311 - _k805 * _k628;
-    let _k827 = _k776
-        - (_k451 * _k808 + _k545 * _k807 + _k542 * _k805 + _k447 * _k804 + _k550 * _k825
-            + _k826 * _k105 + _k660 * _k806 + _k824 * _k309);
-    let _k828 = _k731 + _k733 + _k734 + _k737 + _k738 + _k740 + _k742 + _k756
-        - (_k534 * _k804 + _k815 * _k730 + _k805 * _k285 + _k807 * _k732 + _k814 * _k741
-            + _k736 * _k806 + _k739 * _k808 + _k816 * _k231) - _k817 * _k233
-        - _k818 * _k259;
-    let _k829 = -(_k655 * _k806 + _k327 * _k811 + _k810 * _k215 + _k807 * _k462
-        + _k443 * _k804 + _k456 * _k809 + _k459 * _k805 + _k446 * _k808) + _k777;
-    let _k830 = -(_k337 * _k807 + _k808 * _k347 + _k826 * _k109 + _k333 * _k805
-        + _k105 * _k825 + _k824 * _k85 - _k346 * _k804 + _k106 * _k803 + _k647 * _k806)
-        + _k759;
-    let _k831 = _k782 + _k783 + _k784 + _k785 + _k786 + _k788 + _k790 + _k791
-        - _k489 * _k823 - _k482 * _k822
-        - (_k821 * _k481 + _k805 * _k527 + _k789 * _k819 + _k781 * _k806 + _k508 * _k804
-            + _k779 * _k807 + _k787 * _k808 + _k771 * _k820);
-    let _k832 = _k778
-        - (_k441 * _k808 + _k312 * _k803 + 0.0005426192213171667 * _k824 - _k440 * _k804
-            + _k651 * _k806 + _k826 * _k85 + _k807 * _k315 + _k805 * _k314
-            + _k309 * _k825);
-    let _k833 = _k793
-        - ((_k739 * _k814 + _k439 * _k807 + _k787 * _k819 + _k352 * _k811 + _k446 * _k809
-            + _k441 * _k824 + _k826 * _k347 + _k810 * _k350 + _k815 * _k748
-            + _k344 * _k816 + _k773 * _k820 + _k501 * _k821 + _k673 * _k804
-            + _k645 * _k806 + _k566 * _k808 + _k451 * _k825) + (-(_k803 * _k584)))
-        - _k828 * _k567 - _k812 * _k332 - _k464 * _k829 - _k822 * _k502 - _k569 * _k823
-        - _k830 * _k342 - _k568 * _k817 - _k515 * _k831 - _k552 * _k813 - _k539 * _k827
-        - _k470 * _k832 - _k818 * _k536;
-    let _k834 = -(_k530 * _k823) - _k181 * _k813
-        + (-((_k824 * _k315 + _k576 * _k807 + _k462 * _k809 + _k545 * _k825
-            + _k816 * _k272 + _k439 * _k808 + _k821 * _k518 + _k323 * _k811
-            + _k814 * _k732 + _k337 * _k826 + _k583 * _k803 + _k815 * _k751
-            - _k673 * _k805 + _k779 * _k819 + _k810 * _k202 + _k762 * _k820)
-            + (_k671 * _k806)) + _k780) - _k310 * _k827 - _k522 * _k822 - _k817 * _k295
-        - _k828 * _k294 - _k207 * _k812 - _k571 * _k833 - _k577 * _k831 - _k832 * _k302
-        - _k818 * _k282 - _k830 * _k311 - _k829 * _k211;
-    let _k835 = -(_k828 * _k659) - _k639 * _k832 - _k638 * _k829
-        + (-((_k683 * _k806 + _k810 * _k649 + _k736 * _k814 + _k821 * _k611
-            + _k655 * _k809 + _k660 * _k825 + _k653 * _k811 + _k819 * _k781
-            + _k824 * _k651 - _k583 * _k804 + _k805 * _k584 + _k768 * _k820
-            + _k816 * _k636 + _k815 * _k745 + _k808 * _k645 + _k826 * _k647)
-            + (_k671 * _k807)) + _k796) - _k615 * _k813 - _k657 * _k818 - _k646 * _k817
-        - _k663 * _k833 - _k830 * _k626 - _k678 * _k834 - _k677 * _k823 - _k617 * _k812
-        - _k622 * _k831 - _k640 * _k827 - _k822 * _k618;
-    let _k836 = -(_k818 * _k634) - _k629 * _k827 - _k687 * _k833 - _k822 * _k603
-        - _k686 * _k835 - _k608 * _k829 - _k606 * _k831 - _k823 * _k666 - _k627 * _k832
-        - _k607 * _k812 - _k828 * _k668 - _k632 * _k817
-        + (-(_k542 * _k825 + _k271 * _k816 + _k820 * _k520 + _k517 * _k821
-            + _k819 * _k527 + _k826 * _k333 + _k459 * _k809 + 2.50000279 * _k805
-            + _k811 * _k318 - _k673 * _k807 + _k814 * _k285 + _k584 * _k806
-            + _k810 * _k201 + _k824 * _k314 + _k815 * _k279) + _k798) - _k675 * _k834
-        - _k830 * _k628 - _k609 * _k813;
-    let _k837 = (-(_k718 * _k834)
-        + (_k800
-            - (-(_k826 * _k346) - _k496 * _k820 - _k824 * _k440 - _k351 * _k811
-                - _k583 * _k806 - _k821 * _k498 + _k819 * _k508 + _k673 * _k808
-                - _k466 * _k815 + _k443 * _k809 - _k816 * _k343 + _k534 * _k814
-                + 2.50000279 * _k804 - _k810 * _k349 + _k447 * _k825)) - _k836 * _k722
-        - _k700 * _k812 + _k704 * _k817 - _k818 * _k706 - _k693 * _k832 - _k695 * _k830
-        - _k716 * _k833 - _k828 * _k713 - _k702 * _k823 - _k720 * _k835 - _k694 * _k827
-        + _k822 * _k697 - _k698 * _k813 - _k831 * _k710) + (-(_k829 * _k699));
-    let _k838 = (-(_k579 * _k812) - _k580 * _k813 - _k818 * _k591 - _k587 * _k823
-        - _k601 * _k834 - _k726 * _k837
-        + (_k802
-            - (_k816 * _k269 + _k826 * _k106 - _k808 * _k584 + _k810 * _k191
-                + 2.50000279 * _k803 + _k499 * _k821 + _k583 * _k807 + _k369 * _k820
-                + _k824 * _k312 + _k319 * _k811 + _k275 * _k815)) - _k829 * _k581
-        - _k599 * _k833 - _k836 * _k692 - _k830 * _k79 - _k585 * _k822 - _k83 * _k832
-        - _k727 * _k835 - _k589 * _k831 - _k594 * _k817)
-        + (-(_k828 * _k728) - _k89 * _k827);
-    let _k839 = _k838 * _k729;
-    let _k840 = _k803 + _k839;
-    let _k841 = -(_k726 * _k839) + _k724 * _k837;
-    let _k842 = _k841 + _k804;
-    let _k843 = _k836 * _k689 - _k841 * _k722 - _k692 * _k839;
-    let _k844 = _k805 + _k843;
-    let _k845 = -(_k841 * _k720) - _k686 * _k843 - _k727 * _k839 + _k685 * _k835;
-    let _k846 = _k845 + _k806;
-    let _k847 = -(_k845 * _k678) - _k718 * _k841 - _k601 * _k839 - _k675 * _k843
-        + _k578 * _k834;
-    let _k848 = _k807 + _k847;
-    let _k849 = -(_k571 * _k847) - _k687 * _k843 - _k845 * _k663 - _k599 * _k839
-        + _k570 * _k833 - _k716 * _k841;
-    let _k850 = _k849 + _k808;
-    let _k851 = -(_k589 * _k839) - _k841 * _k710 - _k606 * _k843 - _k577 * _k847
-        - _k845 * _k622 - _k515 * _k849 + _k494 * _k831;
-    let _k852 = -(_k569 * _k849) - _k666 * _k843 + _k488 * _k823 - _k489 * _k851
-        - _k845 * _k677 - _k530 * _k847 - _k841 * _k702 - _k587 * _k839;
-    let _k853 = -(_k845 * _k659) - _k728 * _k839 - _k713 * _k841 + _k828 * _k264
-        - _k849 * _k567 - _k294 * _k847 - _k668 * _k843;
-    let _k854 = -(_k536 * _k849) - _k591 * _k839 - _k853 * _k259 - _k841 * _k706
-        - _k634 * _k843 - _k282 * _k847 + _k818 * _k258 - _k657 * _k845;
-    _out[0] = _k840;
-    _out[1] = _k842;
-    _out[2] = _k844;
-    _out[3] = _k846;
-    _out[4] = _k848;
-    _out[5] = _k850;
-    _out[6] = _k819 + _k851;
-    _out[7] = _k852 + _k820;
-    _out[8] = -(_k487 * _k852) + _k232 * _k822 - _k845 * _k618 + _k841 * _k697
-        - _k849 * _k502 - _k482 * _k851 - _k585 * _k839 - _k522 * _k847 - _k603 * _k843
-        + _k821;
-    _out[9] = _k853 + _k814;
-    _out[10] = _k815 + _k854;
-    _out[11] = _k816
-        + (-(_k594 * _k839) - _k853 * _k233 - _k845 * _k646 + _k704 * _k841
-            - _k295 * _k847 - _k568 * _k849 - _k632 * _k843 - _k257 * _k854
-            + _k232 * _k817);
-    _out[12] = -(_k470 * _k850) - _k848 * _k302 - _k846 * _k639 - _k693 * _k842
-        - _k627 * _k844 - _k83 * _k840;
-    _out[13] = -(_k850 * _k342) - _k79 * _k840 - _k695 * _k842 - _k628 * _k844
-        - _k846 * _k626 - _k848 * _k311;
-    _out[14] = -(_k89 * _k840) - _k846 * _k640 - _k310 * _k848 - _k629 * _k844
-        - _k842 * _k694 - _k539 * _k850;
-    _out[15] = -(_k638 * _k846) - _k581 * _k840 - _k211 * _k848 - _k842 * _k699
-        - _k608 * _k844 - _k464 * _k850;
-    _out[16] = -(_k698 * _k842) - _k615 * _k846 - _k181 * _k848 - _k609 * _k844
-        - _k580 * _k840 - _k850 * _k552;
-    _out[17] = -(_k207 * _k848) - _k607 * _k844 - _k617 * _k846 - _k850 * _k332
-        - _k579 * _k840 - _k700 * _k842;
+    let _k806 = _k517 + _k520 + _k529;
+    let _k807 = (base_wx * _k685 - base_vz * _k688 + u_FL_KFE * _k315 + u_FL_HFE * _k337
+        + u_HL_KFE * _k272 + u_FR_HFE * _k790 + u_FR_HAA * _k806 + u_HR_HFE * _k202
+        + u_FL_HAA * _k546 + base_vx * _k592 + base_wy * _k584 + u_HL_HFE * _k779
+        + u_HL_HAA * _k760 + u_HR_KFE * _k323 + u_HR_HAA * _k463 + base_wz * _k439)
+        + (u_FR_KFE * _k519);
+    let _k808 = 0.0001647932655248012 + 4.5093845e-5 + _k492 + _k494 + _k561;
+    let _k809 = base_wx * _k808;
+    let _k810 = base_vz * _k528;
+    let _k811 = base_vy * _k509;
+    let _k812 = base_wy * _k806;
+    let _k813 = u_FR_KFE * _k482;
+    let _k814 = _k510 + _k512 + _k514;
+    let _k815 = base_wz * _k814;
+    let _k816 = 0.0001647932655248012 + 4.5093845e-5 + _k492 + _k494;
+    let _k817 = u_FR_HAA * _k816;
+    let _k818 = u_FR_HFE * _k799;
+    let _k819 = -(_k483 * _k789) - _k490 * _k803 + _k809 + _k810 + _k811 + _k812 + _k813
+        + _k815 + _k817 + _k818;
+    let _k820 = (u_FR_KFE * _k502 + u_HR_KFE * _k352 + u_FR_HFE * _k801
+        + u_FL_HFE * _k347 + u_HL_HFE * _k776 + base_wx * _k657 + u_FL_KFE * _k441
+        + base_wz * _k569 + u_HR_HAA * _k446 + u_HR_HFE * _k350 - base_vx * _k594
+        + base_vy * _k688 + u_FL_HAA * _k451 + u_HL_HAA * _k767 + base_wy * _k439
+        + u_HL_KFE * _k344) + (u_FR_HAA * _k814);
+    let _k821 = -(_k783 * _k537) - _k789 * _k503 - _k516 * _k819 + _k820 - _k572 * _k763
+        - _k540 * _k757 - _k465 * _k804 - _k786 * _k332 - _k471 * _k805 - _k342 * _k787
+        - _k575 * _k803 - _k785 * _k571 - _k788 * _k553;
+    let _k822 = -(_k207 * _k786) - _k311 * _k787 - _k783 * _k282 - _k803 * _k531
+        - _k294 * _k785 - _k181 * _k788 - _k757 * _k310 - _k523 * _k789 - _k804 * _k211
+        - _k805 * _k302 + _k807 - _k295 * _k763 - _k821 * _k579 - _k819 * _k586;
+    let _k823 = (u_FL_KFE * _k664 + u_FR_HAA * _k808 + u_HR_HAA * _k668
+        + u_FL_HAA * _k673 + u_FR_HFE * _k796 + base_wx * _k701 + u_HR_KFE * _k666
+        + base_wy * _k685 + base_vz * _k594 + u_FR_KFE * _k623 + u_HR_HFE * _k662
+        + u_FL_HFE * _k660 + u_HL_KFE * _k648 + base_wz * _k657 + u_HL_HAA * _k764
+        - base_vy * _k592) + (u_HL_HFE * _k773);
+    let _k824 = -(_k821 * _k676) - _k819 * _k634 - _k629 * _k786 - _k630 * _k789
+        - _k672 * _k785 - _k788 * _k627 - _k638 * _k787 - _k650 * _k804 - _k659 * _k763
+        - _k695 * _k803 + _k823 - _k757 * _k652 - _k805 * _k651 - _k822 * _k696
+        - _k670 * _k783;
+    let _k825 = -(base_wy * _k688) + base_wx * _k594 + u_FL_HFE * _k333
+        + u_FR_HFE * _k521 + u_FL_HAA * _k543 + u_HL_KFE * _k271 + u_HR_KFE * _k318
+        + 2.50000279 * base_vz + u_HL_HFE * _k279 + u_HR_HAA * _k460 + u_HL_HAA * _k285
+        + u_HR_HFE * _k201 + u_FR_HAA * _k528 + u_FL_KFE * _k314 + u_FR_KFE * _k518;
+    let _k826 = -(_k803 * _k679) - _k789 * _k615 - _k692 * _k822 - _k618 * _k819
+        - _k646 * _k783 - _k644 * _k763 - _k704 * _k824 - _k682 * _k785 - _k788 * _k621
+        + _k825 - _k620 * _k804 - _k640 * _k787 - _k619 * _k786 - _k805 * _k639
+        - _k641 * _k757 - _k821 * _k705;
+    let _k827 = u_FR_HAA * _k509 - u_FL_KFE * _k440 - u_HR_KFE * _k351 + base_wz * _k688
+        + u_HL_HAA * _k535 - base_wx * _k592 - u_HL_KFE * _k343 - u_FR_HFE * _k497
+        + u_FL_HAA * _k447 + u_HR_HAA * _k443 + 2.50000279 * base_vy - u_HL_HFE * _k467
+        - u_FL_HFE * _k346 - u_FR_KFE * _k499 - u_HR_HFE * _k349;
+    let _k828 = (-(_k735 * _k785) - _k720 * _k786 - _k715 * _k787 - _k788 * _k718
+        - _k783 * _k727 + _k789 * _k717 - _k826 * _k748 - _k805 * _k713 - _k738 * _k821
+        + _k725 * _k763 + _k827 - _k745 * _k824 - _k819 * _k732 - _k804 * _k719
+        - _k741 * _k822 - _k757 * _k714) + (-(_k803 * _k723));
+    let _k829 = u_HR_KFE * _k319 + u_HL_KFE * _k269 + 2.50000279 * base_vx
+        + u_HL_HFE * _k275 - base_wz * _k594 + u_FR_HFE * _k369 + u_FL_KFE * _k312
+        + u_FR_KFE * _k500 + base_wy * _k592 + u_FL_HFE * _k106 + u_HR_HFE * _k191;
+    let _k830 = _k756
+        * ((-(_k754 * _k785) - _k752 * _k828 - _k783 * _k603 - _k589 * _k788
+            - _k613 * _k822 - _k599 * _k803 - _k606 * _k763 - _k804 * _k590
+            - _k597 * _k789 - _k826 * _k712 + _k829 - _k588 * _k786 - _k805 * _k83
+            - _k611 * _k821 - _k757 * _k89 - _k819 * _k601)
+            + (-(_k79 * _k787) - _k753 * _k824));
+    let _k831 = -(_k752 * _k830) + _k749 * _k828;
+    let _k832 = -(_k712 * _k830) - _k748 * _k831 + _k826 * _k707;
+    let _k833 = -(_k745 * _k831) - _k753 * _k830 + _k703 * _k824 - _k704 * _k832;
+    let _k834 = -(_k692 * _k832) + _k587 * _k822 - _k833 * _k696 - _k613 * _k830
+        - _k741 * _k831;
+    let _k835 = -(_k611 * _k830) - _k738 * _k831 - _k579 * _k834 + _k821 * _k578
+        - _k832 * _k705 - _k676 * _k833;
+    let _k836 = _k757
+        - (_k552 * _k834 + _k607 * _k830 + _k555 * _k835 + _k716 * _k831 + _k678 * _k832
+            + _k674 * _k833);
+    let _k837 = -(_k728 * _k831 + _k669 * _k833 + _k832 * _k683 + _k608 * _k830
+        + _k464 * _k834 + _k835 * _k576) + _k804;
+    let _k838 = _k264 * _k785 - _k835 * _k571 - _k754 * _k830 - _k672 * _k833
+        - _k294 * _k834 - _k735 * _k831 - _k682 * _k832;
+    let _k839 = -(_k646 * _k832) - _k537 * _k835 + _k783 * _k258 - _k282 * _k834
+        - _k727 * _k831 - _k670 * _k833 - _k603 * _k830 - _k838 * _k259;
+    let _k840 = -(_k839 * _k257) - _k659 * _k833 - _k606 * _k830 - _k838 * _k233
+        + _k232 * _k763 - _k832 * _k644 + _k725 * _k831 - _k295 * _k834 - _k572 * _k835;
+    let _k841 = _k763
+        - (_k271 * _k832 + 0.0005426192213171667 * _k840 + _k834 * _k272 + _k839 * _k245
+            + _k269 * _k830 - _k831 * _k343 + _k344 * _k835 + _k231 * _k838
+            + _k648 * _k833);
+    let _k842 = _k771 + _k772 + _k774 + _k775 + _k777 + _k778 + _k780 + _k781 + _k782
+        - _k841 * _k257
+        - (_k776 * _k835 + _k773 * _k833 - _k467 * _k831 + _k275 * _k830 + _k834 * _k779
+            + _k832 * _k279 + _k838 * _k758 + _k839 * _k265 + _k840 * _k245);
+    let _k843 = _k759 + _k761 + _k762 + _k765 + _k766 + _k768 + _k770 + _k784
+        - (_k535 * _k831 + _k839 * _k758 + _k832 * _k285 + _k834 * _k760 + _k838 * _k769
+            + _k764 * _k833 + _k767 * _k835 + _k840 * _k231) - _k841 * _k233
+        - _k842 * _k259;
+    let _k844 = -(_k830 * _k601) - _k834 * _k586 - _k516 * _k835 - _k832 * _k618
+        - _k831 * _k732 - _k634 * _k833 + _k495 * _k819;
+    let _k845 = -(_k490 * _k844) - _k599 * _k830 - _k695 * _k833 - _k723 * _k831
+        - _k575 * _k835 + _k803 * _k489 - _k834 * _k531 - _k832 * _k679;
+    let _k846 = -(_k523 * _k834) - _k832 * _k615 - _k597 * _k830 + _k232 * _k789
+        - _k630 * _k833 - _k483 * _k844 - _k835 * _k503 - _k488 * _k845 + _k831 * _k717;
+    let _k847 = _k789
+        - (_k844 * _k482 + _k502 * _k835 + _k518 * _k832 + _k833 * _k623 + _k500 * _k830
+            + _k834 * _k519 + 0.0005426192213171667 * _k846 + _k845 * _k484
+            - _k499 * _k831);
+    let _k848 = -(_k488 * _k847)
+        + (_k791 + _k792 + _k793 + _k794 + _k795 + _k797 + _k798 + _k800 + _k802)
+        - (_k504 * _k845 + _k846 * _k484 + _k796 * _k833 + _k799 * _k844 + _k790 * _k834
+            - _k497 * _k831 + _k801 * _k835 + _k832 * _k521 + _k369 * _k830);
+    let _k849 = _k809 + _k810 + _k811 + _k812 + _k813 + _k815 + _k817 + _k818
+        - _k490 * _k848 - _k483 * _k847
+        - (_k846 * _k482 + _k832 * _k528 + _k816 * _k844 + _k808 * _k833 + _k509 * _k831
+            + _k806 * _k834 + _k814 * _k835 + _k799 * _k845);
+    let _k850 = _k788
+        - (_k832 * _k628 + _k663 * _k833 + _k730 * _k831 + _k591 * _k830 + _k574 * _k835
+            + _k216 * _k834);
+    let _k851 = _k805
+        - (_k736 * _k831 + _k665 * _k833 + _k316 * _k834 + _k832 * _k677 + _k830 * _k609
+            + _k577 * _k835);
+    let _k852 = -(_k605 * _k830 + _k556 * _k835 + _k832 * _k622 + _k833 * _k667
+        + _k834 * _k328 + _k831 * _k724) + _k786;
+    let _k853 = -(_k830 * _k110 + _k338 * _k834 + _k832 * _k642 + _k835 * _k573
+        + _k733 * _k831 + _k661 * _k833) + _k787;
+    let _k854 = -(_k465 * _k837) - _k843 * _k571 - _k847 * _k503 - _k575 * _k848
+        - _k572 * _k841 - _k516 * _k849 - _k850 * _k553 - _k471 * _k851 - _k540 * _k836
+        - _k842 * _k537 - _k852 * _k332 - _k853 * _k342
+        + (_k820
+            - (_k767 * _k838 + _k814 * _k844 + _k680 * _k832 + _k729 * _k831
+                + _k596 * _k830 + _k452 * _k834 + _k839 * _k776 + _k344 * _k840
+                + _k801 * _k845 + _k570 * _k835 + _k502 * _k846 + _k658 * _k833));
+    let _k855 = -(_k686 * _k833 + _k840 * _k272 + _k739 * _k831 + _k846 * _k519
+        + _k838 * _k760 + _k593 * _k830 + _k839 * _k779 + _k832 * _k690 + _k806 * _k844
+        + _k585 * _k834 + _k790 * _k845
+        + (-(_k323 * _k332) - _k202 * _k553 - _k471 * _k315 + _k439 - _k337 * _k342
+            - _k465 * _k463 - _k540 * _k546) * _k835);
+    let _k856 = -(_k531 * _k848) - _k523 * _k847 - _k853 * _k311 - _k181 * _k850
+        - _k841 * _k295 - _k843 * _k294 - _k586 * _k849 - _k842 * _k282 - _k851 * _k302
+        - _k852 * _k207 - _k836 * _k310 + (_k855 + _k807) - _k854 * _k579
+        - _k211 * _k837;
+    let _k857 = -((-(_k447 * _k310) + _k181 * _k349 + _k346 * _k311 + _k440 * _k302
+        - _k443 * _k211 + _k351 * _k207) * _k834 - _k497 * _k845
+        + (_k627 * _k349 + _k440 * _k651 + _k351 * _k629 - _k447 * _k652 + _k346 * _k638
+            + _k742 - _k650 * _k443) * _k833 - _k846 * _k499 + _k721 * _k831
+        + _k844 * _k509 - _k467 * _k839 + _k830 * _k750 - _k840 * _k343
+        + _k835
+            * (_k688 + _k351 * _k332 + _k471 * _k440 + _k349 * _k553 - _k465 * _k443
+                + _k346 * _k342 - _k540 * _k447)
+        + _k832
+            * (_k351 * _k619 - _k620 * _k443 + _k346 * _k640 + _k639 * _k440
+                + _k621 * _k349 - _k447 * _k641) + _k535 * _k838);
+    let _k858 = -(_k834
+        * (-(_k181 * _k662) - _k664 * _k302 - _k660 * _k311 + _k685 - _k673 * _k310
+            - _k211 * _k668 - _k666 * _k207)
+        + (-(_k666 * _k332) - _k540 * _k673 - _k471 * _k664 + _k657 - _k465 * _k668
+            - _k662 * _k553 - _k660 * _k342) * _k835 + _k764 * _k838 + _k846 * _k623
+        + _k702 * _k833 + _k832 * _k693 + _k844 * _k808 + _k796 * _k845 + _k840 * _k648
+        + _k830 * _k708 + _k839 * _k773 + _k831 * _k743);
+    let _k859 = -(_k843 * _k672) - _k854 * _k676 + (_k858 + _k823) - _k836 * _k652
+        - _k670 * _k842 - _k659 * _k841 - _k627 * _k850 - _k695 * _k848 - _k851 * _k651
+        - _k650 * _k837 - _k629 * _k852 - _k634 * _k849 - _k856 * _k696 - _k853 * _k638
+        - _k847 * _k630;
+    let _k860 = -(_k271 * _k840 + _k845 * _k521 + _k518 * _k846 + _k844 * _k528
+        + (-(_k650 * _k460) - _k314 * _k651 - _k629 * _k318 - _k627 * _k201
+            - _k333 * _k638 + _k594 - _k543 * _k652) * _k833 + _k832 * _k706
+        + _k830 * _k710 + _k838 * _k285
+        + (-(_k543 * _k310) - _k181 * _k201 + _k689 - _k460 * _k211 - _k207 * _k318
+            - _k314 * _k302 - _k333 * _k311) * _k834 + _k746 * _k831 + _k839 * _k279
+        + (-(_k540 * _k543) - _k332 * _k318 - _k333 * _k342 - _k471 * _k314
+            - _k553 * _k201 - _k460 * _k465) * _k835);
+    let _k861 = -(_k842 * _k646) - _k854 * _k705 - _k847 * _k615 - _k639 * _k851
+        - _k621 * _k850 - _k618 * _k849 - _k848 * _k679 - _k641 * _k836 + (_k825 + _k860)
+        - _k853 * _k640 - _k843 * _k682 - _k644 * _k841 - _k859 * _k704 - _k692 * _k856
+        - _k620 * _k837 - _k619 * _k852;
+    let _k862 = (-(_k738 * _k854) - _k718 * _k850 + _k725 * _k841 - _k842 * _k727
+        - _k741 * _k856 - _k851 * _k713 - _k836 * _k714 - _k843 * _k735 - _k720 * _k852
+        - _k715 * _k853 - _k723 * _k848 + (_k827 + _k857) - _k859 * _k745 + _k847 * _k717
+        - _k837 * _k719 - _k748 * _k861) + (-(_k849 * _k732));
+    let _k863 = (-(_k836 * _k89) - _k854 * _k611 - _k852 * _k588 - _k842 * _k603
+        - _k752 * _k862 - _k599 * _k848 - _k590 * _k837 - _k856 * _k613 - _k83 * _k851
+        - _k853 * _k79 - _k597 * _k847 - _k601 * _k849
+        + (_k829
+            - (_k840 * _k269 + _k500 * _k846 + _k830 * _k755
+                + (-(_k312 * _k713) - _k191 * _k718 - _k720 * _k319 - _k715 * _k106)
+                    * _k831
+                + _k832
+                    * (-(_k619 * _k319) - _k106 * _k640 - _k191 * _k621 - _k639 * _k312)
+                + _k369 * _k845
+                + _k835
+                    * (_k595 - _k106 * _k342 - _k319 * _k332 - _k471 * _k312
+                        - _k191 * _k553)
+                + (-(_k181 * _k191) - _k106 * _k311 - _k312 * _k302 + _k592
+                    - _k319 * _k207) * _k834 + _k275 * _k839
+                + (-(_k312 * _k651) - _k629 * _k319 - _k106 * _k638 - _k191 * _k627)
+                    * _k833)) - _k859 * _k753 - _k606 * _k841 - _k712 * _k861)
+        + (-(_k843 * _k754) - _k589 * _k850);
+    let _k864 = _k756 * _k863;
+    let _k865 = _k864 + _k830;
+    let _k866 = -(_k752 * _k864) + _k749 * _k862;
+    let _k867 = _k866 + _k831;
+    let _k868 = _k707 * _k861 - _k712 * _k864 - _k866 * _k748;
+    let _k869 = _k832 + _k868;
+    let _k870 = -(_k866 * _k745) + _k859 * _k703 - _k704 * _k868 - _k753 * _k864;
+    let _k871 = _k870 + _k833;
+    let _k872 = -(_k864 * _k613) - _k692 * _k868 - _k870 * _k696 - _k866 * _k741
+        + _k587 * _k856;
+    let _k873 = _k834 + _k872;
+    let _k874 = -(_k579 * _k872) + _k854 * _k578 - _k868 * _k705 - _k866 * _k738
+        - _k870 * _k676 - _k611 * _k864;
+    let _k875 = _k835 + _k874;
+    let _k876 = -(_k586 * _k872) - _k870 * _k634 - _k516 * _k874 - _k618 * _k868
+        - _k866 * _k732 + _k495 * _k849 - _k864 * _k601;
+    let _k877 = -(_k599 * _k864) + _k489 * _k848 - _k575 * _k874 - _k868 * _k679
+        - _k531 * _k872 - _k695 * _k870 - _k876 * _k490 - _k866 * _k723;
+    let _k878 = -(_k294 * _k872) - _k866 * _k735 - _k754 * _k864 + _k843 * _k264
+        - _k874 * _k571 - _k870 * _k672 - _k682 * _k868;
+    let _k879 = -(_k282 * _k872) - _k866 * _k727 - _k864 * _k603 - _k670 * _k870
+        - _k537 * _k874 + _k842 * _k258 - _k878 * _k259 - _k646 * _k868;
+    _out[0] = _k865;
+    _out[1] = _k867;
+    _out[2] = _k869;
+    _out[3] = _k871;
+    _out[4] = _k873;
+    _out[5] = _k875;
+    _out[6] = _k876 + _k844;
+    _out[7] = _k845 + _k877;
+    _out[8] = -(_k876 * _k483) + _k232 * _k847 - _k868 * _k615 + _k866 * _k717
+        - _k503 * _k874 - _k488 * _k877 - _k523 * _k872 - _k597 * _k864 - _k870 * _k630
+        + _k846;
+    _out[9] = _k838 + _k878;
+    _out[10] = _k839 + _k879;
+    _out[11] = _k840
+        + (-(_k572 * _k874) - _k870 * _k659 - _k878 * _k233 - _k257 * _k879
+            + _k866 * _k725 - _k606 * _k864 - _k295 * _k872 - _k644 * _k868
+            + _k232 * _k841);
+    _out[12] = -(_k867 * _k713) - _k83 * _k865 - _k471 * _k875 - _k873 * _k302
+        - _k871 * _k651 - _k869 * _k639;
+    _out[13] = -(_k869 * _k640) - _k715 * _k867 - _k873 * _k311 - _k875 * _k342
+        - _k638 * _k871 - _k79 * _k865;
+    _out[14] = -(_k871 * _k652) - _k310 * _k873 - _k89 * _k865 - _k867 * _k714
+        - _k869 * _k641 - _k540 * _k875;
+    _out[15] = -(_k465 * _k875) - _k867 * _k719 - _k211 * _k873 - _k869 * _k620
+        - _k650 * _k871 - _k590 * _k865;
+    _out[16] = -(_k875 * _k553) - _k627 * _k871 - _k718 * _k867 - _k181 * _k873
+        - _k869 * _k621 - _k589 * _k865;
+    _out[17] = -(_k720 * _k867) - _k588 * _k865 - _k629 * _k871 - _k875 * _k332
+        - _k869 * _k619 - _k207 * _k873;
     commit(_out, out, "impact")
 }
 
 /// What each contact takes in that impact: the impulse `Λ` with `J^T Λ = M (u+ - u)`, laid out as
 /// [`contact_forces`] (on the robot, world axes).
 ///
-/// First levels (538 named quantities left out; `ClosedForms` prints them all):
+/// First levels (564 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `impulse_fx_FL_FOOT = (-([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops]*([5171 ops] + [5176 ops] + [5381 ops] + [5379 ops] - [5654 ops] + [5 more terms, 26659 ops]) + ([5127 ops] + [5153 ops] + [5181 ops] + [5127 ops] - [5110 ops] + [6 more terms, 30743 ops])*(1 - 2*[3 ops]) - 1/[657 ops]*([5338 ops] + [5382 ops] + [5379 ops] + [5379 ops] + [5379 ops] + [7 more terms, 38097 ops])*([148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 ops] + [7 more terms, 1755 ops]) + ([56 ops] - 2*[53 ops])*([5127 ops] - [5068 ops] + [5127 ops] + [5127 ops] + [5181 ops] + [12 more terms, 61478 ops]) - ([5337 ops] - [5654 ops] - [5742 ops] + [5176 ops] + [5379 ops] + [6 more terms, 31875 ops])*([6 ops] + [176 ops] + [5 ops] + [176 ops] + [5 ops] + [3 more terms, 1117 ops])*1/[435 ops] + [9 more terms, 48819 ops])*1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 - [911 ops]^2*[832 ops] + [9 more terms, 2352 ops])`
-/// - `impulse_fy_FL_FOOT = ([101 ops]*[5170 ops] + [5 ops]*[5380 ops] - [209 ops]*[212 ops]*[5612 ops] + [102 ops]*[5175 ops] + [5175 ops]*[106 ops] + [8 more terms, 44391 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops]) - (-[438 ops]*[343 ops]*[5674 ops] + [5336 ops]*[5 ops] - [658 ops]*[5900 ops]*[782 ops] + [97 ops]*[5378 ops] - [5765 ops]*[535 ops]*[436 ops] + [9 more terms, 48819 ops])*(4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [8 more terms, 2386 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops])`
-/// - `impulse_fz_FL_FOOT = 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(2*[5337 ops] + 2*[5381 ops] + [97 ops]*[5378 ops] + [97 ops]*[5378 ops] + [98 ops]*[5378 ops] + [7 more terms, 38097 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [7 more terms, 1982 ops])*([6006 ops]*[832 ops] - [6144 ops]*[911 ops]*[968 ops]*[832 ops]) - (-[438 ops]*[343 ops]*[5674 ops] + [5336 ops]*[5 ops] - [658 ops]*[5900 ops]*[782 ops] + [97 ops]*[5378 ops] - [5765 ops]*[535 ops]*[436 ops] + [9 more terms, 48819 ops])*1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + 2*[9 ops] + [7 more terms, 1755 ops])`
-/// - `impulse_fx_HR_FOOT = -1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([658 ops]*[5900 ops] - [658 ops]*[781 ops]*[6179 ops] - [6144 ops]*[658 ops]*[968 ops]*[782 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) + ([5336 ops]*[5 ops] - [209 ops]*[5612 ops]*[301 ops] - [343 ops]*[5674 ops]*[387 ops] + [5175 ops]*[106 ops] + [97 ops]*[5378 ops] + [6 more terms, 31875 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([6006 ops]*[832 ops] - [6144 ops]*[911 ops]*[968 ops]*[832 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops]) - (-[438 ops]*[343 ops]*[5674 ops] + [5336 ops]*[5 ops] - [658 ops]*[5900 ops]*[782 ops] + [97 ops]*[5378 ops] - [5765 ops]*[535 ops]*[436 ops] + [9 more terms, 48819 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])`
-/// - `impulse_fy_HR_FOOT = -(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([6006 ops]*[832 ops] - [6144 ops]*[911 ops]*[968 ops]*[832 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([97 ops]*[98 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 600 ops])*([658 ops]*[5900 ops] - [658 ops]*[781 ops]*[6179 ops] - [6144 ops]*[658 ops]*[968 ops]*[782 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[436 ops]*[6187 ops]*[530 ops] + [5765 ops]*[436 ops] - [436 ops]*[6179 ops]*[530 ops] - [6144 ops]*[968 ops]*[535 ops]*[436 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops]) + 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([101 ops]*[5170 ops] + [106 ops]*[5175 ops] + [5 ops]*[5380 ops] + [98 ops]*[5378 ops] - [209 ops]*[5612 ops]*[300 ops] + [5 more terms, 26659 ops]) - (-[438 ops]*[343 ops]*[5674 ops] + [5336 ops]*[5 ops] - [658 ops]*[5900 ops]*[782 ops] + [97 ops]*[5378 ops] - [5765 ops]*[535 ops]*[436 ops] + [9 more terms, 48819 ops])*(4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])`
-/// - `impulse_fz_HR_FOOT = -(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2)*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([658 ops]*[5900 ops] - [658 ops]*[781 ops]*[6179 ops] - [6144 ops]*[658 ops]*[968 ops]*[782 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops])*(-[431 ops]*[343 ops]*[6179 ops] - [343 ops]*[426 ops]*[6187 ops] - [343 ops]*[6198 ops]*[387 ops] + [343 ops]*[5674 ops] - [6144 ops]*[438 ops]*[343 ops]*[968 ops]) - (-[438 ops]*[343 ops]*[5674 ops] + [5336 ops]*[5 ops] - [658 ops]*[5900 ops]*[782 ops] + [97 ops]*[5378 ops] - [5765 ops]*[535 ops]*[436 ops] + [9 more terms, 48819 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops])*(-[436 ops]*[6187 ops]*[530 ops] + [5765 ops]*[436 ops] - [436 ops]*[6179 ops]*[530 ops] - [6144 ops]*[968 ops]*[535 ops]*[436 ops]) + 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(2*[5337 ops] + 2*[5381 ops] + [101 ops]*[5170 ops] + [5380 ops]*[5 ops] + [97 ops]*[5378 ops] + [4 more terms, 21114 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops])*([6006 ops]*[832 ops] - [6144 ops]*[911 ops]*[968 ops]*[832 ops])`
+/// - `impulse_fx_FL_FOOT = (1/[208 ops]*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops])*([5295 ops] + [5298 ops] + [5303 ops] + [5298 ops] + [5302 ops] + [4 more terms, 20734 ops]) - ([102 ops]*[5143 ops] + [5 ops]*[5293 ops] + [5297 ops]*[97 ops] + [98 ops]*[5297 ops] + [97 ops]*[5297 ops] + [4 more terms, 20898 ops]) - ([6 ops] + [176 ops] + [5 ops] + [176 ops] + [5 ops] + [3 more terms, 1117 ops])*1/[435 ops]*([5526 ops] - [5484 ops] - [5614 ops]) - ([8 ops] + [10 ops] + [154 ops] - [638 ops] + [142 ops] + [8 more terms, 2386 ops])*1/[831 ops]*(-[5698 ops] - [5840 ops] - [5484 ops] - [5590 ops] + [5520 ops]) - ([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops]*([5526 ops] - [5484 ops]) - 1/[657 ops]*([5514 ops] - [5484 ops] - [5590 ops] - [5698 ops])*([148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 ops] + [7 more terms, 1755 ops]))*1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [209 ops]*[212 ops]^2 - [911 ops]^2*[832 ops] + [9 more terms, 2352 ops])`
+/// - `impulse_fy_FL_FOOT = 1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops])*(-[436 ops]*[5637 ops]*[530 ops] - [658 ops]*[781 ops]*[5758 ops] - ([5298 ops] + [5144 ops] + [5303 ops] + [5298 ops] + [5144 ops] + [4 more terms, 21043 ops]) - [431 ops]*[343 ops]*[5546 ops] + [209 ops]*[212 ops]*[5484 ops]) - (4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [8 more terms, 2386 ops])*([209 ops]*[212 ops]*[5484 ops] - ([5144 ops] + [5294 ops] + [5298 ops] + [5298 ops] + [5298 ops] + [4 more terms, 20898 ops]) - [535 ops]*[436 ops]*[5637 ops] - [911 ops]*[832 ops]*[5864 ops] - [438 ops]*[343 ops]*[5546 ops] - [658 ops]*[5758 ops]*[782 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*1/([98 ops] + [5 ops] + [5 ops] + [103 ops] - [451 ops] + [8 more terms, 2097 ops])`
+/// - `impulse_fz_FL_FOOT = 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*([211 ops]*[209 ops]*[5484 ops] - ([5295 ops] + [5298 ops] + [5303 ops] + [5298 ops] + [5302 ops] + [4 more terms, 20734 ops]) - [343 ops]*[5546 ops]*[426 ops] - [436 ops]*[5637 ops]*[530 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*([209 ops]*[212 ops]*[5484 ops] - ([5144 ops] + [5294 ops] + [5298 ops] + [5298 ops] + [5298 ops] + [4 more terms, 20898 ops]) - [535 ops]*[436 ops]*[5637 ops] - [911 ops]*[832 ops]*[5864 ops] - [438 ops]*[343 ops]*[5546 ops] - [658 ops]*[5758 ops]*[782 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + 2*[9 ops] + [7 more terms, 1755 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [107 ops] + [103 ops] + [7 more terms, 1627 ops])*([832 ops]*[5864 ops] - [911 ops]*[6002 ops]*[968 ops]*[832 ops])*(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [7 more terms, 1982 ops])`
+/// - `impulse_fx_HR_FOOT = 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([209 ops]*[301 ops]*[5484 ops] - ([5144 ops] + [5144 ops] + [5294 ops] + [5298 ops] + [5298 ops] + [4 more terms, 21052 ops]) - [343 ops]*[5546 ops]*[387 ops]) - ([209 ops]*[212 ops]*[5484 ops] - ([5144 ops] + [5294 ops] + [5298 ops] + [5298 ops] + [5298 ops] + [4 more terms, 20898 ops]) - [535 ops]*[436 ops]*[5637 ops] - [911 ops]*[832 ops]*[5864 ops] - [438 ops]*[343 ops]*[5546 ops] - [658 ops]*[5758 ops]*[782 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - ([658 ops]*[5758 ops] - [658 ops]*[6002 ops]*[968 ops]*[782 ops] - [658 ops]*[6037 ops]*[781 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) - ([832 ops]*[5864 ops] - [911 ops]*[6002 ops]*[968 ops]*[832 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops])`
+/// - `impulse_fy_HR_FOOT = -(4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([209 ops]*[212 ops]*[5484 ops] - ([5144 ops] + [5294 ops] + [5298 ops] + [5298 ops] + [5298 ops] + [4 more terms, 20898 ops]) - [535 ops]*[436 ops]*[5637 ops] - [911 ops]*[832 ops]*[5864 ops] - [438 ops]*[343 ops]*[5546 ops] - [658 ops]*[5758 ops]*[782 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([832 ops]*[5864 ops] - [911 ops]*[6002 ops]*[968 ops]*[832 ops]) + 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([209 ops]*[300 ops]*[5484 ops] - ([5303 ops] + [5298 ops] + [5144 ops] + [5298 ops] + [5302 ops] + [4 more terms, 20885 ops])) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([658 ops]*[5758 ops] - [658 ops]*[6002 ops]*[968 ops]*[782 ops] - [658 ops]*[6037 ops]*[781 ops])*([97 ops]*[98 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 600 ops]) - ([436 ops]*[5637 ops] - [6002 ops]*[968 ops]*[535 ops]*[436 ops] - [6045 ops]*[436 ops]*[530 ops] - [6037 ops]*[436 ops]*[530 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops])`
+/// - `impulse_fz_HR_FOOT = -1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[438 ops]*[343 ops]*[6002 ops]*[968 ops] - [431 ops]*[343 ops]*[6037 ops] + [343 ops]*[5546 ops] - [343 ops]*[6045 ops]*[426 ops] - [6056 ops]*[343 ops]*[387 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - ([832 ops]*[5864 ops] - [911 ops]*[6002 ops]*[968 ops]*[832 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([209 ops]*[212 ops]*[5484 ops] - ([5144 ops] + [5294 ops] + [5298 ops] + [5298 ops] + [5298 ops] + [4 more terms, 20898 ops]) - [535 ops]*[436 ops]*[5637 ops] - [911 ops]*[832 ops]*[5864 ops] - [438 ops]*[343 ops]*[5546 ops] - [658 ops]*[5758 ops]*[782 ops])*1/([99 ops] + [6 ops] + [5 ops] - [312 ops] - [940 ops] + [9 more terms, 2352 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2)*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([658 ops]*[5758 ops] - [658 ops]*[6002 ops]*[968 ops]*[782 ops] - [658 ops]*[6037 ops]*[781 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(2*[5294 ops] + [5297 ops]*[97 ops] + 2*[5302 ops] + [98 ops]*[5297 ops] + [5301 ops]*[5 ops] + [4 more terms, 20734 ops]) - ([436 ops]*[5637 ops] - [6002 ops]*[968 ops]*[535 ops]*[436 ops] - [6045 ops]*[436 ops]*[530 ops] - [6037 ops]*[436 ops]*[530 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -11175,1121 +11163,1097 @@ pub fn contact_impulses(
             + _k134 + _k189 * _k189 + _k190 * _k190 + _k198 * _k198 - _k199 * _k200
             - _k194 * _k203 + _k195 * _k195);
     let _k205 = _k201 * _k204;
-    let _k206 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
-    let _k207 = -(_k59 * _k127) + _k50 * _k123;
-    let _k208 = _k127 * _k53 - _k119 * _k50;
-    let _k209 = _k123 * _k53 - _k119 * _k59;
-    let _k210 = 1.0 / (_k143 * _k207 + _k142 * _k208 - _k140 * _k209);
-    let _k211 = _k210 * (_k142 * _k127 - _k140 * _k123);
-    let _k212 = _k210 * (_k142 * _k50 - _k140 * _k59);
-    let _k213 = _k210 * _k207;
-    let _k214 = _k211 * _k56 - _k212 * _k116 + _k213 * _k145;
-    let _k215 = _k210 * _k209;
-    let _k216 = _k210 * (-(_k123 * _k143) + _k142 * _k119);
-    let _k217 = _k210 * (_k142 * _k53 - _k59 * _k143);
-    let _k218 = -(_k215 * _k145) - _k216 * _k56 + _k217 * _k116;
-    let _k219 = -1.113370774032678e-5;
-    let _k220 = 0.000615720268358608 * _k23;
-    let _k221 = 2.0 * (1.113370774032678e-5 + _k220);
-    let _k222 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219
-        + _k219 + _k221;
-    let _k223 = -(3.3497340042275575e-5 * _k23);
-    let _k224 = -(0.00014411702531268668 * _k23);
-    let _k225 = -0.0002730308797879413;
-    let _k226 = -0.000273082574122304 + _k223 + _k224 + _k225;
-    let _k227 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
-    let _k228 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
-    let _k229 = _k16 * _k227 - _k228 * _k15;
-    let _k230 = -(3.3497340042275575e-5 * _k22);
-    let _k231 = -3.9595442777388946e-8;
-    let _k232 = -(0.00014411702531268668 * _k22);
-    let _k233 = _k230 + _k231 + _k232;
-    let _k234 = _k16 * _k226 + 0.014 * _k229 - _k15 * _k233;
-    let _k235 = _k234 * _k3;
-    let _k236 = -_k235;
-    let _k237 = _k15 * _k227;
-    let _k238 = _k228 * _k16;
-    let _k239 = -_k237 - _k238;
-    let _k240 = _k239 * _k4;
-    let _k241 = _k222 * _k4 + _k236 + 0.1946 * _k240;
-    let _k242 = 0.0005426192213171667 + _k220;
-    let _k243 = (-(_k127 * _k143) + _k140 * _k119) * _k210;
-    let _k244 = _k210 * _k208;
-    let _k245 = _k210 * (-(_k50 * _k143) + _k140 * _k53);
-    let _k246 = _k243 * _k56 + _k145 * _k244 - _k245 * _k116;
-    let _k247 = -(0.014 * _k239);
-    let _k248 = _k16 * _k233;
-    let _k249 = _k15 * _k226;
-    let _k250 = _k247 + _k248 + _k249;
-    let _k251 = -(_k218 * _k222) + _k241 - _k242 * _k214 - _k246 * _k250;
-    let (_k252, _k253) = ::libm::sincos(HL_HFE);
-    let (_k254, _k255) = ::libm::sincos(HL_KFE);
-    let _k256 = 0.00014411702531268668 * _k255;
-    let _k257 = 3.3497340042275575e-5 * _k255;
-    let _k258 = _k256 + _k257;
-    let _k259 = _k252 * _k258;
-    let _k260 = 0.0038482516772413 * _k255 * _k252 + 0.0038482516772413 * _k253 * _k254;
-    let _k261 = 0.014 * _k260;
-    let _k262 = 3.3497340042275575e-5 * _k254;
-    let _k263 = 0.00014411702531268668 * _k254;
-    let _k264 = _k262 + _k263;
-    let _k265 = _k253 * _k264;
-    let _k266 = _k259 + _k261 + _k265;
-    let _k267 = 1.0 / 0.0005426192213171667;
-    let _k268 = _k267 * _k266;
-    let _k269 = 5.03848448754259e-6 * _k255;
-    let _k270 = 0.000615720268358608 * _k255;
-    let _k271 = 2.0 * (1.113370774032678e-5 + _k270);
-    let _k272 = -(0.000615720268358608 * _k255);
-    let _k273 = _k254 * _k254;
-    let _k274 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k269 * _k255 + _k271 + _k272
-        + _k272 + 0.0005446477058047093 * _k273;
-    let _k275 = 0.0005446477058047093 * _k255;
-    let _k276 = 1.609852873477455e-7 + _k269 * _k254 - _k275 * _k254
-        - 0.000615720268358608 * _k254;
-    let _k277 = _k253 * _k276;
-    let _k278 = _k274 * _k252 + _k277;
-    let _k279 = _k278 * _k252;
-    let _k280 = 0.0005426192213171667 + _k270;
-    let _k281 = 2.0453744565e-6 - 0.0038482516772413 * _k254;
-    let _k282 = _k253 * _k281;
-    let _k283 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k255;
-    let _k284 = _k283 * _k252;
-    let _k285 = -_k282 - _k284;
-    let _k286 = 0.014 * _k285;
-    let _k287 = 0.000273082574122304 + 0.0002730308797879413 + _k256 + _k257;
-    let _k288 = _k287 * _k252;
-    let _k289 = _k262 + _k231 + _k263;
-    let _k290 = _k289 * _k253;
-    let _k291 = -(_k280 * _k268) + _k286 + _k288 + _k290;
-    let _k292 = _k267 * _k280;
-    let _k293 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219 + _k219
-            - _k292 * _k280 + _k271);
-    let _k294 = _k293 * _k291;
-    let _k295 = _k252 * _k276;
-    let _k296 = 0.001016268074265175 + 0.0013868999621022783 + _k255 * _k275 + _k271
-        + 5.03848448754259e-6 * _k273;
-    let _k297 = _k295 + _k253 * _k296;
-    let _k298 = _k253 * _k297;
-    let _k299 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k266 * _k268 + _k279 - _k291 * _k294
-            + _k298);
-    let _k300 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219
-        + _k219 + _k271;
-    let (_k301, _k302) = ::libm::sincos(HL_HAA);
-    let _k303 = _k300 * _k302;
-    let _k304 = 0.0038482516772413 * _k252 * _k254 - 0.0038482516772413 * _k253 * _k255;
-    let _k305 = -(_k264 * _k252) + _k253 * _k258 - 0.014 * _k304;
-    let _k306 = _k260 * _k302;
-    let _k307 = -(_k301 * _k305) + _k302 * _k280 + 0.1946 * _k306;
-    let _k308 = -(_k281 * _k252);
-    let _k309 = _k253 * _k283;
-    let _k310 = _k308 + _k309;
-    let _k311 = -(_k289 * _k252) - 0.014 * _k310 + _k253 * _k287;
-    let _k312 = _k311 * _k301;
-    let _k313 = -_k312;
-    let _k314 = _k285 * _k302;
-    let _k315 = 0.1946 * _k314;
-    let _k316 = _k303 - _k292 * _k307 + _k313 + _k315;
-    let _k317 = _k293 * _k316;
-    let _k318 = 0.0086740799087429 * _k302;
-    let _k319 = -(_k310 * _k301);
-    let _k320 = _k318 + _k319;
-    let _k321 = 0.1946 * _k320;
-    let _k322 = _k253 * _k274 - _k295;
-    let _k323 = -(_k296 * _k252) + _k277;
-    let _k324 = _k252 * _k322 + _k253 * _k323;
-    let _k325 = -(_k301 * _k324);
-    let _k326 = -7.02001578415e-5 + _k288 - 0.014 * (_k282 + _k284) + _k290;
-    let _k327 = _k302 * _k326;
-    let _k328 = -(_k317 * _k291) + _k321 - _k307 * _k268 + _k325 + _k327;
-    let _k329 = _k299 * _k328;
-    let _k330 = _k267 * _k307;
-    let _k331 = -(_k197 * _k180) + _k195 * _k175;
-    let _k332 = -(_k198 * _k175) + _k197 * _k182;
-    let _k333 = -(_k198 * _k180) + _k195 * _k182;
-    let _k334 = 1.0 / (_k331 * _k156 + _k178 * _k332 - _k333 * _k139);
-    let _k335 = _k334 * (-(_k156 * _k175) + _k182 * _k139);
-    let _k336 = _k334 * _k332;
-    let _k337 = _k334 * (_k198 * _k139 - _k197 * _k156);
-    let _k338 = -(_k189 * _k335) + _k336 * _k95 + _k337 * _k170;
-    let _k339 = 0.00014411702531268668 * _k66;
-    let _k340 = 3.3497340042275575e-5 * _k66;
-    let _k341 = _k339 + _k340;
-    let _k342 = _k69 * _k341;
-    let _k343 = 0.00014411702531268668 * _k67;
-    let _k344 = 3.3497340042275575e-5 * _k67;
-    let _k345 = _k343 + _k344;
-    let _k346 = _k68 * _k345;
-    let _k347 = 0.0038482516772413 * _k68 * _k67 + 0.0038482516772413 * _k69 * _k66;
-    let _k348 = 0.014 * _k347;
-    let _k349 = _k342 + _k346 + _k348;
-    let _k350 = _k334 * (-(_k139 * _k180) + _k178 * _k175);
-    let _k351 = _k334 * _k331;
-    let _k352 = _k334 * (_k178 * _k197 - _k195 * _k139);
-    let _k353 = -(_k350 * _k189) + _k95 * _k351 + _k170 * _k352;
-    let _k354 = 0.000615720268358608 * _k67;
-    let _k355 = 0.0005426192213171667 + _k354;
-    let _k356 = _k334 * (_k178 * _k182 - _k156 * _k180);
-    let _k357 = _k334 * _k333;
-    let _k358 = _k334 * (_k178 * _k198 - _k195 * _k156);
-    let _k359 = _k189 * _k356 - _k95 * _k357 - _k170 * _k358;
-    let _k360 = 0.0038482516772413 * _k68 * _k66 - 0.0038482516772413 * _k69 * _k67;
-    let _k361 = _k69 * _k345 - 0.014 * _k360 - _k68 * _k341;
-    let _k362 = _k347 * _k71;
-    let _k363 = -(_k70 * _k361) + _k71 * _k355 - 0.1946 * _k362;
-    let _k364 = -(0.0005426192213171667 * _k338) - _k349 * _k353 - _k355 * _k359 + _k363;
-    let _k365 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
-    let _k366 = _k365 * _k4;
-    let _k367 = _k230 + _k232;
-    let _k368 = _k223 + _k224;
-    let _k369 = 0.014 * _k206 - _k15 * _k367 + _k16 * _k368;
-    let _k370 = 0.1946 * _k366 + _k242 * _k4 - _k369 * _k3;
-    let _k371 = -(0.014 * _k365);
-    let _k372 = _k16 * _k367;
-    let _k373 = _k15 * _k368;
-    let _k374 = _k371 + _k372 + _k373;
-    let _k375 = _k370 - 0.0005426192213171667 * _k214 - _k374 * _k246 - _k218 * _k242;
-    let _k376 = _k60 * _k211 - _k128 * _k212 + _k213 * _k144;
-    let _k377 = 2.0 * (1.113370774032678e-5 + _k354);
-    let _k378 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219
-        + _k219 + _k377;
-    let _k379 = 2.0453744565e-6 - 0.0038482516772413 * _k66;
-    let _k380 = _k69 * _k379;
-    let _k381 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k67;
-    let _k382 = _k68 * _k381;
-    let _k383 = -_k380 - _k382;
-    let _k384 = _k71 * _k383;
-    let _k385 = _k339 + _k231 + _k340;
-    let _k386 = 0.000273082574122304 + 0.0002730308797879413 + _k343 + _k344;
-    let _k387 = -(_k68 * _k379) + _k381 * _k69;
-    let _k388 = -(_k68 * _k385) + _k69 * _k386 - 0.014 * _k387;
-    let _k389 = _k388 * _k70;
-    let _k390 = -_k389;
-    let _k391 = _k71 * _k378 - 0.1946 * _k384 + _k390;
-    let _k392 = _k69 * _k385;
-    let _k393 = 0.014 * _k383;
-    let _k394 = _k68 * _k386;
-    let _k395 = _k392 + _k393 + _k394;
-    let _k396 = -(_k355 * _k338) + _k391 - _k359 * _k378 - _k353 * _k395;
-    let _k397 = -(_k357 * _k96) - _k358 * _k168 + _k190 * _k356;
-    let _k398 = _k260 * _k301;
-    let _k399 = -(0.0875 * _k304) + 0.1946 * _k398 + _k301 * _k280 + _k302 * _k305;
-    let _k400 = _k388 * _k71;
-    let _k401 = _k70 * _k383;
-    let _k402 = -(0.0875 * _k387) + _k70 * _k378 + _k400 - 0.1946 * _k401;
-    let _k403 = _k234 * _k4;
-    let _k404 = _k239 * _k3;
-    let _k405 = _k403 + _k222 * _k3 + 0.1946 * _k404 + 0.0875 * _k229;
-    let _k406 = _k365 * _k3;
-    let _k407 = 0.1946 * _k406 + _k242 * _k3 + 0.0875 * _k206 + _k369 * _k4;
-    let (_k408, _k409) = ::libm::sincos(FR_HAA);
-    let (_k410, _k411) = ::libm::sincos(FR_KFE);
-    let _k412 = 0.000615720268358608 * _k411;
-    let _k413 = 2.0 * (1.113370774032678e-5 + _k412);
-    let _k414 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k219 + _k219 + _k413;
-    let (_k415, _k416) = ::libm::sincos(FR_HFE);
-    let _k417 = -(3.3497340042275575e-5 * _k410);
-    let _k418 = -(0.00014411702531268668 * _k410);
-    let _k419 = _k417 + _k231 + _k418;
-    let _k420 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k411;
-    let _k421 = _k416 * _k420;
-    let _k422 = -2.0453744565e-6 - 0.0038482516772413 * _k410;
-    let _k423 = -(_k415 * _k422);
-    let _k424 = _k421 + _k423;
-    let _k425 = -(3.3497340042275575e-5 * _k411);
-    let _k426 = -(0.00014411702531268668 * _k411);
-    let _k427 = -0.000273082574122304 + _k425 + _k426 + _k225;
-    let _k428 = -(_k415 * _k419) + 0.014 * _k424 + _k416 * _k427;
-    let _k429 = _k428 * _k408;
-    let _k430 = -_k429;
-    let _k431 = _k409 * _k414 + _k430;
-    let _k432 = _k310 * _k302;
-    let _k433 = 0.0086740799087429 * _k301;
-    let _k434 = _k432 + _k433;
-    let _k435 = 0.0086740799087429 * _k70;
-    let _k436 = _k387 * _k71;
-    let _k437 = _k435 + _k436;
-    let _k438 = _k22 * _k23;
-    let _k439 = -1.609852873477455e-7;
-    let _k440 = -(0.0005446477058047093 * _k438) - 0.000615720268358608 * _k22 + _k439
-        + 5.03848448754259e-6 * _k438;
-    let _k441 = _k440 * _k15;
-    let _k442 = _k23 * _k23;
-    let _k443 = -(0.000615720268358608 * _k23);
-    let _k444 = _k22 * _k22;
-    let _k445 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k442
-        + _k443 + _k443 + 0.0005446477058047093 * _k444 + _k221;
-    let _k446 = -_k441 + _k445 * _k16;
-    let _k447 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k444 + 0.0005446477058047093 * _k442 + _k221;
-    let _k448 = _k440 * _k16;
-    let _k449 = -(_k15 * _k447) + _k448;
-    let _k450 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k446
-        - _k449 * _k15;
-    let _k451 = -(_k450 * _k3) + _k403;
-    let _k452 = 5.03848448754259e-6 * _k66;
-    let _k453 = 0.0005446477058047093 * _k66;
-    let _k454 = 1.609852873477455e-7 + _k67 * _k452 - _k453 * _k67
+    let _k206 = -(_k59 * _k127) + _k50 * _k123;
+    let _k207 = _k127 * _k53 - _k119 * _k50;
+    let _k208 = _k123 * _k53 - _k119 * _k59;
+    let _k209 = 1.0 / (_k143 * _k206 + _k142 * _k207 - _k140 * _k208);
+    let _k210 = _k209 * _k208;
+    let _k211 = _k209 * (-(_k123 * _k143) + _k142 * _k119);
+    let _k212 = _k209 * (_k142 * _k53 - _k59 * _k143);
+    let _k213 = -(_k210 * _k145) - _k211 * _k56 + _k212 * _k116;
+    let _k214 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k23;
+    let _k215 = _k15 * _k214;
+    let _k216 = -2.0453744565e-6 - 0.0038482516772413 * _k22;
+    let _k217 = _k216 * _k16;
+    let _k218 = -_k215 - _k217;
+    let _k219 = -(0.014 * _k218);
+    let _k220 = -(3.3497340042275575e-5 * _k22);
+    let _k221 = -3.9595442777388946e-8;
+    let _k222 = -(0.00014411702531268668 * _k22);
+    let _k223 = _k220 + _k221 + _k222;
+    let _k224 = _k16 * _k223;
+    let _k225 = -(3.3497340042275575e-5 * _k23);
+    let _k226 = -(0.00014411702531268668 * _k23);
+    let _k227 = -0.0002730308797879413;
+    let _k228 = -0.000273082574122304 + _k225 + _k226 + _k227;
+    let _k229 = _k15 * _k228;
+    let _k230 = _k219 + _k224 + _k229;
+    let _k231 = _k23 * _k23;
+    let _k232 = -(0.000615720268358608 * _k23);
+    let _k233 = _k22 * _k22;
+    let _k234 = 0.000615720268358608 * _k23;
+    let _k235 = 2.0 * (1.113370774032678e-5 + _k234);
+    let _k236 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k231
+        + _k232 + _k232 + 0.0005446477058047093 * _k233 + _k235;
+    let _k237 = _k22 * _k23;
+    let _k238 = -1.609852873477455e-7;
+    let _k239 = -(0.0005446477058047093 * _k237) - 0.000615720268358608 * _k22 + _k238
+        + 5.03848448754259e-6 * _k237;
+    let _k240 = _k239 * _k16;
+    let _k241 = _k236 * _k15 + _k240;
+    let _k242 = _k241 * _k15;
+    let _k243 = _k239 * _k15;
+    let _k244 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k233 + 0.0005446477058047093 * _k231 + _k235;
+    let _k245 = _k243 + _k16 * _k244;
+    let _k246 = _k245 * _k16;
+    let _k247 = 0.0001647932655248012 + 4.5093845e-5 + _k242 + _k246;
+    let _k248 = (-(_k127 * _k143) + _k140 * _k119) * _k209;
+    let _k249 = _k209 * _k207;
+    let _k250 = _k209 * (-(_k50 * _k143) + _k140 * _k53);
+    let _k251 = _k248 * _k56 + _k145 * _k249 - _k250 * _k116;
+    let _k252 = _k16 * _k214 - _k216 * _k15;
+    let _k253 = -(_k252 * _k3);
+    let _k254 = -(0.0086740799087429 * _k4);
+    let _k255 = _k253 + _k254;
+    let _k256 = 0.1946 * _k255;
+    let _k257 = 7.02001578415e-5 + 0.014 * (_k217 + _k215) + _k224 + _k229;
+    let _k258 = _k257 * _k4;
+    let _k259 = -(_k15 * _k244) + _k240;
+    let _k260 = -_k243 + _k236 * _k16;
+    let _k261 = _k259 * _k16 + _k15 * _k260;
+    let _k262 = _k256 + _k258 - _k261 * _k3;
+    let _k263 = 0.0038482516772413 * _k23 * _k15 + 0.0038482516772413 * _k22 * _k16;
+    let _k264 = -(0.014 * _k263);
+    let _k265 = _k220 + _k222;
+    let _k266 = _k16 * _k265;
+    let _k267 = _k225 + _k226;
+    let _k268 = _k15 * _k267;
+    let _k269 = _k264 + _k266 + _k268;
+    let _k270 = _k209 * (_k142 * _k127 - _k140 * _k123);
+    let _k271 = _k209 * (_k142 * _k50 - _k140 * _k59);
+    let _k272 = _k209 * _k206;
+    let _k273 = _k270 * _k56 - _k271 * _k116 + _k272 * _k145;
+    let _k274 = -(_k213 * _k230) - _k247 * _k251 + _k262 - _k269 * _k273;
+    let _k275 = -(_k197 * _k180) + _k195 * _k175;
+    let _k276 = -(_k198 * _k175) + _k197 * _k182;
+    let _k277 = -(_k198 * _k180) + _k195 * _k182;
+    let _k278 = 1.0 / (_k275 * _k156 + _k178 * _k276 - _k277 * _k139);
+    let _k279 = _k278 * (_k178 * _k198 - _k195 * _k156);
+    let _k280 = _k278 * _k277;
+    let _k281 = _k278 * (_k178 * _k182 - _k156 * _k180);
+    let _k282 = -(2.0 * _k279 * _k54) - _k12 * _k280 + 2.0 * _k27 * _k281;
+    let _k283 = _k278 * (_k198 * _k139 - _k197 * _k156);
+    let _k284 = _k278 * _k276;
+    let _k285 = _k278 * (-(_k156 * _k175) + _k182 * _k139);
+    let _k286 = 2.0 * _k283 * _k54 + _k284 * _k12 - 2.0 * _k27 * _k285;
+    let _k287 = 0.000615720268358608 * _k67;
+    let _k288 = 0.0005426192213171667 + _k287;
+    let _k289 = _k278 * (_k178 * _k197 - _k195 * _k139);
+    let _k290 = _k278 * (-(_k139 * _k180) + _k178 * _k175);
+    let _k291 = _k278 * _k275;
+    let _k292 = 2.0 * _k289 * _k54 - 2.0 * _k290 * _k27 + _k12 * _k291;
+    let _k293 = 0.00014411702531268668 * _k66;
+    let _k294 = 3.3497340042275575e-5 * _k66;
+    let _k295 = _k293 + _k221 + _k294;
+    let _k296 = _k69 * _k295;
+    let _k297 = 2.0453744565e-6 - 0.0038482516772413 * _k66;
+    let _k298 = _k69 * _k297;
+    let _k299 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k67;
+    let _k300 = _k68 * _k299;
+    let _k301 = -_k298 - _k300;
+    let _k302 = 0.014 * _k301;
+    let _k303 = 0.00014411702531268668 * _k67;
+    let _k304 = 3.3497340042275575e-5 * _k67;
+    let _k305 = 0.000273082574122304 + 0.0002730308797879413 + _k303 + _k304;
+    let _k306 = _k68 * _k305;
+    let _k307 = _k296 + _k302 + _k306;
+    let _k308 = -(_k68 * _k297) + _k299 * _k69;
+    let _k309 = -1.113370774032678e-5;
+    let _k310 = 2.0 * (1.113370774032678e-5 + _k287);
+    let _k311 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k309
+        + _k309 + _k310;
+    let _k312 = -(_k286 * _k288) - _k292 * _k307 + _k308 - _k282 * _k311;
+    let _k313 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k309
+        + _k309 + _k235;
+    let _k314 = _k16 * _k228 + 0.014 * _k252 - _k15 * _k223;
+    let _k315 = _k314 * _k3;
+    let _k316 = -_k315;
+    let _k317 = _k218 * _k4;
+    let _k318 = _k313 * _k4 + _k316 + 0.1946 * _k317;
+    let _k319 = 0.0005426192213171667 + _k234;
+    let _k320 = -(_k213 * _k313) + _k318 - _k319 * _k273 - _k251 * _k230;
+    let (_k321, _k322) = ::libm::sincos(HL_HFE);
+    let (_k323, _k324) = ::libm::sincos(HL_KFE);
+    let _k325 = 0.00014411702531268668 * _k324;
+    let _k326 = 3.3497340042275575e-5 * _k324;
+    let _k327 = _k325 + _k326;
+    let _k328 = _k321 * _k327;
+    let _k329 = 0.0038482516772413 * _k324 * _k321 + 0.0038482516772413 * _k322 * _k323;
+    let _k330 = 0.014 * _k329;
+    let _k331 = 3.3497340042275575e-5 * _k323;
+    let _k332 = 0.00014411702531268668 * _k323;
+    let _k333 = _k331 + _k332;
+    let _k334 = _k322 * _k333;
+    let _k335 = _k328 + _k330 + _k334;
+    let _k336 = 1.0 / 0.0005426192213171667;
+    let _k337 = _k336 * _k335;
+    let _k338 = 5.03848448754259e-6 * _k324;
+    let _k339 = 0.000615720268358608 * _k324;
+    let _k340 = 2.0 * (1.113370774032678e-5 + _k339);
+    let _k341 = -(0.000615720268358608 * _k324);
+    let _k342 = _k323 * _k323;
+    let _k343 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k338 * _k324 + _k340 + _k341
+        + _k341 + 0.0005446477058047093 * _k342;
+    let _k344 = 0.0005446477058047093 * _k324;
+    let _k345 = 1.609852873477455e-7 + _k338 * _k323 - _k344 * _k323
+        - 0.000615720268358608 * _k323;
+    let _k346 = _k322 * _k345;
+    let _k347 = _k343 * _k321 + _k346;
+    let _k348 = _k347 * _k321;
+    let _k349 = 0.0005426192213171667 + _k339;
+    let _k350 = 2.0453744565e-6 - 0.0038482516772413 * _k323;
+    let _k351 = _k322 * _k350;
+    let _k352 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k324;
+    let _k353 = _k352 * _k321;
+    let _k354 = -_k351 - _k353;
+    let _k355 = 0.014 * _k354;
+    let _k356 = 0.000273082574122304 + 0.0002730308797879413 + _k325 + _k326;
+    let _k357 = _k356 * _k321;
+    let _k358 = _k331 + _k221 + _k332;
+    let _k359 = _k358 * _k322;
+    let _k360 = -(_k349 * _k337) + _k355 + _k357 + _k359;
+    let _k361 = _k336 * _k349;
+    let _k362 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k309 + _k309
+            - _k361 * _k349 + _k340);
+    let _k363 = _k362 * _k360;
+    let _k364 = _k321 * _k345;
+    let _k365 = 0.001016268074265175 + 0.0013868999621022783 + _k324 * _k344 + _k340
+        + 5.03848448754259e-6 * _k342;
+    let _k366 = _k364 + _k322 * _k365;
+    let _k367 = _k322 * _k366;
+    let _k368 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k335 * _k337 + _k348 - _k360 * _k363
+            + _k367);
+    let _k369 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k309
+        + _k309 + _k340;
+    let (_k370, _k371) = ::libm::sincos(HL_HAA);
+    let _k372 = _k369 * _k371;
+    let _k373 = 0.0038482516772413 * _k321 * _k323 - 0.0038482516772413 * _k322 * _k324;
+    let _k374 = -(_k333 * _k321) + _k322 * _k327 - 0.014 * _k373;
+    let _k375 = _k329 * _k371;
+    let _k376 = -(_k370 * _k374) + _k371 * _k349 + 0.1946 * _k375;
+    let _k377 = -(_k350 * _k321);
+    let _k378 = _k322 * _k352;
+    let _k379 = _k377 + _k378;
+    let _k380 = -(_k358 * _k321) - 0.014 * _k379 + _k322 * _k356;
+    let _k381 = _k380 * _k370;
+    let _k382 = -_k381;
+    let _k383 = _k354 * _k371;
+    let _k384 = 0.1946 * _k383;
+    let _k385 = _k372 - _k361 * _k376 + _k382 + _k384;
+    let _k386 = _k362 * _k385;
+    let _k387 = 0.0086740799087429 * _k371;
+    let _k388 = -(_k379 * _k370);
+    let _k389 = _k387 + _k388;
+    let _k390 = 0.1946 * _k389;
+    let _k391 = _k322 * _k343 - _k364;
+    let _k392 = -(_k365 * _k321) + _k346;
+    let _k393 = _k321 * _k391 + _k322 * _k392;
+    let _k394 = -(_k370 * _k393);
+    let _k395 = -7.02001578415e-5 + _k357 - 0.014 * (_k351 + _k353) + _k359;
+    let _k396 = _k371 * _k395;
+    let _k397 = -(_k386 * _k360) + _k390 - _k376 * _k337 + _k394 + _k396;
+    let _k398 = _k368 * _k397;
+    let _k399 = _k336 * _k376;
+    let _k400 = -(_k189 * _k285) + _k284 * _k95 + _k283 * _k170;
+    let _k401 = _k293 + _k294;
+    let _k402 = _k69 * _k401;
+    let _k403 = _k303 + _k304;
+    let _k404 = _k68 * _k403;
+    let _k405 = 0.0038482516772413 * _k68 * _k67 + 0.0038482516772413 * _k69 * _k66;
+    let _k406 = 0.014 * _k405;
+    let _k407 = _k402 + _k404 + _k406;
+    let _k408 = -(_k290 * _k189) + _k95 * _k291 + _k170 * _k289;
+    let _k409 = _k189 * _k281 - _k95 * _k280 - _k170 * _k279;
+    let _k410 = 0.0038482516772413 * _k68 * _k66 - 0.0038482516772413 * _k69 * _k67;
+    let _k411 = _k69 * _k403 - 0.014 * _k410 - _k68 * _k401;
+    let _k412 = _k405 * _k71;
+    let _k413 = -(_k70 * _k411) + _k71 * _k288 - 0.1946 * _k412;
+    let _k414 = -(0.0005426192213171667 * _k400) - _k407 * _k408 - _k288 * _k409 + _k413;
+    let _k415 = _k263 * _k4;
+    let _k416 = -(0.0038482516772413 * _k23 * _k16) + 0.0038482516772413 * _k22 * _k15;
+    let _k417 = 0.014 * _k416 - _k15 * _k265 + _k16 * _k267;
+    let _k418 = 0.1946 * _k415 + _k319 * _k4 - _k417 * _k3;
+    let _k419 = _k418 - 0.0005426192213171667 * _k273 - _k269 * _k251 - _k213 * _k319;
+    let _k420 = _k60 * _k270 - _k128 * _k271 + _k272 * _k144;
+    let _k421 = _k71 * _k301;
+    let _k422 = -(_k68 * _k295) + _k69 * _k305 - 0.014 * _k308;
+    let _k423 = _k422 * _k70;
+    let _k424 = -_k423;
+    let _k425 = _k71 * _k311 - 0.1946 * _k421 + _k424;
+    let _k426 = -(_k288 * _k400) + _k425 - _k409 * _k311 - _k408 * _k307;
+    let _k427 = -(_k280 * _k96) - _k279 * _k168 + _k190 * _k281;
+    let _k428 = _k329 * _k370;
+    let _k429 = -(0.0875 * _k373) + 0.1946 * _k428 + _k370 * _k349 + _k371 * _k374;
+    let _k430 = _k422 * _k71;
+    let _k431 = _k70 * _k301;
+    let _k432 = -(0.0875 * _k308) + _k70 * _k311 + _k430 - 0.1946 * _k431;
+    let _k433 = _k314 * _k4;
+    let _k434 = _k218 * _k3;
+    let _k435 = _k433 + _k313 * _k3 + 0.1946 * _k434 + 0.0875 * _k252;
+    let _k436 = _k263 * _k3;
+    let _k437 = 0.1946 * _k436 + _k319 * _k3 + 0.0875 * _k416 + _k417 * _k4;
+    let (_k438, _k439) = ::libm::sincos(FR_HAA);
+    let (_k440, _k441) = ::libm::sincos(FR_KFE);
+    let _k442 = 0.000615720268358608 * _k441;
+    let _k443 = 2.0 * (1.113370774032678e-5 + _k442);
+    let _k444 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k309 + _k309 + _k443;
+    let (_k445, _k446) = ::libm::sincos(FR_HFE);
+    let _k447 = -(3.3497340042275575e-5 * _k440);
+    let _k448 = -(0.00014411702531268668 * _k440);
+    let _k449 = _k447 + _k221 + _k448;
+    let _k450 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k441;
+    let _k451 = _k446 * _k450;
+    let _k452 = -2.0453744565e-6 - 0.0038482516772413 * _k440;
+    let _k453 = -(_k445 * _k452);
+    let _k454 = _k451 + _k453;
+    let _k455 = -(3.3497340042275575e-5 * _k441);
+    let _k456 = -(0.00014411702531268668 * _k441);
+    let _k457 = -0.000273082574122304 + _k455 + _k456 + _k227;
+    let _k458 = -(_k445 * _k449) + 0.014 * _k454 + _k446 * _k457;
+    let _k459 = _k458 * _k438;
+    let _k460 = -_k459;
+    let _k461 = _k439 * _k444 + _k460;
+    let _k462 = _k379 * _k371;
+    let _k463 = 0.0086740799087429 * _k370;
+    let _k464 = _k462 + _k463;
+    let _k465 = 0.0086740799087429 * _k70;
+    let _k466 = _k308 * _k71;
+    let _k467 = _k465 + _k466;
+    let _k468 = 0.0001647932655248012 + 0.001346088624323094 + _k16 * _k260
+        - _k259 * _k15;
+    let _k469 = -(_k468 * _k3) + _k433;
+    let _k470 = 5.03848448754259e-6 * _k66;
+    let _k471 = 0.0005446477058047093 * _k66;
+    let _k472 = 1.609852873477455e-7 + _k67 * _k470 - _k471 * _k67
         - 0.000615720268358608 * _k66;
-    let _k455 = _k68 * _k454;
-    let _k456 = -(0.000615720268358608 * _k67);
-    let _k457 = _k67 * _k67;
-    let _k458 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k453 * _k66 + _k456 + _k456
-        + 5.03848448754259e-6 * _k457 + _k377;
-    let _k459 = -_k455 + _k69 * _k458;
-    let _k460 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k457 + _k377 + _k452 * _k66;
-    let _k461 = _k69 * _k454;
-    let _k462 = -(_k68 * _k460) + _k461;
-    let _k463 = 0.0001647932655248012 + 0.001346088624323094 + _k69 * _k459
-        - _k68 * _k462;
-    let _k464 = -(_k463 * _k70) + _k400;
-    let _k465 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k219 + _k219 + _k377;
-    let _k466 = _k465 * _k71 + _k390;
-    let _k467 = _k229 * _k4;
-    let _k468 = -(0.0086740799087429 * _k3);
-    let _k469 = _k467 + _k468;
-    let _k470 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k219 + _k219 + _k271;
-    let _k471 = _k313 + _k302 * _k470;
-    let _k472 = _k311 * _k302;
-    let _k473 = 0.0001647932655248012 + 0.001346088624323094 + _k253 * _k322
-        - _k323 * _k252;
-    let _k474 = _k472 - _k473 * _k301;
-    let _k475 = -(0.0086740799087429 * _k408);
-    let _k476 = _k424 * _k409;
-    let _k477 = _k475 + _k476;
-    let _k478 = _k410 * _k411;
-    let _k479 = -(0.0005446477058047093 * _k478) - 0.000615720268358608 * _k410 + _k439
-        + 5.03848448754259e-6 * _k478;
-    let _k480 = _k416 * _k479;
-    let _k481 = _k411 * _k411;
-    let _k482 = _k410 * _k410;
-    let _k483 = 0.001016268074265175 + 0.0013868999621022783 + _k413
-        + 0.0005446477058047093 * _k481 + 5.03848448754259e-6 * _k482;
-    let _k484 = _k480 - _k415 * _k483;
-    let _k485 = _k415 * _k479;
-    let _k486 = -(0.000615720268358608 * _k411);
-    let _k487 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k413 + _k486 + _k486
-        + 0.0005446477058047093 * _k482 + 5.03848448754259e-6 * _k481;
-    let _k488 = -_k485 + _k416 * _k487;
-    let _k489 = 0.0001647932655248012 + 0.001346088624323094 - _k415 * _k484
-        + _k416 * _k488;
-    let _k490 = _k409 * _k428;
-    let _k491 = -(_k489 * _k408) + _k490;
-    let _k492 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k219 + _k219 + _k221;
-    let _k493 = _k236 + _k492 * _k4;
-    let _k494 = _k431 * _k408 - 0.0875 * _k434 - 0.0875 * _k437 + _k451 * _k4
-        + _k464 * _k71 + _k70 * _k466 + 0.0875 * _k469 + _k301 * _k471 + _k474 * _k302
-        + 0.0875 * _k477 + _k409 * _k491 + _k493 * _k3;
-    let _k495 = _k347 * _k70;
-    let _k496 = _k70 * _k355 - 0.0875 * _k360 - 0.1946 * _k495 + _k71 * _k361;
-    let _k497 = _k449 * _k16 + _k15 * _k446;
-    let _k498 = 0.0086740799087429 * _k3 - _k467;
-    let _k499 = 7.02001578415e-5 + 0.014 * (_k238 + _k237) + _k248 + _k249;
-    let _k500 = _k499 * _k3;
-    let _k501 = _k497 * _k4 - 0.1946 * _k498 + _k500;
-    let _k502 = -_k436 - 0.0086740799087429 * _k70;
-    let _k503 = _k69 * _k462 + _k68 * _k459;
-    let _k504 = 0.0001636201578415 - 0.014 * (_k380 + _k382) + _k392 + _k394;
-    let _k505 = _k70 * _k504;
-    let _k506 = 0.1946 * _k502 + _k503 * _k71 + _k505;
-    let _k507 = _k445 * _k15 + _k448;
-    let _k508 = _k507 * _k15;
-    let _k509 = _k441 + _k16 * _k447;
-    let _k510 = _k509 * _k16;
-    let _k511 = 0.0001647932655248012 + 4.5093845e-5 + _k508 + _k510;
-    let _k512 = -(_k229 * _k3);
-    let _k513 = -(0.0086740799087429 * _k4);
-    let _k514 = _k512 + _k513;
-    let _k515 = 0.1946 * _k514;
-    let _k516 = _k499 * _k4;
-    let _k517 = _k515 + _k516 - _k497 * _k3;
-    let _k518 = -(_k218 * _k250) - _k511 * _k246 + _k517 - _k374 * _k214;
-    let _k519 = -(_k128 * _k245) + _k60 * _k243 + _k144 * _k244;
-    let _k520 = _k300 * _k301;
-    let _k521 = _k285 * _k301;
-    let _k522 = 0.1946 * _k521;
-    let _k523 = -(0.0875 * _k310);
-    let _k524 = _k520 + _k472 - _k399 * _k292 + _k522 + _k523;
-    let _k525 = -(_k190 * _k335) + _k337 * _k168 + _k336 * _k96;
-    let _k526 = _k416 * _k422;
-    let _k527 = _k415 * _k420;
-    let _k528 = -_k526 - _k527;
-    let _k529 = -(0.014 * _k528);
-    let _k530 = 0.0038482516772413 * _k416 * _k410 + 0.0038482516772413 * _k415 * _k411;
-    let _k531 = -(0.014 * _k530);
-    let _k532 = _k425 + _k426;
-    let _k533 = _k415 * _k532;
-    let _k534 = _k417 + _k418;
-    let _k535 = _k534 * _k416;
-    let _k536 = _k531 + _k533 + _k535;
-    let _k537 = _k267 * _k536;
-    let _k538 = 0.0005426192213171667 + _k412;
-    let _k539 = _k415 * _k427;
-    let _k540 = _k416 * _k419;
-    let _k541 = _k529 - _k537 * _k538 + _k539 + _k540;
-    let _k542 = _k267 * _k538;
-    let _k543 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219 + _k219
-            + _k413 - _k542 * _k538);
-    let _k544 = _k541 * _k543;
-    let _k545 = _k485 + _k416 * _k483;
-    let _k546 = _k545 * _k416;
-    let _k547 = _k480 + _k415 * _k487;
-    let _k548 = _k415 * _k547;
-    let _k549 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k541 * _k544 + _k546 + _k548
-            - _k537 * _k536);
-    let _k550 = 0.0875 * _k424;
-    let _k551 = _k528 * _k408;
-    let _k552 = -(0.1946 * _k551);
-    let _k553 = _k530 * _k408;
-    let _k554 = -(0.0038482516772413 * _k416 * _k411)
-        + 0.0038482516772413 * _k415 * _k410;
-    let _k555 = 0.014 * _k554 + _k416 * _k532 - _k534 * _k415;
-    let _k556 = -(0.1946 * _k553) + 0.0875 * _k554 + _k409 * _k555 + _k538 * _k408;
-    let _k557 = _k267 * _k556;
-    let _k558 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k219
-        + _k219 + _k413;
-    let _k559 = _k558 * _k408;
-    let _k560 = _k550 + _k552 - _k538 * _k557 + _k490 + _k559;
-    let _k561 = 0.0086740799087429 * _k408;
-    let _k562 = -_k476;
-    let _k563 = _k561 + _k562;
-    let _k564 = 0.1946 * _k563;
-    let _k565 = _k416 * _k484 + _k415 * _k488;
-    let _k566 = _k409 * _k565;
-    let _k567 = -0.0001636201578415 + 0.014 * (_k526 + _k527) + _k539 + _k540;
-    let _k568 = _k567 * _k408;
-    let _k569 = -(_k544 * _k560) + _k564 + _k566 - _k536 * _k557 + _k568;
-    let _k570 = _k549 * _k569;
-    let _k571 = _k409 * _k567;
-    let _k572 = _k530 * _k409;
-    let _k573 = _k409 * _k538 - 0.1946 * _k572 - _k555 * _k408;
-    let _k574 = -(_k565 * _k408);
-    let _k575 = _k409 * _k528;
-    let _k576 = -(0.1946 * _k575);
-    let _k577 = _k267 * _k573;
-    let _k578 = _k409 * _k558;
-    let _k579 = _k576 + _k430 - _k577 * _k538 + _k578;
-    let _k580 = -(0.0086740799087429 * _k409);
-    let _k581 = -(_k424 * _k408);
-    let _k582 = _k580 + _k581;
-    let _k583 = -(0.1946 * _k582);
-    let _k584 = _k571 - _k537 * _k573 + _k574 - _k544 * _k579 + _k583;
-    let _k585 = _k543 * _k579;
-    let _k586 = _k302 * _k324;
-    let _k587 = -(0.0086740799087429 * _k301);
-    let _k588 = -_k432;
-    let _k589 = _k587 + _k588;
-    let _k590 = -(0.1946 * _k589);
-    let _k591 = _k524 * _k293;
-    let _k592 = _k301 * _k326;
-    let _k593 = _k586 + _k590 - _k399 * _k268 - _k291 * _k591 + _k592;
-    let _k594 = -(_k190 * _k350) + _k351 * _k96 + _k352 * _k168;
-    let _k595 = 0.0086740799087429 * _k71;
-    let _k596 = -(_k387 * _k70);
-    let _k597 = _k595 + _k596;
-    let _k598 = -(0.1946 * _k597);
-    let _k599 = _k71 * _k504;
-    let _k600 = _k598 - _k503 * _k70 + _k599;
-    let _k601 = _k68 * _k458 + _k461;
-    let _k602 = _k68 * _k601;
-    let _k603 = _k455 + _k69 * _k460;
-    let _k604 = _k69 * _k603;
-    let _k605 = 0.0001647932655248012 + 4.5093845e-5 + _k602 + _k604;
-    let _k606 = _k600 - _k605 * _k353 - _k349 * _k338 - _k395 * _k359;
-    let _k607 = -(_k60 * _k216) + _k217 * _k128 - _k215 * _k144;
-    let _k608 = -(_k375 * _k376) - _k396 * _k397 - _k399 * _k330
-        + (-(_k402 * _k359) - _k218 * _k405 - _k407 * _k214 + _k494 - _k496 * _k338
-            - _k501 * _k246 - _k506 * _k353) - _k518 * _k519 - _k524 * _k317
-        - _k525 * _k364 - _k570 * _k584 - _k560 * _k585 - _k329 * _k593 - _k573 * _k557
-        - _k594 * _k606 - _k251 * _k607;
-    let _k609 = 0.01169101578415 + _k282 + _k284;
-    let _k610 = 0.0875 * _k320;
-    let _k611 = 2.0 * (-(0.1946 * _k609) + _k610);
-    let _k612 = -0.01169101578415 + _k526 + _k527;
-    let _k613 = -(0.0875 * _k582);
-    let _k614 = 2.0 * (0.1946 * _k612 + _k613);
-    let _k615 = -0.01169101578415 + _k380 + _k382;
-    let _k616 = 0.0875 * _k597;
-    let _k617 = 2.0 * (0.1946 * _k615 + _k616);
-    let _k618 = -(0.0875 * _k514);
-    let _k619 = 0.01169101578415 + _k238 + _k237;
-    let _k620 = 2.0 * (_k618 - 0.1946 * _k619);
-    let _k621 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k611 + (_k463 * _k71 + _k389) * _k71
-        + (_k465 * _k70 + _k400) * _k70 + _k614 + _k302 * (_k473 * _k302 + _k312)
-        + (_k235 + _k450 * _k4) * _k4 + _k301 * (_k472 + _k301 * _k470)
-        + (_k414 * _k408 + _k490) * _k408 + _k617 + _k620 + (_k403 + _k492 * _k3) * _k3)
-        + (_k409 * (_k429 + _k409 * _k489));
-    let _k622 = _k299 * _k593;
-    let _k623 = _k267 * _k399;
-    let _k624 = _k543 * _k560;
-    let _k625 = 1.0
-        / (-(_k594 * (_k506 - _k525 * _k349 - _k594 * _k605 - _k395 * _k397))
-            - (-(_k242 * _k607) + _k407 - _k374 * _k519 - 0.0005426192213171667 * _k376)
-                * _k376
-            + (-(_k594 * _k506) - _k405 * _k607 + _k621 - _k402 * _k397 - _k496 * _k525
-                - _k407 * _k376 - _k519 * _k501) - _k593 * _k622 - _k623 * _k399
-            - (_k402 - _k594 * _k395 - _k525 * _k355 - _k397 * _k378) * _k397
-            - (-(_k242 * _k376) + _k405 - _k222 * _k607 - _k519 * _k250) * _k607
-            - _k624 * _k560
-            - _k519 * (-(_k519 * _k511) + _k501 - _k374 * _k376 - _k607 * _k250)
-            - _k570 * _k569 - _k556 * _k557
-            - _k525
-                * (_k496 - _k355 * _k397 - 0.0005426192213171667 * _k525 - _k594 * _k349)
-            - _k524 * _k591);
-    let _k626 = _k608 * _k625;
-    let _k627 = 0.0875 * _k582;
-    let _k628 = -(0.0875 * _k320);
-    let _k629 = -(0.0875 * _k597);
-    let _k630 = 0.0875 * _k514;
-    let _k631 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k611 - _k491 * _k408 + _k627 + _k627
-        - _k451 * _k3 + _k431 * _k409 + _k614 + _k71 * _k466 - _k464 * _k70 + _k628
-        + _k628)
-        + (-(_k474 * _k301) + _k617 + _k620 + _k302 * _k471 + _k629 + _k629 + _k630
-            + _k630 + _k493 * _k4);
-    let _k632 = _k549 * _k584;
-    let _k633 = 1.0
-        / (-(_k218 * _k251) - _k329 * _k328 - _k330 * _k307 - _k364 * _k338
-            - _k608 * _k626 - _k579 * _k585 - _k214 * _k375
-            + (-(_k363 * _k338) + _k631 - _k246 * _k517 - _k391 * _k359 - _k218 * _k241
-                - _k370 * _k214 - _k600 * _k353) - _k518 * _k246 - _k317 * _k316
-            - _k577 * _k573 - _k632 * _k584 - _k606 * _k353 - _k396 * _k359);
-    let _k634 = _k267 * _k530;
-    let _k635 = _k634 * _k409;
-    let _k636 = -(_k635 * _k538) + _k575;
-    let _k637 = -(2.0 * _k215 * _k2) - _k216 * _k61 + 2.0 * _k217 * _k33;
-    let _k638 = 2.0 * _k213 * _k2 - 2.0 * _k33 * _k212 + _k211 * _k61;
-    let _k639 = -(2.0 * _k33 * _k245) + 2.0 * _k2 * _k244 + _k243 * _k61;
-    let _k640 = _k514 - _k637 * _k250 - _k374 * _k638 - _k511 * _k639;
-    let _k641 = _k260 * _k267;
-    let _k642 = _k641 * _k302;
-    let _k643 = _k314 - _k642 * _k280;
-    let _k644 = _k337 * _k61 - 2.0 * _k33 * _k335 + 2.0 * _k336 * _k2;
-    let _k645 = 2.0 * _k33 * _k356 - 2.0 * _k2 * _k357 - _k358 * _k61;
-    let _k646 = _k352 * _k61 - 2.0 * _k350 * _k33 + 2.0 * _k2 * _k351;
-    let _k647 = _k384 - _k644 * _k355 - _k645 * _k378 - _k646 * _k395;
-    let _k648 = _k643 * _k293;
-    let _k649 = _k318 + _k319 - _k648 * _k291 - _k642 * _k266;
-    let _k650 = -(_k635 * _k536) - _k636 * _k544 + _k580 + _k581;
-    let _k651 = _k549 * _k650;
-    let _k652 = _k362 - _k645 * _k355 - _k349 * _k646 - 0.0005426192213171667 * _k644;
-    let _k653 = -(_k349 * _k644) + _k597 - _k645 * _k395 - _k646 * _k605;
-    let _k654 = _k636 * _k543;
-    let _k655 = -(_k374 * _k639) - 0.0005426192213171667 * _k638 - _k637 * _k242 + _k366;
-    let _k656 = _k649 * _k299;
-    let _k657 = -(_k639 * _k250) - _k222 * _k637 - _k638 * _k242 + _k240;
-    let _k658 = -(_k525 * _k652) - _k594 * _k653 - _k560 * _k654
-        + (-(_k407 * _k638) - _k496 * _k644 - _k639 * _k501 - _k637 * _k405
-            - _k506 * _k646 - _k645 * _k402) - _k655 * _k376 - _k399 * _k642
-        - _k656 * _k593 - _k643 * _k591 - _k570 * _k650 - _k556 * _k635 - _k647 * _k397
-        - _k519 * _k640 - _k657 * _k607;
-    let _k659 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k238
-        + _k237 + _k380 + _k382 + _k526 + _k282 + _k284 + _k527;
-    let _k660 = -(_k636 * _k585) - _k246 * _k640 - _k317 * _k643 - _k635 * _k573
-        - _k647 * _k359 - _k329 * _k649 - _k642 * _k307 - _k651 * _k584 - _k626 * _k658
-        - _k652 * _k338 - _k218 * _k657 - _k655 * _k214 - _k653 * _k353
-        + (-(_k370 * _k638) - _k659 - _k646 * _k600 - _k391 * _k645 - _k241 * _k637
-            - _k644 * _k363 - _k639 * _k517);
-    let _k661 = _k633 * _k660;
-    let _k662 = _k531 - 0.0875 * _k572 + _k533 + _k535;
-    let _k663 = _k217 * _k124 - _k141 * _k215 - _k216 * _k45;
-    let _k664 = -(_k212 * _k124) + _k211 * _k45 + _k213 * _k141;
-    let _k665 = _k267 * _k662;
-    let _k666 = -(0.0875 * _k575);
-    let _k667 = _k666 + _k529 - _k665 * _k538 + _k539 + _k540;
-    let _k668 = 0.0001647932655248012 + 4.5093845e-5 + _k546 + _k548 - _k665 * _k536
-        - _k544 * _k667 + _k613;
-    let _k669 = _k549 * _k668;
-    let _k670 = _k191 * _k356 - _k169 * _k358 - _k98 * _k357;
-    let _k671 = 0.0875 * _k314;
-    let _k672 = 0.0875 * _k306 + _k259 + _k261 + _k265;
-    let _k673 = _k671 + _k286 + _k288 - _k292 * _k672 + _k290;
-    let _k674 = _k141 * _k244 - _k124 * _k245 + _k243 * _k45;
-    let _k675 = -(_k191 * _k335) + _k336 * _k98 + _k337 * _k169;
-    let _k676 = -(_k350 * _k191) + _k169 * _k352 + _k98 * _k351;
-    let _k677 = _k507 * _k16 - _k509 * _k15;
-    let _k678 = _k253 * _k278 - _k297 * _k252;
-    let _k679 = _k601 * _k69 - _k68 * _k603;
-    let _k680 = _k416 * _k547 - _k415 * _k545;
-    let _k681 = _k677 * _k4 + _k302 * _k678 - 0.1946 * _k437 + _k505 + _k679 * _k71
-        + 0.1946 * _k434 + 0.1946 * _k469 + _k568 + _k500 - 0.1946 * _k477
-        + _k680 * _k409 + _k592;
-    let _k682 = _k267 * _k672;
-    let _k683 = _k392 + 0.0875 * _k384 + _k393 + _k394;
-    let _k684 = _k683 - _k676 * _k395 - _k670 * _k378 - _k355 * _k675;
-    let _k685 = -(0.0875 * _k240) + _k247 + _k248 + _k249;
-    let _k686 = -(_k222 * _k663) - _k674 * _k250 - _k664 * _k242 + _k685;
-    let _k687 = _k342 + _k346 + 0.0875 * _k362 + _k348;
-    let _k688 = -(_k349 * _k676) + _k687 - _k670 * _k355 - 0.0005426192213171667 * _k675;
-    let _k689 = _k371 - 0.0875 * _k366 + _k372 + _k373;
-    let _k690 = -(0.0005426192213171667 * _k664) - _k674 * _k374 + _k689 - _k663 * _k242;
-    let _k691 = 0.0001647932655248012 + 4.5093845e-5 + _k618 + _k508 + _k510;
-    let _k692 = -(_k674 * _k511) - _k663 * _k250 - _k374 * _k664 + _k691;
-    let _k693 = _k293 * _k673;
-    let _k694 = 0.0001647932655248012 + 4.5093845e-5 - _k672 * _k268 - _k693 * _k291
-        + _k279 + _k298 + _k610;
-    let _k695 = _k694 * _k299;
-    let _k696 = 0.0001647932655248012 + 4.5093845e-5 + _k602 + _k604 + _k616;
-    let _k697 = _k696 - _k605 * _k676 - _k670 * _k395 - _k349 * _k675;
-    let _k698 = -(_k674 * _k501) - _k496 * _k675 - _k506 * _k676 - _k670 * _k402 + _k681
-        - _k407 * _k664 - _k663 * _k405 - _k399 * _k682 - _k684 * _k397 - _k624 * _k667
-        - _k669 * _k569 - _k607 * _k686 - _k525 * _k688 - _k690 * _k376 - _k557 * _k662
-        - _k519 * _k692 - _k695 * _k593 - _k594 * _k697 - _k591 * _k673;
-    let _k699 = _k625 * _k698;
-    let _k700 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k612 + _k571 + _k598 + _k515 - _k677 * _k3
-        + _k516 - 0.0875 * _k615 + _k321 - _k301 * _k678 + _k583 + 0.0875 * _k619
-        + _k599) + (-(_k679 * _k70) - 0.0875 * _k609 + _k327 - _k680 * _k408);
-    let _k701 = -(_k665 * _k573) - _k317 * _k673
-        + (-(_k674 * _k517) + _k700 - _k663 * _k241 - _k600 * _k676 - _k363 * _k675
-            - _k370 * _k664 - _k391 * _k670) - _k218 * _k686 - _k688 * _k338
-        - _k214 * _k690 - _k585 * _k667 - _k684 * _k359 - _k584 * _k669 - _k626 * _k698
-        - _k330 * _k672 - _k328 * _k695 - _k353 * _k697 - _k692 * _k246;
-    let _k702 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k512 + _k318 + _k580 + _k595 + _k513 + _k581 + _k596 + _k319;
-    let _k703 = -(_k635 * _k662) - _k663 * _k657 - _k664 * _k655 - _k650 * _k669
-        - _k670 * _k647 - _k648 * _k673 - _k699 * _k658 - _k649 * _k695 - _k652 * _k675
-        - _k674 * _k640 - _k654 * _k667 - _k701 * _k661 - _k642 * _k672
-        + (-(_k683 * _k645) - _k644 * _k687 - _k638 * _k689 - _k685 * _k637
-            - _k646 * _k696 - _k639 * _k691 + _k702) - _k653 * _k676;
-    let _k704 = _k543 * _k667;
-    let _k705 = _k633 * _k701;
-    let _k706 = -(0.1946 * _k612);
-    let _k707 = -(0.1946 * _k615);
-    let _k708 = 0.1946 * _k619;
-    let _k709 = 0.1946 * _k609;
-    let _k710 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+    let _k473 = _k68 * _k472;
+    let _k474 = -(0.000615720268358608 * _k67);
+    let _k475 = _k67 * _k67;
+    let _k476 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k471 * _k66 + _k474 + _k474
+        + 5.03848448754259e-6 * _k475 + _k310;
+    let _k477 = -_k473 + _k69 * _k476;
+    let _k478 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k475 + _k310 + _k470 * _k66;
+    let _k479 = _k69 * _k472;
+    let _k480 = -(_k68 * _k478) + _k479;
+    let _k481 = 0.0001647932655248012 + 0.001346088624323094 + _k69 * _k477
+        - _k68 * _k480;
+    let _k482 = -(_k481 * _k70) + _k430;
+    let _k483 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k309 + _k309 + _k310;
+    let _k484 = _k483 * _k71 + _k424;
+    let _k485 = _k252 * _k4;
+    let _k486 = -(0.0086740799087429 * _k3);
+    let _k487 = _k485 + _k486;
+    let _k488 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k309 + _k309 + _k340;
+    let _k489 = _k382 + _k371 * _k488;
+    let _k490 = _k380 * _k371;
+    let _k491 = 0.0001647932655248012 + 0.001346088624323094 + _k322 * _k391
+        - _k392 * _k321;
+    let _k492 = _k490 - _k491 * _k370;
+    let _k493 = -(0.0086740799087429 * _k438);
+    let _k494 = _k454 * _k439;
+    let _k495 = _k493 + _k494;
+    let _k496 = _k440 * _k441;
+    let _k497 = -(0.0005446477058047093 * _k496) - 0.000615720268358608 * _k440 + _k238
+        + 5.03848448754259e-6 * _k496;
+    let _k498 = _k446 * _k497;
+    let _k499 = _k441 * _k441;
+    let _k500 = _k440 * _k440;
+    let _k501 = 0.001016268074265175 + 0.0013868999621022783 + _k443
+        + 0.0005446477058047093 * _k499 + 5.03848448754259e-6 * _k500;
+    let _k502 = _k498 - _k445 * _k501;
+    let _k503 = _k445 * _k497;
+    let _k504 = -(0.000615720268358608 * _k441);
+    let _k505 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k443 + _k504 + _k504
+        + 0.0005446477058047093 * _k500 + 5.03848448754259e-6 * _k499;
+    let _k506 = -_k503 + _k446 * _k505;
+    let _k507 = 0.0001647932655248012 + 0.001346088624323094 - _k445 * _k502
+        + _k446 * _k506;
+    let _k508 = _k439 * _k458;
+    let _k509 = -(_k507 * _k438) + _k508;
+    let _k510 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k309 + _k309 + _k235;
+    let _k511 = _k316 + _k510 * _k4;
+    let _k512 = _k461 * _k438 - 0.0875 * _k464 - 0.0875 * _k467 + _k469 * _k4
+        + _k482 * _k71 + _k70 * _k484 + 0.0875 * _k487 + _k370 * _k489 + _k492 * _k371
+        + 0.0875 * _k495 + _k439 * _k509 + _k511 * _k3;
+    let _k513 = _k405 * _k70;
+    let _k514 = _k70 * _k288 - 0.0875 * _k410 - 0.1946 * _k513 + _k71 * _k411;
+    let _k515 = 0.0086740799087429 * _k3 - _k485;
+    let _k516 = _k257 * _k3;
+    let _k517 = _k261 * _k4 - 0.1946 * _k515 + _k516;
+    let _k518 = -_k466 - 0.0086740799087429 * _k70;
+    let _k519 = _k69 * _k480 + _k68 * _k477;
+    let _k520 = 0.0001636201578415 - 0.014 * (_k298 + _k300) + _k296 + _k306;
+    let _k521 = _k70 * _k520;
+    let _k522 = 0.1946 * _k518 + _k519 * _k71 + _k521;
+    let _k523 = -(_k432 * _k409) - _k213 * _k435 - _k437 * _k273 + _k512 - _k514 * _k400
+        - _k517 * _k251 - _k522 * _k408;
+    let _k524 = -(_k128 * _k250) + _k60 * _k248 + _k144 * _k249;
+    let _k525 = _k369 * _k370;
+    let _k526 = _k354 * _k370;
+    let _k527 = 0.1946 * _k526;
+    let _k528 = -(0.0875 * _k379);
+    let _k529 = _k525 + _k490 - _k429 * _k361 + _k527 + _k528;
+    let _k530 = -(_k190 * _k285) + _k283 * _k168 + _k284 * _k96;
+    let _k531 = _k446 * _k452;
+    let _k532 = _k445 * _k450;
+    let _k533 = -_k531 - _k532;
+    let _k534 = -(0.014 * _k533);
+    let _k535 = 0.0038482516772413 * _k446 * _k440 + 0.0038482516772413 * _k445 * _k441;
+    let _k536 = -(0.014 * _k535);
+    let _k537 = _k455 + _k456;
+    let _k538 = _k445 * _k537;
+    let _k539 = _k447 + _k448;
+    let _k540 = _k539 * _k446;
+    let _k541 = _k536 + _k538 + _k540;
+    let _k542 = _k336 * _k541;
+    let _k543 = 0.0005426192213171667 + _k442;
+    let _k544 = _k445 * _k457;
+    let _k545 = _k446 * _k449;
+    let _k546 = _k534 - _k542 * _k543 + _k544 + _k545;
+    let _k547 = _k336 * _k543;
+    let _k548 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k309 + _k309
+            + _k443 - _k547 * _k543);
+    let _k549 = _k546 * _k548;
+    let _k550 = _k503 + _k446 * _k501;
+    let _k551 = _k550 * _k446;
+    let _k552 = _k498 + _k445 * _k505;
+    let _k553 = _k445 * _k552;
+    let _k554 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k546 * _k549 + _k551 + _k553
+            - _k542 * _k541);
+    let _k555 = 0.0875 * _k454;
+    let _k556 = _k533 * _k438;
+    let _k557 = -(0.1946 * _k556);
+    let _k558 = _k535 * _k438;
+    let _k559 = -(0.0038482516772413 * _k446 * _k441)
+        + 0.0038482516772413 * _k445 * _k440;
+    let _k560 = 0.014 * _k559 + _k446 * _k537 - _k539 * _k445;
+    let _k561 = -(0.1946 * _k558) + 0.0875 * _k559 + _k439 * _k560 + _k543 * _k438;
+    let _k562 = _k336 * _k561;
+    let _k563 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k309
+        + _k309 + _k443;
+    let _k564 = _k563 * _k438;
+    let _k565 = _k555 + _k557 - _k543 * _k562 + _k508 + _k564;
+    let _k566 = 0.0086740799087429 * _k438;
+    let _k567 = -_k494;
+    let _k568 = _k566 + _k567;
+    let _k569 = 0.1946 * _k568;
+    let _k570 = _k446 * _k502 + _k445 * _k506;
+    let _k571 = _k439 * _k570;
+    let _k572 = -0.0001636201578415 + 0.014 * (_k531 + _k532) + _k544 + _k545;
+    let _k573 = _k572 * _k438;
+    let _k574 = -(_k549 * _k565) + _k569 + _k571 - _k541 * _k562 + _k573;
+    let _k575 = _k554 * _k574;
+    let _k576 = _k439 * _k572;
+    let _k577 = _k535 * _k439;
+    let _k578 = _k439 * _k543 - 0.1946 * _k577 - _k560 * _k438;
+    let _k579 = -(_k570 * _k438);
+    let _k580 = _k439 * _k533;
+    let _k581 = -(0.1946 * _k580);
+    let _k582 = _k336 * _k578;
+    let _k583 = _k439 * _k563;
+    let _k584 = _k581 + _k460 - _k582 * _k543 + _k583;
+    let _k585 = -(0.0086740799087429 * _k439);
+    let _k586 = -(_k454 * _k438);
+    let _k587 = _k585 + _k586;
+    let _k588 = -(0.1946 * _k587);
+    let _k589 = _k576 - _k542 * _k578 + _k579 - _k549 * _k584 + _k588;
+    let _k590 = _k548 * _k584;
+    let _k591 = _k371 * _k393;
+    let _k592 = -(0.0086740799087429 * _k370);
+    let _k593 = -_k462;
+    let _k594 = _k592 + _k593;
+    let _k595 = -(0.1946 * _k594);
+    let _k596 = _k529 * _k362;
+    let _k597 = _k370 * _k395;
+    let _k598 = _k591 + _k595 - _k429 * _k337 - _k360 * _k596 + _k597;
+    let _k599 = -(_k190 * _k290) + _k291 * _k96 + _k289 * _k168;
+    let _k600 = 0.0086740799087429 * _k71;
+    let _k601 = -(_k308 * _k70);
+    let _k602 = _k600 + _k601;
+    let _k603 = -(0.1946 * _k602);
+    let _k604 = _k71 * _k520;
+    let _k605 = _k603 - _k519 * _k70 + _k604;
+    let _k606 = _k68 * _k476 + _k479;
+    let _k607 = _k68 * _k606;
+    let _k608 = _k473 + _k69 * _k478;
+    let _k609 = _k69 * _k608;
+    let _k610 = 0.0001647932655248012 + 4.5093845e-5 + _k607 + _k609;
+    let _k611 = _k605 - _k610 * _k408 - _k407 * _k400 - _k307 * _k409;
+    let _k612 = -(_k60 * _k211) + _k212 * _k128 - _k210 * _k144;
+    let _k613 = -(_k419 * _k420) - _k426 * _k427 - _k429 * _k399 + _k523 - _k274 * _k524
+        - _k529 * _k386 - _k530 * _k414 - _k575 * _k589 - _k565 * _k590 - _k398 * _k598
+        - _k578 * _k562 - _k599 * _k611 - _k320 * _k612;
+    let _k614 = _k522 - _k530 * _k407 - _k599 * _k610 - _k307 * _k427;
+    let _k615 = -(_k319 * _k612) + _k437 - _k269 * _k524 - 0.0005426192213171667 * _k420;
+    let _k616 = 0.01169101578415 + _k351 + _k353;
+    let _k617 = 0.0875 * _k389;
+    let _k618 = 2.0 * (-(0.1946 * _k616) + _k617);
+    let _k619 = -0.01169101578415 + _k531 + _k532;
+    let _k620 = -(0.0875 * _k587);
+    let _k621 = 2.0 * (0.1946 * _k619 + _k620);
+    let _k622 = -0.01169101578415 + _k298 + _k300;
+    let _k623 = 0.0875 * _k602;
+    let _k624 = 2.0 * (0.1946 * _k622 + _k623);
+    let _k625 = -(0.0875 * _k255);
+    let _k626 = 0.01169101578415 + _k217 + _k215;
+    let _k627 = 2.0 * (_k625 - 0.1946 * _k626);
+    let _k628 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k618 + (_k481 * _k71 + _k423) * _k71
+        + (_k483 * _k70 + _k430) * _k70 + _k621 + _k371 * (_k491 * _k371 + _k381)
+        + (_k315 + _k468 * _k4) * _k4 + _k370 * (_k490 + _k370 * _k488)
+        + (_k444 * _k438 + _k508) * _k438 + _k624 + _k627 + (_k433 + _k510 * _k3) * _k3)
+        + (_k439 * (_k459 + _k439 * _k507));
+    let _k629 = -(_k599 * _k522) - _k435 * _k612 + _k628 - _k432 * _k427 - _k514 * _k530
+        - _k437 * _k420 - _k524 * _k517;
+    let _k630 = _k368 * _k598;
+    let _k631 = _k336 * _k429;
+    let _k632 = _k432 - _k599 * _k307 - _k530 * _k288 - _k427 * _k311;
+    let _k633 = -(_k319 * _k420) + _k435 - _k313 * _k612 - _k524 * _k230;
+    let _k634 = _k548 * _k565;
+    let _k635 = -(_k524 * _k247) + _k517 - _k269 * _k420 - _k612 * _k230;
+    let _k636 = _k514 - _k288 * _k427 - 0.0005426192213171667 * _k530 - _k599 * _k407;
+    let _k637 = 1.0
+        / (-(_k599 * _k614) - _k615 * _k420 + _k629 - _k598 * _k630 - _k631 * _k429
+            - _k632 * _k427 - _k633 * _k612 - _k634 * _k565 - _k524 * _k635
+            - _k575 * _k574 - _k561 * _k562 - _k530 * _k636 - _k529 * _k596);
+    let _k638 = _k613 * _k637;
+    let _k639 = 0.0875 * _k587;
+    let _k640 = -(0.0875 * _k389);
+    let _k641 = -(0.0875 * _k602);
+    let _k642 = 0.0875 * _k255;
+    let _k643 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k618 - _k509 * _k438 + _k639 + _k639
+        - _k469 * _k3 + _k461 * _k439 + _k621 + _k71 * _k484 - _k482 * _k70 + _k640
+        + _k640)
+        + (-(_k492 * _k370) + _k624 + _k627 + _k371 * _k489 + _k641 + _k641 + _k642
+            + _k642 + _k511 * _k4);
+    let _k644 = -(_k413 * _k400) + _k643 - _k251 * _k262 - _k425 * _k409 - _k213 * _k318
+        - _k418 * _k273 - _k605 * _k408;
+    let _k645 = _k554 * _k589;
+    let _k646 = 1.0
+        / (-(_k213 * _k320) - _k398 * _k397 - _k399 * _k376 - _k414 * _k400
+            - _k613 * _k638 - _k584 * _k590 - _k273 * _k419 + _k644 - _k274 * _k251
+            - _k386 * _k385 - _k582 * _k578 - _k645 * _k589 - _k611 * _k408
+            - _k426 * _k409);
+    let _k647 = 2.0 * _k270 * _k54 - 2.0 * _k27 * _k271 + _k272 * _k12;
+    let _k648 = 2.0 * _k212 * _k27 - _k210 * _k12 - 2.0 * _k211 * _k54;
+    let _k649 = _k12 * _k249 - 2.0 * _k27 * _k250 + 2.0 * _k248 * _k54;
+    let _k650 = _k252 - _k319 * _k647 - _k648 * _k313 - _k649 * _k230;
+    let _k651 = _k493 + _k462 + _k465 + _k485 + _k494 + _k463 + _k486 + _k466;
+    let _k652 = -(_k425 * _k282) - _k605 * _k292 + _k651 - _k649 * _k262 - _k286 * _k413
+        - _k648 * _k318 - _k418 * _k647;
+    let _k653 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k253 + _k387 + _k585 + _k600 + _k254 + _k586 + _k601 + _k388;
+    let _k654 = -_k653;
+    let _k655 = -(_k648 * _k435) + _k654 - _k517 * _k649 - _k522 * _k292 - _k514 * _k286
+        - _k437 * _k647 - _k432 * _k282;
+    let _k656 = _k336 * _k559;
+    let _k657 = -(_k656 * _k543) + _k451 + _k453;
+    let _k658 = _k548 * _k657;
+    let _k659 = -(_k549 * _k657) - _k559 * _k542;
+    let _k660 = _k554 * _k659;
+    let _k661 = -(_k373 * _k361) + _k377 + _k378;
+    let _k662 = _k362 * _k661;
+    let _k663 = -(_k373 * _k337) - _k360 * _k662;
+    let _k664 = -(_k648 * _k319) - 0.0005426192213171667 * _k647 + _k416 - _k269 * _k649;
+    let _k665 = _k336 * _k373;
+    let _k666 = -(_k282 * _k307) - _k407 * _k286 - _k610 * _k292;
+    let _k667 = -(_k247 * _k649) - _k269 * _k647 - _k648 * _k230;
+    let _k668 = -(_k407 * _k292) - 0.0005426192213171667 * _k286 - _k288 * _k282 + _k410;
+    let _k669 = _k655 - _k650 * _k612 - _k658 * _k565 - _k660 * _k574 - _k427 * _k312
+        - _k663 * _k630 - _k664 * _k420 - _k429 * _k665 - _k599 * _k666 - _k524 * _k667
+        - _k530 * _k668 - _k596 * _k661 - _k559 * _k562;
+    let _k670 = _k669 * _k637;
+    let _k671 = -(_k373 * _k399) - _k650 * _k213 + _k652 - _k409 * _k312 - _k613 * _k670
+        - _k664 * _k273 - _k667 * _k251 - _k398 * _k663 - _k656 * _k578 - _k668 * _k400
+        - _k408 * _k666 - _k657 * _k590 - _k386 * _k661 - _k589 * _k660;
+    let _k672 = _k646 * _k671;
+    let _k673 = _k336 * _k535;
+    let _k674 = _k673 * _k439;
+    let _k675 = -(_k674 * _k543) + _k580;
+    let _k676 = -(_k674 * _k541) - _k675 * _k549 + _k585 + _k586;
+    let _k677 = _k554 * _k676;
+    let _k678 = 2.0 * _k272 * _k2 - 2.0 * _k33 * _k271 + _k270 * _k61;
+    let _k679 = -(2.0 * _k33 * _k250) + 2.0 * _k2 * _k249 + _k248 * _k61;
+    let _k680 = -(2.0 * _k210 * _k2) - _k211 * _k61 + 2.0 * _k212 * _k33;
+    let _k681 = -(_k269 * _k679) - 0.0005426192213171667 * _k678 - _k680 * _k319 + _k415;
+    let _k682 = _k536 - 0.0875 * _k577 + _k538 + _k540;
+    let _k683 = _k212 * _k124 - _k141 * _k210 - _k211 * _k45;
+    let _k684 = -(_k679 * _k230) - _k313 * _k680 - _k678 * _k319 + _k317;
+    let _k685 = -(_k271 * _k124) + _k270 * _k45 + _k272 * _k141;
+    let _k686 = _k336 * _k682;
+    let _k687 = -(0.0875 * _k580);
+    let _k688 = _k687 + _k534 - _k686 * _k543 + _k544 + _k545;
+    let _k689 = 0.0001647932655248012 + 4.5093845e-5 + _k551 + _k553 - _k686 * _k541
+        - _k549 * _k688 + _k620;
+    let _k690 = _k554 * _k689;
+    let _k691 = _k191 * _k281 - _k169 * _k279 - _k98 * _k280;
+    let _k692 = _k283 * _k61 - 2.0 * _k33 * _k285 + 2.0 * _k284 * _k2;
+    let _k693 = 2.0 * _k33 * _k281 - 2.0 * _k2 * _k280 - _k279 * _k61;
+    let _k694 = _k289 * _k61 - 2.0 * _k290 * _k33 + 2.0 * _k2 * _k291;
+    let _k695 = _k421 - _k692 * _k288 - _k693 * _k311 - _k694 * _k307;
+    let _k696 = _k329 * _k336;
+    let _k697 = _k696 * _k371;
+    let _k698 = _k383 - _k697 * _k349;
+    let _k699 = _k698 * _k362;
+    let _k700 = 0.0875 * _k383;
+    let _k701 = 0.0875 * _k375 + _k328 + _k330 + _k334;
+    let _k702 = _k700 + _k355 + _k357 - _k361 * _k701 + _k359;
+    let _k703 = _k141 * _k249 - _k124 * _k250 + _k248 * _k45;
+    let _k704 = -(_k191 * _k285) + _k284 * _k98 + _k283 * _k169;
+    let _k705 = -(_k290 * _k191) + _k169 * _k289 + _k98 * _k291;
+    let _k706 = _k241 * _k16 - _k245 * _k15;
+    let _k707 = _k322 * _k347 - _k366 * _k321;
+    let _k708 = _k606 * _k69 - _k68 * _k608;
+    let _k709 = _k446 * _k552 - _k445 * _k550;
+    let _k710 = _k706 * _k4 + _k371 * _k707 - 0.1946 * _k467 + _k521 + _k708 * _k71
+        + 0.1946 * _k464 + 0.1946 * _k487 + _k573 + _k516 - 0.1946 * _k495
+        + _k709 * _k439 + _k597;
+    let _k711 = -(_k703 * _k517) - _k514 * _k704 - _k522 * _k705 - _k691 * _k432 + _k710
+        - _k437 * _k685 - _k683 * _k435;
+    let _k712 = _k336 * _k701;
+    let _k713 = _k296 + 0.0875 * _k421 + _k302 + _k306;
+    let _k714 = _k713 - _k705 * _k307 - _k691 * _k311 - _k288 * _k704;
+    let _k715 = -(0.0875 * _k317) + _k219 + _k224 + _k229;
+    let _k716 = -(_k313 * _k683) - _k703 * _k230 - _k685 * _k319 + _k715;
+    let _k717 = _k402 + _k404 + 0.0875 * _k412 + _k406;
+    let _k718 = -(_k407 * _k705) + _k717 - _k691 * _k288 - 0.0005426192213171667 * _k704;
+    let _k719 = _k264 - 0.0875 * _k415 + _k266 + _k268;
+    let _k720 = -(0.0005426192213171667 * _k685) - _k703 * _k269 + _k719 - _k683 * _k319;
+    let _k721 = 0.0001647932655248012 + 4.5093845e-5 + _k625 + _k242 + _k246;
+    let _k722 = -(_k703 * _k247) - _k683 * _k230 - _k269 * _k685 + _k721;
+    let _k723 = _k362 * _k702;
+    let _k724 = 0.0001647932655248012 + 4.5093845e-5 - _k701 * _k337 - _k723 * _k360
+        + _k348 + _k367 + _k617;
+    let _k725 = _k724 * _k368;
+    let _k726 = 0.0001647932655248012 + 4.5093845e-5 + _k607 + _k609 + _k623;
+    let _k727 = _k726 - _k610 * _k705 - _k691 * _k307 - _k407 * _k704;
+    let _k728 = _k711 - _k429 * _k712 - _k714 * _k427 - _k634 * _k688 - _k690 * _k574
+        - _k612 * _k716 - _k530 * _k718 - _k720 * _k420 - _k562 * _k682 - _k524 * _k722
+        - _k725 * _k598 - _k599 * _k727 - _k596 * _k702;
+    let _k729 = _k637 * _k728;
+    let _k730 = _k412 - _k693 * _k288 - _k407 * _k694 - 0.0005426192213171667 * _k692;
+    let _k731 = -(_k407 * _k692) + _k602 - _k693 * _k307 - _k694 * _k610;
+    let _k732 = _k675 * _k548;
+    let _k733 = -(_k437 * _k678) - _k514 * _k692 - _k679 * _k517 - _k680 * _k435
+        - _k522 * _k694 - _k693 * _k432;
+    let _k734 = _k387 + _k388 - _k699 * _k360 - _k697 * _k335;
+    let _k735 = _k734 * _k368;
+    let _k736 = _k255 - _k680 * _k230 - _k269 * _k678 - _k247 * _k679;
+    let _k737 = -(_k530 * _k730) - _k599 * _k731 - _k565 * _k732 + _k733 - _k681 * _k420
+        - _k429 * _k697 - _k735 * _k598 - _k698 * _k596 - _k575 * _k676 - _k561 * _k674
+        - _k695 * _k427 - _k524 * _k736 - _k684 * _k612;
+    let _k738 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k619 + _k576 + _k603 + _k256 - _k706 * _k3
+        + _k258 - 0.0875 * _k622 + _k390 - _k370 * _k707 + _k588 + 0.0875 * _k626
+        + _k604) + (-(_k708 * _k70) - 0.0875 * _k616 + _k396 - _k709 * _k438);
+    let _k739 = -(_k703 * _k262) + _k738 - _k683 * _k318 - _k605 * _k705 - _k413 * _k704
+        - _k418 * _k685 - _k425 * _k691;
+    let _k740 = -(_k686 * _k578) - _k386 * _k702 + _k739 - _k213 * _k716 - _k718 * _k400
+        - _k273 * _k720 - _k590 * _k688 - _k714 * _k409 - _k589 * _k690 - _k638 * _k728
+        - _k399 * _k701 - _k397 * _k725 - _k408 * _k727 - _k722 * _k251;
+    let _k741 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k217
+        + _k215 + _k298 + _k300 + _k531 + _k351 + _k353 + _k532;
+    let _k742 = -_k741;
+    let _k743 = -(_k418 * _k678) + _k742 - _k694 * _k605 - _k425 * _k693 - _k318 * _k680
+        - _k692 * _k413 - _k679 * _k262;
+    let _k744 = -(_k675 * _k590) - _k251 * _k736 - _k386 * _k698 - _k674 * _k578
+        - _k695 * _k409 - _k398 * _k734 - _k697 * _k376 - _k677 * _k589 - _k638 * _k737
+        - _k730 * _k400 - _k213 * _k684 - _k681 * _k273 - _k731 * _k408 + _k743;
+    let _k745 = _k646 * _k744;
+    let _k746 = -(_k713 * _k693) - _k692 * _k717 - _k678 * _k719 - _k715 * _k680
+        - _k694 * _k726 - _k679 * _k721 + _k653;
+    let _k747 = -(_k674 * _k682) - _k683 * _k684 - _k685 * _k681 - _k676 * _k690
+        - _k691 * _k695 - _k699 * _k702 - _k729 * _k737 - _k734 * _k725 - _k730 * _k704
+        - _k703 * _k736 - _k732 * _k688 - _k740 * _k745 - _k697 * _k701 + _k746
+        - _k731 * _k705;
+    let _k748 = _k548 * _k688;
+    let _k749 = _k646 * _k740;
+    let _k750 = -(0.1946 * _k619);
+    let _k751 = -(0.1946 * _k622);
+    let _k752 = 0.1946 * _k626;
+    let _k753 = 0.1946 * _k616;
+    let _k754 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
         + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
         + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k611 + _k706
-        + _k706)
-        + (_k546 + _k602 + _k614 + _k279 + _k548 + _k508 + _k707 + _k707 + _k708 + _k708
-            + _k604 + _k617 + _k709 + _k709 + _k510 + _k620) + (_k298);
-    let _k711 = -(_k699 * _k698) - _k664 * _k690 - _k693 * _k673 - _k665 * _k662
-        - _k694 * _k695 - _k704 * _k667 - _k674 * _k692 - _k701 * _k705 - _k688 * _k675
-        - _k668 * _k669 - _k682 * _k672
-        + (-(_k687 * _k675) - _k685 * _k663 + _k710 - _k683 * _k670 - _k664 * _k689
-            - _k696 * _k676 - _k674 * _k691) - _k663 * _k686 - _k684 * _k670
-        - _k676 * _k697;
-    let _k712 = 1.0 / _k711;
-    let _k713 = _k703 * _k712;
-    let _k714 = _k625 * _k658;
-    let _k715 = -(_k651 * _k650) - _k638 * _k655 - _k703 * _k713 - _k656 * _k649
-        - _k637 * _k657 - _k714 * _k658 - _k572 * _k635 - _k660 * _k661
-        + (2.50000279 - _k644 * _k362 - _k514 * _k639 - _k384 * _k645 - _k646 * _k597
-            - _k637 * _k240 - _k638 * _k366) - _k644 * _k652 - _k639 * _k640
-        - _k653 * _k646 - _k306 * _k642 - _k636 * _k654 - _k645 * _k647 - _k648 * _k643;
-    let _k716 = 1.0 / _k715;
-    let _k717 = _k267 * _k554;
-    let _k718 = -(_k717 * _k538) + _k421 + _k423;
-    let _k719 = _k543 * _k718;
-    let _k720 = -(2.0 * _k358 * _k54) - _k12 * _k357 + 2.0 * _k27 * _k356;
-    let _k721 = 2.0 * _k337 * _k54 + _k336 * _k12 - 2.0 * _k27 * _k335;
-    let _k722 = 2.0 * _k352 * _k54 - 2.0 * _k350 * _k27 + _k12 * _k351;
-    let _k723 = -(_k720 * _k395) - _k349 * _k721 - _k605 * _k722;
-    let _k724 = 2.0 * _k211 * _k54 - 2.0 * _k27 * _k212 + _k213 * _k12;
-    let _k725 = 2.0 * _k217 * _k27 - _k215 * _k12 - 2.0 * _k216 * _k54;
-    let _k726 = _k12 * _k244 - 2.0 * _k27 * _k245 + 2.0 * _k243 * _k54;
-    let _k727 = _k229 - _k242 * _k724 - _k725 * _k222 - _k726 * _k250;
-    let _k728 = _k475 + _k432 + _k435 + _k467 + _k476 + _k433 + _k468 + _k436;
-    let _k729 = -(_k721 * _k355) - _k722 * _k395 + _k387 - _k720 * _k378;
-    let _k730 = -(_k544 * _k718) - _k554 * _k537;
-    let _k731 = _k549 * _k730;
-    let _k732 = -(_k304 * _k292) + _k308 + _k309;
-    let _k733 = _k293 * _k732;
-    let _k734 = -(_k304 * _k268) - _k291 * _k733;
-    let _k735 = -(_k725 * _k242) - 0.0005426192213171667 * _k724 + _k206 - _k374 * _k726;
-    let _k736 = _k267 * _k304;
-    let _k737 = -(_k511 * _k726) - _k374 * _k724 - _k725 * _k250;
-    let _k738 = -(_k349 * _k722) - 0.0005426192213171667 * _k721 - _k355 * _k720 + _k360;
-    let _k739 = -(_k725 * _k405) - _k702 - _k501 * _k726 - _k506 * _k722 - _k496 * _k721
-        - _k407 * _k724 - _k402 * _k720 - _k727 * _k607 - _k719 * _k560 - _k731 * _k569
-        - _k397 * _k729 - _k734 * _k622 - _k735 * _k376 - _k399 * _k736 - _k594 * _k723
-        - _k519 * _k737 - _k525 * _k738 - _k591 * _k732 - _k554 * _k557;
-    let _k740 = _k739 * _k625;
-    let _k741 = -(_k304 * _k330) - _k727 * _k218
-        + (-(_k391 * _k720) - _k600 * _k722 + _k728 - _k726 * _k517 - _k721 * _k363
-            - _k725 * _k241 - _k370 * _k724) - _k359 * _k729 - _k608 * _k740
-        - _k735 * _k214 - _k737 * _k246 - _k329 * _k734 - _k717 * _k573 - _k738 * _k338
-        - _k353 * _k723 - _k718 * _k585 - _k317 * _k732 - _k584 * _k731;
-    let _k742 = _k633 * _k741;
-    let _k743 = -(_k304 * _k682) - _k674 * _k737 - _k723 * _k676 - _k719 * _k667
-        - _k740 * _k698 - _k673 * _k733 - _k727 * _k663 - _k554 * _k665 - _k735 * _k664
-        - _k669 * _k730 - _k738 * _k675
-        + (-(_k725 * _k685) - _k721 * _k687 - _k683 * _k720 - _k696 * _k722
-            - _k689 * _k724 - _k726 * _k691) - _k701 * _k742 - _k734 * _k695
-        - _k670 * _k729;
-    let _k744 = -(_k719 * _k636) - _k646 * _k723 - _k661 * _k741 - _k727 * _k637
-        - _k643 * _k733 - _k644 * _k738 - _k740 * _k658 - _k713 * _k743 - _k645 * _k729
-        - _k650 * _k731 - _k735 * _k638 - _k304 * _k642 - _k639 * _k737 - _k656 * _k734
-        + (-(_k721 * _k362) - _k724 * _k366 - _k384 * _k720 - _k725 * _k240
-            - _k597 * _k722 - _k514 * _k726) - _k554 * _k635;
-    let _k745 = _k716 * _k744;
-    let _k746 = -(_k30 * _k335) + 2.0 * _k337 * _k46 + 2.0 * _k336 * _k7;
-    let _k747 = 2.0 * _k46 * _k352 + 2.0 * _k7 * _k351 - _k350 * _k30;
-    let _k748 = -(2.0 * _k7 * _k357) + _k30 * _k356 - 2.0 * _k46 * _k358;
-    let _k749 = _k502 - _k349 * _k746 - _k605 * _k747 - _k748 * _k395;
-    let _k750 = _k634 * _k408;
-    let _k751 = -(2.0 * _k46 * _k216) + _k217 * _k30 - 2.0 * _k215 * _k7;
-    let _k752 = 2.0 * _k7 * _k244 + 2.0 * _k46 * _k243 - _k30 * _k245;
-    let _k753 = -(_k30 * _k212) + 2.0 * _k213 * _k7 + 2.0 * _k46 * _k211;
-    let _k754 = _k538 * _k750 - _k551;
-    let _k755 = _k754 * _k543;
-    let _k756 = -_k406 - _k374 * _k752 - _k751 * _k242 - 0.0005426192213171667 * _k753;
-    let _k757 = _k641 * _k301;
-    let _k758 = -_k521 + _k757 * _k280;
-    let _k759 = _k293 * _k758;
-    let _k760 = -(_k751 * _k250) + _k498 - _k753 * _k374 - _k511 * _k752;
-    let _k761 = -_k404 - _k751 * _k222 - _k753 * _k242 - _k250 * _k752;
-    let _k762 = _k536 * _k750 + _k561 + _k562 - _k544 * _k754;
-    let _k763 = _k549 * _k762;
-    let _k764 = -(_k748 * _k378) - _k395 * _k747 - _k746 * _k355 - _k401;
-    let _k765 = _k587 + _k757 * _k266 + _k588 - _k291 * _k759;
-    let _k766 = _k765 * _k299;
-    let _k767 = -(_k349 * _k747) - 0.0005426192213171667 * _k746 - _k748 * _k355 - _k495;
-    let _k768 = -(_k594 * _k749) - _k560 * _k755 - _k756 * _k376 - _k524 * _k759
-        + _k556 * _k750 - _k760 * _k519
-        + (-(_k751 * _k405) + _k659 - _k501 * _k752 - _k496 * _k746 - _k748 * _k402
-            - _k506 * _k747 - _k407 * _k753) + _k757 * _k399 - _k761 * _k607
-        - _k569 * _k763 - _k764 * _k397 - _k766 * _k593 - _k767 * _k525;
-    let _k769 = _k625 * _k768;
-    let _k770 = -(_k584 * _k763) - _k626 * _k768 - _k760 * _k246 - _k761 * _k218
-        - _k329 * _k765 - _k767 * _k338
-        + (-(_k748 * _k391) - _k370 * _k753 - _k600 * _k747 - _k751 * _k241
-            - _k517 * _k752 - _k363 * _k746) - _k754 * _k585 + _k757 * _k307
-        - _k764 * _k359 - _k317 * _k758 + _k573 * _k750 - _k214 * _k756 - _k749 * _k353;
-    let _k771 = _k633 * _k770;
-    let _k772 = -(_k673 * _k759) - _k767 * _k675 - _k762 * _k669 - _k664 * _k756
-        + _k750 * _k662 - _k764 * _k670 - _k749 * _k676 - _k770 * _k705 - _k761 * _k663
-        - _k765 * _k695 - _k755 * _k667 - _k769 * _k698
-        + (-(_k687 * _k746) - _k696 * _k747 - _k753 * _k689 - _k691 * _k752
-            - _k751 * _k685 - _k748 * _k683 - _k728) - _k674 * _k760 + _k757 * _k672;
-    let _k773 = _k712 * _k772;
-    let _k774 = -(_k761 * _k637) - _k766 * _k649 - _k638 * _k756 - _k643 * _k759
-        - _k661 * _k770 - _k646 * _k749
-        + (-(_k514 * _k752) - _k751 * _k240 - _k362 * _k746 - _k748 * _k384
-            - _k597 * _k747 - _k753 * _k366) - _k650 * _k763 - _k713 * _k772
-        - _k760 * _k639 + _k642 * _k398 - _k636 * _k755 + _k572 * _k750 - _k769 * _k658
-        - _k767 * _k644 - _k764 * _k645;
-    let _k775 = _k774 * _k716;
-    let _k776 = (-(_k749 * _k747) - _k553 * _k750
-        + (2.50000279 + _k751 * _k404 - _k498 * _k752 - _k502 * _k747 + _k495 * _k746
-            + _k406 * _k753 + _k748 * _k401) - _k769 * _k768 - _k753 * _k756
-        - _k771 * _k770 - _k767 * _k746 - _k748 * _k764 - _k761 * _k751 - _k754 * _k755
-        - _k758 * _k759 - _k772 * _k773 - _k760 * _k752 - _k765 * _k766 - _k757 * _k398
-        - _k762 * _k763) + (-(_k774 * _k775));
-    let _k777 = 1.0 / _k776;
-    let _k778 = (-(_k732 * _k759) - _k742 * _k770 - _k734 * _k766 - _k746 * _k738
-        - _k727 * _k751 - _k737 * _k752 - _k773 * _k743 - _k719 * _k754 - _k774 * _k745
-        - _k762 * _k731 - _k748 * _k729 - _k735 * _k753 + _k554 * _k750
-        + (_k725 * _k404 - _k498 * _k726 - _k502 * _k722 + _k406 * _k724 + _k721 * _k495
-            + _k401 * _k720) + _k757 * _k304 - _k723 * _k747) + (-(_k740 * _k768));
-    let _k779 = _k777 * _k778;
-    let _k780 = _k712 * _k743;
-    let _k781 = _k734 * _k299;
-    let _k782 = 1.0
-        / ((-(_k720 * _k729) - _k742 * _k741 - _k745 * _k744 - _k779 * _k778
-            - _k725 * _k727 - _k780 * _k743 - _k722 * _k723 - _k734 * _k781
-            - _k304 * _k736 - _k740 * _k739 - _k732 * _k733 - _k719 * _k718
-            + (2.50000279 - _k721 * _k360 - _k725 * _k229 - _k387 * _k720
-                - _k206 * _k724) - _k735 * _k724 - _k726 * _k737 - _k554 * _k717)
-            + (-(_k731 * _k730) - _k721 * _k738));
-    let _k783 = _k286 + _k288 + _k290;
-    let _k784 = u_HL_HFE * _k783;
-    let _k785 = _k321 + _k325 + _k327;
-    let _k786 = base_wy * _k785;
-    let _k787 = u_HL_KFE * _k266;
-    let _k788 = base_vx * _k304 + base_wy * _k307 + base_vz * _k306 + u_HL_HAA * _k266
-        + 0.0005426192213171667 * u_HL_KFE + u_HL_HFE * _k280 - base_vy * _k398
-        + base_wz * _k399 + base_wx * _k672;
-    let _k789 = 0.0001647932655248012 + 4.5093845e-5 + _k279 + _k298 + _k610;
-    let _k790 = base_wx * _k789;
-    let _k791 = base_vy * _k589;
-    let _k792 = _k586 + _k590 + _k592;
-    let _k793 = base_wz * _k792;
-    let _k794 = 0.0001647932655248012 + 4.5093845e-5 + _k279 + _k298;
-    let _k795 = u_HL_HAA * _k794;
-    let _k796 = base_vz * _k314;
-    let _k797 = u_HL_KFE * _k280;
-    let _k798 = _k671 + _k286 + _k288 + _k290;
-    let _k799 = base_wx * _k798;
-    let _k800 = base_vx * _k310;
-    let _k801 = _k520 + _k472 + _k522 + _k523;
-    let _k802 = base_wz * _k801;
-    let _k803 = -(base_vy * _k521);
-    let _k804 = _k303 + _k313 + _k315;
-    let _k805 = base_wy * _k804;
-    let _k806 = u_HL_HFE * _k300;
-    let _k807 = u_HL_HAA * _k783;
-    let _k808 = _k796 + _k797 + _k799 + _k800 + _k802 + _k803 + _k805 + _k806
-        - _k292 * _k788 + _k807;
-    let _k809 = base_vz * _k320;
-    let _k810 = _k784 + _k786 + _k787 - _k788 * _k268 + _k790 + _k791 + _k793 + _k795
-        - _k808 * _k294 + _k809;
-    let _k811 = u_HR_HFE * _k242 + base_vz * _k366 + u_HR_HAA * _k374
-        + 0.0005426192213171667 * u_HR_KFE - base_vy * _k406 + base_wy * _k370
-        + base_wx * _k689 + base_vx * _k206 + base_wz * _k407;
-    let _k812 = base_vx * _k387 + base_wz * _k402 + base_wy * _k391 - base_vy * _k401
-        + base_vz * _k384 + u_FL_HFE * _k378 + base_wx * _k683 + u_FL_HAA * _k395
-        + u_FL_KFE * _k355;
-    let _k813 = -(base_vy * _k404) + base_wx * _k685 + base_wz * _k405 + u_HR_HAA * _k250
-        + u_HR_HFE * _k222 + base_vx * _k229 + u_HR_KFE * _k242 + base_vz * _k240
-        + base_wy * _k241;
-    let _k814 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k573 + u_FR_HAA * _k536
-        - base_vy * _k553 + base_wx * _k662 + base_vz * _k572 + base_vx * _k554
-        + base_wz * _k556 + u_FR_HFE * _k538;
-    let _k815 = _k576 + _k430 + _k578;
-    let _k816 = base_wy * _k815;
-    let _k817 = base_vz * _k575;
-    let _k818 = -(base_vy * _k551);
-    let _k819 = base_vx * _k424;
-    let _k820 = u_FR_HFE * _k558;
-    let _k821 = _k666 + _k529 + _k539 + _k540;
-    let _k822 = base_wx * _k821;
-    let _k823 = u_FR_KFE * _k538;
-    let _k824 = _k529 + _k539 + _k540;
-    let _k825 = u_FR_HAA * _k824;
-    let _k826 = _k550 + _k552 + _k490 + _k559;
-    let _k827 = base_wz * _k826;
-    let _k828 = _k816 + _k817 + _k818 + _k819 + _k820 + _k822 - _k542 * _k814 + _k823
-        + _k825 + _k827;
-    let _k829 = u_FL_HFE * _k395 + base_wx * _k696 + base_wz * _k506 + u_FL_KFE * _k349
-        + base_wy * _k600 + base_vz * _k597 + u_FL_HAA * _k605 + base_vy * _k502;
-    let _k830 = base_wy * _k517 + u_HR_KFE * _k374 + base_wx * _k691 + u_HR_HFE * _k250
-        + base_vy * _k498 + base_wz * _k501 + u_HR_HAA * _k511 + base_vz * _k514;
-    let _k831 = base_wx * _k687 + u_FL_HFE * _k355 + base_wz * _k496 + u_FL_HAA * _k349
-        + base_wy * _k363 + base_vx * _k360 + 0.0005426192213171667 * u_FL_KFE
-        + base_vz * _k362 - base_vy * _k495;
-    let _k832 = _k571 + _k574 + _k583;
-    let _k833 = (base_wx * _k700 - base_vz * _k659 + u_FL_KFE * _k363 + u_FL_HFE * _k391
-        + u_HL_KFE * _k307 + u_FR_HFE * _k815 + u_FR_HAA * _k832 + u_HR_HFE * _k241
-        + u_FL_HAA * _k600 + base_vx * _k728 + base_wy * _k631 + u_HL_HFE * _k804
-        + u_HL_HAA * _k785 + u_HR_KFE * _k370 + u_HR_HAA * _k517 + base_wz * _k494)
-        + (u_FR_KFE * _k573);
-    let _k834 = 0.0001647932655248012 + 4.5093845e-5 + _k546 + _k548 + _k613;
-    let _k835 = base_wx * _k834;
-    let _k836 = base_vz * _k582;
-    let _k837 = base_vy * _k563;
-    let _k838 = base_wy * _k832;
-    let _k839 = u_FR_KFE * _k536;
-    let _k840 = _k564 + _k566 + _k568;
-    let _k841 = base_wz * _k840;
-    let _k842 = 0.0001647932655248012 + 4.5093845e-5 + _k546 + _k548;
-    let _k843 = u_FR_HAA * _k842;
-    let _k844 = u_FR_HFE * _k824;
-    let _k845 = -(_k537 * _k814) - _k544 * _k828 + _k835 + _k836 + _k837 + _k838 + _k839
-        + _k841 + _k843 + _k844;
-    let _k846 = (u_FR_KFE * _k556 + u_HR_KFE * _k407 + u_FR_HFE * _k826
-        + u_FL_HFE * _k402 + u_HL_HFE * _k801 + base_wx * _k681 + u_FL_KFE * _k496
-        + base_wz * _k621 + u_HR_HAA * _k501 + u_HR_HFE * _k405 - base_vx * _k702
-        + base_vy * _k659 + u_FL_HAA * _k506 + u_HL_HAA * _k792 + base_wy * _k494
-        + u_HL_KFE * _k399) + (u_FR_HAA * _k840);
-    let _k847 = -(_k808 * _k591) - _k814 * _k557 - _k570 * _k845 + _k846 - _k623 * _k788
-        - _k594 * _k829 - _k519 * _k830 - _k811 * _k376 - _k525 * _k831 - _k397 * _k812
-        - _k624 * _k828 - _k810 * _k622 - _k813 * _k607;
-    let _k848 = -(_k214 * _k811) - _k359 * _k812 - _k808 * _k317 - _k828 * _k585
-        - _k329 * _k810 - _k218 * _k813 - _k829 * _k353 - _k577 * _k814 - _k830 * _k246
-        - _k831 * _k338 + _k833 - _k330 * _k788 - _k847 * _k626 - _k845 * _k632;
-    let _k849 = (u_FL_KFE * _k687 + u_FR_HAA * _k834 + u_HR_HAA * _k691
-        + u_FL_HAA * _k696 + u_FR_HFE * _k821 + base_wx * _k710 + u_HR_KFE * _k689
-        + base_wy * _k700 + base_vz * _k702 + u_FR_KFE * _k662 + u_HR_HFE * _k685
-        + u_FL_HFE * _k683 + u_HL_KFE * _k672 + base_wz * _k681 + u_HL_HAA * _k789
-        - base_vy * _k728) + (u_HL_HFE * _k798);
-    let _k850 = -(_k847 * _k699) - _k845 * _k669 - _k664 * _k811 - _k665 * _k814
-        - _k695 * _k810 - _k813 * _k663 - _k670 * _k812 - _k674 * _k830 - _k682 * _k788
-        - _k704 * _k828 + _k849 - _k829 * _k676 - _k831 * _k675 - _k848 * _k705
-        - _k693 * _k808;
-    let _k851 = -(base_wy * _k659) + base_wx * _k702 + u_FL_HFE * _k384
-        + u_FR_HFE * _k575 + u_FL_HAA * _k597 + u_HL_KFE * _k306 + u_HR_KFE * _k366
-        + 2.50000279 * base_vz + u_HL_HFE * _k314 + u_HR_HAA * _k514 + u_HL_HAA * _k320
-        + u_HR_HFE * _k240 + u_FR_HAA * _k582 + u_FL_KFE * _k362 + u_FR_KFE * _k572;
-    let _k852 = -(_k828 * _k654) - _k814 * _k635 - _k661 * _k848 - _k651 * _k845
-        - _k648 * _k808 - _k642 * _k788 - _k713 * _k850 - _k656 * _k810 - _k813 * _k637
-        + _k851 - _k639 * _k830 - _k645 * _k812 - _k638 * _k811 - _k831 * _k644
-        - _k646 * _k829 - _k847 * _k714;
-    let _k853 = u_FR_HAA * _k563 - u_FL_KFE * _k495 - u_HR_KFE * _k406 + base_wz * _k659
-        + u_HL_HAA * _k589 - base_wx * _k728 - u_HL_KFE * _k398 - u_FR_HFE * _k551
-        + u_FL_HAA * _k502 + u_HR_HAA * _k498 + 2.50000279 * base_vy - u_HL_HFE * _k521
-        - u_FL_HFE * _k401 - u_FR_KFE * _k553 - u_HR_HFE * _k404;
-    let _k854 = (-(_k766 * _k810) - _k753 * _k811 - _k748 * _k812 - _k813 * _k751
-        - _k808 * _k759 + _k814 * _k750 - _k852 * _k775 - _k831 * _k746 - _k769 * _k847
-        + _k757 * _k788 + _k853 - _k773 * _k850 - _k845 * _k763 - _k830 * _k752
-        - _k771 * _k848 - _k829 * _k747) + (-(_k828 * _k755));
-    let _k855 = u_HR_KFE * _k206 + u_HL_KFE * _k304 + 2.50000279 * base_vx
-        + u_HL_HFE * _k310 - base_wz * _k702 + u_FR_HFE * _k424 + u_FL_KFE * _k360
-        + u_FR_KFE * _k554 + base_wy * _k728 + u_FL_HFE * _k387 + u_HR_HFE * _k229;
-    let _k856 = _k782
-        * ((-(_k781 * _k810) - _k779 * _k854 - _k808 * _k733 - _k725 * _k813
-            - _k742 * _k848 - _k719 * _k828 - _k736 * _k788 - _k830 * _k726
-            - _k717 * _k814 - _k852 * _k745 + _k855 - _k724 * _k811 - _k831 * _k721
-            - _k740 * _k847 - _k829 * _k722 - _k845 * _k731)
-            + (-(_k720 * _k812) - _k780 * _k850));
-    let _k857 = -(_k779 * _k856) + _k777 * _k854;
-    let _k858 = -(_k745 * _k856) - _k775 * _k857 + _k852 * _k716;
-    let _k859 = -(_k773 * _k857) - _k780 * _k856 + _k712 * _k850 - _k713 * _k858;
-    let _k860 = -(_k661 * _k858) + _k633 * _k848 - _k859 * _k705 - _k742 * _k856
-        - _k771 * _k857;
-    let _k861 = -(_k740 * _k856) - _k769 * _k857 - _k626 * _k860 + _k847 * _k625
-        - _k858 * _k714 - _k699 * _k859;
-    let _k862 = -(_k857 * _k752) - _k860 * _k246 - _k674 * _k859 - _k858 * _k639
-        - _k726 * _k856 - _k519 * _k861;
-    let _k863 = -(_k725 * _k856) - _k858 * _k637 - _k861 * _k607 - _k751 * _k857
-        - _k663 * _k859 - _k218 * _k860;
-    let _k864 = -(_k753 * _k857) - _k664 * _k859 - _k638 * _k858 - _k861 * _k376
-        - _k856 * _k724 - _k860 * _k214;
-    let _k865 = -(_k689 * _k859 + _k206 * _k856 + _k858 * _k366 + _k374 * _k862
-        + _k863 * _k242 + 0.0005426192213171667 * _k864 - _k406 * _k857 + _k407 * _k861
-        + _k370 * _k860) + _k811;
-    let _k866 = _k813
-        - (_k229 * _k856 + _k241 * _k860 + _k863 * _k222 + _k242 * _k864 - _k404 * _k857
-            + _k405 * _k861 + _k250 * _k862 + _k858 * _k240 + _k685 * _k859);
-    let _k867 = _k299 * _k810 - _k861 * _k622 - _k781 * _k856 - _k695 * _k859
-        - _k329 * _k860 - _k766 * _k857 - _k656 * _k858;
-    let _k868 = -(_k648 * _k858) - _k591 * _k861 + _k808 * _k293 - _k317 * _k860
-        - _k759 * _k857 - _k693 * _k859 - _k733 * _k856 - _k867 * _k294;
-    let _k869 = -(_k868 * _k292) - _k682 * _k859 - _k736 * _k856 - _k867 * _k268
-        + _k267 * _k788 - _k858 * _k642 + _k757 * _k857 - _k330 * _k860 - _k623 * _k861;
-    let _k870 = _k788
-        - (_k306 * _k858 + 0.0005426192213171667 * _k869 + _k860 * _k307 + _k868 * _k280
-            + _k304 * _k856 - _k857 * _k398 + _k399 * _k861 + _k266 * _k867
-            + _k672 * _k859);
-    let _k871 = _k796 + _k797 + _k799 + _k800 + _k802 + _k803 + _k805 + _k806 + _k807
-        - _k870 * _k292
-        - (_k801 * _k861 + _k798 * _k859 - _k521 * _k857 + _k310 * _k856 + _k860 * _k804
-            + _k858 * _k314 + _k867 * _k783 + _k868 * _k300 + _k869 * _k280);
-    let _k872 = -(_k856 * _k731) - _k860 * _k632 - _k570 * _k861 - _k858 * _k651
-        - _k857 * _k763 - _k669 * _k859 + _k549 * _k845;
-    let _k873 = -(_k544 * _k872) - _k719 * _k856 - _k704 * _k859 - _k755 * _k857
-        - _k624 * _k861 + _k828 * _k543 - _k860 * _k585 - _k858 * _k654;
-    let _k874 = -(_k577 * _k860) - _k858 * _k635 - _k717 * _k856 + _k267 * _k814
-        - _k665 * _k859 - _k537 * _k872 - _k861 * _k557 - _k542 * _k873 + _k857 * _k750;
-    let _k875 = _k814
-        - (_k872 * _k536 + _k556 * _k861 + _k572 * _k858 + _k859 * _k662 + _k554 * _k856
-            + _k860 * _k573 + 0.0005426192213171667 * _k874 + _k873 * _k538
-            - _k553 * _k857);
-    let _k876 = -(_k542 * _k875)
-        + (_k816 + _k817 + _k818 + _k819 + _k820 + _k822 + _k823 + _k825 + _k827)
-        - (_k558 * _k873 + _k874 * _k538 + _k821 * _k859 + _k824 * _k872 + _k815 * _k860
-            - _k551 * _k857 + _k826 * _k861 + _k858 * _k575 + _k424 * _k856);
-    let _k877 = -(_k746 * _k857) - _k644 * _k858 - _k675 * _k859 - _k525 * _k861
-        - _k860 * _k338 - _k721 * _k856;
-    let _k878 = -(_k594 * _k861) - _k353 * _k860 - _k646 * _k858 - _k857 * _k747
-        - _k676 * _k859 - _k722 * _k856;
-    let _k879 = -(_k861 * _k397) - _k748 * _k857 - _k856 * _k720 - _k670 * _k859
-        - _k860 * _k359 - _k858 * _k645;
-    let _k880 = _k829
-        - (_k506 * _k861 + _k600 * _k860 + _k597 * _k858 + _k502 * _k857 + _k605 * _k878
-            + _k879 * _k395 + _k696 * _k859 + _k877 * _k349);
-    let _k881 = _k784 + _k786 + _k787 + _k790 + _k791 + _k793 + _k795 + _k809
-        - (_k589 * _k857 + _k868 * _k783 + _k858 * _k320 + _k860 * _k785 + _k867 * _k794
-            + _k789 * _k859 + _k792 * _k861 + _k869 * _k266) - _k870 * _k268
-        - _k871 * _k294;
-    let _k882 = -(_k691 * _k859 + _k374 * _k864 + _k863 * _k250 + _k860 * _k517
-        + _k498 * _k857 + _k511 * _k862 + _k514 * _k858 + _k501 * _k861) + _k830;
-    let _k883 = -(_k391 * _k860 + _k861 * _k402 + _k879 * _k378 + _k384 * _k858
-        + _k395 * _k878 + _k877 * _k355 - _k401 * _k857 + _k387 * _k856 + _k683 * _k859)
-        + _k812;
-    let _k884 = _k835 + _k836 + _k837 + _k838 + _k839 + _k841 + _k843 + _k844
-        - _k544 * _k876 - _k537 * _k875
-        - (_k874 * _k536 + _k858 * _k582 + _k842 * _k872 + _k834 * _k859 + _k563 * _k857
-            + _k832 * _k860 + _k840 * _k861 + _k824 * _k873);
-    let _k885 = _k831
-        - (_k496 * _k861 + _k360 * _k856 + 0.0005426192213171667 * _k877 - _k495 * _k857
-            + _k687 * _k859 + _k879 * _k355 + _k860 * _k363 + _k858 * _k362
-            + _k349 * _k878);
-    let _k886 = _k846
-        - ((_k792 * _k867 + _k494 * _k860 + _k840 * _k872 + _k407 * _k864 + _k501 * _k862
-            + _k496 * _k877 + _k879 * _k402 + _k863 * _k405 + _k868 * _k801
-            + _k399 * _k869 + _k826 * _k873 + _k556 * _k874 + _k659 * _k857
-            + _k681 * _k859 + _k621 * _k861 + _k506 * _k878) + (-(_k856 * _k702)))
-        - _k881 * _k622 - _k865 * _k376 - _k519 * _k882 - _k875 * _k557 - _k624 * _k876
-        - _k883 * _k397 - _k623 * _k870 - _k570 * _k884 - _k607 * _k866 - _k594 * _k880
-        - _k525 * _k885 - _k871 * _k591;
-    let _k887 = -(_k585 * _k876) - _k218 * _k866
-        + (-((_k877 * _k363 + _k631 * _k860 + _k517 * _k862 + _k600 * _k878
-            + _k869 * _k307 + _k494 * _k861 + _k874 * _k573 + _k370 * _k864
-            + _k867 * _k785 + _k391 * _k879 + _k728 * _k856 + _k868 * _k804
-            - _k659 * _k858 + _k832 * _k872 + _k863 * _k241 + _k815 * _k873)
-            + (_k700 * _k859)) + _k833) - _k353 * _k880 - _k577 * _k875 - _k870 * _k330
-        - _k881 * _k329 - _k214 * _k865 - _k626 * _k886 - _k632 * _k884 - _k885 * _k338
-        - _k871 * _k317 - _k883 * _k359 - _k882 * _k246;
-    let _k888 = -(_k881 * _k695) - _k675 * _k885 - _k674 * _k882
-        + (-((_k710 * _k859 + _k863 * _k685 + _k789 * _k867 + _k874 * _k662
-            + _k691 * _k862 + _k696 * _k878 + _k689 * _k864 + _k872 * _k834
-            + _k877 * _k687 - _k728 * _k857 + _k858 * _k702 + _k821 * _k873
-            + _k869 * _k672 + _k868 * _k798 + _k861 * _k681 + _k879 * _k683)
-            + (_k700 * _k860)) + _k849) - _k663 * _k866 - _k693 * _k871 - _k682 * _k870
-        - _k699 * _k886 - _k883 * _k670 - _k705 * _k887 - _k704 * _k876 - _k664 * _k865
-        - _k669 * _k884 - _k676 * _k880 - _k875 * _k665;
-    let _k889 = -(_k871 * _k648) - _k646 * _k880 - _k714 * _k886 - _k875 * _k635
-        - _k713 * _k888 - _k639 * _k882 - _k651 * _k884 - _k876 * _k654 - _k644 * _k885
-        - _k638 * _k865 - _k881 * _k656 - _k642 * _k870
-        + (-(_k597 * _k878 + _k306 * _k869 + _k873 * _k575 + _k572 * _k874
-            + _k872 * _k582 + _k879 * _k384 + _k514 * _k862 + 2.50000279 * _k858
-            + _k864 * _k366 - _k659 * _k860 + _k867 * _k320 + _k702 * _k859
-            + _k863 * _k240 + _k877 * _k362 + _k868 * _k314) + _k851) - _k661 * _k887
-        - _k883 * _k645 - _k637 * _k866;
-    let _k890 = (-(_k771 * _k887)
-        + (_k853
-            - (-(_k879 * _k401) - _k551 * _k873 - _k877 * _k495 - _k406 * _k864
-                - _k728 * _k859 - _k874 * _k553 + _k872 * _k563 + _k659 * _k861
-                - _k521 * _k868 + _k498 * _k862 - _k869 * _k398 + _k589 * _k867
-                + 2.50000279 * _k857 - _k863 * _k404 + _k502 * _k878)) - _k889 * _k775
-        - _k753 * _k865 + _k757 * _k870 - _k871 * _k759 - _k746 * _k885 - _k748 * _k883
-        - _k769 * _k886 - _k881 * _k766 - _k755 * _k876 - _k773 * _k888 - _k747 * _k880
-        + _k875 * _k750 - _k751 * _k866 - _k884 * _k763) + (-(_k882 * _k752));
-    let _k891 = (-(_k724 * _k865) - _k725 * _k866 - _k871 * _k733 - _k719 * _k876
-        - _k742 * _k887 - _k779 * _k890
-        + (_k855
-            - (_k869 * _k304 + _k879 * _k387 - _k861 * _k702 + _k863 * _k229
-                + 2.50000279 * _k856 + _k554 * _k874 + _k728 * _k860 + _k424 * _k873
-                + _k877 * _k360 + _k206 * _k864 + _k310 * _k868)) - _k882 * _k726
-        - _k740 * _k886 - _k889 * _k745 - _k883 * _k720 - _k717 * _k875 - _k721 * _k885
-        - _k780 * _k888 - _k731 * _k884 - _k736 * _k870)
-        + (-(_k881 * _k781) - _k722 * _k880);
-    let _k892 = _k891 * _k782;
-    let _k893 = -(_k779 * _k892) + _k777 * _k890;
-    let _k894 = _k889 * _k716 - _k893 * _k775 - _k745 * _k892;
-    let _k895 = -(_k893 * _k773) - _k713 * _k894 - _k780 * _k892 + _k712 * _k888;
-    let _k896 = -(_k895 * _k705) - _k771 * _k893 - _k742 * _k892 - _k661 * _k894
-        + _k633 * _k887;
-    let _k897 = _k860 + _k896;
-    let _k898 = _k858 + _k894;
-    let _k899 = _k895 + _k859;
-    let _k900 = -(_k626 * _k896) - _k714 * _k894 - _k895 * _k699 - _k740 * _k892
-        + _k625 * _k886 - _k769 * _k893;
-    let _k901 = _k900 + _k861;
-    let _k902 = _k856 + _k892;
-    let _k903 = _k893 + _k857;
-    let _k904 = -u_HR_KFE
-        + (-(_k214 * _k897) - _k638 * _k898 - _k664 * _k899 - _k901 * _k376
-            - _k724 * _k902 - _k753 * _k903);
-    let _k905 = -(_k895 * _k695) - _k781 * _k892 - _k766 * _k893 + _k881 * _k299
-        - _k900 * _k622 - _k329 * _k896 - _k656 * _k894;
-    let _k906 = -(_k591 * _k900) - _k733 * _k892 - _k905 * _k294 - _k893 * _k759
-        - _k648 * _k894 - _k317 * _k896 + _k871 * _k293 - _k693 * _k895;
-    let _k907 = _k869
-        + (-(_k736 * _k892) - _k905 * _k268 - _k895 * _k682 + _k757 * _k893
-            - _k330 * _k896 - _k623 * _k900 - _k642 * _k894 - _k292 * _k906
-            + _k267 * _k870) - u_HL_KFE;
-    let _k908 = -u_HL_HFE + (_k868 + _k906);
-    let _k909 = _k901 - base_wz;
-    let _k910 = -u_HR_HFE
-        + (-(_k751 * _k903) - _k663 * _k899 - _k218 * _k897 - _k637 * _k898
-            - _k725 * _k902 - _k901 * _k607);
-    let _k911 = -(_k731 * _k892) - _k893 * _k763 - _k651 * _k894 - _k632 * _k896
-        - _k895 * _k669 - _k570 * _k900 + _k549 * _k884;
-    let _k912 = -(_k624 * _k900) - _k654 * _k894 + _k543 * _k876 - _k544 * _k911
-        - _k895 * _k704 - _k585 * _k896 - _k893 * _k755 - _k719 * _k892;
-    let _k913 = -(_k542 * _k912) + _k267 * _k875 - _k895 * _k665 + _k893 * _k750
-        - _k900 * _k557 - _k537 * _k911 - _k717 * _k892 - _k577 * _k896 - _k635 * _k894
-        + _k874 - u_FR_KFE;
-    let _k914 = -u_FL_HFE
-        + (-(_k901 * _k397) - _k720 * _k902 - _k748 * _k903 - _k645 * _k898
-            - _k899 * _k670 - _k897 * _k359);
-    let _k915 = -base_wy + _k897;
-    let _k916 = _k912 + _k873 - u_FR_HFE;
-    let _k917 = -(_k525 * _k901) - _k897 * _k338 - _k899 * _k675 - _k746 * _k903
-        - _k644 * _k898 - _k721 * _k902 - u_FL_KFE;
-    let _k918 = -base_vx + _k902;
-    let _k919 = _k206 * _k904 + _k304 * _k907 + _k310 * _k908 - _k909 * _k702
-        + _k229 * _k910 + _k554 * _k913 + _k914 * _k387 + _k728 * _k915 + _k424 * _k916
-        + _k917 * _k360 + 2.50000279 * _k918;
-    let _k920 = _k12 * _k919;
-    let _k921 = -u_FR_HAA + (_k872 + _k911);
-    let _k922 = -u_HL_HAA + (_k905 + _k867);
-    let _k923 = -(_k674 * _k899) - _k726 * _k902 - _k246 * _k897 - _k903 * _k752
-        - _k639 * _k898 - _k519 * _k901 - u_HR_HAA;
-    let _k924 = -base_vy + _k903;
-    let _k925 = _k899 - base_wx;
-    let _k926 = -(_k722 * _k902) - _k899 * _k676 - _k353 * _k897 - _k646 * _k898
-        - _k903 * _k747 - _k594 * _k901 - u_FL_HAA;
-    let _k927 = (_k840 * _k921 + _k916 * _k826 + _k792 * _k922 + _k407 * _k904
-        + _k621 * _k909 + _k908 * _k801 - _k702 * _k918 + _k501 * _k923 + _k494 * _k915
-        + _k659 * _k924 + _k556 * _k913 + _k399 * _k907 + _k917 * _k496 + _k914 * _k402
-        + _k925 * _k681 + _k910 * _k405) + (_k506 * _k926);
-    let _k928 = -base_vz + _k898;
-    let _k929 = -(_k495 * _k924) + _k360 * _k918 + _k914 * _k355 + _k349 * _k926
-        + _k925 * _k687 + _k496 * _k909 + _k363 * _k915 + _k928 * _k362
-        + 0.0005426192213171667 * _k917;
-    let _k930 = (_k909 * _k681 + _k925 * _k710 + _k923 * _k691 + _k928 * _k702
-        + _k916 * _k821 + _k700 * _k915 + _k922 * _k789 + _k696 * _k926 + _k913 * _k662
-        + _k917 * _k687 + _k921 * _k834 + _k907 * _k672 + _k689 * _k904 - _k728 * _k924
-        + _k910 * _k685 + _k914 * _k683) + (_k908 * _k798);
-    let _k931 = -(_k659 * _k915) + _k597 * _k926 + 2.50000279 * _k928 + _k314 * _k908
-        + _k917 * _k362 + _k921 * _k582 + _k306 * _k907 + _k514 * _k923 + _k925 * _k702
-        + _k916 * _k575 + _k904 * _k366 + _k572 * _k913 + _k910 * _k240 + _k922 * _k320
-        + _k914 * _k384;
-    let _k932 = 2.0 * _k931 * _k2;
-    let _k933 = _k931 * _k61;
-    let _k934 = (_k916 * _k815 + _k907 * _k307 + _k923 * _k517 + _k832 * _k921
-        + _k922 * _k785 + _k908 * _k804 + _k917 * _k363 + _k631 * _k915 + _k494 * _k909
-        + _k913 * _k573 + _k728 * _k918 + _k914 * _k391 + _k370 * _k904 - _k659 * _k928
-        + _k925 * _k700 + _k600 * _k926) + (_k910 * _k241);
-    let _k935 = 2.0 * _k27 * _k919;
-    let _k936 = _k242 * _k904 + _k925 * _k685 + _k405 * _k909 + _k910 * _k222
-        + _k928 * _k240 + _k229 * _k918 + _k241 * _k915 - _k404 * _k924 + _k923 * _k250;
-    let _k937 = _k928 * _k366 + 0.0005426192213171667 * _k904 + _k374 * _k923
-        + _k910 * _k242 + _k925 * _k689 + _k407 * _k909 - _k406 * _k924 + _k206 * _k918
-        + _k370 * _k915;
-    let _k938 = _k498 * _k924 + _k925 * _k691 + _k910 * _k250 + _k514 * _k928
-        + _k501 * _k909 + _k374 * _k904 + _k517 * _k915 + _k511 * _k923;
-    let _k939 = _k659 * _k909 - _k914 * _k401 + _k589 * _k922 + _k498 * _k923
-        + _k502 * _k926 - _k907 * _k398 - _k910 * _k404 - _k521 * _k908 - _k406 * _k904
-        - _k913 * _k553 + 2.50000279 * _k924 - _k551 * _k916 - _k917 * _k495
-        + _k921 * _k563 - _k925 * _k728;
-    let _k940 = 2.0 * _k939 * _k46;
-    let _k941 = 2.0 * _k919 * _k54;
-    let _k942 = _k933 + _k937 * _k53 + _k934 * _k56 + _k59 * _k938 + _k930 * _k45
-        + _k50 * _k936 + _k940 + _k941 + _k927 * _k60;
-    let _k943 = 2.0 * _k931 * _k33;
-    let _k944 = _k939 * _k30;
-    let _k945 = _k934 * _k116 + _k935 + _k927 * _k128 + _k936 * _k127 - _k133 * _k942
-        + _k930 * _k124 + _k943 + _k123 * _k938 + _k944 + _k119 * _k937;
-    let _k946 = 2.0 * _k939 * _k7;
-    let _k947 = _k920 + _k932 + _k141 * _k930 + _k934 * _k145 - _k945 * _k149
-        + _k142 * _k938 + _k927 * _k144 + _k946 - _k147 * _k942 + _k937 * _k143
-        + _k140 * _k936;
-    let _k948 = _k917 * _k355 + _k914 * _k378 + _k391 * _k915 - _k401 * _k924
-        + _k909 * _k402 + _k928 * _k384 + _k387 * _k918 + _k395 * _k926 + _k683 * _k925;
-    let _k949 = _k928 * _k597 + _k502 * _k924 + _k914 * _k395 + _k917 * _k349
-        + _k506 * _k909 + _k600 * _k915 + _k925 * _k696 + _k605 * _k926;
-    let _k950 = _k933 - _k185 * _k947 - _k172 * _k942 + _k948 * _k175 + _k929 * _k180
-        + _k169 * _k930 + _k927 * _k168 + _k182 * _k949 + _k940 - _k945 * _k186
-        + _k170 * _k934 + _k941;
-    let _k951 = -(_k193 * _k942) + _k927 * _k190 + _k197 * _k948 + _k934 * _k189 + _k935
-        + _k195 * _k929 - _k950 * _k200 + _k943 - _k947 * _k202 + _k949 * _k198 + _k944
-        - _k945 * _k203 + _k930 * _k191;
-    let _k952 = 1.0
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k618 + _k750
+        + _k750)
+        + (_k551 + _k607 + _k621 + _k348 + _k553 + _k242 + _k751 + _k751 + _k752 + _k752
+            + _k609 + _k624 + _k753 + _k753 + _k246 + _k627) + (_k367);
+    let _k755 = -(_k717 * _k704) - _k715 * _k683 + _k754 - _k713 * _k691 - _k685 * _k719
+        - _k726 * _k705 - _k703 * _k721;
+    let _k756 = 1.0
+        / (-(_k729 * _k728) - _k685 * _k720 - _k723 * _k702 - _k686 * _k682
+            - _k724 * _k725 - _k748 * _k688 - _k703 * _k722 - _k740 * _k749
+            - _k718 * _k704 - _k689 * _k690 - _k712 * _k701 + _k755 - _k683 * _k716
+            - _k714 * _k691 - _k705 * _k727);
+    let _k757 = _k747 * _k756;
+    let _k758 = _k637 * _k737;
+    let _k759 = 2.50000279 - _k692 * _k412 - _k255 * _k679 - _k421 * _k693
+        - _k694 * _k602 - _k680 * _k317 - _k678 * _k415;
+    let _k760 = 1.0
+        / (-(_k677 * _k676) - _k678 * _k681 - _k747 * _k757 - _k735 * _k734
+            - _k680 * _k684 - _k758 * _k737 - _k577 * _k674 - _k744 * _k745 + _k759
+            - _k692 * _k730 - _k679 * _k736 - _k731 * _k694 - _k375 * _k697
+            - _k675 * _k732 - _k693 * _k695 - _k699 * _k698);
+    let _k761 = -(_k648 * _k715) - _k286 * _k717 - _k713 * _k282 - _k726 * _k292
+        - _k719 * _k647 - _k649 * _k721;
+    let _k762 = -(_k373 * _k712) - _k703 * _k667 - _k666 * _k705 - _k658 * _k688
+        - _k670 * _k728 - _k702 * _k662 - _k650 * _k683 - _k559 * _k686 - _k664 * _k685
+        - _k690 * _k659 - _k668 * _k704 + _k761 - _k740 * _k672 - _k663 * _k725
+        - _k691 * _k312;
+    let _k763 = -(_k286 * _k412) - _k647 * _k415 - _k421 * _k282 - _k648 * _k317
+        - _k602 * _k292 - _k255 * _k649;
+    let _k764 = -(_k658 * _k675) - _k694 * _k666 - _k745 * _k671 - _k650 * _k680
+        - _k698 * _k662 - _k692 * _k668 - _k670 * _k737 - _k757 * _k762 - _k693 * _k312
+        - _k676 * _k660 - _k664 * _k678 - _k373 * _k697 - _k679 * _k667 - _k735 * _k663
+        + _k763 - _k559 * _k674;
+    let _k765 = _k760 * _k764;
+    let _k766 = -(_k30 * _k285) + 2.0 * _k283 * _k46 + 2.0 * _k284 * _k7;
+    let _k767 = 2.0 * _k46 * _k289 + 2.0 * _k7 * _k291 - _k290 * _k30;
+    let _k768 = -(2.0 * _k7 * _k280) + _k30 * _k281 - 2.0 * _k46 * _k279;
+    let _k769 = _k518 - _k407 * _k766 - _k610 * _k767 - _k768 * _k307;
+    let _k770 = _k673 * _k438;
+    let _k771 = -(2.0 * _k46 * _k211) + _k212 * _k30 - 2.0 * _k210 * _k7;
+    let _k772 = 2.0 * _k7 * _k249 + 2.0 * _k46 * _k248 - _k30 * _k250;
+    let _k773 = -(_k30 * _k271) + 2.0 * _k272 * _k7 + 2.0 * _k46 * _k270;
+    let _k774 = 2.50000279 + _k771 * _k434 - _k515 * _k772 - _k518 * _k767
+        + _k513 * _k766 + _k436 * _k773 + _k768 * _k431;
+    let _k775 = _k543 * _k770 - _k556;
+    let _k776 = _k775 * _k548;
+    let _k777 = -_k436 - _k269 * _k772 - _k771 * _k319 - 0.0005426192213171667 * _k773;
+    let _k778 = _k696 * _k370;
+    let _k779 = -_k526 + _k778 * _k349;
+    let _k780 = _k362 * _k779;
+    let _k781 = -(_k771 * _k230) + _k515 - _k773 * _k269 - _k247 * _k772;
+    let _k782 = -(_k771 * _k435) + _k741 - _k517 * _k772 - _k514 * _k766 - _k768 * _k432
+        - _k522 * _k767 - _k437 * _k773;
+    let _k783 = -_k434 - _k771 * _k313 - _k773 * _k319 - _k230 * _k772;
+    let _k784 = _k541 * _k770 + _k566 + _k567 - _k549 * _k775;
+    let _k785 = _k554 * _k784;
+    let _k786 = -(_k768 * _k311) - _k307 * _k767 - _k766 * _k288 - _k431;
+    let _k787 = _k592 + _k778 * _k335 + _k593 - _k360 * _k780;
+    let _k788 = _k787 * _k368;
+    let _k789 = -(_k407 * _k767) - 0.0005426192213171667 * _k766 - _k768 * _k288 - _k513;
+    let _k790 = -(_k599 * _k769) - _k565 * _k776 - _k777 * _k420 - _k529 * _k780
+        + _k561 * _k770 - _k781 * _k524 + _k782 + _k778 * _k429 - _k783 * _k612
+        - _k574 * _k785 - _k786 * _k427 - _k788 * _k598 - _k789 * _k530;
+    let _k791 = _k637 * _k790;
+    let _k792 = -(_k768 * _k425) - _k418 * _k773 - _k605 * _k767 - _k771 * _k318
+        - _k262 * _k772 - _k413 * _k766;
+    let _k793 = -(_k589 * _k785) - _k638 * _k790 - _k781 * _k251 - _k783 * _k213
+        - _k398 * _k787 - _k789 * _k400 + _k792 - _k775 * _k590 + _k778 * _k376
+        - _k786 * _k409 - _k386 * _k779 + _k578 * _k770 - _k273 * _k777 - _k769 * _k408;
+    let _k794 = _k646 * _k793;
+    let _k795 = -_k651;
+    let _k796 = -(_k717 * _k766) - _k726 * _k767 - _k773 * _k719 - _k721 * _k772
+        - _k771 * _k715 - _k768 * _k713 + _k795;
+    let _k797 = -(_k702 * _k780) - _k789 * _k704 - _k784 * _k690 - _k685 * _k777
+        + _k770 * _k682 - _k786 * _k691 - _k769 * _k705 - _k793 * _k749 - _k783 * _k683
+        - _k787 * _k725 - _k776 * _k688 - _k791 * _k728 + _k796 - _k703 * _k781
+        + _k778 * _k701;
+    let _k798 = _k756 * _k797;
+    let _k799 = -(_k255 * _k772) - _k771 * _k317 - _k412 * _k766 - _k768 * _k421
+        - _k602 * _k767 - _k773 * _k415;
+    let _k800 = -(_k783 * _k680) - _k788 * _k734 - _k678 * _k777 - _k698 * _k780
+        - _k745 * _k793 - _k694 * _k769 + _k799 - _k676 * _k785 - _k757 * _k797
+        - _k781 * _k679 + _k697 * _k428 - _k675 * _k776 + _k577 * _k770 - _k791 * _k737
+        - _k789 * _k692 - _k786 * _k693;
+    let _k801 = _k800 * _k760;
+    let _k802 = 1.0
+        / ((-(_k769 * _k767) - _k558 * _k770 + _k774 - _k791 * _k790 - _k773 * _k777
+            - _k794 * _k793 - _k789 * _k766 - _k768 * _k786 - _k783 * _k771
+            - _k775 * _k776 - _k779 * _k780 - _k797 * _k798 - _k781 * _k772
+            - _k787 * _k788 - _k778 * _k428 - _k784 * _k785) + (-(_k800 * _k801)));
+    let _k803 = _k648 * _k434 - _k515 * _k649 - _k518 * _k292 + _k436 * _k647
+        + _k286 * _k513 + _k431 * _k282;
+    let _k804 = (-(_k661 * _k780) - _k672 * _k793 - _k663 * _k788 - _k766 * _k668
+        - _k650 * _k771 - _k667 * _k772 - _k798 * _k762 - _k658 * _k775 - _k800 * _k765
+        - _k784 * _k660 - _k768 * _k312 - _k664 * _k773 + _k559 * _k770 + _k803
+        + _k778 * _k373 - _k666 * _k767) + (-(_k670 * _k790));
+    let _k805 = _k802 * _k804;
+    let _k806 = _k756 * _k762;
+    let _k807 = _k663 * _k368;
+    let _k808 = 2.50000279 - _k286 * _k410 - _k648 * _k252 - _k308 * _k282
+        - _k416 * _k647;
+    let _k809 = 1.0
+        / ((-(_k282 * _k312) - _k672 * _k671 - _k765 * _k764 - _k805 * _k804
+            - _k648 * _k650 - _k806 * _k762 - _k292 * _k666 - _k663 * _k807
+            - _k373 * _k665 - _k670 * _k669 - _k661 * _k662 - _k658 * _k657 + _k808
+            - _k664 * _k647 - _k649 * _k667 - _k559 * _k656)
+            + (-(_k660 * _k659) - _k286 * _k668));
+    let _k810 = u_FL_HFE * _k307 + base_wx * _k726 + base_wz * _k522 + u_FL_KFE * _k407
+        + base_wy * _k605 + base_vz * _k602 + u_FL_HAA * _k610 + base_vy * _k518;
+    let _k811 = _k355 + _k357 + _k359;
+    let _k812 = u_HL_HFE * _k811;
+    let _k813 = _k390 + _k394 + _k396;
+    let _k814 = base_wy * _k813;
+    let _k815 = u_HL_KFE * _k335;
+    let _k816 = base_vx * _k373 + base_wy * _k376 + base_vz * _k375 + u_HL_HAA * _k335
+        + 0.0005426192213171667 * u_HL_KFE + u_HL_HFE * _k349 - base_vy * _k428
+        + base_wz * _k429 + base_wx * _k701;
+    let _k817 = 0.0001647932655248012 + 4.5093845e-5 + _k348 + _k367 + _k617;
+    let _k818 = base_wx * _k817;
+    let _k819 = base_vy * _k594;
+    let _k820 = _k591 + _k595 + _k597;
+    let _k821 = base_wz * _k820;
+    let _k822 = 0.0001647932655248012 + 4.5093845e-5 + _k348 + _k367;
+    let _k823 = u_HL_HAA * _k822;
+    let _k824 = base_vz * _k383;
+    let _k825 = u_HL_KFE * _k349;
+    let _k826 = _k700 + _k355 + _k357 + _k359;
+    let _k827 = base_wx * _k826;
+    let _k828 = base_vx * _k379;
+    let _k829 = _k525 + _k490 + _k527 + _k528;
+    let _k830 = base_wz * _k829;
+    let _k831 = -(base_vy * _k526);
+    let _k832 = _k372 + _k382 + _k384;
+    let _k833 = base_wy * _k832;
+    let _k834 = u_HL_HFE * _k369;
+    let _k835 = u_HL_HAA * _k811;
+    let _k836 = _k824 + _k825 + _k827 + _k828 + _k830 + _k831 + _k833 + _k834
+        - _k361 * _k816 + _k835;
+    let _k837 = base_vz * _k389;
+    let _k838 = _k812 + _k814 + _k815 - _k816 * _k337 + _k818 + _k819 + _k821 + _k823
+        - _k836 * _k363 + _k837;
+    let _k839 = u_HR_HFE * _k319 + base_vz * _k415 + u_HR_HAA * _k269
+        + 0.0005426192213171667 * u_HR_KFE - base_vy * _k436 + base_wy * _k418
+        + base_wx * _k719 + base_vx * _k416 + base_wz * _k437;
+    let _k840 = base_vx * _k308 + base_wz * _k432 + base_wy * _k425 - base_vy * _k431
+        + base_vz * _k421 + u_FL_HFE * _k311 + base_wx * _k713 + u_FL_HAA * _k307
+        + u_FL_KFE * _k288;
+    let _k841 = -(base_vy * _k434) + base_wx * _k715 + base_wz * _k435 + u_HR_HAA * _k230
+        + u_HR_HFE * _k313 + base_vx * _k252 + u_HR_KFE * _k319 + base_vz * _k317
+        + base_wy * _k318;
+    let _k842 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k578 + u_FR_HAA * _k541
+        - base_vy * _k558 + base_wx * _k682 + base_vz * _k577 + base_vx * _k559
+        + base_wz * _k561 + u_FR_HFE * _k543;
+    let _k843 = _k581 + _k460 + _k583;
+    let _k844 = base_wy * _k843;
+    let _k845 = base_vz * _k580;
+    let _k846 = -(base_vy * _k556);
+    let _k847 = base_vx * _k454;
+    let _k848 = u_FR_HFE * _k563;
+    let _k849 = _k687 + _k534 + _k544 + _k545;
+    let _k850 = base_wx * _k849;
+    let _k851 = u_FR_KFE * _k543;
+    let _k852 = _k534 + _k544 + _k545;
+    let _k853 = u_FR_HAA * _k852;
+    let _k854 = _k555 + _k557 + _k508 + _k564;
+    let _k855 = base_wz * _k854;
+    let _k856 = _k844 + _k845 + _k846 + _k847 + _k848 + _k850 - _k547 * _k842 + _k851
+        + _k853 + _k855;
+    let _k857 = base_wy * _k262 + u_HR_KFE * _k269 + base_wx * _k721 + u_HR_HFE * _k230
+        + base_vy * _k515 + base_wz * _k517 + u_HR_HAA * _k247 + base_vz * _k255;
+    let _k858 = base_wx * _k717 + u_FL_HFE * _k288 + base_wz * _k514 + u_FL_HAA * _k407
+        + base_wy * _k413 + base_vx * _k410 + 0.0005426192213171667 * u_FL_KFE
+        + base_vz * _k412 - base_vy * _k513;
+    let _k859 = _k576 + _k579 + _k588;
+    let _k860 = (base_wx * _k738 - base_vz * _k741 + u_FL_KFE * _k413 + u_FL_HFE * _k425
+        + u_HL_KFE * _k376 + u_FR_HFE * _k843 + u_FR_HAA * _k859 + u_HR_HFE * _k318
+        + u_FL_HAA * _k605 + base_vx * _k651 + base_wy * _k643 + u_HL_HFE * _k832
+        + u_HL_HAA * _k813 + u_HR_KFE * _k418 + u_HR_HAA * _k262 + base_wz * _k512)
+        + (u_FR_KFE * _k578);
+    let _k861 = 0.0001647932655248012 + 4.5093845e-5 + _k551 + _k553 + _k620;
+    let _k862 = base_wx * _k861;
+    let _k863 = base_vz * _k587;
+    let _k864 = base_vy * _k568;
+    let _k865 = base_wy * _k859;
+    let _k866 = u_FR_KFE * _k541;
+    let _k867 = _k569 + _k571 + _k573;
+    let _k868 = base_wz * _k867;
+    let _k869 = 0.0001647932655248012 + 4.5093845e-5 + _k551 + _k553;
+    let _k870 = u_FR_HAA * _k869;
+    let _k871 = u_FR_HFE * _k852;
+    let _k872 = -(_k542 * _k842) - _k549 * _k856 + _k862 + _k863 + _k864 + _k865 + _k866
+        + _k868 + _k870 + _k871;
+    let _k873 = (u_FR_KFE * _k561 + u_HR_KFE * _k437 + u_FR_HFE * _k854
+        + u_FL_HFE * _k432 + u_HL_HFE * _k829 + base_wx * _k710 + u_FL_KFE * _k514
+        + base_wz * _k628 + u_HR_HAA * _k517 + u_HR_HFE * _k435 - base_vx * _k653
+        + base_vy * _k741 + u_FL_HAA * _k522 + u_HL_HAA * _k820 + base_wy * _k512
+        + u_HL_KFE * _k429) + (u_FR_HAA * _k867);
+    let _k874 = -(_k836 * _k596) - _k842 * _k562 - _k575 * _k872 + _k873 - _k631 * _k816
+        - _k599 * _k810 - _k524 * _k857 - _k839 * _k420 - _k530 * _k858 - _k427 * _k840
+        - _k634 * _k856 - _k838 * _k630 - _k841 * _k612;
+    let _k875 = -(_k273 * _k839) - _k409 * _k840 - _k836 * _k386 - _k856 * _k590
+        - _k398 * _k838 - _k213 * _k841 - _k810 * _k408 - _k582 * _k842 - _k857 * _k251
+        - _k858 * _k400 + _k860 - _k399 * _k816 - _k874 * _k638 - _k872 * _k645;
+    let _k876 = (u_FL_KFE * _k717 + u_FR_HAA * _k861 + u_HR_HAA * _k721
+        + u_FL_HAA * _k726 + u_FR_HFE * _k849 + base_wx * _k754 + u_HR_KFE * _k719
+        + base_wy * _k738 + base_vz * _k653 + u_FR_KFE * _k682 + u_HR_HFE * _k715
+        + u_FL_HFE * _k713 + u_HL_KFE * _k701 + base_wz * _k710 + u_HL_HAA * _k817
+        - base_vy * _k651) + (u_HL_HFE * _k826);
+    let _k877 = -(_k874 * _k729) - _k872 * _k690 - _k685 * _k839 - _k686 * _k842
+        - _k725 * _k838 - _k841 * _k683 - _k691 * _k840 - _k703 * _k857 - _k712 * _k816
+        - _k748 * _k856 + _k876 - _k810 * _k705 - _k858 * _k704 - _k875 * _k749
+        - _k723 * _k836;
+    let _k878 = -(base_wy * _k741) + base_wx * _k653 + u_FL_HFE * _k421
+        + u_FR_HFE * _k580 + u_FL_HAA * _k602 + u_HL_KFE * _k375 + u_HR_KFE * _k415
+        + 2.50000279 * base_vz + u_HL_HFE * _k383 + u_HR_HAA * _k255 + u_HL_HAA * _k389
+        + u_HR_HFE * _k317 + u_FR_HAA * _k587 + u_FL_KFE * _k412 + u_FR_KFE * _k577;
+    let _k879 = -(_k856 * _k732) - _k842 * _k674 - _k745 * _k875 - _k677 * _k872
+        - _k699 * _k836 - _k697 * _k816 - _k757 * _k877 - _k735 * _k838 - _k841 * _k680
+        + _k878 - _k679 * _k857 - _k693 * _k840 - _k678 * _k839 - _k858 * _k692
+        - _k694 * _k810 - _k874 * _k758;
+    let _k880 = u_FR_HAA * _k568 - u_FL_KFE * _k513 - u_HR_KFE * _k436 + base_wz * _k741
+        + u_HL_HAA * _k594 - base_wx * _k651 - u_HL_KFE * _k428 - u_FR_HFE * _k556
+        + u_FL_HAA * _k518 + u_HR_HAA * _k515 + 2.50000279 * base_vy - u_HL_HFE * _k526
+        - u_FL_HFE * _k431 - u_FR_KFE * _k558 - u_HR_HFE * _k434;
+    let _k881 = (-(_k788 * _k838) - _k773 * _k839 - _k768 * _k840 - _k841 * _k771
+        - _k836 * _k780 + _k842 * _k770 - _k879 * _k801 - _k858 * _k766 - _k791 * _k874
+        + _k778 * _k816 + _k880 - _k798 * _k877 - _k872 * _k785 - _k857 * _k772
+        - _k794 * _k875 - _k810 * _k767) + (-(_k856 * _k776));
+    let _k882 = u_HR_KFE * _k416 + u_HL_KFE * _k373 + 2.50000279 * base_vx
+        + u_HL_HFE * _k379 - base_wz * _k653 + u_FR_HFE * _k454 + u_FL_KFE * _k410
+        + u_FR_KFE * _k559 + base_wy * _k651 + u_FL_HFE * _k308 + u_HR_HFE * _k252;
+    let _k883 = _k809
+        * ((-(_k807 * _k838) - _k805 * _k881 - _k836 * _k662 - _k648 * _k841
+            - _k672 * _k875 - _k658 * _k856 - _k665 * _k816 - _k857 * _k649
+            - _k656 * _k842 - _k879 * _k765 + _k882 - _k647 * _k839 - _k858 * _k286
+            - _k670 * _k874 - _k810 * _k292 - _k872 * _k660)
+            + (-(_k282 * _k840) - _k806 * _k877));
+    let _k884 = -(_k805 * _k883) + _k802 * _k881;
+    let _k885 = -(_k765 * _k883) - _k801 * _k884 + _k879 * _k760;
+    let _k886 = -(_k798 * _k884) - _k806 * _k883 + _k756 * _k877 - _k757 * _k885;
+    let _k887 = -(_k745 * _k885) + _k646 * _k875 - _k886 * _k749 - _k672 * _k883
+        - _k794 * _k884;
+    let _k888 = -(_k670 * _k883) - _k791 * _k884 - _k638 * _k887 + _k874 * _k637
+        - _k885 * _k758 - _k729 * _k886;
+    let _k889 = _k810
+        - (_k611 * _k887 + _k666 * _k883 + _k614 * _k888 + _k769 * _k884 + _k731 * _k885
+            + _k727 * _k886);
+    let _k890 = -(_k781 * _k884 + _k722 * _k886 + _k885 * _k736 + _k667 * _k883
+        + _k274 * _k887 + _k888 * _k635) + _k857;
+    let _k891 = _k368 * _k838 - _k888 * _k630 - _k807 * _k883 - _k725 * _k886
+        - _k398 * _k887 - _k788 * _k884 - _k735 * _k885;
+    let _k892 = -(_k699 * _k885) - _k596 * _k888 + _k836 * _k362 - _k386 * _k887
+        - _k780 * _k884 - _k723 * _k886 - _k662 * _k883 - _k891 * _k363;
+    let _k893 = -(_k892 * _k361) - _k712 * _k886 - _k665 * _k883 - _k891 * _k337
+        + _k336 * _k816 - _k885 * _k697 + _k778 * _k884 - _k399 * _k887 - _k631 * _k888;
+    let _k894 = _k816
+        - (_k375 * _k885 + 0.0005426192213171667 * _k893 + _k887 * _k376 + _k892 * _k349
+            + _k373 * _k883 - _k884 * _k428 + _k429 * _k888 + _k335 * _k891
+            + _k701 * _k886);
+    let _k895 = _k824 + _k825 + _k827 + _k828 + _k830 + _k831 + _k833 + _k834 + _k835
+        - _k894 * _k361
+        - (_k829 * _k888 + _k826 * _k886 - _k526 * _k884 + _k379 * _k883 + _k887 * _k832
+            + _k885 * _k383 + _k891 * _k811 + _k892 * _k369 + _k893 * _k349);
+    let _k896 = _k812 + _k814 + _k815 + _k818 + _k819 + _k821 + _k823 + _k837
+        - (_k594 * _k884 + _k892 * _k811 + _k885 * _k389 + _k887 * _k813 + _k891 * _k822
+            + _k817 * _k886 + _k820 * _k888 + _k893 * _k335) - _k894 * _k337
+        - _k895 * _k363;
+    let _k897 = -(_k883 * _k660) - _k887 * _k645 - _k575 * _k888 - _k885 * _k677
+        - _k884 * _k785 - _k690 * _k886 + _k554 * _k872;
+    let _k898 = -(_k549 * _k897) - _k658 * _k883 - _k748 * _k886 - _k776 * _k884
+        - _k634 * _k888 + _k856 * _k548 - _k887 * _k590 - _k885 * _k732;
+    let _k899 = -(_k582 * _k887) - _k885 * _k674 - _k656 * _k883 + _k336 * _k842
+        - _k686 * _k886 - _k542 * _k897 - _k888 * _k562 - _k547 * _k898 + _k884 * _k770;
+    let _k900 = _k842
+        - (_k897 * _k541 + _k561 * _k888 + _k577 * _k885 + _k886 * _k682 + _k559 * _k883
+            + _k887 * _k578 + 0.0005426192213171667 * _k899 + _k898 * _k543
+            - _k558 * _k884);
+    let _k901 = -(_k547 * _k900)
+        + (_k844 + _k845 + _k846 + _k847 + _k848 + _k850 + _k851 + _k853 + _k855)
+        - (_k563 * _k898 + _k899 * _k543 + _k849 * _k886 + _k852 * _k897 + _k843 * _k887
+            - _k556 * _k884 + _k854 * _k888 + _k885 * _k580 + _k454 * _k883);
+    let _k902 = _k862 + _k863 + _k864 + _k865 + _k866 + _k868 + _k870 + _k871
+        - _k549 * _k901 - _k542 * _k900
+        - (_k899 * _k541 + _k885 * _k587 + _k869 * _k897 + _k861 * _k886 + _k568 * _k884
+            + _k859 * _k887 + _k867 * _k888 + _k852 * _k898);
+    let _k903 = _k841
+        - (_k885 * _k684 + _k716 * _k886 + _k783 * _k884 + _k650 * _k883 + _k633 * _k888
+            + _k320 * _k887);
+    let _k904 = _k858
+        - (_k789 * _k884 + _k718 * _k886 + _k414 * _k887 + _k885 * _k730 + _k883 * _k668
+            + _k636 * _k888);
+    let _k905 = -(_k664 * _k883 + _k615 * _k888 + _k885 * _k681 + _k886 * _k720
+        + _k887 * _k419 + _k884 * _k777) + _k839;
+    let _k906 = -(_k883 * _k312 + _k426 * _k887 + _k885 * _k695 + _k888 * _k632
+        + _k786 * _k884 + _k714 * _k886) + _k840;
+    let _k907 = _k873
+        - (_k820 * _k891 + _k867 * _k897 + _k733 * _k885 + _k782 * _k884 + _k655 * _k883
+            + _k523 * _k887 + _k892 * _k829 + _k429 * _k893 + _k854 * _k898
+            + _k629 * _k888 + _k561 * _k899 + _k711 * _k886);
+    let _k908 = -(_k524 * _k890) - _k896 * _k630 - _k900 * _k562 - _k634 * _k901
+        - _k631 * _k894 - _k575 * _k902 - _k903 * _k612 - _k530 * _k904 - _k599 * _k889
+        - _k895 * _k596 - _k905 * _k420 - _k906 * _k427 + _k907;
+    let _k909 = -(_k418 * _k420) - _k318 * _k612 - _k530 * _k413 + _k512 - _k425 * _k427
+        - _k524 * _k262 - _k599 * _k605;
+    let _k910 = -(_k739 * _k886 + _k893 * _k376 + _k792 * _k884 + _k899 * _k578
+        + _k891 * _k813 + _k652 * _k883 + _k892 * _k832 + _k885 * _k743 + _k859 * _k897
+        + _k644 * _k887 + _k843 * _k898 + _k909 * _k888) + _k860;
+    let _k911 = -(_k590 * _k901) - _k582 * _k900 - _k906 * _k409 - _k213 * _k903
+        - _k894 * _k399 - _k896 * _k398 - _k645 * _k902 - _k895 * _k386 - _k904 * _k400
+        - _k905 * _k273 - _k889 * _k408 + _k910 - _k908 * _k638 - _k251 * _k890;
+    let _k912 = -(_k518 * _k408) + _k213 * _k434 + _k431 * _k409 + _k513 * _k400
+        - _k515 * _k251 + _k436 * _k273;
+    let _k913 = _k683 * _k434 + _k513 * _k704 + _k436 * _k685 - _k518 * _k705
+        + _k431 * _k691 + _k795 - _k703 * _k515;
+    let _k914 = _k741 + _k436 * _k420 + _k530 * _k513 + _k434 * _k612 - _k524 * _k515
+        + _k431 * _k427 - _k599 * _k518;
+    let _k915 = _k436 * _k678 - _k679 * _k515 + _k431 * _k693 + _k692 * _k513
+        + _k680 * _k434 - _k518 * _k694;
+    let _k916 = _k880
+        - (_k912 * _k887 - _k556 * _k898 + _k913 * _k886 - _k899 * _k558 + _k774 * _k884
+            + _k897 * _k568 - _k526 * _k892 + _k883 * _k803 - _k893 * _k428
+            + _k888 * _k914 + _k885 * _k915 + _k594 * _k891);
+    let _k917 = -(_k213 * _k715) - _k717 * _k400 - _k713 * _k409 + _k738 - _k726 * _k408
+        - _k251 * _k721 - _k719 * _k273;
+    let _k918 = -(_k719 * _k420) - _k599 * _k726 - _k530 * _k717 + _k710 - _k524 * _k721
+        - _k715 * _k612 - _k713 * _k427;
+    let _k919 = -(_k887 * _k917 + _k918 * _k888 + _k817 * _k891 + _k899 * _k682
+        + _k755 * _k886 + _k885 * _k746 + _k897 * _k861 + _k849 * _k898 + _k893 * _k701
+        + _k883 * _k761 + _k892 * _k826 + _k884 * _k796) + _k876;
+    let _k920 = -(_k896 * _k725) - _k908 * _k729 + _k919 - _k889 * _k705 - _k723 * _k895
+        - _k712 * _k894 - _k683 * _k903 - _k748 * _k901 - _k904 * _k704 - _k703 * _k890
+        - _k685 * _k905 - _k690 * _k902 - _k911 * _k749 - _k906 * _k691 - _k900 * _k686;
+    let _k921 = -(_k703 * _k255) - _k412 * _k704 - _k685 * _k415 - _k683 * _k317
+        - _k421 * _k691 + _k653 - _k602 * _k705;
+    let _k922 = -(_k602 * _k408) - _k213 * _k317 + _k742 - _k255 * _k251 - _k273 * _k415
+        - _k412 * _k400 - _k421 * _k409;
+    let _k923 = -(_k599 * _k602) - _k420 * _k415 - _k421 * _k427 - _k530 * _k412
+        - _k612 * _k317 - _k255 * _k524;
+    let _k924 = _k878
+        - (_k375 * _k893 + _k898 * _k580 + _k577 * _k899 + _k897 * _k587 + _k921 * _k886
+            + _k885 * _k759 + _k883 * _k763 + _k891 * _k389 + _k922 * _k887
+            + _k799 * _k884 + _k892 * _k383 + _k923 * _k888);
+    let _k925 = -(_k895 * _k699) - _k908 * _k758 - _k900 * _k674 - _k692 * _k904
+        - _k680 * _k903 - _k677 * _k902 - _k901 * _k732 - _k694 * _k889 + _k924
+        - _k906 * _k693 - _k896 * _k735 - _k697 * _k894 - _k920 * _k757 - _k745 * _k911
+        - _k679 * _k890 - _k678 * _k905;
+    let _k926 = (-(_k791 * _k908) - _k771 * _k903 + _k778 * _k894 - _k895 * _k780
+        - _k794 * _k911 - _k904 * _k766 - _k889 * _k767 - _k896 * _k788 - _k773 * _k905
+        - _k768 * _k906 - _k776 * _k901 + _k916 - _k920 * _k798 + _k900 * _k770
+        - _k890 * _k772 - _k801 * _k925) + (-(_k902 * _k785));
+    let _k927 = -(_k410 * _k766) - _k252 * _k771 - _k773 * _k416 - _k768 * _k308;
+    let _k928 = -(_k678 * _k416) - _k308 * _k693 - _k252 * _k680 - _k692 * _k410;
+    let _k929 = _k654 - _k308 * _k427 - _k416 * _k420 - _k530 * _k410 - _k252 * _k612;
+    let _k930 = -(_k213 * _k252) - _k308 * _k409 - _k410 * _k400 + _k651 - _k416 * _k273;
+    let _k931 = -(_k410 * _k704) - _k685 * _k416 - _k308 * _k691 - _k252 * _k683;
+    let _k932 = _k882
+        - (_k893 * _k373 + _k559 * _k899 + _k883 * _k808 + _k927 * _k884 + _k885 * _k928
+            + _k454 * _k898 + _k888 * _k929 + _k930 * _k887 + _k379 * _k892
+            + _k931 * _k886);
+    let _k933 = _k809
+        * ((-(_k889 * _k292) - _k908 * _k670 - _k905 * _k647 - _k895 * _k662
+            - _k805 * _k926 - _k658 * _k901 - _k649 * _k890 - _k911 * _k672
+            - _k286 * _k904 - _k906 * _k282 - _k656 * _k900 - _k660 * _k902 + _k932
+            - _k920 * _k806 - _k665 * _k894 - _k765 * _k925)
+            + (-(_k896 * _k807) - _k648 * _k903));
+    let _k934 = -(_k805 * _k933) + _k802 * _k926;
+    let _k935 = _k760 * _k925 - _k765 * _k933 - _k934 * _k801;
+    let _k936 = -(_k934 * _k798) + _k920 * _k756 - _k757 * _k935 - _k806 * _k933;
+    let _k937 = -(_k933 * _k672) - _k745 * _k935 - _k936 * _k749 - _k934 * _k794
+        + _k646 * _k911;
+    let _k938 = -(_k638 * _k937) + _k908 * _k637 - _k935 * _k758 - _k934 * _k791
+        - _k936 * _k729 - _k670 * _k933;
+    let _k939 = -(_k274 * _k937 + _k934 * _k781 + _k635 * _k938 + _k935 * _k736
+        + _k936 * _k722 + _k933 * _k667) + _k890;
+    let _k940 = -(_k645 * _k937) - _k936 * _k690 - _k575 * _k938 - _k677 * _k935
+        - _k934 * _k785 + _k554 * _k902 - _k933 * _k660;
+    let _k941 = -(_k658 * _k933) + _k548 * _k901 - _k634 * _k938 - _k935 * _k732
+        - _k590 * _k937 - _k748 * _k936 - _k940 * _k549 - _k934 * _k776;
+    let _k942 = -(_k398 * _k937) - _k934 * _k788 - _k807 * _k933 + _k896 * _k368
+        - _k938 * _k630 - _k936 * _k725 - _k735 * _k935;
+    let _k943 = -(_k386 * _k937) - _k934 * _k780 - _k933 * _k662 - _k723 * _k936
+        - _k596 * _k938 + _k895 * _k362 - _k942 * _k363 - _k699 * _k935;
+    let _k944 = -(_k631 * _k938) - _k936 * _k712 - _k942 * _k337 - _k361 * _k943
+        + _k934 * _k778 - _k665 * _k933 - _k399 * _k937 - _k697 * _k935 + _k336 * _k894;
+    let _k945 = -(_k940 * _k542) + _k336 * _k900 - _k935 * _k674 + _k934 * _k770
+        - _k562 * _k938 - _k547 * _k941 - _k582 * _k937 - _k656 * _k933 - _k936 * _k686;
+    let _k946 = -(_k934 * _k796 + _k849 * _k941 + _k943 * _k826 + _k940 * _k861
+        + _k701 * _k944 + _k817 * _k942 + _k936 * _k755 + _k945 * _k682 + _k935 * _k746
+        + _k917 * _k937 + _k933 * _k761 + _k918 * _k938) + _k919;
+    let _k947 = -(_k373 * _k944 + _k930 * _k937 + _k933 * _k808 + _k931 * _k936
+        + _k454 * _k941 + _k559 * _k945 + _k379 * _k943 + _k934 * _k927 + _k928 * _k935
+        + _k929 * _k938) + _k932;
+    let _k948 = 2.0 * _k947 * _k27;
+    let _k949 = -(_k633 * _k938 + _k650 * _k933 + _k936 * _k716 + _k935 * _k684
+        + _k320 * _k937 + _k783 * _k934) + _k903;
+    let _k950 = -(_k934 * _k792 + _k739 * _k936 + _k376 * _k944 + _k940 * _k859
+        + _k843 * _k941 + _k935 * _k743 + _k652 * _k933 + _k942 * _k813 + _k644 * _k937
+        + _k945 * _k578 + _k832 * _k943 + _k909 * _k938) + _k910;
+    let _k951 = -(_k419 * _k937 + _k615 * _k938 + _k936 * _k720 + _k664 * _k933
+        + _k935 * _k681 + _k934 * _k777) + _k905;
+    let _k952 = -(_k922 * _k937 + _k580 * _k941 + _k923 * _k938 + _k577 * _k945
+        + _k375 * _k944 + _k942 * _k389 + _k936 * _k921 + _k940 * _k587 + _k934 * _k799
+        + _k759 * _k935 + _k933 * _k763 + _k383 * _k943) + _k924;
+    let _k953 = 2.0 * _k33 * _k952;
+    let _k954 = -(_k629 * _k938 + _k655 * _k933 + _k733 * _k935 + _k820 * _k942
+        + _k934 * _k782 + _k829 * _k943 + _k867 * _k940 + _k711 * _k936 + _k561 * _k945
+        + _k854 * _k941 + _k429 * _k944 + _k523 * _k937) + _k907;
+    let _k955 = -(_k933 * _k803 + _k938 * _k914 + _k936 * _k913 + _k774 * _k934
+        - _k428 * _k944 + _k912 * _k937 + _k594 * _k942 - _k556 * _k941 + _k935 * _k915
+        - _k526 * _k943 - _k945 * _k558 + _k940 * _k568) + _k916;
+    let _k956 = _k955 * _k30;
+    let _k957 = _k952 * _k61;
+    let _k958 = 2.0 * _k46 * _k955;
+    let _k959 = 2.0 * _k947 * _k54;
+    let _k960 = _k939 * _k59 + _k949 * _k50 + _k957 + _k950 * _k56 + _k958 + _k60 * _k954
+        + _k946 * _k45 + _k951 * _k53 + _k959;
+    let _k961 = -(_k123 * _k939 + _k946 * _k124 + _k948 + _k949 * _k127 + _k950 * _k116
+        + _k119 * _k951 + _k953 + _k954 * _k128 + _k956) + _k133 * _k960;
+    let _k962 = _k906
+        - (_k935 * _k695 + _k632 * _k938 + _k426 * _k937 + _k714 * _k936 + _k934 * _k786
+            + _k933 * _k312);
+    let _k963 = _k889
+        - (_k614 * _k938 + _k936 * _k727 + _k611 * _k937 + _k731 * _k935 + _k934 * _k769
+            + _k933 * _k666);
+    let _k964 = -(_k718 * _k936 + _k934 * _k789 + _k414 * _k937 + _k935 * _k730
+        + _k933 * _k668 + _k636 * _k938) + _k904;
+    let _k965 = 2.0 * _k2 * _k952;
+    let _k966 = 2.0 * _k955 * _k7;
+    let _k967 = _k947 * _k12;
+    let _k968 = _k147 * _k960
+        - (_k141 * _k946 + _k140 * _k949 + _k965 + _k966 + _k950 * _k145 + _k967
+            + _k954 * _k144 + _k951 * _k143 + _k142 * _k939) - _k961 * _k149;
+    let _k969 = -(_k186 * _k961)
+        - (_k957 + _k954 * _k168 + _k958 + _k962 * _k175 + _k169 * _k946 + _k963 * _k182
+            + _k964 * _k180 + _k170 * _k950 + _k959) + _k172 * _k960 - _k185 * _k968;
+    let _k970 = _k193 * _k960 - _k969 * _k200
+        - (_k963 * _k198 + _k948 + _k954 * _k190 + _k950 * _k189 + _k946 * _k191 + _k953
+            + _k195 * _k964 + _k956 + _k197 * _k962) - _k968 * _k202 - _k961 * _k203;
+    let _k971 = 1.0
         / (-(_k100 * _k99) + _k98 * _k98 + _k101 + _k102 - _k136 * _k130 + _k139 * _k139
             + _k96 * _k96 - _k151 * _k153 + _k156 * _k156 + _k150 - _k188 * _k184
             + _k178 * _k178 + _k95 * _k95 - _k205 * _k201)
-        * (_k920 + _k927 * _k96 + _k178 * _k929 + _k98 * _k930 + _k932 - _k188 * _k950
-            - _k945 * _k136 - _k951 * _k205 - _k947 * _k153 - _k100 * _k942 + _k946
-            + _k95 * _k934 + _k949 * _k156 + _k948 * _k139);
-    let _k953 = _k951 * _k204 - _k952 * _k205;
-    let _k954 = -(_k200 * _k953) - _k188 * _k952 + _k950 * _k187;
-    let _k955 = -(_k202 * _k953) + _k947 * _k152 - _k185 * _k954 - _k952 * _k153;
-    let _k956 = -(_k955 * _k149) + _k945 * _k135 - _k186 * _k954 - _k952 * _k136
-        - _k953 * _k203;
-    _out[0] = _k952;
-    _out[1] = _k953;
-    _out[2] = _k954;
-    _out[3] = _k955;
-    _out[4] = _k956;
-    _out[5] = -(_k133 * _k956) - _k952 * _k100 - _k193 * _k953 + _k63 * _k942
-        - _k147 * _k955 - _k172 * _k954;
+        * (-(_k188 * _k969) - _k136 * _k961 - _k968 * _k153 + _k100 * _k960
+            - _k970 * _k205
+            - (_k95 * _k950 + _k965 + _k966 + _k178 * _k964 + _k98 * _k946
+                + _k962 * _k139 + _k967 + _k954 * _k96 + _k963 * _k156));
+    let _k972 = _k970 * _k204 - _k205 * _k971;
+    let _k973 = -(_k200 * _k972) - _k188 * _k971 + _k969 * _k187;
+    let _k974 = -(_k185 * _k973) - _k971 * _k153 - _k202 * _k972 + _k968 * _k152;
+    let _k975 = -(_k203 * _k972) - _k186 * _k973 - _k974 * _k149 + _k961 * _k135
+        - _k136 * _k971;
+    _out[0] = _k971;
+    _out[1] = _k972;
+    _out[2] = _k973;
+    _out[3] = _k974;
+    _out[4] = _k975;
+    _out[5] = -(_k63 * _k960) - _k971 * _k100 - _k975 * _k133 - _k193 * _k972
+        - _k172 * _k973 - _k147 * _k974;
     commit(_out, out, "contact_impulses")
 }
 
@@ -12400,7 +12364,7 @@ pub const CONTACT_IMPULSES_INPUTS: [usize; 0] = [];
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
 #[allow(dead_code)]
-pub const U_DOT_OPS: usize = 6758;
+pub const U_DOT_OPS: usize = 6764;
 
 /// This model as a value: a `kane_runtime::Model` (in `f64`) and the typed traits of
 /// `kane_runtime::typed` for the functions it has.

@@ -2,17 +2,17 @@
 // Model `solo12_floating_diagonal_fr_hl`: solo (from URDF, floating base, on the contact set `diagonal_fr_hl`)
 // Operation counts per call:
 //   q_dot: 26 adds, 43 muls, 0 divs (69 total)
-//   u_dot: 3418 adds, 3315 muls, 13 divs, 12 sincos (6758 total)
+//   u_dot: 3418 adds, 3321 muls, 13 divs, 12 sincos (6764 total)
 //   constraint_forces: 1243 adds, 1130 muls, 0 divs, 12 sincos (2385 total)
 //   constraint_matrix: 424 adds, 446 muls, 2 divs, 6 sincos (878 total)
 //   residual_position: 90 adds, 138 muls, 0 divs, 6 sincos (234 total)
 //   residual_velocity: 460 adds, 482 muls, 2 divs, 6 sincos (950 total)
 //   position_jacobian: 319 adds, 554 muls, 0 divs, 6 sincos (879 total)
-//   contact_forces: 3816 adds, 3728 muls, 19 divs, 12 sincos (7575 total)
-//   friction_cone_ratios: 3818 adds, 3733 muls, 21 divs, 12 sincos, 2 sqrt (7586 total)
+//   contact_forces: 3730 adds, 3660 muls, 19 divs, 12 sincos (7421 total)
+//   friction_cone_ratios: 3732 adds, 3665 muls, 21 divs, 12 sincos, 2 sqrt (7432 total)
 //   energy: 461 adds, 569 muls, 0 divs, 12 sincos (1042 total)
-//   impact: 2349 adds, 2292 muls, 13 divs, 12 sincos (4666 total)
-//   contact_impulses: 2753 adds, 2705 muls, 19 divs, 12 sincos (5489 total)
+//   impact: 2355 adds, 2298 muls, 13 divs, 12 sincos (4678 total)
+//   contact_impulses: 2673 adds, 2637 muls, 19 divs, 12 sincos (5341 total)
 
 /// Model name.
 #[allow(dead_code)]
@@ -271,26 +271,26 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
-/// First levels (795 named quantities left out; `ClosedForms` prints them all):
+/// First levels (807 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `base_vx' = (-[6279 ops]*[272 ops] - [6284 ops]*[272 ops] - [272 ops]*[6284 ops] - [1 ops]*[6316 ops]*[9 ops] - [1 ops]*[9 ops]*[6316 ops] + [13 more terms, 85541 ops])*1/(-[1625 ops] - [334 ops] - [3324 ops] - [2040 ops] - [2493 ops] + [13 more terms, 5609 ops]) + 1/(-[1625 ops] - [334 ops] - [3324 ops] - [2040 ops] - [2493 ops] + [13 more terms, 5609 ops])*(-[272 ops]*[824 ops] - [550 ops]*[272 ops] + ([879 ops] - [917 ops]) - [272 ops]*[642 ops] - [4196 ops]*[1956 ops]*[1821 ops] + [13 more terms, 24675 ops])`
-/// - `base_vy' = ((-[6875 ops] - [6387 ops] - [6387 ops] + [6319 ops] - [7024 ops] + [12 more terms, 76971 ops])*1/[2960 ops] - (-[50 ops] - [395 ops] - [3202 ops] - [355 ops] + [19 ops] + [12 more terms, 9265 ops])*(-[6280 ops] - [6285 ops] - [6285 ops] - [6318 ops] - [6318 ops] + [13 more terms, 85541 ops])*1/[3375 ops]*1/[2960 ops]) + (-(-[50 ops] - [395 ops] - [3202 ops] - [355 ops] + [19 ops] + [12 more terms, 9265 ops])*1/[3375 ops]*1/[2960 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) + (-[653 ops] - [561 ops] - [290 ops] + [170 ops] - [561 ops] + [12 more terms, 24812 ops])*1/[2960 ops])`
-/// - `base_vz' = (-(-[1808 ops] - [353 ops] - [340 ops] - [340 ops] - [137 ops] + [11 more terms, 7104 ops])*(-[6172 ops] + [5670 ops])*1/[2572 ops] - (-[344 ops] - [19 ops] - [1794 ops] - [50 ops] - [19 ops] + [11 more terms, 7847 ops])*1/[3375 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops])*1/[2572 ops] + (-[561 ops] - [170 ops] - [290 ops] - [561 ops] - [170 ops] + [11 more terms, 19756 ops])*1/[2572 ops]) + (-([7105 ops] - [7175 ops])*(-[1808 ops] - [353 ops] - [340 ops] - [340 ops] - [137 ops] + [11 more terms, 7104 ops])*1/[2572 ops] + (-[6319 ops] - [6280 ops] - [6285 ops] - [6285 ops] - [6353 ops] + [11 more terms, 71416 ops])*1/[2572 ops] - (-[6280 ops] - [6285 ops] - [6285 ops] - [6318 ops] - [6318 ops] + [13 more terms, 85541 ops])*(-[344 ops] - [19 ops] - [1794 ops] - [50 ops] - [19 ops] + [11 more terms, 7847 ops])*1/[3375 ops]*1/[2572 ops])`
-/// - `base_wx' = (-1/[3375 ops]*1/[2226 ops]*(-[430 ops] - [32 ops] - [148 ops] - [430 ops] - [75 ops] + [10 more terms, 6827 ops])*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) - (-[437 ops] + [29 ops] + [29 ops] - [149 ops] - [70 ops] + [10 more terms, 7282 ops])*(-[6172 ops] + [5670 ops])*1/[2226 ops] - (-[388 ops] - [28 ops] - [2369 ops] - [68 ops] - [437 ops] + [10 more terms, 4678 ops])*(-[6176 ops] - [6172 ops] + [5206 ops])*1/[2226 ops] + 1/[2226 ops]*(-[688 ops] - [688 ops] + [2543 ops] - [183 ops] - [183 ops] + [10 more terms, 13400 ops])) + (-(-[6280 ops] - [6285 ops] - [6285 ops] - [6318 ops] - [6318 ops] + [13 more terms, 85541 ops])*1/[3375 ops]*1/[2226 ops]*(-[430 ops] - [32 ops] - [148 ops] - [430 ops] - [75 ops] + [10 more terms, 6827 ops]) - ([7105 ops] - [7175 ops])*(-[437 ops] + [29 ops] + [29 ops] - [149 ops] - [70 ops] + [10 more terms, 7282 ops])*1/[2226 ops] - (-[388 ops] - [28 ops] - [2369 ops] - [68 ops] - [437 ops] + [10 more terms, 4678 ops])*1/[2226 ops]*(-[7179 ops] + [7023 ops] - [7175 ops]) + (-[6280 ops] - [6285 ops] - [6387 ops] - [6875 ops] - [6387 ops] + [10 more terms, 63786 ops])*1/[2226 ops])`
-/// - `base_wy' = (-(-[375 ops] - [1904 ops] - [88 ops] - [180 ops] - [180 ops] + [9 more terms, 3061 ops])*(-[6176 ops] - [6172 ops] + [5206 ops])*1/[1820 ops] - (-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*1/[1820 ops]*(-[386 ops] + [1087 ops] - [449 ops] - [190 ops] - [399 ops] + [9 more terms, 3715 ops]) - (-[1906 ops] - [430 ops] - [430 ops] - [177 ops] + [867 ops] + [9 more terms, 1976 ops])*1/[3375 ops]*1/[1820 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) + (-[193 ops] - [688 ops] + [2833 ops] - [4107 ops] - [603 ops] + [9 more terms, 5091 ops])*1/[1820 ops] - (-[89 ops] - [437 ops] + [39 ops] - [437 ops] - [89 ops] + [9 more terms, 4683 ops])*(-[6172 ops] + [5670 ops])*1/[1820 ops]) + (1/[1820 ops]*(-[6807 ops] - [6387 ops] - [6280 ops] - [6285 ops] - [6318 ops] + [9 more terms, 57042 ops]) - (-[375 ops] - [1904 ops] - [88 ops] - [180 ops] - [180 ops] + [9 more terms, 3061 ops])*1/[1820 ops]*(-[7179 ops] + [7023 ops] - [7175 ops]) - (-[6280 ops] - [6285 ops] - [6285 ops] - [6318 ops] - [6318 ops] + [13 more terms, 85541 ops])*(-[1906 ops] - [430 ops] - [430 ops] - [177 ops] + [867 ops] + [9 more terms, 1976 ops])*1/[3375 ops]*1/[1820 ops] - ([7105 ops] - [7175 ops])*(-[89 ops] - [437 ops] + [39 ops] - [437 ops] - [89 ops] + [9 more terms, 4683 ops])*1/[1820 ops] - 1/[1820 ops]*(-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops])*(-[386 ops] + [1087 ops] - [449 ops] - [190 ops] - [399 ops] + [9 more terms, 3715 ops]))`
-/// - `base_wz' = (-(-[6176 ops] - [6172 ops] + [5206 ops])*(-[388 ops] - [437 ops] - [437 ops] - [388 ops] - [93 ops] + [8 more terms, 2138 ops])*1/[1457 ops] - (-[6172 ops] + [5670 ops])*([41 ops] + [869 ops] - [375 ops] - [437 ops] - [92 ops] + [8 more terms, 2097 ops])*1/[1457 ops] - (-[397 ops] - [461 ops] - [201 ops] + [1121 ops] - [46 ops] + [8 more terms, 2135 ops])*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops])*1/[1457 ops] + (-[606 ops] - [195 ops] - [596 ops] - [607 ops] - [688 ops] + [8 more terms, 6784 ops])*1/[1457 ops] - 1/[3375 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops])*(-[430 ops] - [390 ops] - [40 ops] + [879 ops] - [40 ops] + [8 more terms, 2132 ops])*1/[1457 ops] - (-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*(-[199 ops] - [449 ops] - [399 ops] - [449 ops] - [48 ops] + [8 more terms, 2721 ops])*1/[1457 ops]) + (-(-[397 ops] - [461 ops] - [201 ops] + [1121 ops] - [46 ops] + [8 more terms, 2135 ops])*([6874 ops] - [7187 ops] - [7175 ops] - [7179 ops] - [7198 ops])*1/[1457 ops] - ([7105 ops] - [7175 ops])*([41 ops] + [869 ops] - [375 ops] - [437 ops] - [92 ops] + [8 more terms, 2097 ops])*1/[1457 ops] - (-[7179 ops] + [7023 ops] - [7175 ops])*(-[388 ops] - [437 ops] - [437 ops] - [388 ops] - [93 ops] + [8 more terms, 2138 ops])*1/[1457 ops] + (-[6285 ops] - [6387 ops] - [6285 ops] - [6280 ops] - [6318 ops] + [8 more terms, 50758 ops])*1/[1457 ops] - (-[6280 ops] - [6285 ops] - [6285 ops] - [6318 ops] - [6318 ops] + [13 more terms, 85541 ops])*1/[3375 ops]*(-[430 ops] - [390 ops] - [40 ops] + [879 ops] - [40 ops] + [8 more terms, 2132 ops])*1/[1457 ops] - (-[199 ops] - [449 ops] - [399 ops] - [449 ops] - [48 ops] + [8 more terms, 2721 ops])*(-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops])*1/[1457 ops])`
-/// - `u_FL_HAA' = (-(-[28 ops] - [68 ops])*(-[6280 ops] - [6285 ops] - [6285 ops] - [6318 ops] - [6318 ops] + [13 more terms, 85541 ops])*1/[3375 ops]*1/[99 ops] - ([7105 ops] - [7175 ops])*1/[99 ops]*(-[14 ops] - (86740799087429/10000000000000000)*[1 ops] + [25 ops] - [63 ops]) - ([2 ops] - [14 ops] - [25 ops] - [63 ops])*1/[99 ops]*(-[7179 ops] + [7023 ops] - [7175 ops]) + 1/[99 ops]*([389 ops] - [6353 ops] - [6323 ops] - [6318 ops]) - 1/[99 ops]*(411983163812003/2500000000000000000 + 9018769/200000000000 + [30 ops] - [29 ops] + [27 ops] + [2 more terms, 91 ops])*(-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops]) + [2 more terms, 14443 ops]) + (-(-[6172 ops] + [5670 ops])*1/[99 ops]*(-[14 ops] - (86740799087429/10000000000000000)*[1 ops] + [25 ops] - [63 ops]) + 1/[99 ops]*(tau_FL_HAA - [388 ops] - [309 ops] - [180 ops]) - 1/[99 ops]*(-[43 ops] - (973/5000)*[17 ops] - [97 ops] + [29 ops] - [45 ops])*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) - (-[101 ops] + [18 ops] - [45 ops] + [29 ops] + [45 ops])*(-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops])*1/[99 ops] - 1/[99 ops]*(-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 + [30 ops] - [29 ops] + [27 ops] + [2 more terms, 91 ops]) + [2 more terms, 12358 ops])`
-/// - `u_FL_HFE' = (-(-[6280 ops] - [6285 ops] - [6285 ops] - [6318 ops] - [6318 ops] + [13 more terms, 85541 ops])*1/[3375 ops]*1/[14 ops]*(-[5 ops] + [6 ops] - [14 ops]) - (-[7212 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7175 ops] - [7198 ops])*(-[40 ops] - (7/80)*[12 ops] + [11 ops] + [28 ops] - (973/5000)*[14 ops])*1/[14 ops] - ([7 ops] + [15 ops] + [13 ops] - [29 ops] + [8 ops])*1/[14 ops]*(-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops]) + ([246 ops] - [6318 ops] - [6325 ops])*1/[14 ops] - (-[16 ops] + [14 ops])*1/[14 ops]*(-[7179 ops] + [7023 ops] - [7175 ops]) + [3 more terms, 21643 ops]) + (-(-[16 ops] + [14 ops])*(-[6176 ops] - [6172 ops] + [5206 ops])*1/[14 ops] - 1/[3375 ops]*1/[14 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops])*(-[5 ops] + [6 ops] - [14 ops]) + 1/[14 ops]*(tau_FL_HFE - [166 ops] - [245 ops]) - 1/[14 ops]*([7 ops] + [13 ops] - [25 ops] + [8 ops])*(-[6176 ops] + [538 ops] - [6209 ops] - [6226 ops] - [6195 ops] + [2 more terms, 12358 ops]) - ([7 ops] + [15 ops] + [13 ops] - [29 ops] + [8 ops])*(-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*1/[14 ops] + [3 more terms, 18614 ops])`
-/// - `u_FL_KFE' = (-1/0.0005426192213171667*([6 ops] + [6 ops] + [10 ops])*(-[7175 ops] - [7179 ops] - [7187 ops] + [6386 ops] - [7198 ops] + [2 more terms, 14443 ops]) - 1/0.0005426192213171667*([6 ops] + [6 ops] + [12 ops] + [10 ops])*(-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops]) + 1/0.0005426192213171667*(-[6315 ops] + [161 ops]) - 1/0.0005426192213171667*([4 ops] + [4 ops])*cos(FL_HAA)*(-[7179 ops] + [7023 ops] - [7175 ops]) - 1/0.0005426192213171667*(0.0005426192213171667 + [2 ops])*(-[7175 ops] - [7229 ops] - [7198 ops] + [6352 ops] - [7187 ops] + [3 more terms, 21643 ops]) + [4 more terms, 28800 ops]) + (1/0.0005426192213171667*(tau_FL_KFE - [160 ops]) - 1/0.0005426192213171667*([6 ops] + [6 ops] + [10 ops])*(-[6176 ops] + [538 ops] - [6209 ops] - [6226 ops] - [6195 ops] + [2 more terms, 12358 ops]) - 1/0.0005426192213171667*1/[3375 ops]*([4 ops] - (38482516772413/10000000000000000)*[3 ops])*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) - 1/0.0005426192213171667*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops])*(-[22 ops] + [5 ops] - (973/5000)*[11 ops]) - 1/0.0005426192213171667*(-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops])*([5 ops] - (7/80)*[9 ops] - (973/5000)*[11 ops] + [22 ops]) + [4 more terms, 24830 ops])`
-/// - `u_HR_HAA' = (1/[99 ops]*(-[6323 ops] - [6318 ops] + [388 ops] - [6353 ops]) - (-[63 ops] - [14 ops] - [25 ops] - (86740799087429/10000000000000000)*[1 ops])*1/[99 ops]*(-[7179 ops] + [7023 ops] - [7175 ops]) - 1/[99 ops]*(-[7212 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7175 ops] - [7198 ops])*([45 ops] - [101 ops] - [45 ops] - (973/5000)*[17 ops] + [29 ops]) - ([25 ops] + [2 ops] - [14 ops] - [63 ops])*([7105 ops] - [7175 ops])*1/[99 ops] - 1/[99 ops]*([18 ops] - [43 ops] + [29 ops] - [45 ops] - [97 ops])*([6874 ops] - [7187 ops] - [7175 ops] - [7179 ops] - [7198 ops]) + [2 more terms, 14375 ops]) + (-1/[99 ops]*([18 ops] - [43 ops] + [29 ops] - [45 ops] - [97 ops])*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + (tau_HR_HAA - [180 ops] - [309 ops] - [387 ops])*1/[99 ops] - (-[63 ops] - [14 ops] - [25 ops] - (86740799087429/10000000000000000)*[1 ops])*1/[99 ops]*(-[6176 ops] - [6172 ops] + [5206 ops]) - ([25 ops] + [2 ops] - [14 ops] - [63 ops])*1/[99 ops]*(-[6172 ops] + [5670 ops]) - (-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops])*1/[99 ops]*([45 ops] - [101 ops] - [45 ops] - (973/5000)*[17 ops] + [29 ops]) + [2 more terms, 12369 ops])`
-/// - `u_HR_HFE' = (-([11 ops] - [28 ops] - [38 ops] + [15 ops])*1/[14 ops]*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) - 1/[14 ops]*(-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*(-[29 ops] - (7/80)*[14 ops] - (7/500)*[12 ops] + [7 ops] + [8 ops]) - (-[14 ops] + [16 ops])*(-[6172 ops] + [5670 ops])*1/[14 ops] - ([6 ops] - [5 ops] - [14 ops])*1/[3375 ops]*1/[14 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) - (-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops])*([28 ops] + [11 ops] + [15 ops] + [13 ops] - [40 ops])*1/[14 ops] + [3 more terms, 12704 ops]) + (-([6386 ops] - [7187 ops] - [7229 ops] - [7179 ops] - [7212 ops] + [2 more terms, 14375 ops])*1/[14 ops]*(-[25 ops] - (7/500)*[12 ops] + [7 ops] + [8 ops]) - ([11 ops] - [28 ops] - [38 ops] + [15 ops])*1/[14 ops]*([6874 ops] - [7187 ops] - [7175 ops] - [7179 ops] - [7198 ops]) - ([28 ops] + [11 ops] + [15 ops] + [13 ops] - [40 ops])*(-[7212 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7175 ops] - [7198 ops])*1/[14 ops] - (-[14 ops] + [16 ops])*([7105 ops] - [7175 ops])*1/[14 ops] - ([6 ops] - [5 ops] - [14 ops])*(-[6280 ops] - [6285 ops] - [6285 ops] - [6318 ops] - [6318 ops] + [13 more terms, 85541 ops])*1/[3375 ops]*1/[14 ops] + [3 more terms, 20740 ops])`
-/// - `u_HR_KFE' = (-1/0.0005426192213171667*(-[6209 ops] - [6195 ops] - [6176 ops] - [6172 ops] - [6226 ops] + [3 more terms, 12704 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*(-(7/500)*[9 ops] + [6 ops] + [6 ops])*(-[6209 ops] + [537 ops] - [6184 ops] - [6176 ops] - [6226 ops] + [2 more terms, 12369 ops]) - 1/0.0005426192213171667*([12 ops] + [5 ops] - [22 ops])*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) - 1/0.0005426192213171667*1/[3375 ops]*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) - 1/0.0005426192213171667*(-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) + [4 more terms, 18755 ops]) + (-1/0.0005426192213171667*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops])*(-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops]) + ([7105 ops] - [7175 ops])*1/0.0005426192213171667*([4 ops] + [4 ops])*sin(HR_HAA) - 1/0.0005426192213171667*([12 ops] + [5 ops] - [22 ops])*([6874 ops] - [7187 ops] - [7175 ops] - [7179 ops] - [7198 ops]) - 1/0.0005426192213171667*([12 ops] + [5 ops] + [10 ops] + [22 ops])*(-[7212 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7175 ops] - [7198 ops]) - 1/0.0005426192213171667*(-[6280 ops] - [6285 ops] - [6285 ops] - [6318 ops] - [6318 ops] + [13 more terms, 85541 ops])*1/[3375 ops]*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops]) + [4 more terms, 28030 ops])`
-/// - `u_FR_KFE' = -(([7105 ops] - [7175 ops]) + (-[6172 ops] + [5670 ops]))*(2*[261 ops] - [189 ops]*[256 ops]*[5 ops] + 2*[258 ops]) - (2*[258 ops] + [189 ops]*[256 ops]*[5 ops] - 2*[189 ops]*[256 ops]*[3 ops])*((-[6176 ops] - [6172 ops] + [5206 ops]) + (-[7179 ops] + [7023 ops] - [7175 ops])) - ([7172 ops]*[3376 ops] + [3376 ops]*[6115 ops])*(-2*[189 ops]*[256 ops]*[3 ops] + [188 ops]*[256 ops]*[5 ops] + 2*[261 ops]) - (-(-[159 ops] + [158 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [158 ops])*([144 ops] + [144 ops] + [104 ops])*1/[255 ops] + (-[159 ops] + [158 ops])*1/[255 ops]*([105 ops] + [145 ops] + [145 ops])) - ([97 ops]*[189 ops]*[256 ops] + [188 ops]*[256 ops]*[98 ops] - [189 ops]*[97 ops]*[256 ops])*((-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops])) + [2 more terms, 14443 ops]`
-/// - `u_FR_HFE' = -([97 ops]*[256 ops]*[195 ops] - [97 ops]*[195 ops]*[256 ops] - [256 ops]*[98 ops]*[194 ops])*((-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops])) - (-[256 ops]*[5 ops]*[194 ops] - 2*[195 ops]*[256 ops]*[3 ops] + 2*[261 ops])*([7172 ops]*[3376 ops] + [3376 ops]*[6115 ops]) - (-2*[256 ops]*[3 ops]*[194 ops] - [195 ops]*[256 ops]*[5 ops] + 2*[261 ops])*((-[6176 ops] - [6172 ops] + [5206 ops]) + (-[7179 ops] + [7023 ops] - [7175 ops])) - (([145 ops] + [105 ops] + [145 ops])*1/[255 ops]*(-[163 ops] + [162 ops]) - ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[162 ops] + [162 ops]) - (-[163 ops] + [162 ops])*1/[255 ops]*([105 ops] + [145 ops] + [145 ops])) - ((-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + ([6874 ops] - [7187 ops] - [7175 ops] - [7179 ops] - [7198 ops]))*(-[256 ops]*[97 ops]*[194 ops] - [195 ops]*[256 ops]*[97 ops] + [98 ops]*[256 ops]*[195 ops]) + [2 more terms, 14410 ops]`
-/// - `u_FR_HAA' = -([195 ops]*[256 ops]*[98 ops] + [195 ops]*[97 ops]*[256 ops] - [97 ops]*[256 ops]*[195 ops])*((-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops])) - (-[256 ops]*[195 ops]*[97 ops] + [195 ops]*[256 ops]*[98 ops] + [195 ops]*[97 ops]*[256 ops])*((-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops]) + (-[7212 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7175 ops] - [7198 ops])) - ([195 ops]*[256 ops]*[97 ops] + [195 ops]*[256 ops]*[97 ops] - [98 ops]*[256 ops]*[195 ops])*((-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + ([6874 ops] - [7187 ops] - [7175 ops] - [7179 ops] - [7198 ops])) - (-([145 ops] + [105 ops] + [145 ops])*1/[255 ops]*(-[163 ops] + [163 ops]) + (-[163 ops] + [163 ops])*([144 ops] + [144 ops] + [104 ops])*1/[255 ops] + (-[163 ops] + [163 ops])*1/[255 ops]*([105 ops] + [145 ops] + [145 ops])) - ([7172 ops]*[3376 ops] + [3376 ops]*[6115 ops])*(-2*[256 ops]*[195 ops]*[3 ops] + [195 ops]*[256 ops]*[5 ops] + 2*[261 ops]) + [2 more terms, 14368 ops]`
-/// - `u_HL_KFE' = -((-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + ([6874 ops] - [7187 ops] - [7175 ops] - [7179 ops] - [7198 ops]))*([189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] - [189 ops]*[98 ops]*[256 ops]) - (-([158 ops] - [159 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [159 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [158 ops])*([144 ops] + [104 ops] + [144 ops])*1/[255 ops]) - ([188 ops]*[98 ops]*[256 ops] - [189 ops]*[97 ops]*[256 ops] + [189 ops]*[97 ops]*[256 ops])*((-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops])) - ([7172 ops]*[3376 ops] + [3376 ops]*[6115 ops])*(-2*[189 ops]*[3 ops]*[256 ops] + [188 ops]*[5 ops]*[256 ops] + 2*[261 ops]) - (-2*[189 ops]*[3 ops]*[256 ops] + [189 ops]*[5 ops]*[256 ops] + 2*[258 ops])*((-[6176 ops] - [6172 ops] + [5206 ops]) + (-[7179 ops] + [7023 ops] - [7175 ops])) + [2 more terms, 14410 ops]`
-/// - `u_HL_HFE' = -((-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops]) + (-[7212 ops] - [7179 ops] - [7187 ops] + [6806 ops] - [7175 ops] - [7198 ops]))*(-[97 ops]*[194 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [98 ops]*[195 ops]*[256 ops]) - (([7105 ops] - [7175 ops]) + (-[6172 ops] + [5670 ops]))*(-2*[3 ops]*[194 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops] - 2*[195 ops]*[3 ops]*[256 ops]) - ([195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops] - [98 ops]*[194 ops]*[256 ops])*((-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops])) - ([195 ops]*[98 ops]*[256 ops] - [97 ops]*[194 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops])*((-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + ([6874 ops] - [7187 ops] - [7175 ops] - [7179 ops] - [7198 ops])) - (-([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([145 ops] + [105 ops] + [145 ops])*([162 ops] - [163 ops])*1/[255 ops] - ([144 ops] + [104 ops] + [144 ops])*([162 ops] - [162 ops])*1/[255 ops]) + [2 more terms, 14364 ops]`
-/// - `u_HL_HAA' = -([98 ops]*[195 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops])*((-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops]) + (-[7175 ops] - [7179 ops] - [7187 ops] + [6944 ops])) - (-[195 ops]*[5 ops]*[256 ops] + 2*[258 ops] + 2*[261 ops])*(([7105 ops] - [7175 ops]) + (-[6172 ops] + [5670 ops])) - (2*[258 ops] - 2*[195 ops]*[3 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops])*((-[6176 ops] - [6172 ops] + [5206 ops]) + (-[7179 ops] + [7023 ops] - [7175 ops])) - ([7172 ops]*[3376 ops] + [3376 ops]*[6115 ops])*(-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] + [195 ops]*[5 ops]*[256 ops]) - ((-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + ([6874 ops] - [7187 ops] - [7175 ops] - [7179 ops] - [7198 ops]))*([97 ops]*[195 ops]*[256 ops] - [195 ops]*[98 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops]) + [2 more terms, 7671 ops]`
+/// - `base_vx' = 1/(-[1625 ops] - [334 ops] - [3324 ops] - [2040 ops] - [2493 ops] + [13 more terms, 5609 ops])*(-[272 ops]*[824 ops] - [550 ops]*[272 ops] + ([879 ops] - [917 ops]) - [272 ops]*[642 ops] - [4196 ops]*[1956 ops]*[1821 ops] + [13 more terms, 24675 ops]) + 1/(-[1625 ops] - [334 ops] - [3324 ops] - [2040 ops] - [2493 ops] + [13 more terms, 5609 ops])*(([1588 ops] - [6423 ops]) - [2822 ops]*[6951 ops]*[2573 ops] - [1428 ops]*[6679 ops]*[1458 ops] - [1 ops]*[6316 ops]*[9 ops] - [6237 ops]*[272 ops] + [13 more terms, 83676 ops])`
+/// - `base_vy' = (-(-[50 ops] - [395 ops] - [3202 ops] - [355 ops] + [19 ops] + [12 more terms, 9265 ops])*1/[3375 ops]*1/[2960 ops]*([6424 ops] - [6953 ops] - [6681 ops] - [6318 ops] - [6238 ops] + [13 more terms, 83676 ops]) + 1/[2960 ops]*(-[6238 ops] - [6836 ops] - [6238 ops] - [6387 ops] - [6387 ops] + [12 more terms, 77150 ops])) + (-(-[50 ops] - [395 ops] - [3202 ops] - [355 ops] + [19 ops] + [12 more terms, 9265 ops])*1/[3375 ops]*1/[2960 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) + (-[653 ops] - [561 ops] - [290 ops] + [170 ops] - [561 ops] + [12 more terms, 24812 ops])*1/[2960 ops])`
+/// - `base_vz' = (-(-[1808 ops] - [353 ops] - [340 ops] - [340 ops] - [137 ops] + [11 more terms, 7104 ops])*(-[6172 ops] + [5670 ops])*1/[2572 ops] - (-[344 ops] - [19 ops] - [1794 ops] - [50 ops] - [19 ops] + [11 more terms, 7847 ops])*1/[3375 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops])*1/[2572 ops] + (-[561 ops] - [170 ops] - [290 ops] - [561 ops] - [170 ops] + [11 more terms, 19756 ops])*1/[2572 ops]) + (-(-[344 ops] - [19 ops] - [1794 ops] - [50 ops] - [19 ops] + [11 more terms, 7847 ops])*1/[3375 ops]*([6424 ops] - [6953 ops] - [6681 ops] - [6318 ops] - [6238 ops] + [13 more terms, 83676 ops])*1/[2572 ops] - (-[1808 ops] - [353 ops] - [340 ops] - [340 ops] - [137 ops] + [11 more terms, 7104 ops])*(-[7192 ops] + [7087 ops])*1/[2572 ops] + (-[6681 ops] - [6238 ops] - [6319 ops] - [6836 ops] - [6353 ops] + [11 more terms, 69840 ops])*1/[2572 ops])`
+/// - `base_wx' = (-1/[3375 ops]*1/[2226 ops]*(-[430 ops] - [32 ops] - [148 ops] - [430 ops] - [75 ops] + [10 more terms, 6827 ops])*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) - (-[437 ops] + [29 ops] + [29 ops] - [149 ops] - [70 ops] + [10 more terms, 7282 ops])*(-[6172 ops] + [5670 ops])*1/[2226 ops] - (-[388 ops] - [28 ops] - [2369 ops] - [68 ops] - [437 ops] + [10 more terms, 4678 ops])*(-[6176 ops] - [6172 ops] + [5206 ops])*1/[2226 ops] + 1/[2226 ops]*(-[688 ops] - [688 ops] + [2543 ops] - [183 ops] - [183 ops] + [10 more terms, 13400 ops])) + (-1/[3375 ops]*([6424 ops] - [6953 ops] - [6681 ops] - [6318 ops] - [6238 ops] + [13 more terms, 83676 ops])*1/[2226 ops]*(-[430 ops] - [32 ops] - [148 ops] - [430 ops] - [75 ops] + [10 more terms, 6827 ops]) - (-[437 ops] + [29 ops] + [29 ops] - [149 ops] - [70 ops] + [10 more terms, 7282 ops])*(-[7192 ops] + [7087 ops])*1/[2226 ops] - (-[388 ops] - [28 ops] - [2369 ops] - [68 ops] - [437 ops] + [10 more terms, 4678 ops])*1/[2226 ops]*(-[7192 ops] - [7196 ops] + [6952 ops]) + (-[6387 ops] - [6387 ops] - [6751 ops] - [6353 ops] - [6238 ops] + [10 more terms, 63299 ops])*1/[2226 ops])`
+/// - `base_wy' = (-(-[375 ops] - [1904 ops] - [88 ops] - [180 ops] - [180 ops] + [9 more terms, 3061 ops])*(-[6176 ops] - [6172 ops] + [5206 ops])*1/[1820 ops] - (-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*1/[1820 ops]*(-[386 ops] + [1087 ops] - [449 ops] - [190 ops] - [399 ops] + [9 more terms, 3715 ops]) - (-[1906 ops] - [430 ops] - [430 ops] - [177 ops] + [867 ops] + [9 more terms, 1976 ops])*1/[3375 ops]*1/[1820 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) + (-[193 ops] - [688 ops] + [2833 ops] - [4107 ops] - [603 ops] + [9 more terms, 5091 ops])*1/[1820 ops] - (-[89 ops] - [437 ops] + [39 ops] - [437 ops] - [89 ops] + [9 more terms, 4683 ops])*(-[6172 ops] + [5670 ops])*1/[1820 ops]) + ((-[6387 ops] - [6681 ops] - [6238 ops] - [6318 ops] - [6353 ops] + [9 more terms, 56668 ops])*1/[1820 ops] - (-[375 ops] - [1904 ops] - [88 ops] - [180 ops] - [180 ops] + [9 more terms, 3061 ops])*1/[1820 ops]*(-[7192 ops] - [7196 ops] + [6952 ops]) - (-[1906 ops] - [430 ops] - [430 ops] - [177 ops] + [867 ops] + [9 more terms, 1976 ops])*1/[3375 ops]*([6424 ops] - [6953 ops] - [6681 ops] - [6318 ops] - [6238 ops] + [13 more terms, 83676 ops])*1/[1820 ops] - (-[7192 ops] + [7087 ops])*(-[89 ops] - [437 ops] + [39 ops] - [437 ops] - [89 ops] + [9 more terms, 4683 ops])*1/[1820 ops] - 1/[1820 ops]*(-[7192 ops] - [7196 ops] - [7204 ops] + [6835 ops])*(-[386 ops] + [1087 ops] - [449 ops] - [190 ops] - [399 ops] + [9 more terms, 3715 ops]))`
+/// - `base_wz' = (-(-[6176 ops] - [6172 ops] + [5206 ops])*(-[388 ops] - [437 ops] - [437 ops] - [388 ops] - [93 ops] + [8 more terms, 2138 ops])*1/[1457 ops] - (-[6172 ops] + [5670 ops])*([41 ops] + [869 ops] - [375 ops] - [437 ops] - [92 ops] + [8 more terms, 2097 ops])*1/[1457 ops] - (-[397 ops] - [461 ops] - [201 ops] + [1121 ops] - [46 ops] + [8 more terms, 2135 ops])*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops])*1/[1457 ops] + (-[606 ops] - [195 ops] - [596 ops] - [607 ops] - [688 ops] + [8 more terms, 6784 ops])*1/[1457 ops] - 1/[3375 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops])*(-[430 ops] - [390 ops] - [40 ops] + [879 ops] - [40 ops] + [8 more terms, 2132 ops])*1/[1457 ops] - (-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*(-[199 ops] - [449 ops] - [399 ops] - [449 ops] - [48 ops] + [8 more terms, 2721 ops])*1/[1457 ops]) + ((-[6238 ops] + [6401 ops] - [6387 ops] - [6238 ops] - [6238 ops] + [8 more terms, 50451 ops])*1/[1457 ops] - (-[397 ops] - [461 ops] - [201 ops] + [1121 ops] - [46 ops] + [8 more terms, 2135 ops])*([6750 ops] - [7204 ops] - [7192 ops] - [7196 ops] - [7215 ops])*1/[1457 ops] - 1/[3375 ops]*([6424 ops] - [6953 ops] - [6681 ops] - [6318 ops] - [6238 ops] + [13 more terms, 83676 ops])*(-[430 ops] - [390 ops] - [40 ops] + [879 ops] - [40 ops] + [8 more terms, 2132 ops])*1/[1457 ops] - (-[7192 ops] - [7196 ops] + [6952 ops])*(-[388 ops] - [437 ops] - [437 ops] - [388 ops] - [93 ops] + [8 more terms, 2138 ops])*1/[1457 ops] - (-[199 ops] - [449 ops] - [399 ops] - [449 ops] - [48 ops] + [8 more terms, 2721 ops])*(-[7192 ops] - [7196 ops] - [7204 ops] + [6835 ops])*1/[1457 ops] - (-[7192 ops] + [7087 ops])*([41 ops] + [869 ops] - [375 ops] - [437 ops] - [92 ops] + [8 more terms, 2097 ops])*1/[1457 ops])`
+/// - `u_FL_HAA' = (-(-[28 ops] - [68 ops])*1/[3375 ops]*1/[99 ops]*([6424 ops] - [6953 ops] - [6681 ops] - [6318 ops] - [6238 ops] + [13 more terms, 83676 ops]) - 1/[99 ops]*(-[43 ops] - (973/5000)*[17 ops] - [97 ops] + [29 ops] - [45 ops])*([6750 ops] - [7204 ops] - [7192 ops] - [7196 ops] - [7215 ops]) - (-[7192 ops] + [7087 ops])*1/[99 ops]*(-[14 ops] - (86740799087429/10000000000000000)*[1 ops] + [25 ops] - [63 ops]) + 1/[99 ops]*([389 ops] - [6353 ops] - [6323 ops] - [6318 ops]) - ([2 ops] - [14 ops] - [25 ops] - [63 ops])*1/[99 ops]*(-[7192 ops] - [7196 ops] + [6952 ops]) + [2 more terms, 14463 ops]) + (-(-[6172 ops] + [5670 ops])*1/[99 ops]*(-[14 ops] - (86740799087429/10000000000000000)*[1 ops] + [25 ops] - [63 ops]) + 1/[99 ops]*(tau_FL_HAA - [388 ops] - [309 ops] - [180 ops]) - 1/[99 ops]*(-[43 ops] - (973/5000)*[17 ops] - [97 ops] + [29 ops] - [45 ops])*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) - (-[101 ops] + [18 ops] - [45 ops] + [29 ops] + [45 ops])*(-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops])*1/[99 ops] - 1/[99 ops]*(-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 + [30 ops] - [29 ops] + [27 ops] + [2 more terms, 91 ops]) + [2 more terms, 12358 ops])`
+/// - `u_FL_HFE' = (-(-[7192 ops] - [7229 ops] - [7196 ops] + [6386 ops] - [7204 ops] + [2 more terms, 14463 ops])*1/[14 ops]*([7 ops] + [13 ops] - [25 ops] + [8 ops]) - (-[40 ops] - (7/80)*[12 ops] + [11 ops] + [28 ops] - (973/5000)*[14 ops])*1/[14 ops]*([6680 ops] - [7229 ops] - [7192 ops] - [7204 ops] - [7215 ops] - [7196 ops]) + ([246 ops] - [6318 ops] - [6325 ops])*1/[14 ops] - ([11 ops] - (973/5000)*[14 ops] - [28 ops] - [38 ops])*1/[14 ops]*([6750 ops] - [7204 ops] - [7192 ops] - [7196 ops] - [7215 ops]) - ([16 ops] - [14 ops])*(-[7192 ops] + [7087 ops])*1/[14 ops] + [3 more terms, 21614 ops]) + (-(-[16 ops] + [14 ops])*(-[6176 ops] - [6172 ops] + [5206 ops])*1/[14 ops] - 1/[3375 ops]*1/[14 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops])*(-[5 ops] + [6 ops] - [14 ops]) + 1/[14 ops]*(tau_FL_HFE - [166 ops] - [245 ops]) - 1/[14 ops]*([7 ops] + [13 ops] - [25 ops] + [8 ops])*(-[6176 ops] + [538 ops] - [6209 ops] - [6226 ops] - [6195 ops] + [2 more terms, 12358 ops]) - ([7 ops] + [15 ops] + [13 ops] - [29 ops] + [8 ops])*(-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*1/[14 ops] + [3 more terms, 18614 ops])`
+/// - `u_FL_KFE' = (-1/0.0005426192213171667*([5 ops] - (7/80)*[9 ops] - (973/5000)*[11 ops] + [22 ops])*([6680 ops] - [7229 ops] - [7192 ops] - [7204 ops] - [7215 ops] - [7196 ops]) + 1/0.0005426192213171667*(-[6315 ops] + [161 ops]) - 1/0.0005426192213171667*([6 ops] + [6 ops] + [10 ops])*(-[7192 ops] - [7229 ops] - [7196 ops] + [6386 ops] - [7204 ops] + [2 more terms, 14463 ops]) - 1/0.0005426192213171667*1/[3375 ops]*([6424 ops] - [6953 ops] - [6681 ops] - [6318 ops] - [6238 ops] + [13 more terms, 83676 ops])*([4 ops] - (38482516772413/10000000000000000)*[3 ops]) + 1/0.0005426192213171667*(-[7192 ops] + [7087 ops])*([4 ops] + [4 ops])*sin(FL_HAA) + [4 more terms, 28942 ops]) + (1/0.0005426192213171667*(tau_FL_KFE - [160 ops]) - 1/0.0005426192213171667*([6 ops] + [6 ops] + [10 ops])*(-[6176 ops] + [538 ops] - [6209 ops] - [6226 ops] - [6195 ops] + [2 more terms, 12358 ops]) - 1/0.0005426192213171667*1/[3375 ops]*([4 ops] - (38482516772413/10000000000000000)*[3 ops])*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) - 1/0.0005426192213171667*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops])*(-[22 ops] + [5 ops] - (973/5000)*[11 ops]) - 1/0.0005426192213171667*(-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops])*([5 ops] - (7/80)*[9 ops] - (973/5000)*[11 ops] + [22 ops]) + [4 more terms, 24830 ops])`
+/// - `u_HR_HAA' = (1/[99 ops]*(-[6323 ops] - [6318 ops] + [388 ops] - [6353 ops]) - 1/[99 ops]*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*(-[7192 ops] - [7196 ops] - [7204 ops] + [6835 ops]) - ([25 ops] + [2 ops] - [14 ops] - [63 ops])*1/[99 ops]*(-[7192 ops] + [7087 ops]) - 1/[99 ops]*([18 ops] - [43 ops] + [29 ops] - [45 ops] - [97 ops])*([6750 ops] - [7204 ops] - [7192 ops] - [7196 ops] - [7215 ops]) - 1/[99 ops]*([45 ops] - [101 ops] - [45 ops] - (973/5000)*[17 ops] + [29 ops])*([6680 ops] - [7229 ops] - [7192 ops] - [7204 ops] - [7215 ops] - [7196 ops]) + [2 more terms, 14398 ops]) + (-1/[99 ops]*([18 ops] - [43 ops] + [29 ops] - [45 ops] - [97 ops])*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + (tau_HR_HAA - [180 ops] - [309 ops] - [387 ops])*1/[99 ops] - (-[63 ops] - [14 ops] - [25 ops] - (86740799087429/10000000000000000)*[1 ops])*1/[99 ops]*(-[6176 ops] - [6172 ops] + [5206 ops]) - ([25 ops] + [2 ops] - [14 ops] - [63 ops])*1/[99 ops]*(-[6172 ops] + [5670 ops]) - (-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops])*1/[99 ops]*([45 ops] - [101 ops] - [45 ops] - (973/5000)*[17 ops] + [29 ops]) + [2 more terms, 12369 ops])`
+/// - `u_HR_HFE' = (-1/[14 ops]*(-[16 ops] + [14 ops])*(-[7192 ops] - [7196 ops] + [6952 ops]) - ([11 ops] - [28 ops] - [38 ops] + [15 ops])*1/[14 ops]*([6750 ops] - [7204 ops] - [7192 ops] - [7196 ops] - [7215 ops]) - ([6386 ops] - [7215 ops] - [7196 ops] - [7229 ops] - [7246 ops] + [2 more terms, 14398 ops])*1/[14 ops]*(-[25 ops] - (7/500)*[12 ops] + [7 ops] + [8 ops]) - ([28 ops] + [11 ops] + [15 ops] + [13 ops] - [40 ops])*1/[14 ops]*([6680 ops] - [7229 ops] - [7192 ops] - [7204 ops] - [7215 ops] - [7196 ops]) - 1/[14 ops]*(-[29 ops] - (7/80)*[14 ops] - (7/500)*[12 ops] + [7 ops] + [8 ops])*(-[7192 ops] - [7196 ops] - [7204 ops] + [6835 ops]) + [3 more terms, 20743 ops]) + (-([11 ops] - [28 ops] - [38 ops] + [15 ops])*1/[14 ops]*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) - 1/[14 ops]*(-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*(-[29 ops] - (7/80)*[14 ops] - (7/500)*[12 ops] + [7 ops] + [8 ops]) - (-[14 ops] + [16 ops])*(-[6172 ops] + [5670 ops])*1/[14 ops] - ([6 ops] - [5 ops] - [14 ops])*1/[3375 ops]*1/[14 ops]*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) - (-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops])*([28 ops] + [11 ops] + [15 ops] + [13 ops] - [40 ops])*1/[14 ops] + [3 more terms, 12704 ops])`
+/// - `u_HR_KFE' = (-1/0.0005426192213171667*(-[6209 ops] - [6195 ops] - [6176 ops] - [6172 ops] - [6226 ops] + [3 more terms, 12704 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*(-(7/500)*[9 ops] + [6 ops] + [6 ops])*(-[6209 ops] + [537 ops] - [6184 ops] - [6176 ops] - [6226 ops] + [2 more terms, 12369 ops]) - 1/0.0005426192213171667*([12 ops] + [5 ops] - [22 ops])*(-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) - 1/0.0005426192213171667*1/[3375 ops]*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*(-[835 ops] - [561 ops] + [1588 ops] - [653 ops] - [4497 ops] + [13 more terms, 24675 ops]) - 1/0.0005426192213171667*(-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) + [4 more terms, 18755 ops]) + (-1/0.0005426192213171667*(-[7204 ops] - [7229 ops] - [7266 ops] - [7246 ops] - [7215 ops] + [3 more terms, 20743 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*1/[3375 ops]*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*([6424 ops] - [6953 ops] - [6681 ops] - [6318 ops] - [6238 ops] + [13 more terms, 83676 ops]) - 1/0.0005426192213171667*([4 ops] + [4 ops])*(-[7192 ops] - [7196 ops] + [6952 ops])*cos(HR_HAA) - ([6386 ops] - [7215 ops] - [7196 ops] - [7229 ops] - [7246 ops] + [2 more terms, 14398 ops])*1/0.0005426192213171667*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops])*(-[7192 ops] - [7196 ops] - [7204 ops] + [6835 ops]) + [4 more terms, 27993 ops])`
+/// - `u_FR_KFE' = -([97 ops]*[189 ops]*[256 ops] + [188 ops]*[256 ops]*[98 ops] - [189 ops]*[97 ops]*[256 ops])*((-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops]) + (-[7192 ops] - [7196 ops] - [7204 ops] + [6835 ops])) - ([3376 ops]*[6115 ops] + [3376 ops]*[7189 ops])*(-2*[189 ops]*[256 ops]*[3 ops] + [188 ops]*[256 ops]*[5 ops] + 2*[261 ops]) - ((-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops]) + ([6680 ops] - [7229 ops] - [7192 ops] - [7204 ops] - [7215 ops] - [7196 ops]))*([188 ops]*[97 ops]*[256 ops] + [189 ops]*[256 ops]*[98 ops] - [189 ops]*[256 ops]*[97 ops]) - ((-[7192 ops] + [7087 ops]) + (-[6172 ops] + [5670 ops]))*(2*[261 ops] - [189 ops]*[256 ops]*[5 ops] + 2*[258 ops]) - (-(-[159 ops] + [158 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [158 ops])*([144 ops] + [144 ops] + [104 ops])*1/[255 ops] + (-[159 ops] + [158 ops])*1/[255 ops]*([105 ops] + [145 ops] + [145 ops])) + [2 more terms, 14435 ops]`
+/// - `u_FR_HFE' = -((-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + ([6750 ops] - [7204 ops] - [7192 ops] - [7196 ops] - [7215 ops]))*(-[256 ops]*[97 ops]*[194 ops] - [195 ops]*[256 ops]*[97 ops] + [98 ops]*[256 ops]*[195 ops]) - ((-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops]) + ([6680 ops] - [7229 ops] - [7192 ops] - [7204 ops] - [7215 ops] - [7196 ops]))*(-[195 ops]*[256 ops]*[98 ops] - [97 ops]*[256 ops]*[194 ops] + [256 ops]*[97 ops]*[195 ops]) - ((-[7192 ops] + [7087 ops]) + (-[6172 ops] + [5670 ops]))*(-2*[256 ops]*[3 ops]*[194 ops] - 2*[3 ops]*[195 ops]*[256 ops] + [256 ops]*[5 ops]*[195 ops]) - (([145 ops] + [105 ops] + [145 ops])*1/[255 ops]*(-[163 ops] + [162 ops]) - ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[162 ops] + [162 ops]) - (-[163 ops] + [162 ops])*1/[255 ops]*([105 ops] + [145 ops] + [145 ops])) - ([97 ops]*[256 ops]*[195 ops] - [97 ops]*[195 ops]*[256 ops] - [256 ops]*[98 ops]*[194 ops])*((-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops]) + (-[7192 ops] - [7196 ops] - [7204 ops] + [6835 ops])) + [2 more terms, 14399 ops]`
+/// - `u_FR_HAA' = -(-[256 ops]*[195 ops]*[97 ops] + [195 ops]*[256 ops]*[98 ops] + [195 ops]*[97 ops]*[256 ops])*((-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops]) + ([6680 ops] - [7229 ops] - [7192 ops] - [7204 ops] - [7215 ops] - [7196 ops])) - ((-[6176 ops] - [6172 ops] + [5206 ops]) + (-[7192 ops] - [7196 ops] + [6952 ops]))*(-2*[256 ops]*[3 ops]*[195 ops] + [195 ops]*[256 ops]*[5 ops] + 2*[258 ops]) - ([195 ops]*[256 ops]*[97 ops] + [195 ops]*[256 ops]*[97 ops] - [98 ops]*[256 ops]*[195 ops])*((-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + ([6750 ops] - [7204 ops] - [7192 ops] - [7196 ops] - [7215 ops])) - ([195 ops]*[256 ops]*[98 ops] + [195 ops]*[97 ops]*[256 ops] - [97 ops]*[256 ops]*[195 ops])*((-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops]) + (-[7192 ops] - [7196 ops] - [7204 ops] + [6835 ops])) - ([3376 ops]*[6115 ops] + [3376 ops]*[7189 ops])*(-2*[256 ops]*[195 ops]*[3 ops] + [195 ops]*[256 ops]*[5 ops] + 2*[261 ops]) + [2 more terms, 7638 ops]`
+/// - `u_HL_KFE' = -(-([158 ops] - [159 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [159 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [158 ops])*([144 ops] + [104 ops] + [144 ops])*1/[255 ops]) - (-[189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] + [98 ops]*[189 ops]*[256 ops])*((-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops]) + ([6680 ops] - [7229 ops] - [7192 ops] - [7204 ops] - [7215 ops] - [7196 ops])) - ([188 ops]*[98 ops]*[256 ops] - [189 ops]*[97 ops]*[256 ops] + [189 ops]*[97 ops]*[256 ops])*((-[6172 ops] - [6176 ops] - [6184 ops] + [4787 ops]) + (-[7192 ops] - [7196 ops] - [7204 ops] + [6835 ops])) - ((-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + ([6750 ops] - [7204 ops] - [7192 ops] - [7196 ops] - [7215 ops]))*([189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] - [189 ops]*[98 ops]*[256 ops]) - ((-[7192 ops] + [7087 ops]) + (-[6172 ops] + [5670 ops]))*(-[189 ops]*[5 ops]*[256 ops] + 2*[261 ops] + 2*[258 ops]) + [2 more terms, 14399 ops]`
+/// - `u_HL_HFE' = -(-[97 ops]*[194 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [98 ops]*[195 ops]*[256 ops])*((-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops]) + ([6680 ops] - [7229 ops] - [7192 ops] - [7204 ops] - [7215 ops] - [7196 ops])) - (-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] - [5 ops]*[194 ops]*[256 ops])*([3376 ops]*[6115 ops] + [3376 ops]*[7189 ops]) - (-([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([145 ops] + [105 ops] + [145 ops])*([162 ops] - [163 ops])*1/[255 ops] - ([144 ops] + [104 ops] + [144 ops])*([162 ops] - [162 ops])*1/[255 ops]) - ((-[7192 ops] + [7087 ops]) + (-[6172 ops] + [5670 ops]))*(-2*[3 ops]*[194 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops] - 2*[195 ops]*[3 ops]*[256 ops]) - ((-[6176 ops] - [6172 ops] + [5206 ops]) + (-[7192 ops] - [7196 ops] + [6952 ops]))*(2*[261 ops] - [195 ops]*[5 ops]*[256 ops] - 2*[3 ops]*[194 ops]*[256 ops]) + [2 more terms, 14446 ops]`
+/// - `u_HL_HAA' = -(-[195 ops]*[97 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops] + [98 ops]*[195 ops]*[256 ops])*((-[6184 ops] - [6176 ops] - [6209 ops] + [3825 ops] - [6172 ops] - [6195 ops]) + ([6680 ops] - [7229 ops] - [7192 ops] - [7204 ops] - [7215 ops] - [7196 ops])) - (-[195 ops]*[5 ops]*[256 ops] + 2*[258 ops] + 2*[261 ops])*((-[7192 ops] + [7087 ops]) + (-[6172 ops] + [5670 ops])) - ([3376 ops]*[6115 ops] + [3376 ops]*[7189 ops])*(-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] + [195 ops]*[5 ops]*[256 ops]) - ((-[6176 ops] - [6172 ops] + [5206 ops]) + (-[7192 ops] - [7196 ops] + [6952 ops]))*(2*[258 ops] - 2*[195 ops]*[3 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops]) - ((-[6184 ops] - [6195 ops] - [6172 ops] + [4279 ops] - [6176 ops]) + ([6750 ops] - [7204 ops] - [7192 ops] - [7196 ops] - [7215 ops]))*([97 ops]*[195 ops]*[256 ops] - [195 ops]*[98 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops]) + [2 more terms, 7657 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -369,2038 +369,2024 @@ pub fn u_dot(
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let _k0 = 1.0 / 0.0005426192213171667;
-    let (_k1, _k2) = ::libm::sincos(FL_HFE);
-    let (_k3, _k4) = ::libm::sincos(FL_KFE);
-    let _k5 = 0.0038482516772413 * _k1 * _k3 - 0.0038482516772413 * _k2 * _k4;
-    let _k6 = _k0 * _k5;
-    let (_k7, _k8) = ::libm::sincos(FL_HAA);
-    let _k9 = base_wz * _k8 - base_wy * _k7;
-    let _k10 = base_wx + u_FL_HAA;
-    let _k11 = -(_k1 * _k9) + _k2 * _k10;
-    let _k12 = _k2 * _k9 + _k1 * _k10;
-    let _k13 = _k4 * _k11 - _k3 * _k12;
-    let _k14 = base_vy + 0.1946 * base_wz;
-    let _k15 = -(_k14 * _k7);
-    let _k16 = -(0.0875 * base_wx);
-    let _k17 = 0.1946 * base_wy;
-    let _k18 = base_vz - (_k16 + _k17);
-    let _k19 = _k18 * _k8;
-    let _k20 = _k15 + 0.014 * _k10 + _k19;
-    let _k21 = _k2 * _k20;
-    let _k22 = -(0.0875 * base_wz);
-    let _k23 = base_vx + _k22 - 0.014 * _k9;
-    let _k24 = _k1 * _k23;
-    let _k25 = 0.03745 * _k11 + _k21 + _k24;
-    let _k26 = _k2 * _k23;
-    let _k27 = base_wy * _k8;
-    let _k28 = base_wz * _k7;
-    let _k29 = u_FL_HFE + _k27 + _k28;
-    let _k30 = -(_k1 * _k20);
-    let _k31 = _k26 - (0.03745 * _k12 + 0.16 * _k29) + _k30;
-    let _k32 = _k25 * _k4 + _k31 * _k3;
-    let _k33 = 0.0002972952667644 * _k13 + 0.03763607 * _k32;
-    let _k34 = _k31 * _k4 - _k25 * _k3;
-    let _k35 = -(_k33 * _k34);
-    let _k36 = _k4 * _k12 + _k3 * _k11;
-    let _k37 = u_FL_HFE + u_FL_KFE + _k27 + _k28;
-    let _k38 = -(0.0002972952667644 * _k36) - 0.0038482516772413 * _k37
-        + 0.03763607 * _k34;
-    let _k39 = _k32 * _k38;
-    let _k40 = _k27 + _k28;
-    let _k41 = u_FL_HAA * _k40;
-    let _k42 = -(u_FL_HFE * _k12) + _k1 * _k41;
-    let _k43 = -(_k2 * _k41) + u_FL_HFE * _k11;
-    let _k44 = _k42 * _k3 + u_FL_KFE * _k13 + _k43 * _k4;
-    let _k45 = 3.3497340042275575e-5 * _k44;
-    let _k46 = -(0.0002972952667644 * _k34) + 5.03848448754259e-6 * _k36
-        + 3.3497340042275575e-5 * _k37;
-    let _k47 = -(_k13 * _k46);
-    let _k48 = _k26 + _k30;
-    let _k49 = u_FL_HFE * _k48;
-    let _k50 = base_qx * base_qx;
-    let _k51 = base_qy * base_qy;
-    let _k52 = 1.0 - 2.0 * (_k50 + _k51);
-    let _k53 = _k14 * _k8;
-    let _k54 = _k18 * _k7;
-    let _k55 = _k53 + _k54;
-    let _k56 = base_qy * base_qz;
-    let _k57 = base_qx * base_qw;
-    let _k58 = _k56 + _k57;
-    let _k59 = 9.81 * _k8 * _k52 - u_FL_HAA * _k55 - 19.62 * _k58 * _k7;
-    let _k60 = _k59 * _k2;
-    let _k61 = base_qy * base_qw;
-    let _k62 = base_qx * base_qz;
-    let _k63 = -_k61 + _k62;
-    let _k64 = 19.62 * _k63;
-    let _k65 = 0.014 * _k41 + _k64;
-    let _k66 = _k1 * _k65;
-    let _k67 = _k49 + _k60 + _k66 + 0.03745 * _k42;
-    let _k68 = _k2 * _k65;
-    let _k69 = -(_k1 * _k59);
-    let _k70 = u_FL_HAA * _k9;
-    let _k71 = _k21 + _k24;
-    let _k72 = -(u_FL_HFE * _k71);
-    let _k73 = _k68 + _k69 - (0.16 * _k70 + 0.03745 * _k43) + _k72;
-    let _k74 = -(_k67 * _k3) + _k73 * _k4 - u_FL_KFE * _k32;
-    let _k75 = -(0.0038482516772413 * _k74);
-    let _k76 = _k53 + _k54 + 0.16 * _k11;
-    let _k77 = 0.0002972952667644 * _k32 + 0.0038482516772413 * _k76
-        + 0.0005446477058047093 * _k13;
-    let _k78 = _k77 * _k36;
-    let _k79 = 0.0005426192213171667 * _k70;
-    let _k80 = tau_FL_KFE - (_k35 + _k39 + _k45 + _k47 + _k75 + _k78 + _k79);
-    let _k81 = 0.00014411702531268668 * _k3;
-    let _k82 = 3.3497340042275575e-5 * _k3;
-    let _k83 = _k81 + _k82;
-    let _k84 = _k2 * _k83;
-    let _k85 = 0.00014411702531268668 * _k4;
-    let _k86 = 3.3497340042275575e-5 * _k4;
-    let _k87 = _k85 + _k86;
-    let _k88 = _k1 * _k87;
-    let _k89 = 0.0038482516772413 * _k1 * _k4 + 0.0038482516772413 * _k2 * _k3;
-    let _k90 = 0.014 * _k89;
-    let _k91 = _k84 + _k88 + _k90;
-    let _k92 = 0.0002730308797879413 * _k29 + 1.609852873477455e-7 * _k11
-        + 2.0453744565e-6 * _k55 + 8.590521094399053e-5 * _k12
-        - 0.0028754860404785 * _k48;
-    let _k93 = -(_k92 * _k11);
-    let _k94 = -(3.9595442777388946e-8 * _k42);
-    let _k95 = -(_k43 * _k3) + _k42 * _k4 - u_FL_KFE * _k36;
-    let _k96 = _k73 * _k3 + u_FL_KFE * _k34 + _k4 * _k67;
-    let _k97 = 0.0038482516772413 * _k13 + 0.03763607 * _k76;
-    let _k98 = -(_k37 * _k38) + 0.0002972952667644 * _k95 + 0.03763607 * _k96
-        + _k97 * _k13;
-    let _k99 = _k3 * _k98;
-    let _k100 = 0.03763607 * _k74 - 0.0002972952667644 * _k44 - _k97 * _k36
-        - 0.0038482516772413 * _k70 + _k37 * _k33;
-    let _k101 = _k4 * _k100;
-    let _k102 = _k99 + _k101;
-    let _k103 = -(0.16 * _k102);
-    let _k104 = -(2.0453744565e-6 * _k29) + 0.0028754860404785 * _k11
-        + 0.14853845 * _k71;
-    let _k105 = -(_k104 * _k48);
-    let _k106 = _k68 + _k69 + _k72;
-    let _k107 = -(0.01169101578415 * _k106);
-    let _k108 = 0.0002730308797879413 * _k43;
-    let _k109 = -(0.01169101578415 * _k29) - 0.0028754860404785 * _k12
-        + 0.14853845 * _k48;
-    let _k110 = _k71 * _k109;
-    let _k111 = _k49 + _k60 + _k66;
-    let _k112 = -(2.0453744565e-6 * _k111);
-    let _k113 = 0.0013320948074879001 * _k70;
-    let _k114 = 1.609852873477455e-7 * _k12 + 0.0013868999621022783 * _k11
-        - 3.9595442777388946e-8 * _k29 + 0.01169101578415 * _k55
-        + 0.0028754860404785 * _k71;
-    let _k115 = _k12 * _k114;
-    let _k116 = -((_k93 + _k94 + _k103 + _k105 + _k35 + _k107 + _k108 + _k110 + _k112
-        + _k39 + _k45 + _k113 + _k47 + _k75 + _k115 + _k78) + (_k79));
-    let _k117 = 0.000615720268358608 * _k4;
-    let _k118 = 0.0005426192213171667 + _k117;
-    let _k119 = _k0 * _k118;
-    let _k120 = tau_FL_HFE + _k116 - _k80 * _k119;
-    let _k121 = _k0 * _k89;
-    let _k122 = _k8 * _k121;
-    let _k123 = 2.0453744565e-6 - 0.0038482516772413 * _k3;
-    let _k124 = _k2 * _k123;
-    let _k125 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k4;
-    let _k126 = _k1 * _k125;
-    let _k127 = -_k124 - _k126;
-    let _k128 = _k8 * _k127;
-    let _k129 = -(_k122 * _k118) + _k128;
-    let _k130 = -1.113370774032678e-5;
-    let _k131 = 2.0 * (1.113370774032678e-5 + _k117);
-    let _k132 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k130 + _k130
-            - _k119 * _k118 + _k131);
-    let _k133 = _k129 * _k132;
-    let _k134 = _k89 * _k7;
-    let _k135 = _k2 * _k87 - 0.014 * _k5 - _k1 * _k83;
-    let _k136 = _k7 * _k118 - 0.0875 * _k5 - 0.1946 * _k134 + _k8 * _k135;
-    let _k137 = _k0 * _k136;
-    let (_k138, _k139) = ::libm::sincos(HL_KFE);
-    let _k140 = 0.000615720268358608 * _k139;
-    let _k141 = 2.0 * (1.113370774032678e-5 + _k140);
-    let _k142 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k130
-        + _k130 + _k141;
-    let (_k143, _k144) = ::libm::sincos(HL_HAA);
-    let _k145 = 3.3497340042275575e-5 * _k138;
-    let _k146 = -3.9595442777388946e-8;
-    let _k147 = 0.00014411702531268668 * _k138;
-    let _k148 = _k145 + _k146 + _k147;
-    let (_k149, _k150) = ::libm::sincos(HL_HFE);
-    let _k151 = 2.0453744565e-6 - 0.0038482516772413 * _k138;
-    let _k152 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k139;
-    let _k153 = -(_k151 * _k149) + _k150 * _k152;
-    let _k154 = 0.00014411702531268668 * _k139;
-    let _k155 = 3.3497340042275575e-5 * _k139;
-    let _k156 = 0.000273082574122304 + 0.0002730308797879413 + _k154 + _k155;
-    let _k157 = -(_k148 * _k149) - 0.014 * _k153 + _k150 * _k156;
-    let _k158 = _k157 * _k144;
-    let _k159 = _k150 * _k151;
-    let _k160 = _k152 * _k149;
-    let _k161 = -_k159 - _k160;
-    let _k162 = _k161 * _k143;
-    let _k163 = _k142 * _k143 + _k158 + 0.1946 * _k162 - 0.0875 * _k153;
-    let _k164 = base_qx * base_qy;
-    let _k165 = base_qz * base_qw;
-    let _k166 = _k164 - _k165;
-    let _k167 = _k61 + _k62;
-    let _k168 = -(2.0 * _k166 * _k143) + 2.0 * _k167 * _k144;
-    let _k169 = base_qz * base_qz;
-    let _k170 = 1.0 - 2.0 * (_k169 + _k51);
-    let _k171 = _k150 * _k168 + _k170 * _k149;
-    let _k172 = -(0.16 * _k171);
-    let _k173 = 0.175 * _k166;
-    let _k174 = 2.0 * _k167 * _k143 + 2.0 * _k166 * _k144;
-    let _k175 = 0.008 * _k174;
-    let _k176 = 0.03745 * _k174;
-    let _k177 = 0.014 * _k174;
-    let _k178 = -(0.1946 * _k170);
-    let _k179 = _k150 * _k170 - _k149 * _k168;
-    let _k180 = _k179 * _k138 + _k171 * _k139;
+    let (_k0, _k1) = ::libm::sincos(FL_HAA);
+    let _k2 = 1.0 / 0.0005426192213171667;
+    let (_k3, _k4) = ::libm::sincos(FL_HFE);
+    let (_k5, _k6) = ::libm::sincos(FL_KFE);
+    let _k7 = 0.0038482516772413 * _k3 * _k6 + 0.0038482516772413 * _k4 * _k5;
+    let _k8 = _k2 * _k7;
+    let _k9 = _k1 * _k8;
+    let _k10 = _k7 * _k1;
+    let _k11 = 0.0005446477058047093 * _k5;
+    let _k12 = -(0.000615720268358608 * _k6);
+    let _k13 = _k6 * _k6;
+    let _k14 = 0.000615720268358608 * _k6;
+    let _k15 = 2.0 * (1.113370774032678e-5 + _k14);
+    let _k16 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k11 * _k5 + _k12 + _k12
+        + 5.03848448754259e-6 * _k13 + _k15;
+    let _k17 = 5.03848448754259e-6 * _k5;
+    let _k18 = 1.609852873477455e-7 + _k6 * _k17 - _k11 * _k6
+        - 0.000615720268358608 * _k5;
+    let _k19 = _k4 * _k18;
+    let _k20 = _k3 * _k16 + _k19;
+    let _k21 = _k3 * _k20;
+    let _k22 = 0.00014411702531268668 * _k5;
+    let _k23 = 3.3497340042275575e-5 * _k5;
+    let _k24 = _k22 + _k23;
+    let _k25 = _k4 * _k24;
+    let _k26 = 0.00014411702531268668 * _k6;
+    let _k27 = 3.3497340042275575e-5 * _k6;
+    let _k28 = _k26 + _k27;
+    let _k29 = _k3 * _k28;
+    let _k30 = 0.014 * _k7;
+    let _k31 = _k25 + _k29 + _k30;
+    let _k32 = _k2 * _k31;
+    let _k33 = _k3 * _k18;
+    let _k34 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k13 + _k15 + _k17 * _k5;
+    let _k35 = _k33 + _k4 * _k34;
+    let _k36 = _k4 * _k35;
+    let _k37 = -3.9595442777388946e-8;
+    let _k38 = _k22 + _k37 + _k23;
+    let _k39 = _k4 * _k38;
+    let _k40 = 2.0453744565e-6 - 0.0038482516772413 * _k5;
+    let _k41 = _k4 * _k40;
+    let _k42 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k6;
+    let _k43 = _k3 * _k42;
+    let _k44 = -_k41 - _k43;
+    let _k45 = 0.014 * _k44;
+    let _k46 = 0.0005426192213171667 + _k14;
+    let _k47 = 0.000273082574122304 + 0.0002730308797879413 + _k26 + _k27;
+    let _k48 = _k3 * _k47;
+    let _k49 = _k39 + _k45 - _k46 * _k32 + _k48;
+    let _k50 = -1.113370774032678e-5;
+    let _k51 = _k2 * _k46;
+    let _k52 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k50 + _k50
+            - _k51 * _k46 + _k15);
+    let _k53 = _k49 * _k52;
+    let _k54 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 + _k21 - _k31 * _k32 + _k36
+            - _k49 * _k53);
+    let _k55 = 0.0086740799087429 * _k1;
+    let _k56 = _k1 * _k44;
+    let _k57 = -(_k9 * _k46) + _k56;
+    let _k58 = -(_k3 * _k40);
+    let _k59 = _k42 * _k4;
+    let _k60 = _k58 + _k59;
+    let _k61 = -(_k60 * _k0);
+    let _k62 = _k55 - _k31 * _k9 - _k57 * _k53 + _k61;
+    let _k63 = _k54 * _k62;
+    let (_k64, _k65) = ::libm::sincos(HR_KFE);
+    let (_k66, _k67) = ::libm::sincos(HR_HFE);
+    let _k68 = 0.0038482516772413 * _k65 * _k66 + 0.0038482516772413 * _k64 * _k67;
+    let _k69 = _k2 * _k68;
+    let (_k70, _k71) = ::libm::sincos(HR_HAA);
+    let _k72 = _k69 * _k71;
+    let _k73 = _k68 * _k71;
+    let _k74 = 0.000615720268358608 * _k65;
+    let _k75 = 0.0005426192213171667 + _k74;
+    let _k76 = -(0.0038482516772413 * _k65 * _k67) + 0.0038482516772413 * _k64 * _k66;
+    let _k77 = -(3.3497340042275575e-5 * _k64);
+    let _k78 = -(0.00014411702531268668 * _k64);
+    let _k79 = _k77 + _k78;
+    let _k80 = -(3.3497340042275575e-5 * _k65);
+    let _k81 = -(0.00014411702531268668 * _k65);
+    let _k82 = _k80 + _k81;
+    let _k83 = 0.014 * _k76 - _k66 * _k79 + _k67 * _k82;
+    let _k84 = 0.1946 * _k73 + _k75 * _k71 - _k83 * _k70;
+    let _k85 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k50
+        + _k50 + _k15;
+    let _k86 = _k1 * _k85;
+    let _k87 = -(0.1946 * _k56);
+    let _k88 = -(_k3 * _k38) + _k4 * _k47 - 0.014 * _k60;
+    let _k89 = _k88 * _k0;
+    let _k90 = -_k89;
+    let _k91 = 0.0038482516772413 * _k3 * _k5 - 0.0038482516772413 * _k4 * _k6;
+    let _k92 = _k4 * _k28 - 0.014 * _k91 - _k3 * _k24;
+    let _k93 = -(_k0 * _k92) + _k1 * _k46 - 0.1946 * _k10;
+    let _k94 = _k2 * _k93;
+    let _k95 = _k86 + _k87 + _k90 - _k94 * _k46;
+    let _k96 = _k55 + _k61;
+    let _k97 = -(0.1946 * _k96);
+    let _k98 = -(_k3 * _k34) + _k19;
+    let _k99 = -_k33 + _k4 * _k16;
+    let _k100 = _k4 * _k98 + _k3 * _k99;
+    let _k101 = -(_k100 * _k0);
+    let _k102 = 0.0001636201578415 - 0.014 * (_k41 + _k43) + _k39 + _k48;
+    let _k103 = _k1 * _k102;
+    let _k104 = -(_k95 * _k53) + _k97 - _k93 * _k32 + _k101 + _k103;
+    let _k105 = _k54 * _k104;
+    let (_k106, _k107) = ::libm::sincos(HL_HFE);
+    let (_k108, _k109) = ::libm::sincos(HL_KFE);
+    let _k110 = 0.00014411702531268668 * _k109;
+    let _k111 = 3.3497340042275575e-5 * _k109;
+    let _k112 = _k110 + _k111;
+    let _k113 = _k106 * _k112;
+    let _k114 = 0.0038482516772413 * _k109 * _k106 + 0.0038482516772413 * _k107 * _k108;
+    let _k115 = 0.014 * _k114;
+    let _k116 = 3.3497340042275575e-5 * _k108;
+    let _k117 = 0.00014411702531268668 * _k108;
+    let _k118 = _k116 + _k117;
+    let _k119 = _k107 * _k118;
+    let _k120 = _k113 + _k115 + _k119;
+    let _k121 = base_qx * base_qy;
+    let _k122 = base_qz * base_qw;
+    let _k123 = _k121 - _k122;
+    let (_k124, _k125) = ::libm::sincos(HL_HAA);
+    let _k126 = base_qy * base_qw;
+    let _k127 = base_qx * base_qz;
+    let _k128 = _k126 + _k127;
+    let _k129 = -(2.0 * _k123 * _k124) + 2.0 * _k128 * _k125;
+    let _k130 = base_qz * base_qz;
+    let _k131 = base_qy * base_qy;
+    let _k132 = 1.0 - 2.0 * (_k130 + _k131);
+    let _k133 = _k107 * _k129 + _k132 * _k106;
+    let _k134 = -(0.16 * _k133);
+    let _k135 = 0.175 * _k123;
+    let _k136 = 2.0 * _k128 * _k124 + 2.0 * _k123 * _k125;
+    let _k137 = 0.008 * _k136;
+    let _k138 = 0.03745 * _k136;
+    let _k139 = 0.014 * _k136;
+    let _k140 = -(0.1946 * _k132);
+    let _k141 = _k107 * _k132 - _k106 * _k129;
+    let _k142 = _k141 * _k108 + _k133 * _k109;
+    let _k143 = -(0.16 * _k142);
+    let _k144 = base_x + _k134 + _k135 + _k137 + _k138 + _k139 + _k140
+        - (base_x + _k135 + _k140) + _k143;
+    let _k145 = _k121 + _k122;
+    let _k146 = -(0.3892 * _k145);
+    let _k147 = base_qy * base_qz;
+    let _k148 = base_qx * base_qw;
+    let _k149 = _k147 - _k148;
+    let _k150 = base_qx * base_qx;
+    let _k151 = 1.0 - 2.0 * (_k130 + _k150);
+    let _k152 = 2.0 * _k149 * _k125 - _k151 * _k124;
+    let _k153 = 2.0 * _k107 * _k145 - _k152 * _k106;
+    let _k154 = _k107 * _k152 + 2.0 * _k145 * _k106;
+    let _k155 = _k153 * _k108 + _k154 * _k109;
+    let _k156 = -(0.16 * _k155);
+    let _k157 = 0.0875 * _k151;
+    let _k158 = 2.0 * _k149 * _k124 + _k151 * _k125;
+    let _k159 = 0.03745 * _k158;
+    let _k160 = 0.008 * _k158;
+    let _k161 = 0.014 * _k158;
+    let _k162 = -(0.16 * _k154);
+    let _k163 = base_y + _k146 + _k156 + _k157 + _k159 + _k160 + _k161
+        - (base_y + _k146 + _k157) + _k162;
+    let _k164 = -(2.0 * _k144 * _k145) + _k163 * _k132;
+    let _k165 = base_x + _k134 + _k135 + _k137 + _k138 + _k139 + _k140
+        - (base_x + _k135 + _k139 + _k140) + _k143;
+    let _k166 = 1.0 - 2.0 * (_k150 + _k131);
+    let _k167 = _k124 * _k166;
+    let _k168 = _k147 + _k148;
+    let _k169 = _k168 * _k125;
+    let _k170 = _k167 + 2.0 * _k169;
+    let _k171 = 0.008 * _k170;
+    let _k172 = -_k126 + _k127;
+    let _k173 = -(0.3892 * _k172);
+    let _k174 = 0.175 * _k168;
+    let _k175 = _k125 * _k166;
+    let _k176 = _k168 * _k124;
+    let _k177 = _k175 - 2.0 * _k176;
+    let _k178 = -(_k177 * _k106) + 2.0 * _k107 * _k172;
+    let _k179 = _k107 * _k177 + 2.0 * _k172 * _k106;
+    let _k180 = _k178 * _k108 + _k109 * _k179;
     let _k181 = -(0.16 * _k180);
-    let _k182 = base_x + _k172 + _k173 + _k175 + _k176 + _k177 + _k178
-        - (base_x + _k173 + _k178) + _k181;
-    let _k183 = _k164 + _k165;
-    let _k184 = -(0.3892 * _k183);
-    let _k185 = _k56 - _k57;
-    let _k186 = 1.0 - 2.0 * (_k169 + _k50);
-    let _k187 = 2.0 * _k185 * _k144 - _k186 * _k143;
-    let _k188 = 2.0 * _k150 * _k183 - _k187 * _k149;
-    let _k189 = _k150 * _k187 + 2.0 * _k183 * _k149;
-    let _k190 = _k188 * _k138 + _k189 * _k139;
-    let _k191 = -(0.16 * _k190);
-    let _k192 = 0.0875 * _k186;
-    let _k193 = 2.0 * _k185 * _k143 + _k186 * _k144;
-    let _k194 = 0.03745 * _k193;
-    let _k195 = 0.008 * _k193;
-    let _k196 = 0.014 * _k193;
-    let _k197 = -(0.16 * _k189);
-    let _k198 = base_y + _k184 + _k191 + _k192 + _k194 + _k195 + _k196
-        - (base_y + _k184 + _k192) + _k197;
-    let _k199 = -(2.0 * _k182 * _k183) + _k198 * _k170;
-    let _k200 = _k143 * _k52;
-    let _k201 = _k58 * _k144;
-    let _k202 = _k200 + 2.0 * _k201;
-    let _k203 = 0.008 * _k202;
-    let _k204 = -(0.3892 * _k63);
-    let _k205 = 0.175 * _k58;
-    let _k206 = _k144 * _k52;
-    let _k207 = _k58 * _k143;
-    let _k208 = _k206 - 2.0 * _k207;
-    let _k209 = -(_k208 * _k149) + 2.0 * _k150 * _k63;
-    let _k210 = _k150 * _k208 + 2.0 * _k63 * _k149;
-    let _k211 = _k209 * _k138 + _k139 * _k210;
-    let _k212 = -(0.16 * _k211);
-    let _k213 = 0.014 * _k202;
-    let _k214 = 0.03745 * _k202;
-    let _k215 = -(0.16 * _k210);
-    let _k216 = base_z + _k203 + _k204 + _k205 + _k212 + _k213
-        - (base_z + _k204 + _k205 + _k213 + _k214 + _k215) + _k214 + _k215;
-    let _k217 = base_x + _k172 + _k173 + _k175 + _k176
-        - (base_x + _k172 + _k173 + _k176 + _k177 + _k178) + _k177 + _k178 + _k181;
-    let _k218 = -(_k216 * _k174) + _k217 * _k202;
-    let _k219 = base_z - (base_z + _k204 + _k205) + _k203 + _k204 + _k205 + _k212 + _k213
-        + _k214 + _k215;
-    let _k220 = 2.0 * _k182 * _k63 - _k170 * _k219;
-    let _k221 = base_y + _k184 + _k191 - (base_y + _k184 + _k192 + _k194 + _k196 + _k197)
-        + _k192 + _k194 + _k195 + _k196 + _k197;
-    let _k222 = -(_k193 * _k217) + _k174 * _k221;
-    let _k223 = _k199 * _k218 - _k220 * _k222;
-    let _k224 = base_z + _k203 + _k204 + _k205 + _k212 + _k213
-        - (base_z + _k204 + _k205 + _k213) + _k214 + _k215;
-    let _k225 = base_y + _k184 + _k191 + _k192 + _k194 + _k195 + _k196 + _k197
-        - (base_y + _k184 + _k192 + _k196);
-    let _k226 = _k193 * _k224 - _k225 * _k202;
-    let _k227 = base_x + _k172 + _k173 + _k175 + _k176 + _k177 + _k178
-        - (base_x + _k173 + _k177 + _k178) + _k181;
-    let _k228 = _k227 * _k202 - _k174 * _k224;
-    let _k229 = _k174 * _k225 - _k193 * _k227;
-    let _k230 = -(_k222 * _k228) + _k218 * _k229;
-    let _k231 = 2.0 * _k183 * _k219 - 2.0 * _k198 * _k63;
-    let _k232 = _k199 * _k228 - _k220 * _k229;
-    let _k233 = _k216 * _k193 - _k221 * _k202;
-    let _k234 = 1.0 / (-(_k223 * _k226) + _k230 * _k231 + _k232 * _k233);
-    let _k235 = _k223 * _k234;
-    let _k236 = base_wy * _k144;
-    let _k237 = base_wz * _k143;
-    let _k238 = _k236 + _k237;
-    let _k239 = u_HL_HAA * _k238;
-    let _k240 = _k239 * _k149;
-    let _k241 = -(0.1946 * base_wy);
-    let _k242 = base_vz - (_k16 + _k241);
-    let _k243 = _k242 * _k144;
-    let _k244 = base_vy - 0.1946 * base_wz;
-    let _k245 = -(_k244 * _k143);
-    let _k246 = base_wx + u_HL_HAA;
-    let _k247 = _k243 + _k245 + 0.014 * _k246;
-    let _k248 = -(_k247 * _k149);
-    let _k249 = base_wz * _k144 - base_wy * _k143;
-    let _k250 = base_vx + _k22 - 0.014 * _k249;
-    let _k251 = _k150 * _k250;
-    let _k252 = _k248 + _k251;
-    let _k253 = u_HL_HFE * _k252;
-    let _k254 = _k244 * _k144;
-    let _k255 = _k242 * _k143;
-    let _k256 = _k254 + _k255;
-    let _k257 = u_HL_HAA * _k256;
-    let _k258 = _k246 * _k149 + _k150 * _k249;
-    let _k259 = _k240 - u_HL_HFE * _k258;
-    let _k260 = 0.03745 * _k259;
-    let _k261 = 0.014 * _k240 + _k253 - _k150 * _k257 + _k260;
-    let _k262 = u_HL_KFE + u_HL_HFE + _k236 + _k237;
-    let _k263 = u_HL_HFE + _k236 + _k237;
-    let _k264 = _k248 + _k251 - (0.16 * _k263 + 0.03745 * _k258);
-    let _k265 = _k138 * _k264;
-    let _k266 = _k250 * _k149;
-    let _k267 = -(_k249 * _k149) + _k150 * _k246;
-    let _k268 = _k150 * _k247;
-    let _k269 = _k266 + 0.03745 * _k267 + _k268;
-    let _k270 = _k139 * _k269;
-    let _k271 = _k139 * _k267 - _k258 * _k138;
-    let _k272 = _k265 + _k270 + 0.008 * _k271;
-    let _k273 = _k150 * _k239;
-    let _k274 = -_k273 + u_HL_HFE * _k267;
-    let _k275 = u_HL_HAA * _k249;
-    let _k276 = -(0.03745 * _k274 + 0.16 * _k275);
-    let _k277 = _k266 + _k268;
-    let _k278 = -(u_HL_HFE * _k277);
-    let _k279 = _k257 * _k149 + 0.014 * _k273 + _k276 + _k278;
-    let _k280 = _k265 + _k270;
-    let _k281 = -(u_HL_KFE * _k280);
-    let _k282 = 0.16 * _k267;
-    let _k283 = _k254 + _k282 + 0.16 * _k271 + _k255;
-    let _k284 = _k267 * _k138 + _k258 * _k139;
-    let _k285 = _k259 * _k138 + _k139 * _k274 + u_HL_KFE * _k271;
-    let _k286 = -(_k261 * _k138) + _k262 * _k272 + _k139 * _k279 + _k281 - _k283 * _k284
-        - 0.16 * _k275 - 0.008 * _k285;
-    let _k287 = -(_k138 * _k269);
-    let _k288 = _k139 * _k264;
-    let _k289 = -(0.16 * _k262) + _k287 + _k288 - 0.008 * _k284;
-    let _k290 = _k287 + _k288;
-    let _k291 = u_HL_KFE * _k290;
-    let _k292 = -(_k138 * _k274) - u_HL_KFE * _k284 + _k259 * _k139;
-    let _k293 = _k261 * _k139 - _k289 * _k262 + _k279 * _k138 + _k291 + _k283 * _k271
-        + 0.008 * _k292;
-    let _k294 = _k243 + _k245;
-    let _k295 = u_HL_HAA * _k294;
-    let _k296 = 0.16 * _k259;
-    let _k297 = -(_k271 * _k272) + _k295 + _k284 * _k289 + _k296 + 0.16 * _k292;
-    let _k298 = _k286 * (_k179 * _k139 - _k171 * _k138) + _k293 * _k180 + _k297 * _k174;
-    let _k299 = (_k220 * _k233 - _k218 * _k231) * _k234;
-    let _k300 = _k286 * (-(_k210 * _k138) + _k209 * _k139) + _k297 * _k202
-        + _k293 * _k211;
-    let _k301 = _k293 * _k190 + _k286 * (-(_k189 * _k138) + _k188 * _k139)
-        + _k193 * _k297;
-    let _k302 = (_k199 * _k233 - _k222 * _k231) * _k234;
-    let _k303 = -(_k235 * _k298) - _k299 * _k300 + _k301 * _k302;
-    let (_k304, _k305) = ::libm::sincos(FR_HFE);
-    let (_k306, _k307) = ::libm::sincos(FR_KFE);
-    let _k308 = 0.0038482516772413 * _k305 * _k306 + 0.0038482516772413 * _k304 * _k307;
-    let (_k309, _k310) = ::libm::sincos(FR_HAA);
-    let _k311 = _k308 * _k309;
-    let _k312 = -(0.0038482516772413 * _k305 * _k307)
-        + 0.0038482516772413 * _k304 * _k306;
-    let _k313 = -(3.3497340042275575e-5 * _k307);
-    let _k314 = -(0.00014411702531268668 * _k307);
-    let _k315 = _k313 + _k314;
-    let _k316 = -(3.3497340042275575e-5 * _k306);
-    let _k317 = -(0.00014411702531268668 * _k306);
-    let _k318 = _k316 + _k317;
-    let _k319 = 0.014 * _k312 + _k305 * _k315 - _k318 * _k304;
-    let _k320 = 0.000615720268358608 * _k307;
-    let _k321 = 0.0005426192213171667 + _k320;
-    let _k322 = -(0.1946 * _k311) + 0.0875 * _k312 + _k310 * _k319 + _k321 * _k309;
-    let _k323 = -(_k186 * _k309) + 2.0 * _k310 * _k185;
-    let _k324 = _k323 * _k305 + 2.0 * _k304 * _k183;
-    let _k325 = -(_k323 * _k304) + 2.0 * _k305 * _k183;
-    let _k326 = _k324 * _k307 + _k325 * _k306;
-    let _k327 = base_wx + u_FR_HAA;
-    let _k328 = base_wz * _k310 - base_wy * _k309;
-    let _k329 = _k305 * _k327 - _k328 * _k304;
-    let _k330 = _k304 * _k327 + _k328 * _k305;
-    let _k331 = _k329 * _k307 - _k306 * _k330;
-    let _k332 = 0.0875 * base_wx;
-    let _k333 = base_vz - (_k332 + _k17);
-    let _k334 = _k333 * _k309;
-    let _k335 = _k310 * _k14;
-    let _k336 = 0.16 * _k329;
-    let _k337 = _k334 + 0.16 * _k331 + _k335 + _k336;
-    let _k338 = -(_k14 * _k309);
-    let _k339 = _k333 * _k310;
-    let _k340 = _k338 - 0.014 * _k327 + _k339;
-    let _k341 = _k340 * _k305;
-    let _k342 = 0.0875 * base_wz;
-    let _k343 = base_vx + 0.014 * _k328 + _k342;
-    let _k344 = _k304 * _k343;
-    let _k345 = _k341 + _k344 - 0.03745 * _k329;
-    let _k346 = -(_k306 * _k345);
-    let _k347 = -(_k304 * _k340);
-    let _k348 = base_wy * _k310;
-    let _k349 = base_wz * _k309;
-    let _k350 = u_FR_HFE + _k348 + _k349;
-    let _k351 = _k305 * _k343;
-    let _k352 = _k347 - (0.16 * _k350 - 0.03745 * _k330) + _k351;
-    let _k353 = _k352 * _k307;
-    let _k354 = _k346 + _k353;
-    let _k355 = u_FR_KFE * _k354;
-    let _k356 = _k347 + _k351;
-    let _k357 = u_FR_HFE * _k356;
-    let _k358 = _k334 + _k335;
-    let _k359 = u_FR_HAA * _k358;
-    let _k360 = _k348 + _k349;
-    let _k361 = u_FR_HAA * _k360;
-    let _k362 = _k304 * _k361;
-    let _k363 = _k362 - u_FR_HFE * _k330;
-    let _k364 = -(0.03745 * _k363);
-    let _k365 = _k357 - _k305 * _k359 + _k364 - 0.014 * _k362;
-    let _k366 = _k341 + _k344;
-    let _k367 = -(u_FR_HFE * _k366);
-    let _k368 = _k305 * _k361;
-    let _k369 = -_k368 + u_FR_HFE * _k329;
-    let _k370 = u_FR_HAA * _k328;
-    let _k371 = -(-(0.03745 * _k369) + 0.16 * _k370);
-    let _k372 = _k367 + _k371 - 0.014 * _k368 + _k304 * _k359;
-    let _k373 = u_FR_KFE + u_FR_HFE + _k348 + _k349;
-    let _k374 = _k329 * _k306 + _k330 * _k307;
-    let _k375 = -(0.16 * _k373) + _k346 + 0.008 * _k374 + _k353;
-    let _k376 = -(_k369 * _k306) + _k307 * _k363 - u_FR_KFE * _k374;
-    let _k377 = _k331 * _k337 + _k355 + _k365 * _k307 + _k306 * _k372 - _k373 * _k375
-        - 0.008 * _k376;
-    let _k378 = _k345 * _k307;
-    let _k379 = _k352 * _k306;
-    let _k380 = _k378 + _k379;
-    let _k381 = -(u_FR_KFE * _k380);
-    let _k382 = _k369 * _k307 + _k306 * _k363 + u_FR_KFE * _k331;
-    let _k383 = _k378 + _k379 - 0.008 * _k331;
-    let _k384 = -(0.16 * _k370) - _k374 * _k337 + _k381 + _k372 * _k307 + 0.008 * _k382
-        - _k365 * _k306 + _k373 * _k383;
-    let _k385 = _k338 + _k339;
-    let _k386 = u_FR_HAA * _k385;
-    let _k387 = 0.16 * _k363;
-    let _k388 = -(_k383 * _k331) + _k386 + 0.16 * _k376 + _k387 + _k374 * _k375;
-    let _k389 = 2.0 * _k185 * _k309 + _k310 * _k186;
-    let _k390 = _k326 * _k377 + _k384 * (_k325 * _k307 - _k306 * _k324) + _k388 * _k389;
-    let _k391 = -(0.03745 * _k389);
-    let _k392 = 0.3892 * _k183;
-    let _k393 = -(0.0875 * _k186);
-    let _k394 = -(0.014 * _k389);
-    let _k395 = -(0.16 * _k326);
-    let _k396 = -(0.16 * _k324);
-    let _k397 = -(0.008 * _k389);
-    let _k398 = base_y + _k391 + _k392 - (base_y + _k392 + _k393) + _k394 + _k395 + _k396
-        + _k397 + _k393;
-    let _k399 = _k310 * _k52;
-    let _k400 = _k58 * _k309;
-    let _k401 = _k399 - 2.0 * _k400;
-    let _k402 = 2.0 * _k304 * _k63 + _k305 * _k401;
-    let _k403 = -(0.16 * _k402);
-    let _k404 = -(0.175 * _k58);
-    let _k405 = _k58 * _k310;
-    let _k406 = _k309 * _k52;
-    let _k407 = 2.0 * _k405 + _k406;
-    let _k408 = -(0.008 * _k407);
-    let _k409 = 0.3892 * _k63;
-    let _k410 = 2.0 * _k305 * _k63 - _k304 * _k401;
-    let _k411 = _k402 * _k307 + _k410 * _k306;
-    let _k412 = -(0.16 * _k411);
-    let _k413 = -(0.014 * _k407);
-    let _k414 = -(0.03745 * _k407);
-    let _k415 = base_z + _k403 + _k404 + _k408 - (base_z + _k404 + _k409) + _k412 + _k413
-        + _k414 + _k409;
-    let _k416 = -(2.0 * _k398 * _k63) + 2.0 * _k415 * _k183;
-    let _k417 = base_y + _k391 + _k392 + _k394 + _k395 + _k396 + _k397 + _k393
-        - (base_y + _k392 + _k394 + _k393);
-    let _k418 = 2.0 * _k167 * _k309 + 2.0 * _k310 * _k166;
-    let _k419 = 0.1946 * _k170;
-    let _k420 = -(0.03745 * _k418);
-    let _k421 = -(2.0 * _k166 * _k309) + 2.0 * _k310 * _k167;
-    let _k422 = _k305 * _k421 + _k304 * _k170;
-    let _k423 = -(0.16 * _k422);
-    let _k424 = -(0.008 * _k418);
-    let _k425 = _k305 * _k170 - _k304 * _k421;
-    let _k426 = _k307 * _k422 + _k306 * _k425;
-    let _k427 = -(0.16 * _k426);
-    let _k428 = -(0.014 * _k418);
-    let _k429 = -(0.175 * _k166);
-    let _k430 = base_x + _k419 + _k420 + _k423 + _k424 + _k427 + _k428 + _k429
-        - (base_x + _k419 + _k428 + _k429);
-    let _k431 = _k417 * _k418 - _k430 * _k389;
-    let _k432 = base_x + _k419 + _k420 + _k423 + _k424 + _k427 + _k428 + _k429
-        - (base_x + _k419 + _k429);
-    let _k433 = _k170 * _k398 - 2.0 * _k183 * _k432;
-    let _k434 = base_z + _k403 + _k404 + _k408 + _k412 + _k413
-        - (base_z + _k404 + _k413 + _k409) + _k414 + _k409;
-    let _k435 = _k434 * _k389 - _k407 * _k417;
-    let _k436 = base_x + _k419 - (base_x + _k419 + _k420 + _k423 + _k428 + _k429) + _k420
-        + _k423 + _k424 + _k427 + _k428 + _k429;
-    let _k437 = base_y + _k391 + _k392 + _k394 + _k395 + _k396 + _k397 + _k393
-        - (base_y + _k391 + _k392 + _k394 + _k396 + _k393);
-    let _k438 = -(_k436 * _k389) + _k437 * _k418;
-    let _k439 = 2.0 * _k63 * _k432 - _k415 * _k170;
-    let _k440 = base_z + _k403 + _k404 + _k408 + _k412 + _k413
-        - (base_z + _k403 + _k404 + _k413 + _k414 + _k409) + _k414 + _k409;
-    let _k441 = _k436 * _k407 - _k440 * _k418;
-    let _k442 = -(_k438 * _k439) + _k433 * _k441;
-    let _k443 = -(_k434 * _k418) + _k407 * _k430;
-    let _k444 = _k433 * _k443 - _k439 * _k431;
-    let _k445 = -(_k437 * _k407) + _k440 * _k389;
-    let _k446 = -(_k438 * _k443) + _k431 * _k441;
-    let _k447 = 1.0 / (-(_k435 * _k442) + _k444 * _k445 + _k446 * _k416);
-    let _k448 = (-(_k416 * _k431) + _k433 * _k435) * _k447;
-    let _k449 = _k444 * _k447;
-    let _k450 = _k426 * _k377 + _k384 * (-(_k306 * _k422) + _k307 * _k425)
-        + _k388 * _k418;
-    let _k451 = (-(_k416 * _k443) + _k435 * _k439) * _k447;
-    let _k452 = _k377 * _k411 + _k407 * _k388 + _k384 * (_k410 * _k307 - _k402 * _k306);
-    let _k453 = -(_k390 * _k448) + _k449 * _k450 + _k451 * _k452;
-    let _k454 = 0.0038482516772413 * _k149 * _k138 - 0.0038482516772413 * _k150 * _k139;
-    let _k455 = 0.0038482516772413 * _k139 * _k149 + 0.0038482516772413 * _k150 * _k138;
-    let _k456 = _k455 * _k143;
-    let _k457 = 0.0005426192213171667 + _k140;
-    let _k458 = _k145 + _k147;
-    let _k459 = _k154 + _k155;
-    let _k460 = -(_k458 * _k149) + _k150 * _k459 - 0.014 * _k454;
-    let _k461 = -(0.0875 * _k454) + 0.1946 * _k456 + _k143 * _k457 + _k144 * _k460;
-    let _k462 = (_k199 * _k226 - _k229 * _k231) * _k234;
-    let _k463 = (_k220 * _k226 - _k228 * _k231) * _k234;
-    let _k464 = _k232 * _k234;
-    let _k465 = -(_k462 * _k301) + _k300 * _k463 + _k464 * _k298;
-    let _k466 = 5.03848448754259e-6 * _k139;
-    let _k467 = -(0.000615720268358608 * _k139);
-    let _k468 = _k138 * _k138;
-    let _k469 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k466 * _k139 + _k141 + _k467
-        + _k467 + 0.0005446477058047093 * _k468;
-    let _k470 = 0.0005446477058047093 * _k139;
-    let _k471 = 1.609852873477455e-7 + _k466 * _k138 - _k470 * _k138
-        - 0.000615720268358608 * _k138;
-    let _k472 = _k149 * _k471;
-    let _k473 = _k150 * _k469 - _k472;
-    let _k474 = 0.001016268074265175 + 0.0013868999621022783 + _k139 * _k470 + _k141
-        + 5.03848448754259e-6 * _k468;
-    let _k475 = _k150 * _k471;
-    let _k476 = -(_k474 * _k149) + _k475;
-    let _k477 = _k149 * _k473 + _k150 * _k476;
-    let _k478 = _k153 * _k144;
-    let _k479 = -(0.0086740799087429 * _k143) - _k478;
-    let _k480 = _k156 * _k149;
-    let _k481 = _k148 * _k150;
-    let _k482 = -7.02001578415e-5 + _k480 - 0.014 * (_k159 + _k160) + _k481;
-    let _k483 = _k143 * _k482;
-    let _k484 = _k144 * _k477 - 0.1946 * _k479 + _k483;
-    let _k485 = (_k233 * _k228 - _k218 * _k226) * _k234;
-    let _k486 = (-(_k222 * _k226) + _k229 * _k233) * _k234;
-    let _k487 = _k230 * _k234;
-    let _k488 = _k485 * _k300 - _k301 * _k486 + _k298 * _k487;
-    let _k489 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k307;
-    let _k490 = -2.0453744565e-6 - 0.0038482516772413 * _k306;
-    let _k491 = _k305 * _k489 - _k304 * _k490;
-    let _k492 = _k305 * _k490;
-    let _k493 = _k304 * _k489;
-    let _k494 = -_k492 - _k493;
-    let _k495 = _k494 * _k309;
-    let _k496 = _k316 + _k146 + _k317;
-    let _k497 = -0.0002730308797879413;
-    let _k498 = -0.000273082574122304 + _k313 + _k314 + _k497;
-    let _k499 = -(_k304 * _k496) + 0.014 * _k491 + _k305 * _k498;
-    let _k500 = _k310 * _k499;
-    let _k501 = 2.0 * (1.113370774032678e-5 + _k320);
-    let _k502 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k130
-        + _k130 + _k501;
-    let _k503 = 0.0875 * _k491 - 0.1946 * _k495 + _k500 + _k502 * _k309;
-    let _k504 = _k447 * (-(_k438 * _k416) + _k433 * _k445);
-    let _k505 = (-(_k416 * _k441) + _k445 * _k439) * _k447;
-    let _k506 = _k447 * _k442;
-    let _k507 = _k390 * _k504 - _k452 * _k505 - _k506 * _k450;
-    let _k508 = _k491 * _k310;
-    let _k509 = 0.0086740799087429 * _k309 - _k508;
-    let _k510 = _k306 * _k307;
-    let _k511 = -1.609852873477455e-7;
-    let _k512 = -(0.0005446477058047093 * _k510) - 0.000615720268358608 * _k306 + _k511
-        + 5.03848448754259e-6 * _k510;
-    let _k513 = _k305 * _k512;
-    let _k514 = _k307 * _k307;
-    let _k515 = _k306 * _k306;
-    let _k516 = 0.001016268074265175 + 0.0013868999621022783 + _k501
-        + 0.0005446477058047093 * _k514 + 5.03848448754259e-6 * _k515;
-    let _k517 = _k513 - _k304 * _k516;
-    let _k518 = _k304 * _k512;
-    let _k519 = -(0.000615720268358608 * _k307);
-    let _k520 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k501 + _k519 + _k519
-        + 0.0005446477058047093 * _k515 + 5.03848448754259e-6 * _k514;
-    let _k521 = -_k518 + _k305 * _k520;
-    let _k522 = _k305 * _k517 + _k304 * _k521;
-    let _k523 = _k304 * _k498;
-    let _k524 = _k305 * _k496;
-    let _k525 = -0.0001636201578415 + 0.014 * (_k492 + _k493) + _k523 + _k524;
-    let _k526 = _k525 * _k309;
-    let _k527 = 0.1946 * _k509 + _k310 * _k522 + _k526;
-    let _k528 = (-(_k435 * _k441) + _k445 * _k443) * _k447;
-    let _k529 = _k447 * (-(_k438 * _k435) + _k445 * _k431);
-    let _k530 = _k446 * _k447;
-    let _k531 = _k528 * _k452 - _k390 * _k529 + _k530 * _k450;
-    let _k532 = 0.14853845 * _k358;
-    let _k533 = _k532 - 2.0453744565e-6 * _k330 + 0.01169101578415 * _k329;
-    let _k534 = -(0.0028754860404785 * _k366) + 0.0013868999621022783 * _k329
-        - 3.9595442777388946e-8 * _k350 + 0.01169101578415 * _k358
-        - 1.609852873477455e-7 * _k330;
-    let _k535 = 9.81 * _k406;
-    let _k536 = 19.62 * _k405;
-    let _k537 = _k535 + _k386 + _k536;
-    let _k538 = 0.0005426192213171667 * _k373 - 0.0038482516772413 * _k354
-        - 3.3497340042275575e-5 * _k374;
-    let _k539 = _k334 + _k335 + _k336;
-    let _k540 = 0.03763607 * _k539 + 0.0038482516772413 * _k331;
-    let _k541 = _k64 - 0.014 * _k361;
-    let _k542 = _k304 * _k541;
-    let _k543 = 9.81 * _k399 - 19.62 * _k400 - _k359;
-    let _k544 = _k305 * _k543;
-    let _k545 = _k357 + _k542 + _k364 + _k544;
-    let _k546 = -(_k304 * _k543);
-    let _k547 = _k305 * _k541;
-    let _k548 = _k546 + _k367 + _k371 + _k547;
-    let _k549 = _k545 * _k307 + _k355 + _k548 * _k306;
-    let _k550 = _k535 + _k386 + _k536 + _k387;
-    let _k551 = 0.03763607 * _k380 - 0.0002972952667644 * _k331;
-    let _k552 = -(3.3497340042275575e-5 * _k373) + 5.03848448754259e-6 * _k374
-        + 0.0002972952667644 * _k354;
-    let _k553 = -(_k538 * _k374) - _k380 * _k540 + 0.0005446477058047093 * _k376
-        - 0.0002972952667644 * _k549 + 0.0038482516772413 * _k550 + _k539 * _k551
-        + _k373 * _k552;
-    let _k554 = -(3.9595442777388946e-8 * _k329) + 2.0453744565e-6 * _k366
-        + 0.0013320948074879001 * _k350 - 0.01169101578415 * _k356
-        - 0.0002730308797879413 * _k330;
-    let _k555 = -(0.01169101578415 * _k350) + 0.0028754860404785 * _k330
-        + 0.14853845 * _k356;
-    let _k556 = _k548 * _k307 + _k381 - _k306 * _k545;
-    let _k557 = 0.0002972952667644 * _k382 + 0.03763607 * _k556
-        - 0.0038482516772413 * _k370 - _k374 * _k540 + _k373 * _k551;
-    let _k558 = _k307 * _k557;
-    let _k559 = 0.0002972952667644 * _k374 - 0.0038482516772413 * _k373
-        + 0.03763607 * _k354;
-    let _k560 = -(0.0002972952667644 * _k376) - _k559 * _k373 + _k540 * _k331
-        + 0.03763607 * _k549;
-    let _k561 = _k560 * _k306;
-    let _k562 = _k558 + _k561;
-    let _k563 = -(0.0002972952667644 * _k380) + 0.0005446477058047093 * _k331
-        + 0.0038482516772413 * _k539;
-    let _k564 = _k540 * _k354 + 0.0002972952667644 * _k556 + _k538 * _k331
-        + 5.03848448754259e-6 * _k382 - _k373 * _k563 - 3.3497340042275575e-5 * _k370
-        - _k539 * _k559;
-    let _k565 = _k546 + _k367 + _k547;
-    let _k566 = _k356 * _k533 - 0.0002730308797879413 * _k370
-        + 8.590521094399053e-5 * _k369 - _k350 * _k534 - 2.0453744565e-6 * _k537
-        - _k306 * _k553 + _k329 * _k554 - _k358 * _k555 - 1.609852873477455e-7 * _k363
-        + 0.03745 * _k562 + _k564 * _k307 + 0.0028754860404785 * _k565;
-    let _k567 = _k357 + _k542 + _k544;
-    let _k568 = -(_k306 * _k557);
-    let _k569 = _k560 * _k307;
-    let _k570 = 0.14853845 * _k567 + 2.0453744565e-6 * _k370 + _k568 + _k569
-        + _k329 * _k533 - 0.0028754860404785 * _k363 - _k350 * _k555;
-    let _k571 = _k304 * _k570;
-    let _k572 = 0.14853845 * _k366 - 0.0028754860404785 * _k329
-        + 2.0453744565e-6 * _k350;
-    let _k573 = _k558 + _k561 + 0.14853845 * _k565 + _k350 * _k572
-        - 0.01169101578415 * _k370 + 0.0028754860404785 * _k369 - _k330 * _k533;
-    let _k574 = _k573 * _k305;
-    let _k575 = base_vx + _k342;
-    let _k576 = _k532 - 0.01169101578415 * _k328;
-    let _k577 = 0.14853845 * _k575;
-    let _k578 = _k577 + 0.0014853845 * _k328;
-    let _k579 = 0.01169101578415 * _k385 + 0.001332094779323094 * _k360
-        - 0.0001636201578415 * _k327;
-    let _k580 = 0.02914324389 * _k63;
-    let _k581 = -(0.0001636201578415 * _k360) + 4.5093845e-5 * _k327
-        - 0.0014853845 * _k385;
-    let _k582 = 0.0038482516772413 * _k376;
-    let _k583 = -(_k551 * _k331);
-    let _k584 = 0.03763607 * _k550;
-    let _k585 = _k559 * _k374;
-    let _k586 = 8.590521094399053e-5 * _k330 - 2.0453744565e-6 * _k358
-        + 0.0028754860404785 * _k356 - 0.0002730308797879413 * _k350
-        - 1.609852873477455e-7 * _k329;
-    let _k587 = -(0.0028754860404785 * _k567) - _k554 * _k330
-        - 1.609852873477455e-7 * _k369 + _k572 * _k358 + _k564 * _k306
-        - 3.9595442777388946e-8 * _k370 + 0.0013868999621022783 * _k363
-        + 0.16 * (_k582 + _k583 + _k584 + _k585) - 0.03745 * (_k568 + _k569)
-        - _k533 * _k366 + _k350 * _k586 + _k307 * _k553 + 0.01169101578415 * _k537;
-    let _k588 = _k305 * _k566 - 0.01169101578415 * _k537 + 0.014 * (_k571 + _k574)
-        + _k575 * _k576 - 0.001346088624323094 * _k361 - _k578 * _k358 + _k327 * _k579
-        + _k580 - _k360 * _k581 - _k304 * _k587;
-    let _k589 = -(_k328 * _k576);
-    let _k590 = 2.914324389 * _k63;
-    let _k591 = -(0.0014853845 * _k361);
-    let _k592 = 0.01169101578415 * _k360 + 0.14853845 * _k385 - 0.0014853845 * _k327;
-    let _k593 = _k592 * _k360;
-    let (_k594, _k595) = ::libm::sincos(HR_KFE);
-    let (_k596, _k597) = ::libm::sincos(HR_HAA);
-    let _k598 = base_wy * _k597;
-    let _k599 = base_wz * _k596;
-    let _k600 = u_HR_HFE + _k598 + _k599;
-    let (_k601, _k602) = ::libm::sincos(HR_HFE);
-    let _k603 = base_wz * _k597 - base_wy * _k596;
-    let _k604 = base_wx + u_HR_HAA;
-    let _k605 = _k602 * _k603 + _k604 * _k601;
-    let _k606 = base_vx + 0.014 * _k603 + _k342;
-    let _k607 = _k606 * _k602;
-    let _k608 = base_vz - (_k332 + _k241);
-    let _k609 = _k608 * _k597;
-    let _k610 = -(_k244 * _k596);
-    let _k611 = _k609 - 0.014 * _k604 + _k610;
-    let _k612 = -(_k611 * _k601);
-    let _k613 = -(0.16 * _k600 - 0.03745 * _k605) + _k607 + _k612;
-    let _k614 = -(_k601 * _k603) + _k604 * _k602;
-    let _k615 = _k611 * _k602;
-    let _k616 = _k606 * _k601;
-    let _k617 = -(0.03745 * _k614) + _k615 + _k616;
-    let _k618 = _k594 * _k613 + _k595 * _k617;
-    let _k619 = _k605 * _k595 + _k594 * _k614;
-    let _k620 = -(_k594 * _k617) + _k595 * _k613;
-    let _k621 = u_HR_HFE + u_HR_KFE + _k598 + _k599;
-    let _k622 = 0.0002972952667644 * _k619 + 0.03763607 * _k620
-        - 0.0038482516772413 * _k621;
-    let _k623 = _k618 * _k622;
-    let _k624 = _k598 + _k599;
-    let _k625 = u_HR_HAA * _k624;
-    let _k626 = -(0.014 * _k625) + _k64;
-    let _k627 = _k601 * _k626;
-    let _k628 = _k607 + _k612;
-    let _k629 = u_HR_HFE * _k628;
-    let _k630 = _k608 * _k596;
-    let _k631 = _k244 * _k597;
-    let _k632 = _k630 + _k631;
-    let _k633 = 9.81 * _k597 * _k52 - u_HR_HAA * _k632 - 19.62 * _k58 * _k596;
-    let _k634 = _k602 * _k633;
-    let _k635 = -(u_HR_HFE * _k605) + _k601 * _k625;
-    let _k636 = _k627 + _k629 + _k634 - 0.03745 * _k635;
-    let _k637 = u_HR_HAA * _k603;
-    let _k638 = u_HR_HFE * _k614 - _k602 * _k625;
-    let _k639 = -(_k601 * _k633);
-    let _k640 = _k615 + _k616;
-    let _k641 = -(u_HR_HFE * _k640);
-    let _k642 = _k602 * _k626;
-    let _k643 = -(0.16 * _k637 - 0.03745 * _k638) + _k639 + _k641 + _k642;
-    let _k644 = -(_k594 * _k636) - u_HR_KFE * _k618 + _k595 * _k643;
-    let _k645 = -(0.0038482516772413 * _k644);
-    let _k646 = -(0.0002730308797879413 * _k600) + 0.0028754860404785 * _k628
-        - 1.609852873477455e-7 * _k614 - 2.0453744565e-6 * _k632
-        + 8.590521094399053e-5 * _k605;
-    let _k647 = -(_k646 * _k614);
-    let _k648 = _k577 + 0.0014853845 * _k603;
-    let _k649 = _k609 + _k610;
-    let _k650 = _k595 * _k614 - _k594 * _k605;
-    let _k651 = 0.16 * _k614 + _k630 + _k631;
-    let _k652 = -(0.0002972952667644 * _k618) + 0.0005446477058047093 * _k650
-        + 0.0038482516772413 * _k651;
-    let _k653 = _k652 * _k619;
-    let _k654 = 0.01169101578415 * _k632;
-    let _k655 = -(1.609852873477455e-7 * _k605) + _k654 + 0.0013868999621022783 * _k614
-        - 0.0028754860404785 * _k640 - 3.9595442777388946e-8 * _k600;
-    let _k656 = _k605 * _k655;
-    let _k657 = -(u_HR_KFE * _k619) + _k635 * _k595 - _k594 * _k638;
-    let _k658 = 0.03763607 * _k651 + 0.0038482516772413 * _k650;
-    let _k659 = _k595 * _k636 + _k594 * _k643 + u_HR_KFE * _k620;
-    let _k660 = -(0.0002972952667644 * _k657) + _k650 * _k658 - _k621 * _k622
-        + 0.03763607 * _k659;
-    let _k661 = _k594 * _k660;
-    let _k662 = -(0.0002972952667644 * _k650) + 0.03763607 * _k618;
-    let _k663 = u_HR_KFE * _k650 + _k594 * _k635 + _k595 * _k638;
-    let _k664 = _k621 * _k662 + 0.0002972952667644 * _k663 - 0.0038482516772413 * _k637
-        - _k658 * _k619 + 0.03763607 * _k644;
-    let _k665 = _k664 * _k595;
-    let _k666 = _k661 + _k665;
-    let _k667 = -(0.16 * _k666);
-    let _k668 = -(3.9595442777388946e-8 * _k635);
-    let _k669 = -(0.0014853845 * _k604) + 0.14853845 * _k649 - 0.01169101578415 * _k624;
-    let _k670 = 0.0014853845 * _k575;
-    let _k671 = 0.001346088624323094 * _k603 + _k670 + _k654;
-    let _k672 = -(_k620 * _k662);
-    let _k673 = 0.0028754860404785 * _k605 + 0.14853845 * _k628
-        - 0.01169101578415 * _k600;
-    let _k674 = _k673 * _k640;
-    let _k675 = -(0.0002730308797879413 * _k638);
-    let _k676 = 0.0005426192213171667 * _k637;
-    let _k677 = 0.14853845 * _k640 + 2.0453744565e-6 * _k600
-        - 0.0028754860404785 * _k614;
-    let _k678 = -(_k628 * _k677);
-    let _k679 = -(3.3497340042275575e-5 * _k663);
-    let _k680 = _k639 + _k641 + _k642;
-    let _k681 = -(0.01169101578415 * _k680);
-    let _k682 = 7.02001578415e-5 * _k624 - 0.0014853845 * _k649 + 4.5093845e-5 * _k604;
-    let _k683 = 0.0002972952667644 * _k620 - 3.3497340042275575e-5 * _k621
-        + 5.03848448754259e-6 * _k619;
-    let _k684 = -(_k650 * _k683);
-    let _k685 = 0.0013320948074879001 * _k637;
-    let _k686 = _k627 + _k629 + _k634;
-    let _k687 = 2.0453744565e-6 * _k686;
-    let _k688 = (_k623 + _k645 + _k647 + _k648 * _k649 + _k653 + _k656 + _k667 + _k668
-        - _k575 * _k669 - _k604 * _k671 + _k672 + _k674 + _k675
-        + 0.001332094779323094 * _k637 + _k676 + _k678)
-        + (_k679 + _k681 + _k682 * _k603 - 0.01169101578415 * _k633 + _k684 + _k685
-            + _k687);
-    let _k689 = _k254 + _k282 + _k255;
-    let _k690 = 0.03763607 * _k689 + 0.0038482516772413 * _k271;
-    let _k691 = 0.03763607 * _k280 + 0.0002972952667644 * _k271;
-    let _k692 = 0.014 * _k239 + _k64;
-    let _k693 = _k150 * _k692;
-    let _k694 = -_k257 + 9.81 * _k206 - 19.62 * _k207;
-    let _k695 = -(_k694 * _k149);
-    let _k696 = _k693 + _k695 + _k276 + _k278;
-    let _k697 = _k692 * _k149;
-    let _k698 = _k150 * _k694;
-    let _k699 = _k253 + _k697 + _k260 + _k698;
-    let _k700 = _k281 + _k139 * _k696 - _k699 * _k138;
-    let _k701 = -(0.0002972952667644 * _k285) - _k284 * _k690
-        - 0.0038482516772413 * _k275 + _k691 * _k262 + 0.03763607 * _k700;
-    let _k702 = _k701 * _k139;
-    let _k703 = _k696 * _k138 + _k699 * _k139 + _k291;
-    let _k704 = -(0.0002972952667644 * _k284) + 0.03763607 * _k290
-        - 0.0038482516772413 * _k262;
-    let _k705 = 0.03763607 * _k703 + _k271 * _k690 + 0.0002972952667644 * _k292
-        - _k704 * _k262;
-    let _k706 = _k705 * _k138;
-    let _k707 = _k693 + _k695 + _k278;
-    let _k708 = 0.14853845 * _k256;
-    let _k709 = 0.01169101578415 * _k267 + 2.0453744565e-6 * _k258 + _k708;
-    let _k710 = -(2.0453744565e-6 * _k263) + 0.14853845 * _k277
-        + 0.0028754860404785 * _k267;
-    let _k711 = -(0.01169101578415 * _k275);
-    let _k712 = -(0.0028754860404785 * _k274) + _k702 + _k706 + 0.14853845 * _k707
-        - _k709 * _k258 + _k263 * _k710 + _k711;
-    let _k713 = -(_k149 * _k712);
-    let _k714 = _k253 + _k697 + _k698;
-    let _k715 = -(_k701 * _k138);
-    let _k716 = _k705 * _k139;
-    let _k717 = -(0.01169101578415 * _k263) - 0.0028754860404785 * _k258
-        + 0.14853845 * _k252;
-    let _k718 = 0.0028754860404785 * _k259 + _k709 * _k267 - 2.0453744565e-6 * _k275
-        + 0.14853845 * _k714 + _k715 + _k716 - _k263 * _k717;
-    let _k719 = _k150 * _k718;
-    let _k720 = base_vx + _k22;
-    let _k721 = 0.14853845 * _k720;
-    let _k722 = -(0.0014853845 * _k249) + _k721;
-    let _k723 = _k708 + 0.01169101578415 * _k249;
-    let _k724 = _k713 + _k719 + 0.14853845 * _k694 - _k238 * _k722 + _k711
-        + _k723 * _k246;
-    let _k725 = -(_k724 * _k143);
-    let _k726 = 19.62 * _k201;
-    let _k727 = 9.81 * _k200;
-    let _k728 = _k295 + _k726 + _k727;
-    let _k729 = 0.14853845 * _k728;
-    let _k730 = _k295 + _k296 + _k726 + _k727;
-    let _k731 = 0.03763607 * _k730;
-    let _k732 = -(_k691 * _k271);
-    let _k733 = _k284 * _k704;
-    let _k734 = -(0.01169101578415 * _k238) + 0.0014853845 * _k246 + 0.14853845 * _k294;
-    let _k735 = 0.0038482516772413 * _k292;
-    let _k736 = _k729 + _k729 + _k731 + _k732 + 2.0453744565e-6 * _k274
-        + 0.01169101578415 * _k259 + _k733 - _k710 * _k267 - 0.01169101578415 * _k239
-        - _k246 * _k734 + _k717 * _k258 + _k722 * _k249 + _k735;
-    let _k737 = _k736 * _k144;
-    let _k738 = 0.14853845 * _k537;
-    let _k739 = _k330 * _k555 + 0.01169101578415 * _k363 + _k738 + _k738 - _k592 * _k327
-        + 0.01169101578415 * _k361 + _k582 + _k583 - _k329 * _k572 + _k328 * _k578
-        - 2.0453744565e-6 * _k369 + _k584 + _k585;
-    let _k740 = _k310 * _k739;
-    let _k741 = -(_k573 * _k304);
-    let _k742 = _k305 * _k570;
-    let _k743 = _k741 + _k742 - _k578 * _k360 + 0.14853845 * _k543 + _k327 * _k576
-        + 0.01169101578415 * _k370;
-    let _k744 = -(_k743 * _k309);
-    let _k745 = 0.01169101578415 * _k256;
-    let _k746 = 1.609852873477455e-7 * _k258 + 0.0028754860404785 * _k277
-        + 0.0013868999621022783 * _k267 - 3.9595442777388946e-8 * _k263 + _k745;
-    let _k747 = _k258 * _k746;
-    let _k748 = _k702 + _k706;
-    let _k749 = -(0.16 * _k748);
-    let _k750 = -(2.0453744565e-6 * _k714);
-    let _k751 = 3.3497340042275575e-5 * _k285;
-    let _k752 = 0.0005446477058047093 * _k271 + 0.0038482516772413 * _k689
-        + 0.0002972952667644 * _k280;
-    let _k753 = _k752 * _k284;
-    let _k754 = -(0.01169101578415 * _k707);
-    let _k755 = -(0.0038482516772413 * _k700);
-    let _k756 = -(_k691 * _k290);
-    let _k757 = -(0.0014853845 * _k720);
-    let _k758 = 0.001346088624323094 * _k249 + _k757 + _k745;
-    let _k759 = 0.0002730308797879413 * _k274;
-    let _k760 = 0.0005426192213171667 * _k275;
-    let _k761 = 4.5093845e-5 * _k246 - 7.02001578415e-5 * _k238 + 0.0014853845 * _k294;
-    let _k762 = _k704 * _k280;
-    let _k763 = 1.609852873477455e-7 * _k267 + 2.0453744565e-6 * _k256
-        + 8.590521094399053e-5 * _k258 + 0.0002730308797879413 * _k263
-        - 0.0028754860404785 * _k252;
-    let _k764 = -(_k267 * _k763);
-    let _k765 = _k717 * _k277;
-    let _k766 = -(_k710 * _k252);
-    let _k767 = 0.0013320948074879001 * _k275;
-    let _k768 = -(3.9595442777388946e-8 * _k259);
-    let _k769 = 3.3497340042275575e-5 * _k262 - 0.0002972952667644 * _k290
-        + 5.03848448754259e-6 * _k284;
-    let _k770 = -(_k271 * _k769);
-    let _k771 = (_k747 + _k749 + _k750 - _k734 * _k720 + _k751 + _k753 + _k754
-        + _k294 * _k722 + _k755 + _k756 - _k246 * _k758 + _k759 + _k760 + _k761 * _k249
-        + 0.001332094779323094 * _k275 + _k762)
-        + (_k764 + _k765 + _k766 - 0.01169101578415 * _k694 + _k767 + _k768 + _k770);
-    let _k772 = base_wx * base_wy;
-    let _k773 = -(0.02914324389 * _k63);
-    let _k774 = 0.0002730308797879413 * _k258 - 2.0453744565e-6 * _k277
-        - 0.01169101578415 * _k252 + 0.0013320948074879001 * _k263
-        - 3.9595442777388946e-8 * _k267;
-    let _k775 = -(0.0038482516772413 * _k290) + 0.0005426192213171667 * _k262
-        + 3.3497340042275575e-5 * _k284;
-    let _k776 = 3.3497340042275575e-5 * _k275 + _k690 * _k290 - _k704 * _k689
-        + 5.03848448754259e-6 * _k285 - _k752 * _k262 - 0.0002972952667644 * _k700
-        + _k271 * _k775;
-    let _k777 = _k262 * _k769 + _k691 * _k689 - _k284 * _k775
-        + 0.0002972952667644 * _k703 + 0.0005446477058047093 * _k292
-        + 0.0038482516772413 * _k730 - _k280 * _k690;
-    let _k778 = _k267 * _k774 + _k709 * _k252 + _k776 * _k139
-        - 0.0028754860404785 * _k707 - _k717 * _k256 - 0.03745 * _k748 - _k777 * _k138
-        + 8.590521094399053e-5 * _k274 - _k263 * _k746 + 2.0453744565e-6 * _k728
-        + 0.0002730308797879413 * _k275 + 1.609852873477455e-7 * _k259;
-    let _k779 = 0.01169101578415 * _k728;
-    let _k780 = 0.0028754860404785 * _k714 + _k710 * _k256
-        + 0.0013868999621022783 * _k259 - _k709 * _k277 + _k777 * _k139
-        - 3.9595442777388946e-8 * _k275 + 0.03745 * (_k715 + _k716)
-        + 1.609852873477455e-7 * _k274 + 0.16 * (_k731 + _k732 + _k733 + _k735)
-        + _k776 * _k138 + _k779 - _k258 * _k774 + _k263 * _k763;
-    let _k781 = _k150 * _k712;
-    let _k782 = _k718 * _k149;
-    let _k783 = 0.001332094779323094 * _k238 - 7.02001578415e-5 * _k246
-        - 0.01169101578415 * _k294;
-    let _k784 = -(0.001346088624323094 * _k239) + _k773 + _k150 * _k778 + _k723 * _k720
-        - _k780 * _k149 - _k761 * _k238 - 0.014 * (_k781 + _k782) + _k246 * _k783
-        - _k722 * _k256 + _k779;
-    let _k785 = base_vx * base_vy;
-    let _k786 = _k15 + _k19;
-    let _k787 = 0.0014853845 * _k10 + 0.01169101578415 * _k40 + 0.14853845 * _k786;
-    let _k788 = 0.0038482516772413 * _k95;
-    let _k789 = -(_k33 * _k13);
-    let _k790 = -(0.0014853845 * _k9) + _k721;
-    let _k791 = 19.62 * _k58 * _k8;
-    let _k792 = 9.81 * _k7 * _k52;
-    let _k793 = u_FL_HAA * _k786;
-    let _k794 = _k791 + _k792 + _k793;
-    let _k795 = 0.14853845 * _k794;
-    let _k796 = _k791 + _k792 + 0.16 * _k42 + _k793;
-    let _k797 = 0.03763607 * _k796;
-    let _k798 = _k38 * _k36;
-    let _k799 = -(_k10 * _k787) + _k788 + 0.01169101578415 * _k41 - _k104 * _k11 + _k789
-        + _k9 * _k790 + 2.0453744565e-6 * _k43 + _k795 + _k795 + _k12 * _k109
-        + 0.01169101578415 * _k42 + _k797 + _k798;
-    let _k800 = _k8 * _k799;
-    let _k801 = 0.14853845 * _k55;
-    let _k802 = _k801 + 0.01169101578415 * _k11 + 2.0453744565e-6 * _k12;
-    let _k803 = -(_k100 * _k3);
-    let _k804 = _k4 * _k98;
-    let _k805 = _k802 * _k11 - 2.0453744565e-6 * _k70 + _k803 + 0.0028754860404785 * _k42
-        - _k29 * _k109 + 0.14853845 * _k111 + _k804;
-    let _k806 = _k2 * _k805;
-    let _k807 = _k801 - 0.01169101578415 * _k9;
-    let _k808 = 0.14853845 * _k106 + _k99 - 0.01169101578415 * _k70 + _k101
-        - _k802 * _k12 + _k104 * _k29 - 0.0028754860404785 * _k43;
-    let _k809 = -(_k1 * _k808);
-    let _k810 = _k806 + 0.01169101578415 * _k70 + _k10 * _k807 - _k40 * _k790
-        + 0.14853845 * _k59 + _k809;
-    let _k811 = -(_k810 * _k7);
-    let _k812 = u_HR_HAA * _k649;
-    let _k813 = 9.81 * _k596 * _k52;
-    let _k814 = 19.62 * _k58 * _k597;
-    let _k815 = _k812 + _k813 + _k814;
-    let _k816 = 0.01169101578415 * _k815;
-    let _k817 = _k812 + _k813 + 0.16 * _k635 + _k814;
-    let _k818 = -(3.3497340042275575e-5 * _k619) - 0.0038482516772413 * _k620
-        + 0.0005426192213171667 * _k621;
-    let _k819 = -(0.0002972952667644 * _k659) - _k618 * _k658 + _k621 * _k683
-        + 0.0005446477058047093 * _k657 + 0.0038482516772413 * _k817 - _k818 * _k619
-        + _k651 * _k662;
-    let _k820 = -(_k594 * _k664);
-    let _k821 = _k660 * _k595;
-    let _k822 = 0.14853845 * _k632;
-    let _k823 = _k822 + 0.01169101578415 * _k614 - 2.0453744565e-6 * _k605;
-    let _k824 = -(0.0002730308797879413 * _k605) + 2.0453744565e-6 * _k640
-        - 3.9595442777388946e-8 * _k614 - 0.01169101578415 * _k628
-        + 0.0013320948074879001 * _k600;
-    let _k825 = _k620 * _k658 + 5.03848448754259e-6 * _k663 + _k650 * _k818
-        - _k652 * _k621 - 3.3497340042275575e-5 * _k637 + 0.0002972952667644 * _k644
-        - _k651 * _k622;
-    let _k826 = _k619 * _k622;
-    let _k827 = 0.03763607 * _k817;
-    let _k828 = 0.0038482516772413 * _k657;
-    let _k829 = -(_k650 * _k662);
-    let _k830 = _k595 * _k819 + _k816 - 0.0028754860404785 * _k686
-        - 0.03745 * (_k820 + _k821) + _k677 * _k632 - _k823 * _k640
-        - 3.9595442777388946e-8 * _k637 - _k824 * _k605 + _k646 * _k600 + _k594 * _k825
-        + 0.0013868999621022783 * _k635 + 0.16 * (_k826 + _k827 + _k828 + _k829)
-        - 1.609852873477455e-7 * _k638;
-    let _k831 = 0.001332094779323094 * _k624 - 0.01169101578415 * _k649
-        + 7.02001578415e-5 * _k604;
-    let _k832 = -(_k594 * _k819) + _k825 * _k595 + _k824 * _k614
-        - 1.609852873477455e-7 * _k635 - 0.0002730308797879413 * _k637 - _k673 * _k632
-        + 0.03745 * _k666 + _k628 * _k823 - _k600 * _k655 - 2.0453744565e-6 * _k815
-        + 8.590521094399053e-5 * _k638 + 0.0028754860404785 * _k680;
-    let _k833 = 0.01169101578415 * _k603 + _k822;
-    let _k834 = 0.14853845 * _k686 + _k823 * _k614 - 0.0028754860404785 * _k635 + _k820
-        - _k673 * _k600 + _k821 + 2.0453744565e-6 * _k637;
-    let _k835 = _k834 * _k601;
-    let _k836 = -(0.01169101578415 * _k637);
-    let _k837 = _k677 * _k600 + 0.0028754860404785 * _k638 + _k836 + 0.14853845 * _k680
-        - _k605 * _k823 + _k661 + _k665;
-    let _k838 = _k602 * _k837;
-    let _k839 = _k816 - _k601 * _k830 - _k682 * _k624 - _k648 * _k632 + _k604 * _k831
-        + _k832 * _k602 + _k575 * _k833 + _k580 - 0.001346088624323094 * _k625
-        + 0.014 * (_k835 + _k838);
-    let _k840 = -(_k833 * _k603);
-    let _k841 = -(0.0014853845 * _k625);
-    let _k842 = _k624 * _k669;
-    let _k843 = 0.0014853845 * _k786 + 0.0001636201578415 * _k40 + 4.5093845e-5 * _k10;
-    let _k844 = _k757 - 0.01169101578415 * _k55 + 0.001346088624323094 * _k9;
-    let _k845 = (_k93 + _k94 + _k103 + _k105 + _k35 - _k720 * _k787
-        + 0.01169101578415 * _k59 + _k843 * _k9 + _k107 + _k108 + _k110
-        + 0.001332094779323094 * _k70 + _k112 + _k786 * _k790 + _k39 + _k45)
-        + (_k113 + _k47 + _k75 + _k115 + _k78 + _k79 - _k844 * _k10);
-    let _k846 = -(_k9 * _k807);
-    let _k847 = _k808 * _k2;
-    let _k848 = _k40 * _k787;
-    let _k849 = 0.0014853845 * _k41;
-    let _k850 = _k1 * _k805;
-    let _k851 = -(0.01169101578415 * _k48) - 3.9595442777388946e-8 * _k11
-        + 0.0013320948074879001 * _k29 - 2.0453744565e-6 * _k71
-        + 0.0002730308797879413 * _k12;
-    let _k852 = 3.3497340042275575e-5 * _k36 - 0.0038482516772413 * _k34
-        + 0.0005426192213171667 * _k37;
-    let _k853 = -(_k32 * _k97) + 0.0038482516772413 * _k796 + _k33 * _k76
-        + 0.0005446477058047093 * _k95 - _k852 * _k36 + _k37 * _k46
-        + 0.0002972952667644 * _k96;
-    let _k854 = -(_k38 * _k76) + 3.3497340042275575e-5 * _k70 - _k37 * _k77
-        - 0.0002972952667644 * _k74 + _k852 * _k13 + 5.03848448754259e-6 * _k44
-        + _k34 * _k97;
-    let _k855 = _k851 * _k11 - 0.03745 * _k102 - _k853 * _k3 - _k55 * _k109
-        + 1.609852873477455e-7 * _k42 + 8.590521094399053e-5 * _k43
-        - 0.0028754860404785 * _k106 - _k29 * _k114 + 2.0453744565e-6 * _k794
-        + _k802 * _k48 + _k4 * _k854 + 0.0002730308797879413 * _k70;
-    let _k856 = 0.01169101578415 * _k786 + 0.001332094779323094 * _k40
-        + 0.0001636201578415 * _k10;
-    let _k857 = _k104 * _k55 + 0.03745 * (_k803 + _k804) + 0.0028754860404785 * _k111
-        + _k92 * _k29 - _k71 * _k802 + _k4 * _k853 - _k851 * _k12
-        + 0.01169101578415 * _k794 + 1.609852873477455e-7 * _k43
-        + 0.16 * (_k788 + _k789 + _k797 + _k798) + 0.0013868999621022783 * _k42
-        + _k854 * _k3 - 3.9595442777388946e-8 * _k70;
-    let _k858 = _k2 * _k855 + _k720 * _k807 - _k55 * _k790 - 0.014 * (_k847 + _k850)
-        - 0.01169101578415 * _k794 + _k773 + _k856 * _k10 - 0.001346088624323094 * _k41
-        - _k1 * _k857 - _k843 * _k40;
-    let _k859 = 0.0014853845 * _k239;
-    let _k860 = _k238 * _k734;
-    let _k861 = -(_k723 * _k249);
-    let _k862 = -(0.0038482516772413 * _k556);
-    let _k863 = _k330 * _k534;
-    let _k864 = 0.0005426192213171667 * _k370;
-    let _k865 = _k374 * _k563;
-    let _k866 = 0.001346088624323094 * _k328 + _k670 - 0.01169101578415 * _k358;
-    let _k867 = 0.0013320948074879001 * _k370;
-    let _k868 = _k555 * _k366;
-    let _k869 = -(3.3497340042275575e-5 * _k382);
-    let _k870 = -(_k552 * _k331);
-    let _k871 = -(_k356 * _k572);
-    let _k872 = _k559 * _k380;
-    let _k873 = -(0.16 * _k562);
-    let _k874 = -(_k551 * _k354);
-    let _k875 = 2.0453744565e-6 * _k567;
-    let _k876 = -(3.9595442777388946e-8 * _k363);
-    let _k877 = -(_k329 * _k586);
-    let _k878 = -(0.0002730308797879413 * _k369);
-    let _k879 = -(0.01169101578415 * _k565);
-    let _k880 = (_k862 + _k863 - _k575 * _k592 + _k864 + _k865 - _k327 * _k866
-        + 0.01169101578415 * _k543 + _k867 + _k868 + _k869 + _k870 + _k871 + _k872
-        + _k385 * _k578 + _k873 + _k874)
-        + (_k875 + _k876 + _k877 + _k878 + 0.001332094779323094 * _k370 + _k328 * _k581
-            + _k879);
-    let _k881 = _k834 * _k602;
-    let _k882 = -(_k601 * _k837);
-    let _k883 = _k836 + _k881 - _k648 * _k624 + 0.14853845 * _k633 + _k882
-        + _k604 * _k833;
-    let _k884 = -(_k596 * _k883);
-    let _k885 = 0.14853845 * _k815;
-    let _k886 = _k605 * _k673 + _k826 - 2.0453744565e-6 * _k638 + _k648 * _k603 + _k827
-        + _k828 + _k829 - 0.01169101578415 * _k625 - _k677 * _k614 - _k604 * _k669
-        + 0.01169101578415 * _k635 + _k885 + _k885;
-    let _k887 = _k886 * _k597;
-    let _k888 = base_mz
-        - ((_k588 * _k310 + 0.0875 * (_k589 + _k590 + _k591 + _k593 + _k571 + _k574)
-            + _k688 * _k596 - 0.1946 * (_k725 + _k737) + 0.1946 * (_k740 + _k744)
-            + _k143 * _k771 - 0.00578574 * _k772 + _k784 * _k144 - 1.16115091 * _k785
-            + 0.1946 * (_k800 + _k811) + 0.01938108 * _k772 + _k597 * _k839
-            + 0.0875 * (_k835 + _k590 + _k840 + _k841 + _k842 + _k838) + _k7 * _k845
-            + 1.16115091 * _k785
-            - 0.0875 * (_k590 + _k846 + _k847 + _k848 + _k849 + _k850))
-            + (_k8 * _k858 - 0.0875 * (_k781 + _k590 + _k859 + _k782 + _k860 + _k861)
-                + _k880 * _k309 - 0.1946 * (_k884 + _k887)));
-    let _k889 = tau_HL_KFE - (_k751 + _k753 + _k755 + _k756 + _k760 + _k762 + _k770);
-    let _k890 = _k149 * _k459;
-    let _k891 = 0.014 * _k455;
-    let _k892 = _k150 * _k458;
-    let _k893 = _k890 + _k891 + _k892;
-    let _k894 = _k889
-        - (-(_k893 * _k488) - 0.0005426192213171667 * _k465 - _k303 * _k457);
-    let _k895 = -base_z;
-    let _k896 = base_z + _k203 + _k204 + _k205 + _k895 + _k212 + _k213 + _k214 + _k215;
-    let _k897 = -base_x;
-    let _k898 = base_x + _k172 + _k173 + _k175 + _k176 + _k177 + _k178 + _k897 + _k181;
-    let _k899 = -(2.0 * _k896 * _k167) + _k52 * _k898;
-    let _k900 = -base_y;
-    let _k901 = base_y + _k184 + _k191 + _k192 + _k194 + _k195 + _k196 + _k900 + _k197;
-    let _k902 = 2.0 * _k896 * _k185 - _k901 * _k52;
-    let _k903 = 2.0 * _k901 * _k167 - 2.0 * _k185 * _k898;
-    let _k904 = -(_k462 * _k899) + _k902 * _k464 + _k903 * _k463;
-    let _k905 = _k902 * _k487 - _k899 * _k486 + _k903 * _k485;
-    let _k906 = _k734 * _k256;
-    let _k907 = -(_k783 * _k249);
-    let _k908 = -(7.02001578415e-5 * _k275);
-    let _k909 = _k238 * _k758;
-    let _k910 = _k778 * _k149;
-    let _k911 = -(_k294 * _k723);
-    let _k912 = 0.014 * (_k713 + _k719);
-    let _k913 = 0.0014853845 * _k694;
-    let _k914 = _k150 * _k780;
-    let _k915 = tau_HL_HAA
-        - (_k906 + _k907 + _k908 + _k909 + _k910 + _k911 + _k912 + _k913 + _k914);
-    let _k916 = 0.014 * _k161;
-    let _k917 = _k916 + _k480 + _k481;
-    let _k918 = _k469 * _k149 + _k475;
-    let _k919 = _k918 * _k149;
-    let _k920 = _k472 + _k150 * _k474;
-    let _k921 = _k150 * _k920;
-    let _k922 = 0.0001647932655248012 + 4.5093845e-5 + _k919 + _k921;
-    let _k923 = _k915 - (-(_k303 * _k917) - _k488 * _k922 - _k893 * _k465);
-    let _k924 = _k899 * _k302 - _k903 * _k299 - _k902 * _k235;
-    let _k925 = tau_HL_HFE
-        - ((_k747 + _k749 + _k750 + _k751 + _k753 + _k754 + _k755 + _k756 + _k759 + _k760
-            + _k762 + _k764 + _k765 + _k766 + _k767 + _k768) + (_k770));
-    let _k926 = _k925 - (-(_k457 * _k465) - _k917 * _k488 - _k142 * _k303);
-    let _k927 = base_z + _k403 + _k404 + _k408 + _k895 + _k412 + _k413 + _k414 + _k409;
-    let _k928 = base_y + _k391 + _k392 + _k394 + _k395 + _k396 + _k397 + _k900 + _k393;
-    let _k929 = 2.0 * _k927 * _k185 - _k928 * _k52;
-    let _k930 = base_x + _k419 + _k420 + _k423 + _k424 + _k427 + _k428 + _k897 + _k429;
-    let _k931 = -(2.0 * _k927 * _k167) + _k930 * _k52;
-    let _k932 = -(2.0 * _k930 * _k185) + 2.0 * _k167 * _k928;
-    let _k933 = -(_k929 * _k506) + _k931 * _k504 - _k932 * _k505;
-    let _k934 = tau_FR_HFE
-        - ((_k862 + _k863 + _k864 + _k865 + _k867 + _k868 + _k869 + _k870 + _k871 + _k872
-            + _k873 + _k874 + _k875 + _k876 + _k877 + _k878) + (_k879));
-    let _k935 = -(0.014 * _k494);
-    let _k936 = _k935 + _k523 + _k524;
-    let _k937 = _k934 - (-(_k502 * _k507) - _k453 * _k321 - _k936 * _k531);
-    let _k938 = 0.0038482516772413 * _k595 * _k601 + 0.0038482516772413 * _k594 * _k602;
-    let _k939 = -(0.014 * _k938);
-    let _k940 = -(3.3497340042275575e-5 * _k594);
-    let _k941 = -(0.00014411702531268668 * _k594);
-    let _k942 = _k940 + _k941;
-    let _k943 = _k602 * _k942;
-    let _k944 = -(3.3497340042275575e-5 * _k595);
-    let _k945 = -(0.00014411702531268668 * _k595);
-    let _k946 = _k944 + _k945;
-    let _k947 = _k601 * _k946;
-    let _k948 = _k939 + _k943 + _k947;
-    let _k949 = _k0 * _k948;
-    let _k950 = tau_HR_KFE - (_k623 + _k645 + _k653 + _k672 + _k676 + _k679 + _k684);
-    let _k951 = 0.000615720268358608 * _k595;
-    let _k952 = 0.0005426192213171667 + _k951;
-    let _k953 = _k0 * _k952;
-    let _k954 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k595;
-    let _k955 = _k601 * _k954;
-    let _k956 = -2.0453744565e-6 - 0.0038482516772413 * _k594;
-    let _k957 = _k956 * _k602;
-    let _k958 = -_k955 - _k957;
-    let _k959 = -(0.014 * _k958);
-    let _k960 = _k940 + _k146 + _k941;
-    let _k961 = _k602 * _k960;
-    let _k962 = -0.000273082574122304 + _k944 + _k945 + _k497;
-    let _k963 = _k601 * _k962;
-    let _k964 = -(_k948 * _k953) + _k959 + _k961 + _k963;
-    let _k965 = 2.0 * (1.113370774032678e-5 + _k951);
-    let _k966 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k130 + _k130
-            - _k952 * _k953 + _k965);
-    let _k967 = _k964 * _k966;
-    let _k968 = -((_k623 + _k645 + _k647 + _k653 + _k656 + _k667 + _k668 + _k672 + _k674
-        + _k675 + _k676 + _k678 + _k679 + _k681 + _k684 + _k685) + (_k687));
-    let _k969 = tau_HR_HFE - _k950 * _k953 + _k968;
-    let _k970 = -(0.0014853845 * _k633);
-    let _k971 = _k832 * _k601;
-    let _k972 = _k632 * _k669;
-    let _k973 = -(_k649 * _k833);
-    let _k974 = -(0.014 * (_k881 + _k882));
-    let _k975 = -(_k603 * _k831);
-    let _k976 = _k624 * _k671;
-    let _k977 = _k602 * _k830;
-    let _k978 = 7.02001578415e-5 * _k637;
-    let _k979 = -(_k970 + _k971 + _k972 + _k973 + _k974 + _k975 + _k976 + _k977 + _k978);
-    let _k980 = tau_HR_HAA - _k949 * _k950 - _k967 * _k969 + _k979;
-    let _k981 = _k595 * _k595;
-    let _k982 = -(0.000615720268358608 * _k595);
-    let _k983 = _k594 * _k594;
-    let _k984 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k981
-        + _k982 + _k982 + 0.0005446477058047093 * _k983 + _k965;
-    let _k985 = _k594 * _k595;
-    let _k986 = -(0.0005446477058047093 * _k985) - 0.000615720268358608 * _k594 + _k511
-        + 5.03848448754259e-6 * _k985;
-    let _k987 = _k986 * _k602;
-    let _k988 = _k984 * _k601 + _k987;
-    let _k989 = _k988 * _k601;
-    let _k990 = _k986 * _k601;
-    let _k991 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k983 + 0.0005446477058047093 * _k981 + _k965;
-    let _k992 = _k990 + _k602 * _k991;
-    let _k993 = _k992 * _k602;
-    let _k994 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k948 * _k949 + _k989 - _k964 * _k967
-            + _k993);
-    let _k995 = _k938 * _k596;
-    let _k996 = -(0.0038482516772413 * _k595 * _k602)
-        + 0.0038482516772413 * _k594 * _k601;
-    let _k997 = 0.014 * _k996 - _k601 * _k942 + _k602 * _k946;
-    let _k998 = 0.1946 * _k995 + _k952 * _k596 + 0.0875 * _k996 + _k997 * _k597;
-    let _k999 = _k602 * _k954;
-    let _k1000 = -(_k956 * _k601);
-    let _k1001 = _k999 + _k1000;
-    let _k1002 = _k602 * _k962 + 0.014 * _k1001 - _k601 * _k960;
-    let _k1003 = _k1002 * _k597;
-    let _k1004 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k130
-        + _k130 + _k965;
-    let _k1005 = _k1004 * _k596;
-    let _k1006 = _k958 * _k596;
-    let _k1007 = 0.1946 * _k1006;
-    let _k1008 = 0.0875 * _k1001;
-    let _k1009 = -(_k998 * _k953) + _k1003 + _k1005 + _k1007 + _k1008;
-    let _k1010 = -(_k601 * _k991) + _k987;
-    let _k1011 = -_k990 + _k984 * _k602;
-    let _k1012 = _k1010 * _k602 + _k601 * _k1011;
-    let _k1013 = _k1012 * _k597;
-    let _k1014 = 0.0086740799087429 * _k596;
-    let _k1015 = _k1001 * _k597;
-    let _k1016 = -_k1015;
-    let _k1017 = _k1014 + _k1016;
-    let _k1018 = -(0.1946 * _k1017);
-    let _k1019 = _k0 * _k998;
-    let _k1020 = 7.02001578415e-5 + 0.014 * (_k957 + _k955) + _k961 + _k963;
-    let _k1021 = _k1020 * _k596;
-    let _k1022 = -(_k967 * _k1009) + _k1013 + _k1018 - _k948 * _k1019 + _k1021;
-    let _k1023 = _k994 * _k1022;
-    let _k1024 = _k0 * _k91;
-    let _k1025 = _k81 + _k146 + _k82;
-    let _k1026 = _k2 * _k1025;
-    let _k1027 = 0.014 * _k127;
-    let _k1028 = 0.000273082574122304 + 0.0002730308797879413 + _k85 + _k86;
-    let _k1029 = _k1 * _k1028;
-    let _k1030 = _k1026 + _k1027 - _k118 * _k1024 + _k1029;
-    let _k1031 = _k1030 * _k132;
-    let _k1032 = _k1 * _k855;
-    let _k1033 = _k2 * _k857;
-    let _k1034 = 0.0001636201578415 * _k70;
-    let _k1035 = _k844 * _k40;
-    let _k1036 = -(_k856 * _k9);
-    let _k1037 = 0.0014853845 * _k59;
-    let _k1038 = 0.014 * (_k806 + _k809);
-    let _k1039 = _k55 * _k787;
-    let _k1040 = -(_k786 * _k807);
-    let _k1041 = -(_k1032 + _k1033 + _k1034 + _k1035 + _k1036 + _k1037 + _k1038 + _k1039
-        + _k1040);
-    let _k1042 = tau_FL_HAA - _k80 * _k1024 - _k120 * _k1031 + _k1041;
-    let _k1043 = 0.0005446477058047093 * _k3;
-    let _k1044 = -(0.000615720268358608 * _k4);
-    let _k1045 = _k4 * _k4;
-    let _k1046 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k1043 * _k3 + _k1044
-        + _k1044 + 5.03848448754259e-6 * _k1045 + _k131;
-    let _k1047 = 5.03848448754259e-6 * _k3;
-    let _k1048 = 1.609852873477455e-7 + _k4 * _k1047 - _k1043 * _k4
-        - 0.000615720268358608 * _k3;
-    let _k1049 = _k2 * _k1048;
-    let _k1050 = _k1 * _k1046 + _k1049;
-    let _k1051 = _k1 * _k1050;
-    let _k1052 = _k1 * _k1048;
-    let _k1053 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k1045 + _k131 + _k1047 * _k3;
-    let _k1054 = _k1052 + _k2 * _k1053;
-    let _k1055 = _k2 * _k1054;
-    let _k1056 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 + _k1051 - _k91 * _k1024 + _k1055
-            - _k1030 * _k1031);
-    let _k1057 = -(_k1 * _k123);
-    let _k1058 = _k125 * _k2;
-    let _k1059 = _k1057 + _k1058;
-    let _k1060 = _k1059 * _k8;
-    let _k1061 = -_k1060;
-    let _k1062 = -(0.0086740799087429 * _k7);
-    let _k1063 = _k1061 + _k1062;
-    let _k1064 = 0.1946 * _k1063;
-    let _k1065 = -(_k1 * _k1053) + _k1049;
-    let _k1066 = -_k1052 + _k2 * _k1046;
-    let _k1067 = _k2 * _k1065 + _k1 * _k1066;
-    let _k1068 = _k1067 * _k8;
-    let _k1069 = 0.0001636201578415 - 0.014 * (_k124 + _k126) + _k1026 + _k1029;
-    let _k1070 = _k7 * _k1069;
-    let _k1071 = -(0.0875 * _k1059);
-    let _k1072 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k130
-        + _k130 + _k131;
-    let _k1073 = _k7 * _k1072;
-    let _k1074 = -(_k1 * _k1025) + _k2 * _k1028 - 0.014 * _k1059;
-    let _k1075 = _k1074 * _k8;
-    let _k1076 = _k7 * _k127;
-    let _k1077 = -(0.1946 * _k1076);
-    let _k1078 = _k1071 - _k136 * _k119 + _k1073 + _k1075 + _k1077;
-    let _k1079 = _k1064 + _k1068 + _k1070 - _k136 * _k1024 - _k1078 * _k1031;
-    let _k1080 = _k1056 * _k1079;
-    let _k1081 = _k966 * _k1009;
-    let _k1082 = -(0.014 * _k308);
-    let _k1083 = _k304 * _k315;
-    let _k1084 = _k318 * _k305;
-    let _k1085 = _k1082 + _k1083 + _k1084;
-    let _k1086 = tau_FR_KFE - (_k862 + _k864 + _k865 + _k869 + _k870 + _k872 + _k874);
-    let _k1087 = -(-(_k1085 * _k531) - 0.0005426192213171667 * _k453 - _k321 * _k507)
-        + _k1086;
-    let _k1088 = _k451 * _k932 + _k449 * _k929 - _k931 * _k448;
-    let _k1089 = _k1078 * _k132;
-    let _k1090 = -(_k931 * _k529) + _k932 * _k528 + _k530 * _k929;
-    let _k1091 = _k360 * _k866;
-    let _k1092 = -(_k385 * _k576);
-    let _k1093 = -(_k328 * _k579);
-    let _k1094 = _k592 * _k358;
-    let _k1095 = -(0.014 * (_k741 + _k742));
-    let _k1096 = _k305 * _k587;
-    let _k1097 = -(0.0001636201578415 * _k370);
-    let _k1098 = -(0.0014853845 * _k543);
-    let _k1099 = _k304 * _k566;
-    let _k1100 = tau_FR_HAA
-        - (_k1091 + _k1092 + _k1093 + _k1094 + _k1095 + _k1096 + _k1097 + _k1098
-            + _k1099);
-    let _k1101 = _k518 + _k305 * _k516;
-    let _k1102 = _k1101 * _k305;
-    let _k1103 = _k513 + _k304 * _k520;
-    let _k1104 = _k304 * _k1103;
-    let _k1105 = 0.0001647932655248012 + 4.5093845e-5 + _k1102 + _k1104;
-    let _k1106 = _k1100 - (-(_k1105 * _k531) - _k453 * _k1085 - _k936 * _k507);
-    let _k1107 = -(_k80 * _k137)
-        + (-(-(_k163 * _k303) - _k322 * _k453 - _k461 * _k465 - _k484 * _k488
-            - _k503 * _k507 - _k527 * _k531) + _k888) - _k894 * _k904 - _k905 * _k923
-        - _k924 * _k926 - _k933 * _k937 - _k980 * _k1023 - _k1042 * _k1080
-        - _k1081 * _k969 - _k1087 * _k1088 - _k1019 * _k950 - _k120 * _k1089
-        - _k1090 * _k1106;
-    let _k1108 = 0.01169101578415 + _k159 + _k160;
-    let _k1109 = 0.0086740799087429 * _k144;
-    let _k1110 = -(_k153 * _k143);
-    let _k1111 = _k1109 + _k1110;
-    let _k1112 = 0.0875 * _k1111;
-    let _k1113 = 2.0 * (-(0.1946 * _k1108) + _k1112);
-    let _k1114 = 0.0001647932655248012 + 0.001346088624323094 + _k2 * _k1066
-        - _k1 * _k1065;
-    let _k1115 = _k1074 * _k7;
-    let _k1116 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k130 + _k130 + _k131;
-    let _k1117 = -0.01169101578415 + _k492 + _k493;
-    let _k1118 = -(0.0086740799087429 * _k310);
-    let _k1119 = -(_k491 * _k309);
-    let _k1120 = _k1118 + _k1119;
-    let _k1121 = -(0.0875 * _k1120);
-    let _k1122 = 2.0 * (0.1946 * _k1117 + _k1121);
-    let _k1123 = 0.0001647932655248012 + 0.001346088624323094 + _k150 * _k473
-        - _k476 * _k149;
-    let _k1124 = _k157 * _k143;
-    let _k1125 = _k1002 * _k596;
-    let _k1126 = 0.0001647932655248012 + 0.001346088624323094 + _k602 * _k1011
-        - _k1010 * _k601;
-    let _k1127 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k130 + _k130 + _k141;
-    let _k1128 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k130 + _k130 + _k501;
-    let _k1129 = -0.01169101578415 + _k124 + _k126;
-    let _k1130 = 0.0086740799087429 * _k8;
-    let _k1131 = -(_k1059 * _k7);
-    let _k1132 = _k1130 + _k1131;
-    let _k1133 = 0.0875 * _k1132;
-    let _k1134 = 2.0 * (0.1946 * _k1129 + _k1133);
-    let _k1135 = -(_k1001 * _k596);
-    let _k1136 = -(0.0086740799087429 * _k597);
-    let _k1137 = _k1135 + _k1136;
-    let _k1138 = -(0.0875 * _k1137);
-    let _k1139 = 0.01169101578415 + _k957 + _k955;
-    let _k1140 = 2.0 * (_k1138 - 0.1946 * _k1139);
-    let _k1141 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k130 + _k130 + _k965;
-    let _k1142 = _k499 * _k309;
-    let _k1143 = 0.0001647932655248012 + 0.001346088624323094 - _k304 * _k517
-        + _k305 * _k521;
-    let _k1144 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k1113 + (_k1114 * _k8 + _k1115) * _k8
-        + (_k1116 * _k7 + _k1075) * _k7 + _k1122 + _k144 * (_k1123 * _k144 + _k1124)
-        + (_k1125 + _k1126 * _k597) * _k597 + _k143 * (_k158 + _k143 * _k1127)
-        + (_k1128 * _k309 + _k500) * _k309 + _k1134 + _k1140
-        + (_k1003 + _k1141 * _k596) * _k596) + (_k310 * (_k1142 + _k310 * _k1143));
-    let _k1145 = 1.0
-        / (-(_k136 * _k137)
-            - _k1090 * (_k527 - _k1088 * _k1085 - _k933 * _k936 - _k1090 * _k1105)
-            - _k1080 * _k1079
-            - _k933 * (-(_k933 * _k502) + _k503 - _k1090 * _k936 - _k1088 * _k321)
-            - _k924 * (-(_k457 * _k904) - _k905 * _k917 + _k163 - _k924 * _k142)
-            - _k1088
-                * (_k322 - _k1090 * _k1085 - 0.0005426192213171667 * _k1088
-                    - _k933 * _k321)
-            - _k905 * (_k484 - _k924 * _k917 - _k905 * _k922 - _k893 * _k904)
-            + (-(_k461 * _k904) + _k1144 - _k933 * _k503 - _k924 * _k163 - _k1090 * _k527
-                - _k322 * _k1088 - _k484 * _k905) - _k1089 * _k1078
-            - (_k461 - _k905 * _k893 - _k924 * _k457 - 0.0005426192213171667 * _k904)
-                * _k904 - _k1022 * _k1023 - _k1081 * _k1009 - _k998 * _k1019);
-    let _k1146 = -(2.0 * _k235 * _k167) + 2.0 * _k185 * _k302 - _k299 * _k52;
-    let _k1147 = 2.0 * _k167 * _k487 + _k485 * _k52 - 2.0 * _k185 * _k486;
-    let _k1148 = 2.0 * _k464 * _k167 + _k463 * _k52 - 2.0 * _k462 * _k185;
-    let _k1149 = _k161 * _k144;
-    let _k1150 = -(_k1146 * _k142) - _k1147 * _k917 - _k1148 * _k457 + _k1149;
-    let _k1151 = 2.0 * _k185 * _k504 - 2.0 * _k167 * _k506 - _k505 * _k52;
-    let _k1152 = -(2.0 * _k185 * _k529) + 2.0 * _k530 * _k167 + _k528 * _k52;
-    let _k1153 = -(2.0 * _k185 * _k448) + 2.0 * _k449 * _k167 + _k451 * _k52;
-    let _k1154 = -(_k936 * _k1151) - _k1152 * _k1105 + _k1120 - _k1085 * _k1153;
-    let _k1155 = _k308 * _k310;
-    let _k1156 = -(_k321 * _k1151) + _k1155 - _k1152 * _k1085
-        - 0.0005426192213171667 * _k1153;
-    let _k1157 = _k1130 - _k91 * _k122 - _k129 * _k1031 + _k1131;
-    let _k1158 = _k1056 * _k1157;
-    let _k1159 = _k310 * _k494;
-    let _k1160 = -(_k321 * _k1153) - _k502 * _k1151 - _k1152 * _k936 + _k1159;
-    let _k1161 = _k0 * _k938;
-    let _k1162 = _k1161 * _k597;
-    let _k1163 = _k958 * _k597;
-    let _k1164 = -(_k1162 * _k952) + _k1163;
-    let _k1165 = _k966 * _k1164;
-    let _k1166 = -(_k893 * _k1148) - _k1147 * _k922 - _k1146 * _k917 + _k1111;
-    let _k1167 = _k1135 + _k1136 - _k1162 * _k948 - _k967 * _k1164;
-    let _k1168 = _k455 * _k144;
-    let _k1169 = _k1168 - _k1146 * _k457 - _k893 * _k1147
-        - 0.0005426192213171667 * _k1148;
-    let _k1170 = -(_k1150 * _k924) - _k1090 * _k1154 - _k129 * _k1089 - _k1088 * _k1156
-        - _k1158 * _k1079 - _k933 * _k1160 - _k1165 * _k1009 - _k1166 * _k905
-        - _k1167 * _k1023 - _k136 * _k122
-        + (-(_k503 * _k1151) - _k322 * _k1153 - _k1146 * _k163 - _k484 * _k1147
-            - _k461 * _k1148 - _k1152 * _k527) - _k1169 * _k904 - _k1162 * _k998;
-    let _k1171 = _k1145 * _k1170;
-    let _k1172 = _k810 * _k8;
-    let _k1173 = _k739 * _k309;
-    let _k1174 = _k886 * _k596;
-    let _k1175 = _k736 * _k143;
-    let _k1176 = _k724 * _k144;
-    let _k1177 = _k597 * _k883;
-    let _k1178 = _k7 * _k799;
-    let _k1179 = _k743 * _k310;
-    let _k1180 = base_fz
-        - (_k1172 + _k1173 + _k1174 + _k1175 + _k1176 + 1.16115091 * base_vy * base_wx
-            + _k1177 + _k1178 - 1.16115091 * base_vx * base_wy + _k1179
-            + 11.3908904271 * _k52);
-    let _k1181 = _k994 * _k1167;
-    let _k1182 = _k89 * _k8;
-    let _k1183 = _k84 + _k88 + 0.0875 * _k1182 + _k90;
-    let _k1184 = _k0 * _k1183;
-    let _k1185 = -(_k896 * _k170) + 2.0 * _k63 * _k898;
-    let _k1186 = _k901 * _k170 - 2.0 * _k183 * _k898;
-    let _k1187 = -(2.0 * _k901 * _k63) + 2.0 * _k896 * _k183;
-    let _k1188 = _k1185 * _k302 - _k299 * _k1186 - _k1187 * _k235;
-    let _k1189 = 0.0875 * _k128;
-    let _k1190 = _k1026 + _k1189 + _k1027 - _k118 * _k1184 + _k1029;
-    let _k1191 = _k132 * _k1190;
-    let _k1192 = 0.0001647932655248012 + 4.5093845e-5 - _k91 * _k1184 + _k1051
-        - _k1030 * _k1191 + _k1055 + _k1133;
-    let _k1193 = _k1056 * _k1192;
-    let _k1194 = _k8 * _k1072;
-    let _k1195 = -(0.1946 * _k128);
-    let _k1196 = -_k1115;
-    let _k1197 = -(_k7 * _k135) + _k8 * _k118 - 0.1946 * _k1182;
-    let _k1198 = _k0 * _k1197;
-    let _k1199 = _k1194 + _k1195 + _k1196 - _k1198 * _k118;
-    let _k1200 = _k1199 * _k132;
-    let _k1201 = -(0.1946 * _k1132);
-    let _k1202 = -(_k1067 * _k7);
-    let _k1203 = _k8 * _k1069;
-    let _k1204 = -(_k1199 * _k1031) + _k1201 - _k1197 * _k1024 + _k1202 + _k1203;
-    let _k1205 = _k1056 * _k1204;
-    let _k1206 = _k1004 * _k597;
-    let _k1207 = -_k1125;
-    let _k1208 = _k938 * _k597;
-    let _k1209 = 0.1946 * _k1208 + _k952 * _k597 - _k997 * _k596;
-    let _k1210 = 0.1946 * _k1163;
-    let _k1211 = _k1206 + _k1207 - _k1209 * _k953 + _k1210;
-    let _k1212 = _k966 * _k1211;
-    let _k1213 = base_wx * base_wz;
-    let _k1214 = _k1172 + _k1178;
-    let _k1215 = _k1173 + _k1179;
-    let _k1216 = _k1174 + _k1177;
-    let _k1217 = base_vx * base_vz;
-    let _k1218 = _k1175 + _k1176;
-    let _k1219 = base_my
-        - (-(0.02476124 * _k1213) - 0.1946 * _k1214 + _k144 * _k771 - 0.1946 * _k1215
-            + _k880 * _k310 + 0.1946 * _k1216 - _k784 * _k143 - _k588 * _k309
-            - 1.16115091 * _k1217 + _k8 * _k845 + 0.1946 * _k1218 - _k7 * _k858
-            + 0.00578574 * _k1213 - _k596 * _k839 + 1.16115091 * _k1217 + _k688 * _k597);
-    let _k1220 = _k310 * _k525;
-    let _k1221 = -(0.1946 * _k1120);
-    let _k1222 = _k1220 - _k522 * _k309 + _k1221;
-    let _k1223 = -_k1142;
-    let _k1224 = -(0.1946 * _k1159) + _k1223 + _k310 * _k502;
-    let _k1225 = 0.1946 * _k1111;
-    let _k1226 = _k144 * _k482;
-    let _k1227 = _k1225 - _k143 * _k477 + _k1226;
-    let _k1228 = _k310 * _k321 - 0.1946 * _k1155 - _k319 * _k309;
-    let _k1229 = -(_k143 * _k460) + _k144 * _k457 + 0.1946 * _k1168;
-    let _k1230 = -_k1124;
-    let _k1231 = _k142 * _k144 + _k1230 + 0.1946 * _k1149;
-    let _k1232 = -(2.0 * _k896 * _k166) + 2.0 * _k58 * _k898;
-    let _k1233 = -(_k186 * _k898) + 2.0 * _k901 * _k166;
-    let _k1234 = _k896 * _k186 - 2.0 * _k58 * _k901;
-    let _k1235 = -(_k1232 * _k486) + _k485 * _k1233 + _k1234 * _k487;
-    let _k1236 = _k1232 * _k302 - _k1234 * _k235 - _k299 * _k1233;
-    let _k1237 = -(_k462 * _k1232) + _k1233 * _k463 + _k1234 * _k464;
-    let _k1238 = -(_k1235 * _k917) - _k142 * _k1236 - _k1237 * _k457 + _k1231;
-    let _k1239 = 2.0 * _k928 * _k166 - _k930 * _k186;
-    let _k1240 = -(2.0 * _k927 * _k166) + 2.0 * _k930 * _k58;
-    let _k1241 = _k927 * _k186 - 2.0 * _k58 * _k928;
-    let _k1242 = _k451 * _k1239 - _k1240 * _k448 + _k449 * _k1241;
-    let _k1243 = _k530 * _k1241 + _k528 * _k1239 - _k1240 * _k529;
-    let _k1244 = _k1240 * _k504 - _k1241 * _k506 - _k1239 * _k505;
-    let _k1245 = -(_k1242 * _k321) + _k1224 - _k936 * _k1243 - _k502 * _k1244;
-    let _k1246 = -(_k1235 * _k922) - _k917 * _k1236 - _k1237 * _k893 + _k1227;
-    let _k1247 = _k310 * _k1128 + _k1223;
-    let _k1248 = 0.0086740799087429 * _k143;
-    let _k1249 = _k478 + _k1248;
-    let _k1250 = 0.0086740799087429 * _k7;
-    let _k1251 = _k1250 + _k1060;
-    let _k1252 = -(_k1126 * _k596) + _k1003;
-    let _k1253 = -(_k1114 * _k7) + _k1075;
-    let _k1254 = _k1116 * _k8 + _k1196;
-    let _k1255 = -(0.0086740799087429 * _k596);
-    let _k1256 = _k1015 + _k1255;
-    let _k1257 = _k1230 + _k144 * _k1127;
-    let _k1258 = _k158 - _k1123 * _k143;
-    let _k1259 = -(0.0086740799087429 * _k309);
-    let _k1260 = _k1259 + _k508;
-    let _k1261 = -(_k1143 * _k309) + _k500;
-    let _k1262 = _k1207 + _k1141 * _k597;
-    let _k1263 = _k1247 * _k309 - 0.0875 * _k1249 - 0.0875 * _k1251 + _k1252 * _k597
-        + _k1253 * _k8 + _k7 * _k1254 + 0.0875 * _k1256 + _k143 * _k1257 + _k1258 * _k144
-        + 0.0875 * _k1260 + _k310 * _k1261 + _k1262 * _k596;
-    let _k1264 = -(_k321 * _k1244) - _k1243 * _k1085 + _k1228
-        - 0.0005426192213171667 * _k1242;
-    let _k1265 = -(_k1242 * _k1085) + _k1222 - _k936 * _k1244 - _k1105 * _k1243;
-    let _k1266 = -(_k457 * _k1236) - 0.0005426192213171667 * _k1237 - _k1235 * _k893
-        + _k1229;
-    let _k1267 = 0.1946 * _k1137;
-    let _k1268 = _k1020 * _k597;
-    let _k1269 = -(_k1012 * _k596);
-    let _k1270 = _k1267 + _k1268 - _k1209 * _k949 - _k967 * _k1211 + _k1269;
-    let _k1271 = _k994 * _k1270;
-    let _k1272 = -(_k1238 * _k924) - _k933 * _k1245 - _k1081 * _k1211 - _k136 * _k1198
-        - _k1078 * _k1200 - _k905 * _k1246
-        + (-(_k527 * _k1243) - _k484 * _k1235 + _k1263 - _k163 * _k1236 - _k503 * _k1244
-            - _k1237 * _k461 - _k322 * _k1242) - _k1264 * _k1088 - _k1090 * _k1265
-        - _k1205 * _k1079 - _k1209 * _k1019 - _k904 * _k1266 - _k1271 * _k1022;
-    let _k1273 = _k1272 * _k1145;
-    let _k1274 = _k0 * _k1209;
-    let _k1275 = -(_k120 * _k1200) - _k1205 * _k1042 - _k969 * _k1212
-        + (_k1219
-            - (-(_k1222 * _k531) - _k1224 * _k507 - _k488 * _k1227 - _k453 * _k1228
-                - _k1229 * _k465 - _k1231 * _k303)) - _k1107 * _k1273 - _k1237 * _k894
-        - _k1235 * _k923 - _k1087 * _k1242 - _k1274 * _k950 - _k937 * _k1244
-        - _k1271 * _k980 - _k1106 * _k1243 - _k80 * _k1198 - _k926 * _k1236;
-    let _k1276 = _k928 * _k170 - 2.0 * _k930 * _k183;
-    let _k1277 = -(2.0 * _k928 * _k63) + 2.0 * _k927 * _k183;
-    let _k1278 = 2.0 * _k930 * _k63 - _k927 * _k170;
-    let _k1279 = _k1276 * _k451 + _k449 * _k1277 - _k1278 * _k448;
-    let _k1280 = _k988 * _k602 - _k992 * _k601;
-    let _k1281 = _k150 * _k918 - _k920 * _k149;
-    let _k1282 = _k1050 * _k2 - _k1 * _k1054;
-    let _k1283 = _k305 * _k1103 - _k304 * _k1101;
-    let _k1284 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k1117 + _k1220 + _k1201 + _k1267 - _k1280 * _k596
-        + _k1268 - 0.0875 * _k1129 + _k1225 - _k143 * _k1281 + _k1221 + 0.0875 * _k1139
-        + _k1203) + (-(_k1282 * _k7) - 0.0875 * _k1108 + _k1226 - _k1283 * _k309);
-    let _k1285 = _k1276 * _k528 - _k1278 * _k529 + _k530 * _k1277;
-    let _k1286 = _k1187 * _k487 - _k1185 * _k486 + _k485 * _k1186;
-    let _k1287 = -(_k462 * _k1185) + _k1187 * _k464 + _k1186 * _k463;
-    let _k1288 = _k1278 * _k504 - _k506 * _k1277 - _k1276 * _k505;
-    let _k1289 = 0.0001647932655248012 + 4.5093845e-5 + _k1102 + _k1104 + _k1121;
-    let _k1290 = -(_k1105 * _k1285) - _k1279 * _k1085 + _k1289 - _k1288 * _k936;
-    let _k1291 = 0.0875 * _k1149 + _k916 + _k480 + _k481;
-    let _k1292 = -(_k1286 * _k917) - _k1287 * _k457 - _k1188 * _k142 + _k1291;
-    let _k1293 = -(0.0875 * _k1159) + _k935 + _k523 + _k524;
-    let _k1294 = _k1293 - _k936 * _k1285 - _k1288 * _k502 - _k1279 * _k321;
-    let _k1295 = 0.0875 * _k1168 + _k890 + _k891 + _k892;
-    let _k1296 = -(_k1188 * _k457) - 0.0005426192213171667 * _k1287 - _k1286 * _k893
-        + _k1295;
-    let _k1297 = _k939 - 0.0875 * _k1208 + _k943 + _k947;
-    let _k1298 = _k0 * _k1297;
-    let _k1299 = _k1082 - 0.0875 * _k1155 + _k1083 + _k1084;
-    let _k1300 = -(_k1285 * _k1085) - 0.0005426192213171667 * _k1279 - _k1288 * _k321
-        + _k1299;
-    let _k1301 = -(0.0875 * _k1163);
-    let _k1302 = -(_k952 * _k1298) + _k1301 + _k959 + _k961 + _k963;
-    let _k1303 = 0.0001647932655248012 + 4.5093845e-5 - _k967 * _k1302 + _k1138 + _k989
-        + _k993 - _k948 * _k1298;
-    let _k1304 = _k994 * _k1303;
-    let _k1305 = 0.0001647932655248012 + 4.5093845e-5 + _k919 + _k921 + _k1112;
-    let _k1306 = -(_k1286 * _k922) + _k1305 - _k893 * _k1287 - _k1188 * _k917;
-    let _k1307 = _k966 * _k1302;
-    let _k1308 = _k1280 * _k597 + _k144 * _k1281 - 0.1946 * _k1251 + _k1070
-        + _k1282 * _k8 + 0.1946 * _k1249 + 0.1946 * _k1256 + _k526 + _k1021
-        - 0.1946 * _k1260 + _k1283 * _k310 + _k483;
-    let _k1309 = -(_k998 * _k1298) - _k1300 * _k1088 - _k1090 * _k1290 - _k1304 * _k1022
-        - _k136 * _k1184 - _k933 * _k1294 - _k905 * _k1306 - _k1307 * _k1009
-        - _k1080 * _k1192 - _k904 * _k1296
-        + (-(_k1288 * _k503) - _k1188 * _k163 - _k322 * _k1279 - _k484 * _k1286
-            - _k527 * _k1285 + _k1308 - _k461 * _k1287) - _k1078 * _k1191
-        - _k1292 * _k924;
-    let _k1310 = _k1309 * _k1145;
-    let _k1311 = -(_k1279 * _k1228) + _k1284 - _k1222 * _k1285 - _k1286 * _k1227
-        - _k1188 * _k1231 - _k1287 * _k1229 - _k1288 * _k1224 - _k1243 * _k1290
-        - _k1292 * _k1236 - _k1205 * _k1192 - _k1199 * _k1191 - _k1197 * _k1184
-        - _k1244 * _k1294 - _k1237 * _k1296 - _k1272 * _k1310 - _k1209 * _k1298
-        - _k1307 * _k1211 - _k1300 * _k1242 - _k1271 * _k1303 - _k1235 * _k1306;
-    let _k1312 = 0.0875 * _k1120;
-    let _k1313 = -(0.0875 * _k1111);
-    let _k1314 = -(0.0875 * _k1132);
-    let _k1315 = 0.0875 * _k1137;
-    let _k1316 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k1113 - _k1261 * _k309 + _k1312 + _k1312
-        - _k1252 * _k596 + _k1247 * _k310 + _k1122 + _k8 * _k1254 - _k1253 * _k7 + _k1313
-        + _k1313)
-        + (-(_k1258 * _k143) + _k1134 + _k1140 + _k144 * _k1257 + _k1314 + _k1314
-            + _k1315 + _k1315 + _k1262 * _k597);
-    let _k1317 = 1.0
-        / (-(_k1211 * _k1212) - _k1271 * _k1270 - _k1235 * _k1246 - _k1237 * _k1266
-            + (-(_k1222 * _k1243) + _k1316 - _k1237 * _k1229 - _k1224 * _k1244
-                - _k1235 * _k1227 - _k1228 * _k1242 - _k1231 * _k1236) - _k1199 * _k1200
-            - _k1244 * _k1245 - _k1197 * _k1198 - _k1205 * _k1204 - _k1209 * _k1274
-            - _k1265 * _k1243 - _k1264 * _k1242 - _k1272 * _k1273 - _k1238 * _k1236);
-    let _k1318 = _k1311 * _k1317;
-    let _k1319 = base_vy * base_vz;
-    let _k1320 = base_wy * base_wz;
-    let _k1321 = base_mx
-        - ((_k1091 + 0.0875 * _k1218 + _k1032 + _k906 + _k907 + _k1033
-            - 1.16115091 * _k1319 + _k1092 + _k970 + _k1034 + _k1035 + _k971 + _k908
-            + _k909 - 0.0875 * _k1215 + _k1093)
-            + (_k1036 + _k910 - 0.01938108 * _k1320 + _k911 + _k1094 + _k912 + _k972
-                + _k973 - 0.0875 * _k1216 + _k913 + 0.0875 * _k1214 + 0.02476124 * _k1320
-                + 1.16115091 * _k1319 + _k974 + _k1095 + _k975)
-            + (_k1037 + _k1038 + _k1039 + _k976 + _k977 + _k914 + _k1096 + _k1097
-                + _k1040 + _k978 + _k1098 + _k1099));
-    let _k1322 = -(_k80 * _k1184) - _k1188 * _k926 - _k1193 * _k1042 - _k1275 * _k1318
-        - _k1304 * _k980 - _k1087 * _k1279 - _k1307 * _k969
-        + (_k1321
-            - (-(_k303 * _k1291) - _k1293 * _k507 - _k1295 * _k465 - _k453 * _k1299
-                - _k1289 * _k531 - _k1305 * _k488)) - _k1286 * _k923 - _k1288 * _k937
-        - _k1106 * _k1285 - _k950 * _k1298 - _k120 * _k1191 - _k1107 * _k1310
-        - _k894 * _k1287;
-    let _k1323 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415
-        - 0.01169101578415 + 0.065135143962 + 0.065135143962 - 0.065135143962
-        - 0.065135143962 + _k957 + _k955 + _k124 + _k126 + _k492 + _k159 + _k160 + _k493;
-    let _k1324 = -(_k1162 * _k1209) - _k1205 * _k1157 - _k1166 * _k1235 - _k122 * _k1197
-        + (-(_k1228 * _k1153) - _k1152 * _k1222 - _k1323 - _k1224 * _k1151
-            - _k1146 * _k1231 - _k1147 * _k1227 - _k1148 * _k1229) - _k1154 * _k1243
-        - _k129 * _k1200 - _k1211 * _k1165 - _k1237 * _k1169 - _k1272 * _k1171
-        - _k1160 * _k1244 - _k1150 * _k1236 - _k1156 * _k1242 - _k1167 * _k1271;
-    let _k1325 = _k1324 * _k1317;
-    let _k1326 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k1135 + _k1109 + _k1118 + _k1130 + _k1136 + _k1119 + _k1131 + _k1110;
-    let _k1327 = -(_k1166 * _k1286) - _k1310 * _k1170 - _k1279 * _k1156 - _k1167 * _k1304
-        - _k1325 * _k1311
-        + (-(_k1293 * _k1151) - _k1305 * _k1147 - _k1146 * _k1291 - _k1152 * _k1289
-            + _k1326 - _k1148 * _k1295 - _k1299 * _k1153) - _k122 * _k1183
-        - _k1158 * _k1192 - _k1288 * _k1160 - _k1162 * _k1297 - _k1150 * _k1188
-        - _k1154 * _k1285 - _k1169 * _k1287 - _k1165 * _k1302 - _k129 * _k1191;
-    let _k1328 = -(0.1946 * _k1117);
-    let _k1329 = -(0.1946 * _k1129);
-    let _k1330 = 0.1946 * _k1139;
-    let _k1331 = 0.1946 * _k1108;
-    let _k1332 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
-        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
-        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k1113 + _k1328
-        + _k1328)
-        + (_k1102 + _k1051 + _k1122 + _k919 + _k1104 + _k989 + _k1329 + _k1329 + _k1330
-            + _k1330 + _k1055 + _k1134 + _k1331 + _k1331 + _k993 + _k1140) + (_k921);
-    let _k1333 = -(_k1307 * _k1302) - _k1191 * _k1190 - _k1311 * _k1318 - _k1310 * _k1309
-        - _k1300 * _k1279 - _k1183 * _k1184
-        + (-(_k1279 * _k1299) - _k1188 * _k1291 - _k1288 * _k1293 + _k1332
-            - _k1287 * _k1295 - _k1305 * _k1286 - _k1285 * _k1289) - _k1287 * _k1296
-        - _k1297 * _k1298 - _k1288 * _k1294 - _k1292 * _k1188 - _k1286 * _k1306
-        - _k1285 * _k1290 - _k1304 * _k1303 - _k1193 * _k1192;
-    let _k1334 = 1.0 / _k1333;
-    let _k1335 = _k1327 * _k1334;
-    let _k1336 = -(_k120 * _k133) - _k1107 * _k1171 - _k1152 * _k1106
-        + (_k1180
-            - (-(_k1155 * _k453) - _k1168 * _k465 - _k1111 * _k488 - _k507 * _k1159
-                - _k1149 * _k303 - _k1120 * _k531)) - _k926 * _k1146 - _k80 * _k122
-        - _k1181 * _k980 - _k969 * _k1165 - _k1147 * _k923 - _k1162 * _k950
-        - _k1322 * _k1335 - _k1148 * _k894 - _k937 * _k1151 - _k1087 * _k1153
-        - _k1325 * _k1275 - _k1158 * _k1042;
-    let _k1337 = -(_k122 * _k1182) - _k1158 * _k1157 - _k1325 * _k1324
-        + (2.50000279 - _k1147 * _k1111 - _k1149 * _k1146 - _k1155 * _k1153
-            - _k1151 * _k1159 - _k1168 * _k1148 - _k1152 * _k1120) - _k1167 * _k1181
-        - _k1162 * _k1208 - _k1150 * _k1146 - _k1151 * _k1160 - _k1335 * _k1327
-        - _k1164 * _k1165 - _k1166 * _k1147 - _k133 * _k129 - _k1156 * _k1153
-        - _k1152 * _k1154 - _k1169 * _k1148 - _k1171 * _k1170;
-    let _k1338 = 1.0 / _k1337;
-    let _k1339 = _k449 * _k170 + 2.0 * _k451 * _k63 - 2.0 * _k183 * _k448;
-    let _k1340 = -(2.0 * _k63 * _k505) - _k170 * _k506 + 2.0 * _k183 * _k504;
-    let _k1341 = _k530 * _k170 + 2.0 * _k528 * _k63 - 2.0 * _k183 * _k529;
-    let _k1342 = _k491 - _k1339 * _k321 - _k1340 * _k502 - _k1341 * _k936;
-    let _k1343 = -(2.0 * _k166 * _k506) - 2.0 * _k58 * _k505 + _k186 * _k504;
-    let _k1344 = _k1057 + _k1058 - _k119 * _k5;
-    let _k1345 = _k1344 * _k132;
-    let _k1346 = -(_k1345 * _k1030) - _k5 * _k1024;
-    let _k1347 = _k1056 * _k1346;
-    let _k1348 = _k464 * _k170 + 2.0 * _k63 * _k463 - 2.0 * _k462 * _k183;
-    let _k1349 = _k170 * _k487 + 2.0 * _k485 * _k63 - 2.0 * _k183 * _k486;
-    let _k1350 = -(_k235 * _k170) + 2.0 * _k183 * _k302 - 2.0 * _k299 * _k63;
-    let _k1351 = -(0.0005426192213171667 * _k1348) + _k454 - _k1349 * _k893
-        - _k1350 * _k457;
-    let _k1352 = -(_k893 * _k1348) - _k1350 * _k917 - _k1349 * _k922;
-    let _k1353 = _k999 + _k1000 - _k996 * _k953;
-    let _k1354 = -(_k1340 * _k321) - 0.0005426192213171667 * _k1339 - _k1341 * _k1085
-        + _k312;
-    let _k1355 = _k0 * _k996;
-    let _k1356 = -(_k948 * _k1355) - _k967 * _k1353;
-    let _k1357 = _k994 * _k1356;
-    let _k1358 = _k153 - _k1350 * _k142 - _k1349 * _k917 - _k1348 * _k457;
-    let _k1359 = -(_k936 * _k1340) - _k1339 * _k1085 - _k1341 * _k1105;
-    let _k1360 = -(_k1352 * _k905)
-        + (-(_k1340 * _k503) - _k1339 * _k322 - _k1326 - _k484 * _k1349 - _k527 * _k1341
-            - _k461 * _k1348 - _k1350 * _k163) - _k1081 * _k1353 - _k1351 * _k904
-        - _k1345 * _k1078 - _k1354 * _k1088 - _k998 * _k1355 - _k136 * _k6
-        - _k1022 * _k1357 - _k1080 * _k1346 - _k1358 * _k924 - _k933 * _k1342
-        - _k1090 * _k1359;
-    let _k1361 = _k1360 * _k1145;
-    let _k1362 = _k1259 + _k478 + _k1250 + _k1015 + _k508 + _k1248 + _k1255 + _k1060;
-    let _k1363 = _k966 * _k1353;
-    let _k1364 = -(_k1272 * _k1361) - _k1352 * _k1235
-        + (-(_k1340 * _k1224) - _k1339 * _k1228 - _k1341 * _k1222 - _k1349 * _k1227
-            - _k1350 * _k1231 + _k1362 - _k1348 * _k1229) - _k1354 * _k1242
-        - _k1205 * _k1346 - _k5 * _k1198 - _k1209 * _k1355 - _k1342 * _k1244
-        - _k1358 * _k1236 - _k1237 * _k1351 - _k1359 * _k1243 - _k1345 * _k1199
-        - _k1357 * _k1270 - _k1363 * _k1211;
-    let _k1365 = _k1317 * _k1364;
-    let _k1366 = -(_k1347 * _k1192) - _k1351 * _k1287 - _k1361 * _k1309 - _k1358 * _k1188
-        - _k1311 * _k1365 - _k1357 * _k1303
-        + (-(_k1293 * _k1340) - _k1339 * _k1299 - _k1349 * _k1305 - _k1348 * _k1295
-            - _k1341 * _k1289 - _k1350 * _k1291) - _k1354 * _k1279 - _k1307 * _k1353
-        - _k1345 * _k1190 - _k1285 * _k1359 - _k5 * _k1184 - _k996 * _k1298
-        - _k1288 * _k1342 - _k1352 * _k1286;
-    let _k1367 = _k1366 * _k1334;
-    let _k1368 = _k7 * _k121;
-    let _k1369 = _k1368 * _k118 - _k1076;
-    let _k1370 = _k1061 + _k1062 - _k1369 * _k1031 + _k91 * _k1368;
-    let _k1371 = _k1056 * _k1370;
-    let _k1372 = _k1161 * _k596;
-    let _k1373 = -(_k186 * _k529) + 2.0 * _k530 * _k166 + 2.0 * _k58 * _k528;
-    let _k1374 = 2.0 * _k58 * _k451 - _k186 * _k448 + 2.0 * _k449 * _k166;
-    let _k1375 = -(_k502 * _k1343) - _k936 * _k1373 - _k1374 * _k321 - _k495;
-    let _k1376 = 2.0 * _k58 * _k485 + 2.0 * _k166 * _k487 - _k186 * _k486;
-    let _k1377 = 2.0 * _k464 * _k166 + 2.0 * _k58 * _k463 - _k462 * _k186;
-    let _k1378 = _k186 * _k302 - 2.0 * _k58 * _k299 - 2.0 * _k235 * _k166;
-    let _k1379 = -(_k1376 * _k917) - _k1377 * _k457 - _k162 - _k1378 * _k142;
-    let _k1380 = -(0.0005426192213171667 * _k1377) - _k1378 * _k457 - _k1376 * _k893
-        - _k456;
-    let _k1381 = -_k1006 + _k952 * _k1372;
-    let _k1382 = _k966 * _k1381;
-    let _k1383 = -(_k964 * _k1382) + _k948 * _k1372 + _k1014 + _k1016;
-    let _k1384 = _k994 * _k1383;
-    let _k1385 = -(_k1343 * _k321) - 0.0005426192213171667 * _k1374 - _k311
-        - _k1373 * _k1085;
-    let _k1386 = -(_k1374 * _k1085) - _k1105 * _k1373 + _k509 - _k936 * _k1343;
-    let _k1387 = -(_k1377 * _k893) + _k479 - _k1378 * _k917 - _k1376 * _k922;
-    let _k1388 = -(_k933 * _k1375)
-        + (-(_k1343 * _k503) - _k1378 * _k163 + _k1323 - _k484 * _k1376 - _k1374 * _k322
-            - _k1377 * _k461 - _k527 * _k1373) - _k1385 * _k1088 - _k1369 * _k1089
-        - _k1090 * _k1386 - _k1387 * _k905 - _k1371 * _k1079 - _k1380 * _k904
-        - _k1382 * _k1009 - _k924 * _k1379 + _k136 * _k1368 + _k998 * _k1372
-        - _k1022 * _k1384;
-    let _k1389 = -(_k1371 * _k1204) + _k1209 * _k1372 - _k1369 * _k1200 - _k1375 * _k1244
-        - _k1379 * _k1236 - _k1380 * _k1237 - _k1384 * _k1270
-        + (-(_k1374 * _k1228) - _k1222 * _k1373 - _k1378 * _k1231 - _k1377 * _k1229
-            - _k1376 * _k1227 - _k1343 * _k1224) - _k1385 * _k1242 - _k1382 * _k1211
-        + _k1197 * _k1368 - _k1386 * _k1243 - _k1387 * _k1235 - _k1273 * _k1388;
-    let _k1390 = _k1317 * _k1389;
-    let _k1391 = -(_k1311 * _k1390) - _k1188 * _k1379
-        + (-(_k1378 * _k1291) - _k1377 * _k1295 - _k1289 * _k1373 - _k1305 * _k1376
-            - _k1374 * _k1299 - _k1293 * _k1343 - _k1362) - _k1388 * _k1310
-        - _k1382 * _k1302 - _k1288 * _k1375 - _k1385 * _k1279 - _k1286 * _k1387
-        - _k1371 * _k1192 - _k1303 * _k1384 + _k1297 * _k1372 - _k1386 * _k1285
-        - _k1380 * _k1287 - _k1369 * _k1191 + _k1183 * _k1368;
-    let _k1392 = -(_k1162 * _k996) - _k1345 * _k129 - _k1158 * _k1346 - _k122 * _k5
-        - _k1352 * _k1147 - _k1354 * _k1153 - _k1152 * _k1359 - _k1148 * _k1351
-        - _k1358 * _k1146 - _k1367 * _k1327 - _k1167 * _k1357 - _k1324 * _k1365
-        - _k1165 * _k1353
-        + (-(_k1350 * _k1149) - _k1339 * _k1155 - _k1349 * _k1111 - _k1340 * _k1159
-            - _k1168 * _k1348 - _k1341 * _k1120) - _k1361 * _k1170 - _k1342 * _k1151;
-    let _k1393 = _k1338 * _k1392;
-    let _k1394 = -(_k1380 * _k1148) - _k1382 * _k1164 - _k1385 * _k1153 - _k1391 * _k1335
-        - _k1371 * _k1157 - _k1152 * _k1386 - _k1167 * _k1384 + _k1372 * _k1208
-        - _k1324 * _k1390 - _k133 * _k1369 - _k1375 * _k1151 + _k1182 * _k1368
-        - _k1387 * _k1147
-        + (-(_k1376 * _k1111) - _k1377 * _k1168 - _k1343 * _k1159 - _k1120 * _k1373
-            - _k1378 * _k1149 - _k1374 * _k1155) - _k1146 * _k1379 - _k1388 * _k1171;
-    let _k1395 = (-(_k1342 * _k1343) - _k1367 * _k1391 - _k1358 * _k1378
-        - _k1345 * _k1369 + _k5 * _k1368 - _k1361 * _k1388 - _k1371 * _k1346
-        - _k1377 * _k1351 - _k1374 * _k1354 + _k996 * _k1372 - _k1357 * _k1383
-        - _k1359 * _k1373
-        + (_k495 * _k1340 + _k1350 * _k162 + _k1348 * _k456 - _k479 * _k1349
-            - _k1341 * _k509 + _k1339 * _k311) - _k1382 * _k1353 - _k1352 * _k1376
-        - _k1393 * _k1394) + (-(_k1364 * _k1390));
-    let _k1396 = _k1338 * _k1394;
-    let _k1397 = _k1391 * _k1334;
-    let _k1398 = _k1369 * _k132;
-    let _k1399 = _k1388 * _k1145;
-    let _k1400 = (2.50000279 + _k1374 * _k311 + _k1378 * _k162 + _k1377 * _k456
-        - _k509 * _k1373 + _k495 * _k1343 - _k479 * _k1376 - _k134 * _k1368
-        - _k1383 * _k1384 - _k1371 * _k1370 - _k1389 * _k1390 - _k1387 * _k1376
-        - _k1382 * _k1381 - _k1378 * _k1379 - _k1386 * _k1373 - _k1394 * _k1396
-        - _k1377 * _k1380 - _k1375 * _k1343 - _k1374 * _k1385 - _k1391 * _k1397
-        - _k995 * _k1372 - _k1369 * _k1398) + (-(_k1388 * _k1399));
-    let _k1401 = 1.0 / _k1400;
-    let _k1402 = _k1395 * _k1401;
-    let _k1403 = 1.0
-        / ((-(_k1393 * _k1392) - _k1395 * _k1402 - _k1352 * _k1349 - _k6 * _k5
-            - _k1341 * _k1359 - _k1360 * _k1361
-            + (2.50000279 - _k454 * _k1348 - _k153 * _k1350 - _k1339 * _k312
-                - _k491 * _k1340) - _k1358 * _k1350 - _k1363 * _k1353 - _k1367 * _k1366
-            - _k1345 * _k1344 - _k1356 * _k1357 - _k1347 * _k1346 - _k996 * _k1355
-            - _k1348 * _k1351 - _k1340 * _k1342)
-            + (-(_k1365 * _k1364) - _k1339 * _k1354));
-    let _k1404 = base_fy
-        - (-(1.16115091 * base_vz * base_wx) + _k884 + _k800 + _k740 + _k744 + _k887
-            + 22.7817808542 * _k58 + _k811 + 1.16115091 * base_vx * base_wz + _k725
-            + _k737);
-    let _k1405 = (-(_k1382 * _k969) - _k1336 * _k1396 - _k1275 * _k1390 - _k1376 * _k923
-        - _k937 * _k1343
-        + (_k1404
-            - (-(_k479 * _k488) + _k456 * _k465 + _k453 * _k311 + _k162 * _k303
-                + _k495 * _k507 - _k509 * _k531)) - _k980 * _k1384 + _k950 * _k1372
-        - _k1378 * _k926 - _k1374 * _k1087 - _k1397 * _k1322 + _k80 * _k1368
-        - _k1042 * _k1371 - _k120 * _k1398 - _k1377 * _k894 - _k1107 * _k1399)
-        + (-(_k1106 * _k1373));
-    let _k1406 = base_fx
-        - ((_k589 + _k781 + _k835 + 22.7817808542 * _k63 + _k590 + _k590 + _k590 + _k590
-            + _k859 + _k782 + _k840 + _k841 + _k591 + 1.16115091 * base_vz * base_wy
-            + _k846 - 1.16115091 * base_vy * base_wz)
-            + (_k847 + _k860 + _k593 + _k848 + _k849 + _k571 + _k842 + _k861 + _k574
-                + _k838 + _k850));
-    let _k1407 = (-(_k1348 * _k894) - _k1275 * _k1365 - _k1349 * _k923 - _k1367 * _k1322
-        - _k80 * _k6 - _k1363 * _k969 - _k1107 * _k1361 - _k950 * _k1355 - _k1350 * _k926
-        - _k937 * _k1340 - _k1106 * _k1341 - _k1347 * _k1042 - _k1402 * _k1405
-        + (-(-(_k491 * _k507) - _k454 * _k465 - _k153 * _k303 - _k453 * _k312) + _k1406)
-        - _k1339 * _k1087 - _k1336 * _k1393) + (-(_k1357 * _k980) - _k1345 * _k120);
-    let _k1408 = _k1403 * _k1407;
-    let _k1409 = -(_k1402 * _k1408) + _k1401 * _k1405;
-    let _k1410 = _k1336 * _k1338 - _k1409 * _k1396 - _k1393 * _k1408;
-    let _k1411 = _k1322 * _k1334 - _k1409 * _k1397 - _k1410 * _k1335 - _k1367 * _k1408;
-    let _k1412 = -(_k1409 * _k1390) + _k1275 * _k1317 - _k1365 * _k1408 - _k1325 * _k1410
-        - _k1411 * _k1318;
-    let _k1413 = -(_k1273 * _k1412) - _k1410 * _k1171 - _k1361 * _k1408 - _k1411 * _k1310
-        + _k1107 * _k1145 - _k1409 * _k1399;
-    let _k1414 = -(_k1410 * _k1158) - _k1409 * _k1371 + _k1056 * _k1042 - _k1193 * _k1411
-        - _k1347 * _k1408 - _k1413 * _k1080 - _k1205 * _k1412;
-    let _k1415 = -(_k1409 * _k1398) - _k1345 * _k1408 + _k120 * _k132 - _k1410 * _k133
-        - _k1031 * _k1414 - _k1412 * _k1200 - _k1411 * _k1191 - _k1089 * _k1413;
-    let _k1416 = -(_k137 * _k1413) - _k6 * _k1408 + _k1409 * _k1368 + _k0 * _k80
-        - _k1412 * _k1198 - _k1411 * _k1184 - _k1410 * _k122 - _k119 * _k1415
-        - _k1024 * _k1414;
-    let _k1417 = _k80
-        - (_k91 * _k1414 + _k136 * _k1413 + _k5 * _k1408 + 0.0005426192213171667 * _k1416
-            + _k1411 * _k1183 + _k1415 * _k118 + _k1412 * _k1197 - _k1409 * _k134
-            + _k1410 * _k1182);
-    let _k1418 = -(_k1409 * _k1384) + _k994 * _k980 - _k1271 * _k1412 - _k1410 * _k1181
-        - _k1413 * _k1023 - _k1357 * _k1408 - _k1304 * _k1411;
-    let _k1419 = -(_k1411 * _k1307) - _k1413 * _k1081 - _k1363 * _k1408 - _k1410 * _k1165
-        - _k1412 * _k1212 - _k1409 * _k1382 - _k1418 * _k967 + _k966 * _k969;
-    let _k1420 = -(_k1162 * _k1410) - _k1419 * _k953 - _k1355 * _k1408 - _k1412 * _k1274
-        - _k1413 * _k1019 + _k1409 * _k1372 + _k0 * _k950 - _k1418 * _k949
-        - _k1411 * _k1298;
-    let _k1421 = -(0.0005426192213171667 * _k1420 + _k996 * _k1408 + _k1411 * _k1297
-        + _k948 * _k1418 + _k1410 * _k1208 + _k952 * _k1419 - _k995 * _k1409
-        + _k1209 * _k1412 + _k998 * _k1413) + _k950;
-    let _k1422 = _k1301 + _k959 + _k961 + _k963;
-    let _k1423 = _k1003 + _k1005 + _k1007 + _k1008;
-    let _k1424 = _k1206 + _k1207 + _k1210;
-    let _k1425 = _k959 + _k961 + _k963;
-    let _k1426 = tau_HR_HFE + _k968 - _k1421 * _k953
-        - (_k1411 * _k1422 - _k1409 * _k1006 + _k1001 * _k1408 + _k1413 * _k1423
-            + _k1412 * _k1424 + _k952 * _k1420 + _k1418 * _k1425 + _k1004 * _k1419
-            + _k1410 * _k1163);
-    let _k1427 = -_k303;
-    let _k1428 = -(_k1350 * _k1408) - _k924 * _k1413 - _k1410 * _k1146 - _k1412 * _k1236
-        + _k1427 - _k1409 * _k1378 - _k1188 * _k1411;
-    let _k1429 = -_k488;
-    let _k1430 = _k1429 - _k1410 * _k1147 - _k1409 * _k1376 - _k1412 * _k1235
-        - _k1413 * _k905 - _k1286 * _k1411 - _k1349 * _k1408;
-    let _k1431 = -_k465;
-    let _k1432 = -(_k1237 * _k1412) - _k1377 * _k1409 + _k1431 - _k1410 * _k1148
-        - _k1411 * _k1287 - _k1413 * _k904 - _k1348 * _k1408;
-    let _k1433 = _k925
-        - (_k1412 * _k1231 + _k153 * _k1408 + _k1428 * _k142 + _k1413 * _k163
-            + _k1410 * _k1149 + _k1430 * _k917 + _k1432 * _k457 - _k1409 * _k162
-            + _k1411 * _k1291);
-    let _k1434 = 0.0001647932655248012 + 4.5093845e-5 + _k1051 + _k1055 + _k1133;
-    let _k1435 = _k1201 + _k1202 + _k1203;
-    let _k1436 = _k1026 + _k1027 + _k1029;
-    let _k1437 = _k1064 + _k1068 + _k1070;
-    let _k1438 = _k1071 + _k1073 + _k1075 + _k1077;
-    let _k1439 = _k1194 + _k1195 + _k1196;
-    let _k1440 = _k1026 + _k1189 + _k1027 + _k1029;
-    let _k1441 = -(_k119 * _k1417) + (tau_FL_HFE + _k116)
-        - (_k1413 * _k1438 + _k1439 * _k1412 + _k1410 * _k128 + _k1440 * _k1411
-            - _k1409 * _k1076 + _k1059 * _k1408 + _k1436 * _k1414 + _k1415 * _k1072
-            + _k1416 * _k118);
-    let _k1442 = -(_k1410 * _k1132 + _k1063 * _k1409 + _k1411 * _k1434 + _k1412 * _k1435
-        + _k1415 * _k1436 + _k1416 * _k91
-        + (0.0001647932655248012 + 4.5093845e-5 + _k1051 + _k1055) * _k1414
-        + _k1437 * _k1413) - _k1031 * _k1441 + (tau_FL_HAA + _k1041) - _k1417 * _k1024;
-    let _k1443 = -_k453;
-    let _k1444 = _k1443 - _k1413 * _k1088 - _k1410 * _k1153 - _k1339 * _k1408
-        - _k1412 * _k1242 - _k1411 * _k1279 - _k1374 * _k1409;
-    let _k1445 = -_k507;
-    let _k1446 = -(_k1412 * _k1244) - _k933 * _k1413 - _k1409 * _k1343 + _k1445
-        - _k1288 * _k1411 - _k1410 * _k1151 - _k1340 * _k1408;
-    let _k1447 = -_k531;
-    let _k1448 = _k1447 - _k1341 * _k1408 - _k1152 * _k1410 - _k1412 * _k1243
-        - _k1411 * _k1285 - _k1090 * _k1413 - _k1409 * _k1373;
-    let _k1449 = _k1100
-        - (_k1410 * _k1120 + _k1444 * _k1085 + _k527 * _k1413 + _k1411 * _k1289
-            + _k1412 * _k1222 + _k936 * _k1446 + _k1105 * _k1448 + _k1409 * _k509);
-    let _k1450 = 0.0001647932655248012 + 4.5093845e-5 + _k1138 + _k989 + _k993;
-    let _k1451 = _k1267 + _k1268 + _k1269;
-    let _k1452 = _k1013 + _k1018 + _k1021;
-    let _k1453 = tau_HR_HAA + _k979
-        - (_k1418 * (0.0001647932655248012 + 4.5093845e-5 + _k989 + _k993)
-            + _k1411 * _k1450 + _k1412 * _k1451 + _k1419 * _k1425 + _k1409 * _k1017
-            + _k1137 * _k1410 + _k1413 * _k1452 + _k948 * _k1420) - _k1421 * _k949
-        - _k967 * _k1426;
-    let _k1454 = _k1086
-        - (_k312 * _k1408 + _k322 * _k1413 + 0.0005426192213171667 * _k1444
-            + _k1411 * _k1299 - _k1409 * _k311 + _k1446 * _k321 + _k1410 * _k1155
-            + _k1085 * _k1448 + _k1412 * _k1228);
-    let _k1455 = -(_k1444 * _k321 + _k502 * _k1446 + _k1410 * _k1159 + _k1293 * _k1411
-        + _k491 * _k1408 + _k936 * _k1448 + _k1412 * _k1224 - _k495 * _k1409
-        + _k1413 * _k503) + _k934;
-    let _k1456 = _k915
-        - (_k479 * _k1409 + _k484 * _k1413 + _k1412 * _k1227 + _k1305 * _k1411
-            + _k893 * _k1432 + _k1430 * _k922 + _k1410 * _k1111 + _k1428 * _k917);
-    let _k1457 = -(_k1411 * _k1295 + 0.0005426192213171667 * _k1432 - _k1409 * _k456
-        + _k461 * _k1413 + _k454 * _k1408 + _k893 * _k1430 + _k1428 * _k457
-        + _k1168 * _k1410 + _k1412 * _k1229) + _k889;
-    let _k1458 = -(_k933 * _k1455) - _k1080 * _k1442 - _k905 * _k1456
-        + (_k888
-            - ((_k1444 * _k322 + _k1411 * _k1308 + _k461 * _k1432 + _k998 * _k1420
-                + _k1412 * _k1263 + _k1428 * _k163 - _k1408 * _k1326 + _k1437 * _k1414
-                + _k503 * _k1446 + _k484 * _k1430 + _k1323 * _k1409 + _k136 * _k1416
-                + _k1423 * _k1419 + _k1415 * _k1438 + _k1413 * _k1144 + _k1418 * _k1452)
-                + (_k527 * _k1448))) - _k1090 * _k1449 - _k1088 * _k1454
-        - _k1089 * _k1441 - _k1081 * _k1426 - _k137 * _k1417 - _k924 * _k1433
-        - _k1453 * _k1023 - _k1457 * _k904 - _k1421 * _k1019;
-    let _k1459 = -(_k1455 * _k1244) - _k1426 * _k1212 - _k1237 * _k1457 - _k1441 * _k1200
-        - _k1433 * _k1236 - _k1242 * _k1454 - _k1271 * _k1453 - _k1273 * _k1458
-        - _k1205 * _k1442 - _k1235 * _k1456 - _k1417 * _k1198 - _k1421 * _k1274
-        - _k1449 * _k1243
-        + (_k1219
-            - ((_k1411 * _k1284 + _k1362 * _k1408 + _k1412 * _k1316 + _k1418 * _k1451
-                + _k1222 * _k1448 + _k1428 * _k1231 + _k1444 * _k1228 + _k1209 * _k1420
-                + _k1224 * _k1446 + _k1435 * _k1414 + _k1416 * _k1197 + _k1439 * _k1415
-                + _k1413 * _k1263 + _k1424 * _k1419 + _k1432 * _k1229 + _k1430 * _k1227)
-                + (-(_k1323 * _k1410))));
-    let _k1460 = -(_k1193 * _k1442) - _k1310 * _k1458 - _k1421 * _k1298 - _k1279 * _k1454
-        - _k1288 * _k1455 - _k1191 * _k1441 - _k1307 * _k1426
-        + (-((_k1416 * _k1183 + _k1293 * _k1446 + _k1410 * _k1326 + _k1297 * _k1420
-            + _k1412 * _k1284 + _k1413 * _k1308 + _k1440 * _k1415 + _k1428 * _k1291
-            + _k1411 * _k1332 + _k1418 * _k1450 + _k1305 * _k1430 + _k1434 * _k1414
-            + _k1432 * _k1295 - _k1409 * _k1362 + _k1444 * _k1299 + _k1289 * _k1448)
-            + (_k1422 * _k1419)) + _k1321) - _k1457 * _k1287 - _k1304 * _k1453
-        - _k1449 * _k1285 - _k1318 * _k1459 - _k1188 * _k1433 - _k1417 * _k1184
-        - _k1286 * _k1456;
-    let _k1461 = -(_k1171 * _k1458) - _k1165 * _k1426 - _k1147 * _k1456 - _k1335 * _k1460
-        - _k1433 * _k1146 - _k1148 * _k1457 - _k1181 * _k1453 - _k1455 * _k1151
-        - _k1454 * _k1153 - _k1162 * _k1421 - _k133 * _k1441
-        + (_k1180
-            - (2.50000279 * _k1410 + _k1416 * _k1182 + _k1137 * _k1418 + _k1430 * _k1111
-                + _k1446 * _k1159 + _k1168 * _k1432 + _k1420 * _k1208 + _k1419 * _k1163
-                + _k1411 * _k1326 + _k1132 * _k1414 + _k128 * _k1415 - _k1323 * _k1412
-                + _k1120 * _k1448 + _k1149 * _k1428 + _k1444 * _k1155)) - _k1152 * _k1449
-        - _k1158 * _k1442 - _k122 * _k1417 - _k1325 * _k1459;
-    let _k1462 = (-(_k1461 * _k1396) - _k1382 * _k1426 - _k1458 * _k1399
-        + (_k1404
-            - (_k1323 * _k1413 + _k1418 * _k1017 - _k1444 * _k311 - _k1432 * _k456
-                - _k1076 * _k1415 + _k479 * _k1430 + _k509 * _k1448 + _k1063 * _k1414
-                - _k1006 * _k1419 - _k162 * _k1428 - _k995 * _k1420 - _k495 * _k1446
-                + 2.50000279 * _k1409 - _k1416 * _k134 - _k1411 * _k1362))
-        - _k1455 * _k1343 - _k1398 * _k1441 - _k1374 * _k1454 - _k1449 * _k1373
-        - _k1453 * _k1384 - _k1397 * _k1460 - _k1376 * _k1456 + _k1417 * _k1368
-        - _k1433 * _k1378 - _k1371 * _k1442 + _k1421 * _k1372 - _k1377 * _k1457)
-        + (-(_k1459 * _k1390));
-    let _k1463 = (-(_k6 * _k1417) - _k1363 * _k1426 - _k1350 * _k1433 - _k1347 * _k1442
-        - _k1341 * _k1449 - _k1357 * _k1453 - _k1339 * _k1454 - _k1402 * _k1462
-        - _k1457 * _k1348 - _k1421 * _k1355 - _k1345 * _k1441 - _k1361 * _k1458
-        - _k1393 * _k1461 - _k1367 * _k1460 - _k1349 * _k1456
-        + (_k1406
-            - (_k1416 * _k5 + _k1059 * _k1415 + 2.50000279 * _k1408 + _k491 * _k1446
-                + _k1001 * _k1419 - _k1413 * _k1326 + _k153 * _k1428 + _k1412 * _k1362
-                + _k1444 * _k312 + _k996 * _k1420 + _k454 * _k1432)))
-        + (-(_k1365 * _k1459) - _k1455 * _k1340);
-    let _k1464 = _k1463 * _k1403;
-    let _k1465 = _k1464 + _k1408;
-    let _k1466 = _k1401 * _k1462 - _k1464 * _k1402;
-    let _k1467 = _k1409 + _k1466;
-    let _k1468 = _k1338 * _k1461 - _k1393 * _k1464 - _k1466 * _k1396;
-    let _k1469 = _k1410 + _k1468;
-    let _k1470 = -(_k1335 * _k1468) - _k1466 * _k1397 + _k1334 * _k1460
-        - _k1367 * _k1464;
-    let _k1471 = _k1470 + _k1411;
-    let _k1472 = -(_k1365 * _k1464) - _k1325 * _k1468 - _k1466 * _k1390 + _k1317 * _k1459
-        - _k1470 * _k1318;
-    let _k1473 = _k1412 + _k1472;
-    let _k1474 = -(_k1171 * _k1468) - _k1361 * _k1464 - _k1273 * _k1472 + _k1145 * _k1458
-        - _k1470 * _k1310 - _k1466 * _k1399;
-    let _k1475 = _k1413 + _k1474;
-    let _k1476 = -(_k1466 * _k1371) - _k1158 * _k1468 - _k1205 * _k1472 - _k1080 * _k1474
-        - _k1347 * _k1464 + _k1056 * _k1442 - _k1193 * _k1470;
-    let _k1477 = -(_k1345 * _k1464) - _k1031 * _k1476 - _k1466 * _k1398 - _k1089 * _k1474
-        - _k133 * _k1468 + _k132 * _k1441 - _k1472 * _k1200 - _k1470 * _k1191;
-    let _k1478 = -(_k1181 * _k1468) - _k1357 * _k1464 - _k1474 * _k1023 - _k1271 * _k1472
-        - _k1466 * _k1384 - _k1470 * _k1304 + _k994 * _k1453;
-    let _k1479 = _k966 * _k1426 - _k1081 * _k1474 - _k1472 * _k1212 - _k967 * _k1478
-        - _k1466 * _k1382 - _k1165 * _k1468 - _k1363 * _k1464 - _k1470 * _k1307;
-    _out[0] = _k1465;
-    _out[1] = _k1467;
-    _out[2] = _k1469;
-    _out[3] = _k1471;
-    _out[4] = _k1473;
-    _out[5] = _k1475;
-    _out[6] = _k1476 + _k1414;
-    _out[7] = _k1477 + _k1415;
-    _out[8] = _k1416
-        + (-(_k122 * _k1468) - _k1024 * _k1476 - _k6 * _k1464 - _k137 * _k1474
-            - _k1472 * _k1198 + _k1466 * _k1368 + _k0 * _k1417 - _k1470 * _k1184
-            - _k1477 * _k119);
-    _out[9] = _k1418 + _k1478;
-    _out[10] = _k1479 + _k1419;
-    _out[11] = -(_k1472 * _k1274) + _k1466 * _k1372 - _k1478 * _k949 - _k1162 * _k1468
-        - _k1464 * _k1355 - _k1470 * _k1298 - _k1479 * _k953 + _k0 * _k1421
-        - _k1019 * _k1474 + _k1420;
-    _out[12] = _k1443 - _k1088 * _k1475 - _k1471 * _k1279 - _k1242 * _k1473
-        - _k1469 * _k1153 - _k1339 * _k1465 - _k1374 * _k1467;
-    _out[13] = -(_k933 * _k1475) - _k1340 * _k1465 - _k1473 * _k1244 + _k1445
-        - _k1469 * _k1151 - _k1343 * _k1467 - _k1288 * _k1471;
-    _out[14] = -(_k1090 * _k1475) + _k1447 - _k1243 * _k1473 - _k1285 * _k1471
-        - _k1152 * _k1469 - _k1341 * _k1465 - _k1373 * _k1467;
-    _out[15] = -(_k1465 * _k1348) - _k1377 * _k1467 + _k1431 - _k1471 * _k1287
-        - _k904 * _k1475 - _k1237 * _k1473 - _k1469 * _k1148;
-    _out[16] = -(_k1473 * _k1236) - _k1378 * _k1467 - _k1350 * _k1465 - _k924 * _k1475
-        + _k1427 - _k1188 * _k1471 - _k1469 * _k1146;
-    _out[17] = _k1429 - _k1286 * _k1471 - _k1376 * _k1467 - _k905 * _k1475
-        - _k1469 * _k1147 - _k1235 * _k1473 - _k1349 * _k1465;
+    let _k182 = 0.014 * _k170;
+    let _k183 = 0.03745 * _k170;
+    let _k184 = -(0.16 * _k179);
+    let _k185 = base_z + _k171 + _k173 + _k174 + _k181 + _k182
+        - (base_z + _k173 + _k174 + _k182) + _k183 + _k184;
+    let _k186 = _k165 * _k170 - _k136 * _k185;
+    let _k187 = base_z - (base_z + _k173 + _k174) + _k171 + _k173 + _k174 + _k181 + _k182
+        + _k183 + _k184;
+    let _k188 = 2.0 * _k144 * _k172 - _k132 * _k187;
+    let _k189 = base_y + _k146 + _k156 + _k157 + _k159 + _k160 + _k161 + _k162
+        - (base_y + _k146 + _k157 + _k161);
+    let _k190 = _k136 * _k189 - _k158 * _k165;
+    let _k191 = _k164 * _k186 - _k188 * _k190;
+    let _k192 = base_z + _k171 + _k173 + _k174 + _k181 + _k182
+        - (base_z + _k173 + _k174 + _k182 + _k183 + _k184) + _k183 + _k184;
+    let _k193 = base_x + _k134 + _k135 + _k137 + _k138
+        - (base_x + _k134 + _k135 + _k138 + _k139 + _k140) + _k139 + _k140 + _k143;
+    let _k194 = -(_k192 * _k136) + _k193 * _k170;
+    let _k195 = base_y + _k146 + _k156 - (base_y + _k146 + _k157 + _k159 + _k161 + _k162)
+        + _k157 + _k159 + _k160 + _k161 + _k162;
+    let _k196 = -(_k158 * _k193) + _k136 * _k195;
+    let _k197 = _k164 * _k194 - _k188 * _k196;
+    let _k198 = _k158 * _k185 - _k189 * _k170;
+    let _k199 = -(_k196 * _k186) + _k194 * _k190;
+    let _k200 = 2.0 * _k145 * _k187 - 2.0 * _k163 * _k172;
+    let _k201 = _k192 * _k158 - _k195 * _k170;
+    let _k202 = 1.0 / (-(_k197 * _k198) + _k199 * _k200 + _k191 * _k201);
+    let _k203 = _k191 * _k202;
+    let _k204 = (_k188 * _k198 - _k186 * _k200) * _k202;
+    let _k205 = (_k164 * _k198 - _k190 * _k200) * _k202;
+    let _k206 = 2.0 * _k203 * _k128 + _k204 * _k166 - 2.0 * _k205 * _k149;
+    let _k207 = _k199 * _k202;
+    let _k208 = (_k201 * _k186 - _k194 * _k198) * _k202;
+    let _k209 = (-(_k196 * _k198) + _k190 * _k201) * _k202;
+    let _k210 = 2.0 * _k128 * _k207 + _k208 * _k166 - 2.0 * _k149 * _k209;
+    let _k211 = 5.03848448754259e-6 * _k109;
+    let _k212 = 0.000615720268358608 * _k109;
+    let _k213 = 2.0 * (1.113370774032678e-5 + _k212);
+    let _k214 = -(0.000615720268358608 * _k109);
+    let _k215 = _k108 * _k108;
+    let _k216 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k211 * _k109 + _k213 + _k214
+        + _k214 + 0.0005446477058047093 * _k215;
+    let _k217 = 0.0005446477058047093 * _k109;
+    let _k218 = 1.609852873477455e-7 + _k211 * _k108 - _k217 * _k108
+        - 0.000615720268358608 * _k108;
+    let _k219 = _k107 * _k218;
+    let _k220 = _k216 * _k106 + _k219;
+    let _k221 = _k220 * _k106;
+    let _k222 = _k106 * _k218;
+    let _k223 = 0.001016268074265175 + 0.0013868999621022783 + _k109 * _k217 + _k213
+        + 5.03848448754259e-6 * _k215;
+    let _k224 = _k222 + _k107 * _k223;
+    let _k225 = _k107 * _k224;
+    let _k226 = 0.0001647932655248012 + 4.5093845e-5 + _k221 + _k225;
+    let _k227 = _k197 * _k202;
+    let _k228 = (_k164 * _k201 - _k196 * _k200) * _k202;
+    let _k229 = (_k188 * _k201 - _k194 * _k200) * _k202;
+    let _k230 = -(2.0 * _k227 * _k128) + 2.0 * _k149 * _k228 - _k229 * _k166;
+    let _k231 = 2.0453744565e-6 - 0.0038482516772413 * _k108;
+    let _k232 = _k107 * _k231;
+    let _k233 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k109;
+    let _k234 = _k233 * _k106;
+    let _k235 = -_k232 - _k234;
+    let _k236 = 0.014 * _k235;
+    let _k237 = 0.000273082574122304 + 0.0002730308797879413 + _k110 + _k111;
+    let _k238 = _k237 * _k106;
+    let _k239 = _k116 + _k37 + _k117;
+    let _k240 = _k239 * _k107;
+    let _k241 = _k236 + _k238 + _k240;
+    let _k242 = 0.0086740799087429 * _k125;
+    let _k243 = -(_k231 * _k106) + _k107 * _k233;
+    let _k244 = -(_k243 * _k124);
+    let _k245 = _k242 + _k244;
+    let _k246 = -(_k120 * _k206) - _k210 * _k226 - _k230 * _k241 + _k245;
+    let _k247 = -base_z;
+    let _k248 = base_z + _k171 + _k173 + _k174 + _k247 + _k181 + _k182 + _k183 + _k184;
+    let _k249 = -base_x;
+    let _k250 = base_x + _k134 + _k135 + _k137 + _k138 + _k139 + _k140 + _k249 + _k143;
+    let _k251 = -(2.0 * _k248 * _k123) + 2.0 * _k168 * _k250;
+    let _k252 = -base_y;
+    let _k253 = base_y + _k146 + _k156 + _k157 + _k159 + _k160 + _k161 + _k252 + _k162;
+    let _k254 = -(_k151 * _k250) + 2.0 * _k253 * _k123;
+    let _k255 = _k248 * _k151 - 2.0 * _k168 * _k253;
+    let _k256 = -(_k251 * _k209) + _k208 * _k254 + _k255 * _k207;
+    let (_k257, _k258) = ::libm::sincos(FR_HAA);
+    let (_k259, _k260) = ::libm::sincos(FR_KFE);
+    let _k261 = 0.000615720268358608 * _k260;
+    let _k262 = 0.0005426192213171667 + _k261;
+    let (_k263, _k264) = ::libm::sincos(FR_HFE);
+    let _k265 = 0.0038482516772413 * _k264 * _k259 + 0.0038482516772413 * _k263 * _k260;
+    let _k266 = _k265 * _k258;
+    let _k267 = -(0.0038482516772413 * _k264 * _k260)
+        + 0.0038482516772413 * _k263 * _k259;
+    let _k268 = -(3.3497340042275575e-5 * _k260);
+    let _k269 = -(0.00014411702531268668 * _k260);
+    let _k270 = _k268 + _k269;
+    let _k271 = -(3.3497340042275575e-5 * _k259);
+    let _k272 = -(0.00014411702531268668 * _k259);
+    let _k273 = _k271 + _k272;
+    let _k274 = 0.014 * _k267 + _k264 * _k270 - _k273 * _k263;
+    let _k275 = _k258 * _k262 - 0.1946 * _k266 - _k274 * _k257;
+    let _k276 = 2.0 * _k149 * _k257 + _k258 * _k151;
+    let _k277 = -(0.03745 * _k276);
+    let _k278 = 0.3892 * _k145;
+    let _k279 = -(0.0875 * _k151);
+    let _k280 = -(0.014 * _k276);
+    let _k281 = -(_k151 * _k257) + 2.0 * _k258 * _k149;
+    let _k282 = _k281 * _k264 + 2.0 * _k263 * _k145;
+    let _k283 = -(_k281 * _k263) + 2.0 * _k264 * _k145;
+    let _k284 = _k282 * _k260 + _k283 * _k259;
+    let _k285 = -(0.16 * _k284);
+    let _k286 = -(0.16 * _k282);
+    let _k287 = -(0.008 * _k276);
+    let _k288 = base_y + _k277 + _k278 - (base_y + _k278 + _k279) + _k280 + _k285 + _k286
+        + _k287 + _k279;
+    let _k289 = _k258 * _k166;
+    let _k290 = _k168 * _k257;
+    let _k291 = _k289 - 2.0 * _k290;
+    let _k292 = 2.0 * _k263 * _k172 + _k264 * _k291;
+    let _k293 = -(0.16 * _k292);
+    let _k294 = -(0.175 * _k168);
+    let _k295 = _k168 * _k258;
+    let _k296 = _k257 * _k166;
+    let _k297 = 2.0 * _k295 + _k296;
+    let _k298 = -(0.008 * _k297);
+    let _k299 = 0.3892 * _k172;
+    let _k300 = 2.0 * _k264 * _k172 - _k263 * _k291;
+    let _k301 = _k292 * _k260 + _k300 * _k259;
+    let _k302 = -(0.16 * _k301);
+    let _k303 = -(0.014 * _k297);
+    let _k304 = -(0.03745 * _k297);
+    let _k305 = base_z + _k293 + _k294 + _k298 - (base_z + _k294 + _k299) + _k302 + _k303
+        + _k304 + _k299;
+    let _k306 = -(2.0 * _k288 * _k172) + 2.0 * _k305 * _k145;
+    let _k307 = base_y + _k277 + _k278 + _k280 + _k285 + _k286 + _k287 + _k279
+        - (base_y + _k278 + _k280 + _k279);
+    let _k308 = 2.0 * _k128 * _k257 + 2.0 * _k258 * _k123;
+    let _k309 = 0.1946 * _k132;
+    let _k310 = -(0.03745 * _k308);
+    let _k311 = -(2.0 * _k123 * _k257) + 2.0 * _k258 * _k128;
+    let _k312 = _k264 * _k311 + _k263 * _k132;
+    let _k313 = -(0.16 * _k312);
+    let _k314 = -(0.008 * _k308);
+    let _k315 = _k264 * _k132 - _k263 * _k311;
+    let _k316 = _k260 * _k312 + _k259 * _k315;
+    let _k317 = -(0.16 * _k316);
+    let _k318 = -(0.014 * _k308);
+    let _k319 = -(0.175 * _k123);
+    let _k320 = base_x + _k309 + _k310 + _k313 + _k314 + _k317 + _k318 + _k319
+        - (base_x + _k309 + _k318 + _k319);
+    let _k321 = _k307 * _k308 - _k320 * _k276;
+    let _k322 = base_x + _k309 + _k310 + _k313 + _k314 + _k317 + _k318 + _k319
+        - (base_x + _k309 + _k319);
+    let _k323 = _k132 * _k288 - 2.0 * _k145 * _k322;
+    let _k324 = base_z + _k293 + _k294 + _k298 + _k302 + _k303
+        - (base_z + _k294 + _k303 + _k299) + _k304 + _k299;
+    let _k325 = _k324 * _k276 - _k297 * _k307;
+    let _k326 = base_x + _k309 - (base_x + _k309 + _k310 + _k313 + _k318 + _k319) + _k310
+        + _k313 + _k314 + _k317 + _k318 + _k319;
+    let _k327 = base_y + _k277 + _k278 + _k280 + _k285 + _k286 + _k287 + _k279
+        - (base_y + _k277 + _k278 + _k280 + _k286 + _k279);
+    let _k328 = -(_k326 * _k276) + _k327 * _k308;
+    let _k329 = 2.0 * _k172 * _k322 - _k305 * _k132;
+    let _k330 = base_z + _k293 + _k294 + _k298 + _k302 + _k303
+        - (base_z + _k293 + _k294 + _k303 + _k304 + _k299) + _k304 + _k299;
+    let _k331 = _k326 * _k297 - _k330 * _k308;
+    let _k332 = -(_k328 * _k329) + _k323 * _k331;
+    let _k333 = -(_k324 * _k308) + _k297 * _k320;
+    let _k334 = _k323 * _k333 - _k329 * _k321;
+    let _k335 = -(_k327 * _k297) + _k330 * _k276;
+    let _k336 = -(_k328 * _k333) + _k321 * _k331;
+    let _k337 = 1.0 / (-(_k325 * _k332) + _k334 * _k335 + _k336 * _k306);
+    let _k338 = (-(_k306 * _k321) + _k323 * _k325) * _k337;
+    let _k339 = _k334 * _k337;
+    let _k340 = (-(_k306 * _k333) + _k325 * _k329) * _k337;
+    let _k341 = -(2.0 * _k149 * _k338) + 2.0 * _k339 * _k128 + _k340 * _k166;
+    let _k342 = _k337 * (-(_k328 * _k325) + _k335 * _k321);
+    let _k343 = _k336 * _k337;
+    let _k344 = (-(_k325 * _k331) + _k335 * _k333) * _k337;
+    let _k345 = -(2.0 * _k149 * _k342) + 2.0 * _k343 * _k128 + _k344 * _k166;
+    let _k346 = -2.0453744565e-6 - 0.0038482516772413 * _k259;
+    let _k347 = _k264 * _k346;
+    let _k348 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k260;
+    let _k349 = _k263 * _k348;
+    let _k350 = -0.0002730308797879413;
+    let _k351 = -0.000273082574122304 + _k268 + _k269 + _k350;
+    let _k352 = _k263 * _k351;
+    let _k353 = _k271 + _k37 + _k272;
+    let _k354 = _k264 * _k353;
+    let _k355 = -0.0001636201578415 + 0.014 * (_k347 + _k349) + _k352 + _k354;
+    let _k356 = _k258 * _k355;
+    let _k357 = _k259 * _k260;
+    let _k358 = -1.609852873477455e-7;
+    let _k359 = -(0.0005446477058047093 * _k357) - 0.000615720268358608 * _k259 + _k358
+        + 5.03848448754259e-6 * _k357;
+    let _k360 = _k264 * _k359;
+    let _k361 = 2.0 * (1.113370774032678e-5 + _k261);
+    let _k362 = _k260 * _k260;
+    let _k363 = _k259 * _k259;
+    let _k364 = 0.001016268074265175 + 0.0013868999621022783 + _k361
+        + 0.0005446477058047093 * _k362 + 5.03848448754259e-6 * _k363;
+    let _k365 = _k360 - _k263 * _k364;
+    let _k366 = _k263 * _k359;
+    let _k367 = -(0.000615720268358608 * _k260);
+    let _k368 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k361 + _k367 + _k367
+        + 0.0005446477058047093 * _k363 + 5.03848448754259e-6 * _k362;
+    let _k369 = -_k366 + _k264 * _k368;
+    let _k370 = _k264 * _k365 + _k263 * _k369;
+    let _k371 = -(0.0086740799087429 * _k258);
+    let _k372 = _k264 * _k348 - _k263 * _k346;
+    let _k373 = -(_k372 * _k257);
+    let _k374 = _k371 + _k373;
+    let _k375 = -(0.1946 * _k374);
+    let _k376 = _k356 - _k370 * _k257 + _k375;
+    let _k377 = -2.0453744565e-6 - 0.0038482516772413 * _k64;
+    let _k378 = _k377 * _k67;
+    let _k379 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k65;
+    let _k380 = _k66 * _k379;
+    let _k381 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k378
+        + _k380 + _k41 + _k43 + _k347 + _k232 + _k234 + _k349;
+    let _k382 = -_k381;
+    let _k383 = -_k347 - _k349;
+    let _k384 = _k258 * _k383;
+    let _k385 = -(_k263 * _k353) + 0.014 * _k372 + _k264 * _k351;
+    let _k386 = _k385 * _k257;
+    let _k387 = -_k386;
+    let _k388 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k50
+        + _k50 + _k361;
+    let _k389 = -(0.1946 * _k384) + _k387 + _k258 * _k388;
+    let _k390 = _k337 * (-(_k328 * _k306) + _k323 * _k335);
+    let _k391 = _k337 * _k332;
+    let _k392 = (-(_k306 * _k331) + _k335 * _k329) * _k337;
+    let _k393 = 2.0 * _k149 * _k390 - 2.0 * _k128 * _k391 - _k392 * _k166;
+    let _k394 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k50
+        + _k50 + _k213;
+    let _k395 = -(_k239 * _k106) - 0.014 * _k243 + _k107 * _k237;
+    let _k396 = _k395 * _k124;
+    let _k397 = -_k396;
+    let _k398 = _k235 * _k125;
+    let _k399 = _k394 * _k125 + _k397 + 0.1946 * _k398;
+    let _k400 = 0.1946 * _k245;
+    let _k401 = _k107 * _k216 - _k222;
+    let _k402 = -(_k223 * _k106) + _k219;
+    let _k403 = _k106 * _k401 + _k107 * _k402;
+    let _k404 = -7.02001578415e-5 + _k238 - 0.014 * (_k232 + _k234) + _k240;
+    let _k405 = _k125 * _k404;
+    let _k406 = _k400 - _k124 * _k403 + _k405;
+    let _k407 = 0.0038482516772413 * _k106 * _k108 - 0.0038482516772413 * _k107 * _k109;
+    let _k408 = -(_k118 * _k106) + _k107 * _k112 - 0.014 * _k407;
+    let _k409 = 0.0005426192213171667 + _k212;
+    let _k410 = _k114 * _k125;
+    let _k411 = -(_k124 * _k408) + _k125 * _k409 + 0.1946 * _k410;
+    let _k412 = -(_k275 * _k341) - _k345 * _k376 + _k382 - _k389 * _k393 - _k230 * _k399
+        - _k210 * _k406 - _k206 * _k411;
+    let _k413 = -(0.014 * _k383);
+    let _k414 = _k413 + _k352 + _k354;
+    let _k415 = _k366 + _k264 * _k364;
+    let _k416 = _k415 * _k264;
+    let _k417 = _k360 + _k263 * _k368;
+    let _k418 = _k263 * _k417;
+    let _k419 = 0.0001647932655248012 + 4.5093845e-5 + _k416 + _k418;
+    let _k420 = -(0.014 * _k265);
+    let _k421 = _k263 * _k270;
+    let _k422 = _k273 * _k264;
+    let _k423 = _k420 + _k421 + _k422;
+    let _k424 = -(_k414 * _k393) - _k345 * _k419 + _k374 - _k423 * _k341;
+    let _k425 = base_z + _k293 + _k294 + _k298 + _k247 + _k302 + _k303 + _k304 + _k299;
+    let _k426 = base_y + _k277 + _k278 + _k280 + _k285 + _k286 + _k287 + _k252 + _k279;
+    let _k427 = _k425 * _k151 - 2.0 * _k168 * _k426;
+    let _k428 = base_x + _k309 + _k310 + _k313 + _k314 + _k317 + _k318 + _k249 + _k319;
+    let _k429 = 2.0 * _k426 * _k123 - _k428 * _k151;
+    let _k430 = -(2.0 * _k425 * _k123) + 2.0 * _k428 * _k168;
+    let _k431 = _k343 * _k427 + _k344 * _k429 - _k430 * _k342;
+    let _k432 = _k95 * _k52;
+    let _k433 = 2.0 * (1.113370774032678e-5 + _k74);
+    let _k434 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k50
+        + _k50 + _k433;
+    let _k435 = _k434 * _k71;
+    let _k436 = -0.000273082574122304 + _k80 + _k81 + _k350;
+    let _k437 = _k67 * _k379;
+    let _k438 = -(_k377 * _k66);
+    let _k439 = _k437 + _k438;
+    let _k440 = _k77 + _k37 + _k78;
+    let _k441 = _k67 * _k436 + 0.014 * _k439 - _k66 * _k440;
+    let _k442 = _k441 * _k70;
+    let _k443 = -_k442;
+    let _k444 = _k2 * _k75;
+    let _k445 = -_k380 - _k378;
+    let _k446 = _k445 * _k71;
+    let _k447 = 0.1946 * _k446;
+    let _k448 = _k435 + _k443 - _k84 * _k444 + _k447;
+    let _k449 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k50 + _k50
+            - _k75 * _k444 + _k433);
+    let _k450 = -(_k72 * _k75) + _k446;
+    let _k451 = _k449 * _k450;
+    let _k452 = -(_k205 * _k251) + _k254 * _k204 + _k255 * _k203;
+    let _k453 = _k410 - _k230 * _k409 - _k120 * _k210 - 0.0005426192213171667 * _k206;
+    let _k454 = _k251 * _k228 - _k255 * _k227 - _k229 * _k254;
+    let _k455 = -(_k256 * _k241) - _k394 * _k454 - _k452 * _k409 + _k399;
+    let _k456 = -(2.0 * _k248 * _k128) + _k166 * _k250;
+    let _k457 = 2.0 * _k253 * _k128 - 2.0 * _k149 * _k250;
+    let _k458 = 2.0 * _k248 * _k149 - _k253 * _k166;
+    let _k459 = _k456 * _k228 - _k457 * _k229 - _k458 * _k227;
+    let _k460 = 2.0 * _k425 * _k149 - _k426 * _k166;
+    let _k461 = -(2.0 * _k425 * _k128) + _k428 * _k166;
+    let _k462 = -(2.0 * _k428 * _k149) + 2.0 * _k128 * _k426;
+    let _k463 = -(_k460 * _k391) + _k461 * _k390 - _k462 * _k392;
+    let _k464 = _k340 * _k429 - _k430 * _k338 + _k339 * _k427;
+    let _k465 = _k430 * _k390 - _k427 * _k391 - _k429 * _k392;
+    let _k466 = -(_k464 * _k262) + _k389 - _k414 * _k431 - _k388 * _k465;
+    let _k467 = _k68 * _k70;
+    let _k468 = 0.1946 * _k467 + _k75 * _k70 + 0.0875 * _k76 + _k83 * _k71;
+    let _k469 = _k441 * _k71;
+    let _k470 = _k434 * _k70;
+    let _k471 = _k445 * _k70;
+    let _k472 = 0.1946 * _k471;
+    let _k473 = 0.0875 * _k439;
+    let _k474 = -(_k468 * _k444) + _k469 + _k470 + _k472 + _k473;
+    let _k475 = _k449 * _k474;
+    let _k476 = _k7 * _k0;
+    let _k477 = _k0 * _k46 - 0.0875 * _k91 - 0.1946 * _k476 + _k1 * _k92;
+    let _k478 = -(0.0875 * _k60);
+    let _k479 = _k0 * _k85;
+    let _k480 = _k88 * _k1;
+    let _k481 = _k0 * _k44;
+    let _k482 = -(0.1946 * _k481);
+    let _k483 = _k478 - _k477 * _k51 + _k479 + _k480 + _k482;
+    let _k484 = _k458 * _k207 - _k456 * _k209 + _k457 * _k208;
+    let _k485 = -(_k256 * _k226) - _k241 * _k454 - _k452 * _k120 + _k406;
+    let _k486 = _k372 * _k258;
+    let _k487 = 0.0086740799087429 * _k257 - _k486;
+    let _k488 = _k355 * _k257;
+    let _k489 = 0.1946 * _k487 + _k258 * _k370 + _k488;
+    let _k490 = _k243 * _k125;
+    let _k491 = -(0.0086740799087429 * _k124) - _k490;
+    let _k492 = _k124 * _k404;
+    let _k493 = _k125 * _k403 - 0.1946 * _k491 + _k492;
+    let _k494 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k50 + _k50 + _k361;
+    let _k495 = _k258 * _k494 + _k387;
+    let _k496 = 0.0086740799087429 * _k124;
+    let _k497 = _k490 + _k496;
+    let _k498 = 0.0086740799087429 * _k0;
+    let _k499 = _k60 * _k1;
+    let _k500 = _k498 + _k499;
+    let _k501 = _k64 * _k65;
+    let _k502 = -(0.0005446477058047093 * _k501) - 0.000615720268358608 * _k64 + _k358
+        + 5.03848448754259e-6 * _k501;
+    let _k503 = _k502 * _k66;
+    let _k504 = _k65 * _k65;
+    let _k505 = -(0.000615720268358608 * _k65);
+    let _k506 = _k64 * _k64;
+    let _k507 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k504
+        + _k505 + _k505 + 0.0005446477058047093 * _k506 + _k433;
+    let _k508 = -_k503 + _k507 * _k67;
+    let _k509 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k506 + 0.0005446477058047093 * _k504 + _k433;
+    let _k510 = _k502 * _k67;
+    let _k511 = -(_k66 * _k509) + _k510;
+    let _k512 = 0.0001647932655248012 + 0.001346088624323094 + _k67 * _k508
+        - _k511 * _k66;
+    let _k513 = -(_k512 * _k70) + _k469;
+    let _k514 = 0.0001647932655248012 + 0.001346088624323094 + _k4 * _k99 - _k3 * _k98;
+    let _k515 = -(_k514 * _k0) + _k480;
+    let _k516 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k50 + _k50 + _k15;
+    let _k517 = _k516 * _k1 + _k90;
+    let _k518 = _k439 * _k71;
+    let _k519 = -(0.0086740799087429 * _k70);
+    let _k520 = _k518 + _k519;
+    let _k521 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k50 + _k50 + _k213;
+    let _k522 = _k397 + _k125 * _k521;
+    let _k523 = _k395 * _k125;
+    let _k524 = 0.0001647932655248012 + 0.001346088624323094 + _k107 * _k401
+        - _k402 * _k106;
+    let _k525 = _k523 - _k524 * _k124;
+    let _k526 = -(0.0086740799087429 * _k257);
+    let _k527 = _k526 + _k486;
+    let _k528 = 0.0001647932655248012 + 0.001346088624323094 - _k263 * _k365
+        + _k264 * _k369;
+    let _k529 = _k258 * _k385;
+    let _k530 = -(_k528 * _k257) + _k529;
+    let _k531 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k50 + _k50 + _k433;
+    let _k532 = _k443 + _k531 * _k71;
+    let _k533 = _k495 * _k257 - 0.0875 * _k497 - 0.0875 * _k500 + _k513 * _k71
+        + _k515 * _k1 + _k0 * _k517 + 0.0875 * _k520 + _k124 * _k522 + _k525 * _k125
+        + 0.0875 * _k527 + _k258 * _k530 + _k532 * _k70;
+    let _k534 = _k235 * _k124;
+    let _k535 = _k394 * _k124 + _k523 + 0.1946 * _k534 - 0.0875 * _k243;
+    let _k536 = _k383 * _k257;
+    let _k537 = 0.0875 * _k372 - 0.1946 * _k536 + _k529 + _k388 * _k257;
+    let _k538 = _k114 * _k124;
+    let _k539 = -(0.0875 * _k407) + 0.1946 * _k538 + _k124 * _k409 + _k125 * _k408;
+    let _k540 = _k265 * _k257;
+    let _k541 = -(0.1946 * _k540) + 0.0875 * _k267 + _k258 * _k274 + _k262 * _k257;
+    let _k542 = -(_k489 * _k431) - _k493 * _k256 + _k533 - _k535 * _k454 - _k537 * _k465
+        - _k452 * _k539 - _k541 * _k464;
+    let _k543 = -(_k262 * _k465) - _k431 * _k423 + _k275 - 0.0005426192213171667 * _k464;
+    let _k544 = _k340 * _k462 + _k339 * _k460 - _k461 * _k338;
+    let _k545 = -(_k461 * _k342) + _k462 * _k344 + _k343 * _k460;
+    let _k546 = -(_k464 * _k423) + _k376 - _k414 * _k465 - _k419 * _k431;
+    let _k547 = -_k499;
+    let _k548 = -(0.0086740799087429 * _k0);
+    let _k549 = _k547 + _k548;
+    let _k550 = 0.1946 * _k549;
+    let _k551 = _k100 * _k1;
+    let _k552 = _k0 * _k102;
+    let _k553 = _k550 + _k551 + _k552 - _k477 * _k32 - _k483 * _k53;
+    let _k554 = _k2 * _k468;
+    let _k555 = -(_k205 * _k456) + _k458 * _k203 + _k457 * _k204;
+    let _k556 = -(_k409 * _k454) - 0.0005426192213171667 * _k452 - _k256 * _k120 + _k411;
+    let _k557 = -(0.014 * _k68);
+    let _k558 = _k67 * _k79;
+    let _k559 = _k66 * _k82;
+    let _k560 = _k557 + _k558 + _k559;
+    let _k561 = _k2 * _k560;
+    let _k562 = _k507 * _k66 + _k510;
+    let _k563 = _k562 * _k66;
+    let _k564 = -(0.014 * _k445);
+    let _k565 = _k67 * _k440;
+    let _k566 = _k66 * _k436;
+    let _k567 = -(_k560 * _k444) + _k564 + _k565 + _k566;
+    let _k568 = _k567 * _k449;
+    let _k569 = _k503 + _k67 * _k509;
+    let _k570 = _k569 * _k67;
+    let _k571 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k560 * _k561 + _k563 - _k567 * _k568
+            + _k570);
+    let _k572 = -(_k439 * _k70);
+    let _k573 = -(0.0086740799087429 * _k71);
+    let _k574 = _k572 + _k573;
+    let _k575 = 0.1946 * _k574;
+    let _k576 = 7.02001578415e-5 + 0.014 * (_k378 + _k380) + _k565 + _k566;
+    let _k577 = _k576 * _k71;
+    let _k578 = _k511 * _k67 + _k66 * _k508;
+    let _k579 = -(_k578 * _k70);
+    let _k580 = _k575 + _k577 - _k84 * _k561 - _k568 * _k448 + _k579;
+    let _k581 = _k571 * _k580;
+    let _k582 = _k578 * _k71;
+    let _k583 = 0.0086740799087429 * _k70;
+    let _k584 = -_k518;
+    let _k585 = _k583 + _k584;
+    let _k586 = -(0.1946 * _k585);
+    let _k587 = _k576 * _k70;
+    let _k588 = -(_k568 * _k474) + _k582 + _k586 - _k560 * _k554 + _k587;
+    let _k589 = -(_k455 * _k459) - _k463 * _k466 - _k475 * _k448 - _k477 * _k94
+        - _k483 * _k432 - _k484 * _k485 + _k542 - _k543 * _k544 - _k545 * _k546
+        - _k105 * _k553 - _k84 * _k554 - _k555 * _k556 - _k581 * _k588;
+    let _k590 = _k2 * _k477;
+    let _k591 = _k489 - _k544 * _k423 - _k463 * _k414 - _k545 * _k419;
+    let _k592 = _k54 * _k553;
+    let _k593 = -(_k463 * _k388) + _k537 - _k545 * _k414 - _k544 * _k262;
+    let _k594 = -(_k409 * _k555) - _k484 * _k241 + _k535 - _k459 * _k394;
+    let _k595 = _k541 - _k545 * _k423 - 0.0005426192213171667 * _k544 - _k463 * _k262;
+    let _k596 = _k493 - _k459 * _k241 - _k484 * _k226 - _k120 * _k555;
+    let _k597 = 0.01169101578415 + _k232 + _k234;
+    let _k598 = 0.0875 * _k245;
+    let _k599 = 2.0 * (-(0.1946 * _k597) + _k598);
+    let _k600 = -0.01169101578415 + _k347 + _k349;
+    let _k601 = -(0.0875 * _k374);
+    let _k602 = 2.0 * (0.1946 * _k600 + _k601);
+    let _k603 = -0.01169101578415 + _k41 + _k43;
+    let _k604 = 0.0875 * _k96;
+    let _k605 = 2.0 * (0.1946 * _k603 + _k604);
+    let _k606 = -(0.0875 * _k574);
+    let _k607 = 0.01169101578415 + _k378 + _k380;
+    let _k608 = 2.0 * (_k606 - 0.1946 * _k607);
+    let _k609 = -(_k539 * _k555)
+        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+            + 0.0152379451915677 + 0.02476124 + _k599 + (_k514 * _k1 + _k89) * _k1
+            + (_k516 * _k0 + _k480) * _k0 + _k602 + _k125 * (_k524 * _k125 + _k396)
+            + (_k442 + _k512 * _k71) * _k71 + _k124 * (_k523 + _k124 * _k521)
+            + (_k494 * _k257 + _k529) * _k257 + _k605 + _k608
+            + (_k469 + _k531 * _k70) * _k70) + (_k258 * (_k386 + _k258 * _k528)))
+        - _k463 * _k537 - _k459 * _k535 - _k545 * _k489 - _k541 * _k544 - _k493 * _k484;
+    let _k610 = _k483 * _k52;
+    let _k611 = _k539 - _k484 * _k120 - _k459 * _k409 - 0.0005426192213171667 * _k555;
+    let _k612 = _k571 * _k588;
+    let _k613 = 1.0
+        / (-(_k477 * _k590) - _k545 * _k591 - _k592 * _k553 - _k463 * _k593
+            - _k459 * _k594 - _k544 * _k595 - _k484 * _k596 + _k609 - _k610 * _k483
+            - _k611 * _k555 - _k588 * _k612 - _k475 * _k474 - _k468 * _k554);
+    let _k614 = -(_k230 * _k394) - _k210 * _k241 - _k206 * _k409 + _k398;
+    let _k615 = -(_k262 * _k393) + _k266 - _k345 * _k423 - 0.0005426192213171667 * _k341;
+    let _k616 = -(_k262 * _k341) - _k388 * _k393 - _k345 * _k414 + _k384;
+    let _k617 = _k572 + _k573 - _k72 * _k560 - _k568 * _k450;
+    let _k618 = -(_k537 * _k393) - _k541 * _k341 - _k230 * _k535 - _k493 * _k210
+        - _k539 * _k206 - _k345 * _k489;
+    let _k619 = -(_k614 * _k459) - _k545 * _k424 - _k57 * _k610 - _k544 * _k615
+        - _k63 * _k553 - _k463 * _k616 - _k451 * _k474 - _k246 * _k484 - _k617 * _k612
+        - _k477 * _k9 + _k618 - _k453 * _k555 - _k72 * _k468;
+    let _k620 = _k613 * _k619;
+    let _k621 = -(_k72 * _k84) - _k105 * _k62 - _k246 * _k256 - _k9 * _k93 + _k412
+        - _k424 * _k431 - _k57 * _k432 - _k448 * _k451 - _k452 * _k453 - _k589 * _k620
+        - _k616 * _k465 - _k614 * _k454 - _k615 * _k464 - _k617 * _k581;
+    let _k622 = _k449 * _k448;
+    let _k623 = 0.0875 * _k374;
+    let _k624 = -(0.0875 * _k245);
+    let _k625 = -(0.0875 * _k96);
+    let _k626 = 0.0875 * _k574;
+    let _k627 = -(_k376 * _k431)
+        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+            + 0.0126752990150052 + 0.01938108 + _k599 - _k530 * _k257 + _k623 + _k623
+            - _k513 * _k70 + _k495 * _k258 + _k602 + _k1 * _k517 - _k515 * _k0 + _k624
+            + _k624)
+            + (-(_k525 * _k124) + _k605 + _k608 + _k125 * _k522 + _k625 + _k625 + _k626
+                + _k626 + _k532 * _k71)) - _k452 * _k411 - _k389 * _k465 - _k256 * _k406
+        - _k275 * _k464 - _k399 * _k454;
+    let _k628 = _k2 * _k84;
+    let _k629 = _k589 * _k613;
+    let _k630 = 1.0
+        / (-(_k448 * _k622) - _k581 * _k580 - _k256 * _k485 - _k452 * _k556 + _k627
+            - _k95 * _k432 - _k465 * _k466 - _k93 * _k94 - _k105 * _k104 - _k84 * _k628
+            - _k546 * _k431 - _k543 * _k464 - _k589 * _k629 - _k455 * _k454);
+    let _k631 = _k621 * _k630;
+    let _k632 = 2.50000279 - _k210 * _k245 - _k398 * _k230 - _k266 * _k341
+        - _k393 * _k384 - _k410 * _k206 - _k345 * _k374;
+    let _k633 = _k571 * _k617;
+    let _k634 = -(2.0 * _k253 * _k172) + 2.0 * _k248 * _k145;
+    let _k635 = -(_k248 * _k132) + 2.0 * _k172 * _k250;
+    let _k636 = _k253 * _k132 - 2.0 * _k145 * _k250;
+    let _k637 = _k634 * _k207 - _k635 * _k209 + _k208 * _k636;
+    let _k638 = _k557 - 0.0875 * _k73 + _k558 + _k559;
+    let _k639 = _k2 * _k638;
+    let _k640 = _k426 * _k132 - 2.0 * _k428 * _k145;
+    let _k641 = 2.0 * _k428 * _k172 - _k425 * _k132;
+    let _k642 = -(2.0 * _k426 * _k172) + 2.0 * _k425 * _k145;
+    let _k643 = _k640 * _k344 - _k641 * _k342 + _k343 * _k642;
+    let _k644 = _k640 * _k340 + _k339 * _k642 - _k641 * _k338;
+    let _k645 = _k641 * _k390 - _k391 * _k642 - _k640 * _k392;
+    let _k646 = _k420 - 0.0875 * _k266 + _k421 + _k422;
+    let _k647 = -(_k643 * _k423) - 0.0005426192213171667 * _k644 - _k645 * _k262 + _k646;
+    let _k648 = 0.0001647932655248012 + 4.5093845e-5 + _k416 + _k418 + _k601;
+    let _k649 = -(_k419 * _k643) - _k644 * _k423 + _k648 - _k645 * _k414;
+    let _k650 = -(0.0875 * _k446);
+    let _k651 = -(_k75 * _k639) + _k650 + _k564 + _k565 + _k566;
+    let _k652 = 0.0001647932655248012 + 4.5093845e-5 - _k568 * _k651 + _k606 + _k563
+        + _k570 - _k560 * _k639;
+    let _k653 = _k571 * _k652;
+    let _k654 = _k25 + _k29 + 0.0875 * _k10 + _k30;
+    let _k655 = _k2 * _k654;
+    let _k656 = -(0.0875 * _k384) + _k413 + _k352 + _k354;
+    let _k657 = _k656 - _k414 * _k643 - _k645 * _k388 - _k644 * _k262;
+    let _k658 = 0.0001647932655248012 + 4.5093845e-5 + _k221 + _k225 + _k598;
+    let _k659 = -(_k205 * _k635) + _k634 * _k203 + _k636 * _k204;
+    let _k660 = _k635 * _k228 - _k229 * _k636 - _k634 * _k227;
+    let _k661 = -(_k637 * _k226) + _k658 - _k120 * _k659 - _k660 * _k241;
+    let _k662 = _k449 * _k651;
+    let _k663 = 0.0875 * _k56;
+    let _k664 = _k39 + _k663 + _k45 - _k46 * _k655 + _k48;
+    let _k665 = _k52 * _k664;
+    let _k666 = 0.0001647932655248012 + 4.5093845e-5 - _k31 * _k655 + _k21 - _k49 * _k665
+        + _k36 + _k604;
+    let _k667 = 0.0875 * _k410 + _k113 + _k115 + _k119;
+    let _k668 = -(_k660 * _k409) - 0.0005426192213171667 * _k659 - _k637 * _k120 + _k667;
+    let _k669 = _k562 * _k67 - _k569 * _k66;
+    let _k670 = _k107 * _k220 - _k224 * _k106;
+    let _k671 = _k20 * _k4 - _k3 * _k35;
+    let _k672 = _k264 * _k417 - _k263 * _k415;
+    let _k673 = _k669 * _k71 + _k125 * _k670 - 0.1946 * _k500 + _k552 + _k671 * _k1
+        + 0.1946 * _k497 + 0.1946 * _k520 + _k488 + _k587 - 0.1946 * _k527
+        + _k672 * _k258 + _k492;
+    let _k674 = -(_k645 * _k537) - _k660 * _k535 - _k541 * _k644 - _k493 * _k637
+        - _k489 * _k643 + _k673 - _k539 * _k659;
+    let _k675 = 0.0875 * _k398 + _k236 + _k238 + _k240;
+    let _k676 = -(_k637 * _k241) - _k659 * _k409 - _k660 * _k394 + _k675;
+    let _k677 = -(_k468 * _k639) - _k647 * _k544 - _k545 * _k649 - _k653 * _k588
+        - _k477 * _k655 - _k463 * _k657 - _k484 * _k661 - _k662 * _k474 - _k592 * _k666
+        - _k555 * _k668 + _k674 - _k483 * _k665 - _k676 * _k459;
+    let _k678 = _k677 * _k613;
+    let _k679 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k600 + _k356 + _k97 + _k575 - _k669 * _k70
+        + _k577 - 0.0875 * _k603 + _k400 - _k124 * _k670 + _k375 + 0.0875 * _k607
+        + _k103) + (-(_k671 * _k0) - 0.0875 * _k597 + _k405 - _k672 * _k257);
+    let _k680 = -(_k644 * _k275) + _k679 - _k376 * _k643 - _k637 * _k406 - _k660 * _k399
+        - _k659 * _k411 - _k645 * _k389;
+    let _k681 = _k680 - _k431 * _k649 - _k676 * _k454 - _k105 * _k666 - _k95 * _k665
+        - _k93 * _k655 - _k465 * _k657 - _k452 * _k668 - _k589 * _k678 - _k84 * _k639
+        - _k662 * _k448 - _k647 * _k464 - _k581 * _k652 - _k256 * _k661;
+    let _k682 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k572 + _k242 + _k371 + _k55 + _k573 + _k373 + _k61 + _k244;
+    let _k683 = -(_k656 * _k393) - _k658 * _k210 - _k230 * _k675 - _k345 * _k648 + _k682
+        - _k206 * _k667 - _k646 * _k341;
+    let _k684 = -(_k246 * _k637) - _k678 * _k619 - _k644 * _k615 - _k617 * _k653
+        - _k631 * _k681 + _k683 - _k9 * _k654 - _k63 * _k666 - _k645 * _k616
+        - _k72 * _k638 - _k614 * _k660 - _k424 * _k643 - _k453 * _k659 - _k451 * _k651
+        - _k57 * _k665;
+    let _k685 = _k681 * _k630;
+    let _k686 = -(0.1946 * _k600);
+    let _k687 = -(0.1946 * _k603);
+    let _k688 = 0.1946 * _k607;
+    let _k689 = 0.1946 * _k597;
+    let _k690 = -(_k644 * _k646) - _k660 * _k675 - _k645 * _k656
+        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+            + 4.5093845e-5 + 4.5093845e-5 + _k599 + _k686 + _k686)
+            + (_k416 + _k21 + _k602 + _k221 + _k418 + _k563 + _k687 + _k687 + _k688
+                + _k688 + _k36 + _k605 + _k689 + _k689 + _k570 + _k608) + (_k225))
+        - _k659 * _k667 - _k658 * _k637 - _k643 * _k648;
+    let _k691 = _k54 * _k666;
+    let _k692 = 1.0
+        / (-(_k662 * _k651) - _k665 * _k664 - _k681 * _k685 - _k678 * _k677
+            - _k647 * _k644 - _k654 * _k655 + _k690 - _k659 * _k668 - _k638 * _k639
+            - _k645 * _k657 - _k676 * _k660 - _k637 * _k661 - _k643 * _k649
+            - _k653 * _k652 - _k691 * _k666);
+    let _k693 = _k684 * _k692;
+    let _k694 = _k57 * _k52;
+    let _k695 = 1.0
+        / (-(_k9 * _k10) - _k63 * _k62 - _k631 * _k621 + _k632 - _k617 * _k633
+            - _k72 * _k73 - _k614 * _k230 - _k393 * _k616 - _k693 * _k684 - _k450 * _k451
+            - _k246 * _k210 - _k694 * _k57 - _k615 * _k341 - _k345 * _k424
+            - _k453 * _k206 - _k620 * _k619);
+    let _k696 = _k58 + _k59 - _k51 * _k91;
+    let _k697 = _k696 * _k52;
+    let _k698 = -(_k697 * _k49) - _k91 * _k32;
+    let _k699 = _k203 * _k132 + 2.0 * _k172 * _k204 - 2.0 * _k205 * _k145;
+    let _k700 = -(_k227 * _k132) + 2.0 * _k145 * _k228 - 2.0 * _k229 * _k172;
+    let _k701 = _k132 * _k207 + 2.0 * _k208 * _k172 - 2.0 * _k145 * _k209;
+    let _k702 = -(_k120 * _k699) - _k700 * _k241 - _k701 * _k226;
+    let _k703 = -(2.0 * _k172 * _k392) - _k132 * _k391 + 2.0 * _k145 * _k390;
+    let _k704 = _k339 * _k132 + 2.0 * _k340 * _k172 - 2.0 * _k145 * _k338;
+    let _k705 = _k343 * _k132 + 2.0 * _k344 * _k172 - 2.0 * _k145 * _k342;
+    let _k706 = -(_k703 * _k262) - 0.0005426192213171667 * _k704 - _k705 * _k423 + _k267;
+    let _k707 = -(_k414 * _k703) - _k704 * _k423 - _k705 * _k419;
+    let _k708 = -(0.0005426192213171667 * _k699) + _k407 - _k701 * _k120 - _k700 * _k409;
+    let _k709 = _k243 - _k700 * _k394 - _k701 * _k241 - _k699 * _k409;
+    let _k710 = _k54 * _k698;
+    let _k711 = -_k682;
+    let _k712 = -(_k703 * _k537) - _k704 * _k541 + _k711 - _k493 * _k701 - _k489 * _k705
+        - _k539 * _k699 - _k700 * _k535;
+    let _k713 = _k437 + _k438 - _k76 * _k444;
+    let _k714 = _k2 * _k76;
+    let _k715 = _k2 * _k91;
+    let _k716 = -(_k560 * _k714) - _k568 * _k713;
+    let _k717 = _k571 * _k716;
+    let _k718 = _k372 - _k704 * _k262 - _k703 * _k388 - _k705 * _k414;
+    let _k719 = -(_k702 * _k484) + _k712 - _k475 * _k713 - _k708 * _k555 - _k697 * _k483
+        - _k706 * _k544 - _k468 * _k714 - _k477 * _k715 - _k588 * _k717 - _k592 * _k698
+        - _k709 * _k459 - _k463 * _k718 - _k545 * _k707;
+    let _k720 = _k719 * _k613;
+    let _k721 = _k526 + _k490 + _k498 + _k518 + _k486 + _k496 + _k519 + _k499;
+    let _k722 = -(_k703 * _k389) - _k704 * _k275 - _k705 * _k376 - _k701 * _k406
+        - _k700 * _k399 + _k721 - _k699 * _k411;
+    let _k723 = _k449 * _k713;
+    let _k724 = -(_k589 * _k720) - _k702 * _k256 + _k722 - _k706 * _k464 - _k105 * _k698
+        - _k91 * _k94 - _k84 * _k714 - _k718 * _k465 - _k709 * _k454 - _k452 * _k708
+        - _k707 * _k431 - _k697 * _k95 - _k717 * _k580 - _k723 * _k448;
+    let _k725 = _k630 * _k724;
+    let _k726 = -(_k656 * _k703) - _k704 * _k646 - _k701 * _k658 - _k699 * _k667
+        - _k705 * _k648 - _k700 * _k675;
+    let _k727 = -(_k710 * _k666) - _k708 * _k659 - _k720 * _k677 - _k709 * _k660
+        - _k681 * _k725 - _k717 * _k652 + _k726 - _k706 * _k644 - _k662 * _k713
+        - _k697 * _k664 - _k643 * _k707 - _k91 * _k655 - _k76 * _k639 - _k645 * _k718
+        - _k702 * _k637;
+    let _k728 = _k727 * _k692;
+    let _k729 = -(_k700 * _k398) - _k704 * _k266 - _k701 * _k245 - _k703 * _k384
+        - _k410 * _k699 - _k705 * _k374;
+    let _k730 = -(_k72 * _k76) - _k697 * _k57 - _k63 * _k698 - _k9 * _k91 - _k702 * _k210
+        - _k706 * _k341 - _k345 * _k707 - _k206 * _k708 - _k709 * _k230 - _k728 * _k684
+        - _k617 * _k717 - _k621 * _k725 - _k451 * _k713 + _k729 - _k720 * _k619
+        - _k718 * _k393;
+    let _k731 = _k695 * _k730;
+    let _k732 = -(2.0 * _k123 * _k391) - 2.0 * _k168 * _k392 + _k151 * _k390;
+    let _k733 = _k0 * _k8;
+    let _k734 = _k733 * _k46 - _k481;
+    let _k735 = _k547 + _k548 - _k734 * _k53 + _k31 * _k733;
+    let _k736 = _k54 * _k735;
+    let _k737 = _k69 * _k70;
+    let _k738 = -(_k151 * _k342) + 2.0 * _k343 * _k123 + 2.0 * _k168 * _k344;
+    let _k739 = 2.0 * _k168 * _k340 - _k151 * _k338 + 2.0 * _k339 * _k123;
+    let _k740 = -(_k388 * _k732) - _k414 * _k738 - _k739 * _k262 - _k536;
+    let _k741 = 2.0 * _k168 * _k208 + 2.0 * _k123 * _k207 - _k151 * _k209;
+    let _k742 = 2.0 * _k203 * _k123 + 2.0 * _k168 * _k204 - _k205 * _k151;
+    let _k743 = _k151 * _k228 - 2.0 * _k168 * _k229 - 2.0 * _k227 * _k123;
+    let _k744 = -(_k741 * _k241) - _k742 * _k409 - _k534 - _k743 * _k394;
+    let _k745 = -(0.0005426192213171667 * _k742) - _k743 * _k409 - _k741 * _k120 - _k538;
+    let _k746 = -_k471 + _k75 * _k737;
+    let _k747 = _k449 * _k746;
+    let _k748 = -(_k567 * _k747) + _k560 * _k737 + _k583 + _k584;
+    let _k749 = _k571 * _k748;
+    let _k750 = -(_k739 * _k275) - _k376 * _k738 - _k743 * _k399 - _k742 * _k411
+        - _k741 * _k406 - _k732 * _k389;
+    let _k751 = -(_k732 * _k262) - 0.0005426192213171667 * _k739 - _k540 - _k738 * _k423;
+    let _k752 = -(_k739 * _k423) - _k419 * _k738 + _k487 - _k414 * _k732;
+    let _k753 = -(_k742 * _k120) + _k491 - _k743 * _k241 - _k741 * _k226;
+    let _k754 = -(_k732 * _k537) - _k743 * _k535 + _k381 - _k493 * _k741 - _k739 * _k541
+        - _k742 * _k539 - _k489 * _k738;
+    let _k755 = -(_k463 * _k740) + _k754 - _k751 * _k544 - _k734 * _k610 - _k545 * _k752
+        - _k753 * _k484 - _k736 * _k553 - _k745 * _k555 - _k747 * _k474 - _k459 * _k744
+        + _k477 * _k733 + _k468 * _k737 - _k588 * _k749;
+    let _k756 = -(_k736 * _k104) + _k84 * _k737 - _k734 * _k432 - _k740 * _k465
+        - _k744 * _k454 - _k745 * _k452 - _k749 * _k580 + _k750 - _k751 * _k464
+        - _k747 * _k448 + _k93 * _k733 - _k752 * _k431 - _k753 * _k256 - _k629 * _k755;
+    let _k757 = _k630 * _k756;
+    let _k758 = -_k721;
+    let _k759 = -(_k743 * _k675) - _k742 * _k667 - _k648 * _k738 - _k658 * _k741
+        - _k739 * _k646 - _k656 * _k732 + _k758;
+    let _k760 = -(_k681 * _k757) - _k660 * _k744 + _k759 - _k755 * _k678 - _k747 * _k651
+        - _k645 * _k740 - _k751 * _k644 - _k637 * _k753 - _k736 * _k666 - _k652 * _k749
+        + _k638 * _k737 - _k752 * _k643 - _k745 * _k659 - _k734 * _k665 + _k654 * _k733;
+    let _k761 = _k536 * _k703 + _k700 * _k534 + _k699 * _k538 - _k491 * _k701
+        - _k705 * _k487 + _k704 * _k540;
+    let _k762 = -(_k741 * _k245) - _k742 * _k410 - _k732 * _k384 - _k374 * _k738
+        - _k743 * _k398 - _k739 * _k266;
+    let _k763 = -(_k745 * _k206) - _k747 * _k450 - _k751 * _k341 - _k760 * _k693
+        - _k736 * _k62 - _k345 * _k752 - _k617 * _k749 + _k737 * _k73 - _k621 * _k757
+        - _k694 * _k734 - _k740 * _k393 + _k10 * _k733 - _k753 * _k210 + _k762
+        - _k230 * _k744 - _k755 * _k620;
+    let _k764 = (-(_k718 * _k732) - _k728 * _k760 - _k709 * _k743 - _k697 * _k734
+        + _k91 * _k733 - _k720 * _k755 - _k736 * _k698 - _k742 * _k708 - _k739 * _k706
+        + _k76 * _k737 - _k717 * _k748 - _k707 * _k738 + _k761 - _k747 * _k713
+        - _k702 * _k741 - _k731 * _k763) + (-(_k724 * _k757));
+    let _k765 = 2.50000279 + _k739 * _k540 + _k743 * _k534 + _k742 * _k538
+        - _k487 * _k738 + _k536 * _k732 - _k491 * _k741;
+    let _k766 = _k695 * _k763;
+    let _k767 = _k760 * _k692;
+    let _k768 = _k734 * _k52;
+    let _k769 = _k755 * _k613;
+    let _k770 = 1.0
+        / ((_k765 - _k476 * _k733 - _k748 * _k749 - _k736 * _k735 - _k756 * _k757
+            - _k753 * _k741 - _k747 * _k746 - _k743 * _k744 - _k752 * _k738
+            - _k763 * _k766 - _k742 * _k745 - _k740 * _k732 - _k739 * _k751
+            - _k760 * _k767 - _k467 * _k737 - _k734 * _k768) + (-(_k755 * _k769)));
+    let _k771 = _k764 * _k770;
+    let _k772 = 2.50000279 - _k407 * _k699 - _k243 * _k700 - _k704 * _k267
+        - _k372 * _k703;
+    let _k773 = 1.0
+        / ((-(_k731 * _k730) - _k764 * _k771 - _k702 * _k701 - _k715 * _k91
+            - _k705 * _k707 - _k719 * _k720 + _k772 - _k709 * _k700 - _k723 * _k713
+            - _k728 * _k727 - _k697 * _k696 - _k716 * _k717 - _k710 * _k698
+            - _k76 * _k714 - _k699 * _k708 - _k703 * _k718)
+            + (-(_k725 * _k724) - _k704 * _k706));
+    let _k774 = base_wx + u_FR_HAA;
+    let _k775 = base_wz * _k258 - base_wy * _k257;
+    let _k776 = _k264 * _k774 - _k775 * _k263;
+    let _k777 = _k263 * _k774 + _k775 * _k264;
+    let _k778 = _k776 * _k260 - _k259 * _k777;
+    let _k779 = 0.0875 * base_wx;
+    let _k780 = 0.1946 * base_wy;
+    let _k781 = base_vz - (_k779 + _k780);
+    let _k782 = _k781 * _k257;
+    let _k783 = base_vy + 0.1946 * base_wz;
+    let _k784 = _k258 * _k783;
+    let _k785 = 0.16 * _k776;
+    let _k786 = _k782 + 0.16 * _k778 + _k784 + _k785;
+    let _k787 = -(_k783 * _k257);
+    let _k788 = _k781 * _k258;
+    let _k789 = _k787 - 0.014 * _k774 + _k788;
+    let _k790 = _k789 * _k264;
+    let _k791 = 0.0875 * base_wz;
+    let _k792 = base_vx + 0.014 * _k775 + _k791;
+    let _k793 = _k263 * _k792;
+    let _k794 = _k790 + _k793 - 0.03745 * _k776;
+    let _k795 = -(_k259 * _k794);
+    let _k796 = -(_k263 * _k789);
+    let _k797 = base_wy * _k258;
+    let _k798 = base_wz * _k257;
+    let _k799 = u_FR_HFE + _k797 + _k798;
+    let _k800 = _k264 * _k792;
+    let _k801 = _k796 - (0.16 * _k799 - 0.03745 * _k777) + _k800;
+    let _k802 = _k801 * _k260;
+    let _k803 = _k795 + _k802;
+    let _k804 = u_FR_KFE * _k803;
+    let _k805 = _k796 + _k800;
+    let _k806 = u_FR_HFE * _k805;
+    let _k807 = _k782 + _k784;
+    let _k808 = u_FR_HAA * _k807;
+    let _k809 = _k797 + _k798;
+    let _k810 = u_FR_HAA * _k809;
+    let _k811 = _k263 * _k810;
+    let _k812 = _k811 - u_FR_HFE * _k777;
+    let _k813 = -(0.03745 * _k812);
+    let _k814 = _k806 - _k264 * _k808 + _k813 - 0.014 * _k811;
+    let _k815 = _k790 + _k793;
+    let _k816 = -(u_FR_HFE * _k815);
+    let _k817 = _k264 * _k810;
+    let _k818 = -_k817 + u_FR_HFE * _k776;
+    let _k819 = u_FR_HAA * _k775;
+    let _k820 = -(-(0.03745 * _k818) + 0.16 * _k819);
+    let _k821 = _k816 + _k820 - 0.014 * _k817 + _k263 * _k808;
+    let _k822 = u_FR_KFE + u_FR_HFE + _k797 + _k798;
+    let _k823 = _k776 * _k259 + _k777 * _k260;
+    let _k824 = -(0.16 * _k822) + _k795 + 0.008 * _k823 + _k802;
+    let _k825 = -(_k818 * _k259) + _k260 * _k812 - u_FR_KFE * _k823;
+    let _k826 = _k778 * _k786 + _k804 + _k814 * _k260 + _k259 * _k821 - _k822 * _k824
+        - 0.008 * _k825;
+    let _k827 = _k794 * _k260;
+    let _k828 = _k801 * _k259;
+    let _k829 = _k827 + _k828 - 0.008 * _k778;
+    let _k830 = _k787 + _k788;
+    let _k831 = u_FR_HAA * _k830;
+    let _k832 = 0.16 * _k812;
+    let _k833 = -(_k829 * _k778) + _k831 + 0.16 * _k825 + _k832 + _k823 * _k824;
+    let _k834 = _k827 + _k828;
+    let _k835 = -(u_FR_KFE * _k834);
+    let _k836 = _k818 * _k260 + _k259 * _k812 + u_FR_KFE * _k778;
+    let _k837 = -(0.16 * _k819) - _k823 * _k786 + _k835 + _k821 * _k260 + 0.008 * _k836
+        - _k814 * _k259 + _k822 * _k829;
+    let _k838 = _k826 * _k301 + _k297 * _k833 + _k837 * (_k300 * _k260 - _k292 * _k259);
+    let _k839 = _k284 * _k826 + _k837 * (_k283 * _k260 - _k259 * _k282) + _k833 * _k276;
+    let _k840 = _k316 * _k826 + _k837 * (-(_k259 * _k312) + _k260 * _k315)
+        + _k833 * _k308;
+    let _k841 = _k344 * _k838 - _k839 * _k342 + _k343 * _k840;
+    let _k842 = -(_k839 * _k338) + _k339 * _k840 + _k340 * _k838;
+    let _k843 = _k839 * _k390 - _k838 * _k392 - _k391 * _k840;
+    let _k844 = 9.81 * _k289 - 19.62 * _k290 - _k808;
+    let _k845 = -(_k263 * _k844);
+    let _k846 = 19.62 * _k172;
+    let _k847 = _k846 - 0.014 * _k810;
+    let _k848 = _k264 * _k847;
+    let _k849 = _k845 + _k816 + _k820 + _k848;
+    let _k850 = _k263 * _k847;
+    let _k851 = _k264 * _k844;
+    let _k852 = _k806 + _k850 + _k813 + _k851;
+    let _k853 = _k849 * _k260 + _k835 - _k259 * _k852;
+    let _k854 = -(0.0038482516772413 * _k853);
+    let _k855 = 0.0005426192213171667 * _k819;
+    let _k856 = _k782 + _k784 + _k785;
+    let _k857 = -(0.0002972952667644 * _k834) + 0.0005446477058047093 * _k778
+        + 0.0038482516772413 * _k856;
+    let _k858 = _k823 * _k857;
+    let _k859 = -(3.3497340042275575e-5 * _k836);
+    let _k860 = -(3.3497340042275575e-5 * _k822) + 5.03848448754259e-6 * _k823
+        + 0.0002972952667644 * _k803;
+    let _k861 = -(_k860 * _k778);
+    let _k862 = 0.0002972952667644 * _k823 - 0.0038482516772413 * _k822
+        + 0.03763607 * _k803;
+    let _k863 = _k862 * _k834;
+    let _k864 = 0.03763607 * _k834 - 0.0002972952667644 * _k778;
+    let _k865 = -(_k864 * _k803);
+    let _k866 = -(-(_k423 * _k841) - 0.0005426192213171667 * _k842 - _k262 * _k843)
+        + (tau_FR_KFE - (_k854 + _k855 + _k858 + _k859 + _k861 + _k863 + _k865));
+    let _k867 = base_wy * _k125;
+    let _k868 = base_wz * _k124;
+    let _k869 = _k867 + _k868;
+    let _k870 = u_HL_HAA * _k869;
+    let _k871 = _k870 * _k106;
+    let _k872 = base_wx + u_HL_HAA;
+    let _k873 = base_wz * _k125 - base_wy * _k124;
+    let _k874 = _k872 * _k106 + _k107 * _k873;
+    let _k875 = _k871 - u_HL_HFE * _k874;
+    let _k876 = _k107 * _k870;
+    let _k877 = -(_k873 * _k106) + _k107 * _k872;
+    let _k878 = -_k876 + u_HL_HFE * _k877;
+    let _k879 = _k109 * _k877 - _k874 * _k108;
+    let _k880 = _k875 * _k108 + _k109 * _k878 + u_HL_KFE * _k879;
+    let _k881 = 3.3497340042275575e-5 * _k880;
+    let _k882 = base_vy - 0.1946 * base_wz;
+    let _k883 = _k882 * _k125;
+    let _k884 = 0.16 * _k877;
+    let _k885 = -(0.0875 * base_wx);
+    let _k886 = -(0.1946 * base_wy);
+    let _k887 = base_vz - (_k885 + _k886);
+    let _k888 = _k887 * _k124;
+    let _k889 = _k883 + _k884 + _k888;
+    let _k890 = _k887 * _k125;
+    let _k891 = -(_k882 * _k124);
+    let _k892 = _k890 + _k891 + 0.014 * _k872;
+    let _k893 = -(_k892 * _k106);
+    let _k894 = -(0.0875 * base_wz);
+    let _k895 = base_vx + _k894 - 0.014 * _k873;
+    let _k896 = _k107 * _k895;
+    let _k897 = u_HL_HFE + _k867 + _k868;
+    let _k898 = _k893 + _k896 - (0.16 * _k897 + 0.03745 * _k874);
+    let _k899 = _k108 * _k898;
+    let _k900 = _k895 * _k106;
+    let _k901 = _k107 * _k892;
+    let _k902 = _k900 + 0.03745 * _k877 + _k901;
+    let _k903 = _k109 * _k902;
+    let _k904 = _k899 + _k903;
+    let _k905 = 0.0005446477058047093 * _k879 + 0.0038482516772413 * _k889
+        + 0.0002972952667644 * _k904;
+    let _k906 = _k877 * _k108 + _k874 * _k109;
+    let _k907 = _k905 * _k906;
+    let _k908 = -(u_HL_KFE * _k904);
+    let _k909 = 0.014 * _k870 + _k846;
+    let _k910 = _k107 * _k909;
+    let _k911 = _k883 + _k888;
+    let _k912 = u_HL_HAA * _k911;
+    let _k913 = -_k912 + 9.81 * _k175 - 19.62 * _k176;
+    let _k914 = -(_k913 * _k106);
+    let _k915 = u_HL_HAA * _k873;
+    let _k916 = -(0.03745 * _k878 + 0.16 * _k915);
+    let _k917 = _k900 + _k901;
+    let _k918 = -(u_HL_HFE * _k917);
+    let _k919 = _k910 + _k914 + _k916 + _k918;
+    let _k920 = _k893 + _k896;
+    let _k921 = u_HL_HFE * _k920;
+    let _k922 = _k909 * _k106;
+    let _k923 = 0.03745 * _k875;
+    let _k924 = _k107 * _k913;
+    let _k925 = _k921 + _k922 + _k923 + _k924;
+    let _k926 = _k908 + _k109 * _k919 - _k925 * _k108;
+    let _k927 = -(0.0038482516772413 * _k926);
+    let _k928 = 0.03763607 * _k904 + 0.0002972952667644 * _k879;
+    let _k929 = -(_k108 * _k902);
+    let _k930 = _k109 * _k898;
+    let _k931 = _k929 + _k930;
+    let _k932 = -(_k928 * _k931);
+    let _k933 = 0.0005426192213171667 * _k915;
+    let _k934 = u_HL_KFE + u_HL_HFE + _k867 + _k868;
+    let _k935 = -(0.0002972952667644 * _k906) + 0.03763607 * _k931
+        - 0.0038482516772413 * _k934;
+    let _k936 = _k935 * _k904;
+    let _k937 = 3.3497340042275575e-5 * _k934 - 0.0002972952667644 * _k931
+        + 5.03848448754259e-6 * _k906;
+    let _k938 = -(_k879 * _k937);
+    let _k939 = 0.014 * _k871 + _k921 - _k107 * _k912 + _k923;
+    let _k940 = _k899 + _k903 + 0.008 * _k879;
+    let _k941 = _k912 * _k106 + 0.014 * _k876 + _k916 + _k918;
+    let _k942 = _k883 + _k884 + 0.16 * _k879 + _k888;
+    let _k943 = -(_k939 * _k108) + _k934 * _k940 + _k109 * _k941 + _k908 - _k942 * _k906
+        - 0.16 * _k915 - 0.008 * _k880;
+    let _k944 = _k890 + _k891;
+    let _k945 = u_HL_HAA * _k944;
+    let _k946 = -(0.16 * _k934) + _k929 + _k930 - 0.008 * _k906;
+    let _k947 = 0.16 * _k875;
+    let _k948 = -(_k108 * _k878) - u_HL_KFE * _k906 + _k875 * _k109;
+    let _k949 = -(_k879 * _k940) + _k945 + _k906 * _k946 + _k947 + 0.16 * _k948;
+    let _k950 = u_HL_KFE * _k931;
+    let _k951 = _k939 * _k109 - _k946 * _k934 + _k941 * _k108 + _k950 + _k942 * _k879
+        + 0.008 * _k948;
+    let _k952 = _k943 * (-(_k179 * _k108) + _k178 * _k109) + _k949 * _k170
+        + _k951 * _k180;
+    let _k953 = _k951 * _k155 + _k943 * (-(_k154 * _k108) + _k153 * _k109)
+        + _k158 * _k949;
+    let _k954 = _k943 * (_k141 * _k109 - _k133 * _k108) + _k951 * _k142 + _k949 * _k136;
+    let _k955 = _k208 * _k952 - _k953 * _k209 + _k954 * _k207;
+    let _k956 = -(_k205 * _k953) + _k952 * _k204 + _k203 * _k954;
+    let _k957 = -(_k227 * _k954) - _k229 * _k952 + _k953 * _k228;
+    let _k958 = tau_HL_KFE - (_k881 + _k907 + _k927 + _k932 + _k933 + _k936 + _k938)
+        - (-(_k120 * _k955) - 0.0005426192213171667 * _k956 - _k957 * _k409);
+    let _k959 = base_wy * _k1;
+    let _k960 = base_wz * _k0;
+    let _k961 = u_FL_HFE + _k959 + _k960;
+    let _k962 = base_wz * _k1 - base_wy * _k0;
+    let _k963 = base_wx + u_FL_HAA;
+    let _k964 = -(_k3 * _k962) + _k4 * _k963;
+    let _k965 = _k783 * _k1;
+    let _k966 = base_vz - (_k885 + _k780);
+    let _k967 = _k966 * _k0;
+    let _k968 = _k965 + _k967;
+    let _k969 = _k4 * _k962 + _k3 * _k963;
+    let _k970 = base_vx + _k894 - 0.014 * _k962;
+    let _k971 = _k4 * _k970;
+    let _k972 = -(_k783 * _k0);
+    let _k973 = _k966 * _k1;
+    let _k974 = _k972 + 0.014 * _k963 + _k973;
+    let _k975 = -(_k3 * _k974);
+    let _k976 = _k971 + _k975;
+    let _k977 = 0.0002730308797879413 * _k961 + 1.609852873477455e-7 * _k964
+        + 2.0453744565e-6 * _k968 + 8.590521094399053e-5 * _k969
+        - 0.0028754860404785 * _k976;
+    let _k978 = -(_k977 * _k964);
+    let _k979 = _k959 + _k960;
+    let _k980 = u_FL_HAA * _k979;
+    let _k981 = -(u_FL_HFE * _k969) + _k3 * _k980;
+    let _k982 = -(3.9595442777388946e-8 * _k981);
+    let _k983 = u_FL_HFE + u_FL_KFE + _k959 + _k960;
+    let _k984 = _k6 * _k969 + _k5 * _k964;
+    let _k985 = _k971 - (0.03745 * _k969 + 0.16 * _k961) + _k975;
+    let _k986 = _k4 * _k974;
+    let _k987 = _k3 * _k970;
+    let _k988 = 0.03745 * _k964 + _k986 + _k987;
+    let _k989 = _k985 * _k6 - _k988 * _k5;
+    let _k990 = -(0.0002972952667644 * _k984) - 0.0038482516772413 * _k983
+        + 0.03763607 * _k989;
+    let _k991 = -(_k4 * _k980) + u_FL_HFE * _k964;
+    let _k992 = -(_k991 * _k5) + _k981 * _k6 - u_FL_KFE * _k984;
+    let _k993 = 0.014 * _k980 + _k846;
+    let _k994 = _k4 * _k993;
+    let _k995 = 9.81 * _k1 * _k166 - u_FL_HAA * _k968 - 19.62 * _k168 * _k0;
+    let _k996 = -(_k3 * _k995);
+    let _k997 = u_FL_HAA * _k962;
+    let _k998 = _k986 + _k987;
+    let _k999 = -(u_FL_HFE * _k998);
+    let _k1000 = _k994 + _k996 - (0.16 * _k997 + 0.03745 * _k991) + _k999;
+    let _k1001 = u_FL_HFE * _k976;
+    let _k1002 = _k995 * _k4;
+    let _k1003 = _k3 * _k993;
+    let _k1004 = _k1001 + _k1002 + _k1003 + 0.03745 * _k981;
+    let _k1005 = _k1000 * _k5 + u_FL_KFE * _k989 + _k6 * _k1004;
+    let _k1006 = _k6 * _k964 - _k5 * _k969;
+    let _k1007 = _k965 + _k967 + 0.16 * _k964;
+    let _k1008 = 0.0038482516772413 * _k1006 + 0.03763607 * _k1007;
+    let _k1009 = -(_k983 * _k990) + 0.0002972952667644 * _k992 + 0.03763607 * _k1005
+        + _k1008 * _k1006;
+    let _k1010 = _k5 * _k1009;
+    let _k1011 = _k988 * _k6 + _k985 * _k5;
+    let _k1012 = -(_k1004 * _k5) + _k1000 * _k6 - u_FL_KFE * _k1011;
+    let _k1013 = _k981 * _k5 + u_FL_KFE * _k1006 + _k991 * _k6;
+    let _k1014 = 0.0002972952667644 * _k1006 + 0.03763607 * _k1011;
+    let _k1015 = 0.03763607 * _k1012 - 0.0002972952667644 * _k1013 - _k1008 * _k984
+        - 0.0038482516772413 * _k997 + _k983 * _k1014;
+    let _k1016 = _k6 * _k1015;
+    let _k1017 = _k1010 + _k1016;
+    let _k1018 = -(0.16 * _k1017);
+    let _k1019 = -(2.0453744565e-6 * _k961) + 0.0028754860404785 * _k964
+        + 0.14853845 * _k998;
+    let _k1020 = -(_k1019 * _k976);
+    let _k1021 = -(_k1014 * _k989);
+    let _k1022 = _k994 + _k996 + _k999;
+    let _k1023 = -(0.01169101578415 * _k1022);
+    let _k1024 = 0.0002730308797879413 * _k991;
+    let _k1025 = -(0.01169101578415 * _k961) - 0.0028754860404785 * _k969
+        + 0.14853845 * _k976;
+    let _k1026 = _k998 * _k1025;
+    let _k1027 = _k1001 + _k1002 + _k1003;
+    let _k1028 = -(2.0453744565e-6 * _k1027);
+    let _k1029 = _k1011 * _k990;
+    let _k1030 = 3.3497340042275575e-5 * _k1013;
+    let _k1031 = 0.0013320948074879001 * _k997;
+    let _k1032 = -(0.0002972952667644 * _k989) + 5.03848448754259e-6 * _k984
+        + 3.3497340042275575e-5 * _k983;
+    let _k1033 = -(_k1006 * _k1032);
+    let _k1034 = -(0.0038482516772413 * _k1012);
+    let _k1035 = 1.609852873477455e-7 * _k969 + 0.0013868999621022783 * _k964
+        - 3.9595442777388946e-8 * _k961 + 0.01169101578415 * _k968
+        + 0.0028754860404785 * _k998;
+    let _k1036 = _k969 * _k1035;
+    let _k1037 = 0.0002972952667644 * _k1011 + 0.0038482516772413 * _k1007
+        + 0.0005446477058047093 * _k1006;
+    let _k1038 = _k1037 * _k984;
+    let _k1039 = 0.0005426192213171667 * _k997;
+    let _k1040 = -((_k978 + _k982 + _k1018 + _k1020 + _k1021 + _k1023 + _k1024 + _k1026
+        + _k1028 + _k1029 + _k1030 + _k1031 + _k1033 + _k1034 + _k1036 + _k1038)
+        + (_k1039));
+    let _k1041 = tau_FL_KFE
+        - (_k1021 + _k1029 + _k1030 + _k1033 + _k1034 + _k1038 + _k1039);
+    let _k1042 = tau_FL_HFE + _k1040 - _k1041 * _k51;
+    let _k1043 = -(0.01169101578415 * _k976) - 3.9595442777388946e-8 * _k964
+        + 0.0013320948074879001 * _k961 - 2.0453744565e-6 * _k998
+        + 0.0002730308797879413 * _k969;
+    let _k1044 = 19.62 * _k168 * _k1;
+    let _k1045 = 9.81 * _k0 * _k166;
+    let _k1046 = _k972 + _k973;
+    let _k1047 = u_FL_HAA * _k1046;
+    let _k1048 = _k1044 + _k1045 + 0.16 * _k981 + _k1047;
+    let _k1049 = 3.3497340042275575e-5 * _k984 - 0.0038482516772413 * _k989
+        + 0.0005426192213171667 * _k983;
+    let _k1050 = -(_k1011 * _k1008) + 0.0038482516772413 * _k1048 + _k1014 * _k1007
+        + 0.0005446477058047093 * _k992 - _k1049 * _k984 + _k983 * _k1032
+        + 0.0002972952667644 * _k1005;
+    let _k1051 = _k1044 + _k1045 + _k1047;
+    let _k1052 = 0.14853845 * _k968;
+    let _k1053 = _k1052 + 0.01169101578415 * _k964 + 2.0453744565e-6 * _k969;
+    let _k1054 = -(_k990 * _k1007) + 3.3497340042275575e-5 * _k997 - _k983 * _k1037
+        - 0.0002972952667644 * _k1012 + _k1049 * _k1006 + 5.03848448754259e-6 * _k1013
+        + _k989 * _k1008;
+    let _k1055 = _k1043 * _k964 - 0.03745 * _k1017 - _k1050 * _k5 - _k968 * _k1025
+        + 1.609852873477455e-7 * _k981 + 8.590521094399053e-5 * _k991
+        - 0.0028754860404785 * _k1022 - _k961 * _k1035 + 2.0453744565e-6 * _k1051
+        + _k1053 * _k976 + _k6 * _k1054 + 0.0002730308797879413 * _k997;
+    let _k1056 = _k3 * _k1055;
+    let _k1057 = -(_k1015 * _k5);
+    let _k1058 = _k6 * _k1009;
+    let _k1059 = 0.0038482516772413 * _k992;
+    let _k1060 = -(_k1014 * _k1006);
+    let _k1061 = 0.03763607 * _k1048;
+    let _k1062 = _k990 * _k984;
+    let _k1063 = _k1019 * _k968 + 0.03745 * (_k1057 + _k1058)
+        + 0.0028754860404785 * _k1027 + _k977 * _k961 - _k998 * _k1053 + _k6 * _k1050
+        - _k1043 * _k969 + 0.01169101578415 * _k1051 + 1.609852873477455e-7 * _k991
+        + 0.16 * (_k1059 + _k1060 + _k1061 + _k1062) + 0.0013868999621022783 * _k981
+        + _k1054 * _k5 - 3.9595442777388946e-8 * _k997;
+    let _k1064 = _k4 * _k1063;
+    let _k1065 = 0.0001636201578415 * _k997;
+    let _k1066 = base_vx + _k894;
+    let _k1067 = -(0.0014853845 * _k1066);
+    let _k1068 = _k1067 - 0.01169101578415 * _k968 + 0.001346088624323094 * _k962;
+    let _k1069 = _k1068 * _k979;
+    let _k1070 = 0.01169101578415 * _k1046 + 0.001332094779323094 * _k979
+        + 0.0001636201578415 * _k963;
+    let _k1071 = -(_k1070 * _k962);
+    let _k1072 = 0.0014853845 * _k995;
+    let _k1073 = _k1053 * _k964 - 2.0453744565e-6 * _k997 + _k1057
+        + 0.0028754860404785 * _k981 - _k961 * _k1025 + 0.14853845 * _k1027 + _k1058;
+    let _k1074 = _k4 * _k1073;
+    let _k1075 = 0.14853845 * _k1022 + _k1010 - 0.01169101578415 * _k997 + _k1016
+        - _k1053 * _k969 + _k1019 * _k961 - 0.0028754860404785 * _k991;
+    let _k1076 = -(_k3 * _k1075);
+    let _k1077 = 0.014 * (_k1074 + _k1076);
+    let _k1078 = 0.0014853845 * _k963 + 0.01169101578415 * _k979 + 0.14853845 * _k1046;
+    let _k1079 = _k968 * _k1078;
+    let _k1080 = _k1052 - 0.01169101578415 * _k962;
+    let _k1081 = -(_k1046 * _k1080);
+    let _k1082 = -(_k1056 + _k1064 + _k1065 + _k1069 + _k1071 + _k1072 + _k1077 + _k1079
+        + _k1081);
+    let _k1083 = tau_FL_HAA - _k1041 * _k32 - _k1042 * _k53 + _k1082;
+    let _k1084 = base_wy * _k71;
+    let _k1085 = base_wz * _k70;
+    let _k1086 = u_HR_HFE + _k1084 + _k1085;
+    let _k1087 = base_wz * _k71 - base_wy * _k70;
+    let _k1088 = base_wx + u_HR_HAA;
+    let _k1089 = _k67 * _k1087 + _k1088 * _k66;
+    let _k1090 = base_vx + 0.014 * _k1087 + _k791;
+    let _k1091 = _k1090 * _k67;
+    let _k1092 = base_vz - (_k779 + _k886);
+    let _k1093 = _k1092 * _k71;
+    let _k1094 = -(_k882 * _k70);
+    let _k1095 = _k1093 - 0.014 * _k1088 + _k1094;
+    let _k1096 = -(_k1095 * _k66);
+    let _k1097 = -(0.16 * _k1086 - 0.03745 * _k1089) + _k1091 + _k1096;
+    let _k1098 = -(_k66 * _k1087) + _k1088 * _k67;
+    let _k1099 = _k1095 * _k67;
+    let _k1100 = _k1090 * _k66;
+    let _k1101 = -(0.03745 * _k1098) + _k1099 + _k1100;
+    let _k1102 = _k64 * _k1097 + _k65 * _k1101;
+    let _k1103 = _k1089 * _k65 + _k64 * _k1098;
+    let _k1104 = -(_k64 * _k1101) + _k65 * _k1097;
+    let _k1105 = u_HR_HFE + u_HR_KFE + _k1084 + _k1085;
+    let _k1106 = 0.0002972952667644 * _k1103 + 0.03763607 * _k1104
+        - 0.0038482516772413 * _k1105;
+    let _k1107 = _k1102 * _k1106;
+    let _k1108 = _k1084 + _k1085;
+    let _k1109 = u_HR_HAA * _k1108;
+    let _k1110 = -(0.014 * _k1109) + _k846;
+    let _k1111 = _k66 * _k1110;
+    let _k1112 = _k1091 + _k1096;
+    let _k1113 = u_HR_HFE * _k1112;
+    let _k1114 = _k1092 * _k70;
+    let _k1115 = _k882 * _k71;
+    let _k1116 = _k1114 + _k1115;
+    let _k1117 = 9.81 * _k71 * _k166 - u_HR_HAA * _k1116 - 19.62 * _k168 * _k70;
+    let _k1118 = _k67 * _k1117;
+    let _k1119 = -(u_HR_HFE * _k1089) + _k66 * _k1109;
+    let _k1120 = _k1111 + _k1113 + _k1118 - 0.03745 * _k1119;
+    let _k1121 = u_HR_HAA * _k1087;
+    let _k1122 = u_HR_HFE * _k1098 - _k67 * _k1109;
+    let _k1123 = -(_k66 * _k1117);
+    let _k1124 = _k1099 + _k1100;
+    let _k1125 = -(u_HR_HFE * _k1124);
+    let _k1126 = _k67 * _k1110;
+    let _k1127 = -(0.16 * _k1121 - 0.03745 * _k1122) + _k1123 + _k1125 + _k1126;
+    let _k1128 = -(_k64 * _k1120) - u_HR_KFE * _k1102 + _k65 * _k1127;
+    let _k1129 = -(0.0038482516772413 * _k1128);
+    let _k1130 = _k65 * _k1098 - _k64 * _k1089;
+    let _k1131 = 0.16 * _k1098 + _k1114 + _k1115;
+    let _k1132 = -(0.0002972952667644 * _k1102) + 0.0005446477058047093 * _k1130
+        + 0.0038482516772413 * _k1131;
+    let _k1133 = _k1132 * _k1103;
+    let _k1134 = -(0.0002972952667644 * _k1130) + 0.03763607 * _k1102;
+    let _k1135 = -(_k1104 * _k1134);
+    let _k1136 = 0.0005426192213171667 * _k1121;
+    let _k1137 = u_HR_KFE * _k1130 + _k64 * _k1119 + _k65 * _k1122;
+    let _k1138 = -(3.3497340042275575e-5 * _k1137);
+    let _k1139 = 0.0002972952667644 * _k1104 - 3.3497340042275575e-5 * _k1105
+        + 5.03848448754259e-6 * _k1103;
+    let _k1140 = -(_k1130 * _k1139);
+    let _k1141 = tau_HR_KFE
+        - (_k1107 + _k1129 + _k1133 + _k1135 + _k1136 + _k1138 + _k1140);
+    let _k1142 = -(0.0002730308797879413 * _k1086) + 0.0028754860404785 * _k1112
+        - 1.609852873477455e-7 * _k1098 - 2.0453744565e-6 * _k1116
+        + 8.590521094399053e-5 * _k1089;
+    let _k1143 = -(_k1142 * _k1098);
+    let _k1144 = 0.01169101578415 * _k1116;
+    let _k1145 = -(1.609852873477455e-7 * _k1089) + _k1144
+        + 0.0013868999621022783 * _k1098 - 0.0028754860404785 * _k1124
+        - 3.9595442777388946e-8 * _k1086;
+    let _k1146 = _k1089 * _k1145;
+    let _k1147 = -(u_HR_KFE * _k1103) + _k1119 * _k65 - _k64 * _k1122;
+    let _k1148 = 0.03763607 * _k1131 + 0.0038482516772413 * _k1130;
+    let _k1149 = _k65 * _k1120 + _k64 * _k1127 + u_HR_KFE * _k1104;
+    let _k1150 = -(0.0002972952667644 * _k1147) + _k1130 * _k1148 - _k1105 * _k1106
+        + 0.03763607 * _k1149;
+    let _k1151 = _k64 * _k1150;
+    let _k1152 = _k1105 * _k1134 + 0.0002972952667644 * _k1137
+        - 0.0038482516772413 * _k1121 - _k1148 * _k1103 + 0.03763607 * _k1128;
+    let _k1153 = _k1152 * _k65;
+    let _k1154 = _k1151 + _k1153;
+    let _k1155 = -(0.16 * _k1154);
+    let _k1156 = -(3.9595442777388946e-8 * _k1119);
+    let _k1157 = 0.0028754860404785 * _k1089 + 0.14853845 * _k1112
+        - 0.01169101578415 * _k1086;
+    let _k1158 = _k1157 * _k1124;
+    let _k1159 = -(0.0002730308797879413 * _k1122);
+    let _k1160 = 0.14853845 * _k1124 + 2.0453744565e-6 * _k1086
+        - 0.0028754860404785 * _k1098;
+    let _k1161 = -(_k1112 * _k1160);
+    let _k1162 = _k1123 + _k1125 + _k1126;
+    let _k1163 = -(0.01169101578415 * _k1162);
+    let _k1164 = 0.0013320948074879001 * _k1121;
+    let _k1165 = _k1111 + _k1113 + _k1118;
+    let _k1166 = 2.0453744565e-6 * _k1165;
+    let _k1167 = -((_k1107 + _k1129 + _k1143 + _k1133 + _k1146 + _k1155 + _k1156 + _k1135
+        + _k1158 + _k1159 + _k1136 + _k1161 + _k1138 + _k1163 + _k1140 + _k1164)
+        + (_k1166));
+    let _k1168 = tau_HR_HFE - _k1141 * _k444 + _k1167;
+    let _k1169 = base_wx * base_wz;
+    let _k1170 = 0.14853845 * _k1066;
+    let _k1171 = -(0.0014853845 * _k962) + _k1170;
+    let _k1172 = _k1074 + 0.01169101578415 * _k997 + _k963 * _k1080 - _k979 * _k1171
+        + 0.14853845 * _k995 + _k1076;
+    let _k1173 = _k1172 * _k1;
+    let _k1174 = 0.14853845 * _k1051;
+    let _k1175 = -(_k963 * _k1078) + _k1059 + 0.01169101578415 * _k980 - _k1019 * _k964
+        + _k1060 + _k962 * _k1171 + 2.0453744565e-6 * _k991 + _k1174 + _k1174
+        + _k969 * _k1025 + 0.01169101578415 * _k981 + _k1061 + _k1062;
+    let _k1176 = _k0 * _k1175;
+    let _k1177 = _k1173 + _k1176;
+    let _k1178 = 0.01169101578415 * _k911;
+    let _k1179 = 1.609852873477455e-7 * _k874 + 0.0028754860404785 * _k917
+        + 0.0013868999621022783 * _k877 - 3.9595442777388946e-8 * _k897 + _k1178;
+    let _k1180 = _k874 * _k1179;
+    let _k1181 = 0.03763607 * _k889 + 0.0038482516772413 * _k879;
+    let _k1182 = -(0.0002972952667644 * _k880) - _k906 * _k1181
+        - 0.0038482516772413 * _k915 + _k928 * _k934 + 0.03763607 * _k926;
+    let _k1183 = _k1182 * _k109;
+    let _k1184 = _k919 * _k108 + _k925 * _k109 + _k950;
+    let _k1185 = 0.03763607 * _k1184 + _k879 * _k1181 + 0.0002972952667644 * _k948
+        - _k935 * _k934;
+    let _k1186 = _k1185 * _k108;
+    let _k1187 = _k1183 + _k1186;
+    let _k1188 = -(0.16 * _k1187);
+    let _k1189 = _k921 + _k922 + _k924;
+    let _k1190 = -(2.0453744565e-6 * _k1189);
+    let _k1191 = -(0.01169101578415 * _k869) + 0.0014853845 * _k872 + 0.14853845 * _k944;
+    let _k1192 = _k910 + _k914 + _k918;
+    let _k1193 = -(0.01169101578415 * _k1192);
+    let _k1194 = -(0.0014853845 * _k873) + _k1170;
+    let _k1195 = 0.001346088624323094 * _k873 + _k1067 + _k1178;
+    let _k1196 = 0.0002730308797879413 * _k878;
+    let _k1197 = 4.5093845e-5 * _k872 - 7.02001578415e-5 * _k869 + 0.0014853845 * _k944;
+    let _k1198 = 1.609852873477455e-7 * _k877 + 2.0453744565e-6 * _k911
+        + 8.590521094399053e-5 * _k874 + 0.0002730308797879413 * _k897
+        - 0.0028754860404785 * _k920;
+    let _k1199 = -(_k877 * _k1198);
+    let _k1200 = -(0.01169101578415 * _k897) - 0.0028754860404785 * _k874
+        + 0.14853845 * _k920;
+    let _k1201 = _k1200 * _k917;
+    let _k1202 = -(2.0453744565e-6 * _k897) + 0.14853845 * _k917
+        + 0.0028754860404785 * _k877;
+    let _k1203 = -(_k1202 * _k920);
+    let _k1204 = 0.0013320948074879001 * _k915;
+    let _k1205 = -(3.9595442777388946e-8 * _k875);
+    let _k1206 = (_k1180 + _k1188 + _k1190 - _k1191 * _k1066 + _k881 + _k907 + _k1193
+        + _k944 * _k1194 + _k927 + _k932 - _k872 * _k1195 + _k1196 + _k933
+        + _k1197 * _k873 + 0.001332094779323094 * _k915 + _k936)
+        + (_k1199 + _k1201 + _k1203 - 0.01169101578415 * _k913 + _k1204 + _k1205
+            + _k938);
+    let _k1207 = -(0.01169101578415 * _k799) + 0.0028754860404785 * _k777
+        + 0.14853845 * _k805;
+    let _k1208 = 9.81 * _k296;
+    let _k1209 = 19.62 * _k295;
+    let _k1210 = _k1208 + _k831 + _k1209;
+    let _k1211 = 0.14853845 * _k1210;
+    let _k1212 = 0.01169101578415 * _k809 + 0.14853845 * _k830 - 0.0014853845 * _k774;
+    let _k1213 = 0.0038482516772413 * _k825;
+    let _k1214 = -(_k864 * _k778);
+    let _k1215 = 0.14853845 * _k815 - 0.0028754860404785 * _k776
+        + 2.0453744565e-6 * _k799;
+    let _k1216 = base_vx + _k791;
+    let _k1217 = 0.14853845 * _k1216;
+    let _k1218 = _k1217 + 0.0014853845 * _k775;
+    let _k1219 = _k1208 + _k831 + _k1209 + _k832;
+    let _k1220 = 0.03763607 * _k1219;
+    let _k1221 = _k862 * _k823;
+    let _k1222 = _k777 * _k1207 + 0.01169101578415 * _k812 + _k1211 + _k1211
+        - _k1212 * _k774 + 0.01169101578415 * _k810 + _k1213 + _k1214 - _k776 * _k1215
+        + _k775 * _k1218 - 2.0453744565e-6 * _k818 + _k1220 + _k1221;
+    let _k1223 = _k1222 * _k257;
+    let _k1224 = 0.03763607 * _k856 + 0.0038482516772413 * _k778;
+    let _k1225 = 0.0002972952667644 * _k836 + 0.03763607 * _k853
+        - 0.0038482516772413 * _k819 - _k823 * _k1224 + _k822 * _k864;
+    let _k1226 = _k260 * _k1225;
+    let _k1227 = _k852 * _k260 + _k804 + _k849 * _k259;
+    let _k1228 = -(0.0002972952667644 * _k825) - _k862 * _k822 + _k1224 * _k778
+        + 0.03763607 * _k1227;
+    let _k1229 = _k1228 * _k259;
+    let _k1230 = _k845 + _k816 + _k848;
+    let _k1231 = 0.14853845 * _k807;
+    let _k1232 = _k1231 - 2.0453744565e-6 * _k777 + 0.01169101578415 * _k776;
+    let _k1233 = _k1226 + _k1229 + 0.14853845 * _k1230 + _k799 * _k1215
+        - 0.01169101578415 * _k819 + 0.0028754860404785 * _k818 - _k777 * _k1232;
+    let _k1234 = -(_k1233 * _k263);
+    let _k1235 = _k806 + _k850 + _k851;
+    let _k1236 = -(_k259 * _k1225);
+    let _k1237 = _k1228 * _k260;
+    let _k1238 = 0.14853845 * _k1235 + 2.0453744565e-6 * _k819 + _k1236 + _k1237
+        + _k776 * _k1232 - 0.0028754860404785 * _k812 - _k799 * _k1207;
+    let _k1239 = _k264 * _k1238;
+    let _k1240 = _k1231 - 0.01169101578415 * _k775;
+    let _k1241 = _k1234 + _k1239 - _k1218 * _k809 + 0.14853845 * _k844 + _k774 * _k1240
+        + 0.01169101578415 * _k819;
+    let _k1242 = _k1241 * _k258;
+    let _k1243 = _k1223 + _k1242;
+    let _k1244 = -(0.0028754860404785 * _k815) + 0.0013868999621022783 * _k776
+        - 3.9595442777388946e-8 * _k799 + 0.01169101578415 * _k807
+        - 1.609852873477455e-7 * _k777;
+    let _k1245 = _k777 * _k1244;
+    let _k1246 = 0.0014853845 * _k1216;
+    let _k1247 = 0.001346088624323094 * _k775 + _k1246 - 0.01169101578415 * _k807;
+    let _k1248 = 0.0013320948074879001 * _k819;
+    let _k1249 = _k1207 * _k815;
+    let _k1250 = -(_k805 * _k1215);
+    let _k1251 = _k1226 + _k1229;
+    let _k1252 = -(0.16 * _k1251);
+    let _k1253 = 2.0453744565e-6 * _k1235;
+    let _k1254 = -(3.9595442777388946e-8 * _k812);
+    let _k1255 = 8.590521094399053e-5 * _k777 - 2.0453744565e-6 * _k807
+        + 0.0028754860404785 * _k805 - 0.0002730308797879413 * _k799
+        - 1.609852873477455e-7 * _k776;
+    let _k1256 = -(_k776 * _k1255);
+    let _k1257 = -(0.0002730308797879413 * _k818);
+    let _k1258 = -(0.0001636201578415 * _k809) + 4.5093845e-5 * _k774
+        - 0.0014853845 * _k830;
+    let _k1259 = -(0.01169101578415 * _k1230);
+    let _k1260 = (_k854 + _k1245 - _k1216 * _k1212 + _k855 + _k858 - _k774 * _k1247
+        + 0.01169101578415 * _k844 + _k1248 + _k1249 + _k859 + _k861 + _k1250 + _k863
+        + _k830 * _k1218 + _k1252 + _k865)
+        + (_k1253 + _k1254 + _k1256 + _k1257 + 0.001332094779323094 * _k819
+            + _k775 * _k1258 + _k1259);
+    let _k1261 = _k1103 * _k1106;
+    let _k1262 = _k1217 + 0.0014853845 * _k1087;
+    let _k1263 = _k1093 + _k1094;
+    let _k1264 = u_HR_HAA * _k1263;
+    let _k1265 = 9.81 * _k70 * _k166;
+    let _k1266 = 19.62 * _k168 * _k71;
+    let _k1267 = _k1264 + _k1265 + 0.16 * _k1119 + _k1266;
+    let _k1268 = 0.03763607 * _k1267;
+    let _k1269 = 0.0038482516772413 * _k1147;
+    let _k1270 = -(_k1130 * _k1134);
+    let _k1271 = -(0.0014853845 * _k1088) + 0.14853845 * _k1263
+        - 0.01169101578415 * _k1108;
+    let _k1272 = _k1264 + _k1265 + _k1266;
+    let _k1273 = 0.14853845 * _k1272;
+    let _k1274 = _k1089 * _k1157 + _k1261 - 2.0453744565e-6 * _k1122 + _k1262 * _k1087
+        + _k1268 + _k1269 + _k1270 - 0.01169101578415 * _k1109 - _k1160 * _k1098
+        - _k1088 * _k1271 + 0.01169101578415 * _k1119 + _k1273 + _k1273;
+    let _k1275 = _k1274 * _k70;
+    let _k1276 = -(0.01169101578415 * _k1121);
+    let _k1277 = 0.14853845 * _k1116;
+    let _k1278 = _k1277 + 0.01169101578415 * _k1098 - 2.0453744565e-6 * _k1089;
+    let _k1279 = -(_k64 * _k1152);
+    let _k1280 = _k1150 * _k65;
+    let _k1281 = 0.14853845 * _k1165 + _k1278 * _k1098 - 0.0028754860404785 * _k1119
+        + _k1279 - _k1157 * _k1086 + _k1280 + 2.0453744565e-6 * _k1121;
+    let _k1282 = _k1281 * _k67;
+    let _k1283 = _k1160 * _k1086 + 0.0028754860404785 * _k1122 + _k1276
+        + 0.14853845 * _k1162 - _k1089 * _k1278 + _k1151 + _k1153;
+    let _k1284 = -(_k66 * _k1283);
+    let _k1285 = 0.01169101578415 * _k1087 + _k1277;
+    let _k1286 = _k1276 + _k1282 - _k1262 * _k1108 + 0.14853845 * _k1117 + _k1284
+        + _k1088 * _k1285;
+    let _k1287 = _k71 * _k1286;
+    let _k1288 = _k1275 + _k1287;
+    let _k1289 = -(0.02914324389 * _k172);
+    let _k1290 = 0.0002730308797879413 * _k874 - 2.0453744565e-6 * _k917
+        - 0.01169101578415 * _k920 + 0.0013320948074879001 * _k897
+        - 3.9595442777388946e-8 * _k877;
+    let _k1291 = 0.14853845 * _k911;
+    let _k1292 = 0.01169101578415 * _k877 + 2.0453744565e-6 * _k874 + _k1291;
+    let _k1293 = -(0.0038482516772413 * _k931) + 0.0005426192213171667 * _k934
+        + 3.3497340042275575e-5 * _k906;
+    let _k1294 = 3.3497340042275575e-5 * _k915 + _k1181 * _k931 - _k935 * _k889
+        + 5.03848448754259e-6 * _k880 - _k905 * _k934 - 0.0002972952667644 * _k926
+        + _k879 * _k1293;
+    let _k1295 = 19.62 * _k169;
+    let _k1296 = 9.81 * _k167;
+    let _k1297 = _k945 + _k947 + _k1295 + _k1296;
+    let _k1298 = _k934 * _k937 + _k928 * _k889 - _k906 * _k1293
+        + 0.0002972952667644 * _k1184 + 0.0005446477058047093 * _k948
+        + 0.0038482516772413 * _k1297 - _k904 * _k1181;
+    let _k1299 = _k945 + _k1295 + _k1296;
+    let _k1300 = _k877 * _k1290 + _k1292 * _k920 + _k1294 * _k109
+        - 0.0028754860404785 * _k1192 - _k1200 * _k911 - 0.03745 * _k1187
+        - _k1298 * _k108 + 8.590521094399053e-5 * _k878 - _k897 * _k1179
+        + 2.0453744565e-6 * _k1299 + 0.0002730308797879413 * _k915
+        + 1.609852873477455e-7 * _k875;
+    let _k1301 = _k1291 + 0.01169101578415 * _k873;
+    let _k1302 = -(_k1182 * _k108);
+    let _k1303 = _k1185 * _k109;
+    let _k1304 = 0.03763607 * _k1297;
+    let _k1305 = -(_k928 * _k879);
+    let _k1306 = _k906 * _k935;
+    let _k1307 = 0.0038482516772413 * _k948;
+    let _k1308 = 0.01169101578415 * _k1299;
+    let _k1309 = 0.0028754860404785 * _k1189 + _k1202 * _k911
+        + 0.0013868999621022783 * _k875 - _k1292 * _k917 + _k1298 * _k109
+        - 3.9595442777388946e-8 * _k915 + 0.03745 * (_k1302 + _k1303)
+        + 1.609852873477455e-7 * _k878 + 0.16 * (_k1304 + _k1305 + _k1306 + _k1307)
+        + _k1294 * _k108 + _k1308 - _k874 * _k1290 + _k897 * _k1198;
+    let _k1310 = -(0.01169101578415 * _k915);
+    let _k1311 = -(0.0028754860404785 * _k878) + _k1183 + _k1186 + 0.14853845 * _k1192
+        - _k1292 * _k874 + _k897 * _k1202 + _k1310;
+    let _k1312 = _k107 * _k1311;
+    let _k1313 = 0.0028754860404785 * _k875 + _k1292 * _k877 - 2.0453744565e-6 * _k915
+        + 0.14853845 * _k1189 + _k1302 + _k1303 - _k897 * _k1200;
+    let _k1314 = _k1313 * _k106;
+    let _k1315 = 0.001332094779323094 * _k869 - 7.02001578415e-5 * _k872
+        - 0.01169101578415 * _k944;
+    let _k1316 = -(0.001346088624323094 * _k870) + _k1289 + _k107 * _k1300
+        + _k1301 * _k1066 - _k1309 * _k106 - _k1197 * _k869 - 0.014 * (_k1312 + _k1314)
+        + _k872 * _k1315 - _k1194 * _k911 + _k1308;
+    let _k1317 = 0.0005426192213171667 * _k822 - 0.0038482516772413 * _k803
+        - 3.3497340042275575e-5 * _k823;
+    let _k1318 = -(_k1317 * _k823) - _k834 * _k1224 + 0.0005446477058047093 * _k825
+        - 0.0002972952667644 * _k1227 + 0.0038482516772413 * _k1219 + _k856 * _k864
+        + _k822 * _k860;
+    let _k1319 = -(3.9595442777388946e-8 * _k776) + 2.0453744565e-6 * _k815
+        + 0.0013320948074879001 * _k799 - 0.01169101578415 * _k805
+        - 0.0002730308797879413 * _k777;
+    let _k1320 = _k1224 * _k803 + 0.0002972952667644 * _k853 + _k1317 * _k778
+        + 5.03848448754259e-6 * _k836 - _k822 * _k857 - 3.3497340042275575e-5 * _k819
+        - _k856 * _k862;
+    let _k1321 = _k805 * _k1232 - 0.0002730308797879413 * _k819
+        + 8.590521094399053e-5 * _k818 - _k799 * _k1244 - 2.0453744565e-6 * _k1210
+        - _k259 * _k1318 + _k776 * _k1319 - _k807 * _k1207 - 1.609852873477455e-7 * _k812
+        + 0.03745 * _k1251 + _k1320 * _k260 + 0.0028754860404785 * _k1230;
+    let _k1322 = _k263 * _k1238;
+    let _k1323 = _k1233 * _k264;
+    let _k1324 = 0.01169101578415 * _k830 + 0.001332094779323094 * _k809
+        - 0.0001636201578415 * _k774;
+    let _k1325 = 0.02914324389 * _k172;
+    let _k1326 = -(0.0028754860404785 * _k1235) - _k1319 * _k777
+        - 1.609852873477455e-7 * _k818 + _k1215 * _k807 + _k1320 * _k259
+        - 3.9595442777388946e-8 * _k819 + 0.0013868999621022783 * _k812
+        + 0.16 * (_k1213 + _k1214 + _k1220 + _k1221) - 0.03745 * (_k1236 + _k1237)
+        - _k1232 * _k815 + _k799 * _k1255 + _k260 * _k1318 + 0.01169101578415 * _k1210;
+    let _k1327 = _k264 * _k1321 - 0.01169101578415 * _k1210 + 0.014 * (_k1322 + _k1323)
+        + _k1216 * _k1240 - 0.001346088624323094 * _k810 - _k1218 * _k807
+        + _k774 * _k1324 + _k1325 - _k809 * _k1258 - _k263 * _k1326;
+    let _k1328 = base_vx * base_vz;
+    let _k1329 = 0.0014853845 * _k1046 + 0.0001636201578415 * _k979
+        + 4.5093845e-5 * _k963;
+    let _k1330 = (_k978 + _k982 + _k1018 + _k1020 + _k1021 - _k1066 * _k1078
+        + 0.01169101578415 * _k995 + _k1329 * _k962 + _k1023 + _k1024 + _k1026
+        + 0.001332094779323094 * _k997 + _k1028 + _k1046 * _k1171 + _k1029 + _k1030)
+        + (_k1031 + _k1033 + _k1034 + _k1036 + _k1038 + _k1039 - _k1068 * _k963);
+    let _k1331 = 0.14853845 * _k1299;
+    let _k1332 = _k1331 + _k1331 + _k1304 + _k1305 + 2.0453744565e-6 * _k878
+        + 0.01169101578415 * _k875 + _k1306 - _k1202 * _k877 - 0.01169101578415 * _k870
+        - _k872 * _k1191 + _k1200 * _k874 + _k1194 * _k873 + _k1307;
+    let _k1333 = _k1332 * _k124;
+    let _k1334 = -(_k106 * _k1311);
+    let _k1335 = _k107 * _k1313;
+    let _k1336 = _k1334 + _k1335 + 0.14853845 * _k913 - _k869 * _k1194 + _k1310
+        + _k1301 * _k872;
+    let _k1337 = _k1336 * _k125;
+    let _k1338 = _k1333 + _k1337;
+    let _k1339 = _k1075 * _k4;
+    let _k1340 = _k3 * _k1073;
+    let _k1341 = _k4 * _k1055 + _k1066 * _k1080 - _k968 * _k1171
+        - 0.014 * (_k1339 + _k1340) - 0.01169101578415 * _k1051 + _k1289 + _k1070 * _k963
+        - 0.001346088624323094 * _k980 - _k3 * _k1063 - _k1329 * _k979;
+    let _k1342 = 0.01169101578415 * _k1272;
+    let _k1343 = -(3.3497340042275575e-5 * _k1103) - 0.0038482516772413 * _k1104
+        + 0.0005426192213171667 * _k1105;
+    let _k1344 = -(0.0002972952667644 * _k1149) - _k1102 * _k1148 + _k1105 * _k1139
+        + 0.0005446477058047093 * _k1147 + 0.0038482516772413 * _k1267 - _k1343 * _k1103
+        + _k1131 * _k1134;
+    let _k1345 = -(0.0002730308797879413 * _k1089) + 2.0453744565e-6 * _k1124
+        - 3.9595442777388946e-8 * _k1098 - 0.01169101578415 * _k1112
+        + 0.0013320948074879001 * _k1086;
+    let _k1346 = _k1104 * _k1148 + 5.03848448754259e-6 * _k1137 + _k1130 * _k1343
+        - _k1132 * _k1105 - 3.3497340042275575e-5 * _k1121 + 0.0002972952667644 * _k1128
+        - _k1131 * _k1106;
+    let _k1347 = _k65 * _k1344 + _k1342 - 0.0028754860404785 * _k1165
+        - 0.03745 * (_k1279 + _k1280) + _k1160 * _k1116 - _k1278 * _k1124
+        - 3.9595442777388946e-8 * _k1121 - _k1345 * _k1089 + _k1142 * _k1086
+        + _k64 * _k1346 + 0.0013868999621022783 * _k1119
+        + 0.16 * (_k1261 + _k1268 + _k1269 + _k1270) - 1.609852873477455e-7 * _k1122;
+    let _k1348 = 7.02001578415e-5 * _k1108 - 0.0014853845 * _k1263
+        + 4.5093845e-5 * _k1088;
+    let _k1349 = 0.001332094779323094 * _k1108 - 0.01169101578415 * _k1263
+        + 7.02001578415e-5 * _k1088;
+    let _k1350 = -(_k64 * _k1344) + _k1346 * _k65 + _k1345 * _k1098
+        - 1.609852873477455e-7 * _k1119 - 0.0002730308797879413 * _k1121
+        - _k1157 * _k1116 + 0.03745 * _k1154 + _k1112 * _k1278 - _k1086 * _k1145
+        - 2.0453744565e-6 * _k1272 + 8.590521094399053e-5 * _k1122
+        + 0.0028754860404785 * _k1162;
+    let _k1351 = _k1281 * _k66;
+    let _k1352 = _k67 * _k1283;
+    let _k1353 = _k1342 - _k66 * _k1347 - _k1348 * _k1108 - _k1262 * _k1116
+        + _k1088 * _k1349 + _k1350 * _k67 + _k1216 * _k1285 + _k1325
+        - 0.001346088624323094 * _k1109 + 0.014 * (_k1351 + _k1352);
+    let _k1354 = 0.001346088624323094 * _k1087 + _k1246 + _k1144;
+    let _k1355 = (_k1107 + _k1129 + _k1143 + _k1262 * _k1263 + _k1133 + _k1146 + _k1155
+        + _k1156 - _k1216 * _k1271 - _k1088 * _k1354 + _k1135 + _k1158 + _k1159
+        + 0.001332094779323094 * _k1121 + _k1136 + _k1161)
+        + (_k1138 + _k1163 + _k1348 * _k1087 - 0.01169101578415 * _k1117 + _k1140
+            + _k1164 + _k1166);
+    let _k1356 = base_my
+        - (-(0.02476124 * _k1169) - 0.1946 * _k1177 + _k125 * _k1206 - 0.1946 * _k1243
+            + _k1260 * _k258 + 0.1946 * _k1288 - _k1316 * _k124 - _k1327 * _k257
+            - 1.16115091 * _k1328 + _k1 * _k1330 + 0.1946 * _k1338 - _k0 * _k1341
+            + 0.00578574 * _k1169 - _k70 * _k1353 + 1.16115091 * _k1328 + _k1355 * _k71)
+        - (-(_k376 * _k841) - _k389 * _k843 - _k955 * _k406 - _k842 * _k275
+            - _k411 * _k956 - _k399 * _k957);
+    let _k1357 = -(_k775 * _k1240);
+    let _k1358 = 2.914324389 * _k172;
+    let _k1359 = -(0.0014853845 * _k810);
+    let _k1360 = _k1212 * _k809;
+    let _k1361 = -(_k1336 * _k124);
+    let _k1362 = _k1332 * _k125;
+    let _k1363 = _k258 * _k1222;
+    let _k1364 = -(_k1241 * _k257);
+    let _k1365 = base_wx * base_wy;
+    let _k1366 = base_vx * base_vy;
+    let _k1367 = _k1 * _k1175;
+    let _k1368 = -(_k1172 * _k0);
+    let _k1369 = -(_k1285 * _k1087);
+    let _k1370 = -(0.0014853845 * _k1109);
+    let _k1371 = _k1108 * _k1271;
+    let _k1372 = -(_k962 * _k1080);
+    let _k1373 = _k979 * _k1078;
+    let _k1374 = 0.0014853845 * _k980;
+    let _k1375 = 0.0014853845 * _k870;
+    let _k1376 = _k869 * _k1191;
+    let _k1377 = -(_k1301 * _k873);
+    let _k1378 = -(_k70 * _k1286);
+    let _k1379 = _k1274 * _k71;
+    let _k1380 = base_mz
+        - ((_k1327 * _k258
+            + 0.0875 * (_k1357 + _k1358 + _k1359 + _k1360 + _k1322 + _k1323)
+            + _k1355 * _k70 - 0.1946 * (_k1361 + _k1362) + 0.1946 * (_k1363 + _k1364)
+            + _k124 * _k1206 - 0.00578574 * _k1365 + _k1316 * _k125 - 1.16115091 * _k1366
+            + 0.1946 * (_k1367 + _k1368) + 0.01938108 * _k1365 + _k71 * _k1353
+            + 0.0875 * (_k1351 + _k1358 + _k1369 + _k1370 + _k1371 + _k1352)
+            + _k0 * _k1330 + 1.16115091 * _k1366
+            - 0.0875 * (_k1358 + _k1372 + _k1339 + _k1373 + _k1374 + _k1340))
+            + (_k1 * _k1341
+                - 0.0875 * (_k1312 + _k1358 + _k1375 + _k1314 + _k1376 + _k1377)
+                + _k1260 * _k257 - 0.1946 * (_k1378 + _k1379)));
+    let _k1381 = -(-(_k535 * _k957) - _k541 * _k842 - _k539 * _k956 - _k493 * _k955
+        - _k537 * _k843 - _k489 * _k841) + _k1380;
+    let _k1382 = _k1191 * _k911;
+    let _k1383 = -(_k1315 * _k873);
+    let _k1384 = -(7.02001578415e-5 * _k915);
+    let _k1385 = _k869 * _k1195;
+    let _k1386 = _k1300 * _k106;
+    let _k1387 = -(_k944 * _k1301);
+    let _k1388 = 0.014 * (_k1334 + _k1335);
+    let _k1389 = 0.0014853845 * _k913;
+    let _k1390 = _k107 * _k1309;
+    let _k1391 = tau_HL_HAA
+        - (_k1382 + _k1383 + _k1384 + _k1385 + _k1386 + _k1387 + _k1388 + _k1389
+            + _k1390) - (-(_k957 * _k241) - _k955 * _k226 - _k120 * _k956);
+    let _k1392 = tau_HL_HFE
+        - ((_k1180 + _k1188 + _k1190 + _k881 + _k907 + _k1193 + _k927 + _k932 + _k1196
+            + _k933 + _k936 + _k1199 + _k1201 + _k1203 + _k1204 + _k1205) + (_k938))
+        - (-(_k409 * _k956) - _k241 * _k955 - _k394 * _k957);
+    let _k1393 = tau_FR_HFE
+        - ((_k854 + _k1245 + _k855 + _k858 + _k1248 + _k1249 + _k859 + _k861 + _k1250
+            + _k863 + _k1252 + _k865 + _k1253 + _k1254 + _k1256 + _k1257) + (_k1259))
+        - (-(_k388 * _k843) - _k842 * _k262 - _k414 * _k841);
+    let _k1394 = -(0.0014853845 * _k1117);
+    let _k1395 = _k1350 * _k66;
+    let _k1396 = _k1116 * _k1271;
+    let _k1397 = -(_k1263 * _k1285);
+    let _k1398 = -(0.014 * (_k1282 + _k1284));
+    let _k1399 = -(_k1087 * _k1349);
+    let _k1400 = _k1108 * _k1354;
+    let _k1401 = _k67 * _k1347;
+    let _k1402 = 7.02001578415e-5 * _k1121;
+    let _k1403 = -(_k1394 + _k1395 + _k1396 + _k1397 + _k1398 + _k1399 + _k1400 + _k1401
+        + _k1402);
+    let _k1404 = tau_HR_HAA - _k561 * _k1141 - _k568 * _k1168 + _k1403;
+    let _k1405 = _k809 * _k1247;
+    let _k1406 = -(_k830 * _k1240);
+    let _k1407 = -(_k775 * _k1324);
+    let _k1408 = _k1212 * _k807;
+    let _k1409 = -(0.014 * (_k1234 + _k1239));
+    let _k1410 = _k264 * _k1326;
+    let _k1411 = -(0.0001636201578415 * _k819);
+    let _k1412 = -(0.0014853845 * _k844);
+    let _k1413 = _k263 * _k1321;
+    let _k1414 = tau_FR_HAA
+        - (_k1405 + _k1406 + _k1407 + _k1408 + _k1409 + _k1410 + _k1411 + _k1412
+            + _k1413) - (-(_k419 * _k841) - _k842 * _k423 - _k414 * _k843);
+    let _k1415 = -(_k1041 * _k590) + _k1381 - _k958 * _k555 - _k484 * _k1391
+        - _k459 * _k1392 - _k463 * _k1393 - _k1404 * _k612 - _k1083 * _k592
+        - _k475 * _k1168 - _k866 * _k544 - _k554 * _k1141 - _k1042 * _k610
+        - _k545 * _k1414;
+    let _k1416 = -(_k1042 * _k432) - _k105 * _k1083 - _k1168 * _k622 + _k1356
+        - _k1415 * _k629 - _k452 * _k958 - _k256 * _k1391 - _k866 * _k464
+        - _k628 * _k1141 - _k1393 * _k465 - _k581 * _k1404 - _k1414 * _k431
+        - _k1041 * _k94 - _k1392 * _k454;
+    let _k1417 = base_vy * base_vz;
+    let _k1418 = base_wy * base_wz;
+    let _k1419 = base_mx
+        - ((_k1405 + 0.0875 * _k1338 + _k1056 + _k1382 + _k1383 + _k1064
+            - 1.16115091 * _k1417 + _k1406 + _k1394 + _k1065 + _k1069 + _k1395 + _k1384
+            + _k1385 - 0.0875 * _k1243 + _k1407)
+            + (_k1071 + _k1386 - 0.01938108 * _k1418 + _k1387 + _k1408 + _k1388 + _k1396
+                + _k1397 - 0.0875 * _k1288 + _k1389 + 0.0875 * _k1177
+                + 0.02476124 * _k1418 + 1.16115091 * _k1417 + _k1398 + _k1409 + _k1399)
+            + (_k1072 + _k1077 + _k1079 + _k1400 + _k1401 + _k1390 + _k1410 + _k1411
+                + _k1081 + _k1402 + _k1412 + _k1413))
+        - (-(_k957 * _k675) - _k656 * _k843 - _k667 * _k956 - _k842 * _k646
+            - _k648 * _k841 - _k658 * _k955);
+    let _k1420 = -(_k1041 * _k655) - _k660 * _k1392 - _k691 * _k1083 - _k1416 * _k685
+        - _k653 * _k1404 - _k866 * _k644 - _k662 * _k1168 + _k1419 - _k637 * _k1391
+        - _k645 * _k1393 - _k1414 * _k643 - _k1141 * _k639 - _k1042 * _k665
+        - _k1415 * _k678 - _k958 * _k659;
+    let _k1421 = base_fz
+        - (_k1173 + _k1223 + _k1275 + _k1333 + _k1337 + 1.16115091 * base_vy * base_wx
+            + _k1287 + _k1176 - 1.16115091 * base_vx * base_wy + _k1242
+            + 11.3908904271 * _k166)
+        - (-(_k266 * _k842) - _k410 * _k956 - _k245 * _k955 - _k843 * _k384
+            - _k398 * _k957 - _k374 * _k841);
+    let _k1422 = -(_k1042 * _k694) - _k1415 * _k620 - _k345 * _k1414 + _k1421
+        - _k1392 * _k230 - _k1041 * _k9 - _k633 * _k1404 - _k1168 * _k451
+        - _k210 * _k1391 - _k72 * _k1141 - _k1420 * _k693 - _k206 * _k958
+        - _k1393 * _k393 - _k866 * _k341 - _k631 * _k1416 - _k63 * _k1083;
+    let _k1423 = base_fy
+        - (-(1.16115091 * base_vz * base_wx) + _k1378 + _k1367 + _k1363 + _k1364 + _k1379
+            + 22.7817808542 * _k168 + _k1368 + 1.16115091 * base_vx * base_wz + _k1361
+            + _k1362)
+        - (-(_k491 * _k955) + _k538 * _k956 + _k842 * _k540 + _k534 * _k957
+            + _k536 * _k843 - _k487 * _k841);
+    let _k1424 = (-(_k747 * _k1168) - _k1422 * _k766 - _k1416 * _k757 - _k741 * _k1391
+        - _k1393 * _k732 + _k1423 - _k1404 * _k749 + _k1141 * _k737 - _k743 * _k1392
+        - _k739 * _k866 - _k767 * _k1420 + _k1041 * _k733 - _k1083 * _k736
+        - _k1042 * _k768 - _k742 * _k958 - _k1415 * _k769) + (-(_k1414 * _k738));
+    let _k1425 = -(-(_k372 * _k843) - _k407 * _k956 - _k243 * _k957 - _k842 * _k267)
+        + (base_fx
+            - ((_k1357 + _k1312 + _k1351 + 22.7817808542 * _k172 + _k1358 + _k1358
+                + _k1358 + _k1358 + _k1375 + _k1314 + _k1369 + _k1370 + _k1359
+                + 1.16115091 * base_vz * base_wy + _k1372
+                - 1.16115091 * base_vy * base_wz)
+                + (_k1339 + _k1376 + _k1360 + _k1373 + _k1374 + _k1322 + _k1371 + _k1377
+                    + _k1323 + _k1352 + _k1340)));
+    let _k1426 = _k773
+        * ((-(_k699 * _k958) - _k1416 * _k725 - _k701 * _k1391 - _k728 * _k1420
+            - _k1041 * _k715 - _k723 * _k1168 - _k1415 * _k720 - _k1141 * _k714
+            - _k700 * _k1392 - _k1393 * _k703 - _k1414 * _k705 - _k710 * _k1083
+            - _k771 * _k1424 + _k1425 - _k704 * _k866 - _k1422 * _k731)
+            + (-(_k717 * _k1404) - _k697 * _k1042));
+    let _k1427 = -(_k771 * _k1426) + _k770 * _k1424;
+    let _k1428 = _k1422 * _k695 - _k1427 * _k766 - _k731 * _k1426;
+    let _k1429 = _k1420 * _k692 - _k1427 * _k767 - _k1428 * _k693 - _k728 * _k1426;
+    let _k1430 = -(_k1427 * _k757) + _k1416 * _k630 - _k725 * _k1426 - _k631 * _k1428
+        - _k1429 * _k685;
+    let _k1431 = -(_k629 * _k1430) - _k1428 * _k620 - _k720 * _k1426 - _k1429 * _k678
+        + _k1415 * _k613 - _k1427 * _k769;
+    let _k1432 = _k866
+        - (_k1430 * _k543 + _k1431 * _k595 + _k751 * _k1427 + _k647 * _k1429
+            + _k1428 * _k615 + _k706 * _k1426);
+    let _k1433 = -(_k1427 * _k749) + _k571 * _k1404 - _k581 * _k1430 - _k1428 * _k633
+        - _k1431 * _k612 - _k717 * _k1426 - _k653 * _k1429;
+    let _k1434 = -(_k1429 * _k662) - _k1431 * _k475 - _k723 * _k1426 - _k1428 * _k451
+        - _k1430 * _k622 - _k1427 * _k747 - _k1433 * _k568 + _k449 * _k1168;
+    let _k1435 = -(_k72 * _k1428) - _k1434 * _k444 - _k714 * _k1426 - _k1430 * _k628
+        - _k1431 * _k554 + _k1427 * _k737 + _k2 * _k1141 - _k1433 * _k561
+        - _k1429 * _k639;
+    let _k1436 = -(0.0005426192213171667 * _k1435 + _k76 * _k1426 + _k1429 * _k638
+        + _k560 * _k1433 + _k1428 * _k73 + _k75 * _k1434 - _k467 * _k1427 + _k84 * _k1430
+        + _k468 * _k1431) + _k1141;
+    let _k1437 = _k650 + _k564 + _k565 + _k566;
+    let _k1438 = _k469 + _k470 + _k472 + _k473;
+    let _k1439 = _k435 + _k443 + _k447;
+    let _k1440 = _k564 + _k565 + _k566;
+    let _k1441 = tau_HR_HFE + _k1167 - _k1436 * _k444
+        - (_k1429 * _k1437 - _k1427 * _k471 + _k439 * _k1426 + _k1431 * _k1438
+            + _k1430 * _k1439 + _k75 * _k1435 + _k1433 * _k1440 + _k434 * _k1434
+            + _k1428 * _k446);
+    let _k1442 = _k1393
+        - (_k1428 * _k616 + _k593 * _k1431 + _k740 * _k1427 + _k718 * _k1426
+            + _k1430 * _k466 + _k1429 * _k657);
+    let _k1443 = 0.0001647932655248012 + 4.5093845e-5 + _k606 + _k563 + _k570;
+    let _k1444 = _k575 + _k577 + _k579;
+    let _k1445 = _k582 + _k586 + _k587;
+    let _k1446 = tau_HR_HAA + _k1403
+        - (_k1433 * (0.0001647932655248012 + 4.5093845e-5 + _k563 + _k570)
+            + _k1429 * _k1443 + _k1430 * _k1444 + _k1434 * _k1440 + _k1427 * _k585
+            + _k574 * _k1428 + _k1431 * _k1445 + _k560 * _k1435) - _k1436 * _k561
+        - _k568 * _k1441;
+    let _k1447 = -(_k1428 * _k63) - _k1427 * _k736 + _k54 * _k1083 - _k691 * _k1429
+        - _k710 * _k1426 - _k1431 * _k592 - _k105 * _k1430;
+    let _k1448 = -(_k1427 * _k768) - _k697 * _k1426 + _k1042 * _k52 - _k1428 * _k694
+        - _k53 * _k1447 - _k1430 * _k432 - _k1429 * _k665 - _k610 * _k1431;
+    let _k1449 = -(_k590 * _k1431) - _k715 * _k1426 + _k1427 * _k733 + _k2 * _k1041
+        - _k1430 * _k94 - _k1429 * _k655 - _k1428 * _k9 - _k51 * _k1448 - _k32 * _k1447;
+    let _k1450 = _k1041
+        - (_k31 * _k1447 + _k477 * _k1431 + _k91 * _k1426
+            + 0.0005426192213171667 * _k1449 + _k1429 * _k654 + _k1448 * _k46
+            + _k1430 * _k93 - _k1427 * _k476 + _k1428 * _k10);
+    let _k1451 = _k478 + _k479 + _k480 + _k482;
+    let _k1452 = _k86 + _k87 + _k90;
+    let _k1453 = _k39 + _k663 + _k45 + _k48;
+    let _k1454 = _k39 + _k45 + _k48;
+    let _k1455 = -(_k51 * _k1450) + (tau_FL_HFE + _k1040)
+        - (_k1431 * _k1451 + _k1452 * _k1430 + _k1428 * _k56 + _k1453 * _k1429
+            - _k1427 * _k481 + _k60 * _k1426 + _k1454 * _k1447 + _k1448 * _k85
+            + _k1449 * _k46);
+    let _k1456 = 0.0001647932655248012 + 4.5093845e-5 + _k21 + _k36 + _k604;
+    let _k1457 = _k97 + _k101 + _k103;
+    let _k1458 = _k550 + _k551 + _k552;
+    let _k1459 = -(_k1428 * _k96 + _k549 * _k1427 + _k1429 * _k1456 + _k1430 * _k1457
+        + _k1448 * _k1454 + _k1449 * _k31
+        + (0.0001647932655248012 + 4.5093845e-5 + _k21 + _k36) * _k1447
+        + _k1458 * _k1431) - _k53 * _k1455 + (tau_FL_HAA + _k1082) - _k1450 * _k32;
+    let _k1460 = _k958
+        - (_k1430 * _k556 + _k1429 * _k668 + _k1431 * _k611 + _k745 * _k1427
+            + _k1428 * _k453 + _k708 * _k1426);
+    let _k1461 = _k1414
+        - (_k1429 * _k649 + _k1428 * _k424 + _k707 * _k1426 + _k1430 * _k546
+            + _k591 * _k1431 + _k752 * _k1427);
+    let _k1462 = -(_k1427 * _k753 + _k1430 * _k485 + _k1429 * _k661 + _k1431 * _k596
+        + _k702 * _k1426 + _k246 * _k1428) + _k1391;
+    let _k1463 = -(_k1431 * _k594 + _k1427 * _k744 + _k709 * _k1426 + _k614 * _k1428
+        + _k455 * _k1430 + _k676 * _k1429) + _k1392;
+    let _k1464 = _k1381
+        - (_k754 * _k1427 + _k468 * _k1435 + _k1431 * _k609 + _k1458 * _k1447
+            + _k1430 * _k542 + _k1428 * _k618 + _k712 * _k1426 + _k477 * _k1449
+            + _k1438 * _k1434 + _k1448 * _k1451 + _k1429 * _k674 + _k1433 * _k1445)
+        - _k1460 * _k555 - _k592 * _k1459 - _k463 * _k1442 - _k610 * _k1455
+        - _k475 * _k1441 - _k590 * _k1450 - _k1432 * _k544 - _k545 * _k1461
+        - _k1446 * _k612 - _k1462 * _k484 - _k1436 * _k554 - _k459 * _k1463;
+    let _k1465 = -(_k1449 * _k654 + _k1429 * _k690 + _k638 * _k1435 + _k1428 * _k683
+        + _k1453 * _k1448 + _k1433 * _k1443 + _k1456 * _k1447
+        + (-(_k656 * _k465) - _k648 * _k431 - _k452 * _k667 + _k679 - _k658 * _k256
+            - _k675 * _k454 - _k464 * _k646) * _k1430 + _k759 * _k1427 + _k1437 * _k1434
+        + _k1431
+            * (-(_k658 * _k484) - _k459 * _k675 - _k545 * _k648 - _k544 * _k646 + _k673
+                - _k463 * _k656 - _k667 * _k555) + _k726 * _k1426);
+    let _k1466 = -(_k1433 * _k1444
+        + (-(_k459 * _k399) - _k545 * _k376 - _k544 * _k275 - _k484 * _k406
+            - _k463 * _k389 + _k533 - _k555 * _k411) * _k1431 + _k1430 * _k627
+        + _k680 * _k1429 + _k1428 * _k412 + _k84 * _k1435 + _k1457 * _k1447
+        + _k1427 * _k750 + _k1449 * _k93 + _k1452 * _k1448 + _k1439 * _k1434
+        + _k722 * _k1426);
+    let _k1467 = -(_k1462 * _k256) - _k1442 * _k465 - _k1441 * _k622 + (_k1356 + _k1466)
+        - _k1455 * _k432 - _k581 * _k1446 - _k629 * _k1464 - _k105 * _k1459
+        - _k431 * _k1461 - _k1450 * _k94 - _k452 * _k1460 - _k1436 * _k628
+        - _k1463 * _k454 - _k1432 * _k464;
+    let _k1468 = -(_k1460 * _k659) - _k691 * _k1459 - _k1432 * _k644 - _k1436 * _k639
+        - _k678 * _k1464 + (_k1419 + _k1465) - _k1467 * _k685 - _k665 * _k1455
+        - _k662 * _k1441 - _k1462 * _k637 - _k660 * _k1463 - _k653 * _k1446
+        - _k645 * _k1442 - _k1450 * _k655 - _k643 * _k1461;
+    let _k1469 = -(_k1428 * _k632 + _k1426 * _k729
+        + _k1431
+            * (-(_k410 * _k555) - _k484 * _k245 - _k266 * _k544 - _k545 * _k374
+                - _k459 * _k398 - _k463 * _k384) + _k1449 * _k10 + _k1427 * _k762
+        + _k574 * _k1433 + _k1435 * _k73 + _k1434 * _k446
+        + _k1429
+            * (-(_k410 * _k659) - _k266 * _k644 - _k645 * _k384 - _k660 * _k398
+                - _k643 * _k374 + _k682 - _k637 * _k245) + _k96 * _k1447 + _k56 * _k1448
+        + _k1430
+            * (-(_k465 * _k384) - _k410 * _k452 - _k374 * _k431 - _k398 * _k454
+                - _k266 * _k464 + _k382 - _k256 * _k245));
+    let _k1470 = -(_k451 * _k1441) - _k1442 * _k393 - _k633 * _k1446 - _k72 * _k1436
+        - _k694 * _k1455 - _k63 * _k1459 - _k1468 * _k693 - _k1432 * _k341
+        + (_k1421 + _k1469) - _k230 * _k1463 - _k631 * _k1467 - _k1462 * _k210
+        - _k620 * _k1464 - _k206 * _k1460 - _k9 * _k1450 - _k345 * _k1461;
+    let _k1471 = -((_k536 * _k465 - _k491 * _k256 + _k452 * _k538 + _k534 * _k454
+        - _k487 * _k431 + _k540 * _k464) * _k1430 + _k1433 * _k585 + _k765 * _k1427
+        - _k481 * _k1448
+        + _k1428
+            * (_k534 * _k230 + _k540 * _k341 + _k206 * _k538 - _k345 * _k487
+                - _k491 * _k210 + _k536 * _k393) + _k549 * _k1447 - _k471 * _k1434
+        + (-(_k643 * _k487) + _k540 * _k644 + _k659 * _k538 + _k660 * _k534
+            + _k536 * _k645 - _k491 * _k637 + _k758) * _k1429 - _k467 * _k1435
+        + _k761 * _k1426
+        + _k1431
+            * (-(_k545 * _k487) + _k381 + _k459 * _k534 + _k544 * _k540 - _k491 * _k484
+                + _k536 * _k463 + _k555 * _k538) - _k1449 * _k476);
+    let _k1472 = (-(_k767 * _k1468) - _k1470 * _k766 - _k747 * _k1441 - _k743 * _k1463
+        - _k1462 * _k741 - _k768 * _k1455 - _k1467 * _k757 - _k1446 * _k749
+        + _k1450 * _k733 - _k742 * _k1460 - _k739 * _k1432 - _k736 * _k1459
+        + (_k1423 + _k1471) - _k1464 * _k769 - _k1442 * _k732 + _k1436 * _k737)
+        + (-(_k1461 * _k738));
+    let _k1473 = (-(_k704 * _k1432) - _k1470 * _k731 - _k715 * _k1450 - _k705 * _k1461
+        - _k701 * _k1462 - _k723 * _k1441 - _k710 * _k1459 - _k1467 * _k725
+        - _k720 * _k1464 - _k717 * _k1446 - _k1442 * _k703 - _k1436 * _k714
+        - _k697 * _k1455 - _k728 * _k1468 - _k1472 * _k771 - _k700 * _k1463)
+        + (-(_k1449 * _k91 + _k60 * _k1448 + _k439 * _k1434 + _k772 * _k1426
+            + _k1429 * (-(_k645 * _k372) - _k407 * _k659 - _k267 * _k644 - _k660 * _k243)
+            + (-(_k243 * _k454) - _k267 * _k464 - _k452 * _k407 + _k721 - _k372 * _k465)
+                * _k1430
+            + _k1431
+                * (_k711 - _k407 * _k555 - _k267 * _k544 - _k243 * _k459 - _k463 * _k372)
+            + _k1427 * (-(_k742 * _k407) - _k372 * _k732 - _k243 * _k743 - _k739 * _k267)
+            + _k76 * _k1435
+            + _k1428
+                * (-(_k372 * _k393) - _k407 * _k206 - _k267 * _k341 - _k243 * _k230))
+            + _k1425 - _k1460 * _k699);
+    let _k1474 = _k773 * _k1473;
+    let _k1475 = _k1474 + _k1426;
+    let _k1476 = _k770 * _k1472 - _k1474 * _k771;
+    let _k1477 = _k1427 + _k1476;
+    let _k1478 = _k1470 * _k695 - _k731 * _k1474 - _k766 * _k1476;
+    let _k1479 = _k1428 + _k1478;
+    let _k1480 = _k1468 * _k692 - _k693 * _k1478 - _k728 * _k1474 - _k767 * _k1476;
+    let _k1481 = _k1429 + _k1480;
+    let _k1482 = -(_k685 * _k1480) - _k757 * _k1476 + _k1467 * _k630 - _k631 * _k1478
+        - _k1474 * _k725;
+    let _k1483 = _k1482 + _k1430;
+    let _k1484 = -(_k678 * _k1480) - _k720 * _k1474 - _k620 * _k1478 - _k629 * _k1482
+        - _k769 * _k1476 + _k613 * _k1464;
+    let _k1485 = _k1484 + _k1431;
+    let _k1486 = -(_k736 * _k1476) - _k105 * _k1482 - _k63 * _k1478 - _k1484 * _k592
+        - _k691 * _k1480 + _k54 * _k1459 - _k710 * _k1474;
+    let _k1487 = -(_k53 * _k1486) - _k768 * _k1476 - _k1484 * _k610 - _k1480 * _k665
+        - _k697 * _k1474 - _k694 * _k1478 + _k52 * _k1455 - _k1482 * _k432;
+    let _k1488 = -(_k1482 * _k581) - _k653 * _k1480 - _k749 * _k1476 - _k633 * _k1478
+        - _k1474 * _k717 - _k1484 * _k612 + _k571 * _k1446;
+    let _k1489 = -(_k1482 * _k622) + _k449 * _k1441 - _k747 * _k1476 - _k1474 * _k723
+        - _k568 * _k1488 - _k662 * _k1480 - _k1478 * _k451 - _k1484 * _k475;
+    _out[0] = _k1475;
+    _out[1] = _k1477;
+    _out[2] = _k1479;
+    _out[3] = _k1481;
+    _out[4] = _k1483;
+    _out[5] = _k1485;
+    _out[6] = _k1486 + _k1447;
+    _out[7] = _k1487 + _k1448;
+    _out[8] = _k1449
+        + (-(_k1487 * _k51) - _k1480 * _k655 - _k1474 * _k715 + _k733 * _k1476
+            - _k1486 * _k32 - _k9 * _k1478 - _k1482 * _k94 - _k1484 * _k590
+            + _k2 * _k1450);
+    _out[9] = _k1433 + _k1488;
+    _out[10] = _k1489 + _k1434;
+    _out[11] = -(_k72 * _k1478) - _k1480 * _k639 - _k561 * _k1488 - _k1474 * _k714
+        - _k1484 * _k554 + _k737 * _k1476 + _k2 * _k1436 - _k1489 * _k444
+        - _k1482 * _k628 + _k1435;
+    _out[12] = -(_k739 * _k1477) - _k842 - _k1481 * _k644 - _k1485 * _k544
+        - _k1483 * _k464 - _k1479 * _k341 - _k704 * _k1475;
+    _out[13] = -(_k703 * _k1475) - _k1483 * _k465 - _k843 - _k1477 * _k732
+        - _k1479 * _k393 - _k1481 * _k645 - _k463 * _k1485;
+    _out[14] = -_k841 - _k1477 * _k738 - _k545 * _k1485 - _k705 * _k1475 - _k1481 * _k643
+        - _k345 * _k1479 - _k1483 * _k431;
+    _out[15] = -(_k1485 * _k555) - _k1481 * _k659 - _k742 * _k1477 - _k956
+        - _k1483 * _k452 - _k1479 * _k206 - _k699 * _k1475;
+    _out[16] = -(_k700 * _k1475) - _k459 * _k1485 - _k1483 * _k454 - _k1481 * _k660
+        - _k743 * _k1477 - _k957 - _k1479 * _k230;
+    _out[17] = -(_k701 * _k1475) - _k955 - _k1479 * _k210 - _k484 * _k1485
+        - _k1483 * _k256 - _k1477 * _k741 - _k1481 * _k637;
     commit(_out, out, "u_dot")
 }
 
@@ -4561,14 +4547,14 @@ pub fn position_jacobian(
 /// `F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of
 /// [`u_dot`].
 ///
-/// First levels (841 named quantities left out; `ClosedForms` prints them all):
+/// First levels (867 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `fx_FR_FOOT = (([64 ops] - [64 ops])*(-[7180 ops] + [7175 ops] + [7198 ops] + [7212 ops] + [7247 ops] + [5 more terms, 29162 ops]) + 2*[7492 ops]*[3 ops] - 1/[831 ops]*([8 ops] + [10 ops] + [148 ops] + [141 ops] - [529 ops] + [8 more terms, 2502 ops])*([7489 ops] - [7835 ops] + [7452 ops] - [7765 ops] + [7489 ops] + [8 more terms, 60398 ops]) + (-[879 ops] + [7272 ops] + [7247 ops] + [7300 ops] + [7247 ops] + [7 more terms, 50689 ops])*(1 - 2*[3 ops]) + ([7272 ops] + [7198 ops] + [7272 ops] + [7300 ops] + [7212 ops] + [13 more terms, 88782 ops])*([56 ops] - 2*[53 ops]) + [9 more terms, 68716 ops])*1/(-[212 ops]^2*[209 ops] + [98 ops]^2 + [106 ops]^2 + [5 ops]^2 + 4*[4 ops] + [9 more terms, 3185 ops])`
-/// - `fy_FR_FOOT = 1/(-[451 ops] + [103 ops] + [5 ops] - [558 ops] + [5 ops] + [8 more terms, 1637 ops])*([97 ops]*[7488 ops] - [431 ops]*[343 ops]*[7791 ops] + 2*[7451 ops] - [7729 ops]*[212 ops]*[209 ops] + [7488 ops]*[97 ops] + [8 more terms, 60398 ops]) - 1/(-[451 ops] + [103 ops] + [5 ops] - [558 ops] + [5 ops] + [8 more terms, 1637 ops])*(4*[7 ops] + 2*[9 ops] + [102 ops]*[101 ops] + [97 ops]*[97 ops] - [431 ops]*[438 ops]*[343 ops] + [8 more terms, 2502 ops])*([102 ops]*[7290 ops] + 2*[7493 ops] - [832 ops]*[911 ops]*[8126 ops] + [7450 ops]*[5 ops] + [7488 ops]*[97 ops] + [9 more terms, 68716 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])`
-/// - `fz_FR_FOOT = -([101 ops]*[102 ops] - [212 ops]*[209 ops]*[211 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [530 ops]*[436 ops]*[535 ops] + [7 more terms, 1140 ops])*([102 ops]*[7290 ops] + 2*[7493 ops] - [832 ops]*[911 ops]*[8126 ops] + [7450 ops]*[5 ops] + [7488 ops]*[97 ops] + [9 more terms, 68716 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops]) + ([98 ops]*[7488 ops] + [101 ops]*[7286 ops] + [7290 ops]*[102 ops] - [7729 ops]*[209 ops]*[211 ops] + [7492 ops]*[5 ops] + [7 more terms, 53000 ops])*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops]) - (-[212 ops]*[209 ops]*[211 ops] + 4*[7 ops] - [431 ops]*[426 ops]*[343 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [7 more terms, 1381 ops])*([832 ops]*[8126 ops] - [832 ops]*[911 ops]*[8264 ops]*[968 ops])*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops])`
-/// - `fx_HL_FOOT = -(-[426 ops]*[387 ops]*[343 ops] + [97 ops]*[97 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [3 more terms, 611 ops])*(-[782 ops]*[8264 ops]*[968 ops]*[658 ops] + [8020 ops]*[658 ops] - [781 ops]*[8299 ops]*[658 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops]) - ([102 ops]*[7290 ops] + 2*[7493 ops] - [832 ops]*[911 ops]*[8126 ops] + [7450 ops]*[5 ops] + [7488 ops]*[97 ops] + [9 more terms, 68716 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*(-[212 ops]*[209 ops]*[301 ops] + [97 ops]*[97 ops] + [5 ops]^2 + 4*[4 ops] + [97 ops]*[97 ops] + [3 more terms, 704 ops]) - 1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*([832 ops]*[8126 ops] - [832 ops]*[911 ops]*[8264 ops]*[968 ops])*([97 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] - [212 ops]*[209 ops]*[301 ops] + [3 more terms, 885 ops]) + 1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*(-[7729 ops]*[209 ops]*[301 ops] + 2*[7493 ops] + [97 ops]*[7488 ops] + [7450 ops]*[5 ops] + [97 ops]*[7488 ops] + [6 more terms, 44717 ops])`
-/// - `fy_HL_FOOT = 1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops])*(2*[7451 ops] + [7290 ops]*[102 ops] + [106 ops]*[7290 ops] + [7488 ops]*[97 ops] + [101 ops]*[7286 ops] + [5 more terms, 37741 ops]) - (-[530 ops]*[8307 ops]*[436 ops] - [8264 ops]*[436 ops]*[968 ops]*[535 ops] - [436 ops]*[8299 ops]*[530 ops] + [436 ops]*[7882 ops])*([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [102 ops]*[102 ops] + [5 more terms, 825 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) - (4*[7 ops] + 2*[9 ops] + [98 ops]*[97 ops] - [300 ops]*[209 ops]*[211 ops] + 2*[9 ops] + [2 more terms, 365 ops])*(-[782 ops]*[8264 ops]*[968 ops]*[658 ops] + [8020 ops]*[658 ops] - [781 ops]*[8299 ops]*[658 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) - ([102 ops]*[7290 ops] + 2*[7493 ops] - [832 ops]*[911 ops]*[8126 ops] + [7450 ops]*[5 ops] + [7488 ops]*[97 ops] + [9 more terms, 68716 ops])*(4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [5 ops]^2 + [2 more terms, 595 ops])*([832 ops]*[8126 ops] - [832 ops]*[911 ops]*[8264 ops]*[968 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops])`
-/// - `fz_HL_FOOT = -(-[530 ops]*[8307 ops]*[436 ops] - [8264 ops]*[436 ops]*[968 ops]*[535 ops] - [436 ops]*[8299 ops]*[530 ops] + [436 ops]*[7882 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*([102 ops]*[102 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [4 more terms, 444 ops]) - (2*[9 ops] + 2*[9 ops] + 4*[7 ops] + [97 ops]*[98 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops])*([102 ops]*[7290 ops] + 2*[7493 ops] - [832 ops]*[911 ops]*[8126 ops] + [7450 ops]*[5 ops] + [7488 ops]*[97 ops] + [9 more terms, 68716 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops]) + ([7488 ops]*[97 ops] + [7488 ops]*[97 ops] + [106 ops]*[7290 ops] + [98 ops]*[7488 ops] + [7492 ops]*[5 ops] + [4 more terms, 29528 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops]) - (-[782 ops]*[8264 ops]*[968 ops]*[658 ops] + [8020 ops]*[658 ops] - [781 ops]*[8299 ops]*[658 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2) - ([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [98 ops]*[97 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*([832 ops]*[8126 ops] - [832 ops]*[911 ops]*[8264 ops]*[968 ops]) - (4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [98 ops]*[97 ops] + [4 more terms, 450 ops])*([343 ops]*[7791 ops] - [8318 ops]*[387 ops]*[343 ops] - [426 ops]*[8307 ops]*[343 ops] - [8264 ops]*[438 ops]*[968 ops]*[343 ops] - [431 ops]*[8299 ops]*[343 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])`
+/// - `fx_FR_FOOT = (-([148 ops] - [367 ops] + [141 ops] + [10 ops] - [638 ops] + [7 more terms, 1140 ops])*1/[657 ops]*([7628 ops] - [7812 ops] - [7598 ops] - [7704 ops]) - ([106 ops]*[7257 ops] + [102 ops]*[7257 ops] + [7257 ops]*[102 ops] + 2*[7416 ops] + [97 ops]*[7411 ops] + [4 more terms, 29653 ops]) + ([7258 ops] + [7412 ops] + [7412 ops] + [7412 ops] + [7417 ops] + [4 more terms, 29345 ops])*([10 ops] + [10 ops] + [8 ops] + [182 ops] + [181 ops] + [182 ops])*1/[208 ops] - (-[7598 ops] + [7640 ops])*([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops] - 1/[831 ops]*([8 ops] + [10 ops] + [148 ops] + [141 ops] - [529 ops] + [8 more terms, 2502 ops])*(-[7704 ops] - [7598 ops] - [7812 ops] + [7634 ops] - [7954 ops]) - 1/[435 ops]*([7640 ops] - [7728 ops] - [7598 ops])*(-[418 ops] + [176 ops] + [6 ops] + [5 ops] + [176 ops] + [3 more terms, 704 ops]))*1/(-[212 ops]^2*[209 ops] + [98 ops]^2 + [106 ops]^2 + [5 ops]^2 + 4*[4 ops] + [9 more terms, 3185 ops])`
+/// - `fy_FR_FOOT = 1/(-[451 ops] + [103 ops] + [5 ops] - [558 ops] + [5 ops] + [8 more terms, 1637 ops])*(-[431 ops]*[7660 ops]*[343 ops] - ([7412 ops] + [7258 ops] + [7258 ops] + [7258 ops] + [7412 ops] + [4 more terms, 29658 ops]) - [436 ops]*[7751 ops]*[530 ops] + [7598 ops]*[212 ops]*[209 ops] - [781 ops]*[658 ops]*[7872 ops]) - 1/(-[451 ops] + [103 ops] + [5 ops] - [558 ops] + [5 ops] + [8 more terms, 1637 ops])*(4*[7 ops] + 2*[9 ops] + [102 ops]*[101 ops] + [97 ops]*[97 ops] - [431 ops]*[438 ops]*[343 ops] + [8 more terms, 2502 ops])*(-[782 ops]*[658 ops]*[7872 ops] - ([7258 ops] + [7258 ops] + [7258 ops] + [7417 ops] + [7412 ops] + [4 more terms, 29653 ops]) + [7598 ops]*[212 ops]*[209 ops] - [7660 ops]*[438 ops]*[343 ops] - [832 ops]*[911 ops]*[7978 ops] - [436 ops]*[7751 ops]*[535 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])`
+/// - `fz_FR_FOOT = 1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops])*([7598 ops]*[209 ops]*[211 ops] - [530 ops]*[436 ops]*[7751 ops] - ([7258 ops] + [7412 ops] + [7412 ops] + [7417 ops] + [7258 ops] + [4 more terms, 29499 ops]) - [7660 ops]*[426 ops]*[343 ops]) - ([101 ops]*[102 ops] - [212 ops]*[209 ops]*[211 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [530 ops]*[436 ops]*[535 ops] + [7 more terms, 1140 ops])*(-[782 ops]*[658 ops]*[7872 ops] - ([7258 ops] + [7258 ops] + [7258 ops] + [7417 ops] + [7412 ops] + [4 more terms, 29653 ops]) + [7598 ops]*[212 ops]*[209 ops] - [7660 ops]*[438 ops]*[343 ops] - [832 ops]*[911 ops]*[7978 ops] - [436 ops]*[7751 ops]*[535 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops]) - (-[212 ops]*[209 ops]*[211 ops] + 4*[7 ops] - [431 ops]*[426 ops]*[343 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [7 more terms, 1381 ops])*([832 ops]*[7978 ops] - [832 ops]*[911 ops]*[8116 ops]*[968 ops])*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops])`
+/// - `fx_HL_FOOT = -1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*([97 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] - [212 ops]*[209 ops]*[301 ops] + [3 more terms, 885 ops])*([832 ops]*[7978 ops] - [832 ops]*[911 ops]*[8116 ops]*[968 ops]) - (-[426 ops]*[387 ops]*[343 ops] + [97 ops]*[97 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [3 more terms, 611 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*([658 ops]*[7872 ops] - [782 ops]*[8116 ops]*[968 ops]*[658 ops] - [781 ops]*[8151 ops]*[658 ops]) + 1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*([7598 ops]*[209 ops]*[301 ops] - [7660 ops]*[387 ops]*[343 ops] - ([7258 ops] + [7412 ops] + [7412 ops] + [7258 ops] + [7417 ops] + [4 more terms, 29499 ops])) - 1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*(-[782 ops]*[658 ops]*[7872 ops] - ([7258 ops] + [7258 ops] + [7258 ops] + [7417 ops] + [7412 ops] + [4 more terms, 29653 ops]) + [7598 ops]*[212 ops]*[209 ops] - [7660 ops]*[438 ops]*[343 ops] - [832 ops]*[911 ops]*[7978 ops] - [436 ops]*[7751 ops]*[535 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*(-[212 ops]*[209 ops]*[301 ops] + [97 ops]*[97 ops] + [5 ops]^2 + 4*[4 ops] + [97 ops]*[97 ops] + [3 more terms, 704 ops])`
+/// - `fy_HL_FOOT = -(4*[7 ops] + 2*[9 ops] + [98 ops]*[97 ops] - [300 ops]*[209 ops]*[211 ops] + 2*[9 ops] + [2 more terms, 365 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops])*([658 ops]*[7872 ops] - [782 ops]*[8116 ops]*[968 ops]*[658 ops] - [781 ops]*[8151 ops]*[658 ops]) - (-[436 ops]*[530 ops]*[8151 ops] - [530 ops]*[436 ops]*[8159 ops] + [436 ops]*[7751 ops] - [436 ops]*[8116 ops]*[968 ops]*[535 ops])*([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [102 ops]*[102 ops] + [5 more terms, 825 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [5 ops]^2 + [2 more terms, 595 ops])*([832 ops]*[7978 ops] - [832 ops]*[911 ops]*[8116 ops]*[968 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) - (4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*(-[782 ops]*[658 ops]*[7872 ops] - ([7258 ops] + [7258 ops] + [7258 ops] + [7417 ops] + [7412 ops] + [4 more terms, 29653 ops]) + [7598 ops]*[212 ops]*[209 ops] - [7660 ops]*[438 ops]*[343 ops] - [832 ops]*[911 ops]*[7978 ops] - [436 ops]*[7751 ops]*[535 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) + (-([7258 ops] + [7409 ops] + [7416 ops] + [7417 ops] + [7258 ops] + [4 more terms, 29498 ops]) + [7598 ops]*[300 ops]*[209 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops])`
+/// - `fz_HL_FOOT = -(2*[9 ops] + 2*[9 ops] + 4*[7 ops] + [97 ops]*[98 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*(-[782 ops]*[658 ops]*[7872 ops] - ([7258 ops] + [7258 ops] + [7258 ops] + [7417 ops] + [7412 ops] + [4 more terms, 29653 ops]) + [7598 ops]*[212 ops]*[209 ops] - [7660 ops]*[438 ops]*[343 ops] - [832 ops]*[911 ops]*[7978 ops] - [436 ops]*[7751 ops]*[535 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops]) - ([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [98 ops]*[97 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*([832 ops]*[7978 ops] - [832 ops]*[911 ops]*[8116 ops]*[968 ops]) - (-[436 ops]*[530 ops]*[8151 ops] - [530 ops]*[436 ops]*[8159 ops] + [436 ops]*[7751 ops] - [436 ops]*[8116 ops]*[968 ops]*[535 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*([102 ops]*[102 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [4 more terms, 444 ops]) - ([102 ops]*[7257 ops] + [97 ops]*[7411 ops] + [98 ops]*[7411 ops] + [97 ops]*[7411 ops] + 2*[7416 ops] + [4 more terms, 29345 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops]) - 1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2)*([658 ops]*[7872 ops] - [782 ops]*[8116 ops]*[968 ops]*[658 ops] - [781 ops]*[8151 ops]*[658 ops]) - (4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [98 ops]*[97 ops] + [4 more terms, 450 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*(-[426 ops]*[343 ops]*[8159 ops] - [8170 ops]*[387 ops]*[343 ops] - [431 ops]*[8151 ops]*[343 ops] - [438 ops]*[8116 ops]*[968 ops]*[343 ops] + [7660 ops]*[343 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -4646,2189 +4632,2166 @@ pub fn contact_forces(
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let _k0 = base_qz * base_qz;
-    let _k1 = base_qy * base_qy;
-    let _k2 = 1.0 - 2.0 * (_k0 + _k1);
-    let (_k3, _k4) = ::libm::sincos(HR_HFE);
-    let (_k5, _k6) = ::libm::sincos(HR_KFE);
-    let _k7 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k6;
-    let _k8 = _k4 * _k7;
-    let _k9 = -2.0453744565e-6 - 0.0038482516772413 * _k5;
-    let _k10 = -(_k9 * _k3);
-    let _k11 = _k8 + _k10;
-    let (_k12, _k13) = ::libm::sincos(HR_HAA);
-    let _k14 = -(_k11 * _k12);
-    let (_k15, _k16) = ::libm::sincos(HL_HAA);
-    let _k17 = 0.0086740799087429 * _k16;
-    let (_k18, _k19) = ::libm::sincos(FR_HAA);
-    let _k20 = -(0.0086740799087429 * _k19);
-    let (_k21, _k22) = ::libm::sincos(FL_HAA);
-    let _k23 = 0.0086740799087429 * _k22;
-    let _k24 = -(0.0086740799087429 * _k13);
-    let (_k25, _k26) = ::libm::sincos(FR_HFE);
-    let (_k27, _k28) = ::libm::sincos(FR_KFE);
-    let _k29 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k28;
-    let _k30 = -2.0453744565e-6 - 0.0038482516772413 * _k27;
-    let _k31 = _k26 * _k29 - _k25 * _k30;
-    let _k32 = -(_k31 * _k18);
-    let (_k33, _k34) = ::libm::sincos(FL_HFE);
-    let (_k35, _k36) = ::libm::sincos(FL_KFE);
-    let _k37 = 2.0453744565e-6 - 0.0038482516772413 * _k35;
-    let _k38 = -(_k33 * _k37);
-    let _k39 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k36;
-    let _k40 = _k39 * _k34;
-    let _k41 = _k38 + _k40;
-    let _k42 = -(_k41 * _k21);
-    let (_k43, _k44) = ::libm::sincos(HL_KFE);
-    let _k45 = 2.0453744565e-6 - 0.0038482516772413 * _k43;
-    let (_k46, _k47) = ::libm::sincos(HL_HFE);
-    let _k48 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k44;
-    let _k49 = -(_k45 * _k46) + _k47 * _k48;
-    let _k50 = -(_k49 * _k15);
-    let _k51 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875 + _k14
-        + _k17 + _k20 + _k23 + _k24 + _k32 + _k42 + _k50;
-    let _k52 = base_qx * base_qx;
-    let _k53 = 1.0 - 2.0 * (_k52 + _k1);
-    let _k54 = _k15 * _k53;
-    let _k55 = base_qy * base_qz;
-    let _k56 = base_qx * base_qw;
-    let _k57 = _k55 + _k56;
-    let _k58 = _k57 * _k16;
-    let _k59 = _k54 + 2.0 * _k58;
-    let _k60 = 0.008 * _k59;
-    let _k61 = base_qy * base_qw;
-    let _k62 = base_qx * base_qz;
-    let _k63 = -_k61 + _k62;
-    let _k64 = -(0.3892 * _k63);
-    let _k65 = 0.175 * _k57;
-    let _k66 = -base_z;
-    let _k67 = _k16 * _k53;
-    let _k68 = _k57 * _k15;
-    let _k69 = _k67 - 2.0 * _k68;
-    let _k70 = -(_k69 * _k46) + 2.0 * _k47 * _k63;
-    let _k71 = _k47 * _k69 + 2.0 * _k63 * _k46;
-    let _k72 = _k70 * _k43 + _k44 * _k71;
-    let _k73 = -(0.16 * _k72);
-    let _k74 = 0.014 * _k59;
-    let _k75 = 0.03745 * _k59;
-    let _k76 = -(0.16 * _k71);
-    let _k77 = base_z + _k60 + _k64 + _k65 + _k66 + _k73 + _k74 + _k75 + _k76;
-    let _k78 = base_qx * base_qy;
-    let _k79 = base_qz * base_qw;
-    let _k80 = _k78 - _k79;
-    let _k81 = _k61 + _k62;
-    let _k82 = -(2.0 * _k80 * _k15) + 2.0 * _k81 * _k16;
-    let _k83 = _k47 * _k82 + _k2 * _k46;
-    let _k84 = -(0.16 * _k83);
-    let _k85 = 0.175 * _k80;
-    let _k86 = 2.0 * _k81 * _k15 + 2.0 * _k80 * _k16;
-    let _k87 = 0.008 * _k86;
-    let _k88 = 0.03745 * _k86;
-    let _k89 = 0.014 * _k86;
-    let _k90 = -(0.1946 * _k2);
-    let _k91 = -base_x;
-    let _k92 = _k47 * _k2 - _k46 * _k82;
-    let _k93 = _k92 * _k43 + _k83 * _k44;
-    let _k94 = -(0.16 * _k93);
-    let _k95 = base_x + _k84 + _k85 + _k87 + _k88 + _k89 + _k90 + _k91 + _k94;
-    let _k96 = -(2.0 * _k77 * _k80) + 2.0 * _k57 * _k95;
-    let _k97 = _k55 - _k56;
-    let _k98 = 1.0 - 2.0 * (_k0 + _k52);
-    let _k99 = 2.0 * _k97 * _k15 + _k98 * _k16;
-    let _k100 = base_x + _k84 + _k85 + _k87 + _k88
-        - (base_x + _k84 + _k85 + _k88 + _k89 + _k90) + _k89 + _k90 + _k94;
-    let _k101 = _k78 + _k79;
-    let _k102 = -(0.3892 * _k101);
-    let _k103 = 2.0 * _k97 * _k16 - _k98 * _k15;
-    let _k104 = 2.0 * _k47 * _k101 - _k103 * _k46;
-    let _k105 = _k47 * _k103 + 2.0 * _k101 * _k46;
-    let _k106 = _k104 * _k43 + _k105 * _k44;
-    let _k107 = -(0.16 * _k106);
-    let _k108 = 0.0875 * _k98;
-    let _k109 = 0.03745 * _k99;
-    let _k110 = 0.014 * _k99;
-    let _k111 = -(0.16 * _k105);
-    let _k112 = 0.008 * _k99;
-    let _k113 = base_y + _k102 + _k107 - (base_y + _k102 + _k108 + _k109 + _k110 + _k111)
-        + _k108 + _k109 + _k112 + _k110 + _k111;
-    let _k114 = -(_k99 * _k100) + _k86 * _k113;
-    let _k115 = base_z + _k60 + _k64 + _k65 + _k73 + _k74 - (base_z + _k64 + _k65 + _k74)
-        + _k75 + _k76;
-    let _k116 = base_y + _k102 + _k107 + _k108 + _k109 + _k112 + _k110 + _k111
-        - (base_y + _k102 + _k108 + _k110);
-    let _k117 = _k99 * _k115 - _k116 * _k59;
-    let _k118 = base_x + _k84 + _k85 + _k87 + _k88 + _k89 + _k90
-        - (base_x + _k85 + _k89 + _k90) + _k94;
-    let _k119 = _k86 * _k116 - _k99 * _k118;
-    let _k120 = base_z + _k60 + _k64 + _k65 + _k73 + _k74
-        - (base_z + _k64 + _k65 + _k74 + _k75 + _k76) + _k75 + _k76;
-    let _k121 = _k120 * _k99 - _k113 * _k59;
-    let _k122 = base_x + _k84 + _k85 + _k87 + _k88 + _k89 + _k90 - (base_x + _k85 + _k90)
-        + _k94;
-    let _k123 = base_y + _k102 + _k107 + _k108 + _k109 + _k112 + _k110
-        - (base_y + _k102 + _k108) + _k111;
-    let _k124 = -(2.0 * _k122 * _k101) + _k123 * _k2;
-    let _k125 = -(_k120 * _k86) + _k100 * _k59;
-    let _k126 = base_z - (base_z + _k64 + _k65) + _k60 + _k64 + _k65 + _k73 + _k74 + _k75
-        + _k76;
-    let _k127 = 2.0 * _k122 * _k63 - _k2 * _k126;
-    let _k128 = _k124 * _k125 - _k127 * _k114;
-    let _k129 = _k118 * _k59 - _k86 * _k115;
-    let _k130 = -(_k114 * _k129) + _k125 * _k119;
-    let _k131 = 2.0 * _k101 * _k126 - 2.0 * _k123 * _k63;
-    let _k132 = _k124 * _k129 - _k127 * _k119;
-    let _k133 = 1.0 / (-(_k128 * _k117) + _k130 * _k131 + _k132 * _k121);
-    let _k134 = (-(_k114 * _k117) + _k119 * _k121) * _k133;
-    let _k135 = (_k121 * _k129 - _k125 * _k117) * _k133;
-    let _k136 = -base_y;
-    let _k137 = base_y + _k102 + _k107 + _k108 + _k109 + _k112 + _k110 + _k136 + _k111;
-    let _k138 = -(_k98 * _k95) + 2.0 * _k137 * _k80;
-    let _k139 = _k77 * _k98 - 2.0 * _k57 * _k137;
-    let _k140 = _k130 * _k133;
-    let _k141 = -(_k96 * _k134) + _k135 * _k138 + _k139 * _k140;
-    let _k142 = _k47 * _k45;
-    let _k143 = _k48 * _k46;
-    let _k144 = -_k142 - _k143;
-    let _k145 = 0.014 * _k144;
-    let _k146 = 0.00014411702531268668 * _k44;
-    let _k147 = 3.3497340042275575e-5 * _k44;
-    let _k148 = 0.000273082574122304 + 0.0002730308797879413 + _k146 + _k147;
-    let _k149 = _k148 * _k46;
-    let _k150 = 3.3497340042275575e-5 * _k43;
-    let _k151 = -3.9595442777388946e-8;
-    let _k152 = 0.00014411702531268668 * _k43;
-    let _k153 = _k150 + _k151 + _k152;
-    let _k154 = _k153 * _k47;
-    let _k155 = _k145 + _k149 + _k154;
-    let _k156 = -1.113370774032678e-5;
-    let _k157 = 0.000615720268358608 * _k44;
-    let _k158 = 2.0 * (1.113370774032678e-5 + _k157);
-    let _k159 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156
-        + _k156 + _k158;
-    let _k160 = (_k124 * _k121 - _k114 * _k131) * _k133;
-    let _k161 = _k128 * _k133;
-    let _k162 = (_k127 * _k121 - _k125 * _k131) * _k133;
-    let _k163 = _k96 * _k160 - _k139 * _k161 - _k162 * _k138;
-    let _k164 = (_k124 * _k117 - _k119 * _k131) * _k133;
-    let _k165 = (_k127 * _k117 - _k129 * _k131) * _k133;
-    let _k166 = _k132 * _k133;
-    let _k167 = -(_k164 * _k96) + _k138 * _k165 + _k139 * _k166;
-    let _k168 = 0.0005426192213171667 + _k157;
-    let _k169 = -(_k153 * _k46) - 0.014 * _k49 + _k47 * _k148;
-    let _k170 = _k169 * _k15;
-    let _k171 = -_k170;
-    let _k172 = _k144 * _k16;
-    let _k173 = _k159 * _k16 + _k171 + 0.1946 * _k172;
-    let _k174 = -(_k141 * _k155) - _k159 * _k163 - _k167 * _k168 + _k173;
-    let _k175 = -(2.0 * _k77 * _k81) + _k53 * _k95;
-    let _k176 = 2.0 * _k137 * _k81 - 2.0 * _k97 * _k95;
-    let _k177 = 2.0 * _k77 * _k97 - _k137 * _k53;
-    let _k178 = _k175 * _k160 - _k176 * _k162 - _k177 * _k161;
-    let _k179 = _k19 * _k53;
-    let _k180 = _k57 * _k18;
-    let _k181 = _k179 - 2.0 * _k180;
-    let _k182 = 2.0 * _k25 * _k63 + _k26 * _k181;
-    let _k183 = -(0.16 * _k182);
-    let _k184 = -(0.175 * _k57);
-    let _k185 = _k57 * _k19;
-    let _k186 = _k18 * _k53;
-    let _k187 = 2.0 * _k185 + _k186;
-    let _k188 = -(0.008 * _k187);
-    let _k189 = 2.0 * _k26 * _k63 - _k25 * _k181;
-    let _k190 = _k182 * _k28 + _k189 * _k27;
-    let _k191 = -(0.16 * _k190);
-    let _k192 = -(0.014 * _k187);
-    let _k193 = -(0.03745 * _k187);
-    let _k194 = 0.3892 * _k63;
-    let _k195 = base_z + _k183 + _k184 + _k188 + _k66 + _k191 + _k192 + _k193 + _k194;
-    let _k196 = 2.0 * _k97 * _k18 + _k19 * _k98;
-    let _k197 = -(0.03745 * _k196);
-    let _k198 = 0.3892 * _k101;
-    let _k199 = -(0.014 * _k196);
-    let _k200 = -(_k98 * _k18) + 2.0 * _k19 * _k97;
-    let _k201 = _k200 * _k26 + 2.0 * _k25 * _k101;
-    let _k202 = -(_k200 * _k25) + 2.0 * _k26 * _k101;
-    let _k203 = _k201 * _k28 + _k202 * _k27;
-    let _k204 = -(0.16 * _k203);
-    let _k205 = -(0.16 * _k201);
-    let _k206 = -(0.008 * _k196);
-    let _k207 = -(0.0875 * _k98);
-    let _k208 = base_y + _k197 + _k198 + _k199 + _k204 + _k205 + _k206 + _k136 + _k207;
-    let _k209 = 2.0 * _k195 * _k97 - _k208 * _k53;
-    let _k210 = base_z + _k183 + _k184 + _k188 + _k191 + _k192
-        - (base_z + _k184 + _k192 + _k194) + _k193 + _k194;
-    let _k211 = base_y + _k197 + _k198 + _k199 + _k204 + _k205 + _k206 + _k207
-        - (base_y + _k198 + _k199 + _k207);
-    let _k212 = _k210 * _k196 - _k187 * _k211;
-    let _k213 = 0.1946 * _k2;
-    let _k214 = 2.0 * _k81 * _k18 + 2.0 * _k19 * _k80;
-    let _k215 = -(0.03745 * _k214);
-    let _k216 = -(2.0 * _k80 * _k18) + 2.0 * _k19 * _k81;
-    let _k217 = _k26 * _k216 + _k25 * _k2;
-    let _k218 = -(0.16 * _k217);
-    let _k219 = -(0.014 * _k214);
-    let _k220 = -(0.175 * _k80);
-    let _k221 = -(0.008 * _k214);
-    let _k222 = _k26 * _k2 - _k25 * _k216;
-    let _k223 = _k28 * _k217 + _k27 * _k222;
-    let _k224 = -(0.16 * _k223);
-    let _k225 = base_x + _k213 - (base_x + _k213 + _k215 + _k218 + _k219 + _k220) + _k215
-        + _k218 + _k221 + _k224 + _k219 + _k220;
-    let _k226 = base_y + _k197 + _k198 + _k199 + _k204 + _k205 + _k206 + _k207
-        - (base_y + _k197 + _k198 + _k199 + _k205 + _k207);
-    let _k227 = -(_k225 * _k196) + _k226 * _k214;
-    let _k228 = base_x + _k213 + _k215 + _k218 + _k221 + _k224 + _k219 + _k220
-        - (base_x + _k213 + _k220);
-    let _k229 = base_z + _k183 + _k184 + _k188 - (base_z + _k184 + _k194) + _k191 + _k192
-        + _k193 + _k194;
-    let _k230 = 2.0 * _k63 * _k228 - _k229 * _k2;
-    let _k231 = base_y + _k197 + _k198 - (base_y + _k198 + _k207) + _k199 + _k204 + _k205
-        + _k206 + _k207;
-    let _k232 = _k2 * _k231 - 2.0 * _k101 * _k228;
-    let _k233 = base_z + _k183 + _k184 + _k188 + _k191 + _k192
-        - (base_z + _k183 + _k184 + _k192 + _k193 + _k194) + _k193 + _k194;
-    let _k234 = _k225 * _k187 - _k233 * _k214;
-    let _k235 = -(_k227 * _k230) + _k232 * _k234;
-    let _k236 = base_x + _k213 + _k215 + _k218 + _k221 + _k224 + _k219 + _k220
-        - (base_x + _k213 + _k219 + _k220);
-    let _k237 = -(_k210 * _k214) + _k187 * _k236;
-    let _k238 = _k211 * _k214 - _k236 * _k196;
-    let _k239 = _k232 * _k237 - _k230 * _k238;
-    let _k240 = -(_k226 * _k187) + _k233 * _k196;
-    let _k241 = -(_k227 * _k237) + _k238 * _k234;
-    let _k242 = -(2.0 * _k231 * _k63) + 2.0 * _k229 * _k101;
-    let _k243 = 1.0 / (-(_k212 * _k235) + _k239 * _k240 + _k241 * _k242);
-    let _k244 = _k243 * _k235;
-    let _k245 = base_x + _k213 + _k215 + _k218 + _k221 + _k224 + _k219 + _k91 + _k220;
-    let _k246 = -(2.0 * _k195 * _k81) + _k245 * _k53;
-    let _k247 = _k243 * (-(_k227 * _k242) + _k232 * _k240);
-    let _k248 = -(2.0 * _k245 * _k97) + 2.0 * _k81 * _k208;
-    let _k249 = (-(_k242 * _k234) + _k240 * _k230) * _k243;
-    let _k250 = -(_k209 * _k244) + _k246 * _k247 - _k248 * _k249;
-    let _k251 = (-(_k242 * _k237) + _k212 * _k230) * _k243;
-    let _k252 = 2.0 * _k208 * _k80 - _k245 * _k98;
-    let _k253 = -(2.0 * _k195 * _k80) + 2.0 * _k245 * _k57;
-    let _k254 = (-(_k242 * _k238) + _k232 * _k212) * _k243;
-    let _k255 = _k239 * _k243;
-    let _k256 = _k195 * _k98 - 2.0 * _k57 * _k208;
-    let _k257 = _k251 * _k252 - _k253 * _k254 + _k255 * _k256;
-    let _k258 = 0.000615720268358608 * _k28;
-    let _k259 = 0.0005426192213171667 + _k258;
-    let _k260 = _k26 * _k30;
-    let _k261 = _k25 * _k29;
-    let _k262 = -_k260 - _k261;
-    let _k263 = _k19 * _k262;
-    let _k264 = -(3.3497340042275575e-5 * _k27);
-    let _k265 = -(0.00014411702531268668 * _k27);
-    let _k266 = _k264 + _k151 + _k265;
-    let _k267 = -(3.3497340042275575e-5 * _k28);
-    let _k268 = -(0.00014411702531268668 * _k28);
-    let _k269 = -0.0002730308797879413;
-    let _k270 = -0.000273082574122304 + _k267 + _k268 + _k269;
-    let _k271 = -(_k25 * _k266) + 0.014 * _k31 + _k26 * _k270;
-    let _k272 = _k271 * _k18;
-    let _k273 = -_k272;
-    let _k274 = 2.0 * (1.113370774032678e-5 + _k258);
-    let _k275 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156
-        + _k156 + _k274;
-    let _k276 = -(0.1946 * _k263) + _k273 + _k19 * _k275;
-    let _k277 = -(0.014 * _k262);
-    let _k278 = _k25 * _k270;
-    let _k279 = _k26 * _k266;
-    let _k280 = _k277 + _k278 + _k279;
-    let _k281 = _k241 * _k243;
-    let _k282 = (-(_k212 * _k234) + _k240 * _k237) * _k243;
-    let _k283 = _k243 * (-(_k227 * _k212) + _k240 * _k238);
-    let _k284 = _k281 * _k256 + _k282 * _k252 - _k253 * _k283;
-    let _k285 = _k253 * _k247 - _k256 * _k244 - _k252 * _k249;
-    let _k286 = -(_k257 * _k259) + _k276 - _k280 * _k284 - _k275 * _k285;
-    let _k287 = 0.000615720268358608 * _k6;
-    let _k288 = 0.0005426192213171667 + _k287;
-    let _k289 = 1.0 / 0.0005426192213171667;
-    let _k290 = _k289 * _k288;
-    let _k291 = 2.0 * (1.113370774032678e-5 + _k287);
-    let _k292 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156 + _k156
-            - _k288 * _k290 + _k291);
-    let _k293 = 0.0038482516772413 * _k6 * _k3 + 0.0038482516772413 * _k5 * _k4;
-    let _k294 = _k293 * _k12;
-    let _k295 = -(0.0038482516772413 * _k6 * _k4) + 0.0038482516772413 * _k5 * _k3;
-    let _k296 = -(3.3497340042275575e-5 * _k5);
-    let _k297 = -(0.00014411702531268668 * _k5);
-    let _k298 = _k296 + _k297;
-    let _k299 = -(3.3497340042275575e-5 * _k6);
-    let _k300 = -(0.00014411702531268668 * _k6);
-    let _k301 = _k299 + _k300;
-    let _k302 = 0.014 * _k295 - _k3 * _k298 + _k4 * _k301;
-    let _k303 = 0.1946 * _k294 + _k288 * _k12 + 0.0875 * _k295 + _k302 * _k13;
-    let _k304 = -0.000273082574122304 + _k299 + _k300 + _k269;
-    let _k305 = _k296 + _k151 + _k297;
-    let _k306 = _k4 * _k304 + 0.014 * _k11 - _k3 * _k305;
-    let _k307 = _k306 * _k13;
-    let _k308 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156
-        + _k156 + _k291;
-    let _k309 = _k308 * _k12;
-    let _k310 = _k3 * _k7;
-    let _k311 = _k9 * _k4;
-    let _k312 = -_k310 - _k311;
-    let _k313 = _k312 * _k12;
-    let _k314 = 0.1946 * _k313;
-    let _k315 = 0.0875 * _k11;
-    let _k316 = -(_k303 * _k290) + _k307 + _k309 + _k314 + _k315;
-    let _k317 = _k292 * _k316;
-    let _k318 = _k308 * _k13;
-    let _k319 = _k306 * _k12;
-    let _k320 = -_k319;
-    let _k321 = _k293 * _k13;
-    let _k322 = 0.1946 * _k321 + _k288 * _k13 - _k302 * _k12;
-    let _k323 = _k312 * _k13;
-    let _k324 = 0.1946 * _k323;
-    let _k325 = _k318 + _k320 - _k322 * _k290 + _k324;
-    let _k326 = 0.000615720268358608 * _k36;
-    let _k327 = 0.0005426192213171667 + _k326;
-    let _k328 = 0.0038482516772413 * _k33 * _k35 - 0.0038482516772413 * _k34 * _k36;
-    let _k329 = 0.0038482516772413 * _k33 * _k36 + 0.0038482516772413 * _k34 * _k35;
-    let _k330 = _k329 * _k21;
-    let _k331 = 0.00014411702531268668 * _k36;
-    let _k332 = 3.3497340042275575e-5 * _k36;
-    let _k333 = _k331 + _k332;
-    let _k334 = 0.00014411702531268668 * _k35;
-    let _k335 = 3.3497340042275575e-5 * _k35;
-    let _k336 = _k334 + _k335;
-    let _k337 = _k34 * _k333 - 0.014 * _k328 - _k33 * _k336;
-    let _k338 = _k21 * _k327 - 0.0875 * _k328 - 0.1946 * _k330 + _k22 * _k337;
-    let _k339 = _k329 * _k22;
-    let _k340 = -(_k21 * _k337) + _k22 * _k327 - 0.1946 * _k339;
-    let _k341 = _k289 * _k340;
-    let _k342 = -(0.0875 * _k41);
-    let _k343 = _k289 * _k327;
-    let _k344 = 2.0 * (1.113370774032678e-5 + _k326);
-    let _k345 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156
-        + _k156 + _k344;
-    let _k346 = _k21 * _k345;
-    let _k347 = _k334 + _k151 + _k335;
-    let _k348 = 0.000273082574122304 + 0.0002730308797879413 + _k331 + _k332;
-    let _k349 = -(_k33 * _k347) + _k34 * _k348 - 0.014 * _k41;
-    let _k350 = _k349 * _k22;
-    let _k351 = _k34 * _k37;
-    let _k352 = _k33 * _k39;
-    let _k353 = -_k351 - _k352;
-    let _k354 = _k21 * _k353;
-    let _k355 = -(0.1946 * _k354);
-    let _k356 = _k342 - _k338 * _k343 + _k346 + _k350 + _k355;
-    let _k357 = _k22 * _k345;
-    let _k358 = _k22 * _k353;
-    let _k359 = -(0.1946 * _k358);
-    let _k360 = _k349 * _k21;
-    let _k361 = -_k360;
-    let _k362 = _k357 + _k359 + _k361 - _k341 * _k327;
-    let _k363 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156 + _k156
-            - _k343 * _k327 + _k344);
-    let _k364 = _k362 * _k363;
-    let _k365 = _k177 * _k140 - _k175 * _k134 + _k176 * _k135;
-    let _k366 = 5.03848448754259e-6 * _k44;
-    let _k367 = -(0.000615720268358608 * _k44);
-    let _k368 = _k43 * _k43;
-    let _k369 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k366 * _k44 + _k158 + _k367
-        + _k367 + 0.0005446477058047093 * _k368;
-    let _k370 = 0.0005446477058047093 * _k44;
-    let _k371 = 1.609852873477455e-7 + _k366 * _k43 - _k370 * _k43
-        - 0.000615720268358608 * _k43;
-    let _k372 = _k47 * _k371;
-    let _k373 = _k369 * _k46 + _k372;
-    let _k374 = _k373 * _k46;
-    let _k375 = _k46 * _k371;
-    let _k376 = 0.001016268074265175 + 0.0013868999621022783 + _k44 * _k370 + _k158
-        + 5.03848448754259e-6 * _k368;
-    let _k377 = _k375 + _k47 * _k376;
-    let _k378 = _k47 * _k377;
-    let _k379 = 0.0001647932655248012 + 4.5093845e-5 + _k374 + _k378;
-    let _k380 = _k146 + _k147;
-    let _k381 = _k46 * _k380;
-    let _k382 = 0.0038482516772413 * _k44 * _k46 + 0.0038482516772413 * _k47 * _k43;
-    let _k383 = 0.014 * _k382;
-    let _k384 = _k150 + _k152;
-    let _k385 = _k47 * _k384;
-    let _k386 = _k381 + _k383 + _k385;
-    let _k387 = _k17 + _k50;
-    let _k388 = 0.1946 * _k387;
-    let _k389 = _k47 * _k369 - _k375;
-    let _k390 = -(_k376 * _k46) + _k372;
-    let _k391 = _k46 * _k389 + _k47 * _k390;
-    let _k392 = -7.02001578415e-5 + _k149 - 0.014 * (_k142 + _k143) + _k154;
-    let _k393 = _k16 * _k392;
-    let _k394 = _k388 - _k15 * _k391 + _k393;
-    let _k395 = -(_k141 * _k379) - _k155 * _k163 - _k167 * _k386 + _k394;
-    let _k396 = _k31 * _k19;
-    let _k397 = 0.0086740799087429 * _k18 - _k396;
-    let _k398 = _k27 * _k28;
-    let _k399 = -1.609852873477455e-7;
-    let _k400 = -(0.0005446477058047093 * _k398) - 0.000615720268358608 * _k27 + _k399
-        + 5.03848448754259e-6 * _k398;
-    let _k401 = _k26 * _k400;
-    let _k402 = _k28 * _k28;
-    let _k403 = _k27 * _k27;
-    let _k404 = 0.001016268074265175 + 0.0013868999621022783 + _k274
-        + 0.0005446477058047093 * _k402 + 5.03848448754259e-6 * _k403;
-    let _k405 = _k401 - _k25 * _k404;
-    let _k406 = _k25 * _k400;
-    let _k407 = -(0.000615720268358608 * _k28);
-    let _k408 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k274 + _k407 + _k407
-        + 0.0005446477058047093 * _k403 + 5.03848448754259e-6 * _k402;
-    let _k409 = -_k406 + _k26 * _k408;
-    let _k410 = _k26 * _k405 + _k25 * _k409;
-    let _k411 = -0.0001636201578415 + 0.014 * (_k260 + _k261) + _k278 + _k279;
-    let _k412 = _k411 * _k18;
-    let _k413 = 0.1946 * _k397 + _k19 * _k410 + _k412;
-    let _k414 = _k49 * _k16;
-    let _k415 = -(0.0086740799087429 * _k15) - _k414;
-    let _k416 = _k15 * _k392;
-    let _k417 = _k16 * _k391 - 0.1946 * _k415 + _k416;
-    let _k418 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k156 + _k156 + _k274;
-    let _k419 = _k19 * _k418 + _k273;
-    let _k420 = 0.0086740799087429 * _k15;
-    let _k421 = _k414 + _k420;
-    let _k422 = 0.0086740799087429 * _k21;
-    let _k423 = _k41 * _k22;
-    let _k424 = _k422 + _k423;
-    let _k425 = _k5 * _k6;
-    let _k426 = -(0.0005446477058047093 * _k425) - 0.000615720268358608 * _k5 + _k399
-        + 5.03848448754259e-6 * _k425;
-    let _k427 = _k426 * _k3;
-    let _k428 = _k6 * _k6;
-    let _k429 = -(0.000615720268358608 * _k6);
-    let _k430 = _k5 * _k5;
-    let _k431 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k428
-        + _k429 + _k429 + 0.0005446477058047093 * _k430 + _k291;
-    let _k432 = -_k427 + _k431 * _k4;
-    let _k433 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k430 + 0.0005446477058047093 * _k428 + _k291;
-    let _k434 = _k426 * _k4;
-    let _k435 = -(_k3 * _k433) + _k434;
-    let _k436 = 0.0001647932655248012 + 0.001346088624323094 + _k4 * _k432 - _k435 * _k3;
-    let _k437 = -(_k436 * _k12) + _k307;
-    let _k438 = 5.03848448754259e-6 * _k35;
-    let _k439 = 0.0005446477058047093 * _k35;
-    let _k440 = 1.609852873477455e-7 + _k36 * _k438 - _k439 * _k36
-        - 0.000615720268358608 * _k35;
-    let _k441 = _k33 * _k440;
-    let _k442 = -(0.000615720268358608 * _k36);
-    let _k443 = _k36 * _k36;
-    let _k444 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k439 * _k35 + _k442 + _k442
-        + 5.03848448754259e-6 * _k443 + _k344;
-    let _k445 = -_k441 + _k34 * _k444;
-    let _k446 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k443 + _k344 + _k438 * _k35;
-    let _k447 = _k34 * _k440;
-    let _k448 = -(_k33 * _k446) + _k447;
-    let _k449 = 0.0001647932655248012 + 0.001346088624323094 + _k34 * _k445
-        - _k33 * _k448;
-    let _k450 = -(_k449 * _k21) + _k350;
-    let _k451 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k156 + _k156 + _k344;
-    let _k452 = _k451 * _k22 + _k361;
-    let _k453 = _k11 * _k13;
-    let _k454 = -(0.0086740799087429 * _k12);
-    let _k455 = _k453 + _k454;
-    let _k456 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k156 + _k156 + _k158;
-    let _k457 = _k171 + _k16 * _k456;
-    let _k458 = _k169 * _k16;
-    let _k459 = 0.0001647932655248012 + 0.001346088624323094 + _k47 * _k389
-        - _k390 * _k46;
-    let _k460 = _k458 - _k459 * _k15;
-    let _k461 = -(0.0086740799087429 * _k18);
-    let _k462 = _k461 + _k396;
-    let _k463 = 0.0001647932655248012 + 0.001346088624323094 - _k25 * _k405
-        + _k26 * _k409;
-    let _k464 = _k19 * _k271;
-    let _k465 = -(_k463 * _k18) + _k464;
-    let _k466 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k156 + _k156 + _k291;
-    let _k467 = _k320 + _k466 * _k13;
-    let _k468 = _k419 * _k18 - 0.0875 * _k421 - 0.0875 * _k424 + _k437 * _k13
-        + _k450 * _k22 + _k21 * _k452 + 0.0875 * _k455 + _k15 * _k457 + _k460 * _k16
-        + 0.0875 * _k462 + _k19 * _k465 + _k467 * _k12;
-    let _k469 = _k144 * _k15;
-    let _k470 = _k159 * _k15 + _k458 + 0.1946 * _k469 - 0.0875 * _k49;
-    let _k471 = _k262 * _k18;
-    let _k472 = 0.0875 * _k31 - 0.1946 * _k471 + _k464 + _k275 * _k18;
-    let _k473 = 0.0038482516772413 * _k46 * _k43 - 0.0038482516772413 * _k47 * _k44;
-    let _k474 = _k382 * _k15;
-    let _k475 = -(_k384 * _k46) + _k47 * _k380 - 0.014 * _k473;
-    let _k476 = -(0.0875 * _k473) + 0.1946 * _k474 + _k15 * _k168 + _k16 * _k475;
-    let _k477 = 0.0038482516772413 * _k26 * _k27 + 0.0038482516772413 * _k25 * _k28;
-    let _k478 = _k477 * _k18;
-    let _k479 = -(0.0038482516772413 * _k26 * _k28) + 0.0038482516772413 * _k25 * _k27;
-    let _k480 = _k267 + _k268;
-    let _k481 = _k264 + _k265;
-    let _k482 = 0.014 * _k479 + _k26 * _k480 - _k481 * _k25;
-    let _k483 = -(0.1946 * _k478) + 0.0875 * _k479 + _k19 * _k482 + _k259 * _k18;
-    let _k484 = -(0.014 * _k477);
-    let _k485 = _k25 * _k480;
-    let _k486 = _k481 * _k26;
-    let _k487 = _k484 + _k485 + _k486;
-    let _k488 = _k477 * _k19;
-    let _k489 = _k19 * _k259 - 0.1946 * _k488 - _k482 * _k18;
-    let _k490 = -(_k259 * _k285) - _k284 * _k487 + _k489 - 0.0005426192213171667 * _k257;
-    let _k491 = _k251 * _k248 + _k255 * _k209 - _k246 * _k254;
-    let _k492 = -(_k246 * _k283) + _k248 * _k282 + _k281 * _k209;
-    let _k493 = _k19 * _k411;
-    let _k494 = _k20 + _k32;
-    let _k495 = -(0.1946 * _k494);
-    let _k496 = _k493 - _k410 * _k18 + _k495;
-    let _k497 = _k406 + _k26 * _k404;
-    let _k498 = _k497 * _k26;
-    let _k499 = _k401 + _k25 * _k408;
-    let _k500 = _k25 * _k499;
-    let _k501 = 0.0001647932655248012 + 4.5093845e-5 + _k498 + _k500;
-    let _k502 = -(_k257 * _k487) + _k496 - _k280 * _k285 - _k501 * _k284;
-    let _k503 = _k33 * _k444 + _k447;
-    let _k504 = _k33 * _k503;
-    let _k505 = _k34 * _k336;
-    let _k506 = _k33 * _k333;
-    let _k507 = 0.014 * _k329;
-    let _k508 = _k505 + _k506 + _k507;
-    let _k509 = _k289 * _k508;
-    let _k510 = _k441 + _k34 * _k446;
-    let _k511 = _k34 * _k510;
-    let _k512 = _k34 * _k347;
-    let _k513 = 0.014 * _k353;
-    let _k514 = _k33 * _k348;
-    let _k515 = _k512 + _k513 - _k327 * _k509 + _k514;
-    let _k516 = _k515 * _k363;
-    let _k517 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 + _k504 - _k508 * _k509 + _k511
-            - _k515 * _k516);
-    let _k518 = _k23 + _k42;
-    let _k519 = -(0.1946 * _k518);
-    let _k520 = _k34 * _k448 + _k33 * _k445;
-    let _k521 = -(_k520 * _k21);
-    let _k522 = 0.0001636201578415 - 0.014 * (_k351 + _k352) + _k512 + _k514;
-    let _k523 = _k22 * _k522;
-    let _k524 = -(_k362 * _k516) + _k519 - _k340 * _k509 + _k521 + _k523;
-    let _k525 = _k517 * _k524;
-    let _k526 = -_k423;
-    let _k527 = -(0.0086740799087429 * _k21);
-    let _k528 = _k526 + _k527;
-    let _k529 = 0.1946 * _k528;
-    let _k530 = _k520 * _k22;
-    let _k531 = _k21 * _k522;
-    let _k532 = _k529 + _k530 + _k531 - _k338 * _k509 - _k356 * _k516;
-    let _k533 = _k289 * _k303;
-    let _k534 = -(_k164 * _k175) + _k177 * _k166 + _k176 * _k165;
-    let _k535 = _k382 * _k16;
-    let _k536 = -(_k15 * _k475) + _k16 * _k168 + 0.1946 * _k535;
-    let _k537 = -(_k168 * _k163) - 0.0005426192213171667 * _k167 - _k141 * _k386 + _k536;
-    let _k538 = -(0.014 * _k293);
-    let _k539 = _k4 * _k298;
-    let _k540 = _k3 * _k301;
-    let _k541 = _k538 + _k539 + _k540;
-    let _k542 = _k289 * _k541;
-    let _k543 = _k431 * _k3 + _k434;
-    let _k544 = _k543 * _k3;
-    let _k545 = -(0.014 * _k312);
-    let _k546 = _k4 * _k305;
-    let _k547 = _k3 * _k304;
-    let _k548 = -(_k541 * _k290) + _k545 + _k546 + _k547;
-    let _k549 = _k548 * _k292;
-    let _k550 = _k427 + _k4 * _k433;
-    let _k551 = _k550 * _k4;
-    let _k552 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k541 * _k542 + _k544 - _k548 * _k549
-            + _k551);
-    let _k553 = _k14 + _k24;
-    let _k554 = 0.1946 * _k553;
-    let _k555 = 7.02001578415e-5 + 0.014 * (_k311 + _k310) + _k546 + _k547;
-    let _k556 = _k555 * _k13;
-    let _k557 = _k435 * _k4 + _k3 * _k432;
-    let _k558 = -(_k557 * _k12);
-    let _k559 = _k554 + _k556 - _k322 * _k542 - _k549 * _k325 + _k558;
-    let _k560 = _k552 * _k559;
-    let _k561 = _k557 * _k13;
-    let _k562 = 0.0086740799087429 * _k12;
-    let _k563 = -_k453;
-    let _k564 = _k562 + _k563;
-    let _k565 = -(0.1946 * _k564);
-    let _k566 = _k555 * _k12;
-    let _k567 = -(_k549 * _k316) + _k561 + _k565 - _k541 * _k533 + _k566;
-    let _k568 = -(_k174 * _k178) - _k250 * _k286 - _k317 * _k325 - _k338 * _k341
-        - _k356 * _k364 - _k365 * _k395
-        + (-(_k413 * _k284) - _k417 * _k141 + _k468 - _k470 * _k163 - _k472 * _k285
-            - _k167 * _k476 - _k483 * _k257) - _k490 * _k491 - _k492 * _k502
-        - _k525 * _k532 - _k322 * _k533 - _k534 * _k537 - _k560 * _k567;
-    let _k569 = _k289 * _k338;
-    let _k570 = _k517 * _k532;
-    let _k571 = 0.01169101578415 + _k142 + _k143;
-    let _k572 = 0.0875 * _k387;
-    let _k573 = 2.0 * (-(0.1946 * _k571) + _k572);
-    let _k574 = -0.01169101578415 + _k260 + _k261;
-    let _k575 = -(0.0875 * _k494);
-    let _k576 = 2.0 * (0.1946 * _k574 + _k575);
-    let _k577 = -0.01169101578415 + _k351 + _k352;
-    let _k578 = 0.0875 * _k518;
-    let _k579 = 2.0 * (0.1946 * _k577 + _k578);
-    let _k580 = -(0.0875 * _k553);
-    let _k581 = 0.01169101578415 + _k311 + _k310;
-    let _k582 = 2.0 * (_k580 - 0.1946 * _k581);
-    let _k583 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k573 + (_k449 * _k22 + _k360) * _k22
-        + (_k451 * _k21 + _k350) * _k21 + _k576 + _k16 * (_k459 * _k16 + _k170)
-        + (_k319 + _k436 * _k13) * _k13 + _k15 * (_k458 + _k15 * _k456)
-        + (_k418 * _k18 + _k464) * _k18 + _k579 + _k582 + (_k307 + _k466 * _k12) * _k12)
-        + (_k19 * (_k272 + _k19 * _k463));
-    let _k584 = _k356 * _k363;
-    let _k585 = _k552 * _k567;
-    let _k586 = 1.0
-        / (-(_k338 * _k569)
-            - _k492 * (_k413 - _k491 * _k487 - _k250 * _k280 - _k492 * _k501)
-            - _k570 * _k532
-            - _k250 * (-(_k250 * _k275) + _k472 - _k492 * _k280 - _k491 * _k259)
-            - _k178 * (-(_k168 * _k534) - _k365 * _k155 + _k470 - _k178 * _k159)
-            - _k491
-                * (_k483 - _k492 * _k487 - 0.0005426192213171667 * _k491 - _k250 * _k259)
-            - _k365 * (_k417 - _k178 * _k155 - _k365 * _k379 - _k386 * _k534)
-            + (-(_k476 * _k534) + _k583 - _k250 * _k472 - _k178 * _k470 - _k492 * _k413
-                - _k483 * _k491 - _k417 * _k365) - _k584 * _k356
-            - (_k476 - _k365 * _k386 - _k178 * _k168 - 0.0005426192213171667 * _k534)
-                * _k534 - _k567 * _k585 - _k317 * _k316 - _k303 * _k533);
-    let _k587 = _k568 * _k586;
-    let _k588 = _k255 * _k2 + 2.0 * _k251 * _k63 - 2.0 * _k101 * _k254;
-    let _k589 = -(2.0 * _k63 * _k249) - _k2 * _k244 + 2.0 * _k101 * _k247;
-    let _k590 = _k281 * _k2 + 2.0 * _k282 * _k63 - 2.0 * _k101 * _k283;
-    let _k591 = _k31 - _k588 * _k259 - _k589 * _k275 - _k590 * _k280;
-    let _k592 = -(2.0 * _k80 * _k244) - 2.0 * _k57 * _k249 + _k98 * _k247;
-    let _k593 = _k38 + _k40 - _k343 * _k328;
-    let _k594 = _k593 * _k363;
-    let _k595 = -(_k594 * _k515) - _k328 * _k509;
-    let _k596 = _k517 * _k595;
-    let _k597 = _k505 + _k506 + 0.0875 * _k339 + _k507;
-    let _k598 = _k289 * _k597;
-    let _k599 = 0.0875 * _k358;
-    let _k600 = _k512 + _k599 + _k513 - _k327 * _k598 + _k514;
-    let _k601 = _k363 * _k600;
-    let _k602 = 0.0001647932655248012 + 4.5093845e-5 - _k508 * _k598 + _k504
-        - _k515 * _k601 + _k511 + _k578;
-    let _k603 = _k166 * _k2 + 2.0 * _k63 * _k165 - 2.0 * _k164 * _k101;
-    let _k604 = _k2 * _k140 + 2.0 * _k135 * _k63 - 2.0 * _k101 * _k134;
-    let _k605 = -(_k161 * _k2) + 2.0 * _k101 * _k160 - 2.0 * _k162 * _k63;
-    let _k606 = -(0.0005426192213171667 * _k603) + _k473 - _k604 * _k386 - _k605 * _k168;
-    let _k607 = -(_k77 * _k2) + 2.0 * _k63 * _k95;
-    let _k608 = -(2.0 * _k137 * _k63) + 2.0 * _k77 * _k101;
-    let _k609 = _k137 * _k2 - 2.0 * _k101 * _k95;
-    let _k610 = -(_k164 * _k607) + _k608 * _k166 + _k609 * _k165;
-    let _k611 = -(_k386 * _k603) - _k605 * _k155 - _k604 * _k379;
-    let _k612 = _k8 + _k10 - _k295 * _k290;
-    let _k613 = -(_k589 * _k259) - 0.0005426192213171667 * _k588 - _k590 * _k487 + _k479;
-    let _k614 = _k289 * _k295;
-    let _k615 = _k289 * _k328;
-    let _k616 = -(_k541 * _k614) - _k549 * _k612;
-    let _k617 = _k552 * _k616;
-    let _k618 = _k49 - _k605 * _k159 - _k604 * _k155 - _k603 * _k168;
-    let _k619 = -(_k280 * _k589) - _k588 * _k487 - _k590 * _k501;
-    let _k620 = -(_k611 * _k365)
-        + (-(_k589 * _k472) - _k588 * _k483 - _k51 - _k417 * _k604 - _k413 * _k590
-            - _k476 * _k603 - _k605 * _k470) - _k317 * _k612 - _k606 * _k534
-        - _k594 * _k356 - _k613 * _k491 - _k303 * _k614 - _k338 * _k615 - _k567 * _k617
-        - _k570 * _k595 - _k618 * _k178 - _k250 * _k591 - _k492 * _k619;
-    let _k621 = _k620 * _k586;
-    let _k622 = _k538 - 0.0875 * _k321 + _k539 + _k540;
-    let _k623 = _k289 * _k622;
-    let _k624 = _k208 * _k2 - 2.0 * _k245 * _k101;
-    let _k625 = 2.0 * _k245 * _k63 - _k195 * _k2;
-    let _k626 = -(2.0 * _k208 * _k63) + 2.0 * _k195 * _k101;
-    let _k627 = _k624 * _k282 - _k625 * _k283 + _k281 * _k626;
-    let _k628 = _k624 * _k251 + _k255 * _k626 - _k625 * _k254;
-    let _k629 = _k625 * _k247 - _k244 * _k626 - _k624 * _k249;
-    let _k630 = _k484 - 0.0875 * _k488 + _k485 + _k486;
-    let _k631 = -(_k627 * _k487) - 0.0005426192213171667 * _k628 - _k629 * _k259 + _k630;
-    let _k632 = 0.0001647932655248012 + 4.5093845e-5 + _k498 + _k500 + _k575;
-    let _k633 = -(_k501 * _k627) - _k628 * _k487 + _k632 - _k629 * _k280;
-    let _k634 = -(0.0875 * _k323);
-    let _k635 = -(_k288 * _k623) + _k634 + _k545 + _k546 + _k547;
-    let _k636 = 0.0001647932655248012 + 4.5093845e-5 - _k549 * _k635 + _k580 + _k544
-        + _k551 - _k541 * _k623;
-    let _k637 = _k552 * _k636;
-    let _k638 = -(0.0875 * _k263) + _k277 + _k278 + _k279;
-    let _k639 = _k638 - _k280 * _k627 - _k629 * _k275 - _k628 * _k259;
-    let _k640 = _k608 * _k140 - _k607 * _k134 + _k135 * _k609;
-    let _k641 = 0.0001647932655248012 + 4.5093845e-5 + _k374 + _k378 + _k572;
-    let _k642 = _k607 * _k160 - _k162 * _k609 - _k608 * _k161;
-    let _k643 = -(_k640 * _k379) + _k641 - _k386 * _k610 - _k642 * _k155;
-    let _k644 = _k292 * _k635;
-    let _k645 = 0.0875 * _k535 + _k381 + _k383 + _k385;
-    let _k646 = -(_k642 * _k168) - 0.0005426192213171667 * _k610 - _k640 * _k386 + _k645;
-    let _k647 = _k543 * _k4 - _k550 * _k3;
-    let _k648 = _k47 * _k373 - _k377 * _k46;
-    let _k649 = _k503 * _k34 - _k33 * _k510;
-    let _k650 = _k26 * _k499 - _k25 * _k497;
-    let _k651 = _k647 * _k13 + _k16 * _k648 - 0.1946 * _k424 + _k531 + _k649 * _k22
-        + 0.1946 * _k421 + 0.1946 * _k455 + _k412 + _k566 - 0.1946 * _k462 + _k650 * _k19
-        + _k416;
-    let _k652 = 0.0875 * _k172 + _k145 + _k149 + _k154;
-    let _k653 = -(_k640 * _k155) - _k610 * _k168 - _k642 * _k159 + _k652;
-    let _k654 = -(_k303 * _k623) - _k631 * _k491 - _k492 * _k633 - _k637 * _k567
-        - _k338 * _k598 - _k250 * _k639 - _k365 * _k643 - _k644 * _k316 - _k570 * _k602
-        - _k534 * _k646
-        + (-(_k629 * _k472) - _k642 * _k470 - _k483 * _k628 - _k417 * _k640
-            - _k413 * _k627 + _k651 - _k476 * _k610) - _k356 * _k601 - _k653 * _k178;
-    let _k655 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k574 + _k493 + _k519 + _k554 - _k647 * _k12
-        + _k556 - 0.0875 * _k577 + _k388 - _k15 * _k648 + _k495 + 0.0875 * _k581 + _k523)
-        + (-(_k649 * _k21) - 0.0875 * _k571 + _k393 - _k650 * _k18);
-    let _k656 = _k654 * _k586;
-    let _k657 = -(_k628 * _k489) + _k655 - _k496 * _k627 - _k640 * _k394 - _k642 * _k173
-        - _k610 * _k536 - _k629 * _k276 - _k284 * _k633 - _k653 * _k163 - _k525 * _k602
-        - _k362 * _k601 - _k340 * _k598 - _k285 * _k639 - _k167 * _k646 - _k568 * _k656
-        - _k322 * _k623 - _k644 * _k325 - _k631 * _k257 - _k560 * _k636 - _k141 * _k643;
-    let _k658 = _k292 * _k325;
-    let _k659 = 0.0875 * _k494;
-    let _k660 = -(0.0875 * _k387);
-    let _k661 = -(0.0875 * _k518);
-    let _k662 = 0.0875 * _k553;
-    let _k663 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k573 - _k465 * _k18 + _k659 + _k659
-        - _k437 * _k12 + _k419 * _k19 + _k576 + _k22 * _k452 - _k450 * _k21 + _k660
-        + _k660)
-        + (-(_k460 * _k15) + _k579 + _k582 + _k16 * _k457 + _k661 + _k661 + _k662 + _k662
-            + _k467 * _k13);
-    let _k664 = _k289 * _k322;
-    let _k665 = 1.0
-        / (-(_k325 * _k658) - _k560 * _k559 - _k141 * _k395 - _k167 * _k537
-            + (-(_k496 * _k284) + _k663 - _k167 * _k536 - _k276 * _k285 - _k141 * _k394
-                - _k489 * _k257 - _k173 * _k163) - _k362 * _k364 - _k285 * _k286
-            - _k340 * _k341 - _k525 * _k524 - _k322 * _k664 - _k502 * _k284
-            - _k490 * _k257 - _k568 * _k587 - _k174 * _k163);
-    let _k666 = _k461 + _k414 + _k422 + _k453 + _k396 + _k420 + _k454 + _k423;
-    let _k667 = _k292 * _k612;
-    let _k668 = -(_k568 * _k621) - _k611 * _k141
-        + (-(_k589 * _k276) - _k588 * _k489 - _k590 * _k496 - _k604 * _k394
-            - _k605 * _k173 + _k666 - _k603 * _k536) - _k613 * _k257 - _k525 * _k595
-        - _k328 * _k341 - _k322 * _k614 - _k591 * _k285 - _k618 * _k163 - _k167 * _k606
-        - _k619 * _k284 - _k594 * _k362 - _k617 * _k559 - _k667 * _k325;
-    let _k669 = _k665 * _k668;
-    let _k670 = -(_k596 * _k602) - _k606 * _k610 - _k621 * _k654 - _k618 * _k642
-        - _k657 * _k669 - _k617 * _k636
-        + (-(_k638 * _k589) - _k588 * _k630 - _k604 * _k641 - _k603 * _k645
-            - _k590 * _k632 - _k605 * _k652) - _k613 * _k628 - _k644 * _k612
-        - _k594 * _k600 - _k627 * _k619 - _k328 * _k598 - _k295 * _k623 - _k629 * _k591
-        - _k611 * _k640;
-    let _k671 = _k657 * _k665;
-    let _k672 = -(0.1946 * _k574);
-    let _k673 = -(0.1946 * _k577);
-    let _k674 = 0.1946 * _k581;
-    let _k675 = 0.1946 * _k571;
-    let _k676 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
-        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
-        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k573 + _k672
-        + _k672)
-        + (_k498 + _k504 + _k576 + _k374 + _k500 + _k544 + _k673 + _k673 + _k674 + _k674
-            + _k511 + _k579 + _k675 + _k675 + _k551 + _k582) + (_k378);
-    let _k677 = _k517 * _k602;
-    let _k678 = -(_k644 * _k635) - _k601 * _k600 - _k657 * _k671 - _k656 * _k654
-        - _k631 * _k628 - _k597 * _k598
-        + (-(_k628 * _k630) - _k642 * _k652 - _k629 * _k638 + _k676 - _k610 * _k645
-            - _k641 * _k640 - _k627 * _k632) - _k610 * _k646 - _k622 * _k623
-        - _k629 * _k639 - _k653 * _k642 - _k640 * _k643 - _k627 * _k633 - _k637 * _k636
-        - _k677 * _k602;
-    let _k679 = 1.0 / _k678;
-    let _k680 = _k670 * _k679;
-    let _k681 = _k289 * _k329;
-    let _k682 = _k21 * _k681;
-    let _k683 = _k682 * _k327 - _k354;
-    let _k684 = _k526 + _k527 - _k683 * _k516 + _k508 * _k682;
-    let _k685 = _k517 * _k684;
-    let _k686 = _k289 * _k293;
-    let _k687 = _k686 * _k12;
-    let _k688 = -(_k98 * _k283) + 2.0 * _k281 * _k80 + 2.0 * _k57 * _k282;
-    let _k689 = 2.0 * _k57 * _k251 - _k98 * _k254 + 2.0 * _k255 * _k80;
-    let _k690 = -(_k275 * _k592) - _k280 * _k688 - _k689 * _k259 - _k471;
-    let _k691 = 2.0 * _k57 * _k135 + 2.0 * _k80 * _k140 - _k98 * _k134;
-    let _k692 = 2.0 * _k166 * _k80 + 2.0 * _k57 * _k165 - _k164 * _k98;
-    let _k693 = _k98 * _k160 - 2.0 * _k57 * _k162 - 2.0 * _k161 * _k80;
-    let _k694 = -(_k691 * _k155) - _k692 * _k168 - _k469 - _k693 * _k159;
-    let _k695 = -(0.0005426192213171667 * _k692) - _k693 * _k168 - _k691 * _k386 - _k474;
-    let _k696 = -_k313 + _k288 * _k687;
-    let _k697 = _k292 * _k696;
-    let _k698 = -(_k548 * _k697) + _k541 * _k687 + _k562 + _k563;
-    let _k699 = _k552 * _k698;
-    let _k700 = -(_k592 * _k259) - 0.0005426192213171667 * _k689 - _k478 - _k688 * _k487;
-    let _k701 = -(_k689 * _k487) - _k501 * _k688 + _k397 - _k280 * _k592;
-    let _k702 = -(_k692 * _k386) + _k415 - _k693 * _k155 - _k691 * _k379;
-    let _k703 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k311
-        + _k310 + _k351 + _k352 + _k260 + _k142 + _k143 + _k261;
-    let _k704 = -(_k250 * _k690)
-        + (-(_k592 * _k472) - _k693 * _k470 + _k703 - _k417 * _k691 - _k689 * _k483
-            - _k692 * _k476 - _k413 * _k688) - _k700 * _k491 - _k683 * _k584
-        - _k492 * _k701 - _k702 * _k365 - _k685 * _k532 - _k695 * _k534 - _k697 * _k316
-        - _k178 * _k694 + _k338 * _k682 + _k303 * _k687 - _k567 * _k699;
-    let _k705 = -(_k685 * _k524) + _k322 * _k687 - _k683 * _k364 - _k690 * _k285
-        - _k694 * _k163 - _k695 * _k167 - _k699 * _k559
-        + (-(_k689 * _k489) - _k496 * _k688 - _k693 * _k173 - _k692 * _k536
-            - _k691 * _k394 - _k592 * _k276) - _k700 * _k257 - _k697 * _k325
-        + _k340 * _k682 - _k701 * _k284 - _k702 * _k141 - _k587 * _k704;
-    let _k706 = _k665 * _k705;
-    let _k707 = -(_k657 * _k706) - _k642 * _k694
-        + (-(_k693 * _k652) - _k692 * _k645 - _k632 * _k688 - _k641 * _k691
-            - _k689 * _k630 - _k638 * _k592 - _k666) - _k704 * _k656 - _k697 * _k635
-        - _k629 * _k690 - _k700 * _k628 - _k640 * _k702 - _k685 * _k602 - _k636 * _k699
-        + _k622 * _k687 - _k701 * _k627 - _k695 * _k610 - _k683 * _k601 + _k597 * _k682;
-    let _k708 = _k22 * _k681;
-    let _k709 = -(_k708 * _k327) + _k358;
-    let _k710 = _k23 - _k508 * _k708 - _k709 * _k516 + _k42;
-    let _k711 = _k517 * _k710;
-    let _k712 = _k686 * _k13;
-    let _k713 = 2.0 * _k166 * _k81 + _k165 * _k53 - 2.0 * _k164 * _k97;
-    let _k714 = 2.0 * _k81 * _k140 + _k135 * _k53 - 2.0 * _k97 * _k134;
-    let _k715 = -(2.0 * _k161 * _k81) + 2.0 * _k97 * _k160 - _k162 * _k53;
-    let _k716 = -(_k386 * _k713) - _k714 * _k379 - _k715 * _k155 + _k387;
-    let _k717 = -(2.0 * _k97 * _k254) + 2.0 * _k255 * _k81 + _k251 * _k53;
-    let _k718 = -(2.0 * _k97 * _k283) + 2.0 * _k281 * _k81 + _k282 * _k53;
-    let _k719 = 2.0 * _k97 * _k247 - 2.0 * _k81 * _k244 - _k249 * _k53;
-    let _k720 = -(_k280 * _k719) - _k718 * _k501 + _k494 - _k487 * _k717;
-    let _k721 = -(_k712 * _k288) + _k323;
-    let _k722 = _k292 * _k721;
-    let _k723 = _k535 - _k715 * _k168 - _k386 * _k714 - 0.0005426192213171667 * _k713;
-    let _k724 = -(_k715 * _k159) - _k714 * _k155 - _k713 * _k168 + _k172;
-    let _k725 = -(_k259 * _k719) + _k488 - _k718 * _k487 - 0.0005426192213171667 * _k717;
-    let _k726 = -(_k259 * _k717) - _k275 * _k719 - _k718 * _k280 + _k263;
-    let _k727 = _k14 + _k24 - _k712 * _k541 - _k549 * _k721;
-    let _k728 = -(_k724 * _k178) - _k492 * _k720 - _k709 * _k584 - _k491 * _k725
-        - _k711 * _k532 - _k250 * _k726 - _k722 * _k316 - _k716 * _k365 - _k727 * _k585
-        - _k338 * _k708
-        + (-(_k472 * _k719) - _k483 * _k717 - _k715 * _k470 - _k417 * _k714
-            - _k476 * _k713 - _k718 * _k413) - _k723 * _k534 - _k712 * _k303;
-    let _k729 = _k586 * _k728;
-    let _k730 = -(_k712 * _k322) - _k525 * _k710 - _k716 * _k141 - _k708 * _k340
-        + (-(_k489 * _k717) - _k718 * _k496 - _k703 - _k276 * _k719 - _k715 * _k173
-            - _k714 * _k394 - _k713 * _k536) - _k720 * _k284 - _k709 * _k364
-        - _k325 * _k722 - _k167 * _k723 - _k568 * _k729 - _k726 * _k285 - _k724 * _k163
-        - _k725 * _k257 - _k727 * _k560;
-    let _k731 = _k730 * _k665;
-    let _k732 = _k552 * _k727;
-    let _k733 = -(_k716 * _k640) - _k656 * _k728 - _k628 * _k725 - _k727 * _k637
-        - _k731 * _k657
-        + (-(_k638 * _k719) - _k641 * _k714 - _k715 * _k652 - _k718 * _k632 + _k51
-            - _k713 * _k645 - _k630 * _k717) - _k708 * _k597 - _k711 * _k602
-        - _k629 * _k726 - _k712 * _k622 - _k724 * _k642 - _k720 * _k627 - _k723 * _k610
-        - _k722 * _k635 - _k709 * _k601;
-    let _k734 = _k733 * _k679;
-    let _k735 = _k709 * _k363;
-    let _k736 = -(_k708 * _k339) - _k711 * _k710 - _k731 * _k730
-        + (2.50000279 - _k714 * _k387 - _k172 * _k715 - _k488 * _k717 - _k719 * _k263
-            - _k535 * _k713 - _k718 * _k494) - _k727 * _k732 - _k712 * _k321
-        - _k724 * _k715 - _k719 * _k726 - _k734 * _k733 - _k721 * _k722 - _k716 * _k714
-        - _k735 * _k709 - _k725 * _k717 - _k718 * _k720 - _k723 * _k713 - _k729 * _k728;
-    let _k737 = 1.0 / _k736;
-    let _k738 = -(_k712 * _k295) - _k594 * _k709 - _k711 * _k595 - _k708 * _k328
-        - _k611 * _k714 - _k613 * _k717 - _k718 * _k619 - _k713 * _k606 - _k618 * _k715
-        - _k680 * _k733 - _k727 * _k617 - _k730 * _k669 - _k722 * _k612
-        + (-(_k605 * _k172) - _k588 * _k488 - _k604 * _k387 - _k589 * _k263
-            - _k535 * _k603 - _k590 * _k494) - _k621 * _k728 - _k591 * _k719;
-    let _k739 = _k737 * _k738;
-    let _k740 = -(_k695 * _k713) - _k697 * _k721 - _k700 * _k717 - _k707 * _k734
-        - _k685 * _k710 - _k718 * _k701 - _k727 * _k699 + _k687 * _k321 - _k730 * _k706
-        - _k735 * _k683 - _k690 * _k719 + _k339 * _k682 - _k702 * _k714
-        + (-(_k691 * _k387) - _k692 * _k535 - _k592 * _k263 - _k494 * _k688
-            - _k693 * _k172 - _k689 * _k488) - _k715 * _k694 - _k704 * _k729;
-    let _k741 = (-(_k591 * _k592) - _k680 * _k707 - _k618 * _k693 - _k594 * _k683
-        + _k328 * _k682 - _k621 * _k704 - _k685 * _k595 - _k692 * _k606 - _k689 * _k613
-        + _k295 * _k687 - _k617 * _k698 - _k619 * _k688
-        + (_k471 * _k589 + _k605 * _k469 + _k603 * _k474 - _k415 * _k604 - _k590 * _k397
-            + _k588 * _k478) - _k697 * _k612 - _k611 * _k691 - _k739 * _k740)
-        + (-(_k668 * _k706));
-    let _k742 = _k737 * _k740;
-    let _k743 = _k707 * _k679;
-    let _k744 = _k683 * _k363;
-    let _k745 = _k704 * _k586;
-    let _k746 = (2.50000279 + _k689 * _k478 + _k693 * _k469 + _k692 * _k474
-        - _k397 * _k688 + _k471 * _k592 - _k415 * _k691 - _k330 * _k682 - _k698 * _k699
-        - _k685 * _k684 - _k705 * _k706 - _k702 * _k691 - _k697 * _k696 - _k693 * _k694
-        - _k701 * _k688 - _k740 * _k742 - _k692 * _k695 - _k690 * _k592 - _k689 * _k700
-        - _k707 * _k743 - _k294 * _k687 - _k683 * _k744) + (-(_k704 * _k745));
-    let _k747 = 1.0 / _k746;
-    let _k748 = _k741 * _k747;
-    let _k749 = 1.0
-        / ((-(_k739 * _k738) - _k741 * _k748 - _k611 * _k604 - _k615 * _k328
-            - _k590 * _k619 - _k620 * _k621
-            + (2.50000279 - _k473 * _k603 - _k49 * _k605 - _k588 * _k479 - _k31 * _k589)
-            - _k618 * _k605 - _k667 * _k612 - _k680 * _k670 - _k594 * _k593
-            - _k616 * _k617 - _k596 * _k595 - _k295 * _k614 - _k603 * _k606
-            - _k589 * _k591) + (-(_k669 * _k668) - _k588 * _k613));
-    let _k750 = base_wy * _k16;
-    let _k751 = base_wz * _k15;
-    let _k752 = _k750 + _k751;
-    let _k753 = u_HL_HAA * _k752;
-    let _k754 = _k753 * _k46;
-    let _k755 = base_wx + u_HL_HAA;
-    let _k756 = base_wz * _k16 - base_wy * _k15;
-    let _k757 = _k755 * _k46 + _k47 * _k756;
-    let _k758 = _k754 - u_HL_HFE * _k757;
-    let _k759 = _k47 * _k753;
-    let _k760 = -(_k756 * _k46) + _k47 * _k755;
-    let _k761 = -_k759 + u_HL_HFE * _k760;
-    let _k762 = _k44 * _k760 - _k757 * _k43;
-    let _k763 = _k758 * _k43 + _k44 * _k761 + u_HL_KFE * _k762;
-    let _k764 = 3.3497340042275575e-5 * _k763;
-    let _k765 = base_vy - 0.1946 * base_wz;
-    let _k766 = _k765 * _k16;
-    let _k767 = 0.16 * _k760;
-    let _k768 = -(0.0875 * base_wx);
-    let _k769 = -(0.1946 * base_wy);
-    let _k770 = base_vz - (_k768 + _k769);
-    let _k771 = _k770 * _k15;
-    let _k772 = _k766 + _k767 + _k771;
-    let _k773 = _k770 * _k16;
-    let _k774 = -(_k765 * _k15);
-    let _k775 = _k773 + _k774 + 0.014 * _k755;
-    let _k776 = -(_k775 * _k46);
-    let _k777 = -(0.0875 * base_wz);
-    let _k778 = base_vx + _k777 - 0.014 * _k756;
-    let _k779 = _k47 * _k778;
-    let _k780 = u_HL_HFE + _k750 + _k751;
-    let _k781 = _k776 + _k779 - (0.16 * _k780 + 0.03745 * _k757);
-    let _k782 = _k43 * _k781;
-    let _k783 = _k778 * _k46;
-    let _k784 = _k47 * _k775;
-    let _k785 = _k783 + 0.03745 * _k760 + _k784;
-    let _k786 = _k44 * _k785;
-    let _k787 = _k782 + _k786;
-    let _k788 = 0.0005446477058047093 * _k762 + 0.0038482516772413 * _k772
-        + 0.0002972952667644 * _k787;
-    let _k789 = _k760 * _k43 + _k757 * _k44;
-    let _k790 = _k788 * _k789;
-    let _k791 = -(u_HL_KFE * _k787);
-    let _k792 = 19.62 * _k63;
-    let _k793 = 0.014 * _k753 + _k792;
-    let _k794 = _k47 * _k793;
-    let _k795 = _k766 + _k771;
-    let _k796 = u_HL_HAA * _k795;
-    let _k797 = -_k796 + 9.81 * _k67 - 19.62 * _k68;
-    let _k798 = -(_k797 * _k46);
-    let _k799 = u_HL_HAA * _k756;
-    let _k800 = -(0.03745 * _k761 + 0.16 * _k799);
-    let _k801 = _k783 + _k784;
-    let _k802 = -(u_HL_HFE * _k801);
-    let _k803 = _k794 + _k798 + _k800 + _k802;
-    let _k804 = _k776 + _k779;
-    let _k805 = u_HL_HFE * _k804;
-    let _k806 = _k793 * _k46;
-    let _k807 = 0.03745 * _k758;
-    let _k808 = _k47 * _k797;
-    let _k809 = _k805 + _k806 + _k807 + _k808;
-    let _k810 = _k791 + _k44 * _k803 - _k809 * _k43;
-    let _k811 = -(0.0038482516772413 * _k810);
-    let _k812 = 0.03763607 * _k787 + 0.0002972952667644 * _k762;
-    let _k813 = -(_k43 * _k785);
-    let _k814 = _k44 * _k781;
-    let _k815 = _k813 + _k814;
-    let _k816 = -(_k812 * _k815);
-    let _k817 = 0.0005426192213171667 * _k799;
-    let _k818 = u_HL_KFE + u_HL_HFE + _k750 + _k751;
-    let _k819 = -(0.0002972952667644 * _k789) + 0.03763607 * _k815
-        - 0.0038482516772413 * _k818;
-    let _k820 = _k819 * _k787;
-    let _k821 = 3.3497340042275575e-5 * _k818 - 0.0002972952667644 * _k815
+    let _k0 = base_qy * base_qz;
+    let _k1 = base_qx * base_qw;
+    let _k2 = _k0 - _k1;
+    let (_k3, _k4) = ::libm::sincos(FR_HAA);
+    let _k5 = base_qz * base_qz;
+    let _k6 = base_qx * base_qx;
+    let _k7 = 1.0 - 2.0 * (_k5 + _k6);
+    let _k8 = 2.0 * _k2 * _k3 + _k4 * _k7;
+    let _k9 = -(0.03745 * _k8);
+    let _k10 = base_qx * base_qy;
+    let _k11 = base_qz * base_qw;
+    let _k12 = _k10 + _k11;
+    let _k13 = 0.3892 * _k12;
+    let _k14 = -(0.014 * _k8);
+    let _k15 = -(_k7 * _k3) + 2.0 * _k4 * _k2;
+    let (_k16, _k17) = ::libm::sincos(FR_HFE);
+    let _k18 = _k15 * _k17 + 2.0 * _k16 * _k12;
+    let (_k19, _k20) = ::libm::sincos(FR_KFE);
+    let _k21 = -(_k15 * _k16) + 2.0 * _k17 * _k12;
+    let _k22 = _k18 * _k20 + _k21 * _k19;
+    let _k23 = -(0.16 * _k22);
+    let _k24 = -(0.16 * _k18);
+    let _k25 = -(0.008 * _k8);
+    let _k26 = -base_y;
+    let _k27 = -(0.0875 * _k7);
+    let _k28 = base_y + _k9 + _k13 + _k14 + _k23 + _k24 + _k25 + _k26 + _k27;
+    let _k29 = base_qy * base_qw;
+    let _k30 = base_qx * base_qz;
+    let _k31 = -_k29 + _k30;
+    let _k32 = base_qy * base_qy;
+    let _k33 = 1.0 - 2.0 * (_k6 + _k32);
+    let _k34 = _k4 * _k33;
+    let _k35 = _k0 + _k1;
+    let _k36 = _k35 * _k3;
+    let _k37 = _k34 - 2.0 * _k36;
+    let _k38 = 2.0 * _k16 * _k31 + _k17 * _k37;
+    let _k39 = -(0.16 * _k38);
+    let _k40 = -(0.175 * _k35);
+    let _k41 = _k35 * _k4;
+    let _k42 = _k3 * _k33;
+    let _k43 = 2.0 * _k41 + _k42;
+    let _k44 = -(0.008 * _k43);
+    let _k45 = -base_z;
+    let _k46 = 2.0 * _k17 * _k31 - _k16 * _k37;
+    let _k47 = _k38 * _k20 + _k46 * _k19;
+    let _k48 = -(0.16 * _k47);
+    let _k49 = -(0.014 * _k43);
+    let _k50 = -(0.03745 * _k43);
+    let _k51 = 0.3892 * _k31;
+    let _k52 = base_z + _k39 + _k40 + _k44 + _k45 + _k48 + _k49 + _k50 + _k51;
+    let _k53 = -(2.0 * _k28 * _k31) + 2.0 * _k52 * _k12;
+    let _k54 = base_y + _k9 + _k13 + _k14 + _k23 + _k24 + _k25 + _k27
+        - (base_y + _k9 + _k13 + _k14 + _k24 + _k27);
+    let _k55 = base_z + _k39 + _k40 + _k44 + _k48 + _k49
+        - (base_z + _k39 + _k40 + _k49 + _k50 + _k51) + _k50 + _k51;
+    let _k56 = -(_k54 * _k43) + _k55 * _k8;
+    let _k57 = 1.0 - 2.0 * (_k5 + _k32);
+    let _k58 = _k57 * _k57;
+    let _k59 = _k10 - _k11;
+    let _k60 = 4.0 * _k59 * _k59;
+    let _k61 = _k29 + _k30;
+    let _k62 = 4.0 * _k2 * _k61;
+    let _k63 = 2.0 * _k57 * _k12;
+    let _k64 = _k52 * _k7 - 2.0 * _k35 * _k28;
+    let (_k65, _k66) = ::libm::sincos(HL_HAA);
+    let _k67 = _k65 * _k33;
+    let _k68 = _k35 * _k66;
+    let _k69 = _k67 + 2.0 * _k68;
+    let _k70 = 0.008 * _k69;
+    let _k71 = -(0.3892 * _k31);
+    let _k72 = 0.175 * _k35;
+    let _k73 = _k66 * _k33;
+    let _k74 = _k35 * _k65;
+    let _k75 = _k73 - 2.0 * _k74;
+    let (_k76, _k77) = ::libm::sincos(HL_HFE);
+    let _k78 = -(_k75 * _k76) + 2.0 * _k77 * _k31;
+    let (_k79, _k80) = ::libm::sincos(HL_KFE);
+    let _k81 = _k77 * _k75 + 2.0 * _k31 * _k76;
+    let _k82 = _k78 * _k79 + _k80 * _k81;
+    let _k83 = -(0.16 * _k82);
+    let _k84 = 0.014 * _k69;
+    let _k85 = 0.03745 * _k69;
+    let _k86 = -(0.16 * _k81);
+    let _k87 = base_z + _k70 + _k71 + _k72 + _k45 + _k83 + _k84 + _k85 + _k86;
+    let _k88 = -(2.0 * _k59 * _k65) + 2.0 * _k61 * _k66;
+    let _k89 = _k77 * _k88 + _k57 * _k76;
+    let _k90 = -(0.16 * _k89);
+    let _k91 = 0.175 * _k59;
+    let _k92 = 2.0 * _k61 * _k65 + 2.0 * _k59 * _k66;
+    let _k93 = 0.008 * _k92;
+    let _k94 = 0.03745 * _k92;
+    let _k95 = 0.014 * _k92;
+    let _k96 = -(0.1946 * _k57);
+    let _k97 = -base_x;
+    let _k98 = _k77 * _k57 - _k76 * _k88;
+    let _k99 = _k98 * _k79 + _k89 * _k80;
+    let _k100 = -(0.16 * _k99);
+    let _k101 = base_x + _k90 + _k91 + _k93 + _k94 + _k95 + _k96 + _k97 + _k100;
+    let _k102 = -(2.0 * _k87 * _k59) + 2.0 * _k35 * _k101;
+    let _k103 = 2.0 * _k7 * _k59;
+    let _k104 = 2.0 * _k52 * _k2 - _k28 * _k33;
+    let _k105 = -(2.0 * _k87 * _k61) + _k33 * _k101;
+    let _k106 = 4.0 * _k12 * _k31;
+    let _k107 = -(0.3892 * _k12);
+    let _k108 = 2.0 * _k2 * _k66 - _k7 * _k65;
+    let _k109 = 2.0 * _k77 * _k12 - _k108 * _k76;
+    let _k110 = _k77 * _k108 + 2.0 * _k12 * _k76;
+    let _k111 = _k109 * _k79 + _k110 * _k80;
+    let _k112 = -(0.16 * _k111);
+    let _k113 = 0.0875 * _k7;
+    let _k114 = 2.0 * _k2 * _k65 + _k7 * _k66;
+    let _k115 = 0.03745 * _k114;
+    let _k116 = 0.008 * _k114;
+    let _k117 = 0.014 * _k114;
+    let _k118 = -(0.16 * _k110);
+    let _k119 = base_y + _k107 + _k112 + _k113 + _k115 + _k116 + _k117 + _k26 + _k118;
+    let _k120 = -(_k7 * _k101) + 2.0 * _k119 * _k59;
+    let _k121 = 2.0 * _k2 * _k33;
+    let _k122 = base_z + _k70 + _k71 + _k72 + _k83 + _k84
+        - (base_z + _k71 + _k72 + _k84 + _k85 + _k86) + _k85 + _k86;
+    let _k123 = base_x + _k90 + _k91 + _k93 + _k94
+        - (base_x + _k90 + _k91 + _k94 + _k95 + _k96) + _k95 + _k96 + _k100;
+    let _k124 = -(_k122 * _k92) + _k123 * _k69;
+    let _k125 = base_y + _k107 + _k112 - (base_y + _k107 + _k113 + _k115 + _k117 + _k118)
+        + _k113 + _k115 + _k116 + _k117 + _k118;
+    let _k126 = -(_k114 * _k123) + _k92 * _k125;
+    let _k127 = 2.0 * _k119 * _k61 - 2.0 * _k2 * _k101;
+    let _k128 = 2.0 * _k35 * _k7;
+    let _k129 = base_y + _k107 + _k112 + _k113 + _k115 + _k116 + _k117 + _k118
+        - (base_y + _k107 + _k113 + _k117);
+    let _k130 = base_x + _k90 + _k91 + _k93 + _k94 + _k95 + _k96
+        - (base_x + _k91 + _k95 + _k96) + _k100;
+    let _k131 = _k92 * _k129 - _k114 * _k130;
+    let _k132 = base_z + _k70 + _k71 + _k72 + _k83 + _k84 - (base_z + _k71 + _k72 + _k84)
+        + _k85 + _k86;
+    let _k133 = _k130 * _k69 - _k92 * _k132;
+    let _k134 = base_x + _k90 + _k91 + _k93 + _k94 + _k95 + _k96 - (base_x + _k91 + _k96)
+        + _k100;
+    let _k135 = base_y + _k107 + _k112 + _k113 + _k115 + _k116 + _k117
+        - (base_y + _k107 + _k113) + _k118;
+    let _k136 = -(2.0 * _k134 * _k12) + _k135 * _k57;
+    let _k137 = base_z - (base_z + _k71 + _k72) + _k70 + _k71 + _k72 + _k83 + _k84 + _k85
+        + _k86;
+    let _k138 = 2.0 * _k134 * _k31 - _k57 * _k137;
+    let _k139 = -(_k87 * _k57) + 2.0 * _k31 * _k101;
+    let _k140 = _k119 * _k57 - 2.0 * _k12 * _k101;
+    let _k141 = _k106 + _k120 * _k102 + _k121 + _k124 * _k126 + _k127 * _k105 + _k128
+        + _k131 * _k133 + _k136 * _k138 + _k139 * _k140;
+    let _k142 = 2.0 * _k57 * _k31;
+    let _k143 = 2.0 * _k61 * _k33;
+    let _k144 = 4.0 * _k35 * _k59;
+    let _k145 = _k142 + _k143 + _k144 + _k140 * _k53 + _k120 * _k64 + _k127 * _k104;
+    let _k146 = 4.0 * _k35 * _k35;
+    let _k147 = 4.0 * _k31 * _k31;
+    let _k148 = _k33 * _k33;
+    let _k149 = 1.0
+        / (_k120 * _k120 + _k126 * _k126 + _k146 + _k140 * _k140 + _k127 * _k127 + _k147
+            + _k136 * _k136 + _k131 * _k131 + _k148);
+    let _k150 = _k145 * _k149;
+    let _k151 = _k62 + _k63 + _k64 * _k102 + _k103 + _k104 * _k105 - _k141 * _k150
+        + _k139 * _k53;
+    let _k152 = 4.0 * _k2 * _k2;
+    let _k153 = _k141 * _k149;
+    let _k154 = 4.0 * _k12 * _k12;
+    let _k155 = _k7 * _k7;
+    let _k156 = 1.0
+        / (_k102 * _k102 + _k152 + _k138 * _k138 - _k153 * _k141 + _k105 * _k105 + _k154
+            + _k124 * _k124 + _k155 + _k133 * _k133 + _k139 * _k139);
+    let _k157 = _k151 * _k156;
+    let _k158 = base_y + _k9 + _k13 - (base_y + _k13 + _k27) + _k14 + _k23 + _k24 + _k25
+        + _k27;
+    let _k159 = 0.1946 * _k57;
+    let _k160 = 2.0 * _k61 * _k3 + 2.0 * _k4 * _k59;
+    let _k161 = -(0.03745 * _k160);
+    let _k162 = -(2.0 * _k59 * _k3) + 2.0 * _k4 * _k61;
+    let _k163 = _k17 * _k162 + _k16 * _k57;
+    let _k164 = -(0.16 * _k163);
+    let _k165 = -(0.008 * _k160);
+    let _k166 = _k17 * _k57 - _k16 * _k162;
+    let _k167 = _k20 * _k163 + _k19 * _k166;
+    let _k168 = -(0.16 * _k167);
+    let _k169 = -(0.014 * _k160);
+    let _k170 = -(0.175 * _k59);
+    let _k171 = base_x + _k159 + _k161 + _k164 + _k165 + _k168 + _k169 + _k170
+        - (base_x + _k159 + _k170);
+    let _k172 = _k57 * _k158 - 2.0 * _k12 * _k171;
+    let _k173 = base_z + _k39 + _k40 + _k44 - (base_z + _k40 + _k51) + _k48 + _k49 + _k50
+        + _k51;
+    let _k174 = -(2.0 * _k158 * _k31) + 2.0 * _k173 * _k12;
+    let _k175 = base_x + _k159 + _k161 + _k164 + _k165 + _k168 + _k169 + _k97 + _k170;
+    let _k176 = 2.0 * _k28 * _k59 - _k175 * _k7;
+    let _k177 = -(2.0 * _k175 * _k2) + 2.0 * _k61 * _k28;
+    let _k178 = 2.0 * _k87 * _k2 - _k119 * _k33;
+    let _k179 = -(2.0 * _k119 * _k31) + 2.0 * _k87 * _k12;
+    let _k180 = _k122 * _k114 - _k125 * _k69;
+    let _k181 = _k114 * _k132 - _k129 * _k69;
+    let _k182 = 2.0 * _k12 * _k137 - 2.0 * _k135 * _k31;
+    let _k183 = _k87 * _k7 - 2.0 * _k35 * _k119;
+    let _k184 = _k131 * _k181 + _k142 + _k183 * _k120 + _k143 + _k126 * _k180
+        + _k136 * _k182 + _k179 * _k140 + _k144 + _k127 * _k178;
+    let _k185 = _k149 * _k184;
+    let _k186 = _k179 * _k139 + _k62 + _k63 + _k178 * _k105 + _k133 * _k181
+        + _k138 * _k182 + _k124 * _k180 + _k103 + _k183 * _k102 - _k141 * _k185;
+    let _k187 = _k186 * _k156;
+    let _k188 = 4.0 * _k61 * _k61;
+    let _k189 = 1.0
+        / (_k178 * _k178 + _k179 * _k179 + _k180 * _k180 + _k181 * _k181 + _k58 + _k60
+            + _k182 * _k182 - _k185 * _k184 - _k186 * _k187 + _k183 * _k183 + _k188);
+    let _k190 = _k28 * _k57 - 2.0 * _k175 * _k12;
+    let _k191 = _k146 + _k147 + _k127 * _k177 + _k120 * _k176 + _k190 * _k140 + _k148;
+    let _k192 = _k149 * _k191;
+    let _k193 = _k106 - _k141 * _k192 + _k121 + _k177 * _k105 + _k128 + _k102 * _k176
+        + _k190 * _k139;
+    let _k194 = -(_k192 * _k184) + _k183 * _k176 + _k142 + _k143 - _k193 * _k187
+        + _k178 * _k177 + _k144 + _k190 * _k179;
+    let _k195 = _k189 * _k194;
+    let _k196 = _k183 * _k64 + _k58 + _k60 + _k178 * _k104 - _k185 * _k145 + _k188
+        + _k179 * _k53 - _k187 * _k151;
+    let _k197 = base_x + _k159 - (base_x + _k159 + _k161 + _k164 + _k169 + _k170) + _k161
+        + _k164 + _k165 + _k168 + _k169 + _k170;
+    let _k198 = -(_k197 * _k8) + _k54 * _k160;
+    let _k199 = _k193 * _k156;
+    let _k200 = base_z + _k39 + _k40 + _k44 + _k48 + _k49 - (base_z + _k40 + _k49 + _k51)
+        + _k50 + _k51;
+    let _k201 = base_y + _k9 + _k13 + _k14 + _k23 + _k24 + _k25 + _k27
+        - (base_y + _k13 + _k14 + _k27);
+    let _k202 = _k200 * _k8 - _k43 * _k201;
+    let _k203 = base_x + _k159 + _k161 + _k164 + _k165 + _k168 + _k169 + _k170
+        - (base_x + _k159 + _k169 + _k170);
+    let _k204 = _k201 * _k160 - _k203 * _k8;
+    let _k205 = _k172 * _k174 + _k64 * _k176 + _k142 + _k143 + _k104 * _k177
+        - _k195 * _k196 - _k145 * _k192 + _k190 * _k53 + _k144 + _k198 * _k56
+        - _k151 * _k199 + _k202 * _k204;
+    let _k206 = 1.0
+        / (_k172 * _k172 + _k146 + _k190 * _k190 - _k195 * _k194 - _k192 * _k191 + _k147
+            - _k193 * _k199 + _k198 * _k198 + _k177 * _k177 + _k204 * _k204
+            + _k176 * _k176 + _k148);
+    let _k207 = _k205 * _k206;
+    let _k208 = _k189 * _k196;
+    let _k209 = -(_k200 * _k160) + _k43 * _k203;
+    let _k210 = -(2.0 * _k52 * _k61) + _k175 * _k33;
+    let _k211 = -(2.0 * _k52 * _k59) + 2.0 * _k175 * _k35;
+    let _k212 = 2.0 * _k175 * _k31 - _k52 * _k57;
+    let _k213 = _k211 * _k120 + _k106 + _k121 + _k212 * _k140 + _k128 + _k127 * _k210;
+    let _k214 = _k213 * _k149;
+    let _k215 = _k152 + _k154 + _k211 * _k102 + _k212 * _k139 + _k155 - _k141 * _k214
+        + _k210 * _k105;
+    let _k216 = _k178 * _k210 + _k62 + _k63 + _k103 - _k187 * _k215 + _k211 * _k183
+        + _k179 * _k212 - _k214 * _k184;
+    let _k217 = _k189 * _k216;
+    let _k218 = _k197 * _k43 - _k55 * _k160;
+    let _k219 = 2.0 * _k31 * _k171 - _k173 * _k57;
+    let _k220 = _k106 + _k209 * _k204 + _k121 + _k172 * _k219 + _k198 * _k218
+        - _k199 * _k215 + _k128 - _k195 * _k216 - _k214 * _k191 + _k190 * _k212
+        + _k177 * _k210 + _k211 * _k176;
+    let _k221 = _k206 * _k220;
+    let _k222 = _k156 * _k215;
+    let _k223 = 1.0
+        / (_k209 * _k209 + _k152 + _k154 - _k217 * _k216 + _k155 + _k218 * _k218
+            + _k211 * _k211 - _k213 * _k214 + _k219 * _k219 - _k221 * _k220
+            + _k212 * _k212 - _k222 * _k215 + _k210 * _k210);
+    let _k224 = _k62 + _k63 + _k174 * _k219 + _k104 * _k210 - _k216 * _k208
+        + _k56 * _k218 - _k157 * _k215 + _k103 + _k212 * _k53 - _k145 * _k214
+        + _k202 * _k209 - _k220 * _k207 + _k211 * _k64;
+    let _k225 = _k223 * _k224;
+    let _k226 = base_wx * base_wz;
+    let (_k227, _k228) = ::libm::sincos(FL_HFE);
+    let _k229 = base_vy + 0.1946 * base_wz;
+    let (_k230, _k231) = ::libm::sincos(FL_HAA);
+    let _k232 = _k229 * _k231;
+    let _k233 = -(0.0875 * base_wx);
+    let _k234 = 0.1946 * base_wy;
+    let _k235 = base_vz - (_k233 + _k234);
+    let _k236 = _k235 * _k230;
+    let _k237 = _k232 + _k236;
+    let _k238 = 0.14853845 * _k237;
+    let _k239 = base_wz * _k231 - base_wy * _k230;
+    let _k240 = base_wx + u_FL_HAA;
+    let _k241 = -(_k227 * _k239) + _k228 * _k240;
+    let _k242 = _k228 * _k239 + _k227 * _k240;
+    let _k243 = _k238 + 0.01169101578415 * _k241 + 2.0453744565e-6 * _k242;
+    let _k244 = u_FL_HAA * _k239;
+    let _k245 = -(0.0875 * base_wz);
+    let _k246 = base_vx + _k245 - 0.014 * _k239;
+    let _k247 = _k228 * _k246;
+    let _k248 = -(_k229 * _k230);
+    let _k249 = _k235 * _k231;
+    let _k250 = _k248 + 0.014 * _k240 + _k249;
+    let _k251 = -(_k227 * _k250);
+    let _k252 = _k247 + _k251;
+    let _k253 = u_FL_HFE * _k252;
+    let _k254 = 9.81 * _k231 * _k33 - u_FL_HAA * _k237 - 19.62 * _k35 * _k230;
+    let _k255 = _k254 * _k228;
+    let _k256 = base_wy * _k231;
+    let _k257 = base_wz * _k230;
+    let _k258 = _k256 + _k257;
+    let _k259 = u_FL_HAA * _k258;
+    let _k260 = 19.62 * _k31;
+    let _k261 = 0.014 * _k259 + _k260;
+    let _k262 = _k227 * _k261;
+    let _k263 = -(u_FL_HFE * _k242) + _k227 * _k259;
+    let _k264 = _k253 + _k255 + _k262 + 0.03745 * _k263;
+    let (_k265, _k266) = ::libm::sincos(FL_KFE);
+    let _k267 = _k228 * _k261;
+    let _k268 = -(_k227 * _k254);
+    let _k269 = -(_k228 * _k259) + u_FL_HFE * _k241;
+    let _k270 = _k228 * _k250;
+    let _k271 = _k227 * _k246;
+    let _k272 = _k270 + _k271;
+    let _k273 = -(u_FL_HFE * _k272);
+    let _k274 = _k267 + _k268 - (0.16 * _k244 + 0.03745 * _k269) + _k273;
+    let _k275 = 0.03745 * _k241 + _k270 + _k271;
+    let _k276 = u_FL_HFE + _k256 + _k257;
+    let _k277 = _k247 - (0.03745 * _k242 + 0.16 * _k276) + _k251;
+    let _k278 = _k275 * _k266 + _k277 * _k265;
+    let _k279 = -(_k264 * _k265) + _k274 * _k266 - u_FL_KFE * _k278;
+    let _k280 = _k266 * _k241 - _k265 * _k242;
+    let _k281 = _k263 * _k265 + u_FL_KFE * _k280 + _k269 * _k266;
+    let _k282 = _k232 + _k236 + 0.16 * _k241;
+    let _k283 = 0.0038482516772413 * _k280 + 0.03763607 * _k282;
+    let _k284 = _k266 * _k242 + _k265 * _k241;
+    let _k285 = u_FL_HFE + u_FL_KFE + _k256 + _k257;
+    let _k286 = 0.0002972952667644 * _k280 + 0.03763607 * _k278;
+    let _k287 = 0.03763607 * _k279 - 0.0002972952667644 * _k281 - _k283 * _k284
+        - 0.0038482516772413 * _k244 + _k285 * _k286;
+    let _k288 = -(_k287 * _k265);
+    let _k289 = -(0.01169101578415 * _k276) - 0.0028754860404785 * _k242
+        + 0.14853845 * _k252;
+    let _k290 = _k253 + _k255 + _k262;
+    let _k291 = _k277 * _k266 - _k275 * _k265;
+    let _k292 = -(0.0002972952667644 * _k284) - 0.0038482516772413 * _k285
+        + 0.03763607 * _k291;
+    let _k293 = -(_k269 * _k265) + _k263 * _k266 - u_FL_KFE * _k284;
+    let _k294 = _k274 * _k265 + u_FL_KFE * _k291 + _k266 * _k264;
+    let _k295 = -(_k285 * _k292) + 0.0002972952667644 * _k293 + 0.03763607 * _k294
+        + _k283 * _k280;
+    let _k296 = _k266 * _k295;
+    let _k297 = _k243 * _k241 - 2.0453744565e-6 * _k244 + _k288
+        + 0.0028754860404785 * _k263 - _k276 * _k289 + 0.14853845 * _k290 + _k296;
+    let _k298 = _k228 * _k297;
+    let _k299 = _k238 - 0.01169101578415 * _k239;
+    let _k300 = base_vx + _k245;
+    let _k301 = 0.14853845 * _k300;
+    let _k302 = -(0.0014853845 * _k239) + _k301;
+    let _k303 = _k267 + _k268 + _k273;
+    let _k304 = _k265 * _k295;
+    let _k305 = _k266 * _k287;
+    let _k306 = -(2.0453744565e-6 * _k276) + 0.0028754860404785 * _k241
+        + 0.14853845 * _k272;
+    let _k307 = 0.14853845 * _k303 + _k304 - 0.01169101578415 * _k244 + _k305
+        - _k243 * _k242 + _k306 * _k276 - 0.0028754860404785 * _k269;
+    let _k308 = -(_k227 * _k307);
+    let _k309 = _k298 + 0.01169101578415 * _k244 + _k240 * _k299 - _k258 * _k302
+        + 0.14853845 * _k254 + _k308;
+    let _k310 = _k309 * _k231;
+    let _k311 = _k248 + _k249;
+    let _k312 = 0.0014853845 * _k240 + 0.01169101578415 * _k258 + 0.14853845 * _k311;
+    let _k313 = 0.0038482516772413 * _k293;
+    let _k314 = -(_k286 * _k280);
+    let _k315 = 19.62 * _k35 * _k231;
+    let _k316 = 9.81 * _k230 * _k33;
+    let _k317 = u_FL_HAA * _k311;
+    let _k318 = _k315 + _k316 + _k317;
+    let _k319 = 0.14853845 * _k318;
+    let _k320 = _k315 + _k316 + 0.16 * _k263 + _k317;
+    let _k321 = 0.03763607 * _k320;
+    let _k322 = _k292 * _k284;
+    let _k323 = -(_k240 * _k312) + _k313 + 0.01169101578415 * _k259 - _k306 * _k241
+        + _k314 + _k239 * _k302 + 2.0453744565e-6 * _k269 + _k319 + _k319 + _k242 * _k289
+        + 0.01169101578415 * _k263 + _k321 + _k322;
+    let _k324 = _k230 * _k323;
+    let _k325 = _k310 + _k324;
+    let _k326 = base_wx + u_HL_HAA;
+    let _k327 = base_wz * _k66 - base_wy * _k65;
+    let _k328 = _k326 * _k76 + _k77 * _k327;
+    let _k329 = base_vx + _k245 - 0.014 * _k327;
+    let _k330 = _k329 * _k76;
+    let _k331 = -(0.1946 * base_wy);
+    let _k332 = base_vz - (_k233 + _k331);
+    let _k333 = _k332 * _k66;
+    let _k334 = base_vy - 0.1946 * base_wz;
+    let _k335 = -(_k334 * _k65);
+    let _k336 = _k333 + _k335 + 0.014 * _k326;
+    let _k337 = _k77 * _k336;
+    let _k338 = _k330 + _k337;
+    let _k339 = -(_k327 * _k76) + _k77 * _k326;
+    let _k340 = base_wy * _k66;
+    let _k341 = base_wz * _k65;
+    let _k342 = u_HL_HFE + _k340 + _k341;
+    let _k343 = _k334 * _k66;
+    let _k344 = _k332 * _k65;
+    let _k345 = _k343 + _k344;
+    let _k346 = 0.01169101578415 * _k345;
+    let _k347 = 1.609852873477455e-7 * _k328 + 0.0028754860404785 * _k338
+        + 0.0013868999621022783 * _k339 - 3.9595442777388946e-8 * _k342 + _k346;
+    let _k348 = _k328 * _k347;
+    let _k349 = _k340 + _k341;
+    let _k350 = u_HL_HAA * _k349;
+    let _k351 = _k350 * _k76;
+    let _k352 = _k351 - u_HL_HFE * _k328;
+    let _k353 = _k77 * _k350;
+    let _k354 = -_k353 + u_HL_HFE * _k339;
+    let _k355 = _k80 * _k339 - _k328 * _k79;
+    let _k356 = _k352 * _k79 + _k80 * _k354 + u_HL_KFE * _k355;
+    let _k357 = _k339 * _k79 + _k328 * _k80;
+    let _k358 = 0.16 * _k339;
+    let _k359 = _k343 + _k358 + _k344;
+    let _k360 = 0.03763607 * _k359 + 0.0038482516772413 * _k355;
+    let _k361 = u_HL_HAA * _k327;
+    let _k362 = -(_k336 * _k76);
+    let _k363 = _k77 * _k329;
+    let _k364 = _k362 + _k363 - (0.16 * _k342 + 0.03745 * _k328);
+    let _k365 = _k79 * _k364;
+    let _k366 = _k330 + 0.03745 * _k339 + _k337;
+    let _k367 = _k80 * _k366;
+    let _k368 = _k365 + _k367;
+    let _k369 = 0.03763607 * _k368 + 0.0002972952667644 * _k355;
+    let _k370 = u_HL_KFE + u_HL_HFE + _k340 + _k341;
+    let _k371 = -(u_HL_KFE * _k368);
+    let _k372 = 0.014 * _k350 + _k260;
+    let _k373 = _k77 * _k372;
+    let _k374 = u_HL_HAA * _k345;
+    let _k375 = -_k374 + 9.81 * _k73 - 19.62 * _k74;
+    let _k376 = -(_k375 * _k76);
+    let _k377 = -(0.03745 * _k354 + 0.16 * _k361);
+    let _k378 = -(u_HL_HFE * _k338);
+    let _k379 = _k373 + _k376 + _k377 + _k378;
+    let _k380 = _k362 + _k363;
+    let _k381 = u_HL_HFE * _k380;
+    let _k382 = _k372 * _k76;
+    let _k383 = 0.03745 * _k352;
+    let _k384 = _k77 * _k375;
+    let _k385 = _k381 + _k382 + _k383 + _k384;
+    let _k386 = _k371 + _k80 * _k379 - _k385 * _k79;
+    let _k387 = -(0.0002972952667644 * _k356) - _k357 * _k360
+        - 0.0038482516772413 * _k361 + _k369 * _k370 + 0.03763607 * _k386;
+    let _k388 = _k387 * _k80;
+    let _k389 = -(_k79 * _k366);
+    let _k390 = _k80 * _k364;
+    let _k391 = _k389 + _k390;
+    let _k392 = u_HL_KFE * _k391;
+    let _k393 = _k379 * _k79 + _k385 * _k80 + _k392;
+    let _k394 = -(_k79 * _k354) - u_HL_KFE * _k357 + _k352 * _k80;
+    let _k395 = -(0.0002972952667644 * _k357) + 0.03763607 * _k391
+        - 0.0038482516772413 * _k370;
+    let _k396 = 0.03763607 * _k393 + _k355 * _k360 + 0.0002972952667644 * _k394
+        - _k395 * _k370;
+    let _k397 = _k396 * _k79;
+    let _k398 = _k388 + _k397;
+    let _k399 = -(0.16 * _k398);
+    let _k400 = _k381 + _k382 + _k384;
+    let _k401 = -(2.0453744565e-6 * _k400);
+    let _k402 = _k333 + _k335;
+    let _k403 = -(0.01169101578415 * _k349) + 0.0014853845 * _k326 + 0.14853845 * _k402;
+    let _k404 = 3.3497340042275575e-5 * _k356;
+    let _k405 = 0.0005446477058047093 * _k355 + 0.0038482516772413 * _k359
+        + 0.0002972952667644 * _k368;
+    let _k406 = _k405 * _k357;
+    let _k407 = _k373 + _k376 + _k378;
+    let _k408 = -(0.01169101578415 * _k407);
+    let _k409 = -(0.0014853845 * _k327) + _k301;
+    let _k410 = -(0.0038482516772413 * _k386);
+    let _k411 = -(_k369 * _k391);
+    let _k412 = -(0.0014853845 * _k300);
+    let _k413 = 0.001346088624323094 * _k327 + _k412 + _k346;
+    let _k414 = 0.0002730308797879413 * _k354;
+    let _k415 = 0.0005426192213171667 * _k361;
+    let _k416 = 4.5093845e-5 * _k326 - 7.02001578415e-5 * _k349 + 0.0014853845 * _k402;
+    let _k417 = _k395 * _k368;
+    let _k418 = 1.609852873477455e-7 * _k339 + 2.0453744565e-6 * _k345
+        + 8.590521094399053e-5 * _k328 + 0.0002730308797879413 * _k342
+        - 0.0028754860404785 * _k380;
+    let _k419 = -(_k339 * _k418);
+    let _k420 = -(0.01169101578415 * _k342) - 0.0028754860404785 * _k328
+        + 0.14853845 * _k380;
+    let _k421 = _k420 * _k338;
+    let _k422 = -(2.0453744565e-6 * _k342) + 0.14853845 * _k338
+        + 0.0028754860404785 * _k339;
+    let _k423 = -(_k422 * _k380);
+    let _k424 = 0.0013320948074879001 * _k361;
+    let _k425 = -(3.9595442777388946e-8 * _k352);
+    let _k426 = 3.3497340042275575e-5 * _k370 - 0.0002972952667644 * _k391
+        + 5.03848448754259e-6 * _k357;
+    let _k427 = -(_k355 * _k426);
+    let _k428 = (_k348 + _k399 + _k401 - _k403 * _k300 + _k404 + _k406 + _k408
+        + _k402 * _k409 + _k410 + _k411 - _k326 * _k413 + _k414 + _k415 + _k416 * _k327
+        + 0.001332094779323094 * _k361 + _k417)
+        + (_k419 + _k421 + _k423 - 0.01169101578415 * _k375 + _k424 + _k425 + _k427);
+    let _k429 = base_wx + u_FR_HAA;
+    let _k430 = base_wz * _k4 - base_wy * _k3;
+    let _k431 = _k16 * _k429 + _k430 * _k17;
+    let _k432 = base_wy * _k4;
+    let _k433 = base_wz * _k3;
+    let _k434 = u_FR_HFE + _k432 + _k433;
+    let _k435 = -(_k229 * _k3);
+    let _k436 = 0.0875 * base_wx;
+    let _k437 = base_vz - (_k436 + _k234);
+    let _k438 = _k437 * _k4;
+    let _k439 = _k435 - 0.014 * _k429 + _k438;
+    let _k440 = -(_k16 * _k439);
+    let _k441 = 0.0875 * base_wz;
+    let _k442 = base_vx + 0.014 * _k430 + _k441;
+    let _k443 = _k17 * _k442;
+    let _k444 = _k440 + _k443;
+    let _k445 = -(0.01169101578415 * _k434) + 0.0028754860404785 * _k431
+        + 0.14853845 * _k444;
+    let _k446 = _k432 + _k433;
+    let _k447 = u_FR_HAA * _k446;
+    let _k448 = _k16 * _k447;
+    let _k449 = _k448 - u_FR_HFE * _k431;
+    let _k450 = 9.81 * _k42;
+    let _k451 = _k435 + _k438;
+    let _k452 = u_FR_HAA * _k451;
+    let _k453 = 19.62 * _k41;
+    let _k454 = _k450 + _k452 + _k453;
+    let _k455 = 0.14853845 * _k454;
+    let _k456 = 0.01169101578415 * _k446 + 0.14853845 * _k451 - 0.0014853845 * _k429;
+    let _k457 = _k17 * _k447;
+    let _k458 = _k17 * _k429 - _k430 * _k16;
+    let _k459 = -_k457 + u_FR_HFE * _k458;
+    let _k460 = _k458 * _k19 + _k431 * _k20;
+    let _k461 = -(_k459 * _k19) + _k20 * _k449 - u_FR_KFE * _k460;
+    let _k462 = 0.0038482516772413 * _k461;
+    let _k463 = _k439 * _k17;
+    let _k464 = _k16 * _k442;
+    let _k465 = _k463 + _k464 - 0.03745 * _k458;
+    let _k466 = _k465 * _k20;
+    let _k467 = _k440 - (0.16 * _k434 - 0.03745 * _k431) + _k443;
+    let _k468 = _k467 * _k19;
+    let _k469 = _k466 + _k468;
+    let _k470 = _k458 * _k20 - _k19 * _k431;
+    let _k471 = 0.03763607 * _k469 - 0.0002972952667644 * _k470;
+    let _k472 = -(_k471 * _k470);
+    let _k473 = _k463 + _k464;
+    let _k474 = 0.14853845 * _k473 - 0.0028754860404785 * _k458
+        + 2.0453744565e-6 * _k434;
+    let _k475 = base_vx + _k441;
+    let _k476 = 0.14853845 * _k475;
+    let _k477 = _k476 + 0.0014853845 * _k430;
+    let _k478 = 0.16 * _k449;
+    let _k479 = _k450 + _k452 + _k453 + _k478;
+    let _k480 = 0.03763607 * _k479;
+    let _k481 = u_FR_KFE + u_FR_HFE + _k432 + _k433;
+    let _k482 = -(_k19 * _k465);
+    let _k483 = _k467 * _k20;
+    let _k484 = _k482 + _k483;
+    let _k485 = 0.0002972952667644 * _k460 - 0.0038482516772413 * _k481
+        + 0.03763607 * _k484;
+    let _k486 = _k485 * _k460;
+    let _k487 = _k431 * _k445 + 0.01169101578415 * _k449 + _k455 + _k455 - _k456 * _k429
+        + 0.01169101578415 * _k447 + _k462 + _k472 - _k458 * _k474 + _k430 * _k477
+        - 2.0453744565e-6 * _k459 + _k480 + _k486;
+    let _k488 = _k487 * _k3;
+    let _k489 = _k459 * _k20 + _k19 * _k449 + u_FR_KFE * _k470;
+    let _k490 = _k437 * _k3;
+    let _k491 = _k4 * _k229;
+    let _k492 = _k490 + _k491;
+    let _k493 = u_FR_HAA * _k492;
+    let _k494 = 9.81 * _k34 - 19.62 * _k36 - _k493;
+    let _k495 = -(_k16 * _k494);
+    let _k496 = -(u_FR_HFE * _k473);
+    let _k497 = u_FR_HAA * _k430;
+    let _k498 = -(-(0.03745 * _k459) + 0.16 * _k497);
+    let _k499 = _k260 - 0.014 * _k447;
+    let _k500 = _k17 * _k499;
+    let _k501 = _k495 + _k496 + _k498 + _k500;
+    let _k502 = -(u_FR_KFE * _k469);
+    let _k503 = u_FR_HFE * _k444;
+    let _k504 = _k16 * _k499;
+    let _k505 = -(0.03745 * _k449);
+    let _k506 = _k17 * _k494;
+    let _k507 = _k503 + _k504 + _k505 + _k506;
+    let _k508 = _k501 * _k20 + _k502 - _k19 * _k507;
+    let _k509 = 0.16 * _k458;
+    let _k510 = _k490 + _k491 + _k509;
+    let _k511 = 0.03763607 * _k510 + 0.0038482516772413 * _k470;
+    let _k512 = 0.0002972952667644 * _k489 + 0.03763607 * _k508
+        - 0.0038482516772413 * _k497 - _k460 * _k511 + _k481 * _k471;
+    let _k513 = _k20 * _k512;
+    let _k514 = u_FR_KFE * _k484;
+    let _k515 = _k507 * _k20 + _k514 + _k501 * _k19;
+    let _k516 = -(0.0002972952667644 * _k461) - _k485 * _k481 + _k511 * _k470
+        + 0.03763607 * _k515;
+    let _k517 = _k516 * _k19;
+    let _k518 = _k495 + _k496 + _k500;
+    let _k519 = 0.14853845 * _k492;
+    let _k520 = _k519 - 2.0453744565e-6 * _k431 + 0.01169101578415 * _k458;
+    let _k521 = _k513 + _k517 + 0.14853845 * _k518 + _k434 * _k474
+        - 0.01169101578415 * _k497 + 0.0028754860404785 * _k459 - _k431 * _k520;
+    let _k522 = -(_k521 * _k16);
+    let _k523 = _k503 + _k504 + _k506;
+    let _k524 = -(_k19 * _k512);
+    let _k525 = _k516 * _k20;
+    let _k526 = 0.14853845 * _k523 + 2.0453744565e-6 * _k497 + _k524 + _k525
+        + _k458 * _k520 - 0.0028754860404785 * _k449 - _k434 * _k445;
+    let _k527 = _k17 * _k526;
+    let _k528 = _k519 - 0.01169101578415 * _k430;
+    let _k529 = _k522 + _k527 - _k477 * _k446 + 0.14853845 * _k494 + _k429 * _k528
+        + 0.01169101578415 * _k497;
+    let _k530 = _k529 * _k4;
+    let _k531 = _k488 + _k530;
+    let _k532 = -(0.0038482516772413 * _k508);
+    let _k533 = -(0.0028754860404785 * _k473) + 0.0013868999621022783 * _k458
+        - 3.9595442777388946e-8 * _k434 + 0.01169101578415 * _k492
+        - 1.609852873477455e-7 * _k431;
+    let _k534 = _k431 * _k533;
+    let _k535 = 0.0005426192213171667 * _k497;
+    let _k536 = -(0.0002972952667644 * _k469) + 0.0005446477058047093 * _k470
+        + 0.0038482516772413 * _k510;
+    let _k537 = _k460 * _k536;
+    let _k538 = 0.0014853845 * _k475;
+    let _k539 = 0.001346088624323094 * _k430 + _k538 - 0.01169101578415 * _k492;
+    let _k540 = 0.0013320948074879001 * _k497;
+    let _k541 = _k445 * _k473;
+    let _k542 = -(3.3497340042275575e-5 * _k489);
+    let _k543 = -(3.3497340042275575e-5 * _k481) + 5.03848448754259e-6 * _k460
+        + 0.0002972952667644 * _k484;
+    let _k544 = -(_k543 * _k470);
+    let _k545 = -(_k444 * _k474);
+    let _k546 = _k485 * _k469;
+    let _k547 = _k513 + _k517;
+    let _k548 = -(0.16 * _k547);
+    let _k549 = -(_k471 * _k484);
+    let _k550 = 2.0453744565e-6 * _k523;
+    let _k551 = -(3.9595442777388946e-8 * _k449);
+    let _k552 = 8.590521094399053e-5 * _k431 - 2.0453744565e-6 * _k492
+        + 0.0028754860404785 * _k444 - 0.0002730308797879413 * _k434
+        - 1.609852873477455e-7 * _k458;
+    let _k553 = -(_k458 * _k552);
+    let _k554 = -(0.0002730308797879413 * _k459);
+    let _k555 = -(0.0001636201578415 * _k446) + 4.5093845e-5 * _k429
+        - 0.0014853845 * _k451;
+    let _k556 = -(0.01169101578415 * _k518);
+    let _k557 = (_k532 + _k534 - _k475 * _k456 + _k535 + _k537 - _k429 * _k539
+        + 0.01169101578415 * _k494 + _k540 + _k541 + _k542 + _k544 + _k545 + _k546
+        + _k451 * _k477 + _k548 + _k549)
+        + (_k550 + _k551 + _k553 + _k554 + 0.001332094779323094 * _k497 + _k430 * _k555
+            + _k556);
+    let (_k558, _k559) = ::libm::sincos(HR_HFE);
+    let (_k560, _k561) = ::libm::sincos(HR_HAA);
+    let _k562 = base_wz * _k561 - base_wy * _k560;
+    let _k563 = base_wx + u_HR_HAA;
+    let _k564 = _k559 * _k562 + _k563 * _k558;
+    let _k565 = base_vx + 0.014 * _k562 + _k441;
+    let _k566 = _k565 * _k559;
+    let _k567 = base_vz - (_k436 + _k331);
+    let _k568 = _k567 * _k561;
+    let _k569 = -(_k334 * _k560);
+    let _k570 = _k568 - 0.014 * _k563 + _k569;
+    let _k571 = -(_k570 * _k558);
+    let _k572 = _k566 + _k571;
+    let _k573 = base_wy * _k561;
+    let _k574 = base_wz * _k560;
+    let _k575 = u_HR_HFE + _k573 + _k574;
+    let _k576 = 0.0028754860404785 * _k564 + 0.14853845 * _k572
+        - 0.01169101578415 * _k575;
+    let (_k577, _k578) = ::libm::sincos(HR_KFE);
+    let _k579 = -(_k558 * _k562) + _k563 * _k559;
+    let _k580 = _k564 * _k578 + _k577 * _k579;
+    let _k581 = _k570 * _k559;
+    let _k582 = _k565 * _k558;
+    let _k583 = -(0.03745 * _k579) + _k581 + _k582;
+    let _k584 = -(0.16 * _k575 - 0.03745 * _k564) + _k566 + _k571;
+    let _k585 = -(_k577 * _k583) + _k578 * _k584;
+    let _k586 = u_HR_HFE + u_HR_KFE + _k573 + _k574;
+    let _k587 = 0.0002972952667644 * _k580 + 0.03763607 * _k585
+        - 0.0038482516772413 * _k586;
+    let _k588 = _k580 * _k587;
+    let _k589 = _k573 + _k574;
+    let _k590 = u_HR_HAA * _k589;
+    let _k591 = u_HR_HFE * _k579 - _k559 * _k590;
+    let _k592 = _k476 + 0.0014853845 * _k562;
+    let _k593 = _k568 + _k569;
+    let _k594 = u_HR_HAA * _k593;
+    let _k595 = 9.81 * _k560 * _k33;
+    let _k596 = -(u_HR_HFE * _k564) + _k558 * _k590;
+    let _k597 = 19.62 * _k35 * _k561;
+    let _k598 = _k594 + _k595 + 0.16 * _k596 + _k597;
+    let _k599 = 0.03763607 * _k598;
+    let _k600 = -(u_HR_KFE * _k580) + _k596 * _k578 - _k577 * _k591;
+    let _k601 = 0.0038482516772413 * _k600;
+    let _k602 = _k578 * _k579 - _k577 * _k564;
+    let _k603 = _k577 * _k584 + _k578 * _k583;
+    let _k604 = -(0.0002972952667644 * _k602) + 0.03763607 * _k603;
+    let _k605 = -(_k602 * _k604);
+    let _k606 = _k581 + _k582;
+    let _k607 = 0.14853845 * _k606 + 2.0453744565e-6 * _k575
+        - 0.0028754860404785 * _k579;
+    let _k608 = -(0.0014853845 * _k563) + 0.14853845 * _k593 - 0.01169101578415 * _k589;
+    let _k609 = _k594 + _k595 + _k597;
+    let _k610 = 0.14853845 * _k609;
+    let _k611 = _k564 * _k576 + _k588 - 2.0453744565e-6 * _k591 + _k592 * _k562 + _k599
+        + _k601 + _k605 - 0.01169101578415 * _k590 - _k607 * _k579 - _k563 * _k608
+        + 0.01169101578415 * _k596 + _k610 + _k610;
+    let _k612 = _k611 * _k560;
+    let _k613 = u_HR_HAA * _k562;
+    let _k614 = -(0.01169101578415 * _k613);
+    let _k615 = -(0.014 * _k590) + _k260;
+    let _k616 = _k558 * _k615;
+    let _k617 = u_HR_HFE * _k572;
+    let _k618 = _k567 * _k560;
+    let _k619 = _k334 * _k561;
+    let _k620 = _k618 + _k619;
+    let _k621 = 9.81 * _k561 * _k33 - u_HR_HAA * _k620 - 19.62 * _k35 * _k560;
+    let _k622 = _k559 * _k621;
+    let _k623 = _k616 + _k617 + _k622;
+    let _k624 = 0.14853845 * _k620;
+    let _k625 = _k624 + 0.01169101578415 * _k579 - 2.0453744565e-6 * _k564;
+    let _k626 = u_HR_KFE * _k602 + _k577 * _k596 + _k578 * _k591;
+    let _k627 = 0.16 * _k579 + _k618 + _k619;
+    let _k628 = 0.03763607 * _k627 + 0.0038482516772413 * _k602;
+    let _k629 = _k616 + _k617 + _k622 - 0.03745 * _k596;
+    let _k630 = -(_k558 * _k621);
+    let _k631 = -(u_HR_HFE * _k606);
+    let _k632 = _k559 * _k615;
+    let _k633 = -(0.16 * _k613 - 0.03745 * _k591) + _k630 + _k631 + _k632;
+    let _k634 = -(_k577 * _k629) - u_HR_KFE * _k603 + _k578 * _k633;
+    let _k635 = _k586 * _k604 + 0.0002972952667644 * _k626 - 0.0038482516772413 * _k613
+        - _k628 * _k580 + 0.03763607 * _k634;
+    let _k636 = -(_k577 * _k635);
+    let _k637 = _k578 * _k629 + _k577 * _k633 + u_HR_KFE * _k585;
+    let _k638 = -(0.0002972952667644 * _k600) + _k602 * _k628 - _k586 * _k587
+        + 0.03763607 * _k637;
+    let _k639 = _k638 * _k578;
+    let _k640 = 0.14853845 * _k623 + _k625 * _k579 - 0.0028754860404785 * _k596 + _k636
+        - _k576 * _k575 + _k639 + 2.0453744565e-6 * _k613;
+    let _k641 = _k640 * _k559;
+    let _k642 = _k630 + _k631 + _k632;
+    let _k643 = _k577 * _k638;
+    let _k644 = _k635 * _k578;
+    let _k645 = _k607 * _k575 + 0.0028754860404785 * _k591 + _k614 + 0.14853845 * _k642
+        - _k564 * _k625 + _k643 + _k644;
+    let _k646 = -(_k558 * _k645);
+    let _k647 = 0.01169101578415 * _k562 + _k624;
+    let _k648 = _k614 + _k641 - _k592 * _k589 + 0.14853845 * _k621 + _k646
+        + _k563 * _k647;
+    let _k649 = _k561 * _k648;
+    let _k650 = _k612 + _k649;
+    let _k651 = -(0.02914324389 * _k31);
+    let _k652 = 0.0002730308797879413 * _k328 - 2.0453744565e-6 * _k338
+        - 0.01169101578415 * _k380 + 0.0013320948074879001 * _k342
+        - 3.9595442777388946e-8 * _k339;
+    let _k653 = 0.14853845 * _k345;
+    let _k654 = 0.01169101578415 * _k339 + 2.0453744565e-6 * _k328 + _k653;
+    let _k655 = -(0.0038482516772413 * _k391) + 0.0005426192213171667 * _k370
+        + 3.3497340042275575e-5 * _k357;
+    let _k656 = 3.3497340042275575e-5 * _k361 + _k360 * _k391 - _k395 * _k359
+        + 5.03848448754259e-6 * _k356 - _k405 * _k370 - 0.0002972952667644 * _k386
+        + _k355 * _k655;
+    let _k657 = u_HL_HAA * _k402;
+    let _k658 = 0.16 * _k352;
+    let _k659 = 19.62 * _k68;
+    let _k660 = 9.81 * _k67;
+    let _k661 = _k657 + _k658 + _k659 + _k660;
+    let _k662 = _k370 * _k426 + _k369 * _k359 - _k357 * _k655
+        + 0.0002972952667644 * _k393 + 0.0005446477058047093 * _k394
+        + 0.0038482516772413 * _k661 - _k368 * _k360;
+    let _k663 = _k657 + _k659 + _k660;
+    let _k664 = _k339 * _k652 + _k654 * _k380 + _k656 * _k80 - 0.0028754860404785 * _k407
+        - _k420 * _k345 - 0.03745 * _k398 - _k662 * _k79 + 8.590521094399053e-5 * _k354
+        - _k342 * _k347 + 2.0453744565e-6 * _k663 + 0.0002730308797879413 * _k361
+        + 1.609852873477455e-7 * _k352;
+    let _k665 = _k653 + 0.01169101578415 * _k327;
+    let _k666 = -(_k387 * _k79);
+    let _k667 = _k396 * _k80;
+    let _k668 = 0.03763607 * _k661;
+    let _k669 = -(_k369 * _k355);
+    let _k670 = _k357 * _k395;
+    let _k671 = 0.0038482516772413 * _k394;
+    let _k672 = 0.01169101578415 * _k663;
+    let _k673 = 0.0028754860404785 * _k400 + _k422 * _k345
+        + 0.0013868999621022783 * _k352 - _k654 * _k338 + _k662 * _k80
+        - 3.9595442777388946e-8 * _k361 + 0.03745 * (_k666 + _k667)
+        + 1.609852873477455e-7 * _k354 + 0.16 * (_k668 + _k669 + _k670 + _k671)
+        + _k656 * _k79 + _k672 - _k328 * _k652 + _k342 * _k418;
+    let _k674 = -(0.01169101578415 * _k361);
+    let _k675 = -(0.0028754860404785 * _k354) + _k388 + _k397 + 0.14853845 * _k407
+        - _k654 * _k328 + _k342 * _k422 + _k674;
+    let _k676 = _k77 * _k675;
+    let _k677 = 0.0028754860404785 * _k352 + _k654 * _k339 - 2.0453744565e-6 * _k361
+        + 0.14853845 * _k400 + _k666 + _k667 - _k342 * _k420;
+    let _k678 = _k677 * _k76;
+    let _k679 = 0.001332094779323094 * _k349 - 7.02001578415e-5 * _k326
+        - 0.01169101578415 * _k402;
+    let _k680 = -(0.001346088624323094 * _k350) + _k651 + _k77 * _k664 + _k665 * _k300
+        - _k673 * _k76 - _k416 * _k349 - 0.014 * (_k676 + _k678) + _k326 * _k679
+        - _k409 * _k345 + _k672;
+    let _k681 = 0.0005426192213171667 * _k481 - 0.0038482516772413 * _k484
+        - 3.3497340042275575e-5 * _k460;
+    let _k682 = -(_k681 * _k460) - _k469 * _k511 + 0.0005446477058047093 * _k461
+        - 0.0002972952667644 * _k515 + 0.0038482516772413 * _k479 + _k510 * _k471
+        + _k481 * _k543;
+    let _k683 = -(3.9595442777388946e-8 * _k458) + 2.0453744565e-6 * _k473
+        + 0.0013320948074879001 * _k434 - 0.01169101578415 * _k444
+        - 0.0002730308797879413 * _k431;
+    let _k684 = _k511 * _k484 + 0.0002972952667644 * _k508 + _k681 * _k470
+        + 5.03848448754259e-6 * _k489 - _k481 * _k536 - 3.3497340042275575e-5 * _k497
+        - _k510 * _k485;
+    let _k685 = _k444 * _k520 - 0.0002730308797879413 * _k497
+        + 8.590521094399053e-5 * _k459 - _k434 * _k533 - 2.0453744565e-6 * _k454
+        - _k19 * _k682 + _k458 * _k683 - _k492 * _k445 - 1.609852873477455e-7 * _k449
+        + 0.03745 * _k547 + _k684 * _k20 + 0.0028754860404785 * _k518;
+    let _k686 = _k16 * _k526;
+    let _k687 = _k521 * _k17;
+    let _k688 = 0.01169101578415 * _k451 + 0.001332094779323094 * _k446
+        - 0.0001636201578415 * _k429;
+    let _k689 = 0.02914324389 * _k31;
+    let _k690 = -(0.0028754860404785 * _k523) - _k683 * _k431
+        - 1.609852873477455e-7 * _k459 + _k474 * _k492 + _k684 * _k19
+        - 3.9595442777388946e-8 * _k497 + 0.0013868999621022783 * _k449
+        + 0.16 * (_k462 + _k472 + _k480 + _k486) - 0.03745 * (_k524 + _k525)
+        - _k520 * _k473 + _k434 * _k552 + _k20 * _k682 + 0.01169101578415 * _k454;
+    let _k691 = _k17 * _k685 - 0.01169101578415 * _k454 + 0.014 * (_k686 + _k687)
+        + _k475 * _k528 - 0.001346088624323094 * _k447 - _k477 * _k492 + _k429 * _k688
+        + _k689 - _k446 * _k555 - _k16 * _k690;
+    let _k692 = base_vx * base_vz;
+    let _k693 = 0.0002730308797879413 * _k276 + 1.609852873477455e-7 * _k241
+        + 2.0453744565e-6 * _k237 + 8.590521094399053e-5 * _k242
+        - 0.0028754860404785 * _k252;
+    let _k694 = -(_k693 * _k241);
+    let _k695 = -(3.9595442777388946e-8 * _k263);
+    let _k696 = _k304 + _k305;
+    let _k697 = -(0.16 * _k696);
+    let _k698 = -(_k306 * _k252);
+    let _k699 = -(_k286 * _k291);
+    let _k700 = 0.0014853845 * _k311 + 0.0001636201578415 * _k258 + 4.5093845e-5 * _k240;
+    let _k701 = -(0.01169101578415 * _k303);
+    let _k702 = 0.0002730308797879413 * _k269;
+    let _k703 = _k272 * _k289;
+    let _k704 = -(2.0453744565e-6 * _k290);
+    let _k705 = _k278 * _k292;
+    let _k706 = 3.3497340042275575e-5 * _k281;
+    let _k707 = 0.0013320948074879001 * _k244;
+    let _k708 = -(0.0002972952667644 * _k291) + 5.03848448754259e-6 * _k284
+        + 3.3497340042275575e-5 * _k285;
+    let _k709 = -(_k280 * _k708);
+    let _k710 = -(0.0038482516772413 * _k279);
+    let _k711 = 1.609852873477455e-7 * _k242 + 0.0013868999621022783 * _k241
+        - 3.9595442777388946e-8 * _k276 + 0.01169101578415 * _k237
+        + 0.0028754860404785 * _k272;
+    let _k712 = _k242 * _k711;
+    let _k713 = 0.0002972952667644 * _k278 + 0.0038482516772413 * _k282
+        + 0.0005446477058047093 * _k280;
+    let _k714 = _k713 * _k284;
+    let _k715 = 0.0005426192213171667 * _k244;
+    let _k716 = _k412 - 0.01169101578415 * _k237 + 0.001346088624323094 * _k239;
+    let _k717 = (_k694 + _k695 + _k697 + _k698 + _k699 - _k300 * _k312
+        + 0.01169101578415 * _k254 + _k700 * _k239 + _k701 + _k702 + _k703
+        + 0.001332094779323094 * _k244 + _k704 + _k311 * _k302 + _k705 + _k706)
+        + (_k707 + _k709 + _k710 + _k712 + _k714 + _k715 - _k716 * _k240);
+    let _k718 = 0.14853845 * _k663;
+    let _k719 = _k718 + _k718 + _k668 + _k669 + 2.0453744565e-6 * _k354
+        + 0.01169101578415 * _k352 + _k670 - _k422 * _k339 - 0.01169101578415 * _k350
+        - _k326 * _k403 + _k420 * _k328 + _k409 * _k327 + _k671;
+    let _k720 = _k719 * _k65;
+    let _k721 = -(_k76 * _k675);
+    let _k722 = _k77 * _k677;
+    let _k723 = _k721 + _k722 + 0.14853845 * _k375 - _k349 * _k409 + _k674
+        + _k665 * _k326;
+    let _k724 = _k723 * _k66;
+    let _k725 = _k720 + _k724;
+    let _k726 = -(0.01169101578415 * _k252) - 3.9595442777388946e-8 * _k241
+        + 0.0013320948074879001 * _k276 - 2.0453744565e-6 * _k272
+        + 0.0002730308797879413 * _k242;
+    let _k727 = 3.3497340042275575e-5 * _k284 - 0.0038482516772413 * _k291
+        + 0.0005426192213171667 * _k285;
+    let _k728 = -(_k278 * _k283) + 0.0038482516772413 * _k320 + _k286 * _k282
+        + 0.0005446477058047093 * _k293 - _k727 * _k284 + _k285 * _k708
+        + 0.0002972952667644 * _k294;
+    let _k729 = -(_k292 * _k282) + 3.3497340042275575e-5 * _k244 - _k285 * _k713
+        - 0.0002972952667644 * _k279 + _k727 * _k280 + 5.03848448754259e-6 * _k281
+        + _k291 * _k283;
+    let _k730 = _k726 * _k241 - 0.03745 * _k696 - _k728 * _k265 - _k237 * _k289
+        + 1.609852873477455e-7 * _k263 + 8.590521094399053e-5 * _k269
+        - 0.0028754860404785 * _k303 - _k276 * _k711 + 2.0453744565e-6 * _k318
+        + _k243 * _k252 + _k266 * _k729 + 0.0002730308797879413 * _k244;
+    let _k731 = _k307 * _k228;
+    let _k732 = _k227 * _k297;
+    let _k733 = 0.01169101578415 * _k311 + 0.001332094779323094 * _k258
+        + 0.0001636201578415 * _k240;
+    let _k734 = _k306 * _k237 + 0.03745 * (_k288 + _k296) + 0.0028754860404785 * _k290
+        + _k693 * _k276 - _k272 * _k243 + _k266 * _k728 - _k726 * _k242
+        + 0.01169101578415 * _k318 + 1.609852873477455e-7 * _k269
+        + 0.16 * (_k313 + _k314 + _k321 + _k322) + 0.0013868999621022783 * _k263
+        + _k729 * _k265 - 3.9595442777388946e-8 * _k244;
+    let _k735 = _k228 * _k730 + _k300 * _k299 - _k237 * _k302 - 0.014 * (_k731 + _k732)
+        - 0.01169101578415 * _k318 + _k651 + _k733 * _k240 - 0.001346088624323094 * _k259
+        - _k227 * _k734 - _k700 * _k258;
+    let _k736 = 0.01169101578415 * _k609;
+    let _k737 = 0.0002972952667644 * _k585 - 3.3497340042275575e-5 * _k586
+        + 5.03848448754259e-6 * _k580;
+    let _k738 = -(3.3497340042275575e-5 * _k580) - 0.0038482516772413 * _k585
+        + 0.0005426192213171667 * _k586;
+    let _k739 = -(0.0002972952667644 * _k637) - _k603 * _k628 + _k586 * _k737
+        + 0.0005446477058047093 * _k600 + 0.0038482516772413 * _k598 - _k738 * _k580
+        + _k627 * _k604;
+    let _k740 = -(0.0002730308797879413 * _k564) + 2.0453744565e-6 * _k606
+        - 3.9595442777388946e-8 * _k579 - 0.01169101578415 * _k572
+        + 0.0013320948074879001 * _k575;
+    let _k741 = -(0.0002730308797879413 * _k575) + 0.0028754860404785 * _k572
+        - 1.609852873477455e-7 * _k579 - 2.0453744565e-6 * _k620
+        + 8.590521094399053e-5 * _k564;
+    let _k742 = -(0.0002972952667644 * _k603) + 0.0005446477058047093 * _k602
+        + 0.0038482516772413 * _k627;
+    let _k743 = _k585 * _k628 + 5.03848448754259e-6 * _k626 + _k602 * _k738
+        - _k742 * _k586 - 3.3497340042275575e-5 * _k613 + 0.0002972952667644 * _k634
+        - _k627 * _k587;
+    let _k744 = _k578 * _k739 + _k736 - 0.0028754860404785 * _k623
+        - 0.03745 * (_k636 + _k639) + _k607 * _k620 - _k625 * _k606
+        - 3.9595442777388946e-8 * _k613 - _k740 * _k564 + _k741 * _k575 + _k577 * _k743
+        + 0.0013868999621022783 * _k596 + 0.16 * (_k588 + _k599 + _k601 + _k605)
+        - 1.609852873477455e-7 * _k591;
+    let _k745 = 7.02001578415e-5 * _k589 - 0.0014853845 * _k593 + 4.5093845e-5 * _k563;
+    let _k746 = 0.001332094779323094 * _k589 - 0.01169101578415 * _k593
+        + 7.02001578415e-5 * _k563;
+    let _k747 = _k643 + _k644;
+    let _k748 = 0.01169101578415 * _k620;
+    let _k749 = -(1.609852873477455e-7 * _k564) + _k748 + 0.0013868999621022783 * _k579
+        - 0.0028754860404785 * _k606 - 3.9595442777388946e-8 * _k575;
+    let _k750 = -(_k577 * _k739) + _k743 * _k578 + _k740 * _k579
+        - 1.609852873477455e-7 * _k596 - 0.0002730308797879413 * _k613 - _k576 * _k620
+        + 0.03745 * _k747 + _k572 * _k625 - _k575 * _k749 - 2.0453744565e-6 * _k609
+        + 8.590521094399053e-5 * _k591 + 0.0028754860404785 * _k642;
+    let _k751 = _k640 * _k558;
+    let _k752 = _k559 * _k645;
+    let _k753 = _k736 - _k558 * _k744 - _k745 * _k589 - _k592 * _k620 + _k563 * _k746
+        + _k750 * _k559 + _k475 * _k647 + _k689 - 0.001346088624323094 * _k590
+        + 0.014 * (_k751 + _k752);
+    let _k754 = _k603 * _k587;
+    let _k755 = -(0.0038482516772413 * _k634);
+    let _k756 = -(_k741 * _k579);
+    let _k757 = _k742 * _k580;
+    let _k758 = _k564 * _k749;
+    let _k759 = -(0.16 * _k747);
+    let _k760 = -(3.9595442777388946e-8 * _k596);
+    let _k761 = 0.001346088624323094 * _k562 + _k538 + _k748;
+    let _k762 = -(_k585 * _k604);
+    let _k763 = _k576 * _k606;
+    let _k764 = -(0.0002730308797879413 * _k591);
+    let _k765 = 0.0005426192213171667 * _k613;
+    let _k766 = -(_k572 * _k607);
+    let _k767 = -(3.3497340042275575e-5 * _k626);
+    let _k768 = -(0.01169101578415 * _k642);
+    let _k769 = -(_k602 * _k737);
+    let _k770 = 0.0013320948074879001 * _k613;
+    let _k771 = 2.0453744565e-6 * _k623;
+    let _k772 = (_k754 + _k755 + _k756 + _k592 * _k593 + _k757 + _k758 + _k759 + _k760
+        - _k475 * _k608 - _k563 * _k761 + _k762 + _k763 + _k764
+        + 0.001332094779323094 * _k613 + _k765 + _k766)
+        + (_k767 + _k768 + _k745 * _k562 - 0.01169101578415 * _k621 + _k769 + _k770
+            + _k771);
+    let _k773 = -2.0453744565e-6 - 0.0038482516772413 * _k19;
+    let _k774 = _k17 * _k773;
+    let _k775 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k20;
+    let _k776 = _k16 * _k775;
+    let _k777 = -(3.3497340042275575e-5 * _k20);
+    let _k778 = -(0.00014411702531268668 * _k20);
+    let _k779 = -0.0002730308797879413;
+    let _k780 = -0.000273082574122304 + _k777 + _k778 + _k779;
+    let _k781 = _k16 * _k780;
+    let _k782 = -(3.3497340042275575e-5 * _k19);
+    let _k783 = -3.9595442777388946e-8;
+    let _k784 = -(0.00014411702531268668 * _k19);
+    let _k785 = _k782 + _k783 + _k784;
+    let _k786 = _k17 * _k785;
+    let _k787 = -0.0001636201578415 + 0.014 * (_k774 + _k776) + _k781 + _k786;
+    let _k788 = _k4 * _k787;
+    let _k789 = _k19 * _k20;
+    let _k790 = -1.609852873477455e-7;
+    let _k791 = -(0.0005446477058047093 * _k789) - 0.000615720268358608 * _k19 + _k790
         + 5.03848448754259e-6 * _k789;
-    let _k822 = -(_k762 * _k821);
-    let _k823 = tau_HL_KFE - (_k764 + _k790 + _k811 + _k816 + _k817 + _k820 + _k822);
-    let _k824 = 0.014 * _k754 + _k805 - _k47 * _k796 + _k807;
-    let _k825 = _k782 + _k786 + 0.008 * _k762;
-    let _k826 = _k796 * _k46 + 0.014 * _k759 + _k800 + _k802;
-    let _k827 = _k766 + _k767 + 0.16 * _k762 + _k771;
-    let _k828 = -(_k824 * _k43) + _k818 * _k825 + _k44 * _k826 + _k791 - _k827 * _k789
-        - 0.16 * _k799 - 0.008 * _k763;
-    let _k829 = _k773 + _k774;
-    let _k830 = u_HL_HAA * _k829;
-    let _k831 = -(0.16 * _k818) + _k813 + _k814 - 0.008 * _k789;
-    let _k832 = 0.16 * _k758;
-    let _k833 = -(_k43 * _k761) - u_HL_KFE * _k789 + _k758 * _k44;
-    let _k834 = -(_k762 * _k825) + _k830 + _k789 * _k831 + _k832 + 0.16 * _k833;
-    let _k835 = u_HL_KFE * _k815;
-    let _k836 = _k824 * _k44 - _k831 * _k818 + _k826 * _k43 + _k835 + _k827 * _k762
-        + 0.008 * _k833;
-    let _k837 = _k828 * (-(_k71 * _k43) + _k70 * _k44) + _k834 * _k59 + _k836 * _k72;
-    let _k838 = _k836 * _k106 + _k828 * (-(_k105 * _k43) + _k104 * _k44) + _k99 * _k834;
-    let _k839 = _k828 * (_k92 * _k44 - _k83 * _k43) + _k836 * _k93 + _k834 * _k86;
-    let _k840 = _k135 * _k837 - _k838 * _k134 + _k839 * _k140;
-    let _k841 = -(_k164 * _k838) + _k837 * _k165 + _k166 * _k839;
-    let _k842 = -(_k161 * _k839) - _k162 * _k837 + _k838 * _k160;
-    let _k843 = _k823
-        - (-(_k386 * _k840) - 0.0005426192213171667 * _k841 - _k842 * _k168);
-    let _k844 = base_wy * _k22;
-    let _k845 = base_wz * _k21;
-    let _k846 = u_FL_HFE + _k844 + _k845;
-    let _k847 = base_wz * _k22 - base_wy * _k21;
-    let _k848 = base_wx + u_FL_HAA;
-    let _k849 = -(_k33 * _k847) + _k34 * _k848;
-    let _k850 = base_vy + 0.1946 * base_wz;
-    let _k851 = _k850 * _k22;
-    let _k852 = 0.1946 * base_wy;
-    let _k853 = base_vz - (_k768 + _k852);
-    let _k854 = _k853 * _k21;
-    let _k855 = _k851 + _k854;
-    let _k856 = _k34 * _k847 + _k33 * _k848;
-    let _k857 = base_vx + _k777 - 0.014 * _k847;
-    let _k858 = _k34 * _k857;
-    let _k859 = -(_k850 * _k21);
-    let _k860 = _k853 * _k22;
-    let _k861 = _k859 + 0.014 * _k848 + _k860;
-    let _k862 = -(_k33 * _k861);
-    let _k863 = _k858 + _k862;
-    let _k864 = 0.0002730308797879413 * _k846 + 1.609852873477455e-7 * _k849
-        + 2.0453744565e-6 * _k855 + 8.590521094399053e-5 * _k856
-        - 0.0028754860404785 * _k863;
-    let _k865 = -(_k864 * _k849);
-    let _k866 = _k844 + _k845;
-    let _k867 = u_FL_HAA * _k866;
-    let _k868 = -(u_FL_HFE * _k856) + _k33 * _k867;
-    let _k869 = -(3.9595442777388946e-8 * _k868);
-    let _k870 = u_FL_HFE + u_FL_KFE + _k844 + _k845;
-    let _k871 = _k36 * _k856 + _k35 * _k849;
-    let _k872 = _k858 - (0.03745 * _k856 + 0.16 * _k846) + _k862;
-    let _k873 = _k34 * _k861;
-    let _k874 = _k33 * _k857;
-    let _k875 = 0.03745 * _k849 + _k873 + _k874;
-    let _k876 = _k872 * _k36 - _k875 * _k35;
-    let _k877 = -(0.0002972952667644 * _k871) - 0.0038482516772413 * _k870
-        + 0.03763607 * _k876;
-    let _k878 = -(_k34 * _k867) + u_FL_HFE * _k849;
-    let _k879 = -(_k878 * _k35) + _k868 * _k36 - u_FL_KFE * _k871;
-    let _k880 = 0.014 * _k867 + _k792;
-    let _k881 = _k34 * _k880;
-    let _k882 = 9.81 * _k22 * _k53 - u_FL_HAA * _k855 - 19.62 * _k57 * _k21;
-    let _k883 = -(_k33 * _k882);
-    let _k884 = u_FL_HAA * _k847;
-    let _k885 = _k873 + _k874;
-    let _k886 = -(u_FL_HFE * _k885);
-    let _k887 = _k881 + _k883 - (0.16 * _k884 + 0.03745 * _k878) + _k886;
-    let _k888 = u_FL_HFE * _k863;
-    let _k889 = _k882 * _k34;
-    let _k890 = _k33 * _k880;
-    let _k891 = _k888 + _k889 + _k890 + 0.03745 * _k868;
-    let _k892 = _k887 * _k35 + u_FL_KFE * _k876 + _k36 * _k891;
-    let _k893 = _k36 * _k849 - _k35 * _k856;
-    let _k894 = _k851 + _k854 + 0.16 * _k849;
-    let _k895 = 0.0038482516772413 * _k893 + 0.03763607 * _k894;
-    let _k896 = -(_k870 * _k877) + 0.0002972952667644 * _k879 + 0.03763607 * _k892
-        + _k895 * _k893;
-    let _k897 = _k35 * _k896;
-    let _k898 = _k875 * _k36 + _k872 * _k35;
-    let _k899 = -(_k891 * _k35) + _k887 * _k36 - u_FL_KFE * _k898;
-    let _k900 = _k868 * _k35 + u_FL_KFE * _k893 + _k878 * _k36;
-    let _k901 = 0.0002972952667644 * _k893 + 0.03763607 * _k898;
-    let _k902 = 0.03763607 * _k899 - 0.0002972952667644 * _k900 - _k895 * _k871
-        - 0.0038482516772413 * _k884 + _k870 * _k901;
-    let _k903 = _k36 * _k902;
-    let _k904 = _k897 + _k903;
-    let _k905 = -(0.16 * _k904);
-    let _k906 = -(2.0453744565e-6 * _k846) + 0.0028754860404785 * _k849
-        + 0.14853845 * _k885;
-    let _k907 = -(_k906 * _k863);
-    let _k908 = -(_k901 * _k876);
-    let _k909 = _k881 + _k883 + _k886;
-    let _k910 = -(0.01169101578415 * _k909);
-    let _k911 = 0.0002730308797879413 * _k878;
-    let _k912 = -(0.01169101578415 * _k846) - 0.0028754860404785 * _k856
-        + 0.14853845 * _k863;
-    let _k913 = _k885 * _k912;
-    let _k914 = _k888 + _k889 + _k890;
-    let _k915 = -(2.0453744565e-6 * _k914);
-    let _k916 = _k898 * _k877;
-    let _k917 = 3.3497340042275575e-5 * _k900;
-    let _k918 = 0.0013320948074879001 * _k884;
-    let _k919 = -(0.0002972952667644 * _k876) + 5.03848448754259e-6 * _k871
-        + 3.3497340042275575e-5 * _k870;
-    let _k920 = -(_k893 * _k919);
-    let _k921 = -(0.0038482516772413 * _k899);
-    let _k922 = 1.609852873477455e-7 * _k856 + 0.0013868999621022783 * _k849
-        - 3.9595442777388946e-8 * _k846 + 0.01169101578415 * _k855
-        + 0.0028754860404785 * _k885;
-    let _k923 = _k856 * _k922;
-    let _k924 = 0.0002972952667644 * _k898 + 0.0038482516772413 * _k894
-        + 0.0005446477058047093 * _k893;
-    let _k925 = _k924 * _k871;
-    let _k926 = 0.0005426192213171667 * _k884;
-    let _k927 = -((_k865 + _k869 + _k905 + _k907 + _k908 + _k910 + _k911 + _k913 + _k915
-        + _k916 + _k917 + _k918 + _k920 + _k921 + _k923 + _k925) + (_k926));
-    let _k928 = tau_FL_KFE - (_k908 + _k916 + _k917 + _k920 + _k921 + _k925 + _k926);
-    let _k929 = tau_FL_HFE + _k927 - _k928 * _k343;
-    let _k930 = -(0.01169101578415 * _k863) - 3.9595442777388946e-8 * _k849
-        + 0.0013320948074879001 * _k846 - 2.0453744565e-6 * _k885
-        + 0.0002730308797879413 * _k856;
-    let _k931 = 19.62 * _k57 * _k22;
-    let _k932 = 9.81 * _k21 * _k53;
-    let _k933 = _k859 + _k860;
-    let _k934 = u_FL_HAA * _k933;
-    let _k935 = _k931 + _k932 + 0.16 * _k868 + _k934;
-    let _k936 = 3.3497340042275575e-5 * _k871 - 0.0038482516772413 * _k876
-        + 0.0005426192213171667 * _k870;
-    let _k937 = -(_k898 * _k895) + 0.0038482516772413 * _k935 + _k901 * _k894
-        + 0.0005446477058047093 * _k879 - _k936 * _k871 + _k870 * _k919
-        + 0.0002972952667644 * _k892;
-    let _k938 = _k931 + _k932 + _k934;
-    let _k939 = 0.14853845 * _k855;
-    let _k940 = _k939 + 0.01169101578415 * _k849 + 2.0453744565e-6 * _k856;
-    let _k941 = -(_k877 * _k894) + 3.3497340042275575e-5 * _k884 - _k870 * _k924
-        - 0.0002972952667644 * _k899 + _k936 * _k893 + 5.03848448754259e-6 * _k900
-        + _k876 * _k895;
-    let _k942 = _k930 * _k849 - 0.03745 * _k904 - _k937 * _k35 - _k855 * _k912
-        + 1.609852873477455e-7 * _k868 + 8.590521094399053e-5 * _k878
-        - 0.0028754860404785 * _k909 - _k846 * _k922 + 2.0453744565e-6 * _k938
-        + _k940 * _k863 + _k36 * _k941 + 0.0002730308797879413 * _k884;
-    let _k943 = _k33 * _k942;
-    let _k944 = -(_k902 * _k35);
-    let _k945 = _k36 * _k896;
-    let _k946 = 0.0038482516772413 * _k879;
-    let _k947 = -(_k901 * _k893);
-    let _k948 = 0.03763607 * _k935;
-    let _k949 = _k877 * _k871;
-    let _k950 = _k906 * _k855 + 0.03745 * (_k944 + _k945) + 0.0028754860404785 * _k914
-        + _k864 * _k846 - _k885 * _k940 + _k36 * _k937 - _k930 * _k856
-        + 0.01169101578415 * _k938 + 1.609852873477455e-7 * _k878
-        + 0.16 * (_k946 + _k947 + _k948 + _k949) + 0.0013868999621022783 * _k868
-        + _k941 * _k35 - 3.9595442777388946e-8 * _k884;
-    let _k951 = _k34 * _k950;
-    let _k952 = 0.0001636201578415 * _k884;
-    let _k953 = base_vx + _k777;
-    let _k954 = -(0.0014853845 * _k953);
-    let _k955 = _k954 - 0.01169101578415 * _k855 + 0.001346088624323094 * _k847;
-    let _k956 = _k955 * _k866;
-    let _k957 = 0.01169101578415 * _k933 + 0.001332094779323094 * _k866
-        + 0.0001636201578415 * _k848;
-    let _k958 = -(_k957 * _k847);
-    let _k959 = 0.0014853845 * _k882;
-    let _k960 = _k940 * _k849 - 2.0453744565e-6 * _k884 + _k944
-        + 0.0028754860404785 * _k868 - _k846 * _k912 + 0.14853845 * _k914 + _k945;
-    let _k961 = _k34 * _k960;
-    let _k962 = 0.14853845 * _k909 + _k897 - 0.01169101578415 * _k884 + _k903
-        - _k940 * _k856 + _k906 * _k846 - 0.0028754860404785 * _k878;
-    let _k963 = -(_k33 * _k962);
-    let _k964 = 0.014 * (_k961 + _k963);
-    let _k965 = 0.0014853845 * _k848 + 0.01169101578415 * _k866 + 0.14853845 * _k933;
-    let _k966 = _k855 * _k965;
-    let _k967 = _k939 - 0.01169101578415 * _k847;
-    let _k968 = -(_k933 * _k967);
-    let _k969 = -(_k943 + _k951 + _k952 + _k956 + _k958 + _k959 + _k964 + _k966 + _k968);
-    let _k970 = tau_FL_HAA - _k928 * _k509 - _k929 * _k516 + _k969;
-    let _k971 = base_wy * _k13;
-    let _k972 = base_wz * _k12;
-    let _k973 = u_HR_HFE + _k971 + _k972;
-    let _k974 = base_wz * _k13 - base_wy * _k12;
-    let _k975 = base_wx + u_HR_HAA;
-    let _k976 = _k4 * _k974 + _k975 * _k3;
-    let _k977 = 0.0875 * base_wz;
-    let _k978 = base_vx + 0.014 * _k974 + _k977;
-    let _k979 = _k978 * _k4;
-    let _k980 = 0.0875 * base_wx;
-    let _k981 = base_vz - (_k980 + _k769);
-    let _k982 = _k981 * _k13;
-    let _k983 = -(_k765 * _k12);
-    let _k984 = _k982 - 0.014 * _k975 + _k983;
-    let _k985 = -(_k984 * _k3);
-    let _k986 = -(0.16 * _k973 - 0.03745 * _k976) + _k979 + _k985;
-    let _k987 = -(_k3 * _k974) + _k975 * _k4;
-    let _k988 = _k984 * _k4;
-    let _k989 = _k978 * _k3;
-    let _k990 = -(0.03745 * _k987) + _k988 + _k989;
-    let _k991 = _k5 * _k986 + _k6 * _k990;
-    let _k992 = _k976 * _k6 + _k5 * _k987;
-    let _k993 = -(_k5 * _k990) + _k6 * _k986;
-    let _k994 = u_HR_HFE + u_HR_KFE + _k971 + _k972;
-    let _k995 = 0.0002972952667644 * _k992 + 0.03763607 * _k993
-        - 0.0038482516772413 * _k994;
-    let _k996 = _k991 * _k995;
-    let _k997 = _k971 + _k972;
-    let _k998 = u_HR_HAA * _k997;
-    let _k999 = -(0.014 * _k998) + _k792;
-    let _k1000 = _k3 * _k999;
-    let _k1001 = _k979 + _k985;
-    let _k1002 = u_HR_HFE * _k1001;
-    let _k1003 = _k981 * _k12;
-    let _k1004 = _k765 * _k13;
-    let _k1005 = _k1003 + _k1004;
-    let _k1006 = 9.81 * _k13 * _k53 - u_HR_HAA * _k1005 - 19.62 * _k57 * _k12;
-    let _k1007 = _k4 * _k1006;
-    let _k1008 = -(u_HR_HFE * _k976) + _k3 * _k998;
-    let _k1009 = _k1000 + _k1002 + _k1007 - 0.03745 * _k1008;
-    let _k1010 = u_HR_HAA * _k974;
-    let _k1011 = u_HR_HFE * _k987 - _k4 * _k998;
-    let _k1012 = -(_k3 * _k1006);
-    let _k1013 = _k988 + _k989;
-    let _k1014 = -(u_HR_HFE * _k1013);
-    let _k1015 = _k4 * _k999;
-    let _k1016 = -(0.16 * _k1010 - 0.03745 * _k1011) + _k1012 + _k1014 + _k1015;
-    let _k1017 = -(_k5 * _k1009) - u_HR_KFE * _k991 + _k6 * _k1016;
-    let _k1018 = -(0.0038482516772413 * _k1017);
-    let _k1019 = _k6 * _k987 - _k5 * _k976;
-    let _k1020 = 0.16 * _k987 + _k1003 + _k1004;
-    let _k1021 = -(0.0002972952667644 * _k991) + 0.0005446477058047093 * _k1019
-        + 0.0038482516772413 * _k1020;
-    let _k1022 = _k1021 * _k992;
-    let _k1023 = -(0.0002972952667644 * _k1019) + 0.03763607 * _k991;
-    let _k1024 = -(_k993 * _k1023);
-    let _k1025 = 0.0005426192213171667 * _k1010;
-    let _k1026 = u_HR_KFE * _k1019 + _k5 * _k1008 + _k6 * _k1011;
-    let _k1027 = -(3.3497340042275575e-5 * _k1026);
-    let _k1028 = 0.0002972952667644 * _k993 - 3.3497340042275575e-5 * _k994
-        + 5.03848448754259e-6 * _k992;
-    let _k1029 = -(_k1019 * _k1028);
-    let _k1030 = tau_HR_KFE
-        - (_k996 + _k1018 + _k1022 + _k1024 + _k1025 + _k1027 + _k1029);
-    let _k1031 = -(0.0002730308797879413 * _k973) + 0.0028754860404785 * _k1001
-        - 1.609852873477455e-7 * _k987 - 2.0453744565e-6 * _k1005
-        + 8.590521094399053e-5 * _k976;
-    let _k1032 = -(_k1031 * _k987);
-    let _k1033 = 0.01169101578415 * _k1005;
-    let _k1034 = -(1.609852873477455e-7 * _k976) + _k1033 + 0.0013868999621022783 * _k987
-        - 0.0028754860404785 * _k1013 - 3.9595442777388946e-8 * _k973;
-    let _k1035 = _k976 * _k1034;
-    let _k1036 = -(u_HR_KFE * _k992) + _k1008 * _k6 - _k5 * _k1011;
-    let _k1037 = 0.03763607 * _k1020 + 0.0038482516772413 * _k1019;
-    let _k1038 = _k6 * _k1009 + _k5 * _k1016 + u_HR_KFE * _k993;
-    let _k1039 = -(0.0002972952667644 * _k1036) + _k1019 * _k1037 - _k994 * _k995
-        + 0.03763607 * _k1038;
-    let _k1040 = _k5 * _k1039;
-    let _k1041 = _k994 * _k1023 + 0.0002972952667644 * _k1026
-        - 0.0038482516772413 * _k1010 - _k1037 * _k992 + 0.03763607 * _k1017;
-    let _k1042 = _k1041 * _k6;
-    let _k1043 = _k1040 + _k1042;
-    let _k1044 = -(0.16 * _k1043);
-    let _k1045 = -(3.9595442777388946e-8 * _k1008);
-    let _k1046 = 0.0028754860404785 * _k976 + 0.14853845 * _k1001
-        - 0.01169101578415 * _k973;
-    let _k1047 = _k1046 * _k1013;
-    let _k1048 = -(0.0002730308797879413 * _k1011);
-    let _k1049 = 0.14853845 * _k1013 + 2.0453744565e-6 * _k973
-        - 0.0028754860404785 * _k987;
-    let _k1050 = -(_k1001 * _k1049);
-    let _k1051 = _k1012 + _k1014 + _k1015;
-    let _k1052 = -(0.01169101578415 * _k1051);
-    let _k1053 = 0.0013320948074879001 * _k1010;
-    let _k1054 = _k1000 + _k1002 + _k1007;
-    let _k1055 = 2.0453744565e-6 * _k1054;
-    let _k1056 = -((_k996 + _k1018 + _k1032 + _k1022 + _k1035 + _k1044 + _k1045 + _k1024
-        + _k1047 + _k1048 + _k1025 + _k1050 + _k1027 + _k1052 + _k1029 + _k1053)
-        + (_k1055));
-    let _k1057 = tau_HR_HFE - _k1030 * _k290 + _k1056;
-    let _k1058 = base_wx * base_wz;
-    let _k1059 = 0.14853845 * _k953;
-    let _k1060 = -(0.0014853845 * _k847) + _k1059;
-    let _k1061 = _k961 + 0.01169101578415 * _k884 + _k848 * _k967 - _k866 * _k1060
-        + 0.14853845 * _k882 + _k963;
-    let _k1062 = _k1061 * _k22;
-    let _k1063 = 0.14853845 * _k938;
-    let _k1064 = -(_k848 * _k965) + _k946 + 0.01169101578415 * _k867 - _k906 * _k849
-        + _k947 + _k847 * _k1060 + 2.0453744565e-6 * _k878 + _k1063 + _k1063
-        + _k856 * _k912 + 0.01169101578415 * _k868 + _k948 + _k949;
-    let _k1065 = _k21 * _k1064;
-    let _k1066 = _k1062 + _k1065;
-    let _k1067 = 0.01169101578415 * _k795;
-    let _k1068 = 1.609852873477455e-7 * _k757 + 0.0028754860404785 * _k801
-        + 0.0013868999621022783 * _k760 - 3.9595442777388946e-8 * _k780 + _k1067;
-    let _k1069 = _k757 * _k1068;
-    let _k1070 = 0.03763607 * _k772 + 0.0038482516772413 * _k762;
-    let _k1071 = -(0.0002972952667644 * _k763) - _k789 * _k1070
-        - 0.0038482516772413 * _k799 + _k812 * _k818 + 0.03763607 * _k810;
-    let _k1072 = _k1071 * _k44;
-    let _k1073 = _k803 * _k43 + _k809 * _k44 + _k835;
-    let _k1074 = 0.03763607 * _k1073 + _k762 * _k1070 + 0.0002972952667644 * _k833
-        - _k819 * _k818;
-    let _k1075 = _k1074 * _k43;
-    let _k1076 = _k1072 + _k1075;
-    let _k1077 = -(0.16 * _k1076);
-    let _k1078 = _k805 + _k806 + _k808;
-    let _k1079 = -(2.0453744565e-6 * _k1078);
-    let _k1080 = -(0.01169101578415 * _k752) + 0.0014853845 * _k755 + 0.14853845 * _k829;
-    let _k1081 = _k794 + _k798 + _k802;
-    let _k1082 = -(0.01169101578415 * _k1081);
-    let _k1083 = -(0.0014853845 * _k756) + _k1059;
-    let _k1084 = 0.001346088624323094 * _k756 + _k954 + _k1067;
-    let _k1085 = 0.0002730308797879413 * _k761;
-    let _k1086 = 4.5093845e-5 * _k755 - 7.02001578415e-5 * _k752 + 0.0014853845 * _k829;
-    let _k1087 = 1.609852873477455e-7 * _k760 + 2.0453744565e-6 * _k795
-        + 8.590521094399053e-5 * _k757 + 0.0002730308797879413 * _k780
-        - 0.0028754860404785 * _k804;
-    let _k1088 = -(_k760 * _k1087);
-    let _k1089 = -(0.01169101578415 * _k780) - 0.0028754860404785 * _k757
-        + 0.14853845 * _k804;
-    let _k1090 = _k1089 * _k801;
-    let _k1091 = -(2.0453744565e-6 * _k780) + 0.14853845 * _k801
-        + 0.0028754860404785 * _k760;
-    let _k1092 = -(_k1091 * _k804);
-    let _k1093 = 0.0013320948074879001 * _k799;
-    let _k1094 = -(3.9595442777388946e-8 * _k758);
-    let _k1095 = (_k1069 + _k1077 + _k1079 - _k1080 * _k953 + _k764 + _k790 + _k1082
-        + _k829 * _k1083 + _k811 + _k816 - _k755 * _k1084 + _k1085 + _k817
-        + _k1086 * _k756 + 0.001332094779323094 * _k799 + _k820)
-        + (_k1088 + _k1090 + _k1092 - 0.01169101578415 * _k797 + _k1093 + _k1094
-            + _k822);
-    let _k1096 = base_wx + u_FR_HAA;
-    let _k1097 = base_wz * _k19 - base_wy * _k18;
-    let _k1098 = _k25 * _k1096 + _k1097 * _k26;
-    let _k1099 = base_wy * _k19;
-    let _k1100 = base_wz * _k18;
-    let _k1101 = u_FR_HFE + _k1099 + _k1100;
-    let _k1102 = -(_k850 * _k18);
-    let _k1103 = base_vz - (_k980 + _k852);
-    let _k1104 = _k1103 * _k19;
-    let _k1105 = _k1102 - 0.014 * _k1096 + _k1104;
-    let _k1106 = -(_k25 * _k1105);
-    let _k1107 = base_vx + 0.014 * _k1097 + _k977;
-    let _k1108 = _k26 * _k1107;
-    let _k1109 = _k1106 + _k1108;
-    let _k1110 = -(0.01169101578415 * _k1101) + 0.0028754860404785 * _k1098
-        + 0.14853845 * _k1109;
-    let _k1111 = _k1099 + _k1100;
-    let _k1112 = u_FR_HAA * _k1111;
-    let _k1113 = _k25 * _k1112;
-    let _k1114 = _k1113 - u_FR_HFE * _k1098;
-    let _k1115 = 9.81 * _k186;
-    let _k1116 = _k1102 + _k1104;
-    let _k1117 = u_FR_HAA * _k1116;
-    let _k1118 = 19.62 * _k185;
-    let _k1119 = _k1115 + _k1117 + _k1118;
-    let _k1120 = 0.14853845 * _k1119;
-    let _k1121 = 0.01169101578415 * _k1111 + 0.14853845 * _k1116 - 0.0014853845 * _k1096;
-    let _k1122 = _k26 * _k1112;
-    let _k1123 = _k26 * _k1096 - _k1097 * _k25;
-    let _k1124 = -_k1122 + u_FR_HFE * _k1123;
-    let _k1125 = _k1123 * _k27 + _k1098 * _k28;
-    let _k1126 = -(_k1124 * _k27) + _k28 * _k1114 - u_FR_KFE * _k1125;
-    let _k1127 = 0.0038482516772413 * _k1126;
-    let _k1128 = _k1105 * _k26;
-    let _k1129 = _k25 * _k1107;
-    let _k1130 = _k1128 + _k1129 - 0.03745 * _k1123;
-    let _k1131 = _k1130 * _k28;
-    let _k1132 = _k1106 - (0.16 * _k1101 - 0.03745 * _k1098) + _k1108;
-    let _k1133 = _k1132 * _k27;
-    let _k1134 = _k1131 + _k1133;
-    let _k1135 = _k1123 * _k28 - _k27 * _k1098;
-    let _k1136 = 0.03763607 * _k1134 - 0.0002972952667644 * _k1135;
-    let _k1137 = -(_k1136 * _k1135);
-    let _k1138 = _k1128 + _k1129;
-    let _k1139 = 0.14853845 * _k1138 - 0.0028754860404785 * _k1123
-        + 2.0453744565e-6 * _k1101;
-    let _k1140 = base_vx + _k977;
-    let _k1141 = 0.14853845 * _k1140;
-    let _k1142 = _k1141 + 0.0014853845 * _k1097;
-    let _k1143 = 0.16 * _k1114;
-    let _k1144 = _k1115 + _k1117 + _k1118 + _k1143;
-    let _k1145 = 0.03763607 * _k1144;
-    let _k1146 = u_FR_KFE + u_FR_HFE + _k1099 + _k1100;
-    let _k1147 = -(_k27 * _k1130);
-    let _k1148 = _k1132 * _k28;
-    let _k1149 = _k1147 + _k1148;
-    let _k1150 = 0.0002972952667644 * _k1125 - 0.0038482516772413 * _k1146
-        + 0.03763607 * _k1149;
-    let _k1151 = _k1150 * _k1125;
-    let _k1152 = _k1098 * _k1110 + 0.01169101578415 * _k1114 + _k1120 + _k1120
-        - _k1121 * _k1096 + 0.01169101578415 * _k1112 + _k1127 + _k1137 - _k1123 * _k1139
-        + _k1097 * _k1142 - 2.0453744565e-6 * _k1124 + _k1145 + _k1151;
-    let _k1153 = _k1152 * _k18;
-    let _k1154 = _k1124 * _k28 + _k27 * _k1114 + u_FR_KFE * _k1135;
-    let _k1155 = _k1103 * _k18;
-    let _k1156 = _k19 * _k850;
-    let _k1157 = _k1155 + _k1156;
-    let _k1158 = u_FR_HAA * _k1157;
-    let _k1159 = 9.81 * _k179 - 19.62 * _k180 - _k1158;
-    let _k1160 = -(_k25 * _k1159);
-    let _k1161 = -(u_FR_HFE * _k1138);
-    let _k1162 = u_FR_HAA * _k1097;
-    let _k1163 = -(-(0.03745 * _k1124) + 0.16 * _k1162);
-    let _k1164 = _k792 - 0.014 * _k1112;
-    let _k1165 = _k26 * _k1164;
-    let _k1166 = _k1160 + _k1161 + _k1163 + _k1165;
-    let _k1167 = -(u_FR_KFE * _k1134);
-    let _k1168 = u_FR_HFE * _k1109;
-    let _k1169 = _k25 * _k1164;
-    let _k1170 = -(0.03745 * _k1114);
-    let _k1171 = _k26 * _k1159;
-    let _k1172 = _k1168 + _k1169 + _k1170 + _k1171;
-    let _k1173 = _k1166 * _k28 + _k1167 - _k27 * _k1172;
-    let _k1174 = 0.16 * _k1123;
-    let _k1175 = _k1155 + _k1156 + _k1174;
-    let _k1176 = 0.03763607 * _k1175 + 0.0038482516772413 * _k1135;
-    let _k1177 = 0.0002972952667644 * _k1154 + 0.03763607 * _k1173
-        - 0.0038482516772413 * _k1162 - _k1125 * _k1176 + _k1146 * _k1136;
-    let _k1178 = _k28 * _k1177;
-    let _k1179 = u_FR_KFE * _k1149;
-    let _k1180 = _k1172 * _k28 + _k1179 + _k1166 * _k27;
-    let _k1181 = -(0.0002972952667644 * _k1126) - _k1150 * _k1146 + _k1176 * _k1135
-        + 0.03763607 * _k1180;
-    let _k1182 = _k1181 * _k27;
-    let _k1183 = _k1160 + _k1161 + _k1165;
-    let _k1184 = 0.14853845 * _k1157;
-    let _k1185 = _k1184 - 2.0453744565e-6 * _k1098 + 0.01169101578415 * _k1123;
-    let _k1186 = _k1178 + _k1182 + 0.14853845 * _k1183 + _k1101 * _k1139
-        - 0.01169101578415 * _k1162 + 0.0028754860404785 * _k1124 - _k1098 * _k1185;
-    let _k1187 = -(_k1186 * _k25);
-    let _k1188 = _k1168 + _k1169 + _k1171;
-    let _k1189 = -(_k27 * _k1177);
-    let _k1190 = _k1181 * _k28;
-    let _k1191 = 0.14853845 * _k1188 + 2.0453744565e-6 * _k1162 + _k1189 + _k1190
-        + _k1123 * _k1185 - 0.0028754860404785 * _k1114 - _k1101 * _k1110;
-    let _k1192 = _k26 * _k1191;
-    let _k1193 = _k1184 - 0.01169101578415 * _k1097;
-    let _k1194 = _k1187 + _k1192 - _k1142 * _k1111 + 0.14853845 * _k1159
-        + _k1096 * _k1193 + 0.01169101578415 * _k1162;
-    let _k1195 = _k1194 * _k19;
-    let _k1196 = _k1153 + _k1195;
-    let _k1197 = -(0.0038482516772413 * _k1173);
-    let _k1198 = -(0.0028754860404785 * _k1138) + 0.0013868999621022783 * _k1123
-        - 3.9595442777388946e-8 * _k1101 + 0.01169101578415 * _k1157
-        - 1.609852873477455e-7 * _k1098;
-    let _k1199 = _k1098 * _k1198;
-    let _k1200 = 0.0005426192213171667 * _k1162;
-    let _k1201 = -(0.0002972952667644 * _k1134) + 0.0005446477058047093 * _k1135
-        + 0.0038482516772413 * _k1175;
-    let _k1202 = _k1125 * _k1201;
-    let _k1203 = 0.0014853845 * _k1140;
-    let _k1204 = 0.001346088624323094 * _k1097 + _k1203 - 0.01169101578415 * _k1157;
-    let _k1205 = 0.0013320948074879001 * _k1162;
-    let _k1206 = _k1110 * _k1138;
-    let _k1207 = -(3.3497340042275575e-5 * _k1154);
-    let _k1208 = -(3.3497340042275575e-5 * _k1146) + 5.03848448754259e-6 * _k1125
-        + 0.0002972952667644 * _k1149;
-    let _k1209 = -(_k1208 * _k1135);
-    let _k1210 = -(_k1109 * _k1139);
-    let _k1211 = _k1150 * _k1134;
-    let _k1212 = _k1178 + _k1182;
-    let _k1213 = -(0.16 * _k1212);
-    let _k1214 = -(_k1136 * _k1149);
-    let _k1215 = 2.0453744565e-6 * _k1188;
-    let _k1216 = -(3.9595442777388946e-8 * _k1114);
-    let _k1217 = 8.590521094399053e-5 * _k1098 - 2.0453744565e-6 * _k1157
-        + 0.0028754860404785 * _k1109 - 0.0002730308797879413 * _k1101
-        - 1.609852873477455e-7 * _k1123;
-    let _k1218 = -(_k1123 * _k1217);
-    let _k1219 = -(0.0002730308797879413 * _k1124);
-    let _k1220 = -(0.0001636201578415 * _k1111) + 4.5093845e-5 * _k1096
-        - 0.0014853845 * _k1116;
-    let _k1221 = -(0.01169101578415 * _k1183);
-    let _k1222 = (_k1197 + _k1199 - _k1140 * _k1121 + _k1200 + _k1202 - _k1096 * _k1204
-        + 0.01169101578415 * _k1159 + _k1205 + _k1206 + _k1207 + _k1209 + _k1210 + _k1211
-        + _k1116 * _k1142 + _k1213 + _k1214)
-        + (_k1215 + _k1216 + _k1218 + _k1219 + 0.001332094779323094 * _k1162
-            + _k1097 * _k1220 + _k1221);
-    let _k1223 = _k992 * _k995;
-    let _k1224 = _k1141 + 0.0014853845 * _k974;
-    let _k1225 = _k982 + _k983;
-    let _k1226 = u_HR_HAA * _k1225;
-    let _k1227 = 9.81 * _k12 * _k53;
-    let _k1228 = 19.62 * _k57 * _k13;
-    let _k1229 = _k1226 + _k1227 + 0.16 * _k1008 + _k1228;
-    let _k1230 = 0.03763607 * _k1229;
-    let _k1231 = 0.0038482516772413 * _k1036;
-    let _k1232 = -(_k1019 * _k1023);
-    let _k1233 = -(0.0014853845 * _k975) + 0.14853845 * _k1225
-        - 0.01169101578415 * _k997;
-    let _k1234 = _k1226 + _k1227 + _k1228;
-    let _k1235 = 0.14853845 * _k1234;
-    let _k1236 = _k976 * _k1046 + _k1223 - 2.0453744565e-6 * _k1011 + _k1224 * _k974
-        + _k1230 + _k1231 + _k1232 - 0.01169101578415 * _k998 - _k1049 * _k987
-        - _k975 * _k1233 + 0.01169101578415 * _k1008 + _k1235 + _k1235;
-    let _k1237 = _k1236 * _k12;
-    let _k1238 = -(0.01169101578415 * _k1010);
-    let _k1239 = 0.14853845 * _k1005;
-    let _k1240 = _k1239 + 0.01169101578415 * _k987 - 2.0453744565e-6 * _k976;
-    let _k1241 = -(_k5 * _k1041);
-    let _k1242 = _k1039 * _k6;
-    let _k1243 = 0.14853845 * _k1054 + _k1240 * _k987 - 0.0028754860404785 * _k1008
-        + _k1241 - _k1046 * _k973 + _k1242 + 2.0453744565e-6 * _k1010;
-    let _k1244 = _k1243 * _k4;
-    let _k1245 = _k1049 * _k973 + 0.0028754860404785 * _k1011 + _k1238
-        + 0.14853845 * _k1051 - _k976 * _k1240 + _k1040 + _k1042;
-    let _k1246 = -(_k3 * _k1245);
-    let _k1247 = 0.01169101578415 * _k974 + _k1239;
-    let _k1248 = _k1238 + _k1244 - _k1224 * _k997 + 0.14853845 * _k1006 + _k1246
-        + _k975 * _k1247;
-    let _k1249 = _k13 * _k1248;
-    let _k1250 = _k1237 + _k1249;
-    let _k1251 = -(0.02914324389 * _k63);
-    let _k1252 = 0.0002730308797879413 * _k757 - 2.0453744565e-6 * _k801
-        - 0.01169101578415 * _k804 + 0.0013320948074879001 * _k780
-        - 3.9595442777388946e-8 * _k760;
-    let _k1253 = 0.14853845 * _k795;
-    let _k1254 = 0.01169101578415 * _k760 + 2.0453744565e-6 * _k757 + _k1253;
-    let _k1255 = -(0.0038482516772413 * _k815) + 0.0005426192213171667 * _k818
-        + 3.3497340042275575e-5 * _k789;
-    let _k1256 = 3.3497340042275575e-5 * _k799 + _k1070 * _k815 - _k819 * _k772
-        + 5.03848448754259e-6 * _k763 - _k788 * _k818 - 0.0002972952667644 * _k810
-        + _k762 * _k1255;
-    let _k1257 = 19.62 * _k58;
-    let _k1258 = 9.81 * _k54;
-    let _k1259 = _k830 + _k832 + _k1257 + _k1258;
-    let _k1260 = _k818 * _k821 + _k812 * _k772 - _k789 * _k1255
-        + 0.0002972952667644 * _k1073 + 0.0005446477058047093 * _k833
-        + 0.0038482516772413 * _k1259 - _k787 * _k1070;
-    let _k1261 = _k830 + _k1257 + _k1258;
-    let _k1262 = _k760 * _k1252 + _k1254 * _k804 + _k1256 * _k44
-        - 0.0028754860404785 * _k1081 - _k1089 * _k795 - 0.03745 * _k1076 - _k1260 * _k43
-        + 8.590521094399053e-5 * _k761 - _k780 * _k1068 + 2.0453744565e-6 * _k1261
-        + 0.0002730308797879413 * _k799 + 1.609852873477455e-7 * _k758;
-    let _k1263 = _k1253 + 0.01169101578415 * _k756;
-    let _k1264 = -(_k1071 * _k43);
-    let _k1265 = _k1074 * _k44;
-    let _k1266 = 0.03763607 * _k1259;
-    let _k1267 = -(_k812 * _k762);
-    let _k1268 = _k789 * _k819;
-    let _k1269 = 0.0038482516772413 * _k833;
-    let _k1270 = 0.01169101578415 * _k1261;
-    let _k1271 = 0.0028754860404785 * _k1078 + _k1091 * _k795
-        + 0.0013868999621022783 * _k758 - _k1254 * _k801 + _k1260 * _k44
-        - 3.9595442777388946e-8 * _k799 + 0.03745 * (_k1264 + _k1265)
-        + 1.609852873477455e-7 * _k761 + 0.16 * (_k1266 + _k1267 + _k1268 + _k1269)
-        + _k1256 * _k43 + _k1270 - _k757 * _k1252 + _k780 * _k1087;
-    let _k1272 = -(0.01169101578415 * _k799);
-    let _k1273 = -(0.0028754860404785 * _k761) + _k1072 + _k1075 + 0.14853845 * _k1081
-        - _k1254 * _k757 + _k780 * _k1091 + _k1272;
-    let _k1274 = _k47 * _k1273;
-    let _k1275 = 0.0028754860404785 * _k758 + _k1254 * _k760 - 2.0453744565e-6 * _k799
-        + 0.14853845 * _k1078 + _k1264 + _k1265 - _k780 * _k1089;
-    let _k1276 = _k1275 * _k46;
-    let _k1277 = 0.001332094779323094 * _k752 - 7.02001578415e-5 * _k755
-        - 0.01169101578415 * _k829;
-    let _k1278 = -(0.001346088624323094 * _k753) + _k1251 + _k47 * _k1262
-        + _k1263 * _k953 - _k1271 * _k46 - _k1086 * _k752 - 0.014 * (_k1274 + _k1276)
-        + _k755 * _k1277 - _k1083 * _k795 + _k1270;
-    let _k1279 = 0.0005426192213171667 * _k1146 - 0.0038482516772413 * _k1149
-        - 3.3497340042275575e-5 * _k1125;
-    let _k1280 = -(_k1279 * _k1125) - _k1134 * _k1176 + 0.0005446477058047093 * _k1126
-        - 0.0002972952667644 * _k1180 + 0.0038482516772413 * _k1144 + _k1175 * _k1136
-        + _k1146 * _k1208;
-    let _k1281 = -(3.9595442777388946e-8 * _k1123) + 2.0453744565e-6 * _k1138
-        + 0.0013320948074879001 * _k1101 - 0.01169101578415 * _k1109
-        - 0.0002730308797879413 * _k1098;
-    let _k1282 = _k1176 * _k1149 + 0.0002972952667644 * _k1173 + _k1279 * _k1135
-        + 5.03848448754259e-6 * _k1154 - _k1146 * _k1201 - 3.3497340042275575e-5 * _k1162
-        - _k1175 * _k1150;
-    let _k1283 = _k1109 * _k1185 - 0.0002730308797879413 * _k1162
-        + 8.590521094399053e-5 * _k1124 - _k1101 * _k1198 - 2.0453744565e-6 * _k1119
-        - _k27 * _k1280 + _k1123 * _k1281 - _k1157 * _k1110
-        - 1.609852873477455e-7 * _k1114 + 0.03745 * _k1212 + _k1282 * _k28
-        + 0.0028754860404785 * _k1183;
-    let _k1284 = _k25 * _k1191;
-    let _k1285 = _k1186 * _k26;
-    let _k1286 = 0.01169101578415 * _k1116 + 0.001332094779323094 * _k1111
-        - 0.0001636201578415 * _k1096;
-    let _k1287 = 0.02914324389 * _k63;
-    let _k1288 = -(0.0028754860404785 * _k1188) - _k1281 * _k1098
-        - 1.609852873477455e-7 * _k1124 + _k1139 * _k1157 + _k1282 * _k27
-        - 3.9595442777388946e-8 * _k1162 + 0.0013868999621022783 * _k1114
-        + 0.16 * (_k1127 + _k1137 + _k1145 + _k1151) - 0.03745 * (_k1189 + _k1190)
-        - _k1185 * _k1138 + _k1101 * _k1217 + _k28 * _k1280 + 0.01169101578415 * _k1119;
-    let _k1289 = _k26 * _k1283 - 0.01169101578415 * _k1119 + 0.014 * (_k1284 + _k1285)
-        + _k1140 * _k1193 - 0.001346088624323094 * _k1112 - _k1142 * _k1157
-        + _k1096 * _k1286 + _k1287 - _k1111 * _k1220 - _k25 * _k1288;
-    let _k1290 = base_vx * base_vz;
-    let _k1291 = 0.0014853845 * _k933 + 0.0001636201578415 * _k866
-        + 4.5093845e-5 * _k848;
-    let _k1292 = (_k865 + _k869 + _k905 + _k907 + _k908 - _k953 * _k965
-        + 0.01169101578415 * _k882 + _k1291 * _k847 + _k910 + _k911 + _k913
-        + 0.001332094779323094 * _k884 + _k915 + _k933 * _k1060 + _k916 + _k917)
-        + (_k918 + _k920 + _k921 + _k923 + _k925 + _k926 - _k955 * _k848);
-    let _k1293 = 0.14853845 * _k1261;
-    let _k1294 = _k1293 + _k1293 + _k1266 + _k1267 + 2.0453744565e-6 * _k761
-        + 0.01169101578415 * _k758 + _k1268 - _k1091 * _k760 - 0.01169101578415 * _k753
-        - _k755 * _k1080 + _k1089 * _k757 + _k1083 * _k756 + _k1269;
-    let _k1295 = _k1294 * _k15;
-    let _k1296 = -(_k46 * _k1273);
-    let _k1297 = _k47 * _k1275;
-    let _k1298 = _k1296 + _k1297 + 0.14853845 * _k797 - _k752 * _k1083 + _k1272
-        + _k1263 * _k755;
-    let _k1299 = _k1298 * _k16;
-    let _k1300 = _k1295 + _k1299;
-    let _k1301 = _k962 * _k34;
-    let _k1302 = _k33 * _k960;
-    let _k1303 = _k34 * _k942 + _k953 * _k967 - _k855 * _k1060
-        - 0.014 * (_k1301 + _k1302) - 0.01169101578415 * _k938 + _k1251 + _k957 * _k848
-        - 0.001346088624323094 * _k867 - _k33 * _k950 - _k1291 * _k866;
-    let _k1304 = 0.01169101578415 * _k1234;
-    let _k1305 = -(3.3497340042275575e-5 * _k992) - 0.0038482516772413 * _k993
-        + 0.0005426192213171667 * _k994;
-    let _k1306 = -(0.0002972952667644 * _k1038) - _k991 * _k1037 + _k994 * _k1028
-        + 0.0005446477058047093 * _k1036 + 0.0038482516772413 * _k1229 - _k1305 * _k992
-        + _k1020 * _k1023;
-    let _k1307 = -(0.0002730308797879413 * _k976) + 2.0453744565e-6 * _k1013
-        - 3.9595442777388946e-8 * _k987 - 0.01169101578415 * _k1001
-        + 0.0013320948074879001 * _k973;
-    let _k1308 = _k993 * _k1037 + 5.03848448754259e-6 * _k1026 + _k1019 * _k1305
-        - _k1021 * _k994 - 3.3497340042275575e-5 * _k1010 + 0.0002972952667644 * _k1017
-        - _k1020 * _k995;
-    let _k1309 = _k6 * _k1306 + _k1304 - 0.0028754860404785 * _k1054
-        - 0.03745 * (_k1241 + _k1242) + _k1049 * _k1005 - _k1240 * _k1013
-        - 3.9595442777388946e-8 * _k1010 - _k1307 * _k976 + _k1031 * _k973 + _k5 * _k1308
-        + 0.0013868999621022783 * _k1008 + 0.16 * (_k1223 + _k1230 + _k1231 + _k1232)
-        - 1.609852873477455e-7 * _k1011;
-    let _k1310 = 7.02001578415e-5 * _k997 - 0.0014853845 * _k1225 + 4.5093845e-5 * _k975;
-    let _k1311 = 0.001332094779323094 * _k997 - 0.01169101578415 * _k1225
-        + 7.02001578415e-5 * _k975;
-    let _k1312 = -(_k5 * _k1306) + _k1308 * _k6 + _k1307 * _k987
-        - 1.609852873477455e-7 * _k1008 - 0.0002730308797879413 * _k1010
-        - _k1046 * _k1005 + 0.03745 * _k1043 + _k1001 * _k1240 - _k973 * _k1034
-        - 2.0453744565e-6 * _k1234 + 8.590521094399053e-5 * _k1011
-        + 0.0028754860404785 * _k1051;
-    let _k1313 = _k1243 * _k3;
-    let _k1314 = _k4 * _k1245;
-    let _k1315 = _k1304 - _k3 * _k1309 - _k1310 * _k997 - _k1224 * _k1005
-        + _k975 * _k1311 + _k1312 * _k4 + _k1140 * _k1247 + _k1287
-        - 0.001346088624323094 * _k998 + 0.014 * (_k1313 + _k1314);
-    let _k1316 = 0.001346088624323094 * _k974 + _k1203 + _k1033;
-    let _k1317 = (_k996 + _k1018 + _k1032 + _k1224 * _k1225 + _k1022 + _k1035 + _k1044
-        + _k1045 - _k1140 * _k1233 - _k975 * _k1316 + _k1024 + _k1047 + _k1048
-        + 0.001332094779323094 * _k1010 + _k1025 + _k1050)
-        + (_k1027 + _k1052 + _k1310 * _k974 - 0.01169101578415 * _k1006 + _k1029 + _k1053
-            + _k1055);
-    let _k1318 = base_my
-        - (-(0.02476124 * _k1058) - 0.1946 * _k1066 + _k16 * _k1095 - 0.1946 * _k1196
-            + _k1222 * _k19 + 0.1946 * _k1250 - _k1278 * _k15 - _k1289 * _k18
-            - 1.16115091 * _k1290 + _k22 * _k1292 + 0.1946 * _k1300 - _k21 * _k1303
-            + 0.00578574 * _k1058 - _k12 * _k1315 + 1.16115091 * _k1290 + _k1317 * _k13);
-    let _k1319 = _k1155 + 0.16 * _k1135 + _k1156 + _k1174;
-    let _k1320 = _k1168 - _k26 * _k1158 + _k1170 - 0.014 * _k1113;
-    let _k1321 = _k1161 + _k1163 - 0.014 * _k1122 + _k25 * _k1158;
-    let _k1322 = -(0.16 * _k1146) + _k1147 + 0.008 * _k1125 + _k1148;
-    let _k1323 = _k1135 * _k1319 + _k1179 + _k1320 * _k28 + _k27 * _k1321
-        - _k1146 * _k1322 - 0.008 * _k1126;
-    let _k1324 = _k1131 + _k1133 - 0.008 * _k1135;
-    let _k1325 = -(_k1324 * _k1135) + _k1117 + 0.16 * _k1126 + _k1143 + _k1125 * _k1322;
-    let _k1326 = -(0.16 * _k1162) - _k1125 * _k1319 + _k1167 + _k1321 * _k28
-        + 0.008 * _k1154 - _k1320 * _k27 + _k1146 * _k1324;
-    let _k1327 = _k1323 * _k190 + _k187 * _k1325
-        + _k1326 * (_k189 * _k28 - _k182 * _k27);
-    let _k1328 = _k203 * _k1323 + _k1326 * (_k202 * _k28 - _k27 * _k201)
-        + _k1325 * _k196;
-    let _k1329 = _k223 * _k1323 + _k1326 * (-(_k27 * _k217) + _k28 * _k222)
-        + _k1325 * _k214;
-    let _k1330 = _k282 * _k1327 - _k1328 * _k283 + _k281 * _k1329;
-    let _k1331 = _k1328 * _k247 - _k1327 * _k249 - _k244 * _k1329;
-    let _k1332 = -(_k1328 * _k254) + _k255 * _k1329 + _k251 * _k1327;
-    let _k1333 = -(_k1097 * _k1193);
-    let _k1334 = 2.914324389 * _k63;
-    let _k1335 = -(0.0014853845 * _k1112);
-    let _k1336 = _k1121 * _k1111;
-    let _k1337 = -(_k1298 * _k15);
-    let _k1338 = _k1294 * _k16;
-    let _k1339 = _k19 * _k1152;
-    let _k1340 = -(_k1194 * _k18);
-    let _k1341 = base_wx * base_wy;
-    let _k1342 = base_vx * base_vy;
-    let _k1343 = _k22 * _k1064;
-    let _k1344 = -(_k1061 * _k21);
-    let _k1345 = -(_k1247 * _k974);
-    let _k1346 = -(0.0014853845 * _k998);
-    let _k1347 = _k997 * _k1233;
-    let _k1348 = -(_k847 * _k967);
-    let _k1349 = _k866 * _k965;
-    let _k1350 = 0.0014853845 * _k867;
-    let _k1351 = 0.0014853845 * _k753;
-    let _k1352 = _k752 * _k1080;
-    let _k1353 = -(_k1263 * _k756);
-    let _k1354 = -(_k12 * _k1248);
-    let _k1355 = _k1236 * _k13;
-    let _k1356 = base_mz
-        - ((_k1289 * _k19
-            + 0.0875 * (_k1333 + _k1334 + _k1335 + _k1336 + _k1284 + _k1285)
-            + _k1317 * _k12 - 0.1946 * (_k1337 + _k1338) + 0.1946 * (_k1339 + _k1340)
-            + _k15 * _k1095 - 0.00578574 * _k1341 + _k1278 * _k16 - 1.16115091 * _k1342
-            + 0.1946 * (_k1343 + _k1344) + 0.01938108 * _k1341 + _k13 * _k1315
-            + 0.0875 * (_k1313 + _k1334 + _k1345 + _k1346 + _k1347 + _k1314)
-            + _k21 * _k1292 + 1.16115091 * _k1342
-            - 0.0875 * (_k1334 + _k1348 + _k1301 + _k1349 + _k1350 + _k1302))
-            + (_k22 * _k1303
-                - 0.0875 * (_k1274 + _k1334 + _k1351 + _k1276 + _k1352 + _k1353)
-                + _k1222 * _k18 - 0.1946 * (_k1354 + _k1355)));
-    let _k1357 = _k1080 * _k795;
-    let _k1358 = -(_k1277 * _k756);
-    let _k1359 = -(7.02001578415e-5 * _k799);
-    let _k1360 = _k752 * _k1084;
-    let _k1361 = _k1262 * _k46;
-    let _k1362 = -(_k829 * _k1263);
-    let _k1363 = 0.014 * (_k1296 + _k1297);
-    let _k1364 = 0.0014853845 * _k797;
-    let _k1365 = _k47 * _k1271;
-    let _k1366 = tau_HL_HAA
-        - (_k1357 + _k1358 + _k1359 + _k1360 + _k1361 + _k1362 + _k1363 + _k1364
-            + _k1365);
-    let _k1367 = _k1366 - (-(_k842 * _k155) - _k840 * _k379 - _k386 * _k841);
-    let _k1368 = tau_HL_HFE
-        - ((_k1069 + _k1077 + _k1079 + _k764 + _k790 + _k1082 + _k811 + _k816 + _k1085
-            + _k817 + _k820 + _k1088 + _k1090 + _k1092 + _k1093 + _k1094) + (_k822));
-    let _k1369 = _k1368 - (-(_k168 * _k841) - _k155 * _k840 - _k159 * _k842);
-    let _k1370 = tau_FR_HFE
-        - ((_k1197 + _k1199 + _k1200 + _k1202 + _k1205 + _k1206 + _k1207 + _k1209
-            + _k1210 + _k1211 + _k1213 + _k1214 + _k1215 + _k1216 + _k1218 + _k1219)
-            + (_k1221));
-    let _k1371 = _k1370 - (-(_k275 * _k1331) - _k1332 * _k259 - _k280 * _k1330);
-    let _k1372 = -(0.0014853845 * _k1006);
-    let _k1373 = _k1312 * _k3;
-    let _k1374 = _k1005 * _k1233;
-    let _k1375 = -(_k1225 * _k1247);
-    let _k1376 = -(0.014 * (_k1244 + _k1246));
-    let _k1377 = -(_k974 * _k1311);
-    let _k1378 = _k997 * _k1316;
-    let _k1379 = _k4 * _k1309;
-    let _k1380 = 7.02001578415e-5 * _k1010;
-    let _k1381 = -(_k1372 + _k1373 + _k1374 + _k1375 + _k1376 + _k1377 + _k1378 + _k1379
-        + _k1380);
-    let _k1382 = tau_HR_HAA - _k542 * _k1030 - _k549 * _k1057 + _k1381;
-    let _k1383 = tau_FR_KFE
-        - (_k1197 + _k1200 + _k1202 + _k1207 + _k1209 + _k1211 + _k1214);
-    let _k1384 = -(-(_k487 * _k1330) - 0.0005426192213171667 * _k1332 - _k259 * _k1331)
-        + _k1383;
-    let _k1385 = _k1111 * _k1204;
-    let _k1386 = -(_k1116 * _k1193);
-    let _k1387 = -(_k1097 * _k1286);
-    let _k1388 = _k1121 * _k1157;
-    let _k1389 = -(0.014 * (_k1187 + _k1192));
-    let _k1390 = _k26 * _k1288;
-    let _k1391 = -(0.0001636201578415 * _k1162);
-    let _k1392 = -(0.0014853845 * _k1159);
-    let _k1393 = _k25 * _k1283;
-    let _k1394 = tau_FR_HAA
-        - (_k1385 + _k1386 + _k1387 + _k1388 + _k1389 + _k1390 + _k1391 + _k1392
-            + _k1393);
-    let _k1395 = _k1394 - (-(_k501 * _k1330) - _k1332 * _k487 - _k280 * _k1331);
-    let _k1396 = -(_k928 * _k569)
-        + (-(-(_k470 * _k842) - _k483 * _k1332 - _k476 * _k841 - _k417 * _k840
-            - _k472 * _k1331 - _k413 * _k1330) + _k1356) - _k843 * _k534 - _k365 * _k1367
-        - _k178 * _k1369 - _k250 * _k1371 - _k1382 * _k585 - _k970 * _k570
-        - _k317 * _k1057 - _k1384 * _k491 - _k533 * _k1030 - _k929 * _k584
-        - _k492 * _k1395;
-    let _k1397 = -(_k929 * _k364) - _k525 * _k970 - _k1057 * _k658
-        + (_k1318
-            - (-(_k496 * _k1330) - _k276 * _k1331 - _k840 * _k394 - _k1332 * _k489
-                - _k536 * _k841 - _k173 * _k842)) - _k1396 * _k587 - _k167 * _k843
-        - _k141 * _k1367 - _k1384 * _k257 - _k664 * _k1030 - _k1371 * _k285
-        - _k560 * _k1382 - _k1395 * _k284 - _k928 * _k341 - _k1369 * _k163;
-    let _k1398 = base_vy * base_vz;
-    let _k1399 = base_wy * base_wz;
-    let _k1400 = base_mx
-        - ((_k1385 + 0.0875 * _k1300 + _k943 + _k1357 + _k1358 + _k951
-            - 1.16115091 * _k1398 + _k1386 + _k1372 + _k952 + _k956 + _k1373 + _k1359
-            + _k1360 - 0.0875 * _k1196 + _k1387)
-            + (_k958 + _k1361 - 0.01938108 * _k1399 + _k1362 + _k1388 + _k1363 + _k1374
-                + _k1375 - 0.0875 * _k1250 + _k1364 + 0.0875 * _k1066
-                + 0.02476124 * _k1399 + 1.16115091 * _k1398 + _k1376 + _k1389 + _k1377)
-            + (_k959 + _k964 + _k966 + _k1378 + _k1379 + _k1365 + _k1390 + _k1391 + _k968
-                + _k1380 + _k1392 + _k1393));
-    let _k1401 = -(_k928 * _k598) - _k642 * _k1369 - _k677 * _k970 - _k1397 * _k671
-        - _k637 * _k1382 - _k1384 * _k628 - _k644 * _k1057
-        + (_k1400
-            - (-(_k842 * _k652) - _k638 * _k1331 - _k645 * _k841 - _k1332 * _k630
-                - _k632 * _k1330 - _k641 * _k840)) - _k640 * _k1367 - _k629 * _k1371
-        - _k1395 * _k627 - _k1030 * _k623 - _k929 * _k601 - _k1396 * _k656
-        - _k843 * _k610;
-    let _k1402 = base_fz
-        - (_k1062 + _k1153 + _k1237 + _k1295 + _k1299 + 1.16115091 * base_vy * base_wx
-            + _k1249 + _k1065 - 1.16115091 * base_vx * base_wy + _k1195
-            + 11.3908904271 * _k53);
-    let _k1403 = -(_k929 * _k735) - _k1396 * _k729 - _k718 * _k1395
-        + (_k1402
-            - (-(_k488 * _k1332) - _k535 * _k841 - _k387 * _k840 - _k1331 * _k263
-                - _k172 * _k842 - _k494 * _k1330)) - _k1369 * _k715 - _k928 * _k708
-        - _k732 * _k1382 - _k1057 * _k722 - _k714 * _k1367 - _k712 * _k1030
-        - _k1401 * _k734 - _k713 * _k843 - _k1371 * _k719 - _k1384 * _k717
-        - _k731 * _k1397 - _k711 * _k970;
-    let _k1404 = base_fy
-        - (-(1.16115091 * base_vz * base_wx) + _k1354 + _k1343 + _k1339 + _k1340 + _k1355
-            + 22.7817808542 * _k57 + _k1344 + 1.16115091 * base_vx * base_wz + _k1337
-            + _k1338);
-    let _k1405 = (-(_k697 * _k1057) - _k1403 * _k742 - _k1397 * _k706 - _k691 * _k1367
-        - _k1371 * _k592
-        + (_k1404
-            - (-(_k415 * _k840) + _k474 * _k841 + _k1332 * _k478 + _k469 * _k842
-                + _k471 * _k1331 - _k397 * _k1330)) - _k1382 * _k699 + _k1030 * _k687
-        - _k693 * _k1369 - _k689 * _k1384 - _k743 * _k1401 + _k928 * _k682
-        - _k970 * _k685 - _k929 * _k744 - _k692 * _k843 - _k1396 * _k745)
-        + (-(_k1395 * _k688));
-    let _k1406 = base_fx
-        - ((_k1333 + _k1274 + _k1313 + 22.7817808542 * _k63 + _k1334 + _k1334 + _k1334
-            + _k1334 + _k1351 + _k1276 + _k1345 + _k1346 + _k1335
-            + 1.16115091 * base_vz * base_wy + _k1348 - 1.16115091 * base_vy * base_wz)
-            + (_k1301 + _k1352 + _k1336 + _k1349 + _k1350 + _k1284 + _k1347 + _k1353
-                + _k1285 + _k1314 + _k1302));
-    let _k1407 = (-(_k603 * _k843) - _k1397 * _k669 - _k604 * _k1367 - _k680 * _k1401
-        - _k928 * _k615 - _k667 * _k1057 - _k1396 * _k621 - _k1030 * _k614
-        - _k605 * _k1369 - _k1371 * _k589 - _k1395 * _k590 - _k596 * _k970
-        - _k748 * _k1405
-        + (-(-(_k31 * _k1331) - _k473 * _k841 - _k49 * _k842 - _k1332 * _k479) + _k1406)
-        - _k588 * _k1384 - _k1403 * _k739) + (-(_k617 * _k1382) - _k594 * _k929);
-    let _k1408 = _k749 * _k1407;
-    let _k1409 = -(_k748 * _k1408) + _k747 * _k1405;
-    let _k1410 = _k1403 * _k737 - _k1409 * _k742 - _k739 * _k1408;
-    let _k1411 = _k1401 * _k679 - _k1409 * _k743 - _k1410 * _k734 - _k680 * _k1408;
-    let _k1412 = -(_k1409 * _k706) + _k1397 * _k665 - _k669 * _k1408 - _k731 * _k1410
-        - _k1411 * _k671;
-    let _k1413 = -(_k587 * _k1412) - _k1410 * _k729 - _k621 * _k1408 - _k1411 * _k656
-        + _k1396 * _k586 - _k1409 * _k745;
-    let _k1414 = -_k1332;
-    let _k1415 = _k1414 - _k1413 * _k491 - _k1410 * _k717 - _k588 * _k1408
-        - _k1412 * _k257 - _k1411 * _k628 - _k689 * _k1409;
-    let _k1416 = -_k1331;
-    let _k1417 = -(_k1412 * _k285) - _k250 * _k1413 - _k1409 * _k592 + _k1416
-        - _k629 * _k1411 - _k1410 * _k719 - _k589 * _k1408;
-    let _k1418 = -_k1330;
-    let _k1419 = _k1418 - _k590 * _k1408 - _k718 * _k1410 - _k1412 * _k284
-        - _k1411 * _k627 - _k492 * _k1413 - _k1409 * _k688;
-    let _k1420 = -(_k1415 * _k259 + _k275 * _k1417 + _k1410 * _k263 + _k638 * _k1411
-        + _k31 * _k1408 + _k280 * _k1419 + _k1412 * _k276 - _k471 * _k1409
-        + _k1413 * _k472) + _k1370;
-    let _k1421 = 0.0001647932655248012 + 4.5093845e-5 + _k504 + _k511 + _k578;
-    let _k1422 = _k519 + _k521 + _k523;
-    let _k1423 = -(_k1410 * _k711) - _k1409 * _k685 + _k517 * _k970 - _k677 * _k1411
-        - _k596 * _k1408 - _k1413 * _k570 - _k525 * _k1412;
-    let _k1424 = -(_k1409 * _k744) - _k594 * _k1408 + _k929 * _k363 - _k1410 * _k735
-        - _k516 * _k1423 - _k1412 * _k364 - _k1411 * _k601 - _k584 * _k1413;
-    let _k1425 = _k512 + _k513 + _k514;
-    let _k1426 = -(_k569 * _k1413) - _k615 * _k1408 + _k1409 * _k682 + _k289 * _k928
-        - _k1412 * _k341 - _k1411 * _k598 - _k1410 * _k708 - _k343 * _k1424
-        - _k509 * _k1423;
-    let _k1427 = _k529 + _k530 + _k531;
-    let _k1428 = _k928
-        - (_k508 * _k1423 + _k338 * _k1413 + _k328 * _k1408
-            + 0.0005426192213171667 * _k1426 + _k1411 * _k597 + _k1424 * _k327
-            + _k1412 * _k340 - _k1409 * _k330 + _k1410 * _k339);
-    let _k1429 = _k342 + _k346 + _k350 + _k355;
-    let _k1430 = _k357 + _k359 + _k361;
-    let _k1431 = _k512 + _k599 + _k513 + _k514;
-    let _k1432 = -(_k343 * _k1428) + (tau_FL_HFE + _k927)
-        - (_k1413 * _k1429 + _k1430 * _k1412 + _k1410 * _k358 + _k1431 * _k1411
-            - _k1409 * _k354 + _k41 * _k1408 + _k1425 * _k1423 + _k1424 * _k345
-            + _k1426 * _k327);
-    let _k1433 = -(_k1410 * _k518 + _k528 * _k1409 + _k1411 * _k1421 + _k1412 * _k1422
-        + _k1424 * _k1425 + _k1426 * _k508
-        + (0.0001647932655248012 + 4.5093845e-5 + _k504 + _k511) * _k1423
-        + _k1427 * _k1413) - _k516 * _k1432 + (tau_FL_HAA + _k969) - _k1428 * _k509;
-    let _k1434 = -_k841;
-    let _k1435 = -(_k167 * _k1412) - _k692 * _k1409 + _k1434 - _k1410 * _k713
-        - _k1411 * _k610 - _k1413 * _k534 - _k603 * _k1408;
-    let _k1436 = -_k840;
-    let _k1437 = _k1436 - _k1410 * _k714 - _k1409 * _k691 - _k1412 * _k141
-        - _k1413 * _k365 - _k640 * _k1411 - _k604 * _k1408;
-    let _k1438 = -_k842;
-    let _k1439 = -(_k605 * _k1408) - _k178 * _k1413 - _k1410 * _k715 - _k1412 * _k163
-        + _k1438 - _k1409 * _k693 - _k642 * _k1411;
-    let _k1440 = _k1366
-        - (_k415 * _k1409 + _k417 * _k1413 + _k1412 * _k394 + _k641 * _k1411
-            + _k386 * _k1435 + _k1437 * _k379 + _k1410 * _k387 + _k1439 * _k155);
-    let _k1441 = -(_k1409 * _k699) + _k552 * _k1382 - _k560 * _k1412 - _k1410 * _k732
-        - _k1413 * _k585 - _k617 * _k1408 - _k637 * _k1411;
-    let _k1442 = -(_k1411 * _k644) - _k1413 * _k317 - _k667 * _k1408 - _k1410 * _k722
-        - _k1412 * _k658 - _k1409 * _k697 - _k1441 * _k549 + _k292 * _k1057;
-    let _k1443 = -(_k712 * _k1410) - _k1442 * _k290 - _k614 * _k1408 - _k1412 * _k664
-        - _k1413 * _k533 + _k1409 * _k687 + _k289 * _k1030 - _k1441 * _k542
-        - _k1411 * _k623;
-    let _k1444 = _k307 + _k309 + _k314 + _k315;
-    let _k1445 = _k561 + _k565 + _k566;
-    let _k1446 = _k1394
-        - (_k1410 * _k494 + _k1415 * _k487 + _k413 * _k1413 + _k1411 * _k632
-            + _k1412 * _k496 + _k280 * _k1417 + _k501 * _k1419 + _k1409 * _k397);
-    let _k1447 = _k1383
-        - (_k479 * _k1408 + _k483 * _k1413 + 0.0005426192213171667 * _k1415
-            + _k1411 * _k630 - _k1409 * _k478 + _k1417 * _k259 + _k1410 * _k488
-            + _k487 * _k1419 + _k1412 * _k489);
-    let _k1448 = -(0.0005426192213171667 * _k1443 + _k295 * _k1408 + _k1411 * _k622
-        + _k541 * _k1441 + _k1410 * _k321 + _k288 * _k1442 - _k294 * _k1409
-        + _k322 * _k1412 + _k303 * _k1413) + _k1030;
-    let _k1449 = _k634 + _k545 + _k546 + _k547;
-    let _k1450 = _k318 + _k320 + _k324;
-    let _k1451 = _k545 + _k546 + _k547;
-    let _k1452 = tau_HR_HFE + _k1056 - _k1448 * _k290
-        - (_k1411 * _k1449 - _k1409 * _k313 + _k11 * _k1408 + _k1413 * _k1444
-            + _k1412 * _k1450 + _k288 * _k1443 + _k1441 * _k1451 + _k308 * _k1442
-            + _k1410 * _k323);
-    let _k1453 = _k1368
-        - (_k1412 * _k173 + _k49 * _k1408 + _k1439 * _k159 + _k1413 * _k470
-            + _k1410 * _k172 + _k1437 * _k155 + _k1435 * _k168 - _k1409 * _k469
-            + _k1411 * _k652);
-    let _k1454 = 0.0001647932655248012 + 4.5093845e-5 + _k580 + _k544 + _k551;
-    let _k1455 = _k554 + _k556 + _k558;
-    let _k1456 = tau_HR_HAA + _k1381
-        - (_k1441 * (0.0001647932655248012 + 4.5093845e-5 + _k544 + _k551)
-            + _k1411 * _k1454 + _k1412 * _k1455 + _k1442 * _k1451 + _k1409 * _k564
-            + _k553 * _k1410 + _k1413 * _k1445 + _k541 * _k1443) - _k1448 * _k542
-        - _k549 * _k1452;
-    let _k1457 = -(_k1411 * _k645 + 0.0005426192213171667 * _k1435 - _k1409 * _k474
-        + _k476 * _k1413 + _k473 * _k1408 + _k386 * _k1437 + _k1439 * _k168
-        + _k535 * _k1410 + _k1412 * _k536) + _k823;
-    let _k1458 = -(_k250 * _k1420) - _k570 * _k1433 - _k365 * _k1440
-        + (_k1356
-            - ((_k1415 * _k483 + _k1411 * _k651 + _k476 * _k1435 + _k303 * _k1443
-                + _k1412 * _k468 + _k1439 * _k470 - _k1408 * _k51 + _k1427 * _k1423
-                + _k472 * _k1417 + _k417 * _k1437 + _k703 * _k1409 + _k338 * _k1426
-                + _k1444 * _k1442 + _k1424 * _k1429 + _k1413 * _k583 + _k1441 * _k1445)
-                + (_k413 * _k1419))) - _k492 * _k1446 - _k491 * _k1447 - _k584 * _k1432
-        - _k317 * _k1452 - _k569 * _k1428 - _k178 * _k1453 - _k1456 * _k585
-        - _k1457 * _k534 - _k1448 * _k533;
-    let _k1459 = -(_k1420 * _k285) - _k1452 * _k658 - _k167 * _k1457 - _k1432 * _k364
-        - _k1453 * _k163 - _k257 * _k1447 - _k560 * _k1456 - _k587 * _k1458
-        - _k525 * _k1433 - _k141 * _k1440 - _k1428 * _k341 - _k1448 * _k664
-        - _k1446 * _k284
-        + (_k1318
-            - ((_k1411 * _k655 + _k666 * _k1408 + _k1412 * _k663 + _k1441 * _k1455
-                + _k496 * _k1419 + _k1439 * _k173 + _k1415 * _k489 + _k322 * _k1443
-                + _k276 * _k1417 + _k1422 * _k1423 + _k1426 * _k340 + _k1430 * _k1424
-                + _k1413 * _k468 + _k1450 * _k1442 + _k1435 * _k536 + _k1437 * _k394)
-                + (-(_k703 * _k1410))));
-    let _k1460 = -(_k677 * _k1433) - _k656 * _k1458 - _k1448 * _k623 - _k628 * _k1447
-        - _k629 * _k1420 - _k601 * _k1432 - _k644 * _k1452
-        + (-((_k1426 * _k597 + _k638 * _k1417 + _k1410 * _k51 + _k622 * _k1443
-            + _k1412 * _k655 + _k1413 * _k651 + _k1431 * _k1424 + _k1439 * _k652
-            + _k1411 * _k676 + _k1441 * _k1454 + _k641 * _k1437 + _k1421 * _k1423
-            + _k1435 * _k645 - _k1409 * _k666 + _k1415 * _k630 + _k632 * _k1419)
-            + (_k1449 * _k1442)) + _k1400) - _k1457 * _k610 - _k637 * _k1456
-        - _k1446 * _k627 - _k671 * _k1459 - _k642 * _k1453 - _k1428 * _k598
-        - _k640 * _k1440;
-    let _k1461 = -(_k729 * _k1458) - _k722 * _k1452 - _k714 * _k1440 - _k734 * _k1460
-        - _k1453 * _k715 - _k713 * _k1457 - _k732 * _k1456 - _k1420 * _k719
-        - _k1447 * _k717 - _k712 * _k1448 - _k735 * _k1432
-        + (_k1402
-            - (2.50000279 * _k1410 + _k1426 * _k339 + _k553 * _k1441 + _k1437 * _k387
-                + _k1417 * _k263 + _k535 * _k1435 + _k1443 * _k321 + _k1442 * _k323
-                + _k1411 * _k51 + _k518 * _k1423 + _k358 * _k1424 - _k703 * _k1412
-                + _k494 * _k1419 + _k172 * _k1439 + _k1415 * _k488)) - _k718 * _k1446
-        - _k711 * _k1433 - _k708 * _k1428 - _k731 * _k1459;
-    let _k1462 = (-(_k1461 * _k742) - _k697 * _k1452 - _k1458 * _k745
-        + (_k1404
-            - (_k703 * _k1413 + _k1441 * _k564 - _k1415 * _k478 - _k1435 * _k474
-                - _k354 * _k1424 + _k415 * _k1437 + _k397 * _k1419 + _k528 * _k1423
-                - _k313 * _k1442 - _k469 * _k1439 - _k294 * _k1443 - _k471 * _k1417
-                + 2.50000279 * _k1409 - _k1426 * _k330 - _k1411 * _k666))
-        - _k1420 * _k592 - _k744 * _k1432 - _k689 * _k1447 - _k1446 * _k688
-        - _k1456 * _k699 - _k743 * _k1460 - _k691 * _k1440 + _k1428 * _k682
-        - _k1453 * _k693 - _k685 * _k1433 + _k1448 * _k687 - _k692 * _k1457)
-        + (-(_k1459 * _k706));
-    let _k1463 = (-(_k615 * _k1428) - _k667 * _k1452 - _k605 * _k1453 - _k596 * _k1433
-        - _k590 * _k1446 - _k617 * _k1456 - _k588 * _k1447 - _k748 * _k1462
-        - _k1457 * _k603 - _k1448 * _k614 - _k594 * _k1432 - _k621 * _k1458
-        - _k739 * _k1461 - _k680 * _k1460 - _k604 * _k1440
-        + (_k1406
-            - (_k1426 * _k328 + _k41 * _k1424 + 2.50000279 * _k1408 + _k31 * _k1417
-                + _k11 * _k1442 - _k1413 * _k51 + _k49 * _k1439 + _k1412 * _k666
-                + _k1415 * _k479 + _k295 * _k1443 + _k473 * _k1435)))
-        + (-(_k669 * _k1459) - _k1420 * _k589);
-    let _k1464 = _k1463 * _k749;
-    let _k1465 = _k747 * _k1462 - _k1464 * _k748;
-    let _k1466 = _k737 * _k1461 - _k739 * _k1464 - _k1465 * _k742;
-    let _k1467 = -(_k734 * _k1466) - _k1465 * _k743 + _k679 * _k1460 - _k680 * _k1464;
-    let _k1468 = -(_k669 * _k1464) - _k731 * _k1466 - _k1465 * _k706 + _k665 * _k1459
-        - _k1467 * _k671;
-    let _k1469 = -(_k729 * _k1466) - _k621 * _k1464 - _k587 * _k1468 + _k586 * _k1458
-        - _k1467 * _k656 - _k1465 * _k745;
-    let _k1470 = _k1413 + _k1469;
-    let _k1471 = -(_k1465 * _k685) - _k711 * _k1466 - _k525 * _k1468 - _k570 * _k1469
-        - _k596 * _k1464 + _k517 * _k1433 - _k677 * _k1467;
-    let _k1472 = -(_k594 * _k1464) - _k516 * _k1471 - _k1465 * _k744 - _k584 * _k1469
-        - _k735 * _k1466 + _k363 * _k1432 - _k1468 * _k364 - _k1467 * _k601;
-    let _k1473 = _k1426
-        + (-(_k708 * _k1466) - _k509 * _k1471 - _k615 * _k1464 - _k569 * _k1469
-            - _k1468 * _k341 + _k1465 * _k682 + _k289 * _k1428 - _k1467 * _k598
-            - _k1472 * _k343);
-    let _k1474 = _k1464 + _k1408;
-    let _k1475 = _k1409 + _k1465;
-    let _k1476 = _k1467 + _k1411;
-    let _k1477 = _k1412 + _k1468;
-    let _k1478 = _k1410 + _k1466;
-    let _k1479 = -(_k1474 * _k603) - _k692 * _k1475 + _k1434 - _k1476 * _k610
-        - _k534 * _k1470 - _k167 * _k1477 - _k1478 * _k713;
-    let _k1480 = _k1472 + _k1424;
-    let _k1481 = -(_k250 * _k1470) - _k589 * _k1474 - _k1477 * _k285 + _k1416
-        - _k1478 * _k719 - _k592 * _k1475 - _k629 * _k1476;
-    let _k1482 = _k1414 - _k491 * _k1470 - _k1476 * _k628 - _k257 * _k1477
-        - _k1478 * _k717 - _k588 * _k1474 - _k689 * _k1475;
-    let _k1483 = -(_k1477 * _k163) - _k693 * _k1475 - _k605 * _k1474 - _k178 * _k1470
-        + _k1438 - _k642 * _k1476 - _k1478 * _k715;
-    let _k1484 = -(_k732 * _k1466) - _k617 * _k1464 - _k1469 * _k585 - _k560 * _k1468
-        - _k1465 * _k699 - _k1467 * _k637 + _k552 * _k1456;
-    let _k1485 = _k292 * _k1452 - _k317 * _k1469 - _k1468 * _k658 - _k549 * _k1484
-        - _k1465 * _k697 - _k722 * _k1466 - _k667 * _k1464 - _k1467 * _k644;
-    let _k1486 = _k1485 + _k1442;
-    let _k1487 = -(_k1468 * _k664) + _k1465 * _k687 - _k1484 * _k542 - _k712 * _k1466
-        - _k1464 * _k614 - _k1467 * _k623 - _k1485 * _k290 + _k289 * _k1448
-        - _k533 * _k1469 + _k1443;
-    let _k1488 = -(_k51 * _k1470) + _k1473 * _k328 + _k473 * _k1479 - _k1406
-        + _k666 * _k1477 + _k1480 * _k41 + 2.50000279 * _k1474 + _k31 * _k1481
-        + _k479 * _k1482 + _k49 * _k1483 + _k11 * _k1486 + _k1487 * _k295;
-    let _k1489 = _k2 * _k1488;
-    let _k1490 = _k1436 - _k640 * _k1476 - _k691 * _k1475 - _k365 * _k1470
-        - _k1478 * _k714 - _k141 * _k1477 - _k604 * _k1474;
-    let _k1491 = -_k823 + _k476 * _k1470 + _k1477 * _k536 + _k1476 * _k645
-        + _k168 * _k1483 - _k1475 * _k474 + _k1490 * _k386 + _k535 * _k1478
-        + 0.0005426192213171667 * _k1479 + _k473 * _k1474;
-    let _k1492 = _k1477 * _k394 - _k1366 + _k1478 * _k387 + _k1490 * _k379
-        + _k1479 * _k386 + _k415 * _k1475 + _k641 * _k1476 + _k417 * _k1470
-        + _k155 * _k1483;
-    let _k1493 = _k1441 + _k1484;
-    let _k1494 = _k1471 + _k1423;
-    let _k1495 = -(_k492 * _k1470) + _k1418 - _k284 * _k1477 - _k627 * _k1476
-        - _k718 * _k1478 - _k590 * _k1474 - _k688 * _k1475;
-    let _k1496 = -(_k294 * _k1487) - _k469 * _k1483 + _k1493 * _k564 - _k1404
-        + _k703 * _k1470 - _k1480 * _k354 - _k478 * _k1482 - _k471 * _k1481
-        - _k1479 * _k474 - _k313 * _k1486 - _k1473 * _k330 - _k1476 * _k666
-        + _k1494 * _k528 + _k415 * _k1490 + _k1495 * _k397 + 2.50000279 * _k1475;
-    let _k1497 = 2.0 * _k57 * _k1496;
-    let _k1498 = (_k1450 * _k1486 + _k655 * _k1476 + _k1495 * _k496 + _k173 * _k1483
-        + _k663 * _k1477 + _k1493 * _k1455 + _k276 * _k1481 + _k1473 * _k340 - _k1318
-        + _k322 * _k1487 + _k489 * _k1482 + _k1490 * _k394 + _k1479 * _k536
-        + _k666 * _k1474 + _k1430 * _k1480 + _k1494 * _k1422)
-        + (-(_k703 * _k1478) + _k468 * _k1470);
-    let _k1499 = (_k472 * _k1481 + _k417 * _k1490 - _k1356 + _k303 * _k1487
-        + _k1480 * _k1429 + _k1427 * _k1494 + _k468 * _k1477 - _k1474 * _k51
-        + _k1495 * _k413 + _k483 * _k1482 + _k1473 * _k338 + _k1444 * _k1486
-        + _k583 * _k1470 + _k1493 * _k1445 + _k476 * _k1479 + _k470 * _k1483)
-        + (_k1476 * _k651 + _k703 * _k1475);
-    let _k1500 = 2.0 * _k1488 * _k63;
-    let _k1501 = _k1490 * _k155 - _k469 * _k1475 + _k1479 * _k168 + _k173 * _k1477
-        + _k1478 * _k172 + _k49 * _k1474 + _k159 * _k1483 - _k1368 + _k470 * _k1470
-        + _k1476 * _k652;
-    let _k1502 = _k1487 * _k321 + _k1481 * _k263 - _k703 * _k1477 + _k1476 * _k51
-        + _k1473 * _k339 + _k172 * _k1483 + _k535 * _k1479 + _k553 * _k1493
-        + _k1494 * _k518 + _k358 * _k1480 + _k323 * _k1486 + _k1490 * _k387
-        + _k1495 * _k494 + _k488 * _k1482 + 2.50000279 * _k1478 - _k1402;
-    let _k1503 = _k1502 * _k53;
-    let _k1504 = (-_k1400 + _k638 * _k1481 + _k1482 * _k630 + _k641 * _k1490
-        + _k1493 * _k1454 + _k1478 * _k51 + _k1479 * _k645 + _k1431 * _k1480
-        + _k1449 * _k1486 + _k651 * _k1470 + _k1494 * _k1421 + _k1487 * _k622
-        + _k1473 * _k597 + _k1483 * _k652 - _k666 * _k1475 + _k1495 * _k632)
-        + (_k655 * _k1477 + _k1476 * _k676);
-    let _k1505 = _k114 * _k1491 + _k1492 * _k124 + _k1497 + _k1498 * _k138
-        + _k176 * _k1499 + _k1500 + _k119 * _k1501 + _k1503 + _k1504 * _k609;
-    let _k1506 = 2.0 * _k2 * _k63;
-    let _k1507 = 2.0 * _k81 * _k53;
-    let _k1508 = 4.0 * _k57 * _k80;
-    let _k1509 = _k1506 + _k1507 + _k1508 + _k609 * _k626 + _k138 * _k256
-        + _k176 * _k209;
-    let _k1510 = 4.0 * _k57 * _k57;
-    let _k1511 = 4.0 * _k63 * _k63;
-    let _k1512 = _k53 * _k53;
-    let _k1513 = 1.0
-        / (_k138 * _k138 + _k114 * _k114 + _k1510 + _k609 * _k609 + _k176 * _k176
-            + _k1511 + _k124 * _k124 + _k119 * _k119 + _k1512);
-    let _k1514 = _k1509 * _k1513;
-    let _k1515 = 4.0 * _k97 * _k81;
-    let _k1516 = 2.0 * _k2 * _k101;
-    let _k1517 = 2.0 * _k98 * _k80;
-    let _k1518 = 4.0 * _k101 * _k63;
-    let _k1519 = 2.0 * _k97 * _k53;
-    let _k1520 = 2.0 * _k57 * _k98;
-    let _k1521 = _k1518 + _k138 * _k96 + _k1519 + _k125 * _k114 + _k176 * _k175 + _k1520
-        + _k119 * _k129 + _k124 * _k127 + _k607 * _k609;
-    let _k1522 = _k1515 + _k1516 + _k256 * _k96 + _k1517 + _k209 * _k175
-        - _k1521 * _k1514 + _k607 * _k626;
-    let _k1523 = 4.0 * _k97 * _k97;
-    let _k1524 = _k1521 * _k1513;
-    let _k1525 = 4.0 * _k101 * _k101;
-    let _k1526 = _k98 * _k98;
-    let _k1527 = 1.0
-        / (_k96 * _k96 + _k1523 + _k127 * _k127 - _k1524 * _k1521 + _k175 * _k175
-            + _k1525 + _k125 * _k125 + _k1526 + _k129 * _k129 + _k607 * _k607);
-    let _k1528 = _k1522 * _k1527;
-    let _k1529 = _k1496 * _k98;
-    let _k1530 = 2.0 * _k97 * _k1502;
-    let _k1531 = 2.0 * _k101 * _k1488;
-    let _k1532 = _k1498 * _k96 + _k129 * _k1501 + _k1492 * _k127 - _k1505 * _k1524
-        + _k125 * _k1491 + _k1499 * _k175 + _k1504 * _k607 + _k1529 + _k1530 + _k1531;
-    let _k1533 = _k2 * _k2;
-    let _k1534 = 4.0 * _k80 * _k80;
-    let _k1535 = _k119 * _k117 + _k1506 + _k139 * _k138 + _k1507 + _k114 * _k121
-        + _k124 * _k131 + _k608 * _k609 + _k1508 + _k176 * _k177;
-    let _k1536 = _k1513 * _k1535;
-    let _k1537 = _k608 * _k607 + _k1515 + _k1516 + _k177 * _k175 + _k129 * _k117
-        + _k127 * _k131 + _k125 * _k121 + _k1517 + _k139 * _k96 - _k1521 * _k1536;
-    let _k1538 = _k1537 * _k1527;
-    let _k1539 = 4.0 * _k81 * _k81;
-    let _k1540 = 1.0
-        / (_k177 * _k177 + _k608 * _k608 + _k121 * _k121 + _k117 * _k117 + _k1533
-            + _k1534 + _k131 * _k131 - _k1536 * _k1535 - _k1537 * _k1538 + _k139 * _k139
-            + _k1539);
-    let _k1541 = _k253 * _k138 + _k1518 + _k1519 + _k625 * _k609 + _k1520
-        + _k176 * _k246;
-    let _k1542 = _k1541 * _k1513;
-    let _k1543 = _k1523 + _k1525 + _k253 * _k96 + _k625 * _k607 + _k1526
-        - _k1521 * _k1542 + _k246 * _k175;
-    let _k1544 = _k177 * _k246 + _k1515 + _k1516 + _k1517 - _k1538 * _k1543
-        + _k253 * _k139 + _k608 * _k625 - _k1542 * _k1535;
-    let _k1545 = _k1540 * _k1544;
-    let _k1546 = _k1510 + _k1511 + _k176 * _k248 + _k138 * _k252 + _k624 * _k609
-        + _k1512;
-    let _k1547 = _k1513 * _k1546;
-    let _k1548 = _k1518 - _k1521 * _k1547 + _k1519 + _k248 * _k175 + _k1520
-        + _k96 * _k252 + _k624 * _k607;
-    let _k1549 = -(_k1547 * _k1535) + _k139 * _k252 + _k1506 + _k1507 - _k1548 * _k1538
-        + _k177 * _k248 + _k1508 + _k624 * _k608;
-    let _k1550 = _k1540 * _k1549;
-    let _k1551 = _k1548 * _k1527;
-    let _k1552 = 1.0
-        / (_k232 * _k232 + _k1510 + _k624 * _k624 - _k1550 * _k1549 - _k1547 * _k1546
-            + _k1511 - _k1548 * _k1551 + _k227 * _k227 + _k248 * _k248 + _k238 * _k238
-            + _k252 * _k252 + _k1512);
-    let _k1553 = _k1518 + _k237 * _k238 + _k1519 + _k232 * _k230 + _k227 * _k234
-        - _k1551 * _k1543 + _k1520 - _k1550 * _k1544 - _k1542 * _k1546 + _k624 * _k625
-        + _k248 * _k246 + _k253 * _k252;
-    let _k1554 = _k1552 * _k1553;
-    let _k1555 = _k1527 * _k1543;
-    let _k1556 = 1.0
-        / (_k237 * _k237 + _k1523 + _k1525 - _k1545 * _k1544 + _k1526 + _k234 * _k234
-            + _k253 * _k253 - _k1541 * _k1542 + _k230 * _k230 - _k1554 * _k1553
-            + _k625 * _k625 - _k1555 * _k1543 + _k246 * _k246);
-    let _k1557 = _k139 * _k256 + _k1533 + _k1534 + _k177 * _k209 - _k1536 * _k1509
-        + _k1539 + _k608 * _k626 - _k1538 * _k1522;
-    let _k1558 = _k1540 * _k1557;
-    let _k1559 = _k232 * _k242 + _k256 * _k252 + _k1506 + _k1507 + _k209 * _k248
-        - _k1550 * _k1557 - _k1509 * _k1547 + _k624 * _k626 + _k1508 + _k227 * _k240
-        - _k1522 * _k1551 + _k212 * _k238;
-    let _k1560 = _k1559 * _k1552;
-    let _k1561 = _k1515 + _k1516 + _k242 * _k230 + _k209 * _k246 - _k1544 * _k1558
-        + _k240 * _k234 - _k1528 * _k1543 + _k1517 + _k625 * _k626 - _k1509 * _k1542
-        + _k212 * _k237 - _k1553 * _k1560 + _k253 * _k256;
-    let _k1562 = _k1556 * _k1561;
-    let _k1563 = _k280 * _k1481 + _k487 * _k1482 + _k397 * _k1475 - _k1394
-        + _k1495 * _k501 + _k496 * _k1477 + _k1476 * _k632 + _k1478 * _k494
-        + _k413 * _k1470;
-    let _k1564 = _k638 * _k1476 + _k31 * _k1474 - _k471 * _k1475 + _k472 * _k1470
-        + _k259 * _k1482 + _k276 * _k1477 + _k1478 * _k263 + _k1495 * _k280
-        + _k275 * _k1481 - _k1370;
-    let _k1565 = 2.0 * _k81 * _k1502;
-    let _k1566 = 2.0 * _k1496 * _k80;
-    let _k1567 = _k1499 * _k177 + _k1489 - _k1505 * _k1536 + _k1501 * _k117
-        + _k608 * _k1504 - _k1538 * _k1532 + _k1498 * _k139 + _k1565 + _k121 * _k1491
-        + _k1566 + _k1492 * _k131;
-    let _k1568 = _k1495 * _k487 - _k478 * _k1475 + _k479 * _k1474 + _k259 * _k1481
-        + _k1476 * _k630 + 0.0005426192213171667 * _k1482 + _k489 * _k1477
-        + _k483 * _k1470 - _k1383 + _k488 * _k1478;
-    let _k1569 = -(_k1532 * _k1551) - _k1505 * _k1547 - _k1550 * _k1567 + _k1497
-        + _k624 * _k1504 + _k1499 * _k248 + _k227 * _k1568 + _k232 * _k1563
-        + _k1498 * _k252 + _k238 * _k1564 + _k1500 + _k1503;
-    let _k1570 = _k230 * _k1563 + _k237 * _k1564 - _k1545 * _k1567 - _k1555 * _k1532
-        - _k1505 * _k1542 + _k1529 - _k1569 * _k1554 + _k625 * _k1504 + _k1530
-        + _k234 * _k1568 + _k1499 * _k246 + _k1531 + _k253 * _k1498;
-    let _k1571 = (_k1489 - _k1505 * _k1514 + _k1504 * _k626 - _k1528 * _k1532
-        - _k1562 * _k1570 - _k1569 * _k1560 + _k1565 + _k242 * _k1563 + _k240 * _k1568
-        + _k1566 + _k212 * _k1564 + _k1499 * _k209 - _k1567 * _k1558 + _k1498 * _k256)
-        * (1.0
-            / (_k626 * _k626 + _k240 * _k240 + _k1533 + _k1534 - _k1522 * _k1528
-                - _k1559 * _k1560 - _k1514 * _k1509 + _k212 * _k212 - _k1557 * _k1558
-                + _k209 * _k209 + _k256 * _k256 + _k242 * _k242 - _k1562 * _k1561
-                + _k1539));
-    let _k1572 = _k1570 * _k1556 - _k1562 * _k1571;
-    let _k1573 = -(_k1572 * _k1554) - _k1571 * _k1560 + _k1569 * _k1552;
-    let _k1574 = -(_k1572 * _k1545) - _k1571 * _k1558 + _k1540 * _k1567
-        - _k1550 * _k1573;
-    let _k1575 = -(_k1574 * _k1538) - _k1572 * _k1555 - _k1573 * _k1551 + _k1532 * _k1527
-        - _k1571 * _k1528;
-    _out[0] = _k1571;
-    _out[1] = _k1572;
-    _out[2] = _k1573;
-    _out[3] = _k1574;
-    _out[4] = _k1575;
-    _out[5] = -(_k1547 * _k1573) + _k1505 * _k1513 - _k1572 * _k1542 - _k1514 * _k1571
-        - _k1574 * _k1536 - _k1524 * _k1575;
+    let _k792 = _k17 * _k791;
+    let _k793 = 0.000615720268358608 * _k20;
+    let _k794 = 2.0 * (1.113370774032678e-5 + _k793);
+    let _k795 = _k20 * _k20;
+    let _k796 = _k19 * _k19;
+    let _k797 = 0.001016268074265175 + 0.0013868999621022783 + _k794
+        + 0.0005446477058047093 * _k795 + 5.03848448754259e-6 * _k796;
+    let _k798 = _k792 - _k16 * _k797;
+    let _k799 = _k16 * _k791;
+    let _k800 = -(0.000615720268358608 * _k20);
+    let _k801 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k794 + _k800 + _k800
+        + 0.0005446477058047093 * _k796 + 5.03848448754259e-6 * _k795;
+    let _k802 = -_k799 + _k17 * _k801;
+    let _k803 = _k17 * _k798 + _k16 * _k802;
+    let _k804 = -(0.0086740799087429 * _k4);
+    let _k805 = _k17 * _k775 - _k16 * _k773;
+    let _k806 = -(_k805 * _k3);
+    let _k807 = _k804 + _k806;
+    let _k808 = -(0.1946 * _k807);
+    let _k809 = _k788 - _k803 * _k3 + _k808;
+    let _k810 = -(_k198 * _k219) + _k172 * _k218;
+    let _k811 = _k172 * _k209 - _k219 * _k204;
+    let _k812 = -(_k198 * _k209) + _k204 * _k218;
+    let _k813 = 1.0 / (-(_k202 * _k810) + _k811 * _k56 + _k812 * _k174);
+    let _k814 = (-(_k202 * _k218) + _k56 * _k209) * _k813;
+    let _k815 = _k490 + 0.16 * _k470 + _k491 + _k509;
+    let _k816 = _k503 - _k17 * _k493 + _k505 - 0.014 * _k448;
+    let _k817 = _k496 + _k498 - 0.014 * _k457 + _k16 * _k493;
+    let _k818 = -(0.16 * _k481) + _k482 + 0.008 * _k460 + _k483;
+    let _k819 = _k470 * _k815 + _k514 + _k816 * _k20 + _k19 * _k817 - _k481 * _k818
+        - 0.008 * _k461;
+    let _k820 = _k466 + _k468 - 0.008 * _k470;
+    let _k821 = -(_k820 * _k470) + _k452 + 0.16 * _k461 + _k478 + _k460 * _k818;
+    let _k822 = -(0.16 * _k497) - _k460 * _k815 + _k502 + _k817 * _k20 + 0.008 * _k489
+        - _k816 * _k19 + _k481 * _k820;
+    let _k823 = _k819 * _k47 + _k43 * _k821 + _k822 * (_k46 * _k20 - _k38 * _k19);
+    let _k824 = _k22 * _k819 + _k822 * (_k21 * _k20 - _k19 * _k18) + _k821 * _k8;
+    let _k825 = _k813 * (-(_k198 * _k202) + _k56 * _k204);
+    let _k826 = _k812 * _k813;
+    let _k827 = _k167 * _k819 + _k822 * (-(_k19 * _k163) + _k20 * _k166) + _k821 * _k160;
+    let _k828 = _k814 * _k823 - _k824 * _k825 + _k826 * _k827;
+    let _k829 = -_k774 - _k776;
+    let _k830 = _k4 * _k829;
+    let _k831 = -(_k16 * _k785) + 0.014 * _k805 + _k17 * _k780;
+    let _k832 = _k831 * _k3;
+    let _k833 = -_k832;
+    let _k834 = -1.113370774032678e-5;
+    let _k835 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k834
+        + _k834 + _k794;
+    let _k836 = -(0.1946 * _k830) + _k833 + _k4 * _k835;
+    let _k837 = _k813 * (-(_k198 * _k174) + _k172 * _k56);
+    let _k838 = (-(_k174 * _k218) + _k56 * _k219) * _k813;
+    let _k839 = _k813 * _k810;
+    let _k840 = _k824 * _k837 - _k823 * _k838 - _k839 * _k827;
+    let _k841 = _k136 * _k124 - _k138 * _k126;
+    let _k842 = -(_k126 * _k133) + _k124 * _k131;
+    let _k843 = _k136 * _k133 - _k138 * _k131;
+    let _k844 = 1.0 / (-(_k841 * _k181) + _k842 * _k182 + _k843 * _k180);
+    let _k845 = (_k180 * _k133 - _k124 * _k181) * _k844;
+    let _k846 = 0.014 * _k351 + _k381 - _k77 * _k374 + _k383;
+    let _k847 = _k365 + _k367 + 0.008 * _k355;
+    let _k848 = _k374 * _k76 + 0.014 * _k353 + _k377 + _k378;
+    let _k849 = _k343 + _k358 + 0.16 * _k355 + _k344;
+    let _k850 = -(_k846 * _k79) + _k370 * _k847 + _k80 * _k848 + _k371 - _k849 * _k357
+        - 0.16 * _k361 - 0.008 * _k356;
+    let _k851 = -(0.16 * _k370) + _k389 + _k390 - 0.008 * _k357;
+    let _k852 = -(_k355 * _k847) + _k657 + _k357 * _k851 + _k658 + 0.16 * _k394;
+    let _k853 = _k846 * _k80 - _k851 * _k370 + _k848 * _k79 + _k392 + _k849 * _k355
+        + 0.008 * _k394;
+    let _k854 = _k850 * (-(_k81 * _k79) + _k78 * _k80) + _k852 * _k69 + _k853 * _k82;
+    let _k855 = _k853 * _k111 + _k850 * (-(_k110 * _k79) + _k109 * _k80) + _k114 * _k852;
+    let _k856 = (-(_k126 * _k181) + _k131 * _k180) * _k844;
+    let _k857 = _k850 * (_k98 * _k80 - _k89 * _k79) + _k853 * _k99 + _k852 * _k92;
+    let _k858 = _k842 * _k844;
+    let _k859 = _k845 * _k854 - _k855 * _k856 + _k857 * _k858;
+    let _k860 = 0.0086740799087429 * _k66;
+    let _k861 = 2.0453744565e-6 - 0.0038482516772413 * _k79;
+    let _k862 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k80;
+    let _k863 = -(_k861 * _k76) + _k77 * _k862;
+    let _k864 = -(_k863 * _k65);
+    let _k865 = _k860 + _k864;
+    let _k866 = 0.1946 * _k865;
+    let _k867 = 5.03848448754259e-6 * _k80;
+    let _k868 = 0.000615720268358608 * _k80;
+    let _k869 = 2.0 * (1.113370774032678e-5 + _k868);
+    let _k870 = -(0.000615720268358608 * _k80);
+    let _k871 = _k79 * _k79;
+    let _k872 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k867 * _k80 + _k869 + _k870
+        + _k870 + 0.0005446477058047093 * _k871;
+    let _k873 = 0.0005446477058047093 * _k80;
+    let _k874 = 1.609852873477455e-7 + _k867 * _k79 - _k873 * _k79
+        - 0.000615720268358608 * _k79;
+    let _k875 = _k76 * _k874;
+    let _k876 = _k77 * _k872 - _k875;
+    let _k877 = 0.001016268074265175 + 0.0013868999621022783 + _k80 * _k873 + _k869
+        + 5.03848448754259e-6 * _k871;
+    let _k878 = _k77 * _k874;
+    let _k879 = -(_k877 * _k76) + _k878;
+    let _k880 = _k76 * _k876 + _k77 * _k879;
+    let _k881 = 0.00014411702531268668 * _k80;
+    let _k882 = 3.3497340042275575e-5 * _k80;
+    let _k883 = 0.000273082574122304 + 0.0002730308797879413 + _k881 + _k882;
+    let _k884 = _k883 * _k76;
+    let _k885 = _k77 * _k861;
+    let _k886 = _k862 * _k76;
+    let _k887 = 3.3497340042275575e-5 * _k79;
+    let _k888 = 0.00014411702531268668 * _k79;
+    let _k889 = _k887 + _k783 + _k888;
+    let _k890 = _k889 * _k77;
+    let _k891 = -7.02001578415e-5 + _k884 - 0.014 * (_k885 + _k886) + _k890;
+    let _k892 = _k66 * _k891;
+    let _k893 = _k866 - _k65 * _k880 + _k892;
+    let _k894 = (-(_k174 * _k204) + _k172 * _k202) * _k813;
+    let _k895 = _k811 * _k813;
+    let _k896 = (-(_k174 * _k209) + _k202 * _k219) * _k813;
+    let _k897 = -(_k824 * _k894) + _k895 * _k827 + _k896 * _k823;
+    let _k898 = 0.0005426192213171667 + _k793;
+    let _k899 = 0.0038482516772413 * _k17 * _k19 + 0.0038482516772413 * _k16 * _k20;
+    let _k900 = _k899 * _k4;
+    let _k901 = -(0.0038482516772413 * _k17 * _k20) + 0.0038482516772413 * _k16 * _k19;
+    let _k902 = _k777 + _k778;
+    let _k903 = _k782 + _k784;
+    let _k904 = 0.014 * _k901 + _k17 * _k902 - _k903 * _k16;
+    let _k905 = _k4 * _k898 - 0.1946 * _k900 - _k904 * _k3;
+    let _k906 = _k887 + _k888;
+    let _k907 = _k881 + _k882;
+    let _k908 = 0.0038482516772413 * _k76 * _k79 - 0.0038482516772413 * _k77 * _k80;
+    let _k909 = -(_k906 * _k76) + _k77 * _k907 - 0.014 * _k908;
+    let _k910 = 0.0005426192213171667 + _k868;
+    let _k911 = 0.0038482516772413 * _k80 * _k76 + 0.0038482516772413 * _k77 * _k79;
+    let _k912 = _k911 * _k66;
+    let _k913 = -(_k65 * _k909) + _k66 * _k910 + 0.1946 * _k912;
+    let _k914 = (_k136 * _k181 - _k131 * _k182) * _k844;
+    let _k915 = (_k138 * _k181 - _k133 * _k182) * _k844;
+    let _k916 = _k843 * _k844;
+    let _k917 = -(_k914 * _k855) + _k854 * _k915 + _k916 * _k857;
+    let _k918 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k834
+        + _k834 + _k869;
+    let _k919 = -(_k889 * _k76) - 0.014 * _k863 + _k77 * _k883;
+    let _k920 = _k919 * _k65;
+    let _k921 = -_k920;
+    let _k922 = -_k885 - _k886;
+    let _k923 = _k922 * _k66;
+    let _k924 = _k918 * _k66 + _k921 + 0.1946 * _k923;
+    let _k925 = _k841 * _k844;
+    let _k926 = (_k138 * _k180 - _k124 * _k182) * _k844;
+    let _k927 = (_k136 * _k180 - _k126 * _k182) * _k844;
+    let _k928 = -(_k925 * _k857) - _k926 * _k854 + _k855 * _k927;
+    let _k929 = base_my
+        - (-(0.02476124 * _k226) - 0.1946 * _k325 + _k66 * _k428 - 0.1946 * _k531
+            + _k557 * _k4 + 0.1946 * _k650 - _k680 * _k65 - _k691 * _k3
+            - 1.16115091 * _k692 + _k231 * _k717 + 0.1946 * _k725 - _k230 * _k735
+            + 0.00578574 * _k226 - _k560 * _k753 + 1.16115091 * _k692 + _k772 * _k561)
+        - (-(_k809 * _k828) - _k836 * _k840 - _k859 * _k893 - _k897 * _k905
+            - _k913 * _k917 - _k924 * _k928);
+    let _k930 = _k895 * _k57 + 2.0 * _k896 * _k31 - 2.0 * _k12 * _k894;
+    let _k931 = -(2.0 * _k31 * _k838) - _k57 * _k839 + 2.0 * _k12 * _k837;
+    let _k932 = _k826 * _k57 + 2.0 * _k814 * _k31 - 2.0 * _k12 * _k825;
+    let _k933 = -(0.014 * _k829);
+    let _k934 = _k933 + _k781 + _k786;
+    let _k935 = _k805 - _k930 * _k898 - _k931 * _k835 - _k932 * _k934;
+    let _k936 = -(2.0 * _k59 * _k839) - 2.0 * _k35 * _k838 + _k7 * _k837;
+    let _k937 = 0.0005446477058047093 * _k265;
+    let _k938 = -(0.000615720268358608 * _k266);
+    let _k939 = _k266 * _k266;
+    let _k940 = 0.000615720268358608 * _k266;
+    let _k941 = 2.0 * (1.113370774032678e-5 + _k940);
+    let _k942 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k937 * _k265 + _k938 + _k938
+        + 5.03848448754259e-6 * _k939 + _k941;
+    let _k943 = 5.03848448754259e-6 * _k265;
+    let _k944 = 1.609852873477455e-7 + _k266 * _k943 - _k937 * _k266
+        - 0.000615720268358608 * _k265;
+    let _k945 = _k228 * _k944;
+    let _k946 = _k227 * _k942 + _k945;
+    let _k947 = _k227 * _k946;
+    let _k948 = 0.00014411702531268668 * _k265;
+    let _k949 = 3.3497340042275575e-5 * _k265;
+    let _k950 = _k948 + _k949;
+    let _k951 = _k228 * _k950;
+    let _k952 = 0.00014411702531268668 * _k266;
+    let _k953 = 3.3497340042275575e-5 * _k266;
+    let _k954 = _k952 + _k953;
+    let _k955 = _k227 * _k954;
+    let _k956 = 0.0038482516772413 * _k227 * _k266 + 0.0038482516772413 * _k228 * _k265;
+    let _k957 = 0.014 * _k956;
+    let _k958 = _k951 + _k955 + _k957;
+    let _k959 = 1.0 / 0.0005426192213171667;
+    let _k960 = _k959 * _k958;
+    let _k961 = _k227 * _k944;
+    let _k962 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k939 + _k941 + _k943 * _k265;
+    let _k963 = _k961 + _k228 * _k962;
+    let _k964 = _k228 * _k963;
+    let _k965 = _k948 + _k783 + _k949;
+    let _k966 = _k228 * _k965;
+    let _k967 = 2.0453744565e-6 - 0.0038482516772413 * _k265;
+    let _k968 = _k228 * _k967;
+    let _k969 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k266;
+    let _k970 = _k227 * _k969;
+    let _k971 = -_k968 - _k970;
+    let _k972 = 0.014 * _k971;
+    let _k973 = 0.0005426192213171667 + _k940;
+    let _k974 = 0.000273082574122304 + 0.0002730308797879413 + _k952 + _k953;
+    let _k975 = _k227 * _k974;
+    let _k976 = _k966 + _k972 - _k973 * _k960 + _k975;
+    let _k977 = _k959 * _k973;
+    let _k978 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k834 + _k834
+            - _k977 * _k973 + _k941);
+    let _k979 = _k976 * _k978;
+    let _k980 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 + _k947 - _k958 * _k960 + _k964
+            - _k976 * _k979);
+    let _k981 = -(_k227 * _k967);
+    let _k982 = _k969 * _k228;
+    let _k983 = 0.0038482516772413 * _k227 * _k265 - 0.0038482516772413 * _k228 * _k266;
+    let _k984 = _k981 + _k982 - _k977 * _k983;
+    let _k985 = _k984 * _k978;
+    let _k986 = -(_k985 * _k976) - _k983 * _k960;
+    let _k987 = _k980 * _k986;
+    let _k988 = _k956 * _k231;
+    let _k989 = _k951 + _k955 + 0.0875 * _k988 + _k957;
+    let _k990 = _k959 * _k989;
+    let _k991 = _k231 * _k971;
+    let _k992 = 0.0875 * _k991;
+    let _k993 = _k966 + _k992 + _k972 - _k973 * _k990 + _k975;
+    let _k994 = _k978 * _k993;
+    let _k995 = 0.0086740799087429 * _k231;
+    let _k996 = _k981 + _k982;
+    let _k997 = -(_k996 * _k230);
+    let _k998 = _k995 + _k997;
+    let _k999 = 0.0875 * _k998;
+    let _k1000 = 0.0001647932655248012 + 4.5093845e-5 - _k958 * _k990 + _k947
+        - _k976 * _k994 + _k964 + _k999;
+    let _k1001 = _k916 * _k57 + 2.0 * _k31 * _k915 - 2.0 * _k914 * _k12;
+    let _k1002 = _k57 * _k858 + 2.0 * _k845 * _k31 - 2.0 * _k12 * _k856;
+    let _k1003 = _k76 * _k907;
+    let _k1004 = 0.014 * _k911;
+    let _k1005 = _k77 * _k906;
+    let _k1006 = _k1003 + _k1004 + _k1005;
+    let _k1007 = -(_k925 * _k57) + 2.0 * _k12 * _k927 - 2.0 * _k926 * _k31;
+    let _k1008 = -(0.0005426192213171667 * _k1001) + _k908 - _k1002 * _k1006
+        - _k1007 * _k910;
+    let _k1009 = -(_k914 * _k139) + _k179 * _k916 + _k140 * _k915;
+    let _k1010 = 0.014 * _k922;
+    let _k1011 = _k1010 + _k884 + _k890;
+    let _k1012 = _k872 * _k76 + _k878;
+    let _k1013 = _k1012 * _k76;
+    let _k1014 = _k875 + _k77 * _k877;
+    let _k1015 = _k77 * _k1014;
+    let _k1016 = 0.0001647932655248012 + 4.5093845e-5 + _k1013 + _k1015;
+    let _k1017 = -(_k1006 * _k1001) - _k1007 * _k1011 - _k1002 * _k1016;
+    let _k1018 = _k178 * _k858 - _k105 * _k856 + _k127 * _k845;
+    let _k1019 = _k829 * _k3;
+    let _k1020 = _k4 * _k831;
+    let _k1021 = 0.0875 * _k805 - 0.1946 * _k1019 + _k1020 + _k835 * _k3;
+    let _k1022 = _k899 * _k3;
+    let _k1023 = -(0.1946 * _k1022) + 0.0875 * _k901 + _k4 * _k904 + _k898 * _k3;
+    let _k1024 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k578;
+    let _k1025 = _k559 * _k1024;
+    let _k1026 = -2.0453744565e-6 - 0.0038482516772413 * _k577;
+    let _k1027 = -(_k1026 * _k558);
+    let _k1028 = _k1025 + _k1027;
+    let _k1029 = -(_k1028 * _k560);
+    let _k1030 = -(0.0086740799087429 * _k561);
+    let _k1031 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k1029 + _k860 + _k804 + _k995 + _k1030 + _k806 + _k997 + _k864;
+    let _k1032 = -_k1031;
+    let _k1033 = _k863 * _k66;
+    let _k1034 = -(0.0086740799087429 * _k65) - _k1033;
+    let _k1035 = _k65 * _k891;
+    let _k1036 = _k66 * _k880 - 0.1946 * _k1034 + _k1035;
+    let _k1037 = _k805 * _k4;
+    let _k1038 = 0.0086740799087429 * _k3 - _k1037;
+    let _k1039 = _k787 * _k3;
+    let _k1040 = 0.1946 * _k1038 + _k4 * _k803 + _k1039;
+    let _k1041 = _k911 * _k65;
+    let _k1042 = -(0.0875 * _k908) + 0.1946 * _k1041 + _k65 * _k910 + _k66 * _k909;
+    let _k1043 = _k919 * _k66;
+    let _k1044 = _k922 * _k65;
+    let _k1045 = _k918 * _k65 + _k1043 + 0.1946 * _k1044 - 0.0875 * _k863;
+    let _k1046 = -(_k931 * _k1021) - _k930 * _k1023 + _k1032 - _k1036 * _k1002
+        - _k1040 * _k932 - _k1042 * _k1001 - _k1007 * _k1045;
+    let _k1047 = 0.000615720268358608 * _k578;
+    let _k1048 = 0.0005426192213171667 + _k1047;
+    let _k1049 = _k959 * _k1048;
+    let _k1050 = 2.0 * (1.113370774032678e-5 + _k1047);
+    let _k1051 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k834 + _k834
+            - _k1048 * _k1049 + _k1050);
+    let _k1052 = 0.0038482516772413 * _k578 * _k558 + 0.0038482516772413 * _k577 * _k559;
+    let _k1053 = _k1052 * _k560;
+    let _k1054 = -(0.0038482516772413 * _k578 * _k559)
+        + 0.0038482516772413 * _k577 * _k558;
+    let _k1055 = -(3.3497340042275575e-5 * _k577);
+    let _k1056 = -(0.00014411702531268668 * _k577);
+    let _k1057 = _k1055 + _k1056;
+    let _k1058 = -(3.3497340042275575e-5 * _k578);
+    let _k1059 = -(0.00014411702531268668 * _k578);
+    let _k1060 = _k1058 + _k1059;
+    let _k1061 = 0.014 * _k1054 - _k558 * _k1057 + _k559 * _k1060;
+    let _k1062 = 0.1946 * _k1053 + _k1048 * _k560 + 0.0875 * _k1054 + _k1061 * _k561;
+    let _k1063 = -0.000273082574122304 + _k1058 + _k1059 + _k779;
+    let _k1064 = _k1055 + _k783 + _k1056;
+    let _k1065 = _k559 * _k1063 + 0.014 * _k1028 - _k558 * _k1064;
+    let _k1066 = _k1065 * _k561;
+    let _k1067 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k834
+        + _k834 + _k1050;
+    let _k1068 = _k1067 * _k560;
+    let _k1069 = _k558 * _k1024;
+    let _k1070 = _k1026 * _k559;
+    let _k1071 = -_k1069 - _k1070;
+    let _k1072 = _k1071 * _k560;
+    let _k1073 = 0.1946 * _k1072;
+    let _k1074 = 0.0875 * _k1028;
+    let _k1075 = -(_k1062 * _k1049) + _k1066 + _k1068 + _k1073 + _k1074;
+    let _k1076 = _k1051 * _k1075;
+    let _k1077 = _k1025 + _k1027 - _k1054 * _k1049;
+    let _k1078 = -(_k914 * _k105) + _k178 * _k916 + _k127 * _k915;
+    let _k1079 = -(0.0875 * _k996);
+    let _k1080 = _k956 * _k230;
+    let _k1081 = _k228 * _k954 - 0.014 * _k983 - _k227 * _k950;
+    let _k1082 = _k230 * _k973 - 0.0875 * _k983 - 0.1946 * _k1080 + _k231 * _k1081;
+    let _k1083 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k834
+        + _k834 + _k941;
+    let _k1084 = _k230 * _k1083;
+    let _k1085 = -(_k227 * _k965) + _k228 * _k974 - 0.014 * _k996;
+    let _k1086 = _k1085 * _k231;
+    let _k1087 = _k230 * _k971;
+    let _k1088 = -(0.1946 * _k1087);
+    let _k1089 = _k1079 - _k1082 * _k977 + _k1084 + _k1086 + _k1088;
+    let _k1090 = -(0.014 * _k899);
+    let _k1091 = _k16 * _k902;
+    let _k1092 = _k903 * _k17;
+    let _k1093 = _k1090 + _k1091 + _k1092;
+    let _k1094 = -(_k931 * _k898) - 0.0005426192213171667 * _k930 - _k932 * _k1093
+        + _k901;
+    let _k1095 = _k896 * _k177 + _k895 * _k104 - _k210 * _k894;
+    let _k1096 = _k959 * _k1054;
+    let _k1097 = _k959 * _k983;
+    let _k1098 = -(0.014 * _k1052);
+    let _k1099 = _k559 * _k1057;
+    let _k1100 = _k558 * _k1060;
+    let _k1101 = _k1098 + _k1099 + _k1100;
+    let _k1102 = -(0.014 * _k1071);
+    let _k1103 = _k559 * _k1064;
+    let _k1104 = _k558 * _k1063;
+    let _k1105 = -(_k1101 * _k1049) + _k1102 + _k1103 + _k1104;
+    let _k1106 = _k1105 * _k1051;
+    let _k1107 = _k577 * _k577;
+    let _k1108 = _k578 * _k578;
+    let _k1109 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k1107 + 0.0005446477058047093 * _k1108 + _k1050;
+    let _k1110 = _k577 * _k578;
+    let _k1111 = -(0.0005446477058047093 * _k1110) - 0.000615720268358608 * _k577 + _k790
+        + 5.03848448754259e-6 * _k1110;
+    let _k1112 = _k1111 * _k559;
+    let _k1113 = -(_k558 * _k1109) + _k1112;
+    let _k1114 = _k1111 * _k558;
+    let _k1115 = -(0.000615720268358608 * _k578);
+    let _k1116 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k1108
+        + _k1115 + _k1115 + 0.0005446477058047093 * _k1107 + _k1050;
+    let _k1117 = -_k1114 + _k1116 * _k559;
+    let _k1118 = _k1113 * _k559 + _k558 * _k1117;
+    let _k1119 = _k1118 * _k561;
+    let _k1120 = 0.0086740799087429 * _k560;
+    let _k1121 = _k1028 * _k561;
+    let _k1122 = -_k1121;
+    let _k1123 = _k1120 + _k1122;
+    let _k1124 = -(0.1946 * _k1123);
+    let _k1125 = _k959 * _k1062;
+    let _k1126 = 7.02001578415e-5 + 0.014 * (_k1070 + _k1069) + _k1103 + _k1104;
+    let _k1127 = _k1126 * _k560;
+    let _k1128 = -(_k1106 * _k1075) + _k1119 + _k1124 - _k1101 * _k1125 + _k1127;
+    let _k1129 = _k959 * _k1101;
+    let _k1130 = _k1116 * _k558 + _k1112;
+    let _k1131 = _k1130 * _k558;
+    let _k1132 = _k1114 + _k559 * _k1109;
+    let _k1133 = _k1132 * _k559;
+    let _k1134 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k1101 * _k1129 + _k1131
+            - _k1105 * _k1106 + _k1133);
+    let _k1135 = -(_k1101 * _k1096) - _k1106 * _k1077;
+    let _k1136 = _k1134 * _k1135;
+    let _k1137 = _k996 * _k231;
+    let _k1138 = -_k1137;
+    let _k1139 = -(0.0086740799087429 * _k230);
+    let _k1140 = _k1138 + _k1139;
+    let _k1141 = 0.1946 * _k1140;
+    let _k1142 = -(_k227 * _k962) + _k945;
+    let _k1143 = -_k961 + _k228 * _k942;
+    let _k1144 = _k228 * _k1142 + _k227 * _k1143;
+    let _k1145 = _k1144 * _k231;
+    let _k1146 = 0.0001636201578415 - 0.014 * (_k968 + _k970) + _k966 + _k975;
+    let _k1147 = _k230 * _k1146;
+    let _k1148 = _k1141 + _k1145 + _k1147 - _k1082 * _k960 - _k1089 * _k979;
+    let _k1149 = _k980 * _k1148;
+    let _k1150 = _k863 - _k1007 * _k918 - _k1002 * _k1011 - _k1001 * _k910;
+    let _k1151 = _k105 * _k927 - _k127 * _k926 - _k178 * _k925;
+    let _k1152 = -(_k104 * _k839) + _k210 * _k837 - _k177 * _k838;
+    let _k1153 = -(_k210 * _k825) + _k177 * _k814 + _k826 * _k104;
+    let _k1154 = _k799 + _k17 * _k797;
+    let _k1155 = _k1154 * _k17;
+    let _k1156 = _k792 + _k16 * _k801;
+    let _k1157 = _k16 * _k1156;
+    let _k1158 = 0.0001647932655248012 + 4.5093845e-5 + _k1155 + _k1157;
+    let _k1159 = -(_k934 * _k931) - _k930 * _k1093 - _k932 * _k1158;
+    let _k1160 = -(_k1017 * _k1018) + _k1046 - _k1076 * _k1077 - _k1008 * _k1078
+        - _k985 * _k1089 - _k1094 * _k1095 - _k1062 * _k1096 - _k1082 * _k1097
+        - _k1128 * _k1136 - _k1149 * _k986 - _k1150 * _k1151 - _k1152 * _k935
+        - _k1153 * _k1159;
+    let _k1161 = _k959 * _k1082;
+    let _k1162 = _k1040 - _k1095 * _k1093 - _k1152 * _k934 - _k1153 * _k1158;
+    let _k1163 = -(_k1152 * _k835) + _k1021 - _k1153 * _k934 - _k1095 * _k898;
+    let _k1164 = -(_k910 * _k1078) - _k1018 * _k1011 + _k1045 - _k1151 * _k918;
+    let _k1165 = _k1023 - _k1153 * _k1093 - 0.0005426192213171667 * _k1095
+        - _k1152 * _k898;
+    let _k1166 = _k1036 - _k1151 * _k1011 - _k1018 * _k1016 - _k1006 * _k1078;
+    let _k1167 = 0.01169101578415 + _k885 + _k886;
+    let _k1168 = 0.0875 * _k865;
+    let _k1169 = 2.0 * (-(0.1946 * _k1167) + _k1168);
+    let _k1170 = 0.0001647932655248012 + 0.001346088624323094 + _k228 * _k1143
+        - _k227 * _k1142;
+    let _k1171 = _k1085 * _k230;
+    let _k1172 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k834 + _k834 + _k941;
+    let _k1173 = -0.01169101578415 + _k774 + _k776;
+    let _k1174 = -(0.0875 * _k807);
+    let _k1175 = 2.0 * (0.1946 * _k1173 + _k1174);
+    let _k1176 = 0.0001647932655248012 + 0.001346088624323094 + _k77 * _k876
+        - _k879 * _k76;
+    let _k1177 = _k1065 * _k560;
+    let _k1178 = 0.0001647932655248012 + 0.001346088624323094 + _k559 * _k1117
+        - _k1113 * _k558;
+    let _k1179 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k834 + _k834 + _k869;
+    let _k1180 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k834 + _k834 + _k794;
+    let _k1181 = -0.01169101578415 + _k968 + _k970;
+    let _k1182 = 2.0 * (0.1946 * _k1181 + _k999);
+    let _k1183 = _k1029 + _k1030;
+    let _k1184 = -(0.0875 * _k1183);
+    let _k1185 = 0.01169101578415 + _k1070 + _k1069;
+    let _k1186 = 2.0 * (_k1184 - 0.1946 * _k1185);
+    let _k1187 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k834 + _k834 + _k1050;
+    let _k1188 = 0.0001647932655248012 + 0.001346088624323094 - _k16 * _k798
+        + _k17 * _k802;
+    let _k1189 = -(_k1042 * _k1078)
+        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+            + 0.0152379451915677 + 0.02476124 + _k1169
+            + (_k1170 * _k231 + _k1171) * _k231 + (_k1172 * _k230 + _k1086) * _k230
+            + _k1175 + _k66 * (_k1176 * _k66 + _k920) + (_k1177 + _k1178 * _k561) * _k561
+            + _k65 * (_k1043 + _k65 * _k1179) + (_k1180 * _k3 + _k1020) * _k3 + _k1182
+            + _k1186 + (_k1066 + _k1187 * _k560) * _k560)
+            + (_k4 * (_k832 + _k4 * _k1188))) - _k1152 * _k1021 - _k1151 * _k1045
+        - _k1153 * _k1040 - _k1023 * _k1095 - _k1036 * _k1018;
+    let _k1190 = _k1089 * _k978;
+    let _k1191 = _k1042 - _k1018 * _k1006 - _k1151 * _k910
+        - 0.0005426192213171667 * _k1078;
+    let _k1192 = _k1134 * _k1128;
+    let _k1193 = 1.0
+        / (-(_k1082 * _k1161) - _k1153 * _k1162 - _k1149 * _k1148 - _k1152 * _k1163
+            - _k1151 * _k1164 - _k1095 * _k1165 - _k1018 * _k1166 + _k1189
+            - _k1190 * _k1089 - _k1191 * _k1078 - _k1128 * _k1192 - _k1076 * _k1075
+            - _k1062 * _k1125);
+    let _k1194 = _k1160 * _k1193;
+    let _k1195 = _k1052 * _k561;
+    let _k1196 = _k1098 - 0.0875 * _k1195 + _k1099 + _k1100;
+    let _k1197 = _k959 * _k1196;
+    let _k1198 = _k190 * _k814 - _k212 * _k825 + _k826 * _k53;
+    let _k1199 = _k190 * _k896 + _k895 * _k53 - _k212 * _k894;
+    let _k1200 = _k212 * _k837 - _k839 * _k53 - _k190 * _k838;
+    let _k1201 = _k1090 - 0.0875 * _k900 + _k1091 + _k1092;
+    let _k1202 = -(_k1198 * _k1093) - 0.0005426192213171667 * _k1199 - _k1200 * _k898
+        + _k1201;
+    let _k1203 = 0.0001647932655248012 + 4.5093845e-5 + _k1155 + _k1157 + _k1174;
+    let _k1204 = -(_k1158 * _k1198) - _k1199 * _k1093 + _k1203 - _k1200 * _k934;
+    let _k1205 = _k1071 * _k561;
+    let _k1206 = -(0.0875 * _k1205);
+    let _k1207 = -(_k1048 * _k1197) + _k1206 + _k1102 + _k1103 + _k1104;
+    let _k1208 = 0.0001647932655248012 + 4.5093845e-5 - _k1106 * _k1207 + _k1184 + _k1131
+        + _k1133 - _k1101 * _k1197;
+    let _k1209 = _k1134 * _k1208;
+    let _k1210 = -(0.0875 * _k830) + _k933 + _k781 + _k786;
+    let _k1211 = _k1210 - _k934 * _k1198 - _k1200 * _k835 - _k1199 * _k898;
+    let _k1212 = _k179 * _k858 - _k139 * _k856 + _k845 * _k140;
+    let _k1213 = 0.0001647932655248012 + 4.5093845e-5 + _k1013 + _k1015 + _k1168;
+    let _k1214 = _k139 * _k927 - _k926 * _k140 - _k179 * _k925;
+    let _k1215 = -(_k1212 * _k1016) + _k1213 - _k1006 * _k1009 - _k1214 * _k1011;
+    let _k1216 = _k1051 * _k1207;
+    let _k1217 = 0.0875 * _k912 + _k1003 + _k1004 + _k1005;
+    let _k1218 = -(_k1214 * _k910) - 0.0005426192213171667 * _k1009 - _k1212 * _k1006
+        + _k1217;
+    let _k1219 = _k1130 * _k559 - _k1132 * _k558;
+    let _k1220 = _k77 * _k1012 - _k1014 * _k76;
+    let _k1221 = 0.0086740799087429 * _k230;
+    let _k1222 = _k1221 + _k1137;
+    let _k1223 = _k946 * _k228 - _k227 * _k963;
+    let _k1224 = 0.0086740799087429 * _k65;
+    let _k1225 = _k1033 + _k1224;
+    let _k1226 = -(0.0086740799087429 * _k560);
+    let _k1227 = _k1121 + _k1226;
+    let _k1228 = -(0.0086740799087429 * _k3);
+    let _k1229 = _k1228 + _k1037;
+    let _k1230 = _k17 * _k1156 - _k16 * _k1154;
+    let _k1231 = _k1219 * _k561 + _k66 * _k1220 - 0.1946 * _k1222 + _k1147
+        + _k1223 * _k231 + 0.1946 * _k1225 + 0.1946 * _k1227 + _k1039 + _k1127
+        - 0.1946 * _k1229 + _k1230 * _k4 + _k1035;
+    let _k1232 = -(_k1200 * _k1021) - _k1214 * _k1045 - _k1023 * _k1199 - _k1036 * _k1212
+        - _k1040 * _k1198 + _k1231 - _k1042 * _k1009;
+    let _k1233 = 0.0875 * _k923 + _k1010 + _k884 + _k890;
+    let _k1234 = -(_k1212 * _k1011) - _k1009 * _k910 - _k1214 * _k918 + _k1233;
+    let _k1235 = -(_k1062 * _k1197) - _k1202 * _k1095 - _k1153 * _k1204 - _k1209 * _k1128
+        - _k1082 * _k990 - _k1152 * _k1211 - _k1018 * _k1215 - _k1216 * _k1075
+        - _k1149 * _k1000 - _k1078 * _k1218 + _k1232 - _k1089 * _k994 - _k1234 * _k1151;
+    let _k1236 = -(0.1946 * _k998);
+    let _k1237 = 0.1946 * _k1183;
+    let _k1238 = _k1126 * _k561;
+    let _k1239 = _k231 * _k1146;
+    let _k1240 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k1173 + _k788 + _k1236 + _k1237 - _k1219 * _k560
+        + _k1238 - 0.0875 * _k1181 + _k866 - _k65 * _k1220 + _k808 + 0.0875 * _k1185
+        + _k1239) + (-(_k1223 * _k230) - 0.0875 * _k1167 + _k892 - _k1230 * _k3);
+    let _k1241 = -(_k1199 * _k905) + _k1240 - _k809 * _k1198 - _k1212 * _k893
+        - _k1214 * _k924 - _k1009 * _k913 - _k1200 * _k836;
+    let _k1242 = _k826 * _k64 + _k814 * _k176 - _k211 * _k825;
+    let _k1243 = _k102 * _k927 - _k183 * _k925 - _k926 * _k120;
+    let _k1244 = _k231 * _k1083;
+    let _k1245 = -(0.1946 * _k991);
+    let _k1246 = -_k1171;
+    let _k1247 = -(_k230 * _k1081) + _k231 * _k973 - 0.1946 * _k988;
+    let _k1248 = _k959 * _k1247;
+    let _k1249 = _k1244 + _k1245 + _k1246 - _k1248 * _k973;
+    let _k1250 = -(_k1144 * _k230);
+    let _k1251 = -(_k1249 * _k979) + _k1236 - _k1247 * _k960 + _k1250 + _k1239;
+    let _k1252 = _k980 * _k1251;
+    let _k1253 = _k211 * _k837 - _k64 * _k839 - _k176 * _k838;
+    let _k1254 = -(_k914 * _k102) + _k120 * _k915 + _k183 * _k916;
+    let _k1255 = -(_k102 * _k856) + _k845 * _k120 + _k183 * _k858;
+    let _k1256 = -(_k1255 * _k1011) - _k918 * _k1243 - _k1254 * _k910 + _k924;
+    let _k1257 = _k896 * _k176 - _k211 * _k894 + _k895 * _k64;
+    let _k1258 = -(_k1257 * _k898) + _k836 - _k934 * _k1242 - _k835 * _k1253;
+    let _k1259 = _k1067 * _k561;
+    let _k1260 = -_k1177;
+    let _k1261 = 0.1946 * _k1195 + _k1048 * _k561 - _k1061 * _k560;
+    let _k1262 = 0.1946 * _k1205;
+    let _k1263 = _k1259 + _k1260 - _k1261 * _k1049 + _k1262;
+    let _k1264 = _k1249 * _k978;
+    let _k1265 = -(_k1255 * _k1016) - _k1011 * _k1243 - _k1254 * _k1006 + _k893;
+    let _k1266 = _k4 * _k1180 + _k833;
+    let _k1267 = -(_k1178 * _k560) + _k1066;
+    let _k1268 = -(_k1170 * _k230) + _k1086;
+    let _k1269 = _k1172 * _k231 + _k1246;
+    let _k1270 = _k921 + _k66 * _k1179;
+    let _k1271 = _k1043 - _k1176 * _k65;
+    let _k1272 = -(_k1188 * _k3) + _k1020;
+    let _k1273 = _k1260 + _k1187 * _k561;
+    let _k1274 = _k1266 * _k3 - 0.0875 * _k1225 - 0.0875 * _k1222 + _k1267 * _k561
+        + _k1268 * _k231 + _k230 * _k1269 + 0.0875 * _k1227 + _k65 * _k1270
+        + _k1271 * _k66 + 0.0875 * _k1229 + _k4 * _k1272 + _k1273 * _k560;
+    let _k1275 = -(_k1040 * _k1242) - _k1036 * _k1255 + _k1274 - _k1045 * _k1243
+        - _k1021 * _k1253 - _k1254 * _k1042 - _k1023 * _k1257;
+    let _k1276 = -(_k898 * _k1253) - _k1242 * _k1093 + _k905
+        - 0.0005426192213171667 * _k1257;
+    let _k1277 = -(_k1257 * _k1093) + _k809 - _k934 * _k1253 - _k1158 * _k1242;
+    let _k1278 = -(_k910 * _k1243) - 0.0005426192213171667 * _k1254 - _k1255 * _k1006
+        + _k913;
+    let _k1279 = -(_k1118 * _k560);
+    let _k1280 = _k1237 + _k1238 - _k1261 * _k1129 - _k1106 * _k1263 + _k1279;
+    let _k1281 = _k1134 * _k1280;
+    let _k1282 = -(_k1256 * _k1151) - _k1152 * _k1258 - _k1076 * _k1263 - _k1082 * _k1248
+        - _k1089 * _k1264 - _k1018 * _k1265 + _k1275 - _k1276 * _k1095 - _k1153 * _k1277
+        - _k1252 * _k1148 - _k1261 * _k1125 - _k1078 * _k1278 - _k1281 * _k1128;
+    let _k1283 = _k1235 * _k1193;
+    let _k1284 = _k1241 - _k1242 * _k1204 - _k1234 * _k1243 - _k1252 * _k1000
+        - _k1249 * _k994 - _k1247 * _k990 - _k1253 * _k1211 - _k1254 * _k1218
+        - _k1282 * _k1283 - _k1261 * _k1197 - _k1216 * _k1263 - _k1202 * _k1257
+        - _k1281 * _k1208 - _k1255 * _k1215;
+    let _k1285 = _k1051 * _k1263;
+    let _k1286 = 0.0875 * _k807;
+    let _k1287 = -(0.0875 * _k865);
+    let _k1288 = -(0.0875 * _k998);
+    let _k1289 = 0.0875 * _k1183;
+    let _k1290 = -(_k809 * _k1242)
+        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+            + 0.0126752990150052 + 0.01938108 + _k1169 - _k1272 * _k3 + _k1286 + _k1286
+            - _k1267 * _k560 + _k1266 * _k4 + _k1175 + _k231 * _k1269 - _k1268 * _k230
+            + _k1287 + _k1287)
+            + (-(_k1271 * _k65) + _k1182 + _k1186 + _k66 * _k1270 + _k1288 + _k1288
+                + _k1289 + _k1289 + _k1273 * _k561)) - _k1254 * _k913 - _k836 * _k1253
+        - _k1255 * _k893 - _k905 * _k1257 - _k924 * _k1243;
+    let _k1291 = _k959 * _k1261;
+    let _k1292 = _k1282 * _k1193;
+    let _k1293 = 1.0
+        / (-(_k1263 * _k1285) - _k1281 * _k1280 - _k1255 * _k1265 - _k1254 * _k1278
+            + _k1290 - _k1249 * _k1264 - _k1253 * _k1258 - _k1247 * _k1248
+            - _k1252 * _k1251 - _k1261 * _k1291 - _k1277 * _k1242 - _k1276 * _k1257
+            - _k1282 * _k1292 - _k1256 * _k1243);
+    let _k1294 = _k1228 + _k1033 + _k1221 + _k1121 + _k1037 + _k1224 + _k1226 + _k1137;
+    let _k1295 = -(_k931 * _k836) - _k930 * _k905 - _k932 * _k809 - _k1002 * _k893
+        - _k1007 * _k924 + _k1294 - _k1001 * _k913;
+    let _k1296 = _k1051 * _k1077;
+    let _k1297 = -(_k1282 * _k1194) - _k1017 * _k1255 + _k1295 - _k1094 * _k1257
+        - _k1252 * _k986 - _k983 * _k1248 - _k1261 * _k1096 - _k935 * _k1253
+        - _k1150 * _k1243 - _k1254 * _k1008 - _k1159 * _k1242 - _k985 * _k1249
+        - _k1136 * _k1280 - _k1296 * _k1263;
+    let _k1298 = _k1293 * _k1297;
+    let _k1299 = -(_k1210 * _k931) - _k930 * _k1201 - _k1002 * _k1213 - _k1001 * _k1217
+        - _k932 * _k1203 - _k1007 * _k1233;
+    let _k1300 = -(_k987 * _k1000) - _k1008 * _k1009 - _k1194 * _k1235 - _k1150 * _k1214
+        - _k1284 * _k1298 - _k1136 * _k1208 + _k1299 - _k1094 * _k1199 - _k1216 * _k1077
+        - _k985 * _k993 - _k1198 * _k1159 - _k983 * _k990 - _k1054 * _k1197
+        - _k1200 * _k935 - _k1017 * _k1212;
+    let _k1301 = _k1284 * _k1293;
+    let _k1302 = -(0.1946 * _k1173);
+    let _k1303 = -(0.1946 * _k1181);
+    let _k1304 = 0.1946 * _k1185;
+    let _k1305 = 0.1946 * _k1167;
+    let _k1306 = -(_k1199 * _k1201) - _k1214 * _k1233 - _k1200 * _k1210
+        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+            + 4.5093845e-5 + 4.5093845e-5 + _k1169 + _k1302 + _k1302)
+            + (_k1155 + _k947 + _k1175 + _k1013 + _k1157 + _k1131 + _k1303 + _k1303
+                + _k1304 + _k1304 + _k964 + _k1182 + _k1305 + _k1305 + _k1133 + _k1186)
+            + (_k1015)) - _k1009 * _k1217 - _k1213 * _k1212 - _k1198 * _k1203;
+    let _k1307 = _k980 * _k1000;
+    let _k1308 = 1.0
+        / (-(_k1216 * _k1207) - _k994 * _k993 - _k1284 * _k1301 - _k1283 * _k1235
+            - _k1202 * _k1199 - _k989 * _k990 + _k1306 - _k1009 * _k1218
+            - _k1196 * _k1197 - _k1200 * _k1211 - _k1234 * _k1214 - _k1212 * _k1215
+            - _k1198 * _k1204 - _k1209 * _k1208 - _k1307 * _k1000);
+    let _k1309 = _k1300 * _k1308;
+    let _k1310 = _k959 * _k956;
+    let _k1311 = _k230 * _k1310;
+    let _k1312 = _k1311 * _k973 - _k1087;
+    let _k1313 = _k1138 + _k1139 - _k1312 * _k979 + _k958 * _k1311;
+    let _k1314 = _k980 * _k1313;
+    let _k1315 = _k959 * _k1052;
+    let _k1316 = _k1315 * _k560;
+    let _k1317 = -(_k7 * _k825) + 2.0 * _k826 * _k59 + 2.0 * _k35 * _k814;
+    let _k1318 = 2.0 * _k35 * _k896 - _k7 * _k894 + 2.0 * _k895 * _k59;
+    let _k1319 = -(_k835 * _k936) - _k934 * _k1317 - _k1318 * _k898 - _k1019;
+    let _k1320 = 2.0 * _k35 * _k845 + 2.0 * _k59 * _k858 - _k7 * _k856;
+    let _k1321 = 2.0 * _k916 * _k59 + 2.0 * _k35 * _k915 - _k914 * _k7;
+    let _k1322 = _k7 * _k927 - 2.0 * _k35 * _k926 - 2.0 * _k925 * _k59;
+    let _k1323 = -(_k1320 * _k1011) - _k1321 * _k910 - _k1044 - _k1322 * _k918;
+    let _k1324 = -(0.0005426192213171667 * _k1321) - _k1322 * _k910 - _k1320 * _k1006
+        - _k1041;
+    let _k1325 = -_k1072 + _k1048 * _k1316;
+    let _k1326 = _k1051 * _k1325;
+    let _k1327 = -(_k1105 * _k1326) + _k1101 * _k1316 + _k1120 + _k1122;
+    let _k1328 = _k1134 * _k1327;
+    let _k1329 = -(_k1318 * _k905) - _k809 * _k1317 - _k1322 * _k924 - _k1321 * _k913
+        - _k1320 * _k893 - _k936 * _k836;
+    let _k1330 = -(_k936 * _k898) - 0.0005426192213171667 * _k1318 - _k1022
+        - _k1317 * _k1093;
+    let _k1331 = -(_k1318 * _k1093) - _k1158 * _k1317 + _k1038 - _k934 * _k936;
+    let _k1332 = -(_k1321 * _k1006) + _k1034 - _k1322 * _k1011 - _k1320 * _k1016;
+    let _k1333 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415
+        - 0.01169101578415 + 0.065135143962 + 0.065135143962 - 0.065135143962
+        - 0.065135143962 + _k1070 + _k1069 + _k968 + _k970 + _k774 + _k885 + _k886
+        + _k776;
+    let _k1334 = -(_k936 * _k1021) - _k1322 * _k1045 + _k1333 - _k1036 * _k1320
+        - _k1318 * _k1023 - _k1321 * _k1042 - _k1040 * _k1317;
+    let _k1335 = -(_k1152 * _k1319) + _k1334 - _k1330 * _k1095 - _k1312 * _k1190
+        - _k1153 * _k1331 - _k1332 * _k1018 - _k1314 * _k1148 - _k1324 * _k1078
+        - _k1326 * _k1075 - _k1151 * _k1323 + _k1082 * _k1311 + _k1062 * _k1316
+        - _k1128 * _k1328;
+    let _k1336 = -(_k1314 * _k1251) + _k1261 * _k1316 - _k1312 * _k1264 - _k1319 * _k1253
+        - _k1323 * _k1243 - _k1324 * _k1254 - _k1328 * _k1280 + _k1329 - _k1330 * _k1257
+        - _k1326 * _k1263 + _k1247 * _k1311 - _k1331 * _k1242 - _k1332 * _k1255
+        - _k1292 * _k1335;
+    let _k1337 = _k1293 * _k1336;
+    let _k1338 = -_k1294;
+    let _k1339 = -(_k1322 * _k1233) - _k1321 * _k1217 - _k1203 * _k1317 - _k1213 * _k1320
+        - _k1318 * _k1201 - _k1210 * _k936 + _k1338;
+    let _k1340 = -(_k1284 * _k1337) - _k1214 * _k1323 + _k1339 - _k1335 * _k1283
+        - _k1326 * _k1207 - _k1200 * _k1319 - _k1330 * _k1199 - _k1212 * _k1332
+        - _k1314 * _k1000 - _k1208 * _k1328 + _k1196 * _k1316 - _k1331 * _k1198
+        - _k1324 * _k1009 - _k1312 * _k994 + _k989 * _k1311;
+    let _k1341 = _k1019 * _k931 + _k1007 * _k1044 + _k1001 * _k1041 - _k1034 * _k1002
+        - _k932 * _k1038 + _k930 * _k1022;
+    let _k1342 = _k231 * _k1310;
+    let _k1343 = -(_k1342 * _k973) + _k991;
+    let _k1344 = _k995 - _k958 * _k1342 - _k1343 * _k979 + _k997;
+    let _k1345 = _k980 * _k1344;
+    let _k1346 = _k1315 * _k561;
+    let _k1347 = 2.0 * _k916 * _k61 + _k915 * _k33 - 2.0 * _k914 * _k2;
+    let _k1348 = 2.0 * _k61 * _k858 + _k845 * _k33 - 2.0 * _k2 * _k856;
+    let _k1349 = -(2.0 * _k925 * _k61) + 2.0 * _k2 * _k927 - _k926 * _k33;
+    let _k1350 = -(_k1006 * _k1347) - _k1348 * _k1016 - _k1349 * _k1011 + _k865;
+    let _k1351 = -(2.0 * _k2 * _k894) + 2.0 * _k895 * _k61 + _k896 * _k33;
+    let _k1352 = -(2.0 * _k2 * _k825) + 2.0 * _k826 * _k61 + _k814 * _k33;
+    let _k1353 = -_k1333;
+    let _k1354 = 2.0 * _k2 * _k837 - 2.0 * _k61 * _k839 - _k838 * _k33;
+    let _k1355 = -(_k905 * _k1351) - _k1352 * _k809 + _k1353 - _k836 * _k1354
+        - _k1349 * _k924 - _k1348 * _k893 - _k1347 * _k913;
+    let _k1356 = -(_k934 * _k1354) - _k1352 * _k1158 + _k807 - _k1093 * _k1351;
+    let _k1357 = -(_k1346 * _k1048) + _k1205;
+    let _k1358 = _k1051 * _k1357;
+    let _k1359 = _k912 - _k1349 * _k910 - _k1006 * _k1348
+        - 0.0005426192213171667 * _k1347;
+    let _k1360 = -(_k1349 * _k918) - _k1348 * _k1011 - _k1347 * _k910 + _k923;
+    let _k1361 = -(_k898 * _k1354) + _k900 - _k1352 * _k1093
+        - 0.0005426192213171667 * _k1351;
+    let _k1362 = -(_k898 * _k1351) - _k835 * _k1354 - _k1352 * _k934 + _k830;
+    let _k1363 = _k1029 + _k1030 - _k1346 * _k1101 - _k1106 * _k1357;
+    let _k1364 = -(_k1021 * _k1354) - _k1023 * _k1351 - _k1349 * _k1045 - _k1036 * _k1348
+        - _k1042 * _k1347 - _k1352 * _k1040;
+    let _k1365 = -(_k1360 * _k1151) - _k1153 * _k1356 - _k1343 * _k1190 - _k1095 * _k1361
+        - _k1345 * _k1148 - _k1152 * _k1362 - _k1358 * _k1075 - _k1350 * _k1018
+        - _k1363 * _k1192 - _k1082 * _k1342 + _k1364 - _k1359 * _k1078 - _k1346 * _k1062;
+    let _k1366 = _k1193 * _k1365;
+    let _k1367 = -(_k1346 * _k1261) - _k1252 * _k1344 - _k1350 * _k1255 - _k1342 * _k1247
+        + _k1355 - _k1356 * _k1242 - _k1343 * _k1264 - _k1263 * _k1358 - _k1254 * _k1359
+        - _k1282 * _k1366 - _k1362 * _k1253 - _k1360 * _k1243 - _k1361 * _k1257
+        - _k1363 * _k1281;
+    let _k1368 = _k1367 * _k1293;
+    let _k1369 = 2.50000279 - _k1348 * _k865 - _k923 * _k1349 - _k900 * _k1351
+        - _k1354 * _k830 - _k912 * _k1347 - _k1352 * _k807;
+    let _k1370 = _k1134 * _k1363;
+    let _k1371 = -(_k1210 * _k1354) - _k1213 * _k1348 - _k1349 * _k1233 - _k1352 * _k1203
+        + _k1031 - _k1347 * _k1217 - _k1201 * _k1351;
+    let _k1372 = -(_k1350 * _k1212) - _k1283 * _k1365 - _k1199 * _k1361 - _k1363 * _k1209
+        - _k1368 * _k1284 + _k1371 - _k1342 * _k989 - _k1345 * _k1000 - _k1200 * _k1362
+        - _k1346 * _k1196 - _k1360 * _k1214 - _k1356 * _k1198 - _k1359 * _k1009
+        - _k1358 * _k1207 - _k1343 * _k994;
+    let _k1373 = _k1372 * _k1308;
+    let _k1374 = _k1343 * _k978;
+    let _k1375 = 1.0
+        / (-(_k1342 * _k988) - _k1345 * _k1344 - _k1368 * _k1367 + _k1369
+            - _k1363 * _k1370 - _k1346 * _k1195 - _k1360 * _k1349 - _k1354 * _k1362
+            - _k1373 * _k1372 - _k1357 * _k1358 - _k1350 * _k1348 - _k1374 * _k1343
+            - _k1361 * _k1351 - _k1352 * _k1356 - _k1359 * _k1347 - _k1366 * _k1365);
+    let _k1376 = -(_k1007 * _k923) - _k930 * _k900 - _k1002 * _k865 - _k931 * _k830
+        - _k912 * _k1001 - _k932 * _k807;
+    let _k1377 = -(_k1346 * _k1054) - _k985 * _k1343 - _k1345 * _k986 - _k1342 * _k983
+        - _k1017 * _k1348 - _k1094 * _k1351 - _k1352 * _k1159 - _k1347 * _k1008
+        - _k1150 * _k1349 - _k1309 * _k1372 - _k1363 * _k1136 - _k1367 * _k1298
+        - _k1358 * _k1077 + _k1376 - _k1194 * _k1365 - _k935 * _k1354;
+    let _k1378 = _k1375 * _k1377;
+    let _k1379 = -(_k1320 * _k865) - _k1321 * _k912 - _k936 * _k830 - _k807 * _k1317
+        - _k1322 * _k923 - _k1318 * _k900;
+    let _k1380 = -(_k1324 * _k1347) - _k1326 * _k1357 - _k1330 * _k1351 - _k1340 * _k1373
+        - _k1314 * _k1344 - _k1352 * _k1331 - _k1363 * _k1328 + _k1316 * _k1195
+        - _k1367 * _k1337 - _k1374 * _k1312 - _k1319 * _k1354 + _k988 * _k1311
+        - _k1332 * _k1348 + _k1379 - _k1349 * _k1323 - _k1335 * _k1366;
+    let _k1381 = (-(_k935 * _k936) - _k1309 * _k1340 - _k1150 * _k1322 - _k985 * _k1312
+        + _k983 * _k1311 - _k1194 * _k1335 - _k1314 * _k986 - _k1321 * _k1008
+        - _k1318 * _k1094 + _k1054 * _k1316 - _k1136 * _k1327 - _k1159 * _k1317 + _k1341
+        - _k1326 * _k1077 - _k1017 * _k1320 - _k1378 * _k1380) + (-(_k1297 * _k1337));
+    let _k1382 = 2.50000279 + _k1318 * _k1022 + _k1322 * _k1044 + _k1321 * _k1041
+        - _k1038 * _k1317 + _k1019 * _k936 - _k1034 * _k1320;
+    let _k1383 = _k1375 * _k1380;
+    let _k1384 = _k1340 * _k1308;
+    let _k1385 = _k1312 * _k978;
+    let _k1386 = _k1335 * _k1193;
+    let _k1387 = 1.0
+        / ((_k1382 - _k1080 * _k1311 - _k1327 * _k1328 - _k1314 * _k1313
+            - _k1336 * _k1337 - _k1332 * _k1320 - _k1326 * _k1325 - _k1322 * _k1323
+            - _k1331 * _k1317 - _k1380 * _k1383 - _k1321 * _k1324 - _k1319 * _k936
+            - _k1318 * _k1330 - _k1340 * _k1384 - _k1053 * _k1316 - _k1312 * _k1385)
+            + (-(_k1335 * _k1386)));
+    let _k1388 = _k1381 * _k1387;
+    let _k1389 = 2.50000279 - _k908 * _k1001 - _k863 * _k1007 - _k930 * _k901
+        - _k805 * _k931;
+    let _k1390 = 1.0
+        / ((-(_k1378 * _k1377) - _k1381 * _k1388 - _k1017 * _k1002 - _k1097 * _k983
+            - _k932 * _k1159 - _k1160 * _k1194 + _k1389 - _k1150 * _k1007
+            - _k1296 * _k1077 - _k1309 * _k1300 - _k985 * _k984 - _k1135 * _k1136
+            - _k987 * _k986 - _k1054 * _k1096 - _k1001 * _k1008 - _k931 * _k935)
+            + (-(_k1298 * _k1297) - _k930 * _k1094));
+    let _k1391 = tau_HL_KFE - (_k404 + _k406 + _k410 + _k411 + _k415 + _k417 + _k427)
+        - (-(_k1006 * _k859) - 0.0005426192213171667 * _k917 - _k928 * _k910);
+    let _k1392 = -((_k694 + _k695 + _k697 + _k698 + _k699 + _k701 + _k702 + _k703 + _k704
+        + _k705 + _k706 + _k707 + _k709 + _k710 + _k712 + _k714) + (_k715));
+    let _k1393 = tau_FL_KFE - (_k699 + _k705 + _k706 + _k709 + _k710 + _k714 + _k715);
+    let _k1394 = tau_FL_HFE + _k1392 - _k1393 * _k977;
+    let _k1395 = _k227 * _k730;
+    let _k1396 = _k228 * _k734;
+    let _k1397 = 0.0001636201578415 * _k244;
+    let _k1398 = _k716 * _k258;
+    let _k1399 = -(_k733 * _k239);
+    let _k1400 = 0.0014853845 * _k254;
+    let _k1401 = 0.014 * (_k298 + _k308);
+    let _k1402 = _k237 * _k312;
+    let _k1403 = -(_k311 * _k299);
+    let _k1404 = -(_k1395 + _k1396 + _k1397 + _k1398 + _k1399 + _k1400 + _k1401 + _k1402
+        + _k1403);
+    let _k1405 = tau_FL_HAA - _k1393 * _k960 - _k1394 * _k979 + _k1404;
+    let _k1406 = tau_HR_KFE - (_k754 + _k755 + _k757 + _k762 + _k765 + _k767 + _k769);
+    let _k1407 = -((_k754 + _k755 + _k756 + _k757 + _k758 + _k759 + _k760 + _k762 + _k763
+        + _k764 + _k765 + _k766 + _k767 + _k768 + _k769 + _k770) + (_k771));
+    let _k1408 = tau_HR_HFE - _k1406 * _k1049 + _k1407;
+    let _k1409 = -(_k430 * _k528);
+    let _k1410 = 2.914324389 * _k31;
+    let _k1411 = -(0.0014853845 * _k447);
+    let _k1412 = _k456 * _k446;
+    let _k1413 = -(_k723 * _k65);
+    let _k1414 = _k719 * _k66;
+    let _k1415 = _k4 * _k487;
+    let _k1416 = -(_k529 * _k3);
+    let _k1417 = base_wx * base_wy;
+    let _k1418 = base_vx * base_vy;
+    let _k1419 = _k231 * _k323;
+    let _k1420 = -(_k309 * _k230);
+    let _k1421 = -(_k647 * _k562);
+    let _k1422 = -(0.0014853845 * _k590);
+    let _k1423 = _k589 * _k608;
+    let _k1424 = -(_k239 * _k299);
+    let _k1425 = _k258 * _k312;
+    let _k1426 = 0.0014853845 * _k259;
+    let _k1427 = 0.0014853845 * _k350;
+    let _k1428 = _k349 * _k403;
+    let _k1429 = -(_k665 * _k327);
+    let _k1430 = -(_k560 * _k648);
+    let _k1431 = _k611 * _k561;
+    let _k1432 = base_mz
+        - ((_k691 * _k4 + 0.0875 * (_k1409 + _k1410 + _k1411 + _k1412 + _k686 + _k687)
+            + _k772 * _k560 - 0.1946 * (_k1413 + _k1414) + 0.1946 * (_k1415 + _k1416)
+            + _k65 * _k428 - 0.00578574 * _k1417 + _k680 * _k66 - 1.16115091 * _k1418
+            + 0.1946 * (_k1419 + _k1420) + 0.01938108 * _k1417 + _k561 * _k753
+            + 0.0875 * (_k751 + _k1410 + _k1421 + _k1422 + _k1423 + _k752)
+            + _k230 * _k717 + 1.16115091 * _k1418
+            - 0.0875 * (_k1410 + _k1424 + _k731 + _k1425 + _k1426 + _k732))
+            + (_k231 * _k735
+                - 0.0875 * (_k676 + _k1410 + _k1427 + _k678 + _k1428 + _k1429)
+                + _k557 * _k3 - 0.1946 * (_k1430 + _k1431)));
+    let _k1433 = -(-(_k1045 * _k928) - _k1023 * _k897 - _k1042 * _k917 - _k1036 * _k859
+        - _k1021 * _k840 - _k1040 * _k828) + _k1432;
+    let _k1434 = _k403 * _k345;
+    let _k1435 = -(_k679 * _k327);
+    let _k1436 = -(7.02001578415e-5 * _k361);
+    let _k1437 = _k349 * _k413;
+    let _k1438 = _k664 * _k76;
+    let _k1439 = -(_k402 * _k665);
+    let _k1440 = 0.014 * (_k721 + _k722);
+    let _k1441 = 0.0014853845 * _k375;
+    let _k1442 = _k77 * _k673;
+    let _k1443 = tau_HL_HAA
+        - (_k1434 + _k1435 + _k1436 + _k1437 + _k1438 + _k1439 + _k1440 + _k1441
+            + _k1442) - (-(_k928 * _k1011) - _k859 * _k1016 - _k1006 * _k917);
+    let _k1444 = tau_HL_HFE
+        - ((_k348 + _k399 + _k401 + _k404 + _k406 + _k408 + _k410 + _k411 + _k414 + _k415
+            + _k417 + _k419 + _k421 + _k423 + _k424 + _k425) + (_k427))
+        - (-(_k910 * _k917) - _k1011 * _k859 - _k918 * _k928);
+    let _k1445 = tau_FR_HFE
+        - ((_k532 + _k534 + _k535 + _k537 + _k540 + _k541 + _k542 + _k544 + _k545 + _k546
+            + _k548 + _k549 + _k550 + _k551 + _k553 + _k554) + (_k556))
+        - (-(_k835 * _k840) - _k897 * _k898 - _k934 * _k828);
+    let _k1446 = -(0.0014853845 * _k621);
+    let _k1447 = _k750 * _k558;
+    let _k1448 = _k620 * _k608;
+    let _k1449 = -(_k593 * _k647);
+    let _k1450 = -(0.014 * (_k641 + _k646));
+    let _k1451 = -(_k562 * _k746);
+    let _k1452 = _k589 * _k761;
+    let _k1453 = _k559 * _k744;
+    let _k1454 = 7.02001578415e-5 * _k613;
+    let _k1455 = -(_k1446 + _k1447 + _k1448 + _k1449 + _k1450 + _k1451 + _k1452 + _k1453
+        + _k1454);
+    let _k1456 = tau_HR_HAA - _k1129 * _k1406 - _k1106 * _k1408 + _k1455;
+    let _k1457 = -(-(_k1093 * _k828) - 0.0005426192213171667 * _k897 - _k898 * _k840)
+        + (tau_FR_KFE - (_k532 + _k535 + _k537 + _k542 + _k544 + _k546 + _k549));
+    let _k1458 = _k446 * _k539;
+    let _k1459 = -(_k451 * _k528);
+    let _k1460 = -(_k430 * _k688);
+    let _k1461 = _k456 * _k492;
+    let _k1462 = -(0.014 * (_k522 + _k527));
+    let _k1463 = _k17 * _k690;
+    let _k1464 = -(0.0001636201578415 * _k497);
+    let _k1465 = -(0.0014853845 * _k494);
+    let _k1466 = _k16 * _k685;
+    let _k1467 = tau_FR_HAA
+        - (_k1458 + _k1459 + _k1460 + _k1461 + _k1462 + _k1463 + _k1464 + _k1465
+            + _k1466) - (-(_k1158 * _k828) - _k897 * _k1093 - _k934 * _k840);
+    let _k1468 = -(_k1393 * _k1161) + _k1433 - _k1391 * _k1078 - _k1018 * _k1443
+        - _k1151 * _k1444 - _k1152 * _k1445 - _k1456 * _k1192 - _k1405 * _k1149
+        - _k1076 * _k1408 - _k1457 * _k1095 - _k1125 * _k1406 - _k1394 * _k1190
+        - _k1153 * _k1467;
+    let _k1469 = -(_k1394 * _k1264) - _k1252 * _k1405 - _k1408 * _k1285 + _k929
+        - _k1468 * _k1292 - _k1254 * _k1391 - _k1255 * _k1443 - _k1457 * _k1257
+        - _k1291 * _k1406 - _k1445 * _k1253 - _k1281 * _k1456 - _k1467 * _k1242
+        - _k1393 * _k1248 - _k1444 * _k1243;
+    let _k1470 = base_vy * base_vz;
+    let _k1471 = base_wy * base_wz;
+    let _k1472 = base_mx
+        - ((_k1458 + 0.0875 * _k725 + _k1395 + _k1434 + _k1435 + _k1396
+            - 1.16115091 * _k1470 + _k1459 + _k1446 + _k1397 + _k1398 + _k1447 + _k1436
+            + _k1437 - 0.0875 * _k531 + _k1460)
+            + (_k1399 + _k1438 - 0.01938108 * _k1471 + _k1439 + _k1461 + _k1440 + _k1448
+                + _k1449 - 0.0875 * _k650 + _k1441 + 0.0875 * _k325 + 0.02476124 * _k1471
+                + 1.16115091 * _k1470 + _k1450 + _k1462 + _k1451)
+            + (_k1400 + _k1401 + _k1402 + _k1452 + _k1453 + _k1442 + _k1463 + _k1464
+                + _k1403 + _k1454 + _k1465 + _k1466))
+        - (-(_k928 * _k1233) - _k1210 * _k840 - _k1217 * _k917 - _k897 * _k1201
+            - _k1203 * _k828 - _k1213 * _k859);
+    let _k1473 = -(_k1393 * _k990) - _k1214 * _k1444 - _k1307 * _k1405 - _k1469 * _k1301
+        - _k1209 * _k1456 - _k1457 * _k1199 - _k1216 * _k1408 + _k1472 - _k1212 * _k1443
+        - _k1200 * _k1445 - _k1467 * _k1198 - _k1406 * _k1197 - _k1394 * _k994
+        - _k1468 * _k1283 - _k1391 * _k1009;
+    let _k1474 = base_fz
+        - (_k310 + _k488 + _k612 + _k720 + _k724 + 1.16115091 * base_vy * base_wx + _k649
+            + _k324 - 1.16115091 * base_vx * base_wy + _k530 + 11.3908904271 * _k33)
+        - (-(_k900 * _k897) - _k912 * _k917 - _k865 * _k859 - _k840 * _k830
+            - _k923 * _k928 - _k807 * _k828);
+    let _k1475 = -(_k1394 * _k1374) - _k1468 * _k1366 - _k1352 * _k1467 + _k1474
+        - _k1444 * _k1349 - _k1393 * _k1342 - _k1370 * _k1456 - _k1408 * _k1358
+        - _k1348 * _k1443 - _k1346 * _k1406 - _k1473 * _k1373 - _k1347 * _k1391
+        - _k1445 * _k1354 - _k1457 * _k1351 - _k1368 * _k1469 - _k1345 * _k1405;
+    let _k1476 = base_fy
+        - (-(1.16115091 * base_vz * base_wx) + _k1430 + _k1419 + _k1415 + _k1416 + _k1431
+            + 22.7817808542 * _k35 + _k1420 + 1.16115091 * base_vx * base_wz + _k1413
+            + _k1414)
+        - (-(_k1034 * _k859) + _k1041 * _k917 + _k897 * _k1022 + _k1044 * _k928
+            + _k1019 * _k840 - _k1038 * _k828);
+    let _k1477 = (-(_k1326 * _k1408) - _k1475 * _k1383 - _k1469 * _k1337
+        - _k1320 * _k1443 - _k1445 * _k936 + _k1476 - _k1456 * _k1328 + _k1406 * _k1316
+        - _k1322 * _k1444 - _k1318 * _k1457 - _k1384 * _k1473 + _k1393 * _k1311
+        - _k1405 * _k1314 - _k1394 * _k1385 - _k1321 * _k1391 - _k1468 * _k1386)
+        + (-(_k1467 * _k1317));
+    let _k1478 = -(-(_k805 * _k840) - _k908 * _k917 - _k863 * _k928 - _k897 * _k901)
+        + (base_fx
+            - ((_k1409 + _k676 + _k751 + 22.7817808542 * _k31 + _k1410 + _k1410 + _k1410
+                + _k1410 + _k1427 + _k678 + _k1421 + _k1422 + _k1411
+                + 1.16115091 * base_vz * base_wy + _k1424
+                - 1.16115091 * base_vy * base_wz)
+                + (_k731 + _k1428 + _k1412 + _k1425 + _k1426 + _k686 + _k1423 + _k1429
+                    + _k687 + _k752 + _k732)));
+    let _k1479 = _k1390
+        * ((-(_k1001 * _k1391) - _k1469 * _k1298 - _k1002 * _k1443 - _k1309 * _k1473
+            - _k1393 * _k1097 - _k1296 * _k1408 - _k1468 * _k1194 - _k1406 * _k1096
+            - _k1007 * _k1444 - _k1445 * _k931 - _k1467 * _k932 - _k987 * _k1405
+            - _k1388 * _k1477 + _k1478 - _k930 * _k1457 - _k1475 * _k1378)
+            + (-(_k1136 * _k1456) - _k985 * _k1394));
+    let _k1480 = -(_k1388 * _k1479) + _k1387 * _k1477;
+    let _k1481 = _k1475 * _k1375 - _k1480 * _k1383 - _k1378 * _k1479;
+    let _k1482 = _k1473 * _k1308 - _k1480 * _k1384 - _k1481 * _k1373 - _k1309 * _k1479;
+    let _k1483 = -(_k1480 * _k1337) + _k1469 * _k1293 - _k1298 * _k1479 - _k1368 * _k1481
+        - _k1482 * _k1301;
+    let _k1484 = -(_k1292 * _k1483) - _k1481 * _k1366 - _k1194 * _k1479 - _k1482 * _k1283
+        + _k1468 * _k1193 - _k1480 * _k1386;
+    let _k1485 = -(_k1480 * _k1328) + _k1134 * _k1456 - _k1281 * _k1483 - _k1481 * _k1370
+        - _k1484 * _k1192 - _k1136 * _k1479 - _k1209 * _k1482;
+    let _k1486 = _k1237 + _k1238 + _k1279;
+    let _k1487 = -(_k1151 * _k924) - _k1153 * _k809 - _k1095 * _k905 - _k1018 * _k893
+        - _k1152 * _k836 + _k1274 - _k1078 * _k913;
+    let _k1488 = -(_k1482 * _k1216) - _k1484 * _k1076 - _k1296 * _k1479 - _k1481 * _k1358
+        - _k1483 * _k1285 - _k1480 * _k1326 - _k1485 * _k1106 + _k1051 * _k1408;
+    let _k1489 = -(_k1346 * _k1481) - _k1488 * _k1049 - _k1096 * _k1479 - _k1483 * _k1291
+        - _k1484 * _k1125 + _k1480 * _k1316 + _k959 * _k1406 - _k1485 * _k1129
+        - _k1482 * _k1197;
+    let _k1490 = _k1236 + _k1250 + _k1239;
+    let _k1491 = -(_k1481 * _k1345) - _k1480 * _k1314 + _k980 * _k1405 - _k1307 * _k1482
+        - _k987 * _k1479 - _k1484 * _k1149 - _k1252 * _k1483;
+    let _k1492 = -(_k1480 * _k1385) - _k985 * _k1479 + _k1394 * _k978 - _k1481 * _k1374
+        - _k979 * _k1491 - _k1483 * _k1264 - _k1482 * _k994 - _k1190 * _k1484;
+    let _k1493 = -(_k1161 * _k1484) - _k1097 * _k1479 + _k1480 * _k1311 + _k959 * _k1393
+        - _k1483 * _k1248 - _k1482 * _k990 - _k1481 * _k1342 - _k977 * _k1492
+        - _k960 * _k1491;
+    let _k1494 = _k1244 + _k1245 + _k1246;
+    let _k1495 = _k1259 + _k1260 + _k1262;
+    let _k1496 = _k929
+        - (_k1485 * _k1486 + _k1487 * _k1484 + _k1483 * _k1290 + _k1241 * _k1482
+            + _k1481 * _k1355 + _k1261 * _k1489 + _k1490 * _k1491 + _k1480 * _k1329
+            + _k1493 * _k1247 + _k1494 * _k1492 + _k1495 * _k1488 + _k1295 * _k1479);
+    let _k1497 = _k1391
+        - (_k1483 * _k1278 + _k1482 * _k1218 + _k1484 * _k1191 + _k1324 * _k1480
+            + _k1481 * _k1359 + _k1008 * _k1479);
+    let _k1498 = 0.0001647932655248012 + 4.5093845e-5 + _k947 + _k964 + _k999;
+    let _k1499 = _k966 + _k972 + _k975;
+    let _k1500 = _k1141 + _k1145 + _k1147;
+    let _k1501 = _k1393
+        - (_k958 * _k1491 + _k1082 * _k1484 + _k983 * _k1479
+            + 0.0005426192213171667 * _k1493 + _k1482 * _k989 + _k1492 * _k973
+            + _k1483 * _k1247 - _k1480 * _k1080 + _k1481 * _k988);
+    let _k1502 = _k1079 + _k1084 + _k1086 + _k1088;
+    let _k1503 = _k966 + _k992 + _k972 + _k975;
+    let _k1504 = -(_k977 * _k1501) + (tau_FL_HFE + _k1392)
+        - (_k1484 * _k1502 + _k1494 * _k1483 + _k1481 * _k991 + _k1503 * _k1482
+            - _k1480 * _k1087 + _k996 * _k1479 + _k1499 * _k1491 + _k1492 * _k1083
+            + _k1493 * _k973);
+    let _k1505 = -(_k1481 * _k998 + _k1140 * _k1480 + _k1482 * _k1498 + _k1483 * _k1490
+        + _k1492 * _k1499 + _k1493 * _k958
+        + (0.0001647932655248012 + 4.5093845e-5 + _k947 + _k964) * _k1491
+        + _k1500 * _k1484) - _k979 * _k1504 + (tau_FL_HAA + _k1404) - _k1501 * _k960;
+    let _k1506 = _k1457
+        - (_k1483 * _k1276 + _k1484 * _k1165 + _k1330 * _k1480 + _k1202 * _k1482
+            + _k1481 * _k1361 + _k1094 * _k1479);
+    let _k1507 = -(0.0005426192213171667 * _k1489 + _k1054 * _k1479 + _k1482 * _k1196
+        + _k1101 * _k1485 + _k1481 * _k1195 + _k1048 * _k1488 - _k1053 * _k1480
+        + _k1261 * _k1483 + _k1062 * _k1484) + _k1406;
+    let _k1508 = _k1066 + _k1068 + _k1073 + _k1074;
+    let _k1509 = _k1119 + _k1124 + _k1127;
+    let _k1510 = _k1433
+        - (_k1334 * _k1480 + _k1062 * _k1489 + _k1484 * _k1189 + _k1500 * _k1491
+            + _k1483 * _k1275 + _k1481 * _k1364 + _k1046 * _k1479 + _k1082 * _k1493
+            + _k1508 * _k1488 + _k1492 * _k1502 + _k1482 * _k1232 + _k1485 * _k1509);
+    let _k1511 = _k1445
+        - (_k1481 * _k1362 + _k1163 * _k1484 + _k1319 * _k1480 + _k935 * _k1479
+            + _k1483 * _k1258 + _k1482 * _k1211);
+    let _k1512 = _k1206 + _k1102 + _k1103 + _k1104;
+    let _k1513 = _k1102 + _k1103 + _k1104;
+    let _k1514 = tau_HR_HFE + _k1407 - _k1507 * _k1049
+        - (_k1482 * _k1512 - _k1480 * _k1072 + _k1028 * _k1479 + _k1484 * _k1508
+            + _k1483 * _k1495 + _k1048 * _k1489 + _k1485 * _k1513 + _k1067 * _k1488
+            + _k1481 * _k1205);
+    let _k1515 = _k1467
+        - (_k1482 * _k1204 + _k1481 * _k1356 + _k1159 * _k1479 + _k1483 * _k1277
+            + _k1162 * _k1484 + _k1331 * _k1480);
+    let _k1516 = 0.0001647932655248012 + 4.5093845e-5 + _k1184 + _k1131 + _k1133;
+    let _k1517 = tau_HR_HAA + _k1455
+        - (_k1485 * (0.0001647932655248012 + 4.5093845e-5 + _k1131 + _k1133)
+            + _k1482 * _k1516 + _k1483 * _k1486 + _k1488 * _k1513 + _k1480 * _k1123
+            + _k1183 * _k1481 + _k1484 * _k1509 + _k1101 * _k1489) - _k1507 * _k1129
+        - _k1106 * _k1514;
+    let _k1518 = -(_k1480 * _k1332 + _k1483 * _k1265 + _k1482 * _k1215 + _k1484 * _k1166
+        + _k1017 * _k1479 + _k1350 * _k1481) + _k1443;
+    let _k1519 = -(_k1484 * _k1164 + _k1480 * _k1323 + _k1150 * _k1479 + _k1360 * _k1481
+        + _k1256 * _k1483 + _k1234 * _k1482) + _k1444;
+    let _k1520 = _k1510 - _k1497 * _k1078 - _k1149 * _k1505 - _k1152 * _k1511
+        - _k1190 * _k1504 - _k1076 * _k1514 - _k1161 * _k1501 - _k1506 * _k1095
+        - _k1153 * _k1515 - _k1517 * _k1192 - _k1518 * _k1018 - _k1507 * _k1125
+        - _k1151 * _k1519;
+    let _k1521 = -(_k1210 * _k1253) - _k1203 * _k1242 - _k1254 * _k1217 + _k1240
+        - _k1213 * _k1255 - _k1233 * _k1243 - _k1257 * _k1201;
+    let _k1522 = -(_k1213 * _k1018) - _k1151 * _k1233 - _k1153 * _k1203 - _k1095 * _k1201
+        + _k1231 - _k1152 * _k1210 - _k1217 * _k1078;
+    let _k1523 = _k1472
+        - (_k1493 * _k989 + _k1482 * _k1306 + _k1196 * _k1489 + _k1481 * _k1371
+            + _k1503 * _k1492 + _k1485 * _k1516 + _k1498 * _k1491 + _k1521 * _k1483
+            + _k1339 * _k1480 + _k1512 * _k1488 + _k1484 * _k1522 + _k1299 * _k1479);
+    let _k1524 = -(_k1518 * _k1255) - _k1511 * _k1253 - _k1514 * _k1285 + _k1496
+        - _k1504 * _k1264 - _k1281 * _k1517 - _k1292 * _k1520 - _k1252 * _k1505
+        - _k1242 * _k1515 - _k1501 * _k1248 - _k1254 * _k1497 - _k1507 * _k1291
+        - _k1519 * _k1243 - _k1506 * _k1257;
+    let _k1525 = -(_k1497 * _k1009) - _k1307 * _k1505 - _k1506 * _k1199 - _k1507 * _k1197
+        - _k1283 * _k1520 + _k1523 - _k1524 * _k1301 - _k994 * _k1504 - _k1216 * _k1514
+        - _k1518 * _k1212 - _k1214 * _k1519 - _k1209 * _k1517 - _k1200 * _k1511
+        - _k1501 * _k990 - _k1198 * _k1515;
+    let _k1526 = -(_k912 * _k1078) - _k1018 * _k865 - _k900 * _k1095 - _k1153 * _k807
+        - _k1151 * _k923 - _k1152 * _k830;
+    let _k1527 = -(_k912 * _k1009) - _k900 * _k1199 - _k1200 * _k830 - _k1214 * _k923
+        - _k1198 * _k807 + _k1031 - _k1212 * _k865;
+    let _k1528 = -(_k1253 * _k830) - _k912 * _k1254 - _k807 * _k1242 - _k923 * _k1243
+        - _k900 * _k1257 + _k1353 - _k1255 * _k865;
+    let _k1529 = _k1474
+        - (_k1481 * _k1369 + _k1479 * _k1376 + _k1484 * _k1526 + _k1493 * _k988
+            + _k1480 * _k1379 + _k1183 * _k1485 + _k1489 * _k1195 + _k1488 * _k1205
+            + _k1482 * _k1527 + _k998 * _k1491 + _k991 * _k1492 + _k1483 * _k1528);
+    let _k1530 = -(_k1358 * _k1514) - _k1511 * _k1354 - _k1370 * _k1517 - _k1346 * _k1507
+        - _k1374 * _k1504 - _k1345 * _k1505 - _k1525 * _k1373 - _k1506 * _k1351 + _k1529
+        - _k1349 * _k1519 - _k1368 * _k1524 - _k1518 * _k1348 - _k1366 * _k1520
+        - _k1347 * _k1497 - _k1342 * _k1501 - _k1352 * _k1515;
+    let _k1531 = _k1019 * _k1253 - _k1034 * _k1255 + _k1254 * _k1041 + _k1044 * _k1243
+        - _k1038 * _k1242 + _k1022 * _k1257;
+    let _k1532 = _k1044 * _k1349 + _k1022 * _k1351 + _k1347 * _k1041 - _k1352 * _k1038
+        - _k1034 * _k1348 + _k1019 * _k1354;
+    let _k1533 = -(_k1198 * _k1038) + _k1022 * _k1199 + _k1009 * _k1041 + _k1214 * _k1044
+        + _k1019 * _k1200 - _k1034 * _k1212 + _k1338;
+    let _k1534 = -(_k1153 * _k1038) + _k1333 + _k1151 * _k1044 + _k1095 * _k1022
+        - _k1034 * _k1018 + _k1019 * _k1152 + _k1078 * _k1041;
+    let _k1535 = _k1476
+        - (_k1531 * _k1483 + _k1485 * _k1123 + _k1382 * _k1480 - _k1087 * _k1492
+            + _k1481 * _k1532 + _k1140 * _k1491 - _k1072 * _k1488 + _k1533 * _k1482
+            - _k1053 * _k1489 + _k1341 * _k1479 + _k1484 * _k1534 - _k1493 * _k1080);
+    let _k1536 = (-(_k1384 * _k1525) - _k1530 * _k1383 - _k1326 * _k1514
+        - _k1322 * _k1519 - _k1518 * _k1320 - _k1385 * _k1504 - _k1524 * _k1337
+        - _k1517 * _k1328 + _k1501 * _k1311 - _k1321 * _k1497 - _k1318 * _k1506
+        - _k1314 * _k1505 + _k1535 - _k1520 * _k1386 - _k1511 * _k936 + _k1507 * _k1316)
+        + (-(_k1515 * _k1317));
+    let _k1537 = -(_k1200 * _k805) - _k908 * _k1009 - _k901 * _k1199 - _k1214 * _k863;
+    let _k1538 = -(_k863 * _k1243) - _k901 * _k1257 - _k1254 * _k908 + _k1294
+        - _k805 * _k1253;
+    let _k1539 = _k1032 - _k908 * _k1078 - _k901 * _k1095 - _k863 * _k1151
+        - _k1152 * _k805;
+    let _k1540 = -(_k1321 * _k908) - _k805 * _k936 - _k863 * _k1322 - _k1318 * _k901;
+    let _k1541 = -(_k805 * _k1354) - _k908 * _k1347 - _k901 * _k1351 - _k863 * _k1349;
+    let _k1542 = -(_k1493 * _k983 + _k996 * _k1492 + _k1028 * _k1488 + _k1389 * _k1479
+        + _k1482 * _k1537 + _k1538 * _k1483 + _k1484 * _k1539 + _k1480 * _k1540
+        + _k1054 * _k1489 + _k1481 * _k1541) + _k1478;
+    let _k1543 = _k1390
+        * ((-(_k930 * _k1506) - _k1530 * _k1378 - _k1097 * _k1501 - _k932 * _k1515
+            - _k1002 * _k1518 - _k1296 * _k1514 - _k987 * _k1505 - _k1524 * _k1298
+            - _k1194 * _k1520 - _k1136 * _k1517 - _k1511 * _k931 - _k1507 * _k1096
+            - _k985 * _k1504 - _k1309 * _k1525 - _k1536 * _k1388 - _k1007 * _k1519)
+            + (_k1542 - _k1497 * _k1001));
+    let _k1544 = _k1387 * _k1536 - _k1543 * _k1388;
+    let _k1545 = _k1530 * _k1375 - _k1378 * _k1543 - _k1383 * _k1544;
+    let _k1546 = _k1525 * _k1308 - _k1373 * _k1545 - _k1309 * _k1543 - _k1384 * _k1544;
+    let _k1547 = -(_k1301 * _k1546) - _k1337 * _k1544 + _k1524 * _k1293 - _k1368 * _k1545
+        - _k1543 * _k1298;
+    let _k1548 = -(_k1283 * _k1546) - _k1194 * _k1543 - _k1366 * _k1545 - _k1292 * _k1547
+        - _k1386 * _k1544 + _k1193 * _k1520;
+    let _k1549 = -(_k1314 * _k1544) - _k1252 * _k1547 - _k1345 * _k1545 - _k1548 * _k1149
+        - _k1307 * _k1546 + _k980 * _k1505 - _k987 * _k1543;
+    let _k1550 = -(_k979 * _k1549) - _k1385 * _k1544 - _k1548 * _k1190 - _k1546 * _k994
+        - _k985 * _k1543 - _k1374 * _k1545 + _k978 * _k1504 - _k1547 * _k1264;
+    let _k1551 = -(_k1550 * _k977) - _k1546 * _k990 - _k1543 * _k1097 + _k1311 * _k1544
+        - _k1549 * _k960 - _k1342 * _k1545 - _k1547 * _k1248 - _k1548 * _k1161
+        + _k959 * _k1501;
+    let _k1552 = -(_k1547 * _k1281) - _k1209 * _k1546 - _k1328 * _k1544 - _k1370 * _k1545
+        - _k1543 * _k1136 - _k1548 * _k1192 + _k1134 * _k1517;
+    let _k1553 = -(_k1547 * _k1285) + _k1051 * _k1514 - _k1326 * _k1544 - _k1543 * _k1296
+        - _k1106 * _k1552 - _k1216 * _k1546 - _k1545 * _k1358 - _k1548 * _k1076;
+    let _k1554 = -(_k1346 * _k1545) - _k1546 * _k1197 - _k1129 * _k1552 - _k1543 * _k1096
+        - _k1548 * _k1125 + _k1316 * _k1544 + _k959 * _k1507 - _k1553 * _k1049
+        - _k1547 * _k1291;
+    let _k1555 = _k1496
+        - (_k1494 * _k1550 + _k1247 * _k1551 + _k1547 * _k1290 + _k1241 * _k1546
+            + _k1487 * _k1548 + _k1295 * _k1543 + _k1490 * _k1549 + _k1329 * _k1544
+            + _k1261 * _k1554 + _k1355 * _k1545 + _k1553 * _k1495 + _k1552 * _k1486);
+    let _k1556 = _k1529
+        - (_k1527 * _k1546 + _k1543 * _k1376 + _k998 * _k1549 + _k1183 * _k1552
+            + _k988 * _k1551 + _k1547 * _k1528 + _k1369 * _k1545 + _k991 * _k1550
+            + _k1379 * _k1544 + _k1554 * _k1195 + _k1553 * _k1205 + _k1548 * _k1526);
+    let _k1557 = 2.0 * _k1556 * _k61;
+    let _k1558 = -(_k1299 * _k1543 + _k1306 * _k1546 + _k1503 * _k1550 + _k1548 * _k1522
+        + _k1553 * _k1512 + _k1498 * _k1549 + _k1547 * _k1521 + _k1552 * _k1516
+        + _k1554 * _k1196 + _k1371 * _k1545 + _k989 * _k1551 + _k1339 * _k1544) + _k1523;
+    let _k1559 = -(_k1323 * _k1544 + _k1150 * _k1543 + _k1548 * _k1164 + _k1256 * _k1547
+        + _k1234 * _k1546 + _k1360 * _k1545) + _k1519;
+    let _k1560 = -(_k1324 * _k1544 + _k1546 * _k1218 + _k1547 * _k1278 + _k1548 * _k1191
+        + _k1543 * _k1008 + _k1359 * _k1545) + _k1497;
+    let _k1561 = _k1518
+        - (_k1547 * _k1265 + _k1548 * _k1166 + _k1350 * _k1545 + _k1332 * _k1544
+            + _k1215 * _k1546 + _k1017 * _k1543);
+    let _k1562 = -(-(_k1080 * _k1551) - _k1053 * _k1554 + _k1548 * _k1534
+        + _k1140 * _k1549 - _k1087 * _k1550 + _k1533 * _k1546 + _k1532 * _k1545
+        + _k1382 * _k1544 + _k1531 * _k1547 - _k1553 * _k1072 + _k1543 * _k1341
+        + _k1123 * _k1552) + _k1535;
+    let _k1563 = 2.0 * _k59 * _k1562;
+    let _k1564 = -(_k1082 * _k1551 + _k1547 * _k1275 + _k1545 * _k1364 + _k1046 * _k1543
+        + _k1232 * _k1546 + _k1553 * _k1508 + _k1548 * _k1189 + _k1500 * _k1549
+        + _k1550 * _k1502 + _k1509 * _k1552 + _k1062 * _k1554 + _k1334 * _k1544)
+        + _k1510;
+    let _k1565 = -(_k1028 * _k1553 + _k983 * _k1551 + _k1550 * _k996 + _k1548 * _k1539
+        + _k1540 * _k1544 + _k1537 * _k1546 + _k1543 * _k1389 + _k1541 * _k1545
+        + _k1538 * _k1547 + _k1054 * _k1554) + _k1542;
+    let _k1566 = _k57 * _k1565;
+    let _k1567 = 2.0 * _k31 * _k1565;
+    let _k1568 = _k1556 * _k33;
+    let _k1569 = 2.0 * _k35 * _k1562;
+    let _k1570 = _k131 * _k1559 + _k127 * _k1564 + _k126 * _k1560 + _k1567
+        + _k1558 * _k140 + _k136 * _k1561 + _k1555 * _k120 + _k1568 + _k1569;
+    let _k1571 = 2.0 * _k2 * _k1556;
+    let _k1572 = 2.0 * _k12 * _k1565;
+    let _k1573 = _k7 * _k1562;
+    let _k1574 = -(_k1555 * _k102 + _k1559 * _k133 + _k1571 + _k1572 + _k1564 * _k105
+        + _k1573 + _k1558 * _k139 + _k138 * _k1561 + _k124 * _k1560) + _k153 * _k1570;
+    let _k1575 = -(_k1555 * _k183 + _k1557 + _k179 * _k1558 + _k1559 * _k181
+        + _k180 * _k1560 + _k1561 * _k182 + _k1563 + _k178 * _k1564 + _k1566)
+        + _k185 * _k1570 - _k1574 * _k187;
+    let _k1576 = -(_k1356 * _k1545 + _k1331 * _k1544 + _k1162 * _k1548 + _k1543 * _k1159
+        + _k1546 * _k1204 + _k1547 * _k1277) + _k1515;
+    let _k1577 = -(_k1319 * _k1544 + _k1543 * _k935 + _k1547 * _k1258 + _k1546 * _k1211
+        + _k1548 * _k1163 + _k1545 * _k1362) + _k1511;
+    let _k1578 = _k1506
+        - (_k1543 * _k1094 + _k1545 * _k1361 + _k1330 * _k1544 + _k1548 * _k1165
+            + _k1547 * _k1276 + _k1202 * _k1546);
+    let _k1579 = -(_k190 * _k1558 + _k172 * _k1576 + _k1577 * _k204 + _k198 * _k1578
+        + _k1555 * _k176 + _k1567 + _k1568 + _k1569 + _k177 * _k1564) - _k195 * _k1575
+        - _k1574 * _k199 + _k192 * _k1570;
+    let _k1580 = -(_k1574 * _k222) - _k217 * _k1575
+        - (_k212 * _k1558 + _k1571 + _k1572 + _k210 * _k1564 + _k1578 * _k218
+            + _k211 * _k1555 + _k1573 + _k219 * _k1576 + _k1577 * _k209) + _k1570 * _k214
+        - _k1579 * _k221;
+    let _k1581 = 1.0
+        / (_k53 * _k53 + _k56 * _k56 + _k58 + _k60 - _k151 * _k157 - _k205 * _k207
+            - _k150 * _k145 + _k202 * _k202 - _k196 * _k208 + _k104 * _k104 + _k64 * _k64
+            + _k174 * _k174 - _k225 * _k224 + _k188)
+        * (-(_k1575 * _k208) - _k1579 * _k207
+            - (_k104 * _k1564 + _k1558 * _k53 + _k1557 + _k56 * _k1578 + _k174 * _k1576
+                + _k202 * _k1577 + _k1563 + _k1555 * _k64 + _k1566) - _k225 * _k1580
+            + _k150 * _k1570 - _k1574 * _k157);
+    let _k1582 = _k223 * _k1580 - _k225 * _k1581;
+    let _k1583 = -(_k1581 * _k207) + _k1579 * _k206 - _k1582 * _k221;
+    let _k1584 = -(_k217 * _k1582) - _k1583 * _k195 + _k189 * _k1575 - _k1581 * _k208;
+    let _k1585 = -(_k1583 * _k199) + _k1574 * _k156 - _k222 * _k1582 - _k1581 * _k157
+        - _k187 * _k1584;
+    _out[0] = _k1581;
+    _out[1] = _k1582;
+    _out[2] = _k1583;
+    _out[3] = _k1584;
+    _out[4] = _k1585;
+    _out[5] = -(_k1570 * _k149) - _k185 * _k1584 - _k214 * _k1582 - _k153 * _k1585
+        - _k1583 * _k192 - _k150 * _k1581;
     commit(_out, out, "contact_forces")
 }
 
@@ -6837,10 +6800,10 @@ pub fn contact_forces(
 /// contacts with the ground in [`CONTACTS`]: the contact holds without slipping while it stays below the
 /// friction coefficient and `f_n > 0`.
 ///
-/// First levels (841 named quantities left out; `ClosedForms` prints them all):
+/// First levels (867 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `mu_FR_FOOT = sqrt([8299 ops]^2 + [8264 ops]^2*[968 ops]^2)/(-([148 ops] - [367 ops] + [141 ops] + [10 ops] - [638 ops] + [7 more terms, 1140 ops])*([7291 ops] + [7494 ops] - [8237 ops] + [7451 ops] + [7489 ops] + [9 more terms, 68716 ops])*1/[967 ops]*1/[657 ops] + ([7489 ops] + [7287 ops] + [7291 ops] - [7759 ops] + [7493 ops] + [7 more terms, 53000 ops])*1/[657 ops] - (-[367 ops] + [8 ops] - [517 ops] + [148 ops] + [10 ops] + [7 more terms, 1381 ops])*([8154 ops] - [8297 ops])*1/[657 ops])`
-/// - `mu_HL_FOOT = sqrt([8318 ops]^2 + [8332 ops]^2)/(-(-[8309 ops] - [8297 ops] - [8301 ops] + [7909 ops])*1/[208 ops]*([148 ops] + [10 ops] + [141 ops] + [10 ops] + [154 ops] + [4 more terms, 444 ops]) - ([10 ops] + [10 ops] + [8 ops] + [182 ops] + [181 ops] + [182 ops])*([7291 ops] + [7494 ops] - [8237 ops] + [7451 ops] + [7489 ops] + [9 more terms, 68716 ops])*1/[208 ops]*1/[967 ops] + ([7489 ops] + [7489 ops] + [7291 ops] + [7489 ops] + [7493 ops] + [4 more terms, 29528 ops])*1/[208 ops] - (-[8297 ops] + [8045 ops] - [8301 ops])*1/[208 ops]*([5 ops] + [5 ops] + [178 ops] + [176 ops] + [176 ops] + [6 ops]) - ([182 ops] + [8 ops] + [10 ops] + [181 ops] + [10 ops] + [182 ops])*1/[208 ops]*([8154 ops] - [8297 ops]) - ([8 ops] + [142 ops] + [10 ops] + [154 ops] + [142 ops] + [4 more terms, 450 ops])*([7815 ops] - [8320 ops] - [8309 ops] - [8297 ops] - [8301 ops])*1/[208 ops])`
+/// - `mu_FR_FOOT = sqrt([8116 ops]^2*[968 ops]^2 + [8151 ops]^2)/(1/[657 ops]*([7628 ops] - [7812 ops] - [7598 ops] - [7704 ops]) - ([148 ops] - [367 ops] + [141 ops] + [10 ops] - [638 ops] + [7 more terms, 1140 ops])*(-[7954 ops] - [7598 ops] + [7634 ops] - [7716 ops] - [8089 ops] - [7812 ops])*1/[967 ops]*1/[657 ops] - (-[367 ops] + [8 ops] - [517 ops] + [148 ops] + [10 ops] + [7 more terms, 1381 ops])*([8006 ops] - [8149 ops])*1/[657 ops])`
+/// - `mu_HL_FOOT = sqrt([8170 ops]^2 + [8184 ops]^2)/(-([10 ops] + [10 ops] + [8 ops] + [182 ops] + [181 ops] + [182 ops])*1/[208 ops]*(-[7954 ops] - [7598 ops] + [7634 ops] - [7716 ops] - [8089 ops] - [7812 ops])*1/[967 ops] - ([182 ops] + [8 ops] + [10 ops] + [181 ops] + [10 ops] + [182 ops])*1/[208 ops]*([8006 ops] - [8149 ops]) - (-[8153 ops] - [8161 ops] + [7778 ops] - [8149 ops])*1/[208 ops]*([148 ops] + [10 ops] + [141 ops] + [10 ops] + [154 ops] + [4 more terms, 444 ops]) - ([7258 ops] + [7412 ops] + [7412 ops] + [7412 ops] + [7417 ops] + [4 more terms, 29345 ops])*1/[208 ops] - 1/[208 ops]*([5 ops] + [5 ops] + [178 ops] + [176 ops] + [176 ops] + [6 ops])*([7897 ops] - [8149 ops] - [8153 ops]) - ([8 ops] + [142 ops] + [10 ops] + [154 ops] + [142 ops] + [4 more terms, 450 ops])*1/[208 ops]*(-[8161 ops] - [8172 ops] - [8153 ops] - [8149 ops] + [7684 ops]))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -6918,2186 +6881,2165 @@ pub fn friction_cone_ratios(
     let tau_HR_HAA = w[15];
     let tau_HR_HFE = w[16];
     let tau_HR_KFE = w[17];
-    let _k0 = base_qz * base_qz;
-    let _k1 = base_qy * base_qy;
-    let _k2 = 1.0 - 2.0 * (_k0 + _k1);
-    let (_k3, _k4) = ::libm::sincos(HR_HFE);
-    let (_k5, _k6) = ::libm::sincos(HR_KFE);
-    let _k7 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k6;
-    let _k8 = _k4 * _k7;
-    let _k9 = -2.0453744565e-6 - 0.0038482516772413 * _k5;
-    let _k10 = -(_k9 * _k3);
-    let _k11 = _k8 + _k10;
-    let (_k12, _k13) = ::libm::sincos(HR_HAA);
-    let _k14 = -(_k11 * _k12);
-    let (_k15, _k16) = ::libm::sincos(HL_HAA);
-    let _k17 = 0.0086740799087429 * _k16;
-    let (_k18, _k19) = ::libm::sincos(FR_HAA);
-    let _k20 = -(0.0086740799087429 * _k19);
-    let (_k21, _k22) = ::libm::sincos(FL_HAA);
-    let _k23 = 0.0086740799087429 * _k22;
-    let _k24 = -(0.0086740799087429 * _k13);
-    let (_k25, _k26) = ::libm::sincos(FR_HFE);
-    let (_k27, _k28) = ::libm::sincos(FR_KFE);
-    let _k29 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k28;
-    let _k30 = -2.0453744565e-6 - 0.0038482516772413 * _k27;
-    let _k31 = _k26 * _k29 - _k25 * _k30;
-    let _k32 = -(_k31 * _k18);
-    let (_k33, _k34) = ::libm::sincos(FL_HFE);
-    let (_k35, _k36) = ::libm::sincos(FL_KFE);
-    let _k37 = 2.0453744565e-6 - 0.0038482516772413 * _k35;
-    let _k38 = -(_k33 * _k37);
-    let _k39 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k36;
-    let _k40 = _k39 * _k34;
-    let _k41 = _k38 + _k40;
-    let _k42 = -(_k41 * _k21);
-    let (_k43, _k44) = ::libm::sincos(HL_KFE);
-    let _k45 = 2.0453744565e-6 - 0.0038482516772413 * _k43;
-    let (_k46, _k47) = ::libm::sincos(HL_HFE);
-    let _k48 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k44;
-    let _k49 = -(_k45 * _k46) + _k47 * _k48;
-    let _k50 = -(_k49 * _k15);
-    let _k51 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875 + _k14
-        + _k17 + _k20 + _k23 + _k24 + _k32 + _k42 + _k50;
-    let _k52 = base_qx * base_qx;
-    let _k53 = 1.0 - 2.0 * (_k52 + _k1);
-    let _k54 = _k15 * _k53;
-    let _k55 = base_qy * base_qz;
-    let _k56 = base_qx * base_qw;
-    let _k57 = _k55 + _k56;
-    let _k58 = _k57 * _k16;
-    let _k59 = _k54 + 2.0 * _k58;
-    let _k60 = 0.008 * _k59;
-    let _k61 = base_qy * base_qw;
-    let _k62 = base_qx * base_qz;
-    let _k63 = -_k61 + _k62;
-    let _k64 = -(0.3892 * _k63);
-    let _k65 = 0.175 * _k57;
-    let _k66 = -base_z;
-    let _k67 = _k16 * _k53;
-    let _k68 = _k57 * _k15;
-    let _k69 = _k67 - 2.0 * _k68;
-    let _k70 = -(_k69 * _k46) + 2.0 * _k47 * _k63;
-    let _k71 = _k47 * _k69 + 2.0 * _k63 * _k46;
-    let _k72 = _k70 * _k43 + _k44 * _k71;
-    let _k73 = -(0.16 * _k72);
-    let _k74 = 0.014 * _k59;
-    let _k75 = 0.03745 * _k59;
-    let _k76 = -(0.16 * _k71);
-    let _k77 = base_z + _k60 + _k64 + _k65 + _k66 + _k73 + _k74 + _k75 + _k76;
-    let _k78 = base_qx * base_qy;
-    let _k79 = base_qz * base_qw;
-    let _k80 = _k78 - _k79;
-    let _k81 = _k61 + _k62;
-    let _k82 = -(2.0 * _k80 * _k15) + 2.0 * _k81 * _k16;
-    let _k83 = _k47 * _k82 + _k2 * _k46;
-    let _k84 = -(0.16 * _k83);
-    let _k85 = 0.175 * _k80;
-    let _k86 = 2.0 * _k81 * _k15 + 2.0 * _k80 * _k16;
-    let _k87 = 0.008 * _k86;
-    let _k88 = 0.03745 * _k86;
-    let _k89 = 0.014 * _k86;
-    let _k90 = -(0.1946 * _k2);
-    let _k91 = -base_x;
-    let _k92 = _k47 * _k2 - _k46 * _k82;
-    let _k93 = _k92 * _k43 + _k83 * _k44;
-    let _k94 = -(0.16 * _k93);
-    let _k95 = base_x + _k84 + _k85 + _k87 + _k88 + _k89 + _k90 + _k91 + _k94;
-    let _k96 = -(2.0 * _k77 * _k80) + 2.0 * _k57 * _k95;
-    let _k97 = _k55 - _k56;
-    let _k98 = 1.0 - 2.0 * (_k0 + _k52);
-    let _k99 = 2.0 * _k97 * _k15 + _k98 * _k16;
-    let _k100 = base_x + _k84 + _k85 + _k87 + _k88
-        - (base_x + _k84 + _k85 + _k88 + _k89 + _k90) + _k89 + _k90 + _k94;
-    let _k101 = _k78 + _k79;
-    let _k102 = -(0.3892 * _k101);
-    let _k103 = 2.0 * _k97 * _k16 - _k98 * _k15;
-    let _k104 = 2.0 * _k47 * _k101 - _k103 * _k46;
-    let _k105 = _k47 * _k103 + 2.0 * _k101 * _k46;
-    let _k106 = _k104 * _k43 + _k105 * _k44;
-    let _k107 = -(0.16 * _k106);
-    let _k108 = 0.0875 * _k98;
-    let _k109 = 0.03745 * _k99;
-    let _k110 = 0.014 * _k99;
-    let _k111 = -(0.16 * _k105);
-    let _k112 = 0.008 * _k99;
-    let _k113 = base_y + _k102 + _k107 - (base_y + _k102 + _k108 + _k109 + _k110 + _k111)
-        + _k108 + _k109 + _k112 + _k110 + _k111;
-    let _k114 = -(_k99 * _k100) + _k86 * _k113;
-    let _k115 = base_z + _k60 + _k64 + _k65 + _k73 + _k74 - (base_z + _k64 + _k65 + _k74)
-        + _k75 + _k76;
-    let _k116 = base_y + _k102 + _k107 + _k108 + _k109 + _k112 + _k110 + _k111
-        - (base_y + _k102 + _k108 + _k110);
-    let _k117 = _k99 * _k115 - _k116 * _k59;
-    let _k118 = base_x + _k84 + _k85 + _k87 + _k88 + _k89 + _k90
-        - (base_x + _k85 + _k89 + _k90) + _k94;
-    let _k119 = _k86 * _k116 - _k99 * _k118;
-    let _k120 = base_z + _k60 + _k64 + _k65 + _k73 + _k74
-        - (base_z + _k64 + _k65 + _k74 + _k75 + _k76) + _k75 + _k76;
-    let _k121 = _k120 * _k99 - _k113 * _k59;
-    let _k122 = base_x + _k84 + _k85 + _k87 + _k88 + _k89 + _k90 - (base_x + _k85 + _k90)
-        + _k94;
-    let _k123 = base_y + _k102 + _k107 + _k108 + _k109 + _k112 + _k110
-        - (base_y + _k102 + _k108) + _k111;
-    let _k124 = -(2.0 * _k122 * _k101) + _k123 * _k2;
-    let _k125 = -(_k120 * _k86) + _k100 * _k59;
-    let _k126 = base_z - (base_z + _k64 + _k65) + _k60 + _k64 + _k65 + _k73 + _k74 + _k75
-        + _k76;
-    let _k127 = 2.0 * _k122 * _k63 - _k2 * _k126;
-    let _k128 = _k124 * _k125 - _k127 * _k114;
-    let _k129 = _k118 * _k59 - _k86 * _k115;
-    let _k130 = -(_k114 * _k129) + _k125 * _k119;
-    let _k131 = 2.0 * _k101 * _k126 - 2.0 * _k123 * _k63;
-    let _k132 = _k124 * _k129 - _k127 * _k119;
-    let _k133 = 1.0 / (-(_k128 * _k117) + _k130 * _k131 + _k132 * _k121);
-    let _k134 = (-(_k114 * _k117) + _k119 * _k121) * _k133;
-    let _k135 = (_k121 * _k129 - _k125 * _k117) * _k133;
-    let _k136 = -base_y;
-    let _k137 = base_y + _k102 + _k107 + _k108 + _k109 + _k112 + _k110 + _k136 + _k111;
-    let _k138 = -(_k98 * _k95) + 2.0 * _k137 * _k80;
-    let _k139 = _k77 * _k98 - 2.0 * _k57 * _k137;
-    let _k140 = _k130 * _k133;
-    let _k141 = -(_k96 * _k134) + _k135 * _k138 + _k139 * _k140;
-    let _k142 = _k47 * _k45;
-    let _k143 = _k48 * _k46;
-    let _k144 = -_k142 - _k143;
-    let _k145 = 0.014 * _k144;
-    let _k146 = 0.00014411702531268668 * _k44;
-    let _k147 = 3.3497340042275575e-5 * _k44;
-    let _k148 = 0.000273082574122304 + 0.0002730308797879413 + _k146 + _k147;
-    let _k149 = _k148 * _k46;
-    let _k150 = 3.3497340042275575e-5 * _k43;
-    let _k151 = -3.9595442777388946e-8;
-    let _k152 = 0.00014411702531268668 * _k43;
-    let _k153 = _k150 + _k151 + _k152;
-    let _k154 = _k153 * _k47;
-    let _k155 = _k145 + _k149 + _k154;
-    let _k156 = -1.113370774032678e-5;
-    let _k157 = 0.000615720268358608 * _k44;
-    let _k158 = 2.0 * (1.113370774032678e-5 + _k157);
-    let _k159 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156
-        + _k156 + _k158;
-    let _k160 = (_k124 * _k121 - _k114 * _k131) * _k133;
-    let _k161 = _k128 * _k133;
-    let _k162 = (_k127 * _k121 - _k125 * _k131) * _k133;
-    let _k163 = _k96 * _k160 - _k139 * _k161 - _k162 * _k138;
-    let _k164 = (_k124 * _k117 - _k119 * _k131) * _k133;
-    let _k165 = (_k127 * _k117 - _k129 * _k131) * _k133;
-    let _k166 = _k132 * _k133;
-    let _k167 = -(_k164 * _k96) + _k138 * _k165 + _k139 * _k166;
-    let _k168 = 0.0005426192213171667 + _k157;
-    let _k169 = -(_k153 * _k46) - 0.014 * _k49 + _k47 * _k148;
-    let _k170 = _k169 * _k15;
-    let _k171 = -_k170;
-    let _k172 = _k144 * _k16;
-    let _k173 = _k159 * _k16 + _k171 + 0.1946 * _k172;
-    let _k174 = -(_k141 * _k155) - _k159 * _k163 - _k167 * _k168 + _k173;
-    let _k175 = -(2.0 * _k77 * _k81) + _k53 * _k95;
-    let _k176 = 2.0 * _k137 * _k81 - 2.0 * _k97 * _k95;
-    let _k177 = 2.0 * _k77 * _k97 - _k137 * _k53;
-    let _k178 = _k175 * _k160 - _k176 * _k162 - _k177 * _k161;
-    let _k179 = _k19 * _k53;
-    let _k180 = _k57 * _k18;
-    let _k181 = _k179 - 2.0 * _k180;
-    let _k182 = 2.0 * _k25 * _k63 + _k26 * _k181;
-    let _k183 = -(0.16 * _k182);
-    let _k184 = -(0.175 * _k57);
-    let _k185 = _k57 * _k19;
-    let _k186 = _k18 * _k53;
-    let _k187 = 2.0 * _k185 + _k186;
-    let _k188 = -(0.008 * _k187);
-    let _k189 = 2.0 * _k26 * _k63 - _k25 * _k181;
-    let _k190 = _k182 * _k28 + _k189 * _k27;
-    let _k191 = -(0.16 * _k190);
-    let _k192 = -(0.014 * _k187);
-    let _k193 = -(0.03745 * _k187);
-    let _k194 = 0.3892 * _k63;
-    let _k195 = base_z + _k183 + _k184 + _k188 + _k66 + _k191 + _k192 + _k193 + _k194;
-    let _k196 = 2.0 * _k97 * _k18 + _k19 * _k98;
-    let _k197 = -(0.03745 * _k196);
-    let _k198 = 0.3892 * _k101;
-    let _k199 = -(0.014 * _k196);
-    let _k200 = -(_k98 * _k18) + 2.0 * _k19 * _k97;
-    let _k201 = _k200 * _k26 + 2.0 * _k25 * _k101;
-    let _k202 = -(_k200 * _k25) + 2.0 * _k26 * _k101;
-    let _k203 = _k201 * _k28 + _k202 * _k27;
-    let _k204 = -(0.16 * _k203);
-    let _k205 = -(0.16 * _k201);
-    let _k206 = -(0.008 * _k196);
-    let _k207 = -(0.0875 * _k98);
-    let _k208 = base_y + _k197 + _k198 + _k199 + _k204 + _k205 + _k206 + _k136 + _k207;
-    let _k209 = 2.0 * _k195 * _k97 - _k208 * _k53;
-    let _k210 = base_z + _k183 + _k184 + _k188 + _k191 + _k192
-        - (base_z + _k184 + _k192 + _k194) + _k193 + _k194;
-    let _k211 = base_y + _k197 + _k198 + _k199 + _k204 + _k205 + _k206 + _k207
-        - (base_y + _k198 + _k199 + _k207);
-    let _k212 = _k210 * _k196 - _k187 * _k211;
-    let _k213 = 0.1946 * _k2;
-    let _k214 = 2.0 * _k81 * _k18 + 2.0 * _k19 * _k80;
-    let _k215 = -(0.03745 * _k214);
-    let _k216 = -(2.0 * _k80 * _k18) + 2.0 * _k19 * _k81;
-    let _k217 = _k26 * _k216 + _k25 * _k2;
-    let _k218 = -(0.16 * _k217);
-    let _k219 = -(0.014 * _k214);
-    let _k220 = -(0.175 * _k80);
-    let _k221 = -(0.008 * _k214);
-    let _k222 = _k26 * _k2 - _k25 * _k216;
-    let _k223 = _k28 * _k217 + _k27 * _k222;
-    let _k224 = -(0.16 * _k223);
-    let _k225 = base_x + _k213 - (base_x + _k213 + _k215 + _k218 + _k219 + _k220) + _k215
-        + _k218 + _k221 + _k224 + _k219 + _k220;
-    let _k226 = base_y + _k197 + _k198 + _k199 + _k204 + _k205 + _k206 + _k207
-        - (base_y + _k197 + _k198 + _k199 + _k205 + _k207);
-    let _k227 = -(_k225 * _k196) + _k226 * _k214;
-    let _k228 = base_x + _k213 + _k215 + _k218 + _k221 + _k224 + _k219 + _k220
-        - (base_x + _k213 + _k220);
-    let _k229 = base_z + _k183 + _k184 + _k188 - (base_z + _k184 + _k194) + _k191 + _k192
-        + _k193 + _k194;
-    let _k230 = 2.0 * _k63 * _k228 - _k229 * _k2;
-    let _k231 = base_y + _k197 + _k198 - (base_y + _k198 + _k207) + _k199 + _k204 + _k205
-        + _k206 + _k207;
-    let _k232 = _k2 * _k231 - 2.0 * _k101 * _k228;
-    let _k233 = base_z + _k183 + _k184 + _k188 + _k191 + _k192
-        - (base_z + _k183 + _k184 + _k192 + _k193 + _k194) + _k193 + _k194;
-    let _k234 = _k225 * _k187 - _k233 * _k214;
-    let _k235 = -(_k227 * _k230) + _k232 * _k234;
-    let _k236 = base_x + _k213 + _k215 + _k218 + _k221 + _k224 + _k219 + _k220
-        - (base_x + _k213 + _k219 + _k220);
-    let _k237 = -(_k210 * _k214) + _k187 * _k236;
-    let _k238 = _k211 * _k214 - _k236 * _k196;
-    let _k239 = _k232 * _k237 - _k230 * _k238;
-    let _k240 = -(_k226 * _k187) + _k233 * _k196;
-    let _k241 = -(_k227 * _k237) + _k238 * _k234;
-    let _k242 = -(2.0 * _k231 * _k63) + 2.0 * _k229 * _k101;
-    let _k243 = 1.0 / (-(_k212 * _k235) + _k239 * _k240 + _k241 * _k242);
-    let _k244 = _k243 * _k235;
-    let _k245 = base_x + _k213 + _k215 + _k218 + _k221 + _k224 + _k219 + _k91 + _k220;
-    let _k246 = -(2.0 * _k195 * _k81) + _k245 * _k53;
-    let _k247 = _k243 * (-(_k227 * _k242) + _k232 * _k240);
-    let _k248 = -(2.0 * _k245 * _k97) + 2.0 * _k81 * _k208;
-    let _k249 = (-(_k242 * _k234) + _k240 * _k230) * _k243;
-    let _k250 = -(_k209 * _k244) + _k246 * _k247 - _k248 * _k249;
-    let _k251 = (-(_k242 * _k237) + _k212 * _k230) * _k243;
-    let _k252 = 2.0 * _k208 * _k80 - _k245 * _k98;
-    let _k253 = -(2.0 * _k195 * _k80) + 2.0 * _k245 * _k57;
-    let _k254 = (-(_k242 * _k238) + _k232 * _k212) * _k243;
-    let _k255 = _k239 * _k243;
-    let _k256 = _k195 * _k98 - 2.0 * _k57 * _k208;
-    let _k257 = _k251 * _k252 - _k253 * _k254 + _k255 * _k256;
-    let _k258 = 0.000615720268358608 * _k28;
-    let _k259 = 0.0005426192213171667 + _k258;
-    let _k260 = _k26 * _k30;
-    let _k261 = _k25 * _k29;
-    let _k262 = -_k260 - _k261;
-    let _k263 = _k19 * _k262;
-    let _k264 = -(3.3497340042275575e-5 * _k27);
-    let _k265 = -(0.00014411702531268668 * _k27);
-    let _k266 = _k264 + _k151 + _k265;
-    let _k267 = -(3.3497340042275575e-5 * _k28);
-    let _k268 = -(0.00014411702531268668 * _k28);
-    let _k269 = -0.0002730308797879413;
-    let _k270 = -0.000273082574122304 + _k267 + _k268 + _k269;
-    let _k271 = -(_k25 * _k266) + 0.014 * _k31 + _k26 * _k270;
-    let _k272 = _k271 * _k18;
-    let _k273 = -_k272;
-    let _k274 = 2.0 * (1.113370774032678e-5 + _k258);
-    let _k275 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156
-        + _k156 + _k274;
-    let _k276 = -(0.1946 * _k263) + _k273 + _k19 * _k275;
-    let _k277 = -(0.014 * _k262);
-    let _k278 = _k25 * _k270;
-    let _k279 = _k26 * _k266;
-    let _k280 = _k277 + _k278 + _k279;
-    let _k281 = _k241 * _k243;
-    let _k282 = (-(_k212 * _k234) + _k240 * _k237) * _k243;
-    let _k283 = _k243 * (-(_k227 * _k212) + _k240 * _k238);
-    let _k284 = _k281 * _k256 + _k282 * _k252 - _k253 * _k283;
-    let _k285 = _k253 * _k247 - _k256 * _k244 - _k252 * _k249;
-    let _k286 = -(_k257 * _k259) + _k276 - _k280 * _k284 - _k275 * _k285;
-    let _k287 = 0.000615720268358608 * _k6;
-    let _k288 = 0.0005426192213171667 + _k287;
-    let _k289 = 1.0 / 0.0005426192213171667;
-    let _k290 = _k289 * _k288;
-    let _k291 = 2.0 * (1.113370774032678e-5 + _k287);
-    let _k292 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156 + _k156
-            - _k288 * _k290 + _k291);
-    let _k293 = 0.0038482516772413 * _k6 * _k3 + 0.0038482516772413 * _k5 * _k4;
-    let _k294 = _k293 * _k12;
-    let _k295 = -(0.0038482516772413 * _k6 * _k4) + 0.0038482516772413 * _k5 * _k3;
-    let _k296 = -(3.3497340042275575e-5 * _k5);
-    let _k297 = -(0.00014411702531268668 * _k5);
-    let _k298 = _k296 + _k297;
-    let _k299 = -(3.3497340042275575e-5 * _k6);
-    let _k300 = -(0.00014411702531268668 * _k6);
-    let _k301 = _k299 + _k300;
-    let _k302 = 0.014 * _k295 - _k3 * _k298 + _k4 * _k301;
-    let _k303 = 0.1946 * _k294 + _k288 * _k12 + 0.0875 * _k295 + _k302 * _k13;
-    let _k304 = -0.000273082574122304 + _k299 + _k300 + _k269;
-    let _k305 = _k296 + _k151 + _k297;
-    let _k306 = _k4 * _k304 + 0.014 * _k11 - _k3 * _k305;
-    let _k307 = _k306 * _k13;
-    let _k308 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156
-        + _k156 + _k291;
-    let _k309 = _k308 * _k12;
-    let _k310 = _k3 * _k7;
-    let _k311 = _k9 * _k4;
-    let _k312 = -_k310 - _k311;
-    let _k313 = _k312 * _k12;
-    let _k314 = 0.1946 * _k313;
-    let _k315 = 0.0875 * _k11;
-    let _k316 = -(_k303 * _k290) + _k307 + _k309 + _k314 + _k315;
-    let _k317 = _k292 * _k316;
-    let _k318 = _k308 * _k13;
-    let _k319 = _k306 * _k12;
-    let _k320 = -_k319;
-    let _k321 = _k293 * _k13;
-    let _k322 = 0.1946 * _k321 + _k288 * _k13 - _k302 * _k12;
-    let _k323 = _k312 * _k13;
-    let _k324 = 0.1946 * _k323;
-    let _k325 = _k318 + _k320 - _k322 * _k290 + _k324;
-    let _k326 = 0.000615720268358608 * _k36;
-    let _k327 = 0.0005426192213171667 + _k326;
-    let _k328 = 0.0038482516772413 * _k33 * _k35 - 0.0038482516772413 * _k34 * _k36;
-    let _k329 = 0.0038482516772413 * _k33 * _k36 + 0.0038482516772413 * _k34 * _k35;
-    let _k330 = _k329 * _k21;
-    let _k331 = 0.00014411702531268668 * _k36;
-    let _k332 = 3.3497340042275575e-5 * _k36;
-    let _k333 = _k331 + _k332;
-    let _k334 = 0.00014411702531268668 * _k35;
-    let _k335 = 3.3497340042275575e-5 * _k35;
-    let _k336 = _k334 + _k335;
-    let _k337 = _k34 * _k333 - 0.014 * _k328 - _k33 * _k336;
-    let _k338 = _k21 * _k327 - 0.0875 * _k328 - 0.1946 * _k330 + _k22 * _k337;
-    let _k339 = _k329 * _k22;
-    let _k340 = -(_k21 * _k337) + _k22 * _k327 - 0.1946 * _k339;
-    let _k341 = _k289 * _k340;
-    let _k342 = -(0.0875 * _k41);
-    let _k343 = _k289 * _k327;
-    let _k344 = 2.0 * (1.113370774032678e-5 + _k326);
-    let _k345 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156
-        + _k156 + _k344;
-    let _k346 = _k21 * _k345;
-    let _k347 = _k334 + _k151 + _k335;
-    let _k348 = 0.000273082574122304 + 0.0002730308797879413 + _k331 + _k332;
-    let _k349 = -(_k33 * _k347) + _k34 * _k348 - 0.014 * _k41;
-    let _k350 = _k349 * _k22;
-    let _k351 = _k34 * _k37;
-    let _k352 = _k33 * _k39;
-    let _k353 = -_k351 - _k352;
-    let _k354 = _k21 * _k353;
-    let _k355 = -(0.1946 * _k354);
-    let _k356 = _k342 - _k338 * _k343 + _k346 + _k350 + _k355;
-    let _k357 = _k22 * _k345;
-    let _k358 = _k22 * _k353;
-    let _k359 = -(0.1946 * _k358);
-    let _k360 = _k349 * _k21;
-    let _k361 = -_k360;
-    let _k362 = _k357 + _k359 + _k361 - _k341 * _k327;
-    let _k363 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k156 + _k156
-            - _k343 * _k327 + _k344);
-    let _k364 = _k362 * _k363;
-    let _k365 = _k177 * _k140 - _k175 * _k134 + _k176 * _k135;
-    let _k366 = 5.03848448754259e-6 * _k44;
-    let _k367 = -(0.000615720268358608 * _k44);
-    let _k368 = _k43 * _k43;
-    let _k369 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k366 * _k44 + _k158 + _k367
-        + _k367 + 0.0005446477058047093 * _k368;
-    let _k370 = 0.0005446477058047093 * _k44;
-    let _k371 = 1.609852873477455e-7 + _k366 * _k43 - _k370 * _k43
-        - 0.000615720268358608 * _k43;
-    let _k372 = _k47 * _k371;
-    let _k373 = _k369 * _k46 + _k372;
-    let _k374 = _k373 * _k46;
-    let _k375 = _k46 * _k371;
-    let _k376 = 0.001016268074265175 + 0.0013868999621022783 + _k44 * _k370 + _k158
-        + 5.03848448754259e-6 * _k368;
-    let _k377 = _k375 + _k47 * _k376;
-    let _k378 = _k47 * _k377;
-    let _k379 = 0.0001647932655248012 + 4.5093845e-5 + _k374 + _k378;
-    let _k380 = _k146 + _k147;
-    let _k381 = _k46 * _k380;
-    let _k382 = 0.0038482516772413 * _k44 * _k46 + 0.0038482516772413 * _k47 * _k43;
-    let _k383 = 0.014 * _k382;
-    let _k384 = _k150 + _k152;
-    let _k385 = _k47 * _k384;
-    let _k386 = _k381 + _k383 + _k385;
-    let _k387 = _k17 + _k50;
-    let _k388 = 0.1946 * _k387;
-    let _k389 = _k47 * _k369 - _k375;
-    let _k390 = -(_k376 * _k46) + _k372;
-    let _k391 = _k46 * _k389 + _k47 * _k390;
-    let _k392 = -7.02001578415e-5 + _k149 - 0.014 * (_k142 + _k143) + _k154;
-    let _k393 = _k16 * _k392;
-    let _k394 = _k388 - _k15 * _k391 + _k393;
-    let _k395 = -(_k141 * _k379) - _k155 * _k163 - _k167 * _k386 + _k394;
-    let _k396 = _k31 * _k19;
-    let _k397 = 0.0086740799087429 * _k18 - _k396;
-    let _k398 = _k27 * _k28;
-    let _k399 = -1.609852873477455e-7;
-    let _k400 = -(0.0005446477058047093 * _k398) - 0.000615720268358608 * _k27 + _k399
-        + 5.03848448754259e-6 * _k398;
-    let _k401 = _k26 * _k400;
-    let _k402 = _k28 * _k28;
-    let _k403 = _k27 * _k27;
-    let _k404 = 0.001016268074265175 + 0.0013868999621022783 + _k274
-        + 0.0005446477058047093 * _k402 + 5.03848448754259e-6 * _k403;
-    let _k405 = _k401 - _k25 * _k404;
-    let _k406 = _k25 * _k400;
-    let _k407 = -(0.000615720268358608 * _k28);
-    let _k408 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k274 + _k407 + _k407
-        + 0.0005446477058047093 * _k403 + 5.03848448754259e-6 * _k402;
-    let _k409 = -_k406 + _k26 * _k408;
-    let _k410 = _k26 * _k405 + _k25 * _k409;
-    let _k411 = -0.0001636201578415 + 0.014 * (_k260 + _k261) + _k278 + _k279;
-    let _k412 = _k411 * _k18;
-    let _k413 = 0.1946 * _k397 + _k19 * _k410 + _k412;
-    let _k414 = _k49 * _k16;
-    let _k415 = -(0.0086740799087429 * _k15) - _k414;
-    let _k416 = _k15 * _k392;
-    let _k417 = _k16 * _k391 - 0.1946 * _k415 + _k416;
-    let _k418 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k156 + _k156 + _k274;
-    let _k419 = _k19 * _k418 + _k273;
-    let _k420 = 0.0086740799087429 * _k15;
-    let _k421 = _k414 + _k420;
-    let _k422 = 0.0086740799087429 * _k21;
-    let _k423 = _k41 * _k22;
-    let _k424 = _k422 + _k423;
-    let _k425 = _k5 * _k6;
-    let _k426 = -(0.0005446477058047093 * _k425) - 0.000615720268358608 * _k5 + _k399
-        + 5.03848448754259e-6 * _k425;
-    let _k427 = _k426 * _k3;
-    let _k428 = _k6 * _k6;
-    let _k429 = -(0.000615720268358608 * _k6);
-    let _k430 = _k5 * _k5;
-    let _k431 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k428
-        + _k429 + _k429 + 0.0005446477058047093 * _k430 + _k291;
-    let _k432 = -_k427 + _k431 * _k4;
-    let _k433 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k430 + 0.0005446477058047093 * _k428 + _k291;
-    let _k434 = _k426 * _k4;
-    let _k435 = -(_k3 * _k433) + _k434;
-    let _k436 = 0.0001647932655248012 + 0.001346088624323094 + _k4 * _k432 - _k435 * _k3;
-    let _k437 = -(_k436 * _k12) + _k307;
-    let _k438 = 5.03848448754259e-6 * _k35;
-    let _k439 = 0.0005446477058047093 * _k35;
-    let _k440 = 1.609852873477455e-7 + _k36 * _k438 - _k439 * _k36
-        - 0.000615720268358608 * _k35;
-    let _k441 = _k33 * _k440;
-    let _k442 = -(0.000615720268358608 * _k36);
-    let _k443 = _k36 * _k36;
-    let _k444 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k439 * _k35 + _k442 + _k442
-        + 5.03848448754259e-6 * _k443 + _k344;
-    let _k445 = -_k441 + _k34 * _k444;
-    let _k446 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k443 + _k344 + _k438 * _k35;
-    let _k447 = _k34 * _k440;
-    let _k448 = -(_k33 * _k446) + _k447;
-    let _k449 = 0.0001647932655248012 + 0.001346088624323094 + _k34 * _k445
-        - _k33 * _k448;
-    let _k450 = -(_k449 * _k21) + _k350;
-    let _k451 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k156 + _k156 + _k344;
-    let _k452 = _k451 * _k22 + _k361;
-    let _k453 = _k11 * _k13;
-    let _k454 = -(0.0086740799087429 * _k12);
-    let _k455 = _k453 + _k454;
-    let _k456 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k156 + _k156 + _k158;
-    let _k457 = _k171 + _k16 * _k456;
-    let _k458 = _k169 * _k16;
-    let _k459 = 0.0001647932655248012 + 0.001346088624323094 + _k47 * _k389
-        - _k390 * _k46;
-    let _k460 = _k458 - _k459 * _k15;
-    let _k461 = -(0.0086740799087429 * _k18);
-    let _k462 = _k461 + _k396;
-    let _k463 = 0.0001647932655248012 + 0.001346088624323094 - _k25 * _k405
-        + _k26 * _k409;
-    let _k464 = _k19 * _k271;
-    let _k465 = -(_k463 * _k18) + _k464;
-    let _k466 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k156 + _k156 + _k291;
-    let _k467 = _k320 + _k466 * _k13;
-    let _k468 = _k419 * _k18 - 0.0875 * _k421 - 0.0875 * _k424 + _k437 * _k13
-        + _k450 * _k22 + _k21 * _k452 + 0.0875 * _k455 + _k15 * _k457 + _k460 * _k16
-        + 0.0875 * _k462 + _k19 * _k465 + _k467 * _k12;
-    let _k469 = _k144 * _k15;
-    let _k470 = _k159 * _k15 + _k458 + 0.1946 * _k469 - 0.0875 * _k49;
-    let _k471 = _k262 * _k18;
-    let _k472 = 0.0875 * _k31 - 0.1946 * _k471 + _k464 + _k275 * _k18;
-    let _k473 = 0.0038482516772413 * _k46 * _k43 - 0.0038482516772413 * _k47 * _k44;
-    let _k474 = _k382 * _k15;
-    let _k475 = -(_k384 * _k46) + _k47 * _k380 - 0.014 * _k473;
-    let _k476 = -(0.0875 * _k473) + 0.1946 * _k474 + _k15 * _k168 + _k16 * _k475;
-    let _k477 = 0.0038482516772413 * _k26 * _k27 + 0.0038482516772413 * _k25 * _k28;
-    let _k478 = _k477 * _k18;
-    let _k479 = -(0.0038482516772413 * _k26 * _k28) + 0.0038482516772413 * _k25 * _k27;
-    let _k480 = _k267 + _k268;
-    let _k481 = _k264 + _k265;
-    let _k482 = 0.014 * _k479 + _k26 * _k480 - _k481 * _k25;
-    let _k483 = -(0.1946 * _k478) + 0.0875 * _k479 + _k19 * _k482 + _k259 * _k18;
-    let _k484 = -(0.014 * _k477);
-    let _k485 = _k25 * _k480;
-    let _k486 = _k481 * _k26;
-    let _k487 = _k484 + _k485 + _k486;
-    let _k488 = _k477 * _k19;
-    let _k489 = _k19 * _k259 - 0.1946 * _k488 - _k482 * _k18;
-    let _k490 = -(_k259 * _k285) - _k284 * _k487 + _k489 - 0.0005426192213171667 * _k257;
-    let _k491 = _k251 * _k248 + _k255 * _k209 - _k246 * _k254;
-    let _k492 = -(_k246 * _k283) + _k248 * _k282 + _k281 * _k209;
-    let _k493 = _k19 * _k411;
-    let _k494 = _k20 + _k32;
-    let _k495 = -(0.1946 * _k494);
-    let _k496 = _k493 - _k410 * _k18 + _k495;
-    let _k497 = _k406 + _k26 * _k404;
-    let _k498 = _k497 * _k26;
-    let _k499 = _k401 + _k25 * _k408;
-    let _k500 = _k25 * _k499;
-    let _k501 = 0.0001647932655248012 + 4.5093845e-5 + _k498 + _k500;
-    let _k502 = -(_k257 * _k487) + _k496 - _k280 * _k285 - _k501 * _k284;
-    let _k503 = _k33 * _k444 + _k447;
-    let _k504 = _k33 * _k503;
-    let _k505 = _k34 * _k336;
-    let _k506 = _k33 * _k333;
-    let _k507 = 0.014 * _k329;
-    let _k508 = _k505 + _k506 + _k507;
-    let _k509 = _k289 * _k508;
-    let _k510 = _k441 + _k34 * _k446;
-    let _k511 = _k34 * _k510;
-    let _k512 = _k34 * _k347;
-    let _k513 = 0.014 * _k353;
-    let _k514 = _k33 * _k348;
-    let _k515 = _k512 + _k513 - _k327 * _k509 + _k514;
-    let _k516 = _k515 * _k363;
-    let _k517 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 + _k504 - _k508 * _k509 + _k511
-            - _k515 * _k516);
-    let _k518 = _k23 + _k42;
-    let _k519 = -(0.1946 * _k518);
-    let _k520 = _k34 * _k448 + _k33 * _k445;
-    let _k521 = -(_k520 * _k21);
-    let _k522 = 0.0001636201578415 - 0.014 * (_k351 + _k352) + _k512 + _k514;
-    let _k523 = _k22 * _k522;
-    let _k524 = -(_k362 * _k516) + _k519 - _k340 * _k509 + _k521 + _k523;
-    let _k525 = _k517 * _k524;
-    let _k526 = -_k423;
-    let _k527 = -(0.0086740799087429 * _k21);
-    let _k528 = _k526 + _k527;
-    let _k529 = 0.1946 * _k528;
-    let _k530 = _k520 * _k22;
-    let _k531 = _k21 * _k522;
-    let _k532 = _k529 + _k530 + _k531 - _k338 * _k509 - _k356 * _k516;
-    let _k533 = _k289 * _k303;
-    let _k534 = -(_k164 * _k175) + _k177 * _k166 + _k176 * _k165;
-    let _k535 = _k382 * _k16;
-    let _k536 = -(_k15 * _k475) + _k16 * _k168 + 0.1946 * _k535;
-    let _k537 = -(_k168 * _k163) - 0.0005426192213171667 * _k167 - _k141 * _k386 + _k536;
-    let _k538 = -(0.014 * _k293);
-    let _k539 = _k4 * _k298;
-    let _k540 = _k3 * _k301;
-    let _k541 = _k538 + _k539 + _k540;
-    let _k542 = _k289 * _k541;
-    let _k543 = _k431 * _k3 + _k434;
-    let _k544 = _k543 * _k3;
-    let _k545 = -(0.014 * _k312);
-    let _k546 = _k4 * _k305;
-    let _k547 = _k3 * _k304;
-    let _k548 = -(_k541 * _k290) + _k545 + _k546 + _k547;
-    let _k549 = _k548 * _k292;
-    let _k550 = _k427 + _k4 * _k433;
-    let _k551 = _k550 * _k4;
-    let _k552 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k541 * _k542 + _k544 - _k548 * _k549
-            + _k551);
-    let _k553 = _k14 + _k24;
-    let _k554 = 0.1946 * _k553;
-    let _k555 = 7.02001578415e-5 + 0.014 * (_k311 + _k310) + _k546 + _k547;
-    let _k556 = _k555 * _k13;
-    let _k557 = _k435 * _k4 + _k3 * _k432;
-    let _k558 = -(_k557 * _k12);
-    let _k559 = _k554 + _k556 - _k322 * _k542 - _k549 * _k325 + _k558;
-    let _k560 = _k552 * _k559;
-    let _k561 = _k557 * _k13;
-    let _k562 = 0.0086740799087429 * _k12;
-    let _k563 = -_k453;
-    let _k564 = _k562 + _k563;
-    let _k565 = -(0.1946 * _k564);
-    let _k566 = _k555 * _k12;
-    let _k567 = -(_k549 * _k316) + _k561 + _k565 - _k541 * _k533 + _k566;
-    let _k568 = -(_k174 * _k178) - _k250 * _k286 - _k317 * _k325 - _k338 * _k341
-        - _k356 * _k364 - _k365 * _k395
-        + (-(_k413 * _k284) - _k417 * _k141 + _k468 - _k470 * _k163 - _k472 * _k285
-            - _k167 * _k476 - _k483 * _k257) - _k490 * _k491 - _k492 * _k502
-        - _k525 * _k532 - _k322 * _k533 - _k534 * _k537 - _k560 * _k567;
-    let _k569 = _k289 * _k338;
-    let _k570 = _k517 * _k532;
-    let _k571 = 0.01169101578415 + _k142 + _k143;
-    let _k572 = 0.0875 * _k387;
-    let _k573 = 2.0 * (-(0.1946 * _k571) + _k572);
-    let _k574 = -0.01169101578415 + _k260 + _k261;
-    let _k575 = -(0.0875 * _k494);
-    let _k576 = 2.0 * (0.1946 * _k574 + _k575);
-    let _k577 = -0.01169101578415 + _k351 + _k352;
-    let _k578 = 0.0875 * _k518;
-    let _k579 = 2.0 * (0.1946 * _k577 + _k578);
-    let _k580 = -(0.0875 * _k553);
-    let _k581 = 0.01169101578415 + _k311 + _k310;
-    let _k582 = 2.0 * (_k580 - 0.1946 * _k581);
-    let _k583 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k573 + (_k449 * _k22 + _k360) * _k22
-        + (_k451 * _k21 + _k350) * _k21 + _k576 + _k16 * (_k459 * _k16 + _k170)
-        + (_k319 + _k436 * _k13) * _k13 + _k15 * (_k458 + _k15 * _k456)
-        + (_k418 * _k18 + _k464) * _k18 + _k579 + _k582 + (_k307 + _k466 * _k12) * _k12)
-        + (_k19 * (_k272 + _k19 * _k463));
-    let _k584 = _k356 * _k363;
-    let _k585 = _k552 * _k567;
-    let _k586 = 1.0
-        / (-(_k338 * _k569)
-            - _k492 * (_k413 - _k491 * _k487 - _k250 * _k280 - _k492 * _k501)
-            - _k570 * _k532
-            - _k250 * (-(_k250 * _k275) + _k472 - _k492 * _k280 - _k491 * _k259)
-            - _k178 * (-(_k168 * _k534) - _k365 * _k155 + _k470 - _k178 * _k159)
-            - _k491
-                * (_k483 - _k492 * _k487 - 0.0005426192213171667 * _k491 - _k250 * _k259)
-            - _k365 * (_k417 - _k178 * _k155 - _k365 * _k379 - _k386 * _k534)
-            + (-(_k476 * _k534) + _k583 - _k250 * _k472 - _k178 * _k470 - _k492 * _k413
-                - _k483 * _k491 - _k417 * _k365) - _k584 * _k356
-            - (_k476 - _k365 * _k386 - _k178 * _k168 - 0.0005426192213171667 * _k534)
-                * _k534 - _k567 * _k585 - _k317 * _k316 - _k303 * _k533);
-    let _k587 = _k568 * _k586;
-    let _k588 = _k255 * _k2 + 2.0 * _k251 * _k63 - 2.0 * _k101 * _k254;
-    let _k589 = -(2.0 * _k63 * _k249) - _k2 * _k244 + 2.0 * _k101 * _k247;
-    let _k590 = _k281 * _k2 + 2.0 * _k282 * _k63 - 2.0 * _k101 * _k283;
-    let _k591 = _k31 - _k588 * _k259 - _k589 * _k275 - _k590 * _k280;
-    let _k592 = -(2.0 * _k80 * _k244) - 2.0 * _k57 * _k249 + _k98 * _k247;
-    let _k593 = _k38 + _k40 - _k343 * _k328;
-    let _k594 = _k593 * _k363;
-    let _k595 = -(_k594 * _k515) - _k328 * _k509;
-    let _k596 = _k517 * _k595;
-    let _k597 = _k505 + _k506 + 0.0875 * _k339 + _k507;
-    let _k598 = _k289 * _k597;
-    let _k599 = 0.0875 * _k358;
-    let _k600 = _k512 + _k599 + _k513 - _k327 * _k598 + _k514;
-    let _k601 = _k363 * _k600;
-    let _k602 = 0.0001647932655248012 + 4.5093845e-5 - _k508 * _k598 + _k504
-        - _k515 * _k601 + _k511 + _k578;
-    let _k603 = _k166 * _k2 + 2.0 * _k63 * _k165 - 2.0 * _k164 * _k101;
-    let _k604 = _k2 * _k140 + 2.0 * _k135 * _k63 - 2.0 * _k101 * _k134;
-    let _k605 = -(_k161 * _k2) + 2.0 * _k101 * _k160 - 2.0 * _k162 * _k63;
-    let _k606 = -(0.0005426192213171667 * _k603) + _k473 - _k604 * _k386 - _k605 * _k168;
-    let _k607 = -(_k77 * _k2) + 2.0 * _k63 * _k95;
-    let _k608 = -(2.0 * _k137 * _k63) + 2.0 * _k77 * _k101;
-    let _k609 = _k137 * _k2 - 2.0 * _k101 * _k95;
-    let _k610 = -(_k164 * _k607) + _k608 * _k166 + _k609 * _k165;
-    let _k611 = -(_k386 * _k603) - _k605 * _k155 - _k604 * _k379;
-    let _k612 = _k8 + _k10 - _k295 * _k290;
-    let _k613 = -(_k589 * _k259) - 0.0005426192213171667 * _k588 - _k590 * _k487 + _k479;
-    let _k614 = _k289 * _k295;
-    let _k615 = _k289 * _k328;
-    let _k616 = -(_k541 * _k614) - _k549 * _k612;
-    let _k617 = _k552 * _k616;
-    let _k618 = _k49 - _k605 * _k159 - _k604 * _k155 - _k603 * _k168;
-    let _k619 = -(_k280 * _k589) - _k588 * _k487 - _k590 * _k501;
-    let _k620 = -(_k611 * _k365)
-        + (-(_k589 * _k472) - _k588 * _k483 - _k51 - _k417 * _k604 - _k413 * _k590
-            - _k476 * _k603 - _k605 * _k470) - _k317 * _k612 - _k606 * _k534
-        - _k594 * _k356 - _k613 * _k491 - _k303 * _k614 - _k338 * _k615 - _k567 * _k617
-        - _k570 * _k595 - _k618 * _k178 - _k250 * _k591 - _k492 * _k619;
-    let _k621 = _k620 * _k586;
-    let _k622 = _k538 - 0.0875 * _k321 + _k539 + _k540;
-    let _k623 = _k289 * _k622;
-    let _k624 = _k208 * _k2 - 2.0 * _k245 * _k101;
-    let _k625 = 2.0 * _k245 * _k63 - _k195 * _k2;
-    let _k626 = -(2.0 * _k208 * _k63) + 2.0 * _k195 * _k101;
-    let _k627 = _k624 * _k282 - _k625 * _k283 + _k281 * _k626;
-    let _k628 = _k624 * _k251 + _k255 * _k626 - _k625 * _k254;
-    let _k629 = _k625 * _k247 - _k244 * _k626 - _k624 * _k249;
-    let _k630 = _k484 - 0.0875 * _k488 + _k485 + _k486;
-    let _k631 = -(_k627 * _k487) - 0.0005426192213171667 * _k628 - _k629 * _k259 + _k630;
-    let _k632 = 0.0001647932655248012 + 4.5093845e-5 + _k498 + _k500 + _k575;
-    let _k633 = -(_k501 * _k627) - _k628 * _k487 + _k632 - _k629 * _k280;
-    let _k634 = -(0.0875 * _k323);
-    let _k635 = -(_k288 * _k623) + _k634 + _k545 + _k546 + _k547;
-    let _k636 = 0.0001647932655248012 + 4.5093845e-5 - _k549 * _k635 + _k580 + _k544
-        + _k551 - _k541 * _k623;
-    let _k637 = _k552 * _k636;
-    let _k638 = -(0.0875 * _k263) + _k277 + _k278 + _k279;
-    let _k639 = _k638 - _k280 * _k627 - _k629 * _k275 - _k628 * _k259;
-    let _k640 = _k608 * _k140 - _k607 * _k134 + _k135 * _k609;
-    let _k641 = 0.0001647932655248012 + 4.5093845e-5 + _k374 + _k378 + _k572;
-    let _k642 = _k607 * _k160 - _k162 * _k609 - _k608 * _k161;
-    let _k643 = -(_k640 * _k379) + _k641 - _k386 * _k610 - _k642 * _k155;
-    let _k644 = _k292 * _k635;
-    let _k645 = 0.0875 * _k535 + _k381 + _k383 + _k385;
-    let _k646 = -(_k642 * _k168) - 0.0005426192213171667 * _k610 - _k640 * _k386 + _k645;
-    let _k647 = _k543 * _k4 - _k550 * _k3;
-    let _k648 = _k47 * _k373 - _k377 * _k46;
-    let _k649 = _k503 * _k34 - _k33 * _k510;
-    let _k650 = _k26 * _k499 - _k25 * _k497;
-    let _k651 = _k647 * _k13 + _k16 * _k648 - 0.1946 * _k424 + _k531 + _k649 * _k22
-        + 0.1946 * _k421 + 0.1946 * _k455 + _k412 + _k566 - 0.1946 * _k462 + _k650 * _k19
-        + _k416;
-    let _k652 = 0.0875 * _k172 + _k145 + _k149 + _k154;
-    let _k653 = -(_k640 * _k155) - _k610 * _k168 - _k642 * _k159 + _k652;
-    let _k654 = -(_k303 * _k623) - _k631 * _k491 - _k492 * _k633 - _k637 * _k567
-        - _k338 * _k598 - _k250 * _k639 - _k365 * _k643 - _k644 * _k316 - _k570 * _k602
-        - _k534 * _k646
-        + (-(_k629 * _k472) - _k642 * _k470 - _k483 * _k628 - _k417 * _k640
-            - _k413 * _k627 + _k651 - _k476 * _k610) - _k356 * _k601 - _k653 * _k178;
-    let _k655 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k574 + _k493 + _k519 + _k554 - _k647 * _k12
-        + _k556 - 0.0875 * _k577 + _k388 - _k15 * _k648 + _k495 + 0.0875 * _k581 + _k523)
-        + (-(_k649 * _k21) - 0.0875 * _k571 + _k393 - _k650 * _k18);
-    let _k656 = _k654 * _k586;
-    let _k657 = -(_k628 * _k489) + _k655 - _k496 * _k627 - _k640 * _k394 - _k642 * _k173
-        - _k610 * _k536 - _k629 * _k276 - _k284 * _k633 - _k653 * _k163 - _k525 * _k602
-        - _k362 * _k601 - _k340 * _k598 - _k285 * _k639 - _k167 * _k646 - _k568 * _k656
-        - _k322 * _k623 - _k644 * _k325 - _k631 * _k257 - _k560 * _k636 - _k141 * _k643;
-    let _k658 = _k292 * _k325;
-    let _k659 = 0.0875 * _k494;
-    let _k660 = -(0.0875 * _k387);
-    let _k661 = -(0.0875 * _k518);
-    let _k662 = 0.0875 * _k553;
-    let _k663 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k573 - _k465 * _k18 + _k659 + _k659
-        - _k437 * _k12 + _k419 * _k19 + _k576 + _k22 * _k452 - _k450 * _k21 + _k660
-        + _k660)
-        + (-(_k460 * _k15) + _k579 + _k582 + _k16 * _k457 + _k661 + _k661 + _k662 + _k662
-            + _k467 * _k13);
-    let _k664 = _k289 * _k322;
-    let _k665 = 1.0
-        / (-(_k325 * _k658) - _k560 * _k559 - _k141 * _k395 - _k167 * _k537
-            + (-(_k496 * _k284) + _k663 - _k167 * _k536 - _k276 * _k285 - _k141 * _k394
-                - _k489 * _k257 - _k173 * _k163) - _k362 * _k364 - _k285 * _k286
-            - _k340 * _k341 - _k525 * _k524 - _k322 * _k664 - _k502 * _k284
-            - _k490 * _k257 - _k568 * _k587 - _k174 * _k163);
-    let _k666 = _k461 + _k414 + _k422 + _k453 + _k396 + _k420 + _k454 + _k423;
-    let _k667 = _k292 * _k612;
-    let _k668 = -(_k568 * _k621) - _k611 * _k141
-        + (-(_k589 * _k276) - _k588 * _k489 - _k590 * _k496 - _k604 * _k394
-            - _k605 * _k173 + _k666 - _k603 * _k536) - _k613 * _k257 - _k525 * _k595
-        - _k328 * _k341 - _k322 * _k614 - _k591 * _k285 - _k618 * _k163 - _k167 * _k606
-        - _k619 * _k284 - _k594 * _k362 - _k617 * _k559 - _k667 * _k325;
-    let _k669 = _k665 * _k668;
-    let _k670 = -(_k596 * _k602) - _k606 * _k610 - _k621 * _k654 - _k618 * _k642
-        - _k657 * _k669 - _k617 * _k636
-        + (-(_k638 * _k589) - _k588 * _k630 - _k604 * _k641 - _k603 * _k645
-            - _k590 * _k632 - _k605 * _k652) - _k613 * _k628 - _k644 * _k612
-        - _k594 * _k600 - _k627 * _k619 - _k328 * _k598 - _k295 * _k623 - _k629 * _k591
-        - _k611 * _k640;
-    let _k671 = _k657 * _k665;
-    let _k672 = -(0.1946 * _k574);
-    let _k673 = -(0.1946 * _k577);
-    let _k674 = 0.1946 * _k581;
-    let _k675 = 0.1946 * _k571;
-    let _k676 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
-        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
-        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k573 + _k672
-        + _k672)
-        + (_k498 + _k504 + _k576 + _k374 + _k500 + _k544 + _k673 + _k673 + _k674 + _k674
-            + _k511 + _k579 + _k675 + _k675 + _k551 + _k582) + (_k378);
-    let _k677 = _k517 * _k602;
-    let _k678 = -(_k644 * _k635) - _k601 * _k600 - _k657 * _k671 - _k656 * _k654
-        - _k631 * _k628 - _k597 * _k598
-        + (-(_k628 * _k630) - _k642 * _k652 - _k629 * _k638 + _k676 - _k610 * _k645
-            - _k641 * _k640 - _k627 * _k632) - _k610 * _k646 - _k622 * _k623
-        - _k629 * _k639 - _k653 * _k642 - _k640 * _k643 - _k627 * _k633 - _k637 * _k636
-        - _k677 * _k602;
-    let _k679 = 1.0 / _k678;
-    let _k680 = _k670 * _k679;
-    let _k681 = _k289 * _k329;
-    let _k682 = _k21 * _k681;
-    let _k683 = _k682 * _k327 - _k354;
-    let _k684 = _k526 + _k527 - _k683 * _k516 + _k508 * _k682;
-    let _k685 = _k517 * _k684;
-    let _k686 = _k289 * _k293;
-    let _k687 = _k686 * _k12;
-    let _k688 = -(_k98 * _k283) + 2.0 * _k281 * _k80 + 2.0 * _k57 * _k282;
-    let _k689 = 2.0 * _k57 * _k251 - _k98 * _k254 + 2.0 * _k255 * _k80;
-    let _k690 = -(_k275 * _k592) - _k280 * _k688 - _k689 * _k259 - _k471;
-    let _k691 = 2.0 * _k57 * _k135 + 2.0 * _k80 * _k140 - _k98 * _k134;
-    let _k692 = 2.0 * _k166 * _k80 + 2.0 * _k57 * _k165 - _k164 * _k98;
-    let _k693 = _k98 * _k160 - 2.0 * _k57 * _k162 - 2.0 * _k161 * _k80;
-    let _k694 = -(_k691 * _k155) - _k692 * _k168 - _k469 - _k693 * _k159;
-    let _k695 = -(0.0005426192213171667 * _k692) - _k693 * _k168 - _k691 * _k386 - _k474;
-    let _k696 = -_k313 + _k288 * _k687;
-    let _k697 = _k292 * _k696;
-    let _k698 = -(_k548 * _k697) + _k541 * _k687 + _k562 + _k563;
-    let _k699 = _k552 * _k698;
-    let _k700 = -(_k592 * _k259) - 0.0005426192213171667 * _k689 - _k478 - _k688 * _k487;
-    let _k701 = -(_k689 * _k487) - _k501 * _k688 + _k397 - _k280 * _k592;
-    let _k702 = -(_k692 * _k386) + _k415 - _k693 * _k155 - _k691 * _k379;
-    let _k703 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k311
-        + _k310 + _k351 + _k352 + _k260 + _k142 + _k143 + _k261;
-    let _k704 = -(_k250 * _k690)
-        + (-(_k592 * _k472) - _k693 * _k470 + _k703 - _k417 * _k691 - _k689 * _k483
-            - _k692 * _k476 - _k413 * _k688) - _k700 * _k491 - _k683 * _k584
-        - _k492 * _k701 - _k702 * _k365 - _k685 * _k532 - _k695 * _k534 - _k697 * _k316
-        - _k178 * _k694 + _k338 * _k682 + _k303 * _k687 - _k567 * _k699;
-    let _k705 = -(_k685 * _k524) + _k322 * _k687 - _k683 * _k364 - _k690 * _k285
-        - _k694 * _k163 - _k695 * _k167 - _k699 * _k559
-        + (-(_k689 * _k489) - _k496 * _k688 - _k693 * _k173 - _k692 * _k536
-            - _k691 * _k394 - _k592 * _k276) - _k700 * _k257 - _k697 * _k325
-        + _k340 * _k682 - _k701 * _k284 - _k702 * _k141 - _k587 * _k704;
-    let _k706 = _k665 * _k705;
-    let _k707 = -(_k657 * _k706) - _k642 * _k694
-        + (-(_k693 * _k652) - _k692 * _k645 - _k632 * _k688 - _k641 * _k691
-            - _k689 * _k630 - _k638 * _k592 - _k666) - _k704 * _k656 - _k697 * _k635
-        - _k629 * _k690 - _k700 * _k628 - _k640 * _k702 - _k685 * _k602 - _k636 * _k699
-        + _k622 * _k687 - _k701 * _k627 - _k695 * _k610 - _k683 * _k601 + _k597 * _k682;
-    let _k708 = _k22 * _k681;
-    let _k709 = -(_k708 * _k327) + _k358;
-    let _k710 = _k23 - _k508 * _k708 - _k709 * _k516 + _k42;
-    let _k711 = _k517 * _k710;
-    let _k712 = _k686 * _k13;
-    let _k713 = 2.0 * _k166 * _k81 + _k165 * _k53 - 2.0 * _k164 * _k97;
-    let _k714 = 2.0 * _k81 * _k140 + _k135 * _k53 - 2.0 * _k97 * _k134;
-    let _k715 = -(2.0 * _k161 * _k81) + 2.0 * _k97 * _k160 - _k162 * _k53;
-    let _k716 = -(_k386 * _k713) - _k714 * _k379 - _k715 * _k155 + _k387;
-    let _k717 = -(2.0 * _k97 * _k254) + 2.0 * _k255 * _k81 + _k251 * _k53;
-    let _k718 = -(2.0 * _k97 * _k283) + 2.0 * _k281 * _k81 + _k282 * _k53;
-    let _k719 = 2.0 * _k97 * _k247 - 2.0 * _k81 * _k244 - _k249 * _k53;
-    let _k720 = -(_k280 * _k719) - _k718 * _k501 + _k494 - _k487 * _k717;
-    let _k721 = -(_k712 * _k288) + _k323;
-    let _k722 = _k292 * _k721;
-    let _k723 = _k535 - _k715 * _k168 - _k386 * _k714 - 0.0005426192213171667 * _k713;
-    let _k724 = -(_k715 * _k159) - _k714 * _k155 - _k713 * _k168 + _k172;
-    let _k725 = -(_k259 * _k719) + _k488 - _k718 * _k487 - 0.0005426192213171667 * _k717;
-    let _k726 = -(_k259 * _k717) - _k275 * _k719 - _k718 * _k280 + _k263;
-    let _k727 = _k14 + _k24 - _k712 * _k541 - _k549 * _k721;
-    let _k728 = -(_k724 * _k178) - _k492 * _k720 - _k709 * _k584 - _k491 * _k725
-        - _k711 * _k532 - _k250 * _k726 - _k722 * _k316 - _k716 * _k365 - _k727 * _k585
-        - _k338 * _k708
-        + (-(_k472 * _k719) - _k483 * _k717 - _k715 * _k470 - _k417 * _k714
-            - _k476 * _k713 - _k718 * _k413) - _k723 * _k534 - _k712 * _k303;
-    let _k729 = _k586 * _k728;
-    let _k730 = -(_k712 * _k322) - _k525 * _k710 - _k716 * _k141 - _k708 * _k340
-        + (-(_k489 * _k717) - _k718 * _k496 - _k703 - _k276 * _k719 - _k715 * _k173
-            - _k714 * _k394 - _k713 * _k536) - _k720 * _k284 - _k709 * _k364
-        - _k325 * _k722 - _k167 * _k723 - _k568 * _k729 - _k726 * _k285 - _k724 * _k163
-        - _k725 * _k257 - _k727 * _k560;
-    let _k731 = _k730 * _k665;
-    let _k732 = _k552 * _k727;
-    let _k733 = -(_k716 * _k640) - _k656 * _k728 - _k628 * _k725 - _k727 * _k637
-        - _k731 * _k657
-        + (-(_k638 * _k719) - _k641 * _k714 - _k715 * _k652 - _k718 * _k632 + _k51
-            - _k713 * _k645 - _k630 * _k717) - _k708 * _k597 - _k711 * _k602
-        - _k629 * _k726 - _k712 * _k622 - _k724 * _k642 - _k720 * _k627 - _k723 * _k610
-        - _k722 * _k635 - _k709 * _k601;
-    let _k734 = _k733 * _k679;
-    let _k735 = _k709 * _k363;
-    let _k736 = -(_k708 * _k339) - _k711 * _k710 - _k731 * _k730
-        + (2.50000279 - _k714 * _k387 - _k172 * _k715 - _k488 * _k717 - _k719 * _k263
-            - _k535 * _k713 - _k718 * _k494) - _k727 * _k732 - _k712 * _k321
-        - _k724 * _k715 - _k719 * _k726 - _k734 * _k733 - _k721 * _k722 - _k716 * _k714
-        - _k735 * _k709 - _k725 * _k717 - _k718 * _k720 - _k723 * _k713 - _k729 * _k728;
-    let _k737 = 1.0 / _k736;
-    let _k738 = -(_k712 * _k295) - _k594 * _k709 - _k711 * _k595 - _k708 * _k328
-        - _k611 * _k714 - _k613 * _k717 - _k718 * _k619 - _k713 * _k606 - _k618 * _k715
-        - _k680 * _k733 - _k727 * _k617 - _k730 * _k669 - _k722 * _k612
-        + (-(_k605 * _k172) - _k588 * _k488 - _k604 * _k387 - _k589 * _k263
-            - _k535 * _k603 - _k590 * _k494) - _k621 * _k728 - _k591 * _k719;
-    let _k739 = _k737 * _k738;
-    let _k740 = -(_k695 * _k713) - _k697 * _k721 - _k700 * _k717 - _k707 * _k734
-        - _k685 * _k710 - _k718 * _k701 - _k727 * _k699 + _k687 * _k321 - _k730 * _k706
-        - _k735 * _k683 - _k690 * _k719 + _k339 * _k682 - _k702 * _k714
-        + (-(_k691 * _k387) - _k692 * _k535 - _k592 * _k263 - _k494 * _k688
-            - _k693 * _k172 - _k689 * _k488) - _k715 * _k694 - _k704 * _k729;
-    let _k741 = (-(_k591 * _k592) - _k680 * _k707 - _k618 * _k693 - _k594 * _k683
-        + _k328 * _k682 - _k621 * _k704 - _k685 * _k595 - _k692 * _k606 - _k689 * _k613
-        + _k295 * _k687 - _k617 * _k698 - _k619 * _k688
-        + (_k471 * _k589 + _k605 * _k469 + _k603 * _k474 - _k415 * _k604 - _k590 * _k397
-            + _k588 * _k478) - _k697 * _k612 - _k611 * _k691 - _k739 * _k740)
-        + (-(_k668 * _k706));
-    let _k742 = _k737 * _k740;
-    let _k743 = _k707 * _k679;
-    let _k744 = _k683 * _k363;
-    let _k745 = _k704 * _k586;
-    let _k746 = (2.50000279 + _k689 * _k478 + _k693 * _k469 + _k692 * _k474
-        - _k397 * _k688 + _k471 * _k592 - _k415 * _k691 - _k330 * _k682 - _k698 * _k699
-        - _k685 * _k684 - _k705 * _k706 - _k702 * _k691 - _k697 * _k696 - _k693 * _k694
-        - _k701 * _k688 - _k740 * _k742 - _k692 * _k695 - _k690 * _k592 - _k689 * _k700
-        - _k707 * _k743 - _k294 * _k687 - _k683 * _k744) + (-(_k704 * _k745));
-    let _k747 = 1.0 / _k746;
-    let _k748 = _k741 * _k747;
-    let _k749 = 1.0
-        / ((-(_k739 * _k738) - _k741 * _k748 - _k611 * _k604 - _k615 * _k328
-            - _k590 * _k619 - _k620 * _k621
-            + (2.50000279 - _k473 * _k603 - _k49 * _k605 - _k588 * _k479 - _k31 * _k589)
-            - _k618 * _k605 - _k667 * _k612 - _k680 * _k670 - _k594 * _k593
-            - _k616 * _k617 - _k596 * _k595 - _k295 * _k614 - _k603 * _k606
-            - _k589 * _k591) + (-(_k669 * _k668) - _k588 * _k613));
-    let _k750 = base_wy * _k16;
-    let _k751 = base_wz * _k15;
-    let _k752 = _k750 + _k751;
-    let _k753 = u_HL_HAA * _k752;
-    let _k754 = _k753 * _k46;
-    let _k755 = base_wx + u_HL_HAA;
-    let _k756 = base_wz * _k16 - base_wy * _k15;
-    let _k757 = _k755 * _k46 + _k47 * _k756;
-    let _k758 = _k754 - u_HL_HFE * _k757;
-    let _k759 = _k47 * _k753;
-    let _k760 = -(_k756 * _k46) + _k47 * _k755;
-    let _k761 = -_k759 + u_HL_HFE * _k760;
-    let _k762 = _k44 * _k760 - _k757 * _k43;
-    let _k763 = _k758 * _k43 + _k44 * _k761 + u_HL_KFE * _k762;
-    let _k764 = 3.3497340042275575e-5 * _k763;
-    let _k765 = base_vy - 0.1946 * base_wz;
-    let _k766 = _k765 * _k16;
-    let _k767 = 0.16 * _k760;
-    let _k768 = -(0.0875 * base_wx);
-    let _k769 = -(0.1946 * base_wy);
-    let _k770 = base_vz - (_k768 + _k769);
-    let _k771 = _k770 * _k15;
-    let _k772 = _k766 + _k767 + _k771;
-    let _k773 = _k770 * _k16;
-    let _k774 = -(_k765 * _k15);
-    let _k775 = _k773 + _k774 + 0.014 * _k755;
-    let _k776 = -(_k775 * _k46);
-    let _k777 = -(0.0875 * base_wz);
-    let _k778 = base_vx + _k777 - 0.014 * _k756;
-    let _k779 = _k47 * _k778;
-    let _k780 = u_HL_HFE + _k750 + _k751;
-    let _k781 = _k776 + _k779 - (0.16 * _k780 + 0.03745 * _k757);
-    let _k782 = _k43 * _k781;
-    let _k783 = _k778 * _k46;
-    let _k784 = _k47 * _k775;
-    let _k785 = _k783 + 0.03745 * _k760 + _k784;
-    let _k786 = _k44 * _k785;
-    let _k787 = _k782 + _k786;
-    let _k788 = 0.0005446477058047093 * _k762 + 0.0038482516772413 * _k772
-        + 0.0002972952667644 * _k787;
-    let _k789 = _k760 * _k43 + _k757 * _k44;
-    let _k790 = _k788 * _k789;
-    let _k791 = -(u_HL_KFE * _k787);
-    let _k792 = 19.62 * _k63;
-    let _k793 = 0.014 * _k753 + _k792;
-    let _k794 = _k47 * _k793;
-    let _k795 = _k766 + _k771;
-    let _k796 = u_HL_HAA * _k795;
-    let _k797 = -_k796 + 9.81 * _k67 - 19.62 * _k68;
-    let _k798 = -(_k797 * _k46);
-    let _k799 = u_HL_HAA * _k756;
-    let _k800 = -(0.03745 * _k761 + 0.16 * _k799);
-    let _k801 = _k783 + _k784;
-    let _k802 = -(u_HL_HFE * _k801);
-    let _k803 = _k794 + _k798 + _k800 + _k802;
-    let _k804 = _k776 + _k779;
-    let _k805 = u_HL_HFE * _k804;
-    let _k806 = _k793 * _k46;
-    let _k807 = 0.03745 * _k758;
-    let _k808 = _k47 * _k797;
-    let _k809 = _k805 + _k806 + _k807 + _k808;
-    let _k810 = _k791 + _k44 * _k803 - _k809 * _k43;
-    let _k811 = -(0.0038482516772413 * _k810);
-    let _k812 = 0.03763607 * _k787 + 0.0002972952667644 * _k762;
-    let _k813 = -(_k43 * _k785);
-    let _k814 = _k44 * _k781;
-    let _k815 = _k813 + _k814;
-    let _k816 = -(_k812 * _k815);
-    let _k817 = 0.0005426192213171667 * _k799;
-    let _k818 = u_HL_KFE + u_HL_HFE + _k750 + _k751;
-    let _k819 = -(0.0002972952667644 * _k789) + 0.03763607 * _k815
-        - 0.0038482516772413 * _k818;
-    let _k820 = _k819 * _k787;
-    let _k821 = 3.3497340042275575e-5 * _k818 - 0.0002972952667644 * _k815
-        + 5.03848448754259e-6 * _k789;
-    let _k822 = -(_k762 * _k821);
-    let _k823 = tau_HL_KFE - (_k764 + _k790 + _k811 + _k816 + _k817 + _k820 + _k822);
-    let _k824 = 0.014 * _k754 + _k805 - _k47 * _k796 + _k807;
-    let _k825 = _k782 + _k786 + 0.008 * _k762;
-    let _k826 = _k796 * _k46 + 0.014 * _k759 + _k800 + _k802;
-    let _k827 = _k766 + _k767 + 0.16 * _k762 + _k771;
-    let _k828 = -(_k824 * _k43) + _k818 * _k825 + _k44 * _k826 + _k791 - _k827 * _k789
-        - 0.16 * _k799 - 0.008 * _k763;
-    let _k829 = _k773 + _k774;
-    let _k830 = u_HL_HAA * _k829;
-    let _k831 = -(0.16 * _k818) + _k813 + _k814 - 0.008 * _k789;
-    let _k832 = 0.16 * _k758;
-    let _k833 = -(_k43 * _k761) - u_HL_KFE * _k789 + _k758 * _k44;
-    let _k834 = -(_k762 * _k825) + _k830 + _k789 * _k831 + _k832 + 0.16 * _k833;
-    let _k835 = u_HL_KFE * _k815;
-    let _k836 = _k824 * _k44 - _k831 * _k818 + _k826 * _k43 + _k835 + _k827 * _k762
-        + 0.008 * _k833;
-    let _k837 = _k828 * (-(_k71 * _k43) + _k70 * _k44) + _k834 * _k59 + _k836 * _k72;
-    let _k838 = _k836 * _k106 + _k828 * (-(_k105 * _k43) + _k104 * _k44) + _k99 * _k834;
-    let _k839 = _k828 * (_k92 * _k44 - _k83 * _k43) + _k836 * _k93 + _k834 * _k86;
-    let _k840 = _k135 * _k837 - _k838 * _k134 + _k839 * _k140;
-    let _k841 = -(_k164 * _k838) + _k837 * _k165 + _k166 * _k839;
-    let _k842 = -(_k161 * _k839) - _k162 * _k837 + _k838 * _k160;
-    let _k843 = _k823
-        - (-(_k386 * _k840) - 0.0005426192213171667 * _k841 - _k842 * _k168);
-    let _k844 = base_wy * _k22;
-    let _k845 = base_wz * _k21;
-    let _k846 = u_FL_HFE + _k844 + _k845;
-    let _k847 = base_wz * _k22 - base_wy * _k21;
-    let _k848 = base_wx + u_FL_HAA;
-    let _k849 = -(_k33 * _k847) + _k34 * _k848;
-    let _k850 = base_vy + 0.1946 * base_wz;
-    let _k851 = _k850 * _k22;
-    let _k852 = 0.1946 * base_wy;
-    let _k853 = base_vz - (_k768 + _k852);
-    let _k854 = _k853 * _k21;
-    let _k855 = _k851 + _k854;
-    let _k856 = _k34 * _k847 + _k33 * _k848;
-    let _k857 = base_vx + _k777 - 0.014 * _k847;
-    let _k858 = _k34 * _k857;
-    let _k859 = -(_k850 * _k21);
-    let _k860 = _k853 * _k22;
-    let _k861 = _k859 + 0.014 * _k848 + _k860;
-    let _k862 = -(_k33 * _k861);
-    let _k863 = _k858 + _k862;
-    let _k864 = 0.0002730308797879413 * _k846 + 1.609852873477455e-7 * _k849
-        + 2.0453744565e-6 * _k855 + 8.590521094399053e-5 * _k856
-        - 0.0028754860404785 * _k863;
-    let _k865 = -(_k864 * _k849);
-    let _k866 = _k844 + _k845;
-    let _k867 = u_FL_HAA * _k866;
-    let _k868 = -(u_FL_HFE * _k856) + _k33 * _k867;
-    let _k869 = -(3.9595442777388946e-8 * _k868);
-    let _k870 = u_FL_HFE + u_FL_KFE + _k844 + _k845;
-    let _k871 = _k36 * _k856 + _k35 * _k849;
-    let _k872 = _k858 - (0.03745 * _k856 + 0.16 * _k846) + _k862;
-    let _k873 = _k34 * _k861;
-    let _k874 = _k33 * _k857;
-    let _k875 = 0.03745 * _k849 + _k873 + _k874;
-    let _k876 = _k872 * _k36 - _k875 * _k35;
-    let _k877 = -(0.0002972952667644 * _k871) - 0.0038482516772413 * _k870
-        + 0.03763607 * _k876;
-    let _k878 = -(_k34 * _k867) + u_FL_HFE * _k849;
-    let _k879 = -(_k878 * _k35) + _k868 * _k36 - u_FL_KFE * _k871;
-    let _k880 = 0.014 * _k867 + _k792;
-    let _k881 = _k34 * _k880;
-    let _k882 = 9.81 * _k22 * _k53 - u_FL_HAA * _k855 - 19.62 * _k57 * _k21;
-    let _k883 = -(_k33 * _k882);
-    let _k884 = u_FL_HAA * _k847;
-    let _k885 = _k873 + _k874;
-    let _k886 = -(u_FL_HFE * _k885);
-    let _k887 = _k881 + _k883 - (0.16 * _k884 + 0.03745 * _k878) + _k886;
-    let _k888 = u_FL_HFE * _k863;
-    let _k889 = _k882 * _k34;
-    let _k890 = _k33 * _k880;
-    let _k891 = _k888 + _k889 + _k890 + 0.03745 * _k868;
-    let _k892 = _k887 * _k35 + u_FL_KFE * _k876 + _k36 * _k891;
-    let _k893 = _k36 * _k849 - _k35 * _k856;
-    let _k894 = _k851 + _k854 + 0.16 * _k849;
-    let _k895 = 0.0038482516772413 * _k893 + 0.03763607 * _k894;
-    let _k896 = -(_k870 * _k877) + 0.0002972952667644 * _k879 + 0.03763607 * _k892
-        + _k895 * _k893;
-    let _k897 = _k35 * _k896;
-    let _k898 = _k875 * _k36 + _k872 * _k35;
-    let _k899 = -(_k891 * _k35) + _k887 * _k36 - u_FL_KFE * _k898;
-    let _k900 = _k868 * _k35 + u_FL_KFE * _k893 + _k878 * _k36;
-    let _k901 = 0.0002972952667644 * _k893 + 0.03763607 * _k898;
-    let _k902 = 0.03763607 * _k899 - 0.0002972952667644 * _k900 - _k895 * _k871
-        - 0.0038482516772413 * _k884 + _k870 * _k901;
-    let _k903 = _k36 * _k902;
-    let _k904 = _k897 + _k903;
-    let _k905 = -(0.16 * _k904);
-    let _k906 = -(2.0453744565e-6 * _k846) + 0.0028754860404785 * _k849
-        + 0.14853845 * _k885;
-    let _k907 = -(_k906 * _k863);
-    let _k908 = -(_k901 * _k876);
-    let _k909 = _k881 + _k883 + _k886;
-    let _k910 = -(0.01169101578415 * _k909);
-    let _k911 = 0.0002730308797879413 * _k878;
-    let _k912 = -(0.01169101578415 * _k846) - 0.0028754860404785 * _k856
-        + 0.14853845 * _k863;
-    let _k913 = _k885 * _k912;
-    let _k914 = _k888 + _k889 + _k890;
-    let _k915 = -(2.0453744565e-6 * _k914);
-    let _k916 = _k898 * _k877;
-    let _k917 = 3.3497340042275575e-5 * _k900;
-    let _k918 = 0.0013320948074879001 * _k884;
-    let _k919 = -(0.0002972952667644 * _k876) + 5.03848448754259e-6 * _k871
-        + 3.3497340042275575e-5 * _k870;
-    let _k920 = -(_k893 * _k919);
-    let _k921 = -(0.0038482516772413 * _k899);
-    let _k922 = 1.609852873477455e-7 * _k856 + 0.0013868999621022783 * _k849
-        - 3.9595442777388946e-8 * _k846 + 0.01169101578415 * _k855
-        + 0.0028754860404785 * _k885;
-    let _k923 = _k856 * _k922;
-    let _k924 = 0.0002972952667644 * _k898 + 0.0038482516772413 * _k894
-        + 0.0005446477058047093 * _k893;
-    let _k925 = _k924 * _k871;
-    let _k926 = 0.0005426192213171667 * _k884;
-    let _k927 = -((_k865 + _k869 + _k905 + _k907 + _k908 + _k910 + _k911 + _k913 + _k915
-        + _k916 + _k917 + _k918 + _k920 + _k921 + _k923 + _k925) + (_k926));
-    let _k928 = tau_FL_KFE - (_k908 + _k916 + _k917 + _k920 + _k921 + _k925 + _k926);
-    let _k929 = tau_FL_HFE + _k927 - _k928 * _k343;
-    let _k930 = -(0.01169101578415 * _k863) - 3.9595442777388946e-8 * _k849
-        + 0.0013320948074879001 * _k846 - 2.0453744565e-6 * _k885
-        + 0.0002730308797879413 * _k856;
-    let _k931 = 19.62 * _k57 * _k22;
-    let _k932 = 9.81 * _k21 * _k53;
-    let _k933 = _k859 + _k860;
-    let _k934 = u_FL_HAA * _k933;
-    let _k935 = _k931 + _k932 + 0.16 * _k868 + _k934;
-    let _k936 = 3.3497340042275575e-5 * _k871 - 0.0038482516772413 * _k876
-        + 0.0005426192213171667 * _k870;
-    let _k937 = -(_k898 * _k895) + 0.0038482516772413 * _k935 + _k901 * _k894
-        + 0.0005446477058047093 * _k879 - _k936 * _k871 + _k870 * _k919
-        + 0.0002972952667644 * _k892;
-    let _k938 = _k931 + _k932 + _k934;
-    let _k939 = 0.14853845 * _k855;
-    let _k940 = _k939 + 0.01169101578415 * _k849 + 2.0453744565e-6 * _k856;
-    let _k941 = -(_k877 * _k894) + 3.3497340042275575e-5 * _k884 - _k870 * _k924
-        - 0.0002972952667644 * _k899 + _k936 * _k893 + 5.03848448754259e-6 * _k900
-        + _k876 * _k895;
-    let _k942 = _k930 * _k849 - 0.03745 * _k904 - _k937 * _k35 - _k855 * _k912
-        + 1.609852873477455e-7 * _k868 + 8.590521094399053e-5 * _k878
-        - 0.0028754860404785 * _k909 - _k846 * _k922 + 2.0453744565e-6 * _k938
-        + _k940 * _k863 + _k36 * _k941 + 0.0002730308797879413 * _k884;
-    let _k943 = _k33 * _k942;
-    let _k944 = -(_k902 * _k35);
-    let _k945 = _k36 * _k896;
-    let _k946 = 0.0038482516772413 * _k879;
-    let _k947 = -(_k901 * _k893);
-    let _k948 = 0.03763607 * _k935;
-    let _k949 = _k877 * _k871;
-    let _k950 = _k906 * _k855 + 0.03745 * (_k944 + _k945) + 0.0028754860404785 * _k914
-        + _k864 * _k846 - _k885 * _k940 + _k36 * _k937 - _k930 * _k856
-        + 0.01169101578415 * _k938 + 1.609852873477455e-7 * _k878
-        + 0.16 * (_k946 + _k947 + _k948 + _k949) + 0.0013868999621022783 * _k868
-        + _k941 * _k35 - 3.9595442777388946e-8 * _k884;
-    let _k951 = _k34 * _k950;
-    let _k952 = 0.0001636201578415 * _k884;
-    let _k953 = base_vx + _k777;
-    let _k954 = -(0.0014853845 * _k953);
-    let _k955 = _k954 - 0.01169101578415 * _k855 + 0.001346088624323094 * _k847;
-    let _k956 = _k955 * _k866;
-    let _k957 = 0.01169101578415 * _k933 + 0.001332094779323094 * _k866
-        + 0.0001636201578415 * _k848;
-    let _k958 = -(_k957 * _k847);
-    let _k959 = 0.0014853845 * _k882;
-    let _k960 = _k940 * _k849 - 2.0453744565e-6 * _k884 + _k944
-        + 0.0028754860404785 * _k868 - _k846 * _k912 + 0.14853845 * _k914 + _k945;
-    let _k961 = _k34 * _k960;
-    let _k962 = 0.14853845 * _k909 + _k897 - 0.01169101578415 * _k884 + _k903
-        - _k940 * _k856 + _k906 * _k846 - 0.0028754860404785 * _k878;
-    let _k963 = -(_k33 * _k962);
-    let _k964 = 0.014 * (_k961 + _k963);
-    let _k965 = 0.0014853845 * _k848 + 0.01169101578415 * _k866 + 0.14853845 * _k933;
-    let _k966 = _k855 * _k965;
-    let _k967 = _k939 - 0.01169101578415 * _k847;
-    let _k968 = -(_k933 * _k967);
-    let _k969 = -(_k943 + _k951 + _k952 + _k956 + _k958 + _k959 + _k964 + _k966 + _k968);
-    let _k970 = tau_FL_HAA - _k928 * _k509 - _k929 * _k516 + _k969;
-    let _k971 = base_wy * _k13;
-    let _k972 = base_wz * _k12;
-    let _k973 = u_HR_HFE + _k971 + _k972;
-    let _k974 = base_wz * _k13 - base_wy * _k12;
-    let _k975 = base_wx + u_HR_HAA;
-    let _k976 = _k4 * _k974 + _k975 * _k3;
-    let _k977 = 0.0875 * base_wz;
-    let _k978 = base_vx + 0.014 * _k974 + _k977;
-    let _k979 = _k978 * _k4;
-    let _k980 = 0.0875 * base_wx;
-    let _k981 = base_vz - (_k980 + _k769);
-    let _k982 = _k981 * _k13;
-    let _k983 = -(_k765 * _k12);
-    let _k984 = _k982 - 0.014 * _k975 + _k983;
-    let _k985 = -(_k984 * _k3);
-    let _k986 = -(0.16 * _k973 - 0.03745 * _k976) + _k979 + _k985;
-    let _k987 = -(_k3 * _k974) + _k975 * _k4;
-    let _k988 = _k984 * _k4;
-    let _k989 = _k978 * _k3;
-    let _k990 = -(0.03745 * _k987) + _k988 + _k989;
-    let _k991 = _k5 * _k986 + _k6 * _k990;
-    let _k992 = _k976 * _k6 + _k5 * _k987;
-    let _k993 = -(_k5 * _k990) + _k6 * _k986;
-    let _k994 = u_HR_HFE + u_HR_KFE + _k971 + _k972;
-    let _k995 = 0.0002972952667644 * _k992 + 0.03763607 * _k993
-        - 0.0038482516772413 * _k994;
-    let _k996 = _k991 * _k995;
-    let _k997 = _k971 + _k972;
-    let _k998 = u_HR_HAA * _k997;
-    let _k999 = -(0.014 * _k998) + _k792;
-    let _k1000 = _k3 * _k999;
-    let _k1001 = _k979 + _k985;
-    let _k1002 = u_HR_HFE * _k1001;
-    let _k1003 = _k981 * _k12;
-    let _k1004 = _k765 * _k13;
-    let _k1005 = _k1003 + _k1004;
-    let _k1006 = 9.81 * _k13 * _k53 - u_HR_HAA * _k1005 - 19.62 * _k57 * _k12;
-    let _k1007 = _k4 * _k1006;
-    let _k1008 = -(u_HR_HFE * _k976) + _k3 * _k998;
-    let _k1009 = _k1000 + _k1002 + _k1007 - 0.03745 * _k1008;
-    let _k1010 = u_HR_HAA * _k974;
-    let _k1011 = u_HR_HFE * _k987 - _k4 * _k998;
-    let _k1012 = -(_k3 * _k1006);
-    let _k1013 = _k988 + _k989;
-    let _k1014 = -(u_HR_HFE * _k1013);
-    let _k1015 = _k4 * _k999;
-    let _k1016 = -(0.16 * _k1010 - 0.03745 * _k1011) + _k1012 + _k1014 + _k1015;
-    let _k1017 = -(_k5 * _k1009) - u_HR_KFE * _k991 + _k6 * _k1016;
-    let _k1018 = -(0.0038482516772413 * _k1017);
-    let _k1019 = _k6 * _k987 - _k5 * _k976;
-    let _k1020 = 0.16 * _k987 + _k1003 + _k1004;
-    let _k1021 = -(0.0002972952667644 * _k991) + 0.0005446477058047093 * _k1019
-        + 0.0038482516772413 * _k1020;
-    let _k1022 = _k1021 * _k992;
-    let _k1023 = -(0.0002972952667644 * _k1019) + 0.03763607 * _k991;
-    let _k1024 = -(_k993 * _k1023);
-    let _k1025 = 0.0005426192213171667 * _k1010;
-    let _k1026 = u_HR_KFE * _k1019 + _k5 * _k1008 + _k6 * _k1011;
-    let _k1027 = -(3.3497340042275575e-5 * _k1026);
-    let _k1028 = 0.0002972952667644 * _k993 - 3.3497340042275575e-5 * _k994
-        + 5.03848448754259e-6 * _k992;
-    let _k1029 = -(_k1019 * _k1028);
-    let _k1030 = tau_HR_KFE
-        - (_k996 + _k1018 + _k1022 + _k1024 + _k1025 + _k1027 + _k1029);
-    let _k1031 = -(0.0002730308797879413 * _k973) + 0.0028754860404785 * _k1001
-        - 1.609852873477455e-7 * _k987 - 2.0453744565e-6 * _k1005
-        + 8.590521094399053e-5 * _k976;
-    let _k1032 = -(_k1031 * _k987);
-    let _k1033 = 0.01169101578415 * _k1005;
-    let _k1034 = -(1.609852873477455e-7 * _k976) + _k1033 + 0.0013868999621022783 * _k987
-        - 0.0028754860404785 * _k1013 - 3.9595442777388946e-8 * _k973;
-    let _k1035 = _k976 * _k1034;
-    let _k1036 = -(u_HR_KFE * _k992) + _k1008 * _k6 - _k5 * _k1011;
-    let _k1037 = 0.03763607 * _k1020 + 0.0038482516772413 * _k1019;
-    let _k1038 = _k6 * _k1009 + _k5 * _k1016 + u_HR_KFE * _k993;
-    let _k1039 = -(0.0002972952667644 * _k1036) + _k1019 * _k1037 - _k994 * _k995
-        + 0.03763607 * _k1038;
-    let _k1040 = _k5 * _k1039;
-    let _k1041 = _k994 * _k1023 + 0.0002972952667644 * _k1026
-        - 0.0038482516772413 * _k1010 - _k1037 * _k992 + 0.03763607 * _k1017;
-    let _k1042 = _k1041 * _k6;
-    let _k1043 = _k1040 + _k1042;
-    let _k1044 = -(0.16 * _k1043);
-    let _k1045 = -(3.9595442777388946e-8 * _k1008);
-    let _k1046 = 0.0028754860404785 * _k976 + 0.14853845 * _k1001
-        - 0.01169101578415 * _k973;
-    let _k1047 = _k1046 * _k1013;
-    let _k1048 = -(0.0002730308797879413 * _k1011);
-    let _k1049 = 0.14853845 * _k1013 + 2.0453744565e-6 * _k973
-        - 0.0028754860404785 * _k987;
-    let _k1050 = -(_k1001 * _k1049);
-    let _k1051 = _k1012 + _k1014 + _k1015;
-    let _k1052 = -(0.01169101578415 * _k1051);
-    let _k1053 = 0.0013320948074879001 * _k1010;
-    let _k1054 = _k1000 + _k1002 + _k1007;
-    let _k1055 = 2.0453744565e-6 * _k1054;
-    let _k1056 = -((_k996 + _k1018 + _k1032 + _k1022 + _k1035 + _k1044 + _k1045 + _k1024
-        + _k1047 + _k1048 + _k1025 + _k1050 + _k1027 + _k1052 + _k1029 + _k1053)
-        + (_k1055));
-    let _k1057 = tau_HR_HFE - _k1030 * _k290 + _k1056;
-    let _k1058 = base_wx * base_wz;
-    let _k1059 = 0.14853845 * _k953;
-    let _k1060 = -(0.0014853845 * _k847) + _k1059;
-    let _k1061 = _k961 + 0.01169101578415 * _k884 + _k848 * _k967 - _k866 * _k1060
-        + 0.14853845 * _k882 + _k963;
-    let _k1062 = _k1061 * _k22;
-    let _k1063 = 0.14853845 * _k938;
-    let _k1064 = -(_k848 * _k965) + _k946 + 0.01169101578415 * _k867 - _k906 * _k849
-        + _k947 + _k847 * _k1060 + 2.0453744565e-6 * _k878 + _k1063 + _k1063
-        + _k856 * _k912 + 0.01169101578415 * _k868 + _k948 + _k949;
-    let _k1065 = _k21 * _k1064;
-    let _k1066 = _k1062 + _k1065;
-    let _k1067 = 0.01169101578415 * _k795;
-    let _k1068 = 1.609852873477455e-7 * _k757 + 0.0028754860404785 * _k801
-        + 0.0013868999621022783 * _k760 - 3.9595442777388946e-8 * _k780 + _k1067;
-    let _k1069 = _k757 * _k1068;
-    let _k1070 = 0.03763607 * _k772 + 0.0038482516772413 * _k762;
-    let _k1071 = -(0.0002972952667644 * _k763) - _k789 * _k1070
-        - 0.0038482516772413 * _k799 + _k812 * _k818 + 0.03763607 * _k810;
-    let _k1072 = _k1071 * _k44;
-    let _k1073 = _k803 * _k43 + _k809 * _k44 + _k835;
-    let _k1074 = 0.03763607 * _k1073 + _k762 * _k1070 + 0.0002972952667644 * _k833
-        - _k819 * _k818;
-    let _k1075 = _k1074 * _k43;
-    let _k1076 = _k1072 + _k1075;
-    let _k1077 = -(0.16 * _k1076);
-    let _k1078 = _k805 + _k806 + _k808;
-    let _k1079 = -(2.0453744565e-6 * _k1078);
-    let _k1080 = -(0.01169101578415 * _k752) + 0.0014853845 * _k755 + 0.14853845 * _k829;
-    let _k1081 = _k794 + _k798 + _k802;
-    let _k1082 = -(0.01169101578415 * _k1081);
-    let _k1083 = -(0.0014853845 * _k756) + _k1059;
-    let _k1084 = 0.001346088624323094 * _k756 + _k954 + _k1067;
-    let _k1085 = 0.0002730308797879413 * _k761;
-    let _k1086 = 4.5093845e-5 * _k755 - 7.02001578415e-5 * _k752 + 0.0014853845 * _k829;
-    let _k1087 = 1.609852873477455e-7 * _k760 + 2.0453744565e-6 * _k795
-        + 8.590521094399053e-5 * _k757 + 0.0002730308797879413 * _k780
-        - 0.0028754860404785 * _k804;
-    let _k1088 = -(_k760 * _k1087);
-    let _k1089 = -(0.01169101578415 * _k780) - 0.0028754860404785 * _k757
-        + 0.14853845 * _k804;
-    let _k1090 = _k1089 * _k801;
-    let _k1091 = -(2.0453744565e-6 * _k780) + 0.14853845 * _k801
-        + 0.0028754860404785 * _k760;
-    let _k1092 = -(_k1091 * _k804);
-    let _k1093 = 0.0013320948074879001 * _k799;
-    let _k1094 = -(3.9595442777388946e-8 * _k758);
-    let _k1095 = (_k1069 + _k1077 + _k1079 - _k1080 * _k953 + _k764 + _k790 + _k1082
-        + _k829 * _k1083 + _k811 + _k816 - _k755 * _k1084 + _k1085 + _k817
-        + _k1086 * _k756 + 0.001332094779323094 * _k799 + _k820)
-        + (_k1088 + _k1090 + _k1092 - 0.01169101578415 * _k797 + _k1093 + _k1094
-            + _k822);
-    let _k1096 = base_wx + u_FR_HAA;
-    let _k1097 = base_wz * _k19 - base_wy * _k18;
-    let _k1098 = _k25 * _k1096 + _k1097 * _k26;
-    let _k1099 = base_wy * _k19;
-    let _k1100 = base_wz * _k18;
-    let _k1101 = u_FR_HFE + _k1099 + _k1100;
-    let _k1102 = -(_k850 * _k18);
-    let _k1103 = base_vz - (_k980 + _k852);
-    let _k1104 = _k1103 * _k19;
-    let _k1105 = _k1102 - 0.014 * _k1096 + _k1104;
-    let _k1106 = -(_k25 * _k1105);
-    let _k1107 = base_vx + 0.014 * _k1097 + _k977;
-    let _k1108 = _k26 * _k1107;
-    let _k1109 = _k1106 + _k1108;
-    let _k1110 = -(0.01169101578415 * _k1101) + 0.0028754860404785 * _k1098
-        + 0.14853845 * _k1109;
-    let _k1111 = _k1099 + _k1100;
-    let _k1112 = u_FR_HAA * _k1111;
-    let _k1113 = _k25 * _k1112;
-    let _k1114 = _k1113 - u_FR_HFE * _k1098;
-    let _k1115 = 9.81 * _k186;
-    let _k1116 = _k1102 + _k1104;
-    let _k1117 = u_FR_HAA * _k1116;
-    let _k1118 = 19.62 * _k185;
-    let _k1119 = _k1115 + _k1117 + _k1118;
-    let _k1120 = 0.14853845 * _k1119;
-    let _k1121 = 0.01169101578415 * _k1111 + 0.14853845 * _k1116 - 0.0014853845 * _k1096;
-    let _k1122 = _k26 * _k1112;
-    let _k1123 = _k26 * _k1096 - _k1097 * _k25;
-    let _k1124 = -_k1122 + u_FR_HFE * _k1123;
-    let _k1125 = _k1123 * _k27 + _k1098 * _k28;
-    let _k1126 = -(_k1124 * _k27) + _k28 * _k1114 - u_FR_KFE * _k1125;
-    let _k1127 = 0.0038482516772413 * _k1126;
-    let _k1128 = _k1105 * _k26;
-    let _k1129 = _k25 * _k1107;
-    let _k1130 = _k1128 + _k1129 - 0.03745 * _k1123;
-    let _k1131 = _k1130 * _k28;
-    let _k1132 = _k1106 - (0.16 * _k1101 - 0.03745 * _k1098) + _k1108;
-    let _k1133 = _k1132 * _k27;
-    let _k1134 = _k1131 + _k1133;
-    let _k1135 = _k1123 * _k28 - _k27 * _k1098;
-    let _k1136 = 0.03763607 * _k1134 - 0.0002972952667644 * _k1135;
-    let _k1137 = -(_k1136 * _k1135);
-    let _k1138 = _k1128 + _k1129;
-    let _k1139 = 0.14853845 * _k1138 - 0.0028754860404785 * _k1123
-        + 2.0453744565e-6 * _k1101;
-    let _k1140 = base_vx + _k977;
-    let _k1141 = 0.14853845 * _k1140;
-    let _k1142 = _k1141 + 0.0014853845 * _k1097;
-    let _k1143 = 0.16 * _k1114;
-    let _k1144 = _k1115 + _k1117 + _k1118 + _k1143;
-    let _k1145 = 0.03763607 * _k1144;
-    let _k1146 = u_FR_KFE + u_FR_HFE + _k1099 + _k1100;
-    let _k1147 = -(_k27 * _k1130);
-    let _k1148 = _k1132 * _k28;
-    let _k1149 = _k1147 + _k1148;
-    let _k1150 = 0.0002972952667644 * _k1125 - 0.0038482516772413 * _k1146
-        + 0.03763607 * _k1149;
-    let _k1151 = _k1150 * _k1125;
-    let _k1152 = _k1098 * _k1110 + 0.01169101578415 * _k1114 + _k1120 + _k1120
-        - _k1121 * _k1096 + 0.01169101578415 * _k1112 + _k1127 + _k1137 - _k1123 * _k1139
-        + _k1097 * _k1142 - 2.0453744565e-6 * _k1124 + _k1145 + _k1151;
-    let _k1153 = _k1152 * _k18;
-    let _k1154 = _k1124 * _k28 + _k27 * _k1114 + u_FR_KFE * _k1135;
-    let _k1155 = _k1103 * _k18;
-    let _k1156 = _k19 * _k850;
-    let _k1157 = _k1155 + _k1156;
-    let _k1158 = u_FR_HAA * _k1157;
-    let _k1159 = 9.81 * _k179 - 19.62 * _k180 - _k1158;
-    let _k1160 = -(_k25 * _k1159);
-    let _k1161 = -(u_FR_HFE * _k1138);
-    let _k1162 = u_FR_HAA * _k1097;
-    let _k1163 = -(-(0.03745 * _k1124) + 0.16 * _k1162);
-    let _k1164 = _k792 - 0.014 * _k1112;
-    let _k1165 = _k26 * _k1164;
-    let _k1166 = _k1160 + _k1161 + _k1163 + _k1165;
-    let _k1167 = -(u_FR_KFE * _k1134);
-    let _k1168 = u_FR_HFE * _k1109;
-    let _k1169 = _k25 * _k1164;
-    let _k1170 = -(0.03745 * _k1114);
-    let _k1171 = _k26 * _k1159;
-    let _k1172 = _k1168 + _k1169 + _k1170 + _k1171;
-    let _k1173 = _k1166 * _k28 + _k1167 - _k27 * _k1172;
-    let _k1174 = 0.16 * _k1123;
-    let _k1175 = _k1155 + _k1156 + _k1174;
-    let _k1176 = 0.03763607 * _k1175 + 0.0038482516772413 * _k1135;
-    let _k1177 = 0.0002972952667644 * _k1154 + 0.03763607 * _k1173
-        - 0.0038482516772413 * _k1162 - _k1125 * _k1176 + _k1146 * _k1136;
-    let _k1178 = _k28 * _k1177;
-    let _k1179 = u_FR_KFE * _k1149;
-    let _k1180 = _k1172 * _k28 + _k1179 + _k1166 * _k27;
-    let _k1181 = -(0.0002972952667644 * _k1126) - _k1150 * _k1146 + _k1176 * _k1135
-        + 0.03763607 * _k1180;
-    let _k1182 = _k1181 * _k27;
-    let _k1183 = _k1160 + _k1161 + _k1165;
-    let _k1184 = 0.14853845 * _k1157;
-    let _k1185 = _k1184 - 2.0453744565e-6 * _k1098 + 0.01169101578415 * _k1123;
-    let _k1186 = _k1178 + _k1182 + 0.14853845 * _k1183 + _k1101 * _k1139
-        - 0.01169101578415 * _k1162 + 0.0028754860404785 * _k1124 - _k1098 * _k1185;
-    let _k1187 = -(_k1186 * _k25);
-    let _k1188 = _k1168 + _k1169 + _k1171;
-    let _k1189 = -(_k27 * _k1177);
-    let _k1190 = _k1181 * _k28;
-    let _k1191 = 0.14853845 * _k1188 + 2.0453744565e-6 * _k1162 + _k1189 + _k1190
-        + _k1123 * _k1185 - 0.0028754860404785 * _k1114 - _k1101 * _k1110;
-    let _k1192 = _k26 * _k1191;
-    let _k1193 = _k1184 - 0.01169101578415 * _k1097;
-    let _k1194 = _k1187 + _k1192 - _k1142 * _k1111 + 0.14853845 * _k1159
-        + _k1096 * _k1193 + 0.01169101578415 * _k1162;
-    let _k1195 = _k1194 * _k19;
-    let _k1196 = _k1153 + _k1195;
-    let _k1197 = -(0.0038482516772413 * _k1173);
-    let _k1198 = -(0.0028754860404785 * _k1138) + 0.0013868999621022783 * _k1123
-        - 3.9595442777388946e-8 * _k1101 + 0.01169101578415 * _k1157
-        - 1.609852873477455e-7 * _k1098;
-    let _k1199 = _k1098 * _k1198;
-    let _k1200 = 0.0005426192213171667 * _k1162;
-    let _k1201 = -(0.0002972952667644 * _k1134) + 0.0005446477058047093 * _k1135
-        + 0.0038482516772413 * _k1175;
-    let _k1202 = _k1125 * _k1201;
-    let _k1203 = 0.0014853845 * _k1140;
-    let _k1204 = 0.001346088624323094 * _k1097 + _k1203 - 0.01169101578415 * _k1157;
-    let _k1205 = 0.0013320948074879001 * _k1162;
-    let _k1206 = _k1110 * _k1138;
-    let _k1207 = -(3.3497340042275575e-5 * _k1154);
-    let _k1208 = -(3.3497340042275575e-5 * _k1146) + 5.03848448754259e-6 * _k1125
-        + 0.0002972952667644 * _k1149;
-    let _k1209 = -(_k1208 * _k1135);
-    let _k1210 = -(_k1109 * _k1139);
-    let _k1211 = _k1150 * _k1134;
-    let _k1212 = _k1178 + _k1182;
-    let _k1213 = -(0.16 * _k1212);
-    let _k1214 = -(_k1136 * _k1149);
-    let _k1215 = 2.0453744565e-6 * _k1188;
-    let _k1216 = -(3.9595442777388946e-8 * _k1114);
-    let _k1217 = 8.590521094399053e-5 * _k1098 - 2.0453744565e-6 * _k1157
-        + 0.0028754860404785 * _k1109 - 0.0002730308797879413 * _k1101
-        - 1.609852873477455e-7 * _k1123;
-    let _k1218 = -(_k1123 * _k1217);
-    let _k1219 = -(0.0002730308797879413 * _k1124);
-    let _k1220 = -(0.0001636201578415 * _k1111) + 4.5093845e-5 * _k1096
-        - 0.0014853845 * _k1116;
-    let _k1221 = -(0.01169101578415 * _k1183);
-    let _k1222 = (_k1197 + _k1199 - _k1140 * _k1121 + _k1200 + _k1202 - _k1096 * _k1204
-        + 0.01169101578415 * _k1159 + _k1205 + _k1206 + _k1207 + _k1209 + _k1210 + _k1211
-        + _k1116 * _k1142 + _k1213 + _k1214)
-        + (_k1215 + _k1216 + _k1218 + _k1219 + 0.001332094779323094 * _k1162
-            + _k1097 * _k1220 + _k1221);
-    let _k1223 = _k992 * _k995;
-    let _k1224 = _k1141 + 0.0014853845 * _k974;
-    let _k1225 = _k982 + _k983;
-    let _k1226 = u_HR_HAA * _k1225;
-    let _k1227 = 9.81 * _k12 * _k53;
-    let _k1228 = 19.62 * _k57 * _k13;
-    let _k1229 = _k1226 + _k1227 + 0.16 * _k1008 + _k1228;
-    let _k1230 = 0.03763607 * _k1229;
-    let _k1231 = 0.0038482516772413 * _k1036;
-    let _k1232 = -(_k1019 * _k1023);
-    let _k1233 = -(0.0014853845 * _k975) + 0.14853845 * _k1225
-        - 0.01169101578415 * _k997;
-    let _k1234 = _k1226 + _k1227 + _k1228;
-    let _k1235 = 0.14853845 * _k1234;
-    let _k1236 = _k976 * _k1046 + _k1223 - 2.0453744565e-6 * _k1011 + _k1224 * _k974
-        + _k1230 + _k1231 + _k1232 - 0.01169101578415 * _k998 - _k1049 * _k987
-        - _k975 * _k1233 + 0.01169101578415 * _k1008 + _k1235 + _k1235;
-    let _k1237 = _k1236 * _k12;
-    let _k1238 = -(0.01169101578415 * _k1010);
-    let _k1239 = 0.14853845 * _k1005;
-    let _k1240 = _k1239 + 0.01169101578415 * _k987 - 2.0453744565e-6 * _k976;
-    let _k1241 = -(_k5 * _k1041);
-    let _k1242 = _k1039 * _k6;
-    let _k1243 = 0.14853845 * _k1054 + _k1240 * _k987 - 0.0028754860404785 * _k1008
-        + _k1241 - _k1046 * _k973 + _k1242 + 2.0453744565e-6 * _k1010;
-    let _k1244 = _k1243 * _k4;
-    let _k1245 = _k1049 * _k973 + 0.0028754860404785 * _k1011 + _k1238
-        + 0.14853845 * _k1051 - _k976 * _k1240 + _k1040 + _k1042;
-    let _k1246 = -(_k3 * _k1245);
-    let _k1247 = 0.01169101578415 * _k974 + _k1239;
-    let _k1248 = _k1238 + _k1244 - _k1224 * _k997 + 0.14853845 * _k1006 + _k1246
-        + _k975 * _k1247;
-    let _k1249 = _k13 * _k1248;
-    let _k1250 = _k1237 + _k1249;
-    let _k1251 = -(0.02914324389 * _k63);
-    let _k1252 = 0.0002730308797879413 * _k757 - 2.0453744565e-6 * _k801
-        - 0.01169101578415 * _k804 + 0.0013320948074879001 * _k780
-        - 3.9595442777388946e-8 * _k760;
-    let _k1253 = 0.14853845 * _k795;
-    let _k1254 = 0.01169101578415 * _k760 + 2.0453744565e-6 * _k757 + _k1253;
-    let _k1255 = -(0.0038482516772413 * _k815) + 0.0005426192213171667 * _k818
-        + 3.3497340042275575e-5 * _k789;
-    let _k1256 = 3.3497340042275575e-5 * _k799 + _k1070 * _k815 - _k819 * _k772
-        + 5.03848448754259e-6 * _k763 - _k788 * _k818 - 0.0002972952667644 * _k810
-        + _k762 * _k1255;
-    let _k1257 = 19.62 * _k58;
-    let _k1258 = 9.81 * _k54;
-    let _k1259 = _k830 + _k832 + _k1257 + _k1258;
-    let _k1260 = _k818 * _k821 + _k812 * _k772 - _k789 * _k1255
-        + 0.0002972952667644 * _k1073 + 0.0005446477058047093 * _k833
-        + 0.0038482516772413 * _k1259 - _k787 * _k1070;
-    let _k1261 = _k830 + _k1257 + _k1258;
-    let _k1262 = _k760 * _k1252 + _k1254 * _k804 + _k1256 * _k44
-        - 0.0028754860404785 * _k1081 - _k1089 * _k795 - 0.03745 * _k1076 - _k1260 * _k43
-        + 8.590521094399053e-5 * _k761 - _k780 * _k1068 + 2.0453744565e-6 * _k1261
-        + 0.0002730308797879413 * _k799 + 1.609852873477455e-7 * _k758;
-    let _k1263 = _k1253 + 0.01169101578415 * _k756;
-    let _k1264 = -(_k1071 * _k43);
-    let _k1265 = _k1074 * _k44;
-    let _k1266 = 0.03763607 * _k1259;
-    let _k1267 = -(_k812 * _k762);
-    let _k1268 = _k789 * _k819;
-    let _k1269 = 0.0038482516772413 * _k833;
-    let _k1270 = 0.01169101578415 * _k1261;
-    let _k1271 = 0.0028754860404785 * _k1078 + _k1091 * _k795
-        + 0.0013868999621022783 * _k758 - _k1254 * _k801 + _k1260 * _k44
-        - 3.9595442777388946e-8 * _k799 + 0.03745 * (_k1264 + _k1265)
-        + 1.609852873477455e-7 * _k761 + 0.16 * (_k1266 + _k1267 + _k1268 + _k1269)
-        + _k1256 * _k43 + _k1270 - _k757 * _k1252 + _k780 * _k1087;
-    let _k1272 = -(0.01169101578415 * _k799);
-    let _k1273 = -(0.0028754860404785 * _k761) + _k1072 + _k1075 + 0.14853845 * _k1081
-        - _k1254 * _k757 + _k780 * _k1091 + _k1272;
-    let _k1274 = _k47 * _k1273;
-    let _k1275 = 0.0028754860404785 * _k758 + _k1254 * _k760 - 2.0453744565e-6 * _k799
-        + 0.14853845 * _k1078 + _k1264 + _k1265 - _k780 * _k1089;
-    let _k1276 = _k1275 * _k46;
-    let _k1277 = 0.001332094779323094 * _k752 - 7.02001578415e-5 * _k755
-        - 0.01169101578415 * _k829;
-    let _k1278 = -(0.001346088624323094 * _k753) + _k1251 + _k47 * _k1262
-        + _k1263 * _k953 - _k1271 * _k46 - _k1086 * _k752 - 0.014 * (_k1274 + _k1276)
-        + _k755 * _k1277 - _k1083 * _k795 + _k1270;
-    let _k1279 = 0.0005426192213171667 * _k1146 - 0.0038482516772413 * _k1149
-        - 3.3497340042275575e-5 * _k1125;
-    let _k1280 = -(_k1279 * _k1125) - _k1134 * _k1176 + 0.0005446477058047093 * _k1126
-        - 0.0002972952667644 * _k1180 + 0.0038482516772413 * _k1144 + _k1175 * _k1136
-        + _k1146 * _k1208;
-    let _k1281 = -(3.9595442777388946e-8 * _k1123) + 2.0453744565e-6 * _k1138
-        + 0.0013320948074879001 * _k1101 - 0.01169101578415 * _k1109
-        - 0.0002730308797879413 * _k1098;
-    let _k1282 = _k1176 * _k1149 + 0.0002972952667644 * _k1173 + _k1279 * _k1135
-        + 5.03848448754259e-6 * _k1154 - _k1146 * _k1201 - 3.3497340042275575e-5 * _k1162
-        - _k1175 * _k1150;
-    let _k1283 = _k1109 * _k1185 - 0.0002730308797879413 * _k1162
-        + 8.590521094399053e-5 * _k1124 - _k1101 * _k1198 - 2.0453744565e-6 * _k1119
-        - _k27 * _k1280 + _k1123 * _k1281 - _k1157 * _k1110
-        - 1.609852873477455e-7 * _k1114 + 0.03745 * _k1212 + _k1282 * _k28
-        + 0.0028754860404785 * _k1183;
-    let _k1284 = _k25 * _k1191;
-    let _k1285 = _k1186 * _k26;
-    let _k1286 = 0.01169101578415 * _k1116 + 0.001332094779323094 * _k1111
-        - 0.0001636201578415 * _k1096;
-    let _k1287 = 0.02914324389 * _k63;
-    let _k1288 = -(0.0028754860404785 * _k1188) - _k1281 * _k1098
-        - 1.609852873477455e-7 * _k1124 + _k1139 * _k1157 + _k1282 * _k27
-        - 3.9595442777388946e-8 * _k1162 + 0.0013868999621022783 * _k1114
-        + 0.16 * (_k1127 + _k1137 + _k1145 + _k1151) - 0.03745 * (_k1189 + _k1190)
-        - _k1185 * _k1138 + _k1101 * _k1217 + _k28 * _k1280 + 0.01169101578415 * _k1119;
-    let _k1289 = _k26 * _k1283 - 0.01169101578415 * _k1119 + 0.014 * (_k1284 + _k1285)
-        + _k1140 * _k1193 - 0.001346088624323094 * _k1112 - _k1142 * _k1157
-        + _k1096 * _k1286 + _k1287 - _k1111 * _k1220 - _k25 * _k1288;
-    let _k1290 = base_vx * base_vz;
-    let _k1291 = 0.0014853845 * _k933 + 0.0001636201578415 * _k866
-        + 4.5093845e-5 * _k848;
-    let _k1292 = (_k865 + _k869 + _k905 + _k907 + _k908 - _k953 * _k965
-        + 0.01169101578415 * _k882 + _k1291 * _k847 + _k910 + _k911 + _k913
-        + 0.001332094779323094 * _k884 + _k915 + _k933 * _k1060 + _k916 + _k917)
-        + (_k918 + _k920 + _k921 + _k923 + _k925 + _k926 - _k955 * _k848);
-    let _k1293 = 0.14853845 * _k1261;
-    let _k1294 = _k1293 + _k1293 + _k1266 + _k1267 + 2.0453744565e-6 * _k761
-        + 0.01169101578415 * _k758 + _k1268 - _k1091 * _k760 - 0.01169101578415 * _k753
-        - _k755 * _k1080 + _k1089 * _k757 + _k1083 * _k756 + _k1269;
-    let _k1295 = _k1294 * _k15;
-    let _k1296 = -(_k46 * _k1273);
-    let _k1297 = _k47 * _k1275;
-    let _k1298 = _k1296 + _k1297 + 0.14853845 * _k797 - _k752 * _k1083 + _k1272
-        + _k1263 * _k755;
-    let _k1299 = _k1298 * _k16;
-    let _k1300 = _k1295 + _k1299;
-    let _k1301 = _k962 * _k34;
-    let _k1302 = _k33 * _k960;
-    let _k1303 = _k34 * _k942 + _k953 * _k967 - _k855 * _k1060
-        - 0.014 * (_k1301 + _k1302) - 0.01169101578415 * _k938 + _k1251 + _k957 * _k848
-        - 0.001346088624323094 * _k867 - _k33 * _k950 - _k1291 * _k866;
-    let _k1304 = 0.01169101578415 * _k1234;
-    let _k1305 = -(3.3497340042275575e-5 * _k992) - 0.0038482516772413 * _k993
-        + 0.0005426192213171667 * _k994;
-    let _k1306 = -(0.0002972952667644 * _k1038) - _k991 * _k1037 + _k994 * _k1028
-        + 0.0005446477058047093 * _k1036 + 0.0038482516772413 * _k1229 - _k1305 * _k992
-        + _k1020 * _k1023;
-    let _k1307 = -(0.0002730308797879413 * _k976) + 2.0453744565e-6 * _k1013
-        - 3.9595442777388946e-8 * _k987 - 0.01169101578415 * _k1001
-        + 0.0013320948074879001 * _k973;
-    let _k1308 = _k993 * _k1037 + 5.03848448754259e-6 * _k1026 + _k1019 * _k1305
-        - _k1021 * _k994 - 3.3497340042275575e-5 * _k1010 + 0.0002972952667644 * _k1017
-        - _k1020 * _k995;
-    let _k1309 = _k6 * _k1306 + _k1304 - 0.0028754860404785 * _k1054
-        - 0.03745 * (_k1241 + _k1242) + _k1049 * _k1005 - _k1240 * _k1013
-        - 3.9595442777388946e-8 * _k1010 - _k1307 * _k976 + _k1031 * _k973 + _k5 * _k1308
-        + 0.0013868999621022783 * _k1008 + 0.16 * (_k1223 + _k1230 + _k1231 + _k1232)
-        - 1.609852873477455e-7 * _k1011;
-    let _k1310 = 7.02001578415e-5 * _k997 - 0.0014853845 * _k1225 + 4.5093845e-5 * _k975;
-    let _k1311 = 0.001332094779323094 * _k997 - 0.01169101578415 * _k1225
-        + 7.02001578415e-5 * _k975;
-    let _k1312 = -(_k5 * _k1306) + _k1308 * _k6 + _k1307 * _k987
-        - 1.609852873477455e-7 * _k1008 - 0.0002730308797879413 * _k1010
-        - _k1046 * _k1005 + 0.03745 * _k1043 + _k1001 * _k1240 - _k973 * _k1034
-        - 2.0453744565e-6 * _k1234 + 8.590521094399053e-5 * _k1011
-        + 0.0028754860404785 * _k1051;
-    let _k1313 = _k1243 * _k3;
-    let _k1314 = _k4 * _k1245;
-    let _k1315 = _k1304 - _k3 * _k1309 - _k1310 * _k997 - _k1224 * _k1005
-        + _k975 * _k1311 + _k1312 * _k4 + _k1140 * _k1247 + _k1287
-        - 0.001346088624323094 * _k998 + 0.014 * (_k1313 + _k1314);
-    let _k1316 = 0.001346088624323094 * _k974 + _k1203 + _k1033;
-    let _k1317 = (_k996 + _k1018 + _k1032 + _k1224 * _k1225 + _k1022 + _k1035 + _k1044
-        + _k1045 - _k1140 * _k1233 - _k975 * _k1316 + _k1024 + _k1047 + _k1048
-        + 0.001332094779323094 * _k1010 + _k1025 + _k1050)
-        + (_k1027 + _k1052 + _k1310 * _k974 - 0.01169101578415 * _k1006 + _k1029 + _k1053
-            + _k1055);
-    let _k1318 = base_my
-        - (-(0.02476124 * _k1058) - 0.1946 * _k1066 + _k16 * _k1095 - 0.1946 * _k1196
-            + _k1222 * _k19 + 0.1946 * _k1250 - _k1278 * _k15 - _k1289 * _k18
-            - 1.16115091 * _k1290 + _k22 * _k1292 + 0.1946 * _k1300 - _k21 * _k1303
-            + 0.00578574 * _k1058 - _k12 * _k1315 + 1.16115091 * _k1290 + _k1317 * _k13);
-    let _k1319 = _k1155 + 0.16 * _k1135 + _k1156 + _k1174;
-    let _k1320 = _k1168 - _k26 * _k1158 + _k1170 - 0.014 * _k1113;
-    let _k1321 = _k1161 + _k1163 - 0.014 * _k1122 + _k25 * _k1158;
-    let _k1322 = -(0.16 * _k1146) + _k1147 + 0.008 * _k1125 + _k1148;
-    let _k1323 = _k1135 * _k1319 + _k1179 + _k1320 * _k28 + _k27 * _k1321
-        - _k1146 * _k1322 - 0.008 * _k1126;
-    let _k1324 = _k1131 + _k1133 - 0.008 * _k1135;
-    let _k1325 = -(_k1324 * _k1135) + _k1117 + 0.16 * _k1126 + _k1143 + _k1125 * _k1322;
-    let _k1326 = -(0.16 * _k1162) - _k1125 * _k1319 + _k1167 + _k1321 * _k28
-        + 0.008 * _k1154 - _k1320 * _k27 + _k1146 * _k1324;
-    let _k1327 = _k1323 * _k190 + _k187 * _k1325
-        + _k1326 * (_k189 * _k28 - _k182 * _k27);
-    let _k1328 = _k203 * _k1323 + _k1326 * (_k202 * _k28 - _k27 * _k201)
-        + _k1325 * _k196;
-    let _k1329 = _k223 * _k1323 + _k1326 * (-(_k27 * _k217) + _k28 * _k222)
-        + _k1325 * _k214;
-    let _k1330 = _k282 * _k1327 - _k1328 * _k283 + _k281 * _k1329;
-    let _k1331 = _k1328 * _k247 - _k1327 * _k249 - _k244 * _k1329;
-    let _k1332 = -(_k1328 * _k254) + _k255 * _k1329 + _k251 * _k1327;
-    let _k1333 = -(_k1097 * _k1193);
-    let _k1334 = 2.914324389 * _k63;
-    let _k1335 = -(0.0014853845 * _k1112);
-    let _k1336 = _k1121 * _k1111;
-    let _k1337 = -(_k1298 * _k15);
-    let _k1338 = _k1294 * _k16;
-    let _k1339 = _k19 * _k1152;
-    let _k1340 = -(_k1194 * _k18);
-    let _k1341 = base_wx * base_wy;
-    let _k1342 = base_vx * base_vy;
-    let _k1343 = _k22 * _k1064;
-    let _k1344 = -(_k1061 * _k21);
-    let _k1345 = -(_k1247 * _k974);
-    let _k1346 = -(0.0014853845 * _k998);
-    let _k1347 = _k997 * _k1233;
-    let _k1348 = -(_k847 * _k967);
-    let _k1349 = _k866 * _k965;
-    let _k1350 = 0.0014853845 * _k867;
-    let _k1351 = 0.0014853845 * _k753;
-    let _k1352 = _k752 * _k1080;
-    let _k1353 = -(_k1263 * _k756);
-    let _k1354 = -(_k12 * _k1248);
-    let _k1355 = _k1236 * _k13;
-    let _k1356 = base_mz
-        - ((_k1289 * _k19
-            + 0.0875 * (_k1333 + _k1334 + _k1335 + _k1336 + _k1284 + _k1285)
-            + _k1317 * _k12 - 0.1946 * (_k1337 + _k1338) + 0.1946 * (_k1339 + _k1340)
-            + _k15 * _k1095 - 0.00578574 * _k1341 + _k1278 * _k16 - 1.16115091 * _k1342
-            + 0.1946 * (_k1343 + _k1344) + 0.01938108 * _k1341 + _k13 * _k1315
-            + 0.0875 * (_k1313 + _k1334 + _k1345 + _k1346 + _k1347 + _k1314)
-            + _k21 * _k1292 + 1.16115091 * _k1342
-            - 0.0875 * (_k1334 + _k1348 + _k1301 + _k1349 + _k1350 + _k1302))
-            + (_k22 * _k1303
-                - 0.0875 * (_k1274 + _k1334 + _k1351 + _k1276 + _k1352 + _k1353)
-                + _k1222 * _k18 - 0.1946 * (_k1354 + _k1355)));
-    let _k1357 = _k1080 * _k795;
-    let _k1358 = -(_k1277 * _k756);
-    let _k1359 = -(7.02001578415e-5 * _k799);
-    let _k1360 = _k752 * _k1084;
-    let _k1361 = _k1262 * _k46;
-    let _k1362 = -(_k829 * _k1263);
-    let _k1363 = 0.014 * (_k1296 + _k1297);
-    let _k1364 = 0.0014853845 * _k797;
-    let _k1365 = _k47 * _k1271;
-    let _k1366 = tau_HL_HAA
-        - (_k1357 + _k1358 + _k1359 + _k1360 + _k1361 + _k1362 + _k1363 + _k1364
-            + _k1365);
-    let _k1367 = _k1366 - (-(_k842 * _k155) - _k840 * _k379 - _k386 * _k841);
-    let _k1368 = tau_HL_HFE
-        - ((_k1069 + _k1077 + _k1079 + _k764 + _k790 + _k1082 + _k811 + _k816 + _k1085
-            + _k817 + _k820 + _k1088 + _k1090 + _k1092 + _k1093 + _k1094) + (_k822));
-    let _k1369 = _k1368 - (-(_k168 * _k841) - _k155 * _k840 - _k159 * _k842);
-    let _k1370 = tau_FR_HFE
-        - ((_k1197 + _k1199 + _k1200 + _k1202 + _k1205 + _k1206 + _k1207 + _k1209
-            + _k1210 + _k1211 + _k1213 + _k1214 + _k1215 + _k1216 + _k1218 + _k1219)
-            + (_k1221));
-    let _k1371 = _k1370 - (-(_k275 * _k1331) - _k1332 * _k259 - _k280 * _k1330);
-    let _k1372 = -(0.0014853845 * _k1006);
-    let _k1373 = _k1312 * _k3;
-    let _k1374 = _k1005 * _k1233;
-    let _k1375 = -(_k1225 * _k1247);
-    let _k1376 = -(0.014 * (_k1244 + _k1246));
-    let _k1377 = -(_k974 * _k1311);
-    let _k1378 = _k997 * _k1316;
-    let _k1379 = _k4 * _k1309;
-    let _k1380 = 7.02001578415e-5 * _k1010;
-    let _k1381 = -(_k1372 + _k1373 + _k1374 + _k1375 + _k1376 + _k1377 + _k1378 + _k1379
-        + _k1380);
-    let _k1382 = tau_HR_HAA - _k542 * _k1030 - _k549 * _k1057 + _k1381;
-    let _k1383 = tau_FR_KFE
-        - (_k1197 + _k1200 + _k1202 + _k1207 + _k1209 + _k1211 + _k1214);
-    let _k1384 = -(-(_k487 * _k1330) - 0.0005426192213171667 * _k1332 - _k259 * _k1331)
-        + _k1383;
-    let _k1385 = _k1111 * _k1204;
-    let _k1386 = -(_k1116 * _k1193);
-    let _k1387 = -(_k1097 * _k1286);
-    let _k1388 = _k1121 * _k1157;
-    let _k1389 = -(0.014 * (_k1187 + _k1192));
-    let _k1390 = _k26 * _k1288;
-    let _k1391 = -(0.0001636201578415 * _k1162);
-    let _k1392 = -(0.0014853845 * _k1159);
-    let _k1393 = _k25 * _k1283;
-    let _k1394 = tau_FR_HAA
-        - (_k1385 + _k1386 + _k1387 + _k1388 + _k1389 + _k1390 + _k1391 + _k1392
-            + _k1393);
-    let _k1395 = _k1394 - (-(_k501 * _k1330) - _k1332 * _k487 - _k280 * _k1331);
-    let _k1396 = -(_k928 * _k569)
-        + (-(-(_k470 * _k842) - _k483 * _k1332 - _k476 * _k841 - _k417 * _k840
-            - _k472 * _k1331 - _k413 * _k1330) + _k1356) - _k843 * _k534 - _k365 * _k1367
-        - _k178 * _k1369 - _k250 * _k1371 - _k1382 * _k585 - _k970 * _k570
-        - _k317 * _k1057 - _k1384 * _k491 - _k533 * _k1030 - _k929 * _k584
-        - _k492 * _k1395;
-    let _k1397 = -(_k929 * _k364) - _k525 * _k970 - _k1057 * _k658
-        + (_k1318
-            - (-(_k496 * _k1330) - _k276 * _k1331 - _k840 * _k394 - _k1332 * _k489
-                - _k536 * _k841 - _k173 * _k842)) - _k1396 * _k587 - _k167 * _k843
-        - _k141 * _k1367 - _k1384 * _k257 - _k664 * _k1030 - _k1371 * _k285
-        - _k560 * _k1382 - _k1395 * _k284 - _k928 * _k341 - _k1369 * _k163;
-    let _k1398 = base_vy * base_vz;
-    let _k1399 = base_wy * base_wz;
-    let _k1400 = base_mx
-        - ((_k1385 + 0.0875 * _k1300 + _k943 + _k1357 + _k1358 + _k951
-            - 1.16115091 * _k1398 + _k1386 + _k1372 + _k952 + _k956 + _k1373 + _k1359
-            + _k1360 - 0.0875 * _k1196 + _k1387)
-            + (_k958 + _k1361 - 0.01938108 * _k1399 + _k1362 + _k1388 + _k1363 + _k1374
-                + _k1375 - 0.0875 * _k1250 + _k1364 + 0.0875 * _k1066
-                + 0.02476124 * _k1399 + 1.16115091 * _k1398 + _k1376 + _k1389 + _k1377)
-            + (_k959 + _k964 + _k966 + _k1378 + _k1379 + _k1365 + _k1390 + _k1391 + _k968
-                + _k1380 + _k1392 + _k1393));
-    let _k1401 = -(_k928 * _k598) - _k642 * _k1369 - _k677 * _k970 - _k1397 * _k671
-        - _k637 * _k1382 - _k1384 * _k628 - _k644 * _k1057
-        + (_k1400
-            - (-(_k842 * _k652) - _k638 * _k1331 - _k645 * _k841 - _k1332 * _k630
-                - _k632 * _k1330 - _k641 * _k840)) - _k640 * _k1367 - _k629 * _k1371
-        - _k1395 * _k627 - _k1030 * _k623 - _k929 * _k601 - _k1396 * _k656
-        - _k843 * _k610;
-    let _k1402 = base_fz
-        - (_k1062 + _k1153 + _k1237 + _k1295 + _k1299 + 1.16115091 * base_vy * base_wx
-            + _k1249 + _k1065 - 1.16115091 * base_vx * base_wy + _k1195
-            + 11.3908904271 * _k53);
-    let _k1403 = -(_k929 * _k735) - _k1396 * _k729 - _k718 * _k1395
-        + (_k1402
-            - (-(_k488 * _k1332) - _k535 * _k841 - _k387 * _k840 - _k1331 * _k263
-                - _k172 * _k842 - _k494 * _k1330)) - _k1369 * _k715 - _k928 * _k708
-        - _k732 * _k1382 - _k1057 * _k722 - _k714 * _k1367 - _k712 * _k1030
-        - _k1401 * _k734 - _k713 * _k843 - _k1371 * _k719 - _k1384 * _k717
-        - _k731 * _k1397 - _k711 * _k970;
-    let _k1404 = base_fy
-        - (-(1.16115091 * base_vz * base_wx) + _k1354 + _k1343 + _k1339 + _k1340 + _k1355
-            + 22.7817808542 * _k57 + _k1344 + 1.16115091 * base_vx * base_wz + _k1337
-            + _k1338);
-    let _k1405 = (-(_k697 * _k1057) - _k1403 * _k742 - _k1397 * _k706 - _k691 * _k1367
-        - _k1371 * _k592
-        + (_k1404
-            - (-(_k415 * _k840) + _k474 * _k841 + _k1332 * _k478 + _k469 * _k842
-                + _k471 * _k1331 - _k397 * _k1330)) - _k1382 * _k699 + _k1030 * _k687
-        - _k693 * _k1369 - _k689 * _k1384 - _k743 * _k1401 + _k928 * _k682
-        - _k970 * _k685 - _k929 * _k744 - _k692 * _k843 - _k1396 * _k745)
-        + (-(_k1395 * _k688));
-    let _k1406 = base_fx
-        - ((_k1333 + _k1274 + _k1313 + 22.7817808542 * _k63 + _k1334 + _k1334 + _k1334
-            + _k1334 + _k1351 + _k1276 + _k1345 + _k1346 + _k1335
-            + 1.16115091 * base_vz * base_wy + _k1348 - 1.16115091 * base_vy * base_wz)
-            + (_k1301 + _k1352 + _k1336 + _k1349 + _k1350 + _k1284 + _k1347 + _k1353
-                + _k1285 + _k1314 + _k1302));
-    let _k1407 = (-(_k603 * _k843) - _k1397 * _k669 - _k604 * _k1367 - _k680 * _k1401
-        - _k928 * _k615 - _k667 * _k1057 - _k1396 * _k621 - _k1030 * _k614
-        - _k605 * _k1369 - _k1371 * _k589 - _k1395 * _k590 - _k596 * _k970
-        - _k748 * _k1405
-        + (-(-(_k31 * _k1331) - _k473 * _k841 - _k49 * _k842 - _k1332 * _k479) + _k1406)
-        - _k588 * _k1384 - _k1403 * _k739) + (-(_k617 * _k1382) - _k594 * _k929);
-    let _k1408 = _k749 * _k1407;
-    let _k1409 = -(_k748 * _k1408) + _k747 * _k1405;
-    let _k1410 = _k1403 * _k737 - _k1409 * _k742 - _k739 * _k1408;
-    let _k1411 = _k1401 * _k679 - _k1409 * _k743 - _k1410 * _k734 - _k680 * _k1408;
-    let _k1412 = -(_k1409 * _k706) + _k1397 * _k665 - _k669 * _k1408 - _k731 * _k1410
-        - _k1411 * _k671;
-    let _k1413 = -(_k587 * _k1412) - _k1410 * _k729 - _k621 * _k1408 - _k1411 * _k656
-        + _k1396 * _k586 - _k1409 * _k745;
-    let _k1414 = -_k1332;
-    let _k1415 = _k1414 - _k1413 * _k491 - _k1410 * _k717 - _k588 * _k1408
-        - _k1412 * _k257 - _k1411 * _k628 - _k689 * _k1409;
-    let _k1416 = -_k1331;
-    let _k1417 = -(_k1412 * _k285) - _k250 * _k1413 - _k1409 * _k592 + _k1416
-        - _k629 * _k1411 - _k1410 * _k719 - _k589 * _k1408;
-    let _k1418 = -_k1330;
-    let _k1419 = _k1418 - _k590 * _k1408 - _k718 * _k1410 - _k1412 * _k284
-        - _k1411 * _k627 - _k492 * _k1413 - _k1409 * _k688;
-    let _k1420 = -(_k1415 * _k259 + _k275 * _k1417 + _k1410 * _k263 + _k638 * _k1411
-        + _k31 * _k1408 + _k280 * _k1419 + _k1412 * _k276 - _k471 * _k1409
-        + _k1413 * _k472) + _k1370;
-    let _k1421 = 0.0001647932655248012 + 4.5093845e-5 + _k504 + _k511 + _k578;
-    let _k1422 = _k519 + _k521 + _k523;
-    let _k1423 = -(_k1410 * _k711) - _k1409 * _k685 + _k517 * _k970 - _k677 * _k1411
-        - _k596 * _k1408 - _k1413 * _k570 - _k525 * _k1412;
-    let _k1424 = -(_k1409 * _k744) - _k594 * _k1408 + _k929 * _k363 - _k1410 * _k735
-        - _k516 * _k1423 - _k1412 * _k364 - _k1411 * _k601 - _k584 * _k1413;
-    let _k1425 = _k512 + _k513 + _k514;
-    let _k1426 = -(_k569 * _k1413) - _k615 * _k1408 + _k1409 * _k682 + _k289 * _k928
-        - _k1412 * _k341 - _k1411 * _k598 - _k1410 * _k708 - _k343 * _k1424
-        - _k509 * _k1423;
-    let _k1427 = _k529 + _k530 + _k531;
-    let _k1428 = _k928
-        - (_k508 * _k1423 + _k338 * _k1413 + _k328 * _k1408
-            + 0.0005426192213171667 * _k1426 + _k1411 * _k597 + _k1424 * _k327
-            + _k1412 * _k340 - _k1409 * _k330 + _k1410 * _k339);
-    let _k1429 = _k342 + _k346 + _k350 + _k355;
-    let _k1430 = _k357 + _k359 + _k361;
-    let _k1431 = _k512 + _k599 + _k513 + _k514;
-    let _k1432 = -(_k343 * _k1428) + (tau_FL_HFE + _k927)
-        - (_k1413 * _k1429 + _k1430 * _k1412 + _k1410 * _k358 + _k1431 * _k1411
-            - _k1409 * _k354 + _k41 * _k1408 + _k1425 * _k1423 + _k1424 * _k345
-            + _k1426 * _k327);
-    let _k1433 = -(_k1410 * _k518 + _k528 * _k1409 + _k1411 * _k1421 + _k1412 * _k1422
-        + _k1424 * _k1425 + _k1426 * _k508
-        + (0.0001647932655248012 + 4.5093845e-5 + _k504 + _k511) * _k1423
-        + _k1427 * _k1413) - _k516 * _k1432 + (tau_FL_HAA + _k969) - _k1428 * _k509;
-    let _k1434 = -_k841;
-    let _k1435 = -(_k167 * _k1412) - _k692 * _k1409 + _k1434 - _k1410 * _k713
-        - _k1411 * _k610 - _k1413 * _k534 - _k603 * _k1408;
-    let _k1436 = -_k840;
-    let _k1437 = _k1436 - _k1410 * _k714 - _k1409 * _k691 - _k1412 * _k141
-        - _k1413 * _k365 - _k640 * _k1411 - _k604 * _k1408;
-    let _k1438 = -_k842;
-    let _k1439 = -(_k605 * _k1408) - _k178 * _k1413 - _k1410 * _k715 - _k1412 * _k163
-        + _k1438 - _k1409 * _k693 - _k642 * _k1411;
-    let _k1440 = _k1366
-        - (_k415 * _k1409 + _k417 * _k1413 + _k1412 * _k394 + _k641 * _k1411
-            + _k386 * _k1435 + _k1437 * _k379 + _k1410 * _k387 + _k1439 * _k155);
-    let _k1441 = -(_k1409 * _k699) + _k552 * _k1382 - _k560 * _k1412 - _k1410 * _k732
-        - _k1413 * _k585 - _k617 * _k1408 - _k637 * _k1411;
-    let _k1442 = -(_k1411 * _k644) - _k1413 * _k317 - _k667 * _k1408 - _k1410 * _k722
-        - _k1412 * _k658 - _k1409 * _k697 - _k1441 * _k549 + _k292 * _k1057;
-    let _k1443 = -(_k712 * _k1410) - _k1442 * _k290 - _k614 * _k1408 - _k1412 * _k664
-        - _k1413 * _k533 + _k1409 * _k687 + _k289 * _k1030 - _k1441 * _k542
-        - _k1411 * _k623;
-    let _k1444 = _k307 + _k309 + _k314 + _k315;
-    let _k1445 = _k561 + _k565 + _k566;
-    let _k1446 = _k1394
-        - (_k1410 * _k494 + _k1415 * _k487 + _k413 * _k1413 + _k1411 * _k632
-            + _k1412 * _k496 + _k280 * _k1417 + _k501 * _k1419 + _k1409 * _k397);
-    let _k1447 = _k1383
-        - (_k479 * _k1408 + _k483 * _k1413 + 0.0005426192213171667 * _k1415
-            + _k1411 * _k630 - _k1409 * _k478 + _k1417 * _k259 + _k1410 * _k488
-            + _k487 * _k1419 + _k1412 * _k489);
-    let _k1448 = -(0.0005426192213171667 * _k1443 + _k295 * _k1408 + _k1411 * _k622
-        + _k541 * _k1441 + _k1410 * _k321 + _k288 * _k1442 - _k294 * _k1409
-        + _k322 * _k1412 + _k303 * _k1413) + _k1030;
-    let _k1449 = _k634 + _k545 + _k546 + _k547;
-    let _k1450 = _k318 + _k320 + _k324;
-    let _k1451 = _k545 + _k546 + _k547;
-    let _k1452 = tau_HR_HFE + _k1056 - _k1448 * _k290
-        - (_k1411 * _k1449 - _k1409 * _k313 + _k11 * _k1408 + _k1413 * _k1444
-            + _k1412 * _k1450 + _k288 * _k1443 + _k1441 * _k1451 + _k308 * _k1442
-            + _k1410 * _k323);
-    let _k1453 = _k1368
-        - (_k1412 * _k173 + _k49 * _k1408 + _k1439 * _k159 + _k1413 * _k470
-            + _k1410 * _k172 + _k1437 * _k155 + _k1435 * _k168 - _k1409 * _k469
-            + _k1411 * _k652);
-    let _k1454 = 0.0001647932655248012 + 4.5093845e-5 + _k580 + _k544 + _k551;
-    let _k1455 = _k554 + _k556 + _k558;
-    let _k1456 = tau_HR_HAA + _k1381
-        - (_k1441 * (0.0001647932655248012 + 4.5093845e-5 + _k544 + _k551)
-            + _k1411 * _k1454 + _k1412 * _k1455 + _k1442 * _k1451 + _k1409 * _k564
-            + _k553 * _k1410 + _k1413 * _k1445 + _k541 * _k1443) - _k1448 * _k542
-        - _k549 * _k1452;
-    let _k1457 = -(_k1411 * _k645 + 0.0005426192213171667 * _k1435 - _k1409 * _k474
-        + _k476 * _k1413 + _k473 * _k1408 + _k386 * _k1437 + _k1439 * _k168
-        + _k535 * _k1410 + _k1412 * _k536) + _k823;
-    let _k1458 = -(_k250 * _k1420) - _k570 * _k1433 - _k365 * _k1440
-        + (_k1356
-            - ((_k1415 * _k483 + _k1411 * _k651 + _k476 * _k1435 + _k303 * _k1443
-                + _k1412 * _k468 + _k1439 * _k470 - _k1408 * _k51 + _k1427 * _k1423
-                + _k472 * _k1417 + _k417 * _k1437 + _k703 * _k1409 + _k338 * _k1426
-                + _k1444 * _k1442 + _k1424 * _k1429 + _k1413 * _k583 + _k1441 * _k1445)
-                + (_k413 * _k1419))) - _k492 * _k1446 - _k491 * _k1447 - _k584 * _k1432
-        - _k317 * _k1452 - _k569 * _k1428 - _k178 * _k1453 - _k1456 * _k585
-        - _k1457 * _k534 - _k1448 * _k533;
-    let _k1459 = -(_k1420 * _k285) - _k1452 * _k658 - _k167 * _k1457 - _k1432 * _k364
-        - _k1453 * _k163 - _k257 * _k1447 - _k560 * _k1456 - _k587 * _k1458
-        - _k525 * _k1433 - _k141 * _k1440 - _k1428 * _k341 - _k1448 * _k664
-        - _k1446 * _k284
-        + (_k1318
-            - ((_k1411 * _k655 + _k666 * _k1408 + _k1412 * _k663 + _k1441 * _k1455
-                + _k496 * _k1419 + _k1439 * _k173 + _k1415 * _k489 + _k322 * _k1443
-                + _k276 * _k1417 + _k1422 * _k1423 + _k1426 * _k340 + _k1430 * _k1424
-                + _k1413 * _k468 + _k1450 * _k1442 + _k1435 * _k536 + _k1437 * _k394)
-                + (-(_k703 * _k1410))));
-    let _k1460 = -(_k677 * _k1433) - _k656 * _k1458 - _k1448 * _k623 - _k628 * _k1447
-        - _k629 * _k1420 - _k601 * _k1432 - _k644 * _k1452
-        + (-((_k1426 * _k597 + _k638 * _k1417 + _k1410 * _k51 + _k622 * _k1443
-            + _k1412 * _k655 + _k1413 * _k651 + _k1431 * _k1424 + _k1439 * _k652
-            + _k1411 * _k676 + _k1441 * _k1454 + _k641 * _k1437 + _k1421 * _k1423
-            + _k1435 * _k645 - _k1409 * _k666 + _k1415 * _k630 + _k632 * _k1419)
-            + (_k1449 * _k1442)) + _k1400) - _k1457 * _k610 - _k637 * _k1456
-        - _k1446 * _k627 - _k671 * _k1459 - _k642 * _k1453 - _k1428 * _k598
-        - _k640 * _k1440;
-    let _k1461 = -(_k729 * _k1458) - _k722 * _k1452 - _k714 * _k1440 - _k734 * _k1460
-        - _k1453 * _k715 - _k713 * _k1457 - _k732 * _k1456 - _k1420 * _k719
-        - _k1447 * _k717 - _k712 * _k1448 - _k735 * _k1432
-        + (_k1402
-            - (2.50000279 * _k1410 + _k1426 * _k339 + _k553 * _k1441 + _k1437 * _k387
-                + _k1417 * _k263 + _k535 * _k1435 + _k1443 * _k321 + _k1442 * _k323
-                + _k1411 * _k51 + _k518 * _k1423 + _k358 * _k1424 - _k703 * _k1412
-                + _k494 * _k1419 + _k172 * _k1439 + _k1415 * _k488)) - _k718 * _k1446
-        - _k711 * _k1433 - _k708 * _k1428 - _k731 * _k1459;
-    let _k1462 = (-(_k1461 * _k742) - _k697 * _k1452 - _k1458 * _k745
-        + (_k1404
-            - (_k703 * _k1413 + _k1441 * _k564 - _k1415 * _k478 - _k1435 * _k474
-                - _k354 * _k1424 + _k415 * _k1437 + _k397 * _k1419 + _k528 * _k1423
-                - _k313 * _k1442 - _k469 * _k1439 - _k294 * _k1443 - _k471 * _k1417
-                + 2.50000279 * _k1409 - _k1426 * _k330 - _k1411 * _k666))
-        - _k1420 * _k592 - _k744 * _k1432 - _k689 * _k1447 - _k1446 * _k688
-        - _k1456 * _k699 - _k743 * _k1460 - _k691 * _k1440 + _k1428 * _k682
-        - _k1453 * _k693 - _k685 * _k1433 + _k1448 * _k687 - _k692 * _k1457)
-        + (-(_k1459 * _k706));
-    let _k1463 = (-(_k615 * _k1428) - _k667 * _k1452 - _k605 * _k1453 - _k596 * _k1433
-        - _k590 * _k1446 - _k617 * _k1456 - _k588 * _k1447 - _k748 * _k1462
-        - _k1457 * _k603 - _k1448 * _k614 - _k594 * _k1432 - _k621 * _k1458
-        - _k739 * _k1461 - _k680 * _k1460 - _k604 * _k1440
-        + (_k1406
-            - (_k1426 * _k328 + _k41 * _k1424 + 2.50000279 * _k1408 + _k31 * _k1417
-                + _k11 * _k1442 - _k1413 * _k51 + _k49 * _k1439 + _k1412 * _k666
-                + _k1415 * _k479 + _k295 * _k1443 + _k473 * _k1435)))
-        + (-(_k669 * _k1459) - _k1420 * _k589);
-    let _k1464 = _k1463 * _k749;
-    let _k1465 = _k747 * _k1462 - _k1464 * _k748;
-    let _k1466 = _k737 * _k1461 - _k739 * _k1464 - _k1465 * _k742;
-    let _k1467 = -(_k734 * _k1466) - _k1465 * _k743 + _k679 * _k1460 - _k680 * _k1464;
-    let _k1468 = -(_k669 * _k1464) - _k731 * _k1466 - _k1465 * _k706 + _k665 * _k1459
-        - _k1467 * _k671;
-    let _k1469 = -(_k729 * _k1466) - _k621 * _k1464 - _k587 * _k1468 + _k586 * _k1458
-        - _k1467 * _k656 - _k1465 * _k745;
-    let _k1470 = _k1413 + _k1469;
-    let _k1471 = -(_k1465 * _k685) - _k711 * _k1466 - _k525 * _k1468 - _k570 * _k1469
-        - _k596 * _k1464 + _k517 * _k1433 - _k677 * _k1467;
-    let _k1472 = -(_k594 * _k1464) - _k516 * _k1471 - _k1465 * _k744 - _k584 * _k1469
-        - _k735 * _k1466 + _k363 * _k1432 - _k1468 * _k364 - _k1467 * _k601;
-    let _k1473 = _k1426
-        + (-(_k708 * _k1466) - _k509 * _k1471 - _k615 * _k1464 - _k569 * _k1469
-            - _k1468 * _k341 + _k1465 * _k682 + _k289 * _k1428 - _k1467 * _k598
-            - _k1472 * _k343);
-    let _k1474 = _k1464 + _k1408;
-    let _k1475 = _k1409 + _k1465;
-    let _k1476 = _k1467 + _k1411;
-    let _k1477 = _k1412 + _k1468;
-    let _k1478 = _k1410 + _k1466;
-    let _k1479 = -(_k1474 * _k603) - _k692 * _k1475 + _k1434 - _k1476 * _k610
-        - _k534 * _k1470 - _k167 * _k1477 - _k1478 * _k713;
-    let _k1480 = _k1472 + _k1424;
-    let _k1481 = -(_k250 * _k1470) - _k589 * _k1474 - _k1477 * _k285 + _k1416
-        - _k1478 * _k719 - _k592 * _k1475 - _k629 * _k1476;
-    let _k1482 = _k1414 - _k491 * _k1470 - _k1476 * _k628 - _k257 * _k1477
-        - _k1478 * _k717 - _k588 * _k1474 - _k689 * _k1475;
-    let _k1483 = -(_k1477 * _k163) - _k693 * _k1475 - _k605 * _k1474 - _k178 * _k1470
-        + _k1438 - _k642 * _k1476 - _k1478 * _k715;
-    let _k1484 = -(_k732 * _k1466) - _k617 * _k1464 - _k1469 * _k585 - _k560 * _k1468
-        - _k1465 * _k699 - _k1467 * _k637 + _k552 * _k1456;
-    let _k1485 = _k292 * _k1452 - _k317 * _k1469 - _k1468 * _k658 - _k549 * _k1484
-        - _k1465 * _k697 - _k722 * _k1466 - _k667 * _k1464 - _k1467 * _k644;
-    let _k1486 = _k1485 + _k1442;
-    let _k1487 = -(_k1468 * _k664) + _k1465 * _k687 - _k1484 * _k542 - _k712 * _k1466
-        - _k1464 * _k614 - _k1467 * _k623 - _k1485 * _k290 + _k289 * _k1448
-        - _k533 * _k1469 + _k1443;
-    let _k1488 = -(_k51 * _k1470) + _k1473 * _k328 + _k473 * _k1479 - _k1406
-        + _k666 * _k1477 + _k1480 * _k41 + 2.50000279 * _k1474 + _k31 * _k1481
-        + _k479 * _k1482 + _k49 * _k1483 + _k11 * _k1486 + _k1487 * _k295;
-    let _k1489 = _k2 * _k1488;
-    let _k1490 = _k1436 - _k640 * _k1476 - _k691 * _k1475 - _k365 * _k1470
-        - _k1478 * _k714 - _k141 * _k1477 - _k604 * _k1474;
-    let _k1491 = -_k823 + _k476 * _k1470 + _k1477 * _k536 + _k1476 * _k645
-        + _k168 * _k1483 - _k1475 * _k474 + _k1490 * _k386 + _k535 * _k1478
-        + 0.0005426192213171667 * _k1479 + _k473 * _k1474;
-    let _k1492 = _k1477 * _k394 - _k1366 + _k1478 * _k387 + _k1490 * _k379
-        + _k1479 * _k386 + _k415 * _k1475 + _k641 * _k1476 + _k417 * _k1470
-        + _k155 * _k1483;
-    let _k1493 = _k1441 + _k1484;
-    let _k1494 = _k1471 + _k1423;
-    let _k1495 = -(_k492 * _k1470) + _k1418 - _k284 * _k1477 - _k627 * _k1476
-        - _k718 * _k1478 - _k590 * _k1474 - _k688 * _k1475;
-    let _k1496 = -(_k294 * _k1487) - _k469 * _k1483 + _k1493 * _k564 - _k1404
-        + _k703 * _k1470 - _k1480 * _k354 - _k478 * _k1482 - _k471 * _k1481
-        - _k1479 * _k474 - _k313 * _k1486 - _k1473 * _k330 - _k1476 * _k666
-        + _k1494 * _k528 + _k415 * _k1490 + _k1495 * _k397 + 2.50000279 * _k1475;
-    let _k1497 = 2.0 * _k57 * _k1496;
-    let _k1498 = (_k1450 * _k1486 + _k655 * _k1476 + _k1495 * _k496 + _k173 * _k1483
-        + _k663 * _k1477 + _k1493 * _k1455 + _k276 * _k1481 + _k1473 * _k340 - _k1318
-        + _k322 * _k1487 + _k489 * _k1482 + _k1490 * _k394 + _k1479 * _k536
-        + _k666 * _k1474 + _k1430 * _k1480 + _k1494 * _k1422)
-        + (-(_k703 * _k1478) + _k468 * _k1470);
-    let _k1499 = (_k472 * _k1481 + _k417 * _k1490 - _k1356 + _k303 * _k1487
-        + _k1480 * _k1429 + _k1427 * _k1494 + _k468 * _k1477 - _k1474 * _k51
-        + _k1495 * _k413 + _k483 * _k1482 + _k1473 * _k338 + _k1444 * _k1486
-        + _k583 * _k1470 + _k1493 * _k1445 + _k476 * _k1479 + _k470 * _k1483)
-        + (_k1476 * _k651 + _k703 * _k1475);
-    let _k1500 = 2.0 * _k1488 * _k63;
-    let _k1501 = _k1490 * _k155 - _k469 * _k1475 + _k1479 * _k168 + _k173 * _k1477
-        + _k1478 * _k172 + _k49 * _k1474 + _k159 * _k1483 - _k1368 + _k470 * _k1470
-        + _k1476 * _k652;
-    let _k1502 = _k1487 * _k321 + _k1481 * _k263 - _k703 * _k1477 + _k1476 * _k51
-        + _k1473 * _k339 + _k172 * _k1483 + _k535 * _k1479 + _k553 * _k1493
-        + _k1494 * _k518 + _k358 * _k1480 + _k323 * _k1486 + _k1490 * _k387
-        + _k1495 * _k494 + _k488 * _k1482 + 2.50000279 * _k1478 - _k1402;
-    let _k1503 = _k1502 * _k53;
-    let _k1504 = (-_k1400 + _k638 * _k1481 + _k1482 * _k630 + _k641 * _k1490
-        + _k1493 * _k1454 + _k1478 * _k51 + _k1479 * _k645 + _k1431 * _k1480
-        + _k1449 * _k1486 + _k651 * _k1470 + _k1494 * _k1421 + _k1487 * _k622
-        + _k1473 * _k597 + _k1483 * _k652 - _k666 * _k1475 + _k1495 * _k632)
-        + (_k655 * _k1477 + _k1476 * _k676);
-    let _k1505 = _k114 * _k1491 + _k1492 * _k124 + _k1497 + _k1498 * _k138
-        + _k176 * _k1499 + _k1500 + _k119 * _k1501 + _k1503 + _k1504 * _k609;
-    let _k1506 = 2.0 * _k2 * _k63;
-    let _k1507 = 2.0 * _k81 * _k53;
-    let _k1508 = 4.0 * _k57 * _k80;
-    let _k1509 = _k1506 + _k1507 + _k1508 + _k609 * _k626 + _k138 * _k256
-        + _k176 * _k209;
-    let _k1510 = 4.0 * _k57 * _k57;
-    let _k1511 = 4.0 * _k63 * _k63;
-    let _k1512 = _k53 * _k53;
-    let _k1513 = 1.0
-        / (_k138 * _k138 + _k114 * _k114 + _k1510 + _k609 * _k609 + _k176 * _k176
-            + _k1511 + _k124 * _k124 + _k119 * _k119 + _k1512);
-    let _k1514 = _k1509 * _k1513;
-    let _k1515 = 4.0 * _k97 * _k81;
-    let _k1516 = 2.0 * _k2 * _k101;
-    let _k1517 = 2.0 * _k98 * _k80;
-    let _k1518 = 4.0 * _k101 * _k63;
-    let _k1519 = 2.0 * _k97 * _k53;
-    let _k1520 = 2.0 * _k57 * _k98;
-    let _k1521 = _k1518 + _k138 * _k96 + _k1519 + _k125 * _k114 + _k176 * _k175 + _k1520
-        + _k119 * _k129 + _k124 * _k127 + _k607 * _k609;
-    let _k1522 = _k1515 + _k1516 + _k256 * _k96 + _k1517 + _k209 * _k175
-        - _k1521 * _k1514 + _k607 * _k626;
-    let _k1523 = 4.0 * _k97 * _k97;
-    let _k1524 = _k1521 * _k1513;
-    let _k1525 = 4.0 * _k101 * _k101;
-    let _k1526 = _k98 * _k98;
-    let _k1527 = 1.0
-        / (_k96 * _k96 + _k1523 + _k127 * _k127 - _k1524 * _k1521 + _k175 * _k175
-            + _k1525 + _k125 * _k125 + _k1526 + _k129 * _k129 + _k607 * _k607);
-    let _k1528 = _k1522 * _k1527;
-    let _k1529 = _k1496 * _k98;
-    let _k1530 = 2.0 * _k97 * _k1502;
-    let _k1531 = 2.0 * _k101 * _k1488;
-    let _k1532 = _k1498 * _k96 + _k129 * _k1501 + _k1492 * _k127 - _k1505 * _k1524
-        + _k125 * _k1491 + _k1499 * _k175 + _k1504 * _k607 + _k1529 + _k1530 + _k1531;
-    let _k1533 = _k2 * _k2;
-    let _k1534 = 4.0 * _k80 * _k80;
-    let _k1535 = _k119 * _k117 + _k1506 + _k139 * _k138 + _k1507 + _k114 * _k121
-        + _k124 * _k131 + _k608 * _k609 + _k1508 + _k176 * _k177;
-    let _k1536 = _k1513 * _k1535;
-    let _k1537 = _k608 * _k607 + _k1515 + _k1516 + _k177 * _k175 + _k129 * _k117
-        + _k127 * _k131 + _k125 * _k121 + _k1517 + _k139 * _k96 - _k1521 * _k1536;
-    let _k1538 = _k1537 * _k1527;
-    let _k1539 = 4.0 * _k81 * _k81;
-    let _k1540 = 1.0
-        / (_k177 * _k177 + _k608 * _k608 + _k121 * _k121 + _k117 * _k117 + _k1533
-            + _k1534 + _k131 * _k131 - _k1536 * _k1535 - _k1537 * _k1538 + _k139 * _k139
-            + _k1539);
-    let _k1541 = _k253 * _k138 + _k1518 + _k1519 + _k625 * _k609 + _k1520
-        + _k176 * _k246;
-    let _k1542 = _k1541 * _k1513;
-    let _k1543 = _k1523 + _k1525 + _k253 * _k96 + _k625 * _k607 + _k1526
-        - _k1521 * _k1542 + _k246 * _k175;
-    let _k1544 = _k177 * _k246 + _k1515 + _k1516 + _k1517 - _k1538 * _k1543
-        + _k253 * _k139 + _k608 * _k625 - _k1542 * _k1535;
-    let _k1545 = _k1540 * _k1544;
-    let _k1546 = _k1510 + _k1511 + _k176 * _k248 + _k138 * _k252 + _k624 * _k609
-        + _k1512;
-    let _k1547 = _k1513 * _k1546;
-    let _k1548 = _k1518 - _k1521 * _k1547 + _k1519 + _k248 * _k175 + _k1520
-        + _k96 * _k252 + _k624 * _k607;
-    let _k1549 = -(_k1547 * _k1535) + _k139 * _k252 + _k1506 + _k1507 - _k1548 * _k1538
-        + _k177 * _k248 + _k1508 + _k624 * _k608;
-    let _k1550 = _k1540 * _k1549;
-    let _k1551 = _k1548 * _k1527;
-    let _k1552 = 1.0
-        / (_k232 * _k232 + _k1510 + _k624 * _k624 - _k1550 * _k1549 - _k1547 * _k1546
-            + _k1511 - _k1548 * _k1551 + _k227 * _k227 + _k248 * _k248 + _k238 * _k238
-            + _k252 * _k252 + _k1512);
-    let _k1553 = _k1518 + _k237 * _k238 + _k1519 + _k232 * _k230 + _k227 * _k234
-        - _k1551 * _k1543 + _k1520 - _k1550 * _k1544 - _k1542 * _k1546 + _k624 * _k625
-        + _k248 * _k246 + _k253 * _k252;
-    let _k1554 = _k1552 * _k1553;
-    let _k1555 = _k1527 * _k1543;
-    let _k1556 = 1.0
-        / (_k237 * _k237 + _k1523 + _k1525 - _k1545 * _k1544 + _k1526 + _k234 * _k234
-            + _k253 * _k253 - _k1541 * _k1542 + _k230 * _k230 - _k1554 * _k1553
-            + _k625 * _k625 - _k1555 * _k1543 + _k246 * _k246);
-    let _k1557 = _k139 * _k256 + _k1533 + _k1534 + _k177 * _k209 - _k1536 * _k1509
-        + _k1539 + _k608 * _k626 - _k1538 * _k1522;
-    let _k1558 = _k1540 * _k1557;
-    let _k1559 = _k232 * _k242 + _k256 * _k252 + _k1506 + _k1507 + _k209 * _k248
-        - _k1550 * _k1557 - _k1509 * _k1547 + _k624 * _k626 + _k1508 + _k227 * _k240
-        - _k1522 * _k1551 + _k212 * _k238;
-    let _k1560 = _k1559 * _k1552;
-    let _k1561 = _k1515 + _k1516 + _k242 * _k230 + _k209 * _k246 - _k1544 * _k1558
-        + _k240 * _k234 - _k1528 * _k1543 + _k1517 + _k625 * _k626 - _k1509 * _k1542
-        + _k212 * _k237 - _k1553 * _k1560 + _k253 * _k256;
-    let _k1562 = _k1556 * _k1561;
-    let _k1563 = _k280 * _k1481 + _k487 * _k1482 + _k397 * _k1475 - _k1394
-        + _k1495 * _k501 + _k496 * _k1477 + _k1476 * _k632 + _k1478 * _k494
-        + _k413 * _k1470;
-    let _k1564 = _k638 * _k1476 + _k31 * _k1474 - _k471 * _k1475 + _k472 * _k1470
-        + _k259 * _k1482 + _k276 * _k1477 + _k1478 * _k263 + _k1495 * _k280
-        + _k275 * _k1481 - _k1370;
-    let _k1565 = 2.0 * _k81 * _k1502;
-    let _k1566 = 2.0 * _k1496 * _k80;
-    let _k1567 = _k1499 * _k177 + _k1489 - _k1505 * _k1536 + _k1501 * _k117
-        + _k608 * _k1504 - _k1538 * _k1532 + _k1498 * _k139 + _k1565 + _k121 * _k1491
-        + _k1566 + _k1492 * _k131;
-    let _k1568 = _k1495 * _k487 - _k478 * _k1475 + _k479 * _k1474 + _k259 * _k1481
-        + _k1476 * _k630 + 0.0005426192213171667 * _k1482 + _k489 * _k1477
-        + _k483 * _k1470 - _k1383 + _k488 * _k1478;
-    let _k1569 = -(_k1532 * _k1551) - _k1505 * _k1547 - _k1550 * _k1567 + _k1497
-        + _k624 * _k1504 + _k1499 * _k248 + _k227 * _k1568 + _k232 * _k1563
-        + _k1498 * _k252 + _k238 * _k1564 + _k1500 + _k1503;
-    let _k1570 = _k230 * _k1563 + _k237 * _k1564 - _k1545 * _k1567 - _k1555 * _k1532
-        - _k1505 * _k1542 + _k1529 - _k1569 * _k1554 + _k625 * _k1504 + _k1530
-        + _k234 * _k1568 + _k1499 * _k246 + _k1531 + _k253 * _k1498;
-    let _k1571 = _k1489 - _k1505 * _k1514 + _k1504 * _k626 - _k1528 * _k1532
-        - _k1562 * _k1570 - _k1569 * _k1560 + _k1565 + _k242 * _k1563 + _k240 * _k1568
-        + _k1566 + _k212 * _k1564 + _k1499 * _k209 - _k1567 * _k1558 + _k1498 * _k256;
-    let _k1572 = 1.0
-        / (_k626 * _k626 + _k240 * _k240 + _k1533 + _k1534 - _k1522 * _k1528
-            - _k1559 * _k1560 - _k1514 * _k1509 + _k212 * _k212 - _k1557 * _k1558
-            + _k209 * _k209 + _k256 * _k256 + _k242 * _k242 - _k1562 * _k1561 + _k1539);
-    let _k1573 = _k1571 * _k1572;
-    let _k1574 = _k1570 * _k1556 - _k1562 * _k1573;
-    let _k1575 = -(_k1574 * _k1554) - _k1573 * _k1560 + _k1569 * _k1552;
-    let _k1576 = -(_k1574 * _k1545) - _k1573 * _k1558 + _k1540 * _k1567
-        - _k1550 * _k1575;
-    let _k1577 = -(_k1576 * _k1538) - _k1574 * _k1555 - _k1575 * _k1551 + _k1532 * _k1527
-        - _k1573 * _k1528;
-    _out[0] = ::libm::sqrt(_k1571 * _k1572 * _k1573 + _k1574 * _k1574) / _k1575;
-    _out[1] = ::libm::sqrt(_k1577 * _k1577 + _k1576 * _k1576)
-        / (-(_k1547 * _k1575) + _k1505 * _k1513 - _k1574 * _k1542 - _k1514 * _k1573
-            - _k1576 * _k1536 - _k1524 * _k1577);
+    let (_k0, _k1) = ::libm::sincos(FR_HFE);
+    let _k2 = base_qy * base_qw;
+    let _k3 = base_qx * base_qz;
+    let _k4 = -_k2 + _k3;
+    let (_k5, _k6) = ::libm::sincos(FR_HAA);
+    let _k7 = base_qx * base_qx;
+    let _k8 = base_qy * base_qy;
+    let _k9 = 1.0 - 2.0 * (_k7 + _k8);
+    let _k10 = _k6 * _k9;
+    let _k11 = base_qy * base_qz;
+    let _k12 = base_qx * base_qw;
+    let _k13 = _k11 + _k12;
+    let _k14 = _k13 * _k5;
+    let _k15 = _k10 - 2.0 * _k14;
+    let _k16 = 2.0 * _k0 * _k4 + _k1 * _k15;
+    let _k17 = -(0.16 * _k16);
+    let _k18 = -(0.175 * _k13);
+    let _k19 = _k13 * _k6;
+    let _k20 = _k5 * _k9;
+    let _k21 = 2.0 * _k19 + _k20;
+    let _k22 = -(0.008 * _k21);
+    let (_k23, _k24) = ::libm::sincos(FR_KFE);
+    let _k25 = 2.0 * _k1 * _k4 - _k0 * _k15;
+    let _k26 = _k16 * _k24 + _k25 * _k23;
+    let _k27 = -(0.16 * _k26);
+    let _k28 = -(0.014 * _k21);
+    let _k29 = 0.3892 * _k4;
+    let _k30 = -(0.03745 * _k21);
+    let _k31 = base_z + _k17 + _k18 + _k22 + _k27 + _k28 - (base_z + _k18 + _k28 + _k29)
+        + _k30 + _k29;
+    let _k32 = _k2 + _k3;
+    let _k33 = base_qx * base_qy;
+    let _k34 = base_qz * base_qw;
+    let _k35 = _k33 - _k34;
+    let _k36 = 2.0 * _k32 * _k5 + 2.0 * _k6 * _k35;
+    let _k37 = base_qz * base_qz;
+    let _k38 = 1.0 - 2.0 * (_k37 + _k8);
+    let _k39 = 0.1946 * _k38;
+    let _k40 = -(0.03745 * _k36);
+    let _k41 = -(2.0 * _k35 * _k5) + 2.0 * _k6 * _k32;
+    let _k42 = _k1 * _k41 + _k0 * _k38;
+    let _k43 = -(0.16 * _k42);
+    let _k44 = -(0.008 * _k36);
+    let _k45 = _k1 * _k38 - _k0 * _k41;
+    let _k46 = _k24 * _k42 + _k23 * _k45;
+    let _k47 = -(0.16 * _k46);
+    let _k48 = -(0.014 * _k36);
+    let _k49 = -(0.175 * _k35);
+    let _k50 = base_x + _k39 + _k40 + _k43 + _k44 + _k47 + _k48 + _k49
+        - (base_x + _k39 + _k48 + _k49);
+    let _k51 = -(_k31 * _k36) + _k21 * _k50;
+    let _k52 = _k11 - _k12;
+    let _k53 = 4.0 * _k52 * _k52;
+    let _k54 = _k33 + _k34;
+    let _k55 = 4.0 * _k54 * _k54;
+    let (_k56, _k57) = ::libm::sincos(HL_HAA);
+    let _k58 = _k56 * _k9;
+    let _k59 = _k13 * _k57;
+    let _k60 = _k58 + 2.0 * _k59;
+    let _k61 = 0.008 * _k60;
+    let _k62 = -(0.3892 * _k4);
+    let _k63 = 0.175 * _k13;
+    let _k64 = -base_z;
+    let _k65 = _k57 * _k9;
+    let _k66 = _k13 * _k56;
+    let _k67 = _k65 - 2.0 * _k66;
+    let (_k68, _k69) = ::libm::sincos(HL_HFE);
+    let _k70 = -(_k67 * _k68) + 2.0 * _k69 * _k4;
+    let (_k71, _k72) = ::libm::sincos(HL_KFE);
+    let _k73 = _k69 * _k67 + 2.0 * _k4 * _k68;
+    let _k74 = _k70 * _k71 + _k72 * _k73;
+    let _k75 = -(0.16 * _k74);
+    let _k76 = 0.014 * _k60;
+    let _k77 = 0.03745 * _k60;
+    let _k78 = -(0.16 * _k73);
+    let _k79 = base_z + _k61 + _k62 + _k63 + _k64 + _k75 + _k76 + _k77 + _k78;
+    let _k80 = -(0.3892 * _k54);
+    let _k81 = 1.0 - 2.0 * (_k37 + _k7);
+    let _k82 = 2.0 * _k52 * _k57 - _k81 * _k56;
+    let _k83 = 2.0 * _k69 * _k54 - _k82 * _k68;
+    let _k84 = _k69 * _k82 + 2.0 * _k54 * _k68;
+    let _k85 = _k83 * _k71 + _k84 * _k72;
+    let _k86 = -(0.16 * _k85);
+    let _k87 = 0.0875 * _k81;
+    let _k88 = 2.0 * _k52 * _k56 + _k81 * _k57;
+    let _k89 = 0.03745 * _k88;
+    let _k90 = 0.008 * _k88;
+    let _k91 = 0.014 * _k88;
+    let _k92 = -base_y;
+    let _k93 = -(0.16 * _k84);
+    let _k94 = base_y + _k80 + _k86 + _k87 + _k89 + _k90 + _k91 + _k92 + _k93;
+    let _k95 = 2.0 * _k79 * _k52 - _k94 * _k9;
+    let _k96 = -(2.0 * _k94 * _k4) + 2.0 * _k79 * _k54;
+    let _k97 = base_z + _k61 + _k62 + _k63 + _k75 + _k76
+        - (base_z + _k62 + _k63 + _k76 + _k77 + _k78) + _k77 + _k78;
+    let _k98 = base_y + _k80 + _k86 - (base_y + _k80 + _k87 + _k89 + _k91 + _k93) + _k87
+        + _k89 + _k90 + _k91 + _k93;
+    let _k99 = _k97 * _k88 - _k98 * _k60;
+    let _k100 = base_z + _k61 + _k62 + _k63 + _k75 + _k76 - (base_z + _k62 + _k63 + _k76)
+        + _k77 + _k78;
+    let _k101 = base_y + _k80 + _k86 + _k87 + _k89 + _k90 + _k91 + _k93
+        - (base_y + _k80 + _k87 + _k91);
+    let _k102 = _k88 * _k100 - _k101 * _k60;
+    let _k103 = _k38 * _k38;
+    let _k104 = 4.0 * _k35 * _k35;
+    let _k105 = base_z - (base_z + _k62 + _k63) + _k61 + _k62 + _k63 + _k75 + _k76 + _k77
+        + _k78;
+    let _k106 = base_y + _k80 + _k86 + _k87 + _k89 + _k90 + _k91 - (base_y + _k80 + _k87)
+        + _k93;
+    let _k107 = 2.0 * _k54 * _k105 - 2.0 * _k106 * _k4;
+    let _k108 = -(2.0 * _k35 * _k56) + 2.0 * _k32 * _k57;
+    let _k109 = _k69 * _k108 + _k38 * _k68;
+    let _k110 = -(0.16 * _k109);
+    let _k111 = 0.175 * _k35;
+    let _k112 = 2.0 * _k32 * _k56 + 2.0 * _k35 * _k57;
+    let _k113 = 0.008 * _k112;
+    let _k114 = 0.03745 * _k112;
+    let _k115 = 0.014 * _k112;
+    let _k116 = -(0.1946 * _k38);
+    let _k117 = -base_x;
+    let _k118 = _k69 * _k38 - _k68 * _k108;
+    let _k119 = _k118 * _k71 + _k109 * _k72;
+    let _k120 = -(0.16 * _k119);
+    let _k121 = base_x + _k110 + _k111 + _k113 + _k114 + _k115 + _k116 + _k117 + _k120;
+    let _k122 = -(_k81 * _k121) + 2.0 * _k94 * _k35;
+    let _k123 = base_x + _k110 + _k111 + _k113 + _k114
+        - (base_x + _k110 + _k111 + _k114 + _k115 + _k116) + _k115 + _k116 + _k120;
+    let _k124 = -(_k88 * _k123) + _k112 * _k98;
+    let _k125 = 4.0 * _k13 * _k13;
+    let _k126 = _k94 * _k38 - 2.0 * _k54 * _k121;
+    let _k127 = 2.0 * _k94 * _k32 - 2.0 * _k52 * _k121;
+    let _k128 = 4.0 * _k4 * _k4;
+    let _k129 = base_x + _k110 + _k111 + _k113 + _k114 + _k115 + _k116
+        - (base_x + _k111 + _k116) + _k120;
+    let _k130 = -(2.0 * _k129 * _k54) + _k106 * _k38;
+    let _k131 = base_x + _k110 + _k111 + _k113 + _k114 + _k115 + _k116
+        - (base_x + _k111 + _k115 + _k116) + _k120;
+    let _k132 = _k112 * _k101 - _k88 * _k131;
+    let _k133 = _k9 * _k9;
+    let _k134 = 1.0
+        / (_k122 * _k122 + _k124 * _k124 + _k125 + _k126 * _k126 + _k127 * _k127 + _k128
+            + _k130 * _k130 + _k132 * _k132 + _k133);
+    let _k135 = 2.0 * _k38 * _k4;
+    let _k136 = _k79 * _k81 - 2.0 * _k13 * _k94;
+    let _k137 = 2.0 * _k32 * _k9;
+    let _k138 = 4.0 * _k13 * _k35;
+    let _k139 = _k132 * _k102 + _k135 + _k136 * _k122 + _k137 + _k124 * _k99
+        + _k130 * _k107 + _k96 * _k126 + _k138 + _k127 * _k95;
+    let _k140 = _k134 * _k139;
+    let _k141 = -(_k79 * _k38) + 2.0 * _k4 * _k121;
+    let _k142 = 4.0 * _k52 * _k32;
+    let _k143 = 2.0 * _k38 * _k54;
+    let _k144 = -(2.0 * _k79 * _k32) + _k9 * _k121;
+    let _k145 = _k131 * _k60 - _k112 * _k100;
+    let _k146 = 2.0 * _k129 * _k4 - _k38 * _k105;
+    let _k147 = -(_k97 * _k112) + _k123 * _k60;
+    let _k148 = 2.0 * _k81 * _k35;
+    let _k149 = -(2.0 * _k79 * _k35) + 2.0 * _k13 * _k121;
+    let _k150 = 4.0 * _k54 * _k4;
+    let _k151 = 2.0 * _k52 * _k9;
+    let _k152 = 2.0 * _k13 * _k81;
+    let _k153 = _k150 + _k122 * _k149 + _k151 + _k147 * _k124 + _k127 * _k144 + _k152
+        + _k132 * _k145 + _k130 * _k146 + _k141 * _k126;
+    let _k154 = _k96 * _k141 + _k142 + _k143 + _k95 * _k144 + _k145 * _k102
+        + _k146 * _k107 + _k147 * _k99 + _k148 + _k136 * _k149 - _k153 * _k140;
+    let _k155 = _k153 * _k134;
+    let _k156 = _k81 * _k81;
+    let _k157 = 1.0
+        / (_k149 * _k149 + _k53 + _k146 * _k146 - _k155 * _k153 + _k144 * _k144 + _k55
+            + _k147 * _k147 + _k156 + _k145 * _k145 + _k141 * _k141);
+    let _k158 = _k154 * _k157;
+    let _k159 = 4.0 * _k32 * _k32;
+    let _k160 = 1.0
+        / (_k95 * _k95 + _k96 * _k96 + _k99 * _k99 + _k102 * _k102 + _k103 + _k104
+            + _k107 * _k107 - _k140 * _k139 - _k154 * _k158 + _k136 * _k136 + _k159);
+    let _k161 = base_z + _k17 + _k18 + _k22 + _k64 + _k27 + _k28 + _k30 + _k29;
+    let _k162 = base_x + _k39 + _k40 + _k43 + _k44 + _k47 + _k48 + _k117 + _k49;
+    let _k163 = -(2.0 * _k161 * _k32) + _k162 * _k9;
+    let _k164 = -(2.0 * _k161 * _k35) + 2.0 * _k162 * _k13;
+    let _k165 = 2.0 * _k162 * _k4 - _k161 * _k38;
+    let _k166 = _k164 * _k122 + _k150 + _k151 + _k165 * _k126 + _k152 + _k127 * _k163;
+    let _k167 = _k166 * _k134;
+    let _k168 = _k53 + _k55 + _k164 * _k149 + _k165 * _k141 + _k156 - _k153 * _k167
+        + _k163 * _k144;
+    let _k169 = _k95 * _k163 + _k142 + _k143 + _k148 - _k158 * _k168 + _k164 * _k136
+        + _k96 * _k165 - _k167 * _k139;
+    let _k170 = _k160 * _k169;
+    let _k171 = base_x + _k39 - (base_x + _k39 + _k40 + _k43 + _k48 + _k49) + _k40 + _k43
+        + _k44 + _k47 + _k48 + _k49;
+    let _k172 = base_z + _k17 + _k18 + _k22 + _k27 + _k28
+        - (base_z + _k17 + _k18 + _k28 + _k30 + _k29) + _k30 + _k29;
+    let _k173 = _k171 * _k21 - _k172 * _k36;
+    let _k174 = base_x + _k39 + _k40 + _k43 + _k44 + _k47 + _k48 + _k49
+        - (base_x + _k39 + _k49);
+    let _k175 = base_z + _k17 + _k18 + _k22 - (base_z + _k18 + _k29) + _k27 + _k28 + _k30
+        + _k29;
+    let _k176 = 2.0 * _k4 * _k174 - _k175 * _k38;
+    let _k177 = 2.0 * _k52 * _k5 + _k6 * _k81;
+    let _k178 = -(0.03745 * _k177);
+    let _k179 = 0.3892 * _k54;
+    let _k180 = -(0.0875 * _k81);
+    let _k181 = -(0.014 * _k177);
+    let _k182 = -(_k81 * _k5) + 2.0 * _k6 * _k52;
+    let _k183 = _k182 * _k1 + 2.0 * _k0 * _k54;
+    let _k184 = -(_k182 * _k0) + 2.0 * _k1 * _k54;
+    let _k185 = _k183 * _k24 + _k184 * _k23;
+    let _k186 = -(0.16 * _k185);
+    let _k187 = -(0.16 * _k183);
+    let _k188 = -(0.008 * _k177);
+    let _k189 = base_y + _k178 + _k179 - (base_y + _k179 + _k180) + _k181 + _k186 + _k187
+        + _k188 + _k180;
+    let _k190 = _k38 * _k189 - 2.0 * _k54 * _k174;
+    let _k191 = base_y + _k178 + _k179 + _k181 + _k186 + _k187 + _k188 + _k92 + _k180;
+    let _k192 = _k191 * _k38 - 2.0 * _k162 * _k54;
+    let _k193 = -(2.0 * _k162 * _k52) + 2.0 * _k32 * _k191;
+    let _k194 = 2.0 * _k191 * _k35 - _k162 * _k81;
+    let _k195 = _k125 + _k128 + _k127 * _k193 + _k122 * _k194 + _k192 * _k126 + _k133;
+    let _k196 = _k134 * _k195;
+    let _k197 = _k150 - _k153 * _k196 + _k151 + _k193 * _k144 + _k152 + _k149 * _k194
+        + _k192 * _k141;
+    let _k198 = -(_k196 * _k139) + _k136 * _k194 + _k135 + _k137 - _k197 * _k158
+        + _k95 * _k193 + _k138 + _k192 * _k96;
+    let _k199 = _k160 * _k198;
+    let _k200 = _k197 * _k157;
+    let _k201 = base_y + _k178 + _k179 + _k181 + _k186 + _k187 + _k188 + _k180
+        - (base_y + _k178 + _k179 + _k181 + _k187 + _k180);
+    let _k202 = -(_k171 * _k177) + _k201 * _k36;
+    let _k203 = base_y + _k178 + _k179 + _k181 + _k186 + _k187 + _k188 + _k180
+        - (base_y + _k179 + _k181 + _k180);
+    let _k204 = _k203 * _k36 - _k50 * _k177;
+    let _k205 = 1.0
+        / (_k190 * _k190 + _k125 + _k192 * _k192 - _k199 * _k198 - _k196 * _k195 + _k128
+            - _k197 * _k200 + _k202 * _k202 + _k193 * _k193 + _k204 * _k204
+            + _k194 * _k194 + _k133);
+    let _k206 = _k150 + _k51 * _k204 + _k151 + _k190 * _k176 + _k202 * _k173
+        - _k200 * _k168 + _k152 - _k199 * _k169 - _k167 * _k195 + _k192 * _k165
+        + _k193 * _k163 + _k164 * _k194;
+    let _k207 = _k205 * _k206;
+    let _k208 = _k157 * _k168;
+    let _k209 = 1.0
+        / (_k51 * _k51 + _k53 + _k55 - _k170 * _k169 + _k156 + _k173 * _k173
+            + _k164 * _k164 - _k166 * _k167 + _k176 * _k176 - _k207 * _k206
+            + _k165 * _k165 - _k208 * _k168 + _k163 * _k163);
+    let _k210 = base_wx * base_wz;
+    let (_k211, _k212) = ::libm::sincos(FL_HFE);
+    let _k213 = base_vy + 0.1946 * base_wz;
+    let (_k214, _k215) = ::libm::sincos(FL_HAA);
+    let _k216 = _k213 * _k215;
+    let _k217 = -(0.0875 * base_wx);
+    let _k218 = 0.1946 * base_wy;
+    let _k219 = base_vz - (_k217 + _k218);
+    let _k220 = _k219 * _k214;
+    let _k221 = _k216 + _k220;
+    let _k222 = 0.14853845 * _k221;
+    let _k223 = base_wz * _k215 - base_wy * _k214;
+    let _k224 = base_wx + u_FL_HAA;
+    let _k225 = -(_k211 * _k223) + _k212 * _k224;
+    let _k226 = _k212 * _k223 + _k211 * _k224;
+    let _k227 = _k222 + 0.01169101578415 * _k225 + 2.0453744565e-6 * _k226;
+    let _k228 = u_FL_HAA * _k223;
+    let _k229 = -(0.0875 * base_wz);
+    let _k230 = base_vx + _k229 - 0.014 * _k223;
+    let _k231 = _k212 * _k230;
+    let _k232 = -(_k213 * _k214);
+    let _k233 = _k219 * _k215;
+    let _k234 = _k232 + 0.014 * _k224 + _k233;
+    let _k235 = -(_k211 * _k234);
+    let _k236 = _k231 + _k235;
+    let _k237 = u_FL_HFE * _k236;
+    let _k238 = 9.81 * _k215 * _k9 - u_FL_HAA * _k221 - 19.62 * _k13 * _k214;
+    let _k239 = _k238 * _k212;
+    let _k240 = base_wy * _k215;
+    let _k241 = base_wz * _k214;
+    let _k242 = _k240 + _k241;
+    let _k243 = u_FL_HAA * _k242;
+    let _k244 = 19.62 * _k4;
+    let _k245 = 0.014 * _k243 + _k244;
+    let _k246 = _k211 * _k245;
+    let _k247 = -(u_FL_HFE * _k226) + _k211 * _k243;
+    let _k248 = _k237 + _k239 + _k246 + 0.03745 * _k247;
+    let (_k249, _k250) = ::libm::sincos(FL_KFE);
+    let _k251 = _k212 * _k245;
+    let _k252 = -(_k211 * _k238);
+    let _k253 = -(_k212 * _k243) + u_FL_HFE * _k225;
+    let _k254 = _k212 * _k234;
+    let _k255 = _k211 * _k230;
+    let _k256 = _k254 + _k255;
+    let _k257 = -(u_FL_HFE * _k256);
+    let _k258 = _k251 + _k252 - (0.16 * _k228 + 0.03745 * _k253) + _k257;
+    let _k259 = 0.03745 * _k225 + _k254 + _k255;
+    let _k260 = u_FL_HFE + _k240 + _k241;
+    let _k261 = _k231 - (0.03745 * _k226 + 0.16 * _k260) + _k235;
+    let _k262 = _k259 * _k250 + _k261 * _k249;
+    let _k263 = -(_k248 * _k249) + _k258 * _k250 - u_FL_KFE * _k262;
+    let _k264 = _k250 * _k225 - _k249 * _k226;
+    let _k265 = _k247 * _k249 + u_FL_KFE * _k264 + _k253 * _k250;
+    let _k266 = _k216 + _k220 + 0.16 * _k225;
+    let _k267 = 0.0038482516772413 * _k264 + 0.03763607 * _k266;
+    let _k268 = _k250 * _k226 + _k249 * _k225;
+    let _k269 = u_FL_HFE + u_FL_KFE + _k240 + _k241;
+    let _k270 = 0.0002972952667644 * _k264 + 0.03763607 * _k262;
+    let _k271 = 0.03763607 * _k263 - 0.0002972952667644 * _k265 - _k267 * _k268
+        - 0.0038482516772413 * _k228 + _k269 * _k270;
+    let _k272 = -(_k271 * _k249);
+    let _k273 = -(0.01169101578415 * _k260) - 0.0028754860404785 * _k226
+        + 0.14853845 * _k236;
+    let _k274 = _k237 + _k239 + _k246;
+    let _k275 = _k261 * _k250 - _k259 * _k249;
+    let _k276 = -(0.0002972952667644 * _k268) - 0.0038482516772413 * _k269
+        + 0.03763607 * _k275;
+    let _k277 = -(_k253 * _k249) + _k247 * _k250 - u_FL_KFE * _k268;
+    let _k278 = _k258 * _k249 + u_FL_KFE * _k275 + _k250 * _k248;
+    let _k279 = -(_k269 * _k276) + 0.0002972952667644 * _k277 + 0.03763607 * _k278
+        + _k267 * _k264;
+    let _k280 = _k250 * _k279;
+    let _k281 = _k227 * _k225 - 2.0453744565e-6 * _k228 + _k272
+        + 0.0028754860404785 * _k247 - _k260 * _k273 + 0.14853845 * _k274 + _k280;
+    let _k282 = _k212 * _k281;
+    let _k283 = _k222 - 0.01169101578415 * _k223;
+    let _k284 = base_vx + _k229;
+    let _k285 = 0.14853845 * _k284;
+    let _k286 = -(0.0014853845 * _k223) + _k285;
+    let _k287 = _k251 + _k252 + _k257;
+    let _k288 = _k249 * _k279;
+    let _k289 = _k250 * _k271;
+    let _k290 = -(2.0453744565e-6 * _k260) + 0.0028754860404785 * _k225
+        + 0.14853845 * _k256;
+    let _k291 = 0.14853845 * _k287 + _k288 - 0.01169101578415 * _k228 + _k289
+        - _k227 * _k226 + _k290 * _k260 - 0.0028754860404785 * _k253;
+    let _k292 = -(_k211 * _k291);
+    let _k293 = _k282 + 0.01169101578415 * _k228 + _k224 * _k283 - _k242 * _k286
+        + 0.14853845 * _k238 + _k292;
+    let _k294 = _k293 * _k215;
+    let _k295 = _k232 + _k233;
+    let _k296 = 0.0014853845 * _k224 + 0.01169101578415 * _k242 + 0.14853845 * _k295;
+    let _k297 = 0.0038482516772413 * _k277;
+    let _k298 = -(_k270 * _k264);
+    let _k299 = 19.62 * _k13 * _k215;
+    let _k300 = 9.81 * _k214 * _k9;
+    let _k301 = u_FL_HAA * _k295;
+    let _k302 = _k299 + _k300 + _k301;
+    let _k303 = 0.14853845 * _k302;
+    let _k304 = _k299 + _k300 + 0.16 * _k247 + _k301;
+    let _k305 = 0.03763607 * _k304;
+    let _k306 = _k276 * _k268;
+    let _k307 = -(_k224 * _k296) + _k297 + 0.01169101578415 * _k243 - _k290 * _k225
+        + _k298 + _k223 * _k286 + 2.0453744565e-6 * _k253 + _k303 + _k303 + _k226 * _k273
+        + 0.01169101578415 * _k247 + _k305 + _k306;
+    let _k308 = _k214 * _k307;
+    let _k309 = _k294 + _k308;
+    let _k310 = base_wx + u_HL_HAA;
+    let _k311 = base_wz * _k57 - base_wy * _k56;
+    let _k312 = _k310 * _k68 + _k69 * _k311;
+    let _k313 = base_vx + _k229 - 0.014 * _k311;
+    let _k314 = _k313 * _k68;
+    let _k315 = -(0.1946 * base_wy);
+    let _k316 = base_vz - (_k217 + _k315);
+    let _k317 = _k316 * _k57;
+    let _k318 = base_vy - 0.1946 * base_wz;
+    let _k319 = -(_k318 * _k56);
+    let _k320 = _k317 + _k319 + 0.014 * _k310;
+    let _k321 = _k69 * _k320;
+    let _k322 = _k314 + _k321;
+    let _k323 = -(_k311 * _k68) + _k69 * _k310;
+    let _k324 = base_wy * _k57;
+    let _k325 = base_wz * _k56;
+    let _k326 = u_HL_HFE + _k324 + _k325;
+    let _k327 = _k318 * _k57;
+    let _k328 = _k316 * _k56;
+    let _k329 = _k327 + _k328;
+    let _k330 = 0.01169101578415 * _k329;
+    let _k331 = 1.609852873477455e-7 * _k312 + 0.0028754860404785 * _k322
+        + 0.0013868999621022783 * _k323 - 3.9595442777388946e-8 * _k326 + _k330;
+    let _k332 = _k312 * _k331;
+    let _k333 = _k324 + _k325;
+    let _k334 = u_HL_HAA * _k333;
+    let _k335 = _k334 * _k68;
+    let _k336 = _k335 - u_HL_HFE * _k312;
+    let _k337 = _k69 * _k334;
+    let _k338 = -_k337 + u_HL_HFE * _k323;
+    let _k339 = _k72 * _k323 - _k312 * _k71;
+    let _k340 = _k336 * _k71 + _k72 * _k338 + u_HL_KFE * _k339;
+    let _k341 = _k323 * _k71 + _k312 * _k72;
+    let _k342 = 0.16 * _k323;
+    let _k343 = _k327 + _k342 + _k328;
+    let _k344 = 0.03763607 * _k343 + 0.0038482516772413 * _k339;
+    let _k345 = u_HL_HAA * _k311;
+    let _k346 = -(_k320 * _k68);
+    let _k347 = _k69 * _k313;
+    let _k348 = _k346 + _k347 - (0.16 * _k326 + 0.03745 * _k312);
+    let _k349 = _k71 * _k348;
+    let _k350 = _k314 + 0.03745 * _k323 + _k321;
+    let _k351 = _k72 * _k350;
+    let _k352 = _k349 + _k351;
+    let _k353 = 0.03763607 * _k352 + 0.0002972952667644 * _k339;
+    let _k354 = u_HL_KFE + u_HL_HFE + _k324 + _k325;
+    let _k355 = -(u_HL_KFE * _k352);
+    let _k356 = 0.014 * _k334 + _k244;
+    let _k357 = _k69 * _k356;
+    let _k358 = u_HL_HAA * _k329;
+    let _k359 = -_k358 + 9.81 * _k65 - 19.62 * _k66;
+    let _k360 = -(_k359 * _k68);
+    let _k361 = -(0.03745 * _k338 + 0.16 * _k345);
+    let _k362 = -(u_HL_HFE * _k322);
+    let _k363 = _k357 + _k360 + _k361 + _k362;
+    let _k364 = _k346 + _k347;
+    let _k365 = u_HL_HFE * _k364;
+    let _k366 = _k356 * _k68;
+    let _k367 = 0.03745 * _k336;
+    let _k368 = _k69 * _k359;
+    let _k369 = _k365 + _k366 + _k367 + _k368;
+    let _k370 = _k355 + _k72 * _k363 - _k369 * _k71;
+    let _k371 = -(0.0002972952667644 * _k340) - _k341 * _k344
+        - 0.0038482516772413 * _k345 + _k353 * _k354 + 0.03763607 * _k370;
+    let _k372 = _k371 * _k72;
+    let _k373 = -(_k71 * _k350);
+    let _k374 = _k72 * _k348;
+    let _k375 = _k373 + _k374;
+    let _k376 = u_HL_KFE * _k375;
+    let _k377 = _k363 * _k71 + _k369 * _k72 + _k376;
+    let _k378 = -(_k71 * _k338) - u_HL_KFE * _k341 + _k336 * _k72;
+    let _k379 = -(0.0002972952667644 * _k341) + 0.03763607 * _k375
+        - 0.0038482516772413 * _k354;
+    let _k380 = 0.03763607 * _k377 + _k339 * _k344 + 0.0002972952667644 * _k378
+        - _k379 * _k354;
+    let _k381 = _k380 * _k71;
+    let _k382 = _k372 + _k381;
+    let _k383 = -(0.16 * _k382);
+    let _k384 = _k365 + _k366 + _k368;
+    let _k385 = -(2.0453744565e-6 * _k384);
+    let _k386 = _k317 + _k319;
+    let _k387 = -(0.01169101578415 * _k333) + 0.0014853845 * _k310 + 0.14853845 * _k386;
+    let _k388 = 3.3497340042275575e-5 * _k340;
+    let _k389 = 0.0005446477058047093 * _k339 + 0.0038482516772413 * _k343
+        + 0.0002972952667644 * _k352;
+    let _k390 = _k389 * _k341;
+    let _k391 = _k357 + _k360 + _k362;
+    let _k392 = -(0.01169101578415 * _k391);
+    let _k393 = -(0.0014853845 * _k311) + _k285;
+    let _k394 = -(0.0038482516772413 * _k370);
+    let _k395 = -(_k353 * _k375);
+    let _k396 = -(0.0014853845 * _k284);
+    let _k397 = 0.001346088624323094 * _k311 + _k396 + _k330;
+    let _k398 = 0.0002730308797879413 * _k338;
+    let _k399 = 0.0005426192213171667 * _k345;
+    let _k400 = 4.5093845e-5 * _k310 - 7.02001578415e-5 * _k333 + 0.0014853845 * _k386;
+    let _k401 = _k379 * _k352;
+    let _k402 = 1.609852873477455e-7 * _k323 + 2.0453744565e-6 * _k329
+        + 8.590521094399053e-5 * _k312 + 0.0002730308797879413 * _k326
+        - 0.0028754860404785 * _k364;
+    let _k403 = -(_k323 * _k402);
+    let _k404 = -(0.01169101578415 * _k326) - 0.0028754860404785 * _k312
+        + 0.14853845 * _k364;
+    let _k405 = _k404 * _k322;
+    let _k406 = -(2.0453744565e-6 * _k326) + 0.14853845 * _k322
+        + 0.0028754860404785 * _k323;
+    let _k407 = -(_k406 * _k364);
+    let _k408 = 0.0013320948074879001 * _k345;
+    let _k409 = -(3.9595442777388946e-8 * _k336);
+    let _k410 = 3.3497340042275575e-5 * _k354 - 0.0002972952667644 * _k375
+        + 5.03848448754259e-6 * _k341;
+    let _k411 = -(_k339 * _k410);
+    let _k412 = (_k332 + _k383 + _k385 - _k387 * _k284 + _k388 + _k390 + _k392
+        + _k386 * _k393 + _k394 + _k395 - _k310 * _k397 + _k398 + _k399 + _k400 * _k311
+        + 0.001332094779323094 * _k345 + _k401)
+        + (_k403 + _k405 + _k407 - 0.01169101578415 * _k359 + _k408 + _k409 + _k411);
+    let _k413 = base_wx + u_FR_HAA;
+    let _k414 = base_wz * _k6 - base_wy * _k5;
+    let _k415 = _k0 * _k413 + _k414 * _k1;
+    let _k416 = base_wy * _k6;
+    let _k417 = base_wz * _k5;
+    let _k418 = u_FR_HFE + _k416 + _k417;
+    let _k419 = -(_k213 * _k5);
+    let _k420 = 0.0875 * base_wx;
+    let _k421 = base_vz - (_k420 + _k218);
+    let _k422 = _k421 * _k6;
+    let _k423 = _k419 - 0.014 * _k413 + _k422;
+    let _k424 = -(_k0 * _k423);
+    let _k425 = 0.0875 * base_wz;
+    let _k426 = base_vx + 0.014 * _k414 + _k425;
+    let _k427 = _k1 * _k426;
+    let _k428 = _k424 + _k427;
+    let _k429 = -(0.01169101578415 * _k418) + 0.0028754860404785 * _k415
+        + 0.14853845 * _k428;
+    let _k430 = _k416 + _k417;
+    let _k431 = u_FR_HAA * _k430;
+    let _k432 = _k0 * _k431;
+    let _k433 = _k432 - u_FR_HFE * _k415;
+    let _k434 = 9.81 * _k20;
+    let _k435 = _k419 + _k422;
+    let _k436 = u_FR_HAA * _k435;
+    let _k437 = 19.62 * _k19;
+    let _k438 = _k434 + _k436 + _k437;
+    let _k439 = 0.14853845 * _k438;
+    let _k440 = 0.01169101578415 * _k430 + 0.14853845 * _k435 - 0.0014853845 * _k413;
+    let _k441 = _k1 * _k431;
+    let _k442 = _k1 * _k413 - _k414 * _k0;
+    let _k443 = -_k441 + u_FR_HFE * _k442;
+    let _k444 = _k442 * _k23 + _k415 * _k24;
+    let _k445 = -(_k443 * _k23) + _k24 * _k433 - u_FR_KFE * _k444;
+    let _k446 = 0.0038482516772413 * _k445;
+    let _k447 = _k423 * _k1;
+    let _k448 = _k0 * _k426;
+    let _k449 = _k447 + _k448 - 0.03745 * _k442;
+    let _k450 = _k449 * _k24;
+    let _k451 = _k424 - (0.16 * _k418 - 0.03745 * _k415) + _k427;
+    let _k452 = _k451 * _k23;
+    let _k453 = _k450 + _k452;
+    let _k454 = _k442 * _k24 - _k23 * _k415;
+    let _k455 = 0.03763607 * _k453 - 0.0002972952667644 * _k454;
+    let _k456 = -(_k455 * _k454);
+    let _k457 = _k447 + _k448;
+    let _k458 = 0.14853845 * _k457 - 0.0028754860404785 * _k442
+        + 2.0453744565e-6 * _k418;
+    let _k459 = base_vx + _k425;
+    let _k460 = 0.14853845 * _k459;
+    let _k461 = _k460 + 0.0014853845 * _k414;
+    let _k462 = 0.16 * _k433;
+    let _k463 = _k434 + _k436 + _k437 + _k462;
+    let _k464 = 0.03763607 * _k463;
+    let _k465 = u_FR_KFE + u_FR_HFE + _k416 + _k417;
+    let _k466 = -(_k23 * _k449);
+    let _k467 = _k451 * _k24;
+    let _k468 = _k466 + _k467;
+    let _k469 = 0.0002972952667644 * _k444 - 0.0038482516772413 * _k465
+        + 0.03763607 * _k468;
+    let _k470 = _k469 * _k444;
+    let _k471 = _k415 * _k429 + 0.01169101578415 * _k433 + _k439 + _k439 - _k440 * _k413
+        + 0.01169101578415 * _k431 + _k446 + _k456 - _k442 * _k458 + _k414 * _k461
+        - 2.0453744565e-6 * _k443 + _k464 + _k470;
+    let _k472 = _k471 * _k5;
+    let _k473 = _k443 * _k24 + _k23 * _k433 + u_FR_KFE * _k454;
+    let _k474 = _k421 * _k5;
+    let _k475 = _k6 * _k213;
+    let _k476 = _k474 + _k475;
+    let _k477 = u_FR_HAA * _k476;
+    let _k478 = 9.81 * _k10 - 19.62 * _k14 - _k477;
+    let _k479 = -(_k0 * _k478);
+    let _k480 = -(u_FR_HFE * _k457);
+    let _k481 = u_FR_HAA * _k414;
+    let _k482 = -(-(0.03745 * _k443) + 0.16 * _k481);
+    let _k483 = _k244 - 0.014 * _k431;
+    let _k484 = _k1 * _k483;
+    let _k485 = _k479 + _k480 + _k482 + _k484;
+    let _k486 = -(u_FR_KFE * _k453);
+    let _k487 = u_FR_HFE * _k428;
+    let _k488 = _k0 * _k483;
+    let _k489 = -(0.03745 * _k433);
+    let _k490 = _k1 * _k478;
+    let _k491 = _k487 + _k488 + _k489 + _k490;
+    let _k492 = _k485 * _k24 + _k486 - _k23 * _k491;
+    let _k493 = 0.16 * _k442;
+    let _k494 = _k474 + _k475 + _k493;
+    let _k495 = 0.03763607 * _k494 + 0.0038482516772413 * _k454;
+    let _k496 = 0.0002972952667644 * _k473 + 0.03763607 * _k492
+        - 0.0038482516772413 * _k481 - _k444 * _k495 + _k465 * _k455;
+    let _k497 = _k24 * _k496;
+    let _k498 = u_FR_KFE * _k468;
+    let _k499 = _k491 * _k24 + _k498 + _k485 * _k23;
+    let _k500 = -(0.0002972952667644 * _k445) - _k469 * _k465 + _k495 * _k454
+        + 0.03763607 * _k499;
+    let _k501 = _k500 * _k23;
+    let _k502 = _k479 + _k480 + _k484;
+    let _k503 = 0.14853845 * _k476;
+    let _k504 = _k503 - 2.0453744565e-6 * _k415 + 0.01169101578415 * _k442;
+    let _k505 = _k497 + _k501 + 0.14853845 * _k502 + _k418 * _k458
+        - 0.01169101578415 * _k481 + 0.0028754860404785 * _k443 - _k415 * _k504;
+    let _k506 = -(_k505 * _k0);
+    let _k507 = _k487 + _k488 + _k490;
+    let _k508 = -(_k23 * _k496);
+    let _k509 = _k500 * _k24;
+    let _k510 = 0.14853845 * _k507 + 2.0453744565e-6 * _k481 + _k508 + _k509
+        + _k442 * _k504 - 0.0028754860404785 * _k433 - _k418 * _k429;
+    let _k511 = _k1 * _k510;
+    let _k512 = _k503 - 0.01169101578415 * _k414;
+    let _k513 = _k506 + _k511 - _k461 * _k430 + 0.14853845 * _k478 + _k413 * _k512
+        + 0.01169101578415 * _k481;
+    let _k514 = _k513 * _k6;
+    let _k515 = _k472 + _k514;
+    let _k516 = -(0.0038482516772413 * _k492);
+    let _k517 = -(0.0028754860404785 * _k457) + 0.0013868999621022783 * _k442
+        - 3.9595442777388946e-8 * _k418 + 0.01169101578415 * _k476
+        - 1.609852873477455e-7 * _k415;
+    let _k518 = _k415 * _k517;
+    let _k519 = 0.0005426192213171667 * _k481;
+    let _k520 = -(0.0002972952667644 * _k453) + 0.0005446477058047093 * _k454
+        + 0.0038482516772413 * _k494;
+    let _k521 = _k444 * _k520;
+    let _k522 = 0.0014853845 * _k459;
+    let _k523 = 0.001346088624323094 * _k414 + _k522 - 0.01169101578415 * _k476;
+    let _k524 = 0.0013320948074879001 * _k481;
+    let _k525 = _k429 * _k457;
+    let _k526 = -(3.3497340042275575e-5 * _k473);
+    let _k527 = -(3.3497340042275575e-5 * _k465) + 5.03848448754259e-6 * _k444
+        + 0.0002972952667644 * _k468;
+    let _k528 = -(_k527 * _k454);
+    let _k529 = -(_k428 * _k458);
+    let _k530 = _k469 * _k453;
+    let _k531 = _k497 + _k501;
+    let _k532 = -(0.16 * _k531);
+    let _k533 = -(_k455 * _k468);
+    let _k534 = 2.0453744565e-6 * _k507;
+    let _k535 = -(3.9595442777388946e-8 * _k433);
+    let _k536 = 8.590521094399053e-5 * _k415 - 2.0453744565e-6 * _k476
+        + 0.0028754860404785 * _k428 - 0.0002730308797879413 * _k418
+        - 1.609852873477455e-7 * _k442;
+    let _k537 = -(_k442 * _k536);
+    let _k538 = -(0.0002730308797879413 * _k443);
+    let _k539 = -(0.0001636201578415 * _k430) + 4.5093845e-5 * _k413
+        - 0.0014853845 * _k435;
+    let _k540 = -(0.01169101578415 * _k502);
+    let _k541 = (_k516 + _k518 - _k459 * _k440 + _k519 + _k521 - _k413 * _k523
+        + 0.01169101578415 * _k478 + _k524 + _k525 + _k526 + _k528 + _k529 + _k530
+        + _k435 * _k461 + _k532 + _k533)
+        + (_k534 + _k535 + _k537 + _k538 + 0.001332094779323094 * _k481 + _k414 * _k539
+            + _k540);
+    let (_k542, _k543) = ::libm::sincos(HR_HFE);
+    let (_k544, _k545) = ::libm::sincos(HR_HAA);
+    let _k546 = base_wz * _k545 - base_wy * _k544;
+    let _k547 = base_wx + u_HR_HAA;
+    let _k548 = _k543 * _k546 + _k547 * _k542;
+    let _k549 = base_vx + 0.014 * _k546 + _k425;
+    let _k550 = _k549 * _k543;
+    let _k551 = base_vz - (_k420 + _k315);
+    let _k552 = _k551 * _k545;
+    let _k553 = -(_k318 * _k544);
+    let _k554 = _k552 - 0.014 * _k547 + _k553;
+    let _k555 = -(_k554 * _k542);
+    let _k556 = _k550 + _k555;
+    let _k557 = base_wy * _k545;
+    let _k558 = base_wz * _k544;
+    let _k559 = u_HR_HFE + _k557 + _k558;
+    let _k560 = 0.0028754860404785 * _k548 + 0.14853845 * _k556
+        - 0.01169101578415 * _k559;
+    let (_k561, _k562) = ::libm::sincos(HR_KFE);
+    let _k563 = -(_k542 * _k546) + _k547 * _k543;
+    let _k564 = _k548 * _k562 + _k561 * _k563;
+    let _k565 = _k554 * _k543;
+    let _k566 = _k549 * _k542;
+    let _k567 = -(0.03745 * _k563) + _k565 + _k566;
+    let _k568 = -(0.16 * _k559 - 0.03745 * _k548) + _k550 + _k555;
+    let _k569 = -(_k561 * _k567) + _k562 * _k568;
+    let _k570 = u_HR_HFE + u_HR_KFE + _k557 + _k558;
+    let _k571 = 0.0002972952667644 * _k564 + 0.03763607 * _k569
+        - 0.0038482516772413 * _k570;
+    let _k572 = _k564 * _k571;
+    let _k573 = _k557 + _k558;
+    let _k574 = u_HR_HAA * _k573;
+    let _k575 = u_HR_HFE * _k563 - _k543 * _k574;
+    let _k576 = _k460 + 0.0014853845 * _k546;
+    let _k577 = _k552 + _k553;
+    let _k578 = u_HR_HAA * _k577;
+    let _k579 = 9.81 * _k544 * _k9;
+    let _k580 = -(u_HR_HFE * _k548) + _k542 * _k574;
+    let _k581 = 19.62 * _k13 * _k545;
+    let _k582 = _k578 + _k579 + 0.16 * _k580 + _k581;
+    let _k583 = 0.03763607 * _k582;
+    let _k584 = -(u_HR_KFE * _k564) + _k580 * _k562 - _k561 * _k575;
+    let _k585 = 0.0038482516772413 * _k584;
+    let _k586 = _k562 * _k563 - _k561 * _k548;
+    let _k587 = _k561 * _k568 + _k562 * _k567;
+    let _k588 = -(0.0002972952667644 * _k586) + 0.03763607 * _k587;
+    let _k589 = -(_k586 * _k588);
+    let _k590 = _k565 + _k566;
+    let _k591 = 0.14853845 * _k590 + 2.0453744565e-6 * _k559
+        - 0.0028754860404785 * _k563;
+    let _k592 = -(0.0014853845 * _k547) + 0.14853845 * _k577 - 0.01169101578415 * _k573;
+    let _k593 = _k578 + _k579 + _k581;
+    let _k594 = 0.14853845 * _k593;
+    let _k595 = _k548 * _k560 + _k572 - 2.0453744565e-6 * _k575 + _k576 * _k546 + _k583
+        + _k585 + _k589 - 0.01169101578415 * _k574 - _k591 * _k563 - _k547 * _k592
+        + 0.01169101578415 * _k580 + _k594 + _k594;
+    let _k596 = _k595 * _k544;
+    let _k597 = u_HR_HAA * _k546;
+    let _k598 = -(0.01169101578415 * _k597);
+    let _k599 = -(0.014 * _k574) + _k244;
+    let _k600 = _k542 * _k599;
+    let _k601 = u_HR_HFE * _k556;
+    let _k602 = _k551 * _k544;
+    let _k603 = _k318 * _k545;
+    let _k604 = _k602 + _k603;
+    let _k605 = 9.81 * _k545 * _k9 - u_HR_HAA * _k604 - 19.62 * _k13 * _k544;
+    let _k606 = _k543 * _k605;
+    let _k607 = _k600 + _k601 + _k606;
+    let _k608 = 0.14853845 * _k604;
+    let _k609 = _k608 + 0.01169101578415 * _k563 - 2.0453744565e-6 * _k548;
+    let _k610 = u_HR_KFE * _k586 + _k561 * _k580 + _k562 * _k575;
+    let _k611 = 0.16 * _k563 + _k602 + _k603;
+    let _k612 = 0.03763607 * _k611 + 0.0038482516772413 * _k586;
+    let _k613 = _k600 + _k601 + _k606 - 0.03745 * _k580;
+    let _k614 = -(_k542 * _k605);
+    let _k615 = -(u_HR_HFE * _k590);
+    let _k616 = _k543 * _k599;
+    let _k617 = -(0.16 * _k597 - 0.03745 * _k575) + _k614 + _k615 + _k616;
+    let _k618 = -(_k561 * _k613) - u_HR_KFE * _k587 + _k562 * _k617;
+    let _k619 = _k570 * _k588 + 0.0002972952667644 * _k610 - 0.0038482516772413 * _k597
+        - _k612 * _k564 + 0.03763607 * _k618;
+    let _k620 = -(_k561 * _k619);
+    let _k621 = _k562 * _k613 + _k561 * _k617 + u_HR_KFE * _k569;
+    let _k622 = -(0.0002972952667644 * _k584) + _k586 * _k612 - _k570 * _k571
+        + 0.03763607 * _k621;
+    let _k623 = _k622 * _k562;
+    let _k624 = 0.14853845 * _k607 + _k609 * _k563 - 0.0028754860404785 * _k580 + _k620
+        - _k560 * _k559 + _k623 + 2.0453744565e-6 * _k597;
+    let _k625 = _k624 * _k543;
+    let _k626 = _k614 + _k615 + _k616;
+    let _k627 = _k561 * _k622;
+    let _k628 = _k619 * _k562;
+    let _k629 = _k591 * _k559 + 0.0028754860404785 * _k575 + _k598 + 0.14853845 * _k626
+        - _k548 * _k609 + _k627 + _k628;
+    let _k630 = -(_k542 * _k629);
+    let _k631 = 0.01169101578415 * _k546 + _k608;
+    let _k632 = _k598 + _k625 - _k576 * _k573 + 0.14853845 * _k605 + _k630
+        + _k547 * _k631;
+    let _k633 = _k545 * _k632;
+    let _k634 = _k596 + _k633;
+    let _k635 = -(0.02914324389 * _k4);
+    let _k636 = 0.0002730308797879413 * _k312 - 2.0453744565e-6 * _k322
+        - 0.01169101578415 * _k364 + 0.0013320948074879001 * _k326
+        - 3.9595442777388946e-8 * _k323;
+    let _k637 = 0.14853845 * _k329;
+    let _k638 = 0.01169101578415 * _k323 + 2.0453744565e-6 * _k312 + _k637;
+    let _k639 = -(0.0038482516772413 * _k375) + 0.0005426192213171667 * _k354
+        + 3.3497340042275575e-5 * _k341;
+    let _k640 = 3.3497340042275575e-5 * _k345 + _k344 * _k375 - _k379 * _k343
+        + 5.03848448754259e-6 * _k340 - _k389 * _k354 - 0.0002972952667644 * _k370
+        + _k339 * _k639;
+    let _k641 = u_HL_HAA * _k386;
+    let _k642 = 0.16 * _k336;
+    let _k643 = 19.62 * _k59;
+    let _k644 = 9.81 * _k58;
+    let _k645 = _k641 + _k642 + _k643 + _k644;
+    let _k646 = _k354 * _k410 + _k353 * _k343 - _k341 * _k639
+        + 0.0002972952667644 * _k377 + 0.0005446477058047093 * _k378
+        + 0.0038482516772413 * _k645 - _k352 * _k344;
+    let _k647 = _k641 + _k643 + _k644;
+    let _k648 = _k323 * _k636 + _k638 * _k364 + _k640 * _k72 - 0.0028754860404785 * _k391
+        - _k404 * _k329 - 0.03745 * _k382 - _k646 * _k71 + 8.590521094399053e-5 * _k338
+        - _k326 * _k331 + 2.0453744565e-6 * _k647 + 0.0002730308797879413 * _k345
+        + 1.609852873477455e-7 * _k336;
+    let _k649 = _k637 + 0.01169101578415 * _k311;
+    let _k650 = -(_k371 * _k71);
+    let _k651 = _k380 * _k72;
+    let _k652 = 0.03763607 * _k645;
+    let _k653 = -(_k353 * _k339);
+    let _k654 = _k341 * _k379;
+    let _k655 = 0.0038482516772413 * _k378;
+    let _k656 = 0.01169101578415 * _k647;
+    let _k657 = 0.0028754860404785 * _k384 + _k406 * _k329
+        + 0.0013868999621022783 * _k336 - _k638 * _k322 + _k646 * _k72
+        - 3.9595442777388946e-8 * _k345 + 0.03745 * (_k650 + _k651)
+        + 1.609852873477455e-7 * _k338 + 0.16 * (_k652 + _k653 + _k654 + _k655)
+        + _k640 * _k71 + _k656 - _k312 * _k636 + _k326 * _k402;
+    let _k658 = -(0.01169101578415 * _k345);
+    let _k659 = -(0.0028754860404785 * _k338) + _k372 + _k381 + 0.14853845 * _k391
+        - _k638 * _k312 + _k326 * _k406 + _k658;
+    let _k660 = _k69 * _k659;
+    let _k661 = 0.0028754860404785 * _k336 + _k638 * _k323 - 2.0453744565e-6 * _k345
+        + 0.14853845 * _k384 + _k650 + _k651 - _k326 * _k404;
+    let _k662 = _k661 * _k68;
+    let _k663 = 0.001332094779323094 * _k333 - 7.02001578415e-5 * _k310
+        - 0.01169101578415 * _k386;
+    let _k664 = -(0.001346088624323094 * _k334) + _k635 + _k69 * _k648 + _k649 * _k284
+        - _k657 * _k68 - _k400 * _k333 - 0.014 * (_k660 + _k662) + _k310 * _k663
+        - _k393 * _k329 + _k656;
+    let _k665 = 0.0005426192213171667 * _k465 - 0.0038482516772413 * _k468
+        - 3.3497340042275575e-5 * _k444;
+    let _k666 = -(_k665 * _k444) - _k453 * _k495 + 0.0005446477058047093 * _k445
+        - 0.0002972952667644 * _k499 + 0.0038482516772413 * _k463 + _k494 * _k455
+        + _k465 * _k527;
+    let _k667 = -(3.9595442777388946e-8 * _k442) + 2.0453744565e-6 * _k457
+        + 0.0013320948074879001 * _k418 - 0.01169101578415 * _k428
+        - 0.0002730308797879413 * _k415;
+    let _k668 = _k495 * _k468 + 0.0002972952667644 * _k492 + _k665 * _k454
+        + 5.03848448754259e-6 * _k473 - _k465 * _k520 - 3.3497340042275575e-5 * _k481
+        - _k494 * _k469;
+    let _k669 = _k428 * _k504 - 0.0002730308797879413 * _k481
+        + 8.590521094399053e-5 * _k443 - _k418 * _k517 - 2.0453744565e-6 * _k438
+        - _k23 * _k666 + _k442 * _k667 - _k476 * _k429 - 1.609852873477455e-7 * _k433
+        + 0.03745 * _k531 + _k668 * _k24 + 0.0028754860404785 * _k502;
+    let _k670 = _k0 * _k510;
+    let _k671 = _k505 * _k1;
+    let _k672 = 0.01169101578415 * _k435 + 0.001332094779323094 * _k430
+        - 0.0001636201578415 * _k413;
+    let _k673 = 0.02914324389 * _k4;
+    let _k674 = -(0.0028754860404785 * _k507) - _k667 * _k415
+        - 1.609852873477455e-7 * _k443 + _k458 * _k476 + _k668 * _k23
+        - 3.9595442777388946e-8 * _k481 + 0.0013868999621022783 * _k433
+        + 0.16 * (_k446 + _k456 + _k464 + _k470) - 0.03745 * (_k508 + _k509)
+        - _k504 * _k457 + _k418 * _k536 + _k24 * _k666 + 0.01169101578415 * _k438;
+    let _k675 = _k1 * _k669 - 0.01169101578415 * _k438 + 0.014 * (_k670 + _k671)
+        + _k459 * _k512 - 0.001346088624323094 * _k431 - _k461 * _k476 + _k413 * _k672
+        + _k673 - _k430 * _k539 - _k0 * _k674;
+    let _k676 = base_vx * base_vz;
+    let _k677 = 0.0002730308797879413 * _k260 + 1.609852873477455e-7 * _k225
+        + 2.0453744565e-6 * _k221 + 8.590521094399053e-5 * _k226
+        - 0.0028754860404785 * _k236;
+    let _k678 = -(_k677 * _k225);
+    let _k679 = -(3.9595442777388946e-8 * _k247);
+    let _k680 = _k288 + _k289;
+    let _k681 = -(0.16 * _k680);
+    let _k682 = -(_k290 * _k236);
+    let _k683 = -(_k270 * _k275);
+    let _k684 = 0.0014853845 * _k295 + 0.0001636201578415 * _k242 + 4.5093845e-5 * _k224;
+    let _k685 = -(0.01169101578415 * _k287);
+    let _k686 = 0.0002730308797879413 * _k253;
+    let _k687 = _k256 * _k273;
+    let _k688 = -(2.0453744565e-6 * _k274);
+    let _k689 = _k262 * _k276;
+    let _k690 = 3.3497340042275575e-5 * _k265;
+    let _k691 = 0.0013320948074879001 * _k228;
+    let _k692 = -(0.0002972952667644 * _k275) + 5.03848448754259e-6 * _k268
+        + 3.3497340042275575e-5 * _k269;
+    let _k693 = -(_k264 * _k692);
+    let _k694 = -(0.0038482516772413 * _k263);
+    let _k695 = 1.609852873477455e-7 * _k226 + 0.0013868999621022783 * _k225
+        - 3.9595442777388946e-8 * _k260 + 0.01169101578415 * _k221
+        + 0.0028754860404785 * _k256;
+    let _k696 = _k226 * _k695;
+    let _k697 = 0.0002972952667644 * _k262 + 0.0038482516772413 * _k266
+        + 0.0005446477058047093 * _k264;
+    let _k698 = _k697 * _k268;
+    let _k699 = 0.0005426192213171667 * _k228;
+    let _k700 = _k396 - 0.01169101578415 * _k221 + 0.001346088624323094 * _k223;
+    let _k701 = (_k678 + _k679 + _k681 + _k682 + _k683 - _k284 * _k296
+        + 0.01169101578415 * _k238 + _k684 * _k223 + _k685 + _k686 + _k687
+        + 0.001332094779323094 * _k228 + _k688 + _k295 * _k286 + _k689 + _k690)
+        + (_k691 + _k693 + _k694 + _k696 + _k698 + _k699 - _k700 * _k224);
+    let _k702 = 0.14853845 * _k647;
+    let _k703 = _k702 + _k702 + _k652 + _k653 + 2.0453744565e-6 * _k338
+        + 0.01169101578415 * _k336 + _k654 - _k406 * _k323 - 0.01169101578415 * _k334
+        - _k310 * _k387 + _k404 * _k312 + _k393 * _k311 + _k655;
+    let _k704 = _k703 * _k56;
+    let _k705 = -(_k68 * _k659);
+    let _k706 = _k69 * _k661;
+    let _k707 = _k705 + _k706 + 0.14853845 * _k359 - _k333 * _k393 + _k658
+        + _k649 * _k310;
+    let _k708 = _k707 * _k57;
+    let _k709 = _k704 + _k708;
+    let _k710 = -(0.01169101578415 * _k236) - 3.9595442777388946e-8 * _k225
+        + 0.0013320948074879001 * _k260 - 2.0453744565e-6 * _k256
+        + 0.0002730308797879413 * _k226;
+    let _k711 = 3.3497340042275575e-5 * _k268 - 0.0038482516772413 * _k275
+        + 0.0005426192213171667 * _k269;
+    let _k712 = -(_k262 * _k267) + 0.0038482516772413 * _k304 + _k270 * _k266
+        + 0.0005446477058047093 * _k277 - _k711 * _k268 + _k269 * _k692
+        + 0.0002972952667644 * _k278;
+    let _k713 = -(_k276 * _k266) + 3.3497340042275575e-5 * _k228 - _k269 * _k697
+        - 0.0002972952667644 * _k263 + _k711 * _k264 + 5.03848448754259e-6 * _k265
+        + _k275 * _k267;
+    let _k714 = _k710 * _k225 - 0.03745 * _k680 - _k712 * _k249 - _k221 * _k273
+        + 1.609852873477455e-7 * _k247 + 8.590521094399053e-5 * _k253
+        - 0.0028754860404785 * _k287 - _k260 * _k695 + 2.0453744565e-6 * _k302
+        + _k227 * _k236 + _k250 * _k713 + 0.0002730308797879413 * _k228;
+    let _k715 = _k291 * _k212;
+    let _k716 = _k211 * _k281;
+    let _k717 = 0.01169101578415 * _k295 + 0.001332094779323094 * _k242
+        + 0.0001636201578415 * _k224;
+    let _k718 = _k290 * _k221 + 0.03745 * (_k272 + _k280) + 0.0028754860404785 * _k274
+        + _k677 * _k260 - _k256 * _k227 + _k250 * _k712 - _k710 * _k226
+        + 0.01169101578415 * _k302 + 1.609852873477455e-7 * _k253
+        + 0.16 * (_k297 + _k298 + _k305 + _k306) + 0.0013868999621022783 * _k247
+        + _k713 * _k249 - 3.9595442777388946e-8 * _k228;
+    let _k719 = _k212 * _k714 + _k284 * _k283 - _k221 * _k286 - 0.014 * (_k715 + _k716)
+        - 0.01169101578415 * _k302 + _k635 + _k717 * _k224 - 0.001346088624323094 * _k243
+        - _k211 * _k718 - _k684 * _k242;
+    let _k720 = 0.01169101578415 * _k593;
+    let _k721 = 0.0002972952667644 * _k569 - 3.3497340042275575e-5 * _k570
+        + 5.03848448754259e-6 * _k564;
+    let _k722 = -(3.3497340042275575e-5 * _k564) - 0.0038482516772413 * _k569
+        + 0.0005426192213171667 * _k570;
+    let _k723 = -(0.0002972952667644 * _k621) - _k587 * _k612 + _k570 * _k721
+        + 0.0005446477058047093 * _k584 + 0.0038482516772413 * _k582 - _k722 * _k564
+        + _k611 * _k588;
+    let _k724 = -(0.0002730308797879413 * _k548) + 2.0453744565e-6 * _k590
+        - 3.9595442777388946e-8 * _k563 - 0.01169101578415 * _k556
+        + 0.0013320948074879001 * _k559;
+    let _k725 = -(0.0002730308797879413 * _k559) + 0.0028754860404785 * _k556
+        - 1.609852873477455e-7 * _k563 - 2.0453744565e-6 * _k604
+        + 8.590521094399053e-5 * _k548;
+    let _k726 = -(0.0002972952667644 * _k587) + 0.0005446477058047093 * _k586
+        + 0.0038482516772413 * _k611;
+    let _k727 = _k569 * _k612 + 5.03848448754259e-6 * _k610 + _k586 * _k722
+        - _k726 * _k570 - 3.3497340042275575e-5 * _k597 + 0.0002972952667644 * _k618
+        - _k611 * _k571;
+    let _k728 = _k562 * _k723 + _k720 - 0.0028754860404785 * _k607
+        - 0.03745 * (_k620 + _k623) + _k591 * _k604 - _k609 * _k590
+        - 3.9595442777388946e-8 * _k597 - _k724 * _k548 + _k725 * _k559 + _k561 * _k727
+        + 0.0013868999621022783 * _k580 + 0.16 * (_k572 + _k583 + _k585 + _k589)
+        - 1.609852873477455e-7 * _k575;
+    let _k729 = 7.02001578415e-5 * _k573 - 0.0014853845 * _k577 + 4.5093845e-5 * _k547;
+    let _k730 = 0.001332094779323094 * _k573 - 0.01169101578415 * _k577
+        + 7.02001578415e-5 * _k547;
+    let _k731 = _k627 + _k628;
+    let _k732 = 0.01169101578415 * _k604;
+    let _k733 = -(1.609852873477455e-7 * _k548) + _k732 + 0.0013868999621022783 * _k563
+        - 0.0028754860404785 * _k590 - 3.9595442777388946e-8 * _k559;
+    let _k734 = -(_k561 * _k723) + _k727 * _k562 + _k724 * _k563
+        - 1.609852873477455e-7 * _k580 - 0.0002730308797879413 * _k597 - _k560 * _k604
+        + 0.03745 * _k731 + _k556 * _k609 - _k559 * _k733 - 2.0453744565e-6 * _k593
+        + 8.590521094399053e-5 * _k575 + 0.0028754860404785 * _k626;
+    let _k735 = _k624 * _k542;
+    let _k736 = _k543 * _k629;
+    let _k737 = _k720 - _k542 * _k728 - _k729 * _k573 - _k576 * _k604 + _k547 * _k730
+        + _k734 * _k543 + _k459 * _k631 + _k673 - 0.001346088624323094 * _k574
+        + 0.014 * (_k735 + _k736);
+    let _k738 = _k587 * _k571;
+    let _k739 = -(0.0038482516772413 * _k618);
+    let _k740 = -(_k725 * _k563);
+    let _k741 = _k726 * _k564;
+    let _k742 = _k548 * _k733;
+    let _k743 = -(0.16 * _k731);
+    let _k744 = -(3.9595442777388946e-8 * _k580);
+    let _k745 = 0.001346088624323094 * _k546 + _k522 + _k732;
+    let _k746 = -(_k569 * _k588);
+    let _k747 = _k560 * _k590;
+    let _k748 = -(0.0002730308797879413 * _k575);
+    let _k749 = 0.0005426192213171667 * _k597;
+    let _k750 = -(_k556 * _k591);
+    let _k751 = -(3.3497340042275575e-5 * _k610);
+    let _k752 = -(0.01169101578415 * _k626);
+    let _k753 = -(_k586 * _k721);
+    let _k754 = 0.0013320948074879001 * _k597;
+    let _k755 = 2.0453744565e-6 * _k607;
+    let _k756 = (_k738 + _k739 + _k740 + _k576 * _k577 + _k741 + _k742 + _k743 + _k744
+        - _k459 * _k592 - _k547 * _k745 + _k746 + _k747 + _k748
+        + 0.001332094779323094 * _k597 + _k749 + _k750)
+        + (_k751 + _k752 + _k729 * _k546 - 0.01169101578415 * _k605 + _k753 + _k754
+            + _k755);
+    let _k757 = -2.0453744565e-6 - 0.0038482516772413 * _k23;
+    let _k758 = _k1 * _k757;
+    let _k759 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k24;
+    let _k760 = _k0 * _k759;
+    let _k761 = -(3.3497340042275575e-5 * _k24);
+    let _k762 = -(0.00014411702531268668 * _k24);
+    let _k763 = -0.0002730308797879413;
+    let _k764 = -0.000273082574122304 + _k761 + _k762 + _k763;
+    let _k765 = _k0 * _k764;
+    let _k766 = -(3.3497340042275575e-5 * _k23);
+    let _k767 = -3.9595442777388946e-8;
+    let _k768 = -(0.00014411702531268668 * _k23);
+    let _k769 = _k766 + _k767 + _k768;
+    let _k770 = _k1 * _k769;
+    let _k771 = -0.0001636201578415 + 0.014 * (_k758 + _k760) + _k765 + _k770;
+    let _k772 = _k6 * _k771;
+    let _k773 = _k23 * _k24;
+    let _k774 = -1.609852873477455e-7;
+    let _k775 = -(0.0005446477058047093 * _k773) - 0.000615720268358608 * _k23 + _k774
+        + 5.03848448754259e-6 * _k773;
+    let _k776 = _k1 * _k775;
+    let _k777 = 0.000615720268358608 * _k24;
+    let _k778 = 2.0 * (1.113370774032678e-5 + _k777);
+    let _k779 = _k24 * _k24;
+    let _k780 = _k23 * _k23;
+    let _k781 = 0.001016268074265175 + 0.0013868999621022783 + _k778
+        + 0.0005446477058047093 * _k779 + 5.03848448754259e-6 * _k780;
+    let _k782 = _k776 - _k0 * _k781;
+    let _k783 = _k0 * _k775;
+    let _k784 = -(0.000615720268358608 * _k24);
+    let _k785 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k778 + _k784 + _k784
+        + 0.0005446477058047093 * _k780 + 5.03848448754259e-6 * _k779;
+    let _k786 = -_k783 + _k1 * _k785;
+    let _k787 = _k1 * _k782 + _k0 * _k786;
+    let _k788 = -(0.0086740799087429 * _k6);
+    let _k789 = _k1 * _k759 - _k0 * _k757;
+    let _k790 = -(_k789 * _k5);
+    let _k791 = _k788 + _k790;
+    let _k792 = -(0.1946 * _k791);
+    let _k793 = _k772 - _k787 * _k5 + _k792;
+    let _k794 = _k31 * _k177 - _k21 * _k203;
+    let _k795 = -(_k201 * _k21) + _k172 * _k177;
+    let _k796 = -(_k202 * _k176) + _k190 * _k173;
+    let _k797 = _k190 * _k51 - _k176 * _k204;
+    let _k798 = -(_k202 * _k51) + _k204 * _k173;
+    let _k799 = -(2.0 * _k189 * _k4) + 2.0 * _k175 * _k54;
+    let _k800 = 1.0 / (-(_k794 * _k796) + _k797 * _k795 + _k798 * _k799);
+    let _k801 = (-(_k794 * _k173) + _k795 * _k51) * _k800;
+    let _k802 = _k474 + 0.16 * _k454 + _k475 + _k493;
+    let _k803 = _k487 - _k1 * _k477 + _k489 - 0.014 * _k432;
+    let _k804 = _k480 + _k482 - 0.014 * _k441 + _k0 * _k477;
+    let _k805 = -(0.16 * _k465) + _k466 + 0.008 * _k444 + _k467;
+    let _k806 = _k454 * _k802 + _k498 + _k803 * _k24 + _k23 * _k804 - _k465 * _k805
+        - 0.008 * _k445;
+    let _k807 = _k450 + _k452 - 0.008 * _k454;
+    let _k808 = -(_k807 * _k454) + _k436 + 0.16 * _k445 + _k462 + _k444 * _k805;
+    let _k809 = -(0.16 * _k481) - _k444 * _k802 + _k486 + _k804 * _k24 + 0.008 * _k473
+        - _k803 * _k23 + _k465 * _k807;
+    let _k810 = _k806 * _k26 + _k21 * _k808 + _k809 * (_k25 * _k24 - _k16 * _k23);
+    let _k811 = _k185 * _k806 + _k809 * (_k184 * _k24 - _k23 * _k183) + _k808 * _k177;
+    let _k812 = _k800 * (-(_k202 * _k794) + _k795 * _k204);
+    let _k813 = _k798 * _k800;
+    let _k814 = _k46 * _k806 + _k809 * (-(_k23 * _k42) + _k24 * _k45) + _k808 * _k36;
+    let _k815 = _k801 * _k810 - _k811 * _k812 + _k813 * _k814;
+    let _k816 = -_k758 - _k760;
+    let _k817 = _k6 * _k816;
+    let _k818 = -(_k0 * _k769) + 0.014 * _k789 + _k1 * _k764;
+    let _k819 = _k818 * _k5;
+    let _k820 = -_k819;
+    let _k821 = -1.113370774032678e-5;
+    let _k822 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k821
+        + _k821 + _k778;
+    let _k823 = -(0.1946 * _k817) + _k820 + _k6 * _k822;
+    let _k824 = _k800 * (-(_k202 * _k799) + _k190 * _k795);
+    let _k825 = (-(_k799 * _k173) + _k795 * _k176) * _k800;
+    let _k826 = _k800 * _k796;
+    let _k827 = _k811 * _k824 - _k810 * _k825 - _k826 * _k814;
+    let _k828 = _k130 * _k147 - _k146 * _k124;
+    let _k829 = -(_k124 * _k145) + _k147 * _k132;
+    let _k830 = _k130 * _k145 - _k146 * _k132;
+    let _k831 = 1.0 / (-(_k828 * _k102) + _k829 * _k107 + _k830 * _k99);
+    let _k832 = (_k99 * _k145 - _k147 * _k102) * _k831;
+    let _k833 = 0.014 * _k335 + _k365 - _k69 * _k358 + _k367;
+    let _k834 = _k349 + _k351 + 0.008 * _k339;
+    let _k835 = _k358 * _k68 + 0.014 * _k337 + _k361 + _k362;
+    let _k836 = _k327 + _k342 + 0.16 * _k339 + _k328;
+    let _k837 = -(_k833 * _k71) + _k354 * _k834 + _k72 * _k835 + _k355 - _k836 * _k341
+        - 0.16 * _k345 - 0.008 * _k340;
+    let _k838 = -(0.16 * _k354) + _k373 + _k374 - 0.008 * _k341;
+    let _k839 = -(_k339 * _k834) + _k641 + _k341 * _k838 + _k642 + 0.16 * _k378;
+    let _k840 = _k833 * _k72 - _k838 * _k354 + _k835 * _k71 + _k376 + _k836 * _k339
+        + 0.008 * _k378;
+    let _k841 = _k837 * (-(_k73 * _k71) + _k70 * _k72) + _k839 * _k60 + _k840 * _k74;
+    let _k842 = _k840 * _k85 + _k837 * (-(_k84 * _k71) + _k83 * _k72) + _k88 * _k839;
+    let _k843 = (-(_k124 * _k102) + _k132 * _k99) * _k831;
+    let _k844 = _k837 * (_k118 * _k72 - _k109 * _k71) + _k840 * _k119 + _k839 * _k112;
+    let _k845 = _k829 * _k831;
+    let _k846 = _k832 * _k841 - _k842 * _k843 + _k844 * _k845;
+    let _k847 = 0.0086740799087429 * _k57;
+    let _k848 = 2.0453744565e-6 - 0.0038482516772413 * _k71;
+    let _k849 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k72;
+    let _k850 = -(_k848 * _k68) + _k69 * _k849;
+    let _k851 = -(_k850 * _k56);
+    let _k852 = _k847 + _k851;
+    let _k853 = 0.1946 * _k852;
+    let _k854 = 5.03848448754259e-6 * _k72;
+    let _k855 = 0.000615720268358608 * _k72;
+    let _k856 = 2.0 * (1.113370774032678e-5 + _k855);
+    let _k857 = -(0.000615720268358608 * _k72);
+    let _k858 = _k71 * _k71;
+    let _k859 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k854 * _k72 + _k856 + _k857
+        + _k857 + 0.0005446477058047093 * _k858;
+    let _k860 = 0.0005446477058047093 * _k72;
+    let _k861 = 1.609852873477455e-7 + _k854 * _k71 - _k860 * _k71
+        - 0.000615720268358608 * _k71;
+    let _k862 = _k68 * _k861;
+    let _k863 = _k69 * _k859 - _k862;
+    let _k864 = 0.001016268074265175 + 0.0013868999621022783 + _k72 * _k860 + _k856
+        + 5.03848448754259e-6 * _k858;
+    let _k865 = _k69 * _k861;
+    let _k866 = -(_k864 * _k68) + _k865;
+    let _k867 = _k68 * _k863 + _k69 * _k866;
+    let _k868 = 0.00014411702531268668 * _k72;
+    let _k869 = 3.3497340042275575e-5 * _k72;
+    let _k870 = 0.000273082574122304 + 0.0002730308797879413 + _k868 + _k869;
+    let _k871 = _k870 * _k68;
+    let _k872 = _k69 * _k848;
+    let _k873 = _k849 * _k68;
+    let _k874 = 3.3497340042275575e-5 * _k71;
+    let _k875 = 0.00014411702531268668 * _k71;
+    let _k876 = _k874 + _k767 + _k875;
+    let _k877 = _k876 * _k69;
+    let _k878 = -7.02001578415e-5 + _k871 - 0.014 * (_k872 + _k873) + _k877;
+    let _k879 = _k57 * _k878;
+    let _k880 = _k853 - _k56 * _k867 + _k879;
+    let _k881 = (-(_k799 * _k204) + _k190 * _k794) * _k800;
+    let _k882 = _k797 * _k800;
+    let _k883 = (-(_k799 * _k51) + _k794 * _k176) * _k800;
+    let _k884 = -(_k811 * _k881) + _k882 * _k814 + _k883 * _k810;
+    let _k885 = 0.0005426192213171667 + _k777;
+    let _k886 = 0.0038482516772413 * _k1 * _k23 + 0.0038482516772413 * _k0 * _k24;
+    let _k887 = _k886 * _k6;
+    let _k888 = -(0.0038482516772413 * _k1 * _k24) + 0.0038482516772413 * _k0 * _k23;
+    let _k889 = _k761 + _k762;
+    let _k890 = _k766 + _k768;
+    let _k891 = 0.014 * _k888 + _k1 * _k889 - _k890 * _k0;
+    let _k892 = _k6 * _k885 - 0.1946 * _k887 - _k891 * _k5;
+    let _k893 = _k874 + _k875;
+    let _k894 = _k868 + _k869;
+    let _k895 = 0.0038482516772413 * _k68 * _k71 - 0.0038482516772413 * _k69 * _k72;
+    let _k896 = -(_k893 * _k68) + _k69 * _k894 - 0.014 * _k895;
+    let _k897 = 0.0005426192213171667 + _k855;
+    let _k898 = 0.0038482516772413 * _k72 * _k68 + 0.0038482516772413 * _k69 * _k71;
+    let _k899 = _k898 * _k57;
+    let _k900 = -(_k56 * _k896) + _k57 * _k897 + 0.1946 * _k899;
+    let _k901 = (_k130 * _k102 - _k132 * _k107) * _k831;
+    let _k902 = (_k146 * _k102 - _k145 * _k107) * _k831;
+    let _k903 = _k830 * _k831;
+    let _k904 = -(_k901 * _k842) + _k841 * _k902 + _k903 * _k844;
+    let _k905 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k821
+        + _k821 + _k856;
+    let _k906 = -(_k876 * _k68) - 0.014 * _k850 + _k69 * _k870;
+    let _k907 = _k906 * _k56;
+    let _k908 = -_k907;
+    let _k909 = -_k872 - _k873;
+    let _k910 = _k909 * _k57;
+    let _k911 = _k905 * _k57 + _k908 + 0.1946 * _k910;
+    let _k912 = _k828 * _k831;
+    let _k913 = (_k146 * _k99 - _k147 * _k107) * _k831;
+    let _k914 = (_k130 * _k99 - _k124 * _k107) * _k831;
+    let _k915 = -(_k912 * _k844) - _k913 * _k841 + _k842 * _k914;
+    let _k916 = base_my
+        - (-(0.02476124 * _k210) - 0.1946 * _k309 + _k57 * _k412 - 0.1946 * _k515
+            + _k541 * _k6 + 0.1946 * _k634 - _k664 * _k56 - _k675 * _k5
+            - 1.16115091 * _k676 + _k215 * _k701 + 0.1946 * _k709 - _k214 * _k719
+            + 0.00578574 * _k210 - _k544 * _k737 + 1.16115091 * _k676 + _k756 * _k545)
+        - (-(_k793 * _k815) - _k823 * _k827 - _k846 * _k880 - _k884 * _k892
+            - _k900 * _k904 - _k911 * _k915);
+    let _k917 = _k882 * _k38 + 2.0 * _k883 * _k4 - 2.0 * _k54 * _k881;
+    let _k918 = -(2.0 * _k4 * _k825) - _k38 * _k826 + 2.0 * _k54 * _k824;
+    let _k919 = _k813 * _k38 + 2.0 * _k801 * _k4 - 2.0 * _k54 * _k812;
+    let _k920 = -(0.014 * _k816);
+    let _k921 = _k920 + _k765 + _k770;
+    let _k922 = _k789 - _k917 * _k885 - _k918 * _k822 - _k919 * _k921;
+    let _k923 = -(2.0 * _k35 * _k826) - 2.0 * _k13 * _k825 + _k81 * _k824;
+    let _k924 = 0.0005446477058047093 * _k249;
+    let _k925 = -(0.000615720268358608 * _k250);
+    let _k926 = _k250 * _k250;
+    let _k927 = 0.000615720268358608 * _k250;
+    let _k928 = 2.0 * (1.113370774032678e-5 + _k927);
+    let _k929 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k924 * _k249 + _k925 + _k925
+        + 5.03848448754259e-6 * _k926 + _k928;
+    let _k930 = 5.03848448754259e-6 * _k249;
+    let _k931 = 1.609852873477455e-7 + _k250 * _k930 - _k924 * _k250
+        - 0.000615720268358608 * _k249;
+    let _k932 = _k212 * _k931;
+    let _k933 = _k211 * _k929 + _k932;
+    let _k934 = _k211 * _k933;
+    let _k935 = 0.00014411702531268668 * _k249;
+    let _k936 = 3.3497340042275575e-5 * _k249;
+    let _k937 = _k935 + _k936;
+    let _k938 = _k212 * _k937;
+    let _k939 = 0.00014411702531268668 * _k250;
+    let _k940 = 3.3497340042275575e-5 * _k250;
+    let _k941 = _k939 + _k940;
+    let _k942 = _k211 * _k941;
+    let _k943 = 0.0038482516772413 * _k211 * _k250 + 0.0038482516772413 * _k212 * _k249;
+    let _k944 = 0.014 * _k943;
+    let _k945 = _k938 + _k942 + _k944;
+    let _k946 = 1.0 / 0.0005426192213171667;
+    let _k947 = _k946 * _k945;
+    let _k948 = _k211 * _k931;
+    let _k949 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k926 + _k928 + _k930 * _k249;
+    let _k950 = _k948 + _k212 * _k949;
+    let _k951 = _k212 * _k950;
+    let _k952 = _k935 + _k767 + _k936;
+    let _k953 = _k212 * _k952;
+    let _k954 = 2.0453744565e-6 - 0.0038482516772413 * _k249;
+    let _k955 = _k212 * _k954;
+    let _k956 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k250;
+    let _k957 = _k211 * _k956;
+    let _k958 = -_k955 - _k957;
+    let _k959 = 0.014 * _k958;
+    let _k960 = 0.0005426192213171667 + _k927;
+    let _k961 = 0.000273082574122304 + 0.0002730308797879413 + _k939 + _k940;
+    let _k962 = _k211 * _k961;
+    let _k963 = _k953 + _k959 - _k960 * _k947 + _k962;
+    let _k964 = _k946 * _k960;
+    let _k965 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k821 + _k821
+            - _k964 * _k960 + _k928);
+    let _k966 = _k963 * _k965;
+    let _k967 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 + _k934 - _k945 * _k947 + _k951
+            - _k963 * _k966);
+    let _k968 = -(_k211 * _k954);
+    let _k969 = _k956 * _k212;
+    let _k970 = 0.0038482516772413 * _k211 * _k249 - 0.0038482516772413 * _k212 * _k250;
+    let _k971 = _k968 + _k969 - _k964 * _k970;
+    let _k972 = _k971 * _k965;
+    let _k973 = -(_k972 * _k963) - _k970 * _k947;
+    let _k974 = _k967 * _k973;
+    let _k975 = _k943 * _k215;
+    let _k976 = _k938 + _k942 + 0.0875 * _k975 + _k944;
+    let _k977 = _k946 * _k976;
+    let _k978 = _k215 * _k958;
+    let _k979 = 0.0875 * _k978;
+    let _k980 = _k953 + _k979 + _k959 - _k960 * _k977 + _k962;
+    let _k981 = _k965 * _k980;
+    let _k982 = 0.0086740799087429 * _k215;
+    let _k983 = _k968 + _k969;
+    let _k984 = -(_k983 * _k214);
+    let _k985 = _k982 + _k984;
+    let _k986 = 0.0875 * _k985;
+    let _k987 = 0.0001647932655248012 + 4.5093845e-5 - _k945 * _k977 + _k934
+        - _k963 * _k981 + _k951 + _k986;
+    let _k988 = _k903 * _k38 + 2.0 * _k4 * _k902 - 2.0 * _k901 * _k54;
+    let _k989 = _k38 * _k845 + 2.0 * _k832 * _k4 - 2.0 * _k54 * _k843;
+    let _k990 = _k68 * _k894;
+    let _k991 = 0.014 * _k898;
+    let _k992 = _k69 * _k893;
+    let _k993 = _k990 + _k991 + _k992;
+    let _k994 = -(_k912 * _k38) + 2.0 * _k54 * _k914 - 2.0 * _k913 * _k4;
+    let _k995 = -(0.0005426192213171667 * _k988) + _k895 - _k989 * _k993 - _k994 * _k897;
+    let _k996 = -(_k901 * _k141) + _k96 * _k903 + _k126 * _k902;
+    let _k997 = 0.014 * _k909;
+    let _k998 = _k997 + _k871 + _k877;
+    let _k999 = _k859 * _k68 + _k865;
+    let _k1000 = _k999 * _k68;
+    let _k1001 = _k862 + _k69 * _k864;
+    let _k1002 = _k69 * _k1001;
+    let _k1003 = 0.0001647932655248012 + 4.5093845e-5 + _k1000 + _k1002;
+    let _k1004 = -(_k993 * _k988) - _k994 * _k998 - _k989 * _k1003;
+    let _k1005 = _k95 * _k845 - _k144 * _k843 + _k127 * _k832;
+    let _k1006 = _k816 * _k5;
+    let _k1007 = _k6 * _k818;
+    let _k1008 = 0.0875 * _k789 - 0.1946 * _k1006 + _k1007 + _k822 * _k5;
+    let _k1009 = _k886 * _k5;
+    let _k1010 = -(0.1946 * _k1009) + 0.0875 * _k888 + _k6 * _k891 + _k885 * _k5;
+    let _k1011 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k562;
+    let _k1012 = _k543 * _k1011;
+    let _k1013 = -2.0453744565e-6 - 0.0038482516772413 * _k561;
+    let _k1014 = -(_k1013 * _k542);
+    let _k1015 = _k1012 + _k1014;
+    let _k1016 = -(_k1015 * _k544);
+    let _k1017 = -(0.0086740799087429 * _k545);
+    let _k1018 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k1016 + _k847 + _k788 + _k982 + _k1017 + _k790 + _k984 + _k851;
+    let _k1019 = -_k1018;
+    let _k1020 = _k850 * _k57;
+    let _k1021 = -(0.0086740799087429 * _k56) - _k1020;
+    let _k1022 = _k56 * _k878;
+    let _k1023 = _k57 * _k867 - 0.1946 * _k1021 + _k1022;
+    let _k1024 = _k789 * _k6;
+    let _k1025 = 0.0086740799087429 * _k5 - _k1024;
+    let _k1026 = _k771 * _k5;
+    let _k1027 = 0.1946 * _k1025 + _k6 * _k787 + _k1026;
+    let _k1028 = _k898 * _k56;
+    let _k1029 = -(0.0875 * _k895) + 0.1946 * _k1028 + _k56 * _k897 + _k57 * _k896;
+    let _k1030 = _k906 * _k57;
+    let _k1031 = _k909 * _k56;
+    let _k1032 = _k905 * _k56 + _k1030 + 0.1946 * _k1031 - 0.0875 * _k850;
+    let _k1033 = -(_k918 * _k1008) - _k917 * _k1010 + _k1019 - _k1023 * _k989
+        - _k1027 * _k919 - _k1029 * _k988 - _k994 * _k1032;
+    let _k1034 = 0.000615720268358608 * _k562;
+    let _k1035 = 0.0005426192213171667 + _k1034;
+    let _k1036 = _k946 * _k1035;
+    let _k1037 = 2.0 * (1.113370774032678e-5 + _k1034);
+    let _k1038 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k821 + _k821
+            - _k1035 * _k1036 + _k1037);
+    let _k1039 = 0.0038482516772413 * _k562 * _k542 + 0.0038482516772413 * _k561 * _k543;
+    let _k1040 = _k1039 * _k544;
+    let _k1041 = -(0.0038482516772413 * _k562 * _k543)
+        + 0.0038482516772413 * _k561 * _k542;
+    let _k1042 = -(3.3497340042275575e-5 * _k561);
+    let _k1043 = -(0.00014411702531268668 * _k561);
+    let _k1044 = _k1042 + _k1043;
+    let _k1045 = -(3.3497340042275575e-5 * _k562);
+    let _k1046 = -(0.00014411702531268668 * _k562);
+    let _k1047 = _k1045 + _k1046;
+    let _k1048 = 0.014 * _k1041 - _k542 * _k1044 + _k543 * _k1047;
+    let _k1049 = 0.1946 * _k1040 + _k1035 * _k544 + 0.0875 * _k1041 + _k1048 * _k545;
+    let _k1050 = -0.000273082574122304 + _k1045 + _k1046 + _k763;
+    let _k1051 = _k1042 + _k767 + _k1043;
+    let _k1052 = _k543 * _k1050 + 0.014 * _k1015 - _k542 * _k1051;
+    let _k1053 = _k1052 * _k545;
+    let _k1054 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k821
+        + _k821 + _k1037;
+    let _k1055 = _k1054 * _k544;
+    let _k1056 = _k542 * _k1011;
+    let _k1057 = _k1013 * _k543;
+    let _k1058 = -_k1056 - _k1057;
+    let _k1059 = _k1058 * _k544;
+    let _k1060 = 0.1946 * _k1059;
+    let _k1061 = 0.0875 * _k1015;
+    let _k1062 = -(_k1049 * _k1036) + _k1053 + _k1055 + _k1060 + _k1061;
+    let _k1063 = _k1038 * _k1062;
+    let _k1064 = _k1012 + _k1014 - _k1041 * _k1036;
+    let _k1065 = -(_k901 * _k144) + _k95 * _k903 + _k127 * _k902;
+    let _k1066 = -(0.0875 * _k983);
+    let _k1067 = _k943 * _k214;
+    let _k1068 = _k212 * _k941 - 0.014 * _k970 - _k211 * _k937;
+    let _k1069 = _k214 * _k960 - 0.0875 * _k970 - 0.1946 * _k1067 + _k215 * _k1068;
+    let _k1070 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k821
+        + _k821 + _k928;
+    let _k1071 = _k214 * _k1070;
+    let _k1072 = -(_k211 * _k952) + _k212 * _k961 - 0.014 * _k983;
+    let _k1073 = _k1072 * _k215;
+    let _k1074 = _k214 * _k958;
+    let _k1075 = -(0.1946 * _k1074);
+    let _k1076 = _k1066 - _k1069 * _k964 + _k1071 + _k1073 + _k1075;
+    let _k1077 = -(0.014 * _k886);
+    let _k1078 = _k0 * _k889;
+    let _k1079 = _k890 * _k1;
+    let _k1080 = _k1077 + _k1078 + _k1079;
+    let _k1081 = -(_k918 * _k885) - 0.0005426192213171667 * _k917 - _k919 * _k1080
+        + _k888;
+    let _k1082 = 2.0 * _k161 * _k52 - _k191 * _k9;
+    let _k1083 = _k883 * _k193 + _k882 * _k1082 - _k163 * _k881;
+    let _k1084 = _k946 * _k1041;
+    let _k1085 = _k946 * _k970;
+    let _k1086 = -(0.014 * _k1039);
+    let _k1087 = _k543 * _k1044;
+    let _k1088 = _k542 * _k1047;
+    let _k1089 = _k1086 + _k1087 + _k1088;
+    let _k1090 = -(0.014 * _k1058);
+    let _k1091 = _k543 * _k1051;
+    let _k1092 = _k542 * _k1050;
+    let _k1093 = -(_k1089 * _k1036) + _k1090 + _k1091 + _k1092;
+    let _k1094 = _k1093 * _k1038;
+    let _k1095 = _k561 * _k561;
+    let _k1096 = _k562 * _k562;
+    let _k1097 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k1095 + 0.0005446477058047093 * _k1096 + _k1037;
+    let _k1098 = _k561 * _k562;
+    let _k1099 = -(0.0005446477058047093 * _k1098) - 0.000615720268358608 * _k561 + _k774
+        + 5.03848448754259e-6 * _k1098;
+    let _k1100 = _k1099 * _k543;
+    let _k1101 = -(_k542 * _k1097) + _k1100;
+    let _k1102 = _k1099 * _k542;
+    let _k1103 = -(0.000615720268358608 * _k562);
+    let _k1104 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k1096
+        + _k1103 + _k1103 + 0.0005446477058047093 * _k1095 + _k1037;
+    let _k1105 = -_k1102 + _k1104 * _k543;
+    let _k1106 = _k1101 * _k543 + _k542 * _k1105;
+    let _k1107 = _k1106 * _k545;
+    let _k1108 = 0.0086740799087429 * _k544;
+    let _k1109 = _k1015 * _k545;
+    let _k1110 = -_k1109;
+    let _k1111 = _k1108 + _k1110;
+    let _k1112 = -(0.1946 * _k1111);
+    let _k1113 = _k946 * _k1049;
+    let _k1114 = 7.02001578415e-5 + 0.014 * (_k1057 + _k1056) + _k1091 + _k1092;
+    let _k1115 = _k1114 * _k544;
+    let _k1116 = -(_k1094 * _k1062) + _k1107 + _k1112 - _k1089 * _k1113 + _k1115;
+    let _k1117 = _k946 * _k1089;
+    let _k1118 = _k1104 * _k542 + _k1100;
+    let _k1119 = _k1118 * _k542;
+    let _k1120 = _k1102 + _k543 * _k1097;
+    let _k1121 = _k1120 * _k543;
+    let _k1122 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k1089 * _k1117 + _k1119
+            - _k1093 * _k1094 + _k1121);
+    let _k1123 = -(_k1089 * _k1084) - _k1094 * _k1064;
+    let _k1124 = _k1122 * _k1123;
+    let _k1125 = _k983 * _k215;
+    let _k1126 = -_k1125;
+    let _k1127 = -(0.0086740799087429 * _k214);
+    let _k1128 = _k1126 + _k1127;
+    let _k1129 = 0.1946 * _k1128;
+    let _k1130 = -(_k211 * _k949) + _k932;
+    let _k1131 = -_k948 + _k212 * _k929;
+    let _k1132 = _k212 * _k1130 + _k211 * _k1131;
+    let _k1133 = _k1132 * _k215;
+    let _k1134 = 0.0001636201578415 - 0.014 * (_k955 + _k957) + _k953 + _k962;
+    let _k1135 = _k214 * _k1134;
+    let _k1136 = _k1129 + _k1133 + _k1135 - _k1069 * _k947 - _k1076 * _k966;
+    let _k1137 = _k967 * _k1136;
+    let _k1138 = _k850 - _k994 * _k905 - _k989 * _k998 - _k988 * _k897;
+    let _k1139 = _k144 * _k914 - _k127 * _k913 - _k95 * _k912;
+    let _k1140 = -(_k1082 * _k826) + _k163 * _k824 - _k193 * _k825;
+    let _k1141 = -(_k163 * _k812) + _k193 * _k801 + _k813 * _k1082;
+    let _k1142 = _k783 + _k1 * _k781;
+    let _k1143 = _k1142 * _k1;
+    let _k1144 = _k776 + _k0 * _k785;
+    let _k1145 = _k0 * _k1144;
+    let _k1146 = 0.0001647932655248012 + 4.5093845e-5 + _k1143 + _k1145;
+    let _k1147 = -(_k921 * _k918) - _k917 * _k1080 - _k919 * _k1146;
+    let _k1148 = -(_k1004 * _k1005) + _k1033 - _k1063 * _k1064 - _k995 * _k1065
+        - _k972 * _k1076 - _k1081 * _k1083 - _k1049 * _k1084 - _k1069 * _k1085
+        - _k1116 * _k1124 - _k1137 * _k973 - _k1138 * _k1139 - _k1140 * _k922
+        - _k1141 * _k1147;
+    let _k1149 = _k946 * _k1069;
+    let _k1150 = _k1027 - _k1083 * _k1080 - _k1140 * _k921 - _k1141 * _k1146;
+    let _k1151 = -(_k1140 * _k822) + _k1008 - _k1141 * _k921 - _k1083 * _k885;
+    let _k1152 = -(_k897 * _k1065) - _k1005 * _k998 + _k1032 - _k1139 * _k905;
+    let _k1153 = _k1010 - _k1141 * _k1080 - 0.0005426192213171667 * _k1083
+        - _k1140 * _k885;
+    let _k1154 = _k1023 - _k1139 * _k998 - _k1005 * _k1003 - _k993 * _k1065;
+    let _k1155 = 0.01169101578415 + _k872 + _k873;
+    let _k1156 = 0.0875 * _k852;
+    let _k1157 = 2.0 * (-(0.1946 * _k1155) + _k1156);
+    let _k1158 = 0.0001647932655248012 + 0.001346088624323094 + _k212 * _k1131
+        - _k211 * _k1130;
+    let _k1159 = _k1072 * _k214;
+    let _k1160 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k821 + _k821 + _k928;
+    let _k1161 = -0.01169101578415 + _k758 + _k760;
+    let _k1162 = -(0.0875 * _k791);
+    let _k1163 = 2.0 * (0.1946 * _k1161 + _k1162);
+    let _k1164 = 0.0001647932655248012 + 0.001346088624323094 + _k69 * _k863
+        - _k866 * _k68;
+    let _k1165 = _k1052 * _k544;
+    let _k1166 = 0.0001647932655248012 + 0.001346088624323094 + _k543 * _k1105
+        - _k1101 * _k542;
+    let _k1167 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k821 + _k821 + _k856;
+    let _k1168 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k821 + _k821 + _k778;
+    let _k1169 = -0.01169101578415 + _k955 + _k957;
+    let _k1170 = 2.0 * (0.1946 * _k1169 + _k986);
+    let _k1171 = _k1016 + _k1017;
+    let _k1172 = -(0.0875 * _k1171);
+    let _k1173 = 0.01169101578415 + _k1057 + _k1056;
+    let _k1174 = 2.0 * (_k1172 - 0.1946 * _k1173);
+    let _k1175 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k821 + _k821 + _k1037;
+    let _k1176 = 0.0001647932655248012 + 0.001346088624323094 - _k0 * _k782
+        + _k1 * _k786;
+    let _k1177 = -(_k1029 * _k1065)
+        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+            + 0.0152379451915677 + 0.02476124 + _k1157
+            + (_k1158 * _k215 + _k1159) * _k215 + (_k1160 * _k214 + _k1073) * _k214
+            + _k1163 + _k57 * (_k1164 * _k57 + _k907) + (_k1165 + _k1166 * _k545) * _k545
+            + _k56 * (_k1030 + _k56 * _k1167) + (_k1168 * _k5 + _k1007) * _k5 + _k1170
+            + _k1174 + (_k1053 + _k1175 * _k544) * _k544)
+            + (_k6 * (_k819 + _k6 * _k1176))) - _k1140 * _k1008 - _k1139 * _k1032
+        - _k1141 * _k1027 - _k1010 * _k1083 - _k1023 * _k1005;
+    let _k1178 = _k1076 * _k965;
+    let _k1179 = _k1029 - _k1005 * _k993 - _k1139 * _k897
+        - 0.0005426192213171667 * _k1065;
+    let _k1180 = _k1122 * _k1116;
+    let _k1181 = 1.0
+        / (-(_k1069 * _k1149) - _k1141 * _k1150 - _k1137 * _k1136 - _k1140 * _k1151
+            - _k1139 * _k1152 - _k1083 * _k1153 - _k1005 * _k1154 + _k1177
+            - _k1178 * _k1076 - _k1179 * _k1065 - _k1116 * _k1180 - _k1063 * _k1062
+            - _k1049 * _k1113);
+    let _k1182 = _k1148 * _k1181;
+    let _k1183 = _k1039 * _k545;
+    let _k1184 = _k1086 - 0.0875 * _k1183 + _k1087 + _k1088;
+    let _k1185 = _k946 * _k1184;
+    let _k1186 = -(2.0 * _k191 * _k4) + 2.0 * _k161 * _k54;
+    let _k1187 = _k192 * _k801 - _k165 * _k812 + _k813 * _k1186;
+    let _k1188 = _k192 * _k883 + _k882 * _k1186 - _k165 * _k881;
+    let _k1189 = _k165 * _k824 - _k826 * _k1186 - _k192 * _k825;
+    let _k1190 = _k1077 - 0.0875 * _k887 + _k1078 + _k1079;
+    let _k1191 = -(_k1187 * _k1080) - 0.0005426192213171667 * _k1188 - _k1189 * _k885
+        + _k1190;
+    let _k1192 = 0.0001647932655248012 + 4.5093845e-5 + _k1143 + _k1145 + _k1162;
+    let _k1193 = -(_k1146 * _k1187) - _k1188 * _k1080 + _k1192 - _k1189 * _k921;
+    let _k1194 = _k1058 * _k545;
+    let _k1195 = -(0.0875 * _k1194);
+    let _k1196 = -(_k1035 * _k1185) + _k1195 + _k1090 + _k1091 + _k1092;
+    let _k1197 = 0.0001647932655248012 + 4.5093845e-5 - _k1094 * _k1196 + _k1172 + _k1119
+        + _k1121 - _k1089 * _k1185;
+    let _k1198 = _k1122 * _k1197;
+    let _k1199 = -(0.0875 * _k817) + _k920 + _k765 + _k770;
+    let _k1200 = _k1199 - _k921 * _k1187 - _k1189 * _k822 - _k1188 * _k885;
+    let _k1201 = _k96 * _k845 - _k141 * _k843 + _k832 * _k126;
+    let _k1202 = 0.0001647932655248012 + 4.5093845e-5 + _k1000 + _k1002 + _k1156;
+    let _k1203 = _k141 * _k914 - _k913 * _k126 - _k96 * _k912;
+    let _k1204 = -(_k1201 * _k1003) + _k1202 - _k993 * _k996 - _k1203 * _k998;
+    let _k1205 = _k1038 * _k1196;
+    let _k1206 = 0.0875 * _k899 + _k990 + _k991 + _k992;
+    let _k1207 = -(_k1203 * _k897) - 0.0005426192213171667 * _k996 - _k1201 * _k993
+        + _k1206;
+    let _k1208 = _k1118 * _k543 - _k1120 * _k542;
+    let _k1209 = _k69 * _k999 - _k1001 * _k68;
+    let _k1210 = 0.0086740799087429 * _k214;
+    let _k1211 = _k1210 + _k1125;
+    let _k1212 = _k933 * _k212 - _k211 * _k950;
+    let _k1213 = 0.0086740799087429 * _k56;
+    let _k1214 = _k1020 + _k1213;
+    let _k1215 = -(0.0086740799087429 * _k544);
+    let _k1216 = _k1109 + _k1215;
+    let _k1217 = -(0.0086740799087429 * _k5);
+    let _k1218 = _k1217 + _k1024;
+    let _k1219 = _k1 * _k1144 - _k0 * _k1142;
+    let _k1220 = _k1208 * _k545 + _k57 * _k1209 - 0.1946 * _k1211 + _k1135
+        + _k1212 * _k215 + 0.1946 * _k1214 + 0.1946 * _k1216 + _k1026 + _k1115
+        - 0.1946 * _k1218 + _k1219 * _k6 + _k1022;
+    let _k1221 = -(_k1189 * _k1008) - _k1203 * _k1032 - _k1010 * _k1188 - _k1023 * _k1201
+        - _k1027 * _k1187 + _k1220 - _k1029 * _k996;
+    let _k1222 = 0.0875 * _k910 + _k997 + _k871 + _k877;
+    let _k1223 = -(_k1201 * _k998) - _k996 * _k897 - _k1203 * _k905 + _k1222;
+    let _k1224 = -(_k1049 * _k1185) - _k1191 * _k1083 - _k1141 * _k1193 - _k1198 * _k1116
+        - _k1069 * _k977 - _k1140 * _k1200 - _k1005 * _k1204 - _k1205 * _k1062
+        - _k1137 * _k987 - _k1065 * _k1207 + _k1221 - _k1076 * _k981 - _k1223 * _k1139;
+    let _k1225 = -(0.1946 * _k985);
+    let _k1226 = 0.1946 * _k1171;
+    let _k1227 = _k1114 * _k545;
+    let _k1228 = _k215 * _k1134;
+    let _k1229 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k1161 + _k772 + _k1225 + _k1226 - _k1208 * _k544
+        + _k1227 - 0.0875 * _k1169 + _k853 - _k56 * _k1209 + _k792 + 0.0875 * _k1173
+        + _k1228) + (-(_k1212 * _k214) - 0.0875 * _k1155 + _k879 - _k1219 * _k5);
+    let _k1230 = -(_k1188 * _k892) + _k1229 - _k793 * _k1187 - _k1201 * _k880
+        - _k1203 * _k911 - _k996 * _k900 - _k1189 * _k823;
+    let _k1231 = _k161 * _k81 - 2.0 * _k13 * _k191;
+    let _k1232 = _k813 * _k1231 + _k801 * _k194 - _k164 * _k812;
+    let _k1233 = _k149 * _k914 - _k136 * _k912 - _k913 * _k122;
+    let _k1234 = _k215 * _k1070;
+    let _k1235 = -(0.1946 * _k978);
+    let _k1236 = -_k1159;
+    let _k1237 = -(_k214 * _k1068) + _k215 * _k960 - 0.1946 * _k975;
+    let _k1238 = _k946 * _k1237;
+    let _k1239 = _k1234 + _k1235 + _k1236 - _k1238 * _k960;
+    let _k1240 = -(_k1132 * _k214);
+    let _k1241 = -(_k1239 * _k966) + _k1225 - _k1237 * _k947 + _k1240 + _k1228;
+    let _k1242 = _k967 * _k1241;
+    let _k1243 = _k164 * _k824 - _k1231 * _k826 - _k194 * _k825;
+    let _k1244 = -(_k901 * _k149) + _k122 * _k902 + _k136 * _k903;
+    let _k1245 = -(_k149 * _k843) + _k832 * _k122 + _k136 * _k845;
+    let _k1246 = -(_k1245 * _k998) - _k905 * _k1233 - _k1244 * _k897 + _k911;
+    let _k1247 = _k883 * _k194 - _k164 * _k881 + _k882 * _k1231;
+    let _k1248 = -(_k1247 * _k885) + _k823 - _k921 * _k1232 - _k822 * _k1243;
+    let _k1249 = _k1054 * _k545;
+    let _k1250 = -_k1165;
+    let _k1251 = 0.1946 * _k1183 + _k1035 * _k545 - _k1048 * _k544;
+    let _k1252 = 0.1946 * _k1194;
+    let _k1253 = _k1249 + _k1250 - _k1251 * _k1036 + _k1252;
+    let _k1254 = _k1239 * _k965;
+    let _k1255 = -(_k1245 * _k1003) - _k998 * _k1233 - _k1244 * _k993 + _k880;
+    let _k1256 = _k6 * _k1168 + _k820;
+    let _k1257 = -(_k1166 * _k544) + _k1053;
+    let _k1258 = -(_k1158 * _k214) + _k1073;
+    let _k1259 = _k1160 * _k215 + _k1236;
+    let _k1260 = _k908 + _k57 * _k1167;
+    let _k1261 = _k1030 - _k1164 * _k56;
+    let _k1262 = -(_k1176 * _k5) + _k1007;
+    let _k1263 = _k1250 + _k1175 * _k545;
+    let _k1264 = _k1256 * _k5 - 0.0875 * _k1214 - 0.0875 * _k1211 + _k1257 * _k545
+        + _k1258 * _k215 + _k214 * _k1259 + 0.0875 * _k1216 + _k56 * _k1260
+        + _k1261 * _k57 + 0.0875 * _k1218 + _k6 * _k1262 + _k1263 * _k544;
+    let _k1265 = -(_k1027 * _k1232) - _k1023 * _k1245 + _k1264 - _k1032 * _k1233
+        - _k1008 * _k1243 - _k1244 * _k1029 - _k1010 * _k1247;
+    let _k1266 = -(_k885 * _k1243) - _k1232 * _k1080 + _k892
+        - 0.0005426192213171667 * _k1247;
+    let _k1267 = -(_k1247 * _k1080) + _k793 - _k921 * _k1243 - _k1146 * _k1232;
+    let _k1268 = -(_k897 * _k1233) - 0.0005426192213171667 * _k1244 - _k1245 * _k993
+        + _k900;
+    let _k1269 = -(_k1106 * _k544);
+    let _k1270 = _k1226 + _k1227 - _k1251 * _k1117 - _k1094 * _k1253 + _k1269;
+    let _k1271 = _k1122 * _k1270;
+    let _k1272 = -(_k1246 * _k1139) - _k1140 * _k1248 - _k1063 * _k1253 - _k1069 * _k1238
+        - _k1076 * _k1254 - _k1005 * _k1255 + _k1265 - _k1266 * _k1083 - _k1141 * _k1267
+        - _k1242 * _k1136 - _k1251 * _k1113 - _k1065 * _k1268 - _k1271 * _k1116;
+    let _k1273 = _k1224 * _k1181;
+    let _k1274 = _k1230 - _k1232 * _k1193 - _k1223 * _k1233 - _k1242 * _k987
+        - _k1239 * _k981 - _k1237 * _k977 - _k1243 * _k1200 - _k1244 * _k1207
+        - _k1272 * _k1273 - _k1251 * _k1185 - _k1205 * _k1253 - _k1191 * _k1247
+        - _k1271 * _k1197 - _k1245 * _k1204;
+    let _k1275 = _k1038 * _k1253;
+    let _k1276 = 0.0875 * _k791;
+    let _k1277 = -(0.0875 * _k852);
+    let _k1278 = -(0.0875 * _k985);
+    let _k1279 = 0.0875 * _k1171;
+    let _k1280 = -(_k793 * _k1232)
+        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+            + 0.0126752990150052 + 0.01938108 + _k1157 - _k1262 * _k5 + _k1276 + _k1276
+            - _k1257 * _k544 + _k1256 * _k6 + _k1163 + _k215 * _k1259 - _k1258 * _k214
+            + _k1277 + _k1277)
+            + (-(_k1261 * _k56) + _k1170 + _k1174 + _k57 * _k1260 + _k1278 + _k1278
+                + _k1279 + _k1279 + _k1263 * _k545)) - _k1244 * _k900 - _k823 * _k1243
+        - _k1245 * _k880 - _k892 * _k1247 - _k911 * _k1233;
+    let _k1281 = _k946 * _k1251;
+    let _k1282 = _k1272 * _k1181;
+    let _k1283 = 1.0
+        / (-(_k1253 * _k1275) - _k1271 * _k1270 - _k1245 * _k1255 - _k1244 * _k1268
+            + _k1280 - _k1239 * _k1254 - _k1243 * _k1248 - _k1237 * _k1238
+            - _k1242 * _k1241 - _k1251 * _k1281 - _k1267 * _k1232 - _k1266 * _k1247
+            - _k1272 * _k1282 - _k1246 * _k1233);
+    let _k1284 = _k1217 + _k1020 + _k1210 + _k1109 + _k1024 + _k1213 + _k1215 + _k1125;
+    let _k1285 = -(_k918 * _k823) - _k917 * _k892 - _k919 * _k793 - _k989 * _k880
+        - _k994 * _k911 + _k1284 - _k988 * _k900;
+    let _k1286 = _k1038 * _k1064;
+    let _k1287 = -(_k1272 * _k1182) - _k1004 * _k1245 + _k1285 - _k1081 * _k1247
+        - _k1242 * _k973 - _k970 * _k1238 - _k1251 * _k1084 - _k922 * _k1243
+        - _k1138 * _k1233 - _k1244 * _k995 - _k1147 * _k1232 - _k972 * _k1239
+        - _k1124 * _k1270 - _k1286 * _k1253;
+    let _k1288 = _k1283 * _k1287;
+    let _k1289 = -(_k1199 * _k918) - _k917 * _k1190 - _k989 * _k1202 - _k988 * _k1206
+        - _k919 * _k1192 - _k994 * _k1222;
+    let _k1290 = -(_k974 * _k987) - _k995 * _k996 - _k1182 * _k1224 - _k1138 * _k1203
+        - _k1274 * _k1288 - _k1124 * _k1197 + _k1289 - _k1081 * _k1188 - _k1205 * _k1064
+        - _k972 * _k980 - _k1187 * _k1147 - _k970 * _k977 - _k1041 * _k1185
+        - _k1189 * _k922 - _k1004 * _k1201;
+    let _k1291 = _k1274 * _k1283;
+    let _k1292 = -(0.1946 * _k1161);
+    let _k1293 = -(0.1946 * _k1169);
+    let _k1294 = 0.1946 * _k1173;
+    let _k1295 = 0.1946 * _k1155;
+    let _k1296 = -(_k1188 * _k1190) - _k1203 * _k1222 - _k1189 * _k1199
+        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+            + 4.5093845e-5 + 4.5093845e-5 + _k1157 + _k1292 + _k1292)
+            + (_k1143 + _k934 + _k1163 + _k1000 + _k1145 + _k1119 + _k1293 + _k1293
+                + _k1294 + _k1294 + _k951 + _k1170 + _k1295 + _k1295 + _k1121 + _k1174)
+            + (_k1002)) - _k996 * _k1206 - _k1202 * _k1201 - _k1187 * _k1192;
+    let _k1297 = _k967 * _k987;
+    let _k1298 = 1.0
+        / (-(_k1205 * _k1196) - _k981 * _k980 - _k1274 * _k1291 - _k1273 * _k1224
+            - _k1191 * _k1188 - _k976 * _k977 + _k1296 - _k996 * _k1207 - _k1184 * _k1185
+            - _k1189 * _k1200 - _k1223 * _k1203 - _k1201 * _k1204 - _k1187 * _k1193
+            - _k1198 * _k1197 - _k1297 * _k987);
+    let _k1299 = _k1290 * _k1298;
+    let _k1300 = _k946 * _k943;
+    let _k1301 = _k214 * _k1300;
+    let _k1302 = _k1301 * _k960 - _k1074;
+    let _k1303 = _k1126 + _k1127 - _k1302 * _k966 + _k945 * _k1301;
+    let _k1304 = _k967 * _k1303;
+    let _k1305 = _k946 * _k1039;
+    let _k1306 = _k1305 * _k544;
+    let _k1307 = -(_k81 * _k812) + 2.0 * _k813 * _k35 + 2.0 * _k13 * _k801;
+    let _k1308 = 2.0 * _k13 * _k883 - _k81 * _k881 + 2.0 * _k882 * _k35;
+    let _k1309 = -(_k822 * _k923) - _k921 * _k1307 - _k1308 * _k885 - _k1006;
+    let _k1310 = 2.0 * _k13 * _k832 + 2.0 * _k35 * _k845 - _k81 * _k843;
+    let _k1311 = 2.0 * _k903 * _k35 + 2.0 * _k13 * _k902 - _k901 * _k81;
+    let _k1312 = _k81 * _k914 - 2.0 * _k13 * _k913 - 2.0 * _k912 * _k35;
+    let _k1313 = -(_k1310 * _k998) - _k1311 * _k897 - _k1031 - _k1312 * _k905;
+    let _k1314 = -(0.0005426192213171667 * _k1311) - _k1312 * _k897 - _k1310 * _k993
+        - _k1028;
+    let _k1315 = -_k1059 + _k1035 * _k1306;
+    let _k1316 = _k1038 * _k1315;
+    let _k1317 = -(_k1093 * _k1316) + _k1089 * _k1306 + _k1108 + _k1110;
+    let _k1318 = _k1122 * _k1317;
+    let _k1319 = -(_k1308 * _k892) - _k793 * _k1307 - _k1312 * _k911 - _k1311 * _k900
+        - _k1310 * _k880 - _k923 * _k823;
+    let _k1320 = -(_k923 * _k885) - 0.0005426192213171667 * _k1308 - _k1009
+        - _k1307 * _k1080;
+    let _k1321 = -(_k1308 * _k1080) - _k1146 * _k1307 + _k1025 - _k921 * _k923;
+    let _k1322 = -(_k1311 * _k993) + _k1021 - _k1312 * _k998 - _k1310 * _k1003;
+    let _k1323 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415
+        - 0.01169101578415 + 0.065135143962 + 0.065135143962 - 0.065135143962
+        - 0.065135143962 + _k1057 + _k1056 + _k955 + _k957 + _k758 + _k872 + _k873
+        + _k760;
+    let _k1324 = -(_k923 * _k1008) - _k1312 * _k1032 + _k1323 - _k1023 * _k1310
+        - _k1308 * _k1010 - _k1311 * _k1029 - _k1027 * _k1307;
+    let _k1325 = -(_k1140 * _k1309) + _k1324 - _k1320 * _k1083 - _k1302 * _k1178
+        - _k1141 * _k1321 - _k1322 * _k1005 - _k1304 * _k1136 - _k1314 * _k1065
+        - _k1316 * _k1062 - _k1139 * _k1313 + _k1069 * _k1301 + _k1049 * _k1306
+        - _k1116 * _k1318;
+    let _k1326 = -(_k1304 * _k1241) + _k1251 * _k1306 - _k1302 * _k1254 - _k1309 * _k1243
+        - _k1313 * _k1233 - _k1314 * _k1244 - _k1318 * _k1270 + _k1319 - _k1320 * _k1247
+        - _k1316 * _k1253 + _k1237 * _k1301 - _k1321 * _k1232 - _k1322 * _k1245
+        - _k1282 * _k1325;
+    let _k1327 = _k1283 * _k1326;
+    let _k1328 = -_k1284;
+    let _k1329 = -(_k1312 * _k1222) - _k1311 * _k1206 - _k1192 * _k1307 - _k1202 * _k1310
+        - _k1308 * _k1190 - _k1199 * _k923 + _k1328;
+    let _k1330 = -(_k1274 * _k1327) - _k1203 * _k1313 + _k1329 - _k1325 * _k1273
+        - _k1316 * _k1196 - _k1189 * _k1309 - _k1320 * _k1188 - _k1201 * _k1322
+        - _k1304 * _k987 - _k1197 * _k1318 + _k1184 * _k1306 - _k1321 * _k1187
+        - _k1314 * _k996 - _k1302 * _k981 + _k976 * _k1301;
+    let _k1331 = _k1006 * _k918 + _k994 * _k1031 + _k988 * _k1028 - _k1021 * _k989
+        - _k919 * _k1025 + _k917 * _k1009;
+    let _k1332 = _k215 * _k1300;
+    let _k1333 = -(_k1332 * _k960) + _k978;
+    let _k1334 = _k982 - _k945 * _k1332 - _k1333 * _k966 + _k984;
+    let _k1335 = _k967 * _k1334;
+    let _k1336 = _k1305 * _k545;
+    let _k1337 = 2.0 * _k903 * _k32 + _k902 * _k9 - 2.0 * _k901 * _k52;
+    let _k1338 = 2.0 * _k32 * _k845 + _k832 * _k9 - 2.0 * _k52 * _k843;
+    let _k1339 = -(2.0 * _k912 * _k32) + 2.0 * _k52 * _k914 - _k913 * _k9;
+    let _k1340 = -(_k993 * _k1337) - _k1338 * _k1003 - _k1339 * _k998 + _k852;
+    let _k1341 = -(2.0 * _k52 * _k881) + 2.0 * _k882 * _k32 + _k883 * _k9;
+    let _k1342 = -(2.0 * _k52 * _k812) + 2.0 * _k813 * _k32 + _k801 * _k9;
+    let _k1343 = -_k1323;
+    let _k1344 = 2.0 * _k52 * _k824 - 2.0 * _k32 * _k826 - _k825 * _k9;
+    let _k1345 = -(_k892 * _k1341) - _k1342 * _k793 + _k1343 - _k823 * _k1344
+        - _k1339 * _k911 - _k1338 * _k880 - _k1337 * _k900;
+    let _k1346 = -(_k921 * _k1344) - _k1342 * _k1146 + _k791 - _k1080 * _k1341;
+    let _k1347 = -(_k1336 * _k1035) + _k1194;
+    let _k1348 = _k1038 * _k1347;
+    let _k1349 = _k899 - _k1339 * _k897 - _k993 * _k1338
+        - 0.0005426192213171667 * _k1337;
+    let _k1350 = -(_k1339 * _k905) - _k1338 * _k998 - _k1337 * _k897 + _k910;
+    let _k1351 = -(_k885 * _k1344) + _k887 - _k1342 * _k1080
+        - 0.0005426192213171667 * _k1341;
+    let _k1352 = -(_k885 * _k1341) - _k822 * _k1344 - _k1342 * _k921 + _k817;
+    let _k1353 = _k1016 + _k1017 - _k1336 * _k1089 - _k1094 * _k1347;
+    let _k1354 = -(_k1008 * _k1344) - _k1010 * _k1341 - _k1339 * _k1032 - _k1023 * _k1338
+        - _k1029 * _k1337 - _k1342 * _k1027;
+    let _k1355 = -(_k1350 * _k1139) - _k1141 * _k1346 - _k1333 * _k1178 - _k1083 * _k1351
+        - _k1335 * _k1136 - _k1140 * _k1352 - _k1348 * _k1062 - _k1340 * _k1005
+        - _k1353 * _k1180 - _k1069 * _k1332 + _k1354 - _k1349 * _k1065 - _k1336 * _k1049;
+    let _k1356 = _k1181 * _k1355;
+    let _k1357 = -(_k1336 * _k1251) - _k1242 * _k1334 - _k1340 * _k1245 - _k1332 * _k1237
+        + _k1345 - _k1346 * _k1232 - _k1333 * _k1254 - _k1253 * _k1348 - _k1244 * _k1349
+        - _k1272 * _k1356 - _k1352 * _k1243 - _k1350 * _k1233 - _k1351 * _k1247
+        - _k1353 * _k1271;
+    let _k1358 = _k1357 * _k1283;
+    let _k1359 = 2.50000279 - _k1338 * _k852 - _k910 * _k1339 - _k887 * _k1341
+        - _k1344 * _k817 - _k899 * _k1337 - _k1342 * _k791;
+    let _k1360 = _k1122 * _k1353;
+    let _k1361 = -(_k1199 * _k1344) - _k1202 * _k1338 - _k1339 * _k1222 - _k1342 * _k1192
+        + _k1018 - _k1337 * _k1206 - _k1190 * _k1341;
+    let _k1362 = -(_k1340 * _k1201) - _k1273 * _k1355 - _k1188 * _k1351 - _k1353 * _k1198
+        - _k1358 * _k1274 + _k1361 - _k1332 * _k976 - _k1335 * _k987 - _k1189 * _k1352
+        - _k1336 * _k1184 - _k1350 * _k1203 - _k1346 * _k1187 - _k1349 * _k996
+        - _k1348 * _k1196 - _k1333 * _k981;
+    let _k1363 = _k1362 * _k1298;
+    let _k1364 = _k1333 * _k965;
+    let _k1365 = 1.0
+        / (-(_k1332 * _k975) - _k1335 * _k1334 - _k1358 * _k1357 + _k1359
+            - _k1353 * _k1360 - _k1336 * _k1183 - _k1350 * _k1339 - _k1344 * _k1352
+            - _k1363 * _k1362 - _k1347 * _k1348 - _k1340 * _k1338 - _k1364 * _k1333
+            - _k1351 * _k1341 - _k1342 * _k1346 - _k1349 * _k1337 - _k1356 * _k1355);
+    let _k1366 = -(_k994 * _k910) - _k917 * _k887 - _k989 * _k852 - _k918 * _k817
+        - _k899 * _k988 - _k919 * _k791;
+    let _k1367 = -(_k1336 * _k1041) - _k972 * _k1333 - _k1335 * _k973 - _k1332 * _k970
+        - _k1004 * _k1338 - _k1081 * _k1341 - _k1342 * _k1147 - _k1337 * _k995
+        - _k1138 * _k1339 - _k1299 * _k1362 - _k1353 * _k1124 - _k1357 * _k1288
+        - _k1348 * _k1064 + _k1366 - _k1182 * _k1355 - _k922 * _k1344;
+    let _k1368 = _k1365 * _k1367;
+    let _k1369 = -(_k1310 * _k852) - _k1311 * _k899 - _k923 * _k817 - _k791 * _k1307
+        - _k1312 * _k910 - _k1308 * _k887;
+    let _k1370 = -(_k1314 * _k1337) - _k1316 * _k1347 - _k1320 * _k1341 - _k1330 * _k1363
+        - _k1304 * _k1334 - _k1342 * _k1321 - _k1353 * _k1318 + _k1306 * _k1183
+        - _k1357 * _k1327 - _k1364 * _k1302 - _k1309 * _k1344 + _k975 * _k1301
+        - _k1322 * _k1338 + _k1369 - _k1339 * _k1313 - _k1325 * _k1356;
+    let _k1371 = (-(_k922 * _k923) - _k1299 * _k1330 - _k1138 * _k1312 - _k972 * _k1302
+        + _k970 * _k1301 - _k1182 * _k1325 - _k1304 * _k973 - _k1311 * _k995
+        - _k1308 * _k1081 + _k1041 * _k1306 - _k1124 * _k1317 - _k1147 * _k1307 + _k1331
+        - _k1316 * _k1064 - _k1004 * _k1310 - _k1368 * _k1370) + (-(_k1287 * _k1327));
+    let _k1372 = 2.50000279 + _k1308 * _k1009 + _k1312 * _k1031 + _k1311 * _k1028
+        - _k1025 * _k1307 + _k1006 * _k923 - _k1021 * _k1310;
+    let _k1373 = _k1365 * _k1370;
+    let _k1374 = _k1330 * _k1298;
+    let _k1375 = _k1302 * _k965;
+    let _k1376 = _k1325 * _k1181;
+    let _k1377 = 1.0
+        / ((_k1372 - _k1067 * _k1301 - _k1317 * _k1318 - _k1304 * _k1303
+            - _k1326 * _k1327 - _k1322 * _k1310 - _k1316 * _k1315 - _k1312 * _k1313
+            - _k1321 * _k1307 - _k1370 * _k1373 - _k1311 * _k1314 - _k1309 * _k923
+            - _k1308 * _k1320 - _k1330 * _k1374 - _k1040 * _k1306 - _k1302 * _k1375)
+            + (-(_k1325 * _k1376)));
+    let _k1378 = _k1371 * _k1377;
+    let _k1379 = 2.50000279 - _k895 * _k988 - _k850 * _k994 - _k917 * _k888
+        - _k789 * _k918;
+    let _k1380 = 1.0
+        / ((-(_k1368 * _k1367) - _k1371 * _k1378 - _k1004 * _k989 - _k1085 * _k970
+            - _k919 * _k1147 - _k1148 * _k1182 + _k1379 - _k1138 * _k994
+            - _k1286 * _k1064 - _k1299 * _k1290 - _k972 * _k971 - _k1123 * _k1124
+            - _k974 * _k973 - _k1041 * _k1084 - _k988 * _k995 - _k918 * _k922)
+            + (-(_k1288 * _k1287) - _k917 * _k1081));
+    let _k1381 = tau_HL_KFE - (_k388 + _k390 + _k394 + _k395 + _k399 + _k401 + _k411)
+        - (-(_k993 * _k846) - 0.0005426192213171667 * _k904 - _k915 * _k897);
+    let _k1382 = -((_k678 + _k679 + _k681 + _k682 + _k683 + _k685 + _k686 + _k687 + _k688
+        + _k689 + _k690 + _k691 + _k693 + _k694 + _k696 + _k698) + (_k699));
+    let _k1383 = tau_FL_KFE - (_k683 + _k689 + _k690 + _k693 + _k694 + _k698 + _k699);
+    let _k1384 = tau_FL_HFE + _k1382 - _k1383 * _k964;
+    let _k1385 = _k211 * _k714;
+    let _k1386 = _k212 * _k718;
+    let _k1387 = 0.0001636201578415 * _k228;
+    let _k1388 = _k700 * _k242;
+    let _k1389 = -(_k717 * _k223);
+    let _k1390 = 0.0014853845 * _k238;
+    let _k1391 = 0.014 * (_k282 + _k292);
+    let _k1392 = _k221 * _k296;
+    let _k1393 = -(_k295 * _k283);
+    let _k1394 = -(_k1385 + _k1386 + _k1387 + _k1388 + _k1389 + _k1390 + _k1391 + _k1392
+        + _k1393);
+    let _k1395 = tau_FL_HAA - _k1383 * _k947 - _k1384 * _k966 + _k1394;
+    let _k1396 = tau_HR_KFE - (_k738 + _k739 + _k741 + _k746 + _k749 + _k751 + _k753);
+    let _k1397 = -((_k738 + _k739 + _k740 + _k741 + _k742 + _k743 + _k744 + _k746 + _k747
+        + _k748 + _k749 + _k750 + _k751 + _k752 + _k753 + _k754) + (_k755));
+    let _k1398 = tau_HR_HFE - _k1396 * _k1036 + _k1397;
+    let _k1399 = -(_k414 * _k512);
+    let _k1400 = 2.914324389 * _k4;
+    let _k1401 = -(0.0014853845 * _k431);
+    let _k1402 = _k440 * _k430;
+    let _k1403 = -(_k707 * _k56);
+    let _k1404 = _k703 * _k57;
+    let _k1405 = _k6 * _k471;
+    let _k1406 = -(_k513 * _k5);
+    let _k1407 = base_wx * base_wy;
+    let _k1408 = base_vx * base_vy;
+    let _k1409 = _k215 * _k307;
+    let _k1410 = -(_k293 * _k214);
+    let _k1411 = -(_k631 * _k546);
+    let _k1412 = -(0.0014853845 * _k574);
+    let _k1413 = _k573 * _k592;
+    let _k1414 = -(_k223 * _k283);
+    let _k1415 = _k242 * _k296;
+    let _k1416 = 0.0014853845 * _k243;
+    let _k1417 = 0.0014853845 * _k334;
+    let _k1418 = _k333 * _k387;
+    let _k1419 = -(_k649 * _k311);
+    let _k1420 = -(_k544 * _k632);
+    let _k1421 = _k595 * _k545;
+    let _k1422 = base_mz
+        - ((_k675 * _k6 + 0.0875 * (_k1399 + _k1400 + _k1401 + _k1402 + _k670 + _k671)
+            + _k756 * _k544 - 0.1946 * (_k1403 + _k1404) + 0.1946 * (_k1405 + _k1406)
+            + _k56 * _k412 - 0.00578574 * _k1407 + _k664 * _k57 - 1.16115091 * _k1408
+            + 0.1946 * (_k1409 + _k1410) + 0.01938108 * _k1407 + _k545 * _k737
+            + 0.0875 * (_k735 + _k1400 + _k1411 + _k1412 + _k1413 + _k736)
+            + _k214 * _k701 + 1.16115091 * _k1408
+            - 0.0875 * (_k1400 + _k1414 + _k715 + _k1415 + _k1416 + _k716))
+            + (_k215 * _k719
+                - 0.0875 * (_k660 + _k1400 + _k1417 + _k662 + _k1418 + _k1419)
+                + _k541 * _k5 - 0.1946 * (_k1420 + _k1421)));
+    let _k1423 = -(-(_k1032 * _k915) - _k1010 * _k884 - _k1029 * _k904 - _k1023 * _k846
+        - _k1008 * _k827 - _k1027 * _k815) + _k1422;
+    let _k1424 = _k387 * _k329;
+    let _k1425 = -(_k663 * _k311);
+    let _k1426 = -(7.02001578415e-5 * _k345);
+    let _k1427 = _k333 * _k397;
+    let _k1428 = _k648 * _k68;
+    let _k1429 = -(_k386 * _k649);
+    let _k1430 = 0.014 * (_k705 + _k706);
+    let _k1431 = 0.0014853845 * _k359;
+    let _k1432 = _k69 * _k657;
+    let _k1433 = tau_HL_HAA
+        - (_k1424 + _k1425 + _k1426 + _k1427 + _k1428 + _k1429 + _k1430 + _k1431
+            + _k1432) - (-(_k915 * _k998) - _k846 * _k1003 - _k993 * _k904);
+    let _k1434 = tau_HL_HFE
+        - ((_k332 + _k383 + _k385 + _k388 + _k390 + _k392 + _k394 + _k395 + _k398 + _k399
+            + _k401 + _k403 + _k405 + _k407 + _k408 + _k409) + (_k411))
+        - (-(_k897 * _k904) - _k998 * _k846 - _k905 * _k915);
+    let _k1435 = tau_FR_HFE
+        - ((_k516 + _k518 + _k519 + _k521 + _k524 + _k525 + _k526 + _k528 + _k529 + _k530
+            + _k532 + _k533 + _k534 + _k535 + _k537 + _k538) + (_k540))
+        - (-(_k822 * _k827) - _k884 * _k885 - _k921 * _k815);
+    let _k1436 = -(0.0014853845 * _k605);
+    let _k1437 = _k734 * _k542;
+    let _k1438 = _k604 * _k592;
+    let _k1439 = -(_k577 * _k631);
+    let _k1440 = -(0.014 * (_k625 + _k630));
+    let _k1441 = -(_k546 * _k730);
+    let _k1442 = _k573 * _k745;
+    let _k1443 = _k543 * _k728;
+    let _k1444 = 7.02001578415e-5 * _k597;
+    let _k1445 = -(_k1436 + _k1437 + _k1438 + _k1439 + _k1440 + _k1441 + _k1442 + _k1443
+        + _k1444);
+    let _k1446 = tau_HR_HAA - _k1117 * _k1396 - _k1094 * _k1398 + _k1445;
+    let _k1447 = -(-(_k1080 * _k815) - 0.0005426192213171667 * _k884 - _k885 * _k827)
+        + (tau_FR_KFE - (_k516 + _k519 + _k521 + _k526 + _k528 + _k530 + _k533));
+    let _k1448 = _k430 * _k523;
+    let _k1449 = -(_k435 * _k512);
+    let _k1450 = -(_k414 * _k672);
+    let _k1451 = _k440 * _k476;
+    let _k1452 = -(0.014 * (_k506 + _k511));
+    let _k1453 = _k1 * _k674;
+    let _k1454 = -(0.0001636201578415 * _k481);
+    let _k1455 = -(0.0014853845 * _k478);
+    let _k1456 = _k0 * _k669;
+    let _k1457 = tau_FR_HAA
+        - (_k1448 + _k1449 + _k1450 + _k1451 + _k1452 + _k1453 + _k1454 + _k1455
+            + _k1456) - (-(_k1146 * _k815) - _k884 * _k1080 - _k921 * _k827);
+    let _k1458 = -(_k1383 * _k1149) + _k1423 - _k1381 * _k1065 - _k1005 * _k1433
+        - _k1139 * _k1434 - _k1140 * _k1435 - _k1446 * _k1180 - _k1395 * _k1137
+        - _k1063 * _k1398 - _k1447 * _k1083 - _k1113 * _k1396 - _k1384 * _k1178
+        - _k1141 * _k1457;
+    let _k1459 = -(_k1384 * _k1254) - _k1242 * _k1395 - _k1398 * _k1275 + _k916
+        - _k1458 * _k1282 - _k1244 * _k1381 - _k1245 * _k1433 - _k1447 * _k1247
+        - _k1281 * _k1396 - _k1435 * _k1243 - _k1271 * _k1446 - _k1457 * _k1232
+        - _k1383 * _k1238 - _k1434 * _k1233;
+    let _k1460 = base_vy * base_vz;
+    let _k1461 = base_wy * base_wz;
+    let _k1462 = base_mx
+        - ((_k1448 + 0.0875 * _k709 + _k1385 + _k1424 + _k1425 + _k1386
+            - 1.16115091 * _k1460 + _k1449 + _k1436 + _k1387 + _k1388 + _k1437 + _k1426
+            + _k1427 - 0.0875 * _k515 + _k1450)
+            + (_k1389 + _k1428 - 0.01938108 * _k1461 + _k1429 + _k1451 + _k1430 + _k1438
+                + _k1439 - 0.0875 * _k634 + _k1431 + 0.0875 * _k309 + 0.02476124 * _k1461
+                + 1.16115091 * _k1460 + _k1440 + _k1452 + _k1441)
+            + (_k1390 + _k1391 + _k1392 + _k1442 + _k1443 + _k1432 + _k1453 + _k1454
+                + _k1393 + _k1444 + _k1455 + _k1456))
+        - (-(_k915 * _k1222) - _k1199 * _k827 - _k1206 * _k904 - _k884 * _k1190
+            - _k1192 * _k815 - _k1202 * _k846);
+    let _k1463 = -(_k1383 * _k977) - _k1203 * _k1434 - _k1297 * _k1395 - _k1459 * _k1291
+        - _k1198 * _k1446 - _k1447 * _k1188 - _k1205 * _k1398 + _k1462 - _k1201 * _k1433
+        - _k1189 * _k1435 - _k1457 * _k1187 - _k1396 * _k1185 - _k1384 * _k981
+        - _k1458 * _k1273 - _k1381 * _k996;
+    let _k1464 = base_fz
+        - (_k294 + _k472 + _k596 + _k704 + _k708 + 1.16115091 * base_vy * base_wx + _k633
+            + _k308 - 1.16115091 * base_vx * base_wy + _k514 + 11.3908904271 * _k9)
+        - (-(_k887 * _k884) - _k899 * _k904 - _k852 * _k846 - _k827 * _k817
+            - _k910 * _k915 - _k791 * _k815);
+    let _k1465 = -(_k1384 * _k1364) - _k1458 * _k1356 - _k1342 * _k1457 + _k1464
+        - _k1434 * _k1339 - _k1383 * _k1332 - _k1360 * _k1446 - _k1398 * _k1348
+        - _k1338 * _k1433 - _k1336 * _k1396 - _k1463 * _k1363 - _k1337 * _k1381
+        - _k1435 * _k1344 - _k1447 * _k1341 - _k1358 * _k1459 - _k1335 * _k1395;
+    let _k1466 = base_fy
+        - (-(1.16115091 * base_vz * base_wx) + _k1420 + _k1409 + _k1405 + _k1406 + _k1421
+            + 22.7817808542 * _k13 + _k1410 + 1.16115091 * base_vx * base_wz + _k1403
+            + _k1404)
+        - (-(_k1021 * _k846) + _k1028 * _k904 + _k884 * _k1009 + _k1031 * _k915
+            + _k1006 * _k827 - _k1025 * _k815);
+    let _k1467 = (-(_k1316 * _k1398) - _k1465 * _k1373 - _k1459 * _k1327
+        - _k1310 * _k1433 - _k1435 * _k923 + _k1466 - _k1446 * _k1318 + _k1396 * _k1306
+        - _k1312 * _k1434 - _k1308 * _k1447 - _k1374 * _k1463 + _k1383 * _k1301
+        - _k1395 * _k1304 - _k1384 * _k1375 - _k1311 * _k1381 - _k1458 * _k1376)
+        + (-(_k1457 * _k1307));
+    let _k1468 = -(-(_k789 * _k827) - _k895 * _k904 - _k850 * _k915 - _k884 * _k888)
+        + (base_fx
+            - ((_k1399 + _k660 + _k735 + 22.7817808542 * _k4 + _k1400 + _k1400 + _k1400
+                + _k1400 + _k1417 + _k662 + _k1411 + _k1412 + _k1401
+                + 1.16115091 * base_vz * base_wy + _k1414
+                - 1.16115091 * base_vy * base_wz)
+                + (_k715 + _k1418 + _k1402 + _k1415 + _k1416 + _k670 + _k1413 + _k1419
+                    + _k671 + _k736 + _k716)));
+    let _k1469 = _k1380
+        * ((-(_k988 * _k1381) - _k1459 * _k1288 - _k989 * _k1433 - _k1299 * _k1463
+            - _k1383 * _k1085 - _k1286 * _k1398 - _k1458 * _k1182 - _k1396 * _k1084
+            - _k994 * _k1434 - _k1435 * _k918 - _k1457 * _k919 - _k974 * _k1395
+            - _k1378 * _k1467 + _k1468 - _k917 * _k1447 - _k1465 * _k1368)
+            + (-(_k1124 * _k1446) - _k972 * _k1384));
+    let _k1470 = -(_k1378 * _k1469) + _k1377 * _k1467;
+    let _k1471 = _k1465 * _k1365 - _k1470 * _k1373 - _k1368 * _k1469;
+    let _k1472 = _k1463 * _k1298 - _k1470 * _k1374 - _k1471 * _k1363 - _k1299 * _k1469;
+    let _k1473 = -(_k1470 * _k1327) + _k1459 * _k1283 - _k1288 * _k1469 - _k1358 * _k1471
+        - _k1472 * _k1291;
+    let _k1474 = -(_k1282 * _k1473) - _k1471 * _k1356 - _k1182 * _k1469 - _k1472 * _k1273
+        + _k1458 * _k1181 - _k1470 * _k1376;
+    let _k1475 = -(_k1470 * _k1318) + _k1122 * _k1446 - _k1271 * _k1473 - _k1471 * _k1360
+        - _k1474 * _k1180 - _k1124 * _k1469 - _k1198 * _k1472;
+    let _k1476 = _k1226 + _k1227 + _k1269;
+    let _k1477 = -(_k1139 * _k911) - _k1141 * _k793 - _k1083 * _k892 - _k1005 * _k880
+        - _k1140 * _k823 + _k1264 - _k1065 * _k900;
+    let _k1478 = -(_k1472 * _k1205) - _k1474 * _k1063 - _k1286 * _k1469 - _k1471 * _k1348
+        - _k1473 * _k1275 - _k1470 * _k1316 - _k1475 * _k1094 + _k1038 * _k1398;
+    let _k1479 = -(_k1336 * _k1471) - _k1478 * _k1036 - _k1084 * _k1469 - _k1473 * _k1281
+        - _k1474 * _k1113 + _k1470 * _k1306 + _k946 * _k1396 - _k1475 * _k1117
+        - _k1472 * _k1185;
+    let _k1480 = _k1225 + _k1240 + _k1228;
+    let _k1481 = -(_k1471 * _k1335) - _k1470 * _k1304 + _k967 * _k1395 - _k1297 * _k1472
+        - _k974 * _k1469 - _k1474 * _k1137 - _k1242 * _k1473;
+    let _k1482 = -(_k1470 * _k1375) - _k972 * _k1469 + _k1384 * _k965 - _k1471 * _k1364
+        - _k966 * _k1481 - _k1473 * _k1254 - _k1472 * _k981 - _k1178 * _k1474;
+    let _k1483 = -(_k1149 * _k1474) - _k1085 * _k1469 + _k1470 * _k1301 + _k946 * _k1383
+        - _k1473 * _k1238 - _k1472 * _k977 - _k1471 * _k1332 - _k964 * _k1482
+        - _k947 * _k1481;
+    let _k1484 = _k1234 + _k1235 + _k1236;
+    let _k1485 = _k1249 + _k1250 + _k1252;
+    let _k1486 = _k916
+        - (_k1475 * _k1476 + _k1477 * _k1474 + _k1473 * _k1280 + _k1230 * _k1472
+            + _k1471 * _k1345 + _k1251 * _k1479 + _k1480 * _k1481 + _k1470 * _k1319
+            + _k1483 * _k1237 + _k1484 * _k1482 + _k1485 * _k1478 + _k1285 * _k1469);
+    let _k1487 = _k1381
+        - (_k1473 * _k1268 + _k1472 * _k1207 + _k1474 * _k1179 + _k1314 * _k1470
+            + _k1471 * _k1349 + _k995 * _k1469);
+    let _k1488 = 0.0001647932655248012 + 4.5093845e-5 + _k934 + _k951 + _k986;
+    let _k1489 = _k953 + _k959 + _k962;
+    let _k1490 = _k1129 + _k1133 + _k1135;
+    let _k1491 = _k1383
+        - (_k945 * _k1481 + _k1069 * _k1474 + _k970 * _k1469
+            + 0.0005426192213171667 * _k1483 + _k1472 * _k976 + _k1482 * _k960
+            + _k1473 * _k1237 - _k1470 * _k1067 + _k1471 * _k975);
+    let _k1492 = _k1066 + _k1071 + _k1073 + _k1075;
+    let _k1493 = _k953 + _k979 + _k959 + _k962;
+    let _k1494 = -(_k964 * _k1491) + (tau_FL_HFE + _k1382)
+        - (_k1474 * _k1492 + _k1484 * _k1473 + _k1471 * _k978 + _k1493 * _k1472
+            - _k1470 * _k1074 + _k983 * _k1469 + _k1489 * _k1481 + _k1482 * _k1070
+            + _k1483 * _k960);
+    let _k1495 = -(_k1471 * _k985 + _k1128 * _k1470 + _k1472 * _k1488 + _k1473 * _k1480
+        + _k1482 * _k1489 + _k1483 * _k945
+        + (0.0001647932655248012 + 4.5093845e-5 + _k934 + _k951) * _k1481
+        + _k1490 * _k1474) - _k966 * _k1494 + (tau_FL_HAA + _k1394) - _k1491 * _k947;
+    let _k1496 = _k1447
+        - (_k1473 * _k1266 + _k1474 * _k1153 + _k1320 * _k1470 + _k1191 * _k1472
+            + _k1471 * _k1351 + _k1081 * _k1469);
+    let _k1497 = -(0.0005426192213171667 * _k1479 + _k1041 * _k1469 + _k1472 * _k1184
+        + _k1089 * _k1475 + _k1471 * _k1183 + _k1035 * _k1478 - _k1040 * _k1470
+        + _k1251 * _k1473 + _k1049 * _k1474) + _k1396;
+    let _k1498 = _k1053 + _k1055 + _k1060 + _k1061;
+    let _k1499 = _k1107 + _k1112 + _k1115;
+    let _k1500 = _k1423
+        - (_k1324 * _k1470 + _k1049 * _k1479 + _k1474 * _k1177 + _k1490 * _k1481
+            + _k1473 * _k1265 + _k1471 * _k1354 + _k1033 * _k1469 + _k1069 * _k1483
+            + _k1498 * _k1478 + _k1482 * _k1492 + _k1472 * _k1221 + _k1475 * _k1499);
+    let _k1501 = _k1435
+        - (_k1471 * _k1352 + _k1151 * _k1474 + _k1309 * _k1470 + _k922 * _k1469
+            + _k1473 * _k1248 + _k1472 * _k1200);
+    let _k1502 = _k1195 + _k1090 + _k1091 + _k1092;
+    let _k1503 = _k1090 + _k1091 + _k1092;
+    let _k1504 = tau_HR_HFE + _k1397 - _k1497 * _k1036
+        - (_k1472 * _k1502 - _k1470 * _k1059 + _k1015 * _k1469 + _k1474 * _k1498
+            + _k1473 * _k1485 + _k1035 * _k1479 + _k1475 * _k1503 + _k1054 * _k1478
+            + _k1471 * _k1194);
+    let _k1505 = _k1457
+        - (_k1472 * _k1193 + _k1471 * _k1346 + _k1147 * _k1469 + _k1473 * _k1267
+            + _k1150 * _k1474 + _k1321 * _k1470);
+    let _k1506 = 0.0001647932655248012 + 4.5093845e-5 + _k1172 + _k1119 + _k1121;
+    let _k1507 = tau_HR_HAA + _k1445
+        - (_k1475 * (0.0001647932655248012 + 4.5093845e-5 + _k1119 + _k1121)
+            + _k1472 * _k1506 + _k1473 * _k1476 + _k1478 * _k1503 + _k1470 * _k1111
+            + _k1171 * _k1471 + _k1474 * _k1499 + _k1089 * _k1479) - _k1497 * _k1117
+        - _k1094 * _k1504;
+    let _k1508 = -(_k1470 * _k1322 + _k1473 * _k1255 + _k1472 * _k1204 + _k1474 * _k1154
+        + _k1004 * _k1469 + _k1340 * _k1471) + _k1433;
+    let _k1509 = -(_k1474 * _k1152 + _k1470 * _k1313 + _k1138 * _k1469 + _k1350 * _k1471
+        + _k1246 * _k1473 + _k1223 * _k1472) + _k1434;
+    let _k1510 = _k1500 - _k1487 * _k1065 - _k1137 * _k1495 - _k1140 * _k1501
+        - _k1178 * _k1494 - _k1063 * _k1504 - _k1149 * _k1491 - _k1496 * _k1083
+        - _k1141 * _k1505 - _k1507 * _k1180 - _k1508 * _k1005 - _k1497 * _k1113
+        - _k1139 * _k1509;
+    let _k1511 = -(_k1199 * _k1243) - _k1192 * _k1232 - _k1244 * _k1206 + _k1229
+        - _k1202 * _k1245 - _k1222 * _k1233 - _k1247 * _k1190;
+    let _k1512 = -(_k1202 * _k1005) - _k1139 * _k1222 - _k1141 * _k1192 - _k1083 * _k1190
+        + _k1220 - _k1140 * _k1199 - _k1206 * _k1065;
+    let _k1513 = _k1462
+        - (_k1483 * _k976 + _k1472 * _k1296 + _k1184 * _k1479 + _k1471 * _k1361
+            + _k1493 * _k1482 + _k1475 * _k1506 + _k1488 * _k1481 + _k1511 * _k1473
+            + _k1329 * _k1470 + _k1502 * _k1478 + _k1474 * _k1512 + _k1289 * _k1469);
+    let _k1514 = -(_k1508 * _k1245) - _k1501 * _k1243 - _k1504 * _k1275 + _k1486
+        - _k1494 * _k1254 - _k1271 * _k1507 - _k1282 * _k1510 - _k1242 * _k1495
+        - _k1232 * _k1505 - _k1491 * _k1238 - _k1244 * _k1487 - _k1497 * _k1281
+        - _k1509 * _k1233 - _k1496 * _k1247;
+    let _k1515 = -(_k1487 * _k996) - _k1297 * _k1495 - _k1496 * _k1188 - _k1497 * _k1185
+        - _k1273 * _k1510 + _k1513 - _k1514 * _k1291 - _k981 * _k1494 - _k1205 * _k1504
+        - _k1508 * _k1201 - _k1203 * _k1509 - _k1198 * _k1507 - _k1189 * _k1501
+        - _k1491 * _k977 - _k1187 * _k1505;
+    let _k1516 = -(_k899 * _k1065) - _k1005 * _k852 - _k887 * _k1083 - _k1141 * _k791
+        - _k1139 * _k910 - _k1140 * _k817;
+    let _k1517 = -(_k899 * _k996) - _k887 * _k1188 - _k1189 * _k817 - _k1203 * _k910
+        - _k1187 * _k791 + _k1018 - _k1201 * _k852;
+    let _k1518 = -(_k1243 * _k817) - _k899 * _k1244 - _k791 * _k1232 - _k910 * _k1233
+        - _k887 * _k1247 + _k1343 - _k1245 * _k852;
+    let _k1519 = _k1464
+        - (_k1471 * _k1359 + _k1469 * _k1366 + _k1474 * _k1516 + _k1483 * _k975
+            + _k1470 * _k1369 + _k1171 * _k1475 + _k1479 * _k1183 + _k1478 * _k1194
+            + _k1472 * _k1517 + _k985 * _k1481 + _k978 * _k1482 + _k1473 * _k1518);
+    let _k1520 = -(_k1348 * _k1504) - _k1501 * _k1344 - _k1360 * _k1507 - _k1336 * _k1497
+        - _k1364 * _k1494 - _k1335 * _k1495 - _k1515 * _k1363 - _k1496 * _k1341 + _k1519
+        - _k1339 * _k1509 - _k1358 * _k1514 - _k1508 * _k1338 - _k1356 * _k1510
+        - _k1337 * _k1487 - _k1332 * _k1491 - _k1342 * _k1505;
+    let _k1521 = _k1006 * _k1243 - _k1021 * _k1245 + _k1244 * _k1028 + _k1031 * _k1233
+        - _k1025 * _k1232 + _k1009 * _k1247;
+    let _k1522 = _k1031 * _k1339 + _k1009 * _k1341 + _k1337 * _k1028 - _k1342 * _k1025
+        - _k1021 * _k1338 + _k1006 * _k1344;
+    let _k1523 = -(_k1187 * _k1025) + _k1009 * _k1188 + _k996 * _k1028 + _k1203 * _k1031
+        + _k1006 * _k1189 - _k1021 * _k1201 + _k1328;
+    let _k1524 = -(_k1141 * _k1025) + _k1323 + _k1139 * _k1031 + _k1083 * _k1009
+        - _k1021 * _k1005 + _k1006 * _k1140 + _k1065 * _k1028;
+    let _k1525 = _k1466
+        - (_k1521 * _k1473 + _k1475 * _k1111 + _k1372 * _k1470 - _k1074 * _k1482
+            + _k1471 * _k1522 + _k1128 * _k1481 - _k1059 * _k1478 + _k1523 * _k1472
+            - _k1040 * _k1479 + _k1331 * _k1469 + _k1474 * _k1524 - _k1483 * _k1067);
+    let _k1526 = (-(_k1374 * _k1515) - _k1520 * _k1373 - _k1316 * _k1504
+        - _k1312 * _k1509 - _k1508 * _k1310 - _k1375 * _k1494 - _k1514 * _k1327
+        - _k1507 * _k1318 + _k1491 * _k1301 - _k1311 * _k1487 - _k1308 * _k1496
+        - _k1304 * _k1495 + _k1525 - _k1510 * _k1376 - _k1501 * _k923 + _k1497 * _k1306)
+        + (-(_k1505 * _k1307));
+    let _k1527 = -(_k1189 * _k789) - _k895 * _k996 - _k888 * _k1188 - _k1203 * _k850;
+    let _k1528 = -(_k850 * _k1233) - _k888 * _k1247 - _k1244 * _k895 + _k1284
+        - _k789 * _k1243;
+    let _k1529 = _k1019 - _k895 * _k1065 - _k888 * _k1083 - _k850 * _k1139
+        - _k1140 * _k789;
+    let _k1530 = -(_k1311 * _k895) - _k789 * _k923 - _k850 * _k1312 - _k1308 * _k888;
+    let _k1531 = -(_k789 * _k1344) - _k895 * _k1337 - _k888 * _k1341 - _k850 * _k1339;
+    let _k1532 = -(_k1483 * _k970 + _k983 * _k1482 + _k1015 * _k1478 + _k1379 * _k1469
+        + _k1472 * _k1527 + _k1528 * _k1473 + _k1474 * _k1529 + _k1470 * _k1530
+        + _k1041 * _k1479 + _k1471 * _k1531) + _k1468;
+    let _k1533 = _k1380
+        * ((-(_k917 * _k1496) - _k1520 * _k1368 - _k1085 * _k1491 - _k919 * _k1505
+            - _k989 * _k1508 - _k1286 * _k1504 - _k974 * _k1495 - _k1514 * _k1288
+            - _k1182 * _k1510 - _k1124 * _k1507 - _k1501 * _k918 - _k1497 * _k1084
+            - _k972 * _k1494 - _k1299 * _k1515 - _k1526 * _k1378 - _k994 * _k1509)
+            + (_k1532 - _k1487 * _k988));
+    let _k1534 = _k1377 * _k1526 - _k1533 * _k1378;
+    let _k1535 = _k1520 * _k1365 - _k1368 * _k1533 - _k1373 * _k1534;
+    let _k1536 = _k1515 * _k1298 - _k1363 * _k1535 - _k1299 * _k1533 - _k1374 * _k1534;
+    let _k1537 = -(_k1291 * _k1536) - _k1327 * _k1534 + _k1514 * _k1283 - _k1358 * _k1535
+        - _k1533 * _k1288;
+    let _k1538 = -(_k1273 * _k1536) - _k1182 * _k1533 - _k1356 * _k1535 - _k1282 * _k1537
+        - _k1376 * _k1534 + _k1181 * _k1510;
+    let _k1539 = -(_k1304 * _k1534) - _k1242 * _k1537 - _k1335 * _k1535 - _k1538 * _k1137
+        - _k1297 * _k1536 + _k967 * _k1495 - _k974 * _k1533;
+    let _k1540 = -(_k966 * _k1539) - _k1375 * _k1534 - _k1538 * _k1178 - _k1536 * _k981
+        - _k972 * _k1533 - _k1364 * _k1535 + _k965 * _k1494 - _k1537 * _k1254;
+    let _k1541 = -(_k1540 * _k964) - _k1536 * _k977 - _k1533 * _k1085 + _k1301 * _k1534
+        - _k1539 * _k947 - _k1332 * _k1535 - _k1537 * _k1238 - _k1538 * _k1149
+        + _k946 * _k1491;
+    let _k1542 = -(_k1537 * _k1271) - _k1198 * _k1536 - _k1318 * _k1534 - _k1360 * _k1535
+        - _k1533 * _k1124 - _k1538 * _k1180 + _k1122 * _k1507;
+    let _k1543 = -(_k1537 * _k1275) + _k1038 * _k1504 - _k1316 * _k1534 - _k1533 * _k1286
+        - _k1094 * _k1542 - _k1205 * _k1536 - _k1535 * _k1348 - _k1538 * _k1063;
+    let _k1544 = -(_k1336 * _k1535) - _k1536 * _k1185 - _k1117 * _k1542 - _k1533 * _k1084
+        - _k1538 * _k1113 + _k1306 * _k1534 + _k946 * _k1497 - _k1543 * _k1036
+        - _k1537 * _k1281;
+    let _k1545 = _k1486
+        - (_k1484 * _k1540 + _k1237 * _k1541 + _k1537 * _k1280 + _k1230 * _k1536
+            + _k1477 * _k1538 + _k1285 * _k1533 + _k1480 * _k1539 + _k1319 * _k1534
+            + _k1251 * _k1544 + _k1345 * _k1535 + _k1543 * _k1485 + _k1542 * _k1476);
+    let _k1546 = -(_k1313 * _k1534 + _k1138 * _k1533 + _k1538 * _k1152 + _k1246 * _k1537
+        + _k1223 * _k1536 + _k1350 * _k1535) + _k1509;
+    let _k1547 = _k1519
+        - (_k1517 * _k1536 + _k1533 * _k1366 + _k985 * _k1539 + _k1171 * _k1542
+            + _k975 * _k1541 + _k1537 * _k1518 + _k1359 * _k1535 + _k978 * _k1540
+            + _k1369 * _k1534 + _k1544 * _k1183 + _k1543 * _k1194 + _k1538 * _k1516);
+    let _k1548 = 2.0 * _k52 * _k1547;
+    let _k1549 = -(_k1015 * _k1543 + _k970 * _k1541 + _k1540 * _k983 + _k1538 * _k1529
+        + _k1530 * _k1534 + _k1527 * _k1536 + _k1533 * _k1379 + _k1531 * _k1535
+        + _k1528 * _k1537 + _k1041 * _k1544) + _k1532;
+    let _k1550 = 2.0 * _k54 * _k1549;
+    let _k1551 = -(_k1069 * _k1541 + _k1537 * _k1265 + _k1535 * _k1354 + _k1033 * _k1533
+        + _k1221 * _k1536 + _k1543 * _k1498 + _k1538 * _k1177 + _k1490 * _k1539
+        + _k1540 * _k1492 + _k1499 * _k1542 + _k1049 * _k1544 + _k1324 * _k1534)
+        + _k1500;
+    let _k1552 = -(-(_k1067 * _k1541) - _k1040 * _k1544 + _k1538 * _k1524
+        + _k1128 * _k1539 - _k1074 * _k1540 + _k1523 * _k1536 + _k1522 * _k1535
+        + _k1372 * _k1534 + _k1521 * _k1537 - _k1543 * _k1059 + _k1533 * _k1331
+        + _k1111 * _k1542) + _k1525;
+    let _k1553 = _k81 * _k1552;
+    let _k1554 = -(_k1289 * _k1533 + _k1296 * _k1536 + _k1493 * _k1540 + _k1538 * _k1512
+        + _k1543 * _k1502 + _k1488 * _k1539 + _k1537 * _k1511 + _k1542 * _k1506
+        + _k1544 * _k1184 + _k1361 * _k1535 + _k976 * _k1541 + _k1329 * _k1534) + _k1513;
+    let _k1555 = _k1508
+        - (_k1537 * _k1255 + _k1538 * _k1154 + _k1340 * _k1535 + _k1322 * _k1534
+            + _k1204 * _k1536 + _k1004 * _k1533);
+    let _k1556 = -(_k1314 * _k1534 + _k1536 * _k1207 + _k1537 * _k1268 + _k1538 * _k1179
+        + _k1533 * _k995 + _k1349 * _k1535) + _k1487;
+    let _k1557 = 2.0 * _k4 * _k1549;
+    let _k1558 = _k1547 * _k9;
+    let _k1559 = 2.0 * _k13 * _k1552;
+    let _k1560 = _k132 * _k1546 + _k127 * _k1551 + _k124 * _k1556 + _k1557
+        + _k1554 * _k126 + _k130 * _k1555 + _k1545 * _k122 + _k1558 + _k1559;
+    let _k1561 = -(_k1545 * _k149 + _k1546 * _k145 + _k1548 + _k1550 + _k1551 * _k144
+        + _k1553 + _k1554 * _k141 + _k146 * _k1555 + _k147 * _k1556) + _k155 * _k1560;
+    let _k1562 = 2.0 * _k1547 * _k32;
+    let _k1563 = 2.0 * _k35 * _k1552;
+    let _k1564 = _k38 * _k1549;
+    let _k1565 = -(_k1545 * _k136 + _k1562 + _k96 * _k1554 + _k1546 * _k102
+        + _k99 * _k1556 + _k1555 * _k107 + _k1563 + _k95 * _k1551 + _k1564)
+        + _k140 * _k1560 - _k1561 * _k158;
+    let _k1566 = _k1496
+        - (_k1533 * _k1081 + _k1535 * _k1351 + _k1320 * _k1534 + _k1538 * _k1153
+            + _k1537 * _k1266 + _k1191 * _k1536);
+    let _k1567 = -(_k1346 * _k1535 + _k1321 * _k1534 + _k1150 * _k1538 + _k1533 * _k1147
+        + _k1536 * _k1193 + _k1537 * _k1267) + _k1505;
+    let _k1568 = -(_k1309 * _k1534 + _k1533 * _k922 + _k1537 * _k1248 + _k1536 * _k1200
+        + _k1538 * _k1151 + _k1535 * _k1352) + _k1501;
+    let _k1569 = -(_k192 * _k1554 + _k190 * _k1567 + _k1568 * _k204 + _k202 * _k1566
+        + _k1545 * _k194 + _k1557 + _k1558 + _k1559 + _k193 * _k1551) - _k199 * _k1565
+        - _k1561 * _k200 + _k196 * _k1560;
+    let _k1570 = -(_k1561 * _k208) - _k170 * _k1565
+        - (_k165 * _k1554 + _k1548 + _k1550 + _k163 * _k1551 + _k1566 * _k173
+            + _k164 * _k1545 + _k1553 + _k176 * _k1567 + _k1568 * _k51) + _k1560 * _k167
+        - _k1569 * _k207;
+    let _k1571 = _k135 + _k137 + _k138 + _k126 * _k1186 + _k122 * _k1231
+        + _k127 * _k1082;
+    let _k1572 = _k1571 * _k134;
+    let _k1573 = _k142 + _k143 + _k1231 * _k149 + _k148 + _k1082 * _k144 - _k153 * _k1572
+        + _k141 * _k1186;
+    let _k1574 = _k136 * _k1231 + _k103 + _k104 + _k95 * _k1082 - _k140 * _k1571 + _k159
+        + _k96 * _k1186 - _k158 * _k1573;
+    let _k1575 = _k160 * _k1574;
+    let _k1576 = _k1573 * _k157;
+    let _k1577 = _k190 * _k799 + _k1231 * _k194 + _k135 + _k137 + _k1082 * _k193
+        - _k199 * _k1574 - _k1571 * _k196 + _k192 * _k1186 + _k138 + _k202 * _k795
+        - _k1573 * _k200 + _k794 * _k204;
+    let _k1578 = _k1577 * _k205;
+    let _k1579 = _k142 + _k143 + _k799 * _k176 + _k1082 * _k163 - _k169 * _k1575
+        + _k795 * _k173 - _k1576 * _k168 + _k148 + _k165 * _k1186 - _k1571 * _k167
+        + _k794 * _k51 - _k206 * _k1578 + _k164 * _k1231;
+    let _k1580 = _k209 * _k1579;
+    let _k1581 = 1.0
+        / (_k1186 * _k1186 + _k795 * _k795 + _k103 + _k104 - _k1573 * _k1576
+            - _k1577 * _k1578 - _k1572 * _k1571 + _k794 * _k794 - _k1574 * _k1575
+            + _k1082 * _k1082 + _k1231 * _k1231 + _k799 * _k799 - _k1580 * _k1579
+            + _k159);
+    let _k1582 = -(_k1565 * _k1575) - _k1569 * _k1578
+        - (_k1082 * _k1551 + _k1554 * _k1186 + _k1562 + _k795 * _k1566 + _k799 * _k1567
+            + _k794 * _k1568 + _k1563 + _k1545 * _k1231 + _k1564) - _k1580 * _k1570
+        + _k1572 * _k1560 - _k1561 * _k1576;
+    let _k1583 = _k1581 * _k1582;
+    let _k1584 = _k209 * _k1570 - _k1580 * _k1583;
+    let _k1585 = -(_k1583 * _k1578) + _k1569 * _k205 - _k1584 * _k207;
+    let _k1586 = -(_k170 * _k1584) - _k1585 * _k199 + _k160 * _k1565 - _k1583 * _k1575;
+    let _k1587 = -(_k1585 * _k200) + _k1561 * _k157 - _k208 * _k1584 - _k1583 * _k1576
+        - _k158 * _k1586;
+    _out[0] = ::libm::sqrt(_k1584 * _k1584 + _k1581 * _k1583 * _k1582) / _k1585;
+    _out[1] = ::libm::sqrt(_k1587 * _k1587 + _k1586 * _k1586)
+        / (-(_k1560 * _k134) - _k140 * _k1586 - _k167 * _k1584 - _k155 * _k1587
+            - _k1585 * _k196 - _k1572 * _k1583);
     commit(_out, out, "friction_cone_ratios")
 }
 
@@ -9601,26 +9543,26 @@ pub fn unit_norm_residuals(q: &[f64; NQ], out: &mut [f64; 1]) {
 /// inertia metric, `u+ = C (C^T M C)^{-1} C^T M u` with `C = [I; A]` (kinetic energy is lost,
 /// never gained); in the order of [`SPEEDS`]. Pinocchio's `impulseDynamics` with `r_coeff = 0`.
 ///
-/// First levels (483 named quantities left out; `ClosedForms` prints them all):
+/// First levels (504 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `base_vx+ = (-[4250 ops]*[15 ops]*[23 ops] - [71 ops]*[100 ops]*[4279 ops] - [100 ops]*[71 ops]*[4279 ops] - [23 ops]*[15 ops]*[4250 ops] - [1956 ops]*[1821 ops]*[4753 ops] + [13 more terms, 57288 ops])*1/(-[1625 ops] - [334 ops] - [3324 ops] - [2040 ops] - [2493 ops] + [13 more terms, 5609 ops]) + 1/(-[1625 ops] - [334 ops] - [3324 ops] - [2040 ops] - [2493 ops] + [13 more terms, 5609 ops])*(-[2301 ops]*[1956 ops]*[1821 ops] - [132 ops]*[272 ops] - [1 ops]*[9 ops]*[71 ops] - [23 ops]*[15 ops]*[145 ops] - [2227 ops]*[2406 ops]*[2681 ops] + [13 more terms, 12223 ops])`
-/// - `base_vy+ = (-(-[50 ops] - [395 ops] - [3202 ops] - [355 ops] + [19 ops] + [12 more terms, 9265 ops])*(-[4252 ops] - [4281 ops] - [4281 ops] - [4252 ops] - [4755 ops] + [13 more terms, 57288 ops])*1/[3375 ops]*1/[2960 ops] + 1/[2960 ops]*(-[4825 ops] - [4252 ops] - [4252 ops] - [4755 ops] - [4687 ops] + [12 more terms, 51392 ops])) + ((-[2153 ops] - [3448 ops] + [75 ops] - [338 ops] - [399 ops] + [12 more terms, 8106 ops])*1/[2960 ops] - (-[50 ops] - [395 ops] - [3202 ops] - [355 ops] + [19 ops] + [12 more terms, 9265 ops])*1/[3375 ops]*1/[2960 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops]))`
-/// - `base_vz+ = ((-[349 ops] - [399 ops] - [2152 ops] - [160 ops] - [275 ops] + [11 more terms, 7734 ops])*1/[2572 ops] - (-[344 ops] - [19 ops] - [1794 ops] - [50 ops] - [19 ops] + [11 more terms, 7847 ops])*1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*1/[2572 ops] - (-[1808 ops] - [353 ops] - [340 ops] - [340 ops] - [137 ops] + [11 more terms, 7104 ops])*([3591 ops] - [4074 ops])*1/[2572 ops]) + (-(-[4252 ops] - [4281 ops] - [4281 ops] - [4252 ops] - [4755 ops] + [13 more terms, 57288 ops])*(-[344 ops] - [19 ops] - [1794 ops] - [50 ops] - [19 ops] + [11 more terms, 7847 ops])*1/[3375 ops]*1/[2572 ops] + (-[4184 ops] - [4179 ops] + [4378 ops] - [4281 ops] - [4252 ops] + [11 more terms, 47984 ops])*1/[2572 ops] - (-[1808 ops] - [353 ops] - [340 ops] - [340 ops] - [137 ops] + [11 more terms, 7104 ops])*(-[5055 ops] + [4985 ops])*1/[2572 ops])`
-/// - `base_wx+ = (-1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*1/[2226 ops]*(-[430 ops] - [32 ops] - [148 ops] - [430 ops] - [75 ops] + [10 more terms, 6827 ops]) - (-[388 ops] - [28 ops] - [2369 ops] - [68 ops] - [437 ops] + [10 more terms, 4678 ops])*([3129 ops] - [4074 ops] - [4078 ops])*1/[2226 ops] - (-[437 ops] + [29 ops] + [29 ops] - [149 ops] - [70 ops] + [10 more terms, 7282 ops])*1/[2226 ops]*([3591 ops] - [4074 ops]) + 1/[2226 ops]*(-[434 ops] - [384 ops] - [373 ops] - [2578 ops] - [279 ops] + [10 more terms, 4714 ops])) + (-(-[4252 ops] - [4281 ops] - [4281 ops] - [4252 ops] - [4755 ops] + [13 more terms, 57288 ops])*1/[3375 ops]*1/[2226 ops]*(-[430 ops] - [32 ops] - [148 ops] - [430 ops] - [75 ops] + [10 more terms, 6827 ops]) - (-[437 ops] + [29 ops] + [29 ops] - [149 ops] - [70 ops] + [10 more terms, 7282 ops])*(-[5055 ops] + [4985 ops])*1/[2226 ops] - (-[388 ops] - [28 ops] - [2369 ops] - [68 ops] - [437 ops] + [10 more terms, 4678 ops])*(-[5055 ops] + [4903 ops] - [5059 ops])*1/[2226 ops] + (-[4179 ops] - [4755 ops] - [4281 ops] - [4220 ops] - [4220 ops] + [10 more terms, 42771 ops])*1/[2226 ops])`
-/// - `base_wy+ = (-(-[89 ops] - [437 ops] + [39 ops] - [437 ops] - [89 ops] + [9 more terms, 4683 ops])*1/[1820 ops]*([3591 ops] - [4074 ops]) + (-[276 ops] - [373 ops] - [74 ops] - [434 ops] - [161 ops] + [9 more terms, 5011 ops])*1/[1820 ops] - ([3129 ops] - [4074 ops] - [4078 ops])*(-[375 ops] - [1904 ops] - [88 ops] - [180 ops] - [180 ops] + [9 more terms, 3061 ops])*1/[1820 ops] - (-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops])*1/[1820 ops]*(-[386 ops] + [1087 ops] - [449 ops] - [190 ops] - [399 ops] + [9 more terms, 3715 ops]) - (-[1906 ops] - [430 ops] - [430 ops] - [177 ops] + [867 ops] + [9 more terms, 1976 ops])*1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*1/[1820 ops]) + (1/[1820 ops]*(-[4252 ops] - [4220 ops] - [4179 ops] - [4220 ops] - [4184 ops] + [9 more terms, 38616 ops]) - (-[375 ops] - [1904 ops] - [88 ops] - [180 ops] - [180 ops] + [9 more terms, 3061 ops])*(-[5055 ops] + [4903 ops] - [5059 ops])*1/[1820 ops] - (-[89 ops] - [437 ops] + [39 ops] - [437 ops] - [89 ops] + [9 more terms, 4683 ops])*(-[5055 ops] + [4985 ops])*1/[1820 ops] - (-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops])*1/[1820 ops]*(-[386 ops] + [1087 ops] - [449 ops] - [190 ops] - [399 ops] + [9 more terms, 3715 ops]) - (-[4252 ops] - [4281 ops] - [4281 ops] - [4252 ops] - [4755 ops] + [13 more terms, 57288 ops])*(-[1906 ops] - [430 ops] - [430 ops] - [177 ops] + [867 ops] + [9 more terms, 1976 ops])*1/[3375 ops]*1/[1820 ops])`
-/// - `base_wz+ = (-([41 ops] + [869 ops] - [375 ops] - [437 ops] - [92 ops] + [8 more terms, 2097 ops])*([3591 ops] - [4074 ops])*1/[1457 ops] - 1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*(-[430 ops] - [390 ops] - [40 ops] + [879 ops] - [40 ops] + [8 more terms, 2132 ops])*1/[1457 ops] - ([3129 ops] - [4074 ops] - [4078 ops])*(-[388 ops] - [437 ops] - [437 ops] - [388 ops] - [93 ops] + [8 more terms, 2138 ops])*1/[1457 ops] - (-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops])*(-[199 ops] - [449 ops] - [399 ops] - [449 ops] - [48 ops] + [8 more terms, 2721 ops])*1/[1457 ops] - (-[397 ops] - [461 ops] - [201 ops] + [1121 ops] - [46 ops] + [8 more terms, 2135 ops])*(-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops])*1/[1457 ops] + (-[162 ops] - [373 ops] - [74 ops] - [434 ops] - [373 ops] + [8 more terms, 2773 ops])*1/[1457 ops]) + ((-[4179 ops] + [4375 ops] - [4184 ops] - [4179 ops] - [4252 ops] + [8 more terms, 33814 ops])*1/[1457 ops] - (-[397 ops] - [461 ops] - [201 ops] + [1121 ops] - [46 ops] + [8 more terms, 2135 ops])*([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops])*1/[1457 ops] - (-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops])*(-[199 ops] - [449 ops] - [399 ops] - [449 ops] - [48 ops] + [8 more terms, 2721 ops])*1/[1457 ops] - (-[5055 ops] + [4903 ops] - [5059 ops])*(-[388 ops] - [437 ops] - [437 ops] - [388 ops] - [93 ops] + [8 more terms, 2138 ops])*1/[1457 ops] - (-[4252 ops] - [4281 ops] - [4281 ops] - [4252 ops] - [4755 ops] + [13 more terms, 57288 ops])*1/[3375 ops]*(-[430 ops] - [390 ops] - [40 ops] + [879 ops] - [40 ops] + [8 more terms, 2132 ops])*1/[1457 ops] - ([41 ops] + [869 ops] - [375 ops] - [437 ops] - [92 ops] + [8 more terms, 2097 ops])*(-[5055 ops] + [4985 ops])*1/[1457 ops])`
-/// - `u_FL_HAA+ = (([27 ops] + [80 ops] - [74 ops] + [21 ops] - [161 ops] + [5 more terms, 228 ops])*1/[99 ops] - 1/[99 ops]*(-[43 ops] - (973/5000)*[17 ops] - [97 ops] + [29 ops] - [45 ops])*(-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]) - ([2 ops] - [14 ops] - [25 ops] - [63 ops])*([3129 ops] - [4074 ops] - [4078 ops])*1/[99 ops] - (-[101 ops] + [18 ops] - [45 ops] + [29 ops] + [45 ops])*1/[99 ops]*(-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) - (-[28 ops] - [68 ops])*1/[3375 ops]*1/[99 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops]) + [2 more terms, 8177 ops]) + (-1/[99 ops]*(-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 + [30 ops] - [29 ops] + [27 ops] + [2 more terms, 91 ops]) - 1/[99 ops]*(-[43 ops] - (973/5000)*[17 ops] - [97 ops] + [29 ops] - [45 ops])*([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops]) + 1/[99 ops]*([132 ops] - [4220 ops] - [4252 ops] - [4212 ops]) - 1/[99 ops]*(-[5055 ops] + [4985 ops])*(-[14 ops] - (86740799087429/10000000000000000)*[1 ops] + [25 ops] - [63 ops]) - (-[101 ops] + [18 ops] - [45 ops] + [29 ops] + [45 ops])*1/[99 ops]*([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops]) + [2 more terms, 10124 ops])`
-/// - `u_FL_HFE+ = (-([16 ops] - [14 ops])*1/[14 ops]*([3591 ops] - [4074 ops]) - (-[40 ops] - (7/80)*[12 ops] + [11 ops] + [28 ops] - (973/5000)*[14 ops])*(-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops])*1/[14 ops] - ([7 ops] + [15 ops] + [13 ops] - [29 ops] + [8 ops])*(-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops])*1/[14 ops] + 1/[14 ops]*([13 ops] - [15 ops] + [48 ops] + [46 ops] + [15 ops] + [5 more terms, 151 ops]) - ([11 ops] - (973/5000)*[14 ops] - [28 ops] - [38 ops])*(-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops])*1/[14 ops] + [3 more terms, 12311 ops]) + (-(-[40 ops] - (7/80)*[12 ops] + [11 ops] + [28 ops] - (973/5000)*[14 ops])*([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops])*1/[14 ops] - (-[16 ops] + [14 ops])*(-[5055 ops] + [4903 ops] - [5059 ops])*1/[14 ops] - ([16 ops] - [14 ops])*(-[5055 ops] + [4985 ops])*1/[14 ops] - (-[5078 ops] - [5092 ops] + [4280 ops] - [5059 ops] - [5109 ops] + [2 more terms, 10124 ops])*1/[14 ops]*([7 ops] + [13 ops] - [25 ops] + [8 ops]) - ([11 ops] - (973/5000)*[14 ops] - [28 ops] - [38 ops])*1/[14 ops]*([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops]) + [3 more terms, 14387 ops])`
-/// - `u_FL_KFE+ = (-1/0.0005426192213171667*(-[4252 ops] - [4281 ops] - [4281 ops] - [4252 ops] - [4755 ops] + [13 more terms, 57288 ops])*1/[3375 ops]*([4 ops] - (38482516772413/10000000000000000)*[3 ops]) - 1/0.0005426192213171667*(-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops])*([6 ops] + [6 ops] + [12 ops] + [10 ops]) - 1/0.0005426192213171667*(-[22 ops] + [5 ops] - (973/5000)*[11 ops])*([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops]) - 1/0.0005426192213171667*([5 ops] - (7/80)*[9 ops] - (973/5000)*[11 ops] + [22 ops])*([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops]) - 1/0.0005426192213171667*(-[5109 ops] - [5067 ops] - [5059 ops] - [5129 ops] - [5092 ops] + [3 more terms, 14387 ops])*(0.0005426192213171667 + [2 ops]) + [4 more terms, 19480 ops]) + (1/0.0005426192213171667*([4 ops] + [4 ops])*sin(FL_HAA)*([3591 ops] - [4074 ops]) - 1/0.0005426192213171667*1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*([4 ops] - (38482516772413/10000000000000000)*[3 ops]) + ([25 ops] + [4 ops] + [38 ops] - [12 ops] + [21 ops] + [4 more terms, 63 ops])*1/0.0005426192213171667 - 1/0.0005426192213171667*([3129 ops] - [4074 ops] - [4078 ops])*([4 ops] + [4 ops])*cos(FL_HAA) - 1/0.0005426192213171667*(-[22 ops] + [5 ops] - (973/5000)*[11 ops])*(-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]) + [4 more terms, 16548 ops])`
-/// - `u_HR_HAA+ = (-1/[99 ops]*(-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops]) - (-[63 ops] - [14 ops] - [25 ops] - (86740799087429/10000000000000000)*[1 ops])*([3129 ops] - [4074 ops] - [4078 ops])*1/[99 ops] + 1/[99 ops]*([46 ops] + [21 ops] - [74 ops] + [61 ops] + [27 ops] + [5 more terms, 362 ops]) - 1/[99 ops]*(-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops])*([45 ops] - [101 ops] - [45 ops] - (973/5000)*[17 ops] + [29 ops]) - 1/[99 ops]*1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*(-[68 ops] - [28 ops]) + [2 more terms, 8191 ops]) + (-1/[99 ops]*([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops])*([45 ops] - [101 ops] - [45 ops] - (973/5000)*[17 ops] + [29 ops]) - 1/[99 ops]*(-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops]) - 1/[99 ops]*(-[4252 ops] - [4281 ops] - [4281 ops] - [4252 ops] - [4755 ops] + [13 more terms, 57288 ops])*1/[3375 ops]*(-[68 ops] - [28 ops]) - (-[63 ops] - [14 ops] - [25 ops] - (86740799087429/10000000000000000)*[1 ops])*1/[99 ops]*(-[5055 ops] + [4903 ops] - [5059 ops]) - ([25 ops] + [2 ops] - [14 ops] - [63 ops])*1/[99 ops]*(-[5055 ops] + [4985 ops]) + [2 more terms, 9374 ops])`
-/// - `u_HR_HFE+ = (-1/[14 ops]*(-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops])*(-[29 ops] - (7/80)*[14 ops] - (7/500)*[12 ops] + [7 ops] + [8 ops]) - ([28 ops] + [11 ops] + [15 ops] + [13 ops] - [40 ops])*1/[14 ops]*([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops]) - 1/[14 ops]*(-[5055 ops] + [4903 ops] - [5059 ops])*(-[16 ops] + [14 ops]) + 1/[14 ops]*(-[4217 ops] + [82 ops] - [4220 ops]) - ([6 ops] - [5 ops] - [14 ops])*(-[4252 ops] - [4281 ops] - [4281 ops] - [4252 ops] - [4755 ops] + [13 more terms, 57288 ops])*1/[3375 ops]*1/[14 ops] + [3 more terms, 15283 ops]) + (-([28 ops] + [11 ops] + [15 ops] + [13 ops] - [40 ops])*1/[14 ops]*(-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) - (-[4097 ops] - [4086 ops] + [262 ops] - [4128 ops] - [4074 ops] + [2 more terms, 8191 ops])*1/[14 ops]*(-[25 ops] - (7/500)*[12 ops] + [7 ops] + [8 ops]) - ([6 ops] - [5 ops] - [14 ops])*1/[3375 ops]*1/[14 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops]) + 1/[14 ops]*(-[15 ops] + [31 ops] + [15 ops] + [48 ops] + [27 ops] + [5 more terms, 152 ops]) - (-[14 ops] + [16 ops])*1/[14 ops]*([3591 ops] - [4074 ops]) + [3 more terms, 12297 ops])`
-/// - `u_HR_KFE+ = (1/0.0005426192213171667*([4 ops] - [12 ops] + [12 ops] + [21 ops] + [1 ops] + [4 more terms, 113 ops]) - 1/0.0005426192213171667*(-[4128 ops] - [4148 ops] - [4074 ops] + [155 ops] - [4078 ops] + [3 more terms, 12297 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*([12 ops] + [5 ops] + [10 ops] + [22 ops])*(-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) - 1/0.0005426192213171667*(-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[4097 ops] - [4086 ops] + [262 ops] - [4128 ops] - [4074 ops] + [2 more terms, 8191 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) + [4 more terms, 16355 ops]) + (-1/0.0005426192213171667*(-[4252 ops] - [4281 ops] - [4281 ops] - [4252 ops] - [4755 ops] + [13 more terms, 57288 ops])*1/[3375 ops]*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops]) - 1/0.0005426192213171667*(-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) + 1/0.0005426192213171667*([4 ops] + [4 ops])*(-[5055 ops] + [4985 ops])*sin(HR_HAA) - 1/0.0005426192213171667*(-[5078 ops] - [5109 ops] - [5067 ops] + [4251 ops] - [5055 ops] + [3 more terms, 15283 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*([12 ops] + [5 ops] - [22 ops])*([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops]) + [4 more terms, 19529 ops])`
-/// - `u_FR_KFE+ = -((-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]) + ([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops]))*([189 ops]*[256 ops]*[97 ops] - [98 ops]*[189 ops]*[256 ops] + [188 ops]*[256 ops]*[97 ops]) - ((-[5055 ops] + [4985 ops]) + ([3591 ops] - [4074 ops]))*(2*[261 ops] - [189 ops]*[256 ops]*[5 ops] + 2*[258 ops]) - (2*[258 ops] + [189 ops]*[256 ops]*[5 ops] - 2*[189 ops]*[256 ops]*[3 ops])*(([3129 ops] - [4074 ops] - [4078 ops]) + (-[5055 ops] + [4903 ops] - [5059 ops])) - ([188 ops]*[97 ops]*[256 ops] + [189 ops]*[256 ops]*[98 ops] - [189 ops]*[256 ops]*[97 ops])*((-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) + ([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops])) - ([5052 ops]*[3376 ops] + [3376 ops]*[4017 ops])*(-2*[189 ops]*[256 ops]*[3 ops] + [188 ops]*[256 ops]*[5 ops] + 2*[261 ops]) - ([97 ops]*[189 ops]*[256 ops] + [188 ops]*[256 ops]*[98 ops] - [189 ops]*[97 ops]*[256 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + (-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops]))`
-/// - `u_FR_HFE+ = -((-[5055 ops] + [4985 ops]) + ([3591 ops] - [4074 ops]))*(-2*[256 ops]*[3 ops]*[194 ops] - 2*[3 ops]*[195 ops]*[256 ops] + [256 ops]*[5 ops]*[195 ops]) - (-[195 ops]*[256 ops]*[98 ops] - [97 ops]*[256 ops]*[194 ops] + [256 ops]*[97 ops]*[195 ops])*((-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) + ([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops])) - (-[256 ops]*[5 ops]*[194 ops] - 2*[195 ops]*[256 ops]*[3 ops] + 2*[261 ops])*([5052 ops]*[3376 ops] + [3376 ops]*[4017 ops]) - ((-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]) + ([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops]))*(-[256 ops]*[97 ops]*[194 ops] - [195 ops]*[256 ops]*[97 ops] + [98 ops]*[256 ops]*[195 ops]) - (-2*[256 ops]*[3 ops]*[194 ops] - [195 ops]*[256 ops]*[5 ops] + 2*[261 ops])*(([3129 ops] - [4074 ops] - [4078 ops]) + (-[5055 ops] + [4903 ops] - [5059 ops])) - ([97 ops]*[256 ops]*[195 ops] - [97 ops]*[195 ops]*[256 ops] - [256 ops]*[98 ops]*[194 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + (-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops]))`
-/// - `u_FR_HAA+ = -(-[256 ops]*[195 ops]*[97 ops] + [195 ops]*[256 ops]*[98 ops] + [195 ops]*[97 ops]*[256 ops])*((-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) + ([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops])) - ((-[5055 ops] + [4985 ops]) + ([3591 ops] - [4074 ops]))*(2*[261 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[258 ops]) - (-2*[256 ops]*[195 ops]*[3 ops] + [195 ops]*[256 ops]*[5 ops] + 2*[261 ops])*([5052 ops]*[3376 ops] + [3376 ops]*[4017 ops]) - ([195 ops]*[256 ops]*[97 ops] + [195 ops]*[256 ops]*[97 ops] - [98 ops]*[256 ops]*[195 ops])*((-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]) + ([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops])) - ([195 ops]*[256 ops]*[98 ops] + [195 ops]*[97 ops]*[256 ops] - [97 ops]*[256 ops]*[195 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + (-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops])) - (([3129 ops] - [4074 ops] - [4078 ops]) + (-[5055 ops] + [4903 ops] - [5059 ops]))*(-2*[256 ops]*[3 ops]*[195 ops] + [195 ops]*[256 ops]*[5 ops] + 2*[258 ops])`
-/// - `u_HL_KFE+ = -((-[5055 ops] + [4985 ops]) + ([3591 ops] - [4074 ops]))*(-[189 ops]*[5 ops]*[256 ops] + 2*[261 ops] + 2*[258 ops]) - ((-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]) + ([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops]))*([189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] - [189 ops]*[98 ops]*[256 ops]) - (-2*[189 ops]*[3 ops]*[256 ops] + [188 ops]*[5 ops]*[256 ops] + 2*[261 ops])*([5052 ops]*[3376 ops] + [3376 ops]*[4017 ops]) - (([3129 ops] - [4074 ops] - [4078 ops]) + (-[5055 ops] + [4903 ops] - [5059 ops]))*(-2*[189 ops]*[3 ops]*[256 ops] + [189 ops]*[5 ops]*[256 ops] + 2*[258 ops]) - (-[189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] + [98 ops]*[189 ops]*[256 ops])*((-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) + ([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops])) - ([188 ops]*[98 ops]*[256 ops] - [189 ops]*[97 ops]*[256 ops] + [189 ops]*[97 ops]*[256 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + (-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops]))`
-/// - `u_HL_HFE+ = -((-[5055 ops] + [4985 ops]) + ([3591 ops] - [4074 ops]))*(-2*[3 ops]*[194 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops] - 2*[195 ops]*[3 ops]*[256 ops]) - (([3129 ops] - [4074 ops] - [4078 ops]) + (-[5055 ops] + [4903 ops] - [5059 ops]))*(2*[261 ops] - [195 ops]*[5 ops]*[256 ops] - 2*[3 ops]*[194 ops]*[256 ops]) - (-[97 ops]*[194 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [98 ops]*[195 ops]*[256 ops])*((-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) + ([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops])) - (-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] - [5 ops]*[194 ops]*[256 ops])*([5052 ops]*[3376 ops] + [3376 ops]*[4017 ops]) - ([195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops] - [98 ops]*[194 ops]*[256 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + (-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops])) - ([195 ops]*[98 ops]*[256 ops] - [97 ops]*[194 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops])*((-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]) + ([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops]))`
-/// - `u_HL_HAA+ = -([5052 ops]*[3376 ops] + [3376 ops]*[4017 ops])*(-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] + [195 ops]*[5 ops]*[256 ops]) - ([98 ops]*[195 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + (-[5055 ops] - [5059 ops] - [5067 ops] + [4824 ops])) - (([3129 ops] - [4074 ops] - [4078 ops]) + (-[5055 ops] + [4903 ops] - [5059 ops]))*(2*[258 ops] - 2*[195 ops]*[3 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops]) - (-[195 ops]*[5 ops]*[256 ops] + 2*[258 ops] + 2*[261 ops])*((-[5055 ops] + [4985 ops]) + ([3591 ops] - [4074 ops])) - ((-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]) + ([4754 ops] - [5067 ops] - [5059 ops] - [5078 ops] - [5055 ops]))*([97 ops]*[195 ops]*[256 ops] - [195 ops]*[98 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops]) - (-[195 ops]*[97 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops] + [98 ops]*[195 ops]*[256 ops])*((-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) + ([4686 ops] - [5092 ops] - [5078 ops] - [5067 ops] - [5055 ops] - [5059 ops]))`
+/// - `base_vx+ = (-[4250 ops]*[15 ops]*[23 ops] - [71 ops]*[100 ops]*[4279 ops] - [272 ops]*[4139 ops] - [4837 ops]*[2822 ops]*[2573 ops] - [4720 ops]*[2227 ops]*[2406 ops] + [13 more terms, 56190 ops])*1/(-[1625 ops] - [334 ops] - [3324 ops] - [2040 ops] - [2493 ops] + [13 more terms, 5609 ops]) + 1/(-[1625 ops] - [334 ops] - [3324 ops] - [2040 ops] - [2493 ops] + [13 more terms, 5609 ops])*(-[2301 ops]*[1956 ops]*[1821 ops] - [132 ops]*[272 ops] - [1 ops]*[9 ops]*[71 ops] - [23 ops]*[15 ops]*[145 ops] - [2227 ops]*[2406 ops]*[2681 ops] + [13 more terms, 12223 ops])`
+/// - `base_vy+ = (-(-[50 ops] - [395 ops] - [3202 ops] - [355 ops] + [19 ops] + [12 more terms, 9265 ops])*(-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*1/[3375 ops]*1/[2960 ops] + (-[4140 ops] - [4252 ops] + [4359 ops] - [4140 ops] - [4252 ops] + [12 more terms, 52341 ops])*1/[2960 ops]) + ((-[2153 ops] - [3448 ops] + [75 ops] - [338 ops] - [399 ops] + [12 more terms, 8106 ops])*1/[2960 ops] - (-[50 ops] - [395 ops] - [3202 ops] - [355 ops] + [19 ops] + [12 more terms, 9265 ops])*1/[3375 ops]*1/[2960 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops]))`
+/// - `base_vz+ = (-(-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*(-[344 ops] - [19 ops] - [1794 ops] - [50 ops] - [19 ops] + [11 more terms, 7847 ops])*1/[3375 ops]*1/[2572 ops] - (-[5078 ops] + [4973 ops])*(-[1808 ops] - [353 ops] - [340 ops] - [340 ops] - [137 ops] + [11 more terms, 7104 ops])*1/[2572 ops] + (-[4722 ops] - [4140 ops] - [4281 ops] - [4252 ops] - [4221 ops] + [11 more terms, 47013 ops])*1/[2572 ops]) + ((-[349 ops] - [399 ops] - [2152 ops] - [160 ops] - [275 ops] + [11 more terms, 7734 ops])*1/[2572 ops] - (-[344 ops] - [19 ops] - [1794 ops] - [50 ops] - [19 ops] + [11 more terms, 7847 ops])*1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*1/[2572 ops] - (-[1808 ops] - [353 ops] - [340 ops] - [340 ops] - [137 ops] + [11 more terms, 7104 ops])*([3591 ops] - [4074 ops])*1/[2572 ops])`
+/// - `base_wx+ = (-1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*1/[2226 ops]*(-[430 ops] - [32 ops] - [148 ops] - [430 ops] - [75 ops] + [10 more terms, 6827 ops]) - (-[388 ops] - [28 ops] - [2369 ops] - [68 ops] - [437 ops] + [10 more terms, 4678 ops])*([3129 ops] - [4074 ops] - [4078 ops])*1/[2226 ops] - (-[437 ops] + [29 ops] + [29 ops] - [149 ops] - [70 ops] + [10 more terms, 7282 ops])*1/[2226 ops]*([3591 ops] - [4074 ops]) + 1/[2226 ops]*(-[434 ops] - [384 ops] - [373 ops] - [2578 ops] - [279 ops] + [10 more terms, 4714 ops])) + (([4317 ops] - [4140 ops] - [4281 ops] - [4140 ops] - [4220 ops] + [10 more terms, 42779 ops])*1/[2226 ops] - (-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*1/[3375 ops]*1/[2226 ops]*(-[430 ops] - [32 ops] - [148 ops] - [430 ops] - [75 ops] + [10 more terms, 6827 ops]) - (-[437 ops] + [29 ops] + [29 ops] - [149 ops] - [70 ops] + [10 more terms, 7282 ops])*(-[5078 ops] + [4973 ops])*1/[2226 ops] - (-[5078 ops] - [5082 ops] + [4838 ops])*(-[388 ops] - [28 ops] - [2369 ops] - [68 ops] - [437 ops] + [10 more terms, 4678 ops])*1/[2226 ops])`
+/// - `base_wy+ = (-([4721 ops] - [5078 ops] - [5082 ops] - [5090 ops])*1/[1820 ops]*(-[386 ops] + [1087 ops] - [449 ops] - [190 ops] - [399 ops] + [9 more terms, 3715 ops]) - (-[5078 ops] - [5082 ops] + [4838 ops])*(-[375 ops] - [1904 ops] - [88 ops] - [180 ops] - [180 ops] + [9 more terms, 3061 ops])*1/[1820 ops] - (-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*(-[1906 ops] - [430 ops] - [430 ops] - [177 ops] + [867 ops] + [9 more terms, 1976 ops])*1/[3375 ops]*1/[1820 ops] - (-[5078 ops] + [4973 ops])*(-[89 ops] - [437 ops] + [39 ops] - [437 ops] - [89 ops] + [9 more terms, 4683 ops])*1/[1820 ops] + 1/[1820 ops]*(-[4252 ops] - [4220 ops] - [4567 ops] - [4220 ops] - [4140 ops] + [9 more terms, 37828 ops])) + (-(-[89 ops] - [437 ops] + [39 ops] - [437 ops] - [89 ops] + [9 more terms, 4683 ops])*1/[1820 ops]*([3591 ops] - [4074 ops]) + (-[276 ops] - [373 ops] - [74 ops] - [434 ops] - [161 ops] + [9 more terms, 5011 ops])*1/[1820 ops] - ([3129 ops] - [4074 ops] - [4078 ops])*(-[375 ops] - [1904 ops] - [88 ops] - [180 ops] - [180 ops] + [9 more terms, 3061 ops])*1/[1820 ops] - (-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops])*1/[1820 ops]*(-[386 ops] + [1087 ops] - [449 ops] - [190 ops] - [399 ops] + [9 more terms, 3715 ops]) - (-[1906 ops] - [430 ops] - [430 ops] - [177 ops] + [867 ops] + [9 more terms, 1976 ops])*1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*1/[1820 ops])`
+/// - `base_wz+ = (-(-[5078 ops] - [5082 ops] + [4838 ops])*(-[388 ops] - [437 ops] - [437 ops] - [388 ops] - [93 ops] + [8 more terms, 2138 ops])*1/[1457 ops] - ([4721 ops] - [5078 ops] - [5082 ops] - [5090 ops])*(-[199 ops] - [449 ops] - [399 ops] - [449 ops] - [48 ops] + [8 more terms, 2721 ops])*1/[1457 ops] + ([4293 ops] - [4140 ops] - [4252 ops] - [4220 ops] - [4140 ops] + [8 more terms, 33602 ops])*1/[1457 ops] - (-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*1/[3375 ops]*(-[430 ops] - [390 ops] - [40 ops] + [879 ops] - [40 ops] + [8 more terms, 2132 ops])*1/[1457 ops] - (-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops])*(-[397 ops] - [461 ops] - [201 ops] + [1121 ops] - [46 ops] + [8 more terms, 2135 ops])*1/[1457 ops] - (-[5078 ops] + [4973 ops])*([41 ops] + [869 ops] - [375 ops] - [437 ops] - [92 ops] + [8 more terms, 2097 ops])*1/[1457 ops]) + (-([41 ops] + [869 ops] - [375 ops] - [437 ops] - [92 ops] + [8 more terms, 2097 ops])*([3591 ops] - [4074 ops])*1/[1457 ops] - 1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*(-[430 ops] - [390 ops] - [40 ops] + [879 ops] - [40 ops] + [8 more terms, 2132 ops])*1/[1457 ops] - ([3129 ops] - [4074 ops] - [4078 ops])*(-[388 ops] - [437 ops] - [437 ops] - [388 ops] - [93 ops] + [8 more terms, 2138 ops])*1/[1457 ops] - (-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops])*(-[199 ops] - [449 ops] - [399 ops] - [449 ops] - [48 ops] + [8 more terms, 2721 ops])*1/[1457 ops] - (-[397 ops] - [461 ops] - [201 ops] + [1121 ops] - [46 ops] + [8 more terms, 2135 ops])*(-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops])*1/[1457 ops] + (-[162 ops] - [373 ops] - [74 ops] - [434 ops] - [373 ops] + [8 more terms, 2773 ops])*1/[1457 ops])`
+/// - `u_FL_HAA+ = (([27 ops] + [80 ops] - [74 ops] + [21 ops] - [161 ops] + [5 more terms, 228 ops])*1/[99 ops] - 1/[99 ops]*(-[43 ops] - (973/5000)*[17 ops] - [97 ops] + [29 ops] - [45 ops])*(-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]) - ([2 ops] - [14 ops] - [25 ops] - [63 ops])*([3129 ops] - [4074 ops] - [4078 ops])*1/[99 ops] - (-[101 ops] + [18 ops] - [45 ops] + [29 ops] + [45 ops])*1/[99 ops]*(-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) - (-[28 ops] - [68 ops])*1/[3375 ops]*1/[99 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops]) + [2 more terms, 8177 ops]) + (-1/[99 ops]*([4721 ops] - [5078 ops] - [5082 ops] - [5090 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 + [30 ops] - [29 ops] + [27 ops] + [2 more terms, 91 ops]) + 1/[99 ops]*([132 ops] - [4220 ops] - [4252 ops] - [4212 ops]) - (-[5078 ops] - [5082 ops] + [4838 ops])*([2 ops] - [14 ops] - [25 ops] - [63 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*1/[3375 ops]*1/[99 ops] - (-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops])*1/[99 ops]*(-[43 ops] - (973/5000)*[17 ops] - [97 ops] + [29 ops] - [45 ops]) + [2 more terms, 10216 ops])`
+/// - `u_FL_HFE+ = (-([16 ops] - [14 ops])*1/[14 ops]*([3591 ops] - [4074 ops]) - (-[40 ops] - (7/80)*[12 ops] + [11 ops] + [28 ops] - (973/5000)*[14 ops])*(-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops])*1/[14 ops] - ([7 ops] + [15 ops] + [13 ops] - [29 ops] + [8 ops])*(-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops])*1/[14 ops] + 1/[14 ops]*([13 ops] - [15 ops] + [48 ops] + [46 ops] + [15 ops] + [5 more terms, 151 ops]) - ([11 ops] - (973/5000)*[14 ops] - [28 ops] - [38 ops])*(-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops])*1/[14 ops] + [3 more terms, 12311 ops]) + (-(-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*1/[3375 ops]*1/[14 ops]*(-[5 ops] + [6 ops] - [14 ops]) - 1/[14 ops]*([7 ops] + [13 ops] - [25 ops] + [8 ops])*(-[5101 ops] + [4280 ops] - [5090 ops] - [5078 ops] - [5115 ops] + [2 more terms, 10216 ops]) - ([16 ops] - [14 ops])*(-[5078 ops] + [4973 ops])*1/[14 ops] - (-[40 ops] - (7/80)*[12 ops] + [11 ops] + [28 ops] - (973/5000)*[14 ops])*(-[5090 ops] - [5101 ops] + [4566 ops] - [5078 ops] - [5115 ops] - [5082 ops])*1/[14 ops] - (-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops])*([11 ops] - (973/5000)*[14 ops] - [28 ops] - [38 ops])*1/[14 ops] + [3 more terms, 14445 ops])`
+/// - `u_FL_KFE+ = (-1/0.0005426192213171667*([6 ops] + [6 ops] + [10 ops])*(-[5101 ops] + [4280 ops] - [5090 ops] - [5078 ops] - [5115 ops] + [2 more terms, 10216 ops]) - (-[5078 ops] - [5082 ops] + [4838 ops])*1/0.0005426192213171667*([4 ops] + [4 ops])*cos(FL_HAA) + 1/0.0005426192213171667*([71 ops] - [4217 ops]) - 1/0.0005426192213171667*(-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*1/[3375 ops]*([4 ops] - (38482516772413/10000000000000000)*[3 ops]) + 1/0.0005426192213171667*(-[5078 ops] + [4973 ops])*([4 ops] + [4 ops])*sin(FL_HAA) + [4 more terms, 20527 ops]) + (1/0.0005426192213171667*([4 ops] + [4 ops])*sin(FL_HAA)*([3591 ops] - [4074 ops]) - 1/0.0005426192213171667*1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*([4 ops] - (38482516772413/10000000000000000)*[3 ops]) + ([25 ops] + [4 ops] + [38 ops] - [12 ops] + [21 ops] + [4 more terms, 63 ops])*1/0.0005426192213171667 - 1/0.0005426192213171667*([3129 ops] - [4074 ops] - [4078 ops])*([4 ops] + [4 ops])*cos(FL_HAA) - 1/0.0005426192213171667*(-[22 ops] + [5 ops] - (973/5000)*[11 ops])*(-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]) + [4 more terms, 16548 ops])`
+/// - `u_HR_HAA+ = (-1/[99 ops]*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*([4721 ops] - [5078 ops] - [5082 ops] - [5090 ops]) - 1/[99 ops]*(-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*1/[3375 ops]*(-[68 ops] - [28 ops]) - ([25 ops] + [2 ops] - [14 ops] - [63 ops])*1/[99 ops]*(-[5078 ops] + [4973 ops]) - 1/[99 ops]*(-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops])*([18 ops] - [43 ops] + [29 ops] - [45 ops] - [97 ops]) - 1/[99 ops]*(-[5090 ops] - [5101 ops] + [4566 ops] - [5078 ops] - [5115 ops] - [5082 ops])*([45 ops] - [101 ops] - [45 ops] - (973/5000)*[17 ops] + [29 ops]) + [2 more terms, 9372 ops]) + (-1/[99 ops]*(-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops]) - (-[63 ops] - [14 ops] - [25 ops] - (86740799087429/10000000000000000)*[1 ops])*([3129 ops] - [4074 ops] - [4078 ops])*1/[99 ops] + 1/[99 ops]*([46 ops] + [21 ops] - [74 ops] + [61 ops] + [27 ops] + [5 more terms, 362 ops]) - 1/[99 ops]*(-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops])*([45 ops] - [101 ops] - [45 ops] - (973/5000)*[17 ops] + [29 ops]) - 1/[99 ops]*1/[3375 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops])*(-[68 ops] - [28 ops]) + [2 more terms, 8191 ops])`
+/// - `u_HR_HFE+ = (-([6 ops] - [5 ops] - [14 ops])*(-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*1/[3375 ops]*1/[14 ops] - (-[5078 ops] - [5082 ops] + [4838 ops])*1/[14 ops]*(-[16 ops] + [14 ops]) - ([11 ops] - [28 ops] - [38 ops] + [15 ops])*(-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops])*1/[14 ops] + 1/[14 ops]*(-[4217 ops] + [82 ops] - [4220 ops]) - (-[14 ops] + [16 ops])*(-[5078 ops] + [4973 ops])*1/[14 ops] + [3 more terms, 15388 ops]) + (-([28 ops] + [11 ops] + [15 ops] + [13 ops] - [40 ops])*1/[14 ops]*(-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) - (-[4097 ops] - [4086 ops] + [262 ops] - [4128 ops] - [4074 ops] + [2 more terms, 8191 ops])*1/[14 ops]*(-[25 ops] - (7/500)*[12 ops] + [7 ops] + [8 ops]) - ([6 ops] - [5 ops] - [14 ops])*1/[3375 ops]*1/[14 ops]*(-[2548 ops] - [399 ops] - [74 ops] - [160 ops] - [2978 ops] + [13 more terms, 12223 ops]) + 1/[14 ops]*(-[15 ops] + [31 ops] + [15 ops] + [48 ops] + [27 ops] + [5 more terms, 152 ops]) - (-[14 ops] + [16 ops])*1/[14 ops]*([3591 ops] - [4074 ops]) + [3 more terms, 12297 ops])`
+/// - `u_HR_KFE+ = (-1/0.0005426192213171667*([12 ops] + [5 ops] + [10 ops] + [22 ops])*(-[5090 ops] - [5101 ops] + [4566 ops] - [5078 ops] - [5115 ops] - [5082 ops]) - (-[5101 ops] - [5078 ops] - [5082 ops] - [5115 ops] - [5132 ops] + [2 more terms, 9372 ops])*1/0.0005426192213171667*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) + 1/0.0005426192213171667*(-[5078 ops] + [4973 ops])*([4 ops] + [4 ops])*sin(HR_HAA) - (-[5078 ops] - [5082 ops] + [4838 ops])*1/0.0005426192213171667*([4 ops] + [4 ops])*cos(HR_HAA) - 1/0.0005426192213171667*(-[4252 ops] - [4281 ops] - [4140 ops] - [4839 ops] - [4722 ops] + [13 more terms, 56190 ops])*1/[3375 ops]*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops]) + [4 more terms, 19614 ops]) + (1/0.0005426192213171667*([4 ops] - [12 ops] + [12 ops] + [21 ops] + [1 ops] + [4 more terms, 113 ops]) - 1/0.0005426192213171667*(-[4128 ops] - [4148 ops] - [4074 ops] + [155 ops] - [4078 ops] + [3 more terms, 12297 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*([12 ops] + [5 ops] + [10 ops] + [22 ops])*(-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]) - 1/0.0005426192213171667*(-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[4097 ops] - [4086 ops] + [262 ops] - [4128 ops] - [4074 ops] + [2 more terms, 8191 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) + [4 more terms, 16355 ops])`
+/// - `u_FR_KFE+ = -((-[5078 ops] - [5082 ops] + [4838 ops]) + ([3129 ops] - [4074 ops] - [4078 ops]))*(2*[258 ops] + [189 ops]*[256 ops]*[5 ops] - 2*[189 ops]*[256 ops]*[3 ops]) - ((-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops]) + (-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]))*([189 ops]*[256 ops]*[97 ops] - [98 ops]*[189 ops]*[256 ops] + [188 ops]*[256 ops]*[97 ops]) - ([97 ops]*[189 ops]*[256 ops] + [188 ops]*[256 ops]*[98 ops] - [189 ops]*[97 ops]*[256 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + ([4721 ops] - [5078 ops] - [5082 ops] - [5090 ops])) - ((-[5090 ops] - [5101 ops] + [4566 ops] - [5078 ops] - [5115 ops] - [5082 ops]) + (-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]))*([188 ops]*[97 ops]*[256 ops] + [189 ops]*[256 ops]*[98 ops] - [189 ops]*[256 ops]*[97 ops]) - ((-[5078 ops] + [4973 ops]) + ([3591 ops] - [4074 ops]))*(2*[261 ops] - [189 ops]*[256 ops]*[5 ops] + 2*[258 ops]) - (-2*[189 ops]*[256 ops]*[3 ops] + [188 ops]*[256 ops]*[5 ops] + 2*[261 ops])*([5075 ops]*[3376 ops] + [3376 ops]*[4017 ops])`
+/// - `u_FR_HFE+ = -(-[256 ops]*[5 ops]*[194 ops] - 2*[195 ops]*[256 ops]*[3 ops] + 2*[261 ops])*([5075 ops]*[3376 ops] + [3376 ops]*[4017 ops]) - ([97 ops]*[256 ops]*[195 ops] - [97 ops]*[195 ops]*[256 ops] - [256 ops]*[98 ops]*[194 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + ([4721 ops] - [5078 ops] - [5082 ops] - [5090 ops])) - ((-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops]) + (-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]))*(-[256 ops]*[97 ops]*[194 ops] - [195 ops]*[256 ops]*[97 ops] + [98 ops]*[256 ops]*[195 ops]) - ((-[5090 ops] - [5101 ops] + [4566 ops] - [5078 ops] - [5115 ops] - [5082 ops]) + (-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]))*(-[195 ops]*[256 ops]*[98 ops] - [97 ops]*[256 ops]*[194 ops] + [256 ops]*[97 ops]*[195 ops]) - ((-[5078 ops] + [4973 ops]) + ([3591 ops] - [4074 ops]))*(-2*[256 ops]*[3 ops]*[194 ops] - 2*[3 ops]*[195 ops]*[256 ops] + [256 ops]*[5 ops]*[195 ops]) - ((-[5078 ops] - [5082 ops] + [4838 ops]) + ([3129 ops] - [4074 ops] - [4078 ops]))*(-2*[256 ops]*[3 ops]*[194 ops] - [195 ops]*[256 ops]*[5 ops] + 2*[261 ops])`
+/// - `u_FR_HAA+ = -((-[5078 ops] - [5082 ops] + [4838 ops]) + ([3129 ops] - [4074 ops] - [4078 ops]))*(-2*[256 ops]*[3 ops]*[195 ops] + [195 ops]*[256 ops]*[5 ops] + 2*[258 ops]) - ([195 ops]*[256 ops]*[98 ops] + [195 ops]*[97 ops]*[256 ops] - [97 ops]*[256 ops]*[195 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + ([4721 ops] - [5078 ops] - [5082 ops] - [5090 ops])) - ((-[5078 ops] + [4973 ops]) + ([3591 ops] - [4074 ops]))*(2*[261 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[258 ops]) - ([195 ops]*[256 ops]*[97 ops] + [195 ops]*[256 ops]*[97 ops] - [98 ops]*[256 ops]*[195 ops])*((-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops]) + (-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops])) - (-[256 ops]*[195 ops]*[97 ops] + [195 ops]*[256 ops]*[98 ops] + [195 ops]*[97 ops]*[256 ops])*((-[5090 ops] - [5101 ops] + [4566 ops] - [5078 ops] - [5115 ops] - [5082 ops]) + (-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops])) - (-2*[256 ops]*[195 ops]*[3 ops] + [195 ops]*[256 ops]*[5 ops] + 2*[261 ops])*([5075 ops]*[3376 ops] + [3376 ops]*[4017 ops])`
+/// - `u_HL_KFE+ = -(-[189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] + [98 ops]*[189 ops]*[256 ops])*((-[5090 ops] - [5101 ops] + [4566 ops] - [5078 ops] - [5115 ops] - [5082 ops]) + (-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops])) - (-2*[189 ops]*[3 ops]*[256 ops] + [188 ops]*[5 ops]*[256 ops] + 2*[261 ops])*([5075 ops]*[3376 ops] + [3376 ops]*[4017 ops]) - ((-[5078 ops] + [4973 ops]) + ([3591 ops] - [4074 ops]))*(-[189 ops]*[5 ops]*[256 ops] + 2*[261 ops] + 2*[258 ops]) - ((-[5078 ops] - [5082 ops] + [4838 ops]) + ([3129 ops] - [4074 ops] - [4078 ops]))*(-2*[189 ops]*[3 ops]*[256 ops] + [189 ops]*[5 ops]*[256 ops] + 2*[258 ops]) - ([188 ops]*[98 ops]*[256 ops] - [189 ops]*[97 ops]*[256 ops] + [189 ops]*[97 ops]*[256 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + ([4721 ops] - [5078 ops] - [5082 ops] - [5090 ops])) - ((-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops]) + (-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]))*([189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] - [189 ops]*[98 ops]*[256 ops])`
+/// - `u_HL_HFE+ = -(-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] - [5 ops]*[194 ops]*[256 ops])*([5075 ops]*[3376 ops] + [3376 ops]*[4017 ops]) - ([195 ops]*[98 ops]*[256 ops] - [97 ops]*[194 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops])*((-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops]) + (-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops])) - ([195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops] - [98 ops]*[194 ops]*[256 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + ([4721 ops] - [5078 ops] - [5082 ops] - [5090 ops])) - ((-[5078 ops] - [5082 ops] + [4838 ops]) + ([3129 ops] - [4074 ops] - [4078 ops]))*(2*[261 ops] - [195 ops]*[5 ops]*[256 ops] - 2*[3 ops]*[194 ops]*[256 ops]) - ((-[5078 ops] + [4973 ops]) + ([3591 ops] - [4074 ops]))*(-2*[3 ops]*[194 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops] - 2*[195 ops]*[3 ops]*[256 ops]) - (-[97 ops]*[194 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [98 ops]*[195 ops]*[256 ops])*((-[5090 ops] - [5101 ops] + [4566 ops] - [5078 ops] - [5115 ops] - [5082 ops]) + (-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops]))`
+/// - `u_HL_HAA+ = -(-[195 ops]*[97 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops] + [98 ops]*[195 ops]*[256 ops])*((-[5090 ops] - [5101 ops] + [4566 ops] - [5078 ops] - [5115 ops] - [5082 ops]) + (-[4078 ops] - [4074 ops] - [4086 ops] - [4097 ops] - [4111 ops] + [1988 ops])) - (-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] + [195 ops]*[5 ops]*[256 ops])*([5075 ops]*[3376 ops] + [3376 ops]*[4017 ops]) - ((-[5078 ops] - [5082 ops] + [4838 ops]) + ([3129 ops] - [4074 ops] - [4078 ops]))*(2*[258 ops] - 2*[195 ops]*[3 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops]) - ((-[5078 ops] + [4973 ops]) + ([3591 ops] - [4074 ops]))*(-[195 ops]*[5 ops]*[256 ops] + 2*[258 ops] + 2*[261 ops]) - ((-[5101 ops] - [5090 ops] - [5078 ops] - [5082 ops] + [4636 ops]) + (-[4078 ops] + [2348 ops] - [4086 ops] - [4097 ops] - [4074 ops]))*([97 ops]*[195 ops]*[256 ops] - [195 ops]*[98 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops]) - ([98 ops]*[195 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops])*((-[4074 ops] - [4086 ops] - [4078 ops] + [2731 ops]) + ([4721 ops] - [5078 ops] - [5082 ops] - [5090 ops]))`
 ///
 /// # Arguments
 /// - `t`: time
@@ -10405,496 +10347,511 @@ pub fn impact(
     let _k647 = _k439 - _k423 * _k438 + _k442 + _k446 + _k451;
     let _k648 = _k638 * _k133 - _k636 * _k135 + _k637 * _k134;
     let _k649 = -(_k431 * _k61) - _k19 * _k591 - _k630 * _k50 + _k43;
-    let _k650 = -(_k477 * _k626) - _k494 * _k327 + _k481 - 0.0005426192213171667 * _k492;
-    let _k651 = _k486 * _k642 + _k490 * _k640 - _k641 * _k489;
-    let _k652 = -(_k641 * _k393) + _k642 * _k390 + _k394 * _k640;
-    let _k653 = -(_k492 * _k327) + _k320 - _k333 * _k626 - _k330 * _k494;
-    let _k654 = _k606 + _k607 + _k608 - _k423 * _k593 - _k647 * _k596;
-    let _k655 = _k162 * _k229;
-    let _k656 = -(_k627 * _k636) + _k638 * _k629 + _k637 * _k628;
-    let _k657 = -(_k524 * _k591) - 0.0005426192213171667 * _k630 - _k431 * _k50 + _k526;
-    let _k658 = -(_k192 * _k645) + _k240 + _k241 - _k161 * _k655 + _k242;
-    let _k659 = -(_k635 * _k639) - _k643 * _k644 - _k646 * _k397 - _k423 * _k427
-        - _k647 * _k476 - _k648 * _k649
-        + (-(_k329 * _k494) - _k60 * _k431 + _k582 - _k586 * _k591 - _k621 * _k626
-            - _k630 * _k632 - _k484 * _k492) - _k650 * _k651 - _k652 * _k653
-        - _k599 * _k654 - _k228 * _k655 - _k656 * _k657 - _k399 * _k658;
-    let _k660 = _k162 * _k423;
-    let _k661 = _k597 * _k654;
-    let _k662 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+    let _k650 = -(_k329 * _k494) - _k60 * _k431 + _k582 - _k586 * _k591 - _k621 * _k626
+        - _k630 * _k632 - _k484 * _k492;
+    let _k651 = -(_k477 * _k626) - _k494 * _k327 + _k481 - 0.0005426192213171667 * _k492;
+    let _k652 = _k486 * _k642 + _k490 * _k640 - _k641 * _k489;
+    let _k653 = -(_k641 * _k393) + _k642 * _k390 + _k394 * _k640;
+    let _k654 = -(_k492 * _k327) + _k320 - _k333 * _k626 - _k330 * _k494;
+    let _k655 = _k606 + _k607 + _k608 - _k423 * _k593 - _k647 * _k596;
+    let _k656 = _k162 * _k229;
+    let _k657 = -(_k627 * _k636) + _k638 * _k629 + _k637 * _k628;
+    let _k658 = -(_k524 * _k591) - 0.0005426192213171667 * _k630 - _k431 * _k50 + _k526;
+    let _k659 = -(_k192 * _k645) + _k240 + _k241 - _k161 * _k656 + _k242;
+    let _k660 = -(_k635 * _k639) - _k643 * _k644 - _k646 * _k397 - _k423 * _k427
+        - _k647 * _k476 - _k648 * _k649 + _k650 - _k651 * _k652 - _k653 * _k654
+        - _k599 * _k655 - _k228 * _k656 - _k657 * _k658 - _k399 * _k659;
+    let _k661 = _k162 * _k423;
+    let _k662 = _k329 - _k652 * _k327 - _k643 * _k333 - _k653 * _k330;
+    let _k663 = _k597 * _k655;
+    let _k664 = -(_k643 * _k531) + _k621 - _k653 * _k333 - _k652 * _k477;
+    let _k665 = -(_k524 * _k657) - _k648 * _k19 + _k586 - _k639 * _k575;
+    let _k666 = _k484 - _k653 * _k327 - 0.0005426192213171667 * _k652 - _k643 * _k477;
+    let _k667 = _k60 - _k639 * _k19 - _k648 * _k61 - _k50 * _k657;
+    let _k668 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
         + 0.0152379451915677 + 0.02476124 + _k544 + (_k556 * _k414 + _k457) * _k414
         + (_k554 * _k413 + _k446) * _k413 + _k553 + _k21 * (_k561 * _k21 + _k566)
         + (_k263 + _k549 * _k199) * _k199 + _k20 * (_k560 + _k20 * _k568)
         + (_k551 * _k292 + _k546) * _k292 + _k564 + _k565
         + (_k250 + _k572 * _k198) * _k198) + (_k293 * (_k529 + _k293 * _k545));
-    let _k663 = _k647 * _k475;
-    let _k664 = _k197 * _k658;
-    let _k665 = 1.0
-        / (-(_k423 * _k660)
-            - _k652 * (_k329 - _k651 * _k327 - _k643 * _k333 - _k652 * _k330)
-            - _k661 * _k654
-            - _k643 * (-(_k643 * _k531) + _k621 - _k652 * _k333 - _k651 * _k477)
-            - _k639 * (-(_k524 * _k656) - _k648 * _k19 + _k586 - _k639 * _k575)
-            - _k651
-                * (_k484 - _k652 * _k327 - 0.0005426192213171667 * _k651 - _k643 * _k477)
-            - _k648 * (_k60 - _k639 * _k19 - _k648 * _k61 - _k50 * _k656)
-            + (-(_k632 * _k656) + _k662 - _k643 * _k621 - _k639 * _k586 - _k652 * _k329
-                - _k484 * _k651 - _k60 * _k648) - _k663 * _k647
-            - (_k632 - _k648 * _k50 - _k639 * _k524 - 0.0005426192213171667 * _k656)
-                * _k656 - _k658 * _k664 - _k646 * _k645 - _k229 * _k655);
-    let _k666 = _k659 * _k665;
-    let _k667 = _k500 * _k199 + _k21 * _k502 - 0.1946 * _k579 + _k608 + _k517 * _k414
+    let _k669 = -(_k632 * _k657) + _k668 - _k643 * _k621 - _k639 * _k586 - _k653 * _k329
+        - _k484 * _k652 - _k60 * _k648;
+    let _k670 = _k647 * _k475;
+    let _k671 = _k632 - _k648 * _k50 - _k639 * _k524 - 0.0005426192213171667 * _k657;
+    let _k672 = _k197 * _k659;
+    let _k673 = 1.0
+        / (-(_k423 * _k661) - _k653 * _k662 - _k663 * _k655 - _k643 * _k664
+            - _k639 * _k665 - _k652 * _k666 - _k648 * _k667 + _k669 - _k670 * _k647
+            - _k671 * _k657 - _k659 * _k672 - _k646 * _k645 - _k229 * _k656);
+    let _k674 = _k660 * _k673;
+    let _k675 = _k500 * _k199 + _k21 * _k502 - 0.1946 * _k579 + _k608 + _k517 * _k414
         + 0.1946 * _k578 + 0.1946 * _k580 + _k328 + _k242 - 0.1946 * _k581
         + _k519 * _k293 + _k59;
-    let _k668 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+    let _k676 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
         + _k209 + _k22 + _k294 + _k496 + _k210 + _k298 + _k497 + _k24;
-    let _k669 = (u_FR_KFE * _k484 + u_HR_KFE * _k229 + u_FR_HFE * _k621
-        + u_FL_HFE * _k452 + u_HL_HFE * _k586 + base_wx * _k667 + u_FL_KFE * _k423
-        + base_wz * _k662 + u_HR_HAA * _k243 + u_HR_HFE * _k255 - base_vx * _k668
+    let _k677 = (u_FR_KFE * _k484 + u_HR_KFE * _k229 + u_FR_HFE * _k621
+        + u_FL_HFE * _k452 + u_HL_HFE * _k586 + base_wx * _k675 + u_FL_KFE * _k423
+        + base_wz * _k668 + u_HR_HAA * _k243 + u_HR_HFE * _k255 - base_vx * _k676
         + base_vy * _k521 + u_FL_HAA * _k609 + u_HL_HAA * _k60 + base_wy * _k582
         + u_HL_KFE * _k632) + (u_FR_HAA * _k329);
-    let _k670 = -(_k334 * _k652) - _k268 * _k646 - _k62 * _k648 - _k661 * _k617 + _k669
-        - _k643 * _k622 - _k651 * _k485 - _k473 * _k663 - _k639 * _k587 - _k655 * _k230
-        - _k426 * _k660 - _k272 * _k664 - _k634 * _k656;
-    let _k671 = -(_k399 * _k272) - _k426 * _k427 - _k62 * _k431 - _k473 * _k476
+    let _k678 = -(_k334 * _k653) - _k268 * _k646 - _k62 * _k648 - _k663 * _k617 + _k677
+        - _k643 * _k622 - _k652 * _k485 - _k473 * _k670 - _k639 * _k587 - _k656 * _k230
+        - _k426 * _k661 - _k272 * _k672 - _k634 * _k657;
+    let _k679 = -(_k399 * _k272) - _k426 * _k427 - _k62 * _k431 - _k473 * _k476
         - _k485 * _k492 - _k493 * _k230 - _k334 * _k494 + _k583 - _k587 * _k591
-        - _k599 * _k617 - _k268 * _k618 - _k622 * _k626 - _k630 * _k634 - _k666 * _k670;
-    let _k672 = _k357 * _k486 + _k490 * _k395 - _k392 * _k489;
-    let _k673 = _k144 * _k588 - _k590 * _k145 - _k141 * _k589;
-    let _k674 = -(_k627 * _k144) + _k141 * _k629 + _k145 * _k628;
-    let _k675 = _k392 * _k623 - _k624 * _k395 - _k357 * _k625;
-    let _k676 = -(_k330 * _k396) - _k672 * _k327 + _k301 - _k675 * _k333;
-    let _k677 = -(_k146 * _k19) - _k674 * _k524 - _k673 * _k575 + _k584;
-    let _k678 = _k162 * _k417;
-    let _k679 = _k464 + _k465 + _k466 - _k419 * _k678 + _k467;
-    let _k680 = _k475 * _k679;
-    let _k681 = 0.0001647932655248012 + 4.5093845e-5 - _k424 * _k678 + _k592
-        - _k595 * _k680 + _k594 + _k563;
-    let _k682 = _k620 - _k333 * _k396 - _k675 * _k531 - _k672 * _k477;
-    let _k683 = -(_k673 * _k524) - 0.0005426192213171667 * _k674 - _k146 * _k50 + _k633;
-    let _k684 = -(_k396 * _k327) - 0.0005426192213171667 * _k672 - _k675 * _k477 + _k483;
-    let _k685 = -(_k146 * _k61) + _k56 - _k50 * _k674 - _k673 * _k19;
-    let _k686 = _k191 * _k205;
-    let _k687 = -(_k229 * _k202) - _k684 * _k651 - _k652 * _k676 - _k214 * _k658
-        - _k423 * _k678 - _k643 * _k682 - _k648 * _k685 - _k686 * _k645 - _k661 * _k681
-        - _k656 * _k683
-        + (-(_k675 * _k621) - _k673 * _k586 - _k484 * _k672 - _k60 * _k146
-            - _k329 * _k396 + _k667 - _k632 * _k674) - _k647 * _k680 - _k677 * _k639;
-    let _k688 = _k687 * _k665;
-    let _k689 = -(_k672 * _k481) + _k520 - _k320 * _k396 - _k146 * _k43 - _k673 * _k577
-        - _k674 * _k526 - _k675 * _k532 - _k494 * _k676 - _k677 * _k591 - _k599 * _k681
-        - _k474 * _k680 - _k425 * _k678 - _k626 * _k682 - _k630 * _k683 - _k659 * _k688
-        - _k228 * _k202 - _k686 * _k397 - _k684 * _k492 - _k399 * _k213 - _k431 * _k685;
-    let _k690 = 1.0
-        / (-(_k397 * _k618) - _k399 * _k398 - _k431 * _k649 - _k630 * _k657
-            + (-(_k320 * _k494) + _k574 - _k630 * _k526 - _k532 * _k626 - _k431 * _k43
-                - _k481 * _k492 - _k577 * _k591) - _k474 * _k476 - _k626 * _k644
-            - _k425 * _k427 - _k599 * _k598 - _k228 * _k493 - _k653 * _k494
-            - _k650 * _k492 - _k659 * _k666 - _k635 * _k591);
-    let _k691 = _k689 * _k690;
-    let _k692 = -(0.1946 * _k495);
-    let _k693 = -(0.1946 * _k501);
-    let _k694 = 0.1946 * _k503;
-    let _k695 = 0.1946 * _k518;
-    let _k696 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+        - _k599 * _k617 - _k268 * _k618 - _k622 * _k626 - _k630 * _k634 - _k674 * _k678;
+    let _k680 = _k357 * _k486 + _k490 * _k395 - _k392 * _k489;
+    let _k681 = _k144 * _k588 - _k590 * _k145 - _k141 * _k589;
+    let _k682 = -(_k627 * _k144) + _k141 * _k629 + _k145 * _k628;
+    let _k683 = _k392 * _k623 - _k624 * _k395 - _k357 * _k625;
+    let _k684 = -(_k680 * _k481) + _k520 - _k320 * _k396 - _k146 * _k43 - _k681 * _k577
+        - _k682 * _k526 - _k683 * _k532;
+    let _k685 = -(_k330 * _k396) - _k680 * _k327 + _k301 - _k683 * _k333;
+    let _k686 = -(_k146 * _k19) - _k682 * _k524 - _k681 * _k575 + _k584;
+    let _k687 = _k162 * _k417;
+    let _k688 = _k464 + _k465 + _k466 - _k419 * _k687 + _k467;
+    let _k689 = _k475 * _k688;
+    let _k690 = 0.0001647932655248012 + 4.5093845e-5 - _k424 * _k687 + _k592
+        - _k595 * _k689 + _k594 + _k563;
+    let _k691 = _k620 - _k333 * _k396 - _k683 * _k531 - _k680 * _k477;
+    let _k692 = -(_k681 * _k524) - 0.0005426192213171667 * _k682 - _k146 * _k50 + _k633;
+    let _k693 = -(_k396 * _k327) - 0.0005426192213171667 * _k680 - _k683 * _k477 + _k483;
+    let _k694 = -(_k146 * _k61) + _k56 - _k50 * _k682 - _k681 * _k19;
+    let _k695 = _k191 * _k205;
+    let _k696 = -(_k683 * _k621) - _k681 * _k586 - _k484 * _k680 - _k60 * _k146
+        - _k329 * _k396 + _k675 - _k632 * _k682;
+    let _k697 = -(_k229 * _k202) - _k693 * _k652 - _k653 * _k685 - _k214 * _k659
+        - _k423 * _k687 - _k643 * _k691 - _k648 * _k694 - _k695 * _k645 - _k663 * _k690
+        - _k657 * _k692 + _k696 - _k647 * _k689 - _k686 * _k639;
+    let _k698 = _k697 * _k673;
+    let _k699 = _k684 - _k494 * _k685 - _k686 * _k591 - _k599 * _k690 - _k474 * _k689
+        - _k425 * _k687 - _k626 * _k691 - _k630 * _k692 - _k660 * _k698 - _k228 * _k202
+        - _k695 * _k397 - _k693 * _k492 - _k399 * _k213 - _k431 * _k694;
+    let _k700 = -(_k320 * _k494) + _k574 - _k630 * _k526 - _k532 * _k626 - _k431 * _k43
+        - _k481 * _k492 - _k577 * _k591;
+    let _k701 = 1.0
+        / (-(_k397 * _k618) - _k399 * _k398 - _k431 * _k649 - _k630 * _k658 + _k700
+            - _k474 * _k476 - _k626 * _k644 - _k425 * _k427 - _k599 * _k598
+            - _k228 * _k493 - _k654 * _k494 - _k651 * _k492 - _k660 * _k674
+            - _k635 * _k591);
+    let _k702 = _k699 * _k701;
+    let _k703 = -(0.1946 * _k495);
+    let _k704 = -(0.1946 * _k501);
+    let _k705 = 0.1946 * _k503;
+    let _k706 = 0.1946 * _k518;
+    let _k707 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
         + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
         + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k544 + _k692
-        + _k692)
-        + (_k286 + _k592 + _k553 + _k52 + _k291 + _k175 + _k693 + _k693 + _k694 + _k694
-            + _k594 + _k564 + _k695 + _k695 + _k196 + _k565) + (_k54);
-    let _k697 = (u_FL_KFE * _k417 + u_FR_HAA * _k301 + u_HR_HAA * _k231
-        + u_FL_HAA * _k601 + u_FR_HFE * _k620 + base_wx * _k696 + u_HR_KFE * _k201
-        + base_wy * _k520 + base_vz * _k668 + u_FR_KFE * _k483 + u_HR_HFE * _k247
-        + u_FL_HFE * _k468 + u_HL_KFE * _k633 + base_wz * _k667 + u_HL_HAA * _k56
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k544 + _k703
+        + _k703)
+        + (_k286 + _k592 + _k553 + _k52 + _k291 + _k175 + _k704 + _k704 + _k705 + _k705
+            + _k594 + _k564 + _k706 + _k706 + _k196 + _k565) + (_k54);
+    let _k708 = (u_FL_KFE * _k417 + u_FR_HAA * _k301 + u_HR_HAA * _k231
+        + u_FL_HAA * _k601 + u_FR_HFE * _k620 + base_wx * _k707 + u_HR_KFE * _k201
+        + base_wy * _k520 + base_vz * _k676 + u_FR_KFE * _k483 + u_HR_HFE * _k247
+        + u_FL_HFE * _k468 + u_HL_KFE * _k633 + base_wz * _k675 + u_HL_HAA * _k56
         - base_vy * _k543) + (u_HL_HFE * _k584);
-    let _k698 = _k597 * _k681;
-    let _k699 = -(_k62 * _k146) - _k214 * _k272 - _k334 * _k396 - _k671 * _k691
-        - _k675 * _k622 - _k673 * _k587 - _k473 * _k680 - _k688 * _k670 - _k426 * _k678
-        - _k485 * _k672 - _k268 * _k686 - _k634 * _k674 + _k697 - _k698 * _k617
+    let _k709 = _k597 * _k690;
+    let _k710 = -(_k62 * _k146) - _k214 * _k272 - _k334 * _k396 - _k679 * _k702
+        - _k683 * _k622 - _k681 * _k587 - _k473 * _k689 - _k698 * _k678 - _k426 * _k687
+        - _k485 * _k680 - _k268 * _k695 - _k634 * _k682 + _k708 - _k709 * _k617
         - _k230 * _k202;
-    let _k700 = _k433 + _k435 - _k438 * _k420;
-    let _k701 = _k700 * _k475;
-    let _k702 = -(_k701 * _k595) - _k420 * _k593;
-    let _k703 = _k597 * _k702;
-    let _k704 = _k629 * _k65 + 2.0 * _k106 * _k628 - 2.0 * _k627 * _k89;
-    let _k705 = -(_k589 * _k65) + 2.0 * _k89 * _k588 - 2.0 * _k590 * _k106;
-    let _k706 = -(0.0005426192213171667 * _k704) + _k522 - _k136 * _k50 - _k705 * _k524;
-    let _k707 = -(_k50 * _k704) - _k705 * _k19 - _k136 * _k61;
-    let _k708 = -(2.0 * _k106 * _k625) - _k65 * _k624 + 2.0 * _k89 * _k623;
-    let _k709 = _k490 * _k65 + 2.0 * _k486 * _k106 - 2.0 * _k89 * _k489;
-    let _k710 = _k394 * _k65 + 2.0 * _k390 * _k106 - 2.0 * _k89 * _k393;
-    let _k711 = _k206 + _k207 - _k226 * _k177;
-    let _k712 = -(_k708 * _k477) - 0.0005426192213171667 * _k709 - _k710 * _k327 + _k479;
-    let _k713 = _k162 * _k226;
-    let _k714 = _k162 * _k420;
-    let _k715 = -(_k161 * _k713) - _k192 * _k711;
-    let _k716 = _k197 * _k715;
-    let _k717 = _k23 - _k705 * _k575 - _k136 * _k19 - _k704 * _k524;
-    let _k718 = _k297 - _k709 * _k477 - _k708 * _k531 - _k710 * _k333;
-    let _k719 = -(_k333 * _k708) - _k709 * _k327 - _k710 * _k330;
-    let _k720 = -(_k707 * _k648)
-        + (-(_k708 * _k621) - _k709 * _k484 - _k668 - _k60 * _k136 - _k329 * _k710
-            - _k632 * _k704 - _k705 * _k586) - _k646 * _k711 - _k706 * _k656
-        - _k701 * _k647 - _k712 * _k651 - _k229 * _k713 - _k423 * _k714 - _k658 * _k716
-        - _k661 * _k702 - _k717 * _k639 - _k643 * _k718 - _k652 * _k719;
-    let _k721 = _k720 * _k665;
-    let _k722 = _k191 * _k711;
-    let _k723 = -(_k659 * _k721) - _k707 * _k431
-        + (-(_k708 * _k532) - _k709 * _k481 - _k710 * _k320 - _k136 * _k43
-            - _k705 * _k577 + _k543 - _k704 * _k526) - _k712 * _k492 - _k599 * _k702
-        - _k420 * _k427 - _k228 * _k713 - _k718 * _k626 - _k717 * _k591 - _k630 * _k706
-        - _k719 * _k494 - _k701 * _k474 - _k716 * _k398 - _k722 * _k397;
-    let _k724 = _k690 * _k723;
-    let _k725 = -(_k703 * _k681) - _k706 * _k674 - _k721 * _k687 - _k717 * _k673
-        - _k689 * _k724 - _k716 * _k213
-        + (-(_k620 * _k708) - _k709 * _k483 - _k136 * _k56 - _k704 * _k633
-            - _k710 * _k301 - _k705 * _k584) - _k712 * _k672 - _k686 * _k711
-        - _k701 * _k679 - _k396 * _k719 - _k420 * _k678 - _k226 * _k202 - _k675 * _k718
-        - _k707 * _k146;
-    let _k726 = -(_k686 * _k205) - _k680 * _k679 - _k689 * _k691 - _k688 * _k687
-        - _k684 * _k672 - _k417 * _k678
-        + (-(_k672 * _k483) - _k673 * _k584 - _k675 * _k620 + _k696 - _k674 * _k633
-            - _k56 * _k146 - _k396 * _k301) - _k674 * _k683 - _k201 * _k202
-        - _k675 * _k682 - _k677 * _k673 - _k146 * _k685 - _k396 * _k676 - _k214 * _k213
-        - _k698 * _k681;
-    let _k727 = 1.0 / _k726;
-    let _k728 = _k725 * _k727;
-    let _k729 = -(2.0 * _k74 * _k624) - 2.0 * _k103 * _k625 + _k70 * _k623;
-    let _k730 = _k162 * _k412;
-    let _k731 = _k413 * _k730;
-    let _k732 = _k731 * _k419 - _k450;
-    let _k733 = _k603 + _k604 - _k732 * _k596 + _k424 * _k731;
-    let _k734 = _k597 * _k733;
-    let _k735 = _k162 * _k151;
-    let _k736 = _k735 * _k198;
-    let _k737 = -(_k70 * _k393) + 2.0 * _k394 * _k74 + 2.0 * _k103 * _k390;
-    let _k738 = 2.0 * _k103 * _k486 - _k70 * _k489 + 2.0 * _k490 * _k74;
-    let _k739 = -(_k531 * _k729) - _k333 * _k737 - _k738 * _k477 - _k619;
-    let _k740 = 2.0 * _k103 * _k134 + 2.0 * _k74 * _k133 - _k70 * _k135;
-    let _k741 = 2.0 * _k629 * _k74 + 2.0 * _k103 * _k628 - _k627 * _k70;
-    let _k742 = _k70 * _k588 - 2.0 * _k103 * _k590 - 2.0 * _k589 * _k74;
-    let _k743 = -(_k740 * _k19) - _k741 * _k524 - _k585 - _k742 * _k575;
-    let _k744 = -(0.0005426192213171667 * _k741) - _k742 * _k524 - _k740 * _k50 - _k631;
-    let _k745 = -_k245 + _k176 * _k736;
-    let _k746 = _k191 * _k745;
-    let _k747 = -(_k189 * _k746) + _k161 * _k736 + _k235 + _k237;
-    let _k748 = _k197 * _k747;
-    let _k749 = -(_k729 * _k477) - 0.0005426192213171667 * _k738 - _k482 - _k737 * _k327;
-    let _k750 = -(_k738 * _k327) - _k330 * _k737 + _k303 - _k333 * _k729;
-    let _k751 = -(_k741 * _k50) + _k58 - _k742 * _k19 - _k740 * _k61;
-    let _k752 = -(_k643 * _k739)
-        + (-(_k729 * _k621) - _k742 * _k586 + _k521 - _k60 * _k740 - _k738 * _k484
-            - _k741 * _k632 - _k329 * _k737) - _k749 * _k651 - _k732 * _k663
-        - _k652 * _k750 - _k751 * _k648 - _k734 * _k654 - _k744 * _k656 - _k746 * _k645
-        - _k639 * _k743 + _k423 * _k731 + _k229 * _k736 - _k658 * _k748;
-    let _k753 = -(_k734 * _k598) + _k228 * _k736 - _k732 * _k476 - _k739 * _k626
-        - _k743 * _k591 - _k744 * _k630 - _k748 * _k398
-        + (-(_k738 * _k481) - _k320 * _k737 - _k742 * _k577 - _k741 * _k526
-            - _k740 * _k43 - _k729 * _k532) - _k749 * _k492 - _k746 * _k397
-        + _k425 * _k731 - _k750 * _k494 - _k751 * _k431 - _k666 * _k752;
-    let _k754 = _k690 * _k753;
-    let _k755 = -(_k689 * _k754) - _k673 * _k743
-        + (-(_k742 * _k584) - _k741 * _k633 - _k301 * _k737 - _k56 * _k740
-            - _k738 * _k483 - _k620 * _k729 - _k543) - _k752 * _k688 - _k746 * _k205
-        - _k675 * _k739 - _k749 * _k672 - _k146 * _k751 - _k734 * _k681 - _k213 * _k748
-        + _k201 * _k736 - _k750 * _k396 - _k744 * _k674 - _k732 * _k680 + _k417 * _k731;
-    let _k756 = _k414 * _k730;
-    let _k757 = -(_k756 * _k419) + _k455;
-    let _k758 = _k496 - _k424 * _k756 - _k757 * _k596 + _k497;
-    let _k759 = _k597 * _k758;
-    let _k760 = _k735 * _k199;
-    let _k761 = 2.0 * _k629 * _k77 + _k628 * _k102 - 2.0 * _k627 * _k68;
-    let _k762 = 2.0 * _k77 * _k133 + _k134 * _k102 - 2.0 * _k68 * _k135;
-    let _k763 = -(2.0 * _k589 * _k77) + 2.0 * _k68 * _k588 - _k590 * _k102;
-    let _k764 = -(_k50 * _k761) - _k762 * _k61 - _k763 * _k19 + _k25;
-    let _k765 = -(2.0 * _k68 * _k489) + 2.0 * _k490 * _k77 + _k486 * _k102;
-    let _k766 = -(2.0 * _k68 * _k393) + 2.0 * _k394 * _k77 + _k390 * _k102;
-    let _k767 = 2.0 * _k68 * _k623 - 2.0 * _k77 * _k624 - _k625 * _k102;
-    let _k768 = -(_k333 * _k767) - _k766 * _k330 + _k299 - _k327 * _k765;
-    let _k769 = -(_k760 * _k176) + _k203;
-    let _k770 = _k191 * _k769;
-    let _k771 = _k525 - _k763 * _k524 - _k50 * _k762 - 0.0005426192213171667 * _k761;
-    let _k772 = -(_k763 * _k575) - _k762 * _k19 - _k761 * _k524 + _k576;
-    let _k773 = -(_k477 * _k767) + _k478 - _k766 * _k327 - 0.0005426192213171667 * _k765;
-    let _k774 = -(_k477 * _k765) - _k531 * _k767 - _k766 * _k333 + _k527;
-    let _k775 = _k209 + _k210 - _k760 * _k161 - _k192 * _k769;
-    let _k776 = -(_k772 * _k639) - _k652 * _k768 - _k757 * _k663 - _k651 * _k773
-        - _k759 * _k654 - _k643 * _k774 - _k770 * _k645 - _k764 * _k648 - _k775 * _k664
-        - _k423 * _k756
-        + (-(_k621 * _k767) - _k484 * _k765 - _k763 * _k586 - _k60 * _k762
-            - _k632 * _k761 - _k766 * _k329) - _k771 * _k656 - _k760 * _k229;
-    let _k777 = _k665 * _k776;
-    let _k778 = -(_k760 * _k228) - _k599 * _k758 - _k764 * _k431 - _k756 * _k425
-        + (-(_k481 * _k765) - _k766 * _k320 - _k521 - _k532 * _k767 - _k763 * _k577
-            - _k762 * _k43 - _k761 * _k526) - _k768 * _k494 - _k757 * _k476
-        - _k397 * _k770 - _k630 * _k771 - _k659 * _k777 - _k774 * _k626 - _k772 * _k591
-        - _k773 * _k492 - _k775 * _k399;
-    let _k779 = _k778 * _k690;
-    let _k780 = _k197 * _k775;
-    let _k781 = -(_k764 * _k146) - _k688 * _k776 - _k672 * _k773 - _k775 * _k214
-        - _k779 * _k689
-        + (-(_k620 * _k767) - _k56 * _k762 - _k763 * _k584 - _k766 * _k301 + _k668
-            - _k761 * _k633 - _k483 * _k765) - _k756 * _k417 - _k759 * _k681
-        - _k675 * _k774 - _k760 * _k201 - _k772 * _k673 - _k768 * _k396 - _k771 * _k674
-        - _k770 * _k205 - _k757 * _k680;
-    let _k782 = _k781 * _k727;
-    let _k783 = _k757 * _k475;
-    let _k784 = -(_k756 * _k415) - _k759 * _k758 - _k779 * _k778
-        + (2.50000279 - _k762 * _k25 - _k576 * _k763 - _k478 * _k765 - _k767 * _k527
-            - _k525 * _k761 - _k766 * _k299) - _k775 * _k780 - _k760 * _k200
-        - _k772 * _k763 - _k767 * _k774 - _k782 * _k781 - _k769 * _k770 - _k764 * _k762
-        - _k783 * _k757 - _k773 * _k765 - _k766 * _k768 - _k771 * _k761 - _k777 * _k776;
-    let _k785 = 1.0 / _k784;
-    let _k786 = -(_k760 * _k226) - _k701 * _k757 - _k759 * _k702 - _k756 * _k420
-        - _k707 * _k762 - _k712 * _k765 - _k766 * _k719 - _k761 * _k706 - _k717 * _k763
-        - _k728 * _k781 - _k775 * _k716 - _k778 * _k724 - _k770 * _k711
-        + (-(_k705 * _k576) - _k709 * _k478 - _k136 * _k25 - _k708 * _k527
-            - _k525 * _k704 - _k710 * _k299) - _k721 * _k776 - _k718 * _k767;
-    let _k787 = _k785 * _k786;
-    let _k788 = -(_k744 * _k761) - _k746 * _k769 - _k749 * _k765 - _k755 * _k782
-        - _k734 * _k758 - _k766 * _k750 - _k775 * _k748 + _k736 * _k200 - _k778 * _k754
-        - _k783 * _k732 - _k739 * _k767 + _k415 * _k731 - _k751 * _k762
-        + (-(_k740 * _k25) - _k741 * _k525 - _k729 * _k527 - _k299 * _k737
-            - _k742 * _k576 - _k738 * _k478) - _k763 * _k743 - _k752 * _k777;
-    let _k789 = (-(_k718 * _k729) - _k728 * _k755 - _k717 * _k742 - _k701 * _k732
-        + _k420 * _k731 - _k721 * _k752 - _k734 * _k702 - _k741 * _k706 - _k738 * _k712
-        + _k226 * _k736 - _k716 * _k747 - _k719 * _k737
-        + (_k619 * _k708 + _k705 * _k585 + _k704 * _k631 - _k58 * _k136 - _k710 * _k303
-            + _k709 * _k482) - _k746 * _k711 - _k707 * _k740 - _k787 * _k788)
-        + (-(_k723 * _k754));
-    let _k790 = _k785 * _k788;
-    let _k791 = _k755 * _k727;
-    let _k792 = _k732 * _k475;
-    let _k793 = _k752 * _k665;
-    let _k794 = (2.50000279 + _k738 * _k482 + _k742 * _k585 + _k741 * _k631
-        - _k303 * _k737 + _k619 * _k729 - _k58 * _k740 - _k421 * _k731 - _k747 * _k748
-        - _k734 * _k733 - _k753 * _k754 - _k751 * _k740 - _k746 * _k745 - _k742 * _k743
-        - _k750 * _k737 - _k788 * _k790 - _k741 * _k744 - _k739 * _k729 - _k738 * _k749
-        - _k755 * _k791 - _k225 * _k736 - _k732 * _k792) + (-(_k752 * _k793));
-    let _k795 = 1.0 / _k794;
-    let _k796 = _k789 * _k795;
-    let _k797 = -(base_wy * _k521) + base_wx * _k668 + u_FL_HFE * _k455
+    let _k711 = _k433 + _k435 - _k438 * _k420;
+    let _k712 = _k711 * _k475;
+    let _k713 = -(_k712 * _k595) - _k420 * _k593;
+    let _k714 = _k597 * _k713;
+    let _k715 = _k629 * _k65 + 2.0 * _k106 * _k628 - 2.0 * _k627 * _k89;
+    let _k716 = -(_k589 * _k65) + 2.0 * _k89 * _k588 - 2.0 * _k590 * _k106;
+    let _k717 = -(0.0005426192213171667 * _k715) + _k522 - _k136 * _k50 - _k716 * _k524;
+    let _k718 = -(_k50 * _k715) - _k716 * _k19 - _k136 * _k61;
+    let _k719 = -(2.0 * _k106 * _k625) - _k65 * _k624 + 2.0 * _k89 * _k623;
+    let _k720 = _k490 * _k65 + 2.0 * _k486 * _k106 - 2.0 * _k89 * _k489;
+    let _k721 = -_k676;
+    let _k722 = _k394 * _k65 + 2.0 * _k390 * _k106 - 2.0 * _k89 * _k393;
+    let _k723 = -(_k719 * _k621) - _k720 * _k484 + _k721 - _k60 * _k136 - _k329 * _k722
+        - _k632 * _k715 - _k716 * _k586;
+    let _k724 = _k206 + _k207 - _k226 * _k177;
+    let _k725 = -(_k719 * _k477) - 0.0005426192213171667 * _k720 - _k722 * _k327 + _k479;
+    let _k726 = _k162 * _k226;
+    let _k727 = _k162 * _k420;
+    let _k728 = -(_k161 * _k726) - _k192 * _k724;
+    let _k729 = _k197 * _k728;
+    let _k730 = _k23 - _k716 * _k575 - _k136 * _k19 - _k715 * _k524;
+    let _k731 = _k297 - _k720 * _k477 - _k719 * _k531 - _k722 * _k333;
+    let _k732 = -(_k333 * _k719) - _k720 * _k327 - _k722 * _k330;
+    let _k733 = -(_k718 * _k648) + _k723 - _k646 * _k724 - _k717 * _k657 - _k712 * _k647
+        - _k725 * _k652 - _k229 * _k726 - _k423 * _k727 - _k659 * _k729 - _k663 * _k713
+        - _k730 * _k639 - _k643 * _k731 - _k653 * _k732;
+    let _k734 = _k733 * _k673;
+    let _k735 = -(_k719 * _k532) - _k720 * _k481 - _k722 * _k320 - _k136 * _k43
+        - _k716 * _k577 + _k543 - _k715 * _k526;
+    let _k736 = _k191 * _k724;
+    let _k737 = -(_k660 * _k734) - _k718 * _k431 + _k735 - _k725 * _k492 - _k599 * _k713
+        - _k420 * _k427 - _k228 * _k726 - _k731 * _k626 - _k730 * _k591 - _k630 * _k717
+        - _k732 * _k494 - _k712 * _k474 - _k729 * _k398 - _k736 * _k397;
+    let _k738 = _k701 * _k737;
+    let _k739 = -(_k620 * _k719) - _k720 * _k483 - _k136 * _k56 - _k715 * _k633
+        - _k722 * _k301 - _k716 * _k584;
+    let _k740 = -(_k714 * _k690) - _k717 * _k682 - _k734 * _k697 - _k730 * _k681
+        - _k699 * _k738 - _k729 * _k213 + _k739 - _k725 * _k680 - _k695 * _k724
+        - _k712 * _k688 - _k396 * _k732 - _k420 * _k687 - _k226 * _k202 - _k683 * _k731
+        - _k718 * _k146;
+    let _k741 = -(_k680 * _k483) - _k681 * _k584 - _k683 * _k620 + _k707 - _k682 * _k633
+        - _k56 * _k146 - _k396 * _k301;
+    let _k742 = 1.0
+        / (-(_k695 * _k205) - _k689 * _k688 - _k699 * _k702 - _k698 * _k697
+            - _k693 * _k680 - _k417 * _k687 + _k741 - _k682 * _k692 - _k201 * _k202
+            - _k683 * _k691 - _k686 * _k681 - _k146 * _k694 - _k396 * _k685
+            - _k214 * _k213 - _k709 * _k690);
+    let _k743 = _k740 * _k742;
+    let _k744 = -(2.0 * _k74 * _k624) - 2.0 * _k103 * _k625 + _k70 * _k623;
+    let _k745 = _k162 * _k412;
+    let _k746 = _k413 * _k745;
+    let _k747 = _k746 * _k419 - _k450;
+    let _k748 = _k603 + _k604 - _k747 * _k596 + _k424 * _k746;
+    let _k749 = _k597 * _k748;
+    let _k750 = _k162 * _k151;
+    let _k751 = _k750 * _k198;
+    let _k752 = -(_k70 * _k393) + 2.0 * _k394 * _k74 + 2.0 * _k103 * _k390;
+    let _k753 = 2.0 * _k103 * _k486 - _k70 * _k489 + 2.0 * _k490 * _k74;
+    let _k754 = -(_k531 * _k744) - _k333 * _k752 - _k753 * _k477 - _k619;
+    let _k755 = 2.0 * _k103 * _k134 + 2.0 * _k74 * _k133 - _k70 * _k135;
+    let _k756 = 2.0 * _k629 * _k74 + 2.0 * _k103 * _k628 - _k627 * _k70;
+    let _k757 = _k70 * _k588 - 2.0 * _k103 * _k590 - 2.0 * _k589 * _k74;
+    let _k758 = -(_k755 * _k19) - _k756 * _k524 - _k585 - _k757 * _k575;
+    let _k759 = -(0.0005426192213171667 * _k756) - _k757 * _k524 - _k755 * _k50 - _k631;
+    let _k760 = -_k245 + _k176 * _k751;
+    let _k761 = _k191 * _k760;
+    let _k762 = -(_k189 * _k761) + _k161 * _k751 + _k235 + _k237;
+    let _k763 = _k197 * _k762;
+    let _k764 = -(_k753 * _k481) - _k320 * _k752 - _k757 * _k577 - _k756 * _k526
+        - _k755 * _k43 - _k744 * _k532;
+    let _k765 = -(_k744 * _k477) - 0.0005426192213171667 * _k753 - _k482 - _k752 * _k327;
+    let _k766 = -(_k753 * _k327) - _k330 * _k752 + _k303 - _k333 * _k744;
+    let _k767 = -(_k756 * _k50) + _k58 - _k757 * _k19 - _k755 * _k61;
+    let _k768 = -(_k744 * _k621) - _k757 * _k586 + _k521 - _k60 * _k755 - _k753 * _k484
+        - _k756 * _k632 - _k329 * _k752;
+    let _k769 = -(_k643 * _k754) + _k768 - _k765 * _k652 - _k747 * _k670 - _k653 * _k766
+        - _k767 * _k648 - _k749 * _k655 - _k759 * _k657 - _k761 * _k645 - _k639 * _k758
+        + _k423 * _k746 + _k229 * _k751 - _k659 * _k763;
+    let _k770 = -(_k749 * _k598) + _k228 * _k751 - _k747 * _k476 - _k754 * _k626
+        - _k758 * _k591 - _k759 * _k630 - _k763 * _k398 + _k764 - _k765 * _k492
+        - _k761 * _k397 + _k425 * _k746 - _k766 * _k494 - _k767 * _k431 - _k674 * _k769;
+    let _k771 = _k701 * _k770;
+    let _k772 = -_k543;
+    let _k773 = -(_k757 * _k584) - _k756 * _k633 - _k301 * _k752 - _k56 * _k755
+        - _k753 * _k483 - _k620 * _k744 + _k772;
+    let _k774 = -(_k699 * _k771) - _k681 * _k758 + _k773 - _k769 * _k698 - _k761 * _k205
+        - _k683 * _k754 - _k765 * _k680 - _k146 * _k767 - _k749 * _k690 - _k213 * _k763
+        + _k201 * _k751 - _k766 * _k396 - _k759 * _k682 - _k747 * _k689 + _k417 * _k746;
+    let _k775 = _k619 * _k719 + _k716 * _k585 + _k715 * _k631 - _k58 * _k136
+        - _k722 * _k303 + _k720 * _k482;
+    let _k776 = _k414 * _k745;
+    let _k777 = -(_k776 * _k419) + _k455;
+    let _k778 = _k496 - _k424 * _k776 - _k777 * _k596 + _k497;
+    let _k779 = _k597 * _k778;
+    let _k780 = _k750 * _k199;
+    let _k781 = 2.0 * _k629 * _k77 + _k628 * _k102 - 2.0 * _k627 * _k68;
+    let _k782 = 2.0 * _k77 * _k133 + _k134 * _k102 - 2.0 * _k68 * _k135;
+    let _k783 = -(2.0 * _k589 * _k77) + 2.0 * _k68 * _k588 - _k590 * _k102;
+    let _k784 = -(_k50 * _k781) - _k782 * _k61 - _k783 * _k19 + _k25;
+    let _k785 = -(2.0 * _k68 * _k489) + 2.0 * _k490 * _k77 + _k486 * _k102;
+    let _k786 = -(2.0 * _k68 * _k393) + 2.0 * _k394 * _k77 + _k390 * _k102;
+    let _k787 = -_k521;
+    let _k788 = 2.0 * _k68 * _k623 - 2.0 * _k77 * _k624 - _k625 * _k102;
+    let _k789 = -(_k481 * _k785) - _k786 * _k320 + _k787 - _k532 * _k788 - _k783 * _k577
+        - _k782 * _k43 - _k781 * _k526;
+    let _k790 = -(_k333 * _k788) - _k786 * _k330 + _k299 - _k327 * _k785;
+    let _k791 = -(_k780 * _k176) + _k203;
+    let _k792 = _k191 * _k791;
+    let _k793 = _k525 - _k783 * _k524 - _k50 * _k782 - 0.0005426192213171667 * _k781;
+    let _k794 = -(_k783 * _k575) - _k782 * _k19 - _k781 * _k524 + _k576;
+    let _k795 = -(_k477 * _k788) + _k478 - _k786 * _k327 - 0.0005426192213171667 * _k785;
+    let _k796 = -(_k477 * _k785) - _k531 * _k788 - _k786 * _k333 + _k527;
+    let _k797 = _k209 + _k210 - _k780 * _k161 - _k192 * _k791;
+    let _k798 = -(_k621 * _k788) - _k484 * _k785 - _k783 * _k586 - _k60 * _k782
+        - _k632 * _k781 - _k786 * _k329;
+    let _k799 = -(_k794 * _k639) - _k653 * _k790 - _k777 * _k670 - _k652 * _k795
+        - _k779 * _k655 - _k643 * _k796 - _k792 * _k645 - _k784 * _k648 - _k797 * _k672
+        - _k423 * _k776 + _k798 - _k793 * _k657 - _k780 * _k229;
+    let _k800 = _k673 * _k799;
+    let _k801 = -(_k780 * _k228) - _k599 * _k778 - _k784 * _k431 - _k776 * _k425 + _k789
+        - _k790 * _k494 - _k777 * _k476 - _k397 * _k792 - _k630 * _k793 - _k660 * _k800
+        - _k796 * _k626 - _k794 * _k591 - _k795 * _k492 - _k797 * _k399;
+    let _k802 = _k801 * _k701;
+    let _k803 = 2.50000279 - _k782 * _k25 - _k576 * _k783 - _k478 * _k785 - _k788 * _k527
+        - _k525 * _k781 - _k786 * _k299;
+    let _k804 = _k197 * _k797;
+    let _k805 = -(_k620 * _k788) - _k56 * _k782 - _k783 * _k584 - _k786 * _k301 + _k676
+        - _k781 * _k633 - _k483 * _k785;
+    let _k806 = -(_k784 * _k146) - _k698 * _k799 - _k680 * _k795 - _k797 * _k214
+        - _k802 * _k699 + _k805 - _k776 * _k417 - _k779 * _k690 - _k683 * _k796
+        - _k780 * _k201 - _k794 * _k681 - _k790 * _k396 - _k793 * _k682 - _k792 * _k205
+        - _k777 * _k689;
+    let _k807 = _k806 * _k742;
+    let _k808 = _k777 * _k475;
+    let _k809 = 1.0
+        / (-(_k776 * _k415) - _k779 * _k778 - _k802 * _k801 + _k803 - _k797 * _k804
+            - _k780 * _k200 - _k794 * _k783 - _k788 * _k796 - _k807 * _k806
+            - _k791 * _k792 - _k784 * _k782 - _k808 * _k777 - _k795 * _k785
+            - _k786 * _k790 - _k793 * _k781 - _k800 * _k799);
+    let _k810 = -(_k716 * _k576) - _k720 * _k478 - _k136 * _k25 - _k719 * _k527
+        - _k525 * _k715 - _k722 * _k299;
+    let _k811 = -(_k780 * _k226) - _k712 * _k777 - _k779 * _k713 - _k776 * _k420
+        - _k718 * _k782 - _k725 * _k785 - _k786 * _k732 - _k781 * _k717 - _k730 * _k783
+        - _k743 * _k806 - _k797 * _k729 - _k801 * _k738 - _k792 * _k724 + _k810
+        - _k734 * _k799 - _k731 * _k788;
+    let _k812 = _k809 * _k811;
+    let _k813 = -(_k755 * _k25) - _k756 * _k525 - _k744 * _k527 - _k299 * _k752
+        - _k757 * _k576 - _k753 * _k478;
+    let _k814 = -(_k759 * _k781) - _k761 * _k791 - _k765 * _k785 - _k774 * _k807
+        - _k749 * _k778 - _k786 * _k766 - _k797 * _k763 + _k751 * _k200 - _k801 * _k771
+        - _k808 * _k747 - _k754 * _k788 + _k415 * _k746 - _k767 * _k782 + _k813
+        - _k783 * _k758 - _k769 * _k800;
+    let _k815 = (-(_k731 * _k744) - _k743 * _k774 - _k730 * _k757 - _k712 * _k747
+        + _k420 * _k746 - _k734 * _k769 - _k749 * _k713 - _k756 * _k717 - _k753 * _k725
+        + _k226 * _k751 - _k729 * _k762 - _k732 * _k752 + _k775 - _k761 * _k724
+        - _k718 * _k755 - _k812 * _k814) + (-(_k737 * _k771));
+    let _k816 = 2.50000279 + _k753 * _k482 + _k757 * _k585 + _k756 * _k631
+        - _k303 * _k752 + _k619 * _k744 - _k58 * _k755;
+    let _k817 = _k809 * _k814;
+    let _k818 = _k774 * _k742;
+    let _k819 = _k747 * _k475;
+    let _k820 = _k769 * _k673;
+    let _k821 = 1.0
+        / ((_k816 - _k421 * _k746 - _k762 * _k763 - _k749 * _k748 - _k770 * _k771
+            - _k767 * _k755 - _k761 * _k760 - _k757 * _k758 - _k766 * _k752
+            - _k814 * _k817 - _k756 * _k759 - _k754 * _k744 - _k753 * _k765
+            - _k774 * _k818 - _k225 * _k751 - _k747 * _k819) + (-(_k769 * _k820)));
+    let _k822 = _k815 * _k821;
+    let _k823 = -(base_wy * _k521) + base_wx * _k676 + u_FL_HFE * _k455
         + u_FR_HFE * _k527 + u_FL_HAA * _k498 + u_HL_KFE * _k525 + u_HR_KFE * _k200
         + 2.50000279 * base_vz + u_HL_HFE * _k576 + u_HR_HAA * _k211 + u_HL_HAA * _k25
         + u_HR_HFE * _k203 + u_FR_HAA * _k299 + u_FL_KFE * _k415 + u_FR_KFE * _k478;
-    let _k798 = -(_k473 * _k783) - _k761 * _k634 - _k780 * _k272 - _k779 * _k671
-        - _k268 * _k770 + _k797 - _k62 * _k762 - _k760 * _k230 - _k766 * _k334
-        - _k587 * _k763 - _k767 * _k622 - _k777 * _k670 - _k699 * _k782 - _k426 * _k756
-        - _k485 * _k765 - _k759 * _k617;
-    let _k799 = u_FR_HAA * _k303 - u_FL_KFE * _k421 - u_HR_KFE * _k225 + base_wz * _k521
+    let _k824 = -(_k473 * _k808) - _k781 * _k634 - _k804 * _k272 - _k802 * _k679
+        - _k268 * _k792 + _k823 - _k62 * _k782 - _k780 * _k230 - _k786 * _k334
+        - _k587 * _k783 - _k788 * _k622 - _k800 * _k678 - _k710 * _k807 - _k426 * _k776
+        - _k485 * _k785 - _k779 * _k617;
+    let _k825 = u_FR_HAA * _k303 - u_FL_KFE * _k421 - u_HR_KFE * _k225 + base_wz * _k521
         + u_HL_HAA * _k58 - base_wx * _k543 - u_HL_KFE * _k631 - u_FR_HFE * _k619
         + u_FL_HAA * _k605 + u_HR_HAA * _k238 + 2.50000279 * base_vy - u_HL_HFE * _k585
         - u_FL_HFE * _k450 - u_FR_KFE * _k482 - u_HR_HFE * _k245;
-    let _k800 = (-(_k587 * _k742) - _k793 * _k670 - _k741 * _k634 - _k738 * _k485
-        - _k62 * _k740 - _k268 * _k746 + _k426 * _k731 - _k798 * _k790 - _k671 * _k754
-        + _k799 - _k729 * _k622 - _k334 * _k737 + _k736 * _k230 - _k699 * _k791
-        - _k473 * _k792 - _k272 * _k748) + (-(_k734 * _k617));
-    let _k801 = u_HR_KFE * _k226 + u_HL_KFE * _k522 + 2.50000279 * base_vx
-        + u_HL_HFE * _k23 - base_wz * _k668 + u_FR_HFE * _k297 + u_FL_KFE * _k420
+    let _k826 = (-(_k587 * _k757) - _k820 * _k678 - _k756 * _k634 - _k753 * _k485
+        - _k62 * _k755 - _k268 * _k761 + _k426 * _k746 - _k824 * _k817 - _k679 * _k771
+        + _k825 - _k744 * _k622 - _k334 * _k752 + _k751 * _k230 - _k710 * _k818
+        - _k473 * _k819 - _k272 * _k763) + (-(_k749 * _k617));
+    let _k827 = u_HR_KFE * _k226 + u_HL_KFE * _k522 + 2.50000279 * base_vx
+        + u_HL_HFE * _k23 - base_wz * _k676 + u_FR_HFE * _k297 + u_FL_KFE * _k420
         + u_FR_KFE * _k479 + base_wy * _k543 + u_FL_HFE * _k436 + u_HR_HFE * _k208;
-    let _k802 = 1.0
-        / ((-(_k787 * _k786) - _k789 * _k796 - _k707 * _k136 - _k714 * _k420
-            - _k710 * _k719 - _k720 * _k721
-            + (2.50000279 - _k522 * _k704 - _k23 * _k705 - _k709 * _k479 - _k297 * _k708)
-            - _k717 * _k705 - _k722 * _k711 - _k728 * _k725 - _k701 * _k700
-            - _k715 * _k716 - _k703 * _k702 - _k226 * _k713 - _k704 * _k706
-            - _k708 * _k718) + (-(_k724 * _k723) - _k709 * _k712));
-    let _k803 = ((-(_k62 * _k136) - _k699 * _k728 - _k634 * _k704 - _k721 * _k670
-        - _k796 * _k800 - _k705 * _k587 - _k708 * _k622 - _k701 * _k473 - _k787 * _k798
-        - _k426 * _k714 - _k716 * _k272 - _k268 * _k722 + _k801 - _k334 * _k710
-        - _k703 * _k617 - _k713 * _k230) + (-(_k671 * _k724) - _k709 * _k485)) * _k802;
-    let _k804 = -(_k803 * _k796) + _k795 * _k800;
-    let _k805 = -(_k787 * _k803) + _k785 * _k798 - _k804 * _k790;
-    let _k806 = -(_k804 * _k791) - _k728 * _k803 + _k699 * _k727 - _k805 * _k782;
-    let _k807 = -(_k804 * _k754) + _k671 * _k690 - _k806 * _k691 - _k779 * _k805
-        - _k724 * _k803;
-    let _k808 = -(_k804 * _k793) - _k688 * _k806 - _k777 * _k805 + _k665 * _k670
-        - _k807 * _k666 - _k721 * _k803;
-    let _k809 = -(_k808 * _k664) - _k803 * _k716 - _k804 * _k748 - _k214 * _k806
-        - _k807 * _k399 - _k780 * _k805 + _k197 * _k272;
-    let _k810 = -(_k803 * _k722) - _k808 * _k646 - _k805 * _k770 - _k807 * _k618
-        - _k686 * _k806 - _k192 * _k809 - _k804 * _k746 + _k268 * _k191;
-    let _k811 = -(_k803 * _k713) - _k806 * _k202 + _k162 * _k230 - _k807 * _k493
-        - _k810 * _k177 + _k804 * _k736 - _k760 * _k805 - _k163 * _k809 - _k808 * _k655;
-    let _k812 = -(_k161 * _k809 + _k229 * _k808 + _k226 * _k803 - _k225 * _k804
-        + _k810 * _k176 + _k806 * _k201 + _k805 * _k200 + _k807 * _k228
-        + 0.0005426192213171667 * _k811) + _k230;
-    let _k813 = _k246 + _k248 + _k256 + _k257 + _k258 + _k259 + _k260 + _k261 + _k267
-        - (_k251 * _k810 + _k208 * _k803 + _k807 * _k266 + _k805 * _k203 + _k809 * _k233
-            - _k804 * _k245 + _k811 * _k176 + _k808 * _k255 + _k247 * _k806)
-        - _k812 * _k177;
-    let _k814 = -(_k192 * _k813)
-        - (_k811 * _k161 + _k808 * _k243 + _k810 * _k233 + _k269 * _k809 + _k807 * _k222
-            + _k211 * _k805 + _k804 * _k238 + _k806 * _k231) - _k812 * _k163
+    let _k828 = 2.50000279 - _k522 * _k715 - _k23 * _k716 - _k720 * _k479
+        - _k297 * _k719;
+    let _k829 = 1.0
+        / ((-(_k812 * _k811) - _k815 * _k822 - _k718 * _k136 - _k727 * _k420
+            - _k722 * _k732 - _k733 * _k734 + _k828 - _k730 * _k716 - _k736 * _k724
+            - _k743 * _k740 - _k712 * _k711 - _k728 * _k729 - _k714 * _k713
+            - _k226 * _k726 - _k715 * _k717 - _k719 * _k731)
+            + (-(_k738 * _k737) - _k720 * _k725));
+    let _k830 = ((-(_k62 * _k136) - _k710 * _k743 - _k634 * _k715 - _k734 * _k678
+        - _k822 * _k826 - _k716 * _k587 - _k719 * _k622 - _k712 * _k473 - _k812 * _k824
+        - _k426 * _k727 - _k729 * _k272 - _k268 * _k736 + _k827 - _k334 * _k722
+        - _k714 * _k617 - _k726 * _k230) + (-(_k679 * _k738) - _k720 * _k485)) * _k829;
+    let _k831 = -(_k830 * _k822) + _k821 * _k826;
+    let _k832 = -(_k812 * _k830) + _k809 * _k824 - _k831 * _k817;
+    let _k833 = -(_k831 * _k818) - _k743 * _k830 + _k710 * _k742 - _k832 * _k807;
+    let _k834 = -(_k831 * _k771) + _k679 * _k701 - _k833 * _k702 - _k802 * _k832
+        - _k738 * _k830;
+    let _k835 = -(_k831 * _k820) - _k698 * _k833 - _k800 * _k832 + _k673 * _k678
+        - _k834 * _k674 - _k734 * _k830;
+    let _k836 = -(_k835 * _k672) - _k830 * _k729 - _k831 * _k763 - _k214 * _k833
+        - _k834 * _k399 - _k804 * _k832 + _k197 * _k272;
+    let _k837 = -(_k830 * _k736) - _k835 * _k646 - _k832 * _k792 - _k834 * _k618
+        - _k695 * _k833 - _k192 * _k836 - _k831 * _k761 + _k268 * _k191;
+    let _k838 = -(_k830 * _k726) - _k833 * _k202 + _k162 * _k230 - _k834 * _k493
+        - _k837 * _k177 + _k831 * _k751 - _k780 * _k832 - _k163 * _k836 - _k835 * _k656;
+    let _k839 = -(_k161 * _k836 + _k229 * _k835 + _k226 * _k830 - _k225 * _k831
+        + _k837 * _k176 + _k833 * _k201 + _k832 * _k200 + _k834 * _k228
+        + 0.0005426192213171667 * _k838) + _k230;
+    let _k840 = _k246 + _k248 + _k256 + _k257 + _k258 + _k259 + _k260 + _k261 + _k267
+        - (_k251 * _k837 + _k208 * _k830 + _k834 * _k266 + _k832 * _k203 + _k836 * _k233
+            - _k831 * _k245 + _k838 * _k176 + _k835 * _k255 + _k247 * _k833)
+        - _k839 * _k177;
+    let _k841 = -(_k192 * _k840)
+        - (_k838 * _k161 + _k835 * _k243 + _k837 * _k233 + _k269 * _k836 + _k834 * _k222
+            + _k211 * _k832 + _k831 * _k238 + _k833 * _k231) - _k839 * _k163
         + (_k223 + _k224 + _k232 + _k234 + _k239 + _k244 + _k270 + _k271);
-    let _k815 = -(_k703 * _k803) - _k759 * _k805 - _k808 * _k661 + _k597 * _k617
-        - _k807 * _k599 - _k698 * _k806 - _k804 * _k734;
-    let _k816 = -(_k807 * _k476) - _k808 * _k663 + _k473 * _k475 - _k806 * _k680
-        - _k815 * _k596 - _k804 * _k792 - _k701 * _k803 - _k783 * _k805;
-    let _k817 = _k804 * _k731 - _k815 * _k593 - _k438 * _k816 - _k807 * _k427
-        - _k808 * _k660 - _k756 * _k805 + _k162 * _k426 - _k806 * _k678 - _k803 * _k714;
-    let _k818 = -(_k808 * _k656) - _k807 * _k630 - _k805 * _k761 - _k803 * _k704
-        - _k741 * _k804 - _k806 * _k674;
-    let _k819 = -(_k763 * _k805) - _k808 * _k639 - _k804 * _k742 - _k705 * _k803
-        - _k673 * _k806 - _k807 * _k591;
-    let _k820 = -(_k805 * _k767) - _k675 * _k806 - _k804 * _k729 - _k643 * _k808
-        - _k803 * _k708 - _k807 * _k626;
-    let _k821 = -(_k807 * _k492) - _k808 * _k651 - _k709 * _k803 - _k805 * _k765
-        - _k738 * _k804 - _k806 * _k672;
-    let _k822 = -(_k136 * _k803) - _k805 * _k762 - _k807 * _k431 - _k146 * _k806
-        - _k804 * _k740 - _k808 * _k648;
-    let _k823 = _k634
-        - (_k822 * _k50 + _k806 * _k633 + _k525 * _k805 + 0.0005426192213171667 * _k818
-            - _k804 * _k631 + _k819 * _k524 + _k808 * _k632 + _k807 * _k526
-            + _k522 * _k803);
-    let _k824 = -(_k804 * _k737) - _k652 * _k808 - _k807 * _k494 - _k766 * _k805
-        - _k396 * _k806 - _k710 * _k803;
-    let _k825 = _k334
-        - (_k820 * _k333 + _k824 * _k330 + _k804 * _k303 + _k807 * _k320 + _k821 * _k327
-            + _k806 * _k301 + _k329 * _k808 + _k805 * _k299);
-    let _k826 = _k62
-        - (_k58 * _k804 + _k805 * _k25 + _k60 * _k808 + _k822 * _k61 + _k818 * _k50
-            + _k56 * _k806 + _k819 * _k19 + _k807 * _k43);
-    let _k827 = _k587
-        - (_k818 * _k524 + _k808 * _k586 + _k807 * _k577 + _k576 * _k805 + _k822 * _k19
-            + _k575 * _k819 - _k804 * _k585 + _k23 * _k803 + _k806 * _k584);
-    let _k828 = _k485
-        - (_k484 * _k808 + 0.0005426192213171667 * _k821 + _k807 * _k481 - _k804 * _k482
-            + _k820 * _k477 + _k478 * _k805 + _k479 * _k803 + _k806 * _k483
-            + _k824 * _k327);
-    let _k829 = _k426
-        - (0.0005426192213171667 * _k817 + _k803 * _k420 + _k424 * _k815 + _k805 * _k415
-            + _k806 * _k417 + _k423 * _k808 + _k419 * _k816 - _k804 * _k421
-            + _k807 * _k425);
-    let _k830 = -(_k815 * _k470 + _k808 * _k452 + _k803 * _k436 + _k468 * _k806
-        + _k807 * _k459 + _k816 * _k441 + _k817 * _k419 - _k804 * _k450 + _k455 * _k805)
-        - _k829 * _k438
+    let _k842 = -(_k714 * _k830) - _k779 * _k832 - _k835 * _k663 + _k597 * _k617
+        - _k834 * _k599 - _k709 * _k833 - _k831 * _k749;
+    let _k843 = -(_k834 * _k476) - _k835 * _k670 + _k473 * _k475 - _k833 * _k689
+        - _k842 * _k596 - _k831 * _k819 - _k712 * _k830 - _k808 * _k832;
+    let _k844 = _k831 * _k746 - _k842 * _k593 - _k438 * _k843 - _k834 * _k427
+        - _k835 * _k661 - _k776 * _k832 + _k162 * _k426 - _k833 * _k687 - _k830 * _k727;
+    let _k845 = _k426
+        - (0.0005426192213171667 * _k844 + _k830 * _k420 + _k424 * _k842 + _k832 * _k415
+            + _k833 * _k417 + _k423 * _k835 + _k419 * _k843 - _k831 * _k421
+            + _k834 * _k425);
+    let _k846 = _k334
+        - (_k790 * _k832 + _k766 * _k831 + _k662 * _k835 + _k833 * _k685 + _k732 * _k830
+            + _k834 * _k654);
+    let _k847 = -(_k842 * _k470 + _k835 * _k452 + _k830 * _k436 + _k468 * _k833
+        + _k834 * _k459 + _k843 * _k441 + _k844 * _k419 - _k831 * _k450 + _k455 * _k832)
+        - _k845 * _k438
         + (_k437 + _k453 + _k460 + _k461 + _k462 + _k463 + _k469 + _k471 + _k472);
-    let _k831 = -(-(_k619 * _k804) + _k808 * _k621 + _k333 * _k824 + _k821 * _k477
-        + _k805 * _k527 + _k807 * _k532 + _k620 * _k806 + _k820 * _k531 + _k297 * _k803)
-        + _k622;
-    let _k832 = -(_k829 * _k593)
+    let _k848 = -(_k845 * _k593)
         + (_k600 + _k602 + _k610 + _k611 + _k612 + _k613 + _k615 + _k616)
-        - (_k498 * _k805 + _k817 * _k424 + _k609 * _k808 + _k807 * _k537 + _k614 * _k815
-            + _k804 * _k605 + _k816 * _k470 + _k601 * _k806) - _k830 * _k596;
-    let _k833 = -(_k639 * _k827) - _k829 * _k660 - _k812 * _k655 - _k643 * _k831
-        - _k823 * _k656 - _k832 * _k661 - _k651 * _k828 - _k814 * _k664 - _k830 * _k663
-        - _k652 * _k825 - _k648 * _k826
-        + (_k669
-            - ((_k808 * _k662 + _k810 * _k255 - _k803 * _k668 + _k243 * _k809
-                + _k423 * _k817 + _k806 * _k667 + _k632 * _k818 + _k521 * _k804
-                + _k807 * _k582 + _k609 * _k815 + _k586 * _k819 + _k820 * _k621
-                + _k60 * _k822 + _k811 * _k229 + _k452 * _k816 + _k329 * _k824)
-                + (_k821 * _k484))) - _k646 * _k813;
-    let _k834 = -(_k831 * _k626) - _k830 * _k476 - _k630 * _k823 - _k431 * _k826
-        - _k828 * _k492 - _k599 * _k832 - _k833 * _k666 - _k829 * _k427 - _k827 * _k591
-        - _k812 * _k493 - _k813 * _k618
-        + (-((_k808 * _k582 + _k818 * _k526 + _k809 * _k222 + _k817 * _k425
-            + _k459 * _k816 + _k803 * _k543 + _k821 * _k481 + _k811 * _k228
-            - _k521 * _k805 + _k822 * _k43 + _k537 * _k815 + _k820 * _k532
-            + _k819 * _k577 + _k266 * _k810 + _k520 * _k806 + _k320 * _k824)
-            + (_k807 * _k574)) + _k583) - _k399 * _k814 - _k825 * _k494;
-    let _k835 = -((_k820 * _k620 + _k809 * _k231 + _k821 * _k483 + _k468 * _k816
-        + _k56 * _k822 + _k805 * _k668 + _k817 * _k417 + _k806 * _k696 + _k811 * _k201
-        + _k818 * _k633 + _k807 * _k520 + _k601 * _k815 + _k824 * _k301 + _k808 * _k667
-        - _k804 * _k543 + _k819 * _k584) + (_k247 * _k810)) + _k697 - _k812 * _k202
-        - _k146 * _k826 - _k673 * _k827 - _k672 * _k828 - _k829 * _k678 - _k830 * _k680
-        - _k214 * _k814 - _k833 * _k688 - _k675 * _k831 - _k834 * _k691 - _k825 * _k396
-        - _k698 * _k832 - _k823 * _k674 - _k686 * _k813;
-    let _k836 = -(_k761 * _k823) - _k829 * _k756 - _k830 * _k783 - _k833 * _k777
-        - _k832 * _k759 - _k779 * _k834
-        + (_k797
-            - (-(_k807 * _k521) + _k820 * _k527 + _k211 * _k809 + _k821 * _k478
-                + _k811 * _k200 + 2.50000279 * _k805 + _k822 * _k25 + _k810 * _k203
-                + _k817 * _k415 + _k498 * _k815 + _k576 * _k819 + _k824 * _k299
-                + _k525 * _k818 + _k455 * _k816 + _k806 * _k668)) - _k813 * _k770
-        - _k766 * _k825 - _k831 * _k767 - _k827 * _k763 - _k760 * _k812 - _k762 * _k826
-        - _k828 * _k765 - _k835 * _k782 - _k780 * _k814;
-    let _k837 = (-(_k833 * _k793) + _k829 * _k731 - _k831 * _k729 - _k832 * _k734
-        - _k738 * _k828 - _k746 * _k813
-        + (_k799
-            - (2.50000279 * _k804 + _k238 * _k809 + _k521 * _k808 - _k806 * _k543
-                - _k619 * _k820 + _k58 * _k822 - _k810 * _k245 + _k605 * _k815
-                - _k817 * _k421 - _k821 * _k482 - _k585 * _k819 + _k824 * _k303
-                - _k450 * _k816 - _k811 * _k225 - _k818 * _k631)) - _k741 * _k823
-        - _k790 * _k836 - _k814 * _k748 + _k812 * _k736 - _k830 * _k792 - _k835 * _k791
-        - _k825 * _k737 - _k827 * _k742 - _k834 * _k754) + (-(_k740 * _k826));
-    let _k838 = (-(_k716 * _k814)
-        + (_k801
-            - (_k817 * _k420 + 2.50000279 * _k803 + _k807 * _k543 + _k522 * _k818
-                + _k23 * _k819 + _k820 * _k297 - _k808 * _k668 + _k821 * _k479
-                + _k436 * _k816 + _k208 * _k810 + _k811 * _k226)) - _k704 * _k823
-        - _k710 * _k825 - _k728 * _k835 - _k796 * _k837 - _k831 * _k708 - _k787 * _k836
-        - _k830 * _k701 - _k136 * _k826 - _k832 * _k703 - _k722 * _k813 - _k705 * _k827
-        - _k834 * _k724 - _k829 * _k714 - _k833 * _k721)
-        + (-(_k812 * _k713) - _k709 * _k828);
-    let _k839 = _k802 * _k838;
-    let _k840 = _k803 + _k839;
-    let _k841 = _k795 * _k837 - _k839 * _k796;
-    let _k842 = _k804 + _k841;
-    let _k843 = -(_k787 * _k839) - _k841 * _k790 + _k785 * _k836;
-    let _k844 = _k843 + _k805;
-    let _k845 = -(_k791 * _k841) - _k728 * _k839 + _k835 * _k727 - _k843 * _k782;
-    let _k846 = _k845 + _k806;
-    let _k847 = -(_k845 * _k691) - _k841 * _k754 - _k779 * _k843 + _k834 * _k690
-        - _k724 * _k839;
-    let _k848 = _k807 + _k847;
-    let _k849 = -(_k777 * _k843) + _k833 * _k665 - _k845 * _k688 - _k841 * _k793
-        - _k721 * _k839 - _k847 * _k666;
-    let _k850 = _k808 + _k849;
-    let _k851 = _k597 * _k832 - _k759 * _k843 - _k703 * _k839 - _k661 * _k849
-        - _k847 * _k599 - _k841 * _k734 - _k698 * _k845;
-    let _k852 = -(_k845 * _k680) + _k830 * _k475 - _k841 * _k792 - _k783 * _k843
-        - _k851 * _k596 - _k701 * _k839 - _k847 * _k476 - _k663 * _k849;
-    let _k853 = -(_k214 * _k845) + _k197 * _k814 - _k841 * _k748 - _k847 * _k399
-        - _k849 * _k664 - _k716 * _k839 - _k780 * _k843;
-    let _k854 = -(_k845 * _k686) - _k847 * _k618 - _k853 * _k192 - _k722 * _k839
-        - _k746 * _k841 - _k646 * _k849 - _k843 * _k770 + _k191 * _k813;
-    _out[0] = _k840;
-    _out[1] = _k842;
-    _out[2] = _k844;
-    _out[3] = _k846;
-    _out[4] = _k848;
-    _out[5] = _k850;
-    _out[6] = _k851 + _k815;
-    _out[7] = _k852 + _k816;
-    _out[8] = _k817
-        + (-(_k845 * _k678) - _k843 * _k756 - _k851 * _k593 - _k847 * _k427
-            + _k841 * _k731 - _k852 * _k438 + _k162 * _k829 - _k660 * _k849
-            - _k714 * _k839);
-    _out[9] = _k853 + _k809;
-    _out[10] = _k810 + _k854;
-    _out[11] = _k811
-        + (-(_k847 * _k493) - _k853 * _k163 - _k839 * _k713 - _k760 * _k843
-            + _k841 * _k736 - _k854 * _k177 + _k162 * _k812 - _k845 * _k202
-            - _k655 * _k849);
-    _out[12] = -(_k738 * _k842) - _k848 * _k492 - _k844 * _k765 - _k651 * _k850
-        - _k846 * _k672 - _k709 * _k840;
-    _out[13] = -(_k675 * _k846) - _k844 * _k767 - _k643 * _k850 - _k848 * _k626
-        - _k729 * _k842 - _k840 * _k708;
-    _out[14] = -(_k846 * _k396) - _k840 * _k710 - _k652 * _k850 - _k842 * _k737
-        - _k766 * _k844 - _k494 * _k848;
-    _out[15] = -(_k630 * _k848) - _k850 * _k656 - _k741 * _k842 - _k840 * _k704
-        - _k846 * _k674 - _k844 * _k761;
-    _out[16] = -(_k639 * _k850) - _k673 * _k846 - _k840 * _k705 - _k844 * _k763
-        - _k848 * _k591 - _k742 * _k842;
-    _out[17] = -(_k648 * _k850) - _k136 * _k840 - _k431 * _k848 - _k146 * _k846
-        - _k844 * _k762 - _k740 * _k842;
+        - (_k498 * _k832 + _k844 * _k424 + _k609 * _k835 + _k834 * _k537 + _k614 * _k842
+            + _k831 * _k605 + _k843 * _k470 + _k601 * _k833) - _k847 * _k596;
+    let _k849 = -(_k765 * _k831 + _k834 * _k651 + _k693 * _k833 + _k832 * _k795
+        + _k725 * _k830 + _k835 * _k666) + _k485;
+    let _k850 = _k62
+        - (_k835 * _k667 + _k834 * _k649 + _k718 * _k830 + _k833 * _k694 + _k784 * _k832
+            + _k831 * _k767);
+    let _k851 = _k587
+        - (_k686 * _k833 + _k834 * _k635 + _k794 * _k832 + _k831 * _k758 + _k835 * _k665
+            + _k730 * _k830);
+    let _k852 = -(_k836 * _k231 + _k468 * _k843 + _k833 * _k741 + _k844 * _k417
+        + _k773 * _k831 + _k739 * _k830
+        + _k835
+            * (-(_k56 * _k648) - _k639 * _k584 - _k653 * _k301 - _k652 * _k483 + _k675
+                - _k643 * _k620 - _k633 * _k657) + _k838 * _k201 + _k805 * _k832
+        + _k601 * _k842
+        + _k834
+            * (-(_k620 * _k626) - _k301 * _k494 - _k630 * _k633 + _k520 - _k56 * _k431
+                - _k584 * _k591 - _k492 * _k483) + _k247 * _k837);
+    let _k853 = -(_k835 * _k671 + _k830 * _k717 + _k793 * _k832 + _k833 * _k692
+        + _k834 * _k658 + _k759 * _k831) + _k634;
+    let _k854 = _k622
+        - (_k830 * _k731 + _k832 * _k796 + _k833 * _k691 + _k834 * _k644 + _k831 * _k754
+            + _k835 * _k664);
+    let _k855 = -(_k639 * _k851) - _k845 * _k661 - _k839 * _k656
+        + (_k677
+            - (_k837 * _k255 + _k243 * _k836 + _k723 * _k830 + _k423 * _k844
+                + _k833 * _k696 + _k609 * _k842 + _k832 * _k798 + _k835 * _k669
+                + _k768 * _k831 + _k838 * _k229 + _k834 * _k650 + _k452 * _k843))
+        - _k853 * _k657 - _k848 * _k663 - _k643 * _k854 - _k841 * _k672 - _k847 * _k670
+        - _k850 * _k648 - _k652 * _k849 - _k646 * _k840 - _k653 * _k846;
+    let _k856 = -(_k836 * _k222 + _k844 * _k425 + _k459 * _k843 + _k831 * _k764
+        + _k735 * _k830 + _k838 * _k228 + _k789 * _k832 + _k537 * _k842 + _k266 * _k837
+        + _k834 * _k700 + _k684 * _k833
+        + (-(_k639 * _k577) - _k653 * _k320 - _k652 * _k481 - _k648 * _k43
+            - _k643 * _k532 + _k582 - _k657 * _k526) * _k835);
+    let _k857 = -(_k847 * _k476) - _k591 * _k851 - _k855 * _k674 - _k599 * _k848
+        - _k845 * _k427 - _k839 * _k493 - _k850 * _k431 - _k840 * _k618 - _k849 * _k492
+        - _k854 * _k626 - _k399 * _k841 - _k494 * _k846 + (_k856 + _k583)
+        - _k630 * _k853;
+    let _k858 = -(_k850 * _k146) - _k681 * _k851 - _k839 * _k202 + (_k708 + _k852)
+        - _k855 * _k698 - _k845 * _k687 - _k847 * _k689 - _k214 * _k841 - _k849 * _k680
+        - _k702 * _k857 - _k709 * _k848 - _k853 * _k682 - _k695 * _k840 - _k683 * _k854
+        - _k396 * _k846;
+    let _k859 = -(_k834
+        * (-(_k626 * _k527) - _k525 * _k630 - _k299 * _k494 - _k576 * _k591
+            - _k478 * _k492 + _k787 - _k431 * _k25) + _k211 * _k836 + _k831 * _k813
+        + (-(_k525 * _k682) - _k478 * _k680 - _k683 * _k527 - _k681 * _k576
+            - _k396 * _k299 + _k676 - _k146 * _k25) * _k833 + _k803 * _k832
+        + _k830 * _k810
+        + _k835
+            * (-(_k525 * _k657) - _k648 * _k25 - _k478 * _k652 - _k653 * _k299
+                - _k639 * _k576 - _k643 * _k527) + _k838 * _k200 + _k837 * _k203
+        + _k844 * _k415 + _k498 * _k842 + _k455 * _k843);
+    let _k860 = -(_k845 * _k776) - _k786 * _k846 - _k847 * _k808 - _k848 * _k779
+        - _k840 * _k792 - _k849 * _k785 - _k858 * _k807 - _k850 * _k782 - _k853 * _k781
+        - _k780 * _k839 + (_k859 + _k823) - _k855 * _k800 - _k854 * _k788 - _k802 * _k857
+        - _k804 * _k841 - _k783 * _k851;
+    let _k861 = -(_k238 * _k836 + _k816 * _k831
+        + _k834
+            * (_k619 * _k626 - _k58 * _k431 + _k630 * _k631 + _k585 * _k591
+                - _k303 * _k494 + _k482 * _k492)
+        + _k835
+            * (-(_k653 * _k303) + _k521 + _k639 * _k585 + _k652 * _k482 - _k58 * _k648
+                + _k619 * _k643 + _k657 * _k631)
+        + (-(_k396 * _k303) + _k482 * _k680 + _k682 * _k631 + _k681 * _k585
+            + _k619 * _k683 - _k58 * _k146 + _k772) * _k833 + _k830 * _k775
+        - _k837 * _k245 + _k605 * _k842 - _k844 * _k421
+        + (_k585 * _k783 + _k482 * _k785 + _k781 * _k631 - _k786 * _k303 - _k58 * _k782
+            + _k619 * _k788) * _k832 - _k450 * _k843 - _k838 * _k225);
+    let _k862 = (_k845 * _k746 - _k846 * _k752 + (_k825 + _k861) - _k753 * _k849
+        - _k818 * _k858 - _k848 * _k749 - _k761 * _k840 - _k841 * _k763 - _k855 * _k820
+        + _k839 * _k751 - _k850 * _k755 - _k847 * _k819 - _k857 * _k771 - _k756 * _k853
+        - _k860 * _k817 - _k854 * _k744) + (-(_k757 * _k851));
+    let _k863 = (-(_k729 * _k841) - _k812 * _k860 - _k722 * _k846 - _k854 * _k719
+        - _k738 * _k857 - _k716 * _k851 - _k853 * _k715 - _k850 * _k136
+        + (-(_k844 * _k420
+            + _k835
+                * (_k721 - _k522 * _k657 - _k479 * _k652 - _k23 * _k639 - _k643 * _k297)
+            + _k828 * _k830
+            + (-(_k297 * _k788) - _k522 * _k781 - _k479 * _k785 - _k23 * _k783) * _k832
+            + (-(_k683 * _k297) - _k522 * _k682 - _k479 * _k680 - _k681 * _k23) * _k833
+            + _k834
+                * (-(_k23 * _k591) - _k479 * _k492 - _k630 * _k522 + _k543
+                    - _k297 * _k626)
+            + _k831 * (-(_k756 * _k522) - _k297 * _k744 - _k23 * _k757 - _k753 * _k479)
+            + _k436 * _k843 + _k208 * _k837 + _k838 * _k226) + _k827) - _k847 * _k712
+        - _k848 * _k714 - _k736 * _k840 - _k822 * _k862 - _k743 * _k858 - _k845 * _k727
+        - _k839 * _k726) + (-(_k720 * _k849) - _k855 * _k734);
+    let _k864 = _k863 * _k829;
+    let _k865 = _k830 + _k864;
+    let _k866 = _k821 * _k862 - _k864 * _k822;
+    let _k867 = _k866 + _k831;
+    let _k868 = _k809 * _k860 - _k812 * _k864 - _k866 * _k817;
+    let _k869 = _k832 + _k868;
+    let _k870 = _k858 * _k742 - _k807 * _k868 - _k866 * _k818 - _k743 * _k864;
+    let _k871 = _k870 + _k833;
+    let _k872 = -(_k802 * _k868) - _k738 * _k864 - _k870 * _k702 - _k866 * _k771
+        + _k701 * _k857;
+    let _k873 = _k834 + _k872;
+    let _k874 = -(_k870 * _k698) - _k800 * _k868 - _k734 * _k864 - _k866 * _k820
+        - _k674 * _k872 + _k855 * _k673;
+    let _k875 = _k835 + _k874;
+    let _k876 = _k597 * _k848 - _k866 * _k749 - _k874 * _k663 - _k714 * _k864
+        - _k779 * _k868 - _k599 * _k872 - _k709 * _k870;
+    let _k877 = -(_k870 * _k689) + _k847 * _k475 - _k596 * _k876 - _k808 * _k868
+        - _k872 * _k476 - _k866 * _k819 - _k670 * _k874 - _k712 * _k864;
+    let _k878 = -(_k399 * _k872) + _k197 * _k841 - _k870 * _k214 - _k804 * _k868
+        - _k729 * _k864 - _k866 * _k763 - _k874 * _k672;
+    let _k879 = -(_k736 * _k864) - _k792 * _k868 - _k872 * _k618 - _k874 * _k646
+        - _k870 * _k695 + _k191 * _k840 - _k878 * _k192 - _k866 * _k761;
+    _out[0] = _k865;
+    _out[1] = _k867;
+    _out[2] = _k869;
+    _out[3] = _k871;
+    _out[4] = _k873;
+    _out[5] = _k875;
+    _out[6] = _k842 + _k876;
+    _out[7] = _k877 + _k843;
+    _out[8] = _k844
+        + (-(_k661 * _k874) - _k593 * _k876 + _k162 * _k845 - _k870 * _k687
+            - _k776 * _k868 - _k727 * _k864 - _k877 * _k438 - _k427 * _k872
+            + _k866 * _k746);
+    _out[9] = _k878 + _k836;
+    _out[10] = _k837 + _k879;
+    _out[11] = _k838
+        + (_k866 * _k751 - _k780 * _k868 + _k162 * _k839 - _k878 * _k163 - _k864 * _k726
+            - _k493 * _k872 - _k870 * _k202 - _k879 * _k177 - _k874 * _k656);
+    _out[12] = -(_k720 * _k865) - _k869 * _k785 - _k871 * _k680 - _k753 * _k867
+        - _k875 * _k652 - _k873 * _k492;
+    _out[13] = -(_k683 * _k871) - _k869 * _k788 - _k875 * _k643 - _k865 * _k719
+        - _k873 * _k626 - _k744 * _k867;
+    _out[14] = -(_k875 * _k653) - _k396 * _k871 - _k752 * _k867 - _k873 * _k494
+        - _k786 * _k869 - _k722 * _k865;
+    _out[15] = -(_k869 * _k781) - _k871 * _k682 - _k865 * _k715 - _k873 * _k630
+        - _k875 * _k657 - _k756 * _k867;
+    _out[16] = -(_k875 * _k639) - _k716 * _k865 - _k873 * _k591 - _k783 * _k869
+        - _k757 * _k867 - _k681 * _k871;
+    _out[17] = -(_k873 * _k431) - _k136 * _k865 - _k146 * _k871 - _k869 * _k782
+        - _k755 * _k867 - _k875 * _k648;
     commit(_out, out, "impact")
 }
 
 /// What each contact takes in that impact: the impulse `Λ` with `J^T Λ = M (u+ - u)`, laid out as
 /// [`contact_forces`] (on the robot, world axes).
 ///
-/// First levels (538 named quantities left out; `ClosedForms` prints them all):
+/// First levels (564 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `impulse_fx_FR_FOOT = (2*[5380 ops]*[3 ops] + (-[5061 ops] + [5127 ops] + [5127 ops] + [5093 ops] + [5069 ops] + [4 more terms, 20376 ops])*([64 ops] - [64 ops]) - ([5382 ops] + [5379 ops] + [5171 ops] - [5742 ops] + [5176 ops] + [6 more terms, 32313 ops])*1/[435 ops]*(-[418 ops] + [176 ops] + [6 ops] + [5 ops] + [176 ops] + [3 more terms, 704 ops]) + (-2*[57 ops] + [58 ops])*([5060 ops] + [5127 ops] + [5127 ops] + [5093 ops] + [5127 ops] + [3 more terms, 15260 ops]) + ([5130 ops] + [5181 ops] + [5153 ops] + [5127 ops] + [5181 ops] + [12 more terms, 61340 ops])*(-2*[55 ops] + [56 ops]) + [9 more terms, 50139 ops])*1/(-[212 ops]^2*[209 ops] + [98 ops]^2 + [106 ops]^2 + [5 ops]^2 + 4*[4 ops] + [9 more terms, 3185 ops])`
-/// - `impulse_fy_FR_FOOT = -1/(-[451 ops] + [103 ops] + [5 ops] - [558 ops] + [5 ops] + [8 more terms, 1637 ops])*(4*[7 ops] + 2*[9 ops] + [102 ops]*[101 ops] + [97 ops]*[97 ops] - [431 ops]*[438 ops]*[343 ops] + [8 more terms, 2502 ops])*(2*[5381 ops] + [5175 ops]*[102 ops] - [5765 ops]*[436 ops]*[535 ops] + [102 ops]*[5170 ops] + [5378 ops]*[98 ops] + [9 more terms, 50139 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops]) + ([5175 ops]*[102 ops] - [5765 ops]*[436 ops]*[530 ops] + [5378 ops]*[97 ops] + [5175 ops]*[106 ops] - [431 ops]*[5674 ops]*[343 ops] + [8 more terms, 43668 ops])*1/(-[451 ops] + [103 ops] + [5 ops] - [558 ops] + [5 ops] + [8 more terms, 1637 ops])`
-/// - `impulse_fz_FR_FOOT = -(-[212 ops]*[209 ops]*[211 ops] + 4*[7 ops] - [431 ops]*[426 ops]*[343 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [7 more terms, 1381 ops])*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops])*(-[832 ops]*[911 ops]*[6144 ops]*[968 ops] + [6006 ops]*[832 ops]) + (-[5674 ops]*[426 ops]*[343 ops] + 2*[5381 ops] + [101 ops]*[5170 ops] + [5380 ops]*[5 ops] - [530 ops]*[5765 ops]*[436 ops] + [7 more terms, 37476 ops])*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops]) - ([101 ops]*[102 ops] - [212 ops]*[209 ops]*[211 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [530 ops]*[436 ops]*[535 ops] + [7 more terms, 1140 ops])*(2*[5381 ops] + [5175 ops]*[102 ops] - [5765 ops]*[436 ops]*[535 ops] + [102 ops]*[5170 ops] + [5378 ops]*[98 ops] + [9 more terms, 50139 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops])`
-/// - `impulse_fx_HL_FOOT = -(-[426 ops]*[387 ops]*[343 ops] + [97 ops]*[97 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [3 more terms, 611 ops])*(-[781 ops]*[658 ops]*[6179 ops] + [5900 ops]*[658 ops] - [782 ops]*[6144 ops]*[968 ops]*[658 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops]) - 1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*([97 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] - [212 ops]*[209 ops]*[301 ops] + [3 more terms, 885 ops])*(-[832 ops]*[911 ops]*[6144 ops]*[968 ops] + [6006 ops]*[832 ops]) + (2*[5381 ops] + [5378 ops]*[97 ops] + [5170 ops]*[102 ops] - [5674 ops]*[387 ops]*[343 ops] + [5175 ops]*[102 ops] + [6 more terms, 32313 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops]) - (2*[5381 ops] + [5175 ops]*[102 ops] - [5765 ops]*[436 ops]*[535 ops] + [102 ops]*[5170 ops] + [5378 ops]*[98 ops] + [9 more terms, 50139 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*(-[212 ops]*[209 ops]*[301 ops] + [97 ops]*[97 ops] + [5 ops]^2 + 4*[4 ops] + [97 ops]*[97 ops] + [3 more terms, 704 ops])`
-/// - `impulse_fy_HL_FOOT = -(4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*(2*[5381 ops] + [5175 ops]*[102 ops] - [5765 ops]*[436 ops]*[535 ops] + [102 ops]*[5170 ops] + [5378 ops]*[98 ops] + [9 more terms, 50139 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) - (-[781 ops]*[658 ops]*[6179 ops] + [5900 ops]*[658 ops] - [782 ops]*[6144 ops]*[968 ops]*[658 ops])*(4*[7 ops] + 2*[9 ops] + [98 ops]*[97 ops] - [300 ops]*[209 ops]*[211 ops] + 2*[9 ops] + [2 more terms, 365 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [5 ops]^2 + [2 more terms, 595 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops])*(-[832 ops]*[911 ops]*[6144 ops]*[968 ops] + [6006 ops]*[832 ops]) - ([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [102 ops]*[102 ops] + [5 more terms, 825 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops])*(-[530 ops]*[6187 ops]*[436 ops] - [436 ops]*[530 ops]*[6179 ops] + [5765 ops]*[436 ops] - [6144 ops]*[436 ops]*[968 ops]*[535 ops]) + ([5378 ops]*[98 ops] + [5378 ops]*[97 ops] + [5170 ops]*[101 ops] + 2*[5381 ops] + 2*[5337 ops] + [5 more terms, 26771 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops])`
-/// - `impulse_fz_HL_FOOT = -(2*[9 ops] + 2*[9 ops] + 4*[7 ops] + [97 ops]*[98 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops])*(2*[5381 ops] + [5175 ops]*[102 ops] - [5765 ops]*[436 ops]*[535 ops] + [102 ops]*[5170 ops] + [5378 ops]*[98 ops] + [9 more terms, 50139 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops]) - ([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [98 ops]*[97 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*(-[832 ops]*[911 ops]*[6144 ops]*[968 ops] + [6006 ops]*[832 ops]) - (4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [98 ops]*[97 ops] + [4 more terms, 450 ops])*(-[438 ops]*[6144 ops]*[968 ops]*[343 ops] - [6187 ops]*[426 ops]*[343 ops] - [431 ops]*[343 ops]*[6179 ops] - [387 ops]*[343 ops]*[6198 ops] + [5674 ops]*[343 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops]) - (-[781 ops]*[658 ops]*[6179 ops] + [5900 ops]*[658 ops] - [782 ops]*[6144 ops]*[968 ops]*[658 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2) + 1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*([5378 ops]*[97 ops] + 2*[5381 ops] + [5380 ops]*[5 ops] + [106 ops]*[5175 ops] + [5378 ops]*[97 ops] + [4 more terms, 21068 ops]) - 1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*([102 ops]*[102 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [4 more terms, 444 ops])*(-[530 ops]*[6187 ops]*[436 ops] - [436 ops]*[530 ops]*[6179 ops] + [5765 ops]*[436 ops] - [6144 ops]*[436 ops]*[968 ops]*[535 ops])`
+/// - `impulse_fx_FR_FOOT = (-1/[831 ops]*([8 ops] + [10 ops] + [148 ops] + [141 ops] - [529 ops] + [8 more terms, 2502 ops])*(-[5590 ops] - [5698 ops] - [5484 ops] + [5520 ops] - [5840 ops]) - ([148 ops] - [367 ops] + [141 ops] + [10 ops] - [638 ops] + [7 more terms, 1140 ops])*(-[5698 ops] - [5590 ops] + [5514 ops] - [5484 ops])*1/[657 ops] - ([5293 ops]*[5 ops] + [5143 ops]*[106 ops] + [5297 ops]*[98 ops] + 2*[5302 ops] + [102 ops]*[5143 ops] + [4 more terms, 21047 ops]) + ([10 ops] + [10 ops] + [8 ops] + [182 ops] + [181 ops] + [182 ops])*1/[208 ops]*([5144 ops] + [5298 ops] + [5144 ops] + [5303 ops] + [5302 ops] + [4 more terms, 21039 ops]) - ([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*([5526 ops] - [5484 ops])*1/[342 ops] - (-[5484 ops] + [5526 ops] - [5614 ops])*1/[435 ops]*(-[418 ops] + [176 ops] + [6 ops] + [5 ops] + [176 ops] + [3 more terms, 704 ops]))*1/(-[212 ops]^2*[209 ops] + [98 ops]^2 + [106 ops]^2 + [5 ops]^2 + 4*[4 ops] + [9 more terms, 3185 ops])`
+/// - `impulse_fy_FR_FOOT = -1/(-[451 ops] + [103 ops] + [5 ops] - [558 ops] + [5 ops] + [8 more terms, 1637 ops])*(4*[7 ops] + 2*[9 ops] + [102 ops]*[101 ops] + [97 ops]*[97 ops] - [431 ops]*[438 ops]*[343 ops] + [8 more terms, 2502 ops])*(-[832 ops]*[911 ops]*[5864 ops] - [782 ops]*[5758 ops]*[658 ops] - ([5294 ops] + [5144 ops] + [5298 ops] + [5303 ops] + [5144 ops] + [4 more terms, 21047 ops]) + [212 ops]*[209 ops]*[5484 ops] - [438 ops]*[5546 ops]*[343 ops] - [5637 ops]*[436 ops]*[535 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops]) + 1/(-[451 ops] + [103 ops] + [5 ops] - [558 ops] + [5 ops] + [8 more terms, 1637 ops])*(-[431 ops]*[5546 ops]*[343 ops] - [5637 ops]*[436 ops]*[530 ops] - ([5302 ops] + [5144 ops] + [5298 ops] + [5295 ops] + [5298 ops] + [4 more terms, 20893 ops]) + [212 ops]*[209 ops]*[5484 ops] - [781 ops]*[5758 ops]*[658 ops])`
+/// - `impulse_fz_FR_FOOT = (-[530 ops]*[5637 ops]*[436 ops] - [426 ops]*[5546 ops]*[343 ops] + [209 ops]*[5484 ops]*[211 ops] - ([5144 ops] + [5298 ops] + [5144 ops] + [5144 ops] + [5303 ops] + [4 more terms, 21197 ops]))*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops]) - ([101 ops]*[102 ops] - [212 ops]*[209 ops]*[211 ops] + [97 ops]*[97 ops] + 2*[9 ops] - [530 ops]*[436 ops]*[535 ops] + [7 more terms, 1140 ops])*(-[832 ops]*[911 ops]*[5864 ops] - [782 ops]*[5758 ops]*[658 ops] - ([5294 ops] + [5144 ops] + [5298 ops] + [5303 ops] + [5144 ops] + [4 more terms, 21047 ops]) + [212 ops]*[209 ops]*[5484 ops] - [438 ops]*[5546 ops]*[343 ops] - [5637 ops]*[436 ops]*[535 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops]) - (-[832 ops]*[911 ops]*[6002 ops]*[968 ops] + [832 ops]*[5864 ops])*(-[212 ops]*[209 ops]*[211 ops] + 4*[7 ops] - [431 ops]*[426 ops]*[343 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [7 more terms, 1381 ops])*1/([102 ops] + [5 ops] + [98 ops] + [5 ops] + [107 ops] + [7 more terms, 1628 ops])`
+/// - `impulse_fx_HL_FOOT = (-([5294 ops] + [5144 ops] + [5298 ops] + [5144 ops] + [5303 ops] + [4 more terms, 21047 ops]) + [209 ops]*[5484 ops]*[301 ops] - [387 ops]*[5546 ops]*[343 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops]) - (-[832 ops]*[911 ops]*[6002 ops]*[968 ops] + [832 ops]*[5864 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*([97 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] - [212 ops]*[209 ops]*[301 ops] + [3 more terms, 885 ops]) - (-[426 ops]*[387 ops]*[343 ops] + [97 ops]*[97 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [3 more terms, 611 ops])*([5758 ops]*[658 ops] - [782 ops]*[6002 ops]*[968 ops]*[658 ops] - [6037 ops]*[781 ops]*[658 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops]) - (-[832 ops]*[911 ops]*[5864 ops] - [782 ops]*[5758 ops]*[658 ops] - ([5294 ops] + [5144 ops] + [5298 ops] + [5303 ops] + [5144 ops] + [4 more terms, 21047 ops]) + [212 ops]*[209 ops]*[5484 ops] - [438 ops]*[5546 ops]*[343 ops] - [5637 ops]*[436 ops]*[535 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [6 more terms, 952 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*(-[212 ops]*[209 ops]*[301 ops] + [97 ops]*[97 ops] + [5 ops]^2 + 4*[4 ops] + [97 ops]*[97 ops] + [3 more terms, 704 ops])`
+/// - `impulse_fy_HL_FOOT = -(4*[7 ops] + 2*[9 ops] + [98 ops]*[97 ops] - [300 ops]*[209 ops]*[211 ops] + 2*[9 ops] + [2 more terms, 365 ops])*([5758 ops]*[658 ops] - [782 ops]*[6002 ops]*[968 ops]*[658 ops] - [6037 ops]*[781 ops]*[658 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) + ([300 ops]*[209 ops]*[5484 ops] - ([5144 ops] + [5302 ops] + [5144 ops] + [5295 ops] + [5298 ops] + [4 more terms, 21047 ops]))*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) - ([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [102 ops]*[102 ops] + [5 more terms, 825 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops])*([5637 ops]*[436 ops] - [6037 ops]*[436 ops]*[530 ops] - [530 ops]*[6045 ops]*[436 ops] - [6002 ops]*[436 ops]*[968 ops]*[535 ops]) - (-[832 ops]*[911 ops]*[5864 ops] - [782 ops]*[5758 ops]*[658 ops] - ([5294 ops] + [5144 ops] + [5298 ops] + [5303 ops] + [5144 ops] + [4 more terms, 21047 ops]) + [212 ops]*[209 ops]*[5484 ops] - [438 ops]*[5546 ops]*[343 ops] - [5637 ops]*[436 ops]*[535 ops])*(4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops]) - (-[832 ops]*[911 ops]*[6002 ops]*[968 ops] + [832 ops]*[5864 ops])*(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [5 ops]^2 + [2 more terms, 595 ops])*1/([99 ops] + [5 ops] + [102 ops] + [98 ops] + [5 ops] + [5 more terms, 641 ops])`
+/// - `impulse_fz_HL_FOOT = -1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*([106 ops]*[5143 ops] + [98 ops]*[5297 ops] + [101 ops]*[5143 ops] + 2*[5302 ops] + [5301 ops]*[5 ops] + [4 more terms, 21039 ops]) - (2*[9 ops] + 2*[9 ops] + 4*[7 ops] + [97 ops]*[98 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops])*(-[832 ops]*[911 ops]*[5864 ops] - [782 ops]*[5758 ops]*[658 ops] - ([5294 ops] + [5144 ops] + [5298 ops] + [5303 ops] + [5144 ops] + [4 more terms, 21047 ops]) + [212 ops]*[209 ops]*[5484 ops] - [438 ops]*[5546 ops]*[343 ops] - [5637 ops]*[436 ops]*[535 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*1/(-[312 ops] + [99 ops] + [107 ops] + [6 ops] + [5 ops] + [9 more terms, 3185 ops]) - ([5758 ops]*[658 ops] - [782 ops]*[6002 ops]*[968 ops]*[658 ops] - [6037 ops]*[781 ops]*[658 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2) - 1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*([5637 ops]*[436 ops] - [6037 ops]*[436 ops]*[530 ops] - [530 ops]*[6045 ops]*[436 ops] - [6002 ops]*[436 ops]*[968 ops]*[535 ops])*([102 ops]*[102 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [4 more terms, 444 ops]) - (-[832 ops]*[911 ops]*[6002 ops]*[968 ops] + [832 ops]*[5864 ops])*([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [98 ops]*[97 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops]) - (4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [98 ops]*[97 ops] + [4 more terms, 450 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [4 more terms, 220 ops])*(-[426 ops]*[6045 ops]*[343 ops] + [5546 ops]*[343 ops] - [387 ops]*[343 ops]*[6056 ops] - [6002 ops]*[438 ops]*[968 ops]*[343 ops] - [6037 ops]*[431 ops]*[343 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -11198,1120 +11155,1092 @@ pub fn contact_impulses(
         - _k139 * _k195 + _k87 + _k192 * _k45 - _k127 * _k194 + _k182 * _k189
         - _k200 * _k187 + _k191 * _k56;
     let _k205 = _k203 * _k204;
-    let (_k206, _k207) = ::libm::sincos(HR_HFE);
-    let (_k208, _k209) = ::libm::sincos(HR_KFE);
-    let _k210 = _k208 * _k208;
-    let _k211 = _k209 * _k209;
-    let _k212 = 0.000615720268358608 * _k209;
-    let _k213 = 2.0 * (1.113370774032678e-5 + _k212);
-    let _k214 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k210 + 0.0005446477058047093 * _k211 + _k213;
-    let _k215 = _k208 * _k209;
-    let _k216 = -1.609852873477455e-7;
-    let _k217 = -(0.0005446477058047093 * _k215) - 0.000615720268358608 * _k208 + _k216
-        + 5.03848448754259e-6 * _k215;
-    let _k218 = _k217 * _k207;
-    let _k219 = -(_k206 * _k214) + _k218;
-    let _k220 = _k217 * _k206;
-    let _k221 = -(0.000615720268358608 * _k209);
-    let _k222 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k211
-        + _k221 + _k221 + 0.0005446477058047093 * _k210 + _k213;
-    let _k223 = -_k220 + _k222 * _k207;
-    let _k224 = _k219 * _k207 + _k206 * _k223;
-    let (_k225, _k226) = ::libm::sincos(HR_HAA);
-    let _k227 = _k224 * _k226;
-    let _k228 = 0.0086740799087429 * _k225;
-    let _k229 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k209;
-    let _k230 = _k207 * _k229;
-    let _k231 = -2.0453744565e-6 - 0.0038482516772413 * _k208;
-    let _k232 = -(_k231 * _k206);
-    let _k233 = _k230 + _k232;
-    let _k234 = _k233 * _k226;
-    let _k235 = -_k234;
-    let _k236 = _k228 + _k235;
-    let _k237 = -(0.1946 * _k236);
-    let _k238 = _k231 * _k207;
-    let _k239 = _k206 * _k229;
-    let _k240 = -(3.3497340042275575e-5 * _k208);
-    let _k241 = -3.9595442777388946e-8;
-    let _k242 = -(0.00014411702531268668 * _k208);
-    let _k243 = _k240 + _k241 + _k242;
-    let _k244 = _k207 * _k243;
-    let _k245 = -(3.3497340042275575e-5 * _k209);
-    let _k246 = -(0.00014411702531268668 * _k209);
-    let _k247 = -0.0002730308797879413;
-    let _k248 = -0.000273082574122304 + _k245 + _k246 + _k247;
-    let _k249 = _k206 * _k248;
-    let _k250 = 7.02001578415e-5 + 0.014 * (_k238 + _k239) + _k244 + _k249;
-    let _k251 = _k250 * _k225;
-    let _k252 = _k227 + _k237 + _k251;
-    let _k253 = 0.0038482516772413 * _k209 * _k206 + 0.0038482516772413 * _k208 * _k207;
-    let _k254 = -(0.014 * _k253);
-    let _k255 = _k240 + _k242;
-    let _k256 = _k207 * _k255;
-    let _k257 = _k245 + _k246;
-    let _k258 = _k206 * _k257;
-    let _k259 = _k254 + _k256 + _k258;
-    let _k260 = 1.0 / 0.0005426192213171667;
-    let _k261 = _k260 * _k259;
-    let _k262 = _k222 * _k206 + _k218;
-    let _k263 = _k262 * _k206;
-    let _k264 = 0.0005426192213171667 + _k212;
-    let _k265 = _k260 * _k264;
-    let _k266 = -_k239 - _k238;
-    let _k267 = -(0.014 * _k266);
-    let _k268 = -(_k259 * _k265) + _k267 + _k244 + _k249;
-    let _k269 = -1.113370774032678e-5;
-    let _k270 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k269 + _k269
-            - _k264 * _k265 + _k213);
-    let _k271 = _k268 * _k270;
-    let _k272 = _k220 + _k207 * _k214;
-    let _k273 = _k272 * _k207;
-    let _k274 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k259 * _k261 + _k263 - _k268 * _k271
-            + _k273);
-    let _k275 = _k253 * _k226;
-    let _k276 = _k254 - 0.0875 * _k275 + _k256 + _k258;
-    let _k277 = _k260 * _k276;
-    let _k278 = _k266 * _k226;
-    let _k279 = -(0.0875 * _k278);
-    let _k280 = -(_k264 * _k277) + _k279 + _k267 + _k244 + _k249;
-    let _k281 = -(_k233 * _k225);
-    let _k282 = -(0.0086740799087429 * _k226);
-    let _k283 = _k281 + _k282;
-    let _k284 = -(0.0875 * _k283);
-    let _k285 = 0.0001647932655248012 + 4.5093845e-5 - _k271 * _k280 + _k284 + _k263
-        + _k273 - _k259 * _k277;
-    let _k286 = _k274 * _k285;
-    let _k287 = -(_k178 * _k199) + _k152 * _k198;
-    let _k288 = _k152 * _k189 - _k199 * _k184;
-    let _k289 = -(_k178 * _k189) + _k184 * _k198;
-    let _k290 = 1.0 / (-(_k182 * _k287) + _k288 * _k48 + _k289 * _k154);
-    let _k291 = (-(_k154 * _k189) + _k182 * _k199) * _k290;
-    let _k292 = _k288 * _k290;
-    let _k293 = (-(_k154 * _k184) + _k152 * _k182) * _k290;
-    let _k294 = _k170 * _k291 + _k292 * _k45 - _k192 * _k293;
-    let _k295 = 0.000615720268358608 * _k20;
-    let _k296 = 0.0005426192213171667 + _k295;
-    let _k297 = 0.0038482516772413 * _k17 * _k19 + 0.0038482516772413 * _k16 * _k20;
-    let _k298 = _k297 * _k4;
-    let _k299 = -(0.0038482516772413 * _k17 * _k20) + 0.0038482516772413 * _k16 * _k19;
-    let _k300 = -(3.3497340042275575e-5 * _k20);
-    let _k301 = -(0.00014411702531268668 * _k20);
-    let _k302 = _k300 + _k301;
-    let _k303 = -(3.3497340042275575e-5 * _k19);
-    let _k304 = -(0.00014411702531268668 * _k19);
-    let _k305 = _k303 + _k304;
-    let _k306 = 0.014 * _k299 + _k17 * _k302 - _k305 * _k16;
-    let _k307 = _k4 * _k296 - 0.1946 * _k298 - _k306 * _k3;
-    let _k308 = -2.0453744565e-6 - 0.0038482516772413 * _k19;
-    let _k309 = _k17 * _k308;
-    let _k310 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k20;
-    let _k311 = _k16 * _k310;
-    let _k312 = -0.01169101578415 + _k309 + _k311;
-    let _k313 = -0.000273082574122304 + _k300 + _k301 + _k247;
-    let _k314 = _k16 * _k313;
-    let _k315 = _k303 + _k241 + _k304;
-    let _k316 = _k17 * _k315;
-    let _k317 = -0.0001636201578415 + 0.014 * (_k309 + _k311) + _k314 + _k316;
-    let _k318 = _k4 * _k317;
-    let (_k319, _k320) = ::libm::sincos(FL_HAA);
-    let _k321 = 0.0086740799087429 * _k320;
-    let (_k322, _k323) = ::libm::sincos(FL_HFE);
-    let (_k324, _k325) = ::libm::sincos(FL_KFE);
-    let _k326 = 2.0453744565e-6 - 0.0038482516772413 * _k324;
-    let _k327 = -(_k322 * _k326);
-    let _k328 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k325;
-    let _k329 = _k328 * _k323;
-    let _k330 = _k327 + _k329;
-    let _k331 = -(_k330 * _k319);
-    let _k332 = _k321 + _k331;
-    let _k333 = -(0.1946 * _k332);
-    let _k334 = 0.1946 * _k283;
-    let _k335 = _k262 * _k207 - _k272 * _k206;
-    let _k336 = _k250 * _k226;
-    let _k337 = _k323 * _k326;
-    let _k338 = _k322 * _k328;
-    let _k339 = -0.01169101578415 + _k337 + _k338;
-    let _k340 = 0.0086740799087429 * _k58;
-    let _k341 = 2.0453744565e-6 - 0.0038482516772413 * _k66;
-    let _k342 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k67;
-    let _k343 = -(_k341 * _k64) + _k65 * _k342;
-    let _k344 = -(_k343 * _k57);
-    let _k345 = _k340 + _k344;
-    let _k346 = 0.1946 * _k345;
-    let _k347 = 5.03848448754259e-6 * _k67;
-    let _k348 = 0.000615720268358608 * _k67;
-    let _k349 = 2.0 * (1.113370774032678e-5 + _k348);
-    let _k350 = -(0.000615720268358608 * _k67);
-    let _k351 = _k66 * _k66;
-    let _k352 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k347 * _k67 + _k349 + _k350
-        + _k350 + 0.0005446477058047093 * _k351;
-    let _k353 = 0.0005446477058047093 * _k67;
-    let _k354 = 1.609852873477455e-7 + _k347 * _k66 - _k353 * _k66
+    let (_k206, _k207) = ::libm::sincos(FL_HAA);
+    let (_k208, _k209) = ::libm::sincos(FL_HFE);
+    let (_k210, _k211) = ::libm::sincos(FL_KFE);
+    let _k212 = 0.00014411702531268668 * _k211;
+    let _k213 = 3.3497340042275575e-5 * _k211;
+    let _k214 = _k212 + _k213;
+    let _k215 = 0.0038482516772413 * _k208 * _k210 - 0.0038482516772413 * _k209 * _k211;
+    let _k216 = 0.00014411702531268668 * _k210;
+    let _k217 = 3.3497340042275575e-5 * _k210;
+    let _k218 = _k216 + _k217;
+    let _k219 = _k209 * _k214 - 0.014 * _k215 - _k208 * _k218;
+    let _k220 = 0.000615720268358608 * _k211;
+    let _k221 = 0.0005426192213171667 + _k220;
+    let _k222 = 0.0038482516772413 * _k208 * _k211 + 0.0038482516772413 * _k209 * _k210;
+    let _k223 = _k222 * _k207;
+    let _k224 = -(_k206 * _k219) + _k207 * _k221 - 0.1946 * _k223;
+    let _k225 = 1.0 / 0.0005426192213171667;
+    let _k226 = _k222 * _k206;
+    let _k227 = _k206 * _k221 - 0.0875 * _k215 - 0.1946 * _k226 + _k207 * _k219;
+    let _k228 = _k225 * _k227;
+    let _k229 = 2.0453744565e-6 - 0.0038482516772413 * _k66;
+    let _k230 = _k65 * _k229;
+    let _k231 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k67;
+    let _k232 = _k231 * _k64;
+    let _k233 = -_k230 - _k232;
+    let _k234 = 0.014 * _k233;
+    let _k235 = 0.00014411702531268668 * _k67;
+    let _k236 = 3.3497340042275575e-5 * _k67;
+    let _k237 = 0.000273082574122304 + 0.0002730308797879413 + _k235 + _k236;
+    let _k238 = _k237 * _k64;
+    let _k239 = 3.3497340042275575e-5 * _k66;
+    let _k240 = -3.9595442777388946e-8;
+    let _k241 = 0.00014411702531268668 * _k66;
+    let _k242 = _k239 + _k240 + _k241;
+    let _k243 = _k242 * _k65;
+    let _k244 = _k234 + _k238 + _k243;
+    let _k245 = 0.0086740799087429 * _k58;
+    let _k246 = -(_k229 * _k64) + _k65 * _k231;
+    let _k247 = -(_k246 * _k57);
+    let _k248 = _k245 + _k247;
+    let _k249 = 0.1946 * _k248;
+    let _k250 = 5.03848448754259e-6 * _k67;
+    let _k251 = 0.000615720268358608 * _k67;
+    let _k252 = 2.0 * (1.113370774032678e-5 + _k251);
+    let _k253 = -(0.000615720268358608 * _k67);
+    let _k254 = _k66 * _k66;
+    let _k255 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k250 * _k67 + _k252 + _k253
+        + _k253 + 0.0005446477058047093 * _k254;
+    let _k256 = 0.0005446477058047093 * _k67;
+    let _k257 = 1.609852873477455e-7 + _k250 * _k66 - _k256 * _k66
         - 0.000615720268358608 * _k66;
-    let _k355 = _k65 * _k354;
-    let _k356 = _k352 * _k64 + _k355;
-    let _k357 = _k64 * _k354;
-    let _k358 = 0.001016268074265175 + 0.0013868999621022783 + _k67 * _k353 + _k349
-        + 5.03848448754259e-6 * _k351;
-    let _k359 = _k357 + _k65 * _k358;
-    let _k360 = _k65 * _k356 - _k359 * _k64;
-    let _k361 = -(0.0086740799087429 * _k4);
-    let _k362 = _k17 * _k310 - _k16 * _k308;
-    let _k363 = -(_k362 * _k3);
-    let _k364 = _k361 + _k363;
-    let _k365 = -(0.1946 * _k364);
-    let _k366 = 0.01169101578415 + _k238 + _k239;
-    let _k367 = 0.00014411702531268668 * _k324;
-    let _k368 = 3.3497340042275575e-5 * _k324;
-    let _k369 = _k367 + _k241 + _k368;
-    let _k370 = _k323 * _k369;
-    let _k371 = 0.00014411702531268668 * _k325;
-    let _k372 = 3.3497340042275575e-5 * _k325;
-    let _k373 = 0.000273082574122304 + 0.0002730308797879413 + _k371 + _k372;
-    let _k374 = _k322 * _k373;
-    let _k375 = 0.0001636201578415 - 0.014 * (_k337 + _k338) + _k370 + _k374;
-    let _k376 = _k320 * _k375;
-    let _k377 = 0.0005446477058047093 * _k324;
-    let _k378 = -(0.000615720268358608 * _k325);
-    let _k379 = _k325 * _k325;
-    let _k380 = 0.000615720268358608 * _k325;
-    let _k381 = 2.0 * (1.113370774032678e-5 + _k380);
-    let _k382 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k377 * _k324 + _k378 + _k378
-        + 5.03848448754259e-6 * _k379 + _k381;
-    let _k383 = 5.03848448754259e-6 * _k324;
-    let _k384 = 1.609852873477455e-7 + _k325 * _k383 - _k377 * _k325
-        - 0.000615720268358608 * _k324;
-    let _k385 = _k323 * _k384;
-    let _k386 = _k322 * _k382 + _k385;
-    let _k387 = _k322 * _k384;
-    let _k388 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k379 + _k381 + _k383 * _k324;
-    let _k389 = _k387 + _k323 * _k388;
-    let _k390 = _k386 * _k323 - _k322 * _k389;
-    let _k391 = _k65 * _k341;
-    let _k392 = _k342 * _k64;
-    let _k393 = 0.01169101578415 + _k391 + _k392;
-    let _k394 = 0.00014411702531268668 * _k67;
-    let _k395 = 3.3497340042275575e-5 * _k67;
-    let _k396 = 0.000273082574122304 + 0.0002730308797879413 + _k394 + _k395;
-    let _k397 = _k396 * _k64;
-    let _k398 = 3.3497340042275575e-5 * _k66;
-    let _k399 = 0.00014411702531268668 * _k66;
-    let _k400 = _k398 + _k241 + _k399;
-    let _k401 = _k400 * _k65;
-    let _k402 = -7.02001578415e-5 + _k397 - 0.014 * (_k391 + _k392) + _k401;
-    let _k403 = _k58 * _k402;
-    let _k404 = _k19 * _k20;
-    let _k405 = -(0.0005446477058047093 * _k404) - 0.000615720268358608 * _k19 + _k216
-        + 5.03848448754259e-6 * _k404;
-    let _k406 = _k17 * _k405;
-    let _k407 = 2.0 * (1.113370774032678e-5 + _k295);
-    let _k408 = -(0.000615720268358608 * _k20);
-    let _k409 = _k19 * _k19;
-    let _k410 = _k20 * _k20;
-    let _k411 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k407 + _k408 + _k408
-        + 0.0005446477058047093 * _k409 + 5.03848448754259e-6 * _k410;
-    let _k412 = _k406 + _k16 * _k411;
-    let _k413 = _k16 * _k405;
-    let _k414 = 0.001016268074265175 + 0.0013868999621022783 + _k407
-        + 0.0005446477058047093 * _k410 + 5.03848448754259e-6 * _k409;
-    let _k415 = _k413 + _k17 * _k414;
-    let _k416 = _k17 * _k412 - _k16 * _k415;
-    let _k417 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k312 + _k318 + _k333 + _k334 - _k335 * _k225
-        + _k336 - 0.0875 * _k339 + _k346 - _k57 * _k360 + _k365 + 0.0875 * _k366 + _k376)
-        + (-(_k390 * _k319) - 0.0875 * _k393 + _k403 - _k416 * _k3);
-    let _k418 = _k406 - _k16 * _k414;
-    let _k419 = -_k413 + _k17 * _k411;
-    let _k420 = _k17 * _k418 + _k16 * _k419;
-    let _k421 = _k318 - _k420 * _k3 + _k365;
-    let _k422 = (-(_k182 * _k198) + _k48 * _k189) * _k290;
-    let _k423 = _k290 * (-(_k178 * _k182) + _k48 * _k184);
-    let _k424 = _k289 * _k290;
-    let _k425 = _k170 * _k422 - _k192 * _k423 + _k424 * _k45;
-    let _k426 = -(_k108 * _k115) + _k106 * _k113;
-    let _k427 = _k118 * _k106 - _k120 * _k108;
-    let _k428 = _k118 * _k115 - _k120 * _k113;
-    let _k429 = 1.0 / (-(_k427 * _k161) + _k426 * _k162 + _k428 * _k160);
-    let _k430 = _k426 * _k429;
-    let _k431 = (-(_k108 * _k161) + _k113 * _k160) * _k429;
-    let _k432 = (_k160 * _k115 - _k106 * _k161) * _k429;
-    let _k433 = _k159 * _k430 - _k121 * _k431 + _k432 * _k122;
-    let _k434 = _k65 * _k352 - _k357;
-    let _k435 = -(_k358 * _k64) + _k355;
-    let _k436 = _k64 * _k434 + _k65 * _k435;
-    let _k437 = _k346 - _k57 * _k436 + _k403;
-    let _k438 = (_k118 * _k160 - _k108 * _k162) * _k429;
-    let _k439 = (_k120 * _k160 - _k106 * _k162) * _k429;
-    let _k440 = _k427 * _k429;
-    let _k441 = _k121 * _k438 - _k439 * _k122 - _k159 * _k440;
-    let _k442 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k269
-        + _k269 + _k349;
-    let _k443 = -(_k400 * _k64) - 0.014 * _k343 + _k65 * _k396;
-    let _k444 = _k443 * _k57;
-    let _k445 = -_k444;
-    let _k446 = -_k391 - _k392;
-    let _k447 = _k446 * _k58;
-    let _k448 = _k442 * _k58 + _k445 + 0.1946 * _k447;
-    let _k449 = (_k118 * _k161 - _k113 * _k162) * _k429;
-    let _k450 = _k428 * _k429;
-    let _k451 = (_k120 * _k161 - _k115 * _k162) * _k429;
-    let _k452 = -(_k449 * _k121) + _k159 * _k450 + _k122 * _k451;
-    let _k453 = _k398 + _k399;
-    let _k454 = _k394 + _k395;
-    let _k455 = 0.0038482516772413 * _k64 * _k66 - 0.0038482516772413 * _k65 * _k67;
-    let _k456 = -(_k453 * _k64) + _k65 * _k454 - 0.014 * _k455;
-    let _k457 = 0.0005426192213171667 + _k348;
-    let _k458 = 0.0038482516772413 * _k67 * _k64 + 0.0038482516772413 * _k65 * _k66;
-    let _k459 = _k458 * _k58;
-    let _k460 = -(_k57 * _k456) + _k58 * _k457 + 0.1946 * _k459;
-    let _k461 = _k290 * (-(_k178 * _k154) + _k152 * _k48);
-    let _k462 = _k290 * _k287;
-    let _k463 = (-(_k154 * _k198) + _k48 * _k199) * _k290;
-    let _k464 = _k192 * _k461 - _k462 * _k45 - _k170 * _k463;
-    let _k465 = -_k309 - _k311;
-    let _k466 = _k4 * _k465;
-    let _k467 = -(_k16 * _k315) + 0.014 * _k362 + _k17 * _k313;
-    let _k468 = _k467 * _k3;
-    let _k469 = -_k468;
-    let _k470 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k269
-        + _k269 + _k407;
-    let _k471 = -(0.1946 * _k466) + _k469 + _k4 * _k470;
-    let _k472 = _k424 * _k56 + _k422 * _k156 - _k191 * _k423;
-    let _k473 = _k415 * _k17;
-    let _k474 = _k16 * _k412;
-    let _k475 = 0.0001647932655248012 + 4.5093845e-5 + _k473 + _k474;
-    let _k476 = -(0.014 * _k297);
-    let _k477 = _k16 * _k302;
-    let _k478 = _k305 * _k17;
-    let _k479 = _k476 + _k477 + _k478;
-    let _k480 = -(0.0875 * _k364);
-    let _k481 = 0.0001647932655248012 + 4.5093845e-5 + _k473 + _k474 + _k480;
-    let _k482 = -(0.014 * _k465);
-    let _k483 = _k482 + _k314 + _k316;
-    let _k484 = -(_k475 * _k425) - _k294 * _k479 + _k481 - _k464 * _k483;
-    let _k485 = 0.014 * _k446;
-    let _k486 = _k485 + _k397 + _k401;
-    let _k487 = 0.0875 * _k447 + _k485 + _k397 + _k401;
-    let _k488 = -(_k433 * _k486) - _k452 * _k457 - _k441 * _k442 + _k487;
-    let _k489 = _k86 * _k438 - _k163 * _k440 - _k439 * _k102;
-    let _k490 = _k322 * _k386;
-    let _k491 = _k367 + _k368;
-    let _k492 = _k323 * _k491;
-    let _k493 = _k371 + _k372;
-    let _k494 = _k322 * _k493;
-    let _k495 = 0.0038482516772413 * _k322 * _k325 + 0.0038482516772413 * _k323 * _k324;
-    let _k496 = 0.014 * _k495;
-    let _k497 = _k492 + _k494 + _k496;
-    let _k498 = _k260 * _k497;
-    let _k499 = _k323 * _k389;
-    let _k500 = -_k337 - _k338;
-    let _k501 = 0.014 * _k500;
-    let _k502 = 0.0005426192213171667 + _k380;
-    let _k503 = _k370 + _k501 - _k502 * _k498 + _k374;
-    let _k504 = _k260 * _k502;
-    let _k505 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k269 + _k269
-            - _k504 * _k502 + _k381);
-    let _k506 = _k503 * _k505;
-    let _k507 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 + _k490 - _k497 * _k498 + _k499
-            - _k503 * _k506);
-    let _k508 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k269
-        + _k269 + _k381;
-    let _k509 = _k320 * _k508;
-    let _k510 = _k320 * _k500;
-    let _k511 = -(0.1946 * _k510);
-    let _k512 = -(_k322 * _k369) + _k323 * _k373 - 0.014 * _k330;
-    let _k513 = _k512 * _k319;
-    let _k514 = -_k513;
-    let _k515 = 0.0038482516772413 * _k322 * _k324 - 0.0038482516772413 * _k323 * _k325;
-    let _k516 = _k323 * _k493 - 0.014 * _k515 - _k322 * _k491;
-    let _k517 = _k495 * _k320;
-    let _k518 = -(_k319 * _k516) + _k320 * _k502 - 0.1946 * _k517;
-    let _k519 = _k260 * _k518;
-    let _k520 = _k509 + _k511 + _k514 - _k519 * _k502;
-    let _k521 = -(_k322 * _k388) + _k385;
-    let _k522 = -_k387 + _k323 * _k382;
-    let _k523 = _k323 * _k521 + _k322 * _k522;
-    let _k524 = -(_k523 * _k319);
-    let _k525 = -(_k520 * _k506) + _k333 - _k518 * _k498 + _k524 + _k376;
-    let _k526 = _k507 * _k525;
-    let _k527 = _k492 + _k494 + 0.0875 * _k517 + _k496;
-    let _k528 = _k260 * _k527;
-    let _k529 = 0.0875 * _k510;
-    let _k530 = _k370 + _k529 + _k501 - _k502 * _k528 + _k374;
-    let _k531 = _k505 * _k530;
-    let _k532 = 0.0875 * _k332;
-    let _k533 = 0.0001647932655248012 + 4.5093845e-5 - _k497 * _k528 + _k490
-        - _k503 * _k531 + _k499 + _k532;
-    let _k534 = _k191 * _k461 - _k56 * _k462 - _k156 * _k463;
-    let _k535 = -(0.0875 * _k466) + _k482 + _k314 + _k316;
-    let _k536 = _k535 - _k483 * _k425 - _k464 * _k470 - _k294 * _k296;
-    let _k537 = -(_k449 * _k86) + _k102 * _k451 + _k163 * _k450;
-    let _k538 = _k64 * _k454;
-    let _k539 = 0.014 * _k458;
-    let _k540 = _k65 * _k453;
-    let _k541 = _k538 + _k539 + _k540;
-    let _k542 = 0.0875 * _k459 + _k538 + _k539 + _k540;
-    let _k543 = -(_k441 * _k457) - 0.0005426192213171667 * _k452 - _k433 * _k541 + _k542;
-    let _k544 = -(_k86 * _k431) + _k432 * _k102 + _k163 * _k430;
-    let _k545 = -(_k544 * _k486) - _k442 * _k489 - _k537 * _k457 + _k448;
-    let _k546 = _k89 * _k438 - _k109 * _k439 - _k158 * _k440;
-    let _k547 = -(_k88 * _k462) + _k190 * _k461 - _k157 * _k463;
-    let _k548 = _k291 * _k156 - _k191 * _k293 + _k292 * _k56;
-    let _k549 = -(_k548 * _k296) + _k471 - _k483 * _k472 - _k470 * _k534;
-    let _k550 = _k253 * _k225;
-    let _k551 = -(0.0038482516772413 * _k209 * _k207)
-        + 0.0038482516772413 * _k208 * _k206;
-    let _k552 = 0.014 * _k551 - _k206 * _k255 + _k207 * _k257;
-    let _k553 = 0.1946 * _k550 + _k264 * _k225 + 0.0875 * _k551 + _k552 * _k226;
-    let _k554 = _k207 * _k248 + 0.014 * _k233 - _k206 * _k243;
-    let _k555 = _k554 * _k226;
-    let _k556 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k269
-        + _k269 + _k213;
-    let _k557 = _k556 * _k225;
-    let _k558 = _k266 * _k225;
-    let _k559 = 0.1946 * _k558;
-    let _k560 = 0.0875 * _k233;
-    let _k561 = -(_k553 * _k265) + _k555 + _k557 + _k559 + _k560;
-    let _k562 = _k270 * _k561;
-    let _k563 = _k556 * _k226;
-    let _k564 = _k554 * _k225;
-    let _k565 = -_k564;
-    let _k566 = 0.1946 * _k275 + _k264 * _k226 - _k552 * _k225;
-    let _k567 = 0.1946 * _k278;
-    let _k568 = _k563 + _k565 - _k566 * _k265 + _k567;
-    let _k569 = _k495 * _k319;
-    let _k570 = _k319 * _k502 - 0.0875 * _k515 - 0.1946 * _k569 + _k320 * _k516;
-    let _k571 = -(0.0875 * _k330);
-    let _k572 = _k319 * _k508;
-    let _k573 = _k512 * _k320;
-    let _k574 = _k319 * _k500;
-    let _k575 = -(0.1946 * _k574);
-    let _k576 = _k571 - _k570 * _k504 + _k572 + _k573 + _k575;
-    let _k577 = _k520 * _k505;
-    let _k578 = _k158 * _k430 - _k89 * _k431 + _k109 * _k432;
-    let _k579 = _k356 * _k64;
-    let _k580 = _k65 * _k359;
-    let _k581 = 0.0001647932655248012 + 4.5093845e-5 + _k579 + _k580;
-    let _k582 = -(_k544 * _k581) - _k486 * _k489 - _k537 * _k541 + _k437;
-    let _k583 = _k362 * _k4;
-    let _k584 = 0.0086740799087429 * _k3 - _k583;
-    let _k585 = _k317 * _k3;
-    let _k586 = 0.1946 * _k584 + _k4 * _k420 + _k585;
-    let _k587 = _k343 * _k58;
-    let _k588 = -(0.0086740799087429 * _k57) - _k587;
-    let _k589 = _k57 * _k402;
-    let _k590 = _k58 * _k436 - 0.1946 * _k588 + _k589;
-    let _k591 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k269 + _k269 + _k407;
-    let _k592 = _k4 * _k591 + _k469;
-    let _k593 = 0.0086740799087429 * _k57;
-    let _k594 = _k587 + _k593;
-    let _k595 = 0.0086740799087429 * _k319;
-    let _k596 = _k330 * _k320;
-    let _k597 = _k595 + _k596;
-    let _k598 = 0.0001647932655248012 + 0.001346088624323094 + _k207 * _k223
-        - _k219 * _k206;
-    let _k599 = -(_k598 * _k225) + _k555;
-    let _k600 = 0.0001647932655248012 + 0.001346088624323094 + _k323 * _k522
-        - _k322 * _k521;
-    let _k601 = -(_k600 * _k319) + _k573;
-    let _k602 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k269 + _k269 + _k381;
-    let _k603 = _k602 * _k320 + _k514;
-    let _k604 = -(0.0086740799087429 * _k225);
-    let _k605 = _k234 + _k604;
-    let _k606 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k269 + _k269 + _k349;
-    let _k607 = _k445 + _k58 * _k606;
-    let _k608 = _k443 * _k58;
-    let _k609 = 0.0001647932655248012 + 0.001346088624323094 + _k65 * _k434
-        - _k435 * _k64;
-    let _k610 = _k608 - _k609 * _k57;
-    let _k611 = -(0.0086740799087429 * _k3);
-    let _k612 = _k611 + _k583;
-    let _k613 = 0.0001647932655248012 + 0.001346088624323094 - _k16 * _k418
-        + _k17 * _k419;
-    let _k614 = _k4 * _k467;
-    let _k615 = -(_k613 * _k3) + _k614;
-    let _k616 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k269 + _k269 + _k213;
-    let _k617 = _k565 + _k616 * _k226;
-    let _k618 = _k592 * _k3 - 0.0875 * _k594 - 0.0875 * _k597 + _k599 * _k226
-        + _k601 * _k320 + _k319 * _k603 + 0.0875 * _k605 + _k57 * _k607 + _k610 * _k58
-        + 0.0875 * _k612 + _k4 * _k615 + _k617 * _k225;
-    let _k619 = _k446 * _k57;
-    let _k620 = _k442 * _k57 + _k608 + 0.1946 * _k619 - 0.0875 * _k343;
-    let _k621 = _k465 * _k3;
-    let _k622 = 0.0875 * _k362 - 0.1946 * _k621 + _k614 + _k470 * _k3;
-    let _k623 = _k458 * _k57;
-    let _k624 = -(0.0875 * _k455) + 0.1946 * _k623 + _k57 * _k457 + _k58 * _k456;
-    let _k625 = _k297 * _k3;
-    let _k626 = -(0.1946 * _k625) + 0.0875 * _k299 + _k4 * _k306 + _k296 * _k3;
-    let _k627 = -(_k296 * _k534) - _k472 * _k479 + _k307 - 0.0005426192213171667 * _k548;
-    let _k628 = _k291 * _k157 + _k292 * _k88 - _k190 * _k293;
-    let _k629 = -(_k190 * _k423) + _k157 * _k422 + _k424 * _k88;
-    let _k630 = -(_k548 * _k479) + _k421 - _k483 * _k534 - _k475 * _k472;
-    let _k631 = -_k596;
-    let _k632 = -(0.0086740799087429 * _k319);
-    let _k633 = _k631 + _k632;
-    let _k634 = 0.1946 * _k633;
-    let _k635 = _k523 * _k320;
-    let _k636 = _k319 * _k375;
-    let _k637 = _k634 + _k635 + _k636 - _k570 * _k498 - _k576 * _k506;
-    let _k638 = _k260 * _k553;
-    let _k639 = -(_k449 * _k89) + _k158 * _k450 + _k109 * _k451;
-    let _k640 = -(_k457 * _k489) - 0.0005426192213171667 * _k537 - _k544 * _k541 + _k460;
-    let _k641 = -(_k224 * _k225);
-    let _k642 = _k334 + _k336 - _k566 * _k261 - _k271 * _k568 + _k641;
-    let _k643 = _k274 * _k642;
-    let _k644 = -(_k271 * _k561) + _k227 + _k237 - _k259 * _k638 + _k251;
-    let _k645 = -(_k545 * _k546) - _k547 * _k549 - _k562 * _k568 - _k570 * _k519
-        - _k576 * _k577 - _k578 * _k582
-        + (-(_k586 * _k472) - _k590 * _k544 + _k618 - _k620 * _k489 - _k622 * _k534
-            - _k537 * _k624 - _k626 * _k548) - _k627 * _k628 - _k629 * _k630
-        - _k526 * _k637 - _k566 * _k638 - _k639 * _k640 - _k643 * _k644;
-    let _k646 = _k476 - 0.0875 * _k298 + _k477 + _k478;
-    let _k647 = -(_k425 * _k479) - 0.0005426192213171667 * _k294 - _k464 * _k296 + _k646;
-    let _k648 = 0.0875 * _k345;
-    let _k649 = 0.0001647932655248012 + 4.5093845e-5 + _k579 + _k580 + _k648;
-    let _k650 = -(_k433 * _k581) + _k649 - _k541 * _k452 - _k441 * _k486;
-    let _k651 = _k270 * _k280;
-    let _k652 = _k507 * _k637;
-    let _k653 = _k335 * _k226 + _k58 * _k360 - 0.1946 * _k597 + _k636 + _k390 * _k320
-        + 0.1946 * _k594 + 0.1946 * _k605 + _k585 + _k251 - 0.1946 * _k612 + _k416 * _k4
-        + _k589;
-    let _k654 = -(_k553 * _k277) - _k647 * _k628 - _k629 * _k484 - _k286 * _k644
-        - _k570 * _k528 - _k547 * _k536 - _k578 * _k650 - _k651 * _k561 - _k652 * _k533
-        - _k639 * _k543
-        + (-(_k464 * _k622) - _k441 * _k620 - _k626 * _k294 - _k590 * _k433
-            - _k586 * _k425 + _k653 - _k624 * _k452) - _k576 * _k531 - _k488 * _k546;
-    let _k655 = _k260 * _k570;
-    let _k656 = 2.0 * (-(0.1946 * _k393) + _k648);
-    let _k657 = 2.0 * (0.1946 * _k312 + _k480);
-    let _k658 = 2.0 * (0.1946 * _k339 + _k532);
-    let _k659 = 2.0 * (_k284 - 0.1946 * _k366);
-    let _k660 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k656 + (_k600 * _k320 + _k513) * _k320
-        + (_k602 * _k319 + _k573) * _k319 + _k657 + _k58 * (_k609 * _k58 + _k444)
-        + (_k564 + _k598 * _k226) * _k226 + _k57 * (_k608 + _k57 * _k606)
-        + (_k591 * _k3 + _k614) * _k3 + _k658 + _k659 + (_k555 + _k616 * _k225) * _k225)
-        + (_k4 * (_k468 + _k4 * _k613));
-    let _k661 = _k576 * _k505;
-    let _k662 = _k274 * _k644;
-    let _k663 = 1.0
-        / (-(_k570 * _k655)
-            - _k629 * (_k586 - _k628 * _k479 - _k547 * _k483 - _k629 * _k475)
-            - _k652 * _k637
-            - _k547 * (-(_k547 * _k470) + _k622 - _k629 * _k483 - _k628 * _k296)
-            - _k546 * (-(_k457 * _k639) - _k578 * _k486 + _k620 - _k546 * _k442)
-            - _k628
-                * (_k626 - _k629 * _k479 - 0.0005426192213171667 * _k628 - _k547 * _k296)
-            - _k578 * (_k590 - _k546 * _k486 - _k578 * _k581 - _k541 * _k639)
-            + (-(_k624 * _k639) + _k660 - _k547 * _k622 - _k546 * _k620 - _k629 * _k586
-                - _k626 * _k628 - _k590 * _k578) - _k661 * _k576
-            - (_k624 - _k578 * _k541 - _k546 * _k457 - 0.0005426192213171667 * _k639)
-                * _k639 - _k644 * _k662 - _k562 * _k561 - _k553 * _k638);
-    let _k664 = _k654 * _k663;
-    let _k665 = -(_k294 * _k307) + _k417 - _k421 * _k425 - _k433 * _k437 - _k441 * _k448
-        - _k452 * _k460 - _k464 * _k471 - _k472 * _k484 - _k488 * _k489 - _k526 * _k533
-        - _k520 * _k531 - _k518 * _k528 - _k534 * _k536 - _k537 * _k543 - _k645 * _k664
-        - _k566 * _k277 - _k651 * _k568 - _k647 * _k548 - _k643 * _k285 - _k544 * _k650;
-    let _k666 = _k270 * _k568;
-    let _k667 = 0.0875 * _k364;
-    let _k668 = -(0.0875 * _k345);
-    let _k669 = -(0.0875 * _k332);
-    let _k670 = 0.0875 * _k283;
-    let _k671 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k656 - _k615 * _k3 + _k667 + _k667
-        - _k599 * _k225 + _k592 * _k4 + _k657 + _k320 * _k603 - _k601 * _k319 + _k668
-        + _k668)
-        + (-(_k610 * _k57) + _k658 + _k659 + _k58 * _k607 + _k669 + _k669 + _k670 + _k670
-            + _k617 * _k226);
-    let _k672 = _k260 * _k566;
-    let _k673 = _k645 * _k663;
-    let _k674 = 1.0
-        / (-(_k568 * _k666) - _k643 * _k642 - _k544 * _k582 - _k537 * _k640
-            + (-(_k421 * _k472) + _k671 - _k537 * _k460 - _k471 * _k534 - _k544 * _k437
-                - _k307 * _k548 - _k448 * _k489) - _k520 * _k577 - _k534 * _k549
-            - _k518 * _k519 - _k526 * _k525 - _k566 * _k672 - _k630 * _k472
-            - _k627 * _k548 - _k645 * _k673 - _k545 * _k489);
-    let _k675 = _k260 * _k495;
-    let _k676 = _k319 * _k675;
-    let _k677 = _k676 * _k502 - _k574;
-    let _k678 = _k631 + _k632 - _k677 * _k506 + _k497 * _k676;
-    let _k679 = _k507 * _k678;
-    let _k680 = _k260 * _k253;
-    let _k681 = _k680 * _k225;
-    let _k682 = -(2.0 * _k51 * _k462) - 2.0 * _k32 * _k463 + _k7 * _k461;
-    let _k683 = -(_k7 * _k423) + 2.0 * _k424 * _k51 + 2.0 * _k32 * _k422;
-    let _k684 = 2.0 * _k32 * _k291 - _k7 * _k293 + 2.0 * _k292 * _k51;
-    let _k685 = -(_k470 * _k682) - _k483 * _k683 - _k684 * _k296 - _k621;
-    let _k686 = 2.0 * _k32 * _k432 + 2.0 * _k51 * _k430 - _k7 * _k431;
-    let _k687 = 2.0 * _k450 * _k51 + 2.0 * _k32 * _k451 - _k449 * _k7;
-    let _k688 = _k7 * _k438 - 2.0 * _k32 * _k439 - 2.0 * _k440 * _k51;
-    let _k689 = -(_k686 * _k486) - _k687 * _k457 - _k619 - _k688 * _k442;
-    let _k690 = -(0.0005426192213171667 * _k687) - _k688 * _k457 - _k686 * _k541 - _k623;
-    let _k691 = -_k558 + _k264 * _k681;
-    let _k692 = _k270 * _k691;
-    let _k693 = -(_k268 * _k692) + _k259 * _k681 + _k228 + _k235;
-    let _k694 = _k274 * _k693;
-    let _k695 = -(_k682 * _k296) - 0.0005426192213171667 * _k684 - _k625 - _k683 * _k479;
-    let _k696 = -(_k684 * _k479) - _k475 * _k683 + _k584 - _k483 * _k682;
-    let _k697 = -(_k687 * _k541) + _k588 - _k688 * _k486 - _k686 * _k581;
-    let _k698 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k238
-        + _k239 + _k337 + _k338 + _k309 + _k391 + _k392 + _k311;
-    let _k699 = -(_k547 * _k685)
-        + (-(_k682 * _k622) - _k688 * _k620 + _k698 - _k590 * _k686 - _k684 * _k626
-            - _k687 * _k624 - _k586 * _k683) - _k695 * _k628 - _k677 * _k661
-        - _k629 * _k696 - _k697 * _k578 - _k679 * _k637 - _k690 * _k639 - _k692 * _k561
-        - _k546 * _k689 + _k570 * _k676 + _k553 * _k681 - _k644 * _k694;
-    let _k700 = -(_k679 * _k525) + _k566 * _k681 - _k677 * _k577 - _k685 * _k534
-        - _k689 * _k489 - _k690 * _k537 - _k694 * _k642
-        + (-(_k684 * _k307) - _k421 * _k683 - _k688 * _k448 - _k687 * _k460
-            - _k686 * _k437 - _k682 * _k471) - _k695 * _k548 - _k692 * _k568
-        + _k518 * _k676 - _k696 * _k472 - _k697 * _k544 - _k673 * _k699;
-    let _k701 = _k674 * _k700;
-    let _k702 = _k611 + _k587 + _k595 + _k234 + _k583 + _k593 + _k604 + _k596;
-    let _k703 = -(_k665 * _k701) - _k441 * _k689
-        + (-(_k688 * _k487) - _k687 * _k542 - _k481 * _k683 - _k649 * _k686
-            - _k684 * _k646 - _k535 * _k682 - _k702) - _k699 * _k664 - _k692 * _k280
-        - _k464 * _k685 - _k695 * _k294 - _k433 * _k697 - _k679 * _k533 - _k285 * _k694
-        + _k276 * _k681 - _k696 * _k425 - _k690 * _k452 - _k677 * _k531 + _k527 * _k676;
-    let _k704 = _k665 * _k674;
-    let _k705 = -(0.1946 * _k312);
-    let _k706 = -(0.1946 * _k339);
-    let _k707 = 0.1946 * _k366;
-    let _k708 = 0.1946 * _k393;
-    let _k709 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+    let _k258 = _k64 * _k257;
+    let _k259 = _k65 * _k255 - _k258;
+    let _k260 = 0.001016268074265175 + 0.0013868999621022783 + _k67 * _k256 + _k252
+        + 5.03848448754259e-6 * _k254;
+    let _k261 = _k65 * _k257;
+    let _k262 = -(_k260 * _k64) + _k261;
+    let _k263 = _k64 * _k259 + _k65 * _k262;
+    let _k264 = -7.02001578415e-5 + _k238 - 0.014 * (_k230 + _k232) + _k243;
+    let _k265 = _k58 * _k264;
+    let _k266 = _k249 - _k57 * _k263 + _k265;
+    let _k267 = _k235 + _k236;
+    let _k268 = _k64 * _k267;
+    let _k269 = 0.0038482516772413 * _k67 * _k64 + 0.0038482516772413 * _k65 * _k66;
+    let _k270 = 0.014 * _k269;
+    let _k271 = _k239 + _k241;
+    let _k272 = _k65 * _k271;
+    let _k273 = _k268 + _k270 + _k272;
+    let _k274 = _k255 * _k64 + _k261;
+    let _k275 = _k274 * _k64;
+    let _k276 = _k258 + _k65 * _k260;
+    let _k277 = _k65 * _k276;
+    let _k278 = 0.0875 * _k248;
+    let _k279 = 0.0001647932655248012 + 4.5093845e-5 + _k275 + _k277 + _k278;
+    let _k280 = _k246 * _k58;
+    let _k281 = -(0.0086740799087429 * _k57) - _k280;
+    let _k282 = _k57 * _k264;
+    let _k283 = _k58 * _k263 - 0.1946 * _k281 + _k282;
+    let _k284 = 0.0001647932655248012 + 4.5093845e-5 + _k275 + _k277;
+    let _k285 = u_HL_HFE * _k244 + base_wy * _k266 + u_HL_KFE * _k273 + base_wx * _k279
+        + base_vy * _k281 + base_wz * _k283 + u_HL_HAA * _k284 + base_vz * _k248;
+    let _k286 = -(_k108 * _k115) + _k106 * _k113;
+    let _k287 = _k118 * _k106 - _k120 * _k108;
+    let _k288 = _k118 * _k115 - _k120 * _k113;
+    let _k289 = 1.0 / (-(_k287 * _k161) + _k286 * _k162 + _k288 * _k160);
+    let _k290 = _k286 * _k289;
+    let _k291 = (_k160 * _k115 - _k106 * _k161) * _k289;
+    let _k292 = (-(_k108 * _k161) + _k113 * _k160) * _k289;
+    let _k293 = _k49 * _k290 + 2.0 * _k291 * _k29 - 2.0 * _k12 * _k292;
+    let _k294 = _k159 * _k290 - _k121 * _k292 + _k291 * _k122;
+    let (_k295, _k296) = ::libm::sincos(HR_KFE);
+    let (_k297, _k298) = ::libm::sincos(HR_HFE);
+    let _k299 = 0.0038482516772413 * _k296 * _k297 + 0.0038482516772413 * _k295 * _k298;
+    let _k300 = -(0.014 * _k299);
+    let _k301 = -(3.3497340042275575e-5 * _k295);
+    let _k302 = -(0.00014411702531268668 * _k295);
+    let _k303 = _k301 + _k302;
+    let _k304 = _k298 * _k303;
+    let _k305 = -(3.3497340042275575e-5 * _k296);
+    let _k306 = -(0.00014411702531268668 * _k296);
+    let _k307 = _k305 + _k306;
+    let _k308 = _k297 * _k307;
+    let _k309 = _k300 + _k304 + _k308;
+    let _k310 = _k225 * _k309;
+    let _k311 = _k296 * _k296;
+    let _k312 = -(0.000615720268358608 * _k296);
+    let _k313 = _k295 * _k295;
+    let _k314 = 0.000615720268358608 * _k296;
+    let _k315 = 2.0 * (1.113370774032678e-5 + _k314);
+    let _k316 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k311
+        + _k312 + _k312 + 0.0005446477058047093 * _k313 + _k315;
+    let _k317 = _k295 * _k296;
+    let _k318 = -1.609852873477455e-7;
+    let _k319 = -(0.0005446477058047093 * _k317) - 0.000615720268358608 * _k295 + _k318
+        + 5.03848448754259e-6 * _k317;
+    let _k320 = _k319 * _k298;
+    let _k321 = _k316 * _k297 + _k320;
+    let _k322 = _k321 * _k297;
+    let _k323 = 0.0005426192213171667 + _k314;
+    let _k324 = _k225 * _k323;
+    let _k325 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k296;
+    let _k326 = _k297 * _k325;
+    let _k327 = -2.0453744565e-6 - 0.0038482516772413 * _k295;
+    let _k328 = _k327 * _k298;
+    let _k329 = -_k326 - _k328;
+    let _k330 = -(0.014 * _k329);
+    let _k331 = _k301 + _k240 + _k302;
+    let _k332 = _k298 * _k331;
+    let _k333 = -0.0002730308797879413;
+    let _k334 = -0.000273082574122304 + _k305 + _k306 + _k333;
+    let _k335 = _k297 * _k334;
+    let _k336 = -(_k309 * _k324) + _k330 + _k332 + _k335;
+    let _k337 = -1.113370774032678e-5;
+    let _k338 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k337 + _k337
+            - _k323 * _k324 + _k315);
+    let _k339 = _k336 * _k338;
+    let _k340 = _k319 * _k297;
+    let _k341 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k313 + 0.0005446477058047093 * _k311 + _k315;
+    let _k342 = _k340 + _k298 * _k341;
+    let _k343 = _k342 * _k298;
+    let _k344 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k309 * _k310 + _k322 - _k336 * _k339
+            + _k343);
+    let (_k345, _k346) = ::libm::sincos(HR_HAA);
+    let _k347 = _k299 * _k346;
+    let _k348 = _k300 - 0.0875 * _k347 + _k304 + _k308;
+    let _k349 = _k225 * _k348;
+    let _k350 = _k329 * _k346;
+    let _k351 = -(0.0875 * _k350);
+    let _k352 = -(_k323 * _k349) + _k351 + _k330 + _k332 + _k335;
+    let _k353 = _k298 * _k325;
+    let _k354 = -(_k327 * _k297);
+    let _k355 = _k353 + _k354;
+    let _k356 = -(_k355 * _k345);
+    let _k357 = -(0.0086740799087429 * _k346);
+    let _k358 = _k356 + _k357;
+    let _k359 = -(0.0875 * _k358);
+    let _k360 = 0.0001647932655248012 + 4.5093845e-5 - _k339 * _k352 + _k359 + _k322
+        + _k343 - _k309 * _k349;
+    let _k361 = _k344 * _k360;
+    let _k362 = 0.1946 * _k358;
+    let _k363 = 7.02001578415e-5 + 0.014 * (_k328 + _k326) + _k332 + _k335;
+    let _k364 = _k363 * _k346;
+    let _k365 = -(_k297 * _k341) + _k320;
+    let _k366 = -_k340 + _k316 * _k298;
+    let _k367 = _k365 * _k298 + _k297 * _k366;
+    let _k368 = -(_k367 * _k345);
+    let _k369 = _k362 + _k364 + _k368;
+    let _k370 = base_wy * _k369;
+    let _k371 = u_HR_KFE * _k309;
+    let _k372 = _k299 * _k345;
+    let _k373 = -(0.0038482516772413 * _k296 * _k298)
+        + 0.0038482516772413 * _k295 * _k297;
+    let _k374 = 0.014 * _k373 - _k297 * _k303 + _k298 * _k307;
+    let _k375 = 0.1946 * _k347 + _k323 * _k346 - _k374 * _k345;
+    let _k376 = 0.1946 * _k372 + _k323 * _k345 + 0.0875 * _k373 + _k374 * _k346;
+    let _k377 = u_HR_HFE * _k323 + base_vz * _k347 + u_HR_HAA * _k309
+        + 0.0005426192213171667 * u_HR_KFE - base_vy * _k372 + base_wy * _k375
+        + base_wx * _k348 + base_vx * _k373 + base_wz * _k376;
+    let _k378 = 0.0001647932655248012 + 4.5093845e-5 + _k359 + _k322 + _k343;
+    let _k379 = base_wx * _k378;
+    let _k380 = _k330 + _k332 + _k335;
+    let _k381 = u_HR_HFE * _k380;
+    let _k382 = 0.0086740799087429 * _k345;
+    let _k383 = _k355 * _k346;
+    let _k384 = -_k383;
+    let _k385 = _k382 + _k384;
+    let _k386 = base_vy * _k385;
+    let _k387 = _k367 * _k346;
+    let _k388 = -(0.1946 * _k385);
+    let _k389 = _k363 * _k345;
+    let _k390 = _k387 + _k388 + _k389;
+    let _k391 = base_wz * _k390;
+    let _k392 = _k329 * _k345;
+    let _k393 = -(base_vy * _k392);
+    let _k394 = _k351 + _k330 + _k332 + _k335;
+    let _k395 = base_wx * _k394;
+    let _k396 = _k298 * _k334 + 0.014 * _k355 - _k297 * _k331;
+    let _k397 = _k396 * _k346;
+    let _k398 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k337
+        + _k337 + _k315;
+    let _k399 = _k398 * _k345;
+    let _k400 = 0.1946 * _k392;
+    let _k401 = 0.0875 * _k355;
+    let _k402 = _k397 + _k399 + _k400 + _k401;
+    let _k403 = base_wz * _k402;
+    let _k404 = u_HR_HAA * _k380;
+    let _k405 = u_HR_HFE * _k398;
+    let _k406 = base_vx * _k355;
+    let _k407 = u_HR_KFE * _k323;
+    let _k408 = base_vz * _k350;
+    let _k409 = _k398 * _k346;
+    let _k410 = _k396 * _k345;
+    let _k411 = -_k410;
+    let _k412 = 0.1946 * _k350;
+    let _k413 = _k409 + _k411 + _k412;
+    let _k414 = base_wy * _k413;
+    let _k415 = _k393 + _k395 + _k403 - _k324 * _k377 + _k404 + _k405 + _k406 + _k407
+        + _k408 + _k414;
+    let _k416 = 0.0001647932655248012 + 4.5093845e-5 + _k322 + _k343;
+    let _k417 = u_HR_HAA * _k416;
+    let _k418 = base_vz * _k358;
+    let _k419 = _k370 + _k371 - _k310 * _k377 + _k379 + _k381 + _k386 + _k391
+        - _k415 * _k339 + _k417 + _k418;
+    let _k420 = _k19 * _k20;
+    let _k421 = -(0.0005446477058047093 * _k420) - 0.000615720268358608 * _k19 + _k318
+        + 5.03848448754259e-6 * _k420;
+    let _k422 = _k16 * _k421;
+    let _k423 = 0.000615720268358608 * _k20;
+    let _k424 = 2.0 * (1.113370774032678e-5 + _k423);
+    let _k425 = _k20 * _k20;
+    let _k426 = _k19 * _k19;
+    let _k427 = 0.001016268074265175 + 0.0013868999621022783 + _k424
+        + 0.0005446477058047093 * _k425 + 5.03848448754259e-6 * _k426;
+    let _k428 = _k422 + _k17 * _k427;
+    let _k429 = _k428 * _k17;
+    let _k430 = _k17 * _k421;
+    let _k431 = -(0.000615720268358608 * _k20);
+    let _k432 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k424 + _k431 + _k431
+        + 0.0005446477058047093 * _k426 + 5.03848448754259e-6 * _k425;
+    let _k433 = _k430 + _k16 * _k432;
+    let _k434 = _k16 * _k433;
+    let _k435 = -(0.0086740799087429 * _k4);
+    let _k436 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k20;
+    let _k437 = -2.0453744565e-6 - 0.0038482516772413 * _k19;
+    let _k438 = _k17 * _k436 - _k16 * _k437;
+    let _k439 = -(_k438 * _k3);
+    let _k440 = _k435 + _k439;
+    let _k441 = -(0.0875 * _k440);
+    let _k442 = 0.0001647932655248012 + 4.5093845e-5 + _k429 + _k434 + _k441;
+    let _k443 = _k438 * _k4;
+    let _k444 = 0.0086740799087429 * _k3 - _k443;
+    let _k445 = _k17 * _k437;
+    let _k446 = _k16 * _k436;
+    let _k447 = -(3.3497340042275575e-5 * _k20);
+    let _k448 = -(0.00014411702531268668 * _k20);
+    let _k449 = -0.000273082574122304 + _k447 + _k448 + _k333;
+    let _k450 = _k16 * _k449;
+    let _k451 = -(3.3497340042275575e-5 * _k19);
+    let _k452 = -(0.00014411702531268668 * _k19);
+    let _k453 = _k451 + _k240 + _k452;
+    let _k454 = _k17 * _k453;
+    let _k455 = -0.0001636201578415 + 0.014 * (_k445 + _k446) + _k450 + _k454;
+    let _k456 = _k4 * _k455;
+    let _k457 = _k430 - _k16 * _k427;
+    let _k458 = -_k422 + _k17 * _k432;
+    let _k459 = _k17 * _k457 + _k16 * _k458;
+    let _k460 = -(0.1946 * _k440);
+    let _k461 = _k456 - _k459 * _k3 + _k460;
+    let _k462 = 0.0038482516772413 * _k17 * _k19 + 0.0038482516772413 * _k16 * _k20;
+    let _k463 = -(0.014 * _k462);
+    let _k464 = _k447 + _k448;
+    let _k465 = _k16 * _k464;
+    let _k466 = _k451 + _k452;
+    let _k467 = _k466 * _k17;
+    let _k468 = _k463 + _k465 + _k467;
+    let _k469 = _k455 * _k3;
+    let _k470 = 0.1946 * _k444 + _k4 * _k459 + _k469;
+    let _k471 = 0.0001647932655248012 + 4.5093845e-5 + _k429 + _k434;
+    let _k472 = -_k445 - _k446;
+    let _k473 = -(0.014 * _k472);
+    let _k474 = _k473 + _k450 + _k454;
+    let _k475 = base_wx * _k442 + base_vz * _k440 + base_vy * _k444 + base_wy * _k461
+        + u_FR_KFE * _k468 + base_wz * _k470 + u_FR_HAA * _k471 + u_FR_HFE * _k474;
+    let _k476 = -(_k178 * _k199) + _k152 * _k198;
+    let _k477 = _k152 * _k189 - _k199 * _k184;
+    let _k478 = -(_k178 * _k189) + _k184 * _k198;
+    let _k479 = 1.0 / (-(_k182 * _k476) + _k477 * _k48 + _k478 * _k154);
+    let _k480 = (-(_k182 * _k198) + _k48 * _k189) * _k479;
+    let _k481 = _k479 * (-(_k178 * _k182) + _k48 * _k184);
+    let _k482 = _k478 * _k479;
+    let _k483 = _k170 * _k480 - _k192 * _k481 + _k482 * _k45;
+    let _k484 = _k409 + _k411 - _k375 * _k324 + _k412;
+    let _k485 = _k362 + _k364 - _k375 * _k310 - _k339 * _k484 + _k368;
+    let _k486 = _k344 * _k485;
+    let _k487 = _k209 * _k218;
+    let _k488 = _k208 * _k214;
+    let _k489 = 0.014 * _k222;
+    let _k490 = _k487 + _k488 + 0.0875 * _k223 + _k489;
+    let _k491 = _k487 + _k488 + _k489;
+    let _k492 = base_wx * _k490 + u_FL_HFE * _k221 + base_wz * _k227 + u_FL_HAA * _k491
+        + base_wy * _k224 + base_vx * _k215 + 0.0005426192213171667 * u_FL_KFE
+        + base_vz * _k223 - base_vy * _k226;
+    let _k493 = _k225 * _k224;
+    let _k494 = -(_k86 * _k292) + _k291 * _k102 + _k163 * _k290;
+    let _k495 = 2.0453744565e-6 - 0.0038482516772413 * _k210;
+    let _k496 = -(_k208 * _k495);
+    let _k497 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k211;
+    let _k498 = _k497 * _k209;
+    let _k499 = _k496 + _k498;
+    let _k500 = base_vx * _k499;
+    let _k501 = _k225 * _k221;
+    let _k502 = -(0.0875 * _k499);
+    let _k503 = 2.0 * (1.113370774032678e-5 + _k220);
+    let _k504 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k337
+        + _k337 + _k503;
+    let _k505 = _k206 * _k504;
+    let _k506 = _k216 + _k240 + _k217;
+    let _k507 = 0.000273082574122304 + 0.0002730308797879413 + _k212 + _k213;
+    let _k508 = -(_k208 * _k506) + _k209 * _k507 - 0.014 * _k499;
+    let _k509 = _k508 * _k207;
+    let _k510 = _k209 * _k495;
+    let _k511 = _k208 * _k497;
+    let _k512 = -_k510 - _k511;
+    let _k513 = _k206 * _k512;
+    let _k514 = -(0.1946 * _k513);
+    let _k515 = _k502 + _k505 + _k509 + _k514;
+    let _k516 = base_wz * _k515;
+    let _k517 = _k207 * _k504;
+    let _k518 = _k207 * _k512;
+    let _k519 = -(0.1946 * _k518);
+    let _k520 = _k508 * _k206;
+    let _k521 = -_k520;
+    let _k522 = _k517 + _k519 + _k521;
+    let _k523 = base_wy * _k522;
+    let _k524 = -(base_vy * _k513);
+    let _k525 = base_vz * _k518;
+    let _k526 = u_FL_HFE * _k504;
+    let _k527 = _k209 * _k506;
+    let _k528 = 0.0875 * _k518;
+    let _k529 = 0.014 * _k512;
+    let _k530 = _k208 * _k507;
+    let _k531 = _k527 + _k528 + _k529 + _k530;
+    let _k532 = base_wx * _k531;
+    let _k533 = _k527 + _k529 + _k530;
+    let _k534 = u_FL_HAA * _k533;
+    let _k535 = u_FL_KFE * _k221;
+    let _k536 = _k500 - _k492 * _k501 + _k516 + _k523 + _k524 + _k525 + _k526 + _k532
+        + _k534 + _k535;
+    let _k537 = _k517 + _k519 + _k521 - _k493 * _k221;
+    let _k538 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k337 + _k337
+            - _k501 * _k221 + _k503);
+    let _k539 = _k537 * _k538;
+    let _k540 = 0.0005426192213171667 + _k423;
+    let _k541 = _k462 * _k4;
+    let _k542 = -(0.0038482516772413 * _k17 * _k20) + 0.0038482516772413 * _k16 * _k19;
+    let _k543 = 0.014 * _k542 + _k17 * _k464 - _k466 * _k16;
+    let _k544 = _k4 * _k540 - 0.1946 * _k541 - _k543 * _k3;
+    let _k545 = _k462 * _k3;
+    let _k546 = _k463 - 0.0875 * _k541 + _k465 + _k467;
+    let _k547 = -(0.1946 * _k545) + 0.0875 * _k542 + _k4 * _k543 + _k540 * _k3;
+    let _k548 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k544 + u_FR_HAA * _k468
+        - base_vy * _k545 + base_wx * _k546 + base_vz * _k541 + base_vx * _k542
+        + base_wz * _k547 + u_FR_HFE * _k540;
+    let _k549 = (-(_k154 * _k189) + _k182 * _k199) * _k479;
+    let _k550 = (-(_k154 * _k184) + _k152 * _k182) * _k479;
+    let _k551 = _k477 * _k479;
+    let _k552 = _k549 * _k156 - _k191 * _k550 + _k551 * _k56;
+    let _k553 = _k225 * _k375;
+    let _k554 = _k482 * _k56 + _k480 * _k156 - _k191 * _k481;
+    let _k555 = -0.01169101578415 + _k445 + _k446;
+    let _k556 = 0.0086740799087429 * _k207;
+    let _k557 = -(_k499 * _k206);
+    let _k558 = _k556 + _k557;
+    let _k559 = -(0.1946 * _k558);
+    let _k560 = _k321 * _k298 - _k342 * _k297;
+    let _k561 = -0.01169101578415 + _k510 + _k511;
+    let _k562 = _k65 * _k274 - _k276 * _k64;
+    let _k563 = 0.01169101578415 + _k328 + _k326;
+    let _k564 = 0.0001636201578415 - 0.014 * (_k510 + _k511) + _k527 + _k530;
+    let _k565 = _k207 * _k564;
+    let _k566 = 0.0005446477058047093 * _k210;
+    let _k567 = -(0.000615720268358608 * _k211);
+    let _k568 = _k211 * _k211;
+    let _k569 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k566 * _k210 + _k567 + _k567
+        + 5.03848448754259e-6 * _k568 + _k503;
+    let _k570 = 5.03848448754259e-6 * _k210;
+    let _k571 = 1.609852873477455e-7 + _k211 * _k570 - _k566 * _k211
+        - 0.000615720268358608 * _k210;
+    let _k572 = _k209 * _k571;
+    let _k573 = _k208 * _k569 + _k572;
+    let _k574 = _k208 * _k571;
+    let _k575 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k568 + _k503 + _k570 * _k210;
+    let _k576 = _k574 + _k209 * _k575;
+    let _k577 = _k573 * _k209 - _k208 * _k576;
+    let _k578 = 0.01169101578415 + _k230 + _k232;
+    let _k579 = _k17 * _k433 - _k16 * _k428;
+    let _k580 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k555 + _k456 + _k559 + _k362 - _k560 * _k345
+        + _k364 - 0.0875 * _k561 + _k249 - _k57 * _k562 + _k460 + 0.0875 * _k563 + _k565)
+        + (-(_k577 * _k206) - 0.0875 * _k578 + _k265 - _k579 * _k3);
+    let _k581 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k328
+        + _k326 + _k510 + _k511 + _k445 + _k230 + _k232 + _k446;
+    let _k582 = 0.0038482516772413 * _k64 * _k66 - 0.0038482516772413 * _k65 * _k67;
+    let _k583 = -(_k271 * _k64) + _k65 * _k267 - 0.014 * _k582;
+    let _k584 = 0.0005426192213171667 + _k251;
+    let _k585 = _k269 * _k58;
+    let _k586 = -(_k57 * _k583) + _k58 * _k584 + 0.1946 * _k585;
+    let _k587 = _k4 * _k472;
+    let _k588 = -(_k16 * _k453) + 0.014 * _k438 + _k17 * _k449;
+    let _k589 = _k588 * _k3;
+    let _k590 = -_k589;
+    let _k591 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k337
+        + _k337 + _k424;
+    let _k592 = -(0.1946 * _k587) + _k590 + _k4 * _k591;
+    let _k593 = -(_k208 * _k575) + _k572;
+    let _k594 = -_k574 + _k209 * _k569;
+    let _k595 = _k209 * _k593 + _k208 * _k594;
+    let _k596 = -(_k595 * _k206);
+    let _k597 = _k559 + _k596 + _k565;
+    let _k598 = -(0.0086740799087429 * _k3);
+    let _k599 = 0.0086740799087429 * _k206;
+    let _k600 = 0.0086740799087429 * _k57;
+    let _k601 = -(0.0086740799087429 * _k345);
+    let _k602 = _k499 * _k207;
+    let _k603 = _k598 + _k280 + _k599 + _k383 + _k443 + _k600 + _k601 + _k602;
+    let _k604 = 2.0 * (-(0.1946 * _k578) + _k278);
+    let _k605 = 0.0001647932655248012 + 0.001346088624323094 - _k16 * _k457
+        + _k17 * _k458;
+    let _k606 = _k4 * _k588;
+    let _k607 = -(_k605 * _k3) + _k606;
+    let _k608 = 0.0875 * _k440;
+    let _k609 = 0.0001647932655248012 + 0.001346088624323094 + _k298 * _k366
+        - _k365 * _k297;
+    let _k610 = -(_k609 * _k345) + _k397;
+    let _k611 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k337 + _k337 + _k424;
+    let _k612 = _k4 * _k611 + _k590;
+    let _k613 = 2.0 * (0.1946 * _k555 + _k441);
+    let _k614 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k337 + _k337 + _k503;
+    let _k615 = _k614 * _k207 + _k521;
+    let _k616 = 0.0001647932655248012 + 0.001346088624323094 + _k209 * _k594
+        - _k208 * _k593;
+    let _k617 = -(_k616 * _k206) + _k509;
+    let _k618 = -(0.0875 * _k248);
+    let _k619 = -(_k242 * _k64) - 0.014 * _k246 + _k65 * _k237;
+    let _k620 = _k619 * _k58;
+    let _k621 = 0.0001647932655248012 + 0.001346088624323094 + _k65 * _k259
+        - _k262 * _k64;
+    let _k622 = _k620 - _k621 * _k57;
+    let _k623 = 0.0875 * _k558;
+    let _k624 = 2.0 * (0.1946 * _k561 + _k623);
+    let _k625 = 2.0 * (_k359 - 0.1946 * _k563);
+    let _k626 = _k619 * _k57;
+    let _k627 = -_k626;
+    let _k628 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k337 + _k337 + _k252;
+    let _k629 = _k627 + _k58 * _k628;
+    let _k630 = -(0.0875 * _k558);
+    let _k631 = 0.0875 * _k358;
+    let _k632 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k337 + _k337 + _k315;
+    let _k633 = _k411 + _k632 * _k346;
+    let _k634 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k604 - _k607 * _k3 + _k608 + _k608
+        - _k610 * _k345 + _k612 * _k4 + _k613 + _k207 * _k615 - _k617 * _k206 + _k618
+        + _k618)
+        + (-(_k622 * _k57) + _k624 + _k625 + _k58 * _k629 + _k630 + _k630 + _k631 + _k631
+            + _k633 * _k346);
+    let _k635 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k337
+        + _k337 + _k252;
+    let _k636 = _k233 * _k58;
+    let _k637 = _k635 * _k58 + _k627 + 0.1946 * _k636;
+    let _k638 = _k280 + _k600;
+    let _k639 = _k599 + _k602;
+    let _k640 = _k383 + _k601;
+    let _k641 = _k598 + _k443;
+    let _k642 = _k612 * _k3 - 0.0875 * _k638 - 0.0875 * _k639 + _k610 * _k346
+        + _k617 * _k207 + _k206 * _k615 + 0.0875 * _k640 + _k57 * _k629 + _k622 * _k58
+        + 0.0875 * _k641 + _k4 * _k607 + _k633 * _k345;
+    let _k643 = (base_wx * _k580 - base_vz * _k581 + u_FL_KFE * _k224 + u_FL_HFE * _k522
+        + u_HL_KFE * _k586 + u_FR_HFE * _k592 + u_FR_HAA * _k461 + u_HR_HFE * _k413
+        + u_FL_HAA * _k597 + base_vx * _k603 + base_wy * _k634 + u_HL_HFE * _k637
+        + u_HL_HAA * _k266 + u_HR_KFE * _k375 + u_HR_HAA * _k369 + base_wz * _k642)
+        + (u_FR_KFE * _k544);
+    let _k644 = 0.0875 * _k636 + _k234 + _k238 + _k243;
+    let _k645 = _k233 * _k57;
+    let _k646 = _k635 * _k57 + _k620 + 0.1946 * _k645 - 0.0875 * _k246;
+    let _k647 = base_vz * _k636 + u_HL_KFE * _k584 + base_wx * _k644 + base_vx * _k246
+        + base_wz * _k646 - base_vy * _k645 + base_wy * _k637 + u_HL_HFE * _k635
+        + u_HL_HAA * _k244;
+    let _k648 = (_k118 * _k160 - _k108 * _k162) * _k289;
+    let _k649 = _k287 * _k289;
+    let _k650 = (_k120 * _k160 - _k106 * _k162) * _k289;
+    let _k651 = _k86 * _k648 - _k163 * _k649 - _k650 * _k102;
+    let _k652 = _k208 * _k573;
+    let _k653 = _k225 * _k491;
+    let _k654 = _k209 * _k576;
+    let _k655 = _k527 + _k529 - _k221 * _k653 + _k530;
+    let _k656 = _k655 * _k538;
+    let _k657 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 + _k652 - _k491 * _k653 + _k654
+            - _k655 * _k656);
+    let _k658 = -(_k537 * _k656) + _k559 - _k224 * _k653 + _k596 + _k565;
+    let _k659 = _k657 * _k658;
+    let _k660 = u_FL_HFE * _k533;
+    let _k661 = 0.0001647932655248012 + 4.5093845e-5 + _k652 + _k654 + _k623;
+    let _k662 = base_wx * _k661;
+    let _k663 = -_k602;
+    let _k664 = -(0.0086740799087429 * _k206);
+    let _k665 = _k663 + _k664;
+    let _k666 = 0.1946 * _k665;
+    let _k667 = _k595 * _k207;
+    let _k668 = _k206 * _k564;
+    let _k669 = _k666 + _k667 + _k668;
+    let _k670 = base_wz * _k669;
+    let _k671 = u_FL_KFE * _k491;
+    let _k672 = base_wy * _k597;
+    let _k673 = base_vz * _k558;
+    let _k674 = 0.0001647932655248012 + 4.5093845e-5 + _k652 + _k654;
+    let _k675 = u_FL_HAA * _k674;
+    let _k676 = base_vy * _k665;
+    let _k677 = _k660 + _k662 - _k492 * _k653 + _k670 + _k671 - _k536 * _k656 + _k672
+        + _k673 + _k675 + _k676;
+    let _k678 = _k338 * _k484;
+    let _k679 = _k472 * _k3;
+    let _k680 = -(0.0875 * _k587) + _k473 + _k450 + _k454;
+    let _k681 = 0.0875 * _k438 - 0.1946 * _k679 + _k606 + _k591 * _k3;
+    let _k682 = base_wy * _k592 + base_vz * _k587 - base_vy * _k679 + base_vx * _k438
+        + u_FR_HFE * _k591 + base_wx * _k680 + u_FR_KFE * _k540 + u_FR_HAA * _k474
+        + base_wz * _k681;
+    let _k683 = _k479 * (-(_k178 * _k154) + _k152 * _k48);
+    let _k684 = _k479 * _k476;
+    let _k685 = (-(_k154 * _k198) + _k48 * _k199) * _k479;
+    let _k686 = _k191 * _k683 - _k56 * _k684 - _k156 * _k685;
+    let _k687 = (_k118 * _k161 - _k113 * _k162) * _k289;
+    let _k688 = (_k120 * _k161 - _k115 * _k162) * _k289;
+    let _k689 = _k288 * _k289;
+    let _k690 = -(_k687 * _k86) + _k102 * _k688 + _k163 * _k689;
+    let _k691 = _k269 * _k57;
+    let _k692 = -(0.0875 * _k582) + 0.1946 * _k691 + _k57 * _k584 + _k58 * _k583;
+    let _k693 = 0.0875 * _k585 + _k268 + _k270 + _k272;
+    let _k694 = base_vx * _k582 + base_wy * _k586 + base_vz * _k585 + u_HL_HAA * _k273
+        + 0.0005426192213171667 * u_HL_KFE + u_HL_HFE * _k584 - base_vy * _k691
+        + base_wz * _k692 + base_wx * _k693;
+    let _k695 = -(_k494 * _k244) - _k635 * _k651 - _k690 * _k584 + _k637;
+    let _k696 = _k89 * _k648 - _k109 * _k650 - _k158 * _k649;
+    let _k697 = -(_k88 * _k684) + _k190 * _k683 - _k157 * _k685;
+    let _k698 = -(_k552 * _k540) + _k592 - _k474 * _k554 - _k591 * _k686;
+    let _k699 = -(_k376 * _k324) + _k397 + _k399 + _k400 + _k401;
+    let _k700 = _k338 * _k699;
+    let _k701 = _k502 - _k227 * _k501 + _k505 + _k509 + _k514;
+    let _k702 = _k158 * _k290 - _k89 * _k292 + _k109 * _k291;
+    let _k703 = -(_k494 * _k284) - _k244 * _k651 - _k690 * _k273 + _k266;
+    let _k704 = -(_k470 * _k554) - _k283 * _k494 + _k642 - _k646 * _k651 - _k681 * _k686
+        - _k690 * _k692 - _k547 * _k552;
+    let _k705 = -(_k540 * _k686) - _k554 * _k468 + _k544 - 0.0005426192213171667 * _k552;
+    let _k706 = _k549 * _k157 + _k551 * _k88 - _k190 * _k550;
+    let _k707 = -(_k190 * _k481) + _k157 * _k480 + _k482 * _k88;
+    let _k708 = -(_k552 * _k468) + _k461 - _k474 * _k686 - _k471 * _k554;
+    let _k709 = _k666 + _k667 + _k668 - _k227 * _k653 - _k701 * _k656;
+    let _k710 = _k225 * _k376;
+    let _k711 = -(_k687 * _k89) + _k158 * _k689 + _k109 * _k688;
+    let _k712 = -(_k584 * _k651) - 0.0005426192213171667 * _k690 - _k494 * _k273 + _k586;
+    let _k713 = -(_k339 * _k699) + _k387 + _k388 - _k309 * _k710 + _k389;
+    let _k714 = -(_k695 * _k696) - _k697 * _k698 - _k700 * _k484 - _k227 * _k493
+        - _k701 * _k539 - _k702 * _k703 + _k704 - _k705 * _k706 - _k707 * _k708
+        - _k659 * _k709 - _k375 * _k710 - _k711 * _k712 - _k486 * _k713;
+    let _k715 = _k470 - _k706 * _k468 - _k697 * _k474 - _k707 * _k471;
+    let _k716 = _k657 * _k709;
+    let _k717 = -(_k697 * _k591) + _k681 - _k707 * _k474 - _k706 * _k540;
+    let _k718 = -(_k584 * _k711) - _k702 * _k244 + _k646 - _k696 * _k635;
+    let _k719 = _k547 - _k707 * _k468 - 0.0005426192213171667 * _k706 - _k697 * _k540;
+    let _k720 = _k283 - _k696 * _k244 - _k702 * _k284 - _k273 * _k711;
+    let _k721 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k604 + (_k616 * _k207 + _k520) * _k207
+        + (_k614 * _k206 + _k509) * _k206 + _k613 + _k58 * (_k621 * _k58 + _k626)
+        + (_k410 + _k609 * _k346) * _k346 + _k57 * (_k620 + _k57 * _k628)
+        + (_k611 * _k3 + _k606) * _k3 + _k624 + _k625 + (_k397 + _k632 * _k345) * _k345)
+        + (_k4 * (_k589 + _k4 * _k605));
+    let _k722 = -(_k692 * _k711) + _k721 - _k697 * _k681 - _k696 * _k646 - _k707 * _k470
+        - _k547 * _k706 - _k283 * _k702;
+    let _k723 = _k701 * _k538;
+    let _k724 = _k692 - _k702 * _k273 - _k696 * _k584 - 0.0005426192213171667 * _k711;
+    let _k725 = _k344 * _k713;
+    let _k726 = 1.0
+        / (-(_k227 * _k228) - _k707 * _k715 - _k716 * _k709 - _k697 * _k717
+            - _k696 * _k718 - _k706 * _k719 - _k702 * _k720 + _k722 - _k723 * _k701
+            - _k724 * _k711 - _k713 * _k725 - _k700 * _k699 - _k376 * _k710);
+    let _k727 = _k714 * _k726;
+    let _k728 = _k560 * _k346 + _k58 * _k562 - 0.1946 * _k639 + _k668 + _k577 * _k207
+        + 0.1946 * _k638 + 0.1946 * _k640 + _k469 + _k389 - 0.1946 * _k641 + _k579 * _k4
+        + _k282;
+    let _k729 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k356 + _k245 + _k435 + _k556 + _k357 + _k439 + _k557 + _k247;
+    let _k730 = (u_FR_KFE * _k547 + u_HR_KFE * _k376 + u_FR_HFE * _k681
+        + u_FL_HFE * _k515 + u_HL_HFE * _k646 + base_wx * _k728 + u_FL_KFE * _k227
+        + base_wz * _k721 + u_HR_HAA * _k390 + u_HR_HFE * _k402 - base_vx * _k729
+        + base_vy * _k581 + u_FL_HAA * _k669 + u_HL_HAA * _k283 + base_wy * _k642
+        + u_HL_KFE * _k692) + (u_FR_HAA * _k470);
+    let _k731 = -(_k475 * _k707) - _k415 * _k700 - _k285 * _k702 - _k716 * _k677 + _k730
+        - _k697 * _k682 - _k706 * _k548 - _k536 * _k723 - _k696 * _k647 - _k710 * _k377
+        - _k492 * _k228 - _k419 * _k725 - _k694 * _k711;
+    let _k732 = -(_k486 * _k419) - _k492 * _k493 - _k285 * _k494 - _k536 * _k539
+        - _k548 * _k552 - _k553 * _k377 - _k475 * _k554 + _k643 - _k647 * _k651
+        - _k659 * _k677 - _k415 * _k678 - _k682 * _k686 - _k690 * _k694 - _k727 * _k731;
+    let _k733 = _k170 * _k549 + _k551 * _k45 - _k192 * _k550;
+    let _k734 = _k121 * _k648 - _k650 * _k122 - _k159 * _k649;
+    let _k735 = -(_k687 * _k121) + _k159 * _k689 + _k122 * _k688;
+    let _k736 = _k192 * _k683 - _k684 * _k45 - _k170 * _k685;
+    let _k737 = -(_k733 * _k544) + _k580 - _k461 * _k483 - _k294 * _k266 - _k734 * _k637
+        - _k735 * _k586 - _k736 * _k592;
+    let _k738 = -(_k471 * _k483) - _k733 * _k468 + _k442 - _k736 * _k474;
+    let _k739 = -(_k294 * _k244) - _k735 * _k584 - _k734 * _k635 + _k644;
+    let _k740 = _k225 * _k490;
+    let _k741 = _k527 + _k528 + _k529 - _k221 * _k740 + _k530;
+    let _k742 = _k538 * _k741;
+    let _k743 = 0.0001647932655248012 + 4.5093845e-5 - _k491 * _k740 + _k652
+        - _k655 * _k742 + _k654 + _k623;
+    let _k744 = _k680 - _k474 * _k483 - _k736 * _k591 - _k733 * _k540;
+    let _k745 = -(_k734 * _k584) - 0.0005426192213171667 * _k735 - _k294 * _k273 + _k693;
+    let _k746 = -(_k483 * _k468) - 0.0005426192213171667 * _k733 - _k736 * _k540 + _k546;
+    let _k747 = -(_k294 * _k284) + _k279 - _k273 * _k735 - _k734 * _k244;
+    let _k748 = _k338 * _k352;
+    let _k749 = -(_k736 * _k681) - _k734 * _k646 - _k547 * _k733 - _k283 * _k294
+        - _k470 * _k483 + _k728 - _k692 * _k735;
+    let _k750 = -(_k376 * _k349) - _k746 * _k706 - _k707 * _k738 - _k361 * _k713
+        - _k227 * _k740 - _k697 * _k744 - _k702 * _k747 - _k748 * _k699 - _k716 * _k743
+        - _k711 * _k745 + _k749 - _k701 * _k742 - _k739 * _k696;
+    let _k751 = _k750 * _k726;
+    let _k752 = _k737 - _k554 * _k738 - _k739 * _k651 - _k659 * _k743 - _k537 * _k742
+        - _k224 * _k740 - _k686 * _k744 - _k690 * _k745 - _k714 * _k751 - _k375 * _k349
+        - _k748 * _k484 - _k746 * _k552 - _k486 * _k360 - _k494 * _k747;
+    let _k753 = -(_k461 * _k554) + _k634 - _k690 * _k586 - _k592 * _k686 - _k494 * _k266
+        - _k544 * _k552 - _k637 * _k651;
+    let _k754 = 1.0
+        / (-(_k484 * _k678) - _k486 * _k485 - _k494 * _k703 - _k690 * _k712 + _k753
+            - _k537 * _k539 - _k686 * _k698 - _k224 * _k493 - _k659 * _k658
+            - _k375 * _k553 - _k708 * _k554 - _k705 * _k552 - _k714 * _k727
+            - _k695 * _k651);
+    let _k755 = _k752 * _k754;
+    let _k756 = -(0.1946 * _k555);
+    let _k757 = -(0.1946 * _k561);
+    let _k758 = 0.1946 * _k563;
+    let _k759 = 0.1946 * _k578;
+    let _k760 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
         + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
         + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k656 + _k705
-        + _k705)
-        + (_k473 + _k490 + _k657 + _k579 + _k474 + _k263 + _k706 + _k706 + _k707 + _k707
-            + _k499 + _k658 + _k708 + _k708 + _k273 + _k659) + (_k580);
-    let _k710 = _k507 * _k533;
-    let _k711 = -(_k651 * _k280) - _k531 * _k530 - _k665 * _k704 - _k664 * _k654
-        - _k647 * _k294 - _k527 * _k528
-        + (-(_k294 * _k646) - _k441 * _k487 - _k464 * _k535 + _k709 - _k452 * _k542
-            - _k649 * _k433 - _k425 * _k481) - _k452 * _k543 - _k276 * _k277
-        - _k464 * _k536 - _k488 * _k441 - _k433 * _k650 - _k425 * _k484 - _k286 * _k285
-        - _k710 * _k533;
-    let _k712 = 1.0 / _k711;
-    let _k713 = _k703 * _k712;
-    let _k714 = 2.0 * _k450 * _k53 + _k451 * _k31 - 2.0 * _k449 * _k2;
-    let _k715 = _k680 * _k226;
-    let _k716 = -(_k715 * _k264) + _k278;
-    let _k717 = -(2.0 * _k2 * _k293) + 2.0 * _k292 * _k53 + _k291 * _k31;
-    let _k718 = 2.0 * _k53 * _k430 + _k432 * _k31 - 2.0 * _k2 * _k431;
-    let _k719 = -(2.0 * _k440 * _k53) + 2.0 * _k2 * _k438 - _k439 * _k31;
-    let _k720 = -(_k541 * _k714) - _k718 * _k581 - _k719 * _k486 + _k345;
-    let _k721 = -(_k719 * _k442) - _k718 * _k486 - _k714 * _k457 + _k447;
-    let _k722 = 2.0 * _k2 * _k461 - 2.0 * _k53 * _k462 - _k463 * _k31;
-    let _k723 = -(2.0 * _k2 * _k423) + 2.0 * _k424 * _k53 + _k422 * _k31;
-    let _k724 = -(_k483 * _k722) - _k723 * _k475 + _k364 - _k479 * _k717;
-    let _k725 = _k320 * _k675;
-    let _k726 = -(_k725 * _k502) + _k510;
-    let _k727 = -(_k296 * _k722) + _k298 - _k723 * _k479 - 0.0005426192213171667 * _k717;
-    let _k728 = _k321 - _k497 * _k725 - _k726 * _k506 + _k331;
-    let _k729 = _k507 * _k728;
-    let _k730 = -(_k296 * _k717) - _k470 * _k722 - _k723 * _k483 + _k466;
-    let _k731 = _k270 * _k716;
-    let _k732 = _k281 + _k282 - _k715 * _k259 - _k271 * _k716;
-    let _k733 = _k459 - _k719 * _k457 - _k541 * _k718 - 0.0005426192213171667 * _k714;
-    let _k734 = -(_k721 * _k546) - _k629 * _k724 - _k726 * _k661 - _k628 * _k727
-        - _k729 * _k637 - _k547 * _k730 - _k731 * _k561 - _k720 * _k578 - _k732 * _k662
-        - _k570 * _k725
-        + (-(_k622 * _k722) - _k626 * _k717 - _k719 * _k620 - _k590 * _k718
-            - _k624 * _k714 - _k723 * _k586) - _k733 * _k639 - _k715 * _k553;
-    let _k735 = _k663 * _k734;
-    let _k736 = -(_k715 * _k566) - _k526 * _k728 - _k720 * _k544 - _k725 * _k518
-        + (-(_k307 * _k717) - _k723 * _k421 - _k698 - _k471 * _k722 - _k719 * _k448
-            - _k718 * _k437 - _k714 * _k460) - _k724 * _k472 - _k726 * _k577
-        - _k568 * _k731 - _k537 * _k733 - _k645 * _k735 - _k730 * _k534 - _k721 * _k489
-        - _k727 * _k548 - _k732 * _k643;
-    let _k737 = _k736 * _k674;
-    let _k738 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k281 + _k340 + _k361 + _k321 + _k282 + _k363 + _k331 + _k344;
-    let _k739 = -(_k720 * _k433) - _k664 * _k734 - _k294 * _k727 - _k732 * _k286
-        - _k737 * _k665
-        + (-(_k535 * _k722) - _k649 * _k718 - _k719 * _k487 - _k723 * _k481 + _k738
-            - _k714 * _k542 - _k646 * _k717) - _k725 * _k527 - _k729 * _k533
-        - _k464 * _k730 - _k715 * _k276 - _k721 * _k441 - _k724 * _k425 - _k733 * _k452
-        - _k731 * _k280 - _k726 * _k531;
-    let _k740 = _k739 * _k712;
-    let _k741 = _k726 * _k505;
-    let _k742 = -(_k690 * _k714) - _k692 * _k716 - _k695 * _k717 - _k703 * _k740
-        - _k679 * _k728 - _k723 * _k696 - _k732 * _k694 + _k681 * _k275 - _k736 * _k701
-        - _k741 * _k677 - _k685 * _k722 + _k517 * _k676 - _k697 * _k718
-        + (-(_k686 * _k345) - _k687 * _k459 - _k682 * _k466 - _k364 * _k683
-            - _k688 * _k447 - _k684 * _k298) - _k719 * _k689 - _k699 * _k735;
-    let _k743 = _k274 * _k732;
-    let _k744 = -(_k725 * _k517) - _k729 * _k728 - _k737 * _k736
-        + (2.50000279 - _k718 * _k345 - _k447 * _k719 - _k298 * _k717 - _k722 * _k466
-            - _k459 * _k714 - _k723 * _k364) - _k732 * _k743 - _k715 * _k275
-        - _k721 * _k719 - _k722 * _k730 - _k740 * _k739 - _k716 * _k731 - _k720 * _k718
-        - _k741 * _k726 - _k727 * _k717 - _k723 * _k724 - _k733 * _k714 - _k735 * _k734;
-    let _k745 = 1.0 / _k744;
-    let _k746 = _k745 * _k742;
-    let _k747 = _k677 * _k505;
-    let _k748 = _k699 * _k663;
-    let _k749 = (2.50000279 + _k684 * _k625 + _k688 * _k619 + _k687 * _k623
-        - _k584 * _k683 + _k621 * _k682 - _k588 * _k686 - _k569 * _k676 - _k693 * _k694
-        - _k679 * _k678 - _k700 * _k701 - _k697 * _k686 - _k692 * _k691 - _k688 * _k689
-        - _k696 * _k683 - _k742 * _k746 - _k687 * _k690 - _k685 * _k682 - _k684 * _k695
-        - _k703 * _k713 - _k550 * _k681 - _k677 * _k747) + (-(_k699 * _k748));
-    let _k750 = 1.0 / _k749;
-    let _k751 = base_vz * _k447 + u_HL_KFE * _k457 + base_wx * _k487 + base_vx * _k343
-        + base_wz * _k620 - base_vy * _k619 + base_wy * _k448 + u_HL_HFE * _k442
-        + u_HL_HAA * _k486;
-    let _k752 = u_HL_HFE * _k486 + base_wy * _k437 + u_HL_KFE * _k541 + base_wx * _k649
-        + base_vy * _k588 + base_wz * _k590 + u_HL_HAA * _k581 + base_vz * _k345;
-    let _k753 = _k49 * _k430 + 2.0 * _k432 * _k29 - 2.0 * _k12 * _k431;
-    let _k754 = _k334 + _k336 + _k641;
-    let _k755 = base_wy * _k754;
-    let _k756 = u_HR_KFE * _k259;
-    let _k757 = u_HR_HFE * _k264 + base_vz * _k275 + u_HR_HAA * _k259
-        + 0.0005426192213171667 * u_HR_KFE - base_vy * _k550 + base_wy * _k566
-        + base_wx * _k276 + base_vx * _k551 + base_wz * _k553;
-    let _k758 = 0.0001647932655248012 + 4.5093845e-5 + _k284 + _k263 + _k273;
-    let _k759 = base_wx * _k758;
-    let _k760 = _k267 + _k244 + _k249;
-    let _k761 = u_HR_HFE * _k760;
-    let _k762 = base_vy * _k236;
-    let _k763 = base_wz * _k252;
-    let _k764 = -(base_vy * _k558);
-    let _k765 = _k279 + _k267 + _k244 + _k249;
-    let _k766 = base_wx * _k765;
-    let _k767 = _k555 + _k557 + _k559 + _k560;
-    let _k768 = base_wz * _k767;
-    let _k769 = u_HR_HAA * _k760;
-    let _k770 = u_HR_HFE * _k556;
-    let _k771 = base_vx * _k233;
-    let _k772 = u_HR_KFE * _k264;
-    let _k773 = base_vz * _k278;
-    let _k774 = _k563 + _k565 + _k567;
-    let _k775 = base_wy * _k774;
-    let _k776 = _k764 + _k766 + _k768 - _k265 * _k757 + _k769 + _k770 + _k771 + _k772
-        + _k773 + _k775;
-    let _k777 = 0.0001647932655248012 + 4.5093845e-5 + _k263 + _k273;
-    let _k778 = u_HR_HAA * _k777;
-    let _k779 = base_vz * _k283;
-    let _k780 = _k755 + _k756 - _k261 * _k757 + _k759 + _k761 + _k762 + _k763
-        - _k776 * _k271 + _k778 + _k779;
-    let _k781 = base_wx * _k481 + base_vz * _k364 + base_vy * _k584 + base_wy * _k421
-        + u_FR_KFE * _k479 + base_wz * _k586 + u_FR_HAA * _k475 + u_FR_HFE * _k483;
-    let _k782 = base_wx * _k527 + u_FL_HFE * _k502 + base_wz * _k570 + u_FL_HAA * _k497
-        + base_wy * _k518 + base_vx * _k515 + 0.0005426192213171667 * u_FL_KFE
-        + base_vz * _k517 - base_vy * _k569;
-    let _k783 = base_vx * _k330;
-    let _k784 = _k571 + _k572 + _k573 + _k575;
-    let _k785 = base_wz * _k784;
-    let _k786 = _k509 + _k511 + _k514;
-    let _k787 = base_wy * _k786;
-    let _k788 = -(base_vy * _k574);
-    let _k789 = base_vz * _k510;
-    let _k790 = u_FL_HFE * _k508;
-    let _k791 = _k370 + _k529 + _k501 + _k374;
-    let _k792 = base_wx * _k791;
-    let _k793 = _k370 + _k501 + _k374;
-    let _k794 = u_FL_HAA * _k793;
-    let _k795 = u_FL_KFE * _k502;
-    let _k796 = _k783 - _k782 * _k504 + _k785 + _k787 + _k788 + _k789 + _k790 + _k792
-        + _k794 + _k795;
-    let _k797 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k307 + u_FR_HAA * _k479
-        - base_vy * _k625 + base_wx * _k646 + base_vz * _k298 + base_vx * _k299
-        + base_wz * _k626 + u_FR_HFE * _k296;
-    let _k798 = _k333 + _k524 + _k376;
-    let _k799 = (base_wx * _k417 - base_vz * _k698 + u_FL_KFE * _k518 + u_FL_HFE * _k786
-        + u_HL_KFE * _k460 + u_FR_HFE * _k471 + u_FR_HAA * _k421 + u_HR_HFE * _k774
-        + u_FL_HAA * _k798 + base_vx * _k702 + base_wy * _k671 + u_HL_HFE * _k448
-        + u_HL_HAA * _k437 + u_HR_KFE * _k566 + u_HR_HAA * _k754 + base_wz * _k618)
-        + (u_FR_KFE * _k307);
-    let _k800 = u_FL_HFE * _k793;
-    let _k801 = 0.0001647932655248012 + 4.5093845e-5 + _k490 + _k499 + _k532;
-    let _k802 = base_wx * _k801;
-    let _k803 = _k634 + _k635 + _k636;
-    let _k804 = base_wz * _k803;
-    let _k805 = u_FL_KFE * _k497;
-    let _k806 = base_wy * _k798;
-    let _k807 = base_vz * _k332;
-    let _k808 = 0.0001647932655248012 + 4.5093845e-5 + _k490 + _k499;
-    let _k809 = u_FL_HAA * _k808;
-    let _k810 = base_vy * _k633;
-    let _k811 = _k800 + _k802 - _k782 * _k498 + _k804 + _k805 - _k796 * _k506 + _k806
-        + _k807 + _k809 + _k810;
-    let _k812 = base_wy * _k471 + base_vz * _k466 - base_vy * _k621 + base_vx * _k362
-        + u_FR_HFE * _k470 + base_wx * _k535 + u_FR_KFE * _k296 + u_FR_HAA * _k483
-        + base_wz * _k622;
-    let _k813 = base_vx * _k455 + base_wy * _k460 + base_vz * _k459 + u_HL_HAA * _k541
-        + 0.0005426192213171667 * u_HL_KFE + u_HL_HFE * _k457 - base_vy * _k623
-        + base_wz * _k624 + base_wx * _k542;
-    let _k814 = (u_FR_KFE * _k626 + u_HR_KFE * _k553 + u_FR_HFE * _k622
-        + u_FL_HFE * _k784 + u_HL_HFE * _k620 + base_wx * _k653 + u_FL_KFE * _k570
-        + base_wz * _k660 + u_HR_HAA * _k252 + u_HR_HFE * _k767 - base_vx * _k738
-        + base_vy * _k698 + u_FL_HAA * _k803 + u_HL_HAA * _k590 + base_wy * _k618
-        + u_HL_KFE * _k624) + (u_FR_HAA * _k586);
-    let _k815 = -(_k781 * _k629) - _k776 * _k562 - _k752 * _k578 - _k652 * _k811 + _k814
-        - _k547 * _k812 - _k628 * _k797 - _k796 * _k661 - _k546 * _k751 - _k638 * _k757
-        - _k782 * _k655 - _k780 * _k662 - _k813 * _k639;
-    let _k816 = -(_k643 * _k780) - _k782 * _k519 - _k752 * _k544 - _k796 * _k577
-        - _k797 * _k548 - _k672 * _k757 - _k781 * _k472 + _k799 - _k751 * _k489
-        - _k526 * _k811 - _k776 * _k666 - _k812 * _k534 - _k537 * _k813 - _k673 * _k815;
-    let _k817 = (u_FL_KFE * _k527 + u_FR_HAA * _k481 + u_HR_HAA * _k758
-        + u_FL_HAA * _k801 + u_FR_HFE * _k535 + base_wx * _k709 + u_HR_KFE * _k276
-        + base_wy * _k417 + base_vz * _k738 + u_FR_KFE * _k646 + u_HR_HFE * _k765
-        + u_FL_HFE * _k791 + u_HL_KFE * _k542 + base_wz * _k653 + u_HL_HAA * _k649
-        - base_vy * _k702) + (u_HL_HFE * _k487);
-    let _k818 = -(_k752 * _k433) - _k286 * _k780 - _k781 * _k425 - _k816 * _k704
-        - _k464 * _k812 - _k441 * _k751 - _k796 * _k531 - _k664 * _k815 - _k782 * _k528
-        - _k797 * _k294 - _k776 * _k651 - _k813 * _k452 + _k817 - _k710 * _k811
-        - _k757 * _k277;
-    let _k819 = _k327 + _k329 - _k504 * _k515;
-    let _k820 = _k819 * _k505;
-    let _k821 = -(_k820 * _k503) - _k515 * _k498;
-    let _k822 = _k507 * _k821;
-    let _k823 = _k450 * _k49 + 2.0 * _k29 * _k451 - 2.0 * _k449 * _k12;
-    let _k824 = -(_k440 * _k49) + 2.0 * _k12 * _k438 - 2.0 * _k439 * _k29;
-    let _k825 = -(0.0005426192213171667 * _k823) + _k455 - _k753 * _k541 - _k824 * _k457;
-    let _k826 = -(_k541 * _k823) - _k824 * _k486 - _k753 * _k581;
-    let _k827 = -(2.0 * _k29 * _k463) - _k49 * _k462 + 2.0 * _k12 * _k461;
-    let _k828 = _k292 * _k49 + 2.0 * _k291 * _k29 - 2.0 * _k12 * _k293;
-    let _k829 = _k424 * _k49 + 2.0 * _k422 * _k29 - 2.0 * _k12 * _k423;
-    let _k830 = _k230 + _k232 - _k551 * _k265;
-    let _k831 = -(_k827 * _k296) - 0.0005426192213171667 * _k828 - _k829 * _k479 + _k299;
-    let _k832 = _k260 * _k551;
-    let _k833 = _k260 * _k515;
-    let _k834 = -(_k259 * _k832) - _k271 * _k830;
-    let _k835 = _k274 * _k834;
-    let _k836 = _k343 - _k824 * _k442 - _k753 * _k486 - _k823 * _k457;
-    let _k837 = _k362 - _k828 * _k296 - _k827 * _k470 - _k829 * _k483;
-    let _k838 = -(_k483 * _k827) - _k828 * _k479 - _k829 * _k475;
-    let _k839 = -(_k826 * _k578)
-        + (-(_k827 * _k622) - _k828 * _k626 - _k738 - _k590 * _k753 - _k586 * _k829
-            - _k624 * _k823 - _k824 * _k620) - _k562 * _k830 - _k825 * _k639
-        - _k820 * _k576 - _k831 * _k628 - _k553 * _k832 - _k570 * _k833 - _k644 * _k835
-        - _k652 * _k821 - _k836 * _k546 - _k547 * _k837 - _k629 * _k838;
-    let _k840 = _k839 * _k663;
-    let _k841 = _k270 * _k830;
-    let _k842 = -(_k645 * _k840) - _k826 * _k544
-        + (-(_k827 * _k471) - _k828 * _k307 - _k829 * _k421 - _k753 * _k437
-            - _k824 * _k448 + _k702 - _k823 * _k460) - _k831 * _k548 - _k526 * _k821
-        - _k515 * _k519 - _k566 * _k832 - _k837 * _k534 - _k836 * _k489 - _k537 * _k825
-        - _k838 * _k472 - _k820 * _k520 - _k835 * _k642 - _k841 * _k568;
-    let _k843 = _k674 * _k842;
-    let _k844 = -(_k822 * _k533) - _k825 * _k452 - _k840 * _k654 - _k836 * _k441
-        - _k665 * _k843 - _k835 * _k285
-        + (-(_k535 * _k827) - _k828 * _k646 - _k753 * _k649 - _k823 * _k542
-            - _k829 * _k481 - _k824 * _k487) - _k831 * _k294 - _k651 * _k830
-        - _k820 * _k530 - _k425 * _k838 - _k515 * _k528 - _k551 * _k277 - _k464 * _k837
-        - _k826 * _k433;
-    let _k845 = _k844 * _k712;
-    let _k846 = -(_k715 * _k551) - _k820 * _k726 - _k729 * _k821 - _k725 * _k515
-        - _k826 * _k718 - _k831 * _k717 - _k723 * _k838 - _k714 * _k825 - _k836 * _k719
-        - _k845 * _k739 - _k732 * _k835 - _k736 * _k843 - _k731 * _k830
-        + (-(_k824 * _k447) - _k828 * _k298 - _k753 * _k345 - _k827 * _k466
-            - _k459 * _k823 - _k829 * _k364) - _k840 * _k734 - _k837 * _k722;
-    let _k847 = _k745 * _k846;
-    let _k848 = (-(_k837 * _k682) - _k845 * _k703 - _k836 * _k688 - _k820 * _k677
-        + _k515 * _k676 - _k840 * _k699 - _k679 * _k821 - _k687 * _k825 - _k684 * _k831
-        + _k551 * _k681 - _k835 * _k693 - _k838 * _k683
-        + (_k621 * _k827 + _k824 * _k619 + _k823 * _k623 - _k588 * _k753 - _k829 * _k584
-            + _k828 * _k625) - _k692 * _k830 - _k826 * _k686 - _k847 * _k742)
-        + (-(_k842 * _k701));
-    let _k849 = _k848 * _k750;
-    let _k850 = -(base_wy * _k698) + base_wx * _k738 + u_FL_HFE * _k510
-        + u_FR_HFE * _k466 + u_FL_HAA * _k332 + u_HL_KFE * _k459 + u_HR_KFE * _k275
-        + 2.50000279 * base_vz + u_HL_HFE * _k447 + u_HR_HAA * _k283 + u_HL_HAA * _k345
-        + u_HR_HFE * _k278 + u_FR_HAA * _k364 + u_FL_KFE * _k517 + u_FR_KFE * _k298;
-    let _k851 = -(_k796 * _k741) - _k714 * _k813 - _k743 * _k780 - _k737 * _k816
-        - _k776 * _k731 + _k850 - _k752 * _k718 - _k715 * _k757 - _k723 * _k781
-        - _k751 * _k719 - _k722 * _k812 - _k735 * _k815 - _k818 * _k740 - _k782 * _k725
-        - _k797 * _k717 - _k729 * _k811;
-    let _k852 = u_FR_HAA * _k584 - u_FL_KFE * _k569 - u_HR_KFE * _k550 + base_wz * _k698
-        + u_HL_HAA * _k588 - base_wx * _k702 - u_HL_KFE * _k623 - u_FR_HFE * _k621
-        + u_FL_HAA * _k633 + u_HR_HAA * _k236 + 2.50000279 * base_vy - u_HL_HFE * _k619
-        - u_FL_HFE * _k574 - u_FR_KFE * _k625 - u_HR_HFE * _k558;
-    let _k853 = (-(_k751 * _k688) - _k748 * _k815 - _k687 * _k813 - _k684 * _k797
-        - _k752 * _k686 - _k776 * _k692 + _k782 * _k676 - _k851 * _k746 - _k816 * _k701
-        + _k852 - _k682 * _k812 - _k781 * _k683 + _k681 * _k757 - _k818 * _k713
-        - _k796 * _k747 - _k780 * _k694) + (-(_k679 * _k811));
-    let _k854 = u_HR_KFE * _k551 + u_HL_KFE * _k455 + 2.50000279 * base_vx
-        + u_HL_HFE * _k343 - base_wz * _k738 + u_FR_HFE * _k362 + u_FL_KFE * _k515
-        + u_FR_KFE * _k299 + base_wy * _k702 + u_FL_HFE * _k330 + u_HR_HFE * _k233;
-    let _k855 = 1.0
-        / ((-(_k847 * _k846) - _k848 * _k849 - _k826 * _k753 - _k833 * _k515
-            - _k829 * _k838 - _k839 * _k840
-            + (2.50000279 - _k455 * _k823 - _k343 * _k824 - _k828 * _k299
-                - _k362 * _k827) - _k836 * _k824 - _k841 * _k830 - _k845 * _k844
-            - _k820 * _k819 - _k834 * _k835 - _k822 * _k821 - _k551 * _k832
-            - _k823 * _k825 - _k827 * _k837) + (-(_k843 * _k842) - _k828 * _k831));
-    let _k856 = ((-(_k752 * _k753) - _k818 * _k845 - _k813 * _k823 - _k840 * _k815
-        - _k849 * _k853 - _k824 * _k751 - _k827 * _k812 - _k820 * _k796 - _k847 * _k851
-        - _k782 * _k833 - _k835 * _k780 - _k776 * _k841 + _k854 - _k781 * _k829
-        - _k822 * _k811 - _k832 * _k757) + (-(_k816 * _k843) - _k828 * _k797)) * _k855;
-    let _k857 = -(_k856 * _k849) + _k750 * _k853;
-    let _k858 = -(_k847 * _k856) + _k745 * _k851 - _k857 * _k746;
-    let _k859 = -(_k857 * _k713) - _k845 * _k856 + _k818 * _k712 - _k858 * _k740;
-    let _k860 = -(_k857 * _k701) + _k816 * _k674 - _k859 * _k704 - _k737 * _k858
-        - _k843 * _k856;
-    let _k861 = -(_k857 * _k748) - _k664 * _k859 - _k735 * _k858 + _k663 * _k815
-        - _k860 * _k673 - _k840 * _k856;
-    let _k862 = -(_k861 * _k639) - _k860 * _k537 - _k858 * _k714 - _k856 * _k823
-        - _k687 * _k857 - _k859 * _k452;
-    let _k863 = -(_k753 * _k856) - _k858 * _k718 - _k860 * _k544 - _k433 * _k859
-        - _k857 * _k686 - _k861 * _k578;
-    let _k864 = -(_k719 * _k858) - _k861 * _k546 - _k857 * _k688 - _k824 * _k856
-        - _k441 * _k859 - _k860 * _k489;
-    let _k865 = _k751
-        - (_k862 * _k457 + _k861 * _k620 + _k860 * _k448 + _k447 * _k858 + _k863 * _k486
-            + _k442 * _k864 - _k857 * _k619 + _k343 * _k856 + _k859 * _k487);
-    let _k866 = -(_k822 * _k856) - _k729 * _k858 - _k861 * _k652 + _k507 * _k811
-        - _k860 * _k526 - _k710 * _k859 - _k857 * _k679;
-    let _k867 = -(_k860 * _k577) - _k861 * _k661 + _k796 * _k505 - _k859 * _k531
-        - _k866 * _k506 - _k857 * _k747 - _k820 * _k856 - _k741 * _k858;
-    let _k868 = _k857 * _k676 - _k866 * _k498 - _k504 * _k867 - _k860 * _k519
-        - _k861 * _k655 - _k725 * _k858 + _k260 * _k782 - _k859 * _k528 - _k856 * _k833;
-    let _k869 = _k782
-        - (0.0005426192213171667 * _k868 + _k856 * _k515 + _k497 * _k866 + _k858 * _k517
-            + _k859 * _k527 + _k570 * _k861 + _k502 * _k867 - _k857 * _k569
-            + _k860 * _k518);
-    let _k870 = -(_k861 * _k662) - _k856 * _k835 - _k857 * _k694 - _k286 * _k859
-        - _k860 * _k643 - _k743 * _k858 + _k274 * _k780;
-    let _k871 = -(_k856 * _k841) - _k861 * _k562 - _k858 * _k731 - _k860 * _k666
-        - _k651 * _k859 - _k271 * _k870 - _k857 * _k692 + _k776 * _k270;
-    let _k872 = -(_k856 * _k832) - _k859 * _k277 + _k260 * _k757 - _k860 * _k672
-        - _k871 * _k265 + _k857 * _k681 - _k715 * _k858 - _k261 * _k870 - _k861 * _k638;
-    let _k873 = -(_k259 * _k870 + _k553 * _k861 + _k551 * _k856 - _k550 * _k857
-        + _k871 * _k264 + _k859 * _k276 + _k858 * _k275 + _k860 * _k566
-        + 0.0005426192213171667 * _k872) + _k757;
-    let _k874 = -(_k857 * _k683) - _k629 * _k861 - _k860 * _k472 - _k723 * _k858
-        - _k425 * _k859 - _k829 * _k856;
-    let _k875 = -(_k860 * _k548) - _k861 * _k628 - _k828 * _k856 - _k858 * _k717
-        - _k684 * _k857 - _k859 * _k294;
-    let _k876 = -(_k858 * _k722) - _k464 * _k859 - _k857 * _k682 - _k547 * _k861
-        - _k856 * _k827 - _k860 * _k534;
-    let _k877 = -(-(_k621 * _k857) + _k861 * _k622 + _k483 * _k874 + _k875 * _k296
-        + _k858 * _k466 + _k860 * _k471 + _k535 * _k859 + _k876 * _k470 + _k362 * _k856)
-        + _k812;
-    let _k878 = _k813
-        - (_k863 * _k541 + _k859 * _k542 + _k459 * _k858 + 0.0005426192213171667 * _k862
-            - _k857 * _k623 + _k864 * _k457 + _k861 * _k624 + _k860 * _k460
-            + _k455 * _k856);
-    let _k879 = -(_k866 * _k793 + _k861 * _k784 + _k856 * _k330 + _k791 * _k859
-        + _k860 * _k786 + _k867 * _k508 + _k868 * _k502 - _k857 * _k574 + _k510 * _k858)
-        - _k869 * _k504
-        + (_k783 + _k785 + _k787 + _k788 + _k789 + _k790 + _k792 + _k794 + _k795);
-    let _k880 = -(_k869 * _k498)
-        + (_k800 + _k802 + _k804 + _k805 + _k806 + _k807 + _k809 + _k810)
-        - (_k332 * _k858 + _k868 * _k497 + _k803 * _k861 + _k860 * _k798 + _k808 * _k866
-            + _k857 * _k633 + _k867 * _k793 + _k801 * _k859) - _k879 * _k506;
-    let _k881 = _k797
-        - (_k626 * _k861 + 0.0005426192213171667 * _k875 + _k860 * _k307 - _k857 * _k625
-            + _k876 * _k296 + _k298 * _k858 + _k299 * _k856 + _k859 * _k646
-            + _k874 * _k479);
-    let _k882 = _k764 + _k766 + _k768 + _k769 + _k770 + _k771 + _k772 + _k773 + _k775
-        - (_k556 * _k871 + _k233 * _k856 + _k860 * _k774 + _k858 * _k278 + _k870 * _k760
-            - _k857 * _k558 + _k872 * _k264 + _k861 * _k767 + _k765 * _k859)
-        - _k873 * _k265;
-    let _k883 = -(_k271 * _k882)
-        - (_k872 * _k259 + _k861 * _k252 + _k871 * _k760 + _k777 * _k870 + _k860 * _k754
-            + _k283 * _k858 + _k857 * _k236 + _k859 * _k758) - _k873 * _k261
-        + (_k755 + _k756 + _k759 + _k761 + _k762 + _k763 + _k778 + _k779);
-    let _k884 = _k781
-        - (_k876 * _k483 + _k874 * _k475 + _k857 * _k584 + _k860 * _k421 + _k875 * _k479
-            + _k859 * _k481 + _k586 * _k861 + _k858 * _k364);
-    let _k885 = _k752
-        - (_k588 * _k857 + _k858 * _k345 + _k590 * _k861 + _k863 * _k581 + _k862 * _k541
-            + _k649 * _k859 + _k864 * _k486 + _k860 * _k437);
-    let _k886 = -(_k546 * _k865) - _k869 * _k655 - _k873 * _k638 - _k547 * _k877
-        - _k878 * _k639 - _k880 * _k652 - _k628 * _k881 - _k883 * _k662 - _k879 * _k661
-        - _k629 * _k884 - _k578 * _k885
-        + (_k814
-            - ((_k861 * _k660 + _k871 * _k767 - _k856 * _k738 + _k252 * _k870
-                + _k570 * _k868 + _k859 * _k653 + _k624 * _k862 + _k698 * _k857
-                + _k860 * _k618 + _k803 * _k866 + _k620 * _k864 + _k876 * _k622
-                + _k590 * _k863 + _k872 * _k553 + _k784 * _k867 + _k586 * _k874)
-                + (_k875 * _k626))) - _k562 * _k882;
-    let _k887 = -(_k877 * _k534) - _k879 * _k577 - _k537 * _k878 - _k544 * _k885
-        - _k881 * _k548 - _k526 * _k880 - _k886 * _k673 - _k869 * _k519 - _k865 * _k489
-        - _k873 * _k672 - _k882 * _k666
-        + (-((_k861 * _k618 + _k862 * _k460 + _k870 * _k754 + _k868 * _k518
-            + _k786 * _k867 + _k856 * _k702 + _k875 * _k307 + _k872 * _k566
-            - _k698 * _k858 + _k863 * _k437 + _k798 * _k866 + _k876 * _k471
-            + _k864 * _k448 + _k774 * _k871 + _k417 * _k859 + _k421 * _k874)
-            + (_k860 * _k671)) + _k799) - _k643 * _k883 - _k884 * _k472;
-    let _k888 = -((_k876 * _k535 + _k870 * _k758 + _k875 * _k646 + _k791 * _k867
-        + _k649 * _k863 + _k858 * _k738 + _k868 * _k527 + _k859 * _k709 + _k872 * _k276
-        + _k862 * _k542 + _k860 * _k417 + _k801 * _k866 + _k874 * _k481 + _k861 * _k653
-        - _k857 * _k702 + _k864 * _k487) + (_k765 * _k871)) + _k817 - _k873 * _k277
-        - _k433 * _k885 - _k441 * _k865 - _k294 * _k881 - _k869 * _k528 - _k879 * _k531
-        - _k286 * _k883 - _k886 * _k664 - _k464 * _k877 - _k887 * _k704 - _k884 * _k425
-        - _k710 * _k880 - _k878 * _k452 - _k651 * _k882;
-    let _k889 = -(_k714 * _k878) - _k869 * _k725 - _k879 * _k741 - _k886 * _k735
-        - _k880 * _k729 - _k737 * _k887
-        + (_k850
-            - (-(_k860 * _k698) + _k876 * _k466 + _k283 * _k870 + _k875 * _k298
-                + _k872 * _k275 + 2.50000279 * _k858 + _k863 * _k345 + _k871 * _k278
-                + _k868 * _k517 + _k332 * _k866 + _k447 * _k864 + _k874 * _k364
-                + _k459 * _k862 + _k510 * _k867 + _k859 * _k738)) - _k882 * _k731
-        - _k723 * _k884 - _k877 * _k722 - _k865 * _k719 - _k715 * _k873 - _k718 * _k885
-        - _k881 * _k717 - _k888 * _k740 - _k743 * _k883;
-    let _k890 = (-(_k886 * _k748) + _k869 * _k676 - _k877 * _k682 - _k880 * _k679
-        - _k684 * _k881 - _k692 * _k882
-        + (_k852
-            - (2.50000279 * _k857 + _k236 * _k870 + _k698 * _k861 - _k859 * _k702
-                - _k621 * _k876 + _k588 * _k863 - _k871 * _k558 + _k633 * _k866
-                - _k868 * _k569 - _k875 * _k625 - _k619 * _k864 + _k874 * _k584
-                - _k574 * _k867 - _k872 * _k550 - _k862 * _k623)) - _k687 * _k878
-        - _k746 * _k889 - _k883 * _k694 + _k873 * _k681 - _k879 * _k747 - _k888 * _k713
-        - _k884 * _k683 - _k865 * _k688 - _k887 * _k701) + (-(_k686 * _k885));
-    let _k891 = (-(_k835 * _k883)
-        + (_k854
-            - (_k868 * _k515 + 2.50000279 * _k856 + _k860 * _k702 + _k455 * _k862
-                + _k343 * _k864 + _k876 * _k362 - _k861 * _k738 + _k875 * _k299
-                + _k330 * _k867 + _k233 * _k871 + _k872 * _k551)) - _k823 * _k878
-        - _k829 * _k884 - _k845 * _k888 - _k849 * _k890 - _k877 * _k827 - _k847 * _k889
-        - _k879 * _k820 - _k753 * _k885 - _k880 * _k822 - _k841 * _k882 - _k824 * _k865
-        - _k887 * _k843 - _k869 * _k833 - _k886 * _k840)
-        + (-(_k873 * _k832) - _k828 * _k881);
-    let _k892 = _k855 * _k891;
-    let _k893 = _k750 * _k890 - _k892 * _k849;
-    let _k894 = -(_k847 * _k892) - _k893 * _k746 + _k745 * _k889;
-    let _k895 = -(_k713 * _k893) - _k845 * _k892 + _k888 * _k712 - _k894 * _k740;
-    let _k896 = -(_k895 * _k704) - _k893 * _k701 - _k737 * _k894 + _k887 * _k674
-        - _k843 * _k892;
-    let _k897 = -(_k735 * _k894) + _k886 * _k663 - _k895 * _k664 - _k893 * _k748
-        - _k840 * _k892 - _k896 * _k673;
-    let _k898 = -(_k286 * _k895) + _k274 * _k883 - _k893 * _k694 - _k896 * _k643
-        - _k897 * _k662 - _k835 * _k892 - _k743 * _k894;
-    let _k899 = _k898 + _k870 - u_HR_HAA;
-    let _k900 = _k507 * _k880 - _k729 * _k894 - _k822 * _k892 - _k652 * _k897
-        - _k896 * _k526 - _k893 * _k679 - _k710 * _k895;
-    let _k901 = -(_k895 * _k531) + _k879 * _k505 - _k893 * _k747 - _k741 * _k894
-        - _k900 * _k506 - _k820 * _k892 - _k896 * _k577 - _k661 * _k897;
-    let _k902 = _k868
-        + (-(_k895 * _k528) - _k894 * _k725 - _k900 * _k498 - _k896 * _k519
-            + _k893 * _k676 - _k901 * _k504 + _k260 * _k869 - _k655 * _k897
-            - _k833 * _k892) - u_FL_KFE;
-    let _k903 = -(_k895 * _k651) - _k896 * _k666 - _k898 * _k271 - _k841 * _k892
-        - _k692 * _k893 - _k562 * _k897 - _k894 * _k731 + _k270 * _k882;
-    let _k904 = _k872
-        + (-(_k896 * _k672) - _k898 * _k261 - _k892 * _k832 - _k715 * _k894
-            + _k893 * _k681 - _k903 * _k265 + _k260 * _k873 - _k895 * _k277
-            - _k638 * _k897) - u_HR_KFE;
-    let _k905 = _k861 + _k897;
-    let _k906 = _k895 + _k859;
-    let _k907 = _k856 + _k892;
-    let _k908 = _k894 + _k858;
-    let _k909 = _k860 + _k896;
-    let _k910 = _k857 + _k893;
-    let _k911 = -u_HL_HFE
-        + (-(_k546 * _k905) - _k441 * _k906 - _k907 * _k824 - _k908 * _k719
-            - _k909 * _k489 - _k688 * _k910);
-    let _k912 = -base_vy + _k910;
-    let _k913 = -(_k464 * _k906) - _k908 * _k722 - _k547 * _k905 - _k909 * _k534
-        - _k682 * _k910 - _k907 * _k827 - u_FR_HFE;
-    let _k914 = _k906 - base_wx;
-    let _k915 = -(_k578 * _k905) - _k753 * _k907 - _k544 * _k909 - _k433 * _k906
-        - _k908 * _k718 - _k686 * _k910 - u_HL_HAA;
-    let _k916 = _k871 + _k903 - u_HR_HFE;
-    let _k917 = -u_FR_HAA
-        + (-(_k906 * _k425) - _k907 * _k829 - _k629 * _k905 - _k910 * _k683
-            - _k723 * _k908 - _k472 * _k909);
-    let _k918 = -(_k684 * _k910) - _k909 * _k548 - _k908 * _k717 - _k628 * _k905
-        - _k906 * _k294 - _k828 * _k907 - u_FR_KFE;
-    let _k919 = _k900 + _k866 - u_FL_HAA;
-    let _k920 = -u_FL_HFE + (_k901 + _k867);
-    let _k921 = -(_k537 * _k909) - _k905 * _k639 - _k687 * _k910 - _k907 * _k823
-        - _k906 * _k452 - _k908 * _k714 - u_HL_KFE;
-    let _k922 = _k907 - base_vx;
-    let _k923 = _k905 - base_wz;
-    let _k924 = -base_wy + _k909;
-    let _k925 = (_k252 * _k899 + _k570 * _k902 + _k553 * _k904 + _k911 * _k620
-        + _k698 * _k912 + _k913 * _k622 + _k914 * _k653 + _k590 * _k915 + _k767 * _k916
-        + _k586 * _k917 + _k626 * _k918 + _k803 * _k919 + _k920 * _k784 + _k624 * _k921
-        - _k922 * _k738 + _k660 * _k923) + (_k618 * _k924);
-    let _k926 = _k908 - base_vz;
-    let _k927 = _k298 * _k918 + _k920 * _k510 + _k914 * _k738 + _k332 * _k919
-        + _k913 * _k466 + _k283 * _k899 + _k916 * _k278 + _k364 * _k917 + _k911 * _k447
-        + _k915 * _k345 + _k902 * _k517 + _k904 * _k275 + 2.50000279 * _k926
-        + _k459 * _k921 - _k698 * _k924;
-    let _k928 = 2.0 * _k927 * _k2;
-    let _k929 = _k915 * _k541 + _k459 * _k926 + _k914 * _k542
-        + 0.0005426192213171667 * _k921 + _k911 * _k457 + _k624 * _k923 - _k912 * _k623
-        + _k924 * _k460 + _k455 * _k922;
-    let _k930 = _k551 * _k904 + _k233 * _k916 + _k362 * _k913 - _k923 * _k738
-        + 2.50000279 * _k922 + _k455 * _k921 + _k920 * _k330 + _k299 * _k918
-        + _k902 * _k515 + _k343 * _k911 + _k702 * _k924;
-    let _k931 = 2.0 * _k930 * _k12;
-    let _k932 = 2.0 * _k930 * _k29;
-    let _k933 = _k923 * _k620 + _k911 * _k442 + _k448 * _k924 + _k915 * _k486
-        + _k926 * _k447 + _k343 * _k922 + _k914 * _k487 - _k619 * _k912 + _k921 * _k457;
-    let _k934 = (_k798 * _k919 + _k671 * _k924 + _k913 * _k471 + _k774 * _k916
-        + _k921 * _k460 + _k702 * _k922 + _k786 * _k920 + _k899 * _k754 + _k911 * _k448
-        + _k923 * _k618 + _k566 * _k904 + _k417 * _k914 - _k698 * _k926 + _k902 * _k518
-        + _k915 * _k437 + _k918 * _k307) + (_k421 * _k917);
-    let _k935 = _k588 * _k912 + _k541 * _k921 + _k911 * _k486 + _k590 * _k923
-        + _k915 * _k581 + _k649 * _k914 + _k926 * _k345 + _k924 * _k437;
-    let _k936 = -(_k621 * _k913) + _k584 * _k917 - _k558 * _k916 - _k619 * _k911
-        - _k569 * _k902 - _k921 * _k623 - _k920 * _k574 - _k918 * _k625 + _k588 * _k915
-        + _k698 * _k923 + _k633 * _k919 + _k236 * _k899 - _k550 * _k904 - _k914 * _k702
-        + 2.50000279 * _k912;
-    let _k937 = 2.0 * _k936 * _k32;
-    let _k938 = _k927 * _k31;
-    let _k939 = (_k649 * _k915 + _k923 * _k653 + _k481 * _k917 + _k920 * _k791
-        + _k926 * _k738 + _k801 * _k919 + _k535 * _k913 + _k902 * _k527 - _k702 * _k912
-        + _k417 * _k924 + _k765 * _k916 + _k914 * _k709 + _k276 * _k904 + _k911 * _k487
-        + _k921 * _k542 + _k918 * _k646) + (_k899 * _k758);
-    let _k940 = _k932 + _k933 * _k113 + _k934 * _k102 + _k109 * _k925 + _k118 * _k935
-        + _k937 + _k938 + _k929 * _k108 + _k939 * _k122;
-    let _k941 = _k936 * _k7;
-    let _k942 = _k928 + _k929 * _k106 + _k931 - _k135 * _k940 + _k925 * _k89
-        + _k933 * _k115 + _k941 + _k934 * _k86 + _k120 * _k935 + _k939 * _k121;
-    let _k943 = 2.0 * _k936 * _k51;
-    let _k944 = 2.0 * _k927 * _k53;
-    let _k945 = _k930 * _k49;
-    let _k946 = _k939 * _k159 + _k929 * _k160 - _k940 * _k165 + _k943 + _k925 * _k158
-        + _k944 + _k933 * _k161 + _k945 + _k935 * _k162 - _k942 * _k167 + _k934 * _k163;
-    let _k947 = _k586 * _k923 + _k421 * _k924 + _k475 * _k917 + _k926 * _k364
-        + _k914 * _k481 + _k483 * _k913 + _k584 * _k912 + _k918 * _k479;
-    let _k948 = _k299 * _k922 + _k307 * _k924 - _k625 * _k912
-        + 0.0005426192213171667 * _k918 + _k913 * _k296 + _k298 * _k926 + _k914 * _k646
-        + _k626 * _k923 + _k479 * _k917;
-    let _k949 = _k362 * _k922 + _k471 * _k924 - _k621 * _k912 + _k918 * _k296
-        + _k483 * _k917 + _k913 * _k470 + _k535 * _k914 + _k926 * _k466 + _k923 * _k622;
-    let _k950 = _k925 * _k157 + _k932 + _k152 * _k947 + _k170 * _k939 - _k942 * _k179
-        + _k934 * _k156 - _k940 * _k172 + _k937 + _k938 - _k946 * _k175 + _k178 * _k948
-        + _k949 * _k184;
-    let _k951 = _k939 * _k192 + _k928 + _k948 * _k198 + _k931 - _k201 * _k950
-        + _k191 * _k934 + _k199 * _k947 + _k949 * _k189 - _k202 * _k942 + _k941
-        - _k940 * _k194 - _k946 * _k197 + _k925 * _k190;
-    let _k952 = 1.0
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k604 + _k756
+        + _k756)
+        + (_k429 + _k652 + _k613 + _k275 + _k434 + _k322 + _k757 + _k757 + _k758 + _k758
+            + _k654 + _k624 + _k759 + _k759 + _k343 + _k625) + (_k277);
+    let _k761 = (u_FL_KFE * _k490 + u_FR_HAA * _k442 + u_HR_HAA * _k378
+        + u_FL_HAA * _k661 + u_FR_HFE * _k680 + base_wx * _k760 + u_HR_KFE * _k348
+        + base_wy * _k580 + base_vz * _k729 + u_FR_KFE * _k546 + u_HR_HFE * _k394
+        + u_FL_HFE * _k531 + u_HL_KFE * _k693 + base_wz * _k728 + u_HL_HAA * _k279
+        - base_vy * _k603) + (u_HL_HFE * _k644);
+    let _k762 = _k657 * _k743;
+    let _k763 = -(_k285 * _k294) - _k361 * _k419 - _k475 * _k483 - _k732 * _k755
+        - _k736 * _k682 - _k734 * _k647 - _k536 * _k742 - _k751 * _k731 - _k492 * _k740
+        - _k548 * _k733 - _k415 * _k748 - _k694 * _k735 + _k761 - _k762 * _k677
+        - _k377 * _k349;
+    let _k764 = _k496 + _k498 - _k501 * _k215;
+    let _k765 = _k764 * _k538;
+    let _k766 = -(_k765 * _k655) - _k215 * _k653;
+    let _k767 = _k657 * _k766;
+    let _k768 = _k689 * _k49 + 2.0 * _k29 * _k688 - 2.0 * _k687 * _k12;
+    let _k769 = -(_k649 * _k49) + 2.0 * _k12 * _k648 - 2.0 * _k650 * _k29;
+    let _k770 = -(0.0005426192213171667 * _k768) + _k582 - _k293 * _k273 - _k769 * _k584;
+    let _k771 = -(_k273 * _k768) - _k769 * _k244 - _k293 * _k284;
+    let _k772 = -(2.0 * _k29 * _k685) - _k49 * _k684 + 2.0 * _k12 * _k683;
+    let _k773 = _k551 * _k49 + 2.0 * _k549 * _k29 - 2.0 * _k12 * _k550;
+    let _k774 = -_k729;
+    let _k775 = _k482 * _k49 + 2.0 * _k480 * _k29 - 2.0 * _k12 * _k481;
+    let _k776 = -(_k772 * _k681) - _k773 * _k547 + _k774 - _k283 * _k293 - _k470 * _k775
+        - _k692 * _k768 - _k769 * _k646;
+    let _k777 = _k353 + _k354 - _k373 * _k324;
+    let _k778 = -(_k772 * _k540) - 0.0005426192213171667 * _k773 - _k775 * _k468 + _k542;
+    let _k779 = _k225 * _k373;
+    let _k780 = _k225 * _k215;
+    let _k781 = -(_k309 * _k779) - _k339 * _k777;
+    let _k782 = _k344 * _k781;
+    let _k783 = _k246 - _k769 * _k635 - _k293 * _k244 - _k768 * _k584;
+    let _k784 = _k438 - _k773 * _k540 - _k772 * _k591 - _k775 * _k474;
+    let _k785 = -(_k474 * _k772) - _k773 * _k468 - _k775 * _k471;
+    let _k786 = -(_k771 * _k702) + _k776 - _k700 * _k777 - _k770 * _k711 - _k765 * _k701
+        - _k778 * _k706 - _k376 * _k779 - _k227 * _k780 - _k713 * _k782 - _k716 * _k766
+        - _k783 * _k696 - _k697 * _k784 - _k707 * _k785;
+    let _k787 = _k786 * _k726;
+    let _k788 = -(_k772 * _k592) - _k773 * _k544 - _k775 * _k461 - _k293 * _k266
+        - _k769 * _k637 + _k603 - _k768 * _k586;
+    let _k789 = _k338 * _k777;
+    let _k790 = -(_k714 * _k787) - _k771 * _k494 + _k788 - _k778 * _k552 - _k659 * _k766
+        - _k215 * _k493 - _k375 * _k779 - _k784 * _k686 - _k783 * _k651 - _k690 * _k770
+        - _k785 * _k554 - _k765 * _k537 - _k782 * _k485 - _k789 * _k484;
+    let _k791 = _k754 * _k790;
+    let _k792 = -(_k680 * _k772) - _k773 * _k546 - _k293 * _k279 - _k768 * _k693
+        - _k775 * _k442 - _k769 * _k644;
+    let _k793 = -(_k767 * _k743) - _k770 * _k735 - _k787 * _k750 - _k783 * _k734
+        - _k752 * _k791 - _k782 * _k360 + _k792 - _k778 * _k733 - _k748 * _k777
+        - _k765 * _k741 - _k483 * _k785 - _k215 * _k740 - _k373 * _k349 - _k736 * _k784
+        - _k771 * _k294;
+    let _k794 = -(_k733 * _k546) - _k734 * _k644 - _k736 * _k680 + _k760 - _k735 * _k693
+        - _k279 * _k294 - _k483 * _k442;
+    let _k795 = 1.0
+        / (-(_k748 * _k352) - _k742 * _k741 - _k752 * _k755 - _k751 * _k750
+            - _k746 * _k733 - _k490 * _k740 + _k794 - _k735 * _k745 - _k348 * _k349
+            - _k736 * _k744 - _k739 * _k734 - _k294 * _k747 - _k483 * _k738
+            - _k361 * _k360 - _k762 * _k743);
+    let _k796 = _k793 * _k795;
+    let _k797 = -(2.0 * _k51 * _k684) - 2.0 * _k32 * _k685 + _k7 * _k683;
+    let _k798 = _k225 * _k222;
+    let _k799 = _k206 * _k798;
+    let _k800 = _k799 * _k221 - _k513;
+    let _k801 = _k663 + _k664 - _k800 * _k656 + _k491 * _k799;
+    let _k802 = _k657 * _k801;
+    let _k803 = _k225 * _k299;
+    let _k804 = _k803 * _k345;
+    let _k805 = -(_k7 * _k481) + 2.0 * _k482 * _k51 + 2.0 * _k32 * _k480;
+    let _k806 = 2.0 * _k32 * _k549 - _k7 * _k550 + 2.0 * _k551 * _k51;
+    let _k807 = -(_k591 * _k797) - _k474 * _k805 - _k806 * _k540 - _k679;
+    let _k808 = 2.0 * _k32 * _k291 + 2.0 * _k51 * _k290 - _k7 * _k292;
+    let _k809 = 2.0 * _k689 * _k51 + 2.0 * _k32 * _k688 - _k687 * _k7;
+    let _k810 = _k7 * _k648 - 2.0 * _k32 * _k650 - 2.0 * _k649 * _k51;
+    let _k811 = -(_k808 * _k244) - _k809 * _k584 - _k645 - _k810 * _k635;
+    let _k812 = -(0.0005426192213171667 * _k809) - _k810 * _k584 - _k808 * _k273 - _k691;
+    let _k813 = -_k392 + _k323 * _k804;
+    let _k814 = _k338 * _k813;
+    let _k815 = -(_k336 * _k814) + _k309 * _k804 + _k382 + _k384;
+    let _k816 = _k344 * _k815;
+    let _k817 = -(_k806 * _k544) - _k461 * _k805 - _k810 * _k637 - _k809 * _k586
+        - _k808 * _k266 - _k797 * _k592;
+    let _k818 = -(_k797 * _k540) - 0.0005426192213171667 * _k806 - _k545 - _k805 * _k468;
+    let _k819 = -(_k806 * _k468) - _k471 * _k805 + _k444 - _k474 * _k797;
+    let _k820 = -(_k809 * _k273) + _k281 - _k810 * _k244 - _k808 * _k284;
+    let _k821 = -(_k797 * _k681) - _k810 * _k646 + _k581 - _k283 * _k808 - _k806 * _k547
+        - _k809 * _k692 - _k470 * _k805;
+    let _k822 = -(_k697 * _k807) + _k821 - _k818 * _k706 - _k800 * _k723 - _k707 * _k819
+        - _k820 * _k702 - _k802 * _k709 - _k812 * _k711 - _k814 * _k699 - _k696 * _k811
+        + _k227 * _k799 + _k376 * _k804 - _k713 * _k816;
+    let _k823 = -(_k802 * _k658) + _k375 * _k804 - _k800 * _k539 - _k807 * _k686
+        - _k811 * _k651 - _k812 * _k690 - _k816 * _k485 + _k817 - _k818 * _k552
+        - _k814 * _k484 + _k224 * _k799 - _k819 * _k554 - _k820 * _k494 - _k727 * _k822;
+    let _k824 = _k754 * _k823;
+    let _k825 = -_k603;
+    let _k826 = -(_k810 * _k644) - _k809 * _k693 - _k442 * _k805 - _k279 * _k808
+        - _k806 * _k546 - _k680 * _k797 + _k825;
+    let _k827 = -(_k752 * _k824) - _k734 * _k811 + _k826 - _k822 * _k751 - _k814 * _k352
+        - _k736 * _k807 - _k818 * _k733 - _k294 * _k820 - _k802 * _k743 - _k360 * _k816
+        + _k348 * _k804 - _k819 * _k483 - _k812 * _k735 - _k800 * _k742 + _k490 * _k799;
+    let _k828 = _k679 * _k772 + _k769 * _k645 + _k768 * _k691 - _k281 * _k293
+        - _k775 * _k444 + _k773 * _k545;
+    let _k829 = _k207 * _k798;
+    let _k830 = -(_k829 * _k221) + _k518;
+    let _k831 = _k556 - _k491 * _k829 - _k830 * _k656 + _k557;
+    let _k832 = _k657 * _k831;
+    let _k833 = _k803 * _k346;
+    let _k834 = 2.0 * _k689 * _k53 + _k688 * _k31 - 2.0 * _k687 * _k2;
+    let _k835 = 2.0 * _k53 * _k290 + _k291 * _k31 - 2.0 * _k2 * _k292;
+    let _k836 = -(2.0 * _k649 * _k53) + 2.0 * _k2 * _k648 - _k650 * _k31;
+    let _k837 = -(_k273 * _k834) - _k835 * _k284 - _k836 * _k244 + _k248;
+    let _k838 = -(2.0 * _k2 * _k550) + 2.0 * _k551 * _k53 + _k549 * _k31;
+    let _k839 = -(2.0 * _k2 * _k481) + 2.0 * _k482 * _k53 + _k480 * _k31;
+    let _k840 = -_k581;
+    let _k841 = 2.0 * _k2 * _k683 - 2.0 * _k53 * _k684 - _k685 * _k31;
+    let _k842 = -(_k544 * _k838) - _k839 * _k461 + _k840 - _k592 * _k841 - _k836 * _k637
+        - _k835 * _k266 - _k834 * _k586;
+    let _k843 = -(_k474 * _k841) - _k839 * _k471 + _k440 - _k468 * _k838;
+    let _k844 = -(_k833 * _k323) + _k350;
+    let _k845 = _k338 * _k844;
+    let _k846 = _k585 - _k836 * _k584 - _k273 * _k835 - 0.0005426192213171667 * _k834;
+    let _k847 = -(_k836 * _k635) - _k835 * _k244 - _k834 * _k584 + _k636;
+    let _k848 = -(_k540 * _k841) + _k541 - _k839 * _k468 - 0.0005426192213171667 * _k838;
+    let _k849 = -(_k540 * _k838) - _k591 * _k841 - _k839 * _k474 + _k587;
+    let _k850 = _k356 + _k357 - _k833 * _k309 - _k339 * _k844;
+    let _k851 = -(_k681 * _k841) - _k547 * _k838 - _k836 * _k646 - _k283 * _k835
+        - _k692 * _k834 - _k839 * _k470;
+    let _k852 = -(_k847 * _k696) - _k707 * _k843 - _k830 * _k723 - _k706 * _k848
+        - _k832 * _k709 - _k697 * _k849 - _k845 * _k699 - _k837 * _k702 - _k850 * _k725
+        - _k227 * _k829 + _k851 - _k846 * _k711 - _k833 * _k376;
+    let _k853 = _k726 * _k852;
+    let _k854 = -(_k833 * _k375) - _k659 * _k831 - _k837 * _k494 - _k829 * _k224 + _k842
+        - _k843 * _k554 - _k830 * _k539 - _k484 * _k845 - _k690 * _k846 - _k714 * _k853
+        - _k849 * _k686 - _k847 * _k651 - _k848 * _k552 - _k850 * _k486;
+    let _k855 = _k854 * _k754;
+    let _k856 = 2.50000279 - _k835 * _k248 - _k636 * _k836 - _k541 * _k838
+        - _k841 * _k587 - _k585 * _k834 - _k839 * _k440;
+    let _k857 = _k344 * _k850;
+    let _k858 = -(_k680 * _k841) - _k279 * _k835 - _k836 * _k644 - _k839 * _k442 + _k729
+        - _k834 * _k693 - _k546 * _k838;
+    let _k859 = -(_k837 * _k294) - _k751 * _k852 - _k733 * _k848 - _k850 * _k361
+        - _k855 * _k752 + _k858 - _k829 * _k490 - _k832 * _k743 - _k736 * _k849
+        - _k833 * _k348 - _k847 * _k734 - _k843 * _k483 - _k846 * _k735 - _k845 * _k352
+        - _k830 * _k742;
+    let _k860 = _k859 * _k795;
+    let _k861 = _k830 * _k538;
+    let _k862 = 1.0
+        / (-(_k829 * _k223) - _k832 * _k831 - _k855 * _k854 + _k856 - _k850 * _k857
+            - _k833 * _k347 - _k847 * _k836 - _k841 * _k849 - _k860 * _k859
+            - _k844 * _k845 - _k837 * _k835 - _k861 * _k830 - _k848 * _k838
+            - _k839 * _k843 - _k846 * _k834 - _k853 * _k852);
+    let _k863 = -(_k769 * _k636) - _k773 * _k541 - _k293 * _k248 - _k772 * _k587
+        - _k585 * _k768 - _k775 * _k440;
+    let _k864 = -(_k833 * _k373) - _k765 * _k830 - _k832 * _k766 - _k829 * _k215
+        - _k771 * _k835 - _k778 * _k838 - _k839 * _k785 - _k834 * _k770 - _k783 * _k836
+        - _k796 * _k859 - _k850 * _k782 - _k854 * _k791 - _k845 * _k777 + _k863
+        - _k787 * _k852 - _k784 * _k841;
+    let _k865 = _k862 * _k864;
+    let _k866 = -(_k808 * _k248) - _k809 * _k585 - _k797 * _k587 - _k440 * _k805
+        - _k810 * _k636 - _k806 * _k541;
+    let _k867 = -(_k812 * _k834) - _k814 * _k844 - _k818 * _k838 - _k827 * _k860
+        - _k802 * _k831 - _k839 * _k819 - _k850 * _k816 + _k804 * _k347 - _k854 * _k824
+        - _k861 * _k800 - _k807 * _k841 + _k223 * _k799 - _k820 * _k835 + _k866
+        - _k836 * _k811 - _k822 * _k853;
+    let _k868 = (-(_k784 * _k797) - _k796 * _k827 - _k783 * _k810 - _k765 * _k800
+        + _k215 * _k799 - _k787 * _k822 - _k802 * _k766 - _k809 * _k770 - _k806 * _k778
+        + _k373 * _k804 - _k782 * _k815 - _k785 * _k805 + _k828 - _k814 * _k777
+        - _k771 * _k808 - _k865 * _k867) + (-(_k790 * _k824));
+    let _k869 = 2.50000279 + _k806 * _k545 + _k810 * _k645 + _k809 * _k691
+        - _k444 * _k805 + _k679 * _k797 - _k281 * _k808;
+    let _k870 = _k862 * _k867;
+    let _k871 = _k827 * _k795;
+    let _k872 = _k800 * _k538;
+    let _k873 = _k822 * _k726;
+    let _k874 = 1.0
+        / ((_k869 - _k226 * _k799 - _k815 * _k816 - _k802 * _k801 - _k823 * _k824
+            - _k820 * _k808 - _k814 * _k813 - _k810 * _k811 - _k819 * _k805
+            - _k867 * _k870 - _k809 * _k812 - _k807 * _k797 - _k806 * _k818
+            - _k827 * _k871 - _k372 * _k804 - _k800 * _k872) + (-(_k822 * _k873)));
+    let _k875 = _k868 * _k874;
+    let _k876 = -(base_wy * _k581) + base_wx * _k729 + u_FL_HFE * _k518
+        + u_FR_HFE * _k587 + u_FL_HAA * _k558 + u_HL_KFE * _k585 + u_HR_KFE * _k347
+        + 2.50000279 * base_vz + u_HL_HFE * _k636 + u_HR_HAA * _k358 + u_HL_HAA * _k248
+        + u_HR_HFE * _k350 + u_FR_HAA * _k440 + u_FL_KFE * _k223 + u_FR_KFE * _k541;
+    let _k877 = -(_k536 * _k861) - _k834 * _k694 - _k857 * _k419 - _k855 * _k732
+        - _k415 * _k845 + _k876 - _k285 * _k835 - _k833 * _k377 - _k839 * _k475
+        - _k647 * _k836 - _k841 * _k682 - _k853 * _k731 - _k763 * _k860 - _k492 * _k829
+        - _k548 * _k838 - _k832 * _k677;
+    let _k878 = u_FR_HAA * _k444 - u_FL_KFE * _k226 - u_HR_KFE * _k372 + base_wz * _k581
+        + u_HL_HAA * _k281 - base_wx * _k603 - u_HL_KFE * _k691 - u_FR_HFE * _k679
+        + u_FL_HAA * _k665 + u_HR_HAA * _k385 + 2.50000279 * base_vy - u_HL_HFE * _k645
+        - u_FL_HFE * _k513 - u_FR_KFE * _k545 - u_HR_HFE * _k392;
+    let _k879 = (-(_k647 * _k810) - _k873 * _k731 - _k809 * _k694 - _k806 * _k548
+        - _k285 * _k808 - _k415 * _k814 + _k492 * _k799 - _k877 * _k870 - _k732 * _k824
+        + _k878 - _k797 * _k682 - _k475 * _k805 + _k804 * _k377 - _k763 * _k871
+        - _k536 * _k872 - _k419 * _k816) + (-(_k802 * _k677));
+    let _k880 = u_HR_KFE * _k373 + u_HL_KFE * _k582 + 2.50000279 * base_vx
+        + u_HL_HFE * _k246 - base_wz * _k729 + u_FR_HFE * _k438 + u_FL_KFE * _k215
+        + u_FR_KFE * _k542 + base_wy * _k603 + u_FL_HFE * _k499 + u_HR_HFE * _k355;
+    let _k881 = 2.50000279 - _k582 * _k768 - _k246 * _k769 - _k773 * _k542
+        - _k438 * _k772;
+    let _k882 = 1.0
+        / ((-(_k865 * _k864) - _k868 * _k875 - _k771 * _k293 - _k780 * _k215
+            - _k775 * _k785 - _k786 * _k787 + _k881 - _k783 * _k769 - _k789 * _k777
+            - _k796 * _k793 - _k765 * _k764 - _k781 * _k782 - _k767 * _k766
+            - _k373 * _k779 - _k768 * _k770 - _k772 * _k784)
+            + (-(_k791 * _k790) - _k773 * _k778));
+    let _k883 = ((-(_k285 * _k293) - _k763 * _k796 - _k694 * _k768 - _k787 * _k731
+        - _k875 * _k879 - _k769 * _k647 - _k772 * _k682 - _k765 * _k536 - _k865 * _k877
+        - _k492 * _k780 - _k782 * _k419 - _k415 * _k789 + _k880 - _k475 * _k775
+        - _k767 * _k677 - _k779 * _k377) + (-(_k732 * _k791) - _k773 * _k548)) * _k882;
+    let _k884 = -(_k883 * _k875) + _k874 * _k879;
+    let _k885 = -(_k865 * _k883) + _k862 * _k877 - _k884 * _k870;
+    let _k886 = -(_k884 * _k871) - _k796 * _k883 + _k763 * _k795 - _k885 * _k860;
+    let _k887 = -(_k884 * _k824) + _k732 * _k754 - _k886 * _k755 - _k855 * _k885
+        - _k791 * _k883;
+    let _k888 = -(_k884 * _k873) - _k751 * _k886 - _k853 * _k885 + _k726 * _k731
+        - _k887 * _k727 - _k787 * _k883;
+    let _k889 = _k285
+        - (_k888 * _k720 + _k887 * _k703 + _k771 * _k883 + _k886 * _k747 + _k837 * _k885
+            + _k884 * _k820);
+    let _k890 = _k647
+        - (_k739 * _k886 + _k887 * _k695 + _k847 * _k885 + _k884 * _k811 + _k888 * _k718
+            + _k783 * _k883);
+    let _k891 = -(_k888 * _k725) - _k883 * _k782 - _k884 * _k816 - _k361 * _k886
+        - _k887 * _k486 - _k857 * _k885 + _k344 * _k419;
+    let _k892 = -(_k883 * _k789) - _k888 * _k700 - _k885 * _k845 - _k887 * _k678
+        - _k748 * _k886 - _k339 * _k891 - _k884 * _k814 + _k415 * _k338;
+    let _k893 = -(_k883 * _k779) - _k886 * _k349 + _k225 * _k377 - _k887 * _k553
+        - _k892 * _k324 + _k884 * _k804 - _k833 * _k885 - _k310 * _k891 - _k888 * _k710;
+    let _k894 = -(_k309 * _k891 + _k376 * _k888 + _k373 * _k883 - _k372 * _k884
+        + _k892 * _k323 + _k886 * _k348 + _k885 * _k347 + _k887 * _k375
+        + 0.0005426192213171667 * _k893) + _k377;
+    let _k895 = -(_k767 * _k883) - _k832 * _k885 - _k888 * _k716 + _k657 * _k677
+        - _k887 * _k659 - _k762 * _k886 - _k884 * _k802;
+    let _k896 = -(_k887 * _k539) - _k888 * _k723 + _k536 * _k538 - _k886 * _k742
+        - _k895 * _k656 - _k884 * _k872 - _k765 * _k883 - _k861 * _k885;
+    let _k897 = _k884 * _k799 - _k895 * _k653 - _k501 * _k896 - _k887 * _k493
+        - _k888 * _k228 - _k829 * _k885 + _k225 * _k492 - _k886 * _k740 - _k883 * _k780;
+    let _k898 = -(_k279 * _k702) - _k696 * _k644 - _k707 * _k442 - _k706 * _k546 + _k728
+        - _k697 * _k680 - _k693 * _k711;
+    let _k899 = -(_k680 * _k686) - _k442 * _k554 - _k690 * _k693 + _k580 - _k279 * _k494
+        - _k644 * _k651 - _k552 * _k546;
+    let _k900 = _k761
+        - (_k891 * _k378 + _k531 * _k896 + _k886 * _k794 + _k897 * _k490 + _k826 * _k884
+            + _k792 * _k883 + _k888 * _k898 + _k893 * _k348 + _k858 * _k885
+            + _k661 * _k895 + _k887 * _k899 + _k394 * _k892);
+    let _k901 = _k492
+        - (0.0005426192213171667 * _k897 + _k883 * _k215 + _k491 * _k895 + _k885 * _k223
+            + _k886 * _k490 + _k227 * _k888 + _k221 * _k896 - _k884 * _k226
+            + _k887 * _k224);
+    let _k902 = _k730
+        - (_k892 * _k402 + _k390 * _k891 + _k776 * _k883 + _k227 * _k897 + _k886 * _k749
+            + _k669 * _k895 + _k885 * _k851 + _k888 * _k722 + _k821 * _k884
+            + _k893 * _k376 + _k887 * _k704 + _k515 * _k896);
+    let _k903 = -(_k888 * _k724 + _k883 * _k770 + _k846 * _k885 + _k886 * _k745
+        + _k887 * _k712 + _k812 * _k884) + _k694;
+    let _k904 = -(_k895 * _k533 + _k888 * _k515 + _k883 * _k499 + _k531 * _k886
+        + _k887 * _k522 + _k896 * _k504 + _k897 * _k221 - _k884 * _k513 + _k518 * _k885)
+        - _k901 * _k501
+        + (_k500 + _k516 + _k523 + _k524 + _k525 + _k526 + _k532 + _k534 + _k535);
+    let _k905 = -(_k901 * _k653)
+        + (_k660 + _k662 + _k670 + _k671 + _k672 + _k673 + _k675 + _k676)
+        - (_k558 * _k885 + _k897 * _k491 + _k669 * _k888 + _k887 * _k597 + _k674 * _k895
+            + _k884 * _k665 + _k896 * _k533 + _k661 * _k886) - _k904 * _k656;
+    let _k906 = _k682
+        - (_k883 * _k784 + _k885 * _k849 + _k886 * _k744 + _k887 * _k698 + _k884 * _k807
+            + _k888 * _k717);
+    let _k907 = _k393 + _k395 + _k403 + _k404 + _k405 + _k406 + _k407 + _k408 + _k414
+        - (_k398 * _k892 + _k355 * _k883 + _k887 * _k413 + _k885 * _k350 + _k891 * _k380
+            - _k884 * _k392 + _k893 * _k323 + _k888 * _k402 + _k394 * _k886)
+        - _k894 * _k324;
+    let _k908 = -(_k339 * _k907)
+        - (_k893 * _k309 + _k888 * _k390 + _k892 * _k380 + _k416 * _k891 + _k887 * _k369
+            + _k358 * _k885 + _k884 * _k385 + _k886 * _k378) - _k894 * _k310
+        + (_k370 + _k371 + _k379 + _k381 + _k386 + _k391 + _k417 + _k418);
+    let _k909 = -(_k818 * _k884 + _k887 * _k705 + _k746 * _k886 + _k885 * _k848
+        + _k778 * _k883 + _k888 * _k719) + _k548;
+    let _k910 = _k475
+        - (_k843 * _k885 + _k819 * _k884 + _k715 * _k888 + _k886 * _k738 + _k785 * _k883
+            + _k887 * _k708);
+    let _k911 = -(_k696 * _k890) - _k901 * _k228 - _k894 * _k710 + _k902 - _k903 * _k711
+        - _k905 * _k716 - _k697 * _k906 - _k908 * _k725 - _k904 * _k723 - _k889 * _k702
+        - _k706 * _k909 - _k700 * _k907 - _k707 * _k910;
+    let _k912 = -(_k696 * _k637) - _k707 * _k461 - _k706 * _k544 - _k702 * _k266
+        - _k697 * _k592 + _k642 - _k711 * _k586;
+    let _k913 = -(_k891 * _k369 + _k897 * _k224 + _k522 * _k896 + _k884 * _k817
+        + _k788 * _k883 + _k893 * _k375 + _k842 * _k885 + _k597 * _k895 + _k413 * _k892
+        + _k887 * _k753 + _k737 * _k886 + _k912 * _k888) + _k643;
+    let _k914 = -(_k904 * _k539) - _k651 * _k890 - _k911 * _k727 - _k659 * _k905
+        - _k901 * _k493 - _k894 * _k553 - _k889 * _k494 - _k907 * _k678 - _k909 * _k552
+        - _k906 * _k686 - _k486 * _k908 - _k554 * _k910 + _k913 - _k690 * _k903;
+    let _k915 = -(_k889 * _k294) - _k734 * _k890 - _k894 * _k349 + _k900 - _k911 * _k751
+        - _k901 * _k740 - _k904 * _k742 - _k361 * _k908 - _k909 * _k733 - _k755 * _k914
+        - _k762 * _k905 - _k903 * _k735 - _k748 * _k907 - _k736 * _k906 - _k483 * _k910;
+    let _k916 = -(_k686 * _k587) - _k585 * _k690 - _k440 * _k554 - _k636 * _k651
+        - _k541 * _k552 + _k840 - _k494 * _k248;
+    let _k917 = -(_k585 * _k735) - _k541 * _k733 - _k736 * _k587 - _k734 * _k636
+        - _k483 * _k440 + _k729 - _k294 * _k248;
+    let _k918 = -(_k585 * _k711) - _k702 * _k248 - _k541 * _k706 - _k707 * _k440
+        - _k696 * _k636 - _k697 * _k587;
+    let _k919 = -(_k887 * _k916 + _k358 * _k891 + _k884 * _k866 + _k917 * _k886
+        + _k856 * _k885 + _k883 * _k863 + _k888 * _k918 + _k893 * _k347 + _k892 * _k350
+        + _k897 * _k223 + _k558 * _k895 + _k518 * _k896) + _k876;
+    let _k920 = -(_k901 * _k829) - _k839 * _k910 - _k904 * _k861 - _k905 * _k832
+        - _k907 * _k845 - _k909 * _k838 - _k915 * _k860 - _k889 * _k835 - _k903 * _k834
+        - _k833 * _k894 + _k919 - _k911 * _k853 - _k906 * _k841 - _k855 * _k914
+        - _k857 * _k908 - _k836 * _k890;
+    let _k921 = _k774 - _k582 * _k711 - _k542 * _k706 - _k246 * _k696 - _k697 * _k438;
+    let _k922 = -(_k438 * _k841) - _k582 * _k834 - _k542 * _k838 - _k246 * _k836;
+    let _k923 = -(_k736 * _k438) - _k582 * _k735 - _k542 * _k733 - _k734 * _k246;
+    let _k924 = -(_k246 * _k651) - _k542 * _k552 - _k690 * _k582 + _k603 - _k438 * _k686;
+    let _k925 = -(_k809 * _k582) - _k438 * _k797 - _k246 * _k810 - _k806 * _k542;
+    let _k926 = -(_k897 * _k215 + _k888 * _k921 + _k881 * _k883 + _k922 * _k885
+        + _k923 * _k886 + _k887 * _k924 + _k884 * _k925 + _k499 * _k896 + _k355 * _k892
+        + _k893 * _k373) + _k880;
+    let _k927 = _k679 * _k686 - _k281 * _k494 + _k690 * _k691 + _k645 * _k651
+        - _k444 * _k554 + _k545 * _k552;
+    let _k928 = -(_k707 * _k444) + _k581 + _k696 * _k645 + _k706 * _k545 - _k281 * _k702
+        + _k679 * _k697 + _k711 * _k691;
+    let _k929 = -(_k483 * _k444) + _k545 * _k733 + _k735 * _k691 + _k734 * _k645
+        + _k679 * _k736 - _k281 * _k294 + _k825;
+    let _k930 = _k645 * _k836 + _k545 * _k838 + _k834 * _k691 - _k839 * _k444
+        - _k281 * _k835 + _k679 * _k841;
+    let _k931 = _k878
+        - (_k385 * _k891 + _k869 * _k884 + _k887 * _k927 + _k888 * _k928 + _k929 * _k886
+            + _k883 * _k828 - _k892 * _k392 + _k665 * _k895 - _k897 * _k226
+            + _k930 * _k885 - _k513 * _k896 - _k893 * _k372);
+    let _k932 = (_k901 * _k799 - _k910 * _k805 + _k931 - _k806 * _k909 - _k871 * _k915
+        - _k905 * _k802 - _k814 * _k907 - _k908 * _k816 - _k911 * _k873 + _k894 * _k804
+        - _k889 * _k808 - _k904 * _k872 - _k914 * _k824 - _k809 * _k903 - _k920 * _k870
+        - _k906 * _k797) + (-(_k810 * _k890));
+    let _k933 = ((-(_k782 * _k908) - _k865 * _k920 - _k775 * _k910 - _k906 * _k772
+        - _k791 * _k914 - _k769 * _k890 - _k903 * _k768 - _k889 * _k293 + _k926
+        - _k904 * _k765 - _k905 * _k767 - _k789 * _k907 - _k875 * _k932 - _k796 * _k915
+        - _k901 * _k780 - _k894 * _k779) + (-(_k773 * _k909) - _k911 * _k787)) * _k882;
+    let _k934 = _k874 * _k932 - _k933 * _k875;
+    let _k935 = _k862 * _k920 - _k865 * _k933 - _k934 * _k870;
+    let _k936 = _k915 * _k795 - _k860 * _k935 - _k934 * _k871 - _k796 * _k933;
+    let _k937 = -(_k855 * _k935) - _k791 * _k933 - _k936 * _k755 - _k934 * _k824
+        + _k754 * _k914;
+    let _k938 = -(_k936 * _k751) - _k853 * _k935 - _k787 * _k933 - _k934 * _k873
+        - _k727 * _k937 + _k911 * _k726;
+    let _k939 = _k657 * _k905 - _k934 * _k802 - _k938 * _k716 - _k767 * _k933
+        - _k832 * _k935 - _k659 * _k937 - _k762 * _k936;
+    let _k940 = -(_k936 * _k742) + _k904 * _k538 - _k656 * _k939 - _k861 * _k935
+        - _k937 * _k539 - _k934 * _k872 - _k723 * _k938 - _k765 * _k933;
+    let _k941 = -(_k228 * _k938) - _k653 * _k939 + _k225 * _k901 - _k936 * _k740
+        - _k829 * _k935 - _k780 * _k933 - _k940 * _k501 - _k493 * _k937 + _k934 * _k799;
+    let _k942 = -(_k486 * _k937) + _k344 * _k908 - _k936 * _k361 - _k857 * _k935
+        - _k782 * _k933 - _k934 * _k816 - _k938 * _k725;
+    let _k943 = -(_k789 * _k933) - _k845 * _k935 - _k937 * _k678 - _k938 * _k700
+        - _k936 * _k748 + _k338 * _k907 - _k942 * _k339 - _k934 * _k814;
+    let _k944 = _k934 * _k804 - _k833 * _k935 + _k225 * _k894 - _k942 * _k310
+        - _k933 * _k779 - _k553 * _k937 - _k936 * _k349 - _k943 * _k324 - _k938 * _k710;
+    let _k945 = -(_k224 * _k941 + _k788 * _k933 + _k597 * _k939 + _k842 * _k935
+        + _k737 * _k936 + _k375 * _k944 + _k934 * _k817 + _k522 * _k940 + _k753 * _k937
+        + _k912 * _k938 + _k413 * _k943 + _k942 * _k369) + _k913;
+    let _k946 = -(_k704 * _k937 + _k776 * _k933 + _k669 * _k939 + _k938 * _k722
+        + _k934 * _k821 + _k402 * _k943 + _k936 * _k749 + _k376 * _k944 + _k227 * _k941
+        + _k940 * _k515 + _k942 * _k390 + _k851 * _k935) + _k902;
+    let _k947 = _k889
+        - (_k703 * _k937 + _k837 * _k935 + _k936 * _k747 + _k771 * _k933 + _k938 * _k720
+            + _k934 * _k820);
+    let _k948 = _k919
+        - (_k938 * _k918 + _k934 * _k866 + _k937 * _k916 + _k933 * _k863 + _k223 * _k941
+            + _k358 * _k942 + _k936 * _k917 + _k943 * _k350 + _k856 * _k935
+            + _k518 * _k940 + _k944 * _k347 + _k558 * _k939);
+    let _k949 = _k948 * _k31;
+    let _k950 = -(_k936 * _k794 + _k938 * _k898 + _k661 * _k939 + _k934 * _k826
+        + _k348 * _k944 + _k942 * _k378 + _k899 * _k937 + _k531 * _k940 + _k490 * _k941
+        + _k792 * _k933 + _k858 * _k935 + _k394 * _k943) + _k900;
+    let _k951 = -(_k938 * _k921 + _k936 * _k923 + _k355 * _k943 + _k924 * _k937
+        + _k215 * _k941 + _k940 * _k499 + _k881 * _k933 + _k922 * _k935 + _k934 * _k925
+        + _k373 * _k944) + _k926;
+    let _k952 = 2.0 * _k951 * _k29;
+    let _k953 = _k931
+        - (_k665 * _k939 - _k392 * _k943 - _k940 * _k513 + _k869 * _k934 + _k936 * _k929
+            + _k930 * _k935 - _k372 * _k944 + _k938 * _k928 + _k927 * _k937
+            + _k828 * _k933 - _k226 * _k941 + _k942 * _k385);
+    let _k954 = 2.0 * _k32 * _k953;
+    let _k955 = -(_k938 * _k718 + _k695 * _k937 + _k783 * _k933 + _k934 * _k811
+        + _k739 * _k936 + _k847 * _k935) + _k890;
+    let _k956 = _k903
+        - (_k933 * _k770 + _k846 * _k935 + _k936 * _k745 + _k812 * _k934 + _k937 * _k712
+            + _k938 * _k724);
+    let _k957 = _k102 * _k945 + _k109 * _k946 + _k118 * _k947 + _k949 + _k950 * _k122
+        + _k952 + _k954 + _k113 * _k955 + _k108 * _k956;
+    let _k958 = 2.0 * _k948 * _k2;
+    let _k959 = _k953 * _k7;
+    let _k960 = 2.0 * _k12 * _k951;
+    let _k961 = -(_k958 + _k959 + _k120 * _k947 + _k960 + _k955 * _k115 + _k89 * _k946
+        + _k86 * _k945 + _k106 * _k956 + _k950 * _k121) + _k135 * _k957;
+    let _k962 = 2.0 * _k953 * _k51;
+    let _k963 = 2.0 * _k948 * _k53;
+    let _k964 = _k49 * _k951;
+    let _k965 = _k165 * _k957
+        - (_k163 * _k945 + _k962 + _k963 + _k956 * _k160 + _k964 + _k955 * _k161
+            + _k947 * _k162 + _k158 * _k946 + _k159 * _k950) - _k167 * _k961;
+    let _k966 = -(_k778 * _k933 + _k746 * _k936 + _k848 * _k935 + _k934 * _k818
+        + _k938 * _k719 + _k705 * _k937) + _k909;
+    let _k967 = -(_k708 * _k937 + _k785 * _k933 + _k843 * _k935 + _k715 * _k938
+        + _k934 * _k819 + _k936 * _k738) + _k910;
+    let _k968 = -(_k934 * _k807 + _k937 * _k698 + _k717 * _k938 + _k849 * _k935
+        + _k784 * _k933 + _k936 * _k744) + _k906;
+    let _k969 = _k172 * _k957 - _k961 * _k179 - _k965 * _k175
+        - (_k156 * _k945 + _k170 * _k950 + _k178 * _k966 + _k152 * _k967 + _k949 + _k952
+            + _k954 + _k157 * _k946 + _k968 * _k184);
+    let _k970 = -(_k969 * _k201) + _k194 * _k957 - _k202 * _k961 - _k965 * _k197
+        - (_k958 + _k959 + _k192 * _k950 + _k960 + _k966 * _k198 + _k190 * _k946
+            + _k968 * _k189 + _k967 * _k199 + _k191 * _k945);
+    let _k971 = 1.0
         / (_k45 * _k45 + _k48 * _k48 + _k50 + _k52 - _k133 * _k139 - _k185 * _k187
             - _k132 * _k127 + _k182 * _k182 - _k176 * _k188 + _k88 * _k88 + _k56 * _k56
             + _k154 * _k154 - _k205 * _k204 + _k168)
-        * (_k925 * _k88 - _k942 * _k139 + _k939 * _k45 - _k946 * _k188 + _k943 + _k944
-            - _k187 * _k950 + _k949 * _k182 + _k934 * _k56 + _k945 + _k948 * _k48
-            + _k154 * _k947 - _k951 * _k205 - _k940 * _k132);
-    let _k953 = _k951 * _k203 - _k205 * _k952;
-    let _k954 = -(_k953 * _k201) - _k952 * _k187 + _k186 * _k950;
-    let _k955 = -(_k175 * _k954) + _k946 * _k169 - _k952 * _k188 - _k197 * _k953;
-    let _k956 = -(_k954 * _k179) + _k942 * _k138 - _k167 * _k955 - _k952 * _k139
-        - _k202 * _k953;
-    _out[0] = _k952;
-    _out[1] = _k953;
-    _out[2] = _k954;
-    _out[3] = _k955;
-    _out[4] = _k956;
-    _out[5] = _k940 * _k131 - _k132 * _k952 - _k165 * _k955 - _k172 * _k954
-        - _k135 * _k956 - _k194 * _k953;
+        * (-(_k970 * _k205) - _k961 * _k139 - _k969 * _k187 - _k965 * _k188
+            - (_k48 * _k966 + _k56 * _k945 + _k950 * _k45 + _k962 + _k963 + _k968 * _k182
+                + _k964 + _k967 * _k154 + _k88 * _k946) + _k132 * _k957);
+    let _k972 = -(_k205 * _k971) + _k970 * _k203;
+    let _k973 = -(_k972 * _k201) + _k969 * _k186 - _k971 * _k187;
+    let _k974 = -(_k972 * _k197) - _k971 * _k188 - _k175 * _k973 + _k965 * _k169;
+    let _k975 = _k961 * _k138 - _k972 * _k202 - _k179 * _k973 - _k974 * _k167
+        - _k971 * _k139;
+    _out[0] = _k971;
+    _out[1] = _k972;
+    _out[2] = _k973;
+    _out[3] = _k974;
+    _out[4] = _k975;
+    _out[5] = -(_k172 * _k973) - _k974 * _k165 - _k132 * _k971 - _k131 * _k957
+        - _k135 * _k975 - _k972 * _k194;
     commit(_out, out, "contact_impulses")
 }
 
@@ -12422,7 +12351,7 @@ pub const CONTACT_IMPULSES_INPUTS: [usize; 0] = [];
 /// Floating-point operations of one [`u_dot`] call (adds, muls, divisions and elementary
 /// function calls, the numeric solve included): the work a benchmark's floor is set by.
 #[allow(dead_code)]
-pub const U_DOT_OPS: usize = 6758;
+pub const U_DOT_OPS: usize = 6764;
 
 /// This model as a value: a `kane_runtime::Model` (in `f64`) and the typed traits of
 /// `kane_runtime::typed` for the functions it has.

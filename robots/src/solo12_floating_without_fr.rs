@@ -2,17 +2,17 @@
 // Model `solo12_floating_without_fr`: solo (from URDF, floating base, on the contact set `without_fr`)
 // Operation counts per call:
 //   q_dot: 26 adds, 43 muls, 0 divs (69 total)
-//   u_dot: 3742 adds, 3648 muls, 12 divs, 12 sincos (7414 total)
+//   u_dot: 3739 adds, 3651 muls, 12 divs, 12 sincos (7414 total)
 //   constraint_forces: 1243 adds, 1130 muls, 0 divs, 12 sincos (2385 total)
 //   constraint_matrix: 630 adds, 657 muls, 3 divs, 9 sincos (1299 total)
 //   residual_position: 129 adds, 195 muls, 0 divs, 9 sincos (333 total)
 //   residual_velocity: 684 adds, 711 muls, 3 divs, 9 sincos (1407 total)
 //   position_jacobian: 471 adds, 813 muls, 0 divs, 9 sincos (1293 total)
-//   contact_forces: 4455 adds, 4346 muls, 21 divs, 12 sincos (8834 total)
-//   friction_cone_ratios: 4458 adds, 4353 muls, 24 divs, 12 sincos, 3 sqrt (8850 total)
+//   contact_forces: 4326 adds, 4232 muls, 21 divs, 12 sincos (8591 total)
+//   friction_cone_ratios: 4329 adds, 4239 muls, 24 divs, 12 sincos, 3 sqrt (8607 total)
 //   energy: 461 adds, 569 muls, 0 divs, 12 sincos (1042 total)
-//   impact: 2584 adds, 2557 muls, 12 divs, 12 sincos (5165 total)
-//   contact_impulses: 3300 adds, 3255 muls, 21 divs, 12 sincos (6588 total)
+//   impact: 2590 adds, 2560 muls, 12 divs, 12 sincos (5174 total)
+//   contact_impulses: 3186 adds, 3141 muls, 21 divs, 12 sincos (6360 total)
 
 /// Model name.
 #[allow(dead_code)]
@@ -274,26 +274,26 @@ pub fn q_dot(
 
 /// Generalized accelerations `u'` in closed form: `T u' = rhs` of Eq. (19) solved symbolically (`T` inverted, or a tree's `L^T D L` factorization of `M`).
 ///
-/// First levels (884 named quantities left out; `ClosedForms` prints them all):
+/// First levels (893 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `base_vx' = 1/(-[3379 ops] - [12 ops] - [334 ops] + [861 ops] - [3871 ops] + [13 more terms, 10350 ops])*(-[642 ops]*[272 ops] + (-[1353 ops] + [879 ops]) - [15 ops]*[23 ops]*[259 ops] - [550 ops]*[272 ops] - [272 ops]*[642 ops] + [13 more terms, 32890 ops]) + (-[6956 ops]*[272 ops] - [1740 ops]*[7410 ops]*[1750 ops] - [6956 ops]*[272 ops] - [6951 ops]*[272 ops] - [3453 ops]*[3803 ops]*[7695 ops] + [13 more terms, 92527 ops])*1/(-[3379 ops] - [12 ops] - [334 ops] + [861 ops] - [3871 ops] + [13 more terms, 10350 ops])`
-/// - `base_vy' = (-1/[3452 ops]*(-[355 ops] - [355 ops] - [395 ops] - [2175 ops] - [344 ops] + [12 more terms, 12679 ops])*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]) + 1/[3452 ops]*(-[561 ops] - [561 ops] - [4444 ops] - [561 ops] - [653 ops] + [12 more terms, 23760 ops])) + (1/[3452 ops]*(-[6952 ops] + [7122 ops] - [7412 ops] - [6957 ops] - [6957 ops] + [12 more terms, 85459 ops]) - (-[6957 ops] - [7412 ops] - [6957 ops] - [6952 ops] - [7697 ops] + [13 more terms, 92527 ops])*1/[3452 ops]*(-[355 ops] - [355 ops] - [395 ops] - [2175 ops] - [344 ops] + [12 more terms, 12679 ops])*1/[3923 ops])`
-/// - `base_vz' = (-1/[3016 ops]*(-[355 ops] - [136 ops] - [395 ops] - [3256 ops] - [344 ops] + [11 more terms, 8065 ops])*(-[6957 ops] - [7412 ops] - [6957 ops] - [6952 ops] - [7697 ops] + [13 more terms, 92527 ops])*1/[3923 ops] + 1/[3016 ops]*(-[6957 ops] - [6957 ops] - [6957 ops] - [7059 ops] - [6957 ops] + [11 more terms, 78352 ops]) - 1/[3016 ops]*([7696 ops] - [7763 ops])*(-[340 ops] - [340 ops] - [45 ops] - [402 ops] - [3265 ops] + [11 more terms, 8164 ops])) + (1/[3016 ops]*(-[561 ops] + [2155 ops] - [557 ops] - [834 ops] - [653 ops] + [11 more terms, 19634 ops]) - 1/[3016 ops]*(-[6844 ops] + [6285 ops])*(-[340 ops] - [340 ops] - [45 ops] - [402 ops] - [3265 ops] + [11 more terms, 8164 ops]) - 1/[3016 ops]*(-[355 ops] - [136 ops] - [395 ops] - [3256 ops] - [344 ops] + [11 more terms, 8065 ops])*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]))`
-/// - `base_wx' = (-(-[6844 ops] + [6285 ops])*(-[375 ops] + [1172 ops] - [437 ops] - [2283 ops] - [437 ops] + [10 more terms, 5414 ops])*1/[2625 ops] - 1/[2625 ops]*([5769 ops] - [6848 ops] - [6844 ops])*(-[437 ops] - [2805 ops] - [375 ops] - [388 ops] - [388 ops] + [10 more terms, 5701 ops]) + (-[688 ops] - [688 ops] - [596 ops] - [4541 ops] - [869 ops] + [10 more terms, 12778 ops])*1/[2625 ops] - (-[430 ops] - [390 ops] - [379 ops] - [390 ops] - [32 ops] + [10 more terms, 8456 ops])*1/[3923 ops]*1/[2625 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops])) + (-([7696 ops] - [7763 ops])*(-[375 ops] + [1172 ops] - [437 ops] - [2283 ops] - [437 ops] + [10 more terms, 5414 ops])*1/[2625 ops] + 1/[2625 ops]*(-[6957 ops] - [6990 ops] - [7477 ops] - [6957 ops] - [6957 ops] + [10 more terms, 70358 ops]) - (-[7763 ops] + [7618 ops] - [7767 ops])*1/[2625 ops]*(-[437 ops] - [2805 ops] - [375 ops] - [388 ops] - [388 ops] + [10 more terms, 5701 ops]) - (-[6957 ops] - [7412 ops] - [6957 ops] - [6952 ops] - [7697 ops] + [13 more terms, 92527 ops])*(-[430 ops] - [390 ops] - [379 ops] - [390 ops] - [32 ops] + [10 more terms, 8456 ops])*1/[3923 ops]*1/[2625 ops])`
-/// - `base_wy' = (-(-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops])*1/[2164 ops]*(-[190 ops] - [449 ops] - [449 ops] - [45 ops] - [399 ops] + [9 more terms, 6338 ops]) - 1/[2164 ops]*(-[388 ops] - [388 ops] - [437 ops] - [437 ops] - [375 ops] + [9 more terms, 5411 ops])*(-[6844 ops] + [6285 ops]) - (-[375 ops] - [388 ops] - [2283 ops] - [39 ops] + [1244 ops] + [9 more terms, 3114 ops])*1/[2164 ops]*([5769 ops] - [6848 ops] - [6844 ops]) - 1/[2164 ops]*1/[3923 ops]*(-[430 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 5425 ops])*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]) + (-[688 ops] - [596 ops] - [4557 ops] + [3288 ops] - [869 ops] + [9 more terms, 5446 ops])*1/[2164 ops]) + (-1/[2164 ops]*(-[388 ops] - [388 ops] - [437 ops] - [437 ops] - [375 ops] + [9 more terms, 5411 ops])*([7696 ops] - [7763 ops]) - (-[375 ops] - [388 ops] - [2283 ops] - [39 ops] + [1244 ops] + [9 more terms, 3114 ops])*(-[7763 ops] + [7618 ops] - [7767 ops])*1/[2164 ops] - 1/[2164 ops]*(-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops])*(-[190 ops] - [449 ops] - [449 ops] - [45 ops] - [399 ops] + [9 more terms, 6338 ops]) - (-[6957 ops] - [7412 ops] - [6957 ops] - [6952 ops] - [7697 ops] + [13 more terms, 92527 ops])*1/[2164 ops]*1/[3923 ops]*(-[430 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 5425 ops]) + 1/[2164 ops]*(-[6957 ops] - [6957 ops] - [6952 ops] - [7025 ops] - [6990 ops] + [9 more terms, 63335 ops]))`
-/// - `base_wz' = (-1/[1749 ops]*(-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops])*(-[461 ops] - [408 ops] - [461 ops] - [46 ops] + [1484 ops] + [8 more terms, 2780 ops]) - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 3805 ops])*1/[1749 ops]*(-[6844 ops] + [6285 ops]) - (-[390 ops] - [379 ops] + [1263 ops] - [181 ops] - [40 ops] + [8 more terms, 2928 ops])*1/[1749 ops]*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]) - (-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops])*1/[1749 ops]*(-[399 ops] - [449 ops] - [107 ops] - [48 ops] - [386 ops] + [8 more terms, 4119 ops]) + 1/[1749 ops]*(-[338 ops] - [195 ops] + [3341 ops] - [596 ops] - [869 ops] + [8 more terms, 5610 ops]) - 1/[1749 ops]*(-[388 ops] - [437 ops] - [93 ops] - [41 ops] - [375 ops] + [8 more terms, 3824 ops])*([5769 ops] - [6848 ops] - [6844 ops])) + (-(-[7763 ops] + [7618 ops] - [7767 ops])*1/[1749 ops]*(-[388 ops] - [437 ops] - [93 ops] - [41 ops] - [375 ops] + [8 more terms, 3824 ops]) - 1/[1749 ops]*(-[7767 ops] - [7775 ops] - [7786 ops] - [7763 ops] + [7476 ops])*(-[461 ops] - [408 ops] - [461 ops] - [46 ops] + [1484 ops] + [8 more terms, 2780 ops]) - 1/[1749 ops]*(-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops])*(-[399 ops] - [449 ops] - [107 ops] - [48 ops] - [386 ops] + [8 more terms, 4119 ops]) - (-[390 ops] - [379 ops] + [1263 ops] - [181 ops] - [40 ops] + [8 more terms, 2928 ops])*(-[6957 ops] - [7412 ops] - [6957 ops] - [6952 ops] - [7697 ops] + [13 more terms, 92527 ops])*1/[1749 ops]*1/[3923 ops] - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 3805 ops])*1/[1749 ops]*([7696 ops] - [7763 ops]) + (-[6952 ops] - [6990 ops] - [7059 ops] - [6952 ops] - [6957 ops] + [8 more terms, 55894 ops])*1/[1749 ops])`
-/// - `u_FR_HAA' = (-(-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops])*1/[99 ops] + (tau_FR_HAA - [180 ops] - [388 ops] - [309 ops])*1/[99 ops] - (-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops])*1/[99 ops] - (-[6844 ops] + [6285 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + [2 more terms, 13725 ops]) + (-(-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[7767 ops] - [7775 ops] - [7786 ops] - [7763 ops] + [7476 ops])*1/[99 ops] - ([7696 ops] - [7763 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[6957 ops] - [7412 ops] - [6957 ops] - [6952 ops] - [7697 ops] + [13 more terms, 92527 ops])*1/[3923 ops]*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [63 ops] - [14 ops] - [25 ops])*(-[7763 ops] + [7618 ops] - [7767 ops])*1/[99 ops] + [2 more terms, 14877 ops])`
-/// - `u_FR_HFE' = (-1/[14 ops]*(-(973/5000)*[14 ops] - [38 ops] - [28 ops] + [11 ops])*(-[7767 ops] - [7775 ops] - [7786 ops] - [7763 ops] + [7476 ops]) - 1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*(-[7786 ops] - [7800 ops] - [7767 ops] - [7763 ops] - [7775 ops] + [2 more terms, 14877 ops]) - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops]) + 1/[14 ops]*(-[6997 ops] + [246 ops] - [6990 ops]) - 1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops])*(-[7775 ops] - [7800 ops] - [7786 ops] - [7763 ops] - [7767 ops] + [7411 ops]) + [3 more terms, 23308 ops]) + (-(-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops])*1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) - 1/[14 ops]*(-[16 ops] + [14 ops])*([5769 ops] - [6848 ops] - [6844 ops]) - 1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]) - 1/[14 ops]*(-[14 ops] + [16 ops])*(-[6844 ops] + [6285 ops]) - 1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*(-[6881 ops] + [538 ops] - [6898 ops] - [6844 ops] - [6848 ops] + [2 more terms, 13725 ops]) + [3 more terms, 14022 ops])`
-/// - `u_FR_KFE' = (-1/0.0005426192213171667*(-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) + 1/0.0005426192213171667*(tau_FR_KFE - [160 ops]) - 1/0.0005426192213171667*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]) - 1/0.0005426192213171667*(-[6898 ops] - [6856 ops] - [6844 ops] - [6848 ops] - [6918 ops] + [3 more terms, 14022 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*([5 ops] - (973/5000)*[11 ops] - [22 ops])*(-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops]) + [4 more terms, 27526 ops]) + (-1/0.0005426192213171667*(-[6957 ops] - [7412 ops] - [6957 ops] - [6952 ops] - [7697 ops] + [13 more terms, 92527 ops])*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*1/[3923 ops] - 1/0.0005426192213171667*(-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*([5 ops] - (973/5000)*[11 ops] - [22 ops])*(-[7767 ops] - [7775 ops] - [7786 ops] - [7763 ops] + [7476 ops]) - 1/0.0005426192213171667*(-[7800 ops] - [7837 ops] - [7786 ops] + [7024 ops] - [7817 ops] + [3 more terms, 23308 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*(-[7763 ops] + [7618 ops] - [7767 ops])*([4 ops] + [4 ops])*cos(FR_HAA) + [4 more terms, 30415 ops])`
-/// - `u_FL_KFE' = -((-[7763 ops] + [7618 ops] - [7767 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ([3924 ops]*[6786 ops] + [7760 ops]*[3924 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - ((-[6844 ops] + [6285 ops]) + ([7696 ops] - [7763 ops]))*(-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops]) - (1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[158 ops] + [158 ops]) - 1/[255 ops]*(-[159 ops] + [158 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*([158 ops] - [159 ops])*([145 ops] + [145 ops] + [105 ops])) - ([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops])*((-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops]) + (-[7767 ops] - [7775 ops] - [7786 ops] - [7763 ops] + [7476 ops])) + [2 more terms, 15605 ops]`
-/// - `u_FL_HFE' = -(-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])*((-[6844 ops] + [6285 ops]) + ([7696 ops] - [7763 ops])) - (-[97 ops]*[256 ops]*[194 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[97 ops]*[195 ops])*((-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops]) + (-[7767 ops] - [7775 ops] - [7786 ops] - [7763 ops] + [7476 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - [256 ops]*[5 ops]*[194 ops] + 2*[261 ops])*([3924 ops]*[6786 ops] + [7760 ops]*[3924 ops]) - ((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7775 ops] - [7800 ops] - [7786 ops] - [7763 ops] - [7767 ops] + [7411 ops]))*(-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops]) - (-1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([162 ops] - [163 ops]) + 1/[255 ops]*([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops]) - 1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[162 ops] + [162 ops])) + [2 more terms, 15563 ops]`
-/// - `u_FL_HAA' = -((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7775 ops] - [7800 ops] - [7786 ops] - [7763 ops] - [7767 ops] + [7411 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops]) - (1/[255 ops]*([163 ops] - [163 ops])*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*(-[163 ops] + [163 ops])*([104 ops] + [144 ops] + [144 ops])) - ([97 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[195 ops]*[98 ops])*((-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops]) + (-[7767 ops] - [7775 ops] - [7786 ops] - [7763 ops] + [7476 ops])) - ((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops]))*([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops]) - ((-[6844 ops] + [6285 ops]) + ([7696 ops] - [7763 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) + [2 more terms, 15540 ops]`
-/// - `u_HL_KFE' = -(-([158 ops] - [159 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [159 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [158 ops])*([144 ops] + [104 ops] + [144 ops])*1/[255 ops]) - ((-[7763 ops] + [7618 ops] - [7767 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(-2*[189 ops]*[3 ops]*[256 ops] + [189 ops]*[5 ops]*[256 ops] + 2*[258 ops]) - ((-[6844 ops] + [6285 ops]) + ([7696 ops] - [7763 ops]))*(-[189 ops]*[5 ops]*[256 ops] + 2*[261 ops] + 2*[258 ops]) - ([188 ops]*[98 ops]*[256 ops] - [189 ops]*[97 ops]*[256 ops] + [189 ops]*[97 ops]*[256 ops])*((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops])) - (-2*[189 ops]*[3 ops]*[256 ops] + [188 ops]*[5 ops]*[256 ops] + 2*[261 ops])*([3924 ops]*[6786 ops] + [7760 ops]*[3924 ops]) + [2 more terms, 15619 ops]`
-/// - `u_HL_HFE' = -(-([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([145 ops] + [105 ops] + [145 ops])*([162 ops] - [163 ops])*1/[255 ops] - ([144 ops] + [104 ops] + [144 ops])*([162 ops] - [162 ops])*1/[255 ops]) - ([195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops] - [98 ops]*[194 ops]*[256 ops])*((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops])) - ((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7775 ops] - [7800 ops] - [7786 ops] - [7763 ops] - [7767 ops] + [7411 ops]))*(-[97 ops]*[194 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [98 ops]*[195 ops]*[256 ops]) - ((-[7763 ops] + [7618 ops] - [7767 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(2*[261 ops] - [195 ops]*[5 ops]*[256 ops] - 2*[3 ops]*[194 ops]*[256 ops]) - (-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] - [5 ops]*[194 ops]*[256 ops])*([3924 ops]*[6786 ops] + [7760 ops]*[3924 ops]) + [2 more terms, 15569 ops]`
-/// - `u_HL_HAA' = -(-[195 ops]*[5 ops]*[256 ops] + 2*[258 ops] + 2*[261 ops])*((-[6844 ops] + [6285 ops]) + ([7696 ops] - [7763 ops])) - ([98 ops]*[195 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops])*((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops])) - (-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] + [195 ops]*[5 ops]*[256 ops])*([3924 ops]*[6786 ops] + [7760 ops]*[3924 ops]) - ((-[7763 ops] + [7618 ops] - [7767 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(2*[258 ops] - 2*[195 ops]*[3 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops]) - (-[195 ops]*[97 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops] + [98 ops]*[195 ops]*[256 ops])*((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7775 ops] - [7800 ops] - [7786 ops] - [7763 ops] - [7767 ops] + [7411 ops])) + [2 more terms, 8242 ops]`
-/// - `u_HR_HAA' = -((-[7763 ops] + [7618 ops] - [7767 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops]) - ((-[163 ops] + [163 ops])*1/[255 ops]*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([163 ops] - [163 ops])) - ((-[6844 ops] + [6285 ops]) + ([7696 ops] - [7763 ops]))*(2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops]) - ([3924 ops]*[6786 ops] + [7760 ops]*[3924 ops])*(2*[261 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[5 ops]*[195 ops]) - ([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops])*((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7775 ops] - [7800 ops] - [7786 ops] - [7763 ops] - [7767 ops] + [7411 ops])) + [2 more terms, 15588 ops]`
-/// - `u_HR_HFE' = -(-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7775 ops] - [7800 ops] - [7786 ops] - [7763 ops] - [7767 ops] + [7411 ops])) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops])*((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops])) - ((-[6844 ops] + [6285 ops]) + ([7696 ops] - [7763 ops]))*(-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops]) - ([3924 ops]*[6786 ops] + [7760 ops]*[3924 ops])*(-2*[256 ops]*[195 ops]*[3 ops] - [256 ops]*[194 ops]*[5 ops] + 2*[261 ops]) - (-1/[255 ops]*(-[162 ops] + [163 ops])*([145 ops] + [145 ops] + [105 ops]) + 1/[255 ops]*([163 ops] - [162 ops])*([145 ops] + [105 ops] + [145 ops]) - ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([162 ops] - [162 ops])) + [2 more terms, 15577 ops]`
-/// - `u_HR_KFE' = -([256 ops]*[97 ops]*[188 ops] - [256 ops]*[189 ops]*[98 ops] + [256 ops]*[97 ops]*[189 ops])*((-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops]) + (-[7767 ops] - [7775 ops] - [7786 ops] - [7763 ops] + [7476 ops])) - (-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops])*([3924 ops]*[6786 ops] + [7760 ops]*[3924 ops]) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7775 ops] - [7800 ops] - [7786 ops] - [7763 ops] - [7767 ops] + [7411 ops])) - (([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[158 ops] + [158 ops]) + 1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([159 ops] - [158 ops]) - 1/[255 ops]*([159 ops] - [158 ops])*([145 ops] + [105 ops] + [145 ops])) - ([256 ops]*[97 ops]*[189 ops] + [256 ops]*[98 ops]*[188 ops] - [256 ops]*[189 ops]*[97 ops])*((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7767 ops] + [7543 ops] - [7775 ops] - [7763 ops])) + [2 more terms, 15544 ops]`
+/// - `base_vx' = 1/(-[3379 ops] - [12 ops] - [334 ops] + [861 ops] - [3871 ops] + [13 more terms, 10350 ops])*(-[642 ops]*[272 ops] + (-[1353 ops] + [879 ops]) - [15 ops]*[23 ops]*[259 ops] - [550 ops]*[272 ops] - [272 ops]*[642 ops] + [13 more terms, 32890 ops]) + 1/(-[3379 ops] - [12 ops] - [334 ops] + [861 ops] - [3871 ops] + [13 more terms, 10350 ops])*(-[7659 ops]*[3453 ops]*[3803 ops] - [272 ops]*[6909 ops] - [7287 ops]*[2165 ops]*[2341 ops] - [6909 ops]*[272 ops] - [2849 ops]*[7375 ops]*[2626 ops] + [13 more terms, 91226 ops])`
+/// - `base_vy' = (-1/[3452 ops]*(-[355 ops] - [355 ops] - [395 ops] - [2175 ops] - [344 ops] + [12 more terms, 12679 ops])*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]) + 1/[3452 ops]*(-[561 ops] - [561 ops] - [4444 ops] - [561 ops] - [653 ops] + [12 more terms, 23760 ops])) + (([7082 ops] - [6910 ops] - [6910 ops] - [7025 ops] - [7377 ops] + [12 more terms, 84449 ops])*1/[3452 ops] - 1/[3452 ops]*(-[355 ops] - [355 ops] - [395 ops] - [2175 ops] - [344 ops] + [12 more terms, 12679 ops])*1/[3923 ops]*(-[7661 ops] - [6910 ops] - [7289 ops] - [6910 ops] - [7377 ops] + [13 more terms, 91226 ops]))`
+/// - `base_vz' = (-1/[3016 ops]*([7660 ops] - [7778 ops])*(-[340 ops] - [340 ops] - [45 ops] - [402 ops] - [3265 ops] + [11 more terms, 8164 ops]) - 1/[3016 ops]*(-[355 ops] - [136 ops] - [395 ops] - [3256 ops] - [344 ops] + [11 more terms, 8065 ops])*1/[3923 ops]*(-[7661 ops] - [6910 ops] - [7289 ops] - [6910 ops] - [7377 ops] + [13 more terms, 91226 ops]) + 1/[3016 ops]*(-[6910 ops] - [6910 ops] - [6910 ops] - [6910 ops] - [6910 ops] + [11 more terms, 77673 ops])) + (1/[3016 ops]*(-[561 ops] + [2155 ops] - [557 ops] - [834 ops] - [653 ops] + [11 more terms, 19634 ops]) - 1/[3016 ops]*(-[6844 ops] + [6285 ops])*(-[340 ops] - [340 ops] - [45 ops] - [402 ops] - [3265 ops] + [11 more terms, 8164 ops]) - 1/[3016 ops]*(-[355 ops] - [136 ops] - [395 ops] - [3256 ops] - [344 ops] + [11 more terms, 8065 ops])*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]))`
+/// - `base_wx' = (-(-[6844 ops] + [6285 ops])*(-[375 ops] + [1172 ops] - [437 ops] - [2283 ops] - [437 ops] + [10 more terms, 5414 ops])*1/[2625 ops] - 1/[2625 ops]*([5769 ops] - [6848 ops] - [6844 ops])*(-[437 ops] - [2805 ops] - [375 ops] - [388 ops] - [388 ops] + [10 more terms, 5701 ops]) + (-[688 ops] - [688 ops] - [596 ops] - [4541 ops] - [869 ops] + [10 more terms, 12778 ops])*1/[2625 ops] - (-[430 ops] - [390 ops] - [379 ops] - [390 ops] - [32 ops] + [10 more terms, 8456 ops])*1/[3923 ops]*1/[2625 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops])) + (-(-[375 ops] + [1172 ops] - [437 ops] - [2283 ops] - [437 ops] + [10 more terms, 5414 ops])*1/[2625 ops]*([7660 ops] - [7778 ops]) + (-[6990 ops] - [6910 ops] - [6910 ops] + [7029 ops] - [6910 ops] + [10 more terms, 70065 ops])*1/[2625 ops] - (-[430 ops] - [390 ops] - [379 ops] - [390 ops] - [32 ops] + [10 more terms, 8456 ops])*1/[3923 ops]*1/[2625 ops]*(-[7661 ops] - [6910 ops] - [7289 ops] - [6910 ops] - [7377 ops] + [13 more terms, 91226 ops]) - (-[7782 ops] - [7778 ops] + [7505 ops])*1/[2625 ops]*(-[437 ops] - [2805 ops] - [375 ops] - [388 ops] - [388 ops] + [10 more terms, 5701 ops]))`
+/// - `base_wy' = (-1/[2164 ops]*(-[7782 ops] + [7376 ops] - [7778 ops] - [7790 ops])*(-[190 ops] - [449 ops] - [449 ops] - [45 ops] - [399 ops] + [9 more terms, 6338 ops]) - 1/[2164 ops]*(-[388 ops] - [388 ops] - [437 ops] - [437 ops] - [375 ops] + [9 more terms, 5411 ops])*([7660 ops] - [7778 ops]) + (-[6910 ops] - [7025 ops] - [6990 ops] - [6910 ops] - [6910 ops] + [9 more terms, 62758 ops])*1/[2164 ops] - (-[375 ops] - [388 ops] - [2283 ops] - [39 ops] + [1244 ops] + [9 more terms, 3114 ops])*1/[2164 ops]*(-[7782 ops] - [7778 ops] + [7505 ops]) - 1/[2164 ops]*1/[3923 ops]*(-[430 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 5425 ops])*(-[7661 ops] - [6910 ops] - [7289 ops] - [6910 ops] - [7377 ops] + [13 more terms, 91226 ops])) + (-(-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops])*1/[2164 ops]*(-[190 ops] - [449 ops] - [449 ops] - [45 ops] - [399 ops] + [9 more terms, 6338 ops]) - 1/[2164 ops]*(-[388 ops] - [388 ops] - [437 ops] - [437 ops] - [375 ops] + [9 more terms, 5411 ops])*(-[6844 ops] + [6285 ops]) - (-[375 ops] - [388 ops] - [2283 ops] - [39 ops] + [1244 ops] + [9 more terms, 3114 ops])*1/[2164 ops]*([5769 ops] - [6848 ops] - [6844 ops]) - 1/[2164 ops]*1/[3923 ops]*(-[430 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 5425 ops])*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]) + (-[688 ops] - [596 ops] - [4557 ops] + [3288 ops] - [869 ops] + [9 more terms, 5446 ops])*1/[2164 ops])`
+/// - `base_wz' = (-1/[1749 ops]*(-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops])*(-[461 ops] - [408 ops] - [461 ops] - [46 ops] + [1484 ops] + [8 more terms, 2780 ops]) - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 3805 ops])*1/[1749 ops]*(-[6844 ops] + [6285 ops]) - (-[390 ops] - [379 ops] + [1263 ops] - [181 ops] - [40 ops] + [8 more terms, 2928 ops])*1/[1749 ops]*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]) - (-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops])*1/[1749 ops]*(-[399 ops] - [449 ops] - [107 ops] - [48 ops] - [386 ops] + [8 more terms, 4119 ops]) + 1/[1749 ops]*(-[338 ops] - [195 ops] + [3341 ops] - [596 ops] - [869 ops] + [8 more terms, 5610 ops]) - 1/[1749 ops]*(-[388 ops] - [437 ops] - [93 ops] - [41 ops] - [375 ops] + [8 more terms, 3824 ops])*([5769 ops] - [6848 ops] - [6844 ops])) + (-(-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 3805 ops])*1/[1749 ops]*([7660 ops] - [7778 ops]) - 1/[1749 ops]*(-[7782 ops] + [7376 ops] - [7778 ops] - [7790 ops])*(-[399 ops] - [449 ops] - [107 ops] - [48 ops] - [386 ops] + [8 more terms, 4119 ops]) + (-[6910 ops] - [6910 ops] - [6910 ops] - [6990 ops] - [6910 ops] + [8 more terms, 55633 ops])*1/[1749 ops] - 1/[1749 ops]*(-[7782 ops] - [7778 ops] + [7505 ops])*(-[388 ops] - [437 ops] - [93 ops] - [41 ops] - [375 ops] + [8 more terms, 3824 ops]) - (-[390 ops] - [379 ops] + [1263 ops] - [181 ops] - [40 ops] + [8 more terms, 2928 ops])*1/[1749 ops]*1/[3923 ops]*(-[7661 ops] - [6910 ops] - [7289 ops] - [6910 ops] - [7377 ops] + [13 more terms, 91226 ops]) - 1/[1749 ops]*(-[7801 ops] - [7782 ops] + [7288 ops] - [7790 ops] - [7778 ops])*(-[461 ops] - [408 ops] - [461 ops] - [46 ops] + [1484 ops] + [8 more terms, 2780 ops]))`
+/// - `u_FR_HAA' = (-(-[7782 ops] - [7801 ops] + [7221 ops] - [7790 ops] - [7778 ops] - [7815 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3923 ops]*(-[7661 ops] - [6910 ops] - [7289 ops] - [6910 ops] - [7377 ops] + [13 more terms, 91226 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [63 ops] - [14 ops] - [25 ops])*(-[7782 ops] - [7778 ops] + [7505 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[7801 ops] - [7782 ops] + [7288 ops] - [7790 ops] - [7778 ops])*1/[99 ops] - ([7660 ops] - [7778 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + [2 more terms, 14861 ops]) + (-(-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops])*1/[99 ops] + (tau_FR_HAA - [180 ops] - [388 ops] - [309 ops])*1/[99 ops] - (-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops])*1/[99 ops] - (-[6844 ops] + [6285 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + [2 more terms, 13725 ops])`
+/// - `u_FR_HFE' = (-(-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops])*1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) - 1/[14 ops]*(-[16 ops] + [14 ops])*([5769 ops] - [6848 ops] - [6844 ops]) - 1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]) - 1/[14 ops]*(-[14 ops] + [16 ops])*(-[6844 ops] + [6285 ops]) - 1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*(-[6881 ops] + [538 ops] - [6898 ops] - [6844 ops] - [6848 ops] + [2 more terms, 13725 ops]) + [3 more terms, 14022 ops]) + (-1/[14 ops]*(-[7782 ops] - [7801 ops] + [7221 ops] - [7790 ops] - [7778 ops] - [7815 ops])*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) - 1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3923 ops]*(-[7661 ops] - [6910 ops] - [7289 ops] - [6910 ops] - [7377 ops] + [13 more terms, 91226 ops]) - 1/[14 ops]*(-[14 ops] + [16 ops])*([7660 ops] - [7778 ops]) + 1/[14 ops]*(-[6997 ops] + [246 ops] - [6990 ops]) - 1/[14 ops]*(-[7832 ops] - [7778 ops] - [7790 ops] - [7815 ops] - [7782 ops] + [2 more terms, 14861 ops])*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops]) + [3 more terms, 23409 ops])`
+/// - `u_FR_KFE' = (-1/0.0005426192213171667*(-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) + 1/0.0005426192213171667*(tau_FR_KFE - [160 ops]) - 1/0.0005426192213171667*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*1/[3923 ops]*(-[653 ops] + [1930 ops] - [288 ops] - [561 ops] - [653 ops] + [13 more terms, 32890 ops]) - 1/0.0005426192213171667*(-[6898 ops] - [6856 ops] - [6844 ops] - [6848 ops] - [6918 ops] + [3 more terms, 14022 ops])*(0.0005426192213171667 + [2 ops]) - 1/0.0005426192213171667*([5 ops] - (973/5000)*[11 ops] - [22 ops])*(-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops]) + [4 more terms, 27526 ops]) + (-1/0.0005426192213171667*(0.0005426192213171667 + [2 ops])*(-[7832 ops] - [7778 ops] - [7782 ops] + [7024 ops] - [7852 ops] + [3 more terms, 23409 ops]) - 1/0.0005426192213171667*([4 ops] + [4 ops])*(-[7782 ops] - [7778 ops] + [7505 ops])*cos(FR_HAA) - 1/0.0005426192213171667*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*1/[3923 ops]*(-[7661 ops] - [6910 ops] - [7289 ops] - [6910 ops] - [7377 ops] + [13 more terms, 91226 ops]) - 1/0.0005426192213171667*(-[7801 ops] - [7782 ops] + [7288 ops] - [7790 ops] - [7778 ops])*([5 ops] - (973/5000)*[11 ops] - [22 ops]) - 1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*(-[7782 ops] - [7801 ops] + [7221 ops] - [7790 ops] - [7778 ops] - [7815 ops]) + [4 more terms, 30429 ops])`
+/// - `u_FL_KFE' = -((-[7782 ops] - [7778 ops] + [7505 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ((-[7801 ops] - [7782 ops] + [7288 ops] - [7790 ops] - [7778 ops]) + (-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops]))*([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops]) - ([3924 ops]*[6786 ops] + [3924 ops]*[7775 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - (1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[158 ops] + [158 ops]) - 1/[255 ops]*(-[159 ops] + [158 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*([158 ops] - [159 ops])*([145 ops] + [145 ops] + [105 ops])) - ((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7782 ops] + [7376 ops] - [7778 ops] - [7790 ops]))*(-[256 ops]*[189 ops]*[97 ops] + [256 ops]*[98 ops]*[188 ops] + [256 ops]*[97 ops]*[189 ops]) + [2 more terms, 15616 ops]`
+/// - `u_FL_HFE' = -((-[7782 ops] - [7778 ops] + [7505 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(-[256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[3 ops]*[194 ops] + 2*[261 ops]) - ((-[7801 ops] - [7782 ops] + [7288 ops] - [7790 ops] - [7778 ops]) + (-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops]))*(-[97 ops]*[256 ops]*[194 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[97 ops]*[195 ops]) - (-1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([162 ops] - [163 ops]) + 1/[255 ops]*([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops]) - 1/[255 ops]*([104 ops] + [144 ops] + [144 ops])*(-[162 ops] + [162 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])*((-[6844 ops] + [6285 ops]) + ([7660 ops] - [7778 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - [256 ops]*[5 ops]*[194 ops] + 2*[261 ops])*([3924 ops]*[6786 ops] + [3924 ops]*[7775 ops]) + [2 more terms, 15635 ops]`
+/// - `u_FL_HAA' = -(1/[255 ops]*([163 ops] - [163 ops])*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + 1/[255 ops]*(-[163 ops] + [163 ops])*([104 ops] + [144 ops] + [144 ops])) - ((-[7782 ops] - [7778 ops] + [7505 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(-2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops] + 2*[258 ops]) - ((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7782 ops] - [7801 ops] + [7221 ops] - [7790 ops] - [7778 ops] - [7815 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops]) - ([256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[195 ops]*[3 ops] + 2*[261 ops])*([3924 ops]*[6786 ops] + [3924 ops]*[7775 ops]) - ((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7782 ops] + [7376 ops] - [7778 ops] - [7790 ops]))*([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops]) + [2 more terms, 15599 ops]`
+/// - `u_HL_KFE' = -(-2*[189 ops]*[3 ops]*[256 ops] + [188 ops]*[5 ops]*[256 ops] + 2*[261 ops])*([3924 ops]*[6786 ops] + [3924 ops]*[7775 ops]) - (-([158 ops] - [159 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [159 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([158 ops] - [158 ops])*([144 ops] + [104 ops] + [144 ops])*1/[255 ops]) - ((-[7782 ops] - [7778 ops] + [7505 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(-2*[189 ops]*[3 ops]*[256 ops] + [189 ops]*[5 ops]*[256 ops] + 2*[258 ops]) - (-[189 ops]*[5 ops]*[256 ops] + 2*[261 ops] + 2*[258 ops])*((-[6844 ops] + [6285 ops]) + ([7660 ops] - [7778 ops])) - ((-[7801 ops] - [7782 ops] + [7288 ops] - [7790 ops] - [7778 ops]) + (-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops]))*([189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] - [189 ops]*[98 ops]*[256 ops]) + [2 more terms, 15635 ops]`
+/// - `u_HL_HFE' = -((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7782 ops] + [7376 ops] - [7778 ops] - [7790 ops]))*([195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops] - [98 ops]*[194 ops]*[256 ops]) - ([195 ops]*[98 ops]*[256 ops] - [97 ops]*[194 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops])*((-[7801 ops] - [7782 ops] + [7288 ops] - [7790 ops] - [7778 ops]) + (-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops])) - ((-[7782 ops] - [7778 ops] + [7505 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(2*[261 ops] - [195 ops]*[5 ops]*[256 ops] - 2*[3 ops]*[194 ops]*[256 ops]) - (-([162 ops] - [163 ops])*([145 ops] + [105 ops] + [145 ops])*1/[255 ops] + ([145 ops] + [105 ops] + [145 ops])*([162 ops] - [163 ops])*1/[255 ops] - ([144 ops] + [104 ops] + [144 ops])*([162 ops] - [162 ops])*1/[255 ops]) - (-[97 ops]*[194 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [98 ops]*[195 ops]*[256 ops])*((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7782 ops] - [7801 ops] + [7221 ops] - [7790 ops] - [7778 ops] - [7815 ops])) + [2 more terms, 15563 ops]`
+/// - `u_HL_HAA' = -(-[195 ops]*[97 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops] + [98 ops]*[195 ops]*[256 ops])*((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7782 ops] - [7801 ops] + [7221 ops] - [7790 ops] - [7778 ops] - [7815 ops])) - ((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7782 ops] + [7376 ops] - [7778 ops] - [7790 ops]))*([98 ops]*[195 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops]) - (-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] + [195 ops]*[5 ops]*[256 ops])*([3924 ops]*[6786 ops] + [3924 ops]*[7775 ops]) - ((-[7782 ops] - [7778 ops] + [7505 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(2*[258 ops] - 2*[195 ops]*[3 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops]) - (-[195 ops]*[5 ops]*[256 ops] + 2*[258 ops] + 2*[261 ops])*((-[6844 ops] + [6285 ops]) + ([7660 ops] - [7778 ops])) + [2 more terms, 8257 ops]`
+/// - `u_HR_HAA' = -([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops])*((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7782 ops] - [7801 ops] + [7221 ops] - [7790 ops] - [7778 ops] - [7815 ops])) - ([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops])*((-[7801 ops] - [7782 ops] + [7288 ops] - [7790 ops] - [7778 ops]) + (-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops])) - ((-[163 ops] + [163 ops])*1/[255 ops]*([145 ops] + [145 ops] + [105 ops]) - 1/[255 ops]*(-[163 ops] + [163 ops])*([145 ops] + [105 ops] + [145 ops]) + ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([163 ops] - [163 ops])) - ((-[7782 ops] - [7778 ops] + [7505 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops]) - ((-[6848 ops] - [6856 ops] + [5301 ops] - [6844 ops]) + (-[7782 ops] + [7376 ops] - [7778 ops] - [7790 ops]))*([195 ops]*[256 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] - [256 ops]*[195 ops]*[97 ops]) + [2 more terms, 15563 ops]`
+/// - `u_HR_HFE' = -(-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7782 ops] - [7801 ops] + [7221 ops] - [7790 ops] - [7778 ops] - [7815 ops])) - ([3924 ops]*[6786 ops] + [3924 ops]*[7775 ops])*(-2*[256 ops]*[195 ops]*[3 ops] - [256 ops]*[194 ops]*[5 ops] + 2*[261 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[194 ops]*[97 ops])*((-[7801 ops] - [7782 ops] + [7288 ops] - [7790 ops] - [7778 ops]) + (-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops])) - (-1/[255 ops]*(-[162 ops] + [163 ops])*([145 ops] + [145 ops] + [105 ops]) + 1/[255 ops]*([163 ops] - [162 ops])*([145 ops] + [105 ops] + [145 ops]) - ([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*([162 ops] - [162 ops])) - ((-[7782 ops] - [7778 ops] + [7505 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops]) + [2 more terms, 15585 ops]`
+/// - `u_HR_KFE' = -(-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops])*([3924 ops]*[6786 ops] + [3924 ops]*[7775 ops]) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[6881 ops] - [6848 ops] - [6844 ops] - [6867 ops] + [4226 ops] - [6856 ops]) + (-[7782 ops] - [7801 ops] + [7221 ops] - [7790 ops] - [7778 ops] - [7815 ops])) - ((-[7782 ops] - [7778 ops] + [7505 ops]) + ([5769 ops] - [6848 ops] - [6844 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - (([144 ops] + [144 ops] + [104 ops])*1/[255 ops]*(-[158 ops] + [158 ops]) + 1/[255 ops]*([145 ops] + [145 ops] + [105 ops])*([159 ops] - [158 ops]) - 1/[255 ops]*([159 ops] - [158 ops])*([145 ops] + [105 ops] + [145 ops])) - ([256 ops]*[97 ops]*[188 ops] - [256 ops]*[189 ops]*[98 ops] + [256 ops]*[97 ops]*[189 ops])*((-[7801 ops] - [7782 ops] + [7288 ops] - [7790 ops] - [7778 ops]) + (-[6867 ops] - [6848 ops] - [6856 ops] - [6844 ops] + [4735 ops])) + [2 more terms, 15585 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -994,1529 +994,1516 @@ pub fn u_dot(
     let _k573 = _k371 * _k258;
     let _k574 = -(_k373 * _k267) + _k268 * _k369 - 0.014 * _k572;
     let _k575 = -(0.0875 * _k572) + 0.1946 * _k573 + _k258 * _k444 + _k259 * _k574;
-    let _k576 = -(_k467 * _k92) + _k90 * _k466 + _k91 * _k465;
-    let _k577 = _k453 * _k328 - _k451 * _k323 + _k452 * _k324;
-    let _k578 = -(0.014 * _k398);
-    let _k579 = -(0.014 * _k416);
-    let _k580 = _k390 * _k419;
-    let _k581 = _k420 * _k391;
-    let _k582 = _k579 + _k580 + _k581;
-    let _k583 = _k413 * _k582;
-    let _k584 = _k390 * _k409;
-    let _k585 = _k391 * _k403;
-    let _k586 = _k578 - _k583 * _k415 + _k584 + _k585;
-    let _k587 = _k586 * _k429;
-    let _k588 = _k550 + _k391 * _k548;
-    let _k589 = _k588 * _k391;
-    let _k590 = _k545 + _k390 * _k552;
-    let _k591 = _k390 * _k590;
-    let _k592 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k586 * _k587 + _k589 + _k591
-            - _k583 * _k582);
-    let _k593 = 0.0875 * _k406;
-    let _k594 = _k398 * _k388;
-    let _k595 = -(0.1946 * _k594);
-    let _k596 = _k416 * _k388;
-    let _k597 = -(0.1946 * _k596) + 0.0875 * _k418 + _k389 * _k421 + _k415 * _k388;
-    let _k598 = _k413 * _k597;
-    let _k599 = _k425 * _k388;
-    let _k600 = _k593 + _k595 - _k415 * _k598 + _k555 + _k599;
-    let _k601 = 0.0086740799087429 * _k388;
-    let _k602 = -_k541;
-    let _k603 = _k601 + _k602;
-    let _k604 = 0.1946 * _k603;
-    let _k605 = _k391 * _k549 + _k390 * _k553;
-    let _k606 = _k389 * _k605;
-    let _k607 = -0.0001636201578415 + 0.014 * (_k395 + _k397) + _k584 + _k585;
-    let _k608 = _k607 * _k388;
-    let _k609 = -(_k587 * _k600) + _k604 + _k606 - _k582 * _k598 + _k608;
-    let _k610 = _k592 * _k609;
-    let _k611 = _k389 * _k607;
-    let _k612 = -(_k605 * _k388);
-    let _k613 = -(0.0086740799087429 * _k389);
-    let _k614 = -(_k406 * _k388);
-    let _k615 = _k613 + _k614;
-    let _k616 = -(0.1946 * _k615);
-    let _k617 = _k611 - _k583 * _k422 + _k612 - _k587 * _k427 + _k616;
-    let _k618 = -(_k467 * _k97) + _k98 * _k465 + _k96 * _k466;
-    let _k619 = 0.0086740799087429 * _k4;
-    let _k620 = -(_k116 * _k3);
-    let _k621 = _k619 + _k620;
-    let _k622 = -(0.1946 * _k621);
-    let _k623 = _k4 * _k569;
-    let _k624 = _k622 - _k568 * _k3 + _k623;
-    let _k625 = _k11 * _k523 + _k526;
-    let _k626 = _k11 * _k625;
-    let _k627 = _k520 + _k12 * _k525;
-    let _k628 = _k12 * _k627;
-    let _k629 = 0.0001647932655248012 + 4.5093845e-5 + _k626 + _k628;
-    let _k630 = _k624 - _k629 * _k251 - _k250 * _k243 - _k115 * _k252;
-    let _k631 = -(_k455 * _k195) + _k199 * _k456 - _k189 * _k457;
-    let _k632 = -(_k365 * _k451) + _k453 * _k367 + _k452 * _k366;
-    let _k633 = _k371 * _k259;
-    let _k634 = -(_k258 * _k574) + _k259 * _k444 + 0.1946 * _k633;
-    let _k635 = -(_k444 * _k364) - 0.0005426192213171667 * _k368 - _k329 * _k375 + _k634;
-    let _k636 = -(_k450 * _k454) - _k442 * _k458 - _k464 * _k468 - _k494 * _k495
-        + (-(_k498 * _k252) - _k201 * _k501 - _k503 * _k227 - _k507 * _k329 + _k559
-            - _k561 * _k364 - _k563 * _k243 - _k566 * _k231 - _k571 * _k251
-            - _k368 * _k575) - _k576 * _k257 - _k577 * _k387 - _k610 * _k617
-        - _k600 * _k430 - _k422 * _k598 - _k618 * _k630 - _k236 * _k631 - _k632 * _k635;
-    let _k637 = _k429 * _k600;
-    let _k638 = 0.01169101578415 + _k347 + _k349;
-    let _k639 = 0.0875 * _k379;
-    let _k640 = 2.0 * (-(0.1946 * _k638) + _k639);
-    let _k641 = -0.01169101578415 + _k395 + _k397;
-    let _k642 = -(0.0875 * _k615);
-    let _k643 = 2.0 * (0.1946 * _k641 + _k642);
-    let _k644 = -0.01169101578415 + _k106 + _k108;
-    let _k645 = 0.0875 * _k621;
-    let _k646 = 2.0 * (0.1946 * _k644 + _k645);
-    let _k647 = -(0.0875 * _k486);
-    let _k648 = 0.01169101578415 + _k219 + _k218;
-    let _k649 = 2.0 * (_k647 - 0.1946 * _k648);
-    let _k650 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k640 + (_k528 * _k4 + _k461) * _k4
-        + (_k530 * _k3 + _k496) * _k3 + _k643 + _k259 * (_k538 * _k259 + _k446)
-        + (_k216 + _k515 * _k122) * _k122 + _k258 * (_k537 + _k258 * _k535)
-        + (_k508 * _k388 + _k555) * _k388 + _k646 + _k649
-        + (_k499 + _k557 * _k121) * _k121) + (_k389 * (_k411 + _k389 * _k554));
-    let _k651 = -(_k618 * (_k571 - _k576 * _k250 - _k618 * _k629 - _k115 * _k468))
-        - (-(_k223 * _k631) + _k503 - _k441 * _k495 - 0.0005426192213171667 * _k458)
-            * _k458 - (_k498 - _k618 * _k115 - _k576 * _k95 - _k468 * _k119) * _k468
-        - (-(_k223 * _k458) + _k501 - _k204 * _k631 - _k495 * _k235) * _k631
-        - _k637 * _k600
-        - _k454 * (-(_k444 * _k632) - _k577 * _k360 + _k561 - _k454 * _k443)
-        - _k577 * (_k507 - _k454 * _k360 - _k577 * _k345 - _k375 * _k632)
-        - _k495 * (-(_k495 * _k483) + _k566 - _k441 * _k458 - _k631 * _k235)
-        - (_k575 - _k577 * _k375 - _k454 * _k444 - 0.0005426192213171667 * _k632) * _k632
-        - _k610 * _k609 - _k597 * _k598
-        - _k576 * (_k563 - _k95 * _k468 - 0.0005426192213171667 * _k576 - _k618 * _k250)
-        + (-(_k575 * _k632) - _k618 * _k571 - _k501 * _k631 + _k650 - _k498 * _k468
-            - _k563 * _k576 - _k503 * _k458 - _k454 * _k561 - _k495 * _k566
-            - _k507 * _k577);
-    let _k652 = 1.0 / _k651;
-    let _k653 = _k636 * _k652;
-    let _k654 = 0.0875 * _k615;
-    let _k655 = -(0.0875 * _k379);
-    let _k656 = -(0.0875 * _k621);
-    let _k657 = 0.0875 * _k486;
-    let _k658 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k640 - _k556 * _k388 + _k654 + _k654
-        - _k516 * _k121 + _k509 * _k389 + _k643 + _k4 * _k531 - _k529 * _k3 + _k655
-        + _k655)
-        + (-(_k539 * _k258) + _k646 + _k649 + _k259 * _k536 + _k656 + _k656 + _k657
-            + _k657 + _k558 * _k122);
-    let _k659 = _k592 * _k617;
-    let _k660 = -(_k201 * _k236) - _k257 * _k243 - _k329 * _k387 - _k427 * _k430
-        - _k227 * _k442 - _k636 * _k653
-        + (-(_k256 * _k243) + _k658 - _k231 * _k493 - _k368 * _k634 - _k463 * _k252
-            - _k329 * _k386 - _k201 * _k222 - _k437 * _k227 - _k624 * _k251
-            - _k449 * _k364) - _k368 * _k635 - _k494 * _k231 - _k423 * _k422
-        - _k659 * _k617 - _k630 * _k251 - _k464 * _k252 - _k450 * _k364;
-    let _k661 = 1.0 / _k660;
-    let _k662 = _k367 * _k38 + 2.0 * _k13 * _k366 - 2.0 * _k365 * _k56;
-    let _k663 = -(_k362 * _k38) + 2.0 * _k56 * _k361 - 2.0 * _k363 * _k13;
-    let _k664 = _k38 * _k328 + 2.0 * _k324 * _k13 - 2.0 * _k56 * _k323;
-    let _k665 = -(_k375 * _k662) - _k663 * _k360 - _k664 * _k345;
-    let _k666 = _k540 + _k504 + _k512 + _k532 + _k541 + _k510 + _k533 + _k513;
-    let _k667 = _k38 * _k229 - 2.0 * _k56 * _k230 + 2.0 * _k228 * _k13;
-    let _k668 = 2.0 * _k199 * _k56 - _k189 * _k38 - 2.0 * _k195 * _k13;
-    let _k669 = 2.0 * _k224 * _k13 - 2.0 * _k56 * _k225 + _k226 * _k38;
-    let _k670 = _k211 - _k223 * _k669 - _k668 * _k204 - _k667 * _k235;
-    let _k671 = -(_k668 * _k223) - 0.0005426192213171667 * _k669 + _k433 - _k441 * _k667;
-    let _k672 = -(_k483 * _k667) - _k441 * _k669 - _k668 * _k235;
-    let _k673 = _k413 * _k418;
-    let _k674 = -(_k250 * _k99) - 0.0005426192213171667 * _k93 - _k95 * _k89 + _k253;
-    let _k675 = _k377 - _k663 * _k443 - _k664 * _k360 - _k662 * _k444;
-    let _k676 = -(_k89 * _k115) - _k250 * _k93 - _k629 * _k99;
-    let _k677 = -(_k673 * _k415) + _k404 + _k405;
-    let _k678 = -(_k587 * _k677) - _k418 * _k583;
-    let _k679 = _k592 * _k678;
-    let _k680 = -(0.0005426192213171667 * _k662) + _k572 - _k664 * _k375 - _k663 * _k444;
-    let _k681 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k484 + _k376 + _k613 + _k619 + _k485 + _k614 + _k620 + _k378;
-    let _k682 = _k429 * _k677;
-    let _k683 = -(_k665 * _k577)
-        + (-(_k668 * _k501) - _k681 - _k566 * _k667 - _k571 * _k99 - _k507 * _k664
-            - _k563 * _k93 - _k503 * _k669 - _k498 * _k89 - _k575 * _k662
-            - _k663 * _k561) - _k680 * _k632 - _k670 * _k631 - _k682 * _k600
-        - _k679 * _k609 - _k468 * _k120 - _k671 * _k458 - _k618 * _k676 - _k675 * _k454
-        - _k495 * _k672 - _k576 * _k674 - _k418 * _k598;
-    let _k684 = _k683 * _k652;
-    let _k685 = -(_k665 * _k329)
-        + (-(_k463 * _k89) - _k624 * _k99 - _k664 * _k386 - _k663 * _k449 + _k666
-            - _k662 * _k634 - _k667 * _k493 - _k93 * _k256 - _k668 * _k222
-            - _k437 * _k669) - _k670 * _k201 - _k252 * _k120 - _k671 * _k227
-        - _k672 * _k231 - _k673 * _k422 - _k674 * _k243 - _k675 * _k364 - _k251 * _k676
-        - _k677 * _k430 - _k617 * _k679 - _k368 * _k680 - _k684 * _k636;
-    let _k686 = _k661 * _k685;
-    let _k687 = -(_k52 * _k92) + 2.0 * _k90 * _k16 + 2.0 * _k91 * _k2;
-    let _k688 = 2.0 * _k16 * _k96 + 2.0 * _k2 * _k98 - _k97 * _k52;
-    let _k689 = -(2.0 * _k2 * _k87) + _k52 * _k88 - 2.0 * _k16 * _k86;
-    let _k690 = _k567 - _k250 * _k687 - _k629 * _k688 - _k689 * _k115;
-    let _k691 = _k413 * _k416;
-    let _k692 = _k691 * _k388;
-    let _k693 = _k415 * _k692 - _k594;
-    let _k694 = _k693 * _k429;
-    let _k695 = 2.0 * _k2 * _k229 + 2.0 * _k16 * _k228 - _k52 * _k230;
-    let _k696 = -(2.0 * _k16 * _k195) + _k199 * _k52 - 2.0 * _k189 * _k2;
-    let _k697 = -(_k52 * _k225) + 2.0 * _k226 * _k2 + 2.0 * _k16 * _k224;
-    let _k698 = -_k502 - _k441 * _k695 - _k696 * _k223 - 0.0005426192213171667 * _k697;
-    let _k699 = _k52 * _k361 - 2.0 * _k16 * _k363 - 2.0 * _k362 * _k2;
-    let _k700 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+    let _k576 = -(_k498 * _k252) - _k201 * _k501 - _k503 * _k227 - _k507 * _k329 + _k559
+        - _k561 * _k364 - _k563 * _k243 - _k566 * _k231 - _k571 * _k251 - _k368 * _k575;
+    let _k577 = -(_k467 * _k92) + _k90 * _k466 + _k91 * _k465;
+    let _k578 = _k453 * _k328 - _k451 * _k323 + _k452 * _k324;
+    let _k579 = -(0.014 * _k398);
+    let _k580 = -(0.014 * _k416);
+    let _k581 = _k390 * _k419;
+    let _k582 = _k420 * _k391;
+    let _k583 = _k580 + _k581 + _k582;
+    let _k584 = _k413 * _k583;
+    let _k585 = _k390 * _k409;
+    let _k586 = _k391 * _k403;
+    let _k587 = _k579 - _k584 * _k415 + _k585 + _k586;
+    let _k588 = _k587 * _k429;
+    let _k589 = _k550 + _k391 * _k548;
+    let _k590 = _k589 * _k391;
+    let _k591 = _k545 + _k390 * _k552;
+    let _k592 = _k390 * _k591;
+    let _k593 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k587 * _k588 + _k590 + _k592
+            - _k584 * _k583);
+    let _k594 = 0.0875 * _k406;
+    let _k595 = _k398 * _k388;
+    let _k596 = -(0.1946 * _k595);
+    let _k597 = _k416 * _k388;
+    let _k598 = -(0.1946 * _k597) + 0.0875 * _k418 + _k389 * _k421 + _k415 * _k388;
+    let _k599 = _k413 * _k598;
+    let _k600 = _k425 * _k388;
+    let _k601 = _k594 + _k596 - _k415 * _k599 + _k555 + _k600;
+    let _k602 = 0.0086740799087429 * _k388;
+    let _k603 = -_k541;
+    let _k604 = _k602 + _k603;
+    let _k605 = 0.1946 * _k604;
+    let _k606 = _k391 * _k549 + _k390 * _k553;
+    let _k607 = _k389 * _k606;
+    let _k608 = -0.0001636201578415 + 0.014 * (_k395 + _k397) + _k585 + _k586;
+    let _k609 = _k608 * _k388;
+    let _k610 = -(_k588 * _k601) + _k605 + _k607 - _k583 * _k599 + _k609;
+    let _k611 = _k593 * _k610;
+    let _k612 = _k389 * _k608;
+    let _k613 = -(_k606 * _k388);
+    let _k614 = -(0.0086740799087429 * _k389);
+    let _k615 = -(_k406 * _k388);
+    let _k616 = _k614 + _k615;
+    let _k617 = -(0.1946 * _k616);
+    let _k618 = _k612 - _k584 * _k422 + _k613 - _k588 * _k427 + _k617;
+    let _k619 = -(_k467 * _k97) + _k98 * _k465 + _k96 * _k466;
+    let _k620 = 0.0086740799087429 * _k4;
+    let _k621 = -(_k116 * _k3);
+    let _k622 = _k620 + _k621;
+    let _k623 = -(0.1946 * _k622);
+    let _k624 = _k4 * _k569;
+    let _k625 = _k623 - _k568 * _k3 + _k624;
+    let _k626 = _k11 * _k523 + _k526;
+    let _k627 = _k11 * _k626;
+    let _k628 = _k520 + _k12 * _k525;
+    let _k629 = _k12 * _k628;
+    let _k630 = 0.0001647932655248012 + 4.5093845e-5 + _k627 + _k629;
+    let _k631 = _k625 - _k630 * _k251 - _k250 * _k243 - _k115 * _k252;
+    let _k632 = -(_k455 * _k195) + _k199 * _k456 - _k189 * _k457;
+    let _k633 = -(_k365 * _k451) + _k453 * _k367 + _k452 * _k366;
+    let _k634 = _k371 * _k259;
+    let _k635 = -(_k258 * _k574) + _k259 * _k444 + 0.1946 * _k634;
+    let _k636 = -(_k444 * _k364) - 0.0005426192213171667 * _k368 - _k329 * _k375 + _k635;
+    let _k637 = -(_k450 * _k454) - _k442 * _k458 - _k464 * _k468 - _k494 * _k495 + _k576
+        - _k577 * _k257 - _k578 * _k387 - _k611 * _k618 - _k601 * _k430 - _k422 * _k599
+        - _k619 * _k631 - _k236 * _k632 - _k633 * _k636;
+    let _k638 = _k571 - _k577 * _k250 - _k619 * _k630 - _k115 * _k468;
+    let _k639 = -(_k223 * _k632) + _k503 - _k441 * _k495 - 0.0005426192213171667 * _k458;
+    let _k640 = _k498 - _k619 * _k115 - _k577 * _k95 - _k468 * _k119;
+    let _k641 = -(_k223 * _k458) + _k501 - _k204 * _k632 - _k495 * _k235;
+    let _k642 = _k429 * _k601;
+    let _k643 = -(_k444 * _k633) - _k578 * _k360 + _k561 - _k454 * _k443;
+    let _k644 = _k507 - _k454 * _k360 - _k578 * _k345 - _k375 * _k633;
+    let _k645 = -(_k495 * _k483) + _k566 - _k441 * _k458 - _k632 * _k235;
+    let _k646 = _k575 - _k578 * _k375 - _k454 * _k444 - 0.0005426192213171667 * _k633;
+    let _k647 = _k563 - _k95 * _k468 - 0.0005426192213171667 * _k577 - _k619 * _k250;
+    let _k648 = 0.01169101578415 + _k347 + _k349;
+    let _k649 = 0.0875 * _k379;
+    let _k650 = 2.0 * (-(0.1946 * _k648) + _k649);
+    let _k651 = -0.01169101578415 + _k395 + _k397;
+    let _k652 = -(0.0875 * _k616);
+    let _k653 = 2.0 * (0.1946 * _k651 + _k652);
+    let _k654 = -0.01169101578415 + _k106 + _k108;
+    let _k655 = 0.0875 * _k622;
+    let _k656 = 2.0 * (0.1946 * _k654 + _k655);
+    let _k657 = -(0.0875 * _k486);
+    let _k658 = 0.01169101578415 + _k219 + _k218;
+    let _k659 = 2.0 * (_k657 - 0.1946 * _k658);
+    let _k660 = -(_k575 * _k633) - _k619 * _k571 - _k501 * _k632
+        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+            + 0.0152379451915677 + 0.02476124 + _k650 + (_k528 * _k4 + _k461) * _k4
+            + (_k530 * _k3 + _k496) * _k3 + _k653 + _k259 * (_k538 * _k259 + _k446)
+            + (_k216 + _k515 * _k122) * _k122 + _k258 * (_k537 + _k258 * _k535)
+            + (_k508 * _k388 + _k555) * _k388 + _k656 + _k659
+            + (_k499 + _k557 * _k121) * _k121) + (_k389 * (_k411 + _k389 * _k554)))
+        - _k498 * _k468 - _k563 * _k577 - _k503 * _k458 - _k454 * _k561 - _k495 * _k566
+        - _k507 * _k578;
+    let _k661 = 1.0
+        / (-(_k619 * _k638) - _k639 * _k458 - _k640 * _k468 - _k641 * _k632
+            - _k642 * _k601 - _k454 * _k643 - _k578 * _k644 - _k495 * _k645
+            - _k646 * _k633 - _k611 * _k610 - _k598 * _k599 - _k577 * _k647 + _k660);
+    let _k662 = _k637 * _k661;
+    let _k663 = 0.0875 * _k616;
+    let _k664 = -(0.0875 * _k379);
+    let _k665 = -(0.0875 * _k622);
+    let _k666 = 0.0875 * _k486;
+    let _k667 = -(_k256 * _k243)
+        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+            + 0.0126752990150052 + 0.01938108 + _k650 - _k556 * _k388 + _k663 + _k663
+            - _k516 * _k121 + _k509 * _k389 + _k653 + _k4 * _k531 - _k529 * _k3 + _k664
+            + _k664)
+            + (-(_k539 * _k258) + _k656 + _k659 + _k259 * _k536 + _k665 + _k665 + _k666
+                + _k666 + _k558 * _k122)) - _k231 * _k493 - _k368 * _k635 - _k463 * _k252
+        - _k329 * _k386 - _k201 * _k222 - _k437 * _k227 - _k625 * _k251 - _k449 * _k364;
+    let _k668 = _k593 * _k618;
+    let _k669 = 1.0
+        / (-(_k201 * _k236) - _k257 * _k243 - _k329 * _k387 - _k427 * _k430
+            - _k227 * _k442 - _k637 * _k662 + _k667 - _k368 * _k636 - _k494 * _k231
+            - _k423 * _k422 - _k668 * _k618 - _k631 * _k251 - _k464 * _k252
+            - _k450 * _k364);
+    let _k670 = _k367 * _k38 + 2.0 * _k13 * _k366 - 2.0 * _k365 * _k56;
+    let _k671 = -(_k362 * _k38) + 2.0 * _k56 * _k361 - 2.0 * _k363 * _k13;
+    let _k672 = _k38 * _k328 + 2.0 * _k324 * _k13 - 2.0 * _k56 * _k323;
+    let _k673 = -(_k375 * _k670) - _k671 * _k360 - _k672 * _k345;
+    let _k674 = _k540 + _k504 + _k512 + _k532 + _k541 + _k510 + _k533 + _k513;
+    let _k675 = _k38 * _k229 - 2.0 * _k56 * _k230 + 2.0 * _k228 * _k13;
+    let _k676 = 2.0 * _k199 * _k56 - _k189 * _k38 - 2.0 * _k195 * _k13;
+    let _k677 = 2.0 * _k224 * _k13 - 2.0 * _k56 * _k225 + _k226 * _k38;
+    let _k678 = -(_k463 * _k89) - _k625 * _k99 - _k672 * _k386 - _k671 * _k449 + _k674
+        - _k670 * _k635 - _k675 * _k493 - _k93 * _k256 - _k676 * _k222 - _k437 * _k677;
+    let _k679 = _k211 - _k223 * _k677 - _k676 * _k204 - _k675 * _k235;
+    let _k680 = -(_k676 * _k223) - 0.0005426192213171667 * _k677 + _k433 - _k441 * _k675;
+    let _k681 = -(_k483 * _k675) - _k441 * _k677 - _k676 * _k235;
+    let _k682 = _k413 * _k418;
+    let _k683 = -(_k250 * _k99) - 0.0005426192213171667 * _k93 - _k95 * _k89 + _k253;
+    let _k684 = _k377 - _k671 * _k443 - _k672 * _k360 - _k670 * _k444;
+    let _k685 = -(_k89 * _k115) - _k250 * _k93 - _k630 * _k99;
+    let _k686 = -(_k682 * _k415) + _k404 + _k405;
+    let _k687 = -(_k588 * _k686) - _k418 * _k584;
+    let _k688 = _k593 * _k687;
+    let _k689 = -(0.0005426192213171667 * _k670) + _k572 - _k672 * _k375 - _k671 * _k444;
+    let _k690 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k484 + _k376 + _k614 + _k620 + _k485 + _k615 + _k621 + _k378;
+    let _k691 = -_k690;
+    let _k692 = -(_k676 * _k501) + _k691 - _k566 * _k675 - _k571 * _k99 - _k507 * _k672
+        - _k563 * _k93 - _k503 * _k677 - _k498 * _k89 - _k575 * _k670 - _k671 * _k561;
+    let _k693 = _k429 * _k686;
+    let _k694 = -(_k673 * _k578) + _k692 - _k689 * _k633 - _k679 * _k632 - _k693 * _k601
+        - _k688 * _k610 - _k468 * _k120 - _k680 * _k458 - _k619 * _k685 - _k684 * _k454
+        - _k495 * _k681 - _k577 * _k683 - _k418 * _k599;
+    let _k695 = _k694 * _k661;
+    let _k696 = -(_k673 * _k329) + _k678 - _k679 * _k201 - _k252 * _k120 - _k680 * _k227
+        - _k681 * _k231 - _k682 * _k422 - _k683 * _k243 - _k684 * _k364 - _k251 * _k685
+        - _k686 * _k430 - _k618 * _k688 - _k368 * _k689 - _k695 * _k637;
+    let _k697 = _k669 * _k696;
+    let _k698 = 2.50000279 - _k93 * _k253 - _k676 * _k211 - _k116 * _k89 - _k572 * _k670
+        - _k377 * _k671 - _k433 * _k677;
+    let _k699 = -(_k52 * _k92) + 2.0 * _k90 * _k16 + 2.0 * _k91 * _k2;
+    let _k700 = 2.0 * _k16 * _k96 + 2.0 * _k2 * _k98 - _k97 * _k52;
+    let _k701 = -(2.0 * _k2 * _k87) + _k52 * _k88 - 2.0 * _k16 * _k86;
+    let _k702 = _k567 - _k250 * _k699 - _k630 * _k700 - _k701 * _k115;
+    let _k703 = _k413 * _k416;
+    let _k704 = _k703 * _k388;
+    let _k705 = _k415 * _k704 - _k595;
+    let _k706 = _k705 * _k429;
+    let _k707 = 2.0 * _k2 * _k229 + 2.0 * _k16 * _k228 - _k52 * _k230;
+    let _k708 = -(2.0 * _k16 * _k195) + _k199 * _k52 - 2.0 * _k189 * _k2;
+    let _k709 = -(_k52 * _k225) + 2.0 * _k226 * _k2 + 2.0 * _k16 * _k224;
+    let _k710 = -_k502 - _k441 * _k707 - _k708 * _k223 - 0.0005426192213171667 * _k709;
+    let _k711 = _k52 * _k361 - 2.0 * _k16 * _k363 - 2.0 * _k362 * _k2;
+    let _k712 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
         + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k219
         + _k218 + _k106 + _k108 + _k395 + _k347 + _k349 + _k397;
-    let _k701 = 2.0 * _k16 * _k324 + 2.0 * _k2 * _k328 - _k52 * _k323;
-    let _k702 = 2.0 * _k367 * _k2 + 2.0 * _k16 * _k366 - _k365 * _k52;
-    let _k703 = -(_k702 * _k375) + _k505 - _k699 * _k360 - _k701 * _k345;
-    let _k704 = -(0.0005426192213171667 * _k702) - _k699 * _k444 - _k701 * _k375 - _k573;
-    let _k705 = -(_k696 * _k235) + _k564 - _k697 * _k441 - _k483 * _k695;
-    let _k706 = -_k500 - _k696 * _k204 - _k697 * _k223 - _k235 * _k695;
-    let _k707 = -(_k701 * _k360) - _k702 * _k444 - _k560 - _k699 * _k443;
-    let _k708 = _k582 * _k692 + _k601 + _k602 - _k587 * _k693;
-    let _k709 = _k592 * _k708;
-    let _k710 = -(_k689 * _k119) - _k115 * _k688 - _k687 * _k95 - _k497;
-    let _k711 = -(_k250 * _k688) - 0.0005426192213171667 * _k687 - _k689 * _k95 - _k562;
-    let _k712 = -(_k618 * _k690) - _k600 * _k694 - _k698 * _k458
-        + (-(_k699 * _k561) - _k696 * _k501 + _k700 - _k566 * _k695 - _k507 * _k701
-            - _k702 * _k575 - _k563 * _k687 - _k689 * _k498 - _k571 * _k688
-            - _k503 * _k697) - _k703 * _k577 + _k597 * _k692 - _k704 * _k632
-        - _k705 * _k495 - _k706 * _k631 - _k454 * _k707 - _k609 * _k709 - _k710 * _k468
-        - _k711 * _k576;
-    let _k713 = _k104 + 0.0875 * _k459 + _k110 + _k114;
-    let _k714 = 2.0 * _k237 * _k13 - _k38 * _k238;
-    let _k715 = -(2.0 * _k237 * _k56) + _k240 * _k38;
-    let _k716 = 2.0 * _k56 * _k238 - 2.0 * _k240 * _k13;
-    let _k717 = -(_k97 * _k714) + _k715 * _k96 + _k716 * _k98;
-    let _k718 = _k714 * _k88 - _k715 * _k86 - _k716 * _k87;
-    let _k719 = -(_k714 * _k92) + _k91 * _k716 + _k90 * _k715;
-    let _k720 = _k713 - _k717 * _k115 - _k718 * _k119 - _k95 * _k719;
-    let _k721 = -(0.0875 * _k399);
-    let _k722 = _k579 - 0.0875 * _k417 + _k580 + _k581;
-    let _k723 = _k413 * _k722;
-    let _k724 = _k721 + _k578 - _k723 * _k415 + _k584 + _k585;
-    let _k725 = -(2.0 * _k325 * _k13) + 2.0 * _k278 * _k56;
-    let _k726 = -(_k278 * _k38) + 2.0 * _k13 * _k289;
-    let _k727 = _k325 * _k38 - 2.0 * _k56 * _k289;
-    let _k728 = _k725 * _k328 - _k726 * _k323 + _k324 * _k727;
-    let _k729 = 0.0001647932655248012 + 4.5093845e-5 + _k340 + _k344 + _k639;
-    let _k730 = -(_k365 * _k726) + _k725 * _k367 + _k727 * _k366;
-    let _k731 = _k726 * _k361 - _k363 * _k727 - _k725 * _k362;
-    let _k732 = -(_k728 * _k345) + _k729 - _k375 * _k730 - _k731 * _k360;
-    let _k733 = 0.0001647932655248012 + 4.5093845e-5 + _k589 + _k591 - _k723 * _k582
-        - _k587 * _k724 + _k642;
-    let _k734 = _k592 * _k733;
-    let _k735 = -(_k38 * _k193) + 2.0 * _k197 * _k13;
-    let _k736 = -(2.0 * _k191 * _k13) + 2.0 * _k56 * _k193;
-    let _k737 = -(2.0 * _k197 * _k56) + _k191 * _k38;
-    let _k738 = _k199 * _k735 - _k736 * _k189 - _k195 * _k737;
-    let _k739 = _k736 * _k229 - _k735 * _k230 + _k228 * _k737;
-    let _k740 = -(_k225 * _k735) + _k224 * _k737 + _k226 * _k736;
-    let _k741 = -(0.0875 * _k221) + _k232 + _k233 + _k234;
-    let _k742 = -(_k204 * _k738) - _k739 * _k235 - _k740 * _k223 + _k741;
-    let _k743 = _k245 + _k247 + 0.0875 * _k255 + _k249;
-    let _k744 = -(_k250 * _k717) + _k743 - _k718 * _k95 - 0.0005426192213171667 * _k719;
-    let _k745 = 0.0875 * _k633 + _k370 + _k372 + _k374;
-    let _k746 = -(_k731 * _k444) - 0.0005426192213171667 * _k730 - _k728 * _k375 + _k745;
-    let _k747 = _k438 - 0.0875 * _k432 + _k439 + _k440;
-    let _k748 = -(0.0005426192213171667 * _k740) - _k739 * _k441 + _k747 - _k738 * _k223;
-    let _k749 = 0.0001647932655248012 + 4.5093845e-5 + _k647 + _k478 + _k482;
-    let _k750 = -(_k739 * _k483) - _k738 * _k235 - _k441 * _k740 + _k749;
-    let _k751 = _k477 * _k131 - _k481 * _k130;
-    let _k752 = _k268 * _k339 - _k343 * _k267;
-    let _k753 = _k625 * _k12 - _k11 * _k627;
-    let _k754 = _k391 * _k590 - _k390 * _k588;
-    let _k755 = _k751 * _k122 + _k259 * _k752 - 0.1946 * _k514 + _k570 + _k753 * _k4
-        + 0.1946 * _k511 + 0.1946 * _k534 + _k608 + _k565 - 0.1946 * _k542
-        + _k754 * _k389 + _k506;
-    let _k756 = 0.0001647932655248012 + 4.5093845e-5 + _k626 + _k628 + _k645;
-    let _k757 = _k756 - _k629 * _k717 - _k718 * _k115 - _k250 * _k719;
-    let _k758 = 0.0875 * _k448 + _k351 + _k355 + _k359;
-    let _k759 = -(_k728 * _k360) - _k730 * _k444 - _k731 * _k443 + _k758;
-    let _k760 = -(_k720 * _k468) - _k637 * _k724 - _k577 * _k732 - _k734 * _k609
-        - _k631 * _k742 - _k576 * _k744 - _k632 * _k746 - _k748 * _k458 - _k598 * _k722
-        - _k495 * _k750
-        + (-(_k739 * _k566) - _k563 * _k719 - _k571 * _k717 - _k718 * _k498
-            - _k731 * _k561 - _k507 * _k728 + _k755 - _k503 * _k740 - _k738 * _k501
-            - _k575 * _k730) - _k618 * _k757 - _k759 * _k454;
-    let _k761 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k641 + _k611 + _k622 + _k487 - _k751 * _k121
-        + _k489 - 0.0875 * _k644 + _k380 - _k258 * _k752 + _k616 + 0.0875 * _k648
-        + _k623) + (-(_k753 * _k3) - 0.0875 * _k638 + _k385 - _k754 * _k388);
-    let _k762 = -(_k723 * _k422) - _k759 * _k364
-        + (-(_k739 * _k493) + _k761 - _k738 * _k222 - _k624 * _k717 - _k256 * _k719
-            - _k728 * _k386 - _k731 * _k449 - _k730 * _k634 - _k437 * _k740
-            - _k463 * _k718) - _k201 * _k742 - _k744 * _k243 - _k227 * _k748
-        - _k430 * _k724 - _k368 * _k746 - _k720 * _k252 - _k653 * _k760 - _k617 * _k734
-        - _k251 * _k757 - _k329 * _k732 - _k750 * _k231;
-    let _k763 = -(_k684 * _k760) - _k680 * _k730 - _k675 * _k731 - _k739 * _k672
-        - _k676 * _k717 - _k682 * _k724
-        + (-(_k668 * _k741) - _k93 * _k743 - _k713 * _k89 - _k664 * _k729 - _k662 * _k745
-            - _k756 * _k99 - _k663 * _k758 - _k747 * _k669 - _k667 * _k749)
-        - _k670 * _k738 - _k418 * _k723 - _k686 * _k762 - _k671 * _k740 - _k734 * _k678
-        - _k674 * _k719 - _k665 * _k728 - _k718 * _k120;
-    let _k764 = -(0.1946 * _k641);
-    let _k765 = -(0.1946 * _k644);
-    let _k766 = 0.1946 * _k648;
-    let _k767 = 0.1946 * _k638;
-    let _k768 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
-        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
-        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k640 + _k764
-        + _k764)
-        + (_k589 + _k626 + _k643 + _k340 + _k591 + _k478 + _k765 + _k765 + _k766 + _k766
-            + _k628 + _k646 + _k767 + _k767 + _k482 + _k649) + (_k344);
-    let _k769 = _k429 * _k724;
-    let _k770 = _k760 * _k652;
-    let _k771 = _k661 * _k762;
-    let _k772 = -(_k740 * _k748) - _k723 * _k722
-        + (-(_k743 * _k719) - _k731 * _k758 - _k741 * _k738 + _k768 - _k713 * _k718
-            - _k740 * _k747 - _k730 * _k745 - _k756 * _k717 - _k729 * _k728
-            - _k739 * _k749) - _k769 * _k724 - _k770 * _k760 - _k739 * _k750
-        - _k762 * _k771 - _k744 * _k719 - _k730 * _k746 - _k733 * _k734 - _k759 * _k731
-        - _k728 * _k732 - _k738 * _k742 - _k720 * _k718 - _k717 * _k757;
-    let _k773 = 1.0 / _k772;
-    let _k774 = _k763 * _k773;
-    let _k775 = -(_k617 * _k709)
-        + (-(_k689 * _k463) - _k437 * _k697 - _k699 * _k449 - _k624 * _k688
-            - _k702 * _k634 - _k696 * _k222 - _k493 * _k695 - _k256 * _k687
-            - _k701 * _k386) - _k707 * _k364 - _k704 * _k368 - _k705 * _k231
-        - _k706 * _k201 - _k711 * _k243 - _k693 * _k430 - _k653 * _k712 - _k703 * _k329
-        - _k710 * _k252 + _k422 * _k692 - _k227 * _k698 - _k690 * _k251;
-    let _k776 = _k775 * _k661;
-    let _k777 = -(_k699 * _k758) - _k702 * _k745 - _k743 * _k687 - _k756 * _k688
-        - _k729 * _k701 - _k697 * _k747 - _k749 * _k695 - _k696 * _k741 - _k689 * _k713
-        - _k666 - _k731 * _k707 - _k770 * _k712 - _k711 * _k719 - _k708 * _k734
-        - _k740 * _k698 + _k692 * _k722 - _k710 * _k718 - _k690 * _k717 - _k706 * _k738
-        - _k728 * _k703 - _k694 * _k724 - _k704 * _k730 - _k739 * _k705 - _k776 * _k762;
-    let _k778 = -(2.0 * _k189 * _k7) - _k195 * _k20 + 2.0 * _k199 * _k53;
-    let _k779 = 2.0 * _k226 * _k7 - 2.0 * _k53 * _k225 + _k224 * _k20;
-    let _k780 = _k777 * _k773;
-    let _k781 = 2.0 * _k367 * _k7 + _k366 * _k20 - 2.0 * _k365 * _k53;
-    let _k782 = 2.0 * _k7 * _k328 + _k324 * _k20 - 2.0 * _k53 * _k323;
-    let _k783 = -(2.0 * _k362 * _k7) + 2.0 * _k53 * _k361 - _k363 * _k20;
-    let _k784 = -(_k375 * _k781) - _k782 * _k345 - _k783 * _k360 + _k379;
-    let _k785 = -(_k783 * _k443) - _k782 * _k360 - _k781 * _k444 + _k448;
-    let _k786 = 2.0 * _k53 * _k88 - 2.0 * _k7 * _k87 - _k86 * _k20;
-    let _k787 = _k96 * _k20 - 2.0 * _k97 * _k53 + 2.0 * _k7 * _k98;
-    let _k788 = _k90 * _k20 - 2.0 * _k53 * _k92 + 2.0 * _k91 * _k7;
-    let _k789 = _k255 - _k786 * _k95 - _k250 * _k787 - 0.0005426192213171667 * _k788;
-    let _k790 = -(_k250 * _k788) + _k621 - _k786 * _k115 - _k787 * _k629;
-    let _k791 = _k691 * _k389;
-    let _k792 = -(_k791 * _k415) + _k399;
-    let _k793 = _k792 * _k429;
-    let _k794 = -(2.0 * _k53 * _k230) + 2.0 * _k7 * _k229 + _k228 * _k20;
-    let _k795 = -(_k441 * _k794) - 0.0005426192213171667 * _k779 - _k778 * _k223 + _k432;
-    let _k796 = -(_k791 * _k582) - _k792 * _k587 + _k613 + _k614;
-    let _k797 = _k633 - _k783 * _k444 - _k375 * _k782 - 0.0005426192213171667 * _k781;
-    let _k798 = _k459 - _k788 * _k95 - _k786 * _k119 - _k787 * _k115;
-    let _k799 = _k486 - _k778 * _k235 - _k441 * _k779 - _k483 * _k794;
-    let _k800 = -(_k794 * _k235) - _k204 * _k778 - _k779 * _k223 + _k221;
-    let _k801 = -(_k785 * _k454) - _k576 * _k789 - _k618 * _k790 - _k600 * _k793
-        + (-(_k503 * _k779) - _k563 * _k788 - _k794 * _k566 - _k783 * _k561
-            - _k778 * _k501 - _k571 * _k787 - _k507 * _k782 - _k786 * _k498
-            - _k575 * _k781) - _k795 * _k458 - _k784 * _k577 - _k610 * _k796
-        - _k597 * _k791 - _k797 * _k632 - _k798 * _k468 - _k495 * _k799 - _k800 * _k631;
-    let _k802 = _k592 * _k796;
-    let _k803 = -(_k792 * _k430) - _k231 * _k799 - _k784 * _k329 - _k791 * _k422
-        - _k798 * _k252 - _k802 * _k617 - _k801 * _k653
-        + (-(_k437 * _k779) - _k700 - _k787 * _k624 - _k463 * _k786 - _k783 * _k449
-            - _k222 * _k778 - _k788 * _k256 - _k782 * _k386 - _k781 * _k634
-            - _k794 * _k493) - _k789 * _k243 - _k201 * _k800 - _k795 * _k227
-        - _k790 * _k251 - _k368 * _k797 - _k785 * _k364;
-    let _k804 = _k803 * _k661;
-    let _k805 = -(_k784 * _k728) - _k801 * _k770 - _k791 * _k722 - _k738 * _k800
-        - _k740 * _k795 - _k796 * _k734
-        + (-(_k713 * _k786) - _k788 * _k743 - _k779 * _k747 - _k729 * _k782
-            - _k741 * _k778 - _k787 * _k756 - _k794 * _k749 - _k783 * _k758 + _k681
-            - _k781 * _k745) - _k718 * _k798 - _k789 * _k719 - _k739 * _k799
-        - _k793 * _k724 - _k785 * _k731 - _k804 * _k762 - _k797 * _k730 - _k790 * _k717;
-    let _k806 = _k801 * _k652;
-    let _k807 = -(_k706 * _k778)
-        + (-(_k701 * _k379) - _k486 * _k695 - _k696 * _k221 - _k702 * _k633
-            - _k255 * _k687 - _k689 * _k459 - _k621 * _k688 - _k699 * _k448
-            - _k697 * _k432) - _k779 * _k698 - _k780 * _k805 - _k704 * _k781
-        - _k787 * _k690 - _k796 * _k709 - _k705 * _k794 - _k792 * _k694 - _k775 * _k804
-        + _k417 * _k692 - _k703 * _k782 - _k783 * _k707 - _k711 * _k788 - _k806 * _k712
-        - _k710 * _k786;
-    let _k808 = _k805 * _k773;
-    let _k809 = -(_k802 * _k796) - _k779 * _k795 - _k805 * _k808
-        + (2.50000279 - _k788 * _k255 - _k782 * _k379 - _k486 * _k794 - _k448 * _k783
-            - _k459 * _k786 - _k787 * _k621 - _k778 * _k221 - _k633 * _k781
-            - _k779 * _k432) - _k778 * _k800 - _k417 * _k791 - _k803 * _k804
-        - _k788 * _k789 - _k785 * _k783 - _k794 * _k799 - _k784 * _k782 - _k790 * _k787
-        - _k792 * _k793 - _k797 * _k781 - _k786 * _k798 - _k801 * _k806;
-    let _k810 = 1.0 / _k809;
-    let _k811 = -(_k682 * _k792) - _k787 * _k676 - _k670 * _k778 - _k684 * _k801
-        - _k665 * _k782 - _k788 * _k674 - _k786 * _k120 - _k796 * _k679 - _k781 * _k680
-        - _k675 * _k783 - _k804 * _k685 - _k671 * _k779 - _k774 * _k805 - _k794 * _k672
-        + (-(_k93 * _k255) - _k669 * _k432 - _k663 * _k448 - _k459 * _k89 - _k664 * _k379
-            - _k668 * _k221 - _k621 * _k99 - _k486 * _k667 - _k633 * _k662)
-        - _k418 * _k791;
-    let _k812 = _k810 * _k811;
-    let _k813 = (-(_k684 * _k712) - _k687 * _k674 - _k675 * _k699 - _k670 * _k696
-        - _k774 * _k777 - _k672 * _k695 - _k775 * _k686 - _k702 * _k680 - _k682 * _k693
-        - _k708 * _k679 - _k689 * _k120 - _k671 * _k697 - _k807 * _k812 + _k418 * _k692
-        - _k665 * _k701
-        + (_k668 * _k500 - _k564 * _k667 - _k567 * _k99 + _k663 * _k560 + _k502 * _k669
-            + _k662 * _k573 - _k505 * _k664 + _k93 * _k562 + _k497 * _k89))
-        + (-(_k676 * _k688));
-    let _k814 = _k810 * _k807;
-    let _k815 = _k712 * _k652;
-    let _k816 = (-(_k690 * _k688) - _k596 * _k692 - _k780 * _k777 - _k807 * _k814
-        - _k712 * _k815 - _k697 * _k698 - _k703 * _k701 - _k711 * _k687 - _k689 * _k710
-        - _k776 * _k775 - _k699 * _k707 - _k706 * _k696 - _k693 * _k694
-        + (2.50000279 + _k696 * _k500 - _k564 * _k695 + _k699 * _k560 - _k567 * _k688
-            + _k562 * _k687 + _k702 * _k573 + _k502 * _k697 - _k505 * _k701
-            + _k689 * _k497) - _k705 * _k695 - _k702 * _k704) + (-(_k708 * _k709));
-    let _k817 = 1.0 / _k816;
-    let _k818 = _k817 * _k813;
-    let _k819 = (-(_k89 * _k120) - _k686 * _k685
-        + (2.50000279 - _k93 * _k253 - _k668 * _k211 - _k116 * _k89 - _k572 * _k662
-            - _k377 * _k663 - _k433 * _k669) - _k813 * _k818 - _k665 * _k664
-        - _k668 * _k670 - _k774 * _k763 - _k99 * _k676 - _k675 * _k663 - _k682 * _k677
-        - _k671 * _k669 - _k667 * _k672 - _k418 * _k673 - _k684 * _k683 - _k812 * _k811
-        - _k679 * _k678) + (-(_k662 * _k680) - _k93 * _k674);
-    let _k820 = 1.0 / _k819;
-    let _k821 = base_wy * _k4;
-    let _k822 = base_wz * _k3;
-    let _k823 = u_FL_KFE + u_FL_HFE + _k821 + _k822;
-    let _k824 = base_wz * _k4 - base_wy * _k3;
-    let _k825 = base_wx + u_FL_HAA;
-    let _k826 = _k12 * _k824 + _k11 * _k825;
-    let _k827 = -(_k11 * _k824) + _k12 * _k825;
-    let _k828 = _k10 * _k826 + _k9 * _k827;
-    let _k829 = -(0.0875 * base_wz);
-    let _k830 = base_vx + _k829 - 0.014 * _k824;
-    let _k831 = _k12 * _k830;
-    let _k832 = u_FL_HFE + _k821 + _k822;
-    let _k833 = base_vy + 0.1946 * base_wz;
-    let _k834 = -(_k833 * _k3);
-    let _k835 = -(0.0875 * base_wx);
-    let _k836 = 0.1946 * base_wy;
-    let _k837 = base_vz - (_k835 + _k836);
-    let _k838 = _k837 * _k4;
-    let _k839 = _k834 + 0.014 * _k825 + _k838;
-    let _k840 = -(_k11 * _k839);
-    let _k841 = _k831 - (0.03745 * _k826 + 0.16 * _k832) + _k840;
-    let _k842 = _k841 * _k10;
-    let _k843 = _k12 * _k839;
-    let _k844 = _k11 * _k830;
-    let _k845 = 0.03745 * _k827 + _k843 + _k844;
-    let _k846 = -(_k845 * _k9);
-    let _k847 = -(0.16 * _k823) - 0.008 * _k828 + _k842 + _k846;
-    let _k848 = _k821 + _k822;
-    let _k849 = u_FL_HAA * _k848;
-    let _k850 = _k11 * _k849;
-    let _k851 = -(u_FL_HFE * _k826) + _k850;
-    let _k852 = 0.16 * _k851;
-    let _k853 = _k12 * _k849;
-    let _k854 = -_k853 + u_FL_HFE * _k827;
-    let _k855 = -(_k854 * _k9) + _k851 * _k10 - u_FL_KFE * _k828;
-    let _k856 = _k10 * _k827 - _k9 * _k826;
-    let _k857 = _k845 * _k10;
-    let _k858 = _k841 * _k9;
-    let _k859 = 0.008 * _k856 + _k857 + _k858;
-    let _k860 = _k834 + _k838;
-    let _k861 = u_FL_HAA * _k860;
-    let _k862 = _k847 * _k828 + _k852 + 0.16 * _k855 - _k856 * _k859 + _k861;
-    let _k863 = _k831 + _k840;
-    let _k864 = u_FL_HFE * _k863;
-    let _k865 = _k833 * _k4;
-    let _k866 = _k837 * _k3;
-    let _k867 = _k865 + _k866;
-    let _k868 = u_FL_HAA * _k867;
-    let _k869 = 0.03745 * _k851;
-    let _k870 = _k864 + 0.014 * _k850 - _k12 * _k868 + _k869;
-    let _k871 = u_FL_HAA * _k824;
-    let _k872 = -(0.16 * _k871 + 0.03745 * _k854);
-    let _k873 = _k843 + _k844;
-    let _k874 = -(u_FL_HFE * _k873);
-    let _k875 = _k11 * _k868 + 0.014 * _k853 + _k872 + _k874;
-    let _k876 = _k842 + _k846;
-    let _k877 = u_FL_KFE * _k876;
-    let _k878 = 0.16 * _k827;
-    let _k879 = _k865 + _k866 + _k878 + 0.16 * _k856;
-    let _k880 = -(_k847 * _k823) + 0.008 * _k855 + _k10 * _k870 + _k875 * _k9 + _k877
-        + _k879 * _k856;
-    let _k881 = _k851 * _k9 + u_FL_KFE * _k856 + _k854 * _k10;
-    let _k882 = _k857 + _k858;
-    let _k883 = -(u_FL_KFE * _k882);
-    let _k884 = -(0.16 * _k871) - 0.008 * _k881 + _k859 * _k823 + _k10 * _k875
-        - _k870 * _k9 - _k879 * _k828 + _k883;
-    let _k885 = _k8 * _k862 + _k44 * _k880 + (_k10 * _k43 - _k42 * _k9) * _k884;
-    let _k886 = _k54 * _k862 + (_k64 * _k10 - _k60 * _k9) * _k884 + _k880 * _k65;
-    let _k887 = _k25 * _k880 + (-(_k24 * _k9) + _k10 * _k23) * _k884 + _k30 * _k862;
-    let _k888 = _k885 * _k98 - _k97 * _k886 + _k96 * _k887;
-    let _k889 = _k90 * _k887 + _k91 * _k885 - _k92 * _k886;
-    let _k890 = -(_k86 * _k887) - _k885 * _k87 + _k88 * _k886;
-    let _k891 = 0.14853845 * _k867;
-    let _k892 = _k891 + 0.01169101578415 * _k827 + 2.0453744565e-6 * _k826;
-    let _k893 = 9.81 * _k21 - _k868 - 19.62 * _k17;
-    let _k894 = _k893 * _k12;
-    let _k895 = 19.62 * _k13;
-    let _k896 = 0.014 * _k849 + _k895;
-    let _k897 = _k11 * _k896;
-    let _k898 = _k864 + _k894 + _k897 + _k869;
-    let _k899 = _k12 * _k896;
-    let _k900 = -(_k11 * _k893);
-    let _k901 = _k899 + _k900 + _k872 + _k874;
-    let _k902 = -(_k898 * _k9) + _k901 * _k10 + _k883;
-    let _k903 = _k865 + _k866 + _k878;
-    let _k904 = 0.0038482516772413 * _k856 + 0.03763607 * _k903;
-    let _k905 = 0.0002972952667644 * _k856 + 0.03763607 * _k882;
-    let _k906 = 0.03763607 * _k902 - 0.0002972952667644 * _k881 - _k904 * _k828
-        - 0.0038482516772413 * _k871 + _k905 * _k823;
-    let _k907 = -(_k906 * _k9);
-    let _k908 = -(0.01169101578415 * _k832) - 0.0028754860404785 * _k826
-        + 0.14853845 * _k863;
-    let _k909 = _k864 + _k894 + _k897;
-    let _k910 = -(0.0002972952667644 * _k828) + 0.03763607 * _k876
-        - 0.0038482516772413 * _k823;
-    let _k911 = _k901 * _k9 + _k877 + _k10 * _k898;
-    let _k912 = -(_k910 * _k823) + 0.0002972952667644 * _k855 + 0.03763607 * _k911
-        + _k904 * _k856;
-    let _k913 = _k10 * _k912;
-    let _k914 = _k892 * _k827 - 2.0453744565e-6 * _k871 + _k907
-        + 0.0028754860404785 * _k851 - _k832 * _k908 + 0.14853845 * _k909 + _k913;
-    let _k915 = _k12 * _k914;
-    let _k916 = _k899 + _k900 + _k874;
-    let _k917 = _k10 * _k906;
-    let _k918 = -(2.0453744565e-6 * _k832) + 0.0028754860404785 * _k827
-        + 0.14853845 * _k873;
-    let _k919 = _k9 * _k912;
-    let _k920 = 0.14853845 * _k916 + _k917 - 0.01169101578415 * _k871 - _k892 * _k826
-        + _k918 * _k832 + _k919 - 0.0028754860404785 * _k854;
-    let _k921 = -(_k11 * _k920);
-    let _k922 = 0.014 * (_k915 + _k921);
-    let _k923 = 0.0001636201578415 * _k871;
-    let _k924 = base_vx + _k829;
-    let _k925 = -(0.0014853845 * _k924);
-    let _k926 = _k925 - 0.01169101578415 * _k867 + 0.001346088624323094 * _k824;
-    let _k927 = _k926 * _k848;
-    let _k928 = 0.01169101578415 * _k860 + 0.001332094779323094 * _k848
-        + 0.0001636201578415 * _k825;
-    let _k929 = -(_k928 * _k824);
-    let _k930 = 0.0002972952667644 * _k882 + 0.0038482516772413 * _k903
-        + 0.0005446477058047093 * _k856;
-    let _k931 = 3.3497340042275575e-5 * _k828 + 0.0005426192213171667 * _k823
-        - 0.0038482516772413 * _k876;
-    let _k932 = -(_k903 * _k910) + 3.3497340042275575e-5 * _k871 - _k930 * _k823
-        + _k931 * _k856 - 0.0002972952667644 * _k902 + 5.03848448754259e-6 * _k881
-        + _k876 * _k904;
-    let _k933 = 0.0038482516772413 * _k855;
-    let _k934 = -(_k905 * _k856);
-    let _k935 = _k828 * _k910;
-    let _k936 = 19.62 * _k28;
-    let _k937 = 9.81 * _k29;
-    let _k938 = _k936 + _k937 + _k852 + _k861;
-    let _k939 = 0.03763607 * _k938;
-    let _k940 = -(0.0002972952667644 * _k876) + 5.03848448754259e-6 * _k828
-        + 3.3497340042275575e-5 * _k823;
-    let _k941 = _k940 * _k823 - _k882 * _k904 - _k931 * _k828
-        + 0.0038482516772413 * _k938 + _k905 * _k903 + 0.0005446477058047093 * _k855
-        + 0.0002972952667644 * _k911;
-    let _k942 = 0.0002730308797879413 * _k832 + 1.609852873477455e-7 * _k827
-        + 2.0453744565e-6 * _k867 + 8.590521094399053e-5 * _k826
-        - 0.0028754860404785 * _k863;
-    let _k943 = -(0.01169101578415 * _k863) - 3.9595442777388946e-8 * _k827
-        + 0.0013320948074879001 * _k832 - 2.0453744565e-6 * _k873
-        + 0.0002730308797879413 * _k826;
-    let _k944 = _k936 + _k937 + _k861;
-    let _k945 = _k918 * _k867 + _k932 * _k9 + 0.16 * (_k933 + _k934 + _k935 + _k939)
-        + _k10 * _k941 + 0.0028754860404785 * _k909 + _k942 * _k832 - _k873 * _k892
-        - _k943 * _k826 + 0.03745 * (_k907 + _k913) + 0.01169101578415 * _k944
-        + 1.609852873477455e-7 * _k854 + 0.0013868999621022783 * _k851
-        - 3.9595442777388946e-8 * _k871;
-    let _k946 = _k12 * _k945;
-    let _k947 = 1.609852873477455e-7 * _k826 + 0.0013868999621022783 * _k827
-        - 3.9595442777388946e-8 * _k832 + 0.01169101578415 * _k867
-        + 0.0028754860404785 * _k873;
-    let _k948 = _k917 + _k919;
-    let _k949 = _k943 * _k827 - _k867 * _k908 + 1.609852873477455e-7 * _k851
-        + 8.590521094399053e-5 * _k854 - 0.0028754860404785 * _k916 + _k10 * _k932
-        - _k941 * _k9 - _k832 * _k947 + 2.0453744565e-6 * _k944 + _k892 * _k863
-        + 0.0002730308797879413 * _k871 - 0.03745 * _k948;
-    let _k950 = _k11 * _k949;
-    let _k951 = 0.0014853845 * _k893;
-    let _k952 = 0.0014853845 * _k825 + 0.01169101578415 * _k848 + 0.14853845 * _k860;
-    let _k953 = _k867 * _k952;
-    let _k954 = _k891 - 0.01169101578415 * _k824;
-    let _k955 = -(_k860 * _k954);
-    let _k956 = tau_FL_HAA
-        - (_k922 + _k923 + _k927 + _k929 + _k946 + _k950 + _k951 + _k953 + _k955);
-    let _k957 = -(-(_k629 * _k888) - _k889 * _k250 - _k890 * _k115) + _k956;
-    let _k958 = base_wz * _k122 - base_wy * _k121;
-    let _k959 = base_wx + u_HR_HAA;
-    let _k960 = -(_k130 * _k958) + _k959 * _k131;
-    let _k961 = 0.0875 * base_wx;
-    let _k962 = -(0.1946 * base_wy);
-    let _k963 = base_vz - (_k961 + _k962);
-    let _k964 = _k963 * _k122;
-    let _k965 = base_vy - 0.1946 * base_wz;
-    let _k966 = -(_k965 * _k121);
-    let _k967 = _k964 - 0.014 * _k959 + _k966;
-    let _k968 = _k967 * _k131;
-    let _k969 = 0.0875 * base_wz;
-    let _k970 = base_vx + 0.014 * _k958 + _k969;
-    let _k971 = _k970 * _k130;
-    let _k972 = -(0.03745 * _k960) + _k968 + _k971;
-    let _k973 = -(_k139 * _k972);
-    let _k974 = base_wy * _k122;
-    let _k975 = base_wz * _k121;
-    let _k976 = u_HR_HFE + u_HR_KFE + _k974 + _k975;
-    let _k977 = u_HR_HFE + _k974 + _k975;
-    let _k978 = _k131 * _k958 + _k959 * _k130;
-    let _k979 = _k970 * _k131;
-    let _k980 = -(_k967 * _k130);
-    let _k981 = -(0.16 * _k977 - 0.03745 * _k978) + _k979 + _k980;
-    let _k982 = _k140 * _k981;
-    let _k983 = _k978 * _k140 + _k139 * _k960;
-    let _k984 = _k973 - 0.16 * _k976 + _k982 + 0.008 * _k983;
-    let _k985 = _k974 + _k975;
-    let _k986 = u_HR_HAA * _k985;
-    let _k987 = _k130 * _k986;
-    let _k988 = -(u_HR_HFE * _k978) + _k987;
-    let _k989 = _k131 * _k986;
-    let _k990 = u_HR_HFE * _k960 - _k989;
-    let _k991 = -(u_HR_KFE * _k983) + _k988 * _k140 - _k139 * _k990;
-    let _k992 = _k979 + _k980;
-    let _k993 = u_HR_HFE * _k992;
-    let _k994 = _k963 * _k121;
-    let _k995 = _k965 * _k122;
-    let _k996 = _k994 + _k995;
-    let _k997 = u_HR_HAA * _k996;
-    let _k998 = -(0.03745 * _k988);
-    let _k999 = -(0.014 * _k987) + _k993 - _k131 * _k997 + _k998;
-    let _k1000 = _k973 + _k982;
-    let _k1001 = u_HR_KFE * _k1000;
-    let _k1002 = 0.16 * _k960;
-    let _k1003 = _k140 * _k960 - _k139 * _k978;
-    let _k1004 = _k1002 + 0.16 * _k1003 + _k994 + _k995;
-    let _k1005 = u_HR_HAA * _k958;
-    let _k1006 = -(0.16 * _k1005 - 0.03745 * _k990);
-    let _k1007 = _k968 + _k971;
-    let _k1008 = -(u_HR_HFE * _k1007);
-    let _k1009 = -(0.014 * _k989) + _k1006 + _k1008 + _k130 * _k997;
-    let _k1010 = -(_k984 * _k976) - 0.008 * _k991 + _k140 * _k999 + _k1001
-        + _k1004 * _k1003 + _k139 * _k1009;
-    let _k1011 = _k964 + _k966;
-    let _k1012 = u_HR_HAA * _k1011;
-    let _k1013 = _k139 * _k981;
-    let _k1014 = _k140 * _k972;
-    let _k1015 = _k1013 - 0.008 * _k1003 + _k1014;
-    let _k1016 = 0.16 * _k988;
-    let _k1017 = _k1012 - _k1015 * _k1003 + _k1016 + 0.16 * _k991 + _k984 * _k983;
-    let _k1018 = u_HR_KFE * _k1003 + _k139 * _k988 + _k140 * _k990;
-    let _k1019 = _k1013 + _k1014;
-    let _k1020 = -(u_HR_KFE * _k1019);
-    let _k1021 = -(0.16 * _k1005) + _k1015 * _k976 + 0.008 * _k1018 + _k1020
-        - _k1004 * _k983 + _k140 * _k1009 - _k139 * _k999;
-    let _k1022 = _k1010 * _k153 + _k1017 * _k123
-        + _k1021 * (_k152 * _k140 - _k139 * _k150);
-    let _k1023 = _k1017 * _k159 + _k1021 * (-(_k139 * _k163) + _k140 * _k168)
-        + _k169 * _k1010;
-    let _k1024 = _k1021 * (_k140 * _k141 - _k139 * _k135) + _k142 * _k1010
-        + _k1017 * _k127;
-    let _k1025 = -(_k1022 * _k230) + _k1023 * _k229 + _k1024 * _k228;
-    let _k1026 = _k1024 * _k224 + _k226 * _k1023 - _k225 * _k1022;
-    let _k1027 = -(_k1024 * _k195) + _k199 * _k1022 - _k189 * _k1023;
-    let _k1028 = 9.81 * _k132 - _k997 - 19.62 * _k133;
-    let _k1029 = -(0.0014853845 * _k1028);
-    let _k1030 = -(0.014 * _k986) + _k895;
-    let _k1031 = _k130 * _k1030;
-    let _k1032 = _k131 * _k1028;
-    let _k1033 = _k1031 + _k993 + _k1032 + _k998;
-    let _k1034 = -(_k130 * _k1028);
-    let _k1035 = _k131 * _k1030;
-    let _k1036 = _k1006 + _k1034 + _k1008 + _k1035;
-    let _k1037 = _k140 * _k1033 + _k139 * _k1036 + _k1001;
-    let _k1038 = _k1002 + _k994 + _k995;
-    let _k1039 = 0.03763607 * _k1038 + 0.0038482516772413 * _k1003;
-    let _k1040 = 0.0002972952667644 * _k1000 - 3.3497340042275575e-5 * _k976
-        + 5.03848448754259e-6 * _k983;
-    let _k1041 = 9.81 * _k126;
-    let _k1042 = 19.62 * _k125;
-    let _k1043 = _k1012 + _k1041 + _k1016 + _k1042;
-    let _k1044 = -(3.3497340042275575e-5 * _k983) - 0.0038482516772413 * _k1000
-        + 0.0005426192213171667 * _k976;
-    let _k1045 = -(0.0002972952667644 * _k1003) + 0.03763607 * _k1019;
-    let _k1046 = -(0.0002972952667644 * _k1037) - _k1019 * _k1039 + _k976 * _k1040
-        + 0.0005446477058047093 * _k991 + 0.0038482516772413 * _k1043 - _k1044 * _k983
-        + _k1038 * _k1045;
-    let _k1047 = -(0.0002972952667644 * _k1019) + 0.0005446477058047093 * _k1003
-        + 0.0038482516772413 * _k1038;
-    let _k1048 = -(_k139 * _k1033) + _k1020 + _k140 * _k1036;
-    let _k1049 = 0.0002972952667644 * _k983 + 0.03763607 * _k1000
-        - 0.0038482516772413 * _k976;
-    let _k1050 = _k1000 * _k1039 + 5.03848448754259e-6 * _k1018 + _k1003 * _k1044
-        - _k1047 * _k976 - 3.3497340042275575e-5 * _k1005 + 0.0002972952667644 * _k1048
-        - _k1038 * _k1049;
-    let _k1051 = -(0.0002730308797879413 * _k978) + 2.0453744565e-6 * _k1007
-        - 3.9595442777388946e-8 * _k960 - 0.01169101578415 * _k992
-        + 0.0013320948074879001 * _k977;
-    let _k1052 = 0.0028754860404785 * _k978 + 0.14853845 * _k992
-        - 0.01169101578415 * _k977;
-    let _k1053 = -(0.0002972952667644 * _k991) + _k1003 * _k1039 - _k976 * _k1049
-        + 0.03763607 * _k1037;
-    let _k1054 = _k139 * _k1053;
-    let _k1055 = _k976 * _k1045 + 0.0002972952667644 * _k1018
-        - 0.0038482516772413 * _k1005 - _k1039 * _k983 + 0.03763607 * _k1048;
-    let _k1056 = _k1055 * _k140;
-    let _k1057 = _k1054 + _k1056;
-    let _k1058 = 0.14853845 * _k996;
-    let _k1059 = _k1058 + 0.01169101578415 * _k960 - 2.0453744565e-6 * _k978;
-    let _k1060 = 0.01169101578415 * _k996;
-    let _k1061 = -(1.609852873477455e-7 * _k978) + _k1060 + 0.0013868999621022783 * _k960
-        - 0.0028754860404785 * _k1007 - 3.9595442777388946e-8 * _k977;
-    let _k1062 = _k1012 + _k1041 + _k1042;
-    let _k1063 = _k1034 + _k1008 + _k1035;
-    let _k1064 = -(_k139 * _k1046) + _k1050 * _k140 + _k1051 * _k960
-        - 1.609852873477455e-7 * _k988 - 0.0002730308797879413 * _k1005 - _k1052 * _k996
-        + 0.03745 * _k1057 + _k992 * _k1059 - _k977 * _k1061 - 2.0453744565e-6 * _k1062
-        + 8.590521094399053e-5 * _k990 + 0.0028754860404785 * _k1063;
-    let _k1065 = _k1064 * _k130;
-    let _k1066 = -(0.0014853845 * _k959) + 0.14853845 * _k1011
-        - 0.01169101578415 * _k985;
-    let _k1067 = _k996 * _k1066;
-    let _k1068 = 0.01169101578415 * _k958 + _k1058;
-    let _k1069 = -(_k1011 * _k1068);
-    let _k1070 = _k1031 + _k993 + _k1032;
-    let _k1071 = -(_k139 * _k1055);
-    let _k1072 = _k1053 * _k140;
-    let _k1073 = 0.14853845 * _k1070 + _k1059 * _k960 - 0.0028754860404785 * _k988
-        + _k1071 - _k1052 * _k977 + _k1072 + 2.0453744565e-6 * _k1005;
-    let _k1074 = _k1073 * _k131;
-    let _k1075 = 0.14853845 * _k1007 + 2.0453744565e-6 * _k977
-        - 0.0028754860404785 * _k960;
-    let _k1076 = -(0.01169101578415 * _k1005);
-    let _k1077 = _k1075 * _k977 + 0.0028754860404785 * _k990 + _k1076
-        + 0.14853845 * _k1063 - _k978 * _k1059 + _k1054 + _k1056;
-    let _k1078 = -(_k130 * _k1077);
-    let _k1079 = -(0.014 * (_k1074 + _k1078));
-    let _k1080 = 0.001332094779323094 * _k985 - 0.01169101578415 * _k1011
-        + 7.02001578415e-5 * _k959;
-    let _k1081 = -(_k958 * _k1080);
-    let _k1082 = base_vx + _k969;
-    let _k1083 = 0.0014853845 * _k1082;
-    let _k1084 = 0.001346088624323094 * _k958 + _k1083 + _k1060;
-    let _k1085 = _k985 * _k1084;
-    let _k1086 = 0.01169101578415 * _k1062;
-    let _k1087 = -(0.0002730308797879413 * _k977) + 0.0028754860404785 * _k992
-        - 1.609852873477455e-7 * _k960 - 2.0453744565e-6 * _k996
-        + 8.590521094399053e-5 * _k978;
-    let _k1088 = _k983 * _k1049;
-    let _k1089 = 0.03763607 * _k1043;
-    let _k1090 = 0.0038482516772413 * _k991;
-    let _k1091 = -(_k1003 * _k1045);
-    let _k1092 = _k140 * _k1046 + _k1086 - 0.0028754860404785 * _k1070
-        - 0.03745 * (_k1071 + _k1072) + _k1075 * _k996 - _k1059 * _k1007
-        - 3.9595442777388946e-8 * _k1005 - _k1051 * _k978 + _k1087 * _k977
-        + _k139 * _k1050 + 0.0013868999621022783 * _k988
-        + 0.16 * (_k1088 + _k1089 + _k1090 + _k1091) - 1.609852873477455e-7 * _k990;
-    let _k1093 = _k131 * _k1092;
-    let _k1094 = 7.02001578415e-5 * _k1005;
-    let _k1095 = tau_HR_HAA
-        - (_k1029 + _k1065 + _k1067 + _k1069 + _k1079 + _k1081 + _k1085 + _k1093
-            + _k1094);
-    let _k1096 = -(-(_k483 * _k1025) - _k441 * _k1026 - _k235 * _k1027) + _k1095;
-    let _k1097 = base_wx + u_HL_HAA;
-    let _k1098 = base_wz * _k259 - base_wy * _k258;
-    let _k1099 = _k1097 * _k267 + _k268 * _k1098;
-    let _k1100 = base_vx + _k829 - 0.014 * _k1098;
-    let _k1101 = _k1100 * _k267;
-    let _k1102 = base_vz - (_k835 + _k962);
-    let _k1103 = _k1102 * _k259;
-    let _k1104 = -(_k965 * _k258);
-    let _k1105 = _k1103 + _k1104 + 0.014 * _k1097;
-    let _k1106 = _k268 * _k1105;
-    let _k1107 = _k1101 + _k1106;
-    let _k1108 = -(_k1098 * _k267) + _k268 * _k1097;
-    let _k1109 = base_wy * _k259;
-    let _k1110 = base_wz * _k258;
-    let _k1111 = u_HL_HFE + _k1109 + _k1110;
-    let _k1112 = _k965 * _k259;
-    let _k1113 = _k1102 * _k258;
-    let _k1114 = _k1112 + _k1113;
-    let _k1115 = 0.01169101578415 * _k1114;
-    let _k1116 = 1.609852873477455e-7 * _k1099 + 0.0028754860404785 * _k1107
-        + 0.0013868999621022783 * _k1108 - 3.9595442777388946e-8 * _k1111 + _k1115;
-    let _k1117 = _k1099 * _k1116;
-    let _k1118 = _k1109 + _k1110;
-    let _k1119 = u_HL_HAA * _k1118;
-    let _k1120 = _k1119 * _k267;
-    let _k1121 = _k1120 - u_HL_HFE * _k1099;
-    let _k1122 = _k268 * _k1119;
-    let _k1123 = -_k1122 + u_HL_HFE * _k1108;
-    let _k1124 = _k271 * _k1108 - _k1099 * _k270;
-    let _k1125 = _k1121 * _k270 + _k271 * _k1123 + u_HL_KFE * _k1124;
-    let _k1126 = _k1108 * _k270 + _k1099 * _k271;
-    let _k1127 = 0.16 * _k1108;
-    let _k1128 = _k1112 + _k1127 + _k1113;
-    let _k1129 = 0.03763607 * _k1128 + 0.0038482516772413 * _k1124;
-    let _k1130 = u_HL_HAA * _k1098;
-    let _k1131 = -(_k1105 * _k267);
-    let _k1132 = _k268 * _k1100;
-    let _k1133 = _k1131 + _k1132 - (0.16 * _k1111 + 0.03745 * _k1099);
-    let _k1134 = _k270 * _k1133;
-    let _k1135 = _k1101 + 0.03745 * _k1108 + _k1106;
-    let _k1136 = _k271 * _k1135;
-    let _k1137 = _k1134 + _k1136;
-    let _k1138 = 0.03763607 * _k1137 + 0.0002972952667644 * _k1124;
-    let _k1139 = u_HL_KFE + u_HL_HFE + _k1109 + _k1110;
-    let _k1140 = -(u_HL_KFE * _k1137);
-    let _k1141 = 0.014 * _k1119 + _k895;
-    let _k1142 = _k268 * _k1141;
-    let _k1143 = u_HL_HAA * _k1114;
-    let _k1144 = -_k1143 + 9.81 * _k264 - 19.62 * _k265;
-    let _k1145 = -(_k1144 * _k267);
-    let _k1146 = -(0.03745 * _k1123 + 0.16 * _k1130);
-    let _k1147 = -(u_HL_HFE * _k1107);
-    let _k1148 = _k1142 + _k1145 + _k1146 + _k1147;
-    let _k1149 = _k1131 + _k1132;
-    let _k1150 = u_HL_HFE * _k1149;
-    let _k1151 = _k1141 * _k267;
-    let _k1152 = 0.03745 * _k1121;
-    let _k1153 = _k268 * _k1144;
-    let _k1154 = _k1150 + _k1151 + _k1152 + _k1153;
-    let _k1155 = _k1140 + _k271 * _k1148 - _k1154 * _k270;
-    let _k1156 = -(0.0002972952667644 * _k1125) - _k1126 * _k1129
-        - 0.0038482516772413 * _k1130 + _k1138 * _k1139 + 0.03763607 * _k1155;
-    let _k1157 = _k1156 * _k271;
-    let _k1158 = -(_k270 * _k1135);
-    let _k1159 = _k271 * _k1133;
-    let _k1160 = _k1158 + _k1159;
-    let _k1161 = u_HL_KFE * _k1160;
-    let _k1162 = _k1148 * _k270 + _k1154 * _k271 + _k1161;
-    let _k1163 = -(_k270 * _k1123) - u_HL_KFE * _k1126 + _k1121 * _k271;
-    let _k1164 = -(0.0002972952667644 * _k1126) + 0.03763607 * _k1160
-        - 0.0038482516772413 * _k1139;
-    let _k1165 = 0.03763607 * _k1162 + _k1124 * _k1129 + 0.0002972952667644 * _k1163
-        - _k1164 * _k1139;
-    let _k1166 = _k1165 * _k270;
-    let _k1167 = _k1157 + _k1166;
-    let _k1168 = -(0.16 * _k1167);
-    let _k1169 = _k1150 + _k1151 + _k1153;
-    let _k1170 = -(2.0453744565e-6 * _k1169);
-    let _k1171 = 3.3497340042275575e-5 * _k1125;
-    let _k1172 = 0.0005446477058047093 * _k1124 + 0.0038482516772413 * _k1128
-        + 0.0002972952667644 * _k1137;
-    let _k1173 = _k1172 * _k1126;
-    let _k1174 = _k1142 + _k1145 + _k1147;
-    let _k1175 = -(0.01169101578415 * _k1174);
-    let _k1176 = -(0.0038482516772413 * _k1155);
-    let _k1177 = -(_k1138 * _k1160);
-    let _k1178 = 0.0002730308797879413 * _k1123;
-    let _k1179 = 0.0005426192213171667 * _k1130;
-    let _k1180 = _k1164 * _k1137;
-    let _k1181 = 1.609852873477455e-7 * _k1108 + 2.0453744565e-6 * _k1114
-        + 8.590521094399053e-5 * _k1099 + 0.0002730308797879413 * _k1111
-        - 0.0028754860404785 * _k1149;
-    let _k1182 = -(_k1108 * _k1181);
-    let _k1183 = -(0.01169101578415 * _k1111) - 0.0028754860404785 * _k1099
-        + 0.14853845 * _k1149;
-    let _k1184 = _k1183 * _k1107;
-    let _k1185 = -(2.0453744565e-6 * _k1111) + 0.14853845 * _k1107
-        + 0.0028754860404785 * _k1108;
-    let _k1186 = -(_k1185 * _k1149);
-    let _k1187 = 0.0013320948074879001 * _k1130;
-    let _k1188 = -(3.9595442777388946e-8 * _k1121);
-    let _k1189 = 3.3497340042275575e-5 * _k1139 - 0.0002972952667644 * _k1160
-        + 5.03848448754259e-6 * _k1126;
-    let _k1190 = -(_k1124 * _k1189);
-    let _k1191 = tau_HL_HFE
-        - ((_k1117 + _k1168 + _k1170 + _k1171 + _k1173 + _k1175 + _k1176 + _k1177
-            + _k1178 + _k1179 + _k1180 + _k1182 + _k1184 + _k1186 + _k1187 + _k1188)
-            + (_k1190));
-    let _k1192 = 0.014 * _k1120 + _k1150 - _k268 * _k1143 + _k1152;
-    let _k1193 = -(0.16 * _k1139) + _k1158 + _k1159 - 0.008 * _k1126;
-    let _k1194 = _k1143 * _k267 + 0.014 * _k1122 + _k1146 + _k1147;
-    let _k1195 = _k1112 + _k1127 + 0.16 * _k1124 + _k1113;
-    let _k1196 = _k1192 * _k271 - _k1193 * _k1139 + _k1194 * _k270 + _k1161
-        + _k1195 * _k1124 + 0.008 * _k1163;
-    let _k1197 = _k1134 + _k1136 + 0.008 * _k1124;
-    let _k1198 = -(_k1192 * _k270) + _k1139 * _k1197 + _k271 * _k1194 + _k1140
-        - _k1195 * _k1126 - 0.16 * _k1130 - 0.008 * _k1125;
-    let _k1199 = _k1103 + _k1104;
-    let _k1200 = u_HL_HAA * _k1199;
-    let _k1201 = 0.16 * _k1121;
-    let _k1202 = -(_k1124 * _k1197) + _k1200 + _k1126 * _k1193 + _k1201 + 0.16 * _k1163;
-    let _k1203 = _k1196 * _k296 + _k1198 * (-(_k295 * _k270) + _k294 * _k271)
-        + _k291 * _k1202;
-    let _k1204 = _k1198 * (-(_k272 * _k270) + _k269 * _k271) + _k1202 * _k262
-        + _k1196 * _k273;
-    let _k1205 = _k1198 * (_k286 * _k271 - _k280 * _k270) + _k1196 * _k287
-        + _k1202 * _k282;
-    let _k1206 = -(_k365 * _k1203) + _k1204 * _k366 + _k367 * _k1205;
-    let _k1207 = _k324 * _k1204 - _k1203 * _k323 + _k1205 * _k328;
-    let _k1208 = -(_k362 * _k1205) - _k363 * _k1204 + _k1203 * _k361;
-    let _k1209 = _k1191 - (-(_k444 * _k1206) - _k360 * _k1207 - _k443 * _k1208);
-    let _k1210 = _k1019 * _k1049;
-    let _k1211 = -(0.0038482516772413 * _k1048);
-    let _k1212 = -(_k1087 * _k960);
-    let _k1213 = _k1047 * _k983;
-    let _k1214 = _k978 * _k1061;
-    let _k1215 = -(0.16 * _k1057);
-    let _k1216 = -(3.9595442777388946e-8 * _k988);
-    let _k1217 = -(_k1000 * _k1045);
-    let _k1218 = _k1052 * _k1007;
-    let _k1219 = -(0.0002730308797879413 * _k990);
-    let _k1220 = 0.0005426192213171667 * _k1005;
-    let _k1221 = -(_k992 * _k1075);
-    let _k1222 = -(3.3497340042275575e-5 * _k1018);
-    let _k1223 = -(0.01169101578415 * _k1063);
-    let _k1224 = -(_k1003 * _k1040);
-    let _k1225 = 0.0013320948074879001 * _k1005;
-    let _k1226 = 2.0453744565e-6 * _k1070;
-    let _k1227 = tau_HR_HFE
-        - ((_k1210 + _k1211 + _k1212 + _k1213 + _k1214 + _k1215 + _k1216 + _k1217
-            + _k1218 + _k1219 + _k1220 + _k1221 + _k1222 + _k1223 + _k1224 + _k1225)
-            + (_k1226));
-    let _k1228 = _k1227 - (-(_k1026 * _k223) - _k1025 * _k235 - _k204 * _k1027);
-    let _k1229 = base_vz - (_k961 + _k836);
-    let _k1230 = _k1229 * _k388;
-    let _k1231 = _k389 * _k833;
-    let _k1232 = _k1230 + _k1231;
-    let _k1233 = 9.81 * _k389 * _k20 - 19.62 * _k16 * _k388 - u_FR_HAA * _k1232;
-    let _k1234 = -(_k390 * _k1233);
-    let _k1235 = -(_k833 * _k388);
-    let _k1236 = base_wx + u_FR_HAA;
-    let _k1237 = _k1229 * _k389;
-    let _k1238 = _k1235 - 0.014 * _k1236 + _k1237;
-    let _k1239 = _k1238 * _k391;
-    let _k1240 = base_wz * _k389 - base_wy * _k388;
-    let _k1241 = base_vx + 0.014 * _k1240 + _k969;
-    let _k1242 = _k390 * _k1241;
-    let _k1243 = _k1239 + _k1242;
-    let _k1244 = -(u_FR_HFE * _k1243);
-    let _k1245 = base_wy * _k389;
-    let _k1246 = base_wz * _k388;
-    let _k1247 = _k1245 + _k1246;
-    let _k1248 = u_FR_HAA * _k1247;
-    let _k1249 = _k391 * _k1236 - _k1240 * _k390;
-    let _k1250 = -(_k391 * _k1248) + u_FR_HFE * _k1249;
-    let _k1251 = u_FR_HAA * _k1240;
-    let _k1252 = _k895 - 0.014 * _k1248;
-    let _k1253 = _k391 * _k1252;
-    let _k1254 = _k1234 + _k1244 - (-(0.03745 * _k1250) + 0.16 * _k1251) + _k1253;
-    let _k1255 = _k1239 + _k1242 - 0.03745 * _k1249;
-    let _k1256 = -(_k390 * _k1238);
-    let _k1257 = u_FR_HFE + _k1245 + _k1246;
-    let _k1258 = _k390 * _k1236 + _k1240 * _k391;
-    let _k1259 = _k391 * _k1241;
-    let _k1260 = _k1256 - (0.16 * _k1257 - 0.03745 * _k1258) + _k1259;
-    let _k1261 = _k1255 * _k393 + _k1260 * _k392;
-    let _k1262 = _k1256 + _k1259;
-    let _k1263 = u_FR_HFE * _k1262;
-    let _k1264 = _k390 * _k1252;
-    let _k1265 = _k390 * _k1248 - u_FR_HFE * _k1258;
-    let _k1266 = _k391 * _k1233;
-    let _k1267 = _k1263 + _k1264 - 0.03745 * _k1265 + _k1266;
-    let _k1268 = _k1254 * _k393 - u_FR_KFE * _k1261 - _k392 * _k1267;
-    let _k1269 = -(0.0038482516772413 * _k1268);
-    let _k1270 = 0.0005426192213171667 * _k1251;
-    let _k1271 = _k1249 * _k392 + _k1258 * _k393;
-    let _k1272 = u_FR_HFE + u_FR_KFE + _k1245 + _k1246;
-    let _k1273 = -(_k392 * _k1255) + _k1260 * _k393;
-    let _k1274 = 0.0002972952667644 * _k1271 - 0.0038482516772413 * _k1272
-        + 0.03763607 * _k1273;
-    let _k1275 = _k1274 * _k1261;
-    let _k1276 = _k1249 * _k393 - _k392 * _k1258;
-    let _k1277 = _k1230 + _k1231 + 0.16 * _k1249;
-    let _k1278 = -(0.0002972952667644 * _k1261) + 0.0005446477058047093 * _k1276
-        + 0.0038482516772413 * _k1277;
-    let _k1279 = _k1271 * _k1278;
-    let _k1280 = _k1250 * _k393 + _k392 * _k1265 + u_FR_KFE * _k1276;
-    let _k1281 = -(3.3497340042275575e-5 * _k1280);
-    let _k1282 = -(3.3497340042275575e-5 * _k1272) + 5.03848448754259e-6 * _k1271
-        + 0.0002972952667644 * _k1273;
-    let _k1283 = -(_k1276 * _k1282);
-    let _k1284 = 0.03763607 * _k1261 - 0.0002972952667644 * _k1276;
-    let _k1285 = -(_k1284 * _k1273);
-    let _k1286 = tau_FR_KFE
-        - (_k1269 + _k1270 + _k1275 + _k1279 + _k1281 + _k1283 + _k1285);
-    let _k1287 = -(0.0028754860404785 * _k1243) + 0.0013868999621022783 * _k1249
-        - 3.9595442777388946e-8 * _k1257 + 0.01169101578415 * _k1232
-        - 1.609852873477455e-7 * _k1258;
-    let _k1288 = _k1258 * _k1287;
-    let _k1289 = 0.0013320948074879001 * _k1251;
-    let _k1290 = -(0.01169101578415 * _k1257) + 0.0028754860404785 * _k1258
-        + 0.14853845 * _k1262;
-    let _k1291 = _k1290 * _k1243;
-    let _k1292 = 0.14853845 * _k1243 - 0.0028754860404785 * _k1249
-        + 2.0453744565e-6 * _k1257;
-    let _k1293 = -(_k1262 * _k1292);
-    let _k1294 = _k1263 + _k1264 + _k1266;
-    let _k1295 = 2.0453744565e-6 * _k1294;
-    let _k1296 = -(3.9595442777388946e-8 * _k1265);
-    let _k1297 = 8.590521094399053e-5 * _k1258 - 2.0453744565e-6 * _k1232
-        + 0.0028754860404785 * _k1262 - 0.0002730308797879413 * _k1257
-        - 1.609852873477455e-7 * _k1249;
-    let _k1298 = -(_k1249 * _k1297);
-    let _k1299 = -(0.0002730308797879413 * _k1250);
-    let _k1300 = -(_k1250 * _k392) + _k393 * _k1265 - u_FR_KFE * _k1271;
-    let _k1301 = 0.03763607 * _k1277 + 0.0038482516772413 * _k1276;
-    let _k1302 = _k1267 * _k393 + u_FR_KFE * _k1273 + _k1254 * _k392;
-    let _k1303 = -(0.0002972952667644 * _k1300) + _k1301 * _k1276 - _k1274 * _k1272
-        + 0.03763607 * _k1302;
-    let _k1304 = _k392 * _k1303;
-    let _k1305 = 0.0002972952667644 * _k1280 + _k1284 * _k1272 + 0.03763607 * _k1268
-        - 0.0038482516772413 * _k1251 - _k1271 * _k1301;
-    let _k1306 = _k393 * _k1305;
-    let _k1307 = _k1304 + _k1306;
-    let _k1308 = -(0.16 * _k1307);
-    let _k1309 = _k1234 + _k1244 + _k1253;
-    let _k1310 = -(0.01169101578415 * _k1309);
-    let _k1311 = -((_k1269 + _k1288 + _k1270 + _k1275 + _k1279 + _k1289 + _k1291 + _k1281
-        + _k1293 + _k1283 + _k1285 + _k1295 + _k1296 + _k1298 + _k1299 + _k1308)
-        + (_k1310));
-    let _k1312 = tau_FR_HFE - _k428 * _k1286 + _k1311;
-    let _k1313 = -(0.01169101578415 * _k1118) + 0.0014853845 * _k1097
-        + 0.14853845 * _k1199;
-    let _k1314 = _k1313 * _k1114;
-    let _k1315 = 0.001332094779323094 * _k1118 - 7.02001578415e-5 * _k1097
-        - 0.01169101578415 * _k1199;
-    let _k1316 = -(_k1315 * _k1098);
-    let _k1317 = -(7.02001578415e-5 * _k1130);
-    let _k1318 = 0.001346088624323094 * _k1098 + _k925 + _k1115;
-    let _k1319 = _k1118 * _k1318;
-    let _k1320 = 0.0002730308797879413 * _k1099 - 2.0453744565e-6 * _k1107
-        - 0.01169101578415 * _k1149 + 0.0013320948074879001 * _k1111
-        - 3.9595442777388946e-8 * _k1108;
-    let _k1321 = 0.14853845 * _k1114;
-    let _k1322 = 0.01169101578415 * _k1108 + 2.0453744565e-6 * _k1099 + _k1321;
-    let _k1323 = -(0.0038482516772413 * _k1160) + 0.0005426192213171667 * _k1139
-        + 3.3497340042275575e-5 * _k1126;
-    let _k1324 = 3.3497340042275575e-5 * _k1130 + _k1129 * _k1160 - _k1164 * _k1128
-        + 5.03848448754259e-6 * _k1125 - _k1172 * _k1139 - 0.0002972952667644 * _k1155
-        + _k1124 * _k1323;
-    let _k1325 = 19.62 * _k261;
-    let _k1326 = 9.81 * _k260;
-    let _k1327 = _k1200 + _k1201 + _k1325 + _k1326;
-    let _k1328 = _k1139 * _k1189 + _k1138 * _k1128 - _k1126 * _k1323
-        + 0.0002972952667644 * _k1162 + 0.0005446477058047093 * _k1163
-        + 0.0038482516772413 * _k1327 - _k1137 * _k1129;
-    let _k1329 = _k1200 + _k1325 + _k1326;
-    let _k1330 = _k1108 * _k1320 + _k1322 * _k1149 + _k1324 * _k271
-        - 0.0028754860404785 * _k1174 - _k1183 * _k1114 - 0.03745 * _k1167
-        - _k1328 * _k270 + 8.590521094399053e-5 * _k1123 - _k1111 * _k1116
-        + 2.0453744565e-6 * _k1329 + 0.0002730308797879413 * _k1130
-        + 1.609852873477455e-7 * _k1121;
-    let _k1331 = _k1330 * _k267;
-    let _k1332 = _k1321 + 0.01169101578415 * _k1098;
-    let _k1333 = -(_k1199 * _k1332);
-    let _k1334 = -(0.01169101578415 * _k1130);
-    let _k1335 = -(0.0028754860404785 * _k1123) + _k1157 + _k1166 + 0.14853845 * _k1174
-        - _k1322 * _k1099 + _k1111 * _k1185 + _k1334;
-    let _k1336 = -(_k267 * _k1335);
-    let _k1337 = -(_k1156 * _k270);
-    let _k1338 = _k1165 * _k271;
-    let _k1339 = 0.0028754860404785 * _k1121 + _k1322 * _k1108 - 2.0453744565e-6 * _k1130
-        + 0.14853845 * _k1169 + _k1337 + _k1338 - _k1111 * _k1183;
-    let _k1340 = _k268 * _k1339;
-    let _k1341 = 0.014 * (_k1336 + _k1340);
-    let _k1342 = 0.0014853845 * _k1144;
-    let _k1343 = 0.03763607 * _k1327;
-    let _k1344 = -(_k1138 * _k1124);
-    let _k1345 = _k1126 * _k1164;
-    let _k1346 = 0.0038482516772413 * _k1163;
-    let _k1347 = 0.01169101578415 * _k1329;
-    let _k1348 = 0.0028754860404785 * _k1169 + _k1185 * _k1114
-        + 0.0013868999621022783 * _k1121 - _k1322 * _k1107 + _k1328 * _k271
-        - 3.9595442777388946e-8 * _k1130 + 0.03745 * (_k1337 + _k1338)
-        + 1.609852873477455e-7 * _k1123 + 0.16 * (_k1343 + _k1344 + _k1345 + _k1346)
-        + _k1324 * _k270 + _k1347 - _k1099 * _k1320 + _k1111 * _k1181;
-    let _k1349 = _k268 * _k1348;
-    let _k1350 = tau_HL_HAA
-        - (_k1314 + _k1316 + _k1317 + _k1319 + _k1331 + _k1333 + _k1341 + _k1342
-            + _k1349);
-    let _k1351 = _k1350 - (-(_k1208 * _k360) - _k1207 * _k345 - _k375 * _k1206);
-    let _k1352 = tau_HL_KFE
-        - (_k1171 + _k1173 + _k1176 + _k1177 + _k1179 + _k1180 + _k1190);
-    let _k1353 = _k1352
-        - (-(_k375 * _k1207) - 0.0005426192213171667 * _k1206 - _k1208 * _k444);
-    let _k1354 = tau_HR_KFE
-        - (_k1210 + _k1211 + _k1213 + _k1217 + _k1220 + _k1222 + _k1224);
-    let _k1355 = -(-(_k441 * _k1025) - 0.0005426192213171667 * _k1026 - _k223 * _k1027)
-        + _k1354;
-    let _k1356 = 0.001346088624323094 * _k1240 + _k1083 - 0.01169101578415 * _k1232;
-    let _k1357 = _k1247 * _k1356;
-    let _k1358 = 0.14853845 * _k1329;
-    let _k1359 = 0.14853845 * _k924;
-    let _k1360 = -(0.0014853845 * _k1098) + _k1359;
-    let _k1361 = _k1358 + _k1358 + _k1343 + _k1344 + 2.0453744565e-6 * _k1123
-        + 0.01169101578415 * _k1121 + _k1345 - _k1185 * _k1108
-        - 0.01169101578415 * _k1119 - _k1097 * _k1313 + _k1183 * _k1099 + _k1360 * _k1098
-        + _k1346;
-    let _k1362 = _k1361 * _k258;
-    let _k1363 = _k1336 + _k1340 + 0.14853845 * _k1144 - _k1118 * _k1360 + _k1334
-        + _k1332 * _k1097;
-    let _k1364 = _k1363 * _k259;
-    let _k1365 = _k1362 + _k1364;
-    let _k1366 = -(_k392 * _k1305);
-    let _k1367 = _k393 * _k1303;
-    let _k1368 = 0.14853845 * _k1232;
-    let _k1369 = _k1368 - 2.0453744565e-6 * _k1258 + 0.01169101578415 * _k1249;
-    let _k1370 = 0.14853845 * _k1294 + 2.0453744565e-6 * _k1251 + _k1366 + _k1367
-        + _k1249 * _k1369 - 0.0028754860404785 * _k1265 - _k1257 * _k1290;
-    let _k1371 = _k391 * _k1370;
-    let _k1372 = 0.14853845 * _k1309 + _k1257 * _k1292 - 0.01169101578415 * _k1251
-        + _k1304 + 0.0028754860404785 * _k1250 + _k1306 - _k1258 * _k1369;
-    let _k1373 = -(_k390 * _k1372);
-    let _k1374 = -(0.014 * (_k1371 + _k1373));
-    let _k1375 = base_vy * base_vz;
-    let _k1376 = _k1235 + _k1237;
-    let _k1377 = _k1368 - 0.01169101578415 * _k1240;
-    let _k1378 = -(_k1376 * _k1377);
-    let _k1379 = 0.01169101578415 * _k1376 + 0.001332094779323094 * _k1247
-        - 0.0001636201578415 * _k1236;
-    let _k1380 = -(_k1240 * _k1379);
-    let _k1381 = base_wy * base_wz;
-    let _k1382 = -(3.9595442777388946e-8 * _k1249) + 2.0453744565e-6 * _k1243
-        + 0.0013320948074879001 * _k1257 - 0.01169101578415 * _k1262
-        - 0.0002730308797879413 * _k1258;
-    let _k1383 = 9.81 * _k388 * _k20;
-    let _k1384 = u_FR_HAA * _k1376;
-    let _k1385 = 19.62 * _k16 * _k389;
-    let _k1386 = _k1383 + _k1384 + _k1385 + 0.16 * _k1265;
-    let _k1387 = 0.0005426192213171667 * _k1272 - 0.0038482516772413 * _k1273
-        - 3.3497340042275575e-5 * _k1271;
-    let _k1388 = -(_k1261 * _k1301) + 0.0005446477058047093 * _k1300
-        - 0.0002972952667644 * _k1302 + 0.0038482516772413 * _k1386 + _k1277 * _k1284
-        + _k1272 * _k1282 - _k1387 * _k1271;
-    let _k1389 = _k1301 * _k1273 + 0.0002972952667644 * _k1268
-        + 5.03848448754259e-6 * _k1280 - _k1277 * _k1274 - 3.3497340042275575e-5 * _k1251
-        - _k1272 * _k1278 + _k1387 * _k1276;
-    let _k1390 = _k1274 * _k1271;
-    let _k1391 = 0.0038482516772413 * _k1300;
-    let _k1392 = -(_k1284 * _k1276);
-    let _k1393 = 0.03763607 * _k1386;
-    let _k1394 = _k1383 + _k1384 + _k1385;
-    let _k1395 = -(0.0028754860404785 * _k1294) - _k1382 * _k1258
-        - 1.609852873477455e-7 * _k1250 + _k1292 * _k1232
-        - 3.9595442777388946e-8 * _k1251 + _k393 * _k1388 + _k392 * _k1389
-        + 0.0013868999621022783 * _k1265 + 0.16 * (_k1390 + _k1391 + _k1392 + _k1393)
-        - 0.03745 * (_k1366 + _k1367) - _k1369 * _k1243 + _k1257 * _k1297
-        + 0.01169101578415 * _k1394;
-    let _k1396 = _k391 * _k1395;
-    let _k1397 = 0.01169101578415 * _k1247 + 0.14853845 * _k1376 - 0.0014853845 * _k1236;
-    let _k1398 = _k1397 * _k1232;
-    let _k1399 = 0.14853845 * _k1082;
-    let _k1400 = _k1399 + 0.0014853845 * _k958;
-    let _k1401 = 0.14853845 * _k1062;
-    let _k1402 = _k978 * _k1052 + _k1088 - 2.0453744565e-6 * _k990 + _k1400 * _k958
-        + _k1089 + _k1090 + _k1091 - 0.01169101578415 * _k986 - _k1075 * _k960
-        - _k959 * _k1066 + 0.01169101578415 * _k988 + _k1401 + _k1401;
-    let _k1403 = _k1402 * _k121;
-    let _k1404 = _k1076 + _k1074 - _k1400 * _k985 + 0.14853845 * _k1028 + _k1078
-        + _k959 * _k1068;
-    let _k1405 = _k122 * _k1404;
-    let _k1406 = _k1403 + _k1405;
-    let _k1407 = 0.03745 * _k1307 - _k392 * _k1388 + _k1262 * _k1369 + _k1389 * _k393
-        - 0.0002730308797879413 * _k1251 + 8.590521094399053e-5 * _k1250
-        - _k1257 * _k1287 - 2.0453744565e-6 * _k1394 + _k1249 * _k1382 - _k1232 * _k1290
-        - 1.609852873477455e-7 * _k1265 + 0.0028754860404785 * _k1309;
-    let _k1408 = _k390 * _k1407;
-    let _k1409 = -(0.0014853845 * _k824) + _k1359;
-    let _k1410 = 0.14853845 * _k944;
-    let _k1411 = -(_k825 * _k952) + _k933 + 0.01169101578415 * _k849 - _k918 * _k827
-        + _k934 + _k824 * _k1409 + 2.0453744565e-6 * _k854 + _k1410 + _k1410
-        + _k826 * _k908 + _k935 + 0.01169101578415 * _k851 + _k939;
-    let _k1412 = _k1411 * _k3;
-    let _k1413 = _k915 + 0.01169101578415 * _k871 + _k921 + _k825 * _k954
-        - _k848 * _k1409 + 0.14853845 * _k893;
-    let _k1414 = _k1413 * _k4;
-    let _k1415 = _k1412 + _k1414;
-    let _k1416 = -(0.0001636201578415 * _k1251);
-    let _k1417 = 0.14853845 * _k1394;
-    let _k1418 = _k1399 + 0.0014853845 * _k1240;
-    let _k1419 = _k1258 * _k1290 + 0.01169101578415 * _k1265 + _k1417 + _k1417
-        - _k1397 * _k1236 + 0.01169101578415 * _k1248 + _k1390 + _k1391 + _k1392
-        - _k1249 * _k1292 + _k1240 * _k1418 - 2.0453744565e-6 * _k1250 + _k1393;
-    let _k1420 = _k1419 * _k388;
-    let _k1421 = _k1371 + _k1373 - _k1418 * _k1247 + 0.14853845 * _k1233
-        + _k1236 * _k1377 + 0.01169101578415 * _k1251;
-    let _k1422 = _k389 * _k1421;
+    let _k713 = 2.0 * _k16 * _k324 + 2.0 * _k2 * _k328 - _k52 * _k323;
+    let _k714 = 2.0 * _k367 * _k2 + 2.0 * _k16 * _k366 - _k365 * _k52;
+    let _k715 = -(_k711 * _k561) - _k708 * _k501 + _k712 - _k566 * _k707 - _k507 * _k713
+        - _k714 * _k575 - _k563 * _k699 - _k701 * _k498 - _k571 * _k700 - _k503 * _k709;
+    let _k716 = -(_k714 * _k375) + _k505 - _k711 * _k360 - _k713 * _k345;
+    let _k717 = -(0.0005426192213171667 * _k714) - _k711 * _k444 - _k713 * _k375 - _k573;
+    let _k718 = -(_k708 * _k235) + _k564 - _k709 * _k441 - _k483 * _k707;
+    let _k719 = -_k500 - _k708 * _k204 - _k709 * _k223 - _k235 * _k707;
+    let _k720 = -(_k713 * _k360) - _k714 * _k444 - _k560 - _k711 * _k443;
+    let _k721 = _k583 * _k704 + _k602 + _k603 - _k588 * _k705;
+    let _k722 = _k593 * _k721;
+    let _k723 = -(_k701 * _k119) - _k115 * _k700 - _k699 * _k95 - _k497;
+    let _k724 = -(_k250 * _k700) - 0.0005426192213171667 * _k699 - _k701 * _k95 - _k562;
+    let _k725 = -(_k619 * _k702) - _k601 * _k706 - _k710 * _k458 + _k715 - _k716 * _k578
+        + _k598 * _k704 - _k717 * _k633 - _k718 * _k495 - _k719 * _k632 - _k454 * _k720
+        - _k610 * _k722 - _k723 * _k468 - _k724 * _k577;
+    let _k726 = _k104 + 0.0875 * _k459 + _k110 + _k114;
+    let _k727 = 2.0 * _k237 * _k13 - _k38 * _k238;
+    let _k728 = -(2.0 * _k237 * _k56) + _k240 * _k38;
+    let _k729 = 2.0 * _k56 * _k238 - 2.0 * _k240 * _k13;
+    let _k730 = -(_k97 * _k727) + _k728 * _k96 + _k729 * _k98;
+    let _k731 = _k727 * _k88 - _k728 * _k86 - _k729 * _k87;
+    let _k732 = -(_k727 * _k92) + _k91 * _k729 + _k90 * _k728;
+    let _k733 = _k726 - _k730 * _k115 - _k731 * _k119 - _k95 * _k732;
+    let _k734 = -(0.0875 * _k399);
+    let _k735 = _k580 - 0.0875 * _k417 + _k581 + _k582;
+    let _k736 = _k413 * _k735;
+    let _k737 = _k734 + _k579 - _k736 * _k415 + _k585 + _k586;
+    let _k738 = -(2.0 * _k325 * _k13) + 2.0 * _k278 * _k56;
+    let _k739 = -(_k278 * _k38) + 2.0 * _k13 * _k289;
+    let _k740 = _k325 * _k38 - 2.0 * _k56 * _k289;
+    let _k741 = _k738 * _k328 - _k739 * _k323 + _k324 * _k740;
+    let _k742 = 0.0001647932655248012 + 4.5093845e-5 + _k340 + _k344 + _k649;
+    let _k743 = -(_k365 * _k739) + _k738 * _k367 + _k740 * _k366;
+    let _k744 = _k739 * _k361 - _k363 * _k740 - _k738 * _k362;
+    let _k745 = -(_k741 * _k345) + _k742 - _k375 * _k743 - _k744 * _k360;
+    let _k746 = 0.0001647932655248012 + 4.5093845e-5 + _k590 + _k592 - _k736 * _k583
+        - _k588 * _k737 + _k652;
+    let _k747 = _k593 * _k746;
+    let _k748 = -(_k38 * _k193) + 2.0 * _k197 * _k13;
+    let _k749 = -(2.0 * _k191 * _k13) + 2.0 * _k56 * _k193;
+    let _k750 = -(2.0 * _k197 * _k56) + _k191 * _k38;
+    let _k751 = _k199 * _k748 - _k749 * _k189 - _k195 * _k750;
+    let _k752 = _k749 * _k229 - _k748 * _k230 + _k228 * _k750;
+    let _k753 = -(_k225 * _k748) + _k224 * _k750 + _k226 * _k749;
+    let _k754 = -(0.0875 * _k221) + _k232 + _k233 + _k234;
+    let _k755 = -(_k204 * _k751) - _k752 * _k235 - _k753 * _k223 + _k754;
+    let _k756 = _k245 + _k247 + 0.0875 * _k255 + _k249;
+    let _k757 = -(_k250 * _k730) + _k756 - _k731 * _k95 - 0.0005426192213171667 * _k732;
+    let _k758 = 0.0875 * _k634 + _k370 + _k372 + _k374;
+    let _k759 = -(_k744 * _k444) - 0.0005426192213171667 * _k743 - _k741 * _k375 + _k758;
+    let _k760 = _k438 - 0.0875 * _k432 + _k439 + _k440;
+    let _k761 = -(0.0005426192213171667 * _k753) - _k752 * _k441 + _k760 - _k751 * _k223;
+    let _k762 = 0.0001647932655248012 + 4.5093845e-5 + _k657 + _k478 + _k482;
+    let _k763 = -(_k752 * _k483) - _k751 * _k235 - _k441 * _k753 + _k762;
+    let _k764 = _k477 * _k131 - _k481 * _k130;
+    let _k765 = _k268 * _k339 - _k343 * _k267;
+    let _k766 = _k626 * _k12 - _k11 * _k628;
+    let _k767 = _k391 * _k591 - _k390 * _k589;
+    let _k768 = _k764 * _k122 + _k259 * _k765 - 0.1946 * _k514 + _k570 + _k766 * _k4
+        + 0.1946 * _k511 + 0.1946 * _k534 + _k609 + _k565 - 0.1946 * _k542
+        + _k767 * _k389 + _k506;
+    let _k769 = -(_k752 * _k566) - _k563 * _k732 - _k571 * _k730 - _k731 * _k498
+        - _k744 * _k561 - _k507 * _k741 + _k768 - _k503 * _k753 - _k751 * _k501
+        - _k575 * _k743;
+    let _k770 = 0.0001647932655248012 + 4.5093845e-5 + _k627 + _k629 + _k655;
+    let _k771 = _k770 - _k630 * _k730 - _k731 * _k115 - _k250 * _k732;
+    let _k772 = 0.0875 * _k448 + _k351 + _k355 + _k359;
+    let _k773 = -(_k741 * _k360) - _k743 * _k444 - _k744 * _k443 + _k772;
+    let _k774 = -(_k733 * _k468) - _k642 * _k737 - _k578 * _k745 - _k747 * _k610
+        - _k632 * _k755 - _k577 * _k757 - _k633 * _k759 - _k761 * _k458 - _k599 * _k735
+        - _k495 * _k763 + _k769 - _k619 * _k771 - _k773 * _k454;
+    let _k775 = -(_k676 * _k754) - _k93 * _k756 - _k726 * _k89 - _k672 * _k742
+        - _k670 * _k758 - _k770 * _k99 - _k671 * _k772 - _k760 * _k677 - _k675 * _k762;
+    let _k776 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k651 + _k612 + _k623 + _k487 - _k764 * _k121
+        + _k489 - 0.0875 * _k654 + _k380 - _k258 * _k765 + _k617 + 0.0875 * _k658
+        + _k624) + (-(_k766 * _k3) - 0.0875 * _k648 + _k385 - _k767 * _k388);
+    let _k777 = -(_k752 * _k493) + _k776 - _k751 * _k222 - _k625 * _k730 - _k256 * _k732
+        - _k741 * _k386 - _k744 * _k449 - _k743 * _k635 - _k437 * _k753 - _k463 * _k731;
+    let _k778 = -(_k736 * _k422) - _k773 * _k364 + _k777 - _k201 * _k755 - _k757 * _k243
+        - _k227 * _k761 - _k430 * _k737 - _k368 * _k759 - _k733 * _k252 - _k662 * _k774
+        - _k618 * _k747 - _k251 * _k771 - _k329 * _k745 - _k763 * _k231;
+    let _k779 = -(_k695 * _k774) - _k689 * _k743 - _k684 * _k744 - _k752 * _k681
+        - _k685 * _k730 - _k693 * _k737 + _k775 - _k679 * _k751 - _k418 * _k736
+        - _k697 * _k778 - _k680 * _k753 - _k747 * _k687 - _k683 * _k732 - _k673 * _k741
+        - _k731 * _k120;
+    let _k780 = -(0.1946 * _k651);
+    let _k781 = -(0.1946 * _k654);
+    let _k782 = 0.1946 * _k658;
+    let _k783 = 0.1946 * _k648;
+    let _k784 = -(_k756 * _k732) - _k744 * _k772 - _k754 * _k751
+        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+            + 4.5093845e-5 + 4.5093845e-5 + _k650 + _k780 + _k780)
+            + (_k590 + _k627 + _k653 + _k340 + _k592 + _k478 + _k781 + _k781 + _k782
+                + _k782 + _k629 + _k656 + _k783 + _k783 + _k482 + _k659) + (_k344))
+        - _k726 * _k731 - _k753 * _k760 - _k743 * _k758 - _k770 * _k730 - _k742 * _k741
+        - _k752 * _k762;
+    let _k785 = _k429 * _k737;
+    let _k786 = _k774 * _k661;
+    let _k787 = _k669 * _k778;
+    let _k788 = 1.0
+        / (-(_k753 * _k761) - _k736 * _k735 + _k784 - _k785 * _k737 - _k786 * _k774
+            - _k752 * _k763 - _k778 * _k787 - _k757 * _k732 - _k743 * _k759
+            - _k746 * _k747 - _k773 * _k744 - _k741 * _k745 - _k751 * _k755
+            - _k733 * _k731 - _k730 * _k771);
+    let _k789 = _k779 * _k788;
+    let _k790 = -_k674;
+    let _k791 = -(_k711 * _k772) - _k714 * _k758 - _k756 * _k699 - _k770 * _k700
+        - _k742 * _k713 - _k709 * _k760 - _k762 * _k707 - _k708 * _k754 - _k701 * _k726
+        + _k790;
+    let _k792 = -(_k701 * _k463) - _k437 * _k709 - _k711 * _k449 - _k625 * _k700
+        - _k714 * _k635 - _k708 * _k222 - _k493 * _k707 - _k256 * _k699 - _k713 * _k386;
+    let _k793 = -(_k618 * _k722) + _k792 - _k720 * _k364 - _k717 * _k368 - _k718 * _k231
+        - _k719 * _k201 - _k724 * _k243 - _k705 * _k430 - _k662 * _k725 - _k716 * _k329
+        - _k723 * _k252 + _k422 * _k704 - _k227 * _k710 - _k702 * _k251;
+    let _k794 = _k793 * _k669;
+    let _k795 = _k791 - _k744 * _k720 - _k786 * _k725 - _k724 * _k732 - _k721 * _k747
+        - _k753 * _k710 + _k704 * _k735 - _k723 * _k731 - _k702 * _k730 - _k719 * _k751
+        - _k741 * _k716 - _k706 * _k737 - _k717 * _k743 - _k752 * _k718 - _k794 * _k778;
+    let _k796 = -(2.0 * _k189 * _k7) - _k195 * _k20 + 2.0 * _k199 * _k53;
+    let _k797 = -(_k713 * _k379) - _k486 * _k707 - _k708 * _k221 - _k714 * _k634
+        - _k255 * _k699 - _k701 * _k459 - _k622 * _k700 - _k711 * _k448 - _k709 * _k432;
+    let _k798 = 2.0 * _k226 * _k7 - 2.0 * _k53 * _k225 + _k224 * _k20;
+    let _k799 = _k795 * _k788;
+    let _k800 = 2.0 * _k367 * _k7 + _k366 * _k20 - 2.0 * _k365 * _k53;
+    let _k801 = 2.0 * _k7 * _k328 + _k324 * _k20 - 2.0 * _k53 * _k323;
+    let _k802 = -(2.0 * _k362 * _k7) + 2.0 * _k53 * _k361 - _k363 * _k20;
+    let _k803 = -(_k375 * _k800) - _k801 * _k345 - _k802 * _k360 + _k379;
+    let _k804 = -(_k802 * _k443) - _k801 * _k360 - _k800 * _k444 + _k448;
+    let _k805 = 2.0 * _k53 * _k88 - 2.0 * _k7 * _k87 - _k86 * _k20;
+    let _k806 = _k96 * _k20 - 2.0 * _k97 * _k53 + 2.0 * _k7 * _k98;
+    let _k807 = _k90 * _k20 - 2.0 * _k53 * _k92 + 2.0 * _k91 * _k7;
+    let _k808 = _k255 - _k805 * _k95 - _k250 * _k806 - 0.0005426192213171667 * _k807;
+    let _k809 = -(_k250 * _k807) + _k622 - _k805 * _k115 - _k806 * _k630;
+    let _k810 = _k703 * _k389;
+    let _k811 = -(_k810 * _k415) + _k399;
+    let _k812 = _k811 * _k429;
+    let _k813 = -(2.0 * _k53 * _k230) + 2.0 * _k7 * _k229 + _k228 * _k20;
+    let _k814 = -(_k503 * _k798) - _k563 * _k807 - _k813 * _k566 - _k802 * _k561
+        - _k796 * _k501 - _k571 * _k806 - _k507 * _k801 - _k805 * _k498 - _k575 * _k800;
+    let _k815 = -(_k441 * _k813) - 0.0005426192213171667 * _k798 - _k796 * _k223 + _k432;
+    let _k816 = -(_k810 * _k583) - _k811 * _k588 + _k614 + _k615;
+    let _k817 = _k634 - _k802 * _k444 - _k375 * _k801 - 0.0005426192213171667 * _k800;
+    let _k818 = _k459 - _k807 * _k95 - _k805 * _k119 - _k806 * _k115;
+    let _k819 = _k486 - _k796 * _k235 - _k441 * _k798 - _k483 * _k813;
+    let _k820 = -(_k813 * _k235) - _k204 * _k796 - _k798 * _k223 + _k221;
+    let _k821 = -(_k804 * _k454) - _k577 * _k808 - _k619 * _k809 - _k601 * _k812 + _k814
+        - _k815 * _k458 - _k803 * _k578 - _k611 * _k816 - _k598 * _k810 - _k817 * _k633
+        - _k818 * _k468 - _k495 * _k819 - _k820 * _k632;
+    let _k822 = -(_k726 * _k805) - _k807 * _k756 - _k798 * _k760 - _k742 * _k801
+        - _k754 * _k796 - _k806 * _k770 - _k813 * _k762 - _k802 * _k772 + _k690
+        - _k800 * _k758;
+    let _k823 = _k593 * _k816;
+    let _k824 = -_k712;
+    let _k825 = -(_k437 * _k798) + _k824 - _k806 * _k625 - _k463 * _k805 - _k802 * _k449
+        - _k222 * _k796 - _k807 * _k256 - _k801 * _k386 - _k800 * _k635 - _k813 * _k493;
+    let _k826 = -(_k811 * _k430) - _k231 * _k819 - _k803 * _k329 - _k810 * _k422
+        - _k818 * _k252 - _k823 * _k618 - _k821 * _k662 + _k825 - _k808 * _k243
+        - _k201 * _k820 - _k815 * _k227 - _k809 * _k251 - _k368 * _k817 - _k804 * _k364;
+    let _k827 = _k826 * _k669;
+    let _k828 = -(_k803 * _k741) - _k821 * _k786 - _k810 * _k735 - _k751 * _k820
+        - _k753 * _k815 - _k816 * _k747 + _k822 - _k731 * _k818 - _k808 * _k732
+        - _k752 * _k819 - _k812 * _k737 - _k804 * _k744 - _k827 * _k778 - _k817 * _k743
+        - _k809 * _k730;
+    let _k829 = _k821 * _k661;
+    let _k830 = -(_k719 * _k796) + _k797 - _k798 * _k710 - _k799 * _k828 - _k717 * _k800
+        - _k806 * _k702 - _k816 * _k722 - _k718 * _k813 - _k811 * _k706 - _k793 * _k827
+        + _k417 * _k704 - _k716 * _k801 - _k802 * _k720 - _k724 * _k807 - _k829 * _k725
+        - _k723 * _k805;
+    let _k831 = _k828 * _k788;
+    let _k832 = 2.50000279 - _k807 * _k255 - _k801 * _k379 - _k486 * _k813
+        - _k448 * _k802 - _k459 * _k805 - _k806 * _k622 - _k796 * _k221 - _k634 * _k800
+        - _k798 * _k432;
+    let _k833 = 1.0
+        / (-(_k823 * _k816) - _k798 * _k815 - _k828 * _k831 + _k832 - _k796 * _k820
+            - _k417 * _k810 - _k826 * _k827 - _k807 * _k808 - _k804 * _k802
+            - _k813 * _k819 - _k803 * _k801 - _k809 * _k806 - _k811 * _k812
+            - _k817 * _k800 - _k805 * _k818 - _k821 * _k829);
+    let _k834 = -(_k93 * _k255) - _k677 * _k432 - _k671 * _k448 - _k459 * _k89
+        - _k672 * _k379 - _k676 * _k221 - _k622 * _k99 - _k486 * _k675 - _k634 * _k670;
+    let _k835 = -(_k693 * _k811) - _k806 * _k685 - _k679 * _k796 - _k695 * _k821
+        - _k673 * _k801 - _k807 * _k683 - _k805 * _k120 - _k816 * _k688 - _k800 * _k689
+        - _k684 * _k802 - _k827 * _k696 - _k680 * _k798 - _k789 * _k828 - _k813 * _k681
+        + _k834 - _k418 * _k810;
+    let _k836 = _k833 * _k835;
+    let _k837 = _k676 * _k500 - _k564 * _k675 - _k567 * _k99 + _k671 * _k560
+        + _k502 * _k677 + _k670 * _k573 - _k505 * _k672 + _k93 * _k562 + _k497 * _k89;
+    let _k838 = (-(_k695 * _k725) - _k699 * _k683 - _k684 * _k711 - _k679 * _k708
+        - _k789 * _k795 - _k681 * _k707 - _k793 * _k697 - _k714 * _k689 - _k693 * _k705
+        - _k721 * _k688 - _k701 * _k120 - _k680 * _k709 - _k830 * _k836 + _k418 * _k704
+        - _k673 * _k713 + _k837) + (-(_k685 * _k700));
+    let _k839 = _k833 * _k830;
+    let _k840 = _k725 * _k661;
+    let _k841 = 2.50000279 + _k708 * _k500 - _k564 * _k707 + _k711 * _k560
+        - _k567 * _k700 + _k562 * _k699 + _k714 * _k573 + _k502 * _k709 - _k505 * _k713
+        + _k701 * _k497;
+    let _k842 = 1.0
+        / ((-(_k702 * _k700) - _k597 * _k704 - _k799 * _k795 - _k830 * _k839
+            - _k725 * _k840 - _k709 * _k710 - _k716 * _k713 - _k724 * _k699
+            - _k701 * _k723 - _k794 * _k793 - _k711 * _k720 - _k719 * _k708
+            - _k705 * _k706 + _k841 - _k718 * _k707 - _k714 * _k717)
+            + (-(_k721 * _k722)));
+    let _k843 = _k842 * _k838;
+    let _k844 = 1.0
+        / ((-(_k89 * _k120) - _k697 * _k696 + _k698 - _k838 * _k843 - _k673 * _k672
+            - _k676 * _k679 - _k789 * _k779 - _k99 * _k685 - _k684 * _k671
+            - _k693 * _k686 - _k680 * _k677 - _k675 * _k681 - _k418 * _k682
+            - _k695 * _k694 - _k836 * _k835 - _k688 * _k687)
+            + (-(_k670 * _k689) - _k93 * _k683));
+    let _k845 = base_wy * _k4;
+    let _k846 = base_wz * _k3;
+    let _k847 = u_FL_KFE + u_FL_HFE + _k845 + _k846;
+    let _k848 = base_wz * _k4 - base_wy * _k3;
+    let _k849 = base_wx + u_FL_HAA;
+    let _k850 = _k12 * _k848 + _k11 * _k849;
+    let _k851 = -(_k11 * _k848) + _k12 * _k849;
+    let _k852 = _k10 * _k850 + _k9 * _k851;
+    let _k853 = -(0.0875 * base_wz);
+    let _k854 = base_vx + _k853 - 0.014 * _k848;
+    let _k855 = _k12 * _k854;
+    let _k856 = u_FL_HFE + _k845 + _k846;
+    let _k857 = base_vy + 0.1946 * base_wz;
+    let _k858 = -(_k857 * _k3);
+    let _k859 = -(0.0875 * base_wx);
+    let _k860 = 0.1946 * base_wy;
+    let _k861 = base_vz - (_k859 + _k860);
+    let _k862 = _k861 * _k4;
+    let _k863 = _k858 + 0.014 * _k849 + _k862;
+    let _k864 = -(_k11 * _k863);
+    let _k865 = _k855 - (0.03745 * _k850 + 0.16 * _k856) + _k864;
+    let _k866 = _k865 * _k10;
+    let _k867 = _k12 * _k863;
+    let _k868 = _k11 * _k854;
+    let _k869 = 0.03745 * _k851 + _k867 + _k868;
+    let _k870 = -(_k869 * _k9);
+    let _k871 = -(0.16 * _k847) - 0.008 * _k852 + _k866 + _k870;
+    let _k872 = _k845 + _k846;
+    let _k873 = u_FL_HAA * _k872;
+    let _k874 = _k11 * _k873;
+    let _k875 = -(u_FL_HFE * _k850) + _k874;
+    let _k876 = 0.16 * _k875;
+    let _k877 = _k12 * _k873;
+    let _k878 = -_k877 + u_FL_HFE * _k851;
+    let _k879 = -(_k878 * _k9) + _k875 * _k10 - u_FL_KFE * _k852;
+    let _k880 = _k10 * _k851 - _k9 * _k850;
+    let _k881 = _k869 * _k10;
+    let _k882 = _k865 * _k9;
+    let _k883 = 0.008 * _k880 + _k881 + _k882;
+    let _k884 = _k858 + _k862;
+    let _k885 = u_FL_HAA * _k884;
+    let _k886 = _k871 * _k852 + _k876 + 0.16 * _k879 - _k880 * _k883 + _k885;
+    let _k887 = _k855 + _k864;
+    let _k888 = u_FL_HFE * _k887;
+    let _k889 = _k857 * _k4;
+    let _k890 = _k861 * _k3;
+    let _k891 = _k889 + _k890;
+    let _k892 = u_FL_HAA * _k891;
+    let _k893 = 0.03745 * _k875;
+    let _k894 = _k888 + 0.014 * _k874 - _k12 * _k892 + _k893;
+    let _k895 = u_FL_HAA * _k848;
+    let _k896 = -(0.16 * _k895 + 0.03745 * _k878);
+    let _k897 = _k867 + _k868;
+    let _k898 = -(u_FL_HFE * _k897);
+    let _k899 = _k11 * _k892 + 0.014 * _k877 + _k896 + _k898;
+    let _k900 = _k866 + _k870;
+    let _k901 = u_FL_KFE * _k900;
+    let _k902 = 0.16 * _k851;
+    let _k903 = _k889 + _k890 + _k902 + 0.16 * _k880;
+    let _k904 = -(_k871 * _k847) + 0.008 * _k879 + _k10 * _k894 + _k899 * _k9 + _k901
+        + _k903 * _k880;
+    let _k905 = _k875 * _k9 + u_FL_KFE * _k880 + _k878 * _k10;
+    let _k906 = _k881 + _k882;
+    let _k907 = -(u_FL_KFE * _k906);
+    let _k908 = -(0.16 * _k895) - 0.008 * _k905 + _k883 * _k847 + _k10 * _k899
+        - _k894 * _k9 - _k903 * _k852 + _k907;
+    let _k909 = _k8 * _k886 + _k44 * _k904 + (_k10 * _k43 - _k42 * _k9) * _k908;
+    let _k910 = _k54 * _k886 + (_k64 * _k10 - _k60 * _k9) * _k908 + _k904 * _k65;
+    let _k911 = _k25 * _k904 + (-(_k24 * _k9) + _k10 * _k23) * _k908 + _k30 * _k886;
+    let _k912 = _k909 * _k98 - _k97 * _k910 + _k96 * _k911;
+    let _k913 = _k90 * _k911 + _k91 * _k909 - _k92 * _k910;
+    let _k914 = -(_k86 * _k911) - _k909 * _k87 + _k88 * _k910;
+    let _k915 = 0.14853845 * _k891;
+    let _k916 = _k915 + 0.01169101578415 * _k851 + 2.0453744565e-6 * _k850;
+    let _k917 = 9.81 * _k21 - _k892 - 19.62 * _k17;
+    let _k918 = _k917 * _k12;
+    let _k919 = 19.62 * _k13;
+    let _k920 = 0.014 * _k873 + _k919;
+    let _k921 = _k11 * _k920;
+    let _k922 = _k888 + _k918 + _k921 + _k893;
+    let _k923 = _k12 * _k920;
+    let _k924 = -(_k11 * _k917);
+    let _k925 = _k923 + _k924 + _k896 + _k898;
+    let _k926 = -(_k922 * _k9) + _k925 * _k10 + _k907;
+    let _k927 = _k889 + _k890 + _k902;
+    let _k928 = 0.0038482516772413 * _k880 + 0.03763607 * _k927;
+    let _k929 = 0.0002972952667644 * _k880 + 0.03763607 * _k906;
+    let _k930 = 0.03763607 * _k926 - 0.0002972952667644 * _k905 - _k928 * _k852
+        - 0.0038482516772413 * _k895 + _k929 * _k847;
+    let _k931 = -(_k930 * _k9);
+    let _k932 = -(0.01169101578415 * _k856) - 0.0028754860404785 * _k850
+        + 0.14853845 * _k887;
+    let _k933 = _k888 + _k918 + _k921;
+    let _k934 = -(0.0002972952667644 * _k852) + 0.03763607 * _k900
+        - 0.0038482516772413 * _k847;
+    let _k935 = _k925 * _k9 + _k901 + _k10 * _k922;
+    let _k936 = -(_k934 * _k847) + 0.0002972952667644 * _k879 + 0.03763607 * _k935
+        + _k928 * _k880;
+    let _k937 = _k10 * _k936;
+    let _k938 = _k916 * _k851 - 2.0453744565e-6 * _k895 + _k931
+        + 0.0028754860404785 * _k875 - _k856 * _k932 + 0.14853845 * _k933 + _k937;
+    let _k939 = _k12 * _k938;
+    let _k940 = _k923 + _k924 + _k898;
+    let _k941 = _k10 * _k930;
+    let _k942 = -(2.0453744565e-6 * _k856) + 0.0028754860404785 * _k851
+        + 0.14853845 * _k897;
+    let _k943 = _k9 * _k936;
+    let _k944 = 0.14853845 * _k940 + _k941 - 0.01169101578415 * _k895 - _k916 * _k850
+        + _k942 * _k856 + _k943 - 0.0028754860404785 * _k878;
+    let _k945 = -(_k11 * _k944);
+    let _k946 = 0.014 * (_k939 + _k945);
+    let _k947 = 0.0001636201578415 * _k895;
+    let _k948 = base_vx + _k853;
+    let _k949 = -(0.0014853845 * _k948);
+    let _k950 = _k949 - 0.01169101578415 * _k891 + 0.001346088624323094 * _k848;
+    let _k951 = _k950 * _k872;
+    let _k952 = 0.01169101578415 * _k884 + 0.001332094779323094 * _k872
+        + 0.0001636201578415 * _k849;
+    let _k953 = -(_k952 * _k848);
+    let _k954 = 0.0002972952667644 * _k906 + 0.0038482516772413 * _k927
+        + 0.0005446477058047093 * _k880;
+    let _k955 = 3.3497340042275575e-5 * _k852 + 0.0005426192213171667 * _k847
+        - 0.0038482516772413 * _k900;
+    let _k956 = -(_k927 * _k934) + 3.3497340042275575e-5 * _k895 - _k954 * _k847
+        + _k955 * _k880 - 0.0002972952667644 * _k926 + 5.03848448754259e-6 * _k905
+        + _k900 * _k928;
+    let _k957 = 0.0038482516772413 * _k879;
+    let _k958 = -(_k929 * _k880);
+    let _k959 = _k852 * _k934;
+    let _k960 = 19.62 * _k28;
+    let _k961 = 9.81 * _k29;
+    let _k962 = _k960 + _k961 + _k876 + _k885;
+    let _k963 = 0.03763607 * _k962;
+    let _k964 = -(0.0002972952667644 * _k900) + 5.03848448754259e-6 * _k852
+        + 3.3497340042275575e-5 * _k847;
+    let _k965 = _k964 * _k847 - _k906 * _k928 - _k955 * _k852
+        + 0.0038482516772413 * _k962 + _k929 * _k927 + 0.0005446477058047093 * _k879
+        + 0.0002972952667644 * _k935;
+    let _k966 = 0.0002730308797879413 * _k856 + 1.609852873477455e-7 * _k851
+        + 2.0453744565e-6 * _k891 + 8.590521094399053e-5 * _k850
+        - 0.0028754860404785 * _k887;
+    let _k967 = -(0.01169101578415 * _k887) - 3.9595442777388946e-8 * _k851
+        + 0.0013320948074879001 * _k856 - 2.0453744565e-6 * _k897
+        + 0.0002730308797879413 * _k850;
+    let _k968 = _k960 + _k961 + _k885;
+    let _k969 = _k942 * _k891 + _k956 * _k9 + 0.16 * (_k957 + _k958 + _k959 + _k963)
+        + _k10 * _k965 + 0.0028754860404785 * _k933 + _k966 * _k856 - _k897 * _k916
+        - _k967 * _k850 + 0.03745 * (_k931 + _k937) + 0.01169101578415 * _k968
+        + 1.609852873477455e-7 * _k878 + 0.0013868999621022783 * _k875
+        - 3.9595442777388946e-8 * _k895;
+    let _k970 = _k12 * _k969;
+    let _k971 = 1.609852873477455e-7 * _k850 + 0.0013868999621022783 * _k851
+        - 3.9595442777388946e-8 * _k856 + 0.01169101578415 * _k891
+        + 0.0028754860404785 * _k897;
+    let _k972 = _k941 + _k943;
+    let _k973 = _k967 * _k851 - _k891 * _k932 + 1.609852873477455e-7 * _k875
+        + 8.590521094399053e-5 * _k878 - 0.0028754860404785 * _k940 + _k10 * _k956
+        - _k965 * _k9 - _k856 * _k971 + 2.0453744565e-6 * _k968 + _k916 * _k887
+        + 0.0002730308797879413 * _k895 - 0.03745 * _k972;
+    let _k974 = _k11 * _k973;
+    let _k975 = 0.0014853845 * _k917;
+    let _k976 = 0.0014853845 * _k849 + 0.01169101578415 * _k872 + 0.14853845 * _k884;
+    let _k977 = _k891 * _k976;
+    let _k978 = _k915 - 0.01169101578415 * _k848;
+    let _k979 = -(_k884 * _k978);
+    let _k980 = -(-(_k630 * _k912) - _k913 * _k250 - _k914 * _k115)
+        + (tau_FL_HAA
+            - (_k946 + _k947 + _k951 + _k953 + _k970 + _k974 + _k975 + _k977 + _k979));
+    let _k981 = base_wz * _k122 - base_wy * _k121;
+    let _k982 = base_wx + u_HR_HAA;
+    let _k983 = -(_k130 * _k981) + _k982 * _k131;
+    let _k984 = 0.0875 * base_wx;
+    let _k985 = -(0.1946 * base_wy);
+    let _k986 = base_vz - (_k984 + _k985);
+    let _k987 = _k986 * _k122;
+    let _k988 = base_vy - 0.1946 * base_wz;
+    let _k989 = -(_k988 * _k121);
+    let _k990 = _k987 - 0.014 * _k982 + _k989;
+    let _k991 = _k990 * _k131;
+    let _k992 = 0.0875 * base_wz;
+    let _k993 = base_vx + 0.014 * _k981 + _k992;
+    let _k994 = _k993 * _k130;
+    let _k995 = -(0.03745 * _k983) + _k991 + _k994;
+    let _k996 = -(_k139 * _k995);
+    let _k997 = base_wy * _k122;
+    let _k998 = base_wz * _k121;
+    let _k999 = u_HR_HFE + u_HR_KFE + _k997 + _k998;
+    let _k1000 = u_HR_HFE + _k997 + _k998;
+    let _k1001 = _k131 * _k981 + _k982 * _k130;
+    let _k1002 = _k993 * _k131;
+    let _k1003 = -(_k990 * _k130);
+    let _k1004 = -(0.16 * _k1000 - 0.03745 * _k1001) + _k1002 + _k1003;
+    let _k1005 = _k140 * _k1004;
+    let _k1006 = _k1001 * _k140 + _k139 * _k983;
+    let _k1007 = _k996 - 0.16 * _k999 + _k1005 + 0.008 * _k1006;
+    let _k1008 = _k997 + _k998;
+    let _k1009 = u_HR_HAA * _k1008;
+    let _k1010 = _k130 * _k1009;
+    let _k1011 = -(u_HR_HFE * _k1001) + _k1010;
+    let _k1012 = _k131 * _k1009;
+    let _k1013 = u_HR_HFE * _k983 - _k1012;
+    let _k1014 = -(u_HR_KFE * _k1006) + _k1011 * _k140 - _k139 * _k1013;
+    let _k1015 = _k1002 + _k1003;
+    let _k1016 = u_HR_HFE * _k1015;
+    let _k1017 = _k986 * _k121;
+    let _k1018 = _k988 * _k122;
+    let _k1019 = _k1017 + _k1018;
+    let _k1020 = u_HR_HAA * _k1019;
+    let _k1021 = -(0.03745 * _k1011);
+    let _k1022 = -(0.014 * _k1010) + _k1016 - _k131 * _k1020 + _k1021;
+    let _k1023 = _k996 + _k1005;
+    let _k1024 = u_HR_KFE * _k1023;
+    let _k1025 = 0.16 * _k983;
+    let _k1026 = _k140 * _k983 - _k139 * _k1001;
+    let _k1027 = _k1025 + 0.16 * _k1026 + _k1017 + _k1018;
+    let _k1028 = u_HR_HAA * _k981;
+    let _k1029 = -(0.16 * _k1028 - 0.03745 * _k1013);
+    let _k1030 = _k991 + _k994;
+    let _k1031 = -(u_HR_HFE * _k1030);
+    let _k1032 = -(0.014 * _k1012) + _k1029 + _k1031 + _k130 * _k1020;
+    let _k1033 = -(_k1007 * _k999) - 0.008 * _k1014 + _k140 * _k1022 + _k1024
+        + _k1027 * _k1026 + _k139 * _k1032;
+    let _k1034 = _k987 + _k989;
+    let _k1035 = u_HR_HAA * _k1034;
+    let _k1036 = _k139 * _k1004;
+    let _k1037 = _k140 * _k995;
+    let _k1038 = _k1036 - 0.008 * _k1026 + _k1037;
+    let _k1039 = 0.16 * _k1011;
+    let _k1040 = _k1035 - _k1038 * _k1026 + _k1039 + 0.16 * _k1014 + _k1007 * _k1006;
+    let _k1041 = u_HR_KFE * _k1026 + _k139 * _k1011 + _k140 * _k1013;
+    let _k1042 = _k1036 + _k1037;
+    let _k1043 = -(u_HR_KFE * _k1042);
+    let _k1044 = -(0.16 * _k1028) + _k1038 * _k999 + 0.008 * _k1041 + _k1043
+        - _k1027 * _k1006 + _k140 * _k1032 - _k139 * _k1022;
+    let _k1045 = _k1033 * _k153 + _k1040 * _k123
+        + _k1044 * (_k152 * _k140 - _k139 * _k150);
+    let _k1046 = _k1040 * _k159 + _k1044 * (-(_k139 * _k163) + _k140 * _k168)
+        + _k169 * _k1033;
+    let _k1047 = _k1044 * (_k140 * _k141 - _k139 * _k135) + _k142 * _k1033
+        + _k1040 * _k127;
+    let _k1048 = -(_k1045 * _k230) + _k1046 * _k229 + _k1047 * _k228;
+    let _k1049 = _k1047 * _k224 + _k226 * _k1046 - _k225 * _k1045;
+    let _k1050 = -(_k1047 * _k195) + _k199 * _k1045 - _k189 * _k1046;
+    let _k1051 = 9.81 * _k132 - _k1020 - 19.62 * _k133;
+    let _k1052 = -(0.0014853845 * _k1051);
+    let _k1053 = -(0.014 * _k1009) + _k919;
+    let _k1054 = _k130 * _k1053;
+    let _k1055 = _k131 * _k1051;
+    let _k1056 = _k1054 + _k1016 + _k1055 + _k1021;
+    let _k1057 = -(_k130 * _k1051);
+    let _k1058 = _k131 * _k1053;
+    let _k1059 = _k1029 + _k1057 + _k1031 + _k1058;
+    let _k1060 = _k140 * _k1056 + _k139 * _k1059 + _k1024;
+    let _k1061 = _k1025 + _k1017 + _k1018;
+    let _k1062 = 0.03763607 * _k1061 + 0.0038482516772413 * _k1026;
+    let _k1063 = 0.0002972952667644 * _k1023 - 3.3497340042275575e-5 * _k999
+        + 5.03848448754259e-6 * _k1006;
+    let _k1064 = 9.81 * _k126;
+    let _k1065 = 19.62 * _k125;
+    let _k1066 = _k1035 + _k1064 + _k1039 + _k1065;
+    let _k1067 = -(3.3497340042275575e-5 * _k1006) - 0.0038482516772413 * _k1023
+        + 0.0005426192213171667 * _k999;
+    let _k1068 = -(0.0002972952667644 * _k1026) + 0.03763607 * _k1042;
+    let _k1069 = -(0.0002972952667644 * _k1060) - _k1042 * _k1062 + _k999 * _k1063
+        + 0.0005446477058047093 * _k1014 + 0.0038482516772413 * _k1066 - _k1067 * _k1006
+        + _k1061 * _k1068;
+    let _k1070 = -(0.0002972952667644 * _k1042) + 0.0005446477058047093 * _k1026
+        + 0.0038482516772413 * _k1061;
+    let _k1071 = -(_k139 * _k1056) + _k1043 + _k140 * _k1059;
+    let _k1072 = 0.0002972952667644 * _k1006 + 0.03763607 * _k1023
+        - 0.0038482516772413 * _k999;
+    let _k1073 = _k1023 * _k1062 + 5.03848448754259e-6 * _k1041 + _k1026 * _k1067
+        - _k1070 * _k999 - 3.3497340042275575e-5 * _k1028 + 0.0002972952667644 * _k1071
+        - _k1061 * _k1072;
+    let _k1074 = -(0.0002730308797879413 * _k1001) + 2.0453744565e-6 * _k1030
+        - 3.9595442777388946e-8 * _k983 - 0.01169101578415 * _k1015
+        + 0.0013320948074879001 * _k1000;
+    let _k1075 = 0.0028754860404785 * _k1001 + 0.14853845 * _k1015
+        - 0.01169101578415 * _k1000;
+    let _k1076 = -(0.0002972952667644 * _k1014) + _k1026 * _k1062 - _k999 * _k1072
+        + 0.03763607 * _k1060;
+    let _k1077 = _k139 * _k1076;
+    let _k1078 = _k999 * _k1068 + 0.0002972952667644 * _k1041
+        - 0.0038482516772413 * _k1028 - _k1062 * _k1006 + 0.03763607 * _k1071;
+    let _k1079 = _k1078 * _k140;
+    let _k1080 = _k1077 + _k1079;
+    let _k1081 = 0.14853845 * _k1019;
+    let _k1082 = _k1081 + 0.01169101578415 * _k983 - 2.0453744565e-6 * _k1001;
+    let _k1083 = 0.01169101578415 * _k1019;
+    let _k1084 = -(1.609852873477455e-7 * _k1001) + _k1083
+        + 0.0013868999621022783 * _k983 - 0.0028754860404785 * _k1030
+        - 3.9595442777388946e-8 * _k1000;
+    let _k1085 = _k1035 + _k1064 + _k1065;
+    let _k1086 = _k1057 + _k1031 + _k1058;
+    let _k1087 = -(_k139 * _k1069) + _k1073 * _k140 + _k1074 * _k983
+        - 1.609852873477455e-7 * _k1011 - 0.0002730308797879413 * _k1028
+        - _k1075 * _k1019 + 0.03745 * _k1080 + _k1015 * _k1082 - _k1000 * _k1084
+        - 2.0453744565e-6 * _k1085 + 8.590521094399053e-5 * _k1013
+        + 0.0028754860404785 * _k1086;
+    let _k1088 = _k1087 * _k130;
+    let _k1089 = -(0.0014853845 * _k982) + 0.14853845 * _k1034
+        - 0.01169101578415 * _k1008;
+    let _k1090 = _k1019 * _k1089;
+    let _k1091 = 0.01169101578415 * _k981 + _k1081;
+    let _k1092 = -(_k1034 * _k1091);
+    let _k1093 = _k1054 + _k1016 + _k1055;
+    let _k1094 = -(_k139 * _k1078);
+    let _k1095 = _k1076 * _k140;
+    let _k1096 = 0.14853845 * _k1093 + _k1082 * _k983 - 0.0028754860404785 * _k1011
+        + _k1094 - _k1075 * _k1000 + _k1095 + 2.0453744565e-6 * _k1028;
+    let _k1097 = _k1096 * _k131;
+    let _k1098 = 0.14853845 * _k1030 + 2.0453744565e-6 * _k1000
+        - 0.0028754860404785 * _k983;
+    let _k1099 = -(0.01169101578415 * _k1028);
+    let _k1100 = _k1098 * _k1000 + 0.0028754860404785 * _k1013 + _k1099
+        + 0.14853845 * _k1086 - _k1001 * _k1082 + _k1077 + _k1079;
+    let _k1101 = -(_k130 * _k1100);
+    let _k1102 = -(0.014 * (_k1097 + _k1101));
+    let _k1103 = 0.001332094779323094 * _k1008 - 0.01169101578415 * _k1034
+        + 7.02001578415e-5 * _k982;
+    let _k1104 = -(_k981 * _k1103);
+    let _k1105 = base_vx + _k992;
+    let _k1106 = 0.0014853845 * _k1105;
+    let _k1107 = 0.001346088624323094 * _k981 + _k1106 + _k1083;
+    let _k1108 = _k1008 * _k1107;
+    let _k1109 = 0.01169101578415 * _k1085;
+    let _k1110 = -(0.0002730308797879413 * _k1000) + 0.0028754860404785 * _k1015
+        - 1.609852873477455e-7 * _k983 - 2.0453744565e-6 * _k1019
+        + 8.590521094399053e-5 * _k1001;
+    let _k1111 = _k1006 * _k1072;
+    let _k1112 = 0.03763607 * _k1066;
+    let _k1113 = 0.0038482516772413 * _k1014;
+    let _k1114 = -(_k1026 * _k1068);
+    let _k1115 = _k140 * _k1069 + _k1109 - 0.0028754860404785 * _k1093
+        - 0.03745 * (_k1094 + _k1095) + _k1098 * _k1019 - _k1082 * _k1030
+        - 3.9595442777388946e-8 * _k1028 - _k1074 * _k1001 + _k1110 * _k1000
+        + _k139 * _k1073 + 0.0013868999621022783 * _k1011
+        + 0.16 * (_k1111 + _k1112 + _k1113 + _k1114) - 1.609852873477455e-7 * _k1013;
+    let _k1116 = _k131 * _k1115;
+    let _k1117 = 7.02001578415e-5 * _k1028;
+    let _k1118 = -(-(_k483 * _k1048) - _k441 * _k1049 - _k235 * _k1050)
+        + (tau_HR_HAA
+            - (_k1052 + _k1088 + _k1090 + _k1092 + _k1102 + _k1104 + _k1108 + _k1116
+                + _k1117));
+    let _k1119 = base_wx + u_HL_HAA;
+    let _k1120 = base_wz * _k259 - base_wy * _k258;
+    let _k1121 = _k1119 * _k267 + _k268 * _k1120;
+    let _k1122 = base_vx + _k853 - 0.014 * _k1120;
+    let _k1123 = _k1122 * _k267;
+    let _k1124 = base_vz - (_k859 + _k985);
+    let _k1125 = _k1124 * _k259;
+    let _k1126 = -(_k988 * _k258);
+    let _k1127 = _k1125 + _k1126 + 0.014 * _k1119;
+    let _k1128 = _k268 * _k1127;
+    let _k1129 = _k1123 + _k1128;
+    let _k1130 = -(_k1120 * _k267) + _k268 * _k1119;
+    let _k1131 = base_wy * _k259;
+    let _k1132 = base_wz * _k258;
+    let _k1133 = u_HL_HFE + _k1131 + _k1132;
+    let _k1134 = _k988 * _k259;
+    let _k1135 = _k1124 * _k258;
+    let _k1136 = _k1134 + _k1135;
+    let _k1137 = 0.01169101578415 * _k1136;
+    let _k1138 = 1.609852873477455e-7 * _k1121 + 0.0028754860404785 * _k1129
+        + 0.0013868999621022783 * _k1130 - 3.9595442777388946e-8 * _k1133 + _k1137;
+    let _k1139 = _k1121 * _k1138;
+    let _k1140 = _k1131 + _k1132;
+    let _k1141 = u_HL_HAA * _k1140;
+    let _k1142 = _k1141 * _k267;
+    let _k1143 = _k1142 - u_HL_HFE * _k1121;
+    let _k1144 = _k268 * _k1141;
+    let _k1145 = -_k1144 + u_HL_HFE * _k1130;
+    let _k1146 = _k271 * _k1130 - _k1121 * _k270;
+    let _k1147 = _k1143 * _k270 + _k271 * _k1145 + u_HL_KFE * _k1146;
+    let _k1148 = _k1130 * _k270 + _k1121 * _k271;
+    let _k1149 = 0.16 * _k1130;
+    let _k1150 = _k1134 + _k1149 + _k1135;
+    let _k1151 = 0.03763607 * _k1150 + 0.0038482516772413 * _k1146;
+    let _k1152 = u_HL_HAA * _k1120;
+    let _k1153 = -(_k1127 * _k267);
+    let _k1154 = _k268 * _k1122;
+    let _k1155 = _k1153 + _k1154 - (0.16 * _k1133 + 0.03745 * _k1121);
+    let _k1156 = _k270 * _k1155;
+    let _k1157 = _k1123 + 0.03745 * _k1130 + _k1128;
+    let _k1158 = _k271 * _k1157;
+    let _k1159 = _k1156 + _k1158;
+    let _k1160 = 0.03763607 * _k1159 + 0.0002972952667644 * _k1146;
+    let _k1161 = u_HL_KFE + u_HL_HFE + _k1131 + _k1132;
+    let _k1162 = -(u_HL_KFE * _k1159);
+    let _k1163 = 0.014 * _k1141 + _k919;
+    let _k1164 = _k268 * _k1163;
+    let _k1165 = u_HL_HAA * _k1136;
+    let _k1166 = -_k1165 + 9.81 * _k264 - 19.62 * _k265;
+    let _k1167 = -(_k1166 * _k267);
+    let _k1168 = -(0.03745 * _k1145 + 0.16 * _k1152);
+    let _k1169 = -(u_HL_HFE * _k1129);
+    let _k1170 = _k1164 + _k1167 + _k1168 + _k1169;
+    let _k1171 = _k1153 + _k1154;
+    let _k1172 = u_HL_HFE * _k1171;
+    let _k1173 = _k1163 * _k267;
+    let _k1174 = 0.03745 * _k1143;
+    let _k1175 = _k268 * _k1166;
+    let _k1176 = _k1172 + _k1173 + _k1174 + _k1175;
+    let _k1177 = _k1162 + _k271 * _k1170 - _k1176 * _k270;
+    let _k1178 = -(0.0002972952667644 * _k1147) - _k1148 * _k1151
+        - 0.0038482516772413 * _k1152 + _k1160 * _k1161 + 0.03763607 * _k1177;
+    let _k1179 = _k1178 * _k271;
+    let _k1180 = -(_k270 * _k1157);
+    let _k1181 = _k271 * _k1155;
+    let _k1182 = _k1180 + _k1181;
+    let _k1183 = u_HL_KFE * _k1182;
+    let _k1184 = _k1170 * _k270 + _k1176 * _k271 + _k1183;
+    let _k1185 = -(_k270 * _k1145) - u_HL_KFE * _k1148 + _k1143 * _k271;
+    let _k1186 = -(0.0002972952667644 * _k1148) + 0.03763607 * _k1182
+        - 0.0038482516772413 * _k1161;
+    let _k1187 = 0.03763607 * _k1184 + _k1146 * _k1151 + 0.0002972952667644 * _k1185
+        - _k1186 * _k1161;
+    let _k1188 = _k1187 * _k270;
+    let _k1189 = _k1179 + _k1188;
+    let _k1190 = -(0.16 * _k1189);
+    let _k1191 = _k1172 + _k1173 + _k1175;
+    let _k1192 = -(2.0453744565e-6 * _k1191);
+    let _k1193 = 3.3497340042275575e-5 * _k1147;
+    let _k1194 = 0.0005446477058047093 * _k1146 + 0.0038482516772413 * _k1150
+        + 0.0002972952667644 * _k1159;
+    let _k1195 = _k1194 * _k1148;
+    let _k1196 = _k1164 + _k1167 + _k1169;
+    let _k1197 = -(0.01169101578415 * _k1196);
+    let _k1198 = -(0.0038482516772413 * _k1177);
+    let _k1199 = -(_k1160 * _k1182);
+    let _k1200 = 0.0002730308797879413 * _k1145;
+    let _k1201 = 0.0005426192213171667 * _k1152;
+    let _k1202 = _k1186 * _k1159;
+    let _k1203 = 1.609852873477455e-7 * _k1130 + 2.0453744565e-6 * _k1136
+        + 8.590521094399053e-5 * _k1121 + 0.0002730308797879413 * _k1133
+        - 0.0028754860404785 * _k1171;
+    let _k1204 = -(_k1130 * _k1203);
+    let _k1205 = -(0.01169101578415 * _k1133) - 0.0028754860404785 * _k1121
+        + 0.14853845 * _k1171;
+    let _k1206 = _k1205 * _k1129;
+    let _k1207 = -(2.0453744565e-6 * _k1133) + 0.14853845 * _k1129
+        + 0.0028754860404785 * _k1130;
+    let _k1208 = -(_k1207 * _k1171);
+    let _k1209 = 0.0013320948074879001 * _k1152;
+    let _k1210 = -(3.9595442777388946e-8 * _k1143);
+    let _k1211 = 3.3497340042275575e-5 * _k1161 - 0.0002972952667644 * _k1182
+        + 5.03848448754259e-6 * _k1148;
+    let _k1212 = -(_k1146 * _k1211);
+    let _k1213 = 0.014 * _k1142 + _k1172 - _k268 * _k1165 + _k1174;
+    let _k1214 = -(0.16 * _k1161) + _k1180 + _k1181 - 0.008 * _k1148;
+    let _k1215 = _k1165 * _k267 + 0.014 * _k1144 + _k1168 + _k1169;
+    let _k1216 = _k1134 + _k1149 + 0.16 * _k1146 + _k1135;
+    let _k1217 = _k1213 * _k271 - _k1214 * _k1161 + _k1215 * _k270 + _k1183
+        + _k1216 * _k1146 + 0.008 * _k1185;
+    let _k1218 = _k1156 + _k1158 + 0.008 * _k1146;
+    let _k1219 = -(_k1213 * _k270) + _k1161 * _k1218 + _k271 * _k1215 + _k1162
+        - _k1216 * _k1148 - 0.16 * _k1152 - 0.008 * _k1147;
+    let _k1220 = _k1125 + _k1126;
+    let _k1221 = u_HL_HAA * _k1220;
+    let _k1222 = 0.16 * _k1143;
+    let _k1223 = -(_k1146 * _k1218) + _k1221 + _k1148 * _k1214 + _k1222 + 0.16 * _k1185;
+    let _k1224 = _k1217 * _k296 + _k1219 * (-(_k295 * _k270) + _k294 * _k271)
+        + _k291 * _k1223;
+    let _k1225 = _k1219 * (-(_k272 * _k270) + _k269 * _k271) + _k1223 * _k262
+        + _k1217 * _k273;
+    let _k1226 = _k1219 * (_k286 * _k271 - _k280 * _k270) + _k1217 * _k287
+        + _k1223 * _k282;
+    let _k1227 = -(_k365 * _k1224) + _k1225 * _k366 + _k367 * _k1226;
+    let _k1228 = _k324 * _k1225 - _k1224 * _k323 + _k1226 * _k328;
+    let _k1229 = -(_k362 * _k1226) - _k363 * _k1225 + _k1224 * _k361;
+    let _k1230 = tau_HL_HFE
+        - ((_k1139 + _k1190 + _k1192 + _k1193 + _k1195 + _k1197 + _k1198 + _k1199
+            + _k1200 + _k1201 + _k1202 + _k1204 + _k1206 + _k1208 + _k1209 + _k1210)
+            + (_k1212)) - (-(_k444 * _k1227) - _k360 * _k1228 - _k443 * _k1229);
+    let _k1231 = _k1042 * _k1072;
+    let _k1232 = -(0.0038482516772413 * _k1071);
+    let _k1233 = -(_k1110 * _k983);
+    let _k1234 = _k1070 * _k1006;
+    let _k1235 = _k1001 * _k1084;
+    let _k1236 = -(0.16 * _k1080);
+    let _k1237 = -(3.9595442777388946e-8 * _k1011);
+    let _k1238 = -(_k1023 * _k1068);
+    let _k1239 = _k1075 * _k1030;
+    let _k1240 = -(0.0002730308797879413 * _k1013);
+    let _k1241 = 0.0005426192213171667 * _k1028;
+    let _k1242 = -(_k1015 * _k1098);
+    let _k1243 = -(3.3497340042275575e-5 * _k1041);
+    let _k1244 = -(0.01169101578415 * _k1086);
+    let _k1245 = -(_k1026 * _k1063);
+    let _k1246 = 0.0013320948074879001 * _k1028;
+    let _k1247 = 2.0453744565e-6 * _k1093;
+    let _k1248 = tau_HR_HFE
+        - ((_k1231 + _k1232 + _k1233 + _k1234 + _k1235 + _k1236 + _k1237 + _k1238
+            + _k1239 + _k1240 + _k1241 + _k1242 + _k1243 + _k1244 + _k1245 + _k1246)
+            + (_k1247)) - (-(_k1049 * _k223) - _k1048 * _k235 - _k204 * _k1050);
+    let _k1249 = base_vz - (_k984 + _k860);
+    let _k1250 = _k1249 * _k388;
+    let _k1251 = _k389 * _k857;
+    let _k1252 = _k1250 + _k1251;
+    let _k1253 = 9.81 * _k389 * _k20 - 19.62 * _k16 * _k388 - u_FR_HAA * _k1252;
+    let _k1254 = -(_k390 * _k1253);
+    let _k1255 = -(_k857 * _k388);
+    let _k1256 = base_wx + u_FR_HAA;
+    let _k1257 = _k1249 * _k389;
+    let _k1258 = _k1255 - 0.014 * _k1256 + _k1257;
+    let _k1259 = _k1258 * _k391;
+    let _k1260 = base_wz * _k389 - base_wy * _k388;
+    let _k1261 = base_vx + 0.014 * _k1260 + _k992;
+    let _k1262 = _k390 * _k1261;
+    let _k1263 = _k1259 + _k1262;
+    let _k1264 = -(u_FR_HFE * _k1263);
+    let _k1265 = base_wy * _k389;
+    let _k1266 = base_wz * _k388;
+    let _k1267 = _k1265 + _k1266;
+    let _k1268 = u_FR_HAA * _k1267;
+    let _k1269 = _k391 * _k1256 - _k1260 * _k390;
+    let _k1270 = -(_k391 * _k1268) + u_FR_HFE * _k1269;
+    let _k1271 = u_FR_HAA * _k1260;
+    let _k1272 = _k919 - 0.014 * _k1268;
+    let _k1273 = _k391 * _k1272;
+    let _k1274 = _k1254 + _k1264 - (-(0.03745 * _k1270) + 0.16 * _k1271) + _k1273;
+    let _k1275 = _k1259 + _k1262 - 0.03745 * _k1269;
+    let _k1276 = -(_k390 * _k1258);
+    let _k1277 = u_FR_HFE + _k1265 + _k1266;
+    let _k1278 = _k390 * _k1256 + _k1260 * _k391;
+    let _k1279 = _k391 * _k1261;
+    let _k1280 = _k1276 - (0.16 * _k1277 - 0.03745 * _k1278) + _k1279;
+    let _k1281 = _k1275 * _k393 + _k1280 * _k392;
+    let _k1282 = _k1276 + _k1279;
+    let _k1283 = u_FR_HFE * _k1282;
+    let _k1284 = _k390 * _k1272;
+    let _k1285 = _k390 * _k1268 - u_FR_HFE * _k1278;
+    let _k1286 = _k391 * _k1253;
+    let _k1287 = _k1283 + _k1284 - 0.03745 * _k1285 + _k1286;
+    let _k1288 = _k1274 * _k393 - u_FR_KFE * _k1281 - _k392 * _k1287;
+    let _k1289 = -(0.0038482516772413 * _k1288);
+    let _k1290 = 0.0005426192213171667 * _k1271;
+    let _k1291 = _k1269 * _k392 + _k1278 * _k393;
+    let _k1292 = u_FR_HFE + u_FR_KFE + _k1265 + _k1266;
+    let _k1293 = -(_k392 * _k1275) + _k1280 * _k393;
+    let _k1294 = 0.0002972952667644 * _k1291 - 0.0038482516772413 * _k1292
+        + 0.03763607 * _k1293;
+    let _k1295 = _k1294 * _k1281;
+    let _k1296 = _k1269 * _k393 - _k392 * _k1278;
+    let _k1297 = _k1250 + _k1251 + 0.16 * _k1269;
+    let _k1298 = -(0.0002972952667644 * _k1281) + 0.0005446477058047093 * _k1296
+        + 0.0038482516772413 * _k1297;
+    let _k1299 = _k1291 * _k1298;
+    let _k1300 = _k1270 * _k393 + _k392 * _k1285 + u_FR_KFE * _k1296;
+    let _k1301 = -(3.3497340042275575e-5 * _k1300);
+    let _k1302 = -(3.3497340042275575e-5 * _k1292) + 5.03848448754259e-6 * _k1291
+        + 0.0002972952667644 * _k1293;
+    let _k1303 = -(_k1296 * _k1302);
+    let _k1304 = 0.03763607 * _k1281 - 0.0002972952667644 * _k1296;
+    let _k1305 = -(_k1304 * _k1293);
+    let _k1306 = tau_FR_KFE
+        - (_k1289 + _k1290 + _k1295 + _k1299 + _k1301 + _k1303 + _k1305);
+    let _k1307 = -(0.0028754860404785 * _k1263) + 0.0013868999621022783 * _k1269
+        - 3.9595442777388946e-8 * _k1277 + 0.01169101578415 * _k1252
+        - 1.609852873477455e-7 * _k1278;
+    let _k1308 = _k1278 * _k1307;
+    let _k1309 = 0.0013320948074879001 * _k1271;
+    let _k1310 = -(0.01169101578415 * _k1277) + 0.0028754860404785 * _k1278
+        + 0.14853845 * _k1282;
+    let _k1311 = _k1310 * _k1263;
+    let _k1312 = 0.14853845 * _k1263 - 0.0028754860404785 * _k1269
+        + 2.0453744565e-6 * _k1277;
+    let _k1313 = -(_k1282 * _k1312);
+    let _k1314 = _k1283 + _k1284 + _k1286;
+    let _k1315 = 2.0453744565e-6 * _k1314;
+    let _k1316 = -(3.9595442777388946e-8 * _k1285);
+    let _k1317 = 8.590521094399053e-5 * _k1278 - 2.0453744565e-6 * _k1252
+        + 0.0028754860404785 * _k1282 - 0.0002730308797879413 * _k1277
+        - 1.609852873477455e-7 * _k1269;
+    let _k1318 = -(_k1269 * _k1317);
+    let _k1319 = -(0.0002730308797879413 * _k1270);
+    let _k1320 = -(_k1270 * _k392) + _k393 * _k1285 - u_FR_KFE * _k1291;
+    let _k1321 = 0.03763607 * _k1297 + 0.0038482516772413 * _k1296;
+    let _k1322 = _k1287 * _k393 + u_FR_KFE * _k1293 + _k1274 * _k392;
+    let _k1323 = -(0.0002972952667644 * _k1320) + _k1321 * _k1296 - _k1294 * _k1292
+        + 0.03763607 * _k1322;
+    let _k1324 = _k392 * _k1323;
+    let _k1325 = 0.0002972952667644 * _k1300 + _k1304 * _k1292 + 0.03763607 * _k1288
+        - 0.0038482516772413 * _k1271 - _k1291 * _k1321;
+    let _k1326 = _k393 * _k1325;
+    let _k1327 = _k1324 + _k1326;
+    let _k1328 = -(0.16 * _k1327);
+    let _k1329 = _k1254 + _k1264 + _k1273;
+    let _k1330 = -(0.01169101578415 * _k1329);
+    let _k1331 = -((_k1289 + _k1308 + _k1290 + _k1295 + _k1299 + _k1309 + _k1311 + _k1301
+        + _k1313 + _k1303 + _k1305 + _k1315 + _k1316 + _k1318 + _k1319 + _k1328)
+        + (_k1330));
+    let _k1332 = tau_FR_HFE - _k428 * _k1306 + _k1331;
+    let _k1333 = -(0.01169101578415 * _k1140) + 0.0014853845 * _k1119
+        + 0.14853845 * _k1220;
+    let _k1334 = _k1333 * _k1136;
+    let _k1335 = 0.001332094779323094 * _k1140 - 7.02001578415e-5 * _k1119
+        - 0.01169101578415 * _k1220;
+    let _k1336 = -(_k1335 * _k1120);
+    let _k1337 = -(7.02001578415e-5 * _k1152);
+    let _k1338 = 0.001346088624323094 * _k1120 + _k949 + _k1137;
+    let _k1339 = _k1140 * _k1338;
+    let _k1340 = 0.0002730308797879413 * _k1121 - 2.0453744565e-6 * _k1129
+        - 0.01169101578415 * _k1171 + 0.0013320948074879001 * _k1133
+        - 3.9595442777388946e-8 * _k1130;
+    let _k1341 = 0.14853845 * _k1136;
+    let _k1342 = 0.01169101578415 * _k1130 + 2.0453744565e-6 * _k1121 + _k1341;
+    let _k1343 = -(0.0038482516772413 * _k1182) + 0.0005426192213171667 * _k1161
+        + 3.3497340042275575e-5 * _k1148;
+    let _k1344 = 3.3497340042275575e-5 * _k1152 + _k1151 * _k1182 - _k1186 * _k1150
+        + 5.03848448754259e-6 * _k1147 - _k1194 * _k1161 - 0.0002972952667644 * _k1177
+        + _k1146 * _k1343;
+    let _k1345 = 19.62 * _k261;
+    let _k1346 = 9.81 * _k260;
+    let _k1347 = _k1221 + _k1222 + _k1345 + _k1346;
+    let _k1348 = _k1161 * _k1211 + _k1160 * _k1150 - _k1148 * _k1343
+        + 0.0002972952667644 * _k1184 + 0.0005446477058047093 * _k1185
+        + 0.0038482516772413 * _k1347 - _k1159 * _k1151;
+    let _k1349 = _k1221 + _k1345 + _k1346;
+    let _k1350 = _k1130 * _k1340 + _k1342 * _k1171 + _k1344 * _k271
+        - 0.0028754860404785 * _k1196 - _k1205 * _k1136 - 0.03745 * _k1189
+        - _k1348 * _k270 + 8.590521094399053e-5 * _k1145 - _k1133 * _k1138
+        + 2.0453744565e-6 * _k1349 + 0.0002730308797879413 * _k1152
+        + 1.609852873477455e-7 * _k1143;
+    let _k1351 = _k1350 * _k267;
+    let _k1352 = _k1341 + 0.01169101578415 * _k1120;
+    let _k1353 = -(_k1220 * _k1352);
+    let _k1354 = -(0.01169101578415 * _k1152);
+    let _k1355 = -(0.0028754860404785 * _k1145) + _k1179 + _k1188 + 0.14853845 * _k1196
+        - _k1342 * _k1121 + _k1133 * _k1207 + _k1354;
+    let _k1356 = -(_k267 * _k1355);
+    let _k1357 = -(_k1178 * _k270);
+    let _k1358 = _k1187 * _k271;
+    let _k1359 = 0.0028754860404785 * _k1143 + _k1342 * _k1130 - 2.0453744565e-6 * _k1152
+        + 0.14853845 * _k1191 + _k1357 + _k1358 - _k1133 * _k1205;
+    let _k1360 = _k268 * _k1359;
+    let _k1361 = 0.014 * (_k1356 + _k1360);
+    let _k1362 = 0.0014853845 * _k1166;
+    let _k1363 = 0.03763607 * _k1347;
+    let _k1364 = -(_k1160 * _k1146);
+    let _k1365 = _k1148 * _k1186;
+    let _k1366 = 0.0038482516772413 * _k1185;
+    let _k1367 = 0.01169101578415 * _k1349;
+    let _k1368 = 0.0028754860404785 * _k1191 + _k1207 * _k1136
+        + 0.0013868999621022783 * _k1143 - _k1342 * _k1129 + _k1348 * _k271
+        - 3.9595442777388946e-8 * _k1152 + 0.03745 * (_k1357 + _k1358)
+        + 1.609852873477455e-7 * _k1145 + 0.16 * (_k1363 + _k1364 + _k1365 + _k1366)
+        + _k1344 * _k270 + _k1367 - _k1121 * _k1340 + _k1133 * _k1203;
+    let _k1369 = _k268 * _k1368;
+    let _k1370 = tau_HL_HAA
+        - (_k1334 + _k1336 + _k1337 + _k1339 + _k1351 + _k1353 + _k1361 + _k1362
+            + _k1369) - (-(_k1229 * _k360) - _k1228 * _k345 - _k375 * _k1227);
+    let _k1371 = tau_HL_KFE
+        - (_k1193 + _k1195 + _k1198 + _k1199 + _k1201 + _k1202 + _k1212)
+        - (-(_k375 * _k1228) - 0.0005426192213171667 * _k1227 - _k1229 * _k444);
+    let _k1372 = -(-(_k441 * _k1048) - 0.0005426192213171667 * _k1049 - _k223 * _k1050)
+        + (tau_HR_KFE - (_k1231 + _k1232 + _k1234 + _k1238 + _k1241 + _k1243 + _k1245));
+    let _k1373 = 0.001346088624323094 * _k1260 + _k1106 - 0.01169101578415 * _k1252;
+    let _k1374 = _k1267 * _k1373;
+    let _k1375 = 0.14853845 * _k1349;
+    let _k1376 = 0.14853845 * _k948;
+    let _k1377 = -(0.0014853845 * _k1120) + _k1376;
+    let _k1378 = _k1375 + _k1375 + _k1363 + _k1364 + 2.0453744565e-6 * _k1145
+        + 0.01169101578415 * _k1143 + _k1365 - _k1207 * _k1130
+        - 0.01169101578415 * _k1141 - _k1119 * _k1333 + _k1205 * _k1121 + _k1377 * _k1120
+        + _k1366;
+    let _k1379 = _k1378 * _k258;
+    let _k1380 = _k1356 + _k1360 + 0.14853845 * _k1166 - _k1140 * _k1377 + _k1354
+        + _k1352 * _k1119;
+    let _k1381 = _k1380 * _k259;
+    let _k1382 = _k1379 + _k1381;
+    let _k1383 = -(_k392 * _k1325);
+    let _k1384 = _k393 * _k1323;
+    let _k1385 = 0.14853845 * _k1252;
+    let _k1386 = _k1385 - 2.0453744565e-6 * _k1278 + 0.01169101578415 * _k1269;
+    let _k1387 = 0.14853845 * _k1314 + 2.0453744565e-6 * _k1271 + _k1383 + _k1384
+        + _k1269 * _k1386 - 0.0028754860404785 * _k1285 - _k1277 * _k1310;
+    let _k1388 = _k391 * _k1387;
+    let _k1389 = 0.14853845 * _k1329 + _k1277 * _k1312 - 0.01169101578415 * _k1271
+        + _k1324 + 0.0028754860404785 * _k1270 + _k1326 - _k1278 * _k1386;
+    let _k1390 = -(_k390 * _k1389);
+    let _k1391 = -(0.014 * (_k1388 + _k1390));
+    let _k1392 = base_vy * base_vz;
+    let _k1393 = _k1255 + _k1257;
+    let _k1394 = _k1385 - 0.01169101578415 * _k1260;
+    let _k1395 = -(_k1393 * _k1394);
+    let _k1396 = 0.01169101578415 * _k1393 + 0.001332094779323094 * _k1267
+        - 0.0001636201578415 * _k1256;
+    let _k1397 = -(_k1260 * _k1396);
+    let _k1398 = base_wy * base_wz;
+    let _k1399 = -(3.9595442777388946e-8 * _k1269) + 2.0453744565e-6 * _k1263
+        + 0.0013320948074879001 * _k1277 - 0.01169101578415 * _k1282
+        - 0.0002730308797879413 * _k1278;
+    let _k1400 = 9.81 * _k388 * _k20;
+    let _k1401 = u_FR_HAA * _k1393;
+    let _k1402 = 19.62 * _k16 * _k389;
+    let _k1403 = _k1400 + _k1401 + _k1402 + 0.16 * _k1285;
+    let _k1404 = 0.0005426192213171667 * _k1292 - 0.0038482516772413 * _k1293
+        - 3.3497340042275575e-5 * _k1291;
+    let _k1405 = -(_k1281 * _k1321) + 0.0005446477058047093 * _k1320
+        - 0.0002972952667644 * _k1322 + 0.0038482516772413 * _k1403 + _k1297 * _k1304
+        + _k1292 * _k1302 - _k1404 * _k1291;
+    let _k1406 = _k1321 * _k1293 + 0.0002972952667644 * _k1288
+        + 5.03848448754259e-6 * _k1300 - _k1297 * _k1294 - 3.3497340042275575e-5 * _k1271
+        - _k1292 * _k1298 + _k1404 * _k1296;
+    let _k1407 = _k1294 * _k1291;
+    let _k1408 = 0.0038482516772413 * _k1320;
+    let _k1409 = -(_k1304 * _k1296);
+    let _k1410 = 0.03763607 * _k1403;
+    let _k1411 = _k1400 + _k1401 + _k1402;
+    let _k1412 = -(0.0028754860404785 * _k1314) - _k1399 * _k1278
+        - 1.609852873477455e-7 * _k1270 + _k1312 * _k1252
+        - 3.9595442777388946e-8 * _k1271 + _k393 * _k1405 + _k392 * _k1406
+        + 0.0013868999621022783 * _k1285 + 0.16 * (_k1407 + _k1408 + _k1409 + _k1410)
+        - 0.03745 * (_k1383 + _k1384) - _k1386 * _k1263 + _k1277 * _k1317
+        + 0.01169101578415 * _k1411;
+    let _k1413 = _k391 * _k1412;
+    let _k1414 = 0.01169101578415 * _k1267 + 0.14853845 * _k1393 - 0.0014853845 * _k1256;
+    let _k1415 = _k1414 * _k1252;
+    let _k1416 = 0.14853845 * _k1105;
+    let _k1417 = _k1416 + 0.0014853845 * _k981;
+    let _k1418 = 0.14853845 * _k1085;
+    let _k1419 = _k1001 * _k1075 + _k1111 - 2.0453744565e-6 * _k1013 + _k1417 * _k981
+        + _k1112 + _k1113 + _k1114 - 0.01169101578415 * _k1009 - _k1098 * _k983
+        - _k982 * _k1089 + 0.01169101578415 * _k1011 + _k1418 + _k1418;
+    let _k1420 = _k1419 * _k121;
+    let _k1421 = _k1099 + _k1097 - _k1417 * _k1008 + 0.14853845 * _k1051 + _k1101
+        + _k982 * _k1091;
+    let _k1422 = _k122 * _k1421;
     let _k1423 = _k1420 + _k1422;
-    let _k1424 = -(0.0014853845 * _k1233);
-    let _k1425 = base_mx
-        - ((_k1357 + _k922 + 0.0875 * _k1365 + _k1314 + _k1316 + _k1374
-            - 1.16115091 * _k1375 + _k1378 + _k1029 + _k923 + _k927 + _k1065 + _k1317
-            + _k1319 + _k1380 + _k929)
-            + (_k1331 - 0.01938108 * _k1381 + _k1396 + _k1333 + _k1398 + _k1341 + _k1067
-                + _k1069 - 0.0875 * _k1406 + _k1342 + 0.02476124 * _k1381 + _k946
-                + _k1408 + 0.0875 * _k1415 + 1.16115091 * _k1375 + _k1079)
-            + (_k950 + _k1081 + _k951 + _k953 + _k1085 + _k1093 + _k1349 + _k1416 + _k955
-                - 0.0875 * _k1423 + _k1094 + _k1424));
-    let _k1426 = -(_k1357 + _k1374 + _k1378 + _k1380 + _k1396 + _k1398 + _k1408 + _k1416
-        + _k1424);
-    let _k1427 = tau_FR_HAA - _k587 * _k1312 + _k1426 - _k1286 * _k583;
-    let _k1428 = -(_k905 * _k876);
-    let _k1429 = _k882 * _k910;
-    let _k1430 = -(_k940 * _k856);
-    let _k1431 = 3.3497340042275575e-5 * _k881;
-    let _k1432 = -(0.0038482516772413 * _k902);
-    let _k1433 = _k930 * _k828;
-    let _k1434 = 0.0005426192213171667 * _k871;
-    let _k1435 = tau_FL_KFE
-        - (_k1428 + _k1429 + _k1430 + _k1431 + _k1432 + _k1433 + _k1434);
-    let _k1436 = _k1435
-        - (-(_k250 * _k888) - 0.0005426192213171667 * _k889 - _k890 * _k95);
-    let _k1437 = 7.02001578415e-5 * _k985 - 0.0014853845 * _k1011 + 4.5093845e-5 * _k959;
-    let _k1438 = (_k1210 + _k1211 + _k1212 + _k1400 * _k1011 + _k1213 + _k1214 + _k1215
-        + _k1216 - _k1082 * _k1066 - _k959 * _k1084 + _k1217 + _k1218 + _k1219
-        + 0.001332094779323094 * _k1005 + _k1220 + _k1221)
-        + (_k1222 + _k1223 + _k1437 * _k958 - 0.01169101578415 * _k1028 + _k1224 + _k1225
-            + _k1226);
-    let _k1439 = -(_k1363 * _k258);
-    let _k1440 = _k1361 * _k259;
-    let _k1441 = -(0.0001636201578415 * _k1247) + 4.5093845e-5 * _k1236
-        - 0.0014853845 * _k1376;
-    let _k1442 = (_k1269 + _k1288 - _k1082 * _k1397 + _k1270 + _k1275 + _k1279
-        - _k1236 * _k1356 + 0.01169101578415 * _k1233 + _k1289 + _k1291 + _k1281 + _k1293
-        + _k1283 + _k1376 * _k1418 + _k1285 + _k1295)
-        + (_k1296 + _k1298 + _k1299 + 0.001332094779323094 * _k1251 + _k1308
-            + _k1240 * _k1441 + _k1310);
-    let _k1443 = 4.5093845e-5 * _k1097 - 7.02001578415e-5 * _k1118
-        + 0.0014853845 * _k1199;
-    let _k1444 = (_k1117 + _k1168 + _k1170 - _k1313 * _k924 + _k1171 + _k1173 + _k1175
-        + _k1199 * _k1360 + _k1176 + _k1177 - _k1097 * _k1318 + _k1178 + _k1179
-        + _k1443 * _k1098 + 0.001332094779323094 * _k1130 + _k1180)
-        + (_k1182 + _k1184 + _k1186 - 0.01169101578415 * _k1144 + _k1187 + _k1188
-            + _k1190);
-    let _k1445 = base_wx * base_wy;
-    let _k1446 = -(0.02914324389 * _k13);
-    let _k1447 = _k268 * _k1335;
-    let _k1448 = _k1339 * _k267;
-    let _k1449 = -(0.001346088624323094 * _k1119) + _k1446 + _k268 * _k1330
-        + _k1332 * _k924 - _k1348 * _k267 - _k1443 * _k1118 - 0.014 * (_k1447 + _k1448)
-        + _k1097 * _k1315 - _k1360 * _k1114 + _k1347;
-    let _k1450 = base_vx * base_vy;
-    let _k1451 = 2.914324389 * _k13;
-    let _k1452 = _k11 * _k914;
-    let _k1453 = -(_k824 * _k954);
-    let _k1454 = _k848 * _k952;
-    let _k1455 = _k12 * _k920;
-    let _k1456 = 0.0014853845 * _k849;
-    let _k1457 = 0.02914324389 * _k13;
-    let _k1458 = _k1073 * _k130;
-    let _k1459 = _k131 * _k1077;
-    let _k1460 = _k1086 - _k130 * _k1092 - _k1437 * _k985 - _k1400 * _k996
-        + _k959 * _k1080 + _k1064 * _k131 + _k1082 * _k1068 + _k1457
-        - 0.001346088624323094 * _k986 + 0.014 * (_k1458 + _k1459);
-    let _k1461 = -(_k942 * _k827);
-    let _k1462 = -(3.9595442777388946e-8 * _k851);
-    let _k1463 = -(_k918 * _k863);
-    let _k1464 = 0.0014853845 * _k860 + 0.0001636201578415 * _k848
-        + 4.5093845e-5 * _k825;
-    let _k1465 = -(0.01169101578415 * _k916);
-    let _k1466 = 0.0002730308797879413 * _k854;
-    let _k1467 = _k873 * _k908;
-    let _k1468 = -(0.16 * _k948);
-    let _k1469 = -(2.0453744565e-6 * _k909);
-    let _k1470 = 0.0013320948074879001 * _k871;
-    let _k1471 = _k826 * _k947;
-    let _k1472 = (_k1461 + _k1462 + _k1463 + _k1428 - _k924 * _k952
-        + 0.01169101578415 * _k893 + _k1464 * _k824 + _k1465 + _k1429 + _k1466 + _k1467
-        + _k1430 + _k1468 + 0.001332094779323094 * _k871 + _k1469 + _k860 * _k1409)
-        + (_k1431 + _k1470 + _k1432 + _k1471 + _k1433 + _k1434 - _k926 * _k825);
-    let _k1473 = -(_k1068 * _k958);
-    let _k1474 = -(0.0014853845 * _k986);
-    let _k1475 = _k985 * _k1066;
-    let _k1476 = _k1411 * _k4;
-    let _k1477 = -(_k1413 * _k3);
-    let _k1478 = _k391 * _k1372;
-    let _k1479 = _k390 * _k1370;
-    let _k1480 = -(0.01169101578415 * _k1394) - _k390 * _k1395 + _k1082 * _k1377
-        - 0.001346088624323094 * _k1248 - _k1418 * _k1232 + 0.014 * (_k1478 + _k1479)
-        + _k1236 * _k1379 + _k391 * _k1407 + _k1457 - _k1247 * _k1441;
-    let _k1481 = -(_k1421 * _k388);
-    let _k1482 = _k389 * _k1419;
-    let _k1483 = 0.0014853845 * _k1119;
-    let _k1484 = _k1118 * _k1313;
-    let _k1485 = -(_k1332 * _k1098);
-    let _k1486 = _k924 * _k954 - _k867 * _k1409 - 0.01169101578415 * _k944 + _k949 * _k12
-        + _k1446 + _k928 * _k825 - 0.014 * (_k1452 + _k1455)
-        - 0.001346088624323094 * _k849 - _k1464 * _k848 - _k11 * _k945;
-    let _k1487 = -(_k1240 * _k1377);
-    let _k1488 = -(0.0014853845 * _k1248);
-    let _k1489 = _k1397 * _k1247;
-    let _k1490 = -(_k121 * _k1404);
-    let _k1491 = _k1402 * _k122;
-    let _k1492 = base_mz
-        - ((_k1438 * _k121 - 0.1946 * (_k1439 + _k1440) + _k1442 * _k388 + _k258 * _k1444
-            - 0.00578574 * _k1445 + _k1449 * _k259 - 1.16115091 * _k1450
-            - 0.0875 * (_k1451 + _k1452 + _k1453 + _k1454 + _k1455 + _k1456)
-            + 0.01938108 * _k1445 + _k122 * _k1460 + _k3 * _k1472
-            + 0.0875 * (_k1458 + _k1451 + _k1473 + _k1474 + _k1475 + _k1459)
-            + 1.16115091 * _k1450 + 0.1946 * (_k1476 + _k1477) + _k1480 * _k389
-            + 0.1946 * (_k1481 + _k1482))
-            + (-(0.0875 * (_k1447 + _k1451 + _k1483 + _k1448 + _k1484 + _k1485))
-                + _k4 * _k1486
-                + 0.0875 * (_k1487 + _k1451 + _k1478 + _k1488 + _k1489 + _k1479)
-                - 0.1946 * (_k1490 + _k1491)));
-    let _k1493 = tau_FL_HFE
-        - ((_k1461 + _k1462 + _k1463 + _k1428 + _k1465 + _k1429 + _k1466 + _k1467
-            + _k1430 + _k1468 + _k1469 + _k1431 + _k1470 + _k1432 + _k1471 + _k1433)
-            + (_k1434));
-    let _k1494 = -(-(_k115 * _k888) - _k889 * _k95 - _k890 * _k119) + _k1493;
-    let _k1495 = -(-(_k561 * _k1208) - _k503 * _k1026 - _k566 * _k1025 - _k571 * _k888
-        - _k889 * _k563 - _k501 * _k1027 - _k890 * _k498 - _k575 * _k1206
-        - _k507 * _k1207) + _k1492 - _k1286 * _k598 - _k1355 * _k458 - _k1494 * _k468
-        - _k637 * _k1312 - _k1353 * _k632 - _k577 * _k1351 - _k454 * _k1209
-        - _k1096 * _k495 - _k610 * _k1427 - _k1228 * _k631 - _k618 * _k957
-        - _k576 * _k1436;
-    let _k1496 = base_wx * base_wz;
-    let _k1497 = base_vx * base_vz;
-    let _k1498 = base_my
-        - (-(0.02476124 * _k1496) - _k3 * _k1486 - 0.1946 * _k1423 + _k259 * _k1444
-            + _k1472 * _k4 + 0.1946 * _k1406 - _k1449 * _k258 - 0.1946 * _k1415
-            - 1.16115091 * _k1497 + 0.1946 * _k1365 - _k1480 * _k388
-            + 0.00578574 * _k1496 - _k121 * _k1460 + _k389 * _k1442 + 1.16115091 * _k1497
-            + _k1438 * _k122);
-    let _k1499 = -(_k1495 * _k653) - _k1312 * _k430 - _k1494 * _k252 - _k251 * _k957
-        - _k368 * _k1353 - _k329 * _k1351
-        + (-(-(_k889 * _k256) - _k1025 * _k493 - _k624 * _k888 - _k1207 * _k386
-            - _k437 * _k1026 - _k634 * _k1206 - _k222 * _k1027 - _k463 * _k890
-            - _k449 * _k1208) + _k1498) - _k1436 * _k243 - _k1096 * _k231
-        - _k1286 * _k423 - _k659 * _k1427 - _k201 * _k1228 - _k1355 * _k227
-        - _k1209 * _k364;
-    let _k1500 = -(_k740 * _k1355) - _k731 * _k1209 - _k739 * _k1096 - _k717 * _k957
-        + (_k1425
-            - (-(_k756 * _k888) - _k889 * _k743 - _k741 * _k1027 - _k1208 * _k758
-                - _k745 * _k1206 - _k713 * _k890 - _k1026 * _k747 - _k729 * _k1207
-                - _k1025 * _k749)) - _k769 * _k1312 - _k734 * _k1427 - _k1436 * _k719
-        - _k1499 * _k771 - _k728 * _k1351 - _k1495 * _k770 - _k1494 * _k718
-        - _k1286 * _k723 - _k1228 * _k738 - _k1353 * _k730;
-    let _k1501 = base_fz
-        - (_k1412 + _k1403 + _k1362 + _k1420 + _k1422 + _k1364 + _k1414
-            + 1.16115091 * base_vy * base_wx + _k1405 - 1.16115091 * base_vx * base_wy
-            + 11.3908904271 * _k20);
-    let _k1502 = -(_k787 * _k957) - _k1096 * _k794 - _k1209 * _k783 - _k1228 * _k778
-        - _k1312 * _k793 - _k1286 * _k791 - _k782 * _k1351 - _k781 * _k1353
-        - _k1500 * _k808 - _k779 * _k1355 - _k788 * _k1436 - _k1495 * _k806
-        - _k1494 * _k786 - _k802 * _k1427
-        + (-(-(_k1026 * _k432) - _k633 * _k1206 - _k379 * _k1207 - _k486 * _k1025
-            - _k621 * _k888 - _k448 * _k1208 - _k889 * _k255 - _k459 * _k890
-            - _k221 * _k1027) + _k1501) - _k804 * _k1499;
-    let _k1503 = base_fy
-        - (_k1476 - 1.16115091 * base_vz * base_wx + _k1477 + _k1490 + _k1481 + _k1482
-            + _k1491 + 22.7817808542 * _k16 + 1.16115091 * base_vx * base_wz + _k1439
-            + _k1440);
-    let _k1504 = (-(_k1312 * _k694) + _k1286 * _k692 - _k701 * _k1351 - _k1495 * _k815
-        - _k1436 * _k687 - _k780 * _k1500 - _k689 * _k1494 - _k1502 * _k814
-        - _k776 * _k1499 - _k699 * _k1209 - _k1228 * _k696 - _k697 * _k1355
-        - _k1427 * _k709 - _k688 * _k957 - _k1096 * _k695 - _k702 * _k1353)
-        + (_k1503
-            - (_k502 * _k1026 - _k505 * _k1207 + _k573 * _k1206 + _k889 * _k562
-                - _k567 * _k888 + _k500 * _k1027 + _k560 * _k1208 - _k564 * _k1025
-                + _k890 * _k497));
-    let _k1505 = base_fx
-        - ((_k1487 + _k1447 + _k1458 + 22.7817808542 * _k13 + _k1451 + _k1451 + _k1451
-            + _k1451 + _k1483 + _k1448 + _k1478 + _k1473 + _k1452 + _k1474 + _k1488
+    let _k1424 = 0.03745 * _k1327 - _k392 * _k1405 + _k1282 * _k1386 + _k1406 * _k393
+        - 0.0002730308797879413 * _k1271 + 8.590521094399053e-5 * _k1270
+        - _k1277 * _k1307 - 2.0453744565e-6 * _k1411 + _k1269 * _k1399 - _k1252 * _k1310
+        - 1.609852873477455e-7 * _k1285 + 0.0028754860404785 * _k1329;
+    let _k1425 = _k390 * _k1424;
+    let _k1426 = -(0.0014853845 * _k848) + _k1376;
+    let _k1427 = 0.14853845 * _k968;
+    let _k1428 = -(_k849 * _k976) + _k957 + 0.01169101578415 * _k873 - _k942 * _k851
+        + _k958 + _k848 * _k1426 + 2.0453744565e-6 * _k878 + _k1427 + _k1427
+        + _k850 * _k932 + _k959 + 0.01169101578415 * _k875 + _k963;
+    let _k1429 = _k1428 * _k3;
+    let _k1430 = _k939 + 0.01169101578415 * _k895 + _k945 + _k849 * _k978
+        - _k872 * _k1426 + 0.14853845 * _k917;
+    let _k1431 = _k1430 * _k4;
+    let _k1432 = _k1429 + _k1431;
+    let _k1433 = -(0.0001636201578415 * _k1271);
+    let _k1434 = 0.14853845 * _k1411;
+    let _k1435 = _k1416 + 0.0014853845 * _k1260;
+    let _k1436 = _k1278 * _k1310 + 0.01169101578415 * _k1285 + _k1434 + _k1434
+        - _k1414 * _k1256 + 0.01169101578415 * _k1268 + _k1407 + _k1408 + _k1409
+        - _k1269 * _k1312 + _k1260 * _k1435 - 2.0453744565e-6 * _k1270 + _k1410;
+    let _k1437 = _k1436 * _k388;
+    let _k1438 = _k1388 + _k1390 - _k1435 * _k1267 + 0.14853845 * _k1253
+        + _k1256 * _k1394 + 0.01169101578415 * _k1271;
+    let _k1439 = _k389 * _k1438;
+    let _k1440 = _k1437 + _k1439;
+    let _k1441 = -(0.0014853845 * _k1253);
+    let _k1442 = base_mx
+        - ((_k1374 + _k946 + 0.0875 * _k1382 + _k1334 + _k1336 + _k1391
+            - 1.16115091 * _k1392 + _k1395 + _k1052 + _k947 + _k951 + _k1088 + _k1337
+            + _k1339 + _k1397 + _k953)
+            + (_k1351 - 0.01938108 * _k1398 + _k1413 + _k1353 + _k1415 + _k1361 + _k1090
+                + _k1092 - 0.0875 * _k1423 + _k1362 + 0.02476124 * _k1398 + _k970
+                + _k1425 + 0.0875 * _k1432 + 1.16115091 * _k1392 + _k1102)
+            + (_k974 + _k1104 + _k975 + _k977 + _k1108 + _k1116 + _k1369 + _k1433 + _k979
+                - 0.0875 * _k1440 + _k1117 + _k1441))
+        - (-(_k770 * _k912) - _k913 * _k756 - _k754 * _k1050 - _k1229 * _k772
+            - _k758 * _k1227 - _k726 * _k914 - _k1049 * _k760 - _k742 * _k1228
+            - _k1048 * _k762);
+    let _k1443 = -(_k1374 + _k1391 + _k1395 + _k1397 + _k1413 + _k1415 + _k1425 + _k1433
+        + _k1441);
+    let _k1444 = tau_FR_HAA - _k588 * _k1332 + _k1443 - _k1306 * _k584;
+    let _k1445 = -(_k929 * _k900);
+    let _k1446 = _k906 * _k934;
+    let _k1447 = -(_k964 * _k880);
+    let _k1448 = 3.3497340042275575e-5 * _k905;
+    let _k1449 = -(0.0038482516772413 * _k926);
+    let _k1450 = _k954 * _k852;
+    let _k1451 = 0.0005426192213171667 * _k895;
+    let _k1452 = tau_FL_KFE
+        - (_k1445 + _k1446 + _k1447 + _k1448 + _k1449 + _k1450 + _k1451)
+        - (-(_k250 * _k912) - 0.0005426192213171667 * _k913 - _k914 * _k95);
+    let _k1453 = 7.02001578415e-5 * _k1008 - 0.0014853845 * _k1034
+        + 4.5093845e-5 * _k982;
+    let _k1454 = (_k1231 + _k1232 + _k1233 + _k1417 * _k1034 + _k1234 + _k1235 + _k1236
+        + _k1237 - _k1105 * _k1089 - _k982 * _k1107 + _k1238 + _k1239 + _k1240
+        + 0.001332094779323094 * _k1028 + _k1241 + _k1242)
+        + (_k1243 + _k1244 + _k1453 * _k981 - 0.01169101578415 * _k1051 + _k1245 + _k1246
+            + _k1247);
+    let _k1455 = -(_k1380 * _k258);
+    let _k1456 = _k1378 * _k259;
+    let _k1457 = -(0.0001636201578415 * _k1267) + 4.5093845e-5 * _k1256
+        - 0.0014853845 * _k1393;
+    let _k1458 = (_k1289 + _k1308 - _k1105 * _k1414 + _k1290 + _k1295 + _k1299
+        - _k1256 * _k1373 + 0.01169101578415 * _k1253 + _k1309 + _k1311 + _k1301 + _k1313
+        + _k1303 + _k1393 * _k1435 + _k1305 + _k1315)
+        + (_k1316 + _k1318 + _k1319 + 0.001332094779323094 * _k1271 + _k1328
+            + _k1260 * _k1457 + _k1330);
+    let _k1459 = 4.5093845e-5 * _k1119 - 7.02001578415e-5 * _k1140
+        + 0.0014853845 * _k1220;
+    let _k1460 = (_k1139 + _k1190 + _k1192 - _k1333 * _k948 + _k1193 + _k1195 + _k1197
+        + _k1220 * _k1377 + _k1198 + _k1199 - _k1119 * _k1338 + _k1200 + _k1201
+        + _k1459 * _k1120 + 0.001332094779323094 * _k1152 + _k1202)
+        + (_k1204 + _k1206 + _k1208 - 0.01169101578415 * _k1166 + _k1209 + _k1210
+            + _k1212);
+    let _k1461 = base_wx * base_wy;
+    let _k1462 = -(0.02914324389 * _k13);
+    let _k1463 = _k268 * _k1355;
+    let _k1464 = _k1359 * _k267;
+    let _k1465 = -(0.001346088624323094 * _k1141) + _k1462 + _k268 * _k1350
+        + _k1352 * _k948 - _k1368 * _k267 - _k1459 * _k1140 - 0.014 * (_k1463 + _k1464)
+        + _k1119 * _k1335 - _k1377 * _k1136 + _k1367;
+    let _k1466 = base_vx * base_vy;
+    let _k1467 = 2.914324389 * _k13;
+    let _k1468 = _k11 * _k938;
+    let _k1469 = -(_k848 * _k978);
+    let _k1470 = _k872 * _k976;
+    let _k1471 = _k12 * _k944;
+    let _k1472 = 0.0014853845 * _k873;
+    let _k1473 = 0.02914324389 * _k13;
+    let _k1474 = _k1096 * _k130;
+    let _k1475 = _k131 * _k1100;
+    let _k1476 = _k1109 - _k130 * _k1115 - _k1453 * _k1008 - _k1417 * _k1019
+        + _k982 * _k1103 + _k1087 * _k131 + _k1105 * _k1091 + _k1473
+        - 0.001346088624323094 * _k1009 + 0.014 * (_k1474 + _k1475);
+    let _k1477 = -(_k966 * _k851);
+    let _k1478 = -(3.9595442777388946e-8 * _k875);
+    let _k1479 = -(_k942 * _k887);
+    let _k1480 = 0.0014853845 * _k884 + 0.0001636201578415 * _k872
+        + 4.5093845e-5 * _k849;
+    let _k1481 = -(0.01169101578415 * _k940);
+    let _k1482 = 0.0002730308797879413 * _k878;
+    let _k1483 = _k897 * _k932;
+    let _k1484 = -(0.16 * _k972);
+    let _k1485 = -(2.0453744565e-6 * _k933);
+    let _k1486 = 0.0013320948074879001 * _k895;
+    let _k1487 = _k850 * _k971;
+    let _k1488 = (_k1477 + _k1478 + _k1479 + _k1445 - _k948 * _k976
+        + 0.01169101578415 * _k917 + _k1480 * _k848 + _k1481 + _k1446 + _k1482 + _k1483
+        + _k1447 + _k1484 + 0.001332094779323094 * _k895 + _k1485 + _k884 * _k1426)
+        + (_k1448 + _k1486 + _k1449 + _k1487 + _k1450 + _k1451 - _k950 * _k849);
+    let _k1489 = -(_k1091 * _k981);
+    let _k1490 = -(0.0014853845 * _k1009);
+    let _k1491 = _k1008 * _k1089;
+    let _k1492 = _k1428 * _k4;
+    let _k1493 = -(_k1430 * _k3);
+    let _k1494 = _k391 * _k1389;
+    let _k1495 = _k390 * _k1387;
+    let _k1496 = -(0.01169101578415 * _k1411) - _k390 * _k1412 + _k1105 * _k1394
+        - 0.001346088624323094 * _k1268 - _k1435 * _k1252 + 0.014 * (_k1494 + _k1495)
+        + _k1256 * _k1396 + _k391 * _k1424 + _k1473 - _k1267 * _k1457;
+    let _k1497 = -(_k1438 * _k388);
+    let _k1498 = _k389 * _k1436;
+    let _k1499 = 0.0014853845 * _k1141;
+    let _k1500 = _k1140 * _k1333;
+    let _k1501 = -(_k1352 * _k1120);
+    let _k1502 = _k948 * _k978 - _k891 * _k1426 - 0.01169101578415 * _k968 + _k973 * _k12
+        + _k1462 + _k952 * _k849 - 0.014 * (_k1468 + _k1471)
+        - 0.001346088624323094 * _k873 - _k1480 * _k872 - _k11 * _k969;
+    let _k1503 = -(_k1260 * _k1394);
+    let _k1504 = -(0.0014853845 * _k1268);
+    let _k1505 = _k1414 * _k1267;
+    let _k1506 = -(_k121 * _k1421);
+    let _k1507 = _k1419 * _k122;
+    let _k1508 = base_mz
+        - ((_k1454 * _k121 - 0.1946 * (_k1455 + _k1456) + _k1458 * _k388 + _k258 * _k1460
+            - 0.00578574 * _k1461 + _k1465 * _k259 - 1.16115091 * _k1466
+            - 0.0875 * (_k1467 + _k1468 + _k1469 + _k1470 + _k1471 + _k1472)
+            + 0.01938108 * _k1461 + _k122 * _k1476 + _k3 * _k1488
+            + 0.0875 * (_k1474 + _k1467 + _k1489 + _k1490 + _k1491 + _k1475)
+            + 1.16115091 * _k1466 + 0.1946 * (_k1492 + _k1493) + _k1496 * _k389
+            + 0.1946 * (_k1497 + _k1498))
+            + (-(0.0875 * (_k1463 + _k1467 + _k1499 + _k1464 + _k1500 + _k1501))
+                + _k4 * _k1502
+                + 0.0875 * (_k1503 + _k1467 + _k1494 + _k1504 + _k1505 + _k1495)
+                - 0.1946 * (_k1506 + _k1507)));
+    let _k1509 = -(-(_k561 * _k1229) - _k503 * _k1049 - _k566 * _k1048 - _k571 * _k912
+        - _k913 * _k563 - _k501 * _k1050 - _k914 * _k498 - _k575 * _k1227
+        - _k507 * _k1228) + _k1508;
+    let _k1510 = -(-(_k115 * _k912) - _k913 * _k95 - _k914 * _k119)
+        + (tau_FL_HFE
+            - ((_k1477 + _k1478 + _k1479 + _k1445 + _k1481 + _k1446 + _k1482 + _k1483
+                + _k1447 + _k1484 + _k1485 + _k1448 + _k1486 + _k1449 + _k1487 + _k1450)
+                + (_k1451)));
+    let _k1511 = _k1509 - _k1306 * _k599 - _k1372 * _k458 - _k1510 * _k468
+        - _k642 * _k1332 - _k1371 * _k633 - _k578 * _k1370 - _k454 * _k1230
+        - _k1118 * _k495 - _k611 * _k1444 - _k1248 * _k632 - _k619 * _k980
+        - _k577 * _k1452;
+    let _k1512 = base_wx * base_wz;
+    let _k1513 = base_vx * base_vz;
+    let _k1514 = -(-(_k913 * _k256) - _k1048 * _k493 - _k625 * _k912 - _k1228 * _k386
+        - _k437 * _k1049 - _k635 * _k1227 - _k222 * _k1050 - _k463 * _k914
+        - _k449 * _k1229)
+        + (base_my
+            - (-(0.02476124 * _k1512) - _k3 * _k1502 - 0.1946 * _k1440 + _k259 * _k1460
+                + _k1488 * _k4 + 0.1946 * _k1423 - _k1465 * _k258 - 0.1946 * _k1432
+                - 1.16115091 * _k1513 + 0.1946 * _k1382 - _k1496 * _k388
+                + 0.00578574 * _k1512 - _k121 * _k1476 + _k389 * _k1458
+                + 1.16115091 * _k1513 + _k1454 * _k122));
+    let _k1515 = -(_k1511 * _k662) - _k1332 * _k430 - _k1510 * _k252 - _k251 * _k980
+        - _k368 * _k1371 - _k329 * _k1370 + _k1514 - _k1452 * _k243 - _k1118 * _k231
+        - _k1306 * _k423 - _k668 * _k1444 - _k201 * _k1248 - _k1372 * _k227
+        - _k1230 * _k364;
+    let _k1516 = -(_k753 * _k1372) - _k744 * _k1230 - _k752 * _k1118 - _k730 * _k980
+        + _k1442 - _k785 * _k1332 - _k747 * _k1444 - _k1452 * _k732 - _k1515 * _k787
+        - _k741 * _k1370 - _k1511 * _k786 - _k1510 * _k731 - _k1306 * _k736
+        - _k1248 * _k751 - _k1371 * _k743;
+    let _k1517 = -(-(_k1049 * _k432) - _k634 * _k1227 - _k379 * _k1228 - _k486 * _k1048
+        - _k622 * _k912 - _k448 * _k1229 - _k913 * _k255 - _k459 * _k914
+        - _k221 * _k1050)
+        + (base_fz
+            - (_k1429 + _k1420 + _k1379 + _k1437 + _k1439 + _k1381 + _k1431
+                + 1.16115091 * base_vy * base_wx + _k1422
+                - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k20));
+    let _k1518 = -(_k806 * _k980) - _k1118 * _k813 - _k1230 * _k802 - _k1248 * _k796
+        - _k1332 * _k812 - _k1306 * _k810 - _k801 * _k1370 - _k800 * _k1371
+        - _k1516 * _k831 - _k798 * _k1372 - _k807 * _k1452 - _k1511 * _k829
+        - _k1510 * _k805 - _k823 * _k1444 + _k1517 - _k827 * _k1515;
+    let _k1519 = base_fy
+        - (_k1492 - 1.16115091 * base_vz * base_wx + _k1493 + _k1506 + _k1497 + _k1498
+            + _k1507 + 22.7817808542 * _k16 + 1.16115091 * base_vx * base_wz + _k1455
+            + _k1456)
+        - (_k502 * _k1049 - _k505 * _k1228 + _k573 * _k1227 + _k913 * _k562
+            - _k567 * _k912 + _k500 * _k1050 + _k560 * _k1229 - _k564 * _k1048
+            + _k914 * _k497);
+    let _k1520 = (-(_k1332 * _k706) + _k1306 * _k704 - _k713 * _k1370 - _k1511 * _k840
+        - _k1452 * _k699 - _k799 * _k1516 - _k701 * _k1510 - _k1518 * _k839
+        - _k794 * _k1515 - _k711 * _k1230 - _k1248 * _k708 - _k709 * _k1372
+        - _k1444 * _k722 - _k700 * _k980 - _k1118 * _k707 - _k714 * _k1371) + (_k1519);
+    let _k1521 = base_fx
+        - ((_k1503 + _k1463 + _k1474 + 22.7817808542 * _k13 + _k1467 + _k1467 + _k1467
+            + _k1467 + _k1499 + _k1464 + _k1494 + _k1489 + _k1468 + _k1490 + _k1504
             + 1.16115091 * base_vz * base_wy)
-            + (_k1453 - 1.16115091 * base_vy * base_wz + _k1484 + _k1489 + _k1479
-                + _k1454 + _k1455 + _k1456 + _k1475 + _k1485 + _k1459));
-    let _k1506 = (-(_k1502 * _k812) - _k662 * _k1353 - _k664 * _k1351 - _k679 * _k1427
-        - _k686 * _k1499 - _k774 * _k1500 - _k93 * _k1436 - _k668 * _k1228 - _k99 * _k957
-        - _k1494 * _k89 - _k1286 * _k673 - _k663 * _k1209 - _k1355 * _k669
-        - _k1504 * _k818 - _k1096 * _k667
-        + (_k1505
-            - (-(_k889 * _k253) - _k572 * _k1206 - _k890 * _k116 - _k377 * _k1208
-                - _k211 * _k1027 - _k433 * _k1026)))
-        + (-(_k684 * _k1495) - _k682 * _k1312);
-    let _k1507 = _k820 * _k1506;
-    let _k1508 = _k1504 * _k817 - _k818 * _k1507;
-    let _k1509 = -(_k1507 * _k812) - _k1508 * _k814 + _k1502 * _k810;
-    let _k1510 = -(_k774 * _k1507) - _k780 * _k1508 + _k1500 * _k773 - _k1509 * _k808;
-    let _k1511 = -(_k686 * _k1507) + _k661 * _k1499 - _k1510 * _k771 - _k804 * _k1509
-        - _k776 * _k1508;
-    let _k1512 = -(_k684 * _k1507) - _k1510 * _k770 - _k1508 * _k815 - _k806 * _k1509
-        + _k1495 * _k652 - _k653 * _k1511;
-    let _k1513 = -_k1208;
-    let _k1514 = -(_k663 * _k1507) - _k699 * _k1508 - _k454 * _k1512 + _k1513
-        - _k731 * _k1510 - _k364 * _k1511 - _k1509 * _k783;
-    let _k1515 = -_k1207;
-    let _k1516 = -(_k1510 * _k728) + _k1515 - _k329 * _k1511 - _k1509 * _k782
-        - _k577 * _k1512 - _k664 * _k1507 - _k701 * _k1508;
-    let _k1517 = -_k1206;
-    let _k1518 = -(_k702 * _k1508) - _k1507 * _k662 - _k368 * _k1511 + _k1517
-        - _k1509 * _k781 - _k632 * _k1512 - _k1510 * _k730;
-    let _k1519 = _k1191
-        - (_k1509 * _k448 + _k377 * _k1507 + _k1514 * _k443 - _k560 * _k1508
-            + _k360 * _k1516 + _k561 * _k1512 + _k449 * _k1511 + _k1510 * _k758
-            + _k1518 * _k444);
-    let _k1520 = -(_k1508 * _k709) + _k592 * _k1427 - _k1510 * _k734 - _k1507 * _k679
-        - _k802 * _k1509 - _k659 * _k1511 - _k610 * _k1512;
-    let _k1521 = -(_k430 * _k1511) - _k682 * _k1507 + _k429 * _k1312 - _k637 * _k1512
-        - _k1508 * _k694 - _k1520 * _k587 - _k1509 * _k793 - _k1510 * _k769;
-    let _k1522 = -(_k1510 * _k723) - _k673 * _k1507 - _k428 * _k1521 - _k423 * _k1511
-        - _k1520 * _k583 - _k1509 * _k791 + _k413 * _k1286 - _k598 * _k1512
-        + _k1508 * _k692;
-    let _k1523 = _k1286
-        - (_k1521 * _k415 - _k1508 * _k596 + _k422 * _k1511 + _k1510 * _k722
-            + 0.0005426192213171667 * _k1522 + _k1520 * _k582 + _k597 * _k1512
-            + _k418 * _k1507 + _k417 * _k1509);
-    let _k1524 = _k593 + _k595 + _k555 + _k599;
-    let _k1525 = _k721 + _k578 + _k584 + _k585;
-    let _k1526 = _k578 + _k584 + _k585;
-    let _k1527 = _k400 + _k412 + _k426;
-    let _k1528 = -(_k428 * _k1523) + (tau_FR_HFE + _k1311)
-        - (_k1524 * _k1512 + _k1522 * _k415 + _k1510 * _k1525 - _k594 * _k1508
-            + _k1521 * _k425 + _k1509 * _k399 + _k1526 * _k1520 + _k406 * _k1507
-            + _k1527 * _k1511);
-    let _k1529 = -_k889;
-    let _k1530 = -(_k788 * _k1509) - _k1508 * _k687 - _k1511 * _k243 - _k576 * _k1512
-        + _k1529 - _k93 * _k1507 - _k1510 * _k719;
-    let _k1531 = -_k890;
-    let _k1532 = -(_k468 * _k1512) - _k1510 * _k718 + _k1531 - _k689 * _k1508
-        - _k252 * _k1511 - _k1507 * _k89 - _k1509 * _k786;
-    let _k1533 = -_k888;
-    let _k1534 = -(_k787 * _k1509) - _k1508 * _k688 + _k1533 - _k251 * _k1511
-        - _k1510 * _k717 - _k618 * _k1512 - _k1507 * _k99;
-    let _k1535 = -(_k1530 * _k250 + _k567 * _k1508 + _k1532 * _k115 + _k624 * _k1511
-        + _k1510 * _k756 + _k621 * _k1509 + _k629 * _k1534 + _k571 * _k1512) + _k956;
-    let _k1536 = -_k1027;
-    let _k1537 = -(_k696 * _k1508) - _k201 * _k1511 - _k1510 * _k738 - _k631 * _k1512
-        - _k1509 * _k778 + _k1536 - _k668 * _k1507;
-    let _k1538 = -_k1025;
-    let _k1539 = -(_k739 * _k1510) - _k231 * _k1511 - _k1507 * _k667 + _k1538
-        - _k1508 * _k695 - _k495 * _k1512 - _k794 * _k1509;
-    let _k1540 = -_k1026;
-    let _k1541 = -(_k227 * _k1511) - _k1510 * _k740 - _k779 * _k1509 - _k697 * _k1508
-        - _k458 * _k1512 - _k1507 * _k669 + _k1540;
-    let _k1542 = _k1095
-        - (_k486 * _k1509 + _k1537 * _k235 + _k1510 * _k749 + _k483 * _k1539
-            + _k564 * _k1508 + _k441 * _k1541 + _k566 * _k1512 + _k493 * _k1511);
-    let _k1543 = _k1227
-        - (_k204 * _k1537 + _k235 * _k1539 + _k1541 * _k223 + _k1510 * _k741
-            + _k222 * _k1511 + _k211 * _k1507 + _k501 * _k1512 + _k1509 * _k221
-            - _k1508 * _k500);
-    let _k1544 = -(_k1509 * _k432 + _k433 * _k1507 + _k503 * _k1512
-        + 0.0005426192213171667 * _k1541 + _k223 * _k1537 + _k441 * _k1539
-        + _k437 * _k1511 - _k502 * _k1508 + _k1510 * _k747) + _k1354;
-    let _k1545 = _k1435
-        - (_k563 * _k1512 + 0.0005426192213171667 * _k1530 + _k1507 * _k253
-            + _k256 * _k1511 + _k250 * _k1534 - _k562 * _k1508 + _k1532 * _k95
-            + _k1509 * _k255 + _k1510 * _k743);
-    let _k1546 = 0.0001647932655248012 + 4.5093845e-5 + _k589 + _k591 + _k642;
-    let _k1547 = _k611 + _k612 + _k616;
-    let _k1548 = _k604 + _k606 + _k608;
-    let _k1549 = -(_k587 * _k1528)
-        - (_k1509 * _k615
-            + _k1520 * (0.0001647932655248012 + 4.5093845e-5 + _k589 + _k591)
-            + _k1510 * _k1546 + _k1526 * _k1521 + _k1522 * _k582 + _k1547 * _k1511
-            + _k1508 * _k603 + _k1548 * _k1512) + (tau_FR_HAA + _k1426) - _k1523 * _k583;
-    let _k1550 = _k1350
-        - (_k1516 * _k345 + _k1509 * _k379 + _k1514 * _k360 + _k1510 * _k729
-            + _k505 * _k1508 + _k507 * _k1512 + _k1511 * _k386 + _k375 * _k1518);
-    let _k1551 = _k1352
-        - (-(_k1508 * _k573) + _k375 * _k1516 + _k634 * _k1511 + _k575 * _k1512
-            + 0.0005426192213171667 * _k1518 + _k1514 * _k444 + _k1510 * _k745
-            + _k572 * _k1507 + _k633 * _k1509);
-    let _k1552 = -(_k459 * _k1509 + _k1534 * _k115 + _k1510 * _k713 - _k497 * _k1508
-        + _k1532 * _k119 + _k1507 * _k116 + _k498 * _k1512 + _k463 * _k1511
-        + _k1530 * _k95) + _k1493;
-    let _k1553 = -(_k618 * _k1535) - _k1523 * _k598 - _k454 * _k1519 - _k1550 * _k577
-        - _k1542 * _k495 - _k637 * _k1528 - _k610 * _k1549 - _k1543 * _k631
-        - _k458 * _k1544 - _k1551 * _k632
-        + (_k1492
-            - ((_k503 * _k1541 + _k559 * _k1511 + _k566 * _k1539 + _k571 * _k1534
-                + _k1530 * _k563 + _k1521 * _k1524 + _k575 * _k1518 + _k650 * _k1512
-                + _k507 * _k1516 + _k1510 * _k755 + _k1548 * _k1520 + _k597 * _k1522
-                - _k1507 * _k681 + _k1532 * _k498 + _k1514 * _k561 + _k501 * _k1537)
-                + (_k700 * _k1508))) - _k1552 * _k468 - _k576 * _k1545;
-    let _k1554 = -(_k201 * _k1543) - _k659 * _k1549 - _k1553 * _k653 - _k1542 * _k231
-        - _k1519 * _k364 - _k1528 * _k430 - _k1545 * _k243 - _k1523 * _k423
-        - _k1550 * _k329 - _k251 * _k1535 - _k1551 * _k368 - _k1552 * _k252
-        + (-((_k1518 * _k634 + _k493 * _k1539 + _k1521 * _k1527 + _k1530 * _k256
-            + _k658 * _k1511 + _k222 * _k1537 - _k700 * _k1509 + _k1510 * _k761
-            + _k1507 * _k666 + _k1514 * _k449 + _k1520 * _k1547 + _k624 * _k1534
-            + _k559 * _k1512 + _k437 * _k1541 + _k463 * _k1532 + _k1516 * _k386)
-            + (_k1522 * _k422)) + _k1498) - _k227 * _k1544;
-    let _k1555 = -(_k740 * _k1544)
-        + (_k1425
-            - ((_k1514 * _k758 + _k713 * _k1532 + _k1541 * _k747 + _k749 * _k1539
-                + _k1510 * _k768 + _k761 * _k1511 + _k755 * _k1512 + _k1525 * _k1521
-                + _k1520 * _k1546 + _k729 * _k1516 + _k1522 * _k722 - _k1508 * _k666
-                + _k1509 * _k681 + _k1530 * _k743 + _k756 * _k1534 + _k1518 * _k745)
-                + (_k741 * _k1537))) - _k739 * _k1542 - _k769 * _k1528 - _k1545 * _k719
-        - _k728 * _k1550 - _k1523 * _k723 - _k1554 * _k771 - _k1552 * _k718
-        - _k1535 * _k717 - _k1551 * _k730 - _k734 * _k1549 - _k731 * _k1519
-        - _k738 * _k1543 - _k1553 * _k770;
-    let _k1556 = -(_k1554 * _k804) - _k1555 * _k808 - _k1523 * _k791 - _k787 * _k1535
-        - _k1528 * _k793 - _k1552 * _k786 - _k779 * _k1544 - _k1553 * _k806
-        - _k783 * _k1519 - _k788 * _k1545 - _k1550 * _k782 - _k1542 * _k794
-        + (_k1501
-            - (_k1521 * _k399 + _k1514 * _k448 + _k1541 * _k432 - _k700 * _k1511
-                + 2.50000279 * _k1509 + _k1530 * _k255 + _k621 * _k1534 + _k1537 * _k221
-                + _k459 * _k1532 + _k379 * _k1516 + _k1520 * _k615 + _k417 * _k1522
-                + _k633 * _k1518 + _k1510 * _k681 + _k486 * _k1539)) - _k802 * _k1549
-        - _k1551 * _k781 - _k778 * _k1543;
-    let _k1557 = (-(_k1542 * _k695) - _k1535 * _k688 - _k1556 * _k814 - _k1550 * _k701
-        - _k1528 * _k694 - _k1553 * _k815 - _k696 * _k1543 - _k697 * _k1544
-        - _k776 * _k1554 - _k702 * _k1551 - _k1549 * _k709
-        + (-(_k567 * _k1534 - _k500 * _k1537 - _k1530 * _k562 - _k1510 * _k666
-            + _k1520 * _k603 - _k596 * _k1522 + _k564 * _k1539 + 2.50000279 * _k1508
-            - _k1518 * _k573 + _k700 * _k1512 - _k1532 * _k497 - _k594 * _k1521
-            + _k505 * _k1516 - _k502 * _k1541 - _k1514 * _k560) + _k1503)
-        - _k1545 * _k687 + _k1523 * _k692 - _k699 * _k1519 - _k780 * _k1555)
-        + (-(_k689 * _k1552));
-    let _k1558 = (-(_k663 * _k1519) - _k682 * _k1528 - _k99 * _k1535 - _k1542 * _k667
-        - _k668 * _k1543 - _k669 * _k1544 - _k93 * _k1545 - _k1523 * _k673
-        - _k818 * _k1557 - _k1552 * _k89 - _k1556 * _k812 - _k664 * _k1550
-        - _k679 * _k1549 - _k1554 * _k686
-        + (-(_k572 * _k1518 + _k1530 * _k253 + _k377 * _k1514 + _k666 * _k1511
-            + _k1532 * _k116 + _k211 * _k1537 + 2.50000279 * _k1507 - _k681 * _k1512
-            + _k433 * _k1541 + _k406 * _k1521 + _k418 * _k1522) + _k1505)
-        - _k1551 * _k662) + (-(_k774 * _k1555) - _k1553 * _k684);
-    let _k1559 = _k1558 * _k820;
-    let _k1560 = _k1507 + _k1559;
-    let _k1561 = -(_k818 * _k1559) + _k817 * _k1557;
-    let _k1562 = _k1561 + _k1508;
-    let _k1563 = -(_k812 * _k1559) - _k1561 * _k814 + _k810 * _k1556;
-    let _k1564 = _k1509 + _k1563;
-    let _k1565 = -(_k774 * _k1559) + _k1555 * _k773 - _k1561 * _k780 - _k1563 * _k808;
-    let _k1566 = _k1510 + _k1565;
-    let _k1567 = -(_k776 * _k1561) + _k1554 * _k661 - _k1565 * _k771 - _k686 * _k1559
-        - _k804 * _k1563;
-    let _k1568 = _k1567 + _k1511;
-    let _k1569 = -(_k684 * _k1559) + _k1553 * _k652 - _k1561 * _k815 - _k770 * _k1565
-        - _k806 * _k1563 - _k653 * _k1567;
-    let _k1570 = _k1569 + _k1512;
-    let _k1571 = -(_k802 * _k1563) - _k1561 * _k709 + _k592 * _k1549 - _k659 * _k1567
-        - _k1569 * _k610 - _k679 * _k1559 - _k1565 * _k734;
-    let _k1572 = _k429 * _k1528 - _k769 * _k1565 - _k1563 * _k793 - _k637 * _k1569
-        - _k682 * _k1559 - _k1561 * _k694 - _k587 * _k1571 - _k430 * _k1567;
-    _out[0] = _k1560;
-    _out[1] = _k1562;
-    _out[2] = _k1564;
-    _out[3] = _k1566;
-    _out[4] = _k1568;
-    _out[5] = _k1570;
-    _out[6] = _k1520 + _k1571;
-    _out[7] = _k1521 + _k1572;
-    _out[8] = -(_k1563 * _k791) - _k723 * _k1565 - _k1569 * _k598 - _k428 * _k1572
-        + _k1561 * _k692 - _k673 * _k1559 - _k423 * _k1567 + _k413 * _k1523
-        - _k583 * _k1571 + _k1522;
-    _out[9] = -(_k788 * _k1564) - _k1570 * _k576 - _k1566 * _k719 + _k1529
-        - _k1568 * _k243 - _k687 * _k1562 - _k93 * _k1560;
-    _out[10] = -(_k89 * _k1560) - _k718 * _k1566 - _k689 * _k1562 + _k1531
-        - _k1570 * _k468 - _k786 * _k1564 - _k1568 * _k252;
-    _out[11] = -(_k1568 * _k251) - _k99 * _k1560 + _k1533 - _k1566 * _k717
-        - _k787 * _k1564 - _k1562 * _k688 - _k618 * _k1570;
-    _out[12] = -(_k1570 * _k632) + _k1517 - _k662 * _k1560 - _k368 * _k1568
-        - _k702 * _k1562 - _k1566 * _k730 - _k781 * _k1564;
-    _out[13] = -(_k1568 * _k364) - _k699 * _k1562 - _k731 * _k1566 + _k1513
-        - _k663 * _k1560 - _k783 * _k1564 - _k1570 * _k454;
-    _out[14] = _k1515 - _k1568 * _k329 - _k664 * _k1560 - _k701 * _k1562 - _k1570 * _k577
-        - _k728 * _k1566 - _k782 * _k1564;
-    _out[15] = -(_k667 * _k1560) - _k739 * _k1566 - _k695 * _k1562 - _k1568 * _k231
-        - _k794 * _k1564 - _k1570 * _k495 + _k1538;
-    _out[16] = -(_k1570 * _k631) - _k668 * _k1560 - _k696 * _k1562 - _k778 * _k1564
-        - _k738 * _k1566 - _k201 * _k1568 + _k1536;
-    _out[17] = -(_k1570 * _k458) - _k779 * _k1564 - _k697 * _k1562 - _k1568 * _k227
-        - _k740 * _k1566 + _k1540 - _k669 * _k1560;
+            + (_k1469 - 1.16115091 * base_vy * base_wz + _k1500 + _k1505 + _k1495
+                + _k1470 + _k1471 + _k1472 + _k1491 + _k1501 + _k1475))
+        - (-(_k913 * _k253) - _k572 * _k1227 - _k914 * _k116 - _k377 * _k1229
+            - _k211 * _k1050 - _k433 * _k1049);
+    let _k1522 = _k844
+        * ((-(_k1518 * _k836) - _k670 * _k1371 - _k672 * _k1370 - _k688 * _k1444
+            - _k697 * _k1515 - _k789 * _k1516 - _k93 * _k1452 - _k676 * _k1248
+            - _k99 * _k980 - _k1510 * _k89 - _k1306 * _k682 - _k671 * _k1230
+            - _k1372 * _k677 - _k1520 * _k843 - _k1118 * _k675 + _k1521)
+            + (-(_k695 * _k1511) - _k693 * _k1332));
+    let _k1523 = _k1520 * _k842 - _k843 * _k1522;
+    let _k1524 = -(_k1522 * _k836) - _k1523 * _k839 + _k1518 * _k833;
+    let _k1525 = -(_k789 * _k1522) - _k799 * _k1523 + _k1516 * _k788 - _k1524 * _k831;
+    let _k1526 = -(_k697 * _k1522) + _k669 * _k1515 - _k1525 * _k787 - _k827 * _k1524
+        - _k794 * _k1523;
+    let _k1527 = -(_k695 * _k1522) - _k1525 * _k786 - _k1523 * _k840 - _k829 * _k1524
+        + _k1511 * _k661 - _k662 * _k1526;
+    let _k1528 = _k1372
+        - (_k442 * _k1526 + _k1524 * _k815 + _k1523 * _k710 + _k680 * _k1522
+            + _k639 * _k1527 + _k1525 * _k761);
+    let _k1529 = -(_k450 * _k1526 + _k684 * _k1522 + _k1523 * _k720 + _k773 * _k1525
+        + _k804 * _k1524 + _k643 * _k1527) + _k1230;
+    let _k1530 = -(_k1523 * _k722) + _k593 * _k1444 - _k1525 * _k747 - _k1522 * _k688
+        - _k823 * _k1524 - _k668 * _k1526 - _k611 * _k1527;
+    let _k1531 = -(_k430 * _k1526) - _k693 * _k1522 + _k429 * _k1332 - _k642 * _k1527
+        - _k1523 * _k706 - _k1530 * _k588 - _k1524 * _k812 - _k1525 * _k785;
+    let _k1532 = _k400 + _k412 + _k426;
+    let _k1533 = _k612 + _k613 + _k617;
+    let _k1534 = -(_k1525 * _k736) - _k682 * _k1522 - _k428 * _k1531 - _k423 * _k1526
+        - _k1530 * _k584 - _k1524 * _k810 + _k413 * _k1306 - _k599 * _k1527
+        + _k1523 * _k704;
+    let _k1535 = -(_k1531 * _k1532 + _k777 * _k1525 + _k1530 * _k1533
+        + (-(_k454 * _k449) - _k437 * _k458 - _k222 * _k632 - _k577 * _k256
+            - _k578 * _k386 + _k559 - _k633 * _k635 - _k463 * _k468 - _k495 * _k493
+            - _k619 * _k625) * _k1527 + _k1524 * _k825 + _k792 * _k1523 + _k678 * _k1522
+        + _k1534 * _k422 + _k667 * _k1526);
+    let _k1536 = _k1306
+        - (_k1531 * _k415 - _k1523 * _k597 + _k422 * _k1526 + _k1525 * _k735
+            + 0.0005426192213171667 * _k1534 + _k1530 * _k583 + _k598 * _k1527
+            + _k418 * _k1522 + _k417 * _k1524);
+    let _k1537 = _k594 + _k596 + _k555 + _k600;
+    let _k1538 = _k734 + _k579 + _k585 + _k586;
+    let _k1539 = _k579 + _k585 + _k586;
+    let _k1540 = -(_k428 * _k1536) + (tau_FR_HFE + _k1331)
+        - (_k1537 * _k1527 + _k1534 * _k415 + _k1525 * _k1538 - _k595 * _k1523
+            + _k1531 * _k425 + _k1524 * _k399 + _k1539 * _k1530 + _k406 * _k1522
+            + _k1532 * _k1526);
+    let _k1541 = 0.0001647932655248012 + 4.5093845e-5 + _k590 + _k592 + _k652;
+    let _k1542 = _k605 + _k607 + _k609;
+    let _k1543 = -(_k588 * _k1540)
+        - (_k1524 * _k616
+            + _k1530 * (0.0001647932655248012 + 4.5093845e-5 + _k590 + _k592)
+            + _k1525 * _k1541 + _k1539 * _k1531 + _k1534 * _k583 + _k1533 * _k1526
+            + _k1523 * _k604 + _k1542 * _k1527) + (tau_FR_HAA + _k1443) - _k1536 * _k584;
+    let _k1544 = -(_k724 * _k1523 + _k257 * _k1526 + _k647 * _k1527 + _k1525 * _k757
+        + _k1522 * _k683 + _k1524 * _k808) + _k1452;
+    let _k1545 = -(_k1525 * _k759 + _k817 * _k1524 + _k636 * _k1526 + _k717 * _k1523
+        + _k646 * _k1527 + _k1522 * _k689) + _k1371;
+    let _k1546 = _k1118
+        - (_k1525 * _k763 + _k494 * _k1526 + _k645 * _k1527 + _k718 * _k1523
+            + _k1524 * _k819 + _k1522 * _k681);
+    let _k1547 = -(_k387 * _k1526 + _k803 * _k1524 + _k644 * _k1527 + _k673 * _k1522
+        + _k716 * _k1523 + _k1525 * _k745) + _k1370;
+    let _k1548 = -(_k1524 * _k818 + _k733 * _k1525 + _k464 * _k1526 + _k640 * _k1527
+        + _k723 * _k1523 + _k1522 * _k120) + _k1510;
+    let _k1549 = _k1248
+        - (_k679 * _k1522 + _k236 * _k1526 + _k1525 * _k755 + _k719 * _k1523
+            + _k641 * _k1527 + _k1524 * _k820);
+    let _k1550 = -(_k809 * _k1524 + _k638 * _k1527 + _k1522 * _k685 + _k702 * _k1523
+        + _k1525 * _k771 + _k631 * _k1526) + _k980;
+    let _k1551 = _k1509
+        - (_k814 * _k1524 + _k1525 * _k769 + _k576 * _k1526 + _k1527 * _k660
+            + _k1531 * _k1537 + _k715 * _k1523 + _k1542 * _k1530 + _k598 * _k1534
+            + _k692 * _k1522) - _k1528 * _k458 - _k1536 * _k599 - _k577 * _k1544
+        - _k1545 * _k633 - _k642 * _k1540 - _k611 * _k1543 - _k495 * _k1546
+        - _k1529 * _k454 - _k578 * _k1547 - _k468 * _k1548 - _k632 * _k1549
+        - _k619 * _k1550;
+    let _k1552 = _k1514 + _k1535 - _k668 * _k1543 - _k662 * _k1551 - _k1546 * _k231
+        - _k1540 * _k430 - _k1536 * _k423 - _k1550 * _k251 - _k227 * _k1528
+        - _k1529 * _k364 - _k1544 * _k243 - _k252 * _k1548 - _k368 * _k1545
+        - _k201 * _k1549 - _k329 * _k1547;
+    let _k1553 = -((-(_k619 * _k622) - _k634 * _k633 - _k578 * _k379 - _k458 * _k432
+        - _k459 * _k468 - _k577 * _k255 - _k454 * _k448 - _k632 * _k221 - _k486 * _k495)
+        * _k1527 + _k1522 * _k834 + _k797 * _k1523
+        + (-(_k622 * _k251) - _k634 * _k368 - _k448 * _k364 - _k201 * _k221 + _k824
+            - _k486 * _k231 - _k227 * _k432 - _k255 * _k243 - _k329 * _k379
+            - _k459 * _k252) * _k1526 + _k1531 * _k399 + _k832 * _k1524 + _k1530 * _k616
+        + _k417 * _k1534
+        + _k1525
+            * (-(_k752 * _k486) - _k255 * _k732 - _k753 * _k432 - _k634 * _k743
+                - _k751 * _k221 - _k744 * _k448 - _k459 * _k731 + _k690 - _k622 * _k730
+                - _k741 * _k379));
+    let _k1554 = -(_k784 * _k1525 + _k822 * _k1524 + _k1538 * _k1531
+        + (-(_k760 * _k458) - _k742 * _k578 - _k619 * _k770 - _k454 * _k772
+            - _k577 * _k756 + _k768 - _k495 * _k762 - _k754 * _k632 - _k758 * _k633
+            - _k726 * _k468) * _k1527 + _k1530 * _k1541 + _k1534 * _k735
+        + (-(_k201 * _k754) - _k756 * _k243 - _k726 * _k252 - _k368 * _k758 + _k776
+            - _k770 * _k251 - _k742 * _k329 - _k772 * _k364 - _k231 * _k762
+            - _k760 * _k227) * _k1526 + _k775 * _k1522 + _k791 * _k1523);
+    let _k1555 = -(_k753 * _k1528) - _k785 * _k1540 - _k751 * _k1549 - _k786 * _k1551
+        - _k1536 * _k736 - _k741 * _k1547 - _k744 * _k1529 - _k731 * _k1548
+        - _k1545 * _k743 - _k752 * _k1546 - _k747 * _k1543 - _k1544 * _k732
+        + (_k1554 + _k1442) - _k1552 * _k787 - _k1550 * _k730;
+    let _k1556 = -(_k798 * _k1528) - _k1529 * _k802 - _k1552 * _k827 - _k1536 * _k810
+        - _k1540 * _k812 + (_k1553 + _k1517) - _k829 * _k1551 - _k796 * _k1549
+        - _k805 * _k1548 - _k813 * _k1546 - _k801 * _k1547 - _k807 * _k1544
+        - _k806 * _k1550 - _k823 * _k1543 - _k1555 * _k831 - _k1545 * _k800;
+    let _k1557 = -(_k1523 * _k841
+        + (_k502 * _k798 + _k560 * _k802 - _k813 * _k564 + _k497 * _k805 + _k800 * _k573
+            + _k807 * _k562 + _k796 * _k500 - _k505 * _k801 - _k567 * _k806) * _k1524
+        + _k1530 * _k604 - _k597 * _k1534
+        + (-(_k567 * _k251) + _k201 * _k500 - _k505 * _k329 + _k497 * _k252
+            + _k368 * _k573 + _k562 * _k243 + _k560 * _k364 - _k564 * _k231
+            + _k502 * _k227) * _k1526
+        + (_k712 + _k502 * _k458 + _k454 * _k560 + _k577 * _k562 - _k505 * _k578
+            + _k500 * _k632 - _k495 * _k564 + _k633 * _k573 + _k497 * _k468
+            - _k619 * _k567) * _k1527 + _k1522 * _k837 - _k595 * _k1531
+        + _k1525
+            * (_k751 * _k500 + _k562 * _k732 + _k743 * _k573 + _k744 * _k560
+                - _k505 * _k741 + _k502 * _k753 - _k567 * _k730 + _k497 * _k731 + _k790
+                - _k752 * _k564));
+    let _k1558 = (-(_k1546 * _k707) - _k1550 * _k700 - _k1555 * _k799 - _k1529 * _k711
+        + (_k1557 + _k1519) - _k1540 * _k706 - _k708 * _k1549 - _k1556 * _k839
+        - _k1544 * _k699 - _k713 * _k1547 - _k709 * _k1528 - _k794 * _k1552
+        - _k1543 * _k722 - _k701 * _k1548 + _k1536 * _k704 - _k714 * _k1545)
+        + (-(_k840 * _k1551));
+    let _k1559 = (-(_k1556 * _k836) - _k1546 * _k675 - _k693 * _k1540 - _k1544 * _k93
+        - _k695 * _k1551 - _k1536 * _k682 - _k1555 * _k789 - _k843 * _k1558
+        - _k89 * _k1548 - _k671 * _k1529 - _k677 * _k1528
+        + (-(_k1523
+            * (-(_k714 * _k572) - _k253 * _k699 - _k211 * _k708 - _k709 * _k433
+                - _k377 * _k711 - _k701 * _k116)
+            + (_k691 - _k572 * _k633 - _k116 * _k468 - _k433 * _k458 - _k577 * _k253
+                - _k211 * _k632 - _k377 * _k454) * _k1527
+            + _k1524
+                * (-(_k798 * _k433) - _k116 * _k805 - _k211 * _k796 - _k572 * _k800
+                    - _k807 * _k253 - _k377 * _k802)
+            + (-(_k201 * _k211) - _k116 * _k252 - _k253 * _k243 - _k377 * _k364
+                - _k368 * _k572 + _k674 - _k433 * _k227) * _k1526
+            + _k1525
+                * (-(_k253 * _k732) - _k753 * _k433 - _k572 * _k743 - _k116 * _k731
+                    - _k211 * _k751 - _k744 * _k377) + _k698 * _k1522 + _k406 * _k1531
+            + _k418 * _k1534) + _k1521) - _k676 * _k1549 - _k672 * _k1547
+        - _k688 * _k1543 - _k1550 * _k99) + (-(_k1545 * _k670) - _k1552 * _k697);
+    let _k1560 = _k844 * _k1559;
+    let _k1561 = _k1522 + _k1560;
+    let _k1562 = _k842 * _k1558 - _k843 * _k1560;
+    let _k1563 = _k1562 + _k1523;
+    let _k1564 = -(_k836 * _k1560) + _k833 * _k1556 - _k1562 * _k839;
+    let _k1565 = _k1524 + _k1564;
+    let _k1566 = -(_k831 * _k1564) - _k789 * _k1560 + _k1555 * _k788 - _k799 * _k1562;
+    let _k1567 = _k1525 + _k1566;
+    let _k1568 = -(_k1566 * _k787) + _k1552 * _k669 - _k827 * _k1564 - _k794 * _k1562
+        - _k697 * _k1560;
+    let _k1569 = _k1568 + _k1526;
+    let _k1570 = -(_k829 * _k1564) - _k1566 * _k786 - _k662 * _k1568 - _k695 * _k1560
+        - _k1562 * _k840 + _k1551 * _k661;
+    let _k1571 = _k1570 + _k1527;
+    let _k1572 = _k593 * _k1543 - _k1560 * _k688 - _k1570 * _k611 - _k823 * _k1564
+        - _k1566 * _k747 - _k668 * _k1568 - _k1562 * _k722;
+    let _k1573 = -(_k588 * _k1572) + _k429 * _k1540 - _k642 * _k1570 - _k693 * _k1560
+        - _k785 * _k1566 - _k812 * _k1564 - _k430 * _k1568 - _k1562 * _k706;
+    _out[0] = _k1561;
+    _out[1] = _k1563;
+    _out[2] = _k1565;
+    _out[3] = _k1567;
+    _out[4] = _k1569;
+    _out[5] = _k1571;
+    _out[6] = _k1530 + _k1572;
+    _out[7] = _k1531 + _k1573;
+    _out[8] = -(_k584 * _k1572) - _k1566 * _k736 - _k810 * _k1564 - _k428 * _k1573
+        - _k682 * _k1560 + _k413 * _k1536 + _k1562 * _k704 - _k1570 * _k599
+        - _k423 * _k1568 + _k1534;
+    _out[9] = -(_k699 * _k1563) - _k1565 * _k807 - _k1571 * _k577 - _k913
+        - _k1569 * _k243 - _k1567 * _k732 - _k93 * _k1561;
+    _out[10] = -(_k1569 * _k252) - _k914 - _k1565 * _k805 - _k1571 * _k468
+        - _k701 * _k1563 - _k89 * _k1561 - _k731 * _k1567;
+    _out[11] = -(_k619 * _k1571) - _k1569 * _k251 - _k1563 * _k700 - _k99 * _k1561
+        - _k912 - _k1567 * _k730 - _k1565 * _k806;
+    _out[12] = -(_k1565 * _k800) - _k1567 * _k743 - _k368 * _k1569 - _k1227
+        - _k670 * _k1561 - _k1571 * _k633 - _k714 * _k1563;
+    _out[13] = -(_k711 * _k1563) - _k671 * _k1561 - _k1565 * _k802 - _k1571 * _k454
+        - _k1569 * _k364 - _k1229 - _k744 * _k1567;
+    _out[14] = -_k1228 - _k672 * _k1561 - _k741 * _k1567 - _k713 * _k1563
+        - _k1571 * _k578 - _k1569 * _k329 - _k1565 * _k801;
+    _out[15] = -(_k1563 * _k707) - _k752 * _k1567 - _k1569 * _k231 - _k1571 * _k495
+        - _k675 * _k1561 - _k1048 - _k1565 * _k813;
+    _out[16] = -(_k1571 * _k632) - _k201 * _k1569 - _k751 * _k1567 - _k676 * _k1561
+        - _k1565 * _k796 - _k708 * _k1563 - _k1050;
+    _out[17] = -(_k677 * _k1561) - _k1571 * _k458 - _k753 * _k1567 - _k1569 * _k227
+        - _k1049 - _k1565 * _k798 - _k709 * _k1563;
     commit(_out, out, "u_dot")
 }
 
@@ -5051,17 +5038,17 @@ pub fn position_jacobian(
 /// `F^c = -F + M u' + L` of Eq. 96 (`F^c = J^T f` for the contacts' Jacobian `J`), at the `u'` of
 /// [`u_dot`].
 ///
-/// First levels (965 named quantities left out; `ClosedForms` prints them all):
+/// First levels (985 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `fx_FL_FOOT = 1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [1437 ops]^2*[1254 ops] - [209 ops]*[212 ops]^2 + [12 more terms, 6163 ops])*(([7763 ops] + [7817 ops] + [7786 ops] + [7776 ops] + [7835 ops] + [5 more terms, 31489 ops])*(-[64 ops] + [64 ops]) - ([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops]*(-[8321 ops] + [8039 ops] + [7875 ops] + [7991 ops] + [8039 ops] + [5 more terms, 39889 ops]) + ([7860 ops] + [7835 ops] + [7888 ops] - [7767 ops] + [7835 ops] + [13 more terms, 95531 ops])*([56 ops] - 2*[55 ops]) - ([8039 ops] - [8315 ops] - [8787 ops] + [7879 ops] + [7875 ops] + [9 more terms, 73586 ops])*([6 ops] + [5 ops] - [1092 ops] - [674 ops] + [174 ops] + [6 more terms, 2270 ops])*1/[964 ops] - (-[8309 ops] + [7879 ops] + [7991 ops] + [7875 ops] + [8039 ops] + [7 more terms, 56929 ops])*([10 ops] - [675 ops] + [10 ops] + [181 ops] + [180 ops] + [4 more terms, 1163 ops])*1/[655 ops] + [12 more terms, 100106 ops])`
-/// - `fy_FL_FOOT = 1/(-[986 ops] + [98 ops] + [5 ops] + [5 ops] + [103 ops] + [11 more terms, 5154 ops])*(-[1436 ops]*[9025 ops]*[1254 ops] + [102 ops]*[7878 ops] - [431 ops]*[343 ops]*[8341 ops] - [436 ops]*[8432 ops]*[530 ops] + [106 ops]*[7878 ops] + [11 more terms, 90756 ops]) - 1/(-[986 ops] + [98 ops] + [5 ops] + [5 ops] + [103 ops] + [11 more terms, 5154 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([7878 ops]*[102 ops] - [438 ops]*[343 ops]*[8341 ops] + [8038 ops]*[98 ops] - [8814 ops]*[1113 ops]*[965 ops] - [8570 ops]*[690 ops]*[656 ops] + [12 more terms, 100106 ops])*(4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [11 more terms, 6398 ops])`
-/// - `fz_FL_FOOT = -(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [10 more terms, 5261 ops])*([1505 ops]*[9218 ops] - [1505 ops]*[1728 ops]*[9452 ops]*[1653 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops]) - (-[1113 ops]*[1113 ops]*[965 ops] + [102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [10 more terms, 3760 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([7878 ops]*[102 ops] - [438 ops]*[343 ops]*[8341 ops] + [8038 ops]*[98 ops] - [8814 ops]*[1113 ops]*[965 ops] - [8570 ops]*[690 ops]*[656 ops] + [12 more terms, 100106 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops]) + ([7878 ops]*[106 ops] - [343 ops]*[8341 ops]*[426 ops] + [98 ops]*[8038 ops] + 2*[7990 ops] - [211 ops]*[209 ops]*[8279 ops] + [10 more terms, 82782 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops])`
-/// - `fx_HL_FOOT = -1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([7878 ops]*[102 ops] - [438 ops]*[343 ops]*[8341 ops] + [8038 ops]*[98 ops] - [8814 ops]*[1113 ops]*[965 ops] - [8570 ops]*[690 ops]*[656 ops] + [12 more terms, 100106 ops])*([5 ops]^2 + 4*[4 ops] - [829 ops]*[908 ops]*[957 ops] - [535 ops]*[436 ops]*[533 ops] + [97 ops]*[97 ops] + [6 more terms, 2270 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) + ([97 ops]*[8038 ops] - [209 ops]*[211 ops]*[8279 ops] - [829 ops]*[8676 ops]*[908 ops] + [7878 ops]*[102 ops] + [7874 ops]*[102 ops] + [9 more terms, 73586 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - ([1505 ops]*[9218 ops] - [1505 ops]*[1728 ops]*[9452 ops]*[1653 ops])*(-[431 ops]*[436 ops]*[343 ops] + 4*[7 ops] + 2*[9 ops] - [779 ops]*[656 ops]*[690 ops] + [98 ops]*[97 ops] + [6 more terms, 2555 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[1436 ops]*[9496 ops]*[1254 ops] - [1437 ops]*[1728 ops]*[9452 ops]*[1254 ops] + [9025 ops]*[1254 ops])*(2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [436 ops]*[343 ops]*[426 ops] + [6 more terms, 3082 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops])`
-/// - `fy_HL_FOOT = -1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([7878 ops]*[102 ops] - [438 ops]*[343 ops]*[8341 ops] + [8038 ops]*[98 ops] - [8814 ops]*[1113 ops]*[965 ops] - [8570 ops]*[690 ops]*[656 ops] + [12 more terms, 100106 ops])*(-[209 ops]*[211 ops]*[212 ops] - [528 ops]*[535 ops]*[436 ops] + 4*[7 ops] + 2*[9 ops] - [438 ops]*[429 ops]*[343 ops] + [5 more terms, 1496 ops]) + 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[528 ops]*[436 ops]*[8432 ops] + [8038 ops]*[97 ops] - [8570 ops]*[656 ops]*[778 ops] + [98 ops]*[8038 ops] + 2*[7990 ops] + [8 more terms, 64467 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [209 ops]*[211 ops]*[211 ops] + [97 ops]*[97 ops] + [8 more terms, 2655 ops])*(-[1728 ops]*[9452 ops]*[1113 ops]*[965 ops] + [8814 ops]*[965 ops] - [9496 ops]*[1113 ops]*[965 ops] - [9504 ops]*[1113 ops]*[965 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[1436 ops]*[9496 ops]*[1254 ops] - [1437 ops]*[1728 ops]*[9452 ops]*[1254 ops] + [9025 ops]*[1254 ops])*([97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [5 more terms, 2364 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[209 ops]*[212 ops]*[211 ops] + 4*[4 ops] - [528 ops]*[436 ops]*[530 ops] + [98 ops]*[98 ops] + 4*[4 ops] + [5 more terms, 1851 ops])*([1505 ops]*[9218 ops] - [1505 ops]*[1728 ops]*[9452 ops]*[1653 ops])`
-/// - `fz_HL_FOOT = -(-[528 ops]*[436 ops]*[533 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [7 more terms, 1492 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[1728 ops]*[9452 ops]*[1113 ops]*[965 ops] + [8814 ops]*[965 ops] - [9496 ops]*[1113 ops]*[965 ops] - [9504 ops]*[1113 ops]*[965 ops]) - ([1505 ops]*[9218 ops] - [1505 ops]*[1728 ops]*[9452 ops]*[1653 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[431 ops]*[343 ops]*[424 ops] + [97 ops]*[97 ops] + 4*[7 ops] - [209 ops]*[212 ops]*[209 ops] + 2*[9 ops] + [4 more terms, 1051 ops]) + (-[209 ops]*[209 ops]*[8279 ops] + [7878 ops]*[106 ops] + 2*[7990 ops] + [101 ops]*[7874 ops] + [8038 ops]*[97 ops] + [7 more terms, 56929 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops]) - 1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([7878 ops]*[102 ops] - [438 ops]*[343 ops]*[8341 ops] + [8038 ops]*[98 ops] - [8814 ops]*[1113 ops]*[965 ops] - [8570 ops]*[690 ops]*[656 ops] + [12 more terms, 100106 ops])*(2*[9 ops] - [528 ops]*[535 ops]*[436 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops] + [4 more terms, 1163 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops]) - (-[829 ops]*[1728 ops]*[9452 ops]*[957 ops] + [829 ops]*[8676 ops] - [829 ops]*[908 ops]*[9515 ops] - [829 ops]*[9504 ops]*[957 ops] - [829 ops]*[957 ops]*[9496 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[209 ops]*[209 ops]*[211 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [528 ops]*[528 ops]*[436 ops] + [7 more terms, 1263 ops]) - (-[1436 ops]*[9496 ops]*[1254 ops] - [1437 ops]*[1728 ops]*[9452 ops]*[1254 ops] + [9025 ops]*[1254 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(4*[4 ops] - [211 ops]*[209 ops]*[209 ops] + 4*[4 ops] + [97 ops]*[97 ops] + [98 ops]*[98 ops] + [4 more terms, 1411 ops])`
-/// - `fx_HR_FOOT = -(-[779 ops]*[656 ops]*[9515 ops] - [9496 ops]*[656 ops]*[690 ops] + [8570 ops]*[656 ops] - [1728 ops]*[9452 ops]*[690 ops]*[656 ops] - [9529 ops]*[656 ops]*[778 ops] - [9504 ops]*[656 ops]*[689 ops])*(2*[9 ops] - [209 ops]*[209 ops]*[301 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + [3 more terms, 708 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - 1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*([7878 ops]*[102 ops] - [438 ops]*[343 ops]*[8341 ops] + [8038 ops]*[98 ops] - [8814 ops]*[1113 ops]*[965 ops] - [8570 ops]*[690 ops]*[656 ops] + [12 more terms, 100106 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - ([1505 ops]*[9218 ops] - [1505 ops]*[1728 ops]*[9452 ops]*[1653 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops]) - (-[1436 ops]*[9496 ops]*[1254 ops] - [1437 ops]*[1728 ops]*[9452 ops]*[1254 ops] + [9025 ops]*[1254 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) + 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([8038 ops]*[98 ops] + [102 ops]*[7874 ops] + [102 ops]*[7878 ops] + [106 ops]*[7878 ops] - [343 ops]*[8341 ops]*[387 ops] + [6 more terms, 48483 ops]) + [2 more terms, 19050 ops]`
-/// - `fy_HR_FOOT = -(4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [2 more terms, 604 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[1728 ops]*[9452 ops]*[1113 ops]*[965 ops] + [8814 ops]*[965 ops] - [9496 ops]*[1113 ops]*[965 ops] - [9504 ops]*[1113 ops]*[965 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[9546 ops]*[528 ops]*[436 ops] - [1728 ops]*[535 ops]*[9452 ops]*[436 ops] - [9496 ops]*[436 ops]*[530 ops] - [9504 ops]*[436 ops]*[530 ops] + [436 ops]*[8432 ops] + [2 more terms, 19050 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops]) - (-[779 ops]*[656 ops]*[9515 ops] - [9496 ops]*[656 ops]*[690 ops] + [8570 ops]*[656 ops] - [1728 ops]*[9452 ops]*[690 ops]*[656 ops] - [9529 ops]*[656 ops]*[778 ops] - [9504 ops]*[656 ops]*[689 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([97 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 427 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([1505 ops]*[9218 ops] - [1505 ops]*[1728 ops]*[9452 ops]*[1653 ops]) - (4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([7878 ops]*[102 ops] - [438 ops]*[343 ops]*[8341 ops] + [8038 ops]*[98 ops] - [8814 ops]*[1113 ops]*[965 ops] - [8570 ops]*[690 ops]*[656 ops] + [12 more terms, 100106 ops]) + [3 more terms, 27405 ops]`
-/// - `fz_HR_FOOT = -1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([1505 ops]*[9218 ops] - [1505 ops]*[1728 ops]*[9452 ops]*[1653 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[436 ops]*[343 ops]*[9515 ops] - [343 ops]*[9566 ops]*[387 ops] - [9546 ops]*[343 ops]*[424 ops] - [431 ops]*[343 ops]*[9496 ops] - [438 ops]*[343 ops]*[1728 ops]*[9452 ops] + [3 more terms, 27405 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[829 ops]*[1728 ops]*[9452 ops]*[957 ops] + [829 ops]*[8676 ops] - [829 ops]*[908 ops]*[9515 ops] - [829 ops]*[9504 ops]*[957 ops] - [829 ops]*[957 ops]*[9496 ops])*(4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops]) - 1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([7878 ops]*[102 ops] - [438 ops]*[343 ops]*[8341 ops] + [8038 ops]*[98 ops] - [8814 ops]*[1113 ops]*[965 ops] - [8570 ops]*[690 ops]*[656 ops] + [12 more terms, 100106 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops]) - (-[1436 ops]*[9496 ops]*[1254 ops] - [1437 ops]*[1728 ops]*[9452 ops]*[1254 ops] + [9025 ops]*[1254 ops])*(4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [97 ops]*[97 ops] + [97 ops]*[97 ops] + [5 ops]^2)*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops]) + [4 more terms, 36937 ops]`
+/// - `fx_FL_FOOT = (-([10 ops] - [675 ops] + [10 ops] + [181 ops] + [180 ops] + [4 more terms, 1163 ops])*1/[655 ops]*(-[8289 ops] + [8105 ops] - [8075 ops] - [8181 ops]) - 1/[828 ops]*(-[8181 ops] + [8111 ops] - [8075 ops] - [8431 ops] - [8289 ops])*(-[411 ops] - [675 ops] + [8 ops] + [10 ops] - [566 ops] + [5 more terms, 1496 ops]) - 1/[1504 ops]*(-[8718 ops] + [8111 ops] - [8181 ops] - [8425 ops] - [8289 ops] + [3 more terms, 25579 ops])*([8 ops] + [10 ops] + [154 ops] - [638 ops] + [142 ops] + [11 more terms, 6398 ops]) - ([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops]*(-[8075 ops] + [8117 ops]) - ([7843 ops]*[102 ops] + [97 ops]*[7920 ops] + 2*[7923 ops] + [98 ops]*[7920 ops] + [7920 ops]*[97 ops] + [4 more terms, 31535 ops]) + [4 more terms, 34069 ops])*1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [1437 ops]^2*[1254 ops] - [209 ops]*[212 ops]^2 + [12 more terms, 6163 ops])`
+/// - `fy_FL_FOOT = 1/(-[986 ops] + [98 ops] + [5 ops] + [5 ops] + [103 ops] + [11 more terms, 5154 ops])*(-[8593 ops]*[1113 ops]*[965 ops] + [209 ops]*[8075 ops]*[212 ops] - [431 ops]*[343 ops]*[8137 ops] - [656 ops]*[690 ops]*[8349 ops] - [8228 ops]*[436 ops]*[530 ops] + [3 more terms, 25579 ops]) - 1/(-[986 ops] + [98 ops] + [5 ops] + [5 ops] + [103 ops] + [11 more terms, 5154 ops])*(-[690 ops]*[656 ops]*[8349 ops] - [829 ops]*[8455 ops]*[957 ops] - [1505 ops]*[8980 ops]*[1653 ops] - [438 ops]*[343 ops]*[8137 ops] - ([7844 ops] + [7921 ops] + [7924 ops] + [7921 ops] + [7921 ops] + [4 more terms, 31535 ops]) + [4 more terms, 34069 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [11 more terms, 6398 ops])`
+/// - `fz_FL_FOOT = -(-[1113 ops]*[1113 ops]*[965 ops] + [102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [10 more terms, 3760 ops])*(-[690 ops]*[656 ops]*[8349 ops] - [829 ops]*[8455 ops]*[957 ops] - [1505 ops]*[8980 ops]*[1653 ops] - [438 ops]*[343 ops]*[8137 ops] - ([7844 ops] + [7921 ops] + [7924 ops] + [7921 ops] + [7921 ops] + [4 more terms, 31535 ops]) + [4 more terms, 34069 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops]) + (-[829 ops]*[957 ops]*[8455 ops] - [343 ops]*[8137 ops]*[426 ops] - ([7921 ops] + [7924 ops] + [7844 ops] + [7844 ops] + [7921 ops] + [4 more terms, 31612 ops]) - [8228 ops]*[436 ops]*[530 ops] + [211 ops]*[209 ops]*[8075 ops] + [2 more terms, 17145 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops]) - (4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [10 more terms, 5261 ops])*([1505 ops]*[8980 ops] - [1505 ops]*[9214 ops]*[1728 ops]*[1653 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops])`
+/// - `fx_HL_FOOT = (-[436 ops]*[343 ops]*[8137 ops] - [829 ops]*[908 ops]*[8455 ops] - [8228 ops]*[436 ops]*[533 ops] - [779 ops]*[656 ops]*[8349 ops] - ([7844 ops] + [7924 ops] + [7921 ops] + [7844 ops] + [7924 ops] + [4 more terms, 31609 ops]) + [209 ops]*[8075 ops]*[211 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - ([1505 ops]*[8980 ops] - [1505 ops]*[9214 ops]*[1728 ops]*[1653 ops])*(-[431 ops]*[436 ops]*[343 ops] + 4*[7 ops] + 2*[9 ops] - [779 ops]*[656 ops]*[690 ops] + [98 ops]*[97 ops] + [6 more terms, 2555 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[690 ops]*[656 ops]*[8349 ops] - [829 ops]*[8455 ops]*[957 ops] - [1505 ops]*[8980 ops]*[1653 ops] - [438 ops]*[343 ops]*[8137 ops] - ([7844 ops] + [7921 ops] + [7924 ops] + [7921 ops] + [7921 ops] + [4 more terms, 31535 ops]) + [4 more terms, 34069 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([5 ops]^2 + 4*[4 ops] - [829 ops]*[908 ops]*[957 ops] - [535 ops]*[436 ops]*[533 ops] + [97 ops]*[97 ops] + [6 more terms, 2270 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[1437 ops]*[9214 ops]*[1728 ops]*[1254 ops] + [8787 ops]*[1254 ops] - [1436 ops]*[9258 ops]*[1254 ops])*(2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [436 ops]*[343 ops]*[426 ops] + [6 more terms, 3082 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops])`
+/// - `fy_HL_FOOT = -1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [209 ops]*[211 ops]*[211 ops] + [97 ops]*[97 ops] + [8 more terms, 2655 ops])*([8593 ops]*[965 ops] - [9258 ops]*[1113 ops]*[965 ops] - [9214 ops]*[1728 ops]*[1113 ops]*[965 ops] - [9266 ops]*[1113 ops]*[965 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([1505 ops]*[8980 ops] - [1505 ops]*[9214 ops]*[1728 ops]*[1653 ops])*(-[209 ops]*[212 ops]*[211 ops] + 4*[4 ops] - [528 ops]*[436 ops]*[530 ops] + [98 ops]*[98 ops] + 4*[4 ops] + [5 more terms, 1851 ops]) + 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[429 ops]*[343 ops]*[8137 ops] + [209 ops]*[8075 ops]*[211 ops] - ([7924 ops] + [7921 ops] + [7923 ops] + [7844 ops] + [7844 ops] + [4 more terms, 31610 ops]) - [656 ops]*[8349 ops]*[778 ops] - [528 ops]*[8228 ops]*[436 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[690 ops]*[656 ops]*[8349 ops] - [829 ops]*[8455 ops]*[957 ops] - [1505 ops]*[8980 ops]*[1653 ops] - [438 ops]*[343 ops]*[8137 ops] - ([7844 ops] + [7921 ops] + [7924 ops] + [7921 ops] + [7921 ops] + [4 more terms, 31535 ops]) + [4 more terms, 34069 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(-[209 ops]*[211 ops]*[212 ops] - [528 ops]*[535 ops]*[436 ops] + 4*[7 ops] + 2*[9 ops] - [438 ops]*[429 ops]*[343 ops] + [5 more terms, 1496 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [5 more terms, 2364 ops])*(-[1437 ops]*[9214 ops]*[1728 ops]*[1254 ops] + [8787 ops]*[1254 ops] - [1436 ops]*[9258 ops]*[1254 ops])`
+/// - `fz_HL_FOOT = -(-[690 ops]*[656 ops]*[8349 ops] - [829 ops]*[8455 ops]*[957 ops] - [1505 ops]*[8980 ops]*[1653 ops] - [438 ops]*[343 ops]*[8137 ops] - ([7844 ops] + [7921 ops] + [7924 ops] + [7921 ops] + [7921 ops] + [4 more terms, 31535 ops]) + [4 more terms, 34069 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(2*[9 ops] - [528 ops]*[535 ops]*[436 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops] + [4 more terms, 1163 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops]) - (-[829 ops]*[908 ops]*[9277 ops] - [829 ops]*[9258 ops]*[957 ops] + [829 ops]*[8455 ops] - [829 ops]*[9214 ops]*[1728 ops]*[957 ops] - [829 ops]*[957 ops]*[9266 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[209 ops]*[209 ops]*[211 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [528 ops]*[528 ops]*[436 ops] + [7 more terms, 1263 ops]) - ([1505 ops]*[8980 ops] - [1505 ops]*[9214 ops]*[1728 ops]*[1653 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[431 ops]*[343 ops]*[424 ops] + [97 ops]*[97 ops] + 4*[7 ops] - [209 ops]*[212 ops]*[209 ops] + 2*[9 ops] + [4 more terms, 1051 ops]) + 1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[528 ops]*[8228 ops]*[436 ops] + [209 ops]*[8075 ops]*[209 ops] - ([7844 ops] + [7924 ops] + [7921 ops] + [7921 ops] + [7923 ops] + [4 more terms, 31533 ops]) - [343 ops]*[424 ops]*[8137 ops]) - (-[528 ops]*[436 ops]*[533 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [7 more terms, 1492 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*([8593 ops]*[965 ops] - [9258 ops]*[1113 ops]*[965 ops] - [9214 ops]*[1728 ops]*[1113 ops]*[965 ops] - [9266 ops]*[1113 ops]*[965 ops]) - (-[1437 ops]*[9214 ops]*[1728 ops]*[1254 ops] + [8787 ops]*[1254 ops] - [1436 ops]*[9258 ops]*[1254 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(4*[4 ops] - [211 ops]*[209 ops]*[209 ops] + 4*[4 ops] + [97 ops]*[97 ops] + [98 ops]*[98 ops] + [4 more terms, 1411 ops])`
+/// - `fx_HR_FOOT = -(-[1437 ops]*[9214 ops]*[1728 ops]*[1254 ops] + [8787 ops]*[1254 ops] - [1436 ops]*[9258 ops]*[1254 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) - (4*[7 ops] + 2*[9 ops] - [429 ops]*[343 ops]*[387 ops] - [209 ops]*[211 ops]*[301 ops] + 2*[9 ops] + [3 more terms, 545 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(-[829 ops]*[908 ops]*[9277 ops] - [829 ops]*[9258 ops]*[957 ops] + [829 ops]*[8455 ops] - [829 ops]*[9214 ops]*[1728 ops]*[957 ops] - [829 ops]*[957 ops]*[9266 ops]) + (-[343 ops]*[8137 ops]*[387 ops] + [209 ops]*[8075 ops]*[301 ops] - ([7921 ops] + [7924 ops] + [7844 ops] + [7921 ops] + [7924 ops] + [4 more terms, 31532 ops]))*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - (-[690 ops]*[656 ops]*[8349 ops] - [829 ops]*[8455 ops]*[957 ops] - [1505 ops]*[8980 ops]*[1653 ops] - [438 ops]*[343 ops]*[8137 ops] - ([7844 ops] + [7921 ops] + [7924 ops] + [7921 ops] + [7921 ops] + [4 more terms, 31535 ops]) + [4 more terms, 34069 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - ([1505 ops]*[8980 ops] - [1505 ops]*[9214 ops]*[1728 ops]*[1653 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops]) + [2 more terms, 18591 ops]`
+/// - `fy_HR_FOOT = -(4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [2 more terms, 604 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([8593 ops]*[965 ops] - [9258 ops]*[1113 ops]*[965 ops] - [9214 ops]*[1728 ops]*[1113 ops]*[965 ops] - [9266 ops]*[1113 ops]*[965 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[9266 ops]*[436 ops]*[530 ops] - [528 ops]*[436 ops]*[9291 ops] + [8228 ops]*[436 ops] - [9214 ops]*[1728 ops]*[535 ops]*[436 ops] - [9258 ops]*[436 ops]*[530 ops] + [2 more terms, 18591 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[1437 ops]*[9214 ops]*[1728 ops]*[1254 ops] + [8787 ops]*[1254 ops] - [1436 ops]*[9258 ops]*[1254 ops])*([97 ops]*[98 ops] + 4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 600 ops]) - (4*[4 ops] + 4*[4 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [98 ops]*[98 ops] + [2 more terms, 591 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[829 ops]*[908 ops]*[9277 ops] - [829 ops]*[9258 ops]*[957 ops] + [829 ops]*[8455 ops] - [829 ops]*[9214 ops]*[1728 ops]*[957 ops] - [829 ops]*[957 ops]*[9266 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([1505 ops]*[8980 ops] - [1505 ops]*[9214 ops]*[1728 ops]*[1653 ops]) + [3 more terms, 26730 ops]`
+/// - `fz_HR_FOOT = -1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[829 ops]*[908 ops]*[9277 ops] - [829 ops]*[9258 ops]*[957 ops] + [829 ops]*[8455 ops] - [829 ops]*[9214 ops]*[1728 ops]*[957 ops] - [829 ops]*[957 ops]*[9266 ops])*(4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops]) - (-[690 ops]*[656 ops]*[8349 ops] - [829 ops]*[8455 ops]*[957 ops] - [1505 ops]*[8980 ops]*[1653 ops] - [438 ops]*[343 ops]*[8137 ops] - ([7844 ops] + [7921 ops] + [7924 ops] + [7921 ops] + [7921 ops] + [4 more terms, 31535 ops]) + [4 more terms, 34069 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[436 ops]*[343 ops]*[9277 ops] - [343 ops]*[9328 ops]*[387 ops] - [343 ops]*[9266 ops]*[426 ops] - [429 ops]*[343 ops]*[9291 ops] - [431 ops]*[343 ops]*[9258 ops] + [3 more terms, 26730 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([8593 ops]*[965 ops] - [9258 ops]*[1113 ops]*[965 ops] - [9214 ops]*[1728 ops]*[1113 ops]*[965 ops] - [9266 ops]*[1113 ops]*[965 ops])*([97 ops]*[97 ops] + 2*[9 ops] + 2*[9 ops] + 4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([7843 ops]*[102 ops] + 2*[7923 ops] + [7843 ops]*[106 ops] + [7922 ops]*[5 ops] + [98 ops]*[7920 ops] + [4 more terms, 31610 ops]) + [4 more terms, 37172 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -5561,1986 +5548,1974 @@ pub fn contact_forces(
         - _k320 * _k262;
     let _k339 = _k337 * _k338;
     let _k340 = _k269 * _k221;
-    let _k341 = 2.0453744565e-6 - 0.0038482516772413 * _k224;
-    let _k342 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k225;
-    let _k343 = -(_k226 * _k341) + _k342 * _k227;
-    let _k344 = _k343 * _k229;
-    let _k345 = -_k344 - 0.0086740799087429 * _k228;
-    let _k346 = 0.00014411702531268668 * _k224;
-    let _k347 = 3.3497340042275575e-5 * _k224;
-    let _k348 = _k346 + _k347;
-    let _k349 = _k227 * _k348;
-    let _k350 = 0.00014411702531268668 * _k225;
-    let _k351 = 3.3497340042275575e-5 * _k225;
-    let _k352 = _k350 + _k351;
-    let _k353 = _k226 * _k352;
-    let _k354 = 0.0038482516772413 * _k226 * _k225 + 0.0038482516772413 * _k227 * _k224;
-    let _k355 = 0.014 * _k354;
-    let _k356 = _k349 + _k353 + _k355;
-    let _k357 = -(_k332 * _k301) + _k334 * _k304;
-    let _k358 = -(_k333 * _k304) + _k332 * _k307;
-    let _k359 = -(_k333 * _k301) + _k334 * _k307;
-    let _k360 = 1.0 / (_k357 * _k314 + _k312 * _k358 - _k359 * _k310);
-    let _k361 = _k360 * (-(_k314 * _k304) + _k307 * _k310);
-    let _k362 = _k360 * (_k333 * _k310 - _k332 * _k314);
-    let _k363 = _k360 * _k358;
-    let _k364 = -(_k13 * _k361) + 2.0 * _k362 * _k35 + 2.0 * _k363 * _k55;
-    let _k365 = 0.0005446477058047093 * _k224;
-    let _k366 = -(0.000615720268358608 * _k225);
-    let _k367 = _k225 * _k225;
+    let _k341 = 0.00014411702531268668 * _k224;
+    let _k342 = 3.3497340042275575e-5 * _k224;
+    let _k343 = _k341 + _k342;
+    let _k344 = _k227 * _k343;
+    let _k345 = 0.00014411702531268668 * _k225;
+    let _k346 = 3.3497340042275575e-5 * _k225;
+    let _k347 = _k345 + _k346;
+    let _k348 = _k226 * _k347;
+    let _k349 = 0.0038482516772413 * _k226 * _k225 + 0.0038482516772413 * _k227 * _k224;
+    let _k350 = 0.014 * _k349;
+    let _k351 = _k344 + _k348 + _k350;
+    let _k352 = -(_k332 * _k301) + _k334 * _k304;
+    let _k353 = -(_k333 * _k304) + _k332 * _k307;
+    let _k354 = -(_k333 * _k301) + _k334 * _k307;
+    let _k355 = 1.0 / (_k352 * _k314 + _k312 * _k353 - _k354 * _k310);
+    let _k356 = _k355 * (_k312 * _k332 - _k334 * _k310);
+    let _k357 = _k355 * _k352;
+    let _k358 = _k355 * (-(_k310 * _k301) + _k312 * _k304);
+    let _k359 = 2.0 * _k35 * _k356 + 2.0 * _k55 * _k357 - _k358 * _k13;
+    let _k360 = _k355 * (-(_k314 * _k304) + _k307 * _k310);
+    let _k361 = _k355 * (_k333 * _k310 - _k332 * _k314);
+    let _k362 = _k355 * _k353;
+    let _k363 = -(_k13 * _k360) + 2.0 * _k361 * _k35 + 2.0 * _k362 * _k55;
+    let _k364 = _k355 * _k354;
+    let _k365 = _k355 * (_k312 * _k307 - _k314 * _k301);
+    let _k366 = _k355 * (_k312 * _k333 - _k334 * _k314);
+    let _k367 = -(2.0 * _k55 * _k364) + _k13 * _k365 - 2.0 * _k35 * _k366;
     let _k368 = 0.000615720268358608 * _k225;
-    let _k369 = 2.0 * (1.113370774032678e-5 + _k368);
-    let _k370 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k365 * _k224 + _k366 + _k366
-        + 5.03848448754259e-6 * _k367 + _k369;
-    let _k371 = 5.03848448754259e-6 * _k224;
-    let _k372 = 1.609852873477455e-7 + _k225 * _k371 - _k365 * _k225
-        - 0.000615720268358608 * _k224;
-    let _k373 = _k227 * _k372;
-    let _k374 = _k226 * _k370 + _k373;
-    let _k375 = _k226 * _k374;
-    let _k376 = _k226 * _k372;
-    let _k377 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k367 + _k369 + _k371 * _k224;
-    let _k378 = _k376 + _k227 * _k377;
-    let _k379 = _k227 * _k378;
-    let _k380 = 0.0001647932655248012 + 4.5093845e-5 + _k375 + _k379;
-    let _k381 = _k360 * (_k312 * _k332 - _k334 * _k310);
-    let _k382 = _k360 * _k357;
-    let _k383 = _k360 * (-(_k310 * _k301) + _k312 * _k304);
-    let _k384 = 2.0 * _k35 * _k381 + 2.0 * _k55 * _k382 - _k383 * _k13;
-    let _k385 = _k360 * _k359;
-    let _k386 = _k360 * (_k312 * _k307 - _k314 * _k301);
-    let _k387 = _k360 * (_k312 * _k333 - _k334 * _k314);
-    let _k388 = -(2.0 * _k55 * _k385) + _k13 * _k386 - 2.0 * _k35 * _k387;
-    let _k389 = -3.9595442777388946e-8;
-    let _k390 = _k346 + _k389 + _k347;
-    let _k391 = _k227 * _k390;
-    let _k392 = _k227 * _k341;
-    let _k393 = _k226 * _k342;
-    let _k394 = -_k392 - _k393;
-    let _k395 = 0.014 * _k394;
-    let _k396 = 0.000273082574122304 + 0.0002730308797879413 + _k350 + _k351;
-    let _k397 = _k226 * _k396;
-    let _k398 = _k391 + _k395 + _k397;
-    let _k399 = _k345 - _k356 * _k364 - _k380 * _k384 - _k388 * _k398;
-    let (_k400, _k401) = ::libm::sincos(FR_HFE);
-    let (_k402, _k403) = ::libm::sincos(FR_KFE);
-    let _k404 = 0.0038482516772413 * _k401 * _k402 + 0.0038482516772413 * _k400 * _k403;
-    let (_k405, _k406) = ::libm::sincos(FR_HAA);
-    let _k407 = _k404 * _k405;
-    let _k408 = 1.0 / 0.0005426192213171667;
-    let _k409 = _k408 * _k404;
-    let _k410 = _k409 * _k405;
-    let _k411 = _k204 * _k175 - _k206 * _k177;
-    let _k412 = -(_k177 * _k182) + _k175 * _k180;
-    let _k413 = _k204 * _k182 - _k206 * _k180;
-    let _k414 = 1.0 / (-(_k411 * _k209) + _k412 * _k213 + _k413 * _k212);
-    let _k415 = (_k204 * _k212 - _k177 * _k213) * _k414;
-    let _k416 = (_k206 * _k212 - _k175 * _k213) * _k414;
-    let _k417 = _k411 * _k414;
-    let _k418 = _k13 * _k415 - 2.0 * _k35 * _k416 - 2.0 * _k417 * _k55;
-    let _k419 = 2.0453744565e-6 - 0.0038482516772413 * _k16;
-    let _k420 = _k5 * _k419;
-    let _k421 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k17;
-    let _k422 = _k421 * _k4;
-    let _k423 = -_k420 - _k422;
-    let _k424 = _k423 * _k10;
-    let _k425 = 0.014 * _k423;
-    let _k426 = 0.00014411702531268668 * _k17;
-    let _k427 = 3.3497340042275575e-5 * _k17;
-    let _k428 = 0.000273082574122304 + 0.0002730308797879413 + _k426 + _k427;
-    let _k429 = _k428 * _k4;
-    let _k430 = 3.3497340042275575e-5 * _k16;
-    let _k431 = 0.00014411702531268668 * _k16;
-    let _k432 = _k430 + _k389 + _k431;
-    let _k433 = _k432 * _k5;
-    let _k434 = 0.0875 * _k424 + _k425 + _k429 + _k433;
-    let _k435 = _k413 * _k414;
-    let _k436 = (_k206 * _k209 - _k182 * _k213) * _k414;
-    let _k437 = (_k204 * _k209 - _k180 * _k213) * _k414;
-    let _k438 = 2.0 * _k435 * _k55 + 2.0 * _k35 * _k436 - _k437 * _k13;
-    let _k439 = 0.0038482516772413 * _k17 * _k4 + 0.0038482516772413 * _k5 * _k16;
-    let _k440 = _k439 * _k10;
-    let _k441 = _k426 + _k427;
-    let _k442 = _k4 * _k441;
-    let _k443 = 0.014 * _k439;
-    let _k444 = _k430 + _k431;
-    let _k445 = _k5 * _k444;
-    let _k446 = 0.0875 * _k440 + _k442 + _k443 + _k445;
-    let _k447 = _k354 * _k229;
-    let _k448 = _k349 + _k353 + 0.0875 * _k447 + _k355;
-    let _k449 = 0.0086740799087429 * _k229;
-    let _k450 = -(_k343 * _k228);
-    let _k451 = _k449 + _k450;
-    let _k452 = 0.0875 * _k451;
-    let _k453 = 0.0001647932655248012 + 4.5093845e-5 + _k375 + _k379 + _k452;
-    let _k454 = 5.03848448754259e-6 * _k17;
-    let _k455 = 0.000615720268358608 * _k17;
-    let _k456 = 2.0 * (1.113370774032678e-5 + _k455);
-    let _k457 = -(0.000615720268358608 * _k17);
-    let _k458 = _k16 * _k16;
-    let _k459 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k454 * _k17 + _k456 + _k457
-        + _k457 + 0.0005446477058047093 * _k458;
-    let _k460 = 0.0005446477058047093 * _k17;
-    let _k461 = 1.609852873477455e-7 + _k454 * _k16 - _k460 * _k16
+    let _k369 = 0.0005426192213171667 + _k368;
+    let _k370 = _k349 * _k228;
+    let _k371 = -(_k351 * _k359) - 0.0005426192213171667 * _k363 - _k367 * _k369 - _k370;
+    let _k372 = 1.0 / 0.0005426192213171667;
+    let (_k373, _k374) = ::libm::sincos(FR_KFE);
+    let _k375 = 0.000615720268358608 * _k374;
+    let _k376 = 0.0005426192213171667 + _k375;
+    let _k377 = _k372 * _k376;
+    let (_k378, _k379) = ::libm::sincos(FR_HFE);
+    let (_k380, _k381) = ::libm::sincos(FR_HAA);
+    let _k382 = 0.0875 * base_wx;
+    let _k383 = 0.1946 * base_wy;
+    let _k384 = base_vz - (_k382 + _k383);
+    let _k385 = _k384 * _k380;
+    let _k386 = base_vy + 0.1946 * base_wz;
+    let _k387 = _k381 * _k386;
+    let _k388 = _k385 + _k387;
+    let _k389 = 9.81 * _k381 * _k33 - 19.62 * _k35 * _k380 - u_FR_HAA * _k388;
+    let _k390 = -(_k378 * _k389);
+    let _k391 = -(_k386 * _k380);
+    let _k392 = base_wx + u_FR_HAA;
+    let _k393 = _k384 * _k381;
+    let _k394 = _k391 - 0.014 * _k392 + _k393;
+    let _k395 = _k394 * _k379;
+    let _k396 = base_wz * _k381 - base_wy * _k380;
+    let _k397 = 0.0875 * base_wz;
+    let _k398 = base_vx + 0.014 * _k396 + _k397;
+    let _k399 = _k378 * _k398;
+    let _k400 = _k395 + _k399;
+    let _k401 = -(u_FR_HFE * _k400);
+    let _k402 = base_wy * _k381;
+    let _k403 = base_wz * _k380;
+    let _k404 = _k402 + _k403;
+    let _k405 = u_FR_HAA * _k404;
+    let _k406 = _k379 * _k392 - _k396 * _k378;
+    let _k407 = -(_k379 * _k405) + u_FR_HFE * _k406;
+    let _k408 = u_FR_HAA * _k396;
+    let _k409 = 19.62 * _k31;
+    let _k410 = _k409 - 0.014 * _k405;
+    let _k411 = _k379 * _k410;
+    let _k412 = _k390 + _k401 - (-(0.03745 * _k407) + 0.16 * _k408) + _k411;
+    let _k413 = _k395 + _k399 - 0.03745 * _k406;
+    let _k414 = -(_k378 * _k394);
+    let _k415 = u_FR_HFE + _k402 + _k403;
+    let _k416 = _k378 * _k392 + _k396 * _k379;
+    let _k417 = _k379 * _k398;
+    let _k418 = _k414 - (0.16 * _k415 - 0.03745 * _k416) + _k417;
+    let _k419 = _k413 * _k374 + _k418 * _k373;
+    let _k420 = _k414 + _k417;
+    let _k421 = u_FR_HFE * _k420;
+    let _k422 = _k378 * _k410;
+    let _k423 = _k378 * _k405 - u_FR_HFE * _k416;
+    let _k424 = _k379 * _k389;
+    let _k425 = _k421 + _k422 - 0.03745 * _k423 + _k424;
+    let _k426 = _k412 * _k374 - u_FR_KFE * _k419 - _k373 * _k425;
+    let _k427 = -(0.0038482516772413 * _k426);
+    let _k428 = 0.0005426192213171667 * _k408;
+    let _k429 = _k406 * _k373 + _k416 * _k374;
+    let _k430 = u_FR_HFE + u_FR_KFE + _k402 + _k403;
+    let _k431 = -(_k373 * _k413) + _k418 * _k374;
+    let _k432 = 0.0002972952667644 * _k429 - 0.0038482516772413 * _k430
+        + 0.03763607 * _k431;
+    let _k433 = _k432 * _k419;
+    let _k434 = _k406 * _k374 - _k373 * _k416;
+    let _k435 = _k385 + _k387 + 0.16 * _k406;
+    let _k436 = -(0.0002972952667644 * _k419) + 0.0005446477058047093 * _k434
+        + 0.0038482516772413 * _k435;
+    let _k437 = _k429 * _k436;
+    let _k438 = _k407 * _k374 + _k373 * _k423 + u_FR_KFE * _k434;
+    let _k439 = -(3.3497340042275575e-5 * _k438);
+    let _k440 = -(3.3497340042275575e-5 * _k430) + 5.03848448754259e-6 * _k429
+        + 0.0002972952667644 * _k431;
+    let _k441 = -(_k434 * _k440);
+    let _k442 = 0.03763607 * _k419 - 0.0002972952667644 * _k434;
+    let _k443 = -(_k442 * _k431);
+    let _k444 = tau_FR_KFE - (_k427 + _k428 + _k433 + _k437 + _k439 + _k441 + _k443);
+    let _k445 = -(0.0028754860404785 * _k400) + 0.0013868999621022783 * _k406
+        - 3.9595442777388946e-8 * _k415 + 0.01169101578415 * _k388
+        - 1.609852873477455e-7 * _k416;
+    let _k446 = _k416 * _k445;
+    let _k447 = 0.0013320948074879001 * _k408;
+    let _k448 = -(0.01169101578415 * _k415) + 0.0028754860404785 * _k416
+        + 0.14853845 * _k420;
+    let _k449 = _k448 * _k400;
+    let _k450 = 0.14853845 * _k400 - 0.0028754860404785 * _k406
+        + 2.0453744565e-6 * _k415;
+    let _k451 = -(_k420 * _k450);
+    let _k452 = _k421 + _k422 + _k424;
+    let _k453 = 2.0453744565e-6 * _k452;
+    let _k454 = -(3.9595442777388946e-8 * _k423);
+    let _k455 = 8.590521094399053e-5 * _k416 - 2.0453744565e-6 * _k388
+        + 0.0028754860404785 * _k420 - 0.0002730308797879413 * _k415
+        - 1.609852873477455e-7 * _k406;
+    let _k456 = -(_k406 * _k455);
+    let _k457 = -(0.0002730308797879413 * _k407);
+    let _k458 = -(_k407 * _k373) + _k374 * _k423 - u_FR_KFE * _k429;
+    let _k459 = 0.03763607 * _k435 + 0.0038482516772413 * _k434;
+    let _k460 = _k425 * _k374 + u_FR_KFE * _k431 + _k412 * _k373;
+    let _k461 = -(0.0002972952667644 * _k458) + _k459 * _k434 - _k432 * _k430
+        + 0.03763607 * _k460;
+    let _k462 = _k373 * _k461;
+    let _k463 = 0.0002972952667644 * _k438 + _k442 * _k430 + 0.03763607 * _k426
+        - 0.0038482516772413 * _k408 - _k429 * _k459;
+    let _k464 = _k374 * _k463;
+    let _k465 = _k462 + _k464;
+    let _k466 = -(0.16 * _k465);
+    let _k467 = _k390 + _k401 + _k411;
+    let _k468 = -(0.01169101578415 * _k467);
+    let _k469 = -((_k427 + _k446 + _k428 + _k433 + _k437 + _k447 + _k449 + _k439 + _k451
+        + _k441 + _k443 + _k453 + _k454 + _k456 + _k457 + _k466) + (_k468));
+    let _k470 = tau_FR_HFE - _k377 * _k444 + _k469;
+    let _k471 = 0.0038482516772413 * _k379 * _k373 + 0.0038482516772413 * _k378 * _k374;
+    let _k472 = _k372 * _k471;
+    let _k473 = _k472 * _k380;
+    let _k474 = -2.0453744565e-6 - 0.0038482516772413 * _k373;
+    let _k475 = _k379 * _k474;
+    let _k476 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k374;
+    let _k477 = _k378 * _k476;
+    let _k478 = -_k475 - _k477;
+    let _k479 = _k478 * _k380;
+    let _k480 = _k376 * _k473 - _k479;
+    let _k481 = -1.113370774032678e-5;
+    let _k482 = 2.0 * (1.113370774032678e-5 + _k375);
+    let _k483 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k481 + _k481
+            + _k482 - _k377 * _k376);
+    let _k484 = _k480 * _k483;
+    let _k485 = _k204 * _k175 - _k206 * _k177;
+    let _k486 = -(_k177 * _k182) + _k175 * _k180;
+    let _k487 = _k204 * _k182 - _k206 * _k180;
+    let _k488 = 1.0 / (-(_k485 * _k209) + _k486 * _k213 + _k487 * _k212);
+    let _k489 = (_k212 * _k182 - _k175 * _k209) * _k488;
+    let _k490 = _k486 * _k488;
+    let _k491 = (-(_k177 * _k209) + _k180 * _k212) * _k488;
+    let _k492 = 2.0 * _k35 * _k489 + 2.0 * _k55 * _k490 - _k13 * _k491;
+    let _k493 = base_wy * _k10;
+    let _k494 = base_wz * _k9;
+    let _k495 = _k493 + _k494;
+    let _k496 = base_wx + u_HL_HAA;
+    let _k497 = -(0.0875 * base_wx);
+    let _k498 = -(0.1946 * base_wy);
+    let _k499 = base_vz - (_k497 + _k498);
+    let _k500 = _k499 * _k10;
+    let _k501 = base_vy - 0.1946 * base_wz;
+    let _k502 = -(_k501 * _k9);
+    let _k503 = _k500 + _k502;
+    let _k504 = -(0.01169101578415 * _k495) + 0.0014853845 * _k496 + 0.14853845 * _k503;
+    let _k505 = _k501 * _k10;
+    let _k506 = _k499 * _k9;
+    let _k507 = _k505 + _k506;
+    let _k508 = _k504 * _k507;
+    let _k509 = 0.001332094779323094 * _k495 - 7.02001578415e-5 * _k496
+        - 0.01169101578415 * _k503;
+    let _k510 = base_wz * _k10 - base_wy * _k9;
+    let _k511 = -(_k509 * _k510);
+    let _k512 = u_HL_HAA * _k510;
+    let _k513 = -(7.02001578415e-5 * _k512);
+    let _k514 = -(0.0875 * base_wz);
+    let _k515 = base_vx + _k514;
+    let _k516 = -(0.0014853845 * _k515);
+    let _k517 = 0.01169101578415 * _k507;
+    let _k518 = 0.001346088624323094 * _k510 + _k516 + _k517;
+    let _k519 = _k495 * _k518;
+    let _k520 = -(_k510 * _k4) + _k5 * _k496;
+    let _k521 = _k496 * _k4 + _k5 * _k510;
+    let _k522 = base_vx + _k514 - 0.014 * _k510;
+    let _k523 = _k522 * _k4;
+    let _k524 = _k500 + _k502 + 0.014 * _k496;
+    let _k525 = _k5 * _k524;
+    let _k526 = _k523 + _k525;
+    let _k527 = -(_k524 * _k4);
+    let _k528 = _k5 * _k522;
+    let _k529 = _k527 + _k528;
+    let _k530 = u_HL_HFE + _k493 + _k494;
+    let _k531 = 0.0002730308797879413 * _k521 - 2.0453744565e-6 * _k526
+        - 0.01169101578415 * _k529 + 0.0013320948074879001 * _k530
+        - 3.9595442777388946e-8 * _k520;
+    let _k532 = 0.14853845 * _k507;
+    let _k533 = 0.01169101578415 * _k520 + 2.0453744565e-6 * _k521 + _k532;
+    let _k534 = 0.16 * _k520;
+    let _k535 = _k505 + _k534 + _k506;
+    let _k536 = _k17 * _k520 - _k521 * _k16;
+    let _k537 = 0.03763607 * _k535 + 0.0038482516772413 * _k536;
+    let _k538 = _k523 + 0.03745 * _k520 + _k525;
+    let _k539 = -(_k16 * _k538);
+    let _k540 = _k527 + _k528 - (0.16 * _k530 + 0.03745 * _k521);
+    let _k541 = _k17 * _k540;
+    let _k542 = _k539 + _k541;
+    let _k543 = _k520 * _k16 + _k521 * _k17;
+    let _k544 = u_HL_KFE + u_HL_HFE + _k493 + _k494;
+    let _k545 = -(0.0002972952667644 * _k543) + 0.03763607 * _k542
+        - 0.0038482516772413 * _k544;
+    let _k546 = u_HL_HAA * _k495;
+    let _k547 = _k546 * _k4;
+    let _k548 = _k547 - u_HL_HFE * _k521;
+    let _k549 = _k5 * _k546;
+    let _k550 = -_k549 + u_HL_HFE * _k520;
+    let _k551 = _k548 * _k16 + _k17 * _k550 + u_HL_KFE * _k536;
+    let _k552 = _k16 * _k540;
+    let _k553 = _k17 * _k538;
+    let _k554 = _k552 + _k553;
+    let _k555 = 0.0005446477058047093 * _k536 + 0.0038482516772413 * _k535
+        + 0.0002972952667644 * _k554;
+    let _k556 = -(u_HL_KFE * _k554);
+    let _k557 = 0.014 * _k546 + _k409;
+    let _k558 = _k5 * _k557;
+    let _k559 = u_HL_HAA * _k507;
+    let _k560 = -_k559 + 9.81 * _k42 - 19.62 * _k43;
+    let _k561 = -(_k560 * _k4);
+    let _k562 = -(0.03745 * _k550 + 0.16 * _k512);
+    let _k563 = -(u_HL_HFE * _k526);
+    let _k564 = _k558 + _k561 + _k562 + _k563;
+    let _k565 = u_HL_HFE * _k529;
+    let _k566 = _k557 * _k4;
+    let _k567 = 0.03745 * _k548;
+    let _k568 = _k5 * _k560;
+    let _k569 = _k565 + _k566 + _k567 + _k568;
+    let _k570 = _k556 + _k17 * _k564 - _k569 * _k16;
+    let _k571 = -(0.0038482516772413 * _k542) + 0.0005426192213171667 * _k544
+        + 3.3497340042275575e-5 * _k543;
+    let _k572 = 3.3497340042275575e-5 * _k512 + _k537 * _k542 - _k545 * _k535
+        + 5.03848448754259e-6 * _k551 - _k555 * _k544 - 0.0002972952667644 * _k570
+        + _k536 * _k571;
+    let _k573 = _k558 + _k561 + _k563;
+    let _k574 = -(0.01169101578415 * _k530) - 0.0028754860404785 * _k521
+        + 0.14853845 * _k529;
+    let _k575 = 0.03763607 * _k554 + 0.0002972952667644 * _k536;
+    let _k576 = -(0.0002972952667644 * _k551) - _k543 * _k537
+        - 0.0038482516772413 * _k512 + _k575 * _k544 + 0.03763607 * _k570;
+    let _k577 = _k576 * _k17;
+    let _k578 = u_HL_KFE * _k542;
+    let _k579 = _k564 * _k16 + _k569 * _k17 + _k578;
+    let _k580 = -(_k16 * _k550) - u_HL_KFE * _k543 + _k548 * _k17;
+    let _k581 = 0.03763607 * _k579 + _k536 * _k537 + 0.0002972952667644 * _k580
+        - _k545 * _k544;
+    let _k582 = _k581 * _k16;
+    let _k583 = _k577 + _k582;
+    let _k584 = 3.3497340042275575e-5 * _k544 - 0.0002972952667644 * _k542
+        + 5.03848448754259e-6 * _k543;
+    let _k585 = u_HL_HAA * _k503;
+    let _k586 = 0.16 * _k548;
+    let _k587 = 19.62 * _k36;
+    let _k588 = 9.81 * _k34;
+    let _k589 = _k585 + _k586 + _k587 + _k588;
+    let _k590 = _k544 * _k584 + _k575 * _k535 - _k543 * _k571
+        + 0.0002972952667644 * _k579 + 0.0005446477058047093 * _k580
+        + 0.0038482516772413 * _k589 - _k554 * _k537;
+    let _k591 = 1.609852873477455e-7 * _k521 + 0.0028754860404785 * _k526
+        + 0.0013868999621022783 * _k520 - 3.9595442777388946e-8 * _k530 + _k517;
+    let _k592 = _k585 + _k587 + _k588;
+    let _k593 = _k520 * _k531 + _k533 * _k529 + _k572 * _k17 - 0.0028754860404785 * _k573
+        - _k574 * _k507 - 0.03745 * _k583 - _k590 * _k16 + 8.590521094399053e-5 * _k550
+        - _k530 * _k591 + 2.0453744565e-6 * _k592 + 0.0002730308797879413 * _k512
+        + 1.609852873477455e-7 * _k548;
+    let _k594 = _k593 * _k4;
+    let _k595 = _k532 + 0.01169101578415 * _k510;
+    let _k596 = -(_k503 * _k595);
+    let _k597 = -(2.0453744565e-6 * _k530) + 0.14853845 * _k526
+        + 0.0028754860404785 * _k520;
+    let _k598 = -(0.01169101578415 * _k512);
+    let _k599 = -(0.0028754860404785 * _k550) + _k577 + _k582 + 0.14853845 * _k573
+        - _k533 * _k521 + _k530 * _k597 + _k598;
+    let _k600 = -(_k4 * _k599);
+    let _k601 = _k565 + _k566 + _k568;
+    let _k602 = -(_k576 * _k16);
+    let _k603 = _k581 * _k17;
+    let _k604 = 0.0028754860404785 * _k548 + _k533 * _k520 - 2.0453744565e-6 * _k512
+        + 0.14853845 * _k601 + _k602 + _k603 - _k530 * _k574;
+    let _k605 = _k5 * _k604;
+    let _k606 = 0.014 * (_k600 + _k605);
+    let _k607 = 0.0014853845 * _k560;
+    let _k608 = 0.03763607 * _k589;
+    let _k609 = -(_k575 * _k536);
+    let _k610 = _k543 * _k545;
+    let _k611 = 0.0038482516772413 * _k580;
+    let _k612 = 0.01169101578415 * _k592;
+    let _k613 = 1.609852873477455e-7 * _k520 + 2.0453744565e-6 * _k507
+        + 8.590521094399053e-5 * _k521 + 0.0002730308797879413 * _k530
+        - 0.0028754860404785 * _k529;
+    let _k614 = 0.0028754860404785 * _k601 + _k597 * _k507
+        + 0.0013868999621022783 * _k548 - _k533 * _k526 + _k590 * _k17
+        - 3.9595442777388946e-8 * _k512 + 0.03745 * (_k602 + _k603)
+        + 1.609852873477455e-7 * _k550 + 0.16 * (_k608 + _k609 + _k610 + _k611)
+        + _k572 * _k16 + _k612 - _k521 * _k531 + _k530 * _k613;
+    let _k615 = _k5 * _k614;
+    let _k616 = _k485 * _k488;
+    let _k617 = 0.014 * _k547 + _k565 - _k5 * _k559 + _k567;
+    let _k618 = _k552 + _k553 + 0.008 * _k536;
+    let _k619 = _k559 * _k4 + 0.014 * _k549 + _k562 + _k563;
+    let _k620 = _k505 + _k534 + 0.16 * _k536 + _k506;
+    let _k621 = -(_k617 * _k16) + _k544 * _k618 + _k17 * _k619 + _k556 - _k620 * _k543
+        - 0.16 * _k512 - 0.008 * _k551;
+    let _k622 = -(0.16 * _k544) + _k539 + _k541 - 0.008 * _k543;
+    let _k623 = _k617 * _k17 - _k622 * _k544 + _k619 * _k16 + _k578 + _k620 * _k536
+        + 0.008 * _k580;
+    let _k624 = -(_k536 * _k618) + _k585 + _k543 * _k622 + _k586 + 0.16 * _k580;
+    let _k625 = _k621 * (_k67 * _k17 - _k58 * _k16) + _k623 * _k68 + _k624 * _k61;
+    let _k626 = (_k206 * _k212 - _k175 * _k213) * _k488;
+    let _k627 = _k621 * (-(_k46 * _k16) + _k45 * _k17) + _k624 * _k37 + _k623 * _k47;
+    let _k628 = _k623 * _k19 + _k621 * (-(_k18 * _k16) + _k15 * _k17) + _k22 * _k624;
+    let _k629 = (_k204 * _k212 - _k177 * _k213) * _k488;
+    let _k630 = -(_k616 * _k625) - _k626 * _k627 + _k628 * _k629;
+    let _k631 = 2.0453744565e-6 - 0.0038482516772413 * _k16;
+    let _k632 = _k5 * _k631;
+    let _k633 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k17;
+    let _k634 = _k633 * _k4;
+    let _k635 = -_k632 - _k634;
+    let _k636 = 0.014 * _k635;
+    let _k637 = 0.00014411702531268668 * _k17;
+    let _k638 = 3.3497340042275575e-5 * _k17;
+    let _k639 = 0.000273082574122304 + 0.0002730308797879413 + _k637 + _k638;
+    let _k640 = _k639 * _k4;
+    let _k641 = 3.3497340042275575e-5 * _k16;
+    let _k642 = -3.9595442777388946e-8;
+    let _k643 = 0.00014411702531268668 * _k16;
+    let _k644 = _k641 + _k642 + _k643;
+    let _k645 = _k644 * _k5;
+    let _k646 = _k636 + _k640 + _k645;
+    let _k647 = _k489 * _k627 - _k628 * _k491 + _k625 * _k490;
+    let _k648 = 5.03848448754259e-6 * _k17;
+    let _k649 = 0.000615720268358608 * _k17;
+    let _k650 = 2.0 * (1.113370774032678e-5 + _k649);
+    let _k651 = -(0.000615720268358608 * _k17);
+    let _k652 = _k16 * _k16;
+    let _k653 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k648 * _k17 + _k650 + _k651
+        + _k651 + 0.0005446477058047093 * _k652;
+    let _k654 = 0.0005446477058047093 * _k17;
+    let _k655 = 1.609852873477455e-7 + _k648 * _k16 - _k654 * _k16
         - 0.000615720268358608 * _k16;
-    let _k462 = _k5 * _k461;
-    let _k463 = _k459 * _k4 + _k462;
-    let _k464 = _k463 * _k4;
-    let _k465 = _k4 * _k461;
-    let _k466 = 0.001016268074265175 + 0.0013868999621022783 + _k17 * _k460 + _k456
-        + 5.03848448754259e-6 * _k458;
-    let _k467 = _k465 + _k5 * _k466;
-    let _k468 = _k5 * _k467;
-    let _k469 = 0.0086740799087429 * _k10;
-    let _k470 = -(_k419 * _k4) + _k5 * _k421;
-    let _k471 = -(_k470 * _k9);
-    let _k472 = _k469 + _k471;
-    let _k473 = 0.0875 * _k472;
-    let _k474 = 0.0001647932655248012 + 4.5093845e-5 + _k464 + _k468 + _k473;
-    let _k475 = (_k212 * _k182 - _k175 * _k209) * _k414;
-    let _k476 = _k412 * _k414;
-    let _k477 = (-(_k177 * _k209) + _k180 * _k212) * _k414;
-    let _k478 = 2.0 * _k35 * _k475 + 2.0 * _k55 * _k476 - _k13 * _k477;
-    let _k479 = -(_k116 * _k159) + _k108 * _k156;
-    let _k480 = _k159 * _k111 - _k153 * _k108;
-    let _k481 = _k156 * _k111 - _k153 * _k116;
-    let _k482 = 1.0 / (_k188 * _k479 + _k190 * _k480 - _k185 * _k481);
-    let _k483 = _k482 * (_k190 * _k108 - _k185 * _k116);
-    let _k484 = _k482 * _k479;
-    let _k485 = _k482 * (_k190 * _k159 - _k185 * _k156);
-    let _k486 = -(_k13 * _k483) + 2.0 * _k484 * _k55 + 2.0 * _k35 * _k485;
-    let _k487 = 0.0038482516772413 * _k86 * _k79 + 0.0038482516772413 * _k85 * _k80;
-    let _k488 = -(0.014 * _k487);
-    let _k489 = _k487 * _k75;
-    let _k490 = -(3.3497340042275575e-5 * _k85);
-    let _k491 = -(0.00014411702531268668 * _k85);
-    let _k492 = _k490 + _k491;
-    let _k493 = _k80 * _k492;
-    let _k494 = -(3.3497340042275575e-5 * _k86);
-    let _k495 = -(0.00014411702531268668 * _k86);
-    let _k496 = _k494 + _k495;
-    let _k497 = _k79 * _k496;
-    let _k498 = _k488 - 0.0875 * _k489 + _k493 + _k497;
-    let _k499 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k86;
-    let _k500 = -2.0453744565e-6 - 0.0038482516772413 * _k85;
-    let _k501 = _k80 * _k499 - _k500 * _k79;
-    let _k502 = -(_k501 * _k74);
-    let _k503 = -(0.0086740799087429 * _k75);
-    let _k504 = _k502 + _k503;
-    let _k505 = -(0.0875 * _k504);
-    let _k506 = _k86 * _k86;
-    let _k507 = -(0.000615720268358608 * _k86);
-    let _k508 = _k85 * _k85;
-    let _k509 = 0.000615720268358608 * _k86;
-    let _k510 = 2.0 * (1.113370774032678e-5 + _k509);
-    let _k511 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k506
-        + _k507 + _k507 + 0.0005446477058047093 * _k508 + _k510;
-    let _k512 = _k85 * _k86;
-    let _k513 = -1.609852873477455e-7;
-    let _k514 = -(0.0005446477058047093 * _k512) - 0.000615720268358608 * _k85 + _k513
-        + 5.03848448754259e-6 * _k512;
-    let _k515 = _k514 * _k80;
-    let _k516 = _k511 * _k79 + _k515;
-    let _k517 = _k516 * _k79;
-    let _k518 = _k514 * _k79;
-    let _k519 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k508 + 0.0005446477058047093 * _k506 + _k510;
-    let _k520 = _k518 + _k80 * _k519;
-    let _k521 = _k520 * _k80;
-    let _k522 = 0.0001647932655248012 + 4.5093845e-5 + _k505 + _k517 + _k521;
-    let _k523 = _k482 * _k480;
-    let _k524 = (-(_k159 * _k188) + _k185 * _k153) * _k482;
-    let _k525 = _k482 * (-(_k108 * _k188) + _k185 * _k111);
-    let _k526 = 2.0 * _k55 * _k523 + 2.0 * _k35 * _k524 - _k13 * _k525;
-    let _k527 = _k482 * (-(_k156 * _k188) + _k190 * _k153);
-    let _k528 = _k482 * (_k190 * _k111 - _k116 * _k188);
-    let _k529 = _k482 * _k481;
-    let _k530 = -(2.0 * _k35 * _k527) + _k528 * _k13 - 2.0 * _k529 * _k55;
-    let _k531 = _k79 * _k499;
-    let _k532 = _k500 * _k80;
-    let _k533 = -_k531 - _k532;
-    let _k534 = _k533 * _k75;
-    let _k535 = -(0.014 * _k533);
-    let _k536 = _k490 + _k389 + _k491;
-    let _k537 = _k80 * _k536;
-    let _k538 = -0.0002730308797879413;
-    let _k539 = -0.000273082574122304 + _k494 + _k495 + _k538;
-    let _k540 = _k79 * _k539;
-    let _k541 = -(0.0875 * _k534) + _k535 + _k537 + _k540;
-    let _k542 = _k229 * _k394;
-    let _k543 = _k391 + 0.0875 * _k542 + _k395 + _k397;
-    let _k544 = -(0.0086740799087429 * _k405);
-    let _k545 = _k470 * _k10;
-    let _k546 = 0.0086740799087429 * _k228;
-    let _k547 = _k501 * _k75;
-    let _k548 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k403;
-    let _k549 = _k401 * _k548;
-    let _k550 = -2.0453744565e-6 - 0.0038482516772413 * _k402;
-    let _k551 = -(_k400 * _k550);
-    let _k552 = _k549 + _k551;
-    let _k553 = _k552 * _k406;
-    let _k554 = 0.0086740799087429 * _k9;
-    let _k555 = -(0.0086740799087429 * _k74);
-    let _k556 = _k544 + _k545 + _k546 + _k547 + _k553 + _k554 + _k555 + _k344;
-    let _k557 = _k71 * _k415 - _k416 * _k168 - _k53 * _k417;
-    let _k558 = _k425 + _k429 + _k433;
-    let _k559 = 0.0005426192213171667 + _k455;
-    let _k560 = _k423 * _k9;
-    let _k561 = -1.113370774032678e-5;
-    let _k562 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k561
-        + _k561 + _k456;
-    let _k563 = -(_k478 * _k558) - _k438 * _k559 - _k560 - _k418 * _k562;
-    let _k564 = -(_k383 * _k319) + _k284 * _k381 + _k260 * _k382;
-    let _k565 = _k319 * _k386 - _k284 * _k387 - _k260 * _k385;
-    let _k566 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k561
-        + _k561 + _k369;
-    let _k567 = 0.0005426192213171667 + _k368;
-    let _k568 = -(_k319 * _k361) + _k363 * _k260 + _k362 * _k284;
-    let _k569 = _k543 - _k564 * _k398 - _k565 * _k566 - _k567 * _k568;
-    let _k570 = -(_k385 * _k259) - _k387 * _k285 + _k318 * _k386;
-    let _k571 = 0.000615720268358608 * _k403;
-    let _k572 = 2.0 * (1.113370774032678e-5 + _k571);
-    let _k573 = 0.0005426192213171667 + _k571;
-    let _k574 = _k408 * _k573;
-    let _k575 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k561 + _k561
-            + _k572 - _k574 * _k573);
-    let _k576 = 0.0875 * _k552;
-    let _k577 = _k401 * _k550;
-    let _k578 = _k400 * _k548;
-    let _k579 = -_k577 - _k578;
-    let _k580 = _k579 * _k405;
-    let _k581 = -(0.1946 * _k580);
-    let _k582 = -(0.0038482516772413 * _k401 * _k403)
-        + 0.0038482516772413 * _k400 * _k402;
-    let _k583 = -(3.3497340042275575e-5 * _k403);
-    let _k584 = -(0.00014411702531268668 * _k403);
-    let _k585 = _k583 + _k584;
-    let _k586 = -(3.3497340042275575e-5 * _k402);
-    let _k587 = -(0.00014411702531268668 * _k402);
-    let _k588 = _k586 + _k587;
-    let _k589 = 0.014 * _k582 + _k401 * _k585 - _k588 * _k400;
-    let _k590 = -(0.1946 * _k407) + 0.0875 * _k582 + _k406 * _k589 + _k573 * _k405;
-    let _k591 = _k408 * _k590;
-    let _k592 = _k586 + _k389 + _k587;
-    let _k593 = -0.000273082574122304 + _k583 + _k584 + _k538;
-    let _k594 = -(_k400 * _k592) + 0.014 * _k552 + _k401 * _k593;
-    let _k595 = _k406 * _k594;
-    let _k596 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k561
-        + _k561 + _k572;
-    let _k597 = _k596 * _k405;
-    let _k598 = _k576 + _k581 - _k573 * _k591 + _k595 + _k597;
-    let _k599 = _k575 * _k598;
-    let _k600 = _k406 * _k579;
-    let _k601 = -(0.0875 * _k600);
-    let _k602 = -(0.014 * _k579);
-    let _k603 = -(0.014 * _k404);
-    let _k604 = _k404 * _k406;
-    let _k605 = _k400 * _k585;
-    let _k606 = _k588 * _k401;
-    let _k607 = _k603 - 0.0875 * _k604 + _k605 + _k606;
-    let _k608 = _k408 * _k607;
-    let _k609 = _k400 * _k593;
-    let _k610 = _k401 * _k592;
-    let _k611 = _k601 + _k602 - _k608 * _k573 + _k609 + _k610;
-    let _k612 = _k124 * _k476 - _k130 * _k477 + _k170 * _k475;
-    let _k613 = _k53 * _k476 - _k71 * _k477 + _k475 * _k168;
-    let _k614 = 0.0001647932655248012 + 4.5093845e-5 + _k464 + _k468;
-    let _k615 = _k442 + _k443 + _k445;
-    let _k616 = -(_k437 * _k71) + _k53 * _k435 + _k168 * _k436;
-    let _k617 = -(_k613 * _k614) + _k474 - _k615 * _k616 - _k557 * _k558;
-    let _k618 = _k603 + _k605 + _k606;
-    let _k619 = _k408 * _k618;
-    let _k620 = _k602 - _k619 * _k573 + _k609 + _k610;
-    let _k621 = _k620 * _k575;
-    let _k622 = _k402 * _k403;
-    let _k623 = -(0.0005446477058047093 * _k622) - 0.000615720268358608 * _k402 + _k513
-        + 5.03848448754259e-6 * _k622;
-    let _k624 = _k400 * _k623;
-    let _k625 = _k403 * _k403;
-    let _k626 = _k402 * _k402;
-    let _k627 = 0.001016268074265175 + 0.0013868999621022783 + _k572
-        + 0.0005446477058047093 * _k625 + 5.03848448754259e-6 * _k626;
-    let _k628 = _k624 + _k401 * _k627;
-    let _k629 = _k628 * _k401;
-    let _k630 = _k401 * _k623;
-    let _k631 = -(0.000615720268358608 * _k403);
-    let _k632 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k572 + _k631 + _k631
-        + 0.0005446477058047093 * _k626 + 5.03848448754259e-6 * _k625;
-    let _k633 = _k630 + _k400 * _k632;
-    let _k634 = _k400 * _k633;
-    let _k635 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k620 * _k621 + _k629 + _k634
-            - _k619 * _k618);
-    let _k636 = -(0.0086740799087429 * _k406);
-    let _k637 = -(_k552 * _k405);
-    let _k638 = _k636 + _k637;
-    let _k639 = -(0.0875 * _k638);
-    let _k640 = 0.0001647932655248012 + 4.5093845e-5 + _k629 + _k634 - _k608 * _k618
-        - _k621 * _k611 + _k639;
-    let _k641 = _k635 * _k640;
-    let _k642 = 0.0086740799087429 * _k405;
-    let _k643 = -_k553;
-    let _k644 = _k642 + _k643;
-    let _k645 = 0.1946 * _k644;
-    let _k646 = _k630 - _k400 * _k627;
-    let _k647 = -_k624 + _k401 * _k632;
-    let _k648 = _k401 * _k646 + _k400 * _k647;
-    let _k649 = _k406 * _k648;
-    let _k650 = -0.0001636201578415 + 0.014 * (_k577 + _k578) + _k609 + _k610;
-    let _k651 = _k650 * _k405;
-    let _k652 = -(_k621 * _k598) + _k645 + _k649 - _k618 * _k591 + _k651;
-    let _k653 = -(_k117 * _k527) + _k528 * _k151 - _k529 * _k186;
-    let _k654 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k561
-        + _k561 + _k510;
-    let _k655 = _k528 * _k157 - _k189 * _k529 - _k527 * _k104;
-    let _k656 = _k189 * _k523 - _k157 * _k525 + _k524 * _k104;
-    let _k657 = _k535 + _k537 + _k540;
-    let _k658 = -(_k483 * _k157) + _k485 * _k104 + _k484 * _k189;
-    let _k659 = 0.0005426192213171667 + _k509;
-    let _k660 = -(_k654 * _k655) - _k656 * _k657 - _k658 * _k659 + _k541;
-    let _k661 = -(_k318 * _k361) + _k362 * _k285 + _k363 * _k259;
-    let _k662 = -(_k356 * _k564) + _k448 - _k565 * _k567 - 0.0005426192213171667 * _k568;
-    let _k663 = -(_k437 * _k130) + _k124 * _k435 + _k170 * _k436;
-    let _k664 = -(_k557 * _k559) - 0.0005426192213171667 * _k616 - _k613 * _k615 + _k446;
-    let _k665 = _k488 + _k493 + _k497;
-    let _k666 = -(0.0005426192213171667 * _k658) - _k656 * _k665 + _k498 - _k655 * _k659;
-    let _k667 = _k117 * _k485 - _k151 * _k483 + _k484 * _k186;
-    let _k668 = -(_k151 * _k525) + _k117 * _k524 + _k186 * _k523;
-    let _k669 = 0.0001647932655248012 + 4.5093845e-5 + _k517 + _k521;
-    let _k670 = -(_k656 * _k669) - _k655 * _k657 - _k665 * _k658 + _k522;
-    let _k671 = -(_k79 * _k519) + _k515;
-    let _k672 = -_k518 + _k511 * _k80;
-    let _k673 = _k671 * _k80 + _k79 * _k672;
-    let _k674 = 0.0086740799087429 * _k74 - _k547;
-    let _k675 = 7.02001578415e-5 + 0.014 * (_k532 + _k531) + _k537 + _k540;
-    let _k676 = _k675 * _k74;
-    let _k677 = _k673 * _k75 - 0.1946 * _k674 + _k676;
-    let _k678 = 0.0038482516772413 * _k226 * _k224 - 0.0038482516772413 * _k227 * _k225;
-    let _k679 = _k354 * _k228;
-    let _k680 = _k227 * _k352 - 0.014 * _k678 - _k226 * _k348;
-    let _k681 = _k228 * _k567 - 0.0875 * _k678 - 0.1946 * _k679 + _k229 * _k680;
-    let _k682 = -(_k226 * _k377) + _k373;
-    let _k683 = -_k376 + _k227 * _k370;
-    let _k684 = _k227 * _k682 + _k226 * _k683;
-    let _k685 = 0.0001636201578415 - 0.014 * (_k392 + _k393) + _k391 + _k397;
-    let _k686 = _k228 * _k685;
-    let _k687 = 0.1946 * _k345 + _k684 * _k229 + _k686;
-    let _k688 = -(_k226 * _k390) + _k227 * _k396 - 0.014 * _k343;
-    let _k689 = _k688 * _k229;
-    let _k690 = _k228 * _k394;
-    let _k691 = -(0.0875 * _k343) + _k228 * _k566 + _k689 - 0.1946 * _k690;
-    let _k692 = -(_k432 * _k4) - 0.014 * _k470 + _k5 * _k428;
-    let _k693 = _k692 * _k10;
-    let _k694 = _k562 * _k9 + _k693 + 0.1946 * _k560 - 0.0875 * _k470;
-    let _k695 = _k5 * _k459 - _k465;
-    let _k696 = -(_k466 * _k4) + _k462;
-    let _k697 = _k4 * _k695 + _k5 * _k696;
-    let _k698 = -(0.0086740799087429 * _k9) - _k545;
-    let _k699 = -7.02001578415e-5 + _k429 - 0.014 * (_k420 + _k422) + _k433;
-    let _k700 = _k9 * _k699;
-    let _k701 = _k10 * _k697 - 0.1946 * _k698 + _k700;
-    let _k702 = _k516 * _k80 - _k520 * _k79;
-    let _k703 = _k5 * _k463 - _k467 * _k4;
-    let _k704 = _k546 + _k344;
-    let _k705 = _k374 * _k227 - _k226 * _k378;
-    let _k706 = _k545 + _k554;
-    let _k707 = _k547 + _k555;
-    let _k708 = _k544 + _k553;
-    let _k709 = _k401 * _k633 - _k400 * _k628;
-    let _k710 = _k702 * _k75 + _k10 * _k703 - 0.1946 * _k704 + _k686 + _k705 * _k229
-        + 0.1946 * _k706 + 0.1946 * _k707 + _k651 + _k676 - 0.1946 * _k708
-        + _k709 * _k406 + _k700;
-    let _k711 = _k487 * _k74;
-    let _k712 = -(0.0038482516772413 * _k86 * _k80) + 0.0038482516772413 * _k85 * _k79;
-    let _k713 = 0.014 * _k712 - _k79 * _k492 + _k80 * _k496;
-    let _k714 = 0.1946 * _k711 + _k659 * _k74 + 0.0875 * _k712 + _k713 * _k75;
-    let _k715 = _k80 * _k539 + 0.014 * _k501 - _k79 * _k536;
-    let _k716 = _k715 * _k75;
-    let _k717 = _k533 * _k74;
-    let _k718 = _k716 + _k654 * _k74 + 0.1946 * _k717 + 0.0875 * _k501;
-    let _k719 = 0.0038482516772413 * _k4 * _k16 - 0.0038482516772413 * _k5 * _k17;
-    let _k720 = _k439 * _k9;
-    let _k721 = -(_k444 * _k4) + _k5 * _k441 - 0.014 * _k719;
-    let _k722 = -(0.0875 * _k719) + 0.1946 * _k720 + _k9 * _k559 + _k10 * _k721;
-    let _k723 = -(_k318 * _k383) + _k382 * _k259 + _k381 * _k285;
-    let _k724 = _k453 - _k380 * _k564 - _k565 * _k398 - _k356 * _k568;
-    let _k725 = -(_k613 * _k558) - _k616 * _k559 - _k557 * _k562 + _k434;
-    let _k726 = _k130 * _k415 - _k170 * _k416 - _k124 * _k417;
-    let _k727 = -(_k569 * _k570) - _k599 * _k611 - _k612 * _k617 - _k641 * _k652
-        - _k653 * _k660 - _k661 * _k662 - _k663 * _k664 - _k666 * _k667 - _k591 * _k607
-        - _k668 * _k670
-        + (-(_k656 * _k677) - _k681 * _k568 - _k687 * _k564 - _k565 * _k691
-            - _k557 * _k694 - _k701 * _k613 + _k710 - _k714 * _k658 - _k655 * _k718
-            - _k722 * _k616) - _k723 * _k724 - _k725 * _k726;
-    let _k728 = _k635 * _k652;
-    let _k729 = 0.01169101578415 + _k420 + _k422;
-    let _k730 = 2.0 * (-(0.1946 * _k729) + _k473);
-    let _k731 = 0.0001647932655248012 + 0.001346088624323094 + _k227 * _k683
-        - _k226 * _k682;
-    let _k732 = _k688 * _k228;
-    let _k733 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k561 + _k561 + _k369;
-    let _k734 = -0.01169101578415 + _k577 + _k578;
-    let _k735 = 2.0 * (0.1946 * _k734 + _k639);
-    let _k736 = 0.0001647932655248012 + 0.001346088624323094 + _k5 * _k695 - _k696 * _k4;
-    let _k737 = _k692 * _k9;
-    let _k738 = _k715 * _k74;
-    let _k739 = 0.0001647932655248012 + 0.001346088624323094 + _k80 * _k672
-        - _k671 * _k79;
-    let _k740 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k561 + _k561 + _k456;
-    let _k741 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k561 + _k561 + _k572;
-    let _k742 = -0.01169101578415 + _k392 + _k393;
-    let _k743 = 2.0 * (0.1946 * _k742 + _k452);
-    let _k744 = 0.01169101578415 + _k532 + _k531;
-    let _k745 = 2.0 * (_k505 - 0.1946 * _k744);
-    let _k746 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k561 + _k561 + _k510;
-    let _k747 = _k594 * _k405;
-    let _k748 = 0.0001647932655248012 + 0.001346088624323094 - _k400 * _k646
-        + _k401 * _k647;
-    let _k749 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k730 + (_k731 * _k229 + _k732) * _k229
-        + (_k733 * _k228 + _k689) * _k228 + _k735 + _k10 * (_k736 * _k10 + _k737)
-        + (_k738 + _k739 * _k75) * _k75 + _k9 * (_k693 + _k9 * _k740)
-        + (_k741 * _k405 + _k595) * _k405 + _k743 + _k745
-        + (_k716 + _k746 * _k74) * _k74) + (_k406 * (_k747 + _k406 * _k748));
-    let _k750 = -(_k723 * (_k687 - _k661 * _k356 - _k723 * _k380 - _k398 * _k570))
-        - (-(_k659 * _k653) + _k714 - _k665 * _k668 - 0.0005426192213171667 * _k667)
-            * _k667 - (_k691 - _k723 * _k398 - _k661 * _k567 - _k570 * _k566) * _k570
-        - (-(_k659 * _k667) + _k718 - _k654 * _k653 - _k668 * _k657) * _k653
-        - _k599 * _k598
-        - _k726 * (-(_k559 * _k663) - _k612 * _k558 + _k694 - _k726 * _k562)
-        - _k612 * (_k701 - _k726 * _k558 - _k612 * _k614 - _k615 * _k663)
-        - _k668 * (-(_k668 * _k669) + _k677 - _k665 * _k667 - _k653 * _k657)
-        - (_k722 - _k612 * _k615 - _k726 * _k559 - 0.0005426192213171667 * _k663) * _k663
-        - _k728 * _k652 - _k590 * _k591
-        - _k661 * (_k681 - _k567 * _k570 - 0.0005426192213171667 * _k661 - _k723 * _k356)
-        + (-(_k722 * _k663) - _k723 * _k687 - _k718 * _k653 + _k749 - _k691 * _k570
-            - _k681 * _k661 - _k714 * _k667 - _k726 * _k694 - _k668 * _k677
-            - _k701 * _k612);
-    let _k751 = 1.0 / _k750;
-    let _k752 = _k727 * _k751;
-    let _k753 = _k573 * _k410 - _k580;
-    let _k754 = _k753 * _k575;
-    let _k755 = -_k711 - _k665 * _k526 - _k530 * _k659 - 0.0005426192213171667 * _k486;
-    let _k756 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k532
-        + _k531 + _k392 + _k393 + _k577 + _k420 + _k422 + _k578;
-    let _k757 = -(_k438 * _k615) + _k698 - _k418 * _k558 - _k478 * _k614;
-    let _k758 = -(0.0005426192213171667 * _k438) - _k418 * _k559 - _k478 * _k615 - _k720;
-    let _k759 = -(_k530 * _k657) + _k674 - _k486 * _k665 - _k669 * _k526;
-    let _k760 = -_k717 - _k530 * _k654 - _k486 * _k659 - _k657 * _k526;
-    let _k761 = _k618 * _k410 + _k642 + _k643 - _k621 * _k753;
-    let _k762 = _k635 * _k761;
-    let _k763 = -(_k388 * _k566) - _k398 * _k384 - _k364 * _k567 - _k690;
-    let _k764 = -(_k356 * _k384) - 0.0005426192213171667 * _k364 - _k388 * _k567 - _k679;
-    let _k765 = -(_k723 * _k399) - _k598 * _k754 - _k755 * _k667
-        + (-(_k418 * _k694) - _k530 * _k718 + _k756 - _k677 * _k526 - _k701 * _k478
-            - _k438 * _k722 - _k681 * _k364 - _k388 * _k691 - _k687 * _k384
-            - _k714 * _k486) - _k757 * _k612 + _k590 * _k410 - _k758 * _k663
-        - _k759 * _k668 - _k760 * _k653 - _k726 * _k563 - _k652 * _k762 - _k763 * _k570
-        - _k764 * _k661;
-    let _k766 = _k406 * _k650;
-    let _k767 = _k406 * _k573 - 0.1946 * _k604 - _k589 * _k405;
-    let _k768 = -(_k648 * _k405);
-    let _k769 = -(0.1946 * _k600);
-    let _k770 = -_k747;
-    let _k771 = _k408 * _k767;
-    let _k772 = _k406 * _k596;
-    let _k773 = _k769 + _k770 - _k771 * _k573 + _k772;
-    let _k774 = -(0.1946 * _k638);
-    let _k775 = _k766 - _k619 * _k767 + _k768 - _k621 * _k773 + _k774;
-    let _k776 = -_k732;
-    let _k777 = _k229 * _k566 - 0.1946 * _k542 + _k776;
-    let _k778 = 0.1946 * _k489 + _k659 * _k75 - _k713 * _k74;
-    let _k779 = -_k737;
-    let _k780 = _k562 * _k10 + _k779 + 0.1946 * _k424;
-    let _k781 = -(0.1946 * _k451);
-    let _k782 = _k229 * _k685;
-    let _k783 = _k781 - _k684 * _k228 + _k782;
-    let _k784 = -(_k9 * _k721) + _k10 * _k559 + 0.1946 * _k440;
-    let _k785 = -_k738;
-    let _k786 = _k654 * _k75 + _k785 + 0.1946 * _k534;
-    let _k787 = 0.1946 * _k504;
-    let _k788 = _k675 * _k75;
-    let _k789 = _k787 + _k788 - _k673 * _k74;
-    let _k790 = -(_k228 * _k680) + _k229 * _k567 - 0.1946 * _k447;
-    let _k791 = 0.1946 * _k472;
-    let _k792 = _k10 * _k699;
-    let _k793 = _k791 - _k9 * _k697 + _k792;
-    let _k794 = _k131 * _k415 - _k120 * _k417 - _k416 * _k169;
-    let _k795 = -(_k437 * _k131) + _k169 * _k436 + _k120 * _k435;
-    let _k796 = _k524 * _k113 + _k187 * _k523 - _k525 * _k154;
-    let _k797 = -(_k529 * _k187) - _k527 * _k113 + _k528 * _k154;
-    let _k798 = -(_k317 * _k361) + _k363 * _k258 + _k362 * _k286;
-    let _k799 = _k575 * _k773;
-    let _k800 = -(_k131 * _k477) + _k475 * _k169 + _k120 * _k476;
-    let _k801 = -(_k800 * _k558) - _k562 * _k794 - _k795 * _k559 + _k780;
-    let _k802 = _k485 * _k113 - _k483 * _k154 + _k484 * _k187;
-    let _k803 = _k778 - 0.0005426192213171667 * _k802 - _k665 * _k796 - _k797 * _k659;
-    let _k804 = _k317 * _k386 - _k258 * _k385 - _k286 * _k387;
-    let _k805 = -(_k383 * _k317) + _k258 * _k382 + _k286 * _k381;
-    let _k806 = -(_k567 * _k798) + _k777 - _k804 * _k566 - _k805 * _k398;
-    let _k807 = -(_k797 * _k657) - _k669 * _k796 + _k789 - _k665 * _k802;
-    let _k808 = _k406 * _k741 + _k770;
-    let _k809 = -(_k739 * _k74) + _k716;
-    let _k810 = -(_k731 * _k228) + _k689;
-    let _k811 = _k733 * _k229 + _k776;
-    let _k812 = _k779 + _k10 * _k740;
-    let _k813 = _k693 - _k736 * _k9;
-    let _k814 = -(_k748 * _k405) + _k595;
-    let _k815 = _k785 + _k746 * _k75;
-    let _k816 = _k808 * _k405 - 0.0875 * _k706 - 0.0875 * _k704 + _k809 * _k75
-        + _k810 * _k229 + _k228 * _k811 + 0.0875 * _k707 + _k9 * _k812 + _k813 * _k10
-        + 0.0875 * _k708 + _k406 * _k814 + _k815 * _k74;
-    let _k817 = -(0.0005426192213171667 * _k798) - _k356 * _k805 - _k567 * _k804 + _k790;
-    let _k818 = -(_k800 * _k614) - _k558 * _k794 - _k795 * _k615 + _k793;
-    let _k819 = _k783 - _k380 * _k805 - _k356 * _k798 - _k398 * _k804;
-    let _k820 = -(_k797 * _k654) + _k786 - _k659 * _k802 - _k796 * _k657;
-    let _k821 = -(_k559 * _k794) - 0.0005426192213171667 * _k795 - _k800 * _k615 + _k784;
-    let _k822 = -(_k801 * _k726) - _k803 * _k667 - _k806 * _k570 - _k807 * _k668
-        + (-(_k691 * _k804) - _k797 * _k718 - _k714 * _k802 - _k701 * _k800 + _k816
-            - _k694 * _k794 - _k681 * _k798 - _k677 * _k796 - _k687 * _k805
-            - _k795 * _k722) - _k661 * _k817 - _k612 * _k818 - _k728 * _k775
-        - _k598 * _k799 - _k767 * _k591 - _k723 * _k819 - _k820 * _k653 - _k663 * _k821;
-    let _k823 = _k822 * _k751;
-    let _k824 = -(_k775 * _k762)
-        + (-(_k388 * _k777) - _k778 * _k486 - _k418 * _k780 - _k783 * _k384
-            - _k438 * _k784 - _k530 * _k786 - _k789 * _k526 - _k790 * _k364
-            - _k478 * _k793) - _k563 * _k794 - _k758 * _k795 - _k759 * _k796
-        - _k760 * _k797 - _k764 * _k798 - _k753 * _k799 - _k823 * _k765 - _k757 * _k800
-        - _k763 * _k804 + _k767 * _k410 - _k802 * _k755 - _k399 * _k805;
-    let _k825 = 0.0875 * _k638;
-    let _k826 = -(0.0875 * _k472);
-    let _k827 = -(0.0875 * _k451);
-    let _k828 = 0.0875 * _k504;
-    let _k829 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k730 - _k814 * _k405 + _k825 + _k825
-        - _k809 * _k74 + _k808 * _k406 + _k735 + _k229 * _k811 - _k810 * _k228 + _k826
-        + _k826)
-        + (-(_k813 * _k9) + _k743 + _k745 + _k10 * _k812 + _k827 + _k827 + _k828 + _k828
-            + _k815 * _k75);
-    let _k830 = _k635 * _k775;
-    let _k831 = -(_k797 * _k820) - _k817 * _k798 - _k800 * _k818 - _k773 * _k799
-        - _k802 * _k803 - _k822 * _k823
-        + (-(_k790 * _k798) + _k829 - _k796 * _k789 - _k795 * _k784 - _k777 * _k804
-            - _k800 * _k793 - _k797 * _k786 - _k778 * _k802 - _k783 * _k805
-            - _k780 * _k794) - _k795 * _k821 - _k807 * _k796 - _k771 * _k767
-        - _k830 * _k775 - _k819 * _k805 - _k806 * _k804 - _k801 * _k794;
-    let _k832 = 1.0 / _k831;
-    let _k833 = _k824 * _k832;
-    let _k834 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k734 + _k766 + _k781 + _k787 - _k702 * _k74
-        + _k788 - 0.0875 * _k742 + _k791 - _k9 * _k703 + _k774 + 0.0875 * _k744 + _k782)
-        + (-(_k705 * _k228) - 0.0875 * _k729 + _k792 - _k709 * _k405);
-    let _k835 = -(_k608 * _k767) - _k725 * _k794
-        + (-(_k656 * _k789) + _k834 - _k655 * _k786 - _k783 * _k564 - _k790 * _k568
-            - _k613 * _k793 - _k557 * _k780 - _k616 * _k784 - _k778 * _k658
-            - _k777 * _k565) - _k797 * _k660 - _k662 * _k798 - _k802 * _k666
-        - _k799 * _k611 - _k795 * _k664 - _k569 * _k804 - _k823 * _k727 - _k775 * _k641
-        - _k805 * _k724 - _k800 * _k617 - _k670 * _k796;
-    let _k836 = -(_k418 * _k434) - _k438 * _k446 - _k448 * _k364 - _k453 * _k384
-        - _k474 * _k478 - _k486 * _k498 - _k522 * _k526 - _k530 * _k541 - _k388 * _k543
-        - _k556 - _k557 * _k563 - _k752 * _k765 - _k764 * _k568 - _k761 * _k641
-        - _k658 * _k755 + _k410 * _k607 - _k763 * _k565 - _k399 * _k564 - _k760 * _k655
-        - _k613 * _k757 - _k754 * _k611 - _k758 * _k616 - _k656 * _k759 - _k833 * _k835;
-    let _k837 = -(0.1946 * _k734);
-    let _k838 = -(0.1946 * _k742);
-    let _k839 = 0.1946 * _k744;
-    let _k840 = 0.1946 * _k729;
-    let _k841 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
-        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
-        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k730 + _k837
-        + _k837)
-        + (_k629 + _k375 + _k735 + _k464 + _k634 + _k517 + _k838 + _k838 + _k839 + _k839
-            + _k379 + _k743 + _k840 + _k840 + _k521 + _k745) + (_k468);
-    let _k842 = _k575 * _k611;
-    let _k843 = _k832 * _k835;
-    let _k844 = -(_k658 * _k666) - _k608 * _k607
-        + (-(_k448 * _k568) - _k557 * _k434 - _k541 * _k655 + _k841 - _k543 * _k565
-            - _k658 * _k498 - _k616 * _k446 - _k453 * _k564 - _k474 * _k613
-            - _k656 * _k522) - _k842 * _k611 - _k752 * _k727 - _k656 * _k670
-        - _k835 * _k843 - _k662 * _k568 - _k616 * _k664 - _k640 * _k641 - _k725 * _k557
-        - _k613 * _k617 - _k655 * _k660 - _k569 * _k565 - _k564 * _k724;
-    let _k845 = 1.0 / _k844;
-    let _k846 = _k836 * _k845;
-    let _k847 = -(2.0 * _k529 * _k56) - _k527 * _k33 + 2.0 * _k528 * _k8;
-    let _k848 = 2.0 * _k484 * _k56 - 2.0 * _k8 * _k483 + _k485 * _k33;
-    let _k849 = 2.0 * _k435 * _k56 + _k436 * _k33 - 2.0 * _k437 * _k8;
-    let _k850 = 2.0 * _k56 * _k476 + _k475 * _k33 - 2.0 * _k8 * _k477;
-    let _k851 = -(2.0 * _k417 * _k56) + 2.0 * _k8 * _k415 - _k416 * _k33;
-    let _k852 = -(_k615 * _k849) - _k850 * _k614 - _k851 * _k558 + _k472;
-    let _k853 = -(_k851 * _k562) - _k850 * _k558 - _k849 * _k559 + _k424;
-    let _k854 = 2.0 * _k8 * _k386 - 2.0 * _k56 * _k385 - _k387 * _k33;
-    let _k855 = _k381 * _k33 - 2.0 * _k383 * _k8 + 2.0 * _k56 * _k382;
-    let _k856 = _k362 * _k33 - 2.0 * _k8 * _k361 + 2.0 * _k363 * _k56;
-    let _k857 = _k447 - _k854 * _k567 - _k356 * _k855 - 0.0005426192213171667 * _k856;
-    let _k858 = -(_k356 * _k856) + _k451 - _k854 * _k398 - _k855 * _k380;
-    let _k859 = _k409 * _k406;
-    let _k860 = -(_k859 * _k573) + _k600;
-    let _k861 = _k860 * _k575;
-    let _k862 = -(2.0 * _k8 * _k525) + 2.0 * _k56 * _k523 + _k524 * _k33;
-    let _k863 = -(_k665 * _k862) - 0.0005426192213171667 * _k848 - _k847 * _k659 + _k489;
-    let _k864 = -(_k859 * _k618) - _k860 * _k621 + _k636 + _k637;
-    let _k865 = _k440 - _k851 * _k559 - _k615 * _k850 - 0.0005426192213171667 * _k849;
-    let _k866 = _k542 - _k856 * _k567 - _k854 * _k566 - _k855 * _k398;
-    let _k867 = _k504 - _k847 * _k657 - _k665 * _k848 - _k669 * _k862;
-    let _k868 = -(_k862 * _k657) - _k654 * _k847 - _k848 * _k659 + _k534;
-    let _k869 = -(_k853 * _k726) - _k661 * _k857 - _k723 * _k858 - _k598 * _k861
-        + (-(_k714 * _k848) - _k681 * _k856 - _k862 * _k677 - _k851 * _k694
-            - _k847 * _k718 - _k687 * _k855 - _k701 * _k850 - _k854 * _k691
-            - _k722 * _k849) - _k863 * _k667 - _k852 * _k612 - _k728 * _k864
-        - _k590 * _k859 - _k865 * _k663 - _k866 * _k570 - _k668 * _k867 - _k868 * _k653;
-    let _k870 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k502 + _k469 + _k636 + _k449 + _k503 + _k637 + _k450 + _k471;
-    let _k871 = _k635 * _k864;
-    let _k872 = -(_k860 * _k799) - _k796 * _k867 - _k852 * _k800 - _k859 * _k767
-        - _k866 * _k804 - _k871 * _k775 - _k869 * _k823
-        + (-(_k778 * _k848) - _k756 - _k855 * _k783 - _k777 * _k854 - _k851 * _k780
-            - _k786 * _k847 - _k856 * _k790 - _k850 * _k793 - _k849 * _k784
-            - _k862 * _k789) - _k857 * _k798 - _k797 * _k868 - _k863 * _k802
-        - _k858 * _k805 - _k795 * _k865 - _k853 * _k794;
-    let _k873 = _k872 * _k832;
-    let _k874 = -(_k852 * _k613) - _k869 * _k752 - _k859 * _k607 - _k655 * _k868
-        - _k658 * _k863 - _k864 * _k641
-        + (-(_k543 * _k854) - _k856 * _k448 - _k848 * _k498 - _k474 * _k850
-            - _k541 * _k847 - _k855 * _k453 - _k862 * _k522 - _k851 * _k434 + _k870
-            - _k849 * _k446) - _k565 * _k866 - _k857 * _k568 - _k656 * _k867
-        - _k861 * _k611 - _k853 * _k557 - _k873 * _k835 - _k865 * _k616 - _k858 * _k564;
-    let _k875 = _k869 * _k751;
-    let _k876 = -(_k760 * _k847)
-        + (-(_k478 * _k472) - _k504 * _k526 - _k530 * _k534 - _k438 * _k440
-            - _k447 * _k364 - _k388 * _k542 - _k451 * _k384 - _k418 * _k424
-            - _k486 * _k489) - _k848 * _k755 - _k846 * _k874 - _k758 * _k849
-        - _k855 * _k399 - _k864 * _k762 - _k759 * _k862 - _k860 * _k754 - _k824 * _k873
-        + _k604 * _k410 - _k757 * _k850 - _k851 * _k563 - _k764 * _k856 - _k875 * _k765
-        - _k763 * _k854;
-    let _k877 = _k874 * _k845;
-    let _k878 = -(_k871 * _k864) - _k848 * _k863 - _k874 * _k877
-        + (2.50000279 - _k856 * _k447 - _k850 * _k472 - _k504 * _k862 - _k424 * _k851
-            - _k542 * _k854 - _k855 * _k451 - _k847 * _k534 - _k440 * _k849
-            - _k848 * _k489) - _k847 * _k868 - _k604 * _k859 - _k872 * _k873
-        - _k856 * _k857 - _k853 * _k851 - _k862 * _k867 - _k852 * _k850 - _k858 * _k855
-        - _k860 * _k861 - _k865 * _k849 - _k854 * _k866 - _k869 * _k875;
-    let _k879 = 1.0 / _k878;
-    let _k880 = _k879 * _k876;
-    let _k881 = _k765 * _k751;
-    let _k882 = (-(_k399 * _k384) - _k407 * _k410 - _k846 * _k836 - _k876 * _k880
-        - _k765 * _k881 - _k486 * _k755 - _k757 * _k478 - _k764 * _k364 - _k388 * _k763
-        - _k833 * _k824 - _k418 * _k563 - _k760 * _k530 - _k753 * _k754
-        + (2.50000279 + _k530 * _k717 - _k674 * _k526 + _k418 * _k560 - _k345 * _k384
-            + _k679 * _k364 + _k438 * _k720 + _k711 * _k486 - _k698 * _k478
-            + _k388 * _k690) - _k759 * _k526 - _k438 * _k758) + (-(_k761 * _k762));
-    let _k883 = 1.0 / _k882;
-    let _k884 = _k435 * _k54 + 2.0 * _k31 * _k436 - 2.0 * _k437 * _k2;
-    let _k885 = -(_k417 * _k54) + 2.0 * _k2 * _k415 - 2.0 * _k416 * _k31;
-    let _k886 = _k54 * _k476 + 2.0 * _k475 * _k31 - 2.0 * _k2 * _k477;
-    let _k887 = -(_k615 * _k884) - _k885 * _k558 - _k886 * _k614;
-    let _k888 = 2.0 * _k528 * _k2 - _k529 * _k54 - 2.0 * _k527 * _k31;
-    let _k889 = _k54 * _k523 - 2.0 * _k2 * _k525 + 2.0 * _k524 * _k31;
-    let _k890 = 2.0 * _k381 * _k31 - 2.0 * _k383 * _k2 + _k54 * _k382;
-    let _k891 = 2.0 * _k362 * _k31 + _k363 * _k54 - 2.0 * _k2 * _k361;
-    let _k892 = 2.0 * _k485 * _k31 - 2.0 * _k2 * _k483 + _k484 * _k54;
-    let _k893 = -(2.0 * _k387 * _k31) - _k54 * _k385 + 2.0 * _k2 * _k386;
-    let _k894 = -(0.0005426192213171667 * _k884) + _k719 - _k886 * _k615 - _k885 * _k559;
-    let _k895 = _k501 - _k659 * _k892 - _k888 * _k654 - _k889 * _k657;
-    let _k896 = _k408 * _k582;
-    let _k897 = -(_k896 * _k573) + _k549 + _k551;
-    let _k898 = _k575 * _k897;
-    let _k899 = -(_k621 * _k897) - _k582 * _k619;
-    let _k900 = _k635 * _k899;
-    let _k901 = -(_k891 * _k567) - _k890 * _k398 + _k343 - _k893 * _k566;
-    let _k902 = -(_k888 * _k659) - 0.0005426192213171667 * _k892 + _k712 - _k665 * _k889;
-    let _k903 = -(_k893 * _k398) - _k356 * _k891 - _k380 * _k890;
-    let _k904 = _k470 - _k885 * _k562 - _k886 * _k558 - _k884 * _k559;
-    let _k905 = -(_k669 * _k889) - _k665 * _k892 - _k888 * _k657;
-    let _k906 = -(_k356 * _k890) - 0.0005426192213171667 * _k891 - _k567 * _k893 + _k678;
-    let _k907 = -(_k887 * _k612)
-        + (-(_k888 * _k718) - _k870 - _k677 * _k889 - _k687 * _k890 - _k701 * _k886
-            - _k681 * _k891 - _k714 * _k892 - _k691 * _k893 - _k722 * _k884
-            - _k885 * _k694) - _k894 * _k663 - _k895 * _k653 - _k898 * _k598
-        - _k900 * _k652 - _k570 * _k901 - _k902 * _k667 - _k723 * _k903 - _k904 * _k726
-        - _k668 * _k905 - _k661 * _k906 - _k582 * _k591;
-    let _k908 = _k907 * _k751;
-    let _k909 = -(_k887 * _k800)
-        + (-(_k777 * _k893) - _k783 * _k890 - _k886 * _k793 - _k885 * _k780 + _k556
-            - _k884 * _k784 - _k889 * _k789 - _k891 * _k790 - _k888 * _k786
-            - _k778 * _k892) - _k895 * _k797 - _k804 * _k901 - _k902 * _k802
-        - _k905 * _k796 - _k896 * _k767 - _k906 * _k798 - _k904 * _k794 - _k805 * _k903
-        - _k897 * _k799 - _k775 * _k900 - _k795 * _k894 - _k908 * _k822;
-    let _k910 = _k832 * _k909;
-    let _k911 = -(_k908 * _k727) - _k894 * _k616 - _k904 * _k557 - _k656 * _k905
-        - _k903 * _k564 - _k898 * _k611
-        + (-(_k888 * _k541) - _k891 * _k448 - _k543 * _k893 - _k886 * _k474
-            - _k884 * _k446 - _k453 * _k890 - _k885 * _k434 - _k498 * _k892
-            - _k889 * _k522) - _k895 * _k655 - _k582 * _k608 - _k910 * _k835
-        - _k902 * _k658 - _k641 * _k899 - _k906 * _k568 - _k887 * _k613 - _k565 * _k901;
-    let _k912 = _k911 * _k845;
-    let _k913 = -(_k898 * _k860) - _k855 * _k903 - _k895 * _k847 - _k908 * _k869
-        - _k887 * _k850 - _k856 * _k906 - _k854 * _k901 - _k864 * _k900 - _k849 * _k894
-        - _k904 * _k851 - _k873 * _k909 - _k902 * _k848 - _k912 * _k874 - _k862 * _k905
-        + (-(_k891 * _k447) - _k892 * _k489 - _k885 * _k424 - _k542 * _k893
-            - _k886 * _k472 - _k888 * _k534 - _k451 * _k890 - _k504 * _k889
-            - _k440 * _k884) - _k582 * _k859;
-    let _k914 = _k879 * _k913;
-    let _k915 = (-(_k908 * _k765) - _k364 * _k906 - _k904 * _k418 - _k895 * _k530
-        - _k912 * _k836 - _k905 * _k526 - _k824 * _k910 - _k438 * _k894 - _k898 * _k753
-        - _k761 * _k900 - _k388 * _k901 - _k902 * _k486 - _k876 * _k914 + _k582 * _k410
-        - _k887 * _k478
-        + (_k888 * _k717 - _k674 * _k889 - _k345 * _k890 + _k885 * _k560 + _k711 * _k892
-            + _k884 * _k720 - _k698 * _k886 + _k891 * _k679 + _k690 * _k893))
-        + (-(_k903 * _k384));
-    let _k916 = _k883 * _k915;
-    let _k917 = base_wx + u_HL_HAA;
-    let _k918 = base_wz * _k10 - base_wy * _k9;
-    let _k919 = _k917 * _k4 + _k5 * _k918;
-    let _k920 = -(0.0875 * base_wz);
-    let _k921 = base_vx + _k920 - 0.014 * _k918;
-    let _k922 = _k921 * _k4;
-    let _k923 = -(0.0875 * base_wx);
-    let _k924 = -(0.1946 * base_wy);
-    let _k925 = base_vz - (_k923 + _k924);
-    let _k926 = _k925 * _k10;
-    let _k927 = base_vy - 0.1946 * base_wz;
-    let _k928 = -(_k927 * _k9);
-    let _k929 = _k926 + _k928 + 0.014 * _k917;
-    let _k930 = _k5 * _k929;
-    let _k931 = _k922 + _k930;
-    let _k932 = -(_k918 * _k4) + _k5 * _k917;
-    let _k933 = base_wy * _k10;
-    let _k934 = base_wz * _k9;
-    let _k935 = u_HL_HFE + _k933 + _k934;
-    let _k936 = _k927 * _k10;
-    let _k937 = _k925 * _k9;
-    let _k938 = _k936 + _k937;
-    let _k939 = 0.01169101578415 * _k938;
-    let _k940 = 1.609852873477455e-7 * _k919 + 0.0028754860404785 * _k931
-        + 0.0013868999621022783 * _k932 - 3.9595442777388946e-8 * _k935 + _k939;
-    let _k941 = _k919 * _k940;
-    let _k942 = _k933 + _k934;
-    let _k943 = u_HL_HAA * _k942;
-    let _k944 = _k943 * _k4;
-    let _k945 = _k944 - u_HL_HFE * _k919;
-    let _k946 = _k5 * _k943;
-    let _k947 = -_k946 + u_HL_HFE * _k932;
-    let _k948 = _k17 * _k932 - _k919 * _k16;
-    let _k949 = _k945 * _k16 + _k17 * _k947 + u_HL_KFE * _k948;
-    let _k950 = _k932 * _k16 + _k919 * _k17;
-    let _k951 = 0.16 * _k932;
-    let _k952 = _k936 + _k951 + _k937;
-    let _k953 = 0.03763607 * _k952 + 0.0038482516772413 * _k948;
-    let _k954 = u_HL_HAA * _k918;
-    let _k955 = -(_k929 * _k4);
-    let _k956 = _k5 * _k921;
-    let _k957 = _k955 + _k956 - (0.16 * _k935 + 0.03745 * _k919);
-    let _k958 = _k16 * _k957;
-    let _k959 = _k922 + 0.03745 * _k932 + _k930;
-    let _k960 = _k17 * _k959;
-    let _k961 = _k958 + _k960;
-    let _k962 = 0.03763607 * _k961 + 0.0002972952667644 * _k948;
-    let _k963 = u_HL_KFE + u_HL_HFE + _k933 + _k934;
-    let _k964 = -(u_HL_KFE * _k961);
-    let _k965 = 19.62 * _k31;
-    let _k966 = 0.014 * _k943 + _k965;
-    let _k967 = _k5 * _k966;
-    let _k968 = u_HL_HAA * _k938;
-    let _k969 = -_k968 + 9.81 * _k42 - 19.62 * _k43;
-    let _k970 = -(_k969 * _k4);
-    let _k971 = -(0.03745 * _k947 + 0.16 * _k954);
-    let _k972 = -(u_HL_HFE * _k931);
-    let _k973 = _k967 + _k970 + _k971 + _k972;
-    let _k974 = _k955 + _k956;
-    let _k975 = u_HL_HFE * _k974;
-    let _k976 = _k966 * _k4;
-    let _k977 = 0.03745 * _k945;
-    let _k978 = _k5 * _k969;
-    let _k979 = _k975 + _k976 + _k977 + _k978;
-    let _k980 = _k964 + _k17 * _k973 - _k979 * _k16;
-    let _k981 = -(0.0002972952667644 * _k949) - _k950 * _k953
-        - 0.0038482516772413 * _k954 + _k962 * _k963 + 0.03763607 * _k980;
-    let _k982 = _k981 * _k17;
-    let _k983 = -(_k16 * _k959);
-    let _k984 = _k17 * _k957;
-    let _k985 = _k983 + _k984;
-    let _k986 = u_HL_KFE * _k985;
-    let _k987 = _k973 * _k16 + _k979 * _k17 + _k986;
-    let _k988 = -(_k16 * _k947) - u_HL_KFE * _k950 + _k945 * _k17;
-    let _k989 = -(0.0002972952667644 * _k950) + 0.03763607 * _k985
-        - 0.0038482516772413 * _k963;
-    let _k990 = 0.03763607 * _k987 + _k948 * _k953 + 0.0002972952667644 * _k988
-        - _k989 * _k963;
-    let _k991 = _k990 * _k16;
-    let _k992 = _k982 + _k991;
-    let _k993 = -(0.16 * _k992);
-    let _k994 = _k975 + _k976 + _k978;
-    let _k995 = -(2.0453744565e-6 * _k994);
-    let _k996 = 3.3497340042275575e-5 * _k949;
-    let _k997 = 0.0005446477058047093 * _k948 + 0.0038482516772413 * _k952
-        + 0.0002972952667644 * _k961;
-    let _k998 = _k997 * _k950;
-    let _k999 = _k967 + _k970 + _k972;
-    let _k1000 = -(0.01169101578415 * _k999);
-    let _k1001 = -(0.0038482516772413 * _k980);
-    let _k1002 = -(_k962 * _k985);
-    let _k1003 = 0.0002730308797879413 * _k947;
-    let _k1004 = 0.0005426192213171667 * _k954;
-    let _k1005 = _k989 * _k961;
-    let _k1006 = 1.609852873477455e-7 * _k932 + 2.0453744565e-6 * _k938
-        + 8.590521094399053e-5 * _k919 + 0.0002730308797879413 * _k935
-        - 0.0028754860404785 * _k974;
-    let _k1007 = -(_k932 * _k1006);
-    let _k1008 = -(0.01169101578415 * _k935) - 0.0028754860404785 * _k919
-        + 0.14853845 * _k974;
-    let _k1009 = _k1008 * _k931;
-    let _k1010 = -(2.0453744565e-6 * _k935) + 0.14853845 * _k931
-        + 0.0028754860404785 * _k932;
-    let _k1011 = -(_k1010 * _k974);
-    let _k1012 = 0.0013320948074879001 * _k954;
-    let _k1013 = -(3.9595442777388946e-8 * _k945);
-    let _k1014 = 3.3497340042275575e-5 * _k963 - 0.0002972952667644 * _k985
-        + 5.03848448754259e-6 * _k950;
-    let _k1015 = -(_k948 * _k1014);
-    let _k1016 = tau_HL_HFE
-        - ((_k941 + _k993 + _k995 + _k996 + _k998 + _k1000 + _k1001 + _k1002 + _k1003
-            + _k1004 + _k1005 + _k1007 + _k1009 + _k1011 + _k1012 + _k1013) + (_k1015));
-    let _k1017 = (-(_k893 * _k901) - _k910 * _k909
-        + (2.50000279 - _k891 * _k678 - _k888 * _k501 - _k343 * _k893 - _k719 * _k884
-            - _k470 * _k885 - _k712 * _k892) - _k915 * _k916 - _k887 * _k886
-        - _k888 * _k895 - _k912 * _k911 - _k890 * _k903 - _k904 * _k885 - _k898 * _k897
-        - _k902 * _k892 - _k889 * _k905 - _k582 * _k896 - _k908 * _k907 - _k914 * _k913
-        - _k900 * _k899) + (-(_k884 * _k894) - _k891 * _k906);
-    let _k1018 = 1.0 / _k1017;
-    let _k1019 = base_wy * _k229;
-    let _k1020 = base_wz * _k228;
-    let _k1021 = u_FL_KFE + u_FL_HFE + _k1019 + _k1020;
-    let _k1022 = base_wz * _k229 - base_wy * _k228;
-    let _k1023 = base_wx + u_FL_HAA;
-    let _k1024 = _k227 * _k1022 + _k226 * _k1023;
-    let _k1025 = -(_k226 * _k1022) + _k227 * _k1023;
-    let _k1026 = _k225 * _k1024 + _k224 * _k1025;
-    let _k1027 = base_vx + _k920 - 0.014 * _k1022;
-    let _k1028 = _k227 * _k1027;
-    let _k1029 = u_FL_HFE + _k1019 + _k1020;
-    let _k1030 = base_vy + 0.1946 * base_wz;
-    let _k1031 = -(_k1030 * _k228);
-    let _k1032 = 0.1946 * base_wy;
-    let _k1033 = base_vz - (_k923 + _k1032);
-    let _k1034 = _k1033 * _k229;
-    let _k1035 = _k1031 + 0.014 * _k1023 + _k1034;
-    let _k1036 = -(_k226 * _k1035);
-    let _k1037 = _k1028 - (0.03745 * _k1024 + 0.16 * _k1029) + _k1036;
-    let _k1038 = _k1037 * _k225;
-    let _k1039 = _k227 * _k1035;
-    let _k1040 = _k226 * _k1027;
-    let _k1041 = 0.03745 * _k1025 + _k1039 + _k1040;
-    let _k1042 = -(_k1041 * _k224);
-    let _k1043 = -(0.16 * _k1021) - 0.008 * _k1026 + _k1038 + _k1042;
-    let _k1044 = _k1019 + _k1020;
-    let _k1045 = u_FL_HAA * _k1044;
-    let _k1046 = _k226 * _k1045;
-    let _k1047 = -(u_FL_HFE * _k1024) + _k1046;
-    let _k1048 = 0.16 * _k1047;
-    let _k1049 = _k227 * _k1045;
-    let _k1050 = -_k1049 + u_FL_HFE * _k1025;
-    let _k1051 = -(_k1050 * _k224) + _k1047 * _k225 - u_FL_KFE * _k1026;
-    let _k1052 = _k225 * _k1025 - _k224 * _k1024;
-    let _k1053 = _k1041 * _k225;
-    let _k1054 = _k1037 * _k224;
-    let _k1055 = 0.008 * _k1052 + _k1053 + _k1054;
-    let _k1056 = _k1031 + _k1034;
-    let _k1057 = u_FL_HAA * _k1056;
-    let _k1058 = _k1043 * _k1026 + _k1048 + 0.16 * _k1051 - _k1052 * _k1055 + _k1057;
-    let _k1059 = _k1028 + _k1036;
-    let _k1060 = u_FL_HFE * _k1059;
-    let _k1061 = _k1030 * _k229;
-    let _k1062 = _k1033 * _k228;
-    let _k1063 = _k1061 + _k1062;
-    let _k1064 = u_FL_HAA * _k1063;
-    let _k1065 = 0.03745 * _k1047;
-    let _k1066 = _k1060 + 0.014 * _k1046 - _k227 * _k1064 + _k1065;
-    let _k1067 = u_FL_HAA * _k1022;
-    let _k1068 = -(0.16 * _k1067 + 0.03745 * _k1050);
-    let _k1069 = _k1039 + _k1040;
-    let _k1070 = -(u_FL_HFE * _k1069);
-    let _k1071 = _k226 * _k1064 + 0.014 * _k1049 + _k1068 + _k1070;
-    let _k1072 = _k1038 + _k1042;
-    let _k1073 = u_FL_KFE * _k1072;
-    let _k1074 = 0.16 * _k1025;
-    let _k1075 = _k1061 + _k1062 + _k1074 + 0.16 * _k1052;
-    let _k1076 = -(_k1043 * _k1021) + 0.008 * _k1051 + _k225 * _k1066 + _k1071 * _k224
-        + _k1073 + _k1075 * _k1052;
-    let _k1077 = _k1047 * _k224 + u_FL_KFE * _k1052 + _k1050 * _k225;
-    let _k1078 = _k1053 + _k1054;
-    let _k1079 = -(u_FL_KFE * _k1078);
-    let _k1080 = -(0.16 * _k1067) - 0.008 * _k1077 + _k1055 * _k1021 + _k225 * _k1071
-        - _k1066 * _k224 - _k1075 * _k1026 + _k1079;
-    let _k1081 = _k279 * _k1058 + _k276 * _k1076
-        + (_k225 * _k275 - _k274 * _k224) * _k1080;
-    let _k1082 = _k250 * _k1058 + (_k252 * _k225 - _k248 * _k224) * _k1080
-        + _k1076 * _k253;
-    let _k1083 = _k235 * _k1076 + (-(_k234 * _k224) + _k225 * _k233) * _k1080
-        + _k239 * _k1058;
-    let _k1084 = _k1081 * _k382 - _k383 * _k1082 + _k381 * _k1083;
-    let _k1085 = _k362 * _k1083 + _k363 * _k1081 - _k361 * _k1082;
-    let _k1086 = -(_k387 * _k1083) - _k1081 * _k385 + _k386 * _k1082;
-    let _k1087 = 0.14853845 * _k1063;
-    let _k1088 = _k1087 + 0.01169101578415 * _k1025 + 2.0453744565e-6 * _k1024;
-    let _k1089 = 9.81 * _k231 - _k1064 - 19.62 * _k230;
-    let _k1090 = _k1089 * _k227;
-    let _k1091 = 0.014 * _k1045 + _k965;
-    let _k1092 = _k226 * _k1091;
-    let _k1093 = _k1060 + _k1090 + _k1092 + _k1065;
-    let _k1094 = _k227 * _k1091;
-    let _k1095 = -(_k226 * _k1089);
-    let _k1096 = _k1094 + _k1095 + _k1068 + _k1070;
-    let _k1097 = -(_k1093 * _k224) + _k1096 * _k225 + _k1079;
-    let _k1098 = _k1061 + _k1062 + _k1074;
-    let _k1099 = 0.0038482516772413 * _k1052 + 0.03763607 * _k1098;
-    let _k1100 = 0.0002972952667644 * _k1052 + 0.03763607 * _k1078;
-    let _k1101 = 0.03763607 * _k1097 - 0.0002972952667644 * _k1077 - _k1099 * _k1026
-        - 0.0038482516772413 * _k1067 + _k1100 * _k1021;
-    let _k1102 = -(_k1101 * _k224);
-    let _k1103 = -(0.01169101578415 * _k1029) - 0.0028754860404785 * _k1024
-        + 0.14853845 * _k1059;
-    let _k1104 = _k1060 + _k1090 + _k1092;
-    let _k1105 = -(0.0002972952667644 * _k1026) + 0.03763607 * _k1072
-        - 0.0038482516772413 * _k1021;
-    let _k1106 = _k1096 * _k224 + _k1073 + _k225 * _k1093;
-    let _k1107 = -(_k1105 * _k1021) + 0.0002972952667644 * _k1051 + 0.03763607 * _k1106
-        + _k1099 * _k1052;
-    let _k1108 = _k225 * _k1107;
-    let _k1109 = _k1088 * _k1025 - 2.0453744565e-6 * _k1067 + _k1102
-        + 0.0028754860404785 * _k1047 - _k1029 * _k1103 + 0.14853845 * _k1104 + _k1108;
-    let _k1110 = _k227 * _k1109;
-    let _k1111 = _k1094 + _k1095 + _k1070;
-    let _k1112 = _k225 * _k1101;
-    let _k1113 = -(2.0453744565e-6 * _k1029) + 0.0028754860404785 * _k1025
-        + 0.14853845 * _k1069;
-    let _k1114 = _k224 * _k1107;
-    let _k1115 = 0.14853845 * _k1111 + _k1112 - 0.01169101578415 * _k1067
-        - _k1088 * _k1024 + _k1113 * _k1029 + _k1114 - 0.0028754860404785 * _k1050;
-    let _k1116 = -(_k226 * _k1115);
-    let _k1117 = 0.014 * (_k1110 + _k1116);
-    let _k1118 = 0.0001636201578415 * _k1067;
-    let _k1119 = base_vx + _k920;
-    let _k1120 = -(0.0014853845 * _k1119);
-    let _k1121 = _k1120 - 0.01169101578415 * _k1063 + 0.001346088624323094 * _k1022;
-    let _k1122 = _k1121 * _k1044;
-    let _k1123 = 0.01169101578415 * _k1056 + 0.001332094779323094 * _k1044
-        + 0.0001636201578415 * _k1023;
-    let _k1124 = -(_k1123 * _k1022);
-    let _k1125 = 0.0002972952667644 * _k1078 + 0.0038482516772413 * _k1098
-        + 0.0005446477058047093 * _k1052;
-    let _k1126 = 3.3497340042275575e-5 * _k1026 + 0.0005426192213171667 * _k1021
-        - 0.0038482516772413 * _k1072;
-    let _k1127 = -(_k1098 * _k1105) + 3.3497340042275575e-5 * _k1067 - _k1125 * _k1021
-        + _k1126 * _k1052 - 0.0002972952667644 * _k1097 + 5.03848448754259e-6 * _k1077
-        + _k1072 * _k1099;
-    let _k1128 = 0.0038482516772413 * _k1051;
-    let _k1129 = -(_k1100 * _k1052);
-    let _k1130 = _k1026 * _k1105;
-    let _k1131 = 19.62 * _k237;
-    let _k1132 = 9.81 * _k238;
-    let _k1133 = _k1131 + _k1132 + _k1048 + _k1057;
-    let _k1134 = 0.03763607 * _k1133;
-    let _k1135 = -(0.0002972952667644 * _k1072) + 5.03848448754259e-6 * _k1026
-        + 3.3497340042275575e-5 * _k1021;
-    let _k1136 = _k1135 * _k1021 - _k1078 * _k1099 - _k1126 * _k1026
-        + 0.0038482516772413 * _k1133 + _k1100 * _k1098 + 0.0005446477058047093 * _k1051
-        + 0.0002972952667644 * _k1106;
-    let _k1137 = 0.0002730308797879413 * _k1029 + 1.609852873477455e-7 * _k1025
-        + 2.0453744565e-6 * _k1063 + 8.590521094399053e-5 * _k1024
-        - 0.0028754860404785 * _k1059;
-    let _k1138 = -(0.01169101578415 * _k1059) - 3.9595442777388946e-8 * _k1025
-        + 0.0013320948074879001 * _k1029 - 2.0453744565e-6 * _k1069
-        + 0.0002730308797879413 * _k1024;
-    let _k1139 = _k1131 + _k1132 + _k1057;
-    let _k1140 = _k1113 * _k1063 + _k1127 * _k224
-        + 0.16 * (_k1128 + _k1129 + _k1130 + _k1134) + _k225 * _k1136
-        + 0.0028754860404785 * _k1104 + _k1137 * _k1029 - _k1069 * _k1088
-        - _k1138 * _k1024 + 0.03745 * (_k1102 + _k1108) + 0.01169101578415 * _k1139
-        + 1.609852873477455e-7 * _k1050 + 0.0013868999621022783 * _k1047
-        - 3.9595442777388946e-8 * _k1067;
-    let _k1141 = _k227 * _k1140;
-    let _k1142 = 1.609852873477455e-7 * _k1024 + 0.0013868999621022783 * _k1025
-        - 3.9595442777388946e-8 * _k1029 + 0.01169101578415 * _k1063
-        + 0.0028754860404785 * _k1069;
-    let _k1143 = _k1112 + _k1114;
-    let _k1144 = _k1138 * _k1025 - _k1063 * _k1103 + 1.609852873477455e-7 * _k1047
-        + 8.590521094399053e-5 * _k1050 - 0.0028754860404785 * _k1111 + _k225 * _k1127
-        - _k1136 * _k224 - _k1029 * _k1142 + 2.0453744565e-6 * _k1139 + _k1088 * _k1059
-        + 0.0002730308797879413 * _k1067 - 0.03745 * _k1143;
-    let _k1145 = _k226 * _k1144;
-    let _k1146 = 0.0014853845 * _k1089;
-    let _k1147 = 0.0014853845 * _k1023 + 0.01169101578415 * _k1044 + 0.14853845 * _k1056;
-    let _k1148 = _k1063 * _k1147;
-    let _k1149 = _k1087 - 0.01169101578415 * _k1022;
-    let _k1150 = -(_k1056 * _k1149);
-    let _k1151 = tau_FL_HAA
-        - (_k1117 + _k1118 + _k1122 + _k1124 + _k1141 + _k1145 + _k1146 + _k1148
-            + _k1150);
-    let _k1152 = -(-(_k380 * _k1084) - _k1085 * _k356 - _k1086 * _k398) + _k1151;
-    let _k1153 = base_wz * _k75 - base_wy * _k74;
-    let _k1154 = base_wx + u_HR_HAA;
-    let _k1155 = -(_k79 * _k1153) + _k1154 * _k80;
-    let _k1156 = 0.0875 * base_wx;
-    let _k1157 = base_vz - (_k1156 + _k924);
-    let _k1158 = _k1157 * _k75;
-    let _k1159 = -(_k927 * _k74);
-    let _k1160 = _k1158 - 0.014 * _k1154 + _k1159;
-    let _k1161 = _k1160 * _k80;
-    let _k1162 = 0.0875 * base_wz;
-    let _k1163 = base_vx + 0.014 * _k1153 + _k1162;
-    let _k1164 = _k1163 * _k79;
-    let _k1165 = -(0.03745 * _k1155) + _k1161 + _k1164;
-    let _k1166 = -(_k85 * _k1165);
-    let _k1167 = base_wy * _k75;
-    let _k1168 = base_wz * _k74;
-    let _k1169 = u_HR_HFE + u_HR_KFE + _k1167 + _k1168;
-    let _k1170 = u_HR_HFE + _k1167 + _k1168;
-    let _k1171 = _k80 * _k1153 + _k1154 * _k79;
-    let _k1172 = _k1163 * _k80;
-    let _k1173 = -(_k1160 * _k79);
-    let _k1174 = -(0.16 * _k1170 - 0.03745 * _k1171) + _k1172 + _k1173;
-    let _k1175 = _k86 * _k1174;
-    let _k1176 = _k1171 * _k86 + _k85 * _k1155;
-    let _k1177 = _k1166 - 0.16 * _k1169 + _k1175 + 0.008 * _k1176;
-    let _k1178 = _k1167 + _k1168;
-    let _k1179 = u_HR_HAA * _k1178;
-    let _k1180 = _k79 * _k1179;
-    let _k1181 = -(u_HR_HFE * _k1171) + _k1180;
-    let _k1182 = _k80 * _k1179;
-    let _k1183 = u_HR_HFE * _k1155 - _k1182;
-    let _k1184 = -(u_HR_KFE * _k1176) + _k1181 * _k86 - _k85 * _k1183;
-    let _k1185 = _k1172 + _k1173;
-    let _k1186 = u_HR_HFE * _k1185;
-    let _k1187 = _k1157 * _k74;
-    let _k1188 = _k927 * _k75;
-    let _k1189 = _k1187 + _k1188;
-    let _k1190 = u_HR_HAA * _k1189;
-    let _k1191 = -(0.03745 * _k1181);
-    let _k1192 = -(0.014 * _k1180) + _k1186 - _k80 * _k1190 + _k1191;
-    let _k1193 = _k1166 + _k1175;
-    let _k1194 = u_HR_KFE * _k1193;
-    let _k1195 = 0.16 * _k1155;
-    let _k1196 = _k86 * _k1155 - _k85 * _k1171;
-    let _k1197 = _k1195 + 0.16 * _k1196 + _k1187 + _k1188;
-    let _k1198 = u_HR_HAA * _k1153;
-    let _k1199 = -(0.16 * _k1198 - 0.03745 * _k1183);
-    let _k1200 = _k1161 + _k1164;
-    let _k1201 = -(u_HR_HFE * _k1200);
-    let _k1202 = -(0.014 * _k1182) + _k1199 + _k1201 + _k79 * _k1190;
-    let _k1203 = -(_k1177 * _k1169) - 0.008 * _k1184 + _k86 * _k1192 + _k1194
-        + _k1197 * _k1196 + _k85 * _k1202;
-    let _k1204 = _k1158 + _k1159;
-    let _k1205 = u_HR_HAA * _k1204;
-    let _k1206 = _k85 * _k1174;
-    let _k1207 = _k86 * _k1165;
-    let _k1208 = _k1206 - 0.008 * _k1196 + _k1207;
-    let _k1209 = 0.16 * _k1181;
-    let _k1210 = _k1205 - _k1208 * _k1196 + _k1209 + 0.16 * _k1184 + _k1177 * _k1176;
-    let _k1211 = u_HR_KFE * _k1196 + _k85 * _k1181 + _k86 * _k1183;
-    let _k1212 = _k1206 + _k1207;
-    let _k1213 = -(u_HR_KFE * _k1212);
-    let _k1214 = -(0.16 * _k1198) + _k1208 * _k1169 + 0.008 * _k1211 + _k1213
-        - _k1197 * _k1176 + _k86 * _k1202 - _k85 * _k1192;
-    let _k1215 = _k1203 * _k97 + _k1210 * _k92 + _k1214 * (_k95 * _k86 - _k85 * _k96);
-    let _k1216 = _k1210 * _k76 + _k1214 * (-(_k85 * _k81) + _k86 * _k87) + _k88 * _k1203;
-    let _k1217 = _k1214 * (_k86 * _k147 - _k85 * _k143) + _k148 * _k1203
-        + _k1210 * _k137;
-    let _k1218 = -(_k1215 * _k525) + _k1216 * _k523 + _k1217 * _k524;
-    let _k1219 = _k1217 * _k485 + _k484 * _k1216 - _k483 * _k1215;
-    let _k1220 = -(_k1217 * _k527) + _k528 * _k1215 - _k529 * _k1216;
-    let _k1221 = 9.81 * _k140 - _k1190 - 19.62 * _k141;
-    let _k1222 = -(0.0014853845 * _k1221);
-    let _k1223 = -(0.014 * _k1179) + _k965;
-    let _k1224 = _k79 * _k1223;
-    let _k1225 = _k80 * _k1221;
-    let _k1226 = _k1224 + _k1186 + _k1225 + _k1191;
-    let _k1227 = -(_k79 * _k1221);
-    let _k1228 = _k80 * _k1223;
-    let _k1229 = _k1199 + _k1227 + _k1201 + _k1228;
-    let _k1230 = _k86 * _k1226 + _k85 * _k1229 + _k1194;
-    let _k1231 = _k1195 + _k1187 + _k1188;
-    let _k1232 = 0.03763607 * _k1231 + 0.0038482516772413 * _k1196;
-    let _k1233 = 0.0002972952667644 * _k1193 - 3.3497340042275575e-5 * _k1169
-        + 5.03848448754259e-6 * _k1176;
-    let _k1234 = 9.81 * _k136;
-    let _k1235 = 19.62 * _k135;
-    let _k1236 = _k1205 + _k1234 + _k1209 + _k1235;
-    let _k1237 = -(3.3497340042275575e-5 * _k1176) - 0.0038482516772413 * _k1193
-        + 0.0005426192213171667 * _k1169;
-    let _k1238 = -(0.0002972952667644 * _k1196) + 0.03763607 * _k1212;
-    let _k1239 = -(0.0002972952667644 * _k1230) - _k1212 * _k1232 + _k1169 * _k1233
-        + 0.0005446477058047093 * _k1184 + 0.0038482516772413 * _k1236 - _k1237 * _k1176
-        + _k1231 * _k1238;
-    let _k1240 = -(0.0002972952667644 * _k1212) + 0.0005446477058047093 * _k1196
-        + 0.0038482516772413 * _k1231;
-    let _k1241 = -(_k85 * _k1226) + _k1213 + _k86 * _k1229;
-    let _k1242 = 0.0002972952667644 * _k1176 + 0.03763607 * _k1193
-        - 0.0038482516772413 * _k1169;
-    let _k1243 = _k1193 * _k1232 + 5.03848448754259e-6 * _k1211 + _k1196 * _k1237
-        - _k1240 * _k1169 - 3.3497340042275575e-5 * _k1198 + 0.0002972952667644 * _k1241
-        - _k1231 * _k1242;
-    let _k1244 = -(0.0002730308797879413 * _k1171) + 2.0453744565e-6 * _k1200
-        - 3.9595442777388946e-8 * _k1155 - 0.01169101578415 * _k1185
-        + 0.0013320948074879001 * _k1170;
-    let _k1245 = 0.0028754860404785 * _k1171 + 0.14853845 * _k1185
-        - 0.01169101578415 * _k1170;
-    let _k1246 = -(0.0002972952667644 * _k1184) + _k1196 * _k1232 - _k1169 * _k1242
-        + 0.03763607 * _k1230;
-    let _k1247 = _k85 * _k1246;
-    let _k1248 = _k1169 * _k1238 + 0.0002972952667644 * _k1211
-        - 0.0038482516772413 * _k1198 - _k1232 * _k1176 + 0.03763607 * _k1241;
-    let _k1249 = _k1248 * _k86;
-    let _k1250 = _k1247 + _k1249;
-    let _k1251 = 0.14853845 * _k1189;
-    let _k1252 = _k1251 + 0.01169101578415 * _k1155 - 2.0453744565e-6 * _k1171;
-    let _k1253 = 0.01169101578415 * _k1189;
-    let _k1254 = -(1.609852873477455e-7 * _k1171) + _k1253
-        + 0.0013868999621022783 * _k1155 - 0.0028754860404785 * _k1200
-        - 3.9595442777388946e-8 * _k1170;
-    let _k1255 = _k1205 + _k1234 + _k1235;
-    let _k1256 = _k1227 + _k1201 + _k1228;
-    let _k1257 = -(_k85 * _k1239) + _k1243 * _k86 + _k1244 * _k1155
-        - 1.609852873477455e-7 * _k1181 - 0.0002730308797879413 * _k1198
-        - _k1245 * _k1189 + 0.03745 * _k1250 + _k1185 * _k1252 - _k1170 * _k1254
-        - 2.0453744565e-6 * _k1255 + 8.590521094399053e-5 * _k1183
-        + 0.0028754860404785 * _k1256;
-    let _k1258 = _k1257 * _k79;
-    let _k1259 = -(0.0014853845 * _k1154) + 0.14853845 * _k1204
-        - 0.01169101578415 * _k1178;
-    let _k1260 = _k1189 * _k1259;
-    let _k1261 = 0.01169101578415 * _k1153 + _k1251;
-    let _k1262 = -(_k1204 * _k1261);
-    let _k1263 = _k1224 + _k1186 + _k1225;
-    let _k1264 = -(_k85 * _k1248);
-    let _k1265 = _k1246 * _k86;
-    let _k1266 = 0.14853845 * _k1263 + _k1252 * _k1155 - 0.0028754860404785 * _k1181
-        + _k1264 - _k1245 * _k1170 + _k1265 + 2.0453744565e-6 * _k1198;
-    let _k1267 = _k1266 * _k80;
-    let _k1268 = 0.14853845 * _k1200 + 2.0453744565e-6 * _k1170
-        - 0.0028754860404785 * _k1155;
-    let _k1269 = -(0.01169101578415 * _k1198);
-    let _k1270 = _k1268 * _k1170 + 0.0028754860404785 * _k1183 + _k1269
-        + 0.14853845 * _k1256 - _k1171 * _k1252 + _k1247 + _k1249;
-    let _k1271 = -(_k79 * _k1270);
-    let _k1272 = -(0.014 * (_k1267 + _k1271));
-    let _k1273 = 0.001332094779323094 * _k1178 - 0.01169101578415 * _k1204
-        + 7.02001578415e-5 * _k1154;
-    let _k1274 = -(_k1153 * _k1273);
-    let _k1275 = base_vx + _k1162;
-    let _k1276 = 0.0014853845 * _k1275;
-    let _k1277 = 0.001346088624323094 * _k1153 + _k1276 + _k1253;
-    let _k1278 = _k1178 * _k1277;
-    let _k1279 = 0.01169101578415 * _k1255;
-    let _k1280 = -(0.0002730308797879413 * _k1170) + 0.0028754860404785 * _k1185
-        - 1.609852873477455e-7 * _k1155 - 2.0453744565e-6 * _k1189
-        + 8.590521094399053e-5 * _k1171;
-    let _k1281 = _k1176 * _k1242;
-    let _k1282 = 0.03763607 * _k1236;
-    let _k1283 = 0.0038482516772413 * _k1184;
-    let _k1284 = -(_k1196 * _k1238);
-    let _k1285 = _k86 * _k1239 + _k1279 - 0.0028754860404785 * _k1263
-        - 0.03745 * (_k1264 + _k1265) + _k1268 * _k1189 - _k1252 * _k1200
-        - 3.9595442777388946e-8 * _k1198 - _k1244 * _k1171 + _k1280 * _k1170
-        + _k85 * _k1243 + 0.0013868999621022783 * _k1181
-        + 0.16 * (_k1281 + _k1282 + _k1283 + _k1284) - 1.609852873477455e-7 * _k1183;
-    let _k1286 = _k80 * _k1285;
-    let _k1287 = 7.02001578415e-5 * _k1198;
-    let _k1288 = tau_HR_HAA
-        - (_k1222 + _k1258 + _k1260 + _k1262 + _k1272 + _k1274 + _k1278 + _k1286
-            + _k1287);
-    let _k1289 = -(-(_k669 * _k1218) - _k665 * _k1219 - _k657 * _k1220) + _k1288;
-    let _k1290 = 0.014 * _k944 + _k975 - _k5 * _k968 + _k977;
-    let _k1291 = -(0.16 * _k963) + _k983 + _k984 - 0.008 * _k950;
-    let _k1292 = _k968 * _k4 + 0.014 * _k946 + _k971 + _k972;
-    let _k1293 = _k936 + _k951 + 0.16 * _k948 + _k937;
-    let _k1294 = _k1290 * _k17 - _k1291 * _k963 + _k1292 * _k16 + _k986 + _k1293 * _k948
-        + 0.008 * _k988;
-    let _k1295 = _k958 + _k960 + 0.008 * _k948;
-    let _k1296 = -(_k1290 * _k16) + _k963 * _k1295 + _k17 * _k1292 + _k964
-        - _k1293 * _k950 - 0.16 * _k954 - 0.008 * _k949;
-    let _k1297 = _k926 + _k928;
-    let _k1298 = u_HL_HAA * _k1297;
-    let _k1299 = 0.16 * _k945;
-    let _k1300 = -(_k948 * _k1295) + _k1298 + _k950 * _k1291 + _k1299 + 0.16 * _k988;
-    let _k1301 = _k1294 * _k19 + _k1296 * (-(_k18 * _k16) + _k15 * _k17) + _k22 * _k1300;
-    let _k1302 = _k1296 * (-(_k46 * _k16) + _k45 * _k17) + _k1300 * _k37 + _k1294 * _k47;
-    let _k1303 = _k1296 * (_k67 * _k17 - _k58 * _k16) + _k1294 * _k68 + _k1300 * _k61;
-    let _k1304 = -(_k437 * _k1301) + _k1302 * _k436 + _k435 * _k1303;
-    let _k1305 = _k475 * _k1302 - _k1301 * _k477 + _k1303 * _k476;
-    let _k1306 = -(_k417 * _k1303) - _k416 * _k1302 + _k1301 * _k415;
-    let _k1307 = _k1016 - (-(_k559 * _k1304) - _k558 * _k1305 - _k562 * _k1306);
-    let _k1308 = _k1212 * _k1242;
-    let _k1309 = -(0.0038482516772413 * _k1241);
-    let _k1310 = -(_k1280 * _k1155);
-    let _k1311 = _k1240 * _k1176;
-    let _k1312 = _k1171 * _k1254;
-    let _k1313 = -(0.16 * _k1250);
-    let _k1314 = -(3.9595442777388946e-8 * _k1181);
-    let _k1315 = -(_k1193 * _k1238);
-    let _k1316 = _k1245 * _k1200;
-    let _k1317 = -(0.0002730308797879413 * _k1183);
-    let _k1318 = 0.0005426192213171667 * _k1198;
-    let _k1319 = -(_k1185 * _k1268);
-    let _k1320 = -(3.3497340042275575e-5 * _k1211);
-    let _k1321 = -(0.01169101578415 * _k1256);
-    let _k1322 = -(_k1196 * _k1233);
-    let _k1323 = 0.0013320948074879001 * _k1198;
-    let _k1324 = 2.0453744565e-6 * _k1263;
-    let _k1325 = tau_HR_HFE
-        - ((_k1308 + _k1309 + _k1310 + _k1311 + _k1312 + _k1313 + _k1314 + _k1315
-            + _k1316 + _k1317 + _k1318 + _k1319 + _k1320 + _k1321 + _k1322 + _k1323)
-            + (_k1324));
-    let _k1326 = _k1325 - (-(_k1219 * _k659) - _k1218 * _k657 - _k654 * _k1220);
-    let _k1327 = base_vz - (_k1156 + _k1032);
-    let _k1328 = _k1327 * _k405;
-    let _k1329 = _k406 * _k1030;
-    let _k1330 = _k1328 + _k1329;
-    let _k1331 = 9.81 * _k406 * _k33 - 19.62 * _k35 * _k405 - u_FR_HAA * _k1330;
-    let _k1332 = -(_k400 * _k1331);
-    let _k1333 = -(_k1030 * _k405);
-    let _k1334 = base_wx + u_FR_HAA;
-    let _k1335 = _k1327 * _k406;
-    let _k1336 = _k1333 - 0.014 * _k1334 + _k1335;
-    let _k1337 = _k1336 * _k401;
-    let _k1338 = base_wz * _k406 - base_wy * _k405;
-    let _k1339 = base_vx + 0.014 * _k1338 + _k1162;
-    let _k1340 = _k400 * _k1339;
-    let _k1341 = _k1337 + _k1340;
-    let _k1342 = -(u_FR_HFE * _k1341);
-    let _k1343 = base_wy * _k406;
-    let _k1344 = base_wz * _k405;
-    let _k1345 = _k1343 + _k1344;
-    let _k1346 = u_FR_HAA * _k1345;
-    let _k1347 = _k401 * _k1334 - _k1338 * _k400;
-    let _k1348 = -(_k401 * _k1346) + u_FR_HFE * _k1347;
-    let _k1349 = u_FR_HAA * _k1338;
-    let _k1350 = _k965 - 0.014 * _k1346;
-    let _k1351 = _k401 * _k1350;
-    let _k1352 = _k1332 + _k1342 - (-(0.03745 * _k1348) + 0.16 * _k1349) + _k1351;
-    let _k1353 = _k1337 + _k1340 - 0.03745 * _k1347;
-    let _k1354 = -(_k400 * _k1336);
-    let _k1355 = u_FR_HFE + _k1343 + _k1344;
-    let _k1356 = _k400 * _k1334 + _k1338 * _k401;
-    let _k1357 = _k401 * _k1339;
-    let _k1358 = _k1354 - (0.16 * _k1355 - 0.03745 * _k1356) + _k1357;
-    let _k1359 = _k1353 * _k403 + _k1358 * _k402;
-    let _k1360 = _k1354 + _k1357;
-    let _k1361 = u_FR_HFE * _k1360;
-    let _k1362 = _k400 * _k1350;
-    let _k1363 = _k400 * _k1346 - u_FR_HFE * _k1356;
-    let _k1364 = _k401 * _k1331;
-    let _k1365 = _k1361 + _k1362 - 0.03745 * _k1363 + _k1364;
-    let _k1366 = _k1352 * _k403 - u_FR_KFE * _k1359 - _k402 * _k1365;
-    let _k1367 = -(0.0038482516772413 * _k1366);
-    let _k1368 = 0.0005426192213171667 * _k1349;
-    let _k1369 = _k1347 * _k402 + _k1356 * _k403;
-    let _k1370 = u_FR_HFE + u_FR_KFE + _k1343 + _k1344;
-    let _k1371 = -(_k402 * _k1353) + _k1358 * _k403;
-    let _k1372 = 0.0002972952667644 * _k1369 - 0.0038482516772413 * _k1370
-        + 0.03763607 * _k1371;
-    let _k1373 = _k1372 * _k1359;
-    let _k1374 = _k1347 * _k403 - _k402 * _k1356;
-    let _k1375 = _k1328 + _k1329 + 0.16 * _k1347;
-    let _k1376 = -(0.0002972952667644 * _k1359) + 0.0005446477058047093 * _k1374
-        + 0.0038482516772413 * _k1375;
-    let _k1377 = _k1369 * _k1376;
-    let _k1378 = _k1348 * _k403 + _k402 * _k1363 + u_FR_KFE * _k1374;
-    let _k1379 = -(3.3497340042275575e-5 * _k1378);
-    let _k1380 = -(3.3497340042275575e-5 * _k1370) + 5.03848448754259e-6 * _k1369
-        + 0.0002972952667644 * _k1371;
-    let _k1381 = -(_k1374 * _k1380);
-    let _k1382 = 0.03763607 * _k1359 - 0.0002972952667644 * _k1374;
-    let _k1383 = -(_k1382 * _k1371);
-    let _k1384 = tau_FR_KFE
-        - (_k1367 + _k1368 + _k1373 + _k1377 + _k1379 + _k1381 + _k1383);
-    let _k1385 = -(0.0028754860404785 * _k1341) + 0.0013868999621022783 * _k1347
-        - 3.9595442777388946e-8 * _k1355 + 0.01169101578415 * _k1330
-        - 1.609852873477455e-7 * _k1356;
-    let _k1386 = _k1356 * _k1385;
-    let _k1387 = 0.0013320948074879001 * _k1349;
-    let _k1388 = -(0.01169101578415 * _k1355) + 0.0028754860404785 * _k1356
-        + 0.14853845 * _k1360;
-    let _k1389 = _k1388 * _k1341;
-    let _k1390 = 0.14853845 * _k1341 - 0.0028754860404785 * _k1347
-        + 2.0453744565e-6 * _k1355;
-    let _k1391 = -(_k1360 * _k1390);
-    let _k1392 = _k1361 + _k1362 + _k1364;
-    let _k1393 = 2.0453744565e-6 * _k1392;
-    let _k1394 = -(3.9595442777388946e-8 * _k1363);
-    let _k1395 = 8.590521094399053e-5 * _k1356 - 2.0453744565e-6 * _k1330
-        + 0.0028754860404785 * _k1360 - 0.0002730308797879413 * _k1355
-        - 1.609852873477455e-7 * _k1347;
-    let _k1396 = -(_k1347 * _k1395);
-    let _k1397 = -(0.0002730308797879413 * _k1348);
-    let _k1398 = -(_k1348 * _k402) + _k403 * _k1363 - u_FR_KFE * _k1369;
-    let _k1399 = 0.03763607 * _k1375 + 0.0038482516772413 * _k1374;
-    let _k1400 = _k1365 * _k403 + u_FR_KFE * _k1371 + _k1352 * _k402;
-    let _k1401 = -(0.0002972952667644 * _k1398) + _k1399 * _k1374 - _k1372 * _k1370
-        + 0.03763607 * _k1400;
-    let _k1402 = _k402 * _k1401;
-    let _k1403 = 0.0002972952667644 * _k1378 + _k1382 * _k1370 + 0.03763607 * _k1366
-        - 0.0038482516772413 * _k1349 - _k1369 * _k1399;
-    let _k1404 = _k403 * _k1403;
-    let _k1405 = _k1402 + _k1404;
-    let _k1406 = -(0.16 * _k1405);
-    let _k1407 = _k1332 + _k1342 + _k1351;
-    let _k1408 = -(0.01169101578415 * _k1407);
-    let _k1409 = -((_k1367 + _k1386 + _k1368 + _k1373 + _k1377 + _k1387 + _k1389 + _k1379
-        + _k1391 + _k1381 + _k1383 + _k1393 + _k1394 + _k1396 + _k1397 + _k1406)
-        + (_k1408));
-    let _k1410 = tau_FR_HFE - _k574 * _k1384 + _k1409;
-    let _k1411 = -(0.01169101578415 * _k942) + 0.0014853845 * _k917
-        + 0.14853845 * _k1297;
-    let _k1412 = _k1411 * _k938;
-    let _k1413 = 0.001332094779323094 * _k942 - 7.02001578415e-5 * _k917
-        - 0.01169101578415 * _k1297;
-    let _k1414 = -(_k1413 * _k918);
-    let _k1415 = -(7.02001578415e-5 * _k954);
-    let _k1416 = 0.001346088624323094 * _k918 + _k1120 + _k939;
-    let _k1417 = _k942 * _k1416;
-    let _k1418 = 0.0002730308797879413 * _k919 - 2.0453744565e-6 * _k931
-        - 0.01169101578415 * _k974 + 0.0013320948074879001 * _k935
-        - 3.9595442777388946e-8 * _k932;
-    let _k1419 = 0.14853845 * _k938;
-    let _k1420 = 0.01169101578415 * _k932 + 2.0453744565e-6 * _k919 + _k1419;
-    let _k1421 = -(0.0038482516772413 * _k985) + 0.0005426192213171667 * _k963
-        + 3.3497340042275575e-5 * _k950;
-    let _k1422 = 3.3497340042275575e-5 * _k954 + _k953 * _k985 - _k989 * _k952
-        + 5.03848448754259e-6 * _k949 - _k997 * _k963 - 0.0002972952667644 * _k980
-        + _k948 * _k1421;
-    let _k1423 = 19.62 * _k36;
-    let _k1424 = 9.81 * _k34;
-    let _k1425 = _k1298 + _k1299 + _k1423 + _k1424;
-    let _k1426 = _k963 * _k1014 + _k962 * _k952 - _k950 * _k1421
-        + 0.0002972952667644 * _k987 + 0.0005446477058047093 * _k988
-        + 0.0038482516772413 * _k1425 - _k961 * _k953;
-    let _k1427 = _k1298 + _k1423 + _k1424;
-    let _k1428 = _k932 * _k1418 + _k1420 * _k974 + _k1422 * _k17
-        - 0.0028754860404785 * _k999 - _k1008 * _k938 - 0.03745 * _k992 - _k1426 * _k16
-        + 8.590521094399053e-5 * _k947 - _k935 * _k940 + 2.0453744565e-6 * _k1427
-        + 0.0002730308797879413 * _k954 + 1.609852873477455e-7 * _k945;
-    let _k1429 = _k1428 * _k4;
-    let _k1430 = _k1419 + 0.01169101578415 * _k918;
-    let _k1431 = -(_k1297 * _k1430);
-    let _k1432 = -(0.01169101578415 * _k954);
-    let _k1433 = -(0.0028754860404785 * _k947) + _k982 + _k991 + 0.14853845 * _k999
-        - _k1420 * _k919 + _k935 * _k1010 + _k1432;
-    let _k1434 = -(_k4 * _k1433);
-    let _k1435 = -(_k981 * _k16);
-    let _k1436 = _k990 * _k17;
-    let _k1437 = 0.0028754860404785 * _k945 + _k1420 * _k932 - 2.0453744565e-6 * _k954
-        + 0.14853845 * _k994 + _k1435 + _k1436 - _k935 * _k1008;
-    let _k1438 = _k5 * _k1437;
-    let _k1439 = 0.014 * (_k1434 + _k1438);
-    let _k1440 = 0.0014853845 * _k969;
-    let _k1441 = 0.03763607 * _k1425;
-    let _k1442 = -(_k962 * _k948);
-    let _k1443 = _k950 * _k989;
-    let _k1444 = 0.0038482516772413 * _k988;
-    let _k1445 = 0.01169101578415 * _k1427;
-    let _k1446 = 0.0028754860404785 * _k994 + _k1010 * _k938
-        + 0.0013868999621022783 * _k945 - _k1420 * _k931 + _k1426 * _k17
-        - 3.9595442777388946e-8 * _k954 + 0.03745 * (_k1435 + _k1436)
-        + 1.609852873477455e-7 * _k947 + 0.16 * (_k1441 + _k1442 + _k1443 + _k1444)
-        + _k1422 * _k16 + _k1445 - _k919 * _k1418 + _k935 * _k1006;
-    let _k1447 = _k5 * _k1446;
-    let _k1448 = tau_HL_HAA
-        - (_k1412 + _k1414 + _k1415 + _k1417 + _k1429 + _k1431 + _k1439 + _k1440
-            + _k1447);
-    let _k1449 = _k1448 - (-(_k1306 * _k558) - _k1305 * _k614 - _k615 * _k1304);
-    let _k1450 = tau_HL_KFE
-        - (_k996 + _k998 + _k1001 + _k1002 + _k1004 + _k1005 + _k1015);
-    let _k1451 = _k1450
-        - (-(_k615 * _k1305) - 0.0005426192213171667 * _k1304 - _k1306 * _k559);
-    let _k1452 = tau_HR_KFE
-        - (_k1308 + _k1309 + _k1311 + _k1315 + _k1318 + _k1320 + _k1322);
-    let _k1453 = -(-(_k665 * _k1218) - 0.0005426192213171667 * _k1219 - _k659 * _k1220)
-        + _k1452;
-    let _k1454 = 0.001346088624323094 * _k1338 + _k1276 - 0.01169101578415 * _k1330;
-    let _k1455 = _k1345 * _k1454;
-    let _k1456 = 0.14853845 * _k1427;
-    let _k1457 = 0.14853845 * _k1119;
-    let _k1458 = -(0.0014853845 * _k918) + _k1457;
-    let _k1459 = _k1456 + _k1456 + _k1441 + _k1442 + 2.0453744565e-6 * _k947
-        + 0.01169101578415 * _k945 + _k1443 - _k1010 * _k932 - 0.01169101578415 * _k943
-        - _k917 * _k1411 + _k1008 * _k919 + _k1458 * _k918 + _k1444;
-    let _k1460 = _k1459 * _k9;
-    let _k1461 = _k1434 + _k1438 + 0.14853845 * _k969 - _k942 * _k1458 + _k1432
-        + _k1430 * _k917;
-    let _k1462 = _k1461 * _k10;
-    let _k1463 = _k1460 + _k1462;
-    let _k1464 = -(_k402 * _k1403);
-    let _k1465 = _k403 * _k1401;
-    let _k1466 = 0.14853845 * _k1330;
-    let _k1467 = _k1466 - 2.0453744565e-6 * _k1356 + 0.01169101578415 * _k1347;
-    let _k1468 = 0.14853845 * _k1392 + 2.0453744565e-6 * _k1349 + _k1464 + _k1465
-        + _k1347 * _k1467 - 0.0028754860404785 * _k1363 - _k1355 * _k1388;
-    let _k1469 = _k401 * _k1468;
-    let _k1470 = 0.14853845 * _k1407 + _k1355 * _k1390 - 0.01169101578415 * _k1349
-        + _k1402 + 0.0028754860404785 * _k1348 + _k1404 - _k1356 * _k1467;
-    let _k1471 = -(_k400 * _k1470);
-    let _k1472 = -(0.014 * (_k1469 + _k1471));
-    let _k1473 = base_vy * base_vz;
-    let _k1474 = _k1333 + _k1335;
-    let _k1475 = _k1466 - 0.01169101578415 * _k1338;
-    let _k1476 = -(_k1474 * _k1475);
-    let _k1477 = 0.01169101578415 * _k1474 + 0.001332094779323094 * _k1345
-        - 0.0001636201578415 * _k1334;
-    let _k1478 = -(_k1338 * _k1477);
-    let _k1479 = base_wy * base_wz;
-    let _k1480 = -(3.9595442777388946e-8 * _k1347) + 2.0453744565e-6 * _k1341
-        + 0.0013320948074879001 * _k1355 - 0.01169101578415 * _k1360
-        - 0.0002730308797879413 * _k1356;
-    let _k1481 = 9.81 * _k405 * _k33;
-    let _k1482 = u_FR_HAA * _k1474;
-    let _k1483 = 19.62 * _k35 * _k406;
-    let _k1484 = _k1481 + _k1482 + _k1483 + 0.16 * _k1363;
-    let _k1485 = 0.0005426192213171667 * _k1370 - 0.0038482516772413 * _k1371
-        - 3.3497340042275575e-5 * _k1369;
-    let _k1486 = -(_k1359 * _k1399) + 0.0005446477058047093 * _k1398
-        - 0.0002972952667644 * _k1400 + 0.0038482516772413 * _k1484 + _k1375 * _k1382
-        + _k1370 * _k1380 - _k1485 * _k1369;
-    let _k1487 = _k1399 * _k1371 + 0.0002972952667644 * _k1366
-        + 5.03848448754259e-6 * _k1378 - _k1375 * _k1372 - 3.3497340042275575e-5 * _k1349
-        - _k1370 * _k1376 + _k1485 * _k1374;
-    let _k1488 = _k1372 * _k1369;
-    let _k1489 = 0.0038482516772413 * _k1398;
-    let _k1490 = -(_k1382 * _k1374);
-    let _k1491 = 0.03763607 * _k1484;
-    let _k1492 = _k1481 + _k1482 + _k1483;
-    let _k1493 = -(0.0028754860404785 * _k1392) - _k1480 * _k1356
-        - 1.609852873477455e-7 * _k1348 + _k1390 * _k1330
-        - 3.9595442777388946e-8 * _k1349 + _k403 * _k1486 + _k402 * _k1487
-        + 0.0013868999621022783 * _k1363 + 0.16 * (_k1488 + _k1489 + _k1490 + _k1491)
-        - 0.03745 * (_k1464 + _k1465) - _k1467 * _k1341 + _k1355 * _k1395
-        + 0.01169101578415 * _k1492;
-    let _k1494 = _k401 * _k1493;
-    let _k1495 = 0.01169101578415 * _k1345 + 0.14853845 * _k1474 - 0.0014853845 * _k1334;
-    let _k1496 = _k1495 * _k1330;
-    let _k1497 = 0.14853845 * _k1275;
-    let _k1498 = _k1497 + 0.0014853845 * _k1153;
-    let _k1499 = 0.14853845 * _k1255;
-    let _k1500 = _k1171 * _k1245 + _k1281 - 2.0453744565e-6 * _k1183 + _k1498 * _k1153
-        + _k1282 + _k1283 + _k1284 - 0.01169101578415 * _k1179 - _k1268 * _k1155
-        - _k1154 * _k1259 + 0.01169101578415 * _k1181 + _k1499 + _k1499;
-    let _k1501 = _k1500 * _k74;
-    let _k1502 = _k1269 + _k1267 - _k1498 * _k1178 + 0.14853845 * _k1221 + _k1271
-        + _k1154 * _k1261;
-    let _k1503 = _k75 * _k1502;
-    let _k1504 = _k1501 + _k1503;
-    let _k1505 = 0.03745 * _k1405 - _k402 * _k1486 + _k1360 * _k1467 + _k1487 * _k403
-        - 0.0002730308797879413 * _k1349 + 8.590521094399053e-5 * _k1348
-        - _k1355 * _k1385 - 2.0453744565e-6 * _k1492 + _k1347 * _k1480 - _k1330 * _k1388
-        - 1.609852873477455e-7 * _k1363 + 0.0028754860404785 * _k1407;
-    let _k1506 = _k400 * _k1505;
-    let _k1507 = -(0.0014853845 * _k1022) + _k1457;
-    let _k1508 = 0.14853845 * _k1139;
-    let _k1509 = -(_k1023 * _k1147) + _k1128 + 0.01169101578415 * _k1045
-        - _k1113 * _k1025 + _k1129 + _k1022 * _k1507 + 2.0453744565e-6 * _k1050 + _k1508
-        + _k1508 + _k1024 * _k1103 + _k1130 + 0.01169101578415 * _k1047 + _k1134;
-    let _k1510 = _k1509 * _k228;
-    let _k1511 = _k1110 + 0.01169101578415 * _k1067 + _k1116 + _k1023 * _k1149
-        - _k1044 * _k1507 + 0.14853845 * _k1089;
-    let _k1512 = _k1511 * _k229;
-    let _k1513 = _k1510 + _k1512;
-    let _k1514 = -(0.0001636201578415 * _k1349);
-    let _k1515 = 0.14853845 * _k1492;
-    let _k1516 = _k1497 + 0.0014853845 * _k1338;
-    let _k1517 = _k1356 * _k1388 + 0.01169101578415 * _k1363 + _k1515 + _k1515
-        - _k1495 * _k1334 + 0.01169101578415 * _k1346 + _k1488 + _k1489 + _k1490
-        - _k1347 * _k1390 + _k1338 * _k1516 - 2.0453744565e-6 * _k1348 + _k1491;
-    let _k1518 = _k1517 * _k405;
-    let _k1519 = _k1469 + _k1471 - _k1516 * _k1345 + 0.14853845 * _k1331
-        + _k1334 * _k1475 + 0.01169101578415 * _k1349;
-    let _k1520 = _k406 * _k1519;
-    let _k1521 = _k1518 + _k1520;
-    let _k1522 = -(0.0014853845 * _k1331);
-    let _k1523 = base_mx
-        - ((_k1455 + _k1117 + 0.0875 * _k1463 + _k1412 + _k1414 + _k1472
-            - 1.16115091 * _k1473 + _k1476 + _k1222 + _k1118 + _k1122 + _k1258 + _k1415
-            + _k1417 + _k1478 + _k1124)
-            + (_k1429 - 0.01938108 * _k1479 + _k1494 + _k1431 + _k1496 + _k1439 + _k1260
-                + _k1262 - 0.0875 * _k1504 + _k1440 + 0.02476124 * _k1479 + _k1141
-                + _k1506 + 0.0875 * _k1513 + 1.16115091 * _k1473 + _k1272)
-            + (_k1145 + _k1274 + _k1146 + _k1148 + _k1278 + _k1286 + _k1447 + _k1514
-                + _k1150 - 0.0875 * _k1521 + _k1287 + _k1522));
-    let _k1524 = -(_k1455 + _k1472 + _k1476 + _k1478 + _k1494 + _k1496 + _k1506 + _k1514
-        + _k1522);
-    let _k1525 = tau_FR_HAA - _k621 * _k1410 + _k1524 - _k1384 * _k619;
-    let _k1526 = -(_k1100 * _k1072);
-    let _k1527 = _k1078 * _k1105;
-    let _k1528 = -(_k1135 * _k1052);
-    let _k1529 = 3.3497340042275575e-5 * _k1077;
-    let _k1530 = -(0.0038482516772413 * _k1097);
-    let _k1531 = _k1125 * _k1026;
-    let _k1532 = 0.0005426192213171667 * _k1067;
-    let _k1533 = tau_FL_KFE
-        - (_k1526 + _k1527 + _k1528 + _k1529 + _k1530 + _k1531 + _k1532);
-    let _k1534 = _k1533
-        - (-(_k356 * _k1084) - 0.0005426192213171667 * _k1085 - _k1086 * _k567);
-    let _k1535 = 7.02001578415e-5 * _k1178 - 0.0014853845 * _k1204
-        + 4.5093845e-5 * _k1154;
-    let _k1536 = (_k1308 + _k1309 + _k1310 + _k1498 * _k1204 + _k1311 + _k1312 + _k1313
-        + _k1314 - _k1275 * _k1259 - _k1154 * _k1277 + _k1315 + _k1316 + _k1317
-        + 0.001332094779323094 * _k1198 + _k1318 + _k1319)
-        + (_k1320 + _k1321 + _k1535 * _k1153 - 0.01169101578415 * _k1221 + _k1322
-            + _k1323 + _k1324);
-    let _k1537 = -(_k1461 * _k9);
-    let _k1538 = _k1459 * _k10;
-    let _k1539 = -(0.0001636201578415 * _k1345) + 4.5093845e-5 * _k1334
-        - 0.0014853845 * _k1474;
-    let _k1540 = (_k1367 + _k1386 - _k1275 * _k1495 + _k1368 + _k1373 + _k1377
-        - _k1334 * _k1454 + 0.01169101578415 * _k1331 + _k1387 + _k1389 + _k1379 + _k1391
-        + _k1381 + _k1474 * _k1516 + _k1383 + _k1393)
-        + (_k1394 + _k1396 + _k1397 + 0.001332094779323094 * _k1349 + _k1406
-            + _k1338 * _k1539 + _k1408);
-    let _k1541 = 4.5093845e-5 * _k917 - 7.02001578415e-5 * _k942 + 0.0014853845 * _k1297;
-    let _k1542 = (_k941 + _k993 + _k995 - _k1411 * _k1119 + _k996 + _k998 + _k1000
-        + _k1297 * _k1458 + _k1001 + _k1002 - _k917 * _k1416 + _k1003 + _k1004
-        + _k1541 * _k918 + 0.001332094779323094 * _k954 + _k1005)
-        + (_k1007 + _k1009 + _k1011 - 0.01169101578415 * _k969 + _k1012 + _k1013
-            + _k1015);
-    let _k1543 = base_wx * base_wy;
-    let _k1544 = -(0.02914324389 * _k31);
-    let _k1545 = _k5 * _k1433;
-    let _k1546 = _k1437 * _k4;
-    let _k1547 = -(0.001346088624323094 * _k943) + _k1544 + _k5 * _k1428
-        + _k1430 * _k1119 - _k1446 * _k4 - _k1541 * _k942 - 0.014 * (_k1545 + _k1546)
-        + _k917 * _k1413 - _k1458 * _k938 + _k1445;
-    let _k1548 = base_vx * base_vy;
-    let _k1549 = 2.914324389 * _k31;
-    let _k1550 = _k226 * _k1109;
-    let _k1551 = -(_k1022 * _k1149);
-    let _k1552 = _k1044 * _k1147;
-    let _k1553 = _k227 * _k1115;
-    let _k1554 = 0.0014853845 * _k1045;
-    let _k1555 = 0.02914324389 * _k31;
-    let _k1556 = _k1266 * _k79;
-    let _k1557 = _k80 * _k1270;
-    let _k1558 = _k1279 - _k79 * _k1285 - _k1535 * _k1178 - _k1498 * _k1189
-        + _k1154 * _k1273 + _k1257 * _k80 + _k1275 * _k1261 + _k1555
-        - 0.001346088624323094 * _k1179 + 0.014 * (_k1556 + _k1557);
-    let _k1559 = -(_k1137 * _k1025);
-    let _k1560 = -(3.9595442777388946e-8 * _k1047);
-    let _k1561 = -(_k1113 * _k1059);
-    let _k1562 = 0.0014853845 * _k1056 + 0.0001636201578415 * _k1044
-        + 4.5093845e-5 * _k1023;
-    let _k1563 = -(0.01169101578415 * _k1111);
-    let _k1564 = 0.0002730308797879413 * _k1050;
-    let _k1565 = _k1069 * _k1103;
-    let _k1566 = -(0.16 * _k1143);
-    let _k1567 = -(2.0453744565e-6 * _k1104);
-    let _k1568 = 0.0013320948074879001 * _k1067;
-    let _k1569 = _k1024 * _k1142;
-    let _k1570 = (_k1559 + _k1560 + _k1561 + _k1526 - _k1119 * _k1147
-        + 0.01169101578415 * _k1089 + _k1562 * _k1022 + _k1563 + _k1527 + _k1564 + _k1565
-        + _k1528 + _k1566 + 0.001332094779323094 * _k1067 + _k1567 + _k1056 * _k1507)
-        + (_k1529 + _k1568 + _k1530 + _k1569 + _k1531 + _k1532 - _k1121 * _k1023);
-    let _k1571 = -(_k1261 * _k1153);
-    let _k1572 = -(0.0014853845 * _k1179);
-    let _k1573 = _k1178 * _k1259;
-    let _k1574 = _k1509 * _k229;
-    let _k1575 = -(_k1511 * _k228);
-    let _k1576 = _k401 * _k1470;
-    let _k1577 = _k400 * _k1468;
-    let _k1578 = -(0.01169101578415 * _k1492) - _k400 * _k1493 + _k1275 * _k1475
-        - 0.001346088624323094 * _k1346 - _k1516 * _k1330 + 0.014 * (_k1576 + _k1577)
-        + _k1334 * _k1477 + _k401 * _k1505 + _k1555 - _k1345 * _k1539;
-    let _k1579 = -(_k1519 * _k405);
-    let _k1580 = _k406 * _k1517;
-    let _k1581 = 0.0014853845 * _k943;
-    let _k1582 = _k942 * _k1411;
-    let _k1583 = -(_k1430 * _k918);
-    let _k1584 = _k1119 * _k1149 - _k1063 * _k1507 - 0.01169101578415 * _k1139
-        + _k1144 * _k227 + _k1544 + _k1123 * _k1023 - 0.014 * (_k1550 + _k1553)
-        - 0.001346088624323094 * _k1045 - _k1562 * _k1044 - _k226 * _k1140;
-    let _k1585 = -(_k1338 * _k1475);
-    let _k1586 = -(0.0014853845 * _k1346);
-    let _k1587 = _k1495 * _k1345;
-    let _k1588 = -(_k74 * _k1502);
-    let _k1589 = _k1500 * _k75;
-    let _k1590 = base_mz
-        - ((_k1536 * _k74 - 0.1946 * (_k1537 + _k1538) + _k1540 * _k405 + _k9 * _k1542
-            - 0.00578574 * _k1543 + _k1547 * _k10 - 1.16115091 * _k1548
-            - 0.0875 * (_k1549 + _k1550 + _k1551 + _k1552 + _k1553 + _k1554)
-            + 0.01938108 * _k1543 + _k75 * _k1558 + _k228 * _k1570
-            + 0.0875 * (_k1556 + _k1549 + _k1571 + _k1572 + _k1573 + _k1557)
-            + 1.16115091 * _k1548 + 0.1946 * (_k1574 + _k1575) + _k1578 * _k406
-            + 0.1946 * (_k1579 + _k1580))
-            + (-(0.0875 * (_k1545 + _k1549 + _k1581 + _k1546 + _k1582 + _k1583))
-                + _k229 * _k1584
-                + 0.0875 * (_k1585 + _k1549 + _k1576 + _k1586 + _k1587 + _k1577)
-                - 0.1946 * (_k1588 + _k1589)));
-    let _k1591 = tau_FL_HFE
-        - ((_k1559 + _k1560 + _k1561 + _k1526 + _k1563 + _k1527 + _k1564 + _k1565
-            + _k1528 + _k1566 + _k1567 + _k1529 + _k1568 + _k1530 + _k1569 + _k1531)
-            + (_k1532));
-    let _k1592 = -(-(_k398 * _k1084) - _k1085 * _k567 - _k1086 * _k566) + _k1591;
-    let _k1593 = -(-(_k694 * _k1306) - _k714 * _k1219 - _k677 * _k1218 - _k687 * _k1084
-        - _k1085 * _k681 - _k718 * _k1220 - _k1086 * _k691 - _k722 * _k1304
-        - _k701 * _k1305) + _k1590 - _k1384 * _k591 - _k1453 * _k667 - _k1592 * _k570
-        - _k599 * _k1410 - _k1451 * _k663 - _k612 * _k1449 - _k726 * _k1307
-        - _k1289 * _k668 - _k728 * _k1525 - _k1326 * _k653 - _k723 * _k1152
-        - _k661 * _k1534;
-    let _k1594 = base_wx * base_wz;
-    let _k1595 = base_vx * base_vz;
-    let _k1596 = base_my
-        - (-(0.02476124 * _k1594) - _k228 * _k1584 - 0.1946 * _k1521 + _k10 * _k1542
-            + _k1570 * _k229 + 0.1946 * _k1504 - _k1547 * _k9 - 0.1946 * _k1513
-            - 1.16115091 * _k1595 + 0.1946 * _k1463 - _k1578 * _k405
-            + 0.00578574 * _k1594 - _k74 * _k1558 + _k406 * _k1540 + 1.16115091 * _k1595
-            + _k1536 * _k75);
-    let _k1597 = -(_k1593 * _k823) - _k1410 * _k799 - _k1592 * _k804 - _k805 * _k1152
-        - _k795 * _k1451 - _k800 * _k1449
-        + (-(-(_k1085 * _k790) - _k1218 * _k789 - _k783 * _k1084 - _k1305 * _k793
-            - _k778 * _k1219 - _k784 * _k1304 - _k786 * _k1220 - _k777 * _k1086
-            - _k780 * _k1306) + _k1596) - _k1534 * _k798 - _k1289 * _k796
-        - _k1384 * _k771 - _k830 * _k1525 - _k797 * _k1326 - _k1453 * _k802
-        - _k1307 * _k794;
-    let _k1598 = -(_k658 * _k1453) - _k557 * _k1307 - _k656 * _k1289 - _k564 * _k1152
-        + (_k1523
-            - (-(_k453 * _k1084) - _k1085 * _k448 - _k541 * _k1220 - _k1306 * _k434
-                - _k446 * _k1304 - _k543 * _k1086 - _k1219 * _k498 - _k474 * _k1305
-                - _k1218 * _k522)) - _k842 * _k1410 - _k641 * _k1525 - _k1534 * _k568
-        - _k1597 * _k843 - _k613 * _k1449 - _k1593 * _k752 - _k1592 * _k565
-        - _k1384 * _k608 - _k1326 * _k655 - _k1451 * _k616;
-    let _k1599 = base_fz
-        - (_k1510 + _k1501 + _k1460 + _k1518 + _k1520 + _k1462 + _k1512
-            + 1.16115091 * base_vy * base_wx + _k1503 - 1.16115091 * base_vx * base_wy
-            + 11.3908904271 * _k33);
-    let _k1600 = -(_k855 * _k1152) - _k1289 * _k862 - _k1307 * _k851 - _k1326 * _k847
-        - _k1410 * _k861 - _k1384 * _k859 - _k850 * _k1449 - _k849 * _k1451
-        - _k1598 * _k877 - _k848 * _k1453 - _k856 * _k1534 - _k1593 * _k875
-        - _k1592 * _k854 - _k871 * _k1525
-        + (-(-(_k1219 * _k489) - _k440 * _k1304 - _k472 * _k1305 - _k504 * _k1218
-            - _k451 * _k1084 - _k424 * _k1306 - _k1085 * _k447 - _k542 * _k1086
-            - _k534 * _k1220) + _k1599) - _k873 * _k1597;
-    let _k1601 = base_fy
-        - (_k1574 - 1.16115091 * base_vz * base_wx + _k1575 + _k1588 + _k1579 + _k1580
-            + _k1589 + 22.7817808542 * _k35 + 1.16115091 * base_vx * base_wz + _k1537
-            + _k1538);
-    let _k1602 = (-(_k1410 * _k754) + _k1384 * _k410 - _k478 * _k1449 - _k1593 * _k881
-        - _k1534 * _k364 - _k846 * _k1598 - _k388 * _k1592 - _k1600 * _k880
-        - _k833 * _k1597 - _k418 * _k1307 - _k1326 * _k530 - _k486 * _k1453
-        - _k1525 * _k762 - _k384 * _k1152 - _k1289 * _k526 - _k438 * _k1451)
-        + (_k1601
-            - (_k711 * _k1219 - _k698 * _k1305 + _k720 * _k1304 + _k1085 * _k679
-                - _k345 * _k1084 + _k717 * _k1220 + _k560 * _k1306 - _k674 * _k1218
-                + _k1086 * _k690));
-    let _k1603 = base_fx
-        - ((_k1585 + _k1545 + _k1556 + 22.7817808542 * _k31 + _k1549 + _k1549 + _k1549
-            + _k1549 + _k1581 + _k1546 + _k1576 + _k1571 + _k1550 + _k1572 + _k1586
+    let _k656 = _k5 * _k655;
+    let _k657 = _k653 * _k4 + _k656;
+    let _k658 = _k657 * _k4;
+    let _k659 = _k4 * _k655;
+    let _k660 = 0.001016268074265175 + 0.0013868999621022783 + _k17 * _k654 + _k650
+        + 5.03848448754259e-6 * _k652;
+    let _k661 = _k659 + _k5 * _k660;
+    let _k662 = _k5 * _k661;
+    let _k663 = 0.0001647932655248012 + 4.5093845e-5 + _k658 + _k662;
+    let _k664 = _k637 + _k638;
+    let _k665 = _k4 * _k664;
+    let _k666 = 0.0038482516772413 * _k17 * _k4 + 0.0038482516772413 * _k5 * _k16;
+    let _k667 = 0.014 * _k666;
+    let _k668 = _k641 + _k643;
+    let _k669 = _k5 * _k668;
+    let _k670 = _k665 + _k667 + _k669;
+    let _k671 = (_k204 * _k209 - _k180 * _k213) * _k488;
+    let _k672 = (_k206 * _k209 - _k182 * _k213) * _k488;
+    let _k673 = _k487 * _k488;
+    let _k674 = -(_k671 * _k628) + _k627 * _k672 + _k673 * _k625;
+    let _k675 = tau_HL_HAA
+        - (_k508 + _k511 + _k513 + _k519 + _k594 + _k596 + _k606 + _k607 + _k615)
+        - (-(_k630 * _k646) - _k647 * _k663 - _k670 * _k674);
+    let _k676 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k481
+        + _k481 + _k650;
+    let _k677 = -(_k631 * _k4) + _k5 * _k633;
+    let _k678 = -(_k644 * _k4) - 0.014 * _k677 + _k5 * _k639;
+    let _k679 = _k678 * _k10;
+    let _k680 = _k635 * _k9;
+    let _k681 = _k676 * _k9 + _k679 + 0.1946 * _k680 - 0.0875 * _k677;
+    let _k682 = 0.0038482516772413 * _k86 * _k79 + 0.0038482516772413 * _k85 * _k80;
+    let _k683 = _k682 * _k74;
+    let _k684 = 0.000615720268358608 * _k86;
+    let _k685 = 0.0005426192213171667 + _k684;
+    let _k686 = -(0.0038482516772413 * _k86 * _k80) + 0.0038482516772413 * _k85 * _k79;
+    let _k687 = -(3.3497340042275575e-5 * _k85);
+    let _k688 = -(0.00014411702531268668 * _k85);
+    let _k689 = _k687 + _k688;
+    let _k690 = -(3.3497340042275575e-5 * _k86);
+    let _k691 = -(0.00014411702531268668 * _k86);
+    let _k692 = _k690 + _k691;
+    let _k693 = 0.014 * _k686 - _k79 * _k689 + _k80 * _k692;
+    let _k694 = 0.1946 * _k683 + _k685 * _k74 + 0.0875 * _k686 + _k693 * _k75;
+    let _k695 = base_wz * _k75 - base_wy * _k74;
+    let _k696 = u_HR_HAA * _k695;
+    let _k697 = base_wy * _k75;
+    let _k698 = base_wz * _k74;
+    let _k699 = u_HR_HFE + _k697 + _k698;
+    let _k700 = base_wx + u_HR_HAA;
+    let _k701 = _k80 * _k695 + _k700 * _k79;
+    let _k702 = base_vx + 0.014 * _k695 + _k397;
+    let _k703 = _k702 * _k80;
+    let _k704 = base_vz - (_k382 + _k498);
+    let _k705 = _k704 * _k75;
+    let _k706 = -(_k501 * _k74);
+    let _k707 = _k705 - 0.014 * _k700 + _k706;
+    let _k708 = -(_k707 * _k79);
+    let _k709 = -(0.16 * _k699 - 0.03745 * _k701) + _k703 + _k708;
+    let _k710 = _k85 * _k709;
+    let _k711 = -(_k79 * _k695) + _k700 * _k80;
+    let _k712 = _k86 * _k711 - _k85 * _k701;
+    let _k713 = _k707 * _k80;
+    let _k714 = _k702 * _k79;
+    let _k715 = -(0.03745 * _k711) + _k713 + _k714;
+    let _k716 = _k86 * _k715;
+    let _k717 = _k710 - 0.008 * _k712 + _k716;
+    let _k718 = u_HR_HFE + u_HR_KFE + _k697 + _k698;
+    let _k719 = _k697 + _k698;
+    let _k720 = u_HR_HAA * _k719;
+    let _k721 = _k79 * _k720;
+    let _k722 = -(u_HR_HFE * _k701) + _k721;
+    let _k723 = _k80 * _k720;
+    let _k724 = u_HR_HFE * _k711 - _k723;
+    let _k725 = u_HR_KFE * _k712 + _k85 * _k722 + _k86 * _k724;
+    let _k726 = _k710 + _k716;
+    let _k727 = -(u_HR_KFE * _k726);
+    let _k728 = 0.16 * _k711;
+    let _k729 = _k704 * _k74;
+    let _k730 = _k501 * _k75;
+    let _k731 = _k728 + 0.16 * _k712 + _k729 + _k730;
+    let _k732 = _k701 * _k86 + _k85 * _k711;
+    let _k733 = -(0.16 * _k696 - 0.03745 * _k724);
+    let _k734 = _k713 + _k714;
+    let _k735 = -(u_HR_HFE * _k734);
+    let _k736 = _k729 + _k730;
+    let _k737 = u_HR_HAA * _k736;
+    let _k738 = -(0.014 * _k723) + _k733 + _k735 + _k79 * _k737;
+    let _k739 = _k703 + _k708;
+    let _k740 = u_HR_HFE * _k739;
+    let _k741 = -(0.03745 * _k722);
+    let _k742 = -(0.014 * _k721) + _k740 - _k80 * _k737 + _k741;
+    let _k743 = -(0.16 * _k696) + _k717 * _k718 + 0.008 * _k725 + _k727 - _k731 * _k732
+        + _k86 * _k738 - _k85 * _k742;
+    let _k744 = -(_k85 * _k715);
+    let _k745 = _k86 * _k709;
+    let _k746 = _k744 - 0.16 * _k718 + _k745 + 0.008 * _k732;
+    let _k747 = -(u_HR_KFE * _k732) + _k722 * _k86 - _k85 * _k724;
+    let _k748 = _k744 + _k745;
+    let _k749 = u_HR_KFE * _k748;
+    let _k750 = -(_k746 * _k718) - 0.008 * _k747 + _k86 * _k742 + _k749 + _k731 * _k712
+        + _k85 * _k738;
+    let _k751 = _k705 + _k706;
+    let _k752 = u_HR_HAA * _k751;
+    let _k753 = 0.16 * _k722;
+    let _k754 = _k752 - _k717 * _k712 + _k753 + 0.16 * _k747 + _k746 * _k732;
+    let _k755 = _k743 * (_k86 * _k147 - _k85 * _k143) + _k148 * _k750 + _k754 * _k137;
+    let _k756 = -(_k116 * _k159) + _k108 * _k156;
+    let _k757 = _k159 * _k111 - _k153 * _k108;
+    let _k758 = _k156 * _k111 - _k153 * _k116;
+    let _k759 = 1.0 / (_k188 * _k756 + _k190 * _k757 - _k185 * _k758);
+    let _k760 = _k759 * (_k190 * _k159 - _k185 * _k156);
+    let _k761 = _k759 * _k756;
+    let _k762 = _k754 * _k76 + _k743 * (-(_k85 * _k81) + _k86 * _k87) + _k88 * _k750;
+    let _k763 = _k759 * (_k190 * _k108 - _k185 * _k116);
+    let _k764 = _k750 * _k97 + _k754 * _k92 + _k743 * (_k95 * _k86 - _k85 * _k96);
+    let _k765 = _k755 * _k760 + _k761 * _k762 - _k763 * _k764;
+    let _k766 = _k85 * _k85;
+    let _k767 = _k86 * _k86;
+    let _k768 = 2.0 * (1.113370774032678e-5 + _k684);
+    let _k769 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k766 + 0.0005446477058047093 * _k767 + _k768;
+    let _k770 = _k85 * _k86;
+    let _k771 = -1.609852873477455e-7;
+    let _k772 = -(0.0005446477058047093 * _k770) - 0.000615720268358608 * _k85 + _k771
+        + 5.03848448754259e-6 * _k770;
+    let _k773 = _k772 * _k80;
+    let _k774 = -(_k79 * _k769) + _k773;
+    let _k775 = _k772 * _k79;
+    let _k776 = -(0.000615720268358608 * _k86);
+    let _k777 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k767
+        + _k776 + _k776 + 0.0005446477058047093 * _k766 + _k768;
+    let _k778 = -_k775 + _k777 * _k80;
+    let _k779 = _k774 * _k80 + _k79 * _k778;
+    let _k780 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k86;
+    let _k781 = -2.0453744565e-6 - 0.0038482516772413 * _k85;
+    let _k782 = _k80 * _k780 - _k781 * _k79;
+    let _k783 = _k782 * _k75;
+    let _k784 = 0.0086740799087429 * _k74 - _k783;
+    let _k785 = _k781 * _k80;
+    let _k786 = _k79 * _k780;
+    let _k787 = _k687 + _k642 + _k688;
+    let _k788 = _k80 * _k787;
+    let _k789 = -0.0002730308797879413;
+    let _k790 = -0.000273082574122304 + _k690 + _k691 + _k789;
+    let _k791 = _k79 * _k790;
+    let _k792 = 7.02001578415e-5 + 0.014 * (_k785 + _k786) + _k788 + _k791;
+    let _k793 = _k792 * _k74;
+    let _k794 = _k779 * _k75 - 0.1946 * _k784 + _k793;
+    let _k795 = _k759 * (-(_k108 * _k188) + _k185 * _k111);
+    let _k796 = _k759 * _k757;
+    let _k797 = (-(_k159 * _k188) + _k185 * _k153) * _k759;
+    let _k798 = -(_k764 * _k795) + _k762 * _k796 + _k755 * _k797;
+    let _k799 = 2.0453744565e-6 - 0.0038482516772413 * _k224;
+    let _k800 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k225;
+    let _k801 = -(_k226 * _k799) + _k800 * _k227;
+    let _k802 = _k801 * _k229;
+    let _k803 = -_k802 - 0.0086740799087429 * _k228;
+    let _k804 = _k225 * _k225;
+    let _k805 = 2.0 * (1.113370774032678e-5 + _k368);
+    let _k806 = 5.03848448754259e-6 * _k224;
+    let _k807 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k804 + _k805 + _k806 * _k224;
+    let _k808 = 0.0005446477058047093 * _k224;
+    let _k809 = 1.609852873477455e-7 + _k225 * _k806 - _k808 * _k225
+        - 0.000615720268358608 * _k224;
+    let _k810 = _k227 * _k809;
+    let _k811 = -(_k226 * _k807) + _k810;
+    let _k812 = _k226 * _k809;
+    let _k813 = -(0.000615720268358608 * _k225);
+    let _k814 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k808 * _k224 + _k813 + _k813
+        + 5.03848448754259e-6 * _k804 + _k805;
+    let _k815 = -_k812 + _k227 * _k814;
+    let _k816 = _k227 * _k811 + _k226 * _k815;
+    let _k817 = _k227 * _k799;
+    let _k818 = _k226 * _k800;
+    let _k819 = _k341 + _k642 + _k342;
+    let _k820 = _k227 * _k819;
+    let _k821 = 0.000273082574122304 + 0.0002730308797879413 + _k345 + _k346;
+    let _k822 = _k226 * _k821;
+    let _k823 = 0.0001636201578415 - 0.014 * (_k817 + _k818) + _k820 + _k822;
+    let _k824 = _k228 * _k823;
+    let _k825 = 0.1946 * _k803 + _k816 * _k229 + _k824;
+    let _k826 = base_wy * _k229;
+    let _k827 = base_wz * _k228;
+    let _k828 = u_FL_KFE + u_FL_HFE + _k826 + _k827;
+    let _k829 = base_wz * _k229 - base_wy * _k228;
+    let _k830 = base_wx + u_FL_HAA;
+    let _k831 = _k227 * _k829 + _k226 * _k830;
+    let _k832 = -(_k226 * _k829) + _k227 * _k830;
+    let _k833 = _k225 * _k831 + _k224 * _k832;
+    let _k834 = base_vx + _k514 - 0.014 * _k829;
+    let _k835 = _k227 * _k834;
+    let _k836 = u_FL_HFE + _k826 + _k827;
+    let _k837 = -(_k386 * _k228);
+    let _k838 = base_vz - (_k497 + _k383);
+    let _k839 = _k838 * _k229;
+    let _k840 = _k837 + 0.014 * _k830 + _k839;
+    let _k841 = -(_k226 * _k840);
+    let _k842 = _k835 - (0.03745 * _k831 + 0.16 * _k836) + _k841;
+    let _k843 = _k842 * _k225;
+    let _k844 = _k227 * _k840;
+    let _k845 = _k226 * _k834;
+    let _k846 = 0.03745 * _k832 + _k844 + _k845;
+    let _k847 = -(_k846 * _k224);
+    let _k848 = -(0.16 * _k828) - 0.008 * _k833 + _k843 + _k847;
+    let _k849 = _k826 + _k827;
+    let _k850 = u_FL_HAA * _k849;
+    let _k851 = _k226 * _k850;
+    let _k852 = -(u_FL_HFE * _k831) + _k851;
+    let _k853 = 0.16 * _k852;
+    let _k854 = _k227 * _k850;
+    let _k855 = -_k854 + u_FL_HFE * _k832;
+    let _k856 = -(_k855 * _k224) + _k852 * _k225 - u_FL_KFE * _k833;
+    let _k857 = _k225 * _k832 - _k224 * _k831;
+    let _k858 = _k846 * _k225;
+    let _k859 = _k842 * _k224;
+    let _k860 = 0.008 * _k857 + _k858 + _k859;
+    let _k861 = _k837 + _k839;
+    let _k862 = u_FL_HAA * _k861;
+    let _k863 = _k848 * _k833 + _k853 + 0.16 * _k856 - _k857 * _k860 + _k862;
+    let _k864 = _k835 + _k841;
+    let _k865 = u_FL_HFE * _k864;
+    let _k866 = _k386 * _k229;
+    let _k867 = _k838 * _k228;
+    let _k868 = _k866 + _k867;
+    let _k869 = u_FL_HAA * _k868;
+    let _k870 = 0.03745 * _k852;
+    let _k871 = _k865 + 0.014 * _k851 - _k227 * _k869 + _k870;
+    let _k872 = u_FL_HAA * _k829;
+    let _k873 = -(0.16 * _k872 + 0.03745 * _k855);
+    let _k874 = _k844 + _k845;
+    let _k875 = -(u_FL_HFE * _k874);
+    let _k876 = _k226 * _k869 + 0.014 * _k854 + _k873 + _k875;
+    let _k877 = _k843 + _k847;
+    let _k878 = u_FL_KFE * _k877;
+    let _k879 = 0.16 * _k832;
+    let _k880 = _k866 + _k867 + _k879 + 0.16 * _k857;
+    let _k881 = -(_k848 * _k828) + 0.008 * _k856 + _k225 * _k871 + _k876 * _k224 + _k878
+        + _k880 * _k857;
+    let _k882 = _k852 * _k224 + u_FL_KFE * _k857 + _k855 * _k225;
+    let _k883 = _k858 + _k859;
+    let _k884 = -(u_FL_KFE * _k883);
+    let _k885 = -(0.16 * _k872) - 0.008 * _k882 + _k860 * _k828 + _k225 * _k876
+        - _k871 * _k224 - _k880 * _k833 + _k884;
+    let _k886 = _k279 * _k863 + _k276 * _k881 + (_k225 * _k275 - _k274 * _k224) * _k885;
+    let _k887 = _k250 * _k863 + (_k252 * _k225 - _k248 * _k224) * _k885 + _k881 * _k253;
+    let _k888 = _k235 * _k881 + (-(_k234 * _k224) + _k225 * _k233) * _k885
+        + _k239 * _k863;
+    let _k889 = _k886 * _k357 - _k358 * _k887 + _k356 * _k888;
+    let _k890 = _k361 * _k888 + _k362 * _k886 - _k360 * _k887;
+    let _k891 = 0.0038482516772413 * _k226 * _k224 - 0.0038482516772413 * _k227 * _k225;
+    let _k892 = _k227 * _k347 - 0.014 * _k891 - _k226 * _k343;
+    let _k893 = _k228 * _k369 - 0.0875 * _k891 - 0.1946 * _k370 + _k229 * _k892;
+    let _k894 = _k80 * _k790 + 0.014 * _k782 - _k79 * _k787;
+    let _k895 = _k894 * _k75;
+    let _k896 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k481
+        + _k481 + _k768;
+    let _k897 = -_k786 - _k785;
+    let _k898 = _k897 * _k74;
+    let _k899 = _k895 + _k896 * _k74 + 0.1946 * _k898 + 0.0875 * _k782;
+    let _k900 = _k759 * (-(_k156 * _k188) + _k190 * _k153);
+    let _k901 = _k759 * (_k190 * _k111 - _k116 * _k188);
+    let _k902 = _k759 * _k758;
+    let _k903 = -(_k755 * _k900) + _k901 * _k764 - _k902 * _k762;
+    let _k904 = -(_k366 * _k888) - _k886 * _k364 + _k365 * _k887;
+    let _k905 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k481
+        + _k481 + _k805;
+    let _k906 = -(_k226 * _k819) + _k227 * _k821 - 0.014 * _k801;
+    let _k907 = _k906 * _k229;
+    let _k908 = -_k817 - _k818;
+    let _k909 = _k228 * _k908;
+    let _k910 = -(0.0875 * _k801) + _k228 * _k905 + _k907 - 0.1946 * _k909;
+    let _k911 = 0.0038482516772413 * _k4 * _k16 - 0.0038482516772413 * _k5 * _k17;
+    let _k912 = _k666 * _k9;
+    let _k913 = 0.0005426192213171667 + _k649;
+    let _k914 = -(_k668 * _k4) + _k5 * _k664 - 0.014 * _k911;
+    let _k915 = -(0.0875 * _k911) + 0.1946 * _k912 + _k9 * _k913 + _k10 * _k914;
+    let _k916 = _k5 * _k653 - _k659;
+    let _k917 = -(_k660 * _k4) + _k656;
+    let _k918 = _k4 * _k916 + _k5 * _k917;
+    let _k919 = _k677 * _k10;
+    let _k920 = -(0.0086740799087429 * _k9) - _k919;
+    let _k921 = -7.02001578415e-5 + _k640 - 0.014 * (_k632 + _k634) + _k645;
+    let _k922 = _k9 * _k921;
+    let _k923 = _k10 * _k918 - 0.1946 * _k920 + _k922;
+    let _k924 = 0.0002972952667644 * _k732 + 0.03763607 * _k748
+        - 0.0038482516772413 * _k718;
+    let _k925 = _k726 * _k924;
+    let _k926 = -(0.014 * _k720) + _k409;
+    let _k927 = _k79 * _k926;
+    let _k928 = 9.81 * _k140 - _k737 - 19.62 * _k141;
+    let _k929 = _k80 * _k928;
+    let _k930 = _k927 + _k740 + _k929 + _k741;
+    let _k931 = -(_k79 * _k928);
+    let _k932 = _k80 * _k926;
+    let _k933 = _k733 + _k931 + _k735 + _k932;
+    let _k934 = -(_k85 * _k930) + _k727 + _k86 * _k933;
+    let _k935 = -(0.0038482516772413 * _k934);
+    let _k936 = -(0.0002730308797879413 * _k699) + 0.0028754860404785 * _k739
+        - 1.609852873477455e-7 * _k711 - 2.0453744565e-6 * _k736
+        + 8.590521094399053e-5 * _k701;
+    let _k937 = -(_k936 * _k711);
+    let _k938 = base_vx + _k397;
+    let _k939 = 0.14853845 * _k938;
+    let _k940 = _k939 + 0.0014853845 * _k695;
+    let _k941 = _k728 + _k729 + _k730;
+    let _k942 = -(0.0002972952667644 * _k726) + 0.0005446477058047093 * _k712
+        + 0.0038482516772413 * _k941;
+    let _k943 = _k942 * _k732;
+    let _k944 = 0.01169101578415 * _k736;
+    let _k945 = -(1.609852873477455e-7 * _k701) + _k944 + 0.0013868999621022783 * _k711
+        - 0.0028754860404785 * _k734 - 3.9595442777388946e-8 * _k699;
+    let _k946 = _k701 * _k945;
+    let _k947 = 0.03763607 * _k941 + 0.0038482516772413 * _k712;
+    let _k948 = _k86 * _k930 + _k85 * _k933 + _k749;
+    let _k949 = -(0.0002972952667644 * _k747) + _k712 * _k947 - _k718 * _k924
+        + 0.03763607 * _k948;
+    let _k950 = _k85 * _k949;
+    let _k951 = -(0.0002972952667644 * _k712) + 0.03763607 * _k726;
+    let _k952 = _k718 * _k951 + 0.0002972952667644 * _k725 - 0.0038482516772413 * _k696
+        - _k947 * _k732 + 0.03763607 * _k934;
+    let _k953 = _k952 * _k86;
+    let _k954 = _k950 + _k953;
+    let _k955 = -(0.16 * _k954);
+    let _k956 = -(3.9595442777388946e-8 * _k722);
+    let _k957 = -(0.0014853845 * _k700) + 0.14853845 * _k751 - 0.01169101578415 * _k719;
+    let _k958 = 0.0014853845 * _k938;
+    let _k959 = 0.001346088624323094 * _k695 + _k958 + _k944;
+    let _k960 = -(_k748 * _k951);
+    let _k961 = 0.0028754860404785 * _k701 + 0.14853845 * _k739
+        - 0.01169101578415 * _k699;
+    let _k962 = _k961 * _k734;
+    let _k963 = -(0.0002730308797879413 * _k724);
+    let _k964 = 0.0005426192213171667 * _k696;
+    let _k965 = 0.14853845 * _k734 + 2.0453744565e-6 * _k699
+        - 0.0028754860404785 * _k711;
+    let _k966 = -(_k739 * _k965);
+    let _k967 = -(3.3497340042275575e-5 * _k725);
+    let _k968 = _k931 + _k735 + _k932;
+    let _k969 = -(0.01169101578415 * _k968);
+    let _k970 = 7.02001578415e-5 * _k719 - 0.0014853845 * _k751 + 4.5093845e-5 * _k700;
+    let _k971 = 0.0002972952667644 * _k748 - 3.3497340042275575e-5 * _k718
+        + 5.03848448754259e-6 * _k732;
+    let _k972 = -(_k712 * _k971);
+    let _k973 = 0.0013320948074879001 * _k696;
+    let _k974 = _k927 + _k740 + _k929;
+    let _k975 = 2.0453744565e-6 * _k974;
+    let _k976 = (_k925 + _k935 + _k937 + _k940 * _k751 + _k943 + _k946 + _k955 + _k956
+        - _k938 * _k957 - _k700 * _k959 + _k960 + _k962 + _k963
+        + 0.001332094779323094 * _k696 + _k964 + _k966)
+        + (_k967 + _k969 + _k970 * _k695 - 0.01169101578415 * _k928 + _k972 + _k973
+            + _k975);
+    let _k977 = 0.14853845 * _k515;
+    let _k978 = -(0.0014853845 * _k510) + _k977;
+    let _k979 = _k600 + _k605 + 0.14853845 * _k560 - _k495 * _k978 + _k598
+        + _k595 * _k496;
+    let _k980 = -(_k979 * _k9);
+    let _k981 = 0.14853845 * _k592;
+    let _k982 = _k981 + _k981 + _k608 + _k609 + 2.0453744565e-6 * _k550
+        + 0.01169101578415 * _k548 + _k610 - _k597 * _k520 - 0.01169101578415 * _k546
+        - _k496 * _k504 + _k574 * _k521 + _k978 * _k510 + _k611;
+    let _k983 = _k982 * _k10;
+    let _k984 = _k391 + _k393;
+    let _k985 = 0.01169101578415 * _k404 + 0.14853845 * _k984 - 0.0014853845 * _k392;
+    let _k986 = 0.001346088624323094 * _k396 + _k958 - 0.01169101578415 * _k388;
+    let _k987 = _k939 + 0.0014853845 * _k396;
+    let _k988 = -(0.0001636201578415 * _k404) + 4.5093845e-5 * _k392
+        - 0.0014853845 * _k984;
+    let _k989 = (_k427 + _k446 - _k938 * _k985 + _k428 + _k433 + _k437 - _k392 * _k986
+        + 0.01169101578415 * _k389 + _k447 + _k449 + _k439 + _k451 + _k441
+        + _k984 * _k987 + _k443 + _k453)
+        + (_k454 + _k456 + _k457 + 0.001332094779323094 * _k408 + _k466 + _k396 * _k988
+            + _k468);
+    let _k990 = _k521 * _k591;
+    let _k991 = -(0.16 * _k583);
+    let _k992 = -(2.0453744565e-6 * _k601);
+    let _k993 = 3.3497340042275575e-5 * _k551;
+    let _k994 = _k555 * _k543;
+    let _k995 = -(0.01169101578415 * _k573);
+    let _k996 = -(0.0038482516772413 * _k570);
+    let _k997 = -(_k575 * _k542);
+    let _k998 = 0.0002730308797879413 * _k550;
+    let _k999 = 0.0005426192213171667 * _k512;
+    let _k1000 = 4.5093845e-5 * _k496 - 7.02001578415e-5 * _k495 + 0.0014853845 * _k503;
+    let _k1001 = _k545 * _k554;
+    let _k1002 = -(_k520 * _k613);
+    let _k1003 = _k574 * _k526;
+    let _k1004 = -(_k597 * _k529);
+    let _k1005 = 0.0013320948074879001 * _k512;
+    let _k1006 = -(3.9595442777388946e-8 * _k548);
+    let _k1007 = -(_k536 * _k584);
+    let _k1008 = (_k990 + _k991 + _k992 - _k504 * _k515 + _k993 + _k994 + _k995
+        + _k503 * _k978 + _k996 + _k997 - _k496 * _k518 + _k998 + _k999 + _k1000 * _k510
+        + 0.001332094779323094 * _k512 + _k1001)
+        + (_k1002 + _k1003 + _k1004 - 0.01169101578415 * _k560 + _k1005 + _k1006
+            + _k1007);
+    let _k1009 = base_wx * base_wy;
+    let _k1010 = -(0.02914324389 * _k31);
+    let _k1011 = _k5 * _k599;
+    let _k1012 = _k604 * _k4;
+    let _k1013 = -(0.001346088624323094 * _k546) + _k1010 + _k5 * _k593 + _k595 * _k515
+        - _k614 * _k4 - _k1000 * _k495 - 0.014 * (_k1011 + _k1012) + _k496 * _k509
+        - _k978 * _k507 + _k612;
+    let _k1014 = base_vx * base_vy;
+    let _k1015 = 2.914324389 * _k31;
+    let _k1016 = 0.14853845 * _k868;
+    let _k1017 = _k1016 + 0.01169101578415 * _k832 + 2.0453744565e-6 * _k831;
+    let _k1018 = 9.81 * _k231 - _k869 - 19.62 * _k230;
+    let _k1019 = _k1018 * _k227;
+    let _k1020 = 0.014 * _k850 + _k409;
+    let _k1021 = _k226 * _k1020;
+    let _k1022 = _k865 + _k1019 + _k1021 + _k870;
+    let _k1023 = _k227 * _k1020;
+    let _k1024 = -(_k226 * _k1018);
+    let _k1025 = _k1023 + _k1024 + _k873 + _k875;
+    let _k1026 = -(_k1022 * _k224) + _k1025 * _k225 + _k884;
+    let _k1027 = _k866 + _k867 + _k879;
+    let _k1028 = 0.0038482516772413 * _k857 + 0.03763607 * _k1027;
+    let _k1029 = 0.0002972952667644 * _k857 + 0.03763607 * _k883;
+    let _k1030 = 0.03763607 * _k1026 - 0.0002972952667644 * _k882 - _k1028 * _k833
+        - 0.0038482516772413 * _k872 + _k1029 * _k828;
+    let _k1031 = -(_k1030 * _k224);
+    let _k1032 = -(0.01169101578415 * _k836) - 0.0028754860404785 * _k831
+        + 0.14853845 * _k864;
+    let _k1033 = _k865 + _k1019 + _k1021;
+    let _k1034 = -(0.0002972952667644 * _k833) + 0.03763607 * _k877
+        - 0.0038482516772413 * _k828;
+    let _k1035 = _k1025 * _k224 + _k878 + _k225 * _k1022;
+    let _k1036 = -(_k1034 * _k828) + 0.0002972952667644 * _k856 + 0.03763607 * _k1035
+        + _k1028 * _k857;
+    let _k1037 = _k225 * _k1036;
+    let _k1038 = _k1017 * _k832 - 2.0453744565e-6 * _k872 + _k1031
+        + 0.0028754860404785 * _k852 - _k836 * _k1032 + 0.14853845 * _k1033 + _k1037;
+    let _k1039 = _k226 * _k1038;
+    let _k1040 = _k1016 - 0.01169101578415 * _k829;
+    let _k1041 = -(_k829 * _k1040);
+    let _k1042 = 0.0014853845 * _k830 + 0.01169101578415 * _k849 + 0.14853845 * _k861;
+    let _k1043 = _k849 * _k1042;
+    let _k1044 = _k1023 + _k1024 + _k875;
+    let _k1045 = _k225 * _k1030;
+    let _k1046 = -(2.0453744565e-6 * _k836) + 0.0028754860404785 * _k832
+        + 0.14853845 * _k874;
+    let _k1047 = _k224 * _k1036;
+    let _k1048 = 0.14853845 * _k1044 + _k1045 - 0.01169101578415 * _k872 - _k1017 * _k831
+        + _k1046 * _k836 + _k1047 - 0.0028754860404785 * _k855;
+    let _k1049 = _k227 * _k1048;
+    let _k1050 = 0.0014853845 * _k850;
+    let _k1051 = 9.81 * _k136;
+    let _k1052 = 19.62 * _k135;
+    let _k1053 = _k752 + _k1051 + _k1052;
+    let _k1054 = 0.01169101578415 * _k1053;
+    let _k1055 = _k752 + _k1051 + _k753 + _k1052;
+    let _k1056 = -(3.3497340042275575e-5 * _k732) - 0.0038482516772413 * _k748
+        + 0.0005426192213171667 * _k718;
+    let _k1057 = -(0.0002972952667644 * _k948) - _k726 * _k947 + _k718 * _k971
+        + 0.0005446477058047093 * _k747 + 0.0038482516772413 * _k1055 - _k1056 * _k732
+        + _k941 * _k951;
+    let _k1058 = -(_k85 * _k952);
+    let _k1059 = _k949 * _k86;
+    let _k1060 = 0.14853845 * _k736;
+    let _k1061 = _k1060 + 0.01169101578415 * _k711 - 2.0453744565e-6 * _k701;
+    let _k1062 = -(0.0002730308797879413 * _k701) + 2.0453744565e-6 * _k734
+        - 3.9595442777388946e-8 * _k711 - 0.01169101578415 * _k739
+        + 0.0013320948074879001 * _k699;
+    let _k1063 = _k748 * _k947 + 5.03848448754259e-6 * _k725 + _k712 * _k1056
+        - _k942 * _k718 - 3.3497340042275575e-5 * _k696 + 0.0002972952667644 * _k934
+        - _k941 * _k924;
+    let _k1064 = _k732 * _k924;
+    let _k1065 = 0.03763607 * _k1055;
+    let _k1066 = 0.0038482516772413 * _k747;
+    let _k1067 = -(_k712 * _k951);
+    let _k1068 = _k86 * _k1057 + _k1054 - 0.0028754860404785 * _k974
+        - 0.03745 * (_k1058 + _k1059) + _k965 * _k736 - _k1061 * _k734
+        - 3.9595442777388946e-8 * _k696 - _k1062 * _k701 + _k936 * _k699 + _k85 * _k1063
+        + 0.0013868999621022783 * _k722 + 0.16 * (_k1064 + _k1065 + _k1066 + _k1067)
+        - 1.609852873477455e-7 * _k724;
+    let _k1069 = 0.001332094779323094 * _k719 - 0.01169101578415 * _k751
+        + 7.02001578415e-5 * _k700;
+    let _k1070 = -(_k85 * _k1057) + _k1063 * _k86 + _k1062 * _k711
+        - 1.609852873477455e-7 * _k722 - 0.0002730308797879413 * _k696 - _k961 * _k736
+        + 0.03745 * _k954 + _k739 * _k1061 - _k699 * _k945 - 2.0453744565e-6 * _k1053
+        + 8.590521094399053e-5 * _k724 + 0.0028754860404785 * _k968;
+    let _k1071 = 0.01169101578415 * _k695 + _k1060;
+    let _k1072 = 0.02914324389 * _k31;
+    let _k1073 = 0.14853845 * _k974 + _k1061 * _k711 - 0.0028754860404785 * _k722
+        + _k1058 - _k961 * _k699 + _k1059 + 2.0453744565e-6 * _k696;
+    let _k1074 = _k1073 * _k79;
+    let _k1075 = -(0.01169101578415 * _k696);
+    let _k1076 = _k965 * _k699 + 0.0028754860404785 * _k724 + _k1075 + 0.14853845 * _k968
+        - _k701 * _k1061 + _k950 + _k953;
+    let _k1077 = _k80 * _k1076;
+    let _k1078 = _k1054 - _k79 * _k1068 - _k970 * _k719 - _k940 * _k736 + _k700 * _k1069
+        + _k1070 * _k80 + _k938 * _k1071 + _k1072 - 0.001346088624323094 * _k720
+        + 0.014 * (_k1074 + _k1077);
+    let _k1079 = 0.0002730308797879413 * _k836 + 1.609852873477455e-7 * _k832
+        + 2.0453744565e-6 * _k868 + 8.590521094399053e-5 * _k831
+        - 0.0028754860404785 * _k864;
+    let _k1080 = -(_k1079 * _k832);
+    let _k1081 = -(3.9595442777388946e-8 * _k852);
+    let _k1082 = -(_k1046 * _k864);
+    let _k1083 = -(_k1029 * _k877);
+    let _k1084 = 0.0014853845 * _k861 + 0.0001636201578415 * _k849
+        + 4.5093845e-5 * _k830;
+    let _k1085 = -(0.01169101578415 * _k1044);
+    let _k1086 = _k883 * _k1034;
+    let _k1087 = 0.0002730308797879413 * _k855;
+    let _k1088 = _k874 * _k1032;
+    let _k1089 = -(0.0002972952667644 * _k877) + 5.03848448754259e-6 * _k833
+        + 3.3497340042275575e-5 * _k828;
+    let _k1090 = -(_k1089 * _k857);
+    let _k1091 = _k1045 + _k1047;
+    let _k1092 = -(0.16 * _k1091);
+    let _k1093 = -(2.0453744565e-6 * _k1033);
+    let _k1094 = -(0.0014853845 * _k829) + _k977;
+    let _k1095 = 3.3497340042275575e-5 * _k882;
+    let _k1096 = 0.0013320948074879001 * _k872;
+    let _k1097 = -(0.0038482516772413 * _k1026);
+    let _k1098 = 1.609852873477455e-7 * _k831 + 0.0013868999621022783 * _k832
+        - 3.9595442777388946e-8 * _k836 + 0.01169101578415 * _k868
+        + 0.0028754860404785 * _k874;
+    let _k1099 = _k831 * _k1098;
+    let _k1100 = 0.0002972952667644 * _k883 + 0.0038482516772413 * _k1027
+        + 0.0005446477058047093 * _k857;
+    let _k1101 = _k1100 * _k833;
+    let _k1102 = 0.0005426192213171667 * _k872;
+    let _k1103 = _k516 - 0.01169101578415 * _k868 + 0.001346088624323094 * _k829;
+    let _k1104 = (_k1080 + _k1081 + _k1082 + _k1083 - _k515 * _k1042
+        + 0.01169101578415 * _k1018 + _k1084 * _k829 + _k1085 + _k1086 + _k1087 + _k1088
+        + _k1090 + _k1092 + 0.001332094779323094 * _k872 + _k1093 + _k861 * _k1094)
+        + (_k1095 + _k1096 + _k1097 + _k1099 + _k1101 + _k1102 - _k1103 * _k830);
+    let _k1105 = -(_k1071 * _k695);
+    let _k1106 = -(0.0014853845 * _k720);
+    let _k1107 = _k719 * _k957;
+    let _k1108 = 0.0038482516772413 * _k856;
+    let _k1109 = -(_k1029 * _k857);
+    let _k1110 = 19.62 * _k237;
+    let _k1111 = 9.81 * _k238;
+    let _k1112 = _k1110 + _k1111 + _k862;
+    let _k1113 = 0.14853845 * _k1112;
+    let _k1114 = _k833 * _k1034;
+    let _k1115 = _k1110 + _k1111 + _k853 + _k862;
+    let _k1116 = 0.03763607 * _k1115;
+    let _k1117 = -(_k830 * _k1042) + _k1108 + 0.01169101578415 * _k850 - _k1046 * _k832
+        + _k1109 + _k829 * _k1094 + 2.0453744565e-6 * _k855 + _k1113 + _k1113
+        + _k831 * _k1032 + _k1114 + 0.01169101578415 * _k852 + _k1116;
+    let _k1118 = _k1117 * _k229;
+    let _k1119 = _k227 * _k1038;
+    let _k1120 = -(_k226 * _k1048);
+    let _k1121 = _k1119 + 0.01169101578415 * _k872 + _k1120 + _k830 * _k1040
+        - _k849 * _k1094 + 0.14853845 * _k1018;
+    let _k1122 = -(_k1121 * _k228);
+    let _k1123 = 9.81 * _k380 * _k33;
+    let _k1124 = u_FR_HAA * _k984;
+    let _k1125 = 19.62 * _k35 * _k381;
+    let _k1126 = _k1123 + _k1124 + _k1125;
+    let _k1127 = -(3.9595442777388946e-8 * _k406) + 2.0453744565e-6 * _k400
+        + 0.0013320948074879001 * _k415 - 0.01169101578415 * _k420
+        - 0.0002730308797879413 * _k416;
+    let _k1128 = _k1123 + _k1124 + _k1125 + 0.16 * _k423;
+    let _k1129 = 0.0005426192213171667 * _k430 - 0.0038482516772413 * _k431
+        - 3.3497340042275575e-5 * _k429;
+    let _k1130 = -(_k419 * _k459) + 0.0005446477058047093 * _k458
+        - 0.0002972952667644 * _k460 + 0.0038482516772413 * _k1128 + _k435 * _k442
+        + _k430 * _k440 - _k1129 * _k429;
+    let _k1131 = _k459 * _k431 + 0.0002972952667644 * _k426 + 5.03848448754259e-6 * _k438
+        - _k435 * _k432 - 3.3497340042275575e-5 * _k408 - _k430 * _k436 + _k1129 * _k434;
+    let _k1132 = _k432 * _k429;
+    let _k1133 = 0.0038482516772413 * _k458;
+    let _k1134 = -(_k442 * _k434);
+    let _k1135 = 0.03763607 * _k1128;
+    let _k1136 = -(_k373 * _k463);
+    let _k1137 = _k374 * _k461;
+    let _k1138 = 0.14853845 * _k388;
+    let _k1139 = _k1138 - 2.0453744565e-6 * _k416 + 0.01169101578415 * _k406;
+    let _k1140 = -(0.0028754860404785 * _k452) - _k1127 * _k416
+        - 1.609852873477455e-7 * _k407 + _k450 * _k388 - 3.9595442777388946e-8 * _k408
+        + _k374 * _k1130 + _k373 * _k1131 + 0.0013868999621022783 * _k423
+        + 0.16 * (_k1132 + _k1133 + _k1134 + _k1135) - 0.03745 * (_k1136 + _k1137)
+        - _k1139 * _k400 + _k415 * _k455 + 0.01169101578415 * _k1126;
+    let _k1141 = _k1138 - 0.01169101578415 * _k396;
+    let _k1142 = 0.14853845 * _k467 + _k415 * _k450 - 0.01169101578415 * _k408 + _k462
+        + 0.0028754860404785 * _k407 + _k464 - _k416 * _k1139;
+    let _k1143 = _k379 * _k1142;
+    let _k1144 = 0.14853845 * _k452 + 2.0453744565e-6 * _k408 + _k1136 + _k1137
+        + _k406 * _k1139 - 0.0028754860404785 * _k423 - _k415 * _k448;
+    let _k1145 = _k378 * _k1144;
+    let _k1146 = 0.01169101578415 * _k984 + 0.001332094779323094 * _k404
+        - 0.0001636201578415 * _k392;
+    let _k1147 = 0.03745 * _k465 - _k373 * _k1130 + _k420 * _k1139 + _k1131 * _k374
+        - 0.0002730308797879413 * _k408 + 8.590521094399053e-5 * _k407 - _k415 * _k445
+        - 2.0453744565e-6 * _k1126 + _k406 * _k1127 - _k388 * _k448
+        - 1.609852873477455e-7 * _k423 + 0.0028754860404785 * _k467;
+    let _k1148 = -(0.01169101578415 * _k1126) - _k378 * _k1140 + _k938 * _k1141
+        - 0.001346088624323094 * _k405 - _k987 * _k388 + 0.014 * (_k1143 + _k1145)
+        + _k392 * _k1146 + _k379 * _k1147 + _k1072 - _k404 * _k988;
+    let _k1149 = _k379 * _k1144;
+    let _k1150 = -(_k378 * _k1142);
+    let _k1151 = _k1149 + _k1150 - _k987 * _k404 + 0.14853845 * _k389 + _k392 * _k1141
+        + 0.01169101578415 * _k408;
+    let _k1152 = -(_k1151 * _k380);
+    let _k1153 = 0.14853845 * _k1126;
+    let _k1154 = _k416 * _k448 + 0.01169101578415 * _k423 + _k1153 + _k1153
+        - _k985 * _k392 + 0.01169101578415 * _k405 + _k1132 + _k1133 + _k1134
+        - _k406 * _k450 + _k396 * _k987 - 2.0453744565e-6 * _k407 + _k1135;
+    let _k1155 = _k381 * _k1154;
+    let _k1156 = 0.0014853845 * _k546;
+    let _k1157 = _k495 * _k504;
+    let _k1158 = -(_k595 * _k510);
+    let _k1159 = -(0.01169101578415 * _k864) - 3.9595442777388946e-8 * _k832
+        + 0.0013320948074879001 * _k836 - 2.0453744565e-6 * _k874
+        + 0.0002730308797879413 * _k831;
+    let _k1160 = 3.3497340042275575e-5 * _k833 + 0.0005426192213171667 * _k828
+        - 0.0038482516772413 * _k877;
+    let _k1161 = -(_k1027 * _k1034) + 3.3497340042275575e-5 * _k872 - _k1100 * _k828
+        + _k1160 * _k857 - 0.0002972952667644 * _k1026 + 5.03848448754259e-6 * _k882
+        + _k877 * _k1028;
+    let _k1162 = _k1089 * _k828 - _k883 * _k1028 - _k1160 * _k833
+        + 0.0038482516772413 * _k1115 + _k1029 * _k1027 + 0.0005446477058047093 * _k856
+        + 0.0002972952667644 * _k1035;
+    let _k1163 = _k1159 * _k832 - _k868 * _k1032 + 1.609852873477455e-7 * _k852
+        + 8.590521094399053e-5 * _k855 - 0.0028754860404785 * _k1044 + _k225 * _k1161
+        - _k1162 * _k224 - _k836 * _k1098 + 2.0453744565e-6 * _k1112 + _k1017 * _k864
+        + 0.0002730308797879413 * _k872 - 0.03745 * _k1091;
+    let _k1164 = 0.01169101578415 * _k861 + 0.001332094779323094 * _k849
+        + 0.0001636201578415 * _k830;
+    let _k1165 = _k1046 * _k868 + _k1161 * _k224
+        + 0.16 * (_k1108 + _k1109 + _k1114 + _k1116) + _k225 * _k1162
+        + 0.0028754860404785 * _k1033 + _k1079 * _k836 - _k874 * _k1017 - _k1159 * _k831
+        + 0.03745 * (_k1031 + _k1037) + 0.01169101578415 * _k1112
+        + 1.609852873477455e-7 * _k855 + 0.0013868999621022783 * _k852
+        - 3.9595442777388946e-8 * _k872;
+    let _k1166 = _k515 * _k1040 - _k868 * _k1094 - 0.01169101578415 * _k1112
+        + _k1163 * _k227 + _k1010 + _k1164 * _k830 - 0.014 * (_k1039 + _k1049)
+        - 0.001346088624323094 * _k850 - _k1084 * _k849 - _k226 * _k1165;
+    let _k1167 = -(_k396 * _k1141);
+    let _k1168 = -(0.0014853845 * _k405);
+    let _k1169 = _k985 * _k404;
+    let _k1170 = _k1073 * _k80;
+    let _k1171 = -(_k79 * _k1076);
+    let _k1172 = _k1075 + _k1170 - _k940 * _k719 + 0.14853845 * _k928 + _k1171
+        + _k700 * _k1071;
+    let _k1173 = -(_k74 * _k1172);
+    let _k1174 = 0.14853845 * _k1053;
+    let _k1175 = _k701 * _k961 + _k1064 - 2.0453744565e-6 * _k724 + _k940 * _k695
+        + _k1065 + _k1066 + _k1067 - 0.01169101578415 * _k720 - _k965 * _k711
+        - _k700 * _k957 + 0.01169101578415 * _k722 + _k1174 + _k1174;
+    let _k1176 = _k1175 * _k75;
+    let _k1177 = base_mz
+        - ((_k976 * _k74 - 0.1946 * (_k980 + _k983) + _k989 * _k380 + _k9 * _k1008
+            - 0.00578574 * _k1009 + _k1013 * _k10 - 1.16115091 * _k1014
+            - 0.0875 * (_k1015 + _k1039 + _k1041 + _k1043 + _k1049 + _k1050)
+            + 0.01938108 * _k1009 + _k75 * _k1078 + _k228 * _k1104
+            + 0.0875 * (_k1074 + _k1015 + _k1105 + _k1106 + _k1107 + _k1077)
+            + 1.16115091 * _k1014 + 0.1946 * (_k1118 + _k1122) + _k1148 * _k381
+            + 0.1946 * (_k1152 + _k1155))
+            + (-(0.0875 * (_k1011 + _k1015 + _k1156 + _k1012 + _k1157 + _k1158))
+                + _k229 * _k1166
+                + 0.0875 * (_k1167 + _k1015 + _k1143 + _k1168 + _k1169 + _k1145)
+                - 0.1946 * (_k1173 + _k1176)));
+    let _k1178 = -(-(_k681 * _k630) - _k694 * _k765 - _k794 * _k798 - _k825 * _k889
+        - _k890 * _k893 - _k899 * _k903 - _k904 * _k910 - _k915 * _k674 - _k923 * _k647)
+        + _k1177;
+    let _k1179 = _k471 * _k380;
+    let _k1180 = -(0.0038482516772413 * _k379 * _k374)
+        + 0.0038482516772413 * _k378 * _k373;
+    let _k1181 = -(3.3497340042275575e-5 * _k374);
+    let _k1182 = -(0.00014411702531268668 * _k374);
+    let _k1183 = _k1181 + _k1182;
+    let _k1184 = -(3.3497340042275575e-5 * _k373);
+    let _k1185 = -(0.00014411702531268668 * _k373);
+    let _k1186 = _k1184 + _k1185;
+    let _k1187 = 0.014 * _k1180 + _k379 * _k1183 - _k1186 * _k378;
+    let _k1188 = -(0.1946 * _k1179) + 0.0875 * _k1180 + _k381 * _k1187 + _k376 * _k380;
+    let _k1189 = _k372 * _k1188;
+    let _k1190 = -(0.014 * _k682);
+    let _k1191 = _k80 * _k689;
+    let _k1192 = _k79 * _k692;
+    let _k1193 = _k1190 + _k1191 + _k1192;
+    let _k1194 = -(-(_k1193 * _k798) - 0.0005426192213171667 * _k765 - _k685 * _k903)
+        + (tau_HR_KFE - (_k925 + _k935 + _k943 + _k960 + _k964 + _k967 + _k972));
+    let _k1195 = _k117 * _k760 - _k151 * _k763 + _k761 * _k186;
+    let _k1196 = 0.014 * _k908;
+    let _k1197 = _k820 + _k1196 + _k822;
+    let _k1198 = -(-(_k1197 * _k889) - _k890 * _k369 - _k904 * _k905)
+        + (tau_FL_HFE
+            - ((_k1080 + _k1081 + _k1082 + _k1083 + _k1085 + _k1086 + _k1087 + _k1088
+                + _k1090 + _k1092 + _k1093 + _k1095 + _k1096 + _k1097 + _k1099 + _k1101)
+                + (_k1102)));
+    let _k1199 = -(_k364 * _k259) - _k366 * _k285 + _k318 * _k365;
+    let _k1200 = _k379 * _k476;
+    let _k1201 = -(_k378 * _k474);
+    let _k1202 = _k1200 + _k1201;
+    let _k1203 = 0.0875 * _k1202;
+    let _k1204 = -(0.1946 * _k479);
+    let _k1205 = _k1184 + _k642 + _k1185;
+    let _k1206 = -0.000273082574122304 + _k1181 + _k1182 + _k789;
+    let _k1207 = -(_k378 * _k1205) + 0.014 * _k1202 + _k379 * _k1206;
+    let _k1208 = _k381 * _k1207;
+    let _k1209 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k481
+        + _k481 + _k482;
+    let _k1210 = _k1209 * _k380;
+    let _k1211 = _k1203 + _k1204 - _k376 * _k1189 + _k1208 + _k1210;
+    let _k1212 = _k483 * _k1211;
+    let _k1213 = tau_HL_KFE - (_k993 + _k994 + _k996 + _k997 + _k999 + _k1001 + _k1007)
+        - (-(_k670 * _k647) - 0.0005426192213171667 * _k674 - _k630 * _k913);
+    let _k1214 = -(_k671 * _k130) + _k124 * _k673 + _k170 * _k672;
+    let _k1215 = _k124 * _k490 - _k130 * _k491 + _k170 * _k489;
+    let _k1216 = _k130 * _k629 - _k170 * _k626 - _k124 * _k616;
+    let _k1217 = tau_HL_HFE
+        - ((_k990 + _k991 + _k992 + _k993 + _k994 + _k995 + _k996 + _k997 + _k998 + _k999
+            + _k1001 + _k1002 + _k1003 + _k1004 + _k1005 + _k1006) + (_k1007))
+        - (-(_k913 * _k674) - _k646 * _k647 - _k676 * _k630);
+    let _k1218 = _k777 * _k79 + _k773;
+    let _k1219 = _k1218 * _k79;
+    let _k1220 = _k775 + _k80 * _k769;
+    let _k1221 = _k1220 * _k80;
+    let _k1222 = 0.0001647932655248012 + 4.5093845e-5 + _k1219 + _k1221;
+    let _k1223 = -(0.014 * _k897);
+    let _k1224 = _k1223 + _k788 + _k791;
+    let _k1225 = -(0.0014853845 * _k928);
+    let _k1226 = _k1070 * _k79;
+    let _k1227 = _k736 * _k957;
+    let _k1228 = -(_k751 * _k1071);
+    let _k1229 = -(0.014 * (_k1170 + _k1171));
+    let _k1230 = -(_k695 * _k1069);
+    let _k1231 = _k719 * _k959;
+    let _k1232 = _k80 * _k1068;
+    let _k1233 = 7.02001578415e-5 * _k696;
+    let _k1234 = -(-(_k1222 * _k798) - _k1193 * _k765 - _k1224 * _k903)
+        + (tau_HR_HAA
+            - (_k1225 + _k1226 + _k1227 + _k1228 + _k1229 + _k1230 + _k1231 + _k1232
+                + _k1233));
+    let _k1235 = -(_k151 * _k795) + _k117 * _k797 + _k186 * _k796;
+    let _k1236 = -(0.014 * _k478);
+    let _k1237 = -(0.014 * _k471);
+    let _k1238 = _k378 * _k1183;
+    let _k1239 = _k1186 * _k379;
+    let _k1240 = _k1237 + _k1238 + _k1239;
+    let _k1241 = _k372 * _k1240;
+    let _k1242 = _k378 * _k1206;
+    let _k1243 = _k379 * _k1205;
+    let _k1244 = _k1236 - _k1241 * _k376 + _k1242 + _k1243;
+    let _k1245 = _k1244 * _k483;
+    let _k1246 = _k373 * _k374;
+    let _k1247 = -(0.0005446477058047093 * _k1246) - 0.000615720268358608 * _k373 + _k771
+        + 5.03848448754259e-6 * _k1246;
+    let _k1248 = _k378 * _k1247;
+    let _k1249 = _k374 * _k374;
+    let _k1250 = _k373 * _k373;
+    let _k1251 = 0.001016268074265175 + 0.0013868999621022783 + _k482
+        + 0.0005446477058047093 * _k1249 + 5.03848448754259e-6 * _k1250;
+    let _k1252 = _k1248 + _k379 * _k1251;
+    let _k1253 = _k1252 * _k379;
+    let _k1254 = _k379 * _k1247;
+    let _k1255 = -(0.000615720268358608 * _k374);
+    let _k1256 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k482 + _k1255 + _k1255
+        + 0.0005446477058047093 * _k1250 + 5.03848448754259e-6 * _k1249;
+    let _k1257 = _k1254 + _k378 * _k1256;
+    let _k1258 = _k378 * _k1257;
+    let _k1259 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k1244 * _k1245 + _k1253 + _k1258
+            - _k1241 * _k1240);
+    let _k1260 = 0.0086740799087429 * _k380;
+    let _k1261 = _k1202 * _k381;
+    let _k1262 = -_k1261;
+    let _k1263 = _k1260 + _k1262;
+    let _k1264 = 0.1946 * _k1263;
+    let _k1265 = _k1254 - _k378 * _k1251;
+    let _k1266 = -_k1248 + _k379 * _k1256;
+    let _k1267 = _k379 * _k1265 + _k378 * _k1266;
+    let _k1268 = _k381 * _k1267;
+    let _k1269 = -0.0001636201578415 + 0.014 * (_k475 + _k477) + _k1242 + _k1243;
+    let _k1270 = _k1269 * _k380;
+    let _k1271 = -(_k1245 * _k1211) + _k1264 + _k1268 - _k1240 * _k1189 + _k1270;
+    let _k1272 = _k1259 * _k1271;
+    let _k1273 = _k404 * _k986;
+    let _k1274 = -(0.014 * (_k1149 + _k1150));
+    let _k1275 = -(_k984 * _k1141);
+    let _k1276 = -(_k396 * _k1146);
+    let _k1277 = _k379 * _k1140;
+    let _k1278 = _k985 * _k388;
+    let _k1279 = _k378 * _k1147;
+    let _k1280 = -(0.0001636201578415 * _k408);
+    let _k1281 = -(0.0014853845 * _k389);
+    let _k1282 = -(_k1273 + _k1274 + _k1275 + _k1276 + _k1277 + _k1278 + _k1279 + _k1280
+        + _k1281);
+    let _k1283 = tau_FR_HAA - _k1245 * _k470 + _k1282 - _k444 * _k1241;
+    let _k1284 = tau_HR_HFE
+        - ((_k925 + _k935 + _k937 + _k943 + _k946 + _k955 + _k956 + _k960 + _k962 + _k963
+            + _k964 + _k966 + _k967 + _k969 + _k972 + _k973) + (_k975))
+        - (-(_k765 * _k685) - _k798 * _k1224 - _k896 * _k903);
+    let _k1285 = -(_k117 * _k900) + _k901 * _k151 - _k902 * _k186;
+    let _k1286 = -(_k318 * _k358) + _k357 * _k259 + _k356 * _k285;
+    let _k1287 = _k226 * _k814 + _k810;
+    let _k1288 = _k226 * _k1287;
+    let _k1289 = _k812 + _k227 * _k807;
+    let _k1290 = _k227 * _k1289;
+    let _k1291 = 0.0001647932655248012 + 4.5093845e-5 + _k1288 + _k1290;
+    let _k1292 = 0.014 * (_k1119 + _k1120);
+    let _k1293 = 0.0001636201578415 * _k872;
+    let _k1294 = _k1103 * _k849;
+    let _k1295 = -(_k1164 * _k829);
+    let _k1296 = _k227 * _k1165;
+    let _k1297 = _k226 * _k1163;
+    let _k1298 = 0.0014853845 * _k1018;
+    let _k1299 = _k868 * _k1042;
+    let _k1300 = -(_k861 * _k1040);
+    let _k1301 = -(-(_k1291 * _k889) - _k890 * _k351 - _k904 * _k1197)
+        + (tau_FL_HAA
+            - (_k1292 + _k1293 + _k1294 + _k1295 + _k1296 + _k1297 + _k1298 + _k1299
+                + _k1300));
+    let _k1302 = -(_k318 * _k360) + _k361 * _k285 + _k362 * _k259;
+    let _k1303 = tau_FL_KFE
+        - (_k1083 + _k1086 + _k1090 + _k1095 + _k1097 + _k1101 + _k1102)
+        - (-(_k351 * _k889) - 0.0005426192213171667 * _k890 - _k904 * _k369);
+    let _k1304 = _k1178 - _k444 * _k1189 - _k1194 * _k1195 - _k1198 * _k1199
+        - _k1212 * _k470 - _k1213 * _k1214 - _k1215 * _k675 - _k1216 * _k1217
+        - _k1234 * _k1235 - _k1272 * _k1283 - _k1284 * _k1285 - _k1286 * _k1301
+        - _k1302 * _k1303;
+    let _k1305 = _k803 - _k351 * _k363 - _k1291 * _k359 - _k367 * _k1197;
+    let _k1306 = 2.0 * _k55 * _k796 + 2.0 * _k35 * _k797 - _k13 * _k795;
+    let _k1307 = -(2.0 * _k35 * _k900) + _k901 * _k13 - 2.0 * _k902 * _k55;
+    let _k1308 = -(_k13 * _k763) + 2.0 * _k761 * _k55 + 2.0 * _k35 * _k760;
+    let _k1309 = -_k683 - _k1193 * _k1306 - _k1307 * _k685
+        - 0.0005426192213171667 * _k1308;
+    let _k1310 = _k13 * _k629 - 2.0 * _k35 * _k626 - 2.0 * _k616 * _k55;
+    let _k1311 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415
+        - 0.01169101578415 + 0.065135143962 + 0.065135143962 - 0.065135143962
+        - 0.065135143962 + _k785 + _k786 + _k817 + _k818 + _k475 + _k632 + _k634 + _k477;
+    let _k1312 = 2.0 * _k673 * _k55 + 2.0 * _k35 * _k672 - _k671 * _k13;
+    let _k1313 = -(_k1310 * _k681) - _k1307 * _k899 + _k1311 - _k794 * _k1306
+        - _k923 * _k492 - _k1312 * _k915 - _k893 * _k363 - _k367 * _k910 - _k825 * _k359
+        - _k694 * _k1308;
+    let _k1314 = -(_k1312 * _k670) + _k920 - _k1310 * _k646 - _k492 * _k663;
+    let _k1315 = -(0.0005426192213171667 * _k1312) - _k1310 * _k913 - _k492 * _k670
+        - _k912;
+    let _k1316 = -(_k1307 * _k1224) + _k784 - _k1308 * _k1193 - _k1222 * _k1306;
+    let _k1317 = -_k898 - _k1307 * _k896 - _k1308 * _k685 - _k1224 * _k1306;
+    let _k1318 = -(_k492 * _k646) - _k1312 * _k913 - _k680 - _k1310 * _k676;
+    let _k1319 = _k1240 * _k473 + _k1260 + _k1262 - _k1245 * _k480;
+    let _k1320 = _k1259 * _k1319;
+    let _k1321 = -(_k367 * _k905) - _k1197 * _k359 - _k363 * _k369 - _k909;
+    let _k1322 = -(_k1286 * _k1305) - _k1211 * _k484 - _k1309 * _k1195 + _k1313
+        - _k1314 * _k1215 + _k1188 * _k473 - _k1315 * _k1214 - _k1316 * _k1235
+        - _k1317 * _k1285 - _k1216 * _k1318 - _k1271 * _k1320 - _k1321 * _k1199
+        - _k371 * _k1302;
+    let _k1323 = _k825 - _k1302 * _k351 - _k1286 * _k1291 - _k1197 * _k1199;
+    let _k1324 = -(_k685 * _k1285) + _k694 - _k1193 * _k1235
+        - 0.0005426192213171667 * _k1195;
+    let _k1325 = _k910 - _k1286 * _k1197 - _k1302 * _k369 - _k1199 * _k905;
+    let _k1326 = -(_k685 * _k1195) + _k899 - _k896 * _k1285 - _k1235 * _k1224;
+    let _k1327 = -(_k913 * _k1214) - _k1215 * _k646 + _k681 - _k1216 * _k676;
+    let _k1328 = _k923 - _k1216 * _k646 - _k1215 * _k663 - _k670 * _k1214;
+    let _k1329 = -(_k1235 * _k1222) + _k794 - _k1193 * _k1195 - _k1285 * _k1224;
+    let _k1330 = _k915 - _k1215 * _k670 - _k1216 * _k913
+        - 0.0005426192213171667 * _k1214;
+    let _k1331 = _k893 - _k369 * _k1199 - 0.0005426192213171667 * _k1302
+        - _k1286 * _k351;
+    let _k1332 = 0.01169101578415 + _k632 + _k634;
+    let _k1333 = 0.0086740799087429 * _k10;
+    let _k1334 = -(_k677 * _k9);
+    let _k1335 = _k1333 + _k1334;
+    let _k1336 = 0.0875 * _k1335;
+    let _k1337 = 2.0 * (-(0.1946 * _k1332) + _k1336);
+    let _k1338 = 0.0001647932655248012 + 0.001346088624323094 + _k227 * _k815
+        - _k226 * _k811;
+    let _k1339 = _k906 * _k228;
+    let _k1340 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k481 + _k481 + _k805;
+    let _k1341 = -0.01169101578415 + _k475 + _k477;
+    let _k1342 = -(0.0086740799087429 * _k381);
+    let _k1343 = -(_k1202 * _k380);
+    let _k1344 = _k1342 + _k1343;
+    let _k1345 = -(0.0875 * _k1344);
+    let _k1346 = 2.0 * (0.1946 * _k1341 + _k1345);
+    let _k1347 = 0.0001647932655248012 + 0.001346088624323094 + _k5 * _k916
+        - _k917 * _k4;
+    let _k1348 = _k678 * _k9;
+    let _k1349 = _k894 * _k74;
+    let _k1350 = 0.0001647932655248012 + 0.001346088624323094 + _k80 * _k778
+        - _k774 * _k79;
+    let _k1351 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k481 + _k481 + _k650;
+    let _k1352 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k481 + _k481 + _k482;
+    let _k1353 = -0.01169101578415 + _k817 + _k818;
+    let _k1354 = 0.0086740799087429 * _k229;
+    let _k1355 = -(_k801 * _k228);
+    let _k1356 = _k1354 + _k1355;
+    let _k1357 = 0.0875 * _k1356;
+    let _k1358 = 2.0 * (0.1946 * _k1353 + _k1357);
+    let _k1359 = -(_k782 * _k74);
+    let _k1360 = -(0.0086740799087429 * _k75);
+    let _k1361 = _k1359 + _k1360;
+    let _k1362 = -(0.0875 * _k1361);
+    let _k1363 = 0.01169101578415 + _k785 + _k786;
+    let _k1364 = 2.0 * (_k1362 - 0.1946 * _k1363);
+    let _k1365 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k481 + _k481 + _k768;
+    let _k1366 = _k1207 * _k380;
+    let _k1367 = 0.0001647932655248012 + 0.001346088624323094 - _k378 * _k1265
+        + _k379 * _k1266;
+    let _k1368 = -(_k915 * _k1214) - _k1286 * _k825 - _k899 * _k1285
+        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+            + 0.0152379451915677 + 0.02476124 + _k1337
+            + (_k1338 * _k229 + _k1339) * _k229 + (_k1340 * _k228 + _k907) * _k228
+            + _k1346 + _k10 * (_k1347 * _k10 + _k1348) + (_k1349 + _k1350 * _k75) * _k75
+            + _k9 * (_k679 + _k9 * _k1351) + (_k1352 * _k380 + _k1208) * _k380 + _k1358
+            + _k1364 + (_k895 + _k1365 * _k74) * _k74)
+            + (_k381 * (_k1366 + _k381 * _k1367))) - _k910 * _k1199 - _k893 * _k1302
+        - _k694 * _k1195 - _k1216 * _k681 - _k1235 * _k794 - _k923 * _k1215;
+    let _k1369 = 1.0
+        / (-(_k1286 * _k1323) - _k1324 * _k1195 - _k1325 * _k1199 - _k1326 * _k1285
+            - _k1212 * _k1211 - _k1216 * _k1327 - _k1215 * _k1328 - _k1235 * _k1329
+            - _k1330 * _k1214 - _k1272 * _k1271 - _k1188 * _k1189 - _k1302 * _k1331
+            + _k1368);
+    let _k1370 = _k1322 * _k1369;
+    let _k1371 = _k635 * _k10;
+    let _k1372 = 0.0875 * _k1371 + _k636 + _k640 + _k645;
+    let _k1373 = _k666 * _k10;
+    let _k1374 = 0.0875 * _k1373 + _k665 + _k667 + _k669;
+    let _k1375 = _k349 * _k229;
+    let _k1376 = _k344 + _k348 + 0.0875 * _k1375 + _k350;
+    let _k1377 = 0.0001647932655248012 + 4.5093845e-5 + _k1288 + _k1290 + _k1357;
+    let _k1378 = 0.0001647932655248012 + 4.5093845e-5 + _k658 + _k662 + _k1336;
+    let _k1379 = _k682 * _k75;
+    let _k1380 = _k1190 - 0.0875 * _k1379 + _k1191 + _k1192;
+    let _k1381 = 0.0001647932655248012 + 4.5093845e-5 + _k1362 + _k1219 + _k1221;
+    let _k1382 = _k897 * _k75;
+    let _k1383 = -(0.0875 * _k1382) + _k1223 + _k788 + _k791;
+    let _k1384 = _k229 * _k908;
+    let _k1385 = _k820 + 0.0875 * _k1384 + _k1196 + _k822;
+    let _k1386 = -(0.0086740799087429 * _k380);
+    let _k1387 = 0.0086740799087429 * _k228;
+    let _k1388 = 0.0086740799087429 * _k9;
+    let _k1389 = -(0.0086740799087429 * _k74);
+    let _k1390 = _k1386 + _k919 + _k1387 + _k783 + _k1261 + _k1388 + _k1389 + _k802;
+    let _k1391 = -_k1390;
+    let _k1392 = -(_k1310 * _k1372) - _k1312 * _k1374 - _k1376 * _k363 - _k1377 * _k359
+        - _k1378 * _k492 - _k1308 * _k1380 - _k1381 * _k1306 - _k1307 * _k1383
+        - _k367 * _k1385 + _k1391;
+    let _k1393 = _k71 * _k629 - _k626 * _k168 - _k53 * _k616;
+    let _k1394 = -(_k358 * _k319) + _k284 * _k356 + _k260 * _k357;
+    let _k1395 = _k319 * _k365 - _k284 * _k366 - _k260 * _k364;
+    let _k1396 = -(_k319 * _k360) + _k362 * _k260 + _k361 * _k284;
+    let _k1397 = _k1385 - _k1394 * _k1197 - _k1395 * _k905 - _k369 * _k1396;
+    let _k1398 = _k381 * _k478;
+    let _k1399 = -(0.0875 * _k1398);
+    let _k1400 = _k471 * _k381;
+    let _k1401 = _k1237 - 0.0875 * _k1400 + _k1238 + _k1239;
+    let _k1402 = _k372 * _k1401;
+    let _k1403 = _k1399 + _k1236 - _k1402 * _k376 + _k1242 + _k1243;
+    let _k1404 = _k53 * _k490 - _k71 * _k491 + _k489 * _k168;
+    let _k1405 = -(_k671 * _k71) + _k53 * _k673 + _k168 * _k672;
+    let _k1406 = -(_k1404 * _k663) + _k1378 - _k670 * _k1405 - _k1393 * _k646;
+    let _k1407 = 0.0001647932655248012 + 4.5093845e-5 + _k1253 + _k1258 - _k1402 * _k1240
+        - _k1245 * _k1403 + _k1345;
+    let _k1408 = _k1259 * _k1407;
+    let _k1409 = _k901 * _k157 - _k189 * _k902 - _k900 * _k104;
+    let _k1410 = _k189 * _k796 - _k157 * _k795 + _k797 * _k104;
+    let _k1411 = -(_k763 * _k157) + _k760 * _k104 + _k761 * _k189;
+    let _k1412 = -(_k896 * _k1409) - _k1410 * _k1224 - _k1411 * _k685 + _k1383;
+    let _k1413 = -(_k351 * _k1394) + _k1376 - _k1395 * _k369
+        - 0.0005426192213171667 * _k1396;
+    let _k1414 = -(_k1393 * _k913) - 0.0005426192213171667 * _k1405 - _k1404 * _k670
+        + _k1374;
+    let _k1415 = -(0.0005426192213171667 * _k1411) - _k1410 * _k1193 + _k1380
+        - _k1409 * _k685;
+    let _k1416 = -(_k1410 * _k1222) - _k1409 * _k1224 - _k1193 * _k1411 + _k1381;
+    let _k1417 = _k1218 * _k80 - _k1220 * _k79;
+    let _k1418 = _k5 * _k657 - _k661 * _k4;
+    let _k1419 = _k1387 + _k802;
+    let _k1420 = _k1287 * _k227 - _k226 * _k1289;
+    let _k1421 = _k919 + _k1388;
+    let _k1422 = _k783 + _k1389;
+    let _k1423 = _k1386 + _k1261;
+    let _k1424 = _k379 * _k1257 - _k378 * _k1252;
+    let _k1425 = _k1417 * _k75 + _k10 * _k1418 - 0.1946 * _k1419 + _k824 + _k1420 * _k229
+        + 0.1946 * _k1421 + 0.1946 * _k1422 + _k1270 + _k793 - 0.1946 * _k1423
+        + _k1424 * _k381 + _k922;
+    let _k1426 = -(_k1410 * _k794) - _k893 * _k1396 - _k825 * _k1394 - _k1395 * _k910
+        - _k1393 * _k681 - _k923 * _k1404 + _k1425 - _k694 * _k1411 - _k1409 * _k899
+        - _k915 * _k1405;
+    let _k1427 = _k1377 - _k1291 * _k1394 - _k1395 * _k1197 - _k351 * _k1396;
+    let _k1428 = -(_k1404 * _k646) - _k1405 * _k913 - _k1393 * _k676 + _k1372;
+    let _k1429 = -(_k1397 * _k1199) - _k1212 * _k1403 - _k1215 * _k1406 - _k1408 * _k1271
+        - _k1285 * _k1412 - _k1302 * _k1413 - _k1214 * _k1414 - _k1415 * _k1195
+        - _k1189 * _k1401 - _k1235 * _k1416 + _k1426 - _k1286 * _k1427 - _k1428 * _k1216;
+    let _k1430 = _k1429 * _k1369;
+    let _k1431 = _k381 * _k1269;
+    let _k1432 = _k381 * _k376 - 0.1946 * _k1400 - _k1187 * _k380;
+    let _k1433 = -(_k1267 * _k380);
+    let _k1434 = -(0.1946 * _k1398);
+    let _k1435 = -_k1366;
+    let _k1436 = _k372 * _k1432;
+    let _k1437 = _k381 * _k1209;
+    let _k1438 = _k1434 + _k1435 - _k1436 * _k376 + _k1437;
+    let _k1439 = -(0.1946 * _k1344);
+    let _k1440 = _k1431 - _k1241 * _k1432 + _k1433 - _k1245 * _k1438 + _k1439;
+    let _k1441 = -_k1339;
+    let _k1442 = _k229 * _k905 - 0.1946 * _k1384 + _k1441;
+    let _k1443 = 0.1946 * _k1379 + _k685 * _k75 - _k693 * _k74;
+    let _k1444 = -_k1348;
+    let _k1445 = _k676 * _k10 + _k1444 + 0.1946 * _k1371;
+    let _k1446 = -(0.1946 * _k1356);
+    let _k1447 = _k229 * _k823;
+    let _k1448 = _k1446 - _k816 * _k228 + _k1447;
+    let _k1449 = -(_k9 * _k914) + _k10 * _k913 + 0.1946 * _k1373;
+    let _k1450 = -_k1349;
+    let _k1451 = _k896 * _k75 + _k1450 + 0.1946 * _k1382;
+    let _k1452 = 0.1946 * _k1361;
+    let _k1453 = _k792 * _k75;
+    let _k1454 = _k1452 + _k1453 - _k779 * _k74;
+    let _k1455 = -(_k228 * _k892) + _k229 * _k369 - 0.1946 * _k1375;
+    let _k1456 = 0.1946 * _k1335;
+    let _k1457 = _k10 * _k921;
+    let _k1458 = _k1456 - _k9 * _k918 + _k1457;
+    let _k1459 = -(_k367 * _k1442) - _k1443 * _k1308 - _k1310 * _k1445 - _k1448 * _k359
+        - _k1312 * _k1449 - _k1307 * _k1451 - _k1454 * _k1306 - _k1455 * _k363
+        - _k492 * _k1458;
+    let _k1460 = _k131 * _k629 - _k120 * _k616 - _k626 * _k169;
+    let _k1461 = -(_k671 * _k131) + _k169 * _k672 + _k120 * _k673;
+    let _k1462 = _k797 * _k113 + _k187 * _k796 - _k795 * _k154;
+    let _k1463 = -(_k902 * _k187) - _k900 * _k113 + _k901 * _k154;
+    let _k1464 = -(_k317 * _k360) + _k362 * _k258 + _k361 * _k286;
+    let _k1465 = _k483 * _k1438;
+    let _k1466 = -(_k131 * _k491) + _k489 * _k169 + _k120 * _k490;
+    let _k1467 = -(_k1466 * _k646) - _k676 * _k1460 - _k1461 * _k913 + _k1445;
+    let _k1468 = _k760 * _k113 - _k763 * _k154 + _k761 * _k187;
+    let _k1469 = _k1443 - 0.0005426192213171667 * _k1468 - _k1193 * _k1462
+        - _k1463 * _k685;
+    let _k1470 = _k317 * _k365 - _k258 * _k364 - _k286 * _k366;
+    let _k1471 = -(_k358 * _k317) + _k258 * _k357 + _k286 * _k356;
+    let _k1472 = -(_k369 * _k1464) + _k1442 - _k1470 * _k905 - _k1471 * _k1197;
+    let _k1473 = -(_k1463 * _k1224) - _k1222 * _k1462 + _k1454 - _k1193 * _k1468;
+    let _k1474 = _k381 * _k1352 + _k1435;
+    let _k1475 = -(_k1350 * _k74) + _k895;
+    let _k1476 = -(_k1338 * _k228) + _k907;
+    let _k1477 = _k1340 * _k229 + _k1441;
+    let _k1478 = _k1444 + _k10 * _k1351;
+    let _k1479 = _k679 - _k1347 * _k9;
+    let _k1480 = -(_k1367 * _k380) + _k1208;
+    let _k1481 = _k1450 + _k1365 * _k75;
+    let _k1482 = _k1474 * _k380 - 0.0875 * _k1421 - 0.0875 * _k1419 + _k1475 * _k75
+        + _k1476 * _k229 + _k228 * _k1477 + 0.0875 * _k1422 + _k9 * _k1478
+        + _k1479 * _k10 + 0.0875 * _k1423 + _k381 * _k1480 + _k1481 * _k74;
+    let _k1483 = -(_k910 * _k1470) - _k1463 * _k899 - _k694 * _k1468 - _k923 * _k1466
+        + _k1482 - _k681 * _k1460 - _k893 * _k1464 - _k794 * _k1462 - _k825 * _k1471
+        - _k1461 * _k915;
+    let _k1484 = -(0.0005426192213171667 * _k1464) - _k351 * _k1471 - _k369 * _k1470
+        + _k1455;
+    let _k1485 = -(_k1466 * _k663) - _k646 * _k1460 - _k1461 * _k670 + _k1458;
+    let _k1486 = _k1448 - _k1291 * _k1471 - _k351 * _k1464 - _k1197 * _k1470;
+    let _k1487 = -(_k1463 * _k896) + _k1451 - _k685 * _k1468 - _k1462 * _k1224;
+    let _k1488 = -(_k913 * _k1460) - 0.0005426192213171667 * _k1461 - _k1466 * _k670
+        + _k1449;
+    let _k1489 = -(_k1467 * _k1216) - _k1469 * _k1195 - _k1472 * _k1199 - _k1473 * _k1235
+        + _k1483 - _k1302 * _k1484 - _k1215 * _k1485 - _k1272 * _k1440 - _k1211 * _k1465
+        - _k1432 * _k1189 - _k1286 * _k1486 - _k1487 * _k1285 - _k1214 * _k1488;
+    let _k1490 = _k1489 * _k1369;
+    let _k1491 = -(_k1440 * _k1320) + _k1459 - _k1318 * _k1460 - _k1315 * _k1461
+        - _k1316 * _k1462 - _k1317 * _k1463 - _k371 * _k1464 - _k480 * _k1465
+        - _k1490 * _k1322 - _k1314 * _k1466 - _k1321 * _k1470 + _k1432 * _k473
+        - _k1468 * _k1309 - _k1305 * _k1471;
+    let _k1492 = 0.0875 * _k1344;
+    let _k1493 = -(0.0875 * _k1335);
+    let _k1494 = -(0.0875 * _k1356);
+    let _k1495 = 0.0875 * _k1361;
+    let _k1496 = -(_k1455 * _k1464)
+        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+            + 0.0126752990150052 + 0.01938108 + _k1337 - _k1480 * _k380 + _k1492 + _k1492
+            - _k1475 * _k74 + _k1474 * _k381 + _k1346 + _k229 * _k1477 - _k1476 * _k228
+            + _k1493 + _k1493)
+            + (-(_k1479 * _k9) + _k1358 + _k1364 + _k10 * _k1478 + _k1494 + _k1494
+                + _k1495 + _k1495 + _k1481 * _k75)) - _k1462 * _k1454 - _k1461 * _k1449
+        - _k1442 * _k1470 - _k1466 * _k1458 - _k1463 * _k1451 - _k1443 * _k1468
+        - _k1448 * _k1471 - _k1445 * _k1460;
+    let _k1497 = _k1259 * _k1440;
+    let _k1498 = 1.0
+        / (-(_k1463 * _k1487) - _k1484 * _k1464 - _k1466 * _k1485 - _k1438 * _k1465
+            - _k1468 * _k1469 - _k1489 * _k1490 + _k1496 - _k1461 * _k1488
+            - _k1473 * _k1462 - _k1436 * _k1432 - _k1497 * _k1440 - _k1486 * _k1471
+            - _k1472 * _k1470 - _k1467 * _k1460);
+    let _k1499 = _k1491 * _k1498;
+    let _k1500 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k1341 + _k1431 + _k1446 + _k1452 - _k1417 * _k74
+        + _k1453 - 0.0875 * _k1353 + _k1456 - _k9 * _k1418 + _k1439 + 0.0875 * _k1363
+        + _k1447) + (-(_k1420 * _k228) - 0.0875 * _k1332 + _k1457 - _k1424 * _k380);
+    let _k1501 = -(_k1410 * _k1454) + _k1500 - _k1409 * _k1451 - _k1448 * _k1394
+        - _k1455 * _k1396 - _k1404 * _k1458 - _k1393 * _k1445 - _k1405 * _k1449
+        - _k1443 * _k1411 - _k1442 * _k1395;
+    let _k1502 = -(_k1402 * _k1432) - _k1428 * _k1460 + _k1501 - _k1463 * _k1412
+        - _k1413 * _k1464 - _k1468 * _k1415 - _k1465 * _k1403 - _k1461 * _k1414
+        - _k1397 * _k1470 - _k1490 * _k1429 - _k1440 * _k1408 - _k1471 * _k1427
+        - _k1466 * _k1406 - _k1416 * _k1462;
+    let _k1503 = _k1392 - _k1393 * _k1318 - _k1430 * _k1322 - _k371 * _k1396
+        - _k1319 * _k1408 - _k1411 * _k1309 + _k473 * _k1401 - _k1321 * _k1395
+        - _k1305 * _k1394 - _k1317 * _k1409 - _k1404 * _k1314 - _k484 * _k1403
+        - _k1315 * _k1405 - _k1410 * _k1316 - _k1499 * _k1502;
+    let _k1504 = -(0.1946 * _k1341);
+    let _k1505 = -(0.1946 * _k1353);
+    let _k1506 = 0.1946 * _k1363;
+    let _k1507 = 0.1946 * _k1332;
+    let _k1508 = -(_k1376 * _k1396) - _k1393 * _k1372 - _k1383 * _k1409
+        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+            + 4.5093845e-5 + 4.5093845e-5 + _k1337 + _k1504 + _k1504)
+            + (_k1253 + _k1288 + _k1346 + _k658 + _k1258 + _k1219 + _k1505 + _k1505
+                + _k1506 + _k1506 + _k1290 + _k1358 + _k1507 + _k1507 + _k1221 + _k1364)
+            + (_k662)) - _k1385 * _k1395 - _k1411 * _k1380 - _k1405 * _k1374
+        - _k1377 * _k1394 - _k1378 * _k1404 - _k1410 * _k1381;
+    let _k1509 = _k483 * _k1403;
+    let _k1510 = _k1498 * _k1502;
+    let _k1511 = 1.0
+        / (-(_k1411 * _k1415) - _k1402 * _k1401 + _k1508 - _k1509 * _k1403
+            - _k1430 * _k1429 - _k1410 * _k1416 - _k1502 * _k1510 - _k1413 * _k1396
+            - _k1405 * _k1414 - _k1407 * _k1408 - _k1428 * _k1393 - _k1404 * _k1406
+            - _k1409 * _k1412 - _k1397 * _k1395 - _k1394 * _k1427);
+    let _k1512 = _k1503 * _k1511;
+    let _k1513 = _k982 * _k9;
+    let _k1514 = _k979 * _k10;
+    let _k1515 = _k1513 + _k1514;
+    let _k1516 = base_vy * base_vz;
+    let _k1517 = base_wy * base_wz;
+    let _k1518 = _k1175 * _k74;
+    let _k1519 = _k75 * _k1172;
+    let _k1520 = _k1518 + _k1519;
+    let _k1521 = _k1117 * _k228;
+    let _k1522 = _k1121 * _k229;
+    let _k1523 = _k1521 + _k1522;
+    let _k1524 = _k1154 * _k380;
+    let _k1525 = _k381 * _k1151;
+    let _k1526 = _k1524 + _k1525;
+    let _k1527 = base_mx
+        - ((_k1273 + _k1292 + 0.0875 * _k1515 + _k508 + _k511 + _k1274
+            - 1.16115091 * _k1516 + _k1275 + _k1225 + _k1293 + _k1294 + _k1226 + _k513
+            + _k519 + _k1276 + _k1295)
+            + (_k594 - 0.01938108 * _k1517 + _k1277 + _k596 + _k1278 + _k606 + _k1227
+                + _k1228 - 0.0875 * _k1520 + _k607 + 0.02476124 * _k1517 + _k1296
+                + _k1279 + 0.0875 * _k1523 + 1.16115091 * _k1516 + _k1229)
+            + (_k1297 + _k1230 + _k1298 + _k1299 + _k1231 + _k1232 + _k615 + _k1280
+                + _k1300 - 0.0875 * _k1526 + _k1233 + _k1281))
+        - (-(_k1377 * _k889) - _k890 * _k1376 - _k1383 * _k903 - _k630 * _k1372
+            - _k1374 * _k674 - _k1385 * _k904 - _k765 * _k1380 - _k1378 * _k647
+            - _k798 * _k1381);
+    let _k1528 = base_wx * base_wz;
+    let _k1529 = base_vx * base_vz;
+    let _k1530 = -(-(_k890 * _k1455) - _k798 * _k1454 - _k1448 * _k889 - _k647 * _k1458
+        - _k1443 * _k765 - _k1449 * _k674 - _k1451 * _k903 - _k1442 * _k904
+        - _k1445 * _k630)
+        + (base_my
+            - (-(0.02476124 * _k1528) - _k228 * _k1166 - 0.1946 * _k1526 + _k10 * _k1008
+                + _k1104 * _k229 + 0.1946 * _k1520 - _k1013 * _k9 - 0.1946 * _k1523
+                - 1.16115091 * _k1529 + 0.1946 * _k1515 - _k1148 * _k380
+                + 0.00578574 * _k1528 - _k74 * _k1078 + _k381 * _k989
+                + 1.16115091 * _k1529 + _k976 * _k75));
+    let _k1531 = -(_k1304 * _k1490) - _k470 * _k1465 - _k1198 * _k1470 - _k1471 * _k1301
+        - _k1461 * _k1213 - _k1466 * _k675 + _k1530 - _k1303 * _k1464 - _k1234 * _k1462
+        - _k444 * _k1436 - _k1497 * _k1283 - _k1463 * _k1284 - _k1194 * _k1468
+        - _k1217 * _k1460;
+    let _k1532 = -(_k1411 * _k1194) - _k1393 * _k1217 - _k1410 * _k1234 - _k1394 * _k1301
+        + _k1527 - _k1509 * _k470 - _k1408 * _k1283 - _k1303 * _k1396 - _k1531 * _k1510
+        - _k1404 * _k675 - _k1304 * _k1430 - _k1198 * _k1395 - _k444 * _k1402
+        - _k1284 * _k1409 - _k1213 * _k1405;
+    let _k1533 = _k356 * _k33 - 2.0 * _k358 * _k8 + 2.0 * _k56 * _k357;
+    let _k1534 = -(2.0 * _k8 * _k795) + 2.0 * _k56 * _k796 + _k797 * _k33;
+    let _k1535 = -(2.0 * _k616 * _k56) + 2.0 * _k8 * _k629 - _k626 * _k33;
+    let _k1536 = -(2.0 * _k902 * _k56) - _k900 * _k33 + 2.0 * _k901 * _k8;
+    let _k1537 = _k472 * _k381;
+    let _k1538 = -(_k1537 * _k376) + _k1398;
+    let _k1539 = _k1538 * _k483;
+    let _k1540 = 2.0 * _k56 * _k490 + _k489 * _k33 - 2.0 * _k8 * _k491;
+    let _k1541 = 2.0 * _k673 * _k56 + _k672 * _k33 - 2.0 * _k671 * _k8;
+    let _k1542 = -(_k670 * _k1541) - _k1540 * _k663 - _k1535 * _k646 + _k1335;
+    let _k1543 = -(_k1535 * _k676) - _k1540 * _k646 - _k1541 * _k913 + _k1371;
+    let _k1544 = 2.0 * _k8 * _k365 - 2.0 * _k56 * _k364 - _k366 * _k33;
+    let _k1545 = _k361 * _k33 - 2.0 * _k8 * _k360 + 2.0 * _k362 * _k56;
+    let _k1546 = _k1375 - _k1544 * _k369 - _k351 * _k1533
+        - 0.0005426192213171667 * _k1545;
+    let _k1547 = -(_k351 * _k1545) + _k1356 - _k1544 * _k1197 - _k1533 * _k1291;
+    let _k1548 = 2.0 * _k761 * _k56 - 2.0 * _k8 * _k763 + _k760 * _k33;
+    let _k1549 = -(_k694 * _k1548) - _k893 * _k1545 - _k1534 * _k794 - _k1535 * _k681
+        - _k1536 * _k899 - _k825 * _k1533 - _k923 * _k1540 - _k1544 * _k910
+        - _k915 * _k1541;
+    let _k1550 = -(_k1193 * _k1534) - 0.0005426192213171667 * _k1548 - _k1536 * _k685
+        + _k1379;
+    let _k1551 = -(_k1537 * _k1240) - _k1538 * _k1245 + _k1342 + _k1343;
+    let _k1552 = _k1373 - _k1535 * _k913 - _k670 * _k1540
+        - 0.0005426192213171667 * _k1541;
+    let _k1553 = _k1384 - _k1545 * _k369 - _k1544 * _k905 - _k1533 * _k1197;
+    let _k1554 = _k1361 - _k1536 * _k1224 - _k1193 * _k1548 - _k1222 * _k1534;
+    let _k1555 = -(_k1534 * _k1224) - _k896 * _k1536 - _k1548 * _k685 + _k1382;
+    let _k1556 = -(_k1543 * _k1216) - _k1302 * _k1546 - _k1286 * _k1547 - _k1211 * _k1539
+        + _k1549 - _k1550 * _k1195 - _k1542 * _k1215 - _k1272 * _k1551 - _k1188 * _k1537
+        - _k1552 * _k1214 - _k1553 * _k1199 - _k1235 * _k1554 - _k1555 * _k1285;
+    let _k1557 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k1359 + _k1333 + _k1342 + _k1354 + _k1360 + _k1343 + _k1355 + _k1334;
+    let _k1558 = -(_k1385 * _k1544) - _k1545 * _k1376 - _k1548 * _k1380 - _k1378 * _k1540
+        - _k1383 * _k1536 - _k1533 * _k1377 - _k1534 * _k1381 - _k1535 * _k1372 + _k1557
+        - _k1541 * _k1374;
+    let _k1559 = _k1259 * _k1551;
+    let _k1560 = -_k1311;
+    let _k1561 = -(_k1443 * _k1548) + _k1560 - _k1533 * _k1448 - _k1442 * _k1544
+        - _k1535 * _k1445 - _k1451 * _k1536 - _k1545 * _k1455 - _k1540 * _k1458
+        - _k1541 * _k1449 - _k1534 * _k1454;
+    let _k1562 = -(_k1538 * _k1465) - _k1462 * _k1554 - _k1542 * _k1466 - _k1537 * _k1432
+        - _k1553 * _k1470 - _k1559 * _k1440 - _k1556 * _k1490 + _k1561 - _k1546 * _k1464
+        - _k1463 * _k1555 - _k1550 * _k1468 - _k1547 * _k1471 - _k1461 * _k1552
+        - _k1543 * _k1460;
+    let _k1563 = _k1562 * _k1498;
+    let _k1564 = -(_k1542 * _k1404) - _k1556 * _k1430 - _k1537 * _k1401 - _k1409 * _k1555
+        - _k1411 * _k1550 - _k1551 * _k1408 + _k1558 - _k1395 * _k1553 - _k1546 * _k1396
+        - _k1410 * _k1554 - _k1539 * _k1403 - _k1543 * _k1393 - _k1563 * _k1502
+        - _k1552 * _k1405 - _k1547 * _k1394;
+    let _k1565 = _k1564 * _k1511;
+    let _k1566 = _k1556 * _k1369;
+    let _k1567 = -(-(_k765 * _k1379) - _k1373 * _k674 - _k1335 * _k647 - _k1361 * _k798
+        - _k1356 * _k889 - _k1371 * _k630 - _k890 * _k1375 - _k1384 * _k904
+        - _k1382 * _k903)
+        + (base_fz
+            - (_k1521 + _k1518 + _k1513 + _k1524 + _k1525 + _k1514 + _k1522
+                + 1.16115091 * base_vy * base_wx + _k1519
+                - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k33));
+    let _k1568 = -(_k1533 * _k1301) - _k1234 * _k1534 - _k1217 * _k1535 - _k1284 * _k1536
+        - _k470 * _k1539 - _k444 * _k1537 - _k1540 * _k675 - _k1541 * _k1213
+        - _k1532 * _k1565 - _k1548 * _k1194 - _k1545 * _k1303 - _k1304 * _k1566
+        - _k1198 * _k1544 - _k1559 * _k1283 + _k1567 - _k1563 * _k1531;
+    let _k1569 = 2.50000279 - _k1545 * _k1375 - _k1540 * _k1335 - _k1361 * _k1534
+        - _k1371 * _k1535 - _k1384 * _k1544 - _k1533 * _k1356 - _k1536 * _k1382
+        - _k1373 * _k1541 - _k1548 * _k1379;
+    let _k1570 = 1.0
+        / (-(_k1559 * _k1551) - _k1548 * _k1550 - _k1564 * _k1565 + _k1569
+            - _k1536 * _k1555 - _k1400 * _k1537 - _k1562 * _k1563 - _k1545 * _k1546
+            - _k1543 * _k1535 - _k1534 * _k1554 - _k1542 * _k1540 - _k1547 * _k1533
+            - _k1538 * _k1539 - _k1552 * _k1541 - _k1544 * _k1553 - _k1556 * _k1566);
+    let _k1571 = -(_k492 * _k1335) - _k1361 * _k1306 - _k1307 * _k1382 - _k1312 * _k1373
+        - _k1375 * _k363 - _k367 * _k1384 - _k1356 * _k359 - _k1310 * _k1371
+        - _k1308 * _k1379;
+    let _k1572 = -(_k1317 * _k1536) + _k1571 - _k1548 * _k1309 - _k1512 * _k1564
+        - _k1315 * _k1541 - _k1533 * _k1305 - _k1551 * _k1320 - _k1316 * _k1534
+        - _k1538 * _k484 - _k1491 * _k1563 + _k1400 * _k473 - _k1314 * _k1540
+        - _k1535 * _k1318 - _k371 * _k1545 - _k1566 * _k1322 - _k1321 * _k1544;
+    let _k1573 = _k1570 * _k1572;
+    let _k1574 = base_fy
+        - (_k1118 - 1.16115091 * base_vz * base_wx + _k1122 + _k1173 + _k1152 + _k1155
+            + _k1176 + 22.7817808542 * _k35 + 1.16115091 * base_vx * base_wz + _k980
+            + _k983)
+        - (_k683 * _k765 - _k920 * _k647 + _k912 * _k674 + _k890 * _k370 - _k803 * _k889
+            + _k898 * _k903 + _k680 * _k630 - _k784 * _k798 + _k904 * _k909);
+    let _k1575 = (-(_k470 * _k484) + _k444 * _k473 - _k492 * _k675 - _k1304 * _k1370
+        - _k1303 * _k363 - _k1512 * _k1532 - _k367 * _k1198 - _k1568 * _k1573
+        - _k1499 * _k1531 - _k1310 * _k1217 - _k1284 * _k1307 - _k1308 * _k1194
+        - _k1283 * _k1320 - _k359 * _k1301 - _k1234 * _k1306 - _k1312 * _k1213)
+        + (_k1574);
+    let _k1576 = 2.50000279 + _k1307 * _k898 - _k784 * _k1306 + _k1310 * _k680
+        - _k803 * _k359 + _k370 * _k363 + _k1312 * _k912 + _k683 * _k1308 - _k920 * _k492
+        + _k367 * _k909;
+    let _k1577 = 1.0
+        / ((-(_k1305 * _k359) - _k1179 * _k473 - _k1512 * _k1503 - _k1572 * _k1573
+            - _k1322 * _k1370 - _k1308 * _k1309 - _k1314 * _k492 - _k371 * _k363
+            - _k367 * _k1321 - _k1499 * _k1491 - _k1310 * _k1318 - _k1317 * _k1307
+            - _k480 * _k484 + _k1576 - _k1316 * _k1306 - _k1312 * _k1315)
+            + (-(_k1319 * _k1320)));
+    let _k1578 = _k673 * _k54 + 2.0 * _k31 * _k672 - 2.0 * _k671 * _k2;
+    let _k1579 = -(_k616 * _k54) + 2.0 * _k2 * _k629 - 2.0 * _k626 * _k31;
+    let _k1580 = _k54 * _k490 + 2.0 * _k489 * _k31 - 2.0 * _k2 * _k491;
+    let _k1581 = -(_k670 * _k1578) - _k1579 * _k646 - _k1580 * _k663;
+    let _k1582 = 2.0 * _k901 * _k2 - _k902 * _k54 - 2.0 * _k900 * _k31;
+    let _k1583 = -_k1557;
+    let _k1584 = _k54 * _k796 - 2.0 * _k2 * _k795 + 2.0 * _k797 * _k31;
+    let _k1585 = 2.0 * _k356 * _k31 - 2.0 * _k358 * _k2 + _k54 * _k357;
+    let _k1586 = 2.0 * _k361 * _k31 + _k362 * _k54 - 2.0 * _k2 * _k360;
+    let _k1587 = 2.0 * _k760 * _k31 - 2.0 * _k2 * _k763 + _k761 * _k54;
+    let _k1588 = -(2.0 * _k366 * _k31) - _k54 * _k364 + 2.0 * _k2 * _k365;
+    let _k1589 = -(_k1582 * _k899) + _k1583 - _k794 * _k1584 - _k825 * _k1585
+        - _k923 * _k1580 - _k893 * _k1586 - _k694 * _k1587 - _k910 * _k1588
+        - _k915 * _k1578 - _k1579 * _k681;
+    let _k1590 = -(0.0005426192213171667 * _k1578) + _k911 - _k1580 * _k670
+        - _k1579 * _k913;
+    let _k1591 = _k782 - _k685 * _k1587 - _k1582 * _k896 - _k1584 * _k1224;
+    let _k1592 = _k372 * _k1180;
+    let _k1593 = -(_k1592 * _k376) + _k1200 + _k1201;
+    let _k1594 = _k483 * _k1593;
+    let _k1595 = -(_k1245 * _k1593) - _k1180 * _k1241;
+    let _k1596 = _k1259 * _k1595;
+    let _k1597 = -(_k1586 * _k369) - _k1585 * _k1197 + _k801 - _k1588 * _k905;
+    let _k1598 = -(_k1582 * _k685) - 0.0005426192213171667 * _k1587 + _k686
+        - _k1193 * _k1584;
+    let _k1599 = -(_k1588 * _k1197) - _k351 * _k1586 - _k1291 * _k1585;
+    let _k1600 = _k677 - _k1579 * _k676 - _k1580 * _k646 - _k1578 * _k913;
+    let _k1601 = -(_k1222 * _k1584) - _k1193 * _k1587 - _k1582 * _k1224;
+    let _k1602 = -(_k351 * _k1585) - 0.0005426192213171667 * _k1586 - _k369 * _k1588
+        + _k891;
+    let _k1603 = -(_k1581 * _k1215) + _k1589 - _k1590 * _k1214 - _k1591 * _k1285
+        - _k1594 * _k1211 - _k1596 * _k1271 - _k1199 * _k1597 - _k1598 * _k1195
+        - _k1286 * _k1599 - _k1600 * _k1216 - _k1235 * _k1601 - _k1302 * _k1602
+        - _k1180 * _k1189;
+    let _k1604 = _k1603 * _k1369;
+    let _k1605 = -(_k1582 * _k1383) - _k1586 * _k1376 - _k1385 * _k1588 - _k1580 * _k1378
+        - _k1578 * _k1374 - _k1377 * _k1585 - _k1579 * _k1372 - _k1380 * _k1587
+        - _k1584 * _k1381;
+    let _k1606 = -(_k1442 * _k1588) - _k1448 * _k1585 - _k1580 * _k1458 - _k1579 * _k1445
+        + _k1390 - _k1578 * _k1449 - _k1584 * _k1454 - _k1586 * _k1455 - _k1582 * _k1451
+        - _k1443 * _k1587;
+    let _k1607 = -(_k1581 * _k1466) + _k1606 - _k1591 * _k1463 - _k1470 * _k1597
+        - _k1598 * _k1468 - _k1601 * _k1462 - _k1592 * _k1432 - _k1602 * _k1464
+        - _k1600 * _k1460 - _k1471 * _k1599 - _k1593 * _k1465 - _k1440 * _k1596
+        - _k1461 * _k1590 - _k1604 * _k1489;
+    let _k1608 = _k1498 * _k1607;
+    let _k1609 = -(_k1604 * _k1429) - _k1590 * _k1405 - _k1600 * _k1393 - _k1410 * _k1601
+        - _k1599 * _k1394 - _k1594 * _k1403 + _k1605 - _k1591 * _k1409 - _k1180 * _k1402
+        - _k1608 * _k1502 - _k1598 * _k1411 - _k1408 * _k1595 - _k1602 * _k1396
+        - _k1581 * _k1404 - _k1395 * _k1597;
+    let _k1610 = _k1609 * _k1511;
+    let _k1611 = -(_k1586 * _k1375) - _k1587 * _k1379 - _k1579 * _k1371 - _k1384 * _k1588
+        - _k1580 * _k1335 - _k1582 * _k1382 - _k1356 * _k1585 - _k1361 * _k1584
+        - _k1373 * _k1578;
+    let _k1612 = -(_k1594 * _k1538) - _k1533 * _k1599 - _k1591 * _k1536 - _k1604 * _k1556
+        - _k1581 * _k1540 - _k1545 * _k1602 - _k1544 * _k1597 - _k1551 * _k1596
+        - _k1541 * _k1590 - _k1600 * _k1535 - _k1563 * _k1607 - _k1598 * _k1548
+        - _k1610 * _k1564 - _k1534 * _k1601 + _k1611 - _k1180 * _k1537;
+    let _k1613 = _k1570 * _k1612;
+    let _k1614 = _k1582 * _k898 - _k784 * _k1584 - _k803 * _k1585 + _k1579 * _k680
+        + _k683 * _k1587 + _k1578 * _k912 - _k920 * _k1580 + _k1586 * _k370
+        + _k909 * _k1588;
+    let _k1615 = (-(_k1604 * _k1322) - _k363 * _k1602 - _k1600 * _k1310 - _k1591 * _k1307
+        - _k1610 * _k1503 - _k1601 * _k1306 - _k1491 * _k1608 - _k1312 * _k1590
+        - _k1594 * _k480 - _k1319 * _k1596 - _k367 * _k1597 - _k1598 * _k1308
+        - _k1572 * _k1613 + _k1180 * _k473 - _k1581 * _k492 + _k1614)
+        + (-(_k1599 * _k359));
+    let _k1616 = _k1577 * _k1615;
+    let _k1617 = 2.50000279 - _k1586 * _k891 - _k1582 * _k782 - _k801 * _k1588
+        - _k911 * _k1578 - _k677 * _k1579 - _k686 * _k1587;
+    let _k1618 = 1.0
+        / ((-(_k1588 * _k1597) - _k1608 * _k1607 + _k1617 - _k1615 * _k1616
+            - _k1581 * _k1580 - _k1582 * _k1591 - _k1610 * _k1609 - _k1585 * _k1599
+            - _k1600 * _k1579 - _k1594 * _k1593 - _k1598 * _k1587 - _k1584 * _k1601
+            - _k1180 * _k1592 - _k1604 * _k1603 - _k1613 * _k1612 - _k1596 * _k1595)
+            + (-(_k1578 * _k1590) - _k1586 * _k1602));
+    let _k1619 = base_fx
+        - ((_k1167 + _k1011 + _k1074 + 22.7817808542 * _k31 + _k1015 + _k1015 + _k1015
+            + _k1015 + _k1156 + _k1012 + _k1143 + _k1105 + _k1039 + _k1106 + _k1168
             + 1.16115091 * base_vz * base_wy)
-            + (_k1551 - 1.16115091 * base_vy * base_wz + _k1582 + _k1587 + _k1577
-                + _k1552 + _k1553 + _k1554 + _k1573 + _k1583 + _k1557));
-    let _k1604 = (-(_k1600 * _k914) - _k884 * _k1451 - _k886 * _k1449 - _k900 * _k1525
-        - _k910 * _k1597 - _k912 * _k1598 - _k891 * _k1534 - _k888 * _k1326
-        - _k890 * _k1152 - _k1592 * _k893 - _k1384 * _k896 - _k885 * _k1307
-        - _k1453 * _k892 - _k1602 * _k916 - _k1289 * _k889
-        + (_k1603
-            - (-(_k1085 * _k678) - _k719 * _k1304 - _k1086 * _k343 - _k470 * _k1306
-                - _k501 * _k1220 - _k712 * _k1219)))
-        + (-(_k908 * _k1593) - _k898 * _k1410);
-    let _k1605 = _k1018 * _k1604;
-    let _k1606 = _k1602 * _k883 - _k916 * _k1605;
-    let _k1607 = -(_k1605 * _k914) - _k1606 * _k880 + _k1600 * _k879;
-    let _k1608 = -(_k912 * _k1605) - _k846 * _k1606 + _k1598 * _k845 - _k1607 * _k877;
-    let _k1609 = -(_k910 * _k1605) + _k832 * _k1597 - _k1608 * _k843 - _k873 * _k1607
-        - _k833 * _k1606;
-    let _k1610 = -(_k908 * _k1605) - _k1608 * _k752 - _k1606 * _k881 - _k875 * _k1607
-        + _k1593 * _k751 - _k823 * _k1609;
-    let _k1611 = -_k1306;
-    let _k1612 = -(_k885 * _k1605) - _k418 * _k1606 - _k726 * _k1610 + _k1611
-        - _k557 * _k1608 - _k794 * _k1609 - _k1607 * _k851;
-    let _k1613 = -_k1305;
-    let _k1614 = -(_k1608 * _k613) + _k1613 - _k800 * _k1609 - _k1607 * _k850
-        - _k612 * _k1610 - _k886 * _k1605 - _k478 * _k1606;
-    let _k1615 = -_k1304;
-    let _k1616 = -(_k438 * _k1606) - _k1605 * _k884 - _k795 * _k1609 + _k1615
-        - _k1607 * _k849 - _k663 * _k1610 - _k1608 * _k616;
-    let _k1617 = _k1016
-        - (_k1607 * _k424 + _k470 * _k1605 + _k1612 * _k562 - _k560 * _k1606
-            + _k558 * _k1614 + _k694 * _k1610 + _k780 * _k1609 + _k1608 * _k434
-            + _k1616 * _k559);
-    let _k1618 = -(_k1606 * _k762) + _k635 * _k1525 - _k1608 * _k641 - _k1605 * _k900
-        - _k871 * _k1607 - _k830 * _k1609 - _k728 * _k1610;
-    let _k1619 = -(_k799 * _k1609) - _k898 * _k1605 + _k575 * _k1410 - _k599 * _k1610
-        - _k1606 * _k754 - _k1618 * _k621 - _k1607 * _k861 - _k1608 * _k842;
-    let _k1620 = -(_k1608 * _k608) - _k896 * _k1605 - _k574 * _k1619 - _k771 * _k1609
-        - _k1618 * _k619 - _k1607 * _k859 + _k408 * _k1384 - _k591 * _k1610
-        + _k1606 * _k410;
-    let _k1621 = _k1384
-        - (_k1619 * _k573 - _k1606 * _k407 + _k767 * _k1609 + _k1608 * _k607
-            + 0.0005426192213171667 * _k1620 + _k1618 * _k618 + _k590 * _k1610
-            + _k582 * _k1605 + _k604 * _k1607);
-    let _k1622 = _k576 + _k581 + _k595 + _k597;
-    let _k1623 = _k601 + _k602 + _k609 + _k610;
-    let _k1624 = _k602 + _k609 + _k610;
-    let _k1625 = _k769 + _k770 + _k772;
-    let _k1626 = -(_k574 * _k1621) + (tau_FR_HFE + _k1409)
-        - (_k1622 * _k1610 + _k1620 * _k573 + _k1608 * _k1623 - _k580 * _k1606
-            + _k1619 * _k596 + _k1607 * _k600 + _k1624 * _k1618 + _k552 * _k1605
-            + _k1625 * _k1609);
-    let _k1627 = -_k1085;
-    let _k1628 = -(_k856 * _k1607) - _k1606 * _k364 - _k1609 * _k798 - _k661 * _k1610
-        + _k1627 - _k891 * _k1605 - _k1608 * _k568;
-    let _k1629 = -_k1086;
-    let _k1630 = -(_k570 * _k1610) - _k1608 * _k565 + _k1629 - _k388 * _k1606
-        - _k804 * _k1609 - _k1605 * _k893 - _k1607 * _k854;
-    let _k1631 = -_k1084;
-    let _k1632 = -(_k855 * _k1607) - _k1606 * _k384 + _k1631 - _k805 * _k1609
-        - _k1608 * _k564 - _k723 * _k1610 - _k1605 * _k890;
-    let _k1633 = -(_k1628 * _k356 + _k345 * _k1606 + _k1630 * _k398 + _k783 * _k1609
-        + _k1608 * _k453 + _k451 * _k1607 + _k380 * _k1632 + _k687 * _k1610) + _k1151;
-    let _k1634 = -_k1220;
-    let _k1635 = -(_k530 * _k1606) - _k797 * _k1609 - _k1608 * _k655 - _k653 * _k1610
-        - _k1607 * _k847 + _k1634 - _k888 * _k1605;
-    let _k1636 = -_k1218;
-    let _k1637 = -(_k656 * _k1608) - _k796 * _k1609 - _k1605 * _k889 + _k1636
-        - _k1606 * _k526 - _k668 * _k1610 - _k862 * _k1607;
-    let _k1638 = -_k1219;
-    let _k1639 = -(_k802 * _k1609) - _k1608 * _k658 - _k848 * _k1607 - _k486 * _k1606
-        - _k667 * _k1610 - _k1605 * _k892 + _k1638;
-    let _k1640 = _k1288
-        - (_k504 * _k1607 + _k1635 * _k657 + _k1608 * _k522 + _k669 * _k1637
-            + _k674 * _k1606 + _k665 * _k1639 + _k677 * _k1610 + _k789 * _k1609);
-    let _k1641 = _k1325
-        - (_k654 * _k1635 + _k657 * _k1637 + _k1639 * _k659 + _k1608 * _k541
-            + _k786 * _k1609 + _k501 * _k1605 + _k718 * _k1610 + _k1607 * _k534
-            - _k1606 * _k717);
-    let _k1642 = -(_k1607 * _k489 + _k712 * _k1605 + _k714 * _k1610
-        + 0.0005426192213171667 * _k1639 + _k659 * _k1635 + _k665 * _k1637
-        + _k778 * _k1609 - _k711 * _k1606 + _k1608 * _k498) + _k1452;
-    let _k1643 = _k1533
-        - (_k681 * _k1610 + 0.0005426192213171667 * _k1628 + _k1605 * _k678
-            + _k790 * _k1609 + _k356 * _k1632 - _k679 * _k1606 + _k1630 * _k567
-            + _k1607 * _k447 + _k1608 * _k448);
-    let _k1644 = 0.0001647932655248012 + 4.5093845e-5 + _k629 + _k634 + _k639;
-    let _k1645 = _k766 + _k768 + _k774;
-    let _k1646 = _k645 + _k649 + _k651;
-    let _k1647 = -(_k621 * _k1626)
-        - (_k1607 * _k638
-            + _k1618 * (0.0001647932655248012 + 4.5093845e-5 + _k629 + _k634)
-            + _k1608 * _k1644 + _k1624 * _k1619 + _k1620 * _k618 + _k1645 * _k1609
-            + _k1606 * _k644 + _k1646 * _k1610) + (tau_FR_HAA + _k1524) - _k1621 * _k619;
-    let _k1648 = _k1448
-        - (_k1614 * _k614 + _k1607 * _k472 + _k1612 * _k558 + _k1608 * _k474
-            + _k698 * _k1606 + _k701 * _k1610 + _k1609 * _k793 + _k615 * _k1616);
-    let _k1649 = _k1450
-        - (-(_k1606 * _k720) + _k615 * _k1614 + _k784 * _k1609 + _k722 * _k1610
-            + 0.0005426192213171667 * _k1616 + _k1612 * _k559 + _k1608 * _k446
-            + _k719 * _k1605 + _k440 * _k1607);
-    let _k1650 = -(_k542 * _k1607 + _k1632 * _k398 + _k1608 * _k543 - _k690 * _k1606
-        + _k1630 * _k566 + _k1605 * _k343 + _k691 * _k1610 + _k777 * _k1609
-        + _k1628 * _k567) + _k1591;
-    let _k1651 = -(_k723 * _k1633) - _k1621 * _k591 - _k726 * _k1617 - _k1648 * _k612
-        - _k1640 * _k668 - _k599 * _k1626 - _k728 * _k1647 - _k1641 * _k653
-        - _k667 * _k1642 - _k1649 * _k663
-        + (_k1590
-            - ((_k714 * _k1639 + _k816 * _k1609 + _k677 * _k1637 + _k687 * _k1632
-                + _k1628 * _k681 + _k1619 * _k1622 + _k722 * _k1616 + _k749 * _k1610
-                + _k701 * _k1614 + _k1608 * _k710 + _k1646 * _k1618 + _k590 * _k1620
-                - _k1605 * _k870 + _k1630 * _k691 + _k1612 * _k694 + _k718 * _k1635)
-                + (_k756 * _k1606))) - _k1650 * _k570 - _k661 * _k1643;
-    let _k1652 = -(_k797 * _k1641) - _k830 * _k1647 - _k1651 * _k823 - _k1640 * _k796
-        - _k1617 * _k794 - _k1626 * _k799 - _k1643 * _k798 - _k1621 * _k771
-        - _k1648 * _k800 - _k805 * _k1633 - _k1649 * _k795 - _k1650 * _k804
-        + (-((_k1616 * _k784 + _k789 * _k1637 + _k1619 * _k1625 + _k1628 * _k790
-            + _k829 * _k1609 + _k786 * _k1635 - _k756 * _k1607 + _k1608 * _k834
-            + _k1605 * _k556 + _k1612 * _k780 + _k1618 * _k1645 + _k783 * _k1632
-            + _k816 * _k1610 + _k778 * _k1639 + _k777 * _k1630 + _k1614 * _k793)
-            + (_k1620 * _k767)) + _k1596) - _k802 * _k1642;
-    let _k1653 = -(_k658 * _k1642)
-        + (_k1523
-            - ((_k1612 * _k434 + _k543 * _k1630 + _k1639 * _k498 + _k522 * _k1637
-                + _k1608 * _k841 + _k834 * _k1609 + _k710 * _k1610 + _k1623 * _k1619
-                + _k1618 * _k1644 + _k474 * _k1614 + _k1620 * _k607 - _k1606 * _k556
-                + _k1607 * _k870 + _k1628 * _k448 + _k453 * _k1632 + _k1616 * _k446)
-                + (_k541 * _k1635))) - _k656 * _k1640 - _k842 * _k1626 - _k1643 * _k568
-        - _k613 * _k1648 - _k1621 * _k608 - _k1652 * _k843 - _k1650 * _k565
-        - _k1633 * _k564 - _k1649 * _k616 - _k641 * _k1647 - _k557 * _k1617
-        - _k655 * _k1641 - _k1651 * _k752;
-    let _k1654 = -(_k1652 * _k873) - _k1653 * _k877 - _k1621 * _k859 - _k855 * _k1633
-        - _k1626 * _k861 - _k1650 * _k854 - _k848 * _k1642 - _k1651 * _k875
-        - _k851 * _k1617 - _k856 * _k1643 - _k1648 * _k850 - _k1640 * _k862
-        + (_k1599
-            - (_k1619 * _k600 + _k1612 * _k424 + _k1639 * _k489 - _k756 * _k1609
-                + 2.50000279 * _k1607 + _k1628 * _k447 + _k451 * _k1632 + _k1635 * _k534
-                + _k542 * _k1630 + _k472 * _k1614 + _k1618 * _k638 + _k604 * _k1620
-                + _k440 * _k1616 + _k1608 * _k870 + _k504 * _k1637)) - _k871 * _k1647
-        - _k1649 * _k849 - _k847 * _k1641;
-    let _k1655 = (-(_k1640 * _k526) - _k1633 * _k384 - _k1654 * _k880 - _k1648 * _k478
-        - _k1626 * _k754 - _k1651 * _k881 - _k530 * _k1641 - _k486 * _k1642
-        - _k833 * _k1652 - _k438 * _k1649 - _k1647 * _k762
-        + (-(_k345 * _k1632 - _k717 * _k1635 - _k1628 * _k679 - _k1608 * _k556
-            + _k1618 * _k644 - _k407 * _k1620 + _k674 * _k1637 + 2.50000279 * _k1606
-            - _k1616 * _k720 + _k756 * _k1610 - _k1630 * _k690 - _k580 * _k1619
-            + _k698 * _k1614 - _k711 * _k1639 - _k1612 * _k560) + _k1601)
-        - _k1643 * _k364 + _k1621 * _k410 - _k418 * _k1617 - _k846 * _k1653)
-        + (-(_k388 * _k1650));
-    let _k1656 = (-(_k885 * _k1617) - _k898 * _k1626 - _k890 * _k1633 - _k1640 * _k889
-        - _k888 * _k1641 - _k892 * _k1642 - _k891 * _k1643 - _k1621 * _k896
-        - _k916 * _k1655 - _k1650 * _k893 - _k1654 * _k914 - _k886 * _k1648
-        - _k900 * _k1647 - _k1652 * _k910
-        + (-(_k719 * _k1616 + _k1628 * _k678 + _k470 * _k1612 + _k556 * _k1609
-            + _k1630 * _k343 + _k501 * _k1635 + 2.50000279 * _k1605 - _k870 * _k1610
-            + _k712 * _k1639 + _k552 * _k1619 + _k582 * _k1620) + _k1603)
-        - _k1649 * _k884) + (-(_k912 * _k1653) - _k1651 * _k908);
-    let _k1657 = _k1656 * _k1018;
-    let _k1658 = -(_k916 * _k1657) + _k883 * _k1655;
-    let _k1659 = _k1658 + _k1606;
-    let _k1660 = _k1605 + _k1657;
-    let _k1661 = -(_k914 * _k1657) - _k1658 * _k880 + _k879 * _k1654;
-    let _k1662 = -(_k912 * _k1657) + _k1653 * _k845 - _k1658 * _k846 - _k1661 * _k877;
-    let _k1663 = _k1608 + _k1662;
-    let _k1664 = -(_k833 * _k1658) + _k1652 * _k832 - _k1662 * _k843 - _k910 * _k1657
-        - _k873 * _k1661;
-    let _k1665 = -(_k908 * _k1657) + _k1651 * _k751 - _k1658 * _k881 - _k752 * _k1662
-        - _k875 * _k1661 - _k823 * _k1664;
-    let _k1666 = _k1665 + _k1610;
-    let _k1667 = _k1607 + _k1661;
-    let _k1668 = _k1664 + _k1609;
-    let _k1669 = -(_k893 * _k1660) - _k565 * _k1663 - _k388 * _k1659 + _k1629
-        - _k1666 * _k570 - _k854 * _k1667 - _k1668 * _k804;
-    let _k1670 = -(_k1668 * _k805) - _k890 * _k1660 + _k1631 - _k1663 * _k564
-        - _k855 * _k1667 - _k1659 * _k384 - _k723 * _k1666;
-    let _k1671 = -(_k856 * _k1667) - _k1666 * _k661 - _k1663 * _k568 + _k1627
-        - _k1668 * _k798 - _k364 * _k1659 - _k891 * _k1660;
-    let _k1672 = _k345 * _k1659 + _k398 * _k1669 + _k1670 * _k380 - _k1151
-        + _k1668 * _k783 + _k687 * _k1666 + _k1671 * _k356 + _k453 * _k1663
-        + _k451 * _k1667;
-    let _k1673 = -(_k1666 * _k653) - _k888 * _k1660 - _k530 * _k1659 - _k847 * _k1667
-        - _k655 * _k1663 - _k797 * _k1668 + _k1634;
-    let _k1674 = -(_k871 * _k1661) - _k1658 * _k762 + _k635 * _k1647 - _k830 * _k1664
-        - _k1665 * _k728 - _k900 * _k1657 - _k1662 * _k641;
-    let _k1675 = _k575 * _k1626 - _k842 * _k1662 - _k1661 * _k861 - _k599 * _k1665
-        - _k898 * _k1657 - _k1658 * _k754 - _k621 * _k1674 - _k799 * _k1664;
-    let _k1676 = -(_k1661 * _k859) - _k608 * _k1662 - _k1665 * _k591 - _k574 * _k1675
-        + _k1658 * _k410 - _k896 * _k1657 - _k771 * _k1664 + _k408 * _k1621
-        - _k619 * _k1674 + _k1620;
-    let _k1677 = -(_k1666 * _k667) - _k848 * _k1667 - _k486 * _k1659 - _k1668 * _k802
-        - _k658 * _k1663 + _k1638 - _k892 * _k1660;
-    let _k1678 = _k1613 - _k1668 * _k800 - _k886 * _k1660 - _k478 * _k1659
-        - _k1666 * _k612 - _k613 * _k1663 - _k850 * _k1667;
-    let _k1679 = -(_k889 * _k1660) - _k656 * _k1663 - _k526 * _k1659 - _k1668 * _k796
-        - _k862 * _k1667 - _k1666 * _k668 + _k1636;
-    let _k1680 = -(_k1668 * _k794) - _k418 * _k1659 - _k557 * _k1663 + _k1611
-        - _k885 * _k1660 - _k851 * _k1667 - _k1666 * _k726;
-    let _k1681 = _k1618 + _k1674;
-    let _k1682 = _k1619 + _k1675;
-    let _k1683 = -(_k1666 * _k663) + _k1615 - _k884 * _k1660 - _k795 * _k1668
-        - _k438 * _k1659 - _k1663 * _k616 - _k849 * _k1667;
-    let _k1684 = -(_k1673 * _k717) - _k1676 * _k407 - _k711 * _k1677 - _k556 * _k1663
-        + _k1678 * _k698 + _k1679 * _k674 - _k690 * _k1669 - _k1680 * _k560
-        - _k1671 * _k679 + _k1666 * _k756 + _k1670 * _k345 + 2.50000279 * _k1659
-        + _k644 * _k1681 - _k580 * _k1682 - _k1601 - _k1683 * _k720;
-    let _k1685 = 2.0 * _k55 * _k1684;
-    let _k1686 = _k1679 * _k504 - _k1599 + _k1678 * _k472 - _k756 * _k1668
-        + _k1670 * _k451 + 2.50000279 * _k1667 + _k1663 * _k870 + _k542 * _k1669
-        + _k604 * _k1676 + _k638 * _k1681 + _k1682 * _k600 + _k1673 * _k534
-        + _k1677 * _k489 + _k440 * _k1683 + _k1671 * _k447 + _k1680 * _k424;
-    let _k1687 = 2.0 * _k56 * _k1686;
-    let _k1688 = _k447 * _k1667 + _k1666 * _k681 + _k1670 * _k356 + _k567 * _k1669
-        - _k1533 + _k448 * _k1663 + _k1668 * _k790 - _k679 * _k1659
-        + 0.0005426192213171667 * _k1671 + _k678 * _k1660;
-    let _k1689 = _k1666 * _k714 - _k1452 + _k1679 * _k665
-        + 0.0005426192213171667 * _k1677 - _k711 * _k1659 + _k712 * _k1660
-        + _k778 * _k1668 + _k489 * _k1667 + _k498 * _k1663 + _k1673 * _k659;
-    let _k1690 = _k1686 * _k33;
-    let _k1691 = (-_k1596 + _k1680 * _k780 + _k1670 * _k783 + _k777 * _k1669
-        + _k1668 * _k829 + _k1671 * _k790 + _k1683 * _k784 + _k1676 * _k767
-        + _k834 * _k1663 + _k1673 * _k786 + _k1666 * _k816 + _k1679 * _k789
-        - _k756 * _k1667 + _k1678 * _k793 + _k1625 * _k1682 + _k556 * _k1660)
-        + (_k778 * _k1677 + _k1645 * _k1681);
-    let _k1692 = _k1673 * _k654 + _k534 * _k1667 + _k1666 * _k718 - _k717 * _k1659
-        + _k1668 * _k786 + _k501 * _k1660 + _k541 * _k1663 + _k1677 * _k659 - _k1325
-        + _k1679 * _k657;
-    let _k1693 = (_k1680 * _k434 + _k1668 * _k834 + _k1623 * _k1682 + _k1673 * _k541
-        + _k1671 * _k448 + _k1677 * _k498 - _k556 * _k1659 + _k1666 * _k710
-        + _k1644 * _k1681 + _k1683 * _k446 + _k1676 * _k607 + _k1679 * _k522
-        + _k841 * _k1663 + _k1670 * _k453 + _k870 * _k1667 + _k543 * _k1669)
-        + (_k1678 * _k474 - _k1523);
-    let _k1694 = 2.0 * _k35 * _k1684;
-    let _k1695 = 2.50000279 * _k1660 + _k501 * _k1673 - _k1666 * _k870 + _k552 * _k1682
-        + _k470 * _k1680 + _k343 * _k1669 + _k1683 * _k719 - _k1603 + _k1668 * _k556
-        + _k582 * _k1676 + _k1671 * _k678 + _k1677 * _k712;
-    let _k1696 = 2.0 * _k1695 * _k31;
-    let _k1697 = _k1668 * _k789 + _k674 * _k1659 + _k504 * _k1667 + _k1679 * _k669
-        + _k1663 * _k522 + _k1666 * _k677 - _k1288 + _k1673 * _k657 + _k665 * _k1677;
-    let _k1698 = (_k1673 * _k718 + _k590 * _k1676 + _k691 * _k1669 + _k1663 * _k710
-        + _k1668 * _k816 + _k1679 * _k677 + _k1683 * _k722 + _k1646 * _k1681
-        + _k1666 * _k749 + _k1622 * _k1682 + _k1670 * _k687 + _k756 * _k1659
-        - _k1660 * _k870 + _k1671 * _k681 - _k1590 + _k1680 * _k694)
-        + (_k701 * _k1678 + _k714 * _k1677);
-    let _k1699 = _k1690 + _k1691 * _k113 + _k108 * _k1692 + _k1689 * _k111
-        + _k1693 * _k104 + _k1694 + _k1696 + _k1697 * _k116 + _k117 * _k1698;
-    let _k1700 = _k13 * _k1684;
-    let _k1701 = 2.0 * _k1695 * _k2;
-    let _k1702 = 2.0 * _k8 * _k1686;
-    let _k1703 = _k1689 * _k153 - _k161 * _k1699 + _k1693 * _k157 + _k1700
-        + _k1691 * _k154 + _k156 * _k1697 + _k1701 + _k159 * _k1692 + _k1698 * _k151
-        + _k1702;
-    let _k1704 = _k1695 * _k54;
-    let _k1705 = _k1691 * _k187 + _k1685 + _k1687 + _k190 * _k1697 - _k1703 * _k194
-        + _k189 * _k1693 + _k185 * _k1692 + _k1689 * _k188 + _k1698 * _k186 + _k1704
-        - _k1699 * _k192;
-    let _k1706 = _k1680 * _k558 + _k472 * _k1667 + _k474 * _k1663 - _k1448
-        + _k1668 * _k793 + _k1683 * _k615 + _k1678 * _k614 + _k701 * _k1666
-        + _k698 * _k1659;
-    let _k1707 = -_k1450 + _k440 * _k1667 + 0.0005426192213171667 * _k1683
-        - _k1659 * _k720 + _k1680 * _k559 + _k1666 * _k722 + _k1668 * _k784
-        + _k1678 * _k615 + _k1663 * _k446 + _k719 * _k1660;
-    let _k1708 = _k1683 * _k559 + _k1666 * _k694 - _k560 * _k1659 + _k1678 * _k558
-        + _k470 * _k1660 + _k424 * _k1667 - _k1016 + _k1668 * _k780 + _k1663 * _k434
-        + _k1680 * _k562;
-    let _k1709 = _k1690 - _k172 * _k1699 + _k1693 * _k168 - _k1705 * _k201
-        + _k169 * _k1691 + _k1694 + _k1696 + _k177 * _k1707 + _k1708 * _k180
-        + _k170 * _k1698 + _k204 * _k1706 - _k1703 * _k184;
-    let _k1710 = -(_k1703 * _k219) + _k1693 * _k71 - _k217 * _k1699 - _k1705 * _k220
-        + _k206 * _k1706 + _k1700 + _k175 * _k1707 + _k1708 * _k182 + _k1701
-        - _k218 * _k1709 + _k1698 * _k130 + _k131 * _k1691 + _k1702;
-    let _k1711 = -(_k1710 * _k222) - _k1705 * _k211 + _k53 * _k1693 - _k1703 * _k166
-        + _k120 * _k1691 - _k1709 * _k215 + _k1685 + _k1698 * _k124 + _k1687
-        - _k126 * _k1699 + _k1707 * _k212 + _k1708 * _k209 + _k1706 * _k213 + _k1704;
-    let _k1712 = _k777 * _k1668 + _k1671 * _k567 + _k543 * _k1663 - _k1591
-        + _k1670 * _k398 + _k343 * _k1660 - _k690 * _k1659 + _k542 * _k1667
-        + _k1669 * _k566 + _k1666 * _k691;
-    let _k1713 = _k1690 - _k296 * _k1710 - _k1699 * _k288 + _k1698 * _k285
-        - _k298 * _k1711 + _k1694 + _k1688 * _k301 + _k1696 + _k284 * _k1693
-        + _k1712 * _k304 - _k293 * _k1709 + _k307 * _k1672 - _k291 * _k1705
-        - _k294 * _k1703 + _k286 * _k1691;
-    let _k1714 = -(_k1713 * _k336) + _k334 * _k1688 + _k332 * _k1712 + _k333 * _k1672
-        - _k1705 * _k326 + _k1700 - _k329 * _k1710 + _k1693 * _k319 - _k1703 * _k327
-        - _k1709 * _k325 + _k317 * _k1691 + _k1701 + _k1698 * _k318 - _k331 * _k1711
-        + _k1702 - _k1699 * _k321;
+            + (_k1041 - 1.16115091 * base_vy * base_wz + _k1157 + _k1169 + _k1145
+                + _k1043 + _k1049 + _k1050 + _k1107 + _k1158 + _k1077))
+        - (-(_k890 * _k891) - _k911 * _k674 - _k904 * _k801 - _k677 * _k630
+            - _k782 * _k903 - _k686 * _k765);
+    let _k1620 = _k1618
+        * ((-(_k1568 * _k1613) - _k1578 * _k1213 - _k1580 * _k675 - _k1596 * _k1283
+            - _k1608 * _k1531 - _k1610 * _k1532 - _k1586 * _k1303 - _k1582 * _k1284
+            - _k1585 * _k1301 - _k1198 * _k1588 - _k444 * _k1592 - _k1579 * _k1217
+            - _k1194 * _k1587 - _k1575 * _k1616 - _k1234 * _k1584 + _k1619)
+            + (-(_k1604 * _k1304) - _k1594 * _k470));
+    let _k1621 = _k1575 * _k1577 - _k1616 * _k1620;
+    let _k1622 = -(_k1620 * _k1613) - _k1621 * _k1573 + _k1568 * _k1570;
+    let _k1623 = -(_k1610 * _k1620) - _k1512 * _k1621 + _k1532 * _k1511
+        - _k1622 * _k1565;
+    let _k1624 = -(_k1608 * _k1620) + _k1498 * _k1531 - _k1623 * _k1510 - _k1563 * _k1622
+        - _k1499 * _k1621;
+    let _k1625 = -(_k1604 * _k1620) - _k1623 * _k1430 - _k1621 * _k1370 - _k1566 * _k1622
+        + _k1304 * _k1369 - _k1490 * _k1624;
+    let _k1626 = -(_k371 * _k1621 + _k1484 * _k1624 + _k1331 * _k1625 + _k1623 * _k1413
+        + _k1620 * _k1602 + _k1622 * _k1546) + _k1303;
+    let _k1627 = _k1234
+        - (_k1623 * _k1416 + _k1473 * _k1624 + _k1329 * _k1625 + _k1316 * _k1621
+            + _k1622 * _k1554 + _k1620 * _k1601);
+    let _k1628 = -(_k1547 * _k1622 + _k1323 * _k1625 + _k1620 * _k1599 + _k1305 * _k1621
+        + _k1623 * _k1427 + _k1486 * _k1624) + _k1301;
+    let _k1629 = _k1194
+        - (_k1469 * _k1624 + _k1622 * _k1550 + _k1621 * _k1309 + _k1598 * _k1620
+            + _k1324 * _k1625 + _k1623 * _k1415);
+    let _k1630 = -(_k1621 * _k1320) + _k1259 * _k1283 - _k1623 * _k1408 - _k1620 * _k1596
+        - _k1559 * _k1622 - _k1497 * _k1624 - _k1272 * _k1625;
+    let _k1631 = -(_k1465 * _k1624) - _k1594 * _k1620 + _k483 * _k470 - _k1212 * _k1625
+        - _k1621 * _k484 - _k1630 * _k1245 - _k1622 * _k1539 - _k1623 * _k1509;
+    let _k1632 = -(_k1623 * _k1402) - _k1592 * _k1620 - _k377 * _k1631 - _k1436 * _k1624
+        - _k1630 * _k1241 - _k1622 * _k1537 + _k372 * _k444 - _k1189 * _k1625
+        + _k1621 * _k473;
+    let _k1633 = _k444
+        - (_k1631 * _k376 - _k1621 * _k1179 + _k1432 * _k1624 + _k1623 * _k1401
+            + 0.0005426192213171667 * _k1632 + _k1630 * _k1240 + _k1188 * _k1625
+            + _k1180 * _k1620 + _k1400 * _k1622);
+    let _k1634 = _k1203 + _k1204 + _k1208 + _k1210;
+    let _k1635 = _k1399 + _k1236 + _k1242 + _k1243;
+    let _k1636 = _k1236 + _k1242 + _k1243;
+    let _k1637 = _k1434 + _k1435 + _k1437;
+    let _k1638 = -(_k377 * _k1633) + (tau_FR_HFE + _k469)
+        - (_k1634 * _k1625 + _k1632 * _k376 + _k1623 * _k1635 - _k479 * _k1621
+            + _k1631 * _k1209 + _k1622 * _k1398 + _k1636 * _k1630 + _k1202 * _k1620
+            + _k1637 * _k1624);
+    let _k1639 = _k1284
+        - (_k1591 * _k1620 + _k1487 * _k1624 + _k1623 * _k1412 + _k1317 * _k1621
+            + _k1326 * _k1625 + _k1622 * _k1555);
+    let _k1640 = _k1264 + _k1268 + _k1270;
+    let _k1641 = _k1178
+        - (_k1549 * _k1622 + _k1623 * _k1426 + _k1483 * _k1624 + _k1625 * _k1368
+            + _k1631 * _k1634 + _k1313 * _k1621 + _k1640 * _k1630 + _k1188 * _k1632
+            + _k1589 * _k1620);
+    let _k1642 = -(_k1623 * _k1414 + _k1552 * _k1622 + _k1488 * _k1624 + _k1315 * _k1621
+        + _k1330 * _k1625 + _k1620 * _k1590) + _k1213;
+    let _k1643 = 0.0001647932655248012 + 4.5093845e-5 + _k1253 + _k1258 + _k1345;
+    let _k1644 = _k1431 + _k1433 + _k1439;
+    let _k1645 = -(_k1245 * _k1638)
+        - (_k1622 * _k1344
+            + _k1630 * (0.0001647932655248012 + 4.5093845e-5 + _k1253 + _k1258)
+            + _k1623 * _k1643 + _k1636 * _k1631 + _k1632 * _k1240 + _k1644 * _k1624
+            + _k1621 * _k1263 + _k1640 * _k1625) + (tau_FR_HAA + _k1282)
+        - _k1633 * _k1241;
+    let _k1646 = -(_k1467 * _k1624 + _k1600 * _k1620 + _k1621 * _k1318 + _k1428 * _k1623
+        + _k1543 * _k1622 + _k1327 * _k1625) + _k1217;
+    let _k1647 = -(_k1485 * _k1624 + _k1542 * _k1622 + _k1328 * _k1625 + _k1581 * _k1620
+        + _k1314 * _k1621 + _k1623 * _k1406) + _k675;
+    let _k1648 = -(_k1622 * _k1553 + _k1397 * _k1623 + _k1472 * _k1624 + _k1325 * _k1625
+        + _k1321 * _k1621 + _k1620 * _k1597) + _k1198;
+    let _k1649 = _k1641 - _k1629 * _k1195 - _k1633 * _k1189 - _k1302 * _k1626
+        - _k1642 * _k1214 - _k1212 * _k1638 - _k1272 * _k1645 - _k1235 * _k1627
+        - _k1646 * _k1216 - _k1215 * _k1647 - _k1199 * _k1648 - _k1285 * _k1639
+        - _k1286 * _k1628;
+    let _k1650 = -(_k1380 * _k1195) - _k1378 * _k1215 - _k1286 * _k1377 - _k1216 * _k1372
+        - _k1302 * _k1376 + _k1425 - _k1235 * _k1381 - _k1383 * _k1285 - _k1374 * _k1214
+        - _k1385 * _k1199;
+    let _k1651 = -(_k1463 * _k1383) - _k1376 * _k1464 - _k1385 * _k1470 - _k1461 * _k1374
+        + _k1500 - _k1377 * _k1471 - _k1378 * _k1466 - _k1372 * _k1460 - _k1462 * _k1381
+        - _k1380 * _k1468;
+    let _k1652 = -(_k1508 * _k1623 + _k1558 * _k1622 + _k1635 * _k1631 + _k1650 * _k1625
+        + _k1630 * _k1643 + _k1632 * _k1401 + _k1651 * _k1624 + _k1605 * _k1620
+        + _k1392 * _k1621) + _k1527;
+    let _k1653 = -(_k1216 * _k1445) - _k1443 * _k1195 - _k1451 * _k1285 - _k1302 * _k1455
+        - _k1215 * _k1458 + _k1482 - _k1214 * _k1449 - _k1442 * _k1199 - _k1235 * _k1454
+        - _k1286 * _k1448;
+    let _k1654 = _k1530
+        - (_k1631 * _k1637 + _k1501 * _k1623 + _k1630 * _k1644 + _k1653 * _k1625
+            + _k1622 * _k1561 + _k1459 * _k1621 + _k1606 * _k1620 + _k1632 * _k1432
+            + _k1496 * _k1624);
+    let _k1655 = _k1654 - _k1497 * _k1645 - _k1490 * _k1649 - _k1627 * _k1462
+        - _k1638 * _k1465 - _k1633 * _k1436 - _k1628 * _k1471 - _k1468 * _k1629
+        - _k1646 * _k1460 - _k1626 * _k1464 - _k1470 * _k1648 - _k1461 * _k1642
+        - _k1463 * _k1639 - _k1466 * _k1647;
+    let _k1656 = -(_k1411 * _k1629) - _k1509 * _k1638 - _k1409 * _k1639 - _k1430 * _k1649
+        - _k1633 * _k1402 - _k1404 * _k1647 - _k1393 * _k1646 - _k1395 * _k1648
+        - _k1642 * _k1405 - _k1410 * _k1627 - _k1408 * _k1645 - _k1626 * _k1396 + _k1652
+        - _k1655 * _k1510 - _k1628 * _k1394;
+    let _k1657 = _k683 * _k1548 + _k680 * _k1535 - _k1534 * _k784 + _k909 * _k1544
+        + _k1541 * _k912 + _k1545 * _k370 + _k1536 * _k898 - _k920 * _k1540
+        - _k803 * _k1533;
+    let _k1658 = -(_k803 * _k1471) + _k1463 * _k898 - _k920 * _k1466 + _k909 * _k1470
+        + _k1461 * _k912 + _k370 * _k1464 + _k680 * _k1460 - _k784 * _k1462
+        + _k683 * _k1468;
+    let _k1659 = _k1311 + _k683 * _k1195 + _k1216 * _k680 + _k1302 * _k370
+        - _k920 * _k1215 + _k898 * _k1285 - _k1235 * _k784 + _k1214 * _k912
+        + _k909 * _k1199 - _k1286 * _k803;
+    let _k1660 = _k1409 * _k898 + _k370 * _k1396 + _k1405 * _k912 + _k1393 * _k680
+        - _k920 * _k1404 + _k683 * _k1411 - _k803 * _k1394 + _k909 * _k1395 + _k1391
+        - _k1410 * _k784;
+    let _k1661 = -(_k1621 * _k1576 + _k1657 * _k1622 + _k1630 * _k1263 - _k1179 * _k1632
+        + _k1658 * _k1624 + _k1659 * _k1625 + _k1620 * _k1614 - _k479 * _k1631
+        + _k1623 * _k1660) + _k1574;
+    let _k1662 = -(_k1286 * _k1356) - _k1373 * _k1214 - _k1215 * _k1335 - _k1195 * _k1379
+        - _k1384 * _k1199 - _k1302 * _k1375 - _k1216 * _k1371 - _k1285 * _k1382
+        - _k1361 * _k1235;
+    let _k1663 = -(_k1356 * _k1471) - _k1373 * _k1461 - _k1371 * _k1460 - _k1463 * _k1382
+        + _k1560 - _k1361 * _k1462 - _k1468 * _k1379 - _k1375 * _k1464 - _k1466 * _k1335
+        - _k1384 * _k1470;
+    let _k1664 = -(_k1410 * _k1361) - _k1375 * _k1396 - _k1411 * _k1379 - _k1373 * _k1405
+        - _k1409 * _k1382 - _k1393 * _k1371 - _k1384 * _k1395 + _k1557 - _k1356 * _k1394
+        - _k1404 * _k1335;
+    let _k1665 = -(_k1662 * _k1625 + _k1620 * _k1611 + _k1571 * _k1621 + _k1663 * _k1624
+        + _k1631 * _k1398 + _k1569 * _k1622 + _k1630 * _k1344 + _k1400 * _k1632
+        + _k1623 * _k1664) + _k1567;
+    let _k1666 = -(_k1548 * _k1629) - _k1646 * _k1535 - _k1655 * _k1563 - _k1633 * _k1537
+        - _k1638 * _k1539 + _k1665 - _k1566 * _k1649 - _k1536 * _k1639 - _k1544 * _k1648
+        - _k1534 * _k1627 - _k1540 * _k1647 - _k1545 * _k1626 - _k1533 * _k1628
+        - _k1559 * _k1645 - _k1656 * _k1565 - _k1642 * _k1541;
+    let _k1667 = (-(_k1627 * _k1306) - _k1628 * _k359 - _k1656 * _k1512 - _k1646 * _k1310
+        + _k1661 - _k1638 * _k484 - _k1307 * _k1639 - _k1666 * _k1573 - _k1626 * _k363
+        - _k492 * _k1647 - _k1308 * _k1629 - _k1499 * _k1655 - _k1645 * _k1320
+        - _k367 * _k1648 + _k1633 * _k473 - _k1312 * _k1642) + (-(_k1370 * _k1649));
+    let _k1668 = -(_k1312 * _k911) - _k891 * _k363 - _k782 * _k1307 - _k1308 * _k686
+        - _k677 * _k1310 - _k367 * _k801;
+    let _k1669 = _k1583 - _k911 * _k1214 - _k801 * _k1199 - _k686 * _k1195
+        - _k1302 * _k891 - _k782 * _k1285 - _k677 * _k1216;
+    let _k1670 = -(_k1548 * _k686) - _k801 * _k1544 - _k782 * _k1536 - _k911 * _k1541
+        - _k1545 * _k891 - _k677 * _k1535;
+    let _k1671 = -(_k1463 * _k782) - _k801 * _k1470 - _k891 * _k1464 - _k677 * _k1460
+        - _k1461 * _k911 + _k1390 - _k686 * _k1468;
+    let _k1672 = -(_k891 * _k1396) - _k1411 * _k686 - _k911 * _k1405 - _k801 * _k1395
+        - _k782 * _k1409 - _k1393 * _k677;
+    let _k1673 = -(_k1621 * _k1668 + _k1669 * _k1625 + _k1622 * _k1670 + _k1671 * _k1624
+        + _k1623 * _k1672 + _k1617 * _k1620 + _k1202 * _k1631 + _k1180 * _k1632)
+        + _k1619;
+    let _k1674 = _k1618
+        * ((-(_k1666 * _k1613) - _k1627 * _k1584 - _k1594 * _k1638 - _k1626 * _k1586
+            - _k1604 * _k1649 - _k1633 * _k1592 - _k1656 * _k1610 - _k1616 * _k1667
+            - _k1588 * _k1648 - _k1579 * _k1646 - _k1587 * _k1629 + _k1673
+            - _k1582 * _k1639 - _k1580 * _k1647 - _k1596 * _k1645 - _k1628 * _k1585)
+            + (-(_k1642 * _k1578) - _k1655 * _k1608));
+    let _k1675 = _k1577 * _k1667 - _k1616 * _k1674;
+    let _k1676 = -(_k1613 * _k1674) + _k1570 * _k1666 - _k1675 * _k1573;
+    let _k1677 = -(_k1565 * _k1676) - _k1610 * _k1674 + _k1656 * _k1511
+        - _k1512 * _k1675;
+    let _k1678 = -(_k1677 * _k1510) + _k1655 * _k1498 - _k1563 * _k1676 - _k1499 * _k1675
+        - _k1608 * _k1674;
+    let _k1679 = -(_k1566 * _k1676) - _k1677 * _k1430 - _k1490 * _k1678 - _k1604 * _k1674
+        - _k1675 * _k1370 + _k1649 * _k1369;
+    let _k1680 = _k1626
+        - (_k371 * _k1675 + _k1674 * _k1602 + _k1546 * _k1676 + _k1679 * _k1331
+            + _k1677 * _k1413 + _k1484 * _k1678);
+    let _k1681 = -(_k1679 * _k1325 + _k1472 * _k1678 + _k1553 * _k1676 + _k1674 * _k1597
+        + _k1321 * _k1675 + _k1397 * _k1677) + _k1648;
+    let _k1682 = _k1259 * _k1645 - _k1674 * _k1596 - _k1679 * _k1272 - _k1559 * _k1676
+        - _k1677 * _k1408 - _k1497 * _k1678 - _k1675 * _k1320;
+    let _k1683 = -(_k1245 * _k1682) + _k483 * _k1638 - _k1212 * _k1679 - _k1594 * _k1674
+        - _k1509 * _k1677 - _k1539 * _k1676 - _k1465 * _k1678 - _k1675 * _k484;
+    let _k1684 = -(_k1241 * _k1682) - _k1677 * _k1402 - _k1537 * _k1676 - _k377 * _k1683
+        - _k1592 * _k1674 + _k372 * _k1633 + _k1675 * _k473 - _k1679 * _k1189
+        - _k1436 * _k1678;
+    let _k1685 = -(_k1684 * _k1401 + _k1651 * _k1678 + _k1605 * _k1674 + _k1635 * _k1683
+        + _k1679 * _k1650 + _k1682 * _k1643 + _k1392 * _k1675 + _k1558 * _k1676
+        + _k1508 * _k1677) + _k1652;
+    let _k1686 = _k1654
+        - (_k1496 * _k1678 + _k1606 * _k1674 + _k1653 * _k1679 + _k1561 * _k1676
+            + _k1644 * _k1682 + _k1684 * _k1432 + _k1501 * _k1677 + _k1683 * _k1637
+            + _k1459 * _k1675);
+    let _k1687 = _k1628
+        - (_k1486 * _k1678 + _k1674 * _k1599 + _k1305 * _k1675 + _k1547 * _k1676
+            + _k1323 * _k1679 + _k1677 * _k1427);
+    let _k1688 = -(_k1674 * _k1611 + _k1682 * _k1344 + _k1400 * _k1684 + _k1679 * _k1662
+        + _k1571 * _k1675 + _k1663 * _k1678 + _k1683 * _k1398 + _k1677 * _k1664
+        + _k1569 * _k1676) + _k1665;
+    let _k1689 = 2.0 * _k1688 * _k56;
+    let _k1690 = _k1641
+        - (_k1589 * _k1674 + _k1679 * _k1368 + _k1483 * _k1678 + _k1683 * _k1634
+            + _k1677 * _k1426 + _k1313 * _k1675 + _k1640 * _k1682 + _k1549 * _k1676
+            + _k1188 * _k1684);
+    let _k1691 = -(_k1676 * _k1670 + _k1671 * _k1678 + _k1202 * _k1683 + _k1617 * _k1674
+        + _k1180 * _k1684 + _k1679 * _k1669 + _k1675 * _k1668 + _k1672 * _k1677)
+        + _k1673;
+    let _k1692 = _k54 * _k1691;
+    let _k1693 = _k1661
+        - (_k1677 * _k1660 + _k1674 * _k1614 - _k1684 * _k1179 - _k479 * _k1683
+            + _k1675 * _k1576 + _k1263 * _k1682 + _k1679 * _k1659 + _k1657 * _k1676
+            + _k1658 * _k1678);
+    let _k1694 = 2.0 * _k55 * _k1693;
+    let _k1695 = _k1688 * _k33;
+    let _k1696 = 2.0 * _k1691 * _k31;
+    let _k1697 = -(_k1677 * _k1412 + _k1326 * _k1679 + _k1591 * _k1674 + _k1317 * _k1675
+        + _k1555 * _k1676 + _k1487 * _k1678) + _k1639;
+    let _k1698 = -(_k1679 * _k1329 + _k1316 * _k1675 + _k1674 * _k1601 + _k1473 * _k1678
+        + _k1677 * _k1416 + _k1554 * _k1676) + _k1627;
+    let _k1699 = 2.0 * _k35 * _k1693;
+    let _k1700 = -(_k1675 * _k1309 + _k1550 * _k1676 + _k1677 * _k1415 + _k1469 * _k1678
+        + _k1679 * _k1324 + _k1598 * _k1674) + _k1629;
+    let _k1701 = _k1695 + _k117 * _k1690 + _k1696 + _k1685 * _k104 + _k108 * _k1697
+        + _k1698 * _k116 + _k1699 + _k111 * _k1700 + _k1686 * _k113;
+    let _k1702 = 2.0 * _k8 * _k1688;
+    let _k1703 = 2.0 * _k1691 * _k2;
+    let _k1704 = _k13 * _k1693;
+    let _k1705 = _k161 * _k1701
+        - (_k1686 * _k154 + _k1698 * _k156 + _k1702 + _k1697 * _k159 + _k1685 * _k157
+            + _k151 * _k1690 + _k153 * _k1700 + _k1703 + _k1704);
+    let _k1706 = -(_k185 * _k1697 + _k188 * _k1700 + _k1689 + _k1686 * _k187
+        + _k190 * _k1698 + _k1685 * _k189 + _k1692 + _k1694 + _k1690 * _k186)
+        - _k1705 * _k194 + _k192 * _k1701;
+    let _k1707 = -(_k1679 * _k1328 + _k1581 * _k1674 + _k1314 * _k1675 + _k1542 * _k1676
+        + _k1485 * _k1678 + _k1677 * _k1406) + _k1647;
+    let _k1708 = _k1646
+        - (_k1428 * _k1677 + _k1675 * _k1318 + _k1543 * _k1676 + _k1467 * _k1678
+            + _k1679 * _k1327 + _k1600 * _k1674);
+    let _k1709 = _k1642
+        - (_k1488 * _k1678 + _k1552 * _k1676 + _k1679 * _k1330 + _k1674 * _k1590
+            + _k1677 * _k1414 + _k1315 * _k1675);
+    let _k1710 = -(_k1705 * _k184) + _k172 * _k1701 - _k1706 * _k201
+        - (_k204 * _k1707 + _k1695 + _k1686 * _k169 + _k1685 * _k168 + _k1696
+            + _k180 * _k1708 + _k170 * _k1690 + _k1699 + _k177 * _k1709);
+    let _k1711 = _k217 * _k1701 - _k1710 * _k218 - _k1705 * _k219
+        - (_k175 * _k1709 + _k206 * _k1707 + _k1702 + _k1690 * _k130 + _k1686 * _k131
+            + _k1685 * _k71 + _k1708 * _k182 + _k1703 + _k1704) - _k1706 * _k220;
+    let _k1712 = -(_k1710 * _k215) - _k1706 * _k211 - _k1711 * _k222 + _k126 * _k1701
+        - _k166 * _k1705
+        - (_k1707 * _k213 + _k124 * _k1690 + _k1689 + _k1708 * _k209 + _k1685 * _k53
+            + _k1686 * _k120 + _k1692 + _k1694 + _k212 * _k1709);
+    let _k1713 = -(_k298 * _k1712)
+        - (_k1695 + _k286 * _k1686 + _k1696 + _k1685 * _k284 + _k1681 * _k304
+            + _k1687 * _k307 + _k285 * _k1690 + _k1699 + _k1680 * _k301) - _k294 * _k1705
+        + _k288 * _k1701 - _k296 * _k1711 - _k1710 * _k293 - _k291 * _k1706;
+    let _k1714 = -(_k1705 * _k327) - _k331 * _k1712 + _k321 * _k1701 - _k1706 * _k326
+        - _k1710 * _k325
+        - (_k1685 * _k319 + _k1686 * _k317 + _k1702 + _k334 * _k1680 + _k1687 * _k333
+            + _k1681 * _k332 + _k318 * _k1690 + _k1703 + _k1704) - _k329 * _k1711
+        - _k1713 * _k336;
     let _k1715 = 1.0
         / ((-(_k271 * _k270) - _k262 * _k261 + _k260 * _k260 + _k196 + _k197
             - _k316 * _k315 - _k268 * _k263 + _k310 * _k310 - _k267 * _k266
             + _k259 * _k259 - _k264 * _k265 - _k339 * _k338 - _k269 * _k340
             + _k314 * _k314 + _k198 + _k312 * _k312) + (_k258 * _k258))
-        * ((_k314 * _k1672 + _k1685 + _k1687 + _k312 * _k1688 - _k1710 * _k340
-            + _k260 * _k1693 - _k1713 * _k316 - _k267 * _k1709 - _k1705 * _k265
-            + _k1698 * _k259 + _k258 * _k1691 - _k271 * _k1711 - _k1699 * _k262 + _k1704
-            + _k1712 * _k310 - _k1703 * _k268) + (-(_k339 * _k1714)));
+        * (-(_k312 * _k1680 + _k1681 * _k310 + _k260 * _k1685 + _k258 * _k1686
+            + _k1687 * _k314 + _k1689 + _k1690 * _k259 + _k1692 + _k1694)
+            - _k271 * _k1712 - _k268 * _k1705 - _k316 * _k1713 - _k339 * _k1714
+            - _k267 * _k1710 - _k1711 * _k340 - _k1706 * _k265 + _k1701 * _k262);
     let _k1716 = -(_k339 * _k1715) + _k337 * _k1714;
-    let _k1717 = -(_k1715 * _k316) + _k308 * _k1713 - _k1716 * _k336;
-    let _k1718 = -(_k271 * _k1715) - _k331 * _k1716 - _k298 * _k1717 + _k223 * _k1711;
-    let _k1719 = _k1710 * _k221 - _k1715 * _k340 - _k1717 * _k296 - _k329 * _k1716
+    let _k1717 = _k308 * _k1713 - _k1716 * _k336 - _k1715 * _k316;
+    let _k1718 = -(_k331 * _k1716) - _k271 * _k1715 + _k223 * _k1712 - _k298 * _k1717;
+    let _k1719 = -(_k1715 * _k340) - _k296 * _k1717 - _k329 * _k1716 + _k1711 * _k221
         - _k1718 * _k222;
-    let _k1720 = -(_k1717 * _k293) - _k267 * _k1715 - _k1718 * _k215 - _k1716 * _k325
-        + _k208 * _k1709 - _k218 * _k1719;
-    let _k1721 = -(_k211 * _k1718) - _k1720 * _k201 - _k1715 * _k265 - _k1716 * _k326
-        - _k220 * _k1719 + _k1705 * _k199 - _k291 * _k1717;
-    let _k1722 = -(_k219 * _k1719) + _k1703 * _k163 - _k294 * _k1717 - _k1716 * _k327
-        - _k194 * _k1721 - _k268 * _k1715 - _k1720 * _k184 - _k166 * _k1718;
+    let _k1720 = -(_k293 * _k1717) - _k1716 * _k325 - _k267 * _k1715 + _k1710 * _k208
+        - _k1719 * _k218 - _k1718 * _k215;
+    let _k1721 = _k1706 * _k199 - _k1716 * _k326 - _k1719 * _k220 - _k291 * _k1717
+        - _k201 * _k1720 - _k211 * _k1718 - _k1715 * _k265;
+    let _k1722 = -(_k194 * _k1721) - _k184 * _k1720 - _k1716 * _k327 - _k166 * _k1718
+        - _k1719 * _k219 - _k268 * _k1715 - _k294 * _k1717 + _k1705 * _k163;
     _out[0] = _k1715;
     _out[1] = _k1716;
     _out[2] = _k1717;
@@ -7549,9 +7524,9 @@ pub fn contact_forces(
     _out[5] = _k1720;
     _out[6] = _k1721;
     _out[7] = _k1722;
-    _out[8] = _k1699 * _k119 - _k1715 * _k262 - _k1717 * _k288 - _k217 * _k1719
-        - _k192 * _k1721 - _k1716 * _k321 - _k172 * _k1720 - _k161 * _k1722
-        - _k126 * _k1718;
+    _out[8] = -(_k172 * _k1720) - _k192 * _k1721 - _k1715 * _k262 - _k1716 * _k321
+        - _k119 * _k1701 - _k126 * _k1718 - _k1717 * _k288 - _k161 * _k1722
+        - _k217 * _k1719;
     commit(_out, out, "contact_forces")
 }
 
@@ -7560,11 +7535,11 @@ pub fn contact_forces(
 /// contacts with the ground in [`CONTACTS`]: the contact holds without slipping while it stays below the
 /// friction coefficient and `f_n > 0`.
 ///
-/// First levels (965 named quantities left out; `ClosedForms` prints them all):
+/// First levels (985 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `mu_FL_FOOT = sqrt([1728 ops]^2*[9452 ops]^2 + [9496 ops]^2)/(-([8 ops] + [141 ops] + [142 ops] + [10 ops] + [148 ops] + [10 more terms, 5261 ops])*([9255 ops] - [9494 ops])*1/[1253 ops] - (-[1284 ops] + [148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 more terms, 3760 ops])*1/[1727 ops]*([7879 ops] - [8397 ops] + [8039 ops] - [8939 ops] - [8646 ops] + [12 more terms, 100106 ops])*1/[1253 ops] + ([7879 ops] - [8385 ops] + [8039 ops] + [7991 ops] - [8309 ops] + [10 more terms, 82782 ops])*1/[1253 ops])`
-/// - `mu_HL_FOOT = sqrt([9515 ops]^2 + [9529 ops]^2)/(-(-[635 ops] + [148 ops] + [10 ops] + [141 ops] + [10 ops] + [7 more terms, 1492 ops])*1/[655 ops]*(-[9494 ops] + [8845 ops] - [9498 ops] - [9506 ops]) - ([9255 ops] - [9494 ops])*1/[655 ops]*(-[554 ops] + [180 ops] + [8 ops] - [404 ops] + [10 ops] + [4 more terms, 1051 ops]) + (-[8309 ops] + [7879 ops] + [7991 ops] + [7875 ops] + [8039 ops] + [7 more terms, 56929 ops])*1/[655 ops] - 1/[1727 ops]*([7879 ops] - [8397 ops] + [8039 ops] - [8939 ops] - [8646 ops] + [12 more terms, 100106 ops])*([10 ops] - [675 ops] + [10 ops] + [181 ops] + [180 ops] + [4 more terms, 1163 ops])*1/[655 ops] - (-[9494 ops] + [8704 ops] - [9517 ops] - [9506 ops] - [9498 ops])*1/[655 ops]*(-[365 ops] + [8 ops] + [142 ops] + [10 ops] - [635 ops] + [7 more terms, 1263 ops]) - (-[9498 ops] - [9494 ops] + [9059 ops])*1/[655 ops]*([5 ops] - [397 ops] + [5 ops] + [174 ops] + [176 ops] + [4 more terms, 1411 ops]))`
-/// - `mu_HR_FOOT = sqrt([9589 ops]^2 + [9566 ops]^2)/(-1/[208 ops]*([9255 ops] - [9494 ops])*([8 ops] + [182 ops] + [182 ops] + [10 ops] + [181 ops] + [10 ops]) - 1/[208 ops]*(-[9517 ops] - [9568 ops] - [9548 ops] - [9498 ops] - [9494 ops] + [3 more terms, 27405 ops])*([154 ops] + [8 ops] + [142 ops] + [10 ops] + [147 ops] + [4 more terms, 445 ops]) - 1/[208 ops]*(-[9494 ops] + [8704 ops] - [9517 ops] - [9506 ops] - [9498 ops])*([8 ops] + [10 ops] + [10 ops] + [181 ops] + [181 ops] + [180 ops]) - 1/[1727 ops]*1/[208 ops]*([7879 ops] - [8397 ops] + [8039 ops] - [8939 ops] - [8646 ops] + [12 more terms, 100106 ops])*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops]) - (-[9498 ops] - [9494 ops] + [9059 ops])*([5 ops] + [5 ops] + [178 ops] + [176 ops] + [176 ops] + [6 ops])*1/[208 ops] + [4 more terms, 36937 ops])`
+/// - `mu_FL_FOOT = sqrt([9214 ops]^2*[1728 ops]^2 + [9258 ops]^2)/(-(-[1284 ops] + [148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 more terms, 3760 ops])*(-[8425 ops] - [8554 ops] - [9178 ops] - [8193 ops] - [8075 ops] + [4 more terms, 34069 ops])*1/[1727 ops]*1/[1253 ops] + (-[8554 ops] - [8181 ops] - [8075 ops] - [8289 ops] + [8105 ops] + [2 more terms, 17145 ops])*1/[1253 ops] - ([8 ops] + [141 ops] + [142 ops] + [10 ops] + [148 ops] + [10 more terms, 5261 ops])*([9017 ops] - [9256 ops])*1/[1253 ops])`
+/// - `mu_HL_FOOT = sqrt([9291 ops]^2 + [9277 ops]^2)/(-(-[8425 ops] - [8554 ops] - [9178 ops] - [8193 ops] - [8075 ops] + [4 more terms, 34069 ops])*1/[1727 ops]*([10 ops] - [675 ops] + [10 ops] + [181 ops] + [180 ops] + [4 more terms, 1163 ops])*1/[655 ops] - (-[9279 ops] - [9260 ops] + [8483 ops] - [9256 ops] - [9268 ops])*1/[655 ops]*(-[365 ops] + [8 ops] + [142 ops] + [10 ops] - [635 ops] + [7 more terms, 1263 ops]) - ([9017 ops] - [9256 ops])*1/[655 ops]*(-[554 ops] + [180 ops] + [8 ops] - [404 ops] + [10 ops] + [4 more terms, 1051 ops]) + 1/[655 ops]*(-[8289 ops] + [8105 ops] - [8075 ops] - [8181 ops]) - (-[635 ops] + [148 ops] + [10 ops] + [141 ops] + [10 ops] + [7 more terms, 1492 ops])*1/[655 ops]*([8624 ops] - [9260 ops] - [9256 ops] - [9268 ops]) - (-[9256 ops] + [8821 ops] - [9260 ops])*1/[655 ops]*([5 ops] - [397 ops] + [5 ops] + [174 ops] + [176 ops] + [4 more terms, 1411 ops]))`
+/// - `mu_HR_FOOT = sqrt([9328 ops]^2 + [9351 ops]^2)/(-1/[208 ops]*(-[9279 ops] - [9260 ops] + [8483 ops] - [9256 ops] - [9268 ops])*([8 ops] + [10 ops] + [10 ops] + [181 ops] + [181 ops] + [180 ops]) - (-[8425 ops] - [8554 ops] - [9178 ops] - [8193 ops] - [8075 ops] + [4 more terms, 34069 ops])*1/[1727 ops]*1/[208 ops]*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops]) - 1/[208 ops]*(-[9279 ops] - [9330 ops] - [9268 ops] - [9293 ops] - [9260 ops] + [3 more terms, 26730 ops])*([154 ops] + [8 ops] + [142 ops] + [10 ops] + [147 ops] + [4 more terms, 445 ops]) - 1/[208 ops]*([8624 ops] - [9260 ops] - [9256 ops] - [9268 ops])*([180 ops] + [10 ops] + [10 ops] + [8 ops] + [181 ops] + [181 ops]) - 1/[208 ops]*([7844 ops] + [7924 ops] + [7844 ops] + [7923 ops] + [7921 ops] + [4 more terms, 31610 ops]) + [4 more terms, 37172 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -7910,2147 +7885,2135 @@ pub fn friction_cone_ratios(
         / (-(_k216 * _k222) + _k124 * _k124 + _k53 * _k53 + _k212 * _k212 + _k209 * _k209
             - _k166 * _k165 + _k196 + _k197 - _k214 * _k215 - _k210 * _k211
             + _k213 * _k213 + _k120 * _k120 + _k198 - _k126 * _k125);
-    let (_k224, _k225) = ::libm::sincos(FL_KFE);
-    let (_k226, _k227) = ::libm::sincos(FL_HFE);
-    let (_k228, _k229) = ::libm::sincos(FL_HAA);
-    let _k230 = _k35 * _k228;
-    let _k231 = _k229 * _k33;
-    let _k232 = -(2.0 * _k230) + _k231;
-    let _k233 = 2.0 * _k227 * _k31 - _k226 * _k232;
-    let _k234 = 2.0 * _k226 * _k31 + _k232 * _k227;
-    let _k235 = _k224 * _k233 + _k234 * _k225;
-    let _k236 = -(0.16 * _k235);
-    let _k237 = _k35 * _k229;
-    let _k238 = _k228 * _k33;
-    let _k239 = 2.0 * _k237 + _k238;
-    let _k240 = 0.008 * _k239;
-    let _k241 = 0.014 * _k239;
-    let _k242 = 0.03745 * _k239;
-    let _k243 = -(0.16 * _k234);
-    let _k244 = 0.3892 * _k31;
-    let _k245 = base_z + _k236 + _k40 + _k240 + _k41 + _k241 + _k242 + _k243 + _k244;
-    let _k246 = 0.3892 * _k2;
-    let _k247 = -(_k13 * _k228) + 2.0 * _k8 * _k229;
-    let _k248 = 2.0 * _k226 * _k2 + _k247 * _k227;
-    let _k249 = -(0.16 * _k248);
-    let _k250 = _k13 * _k229 + 2.0 * _k8 * _k228;
-    let _k251 = 0.03745 * _k250;
-    let _k252 = -(_k226 * _k247) + 2.0 * _k227 * _k2;
-    let _k253 = _k248 * _k225 + _k252 * _k224;
-    let _k254 = -(0.16 * _k253);
-    let _k255 = 0.008 * _k250;
-    let _k256 = 0.014 * _k250;
-    let _k257 = base_y + _k246 + _k21 + _k249 + _k251 + _k26 + _k254 + _k255 + _k256;
-    let _k258 = _k13 * _k245 - 2.0 * _k35 * _k257;
-    let _k259 = 2.0 * _k8 * _k245 - _k257 * _k33;
-    let _k260 = 2.0 * _k2 * _k245 - 2.0 * _k257 * _k31;
-    let _k261 = _k121 + _k122 + _k258 * _k113 + _k117 * _k259 + _k123 + _k260 * _k104;
+    let _k224 = 0.1946 * _k54;
+    let (_k225, _k226) = ::libm::sincos(FL_KFE);
+    let (_k227, _k228) = ::libm::sincos(FL_HFE);
+    let (_k229, _k230) = ::libm::sincos(FL_HAA);
+    let _k231 = -(2.0 * _k55 * _k229) + 2.0 * _k56 * _k230;
+    let _k232 = _k227 * _k54 + _k228 * _k231;
+    let _k233 = _k228 * _k54 - _k227 * _k231;
+    let _k234 = _k226 * _k232 + _k225 * _k233;
+    let _k235 = -(0.16 * _k234);
+    let _k236 = -(0.16 * _k232);
+    let _k237 = 2.0 * _k55 * _k230 + 2.0 * _k56 * _k229;
+    let _k238 = 0.014 * _k237;
+    let _k239 = 0.03745 * _k237;
+    let _k240 = 0.008 * _k237;
+    let _k241 = base_x + _k224 + _k60 + _k235 + _k236 + _k238 + _k66 + _k239 + _k240;
+    let _k242 = _k35 * _k229;
+    let _k243 = _k230 * _k33;
+    let _k244 = -(2.0 * _k242) + _k243;
+    let _k245 = 2.0 * _k228 * _k31 - _k227 * _k244;
+    let _k246 = 2.0 * _k227 * _k31 + _k244 * _k228;
+    let _k247 = _k225 * _k245 + _k246 * _k226;
+    let _k248 = -(0.16 * _k247);
+    let _k249 = _k35 * _k230;
+    let _k250 = _k229 * _k33;
+    let _k251 = 2.0 * _k249 + _k250;
+    let _k252 = 0.008 * _k251;
+    let _k253 = 0.014 * _k251;
+    let _k254 = 0.03745 * _k251;
+    let _k255 = -(0.16 * _k246);
+    let _k256 = 0.3892 * _k31;
+    let _k257 = base_z + _k248 + _k40 + _k252 + _k41 + _k253 + _k254 + _k255 + _k256;
+    let _k258 = 2.0 * _k35 * _k241 - 2.0 * _k55 * _k257;
+    let _k259 = -(2.0 * _k56 * _k257) + _k241 * _k33;
+    let _k260 = 2.0 * _k241 * _k31 - _k54 * _k257;
+    let _k261 = _k127 + _k258 * _k113 + _k117 * _k259 + _k128 + _k260 * _k104 + _k129;
     let _k262 = _k119 * _k261;
-    let _k263 = _k72 + _k73 + _k258 * _k154 + _k164 - _k262 * _k160 + _k151 * _k259
-        + _k260 * _k157;
-    let _k264 = -(_k262 * _k191) + _k196 + _k258 * _k187 + _k197 - _k263 * _k194
-        + _k186 * _k259 + _k198 + _k260 * _k189;
-    let _k265 = _k199 * _k264;
-    let _k266 = -(_k200 * _k265) + _k121 + _k122 + _k260 * _k168 + _k258 * _k169 + _k123
-        - _k171 * _k262 - _k263 * _k184 + _k170 * _k259;
-    let _k267 = _k208 * _k266;
+    let _k263 = _k133 + _k134 + _k258 * _k154 + _k162 - _k262 * _k160 + _k260 * _k157
+        + _k259 * _k151;
+    let _k264 = _k72 + _k73 - _k263 * _k194 + _k258 * _k187 + _k164 - _k262 * _k191
+        + _k189 * _k260 + _k259 * _k186;
+    let _k265 = _k260 * _k168 + _k127 + _k128 - _k201 * _k264 + _k170 * _k259
+        - _k262 * _k171 + _k129 + _k169 * _k258 - _k263 * _k184;
+    let _k266 = _k265 * _k208;
+    let _k267 = _k199 * _k264;
     let _k268 = _k263 * _k163;
-    let _k269 = -(_k195 * _k265) + _k72 + _k73 - _k267 * _k207 + _k164 + _k258 * _k131
-        - _k268 * _k167 - _k132 * _k262 + _k260 * _k71 + _k130 * _k259;
-    let _k270 = -(_k269 * _k222) - _k262 * _k125 + _k196 + _k197 + _k258 * _k120
-        + _k124 * _k259 + _k198 - _k268 * _k165 - _k210 * _k265 + _k260 * _k53
-        - _k266 * _k215;
-    let _k271 = _k223 * _k270;
-    let _k272 = 0.1946 * _k54;
-    let _k273 = -(2.0 * _k55 * _k228) + 2.0 * _k56 * _k229;
-    let _k274 = _k226 * _k54 + _k227 * _k273;
-    let _k275 = _k227 * _k54 - _k226 * _k273;
-    let _k276 = _k225 * _k274 + _k224 * _k275;
-    let _k277 = -(0.16 * _k276);
-    let _k278 = -(0.16 * _k274);
-    let _k279 = 2.0 * _k55 * _k229 + 2.0 * _k56 * _k228;
-    let _k280 = 0.014 * _k279;
-    let _k281 = 0.03745 * _k279;
-    let _k282 = 0.008 * _k279;
-    let _k283 = base_x + _k272 + _k60 + _k277 + _k278 + _k280 + _k66 + _k281 + _k282;
-    let _k284 = -(2.0 * _k283 * _k2) + _k257 * _k54;
-    let _k285 = 2.0 * _k257 * _k56 - 2.0 * _k283 * _k8;
-    let _k286 = 2.0 * _k257 * _k55 - _k283 * _k13;
-    let _k287 = _k105 + _k112 + _k117 * _k285 + _k284 * _k104 + _k286 * _k113 + _k118;
-    let _k288 = _k287 * _k119;
-    let _k289 = _k151 * _k285 + _k127 + _k128 - _k288 * _k160 + _k129 + _k286 * _k154
-        + _k284 * _k157;
-    let _k290 = -(_k288 * _k191) + _k121 - _k289 * _k194 + _k122 + _k123 + _k285 * _k186
-        + _k286 * _k187 + _k284 * _k189;
-    let _k291 = _k199 * _k290;
-    let _k292 = -(_k288 * _k171) + _k105 + _k112 - _k289 * _k184 + _k286 * _k169
-        + _k170 * _k285 + _k284 * _k168 - _k291 * _k200 + _k118;
-    let _k293 = _k208 * _k292;
-    let _k294 = _k289 * _k163;
-    let _k295 = _k284 * _k71 + _k285 * _k130 + _k127 - _k293 * _k207 + _k128
-        + _k286 * _k131 - _k294 * _k167 + _k129 - _k288 * _k132 - _k291 * _k195;
-    let _k296 = _k295 * _k221;
-    let _k297 = -(_k211 * _k290) - _k292 * _k215 + _k121 - _k288 * _k125 + _k284 * _k53
-        - _k289 * _k166 + _k122 + _k123 + _k286 * _k120 - _k296 * _k216 + _k124 * _k285;
-    let _k298 = _k223 * _k297;
-    let _k299 = base_x + _k272 + _k60 + _k277
-        - (base_x + _k272 + _k60 + _k278 + _k280 + _k281) + _k278 + _k280 + _k281
-        + _k282;
-    let _k300 = base_y + _k246 - (base_y + _k246 + _k21 + _k249 + _k251 + _k256) + _k21
-        + _k249 + _k251 + _k254 + _k255 + _k256;
-    let _k301 = -(_k250 * _k299) + _k279 * _k300;
-    let _k302 = base_y + _k246 - (base_y + _k246 + _k21 + _k256) + _k21 + _k249 + _k251
-        + _k254 + _k255 + _k256;
-    let _k303 = base_x + _k272 + _k60 + _k277 + _k278 + _k280 + _k281
-        - (base_x + _k272 + _k60 + _k280) + _k282;
-    let _k304 = _k279 * _k302 - _k303 * _k250;
-    let _k305 = base_x + _k272 + _k60 + _k277 + _k278 + _k280 - (base_x + _k272 + _k60)
-        + _k281 + _k282;
-    let _k306 = base_y + _k246 - (base_y + _k246 + _k21) + _k21 + _k249 + _k251 + _k254
+    let _k269 = -(_k207 * _k266) + _k133 + _k258 * _k131 + _k134 - _k262 * _k132
+        + _k260 * _k71 + _k162 - _k195 * _k267 + _k259 * _k130 - _k167 * _k268;
+    let _k270 = _k269 * _k221;
+    let _k271 = -(_k211 * _k264) - _k266 * _k214 + _k72 + _k73 + _k53 * _k260 + _k164
+        + _k120 * _k258 - _k262 * _k125 + _k124 * _k259 - _k270 * _k216 - _k166 * _k263;
+    let _k272 = _k223 * _k271;
+    let _k273 = base_z + _k248 + _k40 + _k252 + _k253 + _k254
+        - (base_z + _k40 + _k253 + _k256) + _k255 + _k256;
+    let _k274 = base_x + _k224 + _k60 + _k235 + _k236 + _k238 + _k239
+        - (base_x + _k224 + _k60 + _k238) + _k240;
+    let _k275 = -(_k237 * _k273) + _k274 * _k251;
+    let _k276 = base_z + _k248 - (base_z + _k40 + _k256) + _k40 + _k252 + _k253 + _k254
         + _k255 + _k256;
-    let _k307 = -(2.0 * _k305 * _k2) + _k306 * _k54;
-    let _k308 = 1.0
-        / (_k105 - _k295 * _k296 - _k293 * _k292 - _k298 * _k297 + _k112 + _k284 * _k284
-            - _k287 * _k288 + _k301 * _k301 + _k304 * _k304 - _k291 * _k290
-            + _k285 * _k285 + _k286 * _k286 + _k307 * _k307 - _k294 * _k289 + _k118);
-    let _k309 = base_z + _k236 + _k40 + _k240 + _k241 + _k242
-        - (base_z + _k40 + _k241 + _k244) + _k243 + _k244;
-    let _k310 = -(_k302 * _k239) + _k250 * _k309;
-    let _k311 = base_z + _k236 - (base_z + _k40 + _k241 + _k242 + _k243 + _k244) + _k40
-        + _k240 + _k241 + _k242 + _k243 + _k244;
-    let _k312 = -(_k239 * _k300) + _k250 * _k311;
-    let _k313 = base_z + _k236 - (base_z + _k40 + _k244) + _k40 + _k240 + _k241 + _k242
-        + _k243 + _k244;
-    let _k314 = -(2.0 * _k306 * _k31) + 2.0 * _k313 * _k2;
-    let _k315 = -(_k289 * _k268) + _k304 * _k310 + _k121 - _k271 * _k297 + _k312 * _k301
-        + _k122 + _k260 * _k284 + _k258 * _k286 + _k123 + _k307 * _k314 - _k296 * _k269
-        - _k290 * _k265 - _k287 * _k262 - _k293 * _k266 + _k285 * _k259;
-    let _k316 = _k308 * _k315;
-    let _k317 = 2.0 * _k35 * _k283 - 2.0 * _k55 * _k245;
-    let _k318 = -(2.0 * _k56 * _k245) + _k283 * _k33;
-    let _k319 = 2.0 * _k283 * _k31 - _k54 * _k245;
-    let _k320 = _k127 + _k317 * _k113 + _k117 * _k318 + _k128 + _k319 * _k104 + _k129;
-    let _k321 = _k119 * _k320;
-    let _k322 = _k133 + _k134 + _k317 * _k154 + _k162 - _k321 * _k160 + _k319 * _k157
-        + _k318 * _k151;
-    let _k323 = _k72 + _k73 - _k322 * _k194 + _k317 * _k187 + _k164 - _k321 * _k191
-        + _k189 * _k319 + _k318 * _k186;
-    let _k324 = _k319 * _k168 + _k127 + _k128 - _k201 * _k323 + _k170 * _k318
-        - _k321 * _k171 + _k129 + _k169 * _k317 - _k322 * _k184;
-    let _k325 = _k324 * _k208;
-    let _k326 = _k199 * _k323;
-    let _k327 = _k322 * _k163;
-    let _k328 = -(_k207 * _k325) + _k133 + _k317 * _k131 + _k134 - _k321 * _k132
-        + _k319 * _k71 + _k162 - _k195 * _k326 + _k318 * _k130 - _k167 * _k327;
-    let _k329 = _k328 * _k221;
-    let _k330 = -(_k211 * _k323) - _k325 * _k214 + _k72 + _k73 + _k53 * _k319 + _k164
-        + _k120 * _k317 - _k321 * _k125 + _k124 * _k318 - _k329 * _k216 - _k166 * _k322;
-    let _k331 = _k223 * _k330;
-    let _k332 = -(_k279 * _k309) + _k303 * _k239;
-    let _k333 = -(_k313 * _k54) + 2.0 * _k305 * _k31;
-    let _k334 = _k239 * _k299 - _k279 * _k311;
-    let _k335 = -(_k295 * _k329) + _k127 - _k292 * _k325 + _k284 * _k319 + _k286 * _k317
-        - _k291 * _k323 + _k128 + _k332 * _k304 + _k129 + _k318 * _k285 - _k294 * _k322
-        - _k298 * _k330 - _k287 * _k321 + _k334 * _k301 + _k307 * _k333;
-    let _k336 = _k308 * _k335;
-    let _k337 = 1.0
-        / (-(_k331 * _k330) + _k319 * _k319 + _k133 - _k326 * _k323 - _k329 * _k328
-            + _k134 - _k324 * _k325 + _k332 * _k332 - _k320 * _k321 + _k162
-            + _k317 * _k317 + _k318 * _k318 + _k333 * _k333 - _k335 * _k336
-            - _k322 * _k327 + _k334 * _k334);
-    let _k338 = -(_k329 * _k269) - _k268 * _k322 + _k72 + _k73 - _k271 * _k330
-        + _k312 * _k334 + _k258 * _k317 + _k260 * _k319 + _k164 + _k318 * _k259
-        - _k266 * _k325 - _k315 * _k336 - _k323 * _k265 + _k332 * _k310 + _k333 * _k314
-        - _k320 * _k262;
-    let _k339 = _k337 * _k338;
-    let _k340 = _k269 * _k221;
+    let _k277 = base_x + _k224 + _k60 + _k235 + _k236 + _k238 - (base_x + _k224 + _k60)
+        + _k239 + _k240;
+    let _k278 = -(_k276 * _k54) + 2.0 * _k277 * _k31;
+    let _k279 = 0.3892 * _k2;
+    let _k280 = -(_k13 * _k229) + 2.0 * _k8 * _k230;
+    let _k281 = 2.0 * _k227 * _k2 + _k280 * _k228;
+    let _k282 = -(0.16 * _k281);
+    let _k283 = _k13 * _k230 + 2.0 * _k8 * _k229;
+    let _k284 = 0.03745 * _k283;
+    let _k285 = -(_k227 * _k280) + 2.0 * _k228 * _k2;
+    let _k286 = _k281 * _k226 + _k285 * _k225;
+    let _k287 = -(0.16 * _k286);
+    let _k288 = 0.008 * _k283;
+    let _k289 = 0.014 * _k283;
+    let _k290 = base_y + _k279 + _k21 + _k282 + _k284 + _k26 + _k287 + _k288 + _k289;
+    let _k291 = -(2.0 * _k241 * _k2) + _k290 * _k54;
+    let _k292 = 2.0 * _k290 * _k56 - 2.0 * _k241 * _k8;
+    let _k293 = 2.0 * _k290 * _k55 - _k241 * _k13;
+    let _k294 = _k105 + _k112 + _k117 * _k292 + _k291 * _k104 + _k293 * _k113 + _k118;
+    let _k295 = _k294 * _k119;
+    let _k296 = _k151 * _k292 + _k127 + _k128 - _k295 * _k160 + _k129 + _k293 * _k154
+        + _k291 * _k157;
+    let _k297 = -(_k295 * _k191) + _k121 - _k296 * _k194 + _k122 + _k123 + _k292 * _k186
+        + _k293 * _k187 + _k291 * _k189;
+    let _k298 = _k199 * _k297;
+    let _k299 = -(_k295 * _k171) + _k105 + _k112 - _k296 * _k184 + _k293 * _k169
+        + _k170 * _k292 + _k291 * _k168 - _k298 * _k200 + _k118;
+    let _k300 = _k208 * _k299;
+    let _k301 = _k296 * _k163;
+    let _k302 = _k291 * _k71 + _k292 * _k130 + _k127 - _k300 * _k207 + _k128
+        + _k293 * _k131 - _k301 * _k167 + _k129 - _k295 * _k132 - _k298 * _k195;
+    let _k303 = base_y + _k279 - (base_y + _k279 + _k21 + _k289) + _k21 + _k282 + _k284
+        + _k287 + _k288 + _k289;
+    let _k304 = _k237 * _k303 - _k274 * _k283;
+    let _k305 = _k302 * _k221;
+    let _k306 = -(_k211 * _k297) - _k299 * _k215 + _k121 - _k295 * _k125 + _k291 * _k53
+        - _k296 * _k166 + _k122 + _k123 + _k293 * _k120 - _k305 * _k216 + _k124 * _k292;
+    let _k307 = _k223 * _k306;
+    let _k308 = base_x + _k224 + _k60 + _k235
+        - (base_x + _k224 + _k60 + _k236 + _k238 + _k239) + _k236 + _k238 + _k239
+        + _k240;
+    let _k309 = base_z + _k248 - (base_z + _k40 + _k253 + _k254 + _k255 + _k256) + _k40
+        + _k252 + _k253 + _k254 + _k255 + _k256;
+    let _k310 = _k251 * _k308 - _k237 * _k309;
+    let _k311 = base_y + _k279 - (base_y + _k279 + _k21 + _k282 + _k284 + _k289) + _k21
+        + _k282 + _k284 + _k287 + _k288 + _k289;
+    let _k312 = -(_k283 * _k308) + _k237 * _k311;
+    let _k313 = base_y + _k279 - (base_y + _k279 + _k21) + _k21 + _k282 + _k284 + _k287
+        + _k288 + _k289;
+    let _k314 = -(2.0 * _k277 * _k2) + _k313 * _k54;
+    let _k315 = -(_k302 * _k270) + _k127 - _k299 * _k266 + _k291 * _k260 + _k293 * _k258
+        - _k298 * _k264 + _k128 + _k275 * _k304 + _k129 + _k259 * _k292 - _k301 * _k263
+        - _k307 * _k271 - _k294 * _k262 + _k310 * _k312 + _k314 * _k278;
+    let _k316 = 1.0
+        / (_k105 - _k302 * _k305 - _k300 * _k299 - _k307 * _k306 + _k112 + _k291 * _k291
+            - _k294 * _k295 + _k312 * _k312 + _k304 * _k304 - _k298 * _k297
+            + _k292 * _k292 + _k293 * _k293 + _k314 * _k314 - _k301 * _k296 + _k118);
+    let _k317 = _k316 * _k315;
+    let _k318 = 1.0
+        / (-(_k272 * _k271) + _k260 * _k260 + _k133 - _k267 * _k264 - _k270 * _k269
+            + _k134 - _k265 * _k266 + _k275 * _k275 - _k261 * _k262 + _k162
+            + _k258 * _k258 + _k259 * _k259 + _k278 * _k278 - _k315 * _k317
+            - _k263 * _k268 + _k310 * _k310);
+    let _k319 = _k13 * _k257 - 2.0 * _k35 * _k290;
+    let _k320 = 2.0 * _k8 * _k257 - _k290 * _k33;
+    let _k321 = 2.0 * _k2 * _k257 - 2.0 * _k290 * _k31;
+    let _k322 = _k121 + _k122 + _k319 * _k113 + _k117 * _k320 + _k123 + _k321 * _k104;
+    let _k323 = _k119 * _k322;
+    let _k324 = _k72 + _k73 + _k319 * _k154 + _k164 - _k323 * _k160 + _k151 * _k320
+        + _k321 * _k157;
+    let _k325 = -(_k323 * _k191) + _k196 + _k319 * _k187 + _k197 - _k324 * _k194
+        + _k186 * _k320 + _k198 + _k321 * _k189;
+    let _k326 = _k199 * _k325;
+    let _k327 = -(_k200 * _k326) + _k121 + _k122 + _k321 * _k168 + _k319 * _k169 + _k123
+        - _k171 * _k323 - _k324 * _k184 + _k170 * _k320;
+    let _k328 = _k208 * _k327;
+    let _k329 = _k324 * _k163;
+    let _k330 = -(_k195 * _k326) + _k72 + _k73 - _k328 * _k207 + _k164 + _k319 * _k131
+        - _k329 * _k167 - _k132 * _k323 + _k321 * _k71 + _k130 * _k320;
+    let _k331 = -(_k330 * _k222) - _k323 * _k125 + _k196 + _k197 + _k319 * _k120
+        + _k124 * _k320 + _k198 - _k329 * _k165 - _k210 * _k326 + _k321 * _k53
+        - _k327 * _k215;
+    let _k332 = _k223 * _k331;
+    let _k333 = -(_k251 * _k311) + _k283 * _k309;
+    let _k334 = -(_k303 * _k251) + _k283 * _k273;
+    let _k335 = -(2.0 * _k313 * _k31) + 2.0 * _k276 * _k2;
+    let _k336 = -(_k296 * _k329) + _k304 * _k334 + _k121 - _k332 * _k306 + _k333 * _k312
+        + _k122 + _k321 * _k291 + _k319 * _k293 + _k123 + _k314 * _k335 - _k305 * _k330
+        - _k297 * _k326 - _k294 * _k323 - _k300 * _k327 + _k292 * _k320;
+    let _k337 = -(_k270 * _k330) - _k329 * _k263 + _k72 + _k73 - _k332 * _k271
+        + _k333 * _k310 + _k319 * _k258 + _k321 * _k260 + _k164 + _k259 * _k320
+        - _k327 * _k266 - _k336 * _k317 - _k264 * _k326 + _k275 * _k334 + _k278 * _k335
+        - _k261 * _k323;
+    let _k338 = _k318 * _k337;
+    let _k339 = _k316 * _k336;
+    let _k340 = _k330 * _k221;
     let _k341 = 1.0
-        / ((-(_k271 * _k270) - _k262 * _k261 + _k260 * _k260 + _k196 + _k197
-            - _k316 * _k315 - _k268 * _k263 + _k310 * _k310 - _k267 * _k266
-            + _k259 * _k259 - _k264 * _k265 - _k339 * _k338 - _k269 * _k340
-            + _k314 * _k314 + _k198 + _k312 * _k312) + (_k258 * _k258));
-    let _k342 = 2.0453744565e-6 - 0.0038482516772413 * _k224;
-    let _k343 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k225;
-    let _k344 = -(_k226 * _k342) + _k343 * _k227;
-    let _k345 = _k344 * _k229;
-    let _k346 = -_k345 - 0.0086740799087429 * _k228;
-    let _k347 = 0.00014411702531268668 * _k224;
-    let _k348 = 3.3497340042275575e-5 * _k224;
-    let _k349 = _k347 + _k348;
-    let _k350 = _k227 * _k349;
-    let _k351 = 0.00014411702531268668 * _k225;
-    let _k352 = 3.3497340042275575e-5 * _k225;
-    let _k353 = _k351 + _k352;
-    let _k354 = _k226 * _k353;
-    let _k355 = 0.0038482516772413 * _k226 * _k225 + 0.0038482516772413 * _k227 * _k224;
-    let _k356 = 0.014 * _k355;
-    let _k357 = _k350 + _k354 + _k356;
-    let _k358 = -(_k332 * _k301) + _k334 * _k304;
-    let _k359 = -(_k333 * _k304) + _k332 * _k307;
-    let _k360 = -(_k333 * _k301) + _k334 * _k307;
-    let _k361 = 1.0 / (_k358 * _k314 + _k312 * _k359 - _k360 * _k310);
-    let _k362 = _k361 * (-(_k314 * _k304) + _k307 * _k310);
-    let _k363 = _k361 * (_k333 * _k310 - _k332 * _k314);
-    let _k364 = _k361 * _k359;
-    let _k365 = -(_k13 * _k362) + 2.0 * _k363 * _k35 + 2.0 * _k364 * _k55;
-    let _k366 = 0.0005446477058047093 * _k224;
-    let _k367 = -(0.000615720268358608 * _k225);
-    let _k368 = _k225 * _k225;
-    let _k369 = 0.000615720268358608 * _k225;
-    let _k370 = 2.0 * (1.113370774032678e-5 + _k369);
-    let _k371 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k366 * _k224 + _k367 + _k367
-        + 5.03848448754259e-6 * _k368 + _k370;
-    let _k372 = 5.03848448754259e-6 * _k224;
-    let _k373 = 1.609852873477455e-7 + _k225 * _k372 - _k366 * _k225
-        - 0.000615720268358608 * _k224;
-    let _k374 = _k227 * _k373;
-    let _k375 = _k226 * _k371 + _k374;
-    let _k376 = _k226 * _k375;
-    let _k377 = _k226 * _k373;
-    let _k378 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k368 + _k370 + _k372 * _k224;
-    let _k379 = _k377 + _k227 * _k378;
-    let _k380 = _k227 * _k379;
-    let _k381 = 0.0001647932655248012 + 4.5093845e-5 + _k376 + _k380;
-    let _k382 = _k361 * (_k312 * _k332 - _k334 * _k310);
-    let _k383 = _k361 * _k358;
-    let _k384 = _k361 * (-(_k310 * _k301) + _k312 * _k304);
-    let _k385 = 2.0 * _k35 * _k382 + 2.0 * _k55 * _k383 - _k384 * _k13;
-    let _k386 = _k361 * _k360;
-    let _k387 = _k361 * (_k312 * _k307 - _k314 * _k301);
-    let _k388 = _k361 * (_k312 * _k333 - _k334 * _k314);
-    let _k389 = -(2.0 * _k55 * _k386) + _k13 * _k387 - 2.0 * _k35 * _k388;
-    let _k390 = -3.9595442777388946e-8;
-    let _k391 = _k347 + _k390 + _k348;
-    let _k392 = _k227 * _k391;
-    let _k393 = _k227 * _k342;
-    let _k394 = _k226 * _k343;
-    let _k395 = -_k393 - _k394;
-    let _k396 = 0.014 * _k395;
-    let _k397 = 0.000273082574122304 + 0.0002730308797879413 + _k351 + _k352;
-    let _k398 = _k226 * _k397;
-    let _k399 = _k392 + _k396 + _k398;
-    let _k400 = _k346 - _k357 * _k365 - _k381 * _k385 - _k389 * _k399;
-    let (_k401, _k402) = ::libm::sincos(FR_HFE);
-    let (_k403, _k404) = ::libm::sincos(FR_KFE);
-    let _k405 = 0.0038482516772413 * _k402 * _k403 + 0.0038482516772413 * _k401 * _k404;
-    let (_k406, _k407) = ::libm::sincos(FR_HAA);
-    let _k408 = _k405 * _k406;
-    let _k409 = 1.0 / 0.0005426192213171667;
-    let _k410 = _k409 * _k405;
-    let _k411 = _k410 * _k406;
-    let _k412 = _k204 * _k175 - _k206 * _k177;
-    let _k413 = -(_k177 * _k182) + _k175 * _k180;
-    let _k414 = _k204 * _k182 - _k206 * _k180;
-    let _k415 = 1.0 / (-(_k412 * _k209) + _k413 * _k213 + _k414 * _k212);
-    let _k416 = (_k204 * _k212 - _k177 * _k213) * _k415;
-    let _k417 = (_k206 * _k212 - _k175 * _k213) * _k415;
-    let _k418 = _k412 * _k415;
-    let _k419 = _k13 * _k416 - 2.0 * _k35 * _k417 - 2.0 * _k418 * _k55;
-    let _k420 = 2.0453744565e-6 - 0.0038482516772413 * _k16;
-    let _k421 = _k5 * _k420;
-    let _k422 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k17;
-    let _k423 = _k422 * _k4;
-    let _k424 = -_k421 - _k423;
-    let _k425 = _k424 * _k10;
-    let _k426 = 0.014 * _k424;
-    let _k427 = 0.00014411702531268668 * _k17;
-    let _k428 = 3.3497340042275575e-5 * _k17;
-    let _k429 = 0.000273082574122304 + 0.0002730308797879413 + _k427 + _k428;
-    let _k430 = _k429 * _k4;
-    let _k431 = 3.3497340042275575e-5 * _k16;
-    let _k432 = 0.00014411702531268668 * _k16;
-    let _k433 = _k431 + _k390 + _k432;
-    let _k434 = _k433 * _k5;
-    let _k435 = 0.0875 * _k425 + _k426 + _k430 + _k434;
-    let _k436 = _k414 * _k415;
-    let _k437 = (_k206 * _k209 - _k182 * _k213) * _k415;
-    let _k438 = (_k204 * _k209 - _k180 * _k213) * _k415;
-    let _k439 = 2.0 * _k436 * _k55 + 2.0 * _k35 * _k437 - _k438 * _k13;
-    let _k440 = 0.0038482516772413 * _k17 * _k4 + 0.0038482516772413 * _k5 * _k16;
-    let _k441 = _k440 * _k10;
-    let _k442 = _k427 + _k428;
-    let _k443 = _k4 * _k442;
-    let _k444 = 0.014 * _k440;
-    let _k445 = _k431 + _k432;
-    let _k446 = _k5 * _k445;
-    let _k447 = 0.0875 * _k441 + _k443 + _k444 + _k446;
-    let _k448 = _k355 * _k229;
-    let _k449 = _k350 + _k354 + 0.0875 * _k448 + _k356;
-    let _k450 = 0.0086740799087429 * _k229;
-    let _k451 = -(_k344 * _k228);
-    let _k452 = _k450 + _k451;
-    let _k453 = 0.0875 * _k452;
-    let _k454 = 0.0001647932655248012 + 4.5093845e-5 + _k376 + _k380 + _k453;
-    let _k455 = 5.03848448754259e-6 * _k17;
-    let _k456 = 0.000615720268358608 * _k17;
-    let _k457 = 2.0 * (1.113370774032678e-5 + _k456);
-    let _k458 = -(0.000615720268358608 * _k17);
-    let _k459 = _k16 * _k16;
-    let _k460 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k455 * _k17 + _k457 + _k458
-        + _k458 + 0.0005446477058047093 * _k459;
-    let _k461 = 0.0005446477058047093 * _k17;
-    let _k462 = 1.609852873477455e-7 + _k455 * _k16 - _k461 * _k16
+        / ((-(_k332 * _k331) - _k323 * _k322 + _k321 * _k321 + _k196 + _k197
+            - _k339 * _k336 - _k329 * _k324 + _k334 * _k334 - _k328 * _k327
+            + _k320 * _k320 - _k325 * _k326 - _k338 * _k337 - _k330 * _k340
+            + _k335 * _k335 + _k198 + _k333 * _k333) + (_k319 * _k319));
+    let _k342 = 0.00014411702531268668 * _k225;
+    let _k343 = 3.3497340042275575e-5 * _k225;
+    let _k344 = _k342 + _k343;
+    let _k345 = _k228 * _k344;
+    let _k346 = 0.00014411702531268668 * _k226;
+    let _k347 = 3.3497340042275575e-5 * _k226;
+    let _k348 = _k346 + _k347;
+    let _k349 = _k227 * _k348;
+    let _k350 = 0.0038482516772413 * _k227 * _k226 + 0.0038482516772413 * _k228 * _k225;
+    let _k351 = 0.014 * _k350;
+    let _k352 = _k345 + _k349 + _k351;
+    let _k353 = -(_k275 * _k312) + _k310 * _k304;
+    let _k354 = -(_k278 * _k304) + _k275 * _k314;
+    let _k355 = -(_k278 * _k312) + _k310 * _k314;
+    let _k356 = 1.0 / (_k353 * _k335 + _k333 * _k354 - _k355 * _k334);
+    let _k357 = _k356 * (_k333 * _k275 - _k310 * _k334);
+    let _k358 = _k356 * _k353;
+    let _k359 = _k356 * (-(_k334 * _k312) + _k333 * _k304);
+    let _k360 = 2.0 * _k35 * _k357 + 2.0 * _k55 * _k358 - _k359 * _k13;
+    let _k361 = _k356 * (-(_k335 * _k304) + _k314 * _k334);
+    let _k362 = _k356 * (_k278 * _k334 - _k275 * _k335);
+    let _k363 = _k356 * _k354;
+    let _k364 = -(_k13 * _k361) + 2.0 * _k362 * _k35 + 2.0 * _k363 * _k55;
+    let _k365 = _k356 * _k355;
+    let _k366 = _k356 * (_k333 * _k314 - _k335 * _k312);
+    let _k367 = _k356 * (_k333 * _k278 - _k310 * _k335);
+    let _k368 = -(2.0 * _k55 * _k365) + _k13 * _k366 - 2.0 * _k35 * _k367;
+    let _k369 = 0.000615720268358608 * _k226;
+    let _k370 = 0.0005426192213171667 + _k369;
+    let _k371 = _k350 * _k229;
+    let _k372 = -(_k352 * _k360) - 0.0005426192213171667 * _k364 - _k368 * _k370 - _k371;
+    let _k373 = 1.0 / 0.0005426192213171667;
+    let (_k374, _k375) = ::libm::sincos(FR_KFE);
+    let _k376 = 0.000615720268358608 * _k375;
+    let _k377 = 0.0005426192213171667 + _k376;
+    let _k378 = _k373 * _k377;
+    let (_k379, _k380) = ::libm::sincos(FR_HFE);
+    let (_k381, _k382) = ::libm::sincos(FR_HAA);
+    let _k383 = 0.0875 * base_wx;
+    let _k384 = 0.1946 * base_wy;
+    let _k385 = base_vz - (_k383 + _k384);
+    let _k386 = _k385 * _k381;
+    let _k387 = base_vy + 0.1946 * base_wz;
+    let _k388 = _k382 * _k387;
+    let _k389 = _k386 + _k388;
+    let _k390 = 9.81 * _k382 * _k33 - 19.62 * _k35 * _k381 - u_FR_HAA * _k389;
+    let _k391 = -(_k379 * _k390);
+    let _k392 = -(_k387 * _k381);
+    let _k393 = base_wx + u_FR_HAA;
+    let _k394 = _k385 * _k382;
+    let _k395 = _k392 - 0.014 * _k393 + _k394;
+    let _k396 = _k395 * _k380;
+    let _k397 = base_wz * _k382 - base_wy * _k381;
+    let _k398 = 0.0875 * base_wz;
+    let _k399 = base_vx + 0.014 * _k397 + _k398;
+    let _k400 = _k379 * _k399;
+    let _k401 = _k396 + _k400;
+    let _k402 = -(u_FR_HFE * _k401);
+    let _k403 = base_wy * _k382;
+    let _k404 = base_wz * _k381;
+    let _k405 = _k403 + _k404;
+    let _k406 = u_FR_HAA * _k405;
+    let _k407 = _k380 * _k393 - _k397 * _k379;
+    let _k408 = -(_k380 * _k406) + u_FR_HFE * _k407;
+    let _k409 = u_FR_HAA * _k397;
+    let _k410 = 19.62 * _k31;
+    let _k411 = _k410 - 0.014 * _k406;
+    let _k412 = _k380 * _k411;
+    let _k413 = _k391 + _k402 - (-(0.03745 * _k408) + 0.16 * _k409) + _k412;
+    let _k414 = _k396 + _k400 - 0.03745 * _k407;
+    let _k415 = -(_k379 * _k395);
+    let _k416 = u_FR_HFE + _k403 + _k404;
+    let _k417 = _k379 * _k393 + _k397 * _k380;
+    let _k418 = _k380 * _k399;
+    let _k419 = _k415 - (0.16 * _k416 - 0.03745 * _k417) + _k418;
+    let _k420 = _k414 * _k375 + _k419 * _k374;
+    let _k421 = _k415 + _k418;
+    let _k422 = u_FR_HFE * _k421;
+    let _k423 = _k379 * _k411;
+    let _k424 = _k379 * _k406 - u_FR_HFE * _k417;
+    let _k425 = _k380 * _k390;
+    let _k426 = _k422 + _k423 - 0.03745 * _k424 + _k425;
+    let _k427 = _k413 * _k375 - u_FR_KFE * _k420 - _k374 * _k426;
+    let _k428 = -(0.0038482516772413 * _k427);
+    let _k429 = 0.0005426192213171667 * _k409;
+    let _k430 = _k407 * _k374 + _k417 * _k375;
+    let _k431 = u_FR_HFE + u_FR_KFE + _k403 + _k404;
+    let _k432 = -(_k374 * _k414) + _k419 * _k375;
+    let _k433 = 0.0002972952667644 * _k430 - 0.0038482516772413 * _k431
+        + 0.03763607 * _k432;
+    let _k434 = _k433 * _k420;
+    let _k435 = _k407 * _k375 - _k374 * _k417;
+    let _k436 = _k386 + _k388 + 0.16 * _k407;
+    let _k437 = -(0.0002972952667644 * _k420) + 0.0005446477058047093 * _k435
+        + 0.0038482516772413 * _k436;
+    let _k438 = _k430 * _k437;
+    let _k439 = _k408 * _k375 + _k374 * _k424 + u_FR_KFE * _k435;
+    let _k440 = -(3.3497340042275575e-5 * _k439);
+    let _k441 = -(3.3497340042275575e-5 * _k431) + 5.03848448754259e-6 * _k430
+        + 0.0002972952667644 * _k432;
+    let _k442 = -(_k435 * _k441);
+    let _k443 = 0.03763607 * _k420 - 0.0002972952667644 * _k435;
+    let _k444 = -(_k443 * _k432);
+    let _k445 = tau_FR_KFE - (_k428 + _k429 + _k434 + _k438 + _k440 + _k442 + _k444);
+    let _k446 = -(0.0028754860404785 * _k401) + 0.0013868999621022783 * _k407
+        - 3.9595442777388946e-8 * _k416 + 0.01169101578415 * _k389
+        - 1.609852873477455e-7 * _k417;
+    let _k447 = _k417 * _k446;
+    let _k448 = 0.0013320948074879001 * _k409;
+    let _k449 = -(0.01169101578415 * _k416) + 0.0028754860404785 * _k417
+        + 0.14853845 * _k421;
+    let _k450 = _k449 * _k401;
+    let _k451 = 0.14853845 * _k401 - 0.0028754860404785 * _k407
+        + 2.0453744565e-6 * _k416;
+    let _k452 = -(_k421 * _k451);
+    let _k453 = _k422 + _k423 + _k425;
+    let _k454 = 2.0453744565e-6 * _k453;
+    let _k455 = -(3.9595442777388946e-8 * _k424);
+    let _k456 = 8.590521094399053e-5 * _k417 - 2.0453744565e-6 * _k389
+        + 0.0028754860404785 * _k421 - 0.0002730308797879413 * _k416
+        - 1.609852873477455e-7 * _k407;
+    let _k457 = -(_k407 * _k456);
+    let _k458 = -(0.0002730308797879413 * _k408);
+    let _k459 = -(_k408 * _k374) + _k375 * _k424 - u_FR_KFE * _k430;
+    let _k460 = 0.03763607 * _k436 + 0.0038482516772413 * _k435;
+    let _k461 = _k426 * _k375 + u_FR_KFE * _k432 + _k413 * _k374;
+    let _k462 = -(0.0002972952667644 * _k459) + _k460 * _k435 - _k433 * _k431
+        + 0.03763607 * _k461;
+    let _k463 = _k374 * _k462;
+    let _k464 = 0.0002972952667644 * _k439 + _k443 * _k431 + 0.03763607 * _k427
+        - 0.0038482516772413 * _k409 - _k430 * _k460;
+    let _k465 = _k375 * _k464;
+    let _k466 = _k463 + _k465;
+    let _k467 = -(0.16 * _k466);
+    let _k468 = _k391 + _k402 + _k412;
+    let _k469 = -(0.01169101578415 * _k468);
+    let _k470 = -((_k428 + _k447 + _k429 + _k434 + _k438 + _k448 + _k450 + _k440 + _k452
+        + _k442 + _k444 + _k454 + _k455 + _k457 + _k458 + _k467) + (_k469));
+    let _k471 = tau_FR_HFE - _k378 * _k445 + _k470;
+    let _k472 = 0.0038482516772413 * _k380 * _k374 + 0.0038482516772413 * _k379 * _k375;
+    let _k473 = _k373 * _k472;
+    let _k474 = _k473 * _k381;
+    let _k475 = -2.0453744565e-6 - 0.0038482516772413 * _k374;
+    let _k476 = _k380 * _k475;
+    let _k477 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k375;
+    let _k478 = _k379 * _k477;
+    let _k479 = -_k476 - _k478;
+    let _k480 = _k479 * _k381;
+    let _k481 = _k377 * _k474 - _k480;
+    let _k482 = -1.113370774032678e-5;
+    let _k483 = 2.0 * (1.113370774032678e-5 + _k376);
+    let _k484 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k482 + _k482
+            + _k483 - _k378 * _k377);
+    let _k485 = _k481 * _k484;
+    let _k486 = _k204 * _k175 - _k206 * _k177;
+    let _k487 = -(_k177 * _k182) + _k175 * _k180;
+    let _k488 = _k204 * _k182 - _k206 * _k180;
+    let _k489 = 1.0 / (-(_k486 * _k209) + _k487 * _k213 + _k488 * _k212);
+    let _k490 = (_k212 * _k182 - _k175 * _k209) * _k489;
+    let _k491 = _k487 * _k489;
+    let _k492 = (-(_k177 * _k209) + _k180 * _k212) * _k489;
+    let _k493 = 2.0 * _k35 * _k490 + 2.0 * _k55 * _k491 - _k13 * _k492;
+    let _k494 = base_wy * _k10;
+    let _k495 = base_wz * _k9;
+    let _k496 = _k494 + _k495;
+    let _k497 = base_wx + u_HL_HAA;
+    let _k498 = -(0.0875 * base_wx);
+    let _k499 = -(0.1946 * base_wy);
+    let _k500 = base_vz - (_k498 + _k499);
+    let _k501 = _k500 * _k10;
+    let _k502 = base_vy - 0.1946 * base_wz;
+    let _k503 = -(_k502 * _k9);
+    let _k504 = _k501 + _k503;
+    let _k505 = -(0.01169101578415 * _k496) + 0.0014853845 * _k497 + 0.14853845 * _k504;
+    let _k506 = _k502 * _k10;
+    let _k507 = _k500 * _k9;
+    let _k508 = _k506 + _k507;
+    let _k509 = _k505 * _k508;
+    let _k510 = 0.001332094779323094 * _k496 - 7.02001578415e-5 * _k497
+        - 0.01169101578415 * _k504;
+    let _k511 = base_wz * _k10 - base_wy * _k9;
+    let _k512 = -(_k510 * _k511);
+    let _k513 = u_HL_HAA * _k511;
+    let _k514 = -(7.02001578415e-5 * _k513);
+    let _k515 = -(0.0875 * base_wz);
+    let _k516 = base_vx + _k515;
+    let _k517 = -(0.0014853845 * _k516);
+    let _k518 = 0.01169101578415 * _k508;
+    let _k519 = 0.001346088624323094 * _k511 + _k517 + _k518;
+    let _k520 = _k496 * _k519;
+    let _k521 = -(_k511 * _k4) + _k5 * _k497;
+    let _k522 = _k497 * _k4 + _k5 * _k511;
+    let _k523 = base_vx + _k515 - 0.014 * _k511;
+    let _k524 = _k523 * _k4;
+    let _k525 = _k501 + _k503 + 0.014 * _k497;
+    let _k526 = _k5 * _k525;
+    let _k527 = _k524 + _k526;
+    let _k528 = -(_k525 * _k4);
+    let _k529 = _k5 * _k523;
+    let _k530 = _k528 + _k529;
+    let _k531 = u_HL_HFE + _k494 + _k495;
+    let _k532 = 0.0002730308797879413 * _k522 - 2.0453744565e-6 * _k527
+        - 0.01169101578415 * _k530 + 0.0013320948074879001 * _k531
+        - 3.9595442777388946e-8 * _k521;
+    let _k533 = 0.14853845 * _k508;
+    let _k534 = 0.01169101578415 * _k521 + 2.0453744565e-6 * _k522 + _k533;
+    let _k535 = 0.16 * _k521;
+    let _k536 = _k506 + _k535 + _k507;
+    let _k537 = _k17 * _k521 - _k522 * _k16;
+    let _k538 = 0.03763607 * _k536 + 0.0038482516772413 * _k537;
+    let _k539 = _k524 + 0.03745 * _k521 + _k526;
+    let _k540 = -(_k16 * _k539);
+    let _k541 = _k528 + _k529 - (0.16 * _k531 + 0.03745 * _k522);
+    let _k542 = _k17 * _k541;
+    let _k543 = _k540 + _k542;
+    let _k544 = _k521 * _k16 + _k522 * _k17;
+    let _k545 = u_HL_KFE + u_HL_HFE + _k494 + _k495;
+    let _k546 = -(0.0002972952667644 * _k544) + 0.03763607 * _k543
+        - 0.0038482516772413 * _k545;
+    let _k547 = u_HL_HAA * _k496;
+    let _k548 = _k547 * _k4;
+    let _k549 = _k548 - u_HL_HFE * _k522;
+    let _k550 = _k5 * _k547;
+    let _k551 = -_k550 + u_HL_HFE * _k521;
+    let _k552 = _k549 * _k16 + _k17 * _k551 + u_HL_KFE * _k537;
+    let _k553 = _k16 * _k541;
+    let _k554 = _k17 * _k539;
+    let _k555 = _k553 + _k554;
+    let _k556 = 0.0005446477058047093 * _k537 + 0.0038482516772413 * _k536
+        + 0.0002972952667644 * _k555;
+    let _k557 = -(u_HL_KFE * _k555);
+    let _k558 = 0.014 * _k547 + _k410;
+    let _k559 = _k5 * _k558;
+    let _k560 = u_HL_HAA * _k508;
+    let _k561 = -_k560 + 9.81 * _k42 - 19.62 * _k43;
+    let _k562 = -(_k561 * _k4);
+    let _k563 = -(0.03745 * _k551 + 0.16 * _k513);
+    let _k564 = -(u_HL_HFE * _k527);
+    let _k565 = _k559 + _k562 + _k563 + _k564;
+    let _k566 = u_HL_HFE * _k530;
+    let _k567 = _k558 * _k4;
+    let _k568 = 0.03745 * _k549;
+    let _k569 = _k5 * _k561;
+    let _k570 = _k566 + _k567 + _k568 + _k569;
+    let _k571 = _k557 + _k17 * _k565 - _k570 * _k16;
+    let _k572 = -(0.0038482516772413 * _k543) + 0.0005426192213171667 * _k545
+        + 3.3497340042275575e-5 * _k544;
+    let _k573 = 3.3497340042275575e-5 * _k513 + _k538 * _k543 - _k546 * _k536
+        + 5.03848448754259e-6 * _k552 - _k556 * _k545 - 0.0002972952667644 * _k571
+        + _k537 * _k572;
+    let _k574 = _k559 + _k562 + _k564;
+    let _k575 = -(0.01169101578415 * _k531) - 0.0028754860404785 * _k522
+        + 0.14853845 * _k530;
+    let _k576 = 0.03763607 * _k555 + 0.0002972952667644 * _k537;
+    let _k577 = -(0.0002972952667644 * _k552) - _k544 * _k538
+        - 0.0038482516772413 * _k513 + _k576 * _k545 + 0.03763607 * _k571;
+    let _k578 = _k577 * _k17;
+    let _k579 = u_HL_KFE * _k543;
+    let _k580 = _k565 * _k16 + _k570 * _k17 + _k579;
+    let _k581 = -(_k16 * _k551) - u_HL_KFE * _k544 + _k549 * _k17;
+    let _k582 = 0.03763607 * _k580 + _k537 * _k538 + 0.0002972952667644 * _k581
+        - _k546 * _k545;
+    let _k583 = _k582 * _k16;
+    let _k584 = _k578 + _k583;
+    let _k585 = 3.3497340042275575e-5 * _k545 - 0.0002972952667644 * _k543
+        + 5.03848448754259e-6 * _k544;
+    let _k586 = u_HL_HAA * _k504;
+    let _k587 = 0.16 * _k549;
+    let _k588 = 19.62 * _k36;
+    let _k589 = 9.81 * _k34;
+    let _k590 = _k586 + _k587 + _k588 + _k589;
+    let _k591 = _k545 * _k585 + _k576 * _k536 - _k544 * _k572
+        + 0.0002972952667644 * _k580 + 0.0005446477058047093 * _k581
+        + 0.0038482516772413 * _k590 - _k555 * _k538;
+    let _k592 = 1.609852873477455e-7 * _k522 + 0.0028754860404785 * _k527
+        + 0.0013868999621022783 * _k521 - 3.9595442777388946e-8 * _k531 + _k518;
+    let _k593 = _k586 + _k588 + _k589;
+    let _k594 = _k521 * _k532 + _k534 * _k530 + _k573 * _k17 - 0.0028754860404785 * _k574
+        - _k575 * _k508 - 0.03745 * _k584 - _k591 * _k16 + 8.590521094399053e-5 * _k551
+        - _k531 * _k592 + 2.0453744565e-6 * _k593 + 0.0002730308797879413 * _k513
+        + 1.609852873477455e-7 * _k549;
+    let _k595 = _k594 * _k4;
+    let _k596 = _k533 + 0.01169101578415 * _k511;
+    let _k597 = -(_k504 * _k596);
+    let _k598 = -(2.0453744565e-6 * _k531) + 0.14853845 * _k527
+        + 0.0028754860404785 * _k521;
+    let _k599 = -(0.01169101578415 * _k513);
+    let _k600 = -(0.0028754860404785 * _k551) + _k578 + _k583 + 0.14853845 * _k574
+        - _k534 * _k522 + _k531 * _k598 + _k599;
+    let _k601 = -(_k4 * _k600);
+    let _k602 = _k566 + _k567 + _k569;
+    let _k603 = -(_k577 * _k16);
+    let _k604 = _k582 * _k17;
+    let _k605 = 0.0028754860404785 * _k549 + _k534 * _k521 - 2.0453744565e-6 * _k513
+        + 0.14853845 * _k602 + _k603 + _k604 - _k531 * _k575;
+    let _k606 = _k5 * _k605;
+    let _k607 = 0.014 * (_k601 + _k606);
+    let _k608 = 0.0014853845 * _k561;
+    let _k609 = 0.03763607 * _k590;
+    let _k610 = -(_k576 * _k537);
+    let _k611 = _k544 * _k546;
+    let _k612 = 0.0038482516772413 * _k581;
+    let _k613 = 0.01169101578415 * _k593;
+    let _k614 = 1.609852873477455e-7 * _k521 + 2.0453744565e-6 * _k508
+        + 8.590521094399053e-5 * _k522 + 0.0002730308797879413 * _k531
+        - 0.0028754860404785 * _k530;
+    let _k615 = 0.0028754860404785 * _k602 + _k598 * _k508
+        + 0.0013868999621022783 * _k549 - _k534 * _k527 + _k591 * _k17
+        - 3.9595442777388946e-8 * _k513 + 0.03745 * (_k603 + _k604)
+        + 1.609852873477455e-7 * _k551 + 0.16 * (_k609 + _k610 + _k611 + _k612)
+        + _k573 * _k16 + _k613 - _k522 * _k532 + _k531 * _k614;
+    let _k616 = _k5 * _k615;
+    let _k617 = _k486 * _k489;
+    let _k618 = 0.014 * _k548 + _k566 - _k5 * _k560 + _k568;
+    let _k619 = _k553 + _k554 + 0.008 * _k537;
+    let _k620 = _k560 * _k4 + 0.014 * _k550 + _k563 + _k564;
+    let _k621 = _k506 + _k535 + 0.16 * _k537 + _k507;
+    let _k622 = -(_k618 * _k16) + _k545 * _k619 + _k17 * _k620 + _k557 - _k621 * _k544
+        - 0.16 * _k513 - 0.008 * _k552;
+    let _k623 = -(0.16 * _k545) + _k540 + _k542 - 0.008 * _k544;
+    let _k624 = _k618 * _k17 - _k623 * _k545 + _k620 * _k16 + _k579 + _k621 * _k537
+        + 0.008 * _k581;
+    let _k625 = -(_k537 * _k619) + _k586 + _k544 * _k623 + _k587 + 0.16 * _k581;
+    let _k626 = _k622 * (_k67 * _k17 - _k58 * _k16) + _k624 * _k68 + _k625 * _k61;
+    let _k627 = (_k206 * _k212 - _k175 * _k213) * _k489;
+    let _k628 = _k622 * (-(_k46 * _k16) + _k45 * _k17) + _k625 * _k37 + _k624 * _k47;
+    let _k629 = _k624 * _k19 + _k622 * (-(_k18 * _k16) + _k15 * _k17) + _k22 * _k625;
+    let _k630 = (_k204 * _k212 - _k177 * _k213) * _k489;
+    let _k631 = -(_k617 * _k626) - _k627 * _k628 + _k629 * _k630;
+    let _k632 = 2.0453744565e-6 - 0.0038482516772413 * _k16;
+    let _k633 = _k5 * _k632;
+    let _k634 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k17;
+    let _k635 = _k634 * _k4;
+    let _k636 = -_k633 - _k635;
+    let _k637 = 0.014 * _k636;
+    let _k638 = 0.00014411702531268668 * _k17;
+    let _k639 = 3.3497340042275575e-5 * _k17;
+    let _k640 = 0.000273082574122304 + 0.0002730308797879413 + _k638 + _k639;
+    let _k641 = _k640 * _k4;
+    let _k642 = 3.3497340042275575e-5 * _k16;
+    let _k643 = -3.9595442777388946e-8;
+    let _k644 = 0.00014411702531268668 * _k16;
+    let _k645 = _k642 + _k643 + _k644;
+    let _k646 = _k645 * _k5;
+    let _k647 = _k637 + _k641 + _k646;
+    let _k648 = _k490 * _k628 - _k629 * _k492 + _k626 * _k491;
+    let _k649 = 5.03848448754259e-6 * _k17;
+    let _k650 = 0.000615720268358608 * _k17;
+    let _k651 = 2.0 * (1.113370774032678e-5 + _k650);
+    let _k652 = -(0.000615720268358608 * _k17);
+    let _k653 = _k16 * _k16;
+    let _k654 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k649 * _k17 + _k651 + _k652
+        + _k652 + 0.0005446477058047093 * _k653;
+    let _k655 = 0.0005446477058047093 * _k17;
+    let _k656 = 1.609852873477455e-7 + _k649 * _k16 - _k655 * _k16
         - 0.000615720268358608 * _k16;
-    let _k463 = _k5 * _k462;
-    let _k464 = _k460 * _k4 + _k463;
-    let _k465 = _k464 * _k4;
-    let _k466 = _k4 * _k462;
-    let _k467 = 0.001016268074265175 + 0.0013868999621022783 + _k17 * _k461 + _k457
-        + 5.03848448754259e-6 * _k459;
-    let _k468 = _k466 + _k5 * _k467;
-    let _k469 = _k5 * _k468;
-    let _k470 = 0.0086740799087429 * _k10;
-    let _k471 = -(_k420 * _k4) + _k5 * _k422;
-    let _k472 = -(_k471 * _k9);
-    let _k473 = _k470 + _k472;
-    let _k474 = 0.0875 * _k473;
-    let _k475 = 0.0001647932655248012 + 4.5093845e-5 + _k465 + _k469 + _k474;
-    let _k476 = (_k212 * _k182 - _k175 * _k209) * _k415;
-    let _k477 = _k413 * _k415;
-    let _k478 = (-(_k177 * _k209) + _k180 * _k212) * _k415;
-    let _k479 = 2.0 * _k35 * _k476 + 2.0 * _k55 * _k477 - _k13 * _k478;
-    let _k480 = -(_k116 * _k159) + _k108 * _k156;
-    let _k481 = _k159 * _k111 - _k153 * _k108;
-    let _k482 = _k156 * _k111 - _k153 * _k116;
-    let _k483 = 1.0 / (_k188 * _k480 + _k190 * _k481 - _k185 * _k482);
-    let _k484 = _k483 * (_k190 * _k108 - _k185 * _k116);
-    let _k485 = _k483 * _k480;
-    let _k486 = _k483 * (_k190 * _k159 - _k185 * _k156);
-    let _k487 = -(_k13 * _k484) + 2.0 * _k485 * _k55 + 2.0 * _k35 * _k486;
-    let _k488 = 0.0038482516772413 * _k86 * _k79 + 0.0038482516772413 * _k85 * _k80;
-    let _k489 = -(0.014 * _k488);
-    let _k490 = _k488 * _k75;
-    let _k491 = -(3.3497340042275575e-5 * _k85);
-    let _k492 = -(0.00014411702531268668 * _k85);
-    let _k493 = _k491 + _k492;
-    let _k494 = _k80 * _k493;
-    let _k495 = -(3.3497340042275575e-5 * _k86);
-    let _k496 = -(0.00014411702531268668 * _k86);
-    let _k497 = _k495 + _k496;
-    let _k498 = _k79 * _k497;
-    let _k499 = _k489 - 0.0875 * _k490 + _k494 + _k498;
-    let _k500 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k86;
-    let _k501 = -2.0453744565e-6 - 0.0038482516772413 * _k85;
-    let _k502 = _k80 * _k500 - _k501 * _k79;
-    let _k503 = -(_k502 * _k74);
-    let _k504 = -(0.0086740799087429 * _k75);
-    let _k505 = _k503 + _k504;
-    let _k506 = -(0.0875 * _k505);
-    let _k507 = _k86 * _k86;
-    let _k508 = -(0.000615720268358608 * _k86);
-    let _k509 = _k85 * _k85;
-    let _k510 = 0.000615720268358608 * _k86;
-    let _k511 = 2.0 * (1.113370774032678e-5 + _k510);
-    let _k512 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k507
-        + _k508 + _k508 + 0.0005446477058047093 * _k509 + _k511;
-    let _k513 = _k85 * _k86;
-    let _k514 = -1.609852873477455e-7;
-    let _k515 = -(0.0005446477058047093 * _k513) - 0.000615720268358608 * _k85 + _k514
-        + 5.03848448754259e-6 * _k513;
-    let _k516 = _k515 * _k80;
-    let _k517 = _k512 * _k79 + _k516;
-    let _k518 = _k517 * _k79;
-    let _k519 = _k515 * _k79;
-    let _k520 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k509 + 0.0005446477058047093 * _k507 + _k511;
-    let _k521 = _k519 + _k80 * _k520;
-    let _k522 = _k521 * _k80;
-    let _k523 = 0.0001647932655248012 + 4.5093845e-5 + _k506 + _k518 + _k522;
-    let _k524 = _k483 * _k481;
-    let _k525 = (-(_k159 * _k188) + _k185 * _k153) * _k483;
-    let _k526 = _k483 * (-(_k108 * _k188) + _k185 * _k111);
-    let _k527 = 2.0 * _k55 * _k524 + 2.0 * _k35 * _k525 - _k13 * _k526;
-    let _k528 = _k483 * (-(_k156 * _k188) + _k190 * _k153);
-    let _k529 = _k483 * (_k190 * _k111 - _k116 * _k188);
-    let _k530 = _k483 * _k482;
-    let _k531 = -(2.0 * _k35 * _k528) + _k529 * _k13 - 2.0 * _k530 * _k55;
-    let _k532 = _k79 * _k500;
-    let _k533 = _k501 * _k80;
-    let _k534 = -_k532 - _k533;
-    let _k535 = _k534 * _k75;
-    let _k536 = -(0.014 * _k534);
-    let _k537 = _k491 + _k390 + _k492;
-    let _k538 = _k80 * _k537;
-    let _k539 = -0.0002730308797879413;
-    let _k540 = -0.000273082574122304 + _k495 + _k496 + _k539;
-    let _k541 = _k79 * _k540;
-    let _k542 = -(0.0875 * _k535) + _k536 + _k538 + _k541;
-    let _k543 = _k229 * _k395;
-    let _k544 = _k392 + 0.0875 * _k543 + _k396 + _k398;
-    let _k545 = -(0.0086740799087429 * _k406);
-    let _k546 = _k471 * _k10;
-    let _k547 = 0.0086740799087429 * _k228;
-    let _k548 = _k502 * _k75;
-    let _k549 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k404;
-    let _k550 = _k402 * _k549;
-    let _k551 = -2.0453744565e-6 - 0.0038482516772413 * _k403;
-    let _k552 = -(_k401 * _k551);
-    let _k553 = _k550 + _k552;
-    let _k554 = _k553 * _k407;
-    let _k555 = 0.0086740799087429 * _k9;
-    let _k556 = -(0.0086740799087429 * _k74);
-    let _k557 = _k545 + _k546 + _k547 + _k548 + _k554 + _k555 + _k556 + _k345;
-    let _k558 = _k71 * _k416 - _k417 * _k168 - _k53 * _k418;
-    let _k559 = _k426 + _k430 + _k434;
-    let _k560 = 0.0005426192213171667 + _k456;
-    let _k561 = _k424 * _k9;
-    let _k562 = -1.113370774032678e-5;
-    let _k563 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k562
-        + _k562 + _k457;
-    let _k564 = -(_k479 * _k559) - _k439 * _k560 - _k561 - _k419 * _k563;
-    let _k565 = -(_k384 * _k319) + _k284 * _k382 + _k260 * _k383;
-    let _k566 = _k319 * _k387 - _k284 * _k388 - _k260 * _k386;
-    let _k567 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k562
-        + _k562 + _k370;
-    let _k568 = 0.0005426192213171667 + _k369;
-    let _k569 = -(_k319 * _k362) + _k364 * _k260 + _k363 * _k284;
-    let _k570 = _k544 - _k565 * _k399 - _k566 * _k567 - _k568 * _k569;
-    let _k571 = -(_k386 * _k259) - _k388 * _k285 + _k318 * _k387;
-    let _k572 = 0.000615720268358608 * _k404;
-    let _k573 = 2.0 * (1.113370774032678e-5 + _k572);
-    let _k574 = 0.0005426192213171667 + _k572;
-    let _k575 = _k409 * _k574;
-    let _k576 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k562 + _k562
-            + _k573 - _k575 * _k574);
-    let _k577 = 0.0875 * _k553;
-    let _k578 = _k402 * _k551;
-    let _k579 = _k401 * _k549;
-    let _k580 = -_k578 - _k579;
-    let _k581 = _k580 * _k406;
-    let _k582 = -(0.1946 * _k581);
-    let _k583 = -(0.0038482516772413 * _k402 * _k404)
-        + 0.0038482516772413 * _k401 * _k403;
-    let _k584 = -(3.3497340042275575e-5 * _k404);
-    let _k585 = -(0.00014411702531268668 * _k404);
-    let _k586 = _k584 + _k585;
-    let _k587 = -(3.3497340042275575e-5 * _k403);
-    let _k588 = -(0.00014411702531268668 * _k403);
-    let _k589 = _k587 + _k588;
-    let _k590 = 0.014 * _k583 + _k402 * _k586 - _k589 * _k401;
-    let _k591 = -(0.1946 * _k408) + 0.0875 * _k583 + _k407 * _k590 + _k574 * _k406;
-    let _k592 = _k409 * _k591;
-    let _k593 = _k587 + _k390 + _k588;
-    let _k594 = -0.000273082574122304 + _k584 + _k585 + _k539;
-    let _k595 = -(_k401 * _k593) + 0.014 * _k553 + _k402 * _k594;
-    let _k596 = _k407 * _k595;
-    let _k597 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k562
-        + _k562 + _k573;
-    let _k598 = _k597 * _k406;
-    let _k599 = _k577 + _k582 - _k574 * _k592 + _k596 + _k598;
-    let _k600 = _k576 * _k599;
-    let _k601 = _k407 * _k580;
-    let _k602 = -(0.0875 * _k601);
-    let _k603 = -(0.014 * _k580);
-    let _k604 = -(0.014 * _k405);
-    let _k605 = _k405 * _k407;
-    let _k606 = _k401 * _k586;
-    let _k607 = _k589 * _k402;
-    let _k608 = _k604 - 0.0875 * _k605 + _k606 + _k607;
-    let _k609 = _k409 * _k608;
-    let _k610 = _k401 * _k594;
-    let _k611 = _k402 * _k593;
-    let _k612 = _k602 + _k603 - _k609 * _k574 + _k610 + _k611;
-    let _k613 = _k124 * _k477 - _k130 * _k478 + _k170 * _k476;
-    let _k614 = _k53 * _k477 - _k71 * _k478 + _k476 * _k168;
-    let _k615 = 0.0001647932655248012 + 4.5093845e-5 + _k465 + _k469;
-    let _k616 = _k443 + _k444 + _k446;
-    let _k617 = -(_k438 * _k71) + _k53 * _k436 + _k168 * _k437;
-    let _k618 = -(_k614 * _k615) + _k475 - _k616 * _k617 - _k558 * _k559;
-    let _k619 = _k604 + _k606 + _k607;
-    let _k620 = _k409 * _k619;
-    let _k621 = _k603 - _k620 * _k574 + _k610 + _k611;
-    let _k622 = _k621 * _k576;
-    let _k623 = _k403 * _k404;
-    let _k624 = -(0.0005446477058047093 * _k623) - 0.000615720268358608 * _k403 + _k514
-        + 5.03848448754259e-6 * _k623;
-    let _k625 = _k401 * _k624;
-    let _k626 = _k404 * _k404;
-    let _k627 = _k403 * _k403;
-    let _k628 = 0.001016268074265175 + 0.0013868999621022783 + _k573
-        + 0.0005446477058047093 * _k626 + 5.03848448754259e-6 * _k627;
-    let _k629 = _k625 + _k402 * _k628;
-    let _k630 = _k629 * _k402;
-    let _k631 = _k402 * _k624;
-    let _k632 = -(0.000615720268358608 * _k404);
-    let _k633 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k573 + _k632 + _k632
-        + 0.0005446477058047093 * _k627 + 5.03848448754259e-6 * _k626;
-    let _k634 = _k631 + _k401 * _k633;
-    let _k635 = _k401 * _k634;
-    let _k636 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k621 * _k622 + _k630 + _k635
-            - _k620 * _k619);
-    let _k637 = -(0.0086740799087429 * _k407);
-    let _k638 = -(_k553 * _k406);
-    let _k639 = _k637 + _k638;
-    let _k640 = -(0.0875 * _k639);
-    let _k641 = 0.0001647932655248012 + 4.5093845e-5 + _k630 + _k635 - _k609 * _k619
-        - _k622 * _k612 + _k640;
-    let _k642 = _k636 * _k641;
-    let _k643 = 0.0086740799087429 * _k406;
-    let _k644 = -_k554;
-    let _k645 = _k643 + _k644;
-    let _k646 = 0.1946 * _k645;
-    let _k647 = _k631 - _k401 * _k628;
-    let _k648 = -_k625 + _k402 * _k633;
-    let _k649 = _k402 * _k647 + _k401 * _k648;
-    let _k650 = _k407 * _k649;
-    let _k651 = -0.0001636201578415 + 0.014 * (_k578 + _k579) + _k610 + _k611;
-    let _k652 = _k651 * _k406;
-    let _k653 = -(_k622 * _k599) + _k646 + _k650 - _k619 * _k592 + _k652;
-    let _k654 = -(_k117 * _k528) + _k529 * _k151 - _k530 * _k186;
-    let _k655 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k562
-        + _k562 + _k511;
-    let _k656 = _k529 * _k157 - _k189 * _k530 - _k528 * _k104;
-    let _k657 = _k189 * _k524 - _k157 * _k526 + _k525 * _k104;
-    let _k658 = _k536 + _k538 + _k541;
-    let _k659 = -(_k484 * _k157) + _k486 * _k104 + _k485 * _k189;
-    let _k660 = 0.0005426192213171667 + _k510;
-    let _k661 = -(_k655 * _k656) - _k657 * _k658 - _k659 * _k660 + _k542;
-    let _k662 = -(_k318 * _k362) + _k363 * _k285 + _k364 * _k259;
-    let _k663 = -(_k357 * _k565) + _k449 - _k566 * _k568 - 0.0005426192213171667 * _k569;
-    let _k664 = -(_k438 * _k130) + _k124 * _k436 + _k170 * _k437;
-    let _k665 = -(_k558 * _k560) - 0.0005426192213171667 * _k617 - _k614 * _k616 + _k447;
-    let _k666 = _k489 + _k494 + _k498;
-    let _k667 = -(0.0005426192213171667 * _k659) - _k657 * _k666 + _k499 - _k656 * _k660;
-    let _k668 = _k117 * _k486 - _k151 * _k484 + _k485 * _k186;
-    let _k669 = -(_k151 * _k526) + _k117 * _k525 + _k186 * _k524;
-    let _k670 = 0.0001647932655248012 + 4.5093845e-5 + _k518 + _k522;
-    let _k671 = -(_k657 * _k670) - _k656 * _k658 - _k666 * _k659 + _k523;
-    let _k672 = -(_k79 * _k520) + _k516;
-    let _k673 = -_k519 + _k512 * _k80;
-    let _k674 = _k672 * _k80 + _k79 * _k673;
-    let _k675 = 0.0086740799087429 * _k74 - _k548;
-    let _k676 = 7.02001578415e-5 + 0.014 * (_k533 + _k532) + _k538 + _k541;
-    let _k677 = _k676 * _k74;
-    let _k678 = _k674 * _k75 - 0.1946 * _k675 + _k677;
-    let _k679 = 0.0038482516772413 * _k226 * _k224 - 0.0038482516772413 * _k227 * _k225;
-    let _k680 = _k355 * _k228;
-    let _k681 = _k227 * _k353 - 0.014 * _k679 - _k226 * _k349;
-    let _k682 = _k228 * _k568 - 0.0875 * _k679 - 0.1946 * _k680 + _k229 * _k681;
-    let _k683 = -(_k226 * _k378) + _k374;
-    let _k684 = -_k377 + _k227 * _k371;
-    let _k685 = _k227 * _k683 + _k226 * _k684;
-    let _k686 = 0.0001636201578415 - 0.014 * (_k393 + _k394) + _k392 + _k398;
-    let _k687 = _k228 * _k686;
-    let _k688 = 0.1946 * _k346 + _k685 * _k229 + _k687;
-    let _k689 = -(_k226 * _k391) + _k227 * _k397 - 0.014 * _k344;
-    let _k690 = _k689 * _k229;
-    let _k691 = _k228 * _k395;
-    let _k692 = -(0.0875 * _k344) + _k228 * _k567 + _k690 - 0.1946 * _k691;
-    let _k693 = -(_k433 * _k4) - 0.014 * _k471 + _k5 * _k429;
-    let _k694 = _k693 * _k10;
-    let _k695 = _k563 * _k9 + _k694 + 0.1946 * _k561 - 0.0875 * _k471;
-    let _k696 = _k5 * _k460 - _k466;
-    let _k697 = -(_k467 * _k4) + _k463;
-    let _k698 = _k4 * _k696 + _k5 * _k697;
-    let _k699 = -(0.0086740799087429 * _k9) - _k546;
-    let _k700 = -7.02001578415e-5 + _k430 - 0.014 * (_k421 + _k423) + _k434;
-    let _k701 = _k9 * _k700;
-    let _k702 = _k10 * _k698 - 0.1946 * _k699 + _k701;
-    let _k703 = _k517 * _k80 - _k521 * _k79;
-    let _k704 = _k5 * _k464 - _k468 * _k4;
-    let _k705 = _k547 + _k345;
-    let _k706 = _k375 * _k227 - _k226 * _k379;
-    let _k707 = _k546 + _k555;
-    let _k708 = _k548 + _k556;
-    let _k709 = _k545 + _k554;
-    let _k710 = _k402 * _k634 - _k401 * _k629;
-    let _k711 = _k703 * _k75 + _k10 * _k704 - 0.1946 * _k705 + _k687 + _k706 * _k229
-        + 0.1946 * _k707 + 0.1946 * _k708 + _k652 + _k677 - 0.1946 * _k709
-        + _k710 * _k407 + _k701;
-    let _k712 = _k488 * _k74;
-    let _k713 = -(0.0038482516772413 * _k86 * _k80) + 0.0038482516772413 * _k85 * _k79;
-    let _k714 = 0.014 * _k713 - _k79 * _k493 + _k80 * _k497;
-    let _k715 = 0.1946 * _k712 + _k660 * _k74 + 0.0875 * _k713 + _k714 * _k75;
-    let _k716 = _k80 * _k540 + 0.014 * _k502 - _k79 * _k537;
-    let _k717 = _k716 * _k75;
-    let _k718 = _k534 * _k74;
-    let _k719 = _k717 + _k655 * _k74 + 0.1946 * _k718 + 0.0875 * _k502;
-    let _k720 = 0.0038482516772413 * _k4 * _k16 - 0.0038482516772413 * _k5 * _k17;
-    let _k721 = _k440 * _k9;
-    let _k722 = -(_k445 * _k4) + _k5 * _k442 - 0.014 * _k720;
-    let _k723 = -(0.0875 * _k720) + 0.1946 * _k721 + _k9 * _k560 + _k10 * _k722;
-    let _k724 = -(_k318 * _k384) + _k383 * _k259 + _k382 * _k285;
-    let _k725 = _k454 - _k381 * _k565 - _k566 * _k399 - _k357 * _k569;
-    let _k726 = -(_k614 * _k559) - _k617 * _k560 - _k558 * _k563 + _k435;
-    let _k727 = _k130 * _k416 - _k170 * _k417 - _k124 * _k418;
-    let _k728 = -(_k570 * _k571) - _k600 * _k612 - _k613 * _k618 - _k642 * _k653
-        - _k654 * _k661 - _k662 * _k663 - _k664 * _k665 - _k667 * _k668 - _k592 * _k608
-        - _k669 * _k671
-        + (-(_k657 * _k678) - _k682 * _k569 - _k688 * _k565 - _k566 * _k692
-            - _k558 * _k695 - _k702 * _k614 + _k711 - _k715 * _k659 - _k656 * _k719
-            - _k723 * _k617) - _k724 * _k725 - _k726 * _k727;
-    let _k729 = _k636 * _k653;
-    let _k730 = 0.01169101578415 + _k421 + _k423;
-    let _k731 = 2.0 * (-(0.1946 * _k730) + _k474);
-    let _k732 = 0.0001647932655248012 + 0.001346088624323094 + _k227 * _k684
-        - _k226 * _k683;
-    let _k733 = _k689 * _k228;
-    let _k734 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k562 + _k562 + _k370;
-    let _k735 = -0.01169101578415 + _k578 + _k579;
-    let _k736 = 2.0 * (0.1946 * _k735 + _k640);
-    let _k737 = 0.0001647932655248012 + 0.001346088624323094 + _k5 * _k696 - _k697 * _k4;
-    let _k738 = _k693 * _k9;
-    let _k739 = _k716 * _k74;
-    let _k740 = 0.0001647932655248012 + 0.001346088624323094 + _k80 * _k673
-        - _k672 * _k79;
-    let _k741 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k562 + _k562 + _k457;
-    let _k742 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k562 + _k562 + _k573;
-    let _k743 = -0.01169101578415 + _k393 + _k394;
-    let _k744 = 2.0 * (0.1946 * _k743 + _k453);
-    let _k745 = 0.01169101578415 + _k533 + _k532;
-    let _k746 = 2.0 * (_k506 - 0.1946 * _k745);
-    let _k747 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k562 + _k562 + _k511;
-    let _k748 = _k595 * _k406;
-    let _k749 = 0.0001647932655248012 + 0.001346088624323094 - _k401 * _k647
-        + _k402 * _k648;
-    let _k750 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k731 + (_k732 * _k229 + _k733) * _k229
-        + (_k734 * _k228 + _k690) * _k228 + _k736 + _k10 * (_k737 * _k10 + _k738)
-        + (_k739 + _k740 * _k75) * _k75 + _k9 * (_k694 + _k9 * _k741)
-        + (_k742 * _k406 + _k596) * _k406 + _k744 + _k746
-        + (_k717 + _k747 * _k74) * _k74) + (_k407 * (_k748 + _k407 * _k749));
-    let _k751 = -(_k724 * (_k688 - _k662 * _k357 - _k724 * _k381 - _k399 * _k571))
-        - (-(_k660 * _k654) + _k715 - _k666 * _k669 - 0.0005426192213171667 * _k668)
-            * _k668 - (_k692 - _k724 * _k399 - _k662 * _k568 - _k571 * _k567) * _k571
-        - (-(_k660 * _k668) + _k719 - _k655 * _k654 - _k669 * _k658) * _k654
-        - _k600 * _k599
-        - _k727 * (-(_k560 * _k664) - _k613 * _k559 + _k695 - _k727 * _k563)
-        - _k613 * (_k702 - _k727 * _k559 - _k613 * _k615 - _k616 * _k664)
-        - _k669 * (-(_k669 * _k670) + _k678 - _k666 * _k668 - _k654 * _k658)
-        - (_k723 - _k613 * _k616 - _k727 * _k560 - 0.0005426192213171667 * _k664) * _k664
-        - _k729 * _k653 - _k591 * _k592
-        - _k662 * (_k682 - _k568 * _k571 - 0.0005426192213171667 * _k662 - _k724 * _k357)
-        + (-(_k723 * _k664) - _k724 * _k688 - _k719 * _k654 + _k750 - _k692 * _k571
-            - _k682 * _k662 - _k715 * _k668 - _k727 * _k695 - _k669 * _k678
-            - _k702 * _k613);
-    let _k752 = 1.0 / _k751;
-    let _k753 = _k728 * _k752;
-    let _k754 = _k574 * _k411 - _k581;
-    let _k755 = _k754 * _k576;
-    let _k756 = -_k712 - _k666 * _k527 - _k531 * _k660 - 0.0005426192213171667 * _k487;
-    let _k757 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k533
-        + _k532 + _k393 + _k394 + _k578 + _k421 + _k423 + _k579;
-    let _k758 = -(_k439 * _k616) + _k699 - _k419 * _k559 - _k479 * _k615;
-    let _k759 = -(0.0005426192213171667 * _k439) - _k419 * _k560 - _k479 * _k616 - _k721;
-    let _k760 = -(_k531 * _k658) + _k675 - _k487 * _k666 - _k670 * _k527;
-    let _k761 = -_k718 - _k531 * _k655 - _k487 * _k660 - _k658 * _k527;
-    let _k762 = _k619 * _k411 + _k643 + _k644 - _k622 * _k754;
-    let _k763 = _k636 * _k762;
-    let _k764 = -(_k389 * _k567) - _k399 * _k385 - _k365 * _k568 - _k691;
-    let _k765 = -(_k357 * _k385) - 0.0005426192213171667 * _k365 - _k389 * _k568 - _k680;
-    let _k766 = -(_k724 * _k400) - _k599 * _k755 - _k756 * _k668
-        + (-(_k419 * _k695) - _k531 * _k719 + _k757 - _k678 * _k527 - _k702 * _k479
-            - _k439 * _k723 - _k682 * _k365 - _k389 * _k692 - _k688 * _k385
-            - _k715 * _k487) - _k758 * _k613 + _k591 * _k411 - _k759 * _k664
-        - _k760 * _k669 - _k761 * _k654 - _k727 * _k564 - _k653 * _k763 - _k764 * _k571
-        - _k765 * _k662;
-    let _k767 = _k407 * _k651;
-    let _k768 = _k407 * _k574 - 0.1946 * _k605 - _k590 * _k406;
-    let _k769 = -(_k649 * _k406);
-    let _k770 = -(0.1946 * _k601);
-    let _k771 = -_k748;
-    let _k772 = _k409 * _k768;
-    let _k773 = _k407 * _k597;
-    let _k774 = _k770 + _k771 - _k772 * _k574 + _k773;
-    let _k775 = -(0.1946 * _k639);
-    let _k776 = _k767 - _k620 * _k768 + _k769 - _k622 * _k774 + _k775;
-    let _k777 = -_k733;
-    let _k778 = _k229 * _k567 - 0.1946 * _k543 + _k777;
-    let _k779 = 0.1946 * _k490 + _k660 * _k75 - _k714 * _k74;
-    let _k780 = -_k738;
-    let _k781 = _k563 * _k10 + _k780 + 0.1946 * _k425;
-    let _k782 = -(0.1946 * _k452);
-    let _k783 = _k229 * _k686;
-    let _k784 = _k782 - _k685 * _k228 + _k783;
-    let _k785 = -(_k9 * _k722) + _k10 * _k560 + 0.1946 * _k441;
-    let _k786 = -_k739;
-    let _k787 = _k655 * _k75 + _k786 + 0.1946 * _k535;
-    let _k788 = 0.1946 * _k505;
-    let _k789 = _k676 * _k75;
-    let _k790 = _k788 + _k789 - _k674 * _k74;
-    let _k791 = -(_k228 * _k681) + _k229 * _k568 - 0.1946 * _k448;
-    let _k792 = 0.1946 * _k473;
-    let _k793 = _k10 * _k700;
-    let _k794 = _k792 - _k9 * _k698 + _k793;
-    let _k795 = _k131 * _k416 - _k120 * _k418 - _k417 * _k169;
-    let _k796 = -(_k438 * _k131) + _k169 * _k437 + _k120 * _k436;
-    let _k797 = _k525 * _k113 + _k187 * _k524 - _k526 * _k154;
-    let _k798 = -(_k530 * _k187) - _k528 * _k113 + _k529 * _k154;
-    let _k799 = -(_k317 * _k362) + _k364 * _k258 + _k363 * _k286;
-    let _k800 = _k576 * _k774;
-    let _k801 = -(_k131 * _k478) + _k476 * _k169 + _k120 * _k477;
-    let _k802 = -(_k801 * _k559) - _k563 * _k795 - _k796 * _k560 + _k781;
-    let _k803 = _k486 * _k113 - _k484 * _k154 + _k485 * _k187;
-    let _k804 = _k779 - 0.0005426192213171667 * _k803 - _k666 * _k797 - _k798 * _k660;
-    let _k805 = _k317 * _k387 - _k258 * _k386 - _k286 * _k388;
-    let _k806 = -(_k384 * _k317) + _k258 * _k383 + _k286 * _k382;
-    let _k807 = -(_k568 * _k799) + _k778 - _k805 * _k567 - _k806 * _k399;
-    let _k808 = -(_k798 * _k658) - _k670 * _k797 + _k790 - _k666 * _k803;
-    let _k809 = _k407 * _k742 + _k771;
-    let _k810 = -(_k740 * _k74) + _k717;
-    let _k811 = -(_k732 * _k228) + _k690;
-    let _k812 = _k734 * _k229 + _k777;
-    let _k813 = _k780 + _k10 * _k741;
-    let _k814 = _k694 - _k737 * _k9;
-    let _k815 = -(_k749 * _k406) + _k596;
-    let _k816 = _k786 + _k747 * _k75;
-    let _k817 = _k809 * _k406 - 0.0875 * _k707 - 0.0875 * _k705 + _k810 * _k75
-        + _k811 * _k229 + _k228 * _k812 + 0.0875 * _k708 + _k9 * _k813 + _k814 * _k10
-        + 0.0875 * _k709 + _k407 * _k815 + _k816 * _k74;
-    let _k818 = -(0.0005426192213171667 * _k799) - _k357 * _k806 - _k568 * _k805 + _k791;
-    let _k819 = -(_k801 * _k615) - _k559 * _k795 - _k796 * _k616 + _k794;
-    let _k820 = _k784 - _k381 * _k806 - _k357 * _k799 - _k399 * _k805;
-    let _k821 = -(_k798 * _k655) + _k787 - _k660 * _k803 - _k797 * _k658;
-    let _k822 = -(_k560 * _k795) - 0.0005426192213171667 * _k796 - _k801 * _k616 + _k785;
-    let _k823 = -(_k802 * _k727) - _k804 * _k668 - _k807 * _k571 - _k808 * _k669
-        + (-(_k692 * _k805) - _k798 * _k719 - _k715 * _k803 - _k702 * _k801 + _k817
-            - _k695 * _k795 - _k682 * _k799 - _k678 * _k797 - _k688 * _k806
-            - _k796 * _k723) - _k662 * _k818 - _k613 * _k819 - _k729 * _k776
-        - _k599 * _k800 - _k768 * _k592 - _k724 * _k820 - _k821 * _k654 - _k664 * _k822;
-    let _k824 = _k823 * _k752;
-    let _k825 = -(_k776 * _k763)
-        + (-(_k389 * _k778) - _k779 * _k487 - _k419 * _k781 - _k784 * _k385
-            - _k439 * _k785 - _k531 * _k787 - _k790 * _k527 - _k791 * _k365
-            - _k479 * _k794) - _k564 * _k795 - _k759 * _k796 - _k760 * _k797
-        - _k761 * _k798 - _k765 * _k799 - _k754 * _k800 - _k824 * _k766 - _k758 * _k801
-        - _k764 * _k805 + _k768 * _k411 - _k803 * _k756 - _k400 * _k806;
-    let _k826 = 0.0875 * _k639;
-    let _k827 = -(0.0875 * _k473);
-    let _k828 = -(0.0875 * _k452);
-    let _k829 = 0.0875 * _k505;
-    let _k830 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k731 - _k815 * _k406 + _k826 + _k826
-        - _k810 * _k74 + _k809 * _k407 + _k736 + _k229 * _k812 - _k811 * _k228 + _k827
-        + _k827)
-        + (-(_k814 * _k9) + _k744 + _k746 + _k10 * _k813 + _k828 + _k828 + _k829 + _k829
-            + _k816 * _k75);
-    let _k831 = _k636 * _k776;
-    let _k832 = -(_k798 * _k821) - _k818 * _k799 - _k801 * _k819 - _k774 * _k800
-        - _k803 * _k804 - _k823 * _k824
-        + (-(_k791 * _k799) + _k830 - _k797 * _k790 - _k796 * _k785 - _k778 * _k805
-            - _k801 * _k794 - _k798 * _k787 - _k779 * _k803 - _k784 * _k806
-            - _k781 * _k795) - _k796 * _k822 - _k808 * _k797 - _k772 * _k768
-        - _k831 * _k776 - _k820 * _k806 - _k807 * _k805 - _k802 * _k795;
-    let _k833 = 1.0 / _k832;
-    let _k834 = _k825 * _k833;
-    let _k835 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k735 + _k767 + _k782 + _k788 - _k703 * _k74
-        + _k789 - 0.0875 * _k743 + _k792 - _k9 * _k704 + _k775 + 0.0875 * _k745 + _k783)
-        + (-(_k706 * _k228) - 0.0875 * _k730 + _k793 - _k710 * _k406);
-    let _k836 = -(_k609 * _k768) - _k726 * _k795
-        + (-(_k657 * _k790) + _k835 - _k656 * _k787 - _k784 * _k565 - _k791 * _k569
-            - _k614 * _k794 - _k558 * _k781 - _k617 * _k785 - _k779 * _k659
-            - _k778 * _k566) - _k798 * _k661 - _k663 * _k799 - _k803 * _k667
-        - _k800 * _k612 - _k796 * _k665 - _k570 * _k805 - _k824 * _k728 - _k776 * _k642
-        - _k806 * _k725 - _k801 * _k618 - _k671 * _k797;
-    let _k837 = -(_k419 * _k435) - _k439 * _k447 - _k449 * _k365 - _k454 * _k385
-        - _k475 * _k479 - _k487 * _k499 - _k523 * _k527 - _k531 * _k542 - _k389 * _k544
-        - _k557 - _k558 * _k564 - _k753 * _k766 - _k765 * _k569 - _k762 * _k642
-        - _k659 * _k756 + _k411 * _k608 - _k764 * _k566 - _k400 * _k565 - _k761 * _k656
-        - _k614 * _k758 - _k755 * _k612 - _k759 * _k617 - _k657 * _k760 - _k834 * _k836;
-    let _k838 = -(0.1946 * _k735);
-    let _k839 = -(0.1946 * _k743);
-    let _k840 = 0.1946 * _k745;
-    let _k841 = 0.1946 * _k730;
-    let _k842 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
-        + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
-        + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k731 + _k838
-        + _k838)
-        + (_k630 + _k376 + _k736 + _k465 + _k635 + _k518 + _k839 + _k839 + _k840 + _k840
-            + _k380 + _k744 + _k841 + _k841 + _k522 + _k746) + (_k469);
-    let _k843 = _k576 * _k612;
-    let _k844 = _k833 * _k836;
-    let _k845 = -(_k659 * _k667) - _k609 * _k608
-        + (-(_k449 * _k569) - _k558 * _k435 - _k542 * _k656 + _k842 - _k544 * _k566
-            - _k659 * _k499 - _k617 * _k447 - _k454 * _k565 - _k475 * _k614
-            - _k657 * _k523) - _k843 * _k612 - _k753 * _k728 - _k657 * _k671
-        - _k836 * _k844 - _k663 * _k569 - _k617 * _k665 - _k641 * _k642 - _k726 * _k558
-        - _k614 * _k618 - _k656 * _k661 - _k570 * _k566 - _k565 * _k725;
-    let _k846 = 1.0 / _k845;
-    let _k847 = _k837 * _k846;
-    let _k848 = -(2.0 * _k530 * _k56) - _k528 * _k33 + 2.0 * _k529 * _k8;
-    let _k849 = 2.0 * _k485 * _k56 - 2.0 * _k8 * _k484 + _k486 * _k33;
-    let _k850 = 2.0 * _k436 * _k56 + _k437 * _k33 - 2.0 * _k438 * _k8;
-    let _k851 = 2.0 * _k56 * _k477 + _k476 * _k33 - 2.0 * _k8 * _k478;
-    let _k852 = -(2.0 * _k418 * _k56) + 2.0 * _k8 * _k416 - _k417 * _k33;
-    let _k853 = -(_k616 * _k850) - _k851 * _k615 - _k852 * _k559 + _k473;
-    let _k854 = -(_k852 * _k563) - _k851 * _k559 - _k850 * _k560 + _k425;
-    let _k855 = 2.0 * _k8 * _k387 - 2.0 * _k56 * _k386 - _k388 * _k33;
-    let _k856 = _k382 * _k33 - 2.0 * _k384 * _k8 + 2.0 * _k56 * _k383;
-    let _k857 = _k363 * _k33 - 2.0 * _k8 * _k362 + 2.0 * _k364 * _k56;
-    let _k858 = _k448 - _k855 * _k568 - _k357 * _k856 - 0.0005426192213171667 * _k857;
-    let _k859 = -(_k357 * _k857) + _k452 - _k855 * _k399 - _k856 * _k381;
-    let _k860 = _k410 * _k407;
-    let _k861 = -(_k860 * _k574) + _k601;
-    let _k862 = _k861 * _k576;
-    let _k863 = -(2.0 * _k8 * _k526) + 2.0 * _k56 * _k524 + _k525 * _k33;
-    let _k864 = -(_k666 * _k863) - 0.0005426192213171667 * _k849 - _k848 * _k660 + _k490;
-    let _k865 = -(_k860 * _k619) - _k861 * _k622 + _k637 + _k638;
-    let _k866 = _k441 - _k852 * _k560 - _k616 * _k851 - 0.0005426192213171667 * _k850;
-    let _k867 = _k543 - _k857 * _k568 - _k855 * _k567 - _k856 * _k399;
-    let _k868 = _k505 - _k848 * _k658 - _k666 * _k849 - _k670 * _k863;
-    let _k869 = -(_k863 * _k658) - _k655 * _k848 - _k849 * _k660 + _k535;
-    let _k870 = -(_k854 * _k727) - _k662 * _k858 - _k724 * _k859 - _k599 * _k862
-        + (-(_k715 * _k849) - _k682 * _k857 - _k863 * _k678 - _k852 * _k695
-            - _k848 * _k719 - _k688 * _k856 - _k702 * _k851 - _k855 * _k692
-            - _k723 * _k850) - _k864 * _k668 - _k853 * _k613 - _k729 * _k865
-        - _k591 * _k860 - _k866 * _k664 - _k867 * _k571 - _k669 * _k868 - _k869 * _k654;
-    let _k871 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k503 + _k470 + _k637 + _k450 + _k504 + _k638 + _k451 + _k472;
-    let _k872 = _k636 * _k865;
-    let _k873 = -(_k861 * _k800) - _k797 * _k868 - _k853 * _k801 - _k860 * _k768
-        - _k867 * _k805 - _k872 * _k776 - _k870 * _k824
-        + (-(_k779 * _k849) - _k757 - _k856 * _k784 - _k778 * _k855 - _k852 * _k781
-            - _k787 * _k848 - _k857 * _k791 - _k851 * _k794 - _k850 * _k785
-            - _k863 * _k790) - _k858 * _k799 - _k798 * _k869 - _k864 * _k803
-        - _k859 * _k806 - _k796 * _k866 - _k854 * _k795;
-    let _k874 = _k873 * _k833;
-    let _k875 = -(_k853 * _k614) - _k870 * _k753 - _k860 * _k608 - _k656 * _k869
-        - _k659 * _k864 - _k865 * _k642
-        + (-(_k544 * _k855) - _k857 * _k449 - _k849 * _k499 - _k475 * _k851
-            - _k542 * _k848 - _k856 * _k454 - _k863 * _k523 - _k852 * _k435 + _k871
-            - _k850 * _k447) - _k566 * _k867 - _k858 * _k569 - _k657 * _k868
-        - _k862 * _k612 - _k854 * _k558 - _k874 * _k836 - _k866 * _k617 - _k859 * _k565;
-    let _k876 = _k870 * _k752;
-    let _k877 = -(_k761 * _k848)
-        + (-(_k479 * _k473) - _k505 * _k527 - _k531 * _k535 - _k439 * _k441
-            - _k448 * _k365 - _k389 * _k543 - _k452 * _k385 - _k419 * _k425
-            - _k487 * _k490) - _k849 * _k756 - _k847 * _k875 - _k759 * _k850
-        - _k856 * _k400 - _k865 * _k763 - _k760 * _k863 - _k861 * _k755 - _k825 * _k874
-        + _k605 * _k411 - _k758 * _k851 - _k852 * _k564 - _k765 * _k857 - _k876 * _k766
-        - _k764 * _k855;
-    let _k878 = _k875 * _k846;
-    let _k879 = -(_k872 * _k865) - _k849 * _k864 - _k875 * _k878
-        + (2.50000279 - _k857 * _k448 - _k851 * _k473 - _k505 * _k863 - _k425 * _k852
-            - _k543 * _k855 - _k856 * _k452 - _k848 * _k535 - _k441 * _k850
-            - _k849 * _k490) - _k848 * _k869 - _k605 * _k860 - _k873 * _k874
-        - _k857 * _k858 - _k854 * _k852 - _k863 * _k868 - _k853 * _k851 - _k859 * _k856
-        - _k861 * _k862 - _k866 * _k850 - _k855 * _k867 - _k870 * _k876;
-    let _k880 = 1.0 / _k879;
-    let _k881 = _k880 * _k877;
-    let _k882 = _k766 * _k752;
-    let _k883 = (-(_k400 * _k385) - _k408 * _k411 - _k847 * _k837 - _k877 * _k881
-        - _k766 * _k882 - _k487 * _k756 - _k758 * _k479 - _k765 * _k365 - _k389 * _k764
-        - _k834 * _k825 - _k419 * _k564 - _k761 * _k531 - _k754 * _k755
-        + (2.50000279 + _k531 * _k718 - _k675 * _k527 + _k419 * _k561 - _k346 * _k385
-            + _k680 * _k365 + _k439 * _k721 + _k712 * _k487 - _k699 * _k479
-            + _k389 * _k691) - _k760 * _k527 - _k439 * _k759) + (-(_k762 * _k763));
-    let _k884 = 1.0 / _k883;
-    let _k885 = _k436 * _k54 + 2.0 * _k31 * _k437 - 2.0 * _k438 * _k2;
-    let _k886 = -(_k418 * _k54) + 2.0 * _k2 * _k416 - 2.0 * _k417 * _k31;
-    let _k887 = _k54 * _k477 + 2.0 * _k476 * _k31 - 2.0 * _k2 * _k478;
-    let _k888 = -(_k616 * _k885) - _k886 * _k559 - _k887 * _k615;
-    let _k889 = 2.0 * _k529 * _k2 - _k530 * _k54 - 2.0 * _k528 * _k31;
-    let _k890 = _k54 * _k524 - 2.0 * _k2 * _k526 + 2.0 * _k525 * _k31;
-    let _k891 = 2.0 * _k382 * _k31 - 2.0 * _k384 * _k2 + _k54 * _k383;
-    let _k892 = 2.0 * _k363 * _k31 + _k364 * _k54 - 2.0 * _k2 * _k362;
-    let _k893 = 2.0 * _k486 * _k31 - 2.0 * _k2 * _k484 + _k485 * _k54;
-    let _k894 = -(2.0 * _k388 * _k31) - _k54 * _k386 + 2.0 * _k2 * _k387;
-    let _k895 = -(0.0005426192213171667 * _k885) + _k720 - _k887 * _k616 - _k886 * _k560;
-    let _k896 = _k502 - _k660 * _k893 - _k889 * _k655 - _k890 * _k658;
-    let _k897 = _k409 * _k583;
-    let _k898 = -(_k897 * _k574) + _k550 + _k552;
-    let _k899 = _k576 * _k898;
-    let _k900 = -(_k622 * _k898) - _k583 * _k620;
-    let _k901 = _k636 * _k900;
-    let _k902 = -(_k892 * _k568) - _k891 * _k399 + _k344 - _k894 * _k567;
-    let _k903 = -(_k889 * _k660) - 0.0005426192213171667 * _k893 + _k713 - _k666 * _k890;
-    let _k904 = -(_k894 * _k399) - _k357 * _k892 - _k381 * _k891;
-    let _k905 = _k471 - _k886 * _k563 - _k887 * _k559 - _k885 * _k560;
-    let _k906 = -(_k670 * _k890) - _k666 * _k893 - _k889 * _k658;
-    let _k907 = -(_k357 * _k891) - 0.0005426192213171667 * _k892 - _k568 * _k894 + _k679;
-    let _k908 = -(_k888 * _k613)
-        + (-(_k889 * _k719) - _k871 - _k678 * _k890 - _k688 * _k891 - _k702 * _k887
-            - _k682 * _k892 - _k715 * _k893 - _k692 * _k894 - _k723 * _k885
-            - _k886 * _k695) - _k895 * _k664 - _k896 * _k654 - _k899 * _k599
-        - _k901 * _k653 - _k571 * _k902 - _k903 * _k668 - _k724 * _k904 - _k905 * _k727
-        - _k669 * _k906 - _k662 * _k907 - _k583 * _k592;
-    let _k909 = _k908 * _k752;
-    let _k910 = -(_k888 * _k801)
-        + (-(_k778 * _k894) - _k784 * _k891 - _k887 * _k794 - _k886 * _k781 + _k557
-            - _k885 * _k785 - _k890 * _k790 - _k892 * _k791 - _k889 * _k787
-            - _k779 * _k893) - _k896 * _k798 - _k805 * _k902 - _k903 * _k803
-        - _k906 * _k797 - _k897 * _k768 - _k907 * _k799 - _k905 * _k795 - _k806 * _k904
-        - _k898 * _k800 - _k776 * _k901 - _k796 * _k895 - _k909 * _k823;
-    let _k911 = _k833 * _k910;
-    let _k912 = -(_k909 * _k728) - _k895 * _k617 - _k905 * _k558 - _k657 * _k906
-        - _k904 * _k565 - _k899 * _k612
-        + (-(_k889 * _k542) - _k892 * _k449 - _k544 * _k894 - _k887 * _k475
-            - _k885 * _k447 - _k454 * _k891 - _k886 * _k435 - _k499 * _k893
-            - _k890 * _k523) - _k896 * _k656 - _k583 * _k609 - _k911 * _k836
-        - _k903 * _k659 - _k642 * _k900 - _k907 * _k569 - _k888 * _k614 - _k566 * _k902;
-    let _k913 = _k912 * _k846;
-    let _k914 = -(_k899 * _k861) - _k856 * _k904 - _k896 * _k848 - _k909 * _k870
-        - _k888 * _k851 - _k857 * _k907 - _k855 * _k902 - _k865 * _k901 - _k850 * _k895
-        - _k905 * _k852 - _k874 * _k910 - _k903 * _k849 - _k913 * _k875 - _k863 * _k906
-        + (-(_k892 * _k448) - _k893 * _k490 - _k886 * _k425 - _k543 * _k894
-            - _k887 * _k473 - _k889 * _k535 - _k452 * _k891 - _k505 * _k890
-            - _k441 * _k885) - _k583 * _k860;
-    let _k915 = _k880 * _k914;
-    let _k916 = (-(_k909 * _k766) - _k365 * _k907 - _k905 * _k419 - _k896 * _k531
-        - _k913 * _k837 - _k906 * _k527 - _k825 * _k911 - _k439 * _k895 - _k899 * _k754
-        - _k762 * _k901 - _k389 * _k902 - _k903 * _k487 - _k877 * _k915 + _k583 * _k411
-        - _k888 * _k479
-        + (_k889 * _k718 - _k675 * _k890 - _k346 * _k891 + _k886 * _k561 + _k712 * _k893
-            + _k885 * _k721 - _k699 * _k887 + _k892 * _k680 + _k691 * _k894))
-        + (-(_k904 * _k385));
-    let _k917 = _k884 * _k916;
-    let _k918 = base_wx + u_HL_HAA;
-    let _k919 = base_wz * _k10 - base_wy * _k9;
-    let _k920 = _k918 * _k4 + _k5 * _k919;
-    let _k921 = -(0.0875 * base_wz);
-    let _k922 = base_vx + _k921 - 0.014 * _k919;
-    let _k923 = _k922 * _k4;
-    let _k924 = -(0.0875 * base_wx);
-    let _k925 = -(0.1946 * base_wy);
-    let _k926 = base_vz - (_k924 + _k925);
-    let _k927 = _k926 * _k10;
-    let _k928 = base_vy - 0.1946 * base_wz;
-    let _k929 = -(_k928 * _k9);
-    let _k930 = _k927 + _k929 + 0.014 * _k918;
-    let _k931 = _k5 * _k930;
-    let _k932 = _k923 + _k931;
-    let _k933 = -(_k919 * _k4) + _k5 * _k918;
-    let _k934 = base_wy * _k10;
-    let _k935 = base_wz * _k9;
-    let _k936 = u_HL_HFE + _k934 + _k935;
-    let _k937 = _k928 * _k10;
-    let _k938 = _k926 * _k9;
-    let _k939 = _k937 + _k938;
-    let _k940 = 0.01169101578415 * _k939;
-    let _k941 = 1.609852873477455e-7 * _k920 + 0.0028754860404785 * _k932
-        + 0.0013868999621022783 * _k933 - 3.9595442777388946e-8 * _k936 + _k940;
-    let _k942 = _k920 * _k941;
-    let _k943 = _k934 + _k935;
-    let _k944 = u_HL_HAA * _k943;
-    let _k945 = _k944 * _k4;
-    let _k946 = _k945 - u_HL_HFE * _k920;
-    let _k947 = _k5 * _k944;
-    let _k948 = -_k947 + u_HL_HFE * _k933;
-    let _k949 = _k17 * _k933 - _k920 * _k16;
-    let _k950 = _k946 * _k16 + _k17 * _k948 + u_HL_KFE * _k949;
-    let _k951 = _k933 * _k16 + _k920 * _k17;
-    let _k952 = 0.16 * _k933;
-    let _k953 = _k937 + _k952 + _k938;
-    let _k954 = 0.03763607 * _k953 + 0.0038482516772413 * _k949;
-    let _k955 = u_HL_HAA * _k919;
-    let _k956 = -(_k930 * _k4);
-    let _k957 = _k5 * _k922;
-    let _k958 = _k956 + _k957 - (0.16 * _k936 + 0.03745 * _k920);
-    let _k959 = _k16 * _k958;
-    let _k960 = _k923 + 0.03745 * _k933 + _k931;
-    let _k961 = _k17 * _k960;
-    let _k962 = _k959 + _k961;
-    let _k963 = 0.03763607 * _k962 + 0.0002972952667644 * _k949;
-    let _k964 = u_HL_KFE + u_HL_HFE + _k934 + _k935;
-    let _k965 = -(u_HL_KFE * _k962);
-    let _k966 = 19.62 * _k31;
-    let _k967 = 0.014 * _k944 + _k966;
-    let _k968 = _k5 * _k967;
-    let _k969 = u_HL_HAA * _k939;
-    let _k970 = -_k969 + 9.81 * _k42 - 19.62 * _k43;
-    let _k971 = -(_k970 * _k4);
-    let _k972 = -(0.03745 * _k948 + 0.16 * _k955);
-    let _k973 = -(u_HL_HFE * _k932);
-    let _k974 = _k968 + _k971 + _k972 + _k973;
-    let _k975 = _k956 + _k957;
-    let _k976 = u_HL_HFE * _k975;
-    let _k977 = _k967 * _k4;
-    let _k978 = 0.03745 * _k946;
-    let _k979 = _k5 * _k970;
-    let _k980 = _k976 + _k977 + _k978 + _k979;
-    let _k981 = _k965 + _k17 * _k974 - _k980 * _k16;
-    let _k982 = -(0.0002972952667644 * _k950) - _k951 * _k954
-        - 0.0038482516772413 * _k955 + _k963 * _k964 + 0.03763607 * _k981;
-    let _k983 = _k982 * _k17;
-    let _k984 = -(_k16 * _k960);
-    let _k985 = _k17 * _k958;
-    let _k986 = _k984 + _k985;
-    let _k987 = u_HL_KFE * _k986;
-    let _k988 = _k974 * _k16 + _k980 * _k17 + _k987;
-    let _k989 = -(_k16 * _k948) - u_HL_KFE * _k951 + _k946 * _k17;
-    let _k990 = -(0.0002972952667644 * _k951) + 0.03763607 * _k986
-        - 0.0038482516772413 * _k964;
-    let _k991 = 0.03763607 * _k988 + _k949 * _k954 + 0.0002972952667644 * _k989
-        - _k990 * _k964;
-    let _k992 = _k991 * _k16;
-    let _k993 = _k983 + _k992;
-    let _k994 = -(0.16 * _k993);
-    let _k995 = _k976 + _k977 + _k979;
-    let _k996 = -(2.0453744565e-6 * _k995);
-    let _k997 = 3.3497340042275575e-5 * _k950;
-    let _k998 = 0.0005446477058047093 * _k949 + 0.0038482516772413 * _k953
-        + 0.0002972952667644 * _k962;
-    let _k999 = _k998 * _k951;
-    let _k1000 = _k968 + _k971 + _k973;
-    let _k1001 = -(0.01169101578415 * _k1000);
-    let _k1002 = -(0.0038482516772413 * _k981);
-    let _k1003 = -(_k963 * _k986);
-    let _k1004 = 0.0002730308797879413 * _k948;
-    let _k1005 = 0.0005426192213171667 * _k955;
-    let _k1006 = _k990 * _k962;
-    let _k1007 = 1.609852873477455e-7 * _k933 + 2.0453744565e-6 * _k939
-        + 8.590521094399053e-5 * _k920 + 0.0002730308797879413 * _k936
-        - 0.0028754860404785 * _k975;
-    let _k1008 = -(_k933 * _k1007);
-    let _k1009 = -(0.01169101578415 * _k936) - 0.0028754860404785 * _k920
-        + 0.14853845 * _k975;
-    let _k1010 = _k1009 * _k932;
-    let _k1011 = -(2.0453744565e-6 * _k936) + 0.14853845 * _k932
-        + 0.0028754860404785 * _k933;
-    let _k1012 = -(_k1011 * _k975);
-    let _k1013 = 0.0013320948074879001 * _k955;
-    let _k1014 = -(3.9595442777388946e-8 * _k946);
-    let _k1015 = 3.3497340042275575e-5 * _k964 - 0.0002972952667644 * _k986
-        + 5.03848448754259e-6 * _k951;
-    let _k1016 = -(_k949 * _k1015);
-    let _k1017 = tau_HL_HFE
-        - ((_k942 + _k994 + _k996 + _k997 + _k999 + _k1001 + _k1002 + _k1003 + _k1004
-            + _k1005 + _k1006 + _k1008 + _k1010 + _k1012 + _k1013 + _k1014) + (_k1016));
-    let _k1018 = (-(_k894 * _k902) - _k911 * _k910
-        + (2.50000279 - _k892 * _k679 - _k889 * _k502 - _k344 * _k894 - _k720 * _k885
-            - _k471 * _k886 - _k713 * _k893) - _k916 * _k917 - _k888 * _k887
-        - _k889 * _k896 - _k913 * _k912 - _k891 * _k904 - _k905 * _k886 - _k899 * _k898
-        - _k903 * _k893 - _k890 * _k906 - _k583 * _k897 - _k909 * _k908 - _k915 * _k914
-        - _k901 * _k900) + (-(_k885 * _k895) - _k892 * _k907);
-    let _k1019 = 1.0 / _k1018;
-    let _k1020 = base_wy * _k229;
-    let _k1021 = base_wz * _k228;
-    let _k1022 = u_FL_KFE + u_FL_HFE + _k1020 + _k1021;
-    let _k1023 = base_wz * _k229 - base_wy * _k228;
-    let _k1024 = base_wx + u_FL_HAA;
-    let _k1025 = _k227 * _k1023 + _k226 * _k1024;
-    let _k1026 = -(_k226 * _k1023) + _k227 * _k1024;
-    let _k1027 = _k225 * _k1025 + _k224 * _k1026;
-    let _k1028 = base_vx + _k921 - 0.014 * _k1023;
-    let _k1029 = _k227 * _k1028;
-    let _k1030 = u_FL_HFE + _k1020 + _k1021;
-    let _k1031 = base_vy + 0.1946 * base_wz;
-    let _k1032 = -(_k1031 * _k228);
-    let _k1033 = 0.1946 * base_wy;
-    let _k1034 = base_vz - (_k924 + _k1033);
-    let _k1035 = _k1034 * _k229;
-    let _k1036 = _k1032 + 0.014 * _k1024 + _k1035;
-    let _k1037 = -(_k226 * _k1036);
-    let _k1038 = _k1029 - (0.03745 * _k1025 + 0.16 * _k1030) + _k1037;
-    let _k1039 = _k1038 * _k225;
-    let _k1040 = _k227 * _k1036;
-    let _k1041 = _k226 * _k1028;
-    let _k1042 = 0.03745 * _k1026 + _k1040 + _k1041;
-    let _k1043 = -(_k1042 * _k224);
-    let _k1044 = -(0.16 * _k1022) - 0.008 * _k1027 + _k1039 + _k1043;
-    let _k1045 = _k1020 + _k1021;
-    let _k1046 = u_FL_HAA * _k1045;
-    let _k1047 = _k226 * _k1046;
-    let _k1048 = -(u_FL_HFE * _k1025) + _k1047;
-    let _k1049 = 0.16 * _k1048;
-    let _k1050 = _k227 * _k1046;
-    let _k1051 = -_k1050 + u_FL_HFE * _k1026;
-    let _k1052 = -(_k1051 * _k224) + _k1048 * _k225 - u_FL_KFE * _k1027;
-    let _k1053 = _k225 * _k1026 - _k224 * _k1025;
-    let _k1054 = _k1042 * _k225;
-    let _k1055 = _k1038 * _k224;
-    let _k1056 = 0.008 * _k1053 + _k1054 + _k1055;
-    let _k1057 = _k1032 + _k1035;
-    let _k1058 = u_FL_HAA * _k1057;
-    let _k1059 = _k1044 * _k1027 + _k1049 + 0.16 * _k1052 - _k1053 * _k1056 + _k1058;
-    let _k1060 = _k1029 + _k1037;
-    let _k1061 = u_FL_HFE * _k1060;
-    let _k1062 = _k1031 * _k229;
-    let _k1063 = _k1034 * _k228;
-    let _k1064 = _k1062 + _k1063;
-    let _k1065 = u_FL_HAA * _k1064;
-    let _k1066 = 0.03745 * _k1048;
-    let _k1067 = _k1061 + 0.014 * _k1047 - _k227 * _k1065 + _k1066;
-    let _k1068 = u_FL_HAA * _k1023;
-    let _k1069 = -(0.16 * _k1068 + 0.03745 * _k1051);
-    let _k1070 = _k1040 + _k1041;
-    let _k1071 = -(u_FL_HFE * _k1070);
-    let _k1072 = _k226 * _k1065 + 0.014 * _k1050 + _k1069 + _k1071;
-    let _k1073 = _k1039 + _k1043;
-    let _k1074 = u_FL_KFE * _k1073;
-    let _k1075 = 0.16 * _k1026;
-    let _k1076 = _k1062 + _k1063 + _k1075 + 0.16 * _k1053;
-    let _k1077 = -(_k1044 * _k1022) + 0.008 * _k1052 + _k225 * _k1067 + _k1072 * _k224
-        + _k1074 + _k1076 * _k1053;
-    let _k1078 = _k1048 * _k224 + u_FL_KFE * _k1053 + _k1051 * _k225;
-    let _k1079 = _k1054 + _k1055;
-    let _k1080 = -(u_FL_KFE * _k1079);
-    let _k1081 = -(0.16 * _k1068) - 0.008 * _k1078 + _k1056 * _k1022 + _k225 * _k1072
-        - _k1067 * _k224 - _k1076 * _k1027 + _k1080;
-    let _k1082 = _k279 * _k1059 + _k276 * _k1077
-        + (_k225 * _k275 - _k274 * _k224) * _k1081;
-    let _k1083 = _k250 * _k1059 + (_k252 * _k225 - _k248 * _k224) * _k1081
-        + _k1077 * _k253;
-    let _k1084 = _k235 * _k1077 + (-(_k234 * _k224) + _k225 * _k233) * _k1081
-        + _k239 * _k1059;
-    let _k1085 = _k1082 * _k383 - _k384 * _k1083 + _k382 * _k1084;
-    let _k1086 = _k363 * _k1084 + _k364 * _k1082 - _k362 * _k1083;
-    let _k1087 = -(_k388 * _k1084) - _k1082 * _k386 + _k387 * _k1083;
-    let _k1088 = 0.14853845 * _k1064;
-    let _k1089 = _k1088 + 0.01169101578415 * _k1026 + 2.0453744565e-6 * _k1025;
-    let _k1090 = 9.81 * _k231 - _k1065 - 19.62 * _k230;
-    let _k1091 = _k1090 * _k227;
-    let _k1092 = 0.014 * _k1046 + _k966;
-    let _k1093 = _k226 * _k1092;
-    let _k1094 = _k1061 + _k1091 + _k1093 + _k1066;
-    let _k1095 = _k227 * _k1092;
-    let _k1096 = -(_k226 * _k1090);
-    let _k1097 = _k1095 + _k1096 + _k1069 + _k1071;
-    let _k1098 = -(_k1094 * _k224) + _k1097 * _k225 + _k1080;
-    let _k1099 = _k1062 + _k1063 + _k1075;
-    let _k1100 = 0.0038482516772413 * _k1053 + 0.03763607 * _k1099;
-    let _k1101 = 0.0002972952667644 * _k1053 + 0.03763607 * _k1079;
-    let _k1102 = 0.03763607 * _k1098 - 0.0002972952667644 * _k1078 - _k1100 * _k1027
-        - 0.0038482516772413 * _k1068 + _k1101 * _k1022;
-    let _k1103 = -(_k1102 * _k224);
-    let _k1104 = -(0.01169101578415 * _k1030) - 0.0028754860404785 * _k1025
-        + 0.14853845 * _k1060;
-    let _k1105 = _k1061 + _k1091 + _k1093;
-    let _k1106 = -(0.0002972952667644 * _k1027) + 0.03763607 * _k1073
-        - 0.0038482516772413 * _k1022;
-    let _k1107 = _k1097 * _k224 + _k1074 + _k225 * _k1094;
-    let _k1108 = -(_k1106 * _k1022) + 0.0002972952667644 * _k1052 + 0.03763607 * _k1107
-        + _k1100 * _k1053;
-    let _k1109 = _k225 * _k1108;
-    let _k1110 = _k1089 * _k1026 - 2.0453744565e-6 * _k1068 + _k1103
-        + 0.0028754860404785 * _k1048 - _k1030 * _k1104 + 0.14853845 * _k1105 + _k1109;
-    let _k1111 = _k227 * _k1110;
-    let _k1112 = _k1095 + _k1096 + _k1071;
-    let _k1113 = _k225 * _k1102;
-    let _k1114 = -(2.0453744565e-6 * _k1030) + 0.0028754860404785 * _k1026
-        + 0.14853845 * _k1070;
-    let _k1115 = _k224 * _k1108;
-    let _k1116 = 0.14853845 * _k1112 + _k1113 - 0.01169101578415 * _k1068
-        - _k1089 * _k1025 + _k1114 * _k1030 + _k1115 - 0.0028754860404785 * _k1051;
-    let _k1117 = -(_k226 * _k1116);
-    let _k1118 = 0.014 * (_k1111 + _k1117);
-    let _k1119 = 0.0001636201578415 * _k1068;
-    let _k1120 = base_vx + _k921;
-    let _k1121 = -(0.0014853845 * _k1120);
-    let _k1122 = _k1121 - 0.01169101578415 * _k1064 + 0.001346088624323094 * _k1023;
-    let _k1123 = _k1122 * _k1045;
-    let _k1124 = 0.01169101578415 * _k1057 + 0.001332094779323094 * _k1045
-        + 0.0001636201578415 * _k1024;
-    let _k1125 = -(_k1124 * _k1023);
-    let _k1126 = 0.0002972952667644 * _k1079 + 0.0038482516772413 * _k1099
-        + 0.0005446477058047093 * _k1053;
-    let _k1127 = 3.3497340042275575e-5 * _k1027 + 0.0005426192213171667 * _k1022
-        - 0.0038482516772413 * _k1073;
-    let _k1128 = -(_k1099 * _k1106) + 3.3497340042275575e-5 * _k1068 - _k1126 * _k1022
-        + _k1127 * _k1053 - 0.0002972952667644 * _k1098 + 5.03848448754259e-6 * _k1078
-        + _k1073 * _k1100;
-    let _k1129 = 0.0038482516772413 * _k1052;
-    let _k1130 = -(_k1101 * _k1053);
-    let _k1131 = _k1027 * _k1106;
-    let _k1132 = 19.62 * _k237;
-    let _k1133 = 9.81 * _k238;
-    let _k1134 = _k1132 + _k1133 + _k1049 + _k1058;
-    let _k1135 = 0.03763607 * _k1134;
-    let _k1136 = -(0.0002972952667644 * _k1073) + 5.03848448754259e-6 * _k1027
-        + 3.3497340042275575e-5 * _k1022;
-    let _k1137 = _k1136 * _k1022 - _k1079 * _k1100 - _k1127 * _k1027
-        + 0.0038482516772413 * _k1134 + _k1101 * _k1099 + 0.0005446477058047093 * _k1052
-        + 0.0002972952667644 * _k1107;
-    let _k1138 = 0.0002730308797879413 * _k1030 + 1.609852873477455e-7 * _k1026
-        + 2.0453744565e-6 * _k1064 + 8.590521094399053e-5 * _k1025
-        - 0.0028754860404785 * _k1060;
-    let _k1139 = -(0.01169101578415 * _k1060) - 3.9595442777388946e-8 * _k1026
-        + 0.0013320948074879001 * _k1030 - 2.0453744565e-6 * _k1070
-        + 0.0002730308797879413 * _k1025;
-    let _k1140 = _k1132 + _k1133 + _k1058;
-    let _k1141 = _k1114 * _k1064 + _k1128 * _k224
-        + 0.16 * (_k1129 + _k1130 + _k1131 + _k1135) + _k225 * _k1137
-        + 0.0028754860404785 * _k1105 + _k1138 * _k1030 - _k1070 * _k1089
-        - _k1139 * _k1025 + 0.03745 * (_k1103 + _k1109) + 0.01169101578415 * _k1140
-        + 1.609852873477455e-7 * _k1051 + 0.0013868999621022783 * _k1048
-        - 3.9595442777388946e-8 * _k1068;
-    let _k1142 = _k227 * _k1141;
-    let _k1143 = 1.609852873477455e-7 * _k1025 + 0.0013868999621022783 * _k1026
-        - 3.9595442777388946e-8 * _k1030 + 0.01169101578415 * _k1064
-        + 0.0028754860404785 * _k1070;
-    let _k1144 = _k1113 + _k1115;
-    let _k1145 = _k1139 * _k1026 - _k1064 * _k1104 + 1.609852873477455e-7 * _k1048
-        + 8.590521094399053e-5 * _k1051 - 0.0028754860404785 * _k1112 + _k225 * _k1128
-        - _k1137 * _k224 - _k1030 * _k1143 + 2.0453744565e-6 * _k1140 + _k1089 * _k1060
-        + 0.0002730308797879413 * _k1068 - 0.03745 * _k1144;
-    let _k1146 = _k226 * _k1145;
-    let _k1147 = 0.0014853845 * _k1090;
-    let _k1148 = 0.0014853845 * _k1024 + 0.01169101578415 * _k1045 + 0.14853845 * _k1057;
-    let _k1149 = _k1064 * _k1148;
-    let _k1150 = _k1088 - 0.01169101578415 * _k1023;
-    let _k1151 = -(_k1057 * _k1150);
-    let _k1152 = tau_FL_HAA
-        - (_k1118 + _k1119 + _k1123 + _k1125 + _k1142 + _k1146 + _k1147 + _k1149
-            + _k1151);
-    let _k1153 = -(-(_k381 * _k1085) - _k1086 * _k357 - _k1087 * _k399) + _k1152;
-    let _k1154 = base_wz * _k75 - base_wy * _k74;
-    let _k1155 = base_wx + u_HR_HAA;
-    let _k1156 = -(_k79 * _k1154) + _k1155 * _k80;
-    let _k1157 = 0.0875 * base_wx;
-    let _k1158 = base_vz - (_k1157 + _k925);
-    let _k1159 = _k1158 * _k75;
-    let _k1160 = -(_k928 * _k74);
-    let _k1161 = _k1159 - 0.014 * _k1155 + _k1160;
-    let _k1162 = _k1161 * _k80;
-    let _k1163 = 0.0875 * base_wz;
-    let _k1164 = base_vx + 0.014 * _k1154 + _k1163;
-    let _k1165 = _k1164 * _k79;
-    let _k1166 = -(0.03745 * _k1156) + _k1162 + _k1165;
-    let _k1167 = -(_k85 * _k1166);
-    let _k1168 = base_wy * _k75;
-    let _k1169 = base_wz * _k74;
-    let _k1170 = u_HR_HFE + u_HR_KFE + _k1168 + _k1169;
-    let _k1171 = u_HR_HFE + _k1168 + _k1169;
-    let _k1172 = _k80 * _k1154 + _k1155 * _k79;
-    let _k1173 = _k1164 * _k80;
-    let _k1174 = -(_k1161 * _k79);
-    let _k1175 = -(0.16 * _k1171 - 0.03745 * _k1172) + _k1173 + _k1174;
-    let _k1176 = _k86 * _k1175;
-    let _k1177 = _k1172 * _k86 + _k85 * _k1156;
-    let _k1178 = _k1167 - 0.16 * _k1170 + _k1176 + 0.008 * _k1177;
-    let _k1179 = _k1168 + _k1169;
-    let _k1180 = u_HR_HAA * _k1179;
-    let _k1181 = _k79 * _k1180;
-    let _k1182 = -(u_HR_HFE * _k1172) + _k1181;
-    let _k1183 = _k80 * _k1180;
-    let _k1184 = u_HR_HFE * _k1156 - _k1183;
-    let _k1185 = -(u_HR_KFE * _k1177) + _k1182 * _k86 - _k85 * _k1184;
-    let _k1186 = _k1173 + _k1174;
-    let _k1187 = u_HR_HFE * _k1186;
-    let _k1188 = _k1158 * _k74;
-    let _k1189 = _k928 * _k75;
-    let _k1190 = _k1188 + _k1189;
-    let _k1191 = u_HR_HAA * _k1190;
-    let _k1192 = -(0.03745 * _k1182);
-    let _k1193 = -(0.014 * _k1181) + _k1187 - _k80 * _k1191 + _k1192;
-    let _k1194 = _k1167 + _k1176;
-    let _k1195 = u_HR_KFE * _k1194;
-    let _k1196 = 0.16 * _k1156;
-    let _k1197 = _k86 * _k1156 - _k85 * _k1172;
-    let _k1198 = _k1196 + 0.16 * _k1197 + _k1188 + _k1189;
-    let _k1199 = u_HR_HAA * _k1154;
-    let _k1200 = -(0.16 * _k1199 - 0.03745 * _k1184);
-    let _k1201 = _k1162 + _k1165;
-    let _k1202 = -(u_HR_HFE * _k1201);
-    let _k1203 = -(0.014 * _k1183) + _k1200 + _k1202 + _k79 * _k1191;
-    let _k1204 = -(_k1178 * _k1170) - 0.008 * _k1185 + _k86 * _k1193 + _k1195
-        + _k1198 * _k1197 + _k85 * _k1203;
-    let _k1205 = _k1159 + _k1160;
-    let _k1206 = u_HR_HAA * _k1205;
-    let _k1207 = _k85 * _k1175;
-    let _k1208 = _k86 * _k1166;
-    let _k1209 = _k1207 - 0.008 * _k1197 + _k1208;
-    let _k1210 = 0.16 * _k1182;
-    let _k1211 = _k1206 - _k1209 * _k1197 + _k1210 + 0.16 * _k1185 + _k1178 * _k1177;
-    let _k1212 = u_HR_KFE * _k1197 + _k85 * _k1182 + _k86 * _k1184;
-    let _k1213 = _k1207 + _k1208;
-    let _k1214 = -(u_HR_KFE * _k1213);
-    let _k1215 = -(0.16 * _k1199) + _k1209 * _k1170 + 0.008 * _k1212 + _k1214
-        - _k1198 * _k1177 + _k86 * _k1203 - _k85 * _k1193;
-    let _k1216 = _k1204 * _k97 + _k1211 * _k92 + _k1215 * (_k95 * _k86 - _k85 * _k96);
-    let _k1217 = _k1211 * _k76 + _k1215 * (-(_k85 * _k81) + _k86 * _k87) + _k88 * _k1204;
-    let _k1218 = _k1215 * (_k86 * _k147 - _k85 * _k143) + _k148 * _k1204
-        + _k1211 * _k137;
-    let _k1219 = -(_k1216 * _k526) + _k1217 * _k524 + _k1218 * _k525;
-    let _k1220 = _k1218 * _k486 + _k485 * _k1217 - _k484 * _k1216;
-    let _k1221 = -(_k1218 * _k528) + _k529 * _k1216 - _k530 * _k1217;
-    let _k1222 = 9.81 * _k140 - _k1191 - 19.62 * _k141;
-    let _k1223 = -(0.0014853845 * _k1222);
-    let _k1224 = -(0.014 * _k1180) + _k966;
-    let _k1225 = _k79 * _k1224;
-    let _k1226 = _k80 * _k1222;
-    let _k1227 = _k1225 + _k1187 + _k1226 + _k1192;
-    let _k1228 = -(_k79 * _k1222);
-    let _k1229 = _k80 * _k1224;
-    let _k1230 = _k1200 + _k1228 + _k1202 + _k1229;
-    let _k1231 = _k86 * _k1227 + _k85 * _k1230 + _k1195;
-    let _k1232 = _k1196 + _k1188 + _k1189;
-    let _k1233 = 0.03763607 * _k1232 + 0.0038482516772413 * _k1197;
-    let _k1234 = 0.0002972952667644 * _k1194 - 3.3497340042275575e-5 * _k1170
-        + 5.03848448754259e-6 * _k1177;
-    let _k1235 = 9.81 * _k136;
-    let _k1236 = 19.62 * _k135;
-    let _k1237 = _k1206 + _k1235 + _k1210 + _k1236;
-    let _k1238 = -(3.3497340042275575e-5 * _k1177) - 0.0038482516772413 * _k1194
-        + 0.0005426192213171667 * _k1170;
-    let _k1239 = -(0.0002972952667644 * _k1197) + 0.03763607 * _k1213;
-    let _k1240 = -(0.0002972952667644 * _k1231) - _k1213 * _k1233 + _k1170 * _k1234
-        + 0.0005446477058047093 * _k1185 + 0.0038482516772413 * _k1237 - _k1238 * _k1177
-        + _k1232 * _k1239;
-    let _k1241 = -(0.0002972952667644 * _k1213) + 0.0005446477058047093 * _k1197
-        + 0.0038482516772413 * _k1232;
-    let _k1242 = -(_k85 * _k1227) + _k1214 + _k86 * _k1230;
-    let _k1243 = 0.0002972952667644 * _k1177 + 0.03763607 * _k1194
-        - 0.0038482516772413 * _k1170;
-    let _k1244 = _k1194 * _k1233 + 5.03848448754259e-6 * _k1212 + _k1197 * _k1238
-        - _k1241 * _k1170 - 3.3497340042275575e-5 * _k1199 + 0.0002972952667644 * _k1242
-        - _k1232 * _k1243;
-    let _k1245 = -(0.0002730308797879413 * _k1172) + 2.0453744565e-6 * _k1201
-        - 3.9595442777388946e-8 * _k1156 - 0.01169101578415 * _k1186
-        + 0.0013320948074879001 * _k1171;
-    let _k1246 = 0.0028754860404785 * _k1172 + 0.14853845 * _k1186
-        - 0.01169101578415 * _k1171;
-    let _k1247 = -(0.0002972952667644 * _k1185) + _k1197 * _k1233 - _k1170 * _k1243
-        + 0.03763607 * _k1231;
-    let _k1248 = _k85 * _k1247;
-    let _k1249 = _k1170 * _k1239 + 0.0002972952667644 * _k1212
-        - 0.0038482516772413 * _k1199 - _k1233 * _k1177 + 0.03763607 * _k1242;
-    let _k1250 = _k1249 * _k86;
-    let _k1251 = _k1248 + _k1250;
-    let _k1252 = 0.14853845 * _k1190;
-    let _k1253 = _k1252 + 0.01169101578415 * _k1156 - 2.0453744565e-6 * _k1172;
-    let _k1254 = 0.01169101578415 * _k1190;
-    let _k1255 = -(1.609852873477455e-7 * _k1172) + _k1254
-        + 0.0013868999621022783 * _k1156 - 0.0028754860404785 * _k1201
-        - 3.9595442777388946e-8 * _k1171;
-    let _k1256 = _k1206 + _k1235 + _k1236;
-    let _k1257 = _k1228 + _k1202 + _k1229;
-    let _k1258 = -(_k85 * _k1240) + _k1244 * _k86 + _k1245 * _k1156
-        - 1.609852873477455e-7 * _k1182 - 0.0002730308797879413 * _k1199
-        - _k1246 * _k1190 + 0.03745 * _k1251 + _k1186 * _k1253 - _k1171 * _k1255
-        - 2.0453744565e-6 * _k1256 + 8.590521094399053e-5 * _k1184
-        + 0.0028754860404785 * _k1257;
-    let _k1259 = _k1258 * _k79;
-    let _k1260 = -(0.0014853845 * _k1155) + 0.14853845 * _k1205
-        - 0.01169101578415 * _k1179;
-    let _k1261 = _k1190 * _k1260;
-    let _k1262 = 0.01169101578415 * _k1154 + _k1252;
-    let _k1263 = -(_k1205 * _k1262);
-    let _k1264 = _k1225 + _k1187 + _k1226;
-    let _k1265 = -(_k85 * _k1249);
-    let _k1266 = _k1247 * _k86;
-    let _k1267 = 0.14853845 * _k1264 + _k1253 * _k1156 - 0.0028754860404785 * _k1182
-        + _k1265 - _k1246 * _k1171 + _k1266 + 2.0453744565e-6 * _k1199;
-    let _k1268 = _k1267 * _k80;
-    let _k1269 = 0.14853845 * _k1201 + 2.0453744565e-6 * _k1171
-        - 0.0028754860404785 * _k1156;
-    let _k1270 = -(0.01169101578415 * _k1199);
-    let _k1271 = _k1269 * _k1171 + 0.0028754860404785 * _k1184 + _k1270
-        + 0.14853845 * _k1257 - _k1172 * _k1253 + _k1248 + _k1250;
-    let _k1272 = -(_k79 * _k1271);
-    let _k1273 = -(0.014 * (_k1268 + _k1272));
-    let _k1274 = 0.001332094779323094 * _k1179 - 0.01169101578415 * _k1205
-        + 7.02001578415e-5 * _k1155;
-    let _k1275 = -(_k1154 * _k1274);
-    let _k1276 = base_vx + _k1163;
-    let _k1277 = 0.0014853845 * _k1276;
-    let _k1278 = 0.001346088624323094 * _k1154 + _k1277 + _k1254;
-    let _k1279 = _k1179 * _k1278;
-    let _k1280 = 0.01169101578415 * _k1256;
-    let _k1281 = -(0.0002730308797879413 * _k1171) + 0.0028754860404785 * _k1186
-        - 1.609852873477455e-7 * _k1156 - 2.0453744565e-6 * _k1190
-        + 8.590521094399053e-5 * _k1172;
-    let _k1282 = _k1177 * _k1243;
-    let _k1283 = 0.03763607 * _k1237;
-    let _k1284 = 0.0038482516772413 * _k1185;
-    let _k1285 = -(_k1197 * _k1239);
-    let _k1286 = _k86 * _k1240 + _k1280 - 0.0028754860404785 * _k1264
-        - 0.03745 * (_k1265 + _k1266) + _k1269 * _k1190 - _k1253 * _k1201
-        - 3.9595442777388946e-8 * _k1199 - _k1245 * _k1172 + _k1281 * _k1171
-        + _k85 * _k1244 + 0.0013868999621022783 * _k1182
-        + 0.16 * (_k1282 + _k1283 + _k1284 + _k1285) - 1.609852873477455e-7 * _k1184;
-    let _k1287 = _k80 * _k1286;
-    let _k1288 = 7.02001578415e-5 * _k1199;
-    let _k1289 = tau_HR_HAA
-        - (_k1223 + _k1259 + _k1261 + _k1263 + _k1273 + _k1275 + _k1279 + _k1287
-            + _k1288);
-    let _k1290 = -(-(_k670 * _k1219) - _k666 * _k1220 - _k658 * _k1221) + _k1289;
-    let _k1291 = 0.014 * _k945 + _k976 - _k5 * _k969 + _k978;
-    let _k1292 = -(0.16 * _k964) + _k984 + _k985 - 0.008 * _k951;
-    let _k1293 = _k969 * _k4 + 0.014 * _k947 + _k972 + _k973;
-    let _k1294 = _k937 + _k952 + 0.16 * _k949 + _k938;
-    let _k1295 = _k1291 * _k17 - _k1292 * _k964 + _k1293 * _k16 + _k987 + _k1294 * _k949
-        + 0.008 * _k989;
-    let _k1296 = _k959 + _k961 + 0.008 * _k949;
-    let _k1297 = -(_k1291 * _k16) + _k964 * _k1296 + _k17 * _k1293 + _k965
-        - _k1294 * _k951 - 0.16 * _k955 - 0.008 * _k950;
-    let _k1298 = _k927 + _k929;
-    let _k1299 = u_HL_HAA * _k1298;
-    let _k1300 = 0.16 * _k946;
-    let _k1301 = -(_k949 * _k1296) + _k1299 + _k951 * _k1292 + _k1300 + 0.16 * _k989;
-    let _k1302 = _k1295 * _k19 + _k1297 * (-(_k18 * _k16) + _k15 * _k17) + _k22 * _k1301;
-    let _k1303 = _k1297 * (-(_k46 * _k16) + _k45 * _k17) + _k1301 * _k37 + _k1295 * _k47;
-    let _k1304 = _k1297 * (_k67 * _k17 - _k58 * _k16) + _k1295 * _k68 + _k1301 * _k61;
-    let _k1305 = -(_k438 * _k1302) + _k1303 * _k437 + _k436 * _k1304;
-    let _k1306 = _k476 * _k1303 - _k1302 * _k478 + _k1304 * _k477;
-    let _k1307 = -(_k418 * _k1304) - _k417 * _k1303 + _k1302 * _k416;
-    let _k1308 = _k1017 - (-(_k560 * _k1305) - _k559 * _k1306 - _k563 * _k1307);
-    let _k1309 = _k1213 * _k1243;
-    let _k1310 = -(0.0038482516772413 * _k1242);
-    let _k1311 = -(_k1281 * _k1156);
-    let _k1312 = _k1241 * _k1177;
-    let _k1313 = _k1172 * _k1255;
-    let _k1314 = -(0.16 * _k1251);
-    let _k1315 = -(3.9595442777388946e-8 * _k1182);
-    let _k1316 = -(_k1194 * _k1239);
-    let _k1317 = _k1246 * _k1201;
-    let _k1318 = -(0.0002730308797879413 * _k1184);
-    let _k1319 = 0.0005426192213171667 * _k1199;
-    let _k1320 = -(_k1186 * _k1269);
-    let _k1321 = -(3.3497340042275575e-5 * _k1212);
-    let _k1322 = -(0.01169101578415 * _k1257);
-    let _k1323 = -(_k1197 * _k1234);
-    let _k1324 = 0.0013320948074879001 * _k1199;
-    let _k1325 = 2.0453744565e-6 * _k1264;
-    let _k1326 = tau_HR_HFE
-        - ((_k1309 + _k1310 + _k1311 + _k1312 + _k1313 + _k1314 + _k1315 + _k1316
-            + _k1317 + _k1318 + _k1319 + _k1320 + _k1321 + _k1322 + _k1323 + _k1324)
-            + (_k1325));
-    let _k1327 = _k1326 - (-(_k1220 * _k660) - _k1219 * _k658 - _k655 * _k1221);
-    let _k1328 = base_vz - (_k1157 + _k1033);
-    let _k1329 = _k1328 * _k406;
-    let _k1330 = _k407 * _k1031;
-    let _k1331 = _k1329 + _k1330;
-    let _k1332 = 9.81 * _k407 * _k33 - 19.62 * _k35 * _k406 - u_FR_HAA * _k1331;
-    let _k1333 = -(_k401 * _k1332);
-    let _k1334 = -(_k1031 * _k406);
-    let _k1335 = base_wx + u_FR_HAA;
-    let _k1336 = _k1328 * _k407;
-    let _k1337 = _k1334 - 0.014 * _k1335 + _k1336;
-    let _k1338 = _k1337 * _k402;
-    let _k1339 = base_wz * _k407 - base_wy * _k406;
-    let _k1340 = base_vx + 0.014 * _k1339 + _k1163;
-    let _k1341 = _k401 * _k1340;
-    let _k1342 = _k1338 + _k1341;
-    let _k1343 = -(u_FR_HFE * _k1342);
-    let _k1344 = base_wy * _k407;
-    let _k1345 = base_wz * _k406;
-    let _k1346 = _k1344 + _k1345;
-    let _k1347 = u_FR_HAA * _k1346;
-    let _k1348 = _k402 * _k1335 - _k1339 * _k401;
-    let _k1349 = -(_k402 * _k1347) + u_FR_HFE * _k1348;
-    let _k1350 = u_FR_HAA * _k1339;
-    let _k1351 = _k966 - 0.014 * _k1347;
-    let _k1352 = _k402 * _k1351;
-    let _k1353 = _k1333 + _k1343 - (-(0.03745 * _k1349) + 0.16 * _k1350) + _k1352;
-    let _k1354 = _k1338 + _k1341 - 0.03745 * _k1348;
-    let _k1355 = -(_k401 * _k1337);
-    let _k1356 = u_FR_HFE + _k1344 + _k1345;
-    let _k1357 = _k401 * _k1335 + _k1339 * _k402;
-    let _k1358 = _k402 * _k1340;
-    let _k1359 = _k1355 - (0.16 * _k1356 - 0.03745 * _k1357) + _k1358;
-    let _k1360 = _k1354 * _k404 + _k1359 * _k403;
-    let _k1361 = _k1355 + _k1358;
-    let _k1362 = u_FR_HFE * _k1361;
-    let _k1363 = _k401 * _k1351;
-    let _k1364 = _k401 * _k1347 - u_FR_HFE * _k1357;
-    let _k1365 = _k402 * _k1332;
-    let _k1366 = _k1362 + _k1363 - 0.03745 * _k1364 + _k1365;
-    let _k1367 = _k1353 * _k404 - u_FR_KFE * _k1360 - _k403 * _k1366;
-    let _k1368 = -(0.0038482516772413 * _k1367);
-    let _k1369 = 0.0005426192213171667 * _k1350;
-    let _k1370 = _k1348 * _k403 + _k1357 * _k404;
-    let _k1371 = u_FR_HFE + u_FR_KFE + _k1344 + _k1345;
-    let _k1372 = -(_k403 * _k1354) + _k1359 * _k404;
-    let _k1373 = 0.0002972952667644 * _k1370 - 0.0038482516772413 * _k1371
-        + 0.03763607 * _k1372;
-    let _k1374 = _k1373 * _k1360;
-    let _k1375 = _k1348 * _k404 - _k403 * _k1357;
-    let _k1376 = _k1329 + _k1330 + 0.16 * _k1348;
-    let _k1377 = -(0.0002972952667644 * _k1360) + 0.0005446477058047093 * _k1375
-        + 0.0038482516772413 * _k1376;
-    let _k1378 = _k1370 * _k1377;
-    let _k1379 = _k1349 * _k404 + _k403 * _k1364 + u_FR_KFE * _k1375;
-    let _k1380 = -(3.3497340042275575e-5 * _k1379);
-    let _k1381 = -(3.3497340042275575e-5 * _k1371) + 5.03848448754259e-6 * _k1370
-        + 0.0002972952667644 * _k1372;
-    let _k1382 = -(_k1375 * _k1381);
-    let _k1383 = 0.03763607 * _k1360 - 0.0002972952667644 * _k1375;
-    let _k1384 = -(_k1383 * _k1372);
-    let _k1385 = tau_FR_KFE
-        - (_k1368 + _k1369 + _k1374 + _k1378 + _k1380 + _k1382 + _k1384);
-    let _k1386 = -(0.0028754860404785 * _k1342) + 0.0013868999621022783 * _k1348
-        - 3.9595442777388946e-8 * _k1356 + 0.01169101578415 * _k1331
-        - 1.609852873477455e-7 * _k1357;
-    let _k1387 = _k1357 * _k1386;
-    let _k1388 = 0.0013320948074879001 * _k1350;
-    let _k1389 = -(0.01169101578415 * _k1356) + 0.0028754860404785 * _k1357
-        + 0.14853845 * _k1361;
-    let _k1390 = _k1389 * _k1342;
-    let _k1391 = 0.14853845 * _k1342 - 0.0028754860404785 * _k1348
-        + 2.0453744565e-6 * _k1356;
-    let _k1392 = -(_k1361 * _k1391);
-    let _k1393 = _k1362 + _k1363 + _k1365;
-    let _k1394 = 2.0453744565e-6 * _k1393;
-    let _k1395 = -(3.9595442777388946e-8 * _k1364);
-    let _k1396 = 8.590521094399053e-5 * _k1357 - 2.0453744565e-6 * _k1331
-        + 0.0028754860404785 * _k1361 - 0.0002730308797879413 * _k1356
-        - 1.609852873477455e-7 * _k1348;
-    let _k1397 = -(_k1348 * _k1396);
-    let _k1398 = -(0.0002730308797879413 * _k1349);
-    let _k1399 = -(_k1349 * _k403) + _k404 * _k1364 - u_FR_KFE * _k1370;
-    let _k1400 = 0.03763607 * _k1376 + 0.0038482516772413 * _k1375;
-    let _k1401 = _k1366 * _k404 + u_FR_KFE * _k1372 + _k1353 * _k403;
-    let _k1402 = -(0.0002972952667644 * _k1399) + _k1400 * _k1375 - _k1373 * _k1371
-        + 0.03763607 * _k1401;
-    let _k1403 = _k403 * _k1402;
-    let _k1404 = 0.0002972952667644 * _k1379 + _k1383 * _k1371 + 0.03763607 * _k1367
-        - 0.0038482516772413 * _k1350 - _k1370 * _k1400;
-    let _k1405 = _k404 * _k1404;
-    let _k1406 = _k1403 + _k1405;
-    let _k1407 = -(0.16 * _k1406);
-    let _k1408 = _k1333 + _k1343 + _k1352;
-    let _k1409 = -(0.01169101578415 * _k1408);
-    let _k1410 = -((_k1368 + _k1387 + _k1369 + _k1374 + _k1378 + _k1388 + _k1390 + _k1380
-        + _k1392 + _k1382 + _k1384 + _k1394 + _k1395 + _k1397 + _k1398 + _k1407)
-        + (_k1409));
-    let _k1411 = tau_FR_HFE - _k575 * _k1385 + _k1410;
-    let _k1412 = -(0.01169101578415 * _k943) + 0.0014853845 * _k918
-        + 0.14853845 * _k1298;
-    let _k1413 = _k1412 * _k939;
-    let _k1414 = 0.001332094779323094 * _k943 - 7.02001578415e-5 * _k918
-        - 0.01169101578415 * _k1298;
-    let _k1415 = -(_k1414 * _k919);
-    let _k1416 = -(7.02001578415e-5 * _k955);
-    let _k1417 = 0.001346088624323094 * _k919 + _k1121 + _k940;
-    let _k1418 = _k943 * _k1417;
-    let _k1419 = 0.0002730308797879413 * _k920 - 2.0453744565e-6 * _k932
-        - 0.01169101578415 * _k975 + 0.0013320948074879001 * _k936
-        - 3.9595442777388946e-8 * _k933;
-    let _k1420 = 0.14853845 * _k939;
-    let _k1421 = 0.01169101578415 * _k933 + 2.0453744565e-6 * _k920 + _k1420;
-    let _k1422 = -(0.0038482516772413 * _k986) + 0.0005426192213171667 * _k964
-        + 3.3497340042275575e-5 * _k951;
-    let _k1423 = 3.3497340042275575e-5 * _k955 + _k954 * _k986 - _k990 * _k953
-        + 5.03848448754259e-6 * _k950 - _k998 * _k964 - 0.0002972952667644 * _k981
-        + _k949 * _k1422;
-    let _k1424 = 19.62 * _k36;
-    let _k1425 = 9.81 * _k34;
-    let _k1426 = _k1299 + _k1300 + _k1424 + _k1425;
-    let _k1427 = _k964 * _k1015 + _k963 * _k953 - _k951 * _k1422
-        + 0.0002972952667644 * _k988 + 0.0005446477058047093 * _k989
-        + 0.0038482516772413 * _k1426 - _k962 * _k954;
-    let _k1428 = _k1299 + _k1424 + _k1425;
-    let _k1429 = _k933 * _k1419 + _k1421 * _k975 + _k1423 * _k17
-        - 0.0028754860404785 * _k1000 - _k1009 * _k939 - 0.03745 * _k993 - _k1427 * _k16
-        + 8.590521094399053e-5 * _k948 - _k936 * _k941 + 2.0453744565e-6 * _k1428
-        + 0.0002730308797879413 * _k955 + 1.609852873477455e-7 * _k946;
-    let _k1430 = _k1429 * _k4;
-    let _k1431 = _k1420 + 0.01169101578415 * _k919;
-    let _k1432 = -(_k1298 * _k1431);
-    let _k1433 = -(0.01169101578415 * _k955);
-    let _k1434 = -(0.0028754860404785 * _k948) + _k983 + _k992 + 0.14853845 * _k1000
-        - _k1421 * _k920 + _k936 * _k1011 + _k1433;
-    let _k1435 = -(_k4 * _k1434);
-    let _k1436 = -(_k982 * _k16);
-    let _k1437 = _k991 * _k17;
-    let _k1438 = 0.0028754860404785 * _k946 + _k1421 * _k933 - 2.0453744565e-6 * _k955
-        + 0.14853845 * _k995 + _k1436 + _k1437 - _k936 * _k1009;
-    let _k1439 = _k5 * _k1438;
-    let _k1440 = 0.014 * (_k1435 + _k1439);
-    let _k1441 = 0.0014853845 * _k970;
-    let _k1442 = 0.03763607 * _k1426;
-    let _k1443 = -(_k963 * _k949);
-    let _k1444 = _k951 * _k990;
-    let _k1445 = 0.0038482516772413 * _k989;
-    let _k1446 = 0.01169101578415 * _k1428;
-    let _k1447 = 0.0028754860404785 * _k995 + _k1011 * _k939
-        + 0.0013868999621022783 * _k946 - _k1421 * _k932 + _k1427 * _k17
-        - 3.9595442777388946e-8 * _k955 + 0.03745 * (_k1436 + _k1437)
-        + 1.609852873477455e-7 * _k948 + 0.16 * (_k1442 + _k1443 + _k1444 + _k1445)
-        + _k1423 * _k16 + _k1446 - _k920 * _k1419 + _k936 * _k1007;
-    let _k1448 = _k5 * _k1447;
-    let _k1449 = tau_HL_HAA
-        - (_k1413 + _k1415 + _k1416 + _k1418 + _k1430 + _k1432 + _k1440 + _k1441
-            + _k1448);
-    let _k1450 = _k1449 - (-(_k1307 * _k559) - _k1306 * _k615 - _k616 * _k1305);
-    let _k1451 = tau_HL_KFE
-        - (_k997 + _k999 + _k1002 + _k1003 + _k1005 + _k1006 + _k1016);
-    let _k1452 = _k1451
-        - (-(_k616 * _k1306) - 0.0005426192213171667 * _k1305 - _k1307 * _k560);
-    let _k1453 = tau_HR_KFE
-        - (_k1309 + _k1310 + _k1312 + _k1316 + _k1319 + _k1321 + _k1323);
-    let _k1454 = -(-(_k666 * _k1219) - 0.0005426192213171667 * _k1220 - _k660 * _k1221)
-        + _k1453;
-    let _k1455 = 0.001346088624323094 * _k1339 + _k1277 - 0.01169101578415 * _k1331;
-    let _k1456 = _k1346 * _k1455;
-    let _k1457 = 0.14853845 * _k1428;
-    let _k1458 = 0.14853845 * _k1120;
-    let _k1459 = -(0.0014853845 * _k919) + _k1458;
-    let _k1460 = _k1457 + _k1457 + _k1442 + _k1443 + 2.0453744565e-6 * _k948
-        + 0.01169101578415 * _k946 + _k1444 - _k1011 * _k933 - 0.01169101578415 * _k944
-        - _k918 * _k1412 + _k1009 * _k920 + _k1459 * _k919 + _k1445;
-    let _k1461 = _k1460 * _k9;
-    let _k1462 = _k1435 + _k1439 + 0.14853845 * _k970 - _k943 * _k1459 + _k1433
-        + _k1431 * _k918;
-    let _k1463 = _k1462 * _k10;
-    let _k1464 = _k1461 + _k1463;
-    let _k1465 = -(_k403 * _k1404);
-    let _k1466 = _k404 * _k1402;
-    let _k1467 = 0.14853845 * _k1331;
-    let _k1468 = _k1467 - 2.0453744565e-6 * _k1357 + 0.01169101578415 * _k1348;
-    let _k1469 = 0.14853845 * _k1393 + 2.0453744565e-6 * _k1350 + _k1465 + _k1466
-        + _k1348 * _k1468 - 0.0028754860404785 * _k1364 - _k1356 * _k1389;
-    let _k1470 = _k402 * _k1469;
-    let _k1471 = 0.14853845 * _k1408 + _k1356 * _k1391 - 0.01169101578415 * _k1350
-        + _k1403 + 0.0028754860404785 * _k1349 + _k1405 - _k1357 * _k1468;
-    let _k1472 = -(_k401 * _k1471);
-    let _k1473 = -(0.014 * (_k1470 + _k1472));
-    let _k1474 = base_vy * base_vz;
-    let _k1475 = _k1334 + _k1336;
-    let _k1476 = _k1467 - 0.01169101578415 * _k1339;
-    let _k1477 = -(_k1475 * _k1476);
-    let _k1478 = 0.01169101578415 * _k1475 + 0.001332094779323094 * _k1346
-        - 0.0001636201578415 * _k1335;
-    let _k1479 = -(_k1339 * _k1478);
-    let _k1480 = base_wy * base_wz;
-    let _k1481 = -(3.9595442777388946e-8 * _k1348) + 2.0453744565e-6 * _k1342
-        + 0.0013320948074879001 * _k1356 - 0.01169101578415 * _k1361
-        - 0.0002730308797879413 * _k1357;
-    let _k1482 = 9.81 * _k406 * _k33;
-    let _k1483 = u_FR_HAA * _k1475;
-    let _k1484 = 19.62 * _k35 * _k407;
-    let _k1485 = _k1482 + _k1483 + _k1484 + 0.16 * _k1364;
-    let _k1486 = 0.0005426192213171667 * _k1371 - 0.0038482516772413 * _k1372
-        - 3.3497340042275575e-5 * _k1370;
-    let _k1487 = -(_k1360 * _k1400) + 0.0005446477058047093 * _k1399
-        - 0.0002972952667644 * _k1401 + 0.0038482516772413 * _k1485 + _k1376 * _k1383
-        + _k1371 * _k1381 - _k1486 * _k1370;
-    let _k1488 = _k1400 * _k1372 + 0.0002972952667644 * _k1367
-        + 5.03848448754259e-6 * _k1379 - _k1376 * _k1373 - 3.3497340042275575e-5 * _k1350
-        - _k1371 * _k1377 + _k1486 * _k1375;
-    let _k1489 = _k1373 * _k1370;
-    let _k1490 = 0.0038482516772413 * _k1399;
-    let _k1491 = -(_k1383 * _k1375);
-    let _k1492 = 0.03763607 * _k1485;
-    let _k1493 = _k1482 + _k1483 + _k1484;
-    let _k1494 = -(0.0028754860404785 * _k1393) - _k1481 * _k1357
-        - 1.609852873477455e-7 * _k1349 + _k1391 * _k1331
-        - 3.9595442777388946e-8 * _k1350 + _k404 * _k1487 + _k403 * _k1488
-        + 0.0013868999621022783 * _k1364 + 0.16 * (_k1489 + _k1490 + _k1491 + _k1492)
-        - 0.03745 * (_k1465 + _k1466) - _k1468 * _k1342 + _k1356 * _k1396
-        + 0.01169101578415 * _k1493;
-    let _k1495 = _k402 * _k1494;
-    let _k1496 = 0.01169101578415 * _k1346 + 0.14853845 * _k1475 - 0.0014853845 * _k1335;
-    let _k1497 = _k1496 * _k1331;
-    let _k1498 = 0.14853845 * _k1276;
-    let _k1499 = _k1498 + 0.0014853845 * _k1154;
-    let _k1500 = 0.14853845 * _k1256;
-    let _k1501 = _k1172 * _k1246 + _k1282 - 2.0453744565e-6 * _k1184 + _k1499 * _k1154
-        + _k1283 + _k1284 + _k1285 - 0.01169101578415 * _k1180 - _k1269 * _k1156
-        - _k1155 * _k1260 + 0.01169101578415 * _k1182 + _k1500 + _k1500;
-    let _k1502 = _k1501 * _k74;
-    let _k1503 = _k1270 + _k1268 - _k1499 * _k1179 + 0.14853845 * _k1222 + _k1272
-        + _k1155 * _k1262;
-    let _k1504 = _k75 * _k1503;
-    let _k1505 = _k1502 + _k1504;
-    let _k1506 = 0.03745 * _k1406 - _k403 * _k1487 + _k1361 * _k1468 + _k1488 * _k404
-        - 0.0002730308797879413 * _k1350 + 8.590521094399053e-5 * _k1349
-        - _k1356 * _k1386 - 2.0453744565e-6 * _k1493 + _k1348 * _k1481 - _k1331 * _k1389
-        - 1.609852873477455e-7 * _k1364 + 0.0028754860404785 * _k1408;
-    let _k1507 = _k401 * _k1506;
-    let _k1508 = -(0.0014853845 * _k1023) + _k1458;
-    let _k1509 = 0.14853845 * _k1140;
-    let _k1510 = -(_k1024 * _k1148) + _k1129 + 0.01169101578415 * _k1046
-        - _k1114 * _k1026 + _k1130 + _k1023 * _k1508 + 2.0453744565e-6 * _k1051 + _k1509
-        + _k1509 + _k1025 * _k1104 + _k1131 + 0.01169101578415 * _k1048 + _k1135;
-    let _k1511 = _k1510 * _k228;
-    let _k1512 = _k1111 + 0.01169101578415 * _k1068 + _k1117 + _k1024 * _k1150
-        - _k1045 * _k1508 + 0.14853845 * _k1090;
-    let _k1513 = _k1512 * _k229;
-    let _k1514 = _k1511 + _k1513;
-    let _k1515 = -(0.0001636201578415 * _k1350);
-    let _k1516 = 0.14853845 * _k1493;
-    let _k1517 = _k1498 + 0.0014853845 * _k1339;
-    let _k1518 = _k1357 * _k1389 + 0.01169101578415 * _k1364 + _k1516 + _k1516
-        - _k1496 * _k1335 + 0.01169101578415 * _k1347 + _k1489 + _k1490 + _k1491
-        - _k1348 * _k1391 + _k1339 * _k1517 - 2.0453744565e-6 * _k1349 + _k1492;
-    let _k1519 = _k1518 * _k406;
-    let _k1520 = _k1470 + _k1472 - _k1517 * _k1346 + 0.14853845 * _k1332
-        + _k1335 * _k1476 + 0.01169101578415 * _k1350;
-    let _k1521 = _k407 * _k1520;
-    let _k1522 = _k1519 + _k1521;
-    let _k1523 = -(0.0014853845 * _k1332);
-    let _k1524 = base_mx
-        - ((_k1456 + _k1118 + 0.0875 * _k1464 + _k1413 + _k1415 + _k1473
-            - 1.16115091 * _k1474 + _k1477 + _k1223 + _k1119 + _k1123 + _k1259 + _k1416
-            + _k1418 + _k1479 + _k1125)
-            + (_k1430 - 0.01938108 * _k1480 + _k1495 + _k1432 + _k1497 + _k1440 + _k1261
-                + _k1263 - 0.0875 * _k1505 + _k1441 + 0.02476124 * _k1480 + _k1142
-                + _k1507 + 0.0875 * _k1514 + 1.16115091 * _k1474 + _k1273)
-            + (_k1146 + _k1275 + _k1147 + _k1149 + _k1279 + _k1287 + _k1448 + _k1515
-                + _k1151 - 0.0875 * _k1522 + _k1288 + _k1523));
-    let _k1525 = -(_k1456 + _k1473 + _k1477 + _k1479 + _k1495 + _k1497 + _k1507 + _k1515
-        + _k1523);
-    let _k1526 = tau_FR_HAA - _k622 * _k1411 + _k1525 - _k1385 * _k620;
-    let _k1527 = -(_k1101 * _k1073);
-    let _k1528 = _k1079 * _k1106;
-    let _k1529 = -(_k1136 * _k1053);
-    let _k1530 = 3.3497340042275575e-5 * _k1078;
-    let _k1531 = -(0.0038482516772413 * _k1098);
-    let _k1532 = _k1126 * _k1027;
-    let _k1533 = 0.0005426192213171667 * _k1068;
-    let _k1534 = tau_FL_KFE
-        - (_k1527 + _k1528 + _k1529 + _k1530 + _k1531 + _k1532 + _k1533);
-    let _k1535 = _k1534
-        - (-(_k357 * _k1085) - 0.0005426192213171667 * _k1086 - _k1087 * _k568);
-    let _k1536 = 7.02001578415e-5 * _k1179 - 0.0014853845 * _k1205
-        + 4.5093845e-5 * _k1155;
-    let _k1537 = (_k1309 + _k1310 + _k1311 + _k1499 * _k1205 + _k1312 + _k1313 + _k1314
-        + _k1315 - _k1276 * _k1260 - _k1155 * _k1278 + _k1316 + _k1317 + _k1318
-        + 0.001332094779323094 * _k1199 + _k1319 + _k1320)
-        + (_k1321 + _k1322 + _k1536 * _k1154 - 0.01169101578415 * _k1222 + _k1323
-            + _k1324 + _k1325);
-    let _k1538 = -(_k1462 * _k9);
-    let _k1539 = _k1460 * _k10;
-    let _k1540 = -(0.0001636201578415 * _k1346) + 4.5093845e-5 * _k1335
-        - 0.0014853845 * _k1475;
-    let _k1541 = (_k1368 + _k1387 - _k1276 * _k1496 + _k1369 + _k1374 + _k1378
-        - _k1335 * _k1455 + 0.01169101578415 * _k1332 + _k1388 + _k1390 + _k1380 + _k1392
-        + _k1382 + _k1475 * _k1517 + _k1384 + _k1394)
-        + (_k1395 + _k1397 + _k1398 + 0.001332094779323094 * _k1350 + _k1407
-            + _k1339 * _k1540 + _k1409);
-    let _k1542 = 4.5093845e-5 * _k918 - 7.02001578415e-5 * _k943 + 0.0014853845 * _k1298;
-    let _k1543 = (_k942 + _k994 + _k996 - _k1412 * _k1120 + _k997 + _k999 + _k1001
-        + _k1298 * _k1459 + _k1002 + _k1003 - _k918 * _k1417 + _k1004 + _k1005
-        + _k1542 * _k919 + 0.001332094779323094 * _k955 + _k1006)
-        + (_k1008 + _k1010 + _k1012 - 0.01169101578415 * _k970 + _k1013 + _k1014
-            + _k1016);
-    let _k1544 = base_wx * base_wy;
-    let _k1545 = -(0.02914324389 * _k31);
-    let _k1546 = _k5 * _k1434;
-    let _k1547 = _k1438 * _k4;
-    let _k1548 = -(0.001346088624323094 * _k944) + _k1545 + _k5 * _k1429
-        + _k1431 * _k1120 - _k1447 * _k4 - _k1542 * _k943 - 0.014 * (_k1546 + _k1547)
-        + _k918 * _k1414 - _k1459 * _k939 + _k1446;
-    let _k1549 = base_vx * base_vy;
-    let _k1550 = 2.914324389 * _k31;
-    let _k1551 = _k226 * _k1110;
-    let _k1552 = -(_k1023 * _k1150);
-    let _k1553 = _k1045 * _k1148;
-    let _k1554 = _k227 * _k1116;
-    let _k1555 = 0.0014853845 * _k1046;
-    let _k1556 = 0.02914324389 * _k31;
-    let _k1557 = _k1267 * _k79;
-    let _k1558 = _k80 * _k1271;
-    let _k1559 = _k1280 - _k79 * _k1286 - _k1536 * _k1179 - _k1499 * _k1190
-        + _k1155 * _k1274 + _k1258 * _k80 + _k1276 * _k1262 + _k1556
-        - 0.001346088624323094 * _k1180 + 0.014 * (_k1557 + _k1558);
-    let _k1560 = -(_k1138 * _k1026);
-    let _k1561 = -(3.9595442777388946e-8 * _k1048);
-    let _k1562 = -(_k1114 * _k1060);
-    let _k1563 = 0.0014853845 * _k1057 + 0.0001636201578415 * _k1045
-        + 4.5093845e-5 * _k1024;
-    let _k1564 = -(0.01169101578415 * _k1112);
-    let _k1565 = 0.0002730308797879413 * _k1051;
-    let _k1566 = _k1070 * _k1104;
-    let _k1567 = -(0.16 * _k1144);
-    let _k1568 = -(2.0453744565e-6 * _k1105);
-    let _k1569 = 0.0013320948074879001 * _k1068;
-    let _k1570 = _k1025 * _k1143;
-    let _k1571 = (_k1560 + _k1561 + _k1562 + _k1527 - _k1120 * _k1148
-        + 0.01169101578415 * _k1090 + _k1563 * _k1023 + _k1564 + _k1528 + _k1565 + _k1566
-        + _k1529 + _k1567 + 0.001332094779323094 * _k1068 + _k1568 + _k1057 * _k1508)
-        + (_k1530 + _k1569 + _k1531 + _k1570 + _k1532 + _k1533 - _k1122 * _k1024);
-    let _k1572 = -(_k1262 * _k1154);
-    let _k1573 = -(0.0014853845 * _k1180);
-    let _k1574 = _k1179 * _k1260;
-    let _k1575 = _k1510 * _k229;
-    let _k1576 = -(_k1512 * _k228);
-    let _k1577 = _k402 * _k1471;
-    let _k1578 = _k401 * _k1469;
-    let _k1579 = -(0.01169101578415 * _k1493) - _k401 * _k1494 + _k1276 * _k1476
-        - 0.001346088624323094 * _k1347 - _k1517 * _k1331 + 0.014 * (_k1577 + _k1578)
-        + _k1335 * _k1478 + _k402 * _k1506 + _k1556 - _k1346 * _k1540;
-    let _k1580 = -(_k1520 * _k406);
-    let _k1581 = _k407 * _k1518;
-    let _k1582 = 0.0014853845 * _k944;
-    let _k1583 = _k943 * _k1412;
-    let _k1584 = -(_k1431 * _k919);
-    let _k1585 = _k1120 * _k1150 - _k1064 * _k1508 - 0.01169101578415 * _k1140
-        + _k1145 * _k227 + _k1545 + _k1124 * _k1024 - 0.014 * (_k1551 + _k1554)
-        - 0.001346088624323094 * _k1046 - _k1563 * _k1045 - _k226 * _k1141;
-    let _k1586 = -(_k1339 * _k1476);
-    let _k1587 = -(0.0014853845 * _k1347);
-    let _k1588 = _k1496 * _k1346;
-    let _k1589 = -(_k74 * _k1503);
-    let _k1590 = _k1501 * _k75;
-    let _k1591 = base_mz
-        - ((_k1537 * _k74 - 0.1946 * (_k1538 + _k1539) + _k1541 * _k406 + _k9 * _k1543
-            - 0.00578574 * _k1544 + _k1548 * _k10 - 1.16115091 * _k1549
-            - 0.0875 * (_k1550 + _k1551 + _k1552 + _k1553 + _k1554 + _k1555)
-            + 0.01938108 * _k1544 + _k75 * _k1559 + _k228 * _k1571
-            + 0.0875 * (_k1557 + _k1550 + _k1572 + _k1573 + _k1574 + _k1558)
-            + 1.16115091 * _k1549 + 0.1946 * (_k1575 + _k1576) + _k1579 * _k407
-            + 0.1946 * (_k1580 + _k1581))
-            + (-(0.0875 * (_k1546 + _k1550 + _k1582 + _k1547 + _k1583 + _k1584))
-                + _k229 * _k1585
-                + 0.0875 * (_k1586 + _k1550 + _k1577 + _k1587 + _k1588 + _k1578)
-                - 0.1946 * (_k1589 + _k1590)));
-    let _k1592 = tau_FL_HFE
-        - ((_k1560 + _k1561 + _k1562 + _k1527 + _k1564 + _k1528 + _k1565 + _k1566
-            + _k1529 + _k1567 + _k1568 + _k1530 + _k1569 + _k1531 + _k1570 + _k1532)
-            + (_k1533));
-    let _k1593 = -(-(_k399 * _k1085) - _k1086 * _k568 - _k1087 * _k567) + _k1592;
-    let _k1594 = -(-(_k695 * _k1307) - _k715 * _k1220 - _k678 * _k1219 - _k688 * _k1085
-        - _k1086 * _k682 - _k719 * _k1221 - _k1087 * _k692 - _k723 * _k1305
-        - _k702 * _k1306) + _k1591 - _k1385 * _k592 - _k1454 * _k668 - _k1593 * _k571
-        - _k600 * _k1411 - _k1452 * _k664 - _k613 * _k1450 - _k727 * _k1308
-        - _k1290 * _k669 - _k729 * _k1526 - _k1327 * _k654 - _k724 * _k1153
-        - _k662 * _k1535;
-    let _k1595 = base_wx * base_wz;
-    let _k1596 = base_vx * base_vz;
-    let _k1597 = base_my
-        - (-(0.02476124 * _k1595) - _k228 * _k1585 - 0.1946 * _k1522 + _k10 * _k1543
-            + _k1571 * _k229 + 0.1946 * _k1505 - _k1548 * _k9 - 0.1946 * _k1514
-            - 1.16115091 * _k1596 + 0.1946 * _k1464 - _k1579 * _k406
-            + 0.00578574 * _k1595 - _k74 * _k1559 + _k407 * _k1541 + 1.16115091 * _k1596
-            + _k1537 * _k75);
-    let _k1598 = -(_k1594 * _k824) - _k1411 * _k800 - _k1593 * _k805 - _k806 * _k1153
-        - _k796 * _k1452 - _k801 * _k1450
-        + (-(-(_k1086 * _k791) - _k1219 * _k790 - _k784 * _k1085 - _k1306 * _k794
-            - _k779 * _k1220 - _k785 * _k1305 - _k787 * _k1221 - _k778 * _k1087
-            - _k781 * _k1307) + _k1597) - _k1535 * _k799 - _k1290 * _k797
-        - _k1385 * _k772 - _k831 * _k1526 - _k798 * _k1327 - _k1454 * _k803
-        - _k1308 * _k795;
-    let _k1599 = -(_k659 * _k1454) - _k558 * _k1308 - _k657 * _k1290 - _k565 * _k1153
-        + (_k1524
-            - (-(_k454 * _k1085) - _k1086 * _k449 - _k542 * _k1221 - _k1307 * _k435
-                - _k447 * _k1305 - _k544 * _k1087 - _k1220 * _k499 - _k475 * _k1306
-                - _k1219 * _k523)) - _k843 * _k1411 - _k642 * _k1526 - _k1535 * _k569
-        - _k1598 * _k844 - _k614 * _k1450 - _k1594 * _k753 - _k1593 * _k566
-        - _k1385 * _k609 - _k1327 * _k656 - _k1452 * _k617;
-    let _k1600 = base_fz
-        - (_k1511 + _k1502 + _k1461 + _k1519 + _k1521 + _k1463 + _k1513
-            + 1.16115091 * base_vy * base_wx + _k1504 - 1.16115091 * base_vx * base_wy
-            + 11.3908904271 * _k33);
-    let _k1601 = -(_k856 * _k1153) - _k1290 * _k863 - _k1308 * _k852 - _k1327 * _k848
-        - _k1411 * _k862 - _k1385 * _k860 - _k851 * _k1450 - _k850 * _k1452
-        - _k1599 * _k878 - _k849 * _k1454 - _k857 * _k1535 - _k1594 * _k876
-        - _k1593 * _k855 - _k872 * _k1526
-        + (-(-(_k1220 * _k490) - _k441 * _k1305 - _k473 * _k1306 - _k505 * _k1219
-            - _k452 * _k1085 - _k425 * _k1307 - _k1086 * _k448 - _k543 * _k1087
-            - _k535 * _k1221) + _k1600) - _k874 * _k1598;
-    let _k1602 = base_fy
-        - (_k1575 - 1.16115091 * base_vz * base_wx + _k1576 + _k1589 + _k1580 + _k1581
-            + _k1590 + 22.7817808542 * _k35 + 1.16115091 * base_vx * base_wz + _k1538
-            + _k1539);
-    let _k1603 = (-(_k1411 * _k755) + _k1385 * _k411 - _k479 * _k1450 - _k1594 * _k882
-        - _k1535 * _k365 - _k847 * _k1599 - _k389 * _k1593 - _k1601 * _k881
-        - _k834 * _k1598 - _k419 * _k1308 - _k1327 * _k531 - _k487 * _k1454
-        - _k1526 * _k763 - _k385 * _k1153 - _k1290 * _k527 - _k439 * _k1452)
-        + (_k1602
-            - (_k712 * _k1220 - _k699 * _k1306 + _k721 * _k1305 + _k1086 * _k680
-                - _k346 * _k1085 + _k718 * _k1221 + _k561 * _k1307 - _k675 * _k1219
-                + _k1087 * _k691));
-    let _k1604 = base_fx
-        - ((_k1586 + _k1546 + _k1557 + 22.7817808542 * _k31 + _k1550 + _k1550 + _k1550
-            + _k1550 + _k1582 + _k1547 + _k1577 + _k1572 + _k1551 + _k1573 + _k1587
+    let _k657 = _k5 * _k656;
+    let _k658 = _k654 * _k4 + _k657;
+    let _k659 = _k658 * _k4;
+    let _k660 = _k4 * _k656;
+    let _k661 = 0.001016268074265175 + 0.0013868999621022783 + _k17 * _k655 + _k651
+        + 5.03848448754259e-6 * _k653;
+    let _k662 = _k660 + _k5 * _k661;
+    let _k663 = _k5 * _k662;
+    let _k664 = 0.0001647932655248012 + 4.5093845e-5 + _k659 + _k663;
+    let _k665 = _k638 + _k639;
+    let _k666 = _k4 * _k665;
+    let _k667 = 0.0038482516772413 * _k17 * _k4 + 0.0038482516772413 * _k5 * _k16;
+    let _k668 = 0.014 * _k667;
+    let _k669 = _k642 + _k644;
+    let _k670 = _k5 * _k669;
+    let _k671 = _k666 + _k668 + _k670;
+    let _k672 = (_k204 * _k209 - _k180 * _k213) * _k489;
+    let _k673 = (_k206 * _k209 - _k182 * _k213) * _k489;
+    let _k674 = _k488 * _k489;
+    let _k675 = -(_k672 * _k629) + _k628 * _k673 + _k674 * _k626;
+    let _k676 = tau_HL_HAA
+        - (_k509 + _k512 + _k514 + _k520 + _k595 + _k597 + _k607 + _k608 + _k616)
+        - (-(_k631 * _k647) - _k648 * _k664 - _k671 * _k675);
+    let _k677 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k482
+        + _k482 + _k651;
+    let _k678 = -(_k632 * _k4) + _k5 * _k634;
+    let _k679 = -(_k645 * _k4) - 0.014 * _k678 + _k5 * _k640;
+    let _k680 = _k679 * _k10;
+    let _k681 = _k636 * _k9;
+    let _k682 = _k677 * _k9 + _k680 + 0.1946 * _k681 - 0.0875 * _k678;
+    let _k683 = 0.0038482516772413 * _k86 * _k79 + 0.0038482516772413 * _k85 * _k80;
+    let _k684 = _k683 * _k74;
+    let _k685 = 0.000615720268358608 * _k86;
+    let _k686 = 0.0005426192213171667 + _k685;
+    let _k687 = -(0.0038482516772413 * _k86 * _k80) + 0.0038482516772413 * _k85 * _k79;
+    let _k688 = -(3.3497340042275575e-5 * _k85);
+    let _k689 = -(0.00014411702531268668 * _k85);
+    let _k690 = _k688 + _k689;
+    let _k691 = -(3.3497340042275575e-5 * _k86);
+    let _k692 = -(0.00014411702531268668 * _k86);
+    let _k693 = _k691 + _k692;
+    let _k694 = 0.014 * _k687 - _k79 * _k690 + _k80 * _k693;
+    let _k695 = 0.1946 * _k684 + _k686 * _k74 + 0.0875 * _k687 + _k694 * _k75;
+    let _k696 = base_wz * _k75 - base_wy * _k74;
+    let _k697 = u_HR_HAA * _k696;
+    let _k698 = base_wy * _k75;
+    let _k699 = base_wz * _k74;
+    let _k700 = u_HR_HFE + _k698 + _k699;
+    let _k701 = base_wx + u_HR_HAA;
+    let _k702 = _k80 * _k696 + _k701 * _k79;
+    let _k703 = base_vx + 0.014 * _k696 + _k398;
+    let _k704 = _k703 * _k80;
+    let _k705 = base_vz - (_k383 + _k499);
+    let _k706 = _k705 * _k75;
+    let _k707 = -(_k502 * _k74);
+    let _k708 = _k706 - 0.014 * _k701 + _k707;
+    let _k709 = -(_k708 * _k79);
+    let _k710 = -(0.16 * _k700 - 0.03745 * _k702) + _k704 + _k709;
+    let _k711 = _k85 * _k710;
+    let _k712 = -(_k79 * _k696) + _k701 * _k80;
+    let _k713 = _k86 * _k712 - _k85 * _k702;
+    let _k714 = _k708 * _k80;
+    let _k715 = _k703 * _k79;
+    let _k716 = -(0.03745 * _k712) + _k714 + _k715;
+    let _k717 = _k86 * _k716;
+    let _k718 = _k711 - 0.008 * _k713 + _k717;
+    let _k719 = u_HR_HFE + u_HR_KFE + _k698 + _k699;
+    let _k720 = _k698 + _k699;
+    let _k721 = u_HR_HAA * _k720;
+    let _k722 = _k79 * _k721;
+    let _k723 = -(u_HR_HFE * _k702) + _k722;
+    let _k724 = _k80 * _k721;
+    let _k725 = u_HR_HFE * _k712 - _k724;
+    let _k726 = u_HR_KFE * _k713 + _k85 * _k723 + _k86 * _k725;
+    let _k727 = _k711 + _k717;
+    let _k728 = -(u_HR_KFE * _k727);
+    let _k729 = 0.16 * _k712;
+    let _k730 = _k705 * _k74;
+    let _k731 = _k502 * _k75;
+    let _k732 = _k729 + 0.16 * _k713 + _k730 + _k731;
+    let _k733 = _k702 * _k86 + _k85 * _k712;
+    let _k734 = -(0.16 * _k697 - 0.03745 * _k725);
+    let _k735 = _k714 + _k715;
+    let _k736 = -(u_HR_HFE * _k735);
+    let _k737 = _k730 + _k731;
+    let _k738 = u_HR_HAA * _k737;
+    let _k739 = -(0.014 * _k724) + _k734 + _k736 + _k79 * _k738;
+    let _k740 = _k704 + _k709;
+    let _k741 = u_HR_HFE * _k740;
+    let _k742 = -(0.03745 * _k723);
+    let _k743 = -(0.014 * _k722) + _k741 - _k80 * _k738 + _k742;
+    let _k744 = -(0.16 * _k697) + _k718 * _k719 + 0.008 * _k726 + _k728 - _k732 * _k733
+        + _k86 * _k739 - _k85 * _k743;
+    let _k745 = -(_k85 * _k716);
+    let _k746 = _k86 * _k710;
+    let _k747 = _k745 - 0.16 * _k719 + _k746 + 0.008 * _k733;
+    let _k748 = -(u_HR_KFE * _k733) + _k723 * _k86 - _k85 * _k725;
+    let _k749 = _k745 + _k746;
+    let _k750 = u_HR_KFE * _k749;
+    let _k751 = -(_k747 * _k719) - 0.008 * _k748 + _k86 * _k743 + _k750 + _k732 * _k713
+        + _k85 * _k739;
+    let _k752 = _k706 + _k707;
+    let _k753 = u_HR_HAA * _k752;
+    let _k754 = 0.16 * _k723;
+    let _k755 = _k753 - _k718 * _k713 + _k754 + 0.16 * _k748 + _k747 * _k733;
+    let _k756 = _k744 * (_k86 * _k147 - _k85 * _k143) + _k148 * _k751 + _k755 * _k137;
+    let _k757 = -(_k116 * _k159) + _k108 * _k156;
+    let _k758 = _k159 * _k111 - _k153 * _k108;
+    let _k759 = _k156 * _k111 - _k153 * _k116;
+    let _k760 = 1.0 / (_k188 * _k757 + _k190 * _k758 - _k185 * _k759);
+    let _k761 = _k760 * (_k190 * _k159 - _k185 * _k156);
+    let _k762 = _k760 * _k757;
+    let _k763 = _k755 * _k76 + _k744 * (-(_k85 * _k81) + _k86 * _k87) + _k88 * _k751;
+    let _k764 = _k760 * (_k190 * _k108 - _k185 * _k116);
+    let _k765 = _k751 * _k97 + _k755 * _k92 + _k744 * (_k95 * _k86 - _k85 * _k96);
+    let _k766 = _k756 * _k761 + _k762 * _k763 - _k764 * _k765;
+    let _k767 = _k85 * _k85;
+    let _k768 = _k86 * _k86;
+    let _k769 = 2.0 * (1.113370774032678e-5 + _k685);
+    let _k770 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k767 + 0.0005446477058047093 * _k768 + _k769;
+    let _k771 = _k85 * _k86;
+    let _k772 = -1.609852873477455e-7;
+    let _k773 = -(0.0005446477058047093 * _k771) - 0.000615720268358608 * _k85 + _k772
+        + 5.03848448754259e-6 * _k771;
+    let _k774 = _k773 * _k80;
+    let _k775 = -(_k79 * _k770) + _k774;
+    let _k776 = _k773 * _k79;
+    let _k777 = -(0.000615720268358608 * _k86);
+    let _k778 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k768
+        + _k777 + _k777 + 0.0005446477058047093 * _k767 + _k769;
+    let _k779 = -_k776 + _k778 * _k80;
+    let _k780 = _k775 * _k80 + _k79 * _k779;
+    let _k781 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k86;
+    let _k782 = -2.0453744565e-6 - 0.0038482516772413 * _k85;
+    let _k783 = _k80 * _k781 - _k782 * _k79;
+    let _k784 = _k783 * _k75;
+    let _k785 = 0.0086740799087429 * _k74 - _k784;
+    let _k786 = _k782 * _k80;
+    let _k787 = _k79 * _k781;
+    let _k788 = _k688 + _k643 + _k689;
+    let _k789 = _k80 * _k788;
+    let _k790 = -0.0002730308797879413;
+    let _k791 = -0.000273082574122304 + _k691 + _k692 + _k790;
+    let _k792 = _k79 * _k791;
+    let _k793 = 7.02001578415e-5 + 0.014 * (_k786 + _k787) + _k789 + _k792;
+    let _k794 = _k793 * _k74;
+    let _k795 = _k780 * _k75 - 0.1946 * _k785 + _k794;
+    let _k796 = _k760 * (-(_k108 * _k188) + _k185 * _k111);
+    let _k797 = _k760 * _k758;
+    let _k798 = (-(_k159 * _k188) + _k185 * _k153) * _k760;
+    let _k799 = -(_k765 * _k796) + _k763 * _k797 + _k756 * _k798;
+    let _k800 = 2.0453744565e-6 - 0.0038482516772413 * _k225;
+    let _k801 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k226;
+    let _k802 = -(_k227 * _k800) + _k801 * _k228;
+    let _k803 = _k802 * _k230;
+    let _k804 = -_k803 - 0.0086740799087429 * _k229;
+    let _k805 = _k226 * _k226;
+    let _k806 = 2.0 * (1.113370774032678e-5 + _k369);
+    let _k807 = 5.03848448754259e-6 * _k225;
+    let _k808 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k805 + _k806 + _k807 * _k225;
+    let _k809 = 0.0005446477058047093 * _k225;
+    let _k810 = 1.609852873477455e-7 + _k226 * _k807 - _k809 * _k226
+        - 0.000615720268358608 * _k225;
+    let _k811 = _k228 * _k810;
+    let _k812 = -(_k227 * _k808) + _k811;
+    let _k813 = _k227 * _k810;
+    let _k814 = -(0.000615720268358608 * _k226);
+    let _k815 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k809 * _k225 + _k814 + _k814
+        + 5.03848448754259e-6 * _k805 + _k806;
+    let _k816 = -_k813 + _k228 * _k815;
+    let _k817 = _k228 * _k812 + _k227 * _k816;
+    let _k818 = _k228 * _k800;
+    let _k819 = _k227 * _k801;
+    let _k820 = _k342 + _k643 + _k343;
+    let _k821 = _k228 * _k820;
+    let _k822 = 0.000273082574122304 + 0.0002730308797879413 + _k346 + _k347;
+    let _k823 = _k227 * _k822;
+    let _k824 = 0.0001636201578415 - 0.014 * (_k818 + _k819) + _k821 + _k823;
+    let _k825 = _k229 * _k824;
+    let _k826 = 0.1946 * _k804 + _k817 * _k230 + _k825;
+    let _k827 = base_wy * _k230;
+    let _k828 = base_wz * _k229;
+    let _k829 = u_FL_KFE + u_FL_HFE + _k827 + _k828;
+    let _k830 = base_wz * _k230 - base_wy * _k229;
+    let _k831 = base_wx + u_FL_HAA;
+    let _k832 = _k228 * _k830 + _k227 * _k831;
+    let _k833 = -(_k227 * _k830) + _k228 * _k831;
+    let _k834 = _k226 * _k832 + _k225 * _k833;
+    let _k835 = base_vx + _k515 - 0.014 * _k830;
+    let _k836 = _k228 * _k835;
+    let _k837 = u_FL_HFE + _k827 + _k828;
+    let _k838 = -(_k387 * _k229);
+    let _k839 = base_vz - (_k498 + _k384);
+    let _k840 = _k839 * _k230;
+    let _k841 = _k838 + 0.014 * _k831 + _k840;
+    let _k842 = -(_k227 * _k841);
+    let _k843 = _k836 - (0.03745 * _k832 + 0.16 * _k837) + _k842;
+    let _k844 = _k843 * _k226;
+    let _k845 = _k228 * _k841;
+    let _k846 = _k227 * _k835;
+    let _k847 = 0.03745 * _k833 + _k845 + _k846;
+    let _k848 = -(_k847 * _k225);
+    let _k849 = -(0.16 * _k829) - 0.008 * _k834 + _k844 + _k848;
+    let _k850 = _k827 + _k828;
+    let _k851 = u_FL_HAA * _k850;
+    let _k852 = _k227 * _k851;
+    let _k853 = -(u_FL_HFE * _k832) + _k852;
+    let _k854 = 0.16 * _k853;
+    let _k855 = _k228 * _k851;
+    let _k856 = -_k855 + u_FL_HFE * _k833;
+    let _k857 = -(_k856 * _k225) + _k853 * _k226 - u_FL_KFE * _k834;
+    let _k858 = _k226 * _k833 - _k225 * _k832;
+    let _k859 = _k847 * _k226;
+    let _k860 = _k843 * _k225;
+    let _k861 = 0.008 * _k858 + _k859 + _k860;
+    let _k862 = _k838 + _k840;
+    let _k863 = u_FL_HAA * _k862;
+    let _k864 = _k849 * _k834 + _k854 + 0.16 * _k857 - _k858 * _k861 + _k863;
+    let _k865 = _k836 + _k842;
+    let _k866 = u_FL_HFE * _k865;
+    let _k867 = _k387 * _k230;
+    let _k868 = _k839 * _k229;
+    let _k869 = _k867 + _k868;
+    let _k870 = u_FL_HAA * _k869;
+    let _k871 = 0.03745 * _k853;
+    let _k872 = _k866 + 0.014 * _k852 - _k228 * _k870 + _k871;
+    let _k873 = u_FL_HAA * _k830;
+    let _k874 = -(0.16 * _k873 + 0.03745 * _k856);
+    let _k875 = _k845 + _k846;
+    let _k876 = -(u_FL_HFE * _k875);
+    let _k877 = _k227 * _k870 + 0.014 * _k855 + _k874 + _k876;
+    let _k878 = _k844 + _k848;
+    let _k879 = u_FL_KFE * _k878;
+    let _k880 = 0.16 * _k833;
+    let _k881 = _k867 + _k868 + _k880 + 0.16 * _k858;
+    let _k882 = -(_k849 * _k829) + 0.008 * _k857 + _k226 * _k872 + _k877 * _k225 + _k879
+        + _k881 * _k858;
+    let _k883 = _k853 * _k225 + u_FL_KFE * _k858 + _k856 * _k226;
+    let _k884 = _k859 + _k860;
+    let _k885 = -(u_FL_KFE * _k884);
+    let _k886 = -(0.16 * _k873) - 0.008 * _k883 + _k861 * _k829 + _k226 * _k877
+        - _k872 * _k225 - _k881 * _k834 + _k885;
+    let _k887 = _k237 * _k864 + _k234 * _k882 + (_k226 * _k233 - _k232 * _k225) * _k886;
+    let _k888 = _k283 * _k864 + (_k285 * _k226 - _k281 * _k225) * _k886 + _k882 * _k286;
+    let _k889 = _k247 * _k882 + (-(_k246 * _k225) + _k226 * _k245) * _k886
+        + _k251 * _k864;
+    let _k890 = _k887 * _k358 - _k359 * _k888 + _k357 * _k889;
+    let _k891 = _k362 * _k889 + _k363 * _k887 - _k361 * _k888;
+    let _k892 = 0.0038482516772413 * _k227 * _k225 - 0.0038482516772413 * _k228 * _k226;
+    let _k893 = _k228 * _k348 - 0.014 * _k892 - _k227 * _k344;
+    let _k894 = _k229 * _k370 - 0.0875 * _k892 - 0.1946 * _k371 + _k230 * _k893;
+    let _k895 = _k80 * _k791 + 0.014 * _k783 - _k79 * _k788;
+    let _k896 = _k895 * _k75;
+    let _k897 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k482
+        + _k482 + _k769;
+    let _k898 = -_k787 - _k786;
+    let _k899 = _k898 * _k74;
+    let _k900 = _k896 + _k897 * _k74 + 0.1946 * _k899 + 0.0875 * _k783;
+    let _k901 = _k760 * (-(_k156 * _k188) + _k190 * _k153);
+    let _k902 = _k760 * (_k190 * _k111 - _k116 * _k188);
+    let _k903 = _k760 * _k759;
+    let _k904 = -(_k756 * _k901) + _k902 * _k765 - _k903 * _k763;
+    let _k905 = -(_k367 * _k889) - _k887 * _k365 + _k366 * _k888;
+    let _k906 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k482
+        + _k482 + _k806;
+    let _k907 = -(_k227 * _k820) + _k228 * _k822 - 0.014 * _k802;
+    let _k908 = _k907 * _k230;
+    let _k909 = -_k818 - _k819;
+    let _k910 = _k229 * _k909;
+    let _k911 = -(0.0875 * _k802) + _k229 * _k906 + _k908 - 0.1946 * _k910;
+    let _k912 = 0.0038482516772413 * _k4 * _k16 - 0.0038482516772413 * _k5 * _k17;
+    let _k913 = _k667 * _k9;
+    let _k914 = 0.0005426192213171667 + _k650;
+    let _k915 = -(_k669 * _k4) + _k5 * _k665 - 0.014 * _k912;
+    let _k916 = -(0.0875 * _k912) + 0.1946 * _k913 + _k9 * _k914 + _k10 * _k915;
+    let _k917 = _k5 * _k654 - _k660;
+    let _k918 = -(_k661 * _k4) + _k657;
+    let _k919 = _k4 * _k917 + _k5 * _k918;
+    let _k920 = _k678 * _k10;
+    let _k921 = -(0.0086740799087429 * _k9) - _k920;
+    let _k922 = -7.02001578415e-5 + _k641 - 0.014 * (_k633 + _k635) + _k646;
+    let _k923 = _k9 * _k922;
+    let _k924 = _k10 * _k919 - 0.1946 * _k921 + _k923;
+    let _k925 = 0.0002972952667644 * _k733 + 0.03763607 * _k749
+        - 0.0038482516772413 * _k719;
+    let _k926 = _k727 * _k925;
+    let _k927 = -(0.014 * _k721) + _k410;
+    let _k928 = _k79 * _k927;
+    let _k929 = 9.81 * _k140 - _k738 - 19.62 * _k141;
+    let _k930 = _k80 * _k929;
+    let _k931 = _k928 + _k741 + _k930 + _k742;
+    let _k932 = -(_k79 * _k929);
+    let _k933 = _k80 * _k927;
+    let _k934 = _k734 + _k932 + _k736 + _k933;
+    let _k935 = -(_k85 * _k931) + _k728 + _k86 * _k934;
+    let _k936 = -(0.0038482516772413 * _k935);
+    let _k937 = -(0.0002730308797879413 * _k700) + 0.0028754860404785 * _k740
+        - 1.609852873477455e-7 * _k712 - 2.0453744565e-6 * _k737
+        + 8.590521094399053e-5 * _k702;
+    let _k938 = -(_k937 * _k712);
+    let _k939 = base_vx + _k398;
+    let _k940 = 0.14853845 * _k939;
+    let _k941 = _k940 + 0.0014853845 * _k696;
+    let _k942 = _k729 + _k730 + _k731;
+    let _k943 = -(0.0002972952667644 * _k727) + 0.0005446477058047093 * _k713
+        + 0.0038482516772413 * _k942;
+    let _k944 = _k943 * _k733;
+    let _k945 = 0.01169101578415 * _k737;
+    let _k946 = -(1.609852873477455e-7 * _k702) + _k945 + 0.0013868999621022783 * _k712
+        - 0.0028754860404785 * _k735 - 3.9595442777388946e-8 * _k700;
+    let _k947 = _k702 * _k946;
+    let _k948 = 0.03763607 * _k942 + 0.0038482516772413 * _k713;
+    let _k949 = _k86 * _k931 + _k85 * _k934 + _k750;
+    let _k950 = -(0.0002972952667644 * _k748) + _k713 * _k948 - _k719 * _k925
+        + 0.03763607 * _k949;
+    let _k951 = _k85 * _k950;
+    let _k952 = -(0.0002972952667644 * _k713) + 0.03763607 * _k727;
+    let _k953 = _k719 * _k952 + 0.0002972952667644 * _k726 - 0.0038482516772413 * _k697
+        - _k948 * _k733 + 0.03763607 * _k935;
+    let _k954 = _k953 * _k86;
+    let _k955 = _k951 + _k954;
+    let _k956 = -(0.16 * _k955);
+    let _k957 = -(3.9595442777388946e-8 * _k723);
+    let _k958 = -(0.0014853845 * _k701) + 0.14853845 * _k752 - 0.01169101578415 * _k720;
+    let _k959 = 0.0014853845 * _k939;
+    let _k960 = 0.001346088624323094 * _k696 + _k959 + _k945;
+    let _k961 = -(_k749 * _k952);
+    let _k962 = 0.0028754860404785 * _k702 + 0.14853845 * _k740
+        - 0.01169101578415 * _k700;
+    let _k963 = _k962 * _k735;
+    let _k964 = -(0.0002730308797879413 * _k725);
+    let _k965 = 0.0005426192213171667 * _k697;
+    let _k966 = 0.14853845 * _k735 + 2.0453744565e-6 * _k700
+        - 0.0028754860404785 * _k712;
+    let _k967 = -(_k740 * _k966);
+    let _k968 = -(3.3497340042275575e-5 * _k726);
+    let _k969 = _k932 + _k736 + _k933;
+    let _k970 = -(0.01169101578415 * _k969);
+    let _k971 = 7.02001578415e-5 * _k720 - 0.0014853845 * _k752 + 4.5093845e-5 * _k701;
+    let _k972 = 0.0002972952667644 * _k749 - 3.3497340042275575e-5 * _k719
+        + 5.03848448754259e-6 * _k733;
+    let _k973 = -(_k713 * _k972);
+    let _k974 = 0.0013320948074879001 * _k697;
+    let _k975 = _k928 + _k741 + _k930;
+    let _k976 = 2.0453744565e-6 * _k975;
+    let _k977 = (_k926 + _k936 + _k938 + _k941 * _k752 + _k944 + _k947 + _k956 + _k957
+        - _k939 * _k958 - _k701 * _k960 + _k961 + _k963 + _k964
+        + 0.001332094779323094 * _k697 + _k965 + _k967)
+        + (_k968 + _k970 + _k971 * _k696 - 0.01169101578415 * _k929 + _k973 + _k974
+            + _k976);
+    let _k978 = 0.14853845 * _k516;
+    let _k979 = -(0.0014853845 * _k511) + _k978;
+    let _k980 = _k601 + _k606 + 0.14853845 * _k561 - _k496 * _k979 + _k599
+        + _k596 * _k497;
+    let _k981 = -(_k980 * _k9);
+    let _k982 = 0.14853845 * _k593;
+    let _k983 = _k982 + _k982 + _k609 + _k610 + 2.0453744565e-6 * _k551
+        + 0.01169101578415 * _k549 + _k611 - _k598 * _k521 - 0.01169101578415 * _k547
+        - _k497 * _k505 + _k575 * _k522 + _k979 * _k511 + _k612;
+    let _k984 = _k983 * _k10;
+    let _k985 = _k392 + _k394;
+    let _k986 = 0.01169101578415 * _k405 + 0.14853845 * _k985 - 0.0014853845 * _k393;
+    let _k987 = 0.001346088624323094 * _k397 + _k959 - 0.01169101578415 * _k389;
+    let _k988 = _k940 + 0.0014853845 * _k397;
+    let _k989 = -(0.0001636201578415 * _k405) + 4.5093845e-5 * _k393
+        - 0.0014853845 * _k985;
+    let _k990 = (_k428 + _k447 - _k939 * _k986 + _k429 + _k434 + _k438 - _k393 * _k987
+        + 0.01169101578415 * _k390 + _k448 + _k450 + _k440 + _k452 + _k442
+        + _k985 * _k988 + _k444 + _k454)
+        + (_k455 + _k457 + _k458 + 0.001332094779323094 * _k409 + _k467 + _k397 * _k989
+            + _k469);
+    let _k991 = _k522 * _k592;
+    let _k992 = -(0.16 * _k584);
+    let _k993 = -(2.0453744565e-6 * _k602);
+    let _k994 = 3.3497340042275575e-5 * _k552;
+    let _k995 = _k556 * _k544;
+    let _k996 = -(0.01169101578415 * _k574);
+    let _k997 = -(0.0038482516772413 * _k571);
+    let _k998 = -(_k576 * _k543);
+    let _k999 = 0.0002730308797879413 * _k551;
+    let _k1000 = 0.0005426192213171667 * _k513;
+    let _k1001 = 4.5093845e-5 * _k497 - 7.02001578415e-5 * _k496 + 0.0014853845 * _k504;
+    let _k1002 = _k546 * _k555;
+    let _k1003 = -(_k521 * _k614);
+    let _k1004 = _k575 * _k527;
+    let _k1005 = -(_k598 * _k530);
+    let _k1006 = 0.0013320948074879001 * _k513;
+    let _k1007 = -(3.9595442777388946e-8 * _k549);
+    let _k1008 = -(_k537 * _k585);
+    let _k1009 = (_k991 + _k992 + _k993 - _k505 * _k516 + _k994 + _k995 + _k996
+        + _k504 * _k979 + _k997 + _k998 - _k497 * _k519 + _k999 + _k1000 + _k1001 * _k511
+        + 0.001332094779323094 * _k513 + _k1002)
+        + (_k1003 + _k1004 + _k1005 - 0.01169101578415 * _k561 + _k1006 + _k1007
+            + _k1008);
+    let _k1010 = base_wx * base_wy;
+    let _k1011 = -(0.02914324389 * _k31);
+    let _k1012 = _k5 * _k600;
+    let _k1013 = _k605 * _k4;
+    let _k1014 = -(0.001346088624323094 * _k547) + _k1011 + _k5 * _k594 + _k596 * _k516
+        - _k615 * _k4 - _k1001 * _k496 - 0.014 * (_k1012 + _k1013) + _k497 * _k510
+        - _k979 * _k508 + _k613;
+    let _k1015 = base_vx * base_vy;
+    let _k1016 = 2.914324389 * _k31;
+    let _k1017 = 0.14853845 * _k869;
+    let _k1018 = _k1017 + 0.01169101578415 * _k833 + 2.0453744565e-6 * _k832;
+    let _k1019 = 9.81 * _k243 - _k870 - 19.62 * _k242;
+    let _k1020 = _k1019 * _k228;
+    let _k1021 = 0.014 * _k851 + _k410;
+    let _k1022 = _k227 * _k1021;
+    let _k1023 = _k866 + _k1020 + _k1022 + _k871;
+    let _k1024 = _k228 * _k1021;
+    let _k1025 = -(_k227 * _k1019);
+    let _k1026 = _k1024 + _k1025 + _k874 + _k876;
+    let _k1027 = -(_k1023 * _k225) + _k1026 * _k226 + _k885;
+    let _k1028 = _k867 + _k868 + _k880;
+    let _k1029 = 0.0038482516772413 * _k858 + 0.03763607 * _k1028;
+    let _k1030 = 0.0002972952667644 * _k858 + 0.03763607 * _k884;
+    let _k1031 = 0.03763607 * _k1027 - 0.0002972952667644 * _k883 - _k1029 * _k834
+        - 0.0038482516772413 * _k873 + _k1030 * _k829;
+    let _k1032 = -(_k1031 * _k225);
+    let _k1033 = -(0.01169101578415 * _k837) - 0.0028754860404785 * _k832
+        + 0.14853845 * _k865;
+    let _k1034 = _k866 + _k1020 + _k1022;
+    let _k1035 = -(0.0002972952667644 * _k834) + 0.03763607 * _k878
+        - 0.0038482516772413 * _k829;
+    let _k1036 = _k1026 * _k225 + _k879 + _k226 * _k1023;
+    let _k1037 = -(_k1035 * _k829) + 0.0002972952667644 * _k857 + 0.03763607 * _k1036
+        + _k1029 * _k858;
+    let _k1038 = _k226 * _k1037;
+    let _k1039 = _k1018 * _k833 - 2.0453744565e-6 * _k873 + _k1032
+        + 0.0028754860404785 * _k853 - _k837 * _k1033 + 0.14853845 * _k1034 + _k1038;
+    let _k1040 = _k227 * _k1039;
+    let _k1041 = _k1017 - 0.01169101578415 * _k830;
+    let _k1042 = -(_k830 * _k1041);
+    let _k1043 = 0.0014853845 * _k831 + 0.01169101578415 * _k850 + 0.14853845 * _k862;
+    let _k1044 = _k850 * _k1043;
+    let _k1045 = _k1024 + _k1025 + _k876;
+    let _k1046 = _k226 * _k1031;
+    let _k1047 = -(2.0453744565e-6 * _k837) + 0.0028754860404785 * _k833
+        + 0.14853845 * _k875;
+    let _k1048 = _k225 * _k1037;
+    let _k1049 = 0.14853845 * _k1045 + _k1046 - 0.01169101578415 * _k873 - _k1018 * _k832
+        + _k1047 * _k837 + _k1048 - 0.0028754860404785 * _k856;
+    let _k1050 = _k228 * _k1049;
+    let _k1051 = 0.0014853845 * _k851;
+    let _k1052 = 9.81 * _k136;
+    let _k1053 = 19.62 * _k135;
+    let _k1054 = _k753 + _k1052 + _k1053;
+    let _k1055 = 0.01169101578415 * _k1054;
+    let _k1056 = _k753 + _k1052 + _k754 + _k1053;
+    let _k1057 = -(3.3497340042275575e-5 * _k733) - 0.0038482516772413 * _k749
+        + 0.0005426192213171667 * _k719;
+    let _k1058 = -(0.0002972952667644 * _k949) - _k727 * _k948 + _k719 * _k972
+        + 0.0005446477058047093 * _k748 + 0.0038482516772413 * _k1056 - _k1057 * _k733
+        + _k942 * _k952;
+    let _k1059 = -(_k85 * _k953);
+    let _k1060 = _k950 * _k86;
+    let _k1061 = 0.14853845 * _k737;
+    let _k1062 = _k1061 + 0.01169101578415 * _k712 - 2.0453744565e-6 * _k702;
+    let _k1063 = -(0.0002730308797879413 * _k702) + 2.0453744565e-6 * _k735
+        - 3.9595442777388946e-8 * _k712 - 0.01169101578415 * _k740
+        + 0.0013320948074879001 * _k700;
+    let _k1064 = _k749 * _k948 + 5.03848448754259e-6 * _k726 + _k713 * _k1057
+        - _k943 * _k719 - 3.3497340042275575e-5 * _k697 + 0.0002972952667644 * _k935
+        - _k942 * _k925;
+    let _k1065 = _k733 * _k925;
+    let _k1066 = 0.03763607 * _k1056;
+    let _k1067 = 0.0038482516772413 * _k748;
+    let _k1068 = -(_k713 * _k952);
+    let _k1069 = _k86 * _k1058 + _k1055 - 0.0028754860404785 * _k975
+        - 0.03745 * (_k1059 + _k1060) + _k966 * _k737 - _k1062 * _k735
+        - 3.9595442777388946e-8 * _k697 - _k1063 * _k702 + _k937 * _k700 + _k85 * _k1064
+        + 0.0013868999621022783 * _k723 + 0.16 * (_k1065 + _k1066 + _k1067 + _k1068)
+        - 1.609852873477455e-7 * _k725;
+    let _k1070 = 0.001332094779323094 * _k720 - 0.01169101578415 * _k752
+        + 7.02001578415e-5 * _k701;
+    let _k1071 = -(_k85 * _k1058) + _k1064 * _k86 + _k1063 * _k712
+        - 1.609852873477455e-7 * _k723 - 0.0002730308797879413 * _k697 - _k962 * _k737
+        + 0.03745 * _k955 + _k740 * _k1062 - _k700 * _k946 - 2.0453744565e-6 * _k1054
+        + 8.590521094399053e-5 * _k725 + 0.0028754860404785 * _k969;
+    let _k1072 = 0.01169101578415 * _k696 + _k1061;
+    let _k1073 = 0.02914324389 * _k31;
+    let _k1074 = 0.14853845 * _k975 + _k1062 * _k712 - 0.0028754860404785 * _k723
+        + _k1059 - _k962 * _k700 + _k1060 + 2.0453744565e-6 * _k697;
+    let _k1075 = _k1074 * _k79;
+    let _k1076 = -(0.01169101578415 * _k697);
+    let _k1077 = _k966 * _k700 + 0.0028754860404785 * _k725 + _k1076 + 0.14853845 * _k969
+        - _k702 * _k1062 + _k951 + _k954;
+    let _k1078 = _k80 * _k1077;
+    let _k1079 = _k1055 - _k79 * _k1069 - _k971 * _k720 - _k941 * _k737 + _k701 * _k1070
+        + _k1071 * _k80 + _k939 * _k1072 + _k1073 - 0.001346088624323094 * _k721
+        + 0.014 * (_k1075 + _k1078);
+    let _k1080 = 0.0002730308797879413 * _k837 + 1.609852873477455e-7 * _k833
+        + 2.0453744565e-6 * _k869 + 8.590521094399053e-5 * _k832
+        - 0.0028754860404785 * _k865;
+    let _k1081 = -(_k1080 * _k833);
+    let _k1082 = -(3.9595442777388946e-8 * _k853);
+    let _k1083 = -(_k1047 * _k865);
+    let _k1084 = -(_k1030 * _k878);
+    let _k1085 = 0.0014853845 * _k862 + 0.0001636201578415 * _k850
+        + 4.5093845e-5 * _k831;
+    let _k1086 = -(0.01169101578415 * _k1045);
+    let _k1087 = _k884 * _k1035;
+    let _k1088 = 0.0002730308797879413 * _k856;
+    let _k1089 = _k875 * _k1033;
+    let _k1090 = -(0.0002972952667644 * _k878) + 5.03848448754259e-6 * _k834
+        + 3.3497340042275575e-5 * _k829;
+    let _k1091 = -(_k1090 * _k858);
+    let _k1092 = _k1046 + _k1048;
+    let _k1093 = -(0.16 * _k1092);
+    let _k1094 = -(2.0453744565e-6 * _k1034);
+    let _k1095 = -(0.0014853845 * _k830) + _k978;
+    let _k1096 = 3.3497340042275575e-5 * _k883;
+    let _k1097 = 0.0013320948074879001 * _k873;
+    let _k1098 = -(0.0038482516772413 * _k1027);
+    let _k1099 = 1.609852873477455e-7 * _k832 + 0.0013868999621022783 * _k833
+        - 3.9595442777388946e-8 * _k837 + 0.01169101578415 * _k869
+        + 0.0028754860404785 * _k875;
+    let _k1100 = _k832 * _k1099;
+    let _k1101 = 0.0002972952667644 * _k884 + 0.0038482516772413 * _k1028
+        + 0.0005446477058047093 * _k858;
+    let _k1102 = _k1101 * _k834;
+    let _k1103 = 0.0005426192213171667 * _k873;
+    let _k1104 = _k517 - 0.01169101578415 * _k869 + 0.001346088624323094 * _k830;
+    let _k1105 = (_k1081 + _k1082 + _k1083 + _k1084 - _k516 * _k1043
+        + 0.01169101578415 * _k1019 + _k1085 * _k830 + _k1086 + _k1087 + _k1088 + _k1089
+        + _k1091 + _k1093 + 0.001332094779323094 * _k873 + _k1094 + _k862 * _k1095)
+        + (_k1096 + _k1097 + _k1098 + _k1100 + _k1102 + _k1103 - _k1104 * _k831);
+    let _k1106 = -(_k1072 * _k696);
+    let _k1107 = -(0.0014853845 * _k721);
+    let _k1108 = _k720 * _k958;
+    let _k1109 = 0.0038482516772413 * _k857;
+    let _k1110 = -(_k1030 * _k858);
+    let _k1111 = 19.62 * _k249;
+    let _k1112 = 9.81 * _k250;
+    let _k1113 = _k1111 + _k1112 + _k863;
+    let _k1114 = 0.14853845 * _k1113;
+    let _k1115 = _k834 * _k1035;
+    let _k1116 = _k1111 + _k1112 + _k854 + _k863;
+    let _k1117 = 0.03763607 * _k1116;
+    let _k1118 = -(_k831 * _k1043) + _k1109 + 0.01169101578415 * _k851 - _k1047 * _k833
+        + _k1110 + _k830 * _k1095 + 2.0453744565e-6 * _k856 + _k1114 + _k1114
+        + _k832 * _k1033 + _k1115 + 0.01169101578415 * _k853 + _k1117;
+    let _k1119 = _k1118 * _k230;
+    let _k1120 = _k228 * _k1039;
+    let _k1121 = -(_k227 * _k1049);
+    let _k1122 = _k1120 + 0.01169101578415 * _k873 + _k1121 + _k831 * _k1041
+        - _k850 * _k1095 + 0.14853845 * _k1019;
+    let _k1123 = -(_k1122 * _k229);
+    let _k1124 = 9.81 * _k381 * _k33;
+    let _k1125 = u_FR_HAA * _k985;
+    let _k1126 = 19.62 * _k35 * _k382;
+    let _k1127 = _k1124 + _k1125 + _k1126;
+    let _k1128 = -(3.9595442777388946e-8 * _k407) + 2.0453744565e-6 * _k401
+        + 0.0013320948074879001 * _k416 - 0.01169101578415 * _k421
+        - 0.0002730308797879413 * _k417;
+    let _k1129 = _k1124 + _k1125 + _k1126 + 0.16 * _k424;
+    let _k1130 = 0.0005426192213171667 * _k431 - 0.0038482516772413 * _k432
+        - 3.3497340042275575e-5 * _k430;
+    let _k1131 = -(_k420 * _k460) + 0.0005446477058047093 * _k459
+        - 0.0002972952667644 * _k461 + 0.0038482516772413 * _k1129 + _k436 * _k443
+        + _k431 * _k441 - _k1130 * _k430;
+    let _k1132 = _k460 * _k432 + 0.0002972952667644 * _k427 + 5.03848448754259e-6 * _k439
+        - _k436 * _k433 - 3.3497340042275575e-5 * _k409 - _k431 * _k437 + _k1130 * _k435;
+    let _k1133 = _k433 * _k430;
+    let _k1134 = 0.0038482516772413 * _k459;
+    let _k1135 = -(_k443 * _k435);
+    let _k1136 = 0.03763607 * _k1129;
+    let _k1137 = -(_k374 * _k464);
+    let _k1138 = _k375 * _k462;
+    let _k1139 = 0.14853845 * _k389;
+    let _k1140 = _k1139 - 2.0453744565e-6 * _k417 + 0.01169101578415 * _k407;
+    let _k1141 = -(0.0028754860404785 * _k453) - _k1128 * _k417
+        - 1.609852873477455e-7 * _k408 + _k451 * _k389 - 3.9595442777388946e-8 * _k409
+        + _k375 * _k1131 + _k374 * _k1132 + 0.0013868999621022783 * _k424
+        + 0.16 * (_k1133 + _k1134 + _k1135 + _k1136) - 0.03745 * (_k1137 + _k1138)
+        - _k1140 * _k401 + _k416 * _k456 + 0.01169101578415 * _k1127;
+    let _k1142 = _k1139 - 0.01169101578415 * _k397;
+    let _k1143 = 0.14853845 * _k468 + _k416 * _k451 - 0.01169101578415 * _k409 + _k463
+        + 0.0028754860404785 * _k408 + _k465 - _k417 * _k1140;
+    let _k1144 = _k380 * _k1143;
+    let _k1145 = 0.14853845 * _k453 + 2.0453744565e-6 * _k409 + _k1137 + _k1138
+        + _k407 * _k1140 - 0.0028754860404785 * _k424 - _k416 * _k449;
+    let _k1146 = _k379 * _k1145;
+    let _k1147 = 0.01169101578415 * _k985 + 0.001332094779323094 * _k405
+        - 0.0001636201578415 * _k393;
+    let _k1148 = 0.03745 * _k466 - _k374 * _k1131 + _k421 * _k1140 + _k1132 * _k375
+        - 0.0002730308797879413 * _k409 + 8.590521094399053e-5 * _k408 - _k416 * _k446
+        - 2.0453744565e-6 * _k1127 + _k407 * _k1128 - _k389 * _k449
+        - 1.609852873477455e-7 * _k424 + 0.0028754860404785 * _k468;
+    let _k1149 = -(0.01169101578415 * _k1127) - _k379 * _k1141 + _k939 * _k1142
+        - 0.001346088624323094 * _k406 - _k988 * _k389 + 0.014 * (_k1144 + _k1146)
+        + _k393 * _k1147 + _k380 * _k1148 + _k1073 - _k405 * _k989;
+    let _k1150 = _k380 * _k1145;
+    let _k1151 = -(_k379 * _k1143);
+    let _k1152 = _k1150 + _k1151 - _k988 * _k405 + 0.14853845 * _k390 + _k393 * _k1142
+        + 0.01169101578415 * _k409;
+    let _k1153 = -(_k1152 * _k381);
+    let _k1154 = 0.14853845 * _k1127;
+    let _k1155 = _k417 * _k449 + 0.01169101578415 * _k424 + _k1154 + _k1154
+        - _k986 * _k393 + 0.01169101578415 * _k406 + _k1133 + _k1134 + _k1135
+        - _k407 * _k451 + _k397 * _k988 - 2.0453744565e-6 * _k408 + _k1136;
+    let _k1156 = _k382 * _k1155;
+    let _k1157 = 0.0014853845 * _k547;
+    let _k1158 = _k496 * _k505;
+    let _k1159 = -(_k596 * _k511);
+    let _k1160 = -(0.01169101578415 * _k865) - 3.9595442777388946e-8 * _k833
+        + 0.0013320948074879001 * _k837 - 2.0453744565e-6 * _k875
+        + 0.0002730308797879413 * _k832;
+    let _k1161 = 3.3497340042275575e-5 * _k834 + 0.0005426192213171667 * _k829
+        - 0.0038482516772413 * _k878;
+    let _k1162 = -(_k1028 * _k1035) + 3.3497340042275575e-5 * _k873 - _k1101 * _k829
+        + _k1161 * _k858 - 0.0002972952667644 * _k1027 + 5.03848448754259e-6 * _k883
+        + _k878 * _k1029;
+    let _k1163 = _k1090 * _k829 - _k884 * _k1029 - _k1161 * _k834
+        + 0.0038482516772413 * _k1116 + _k1030 * _k1028 + 0.0005446477058047093 * _k857
+        + 0.0002972952667644 * _k1036;
+    let _k1164 = _k1160 * _k833 - _k869 * _k1033 + 1.609852873477455e-7 * _k853
+        + 8.590521094399053e-5 * _k856 - 0.0028754860404785 * _k1045 + _k226 * _k1162
+        - _k1163 * _k225 - _k837 * _k1099 + 2.0453744565e-6 * _k1113 + _k1018 * _k865
+        + 0.0002730308797879413 * _k873 - 0.03745 * _k1092;
+    let _k1165 = 0.01169101578415 * _k862 + 0.001332094779323094 * _k850
+        + 0.0001636201578415 * _k831;
+    let _k1166 = _k1047 * _k869 + _k1162 * _k225
+        + 0.16 * (_k1109 + _k1110 + _k1115 + _k1117) + _k226 * _k1163
+        + 0.0028754860404785 * _k1034 + _k1080 * _k837 - _k875 * _k1018 - _k1160 * _k832
+        + 0.03745 * (_k1032 + _k1038) + 0.01169101578415 * _k1113
+        + 1.609852873477455e-7 * _k856 + 0.0013868999621022783 * _k853
+        - 3.9595442777388946e-8 * _k873;
+    let _k1167 = _k516 * _k1041 - _k869 * _k1095 - 0.01169101578415 * _k1113
+        + _k1164 * _k228 + _k1011 + _k1165 * _k831 - 0.014 * (_k1040 + _k1050)
+        - 0.001346088624323094 * _k851 - _k1085 * _k850 - _k227 * _k1166;
+    let _k1168 = -(_k397 * _k1142);
+    let _k1169 = -(0.0014853845 * _k406);
+    let _k1170 = _k986 * _k405;
+    let _k1171 = _k1074 * _k80;
+    let _k1172 = -(_k79 * _k1077);
+    let _k1173 = _k1076 + _k1171 - _k941 * _k720 + 0.14853845 * _k929 + _k1172
+        + _k701 * _k1072;
+    let _k1174 = -(_k74 * _k1173);
+    let _k1175 = 0.14853845 * _k1054;
+    let _k1176 = _k702 * _k962 + _k1065 - 2.0453744565e-6 * _k725 + _k941 * _k696
+        + _k1066 + _k1067 + _k1068 - 0.01169101578415 * _k721 - _k966 * _k712
+        - _k701 * _k958 + 0.01169101578415 * _k723 + _k1175 + _k1175;
+    let _k1177 = _k1176 * _k75;
+    let _k1178 = base_mz
+        - ((_k977 * _k74 - 0.1946 * (_k981 + _k984) + _k990 * _k381 + _k9 * _k1009
+            - 0.00578574 * _k1010 + _k1014 * _k10 - 1.16115091 * _k1015
+            - 0.0875 * (_k1016 + _k1040 + _k1042 + _k1044 + _k1050 + _k1051)
+            + 0.01938108 * _k1010 + _k75 * _k1079 + _k229 * _k1105
+            + 0.0875 * (_k1075 + _k1016 + _k1106 + _k1107 + _k1108 + _k1078)
+            + 1.16115091 * _k1015 + 0.1946 * (_k1119 + _k1123) + _k1149 * _k382
+            + 0.1946 * (_k1153 + _k1156))
+            + (-(0.0875 * (_k1012 + _k1016 + _k1157 + _k1013 + _k1158 + _k1159))
+                + _k230 * _k1167
+                + 0.0875 * (_k1168 + _k1016 + _k1144 + _k1169 + _k1170 + _k1146)
+                - 0.1946 * (_k1174 + _k1177)));
+    let _k1179 = -(-(_k682 * _k631) - _k695 * _k766 - _k795 * _k799 - _k826 * _k890
+        - _k891 * _k894 - _k900 * _k904 - _k905 * _k911 - _k916 * _k675 - _k924 * _k648)
+        + _k1178;
+    let _k1180 = _k472 * _k381;
+    let _k1181 = -(0.0038482516772413 * _k380 * _k375)
+        + 0.0038482516772413 * _k379 * _k374;
+    let _k1182 = -(3.3497340042275575e-5 * _k375);
+    let _k1183 = -(0.00014411702531268668 * _k375);
+    let _k1184 = _k1182 + _k1183;
+    let _k1185 = -(3.3497340042275575e-5 * _k374);
+    let _k1186 = -(0.00014411702531268668 * _k374);
+    let _k1187 = _k1185 + _k1186;
+    let _k1188 = 0.014 * _k1181 + _k380 * _k1184 - _k1187 * _k379;
+    let _k1189 = -(0.1946 * _k1180) + 0.0875 * _k1181 + _k382 * _k1188 + _k377 * _k381;
+    let _k1190 = _k373 * _k1189;
+    let _k1191 = -(0.014 * _k683);
+    let _k1192 = _k80 * _k690;
+    let _k1193 = _k79 * _k693;
+    let _k1194 = _k1191 + _k1192 + _k1193;
+    let _k1195 = -(-(_k1194 * _k799) - 0.0005426192213171667 * _k766 - _k686 * _k904)
+        + (tau_HR_KFE - (_k926 + _k936 + _k944 + _k961 + _k965 + _k968 + _k973));
+    let _k1196 = _k117 * _k761 - _k151 * _k764 + _k762 * _k186;
+    let _k1197 = 0.014 * _k909;
+    let _k1198 = _k821 + _k1197 + _k823;
+    let _k1199 = -(-(_k1198 * _k890) - _k891 * _k370 - _k905 * _k906)
+        + (tau_FL_HFE
+            - ((_k1081 + _k1082 + _k1083 + _k1084 + _k1086 + _k1087 + _k1088 + _k1089
+                + _k1091 + _k1093 + _k1094 + _k1096 + _k1097 + _k1098 + _k1100 + _k1102)
+                + (_k1103)));
+    let _k1200 = -(_k365 * _k320) - _k367 * _k292 + _k259 * _k366;
+    let _k1201 = _k380 * _k477;
+    let _k1202 = -(_k379 * _k475);
+    let _k1203 = _k1201 + _k1202;
+    let _k1204 = 0.0875 * _k1203;
+    let _k1205 = -(0.1946 * _k480);
+    let _k1206 = _k1185 + _k643 + _k1186;
+    let _k1207 = -0.000273082574122304 + _k1182 + _k1183 + _k790;
+    let _k1208 = -(_k379 * _k1206) + 0.014 * _k1203 + _k380 * _k1207;
+    let _k1209 = _k382 * _k1208;
+    let _k1210 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k482
+        + _k482 + _k483;
+    let _k1211 = _k1210 * _k381;
+    let _k1212 = _k1204 + _k1205 - _k377 * _k1190 + _k1209 + _k1211;
+    let _k1213 = _k484 * _k1212;
+    let _k1214 = tau_HL_KFE - (_k994 + _k995 + _k997 + _k998 + _k1000 + _k1002 + _k1008)
+        - (-(_k671 * _k648) - 0.0005426192213171667 * _k675 - _k631 * _k914);
+    let _k1215 = -(_k672 * _k130) + _k124 * _k674 + _k170 * _k673;
+    let _k1216 = _k124 * _k491 - _k130 * _k492 + _k170 * _k490;
+    let _k1217 = _k130 * _k630 - _k170 * _k627 - _k124 * _k617;
+    let _k1218 = tau_HL_HFE
+        - ((_k991 + _k992 + _k993 + _k994 + _k995 + _k996 + _k997 + _k998 + _k999
+            + _k1000 + _k1002 + _k1003 + _k1004 + _k1005 + _k1006 + _k1007) + (_k1008))
+        - (-(_k914 * _k675) - _k647 * _k648 - _k677 * _k631);
+    let _k1219 = _k778 * _k79 + _k774;
+    let _k1220 = _k1219 * _k79;
+    let _k1221 = _k776 + _k80 * _k770;
+    let _k1222 = _k1221 * _k80;
+    let _k1223 = 0.0001647932655248012 + 4.5093845e-5 + _k1220 + _k1222;
+    let _k1224 = -(0.014 * _k898);
+    let _k1225 = _k1224 + _k789 + _k792;
+    let _k1226 = -(0.0014853845 * _k929);
+    let _k1227 = _k1071 * _k79;
+    let _k1228 = _k737 * _k958;
+    let _k1229 = -(_k752 * _k1072);
+    let _k1230 = -(0.014 * (_k1171 + _k1172));
+    let _k1231 = -(_k696 * _k1070);
+    let _k1232 = _k720 * _k960;
+    let _k1233 = _k80 * _k1069;
+    let _k1234 = 7.02001578415e-5 * _k697;
+    let _k1235 = -(-(_k1223 * _k799) - _k1194 * _k766 - _k1225 * _k904)
+        + (tau_HR_HAA
+            - (_k1226 + _k1227 + _k1228 + _k1229 + _k1230 + _k1231 + _k1232 + _k1233
+                + _k1234));
+    let _k1236 = -(_k151 * _k796) + _k117 * _k798 + _k186 * _k797;
+    let _k1237 = -(0.014 * _k479);
+    let _k1238 = -(0.014 * _k472);
+    let _k1239 = _k379 * _k1184;
+    let _k1240 = _k1187 * _k380;
+    let _k1241 = _k1238 + _k1239 + _k1240;
+    let _k1242 = _k373 * _k1241;
+    let _k1243 = _k379 * _k1207;
+    let _k1244 = _k380 * _k1206;
+    let _k1245 = _k1237 - _k1242 * _k377 + _k1243 + _k1244;
+    let _k1246 = _k1245 * _k484;
+    let _k1247 = _k374 * _k375;
+    let _k1248 = -(0.0005446477058047093 * _k1247) - 0.000615720268358608 * _k374 + _k772
+        + 5.03848448754259e-6 * _k1247;
+    let _k1249 = _k379 * _k1248;
+    let _k1250 = _k375 * _k375;
+    let _k1251 = _k374 * _k374;
+    let _k1252 = 0.001016268074265175 + 0.0013868999621022783 + _k483
+        + 0.0005446477058047093 * _k1250 + 5.03848448754259e-6 * _k1251;
+    let _k1253 = _k1249 + _k380 * _k1252;
+    let _k1254 = _k1253 * _k380;
+    let _k1255 = _k380 * _k1248;
+    let _k1256 = -(0.000615720268358608 * _k375);
+    let _k1257 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k483 + _k1256 + _k1256
+        + 0.0005446477058047093 * _k1251 + 5.03848448754259e-6 * _k1250;
+    let _k1258 = _k1255 + _k379 * _k1257;
+    let _k1259 = _k379 * _k1258;
+    let _k1260 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k1245 * _k1246 + _k1254 + _k1259
+            - _k1242 * _k1241);
+    let _k1261 = 0.0086740799087429 * _k381;
+    let _k1262 = _k1203 * _k382;
+    let _k1263 = -_k1262;
+    let _k1264 = _k1261 + _k1263;
+    let _k1265 = 0.1946 * _k1264;
+    let _k1266 = _k1255 - _k379 * _k1252;
+    let _k1267 = -_k1249 + _k380 * _k1257;
+    let _k1268 = _k380 * _k1266 + _k379 * _k1267;
+    let _k1269 = _k382 * _k1268;
+    let _k1270 = -0.0001636201578415 + 0.014 * (_k476 + _k478) + _k1243 + _k1244;
+    let _k1271 = _k1270 * _k381;
+    let _k1272 = -(_k1246 * _k1212) + _k1265 + _k1269 - _k1241 * _k1190 + _k1271;
+    let _k1273 = _k1260 * _k1272;
+    let _k1274 = _k405 * _k987;
+    let _k1275 = -(0.014 * (_k1150 + _k1151));
+    let _k1276 = -(_k985 * _k1142);
+    let _k1277 = -(_k397 * _k1147);
+    let _k1278 = _k380 * _k1141;
+    let _k1279 = _k986 * _k389;
+    let _k1280 = _k379 * _k1148;
+    let _k1281 = -(0.0001636201578415 * _k409);
+    let _k1282 = -(0.0014853845 * _k390);
+    let _k1283 = -(_k1274 + _k1275 + _k1276 + _k1277 + _k1278 + _k1279 + _k1280 + _k1281
+        + _k1282);
+    let _k1284 = tau_FR_HAA - _k1246 * _k471 + _k1283 - _k445 * _k1242;
+    let _k1285 = tau_HR_HFE
+        - ((_k926 + _k936 + _k938 + _k944 + _k947 + _k956 + _k957 + _k961 + _k963 + _k964
+            + _k965 + _k967 + _k968 + _k970 + _k973 + _k974) + (_k976))
+        - (-(_k766 * _k686) - _k799 * _k1225 - _k897 * _k904);
+    let _k1286 = -(_k117 * _k901) + _k902 * _k151 - _k903 * _k186;
+    let _k1287 = -(_k259 * _k359) + _k358 * _k320 + _k357 * _k292;
+    let _k1288 = _k227 * _k815 + _k811;
+    let _k1289 = _k227 * _k1288;
+    let _k1290 = _k813 + _k228 * _k808;
+    let _k1291 = _k228 * _k1290;
+    let _k1292 = 0.0001647932655248012 + 4.5093845e-5 + _k1289 + _k1291;
+    let _k1293 = 0.014 * (_k1120 + _k1121);
+    let _k1294 = 0.0001636201578415 * _k873;
+    let _k1295 = _k1104 * _k850;
+    let _k1296 = -(_k1165 * _k830);
+    let _k1297 = _k228 * _k1166;
+    let _k1298 = _k227 * _k1164;
+    let _k1299 = 0.0014853845 * _k1019;
+    let _k1300 = _k869 * _k1043;
+    let _k1301 = -(_k862 * _k1041);
+    let _k1302 = -(-(_k1292 * _k890) - _k891 * _k352 - _k905 * _k1198)
+        + (tau_FL_HAA
+            - (_k1293 + _k1294 + _k1295 + _k1296 + _k1297 + _k1298 + _k1299 + _k1300
+                + _k1301));
+    let _k1303 = -(_k259 * _k361) + _k362 * _k292 + _k363 * _k320;
+    let _k1304 = tau_FL_KFE
+        - (_k1084 + _k1087 + _k1091 + _k1096 + _k1098 + _k1102 + _k1103)
+        - (-(_k352 * _k890) - 0.0005426192213171667 * _k891 - _k905 * _k370);
+    let _k1305 = _k1179 - _k445 * _k1190 - _k1195 * _k1196 - _k1199 * _k1200
+        - _k1213 * _k471 - _k1214 * _k1215 - _k1216 * _k676 - _k1217 * _k1218
+        - _k1235 * _k1236 - _k1273 * _k1284 - _k1285 * _k1286 - _k1287 * _k1302
+        - _k1303 * _k1304;
+    let _k1306 = _k804 - _k352 * _k364 - _k1292 * _k360 - _k368 * _k1198;
+    let _k1307 = 2.0 * _k55 * _k797 + 2.0 * _k35 * _k798 - _k13 * _k796;
+    let _k1308 = -(2.0 * _k35 * _k901) + _k902 * _k13 - 2.0 * _k903 * _k55;
+    let _k1309 = -(_k13 * _k764) + 2.0 * _k762 * _k55 + 2.0 * _k35 * _k761;
+    let _k1310 = -_k684 - _k1194 * _k1307 - _k1308 * _k686
+        - 0.0005426192213171667 * _k1309;
+    let _k1311 = _k13 * _k630 - 2.0 * _k35 * _k627 - 2.0 * _k617 * _k55;
+    let _k1312 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415
+        - 0.01169101578415 + 0.065135143962 + 0.065135143962 - 0.065135143962
+        - 0.065135143962 + _k786 + _k787 + _k818 + _k819 + _k476 + _k633 + _k635 + _k478;
+    let _k1313 = 2.0 * _k674 * _k55 + 2.0 * _k35 * _k673 - _k672 * _k13;
+    let _k1314 = -(_k1311 * _k682) - _k1308 * _k900 + _k1312 - _k795 * _k1307
+        - _k924 * _k493 - _k1313 * _k916 - _k894 * _k364 - _k368 * _k911 - _k826 * _k360
+        - _k695 * _k1309;
+    let _k1315 = -(_k1313 * _k671) + _k921 - _k1311 * _k647 - _k493 * _k664;
+    let _k1316 = -(0.0005426192213171667 * _k1313) - _k1311 * _k914 - _k493 * _k671
+        - _k913;
+    let _k1317 = -(_k1308 * _k1225) + _k785 - _k1309 * _k1194 - _k1223 * _k1307;
+    let _k1318 = -_k899 - _k1308 * _k897 - _k1309 * _k686 - _k1225 * _k1307;
+    let _k1319 = -(_k493 * _k647) - _k1313 * _k914 - _k681 - _k1311 * _k677;
+    let _k1320 = _k1241 * _k474 + _k1261 + _k1263 - _k1246 * _k481;
+    let _k1321 = _k1260 * _k1320;
+    let _k1322 = -(_k368 * _k906) - _k1198 * _k360 - _k364 * _k370 - _k910;
+    let _k1323 = -(_k1287 * _k1306) - _k1212 * _k485 - _k1310 * _k1196 + _k1314
+        - _k1315 * _k1216 + _k1189 * _k474 - _k1316 * _k1215 - _k1317 * _k1236
+        - _k1318 * _k1286 - _k1217 * _k1319 - _k1272 * _k1321 - _k1322 * _k1200
+        - _k372 * _k1303;
+    let _k1324 = _k826 - _k1303 * _k352 - _k1287 * _k1292 - _k1198 * _k1200;
+    let _k1325 = -(_k686 * _k1286) + _k695 - _k1194 * _k1236
+        - 0.0005426192213171667 * _k1196;
+    let _k1326 = _k911 - _k1287 * _k1198 - _k1303 * _k370 - _k1200 * _k906;
+    let _k1327 = -(_k686 * _k1196) + _k900 - _k897 * _k1286 - _k1236 * _k1225;
+    let _k1328 = -(_k914 * _k1215) - _k1216 * _k647 + _k682 - _k1217 * _k677;
+    let _k1329 = _k924 - _k1217 * _k647 - _k1216 * _k664 - _k671 * _k1215;
+    let _k1330 = -(_k1236 * _k1223) + _k795 - _k1194 * _k1196 - _k1286 * _k1225;
+    let _k1331 = _k916 - _k1216 * _k671 - _k1217 * _k914
+        - 0.0005426192213171667 * _k1215;
+    let _k1332 = _k894 - _k370 * _k1200 - 0.0005426192213171667 * _k1303
+        - _k1287 * _k352;
+    let _k1333 = 0.01169101578415 + _k633 + _k635;
+    let _k1334 = 0.0086740799087429 * _k10;
+    let _k1335 = -(_k678 * _k9);
+    let _k1336 = _k1334 + _k1335;
+    let _k1337 = 0.0875 * _k1336;
+    let _k1338 = 2.0 * (-(0.1946 * _k1333) + _k1337);
+    let _k1339 = 0.0001647932655248012 + 0.001346088624323094 + _k228 * _k816
+        - _k227 * _k812;
+    let _k1340 = _k907 * _k229;
+    let _k1341 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k482 + _k482 + _k806;
+    let _k1342 = -0.01169101578415 + _k476 + _k478;
+    let _k1343 = -(0.0086740799087429 * _k382);
+    let _k1344 = -(_k1203 * _k381);
+    let _k1345 = _k1343 + _k1344;
+    let _k1346 = -(0.0875 * _k1345);
+    let _k1347 = 2.0 * (0.1946 * _k1342 + _k1346);
+    let _k1348 = 0.0001647932655248012 + 0.001346088624323094 + _k5 * _k917
+        - _k918 * _k4;
+    let _k1349 = _k679 * _k9;
+    let _k1350 = _k895 * _k74;
+    let _k1351 = 0.0001647932655248012 + 0.001346088624323094 + _k80 * _k779
+        - _k775 * _k79;
+    let _k1352 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k482 + _k482 + _k651;
+    let _k1353 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k482 + _k482 + _k483;
+    let _k1354 = -0.01169101578415 + _k818 + _k819;
+    let _k1355 = 0.0086740799087429 * _k230;
+    let _k1356 = -(_k802 * _k229);
+    let _k1357 = _k1355 + _k1356;
+    let _k1358 = 0.0875 * _k1357;
+    let _k1359 = 2.0 * (0.1946 * _k1354 + _k1358);
+    let _k1360 = -(_k783 * _k74);
+    let _k1361 = -(0.0086740799087429 * _k75);
+    let _k1362 = _k1360 + _k1361;
+    let _k1363 = -(0.0875 * _k1362);
+    let _k1364 = 0.01169101578415 + _k786 + _k787;
+    let _k1365 = 2.0 * (_k1363 - 0.1946 * _k1364);
+    let _k1366 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k482 + _k482 + _k769;
+    let _k1367 = _k1208 * _k381;
+    let _k1368 = 0.0001647932655248012 + 0.001346088624323094 - _k379 * _k1266
+        + _k380 * _k1267;
+    let _k1369 = -(_k916 * _k1215) - _k1287 * _k826 - _k900 * _k1286
+        + ((0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+            + 0.0152379451915677 + 0.02476124 + _k1338
+            + (_k1339 * _k230 + _k1340) * _k230 + (_k1341 * _k229 + _k908) * _k229
+            + _k1347 + _k10 * (_k1348 * _k10 + _k1349) + (_k1350 + _k1351 * _k75) * _k75
+            + _k9 * (_k680 + _k9 * _k1352) + (_k1353 * _k381 + _k1209) * _k381 + _k1359
+            + _k1365 + (_k896 + _k1366 * _k74) * _k74)
+            + (_k382 * (_k1367 + _k382 * _k1368))) - _k911 * _k1200 - _k894 * _k1303
+        - _k695 * _k1196 - _k1217 * _k682 - _k1236 * _k795 - _k924 * _k1216;
+    let _k1370 = 1.0
+        / (-(_k1287 * _k1324) - _k1325 * _k1196 - _k1326 * _k1200 - _k1327 * _k1286
+            - _k1213 * _k1212 - _k1217 * _k1328 - _k1216 * _k1329 - _k1236 * _k1330
+            - _k1331 * _k1215 - _k1273 * _k1272 - _k1189 * _k1190 - _k1303 * _k1332
+            + _k1369);
+    let _k1371 = _k1323 * _k1370;
+    let _k1372 = _k636 * _k10;
+    let _k1373 = 0.0875 * _k1372 + _k637 + _k641 + _k646;
+    let _k1374 = _k667 * _k10;
+    let _k1375 = 0.0875 * _k1374 + _k666 + _k668 + _k670;
+    let _k1376 = _k350 * _k230;
+    let _k1377 = _k345 + _k349 + 0.0875 * _k1376 + _k351;
+    let _k1378 = 0.0001647932655248012 + 4.5093845e-5 + _k1289 + _k1291 + _k1358;
+    let _k1379 = 0.0001647932655248012 + 4.5093845e-5 + _k659 + _k663 + _k1337;
+    let _k1380 = _k683 * _k75;
+    let _k1381 = _k1191 - 0.0875 * _k1380 + _k1192 + _k1193;
+    let _k1382 = 0.0001647932655248012 + 4.5093845e-5 + _k1363 + _k1220 + _k1222;
+    let _k1383 = _k898 * _k75;
+    let _k1384 = -(0.0875 * _k1383) + _k1224 + _k789 + _k792;
+    let _k1385 = _k230 * _k909;
+    let _k1386 = _k821 + 0.0875 * _k1385 + _k1197 + _k823;
+    let _k1387 = -(0.0086740799087429 * _k381);
+    let _k1388 = 0.0086740799087429 * _k229;
+    let _k1389 = 0.0086740799087429 * _k9;
+    let _k1390 = -(0.0086740799087429 * _k74);
+    let _k1391 = _k1387 + _k920 + _k1388 + _k784 + _k1262 + _k1389 + _k1390 + _k803;
+    let _k1392 = -_k1391;
+    let _k1393 = -(_k1311 * _k1373) - _k1313 * _k1375 - _k1377 * _k364 - _k1378 * _k360
+        - _k1379 * _k493 - _k1309 * _k1381 - _k1382 * _k1307 - _k1308 * _k1384
+        - _k368 * _k1386 + _k1392;
+    let _k1394 = _k71 * _k630 - _k627 * _k168 - _k53 * _k617;
+    let _k1395 = -(_k359 * _k260) + _k291 * _k357 + _k321 * _k358;
+    let _k1396 = _k260 * _k366 - _k291 * _k367 - _k321 * _k365;
+    let _k1397 = -(_k260 * _k361) + _k363 * _k321 + _k362 * _k291;
+    let _k1398 = _k1386 - _k1395 * _k1198 - _k1396 * _k906 - _k370 * _k1397;
+    let _k1399 = _k382 * _k479;
+    let _k1400 = -(0.0875 * _k1399);
+    let _k1401 = _k472 * _k382;
+    let _k1402 = _k1238 - 0.0875 * _k1401 + _k1239 + _k1240;
+    let _k1403 = _k373 * _k1402;
+    let _k1404 = _k1400 + _k1237 - _k1403 * _k377 + _k1243 + _k1244;
+    let _k1405 = _k53 * _k491 - _k71 * _k492 + _k490 * _k168;
+    let _k1406 = -(_k672 * _k71) + _k53 * _k674 + _k168 * _k673;
+    let _k1407 = -(_k1405 * _k664) + _k1379 - _k671 * _k1406 - _k1394 * _k647;
+    let _k1408 = 0.0001647932655248012 + 4.5093845e-5 + _k1254 + _k1259 - _k1403 * _k1241
+        - _k1246 * _k1404 + _k1346;
+    let _k1409 = _k1260 * _k1408;
+    let _k1410 = _k902 * _k157 - _k189 * _k903 - _k901 * _k104;
+    let _k1411 = _k189 * _k797 - _k157 * _k796 + _k798 * _k104;
+    let _k1412 = -(_k764 * _k157) + _k761 * _k104 + _k762 * _k189;
+    let _k1413 = -(_k897 * _k1410) - _k1411 * _k1225 - _k1412 * _k686 + _k1384;
+    let _k1414 = -(_k352 * _k1395) + _k1377 - _k1396 * _k370
+        - 0.0005426192213171667 * _k1397;
+    let _k1415 = -(_k1394 * _k914) - 0.0005426192213171667 * _k1406 - _k1405 * _k671
+        + _k1375;
+    let _k1416 = -(0.0005426192213171667 * _k1412) - _k1411 * _k1194 + _k1381
+        - _k1410 * _k686;
+    let _k1417 = -(_k1411 * _k1223) - _k1410 * _k1225 - _k1194 * _k1412 + _k1382;
+    let _k1418 = _k1219 * _k80 - _k1221 * _k79;
+    let _k1419 = _k5 * _k658 - _k662 * _k4;
+    let _k1420 = _k1388 + _k803;
+    let _k1421 = _k1288 * _k228 - _k227 * _k1290;
+    let _k1422 = _k920 + _k1389;
+    let _k1423 = _k784 + _k1390;
+    let _k1424 = _k1387 + _k1262;
+    let _k1425 = _k380 * _k1258 - _k379 * _k1253;
+    let _k1426 = _k1418 * _k75 + _k10 * _k1419 - 0.1946 * _k1420 + _k825 + _k1421 * _k230
+        + 0.1946 * _k1422 + 0.1946 * _k1423 + _k1271 + _k794 - 0.1946 * _k1424
+        + _k1425 * _k382 + _k923;
+    let _k1427 = -(_k1411 * _k795) - _k894 * _k1397 - _k826 * _k1395 - _k1396 * _k911
+        - _k1394 * _k682 - _k924 * _k1405 + _k1426 - _k695 * _k1412 - _k1410 * _k900
+        - _k916 * _k1406;
+    let _k1428 = _k1378 - _k1292 * _k1395 - _k1396 * _k1198 - _k352 * _k1397;
+    let _k1429 = -(_k1405 * _k647) - _k1406 * _k914 - _k1394 * _k677 + _k1373;
+    let _k1430 = -(_k1398 * _k1200) - _k1213 * _k1404 - _k1216 * _k1407 - _k1409 * _k1272
+        - _k1286 * _k1413 - _k1303 * _k1414 - _k1215 * _k1415 - _k1416 * _k1196
+        - _k1190 * _k1402 - _k1236 * _k1417 + _k1427 - _k1287 * _k1428 - _k1429 * _k1217;
+    let _k1431 = _k1430 * _k1370;
+    let _k1432 = _k382 * _k1270;
+    let _k1433 = _k382 * _k377 - 0.1946 * _k1401 - _k1188 * _k381;
+    let _k1434 = -(_k1268 * _k381);
+    let _k1435 = -(0.1946 * _k1399);
+    let _k1436 = -_k1367;
+    let _k1437 = _k373 * _k1433;
+    let _k1438 = _k382 * _k1210;
+    let _k1439 = _k1435 + _k1436 - _k1437 * _k377 + _k1438;
+    let _k1440 = -(0.1946 * _k1345);
+    let _k1441 = _k1432 - _k1242 * _k1433 + _k1434 - _k1246 * _k1439 + _k1440;
+    let _k1442 = -_k1340;
+    let _k1443 = _k230 * _k906 - 0.1946 * _k1385 + _k1442;
+    let _k1444 = 0.1946 * _k1380 + _k686 * _k75 - _k694 * _k74;
+    let _k1445 = -_k1349;
+    let _k1446 = _k677 * _k10 + _k1445 + 0.1946 * _k1372;
+    let _k1447 = -(0.1946 * _k1357);
+    let _k1448 = _k230 * _k824;
+    let _k1449 = _k1447 - _k817 * _k229 + _k1448;
+    let _k1450 = -(_k9 * _k915) + _k10 * _k914 + 0.1946 * _k1374;
+    let _k1451 = -_k1350;
+    let _k1452 = _k897 * _k75 + _k1451 + 0.1946 * _k1383;
+    let _k1453 = 0.1946 * _k1362;
+    let _k1454 = _k793 * _k75;
+    let _k1455 = _k1453 + _k1454 - _k780 * _k74;
+    let _k1456 = -(_k229 * _k893) + _k230 * _k370 - 0.1946 * _k1376;
+    let _k1457 = 0.1946 * _k1336;
+    let _k1458 = _k10 * _k922;
+    let _k1459 = _k1457 - _k9 * _k919 + _k1458;
+    let _k1460 = -(_k368 * _k1443) - _k1444 * _k1309 - _k1311 * _k1446 - _k1449 * _k360
+        - _k1313 * _k1450 - _k1308 * _k1452 - _k1455 * _k1307 - _k1456 * _k364
+        - _k493 * _k1459;
+    let _k1461 = _k131 * _k630 - _k120 * _k617 - _k627 * _k169;
+    let _k1462 = -(_k672 * _k131) + _k169 * _k673 + _k120 * _k674;
+    let _k1463 = _k798 * _k113 + _k187 * _k797 - _k796 * _k154;
+    let _k1464 = -(_k903 * _k187) - _k901 * _k113 + _k902 * _k154;
+    let _k1465 = -(_k258 * _k361) + _k363 * _k319 + _k362 * _k293;
+    let _k1466 = _k484 * _k1439;
+    let _k1467 = -(_k131 * _k492) + _k490 * _k169 + _k120 * _k491;
+    let _k1468 = -(_k1467 * _k647) - _k677 * _k1461 - _k1462 * _k914 + _k1446;
+    let _k1469 = _k761 * _k113 - _k764 * _k154 + _k762 * _k187;
+    let _k1470 = _k1444 - 0.0005426192213171667 * _k1469 - _k1194 * _k1463
+        - _k1464 * _k686;
+    let _k1471 = _k258 * _k366 - _k319 * _k365 - _k293 * _k367;
+    let _k1472 = -(_k359 * _k258) + _k319 * _k358 + _k293 * _k357;
+    let _k1473 = -(_k370 * _k1465) + _k1443 - _k1471 * _k906 - _k1472 * _k1198;
+    let _k1474 = -(_k1464 * _k1225) - _k1223 * _k1463 + _k1455 - _k1194 * _k1469;
+    let _k1475 = _k382 * _k1353 + _k1436;
+    let _k1476 = -(_k1351 * _k74) + _k896;
+    let _k1477 = -(_k1339 * _k229) + _k908;
+    let _k1478 = _k1341 * _k230 + _k1442;
+    let _k1479 = _k1445 + _k10 * _k1352;
+    let _k1480 = _k680 - _k1348 * _k9;
+    let _k1481 = -(_k1368 * _k381) + _k1209;
+    let _k1482 = _k1451 + _k1366 * _k75;
+    let _k1483 = _k1475 * _k381 - 0.0875 * _k1422 - 0.0875 * _k1420 + _k1476 * _k75
+        + _k1477 * _k230 + _k229 * _k1478 + 0.0875 * _k1423 + _k9 * _k1479
+        + _k1480 * _k10 + 0.0875 * _k1424 + _k382 * _k1481 + _k1482 * _k74;
+    let _k1484 = -(_k911 * _k1471) - _k1464 * _k900 - _k695 * _k1469 - _k924 * _k1467
+        + _k1483 - _k682 * _k1461 - _k894 * _k1465 - _k795 * _k1463 - _k826 * _k1472
+        - _k1462 * _k916;
+    let _k1485 = -(0.0005426192213171667 * _k1465) - _k352 * _k1472 - _k370 * _k1471
+        + _k1456;
+    let _k1486 = -(_k1467 * _k664) - _k647 * _k1461 - _k1462 * _k671 + _k1459;
+    let _k1487 = _k1449 - _k1292 * _k1472 - _k352 * _k1465 - _k1198 * _k1471;
+    let _k1488 = -(_k1464 * _k897) + _k1452 - _k686 * _k1469 - _k1463 * _k1225;
+    let _k1489 = -(_k914 * _k1461) - 0.0005426192213171667 * _k1462 - _k1467 * _k671
+        + _k1450;
+    let _k1490 = -(_k1468 * _k1217) - _k1470 * _k1196 - _k1473 * _k1200 - _k1474 * _k1236
+        + _k1484 - _k1303 * _k1485 - _k1216 * _k1486 - _k1273 * _k1441 - _k1212 * _k1466
+        - _k1433 * _k1190 - _k1287 * _k1487 - _k1488 * _k1286 - _k1215 * _k1489;
+    let _k1491 = _k1490 * _k1370;
+    let _k1492 = -(_k1441 * _k1321) + _k1460 - _k1319 * _k1461 - _k1316 * _k1462
+        - _k1317 * _k1463 - _k1318 * _k1464 - _k372 * _k1465 - _k481 * _k1466
+        - _k1491 * _k1323 - _k1315 * _k1467 - _k1322 * _k1471 + _k1433 * _k474
+        - _k1469 * _k1310 - _k1306 * _k1472;
+    let _k1493 = 0.0875 * _k1345;
+    let _k1494 = -(0.0875 * _k1336);
+    let _k1495 = -(0.0875 * _k1357);
+    let _k1496 = 0.0875 * _k1362;
+    let _k1497 = -(_k1456 * _k1465)
+        + ((0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+            + 0.0126752990150052 + 0.01938108 + _k1338 - _k1481 * _k381 + _k1493 + _k1493
+            - _k1476 * _k74 + _k1475 * _k382 + _k1347 + _k230 * _k1478 - _k1477 * _k229
+            + _k1494 + _k1494)
+            + (-(_k1480 * _k9) + _k1359 + _k1365 + _k10 * _k1479 + _k1495 + _k1495
+                + _k1496 + _k1496 + _k1482 * _k75)) - _k1463 * _k1455 - _k1462 * _k1450
+        - _k1443 * _k1471 - _k1467 * _k1459 - _k1464 * _k1452 - _k1444 * _k1469
+        - _k1449 * _k1472 - _k1446 * _k1461;
+    let _k1498 = _k1260 * _k1441;
+    let _k1499 = 1.0
+        / (-(_k1464 * _k1488) - _k1485 * _k1465 - _k1467 * _k1486 - _k1439 * _k1466
+            - _k1469 * _k1470 - _k1490 * _k1491 + _k1497 - _k1462 * _k1489
+            - _k1474 * _k1463 - _k1437 * _k1433 - _k1498 * _k1441 - _k1487 * _k1472
+            - _k1473 * _k1471 - _k1468 * _k1461);
+    let _k1500 = _k1492 * _k1499;
+    let _k1501 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k1342 + _k1432 + _k1447 + _k1453 - _k1418 * _k74
+        + _k1454 - 0.0875 * _k1354 + _k1457 - _k9 * _k1419 + _k1440 + 0.0875 * _k1364
+        + _k1448) + (-(_k1421 * _k229) - 0.0875 * _k1333 + _k1458 - _k1425 * _k381);
+    let _k1502 = -(_k1411 * _k1455) + _k1501 - _k1410 * _k1452 - _k1449 * _k1395
+        - _k1456 * _k1397 - _k1405 * _k1459 - _k1394 * _k1446 - _k1406 * _k1450
+        - _k1444 * _k1412 - _k1443 * _k1396;
+    let _k1503 = -(_k1403 * _k1433) - _k1429 * _k1461 + _k1502 - _k1464 * _k1413
+        - _k1414 * _k1465 - _k1469 * _k1416 - _k1466 * _k1404 - _k1462 * _k1415
+        - _k1398 * _k1471 - _k1491 * _k1430 - _k1441 * _k1409 - _k1472 * _k1428
+        - _k1467 * _k1407 - _k1417 * _k1463;
+    let _k1504 = _k1393 - _k1394 * _k1319 - _k1431 * _k1323 - _k372 * _k1397
+        - _k1320 * _k1409 - _k1412 * _k1310 + _k474 * _k1402 - _k1322 * _k1396
+        - _k1306 * _k1395 - _k1318 * _k1410 - _k1405 * _k1315 - _k485 * _k1404
+        - _k1316 * _k1406 - _k1411 * _k1317 - _k1500 * _k1503;
+    let _k1505 = -(0.1946 * _k1342);
+    let _k1506 = -(0.1946 * _k1354);
+    let _k1507 = 0.1946 * _k1364;
+    let _k1508 = 0.1946 * _k1333;
+    let _k1509 = -(_k1377 * _k1397) - _k1394 * _k1373 - _k1384 * _k1410
+        + ((0.00578574 + 0.0025626461765625 + 0.0025626461765625 + 0.0025626461765625
+            + 0.0025626461765625 + 0.0001647932655248012 + 0.0001647932655248012
+            + 0.0001647932655248012 + 0.0001647932655248012 + 4.5093845e-5 + 4.5093845e-5
+            + 4.5093845e-5 + 4.5093845e-5 + _k1338 + _k1505 + _k1505)
+            + (_k1254 + _k1289 + _k1347 + _k659 + _k1259 + _k1220 + _k1506 + _k1506
+                + _k1507 + _k1507 + _k1291 + _k1359 + _k1508 + _k1508 + _k1222 + _k1365)
+            + (_k663)) - _k1386 * _k1396 - _k1412 * _k1381 - _k1406 * _k1375
+        - _k1378 * _k1395 - _k1379 * _k1405 - _k1411 * _k1382;
+    let _k1510 = _k484 * _k1404;
+    let _k1511 = _k1499 * _k1503;
+    let _k1512 = 1.0
+        / (-(_k1412 * _k1416) - _k1403 * _k1402 + _k1509 - _k1510 * _k1404
+            - _k1431 * _k1430 - _k1411 * _k1417 - _k1503 * _k1511 - _k1414 * _k1397
+            - _k1406 * _k1415 - _k1408 * _k1409 - _k1429 * _k1394 - _k1405 * _k1407
+            - _k1410 * _k1413 - _k1398 * _k1396 - _k1395 * _k1428);
+    let _k1513 = _k1504 * _k1512;
+    let _k1514 = _k983 * _k9;
+    let _k1515 = _k980 * _k10;
+    let _k1516 = _k1514 + _k1515;
+    let _k1517 = base_vy * base_vz;
+    let _k1518 = base_wy * base_wz;
+    let _k1519 = _k1176 * _k74;
+    let _k1520 = _k75 * _k1173;
+    let _k1521 = _k1519 + _k1520;
+    let _k1522 = _k1118 * _k229;
+    let _k1523 = _k1122 * _k230;
+    let _k1524 = _k1522 + _k1523;
+    let _k1525 = _k1155 * _k381;
+    let _k1526 = _k382 * _k1152;
+    let _k1527 = _k1525 + _k1526;
+    let _k1528 = base_mx
+        - ((_k1274 + _k1293 + 0.0875 * _k1516 + _k509 + _k512 + _k1275
+            - 1.16115091 * _k1517 + _k1276 + _k1226 + _k1294 + _k1295 + _k1227 + _k514
+            + _k520 + _k1277 + _k1296)
+            + (_k595 - 0.01938108 * _k1518 + _k1278 + _k597 + _k1279 + _k607 + _k1228
+                + _k1229 - 0.0875 * _k1521 + _k608 + 0.02476124 * _k1518 + _k1297
+                + _k1280 + 0.0875 * _k1524 + 1.16115091 * _k1517 + _k1230)
+            + (_k1298 + _k1231 + _k1299 + _k1300 + _k1232 + _k1233 + _k616 + _k1281
+                + _k1301 - 0.0875 * _k1527 + _k1234 + _k1282))
+        - (-(_k1378 * _k890) - _k891 * _k1377 - _k1384 * _k904 - _k631 * _k1373
+            - _k1375 * _k675 - _k1386 * _k905 - _k766 * _k1381 - _k1379 * _k648
+            - _k799 * _k1382);
+    let _k1529 = base_wx * base_wz;
+    let _k1530 = base_vx * base_vz;
+    let _k1531 = -(-(_k891 * _k1456) - _k799 * _k1455 - _k1449 * _k890 - _k648 * _k1459
+        - _k1444 * _k766 - _k1450 * _k675 - _k1452 * _k904 - _k1443 * _k905
+        - _k1446 * _k631)
+        + (base_my
+            - (-(0.02476124 * _k1529) - _k229 * _k1167 - 0.1946 * _k1527 + _k10 * _k1009
+                + _k1105 * _k230 + 0.1946 * _k1521 - _k1014 * _k9 - 0.1946 * _k1524
+                - 1.16115091 * _k1530 + 0.1946 * _k1516 - _k1149 * _k381
+                + 0.00578574 * _k1529 - _k74 * _k1079 + _k382 * _k990
+                + 1.16115091 * _k1530 + _k977 * _k75));
+    let _k1532 = -(_k1305 * _k1491) - _k471 * _k1466 - _k1199 * _k1471 - _k1472 * _k1302
+        - _k1462 * _k1214 - _k1467 * _k676 + _k1531 - _k1304 * _k1465 - _k1235 * _k1463
+        - _k445 * _k1437 - _k1498 * _k1284 - _k1464 * _k1285 - _k1195 * _k1469
+        - _k1218 * _k1461;
+    let _k1533 = -(_k1412 * _k1195) - _k1394 * _k1218 - _k1411 * _k1235 - _k1395 * _k1302
+        + _k1528 - _k1510 * _k471 - _k1409 * _k1284 - _k1304 * _k1397 - _k1532 * _k1511
+        - _k1405 * _k676 - _k1305 * _k1431 - _k1199 * _k1396 - _k445 * _k1403
+        - _k1285 * _k1410 - _k1214 * _k1406;
+    let _k1534 = _k357 * _k33 - 2.0 * _k359 * _k8 + 2.0 * _k56 * _k358;
+    let _k1535 = -(2.0 * _k8 * _k796) + 2.0 * _k56 * _k797 + _k798 * _k33;
+    let _k1536 = -(2.0 * _k617 * _k56) + 2.0 * _k8 * _k630 - _k627 * _k33;
+    let _k1537 = -(2.0 * _k903 * _k56) - _k901 * _k33 + 2.0 * _k902 * _k8;
+    let _k1538 = _k473 * _k382;
+    let _k1539 = -(_k1538 * _k377) + _k1399;
+    let _k1540 = _k1539 * _k484;
+    let _k1541 = 2.0 * _k56 * _k491 + _k490 * _k33 - 2.0 * _k8 * _k492;
+    let _k1542 = 2.0 * _k674 * _k56 + _k673 * _k33 - 2.0 * _k672 * _k8;
+    let _k1543 = -(_k671 * _k1542) - _k1541 * _k664 - _k1536 * _k647 + _k1336;
+    let _k1544 = -(_k1536 * _k677) - _k1541 * _k647 - _k1542 * _k914 + _k1372;
+    let _k1545 = 2.0 * _k8 * _k366 - 2.0 * _k56 * _k365 - _k367 * _k33;
+    let _k1546 = _k362 * _k33 - 2.0 * _k8 * _k361 + 2.0 * _k363 * _k56;
+    let _k1547 = _k1376 - _k1545 * _k370 - _k352 * _k1534
+        - 0.0005426192213171667 * _k1546;
+    let _k1548 = -(_k352 * _k1546) + _k1357 - _k1545 * _k1198 - _k1534 * _k1292;
+    let _k1549 = 2.0 * _k762 * _k56 - 2.0 * _k8 * _k764 + _k761 * _k33;
+    let _k1550 = -(_k695 * _k1549) - _k894 * _k1546 - _k1535 * _k795 - _k1536 * _k682
+        - _k1537 * _k900 - _k826 * _k1534 - _k924 * _k1541 - _k1545 * _k911
+        - _k916 * _k1542;
+    let _k1551 = -(_k1194 * _k1535) - 0.0005426192213171667 * _k1549 - _k1537 * _k686
+        + _k1380;
+    let _k1552 = -(_k1538 * _k1241) - _k1539 * _k1246 + _k1343 + _k1344;
+    let _k1553 = _k1374 - _k1536 * _k914 - _k671 * _k1541
+        - 0.0005426192213171667 * _k1542;
+    let _k1554 = _k1385 - _k1546 * _k370 - _k1545 * _k906 - _k1534 * _k1198;
+    let _k1555 = _k1362 - _k1537 * _k1225 - _k1194 * _k1549 - _k1223 * _k1535;
+    let _k1556 = -(_k1535 * _k1225) - _k897 * _k1537 - _k1549 * _k686 + _k1383;
+    let _k1557 = -(_k1544 * _k1217) - _k1303 * _k1547 - _k1287 * _k1548 - _k1212 * _k1540
+        + _k1550 - _k1551 * _k1196 - _k1543 * _k1216 - _k1273 * _k1552 - _k1189 * _k1538
+        - _k1553 * _k1215 - _k1554 * _k1200 - _k1236 * _k1555 - _k1556 * _k1286;
+    let _k1558 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k1360 + _k1334 + _k1343 + _k1355 + _k1361 + _k1344 + _k1356 + _k1335;
+    let _k1559 = -(_k1386 * _k1545) - _k1546 * _k1377 - _k1549 * _k1381 - _k1379 * _k1541
+        - _k1384 * _k1537 - _k1534 * _k1378 - _k1535 * _k1382 - _k1536 * _k1373 + _k1558
+        - _k1542 * _k1375;
+    let _k1560 = _k1260 * _k1552;
+    let _k1561 = -_k1312;
+    let _k1562 = -(_k1444 * _k1549) + _k1561 - _k1534 * _k1449 - _k1443 * _k1545
+        - _k1536 * _k1446 - _k1452 * _k1537 - _k1546 * _k1456 - _k1541 * _k1459
+        - _k1542 * _k1450 - _k1535 * _k1455;
+    let _k1563 = -(_k1539 * _k1466) - _k1463 * _k1555 - _k1543 * _k1467 - _k1538 * _k1433
+        - _k1554 * _k1471 - _k1560 * _k1441 - _k1557 * _k1491 + _k1562 - _k1547 * _k1465
+        - _k1464 * _k1556 - _k1551 * _k1469 - _k1548 * _k1472 - _k1462 * _k1553
+        - _k1544 * _k1461;
+    let _k1564 = _k1563 * _k1499;
+    let _k1565 = -(_k1543 * _k1405) - _k1557 * _k1431 - _k1538 * _k1402 - _k1410 * _k1556
+        - _k1412 * _k1551 - _k1552 * _k1409 + _k1559 - _k1396 * _k1554 - _k1547 * _k1397
+        - _k1411 * _k1555 - _k1540 * _k1404 - _k1544 * _k1394 - _k1564 * _k1503
+        - _k1553 * _k1406 - _k1548 * _k1395;
+    let _k1566 = _k1565 * _k1512;
+    let _k1567 = _k1557 * _k1370;
+    let _k1568 = -(-(_k766 * _k1380) - _k1374 * _k675 - _k1336 * _k648 - _k1362 * _k799
+        - _k1357 * _k890 - _k1372 * _k631 - _k891 * _k1376 - _k1385 * _k905
+        - _k1383 * _k904)
+        + (base_fz
+            - (_k1522 + _k1519 + _k1514 + _k1525 + _k1526 + _k1515 + _k1523
+                + 1.16115091 * base_vy * base_wx + _k1520
+                - 1.16115091 * base_vx * base_wy + 11.3908904271 * _k33));
+    let _k1569 = -(_k1534 * _k1302) - _k1235 * _k1535 - _k1218 * _k1536 - _k1285 * _k1537
+        - _k471 * _k1540 - _k445 * _k1538 - _k1541 * _k676 - _k1542 * _k1214
+        - _k1533 * _k1566 - _k1549 * _k1195 - _k1546 * _k1304 - _k1305 * _k1567
+        - _k1199 * _k1545 - _k1560 * _k1284 + _k1568 - _k1564 * _k1532;
+    let _k1570 = 2.50000279 - _k1546 * _k1376 - _k1541 * _k1336 - _k1362 * _k1535
+        - _k1372 * _k1536 - _k1385 * _k1545 - _k1534 * _k1357 - _k1537 * _k1383
+        - _k1374 * _k1542 - _k1549 * _k1380;
+    let _k1571 = 1.0
+        / (-(_k1560 * _k1552) - _k1549 * _k1551 - _k1565 * _k1566 + _k1570
+            - _k1537 * _k1556 - _k1401 * _k1538 - _k1563 * _k1564 - _k1546 * _k1547
+            - _k1544 * _k1536 - _k1535 * _k1555 - _k1543 * _k1541 - _k1548 * _k1534
+            - _k1539 * _k1540 - _k1553 * _k1542 - _k1545 * _k1554 - _k1557 * _k1567);
+    let _k1572 = -(_k493 * _k1336) - _k1362 * _k1307 - _k1308 * _k1383 - _k1313 * _k1374
+        - _k1376 * _k364 - _k368 * _k1385 - _k1357 * _k360 - _k1311 * _k1372
+        - _k1309 * _k1380;
+    let _k1573 = -(_k1318 * _k1537) + _k1572 - _k1549 * _k1310 - _k1513 * _k1565
+        - _k1316 * _k1542 - _k1534 * _k1306 - _k1552 * _k1321 - _k1317 * _k1535
+        - _k1539 * _k485 - _k1492 * _k1564 + _k1401 * _k474 - _k1315 * _k1541
+        - _k1536 * _k1319 - _k372 * _k1546 - _k1567 * _k1323 - _k1322 * _k1545;
+    let _k1574 = _k1571 * _k1573;
+    let _k1575 = base_fy
+        - (_k1119 - 1.16115091 * base_vz * base_wx + _k1123 + _k1174 + _k1153 + _k1156
+            + _k1177 + 22.7817808542 * _k35 + 1.16115091 * base_vx * base_wz + _k981
+            + _k984)
+        - (_k684 * _k766 - _k921 * _k648 + _k913 * _k675 + _k891 * _k371 - _k804 * _k890
+            + _k899 * _k904 + _k681 * _k631 - _k785 * _k799 + _k905 * _k910);
+    let _k1576 = (-(_k471 * _k485) + _k445 * _k474 - _k493 * _k676 - _k1305 * _k1371
+        - _k1304 * _k364 - _k1513 * _k1533 - _k368 * _k1199 - _k1569 * _k1574
+        - _k1500 * _k1532 - _k1311 * _k1218 - _k1285 * _k1308 - _k1309 * _k1195
+        - _k1284 * _k1321 - _k360 * _k1302 - _k1235 * _k1307 - _k1313 * _k1214)
+        + (_k1575);
+    let _k1577 = 2.50000279 + _k1308 * _k899 - _k785 * _k1307 + _k1311 * _k681
+        - _k804 * _k360 + _k371 * _k364 + _k1313 * _k913 + _k684 * _k1309 - _k921 * _k493
+        + _k368 * _k910;
+    let _k1578 = 1.0
+        / ((-(_k1306 * _k360) - _k1180 * _k474 - _k1513 * _k1504 - _k1573 * _k1574
+            - _k1323 * _k1371 - _k1309 * _k1310 - _k1315 * _k493 - _k372 * _k364
+            - _k368 * _k1322 - _k1500 * _k1492 - _k1311 * _k1319 - _k1318 * _k1308
+            - _k481 * _k485 + _k1577 - _k1317 * _k1307 - _k1313 * _k1316)
+            + (-(_k1320 * _k1321)));
+    let _k1579 = _k674 * _k54 + 2.0 * _k31 * _k673 - 2.0 * _k672 * _k2;
+    let _k1580 = -(_k617 * _k54) + 2.0 * _k2 * _k630 - 2.0 * _k627 * _k31;
+    let _k1581 = _k54 * _k491 + 2.0 * _k490 * _k31 - 2.0 * _k2 * _k492;
+    let _k1582 = -(_k671 * _k1579) - _k1580 * _k647 - _k1581 * _k664;
+    let _k1583 = 2.0 * _k902 * _k2 - _k903 * _k54 - 2.0 * _k901 * _k31;
+    let _k1584 = -_k1558;
+    let _k1585 = _k54 * _k797 - 2.0 * _k2 * _k796 + 2.0 * _k798 * _k31;
+    let _k1586 = 2.0 * _k357 * _k31 - 2.0 * _k359 * _k2 + _k54 * _k358;
+    let _k1587 = 2.0 * _k362 * _k31 + _k363 * _k54 - 2.0 * _k2 * _k361;
+    let _k1588 = 2.0 * _k761 * _k31 - 2.0 * _k2 * _k764 + _k762 * _k54;
+    let _k1589 = -(2.0 * _k367 * _k31) - _k54 * _k365 + 2.0 * _k2 * _k366;
+    let _k1590 = -(_k1583 * _k900) + _k1584 - _k795 * _k1585 - _k826 * _k1586
+        - _k924 * _k1581 - _k894 * _k1587 - _k695 * _k1588 - _k911 * _k1589
+        - _k916 * _k1579 - _k1580 * _k682;
+    let _k1591 = -(0.0005426192213171667 * _k1579) + _k912 - _k1581 * _k671
+        - _k1580 * _k914;
+    let _k1592 = _k783 - _k686 * _k1588 - _k1583 * _k897 - _k1585 * _k1225;
+    let _k1593 = _k373 * _k1181;
+    let _k1594 = -(_k1593 * _k377) + _k1201 + _k1202;
+    let _k1595 = _k484 * _k1594;
+    let _k1596 = -(_k1246 * _k1594) - _k1181 * _k1242;
+    let _k1597 = _k1260 * _k1596;
+    let _k1598 = -(_k1587 * _k370) - _k1586 * _k1198 + _k802 - _k1589 * _k906;
+    let _k1599 = -(_k1583 * _k686) - 0.0005426192213171667 * _k1588 + _k687
+        - _k1194 * _k1585;
+    let _k1600 = -(_k1589 * _k1198) - _k352 * _k1587 - _k1292 * _k1586;
+    let _k1601 = _k678 - _k1580 * _k677 - _k1581 * _k647 - _k1579 * _k914;
+    let _k1602 = -(_k1223 * _k1585) - _k1194 * _k1588 - _k1583 * _k1225;
+    let _k1603 = -(_k352 * _k1586) - 0.0005426192213171667 * _k1587 - _k370 * _k1589
+        + _k892;
+    let _k1604 = -(_k1582 * _k1216) + _k1590 - _k1591 * _k1215 - _k1592 * _k1286
+        - _k1595 * _k1212 - _k1597 * _k1272 - _k1200 * _k1598 - _k1599 * _k1196
+        - _k1287 * _k1600 - _k1601 * _k1217 - _k1236 * _k1602 - _k1303 * _k1603
+        - _k1181 * _k1190;
+    let _k1605 = _k1604 * _k1370;
+    let _k1606 = -(_k1583 * _k1384) - _k1587 * _k1377 - _k1386 * _k1589 - _k1581 * _k1379
+        - _k1579 * _k1375 - _k1378 * _k1586 - _k1580 * _k1373 - _k1381 * _k1588
+        - _k1585 * _k1382;
+    let _k1607 = -(_k1443 * _k1589) - _k1449 * _k1586 - _k1581 * _k1459 - _k1580 * _k1446
+        + _k1391 - _k1579 * _k1450 - _k1585 * _k1455 - _k1587 * _k1456 - _k1583 * _k1452
+        - _k1444 * _k1588;
+    let _k1608 = -(_k1582 * _k1467) + _k1607 - _k1592 * _k1464 - _k1471 * _k1598
+        - _k1599 * _k1469 - _k1602 * _k1463 - _k1593 * _k1433 - _k1603 * _k1465
+        - _k1601 * _k1461 - _k1472 * _k1600 - _k1594 * _k1466 - _k1441 * _k1597
+        - _k1462 * _k1591 - _k1605 * _k1490;
+    let _k1609 = _k1499 * _k1608;
+    let _k1610 = -(_k1605 * _k1430) - _k1591 * _k1406 - _k1601 * _k1394 - _k1411 * _k1602
+        - _k1600 * _k1395 - _k1595 * _k1404 + _k1606 - _k1592 * _k1410 - _k1181 * _k1403
+        - _k1609 * _k1503 - _k1599 * _k1412 - _k1409 * _k1596 - _k1603 * _k1397
+        - _k1582 * _k1405 - _k1396 * _k1598;
+    let _k1611 = _k1610 * _k1512;
+    let _k1612 = -(_k1587 * _k1376) - _k1588 * _k1380 - _k1580 * _k1372 - _k1385 * _k1589
+        - _k1581 * _k1336 - _k1583 * _k1383 - _k1357 * _k1586 - _k1362 * _k1585
+        - _k1374 * _k1579;
+    let _k1613 = -(_k1595 * _k1539) - _k1534 * _k1600 - _k1592 * _k1537 - _k1605 * _k1557
+        - _k1582 * _k1541 - _k1546 * _k1603 - _k1545 * _k1598 - _k1552 * _k1597
+        - _k1542 * _k1591 - _k1601 * _k1536 - _k1564 * _k1608 - _k1599 * _k1549
+        - _k1611 * _k1565 - _k1535 * _k1602 + _k1612 - _k1181 * _k1538;
+    let _k1614 = _k1571 * _k1613;
+    let _k1615 = _k1583 * _k899 - _k785 * _k1585 - _k804 * _k1586 + _k1580 * _k681
+        + _k684 * _k1588 + _k1579 * _k913 - _k921 * _k1581 + _k1587 * _k371
+        + _k910 * _k1589;
+    let _k1616 = (-(_k1605 * _k1323) - _k364 * _k1603 - _k1601 * _k1311 - _k1592 * _k1308
+        - _k1611 * _k1504 - _k1602 * _k1307 - _k1492 * _k1609 - _k1313 * _k1591
+        - _k1595 * _k481 - _k1320 * _k1597 - _k368 * _k1598 - _k1599 * _k1309
+        - _k1573 * _k1614 + _k1181 * _k474 - _k1582 * _k493 + _k1615)
+        + (-(_k1600 * _k360));
+    let _k1617 = _k1578 * _k1616;
+    let _k1618 = 2.50000279 - _k1587 * _k892 - _k1583 * _k783 - _k802 * _k1589
+        - _k912 * _k1579 - _k678 * _k1580 - _k687 * _k1588;
+    let _k1619 = 1.0
+        / ((-(_k1589 * _k1598) - _k1609 * _k1608 + _k1618 - _k1616 * _k1617
+            - _k1582 * _k1581 - _k1583 * _k1592 - _k1611 * _k1610 - _k1586 * _k1600
+            - _k1601 * _k1580 - _k1595 * _k1594 - _k1599 * _k1588 - _k1585 * _k1602
+            - _k1181 * _k1593 - _k1605 * _k1604 - _k1614 * _k1613 - _k1597 * _k1596)
+            + (-(_k1579 * _k1591) - _k1587 * _k1603));
+    let _k1620 = base_fx
+        - ((_k1168 + _k1012 + _k1075 + 22.7817808542 * _k31 + _k1016 + _k1016 + _k1016
+            + _k1016 + _k1157 + _k1013 + _k1144 + _k1106 + _k1040 + _k1107 + _k1169
             + 1.16115091 * base_vz * base_wy)
-            + (_k1552 - 1.16115091 * base_vy * base_wz + _k1583 + _k1588 + _k1578
-                + _k1553 + _k1554 + _k1555 + _k1574 + _k1584 + _k1558));
-    let _k1605 = (-(_k1601 * _k915) - _k885 * _k1452 - _k887 * _k1450 - _k901 * _k1526
-        - _k911 * _k1598 - _k913 * _k1599 - _k892 * _k1535 - _k889 * _k1327
-        - _k891 * _k1153 - _k1593 * _k894 - _k1385 * _k897 - _k886 * _k1308
-        - _k1454 * _k893 - _k1603 * _k917 - _k1290 * _k890
-        + (_k1604
-            - (-(_k1086 * _k679) - _k720 * _k1305 - _k1087 * _k344 - _k471 * _k1307
-                - _k502 * _k1221 - _k713 * _k1220)))
-        + (-(_k909 * _k1594) - _k899 * _k1411);
-    let _k1606 = _k1019 * _k1605;
-    let _k1607 = _k1603 * _k884 - _k917 * _k1606;
-    let _k1608 = -(_k1606 * _k915) - _k1607 * _k881 + _k1601 * _k880;
-    let _k1609 = -(_k913 * _k1606) - _k847 * _k1607 + _k1599 * _k846 - _k1608 * _k878;
-    let _k1610 = -(_k911 * _k1606) + _k833 * _k1598 - _k1609 * _k844 - _k874 * _k1608
-        - _k834 * _k1607;
-    let _k1611 = -(_k909 * _k1606) - _k1609 * _k753 - _k1607 * _k882 - _k876 * _k1608
-        + _k1594 * _k752 - _k824 * _k1610;
-    let _k1612 = -_k1307;
-    let _k1613 = -(_k886 * _k1606) - _k419 * _k1607 - _k727 * _k1611 + _k1612
-        - _k558 * _k1609 - _k795 * _k1610 - _k1608 * _k852;
-    let _k1614 = -_k1306;
-    let _k1615 = -(_k1609 * _k614) + _k1614 - _k801 * _k1610 - _k1608 * _k851
-        - _k613 * _k1611 - _k887 * _k1606 - _k479 * _k1607;
-    let _k1616 = -_k1305;
-    let _k1617 = -(_k439 * _k1607) - _k1606 * _k885 - _k796 * _k1610 + _k1616
-        - _k1608 * _k850 - _k664 * _k1611 - _k1609 * _k617;
-    let _k1618 = _k1017
-        - (_k1608 * _k425 + _k471 * _k1606 + _k1613 * _k563 - _k561 * _k1607
-            + _k559 * _k1615 + _k695 * _k1611 + _k781 * _k1610 + _k1609 * _k435
-            + _k1617 * _k560);
-    let _k1619 = -(_k1607 * _k763) + _k636 * _k1526 - _k1609 * _k642 - _k1606 * _k901
-        - _k872 * _k1608 - _k831 * _k1610 - _k729 * _k1611;
-    let _k1620 = -(_k800 * _k1610) - _k899 * _k1606 + _k576 * _k1411 - _k600 * _k1611
-        - _k1607 * _k755 - _k1619 * _k622 - _k1608 * _k862 - _k1609 * _k843;
-    let _k1621 = -(_k1609 * _k609) - _k897 * _k1606 - _k575 * _k1620 - _k772 * _k1610
-        - _k1619 * _k620 - _k1608 * _k860 + _k409 * _k1385 - _k592 * _k1611
-        + _k1607 * _k411;
-    let _k1622 = _k1385
-        - (_k1620 * _k574 - _k1607 * _k408 + _k768 * _k1610 + _k1609 * _k608
-            + 0.0005426192213171667 * _k1621 + _k1619 * _k619 + _k591 * _k1611
-            + _k583 * _k1606 + _k605 * _k1608);
-    let _k1623 = _k577 + _k582 + _k596 + _k598;
-    let _k1624 = _k602 + _k603 + _k610 + _k611;
-    let _k1625 = _k603 + _k610 + _k611;
-    let _k1626 = _k770 + _k771 + _k773;
-    let _k1627 = -(_k575 * _k1622) + (tau_FR_HFE + _k1410)
-        - (_k1623 * _k1611 + _k1621 * _k574 + _k1609 * _k1624 - _k581 * _k1607
-            + _k1620 * _k597 + _k1608 * _k601 + _k1625 * _k1619 + _k553 * _k1606
-            + _k1626 * _k1610);
-    let _k1628 = -_k1086;
-    let _k1629 = -(_k857 * _k1608) - _k1607 * _k365 - _k1610 * _k799 - _k662 * _k1611
-        + _k1628 - _k892 * _k1606 - _k1609 * _k569;
-    let _k1630 = -_k1087;
-    let _k1631 = -(_k571 * _k1611) - _k1609 * _k566 + _k1630 - _k389 * _k1607
-        - _k805 * _k1610 - _k1606 * _k894 - _k1608 * _k855;
-    let _k1632 = -_k1085;
-    let _k1633 = -(_k856 * _k1608) - _k1607 * _k385 + _k1632 - _k806 * _k1610
-        - _k1609 * _k565 - _k724 * _k1611 - _k1606 * _k891;
-    let _k1634 = -(_k1629 * _k357 + _k346 * _k1607 + _k1631 * _k399 + _k784 * _k1610
-        + _k1609 * _k454 + _k452 * _k1608 + _k381 * _k1633 + _k688 * _k1611) + _k1152;
-    let _k1635 = -_k1221;
-    let _k1636 = -(_k531 * _k1607) - _k798 * _k1610 - _k1609 * _k656 - _k654 * _k1611
-        - _k1608 * _k848 + _k1635 - _k889 * _k1606;
-    let _k1637 = -_k1219;
-    let _k1638 = -(_k657 * _k1609) - _k797 * _k1610 - _k1606 * _k890 + _k1637
-        - _k1607 * _k527 - _k669 * _k1611 - _k863 * _k1608;
-    let _k1639 = -_k1220;
-    let _k1640 = -(_k803 * _k1610) - _k1609 * _k659 - _k849 * _k1608 - _k487 * _k1607
-        - _k668 * _k1611 - _k1606 * _k893 + _k1639;
-    let _k1641 = _k1289
-        - (_k505 * _k1608 + _k1636 * _k658 + _k1609 * _k523 + _k670 * _k1638
-            + _k675 * _k1607 + _k666 * _k1640 + _k678 * _k1611 + _k790 * _k1610);
-    let _k1642 = _k1326
-        - (_k655 * _k1636 + _k658 * _k1638 + _k1640 * _k660 + _k1609 * _k542
-            + _k787 * _k1610 + _k502 * _k1606 + _k719 * _k1611 + _k1608 * _k535
-            - _k1607 * _k718);
-    let _k1643 = -(_k1608 * _k490 + _k713 * _k1606 + _k715 * _k1611
-        + 0.0005426192213171667 * _k1640 + _k660 * _k1636 + _k666 * _k1638
-        + _k779 * _k1610 - _k712 * _k1607 + _k1609 * _k499) + _k1453;
-    let _k1644 = _k1534
-        - (_k682 * _k1611 + 0.0005426192213171667 * _k1629 + _k1606 * _k679
-            + _k791 * _k1610 + _k357 * _k1633 - _k680 * _k1607 + _k1631 * _k568
-            + _k1608 * _k448 + _k1609 * _k449);
-    let _k1645 = 0.0001647932655248012 + 4.5093845e-5 + _k630 + _k635 + _k640;
-    let _k1646 = _k767 + _k769 + _k775;
-    let _k1647 = _k646 + _k650 + _k652;
-    let _k1648 = -(_k622 * _k1627)
-        - (_k1608 * _k639
-            + _k1619 * (0.0001647932655248012 + 4.5093845e-5 + _k630 + _k635)
-            + _k1609 * _k1645 + _k1625 * _k1620 + _k1621 * _k619 + _k1646 * _k1610
-            + _k1607 * _k645 + _k1647 * _k1611) + (tau_FR_HAA + _k1525) - _k1622 * _k620;
-    let _k1649 = _k1449
-        - (_k1615 * _k615 + _k1608 * _k473 + _k1613 * _k559 + _k1609 * _k475
-            + _k699 * _k1607 + _k702 * _k1611 + _k1610 * _k794 + _k616 * _k1617);
-    let _k1650 = _k1451
-        - (-(_k1607 * _k721) + _k616 * _k1615 + _k785 * _k1610 + _k723 * _k1611
-            + 0.0005426192213171667 * _k1617 + _k1613 * _k560 + _k1609 * _k447
-            + _k720 * _k1606 + _k441 * _k1608);
-    let _k1651 = -(_k543 * _k1608 + _k1633 * _k399 + _k1609 * _k544 - _k691 * _k1607
-        + _k1631 * _k567 + _k1606 * _k344 + _k692 * _k1611 + _k778 * _k1610
-        + _k1629 * _k568) + _k1592;
-    let _k1652 = -(_k724 * _k1634) - _k1622 * _k592 - _k727 * _k1618 - _k1649 * _k613
-        - _k1641 * _k669 - _k600 * _k1627 - _k729 * _k1648 - _k1642 * _k654
-        - _k668 * _k1643 - _k1650 * _k664
-        + (_k1591
-            - ((_k715 * _k1640 + _k817 * _k1610 + _k678 * _k1638 + _k688 * _k1633
-                + _k1629 * _k682 + _k1620 * _k1623 + _k723 * _k1617 + _k750 * _k1611
-                + _k702 * _k1615 + _k1609 * _k711 + _k1647 * _k1619 + _k591 * _k1621
-                - _k1606 * _k871 + _k1631 * _k692 + _k1613 * _k695 + _k719 * _k1636)
-                + (_k757 * _k1607))) - _k1651 * _k571 - _k662 * _k1644;
-    let _k1653 = -(_k798 * _k1642) - _k831 * _k1648 - _k1652 * _k824 - _k1641 * _k797
-        - _k1618 * _k795 - _k1627 * _k800 - _k1644 * _k799 - _k1622 * _k772
-        - _k1649 * _k801 - _k806 * _k1634 - _k1650 * _k796 - _k1651 * _k805
-        + (-((_k1617 * _k785 + _k790 * _k1638 + _k1620 * _k1626 + _k1629 * _k791
-            + _k830 * _k1610 + _k787 * _k1636 - _k757 * _k1608 + _k1609 * _k835
-            + _k1606 * _k557 + _k1613 * _k781 + _k1619 * _k1646 + _k784 * _k1633
-            + _k817 * _k1611 + _k779 * _k1640 + _k778 * _k1631 + _k1615 * _k794)
-            + (_k1621 * _k768)) + _k1597) - _k803 * _k1643;
-    let _k1654 = -(_k659 * _k1643)
-        + (_k1524
-            - ((_k1613 * _k435 + _k544 * _k1631 + _k1640 * _k499 + _k523 * _k1638
-                + _k1609 * _k842 + _k835 * _k1610 + _k711 * _k1611 + _k1624 * _k1620
-                + _k1619 * _k1645 + _k475 * _k1615 + _k1621 * _k608 - _k1607 * _k557
-                + _k1608 * _k871 + _k1629 * _k449 + _k454 * _k1633 + _k1617 * _k447)
-                + (_k542 * _k1636))) - _k657 * _k1641 - _k843 * _k1627 - _k1644 * _k569
-        - _k614 * _k1649 - _k1622 * _k609 - _k1653 * _k844 - _k1651 * _k566
-        - _k1634 * _k565 - _k1650 * _k617 - _k642 * _k1648 - _k558 * _k1618
-        - _k656 * _k1642 - _k1652 * _k753;
-    let _k1655 = -(_k1653 * _k874) - _k1654 * _k878 - _k1622 * _k860 - _k856 * _k1634
-        - _k1627 * _k862 - _k1651 * _k855 - _k849 * _k1643 - _k1652 * _k876
-        - _k852 * _k1618 - _k857 * _k1644 - _k1649 * _k851 - _k1641 * _k863
-        + (_k1600
-            - (_k1620 * _k601 + _k1613 * _k425 + _k1640 * _k490 - _k757 * _k1610
-                + 2.50000279 * _k1608 + _k1629 * _k448 + _k452 * _k1633 + _k1636 * _k535
-                + _k543 * _k1631 + _k473 * _k1615 + _k1619 * _k639 + _k605 * _k1621
-                + _k441 * _k1617 + _k1609 * _k871 + _k505 * _k1638)) - _k872 * _k1648
-        - _k1650 * _k850 - _k848 * _k1642;
-    let _k1656 = (-(_k1641 * _k527) - _k1634 * _k385 - _k1655 * _k881 - _k1649 * _k479
-        - _k1627 * _k755 - _k1652 * _k882 - _k531 * _k1642 - _k487 * _k1643
-        - _k834 * _k1653 - _k439 * _k1650 - _k1648 * _k763
-        + (-(_k346 * _k1633 - _k718 * _k1636 - _k1629 * _k680 - _k1609 * _k557
-            + _k1619 * _k645 - _k408 * _k1621 + _k675 * _k1638 + 2.50000279 * _k1607
-            - _k1617 * _k721 + _k757 * _k1611 - _k1631 * _k691 - _k581 * _k1620
-            + _k699 * _k1615 - _k712 * _k1640 - _k1613 * _k561) + _k1602)
-        - _k1644 * _k365 + _k1622 * _k411 - _k419 * _k1618 - _k847 * _k1654)
-        + (-(_k389 * _k1651));
-    let _k1657 = (-(_k886 * _k1618) - _k899 * _k1627 - _k891 * _k1634 - _k1641 * _k890
-        - _k889 * _k1642 - _k893 * _k1643 - _k892 * _k1644 - _k1622 * _k897
-        - _k917 * _k1656 - _k1651 * _k894 - _k1655 * _k915 - _k887 * _k1649
-        - _k901 * _k1648 - _k1653 * _k911
-        + (-(_k720 * _k1617 + _k1629 * _k679 + _k471 * _k1613 + _k557 * _k1610
-            + _k1631 * _k344 + _k502 * _k1636 + 2.50000279 * _k1606 - _k871 * _k1611
-            + _k713 * _k1640 + _k553 * _k1620 + _k583 * _k1621) + _k1604)
-        - _k1650 * _k885) + (-(_k913 * _k1654) - _k1652 * _k909);
-    let _k1658 = _k1657 * _k1019;
-    let _k1659 = -(_k917 * _k1658) + _k884 * _k1656;
-    let _k1660 = _k1659 + _k1607;
-    let _k1661 = _k1606 + _k1658;
-    let _k1662 = -(_k915 * _k1658) - _k1659 * _k881 + _k880 * _k1655;
-    let _k1663 = -(_k913 * _k1658) + _k1654 * _k846 - _k1659 * _k847 - _k1662 * _k878;
-    let _k1664 = _k1609 + _k1663;
-    let _k1665 = -(_k834 * _k1659) + _k1653 * _k833 - _k1663 * _k844 - _k911 * _k1658
-        - _k874 * _k1662;
-    let _k1666 = -(_k909 * _k1658) + _k1652 * _k752 - _k1659 * _k882 - _k753 * _k1663
-        - _k876 * _k1662 - _k824 * _k1665;
-    let _k1667 = _k1666 + _k1611;
-    let _k1668 = _k1608 + _k1662;
-    let _k1669 = _k1665 + _k1610;
-    let _k1670 = -(_k894 * _k1661) - _k566 * _k1664 - _k389 * _k1660 + _k1630
-        - _k1667 * _k571 - _k855 * _k1668 - _k1669 * _k805;
-    let _k1671 = -(_k1669 * _k806) - _k891 * _k1661 + _k1632 - _k1664 * _k565
-        - _k856 * _k1668 - _k1660 * _k385 - _k724 * _k1667;
-    let _k1672 = -(_k857 * _k1668) - _k1667 * _k662 - _k1664 * _k569 + _k1628
-        - _k1669 * _k799 - _k365 * _k1660 - _k892 * _k1661;
-    let _k1673 = _k346 * _k1660 + _k399 * _k1670 + _k1671 * _k381 - _k1152
-        + _k1669 * _k784 + _k688 * _k1667 + _k1672 * _k357 + _k454 * _k1664
-        + _k452 * _k1668;
-    let _k1674 = -(_k1667 * _k654) - _k889 * _k1661 - _k531 * _k1660 - _k848 * _k1668
-        - _k656 * _k1664 - _k798 * _k1669 + _k1635;
-    let _k1675 = -(_k872 * _k1662) - _k1659 * _k763 + _k636 * _k1648 - _k831 * _k1665
-        - _k1666 * _k729 - _k901 * _k1658 - _k1663 * _k642;
-    let _k1676 = _k576 * _k1627 - _k843 * _k1663 - _k1662 * _k862 - _k600 * _k1666
-        - _k899 * _k1658 - _k1659 * _k755 - _k622 * _k1675 - _k800 * _k1665;
-    let _k1677 = -(_k1662 * _k860) - _k609 * _k1663 - _k1666 * _k592 - _k575 * _k1676
-        + _k1659 * _k411 - _k897 * _k1658 - _k772 * _k1665 + _k409 * _k1622
-        - _k620 * _k1675 + _k1621;
-    let _k1678 = -(_k1667 * _k668) - _k849 * _k1668 - _k487 * _k1660 - _k1669 * _k803
-        - _k659 * _k1664 + _k1639 - _k893 * _k1661;
-    let _k1679 = _k1614 - _k1669 * _k801 - _k887 * _k1661 - _k479 * _k1660
-        - _k1667 * _k613 - _k614 * _k1664 - _k851 * _k1668;
-    let _k1680 = -(_k890 * _k1661) - _k657 * _k1664 - _k527 * _k1660 - _k1669 * _k797
-        - _k863 * _k1668 - _k1667 * _k669 + _k1637;
-    let _k1681 = -(_k1669 * _k795) - _k419 * _k1660 - _k558 * _k1664 + _k1612
-        - _k886 * _k1661 - _k852 * _k1668 - _k1667 * _k727;
-    let _k1682 = _k1619 + _k1675;
-    let _k1683 = _k1620 + _k1676;
-    let _k1684 = -(_k1667 * _k664) + _k1616 - _k885 * _k1661 - _k796 * _k1669
-        - _k439 * _k1660 - _k1664 * _k617 - _k850 * _k1668;
-    let _k1685 = -(_k1674 * _k718) - _k1677 * _k408 - _k712 * _k1678 - _k557 * _k1664
-        + _k1679 * _k699 + _k1680 * _k675 - _k691 * _k1670 - _k1681 * _k561
-        - _k1672 * _k680 + _k1667 * _k757 + _k1671 * _k346 + 2.50000279 * _k1660
-        + _k645 * _k1682 - _k581 * _k1683 - _k1602 - _k1684 * _k721;
-    let _k1686 = 2.0 * _k55 * _k1685;
-    let _k1687 = _k1680 * _k505 - _k1600 + _k1679 * _k473 - _k757 * _k1669
-        + _k1671 * _k452 + 2.50000279 * _k1668 + _k1664 * _k871 + _k543 * _k1670
-        + _k605 * _k1677 + _k639 * _k1682 + _k1683 * _k601 + _k1674 * _k535
-        + _k1678 * _k490 + _k441 * _k1684 + _k1672 * _k448 + _k1681 * _k425;
-    let _k1688 = 2.0 * _k56 * _k1687;
-    let _k1689 = _k448 * _k1668 + _k1667 * _k682 + _k1671 * _k357 + _k568 * _k1670
-        - _k1534 + _k449 * _k1664 + _k1669 * _k791 - _k680 * _k1660
-        + 0.0005426192213171667 * _k1672 + _k679 * _k1661;
-    let _k1690 = _k1667 * _k715 - _k1453 + _k1680 * _k666
-        + 0.0005426192213171667 * _k1678 - _k712 * _k1660 + _k713 * _k1661
-        + _k779 * _k1669 + _k490 * _k1668 + _k499 * _k1664 + _k1674 * _k660;
-    let _k1691 = _k1687 * _k33;
-    let _k1692 = (-_k1597 + _k1681 * _k781 + _k1671 * _k784 + _k778 * _k1670
-        + _k1669 * _k830 + _k1672 * _k791 + _k1684 * _k785 + _k1677 * _k768
-        + _k835 * _k1664 + _k1674 * _k787 + _k1667 * _k817 + _k1680 * _k790
-        - _k757 * _k1668 + _k1679 * _k794 + _k1626 * _k1683 + _k557 * _k1661)
-        + (_k779 * _k1678 + _k1646 * _k1682);
-    let _k1693 = _k1674 * _k655 + _k535 * _k1668 + _k1667 * _k719 - _k718 * _k1660
-        + _k1669 * _k787 + _k502 * _k1661 + _k542 * _k1664 + _k1678 * _k660 - _k1326
-        + _k1680 * _k658;
-    let _k1694 = (_k1681 * _k435 + _k1669 * _k835 + _k1624 * _k1683 + _k1674 * _k542
-        + _k1672 * _k449 + _k1678 * _k499 - _k557 * _k1660 + _k1667 * _k711
-        + _k1645 * _k1682 + _k1684 * _k447 + _k1677 * _k608 + _k1680 * _k523
-        + _k842 * _k1664 + _k1671 * _k454 + _k871 * _k1668 + _k544 * _k1670)
-        + (_k1679 * _k475 - _k1524);
-    let _k1695 = 2.0 * _k35 * _k1685;
-    let _k1696 = 2.50000279 * _k1661 + _k502 * _k1674 - _k1667 * _k871 + _k553 * _k1683
-        + _k471 * _k1681 + _k344 * _k1670 + _k1684 * _k720 - _k1604 + _k1669 * _k557
-        + _k583 * _k1677 + _k1672 * _k679 + _k1678 * _k713;
-    let _k1697 = 2.0 * _k1696 * _k31;
-    let _k1698 = _k1669 * _k790 + _k675 * _k1660 + _k505 * _k1668 + _k1680 * _k670
-        + _k1664 * _k523 + _k1667 * _k678 - _k1289 + _k1674 * _k658 + _k666 * _k1678;
-    let _k1699 = (_k1674 * _k719 + _k591 * _k1677 + _k692 * _k1670 + _k1664 * _k711
-        + _k1669 * _k817 + _k1680 * _k678 + _k1684 * _k723 + _k1647 * _k1682
-        + _k1667 * _k750 + _k1623 * _k1683 + _k1671 * _k688 + _k757 * _k1660
-        - _k1661 * _k871 + _k1672 * _k682 - _k1591 + _k1681 * _k695)
-        + (_k702 * _k1679 + _k715 * _k1678);
-    let _k1700 = _k1691 + _k1692 * _k113 + _k108 * _k1693 + _k1690 * _k111
-        + _k1694 * _k104 + _k1695 + _k1697 + _k1698 * _k116 + _k117 * _k1699;
-    let _k1701 = _k13 * _k1685;
-    let _k1702 = 2.0 * _k1696 * _k2;
-    let _k1703 = 2.0 * _k8 * _k1687;
-    let _k1704 = _k1690 * _k153 - _k161 * _k1700 + _k1694 * _k157 + _k1701
-        + _k1692 * _k154 + _k156 * _k1698 + _k1702 + _k159 * _k1693 + _k1699 * _k151
-        + _k1703;
-    let _k1705 = _k1696 * _k54;
-    let _k1706 = _k1692 * _k187 + _k1686 + _k1688 + _k190 * _k1698 - _k1704 * _k194
-        + _k189 * _k1694 + _k185 * _k1693 + _k1690 * _k188 + _k1699 * _k186 + _k1705
-        - _k1700 * _k192;
-    let _k1707 = _k1681 * _k559 + _k473 * _k1668 + _k475 * _k1664 - _k1449
-        + _k1669 * _k794 + _k1684 * _k616 + _k1679 * _k615 + _k702 * _k1667
-        + _k699 * _k1660;
-    let _k1708 = -_k1451 + _k441 * _k1668 + 0.0005426192213171667 * _k1684
-        - _k1660 * _k721 + _k1681 * _k560 + _k1667 * _k723 + _k1669 * _k785
-        + _k1679 * _k616 + _k1664 * _k447 + _k720 * _k1661;
-    let _k1709 = _k1684 * _k560 + _k1667 * _k695 - _k561 * _k1660 + _k1679 * _k559
-        + _k471 * _k1661 + _k425 * _k1668 - _k1017 + _k1669 * _k781 + _k1664 * _k435
-        + _k1681 * _k563;
-    let _k1710 = _k1691 - _k172 * _k1700 + _k1694 * _k168 - _k1706 * _k201
-        + _k169 * _k1692 + _k1695 + _k1697 + _k177 * _k1708 + _k1709 * _k180
-        + _k170 * _k1699 + _k204 * _k1707 - _k1704 * _k184;
-    let _k1711 = -(_k1704 * _k219) + _k1694 * _k71 - _k217 * _k1700 - _k1706 * _k220
-        + _k206 * _k1707 + _k1701 + _k175 * _k1708 + _k1709 * _k182 + _k1702
-        - _k218 * _k1710 + _k1699 * _k130 + _k131 * _k1692 + _k1703;
-    let _k1712 = -(_k1711 * _k222) - _k1706 * _k211 + _k53 * _k1694 - _k1704 * _k166
-        + _k120 * _k1692 - _k1710 * _k215 + _k1686 + _k1699 * _k124 + _k1688
-        - _k126 * _k1700 + _k1708 * _k212 + _k1709 * _k209 + _k1707 * _k213 + _k1705;
-    let _k1713 = _k778 * _k1669 + _k1672 * _k568 + _k544 * _k1664 - _k1592
-        + _k1671 * _k399 + _k344 * _k1661 - _k691 * _k1660 + _k543 * _k1668
-        + _k1670 * _k567 + _k1667 * _k692;
-    let _k1714 = _k1691 - _k296 * _k1711 - _k1700 * _k288 + _k1699 * _k285
-        - _k298 * _k1712 + _k1695 + _k1689 * _k301 + _k1697 + _k284 * _k1694
-        + _k1713 * _k304 - _k293 * _k1710 + _k307 * _k1673 - _k291 * _k1706
-        - _k294 * _k1704 + _k286 * _k1692;
-    let _k1715 = -(_k1714 * _k336) + _k334 * _k1689 + _k332 * _k1713 + _k333 * _k1673
-        - _k1706 * _k326 + _k1701 - _k329 * _k1711 + _k1694 * _k319 - _k1704 * _k327
-        - _k1710 * _k325 + _k317 * _k1692 + _k1702 + _k1699 * _k318 - _k331 * _k1712
-        + _k1703 - _k1700 * _k321;
-    let _k1716 = (_k314 * _k1673 + _k1686 + _k1688 + _k312 * _k1689 - _k1711 * _k340
-        + _k260 * _k1694 - _k1714 * _k316 - _k267 * _k1710 - _k1706 * _k265
-        + _k1699 * _k259 + _k258 * _k1692 - _k271 * _k1712 - _k1700 * _k262 + _k1705
-        + _k1713 * _k310 - _k1704 * _k268) + (-(_k339 * _k1715));
+            + (_k1042 - 1.16115091 * base_vy * base_wz + _k1158 + _k1170 + _k1146
+                + _k1044 + _k1050 + _k1051 + _k1108 + _k1159 + _k1078))
+        - (-(_k891 * _k892) - _k912 * _k675 - _k905 * _k802 - _k678 * _k631
+            - _k783 * _k904 - _k687 * _k766);
+    let _k1621 = _k1619
+        * ((-(_k1569 * _k1614) - _k1579 * _k1214 - _k1581 * _k676 - _k1597 * _k1284
+            - _k1609 * _k1532 - _k1611 * _k1533 - _k1587 * _k1304 - _k1583 * _k1285
+            - _k1586 * _k1302 - _k1199 * _k1589 - _k445 * _k1593 - _k1580 * _k1218
+            - _k1195 * _k1588 - _k1576 * _k1617 - _k1235 * _k1585 + _k1620)
+            + (-(_k1605 * _k1305) - _k1595 * _k471));
+    let _k1622 = _k1576 * _k1578 - _k1617 * _k1621;
+    let _k1623 = -(_k1621 * _k1614) - _k1622 * _k1574 + _k1569 * _k1571;
+    let _k1624 = -(_k1611 * _k1621) - _k1513 * _k1622 + _k1533 * _k1512
+        - _k1623 * _k1566;
+    let _k1625 = -(_k1609 * _k1621) + _k1499 * _k1532 - _k1624 * _k1511 - _k1564 * _k1623
+        - _k1500 * _k1622;
+    let _k1626 = -(_k1605 * _k1621) - _k1624 * _k1431 - _k1622 * _k1371 - _k1567 * _k1623
+        + _k1305 * _k1370 - _k1491 * _k1625;
+    let _k1627 = -(_k372 * _k1622 + _k1485 * _k1625 + _k1332 * _k1626 + _k1624 * _k1414
+        + _k1621 * _k1603 + _k1623 * _k1547) + _k1304;
+    let _k1628 = _k1235
+        - (_k1624 * _k1417 + _k1474 * _k1625 + _k1330 * _k1626 + _k1317 * _k1622
+            + _k1623 * _k1555 + _k1621 * _k1602);
+    let _k1629 = -(_k1548 * _k1623 + _k1324 * _k1626 + _k1621 * _k1600 + _k1306 * _k1622
+        + _k1624 * _k1428 + _k1487 * _k1625) + _k1302;
+    let _k1630 = _k1195
+        - (_k1470 * _k1625 + _k1623 * _k1551 + _k1622 * _k1310 + _k1599 * _k1621
+            + _k1325 * _k1626 + _k1624 * _k1416);
+    let _k1631 = -(_k1622 * _k1321) + _k1260 * _k1284 - _k1624 * _k1409 - _k1621 * _k1597
+        - _k1560 * _k1623 - _k1498 * _k1625 - _k1273 * _k1626;
+    let _k1632 = -(_k1466 * _k1625) - _k1595 * _k1621 + _k484 * _k471 - _k1213 * _k1626
+        - _k1622 * _k485 - _k1631 * _k1246 - _k1623 * _k1540 - _k1624 * _k1510;
+    let _k1633 = -(_k1624 * _k1403) - _k1593 * _k1621 - _k378 * _k1632 - _k1437 * _k1625
+        - _k1631 * _k1242 - _k1623 * _k1538 + _k373 * _k445 - _k1190 * _k1626
+        + _k1622 * _k474;
+    let _k1634 = _k445
+        - (_k1632 * _k377 - _k1622 * _k1180 + _k1433 * _k1625 + _k1624 * _k1402
+            + 0.0005426192213171667 * _k1633 + _k1631 * _k1241 + _k1189 * _k1626
+            + _k1181 * _k1621 + _k1401 * _k1623);
+    let _k1635 = _k1204 + _k1205 + _k1209 + _k1211;
+    let _k1636 = _k1400 + _k1237 + _k1243 + _k1244;
+    let _k1637 = _k1237 + _k1243 + _k1244;
+    let _k1638 = _k1435 + _k1436 + _k1438;
+    let _k1639 = -(_k378 * _k1634) + (tau_FR_HFE + _k470)
+        - (_k1635 * _k1626 + _k1633 * _k377 + _k1624 * _k1636 - _k480 * _k1622
+            + _k1632 * _k1210 + _k1623 * _k1399 + _k1637 * _k1631 + _k1203 * _k1621
+            + _k1638 * _k1625);
+    let _k1640 = _k1285
+        - (_k1592 * _k1621 + _k1488 * _k1625 + _k1624 * _k1413 + _k1318 * _k1622
+            + _k1327 * _k1626 + _k1623 * _k1556);
+    let _k1641 = _k1265 + _k1269 + _k1271;
+    let _k1642 = _k1179
+        - (_k1550 * _k1623 + _k1624 * _k1427 + _k1484 * _k1625 + _k1626 * _k1369
+            + _k1632 * _k1635 + _k1314 * _k1622 + _k1641 * _k1631 + _k1189 * _k1633
+            + _k1590 * _k1621);
+    let _k1643 = -(_k1624 * _k1415 + _k1553 * _k1623 + _k1489 * _k1625 + _k1316 * _k1622
+        + _k1331 * _k1626 + _k1621 * _k1591) + _k1214;
+    let _k1644 = 0.0001647932655248012 + 4.5093845e-5 + _k1254 + _k1259 + _k1346;
+    let _k1645 = _k1432 + _k1434 + _k1440;
+    let _k1646 = -(_k1246 * _k1639)
+        - (_k1623 * _k1345
+            + _k1631 * (0.0001647932655248012 + 4.5093845e-5 + _k1254 + _k1259)
+            + _k1624 * _k1644 + _k1637 * _k1632 + _k1633 * _k1241 + _k1645 * _k1625
+            + _k1622 * _k1264 + _k1641 * _k1626) + (tau_FR_HAA + _k1283)
+        - _k1634 * _k1242;
+    let _k1647 = -(_k1468 * _k1625 + _k1601 * _k1621 + _k1622 * _k1319 + _k1429 * _k1624
+        + _k1544 * _k1623 + _k1328 * _k1626) + _k1218;
+    let _k1648 = -(_k1486 * _k1625 + _k1543 * _k1623 + _k1329 * _k1626 + _k1582 * _k1621
+        + _k1315 * _k1622 + _k1624 * _k1407) + _k676;
+    let _k1649 = -(_k1623 * _k1554 + _k1398 * _k1624 + _k1473 * _k1625 + _k1326 * _k1626
+        + _k1322 * _k1622 + _k1621 * _k1598) + _k1199;
+    let _k1650 = _k1642 - _k1630 * _k1196 - _k1634 * _k1190 - _k1303 * _k1627
+        - _k1643 * _k1215 - _k1213 * _k1639 - _k1273 * _k1646 - _k1236 * _k1628
+        - _k1647 * _k1217 - _k1216 * _k1648 - _k1200 * _k1649 - _k1286 * _k1640
+        - _k1287 * _k1629;
+    let _k1651 = -(_k1381 * _k1196) - _k1379 * _k1216 - _k1287 * _k1378 - _k1217 * _k1373
+        - _k1303 * _k1377 + _k1426 - _k1236 * _k1382 - _k1384 * _k1286 - _k1375 * _k1215
+        - _k1386 * _k1200;
+    let _k1652 = -(_k1464 * _k1384) - _k1377 * _k1465 - _k1386 * _k1471 - _k1462 * _k1375
+        + _k1501 - _k1378 * _k1472 - _k1379 * _k1467 - _k1373 * _k1461 - _k1463 * _k1382
+        - _k1381 * _k1469;
+    let _k1653 = -(_k1509 * _k1624 + _k1559 * _k1623 + _k1636 * _k1632 + _k1651 * _k1626
+        + _k1631 * _k1644 + _k1633 * _k1402 + _k1652 * _k1625 + _k1606 * _k1621
+        + _k1393 * _k1622) + _k1528;
+    let _k1654 = -(_k1217 * _k1446) - _k1444 * _k1196 - _k1452 * _k1286 - _k1303 * _k1456
+        - _k1216 * _k1459 + _k1483 - _k1215 * _k1450 - _k1443 * _k1200 - _k1236 * _k1455
+        - _k1287 * _k1449;
+    let _k1655 = _k1531
+        - (_k1632 * _k1638 + _k1502 * _k1624 + _k1631 * _k1645 + _k1654 * _k1626
+            + _k1623 * _k1562 + _k1460 * _k1622 + _k1607 * _k1621 + _k1633 * _k1433
+            + _k1497 * _k1625);
+    let _k1656 = _k1655 - _k1498 * _k1646 - _k1491 * _k1650 - _k1628 * _k1463
+        - _k1639 * _k1466 - _k1634 * _k1437 - _k1629 * _k1472 - _k1469 * _k1630
+        - _k1647 * _k1461 - _k1627 * _k1465 - _k1471 * _k1649 - _k1462 * _k1643
+        - _k1464 * _k1640 - _k1467 * _k1648;
+    let _k1657 = -(_k1412 * _k1630) - _k1510 * _k1639 - _k1410 * _k1640 - _k1431 * _k1650
+        - _k1634 * _k1403 - _k1405 * _k1648 - _k1394 * _k1647 - _k1396 * _k1649
+        - _k1643 * _k1406 - _k1411 * _k1628 - _k1409 * _k1646 - _k1627 * _k1397 + _k1653
+        - _k1656 * _k1511 - _k1629 * _k1395;
+    let _k1658 = _k684 * _k1549 + _k681 * _k1536 - _k1535 * _k785 + _k910 * _k1545
+        + _k1542 * _k913 + _k1546 * _k371 + _k1537 * _k899 - _k921 * _k1541
+        - _k804 * _k1534;
+    let _k1659 = -(_k804 * _k1472) + _k1464 * _k899 - _k921 * _k1467 + _k910 * _k1471
+        + _k1462 * _k913 + _k371 * _k1465 + _k681 * _k1461 - _k785 * _k1463
+        + _k684 * _k1469;
+    let _k1660 = _k1312 + _k684 * _k1196 + _k1217 * _k681 + _k1303 * _k371
+        - _k921 * _k1216 + _k899 * _k1286 - _k1236 * _k785 + _k1215 * _k913
+        + _k910 * _k1200 - _k1287 * _k804;
+    let _k1661 = _k1410 * _k899 + _k371 * _k1397 + _k1406 * _k913 + _k1394 * _k681
+        - _k921 * _k1405 + _k684 * _k1412 - _k804 * _k1395 + _k910 * _k1396 + _k1392
+        - _k1411 * _k785;
+    let _k1662 = -(_k1622 * _k1577 + _k1658 * _k1623 + _k1631 * _k1264 - _k1180 * _k1633
+        + _k1659 * _k1625 + _k1660 * _k1626 + _k1621 * _k1615 - _k480 * _k1632
+        + _k1624 * _k1661) + _k1575;
+    let _k1663 = -(_k1287 * _k1357) - _k1374 * _k1215 - _k1216 * _k1336 - _k1196 * _k1380
+        - _k1385 * _k1200 - _k1303 * _k1376 - _k1217 * _k1372 - _k1286 * _k1383
+        - _k1362 * _k1236;
+    let _k1664 = -(_k1357 * _k1472) - _k1374 * _k1462 - _k1372 * _k1461 - _k1464 * _k1383
+        + _k1561 - _k1362 * _k1463 - _k1469 * _k1380 - _k1376 * _k1465 - _k1467 * _k1336
+        - _k1385 * _k1471;
+    let _k1665 = -(_k1411 * _k1362) - _k1376 * _k1397 - _k1412 * _k1380 - _k1374 * _k1406
+        - _k1410 * _k1383 - _k1394 * _k1372 - _k1385 * _k1396 + _k1558 - _k1357 * _k1395
+        - _k1405 * _k1336;
+    let _k1666 = -(_k1663 * _k1626 + _k1621 * _k1612 + _k1572 * _k1622 + _k1664 * _k1625
+        + _k1632 * _k1399 + _k1570 * _k1623 + _k1631 * _k1345 + _k1401 * _k1633
+        + _k1624 * _k1665) + _k1568;
+    let _k1667 = -(_k1549 * _k1630) - _k1647 * _k1536 - _k1656 * _k1564 - _k1634 * _k1538
+        - _k1639 * _k1540 + _k1666 - _k1567 * _k1650 - _k1537 * _k1640 - _k1545 * _k1649
+        - _k1535 * _k1628 - _k1541 * _k1648 - _k1546 * _k1627 - _k1534 * _k1629
+        - _k1560 * _k1646 - _k1657 * _k1566 - _k1643 * _k1542;
+    let _k1668 = (-(_k1628 * _k1307) - _k1629 * _k360 - _k1657 * _k1513 - _k1647 * _k1311
+        + _k1662 - _k1639 * _k485 - _k1308 * _k1640 - _k1667 * _k1574 - _k1627 * _k364
+        - _k493 * _k1648 - _k1309 * _k1630 - _k1500 * _k1656 - _k1646 * _k1321
+        - _k368 * _k1649 + _k1634 * _k474 - _k1313 * _k1643) + (-(_k1371 * _k1650));
+    let _k1669 = -(_k1313 * _k912) - _k892 * _k364 - _k783 * _k1308 - _k1309 * _k687
+        - _k678 * _k1311 - _k368 * _k802;
+    let _k1670 = _k1584 - _k912 * _k1215 - _k802 * _k1200 - _k687 * _k1196
+        - _k1303 * _k892 - _k783 * _k1286 - _k678 * _k1217;
+    let _k1671 = -(_k1549 * _k687) - _k802 * _k1545 - _k783 * _k1537 - _k912 * _k1542
+        - _k1546 * _k892 - _k678 * _k1536;
+    let _k1672 = -(_k1464 * _k783) - _k802 * _k1471 - _k892 * _k1465 - _k678 * _k1461
+        - _k1462 * _k912 + _k1391 - _k687 * _k1469;
+    let _k1673 = -(_k892 * _k1397) - _k1412 * _k687 - _k912 * _k1406 - _k802 * _k1396
+        - _k783 * _k1410 - _k1394 * _k678;
+    let _k1674 = -(_k1622 * _k1669 + _k1670 * _k1626 + _k1623 * _k1671 + _k1672 * _k1625
+        + _k1624 * _k1673 + _k1618 * _k1621 + _k1203 * _k1632 + _k1181 * _k1633)
+        + _k1620;
+    let _k1675 = _k1619
+        * ((-(_k1667 * _k1614) - _k1628 * _k1585 - _k1595 * _k1639 - _k1627 * _k1587
+            - _k1605 * _k1650 - _k1634 * _k1593 - _k1657 * _k1611 - _k1617 * _k1668
+            - _k1589 * _k1649 - _k1580 * _k1647 - _k1588 * _k1630 + _k1674
+            - _k1583 * _k1640 - _k1581 * _k1648 - _k1597 * _k1646 - _k1629 * _k1586)
+            + (-(_k1643 * _k1579) - _k1656 * _k1609));
+    let _k1676 = _k1578 * _k1668 - _k1617 * _k1675;
+    let _k1677 = -(_k1614 * _k1675) + _k1571 * _k1667 - _k1676 * _k1574;
+    let _k1678 = -(_k1566 * _k1677) - _k1611 * _k1675 + _k1657 * _k1512
+        - _k1513 * _k1676;
+    let _k1679 = -(_k1678 * _k1511) + _k1656 * _k1499 - _k1564 * _k1677 - _k1500 * _k1676
+        - _k1609 * _k1675;
+    let _k1680 = -(_k1567 * _k1677) - _k1678 * _k1431 - _k1491 * _k1679 - _k1605 * _k1675
+        - _k1676 * _k1371 + _k1650 * _k1370;
+    let _k1681 = _k1627
+        - (_k372 * _k1676 + _k1675 * _k1603 + _k1547 * _k1677 + _k1680 * _k1332
+            + _k1678 * _k1414 + _k1485 * _k1679);
+    let _k1682 = -(_k1680 * _k1326 + _k1473 * _k1679 + _k1554 * _k1677 + _k1675 * _k1598
+        + _k1322 * _k1676 + _k1398 * _k1678) + _k1649;
+    let _k1683 = _k1260 * _k1646 - _k1675 * _k1597 - _k1680 * _k1273 - _k1560 * _k1677
+        - _k1678 * _k1409 - _k1498 * _k1679 - _k1676 * _k1321;
+    let _k1684 = -(_k1246 * _k1683) + _k484 * _k1639 - _k1213 * _k1680 - _k1595 * _k1675
+        - _k1510 * _k1678 - _k1540 * _k1677 - _k1466 * _k1679 - _k1676 * _k485;
+    let _k1685 = -(_k1242 * _k1683) - _k1678 * _k1403 - _k1538 * _k1677 - _k378 * _k1684
+        - _k1593 * _k1675 + _k373 * _k1634 + _k1676 * _k474 - _k1680 * _k1190
+        - _k1437 * _k1679;
+    let _k1686 = -(_k1685 * _k1402 + _k1652 * _k1679 + _k1606 * _k1675 + _k1636 * _k1684
+        + _k1680 * _k1651 + _k1683 * _k1644 + _k1393 * _k1676 + _k1559 * _k1677
+        + _k1509 * _k1678) + _k1653;
+    let _k1687 = _k1655
+        - (_k1497 * _k1679 + _k1607 * _k1675 + _k1654 * _k1680 + _k1562 * _k1677
+            + _k1645 * _k1683 + _k1685 * _k1433 + _k1502 * _k1678 + _k1684 * _k1638
+            + _k1460 * _k1676);
+    let _k1688 = _k1629
+        - (_k1487 * _k1679 + _k1675 * _k1600 + _k1306 * _k1676 + _k1548 * _k1677
+            + _k1324 * _k1680 + _k1678 * _k1428);
+    let _k1689 = -(_k1675 * _k1612 + _k1683 * _k1345 + _k1401 * _k1685 + _k1680 * _k1663
+        + _k1572 * _k1676 + _k1664 * _k1679 + _k1684 * _k1399 + _k1678 * _k1665
+        + _k1570 * _k1677) + _k1666;
+    let _k1690 = 2.0 * _k1689 * _k56;
+    let _k1691 = _k1642
+        - (_k1590 * _k1675 + _k1680 * _k1369 + _k1484 * _k1679 + _k1684 * _k1635
+            + _k1678 * _k1427 + _k1314 * _k1676 + _k1641 * _k1683 + _k1550 * _k1677
+            + _k1189 * _k1685);
+    let _k1692 = -(_k1677 * _k1671 + _k1672 * _k1679 + _k1203 * _k1684 + _k1618 * _k1675
+        + _k1181 * _k1685 + _k1680 * _k1670 + _k1676 * _k1669 + _k1673 * _k1678)
+        + _k1674;
+    let _k1693 = _k54 * _k1692;
+    let _k1694 = _k1662
+        - (_k1678 * _k1661 + _k1675 * _k1615 - _k1685 * _k1180 - _k480 * _k1684
+            + _k1676 * _k1577 + _k1264 * _k1683 + _k1680 * _k1660 + _k1658 * _k1677
+            + _k1659 * _k1679);
+    let _k1695 = 2.0 * _k55 * _k1694;
+    let _k1696 = _k1689 * _k33;
+    let _k1697 = 2.0 * _k1692 * _k31;
+    let _k1698 = -(_k1678 * _k1413 + _k1327 * _k1680 + _k1592 * _k1675 + _k1318 * _k1676
+        + _k1556 * _k1677 + _k1488 * _k1679) + _k1640;
+    let _k1699 = -(_k1680 * _k1330 + _k1317 * _k1676 + _k1675 * _k1602 + _k1474 * _k1679
+        + _k1678 * _k1417 + _k1555 * _k1677) + _k1628;
+    let _k1700 = 2.0 * _k35 * _k1694;
+    let _k1701 = -(_k1676 * _k1310 + _k1551 * _k1677 + _k1678 * _k1416 + _k1470 * _k1679
+        + _k1680 * _k1325 + _k1599 * _k1675) + _k1630;
+    let _k1702 = _k1696 + _k117 * _k1691 + _k1697 + _k1686 * _k104 + _k108 * _k1698
+        + _k1699 * _k116 + _k1700 + _k111 * _k1701 + _k1687 * _k113;
+    let _k1703 = 2.0 * _k8 * _k1689;
+    let _k1704 = 2.0 * _k1692 * _k2;
+    let _k1705 = _k13 * _k1694;
+    let _k1706 = _k161 * _k1702
+        - (_k1687 * _k154 + _k1699 * _k156 + _k1703 + _k1698 * _k159 + _k1686 * _k157
+            + _k151 * _k1691 + _k153 * _k1701 + _k1704 + _k1705);
+    let _k1707 = -(_k185 * _k1698 + _k188 * _k1701 + _k1690 + _k1687 * _k187
+        + _k190 * _k1699 + _k1686 * _k189 + _k1693 + _k1695 + _k1691 * _k186)
+        - _k1706 * _k194 + _k192 * _k1702;
+    let _k1708 = -(_k1680 * _k1329 + _k1582 * _k1675 + _k1315 * _k1676 + _k1543 * _k1677
+        + _k1486 * _k1679 + _k1678 * _k1407) + _k1648;
+    let _k1709 = _k1647
+        - (_k1429 * _k1678 + _k1676 * _k1319 + _k1544 * _k1677 + _k1468 * _k1679
+            + _k1680 * _k1328 + _k1601 * _k1675);
+    let _k1710 = _k1643
+        - (_k1489 * _k1679 + _k1553 * _k1677 + _k1680 * _k1331 + _k1675 * _k1591
+            + _k1678 * _k1415 + _k1316 * _k1676);
+    let _k1711 = -(_k1706 * _k184) + _k172 * _k1702 - _k1707 * _k201
+        - (_k204 * _k1708 + _k1696 + _k1687 * _k169 + _k1686 * _k168 + _k1697
+            + _k180 * _k1709 + _k170 * _k1691 + _k1700 + _k177 * _k1710);
+    let _k1712 = _k217 * _k1702 - _k1711 * _k218 - _k1706 * _k219
+        - (_k175 * _k1710 + _k206 * _k1708 + _k1703 + _k1691 * _k130 + _k1687 * _k131
+            + _k1686 * _k71 + _k1709 * _k182 + _k1704 + _k1705) - _k1707 * _k220;
+    let _k1713 = -(_k1711 * _k215) - _k1707 * _k211 - _k1712 * _k222 + _k126 * _k1702
+        - _k166 * _k1706
+        - (_k1708 * _k213 + _k124 * _k1691 + _k1690 + _k1709 * _k209 + _k1686 * _k53
+            + _k1687 * _k120 + _k1693 + _k1695 + _k212 * _k1710);
+    let _k1714 = -(_k307 * _k1713)
+        - (_k1696 + _k293 * _k1687 + _k1697 + _k1686 * _k291 + _k1682 * _k304
+            + _k1688 * _k314 + _k292 * _k1691 + _k1700 + _k1681 * _k312) - _k301 * _k1706
+        + _k295 * _k1702 - _k305 * _k1712 - _k1711 * _k300 - _k298 * _k1707;
+    let _k1715 = -(_k1706 * _k268) - _k272 * _k1713 + _k262 * _k1702 - _k1707 * _k267
+        - _k1711 * _k266
+        - (_k1686 * _k260 + _k1687 * _k258 + _k1703 + _k310 * _k1681 + _k1688 * _k278
+            + _k1682 * _k275 + _k259 * _k1691 + _k1704 + _k1705) - _k270 * _k1712
+        - _k1714 * _k317;
+    let _k1716 = -(_k333 * _k1681 + _k1682 * _k334 + _k321 * _k1686 + _k319 * _k1687
+        + _k1688 * _k335 + _k1690 + _k1691 * _k320 + _k1693 + _k1695) - _k332 * _k1713
+        - _k329 * _k1706 - _k339 * _k1714 - _k338 * _k1715 - _k328 * _k1711
+        - _k1712 * _k340 - _k1707 * _k326 + _k1702 * _k323;
     let _k1717 = _k341 * _k1716;
-    let _k1718 = -(_k339 * _k1717) + _k337 * _k1715;
-    let _k1719 = -(_k1717 * _k316) + _k308 * _k1714 - _k1718 * _k336;
-    let _k1720 = -(_k271 * _k1717) - _k331 * _k1718 - _k298 * _k1719 + _k223 * _k1712;
-    let _k1721 = _k1711 * _k221 - _k1717 * _k340 - _k1719 * _k296 - _k329 * _k1718
+    let _k1718 = -(_k338 * _k1717) + _k318 * _k1715;
+    let _k1719 = _k316 * _k1714 - _k1718 * _k317 - _k1717 * _k339;
+    let _k1720 = -(_k272 * _k1718) - _k332 * _k1717 + _k223 * _k1713 - _k307 * _k1719;
+    let _k1721 = -(_k1717 * _k340) - _k305 * _k1719 - _k270 * _k1718 + _k1712 * _k221
         - _k1720 * _k222;
-    let _k1722 = -(_k1719 * _k293) - _k267 * _k1717 - _k1720 * _k215 - _k1718 * _k325
-        + _k208 * _k1710 - _k218 * _k1721;
-    let _k1723 = -(_k211 * _k1720) - _k1722 * _k201 - _k1717 * _k265 - _k1718 * _k326
-        - _k220 * _k1721 + _k1706 * _k199 - _k291 * _k1719;
-    let _k1724 = -(_k219 * _k1721) + _k1704 * _k163 - _k294 * _k1719 - _k1718 * _k327
-        - _k194 * _k1723 - _k268 * _k1717 - _k1722 * _k184 - _k166 * _k1720;
-    _out[0] = ::libm::sqrt(_k341 * _k1717 * _k1716 + _k1718 * _k1718) / _k1719;
+    let _k1722 = -(_k300 * _k1719) - _k1718 * _k266 - _k328 * _k1717 + _k1711 * _k208
+        - _k1721 * _k218 - _k1720 * _k215;
+    let _k1723 = _k1707 * _k199 - _k1718 * _k267 - _k1721 * _k220 - _k298 * _k1719
+        - _k201 * _k1722 - _k211 * _k1720 - _k1717 * _k326;
+    let _k1724 = -(_k194 * _k1723) - _k184 * _k1722 - _k1718 * _k268 - _k166 * _k1720
+        - _k1721 * _k219 - _k329 * _k1717 - _k301 * _k1719 + _k1706 * _k163;
+    _out[0] = ::libm::sqrt(_k1718 * _k1718 + _k341 * _k1716 * _k1717) / _k1719;
     _out[1] = ::libm::sqrt(_k1720 * _k1720 + _k1721 * _k1721) / _k1722;
     _out[2] = ::libm::sqrt(_k1723 * _k1723 + _k1724 * _k1724)
-        / (_k1700 * _k119 - _k1717 * _k262 - _k1719 * _k288 - _k217 * _k1721
-            - _k192 * _k1723 - _k1718 * _k321 - _k172 * _k1722 - _k161 * _k1724
-            - _k126 * _k1720);
+        / (-(_k172 * _k1722) - _k192 * _k1723 - _k1717 * _k323 - _k1718 * _k262
+            - _k119 * _k1702 - _k126 * _k1720 - _k1719 * _k295 - _k161 * _k1724
+            - _k217 * _k1721);
     commit(_out, out, "friction_cone_ratios")
 }
 
@@ -10552,26 +10515,26 @@ pub fn unit_norm_residuals(q: &[f64; NQ], out: &mut [f64; 1]) {
 /// inertia metric, `u+ = C (C^T M C)^{-1} C^T M u` with `C = [I; A]` (kinetic energy is lost,
 /// never gained); in the order of [`SPEEDS`]. Pinocchio's `impulseDynamics` with `r_coeff = 0`.
 ///
-/// First levels (548 named quantities left out; `ClosedForms` prints them all):
+/// First levels (569 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `base_vx+ = (-[71 ops]*[272 ops] - [3038 ops]*[2849 ops]*[2626 ops] - [132 ops]*[272 ops] - [272 ops]*[82 ops] - [132 ops]*[272 ops] + [13 more terms, 16121 ops])*1/(-[3379 ops] - [12 ops] - [334 ops] + [861 ops] - [3871 ops] + [13 more terms, 10350 ops]) + (-[4676 ops]*[272 ops] - [2165 ops]*[5186 ops]*[2341 ops] - [4681 ops]*[272 ops] - [1 ops]*[4716 ops]*[9 ops] - [71 ops]*[4777 ops]*[100 ops] + [13 more terms, 63433 ops])*1/(-[3379 ops] - [12 ops] - [334 ops] + [861 ops] - [3871 ops] + [13 more terms, 10350 ops])`
-/// - `base_vy+ = (1/[3452 ops]*(-[2914 ops] - [3394 ops] - [338 ops] - [399 ops] - [399 ops] + [12 more terms, 9162 ops]) - (-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*1/[3452 ops]*(-[355 ops] - [355 ops] - [395 ops] - [2175 ops] - [344 ops] + [12 more terms, 12679 ops])*1/[3923 ops]) + ((-[5123 ops] - [4682 ops] - [4677 ops] - [5330 ops] - [4682 ops] + [12 more terms, 57626 ops])*1/[3452 ops] - (-[4677 ops] - [5188 ops] - [4682 ops] - [4718 ops] - [4779 ops] + [13 more terms, 63433 ops])*1/[3452 ops]*(-[355 ops] - [355 ops] - [395 ops] - [2175 ops] - [344 ops] + [12 more terms, 12679 ops])*1/[3923 ops])`
-/// - `base_vz+ = (-1/[3016 ops]*(-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*(-[355 ops] - [136 ops] - [395 ops] - [3256 ops] - [344 ops] + [11 more terms, 8065 ops])*1/[3923 ops] - 1/[3016 ops]*([4036 ops] - [4572 ops])*(-[340 ops] - [340 ops] - [45 ops] - [402 ops] - [3265 ops] + [11 more terms, 8164 ops]) + 1/[3016 ops]*(-[349 ops] - [75 ops] - [338 ops] - [160 ops] - [399 ops] + [11 more terms, 11389 ops])) + (1/[3016 ops]*(-[4682 ops] - [4682 ops] - [4750 ops] - [5255 ops] + [4841 ops] + [11 more terms, 52579 ops]) - 1/[3016 ops]*([5407 ops] - [5474 ops])*(-[340 ops] - [340 ops] - [45 ops] - [402 ops] - [3265 ops] + [11 more terms, 8164 ops]) - 1/[3016 ops]*(-[355 ops] - [136 ops] - [395 ops] - [3256 ops] - [344 ops] + [11 more terms, 8065 ops])*(-[4677 ops] - [5188 ops] - [4682 ops] - [4718 ops] - [4779 ops] + [13 more terms, 63433 ops])*1/[3923 ops])`
-/// - `base_wx+ = (-1/[2625 ops]*([5329 ops] - [5478 ops] - [5474 ops])*(-[437 ops] - [2805 ops] - [375 ops] - [388 ops] - [388 ops] + [10 more terms, 5701 ops]) - ([5407 ops] - [5474 ops])*(-[375 ops] + [1172 ops] - [437 ops] - [2283 ops] - [437 ops] + [10 more terms, 5414 ops])*1/[2625 ops] + (-[4682 ops] - [4682 ops] - [4750 ops] - [4779 ops] - [4718 ops] + [10 more terms, 47917 ops])*1/[2625 ops] - (-[4677 ops] - [5188 ops] - [4682 ops] - [4718 ops] - [4779 ops] + [13 more terms, 63433 ops])*(-[430 ops] - [390 ops] - [379 ops] - [390 ops] - [32 ops] + [10 more terms, 8456 ops])*1/[3923 ops]*1/[2625 ops]) + (-(-[4572 ops] - [4576 ops] + [3530 ops])*1/[2625 ops]*(-[437 ops] - [2805 ops] - [375 ops] - [388 ops] - [388 ops] + [10 more terms, 5701 ops]) - (-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*(-[430 ops] - [390 ops] - [379 ops] - [390 ops] - [32 ops] + [10 more terms, 8456 ops])*1/[3923 ops]*1/[2625 ops] - ([4036 ops] - [4572 ops])*(-[375 ops] + [1172 ops] - [437 ops] - [2283 ops] - [437 ops] + [10 more terms, 5414 ops])*1/[2625 ops] + (-[434 ops] - [434 ops] - [279 ops] - [434 ops] - [384 ops] + [10 more terms, 8145 ops])*1/[2625 ops])`
-/// - `base_wy+ = (-(-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*1/[2164 ops]*1/[3923 ops]*(-[430 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 5425 ops]) - 1/[2164 ops]*(-[190 ops] - [449 ops] - [449 ops] - [45 ops] - [399 ops] + [9 more terms, 6338 ops])*(-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]) - ([4036 ops] - [4572 ops])*1/[2164 ops]*(-[388 ops] - [388 ops] - [437 ops] - [437 ops] - [375 ops] + [9 more terms, 5411 ops]) + (-[276 ops] - [373 ops] - [74 ops] - [373 ops] - [373 ops] + [9 more terms, 5855 ops])*1/[2164 ops] - (-[375 ops] - [388 ops] - [2283 ops] - [39 ops] + [1244 ops] + [9 more terms, 3114 ops])*1/[2164 ops]*(-[4572 ops] - [4576 ops] + [3530 ops])) + (1/[2164 ops]*(-[4718 ops] - [4682 ops] - [4779 ops] - [4677 ops] - [4682 ops] + [9 more terms, 42802 ops]) - 1/[2164 ops]*(-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops])*(-[190 ops] - [449 ops] - [449 ops] - [45 ops] - [399 ops] + [9 more terms, 6338 ops]) - (-[4677 ops] - [5188 ops] - [4682 ops] - [4718 ops] - [4779 ops] + [13 more terms, 63433 ops])*1/[2164 ops]*1/[3923 ops]*(-[430 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 5425 ops]) - 1/[2164 ops]*(-[388 ops] - [388 ops] - [437 ops] - [437 ops] - [375 ops] + [9 more terms, 5411 ops])*([5407 ops] - [5474 ops]) - (-[375 ops] - [388 ops] - [2283 ops] - [39 ops] + [1244 ops] + [9 more terms, 3114 ops])*1/[2164 ops]*([5329 ops] - [5478 ops] - [5474 ops]))`
-/// - `base_wz+ = (-(-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops])*1/[1749 ops]*(-[461 ops] - [408 ops] - [461 ops] - [46 ops] + [1484 ops] + [8 more terms, 2780 ops]) - (-[4572 ops] - [4576 ops] + [3530 ops])*1/[1749 ops]*(-[388 ops] - [437 ops] - [93 ops] - [41 ops] - [375 ops] + [8 more terms, 3824 ops]) - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 3805 ops])*([4036 ops] - [4572 ops])*1/[1749 ops] + (-[373 ops] - [277 ops] - [434 ops] - [373 ops] - [384 ops] + [8 more terms, 3026 ops])*1/[1749 ops] - (-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*(-[390 ops] - [379 ops] + [1263 ops] - [181 ops] - [40 ops] + [8 more terms, 2928 ops])*1/[1749 ops]*1/[3923 ops] - 1/[1749 ops]*(-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])*(-[399 ops] - [449 ops] - [107 ops] - [48 ops] - [386 ops] + [8 more terms, 4119 ops])) + (-1/[1749 ops]*(-[388 ops] - [437 ops] - [93 ops] - [41 ops] - [375 ops] + [8 more terms, 3824 ops])*([5329 ops] - [5478 ops] - [5474 ops]) - (-[390 ops] - [379 ops] + [1263 ops] - [181 ops] - [40 ops] + [8 more terms, 2928 ops])*(-[4677 ops] - [5188 ops] - [4682 ops] - [4718 ops] - [4779 ops] + [13 more terms, 63433 ops])*1/[1749 ops]*1/[3923 ops] + 1/[1749 ops]*(-[4677 ops] - [4682 ops] - [4718 ops] - [4682 ops] - [4682 ops] + [8 more terms, 37775 ops]) - 1/[1749 ops]*(-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops])*(-[399 ops] - [449 ops] - [107 ops] - [48 ops] - [386 ops] + [8 more terms, 4119 ops]) - 1/[1749 ops]*([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops])*(-[461 ops] - [408 ops] - [461 ops] - [46 ops] + [1484 ops] + [8 more terms, 2780 ops]) - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 3805 ops])*1/[1749 ops]*([5407 ops] - [5474 ops]))`
-/// - `u_FR_HAA+ = (-(-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - ([4036 ops] - [4572 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + (-[74 ops] - [161 ops] + [18 ops] + [18 ops] + [46 ops] + [5 more terms, 274 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*1/[3923 ops]*1/[99 ops] + [2 more terms, 9212 ops]) + ((-[4718 ops] - [4710 ops] - [4750 ops] + [132 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[4677 ops] - [5188 ops] - [4682 ops] - [4718 ops] - [4779 ops] + [13 more terms, 63433 ops])*1/[3923 ops]*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [63 ops] - [14 ops] - [25 ops])*([5329 ops] - [5478 ops] - [5474 ops])*1/[99 ops] - ([5407 ops] - [5474 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + [2 more terms, 11027 ops])`
-/// - `u_FR_HFE+ = (-1/[14 ops]*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops])*(-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops]) - 1/[14 ops]*(-(973/5000)*[14 ops] - [38 ops] - [28 ops] + [11 ops])*([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops]) - 1/[14 ops]*(-[14 ops] + [16 ops])*([5407 ops] - [5474 ops]) - 1/[14 ops]*(-(7/500)*[12 ops] + [8 ops] - [25 ops] + [7 ops])*([4778 ops] - [5474 ops] - [5511 ops] - [5486 ops] - [5478 ops] + [2 more terms, 11027 ops]) + (-[4718 ops] + [82 ops] - [4715 ops])*1/[14 ops] + [3 more terms, 16460 ops]) + (-(-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3923 ops] - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]) + 1/[14 ops]*([46 ops] + [13 ops] + [10 ops] + [31 ops] - [74 ops] + [5 more terms, 114 ops]) - 1/[14 ops]*(-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops])*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) - 1/[14 ops]*(-[4572 ops] - [4576 ops] + [3530 ops])*(-[16 ops] + [14 ops]) + [3 more terms, 13834 ops])`
-/// - `u_FR_KFE+ = (1/0.0005426192213171667*(-[4715 ops] + [71 ops]) - 1/0.0005426192213171667*([4 ops] + [4 ops])*cos(FR_HAA)*([5329 ops] - [5478 ops] - [5474 ops]) - 1/0.0005426192213171667*(-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*(-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops]) - 1/0.0005426192213171667*(-[4677 ops] - [5188 ops] - [4682 ops] - [4718 ops] - [4779 ops] + [13 more terms, 63433 ops])*(-(38482516772413/10000000000000000)*[3 ops] + [4 ops])*1/[3923 ops] + [4 more terms, 22113 ops]) + (-1/0.0005426192213171667*(-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*(-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) - 1/0.0005426192213171667*(-[4572 ops] - [4576 ops] + [3530 ops])*([4 ops] + [4 ops])*cos(FR_HAA) + 1/0.0005426192213171667*([1 ops] + [36 ops] + [21 ops] + [25 ops] + [12 ops] + [4 more terms, 68 ops]) - 1/0.0005426192213171667*(-[4572 ops] - [4595 ops] + [155 ops] - [4626 ops] - [4584 ops] + [3 more terms, 13834 ops])*(0.0005426192213171667 + [2 ops]) + [4 more terms, 18408 ops])`
-/// - `u_FL_KFE+ = -((-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))*(-[256 ops]*[189 ops]*[97 ops] + [256 ops]*[98 ops]*[188 ops] + [256 ops]*[97 ops]*[189 ops]) - (-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops])*(([4036 ops] - [4572 ops]) + ([5407 ops] - [5474 ops])) - ((-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) + (-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops]))*([256 ops]*[189 ops]*[98 ops] + [256 ops]*[188 ops]*[97 ops] - [256 ops]*[97 ops]*[189 ops]) - ([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops])*((-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]) + ([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops])) - ([4514 ops]*[3924 ops] + [5471 ops]*[3924 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - (-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + ([5329 ops] - [5478 ops] - [5474 ops]))`
-/// - `u_FL_HFE+ = -(-[97 ops]*[256 ops]*[194 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[97 ops]*[195 ops])*((-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]) + ([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops])) - ([4514 ops]*[3924 ops] + [5471 ops]*[3924 ops])*(-2*[256 ops]*[3 ops]*[195 ops] - [256 ops]*[5 ops]*[194 ops] + 2*[261 ops]) - (-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops])*((-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) + (-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops])) - (-[256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[3 ops]*[194 ops] + 2*[261 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + ([5329 ops] - [5478 ops] - [5474 ops])) - (-[256 ops]*[97 ops]*[195 ops] - [256 ops]*[98 ops]*[194 ops] + [256 ops]*[195 ops]*[97 ops])*((-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])) - (-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops])*(([4036 ops] - [4572 ops]) + ([5407 ops] - [5474 ops]))`
-/// - `u_FL_HAA+ = -([97 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[195 ops]*[98 ops])*((-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]) + ([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops])) - ([4514 ops]*[3924 ops] + [5471 ops]*[3924 ops])*([256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[195 ops]*[3 ops] + 2*[261 ops]) - ((-[4572 ops] - [4576 ops] + [3530 ops]) + ([5329 ops] - [5478 ops] - [5474 ops]))*(-2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops] + 2*[258 ops]) - (-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops])*(([4036 ops] - [4572 ops]) + ([5407 ops] - [5474 ops])) - ((-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))*([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops]) - ((-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) + (-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops])`
-/// - `u_HL_KFE+ = -((-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))*([188 ops]*[98 ops]*[256 ops] - [189 ops]*[97 ops]*[256 ops] + [189 ops]*[97 ops]*[256 ops]) - ([189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] - [189 ops]*[98 ops]*[256 ops])*((-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]) + ([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops])) - (-[189 ops]*[5 ops]*[256 ops] + 2*[261 ops] + 2*[258 ops])*(([4036 ops] - [4572 ops]) + ([5407 ops] - [5474 ops])) - ([4514 ops]*[3924 ops] + [5471 ops]*[3924 ops])*(-2*[189 ops]*[3 ops]*[256 ops] + [188 ops]*[5 ops]*[256 ops] + 2*[261 ops]) - (-2*[189 ops]*[3 ops]*[256 ops] + [189 ops]*[5 ops]*[256 ops] + 2*[258 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + ([5329 ops] - [5478 ops] - [5474 ops])) - (-[189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] + [98 ops]*[189 ops]*[256 ops])*((-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) + (-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops]))`
-/// - `u_HL_HFE+ = -(-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] - [5 ops]*[194 ops]*[256 ops])*([4514 ops]*[3924 ops] + [5471 ops]*[3924 ops]) - (2*[261 ops] - [195 ops]*[5 ops]*[256 ops] - 2*[3 ops]*[194 ops]*[256 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + ([5329 ops] - [5478 ops] - [5474 ops])) - (([4036 ops] - [4572 ops]) + ([5407 ops] - [5474 ops]))*(-2*[3 ops]*[194 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops] - 2*[195 ops]*[3 ops]*[256 ops]) - (-[97 ops]*[194 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [98 ops]*[195 ops]*[256 ops])*((-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) + (-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops])) - ([195 ops]*[98 ops]*[256 ops] - [97 ops]*[194 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops])*((-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]) + ([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops])) - ([195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops] - [98 ops]*[194 ops]*[256 ops])*((-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))`
-/// - `u_HL_HAA+ = -(2*[258 ops] - 2*[195 ops]*[3 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + ([5329 ops] - [5478 ops] - [5474 ops])) - (-[195 ops]*[97 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops] + [98 ops]*[195 ops]*[256 ops])*((-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) + (-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops])) - ((-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))*([98 ops]*[195 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops]) - ([4514 ops]*[3924 ops] + [5471 ops]*[3924 ops])*(-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] + [195 ops]*[5 ops]*[256 ops]) - ((-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]) + ([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops]))*([97 ops]*[195 ops]*[256 ops] - [195 ops]*[98 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops]) - (-[195 ops]*[5 ops]*[256 ops] + 2*[258 ops] + 2*[261 ops])*(([4036 ops] - [4572 ops]) + ([5407 ops] - [5474 ops]))`
-/// - `u_HR_HAA+ = -([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops])*((-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]) + ([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops])) - ((-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))*([195 ops]*[256 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] - [256 ops]*[195 ops]*[97 ops]) - ([4514 ops]*[3924 ops] + [5471 ops]*[3924 ops])*(2*[261 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[5 ops]*[195 ops]) - (2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops])*(([4036 ops] - [4572 ops]) + ([5407 ops] - [5474 ops])) - ((-[4572 ops] - [4576 ops] + [3530 ops]) + ([5329 ops] - [5478 ops] - [5474 ops]))*([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops]) - ([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops])*((-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) + (-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops]))`
-/// - `u_HR_HFE+ = -(-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops])*(([4036 ops] - [4572 ops]) + ([5407 ops] - [5474 ops])) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops])*((-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])) - (-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + ([5329 ops] - [5478 ops] - [5474 ops])) - (-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*((-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) + (-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops])) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[194 ops]*[97 ops])*((-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]) + ([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops])) - ([4514 ops]*[3924 ops] + [5471 ops]*[3924 ops])*(-2*[256 ops]*[195 ops]*[3 ops] - [256 ops]*[194 ops]*[5 ops] + 2*[261 ops])`
-/// - `u_HR_KFE+ = -(-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops])*(([4036 ops] - [4572 ops]) + ([5407 ops] - [5474 ops])) - ([256 ops]*[97 ops]*[188 ops] - [256 ops]*[189 ops]*[98 ops] + [256 ops]*[97 ops]*[189 ops])*((-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]) + ([5187 ops] - [5497 ops] - [5474 ops] - [5478 ops] - [5486 ops])) - ((-[5486 ops] - [5478 ops] + [5254 ops] - [5474 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))*([256 ops]*[97 ops]*[189 ops] + [256 ops]*[98 ops]*[188 ops] - [256 ops]*[189 ops]*[97 ops]) - ([4514 ops]*[3924 ops] + [5471 ops]*[3924 ops])*(-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops]) - ((-[4572 ops] - [4576 ops] + [3530 ops]) + ([5329 ops] - [5478 ops] - [5474 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) + (-[5486 ops] - [5474 ops] + [5122 ops] - [5497 ops] - [5511 ops] - [5478 ops]))`
+/// - `base_vx+ = 1/(-[3379 ops] - [12 ops] - [334 ops] + [861 ops] - [3871 ops] + [13 more terms, 10350 ops])*(-[3017 ops]*[3314 ops]*[5224 ops] - [4637 ops]*[272 ops] - [1 ops]*[4716 ops]*[9 ops] - [71 ops]*[4777 ops]*[100 ops] - [272 ops]*[4637 ops] + [13 more terms, 62427 ops]) + (-[71 ops]*[272 ops] - [3038 ops]*[2849 ops]*[2626 ops] - [132 ops]*[272 ops] - [272 ops]*[82 ops] - [132 ops]*[272 ops] + [13 more terms, 16121 ops])*1/(-[3379 ops] - [12 ops] - [334 ops] + [861 ops] - [3871 ops] + [13 more terms, 10350 ops])`
+/// - `base_vy+ = (1/[3452 ops]*(-[4638 ops] - [4638 ops] - [4638 ops] - [4638 ops] - [5226 ops] + [12 more terms, 57308 ops]) - 1/[3452 ops]*(-[355 ops] - [355 ops] - [395 ops] - [2175 ops] - [344 ops] + [12 more terms, 12679 ops])*1/[3923 ops]*(-[5226 ops] - [4638 ops] - [4718 ops] - [4779 ops] - [4638 ops] + [13 more terms, 62427 ops])) + (1/[3452 ops]*(-[2914 ops] - [3394 ops] - [338 ops] - [399 ops] - [399 ops] + [12 more terms, 9162 ops]) - (-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*1/[3452 ops]*(-[355 ops] - [355 ops] - [395 ops] - [2175 ops] - [344 ops] + [12 more terms, 12679 ops])*1/[3923 ops])`
+/// - `base_vz+ = (-1/[3016 ops]*(-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*(-[355 ops] - [136 ops] - [395 ops] - [3256 ops] - [344 ops] + [11 more terms, 8065 ops])*1/[3923 ops] - 1/[3016 ops]*([4036 ops] - [4572 ops])*(-[340 ops] - [340 ops] - [45 ops] - [402 ops] - [3265 ops] + [11 more terms, 8164 ops]) + 1/[3016 ops]*(-[349 ops] - [75 ops] - [338 ops] - [160 ops] - [399 ops] + [11 more terms, 11389 ops])) + (-1/[3016 ops]*([5380 ops] - [5498 ops])*(-[340 ops] - [340 ops] - [45 ops] - [402 ops] - [3265 ops] + [11 more terms, 8164 ops]) - 1/[3016 ops]*(-[355 ops] - [136 ops] - [395 ops] - [3256 ops] - [344 ops] + [11 more terms, 8065 ops])*1/[3923 ops]*(-[5226 ops] - [4638 ops] - [4718 ops] - [4779 ops] - [4638 ops] + [13 more terms, 62427 ops]) + 1/[3016 ops]*(-[4638 ops] - [5097 ops] - [4750 ops] - [4638 ops] - [4719 ops] + [11 more terms, 51994 ops]))`
+/// - `base_wx+ = (-(-[5502 ops] - [5498 ops] + [5225 ops])*1/[2625 ops]*(-[437 ops] - [2805 ops] - [375 ops] - [388 ops] - [388 ops] + [10 more terms, 5701 ops]) + (-[4942 ops] - [4638 ops] - [4638 ops] - [4638 ops] - [4638 ops] + [10 more terms, 47206 ops])*1/[2625 ops] - ([5380 ops] - [5498 ops])*(-[375 ops] + [1172 ops] - [437 ops] - [2283 ops] - [437 ops] + [10 more terms, 5414 ops])*1/[2625 ops] - (-[430 ops] - [390 ops] - [379 ops] - [390 ops] - [32 ops] + [10 more terms, 8456 ops])*1/[3923 ops]*(-[5226 ops] - [4638 ops] - [4718 ops] - [4779 ops] - [4638 ops] + [13 more terms, 62427 ops])*1/[2625 ops]) + (-(-[4572 ops] - [4576 ops] + [3530 ops])*1/[2625 ops]*(-[437 ops] - [2805 ops] - [375 ops] - [388 ops] - [388 ops] + [10 more terms, 5701 ops]) - (-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*(-[430 ops] - [390 ops] - [379 ops] - [390 ops] - [32 ops] + [10 more terms, 8456 ops])*1/[3923 ops]*1/[2625 ops] - ([4036 ops] - [4572 ops])*(-[375 ops] + [1172 ops] - [437 ops] - [2283 ops] - [437 ops] + [10 more terms, 5414 ops])*1/[2625 ops] + (-[434 ops] - [434 ops] - [279 ops] - [434 ops] - [384 ops] + [10 more terms, 8145 ops])*1/[2625 ops])`
+/// - `base_wy+ = (1/[2164 ops]*(-[4718 ops] - [4638 ops] - [4638 ops] - [4638 ops] + [4732 ops] + [9 more terms, 42308 ops]) - 1/[2164 ops]*1/[3923 ops]*(-[5226 ops] - [4638 ops] - [4718 ops] - [4779 ops] - [4638 ops] + [13 more terms, 62427 ops])*(-[430 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 5425 ops]) - ([5380 ops] - [5498 ops])*1/[2164 ops]*(-[388 ops] - [388 ops] - [437 ops] - [437 ops] - [375 ops] + [9 more terms, 5411 ops]) - 1/[2164 ops]*(-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops])*(-[190 ops] - [449 ops] - [449 ops] - [45 ops] - [399 ops] + [9 more terms, 6338 ops]) - (-[375 ops] - [388 ops] - [2283 ops] - [39 ops] + [1244 ops] + [9 more terms, 3114 ops])*1/[2164 ops]*(-[5502 ops] - [5498 ops] + [5225 ops])) + (-(-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*1/[2164 ops]*1/[3923 ops]*(-[430 ops] - [390 ops] - [379 ops] - [430 ops] - [390 ops] + [9 more terms, 5425 ops]) - 1/[2164 ops]*(-[190 ops] - [449 ops] - [449 ops] - [45 ops] - [399 ops] + [9 more terms, 6338 ops])*(-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]) - ([4036 ops] - [4572 ops])*1/[2164 ops]*(-[388 ops] - [388 ops] - [437 ops] - [437 ops] - [375 ops] + [9 more terms, 5411 ops]) + (-[276 ops] - [373 ops] - [74 ops] - [373 ops] - [373 ops] + [9 more terms, 5855 ops])*1/[2164 ops] - (-[375 ops] - [388 ops] - [2283 ops] - [39 ops] + [1244 ops] + [9 more terms, 3114 ops])*1/[2164 ops]*(-[4572 ops] - [4576 ops] + [3530 ops]))`
+/// - `base_wz+ = (-1/[1749 ops]*(-[5502 ops] - [5498 ops] + [5225 ops])*(-[388 ops] - [437 ops] - [93 ops] - [41 ops] - [375 ops] + [8 more terms, 3824 ops]) + 1/[1749 ops]*(-[4638 ops] - [4638 ops] - [4638 ops] - [4638 ops] - [4638 ops] + [8 more terms, 37521 ops]) - ([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops])*1/[1749 ops]*(-[461 ops] - [408 ops] - [461 ops] - [46 ops] + [1484 ops] + [8 more terms, 2780 ops]) - (-[390 ops] - [379 ops] + [1263 ops] - [181 ops] - [40 ops] + [8 more terms, 2928 ops])*1/[1749 ops]*1/[3923 ops]*(-[5226 ops] - [4638 ops] - [4718 ops] - [4779 ops] - [4638 ops] + [13 more terms, 62427 ops]) - 1/[1749 ops]*(-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops])*(-[399 ops] - [449 ops] - [107 ops] - [48 ops] - [386 ops] + [8 more terms, 4119 ops]) - ([5380 ops] - [5498 ops])*(-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 3805 ops])*1/[1749 ops]) + (-(-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops])*1/[1749 ops]*(-[461 ops] - [408 ops] - [461 ops] - [46 ops] + [1484 ops] + [8 more terms, 2780 ops]) - (-[4572 ops] - [4576 ops] + [3530 ops])*1/[1749 ops]*(-[388 ops] - [437 ops] - [93 ops] - [41 ops] - [375 ops] + [8 more terms, 3824 ops]) - (-[388 ops] - [388 ops] - [375 ops] + [41 ops] - [184 ops] + [8 more terms, 3805 ops])*([4036 ops] - [4572 ops])*1/[1749 ops] + (-[373 ops] - [277 ops] - [434 ops] - [373 ops] - [384 ops] + [8 more terms, 3026 ops])*1/[1749 ops] - (-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*(-[390 ops] - [379 ops] + [1263 ops] - [181 ops] - [40 ops] + [8 more terms, 2928 ops])*1/[1749 ops]*1/[3923 ops] - 1/[1749 ops]*(-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])*(-[399 ops] - [449 ops] - [107 ops] - [48 ops] - [386 ops] + [8 more terms, 4119 ops]))`
+/// - `u_FR_HAA+ = (-(-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])*(411983163812003/2500000000000000000 + 9018769/200000000000 - [71 ops] + [30 ops] + [27 ops] + [2 more terms, 49 ops])*1/[99 ops] - ([4036 ops] - [4572 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] + (-[74 ops] - [161 ops] + [18 ops] + [18 ops] + [46 ops] + [5 more terms, 274 ops])*1/[99 ops] - (-[43 ops] + [29 ops] - [45 ops] - [97 ops] - (973/5000)*[17 ops])*(-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*(-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*1/[3923 ops]*1/[99 ops] + [2 more terms, 9212 ops]) + (-(-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops])*(-[45 ops] + [18 ops] - [101 ops] + [29 ops] + [45 ops])*1/[99 ops] + (-[4718 ops] - [4710 ops] - [4750 ops] + [132 ops])*1/[99 ops] - (-[28 ops] - [68 ops])*1/[3923 ops]*(-[5226 ops] - [4638 ops] - [4718 ops] - [4779 ops] - [4638 ops] + [13 more terms, 62427 ops])*1/[99 ops] - ([5380 ops] - [5498 ops])*([2 ops] + [25 ops] - [14 ops] - [63 ops])*1/[99 ops] - (-(86740799087429/10000000000000000)*[1 ops] - [63 ops] - [14 ops] - [25 ops])*(-[5502 ops] - [5498 ops] + [5225 ops])*1/[99 ops] + [2 more terms, 11058 ops])`
+/// - `u_FR_HFE+ = (-1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3923 ops]*(-[5226 ops] - [4638 ops] - [4718 ops] - [4779 ops] - [4638 ops] + [13 more terms, 62427 ops]) - ([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops])*1/[14 ops]*(-(973/5000)*[14 ops] - [38 ops] - [28 ops] + [11 ops]) - ([5380 ops] - [5498 ops])*1/[14 ops]*(-[14 ops] + [16 ops]) - 1/[14 ops]*(-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops])*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) + (-[4718 ops] + [82 ops] - [4715 ops])*1/[14 ops] + [3 more terms, 16606 ops]) + (-(-[338 ops] - [3385 ops] - [399 ops] - [349 ops] - [399 ops] + [13 more terms, 16121 ops])*1/[14 ops]*(-[14 ops] + [6 ops] - [5 ops])*1/[3923 ops] - (-(7/80)*[14 ops] - (7/500)*[12 ops] - [29 ops] + [8 ops] + [7 ops])*1/[14 ops]*(-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]) + 1/[14 ops]*([46 ops] + [13 ops] + [10 ops] + [31 ops] - [74 ops] + [5 more terms, 114 ops]) - 1/[14 ops]*(-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops])*([13 ops] - (973/5000)*[14 ops] + [28 ops] + [11 ops] - [40 ops]) - 1/[14 ops]*(-[4572 ops] - [4576 ops] + [3530 ops])*(-[16 ops] + [14 ops]) + [3 more terms, 13834 ops])`
+/// - `u_FR_KFE+ = (-1/0.0005426192213171667*(-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])*(-(7/500)*[9 ops] - (7/80)*[11 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*(-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]) - 1/0.0005426192213171667*(-[4572 ops] - [4576 ops] + [3530 ops])*([4 ops] + [4 ops])*cos(FR_HAA) + 1/0.0005426192213171667*([1 ops] + [36 ops] + [21 ops] + [25 ops] + [12 ops] + [4 more terms, 68 ops]) - 1/0.0005426192213171667*(-[4572 ops] - [4595 ops] + [155 ops] - [4626 ops] - [4584 ops] + [3 more terms, 13834 ops])*(0.0005426192213171667 + [2 ops]) + [4 more terms, 18408 ops]) + (1/0.0005426192213171667*(-[4715 ops] + [71 ops]) - 1/0.0005426192213171667*(-[5552 ops] + [4778 ops] - [5498 ops] - [5502 ops] - [5510 ops] + [2 more terms, 11058 ops])*(-(7/500)*[9 ops] + [6 ops] + [6 ops]) - 1/0.0005426192213171667*(-[5502 ops] - [5498 ops] + [5225 ops])*([4 ops] + [4 ops])*cos(FR_HAA) - 1/0.0005426192213171667*([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops])*([5 ops] - (973/5000)*[11 ops] - [22 ops]) - 1/0.0005426192213171667*(-(973/5000)*[11 ops] + [10 ops] + [22 ops] + [5 ops])*(-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops]) + [4 more terms, 22121 ops])`
+/// - `u_FL_KFE+ = -([3924 ops]*[5495 ops] + [4514 ops]*[3924 ops])*([256 ops]*[5 ops]*[188 ops] + 2*[261 ops] - 2*[256 ops]*[189 ops]*[3 ops]) - ((-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))*(-[256 ops]*[189 ops]*[97 ops] + [256 ops]*[98 ops]*[188 ops] + [256 ops]*[97 ops]*[189 ops]) - ((-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops]) + (-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]))*([256 ops]*[189 ops]*[98 ops] + [256 ops]*[188 ops]*[97 ops] - [256 ops]*[97 ops]*[189 ops]) - (([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops]) + (-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]))*([256 ops]*[97 ops]*[189 ops] - [256 ops]*[189 ops]*[98 ops] + [97 ops]*[256 ops]*[188 ops]) - (([5380 ops] - [5498 ops]) + ([4036 ops] - [4572 ops]))*(-[256 ops]*[189 ops]*[5 ops] + 2*[258 ops] + 2*[261 ops]) - (-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + (-[5502 ops] - [5498 ops] + [5225 ops]))`
+/// - `u_FL_HFE+ = -(-[256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[3 ops]*[194 ops] + 2*[261 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + (-[5502 ops] - [5498 ops] + [5225 ops])) - ((-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops]) + (-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]))*(-[256 ops]*[194 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[195 ops]) - (([5380 ops] - [5498 ops]) + ([4036 ops] - [4572 ops]))*(-2*[256 ops]*[3 ops]*[195 ops] - 2*[256 ops]*[3 ops]*[194 ops] + [256 ops]*[195 ops]*[5 ops]) - (-2*[256 ops]*[3 ops]*[195 ops] - [256 ops]*[5 ops]*[194 ops] + 2*[261 ops])*([3924 ops]*[5495 ops] + [4514 ops]*[3924 ops]) - (([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops]) + (-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]))*(-[97 ops]*[256 ops]*[194 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[97 ops]*[195 ops]) - (-[256 ops]*[97 ops]*[195 ops] - [256 ops]*[98 ops]*[194 ops] + [256 ops]*[195 ops]*[97 ops])*((-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))`
+/// - `u_FL_HAA+ = -(([5380 ops] - [5498 ops]) + ([4036 ops] - [4572 ops]))*(-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) - ((-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))*([256 ops]*[195 ops]*[98 ops] - [256 ops]*[195 ops]*[97 ops] + [256 ops]*[97 ops]*[195 ops]) - (-2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops] + 2*[258 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + (-[5502 ops] - [5498 ops] + [5225 ops])) - ([3924 ops]*[5495 ops] + [4514 ops]*[3924 ops])*([256 ops]*[195 ops]*[5 ops] - 2*[256 ops]*[195 ops]*[3 ops] + 2*[261 ops]) - (([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops]) + (-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]))*([97 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[195 ops]*[98 ops]) - ((-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops]) + (-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]))*(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] + [256 ops]*[195 ops]*[97 ops])`
+/// - `u_HL_KFE+ = -(([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops]) + (-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]))*([189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] - [189 ops]*[98 ops]*[256 ops]) - (-2*[189 ops]*[3 ops]*[256 ops] + [188 ops]*[5 ops]*[256 ops] + 2*[261 ops])*([3924 ops]*[5495 ops] + [4514 ops]*[3924 ops]) - (-2*[189 ops]*[3 ops]*[256 ops] + [189 ops]*[5 ops]*[256 ops] + 2*[258 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + (-[5502 ops] - [5498 ops] + [5225 ops])) - ([188 ops]*[98 ops]*[256 ops] - [189 ops]*[97 ops]*[256 ops] + [189 ops]*[97 ops]*[256 ops])*((-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])) - ((-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops]) + (-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]))*(-[189 ops]*[97 ops]*[256 ops] + [188 ops]*[97 ops]*[256 ops] + [98 ops]*[189 ops]*[256 ops]) - (([5380 ops] - [5498 ops]) + ([4036 ops] - [4572 ops]))*(-[189 ops]*[5 ops]*[256 ops] + 2*[261 ops] + 2*[258 ops])`
+/// - `u_HL_HFE+ = -(([5380 ops] - [5498 ops]) + ([4036 ops] - [4572 ops]))*(-2*[3 ops]*[194 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops] - 2*[195 ops]*[3 ops]*[256 ops]) - (([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops]) + (-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]))*([195 ops]*[98 ops]*[256 ops] - [97 ops]*[194 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops]) - (2*[261 ops] - [195 ops]*[5 ops]*[256 ops] - 2*[3 ops]*[194 ops]*[256 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + (-[5502 ops] - [5498 ops] + [5225 ops])) - (-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] - [5 ops]*[194 ops]*[256 ops])*([3924 ops]*[5495 ops] + [4514 ops]*[3924 ops]) - ((-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops]) + (-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]))*(-[97 ops]*[194 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [98 ops]*[195 ops]*[256 ops]) - ([195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops] - [98 ops]*[194 ops]*[256 ops])*((-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))`
+/// - `u_HL_HAA+ = -(([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops]) + (-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]))*([97 ops]*[195 ops]*[256 ops] - [195 ops]*[98 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops]) - ([3924 ops]*[5495 ops] + [4514 ops]*[3924 ops])*(-2*[195 ops]*[3 ops]*[256 ops] + 2*[261 ops] + [195 ops]*[5 ops]*[256 ops]) - ([98 ops]*[195 ops]*[256 ops] + [195 ops]*[97 ops]*[256 ops] - [195 ops]*[97 ops]*[256 ops])*((-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])) - (([5380 ops] - [5498 ops]) + ([4036 ops] - [4572 ops]))*(-[195 ops]*[5 ops]*[256 ops] + 2*[258 ops] + 2*[261 ops]) - ((-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops]) + (-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]))*(-[195 ops]*[97 ops]*[256 ops] + [97 ops]*[195 ops]*[256 ops] + [98 ops]*[195 ops]*[256 ops]) - (2*[258 ops] - 2*[195 ops]*[3 ops]*[256 ops] + [195 ops]*[5 ops]*[256 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + (-[5502 ops] - [5498 ops] + [5225 ops]))`
+/// - `u_HR_HAA+ = -(([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops]) + (-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]))*([195 ops]*[256 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[195 ops]*[98 ops]) - ([3924 ops]*[5495 ops] + [4514 ops]*[3924 ops])*(2*[261 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[5 ops]*[195 ops]) - ((-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops]) + (-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops]))*([256 ops]*[195 ops]*[97 ops] - [256 ops]*[97 ops]*[195 ops] + [98 ops]*[195 ops]*[256 ops]) - ([195 ops]*[256 ops]*[5 ops] + 2*[258 ops] - 2*[256 ops]*[3 ops]*[195 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + (-[5502 ops] - [5498 ops] + [5225 ops])) - (([5380 ops] - [5498 ops]) + ([4036 ops] - [4572 ops]))*(2*[258 ops] - [256 ops]*[195 ops]*[5 ops] + 2*[261 ops]) - ([195 ops]*[256 ops]*[97 ops] + [256 ops]*[98 ops]*[195 ops] - [256 ops]*[195 ops]*[97 ops])*((-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops]))`
+/// - `u_HR_HFE+ = -(-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[97 ops] - [256 ops]*[98 ops]*[194 ops])*((-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])) - (([5380 ops] - [5498 ops]) + ([4036 ops] - [4572 ops]))*(-2*[256 ops]*[194 ops]*[3 ops] - 2*[256 ops]*[195 ops]*[3 ops] + [256 ops]*[195 ops]*[5 ops]) - (-[256 ops]*[195 ops]*[97 ops] + [256 ops]*[195 ops]*[98 ops] - [256 ops]*[194 ops]*[97 ops])*(([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops]) + (-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops])) - (-[98 ops]*[256 ops]*[195 ops] + [256 ops]*[97 ops]*[195 ops] - [256 ops]*[194 ops]*[97 ops])*((-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops]) + (-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops])) - (-[256 ops]*[195 ops]*[5 ops] + 2*[261 ops] - 2*[256 ops]*[3 ops]*[194 ops])*((-[4572 ops] - [4576 ops] + [3530 ops]) + (-[5502 ops] - [5498 ops] + [5225 ops])) - ([3924 ops]*[5495 ops] + [4514 ops]*[3924 ops])*(-2*[256 ops]*[195 ops]*[3 ops] - [256 ops]*[194 ops]*[5 ops] + 2*[261 ops])`
+/// - `u_HR_KFE+ = -(([5380 ops] - [5498 ops]) + ([4036 ops] - [4572 ops]))*(-[256 ops]*[189 ops]*[5 ops] + 2*[261 ops] + 2*[258 ops]) - ((-[4572 ops] - [4576 ops] + [3530 ops]) + (-[5502 ops] - [5498 ops] + [5225 ops]))*(-2*[256 ops]*[189 ops]*[3 ops] + 2*[258 ops] + [256 ops]*[189 ops]*[5 ops]) - (([5008 ops] - [5498 ops] - [5502 ops] - [5521 ops] - [5510 ops]) + (-[4572 ops] - [4595 ops] - [4576 ops] + [2663 ops] - [4584 ops]))*([256 ops]*[97 ops]*[188 ops] - [256 ops]*[189 ops]*[98 ops] + [256 ops]*[97 ops]*[189 ops]) - ([256 ops]*[97 ops]*[189 ops] + [256 ops]*[98 ops]*[188 ops] - [256 ops]*[189 ops]*[97 ops])*((-[5510 ops] + [5096 ops] - [5502 ops] - [5498 ops]) + (-[4584 ops] - [4572 ops] - [4576 ops] + [3091 ops])) - ([256 ops]*[97 ops]*[188 ops] + [98 ops]*[256 ops]*[189 ops] - [256 ops]*[189 ops]*[97 ops])*((-[5510 ops] + [4941 ops] - [5535 ops] - [5498 ops] - [5521 ops] - [5502 ops]) + (-[4609 ops] - [4584 ops] - [4576 ops] + [2258 ops] - [4572 ops] - [4595 ops])) - ([3924 ops]*[5495 ops] + [4514 ops]*[3924 ops])*(-2*[256 ops]*[189 ops]*[3 ops] + [256 ops]*[5 ops]*[188 ops] + 2*[261 ops])`
 ///
 /// # Arguments
 /// - `t`: time
@@ -11224,678 +11187,689 @@ pub fn impact(
     let _k543 = _k341 * _k238;
     let _k544 = -(_k343 * _k243) + _k244 * _k339 - 0.014 * _k542;
     let _k545 = -(0.0875 * _k542) + 0.1946 * _k543 + _k238 * _k414 + _k239 * _k544;
-    let _k546 = -(_k437 * _k82) + _k80 * _k436 + _k81 * _k435;
-    let _k547 = _k423 * _k298 - _k421 * _k293 + _k422 * _k294;
-    let _k548 = -(0.014 * _k368);
-    let _k549 = -(0.014 * _k386);
-    let _k550 = _k360 * _k389;
-    let _k551 = _k390 * _k361;
-    let _k552 = _k549 + _k550 + _k551;
-    let _k553 = _k383 * _k552;
-    let _k554 = _k360 * _k379;
-    let _k555 = _k361 * _k373;
-    let _k556 = _k548 - _k553 * _k385 + _k554 + _k555;
-    let _k557 = _k556 * _k399;
-    let _k558 = _k520 + _k361 * _k518;
-    let _k559 = _k558 * _k361;
-    let _k560 = _k515 + _k360 * _k522;
-    let _k561 = _k360 * _k560;
-    let _k562 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k556 * _k557 + _k559 + _k561
-            - _k553 * _k552);
-    let _k563 = 0.0875 * _k376;
-    let _k564 = _k368 * _k358;
-    let _k565 = -(0.1946 * _k564);
-    let _k566 = _k386 * _k358;
-    let _k567 = -(0.1946 * _k566) + 0.0875 * _k388 + _k359 * _k391 + _k385 * _k358;
-    let _k568 = _k383 * _k567;
-    let _k569 = _k395 * _k358;
-    let _k570 = _k563 + _k565 - _k385 * _k568 + _k525 + _k569;
-    let _k571 = 0.0086740799087429 * _k358;
-    let _k572 = -_k511;
-    let _k573 = _k571 + _k572;
-    let _k574 = 0.1946 * _k573;
-    let _k575 = _k361 * _k519 + _k360 * _k523;
-    let _k576 = _k359 * _k575;
-    let _k577 = -0.0001636201578415 + 0.014 * (_k365 + _k367) + _k554 + _k555;
-    let _k578 = _k577 * _k358;
-    let _k579 = -(_k557 * _k570) + _k574 + _k576 - _k552 * _k568 + _k578;
-    let _k580 = _k562 * _k579;
-    let _k581 = _k359 * _k577;
-    let _k582 = -(_k575 * _k358);
-    let _k583 = -(0.0086740799087429 * _k359);
-    let _k584 = -(_k376 * _k358);
-    let _k585 = _k583 + _k584;
-    let _k586 = -(0.1946 * _k585);
-    let _k587 = _k581 - _k553 * _k392 + _k582 - _k557 * _k397 + _k586;
-    let _k588 = -(_k437 * _k87) + _k88 * _k435 + _k86 * _k436;
-    let _k589 = 0.0086740799087429 * _k4;
-    let _k590 = -(_k106 * _k3);
-    let _k591 = _k589 + _k590;
-    let _k592 = -(0.1946 * _k591);
-    let _k593 = _k4 * _k539;
-    let _k594 = _k592 - _k538 * _k3 + _k593;
-    let _k595 = _k11 * _k493 + _k496;
-    let _k596 = _k11 * _k595;
-    let _k597 = _k490 + _k12 * _k495;
-    let _k598 = _k12 * _k597;
-    let _k599 = 0.0001647932655248012 + 4.5093845e-5 + _k596 + _k598;
-    let _k600 = _k594 - _k599 * _k231 - _k230 * _k223 - _k105 * _k232;
-    let _k601 = -(_k425 * _k175) + _k179 * _k426 - _k169 * _k427;
-    let _k602 = -(_k335 * _k421) + _k423 * _k337 + _k422 * _k336;
-    let _k603 = _k341 * _k239;
-    let _k604 = -(_k238 * _k544) + _k239 * _k414 + 0.1946 * _k603;
-    let _k605 = -(_k414 * _k334) - 0.0005426192213171667 * _k338 - _k299 * _k345 + _k604;
-    let _k606 = -(_k420 * _k424) - _k412 * _k428 - _k434 * _k438 - _k464 * _k465
-        + (-(_k468 * _k232) - _k181 * _k471 - _k473 * _k207 - _k477 * _k299 + _k529
-            - _k531 * _k334 - _k533 * _k223 - _k536 * _k211 - _k541 * _k231
-            - _k338 * _k545) - _k546 * _k237 - _k547 * _k357 - _k580 * _k587
-        - _k570 * _k400 - _k392 * _k568 - _k588 * _k600 - _k216 * _k601 - _k602 * _k605;
-    let _k607 = _k399 * _k570;
-    let _k608 = 0.01169101578415 + _k317 + _k319;
-    let _k609 = 0.0875 * _k349;
-    let _k610 = 2.0 * (-(0.1946 * _k608) + _k609);
-    let _k611 = -0.01169101578415 + _k365 + _k367;
-    let _k612 = -(0.0875 * _k585);
-    let _k613 = 2.0 * (0.1946 * _k611 + _k612);
-    let _k614 = -0.01169101578415 + _k96 + _k98;
-    let _k615 = 0.0875 * _k591;
-    let _k616 = 2.0 * (0.1946 * _k614 + _k615);
-    let _k617 = -(0.0875 * _k456);
-    let _k618 = 0.01169101578415 + _k199 + _k198;
-    let _k619 = 2.0 * (_k617 - 0.1946 * _k618);
-    let _k620 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k610 + (_k498 * _k4 + _k431) * _k4
-        + (_k500 * _k3 + _k466) * _k3 + _k613 + _k239 * (_k508 * _k239 + _k416)
+    let _k546 = -(_k468 * _k232) - _k181 * _k471 - _k473 * _k207 - _k477 * _k299 + _k529
+        - _k531 * _k334 - _k533 * _k223 - _k536 * _k211 - _k541 * _k231 - _k338 * _k545;
+    let _k547 = -(_k437 * _k82) + _k80 * _k436 + _k81 * _k435;
+    let _k548 = _k423 * _k298 - _k421 * _k293 + _k422 * _k294;
+    let _k549 = -(0.014 * _k368);
+    let _k550 = -(0.014 * _k386);
+    let _k551 = _k360 * _k389;
+    let _k552 = _k390 * _k361;
+    let _k553 = _k550 + _k551 + _k552;
+    let _k554 = _k383 * _k553;
+    let _k555 = _k360 * _k379;
+    let _k556 = _k361 * _k373;
+    let _k557 = _k549 - _k554 * _k385 + _k555 + _k556;
+    let _k558 = _k557 * _k399;
+    let _k559 = _k520 + _k361 * _k518;
+    let _k560 = _k559 * _k361;
+    let _k561 = _k515 + _k360 * _k522;
+    let _k562 = _k360 * _k561;
+    let _k563 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k557 * _k558 + _k560 + _k562
+            - _k554 * _k553);
+    let _k564 = 0.0875 * _k376;
+    let _k565 = _k368 * _k358;
+    let _k566 = -(0.1946 * _k565);
+    let _k567 = _k386 * _k358;
+    let _k568 = -(0.1946 * _k567) + 0.0875 * _k388 + _k359 * _k391 + _k385 * _k358;
+    let _k569 = _k383 * _k568;
+    let _k570 = _k395 * _k358;
+    let _k571 = _k564 + _k566 - _k385 * _k569 + _k525 + _k570;
+    let _k572 = 0.0086740799087429 * _k358;
+    let _k573 = -_k511;
+    let _k574 = _k572 + _k573;
+    let _k575 = 0.1946 * _k574;
+    let _k576 = _k361 * _k519 + _k360 * _k523;
+    let _k577 = _k359 * _k576;
+    let _k578 = -0.0001636201578415 + 0.014 * (_k365 + _k367) + _k555 + _k556;
+    let _k579 = _k578 * _k358;
+    let _k580 = -(_k558 * _k571) + _k575 + _k577 - _k553 * _k569 + _k579;
+    let _k581 = _k563 * _k580;
+    let _k582 = _k359 * _k578;
+    let _k583 = -(_k576 * _k358);
+    let _k584 = -(0.0086740799087429 * _k359);
+    let _k585 = -(_k376 * _k358);
+    let _k586 = _k584 + _k585;
+    let _k587 = -(0.1946 * _k586);
+    let _k588 = _k582 - _k554 * _k392 + _k583 - _k558 * _k397 + _k587;
+    let _k589 = -(_k437 * _k87) + _k88 * _k435 + _k86 * _k436;
+    let _k590 = 0.0086740799087429 * _k4;
+    let _k591 = -(_k106 * _k3);
+    let _k592 = _k590 + _k591;
+    let _k593 = -(0.1946 * _k592);
+    let _k594 = _k4 * _k539;
+    let _k595 = _k593 - _k538 * _k3 + _k594;
+    let _k596 = _k11 * _k493 + _k496;
+    let _k597 = _k11 * _k596;
+    let _k598 = _k490 + _k12 * _k495;
+    let _k599 = _k12 * _k598;
+    let _k600 = 0.0001647932655248012 + 4.5093845e-5 + _k597 + _k599;
+    let _k601 = _k595 - _k600 * _k231 - _k230 * _k223 - _k105 * _k232;
+    let _k602 = -(_k425 * _k175) + _k179 * _k426 - _k169 * _k427;
+    let _k603 = -(_k335 * _k421) + _k423 * _k337 + _k422 * _k336;
+    let _k604 = _k341 * _k239;
+    let _k605 = -(_k238 * _k544) + _k239 * _k414 + 0.1946 * _k604;
+    let _k606 = -(_k414 * _k334) - 0.0005426192213171667 * _k338 - _k299 * _k345 + _k605;
+    let _k607 = -(_k420 * _k424) - _k412 * _k428 - _k434 * _k438 - _k464 * _k465 + _k546
+        - _k547 * _k237 - _k548 * _k357 - _k581 * _k588 - _k571 * _k400 - _k392 * _k569
+        - _k589 * _k601 - _k216 * _k602 - _k603 * _k606;
+    let _k608 = _k541 - _k547 * _k230 - _k589 * _k600 - _k105 * _k438;
+    let _k609 = -(_k203 * _k602) + _k473 - _k411 * _k465 - 0.0005426192213171667 * _k428;
+    let _k610 = _k468 - _k589 * _k105 - _k547 * _k85 - _k438 * _k109;
+    let _k611 = -(_k203 * _k428) + _k471 - _k184 * _k602 - _k465 * _k215;
+    let _k612 = _k399 * _k571;
+    let _k613 = -(_k414 * _k603) - _k548 * _k330 + _k531 - _k424 * _k413;
+    let _k614 = _k477 - _k424 * _k330 - _k548 * _k315 - _k345 * _k603;
+    let _k615 = -(_k465 * _k453) + _k536 - _k411 * _k428 - _k602 * _k215;
+    let _k616 = _k545 - _k548 * _k345 - _k424 * _k414 - 0.0005426192213171667 * _k603;
+    let _k617 = _k533 - _k85 * _k438 - 0.0005426192213171667 * _k547 - _k589 * _k230;
+    let _k618 = 0.01169101578415 + _k317 + _k319;
+    let _k619 = 0.0875 * _k349;
+    let _k620 = 2.0 * (-(0.1946 * _k618) + _k619);
+    let _k621 = -0.01169101578415 + _k365 + _k367;
+    let _k622 = -(0.0875 * _k586);
+    let _k623 = 2.0 * (0.1946 * _k621 + _k622);
+    let _k624 = -0.01169101578415 + _k96 + _k98;
+    let _k625 = 0.0875 * _k592;
+    let _k626 = 2.0 * (0.1946 * _k624 + _k625);
+    let _k627 = -(0.0875 * _k456);
+    let _k628 = 0.01169101578415 + _k199 + _k198;
+    let _k629 = 2.0 * (_k627 - 0.1946 * _k628);
+    let _k630 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k620 + (_k498 * _k4 + _k431) * _k4
+        + (_k500 * _k3 + _k466) * _k3 + _k623 + _k239 * (_k508 * _k239 + _k416)
         + (_k196 + _k485 * _k112) * _k112 + _k238 * (_k507 + _k238 * _k505)
-        + (_k478 * _k358 + _k525) * _k358 + _k616 + _k619
+        + (_k478 * _k358 + _k525) * _k358 + _k626 + _k629
         + (_k469 + _k527 * _k111) * _k111) + (_k359 * (_k381 + _k359 * _k524));
-    let _k621 = -(_k588 * (_k541 - _k546 * _k230 - _k588 * _k599 - _k105 * _k438))
-        - (-(_k203 * _k601) + _k473 - _k411 * _k465 - 0.0005426192213171667 * _k428)
-            * _k428 - (_k468 - _k588 * _k105 - _k546 * _k85 - _k438 * _k109) * _k438
-        - (-(_k203 * _k428) + _k471 - _k184 * _k601 - _k465 * _k215) * _k601
-        - _k607 * _k570
-        - _k424 * (-(_k414 * _k602) - _k547 * _k330 + _k531 - _k424 * _k413)
-        - _k547 * (_k477 - _k424 * _k330 - _k547 * _k315 - _k345 * _k602)
-        - _k465 * (-(_k465 * _k453) + _k536 - _k411 * _k428 - _k601 * _k215)
-        - (_k545 - _k547 * _k345 - _k424 * _k414 - 0.0005426192213171667 * _k602) * _k602
-        - _k580 * _k579 - _k567 * _k568
-        - _k546 * (_k533 - _k85 * _k438 - 0.0005426192213171667 * _k546 - _k588 * _k230)
-        + (-(_k545 * _k602) - _k588 * _k541 - _k471 * _k601 + _k620 - _k468 * _k438
-            - _k533 * _k546 - _k473 * _k428 - _k424 * _k531 - _k465 * _k536
-            - _k477 * _k547);
-    let _k622 = 1.0 / _k621;
-    let _k623 = _k606 * _k622;
-    let _k624 = 0.0875 * _k585;
-    let _k625 = -(0.0875 * _k349);
-    let _k626 = -(0.0875 * _k591);
-    let _k627 = 0.0875 * _k456;
-    let _k628 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k610 - _k526 * _k358 + _k624 + _k624
-        - _k486 * _k111 + _k479 * _k359 + _k613 + _k4 * _k501 - _k499 * _k3 + _k625
-        + _k625)
-        + (-(_k509 * _k238) + _k616 + _k619 + _k239 * _k506 + _k626 + _k626 + _k627
-            + _k627 + _k528 * _k112);
-    let _k629 = _k562 * _k587;
-    let _k630 = -(_k181 * _k216) - _k237 * _k223 - _k299 * _k357 - _k397 * _k400
-        - _k207 * _k412 - _k606 * _k623
-        + (-(_k236 * _k223) + _k628 - _k211 * _k463 - _k338 * _k604 - _k433 * _k232
-            - _k299 * _k356 - _k181 * _k202 - _k407 * _k207 - _k594 * _k231
-            - _k419 * _k334) - _k338 * _k605 - _k464 * _k211 - _k393 * _k392
-        - _k629 * _k587 - _k600 * _k231 - _k434 * _k232 - _k420 * _k334;
-    let _k631 = 1.0 / _k630;
-    let _k632 = _k337 * _k32 + 2.0 * _k13 * _k336 - 2.0 * _k335 * _k48;
-    let _k633 = -(_k332 * _k32) + 2.0 * _k48 * _k331 - 2.0 * _k333 * _k13;
-    let _k634 = _k32 * _k298 + 2.0 * _k294 * _k13 - 2.0 * _k48 * _k293;
-    let _k635 = -(_k345 * _k632) - _k633 * _k330 - _k634 * _k315;
-    let _k636 = _k510 + _k474 + _k482 + _k502 + _k511 + _k480 + _k503 + _k483;
-    let _k637 = _k32 * _k209 - 2.0 * _k48 * _k210 + 2.0 * _k208 * _k13;
-    let _k638 = 2.0 * _k179 * _k48 - _k169 * _k32 - 2.0 * _k175 * _k13;
-    let _k639 = 2.0 * _k204 * _k13 - 2.0 * _k48 * _k205 + _k206 * _k32;
-    let _k640 = _k191 - _k203 * _k639 - _k638 * _k184 - _k637 * _k215;
-    let _k641 = -(_k638 * _k203) - 0.0005426192213171667 * _k639 + _k403 - _k411 * _k637;
-    let _k642 = -(_k453 * _k637) - _k411 * _k639 - _k638 * _k215;
-    let _k643 = _k383 * _k388;
-    let _k644 = -(_k230 * _k89) - 0.0005426192213171667 * _k83 - _k85 * _k79 + _k233;
-    let _k645 = _k347 - _k633 * _k413 - _k634 * _k330 - _k632 * _k414;
-    let _k646 = -(_k79 * _k105) - _k230 * _k83 - _k599 * _k89;
-    let _k647 = -(_k643 * _k385) + _k374 + _k375;
-    let _k648 = -(_k557 * _k647) - _k388 * _k553;
-    let _k649 = _k562 * _k648;
-    let _k650 = -(0.0005426192213171667 * _k632) + _k542 - _k634 * _k345 - _k633 * _k414;
-    let _k651 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k454 + _k346 + _k583 + _k589 + _k455 + _k584 + _k590 + _k348;
-    let _k652 = _k399 * _k647;
-    let _k653 = -(_k635 * _k547)
-        + (-(_k638 * _k471) - _k651 - _k536 * _k637 - _k541 * _k89 - _k477 * _k634
-            - _k533 * _k83 - _k473 * _k639 - _k468 * _k79 - _k545 * _k632
-            - _k633 * _k531) - _k650 * _k602 - _k640 * _k601 - _k652 * _k570
-        - _k649 * _k579 - _k438 * _k110 - _k641 * _k428 - _k588 * _k646 - _k645 * _k424
-        - _k465 * _k642 - _k546 * _k644 - _k388 * _k568;
-    let _k654 = _k653 * _k622;
-    let _k655 = -(_k635 * _k299)
-        + (-(_k433 * _k79) - _k594 * _k89 - _k634 * _k356 - _k633 * _k419 + _k636
-            - _k632 * _k604 - _k637 * _k463 - _k83 * _k236 - _k638 * _k202
-            - _k407 * _k639) - _k640 * _k181 - _k232 * _k110 - _k641 * _k207
-        - _k642 * _k211 - _k643 * _k392 - _k644 * _k223 - _k645 * _k334 - _k231 * _k646
-        - _k647 * _k400 - _k587 * _k649 - _k338 * _k650 - _k654 * _k606;
-    let _k656 = _k631 * _k655;
-    let _k657 = -(_k44 * _k82) + 2.0 * _k80 * _k16 + 2.0 * _k81 * _k2;
-    let _k658 = 2.0 * _k16 * _k86 + 2.0 * _k2 * _k88 - _k87 * _k44;
-    let _k659 = -(2.0 * _k2 * _k77) + _k44 * _k78 - 2.0 * _k16 * _k76;
-    let _k660 = _k537 - _k230 * _k657 - _k599 * _k658 - _k659 * _k105;
-    let _k661 = _k383 * _k386;
-    let _k662 = _k661 * _k358;
-    let _k663 = _k385 * _k662 - _k564;
-    let _k664 = _k663 * _k399;
-    let _k665 = 2.0 * _k2 * _k209 + 2.0 * _k16 * _k208 - _k44 * _k210;
-    let _k666 = -(2.0 * _k16 * _k175) + _k179 * _k44 - 2.0 * _k169 * _k2;
-    let _k667 = -(_k44 * _k205) + 2.0 * _k206 * _k2 + 2.0 * _k16 * _k204;
-    let _k668 = -_k472 - _k411 * _k665 - _k666 * _k203 - 0.0005426192213171667 * _k667;
-    let _k669 = _k44 * _k331 - 2.0 * _k16 * _k333 - 2.0 * _k332 * _k2;
-    let _k670 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+    let _k631 = -(_k545 * _k603) - _k589 * _k541 - _k471 * _k602 + _k630 - _k468 * _k438
+        - _k533 * _k547 - _k473 * _k428 - _k424 * _k531 - _k465 * _k536 - _k477 * _k548;
+    let _k632 = 1.0
+        / (-(_k589 * _k608) - _k609 * _k428 - _k610 * _k438 - _k611 * _k602
+            - _k612 * _k571 - _k424 * _k613 - _k548 * _k614 - _k465 * _k615
+            - _k616 * _k603 - _k581 * _k580 - _k568 * _k569 - _k547 * _k617 + _k631);
+    let _k633 = _k607 * _k632;
+    let _k634 = 0.0875 * _k586;
+    let _k635 = -(0.0875 * _k349);
+    let _k636 = -(0.0875 * _k592);
+    let _k637 = 0.0875 * _k456;
+    let _k638 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k620 - _k526 * _k358 + _k634 + _k634
+        - _k486 * _k111 + _k479 * _k359 + _k623 + _k4 * _k501 - _k499 * _k3 + _k635
+        + _k635)
+        + (-(_k509 * _k238) + _k626 + _k629 + _k239 * _k506 + _k636 + _k636 + _k637
+            + _k637 + _k528 * _k112);
+    let _k639 = -(_k236 * _k223) + _k638 - _k211 * _k463 - _k338 * _k605 - _k433 * _k232
+        - _k299 * _k356 - _k181 * _k202 - _k407 * _k207 - _k595 * _k231 - _k419 * _k334;
+    let _k640 = _k563 * _k588;
+    let _k641 = 1.0
+        / (-(_k181 * _k216) - _k237 * _k223 - _k299 * _k357 - _k397 * _k400
+            - _k207 * _k412 - _k607 * _k633 + _k639 - _k338 * _k606 - _k464 * _k211
+            - _k393 * _k392 - _k640 * _k588 - _k601 * _k231 - _k434 * _k232
+            - _k420 * _k334);
+    let _k642 = _k337 * _k32 + 2.0 * _k13 * _k336 - 2.0 * _k335 * _k48;
+    let _k643 = -(_k332 * _k32) + 2.0 * _k48 * _k331 - 2.0 * _k333 * _k13;
+    let _k644 = _k32 * _k298 + 2.0 * _k294 * _k13 - 2.0 * _k48 * _k293;
+    let _k645 = -(_k345 * _k642) - _k643 * _k330 - _k644 * _k315;
+    let _k646 = _k510 + _k474 + _k482 + _k502 + _k511 + _k480 + _k503 + _k483;
+    let _k647 = _k32 * _k209 - 2.0 * _k48 * _k210 + 2.0 * _k208 * _k13;
+    let _k648 = 2.0 * _k179 * _k48 - _k169 * _k32 - 2.0 * _k175 * _k13;
+    let _k649 = 2.0 * _k204 * _k13 - 2.0 * _k48 * _k205 + _k206 * _k32;
+    let _k650 = -(_k433 * _k79) - _k595 * _k89 - _k644 * _k356 - _k643 * _k419 + _k646
+        - _k642 * _k605 - _k647 * _k463 - _k83 * _k236 - _k648 * _k202 - _k407 * _k649;
+    let _k651 = _k191 - _k203 * _k649 - _k648 * _k184 - _k647 * _k215;
+    let _k652 = -(_k648 * _k203) - 0.0005426192213171667 * _k649 + _k403 - _k411 * _k647;
+    let _k653 = -(_k453 * _k647) - _k411 * _k649 - _k648 * _k215;
+    let _k654 = _k383 * _k388;
+    let _k655 = -(_k230 * _k89) - 0.0005426192213171667 * _k83 - _k85 * _k79 + _k233;
+    let _k656 = _k347 - _k643 * _k413 - _k644 * _k330 - _k642 * _k414;
+    let _k657 = -(_k79 * _k105) - _k230 * _k83 - _k600 * _k89;
+    let _k658 = -(_k654 * _k385) + _k374 + _k375;
+    let _k659 = -(_k558 * _k658) - _k388 * _k554;
+    let _k660 = _k563 * _k659;
+    let _k661 = -(0.0005426192213171667 * _k642) + _k542 - _k644 * _k345 - _k643 * _k414;
+    let _k662 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k454 + _k346 + _k584 + _k590 + _k455 + _k585 + _k591 + _k348;
+    let _k663 = -_k662;
+    let _k664 = -(_k648 * _k471) + _k663 - _k536 * _k647 - _k541 * _k89 - _k477 * _k644
+        - _k533 * _k83 - _k473 * _k649 - _k468 * _k79 - _k545 * _k642 - _k643 * _k531;
+    let _k665 = _k399 * _k658;
+    let _k666 = -(_k645 * _k548) + _k664 - _k661 * _k603 - _k651 * _k602 - _k665 * _k571
+        - _k660 * _k580 - _k438 * _k110 - _k652 * _k428 - _k589 * _k657 - _k656 * _k424
+        - _k465 * _k653 - _k547 * _k655 - _k388 * _k569;
+    let _k667 = _k666 * _k632;
+    let _k668 = -(_k645 * _k299) + _k650 - _k651 * _k181 - _k232 * _k110 - _k652 * _k207
+        - _k653 * _k211 - _k654 * _k392 - _k655 * _k223 - _k656 * _k334 - _k231 * _k657
+        - _k658 * _k400 - _k588 * _k660 - _k338 * _k661 - _k667 * _k607;
+    let _k669 = _k641 * _k668;
+    let _k670 = 2.50000279 - _k83 * _k233 - _k648 * _k191 - _k106 * _k79 - _k542 * _k642
+        - _k347 * _k643 - _k403 * _k649;
+    let _k671 = -(_k44 * _k82) + 2.0 * _k80 * _k16 + 2.0 * _k81 * _k2;
+    let _k672 = 2.0 * _k16 * _k86 + 2.0 * _k2 * _k88 - _k87 * _k44;
+    let _k673 = -(2.0 * _k2 * _k77) + _k44 * _k78 - 2.0 * _k16 * _k76;
+    let _k674 = _k537 - _k230 * _k671 - _k600 * _k672 - _k673 * _k105;
+    let _k675 = _k383 * _k386;
+    let _k676 = _k675 * _k358;
+    let _k677 = _k385 * _k676 - _k565;
+    let _k678 = _k677 * _k399;
+    let _k679 = 2.0 * _k2 * _k209 + 2.0 * _k16 * _k208 - _k44 * _k210;
+    let _k680 = -(2.0 * _k16 * _k175) + _k179 * _k44 - 2.0 * _k169 * _k2;
+    let _k681 = -(_k44 * _k205) + 2.0 * _k206 * _k2 + 2.0 * _k16 * _k204;
+    let _k682 = -_k472 - _k411 * _k679 - _k680 * _k203 - 0.0005426192213171667 * _k681;
+    let _k683 = _k44 * _k331 - 2.0 * _k16 * _k333 - 2.0 * _k332 * _k2;
+    let _k684 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
         + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k199
         + _k198 + _k96 + _k98 + _k365 + _k317 + _k319 + _k367;
-    let _k671 = 2.0 * _k16 * _k294 + 2.0 * _k2 * _k298 - _k44 * _k293;
-    let _k672 = 2.0 * _k337 * _k2 + 2.0 * _k16 * _k336 - _k335 * _k44;
-    let _k673 = -(_k672 * _k345) + _k475 - _k669 * _k330 - _k671 * _k315;
-    let _k674 = -(0.0005426192213171667 * _k672) - _k669 * _k414 - _k671 * _k345 - _k543;
-    let _k675 = -(_k666 * _k215) + _k534 - _k667 * _k411 - _k453 * _k665;
-    let _k676 = -_k470 - _k666 * _k184 - _k667 * _k203 - _k215 * _k665;
-    let _k677 = -(_k671 * _k330) - _k672 * _k414 - _k530 - _k669 * _k413;
-    let _k678 = _k552 * _k662 + _k571 + _k572 - _k557 * _k663;
-    let _k679 = _k562 * _k678;
-    let _k680 = -(_k659 * _k109) - _k105 * _k658 - _k657 * _k85 - _k467;
-    let _k681 = -(_k230 * _k658) - 0.0005426192213171667 * _k657 - _k659 * _k85 - _k532;
-    let _k682 = -(_k588 * _k660) - _k570 * _k664 - _k668 * _k428
-        + (-(_k669 * _k531) - _k666 * _k471 + _k670 - _k536 * _k665 - _k477 * _k671
-            - _k672 * _k545 - _k533 * _k657 - _k659 * _k468 - _k541 * _k658
-            - _k473 * _k667) - _k673 * _k547 + _k567 * _k662 - _k674 * _k602
-        - _k675 * _k465 - _k676 * _k601 - _k424 * _k677 - _k579 * _k679 - _k680 * _k438
-        - _k681 * _k546;
-    let _k683 = _k94 + 0.0875 * _k429 + _k100 + _k104;
-    let _k684 = 2.0 * _k217 * _k13 - _k32 * _k218;
-    let _k685 = -(2.0 * _k217 * _k48) + _k220 * _k32;
-    let _k686 = 2.0 * _k48 * _k218 - 2.0 * _k220 * _k13;
-    let _k687 = -(_k87 * _k684) + _k685 * _k86 + _k686 * _k88;
-    let _k688 = _k684 * _k78 - _k685 * _k76 - _k686 * _k77;
-    let _k689 = -(_k684 * _k82) + _k81 * _k686 + _k80 * _k685;
-    let _k690 = _k683 - _k687 * _k105 - _k688 * _k109 - _k85 * _k689;
-    let _k691 = -(0.0875 * _k369);
-    let _k692 = _k549 - 0.0875 * _k387 + _k550 + _k551;
-    let _k693 = _k383 * _k692;
-    let _k694 = _k691 + _k548 - _k693 * _k385 + _k554 + _k555;
-    let _k695 = -(2.0 * _k295 * _k13) + 2.0 * _k252 * _k48;
-    let _k696 = -(_k252 * _k32) + 2.0 * _k13 * _k261;
-    let _k697 = _k295 * _k32 - 2.0 * _k48 * _k261;
-    let _k698 = _k695 * _k298 - _k696 * _k293 + _k294 * _k697;
-    let _k699 = 0.0001647932655248012 + 4.5093845e-5 + _k310 + _k314 + _k609;
-    let _k700 = -(_k335 * _k696) + _k695 * _k337 + _k697 * _k336;
-    let _k701 = _k696 * _k331 - _k333 * _k697 - _k695 * _k332;
-    let _k702 = -(_k698 * _k315) + _k699 - _k345 * _k700 - _k701 * _k330;
-    let _k703 = 0.0001647932655248012 + 4.5093845e-5 + _k559 + _k561 - _k693 * _k552
-        - _k557 * _k694 + _k612;
-    let _k704 = _k562 * _k703;
-    let _k705 = -(_k32 * _k173) + 2.0 * _k177 * _k13;
-    let _k706 = -(2.0 * _k171 * _k13) + 2.0 * _k48 * _k173;
-    let _k707 = -(2.0 * _k177 * _k48) + _k171 * _k32;
-    let _k708 = _k179 * _k705 - _k706 * _k169 - _k175 * _k707;
-    let _k709 = _k706 * _k209 - _k705 * _k210 + _k208 * _k707;
-    let _k710 = -(_k205 * _k705) + _k204 * _k707 + _k206 * _k706;
-    let _k711 = -(0.0875 * _k201) + _k212 + _k213 + _k214;
-    let _k712 = -(_k184 * _k708) - _k709 * _k215 - _k710 * _k203 + _k711;
-    let _k713 = _k225 + _k227 + 0.0875 * _k235 + _k229;
-    let _k714 = -(_k230 * _k687) + _k713 - _k688 * _k85 - 0.0005426192213171667 * _k689;
-    let _k715 = 0.0875 * _k603 + _k340 + _k342 + _k344;
-    let _k716 = -(_k701 * _k414) - 0.0005426192213171667 * _k700 - _k698 * _k345 + _k715;
-    let _k717 = _k408 - 0.0875 * _k402 + _k409 + _k410;
-    let _k718 = -(0.0005426192213171667 * _k710) - _k709 * _k411 + _k717 - _k708 * _k203;
-    let _k719 = 0.0001647932655248012 + 4.5093845e-5 + _k617 + _k448 + _k452;
-    let _k720 = -(_k709 * _k453) - _k708 * _k215 - _k411 * _k710 + _k719;
-    let _k721 = _k447 * _k119 - _k451 * _k118;
-    let _k722 = _k244 * _k309 - _k313 * _k243;
-    let _k723 = _k595 * _k12 - _k11 * _k597;
-    let _k724 = _k361 * _k560 - _k360 * _k558;
-    let _k725 = _k721 * _k112 + _k239 * _k722 - 0.1946 * _k484 + _k540 + _k723 * _k4
-        + 0.1946 * _k481 + 0.1946 * _k504 + _k578 + _k535 - 0.1946 * _k512
-        + _k724 * _k359 + _k476;
-    let _k726 = 0.0001647932655248012 + 4.5093845e-5 + _k596 + _k598 + _k615;
-    let _k727 = _k726 - _k599 * _k687 - _k688 * _k105 - _k230 * _k689;
-    let _k728 = 0.0875 * _k418 + _k321 + _k325 + _k329;
-    let _k729 = -(_k698 * _k330) - _k700 * _k414 - _k701 * _k413 + _k728;
-    let _k730 = -(_k690 * _k438) - _k607 * _k694 - _k547 * _k702 - _k704 * _k579
-        - _k601 * _k712 - _k546 * _k714 - _k602 * _k716 - _k718 * _k428 - _k568 * _k692
-        - _k465 * _k720
-        + (-(_k709 * _k536) - _k533 * _k689 - _k541 * _k687 - _k688 * _k468
-            - _k701 * _k531 - _k477 * _k698 + _k725 - _k473 * _k710 - _k708 * _k471
-            - _k545 * _k700) - _k588 * _k727 - _k729 * _k424;
-    let _k731 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k611 + _k581 + _k592 + _k457 - _k721 * _k111
-        + _k459 - 0.0875 * _k614 + _k350 - _k238 * _k722 + _k586 + 0.0875 * _k618
-        + _k593) + (-(_k723 * _k3) - 0.0875 * _k608 + _k355 - _k724 * _k358);
-    let _k732 = -(_k693 * _k392) - _k729 * _k334
-        + (-(_k709 * _k463) + _k731 - _k708 * _k202 - _k594 * _k687 - _k236 * _k689
-            - _k698 * _k356 - _k701 * _k419 - _k700 * _k604 - _k407 * _k710
-            - _k433 * _k688) - _k181 * _k712 - _k714 * _k223 - _k207 * _k718
-        - _k400 * _k694 - _k338 * _k716 - _k690 * _k232 - _k623 * _k730 - _k587 * _k704
-        - _k231 * _k727 - _k299 * _k702 - _k720 * _k211;
-    let _k733 = -(_k654 * _k730) - _k650 * _k700 - _k645 * _k701 - _k709 * _k642
-        - _k646 * _k687 - _k652 * _k694
-        + (-(_k638 * _k711) - _k83 * _k713 - _k683 * _k79 - _k634 * _k699 - _k632 * _k715
-            - _k726 * _k89 - _k633 * _k728 - _k717 * _k639 - _k637 * _k719)
-        - _k640 * _k708 - _k388 * _k693 - _k656 * _k732 - _k641 * _k710 - _k704 * _k648
-        - _k644 * _k689 - _k635 * _k698 - _k688 * _k110;
-    let _k734 = -(0.1946 * _k611);
-    let _k735 = -(0.1946 * _k614);
-    let _k736 = 0.1946 * _k618;
-    let _k737 = 0.1946 * _k608;
-    let _k738 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+    let _k685 = 2.0 * _k16 * _k294 + 2.0 * _k2 * _k298 - _k44 * _k293;
+    let _k686 = 2.0 * _k337 * _k2 + 2.0 * _k16 * _k336 - _k335 * _k44;
+    let _k687 = -(_k683 * _k531) - _k680 * _k471 + _k684 - _k536 * _k679 - _k477 * _k685
+        - _k686 * _k545 - _k533 * _k671 - _k673 * _k468 - _k541 * _k672 - _k473 * _k681;
+    let _k688 = -(_k686 * _k345) + _k475 - _k683 * _k330 - _k685 * _k315;
+    let _k689 = -(0.0005426192213171667 * _k686) - _k683 * _k414 - _k685 * _k345 - _k543;
+    let _k690 = -(_k680 * _k215) + _k534 - _k681 * _k411 - _k453 * _k679;
+    let _k691 = -_k470 - _k680 * _k184 - _k681 * _k203 - _k215 * _k679;
+    let _k692 = -(_k685 * _k330) - _k686 * _k414 - _k530 - _k683 * _k413;
+    let _k693 = _k553 * _k676 + _k572 + _k573 - _k558 * _k677;
+    let _k694 = _k563 * _k693;
+    let _k695 = -(_k673 * _k109) - _k105 * _k672 - _k671 * _k85 - _k467;
+    let _k696 = -(_k230 * _k672) - 0.0005426192213171667 * _k671 - _k673 * _k85 - _k532;
+    let _k697 = -(_k589 * _k674) - _k571 * _k678 - _k682 * _k428 + _k687 - _k688 * _k548
+        + _k568 * _k676 - _k689 * _k603 - _k690 * _k465 - _k691 * _k602 - _k424 * _k692
+        - _k580 * _k694 - _k695 * _k438 - _k696 * _k547;
+    let _k698 = _k94 + 0.0875 * _k429 + _k100 + _k104;
+    let _k699 = 2.0 * _k217 * _k13 - _k32 * _k218;
+    let _k700 = -(2.0 * _k217 * _k48) + _k220 * _k32;
+    let _k701 = 2.0 * _k48 * _k218 - 2.0 * _k220 * _k13;
+    let _k702 = -(_k87 * _k699) + _k700 * _k86 + _k701 * _k88;
+    let _k703 = _k699 * _k78 - _k700 * _k76 - _k701 * _k77;
+    let _k704 = -(_k699 * _k82) + _k81 * _k701 + _k80 * _k700;
+    let _k705 = _k698 - _k702 * _k105 - _k703 * _k109 - _k85 * _k704;
+    let _k706 = -(0.0875 * _k369);
+    let _k707 = _k550 - 0.0875 * _k387 + _k551 + _k552;
+    let _k708 = _k383 * _k707;
+    let _k709 = _k706 + _k549 - _k708 * _k385 + _k555 + _k556;
+    let _k710 = -(2.0 * _k295 * _k13) + 2.0 * _k252 * _k48;
+    let _k711 = -(_k252 * _k32) + 2.0 * _k13 * _k261;
+    let _k712 = _k295 * _k32 - 2.0 * _k48 * _k261;
+    let _k713 = _k710 * _k298 - _k711 * _k293 + _k294 * _k712;
+    let _k714 = 0.0001647932655248012 + 4.5093845e-5 + _k310 + _k314 + _k619;
+    let _k715 = -(_k335 * _k711) + _k710 * _k337 + _k712 * _k336;
+    let _k716 = _k711 * _k331 - _k333 * _k712 - _k710 * _k332;
+    let _k717 = -(_k713 * _k315) + _k714 - _k345 * _k715 - _k716 * _k330;
+    let _k718 = 0.0001647932655248012 + 4.5093845e-5 + _k560 + _k562 - _k708 * _k553
+        - _k558 * _k709 + _k622;
+    let _k719 = _k563 * _k718;
+    let _k720 = -(_k32 * _k173) + 2.0 * _k177 * _k13;
+    let _k721 = -(2.0 * _k171 * _k13) + 2.0 * _k48 * _k173;
+    let _k722 = -(2.0 * _k177 * _k48) + _k171 * _k32;
+    let _k723 = _k179 * _k720 - _k721 * _k169 - _k175 * _k722;
+    let _k724 = _k721 * _k209 - _k720 * _k210 + _k208 * _k722;
+    let _k725 = -(_k205 * _k720) + _k204 * _k722 + _k206 * _k721;
+    let _k726 = -(0.0875 * _k201) + _k212 + _k213 + _k214;
+    let _k727 = -(_k184 * _k723) - _k724 * _k215 - _k725 * _k203 + _k726;
+    let _k728 = _k225 + _k227 + 0.0875 * _k235 + _k229;
+    let _k729 = -(_k230 * _k702) + _k728 - _k703 * _k85 - 0.0005426192213171667 * _k704;
+    let _k730 = 0.0875 * _k604 + _k340 + _k342 + _k344;
+    let _k731 = -(_k716 * _k414) - 0.0005426192213171667 * _k715 - _k713 * _k345 + _k730;
+    let _k732 = _k408 - 0.0875 * _k402 + _k409 + _k410;
+    let _k733 = -(0.0005426192213171667 * _k725) - _k724 * _k411 + _k732 - _k723 * _k203;
+    let _k734 = 0.0001647932655248012 + 4.5093845e-5 + _k627 + _k448 + _k452;
+    let _k735 = -(_k724 * _k453) - _k723 * _k215 - _k411 * _k725 + _k734;
+    let _k736 = _k447 * _k119 - _k451 * _k118;
+    let _k737 = _k244 * _k309 - _k313 * _k243;
+    let _k738 = _k596 * _k12 - _k11 * _k598;
+    let _k739 = _k361 * _k561 - _k360 * _k559;
+    let _k740 = _k736 * _k112 + _k239 * _k737 - 0.1946 * _k484 + _k540 + _k738 * _k4
+        + 0.1946 * _k481 + 0.1946 * _k504 + _k579 + _k535 - 0.1946 * _k512
+        + _k739 * _k359 + _k476;
+    let _k741 = -(_k724 * _k536) - _k533 * _k704 - _k541 * _k702 - _k703 * _k468
+        - _k716 * _k531 - _k477 * _k713 + _k740 - _k473 * _k725 - _k723 * _k471
+        - _k545 * _k715;
+    let _k742 = 0.0001647932655248012 + 4.5093845e-5 + _k597 + _k599 + _k625;
+    let _k743 = _k742 - _k600 * _k702 - _k703 * _k105 - _k230 * _k704;
+    let _k744 = 0.0875 * _k418 + _k321 + _k325 + _k329;
+    let _k745 = -(_k713 * _k330) - _k715 * _k414 - _k716 * _k413 + _k744;
+    let _k746 = -(_k705 * _k438) - _k612 * _k709 - _k548 * _k717 - _k719 * _k580
+        - _k602 * _k727 - _k547 * _k729 - _k603 * _k731 - _k733 * _k428 - _k569 * _k707
+        - _k465 * _k735 + _k741 - _k589 * _k743 - _k745 * _k424;
+    let _k747 = -(_k648 * _k726) - _k83 * _k728 - _k698 * _k79 - _k644 * _k714
+        - _k642 * _k730 - _k742 * _k89 - _k643 * _k744 - _k732 * _k649 - _k647 * _k734;
+    let _k748 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k621 + _k582 + _k593 + _k457 - _k736 * _k111
+        + _k459 - 0.0875 * _k624 + _k350 - _k238 * _k737 + _k587 + 0.0875 * _k628
+        + _k594) + (-(_k738 * _k3) - 0.0875 * _k618 + _k355 - _k739 * _k358);
+    let _k749 = -(_k724 * _k463) + _k748 - _k723 * _k202 - _k595 * _k702 - _k236 * _k704
+        - _k713 * _k356 - _k716 * _k419 - _k715 * _k605 - _k407 * _k725 - _k433 * _k703;
+    let _k750 = -(_k708 * _k392) - _k745 * _k334 + _k749 - _k181 * _k727 - _k729 * _k223
+        - _k207 * _k733 - _k400 * _k709 - _k338 * _k731 - _k705 * _k232 - _k633 * _k746
+        - _k588 * _k719 - _k231 * _k743 - _k299 * _k717 - _k735 * _k211;
+    let _k751 = -(_k667 * _k746) - _k661 * _k715 - _k656 * _k716 - _k724 * _k653
+        - _k657 * _k702 - _k665 * _k709 + _k747 - _k651 * _k723 - _k388 * _k708
+        - _k669 * _k750 - _k652 * _k725 - _k719 * _k659 - _k655 * _k704 - _k645 * _k713
+        - _k703 * _k110;
+    let _k752 = -(0.1946 * _k621);
+    let _k753 = -(0.1946 * _k624);
+    let _k754 = 0.1946 * _k628;
+    let _k755 = 0.1946 * _k618;
+    let _k756 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
         + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
         + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k610 + _k734
-        + _k734)
-        + (_k559 + _k596 + _k613 + _k310 + _k561 + _k448 + _k735 + _k735 + _k736 + _k736
-            + _k598 + _k616 + _k737 + _k737 + _k452 + _k619) + (_k314);
-    let _k739 = _k399 * _k694;
-    let _k740 = _k730 * _k622;
-    let _k741 = _k631 * _k732;
-    let _k742 = -(_k710 * _k718) - _k693 * _k692
-        + (-(_k713 * _k689) - _k701 * _k728 - _k711 * _k708 + _k738 - _k683 * _k688
-            - _k710 * _k717 - _k700 * _k715 - _k726 * _k687 - _k699 * _k698
-            - _k709 * _k719) - _k739 * _k694 - _k740 * _k730 - _k709 * _k720
-        - _k732 * _k741 - _k714 * _k689 - _k700 * _k716 - _k703 * _k704 - _k729 * _k701
-        - _k698 * _k702 - _k708 * _k712 - _k690 * _k688 - _k687 * _k727;
-    let _k743 = 1.0 / _k742;
-    let _k744 = _k733 * _k743;
-    let _k745 = -(_k587 * _k679)
-        + (-(_k659 * _k433) - _k407 * _k667 - _k669 * _k419 - _k594 * _k658
-            - _k672 * _k604 - _k666 * _k202 - _k463 * _k665 - _k236 * _k657
-            - _k671 * _k356) - _k677 * _k334 - _k674 * _k338 - _k675 * _k211
-        - _k676 * _k181 - _k681 * _k223 - _k663 * _k400 - _k623 * _k682 - _k673 * _k299
-        - _k680 * _k232 + _k392 * _k662 - _k207 * _k668 - _k660 * _k231;
-    let _k746 = _k745 * _k631;
-    let _k747 = -(_k669 * _k728) - _k672 * _k715 - _k713 * _k657 - _k726 * _k658
-        - _k699 * _k671 - _k667 * _k717 - _k719 * _k665 - _k666 * _k711 - _k659 * _k683
-        - _k636 - _k701 * _k677 - _k740 * _k682 - _k681 * _k689 - _k678 * _k704
-        - _k710 * _k668 + _k662 * _k692 - _k680 * _k688 - _k660 * _k687 - _k676 * _k708
-        - _k698 * _k673 - _k664 * _k694 - _k674 * _k700 - _k709 * _k675 - _k746 * _k732;
-    let _k748 = -(2.0 * _k169 * _k7) - _k175 * _k19 + 2.0 * _k179 * _k45;
-    let _k749 = 2.0 * _k206 * _k7 - 2.0 * _k45 * _k205 + _k204 * _k19;
-    let _k750 = _k747 * _k743;
-    let _k751 = 2.0 * _k337 * _k7 + _k336 * _k19 - 2.0 * _k335 * _k45;
-    let _k752 = 2.0 * _k7 * _k298 + _k294 * _k19 - 2.0 * _k45 * _k293;
-    let _k753 = -(2.0 * _k332 * _k7) + 2.0 * _k45 * _k331 - _k333 * _k19;
-    let _k754 = -(_k345 * _k751) - _k752 * _k315 - _k753 * _k330 + _k349;
-    let _k755 = -(_k753 * _k413) - _k752 * _k330 - _k751 * _k414 + _k418;
-    let _k756 = 2.0 * _k45 * _k78 - 2.0 * _k7 * _k77 - _k76 * _k19;
-    let _k757 = _k86 * _k19 - 2.0 * _k87 * _k45 + 2.0 * _k7 * _k88;
-    let _k758 = _k80 * _k19 - 2.0 * _k45 * _k82 + 2.0 * _k81 * _k7;
-    let _k759 = _k235 - _k756 * _k85 - _k230 * _k757 - 0.0005426192213171667 * _k758;
-    let _k760 = -(_k230 * _k758) + _k591 - _k756 * _k105 - _k757 * _k599;
-    let _k761 = _k661 * _k359;
-    let _k762 = -(_k761 * _k385) + _k369;
-    let _k763 = _k762 * _k399;
-    let _k764 = -(2.0 * _k45 * _k210) + 2.0 * _k7 * _k209 + _k208 * _k19;
-    let _k765 = -(_k411 * _k764) - 0.0005426192213171667 * _k749 - _k748 * _k203 + _k402;
-    let _k766 = -(_k761 * _k552) - _k762 * _k557 + _k583 + _k584;
-    let _k767 = _k603 - _k753 * _k414 - _k345 * _k752 - 0.0005426192213171667 * _k751;
-    let _k768 = _k429 - _k758 * _k85 - _k756 * _k109 - _k757 * _k105;
-    let _k769 = _k456 - _k748 * _k215 - _k411 * _k749 - _k453 * _k764;
-    let _k770 = -(_k764 * _k215) - _k184 * _k748 - _k749 * _k203 + _k201;
-    let _k771 = -(_k755 * _k424) - _k546 * _k759 - _k588 * _k760 - _k570 * _k763
-        + (-(_k473 * _k749) - _k533 * _k758 - _k764 * _k536 - _k753 * _k531
-            - _k748 * _k471 - _k541 * _k757 - _k477 * _k752 - _k756 * _k468
-            - _k545 * _k751) - _k765 * _k428 - _k754 * _k547 - _k580 * _k766
-        - _k567 * _k761 - _k767 * _k602 - _k768 * _k438 - _k465 * _k769 - _k770 * _k601;
-    let _k772 = _k562 * _k766;
-    let _k773 = -(_k762 * _k400) - _k211 * _k769 - _k754 * _k299 - _k761 * _k392
-        - _k768 * _k232 - _k772 * _k587 - _k771 * _k623
-        + (-(_k407 * _k749) - _k670 - _k757 * _k594 - _k433 * _k756 - _k753 * _k419
-            - _k202 * _k748 - _k758 * _k236 - _k752 * _k356 - _k751 * _k604
-            - _k764 * _k463) - _k759 * _k223 - _k181 * _k770 - _k765 * _k207
-        - _k760 * _k231 - _k338 * _k767 - _k755 * _k334;
-    let _k774 = _k773 * _k631;
-    let _k775 = -(_k754 * _k698) - _k771 * _k740 - _k761 * _k692 - _k708 * _k770
-        - _k710 * _k765 - _k766 * _k704
-        + (-(_k683 * _k756) - _k758 * _k713 - _k749 * _k717 - _k699 * _k752
-            - _k711 * _k748 - _k757 * _k726 - _k764 * _k719 - _k753 * _k728 + _k651
-            - _k751 * _k715) - _k688 * _k768 - _k759 * _k689 - _k709 * _k769
-        - _k763 * _k694 - _k755 * _k701 - _k774 * _k732 - _k767 * _k700 - _k760 * _k687;
-    let _k776 = _k771 * _k622;
-    let _k777 = -(_k676 * _k748)
-        + (-(_k671 * _k349) - _k456 * _k665 - _k666 * _k201 - _k672 * _k603
-            - _k235 * _k657 - _k659 * _k429 - _k591 * _k658 - _k669 * _k418
-            - _k667 * _k402) - _k749 * _k668 - _k750 * _k775 - _k674 * _k751
-        - _k757 * _k660 - _k766 * _k679 - _k675 * _k764 - _k762 * _k664 - _k745 * _k774
-        + _k387 * _k662 - _k673 * _k752 - _k753 * _k677 - _k681 * _k758 - _k776 * _k682
-        - _k680 * _k756;
-    let _k778 = _k775 * _k743;
-    let _k779 = -(_k772 * _k766) - _k749 * _k765 - _k775 * _k778
-        + (2.50000279 - _k758 * _k235 - _k752 * _k349 - _k456 * _k764 - _k418 * _k753
-            - _k429 * _k756 - _k757 * _k591 - _k748 * _k201 - _k603 * _k751
-            - _k749 * _k402) - _k748 * _k770 - _k387 * _k761 - _k773 * _k774
-        - _k758 * _k759 - _k755 * _k753 - _k764 * _k769 - _k754 * _k752 - _k760 * _k757
-        - _k762 * _k763 - _k767 * _k751 - _k756 * _k768 - _k771 * _k776;
-    let _k780 = 1.0 / _k779;
-    let _k781 = -(_k652 * _k762) - _k757 * _k646 - _k640 * _k748 - _k654 * _k771
-        - _k635 * _k752 - _k758 * _k644 - _k756 * _k110 - _k766 * _k649 - _k751 * _k650
-        - _k645 * _k753 - _k774 * _k655 - _k641 * _k749 - _k744 * _k775 - _k764 * _k642
-        + (-(_k83 * _k235) - _k639 * _k402 - _k633 * _k418 - _k429 * _k79 - _k634 * _k349
-            - _k638 * _k201 - _k591 * _k89 - _k456 * _k637 - _k603 * _k632)
-        - _k388 * _k761;
-    let _k782 = _k780 * _k781;
-    let _k783 = (-(_k654 * _k682) - _k657 * _k644 - _k645 * _k669 - _k640 * _k666
-        - _k744 * _k747 - _k642 * _k665 - _k745 * _k656 - _k672 * _k650 - _k652 * _k663
-        - _k678 * _k649 - _k659 * _k110 - _k641 * _k667 - _k777 * _k782 + _k388 * _k662
-        - _k635 * _k671
-        + (_k638 * _k470 - _k534 * _k637 - _k537 * _k89 + _k633 * _k530 + _k472 * _k639
-            + _k632 * _k543 - _k475 * _k634 + _k83 * _k532 + _k467 * _k79))
-        + (-(_k646 * _k658));
-    let _k784 = _k780 * _k777;
-    let _k785 = _k682 * _k622;
-    let _k786 = (-(_k660 * _k658) - _k566 * _k662 - _k750 * _k747 - _k777 * _k784
-        - _k682 * _k785 - _k667 * _k668 - _k673 * _k671 - _k681 * _k657 - _k659 * _k680
-        - _k746 * _k745 - _k669 * _k677 - _k676 * _k666 - _k663 * _k664
-        + (2.50000279 + _k666 * _k470 - _k534 * _k665 + _k669 * _k530 - _k537 * _k658
-            + _k532 * _k657 + _k672 * _k543 + _k472 * _k667 - _k475 * _k671
-            + _k659 * _k467) - _k675 * _k665 - _k672 * _k674) + (-(_k678 * _k679));
-    let _k787 = 1.0 / _k786;
-    let _k788 = _k787 * _k783;
-    let _k789 = (-(_k79 * _k110) - _k656 * _k655
-        + (2.50000279 - _k83 * _k233 - _k638 * _k191 - _k106 * _k79 - _k542 * _k632
-            - _k347 * _k633 - _k403 * _k639) - _k783 * _k788 - _k635 * _k634
-        - _k638 * _k640 - _k744 * _k733 - _k89 * _k646 - _k645 * _k633 - _k652 * _k647
-        - _k641 * _k639 - _k637 * _k642 - _k388 * _k643 - _k654 * _k653 - _k782 * _k781
-        - _k649 * _k648) + (-(_k632 * _k650) - _k83 * _k644);
-    let _k790 = 1.0 / _k789;
-    let _k791 = base_vz * _k418 + u_HL_KFE * _k414 + base_wx * _k728 + base_vx * _k347
-        + base_wz * _k531 - base_vy * _k530 + base_wy * _k419 + u_HL_HFE * _k413
-        + u_HL_HAA * _k330;
-    let _k792 = u_HR_HFE * _k203 + base_vz * _k402 + u_HR_HAA * _k411
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k620 + _k752
+        + _k752)
+        + (_k560 + _k597 + _k623 + _k310 + _k562 + _k448 + _k753 + _k753 + _k754 + _k754
+            + _k599 + _k626 + _k755 + _k755 + _k452 + _k629) + (_k314);
+    let _k757 = -(_k728 * _k704) - _k716 * _k744 - _k726 * _k723 + _k756 - _k698 * _k703
+        - _k725 * _k732 - _k715 * _k730 - _k742 * _k702 - _k714 * _k713 - _k724 * _k734;
+    let _k758 = _k399 * _k709;
+    let _k759 = _k746 * _k632;
+    let _k760 = _k641 * _k750;
+    let _k761 = 1.0
+        / (-(_k725 * _k733) - _k708 * _k707 + _k757 - _k758 * _k709 - _k759 * _k746
+            - _k724 * _k735 - _k750 * _k760 - _k729 * _k704 - _k715 * _k731
+            - _k718 * _k719 - _k745 * _k716 - _k713 * _k717 - _k723 * _k727
+            - _k705 * _k703 - _k702 * _k743);
+    let _k762 = _k751 * _k761;
+    let _k763 = -_k646;
+    let _k764 = -(_k683 * _k744) - _k686 * _k730 - _k728 * _k671 - _k742 * _k672
+        - _k714 * _k685 - _k681 * _k732 - _k734 * _k679 - _k680 * _k726 - _k673 * _k698
+        + _k763;
+    let _k765 = -(_k673 * _k433) - _k407 * _k681 - _k683 * _k419 - _k595 * _k672
+        - _k686 * _k605 - _k680 * _k202 - _k463 * _k679 - _k236 * _k671 - _k685 * _k356;
+    let _k766 = -(_k588 * _k694) + _k765 - _k692 * _k334 - _k689 * _k338 - _k690 * _k211
+        - _k691 * _k181 - _k696 * _k223 - _k677 * _k400 - _k633 * _k697 - _k688 * _k299
+        - _k695 * _k232 + _k392 * _k676 - _k207 * _k682 - _k674 * _k231;
+    let _k767 = _k766 * _k641;
+    let _k768 = _k764 - _k716 * _k692 - _k759 * _k697 - _k696 * _k704 - _k693 * _k719
+        - _k725 * _k682 + _k676 * _k707 - _k695 * _k703 - _k674 * _k702 - _k691 * _k723
+        - _k713 * _k688 - _k678 * _k709 - _k689 * _k715 - _k724 * _k690 - _k767 * _k750;
+    let _k769 = -(2.0 * _k169 * _k7) - _k175 * _k19 + 2.0 * _k179 * _k45;
+    let _k770 = -(_k685 * _k349) - _k456 * _k679 - _k680 * _k201 - _k686 * _k604
+        - _k235 * _k671 - _k673 * _k429 - _k592 * _k672 - _k683 * _k418 - _k681 * _k402;
+    let _k771 = 2.0 * _k206 * _k7 - 2.0 * _k45 * _k205 + _k204 * _k19;
+    let _k772 = _k768 * _k761;
+    let _k773 = 2.0 * _k337 * _k7 + _k336 * _k19 - 2.0 * _k335 * _k45;
+    let _k774 = 2.0 * _k7 * _k298 + _k294 * _k19 - 2.0 * _k45 * _k293;
+    let _k775 = -(2.0 * _k332 * _k7) + 2.0 * _k45 * _k331 - _k333 * _k19;
+    let _k776 = -(_k345 * _k773) - _k774 * _k315 - _k775 * _k330 + _k349;
+    let _k777 = -(_k775 * _k413) - _k774 * _k330 - _k773 * _k414 + _k418;
+    let _k778 = 2.0 * _k45 * _k78 - 2.0 * _k7 * _k77 - _k76 * _k19;
+    let _k779 = _k86 * _k19 - 2.0 * _k87 * _k45 + 2.0 * _k7 * _k88;
+    let _k780 = _k80 * _k19 - 2.0 * _k45 * _k82 + 2.0 * _k81 * _k7;
+    let _k781 = _k235 - _k778 * _k85 - _k230 * _k779 - 0.0005426192213171667 * _k780;
+    let _k782 = -(_k230 * _k780) + _k592 - _k778 * _k105 - _k779 * _k600;
+    let _k783 = _k675 * _k359;
+    let _k784 = -(_k783 * _k385) + _k369;
+    let _k785 = _k784 * _k399;
+    let _k786 = -(2.0 * _k45 * _k210) + 2.0 * _k7 * _k209 + _k208 * _k19;
+    let _k787 = -(_k473 * _k771) - _k533 * _k780 - _k786 * _k536 - _k775 * _k531
+        - _k769 * _k471 - _k541 * _k779 - _k477 * _k774 - _k778 * _k468 - _k545 * _k773;
+    let _k788 = -(_k411 * _k786) - 0.0005426192213171667 * _k771 - _k769 * _k203 + _k402;
+    let _k789 = -(_k783 * _k553) - _k784 * _k558 + _k584 + _k585;
+    let _k790 = _k604 - _k775 * _k414 - _k345 * _k774 - 0.0005426192213171667 * _k773;
+    let _k791 = _k429 - _k780 * _k85 - _k778 * _k109 - _k779 * _k105;
+    let _k792 = _k456 - _k769 * _k215 - _k411 * _k771 - _k453 * _k786;
+    let _k793 = -(_k786 * _k215) - _k184 * _k769 - _k771 * _k203 + _k201;
+    let _k794 = -(_k777 * _k424) - _k547 * _k781 - _k589 * _k782 - _k571 * _k785 + _k787
+        - _k788 * _k428 - _k776 * _k548 - _k581 * _k789 - _k568 * _k783 - _k790 * _k603
+        - _k791 * _k438 - _k465 * _k792 - _k793 * _k602;
+    let _k795 = -(_k698 * _k778) - _k780 * _k728 - _k771 * _k732 - _k714 * _k774
+        - _k726 * _k769 - _k779 * _k742 - _k786 * _k734 - _k775 * _k744 + _k662
+        - _k773 * _k730;
+    let _k796 = _k563 * _k789;
+    let _k797 = -_k684;
+    let _k798 = -(_k407 * _k771) + _k797 - _k779 * _k595 - _k433 * _k778 - _k775 * _k419
+        - _k202 * _k769 - _k780 * _k236 - _k774 * _k356 - _k773 * _k605 - _k786 * _k463;
+    let _k799 = -(_k784 * _k400) - _k211 * _k792 - _k776 * _k299 - _k783 * _k392
+        - _k791 * _k232 - _k796 * _k588 - _k794 * _k633 + _k798 - _k781 * _k223
+        - _k181 * _k793 - _k788 * _k207 - _k782 * _k231 - _k338 * _k790 - _k777 * _k334;
+    let _k800 = _k799 * _k641;
+    let _k801 = -(_k776 * _k713) - _k794 * _k759 - _k783 * _k707 - _k723 * _k793
+        - _k725 * _k788 - _k789 * _k719 + _k795 - _k703 * _k791 - _k781 * _k704
+        - _k724 * _k792 - _k785 * _k709 - _k777 * _k716 - _k800 * _k750 - _k790 * _k715
+        - _k782 * _k702;
+    let _k802 = _k794 * _k632;
+    let _k803 = -(_k691 * _k769) + _k770 - _k771 * _k682 - _k772 * _k801 - _k689 * _k773
+        - _k779 * _k674 - _k789 * _k694 - _k690 * _k786 - _k784 * _k678 - _k766 * _k800
+        + _k387 * _k676 - _k688 * _k774 - _k775 * _k692 - _k696 * _k780 - _k802 * _k697
+        - _k695 * _k778;
+    let _k804 = _k801 * _k761;
+    let _k805 = 2.50000279 - _k780 * _k235 - _k774 * _k349 - _k456 * _k786
+        - _k418 * _k775 - _k429 * _k778 - _k779 * _k592 - _k769 * _k201 - _k604 * _k773
+        - _k771 * _k402;
+    let _k806 = 1.0
+        / (-(_k796 * _k789) - _k771 * _k788 - _k801 * _k804 + _k805 - _k769 * _k793
+            - _k387 * _k783 - _k799 * _k800 - _k780 * _k781 - _k777 * _k775
+            - _k786 * _k792 - _k776 * _k774 - _k782 * _k779 - _k784 * _k785
+            - _k790 * _k773 - _k778 * _k791 - _k794 * _k802);
+    let _k807 = -(_k83 * _k235) - _k649 * _k402 - _k643 * _k418 - _k429 * _k79
+        - _k644 * _k349 - _k648 * _k201 - _k592 * _k89 - _k456 * _k647 - _k604 * _k642;
+    let _k808 = -(_k665 * _k784) - _k779 * _k657 - _k651 * _k769 - _k667 * _k794
+        - _k645 * _k774 - _k780 * _k655 - _k778 * _k110 - _k789 * _k660 - _k773 * _k661
+        - _k656 * _k775 - _k800 * _k668 - _k652 * _k771 - _k762 * _k801 - _k786 * _k653
+        + _k807 - _k388 * _k783;
+    let _k809 = _k806 * _k808;
+    let _k810 = _k648 * _k470 - _k534 * _k647 - _k537 * _k89 + _k643 * _k530
+        + _k472 * _k649 + _k642 * _k543 - _k475 * _k644 + _k83 * _k532 + _k467 * _k79;
+    let _k811 = (-(_k667 * _k697) - _k671 * _k655 - _k656 * _k683 - _k651 * _k680
+        - _k762 * _k768 - _k653 * _k679 - _k766 * _k669 - _k686 * _k661 - _k665 * _k677
+        - _k693 * _k660 - _k673 * _k110 - _k652 * _k681 - _k803 * _k809 + _k388 * _k676
+        - _k645 * _k685 + _k810) + (-(_k657 * _k672));
+    let _k812 = _k806 * _k803;
+    let _k813 = _k697 * _k632;
+    let _k814 = 2.50000279 + _k680 * _k470 - _k534 * _k679 + _k683 * _k530
+        - _k537 * _k672 + _k532 * _k671 + _k686 * _k543 + _k472 * _k681 - _k475 * _k685
+        + _k673 * _k467;
+    let _k815 = 1.0
+        / ((-(_k674 * _k672) - _k567 * _k676 - _k772 * _k768 - _k803 * _k812
+            - _k697 * _k813 - _k681 * _k682 - _k688 * _k685 - _k696 * _k671
+            - _k673 * _k695 - _k767 * _k766 - _k683 * _k692 - _k691 * _k680
+            - _k677 * _k678 + _k814 - _k690 * _k679 - _k686 * _k689)
+            + (-(_k693 * _k694)));
+    let _k816 = _k815 * _k811;
+    let _k817 = 1.0
+        / ((-(_k79 * _k110) - _k669 * _k668 + _k670 - _k811 * _k816 - _k645 * _k644
+            - _k648 * _k651 - _k762 * _k751 - _k89 * _k657 - _k656 * _k643
+            - _k665 * _k658 - _k652 * _k649 - _k647 * _k653 - _k388 * _k654
+            - _k667 * _k666 - _k809 * _k808 - _k660 * _k659)
+            + (-(_k642 * _k661) - _k83 * _k655));
+    let _k818 = u_HR_HFE * _k203 + base_vz * _k402 + u_HR_HAA * _k411
         + 0.0005426192213171667 * u_HR_KFE - base_vy * _k472 + base_wy * _k407
-        + base_wx * _k717 + base_vx * _k403 + base_wz * _k473;
-    let _k793 = base_vx * _k106 + base_wz * _k468 + base_wy * _k433 - base_vy * _k467
-        + base_vz * _k429 + u_FL_HFE * _k109 + base_wx * _k683 + u_FL_HAA * _k105
+        + base_wx * _k732 + base_vx * _k403 + base_wz * _k473;
+    let _k819 = base_vx * _k106 + base_wz * _k468 + base_wy * _k433 - base_vy * _k467
+        + base_vz * _k429 + u_FL_HFE * _k109 + base_wx * _k698 + u_FL_HAA * _k105
         + u_FL_KFE * _k85;
-    let _k794 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k392 + u_FR_HAA * _k552
-        - base_vy * _k566 + base_wx * _k692 + base_vz * _k387 + base_vx * _k388
-        + base_wz * _k567 + u_FR_HFE * _k385;
-    let _k795 = _k370 + _k382 + _k396;
-    let _k796 = base_wy * _k795;
-    let _k797 = base_vz * _k369;
-    let _k798 = -(base_vy * _k564);
-    let _k799 = base_vx * _k376;
-    let _k800 = u_FR_HFE * _k395;
-    let _k801 = _k691 + _k548 + _k554 + _k555;
-    let _k802 = base_wx * _k801;
-    let _k803 = u_FR_KFE * _k385;
-    let _k804 = _k548 + _k554 + _k555;
-    let _k805 = u_FR_HAA * _k804;
-    let _k806 = _k563 + _k565 + _k525 + _k569;
-    let _k807 = base_wz * _k806;
-    let _k808 = _k796 + _k797 + _k798 + _k799 + _k800 + _k802 - _k398 * _k794 + _k803
-        + _k805 + _k807;
-    let _k809 = 0.0001647932655248012 + 4.5093845e-5 + _k559 + _k561 + _k612;
-    let _k810 = base_wx * _k809;
-    let _k811 = base_vz * _k585;
-    let _k812 = base_vy * _k573;
-    let _k813 = _k581 + _k582 + _k586;
-    let _k814 = base_wy * _k813;
-    let _k815 = u_FR_KFE * _k552;
-    let _k816 = _k574 + _k576 + _k578;
-    let _k817 = base_wz * _k816;
-    let _k818 = 0.0001647932655248012 + 4.5093845e-5 + _k559 + _k561;
-    let _k819 = u_FR_HAA * _k818;
-    let _k820 = u_FR_HFE * _k804;
-    let _k821 = -(_k553 * _k794) - _k557 * _k808 + _k810 + _k811 + _k812 + _k814 + _k815
-        + _k817 + _k819 + _k820;
-    let _k822 = u_HL_HFE * _k330 + base_wy * _k356 + u_HL_KFE * _k345 + base_wx * _k699
+    let _k820 = u_HL_HFE * _k330 + base_wy * _k356 + u_HL_KFE * _k345 + base_wx * _k714
         + base_vy * _k475 + base_wz * _k477 + u_HL_HAA * _k315 + base_vz * _k349;
-    let _k823 = (u_FR_KFE * _k567 + u_HR_KFE * _k473 + u_FR_HFE * _k806
-        + u_FL_HFE * _k468 + u_HL_HFE * _k531 + base_wx * _k725 + u_FL_KFE * _k533
-        + base_wz * _k620 + u_HR_HAA * _k536 + u_HR_HFE * _k471 - base_vx * _k651
-        + base_vy * _k670 + u_FL_HAA * _k541 + u_HL_HAA * _k477 + base_wy * _k529
-        + u_HL_KFE * _k545) + (u_FR_HAA * _k816);
-    let _k824 = u_FL_HFE * _k105 + base_wx * _k726 + base_wz * _k541 + u_FL_KFE * _k230
-        + base_wy * _k594 + base_vz * _k591 + u_FL_HAA * _k599 + base_vy * _k537;
-    let _k825 = base_wy * _k463 + u_HR_KFE * _k411 + base_wx * _k719 + u_HR_HFE * _k215
-        + base_vy * _k534 + base_wz * _k536 + u_HR_HAA * _k453 + base_vz * _k456;
-    let _k826 = base_wx * _k713 + u_FL_HFE * _k85 + base_wz * _k533 + u_FL_HAA * _k230
-        + base_wy * _k236 + base_vx * _k233 + 0.0005426192213171667 * u_FL_KFE
-        + base_vz * _k235 - base_vy * _k532;
-    let _k827 = -(base_vy * _k470) + base_wx * _k711 + base_wz * _k471 + u_HR_HAA * _k215
+    let _k821 = _k370 + _k382 + _k396;
+    let _k822 = base_wy * _k821;
+    let _k823 = base_vz * _k369;
+    let _k824 = -(base_vy * _k565);
+    let _k825 = base_vx * _k376;
+    let _k826 = u_FR_HFE * _k395;
+    let _k827 = _k706 + _k549 + _k555 + _k556;
+    let _k828 = base_wx * _k827;
+    let _k829 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k392 + u_FR_HAA * _k553
+        - base_vy * _k567 + base_wx * _k707 + base_vz * _k387 + base_vx * _k388
+        + base_wz * _k568 + u_FR_HFE * _k385;
+    let _k830 = u_FR_KFE * _k385;
+    let _k831 = _k549 + _k555 + _k556;
+    let _k832 = u_FR_HAA * _k831;
+    let _k833 = _k564 + _k566 + _k525 + _k570;
+    let _k834 = base_wz * _k833;
+    let _k835 = _k822 + _k823 + _k824 + _k825 + _k826 + _k828 - _k398 * _k829 + _k830
+        + _k832 + _k834;
+    let _k836 = -(base_vy * _k470) + base_wx * _k726 + base_wz * _k471 + u_HR_HAA * _k215
         + u_HR_HFE * _k184 + base_vx * _k191 + u_HR_KFE * _k203 + base_vz * _k201
         + base_wy * _k202;
-    let _k828 = base_vx * _k542 + base_wy * _k604 + base_vz * _k603 + u_HL_HAA * _k345
+    let _k837 = u_FL_HFE * _k105 + base_wx * _k742 + base_wz * _k541 + u_FL_KFE * _k230
+        + base_wy * _k595 + base_vz * _k592 + u_FL_HAA * _k600 + base_vy * _k537;
+    let _k838 = base_wy * _k463 + u_HR_KFE * _k411 + base_wx * _k734 + u_HR_HFE * _k215
+        + base_vy * _k534 + base_wz * _k536 + u_HR_HAA * _k453 + base_vz * _k456;
+    let _k839 = base_wx * _k728 + u_FL_HFE * _k85 + base_wz * _k533 + u_FL_HAA * _k230
+        + base_wy * _k236 + base_vx * _k233 + 0.0005426192213171667 * u_FL_KFE
+        + base_vz * _k235 - base_vy * _k532;
+    let _k840 = 0.0001647932655248012 + 4.5093845e-5 + _k560 + _k562 + _k622;
+    let _k841 = base_wx * _k840;
+    let _k842 = base_vz * _k586;
+    let _k843 = base_vy * _k574;
+    let _k844 = _k582 + _k583 + _k587;
+    let _k845 = base_wy * _k844;
+    let _k846 = u_FR_KFE * _k553;
+    let _k847 = _k575 + _k577 + _k579;
+    let _k848 = base_wz * _k847;
+    let _k849 = 0.0001647932655248012 + 4.5093845e-5 + _k560 + _k562;
+    let _k850 = u_FR_HAA * _k849;
+    let _k851 = u_FR_HFE * _k831;
+    let _k852 = -(_k554 * _k829) - _k558 * _k835 + _k841 + _k842 + _k843 + _k845 + _k846
+        + _k848 + _k850 + _k851;
+    let _k853 = (u_FR_KFE * _k568 + u_HR_KFE * _k473 + u_FR_HFE * _k833
+        + u_FL_HFE * _k468 + u_HL_HFE * _k531 + base_wx * _k740 + u_FL_KFE * _k533
+        + base_wz * _k630 + u_HR_HAA * _k536 + u_HR_HFE * _k471 - base_vx * _k662
+        + base_vy * _k684 + u_FL_HAA * _k541 + u_HL_HAA * _k477 + base_wy * _k529
+        + u_HL_KFE * _k545) + (u_FR_HAA * _k847);
+    let _k854 = base_vz * _k418 + u_HL_KFE * _k414 + base_wx * _k744 + base_vx * _k347
+        + base_wz * _k531 - base_vy * _k530 + base_wy * _k419 + u_HL_HFE * _k413
+        + u_HL_HAA * _k330;
+    let _k855 = base_vx * _k542 + base_wy * _k605 + base_vz * _k604 + u_HL_HAA * _k345
         + 0.0005426192213171667 * u_HL_KFE + u_HL_HFE * _k414 - base_vy * _k543
-        + base_wz * _k545 + base_wx * _k715;
-    let _k829 = -(_k794 * _k568) - _k580 * _k821 - _k822 * _k547 + _k823 - _k424 * _k791
-        - _k588 * _k824 - _k465 * _k825 - _k792 * _k428 - _k546 * _k826 - _k438 * _k793
-        - _k607 * _k808 - _k827 * _k601 - _k828 * _k602;
-    let _k830 = u_FR_HAA * _k573 - u_FL_KFE * _k532 - u_HR_KFE * _k472 + base_wz * _k670
-        + u_HL_HAA * _k475 - base_wx * _k636 - u_HL_KFE * _k543 - u_FR_HFE * _k564
-        + u_FL_HAA * _k537 + u_HR_HAA * _k534 + 2.50000279 * base_vy - u_HL_HFE * _k530
-        - u_FL_HFE * _k467 - u_FR_KFE * _k566 - u_HR_HFE * _k470;
-    let _k831 = (base_wx * _k731 - base_vz * _k670 + u_FL_KFE * _k236 + u_FL_HFE * _k433
-        + u_HL_KFE * _k604 + u_FR_HFE * _k795 + u_FR_HAA * _k813 + u_HR_HFE * _k202
-        + u_FL_HAA * _k594 + base_vx * _k636 + base_wy * _k628 + u_HL_HFE * _k419
+        + base_wz * _k545 + base_wx * _k730;
+    let _k856 = -(_k829 * _k569) - _k581 * _k852 - _k820 * _k548 + _k853 - _k424 * _k854
+        - _k589 * _k837 - _k465 * _k838 - _k818 * _k428 - _k547 * _k839 - _k438 * _k819
+        - _k612 * _k835 - _k836 * _k602 - _k855 * _k603;
+    let _k857 = (base_wx * _k748 - base_vz * _k684 + u_FL_KFE * _k236 + u_FL_HFE * _k433
+        + u_HL_KFE * _k605 + u_FR_HFE * _k821 + u_FR_HAA * _k844 + u_HR_HFE * _k202
+        + u_FL_HAA * _k595 + base_vx * _k646 + base_wy * _k638 + u_HL_HFE * _k419
         + u_HL_HAA * _k356 + u_HR_KFE * _k407 + u_HR_HAA * _k463 + base_wz * _k529)
         + (u_FR_KFE * _k392);
-    let _k832 = -(_k207 * _k792) - _k232 * _k793 - _k822 * _k299 - _k808 * _k400
-        - _k181 * _k827 - _k824 * _k231 - _k393 * _k794 - _k825 * _k211 - _k826 * _k223
-        - _k829 * _k623 + _k831 - _k791 * _k334 - _k338 * _k828 - _k821 * _k629;
-    let _k833 = (u_FL_KFE * _k713 + u_FR_HAA * _k809 + u_HR_HAA * _k719
-        + u_FL_HAA * _k726 + u_FR_HFE * _k801 + base_wx * _k738 + u_HR_KFE * _k717
-        + base_wy * _k731 + base_vz * _k651 + u_FR_KFE * _k692 + u_HR_HFE * _k711
-        + u_FL_HFE * _k683 + u_HL_KFE * _k715 + base_wz * _k725 + u_HL_HAA * _k699
-        - base_vy * _k636) + (u_HL_HFE * _k728);
-    let _k834 = -(_k821 * _k704) - _k822 * _k698 - _k710 * _k792 - _k693 * _k794
-        - _k832 * _k741 - _k827 * _k708 - _k701 * _k791 - _k688 * _k793 - _k709 * _k825
-        - _k739 * _k808 - _k828 * _k700 + _k833 - _k824 * _k687 - _k826 * _k689
-        - _k829 * _k740;
-    let _k835 = -(base_wy * _k670) + base_wx * _k651 + u_FL_HFE * _k429
-        + u_FR_HFE * _k369 + u_FL_HAA * _k591 + u_HL_KFE * _k603 + u_HR_KFE * _k402
+    let _k858 = -(_k207 * _k818) - _k232 * _k819 - _k820 * _k299 - _k835 * _k400
+        - _k181 * _k836 - _k837 * _k231 - _k393 * _k829 - _k838 * _k211 - _k839 * _k223
+        - _k856 * _k633 + _k857 - _k854 * _k334 - _k338 * _k855 - _k852 * _k640;
+    let _k859 = u_FR_HAA * _k574 - u_FL_KFE * _k532 - u_HR_KFE * _k472 + base_wz * _k684
+        + u_HL_HAA * _k475 - base_wx * _k646 - u_HL_KFE * _k543 - u_FR_HFE * _k565
+        + u_FL_HAA * _k537 + u_HR_HAA * _k534 + 2.50000279 * base_vy - u_HL_HFE * _k530
+        - u_FL_HFE * _k467 - u_FR_KFE * _k567 - u_HR_HFE * _k470;
+    let _k860 = (u_FL_KFE * _k728 + u_FR_HAA * _k840 + u_HR_HAA * _k734
+        + u_FL_HAA * _k742 + u_FR_HFE * _k827 + base_wx * _k756 + u_HR_KFE * _k732
+        + base_wy * _k748 + base_vz * _k662 + u_FR_KFE * _k707 + u_HR_HFE * _k726
+        + u_FL_HFE * _k698 + u_HL_KFE * _k730 + base_wz * _k740 + u_HL_HAA * _k714
+        - base_vy * _k646) + (u_HL_HFE * _k744);
+    let _k861 = -(_k852 * _k719) - _k820 * _k713 - _k725 * _k818 - _k708 * _k829
+        - _k858 * _k760 - _k836 * _k723 - _k716 * _k854 - _k703 * _k819 - _k724 * _k838
+        - _k758 * _k835 - _k855 * _k715 + _k860 - _k837 * _k702 - _k839 * _k704
+        - _k856 * _k759;
+    let _k862 = -(base_wy * _k684) + base_wx * _k662 + u_FL_HFE * _k429
+        + u_FR_HFE * _k369 + u_FL_HAA * _k592 + u_HL_KFE * _k604 + u_HR_KFE * _k402
         + 2.50000279 * base_vz + u_HL_HFE * _k418 + u_HR_HAA * _k456 + u_HL_HAA * _k349
-        + u_HR_HFE * _k201 + u_FR_HAA * _k585 + u_FL_KFE * _k235 + u_FR_KFE * _k387;
-    let _k836 = -(_k808 * _k763) - _k794 * _k761 - _k834 * _k778 - _k829 * _k776
-        - _k772 * _k821 - _k751 * _k828 - _k774 * _k832 - _k827 * _k748 + _k835
-        - _k822 * _k752 - _k764 * _k825 - _k791 * _k753 - _k756 * _k793 - _k749 * _k792
-        - _k826 * _k758 - _k757 * _k824;
-    let _k837 = (-(_k791 * _k669) - _k667 * _k792 - _k659 * _k793 - _k829 * _k785
-        - _k672 * _k828 - _k827 * _k666 + _k794 * _k662 - _k822 * _k671 - _k826 * _k657
-        + _k830 - _k836 * _k784 - _k821 * _k679 - _k825 * _k665 - _k746 * _k832
-        - _k834 * _k750 - _k824 * _k658) + (-(_k808 * _k664));
-    let _k838 = u_HR_KFE * _k403 + u_HL_KFE * _k542 + 2.50000279 * base_vx
-        + u_HL_HFE * _k347 - base_wz * _k651 + u_FR_HFE * _k376 + u_FL_KFE * _k233
-        + u_FR_KFE * _k388 + base_wy * _k636 + u_FL_HFE * _k106 + u_HR_HFE * _k191;
-    let _k839 = _k790
-        * ((-(_k822 * _k634) - _k828 * _k632 - _k638 * _k827 - _k633 * _k791
-            - _k652 * _k808 - _k825 * _k637 - _k829 * _k654 - _k643 * _k794
-            - _k834 * _k744 - _k656 * _k832 + _k838 - _k639 * _k792 - _k826 * _k83
-            - _k782 * _k836 - _k824 * _k89 - _k837 * _k788)
-            + (-(_k821 * _k649) - _k79 * _k793));
-    let _k840 = _k787 * _k837 - _k788 * _k839;
-    let _k841 = -(_k840 * _k784) - _k782 * _k839 + _k780 * _k836;
-    let _k842 = -(_k744 * _k839) + _k834 * _k743 - _k778 * _k841 - _k840 * _k750;
-    let _k843 = _k631 * _k832 - _k746 * _k840 - _k842 * _k741 - _k656 * _k839
-        - _k774 * _k841;
-    let _k844 = -(_k740 * _k842) - _k623 * _k843 - _k776 * _k841 + _k829 * _k622
-        - _k654 * _k839 - _k840 * _k785;
-    let _k845 = -(_k633 * _k839) - _k840 * _k669 - _k753 * _k841 - _k701 * _k842
-        - _k843 * _k334 - _k424 * _k844;
-    let _k846 = -(_k632 * _k839) - _k672 * _k840 - _k842 * _k700 - _k844 * _k602
-        - _k338 * _k843 - _k751 * _k841;
-    let _k847 = -(_k547 * _k844) - _k698 * _k842 - _k299 * _k843 - _k840 * _k671
-        - _k752 * _k841 - _k634 * _k839;
-    let _k848 = _k791
-        - (-(_k840 * _k530) + _k418 * _k841 + _k845 * _k413 + _k846 * _k414
-            + _k347 * _k839 + _k847 * _k330 + _k842 * _k728 + _k419 * _k843
-            + _k531 * _k844);
-    let _k849 = -(_k688 * _k842) - _k659 * _k840 - _k756 * _k841 - _k839 * _k79
-        - _k844 * _k438 - _k843 * _k232;
-    let _k850 = -(_k89 * _k839) - _k757 * _k841 - _k840 * _k658 - _k588 * _k844
-        - _k231 * _k843 - _k842 * _k687;
-    let _k851 = -(_k842 * _k689) - _k840 * _k657 - _k546 * _k844 - _k83 * _k839
-        - _k843 * _k223 - _k758 * _k841;
-    let _k852 = -(_k433 * _k843 + _k849 * _k109 + _k850 * _k105 + _k106 * _k839
-        + _k429 * _k841 + _k851 * _k85 - _k840 * _k467 + _k683 * _k842 + _k844 * _k468)
-        + _k793;
-    let _k853 = -(_k842 * _k704) - _k629 * _k843 - _k839 * _k649 - _k580 * _k844
-        - _k840 * _k679 - _k772 * _k841 + _k562 * _k821;
-    let _k854 = -(_k400 * _k843) - _k607 * _k844 - _k840 * _k664 - _k652 * _k839
-        - _k557 * _k853 - _k763 * _k841 - _k739 * _k842 + _k808 * _k399;
-    let _k855 = _k840 * _k662 - _k398 * _k854 - _k553 * _k853 - _k393 * _k843
-        - _k693 * _k842 + _k383 * _k794 - _k761 * _k841 - _k643 * _k839 - _k844 * _k568;
-    let _k856 = -(_k853 * _k552 + _k388 * _k839 + _k387 * _k841
-        + 0.0005426192213171667 * _k855 + _k842 * _k692 + _k567 * _k844 + _k392 * _k843
-        - _k840 * _k566 + _k854 * _k385) + _k794;
-    let _k857 = -(_k708 * _k842) - _k666 * _k840 - _k638 * _k839 - _k748 * _k841
-        - _k844 * _k601 - _k181 * _k843;
-    let _k858 = -(_k465 * _k844) - _k211 * _k843 - _k840 * _k665 - _k764 * _k841
-        - _k709 * _k842 - _k637 * _k839;
-    let _k859 = -(_k667 * _k840) - _k749 * _k841 - _k207 * _k843 - _k710 * _k842
-        - _k844 * _k428 - _k839 * _k639;
-    let _k860 = _k827
-        - (_k201 * _k841 + _k191 * _k839 + _k471 * _k844 + _k857 * _k184 + _k858 * _k215
-            + _k711 * _k842 + _k202 * _k843 - _k840 * _k470 + _k859 * _k203);
-    let _k861 = -(_k398 * _k856)
-        - (-(_k564 * _k840) + _k841 * _k369 + _k854 * _k395 + _k804 * _k853
-            + _k795 * _k843 + _k376 * _k839 + _k801 * _k842 + _k855 * _k385
-            + _k806 * _k844)
-        + (_k796 + _k797 + _k798 + _k799 + _k800 + _k802 + _k803 + _k805 + _k807);
-    let _k862 = -(_k845 * _k414 + _k842 * _k715 + _k345 * _k847 - _k840 * _k543
-        + _k545 * _k844 + _k603 * _k841 + _k843 * _k604 + _k542 * _k839
-        + 0.0005426192213171667 * _k846) + _k828;
-    let _k863 = _k822
-        - (_k349 * _k841 + _k477 * _k844 + _k847 * _k315 + _k475 * _k840 + _k845 * _k330
-            + _k699 * _k842 + _k843 * _k356 + _k846 * _k345);
-    let _k864 = -(_k536 * _k844 + _k411 * _k859 + _k840 * _k534 + _k843 * _k463
-        + _k456 * _k841 + _k857 * _k215 + _k453 * _k858 + _k842 * _k719) + _k825;
-    let _k865 = _k826
-        - (_k235 * _k841 + _k236 * _k843 + _k713 * _k842 + _k230 * _k850 - _k840 * _k532
-            + _k233 * _k839 + 0.0005426192213171667 * _k851 + _k533 * _k844
-            + _k849 * _k85);
-    let _k866 = _k810 + _k811 + _k812 + _k814 + _k815 + _k817 + _k819 + _k820
-        - (_k816 * _k844 + _k842 * _k809 + _k585 * _k841 + _k854 * _k804 + _k855 * _k552
-            + _k840 * _k573 + _k818 * _k853 + _k813 * _k843) - _k557 * _k861
-        - _k553 * _k856;
-    let _k867 = -(_k851 * _k230 + _k599 * _k850 + _k726 * _k842 + _k594 * _k843
-        + _k591 * _k841 + _k541 * _k844 + _k537 * _k840 + _k849 * _k105) + _k824;
-    let _k868 = -(_k411 * _k858 + _k473 * _k844 - _k472 * _k840 + _k857 * _k203
-        + 0.0005426192213171667 * _k859 + _k841 * _k402 + _k717 * _k842 + _k403 * _k839
-        + _k407 * _k843) + _k792;
-    let _k869 = -(_k465 * _k864) - _k856 * _k568 - _k607 * _k861
-        + (-((_k529 * _k843 + _k541 * _k850 + _k536 * _k858 + _k849 * _k468
-            + _k845 * _k531 + _k816 * _k853 + _k857 * _k471 + _k670 * _k840
-            + _k477 * _k847 + _k851 * _k533 + _k473 * _k859 + _k620 * _k844
-            + _k846 * _k545 + _k854 * _k806 + _k567 * _k855 + _k842 * _k725)
-            + (-(_k839 * _k651))) + _k823) - _k865 * _k546 - _k852 * _k438
-        - _k580 * _k866 - _k588 * _k867 - _k862 * _k602 - _k424 * _k848 - _k863 * _k547
-        - _k860 * _k601 - _k868 * _k428;
-    let _k870 = -(_k852 * _k232) - _k867 * _k231 - _k868 * _k207 - _k181 * _k860
-        - _k865 * _k223 - _k869 * _k623 - _k863 * _k299 - _k629 * _k866 - _k848 * _k334
-        - _k393 * _k856
-        + (-((_k847 * _k356 + _k845 * _k419 + _k529 * _k844 + _k858 * _k463
-            - _k670 * _k841 + _k731 * _k842 + _k855 * _k392 + _k636 * _k839
-            + _k628 * _k843 + _k407 * _k859 + _k594 * _k850 + _k851 * _k236
-            + _k813 * _k853 + _k846 * _k604 + _k857 * _k202 + _k854 * _k795)
-            + (_k849 * _k433)) + _k831) - _k861 * _k400 - _k864 * _k211 - _k338 * _k862;
-    let _k871 = -(_k739 * _k861) - _k862 * _k700 - _k863 * _k698 - _k869 * _k740
-        - _k867 * _k687 - _k856 * _k693
-        + (-((_k846 * _k715 + _k726 * _k850 + _k853 * _k809 + _k854 * _k801
-            - _k840 * _k636 + _k699 * _k847 + _k731 * _k843 + _k855 * _k692
-            + _k858 * _k719 + _k651 * _k841 + _k844 * _k725 + _k849 * _k683
-            + _k738 * _k842 + _k859 * _k717 + _k857 * _k711 + _k851 * _k713)
-            + (_k845 * _k728)) + _k833) - _k709 * _k864 - _k868 * _k710 - _k870 * _k741
-        - _k860 * _k708 - _k704 * _k866 - _k865 * _k689 - _k701 * _k848 - _k688 * _k852;
-    let _k872 = -(_k860 * _k748) - _k861 * _k763 - _k753 * _k848 - _k871 * _k778
-        - _k863 * _k752 - _k869 * _k776 - _k772 * _k866
-        + (-(_k853 * _k585 + _k851 * _k235 + _k847 * _k349 + _k591 * _k850
-            - _k670 * _k843 + _k842 * _k651 + _k456 * _k858 + _k603 * _k846
-            + _k857 * _k201 + _k859 * _k402 + _k387 * _k855 + _k854 * _k369
-            + _k849 * _k429 + _k845 * _k418 + 2.50000279 * _k841) + _k835)
-        - _k868 * _k749 - _k757 * _k867 - _k764 * _k864 - _k856 * _k761 - _k862 * _k751
-        - _k774 * _k870 - _k865 * _k758 - _k756 * _k852;
-    let _k873 = (-(_k672 * _k862) - _k872 * _k784 - _k871 * _k750 - _k664 * _k861
-        + (-(-(_k845 * _k530) - _k855 * _k566 - _k857 * _k470 + _k853 * _k573
-            - _k849 * _k467 + _k534 * _k858 + _k475 * _k847 - _k472 * _k859
-            + _k537 * _k850 - _k851 * _k532 - _k564 * _k854 + 2.50000279 * _k840
-            + _k670 * _k844 - _k636 * _k842 - _k846 * _k543) + _k830) - _k860 * _k666
-        - _k746 * _k870 - _k669 * _k848 - _k869 * _k785 - _k863 * _k671 - _k865 * _k657
-        - _k868 * _k667 + _k856 * _k662 - _k866 * _k679 - _k867 * _k658 - _k659 * _k852)
-        + (-(_k864 * _k665));
-    let _k874 = (-(_k633 * _k848) - _k79 * _k852 - _k643 * _k856 - _k782 * _k872
-        - _k656 * _k870 - _k652 * _k861 - _k637 * _k864 - _k871 * _k744 - _k649 * _k866
-        - _k869 * _k654 - _k865 * _k83 - _k867 * _k89 - _k638 * _k860 - _k788 * _k873
-        - _k868 * _k639 - _k862 * _k632)
-        + (-(_k849 * _k106 + _k851 * _k233 + _k854 * _k376 + _k636 * _k843
-            + _k846 * _k542 + _k857 * _k191 + _k388 * _k855 + 2.50000279 * _k839
-            - _k844 * _k651 + _k347 * _k845 + _k403 * _k859) + _k838 - _k634 * _k863);
-    let _k875 = _k790 * _k874;
-    let _k876 = _k875 + _k839;
-    let _k877 = -(_k875 * _k788) + _k787 * _k873;
-    let _k878 = _k840 + _k877;
-    let _k879 = _k780 * _k872 - _k877 * _k784 - _k875 * _k782;
-    let _k880 = _k879 + _k841;
-    let _k881 = -(_k750 * _k877) + _k871 * _k743 - _k879 * _k778 - _k875 * _k744;
-    let _k882 = _k881 + _k842;
-    let _k883 = _k870 * _k631 - _k746 * _k877 - _k879 * _k774 - _k656 * _k875
-        - _k881 * _k741;
-    let _k884 = _k883 + _k843;
-    let _k885 = _k869 * _k622 - _k877 * _k785 - _k740 * _k881 - _k879 * _k776
-        - _k883 * _k623 - _k875 * _k654;
-    let _k886 = _k844 + _k885;
-    let _k887 = -(_k879 * _k772) - _k881 * _k704 - _k580 * _k885 - _k875 * _k649
-        + _k562 * _k866 - _k883 * _k629 - _k877 * _k679;
-    let _k888 = -(_k879 * _k763) - _k875 * _k652 + _k399 * _k861 - _k739 * _k881
-        - _k883 * _k400 - _k664 * _k877 - _k607 * _k885 - _k557 * _k887;
-    _out[0] = _k876;
-    _out[1] = _k878;
-    _out[2] = _k880;
-    _out[3] = _k882;
-    _out[4] = _k884;
-    _out[5] = _k886;
-    _out[6] = _k853 + _k887;
-    _out[7] = _k854 + _k888;
-    _out[8] = _k855
-        + (-(_k553 * _k887) + _k383 * _k856 - _k875 * _k643 - _k398 * _k888
-            - _k393 * _k883 + _k877 * _k662 - _k879 * _k761 - _k693 * _k881
-            - _k568 * _k885);
-    _out[9] = -(_k886 * _k546) - _k878 * _k657 - _k884 * _k223 - _k83 * _k876
-        - _k882 * _k689 - _k758 * _k880;
-    _out[10] = -(_k876 * _k79) - _k884 * _k232 - _k756 * _k880 - _k659 * _k878
-        - _k882 * _k688 - _k886 * _k438;
-    _out[11] = -(_k882 * _k687) - _k884 * _k231 - _k757 * _k880 - _k588 * _k886
-        - _k876 * _k89 - _k878 * _k658;
-    _out[12] = -(_k338 * _k884) - _k876 * _k632 - _k882 * _k700 - _k672 * _k878
-        - _k751 * _k880 - _k886 * _k602;
-    _out[13] = -(_k669 * _k878) - _k633 * _k876 - _k753 * _k880 - _k886 * _k424
-        - _k701 * _k882 - _k884 * _k334;
-    _out[14] = -(_k634 * _k876) - _k671 * _k878 - _k299 * _k884 - _k752 * _k880
-        - _k886 * _k547 - _k698 * _k882;
-    _out[15] = -(_k876 * _k637) - _k878 * _k665 - _k884 * _k211 - _k886 * _k465
-        - _k709 * _k882 - _k764 * _k880;
-    _out[16] = -(_k748 * _k880) - _k886 * _k601 - _k882 * _k708 - _k638 * _k876
-        - _k181 * _k884 - _k666 * _k878;
-    _out[17] = -(_k749 * _k880) - _k886 * _k428 - _k667 * _k878 - _k884 * _k207
-        - _k710 * _k882 - _k876 * _k639;
+        + u_HR_HFE * _k201 + u_FR_HAA * _k586 + u_FL_KFE * _k235 + u_FR_KFE * _k387;
+    let _k863 = -(_k835 * _k785) - _k829 * _k783 - _k861 * _k804 - _k856 * _k802
+        - _k796 * _k852 - _k773 * _k855 - _k800 * _k858 - _k836 * _k769 + _k862
+        - _k820 * _k774 - _k786 * _k838 - _k854 * _k775 - _k778 * _k819 - _k771 * _k818
+        - _k839 * _k780 - _k779 * _k837;
+    let _k864 = (-(_k854 * _k683) - _k681 * _k818 - _k673 * _k819 - _k856 * _k813
+        - _k686 * _k855 - _k836 * _k680 + _k829 * _k676 - _k820 * _k685 - _k839 * _k671
+        + _k859 - _k863 * _k812 - _k852 * _k694 - _k838 * _k679 - _k767 * _k858
+        - _k861 * _k772 - _k837 * _k672) + (-(_k835 * _k678));
+    let _k865 = u_HR_KFE * _k403 + u_HL_KFE * _k542 + 2.50000279 * base_vx
+        + u_HL_HFE * _k347 - base_wz * _k662 + u_FR_HFE * _k376 + u_FL_KFE * _k233
+        + u_FR_KFE * _k388 + base_wy * _k646 + u_FL_HFE * _k106 + u_HR_HFE * _k191;
+    let _k866 = _k817
+        * ((-(_k820 * _k644) - _k855 * _k642 - _k648 * _k836 - _k643 * _k854
+            - _k665 * _k835 - _k838 * _k647 - _k856 * _k667 - _k654 * _k829
+            - _k861 * _k762 - _k669 * _k858 + _k865 - _k649 * _k818 - _k839 * _k83
+            - _k809 * _k863 - _k837 * _k89 - _k864 * _k816)
+            + (-(_k852 * _k660) - _k79 * _k819));
+    let _k867 = _k815 * _k864 - _k816 * _k866;
+    let _k868 = -(_k867 * _k812) - _k809 * _k866 + _k806 * _k863;
+    let _k869 = -(_k762 * _k866) + _k861 * _k761 - _k804 * _k868 - _k867 * _k772;
+    let _k870 = _k641 * _k858 - _k767 * _k867 - _k869 * _k760 - _k669 * _k866
+        - _k800 * _k868;
+    let _k871 = -(_k759 * _k869) - _k633 * _k870 - _k802 * _k868 + _k856 * _k632
+        - _k667 * _k866 - _k867 * _k813;
+    let _k872 = -(_k237 * _k870 + _k696 * _k867 + _k866 * _k655 + _k729 * _k869
+        + _k781 * _k868 + _k617 * _k871) + _k839;
+    let _k873 = -(_k464 * _k870 + _k653 * _k866 + _k871 * _k615 + _k735 * _k869
+        + _k792 * _k868 + _k690 * _k867) + _k838;
+    let _k874 = _k837
+        - (_k782 * _k868 + _k601 * _k870 + _k867 * _k674 + _k657 * _k866 + _k608 * _k871
+            + _k869 * _k743);
+    let _k875 = _k836
+        - (_k793 * _k868 + _k869 * _k727 + _k611 * _k871 + _k651 * _k866 + _k216 * _k870
+            + _k691 * _k867);
+    let _k876 = _k819
+        - (_k791 * _k868 + _k867 * _k695 + _k434 * _k870 + _k705 * _k869 + _k866 * _k110
+            + _k871 * _k610);
+    let _k877 = -(_k869 * _k719) - _k640 * _k870 - _k866 * _k660 - _k581 * _k871
+        - _k867 * _k694 - _k796 * _k868 + _k563 * _k852;
+    let _k878 = -(_k400 * _k870) - _k612 * _k871 - _k867 * _k678 - _k665 * _k866
+        - _k558 * _k877 - _k785 * _k868 - _k758 * _k869 + _k835 * _k399;
+    let _k879 = _k867 * _k676 - _k398 * _k878 - _k554 * _k877 - _k393 * _k870
+        - _k708 * _k869 + _k383 * _k829 - _k783 * _k868 - _k654 * _k866 - _k871 * _k569;
+    let _k880 = -(_k877 * _k553 + _k388 * _k866 + _k387 * _k868
+        + 0.0005426192213171667 * _k879 + _k869 * _k707 + _k568 * _k871 + _k392 * _k870
+        - _k867 * _k567 + _k878 * _k385) + _k829;
+    let _k881 = -(_k867 * _k692 + _k656 * _k866 + _k871 * _k613 + _k420 * _k870
+        + _k777 * _k868 + _k745 * _k869) + _k854;
+    let _k882 = _k820
+        - (_k614 * _k871 + _k688 * _k867 + _k869 * _k717 + _k357 * _k870 + _k645 * _k866
+            + _k776 * _k868);
+    let _k883 = -(_k398 * _k880)
+        - (-(_k565 * _k867) + _k868 * _k369 + _k878 * _k395 + _k831 * _k877
+            + _k821 * _k870 + _k376 * _k866 + _k827 * _k869 + _k879 * _k385
+            + _k833 * _k871)
+        + (_k822 + _k823 + _k824 + _k825 + _k826 + _k828 + _k830 + _k832 + _k834);
+    let _k884 = _k855
+        - (_k689 * _k867 + _k870 * _k606 + _k869 * _k731 + _k790 * _k868 + _k866 * _k661
+            + _k616 * _k871);
+    let _k885 = _k841 + _k842 + _k843 + _k845 + _k846 + _k848 + _k850 + _k851
+        - (_k847 * _k871 + _k869 * _k840 + _k586 * _k868 + _k878 * _k831 + _k879 * _k553
+            + _k867 * _k574 + _k849 * _k877 + _k844 * _k870) - _k558 * _k883
+        - _k554 * _k880;
+    let _k886 = -(_k788 * _k868 + _k869 * _k733 + _k652 * _k866 + _k609 * _k871
+        + _k867 * _k682 + _k870 * _k412) + _k818;
+    let _k887 = -(_k872 * _k547) - _k876 * _k438 - _k875 * _k602
+        + (_k853
+            - (_k664 * _k866 + _k687 * _k867 + _k787 * _k868 + _k871 * _k631
+                + _k847 * _k877 + _k741 * _k869 + _k546 * _k870 + _k878 * _k833
+                + _k568 * _k879)) - _k880 * _k569 - _k424 * _k881 - _k548 * _k882
+        - _k612 * _k883 - _k884 * _k603 - _k465 * _k873 - _k589 * _k874 - _k581 * _k885
+        - _k886 * _k428;
+    let _k888 = -((-(_k424 * _k419) - _k407 * _k428 - _k202 * _k602 - _k547 * _k236
+        - _k548 * _k356 + _k529 - _k603 * _k605 - _k433 * _k438 - _k465 * _k463
+        - _k589 * _k595) * _k871 + _k749 * _k869 + _k765 * _k867 + _k639 * _k870
+        + _k650 * _k866 + _k879 * _k392 + _k844 * _k877 + _k878 * _k821 + _k798 * _k868);
+    let _k889 = -(_k876 * _k232) - _k872 * _k223 - _k211 * _k873 - _k299 * _k882
+        - _k338 * _k884 - _k874 * _k231 - _k334 * _k881 - _k640 * _k885 - _k393 * _k880
+        - _k886 * _k207 - _k633 * _k887 - _k181 * _k875 + (_k888 + _k857)
+        - _k883 * _k400;
+    let _k890 = -((-(_k592 * _k231) - _k604 * _k338 - _k418 * _k334 - _k181 * _k201
+        + _k797 - _k456 * _k211 - _k207 * _k402 - _k235 * _k223 - _k299 * _k349
+        - _k429 * _k232) * _k870 + _k866 * _k807 + _k877 * _k586
+        + (-(_k589 * _k592) - _k604 * _k603 - _k548 * _k349 - _k428 * _k402
+            - _k429 * _k438 - _k547 * _k235 - _k424 * _k418 - _k602 * _k201
+            - _k456 * _k465) * _k871
+        + _k869
+            * (-(_k724 * _k456) - _k235 * _k704 - _k725 * _k402 - _k604 * _k715
+                - _k723 * _k201 - _k716 * _k418 - _k429 * _k703 + _k662 - _k592 * _k702
+                - _k713 * _k349) + _k770 * _k867 + _k387 * _k879 + _k878 * _k369
+        + _k805 * _k868);
+    let _k891 = -(_k871
+        * (-(_k732 * _k428) - _k714 * _k548 - _k589 * _k742 - _k424 * _k744
+            - _k547 * _k728 + _k740 - _k465 * _k734 - _k726 * _k602 - _k730 * _k603
+            - _k698 * _k438) + _k877 * _k840 + _k878 * _k827 + _k757 * _k869
+        + _k795 * _k868 + _k879 * _k707 + _k764 * _k867
+        + (-(_k181 * _k726) - _k728 * _k223 - _k698 * _k232 - _k338 * _k730 + _k748
+            - _k742 * _k231 - _k714 * _k299 - _k744 * _k334 - _k211 * _k734
+            - _k732 * _k207) * _k870 + _k747 * _k866);
+    let _k892 = -(_k758 * _k883) - _k716 * _k881 + (_k891 + _k860) - _k724 * _k873
+        - _k874 * _k702 - _k875 * _k723 - _k713 * _k882 - _k880 * _k708 - _k759 * _k887
+        - _k876 * _k703 - _k725 * _k886 - _k719 * _k885 - _k872 * _k704 - _k884 * _k715
+        - _k889 * _k760;
+    let _k893 = -(_k872 * _k780) - _k786 * _k873 - _k779 * _k874 - _k875 * _k769
+        - _k802 * _k887 - _k775 * _k881 - _k883 * _k785 - _k876 * _k778 - _k771 * _k886
+        - _k889 * _k800 - _k884 * _k773 - _k796 * _k885 - _k774 * _k882 + (_k890 + _k862)
+        - _k880 * _k783 - _k892 * _k804;
+    let _k894 = -(-(_k879 * _k567) + _k866 * _k810 + _k877 * _k574
+        + (_k472 * _k771 + _k530 * _k775 - _k786 * _k534 + _k467 * _k778 + _k773 * _k543
+            + _k780 * _k532 + _k769 * _k470 - _k475 * _k774 - _k537 * _k779) * _k868
+        + (-(_k537 * _k231) + _k181 * _k470 - _k475 * _k299 + _k467 * _k232
+            + _k338 * _k543 + _k532 * _k223 + _k530 * _k334 - _k534 * _k211
+            + _k472 * _k207) * _k870 + _k867 * _k814
+        + _k871
+            * (_k684 + _k472 * _k428 + _k424 * _k530 + _k547 * _k532 - _k475 * _k548
+                + _k470 * _k602 - _k465 * _k534 + _k603 * _k543 + _k467 * _k438
+                - _k589 * _k537) - _k565 * _k878
+        + _k869
+            * (_k723 * _k470 + _k532 * _k704 + _k715 * _k543 + _k716 * _k530
+                - _k475 * _k713 + _k472 * _k725 - _k537 * _k702 + _k467 * _k703 + _k763
+                - _k724 * _k534));
+    let _k895 = (-(_k893 * _k812) - _k685 * _k882 - _k678 * _k883 - _k887 * _k813
+        - _k673 * _k876 - _k686 * _k884 - _k892 * _k772 + (_k859 + _k894) - _k679 * _k873
+        - _k680 * _k875 + _k880 * _k676 - _k885 * _k694 - _k683 * _k881 - _k681 * _k886
+        - _k874 * _k672 - _k872 * _k671) + (-(_k767 * _k889));
+    let _k896 = (-(_k893 * _k809) - _k872 * _k83 - _k889 * _k669 - _k654 * _k880
+        - _k892 * _k762 - _k665 * _k883 - _k660 * _k885 - _k644 * _k882 - _k886 * _k649
+        - _k884 * _k642 - _k647 * _k873 - _k895 * _k816 - _k89 * _k874 - _k648 * _k875
+        - _k643 * _k881
+        + (_k865
+            - (_k670 * _k866 + _k878 * _k376
+                + _k867
+                    * (-(_k686 * _k542) - _k233 * _k671 - _k191 * _k680 - _k681 * _k403
+                        - _k347 * _k683 - _k673 * _k106) + _k388 * _k879
+                + (_k663 - _k542 * _k603 - _k106 * _k438 - _k403 * _k428 - _k547 * _k233
+                    - _k191 * _k602 - _k347 * _k424) * _k871
+                + (-(_k233 * _k704) - _k725 * _k403 - _k542 * _k715 - _k106 * _k703
+                    - _k191 * _k723 - _k716 * _k347) * _k869
+                + (-(_k181 * _k191) - _k106 * _k232 - _k233 * _k223 - _k347 * _k334
+                    - _k338 * _k542 + _k646 - _k403 * _k207) * _k870
+                + _k868
+                    * (-(_k771 * _k403) - _k106 * _k778 - _k191 * _k769 - _k542 * _k773
+                        - _k780 * _k233 - _k347 * _k775))))
+        + (-(_k667 * _k887) - _k876 * _k79);
+    let _k897 = _k817 * _k896;
+    let _k898 = _k897 + _k866;
+    let _k899 = -(_k816 * _k897) + _k895 * _k815;
+    let _k900 = _k867 + _k899;
+    let _k901 = -(_k899 * _k812) + _k806 * _k893 - _k809 * _k897;
+    let _k902 = _k901 + _k868;
+    let _k903 = -(_k772 * _k899) + _k892 * _k761 - _k762 * _k897 - _k901 * _k804;
+    let _k904 = _k869 + _k903;
+    let _k905 = -(_k767 * _k899) - _k903 * _k760 - _k669 * _k897 - _k800 * _k901
+        + _k889 * _k641;
+    let _k906 = _k870 + _k905;
+    let _k907 = -(_k802 * _k901) - _k759 * _k903 + _k887 * _k632 - _k667 * _k897
+        - _k633 * _k905 - _k899 * _k813;
+    let _k908 = _k871 + _k907;
+    let _k909 = -(_k719 * _k903) - _k581 * _k907 + _k563 * _k885 - _k640 * _k905
+        - _k796 * _k901 - _k897 * _k660 - _k899 * _k694;
+    let _k910 = _k399 * _k883 - _k758 * _k903 - _k558 * _k909 - _k901 * _k785
+        - _k899 * _k678 - _k665 * _k897 - _k400 * _k905 - _k612 * _k907;
+    _out[0] = _k898;
+    _out[1] = _k900;
+    _out[2] = _k902;
+    _out[3] = _k904;
+    _out[4] = _k906;
+    _out[5] = _k908;
+    _out[6] = _k909 + _k877;
+    _out[7] = _k878 + _k910;
+    _out[8] = _k879
+        + (-(_k654 * _k897) - _k393 * _k905 + _k383 * _k880 + _k899 * _k676
+            - _k708 * _k903 - _k907 * _k569 - _k398 * _k910 - _k901 * _k783
+            - _k554 * _k909);
+    _out[9] = -(_k900 * _k671) - _k904 * _k704 - _k547 * _k908 - _k780 * _k902
+        - _k906 * _k223 - _k83 * _k898;
+    _out[10] = -(_k908 * _k438) - _k673 * _k900 - _k906 * _k232 - _k778 * _k902
+        - _k898 * _k79 - _k904 * _k703;
+    _out[11] = -(_k779 * _k902) - _k906 * _k231 - _k589 * _k908 - _k904 * _k702
+        - _k898 * _k89 - _k900 * _k672;
+    _out[12] = -(_k686 * _k900) - _k908 * _k603 - _k338 * _k906 - _k904 * _k715
+        - _k773 * _k902 - _k898 * _k642;
+    _out[13] = -(_k643 * _k898) - _k775 * _k902 - _k900 * _k683 - _k906 * _k334
+        - _k424 * _k908 - _k904 * _k716;
+    _out[14] = -(_k904 * _k713) - _k774 * _k902 - _k906 * _k299 - _k900 * _k685
+        - _k548 * _k908 - _k644 * _k898;
+    _out[15] = -(_k900 * _k679) - _k904 * _k724 - _k898 * _k647 - _k906 * _k211
+        - _k465 * _k908 - _k786 * _k902;
+    _out[16] = -(_k769 * _k902) - _k181 * _k906 - _k648 * _k898 - _k602 * _k908
+        - _k904 * _k723 - _k900 * _k680;
+    _out[17] = -(_k898 * _k649) - _k771 * _k902 - _k904 * _k725 - _k908 * _k428
+        - _k900 * _k681 - _k906 * _k207;
     commit(_out, out, "impact")
 }
 
 /// What each contact takes in that impact: the impulse `Λ` with `J^T Λ = M (u+ - u)`, laid out as
 /// [`contact_forces`] (on the robot, world axes).
 ///
-/// First levels (636 named quantities left out; `ClosedForms` prints them all):
+/// First levels (661 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `impulse_fx_FL_FOOT = 1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [1437 ops]^2*[1254 ops] - [209 ops]*[212 ops]^2 + [12 more terms, 6163 ops])*(2*[3 ops]*[5758 ops] - (-[6096 ops] + [5706 ops] + [5757 ops] + [5595 ops] + [5759 ops] + [7 more terms, 40690 ops])*([10 ops] - [675 ops] + [10 ops] + [181 ops] + [180 ops] + [4 more terms, 1163 ops])*1/[655 ops] - 1/[828 ops]*([5757 ops] + [5595 ops] + [5757 ops] + [5757 ops] + [5759 ops] + [8 more terms, 47345 ops])*(-[411 ops] - [675 ops] + [8 ops] + [10 ops] - [566 ops] + [5 more terms, 1496 ops]) - 1/[1504 ops]*([8 ops] + [10 ops] + [154 ops] - [638 ops] + [142 ops] + [11 more terms, 6398 ops])*(-[6096 ops] - [6647 ops] - [6026 ops] - [6204 ops] - [6483 ops] + [11 more terms, 64531 ops]) - ([6 ops] + [176 ops] + [5 ops] + [176 ops] + [5 ops] + [3 more terms, 1117 ops])*1/[435 ops]*([5760 ops] + [5590 ops] + [5595 ops] + [5595 ops] + [5757 ops] + [6 more terms, 35137 ops]) + [12 more terms, 71199 ops])`
-/// - `impulse_fy_FL_FOOT = 1/(-[986 ops] + [98 ops] + [5 ops] + [5 ops] + [103 ops] + [11 more terms, 5154 ops])*(-[431 ops]*[343 ops]*[6052 ops] - [6522 ops]*[1113 ops]*[965 ops] - [209 ops]*[212 ops]*[5990 ops] - [436 ops]*[530 ops]*[6143 ops] - [829 ops]*[6384 ops]*[957 ops] + [11 more terms, 64531 ops]) - 1/(-[986 ops] + [98 ops] + [5 ops] + [5 ops] + [103 ops] + [11 more terms, 5154 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [11 more terms, 6398 ops])*(2*[5759 ops] - [6278 ops]*[690 ops]*[656 ops] - [829 ops]*[6384 ops]*[957 ops] - [1505 ops]*[1653 ops]*[6923 ops] - [535 ops]*[436 ops]*[6143 ops] + [12 more terms, 71199 ops])`
-/// - `impulse_fz_FL_FOOT = -(-[1113 ops]*[1113 ops]*[965 ops] + [102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [10 more terms, 3760 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(2*[5759 ops] - [6278 ops]*[690 ops]*[656 ops] - [829 ops]*[6384 ops]*[957 ops] - [1505 ops]*[1653 ops]*[6923 ops] - [535 ops]*[436 ops]*[6143 ops] + [12 more terms, 71199 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops]) - (4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [10 more terms, 5261 ops])*([1505 ops]*[6923 ops] - [1505 ops]*[1728 ops]*[1653 ops]*[7157 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops]) + (2*[5705 ops] - [436 ops]*[6143 ops]*[530 ops] - [829 ops]*[6384 ops]*[957 ops] + [5758 ops]*[5 ops] + 2*[5759 ops] + [10 more terms, 59178 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops])`
-/// - `impulse_fx_HL_FOOT = -([1505 ops]*[6923 ops] - [1505 ops]*[1728 ops]*[1653 ops]*[7157 ops])*(-[431 ops]*[436 ops]*[343 ops] + 4*[7 ops] + 2*[9 ops] - [779 ops]*[656 ops]*[690 ops] + [98 ops]*[97 ops] + [6 more terms, 2555 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - 1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([5 ops]^2 + 4*[4 ops] - [829 ops]*[908 ops]*[957 ops] - [535 ops]*[436 ops]*[533 ops] + [97 ops]*[97 ops] + [6 more terms, 2270 ops])*(2*[5759 ops] - [6278 ops]*[690 ops]*[656 ops] - [829 ops]*[6384 ops]*[957 ops] - [1505 ops]*[1653 ops]*[6923 ops] - [535 ops]*[436 ops]*[6143 ops] + [12 more terms, 71199 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[1437 ops]*[1728 ops]*[7157 ops]*[1254 ops] - [1436 ops]*[7201 ops]*[1254 ops] + [6730 ops]*[1254 ops])*(2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [436 ops]*[343 ops]*[426 ops] + [6 more terms, 3082 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) + ([5594 ops]*[106 ops] - [436 ops]*[533 ops]*[6143 ops] + 2*[5759 ops] + [5589 ops]*[102 ops] + [5756 ops]*[97 ops] + [9 more terms, 53572 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops])`
-/// - `impulse_fy_HL_FOOT = -1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[209 ops]*[212 ops]*[211 ops] + 4*[4 ops] - [528 ops]*[436 ops]*[530 ops] + [98 ops]*[98 ops] + 4*[4 ops] + [5 more terms, 1851 ops])*([1505 ops]*[6923 ops] - [1505 ops]*[1728 ops]*[1653 ops]*[7157 ops]) + 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([5756 ops]*[98 ops] + [5594 ops]*[106 ops] + [5756 ops]*[97 ops] + [5756 ops]*[97 ops] + [5 ops]*[5758 ops] + [8 more terms, 47345 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [5 more terms, 2364 ops])*(-[1437 ops]*[1728 ops]*[7157 ops]*[1254 ops] - [1436 ops]*[7201 ops]*[1254 ops] + [6730 ops]*[1254 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(-[209 ops]*[211 ops]*[212 ops] - [528 ops]*[535 ops]*[436 ops] + 4*[7 ops] + 2*[9 ops] - [438 ops]*[429 ops]*[343 ops] + [5 more terms, 1496 ops])*(2*[5759 ops] - [6278 ops]*[690 ops]*[656 ops] - [829 ops]*[6384 ops]*[957 ops] - [1505 ops]*[1653 ops]*[6923 ops] - [535 ops]*[436 ops]*[6143 ops] + [12 more terms, 71199 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [209 ops]*[211 ops]*[211 ops] + [97 ops]*[97 ops] + [8 more terms, 2655 ops])*(-[7201 ops]*[1113 ops]*[965 ops] - [1728 ops]*[1113 ops]*[7157 ops]*[965 ops] - [7209 ops]*[1113 ops]*[965 ops] + [6522 ops]*[965 ops])`
-/// - `impulse_fz_HL_FOOT = -(-[829 ops]*[957 ops]*[7201 ops] + [829 ops]*[6384 ops] - [829 ops]*[957 ops]*[7209 ops] - [829 ops]*[1728 ops]*[957 ops]*[7157 ops] - [829 ops]*[908 ops]*[7220 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[209 ops]*[209 ops]*[211 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [528 ops]*[528 ops]*[436 ops] + [7 more terms, 1263 ops]) - 1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(2*[9 ops] - [528 ops]*[535 ops]*[436 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops] + [4 more terms, 1163 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(2*[5759 ops] - [6278 ops]*[690 ops]*[656 ops] - [829 ops]*[6384 ops]*[957 ops] - [1505 ops]*[1653 ops]*[6923 ops] - [535 ops]*[436 ops]*[6143 ops] + [12 more terms, 71199 ops]) - (-[1437 ops]*[1728 ops]*[7157 ops]*[1254 ops] - [1436 ops]*[7201 ops]*[1254 ops] + [6730 ops]*[1254 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(4*[4 ops] - [211 ops]*[209 ops]*[209 ops] + 4*[4 ops] + [97 ops]*[97 ops] + [98 ops]*[98 ops] + [4 more terms, 1411 ops]) - (-[528 ops]*[436 ops]*[533 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [7 more terms, 1492 ops])*(-[7201 ops]*[1113 ops]*[965 ops] - [1728 ops]*[1113 ops]*[7157 ops]*[965 ops] - [7209 ops]*[1113 ops]*[965 ops] + [6522 ops]*[965 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops]) + (-[343 ops]*[6052 ops]*[424 ops] + 2*[5705 ops] + [98 ops]*[5756 ops] + [5594 ops]*[102 ops] + [5758 ops]*[5 ops] + [7 more terms, 40690 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops]) - ([1505 ops]*[6923 ops] - [1505 ops]*[1728 ops]*[1653 ops]*[7157 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[431 ops]*[343 ops]*[424 ops] + [97 ops]*[97 ops] + 4*[7 ops] - [209 ops]*[212 ops]*[209 ops] + 2*[9 ops] + [4 more terms, 1051 ops])`
-/// - `impulse_fx_HR_FOOT = -(2*[9 ops] - [209 ops]*[209 ops]*[301 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + [3 more terms, 708 ops])*(-[7234 ops]*[656 ops]*[778 ops] - [1728 ops]*[690 ops]*[656 ops]*[7157 ops] - [7209 ops]*[656 ops]*[689 ops] - [779 ops]*[7220 ops]*[656 ops] + [6278 ops]*[656 ops] - [7201 ops]*[656 ops]*[690 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) + 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(2*[5759 ops] + [102 ops]*[5589 ops] + [5594 ops]*[106 ops] + [102 ops]*[5594 ops] + [5756 ops]*[97 ops] + [6 more terms, 35137 ops]) - 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(-[1437 ops]*[1728 ops]*[7157 ops]*[1254 ops] - [1436 ops]*[7201 ops]*[1254 ops] + [6730 ops]*[1254 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) - ([1505 ops]*[6923 ops] - [1505 ops]*[1728 ops]*[1653 ops]*[7157 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(4*[7 ops] + 2*[9 ops] - [431 ops]*[343 ops]*[387 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [3 more terms, 790 ops]) - (-[7201 ops]*[1113 ops]*[965 ops] - [1728 ops]*[1113 ops]*[7157 ops]*[965 ops] - [7209 ops]*[1113 ops]*[965 ops] + [6522 ops]*[965 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([97 ops]*[97 ops] + [5 ops]^2 + 4*[4 ops] - [209 ops]*[211 ops]*[301 ops] + [98 ops]*[98 ops] + [3 more terms, 698 ops]) + [2 more terms, 14437 ops]`
-/// - `impulse_fy_HR_FOOT = -(4*[7 ops] + 2*[9 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [2 more terms, 607 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(2*[5759 ops] - [6278 ops]*[690 ops]*[656 ops] - [829 ops]*[6384 ops]*[957 ops] - [1505 ops]*[1653 ops]*[6923 ops] - [535 ops]*[436 ops]*[6143 ops] + [12 more terms, 71199 ops]) + 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([5756 ops]*[97 ops] + [5 ops]*[5758 ops] + [5756 ops]*[98 ops] + [5594 ops]*[106 ops] + [101 ops]*[5589 ops] + [5 more terms, 28855 ops]) - 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[528 ops]*[7251 ops]*[436 ops] + [436 ops]*[6143 ops] - [436 ops]*[7209 ops]*[530 ops] - [7201 ops]*[436 ops]*[530 ops] - [7220 ops]*[436 ops]*[533 ops] + [2 more terms, 14437 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops]) - (4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [2 more terms, 604 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-[7201 ops]*[1113 ops]*[965 ops] - [1728 ops]*[1113 ops]*[7157 ops]*[965 ops] - [7209 ops]*[1113 ops]*[965 ops] + [6522 ops]*[965 ops]) - (4*[4 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [2 more terms, 595 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([1505 ops]*[6923 ops] - [1505 ops]*[1728 ops]*[1653 ops]*[7157 ops]) + [3 more terms, 21703 ops]`
-/// - `impulse_fz_HR_FOOT = -1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[7234 ops]*[656 ops]*[778 ops] - [1728 ops]*[690 ops]*[656 ops]*[7157 ops] - [7209 ops]*[656 ops]*[689 ops] - [779 ops]*[7220 ops]*[656 ops] + [6278 ops]*[656 ops] - [7201 ops]*[656 ops]*[690 ops])*([97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [98 ops]*[98 ops] + [5 ops]^2) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[528 ops]*[7251 ops]*[436 ops] + [436 ops]*[6143 ops] - [436 ops]*[7209 ops]*[530 ops] - [7201 ops]*[436 ops]*[530 ops] - [7220 ops]*[436 ops]*[533 ops] + [2 more terms, 14437 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops]) - (-[438 ops]*[343 ops]*[1728 ops]*[7157 ops] + [343 ops]*[6052 ops] - [343 ops]*[7271 ops]*[387 ops] - [436 ops]*[343 ops]*[7220 ops] - [431 ops]*[343 ops]*[7201 ops] + [3 more terms, 21703 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([1505 ops]*[6923 ops] - [1505 ops]*[1728 ops]*[1653 ops]*[7157 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[829 ops]*[957 ops]*[7201 ops] + [829 ops]*[6384 ops] - [829 ops]*[957 ops]*[7209 ops] - [829 ops]*[1728 ops]*[957 ops]*[7157 ops] - [829 ops]*[908 ops]*[7220 ops])*(4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops]) + [4 more terms, 27647 ops]`
+/// - `impulse_fx_FL_FOOT = (-([8 ops] + [10 ops] + [182 ops] + [10 ops] + [181 ops] + [2 more terms, 607 ops])*1/[342 ops]*(-[5795 ops] + [5837 ops]) - (-[1284 ops] + [148 ops] - [367 ops] + [10 ops] + [154 ops] + [10 more terms, 3760 ops])*(-[5795 ops] - [6274 ops] - [6145 ops] + [5825 ops] - [6009 ops] + [2 more terms, 12341 ops])*1/[1253 ops] - 1/[1504 ops]*(-[6009 ops] - [5795 ops] - [6438 ops] - [6145 ops] - [5901 ops] + [3 more terms, 18775 ops])*([8 ops] + [10 ops] + [154 ops] - [638 ops] + [142 ops] + [11 more terms, 6398 ops]) - 1/[828 ops]*(-[411 ops] - [675 ops] + [8 ops] + [10 ops] - [566 ops] + [5 more terms, 1496 ops])*(-[6151 ops] - [6009 ops] - [5795 ops] - [5901 ops] + [5831 ops]) + 1/[208 ops]*([5564 ops] + [5643 ops] + [5641 ops] + [5641 ops] + [5644 ops] + [4 more terms, 22413 ops])*([10 ops] + [10 ops] + [181 ops] + [182 ops] + [8 ops] + [182 ops]) + [4 more terms, 24391 ops])*1/([98 ops]^2 + [5 ops]^2 + 4*[4 ops] - [1437 ops]^2*[1254 ops] - [209 ops]*[212 ops]^2 + [12 more terms, 6163 ops])`
+/// - `impulse_fy_FL_FOOT = 1/(-[986 ops] + [98 ops] + [5 ops] + [5 ops] + [103 ops] + [11 more terms, 5154 ops])*(-[436 ops]*[5948 ops]*[530 ops] - ([5564 ops] + [5564 ops] + [5644 ops] + [5641 ops] + [5564 ops] + [4 more terms, 22569 ops]) - [6313 ops]*[1113 ops]*[965 ops] - [6069 ops]*[656 ops]*[690 ops] - [431 ops]*[343 ops]*[5857 ops] + [3 more terms, 18775 ops]) - 1/(-[986 ops] + [98 ops] + [5 ops] + [5 ops] + [103 ops] + [11 more terms, 5154 ops])*(-[438 ops]*[343 ops]*[5857 ops] - [1437 ops]*[6507 ops]*[1254 ops] - [1505 ops]*[6700 ops]*[1653 ops] - [829 ops]*[957 ops]*[6175 ops] + [209 ops]*[5795 ops]*[212 ops] + [4 more terms, 24391 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(4*[7 ops] + 2*[9 ops] + [106 ops]*[106 ops] - [535 ops]*[436 ops]*[530 ops] + [97 ops]*[98 ops] + [11 more terms, 6398 ops])`
+/// - `impulse_fz_FL_FOOT = -(4*[7 ops] + [97 ops]*[97 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [102 ops]*[102 ops] + [10 more terms, 5261 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops])*([1505 ops]*[6700 ops] - [1505 ops]*[6934 ops]*[1728 ops]*[1653 ops]) - (-[1113 ops]*[1113 ops]*[965 ops] + [102 ops]*[102 ops] - [211 ops]*[209 ops]*[212 ops] + 2*[9 ops] + [106 ops]*[106 ops] + [10 more terms, 3760 ops])*(-[438 ops]*[343 ops]*[5857 ops] - [1437 ops]*[6507 ops]*[1254 ops] - [1505 ops]*[6700 ops]*[1653 ops] - [829 ops]*[957 ops]*[6175 ops] + [209 ops]*[5795 ops]*[212 ops] + [4 more terms, 24391 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops]) + (-([5641 ops] + [5564 ops] + [5643 ops] + [5641 ops] + [5641 ops] + [4 more terms, 22416 ops]) - [829 ops]*[957 ops]*[6175 ops] - [6069 ops]*[656 ops]*[689 ops] + [211 ops]*[209 ops]*[5795 ops] - [436 ops]*[5948 ops]*[530 ops] + [2 more terms, 12341 ops])*1/([5 ops] - [986 ops] + [5 ops] + [98 ops] + [107 ops] + [10 more terms, 3671 ops])`
+/// - `impulse_fx_HL_FOOT = -(-[438 ops]*[343 ops]*[5857 ops] - [1437 ops]*[6507 ops]*[1254 ops] - [1505 ops]*[6700 ops]*[1653 ops] - [829 ops]*[957 ops]*[6175 ops] + [209 ops]*[5795 ops]*[212 ops] + [4 more terms, 24391 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([5 ops]^2 + 4*[4 ops] - [829 ops]*[908 ops]*[957 ops] - [535 ops]*[436 ops]*[533 ops] + [97 ops]*[97 ops] + [6 more terms, 2270 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) + ([209 ops]*[5795 ops]*[211 ops] - [436 ops]*[533 ops]*[5948 ops] - [829 ops]*[908 ops]*[6175 ops] - ([5644 ops] + [5564 ops] + [5641 ops] + [5564 ops] + [5639 ops] + [4 more terms, 22494 ops]) - [779 ops]*[6069 ops]*[656 ops] - [436 ops]*[343 ops]*[5857 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[1436 ops]*[1254 ops]*[6978 ops] - [1437 ops]*[6934 ops]*[1728 ops]*[1254 ops] + [6507 ops]*[1254 ops])*(2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [436 ops]*[343 ops]*[426 ops] + [6 more terms, 3082 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops]) - (-[431 ops]*[436 ops]*[343 ops] + 4*[7 ops] + 2*[9 ops] - [779 ops]*[656 ops]*[690 ops] + [98 ops]*[97 ops] + [6 more terms, 2555 ops])*([1505 ops]*[6700 ops] - [1505 ops]*[6934 ops]*[1728 ops]*[1653 ops])*1/([98 ops] + [99 ops] + [107 ops] + [103 ops] + [6 ops] + [9 more terms, 3290 ops])`
+/// - `impulse_fy_HL_FOOT = 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[6069 ops]*[656 ops]*[778 ops] - [528 ops]*[436 ops]*[5948 ops] - ([5564 ops] + [5644 ops] + [5564 ops] + [5641 ops] + [5643 ops] + [4 more terms, 22490 ops]) - [429 ops]*[343 ops]*[5857 ops] + [209 ops]*[211 ops]*[5795 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[6934 ops]*[1728 ops]*[1113 ops]*[965 ops] + [6313 ops]*[965 ops] - [6986 ops]*[1113 ops]*[965 ops] - [1113 ops]*[6978 ops]*[965 ops])*([98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [209 ops]*[211 ops]*[211 ops] + [97 ops]*[97 ops] + [8 more terms, 2655 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[1436 ops]*[1254 ops]*[6978 ops] - [1437 ops]*[6934 ops]*[1728 ops]*[1254 ops] + [6507 ops]*[1254 ops])*([97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[211 ops] + [5 more terms, 2364 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[209 ops]*[212 ops]*[211 ops] + 4*[4 ops] - [528 ops]*[436 ops]*[530 ops] + [98 ops]*[98 ops] + 4*[4 ops] + [5 more terms, 1851 ops])*([1505 ops]*[6700 ops] - [1505 ops]*[6934 ops]*[1728 ops]*[1653 ops]) - 1/([99 ops] + [5 ops] + [102 ops] - [804 ops] + [98 ops] + [8 more terms, 1643 ops])*(-[438 ops]*[343 ops]*[5857 ops] - [1437 ops]*[6507 ops]*[1254 ops] - [1505 ops]*[6700 ops]*[1653 ops] - [829 ops]*[957 ops]*[6175 ops] + [209 ops]*[5795 ops]*[212 ops] + [4 more terms, 24391 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(-[209 ops]*[211 ops]*[212 ops] - [528 ops]*[535 ops]*[436 ops] + 4*[7 ops] + 2*[9 ops] - [438 ops]*[429 ops]*[343 ops] + [5 more terms, 1496 ops])`
+/// - `impulse_fz_HL_FOOT = -(-[6934 ops]*[1728 ops]*[1113 ops]*[965 ops] + [6313 ops]*[965 ops] - [6986 ops]*[1113 ops]*[965 ops] - [1113 ops]*[6978 ops]*[965 ops])*(-[528 ops]*[436 ops]*[533 ops] + [102 ops]*[102 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [7 more terms, 1492 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops]) + (-([5643 ops] + [5564 ops] + [5564 ops] + [5641 ops] + [5564 ops] + [4 more terms, 22570 ops]) - [343 ops]*[5857 ops]*[424 ops] + [209 ops]*[209 ops]*[5795 ops] - [528 ops]*[436 ops]*[5948 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops]) - (-[1436 ops]*[1254 ops]*[6978 ops] - [1437 ops]*[6934 ops]*[1728 ops]*[1254 ops] + [6507 ops]*[1254 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(4*[4 ops] - [211 ops]*[209 ops]*[209 ops] + 4*[4 ops] + [97 ops]*[97 ops] + [98 ops]*[98 ops] + [4 more terms, 1411 ops]) - 1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*(-[431 ops]*[343 ops]*[424 ops] + [97 ops]*[97 ops] + 4*[7 ops] - [209 ops]*[212 ops]*[209 ops] + 2*[9 ops] + [4 more terms, 1051 ops])*([1505 ops]*[6700 ops] - [1505 ops]*[6934 ops]*[1728 ops]*[1653 ops]) - 1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])*([829 ops]*[6175 ops] - [829 ops]*[6997 ops]*[908 ops] - [829 ops]*[6986 ops]*[957 ops] - [829 ops]*[957 ops]*[6978 ops] - [829 ops]*[6934 ops]*[1728 ops]*[957 ops])*(-[209 ops]*[209 ops]*[211 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] - [528 ops]*[528 ops]*[436 ops] + [7 more terms, 1263 ops]) - (-[438 ops]*[343 ops]*[5857 ops] - [1437 ops]*[6507 ops]*[1254 ops] - [1505 ops]*[6700 ops]*[1653 ops] - [829 ops]*[957 ops]*[6175 ops] + [209 ops]*[5795 ops]*[212 ops] + [4 more terms, 24391 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*(2*[9 ops] - [528 ops]*[535 ops]*[436 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops] + [4 more terms, 1163 ops])*1/([98 ops] + [107 ops] + [5 ops] + [98 ops] + [99 ops] + [7 more terms, 1532 ops])`
+/// - `impulse_fx_HR_FOOT = 1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([209 ops]*[5795 ops]*[301 ops] - [343 ops]*[5857 ops]*[387 ops] - ([5564 ops] + [5644 ops] + [5641 ops] + [5639 ops] + [5564 ops] + [4 more terms, 22494 ops])) - (-[6934 ops]*[1728 ops]*[1113 ops]*[965 ops] + [6313 ops]*[965 ops] - [6986 ops]*[1113 ops]*[965 ops] - [1113 ops]*[6978 ops]*[965 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*([97 ops]*[97 ops] + [5 ops]^2 + 4*[4 ops] - [209 ops]*[211 ops]*[301 ops] + [98 ops]*[98 ops] + [3 more terms, 698 ops]) - (-[6997 ops]*[779 ops]*[656 ops] + [6069 ops]*[656 ops] - [6986 ops]*[656 ops]*[689 ops] - [656 ops]*[690 ops]*[6978 ops] - [656 ops]*[7011 ops]*[778 ops] - [6934 ops]*[1728 ops]*[690 ops]*[656 ops])*(2*[9 ops] - [209 ops]*[209 ops]*[301 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + [3 more terms, 708 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - (-[438 ops]*[343 ops]*[5857 ops] - [1437 ops]*[6507 ops]*[1254 ops] - [1505 ops]*[6700 ops]*[1653 ops] - [829 ops]*[957 ops]*[6175 ops] + [209 ops]*[5795 ops]*[212 ops] + [4 more terms, 24391 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*([5 ops]^2 + [97 ops]*[97 ops] + 4*[4 ops] + [97 ops]*[97 ops] + 4*[4 ops] + [3 more terms, 1117 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops]) - (-[1436 ops]*[1254 ops]*[6978 ops] - [1437 ops]*[6934 ops]*[1728 ops]*[1254 ops] + [6507 ops]*[1254 ops])*1/([103 ops] + [107 ops] + [6 ops] + [98 ops] + [98 ops] + [6 more terms, 953 ops])*(2*[9 ops] + 2*[9 ops] - [211 ops]*[209 ops]*[301 ops] - [343 ops]*[426 ops]*[387 ops] + 4*[7 ops] + [3 more terms, 548 ops]) + [2 more terms, 13995 ops]`
+/// - `impulse_fy_HR_FOOT = -1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([436 ops]*[5948 ops] - [6997 ops]*[436 ops]*[533 ops] - [7028 ops]*[528 ops]*[436 ops] - [6934 ops]*[1728 ops]*[535 ops]*[436 ops] - [6986 ops]*[436 ops]*[530 ops] + [2 more terms, 13995 ops])*(4*[7 ops] + 2*[9 ops] - [209 ops]*[301 ops]*[300 ops] + [102 ops]*[102 ops] + [97 ops]*[97 ops] + [5 more terms, 601 ops]) - (-[6934 ops]*[1728 ops]*[1113 ops]*[965 ops] + [6313 ops]*[965 ops] - [6986 ops]*[1113 ops]*[965 ops] - [1113 ops]*[6978 ops]*[965 ops])*(4*[7 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [2 more terms, 604 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops]) + 1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*(-([5564 ops] + [5644 ops] + [5641 ops] + [5564 ops] + [5641 ops] + [4 more terms, 22492 ops]) + [209 ops]*[5795 ops]*[300 ops]) - (-[6997 ops]*[779 ops]*[656 ops] + [6069 ops]*[656 ops] - [6986 ops]*[656 ops]*[689 ops] - [656 ops]*[690 ops]*[6978 ops] - [656 ops]*[7011 ops]*[778 ops] - [6934 ops]*[1728 ops]*[690 ops]*[656 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([97 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[98 ops] + [2 more terms, 427 ops]) - (4*[4 ops] + 4*[4 ops] + [5 ops]^2 + [97 ops]*[97 ops] + [98 ops]*[98 ops] + [2 more terms, 591 ops])*1/([5 ops] + [5 ops] + [98 ops] + [6 ops] + [99 ops] + [5 more terms, 737 ops])*([829 ops]*[6175 ops] - [829 ops]*[6997 ops]*[908 ops] - [829 ops]*[6986 ops]*[957 ops] - [829 ops]*[957 ops]*[6978 ops] - [829 ops]*[6934 ops]*[1728 ops]*[957 ops]) + [3 more terms, 20947 ops]`
+/// - `impulse_fz_HR_FOOT = -1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + 2*[9 ops] + [97 ops]*[97 ops] + 2*[9 ops])*([1505 ops]*[6700 ops] - [1505 ops]*[6934 ops]*[1728 ops]*[1653 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(-[343 ops]*[7048 ops]*[387 ops] - [6997 ops]*[436 ops]*[343 ops] + [343 ops]*[5857 ops] - [7028 ops]*[343 ops]*[424 ops] - [429 ops]*[343 ops]*[7011 ops] + [3 more terms, 20947 ops])*([106 ops]*[106 ops] + 4*[7 ops] + [97 ops]*[98 ops] + 2*[9 ops] + [101 ops]*[101 ops] + [4 more terms, 445 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(4*[7 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [98 ops]*[97 ops] + [97 ops]*[97 ops])*([829 ops]*[6175 ops] - [829 ops]*[6997 ops]*[908 ops] - [829 ops]*[6986 ops]*[957 ops] - [829 ops]*[957 ops]*[6978 ops] - [829 ops]*[6934 ops]*[1728 ops]*[957 ops]) - (-[438 ops]*[343 ops]*[5857 ops] - [1437 ops]*[6507 ops]*[1254 ops] - [1505 ops]*[6700 ops]*[1653 ops] - [829 ops]*[957 ops]*[6175 ops] + [209 ops]*[5795 ops]*[212 ops] + [4 more terms, 24391 ops])*1/([99 ops] + [6 ops] + [5 ops] - [1472 ops] - [312 ops] + [12 more terms, 6163 ops])*1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*(2*[9 ops] + 2*[9 ops] + [97 ops]*[97 ops] + [98 ops]*[97 ops] + 4*[7 ops] + [98 ops]*[97 ops]) - 1/([98 ops] + [5 ops] + [103 ops] + [107 ops] + [5 ops] + [4 more terms, 309 ops])*([436 ops]*[5948 ops] - [6997 ops]*[436 ops]*[533 ops] - [7028 ops]*[528 ops]*[436 ops] - [6934 ops]*[1728 ops]*[535 ops]*[436 ops] - [6986 ops]*[436 ops]*[530 ops] + [2 more terms, 13995 ops])*([102 ops]*[102 ops] + 2*[9 ops] + 2*[9 ops] + [98 ops]*[97 ops] + [102 ops]*[101 ops] + [4 more terms, 449 ops]) + [4 more terms, 26837 ops]`
 ///
 /// # Arguments
 /// - `t`: time
@@ -12347,1134 +12321,1105 @@ pub fn contact_impulses(
         - _k290 * _k234;
     let _k309 = _k307 * _k308;
     let _k310 = _k241 * _k201;
-    let _k311 = 0.00014411702531268668 * _k16;
-    let _k312 = 3.3497340042275575e-5 * _k16;
-    let _k313 = _k311 + _k312;
-    let _k314 = _k4 * _k313;
-    let _k315 = 0.0038482516772413 * _k16 * _k4 + 0.0038482516772413 * _k5 * _k15;
-    let _k316 = 0.014 * _k315;
-    let _k317 = 3.3497340042275575e-5 * _k15;
-    let _k318 = 0.00014411702531268668 * _k15;
-    let _k319 = _k317 + _k318;
-    let _k320 = _k5 * _k319;
-    let _k321 = _k314 + _k316 + _k320;
-    let _k322 = _k184 * _k162 - _k186 * _k160;
-    let _k323 = _k184 * _k155 - _k186 * _k157;
-    let _k324 = -(_k157 * _k162) + _k155 * _k160;
-    let _k325 = 1.0 / (-(_k323 * _k189) + _k324 * _k193 + _k322 * _k192);
-    let _k326 = _k322 * _k325;
-    let _k327 = (_k186 * _k189 - _k162 * _k193) * _k325;
-    let _k328 = (_k184 * _k189 - _k160 * _k193) * _k325;
-    let _k329 = _k326 * _k46 + 2.0 * _k29 * _k327 - 2.0 * _k328 * _k2;
-    let _k330 = _k323 * _k325;
-    let _k331 = (_k184 * _k192 - _k157 * _k193) * _k325;
-    let _k332 = (_k186 * _k192 - _k155 * _k193) * _k325;
-    let _k333 = -(_k330 * _k46) + 2.0 * _k2 * _k331 - 2.0 * _k332 * _k29;
-    let _k334 = 2.0453744565e-6 - 0.0038482516772413 * _k15;
-    let _k335 = _k5 * _k334;
-    let _k336 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k16;
-    let _k337 = _k336 * _k4;
-    let _k338 = -_k335 - _k337;
-    let _k339 = 0.014 * _k338;
-    let _k340 = 0.000273082574122304 + 0.0002730308797879413 + _k311 + _k312;
-    let _k341 = _k340 * _k4;
-    let _k342 = -3.9595442777388946e-8;
-    let _k343 = _k317 + _k342 + _k318;
-    let _k344 = _k343 * _k5;
-    let _k345 = _k339 + _k341 + _k344;
-    let _k346 = _k324 * _k325;
-    let _k347 = (_k192 * _k162 - _k155 * _k189) * _k325;
-    let _k348 = (-(_k157 * _k189) + _k160 * _k192) * _k325;
-    let _k349 = _k46 * _k346 + 2.0 * _k347 * _k29 - 2.0 * _k2 * _k348;
-    let _k350 = 5.03848448754259e-6 * _k16;
-    let _k351 = 0.000615720268358608 * _k16;
-    let _k352 = 2.0 * (1.113370774032678e-5 + _k351);
-    let _k353 = -(0.000615720268358608 * _k16);
-    let _k354 = _k15 * _k15;
-    let _k355 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k350 * _k16 + _k352 + _k353
-        + _k353 + 0.0005446477058047093 * _k354;
-    let _k356 = 0.0005446477058047093 * _k16;
-    let _k357 = 1.609852873477455e-7 + _k350 * _k15 - _k356 * _k15
-        - 0.000615720268358608 * _k15;
-    let _k358 = _k5 * _k357;
-    let _k359 = _k355 * _k4 + _k358;
-    let _k360 = _k359 * _k4;
-    let _k361 = _k4 * _k357;
-    let _k362 = 0.001016268074265175 + 0.0013868999621022783 + _k16 * _k356 + _k352
-        + 5.03848448754259e-6 * _k354;
-    let _k363 = _k361 + _k5 * _k362;
-    let _k364 = _k5 * _k363;
-    let _k365 = 0.0001647932655248012 + 4.5093845e-5 + _k360 + _k364;
-    let _k366 = -(_k321 * _k329) - _k333 * _k345 - _k349 * _k365;
-    let _k367 = _k110 * _k346 - _k116 * _k348 + _k150 * _k347;
-    let _k368 = -(_k102 * _k139) + _k94 * _k136;
-    let _k369 = _k139 * _k97 - _k133 * _k94;
-    let _k370 = _k136 * _k97 - _k133 * _k102;
-    let _k371 = 1.0 / (_k168 * _k368 + _k170 * _k369 - _k165 * _k370);
-    let _k372 = _k371 * (_k170 * _k97 - _k102 * _k168);
-    let _k373 = _k371 * _k370;
-    let _k374 = _k371 * (-(_k136 * _k168) + _k170 * _k133);
-    let _k375 = 2.0 * _k372 * _k2 - _k373 * _k46 - 2.0 * _k374 * _k29;
-    let _k376 = -(3.3497340042275575e-5 * _k76);
-    let _k377 = -(0.00014411702531268668 * _k76);
-    let _k378 = -0.0002730308797879413;
-    let _k379 = -0.000273082574122304 + _k376 + _k377 + _k378;
-    let _k380 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k76;
-    let _k381 = -2.0453744565e-6 - 0.0038482516772413 * _k75;
-    let _k382 = _k70 * _k380 - _k381 * _k69;
-    let _k383 = -(3.3497340042275575e-5 * _k75);
-    let _k384 = -(0.00014411702531268668 * _k75);
-    let _k385 = _k383 + _k342 + _k384;
-    let _k386 = _k70 * _k379 + 0.014 * _k382 - _k69 * _k385;
-    let _k387 = _k386 * _k65;
-    let _k388 = -1.113370774032678e-5;
-    let _k389 = 0.000615720268358608 * _k76;
-    let _k390 = 2.0 * (1.113370774032678e-5 + _k389);
-    let _k391 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k388
-        + _k388 + _k390;
-    let _k392 = _k69 * _k380;
-    let _k393 = _k381 * _k70;
-    let _k394 = -_k392 - _k393;
-    let _k395 = _k394 * _k64;
-    let _k396 = _k387 + _k391 * _k64 + 0.1946 * _k395 + 0.0875 * _k382;
-    let _k397 = -(_k382 * _k64);
-    let _k398 = 0.0086740799087429 * _k10;
-    let (_k399, _k400) = ::libm::sincos(FR_HAA);
-    let _k401 = -(0.0086740799087429 * _k400);
-    let _k402 = 0.0086740799087429 * _k209;
-    let _k403 = -(0.0086740799087429 * _k65);
-    let (_k404, _k405) = ::libm::sincos(FR_HFE);
-    let (_k406, _k407) = ::libm::sincos(FR_KFE);
-    let _k408 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k407;
-    let _k409 = _k405 * _k408;
-    let _k410 = -2.0453744565e-6 - 0.0038482516772413 * _k406;
-    let _k411 = -(_k404 * _k410);
-    let _k412 = _k409 + _k411;
-    let _k413 = -(_k412 * _k399);
-    let _k414 = 2.0453744565e-6 - 0.0038482516772413 * _k204;
-    let _k415 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k205;
-    let _k416 = -(_k206 * _k414) + _k415 * _k207;
-    let _k417 = -(_k416 * _k208);
-    let _k418 = -(_k334 * _k4) + _k5 * _k336;
-    let _k419 = -(_k418 * _k9);
-    let _k420 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
-        + _k397 + _k398 + _k401 + _k402 + _k403 + _k413 + _k417 + _k419;
-    let _k421 = _k75 * _k75;
-    let _k422 = _k76 * _k76;
-    let _k423 = 0.001016268074265175 + 0.0013868999621022783
-        + 5.03848448754259e-6 * _k421 + 0.0005446477058047093 * _k422 + _k390;
-    let _k424 = _k75 * _k76;
-    let _k425 = -1.609852873477455e-7;
-    let _k426 = -(0.0005446477058047093 * _k424) - 0.000615720268358608 * _k75 + _k425
-        + 5.03848448754259e-6 * _k424;
-    let _k427 = _k426 * _k70;
-    let _k428 = -(_k69 * _k423) + _k427;
-    let _k429 = _k426 * _k69;
-    let _k430 = -(0.000615720268358608 * _k76);
-    let _k431 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k422
-        + _k430 + _k430 + 0.0005446477058047093 * _k421 + _k390;
-    let _k432 = -_k429 + _k431 * _k70;
-    let _k433 = _k428 * _k70 + _k69 * _k432;
-    let _k434 = _k382 * _k65;
-    let _k435 = 0.0086740799087429 * _k64 - _k434;
-    let _k436 = _k70 * _k385;
-    let _k437 = _k69 * _k379;
-    let _k438 = 7.02001578415e-5 + 0.014 * (_k393 + _k392) + _k436 + _k437;
-    let _k439 = _k438 * _k64;
-    let _k440 = _k433 * _k65 - 0.1946 * _k435 + _k439;
-    let _k441 = _k371 * _k369;
-    let _k442 = _k371 * (-(_k94 * _k168) + _k165 * _k97);
-    let _k443 = (-(_k139 * _k168) + _k165 * _k133) * _k371;
-    let _k444 = _k46 * _k441 - 2.0 * _k2 * _k442 + 2.0 * _k443 * _k29;
-    let _k445 = _k416 * _k209;
-    let _k446 = -_k445 - 0.0086740799087429 * _k208;
-    let _k447 = _k205 * _k205;
-    let _k448 = 0.000615720268358608 * _k205;
-    let _k449 = 2.0 * (1.113370774032678e-5 + _k448);
-    let _k450 = 5.03848448754259e-6 * _k204;
-    let _k451 = 0.001016268074265175 + 0.0013868999621022783
-        + 0.0005446477058047093 * _k447 + _k449 + _k450 * _k204;
-    let _k452 = 0.0005446477058047093 * _k204;
-    let _k453 = 1.609852873477455e-7 + _k205 * _k450 - _k452 * _k205
+    let _k311 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k76;
+    let _k312 = _k69 * _k311;
+    let _k313 = -2.0453744565e-6 - 0.0038482516772413 * _k75;
+    let _k314 = _k313 * _k70;
+    let _k315 = -_k312 - _k314;
+    let _k316 = _k315 * _k64;
+    let _k317 = _k315 * _k65;
+    let _k318 = -(0.014 * _k315);
+    let _k319 = -(3.3497340042275575e-5 * _k75);
+    let _k320 = -3.9595442777388946e-8;
+    let _k321 = -(0.00014411702531268668 * _k75);
+    let _k322 = _k319 + _k320 + _k321;
+    let _k323 = _k70 * _k322;
+    let _k324 = -(3.3497340042275575e-5 * _k76);
+    let _k325 = -(0.00014411702531268668 * _k76);
+    let _k326 = -0.0002730308797879413;
+    let _k327 = -0.000273082574122304 + _k324 + _k325 + _k326;
+    let _k328 = _k69 * _k327;
+    let _k329 = -(0.0875 * _k317) + _k318 + _k323 + _k328;
+    let _k330 = _k70 * _k311 - _k313 * _k69;
+    let _k331 = _k70 * _k327 + 0.014 * _k330 - _k69 * _k322;
+    let _k332 = _k331 * _k65;
+    let _k333 = -1.113370774032678e-5;
+    let _k334 = 0.000615720268358608 * _k76;
+    let _k335 = 2.0 * (1.113370774032678e-5 + _k334);
+    let _k336 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k333
+        + _k333 + _k335;
+    let _k337 = _k332 + _k336 * _k64 + 0.1946 * _k316 + 0.0875 * _k330;
+    let _k338 = _k318 + _k323 + _k328;
+    let _k339 = 0.0005426192213171667 + _k334;
+    let _k340 = _k331 * _k64;
+    let _k341 = -_k340;
+    let _k342 = _k336 * _k65 + _k341 + 0.1946 * _k317;
+    let _k343 = -(base_vy * _k316) + base_wx * _k329 + base_wz * _k337 + u_HR_HAA * _k338
+        + u_HR_HFE * _k336 + base_vx * _k330 + u_HR_KFE * _k339 + base_vz * _k317
+        + base_wy * _k342;
+    let _k344 = -(_k102 * _k139) + _k94 * _k136;
+    let _k345 = _k139 * _k97 - _k133 * _k94;
+    let _k346 = _k136 * _k97 - _k133 * _k102;
+    let _k347 = 1.0 / (_k168 * _k344 + _k170 * _k345 - _k165 * _k346);
+    let _k348 = _k347 * (-(_k94 * _k168) + _k165 * _k97);
+    let _k349 = _k347 * _k345;
+    let _k350 = (-(_k139 * _k168) + _k165 * _k133) * _k347;
+    let _k351 = -(2.0 * _k8 * _k348) + 2.0 * _k48 * _k349 + _k350 * _k31;
+    let _k352 = _k347 * _k346;
+    let _k353 = _k347 * (-(_k136 * _k168) + _k170 * _k133);
+    let _k354 = _k347 * (_k170 * _k97 - _k102 * _k168);
+    let _k355 = -(2.0 * _k352 * _k48) - _k353 * _k31 + 2.0 * _k354 * _k8;
+    let _k356 = _k347 * _k344;
+    let _k357 = _k347 * (_k170 * _k94 - _k165 * _k102);
+    let _k358 = _k347 * (_k170 * _k139 - _k165 * _k136);
+    let _k359 = 2.0 * _k356 * _k48 - 2.0 * _k8 * _k357 + _k358 * _k31;
+    let _k360 = -(_k351 * _k338) - _k336 * _k355 - _k359 * _k339 + _k317;
+    let _k361 = 2.0453744565e-6 - 0.0038482516772413 * _k204;
+    let _k362 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k205;
+    let _k363 = -(_k206 * _k361) + _k362 * _k207;
+    let _k364 = _k363 * _k209;
+    let _k365 = -_k364 - 0.0086740799087429 * _k208;
+    let _k366 = 0.00014411702531268668 * _k204;
+    let _k367 = 3.3497340042275575e-5 * _k204;
+    let _k368 = _k366 + _k367;
+    let _k369 = _k207 * _k368;
+    let _k370 = 0.00014411702531268668 * _k205;
+    let _k371 = 3.3497340042275575e-5 * _k205;
+    let _k372 = _k370 + _k371;
+    let _k373 = _k206 * _k372;
+    let _k374 = 0.0038482516772413 * _k206 * _k205 + 0.0038482516772413 * _k207 * _k204;
+    let _k375 = 0.014 * _k374;
+    let _k376 = _k369 + _k373 + _k375;
+    let _k377 = -(_k302 * _k271) + _k304 * _k274;
+    let _k378 = -(_k303 * _k274) + _k302 * _k277;
+    let _k379 = -(_k303 * _k271) + _k304 * _k277;
+    let _k380 = 1.0 / (_k377 * _k284 + _k282 * _k378 - _k379 * _k280);
+    let _k381 = _k380 * (-(_k284 * _k274) + _k277 * _k280);
+    let _k382 = _k380 * (_k303 * _k280 - _k302 * _k284);
+    let _k383 = _k380 * _k378;
+    let _k384 = -(_k13 * _k381) + 2.0 * _k382 * _k32 + 2.0 * _k383 * _k47;
+    let _k385 = 0.0005446477058047093 * _k204;
+    let _k386 = -(0.000615720268358608 * _k205);
+    let _k387 = _k205 * _k205;
+    let _k388 = 0.000615720268358608 * _k205;
+    let _k389 = 2.0 * (1.113370774032678e-5 + _k388);
+    let _k390 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k385 * _k204 + _k386 + _k386
+        + 5.03848448754259e-6 * _k387 + _k389;
+    let _k391 = 5.03848448754259e-6 * _k204;
+    let _k392 = 1.609852873477455e-7 + _k205 * _k391 - _k385 * _k205
         - 0.000615720268358608 * _k204;
-    let _k454 = _k207 * _k453;
-    let _k455 = -(_k206 * _k451) + _k454;
-    let _k456 = _k206 * _k453;
-    let _k457 = -(0.000615720268358608 * _k205);
-    let _k458 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k452 * _k204 + _k457 + _k457
-        + 5.03848448754259e-6 * _k447 + _k449;
-    let _k459 = -_k456 + _k207 * _k458;
-    let _k460 = _k207 * _k455 + _k206 * _k459;
-    let _k461 = _k207 * _k414;
-    let _k462 = _k206 * _k415;
-    let _k463 = 0.00014411702531268668 * _k204;
-    let _k464 = 3.3497340042275575e-5 * _k204;
-    let _k465 = _k463 + _k342 + _k464;
-    let _k466 = _k207 * _k465;
-    let _k467 = 0.00014411702531268668 * _k205;
-    let _k468 = 3.3497340042275575e-5 * _k205;
-    let _k469 = 0.000273082574122304 + 0.0002730308797879413 + _k467 + _k468;
-    let _k470 = _k206 * _k469;
-    let _k471 = 0.0001636201578415 - 0.014 * (_k461 + _k462) + _k466 + _k470;
-    let _k472 = _k208 * _k471;
-    let _k473 = 0.1946 * _k446 + _k460 * _k209 + _k472;
-    let _k474 = -(_k302 * _k271) + _k304 * _k274;
-    let _k475 = -(_k303 * _k274) + _k302 * _k277;
-    let _k476 = -(_k303 * _k271) + _k304 * _k277;
-    let _k477 = 1.0 / (_k474 * _k284 + _k282 * _k475 - _k476 * _k280);
-    let _k478 = _k477 * (_k282 * _k302 - _k304 * _k280);
-    let _k479 = _k477 * (-(_k280 * _k271) + _k282 * _k274);
-    let _k480 = _k477 * _k474;
-    let _k481 = 2.0 * _k478 * _k29 - 2.0 * _k479 * _k2 + _k46 * _k480;
-    let _k482 = _k5 * _k355 - _k361;
-    let _k483 = -(_k362 * _k4) + _k358;
-    let _k484 = _k4 * _k482 + _k5 * _k483;
-    let _k485 = _k418 * _k10;
-    let _k486 = -(0.0086740799087429 * _k9) - _k485;
-    let _k487 = -7.02001578415e-5 + _k341 - 0.014 * (_k335 + _k337) + _k344;
-    let _k488 = _k9 * _k487;
-    let _k489 = _k10 * _k484 - 0.1946 * _k486 + _k488;
-    let _k490 = 0.0005426192213171667 + _k448;
-    let _k491 = 0.0038482516772413 * _k206 * _k204 - 0.0038482516772413 * _k207 * _k205;
-    let _k492 = 0.0038482516772413 * _k206 * _k205 + 0.0038482516772413 * _k207 * _k204;
-    let _k493 = _k492 * _k208;
-    let _k494 = _k467 + _k468;
-    let _k495 = _k463 + _k464;
-    let _k496 = _k207 * _k494 - 0.014 * _k491 - _k206 * _k495;
-    let _k497 = _k208 * _k490 - 0.0875 * _k491 - 0.1946 * _k493 + _k209 * _k496;
-    let _k498 = _k477 * (_k303 * _k280 - _k302 * _k284);
-    let _k499 = _k477 * _k475;
-    let _k500 = _k477 * (-(_k284 * _k274) + _k277 * _k280);
-    let _k501 = 2.0 * _k498 * _k29 + _k499 * _k46 - 2.0 * _k2 * _k500;
-    let _k502 = 0.0038482516772413 * _k76 * _k69 + 0.0038482516772413 * _k75 * _k70;
-    let _k503 = _k502 * _k64;
-    let _k504 = 0.0005426192213171667 + _k389;
-    let _k505 = -(0.0038482516772413 * _k76 * _k70) + 0.0038482516772413 * _k75 * _k69;
-    let _k506 = _k383 + _k384;
-    let _k507 = _k376 + _k377;
-    let _k508 = 0.014 * _k505 - _k69 * _k506 + _k70 * _k507;
-    let _k509 = 0.1946 * _k503 + _k504 * _k64 + 0.0875 * _k505 + _k508 * _k65;
-    let _k510 = _k371 * (_k170 * _k139 - _k165 * _k136);
-    let _k511 = _k371 * (_k170 * _k94 - _k165 * _k102);
-    let _k512 = _k371 * _k368;
-    let _k513 = 2.0 * _k510 * _k29 - 2.0 * _k2 * _k511 + _k512 * _k46;
-    let _k514 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k388
-        + _k388 + _k449;
-    let _k515 = -(_k206 * _k465) + _k207 * _k469 - 0.014 * _k416;
-    let _k516 = _k515 * _k209;
-    let _k517 = -_k461 - _k462;
-    let _k518 = _k208 * _k517;
-    let _k519 = -(0.0875 * _k416) + _k208 * _k514 + _k516 - 0.1946 * _k518;
-    let _k520 = _k477 * (_k282 * _k303 - _k304 * _k284);
-    let _k521 = _k477 * _k476;
-    let _k522 = _k477 * (_k282 * _k277 - _k284 * _k271);
-    let _k523 = -(2.0 * _k520 * _k29) - _k46 * _k521 + 2.0 * _k2 * _k522;
-    let _k524 = 0.0038482516772413 * _k4 * _k15 - 0.0038482516772413 * _k5 * _k16;
-    let _k525 = _k315 * _k9;
-    let _k526 = 0.0005426192213171667 + _k351;
-    let _k527 = -(_k319 * _k4) + _k5 * _k313 - 0.014 * _k524;
-    let _k528 = -(0.0875 * _k524) + 0.1946 * _k525 + _k9 * _k526 + _k10 * _k527;
-    let _k529 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k388
-        + _k388 + _k352;
-    let _k530 = -(_k343 * _k4) - 0.014 * _k418 + _k5 * _k340;
-    let _k531 = _k530 * _k10;
-    let _k532 = _k338 * _k9;
-    let _k533 = _k529 * _k9 + _k531 + 0.1946 * _k532 - 0.0875 * _k418;
-    let _k534 = -(0.0005426192213171667 * _k329) + _k524 - _k349 * _k321 - _k333 * _k526;
-    let _k535 = -(_k328 * _k116) + _k110 * _k326 + _k150 * _k327;
-    let _k536 = -(0.014 * _k394);
-    let _k537 = _k536 + _k436 + _k437;
-    let _k538 = _k382 - _k504 * _k513 - _k375 * _k391 - _k444 * _k537;
-    let _k539 = -(_k103 * _k374) + _k372 * _k131 - _k373 * _k166;
-    let _k540 = 0.000615720268358608 * _k407;
-    let _k541 = 2.0 * (1.113370774032678e-5 + _k540);
-    let _k542 = 1.0 / 0.0005426192213171667;
-    let _k543 = 0.0005426192213171667 + _k540;
-    let _k544 = _k542 * _k543;
-    let _k545 = 1.0
-        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k388 + _k388
-            + _k541 - _k544 * _k543);
-    let _k546 = -(0.0038482516772413 * _k405 * _k407)
-        + 0.0038482516772413 * _k404 * _k406;
-    let _k547 = _k542 * _k546;
-    let _k548 = -(_k547 * _k543) + _k409 + _k411;
-    let _k549 = _k545 * _k548;
-    let _k550 = 0.0875 * _k412;
-    let _k551 = _k405 * _k410;
-    let _k552 = _k404 * _k408;
-    let _k553 = -_k551 - _k552;
-    let _k554 = _k553 * _k399;
-    let _k555 = -(0.1946 * _k554);
-    let _k556 = 0.0038482516772413 * _k405 * _k406 + 0.0038482516772413 * _k404 * _k407;
-    let _k557 = _k556 * _k399;
-    let _k558 = -(3.3497340042275575e-5 * _k407);
-    let _k559 = -(0.00014411702531268668 * _k407);
-    let _k560 = _k558 + _k559;
-    let _k561 = -(3.3497340042275575e-5 * _k406);
-    let _k562 = -(0.00014411702531268668 * _k406);
-    let _k563 = _k561 + _k562;
-    let _k564 = 0.014 * _k546 + _k405 * _k560 - _k563 * _k404;
-    let _k565 = -(0.1946 * _k557) + 0.0875 * _k546 + _k400 * _k564 + _k543 * _k399;
-    let _k566 = _k542 * _k565;
-    let _k567 = _k561 + _k342 + _k562;
-    let _k568 = -0.000273082574122304 + _k558 + _k559 + _k378;
-    let _k569 = -(_k404 * _k567) + 0.014 * _k412 + _k405 * _k568;
-    let _k570 = _k400 * _k569;
-    let _k571 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k388
-        + _k388 + _k541;
-    let _k572 = _k571 * _k399;
-    let _k573 = _k550 + _k555 - _k543 * _k566 + _k570 + _k572;
-    let _k574 = -(0.014 * _k553);
-    let _k575 = -(0.014 * _k556);
-    let _k576 = _k404 * _k560;
-    let _k577 = _k563 * _k405;
-    let _k578 = _k575 + _k576 + _k577;
-    let _k579 = _k542 * _k578;
-    let _k580 = _k404 * _k568;
-    let _k581 = _k405 * _k567;
-    let _k582 = _k574 - _k579 * _k543 + _k580 + _k581;
-    let _k583 = _k582 * _k545;
-    let _k584 = _k406 * _k407;
-    let _k585 = -(0.0005446477058047093 * _k584) - 0.000615720268358608 * _k406 + _k425
-        + 5.03848448754259e-6 * _k584;
-    let _k586 = _k404 * _k585;
-    let _k587 = _k407 * _k407;
-    let _k588 = _k406 * _k406;
-    let _k589 = 0.001016268074265175 + 0.0013868999621022783 + _k541
-        + 0.0005446477058047093 * _k587 + 5.03848448754259e-6 * _k588;
-    let _k590 = _k586 + _k405 * _k589;
-    let _k591 = _k590 * _k405;
-    let _k592 = _k405 * _k585;
-    let _k593 = -(0.000615720268358608 * _k407);
-    let _k594 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k541 + _k593 + _k593
-        + 0.0005446477058047093 * _k588 + 5.03848448754259e-6 * _k587;
-    let _k595 = _k592 + _k404 * _k594;
-    let _k596 = _k404 * _k595;
-    let _k597 = 1.0
-        / (0.0001647932655248012 + 4.5093845e-5 - _k582 * _k583 + _k591 + _k596
-            - _k579 * _k578);
-    let _k598 = -(_k583 * _k548) - _k546 * _k579;
-    let _k599 = _k597 * _k598;
-    let _k600 = 0.0086740799087429 * _k399;
-    let _k601 = _k412 * _k400;
-    let _k602 = -_k601;
-    let _k603 = _k600 + _k602;
-    let _k604 = 0.1946 * _k603;
-    let _k605 = _k592 - _k404 * _k589;
-    let _k606 = -_k586 + _k405 * _k594;
-    let _k607 = _k405 * _k605 + _k404 * _k606;
-    let _k608 = _k400 * _k607;
-    let _k609 = -0.0001636201578415 + 0.014 * (_k551 + _k552) + _k580 + _k581;
-    let _k610 = _k609 * _k399;
-    let _k611 = -(_k583 * _k573) + _k604 + _k608 - _k578 * _k566 + _k610;
-    let _k612 = -(_k521 * _k231) - _k520 * _k255 + _k288 * _k522;
-    let _k613 = 0.014 * _k517;
-    let _k614 = _k466 + _k613 + _k470;
-    let _k615 = -(_k501 * _k490) - _k481 * _k614 + _k416 - _k523 * _k514;
-    let _k616 = -(0.014 * _k502);
-    let _k617 = _k70 * _k506;
-    let _k618 = _k69 * _k507;
-    let _k619 = _k616 + _k617 + _k618;
-    let _k620 = -(_k375 * _k504) - 0.0005426192213171667 * _k513 + _k505 - _k619 * _k444;
-    let _k621 = _k103 * _k510 - _k131 * _k511 + _k512 * _k166;
-    let _k622 = -(_k288 * _k479) + _k480 * _k231 + _k478 * _k255;
-    let _k623 = _k207 * _k495;
-    let _k624 = _k206 * _k494;
-    let _k625 = 0.014 * _k492;
-    let _k626 = _k623 + _k624 + _k625;
-    let _k627 = _k206 * _k458 + _k454;
-    let _k628 = _k206 * _k627;
-    let _k629 = _k456 + _k207 * _k451;
-    let _k630 = _k207 * _k629;
-    let _k631 = 0.0001647932655248012 + 4.5093845e-5 + _k628 + _k630;
-    let _k632 = -(_k523 * _k614) - _k626 * _k501 - _k631 * _k481;
-    let _k633 = _k418 - _k333 * _k529 - _k349 * _k345 - _k329 * _k526;
-    let _k634 = _k116 * _k331 - _k150 * _k332 - _k110 * _k330;
-    let _k635 = -(_k131 * _k442) + _k103 * _k443 + _k166 * _k441;
-    let _k636 = _k431 * _k69 + _k427;
-    let _k637 = _k636 * _k69;
-    let _k638 = _k429 + _k70 * _k423;
-    let _k639 = _k638 * _k70;
-    let _k640 = 0.0001647932655248012 + 4.5093845e-5 + _k637 + _k639;
-    let _k641 = -(_k640 * _k444) - _k619 * _k513 - _k375 * _k537;
-    let _k642 = -(_k288 * _k500) + _k498 * _k255 + _k499 * _k231;
-    let _k643 = -(_k626 * _k481) - 0.0005426192213171667 * _k501 - _k490 * _k523 + _k491;
-    let _k644 = -(_k366 * _k367)
-        + (-(_k375 * _k396) - _k420 - _k440 * _k444 - _k473 * _k481 - _k489 * _k349
-            - _k497 * _k501 - _k509 * _k513 - _k519 * _k523 - _k528 * _k329
-            - _k333 * _k533) - _k534 * _k535 - _k538 * _k539 - _k549 * _k573
-        - _k599 * _k611 - _k612 * _k615 - _k620 * _k621 - _k622 * _k632 - _k633 * _k634
-        - _k635 * _k641 - _k642 * _k643 - _k546 * _k566;
-    let _k645 = _k545 * _k573;
-    let _k646 = _k597 * _k611;
-    let _k647 = 0.01169101578415 + _k335 + _k337;
-    let _k648 = _k398 + _k419;
-    let _k649 = 0.0875 * _k648;
-    let _k650 = 2.0 * (-(0.1946 * _k647) + _k649);
-    let _k651 = 0.0001647932655248012 + 0.001346088624323094 + _k207 * _k459
-        - _k206 * _k455;
-    let _k652 = _k515 * _k208;
-    let _k653 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k388 + _k388 + _k449;
-    let _k654 = -0.01169101578415 + _k551 + _k552;
-    let _k655 = _k401 + _k413;
-    let _k656 = -(0.0875 * _k655);
-    let _k657 = 2.0 * (0.1946 * _k654 + _k656);
-    let _k658 = 0.0001647932655248012 + 0.001346088624323094 + _k5 * _k482 - _k483 * _k4;
-    let _k659 = _k530 * _k9;
-    let _k660 = _k386 * _k64;
-    let _k661 = 0.0001647932655248012 + 0.001346088624323094 + _k70 * _k432
-        - _k428 * _k69;
-    let _k662 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k388 + _k388 + _k352;
-    let _k663 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k388 + _k388 + _k541;
-    let _k664 = -0.01169101578415 + _k461 + _k462;
-    let _k665 = _k402 + _k417;
-    let _k666 = 0.0875 * _k665;
-    let _k667 = 2.0 * (0.1946 * _k664 + _k666);
-    let _k668 = _k397 + _k403;
-    let _k669 = -(0.0875 * _k668);
-    let _k670 = 0.01169101578415 + _k393 + _k392;
-    let _k671 = 2.0 * (_k669 - 0.1946 * _k670);
-    let _k672 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
-        + 0.001332094779323094 + _k388 + _k388 + _k390;
-    let _k673 = _k569 * _k399;
-    let _k674 = 0.0001647932655248012 + 0.001346088624323094 - _k404 * _k605
-        + _k405 * _k606;
-    let _k675 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
-        + 0.0152379451915677 + 0.02476124 + _k650 + (_k651 * _k209 + _k652) * _k209
-        + (_k653 * _k208 + _k516) * _k208 + _k657 + _k10 * (_k658 * _k10 + _k659)
-        + (_k660 + _k661 * _k65) * _k65 + _k9 * (_k531 + _k9 * _k662)
-        + (_k663 * _k399 + _k570) * _k399 + _k667 + _k671
-        + (_k387 + _k672 * _k64) * _k64) + (_k400 * (_k673 + _k400 * _k674));
-    let _k676 = -(_k622 * (_k473 - _k642 * _k626 - _k622 * _k631 - _k614 * _k612))
-        - (-(_k504 * _k539) + _k509 - _k619 * _k635 - 0.0005426192213171667 * _k621)
-            * _k621 - (_k519 - _k622 * _k614 - _k642 * _k490 - _k612 * _k514) * _k612
-        - (-(_k504 * _k621) + _k396 - _k391 * _k539 - _k635 * _k537) * _k539
-        - _k645 * _k573
-        - _k634 * (-(_k526 * _k535) - _k367 * _k345 + _k533 - _k634 * _k529)
-        - _k367 * (_k489 - _k634 * _k345 - _k367 * _k365 - _k321 * _k535)
-        - _k635 * (-(_k635 * _k640) + _k440 - _k619 * _k621 - _k539 * _k537)
-        - (_k528 - _k367 * _k321 - _k634 * _k526 - 0.0005426192213171667 * _k535) * _k535
-        - _k646 * _k611 - _k565 * _k566
-        - _k642 * (_k497 - _k490 * _k612 - 0.0005426192213171667 * _k642 - _k622 * _k626)
-        + (-(_k528 * _k535) - _k622 * _k473 - _k396 * _k539 + _k675 - _k519 * _k612
-            - _k497 * _k642 - _k509 * _k621 - _k634 * _k533 - _k635 * _k440
-            - _k489 * _k367);
-    let _k677 = 1.0 / _k676;
-    let _k678 = _k644 * _k677;
-    let _k679 = _k209 * _k517;
-    let _k680 = _k466 + 0.0875 * _k679 + _k613 + _k470;
-    let _k681 = -(_k479 * _k289) + _k254 * _k478 + _k232 * _k480;
-    let _k682 = _k289 * _k522 - _k254 * _k520 - _k232 * _k521;
-    let _k683 = -(_k289 * _k500) + _k499 * _k232 + _k498 * _k254;
-    let _k684 = _k680 - _k681 * _k614 - _k682 * _k514 - _k490 * _k683;
-    let _k685 = _k400 * _k553;
-    let _k686 = -(0.0875 * _k685);
-    let _k687 = _k556 * _k400;
-    let _k688 = _k575 - 0.0875 * _k687 + _k576 + _k577;
-    let _k689 = _k542 * _k688;
-    let _k690 = _k686 + _k574 - _k689 * _k543 + _k580 + _k581;
-    let _k691 = _k45 * _k346 - _k61 * _k348 + _k347 * _k148;
-    let _k692 = 0.0001647932655248012 + 4.5093845e-5 + _k360 + _k364 + _k649;
-    let _k693 = -(_k328 * _k61) + _k45 * _k326 + _k148 * _k327;
-    let _k694 = _k61 * _k331 - _k332 * _k148 - _k45 * _k330;
-    let _k695 = -(_k691 * _k365) + _k692 - _k321 * _k693 - _k694 * _k345;
-    let _k696 = 0.0001647932655248012 + 4.5093845e-5 + _k591 + _k596 - _k689 * _k578
-        - _k583 * _k690 + _k656;
-    let _k697 = _k597 * _k696;
-    let _k698 = _k372 * _k137 - _k169 * _k373 - _k374 * _k90;
-    let _k699 = _k169 * _k441 - _k137 * _k442 + _k443 * _k90;
-    let _k700 = -(_k511 * _k137) + _k510 * _k90 + _k512 * _k169;
-    let _k701 = _k394 * _k65;
-    let _k702 = -(0.0875 * _k701) + _k536 + _k436 + _k437;
-    let _k703 = -(_k391 * _k698) - _k699 * _k537 - _k700 * _k504 + _k702;
-    let _k704 = _k492 * _k209;
-    let _k705 = _k623 + _k624 + 0.0875 * _k704 + _k625;
-    let _k706 = -(_k626 * _k681) + _k705 - _k682 * _k490 - 0.0005426192213171667 * _k683;
-    let _k707 = _k315 * _k10;
-    let _k708 = 0.0875 * _k707 + _k314 + _k316 + _k320;
-    let _k709 = -(_k694 * _k526) - 0.0005426192213171667 * _k693 - _k691 * _k321 + _k708;
-    let _k710 = _k502 * _k65;
-    let _k711 = _k616 - 0.0875 * _k710 + _k617 + _k618;
-    let _k712 = -(0.0005426192213171667 * _k700) - _k699 * _k619 + _k711 - _k698 * _k504;
-    let _k713 = 0.0001647932655248012 + 4.5093845e-5 + _k669 + _k637 + _k639;
-    let _k714 = -(_k699 * _k640) - _k698 * _k537 - _k619 * _k700 + _k713;
-    let _k715 = _k636 * _k70 - _k638 * _k69;
-    let _k716 = _k5 * _k359 - _k363 * _k4;
-    let _k717 = 0.0086740799087429 * _k208;
-    let _k718 = _k717 + _k445;
-    let _k719 = _k627 * _k207 - _k206 * _k629;
-    let _k720 = 0.0086740799087429 * _k9;
-    let _k721 = _k485 + _k720;
-    let _k722 = -(0.0086740799087429 * _k64);
-    let _k723 = _k434 + _k722;
-    let _k724 = -(0.0086740799087429 * _k399);
-    let _k725 = _k724 + _k601;
-    let _k726 = _k405 * _k595 - _k404 * _k590;
-    let _k727 = _k715 * _k65 + _k10 * _k716 - 0.1946 * _k718 + _k472 + _k719 * _k209
-        + 0.1946 * _k721 + 0.1946 * _k723 + _k610 + _k439 - 0.1946 * _k725
-        + _k726 * _k400 + _k488;
-    let _k728 = 0.0001647932655248012 + 4.5093845e-5 + _k628 + _k630 + _k666;
-    let _k729 = _k728 - _k631 * _k681 - _k682 * _k614 - _k626 * _k683;
-    let _k730 = _k338 * _k10;
-    let _k731 = 0.0875 * _k730 + _k339 + _k341 + _k344;
-    let _k732 = -(_k691 * _k345) - _k693 * _k526 - _k694 * _k529 + _k731;
-    let _k733 = -(_k684 * _k612) - _k645 * _k690 - _k367 * _k695 - _k697 * _k611
-        - _k539 * _k703 - _k642 * _k706 - _k535 * _k709 - _k712 * _k621 - _k566 * _k688
-        - _k635 * _k714
-        + (-(_k699 * _k440) - _k497 * _k683 - _k473 * _k681 - _k682 * _k519
-            - _k694 * _k533 - _k489 * _k691 + _k727 - _k509 * _k700 - _k698 * _k396
-            - _k528 * _k693) - _k622 * _k729 - _k732 * _k634;
-    let _k734 = -(_k373 * _k167) - _k374 * _k99 + _k372 * _k134;
-    let _k735 = -_k660;
-    let _k736 = _k391 * _k65 + _k735 + 0.1946 * _k701;
-    let _k737 = _k510 * _k99 - _k511 * _k134 + _k512 * _k167;
-    let _k738 = _k443 * _k99 + _k167 * _k441 - _k442 * _k134;
-    let _k739 = -(_k734 * _k391) + _k736 - _k504 * _k737 - _k738 * _k537;
-    let _k740 = -(_k287 * _k500) + _k499 * _k230 + _k498 * _k256;
-    let _k741 = -(_k479 * _k287) + _k230 * _k480 + _k256 * _k478;
-    let _k742 = _k287 * _k522 - _k230 * _k521 - _k256 * _k520;
-    let _k743 = -(_k208 * _k496) + _k209 * _k490 - 0.1946 * _k704;
-    let _k744 = -(0.0005426192213171667 * _k740) - _k626 * _k741 - _k490 * _k742 + _k743;
-    let _k745 = -(_k117 * _k348) + _k347 * _k149 + _k106 * _k346;
-    let _k746 = _k117 * _k331 - _k106 * _k330 - _k332 * _k149;
-    let _k747 = -(_k328 * _k117) + _k149 * _k327 + _k106 * _k326;
-    let _k748 = 0.1946 * _k648;
-    let _k749 = _k10 * _k487;
-    let _k750 = _k748 - _k9 * _k484 + _k749;
-    let _k751 = -(_k745 * _k365) - _k345 * _k746 - _k747 * _k321 + _k750;
-    let _k752 = -(0.1946 * _k685);
-    let _k753 = -_k673;
-    let _k754 = _k400 * _k543 - 0.1946 * _k687 - _k564 * _k399;
-    let _k755 = _k542 * _k754;
-    let _k756 = _k400 * _k571;
-    let _k757 = _k752 + _k753 - _k755 * _k543 + _k756;
-    let _k758 = _k545 * _k757;
-    let _k759 = 0.1946 * _k710 + _k504 * _k65 - _k508 * _k64;
-    let _k760 = _k759 - 0.0005426192213171667 * _k737 - _k619 * _k738 - _k734 * _k504;
-    let _k761 = -_k659;
-    let _k762 = _k529 * _k10 + _k761 + 0.1946 * _k730;
-    let _k763 = -(_k745 * _k345) - _k529 * _k746 - _k747 * _k526 + _k762;
-    let _k764 = -_k652;
-    let _k765 = _k209 * _k514 - 0.1946 * _k679 + _k764;
-    let _k766 = -(_k490 * _k740) + _k765 - _k742 * _k514 - _k741 * _k614;
-    let _k767 = 0.1946 * _k668;
-    let _k768 = _k438 * _k65;
-    let _k769 = _k767 + _k768 - _k433 * _k64;
-    let _k770 = -(_k734 * _k537) - _k640 * _k738 + _k769 - _k619 * _k737;
-    let _k771 = _k400 * _k663 + _k753;
-    let _k772 = -(_k661 * _k64) + _k387;
-    let _k773 = -(_k651 * _k208) + _k516;
-    let _k774 = _k653 * _k209 + _k764;
-    let _k775 = _k761 + _k10 * _k662;
-    let _k776 = _k531 - _k658 * _k9;
-    let _k777 = -(_k674 * _k399) + _k570;
-    let _k778 = _k735 + _k672 * _k65;
-    let _k779 = _k771 * _k399 - 0.0875 * _k721 - 0.0875 * _k718 + _k772 * _k65
-        + _k773 * _k209 + _k208 * _k774 + 0.0875 * _k723 + _k9 * _k775 + _k776 * _k10
-        + 0.0875 * _k725 + _k400 * _k777 + _k778 * _k64;
-    let _k780 = _k400 * _k609;
-    let _k781 = -(_k607 * _k399);
-    let _k782 = -(0.1946 * _k655);
-    let _k783 = _k780 - _k579 * _k754 + _k781 - _k583 * _k757 + _k782;
-    let _k784 = -(0.1946 * _k665);
-    let _k785 = _k209 * _k471;
-    let _k786 = _k784 - _k460 * _k208 + _k785;
-    let _k787 = _k786 - _k631 * _k741 - _k626 * _k740 - _k614 * _k742;
-    let _k788 = -(_k9 * _k527) + _k10 * _k526 + 0.1946 * _k707;
-    let _k789 = -(_k526 * _k746) - 0.0005426192213171667 * _k747 - _k745 * _k321 + _k788;
-    let _k790 = -(_k763 * _k634) - _k760 * _k621 - _k766 * _k612 - _k770 * _k635
-        + (-(_k519 * _k742) - _k734 * _k396 - _k509 * _k737 - _k489 * _k745 + _k779
-            - _k533 * _k746 - _k497 * _k740 - _k440 * _k738 - _k473 * _k741
-            - _k747 * _k528) - _k642 * _k744 - _k367 * _k751 - _k646 * _k783
-        - _k573 * _k758 - _k754 * _k566 - _k622 * _k787 - _k739 * _k539 - _k535 * _k789;
-    let _k791 = _k790 * _k677;
-    let _k792 = 0.0875 * _k655;
-    let _k793 = -(0.0875 * _k648);
-    let _k794 = -(0.0875 * _k665);
-    let _k795 = 0.0875 * _k668;
-    let _k796 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
-        + 0.0126752990150052 + 0.01938108 + _k650 - _k777 * _k399 + _k792 + _k792
-        - _k772 * _k64 + _k771 * _k400 + _k657 + _k209 * _k774 - _k773 * _k208 + _k793
-        + _k793)
-        + (-(_k776 * _k9) + _k667 + _k671 + _k10 * _k775 + _k794 + _k794 + _k795 + _k795
-            + _k778 * _k65);
-    let _k797 = _k597 * _k783;
-    let _k798 = -(_k734 * _k739) - _k744 * _k740 - _k745 * _k751 - _k757 * _k758
-        - _k737 * _k760 - _k790 * _k791
-        + (-(_k743 * _k740) + _k796 - _k738 * _k769 - _k747 * _k788 - _k765 * _k742
-            - _k745 * _k750 - _k734 * _k736 - _k759 * _k737 - _k786 * _k741
-            - _k762 * _k746) - _k747 * _k789 - _k770 * _k738 - _k755 * _k754
-        - _k797 * _k783 - _k787 * _k741 - _k766 * _k742 - _k763 * _k746;
-    let _k799 = 1.0 / _k798;
-    let _k800 = _k724 + _k485 + _k717 + _k434 + _k601 + _k720 + _k722 + _k445;
-    let _k801 = -(_k366 * _k745)
-        + (-(_k765 * _k523) - _k786 * _k481 - _k349 * _k750 - _k333 * _k762 + _k800
-            - _k329 * _k788 - _k444 * _k769 - _k501 * _k743 - _k375 * _k736
-            - _k759 * _k513) - _k538 * _k734 - _k742 * _k615 - _k620 * _k737
-        - _k641 * _k738 - _k547 * _k754 - _k643 * _k740 - _k633 * _k746 - _k741 * _k632
-        - _k548 * _k758 - _k783 * _k599 - _k747 * _k534 - _k678 * _k790;
-    let _k802 = _k799 * _k801;
-    let _k803 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
-        + 0.005699325096675 + 0.0875 * _k654 + _k780 + _k784 + _k767 - _k715 * _k64
-        + _k768 - 0.0875 * _k664 + _k748 - _k9 * _k716 + _k782 + 0.0875 * _k670 + _k785)
-        + (-(_k719 * _k208) - 0.0875 * _k647 + _k749 - _k726 * _k399);
-    let _k804 = -(_k689 * _k754) - _k732 * _k746
-        + (-(_k699 * _k769) + _k803 - _k698 * _k736 - _k786 * _k681 - _k743 * _k683
-            - _k691 * _k750 - _k694 * _k762 - _k693 * _k788 - _k759 * _k700
-            - _k765 * _k682) - _k734 * _k703 - _k706 * _k740 - _k737 * _k712
-        - _k758 * _k690 - _k747 * _k709 - _k684 * _k742 - _k791 * _k733 - _k783 * _k697
-        - _k741 * _k729 - _k745 * _k695 - _k714 * _k738;
-    let _k805 = -(_k678 * _k733) - _k534 * _k693 - _k633 * _k694 - _k699 * _k641
-        - _k632 * _k681 - _k549 * _k690
-        + (-(_k375 * _k702) - _k501 * _k705 - _k680 * _k523 - _k349 * _k692
-            - _k329 * _k708 - _k728 * _k481 - _k333 * _k731 - _k711 * _k513
-            - _k444 * _k713) - _k538 * _k698 - _k546 * _k689 - _k802 * _k804
-        - _k620 * _k700 - _k697 * _k598 - _k643 * _k683 - _k366 * _k691 - _k682 * _k615;
-    let _k806 = -(0.1946 * _k654);
-    let _k807 = -(0.1946 * _k664);
-    let _k808 = 0.1946 * _k670;
-    let _k809 = 0.1946 * _k647;
-    let _k810 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
+    let _k393 = _k207 * _k392;
+    let _k394 = _k206 * _k390 + _k393;
+    let _k395 = _k206 * _k394;
+    let _k396 = _k206 * _k392;
+    let _k397 = 0.001016268074265175 + 0.0013868999621022783
+        + 0.0005446477058047093 * _k387 + _k389 + _k391 * _k204;
+    let _k398 = _k396 + _k207 * _k397;
+    let _k399 = _k207 * _k398;
+    let _k400 = 0.0001647932655248012 + 4.5093845e-5 + _k395 + _k399;
+    let _k401 = _k380 * (_k282 * _k302 - _k304 * _k280);
+    let _k402 = _k380 * _k377;
+    let _k403 = _k380 * (-(_k280 * _k271) + _k282 * _k274);
+    let _k404 = 2.0 * _k32 * _k401 + 2.0 * _k47 * _k402 - _k403 * _k13;
+    let _k405 = _k380 * _k379;
+    let _k406 = _k380 * (_k282 * _k277 - _k284 * _k271);
+    let _k407 = _k380 * (_k282 * _k303 - _k304 * _k284);
+    let _k408 = -(2.0 * _k47 * _k405) + _k13 * _k406 - 2.0 * _k32 * _k407;
+    let _k409 = _k366 + _k320 + _k367;
+    let _k410 = _k207 * _k409;
+    let _k411 = _k207 * _k361;
+    let _k412 = _k206 * _k362;
+    let _k413 = -_k411 - _k412;
+    let _k414 = 0.014 * _k413;
+    let _k415 = 0.000273082574122304 + 0.0002730308797879413 + _k370 + _k371;
+    let _k416 = _k206 * _k415;
+    let _k417 = _k410 + _k414 + _k416;
+    let _k418 = _k365 - _k376 * _k384 - _k400 * _k404 - _k408 * _k417;
+    let (_k419, _k420) = ::libm::sincos(FR_HFE);
+    let (_k421, _k422) = ::libm::sincos(FR_KFE);
+    let _k423 = 0.0038482516772413 * _k420 * _k421 + 0.0038482516772413 * _k419 * _k422;
+    let (_k424, _k425) = ::libm::sincos(FR_HAA);
+    let _k426 = _k423 * _k424;
+    let _k427 = 1.0 / 0.0005426192213171667;
+    let _k428 = _k427 * _k423;
+    let _k429 = _k428 * _k424;
+    let _k430 = _k184 * _k155 - _k186 * _k157;
+    let _k431 = -(_k157 * _k162) + _k155 * _k160;
+    let _k432 = _k184 * _k162 - _k186 * _k160;
+    let _k433 = 1.0 / (-(_k430 * _k189) + _k431 * _k193 + _k432 * _k192);
+    let _k434 = (_k184 * _k192 - _k157 * _k193) * _k433;
+    let _k435 = (_k186 * _k192 - _k155 * _k193) * _k433;
+    let _k436 = _k430 * _k433;
+    let _k437 = _k13 * _k434 - 2.0 * _k32 * _k435 - 2.0 * _k436 * _k47;
+    let _k438 = 2.0453744565e-6 - 0.0038482516772413 * _k15;
+    let _k439 = _k5 * _k438;
+    let _k440 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k16;
+    let _k441 = _k440 * _k4;
+    let _k442 = -_k439 - _k441;
+    let _k443 = _k442 * _k10;
+    let _k444 = 0.014 * _k442;
+    let _k445 = 0.00014411702531268668 * _k16;
+    let _k446 = 3.3497340042275575e-5 * _k16;
+    let _k447 = 0.000273082574122304 + 0.0002730308797879413 + _k445 + _k446;
+    let _k448 = _k447 * _k4;
+    let _k449 = 3.3497340042275575e-5 * _k15;
+    let _k450 = 0.00014411702531268668 * _k15;
+    let _k451 = _k449 + _k320 + _k450;
+    let _k452 = _k451 * _k5;
+    let _k453 = 0.0875 * _k443 + _k444 + _k448 + _k452;
+    let _k454 = _k432 * _k433;
+    let _k455 = (_k186 * _k189 - _k162 * _k193) * _k433;
+    let _k456 = (_k184 * _k189 - _k160 * _k193) * _k433;
+    let _k457 = 2.0 * _k454 * _k47 + 2.0 * _k32 * _k455 - _k456 * _k13;
+    let _k458 = 0.0038482516772413 * _k16 * _k4 + 0.0038482516772413 * _k5 * _k15;
+    let _k459 = _k458 * _k10;
+    let _k460 = _k445 + _k446;
+    let _k461 = _k4 * _k460;
+    let _k462 = 0.014 * _k458;
+    let _k463 = _k449 + _k450;
+    let _k464 = _k5 * _k463;
+    let _k465 = 0.0875 * _k459 + _k461 + _k462 + _k464;
+    let _k466 = _k374 * _k209;
+    let _k467 = _k369 + _k373 + 0.0875 * _k466 + _k375;
+    let _k468 = 0.0086740799087429 * _k209;
+    let _k469 = -(_k363 * _k208);
+    let _k470 = _k468 + _k469;
+    let _k471 = 0.0875 * _k470;
+    let _k472 = 0.0001647932655248012 + 4.5093845e-5 + _k395 + _k399 + _k471;
+    let _k473 = 5.03848448754259e-6 * _k16;
+    let _k474 = 0.000615720268358608 * _k16;
+    let _k475 = 2.0 * (1.113370774032678e-5 + _k474);
+    let _k476 = -(0.000615720268358608 * _k16);
+    let _k477 = _k15 * _k15;
+    let _k478 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k473 * _k16 + _k475 + _k476
+        + _k476 + 0.0005446477058047093 * _k477;
+    let _k479 = 0.0005446477058047093 * _k16;
+    let _k480 = 1.609852873477455e-7 + _k473 * _k15 - _k479 * _k15
+        - 0.000615720268358608 * _k15;
+    let _k481 = _k5 * _k480;
+    let _k482 = _k478 * _k4 + _k481;
+    let _k483 = _k482 * _k4;
+    let _k484 = _k4 * _k480;
+    let _k485 = 0.001016268074265175 + 0.0013868999621022783 + _k16 * _k479 + _k475
+        + 5.03848448754259e-6 * _k477;
+    let _k486 = _k484 + _k5 * _k485;
+    let _k487 = _k5 * _k486;
+    let _k488 = 0.0086740799087429 * _k10;
+    let _k489 = -(_k438 * _k4) + _k5 * _k440;
+    let _k490 = -(_k489 * _k9);
+    let _k491 = _k488 + _k490;
+    let _k492 = 0.0875 * _k491;
+    let _k493 = 0.0001647932655248012 + 4.5093845e-5 + _k483 + _k487 + _k492;
+    let _k494 = (_k192 * _k162 - _k155 * _k189) * _k433;
+    let _k495 = _k431 * _k433;
+    let _k496 = (-(_k157 * _k189) + _k160 * _k192) * _k433;
+    let _k497 = 2.0 * _k32 * _k494 + 2.0 * _k47 * _k495 - _k13 * _k496;
+    let _k498 = -(_k13 * _k357) + 2.0 * _k356 * _k47 + 2.0 * _k32 * _k358;
+    let _k499 = 0.0038482516772413 * _k76 * _k69 + 0.0038482516772413 * _k75 * _k70;
+    let _k500 = -(0.014 * _k499);
+    let _k501 = _k499 * _k65;
+    let _k502 = _k319 + _k321;
+    let _k503 = _k70 * _k502;
+    let _k504 = _k324 + _k325;
+    let _k505 = _k69 * _k504;
+    let _k506 = _k500 - 0.0875 * _k501 + _k503 + _k505;
+    let _k507 = -(_k330 * _k64);
+    let _k508 = -(0.0086740799087429 * _k65);
+    let _k509 = _k507 + _k508;
+    let _k510 = -(0.0875 * _k509);
+    let _k511 = _k76 * _k76;
+    let _k512 = -(0.000615720268358608 * _k76);
+    let _k513 = _k75 * _k75;
+    let _k514 = 5.2784682265175e-5 + 8.590521094399053e-5 + 5.03848448754259e-6 * _k511
+        + _k512 + _k512 + 0.0005446477058047093 * _k513 + _k335;
+    let _k515 = _k75 * _k76;
+    let _k516 = -1.609852873477455e-7;
+    let _k517 = -(0.0005446477058047093 * _k515) - 0.000615720268358608 * _k75 + _k516
+        + 5.03848448754259e-6 * _k515;
+    let _k518 = _k517 * _k70;
+    let _k519 = _k514 * _k69 + _k518;
+    let _k520 = _k519 * _k69;
+    let _k521 = _k517 * _k69;
+    let _k522 = 0.001016268074265175 + 0.0013868999621022783
+        + 5.03848448754259e-6 * _k513 + 0.0005446477058047093 * _k511 + _k335;
+    let _k523 = _k521 + _k70 * _k522;
+    let _k524 = _k523 * _k70;
+    let _k525 = 0.0001647932655248012 + 4.5093845e-5 + _k510 + _k520 + _k524;
+    let _k526 = 2.0 * _k47 * _k349 + 2.0 * _k32 * _k350 - _k13 * _k348;
+    let _k527 = -(2.0 * _k32 * _k353) + _k354 * _k13 - 2.0 * _k352 * _k47;
+    let _k528 = _k209 * _k413;
+    let _k529 = _k410 + 0.0875 * _k528 + _k414 + _k416;
+    let _k530 = -(0.0086740799087429 * _k424);
+    let _k531 = _k489 * _k10;
+    let _k532 = 0.0086740799087429 * _k208;
+    let _k533 = _k330 * _k65;
+    let _k534 = -0.0060217712 - 0.01169101578415 - 0.0038482516772413 * _k422;
+    let _k535 = _k420 * _k534;
+    let _k536 = -2.0453744565e-6 - 0.0038482516772413 * _k421;
+    let _k537 = -(_k419 * _k536);
+    let _k538 = _k535 + _k537;
+    let _k539 = _k538 * _k425;
+    let _k540 = 0.0086740799087429 * _k9;
+    let _k541 = -(0.0086740799087429 * _k64);
+    let _k542 = _k530 + _k531 + _k532 + _k533 + _k539 + _k540 + _k541 + _k364;
+    let _k543 = -_k542;
+    let _k544 = -(_k437 * _k453) - _k457 * _k465 - _k467 * _k384 - _k472 * _k404
+        - _k493 * _k497 - _k498 * _k506 - _k525 * _k526 - _k527 * _k329 - _k408 * _k529
+        + _k543;
+    let _k545 = _k61 * _k434 - _k435 * _k148 - _k45 * _k436;
+    let _k546 = _k444 + _k448 + _k452;
+    let _k547 = 0.0005426192213171667 + _k474;
+    let _k548 = _k442 * _k9;
+    let _k549 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k333
+        + _k333 + _k475;
+    let _k550 = -(_k497 * _k546) - _k457 * _k547 - _k548 - _k437 * _k549;
+    let _k551 = -(_k403 * _k289) + _k254 * _k401 + _k232 * _k402;
+    let _k552 = _k289 * _k406 - _k254 * _k407 - _k232 * _k405;
+    let _k553 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k333
+        + _k333 + _k389;
+    let _k554 = 0.0005426192213171667 + _k388;
+    let _k555 = -(_k289 * _k381) + _k383 * _k232 + _k382 * _k254;
+    let _k556 = _k529 - _k551 * _k417 - _k552 * _k553 - _k554 * _k555;
+    let _k557 = -(_k405 * _k231) - _k407 * _k255 + _k288 * _k406;
+    let _k558 = 0.000615720268358608 * _k422;
+    let _k559 = 2.0 * (1.113370774032678e-5 + _k558);
+    let _k560 = 0.0005426192213171667 + _k558;
+    let _k561 = _k427 * _k560;
+    let _k562 = 1.0
+        / (0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k333 + _k333
+            + _k559 - _k561 * _k560);
+    let _k563 = 0.0875 * _k538;
+    let _k564 = _k420 * _k536;
+    let _k565 = _k419 * _k534;
+    let _k566 = -_k564 - _k565;
+    let _k567 = _k566 * _k424;
+    let _k568 = -(0.1946 * _k567);
+    let _k569 = -(0.0038482516772413 * _k420 * _k422)
+        + 0.0038482516772413 * _k419 * _k421;
+    let _k570 = -(3.3497340042275575e-5 * _k422);
+    let _k571 = -(0.00014411702531268668 * _k422);
+    let _k572 = _k570 + _k571;
+    let _k573 = -(3.3497340042275575e-5 * _k421);
+    let _k574 = -(0.00014411702531268668 * _k421);
+    let _k575 = _k573 + _k574;
+    let _k576 = 0.014 * _k569 + _k420 * _k572 - _k575 * _k419;
+    let _k577 = -(0.1946 * _k426) + 0.0875 * _k569 + _k425 * _k576 + _k560 * _k424;
+    let _k578 = _k427 * _k577;
+    let _k579 = _k573 + _k320 + _k574;
+    let _k580 = -0.000273082574122304 + _k570 + _k571 + _k326;
+    let _k581 = -(_k419 * _k579) + 0.014 * _k538 + _k420 * _k580;
+    let _k582 = _k425 * _k581;
+    let _k583 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001 + _k333
+        + _k333 + _k559;
+    let _k584 = _k583 * _k424;
+    let _k585 = _k563 + _k568 - _k560 * _k578 + _k582 + _k584;
+    let _k586 = _k562 * _k585;
+    let _k587 = _k425 * _k566;
+    let _k588 = -(0.0875 * _k587);
+    let _k589 = -(0.014 * _k566);
+    let _k590 = -(0.014 * _k423);
+    let _k591 = _k423 * _k425;
+    let _k592 = _k419 * _k572;
+    let _k593 = _k575 * _k420;
+    let _k594 = _k590 - 0.0875 * _k591 + _k592 + _k593;
+    let _k595 = _k427 * _k594;
+    let _k596 = _k419 * _k580;
+    let _k597 = _k420 * _k579;
+    let _k598 = _k588 + _k589 - _k595 * _k560 + _k596 + _k597;
+    let _k599 = _k110 * _k495 - _k116 * _k496 + _k150 * _k494;
+    let _k600 = _k45 * _k495 - _k61 * _k496 + _k494 * _k148;
+    let _k601 = 0.0001647932655248012 + 4.5093845e-5 + _k483 + _k487;
+    let _k602 = _k461 + _k462 + _k464;
+    let _k603 = -(_k456 * _k61) + _k45 * _k454 + _k148 * _k455;
+    let _k604 = -(_k600 * _k601) + _k493 - _k602 * _k603 - _k545 * _k546;
+    let _k605 = _k590 + _k592 + _k593;
+    let _k606 = _k427 * _k605;
+    let _k607 = _k589 - _k606 * _k560 + _k596 + _k597;
+    let _k608 = _k607 * _k562;
+    let _k609 = _k421 * _k422;
+    let _k610 = -(0.0005446477058047093 * _k609) - 0.000615720268358608 * _k421 + _k516
+        + 5.03848448754259e-6 * _k609;
+    let _k611 = _k419 * _k610;
+    let _k612 = _k422 * _k422;
+    let _k613 = _k421 * _k421;
+    let _k614 = 0.001016268074265175 + 0.0013868999621022783 + _k559
+        + 0.0005446477058047093 * _k612 + 5.03848448754259e-6 * _k613;
+    let _k615 = _k611 + _k420 * _k614;
+    let _k616 = _k615 * _k420;
+    let _k617 = _k420 * _k610;
+    let _k618 = -(0.000615720268358608 * _k422);
+    let _k619 = 5.2784682265175e-5 + 8.590521094399053e-5 + _k559 + _k618 + _k618
+        + 0.0005446477058047093 * _k613 + 5.03848448754259e-6 * _k612;
+    let _k620 = _k617 + _k419 * _k619;
+    let _k621 = _k419 * _k620;
+    let _k622 = 1.0
+        / (0.0001647932655248012 + 4.5093845e-5 - _k607 * _k608 + _k616 + _k621
+            - _k606 * _k605);
+    let _k623 = -(0.0086740799087429 * _k425);
+    let _k624 = -(_k538 * _k424);
+    let _k625 = _k623 + _k624;
+    let _k626 = -(0.0875 * _k625);
+    let _k627 = 0.0001647932655248012 + 4.5093845e-5 + _k616 + _k621 - _k595 * _k605
+        - _k608 * _k598 + _k626;
+    let _k628 = _k622 * _k627;
+    let _k629 = 0.0086740799087429 * _k424;
+    let _k630 = -_k539;
+    let _k631 = _k629 + _k630;
+    let _k632 = 0.1946 * _k631;
+    let _k633 = _k617 - _k419 * _k614;
+    let _k634 = -_k611 + _k420 * _k619;
+    let _k635 = _k420 * _k633 + _k419 * _k634;
+    let _k636 = _k425 * _k635;
+    let _k637 = -0.0001636201578415 + 0.014 * (_k564 + _k565) + _k596 + _k597;
+    let _k638 = _k637 * _k424;
+    let _k639 = -(_k608 * _k585) + _k632 + _k636 - _k605 * _k578 + _k638;
+    let _k640 = -(_k103 * _k353) + _k354 * _k131 - _k352 * _k166;
+    let _k641 = _k354 * _k137 - _k169 * _k352 - _k353 * _k90;
+    let _k642 = _k169 * _k349 - _k137 * _k348 + _k350 * _k90;
+    let _k643 = -(_k357 * _k137) + _k358 * _k90 + _k356 * _k169;
+    let _k644 = -(_k336 * _k641) - _k642 * _k338 - _k643 * _k339 + _k329;
+    let _k645 = -(_k288 * _k381) + _k382 * _k255 + _k383 * _k231;
+    let _k646 = -(_k376 * _k551) + _k467 - _k552 * _k554 - 0.0005426192213171667 * _k555;
+    let _k647 = -(_k456 * _k116) + _k110 * _k454 + _k150 * _k455;
+    let _k648 = -(_k545 * _k547) - 0.0005426192213171667 * _k603 - _k600 * _k602 + _k465;
+    let _k649 = _k500 + _k503 + _k505;
+    let _k650 = -(0.0005426192213171667 * _k643) - _k642 * _k649 + _k506 - _k641 * _k339;
+    let _k651 = _k103 * _k358 - _k131 * _k357 + _k356 * _k166;
+    let _k652 = -(_k131 * _k348) + _k103 * _k350 + _k166 * _k349;
+    let _k653 = 0.0001647932655248012 + 4.5093845e-5 + _k520 + _k524;
+    let _k654 = -(_k642 * _k653) - _k641 * _k338 - _k649 * _k643 + _k525;
+    let _k655 = -(_k69 * _k522) + _k518;
+    let _k656 = -_k521 + _k514 * _k70;
+    let _k657 = _k655 * _k70 + _k69 * _k656;
+    let _k658 = 0.0086740799087429 * _k64 - _k533;
+    let _k659 = 7.02001578415e-5 + 0.014 * (_k314 + _k312) + _k323 + _k328;
+    let _k660 = _k659 * _k64;
+    let _k661 = _k657 * _k65 - 0.1946 * _k658 + _k660;
+    let _k662 = 0.0038482516772413 * _k206 * _k204 - 0.0038482516772413 * _k207 * _k205;
+    let _k663 = _k374 * _k208;
+    let _k664 = _k207 * _k372 - 0.014 * _k662 - _k206 * _k368;
+    let _k665 = _k208 * _k554 - 0.0875 * _k662 - 0.1946 * _k663 + _k209 * _k664;
+    let _k666 = -(_k206 * _k397) + _k393;
+    let _k667 = -_k396 + _k207 * _k390;
+    let _k668 = _k207 * _k666 + _k206 * _k667;
+    let _k669 = 0.0001636201578415 - 0.014 * (_k411 + _k412) + _k410 + _k416;
+    let _k670 = _k208 * _k669;
+    let _k671 = 0.1946 * _k365 + _k668 * _k209 + _k670;
+    let _k672 = -(_k206 * _k409) + _k207 * _k415 - 0.014 * _k363;
+    let _k673 = _k672 * _k209;
+    let _k674 = _k208 * _k413;
+    let _k675 = -(0.0875 * _k363) + _k208 * _k553 + _k673 - 0.1946 * _k674;
+    let _k676 = -(_k451 * _k4) - 0.014 * _k489 + _k5 * _k447;
+    let _k677 = _k676 * _k10;
+    let _k678 = _k549 * _k9 + _k677 + 0.1946 * _k548 - 0.0875 * _k489;
+    let _k679 = _k5 * _k478 - _k484;
+    let _k680 = -(_k485 * _k4) + _k481;
+    let _k681 = _k4 * _k679 + _k5 * _k680;
+    let _k682 = -(0.0086740799087429 * _k9) - _k531;
+    let _k683 = -7.02001578415e-5 + _k448 - 0.014 * (_k439 + _k441) + _k452;
+    let _k684 = _k9 * _k683;
+    let _k685 = _k10 * _k681 - 0.1946 * _k682 + _k684;
+    let _k686 = _k519 * _k70 - _k523 * _k69;
+    let _k687 = _k5 * _k482 - _k486 * _k4;
+    let _k688 = _k532 + _k364;
+    let _k689 = _k394 * _k207 - _k206 * _k398;
+    let _k690 = _k531 + _k540;
+    let _k691 = _k533 + _k541;
+    let _k692 = _k530 + _k539;
+    let _k693 = _k420 * _k620 - _k419 * _k615;
+    let _k694 = _k686 * _k65 + _k10 * _k687 - 0.1946 * _k688 + _k670 + _k689 * _k209
+        + 0.1946 * _k690 + 0.1946 * _k691 + _k638 + _k660 - 0.1946 * _k692
+        + _k693 * _k425 + _k684;
+    let _k695 = _k499 * _k64;
+    let _k696 = -(0.0038482516772413 * _k76 * _k70) + 0.0038482516772413 * _k75 * _k69;
+    let _k697 = 0.014 * _k696 - _k69 * _k502 + _k70 * _k504;
+    let _k698 = 0.1946 * _k695 + _k339 * _k64 + 0.0875 * _k696 + _k697 * _k65;
+    let _k699 = 0.0038482516772413 * _k4 * _k15 - 0.0038482516772413 * _k5 * _k16;
+    let _k700 = _k458 * _k9;
+    let _k701 = -(_k463 * _k4) + _k5 * _k460 - 0.014 * _k699;
+    let _k702 = -(0.0875 * _k699) + 0.1946 * _k700 + _k9 * _k547 + _k10 * _k701;
+    let _k703 = -(_k642 * _k661) - _k665 * _k555 - _k671 * _k551 - _k552 * _k675
+        - _k545 * _k678 - _k685 * _k600 + _k694 - _k698 * _k643 - _k641 * _k337
+        - _k702 * _k603;
+    let _k704 = -(_k288 * _k403) + _k402 * _k231 + _k401 * _k255;
+    let _k705 = _k472 - _k400 * _k551 - _k552 * _k417 - _k376 * _k555;
+    let _k706 = -(_k600 * _k546) - _k603 * _k547 - _k545 * _k549 + _k453;
+    let _k707 = _k116 * _k434 - _k150 * _k435 - _k110 * _k436;
+    let _k708 = -(_k556 * _k557) - _k586 * _k598 - _k599 * _k604 - _k628 * _k639
+        - _k640 * _k644 - _k645 * _k646 - _k647 * _k648 - _k650 * _k651 - _k578 * _k594
+        - _k652 * _k654 + _k703 - _k704 * _k705 - _k706 * _k707;
+    let _k709 = _k671 - _k645 * _k376 - _k704 * _k400 - _k417 * _k557;
+    let _k710 = -(_k339 * _k640) + _k698 - _k649 * _k652 - 0.0005426192213171667 * _k651;
+    let _k711 = _k675 - _k704 * _k417 - _k645 * _k554 - _k557 * _k553;
+    let _k712 = -(_k339 * _k651) + _k337 - _k336 * _k640 - _k652 * _k338;
+    let _k713 = -(_k547 * _k647) - _k599 * _k546 + _k678 - _k707 * _k549;
+    let _k714 = _k685 - _k707 * _k546 - _k599 * _k601 - _k602 * _k647;
+    let _k715 = -(_k652 * _k653) + _k661 - _k649 * _k651 - _k640 * _k338;
+    let _k716 = _k702 - _k599 * _k602 - _k707 * _k547 - 0.0005426192213171667 * _k647;
+    let _k717 = _k622 * _k639;
+    let _k718 = _k665 - _k554 * _k557 - 0.0005426192213171667 * _k645 - _k704 * _k376;
+    let _k719 = 0.01169101578415 + _k439 + _k441;
+    let _k720 = 2.0 * (-(0.1946 * _k719) + _k492);
+    let _k721 = 0.0001647932655248012 + 0.001346088624323094 + _k207 * _k667
+        - _k206 * _k666;
+    let _k722 = _k672 * _k208;
+    let _k723 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k333 + _k333 + _k389;
+    let _k724 = -0.01169101578415 + _k564 + _k565;
+    let _k725 = 2.0 * (0.1946 * _k724 + _k626);
+    let _k726 = 0.0001647932655248012 + 0.001346088624323094 + _k5 * _k679 - _k680 * _k4;
+    let _k727 = _k676 * _k9;
+    let _k728 = 0.0001647932655248012 + 0.001346088624323094 + _k70 * _k656
+        - _k655 * _k69;
+    let _k729 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k333 + _k333 + _k475;
+    let _k730 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k333 + _k333 + _k559;
+    let _k731 = -0.01169101578415 + _k411 + _k412;
+    let _k732 = 2.0 * (0.1946 * _k731 + _k471);
+    let _k733 = 0.01169101578415 + _k314 + _k312;
+    let _k734 = 2.0 * (_k510 - 0.1946 * _k733);
+    let _k735 = 0.000963483392 + 0.0005426192213171667 + 0.0013320948074879001
+        + 0.001332094779323094 + _k333 + _k333 + _k335;
+    let _k736 = _k581 * _k424;
+    let _k737 = 0.0001647932655248012 + 0.001346088624323094 - _k419 * _k633
+        + _k420 * _k634;
+    let _k738 = (0.0152379451915677 + 0.0152379451915677 + 0.0152379451915677
+        + 0.0152379451915677 + 0.02476124 + _k720 + (_k721 * _k209 + _k722) * _k209
+        + (_k723 * _k208 + _k673) * _k208 + _k725 + _k10 * (_k726 * _k10 + _k727)
+        + (_k340 + _k728 * _k65) * _k65 + _k9 * (_k677 + _k9 * _k729)
+        + (_k730 * _k424 + _k582) * _k424 + _k732 + _k734
+        + (_k332 + _k735 * _k64) * _k64) + (_k425 * (_k736 + _k425 * _k737));
+    let _k739 = -(_k702 * _k647) - _k704 * _k671 - _k337 * _k640 + _k738 - _k675 * _k557
+        - _k665 * _k645 - _k698 * _k651 - _k707 * _k678 - _k652 * _k661 - _k685 * _k599;
+    let _k740 = 1.0
+        / (-(_k704 * _k709) - _k710 * _k651 - _k711 * _k557 - _k712 * _k640
+            - _k586 * _k585 - _k707 * _k713 - _k599 * _k714 - _k652 * _k715
+            - _k716 * _k647 - _k717 * _k639 - _k577 * _k578 - _k645 * _k718 + _k739);
+    let _k741 = _k708 * _k740;
+    let _k742 = _k560 * _k429 - _k567;
+    let _k743 = _k742 * _k562;
+    let _k744 = -_k695 - _k649 * _k526 - _k527 * _k339 - 0.0005426192213171667 * _k498;
+    let _k745 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
+        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k314
+        + _k312 + _k411 + _k412 + _k564 + _k439 + _k441 + _k565;
+    let _k746 = -(_k437 * _k678) - _k527 * _k337 + _k745 - _k661 * _k526 - _k685 * _k497
+        - _k457 * _k702 - _k665 * _k384 - _k408 * _k675 - _k671 * _k404 - _k698 * _k498;
+    let _k747 = -(_k457 * _k602) + _k682 - _k437 * _k546 - _k497 * _k601;
+    let _k748 = -(0.0005426192213171667 * _k457) - _k437 * _k547 - _k497 * _k602 - _k700;
+    let _k749 = -(_k527 * _k338) + _k658 - _k498 * _k649 - _k653 * _k526;
+    let _k750 = -_k316 - _k527 * _k336 - _k498 * _k339 - _k338 * _k526;
+    let _k751 = _k605 * _k429 + _k629 + _k630 - _k608 * _k742;
+    let _k752 = _k622 * _k751;
+    let _k753 = -(_k408 * _k553) - _k417 * _k404 - _k384 * _k554 - _k674;
+    let _k754 = -(_k376 * _k404) - 0.0005426192213171667 * _k384 - _k408 * _k554 - _k663;
+    let _k755 = -(_k704 * _k418) - _k585 * _k743 - _k744 * _k651 + _k746 - _k747 * _k599
+        + _k577 * _k429 - _k748 * _k647 - _k749 * _k652 - _k750 * _k640 - _k707 * _k550
+        - _k639 * _k752 - _k753 * _k557 - _k754 * _k645;
+    let _k756 = _k425 * _k637;
+    let _k757 = _k425 * _k560 - 0.1946 * _k591 - _k576 * _k424;
+    let _k758 = -(_k635 * _k424);
+    let _k759 = -(0.1946 * _k587);
+    let _k760 = -_k736;
+    let _k761 = _k427 * _k757;
+    let _k762 = _k425 * _k583;
+    let _k763 = _k759 + _k760 - _k761 * _k560 + _k762;
+    let _k764 = -(0.1946 * _k625);
+    let _k765 = _k756 - _k606 * _k757 + _k758 - _k608 * _k763 + _k764;
+    let _k766 = -_k722;
+    let _k767 = _k209 * _k553 - 0.1946 * _k528 + _k766;
+    let _k768 = 0.1946 * _k501 + _k339 * _k65 - _k697 * _k64;
+    let _k769 = -_k727;
+    let _k770 = _k549 * _k10 + _k769 + 0.1946 * _k443;
+    let _k771 = -(0.1946 * _k470);
+    let _k772 = _k209 * _k669;
+    let _k773 = _k771 - _k668 * _k208 + _k772;
+    let _k774 = -(_k9 * _k701) + _k10 * _k547 + 0.1946 * _k459;
+    let _k775 = 0.1946 * _k509;
+    let _k776 = _k659 * _k65;
+    let _k777 = _k775 + _k776 - _k657 * _k64;
+    let _k778 = -(_k208 * _k664) + _k209 * _k554 - 0.1946 * _k466;
+    let _k779 = 0.1946 * _k491;
+    let _k780 = _k10 * _k683;
+    let _k781 = _k779 - _k9 * _k681 + _k780;
+    let _k782 = -(_k408 * _k767) - _k768 * _k498 - _k437 * _k770 - _k773 * _k404
+        - _k457 * _k774 - _k527 * _k342 - _k777 * _k526 - _k778 * _k384 - _k497 * _k781;
+    let _k783 = _k117 * _k434 - _k106 * _k436 - _k435 * _k149;
+    let _k784 = -(_k456 * _k117) + _k149 * _k455 + _k106 * _k454;
+    let _k785 = _k350 * _k99 + _k167 * _k349 - _k348 * _k134;
+    let _k786 = -(_k352 * _k167) - _k353 * _k99 + _k354 * _k134;
+    let _k787 = -(_k287 * _k381) + _k383 * _k230 + _k382 * _k256;
+    let _k788 = _k562 * _k763;
+    let _k789 = -(_k117 * _k496) + _k494 * _k149 + _k106 * _k495;
+    let _k790 = -(_k789 * _k546) - _k549 * _k783 - _k784 * _k547 + _k770;
+    let _k791 = _k358 * _k99 - _k357 * _k134 + _k356 * _k167;
+    let _k792 = _k768 - 0.0005426192213171667 * _k791 - _k649 * _k785 - _k786 * _k339;
+    let _k793 = _k287 * _k406 - _k230 * _k405 - _k256 * _k407;
+    let _k794 = -(_k403 * _k287) + _k230 * _k402 + _k256 * _k401;
+    let _k795 = -(_k554 * _k787) + _k767 - _k793 * _k553 - _k794 * _k417;
+    let _k796 = -(_k786 * _k338) - _k653 * _k785 + _k777 - _k649 * _k791;
+    let _k797 = _k425 * _k730 + _k760;
+    let _k798 = -(_k728 * _k64) + _k332;
+    let _k799 = -(_k721 * _k208) + _k673;
+    let _k800 = _k723 * _k209 + _k766;
+    let _k801 = _k769 + _k10 * _k729;
+    let _k802 = _k677 - _k726 * _k9;
+    let _k803 = -(_k737 * _k424) + _k582;
+    let _k804 = _k341 + _k735 * _k65;
+    let _k805 = _k797 * _k424 - 0.0875 * _k690 - 0.0875 * _k688 + _k798 * _k65
+        + _k799 * _k209 + _k208 * _k800 + 0.0875 * _k691 + _k9 * _k801 + _k802 * _k10
+        + 0.0875 * _k692 + _k425 * _k803 + _k804 * _k64;
+    let _k806 = -(_k675 * _k793) - _k786 * _k337 - _k698 * _k791 - _k685 * _k789 + _k805
+        - _k678 * _k783 - _k665 * _k787 - _k661 * _k785 - _k671 * _k794 - _k784 * _k702;
+    let _k807 = -(0.0005426192213171667 * _k787) - _k376 * _k794 - _k554 * _k793 + _k778;
+    let _k808 = -(_k789 * _k601) - _k546 * _k783 - _k784 * _k602 + _k781;
+    let _k809 = _k773 - _k400 * _k794 - _k376 * _k787 - _k417 * _k793;
+    let _k810 = -(_k786 * _k336) + _k342 - _k339 * _k791 - _k785 * _k338;
+    let _k811 = -(_k547 * _k783) - 0.0005426192213171667 * _k784 - _k789 * _k602 + _k774;
+    let _k812 = -(_k790 * _k707) - _k792 * _k651 - _k795 * _k557 - _k796 * _k652 + _k806
+        - _k645 * _k807 - _k599 * _k808 - _k717 * _k765 - _k585 * _k788 - _k757 * _k578
+        - _k704 * _k809 - _k810 * _k640 - _k647 * _k811;
+    let _k813 = _k812 * _k740;
+    let _k814 = -(_k765 * _k752) + _k782 - _k550 * _k783 - _k748 * _k784 - _k749 * _k785
+        - _k750 * _k786 - _k754 * _k787 - _k742 * _k788 - _k813 * _k755 - _k747 * _k789
+        - _k753 * _k793 + _k757 * _k429 - _k791 * _k744 - _k418 * _k794;
+    let _k815 = 0.0875 * _k625;
+    let _k816 = -(0.0875 * _k491);
+    let _k817 = -(0.0875 * _k470);
+    let _k818 = 0.0875 * _k509;
+    let _k819 = (0.0126752990150052 + 0.0126752990150052 + 0.0126752990150052
+        + 0.0126752990150052 + 0.01938108 + _k720 - _k803 * _k424 + _k815 + _k815
+        - _k798 * _k64 + _k797 * _k425 + _k725 + _k209 * _k800 - _k799 * _k208 + _k816
+        + _k816)
+        + (-(_k802 * _k9) + _k732 + _k734 + _k10 * _k801 + _k817 + _k817 + _k818 + _k818
+            + _k804 * _k65);
+    let _k820 = -(_k778 * _k787) + _k819 - _k785 * _k777 - _k784 * _k774 - _k767 * _k793
+        - _k789 * _k781 - _k786 * _k342 - _k768 * _k791 - _k773 * _k794 - _k770 * _k783;
+    let _k821 = _k622 * _k765;
+    let _k822 = 1.0
+        / (-(_k786 * _k810) - _k807 * _k787 - _k789 * _k808 - _k763 * _k788
+            - _k791 * _k792 - _k812 * _k813 + _k820 - _k784 * _k811 - _k796 * _k785
+            - _k761 * _k757 - _k821 * _k765 - _k809 * _k794 - _k795 * _k793
+            - _k790 * _k783);
+    let _k823 = _k814 * _k822;
+    let _k824 = (-0.005699325096675 - 0.005699325096675 + 0.005699325096675
+        + 0.005699325096675 + 0.0875 * _k724 + _k756 + _k771 + _k775 - _k686 * _k64
+        + _k776 - 0.0875 * _k731 + _k779 - _k9 * _k687 + _k764 + 0.0875 * _k733 + _k772)
+        + (-(_k689 * _k208) - 0.0875 * _k719 + _k780 - _k693 * _k424);
+    let _k825 = -(_k642 * _k777) + _k824 - _k641 * _k342 - _k773 * _k551 - _k778 * _k555
+        - _k600 * _k781 - _k545 * _k770 - _k603 * _k774 - _k768 * _k643 - _k767 * _k552;
+    let _k826 = -(_k595 * _k757) - _k706 * _k783 + _k825 - _k786 * _k644 - _k646 * _k787
+        - _k791 * _k650 - _k788 * _k598 - _k784 * _k648 - _k556 * _k793 - _k813 * _k708
+        - _k765 * _k628 - _k794 * _k705 - _k789 * _k604 - _k654 * _k785;
+    let _k827 = _k544 - _k545 * _k550 - _k741 * _k755 - _k754 * _k555 - _k751 * _k628
+        - _k643 * _k744 + _k429 * _k594 - _k753 * _k552 - _k418 * _k551 - _k750 * _k641
+        - _k600 * _k747 - _k743 * _k598 - _k748 * _k603 - _k642 * _k749 - _k823 * _k826;
+    let _k828 = -(0.1946 * _k724);
+    let _k829 = -(0.1946 * _k731);
+    let _k830 = 0.1946 * _k733;
+    let _k831 = 0.1946 * _k719;
+    let _k832 = (0.00578574 + 0.0025626461765625 + 0.0025626461765625
         + 0.0025626461765625 + 0.0025626461765625 + 0.0001647932655248012
         + 0.0001647932655248012 + 0.0001647932655248012 + 0.0001647932655248012
-        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k650 + _k806
-        + _k806)
-        + (_k591 + _k628 + _k657 + _k360 + _k596 + _k637 + _k807 + _k807 + _k808 + _k808
-            + _k630 + _k667 + _k809 + _k809 + _k639 + _k671) + (_k364);
-    let _k811 = _k545 * _k690;
-    let _k812 = _k733 * _k677;
-    let _k813 = _k799 * _k804;
-    let _k814 = -(_k700 * _k712) - _k689 * _k688
-        + (-(_k705 * _k683) - _k694 * _k731 - _k702 * _k698 + _k810 - _k680 * _k682
-            - _k700 * _k711 - _k693 * _k708 - _k728 * _k681 - _k692 * _k691
-            - _k699 * _k713) - _k811 * _k690 - _k812 * _k733 - _k699 * _k714
-        - _k804 * _k813 - _k706 * _k683 - _k693 * _k709 - _k696 * _k697 - _k732 * _k694
-        - _k691 * _k695 - _k698 * _k703 - _k684 * _k682 - _k681 * _k729;
-    let _k815 = 1.0 / _k814;
-    let _k816 = _k805 * _k815;
-    let _k817 = -(_k13 * _k500) + 2.0 * _k498 * _k32 + 2.0 * _k499 * _k47;
-    let _k818 = 2.0 * _k32 * _k478 + 2.0 * _k47 * _k480 - _k479 * _k13;
-    let _k819 = -(2.0 * _k47 * _k521) + _k13 * _k522 - 2.0 * _k32 * _k520;
-    let _k820 = _k446 - _k626 * _k817 - _k631 * _k818 - _k819 * _k614;
-    let _k821 = _k542 * _k556;
-    let _k822 = _k821 * _k399;
-    let _k823 = _k543 * _k822 - _k554;
-    let _k824 = _k823 * _k545;
-    let _k825 = 2.0 * _k47 * _k441 + 2.0 * _k32 * _k443 - _k13 * _k442;
-    let _k826 = -(2.0 * _k32 * _k374) + _k372 * _k13 - 2.0 * _k373 * _k47;
-    let _k827 = -(_k13 * _k511) + 2.0 * _k512 * _k47 + 2.0 * _k32 * _k510;
-    let _k828 = -_k503 - _k619 * _k825 - _k826 * _k504 - 0.0005426192213171667 * _k827;
-    let _k829 = _k13 * _k331 - 2.0 * _k32 * _k332 - 2.0 * _k330 * _k47;
-    let _k830 = 0.01169101578415 + 0.01169101578415 - 0.01169101578415 - 0.01169101578415
-        + 0.065135143962 + 0.065135143962 - 0.065135143962 - 0.065135143962 + _k393
-        + _k392 + _k461 + _k462 + _k551 + _k335 + _k337 + _k552;
-    let _k831 = 2.0 * _k32 * _k347 + 2.0 * _k47 * _k346 - _k13 * _k348;
-    let _k832 = 2.0 * _k326 * _k47 + 2.0 * _k32 * _k327 - _k328 * _k13;
-    let _k833 = -(_k832 * _k321) + _k486 - _k829 * _k345 - _k831 * _k365;
-    let _k834 = -(0.0005426192213171667 * _k832) - _k829 * _k526 - _k831 * _k321 - _k525;
-    let _k835 = -(_k826 * _k537) + _k435 - _k827 * _k619 - _k640 * _k825;
-    let _k836 = -_k395 - _k826 * _k391 - _k827 * _k504 - _k537 * _k825;
-    let _k837 = -(_k831 * _k345) - _k832 * _k526 - _k532 - _k829 * _k529;
-    let _k838 = _k578 * _k822 + _k600 + _k602 - _k583 * _k823;
-    let _k839 = _k597 * _k838;
-    let _k840 = -(_k819 * _k514) - _k614 * _k818 - _k817 * _k490 - _k518;
-    let _k841 = -(_k626 * _k818) - 0.0005426192213171667 * _k817 - _k819 * _k490 - _k493;
-    let _k842 = -(_k622 * _k820) - _k573 * _k824 - _k828 * _k621
-        + (-(_k829 * _k533) - _k826 * _k396 + _k830 - _k440 * _k825 - _k489 * _k831
-            - _k832 * _k528 - _k497 * _k817 - _k819 * _k519 - _k473 * _k818
-            - _k509 * _k827) - _k833 * _k367 + _k565 * _k822 - _k834 * _k535
-        - _k835 * _k635 - _k836 * _k539 - _k634 * _k837 - _k611 * _k839 - _k840 * _k612
-        - _k841 * _k642;
-    let _k843 = -(_k783 * _k839)
-        + (-(_k819 * _k765) - _k759 * _k827 - _k829 * _k762 - _k786 * _k818
-            - _k832 * _k788 - _k826 * _k736 - _k769 * _k825 - _k743 * _k817
-            - _k831 * _k750) - _k837 * _k746 - _k834 * _k747 - _k835 * _k738
-        - _k836 * _k734 - _k841 * _k740 - _k823 * _k758 - _k791 * _k842 - _k833 * _k745
-        - _k840 * _k742 + _k754 * _k822 - _k737 * _k828 - _k820 * _k741;
-    let _k844 = _k843 * _k799;
-    let _k845 = -(_k829 * _k731) - _k832 * _k708 - _k705 * _k817 - _k728 * _k818
-        - _k692 * _k831 - _k827 * _k711 - _k713 * _k825 - _k826 * _k702 - _k819 * _k680
-        - _k800 - _k694 * _k837 - _k812 * _k842 - _k841 * _k683 - _k838 * _k697
-        - _k700 * _k828 + _k822 * _k688 - _k840 * _k682 - _k820 * _k681 - _k836 * _k698
-        - _k691 * _k833 - _k824 * _k690 - _k834 * _k693 - _k699 * _k835 - _k844 * _k804;
-    let _k846 = -(2.0 * _k373 * _k48) - _k374 * _k31 + 2.0 * _k372 * _k8;
-    let _k847 = 2.0 * _k512 * _k48 - 2.0 * _k8 * _k511 + _k510 * _k31;
-    let _k848 = _k845 * _k815;
-    let _k849 = 2.0 * _k326 * _k48 + _k327 * _k31 - 2.0 * _k328 * _k8;
-    let _k850 = 2.0 * _k48 * _k346 + _k347 * _k31 - 2.0 * _k8 * _k348;
-    let _k851 = -(2.0 * _k330 * _k48) + 2.0 * _k8 * _k331 - _k332 * _k31;
-    let _k852 = -(_k321 * _k849) - _k850 * _k365 - _k851 * _k345 + _k648;
-    let _k853 = -(_k851 * _k529) - _k850 * _k345 - _k849 * _k526 + _k730;
-    let _k854 = 2.0 * _k8 * _k522 - 2.0 * _k48 * _k521 - _k520 * _k31;
-    let _k855 = _k478 * _k31 - 2.0 * _k479 * _k8 + 2.0 * _k48 * _k480;
-    let _k856 = _k498 * _k31 - 2.0 * _k8 * _k500 + 2.0 * _k499 * _k48;
-    let _k857 = _k704 - _k854 * _k490 - _k626 * _k855 - 0.0005426192213171667 * _k856;
-    let _k858 = -(_k626 * _k856) + _k665 - _k854 * _k614 - _k855 * _k631;
-    let _k859 = _k821 * _k400;
-    let _k860 = -(_k859 * _k543) + _k685;
-    let _k861 = _k860 * _k545;
-    let _k862 = -(2.0 * _k8 * _k442) + 2.0 * _k48 * _k441 + _k443 * _k31;
-    let _k863 = -(_k619 * _k862) - 0.0005426192213171667 * _k847 - _k846 * _k504 + _k710;
-    let _k864 = -(_k859 * _k578) - _k860 * _k583 + _k401 + _k413;
-    let _k865 = _k707 - _k851 * _k526 - _k321 * _k850 - 0.0005426192213171667 * _k849;
-    let _k866 = _k679 - _k856 * _k490 - _k854 * _k514 - _k855 * _k614;
-    let _k867 = _k668 - _k846 * _k537 - _k619 * _k847 - _k640 * _k862;
-    let _k868 = -(_k862 * _k537) - _k391 * _k846 - _k847 * _k504 + _k701;
-    let _k869 = -(_k853 * _k634) - _k642 * _k857 - _k622 * _k858 - _k573 * _k861
-        + (-(_k509 * _k847) - _k497 * _k856 - _k862 * _k440 - _k851 * _k533
-            - _k846 * _k396 - _k473 * _k855 - _k489 * _k850 - _k854 * _k519
-            - _k528 * _k849) - _k863 * _k621 - _k852 * _k367 - _k646 * _k864
-        - _k565 * _k859 - _k865 * _k535 - _k866 * _k612 - _k635 * _k867 - _k868 * _k539;
-    let _k870 = _k597 * _k864;
-    let _k871 = -(_k860 * _k758) - _k738 * _k867 - _k852 * _k745 - _k859 * _k754
-        - _k866 * _k742 - _k870 * _k783 - _k869 * _k791
-        + (-(_k759 * _k847) - _k830 - _k855 * _k786 - _k765 * _k854 - _k851 * _k762
-            - _k736 * _k846 - _k856 * _k743 - _k850 * _k750 - _k849 * _k788
-            - _k862 * _k769) - _k857 * _k740 - _k734 * _k868 - _k863 * _k737
-        - _k858 * _k741 - _k747 * _k865 - _k853 * _k746;
-    let _k872 = _k871 * _k799;
-    let _k873 = -(_k852 * _k691) - _k869 * _k812 - _k859 * _k688 - _k698 * _k868
-        - _k700 * _k863 - _k864 * _k697
-        + (-(_k680 * _k854) - _k856 * _k705 - _k847 * _k711 - _k692 * _k850
-            - _k702 * _k846 - _k855 * _k728 - _k862 * _k713 - _k851 * _k731 + _k420
-            - _k849 * _k708) - _k682 * _k866 - _k857 * _k683 - _k699 * _k867
-        - _k861 * _k690 - _k853 * _k694 - _k872 * _k804 - _k865 * _k693 - _k858 * _k681;
-    let _k874 = _k869 * _k677;
-    let _k875 = -(_k836 * _k846)
-        + (-(_k831 * _k648) - _k668 * _k825 - _k826 * _k701 - _k832 * _k707
-            - _k704 * _k817 - _k819 * _k679 - _k665 * _k818 - _k829 * _k730
-            - _k827 * _k710) - _k847 * _k828 - _k848 * _k873 - _k834 * _k849
-        - _k855 * _k820 - _k864 * _k839 - _k835 * _k862 - _k860 * _k824 - _k843 * _k872
-        + _k687 * _k822 - _k833 * _k850 - _k851 * _k837 - _k841 * _k856 - _k874 * _k842
-        - _k840 * _k854;
-    let _k876 = _k873 * _k815;
-    let _k877 = -(_k870 * _k864) - _k847 * _k863 - _k873 * _k876
-        + (2.50000279 - _k856 * _k704 - _k850 * _k648 - _k668 * _k862 - _k730 * _k851
-            - _k679 * _k854 - _k855 * _k665 - _k846 * _k701 - _k707 * _k849
-            - _k847 * _k710) - _k846 * _k868 - _k687 * _k859 - _k871 * _k872
-        - _k856 * _k857 - _k853 * _k851 - _k862 * _k867 - _k852 * _k850 - _k858 * _k855
-        - _k860 * _k861 - _k865 * _k849 - _k854 * _k866 - _k869 * _k874;
-    let _k878 = 1.0 / _k877;
-    let _k879 = -(_k549 * _k860) - _k855 * _k632 - _k538 * _k846 - _k678 * _k869
-        - _k366 * _k850 - _k856 * _k643 - _k854 * _k615 - _k864 * _k599 - _k849 * _k534
-        - _k633 * _k851 - _k872 * _k801 - _k620 * _k847 - _k816 * _k873 - _k862 * _k641
-        + (-(_k501 * _k704) - _k513 * _k710 - _k333 * _k730 - _k679 * _k523
-            - _k349 * _k648 - _k375 * _k701 - _k665 * _k481 - _k668 * _k444
-            - _k707 * _k329) - _k546 * _k859;
-    let _k880 = _k878 * _k879;
-    let _k881 = (-(_k678 * _k842) - _k817 * _k643 - _k633 * _k829 - _k538 * _k826
-        - _k816 * _k845 - _k641 * _k825 - _k843 * _k802 - _k832 * _k534 - _k549 * _k823
-        - _k838 * _k599 - _k819 * _k615 - _k620 * _k827 - _k875 * _k880 + _k546 * _k822
-        - _k366 * _k831
-        + (_k375 * _k395 - _k435 * _k444 - _k446 * _k481 + _k333 * _k532 + _k503 * _k513
-            + _k329 * _k525 - _k486 * _k349 + _k501 * _k493 + _k518 * _k523))
-        + (-(_k632 * _k818));
-    let _k882 = _k878 * _k875;
-    let _k883 = _k842 * _k677;
-    let _k884 = (-(_k820 * _k818) - _k557 * _k822 - _k848 * _k845 - _k875 * _k882
-        - _k842 * _k883 - _k827 * _k828 - _k833 * _k831 - _k841 * _k817 - _k819 * _k840
-        - _k844 * _k843 - _k829 * _k837 - _k836 * _k826 - _k823 * _k824
-        + (2.50000279 + _k826 * _k395 - _k435 * _k825 + _k829 * _k532 - _k446 * _k818
-            + _k493 * _k817 + _k832 * _k525 + _k503 * _k827 - _k486 * _k831
-            + _k819 * _k518) - _k835 * _k825 - _k832 * _k834) + (-(_k838 * _k839));
-    let _k885 = 1.0 / _k884;
-    let _k886 = _k885 * _k881;
-    let _k887 = (-(_k523 * _k615) - _k802 * _k801
-        + (2.50000279 - _k501 * _k491 - _k375 * _k382 - _k416 * _k523 - _k524 * _k329
-            - _k418 * _k333 - _k505 * _k513) - _k881 * _k886 - _k366 * _k349
-        - _k375 * _k538 - _k816 * _k805 - _k481 * _k632 - _k633 * _k333 - _k549 * _k548
-        - _k620 * _k513 - _k444 * _k641 - _k546 * _k547 - _k678 * _k644 - _k880 * _k879
-        - _k599 * _k598) + (-(_k329 * _k534) - _k501 * _k643);
-    let _k888 = 1.0 / _k887;
-    let _k889 = u_HL_HFE * _k345 + base_wy * _k750 + u_HL_KFE * _k321 + base_wx * _k692
-        + base_vy * _k486 + base_wz * _k489 + u_HL_HAA * _k365 + base_vz * _k648;
-    let _k890 = base_vx * _k524 + base_wy * _k788 + base_vz * _k707 + u_HL_HAA * _k321
-        + 0.0005426192213171667 * u_HL_KFE + u_HL_HFE * _k526 - base_vy * _k525
-        + base_wz * _k528 + base_wx * _k708;
-    let _k891 = -(base_vy * _k395) + base_wx * _k702 + base_wz * _k396 + u_HR_HAA * _k537
-        + u_HR_HFE * _k391 + base_vx * _k382 + u_HR_KFE * _k504 + base_vz * _k701
-        + base_wy * _k736;
-    let _k892 = base_vz * _k730 + u_HL_KFE * _k526 + base_wx * _k731 + base_vx * _k418
-        + base_wz * _k533 - base_vy * _k532 + base_wy * _k762 + u_HL_HFE * _k529
-        + u_HL_HAA * _k345;
-    let _k893 = _k752 + _k753 + _k756;
-    let _k894 = base_wy * _k893;
-    let _k895 = base_vz * _k685;
-    let _k896 = -(base_vy * _k554);
-    let _k897 = base_vx * _k412;
-    let _k898 = u_FR_HFE * _k571;
-    let _k899 = _k686 + _k574 + _k580 + _k581;
-    let _k900 = base_wx * _k899;
-    let _k901 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k754 + u_FR_HAA * _k578
-        - base_vy * _k557 + base_wx * _k688 + base_vz * _k687 + base_vx * _k546
-        + base_wz * _k565 + u_FR_HFE * _k543;
-    let _k902 = u_FR_KFE * _k543;
-    let _k903 = _k574 + _k580 + _k581;
+        + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + 4.5093845e-5 + _k720 + _k828
+        + _k828)
+        + (_k616 + _k395 + _k725 + _k483 + _k621 + _k520 + _k829 + _k829 + _k830 + _k830
+            + _k399 + _k732 + _k831 + _k831 + _k524 + _k734) + (_k487);
+    let _k833 = -(_k467 * _k555) - _k545 * _k453 - _k329 * _k641 + _k832 - _k529 * _k552
+        - _k643 * _k506 - _k603 * _k465 - _k472 * _k551 - _k493 * _k600 - _k642 * _k525;
+    let _k834 = _k562 * _k598;
+    let _k835 = _k822 * _k826;
+    let _k836 = 1.0
+        / (-(_k643 * _k650) - _k595 * _k594 + _k833 - _k834 * _k598 - _k741 * _k708
+            - _k642 * _k654 - _k826 * _k835 - _k646 * _k555 - _k603 * _k648
+            - _k627 * _k628 - _k706 * _k545 - _k600 * _k604 - _k641 * _k644
+            - _k556 * _k552 - _k551 * _k705);
+    let _k837 = _k827 * _k836;
+    let _k838 = -(_k497 * _k491) - _k509 * _k526 - _k527 * _k317 - _k457 * _k459
+        - _k466 * _k384 - _k408 * _k528 - _k470 * _k404 - _k437 * _k443 - _k498 * _k501;
+    let _k839 = 2.0 * _k454 * _k48 + _k455 * _k31 - 2.0 * _k456 * _k8;
+    let _k840 = 2.0 * _k48 * _k495 + _k494 * _k31 - 2.0 * _k8 * _k496;
+    let _k841 = -(2.0 * _k436 * _k48) + 2.0 * _k8 * _k434 - _k435 * _k31;
+    let _k842 = -(_k602 * _k839) - _k840 * _k601 - _k841 * _k546 + _k491;
+    let _k843 = -(_k841 * _k549) - _k840 * _k546 - _k839 * _k547 + _k443;
+    let _k844 = 2.0 * _k8 * _k406 - 2.0 * _k48 * _k405 - _k407 * _k31;
+    let _k845 = _k401 * _k31 - 2.0 * _k403 * _k8 + 2.0 * _k48 * _k402;
+    let _k846 = _k382 * _k31 - 2.0 * _k8 * _k381 + 2.0 * _k383 * _k48;
+    let _k847 = _k466 - _k844 * _k554 - _k376 * _k845 - 0.0005426192213171667 * _k846;
+    let _k848 = -(_k376 * _k846) + _k470 - _k844 * _k417 - _k845 * _k400;
+    let _k849 = _k428 * _k425;
+    let _k850 = -(_k849 * _k560) + _k587;
+    let _k851 = _k850 * _k562;
+    let _k852 = -(_k698 * _k359) - _k665 * _k846 - _k351 * _k661 - _k841 * _k678
+        - _k355 * _k337 - _k671 * _k845 - _k685 * _k840 - _k844 * _k675 - _k702 * _k839;
+    let _k853 = -(_k649 * _k351) - 0.0005426192213171667 * _k359 - _k355 * _k339 + _k501;
+    let _k854 = -(_k849 * _k605) - _k850 * _k608 + _k623 + _k624;
+    let _k855 = _k459 - _k841 * _k547 - _k602 * _k840 - 0.0005426192213171667 * _k839;
+    let _k856 = _k528 - _k846 * _k554 - _k844 * _k553 - _k845 * _k417;
+    let _k857 = _k509 - _k355 * _k338 - _k649 * _k359 - _k653 * _k351;
+    let _k858 = -(_k843 * _k707) - _k645 * _k847 - _k704 * _k848 - _k585 * _k851 + _k852
+        - _k853 * _k651 - _k842 * _k599 - _k717 * _k854 - _k577 * _k849 - _k855 * _k647
+        - _k856 * _k557 - _k652 * _k857 - _k360 * _k640;
+    let _k859 = -0.029287384875 - 0.029287384875 + 0.029287384875 + 0.029287384875
+        + _k507 + _k488 + _k623 + _k468 + _k508 + _k624 + _k469 + _k490;
+    let _k860 = -(_k529 * _k844) - _k846 * _k467 - _k359 * _k506 - _k493 * _k840
+        - _k329 * _k355 - _k845 * _k472 - _k351 * _k525 - _k841 * _k453 + _k859
+        - _k839 * _k465;
+    let _k861 = _k622 * _k854;
+    let _k862 = -_k745;
+    let _k863 = -(_k768 * _k359) + _k862 - _k845 * _k773 - _k767 * _k844 - _k841 * _k770
+        - _k342 * _k355 - _k846 * _k778 - _k840 * _k781 - _k839 * _k774 - _k351 * _k777;
+    let _k864 = -(_k850 * _k788) - _k785 * _k857 - _k842 * _k789 - _k849 * _k757
+        - _k856 * _k793 - _k861 * _k765 - _k858 * _k813 + _k863 - _k847 * _k787
+        - _k786 * _k360 - _k853 * _k791 - _k848 * _k794 - _k784 * _k855 - _k843 * _k783;
+    let _k865 = _k864 * _k822;
+    let _k866 = -(_k842 * _k600) - _k858 * _k741 - _k849 * _k594 - _k641 * _k360
+        - _k643 * _k853 - _k854 * _k628 + _k860 - _k552 * _k856 - _k847 * _k555
+        - _k642 * _k857 - _k851 * _k598 - _k843 * _k545 - _k865 * _k826 - _k855 * _k603
+        - _k848 * _k551;
+    let _k867 = _k858 * _k740;
+    let _k868 = -(_k750 * _k355) + _k838 - _k359 * _k744 - _k837 * _k866 - _k748 * _k839
+        - _k845 * _k418 - _k854 * _k752 - _k749 * _k351 - _k850 * _k743 - _k814 * _k865
+        + _k591 * _k429 - _k747 * _k840 - _k841 * _k550 - _k754 * _k846 - _k867 * _k755
+        - _k753 * _k844;
+    let _k869 = _k866 * _k836;
+    let _k870 = 2.50000279 - _k846 * _k466 - _k840 * _k491 - _k509 * _k351
+        - _k443 * _k841 - _k528 * _k844 - _k845 * _k470 - _k355 * _k317 - _k459 * _k839
+        - _k359 * _k501;
+    let _k871 = 1.0
+        / (-(_k861 * _k854) - _k359 * _k853 - _k866 * _k869 + _k870 - _k355 * _k360
+            - _k591 * _k849 - _k864 * _k865 - _k846 * _k847 - _k843 * _k841
+            - _k351 * _k857 - _k842 * _k840 - _k848 * _k845 - _k850 * _k851
+            - _k855 * _k839 - _k844 * _k856 - _k858 * _k867);
+    let _k872 = _k871 * _k868;
+    let _k873 = _k755 * _k740;
+    let _k874 = 2.50000279 + _k527 * _k316 - _k658 * _k526 + _k437 * _k548
+        - _k365 * _k404 + _k663 * _k384 + _k457 * _k700 + _k695 * _k498 - _k682 * _k497
+        + _k408 * _k674;
+    let _k875 = 1.0
+        / ((-(_k418 * _k404) - _k426 * _k429 - _k837 * _k827 - _k868 * _k872
+            - _k755 * _k873 - _k498 * _k744 - _k747 * _k497 - _k754 * _k384
+            - _k408 * _k753 - _k823 * _k814 - _k437 * _k550 - _k750 * _k527
+            - _k742 * _k743 + _k874 - _k749 * _k526 - _k457 * _k748)
+            + (-(_k751 * _k752)));
+    let _k876 = base_vz * _k443 + u_HL_KFE * _k547 + base_wx * _k453 + base_vx * _k489
+        + base_wz * _k678 - base_vy * _k548 + base_wy * _k770 + u_HL_HFE * _k549
+        + u_HL_HAA * _k546;
+    let _k877 = u_HR_HFE * _k339 + base_vz * _k501 + u_HR_HAA * _k649
+        + 0.0005426192213171667 * u_HR_KFE - base_vy * _k695 + base_wy * _k768
+        + base_wx * _k506 + base_vx * _k696 + base_wz * _k698;
+    let _k878 = base_vx * _k363 + base_wz * _k675 + base_wy * _k767 - base_vy * _k674
+        + base_vz * _k528 + u_FL_HFE * _k553 + base_wx * _k529 + u_FL_HAA * _k417
+        + u_FL_KFE * _k554;
+    let _k879 = 0.0005426192213171667 * u_FR_KFE + base_wy * _k757 + u_FR_HAA * _k605
+        - base_vy * _k426 + base_wx * _k594 + base_vz * _k591 + base_vx * _k569
+        + base_wz * _k577 + u_FR_HFE * _k560;
+    let _k880 = _k759 + _k760 + _k762;
+    let _k881 = base_wy * _k880;
+    let _k882 = base_vz * _k587;
+    let _k883 = -(base_vy * _k567);
+    let _k884 = base_vx * _k538;
+    let _k885 = u_FR_HFE * _k583;
+    let _k886 = _k588 + _k589 + _k596 + _k597;
+    let _k887 = base_wx * _k886;
+    let _k888 = u_FR_KFE * _k560;
+    let _k889 = _k589 + _k596 + _k597;
+    let _k890 = u_FR_HAA * _k889;
+    let _k891 = _k563 + _k568 + _k582 + _k584;
+    let _k892 = base_wz * _k891;
+    let _k893 = _k881 + _k882 + _k883 + _k884 + _k885 + _k887 - _k561 * _k879 + _k888
+        + _k890 + _k892;
+    let _k894 = 0.0001647932655248012 + 4.5093845e-5 + _k616 + _k621 + _k626;
+    let _k895 = base_wx * _k894;
+    let _k896 = base_vz * _k625;
+    let _k897 = base_vy * _k631;
+    let _k898 = _k756 + _k758 + _k764;
+    let _k899 = base_wy * _k898;
+    let _k900 = u_FR_KFE * _k605;
+    let _k901 = _k632 + _k636 + _k638;
+    let _k902 = base_wz * _k901;
+    let _k903 = 0.0001647932655248012 + 4.5093845e-5 + _k616 + _k621;
     let _k904 = u_FR_HAA * _k903;
-    let _k905 = _k550 + _k555 + _k570 + _k572;
-    let _k906 = base_wz * _k905;
-    let _k907 = _k894 + _k895 + _k896 + _k897 + _k898 + _k900 - _k544 * _k901 + _k902
-        + _k904 + _k906;
-    let _k908 = base_wy * _k769 + u_HR_KFE * _k619 + base_wx * _k713 + u_HR_HFE * _k537
-        + base_vy * _k435 + base_wz * _k440 + u_HR_HAA * _k640 + base_vz * _k668;
-    let _k909 = 0.0001647932655248012 + 4.5093845e-5 + _k591 + _k596 + _k656;
-    let _k910 = base_wx * _k909;
-    let _k911 = base_vz * _k655;
-    let _k912 = base_vy * _k603;
-    let _k913 = _k780 + _k781 + _k782;
-    let _k914 = base_wy * _k913;
-    let _k915 = u_FR_KFE * _k578;
-    let _k916 = _k604 + _k608 + _k610;
-    let _k917 = base_wz * _k916;
-    let _k918 = 0.0001647932655248012 + 4.5093845e-5 + _k591 + _k596;
-    let _k919 = u_FR_HAA * _k918;
-    let _k920 = u_FR_HFE * _k903;
-    let _k921 = -(_k579 * _k901) - _k583 * _k907 + _k910 + _k911 + _k912 + _k914 + _k915
-        + _k917 + _k919 + _k920;
-    let _k922 = (u_FR_KFE * _k565 + u_HR_KFE * _k509 + u_FR_HFE * _k905
-        + u_FL_HFE * _k519 + u_HL_HFE * _k533 + base_wx * _k727 + u_FL_KFE * _k497
-        + base_wz * _k675 + u_HR_HAA * _k440 + u_HR_HFE * _k396 - base_vx * _k420
-        + base_vy * _k830 + u_FL_HAA * _k473 + u_HL_HAA * _k489 + base_wy * _k779
-        + u_HL_KFE * _k528) + (u_FR_HAA * _k916);
-    let _k923 = u_FL_HFE * _k614 + base_wx * _k728 + base_wz * _k473 + u_FL_KFE * _k626
-        + base_wy * _k786 + base_vz * _k665 + u_FL_HAA * _k631 + base_vy * _k446;
-    let _k924 = u_HR_HFE * _k504 + base_vz * _k710 + u_HR_HAA * _k619
-        + 0.0005426192213171667 * u_HR_KFE - base_vy * _k503 + base_wy * _k759
-        + base_wx * _k711 + base_vx * _k505 + base_wz * _k509;
-    let _k925 = base_wx * _k705 + u_FL_HFE * _k490 + base_wz * _k497 + u_FL_HAA * _k626
-        + base_wy * _k743 + base_vx * _k491 + 0.0005426192213171667 * u_FL_KFE
-        + base_vz * _k704 - base_vy * _k493;
-    let _k926 = base_vx * _k416 + base_wz * _k519 + base_wy * _k765 - base_vy * _k518
-        + base_vz * _k679 + u_FL_HFE * _k514 + base_wx * _k680 + u_FL_HAA * _k614
-        + u_FL_KFE * _k490;
-    let _k927 = -(_k901 * _k566) - _k646 * _k921 - _k889 * _k367 + _k922 - _k634 * _k892
-        - _k622 * _k923 - _k635 * _k908 - _k924 * _k621 - _k642 * _k925 - _k612 * _k926
-        - _k645 * _k907 - _k891 * _k539 - _k890 * _k535;
-    let _k928 = (base_wx * _k803 - base_vz * _k830 + u_FL_KFE * _k743 + u_FL_HFE * _k765
-        + u_HL_KFE * _k788 + u_FR_HFE * _k893 + u_FR_HAA * _k913 + u_HR_HFE * _k736
-        + u_FL_HAA * _k786 + base_vx * _k800 + base_wy * _k796 + u_HL_HFE * _k762
-        + u_HL_HAA * _k750 + u_HR_KFE * _k759 + u_HR_HAA * _k769 + base_wz * _k779)
-        + (u_FR_KFE * _k754);
-    let _k929 = -(_k737 * _k924) - _k742 * _k926 - _k889 * _k745 - _k907 * _k758
-        - _k734 * _k891 - _k923 * _k741 - _k755 * _k901 - _k908 * _k738 - _k925 * _k740
-        - _k927 * _k791 + _k928 - _k892 * _k746 - _k747 * _k890 - _k921 * _k797;
-    let _k930 = (u_FL_KFE * _k705 + u_FR_HAA * _k909 + u_HR_HAA * _k713
-        + u_FL_HAA * _k728 + u_FR_HFE * _k899 + base_wx * _k810 + u_HR_KFE * _k711
-        + base_wy * _k803 + base_vz * _k420 + u_FR_KFE * _k688 + u_HR_HFE * _k702
-        + u_FL_HFE * _k680 + u_HL_KFE * _k708 + base_wz * _k727 + u_HL_HAA * _k692
-        - base_vy * _k800) + (u_HL_HFE * _k731);
-    let _k931 = -(_k921 * _k697) - _k889 * _k691 - _k700 * _k924 - _k689 * _k901
-        - _k929 * _k813 - _k891 * _k698 - _k694 * _k892 - _k682 * _k926 - _k699 * _k908
-        - _k811 * _k907 - _k890 * _k693 + _k930 - _k923 * _k681 - _k925 * _k683
-        - _k927 * _k812;
-    let _k932 = u_HR_KFE * _k505 + u_HL_KFE * _k524 + 2.50000279 * base_vx
-        + u_HL_HFE * _k418 - base_wz * _k420 + u_FR_HFE * _k412 + u_FL_KFE * _k491
-        + u_FR_KFE * _k546 + base_wy * _k800 + u_FL_HFE * _k416 + u_HR_HFE * _k382;
-    let _k933 = -(base_wy * _k830) + base_wx * _k420 + u_FL_HFE * _k679
-        + u_FR_HFE * _k685 + u_FL_HAA * _k665 + u_HL_KFE * _k707 + u_HR_KFE * _k710
-        + 2.50000279 * base_vz + u_HL_HFE * _k730 + u_HR_HAA * _k668 + u_HL_HAA * _k648
-        + u_HR_HFE * _k701 + u_FR_HAA * _k655 + u_FL_KFE * _k704 + u_FR_KFE * _k687;
-    let _k934 = -(_k907 * _k861) - _k901 * _k859 - _k931 * _k876 - _k927 * _k874
-        - _k870 * _k921 - _k849 * _k890 - _k872 * _k929 - _k891 * _k846 + _k933
-        - _k889 * _k850 - _k862 * _k908 - _k892 * _k851 - _k854 * _k926 - _k847 * _k924
-        - _k925 * _k856 - _k855 * _k923;
-    let _k935 = u_FR_HAA * _k603 - u_FL_KFE * _k493 - u_HR_KFE * _k503 + base_wz * _k830
-        + u_HL_HAA * _k486 - base_wx * _k800 - u_HL_KFE * _k525 - u_FR_HFE * _k554
-        + u_FL_HAA * _k446 + u_HR_HAA * _k435 + 2.50000279 * base_vy - u_HL_HFE * _k532
-        - u_FL_HFE * _k518 - u_FR_KFE * _k557 - u_HR_HFE * _k395;
-    let _k936 = (-(_k892 * _k829) - _k827 * _k924 - _k819 * _k926 - _k927 * _k883
-        - _k832 * _k890 - _k891 * _k826 + _k901 * _k822 - _k889 * _k831 - _k925 * _k817
-        + _k935 - _k934 * _k882 - _k921 * _k839 - _k908 * _k825 - _k844 * _k929
-        - _k931 * _k848 - _k923 * _k818) + (-(_k907 * _k824));
-    let _k937 = _k888
-        * ((-(_k889 * _k349) - _k890 * _k329 - _k375 * _k891 - _k333 * _k892
-            - _k549 * _k907 - _k908 * _k444 - _k927 * _k678 - _k547 * _k901
-            - _k931 * _k816 - _k802 * _k929 + _k932 - _k513 * _k924 - _k925 * _k501
-            - _k880 * _k934 - _k923 * _k481 - _k936 * _k886)
-            + (-(_k921 * _k599) - _k523 * _k926));
-    let _k938 = _k885 * _k936 - _k886 * _k937;
-    let _k939 = -(_k938 * _k882) - _k880 * _k937 + _k878 * _k934;
-    let _k940 = -(_k816 * _k937) + _k931 * _k815 - _k876 * _k939 - _k938 * _k848;
-    let _k941 = _k799 * _k929 - _k844 * _k938 - _k940 * _k813 - _k802 * _k937
-        - _k872 * _k939;
-    let _k942 = -(_k812 * _k940) - _k791 * _k941 - _k874 * _k939 + _k927 * _k677
-        - _k678 * _k937 - _k938 * _k883;
-    let _k943 = -(_k940 * _k697) - _k797 * _k941 - _k937 * _k599 - _k646 * _k942
-        - _k938 * _k839 - _k870 * _k939 + _k597 * _k921;
-    let _k944 = -(_k698 * _k940) - _k826 * _k938 - _k375 * _k937 - _k846 * _k939
-        - _k942 * _k539 - _k734 * _k941;
-    let _k945 = -(_k635 * _k942) - _k738 * _k941 - _k938 * _k825 - _k862 * _k939
-        - _k699 * _k940 - _k444 * _k937;
-    let _k946 = -(_k827 * _k938) - _k847 * _k939 - _k737 * _k941 - _k700 * _k940
-        - _k942 * _k621 - _k937 * _k513;
-    let _k947 = _k891
-        - (_k701 * _k939 + _k382 * _k937 + _k396 * _k942 + _k944 * _k391 + _k945 * _k537
-            + _k702 * _k940 + _k736 * _k941 - _k938 * _k395 + _k946 * _k504);
-    let _k948 = -(_k758 * _k941) - _k645 * _k942 - _k938 * _k824 - _k549 * _k937
-        - _k583 * _k943 - _k861 * _k939 - _k811 * _k940 + _k907 * _k545;
-    let _k949 = _k938 * _k822 - _k544 * _k948 - _k579 * _k943 - _k755 * _k941
-        - _k689 * _k940 + _k542 * _k901 - _k859 * _k939 - _k547 * _k937 - _k942 * _k566;
-    let _k950 = -(_k943 * _k578 + _k546 * _k937 + _k687 * _k939
-        + 0.0005426192213171667 * _k949 + _k940 * _k688 + _k565 * _k942 + _k754 * _k941
-        - _k938 * _k557 + _k948 * _k543) + _k901;
-    let _k951 = -(_k544 * _k950)
-        - (-(_k554 * _k938) + _k939 * _k685 + _k948 * _k571 + _k903 * _k943
-            + _k893 * _k941 + _k412 * _k937 + _k899 * _k940 + _k949 * _k543
-            + _k905 * _k942)
-        + (_k894 + _k895 + _k896 + _k897 + _k898 + _k900 + _k902 + _k904 + _k906);
-    let _k952 = -(_k333 * _k937) - _k938 * _k829 - _k851 * _k939 - _k694 * _k940
-        - _k941 * _k746 - _k634 * _k942;
-    let _k953 = -(_k329 * _k937) - _k832 * _k938 - _k940 * _k693 - _k942 * _k535
-        - _k747 * _k941 - _k849 * _k939;
-    let _k954 = -(_k367 * _k942) - _k691 * _k940 - _k745 * _k941 - _k938 * _k831
-        - _k850 * _k939 - _k349 * _k937;
-    let _k955 = _k892
-        - (-(_k938 * _k532) + _k730 * _k939 + _k952 * _k529 + _k953 * _k526
-            + _k418 * _k937 + _k954 * _k345 + _k940 * _k731 + _k762 * _k941
-            + _k533 * _k942);
-    let _k956 = -(_k952 * _k526 + _k940 * _k708 + _k321 * _k954 - _k938 * _k525
-        + _k528 * _k942 + _k707 * _k939 + _k941 * _k788 + _k524 * _k937
-        + 0.0005426192213171667 * _k953) + _k890;
-    let _k957 = _k889
-        - (_k648 * _k939 + _k489 * _k942 + _k954 * _k365 + _k486 * _k938 + _k952 * _k345
-            + _k692 * _k940 + _k941 * _k750 + _k953 * _k321);
-    let _k958 = -(_k440 * _k942 + _k619 * _k946 + _k938 * _k435 + _k941 * _k769
-        + _k668 * _k939 + _k944 * _k537 + _k640 * _k945 + _k940 * _k713) + _k908;
-    let _k959 = -(_k481 * _k937) - _k855 * _k939 - _k938 * _k818 - _k622 * _k942
-        - _k741 * _k941 - _k940 * _k681;
-    let _k960 = -(_k682 * _k940) - _k819 * _k938 - _k854 * _k939 - _k937 * _k523
-        - _k942 * _k612 - _k941 * _k742;
-    let _k961 = -(_k940 * _k683) - _k938 * _k817 - _k642 * _k942 - _k501 * _k937
-        - _k941 * _k740 - _k856 * _k939;
-    let _k962 = _k925
-        - (_k704 * _k939 + _k743 * _k941 + _k705 * _k940 + _k626 * _k959 - _k938 * _k493
-            + _k491 * _k937 + 0.0005426192213171667 * _k961 + _k497 * _k942
-            + _k960 * _k490);
-    let _k963 = -(_k765 * _k941 + _k960 * _k514 + _k959 * _k614 + _k416 * _k937
-        + _k679 * _k939 + _k961 * _k490 - _k938 * _k518 + _k680 * _k940 + _k942 * _k519)
-        + _k926;
-    let _k964 = _k910 + _k911 + _k912 + _k914 + _k915 + _k917 + _k919 + _k920
-        - (_k916 * _k942 + _k940 * _k909 + _k655 * _k939 + _k948 * _k903 + _k949 * _k578
-            + _k938 * _k603 + _k918 * _k943 + _k913 * _k941) - _k583 * _k951
-        - _k579 * _k950;
-    let _k965 = -(_k961 * _k626 + _k631 * _k959 + _k728 * _k940 + _k786 * _k941
-        + _k665 * _k939 + _k473 * _k942 + _k446 * _k938 + _k960 * _k614) + _k923;
-    let _k966 = -(_k619 * _k945 + _k509 * _k942 - _k503 * _k938 + _k944 * _k504
-        + 0.0005426192213171667 * _k946 + _k939 * _k710 + _k711 * _k940 + _k505 * _k937
-        + _k759 * _k941) + _k924;
-    let _k967 = -(_k635 * _k958) - _k950 * _k566 - _k645 * _k951
-        + (-((_k779 * _k941 + _k473 * _k959 + _k440 * _k945 + _k960 * _k519
-            + _k952 * _k533 + _k916 * _k943 + _k944 * _k396 + _k830 * _k938
-            + _k489 * _k954 + _k961 * _k497 + _k509 * _k946 + _k675 * _k942
-            + _k953 * _k528 + _k948 * _k905 + _k565 * _k949 + _k940 * _k727)
-            + (-(_k937 * _k420))) + _k922) - _k962 * _k642 - _k963 * _k612
-        - _k646 * _k964 - _k622 * _k965 - _k956 * _k535 - _k634 * _k955 - _k957 * _k367
-        - _k947 * _k539 - _k966 * _k621;
-    let _k968 = -(_k963 * _k742) - _k965 * _k741 - _k966 * _k737 - _k734 * _k947
-        - _k962 * _k740 - _k967 * _k791 - _k957 * _k745 - _k797 * _k964 - _k955 * _k746
-        - _k755 * _k950
-        + (-((_k954 * _k750 + _k952 * _k762 + _k779 * _k942 + _k945 * _k769
-            - _k830 * _k939 + _k803 * _k940 + _k949 * _k754 + _k800 * _k937
-            + _k796 * _k941 + _k759 * _k946 + _k786 * _k959 + _k961 * _k743
-            + _k913 * _k943 + _k953 * _k788 + _k944 * _k736 + _k948 * _k893)
-            + (_k960 * _k765)) + _k928) - _k951 * _k758 - _k958 * _k738 - _k747 * _k956;
-    let _k969 = -(_k811 * _k951) - _k956 * _k693 - _k957 * _k691 - _k967 * _k812
-        - _k965 * _k681 - _k950 * _k689
-        + (-((_k953 * _k708 + _k728 * _k959 + _k943 * _k909 + _k948 * _k899
-            - _k938 * _k800 + _k692 * _k954 + _k803 * _k941 + _k949 * _k688
-            + _k945 * _k713 + _k420 * _k939 + _k942 * _k727 + _k960 * _k680
-            + _k810 * _k940 + _k946 * _k711 + _k944 * _k702 + _k961 * _k705)
-            + (_k952 * _k731)) + _k930) - _k699 * _k958 - _k966 * _k700 - _k968 * _k813
-        - _k947 * _k698 - _k697 * _k964 - _k962 * _k683 - _k694 * _k955 - _k682 * _k963;
-    let _k970 = -(_k947 * _k846) - _k951 * _k861 - _k851 * _k955 - _k969 * _k876
-        - _k957 * _k850 - _k967 * _k874 - _k870 * _k964
-        + (-(_k943 * _k655 + _k961 * _k704 + _k954 * _k648 + _k665 * _k959
-            - _k830 * _k941 + _k940 * _k420 + _k668 * _k945 + _k707 * _k953
-            + _k944 * _k701 + _k946 * _k710 + _k687 * _k949 + _k948 * _k685
-            + _k960 * _k679 + _k952 * _k730 + 2.50000279 * _k939) + _k933)
-        - _k966 * _k847 - _k855 * _k965 - _k862 * _k958 - _k950 * _k859 - _k956 * _k849
-        - _k872 * _k968 - _k962 * _k856 - _k854 * _k963;
-    let _k971 = (-(_k832 * _k956) - _k970 * _k882 - _k969 * _k848 - _k824 * _k951
-        + (-(-(_k952 * _k532) - _k949 * _k557 - _k944 * _k395 + _k943 * _k603
-            - _k960 * _k518 + _k435 * _k945 + _k486 * _k954 - _k503 * _k946
-            + _k446 * _k959 - _k961 * _k493 - _k554 * _k948 + 2.50000279 * _k938
-            + _k830 * _k942 - _k800 * _k940 - _k953 * _k525) + _k935) - _k947 * _k826
-        - _k844 * _k968 - _k829 * _k955 - _k967 * _k883 - _k957 * _k831 - _k962 * _k817
-        - _k966 * _k827 + _k950 * _k822 - _k964 * _k839 - _k965 * _k818 - _k819 * _k963)
-        + (-(_k958 * _k825));
-    let _k972 = (-(_k333 * _k955) - _k523 * _k963 - _k547 * _k950 - _k880 * _k970
-        - _k802 * _k968 - _k549 * _k951 - _k444 * _k958 - _k969 * _k816 - _k599 * _k964
-        - _k967 * _k678 - _k962 * _k501 - _k965 * _k481 - _k375 * _k947 - _k886 * _k971
-        - _k966 * _k513 - _k956 * _k329)
-        + (-(_k960 * _k416 + _k961 * _k491 + _k948 * _k412 + _k800 * _k941
-            + _k953 * _k524 + _k944 * _k382 + _k546 * _k949 + 2.50000279 * _k937
-            - _k942 * _k420 + _k418 * _k952 + _k505 * _k946) + _k932 - _k349 * _k957);
-    let _k973 = _k888 * _k972;
-    let _k974 = -(_k973 * _k886) + _k885 * _k971;
-    let _k975 = _k878 * _k970 - _k974 * _k882 - _k973 * _k880;
-    let _k976 = -(_k848 * _k974) + _k969 * _k815 - _k975 * _k876 - _k973 * _k816;
-    let _k977 = _k968 * _k799 - _k844 * _k974 - _k975 * _k872 - _k802 * _k973
-        - _k976 * _k813;
-    let _k978 = _k967 * _k677 - _k974 * _k883 - _k812 * _k976 - _k975 * _k874
-        - _k977 * _k791 - _k973 * _k678;
-    let _k979 = -(_k975 * _k870) - _k976 * _k697 - _k646 * _k978 - _k973 * _k599
-        + _k597 * _k964 - _k977 * _k797 - _k974 * _k839;
-    let _k980 = -u_FR_HAA + (_k943 + _k979);
-    let _k981 = _k942 + _k978;
-    let _k982 = _k938 + _k974;
-    let _k983 = _k977 + _k941;
-    let _k984 = _k973 + _k937;
-    let _k985 = _k976 + _k940;
-    let _k986 = _k975 + _k939;
-    let _k987 = -(_k981 * _k642) - _k982 * _k817 - _k983 * _k740 - _k501 * _k984
-        - _k985 * _k683 - _k856 * _k986 - u_FL_KFE;
-    let _k988 = _k985 - base_wx;
-    let _k989 = -u_HR_KFE
-        + (-(_k847 * _k986) - _k981 * _k621 - _k827 * _k982 - _k983 * _k737
-            - _k700 * _k985 - _k984 * _k513);
-    let _k990 = -base_vy + _k982;
-    let _k991 = -(_k985 * _k681) - _k983 * _k741 - _k855 * _k986 - _k622 * _k981
-        - _k984 * _k481 - _k982 * _k818 - u_FL_HAA;
-    let _k992 = -(_k846 * _k986) - _k981 * _k539 - _k985 * _k698 - _k375 * _k984
-        - _k734 * _k983 - _k826 * _k982 - u_HR_HFE;
-    let _k993 = -(_k349 * _k984) - _k831 * _k982 - _k745 * _k983 - _k850 * _k986
-        - _k981 * _k367 - _k691 * _k985 - u_HL_HAA;
-    let _k994 = -(_k829 * _k982) - _k333 * _k984 - _k851 * _k986 - _k981 * _k634
-        - _k694 * _k985 - _k983 * _k746 - u_HL_HFE;
-    let _k995 = -(_k975 * _k861) - _k973 * _k549 + _k545 * _k951 - _k811 * _k976
-        - _k977 * _k758 - _k824 * _k974 - _k645 * _k978 - _k583 * _k979;
-    let _k996 = _k948 + _k995 - u_FR_HFE;
-    let _k997 = -(_k747 * _k983) - _k984 * _k329 - _k985 * _k693 - _k832 * _k982
-        - _k849 * _k986 - _k981 * _k535 - u_HL_KFE;
-    let _k998 = -(_k984 * _k444) - _k982 * _k825 - _k983 * _k738 - _k981 * _k635
-        - _k699 * _k985 - _k862 * _k986 - u_HR_HAA;
-    let _k999 = -u_FL_HFE
-        + (-(_k984 * _k523) - _k983 * _k742 - _k854 * _k986 - _k819 * _k982
-            - _k985 * _k682 - _k981 * _k612);
-    let _k1000 = -u_FR_KFE
-        + (_k949
-            + (-(_k579 * _k979) + _k542 * _k950 - _k973 * _k547 - _k544 * _k995
-                - _k755 * _k977 + _k974 * _k822 - _k975 * _k859 - _k689 * _k976
-                - _k566 * _k978));
-    let _k1001 = _k981 - base_wz;
-    let _k1002 = _k980 * _k603 - _k493 * _k987 - _k800 * _k988 - _k989 * _k503
-        + 2.50000279 * _k990 + _k991 * _k446 - _k992 * _k395 + _k486 * _k993
-        - _k532 * _k994 - _k554 * _k996 - _k997 * _k525 + _k998 * _k435 - _k518 * _k999
-        - _k1000 * _k557 + _k830 * _k1001;
-    let _k1003 = 2.0 * _k1002 * _k47;
-    let _k1004 = -base_vx + _k984;
-    let _k1005 = -base_wy + _k983;
-    let _k1006 = -base_vz + _k986;
-    let _k1007 = _k1004 * _k416 - _k518 * _k990 + _k680 * _k988 + _k991 * _k614
-        + _k999 * _k514 + _k1001 * _k519 + _k1005 * _k765 + _k490 * _k987
-        + _k1006 * _k679;
-    let _k1008 = _k1002 * _k13;
-    let _k1009 = (_k1000 * _k754 + _k759 * _k989 + _k779 * _k1001 + _k765 * _k999
-        + _k1004 * _k800 + _k893 * _k996 + _k997 * _k788 + _k1005 * _k796 + _k998 * _k769
-        + _k743 * _k987 + _k993 * _k750 + _k803 * _k988 + _k994 * _k762 + _k980 * _k913
-        - _k830 * _k1006 + _k991 * _k786) + (_k992 * _k736);
-    let _k1010 = (-(_k990 * _k800) + _k992 * _k702 + _k988 * _k810 + _k1000 * _k688
-        + _k1001 * _k727 + _k1006 * _k420 + _k998 * _k713 + _k692 * _k993 + _k997 * _k708
-        + _k994 * _k731 + _k680 * _k999 + _k991 * _k728 + _k705 * _k987 + _k899 * _k996
-        + _k989 * _k711 + _k1005 * _k803) + (_k980 * _k909);
-    let _k1011 = 0.0005426192213171667 * _k989 + _k1004 * _k505 + _k992 * _k504
-        + _k759 * _k1005 + _k509 * _k1001 - _k503 * _k990 + _k988 * _k711
-        + _k1006 * _k710 + _k998 * _k619;
-    let _k1012 = _k988 * _k713 + _k989 * _k619 + _k668 * _k1006 + _k440 * _k1001
-        + _k1005 * _k769 + _k992 * _k537 + _k990 * _k435 + _k998 * _k640;
-    let _k1013 = 2.50000279 * _k1004 + _k524 * _k997 + _k382 * _k992 + _k412 * _k996
-        + _k546 * _k1000 + _k416 * _k999 + _k989 * _k505 + _k1005 * _k800
-        - _k1001 * _k420 + _k418 * _k994 + _k491 * _k987;
-    let _k1014 = 2.0 * _k1013 * _k29;
-    let _k1015 = _k996 * _k685 + _k992 * _k701 + _k730 * _k994 + _k679 * _k999
-        + _k991 * _k665 + _k989 * _k710 + 2.50000279 * _k1006 - _k830 * _k1005
-        + _k980 * _k655 + _k988 * _k420 + _k687 * _k1000 + _k704 * _k987 + _k648 * _k993
-        + _k998 * _k668 + _k707 * _k997;
-    let _k1016 = _k1015 * _k31;
-    let _k1017 = 2.0 * _k1002 * _k32;
-    let _k1018 = (_k988 * _k727 + _k473 * _k991 + _k992 * _k396 + _k519 * _k999
-        + _k497 * _k987 + _k905 * _k996 + _k994 * _k533 - _k1004 * _k420 + _k675 * _k1001
-        + _k565 * _k1000 + _k998 * _k440 + _k509 * _k989 + _k1005 * _k779 + _k489 * _k993
-        + _k916 * _k980 + _k830 * _k990) + (_k528 * _k997);
-    let _k1019 = -(_k990 * _k395) + _k702 * _k988 + _k992 * _k391 + _k989 * _k504
-        + _k1006 * _k701 + _k1005 * _k736 + _k998 * _k537 + _k396 * _k1001
-        + _k382 * _k1004;
-    let _k1020 = _k1010 * _k90 + _k1011 * _k97 + _k1012 * _k102 + _k1014 + _k1009 * _k99
-        + _k1016 + _k1017 + _k103 * _k1018 + _k1019 * _k94;
-    let _k1021 = 2.0 * _k1013 * _k2;
-    let _k1022 = 2.0 * _k1015 * _k8;
-    let _k1023 = _k1009 * _k134 + _k1008 - _k141 * _k1020 + _k136 * _k1012
-        + _k1019 * _k139 + _k131 * _k1018 + _k1021 + _k1010 * _k137 + _k1022
-        + _k133 * _k1011;
-    let _k1024 = _k1013 * _k46;
-    let _k1025 = 2.0 * _k1015 * _k48;
-    let _k1026 = _k1003 - _k1023 * _k174 + _k1009 * _k167 + _k1019 * _k165
-        - _k172 * _k1020 + _k170 * _k1012 + _k1024 + _k166 * _k1018 + _k1011 * _k168
-        + _k1025 + _k169 * _k1010;
-    let _k1027 = _k1005 * _k788 + _k988 * _k708 + _k321 * _k993 + _k994 * _k526
-        - _k990 * _k525 + 0.0005426192213171667 * _k997 + _k1004 * _k524 + _k528 * _k1001
-        + _k1006 * _k707;
-    let _k1028 = _k1005 * _k762 + _k993 * _k345 + _k988 * _k731 + _k418 * _k1004
-        + _k533 * _k1001 + _k1006 * _k730 + _k994 * _k529 + _k997 * _k526
-        - _k532 * _k990;
-    let _k1029 = _k997 * _k321 + _k993 * _k365 + _k1005 * _k750 + _k692 * _k988
-        + _k994 * _k345 + _k486 * _k990 + _k489 * _k1001 + _k1006 * _k648;
-    let _k1030 = -(_k181 * _k1026) - _k152 * _k1020 + _k1010 * _k148 + _k1027 * _k157
-        - _k1023 * _k164 + _k160 * _k1028 + _k1014 + _k150 * _k1018 + _k1016 + _k1017
-        + _k1029 * _k184 + _k1009 * _k149;
-    let _k1031 = _k1010 * _k61 - _k198 * _k1030 + _k1028 * _k162 + _k1008
-        + _k1009 * _k117 - _k197 * _k1020 - _k199 * _k1023 + _k1027 * _k155 + _k1021
-        + _k116 * _k1018 - _k200 * _k1026 + _k1022 + _k1029 * _k186;
-    let _k1032 = _k1006 * _k665 + _k626 * _k987 + _k614 * _k999 + _k1005 * _k786
-        + _k728 * _k988 + _k446 * _k990 + _k991 * _k631 + _k473 * _k1001;
-    let _k1033 = _k1005 * _k743 + _k497 * _k1001 - _k493 * _k990 + _k1006 * _k704
-        + _k490 * _k999 + _k988 * _k705 + 0.0005426192213171667 * _k987 + _k1004 * _k491
-        + _k991 * _k626;
-    let _k1034 = -(_k146 * _k1023) + _k45 * _k1010 + _k1003 - _k1030 * _k195
-        - _k191 * _k1026 + _k1028 * _k189 + _k1029 * _k193 - _k202 * _k1031 + _k1024
-        - _k112 * _k1020 + _k1009 * _k106 + _k1027 * _k192 + _k110 * _k1018 + _k1025;
-    let _k1035 = _k277 * _k1032 - _k1020 * _k258 + _k1033 * _k271 + _k1007 * _k274
-        + _k1014 - _k263 * _k1030 - _k261 * _k1026 + _k256 * _k1009 + _k1016 + _k1017
-        + _k254 * _k1010 - _k264 * _k1023 - _k266 * _k1031 + _k255 * _k1018
-        - _k268 * _k1034;
-    let _k1036 = _k1008 - _k296 * _k1026 - _k1020 * _k291 + _k1010 * _k289
-        - _k1030 * _k295 - _k299 * _k1031 + _k302 * _k1007 + _k288 * _k1018
-        - _k1035 * _k306 - _k301 * _k1034 - _k1023 * _k297 + _k1021 + _k1009 * _k287
-        + _k1022 + _k304 * _k1033 + _k303 * _k1032;
-    let _k1037 = 1.0
+    let _k905 = u_FR_HFE * _k889;
+    let _k906 = -(_k606 * _k879) - _k608 * _k893 + _k895 + _k896 + _k897 + _k899 + _k900
+        + _k902 + _k904 + _k905;
+    let _k907 = u_HL_HFE * _k546 + base_wy * _k781 + u_HL_KFE * _k602 + base_wx * _k493
+        + base_vy * _k682 + base_wz * _k685 + u_HL_HAA * _k601 + base_vz * _k491;
+    let _k908 = (u_FR_KFE * _k577 + u_HR_KFE * _k698 + u_FR_HFE * _k891
+        + u_FL_HFE * _k675 + u_HL_HFE * _k678 + base_wx * _k694 + u_FL_KFE * _k665
+        + base_wz * _k738 + u_HR_HAA * _k661 + u_HR_HFE * _k337 - base_vx * _k859
+        + base_vy * _k745 + u_FL_HAA * _k671 + u_HL_HAA * _k685 + base_wy * _k805
+        + u_HL_KFE * _k702) + (u_FR_HAA * _k901);
+    let _k909 = u_FL_HFE * _k417 + base_wx * _k472 + base_wz * _k671 + u_FL_KFE * _k376
+        + base_wy * _k773 + base_vz * _k470 + u_FL_HAA * _k400 + base_vy * _k365;
+    let _k910 = base_wy * _k777 + u_HR_KFE * _k649 + base_wx * _k525 + u_HR_HFE * _k338
+        + base_vy * _k658 + base_wz * _k661 + u_HR_HAA * _k653 + base_vz * _k509;
+    let _k911 = base_wx * _k467 + u_FL_HFE * _k554 + base_wz * _k665 + u_FL_HAA * _k376
+        + base_wy * _k778 + base_vx * _k662 + 0.0005426192213171667 * u_FL_KFE
+        + base_vz * _k466 - base_vy * _k663;
+    let _k912 = base_vx * _k699 + base_wy * _k774 + base_vz * _k459 + u_HL_HAA * _k602
+        + 0.0005426192213171667 * u_HL_KFE + u_HL_HFE * _k547 - base_vy * _k700
+        + base_wz * _k702 + base_wx * _k465;
+    let _k913 = -(_k879 * _k578) - _k717 * _k906 - _k907 * _k599 + _k908 - _k707 * _k876
+        - _k704 * _k909 - _k652 * _k910 - _k877 * _k651 - _k645 * _k911 - _k557 * _k878
+        - _k586 * _k893 - _k343 * _k640 - _k912 * _k647;
+    let _k914 = u_FR_HAA * _k631 - u_FL_KFE * _k663 - u_HR_KFE * _k695 + base_wz * _k745
+        + u_HL_HAA * _k682 - base_wx * _k542 - u_HL_KFE * _k700 - u_FR_HFE * _k567
+        + u_FL_HAA * _k365 + u_HR_HAA * _k658 + 2.50000279 * base_vy - u_HL_HFE * _k548
+        - u_FL_HFE * _k674 - u_FR_KFE * _k426 - u_HR_HFE * _k316;
+    let _k915 = (base_wx * _k824 - base_vz * _k745 + u_FL_KFE * _k778 + u_FL_HFE * _k767
+        + u_HL_KFE * _k774 + u_FR_HFE * _k880 + u_FR_HAA * _k898 + u_HR_HFE * _k342
+        + u_FL_HAA * _k773 + base_vx * _k542 + base_wy * _k819 + u_HL_HFE * _k770
+        + u_HL_HAA * _k781 + u_HR_KFE * _k768 + u_HR_HAA * _k777 + base_wz * _k805)
+        + (u_FR_KFE * _k757);
+    let _k916 = -(_k791 * _k877) - _k793 * _k878 - _k907 * _k789 - _k893 * _k788
+        - _k786 * _k343 - _k909 * _k794 - _k761 * _k879 - _k910 * _k785 - _k911 * _k787
+        - _k913 * _k813 + _k915 - _k876 * _k783 - _k784 * _k912 - _k906 * _k821;
+    let _k917 = (u_FL_KFE * _k467 + u_FR_HAA * _k894 + u_HR_HAA * _k525
+        + u_FL_HAA * _k472 + u_FR_HFE * _k886 + base_wx * _k832 + u_HR_KFE * _k506
+        + base_wy * _k824 + base_vz * _k859 + u_FR_KFE * _k594 + u_HR_HFE * _k329
+        + u_FL_HFE * _k529 + u_HL_KFE * _k465 + base_wz * _k694 + u_HL_HAA * _k493
+        - base_vy * _k542) + (u_HL_HFE * _k453);
+    let _k918 = -(_k906 * _k628) - _k907 * _k600 - _k643 * _k877 - _k595 * _k879
+        - _k916 * _k835 - _k343 * _k641 - _k545 * _k876 - _k552 * _k878 - _k642 * _k910
+        - _k834 * _k893 - _k912 * _k603 + _k917 - _k909 * _k551 - _k911 * _k555
+        - _k913 * _k741;
+    let _k919 = -(base_wy * _k745) + base_wx * _k859 + u_FL_HFE * _k528
+        + u_FR_HFE * _k587 + u_FL_HAA * _k470 + u_HL_KFE * _k459 + u_HR_KFE * _k501
+        + 2.50000279 * base_vz + u_HL_HFE * _k443 + u_HR_HAA * _k509 + u_HL_HAA * _k491
+        + u_HR_HFE * _k317 + u_FR_HAA * _k625 + u_FL_KFE * _k466 + u_FR_KFE * _k591;
+    let _k920 = -(_k893 * _k851) - _k879 * _k849 - _k918 * _k869 - _k913 * _k867
+        - _k861 * _k906 - _k839 * _k912 - _k865 * _k916 - _k343 * _k355 + _k919
+        - _k907 * _k840 - _k351 * _k910 - _k876 * _k841 - _k844 * _k878 - _k359 * _k877
+        - _k911 * _k846 - _k845 * _k909;
+    let _k921 = (-(_k876 * _k437) - _k498 * _k877 - _k408 * _k878 - _k913 * _k873
+        - _k457 * _k912 - _k343 * _k527 + _k879 * _k429 - _k907 * _k497 - _k911 * _k384
+        + _k914 - _k920 * _k872 - _k906 * _k752 - _k910 * _k526 - _k823 * _k916
+        - _k918 * _k837 - _k909 * _k404) + (-(_k893 * _k743));
+    let _k922 = _k454 * _k46 + 2.0 * _k29 * _k455 - 2.0 * _k456 * _k2;
+    let _k923 = -(_k436 * _k46) + 2.0 * _k2 * _k434 - 2.0 * _k435 * _k29;
+    let _k924 = _k46 * _k495 + 2.0 * _k494 * _k29 - 2.0 * _k2 * _k496;
+    let _k925 = -(_k602 * _k922) - _k923 * _k546 - _k924 * _k601;
+    let _k926 = 2.0 * _k354 * _k2 - _k352 * _k46 - 2.0 * _k353 * _k29;
+    let _k927 = -_k859;
+    let _k928 = _k46 * _k349 - 2.0 * _k2 * _k348 + 2.0 * _k350 * _k29;
+    let _k929 = 2.0 * _k401 * _k29 - 2.0 * _k403 * _k2 + _k46 * _k402;
+    let _k930 = 2.0 * _k382 * _k29 + _k383 * _k46 - 2.0 * _k2 * _k381;
+    let _k931 = 2.0 * _k358 * _k29 - 2.0 * _k2 * _k357 + _k356 * _k46;
+    let _k932 = -(2.0 * _k407 * _k29) - _k46 * _k405 + 2.0 * _k2 * _k406;
+    let _k933 = -(_k926 * _k337) + _k927 - _k661 * _k928 - _k671 * _k929 - _k685 * _k924
+        - _k665 * _k930 - _k698 * _k931 - _k675 * _k932 - _k702 * _k922 - _k923 * _k678;
+    let _k934 = -(0.0005426192213171667 * _k922) + _k699 - _k924 * _k602 - _k923 * _k547;
+    let _k935 = _k330 - _k339 * _k931 - _k926 * _k336 - _k928 * _k338;
+    let _k936 = _k427 * _k569;
+    let _k937 = -(_k936 * _k560) + _k535 + _k537;
+    let _k938 = _k562 * _k937;
+    let _k939 = -(_k608 * _k937) - _k569 * _k606;
+    let _k940 = _k622 * _k939;
+    let _k941 = -(_k930 * _k554) - _k929 * _k417 + _k363 - _k932 * _k553;
+    let _k942 = -(_k926 * _k339) - 0.0005426192213171667 * _k931 + _k696 - _k649 * _k928;
+    let _k943 = -(_k932 * _k417) - _k376 * _k930 - _k400 * _k929;
+    let _k944 = _k489 - _k923 * _k549 - _k924 * _k546 - _k922 * _k547;
+    let _k945 = -(_k653 * _k928) - _k649 * _k931 - _k926 * _k338;
+    let _k946 = -(_k376 * _k929) - 0.0005426192213171667 * _k930 - _k554 * _k932 + _k662;
+    let _k947 = -(_k925 * _k599) + _k933 - _k934 * _k647 - _k935 * _k640 - _k938 * _k585
+        - _k940 * _k639 - _k557 * _k941 - _k942 * _k651 - _k704 * _k943 - _k944 * _k707
+        - _k652 * _k945 - _k645 * _k946 - _k569 * _k578;
+    let _k948 = _k947 * _k740;
+    let _k949 = -(_k926 * _k329) - _k930 * _k467 - _k529 * _k932 - _k924 * _k493
+        - _k922 * _k465 - _k472 * _k929 - _k923 * _k453 - _k506 * _k931 - _k928 * _k525;
+    let _k950 = -(_k767 * _k932) - _k773 * _k929 - _k924 * _k781 - _k923 * _k770 + _k542
+        - _k922 * _k774 - _k928 * _k777 - _k930 * _k778 - _k926 * _k342 - _k768 * _k931;
+    let _k951 = -(_k925 * _k789) + _k950 - _k935 * _k786 - _k793 * _k941 - _k942 * _k791
+        - _k945 * _k785 - _k936 * _k757 - _k946 * _k787 - _k944 * _k783 - _k794 * _k943
+        - _k937 * _k788 - _k765 * _k940 - _k784 * _k934 - _k948 * _k812;
+    let _k952 = _k822 * _k951;
+    let _k953 = -(_k948 * _k708) - _k934 * _k603 - _k944 * _k545 - _k642 * _k945
+        - _k943 * _k551 - _k938 * _k598 + _k949 - _k935 * _k641 - _k569 * _k595
+        - _k952 * _k826 - _k942 * _k643 - _k628 * _k939 - _k946 * _k555 - _k925 * _k600
+        - _k552 * _k941;
+    let _k954 = _k953 * _k836;
+    let _k955 = -(_k930 * _k466) - _k931 * _k501 - _k923 * _k443 - _k528 * _k932
+        - _k924 * _k491 - _k926 * _k317 - _k470 * _k929 - _k509 * _k928 - _k459 * _k922;
+    let _k956 = -(_k938 * _k850) - _k845 * _k943 - _k935 * _k355 - _k948 * _k858
+        - _k925 * _k840 - _k846 * _k946 - _k844 * _k941 - _k854 * _k940 - _k839 * _k934
+        - _k944 * _k841 - _k865 * _k951 - _k942 * _k359 - _k954 * _k866 - _k351 * _k945
+        + _k955 - _k569 * _k849;
+    let _k957 = _k871 * _k956;
+    let _k958 = _k926 * _k316 - _k658 * _k928 - _k365 * _k929 + _k923 * _k548
+        + _k695 * _k931 + _k922 * _k700 - _k682 * _k924 + _k930 * _k663 + _k674 * _k932;
+    let _k959 = (-(_k948 * _k755) - _k384 * _k946 - _k944 * _k437 - _k935 * _k527
+        - _k954 * _k827 - _k945 * _k526 - _k814 * _k952 - _k457 * _k934 - _k938 * _k742
+        - _k751 * _k940 - _k408 * _k941 - _k942 * _k498 - _k868 * _k957 + _k569 * _k429
+        - _k925 * _k497 + _k958) + (-(_k943 * _k404));
+    let _k960 = _k875 * _k959;
+    let _k961 = 2.50000279 - _k930 * _k662 - _k926 * _k330 - _k363 * _k932
+        - _k699 * _k922 - _k489 * _k923 - _k696 * _k931;
+    let _k962 = 1.0
+        / ((-(_k932 * _k941) - _k952 * _k951 + _k961 - _k959 * _k960 - _k925 * _k924
+            - _k926 * _k935 - _k954 * _k953 - _k929 * _k943 - _k944 * _k923
+            - _k938 * _k937 - _k942 * _k931 - _k928 * _k945 - _k569 * _k936
+            - _k948 * _k947 - _k957 * _k956 - _k940 * _k939)
+            + (-(_k922 * _k934) - _k930 * _k946));
+    let _k963 = u_HR_KFE * _k696 + u_HL_KFE * _k699 + 2.50000279 * base_vx
+        + u_HL_HFE * _k489 - base_wz * _k859 + u_FR_HFE * _k538 + u_FL_KFE * _k662
+        + u_FR_KFE * _k569 + base_wy * _k542 + u_FL_HFE * _k363 + u_HR_HFE * _k330;
+    let _k964 = _k962
+        * ((-(_k907 * _k924) - _k912 * _k922 - _k926 * _k343 - _k923 * _k876
+            - _k938 * _k893 - _k910 * _k928 - _k913 * _k948 - _k936 * _k879
+            - _k918 * _k954 - _k952 * _k916 + _k963 - _k931 * _k877 - _k911 * _k930
+            - _k957 * _k920 - _k909 * _k929 - _k921 * _k960)
+            + (-(_k906 * _k940) - _k932 * _k878));
+    let _k965 = _k875 * _k921 - _k960 * _k964;
+    let _k966 = -(_k965 * _k872) - _k957 * _k964 + _k871 * _k920;
+    let _k967 = -(_k954 * _k964) + _k918 * _k836 - _k869 * _k966 - _k965 * _k837;
+    let _k968 = _k822 * _k916 - _k823 * _k965 - _k967 * _k835 - _k952 * _k964
+        - _k865 * _k966;
+    let _k969 = -(_k741 * _k967) - _k813 * _k968 - _k867 * _k966 + _k913 * _k740
+        - _k948 * _k964 - _k965 * _k873;
+    let _k970 = _k343
+        - (_k360 * _k966 + _k967 * _k644 + _k712 * _k969 + _k935 * _k964 + _k810 * _k968
+            + _k750 * _k965);
+    let _k971 = -(_k807 * _k968 + _k754 * _k965 + _k964 * _k946 + _k646 * _k967
+        + _k847 * _k966 + _k718 * _k969) + _k911;
+    let _k972 = -(_k796 * _k968 + _k945 * _k964 + _k969 * _k715 + _k654 * _k967
+        + _k857 * _k966 + _k749 * _k965) + _k910;
+    let _k973 = _k909
+        - (_k848 * _k966 + _k809 * _k968 + _k965 * _k418 + _k943 * _k964 + _k709 * _k969
+            + _k967 * _k705);
+    let _k974 = _k878
+        - (_k856 * _k966 + _k965 * _k753 + _k795 * _k968 + _k556 * _k967 + _k964 * _k941
+            + _k969 * _k711);
+    let _k975 = -(_k967 * _k628) - _k821 * _k968 - _k964 * _k940 - _k717 * _k969
+        - _k965 * _k752 - _k861 * _k966 + _k622 * _k906;
+    let _k976 = -(_k788 * _k968) - _k586 * _k969 - _k965 * _k743 - _k938 * _k964
+        - _k608 * _k975 - _k851 * _k966 - _k834 * _k967 + _k893 * _k562;
+    let _k977 = _k965 * _k429 - _k561 * _k976 - _k606 * _k975 - _k761 * _k968
+        - _k595 * _k967 + _k427 * _k879 - _k849 * _k966 - _k936 * _k964 - _k969 * _k578;
+    let _k978 = _k908
+        - (_k933 * _k964 + _k746 * _k965 + _k852 * _k966 + _k969 * _k739 + _k901 * _k975
+            + _k703 * _k967 + _k806 * _k968 + _k976 * _k891 + _k577 * _k977);
+    let _k979 = -(_k975 * _k605 + _k569 * _k964 + _k591 * _k966
+        + 0.0005426192213171667 * _k977 + _k967 * _k594 + _k577 * _k969 + _k757 * _k968
+        - _k965 * _k426 + _k976 * _k560) + _k879;
+    let _k980 = -(_k965 * _k550 + _k944 * _k964 + _k969 * _k713 + _k790 * _k968
+        + _k843 * _k966 + _k706 * _k967) + _k876;
+    let _k981 = _k907
+        - (_k714 * _k969 + _k747 * _k965 + _k967 * _k604 + _k808 * _k968 + _k925 * _k964
+            + _k842 * _k966);
+    let _k982 = -(_k561 * _k979)
+        - (-(_k567 * _k965) + _k966 * _k587 + _k976 * _k583 + _k889 * _k975
+            + _k880 * _k968 + _k538 * _k964 + _k886 * _k967 + _k977 * _k560
+            + _k891 * _k969)
+        + (_k881 + _k882 + _k883 + _k884 + _k885 + _k887 + _k888 + _k890 + _k892);
+    let _k983 = _k912
+        - (_k748 * _k965 + _k968 * _k811 + _k967 * _k648 + _k855 * _k966 + _k964 * _k934
+            + _k716 * _k969);
+    let _k984 = _k895 + _k896 + _k897 + _k899 + _k900 + _k902 + _k904 + _k905
+        - (_k901 * _k969 + _k967 * _k894 + _k625 * _k966 + _k976 * _k889 + _k977 * _k605
+            + _k965 * _k631 + _k903 * _k975 + _k898 * _k968) - _k608 * _k982
+        - _k606 * _k979;
+    let _k985 = -(_k853 * _k966 + _k967 * _k650 + _k942 * _k964 + _k710 * _k969
+        + _k965 * _k744 + _k968 * _k792) + _k877;
+    let _k986 = -(_k971 * _k645) - _k974 * _k557 - _k970 * _k640 + _k978 - _k979 * _k578
+        - _k707 * _k980 - _k599 * _k981 - _k586 * _k982 - _k983 * _k647 - _k652 * _k972
+        - _k704 * _k973 - _k717 * _k984 - _k985 * _k651;
+    let _k987 = -(_k707 * _k770) - _k768 * _k651 - _k342 * _k640 - _k645 * _k778
+        - _k599 * _k781 + _k805 - _k647 * _k774 - _k767 * _k557 - _k652 * _k777
+        - _k704 * _k773;
+    let _k988 = -(_k987 * _k969 + _k825 * _k967 + _k782 * _k965 + _k820 * _k968
+        + _k950 * _k964 + _k977 * _k757 + _k898 * _k975 + _k976 * _k880 + _k863 * _k966)
+        + _k915;
+    let _k989 = -(_k974 * _k793) - _k971 * _k787 - _k785 * _k972 - _k789 * _k981
+        - _k784 * _k983 - _k973 * _k794 - _k783 * _k980 - _k821 * _k984 - _k761 * _k979
+        - _k985 * _k791 - _k813 * _k986 - _k786 * _k970 + _k988 - _k982 * _k788;
+    let _k990 = -(_k470 * _k794) - _k459 * _k784 - _k443 * _k783 - _k786 * _k317 + _k862
+        - _k509 * _k785 - _k791 * _k501 - _k466 * _k787 - _k789 * _k491 - _k528 * _k793;
+    let _k991 = -(_k704 * _k470) - _k459 * _k647 - _k599 * _k491 - _k651 * _k501
+        - _k528 * _k557 - _k645 * _k466 - _k707 * _k443 - _k640 * _k317 - _k509 * _k652;
+    let _k992 = -(_k642 * _k509) - _k466 * _k555 - _k643 * _k501 - _k459 * _k603
+        - _k641 * _k317 - _k545 * _k443 - _k528 * _k552 + _k859 - _k470 * _k551
+        - _k600 * _k491;
+    let _k993 = -(_k990 * _k968 + _k964 * _k955 + _k975 * _k625 + _k991 * _k969
+        + _k967 * _k992 + _k838 * _k965 + _k591 * _k977 + _k976 * _k587 + _k870 * _k966)
+        + _k919;
+    let _k994 = -(_k506 * _k651) - _k493 * _k599 - _k704 * _k472 - _k707 * _k453
+        - _k645 * _k467 + _k694 - _k652 * _k525 - _k329 * _k640 - _k465 * _k647
+        - _k529 * _k557;
+    let _k995 = -(_k786 * _k329) - _k467 * _k787 - _k529 * _k793 - _k784 * _k465 + _k824
+        - _k472 * _k794 - _k493 * _k789 - _k453 * _k783 - _k785 * _k525 - _k506 * _k791;
+    let _k996 = -(_k969 * _k994 + _k975 * _k894 + _k976 * _k886 + _k833 * _k967
+        + _k860 * _k966 + _k977 * _k594 + _k544 * _k965 + _k995 * _k968 + _k949 * _k964)
+        + _k917;
+    let _k997 = -(_k834 * _k982) - _k545 * _k980 + _k996 - _k642 * _k972 - _k973 * _k551
+        - _k970 * _k641 - _k600 * _k981 - _k979 * _k595 - _k741 * _k986 - _k974 * _k552
+        - _k643 * _k985 - _k628 * _k984 - _k971 * _k555 - _k983 * _k603 - _k989 * _k835;
+    let _k998 = -(_k971 * _k846) - _k351 * _k972 - _k845 * _k973 - _k970 * _k355
+        - _k867 * _k986 - _k841 * _k980 - _k982 * _k851 - _k974 * _k844 - _k359 * _k985
+        - _k989 * _k865 - _k983 * _k839 - _k861 * _k984 - _k840 * _k981 + _k993
+        - _k979 * _k849 - _k997 * _k869;
+    let _k999 = _k695 * _k359 + _k548 * _k841 - _k351 * _k658 + _k674 * _k844
+        + _k839 * _k700 + _k846 * _k663 + _k355 * _k316 - _k682 * _k840 - _k365 * _k845;
+    let _k1000 = -(_k365 * _k794) + _k786 * _k316 - _k682 * _k789 + _k674 * _k793
+        + _k784 * _k700 + _k663 * _k787 + _k548 * _k783 - _k658 * _k785 + _k695 * _k791;
+    let _k1001 = _k745 + _k695 * _k651 + _k707 * _k548 + _k645 * _k663 - _k682 * _k599
+        + _k316 * _k640 - _k652 * _k658 + _k647 * _k700 + _k674 * _k557 - _k704 * _k365;
+    let _k1002 = _k641 * _k316 + _k663 * _k555 + _k603 * _k700 + _k545 * _k548
+        - _k682 * _k600 + _k695 * _k643 - _k365 * _k551 + _k674 * _k552 + _k543
+        - _k642 * _k658;
+    let _k1003 = _k914
+        - (-(_k977 * _k426) + _k964 * _k958 + _k975 * _k631 + _k999 * _k966
+            + _k1000 * _k968 + _k965 * _k874 + _k969 * _k1001 - _k567 * _k976
+            + _k967 * _k1002);
+    let _k1004 = (-(_k998 * _k872) - _k497 * _k981 - _k743 * _k982 - _k986 * _k873
+        - _k408 * _k974 - _k457 * _k983 - _k997 * _k837 + _k1003 - _k526 * _k972
+        - _k527 * _k970 + _k979 * _k429 - _k984 * _k752 - _k437 * _k980 - _k498 * _k985
+        - _k973 * _k404 - _k971 * _k384) + (-(_k823 * _k989));
+    let _k1005 = -(_k457 * _k699) - _k662 * _k384 - _k330 * _k527 - _k498 * _k696
+        - _k489 * _k437 - _k408 * _k363;
+    let _k1006 = _k927 - _k699 * _k647 - _k363 * _k557 - _k696 * _k651 - _k645 * _k662
+        - _k330 * _k640 - _k489 * _k707;
+    let _k1007 = -(_k662 * _k555) - _k643 * _k696 - _k699 * _k603 - _k363 * _k552
+        - _k330 * _k641 - _k545 * _k489;
+    let _k1008 = -(_k786 * _k330) - _k363 * _k793 - _k662 * _k787 - _k489 * _k783
+        - _k784 * _k699 + _k542 - _k696 * _k791;
+    let _k1009 = -(_k359 * _k696) - _k363 * _k844 - _k330 * _k355 - _k699 * _k839
+        - _k846 * _k662 - _k489 * _k841;
+    let _k1010 = _k963
+        - (_k961 * _k964 + _k976 * _k538 + _k965 * _k1005 + _k569 * _k977
+            + _k1006 * _k969 + _k1007 * _k967 + _k1008 * _k968 + _k966 * _k1009);
+    let _k1011 = _k962
+        * ((-(_k998 * _k957) - _k971 * _k930 - _k989 * _k952 - _k936 * _k979
+            - _k997 * _k954 - _k938 * _k982 - _k940 * _k984 - _k924 * _k981
+            - _k985 * _k931 - _k983 * _k922 - _k928 * _k972 - _k1004 * _k960
+            - _k929 * _k973 - _k926 * _k970 - _k923 * _k980 + _k1010)
+            + (-(_k948 * _k986) - _k974 * _k932));
+    let _k1012 = -(_k960 * _k1011) + _k1004 * _k875;
+    let _k1013 = -(_k1012 * _k872) + _k871 * _k998 - _k957 * _k1011;
+    let _k1014 = -(_k837 * _k1012) + _k997 * _k836 - _k954 * _k1011 - _k1013 * _k869;
+    let _k1015 = -(_k823 * _k1012) - _k1014 * _k835 - _k952 * _k1011 - _k865 * _k1013
+        + _k989 * _k822;
+    let _k1016 = -(_k867 * _k1013) - _k741 * _k1014 + _k986 * _k740 - _k948 * _k1011
+        - _k813 * _k1015 - _k1012 * _k873;
+    let _k1017 = _k970
+        - (_k750 * _k1012 + _k712 * _k1016 + _k1013 * _k360 + _k935 * _k1011
+            + _k644 * _k1014 + _k810 * _k1015);
+    let _k1018 = -(_k628 * _k1014) - _k717 * _k1016 + _k622 * _k984 - _k821 * _k1015
+        - _k861 * _k1013 - _k1011 * _k940 - _k1012 * _k752;
+    let _k1019 = _k562 * _k982 - _k834 * _k1014 - _k608 * _k1018 - _k1013 * _k851
+        - _k1012 * _k743 - _k938 * _k1011 - _k788 * _k1015 - _k586 * _k1016;
+    let _k1020 = -(_k936 * _k1011) - _k761 * _k1015 + _k427 * _k979 + _k1012 * _k429
+        - _k595 * _k1014 - _k1016 * _k578 - _k561 * _k1019 - _k1013 * _k849
+        - _k606 * _k1018;
+    let _k1021 = _k996
+        - (_k994 * _k1016 + _k1020 * _k594 + _k886 * _k1019 + _k544 * _k1012
+            + _k833 * _k1014 + _k1018 * _k894 + _k860 * _k1013 + _k995 * _k1015
+            + _k949 * _k1011);
+    let _k1022 = -(_k950 * _k1011 + _k880 * _k1019 + _k782 * _k1012 + _k1013 * _k863
+        + _k898 * _k1018 + _k820 * _k1015 + _k825 * _k1014 + _k757 * _k1020
+        + _k987 * _k1016) + _k988;
+    let _k1023 = _k1003
+        - (_k1012 * _k874 + _k1011 * _k958 - _k567 * _k1019 - _k426 * _k1020
+            + _k999 * _k1013 + _k1000 * _k1015 + _k1018 * _k631 + _k1014 * _k1002
+            + _k1016 * _k1001);
+    let _k1024 = 2.0 * _k1023 * _k32;
+    let _k1025 = -(_k1019 * _k587 + _k1011 * _k955 + _k838 * _k1012 + _k991 * _k1016
+        + _k591 * _k1020 + _k990 * _k1015 + _k992 * _k1014 + _k1018 * _k625
+        + _k870 * _k1013) + _k993;
+    let _k1026 = _k1025 * _k31;
+    let _k1027 = _k978
+        - (_k703 * _k1014 + _k901 * _k1018 + _k746 * _k1012 + _k891 * _k1019
+            + _k1016 * _k739 + _k806 * _k1015 + _k852 * _k1013 + _k577 * _k1020
+            + _k933 * _k1011);
+    let _k1028 = _k1010
+        - (_k1006 * _k1016 + _k1008 * _k1015 + _k961 * _k1011 + _k1013 * _k1009
+            + _k1007 * _k1014 + _k538 * _k1019 + _k1012 * _k1005 + _k569 * _k1020);
+    let _k1029 = 2.0 * _k1028 * _k29;
+    let _k1030 = -(_k654 * _k1014 + _k715 * _k1016 + _k945 * _k1011 + _k1013 * _k857
+        + _k749 * _k1012 + _k796 * _k1015) + _k972;
+    let _k1031 = -(_k710 * _k1016 + _k1014 * _k650 + _k1013 * _k853 + _k792 * _k1015
+        + _k1012 * _k744 + _k942 * _k1011) + _k985;
+    let _k1032 = _k1017 * _k94 + _k1021 * _k90 + _k1022 * _k99 + _k1024 + _k1026
+        + _k103 * _k1027 + _k1029 + _k1030 * _k102 + _k1031 * _k97;
+    let _k1033 = 2.0 * _k1028 * _k2;
+    let _k1034 = 2.0 * _k8 * _k1025;
+    let _k1035 = _k1023 * _k13;
+    let _k1036 = _k141 * _k1032
+        - (_k1022 * _k134 + _k1030 * _k136 + _k1033 + _k133 * _k1031 + _k1017 * _k139
+            + _k1021 * _k137 + _k1027 * _k131 + _k1034 + _k1035);
+    let _k1037 = 2.0 * _k48 * _k1025;
+    let _k1038 = -(_k808 * _k1015 + _k925 * _k1011 + _k604 * _k1014 + _k714 * _k1016
+        + _k747 * _k1012 + _k842 * _k1013) + _k981;
+    let _k1039 = -(_k790 * _k1015 + _k706 * _k1014 + _k1016 * _k713 + _k1012 * _k550
+        + _k944 * _k1011 + _k843 * _k1013) + _k980;
+    let _k1040 = -(_k1011 * _k934 + _k1014 * _k648 + _k811 * _k1015 + _k855 * _k1013
+        + _k748 * _k1012 + _k716 * _k1016) + _k983;
+    let _k1041 = _k1028 * _k46;
+    let _k1042 = 2.0 * _k1023 * _k47;
+    let _k1043 = -(_k1036 * _k174)
+        - (_k1022 * _k167 + _k1037 + _k170 * _k1030 + _k1031 * _k168 + _k1027 * _k166
+            + _k1041 + _k1017 * _k165 + _k1042 + _k169 * _k1021) + _k172 * _k1032;
+    let _k1044 = _k152 * _k1032
+        - (_k150 * _k1027 + _k1022 * _k149 + _k1021 * _k148 + _k1024 + _k1026 + _k1029
+            + _k184 * _k1038 + _k157 * _k1040 + _k160 * _k1039) - _k181 * _k1043
+        - _k1036 * _k164;
+    let _k1045 = -(_k1044 * _k198)
+        - (_k1027 * _k116 + _k155 * _k1040 + _k1021 * _k61 + _k1033 + _k186 * _k1038
+            + _k1022 * _k117 + _k1039 * _k162 + _k1034 + _k1035) - _k1043 * _k200
+        - _k1036 * _k199 + _k197 * _k1032;
+    let _k1046 = -(_k1036 * _k146)
+        - (_k1037 + _k1038 * _k193 + _k1039 * _k189 + _k192 * _k1040 + _k110 * _k1027
+            + _k1022 * _k106 + _k1041 + _k1042 + _k45 * _k1021) - _k1043 * _k191
+        - _k1044 * _k195 + _k112 * _k1032 - _k1045 * _k202;
+    let _k1047 = _k974
+        - (_k1012 * _k753 + _k1011 * _k941 + _k795 * _k1015 + _k1016 * _k711
+            + _k1013 * _k856 + _k556 * _k1014);
+    let _k1048 = _k973
+        - (_k848 * _k1013 + _k709 * _k1016 + _k1012 * _k418 + _k809 * _k1015
+            + _k1014 * _k705 + _k943 * _k1011);
+    let _k1049 = _k971
+        - (_k754 * _k1012 + _k646 * _k1014 + _k1013 * _k847 + _k807 * _k1015
+            + _k1011 * _k946 + _k718 * _k1016);
+    let _k1050 = -(_k268 * _k1046) - _k264 * _k1036 + _k258 * _k1032 - _k261 * _k1043
+        - (_k1027 * _k255 + _k254 * _k1021 + _k274 * _k1047 + _k277 * _k1048 + _k1024
+            + _k1026 + _k1029 + _k256 * _k1022 + _k1049 * _k271) - _k1045 * _k266
+        - _k263 * _k1044;
+    let _k1051 = -(_k306 * _k1050) - _k1044 * _k295
+        - (_k1049 * _k304 + _k302 * _k1047 + _k1021 * _k289 + _k303 * _k1048
+            + _k1022 * _k287 + _k1033 + _k288 * _k1027 + _k1034 + _k1035)
+        - _k296 * _k1043 + _k291 * _k1032 - _k1045 * _k299 - _k301 * _k1046
+        - _k1036 * _k297;
+    let _k1052 = 1.0
         / ((-(_k243 * _k242) - _k234 * _k233 + _k232 * _k232 + _k176 + _k177
             - _k286 * _k285 - _k240 * _k235 + _k280 * _k280 - _k239 * _k238
             + _k231 * _k231 - _k236 * _k237 - _k309 * _k308 - _k241 * _k310
             + _k284 * _k284 + _k178 + _k282 * _k282) + (_k230 * _k230))
-        * ((_k1003 + _k1007 * _k280 - _k309 * _k1036 - _k240 * _k1023 - _k1035 * _k286
-            + _k230 * _k1009 + _k282 * _k1033 + _k232 * _k1010 - _k310 * _k1031
-            - _k239 * _k1030 - _k243 * _k1034 + _k1024 - _k1026 * _k237 - _k1020 * _k234
-            + _k1025 + _k1018 * _k231) + (_k284 * _k1032));
-    let _k1038 = -(_k309 * _k1037) + _k307 * _k1036;
-    let _k1039 = -(_k1037 * _k286) + _k278 * _k1035 - _k1038 * _k306;
-    let _k1040 = -(_k1037 * _k243) - _k301 * _k1038 - _k268 * _k1039 + _k1034 * _k203;
-    let _k1041 = _k201 * _k1031 - _k1039 * _k266 - _k299 * _k1038 - _k1037 * _k310
-        - _k202 * _k1040;
-    let _k1042 = -(_k1041 * _k198) - _k239 * _k1037 - _k1038 * _k295 + _k188 * _k1030
-        - _k1039 * _k263 - _k1040 * _k195;
-    let _k1043 = -(_k1038 * _k296) - _k191 * _k1040 - _k1042 * _k181 - _k1037 * _k237
-        + _k179 * _k1026 - _k1041 * _k200 - _k261 * _k1039;
-    let _k1044 = -(_k1042 * _k164) - _k1038 * _k297 - _k1037 * _k240 - _k264 * _k1039
-        + _k1023 * _k143 - _k146 * _k1040 - _k1041 * _k199 - _k1043 * _k174;
-    _out[0] = _k1037;
-    _out[1] = _k1038;
-    _out[2] = _k1039;
-    _out[3] = _k1040;
-    _out[4] = _k1041;
-    _out[5] = _k1042;
-    _out[6] = _k1043;
-    _out[7] = _k1044;
-    _out[8] = -(_k152 * _k1042) - _k172 * _k1043 - _k1039 * _k258 - _k1037 * _k234
-        - _k1038 * _k291 + _k105 * _k1020 - _k112 * _k1040 - _k1041 * _k197
-        - _k1044 * _k141;
+        * (-(_k286 * _k1050) + _k1032 * _k234 - _k309 * _k1051 - _k1043 * _k237
+            - (_k230 * _k1022 + _k1037 + _k280 * _k1047 + _k1049 * _k282 + _k232 * _k1021
+                + _k284 * _k1048 + _k1027 * _k231 + _k1041 + _k1042) - _k243 * _k1046
+            - _k239 * _k1044 - _k1045 * _k310 - _k1036 * _k240);
+    let _k1053 = -(_k309 * _k1052) + _k307 * _k1051;
+    let _k1054 = _k278 * _k1050 - _k286 * _k1052 - _k1053 * _k306;
+    let _k1055 = -(_k268 * _k1054) + _k1046 * _k203 - _k243 * _k1052 - _k301 * _k1053;
+    let _k1056 = -(_k266 * _k1054) - _k202 * _k1055 - _k1052 * _k310 - _k299 * _k1053
+        + _k1045 * _k201;
+    let _k1057 = -(_k239 * _k1052) + _k1044 * _k188 - _k263 * _k1054 - _k1053 * _k295
+        - _k195 * _k1055 - _k1056 * _k198;
+    let _k1058 = -(_k1053 * _k296) - _k181 * _k1057 - _k261 * _k1054 + _k179 * _k1043
+        - _k1052 * _k237 - _k1056 * _k200 - _k191 * _k1055;
+    let _k1059 = -(_k1056 * _k199) - _k264 * _k1054 - _k146 * _k1055 - _k164 * _k1057
+        - _k1058 * _k174 - _k1053 * _k297 + _k1036 * _k143 - _k240 * _k1052;
+    _out[0] = _k1052;
+    _out[1] = _k1053;
+    _out[2] = _k1054;
+    _out[3] = _k1055;
+    _out[4] = _k1056;
+    _out[5] = _k1057;
+    _out[6] = _k1058;
+    _out[7] = _k1059;
+    _out[8] = -(_k105 * _k1032) - _k141 * _k1059 - _k1052 * _k234 - _k172 * _k1058
+        - _k112 * _k1055 - _k197 * _k1056 - _k152 * _k1057 - _k1053 * _k291
+        - _k258 * _k1054;
     commit(_out, out, "contact_impulses")
 }
 

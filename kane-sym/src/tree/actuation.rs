@@ -60,17 +60,18 @@ pub(crate) fn inverse_dynamics(
     let prescribed = Reduction { a: &a, independent: &free, dependent: &dependent, ..*reduction };
     let solved = prescribed.accelerations(g, &offset);
     let mut u_dot = vec![zero; n];
-    for (&s, &x) in free.iter().chain(&dependent).zip(&solved) {
+    for (&s, &x) in free.iter().chain(&dependent).zip(&solved.u) {
         u_dot[s] = x;
     }
-    let lack: Vec<NodeId> = (0..n)
-        .map(|row| {
-            let mu = reduction.mass_times(g, row, &u_dot);
-            let minus = g.neg(reduction.force[row]);
-            g.add_kept([mu, minus])
+    // `M u' - f` is minus the solve's residual.
+    let residual = &solved.residual;
+    let efforts = actuated
+        .iter()
+        .map(|&s| {
+            let lack = reduction.c_transpose(g, column(s), &|k| residual[k]);
+            g.neg(lack)
         })
         .collect();
-    let efforts = actuated.iter().map(|&s| reduction.c_transpose(g, column(s), &|k| lack[k])).collect();
     (efforts, u_dot)
 }
 

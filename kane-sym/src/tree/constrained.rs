@@ -157,20 +157,20 @@ impl Tree {
             parents: &parents,
         };
         stage(Stage::Solving);
-        let u_dot = reduction.accelerations(&mut g, &e);
+        let solution = reduction.accelerations(&mut g, &e);
+        let u_dot = solution.u;
         let u_dot_corrected = options.stabilization.then(|| corrected(&mut g, &reduction, &e));
         // F^c (Eq. 96): inverse dynamics less w in the accelerations for `constraint_forces`
-        // (which takes them); for the contact forces `M u' - f` at the closed-form u', from
-        // the `M` and `f` u' was solved with, so one evaluation shares everything with u'.
+        // (which takes them); for the contact forces `M u' - f` at the closed-form u', the
+        // solve's own residual (from the `M` and `f` u' was solved with), so one evaluation
+        // shares everything with u'.
         let id = rnea(&mut g, &bodies, &kin, &vars.u, &vars.u_dot)?;
         let fc_tree = difference(&mut g, &id, &vars.w);
-        let solved: Vec<NodeId> = (0..n).map(|k| u_dot[position[k]]).collect();
-        let fc_solved = residual_forces(&mut g, &mass, &force, &solved);
-        let lambda = forces_of(&mut g, &rows, &fc_solved);
+        let lambda = forces_from(&mut g, &rows, &solution.residual);
         let mut contacts = contact_forces(&mut g, set, lambda.clone());
         contacts.actuated = set.actuated_speeds().iter().map(|&k| vars.inputs[k].clone()).collect();
         let speeds: Vec<String> = order.iter().map(|&k| vars.speeds[k].clone()).collect();
-        let mut outputs = impact_outputs(&mut g, &reduction, &rows, &mass, &vars.u, &position, set, &speeds);
+        let mut outputs = impact_outputs(&mut g, &reduction, &rows, &vars.u, set, &speeds);
         if !set.actuated.is_empty() {
             let actuation = &set.actuated;
             outputs.push(super::actuation::output(&mut g, &reduction, &e, actuation, &vars, &position, &speeds));
@@ -309,28 +309,12 @@ fn corrected(g: &mut Graph, reduction: &super::reduced::Reduction<'_>, e: &[Node
             g.add_kept([e[r], shift])
         })
         .collect();
-    Corrected::Explicit(reduction.accelerations(g, &shifted))
+    Corrected::Explicit(reduction.accelerations(g, &shifted).u)
 }
 
 /// `x - y`, entry by entry.
 fn difference(g: &mut Graph, x: &[NodeId], y: &[NodeId]) -> Vec<NodeId> {
     x.iter().zip(y).map(|(&a, &b)| super::contact::difference(g, a, b)).collect()
-}
-
-/// `M u' - f` (`M` row-major), structural zeros skipped.
-pub(super) fn residual_forces(g: &mut Graph, mass: &[NodeId], force: &[NodeId], u_dot: &[NodeId]) -> Vec<NodeId> {
-    let n = force.len();
-    (0..n)
-        .map(|k| {
-            let mut terms = vec![g.neg(force[k])];
-            for (j, &a) in u_dot.iter().enumerate() {
-                if !super::inverse::is_zero(g, mass[k * n + j]) {
-                    terms.push(g.mul([mass[k * n + j], a]));
-                }
-            }
-            g.add_kept(terms)
-        })
-        .collect()
 }
 
 /// `u_D - A u_I` (`B = 0`), one per constraint row.
@@ -399,32 +383,19 @@ fn contact_forces(g: &mut Graph, set: &ContactSet, kept: Vec<NodeId>) -> Contact
 /// `impact` (the speeds after a plastic impact onto the set, from those before) and
 /// `contact_impulses` (what each contact took, `Λ` with `J^T Λ = M (u+ - u-)`, as the forces
 /// are laid out).
-#[allow(clippy::too_many_arguments)]
 fn impact_outputs(
     g: &mut Graph,
     reduction: &super::reduced::Reduction<'_>,
     rows: &[Vec<NodeId>],
-    mass: &[NodeId],
     u: &[NodeId],
-    position: &[usize],
     set: &ContactSet,
     speeds: &[String],
 ) -> Vec<kane_codegen::Output> {
-    let n = u.len();
-    let after = reduction.impact(g, u);
-    let jump: Vec<NodeId> = (0..n)
-        .map(|k| {
-            let minus = g.neg(u[k]);
-            g.add_kept([after[position[k]], minus])
-        })
-        .collect();
-    let momentum: Vec<NodeId> = (0..n)
-        .map(|row| {
-            let terms: Vec<NodeId> = (0..n).map(|col| g.mul([mass[row * n + col], jump[col]])).collect();
-            g.add_kept(terms)
-        })
-        .collect();
-    let lambda = forces_of(g, rows, &momentum);
+    // The solve's residual is `M (u- - u+)`: `J^T Λ = M (u+ - u-)` is formed from it as the
+    // forces are.
+    let solved = reduction.impact(g, u);
+    let after = solved.u;
+    let lambda = forces_from(g, rows, &solved.residual);
     let impulses = contact_forces(g, set, lambda).forces;
     let reads = kane_codegen::Reads { u: true, u_dot: false, w: false };
     vec![
@@ -479,12 +450,13 @@ fn force_names(set: &ContactSet, prefix: &str) -> Vec<String> {
         .collect()
 }
 
-/// `λ` with `J^T λ = F^c`: `F^c` is in the range of `J^T` and `J` has full row rank, so this
-/// is `(J J^T)^{-1} J F^c`, solved on the graph by `L D L^T` (dense, symmetric positive
-/// definite: no pivoting needed). Every row of `F^c` takes part: the dependent rows alone,
-/// `λ = J_D^{-T} F^c_D`, give the same `λ` in exact arithmetic but multiply round-off by
-/// `J_D`'s condition near a toggle position of the partition (a leg nearly folded).
-pub(super) fn forces_of(g: &mut Graph, rows: &[Vec<NodeId>], fc: &[NodeId]) -> Vec<NodeId> {
+/// `λ` with `J^T λ = F^c`, from Kane's residual `r = f - M u' = -F^c` (Eq. 96): `F^c` is in
+/// the range of `J^T` and `J` has full row rank, so this is `-(J J^T)^{-1} J r`, solved on the
+/// graph by `L D L^T` (dense, symmetric positive definite: no pivoting needed). Every row of
+/// `F^c` takes part: the dependent rows alone, `λ = J_D^{-T} F^c_D`, give the same `λ` in exact
+/// arithmetic but multiply round-off by `J_D`'s condition near a toggle position of the
+/// partition (a leg nearly folded).
+pub(super) fn forces_from(g: &mut Graph, rows: &[Vec<NodeId>], residual: &[NodeId]) -> Vec<NodeId> {
     let m = rows.len();
     let mut gram = vec![g.int(0); m * m];
     for r in 0..m {
@@ -493,7 +465,7 @@ pub(super) fn forces_of(g: &mut Graph, rows: &[Vec<NodeId>], fc: &[NodeId]) -> V
             gram[s * m + r] = gram[r * m + s];
         }
     }
-    let b: Vec<NodeId> = rows.iter().map(|row| dot(g, row, fc)).collect();
+    let b: Vec<NodeId> = rows.iter().map(|row| neg_dot(g, row, residual)).collect();
     let chain: Vec<Option<usize>> = (0..m).map(|i| i.checked_sub(1)).collect();
     super::ltdl::tree_solve(g, &chain, &gram, &b)
 }

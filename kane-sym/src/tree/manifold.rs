@@ -28,7 +28,7 @@
 //!
 //! the same system as `u'`'s with another right-hand side, so `δu'` is the set's own reduced
 //! solve ([`super::reduced`], its factors shared) of `f~` and `e~ = -J_D^{-1} ((δJ) u' +
-//! δ(J' u))`, and `δλ = (J J^T)^{-1} J (M δu' - f~)` as `λ` is formed. The passes are over the
+//! δ(J' u))`, and `δλ = (J J^T)^{-1} J (M δu' - f~)` as `λ` is formed, from the solve's residual. The passes are over the
 //! inverse dynamics' and the contact rows' graphs along one seeded direction each
 //! ([`kane_codegen::Graph::directional`]), never through the solve: a direction costs about
 //! a pass of the tree's recursive sums and one reduced solve.
@@ -206,11 +206,9 @@ impl Manifold<'_> {
             })
             .collect();
         let e: Vec<NodeId> = self.jd_solve(g, &lack).into_iter().map(|x| g.neg(x)).collect();
-        let u_dot = self.reduction.solve(g, &f, &e);
-        let tree_order: Vec<NodeId> = (0..n).map(|k| u_dot[self.position[k]]).collect();
-        let residual = super::constrained::residual_forces(g, self.reduction.mass, &f, &tree_order);
-        let lambda = super::constrained::forces_of(g, self.rows, &residual);
-        Change { u_dot, lambda }
+        let solved = self.reduction.solve(g, &f, &e);
+        let lambda = super::constrained::forces_from(g, self.rows, &solved.residual);
+        Change { u_dot: solved.u, lambda }
     }
 
     /// The contact rows' derivatives along `seeds` (the rows read `q` only).

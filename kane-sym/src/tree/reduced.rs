@@ -18,6 +18,14 @@
 use super::ltdl::tree_solve;
 use kane_codegen::{Graph, NodeId};
 
+/// A solve's result: `u` in the order `[u_I; u_D]`, and the residual of Kane's equations at
+/// it, `f - M u` (the tree's order of speeds: zero along `C`, the constraints' generalized
+/// forces across it).
+pub(crate) struct Solved {
+    pub(crate) u: Vec<NodeId>,
+    pub(crate) residual: Vec<NodeId>,
+}
+
 /// What the reduction reads: `M` (row-major, the tree's speeds), `f = w - bias`, `A` (`m × p`),
 /// the independent and dependent speeds (the latter in row order), and each speed's parent.
 pub(crate) struct Reduction<'a> {
@@ -30,16 +38,18 @@ pub(crate) struct Reduction<'a> {
 }
 
 impl Reduction<'_> {
-    /// `u'` in the order `[u_I; u_D]`, for the constraints' right-hand side `e`.
-    pub(crate) fn accelerations(&self, g: &mut Graph, e: &[NodeId]) -> Vec<NodeId> {
+    /// `u'` in the order `[u_I; u_D]`, for the constraints' right-hand side `e`, with Kane's
+    /// residual there, `f - M u'`: `-F^c` (Eq. 96), what the contact forces are formed from.
+    pub(crate) fn accelerations(&self, g: &mut Graph, e: &[NodeId]) -> Solved {
         self.solve(g, self.force, e)
     }
 
     /// The speeds just after a plastic impact onto the set's constraints, from `before` (the
     /// tree's order), in the order `[u_I; u_D]`: the closest consistent speeds in the inertia
     /// metric, `min (u+ - u-)^T M (u+ - u-)` with `J u+ = 0`, so `u+ = C x` with
-    /// `C^T M C x = C^T M u-` (kinetic energy is lost, never gained).
-    pub(crate) fn impact(&self, g: &mut Graph, before: &[NodeId]) -> Vec<NodeId> {
+    /// `C^T M C x = C^T M u-` (kinetic energy is lost, never gained); the residual is
+    /// `M (u- - u+)`, minus the impulse's generalized momentum.
+    pub(crate) fn impact(&self, g: &mut Graph, before: &[NodeId]) -> Solved {
         let n = self.force.len();
         let momentum: Vec<NodeId> = (0..n).map(|row| self.mass_times(g, row, before)).collect();
         let zero = vec![g.int(0); self.dependent.len()];
@@ -59,8 +69,11 @@ impl Reduction<'_> {
     }
 
     /// `u = C x + [0; e]` with `C^T M C x = C^T (f - M [0; e])`, refined once against
-    /// `C^T (f - M u)`, in the order `[u_I; u_D]`.
-    pub(crate) fn solve(&self, g: &mut Graph, f: &[NodeId], e: &[NodeId]) -> Vec<NodeId> {
+    /// `C^T (f - M u)`, in the order `[u_I; u_D]`, with the residual at the refined `u`. `M u`
+    /// is `(M C) x + M [0; e]`, so the residuals need `M C` (formed for `K` already) and
+    /// `M [0; e]` once, and the refined one follows from the first by `- (M C) dx`: no product
+    /// with the whole of `M` after the factors.
+    pub(crate) fn solve(&self, g: &mut Graph, f: &[NodeId], e: &[NodeId]) -> Solved {
         let (n, p) = (f.len(), self.independent.len());
         let mc = self.mass_times_c(g);
         let mut k = Vec::with_capacity(p * p);
@@ -74,24 +87,39 @@ impl Reduction<'_> {
         for (r, &d) in self.dependent.iter().enumerate() {
             offset[d] = e[r];
         }
-        let residual = |g: &mut Graph, u: &[NodeId]| -> Vec<NodeId> {
-            let v: Vec<NodeId> = (0..n)
+        // `v - (M C) x` row by row, structural zeros skipped.
+        let less_mc = |g: &mut Graph, v: &[NodeId], x: &[NodeId]| -> Vec<NodeId> {
+            (0..n)
                 .map(|row| {
-                    let mu = self.mass_times(g, row, u);
-                    let minus = g.neg(mu);
-                    g.add_kept([f[row], minus])
+                    let nonzero: Vec<usize> = (0..p)
+                        .filter(|&j| !super::inverse::is_zero(g, mc[row][j]) && !super::inverse::is_zero(g, x[j]))
+                        .collect();
+                    let products: Vec<NodeId> = nonzero.into_iter().map(|j| g.mul([mc[row][j], x[j]])).collect();
+                    let product = g.add_kept(products);
+                    let minus = g.neg(product);
+                    g.add_kept([v[row], minus])
                 })
-                .collect();
+                .collect()
+        };
+        let reduced = |g: &mut Graph, v: &[NodeId]| -> Vec<NodeId> {
             (0..p).map(|i| self.c_transpose(g, i, &|s| v[s])).collect()
         };
-        let rhs = residual(g, &offset);
+        let first: Vec<NodeId> = (0..n)
+            .map(|row| {
+                let m_offset = self.mass_times(g, row, &offset);
+                let minus = g.neg(m_offset);
+                g.add_kept([f[row], minus])
+            })
+            .collect();
+        let rhs = reduced(g, &first);
         let x = tree_solve(g, &parents, &k, &rhs);
-        let full = self.expand(g, &x, e);
-        let r = residual(g, &full);
-        let dx = tree_solve(g, &parents, &k, &r);
+        let r = less_mc(g, &first, &x);
+        let rhs = reduced(g, &r);
+        let dx = tree_solve(g, &parents, &k, &rhs);
         let x: Vec<NodeId> = x.iter().zip(&dx).map(|(&a, &b)| g.add_kept([a, b])).collect();
         let full = self.expand(g, &x, e);
-        self.independent.iter().chain(self.dependent).map(|&s| full[s]).collect()
+        let residual = less_mc(g, &r, &dx);
+        Solved { u: self.independent.iter().chain(self.dependent).map(|&s| full[s]).collect(), residual }
     }
 
     /// `(C^T v)_i = v[I_i] + Σ_r A_ri v[D_r]` for `v` given by the tree's speed.
