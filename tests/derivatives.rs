@@ -299,9 +299,11 @@ fn a_system_s_u_dot_derivatives_are_those_of_its_u_dot() {
 /// checks them against central differences of `constraintDynamics` along the set first): solo12
 /// floating on four feet and on a diagonal pair, the panda's hand held rigidly, the UR5's tool
 /// pinned, two arms closed at their tips (a closed chain: Pinocchio's 6-D and 3-D constraints
-/// between two frames) and the delta robot (MJCF, ball joints, five point closures). Pinocchio's
+/// between two frames), the delta robot (MJCF, ball joints, five point closures) and the planar
+/// four-bar knee closed by a revolute closure (Pinocchio has none: its point closure, the
+/// out-of-plane row left out as kane leaves it, the two moments zero). Pinocchio's
 /// derivatives of a 3-D closure between two frames disagree with central differences of its own
-/// `constraintDynamics` (2.6 relative), so for the point closures the fixture holds the KKT
+/// `constraintDynamics` (2.6 relative), so for these closures the fixture holds the KKT
 /// system differentiated instead (`"derivatives": "differentiated KKT"`: Pinocchio's RNEA
 /// derivatives, the Jacobian's and the constraints' accelerations' by Richardson differences,
 /// one KKT solve per direction), a formulation with multipliers where kane's has none.
@@ -332,6 +334,7 @@ fn contact_sets_derivatives_along_their_manifolds_match_pinocchio() {
         ("two_arms_welded", "tests/reference/closed_chains/two_arms", false),
         ("two_arms_joined", "tests/reference/closed_chains/two_arms", false),
         ("delta", "tests/reference/mjcf/delta.xml", false),
+        ("four_bar_knee", "tests/reference/closed_chains/four_bar_knee", false),
     ] {
         let tree = if urdf.ends_with(".xml") {
             let file = format!("{}/../{urdf}", env!("CARGO_MANIFEST_DIR"));
@@ -425,8 +428,11 @@ fn manifold_matches_fixture(label: &str, tree: &Tree, f: &Value) -> Vec<(&'stati
         .unwrap()
         .iter()
         .map(|c| {
-            let kind =
-                if c["rows"] == 6 { kane_sym::tree::ContactKind::Rigid } else { kane_sym::tree::ContactKind::Point };
+            let kind = match c["rows"].as_u64() {
+                Some(6) => kane_sym::tree::ContactKind::Rigid,
+                Some(5) => kane_sym::tree::ContactKind::Revolute,
+                _ => kane_sym::tree::ContactKind::Point,
+            };
             match c["other"].as_str() {
                 Some(other) => kane_sym::tree::Contact::closure(kind, c["frame"].as_str().unwrap(), other),
                 None => kane_sym::tree::Contact::new(kind, c["frame"].as_str().unwrap()),
@@ -498,6 +504,8 @@ fn manifold_reference(s: &Value, order: &[usize], p: usize, m: usize) -> Vec<Vec
         [laid(&position), laid(&speed), inputs]
     };
     let [uq, uu, uw] = blocks("ddq_dq", "ddq_dv", "ddq_dtau", n, true);
-    let [fq, fu, fw] = blocks("dlambda_dq", "dlambda_dv", "dlambda_dtau", m, false);
+    // The forces as `contact_forces` lays them out (a revolute closure's two moments too).
+    let forces = numbers(s, "dlambda_dtau").len() / n;
+    let [fq, fu, fw] = blocks("dlambda_dq", "dlambda_dv", "dlambda_dtau", forces, false);
     vec![uq, uu, uw, fq, fu, fw]
 }

@@ -58,7 +58,7 @@ from contacts_pinocchio import relative  # noqa: E402
 # The sets (contacts_pinocchio.py's of URDF robots: held by the ground, or closed by a weld or at
 # a point) and the states of each.
 STATES = {"solo12_four_feet": 30, "solo12_diagonal": 30, "panda_hand_held": 50, "ur5_tool_pinned": 50,
-          "two_arms_welded": 50, "two_arms_joined": 50, "delta": 20}
+          "two_arms_welded": 50, "two_arms_joined": 50, "delta": 20, "four_bar_knee": 50}
 SETS = [s for s in contacts_pinocchio.SETS if s[0] in STATES]
 STEP = 1e-4
 AGREE = 1e-7
@@ -66,8 +66,23 @@ ROUNDING = 1e-11
 
 
 def rows(x, contacts):
-    """Each contact's rows of a 6-row-per-contact quantity: 3 linear, or all 6."""
-    return np.vstack([b[:3] if k == 3 else b for b, (_, _, k) in zip(x, contacts)])
+    """Each contact's rows of a 6-row-per-contact quantity: 3 linear (a point, or a planar
+    revolute closure, whose angular rows no joint moves), or all 6."""
+    return np.vstack([b[:3] if k in (3, 5) else b for b, (_, _, k) in zip(x, contacts)])
+
+
+def laid_out(x, contacts):
+    """Pinocchio's contact rows of `x` (3 per point or planar revolute contact, 6 per rigid one;
+    a column or a matrix of columns) as kane lays its forces out: a revolute closure's two
+    moments about the frame's x and y follow its force (zero: planar)."""
+    blocks, at = [], 0
+    for _, _, k in contacts:
+        width = 6 if k == 6 else 3
+        blocks.append(x[at:at + width])
+        if k == 5:
+            blocks.append(np.zeros((2,) + x.shape[1:]))
+        at += width
+    return np.concatenate(blocks)
 
 
 def null_space(jac):
@@ -159,11 +174,10 @@ def kkt_columns(model, data, q, v, tau, ddq, lam, jacobian, acceleration):
 def record(name, path, floating, contacts, out_dir, count):
     # Pinocchio 4.1's derivatives of a point-on-point (3-D) closure disagree with central
     # differences of its own constraintDynamics (2.6 relative, measured): there the fixture's
-    # derivatives are those central differences (`"derivatives": "central differences"`).
-    # Revolute (5-D) closures Pinocchio has no constraint for.
-    if any(k == 5 for _, _, k in contacts):
-        raise SystemExit(f"{name}: contacts with the ground (3d, 6d) and closures (3d, 6d) only")
-    differenced = any(k == 3 and o is not None for _, o, k in contacts)
+    # derivatives are the KKT system differentiated (`"derivatives": "differentiated KKT"`).
+    # A revolute (5-D) closure Pinocchio has no constraint for: a planar one (its hinge the
+    # plane's normal) is its point closure, whose out-of-plane row no joint moves.
+    differenced = any(k in (3, 5) and o is not None for _, o, k in contacts)
     model, coordinates, draw = contacts_pinocchio.load(name, path, floating)
     data = model.createData()
     frame_id = lambda f: model.getFrameId(f, pin.FrameType.BODY)  # noqa: E731
@@ -214,7 +228,16 @@ def record(name, path, floating, contacts, out_dir, count):
         q = contacts_pinocchio.close_loops(model, data, draw(rng), frames, contacts)
         if q is None:
             continue
-        jac = jacobian(q)
+        # The rows some joint moves (all but a planar closure's out-of-plane one): kane's kept
+        # rows, in its order.
+        every = jacobian(q)
+        moving = np.abs(every).max(axis=1) > 1e-12 * np.abs(every).max()
+        if any(k == 5 for _, _, k in contacts):
+            pin.computeJointJacobians(model, data, q)
+            pin.updateFramePlacements(model, data)
+            contacts_pinocchio.rows_of(contacts_pinocchio.relative_rows(model, data, frames, contacts), contacts,
+                                       data, frames)  # refuses a revolute closure that is not planar
+        jac = every[moving]
         v = rng.normal(0, 1, model.nv)
         v = v - np.linalg.pinv(jac) @ (jac @ v)
         tau = rng.normal(0, 5, model.nv)
@@ -223,13 +246,21 @@ def record(name, path, floating, contacts, out_dir, count):
         d = {k: getattr(data, k).copy() for k in
              ("ddq_dq", "ddq_dv", "ddq_dtau", "dlambda_dq", "dlambda_dv", "dlambda_dtau")}
         if differenced:
-            d = kkt_columns(model, data, q, v, tau, ddq, lam, jacobian, acceleration)
+            kept_jacobian = lambda q: jacobian(q)[moving]  # noqa: E731
+            kept_acceleration = lambda q, v, a: acceleration(q, v, a)[moving]  # noqa: E731
+            d = kkt_columns(model, data, q, v, tau, ddq, lam[moving], kept_jacobian, kept_acceleration)
+            for key in ("dlambda_dq", "dlambda_dv", "dlambda_dtau"):
+                every_row = np.zeros((len(moving), model.nv))
+                every_row[moving] = d[key]
+                d[key] = every_row
         if os.environ.get("MANIFOLD_DIFFERENCES"):
             d = central_columns(model, q, v, tau, dynamics)
+        for key in ("dlambda_dq", "dlambda_dv", "dlambda_dtau"):
+            d[key] = laid_out(d[key], contacts)
         # The first frame's less the second's, as the Jacobian's rows.
         moved = [velocity_derivatives(q, v, fa) - (0 if fb is None else velocity_derivatives(q, v, fb))
                  for fa, fb in frames]
-        vq = rows(moved, contacts)
+        vq = rows(moved, contacts)[moving]
         # A random motion along the set: dq in J's null space, dv keeping the contacts at rest.
         basis = null_space(jac)
         dq = basis @ rng.normal(0, 1, basis.shape[1])
@@ -237,7 +268,7 @@ def record(name, path, floating, contacts, out_dir, count):
         def central(h):
             plus = dynamics(pin.integrate(model, q, h * dq), v + h * dv, tau)
             minus = dynamics(pin.integrate(model, q, -h * dq), v - h * dv, tau)
-            return [(x - y) / (2 * h) for x, y in zip(plus, minus)]
+            return [(plus[0] - minus[0]) / (2 * h), laid_out(plus[1] - minus[1], contacts) / (2 * h)]
         m = pin.crba(model, data, q).copy()
         m = np.triu(m) + np.triu(m, 1).T
         condition = float(np.linalg.cond(np.block([[m, -jac.T], [jac, np.zeros((len(jac), len(jac)))]])))
