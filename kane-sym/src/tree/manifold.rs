@@ -28,10 +28,10 @@
 //!
 //! the same system as `u'`'s with another right-hand side, so `δu'` is the set's own reduced
 //! solve ([`super::reduced`], its factors shared) of `f~` and `e~ = -J_D^{-1} ((δJ) u' +
-//! δ(J' u))`, and `δλ = (J J^T)^{-1} J (M δu' - f~)` as `λ` is formed, from the solve's residual. The passes are over the
-//! inverse dynamics' and the contact rows' graphs along one seeded direction each
-//! ([`kane_codegen::Graph::directional`]), never through the solve: a direction costs about
-//! a pass of the tree's recursive sums and one reduced solve.
+//! δ(J' u))`, and `δλ = (J J^T)^{-1} J (M δu' - f~)` as `λ` is formed, from the solve's
+//! residual. The passes are over the inverse dynamics' and the contact rows' graphs along one
+//! seeded direction each ([`kane_codegen::Graph::directional`]), never through the solve: a
+//! direction costs about a pass of the tree's recursive sums and one reduced solve.
 //!
 //! **Why these match Pinocchio's `computeConstraintDynamicsDerivatives`** (the KKT solution's
 //! derivatives in `q` and `v`, off the manifold too): on the manifold the two accelerations
