@@ -429,9 +429,10 @@ fn manifold_matches_fixture(label: &str, tree: &Tree, f: &Value) -> Vec<(&'stati
         .iter()
         .map(|c| {
             let kind = match c["rows"].as_u64() {
-                Some(6) => kane_sym::tree::ContactKind::Rigid,
+                Some(3) => kane_sym::tree::ContactKind::Point,
                 Some(5) => kane_sym::tree::ContactKind::Revolute,
-                _ => kane_sym::tree::ContactKind::Point,
+                Some(6) => kane_sym::tree::ContactKind::Rigid,
+                rows => panic!("{label}: a contact of {rows:?} rows"),
             };
             match c["other"].as_str() {
                 Some(other) => kane_sym::tree::Contact::closure(kind, c["frame"].as_str().unwrap(), other),

@@ -112,6 +112,20 @@ def rows_of(blocks, contacts, data, frames):
     return np.vstack(rows)
 
 
+def laid_out(x, contacts):
+    """Pinocchio's contact rows of `x` (3 per point or planar revolute contact, 6 per rigid one;
+    a column or a matrix of columns) as kane lays its forces out: a revolute closure's two
+    moments about the frame's x and y follow its force (zero: planar)."""
+    blocks, at = [], 0
+    for _, _, k in contacts:
+        width = 6 if k == 6 else 3
+        blocks.append(x[at:at + width])
+        if k == 5:
+            blocks.append(np.zeros((2,) + x.shape[1:]))
+        at += width
+    return np.concatenate(blocks)
+
+
 def close_loops(model, data, q, frames, contacts):
     """q moved (Newton, least squares) until every closure's frames coincide (origins; frames
     too for a rigid closure), or None."""
@@ -237,14 +251,7 @@ def record(name, path, floating, contacts, out_dir, count):
                                            pin.ProximalSettings(1e-15, 1e-15, 200)).copy()
             worst = max(worst, relative(pin_plus, v_plus))
         # The revolute closures' moments about the frame's x and y: zero (planar).
-        def laid_out(x):
-            out, at = [], 0
-            for _, _, k in contacts:
-                width = 3 if k in (3, 5) else 6
-                out += x[at:at + width].tolist() + ([0.0, 0.0] if k == 5 else [])
-                at += width
-            return out
-        out = laid_out(lam)
+        out = laid_out(lam, contacts).tolist()
         if actuated:
             actuation = actuate(model, data, q, v, tau, kkt, nc, ddq, actuated, arng, cmodels, cdatas, settings)
             worst = max(worst, actuation.pop("agreement"))
@@ -253,7 +260,7 @@ def record(name, path, floating, contacts, out_dir, count):
             extra = {}
         states.append({**extra, "q": theta.tolist(), "v": v.tolist(), "tau": tau.tolist(), "ddq": ddq.tolist(),
                        "lambda": out, "pin_ddq": pin_ddq.tolist(), "pin_lambda": pin_lam.tolist(),
-                       "v_minus": v_minus.tolist(), "v_plus": v_plus.tolist(), "impulse": laid_out(imp),
+                       "v_minus": v_minus.tolist(), "v_plus": v_plus.tolist(), "impulse": laid_out(imp, contacts).tolist(),
                        "kkt_condition": float(np.linalg.cond(kkt))})
     if not worst <= AGREE:
         raise SystemExit(f"{name}: constraintDynamics and the dense KKT solve differ by {worst:.1e}")

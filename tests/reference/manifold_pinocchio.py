@@ -53,7 +53,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 import contacts_pinocchio  # noqa: E402
-from contacts_pinocchio import relative  # noqa: E402
+from contacts_pinocchio import laid_out, relative  # noqa: E402
 
 # The sets (contacts_pinocchio.py's of URDF robots: held by the ground, or closed by a weld or at
 # a point) and the states of each.
@@ -69,20 +69,6 @@ def rows(x, contacts):
     """Each contact's rows of a 6-row-per-contact quantity: 3 linear (a point, or a planar
     revolute closure, whose angular rows no joint moves), or all 6."""
     return np.vstack([b[:3] if k in (3, 5) else b for b, (_, _, k) in zip(x, contacts)])
-
-
-def laid_out(x, contacts):
-    """Pinocchio's contact rows of `x` (3 per point or planar revolute contact, 6 per rigid one;
-    a column or a matrix of columns) as kane lays its forces out: a revolute closure's two
-    moments about the frame's x and y follow its force (zero: planar)."""
-    blocks, at = [], 0
-    for _, _, k in contacts:
-        width = 6 if k == 6 else 3
-        blocks.append(x[at:at + width])
-        if k == 5:
-            blocks.append(np.zeros((2,) + x.shape[1:]))
-        at += width
-    return np.concatenate(blocks)
 
 
 def null_space(jac):

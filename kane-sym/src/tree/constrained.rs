@@ -31,7 +31,8 @@
 //! here `inverse_dynamics(q, u, u') - w`, and by the argument above `F^c = J^T λ`. `J` has
 //! full row rank (the set was refused otherwise), so `λ` is unique: the dependent rows alone
 //! give it (`F^c_D = J_D^T λ`), and all rows together better conditioned,
-//! `λ = (J J^T)^{-1} J F^c` (`forces_of`). `λ` is what holds each frame, on the
+//! `λ = (J J^T)^{-1} J F^c` (`forces_from`, with `F^c = M u' - f` the reduced solve's own
+//! residual, negated). `λ` is what holds each frame, on the
 //! robot, in world axes (force, then moment about the frame's origin): Pinocchio's `lambda_c`
 //! in `LOCAL_WORLD_ALIGNED`.
 

@@ -145,7 +145,7 @@ fn columns(g: &mut Graph, tau: &[NodeId], x: &Parts) -> Result<Columns> {
     let n = x.vars.u.len();
     let base = super::quaternion::BASE_QUATERNION;
     let quaternion = |i: usize| x.bodies.floating && (base..base + 4).contains(&i);
-    let mut count = crate::progress::Count::of(x.vars.q.len() + n);
+    let mut count = Count::of(x.vars.q.len() + n);
     let mut out = Columns {
         dq: tangent_columns(g, tau, x, &quaternion, &mut count),
         du: speed_columns(g, tau, &x.vars.u, x.bodies.floating, &mut count),
