@@ -8,8 +8,8 @@
 //   gravity: 58 adds, 83 muls, 0 divs, 5 sincos (146 total)
 //   inverse_dynamics: 308 adds, 351 muls, 0 divs, 5 sincos (664 total)
 //   mass_matrix_inverse: 213 adds, 230 muls, 5 divs, 5 sincos (453 total)
-//   inverse_dynamics_derivatives: 2342 adds, 2650 muls, 0 divs, 5 sincos (4997 total)
-//   u_dot_derivatives: 2996 adds, 3259 muls, 5 divs, 5 sincos (6265 total)
+//   inverse_dynamics_derivatives: 2258 adds, 2272 muls, 0 divs, 6 sincos (4536 total)
+//   u_dot_derivatives: 3432 adds, 3083 muls, 5 divs, 6 sincos (6526 total)
 //   forward_kinematics: 94 adds, 81 muls, 0 divs, 6 sincos (181 total)
 //   frame_jacobian: 353 adds, 137 muls, 0 divs, 5 sincos (495 total)
 //   frame_acceleration_bias: 218 adds, 281 muls, 0 divs, 6 sincos (505 total)
@@ -1760,80 +1760,80 @@ pub fn mass_matrix_inverse(
 /// `q' = C(q) u` with `u` the `k`-th unit speed (for a free base the local perturbation
 /// `q ⊕ δ`, `δ` in the base's axes, as Pinocchio's `computeRNEADerivatives`).
 ///
-/// First levels (577 named quantities left out; `ClosedForms` prints them all):
+/// First levels (447 named quantities left out; `ClosedForms` prints them all):
 ///
 /// - `dtau_shoulder_pan_joint/dq[u_shoulder_pan_joint] = 0`
-/// - `dtau_shoulder_pan_joint/dq[u_shoulder_lift_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(u_shoulder_pan_joint*[4 ops]*[8 ops] + (159626467/500000000)*[9 ops] + (1197/10000)*[331 ops] + [435 ops]*[1 ops] - [445 ops]*[1 ops] + [2 more terms, 20 ops]) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*((159626467/500000000)*[14 ops] + [563 ops]*[1 ops] - [576 ops]*[1 ops] + u_shoulder_pan_joint*[8 ops]*[4 ops] + (75537/5000000)*[10 ops] + [3 more terms, 441 ops]) + (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(-(17/40)*([34 ops] + [30 ops] - (1547/1600)*[10 ops] - (91/160)*[26 ops] - (91/40)*[46 ops] + [5 more terms, 762 ops]) - (1197/10000)*([408 ops] - [408 ops]) - ([12 ops] - (159626467/500000000)*[9 ops]) + [576 ops]*[1 ops] + [563 ops]*[1 ops] + [3 more terms, 37 ops]) + (-u_shoulder_pan_joint*[4 ops]*[8 ops] + (75537/5000000)*[6 ops] + [435 ops]*[1 ops] + (88490187591/100000000000)*[10 ops] + [445 ops]*[1 ops] + [3 more terms, 633 ops])*(sin(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops]) - (2717/20000)*((-(22803781/20000000)*[6 ops] + [15 ops] + [16 ops] + [408 ops] + [408 ops])*([2 ops] - [1 ops]) + (-[1 ops] - [2 ops])*([10 ops] - (22803781/20000000)*[6 ops] + [315 ops] + [317 ops] + [16 ops] + [1 ops]) + ([2 ops] + [1 ops])*([15 ops] + [7 ops] + [408 ops] - (58751/25000)*[10 ops] - [408 ops]) + ([2 ops] - [1 ops])*(-[9 ops] - (58751/25000)*[7 ops] + [315 ops] - [317 ops] + [15 ops]))`
-/// - `dtau_shoulder_pan_joint/dq[u_elbow_joint] = -(2717/20000)*(([315 ops] + [391 ops] - [317 ops] + [391 ops])*([2 ops] - [1 ops]) + ([391 ops] - [315 ops] - [563 ops])*([2 ops] + [1 ops])) + ([536 ops]*[1 ops] - [435 ops]*[1 ops] - ([446 ops] + [554 ops]) + (1197/10000)*[591 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint)) + (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(-(1197/10000)*([391 ops] - [315 ops] - [563 ops]) + [536 ops]*[1 ops] + [435 ops]*[1 ops] - (17/40)*([30 ops] - (91/40)*[39 ops] - (1912611/4000000)*[26 ops] + [289 ops] + [241 ops] + [4 more terms, 194 ops]) + [553 ops]*[1 ops] - [445 ops]*[1 ops])`
-/// - `dtau_shoulder_pan_joint/dq[u_wrist_1_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(-(1197/10000)*([498 ops] - [498 ops]) + [753 ops]*[1 ops] + [739 ops]*[1 ops] - (17/40)*(-(1219/1000)*[62 ops] + [63 ops] + [233 ops] + [278 ops])) - (2717/20000)*(([2 ops] - [1 ops])*([498 ops] + [498 ops]) + ([2 ops] + [1 ops])*([498 ops] - [498 ops])) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*(-[753 ops]*[1 ops] + [739 ops]*[1 ops] + (1197/10000)*[507 ops])`
-/// - `dtau_shoulder_pan_joint/dq[u_wrist_2_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(-(17/40)*([215 ops] + [245 ops] + [236 ops] - [201 ops]) + [590 ops]*[1 ops] + [1 ops]*[581 ops] - (1197/10000)*([380 ops] - [380 ops])) - (2717/20000)*(([2 ops] - [1 ops])*([380 ops] + [380 ops]) + ([2 ops] + [1 ops])*([380 ops] - [380 ops])) + (-[590 ops]*[1 ops] + (1197/10000)*[385 ops] + [1 ops]*[581 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))`
-/// - `dtau_shoulder_pan_joint/dq[u_wrist_3_joint] = (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*(-[374 ops]*[1 ops] + (1197/10000)*[275 ops] + [369 ops]*[1 ops]) + (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*([369 ops]*[1 ops] - (1197/10000)*(-[270 ops] + [270 ops]) + [374 ops]*[1 ops] - (17/40)*([107 ops] + [249 ops])) - (2717/20000)*(([270 ops] + [270 ops])*([2 ops] - [1 ops]) + (-[270 ops] + [270 ops])*([2 ops] + [1 ops]))`
+/// - `dtau_shoulder_pan_joint/dq[u_shoulder_lift_joint] = (([10 ops] + [10 ops] - (5238180409/25000000000)*[6 ops] + [2 ops] + [7 ops]) + ([119 ops] + [49 ops]))*(-u_shoulder_pan_joint'*[1 ops] + u_shoulder_pan_joint^2*[1 ops]) + (89159/1000000)*([54 ops] + [398 ops])*sin(shoulder_pan_joint) - (89159/1000000)*cos(shoulder_pan_joint)*(([11 ops] - [13 ops] + [22 ops] + [28 ops] + [9 ops]) + ([118 ops] + [369 ops])) + (([24 ops] + [46 ops]) + (-(22803781/20000000)*[1 ops] + [7 ops]))*((89159/1000000)*[3 ops] - (981/100)*sin(shoulder_pan_joint) - (89159/1000000)*u_shoulder_pan_joint'*[1 ops]) - (([24 ops] + [46 ops]) + ([7 ops] + [2 ops]))*(-(981/100)*cos(shoulder_pan_joint) + (89159/1000000)*[3 ops] + (89159/1000000)*[2 ops]) + [5 more terms, 3720 ops]`
+/// - `dtau_shoulder_pan_joint/dq[u_elbow_joint] = -u_shoulder_pan_joint*(([358 ops] + [188 ops]) + ([50 ops] - [50 ops] - [23 ops] + [77 ops] + [63 ops] + [6 more terms, 323 ops]))*cos(shoulder_pan_joint) + (89159/1000000 + (17/40)*[4 ops])*sin(shoulder_pan_joint)*(([28 ops] + [51 ops] - [30 ops] + [60 ops] - [46 ops]) + ([157 ops] + [343 ops])) + (-u_shoulder_pan_joint*u_shoulder_lift_joint*[1 ops]*[6 ops] - [6 ops]*[21 ops] + (89159/1000000)*[7 ops] - [8 ops]*[1 ops] + u_shoulder_pan_joint*[37 ops] + [2 more terms, 36 ops])*(([15 ops] + [13 ops]) + ([44 ops] + [24 ops])) + (u_shoulder_lift_joint*[1 ops]*[5 ops] - u_shoulder_pan_joint'*[1 ops] + u_shoulder_pan_joint^2*[1 ops])*(([112 ops] + [66 ops]) + (-(91/160)*[17 ops] - (91/160)*[21 ops] + [20 ops] - (91/40)*[17 ops] + [20 ops])) - u_shoulder_pan_joint*(([77 ops] - [72 ops] - [146 ops] + [50 ops] - [23 ops] + [2 more terms, 106 ops]) + ([188 ops] + [358 ops]))*sin(shoulder_pan_joint) + [7 more terms, 3133 ops]`
+/// - `dtau_shoulder_pan_joint/dq[u_wrist_1_joint] = -u_shoulder_pan_joint*sin(shoulder_pan_joint)*(([67 ops] - [82 ops] - (1219/1000)*[25 ops] - [80 ops] + [85 ops] + [2 more terms, 215 ops]) + ([278 ops] + [235 ops])) - u_shoulder_pan_joint*(([235 ops] + [278 ops]) + ([67 ops] - [67 ops] - [85 ops] + [85 ops] + [80 ops] + [6 more terms, 328 ops]))*cos(shoulder_pan_joint) + ([1 ops]*[4 ops] + [4 ops]*[1 ops])*(([249 ops] + [202 ops]) + ([72 ops] + [72 ops] - [72 ops] - [72 ops] - (1219/1000)*[60 ops] + [2 more terms, 147 ops])) + (-[40 ops]*[4 ops] + u_shoulder_pan_joint*[66 ops] - [1 ops]*[53 ops] - [15 ops]*[7 ops]*[1 ops] - u_shoulder_pan_joint*[1 ops]*[28 ops] + [2 more terms, 73 ops])*(([26 ops] + [42 ops]) + (1219/1000)*[23 ops]) + (([81 ops] + [100 ops]) + ([40 ops] - (1219/1000)*[32 ops] + [40 ops]))*(-[7 ops]*[1 ops] + u_shoulder_pan_joint^2*[1 ops] + [11 ops]*[4 ops]) + [7 more terms, 2820 ops]`
+/// - `dtau_shoulder_pan_joint/dq[u_wrist_2_joint] = -([14 ops]*[4 ops] + [14 ops]*[4 ops])*(([166 ops] - (1879/10000)*[220 ops] - [165 ops] + [169 ops] - [246 ops] + [4 more terms, 809 ops]) + (-[125 ops] + [199 ops] - [201 ops] + [175 ops] + [132 ops] + [4 more terms, 554 ops])) - ([6 ops]*[113 ops] + [24 ops]*[55 ops] - [19 ops]*[56 ops] - [51 ops]*[47 ops] + [94 ops]*[23 ops] + [3 more terms, 324 ops])*((1219/1000)*[25 ops] + (1879/10000)*[41 ops]) + ([16 ops]*[23 ops] + [6 ops]*[55 ops] - u_shoulder_pan_joint*[47 ops] - [19 ops]*[28 ops])*(([40 ops] + [47 ops] - (111172755531/1000000000000)*[46 ops] - (1219/1000)*[34 ops]) + ([62 ops] - (1879/10000)*[58 ops] + [62 ops] - (85682365727/5000000000000)*[46 ops])) + ((-[129 ops] - [129 ops] + [129 ops] + [129 ops] - (1879/10000)*[123 ops] + [2 more terms, 298 ops]) + (-[102 ops] - [102 ops] + [102 ops] + [102 ops] - (1219/1000)*[91 ops] + [2 more terms, 225 ops]))*([28 ops]*[6 ops] - [6 ops]*[28 ops]) + ((-(1879/10000)*[30 ops] + [36 ops] + [28 ops] + [36 ops] + [88 ops]) + ([28 ops] + [54 ops] + [25 ops] + [28 ops] - (1219/1000)*[16 ops]))*([6 ops]*[47 ops] - [6 ops]*[47 ops] - [16 ops]*[28 ops] + [16 ops]*[28 ops]) + [7 more terms, 2545 ops]`
+/// - `dtau_shoulder_pan_joint/dq[u_wrist_3_joint] = (1879/10000)*([183 ops] + [118 ops] - [122 ops] + [116 ops] - [111 ops] + [3 more terms, 483 ops])*([25 ops] + [29 ops]) + (-(85682365727/5000000000000)*[1 ops]*[34 ops]*[23 ops] + (16911/500000)*[61 ops] - (1879/10000)*[29 ops]*[41 ops] + (85682365727/5000000000000)*[61 ops])*(-[36 ops]*[74 ops] + [34 ops]*[81 ops] + [25 ops]*[64 ops] + [79 ops]*[1 ops]*[23 ops]) + (-[29 ops]*[34 ops] - [1 ops]*[23 ops]*[41 ops])*(-(1879/10000)*[110 ops]*[29 ops] + (1879/10000)*[219 ops] - [131 ops]*[47 ops] + [108 ops]*[33 ops] + (1879/10000)*[125 ops]) - (1879/10000)*(-[173 ops]*[34 ops] - [64 ops]*[82 ops] + [153 ops]*[36 ops] + [74 ops]*[66 ops] + [79 ops]*[84 ops] + [3 more terms, 445 ops])*(([23 ops] + [2 ops]) + (1893/20000)*[28 ops]) - ((1879/10000)*[219 ops] + (1879/10000)*[117 ops] - (1879/10000)*[112 ops]*[41 ops] + [131 ops]*[47 ops] - [108 ops]*[33 ops])*([1 ops]*[23 ops]*[41 ops] + [34 ops]*[29 ops]) + [7 more terms, 2347 ops]`
 /// - `dtau_shoulder_lift_joint/dq[u_shoulder_pan_joint] = 0`
-/// - `dtau_shoulder_lift_joint/dq[u_shoulder_lift_joint] = (1219/1000)*([33 ops]*[38 ops] + [33 ops]*[38 ops]) - (10971/50000)*(([18 ops] + [18 ops])*([18 ops] + [18 ops]) + ([18 ops] + [18 ops])*([18 ops] + [18 ops])) + sin(wrist_2_joint)*(-(1219/1000)*([90 ops] + [90 ops]) - (111172755531/1000000000000)*([46 ops] - [42 ops]) - (1893/20000)*([145 ops] - (1879/10000)*[144 ops] + [140 ops]) + (111172755531/1000000000000)*[60 ops] + (10971/50000)*[56 ops] + [3 more terms, 534 ops]) + (58751/25000)*((2717/20000)*[6 ops] + (981/100)*[4 ops] - (2717/20000)*u_shoulder_pan_joint'*[4 ops]) - (1219/1000)*(([26 ops] + [26 ops])*([28 ops] + [31 ops]) + ([26 ops] + [26 ops])*([31 ops] + [28 ops])) + [15 more terms, 1511 ops]`
-/// - `dtau_shoulder_lift_joint/dq[u_elbow_joint] = -(10971/50000)*(([18 ops] + [18 ops])*([18 ops] + [18 ops]) + ([18 ops] + [18 ops])*([18 ops] + [18 ops])) + sin(wrist_2_joint)*([1 ops]*[189 ops] + (111172755531/1000000000000)*[60 ops] - (1219/1000)*([74 ops] + [71 ops]) + (1219/1000)*[95 ops] + [189 ops]*[1 ops] + [3 more terms, 328 ops]) + (-(16911/500000)*([55 ops] + [55 ops]) + (1219/1000)*[95 ops] + (1893/20000)*[272 ops] + (111172755531/1000000000000)*[49 ops] + (85682365727/5000000000000)*[60 ops] + [6 more terms, 518 ops])*cos(wrist_2_joint) + (111172755531/1000000000000)*([27 ops]*[27 ops] + [27 ops]*[27 ops]) - (819/200000)*((-[7 ops] + [7 ops])^2 + ([7 ops] + [7 ops])*(-[7 ops] - [7 ops])) + [10 more terms, 1263 ops]`
-/// - `dtau_shoulder_lift_joint/dq[u_wrist_1_joint] = (1219/1000)*([38 ops]*[38 ops] + [38 ops]^2) - (10971/50000)*(([18 ops] + [18 ops])*([18 ops] + [18 ops]) + ([18 ops] + [18 ops])^2) + (1569/4000)*([278 ops]*[4 ops] + [244 ops]*[4 ops] + [4 ops]*[327 ops] + [289 ops]*[4 ops]) + (17/40)*([497 ops]*[1 ops] + [497 ops]*[1 ops]) - (1219/1000)*(([31 ops] + [28 ops])*([31 ops] + [28 ops]) + ([28 ops] + [31 ops])^2) + [3 more terms, 634 ops]`
-/// - `dtau_shoulder_lift_joint/dq[u_wrist_2_joint] = (-(1219/1000)*[54 ops]*[62 ops] + (1219/1000)*[71 ops] - (111172755531/1000000000000)*[28 ops]*[34 ops] + [149 ops]*[1 ops] - (1893/20000)*([92 ops] + [159 ops] - (1879/10000)*[91 ops]) + [3 more terms, 263 ops])*cos(wrist_2_joint) - ((111172755531/1000000000000)*[68 ops] - (10971/50000)*[28 ops]*[34 ops] + (1893/20000)*[225 ops] + (1219/1000)*[71 ops] + (111172755531/1000000000000)*[40 ops] + [6 more terms, 420 ops])*sin(wrist_2_joint) + (17/40)*([379 ops]*[1 ops] + [1 ops]*[379 ops]) + cos(wrist_2_joint)*(-(1219/1000)*[54 ops]*[62 ops] + (85682365727/5000000000000)*[68 ops] + (1879/10000)*[98 ops] + (1219/1000)*[71 ops] + (85682365727/5000000000000)*[55 ops] + [6 more terms, 547 ops]) + (1569/4000)*([364 ops]*[4 ops] + [245 ops]*[4 ops]) + sin(wrist_2_joint)*((111172755531/1000000000000)*[68 ops] - (111172755531/1000000000000)*[28 ops]*[34 ops] + (10971/50000)*[40 ops] - (1893/20000)*(-(1879/10000)*[101 ops] + [159 ops] + [102 ops]) + [155 ops]*[1 ops] + [3 more terms, 303 ops])`
-/// - `dtau_shoulder_lift_joint/dq[u_wrist_3_joint] = cos(wrist_2_joint)*((1879/10000)*[89 ops] + (85682365727/5000000000000)*[51 ops] - (1879/10000)*([83 ops] + [84 ops]) - (16911/500000)*([45 ops] + [46 ops]) + (1893/20000)*[248 ops]) + sin(wrist_2_joint)*([149 ops]*[1 ops] + [149 ops]*[1 ops] + [149 ops]*[1 ops] - (1893/20000)*(-(1879/10000)*[99 ops] + [100 ops]) - [149 ops]*[1 ops]) + (17/40)*([269 ops]*[1 ops] + [269 ops]*[1 ops]) + (1569/4000)*([248 ops]*[4 ops] + [4 ops]*[259 ops])`
+/// - `dtau_shoulder_lift_joint/dq[u_shoulder_lift_joint] = cos(shoulder_pan_joint)*([213 ops]*[6 ops] + [40 ops]*[10 ops] - u_shoulder_pan_joint*[638 ops]*[1 ops] + [6 ops]*[172 ops] - u_shoulder_pan_joint*[437 ops]*[1 ops]) - (89159/1000000)*([6 ops]*[40 ops] - 2*u_shoulder_pan_joint*[173 ops]*[1 ops] + (132939/10000)*[10 ops])*cos(shoulder_pan_joint) + ([6 ops]*[54 ops] - 2*([150 ops] - [150 ops]) - [54 ops]*[6 ops])*(-(2717/20000)*[1 ops]*[1 ops] + (2717/20000)*[3 ops]) - sin(shoulder_pan_joint)*(-u_shoulder_pan_joint*[638 ops]*[1 ops] + [6 ops]*[213 ops] - u_shoulder_pan_joint*[437 ops]*[1 ops] + [172 ops]*[6 ops] - [10 ops]*[40 ops]) - (89159/1000000)*(2*[175 ops] - [6 ops]*[40 ops] + (132939/10000)*[10 ops])*sin(shoulder_pan_joint)`
+/// - `dtau_shoulder_lift_joint/dq[u_elbow_joint] = cos(shoulder_pan_joint)*([181 ops]*[12 ops] + [21 ops]*[398 ops] - u_shoulder_pan_joint*[1 ops]*[521 ops] + [5 ops]*[530 ops] - u_shoulder_pan_joint*[1 ops]*[372 ops] + [6 more terms, 1901 ops]) - ([134 ops]*[21 ops] - u_shoulder_pan_joint*[521 ops]*[1 ops] - [6 ops]*[411 ops]*[1 ops] + [530 ops]*[5 ops] + [50 ops]*[81 ops] + [6 more terms, 2181 ops])*sin(shoulder_pan_joint) - (89159/1000000)*cos(shoulder_pan_joint)*([1 ops]*[411 ops] + [37 ops]*[12 ops] - 2*([161 ops] + [140 ops]) - [50 ops]*[21 ops] + (49009/10000)*[80 ops]) - (89159/1000000)*([411 ops]*[1 ops] + [50 ops]*[21 ops] + (49009/10000)*[80 ops] - 2*(-[140 ops] - [161 ops]) - [12 ops]*[37 ops])*sin(shoulder_pan_joint) + (-[50 ops]*[12 ops] + (49009/10000)*[81 ops] - [398 ops]*[1 ops] + [50 ops]*[12 ops] - [1 ops]*[398 ops] - 2*(-[138 ops] + [138 ops]))*(-(2717/20000)*[1 ops]*[1 ops] + (2717/20000)*[3 ops])`
+/// - `dtau_shoulder_lift_joint/dq[u_wrist_1_joint] = -sin(shoulder_pan_joint)*([46 ops]*[156 ops] - u_shoulder_pan_joint*[318 ops]*[1 ops] + [151 ops]*[22 ops] + [119 ops]*[35 ops] + [421 ops]*[11 ops] + [6 more terms, 2275 ops]) - (89159/1000000)*sin(shoulder_pan_joint)*(-2*(-[149 ops] - [131 ops]) + (26259/10000)*[142 ops] + [46 ops]*[35 ops] - [22 ops]*[33 ops] + [382 ops]*[1 ops]) - (89159/1000000)*(-[46 ops]*[35 ops] + [22 ops]*[33 ops] + (26259/10000)*[142 ops] - 2*([149 ops] + [131 ops]) + [382 ops]*[1 ops])*cos(shoulder_pan_joint) + (-2*([126 ops] - [126 ops]) + [46 ops]*[22 ops] - [46 ops]*[22 ops] - [369 ops]*[1 ops] - [369 ops]*[1 ops] + (26259/10000)*[156 ops])*(-(2717/20000)*[1 ops]*[1 ops] + (2717/20000)*[3 ops]) + ([142 ops]*[33 ops] + [369 ops]*[39 ops] + [133 ops]*[22 ops] - u_shoulder_pan_joint*[1 ops]*[318 ops] + [151 ops]*[22 ops] + [6 more terms, 2348 ops])*cos(shoulder_pan_joint)`
+/// - `dtau_shoulder_lift_joint/dq[u_wrist_2_joint] = cos(shoulder_pan_joint)*(-[679 ops]*[28 ops] - [56 ops]*[356 ops] + [112 ops]*[103 ops] + [136 ops]*[100 ops] + [32 ops]*[258 ops] + [7 more terms, 2484 ops]) - (89159/1000000)*(-[103 ops]*[44 ops] + [28 ops]*[356 ops] - 2*([138 ops] - [153 ops]) + (14069/10000)*[258 ops] + [32 ops]*[100 ops] - [343 ops]*[23 ops])*cos(shoulder_pan_joint) - (89159/1000000)*(-2*(-[138 ops] + [153 ops]) + [44 ops]*[103 ops] - [356 ops]*[28 ops] - [100 ops]*[32 ops] + [23 ops]*[343 ops] + (14069/10000)*[258 ops])*sin(shoulder_pan_joint) + ([343 ops]*[28 ops] + (14069/10000)*[249 ops] - [28 ops]*[343 ops] - [44 ops]*[100 ops] - 2*(-[138 ops] + [138 ops]) + [100 ops]*[44 ops])*(-(2717/20000)*[1 ops]*[1 ops] + (2717/20000)*[3 ops]) - ([358 ops]*[55 ops] + [353 ops]*[47 ops] - [32 ops]*[258 ops] + [56 ops]*[356 ops] + [123 ops]*[100 ops] + [7 more terms, 2625 ops])*sin(shoulder_pan_joint)`
+/// - `dtau_shoulder_lift_joint/dq[u_wrist_3_joint] = cos(shoulder_pan_joint)*(-(1879/10000)*[344 ops]*[41 ops] + [272 ops]*[64 ops] + (1879/10000)*[353 ops] - [1 ops]*[561 ops]*[23 ops] + [100 ops]*[145 ops] + [7 more terms, 2141 ops]) + (-(2717/20000)*[1 ops]*[1 ops] + (2717/20000)*[3 ops])*((1879/10000)*[155 ops] - 2*([139 ops] - [139 ops]) + [317 ops]*[34 ops] - (1879/10000)*[142 ops]*[41 ops] - [317 ops]*[34 ops] + (1879/10000)*[344 ops]) - (89159/1000000)*cos(shoulder_pan_joint)*(-2*([138 ops] - [151 ops]) - (1879/10000)*[145 ops]*[41 ops] + [317 ops]*[1 ops]*[23 ops] + [34 ops]*[330 ops] + (1879/10000)*[149 ops] + (1879/10000)*[352 ops]) - ([272 ops]*[64 ops] + [145 ops]*[100 ops] - [317 ops]*[84 ops] + [330 ops]*[73 ops] + [561 ops]*[1 ops]*[23 ops] + [7 more terms, 2192 ops])*sin(shoulder_pan_joint) - (89159/1000000)*sin(shoulder_pan_joint)*((1879/10000)*[352 ops] - (1879/10000)*[142 ops]*[29 ops] - [34 ops]*[330 ops] - 2*([151 ops] - [138 ops]) + (1879/10000)*[158 ops] - [1 ops]*[317 ops]*[23 ops])`
 /// - `dtau_elbow_joint/dq[u_shoulder_pan_joint] = 0`
-/// - `dtau_elbow_joint/dq[u_shoulder_lift_joint] = (1219/1000)*([33 ops]*[38 ops] + [33 ops]*[38 ops]) - (10971/50000)*(([18 ops] + [18 ops])*([18 ops] + [18 ops]) + ([18 ops] + [18 ops])*([18 ops] + [18 ops])) + sin(wrist_2_joint)*(-(1219/1000)*([90 ops] + [90 ops]) - (111172755531/1000000000000)*([46 ops] - [42 ops]) - (1893/20000)*([145 ops] - (1879/10000)*[144 ops] + [140 ops]) + (111172755531/1000000000000)*[60 ops] + (10971/50000)*[56 ops] + [3 more terms, 534 ops]) - (1219/1000)*(([26 ops] + [26 ops])*([28 ops] + [31 ops]) + ([26 ops] + [26 ops])*([31 ops] + [28 ops])) + (91/160)*(-u_elbow_joint*[21 ops] + [20 ops]*[1 ops] - [19 ops]*[1 ops]) + [9 more terms, 966 ops]`
-/// - `dtau_elbow_joint/dq[u_elbow_joint] = -(10971/50000)*(([18 ops] + [18 ops])*([18 ops] + [18 ops]) + ([18 ops] + [18 ops])*([18 ops] + [18 ops])) + sin(wrist_2_joint)*([1 ops]*[189 ops] + (111172755531/1000000000000)*[60 ops] - (1219/1000)*([74 ops] + [71 ops]) + (1219/1000)*[95 ops] + [189 ops]*[1 ops] + [3 more terms, 328 ops]) + (-(16911/500000)*([55 ops] + [55 ops]) + (1219/1000)*[95 ops] + (1893/20000)*[272 ops] + (111172755531/1000000000000)*[49 ops] + (85682365727/5000000000000)*[60 ops] + [6 more terms, 518 ops])*cos(wrist_2_joint) + (111172755531/1000000000000)*([27 ops]*[27 ops] + [27 ops]*[27 ops]) - (819/200000)*((-[7 ops] + [7 ops])^2 + ([7 ops] + [7 ops])*(-[7 ops] - [7 ops])) + [9 more terms, 670 ops]`
-/// - `dtau_elbow_joint/dq[u_wrist_1_joint] = (1219/1000)*([38 ops]*[38 ops] + [38 ops]^2) - (10971/50000)*(([18 ops] + [18 ops])*([18 ops] + [18 ops]) + ([18 ops] + [18 ops])^2) + (1569/4000)*([278 ops]*[4 ops] + [244 ops]*[4 ops] + [4 ops]*[327 ops] + [289 ops]*[4 ops]) - (1219/1000)*(([31 ops] + [28 ops])*([31 ops] + [28 ops]) + ([28 ops] + [31 ops])^2) + (111172755531/1000000000000)*([27 ops]*[27 ops] + [27 ops]^2) + [2 more terms, 594 ops]`
-/// - `dtau_elbow_joint/dq[u_wrist_2_joint] = (-(1219/1000)*[54 ops]*[62 ops] + (1219/1000)*[71 ops] - (111172755531/1000000000000)*[28 ops]*[34 ops] + [149 ops]*[1 ops] - (1893/20000)*([92 ops] + [159 ops] - (1879/10000)*[91 ops]) + [3 more terms, 263 ops])*cos(wrist_2_joint) - ((111172755531/1000000000000)*[68 ops] - (10971/50000)*[28 ops]*[34 ops] + (1893/20000)*[225 ops] + (1219/1000)*[71 ops] + (111172755531/1000000000000)*[40 ops] + [6 more terms, 420 ops])*sin(wrist_2_joint) + cos(wrist_2_joint)*(-(1219/1000)*[54 ops]*[62 ops] + (85682365727/5000000000000)*[68 ops] + (1879/10000)*[98 ops] + (1219/1000)*[71 ops] + (85682365727/5000000000000)*[55 ops] + [6 more terms, 547 ops]) + (1569/4000)*([364 ops]*[4 ops] + [245 ops]*[4 ops]) + sin(wrist_2_joint)*((111172755531/1000000000000)*[68 ops] - (111172755531/1000000000000)*[28 ops]*[34 ops] + (10971/50000)*[40 ops] - (1893/20000)*(-(1879/10000)*[101 ops] + [159 ops] + [102 ops]) + [155 ops]*[1 ops] + [3 more terms, 303 ops])`
-/// - `dtau_elbow_joint/dq[u_wrist_3_joint] = cos(wrist_2_joint)*((1879/10000)*[89 ops] + (85682365727/5000000000000)*[51 ops] - (1879/10000)*([83 ops] + [84 ops]) - (16911/500000)*([45 ops] + [46 ops]) + (1893/20000)*[248 ops]) + sin(wrist_2_joint)*([149 ops]*[1 ops] + [149 ops]*[1 ops] + [149 ops]*[1 ops] - (1893/20000)*(-(1879/10000)*[99 ops] + [100 ops]) - [149 ops]*[1 ops]) + (1569/4000)*([248 ops]*[4 ops] + [4 ops]*[259 ops])`
+/// - `dtau_elbow_joint/dq[u_shoulder_lift_joint] = -u_shoulder_pan_joint*sin(shoulder_pan_joint)*([1 ops]*[372 ops] + 2*[237 ops] - [521 ops]*[1 ops]) + (-u_shoulder_pan_joint^2*[1 ops] - u_shoulder_pan_joint'*[1 ops])*(-[1 ops]*[6 ops]*[37 ops] + [181 ops]*[1 ops] - [150 ops]*[1 ops] - [50 ops]*[21 ops]) + (-(49009/10000)*[6 ops]*[1 ops] + [1 ops]*[37 ops])*((89159/1000000)*[3 ops] - (981/100)*sin(shoulder_pan_joint) - (89159/1000000)*u_shoulder_pan_joint'*[1 ops]) - u_shoulder_pan_joint*cos(shoulder_pan_joint)*(2*[237 ops] + [1 ops]*[521 ops] - [372 ops]*[1 ops]) + (-u_shoulder_pan_joint'*[1 ops] + u_shoulder_pan_joint^2*[1 ops])*([6 ops]*[1 ops]*[37 ops] + [1 ops]*[150 ops] - [181 ops]*[1 ops] + [50 ops]*[21 ops]) + ([1 ops]*[37 ops] - (49009/10000)*[1 ops]*[6 ops])*(-(981/100)*cos(shoulder_pan_joint) + (89159/1000000)*[3 ops] + (89159/1000000)*[2 ops])`
+/// - `dtau_elbow_joint/dq[u_elbow_joint] = -cos(shoulder_pan_joint)*(89159/1000000 + (17/40)*[4 ops])*([37 ops]*[12 ops] - 2*([161 ops] + [140 ops]) - [50 ops]*[21 ops] + (49009/10000)*[80 ops]) - (89159/1000000 + (17/40)*[4 ops])*sin(shoulder_pan_joint)*([50 ops]*[21 ops] + (49009/10000)*[80 ops] - 2*(-[140 ops] - [161 ops]) - [12 ops]*[37 ops]) + (-[50 ops]*[12 ops] + (49009/10000)*[81 ops] + [50 ops]*[12 ops] - 2*(-[138 ops] + [138 ops]))*([12 ops]*[1 ops] + [12 ops]*[1 ops]) + cos(shoulder_pan_joint)*([181 ops]*[12 ops] - u_shoulder_pan_joint*[1 ops]*[521 ops] + [5 ops]*[530 ops] - u_shoulder_pan_joint*[1 ops]*[372 ops] + [134 ops]*[21 ops] + [3 more terms, 393 ops]) - ([134 ops]*[21 ops] - u_shoulder_pan_joint*[521 ops]*[1 ops] + [530 ops]*[5 ops] + [50 ops]*[81 ops] + [181 ops]*[12 ops] + [3 more terms, 649 ops])*sin(shoulder_pan_joint)`
+/// - `dtau_elbow_joint/dq[u_wrist_1_joint] = -sin(shoulder_pan_joint)*([46 ops]*[156 ops] - u_shoulder_pan_joint*[318 ops]*[1 ops] + [151 ops]*[22 ops] + [119 ops]*[35 ops] + [421 ops]*[11 ops] + [6 more terms, 2275 ops]) - (89159/1000000 + (17/40)*[4 ops])*sin(shoulder_pan_joint)*(-2*(-[149 ops] - [131 ops]) + (26259/10000)*[142 ops] + [46 ops]*[35 ops] - [22 ops]*[33 ops] + [382 ops]*[1 ops]) + (-2*([126 ops] - [126 ops]) + [46 ops]*[22 ops] - [46 ops]*[22 ops] - [369 ops]*[1 ops] - [369 ops]*[1 ops] + (26259/10000)*[156 ops])*([12 ops]*[1 ops] + [12 ops]*[1 ops]) - (-[46 ops]*[35 ops] + [22 ops]*[33 ops] + (26259/10000)*[142 ops] - 2*([149 ops] + [131 ops]) + [382 ops]*[1 ops])*cos(shoulder_pan_joint)*(89159/1000000 + (17/40)*[4 ops]) + ([142 ops]*[33 ops] + [369 ops]*[39 ops] + [133 ops]*[22 ops] - u_shoulder_pan_joint*[1 ops]*[318 ops] + [151 ops]*[22 ops] + [6 more terms, 2348 ops])*cos(shoulder_pan_joint)`
+/// - `dtau_elbow_joint/dq[u_wrist_2_joint] = -(89159/1000000 + (17/40)*[4 ops])*(-2*(-[138 ops] + [153 ops]) + [44 ops]*[103 ops] - [356 ops]*[28 ops] - [100 ops]*[32 ops] + [23 ops]*[343 ops] + (14069/10000)*[258 ops])*sin(shoulder_pan_joint) + ([343 ops]*[28 ops] + (14069/10000)*[249 ops] - [28 ops]*[343 ops] - [44 ops]*[100 ops] - 2*(-[138 ops] + [138 ops]) + [100 ops]*[44 ops])*([12 ops]*[1 ops] + [12 ops]*[1 ops]) + cos(shoulder_pan_joint)*(-[679 ops]*[28 ops] - [56 ops]*[356 ops] + [112 ops]*[103 ops] + [136 ops]*[100 ops] + [32 ops]*[258 ops] + [7 more terms, 2484 ops]) - (-[103 ops]*[44 ops] + [28 ops]*[356 ops] - 2*([138 ops] - [153 ops]) + (14069/10000)*[258 ops] + [32 ops]*[100 ops] - [343 ops]*[23 ops])*cos(shoulder_pan_joint)*(89159/1000000 + (17/40)*[4 ops]) - ([358 ops]*[55 ops] + [353 ops]*[47 ops] - [32 ops]*[258 ops] + [56 ops]*[356 ops] + [123 ops]*[100 ops] + [7 more terms, 2625 ops])*sin(shoulder_pan_joint)`
+/// - `dtau_elbow_joint/dq[u_wrist_3_joint] = cos(shoulder_pan_joint)*(-(1879/10000)*[344 ops]*[41 ops] + [272 ops]*[64 ops] + (1879/10000)*[353 ops] - [1 ops]*[561 ops]*[23 ops] + [100 ops]*[145 ops] + [7 more terms, 2141 ops]) - cos(shoulder_pan_joint)*(89159/1000000 + (17/40)*[4 ops])*(-2*([138 ops] - [151 ops]) - (1879/10000)*[145 ops]*[41 ops] + [317 ops]*[1 ops]*[23 ops] + [34 ops]*[330 ops] + (1879/10000)*[149 ops] + (1879/10000)*[352 ops]) - ([272 ops]*[64 ops] + [145 ops]*[100 ops] - [317 ops]*[84 ops] + [330 ops]*[73 ops] + [561 ops]*[1 ops]*[23 ops] + [7 more terms, 2192 ops])*sin(shoulder_pan_joint) + ([12 ops]*[1 ops] + [12 ops]*[1 ops])*((1879/10000)*[155 ops] - 2*([139 ops] - [139 ops]) + [317 ops]*[34 ops] - (1879/10000)*[142 ops]*[41 ops] - [317 ops]*[34 ops] + (1879/10000)*[344 ops]) - (89159/1000000 + (17/40)*[4 ops])*sin(shoulder_pan_joint)*((1879/10000)*[352 ops] - (1879/10000)*[142 ops]*[29 ops] - [34 ops]*[330 ops] - 2*([151 ops] - [138 ops]) + (1879/10000)*[158 ops] - [1 ops]*[317 ops]*[23 ops])`
 /// - `dtau_wrist_1_joint/dq[u_shoulder_pan_joint] = 0`
-/// - `dtau_wrist_1_joint/dq[u_shoulder_lift_joint] = (1219/1000)*([33 ops]*[38 ops] + [33 ops]*[38 ops]) - (10971/50000)*(([18 ops] + [18 ops])*([18 ops] + [18 ops]) + ([18 ops] + [18 ops])*([18 ops] + [18 ops])) + sin(wrist_2_joint)*(-(1219/1000)*([90 ops] + [90 ops]) - (111172755531/1000000000000)*([46 ops] - [42 ops]) - (1893/20000)*([145 ops] - (1879/10000)*[144 ops] + [140 ops]) + (111172755531/1000000000000)*[60 ops] + (10971/50000)*[56 ops] + [3 more terms, 534 ops]) - (1219/1000)*(([26 ops] + [26 ops])*([28 ops] + [31 ops]) + ([26 ops] + [26 ops])*([31 ops] + [28 ops])) + cos(wrist_2_joint)*((111172755531/1000000000000)*[60 ops] + (1893/20000)*[290 ops] + (1219/1000)*[114 ops] + (85682365727/5000000000000)*[71 ops] - (16911/500000)*([62 ops] + [62 ops]) + [6 more terms, 574 ops]) + (111172755531/1000000000000)*([27 ops]*[27 ops] + [27 ops]*[27 ops])`
-/// - `dtau_wrist_1_joint/dq[u_elbow_joint] = -(10971/50000)*(([18 ops] + [18 ops])*([18 ops] + [18 ops]) + ([18 ops] + [18 ops])*([18 ops] + [18 ops])) + sin(wrist_2_joint)*([1 ops]*[189 ops] + (111172755531/1000000000000)*[60 ops] - (1219/1000)*([74 ops] + [71 ops]) + (1219/1000)*[95 ops] + [189 ops]*[1 ops] + [3 more terms, 328 ops]) + (-(16911/500000)*([55 ops] + [55 ops]) + (1219/1000)*[95 ops] + (1893/20000)*[272 ops] + (111172755531/1000000000000)*[49 ops] + (85682365727/5000000000000)*[60 ops] + [6 more terms, 518 ops])*cos(wrist_2_joint) + (111172755531/1000000000000)*([27 ops]*[27 ops] + [27 ops]*[27 ops]) + (1219/1000)*([35 ops]*[38 ops] + [35 ops]*[38 ops]) - (1219/1000)*(([28 ops] + [28 ops])*([31 ops] + [28 ops]) + ([28 ops] + [28 ops])*([28 ops] + [31 ops]))`
-/// - `dtau_wrist_1_joint/dq[u_wrist_1_joint] = (1219/1000)*([38 ops]*[38 ops] + [38 ops]^2) - (10971/50000)*(([18 ops] + [18 ops])*([18 ops] + [18 ops]) + ([18 ops] + [18 ops])^2) - (1219/1000)*(([31 ops] + [28 ops])*([31 ops] + [28 ops]) + ([28 ops] + [31 ops])^2) + (111172755531/1000000000000)*([27 ops]*[27 ops] + [27 ops]^2) + (-(1219/1000)*([70 ops] - [63 ops]) + (10971/50000)*[47 ops] - (111172755531/1000000000000)*([35 ops] - [36 ops]) - (1893/20000)*(-(1879/10000)*[116 ops] + [141 ops] + [117 ops]) + (1219/1000)*[86 ops] + [3 more terms, 420 ops])*sin(wrist_2_joint) + cos(wrist_2_joint)*((85682365727/5000000000000)*[62 ops] + (1219/1000)*[86 ops] + (85682365727/5000000000000)*[60 ops] + (1893/20000)*[261 ops] - (16911/500000)*([53 ops] + [53 ops]) + [6 more terms, 472 ops])`
-/// - `dtau_wrist_1_joint/dq[u_wrist_2_joint] = (-(1219/1000)*[54 ops]*[62 ops] + (1219/1000)*[71 ops] - (111172755531/1000000000000)*[28 ops]*[34 ops] + [149 ops]*[1 ops] - (1893/20000)*([92 ops] + [159 ops] - (1879/10000)*[91 ops]) + [3 more terms, 263 ops])*cos(wrist_2_joint) - ((111172755531/1000000000000)*[68 ops] - (10971/50000)*[28 ops]*[34 ops] + (1893/20000)*[225 ops] + (1219/1000)*[71 ops] + (111172755531/1000000000000)*[40 ops] + [6 more terms, 420 ops])*sin(wrist_2_joint) + cos(wrist_2_joint)*(-(1219/1000)*[54 ops]*[62 ops] + (85682365727/5000000000000)*[68 ops] + (1879/10000)*[98 ops] + (1219/1000)*[71 ops] + (85682365727/5000000000000)*[55 ops] + [6 more terms, 547 ops]) + sin(wrist_2_joint)*((111172755531/1000000000000)*[68 ops] - (111172755531/1000000000000)*[28 ops]*[34 ops] + (10971/50000)*[40 ops] - (1893/20000)*(-(1879/10000)*[101 ops] + [159 ops] + [102 ops]) + [155 ops]*[1 ops] + [3 more terms, 303 ops])`
-/// - `dtau_wrist_1_joint/dq[u_wrist_3_joint] = cos(wrist_2_joint)*((1879/10000)*[89 ops] + (85682365727/5000000000000)*[51 ops] - (1879/10000)*([83 ops] + [84 ops]) - (16911/500000)*([45 ops] + [46 ops]) + (1893/20000)*[248 ops]) + sin(wrist_2_joint)*([149 ops]*[1 ops] + [149 ops]*[1 ops] + [149 ops]*[1 ops] - (1893/20000)*(-(1879/10000)*[99 ops] + [100 ops]) - [149 ops]*[1 ops])`
+/// - `dtau_wrist_1_joint/dq[u_shoulder_lift_joint] = ((89159/1000000)*[3 ops] - (981/100)*sin(shoulder_pan_joint) - (89159/1000000)*u_shoulder_pan_joint'*[1 ops])*([33 ops]*[1 ops] - (26259/10000)*[15 ops]*[1 ops]) + ([46 ops]*[39 ops] + [15 ops]*[33 ops]*[1 ops] - [151 ops]*[1 ops] + [133 ops]*[1 ops])*(-u_shoulder_pan_joint'*[1 ops] + u_shoulder_pan_joint^2*[1 ops]) + (-(26259/10000)*[15 ops]*[1 ops] + [1 ops]*[33 ops])*(-(981/100)*cos(shoulder_pan_joint) + (89159/1000000)*[3 ops] + (89159/1000000)*[2 ops]) - u_shoulder_pan_joint*sin(shoulder_pan_joint)*([1 ops]*[318 ops] + 2*[216 ops] - [414 ops]*[1 ops]) + (-[46 ops]*[39 ops] + [151 ops]*[1 ops] - [133 ops]*[1 ops] - [15 ops]*[1 ops]*[33 ops])*(-u_shoulder_pan_joint^2*[1 ops] - u_shoulder_pan_joint'*[1 ops]) - u_shoulder_pan_joint*(2*[216 ops] - [318 ops]*[1 ops] + [414 ops]*[1 ops])*cos(shoulder_pan_joint)`
+/// - `dtau_wrist_1_joint/dq[u_elbow_joint] = (-[46 ops]*[39 ops] + [151 ops]*[1 ops] - [133 ops]*[1 ops] - [15 ops]*[1 ops]*[33 ops])*(-u_shoulder_pan_joint^2*[1 ops] + u_shoulder_lift_joint*[5 ops]*[1 ops] - u_shoulder_pan_joint'*[1 ops]) + (-u_shoulder_lift_joint*[1 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops])*(2*[210 ops] + [1 ops]*[421 ops] - [421 ops]*[1 ops]) + ([46 ops]*[39 ops] + [15 ops]*[33 ops]*[1 ops] - [151 ops]*[1 ops] + [133 ops]*[1 ops])*(u_shoulder_lift_joint*[1 ops]*[5 ops] - u_shoulder_pan_joint'*[1 ops] + u_shoulder_pan_joint^2*[1 ops]) + (-(26259/10000)*[15 ops]*[1 ops] + [1 ops]*[33 ops])*(-(89159/1000000)*u_shoulder_lift_joint*[5 ops]*[1 ops] + u_shoulder_pan_joint'*[6 ops]*[1 ops] - [8 ops]*[1 ops] - u_shoulder_pan_joint*[37 ops] + u_shoulder_lift_joint*[1 ops]*[23 ops] + [2 more terms, 37 ops]) - u_shoulder_pan_joint*sin(shoulder_pan_joint)*([1 ops]*[318 ops] + 2*[216 ops] - [414 ops]*[1 ops]) + [4 more terms, 1071 ops]`
+/// - `dtau_wrist_1_joint/dq[u_wrist_1_joint] = ([142 ops]*[33 ops] + [133 ops]*[22 ops] - u_shoulder_pan_joint*[1 ops]*[318 ops] + [151 ops]*[22 ops] - u_shoulder_pan_joint*[414 ops]*[1 ops] + [3 more terms, 761 ops])*cos(shoulder_pan_joint) + (-2*([126 ops] - [126 ops]) + [46 ops]*[22 ops] - [46 ops]*[22 ops] + (26259/10000)*[156 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) - ([46 ops]*[156 ops] - u_shoulder_pan_joint*[318 ops]*[1 ops] + [151 ops]*[22 ops] + [119 ops]*[35 ops] + [421 ops]*[11 ops] + [3 more terms, 734 ops])*sin(shoulder_pan_joint) - ((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*(-2*(-[149 ops] - [131 ops]) + (26259/10000)*[142 ops] + [46 ops]*[35 ops] - [22 ops]*[33 ops])*sin(shoulder_pan_joint) - ((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*cos(shoulder_pan_joint)*(-[46 ops]*[35 ops] + [22 ops]*[33 ops] + (26259/10000)*[142 ops] - 2*([149 ops] + [131 ops]))`
+/// - `dtau_wrist_1_joint/dq[u_wrist_2_joint] = -(-[103 ops]*[44 ops] + [28 ops]*[356 ops] - 2*([138 ops] - [153 ops]) + (14069/10000)*[258 ops] + [32 ops]*[100 ops] - [343 ops]*[23 ops])*((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*cos(shoulder_pan_joint) + ([343 ops]*[28 ops] + (14069/10000)*[249 ops] - [28 ops]*[343 ops] - [44 ops]*[100 ops] - 2*(-[138 ops] + [138 ops]) + [100 ops]*[44 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) + cos(shoulder_pan_joint)*(-[679 ops]*[28 ops] - [56 ops]*[356 ops] + [112 ops]*[103 ops] + [136 ops]*[100 ops] + [32 ops]*[258 ops] + [7 more terms, 2484 ops]) - ((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*(-2*(-[138 ops] + [153 ops]) + [44 ops]*[103 ops] - [356 ops]*[28 ops] - [100 ops]*[32 ops] + [23 ops]*[343 ops] + (14069/10000)*[258 ops])*sin(shoulder_pan_joint) - ([358 ops]*[55 ops] + [353 ops]*[47 ops] - [32 ops]*[258 ops] + [56 ops]*[356 ops] + [123 ops]*[100 ops] + [7 more terms, 2625 ops])*sin(shoulder_pan_joint)`
+/// - `dtau_wrist_1_joint/dq[u_wrist_3_joint] = -((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*sin(shoulder_pan_joint)*((1879/10000)*[352 ops] - (1879/10000)*[142 ops]*[29 ops] - [34 ops]*[330 ops] - 2*([151 ops] - [138 ops]) + (1879/10000)*[158 ops] - [1 ops]*[317 ops]*[23 ops]) + cos(shoulder_pan_joint)*(-(1879/10000)*[344 ops]*[41 ops] + [272 ops]*[64 ops] + (1879/10000)*[353 ops] - [1 ops]*[561 ops]*[23 ops] + [100 ops]*[145 ops] + [7 more terms, 2141 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*((1879/10000)*[155 ops] - 2*([139 ops] - [139 ops]) + [317 ops]*[34 ops] - (1879/10000)*[142 ops]*[41 ops] - [317 ops]*[34 ops] + (1879/10000)*[344 ops]) - ([272 ops]*[64 ops] + [145 ops]*[100 ops] - [317 ops]*[84 ops] + [330 ops]*[73 ops] + [561 ops]*[1 ops]*[23 ops] + [7 more terms, 2192 ops])*sin(shoulder_pan_joint) - ((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*cos(shoulder_pan_joint)*(-2*([138 ops] - [151 ops]) - (1879/10000)*[145 ops]*[41 ops] + [317 ops]*[1 ops]*[23 ops] + [34 ops]*[330 ops] + (1879/10000)*[149 ops] + (1879/10000)*[352 ops])`
 /// - `dtau_wrist_2_joint/dq[u_shoulder_pan_joint] = 0`
-/// - `dtau_wrist_2_joint/dq[u_shoulder_lift_joint] = ((1879/10000)*[146 ops] - (1879/10000)*([122 ops] + [122 ops]) + (85682365727/5000000000000)*[69 ops] + (16911/500000)*[76 ops] - (85682365727/5000000000000)*(-[56 ops] + [56 ops]))*cos(wrist_3_joint) - (1219/1000)*((-[51 ops] + [19 ops])*([19 ops] + [56 ops]) + ([51 ops] + [19 ops])*([19 ops] - [56 ops])) - ((1879/10000)*[146 ops] - (85682365727/5000000000000)*([56 ops] - [56 ops]) + (16911/500000)*[69 ops] + (85682365727/5000000000000)*[76 ops] - (1879/10000)*([122 ops] + [122 ops]))*sin(wrist_3_joint) + (1219/1000)*([57 ops]*[62 ops] + [57 ops]*[62 ops]) - (111172755531/1000000000000)*(([18 ops] + [18 ops])*cos(wrist_2_joint)*([4 ops] - [29 ops]) - ([18 ops] + [18 ops])*sin(wrist_2_joint)*([29 ops] + [4 ops])) + [2 more terms, 107 ops]`
-/// - `dtau_wrist_2_joint/dq[u_elbow_joint] = (111172755531/1000000000000)*([1 ops]*[27 ops]*[34 ops] - [1 ops]*[27 ops]*[34 ops]) + ((1879/10000)*[128 ops] - (85682365727/5000000000000)*([49 ops] - [50 ops]) - (1879/10000)*([103 ops] + [103 ops]) + (16911/500000)*[76 ops] + (85682365727/5000000000000)*[62 ops])*cos(wrist_3_joint) + (10971/50000)*(u_wrist_1_joint*[27 ops] + [26 ops]*[4 ops] + [26 ops]*[4 ops]) - ((16911/500000)*[62 ops] - (85682365727/5000000000000)*(-[50 ops] + [49 ops]) + (1879/10000)*[128 ops] + (85682365727/5000000000000)*[76 ops] - (1879/10000)*([103 ops] + [103 ops]))*sin(wrist_3_joint) - (111172755531/1000000000000)*(cos(wrist_2_joint)*([18 ops] + [18 ops])*([4 ops] - [29 ops]) - sin(wrist_2_joint)*([18 ops] + [18 ops])*([29 ops] + [4 ops])) + [2 more terms, 178 ops]`
-/// - `dtau_wrist_2_joint/dq[u_wrist_1_joint] = -(111172755531/1000000000000)*(-([18 ops] + [18 ops])*sin(wrist_2_joint)*([29 ops] + [4 ops]) + ([18 ops] + [18 ops])*cos(wrist_2_joint)*([4 ops] - [29 ops])) - (1219/1000)*((-(93/1000)*[27 ops] + [31 ops] + [28 ops])*cos(wrist_2_joint)*([19 ops] - [56 ops]) - (-(93/1000)*[27 ops] + [31 ops] + [28 ops])*sin(wrist_2_joint)*([19 ops] + [56 ops])) - (-(1879/10000)*([94 ops] + [96 ops]) + (85682365727/5000000000000)*[76 ops] + (16911/500000)*[60 ops] + (1879/10000)*[116 ops] - (85682365727/5000000000000)*(-[50 ops] + [46 ops]))*sin(wrist_3_joint) + (1219/1000)*([54 ops]*[1 ops]*[62 ops] - [54 ops]*[1 ops]*[62 ops]) + (10971/50000)*(u_wrist_1_joint*[27 ops] + [26 ops]*[4 ops] + [26 ops]*[4 ops]) + [2 more terms, 227 ops]`
-/// - `dtau_wrist_2_joint/dq[u_wrist_2_joint] = -(-(1879/10000)*([86 ops] + [79 ops]) + (85682365727/5000000000000)*[77 ops] - (85682365727/5000000000000)*([46 ops] + [39 ops]) + (16911/500000)*[54 ops] + (1879/10000)*[101 ops])*sin(wrist_3_joint) + (1219/1000)*([62 ops]^2 + [62 ops]*[62 ops]) - (1219/1000)*(([19 ops] - [56 ops])^2 + (-[19 ops] - [56 ops])*([19 ops] + [56 ops])) + ((85682365727/5000000000000)*[54 ops] - (1879/10000)*([79 ops] + [86 ops]) + (16911/500000)*[77 ops] + (1879/10000)*[101 ops] - (85682365727/5000000000000)*([46 ops] + [39 ops]))*cos(wrist_3_joint) + (111172755531/1000000000000)*([34 ops]*[34 ops] + [34 ops]^2) - (111172755531/1000000000000)*((-[29 ops] - [4 ops])*([29 ops] + [4 ops]) + ([4 ops] - [29 ops])^2)`
-/// - `dtau_wrist_2_joint/dq[u_wrist_3_joint] = ((1879/10000)*[91 ops] - (85682365727/5000000000000)*[44 ops]*[35 ops] + (16911/500000)*[89 ops] - (1879/10000)*[72 ops]*[82 ops] + (85682365727/5000000000000)*[49 ops])*cos(wrist_3_joint) - ((-(85682365727/5000000000000)*[49 ops] + [90 ops] - (1879/10000)*[91 ops] + [50 ops] + [92 ops])*sin(wrist_3_joint) + ([50 ops] - (1879/10000)*[91 ops] + [90 ops] - (85682365727/5000000000000)*[49 ops] + [92 ops])*cos(wrist_3_joint)) - (-(85682365727/5000000000000)*[44 ops]*[35 ops] + (85682365727/5000000000000)*[49 ops] + (16911/500000)*[89 ops] - (1879/10000)*[72 ops]*[82 ops] + (1879/10000)*[91 ops])*sin(wrist_3_joint)`
+/// - `dtau_wrist_2_joint/dq[u_shoulder_lift_joint] = ((14069/10000)*[56 ops] + [44 ops]*[23 ops] - [32 ops]*[28 ops])*((89159/1000000)*[3 ops] - (981/100)*sin(shoulder_pan_joint) - (89159/1000000)*u_shoulder_pan_joint'*[1 ops]) + (-[23 ops]*[44 ops] + [28 ops]*[32 ops] + (14069/10000)*[56 ops])*(-(981/100)*cos(shoulder_pan_joint) + (89159/1000000)*[3 ops] + (89159/1000000)*[2 ops]) + ([123 ops]*[28 ops] + [56 ops]*[32 ops] - [44 ops]*[65 ops] + [23 ops]*[112 ops] + [28 ops]*[136 ops])*(-u_shoulder_pan_joint^2*[1 ops] - u_shoulder_pan_joint'*[1 ops]) - u_shoulder_pan_joint*([28 ops]*[285 ops] + [23 ops]*[358 ops] + 2*[199 ops] + [353 ops]*[28 ops])*sin(shoulder_pan_joint) + (-u_shoulder_pan_joint'*[1 ops] + u_shoulder_pan_joint^2*[1 ops])*([28 ops]*[123 ops] + [65 ops]*[44 ops] + [136 ops]*[28 ops] + [112 ops]*[23 ops] - [56 ops]*[32 ops]) - u_shoulder_pan_joint*(2*[199 ops] + [23 ops]*[358 ops] + [28 ops]*[353 ops] + [285 ops]*[28 ops])*cos(shoulder_pan_joint)`
+/// - `dtau_wrist_2_joint/dq[u_elbow_joint] = ([44 ops]*[56 ops] - [56 ops]*[44 ops] + [112 ops]*[28 ops] + [28 ops]*[112 ops] + [23 ops]*[136 ops])*([6 ops]*[1 ops] + [6 ops]*[1 ops] + u_shoulder_pan_joint*u_shoulder_lift_joint*[1 ops]^2 + u_shoulder_pan_joint*u_shoulder_lift_joint*[1 ops]^2) - u_shoulder_pan_joint*([28 ops]*[285 ops] + [23 ops]*[358 ops] + 2*[199 ops] + [353 ops]*[28 ops])*sin(shoulder_pan_joint) + (-[23 ops]*[44 ops] + [28 ops]*[32 ops] + (14069/10000)*[56 ops])*(-(89159/1000000)*u_shoulder_lift_joint*[5 ops]*[1 ops] + u_shoulder_pan_joint'*[6 ops]*[1 ops] - [8 ops]*[1 ops] - u_shoulder_pan_joint*[37 ops] + u_shoulder_lift_joint*[1 ops]*[23 ops] + [2 more terms, 37 ops]) + ([123 ops]*[28 ops] + [56 ops]*[32 ops] - [44 ops]*[65 ops] + [23 ops]*[112 ops] + [28 ops]*[136 ops])*(-u_shoulder_pan_joint^2*[1 ops] + u_shoulder_lift_joint*[5 ops]*[1 ops] - u_shoulder_pan_joint'*[1 ops]) + ([1 ops]*[6 ops]*[6 ops] - u_shoulder_lift_joint*[37 ops]*[1 ops] - [6 ops]*[6 ops]*[1 ops] + [8 ops]*[1 ops] - u_shoulder_lift_joint*[1 ops]*[37 ops] + [3 more terms, 24 ops])*([44 ops]*[28 ops] - [28 ops]*[44 ops] + (14069/10000)*[65 ops]) + [4 more terms, 1420 ops]`
+/// - `dtau_wrist_2_joint/dq[u_wrist_1_joint] = ([44 ops]*[56 ops] - [56 ops]*[44 ops] + [112 ops]*[28 ops] + [28 ops]*[112 ops] + [23 ops]*[136 ops])*([1 ops]*[11 ops] + [11 ops]*[1 ops] - u_shoulder_pan_joint*[1 ops]*[4 ops] + u_shoulder_pan_joint*[1 ops]*[4 ops]) + ([123 ops]*[28 ops] + [56 ops]*[32 ops] - [44 ops]*[65 ops] + [23 ops]*[112 ops] + [28 ops]*[136 ops])*(-[7 ops]*[1 ops] - [11 ops]*[4 ops] - u_shoulder_pan_joint^2*[1 ops]) + (-[23 ops]*[44 ops] + [28 ops]*[32 ops] + (14069/10000)*[56 ops])*([40 ops]*[4 ops] + u_shoulder_pan_joint*[28 ops]*[1 ops] - u_shoulder_pan_joint*[66 ops] + [11 ops]*[39 ops] + [15 ops]*[7 ops]*[1 ops] + [2 more terms, 78 ops]) - u_shoulder_pan_joint*([28 ops]*[285 ops] + [23 ops]*[358 ops] + 2*[199 ops] + [353 ops]*[28 ops])*sin(shoulder_pan_joint) + ([44 ops]*[28 ops] - [28 ops]*[44 ops] + (14069/10000)*[65 ops])*(-[15 ops]*[1 ops]*[11 ops] + u_shoulder_pan_joint*[12 ops]*[1 ops] - [4 ops]*[66 ops] + [66 ops]*[4 ops] + [15 ops]*[1 ops]*[11 ops] + [3 more terms, 120 ops]) + [4 more terms, 1477 ops]`
+/// - `dtau_wrist_2_joint/dq[u_wrist_2_joint] = (-[25 ops]*[23 ops] + [15 ops]*[28 ops])*(-2*(-[138 ops] + [153 ops]) + [44 ops]*[103 ops] - [100 ops]*[32 ops] + (14069/10000)*[258 ops]) + (-[15 ops]*[28 ops] + [23 ops]*[25 ops])*(-[103 ops]*[44 ops] - 2*([138 ops] - [153 ops]) + (14069/10000)*[258 ops] + [32 ops]*[100 ops]) + ((14069/10000)*[249 ops] - [44 ops]*[100 ops] - 2*(-[138 ops] + [138 ops]) + [100 ops]*[44 ops])*(-[28 ops]*[25 ops] + [25 ops]*[28 ops]) + ([358 ops]*[55 ops] + [353 ops]*[47 ops] - [32 ops]*[258 ops] + [123 ops]*[100 ops] + [285 ops]*[47 ops] + [3 more terms, 620 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([112 ops]*[103 ops] + [136 ops]*[100 ops] + [32 ops]*[258 ops] + [100 ops]*[123 ops] - [44 ops]*[249 ops] + [3 more terms, 1011 ops]) + ([11 ops]*[4 ops] + [4 ops]*[11 ops])*(-[258 ops]*[44 ops] + [100 ops]*[112 ops] + [290 ops]*[55 ops] + [136 ops]*[103 ops] + [112 ops]*[100 ops] + [3 more terms, 991 ops])`
+/// - `dtau_wrist_2_joint/dq[u_wrist_3_joint] = ([272 ops]*[64 ops] + [145 ops]*[100 ops] - [317 ops]*[84 ops] + [330 ops]*[73 ops] + [561 ops]*[1 ops]*[23 ops] + [7 more terms, 2192 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + (-[28 ops]*[25 ops] + [25 ops]*[28 ops])*((1879/10000)*[155 ops] - 2*([139 ops] - [139 ops]) + [317 ops]*[34 ops] - (1879/10000)*[142 ops]*[41 ops] - [317 ops]*[34 ops] + (1879/10000)*[344 ops]) + ((1879/10000)*[353 ops] + [100 ops]*[142 ops] + [73 ops]*[317 ops] - (1879/10000)*[352 ops]*[41 ops] - [317 ops]*[73 ops] + [7 more terms, 2347 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + (-[15 ops]*[28 ops] + [23 ops]*[25 ops])*(-2*([138 ops] - [151 ops]) - (1879/10000)*[145 ops]*[41 ops] + [317 ops]*[1 ops]*[23 ops] + [34 ops]*[330 ops] + (1879/10000)*[149 ops] + (1879/10000)*[352 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*(-(1879/10000)*[344 ops]*[41 ops] + [272 ops]*[64 ops] + (1879/10000)*[353 ops] - [1 ops]*[561 ops]*[23 ops] + [100 ops]*[145 ops] + [7 more terms, 2141 ops]) + (-[25 ops]*[23 ops] + [15 ops]*[28 ops])*((1879/10000)*[352 ops] - (1879/10000)*[142 ops]*[29 ops] - [34 ops]*[330 ops] - 2*([151 ops] - [138 ops]) + (1879/10000)*[158 ops] - [1 ops]*[317 ops]*[23 ops])`
 /// - `dtau_wrist_3_joint/dq[u_shoulder_pan_joint] = 0`
-/// - `dtau_wrist_3_joint/dq[u_shoulder_lift_joint] = (85682365727/5000000000000)*([44 ops]*[38 ops] + [44 ops]*[38 ops]) - (16911/500000)*(([30 ops] + [36 ops])*([31 ops] - [29 ops]) + (-[30 ops] + [36 ops])*([29 ops] + [31 ops])) + (85682365727/5000000000000)*(-[1 ops]*[51 ops] - u_wrist_2_joint*[27 ops]*[1 ops]) + (1879/10000)*([73 ops]*[82 ops] + [82 ops]*[73 ops]) - (1879/10000)*(([51 ops] + [65 ops])*([74 ops] - [56 ops]) + ([74 ops] + [56 ops])*([65 ops] - [51 ops]))`
-/// - `dtau_wrist_3_joint/dq[u_elbow_joint] = -(16911/500000)*((-[29 ops] + [31 ops])*([30 ops] + [36 ops]) + ([29 ops] + [31 ops])*(-[30 ops] + [36 ops])) + (85682365727/5000000000000)*(-u_wrist_2_joint*[1 ops]*[27 ops] - [1 ops]*[51 ops]) + (1879/10000)*([82 ops]*[73 ops] + [82 ops]*[73 ops]) - (1879/10000)*(([74 ops] - [56 ops])*([65 ops] + [53 ops]) + ([74 ops] + [56 ops])*([65 ops] - [53 ops])) + (85682365727/5000000000000)*([38 ops]*[44 ops] + [38 ops]*[44 ops])`
-/// - `dtau_wrist_3_joint/dq[u_wrist_1_joint] = (85682365727/5000000000000)*([38 ops]*[44 ops] + [44 ops]*[38 ops]) + (85682365727/5000000000000)*(-[1 ops]*[51 ops] - u_wrist_2_joint*[27 ops]*[1 ops]) - (16911/500000)*(([31 ops] + [29 ops])*(-[30 ops] + [36 ops]) + ([30 ops] + [36 ops])*(-[29 ops] + [31 ops])) + (1879/10000)*([82 ops]*[73 ops] + [82 ops]*[73 ops]) - (1879/10000)*(([74 ops] + [56 ops])*([65 ops] - [56 ops]) + ([74 ops] - [56 ops])*([65 ops] + [56 ops]))`
-/// - `dtau_wrist_3_joint/dq[u_wrist_2_joint] = (85682365727/5000000000000)*(-u_wrist_2_joint*[34 ops] - [2 ops]*[1 ops] - [1 ops]*[51 ops]) + (1879/10000)*([72 ops]*[82 ops]*[1 ops] + [82 ops]*[72 ops]*[1 ops]) + (85682365727/5000000000000)*([44 ops]*[1 ops]*[34 ops] + [44 ops]*[1 ops]*[34 ops]) - (16911/500000)*(([30 ops] + [36 ops])*cos(wrist_3_joint)*([4 ops] - [29 ops]) + (-[30 ops] + [36 ops])*sin(wrist_3_joint)*([4 ops] - [29 ops])) - (1879/10000)*(([19 ops] + [35 ops] - [56 ops])*([74 ops] - [56 ops])*sin(wrist_3_joint) + ([74 ops] + [56 ops])*([19 ops] + [35 ops] - [56 ops])*cos(wrist_3_joint))`
-/// - `dtau_wrist_3_joint/dq[u_wrist_3_joint] = (1879/10000)*([82 ops]^2 + [82 ops]*[82 ops]) + (85682365727/5000000000000)*([44 ops]^2 + [44 ops]*[44 ops]) - (1879/10000)*(([74 ops] - [56 ops])^2 + ([74 ops] + [56 ops])*(-[74 ops] - [56 ops])) - (16911/500000)*((-[30 ops] + [36 ops])^2 + ([30 ops] + [36 ops])*(-[36 ops] - [30 ops]))`
-/// - `dtau_shoulder_pan_joint/du[u_shoulder_pan_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(-(88490187591/100000000000)*u_shoulder_lift_joint*[4 ops] - (159626467/500000000)*([7 ops] + [7 ops]) + [549 ops]*[1 ops] - (17/40)*([6 ops] - (91/40)*[43 ops] + [31 ops] + [25 ops] - (1219/1000)*[79 ops] + [5 more terms, 668 ops]) + [1 ops]*[562 ops] + [3 more terms, 432 ops]) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*(-(159626467/500000000)*u_shoulder_pan_joint*[4 ops]*[4 ops] + (159626467/500000000)*[9 ops] + [4 ops]*[8 ops] - [1 ops]*[562 ops] + (1197/10000)*[409 ops] + [3 more terms, 565 ops]) - (2717/20000)*(([2 ops] - [1 ops])*([10 ops] + [395 ops] - (22803781/20000000)*[5 ops] + [6 ops] + [395 ops]) + ([2 ops] + [1 ops])*([6 ops] - (22803781/20000000)*[5 ops] + [395 ops] - [395 ops] - (58751/25000)*[7 ops]))`
-/// - `dtau_shoulder_pan_joint/du[u_shoulder_lift_joint] = -(2717/20000)*(([2 ops] + [1 ops])*([318 ops] - [315 ops] - [9 ops] - (22803781/20000000)*[5 ops]) + ([6 ops] + [315 ops] + [318 ops] - (22803781/20000000)*[5 ops])*([2 ops] - [1 ops])) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*(-(88490187591/100000000000)*u_shoulder_pan_joint*[4 ops] + (88490187591/100000000000)*[5 ops] + [460 ops]*[1 ops] - [469 ops]*[1 ops] + (75537/5000000)*[5 ops] + (1197/10000)*[331 ops]) + (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*(-(1197/10000)*([318 ops] - [315 ops]) - (17/40)*([227 ops] - (1219/1000)*[35 ops] + [16 ops] + [6 ops] - (1547/1600)*[14 ops] + [4 more terms, 258 ops]) + [460 ops]*[1 ops] + (75537/5000000)*[5 ops] + [469 ops]*[1 ops] + [2 more terms, 14 ops])`
-/// - `dtau_shoulder_pan_joint/du[u_elbow_joint] = (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*([434 ops]*[1 ops] + (1197/10000)*[306 ops] - [444 ops]*[1 ops]) - (2717/20000)*(([297 ops] + [295 ops])*([2 ops] - [1 ops]) + ([297 ops] - [295 ops])*([2 ops] + [1 ops])) + (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*([434 ops]*[1 ops] + [444 ops]*[1 ops] - (1197/10000)*([297 ops] - [295 ops]) - (17/40)*(-(1912611/4000000)*[29 ops] + [14 ops] + [29 ops] + [14 ops] + [14 ops] + [2 more terms, 367 ops]))`
-/// - `dtau_shoulder_pan_joint/du[u_wrist_1_joint] = -(2717/20000)*((-[221 ops] + [221 ops])*([2 ops] + [1 ops]) + ([2 ops] - [1 ops])*([221 ops] + [221 ops])) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*(-[1 ops]*[340 ops] + [335 ops]*[1 ops] + (1197/10000)*[226 ops]) + (-(1197/10000)*(-[221 ops] + [221 ops]) + [335 ops]*[1 ops] - (17/40)*([128 ops] + [165 ops]) + [1 ops]*[340 ops])*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])`
-/// - `dtau_shoulder_pan_joint/du[u_wrist_2_joint] = -(2717/20000)*(([133 ops] + [133 ops])*([2 ops] - [1 ops]) + (-[133 ops] + [133 ops])*([2 ops] + [1 ops])) + (-(17/40)*([91 ops] + [100 ops]) + [205 ops]*[1 ops] - (1197/10000)*(-[133 ops] + [133 ops]) + [200 ops]*[1 ops])*(-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops]) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*([200 ops]*[1 ops] + (1197/10000)*[138 ops] - [205 ops]*[1 ops])`
-/// - `dtau_shoulder_pan_joint/du[u_wrist_3_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*([137 ops]*[1 ops] - (1197/10000)*(-[102 ops] + [102 ops]) - (17/40)*[94 ops]*[1 ops] + [135 ops]*[1 ops]) + ([135 ops]*[1 ops] + (1197/10000)*[108 ops] - [137 ops]*[1 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint)) - (2717/20000)*(([2 ops] - [1 ops])*([102 ops] + [102 ops]) + (-[102 ops] + [102 ops])*([2 ops] + [1 ops]))`
-/// - `dtau_shoulder_lift_joint/du[u_shoulder_pan_joint] = (91/160)*([10 ops]*[1 ops] - [8 ops]*[1 ops] - u_elbow_joint*[18 ops]) - (91/40)*(([12 ops] + [12 ops])*([9 ops] - [10 ops]) + ([9 ops] + [10 ops])*(-[12 ops] + [12 ops])) - (61957872977/400000000000)*(u_shoulder_pan_joint*([2 ops] - [1 ops])*([2 ops] + [1 ops]) + u_shoulder_pan_joint*([2 ops] - [1 ops])*([2 ops] + [1 ops])) + (88490187591/100000000000)*(u_shoulder_pan_joint*[4 ops]*[4 ops] + u_shoulder_pan_joint*[4 ops]*[4 ops]) + (91/40)*([12 ops] + [12 ops])*([9 ops] - [10 ops]) + [15 more terms, 1789 ops]`
-/// - `dtau_shoulder_lift_joint/du[u_shoulder_lift_joint] = -(159626467/500000000)*u_shoulder_pan_joint*(4.896588860146748e-12*[1 ops] + cos(shoulder_lift_joint)) + (17/40)*([24 ops] + [2 ops])*sin(elbow_joint) - (1219/1000)*(([8 ops] + [7 ops])*([31 ops] + [28 ops]) + ([8 ops] + [7 ops])*([28 ops] + [31 ops])) + (1219/1000)*([14 ops]*[38 ops] + [14 ops]*[38 ops]) + (91/160)*(-(17/40)*u_elbow_joint*[1 ops] + [1 ops]*[10 ops] - [1 ops]*[8 ops]) + [7 more terms, 1207 ops]`
-/// - `dtau_shoulder_lift_joint/du[u_elbow_joint] = cos(wrist_2_joint)*((1879/10000)*[100 ops] + (1893/20000)*[189 ops] + (1219/1000)*[76 ops] + (85682365727/5000000000000)*[52 ops] - (1879/10000)*([91 ops] + [91 ops]) + [6 more terms, 262 ops]) + (91/160)*([10 ops]*[1 ops] + [10 ops]*[1 ops]) - (91/160)*((-(1197/10000)*[5 ops] - (2717/20000)*[5 ops])*cos(elbow_joint) + (-(2717/20000)*[5 ops] - [8 ops])*sin(elbow_joint)) - (1219/1000)*((1569/4000)*[4 ops]*[38 ops] + (1569/4000)*[4 ops]*[38 ops]) + sin(wrist_2_joint)*((111172755531/1000000000000)*[31 ops] + (10971/50000)*[30 ops] + [138 ops]*[1 ops] - (111172755531/1000000000000)*[28 ops]*[1 ops] + [138 ops]*[1 ops] + [3 more terms, 304 ops]) + [3 more terms, 649 ops]`
-/// - `dtau_shoulder_lift_joint/du[u_wrist_1_joint] = (17/40)*([220 ops]*[1 ops] + [220 ops]*[1 ops]) + sin(wrist_2_joint)*([1 ops]*[125 ops] + (111172755531/1000000000000)*[31 ops] - (1893/20000)*([97 ops] + [66 ops] - (1879/10000)*[96 ops]) + (10971/50000)*[30 ops] - (111172755531/1000000000000)*[28 ops]*[1 ops] + [125 ops]*[1 ops]) + ((85682365727/5000000000000)*[52 ops] + (1879/10000)*[92 ops] - (16911/500000)*([46 ops] + [46 ops]) - (1879/10000)*([85 ops] + [85 ops]) + (111172755531/1000000000000)*[31 ops] + [4 more terms, 258 ops])*cos(wrist_2_joint) + (1569/4000)*([174 ops]*[4 ops] + [4 ops]*[199 ops])`
-/// - `dtau_shoulder_lift_joint/du[u_wrist_2_joint] = (17/40)*([132 ops]*[1 ops] + [132 ops]*[1 ops]) + (1569/4000)*([4 ops]*[85 ops] + [126 ops]*[4 ops]) + cos(wrist_2_joint)*(-(85682365727/5000000000000)*([29 ops] + [4 ops]) - (111172755531/1000000000000)*([29 ops] + [4 ops]) + (111172755531/1000000000000)*[34 ops] + (1893/20000)*[85 ops] - (10971/50000)*([29 ops] + [4 ops]) + [2 more terms, 104 ops]) + sin(wrist_2_joint)*((10971/50000)*[34 ops] - (1893/20000)*([73 ops] + [84 ops] + [84 ops]) + [46 ops]*[1 ops] - (111172755531/1000000000000)*([4 ops] - [29 ops]) + [46 ops]*[1 ops] + (111172755531/1000000000000)*[34 ops])`
-/// - `dtau_shoulder_lift_joint/du[u_wrist_3_joint] = (1569/4000)*([94 ops]*[4 ops] + [94 ops]*[1 ops]*[4 ops]) + (17/40)*([101 ops]*[1 ops] + [1 ops]*[101 ops]) + (1893/20000)*([86 ops] + [86 ops])*cos(wrist_2_joint) + sin(wrist_2_joint)*([1 ops]*[49 ops] + [48 ops]*[1 ops])`
-/// - `dtau_elbow_joint/du[u_shoulder_pan_joint] = (91/160)*([10 ops]*[1 ops] - [8 ops]*[1 ops] - u_elbow_joint*[18 ops]) - (91/40)*(([12 ops] + [12 ops])*([9 ops] - [10 ops]) + ([9 ops] + [10 ops])*(-[12 ops] + [12 ops])) + (91/40)*([12 ops] + [12 ops])*([9 ops] - [10 ops]) + ([7 ops]*[1 ops] + [8 ops]*[1 ops])*((91/40)*[23 ops] + (91/160)*[1 ops]) + (1569/4000)*([4 ops]*[306 ops] + [4 ops]*[347 ops]) + [9 more terms, 924 ops]`
-/// - `dtau_elbow_joint/du[u_shoulder_lift_joint] = (17/40)*([24 ops] + [2 ops])*sin(elbow_joint) - (1219/1000)*(([8 ops] + [7 ops])*([31 ops] + [28 ops]) + ([8 ops] + [7 ops])*([28 ops] + [31 ops])) + (1219/1000)*([14 ops]*[38 ops] + [14 ops]*[38 ops]) + (91/160)*(-(17/40)*u_elbow_joint*[1 ops] + [1 ops]*[10 ops] - [1 ops]*[8 ops]) + ((85682365727/5000000000000)*[52 ops] - (16911/500000)*([46 ops] + [46 ops]) + (1219/1000)*[84 ops] - (10971/50000)*[28 ops]*[1 ops] + (85682365727/5000000000000)*[31 ops] + [6 more terms, 584 ops])*cos(wrist_2_joint) + [4 more terms, 617 ops]`
-/// - `dtau_elbow_joint/du[u_elbow_joint] = cos(wrist_2_joint)*((1879/10000)*[100 ops] + (1893/20000)*[189 ops] + (1219/1000)*[76 ops] + (85682365727/5000000000000)*[52 ops] - (1879/10000)*([91 ops] + [91 ops]) + [6 more terms, 262 ops]) + (91/160)*([10 ops]*[1 ops] + [10 ops]*[1 ops]) - (91/160)*((-(1197/10000)*[5 ops] - (2717/20000)*[5 ops])*cos(elbow_joint) + (-(2717/20000)*[5 ops] - [8 ops])*sin(elbow_joint)) - (1219/1000)*((1569/4000)*[4 ops]*[38 ops] + (1569/4000)*[4 ops]*[38 ops]) + sin(wrist_2_joint)*((111172755531/1000000000000)*[31 ops] + (10971/50000)*[30 ops] + [138 ops]*[1 ops] - (111172755531/1000000000000)*[28 ops]*[1 ops] + [138 ops]*[1 ops] + [3 more terms, 304 ops]) + [2 more terms, 341 ops]`
-/// - `dtau_elbow_joint/du[u_wrist_1_joint] = sin(wrist_2_joint)*([1 ops]*[125 ops] + (111172755531/1000000000000)*[31 ops] - (1893/20000)*([97 ops] + [66 ops] - (1879/10000)*[96 ops]) + (10971/50000)*[30 ops] - (111172755531/1000000000000)*[28 ops]*[1 ops] + [125 ops]*[1 ops]) + ((85682365727/5000000000000)*[52 ops] + (1879/10000)*[92 ops] - (16911/500000)*([46 ops] + [46 ops]) - (1879/10000)*([85 ops] + [85 ops]) + (111172755531/1000000000000)*[31 ops] + [4 more terms, 258 ops])*cos(wrist_2_joint) + (1569/4000)*([174 ops]*[4 ops] + [4 ops]*[199 ops])`
-/// - `dtau_elbow_joint/du[u_wrist_2_joint] = (1569/4000)*([4 ops]*[85 ops] + [126 ops]*[4 ops]) + cos(wrist_2_joint)*(-(85682365727/5000000000000)*([29 ops] + [4 ops]) - (111172755531/1000000000000)*([29 ops] + [4 ops]) + (111172755531/1000000000000)*[34 ops] + (1893/20000)*[85 ops] - (10971/50000)*([29 ops] + [4 ops]) + [2 more terms, 104 ops]) + sin(wrist_2_joint)*((10971/50000)*[34 ops] - (1893/20000)*([73 ops] + [84 ops] + [84 ops]) + [46 ops]*[1 ops] - (111172755531/1000000000000)*([4 ops] - [29 ops]) + [46 ops]*[1 ops] + (111172755531/1000000000000)*[34 ops])`
-/// - `dtau_elbow_joint/du[u_wrist_3_joint] = (1569/4000)*([94 ops]*[4 ops] + [94 ops]*[1 ops]*[4 ops]) + (1893/20000)*([86 ops] + [86 ops])*cos(wrist_2_joint) + sin(wrist_2_joint)*([1 ops]*[49 ops] + [48 ops]*[1 ops])`
-/// - `dtau_wrist_1_joint/du[u_shoulder_pan_joint] = -(1219/1000)*(([23 ops] + [23 ops])*([28 ops] + [31 ops]) + ([23 ops] + [23 ops])*([31 ops] + [28 ops])) + (1219/1000)*([30 ops]*[38 ops] + [30 ops]*[38 ops]) + (-(16911/500000)*([61 ops] + [61 ops]) - (1879/10000)*([129 ops] + [129 ops]) + (1879/10000)*[137 ops] + (1893/20000)*[277 ops] + (111172755531/1000000000000)*[55 ops] + [6 more terms, 467 ops])*cos(wrist_2_joint) + (111172755531/1000000000000)*([27 ops]*[23 ops] + [27 ops]*[23 ops]) + sin(wrist_2_joint)*([1 ops]*[202 ops] + (1219/1000)*[113 ops] - (1219/1000)*([89 ops] + [89 ops]) + (10971/50000)*[55 ops] - (1893/20000)*(-(1879/10000)*[143 ops] + [121 ops] + [144 ops]) + [3 more terms, 315 ops]) - (10971/50000)*(([18 ops] + [18 ops])*([16 ops] + [16 ops]) + ([18 ops] + [18 ops])*([16 ops] + [16 ops]))`
-/// - `dtau_wrist_1_joint/du[u_shoulder_lift_joint] = -(1219/1000)*(([8 ops] + [7 ops])*([31 ops] + [28 ops]) + ([8 ops] + [7 ops])*([28 ops] + [31 ops])) + (1219/1000)*([14 ops]*[38 ops] + [14 ops]*[38 ops]) + ((85682365727/5000000000000)*[52 ops] - (16911/500000)*([46 ops] + [46 ops]) + (1219/1000)*[84 ops] - (10971/50000)*[28 ops]*[1 ops] + (85682365727/5000000000000)*[31 ops] + [6 more terms, 584 ops])*cos(wrist_2_joint) + sin(wrist_2_joint)*((10971/50000)*[30 ops] + (1219/1000)*[84 ops] - (111172755531/1000000000000)*[28 ops]*[1 ops] + (111172755531/1000000000000)*[31 ops] - (1893/20000)*([87 ops] + [111 ops] - (1879/10000)*[110 ops]) + [3 more terms, 384 ops])`
-/// - `dtau_wrist_1_joint/du[u_elbow_joint] = cos(wrist_2_joint)*((1879/10000)*[100 ops] + (1893/20000)*[189 ops] + (1219/1000)*[76 ops] + (85682365727/5000000000000)*[52 ops] - (1879/10000)*([91 ops] + [91 ops]) + [6 more terms, 262 ops]) - (1219/1000)*((1569/4000)*[4 ops]*[38 ops] + (1569/4000)*[4 ops]*[38 ops]) + sin(wrist_2_joint)*((111172755531/1000000000000)*[31 ops] + (10971/50000)*[30 ops] + [138 ops]*[1 ops] - (111172755531/1000000000000)*[28 ops]*[1 ops] + [138 ops]*[1 ops] + [3 more terms, 304 ops]) + (1219/1000)*((1569/4000)*[39 ops] + (1569/4000)*[40 ops])`
-/// - `dtau_wrist_1_joint/du[u_wrist_1_joint] = sin(wrist_2_joint)*([1 ops]*[125 ops] + (111172755531/1000000000000)*[31 ops] - (1893/20000)*([97 ops] + [66 ops] - (1879/10000)*[96 ops]) + (10971/50000)*[30 ops] - (111172755531/1000000000000)*[28 ops]*[1 ops] + [125 ops]*[1 ops]) + ((85682365727/5000000000000)*[52 ops] + (1879/10000)*[92 ops] - (16911/500000)*([46 ops] + [46 ops]) - (1879/10000)*([85 ops] + [85 ops]) + (111172755531/1000000000000)*[31 ops] + [4 more terms, 258 ops])*cos(wrist_2_joint)`
-/// - `dtau_wrist_1_joint/du[u_wrist_2_joint] = cos(wrist_2_joint)*(-(85682365727/5000000000000)*([29 ops] + [4 ops]) - (111172755531/1000000000000)*([29 ops] + [4 ops]) + (111172755531/1000000000000)*[34 ops] + (1893/20000)*[85 ops] - (10971/50000)*([29 ops] + [4 ops]) + [2 more terms, 104 ops]) + sin(wrist_2_joint)*((10971/50000)*[34 ops] - (1893/20000)*([73 ops] + [84 ops] + [84 ops]) + [46 ops]*[1 ops] - (111172755531/1000000000000)*([4 ops] - [29 ops]) + [46 ops]*[1 ops] + (111172755531/1000000000000)*[34 ops])`
-/// - `dtau_wrist_1_joint/du[u_wrist_3_joint] = (1893/20000)*([86 ops] + [86 ops])*cos(wrist_2_joint) + sin(wrist_2_joint)*([1 ops]*[49 ops] + [48 ops]*[1 ops])`
-/// - `dtau_wrist_2_joint/du[u_shoulder_pan_joint] = -((16911/500000)*[68 ops] + (1879/10000)*[145 ops] - (1879/10000)*([121 ops] + [121 ops]) - (85682365727/5000000000000)*([55 ops] - [55 ops]) + (85682365727/5000000000000)*[68 ops])*sin(wrist_3_joint) - (111172755531/1000000000000)*(cos(wrist_2_joint)*([16 ops] + [16 ops])*([4 ops] - [29 ops]) - sin(wrist_2_joint)*([29 ops] + [4 ops])*([16 ops] + [16 ops])) + (111172755531/1000000000000)*([1 ops]*[23 ops]*[34 ops] - [1 ops]*[34 ops]*[23 ops]) + (-(1879/10000)*([121 ops] + [121 ops]) + (16911/500000)*[68 ops] - (85682365727/5000000000000)*(-[55 ops] + [55 ops]) + (1879/10000)*[145 ops] + (85682365727/5000000000000)*[68 ops])*cos(wrist_3_joint) - (1219/1000)*((-[44 ops] + [16 ops])*([19 ops] + [56 ops]) + ([44 ops] + [16 ops])*([19 ops] - [56 ops])) + [2 more terms, 150 ops]`
-/// - `dtau_wrist_2_joint/du[u_shoulder_lift_joint] = -(111172755531/1000000000000)*(sin(wrist_2_joint)*([4 ops] - [29 ops]) + cos(wrist_2_joint)*([29 ops] + [4 ops])) - (-(85682365727/5000000000000)*([38 ops] + [45 ops]) + (1879/10000)*[112 ops] + (85682365727/5000000000000)*[44 ops] - (1879/10000)*([92 ops] + [91 ops]) + (16911/500000)*[52 ops])*sin(wrist_3_joint) + (1219/1000)*([1 ops]*[14 ops]*[62 ops] - [1 ops]*[14 ops]*[62 ops]) + cos(wrist_3_joint)*((16911/500000)*[44 ops] + (1879/10000)*[112 ops] + (85682365727/5000000000000)*[52 ops] - (85682365727/5000000000000)*([45 ops] + [38 ops]) - (1879/10000)*([91 ops] + [92 ops])) + (10971/50000)*([13 ops]*[4 ops] + [4 ops]*[13 ops]) + [2 more terms, 120 ops]`
-/// - `dtau_wrist_2_joint/du[u_elbow_joint] = -(111172755531/1000000000000)*(sin(wrist_2_joint)*([4 ops] - [29 ops]) + cos(wrist_2_joint)*([29 ops] + [4 ops])) - (-(85682365727/5000000000000)*([38 ops] + [45 ops]) + (85682365727/5000000000000)*[44 ops] + (1879/10000)*[105 ops] + (16911/500000)*[52 ops] - (1879/10000)*([83 ops] + [87 ops]))*sin(wrist_3_joint) - (1219/1000)*(-(1569/4000)*sin(wrist_2_joint)*(-[1 ops] + [2 ops])*([19 ops] + [56 ops]) + (1569/4000)*[1 ops]*[4 ops]*[62 ops]) + ((16911/500000)*[44 ops] + (1879/10000)*[105 ops] + (85682365727/5000000000000)*[52 ops] - (85682365727/5000000000000)*([45 ops] + [38 ops]) - (1879/10000)*([87 ops] + [83 ops]))*cos(wrist_3_joint) + (1219/1000)*(-(1569/4000)*[1 ops]*[4 ops]*[62 ops] + (1569/4000)*[64 ops]) + [2 more terms, 71 ops]`
-/// - `dtau_wrist_2_joint/du[u_wrist_1_joint] = -(111172755531/1000000000000)*(sin(wrist_2_joint)*([4 ops] - [29 ops]) + cos(wrist_2_joint)*([29 ops] + [4 ops])) - sin(wrist_3_joint)*(-(85682365727/5000000000000)*([38 ops] + [45 ops]) - (1879/10000)*([76 ops] - (1893/20000)*[83 ops]) + (85682365727/5000000000000)*[44 ops] + (16911/500000)*[52 ops] + (1879/10000)*[96 ops]) + (10971/50000)*([13 ops]*[4 ops] + [13 ops]*[4 ops]) + ((1879/10000)*[96 ops] + (85682365727/5000000000000)*[52 ops] + (16911/500000)*[44 ops] - (85682365727/5000000000000)*([45 ops] + [38 ops]) - (1879/10000)*(-(1893/20000)*[83 ops] + [76 ops]))*cos(wrist_3_joint) + (111172755531/1000000000000)*([1 ops]*[34 ops] + [1 ops]*[34 ops])`
-/// - `dtau_wrist_2_joint/du[u_wrist_2_joint] = -(-(85682365727/5000000000000)*[1 ops]*[35 ops] + (16911/500000)*[37 ops] + (85682365727/5000000000000)*[38 ops])*sin(wrist_3_joint) + cos(wrist_3_joint)*((85682365727/5000000000000)*[37 ops] - (85682365727/5000000000000)*[1 ops]*[35 ops] + (16911/500000)*[38 ops])`
-/// - `dtau_wrist_2_joint/du[u_wrist_3_joint] = -(-(85682365727/5000000000000)*([30 ops] + [36 ops]) - (85682365727/5000000000000)*([30 ops] + [36 ops]) + (16911/500000)*[44 ops])*sin(wrist_3_joint) + cos(wrist_3_joint)*(-(85682365727/5000000000000)*(-[30 ops] + [36 ops]) + (85682365727/5000000000000)*[44 ops] + (16911/500000)*[44 ops])`
-/// - `dtau_wrist_3_joint/du[u_shoulder_pan_joint] = -(16911/500000)*(([25 ops] + [27 ops])*(-[30 ops] + [36 ops]) + ([30 ops] + [36 ops])*(-[25 ops] + [27 ops])) - (1879/10000)*(([58 ops] + [44 ops])*([74 ops] - [56 ops]) + (-[44 ops] + [58 ops])*([74 ops] + [56 ops])) + (1879/10000)*([66 ops]*[82 ops] + [66 ops]*[82 ops]) + (85682365727/5000000000000)*(-u_wrist_2_joint*[1 ops]*[23 ops] - [43 ops]*[1 ops]) + (85682365727/5000000000000)*([34 ops]*[44 ops] + [44 ops]*[34 ops])`
-/// - `dtau_wrist_3_joint/du[u_shoulder_lift_joint] = (85682365727/5000000000000)*([44 ops]*[1 ops]*[1 ops] + [1 ops]*[44 ops]*[1 ops]) - (16911/500000)*(([30 ops] + [36 ops])*sin(wrist_2_joint)*cos(wrist_3_joint) + sin(wrist_2_joint)*(-[30 ops] + [36 ops])*sin(wrist_3_joint)) + (85682365727/5000000000000)*(-[1 ops]*[27 ops] - u_wrist_2_joint*[1 ops]) + (1879/10000)*([28 ops]*[82 ops] + [28 ops]*[82 ops]) - (1879/10000)*((-[16 ops] + [20 ops])*([74 ops] + [56 ops]) + ([16 ops] + [20 ops])*([74 ops] - [56 ops]))`
-/// - `dtau_wrist_3_joint/du[u_elbow_joint] = (1879/10000)*([17 ops]*[82 ops] + [17 ops]*[82 ops]) + (85682365727/5000000000000)*([44 ops]*[1 ops]*[1 ops] + [1 ops]*[44 ops]*[1 ops]) - (1879/10000)*(([11 ops] - (1569/4000)*[6 ops])*([74 ops] + [56 ops]) + ([7 ops] + [11 ops])*([74 ops] - [56 ops])) - (16911/500000)*(([30 ops] + [36 ops])*sin(wrist_2_joint)*cos(wrist_3_joint) + sin(wrist_2_joint)*(-[30 ops] + [36 ops])*sin(wrist_3_joint)) + (85682365727/5000000000000)*(-u_wrist_2_joint*[1 ops] - [27 ops]*[1 ops])`
-/// - `dtau_wrist_3_joint/du[u_wrist_1_joint] = (85682365727/5000000000000)*([44 ops]*[1 ops]*[1 ops] + [1 ops]*[44 ops]*[1 ops]) + (1879/10000)*((1893/20000)*[84 ops] + (1893/20000)*[84 ops]) - (16911/500000)*(([30 ops] + [36 ops])*sin(wrist_2_joint)*cos(wrist_3_joint) + sin(wrist_2_joint)*(-[30 ops] + [36 ops])*sin(wrist_3_joint)) - (1879/10000)*((1893/20000)*[82 ops]*[1 ops]*[1 ops] + (1893/20000)*[1 ops]*[82 ops]*[1 ops]) + (85682365727/5000000000000)*(-u_wrist_2_joint*[1 ops] + [27 ops]*[1 ops])`
-/// - `dtau_wrist_3_joint/du[u_wrist_2_joint] = -(85682365727/5000000000000)*(cos(wrist_2_joint)*([18 ops] + [18 ops]) + sin(wrist_2_joint)*(u_shoulder_lift_joint + u_elbow_joint + u_wrist_1_joint)) + (85682365727/5000000000000)*([1 ops]*[44 ops] - [44 ops]*[1 ops]) - (16911/500000)*(cos(wrist_3_joint)*(-[30 ops] + [36 ops]) - ([30 ops] + [36 ops])*sin(wrist_3_joint))`
-/// - `dtau_wrist_3_joint/du[u_wrist_3_joint] = 0`
+/// - `dtau_wrist_3_joint/dq[u_shoulder_lift_joint] = ((89159/1000000)*[3 ops] - (981/100)*sin(shoulder_pan_joint) - (89159/1000000)*u_shoulder_pan_joint'*[1 ops])*((1879/10000)*[73 ops] - (1879/10000)*[34 ops]*[29 ops] - (1879/10000)*[1 ops]*[23 ops]*[41 ops]) + (-u_shoulder_pan_joint'*[1 ops] + u_shoulder_pan_joint^2*[1 ops])*(-(1879/10000)*[29 ops]*[73 ops] + [34 ops]*[112 ops] + [34 ops]*[119 ops] + (1879/10000)*[85 ops] - [1 ops]*[100 ops]*[23 ops]) - u_shoulder_pan_joint*sin(shoulder_pan_joint)*([34 ops]*[272 ops] - [278 ops]*[1 ops]*[23 ops] + 2*[183 ops] + [34 ops]*[245 ops]) + ((1879/10000)*[55 ops] + (1879/10000)*[73 ops] + (1879/10000)*[52 ops])*(-(981/100)*cos(shoulder_pan_joint) + (89159/1000000)*[3 ops] + (89159/1000000)*[2 ops]) + ([34 ops]*[119 ops] + [34 ops]*[112 ops] - (1879/10000)*[84 ops]*[41 ops] + (1879/10000)*[74 ops] - [100 ops]*[1 ops]*[23 ops])*(-u_shoulder_pan_joint^2*[1 ops] - u_shoulder_pan_joint'*[1 ops]) - u_shoulder_pan_joint*cos(shoulder_pan_joint)*(2*[183 ops] - [1 ops]*[278 ops]*[23 ops] + [245 ops]*[34 ops] + [272 ops]*[34 ops])`
+/// - `dtau_wrist_3_joint/dq[u_elbow_joint] = (u_shoulder_lift_joint*[1 ops]*[5 ops] - u_shoulder_pan_joint'*[1 ops] + u_shoulder_pan_joint^2*[1 ops])*(-(1879/10000)*[29 ops]*[73 ops] + [34 ops]*[112 ops] + [34 ops]*[119 ops] + (1879/10000)*[85 ops] - [1 ops]*[100 ops]*[23 ops]) + (-u_shoulder_pan_joint*u_shoulder_lift_joint*[1 ops]*[6 ops] - [6 ops]*[21 ops] + (89159/1000000)*[7 ops] - [8 ops]*[1 ops] + u_shoulder_pan_joint*[37 ops] + [2 more terms, 36 ops])*((1879/10000)*[73 ops] - (1879/10000)*[34 ops]*[29 ops] - (1879/10000)*[1 ops]*[23 ops]*[41 ops]) - u_shoulder_pan_joint*sin(shoulder_pan_joint)*([34 ops]*[272 ops] - [278 ops]*[1 ops]*[23 ops] + 2*[183 ops] + [34 ops]*[245 ops]) + (-(1879/10000)*[73 ops]*[41 ops] + [100 ops]*[34 ops] + [34 ops]*[100 ops] + (1879/10000)*[74 ops] - [117 ops]*[1 ops]*[23 ops])*([6 ops]*[1 ops] + [6 ops]*[1 ops] + u_shoulder_pan_joint*u_shoulder_lift_joint*[1 ops]^2 + u_shoulder_pan_joint*u_shoulder_lift_joint*[1 ops]^2) + ([34 ops]*[119 ops] + [34 ops]*[112 ops] - (1879/10000)*[84 ops]*[41 ops] + (1879/10000)*[74 ops] - [100 ops]*[1 ops]*[23 ops])*(-u_shoulder_pan_joint^2*[1 ops] + u_shoulder_lift_joint*[5 ops]*[1 ops] - u_shoulder_pan_joint'*[1 ops]) + [4 more terms, 1046 ops]`
+/// - `dtau_wrist_3_joint/dq[u_wrist_1_joint] = ([1 ops]*[4 ops] + [4 ops]*[1 ops])*(2*[176 ops] - [1 ops]*[249 ops]*[23 ops] + [34 ops]*[278 ops] + [278 ops]*[34 ops]) + (-(1879/10000)*[29 ops]*[73 ops] + [34 ops]*[112 ops] + [34 ops]*[119 ops] + (1879/10000)*[85 ops] - [1 ops]*[100 ops]*[23 ops])*(-[7 ops]*[1 ops] + u_shoulder_pan_joint^2*[1 ops] + [11 ops]*[4 ops]) + (-[40 ops]*[4 ops] + u_shoulder_pan_joint*[66 ops] - [1 ops]*[53 ops] - [15 ops]*[7 ops]*[1 ops] - u_shoulder_pan_joint*[1 ops]*[28 ops] + [2 more terms, 73 ops])*((1879/10000)*[73 ops] - (1879/10000)*[34 ops]*[29 ops] - (1879/10000)*[1 ops]*[23 ops]*[41 ops]) - u_shoulder_pan_joint*sin(shoulder_pan_joint)*([34 ops]*[272 ops] - [278 ops]*[1 ops]*[23 ops] + 2*[183 ops] + [34 ops]*[245 ops]) + ([34 ops]*[119 ops] + [34 ops]*[112 ops] - (1879/10000)*[84 ops]*[41 ops] + (1879/10000)*[74 ops] - [100 ops]*[1 ops]*[23 ops])*(-[7 ops]*[1 ops] - [11 ops]*[4 ops] - u_shoulder_pan_joint^2*[1 ops]) + [4 more terms, 1002 ops]`
+/// - `dtau_wrist_3_joint/dq[u_wrist_2_joint] = ([34 ops]*[119 ops] + [34 ops]*[112 ops] - (1879/10000)*[84 ops]*[41 ops] + (1879/10000)*[74 ops] - [100 ops]*[1 ops]*[23 ops])*(-[16 ops]*[23 ops] + [19 ops]*[28 ops] + u_shoulder_pan_joint*[47 ops] - [6 ops]*[55 ops]) + ([16 ops]*[23 ops] + [6 ops]*[55 ops] - u_shoulder_pan_joint*[47 ops] - [19 ops]*[28 ops])*(-(1879/10000)*[29 ops]*[73 ops] + [34 ops]*[112 ops] + [34 ops]*[119 ops] + (1879/10000)*[85 ops] - [1 ops]*[100 ops]*[23 ops]) + (-(1879/10000)*[73 ops]*[41 ops] + [100 ops]*[34 ops] + [34 ops]*[100 ops] + (1879/10000)*[74 ops] - [117 ops]*[1 ops]*[23 ops])*([6 ops]*[47 ops] - [6 ops]*[47 ops] - [16 ops]*[28 ops] + [16 ops]*[28 ops]) + (2*[183 ops] - [1 ops]*[278 ops]*[23 ops] + [245 ops]*[34 ops] + [272 ops]*[34 ops])*([6 ops]*[23 ops] - u_shoulder_pan_joint*[28 ops]) + ([34 ops]*[272 ops] - [278 ops]*[1 ops]*[23 ops] + 2*[183 ops] + [34 ops]*[245 ops])*(-[6 ops]*[23 ops] + u_shoulder_pan_joint*[28 ops]) + [4 more terms, 1224 ops]`
+/// - `dtau_wrist_3_joint/dq[u_wrist_3_joint] = ([1 ops]*[1 ops] - [28 ops]*[1 ops])*(-(1879/10000)*[344 ops]*[41 ops] + [272 ops]*[64 ops] + (1879/10000)*[353 ops] + [100 ops]*[145 ops] + [142 ops]*[119 ops] + [3 more terms, 733 ops]) + (-[29 ops]*[34 ops] - [1 ops]*[23 ops]*[41 ops])*(-2*([138 ops] - [151 ops]) - (1879/10000)*[145 ops]*[41 ops] + (1879/10000)*[149 ops] + (1879/10000)*[352 ops]) + ((1879/10000)*[155 ops] - 2*([139 ops] - [139 ops]) - (1879/10000)*[142 ops]*[41 ops] + (1879/10000)*[344 ops])*(-[34 ops]*[41 ops] + [34 ops]*[41 ops]) - ((1879/10000)*[353 ops] + [100 ops]*[142 ops] - (1879/10000)*[352 ops]*[41 ops] + [64 ops]*[278 ops] + [74 ops]*[249 ops] + [3 more terms, 683 ops])*sin(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ((1879/10000)*[352 ops] - (1879/10000)*[142 ops]*[29 ops] - 2*([151 ops] - [138 ops]) + (1879/10000)*[158 ops])*([1 ops]*[23 ops]*[41 ops] + [34 ops]*[29 ops]) + (-[1 ops]*[1 ops] - [1 ops]*[28 ops])*([272 ops]*[64 ops] + [145 ops]*[100 ops] + [142 ops]*[112 ops] + [142 ops]*[119 ops] - (1879/10000)*[29 ops]*[352 ops] + [3 more terms, 881 ops])`
+/// - `dtau_shoulder_pan_joint/du[u_shoulder_pan_joint] = ((-[16 ops]*[28 ops] - [16 ops]*[28 ops] + 2*[72 ops] + [49 ops]*[4 ops] + [49 ops]*[4 ops] + [2 more terms, 108 ops]) + (([249 ops] + [202 ops]) + ([72 ops] + [72 ops] - [72 ops] - [72 ops] - (1219/1000)*[60 ops] + [2 more terms, 147 ops]))) + (-u_shoulder_lift_joint*([10 ops] + [10 ops] - (5238180409/25000000000)*[6 ops] + [2 ops] + [7 ops])*cos(shoulder_pan_joint) - u_shoulder_lift_joint*([10 ops] + [10 ops] - (5238180409/25000000000)*[6 ops] + [2 ops] + [7 ops])*cos(shoulder_pan_joint) - u_shoulder_lift_joint*([10 ops] - (159626467/500000000)*[6 ops] - (5238180409/25000000000)*[6 ops] - (2033162310179/20000000000000)*[1 ops] + [10 ops])*sin(shoulder_pan_joint) - u_shoulder_lift_joint*([10 ops] - (159626467/500000000)*[6 ops] - (5238180409/25000000000)*[6 ops] - (2033162310179/20000000000000)*[1 ops] + [10 ops])*sin(shoulder_pan_joint) - u_shoulder_lift_joint*(748311487/1000000000 + [5 ops])*(-(2717/20000)*[3 ops] + [4 ops]) + [2 more terms, 49 ops])`
+/// - `dtau_shoulder_pan_joint/du[u_shoulder_lift_joint] = -(([421 ops] + [181 ops]) + ([37 ops] - [32 ops] - [32 ops] - [25 ops] + [25 ops] + [6 more terms, 142 ops]))*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*(([181 ops] + [421 ops]) + ([10 ops] - [16 ops] - [101 ops] - [42 ops] + [25 ops] + [2 more terms, 71 ops])) + (-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops])*(([10 ops] - (159626467/500000000)*[6 ops] - (5238180409/25000000000)*[6 ops] - (2033162310179/20000000000000)*[1 ops] + [10 ops]) + ([119 ops] + [49 ops])) + (u_shoulder_lift_joint*[1 ops]*[6 ops] - (89159/1000000)*u_shoulder_pan_joint*[1 ops] - (89159/1000000)*u_shoulder_pan_joint*[1 ops] - u_shoulder_lift_joint*[1 ops]*[6 ops])*(([24 ops] + [46 ops]) + (-(22803781/20000000)*[1 ops] + [7 ops])) + (-u_shoulder_lift_joint*[1 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops])*(([147 ops] + [68 ops]) + (-66718703869433/1000000000000000 - (5238180409/25000000000)*[4 ops] - (5238180409/25000000000)*[4 ops] + [6 ops] + [16 ops] + [2 more terms, 17 ops])) + [2 more terms, 220 ops]`
+/// - `dtau_shoulder_pan_joint/du[u_elbow_joint] = (-[28 ops]*[1 ops] - [21 ops]*[4 ops] - u_shoulder_pan_joint*[1 ops]*[6 ops] - u_shoulder_pan_joint*[1 ops]*[6 ops] - u_shoulder_lift_joint*[1 ops]*[6 ops] + u_shoulder_lift_joint*[1 ops]*[21 ops])*(([15 ops] + [13 ops]) + ([44 ops] + [24 ops])) + (([112 ops] + [66 ops]) + (-(91/160)*[17 ops] - (91/160)*[21 ops] + [20 ops] - (91/40)*[17 ops] + [20 ops]))*(-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops]) + (([77 ops] - [72 ops] - [146 ops] + [50 ops] - [23 ops] + [2 more terms, 106 ops]) + ([188 ops] + [358 ops]))*cos(shoulder_pan_joint) - (([358 ops] + [188 ops]) + ([50 ops] - [50 ops] - [23 ops] + [77 ops] + [63 ops] + [6 more terms, 323 ops]))*sin(shoulder_pan_joint) + (([74 ops] + [136 ops]) + ([13 ops] - (91/160)*[14 ops] - (91/160)*[14 ops] - (91/40)*[7 ops] + [47 ops] + [2 more terms, 43 ops]))*(-u_shoulder_lift_joint*[1 ops]*[1 ops] + [1 ops]*[4 ops] + [4 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops]) + [2 more terms, 224 ops]`
+/// - `dtau_shoulder_pan_joint/du[u_wrist_1_joint] = (([26 ops] + [42 ops]) + (1219/1000)*[23 ops])*(-u_shoulder_pan_joint*[15 ops]*[1 ops] - u_shoulder_pan_joint*[15 ops]*[1 ops] - [51 ops]*[1 ops] - [39 ops]*[4 ops] - [6 ops]*[39 ops] - [28 ops]*[1 ops]) + cos(shoulder_pan_joint)*(([67 ops] - [82 ops] - (1219/1000)*[25 ops] - [80 ops] + [85 ops] + [2 more terms, 215 ops]) + ([278 ops] + [235 ops])) + (([81 ops] + [100 ops]) + ([40 ops] - (1219/1000)*[32 ops] + [40 ops]))*(-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops]) + (([40 ops] + [40 ops] - (1219/1000)*[32 ops]) + ([81 ops] + [100 ops]))*(-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops]) - (([235 ops] + [278 ops]) + ([67 ops] - [67 ops] - [85 ops] + [85 ops] + [80 ops] + [6 more terms, 328 ops]))*sin(shoulder_pan_joint) + [2 more terms, 266 ops]`
+/// - `dtau_shoulder_pan_joint/du[u_wrist_2_joint] = ((-[84 ops] + [68 ops] + [102 ops] + [102 ops] - (1219/1000)*[83 ops] + [6 more terms, 551 ops]) + ([106 ops] + [133 ops] - (1879/10000)*[89 ops] - [135 ops] + [90 ops] + [6 more terms, 701 ops]))*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*(([106 ops] - [133 ops] - [122 ops] - (1879/10000)*[107 ops] + [135 ops] + [2 more terms, 337 ops]) + (-[103 ops] - (1219/1000)*[83 ops] - [200 ops] - (1219/1000)*[67 ops] + [84 ops] + [2 more terms, 211 ops])) + (([47 ops] + [40 ops] - (111172755531/1000000000000)*[46 ops] - (1219/1000)*[34 ops]) + (-(85682365727/5000000000000)*[46 ops] + [62 ops] - (1879/10000)*[58 ops] + [62 ops]))*([25 ops]*[28 ops] - [6 ops]*[23 ops] + u_shoulder_pan_joint*[28 ops] - [36 ops]*[23 ops]) + ((-(1879/10000)*[30 ops] + [36 ops] + [28 ops] + [36 ops] + [88 ops]) + ([28 ops] + [54 ops] + [25 ops] + [28 ops] - (1219/1000)*[16 ops]))*([28 ops]*[6 ops] - [36 ops]*[28 ops] - [6 ops]*[28 ops] + [36 ops]*[28 ops]) + ([6 ops]*[23 ops] + [23 ops]*[36 ops] - [25 ops]*[28 ops] - u_shoulder_pan_joint*[28 ops])*(([40 ops] + [47 ops] - (111172755531/1000000000000)*[46 ops] - (1219/1000)*[34 ops]) + ([62 ops] - (1879/10000)*[58 ops] + [62 ops] - (85682365727/5000000000000)*[46 ops])) + [3 more terms, 572 ops]`
+/// - `dtau_shoulder_pan_joint/du[u_wrist_3_joint] = -sin(wrist_2_joint)*(-[47 ops]*[100 ops] - [47 ops]*[100 ops] + [47 ops]*[100 ops] + [47 ops]*[100 ops] - (1879/10000)*[29 ops]*[106 ops] + [2 more terms, 298 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + (1879/10000)*([73 ops] + [90 ops] + [76 ops] - [94 ops] + [79 ops] + [3 more terms, 294 ops])*([25 ops] + [29 ops]) + (-(1879/10000)*[29 ops]^2 + (85682365727/5000000000000)*[35 ops] + (85682365727/5000000000000)*[27 ops] + (16911/500000)*[35 ops] + (1879/10000)*[87 ops])*([47 ops]*[34 ops] + [36 ops]*[34 ops] - [47 ops]*[34 ops] - [34 ops]*[36 ops]) + ([100 ops]*[33 ops] - [117 ops]*[47 ops] - [47 ops]*[112 ops] - (1879/10000)*[106 ops]*[41 ops] + [47 ops]*[119 ops] + [2 more terms, 337 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops]) - (1879/10000)*(-[25 ops]*[73 ops] - [34 ops]*[106 ops] + [47 ops]*[84 ops] - [34 ops]*[82 ops] - [73 ops]*[33 ops] + [3 more terms, 258 ops])*(([23 ops] + [2 ops]) + (1893/20000)*[28 ops]) + [3 more terms, 568 ops]`
+/// - `dtau_shoulder_lift_joint/du[u_shoulder_pan_joint] = -(([37 ops] - [32 ops] - [25 ops] - [42 ops] - [101 ops] + [2 more terms, 28 ops]) + ([421 ops] + [181 ops]))*sin(shoulder_pan_joint) + 2*(-(89159/1000000)*[1 ops]*[148 ops] + (89159/1000000)*[149 ops]) + cos(shoulder_pan_joint)*(([10 ops] + [10 ops] - [16 ops] - [42 ops] + [32 ops] + [6 more terms, 183 ops]) + ([181 ops] + [421 ops]))`
+/// - `dtau_shoulder_lift_joint/du[u_shoulder_lift_joint] = -(89159/1000000)*sin(shoulder_pan_joint)*(-[3 ops]*[40 ops] + (132939/10000)*[13 ops] + [5 ops]*[54 ops] + 2*[174 ops]) - ([149 ops]*[5 ops] + [213 ops]*[3 ops] + [172 ops]*[3 ops] - [13 ops]*[40 ops] - [437 ops]*[1 ops] + [2 more terms, 707 ops])*sin(shoulder_pan_joint) + (-[3 ops]*[54 ops] + (132939/10000)*[13 ops] - 2*([149 ops] + [149 ops]) + [54 ops]*[3 ops])*(-(2717/20000)*[1 ops]*[1 ops] + (2717/20000)*[3 ops]) - (89159/1000000)*(2*[174 ops] + (132939/10000)*[13 ops] - [54 ops]*[5 ops] + [3 ops]*[40 ops])*cos(shoulder_pan_joint) + cos(shoulder_pan_joint)*(-[638 ops]*[1 ops] + [5 ops]*[149 ops] + [13 ops]*[40 ops] - [54 ops]*[13 ops] + [1 ops]*[437 ops] + [2 more terms, 393 ops])`
+/// - `dtau_shoulder_lift_joint/du[u_elbow_joint] = -(89159/1000000)*(-[50 ops]*[15 ops] + (49009/10000)*[48 ops] + [3 ops]*[37 ops] + 2*[160 ops])*cos(shoulder_pan_joint) + (-[3 ops]*[50 ops] + [50 ops]*[3 ops] - 2*([137 ops] + [137 ops]) + (49009/10000)*[47 ops])*(-(2717/20000)*[1 ops]*[1 ops] + (2717/20000)*[3 ops]) - (89159/1000000)*(2*[160 ops] - [3 ops]*[37 ops] + [15 ops]*[50 ops] + (49009/10000)*[48 ops])*sin(shoulder_pan_joint) + ([1 ops]*[372 ops] + [181 ops]*[3 ops] - [50 ops]*[47 ops] - [521 ops]*[1 ops] + [48 ops]*[37 ops] + [2 more terms, 303 ops])*cos(shoulder_pan_joint) - ([50 ops]*[47 ops] + [3 ops]*[150 ops] - [48 ops]*[37 ops] - [372 ops]*[1 ops] + [134 ops]*[15 ops] + [2 more terms, 708 ops])*sin(shoulder_pan_joint)`
+/// - `dtau_shoulder_lift_joint/du[u_wrist_1_joint] = ([151 ops]*[3 ops] - [414 ops]*[1 ops] + [133 ops]*[3 ops] + [1 ops]*[318 ops] - [46 ops]*[60 ops] + [2 more terms, 233 ops])*cos(shoulder_pan_joint) - (89159/1000000)*cos(shoulder_pan_joint)*(2*[148 ops] - [19 ops]*[46 ops] + (26259/10000)*[75 ops] + [3 ops]*[33 ops]) + (-[46 ops]*[3 ops] - 2*([125 ops] + [125 ops]) + (26259/10000)*[60 ops] + [46 ops]*[3 ops])*(-(2717/20000)*[1 ops]*[1 ops] + (2717/20000)*[3 ops]) - (89159/1000000)*(-[3 ops]*[33 ops] + 2*[148 ops] + (26259/10000)*[75 ops] + [19 ops]*[46 ops])*sin(shoulder_pan_joint) - ([151 ops]*[3 ops] - [318 ops]*[1 ops] + [46 ops]*[60 ops] + [133 ops]*[3 ops] + [1 ops]*[414 ops] + [2 more terms, 233 ops])*sin(shoulder_pan_joint)`
+/// - `dtau_shoulder_lift_joint/du[u_wrist_2_joint] = -(89159/1000000)*(-[55 ops]*[32 ops] + [44 ops]*[63 ops] + (14069/10000)*[133 ops] - 2*(-[117 ops] + [140 ops]))*sin(shoulder_pan_joint) - sin(shoulder_pan_joint)*([358 ops]*[23 ops] + [123 ops]*[55 ops] + [55 ops]*[136 ops] - [133 ops]*[32 ops] + [129 ops]*[44 ops] + [3 more terms, 790 ops]) - (89159/1000000)*((14069/10000)*[133 ops] + [32 ops]*[55 ops] - 2*(-[140 ops] + [117 ops]) - [44 ops]*[63 ops])*cos(shoulder_pan_joint) + cos(shoulder_pan_joint)*(-[44 ops]*[129 ops] + [112 ops]*[63 ops] + [32 ops]*[133 ops] + [123 ops]*[55 ops] + [136 ops]*[55 ops] + [3 more terms, 1002 ops]) + ((14069/10000)*[129 ops] - [44 ops]*[55 ops] - 2*([117 ops] - [117 ops]) + [55 ops]*[44 ops])*(-(2717/20000)*[1 ops]*[1 ops] + (2717/20000)*[3 ops])`
+/// - `dtau_shoulder_lift_joint/du[u_wrist_3_joint] = -(89159/1000000)*cos(shoulder_pan_joint)*((1879/10000)*[175 ops] - 2*(-[110 ops] - [132 ops]) - (1879/10000)*[82 ops]*[41 ops] + (1879/10000)*[81 ops]) + (-2*([109 ops] - [109 ops]) + (1879/10000)*[169 ops] + (1879/10000)*[87 ops] - (1879/10000)*[74 ops]*[41 ops])*(-(2717/20000)*[1 ops]*[1 ops] + (2717/20000)*[3 ops]) - ([74 ops]*[119 ops] + [112 ops]*[74 ops] - (1879/10000)*[29 ops]*[175 ops] + (1879/10000)*[170 ops] + [100 ops]*[82 ops] + [3 more terms, 802 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*([74 ops]*[119 ops] - (1879/10000)*[169 ops]*[41 ops] + (1879/10000)*[176 ops] - [1 ops]*[278 ops]*[23 ops] + [272 ops]*[34 ops] + [3 more terms, 543 ops]) - (89159/1000000)*((1879/10000)*[95 ops] - 2*([110 ops] + [132 ops]) + (1879/10000)*[175 ops] - (1879/10000)*[29 ops]*[74 ops])*sin(shoulder_pan_joint)`
+/// - `dtau_elbow_joint/du[u_shoulder_pan_joint] = -(([358 ops] + [188 ops]) + (-[50 ops] - [23 ops] + [63 ops] - [77 ops] - [146 ops] + [2 more terms, 115 ops]))*sin(shoulder_pan_joint) + 2*(-[136 ops]*[6 ops]*[1 ops] + [1 ops]*[6 ops]*[136 ops]) + cos(shoulder_pan_joint)*(([77 ops] - [72 ops] + [77 ops] + [50 ops] + [50 ops] + [6 more terms, 260 ops]) + ([188 ops] + [358 ops]))`
+/// - `dtau_elbow_joint/du[u_shoulder_lift_joint] = (-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops])*([6 ops]*[1 ops]*[37 ops] + [1 ops]*[150 ops] - [181 ops]*[1 ops] + [50 ops]*[21 ops]) + cos(shoulder_pan_joint)*([1 ops]*[372 ops] + 2*[237 ops] - [521 ops]*[1 ops]) + (u_shoulder_lift_joint*[1 ops]*[6 ops] - (89159/1000000)*u_shoulder_pan_joint*[1 ops] - (89159/1000000)*u_shoulder_pan_joint*[1 ops] - u_shoulder_lift_joint*[1 ops]*[6 ops])*(-(49009/10000)*[6 ops]*[1 ops] + [1 ops]*[37 ops]) - sin(shoulder_pan_joint)*(2*[237 ops] + [1 ops]*[521 ops] - [372 ops]*[1 ops]) + (-u_shoulder_lift_joint*[1 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops])*([1 ops]*[134 ops] - [50 ops]*[6 ops]*[1 ops] - [134 ops]*[1 ops] + [50 ops]*[1 ops]*[6 ops]) + [3 more terms, 438 ops]`
+/// - `dtau_elbow_joint/du[u_elbow_joint] = -(2*[160 ops] - [3 ops]*[37 ops] + [15 ops]*[50 ops] + (49009/10000)*[48 ops])*(89159/1000000 + (17/40)*[4 ops])*sin(shoulder_pan_joint) + (-[3 ops]*[50 ops] + [50 ops]*[3 ops] - 2*([137 ops] + [137 ops]) + (49009/10000)*[47 ops])*([12 ops]*[1 ops] + [12 ops]*[1 ops]) + ([1 ops]*[372 ops] + [181 ops]*[3 ops] - [50 ops]*[47 ops] - [521 ops]*[1 ops] + [48 ops]*[37 ops] + [2 more terms, 303 ops])*cos(shoulder_pan_joint) - ([50 ops]*[47 ops] + [3 ops]*[150 ops] - [48 ops]*[37 ops] - [372 ops]*[1 ops] + [134 ops]*[15 ops] + [2 more terms, 708 ops])*sin(shoulder_pan_joint) - (-[50 ops]*[15 ops] + (49009/10000)*[48 ops] + [3 ops]*[37 ops] + 2*[160 ops])*cos(shoulder_pan_joint)*(89159/1000000 + (17/40)*[4 ops])`
+/// - `dtau_elbow_joint/du[u_wrist_1_joint] = ([151 ops]*[3 ops] - [414 ops]*[1 ops] + [133 ops]*[3 ops] + [1 ops]*[318 ops] - [46 ops]*[60 ops] + [2 more terms, 233 ops])*cos(shoulder_pan_joint) - cos(shoulder_pan_joint)*(2*[148 ops] - [19 ops]*[46 ops] + (26259/10000)*[75 ops] + [3 ops]*[33 ops])*(89159/1000000 + (17/40)*[4 ops]) - (-[3 ops]*[33 ops] + 2*[148 ops] + (26259/10000)*[75 ops] + [19 ops]*[46 ops])*(89159/1000000 + (17/40)*[4 ops])*sin(shoulder_pan_joint) + (-[46 ops]*[3 ops] - 2*([125 ops] + [125 ops]) + (26259/10000)*[60 ops] + [46 ops]*[3 ops])*([12 ops]*[1 ops] + [12 ops]*[1 ops]) - ([151 ops]*[3 ops] - [318 ops]*[1 ops] + [46 ops]*[60 ops] + [133 ops]*[3 ops] + [1 ops]*[414 ops] + [2 more terms, 233 ops])*sin(shoulder_pan_joint)`
+/// - `dtau_elbow_joint/du[u_wrist_2_joint] = -sin(shoulder_pan_joint)*([358 ops]*[23 ops] + [123 ops]*[55 ops] + [55 ops]*[136 ops] - [133 ops]*[32 ops] + [129 ops]*[44 ops] + [3 more terms, 790 ops]) - ((14069/10000)*[133 ops] + [32 ops]*[55 ops] - 2*(-[140 ops] + [117 ops]) - [44 ops]*[63 ops])*cos(shoulder_pan_joint)*(89159/1000000 + (17/40)*[4 ops]) + ((14069/10000)*[129 ops] - [44 ops]*[55 ops] - 2*([117 ops] - [117 ops]) + [55 ops]*[44 ops])*([12 ops]*[1 ops] + [12 ops]*[1 ops]) - (-[55 ops]*[32 ops] + [44 ops]*[63 ops] + (14069/10000)*[133 ops] - 2*(-[117 ops] + [140 ops]))*(89159/1000000 + (17/40)*[4 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*(-[44 ops]*[129 ops] + [112 ops]*[63 ops] + [32 ops]*[133 ops] + [123 ops]*[55 ops] + [136 ops]*[55 ops] + [3 more terms, 1002 ops])`
+/// - `dtau_elbow_joint/du[u_wrist_3_joint] = -([74 ops]*[119 ops] + [112 ops]*[74 ops] - (1879/10000)*[29 ops]*[175 ops] + (1879/10000)*[170 ops] + [100 ops]*[82 ops] + [3 more terms, 802 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*([74 ops]*[119 ops] - (1879/10000)*[169 ops]*[41 ops] + (1879/10000)*[176 ops] - [1 ops]*[278 ops]*[23 ops] + [272 ops]*[34 ops] + [3 more terms, 543 ops]) - cos(shoulder_pan_joint)*(89159/1000000 + (17/40)*[4 ops])*((1879/10000)*[175 ops] - 2*(-[110 ops] - [132 ops]) - (1879/10000)*[82 ops]*[41 ops] + (1879/10000)*[81 ops]) - (89159/1000000 + (17/40)*[4 ops])*((1879/10000)*[95 ops] - 2*([110 ops] + [132 ops]) + (1879/10000)*[175 ops] - (1879/10000)*[29 ops]*[74 ops])*sin(shoulder_pan_joint) + (-2*([109 ops] - [109 ops]) + (1879/10000)*[169 ops] + (1879/10000)*[87 ops] - (1879/10000)*[74 ops]*[41 ops])*([12 ops]*[1 ops] + [12 ops]*[1 ops])`
+/// - `dtau_wrist_1_joint/du[u_shoulder_pan_joint] = 2*(-[15 ops]*[1 ops]*[124 ops] + [15 ops]*[1 ops]*[124 ops]) + cos(shoulder_pan_joint)*(([67 ops] + [67 ops] - [82 ops] - (1219/1000)*[25 ops] - (1219/1000)*[25 ops] + [6 more terms, 444 ops]) + ([278 ops] + [235 ops])) - (([235 ops] + [278 ops]) + (-[67 ops] - [85 ops] - [160 ops] + [80 ops] + [82 ops] + [2 more terms, 81 ops]))*sin(shoulder_pan_joint)`
+/// - `dtau_wrist_1_joint/du[u_shoulder_lift_joint] = cos(shoulder_pan_joint)*([1 ops]*[318 ops] + 2*[216 ops] - [414 ops]*[1 ops]) + ([46 ops]*[39 ops] + [15 ops]*[33 ops]*[1 ops] - [151 ops]*[1 ops] + [133 ops]*[1 ops])*(-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops]) + (-u_shoulder_lift_joint*[1 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops])*([15 ops]*[46 ops]*[1 ops] + [119 ops]*[1 ops] - [15 ops]*[46 ops]*[1 ops] - [119 ops]*[1 ops]) + (-(26259/10000)*[15 ops]*[1 ops] + [1 ops]*[33 ops])*(u_shoulder_lift_joint*[1 ops]*[6 ops] + (89159/1000000)*[2 ops] + (89159/1000000)*[2 ops] - u_shoulder_lift_joint*[1 ops]*[6 ops]) + (u_shoulder_lift_joint*[1 ops]*[6 ops] - (89159/1000000)*u_shoulder_pan_joint*[1 ops] - (89159/1000000)*u_shoulder_pan_joint*[1 ops] - u_shoulder_lift_joint*[1 ops]*[6 ops])*([33 ops]*[1 ops] - (26259/10000)*[15 ops]*[1 ops]) + [3 more terms, 900 ops]`
+/// - `dtau_wrist_1_joint/du[u_elbow_joint] = cos(shoulder_pan_joint)*([1 ops]*[318 ops] + 2*[216 ops] - [414 ops]*[1 ops]) + (-(26259/10000)*[15 ops]*[1 ops] + [1 ops]*[33 ops])*(u_shoulder_lift_joint*[1 ops]*[21 ops] - u_shoulder_lift_joint*[1 ops]*[6 ops] + u_shoulder_pan_joint*[6 ops]*[1 ops] + u_shoulder_pan_joint*[6 ops]*[1 ops] - [1 ops]*[28 ops] + [4 ops]*[21 ops]) + ([46 ops]*[39 ops] + [15 ops]*[33 ops]*[1 ops] - [151 ops]*[1 ops] + [133 ops]*[1 ops])*(-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops]) + (-(89159/1000000)*u_shoulder_lift_joint*[1 ops]^2 + [1 ops]*[12 ops] + u_shoulder_lift_joint*[6 ops]*[1 ops]^2 + u_shoulder_lift_joint*[1 ops]^2*[6 ops] + [12 ops]*[1 ops] + [3 more terms, 31 ops])*((26259/10000)*[39 ops] - [1 ops]*[46 ops] - [46 ops]*[1 ops]) + (-u_shoulder_lift_joint*[1 ops]*[1 ops] + [1 ops]*[4 ops] + [4 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops])*([15 ops]*[46 ops]*[1 ops] + [119 ops]*[1 ops] - [15 ops]*[46 ops]*[1 ops] - [119 ops]*[1 ops]) + [3 more terms, 883 ops]`
+/// - `dtau_wrist_1_joint/du[u_wrist_1_joint] = ([151 ops]*[3 ops] - [414 ops]*[1 ops] + [133 ops]*[3 ops] + [1 ops]*[318 ops] - [46 ops]*[60 ops] + [2 more terms, 233 ops])*cos(shoulder_pan_joint) + (-[46 ops]*[3 ops] - 2*([125 ops] + [125 ops]) + (26259/10000)*[60 ops] + [46 ops]*[3 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) - ((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*cos(shoulder_pan_joint)*(2*[148 ops] - [19 ops]*[46 ops] + (26259/10000)*[75 ops] + [3 ops]*[33 ops]) - ([151 ops]*[3 ops] - [318 ops]*[1 ops] + [46 ops]*[60 ops] + [133 ops]*[3 ops] + [1 ops]*[414 ops] + [2 more terms, 233 ops])*sin(shoulder_pan_joint) - ((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*(-[3 ops]*[33 ops] + 2*[148 ops] + (26259/10000)*[75 ops] + [19 ops]*[46 ops])*sin(shoulder_pan_joint)`
+/// - `dtau_wrist_1_joint/du[u_wrist_2_joint] = -sin(shoulder_pan_joint)*([358 ops]*[23 ops] + [123 ops]*[55 ops] + [55 ops]*[136 ops] - [133 ops]*[32 ops] + [129 ops]*[44 ops] + [3 more terms, 790 ops]) - ((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*(-[55 ops]*[32 ops] + [44 ops]*[63 ops] + (14069/10000)*[133 ops] - 2*(-[117 ops] + [140 ops]))*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*(-[44 ops]*[129 ops] + [112 ops]*[63 ops] + [32 ops]*[133 ops] + [123 ops]*[55 ops] + [136 ops]*[55 ops] + [3 more terms, 1002 ops]) + ((14069/10000)*[129 ops] - [44 ops]*[55 ops] - 2*([117 ops] - [117 ops]) + [55 ops]*[44 ops])*([23 ops]*[1 ops] + [23 ops]*[1 ops]) - ((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*((14069/10000)*[133 ops] + [32 ops]*[55 ops] - 2*(-[140 ops] + [117 ops]) - [44 ops]*[63 ops])*cos(shoulder_pan_joint)`
+/// - `dtau_wrist_1_joint/du[u_wrist_3_joint] = -((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*((1879/10000)*[95 ops] - 2*([110 ops] + [132 ops]) + (1879/10000)*[175 ops] - (1879/10000)*[29 ops]*[74 ops])*sin(shoulder_pan_joint) - ((1569/4000)*[11 ops] + (89159/1000000 + [5 ops]))*cos(shoulder_pan_joint)*((1879/10000)*[175 ops] - 2*(-[110 ops] - [132 ops]) - (1879/10000)*[82 ops]*[41 ops] + (1879/10000)*[81 ops]) + ([23 ops]*[1 ops] + [23 ops]*[1 ops])*(-2*([109 ops] - [109 ops]) + (1879/10000)*[169 ops] + (1879/10000)*[87 ops] - (1879/10000)*[74 ops]*[41 ops]) - ([74 ops]*[119 ops] + [112 ops]*[74 ops] - (1879/10000)*[29 ops]*[175 ops] + (1879/10000)*[170 ops] + [100 ops]*[82 ops] + [3 more terms, 802 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*([74 ops]*[119 ops] - (1879/10000)*[169 ops]*[41 ops] + (1879/10000)*[176 ops] - [1 ops]*[278 ops]*[23 ops] + [272 ops]*[34 ops] + [3 more terms, 543 ops])`
+/// - `dtau_wrist_2_joint/du[u_shoulder_pan_joint] = ([14 ops]*[4 ops] + [14 ops]*[4 ops])*(([106 ops] + [106 ops] - [133 ops] - [122 ops] - (1879/10000)*[107 ops] + [6 more terms, 680 ops]) + ([84 ops] - [103 ops] - (1219/1000)*[83 ops] - (1219/1000)*[67 ops] - (1219/1000)*[67 ops] + [6 more terms, 584 ops])) + 2*([56 ops]*[116 ops] - [56 ops]*[116 ops]) + ((-[84 ops] - [200 ops] + [102 ops] - (1219/1000)*[83 ops] - [107 ops] + [2 more terms, 173 ops]) + ([133 ops] - (1879/10000)*[89 ops] - [135 ops] - [106 ops] - [245 ops] + [2 more terms, 232 ops]))*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ((-[129 ops] - [129 ops] + [129 ops] + [129 ops] - (1879/10000)*[123 ops] + [2 more terms, 298 ops]) + (-[102 ops] - [102 ops] + [102 ops] + [102 ops] - (1219/1000)*[91 ops] + [2 more terms, 225 ops]))*([11 ops]*[4 ops] + [4 ops]*[11 ops])`
+/// - `dtau_wrist_2_joint/du[u_shoulder_lift_joint] = ([28 ops]*[123 ops] + [65 ops]*[44 ops] + [136 ops]*[28 ops] + [112 ops]*[23 ops] - [56 ops]*[32 ops])*(-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops]) + cos(shoulder_pan_joint)*([28 ops]*[285 ops] + [23 ops]*[358 ops] + 2*[199 ops] + [353 ops]*[28 ops]) + ([44 ops]*[56 ops] - [56 ops]*[44 ops] + [112 ops]*[28 ops] + [28 ops]*[112 ops] + [23 ops]*[136 ops])*(-u_shoulder_lift_joint*[1 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops]) - (2*[199 ops] + [23 ops]*[358 ops] + [28 ops]*[353 ops] + [285 ops]*[28 ops])*sin(shoulder_pan_joint) + (-[23 ops]*[44 ops] + [28 ops]*[32 ops] + (14069/10000)*[56 ops])*(u_shoulder_lift_joint*[1 ops]*[6 ops] + (89159/1000000)*[2 ops] + (89159/1000000)*[2 ops] - u_shoulder_lift_joint*[1 ops]*[6 ops]) + [3 more terms, 410 ops]`
+/// - `dtau_wrist_2_joint/du[u_elbow_joint] = (-(89159/1000000)*u_shoulder_lift_joint*[1 ops]^2 + [1 ops]*[12 ops] + u_shoulder_lift_joint*[6 ops]*[1 ops]^2 + u_shoulder_lift_joint*[1 ops]^2*[6 ops] + [12 ops]*[1 ops] + [3 more terms, 31 ops])*([44 ops]*[28 ops] - [28 ops]*[44 ops] + (14069/10000)*[65 ops]) + ([28 ops]*[123 ops] + [65 ops]*[44 ops] + [136 ops]*[28 ops] + [112 ops]*[23 ops] - [56 ops]*[32 ops])*(-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops]) + ([44 ops]*[56 ops] - [56 ops]*[44 ops] + [112 ops]*[28 ops] + [28 ops]*[112 ops] + [23 ops]*[136 ops])*(-u_shoulder_lift_joint*[1 ops]*[1 ops] + [1 ops]*[4 ops] + [4 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops]) + cos(shoulder_pan_joint)*([28 ops]*[285 ops] + [23 ops]*[358 ops] + 2*[199 ops] + [353 ops]*[28 ops]) - (2*[199 ops] + [23 ops]*[358 ops] + [28 ops]*[353 ops] + [285 ops]*[28 ops])*sin(shoulder_pan_joint) + [3 more terms, 443 ops]`
+/// - `dtau_wrist_2_joint/du[u_wrist_1_joint] = ([1 ops]*[6 ops] + [1 ops]*[4 ops] + [4 ops]*[1 ops] + [6 ops]*[1 ops])*([44 ops]*[56 ops] - [56 ops]*[44 ops] + [112 ops]*[28 ops] + [28 ops]*[112 ops] + [23 ops]*[136 ops]) + ([28 ops]*[123 ops] + [65 ops]*[44 ops] + [136 ops]*[28 ops] + [112 ops]*[23 ops] - [56 ops]*[32 ops])*(-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops]) + cos(shoulder_pan_joint)*([28 ops]*[285 ops] + [23 ops]*[358 ops] + 2*[199 ops] + [353 ops]*[28 ops]) + ((14069/10000)*[56 ops] + [44 ops]*[23 ops] - [32 ops]*[28 ops])*(-u_shoulder_pan_joint*[15 ops]*[1 ops] - u_shoulder_pan_joint*[15 ops]*[1 ops] - [51 ops]*[1 ops] - [39 ops]*[4 ops] - [6 ops]*[39 ops] - [28 ops]*[1 ops]) + ([44 ops]*[28 ops] - [28 ops]*[44 ops] + (14069/10000)*[65 ops])*([15 ops]*[1 ops]*[4 ops] + [1 ops]*[12 ops] + [12 ops]*[1 ops] - [15 ops]*[6 ops]*[1 ops] + [24 ops]*[1 ops] + [3 more terms, 72 ops]) + [3 more terms, 869 ops]`
+/// - `dtau_wrist_2_joint/du[u_wrist_2_joint] = ([11 ops]*[4 ops] + [4 ops]*[11 ops])*([358 ops]*[28 ops] + [28 ops]*[358 ops] + [112 ops]*[55 ops] + [136 ops]*[63 ops] + [55 ops]*[112 ops] + [3 more terms, 572 ops]) + ([358 ops]*[23 ops] + [123 ops]*[55 ops] + [55 ops]*[136 ops] - [133 ops]*[32 ops] + [129 ops]*[44 ops] + [3 more terms, 790 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ((14069/10000)*[133 ops] + [32 ops]*[55 ops] - 2*(-[140 ops] + [117 ops]) - [44 ops]*[63 ops])*(-[15 ops]*[28 ops] + [23 ops]*[25 ops]) + ((14069/10000)*[129 ops] - [44 ops]*[55 ops] - 2*([117 ops] - [117 ops]) + [55 ops]*[44 ops])*(-[28 ops]*[25 ops] + [25 ops]*[28 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*(-[44 ops]*[129 ops] + [112 ops]*[63 ops] + [32 ops]*[133 ops] + [123 ops]*[55 ops] + [136 ops]*[55 ops] + [3 more terms, 1002 ops]) + (-[25 ops]*[23 ops] + [15 ops]*[28 ops])*(-[55 ops]*[32 ops] + [44 ops]*[63 ops] + (14069/10000)*[133 ops] - 2*(-[117 ops] + [140 ops]))`
+/// - `dtau_wrist_2_joint/du[u_wrist_3_joint] = ([74 ops]*[119 ops] + [112 ops]*[74 ops] - (1879/10000)*[29 ops]*[175 ops] + (1879/10000)*[170 ops] + [100 ops]*[82 ops] + [3 more terms, 802 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ([14 ops]*[4 ops] + [14 ops]*[4 ops])*([74 ops]*[119 ops] - (1879/10000)*[169 ops]*[41 ops] + (1879/10000)*[176 ops] - [1 ops]*[278 ops]*[23 ops] + [272 ops]*[34 ops] + [3 more terms, 543 ops]) + (-[1 ops]*[249 ops]*[23 ops] + (1879/10000)*[176 ops] + [117 ops]*[82 ops] + [278 ops]*[34 ops] - (1879/10000)*[175 ops]*[41 ops] + [3 more terms, 568 ops])*([11 ops]*[4 ops] + [4 ops]*[11 ops]) + (-2*([109 ops] - [109 ops]) + (1879/10000)*[169 ops] + (1879/10000)*[87 ops] - (1879/10000)*[74 ops]*[41 ops])*(-[28 ops]*[25 ops] + [25 ops]*[28 ops]) + (-[25 ops]*[23 ops] + [15 ops]*[28 ops])*((1879/10000)*[95 ops] - 2*([110 ops] + [132 ops]) + (1879/10000)*[175 ops] - (1879/10000)*[29 ops]*[74 ops]) + (-[15 ops]*[28 ops] + [23 ops]*[25 ops])*((1879/10000)*[175 ops] - 2*(-[110 ops] - [132 ops]) - (1879/10000)*[82 ops]*[41 ops] + (1879/10000)*[81 ops])`
+/// - `dtau_wrist_3_joint/du[u_shoulder_pan_joint] = 2*(-[73 ops]*[108 ops] + [73 ops]*[108 ops]) - sin(wrist_2_joint)*(-[47 ops]*[100 ops] - [47 ops]*[100 ops] + [47 ops]*[100 ops] + [47 ops]*[100 ops] - (1879/10000)*[29 ops]*[106 ops] + [2 more terms, 298 ops])*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + ([1 ops]*[1 ops] - [28 ops]*[1 ops])*([100 ops]*[33 ops] + [100 ops]*[33 ops] - [117 ops]*[47 ops] - [47 ops]*[112 ops] - (1879/10000)*[106 ops]*[41 ops] + [6 more terms, 680 ops]) + ([47 ops]*[117 ops] - (1879/10000)*[29 ops]*[88 ops] - [47 ops]*[119 ops] - [100 ops]*[33 ops] - ([106 ops] + [90 ops] + [122 ops] + [129 ops] - (1879/10000)*[107 ops]) + [2 more terms, 232 ops])*(-[1 ops]*[1 ops] - [1 ops]*[28 ops])`
+/// - `dtau_wrist_3_joint/du[u_shoulder_lift_joint] = (-(89159/1000000)*u_shoulder_lift_joint*[1 ops]^2 - (89159/1000000)*u_shoulder_lift_joint*[1 ops]^2 + (89159/1000000)*[3 ops] + (89159/1000000)*[3 ops])*((1879/10000)*[84 ops] + (1879/10000)*[61 ops] - (1879/10000)*[34 ops]*[41 ops]) - (2*[183 ops] - [1 ops]*[278 ops]*[23 ops] + [245 ops]*[34 ops] + [272 ops]*[34 ops])*sin(shoulder_pan_joint) + (u_shoulder_lift_joint*[1 ops]*[6 ops] - (89159/1000000)*u_shoulder_pan_joint*[1 ops] - (89159/1000000)*u_shoulder_pan_joint*[1 ops] - u_shoulder_lift_joint*[1 ops]*[6 ops])*((1879/10000)*[73 ops] - (1879/10000)*[34 ops]*[29 ops] - (1879/10000)*[1 ops]*[23 ops]*[41 ops]) + cos(shoulder_pan_joint)*([34 ops]*[272 ops] - [278 ops]*[1 ops]*[23 ops] + 2*[183 ops] + [34 ops]*[245 ops]) + ([34 ops]*[119 ops] + [34 ops]*[112 ops] - (1879/10000)*[84 ops]*[41 ops] + (1879/10000)*[74 ops] - [100 ops]*[1 ops]*[23 ops])*(-u_shoulder_pan_joint*[1 ops] - u_shoulder_pan_joint*[1 ops]) + [3 more terms, 478 ops]`
+/// - `dtau_wrist_3_joint/du[u_elbow_joint] = (-[28 ops]*[1 ops] - [21 ops]*[4 ops] - u_shoulder_pan_joint*[1 ops]*[6 ops] - u_shoulder_pan_joint*[1 ops]*[6 ops] - u_shoulder_lift_joint*[1 ops]*[6 ops] + u_shoulder_lift_joint*[1 ops]*[21 ops])*((1879/10000)*[73 ops] - (1879/10000)*[34 ops]*[29 ops] - (1879/10000)*[1 ops]*[23 ops]*[41 ops]) + ((1879/10000)*[55 ops] + (1879/10000)*[73 ops] + (1879/10000)*[52 ops])*(u_shoulder_lift_joint*[1 ops]*[21 ops] - u_shoulder_lift_joint*[1 ops]*[6 ops] + u_shoulder_pan_joint*[6 ops]*[1 ops] + u_shoulder_pan_joint*[6 ops]*[1 ops] - [1 ops]*[28 ops] + [4 ops]*[21 ops]) - (2*[183 ops] - [1 ops]*[278 ops]*[23 ops] + [245 ops]*[34 ops] + [272 ops]*[34 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*([34 ops]*[272 ops] - [278 ops]*[1 ops]*[23 ops] + 2*[183 ops] + [34 ops]*[245 ops]) + (-u_shoulder_lift_joint*[1 ops]*[1 ops] + [1 ops]*[4 ops] + [4 ops]*[1 ops] + u_shoulder_lift_joint*[1 ops]*[1 ops])*(-(1879/10000)*[73 ops]*[41 ops] + [100 ops]*[34 ops] + [34 ops]*[100 ops] + (1879/10000)*[74 ops] - [117 ops]*[1 ops]*[23 ops]) + [3 more terms, 514 ops]`
+/// - `dtau_wrist_3_joint/du[u_wrist_1_joint] = ((1879/10000)*[84 ops] + (1879/10000)*[61 ops] - (1879/10000)*[34 ops]*[41 ops])*([15 ops]*[1 ops]*[4 ops] + [1 ops]*[12 ops] + [12 ops]*[1 ops] - [15 ops]*[6 ops]*[1 ops] + [24 ops]*[1 ops] + [3 more terms, 72 ops]) + (-u_shoulder_pan_joint*[15 ops]*[1 ops] - u_shoulder_pan_joint*[15 ops]*[1 ops] - [51 ops]*[1 ops] - [39 ops]*[4 ops] - [6 ops]*[39 ops] - [28 ops]*[1 ops])*((1879/10000)*[73 ops] - (1879/10000)*[34 ops]*[29 ops] - (1879/10000)*[1 ops]*[23 ops]*[41 ops]) - (2*[183 ops] - [1 ops]*[278 ops]*[23 ops] + [245 ops]*[34 ops] + [272 ops]*[34 ops])*sin(shoulder_pan_joint) + ((1879/10000)*[55 ops] + (1879/10000)*[73 ops] + (1879/10000)*[52 ops])*([39 ops]*[4 ops] + u_shoulder_pan_joint*[15 ops]*[1 ops] + u_shoulder_pan_joint*[15 ops]*[1 ops] - [1 ops]*[28 ops] - [1 ops]*[51 ops] + [6 ops]*[39 ops]) + cos(shoulder_pan_joint)*([34 ops]*[272 ops] - [278 ops]*[1 ops]*[23 ops] + 2*[183 ops] + [34 ops]*[245 ops]) + [3 more terms, 592 ops]`
+/// - `dtau_wrist_3_joint/du[u_wrist_2_joint] = ([25 ops]*[56 ops] - [24 ops]*[23 ops] + [82 ops]*[28 ops] + u_shoulder_pan_joint*[56 ops] - [66 ops]*[23 ops] + [3 more terms, 213 ops])*((1879/10000)*[73 ops] - (1879/10000)*[34 ops]*[29 ops] - (1879/10000)*[1 ops]*[23 ops]*[41 ops]) + (2*[183 ops] - [1 ops]*[278 ops]*[23 ops] + [245 ops]*[34 ops] + [272 ops]*[34 ops])*([14 ops]*[4 ops] + [4 ops]*[14 ops]) + ([28 ops]*[66 ops] - [56 ops]*[36 ops] - [24 ops]*[28 ops] + [56 ops]*[6 ops] - [56 ops]*[6 ops] + [3 more terms, 180 ops])*((1879/10000)*[84 ops] + (1879/10000)*[61 ops] - (1879/10000)*[34 ops]*[41 ops]) + ([6 ops]*[23 ops] + [23 ops]*[36 ops] - [25 ops]*[28 ops] - u_shoulder_pan_joint*[28 ops])*(-(1879/10000)*[29 ops]*[73 ops] + [34 ops]*[112 ops] + [34 ops]*[119 ops] + (1879/10000)*[85 ops] - [1 ops]*[100 ops]*[23 ops]) + (-(1879/10000)*[73 ops]*[41 ops] + [100 ops]*[34 ops] + [34 ops]*[100 ops] + (1879/10000)*[74 ops] - [117 ops]*[1 ops]*[23 ops])*([28 ops]*[6 ops] - [36 ops]*[28 ops] - [6 ops]*[28 ops] + [36 ops]*[28 ops]) + [4 more terms, 1111 ops]`
+/// - `dtau_wrist_3_joint/du[u_wrist_3_joint] = -(-[1 ops]*[249 ops]*[23 ops] + (1879/10000)*[176 ops] + [117 ops]*[82 ops] + [278 ops]*[34 ops] - (1879/10000)*[175 ops]*[41 ops] + [3 more terms, 568 ops])*sin(wrist_2_joint)*([4 ops]*[11 ops] + [11 ops]*[4 ops]) + (-[29 ops]*[34 ops] - [1 ops]*[23 ops]*[41 ops])*((1879/10000)*[175 ops] - 2*(-[110 ops] - [132 ops]) - (1879/10000)*[82 ops]*[41 ops] + (1879/10000)*[81 ops]) + (-2*([109 ops] - [109 ops]) + (1879/10000)*[169 ops] + (1879/10000)*[87 ops] - (1879/10000)*[74 ops]*[41 ops])*(-[34 ops]*[41 ops] + [34 ops]*[41 ops]) + ([74 ops]*[119 ops] + [112 ops]*[74 ops] - (1879/10000)*[29 ops]*[175 ops] + (1879/10000)*[170 ops] + [100 ops]*[82 ops] + [3 more terms, 802 ops])*(-[1 ops]*[1 ops] - [1 ops]*[28 ops]) + ((1879/10000)*[95 ops] - 2*([110 ops] + [132 ops]) + (1879/10000)*[175 ops] - (1879/10000)*[29 ops]*[74 ops])*([1 ops]*[23 ops]*[41 ops] + [34 ops]*[29 ops]) + ([74 ops]*[119 ops] - (1879/10000)*[169 ops]*[41 ops] + (1879/10000)*[176 ops] - [1 ops]*[278 ops]*[23 ops] + [272 ops]*[34 ops] + [3 more terms, 543 ops])*([1 ops]*[1 ops] - [28 ops]*[1 ops])`
 /// - `dtau_shoulder_pan_joint/du_dot[u_shoulder_pan_joint] = 486008404167/4000000000000 + 333/50000 + (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*([4 ops]*[97 ops] + [93 ops]*[4 ops]) + ([4 ops]*[93 ops] + [4 ops]*[100 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))`
 /// - `dtau_shoulder_pan_joint/du_dot[u_shoulder_lift_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*([31 ops]*[1 ops] + (1197/10000)*[15 ops] + [32 ops]*[1 ops]) - (2717/20000)*(([2 ops] - [1 ops])*(58751/25000 + 833153/400000 - (3556947/200000000)*[6 ops] + [9 ops]) - ([7 ops] + [9 ops])*([2 ops] + [1 ops])) + (774853251/4000000000 + (1197/10000)*[15 ops] - [31 ops]*[1 ops] + [32 ops]*[1 ops])*(4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))`
 /// - `dtau_shoulder_pan_joint/du_dot[u_elbow_joint] = (-cos(shoulder_lift_joint) - 4.896588860146748e-12*[1 ops])*([31 ops]*[1 ops] - (1197/10000)*(-[9 ops] - (3556947/200000000)*[6 ops]) + [32 ops]*[1 ops]) + (4.896588860146748e-12*[1 ops] - sin(shoulder_lift_joint))*((1197/10000)*[15 ops] - [31 ops]*[1 ops] + [32 ops]*[1 ops]) - (2717/20000)*((-(3556947/200000000)*[6 ops] + [9 ops])*([2 ops] - [1 ops]) + (-[9 ops] - (3556947/200000000)*[6 ops])*([2 ops] + [1 ops]))`
@@ -1898,6 +1898,7 @@ pub fn inverse_dynamics_derivatives(
     dtau_da: &mut [f64; NU * NU],
 ) -> Result<(), EvalError> {
     let mut _out = [0.0; (NU * NU) + (NU * NU) + (NU * NU)];
+    let shoulder_pan_joint = q[0];
     let shoulder_lift_joint = q[1];
     let elbow_joint = q[2];
     let wrist_1_joint = q[3];
@@ -1917,1745 +1918,1461 @@ pub fn inverse_dynamics_derivatives(
     let u_wrist_3_joint_dot = u_dot[5];
     let (_k0, _k1) = ::libm::sincos(shoulder_lift_joint);
     let _k2 = 4.896588860146748e-12 * _k0;
-    let _k3 = -_k1 - _k2;
-    let _k4 = u_shoulder_pan_joint * _k3;
-    let _k5 = _k4 * _k3;
-    let _k6 = u_shoulder_pan_joint * _k5;
-    let _k7 = 4.896588860146748e-12 * _k1;
-    let _k8 = _k7 - _k0;
-    let _k9 = u_shoulder_pan_joint * _k8;
-    let _k10 = _k0 - _k7;
-    let _k11 = u_shoulder_pan_joint * _k10;
-    let _k12 = _k6 + _k9 * _k11;
-    let (_k13, _k14) = ::libm::sincos(elbow_joint);
-    let _k15 = _k4 * _k14;
-    let _k16 = _k15 + _k11 * _k13;
-    let _k17 = u_shoulder_lift_joint * _k4;
-    let _k18 = u_shoulder_pan_joint_dot * _k10 - _k17;
-    let _k19 = u_shoulder_lift_joint * _k11;
-    let _k20 = u_shoulder_pan_joint_dot * _k3;
-    let _k21 = _k19 + _k20;
-    let _k22 = -(u_elbow_joint * _k16) + _k18 * _k14 - _k21 * _k13;
-    let _k23 = u_shoulder_lift_joint + u_elbow_joint;
-    let _k24 = -(0.39225 * _k22) - 0.425 * _k18;
-    let _k25 = 1.219 * _k24;
-    let (_k26, _k27) = ::libm::sincos(wrist_2_joint);
-    let (_k28, _k29) = ::libm::sincos(wrist_3_joint);
-    let _k30 = 0.1197 * _k4;
-    let _k31 = -(0.13585 * _k4) + _k30;
-    let _k32 = -(0.13585 * _k9);
-    let _k33 = _k32 - 0.1197 * _k11;
-    let _k34 = _k31 * _k14 - _k33 * _k13;
-    let (_k35, _k36) = ::libm::sincos(wrist_1_joint);
-    let _k37 = 4.896588860146748e-12 * _k36;
-    let _k38 = -_k35 + _k37;
-    let _k39 = _k34 * _k38;
-    let _k40 = _k33 * _k14 + _k31 * _k13;
-    let _k41 = 4.896588860146748e-12 * _k35;
-    let _k42 = -_k36 - _k41;
-    let _k43 = _k40 * _k42;
-    let _k44 = _k41 + _k36;
-    let _k45 = _k4 * _k13;
-    let _k46 = -_k45;
-    let _k47 = _k11 * _k14 + _k46;
-    let _k48 = _k44 * _k47 + _k16 * _k38;
-    let _k49 = _k39 + _k43 - 0.093 * _k48;
-    let _k50 = _k27 * _k49;
-    let _k51 = _k47 * _k38 + _k16 * _k42;
-    let _k52 = _k26 * _k51;
-    let _k53 = -(0.425 * _k11) - 0.39225 * _k47;
-    let _k54 = _k53 * _k26;
-    let _k55 = _k50 - 0.09465 * _k52 + _k54;
-    let _k56 = _k40 * _k38;
-    let _k57 = _k44 * _k34;
-    let _k58 = 0.093 * _k51 + _k56 + _k57;
-    let _k59 = _k29 * _k55 - _k58 * _k28;
-    let _k60 = _k9 * _k14;
-    let _k61 = _k60 + _k45;
-    let _k62 = _k61 * _k38;
-    let _k63 = _k15 - _k9 * _k13;
-    let _k64 = _k63 * _k44;
-    let _k65 = u_wrist_2_joint + _k62 + _k64;
-    let _k66 = _k29 * _k65;
-    let _k67 = _k63 * _k38;
-    let _k68 = _k61 * _k42 + _k67;
-    let _k69 = _k27 * _k68;
-    let _k70 = u_shoulder_lift_joint + u_elbow_joint + u_wrist_1_joint;
-    let _k71 = _k26 * _k70;
-    let _k72 = _k69 + _k71;
-    let _k73 = _k72 * _k28;
-    let _k74 = _k66 + _k73;
-    let _k75 = _k27 * _k28;
-    let _k76 = _k29 * _k48 + _k75 * _k51;
-    let _k77 = -(0.39225 * _k63) - 0.425 * _k4;
-    let _k78 = _k26 * _k77;
-    let _k79 = _k2 + _k1;
-    let _k80 = u_shoulder_pan_joint * _k79;
-    let _k81 = -(0.1197 * _k4) - 0.13585 * _k80;
-    let _k82 = _k81 * _k14;
-    let _k83 = _k32 - (-(0.1197 * _k9) - 0.425 * u_shoulder_lift_joint);
-    let _k84 = _k83 * _k13;
-    let _k85 = _k82 + _k84;
-    let _k86 = _k85 * _k42;
-    let _k87 = _k62 + _k64;
-    let _k88 = -(_k81 * _k13);
-    let _k89 = _k83 * _k14;
-    let _k90 = 0.39225 * _k23 + _k88 + _k89;
-    let _k91 = _k90 * _k38;
-    let _k92 = _k86 - 0.093 * _k87 + _k91;
-    let _k93 = _k92 * _k27;
-    let _k94 = _k27 * _k70;
-    let _k95 = -(_k26 * _k68);
-    let _k96 = _k94 + _k95;
-    let _k97 = _k78 + _k93 + 0.09465 * _k96;
-    let _k98 = _k90 * _k44;
-    let _k99 = _k85 * _k38;
-    let _k100 = 0.093 * _k68 + _k98 + _k99;
-    let _k101 = _k29 * _k97 - _k100 * _k28;
-    let _k102 = 0.1879 * (_k59 * _k74 + _k76 * _k101);
-    let _k103 = _k21 * _k14 + _k18 * _k13 + u_elbow_joint * _k47;
-    let _k104 = _k103 * _k42 + _k22 * _k38 - u_wrist_1_joint * _k48;
-    let _k105 = _k27 * _k104 - u_wrist_2_joint * _k52;
-    let _k106 = _k27 * _k24;
-    let _k107 = _k50 + _k54;
-    let _k108 = -(u_wrist_2_joint * _k107);
-    let _k109 = 9.81 * _k10;
-    let _k110 = u_shoulder_lift_joint * _k9;
-    let _k111 = 0.13585 * _k110;
-    let _k112 = -(0.13585 * _k20);
-    let _k113 = _k109 + 0.1197 * _k21 + _k111 + _k112;
-    let _k114 = u_shoulder_pan_joint_dot * _k8;
-    let _k115 = -(0.13585 * _k114);
-    let _k116 = 9.81 * _k3;
-    let _k117 = -(0.13585 * _k17);
-    let _k118 = _k115 - 0.1197 * _k18 + _k116 + _k117;
-    let _k119 = -(u_elbow_joint * _k40) + _k113 * _k14 - _k13 * _k118;
-    let _k120 = _k119 * _k38;
-    let _k121 = _k56 + _k57;
-    let _k122 = -(u_wrist_1_joint * _k121);
-    let _k123 = _k103 * _k38 + _k22 * _k44 + u_wrist_1_joint * _k51;
-    let _k124 = _k113 * _k13 + u_elbow_joint * _k34 + _k118 * _k14;
-    let _k125 = _k124 * _k42;
-    let _k126 = _k120 + _k122 - 0.093 * _k123 + _k125;
-    let _k127 = -(_k26 * _k126);
-    let _k128 = 0.1879 * (-(0.09465 * _k105) + _k106 + _k108 + _k127);
-    let _k129 = _k58 * _k29 + _k28 * _k55;
-    let _k130 = -(_k28 * _k65) + _k72 * _k29;
-    let _k131 = _k97 * _k28;
-    let _k132 = _k29 * _k100;
-    let _k133 = _k131 + _k132;
-    let _k134 = _k27 * _k29;
-    let _k135 = _k51 * _k134 - _k48 * _k28;
-    let _k136 = -(0.1879 * (_k129 * _k130 + _k133 * _k135));
-    let _k137 = _k78 + _k93;
-    let _k138 = _k27 * _k100;
-    let _k139 = _k102 + _k128 + _k136 + 1.219 * (_k107 * _k65 + _k137 * _k48)
-        - 1.219 * (_k138 * _k51 + _k72 * _k58) + 1.219 * (_k106 + _k108 + _k127);
-    let _k140 = _k27 * _k139;
-    let _k141 = _k26 * _k24;
-    let _k142 = _k27 * _k126;
-    let _k143 = -(_k26 * _k49);
-    let _k144 = _k53 * _k27;
-    let _k145 = _k143 + _k144;
-    let _k146 = u_wrist_2_joint * _k145;
-    let _k147 = _k44 * _k119;
-    let _k148 = _k39 + _k43;
-    let _k149 = u_wrist_1_joint * _k148;
-    let _k150 = _k124 * _k38;
-    let _k151 = _k147 + _k149 + 0.093 * _k104 + _k150;
-    let _k152 = u_wrist_2_joint * _k27;
-    let _k153 = -(_k26 * _k104) - _k152 * _k51;
-    let _k154 = _k141 + 0.09465 * _k153 + _k142 + _k146;
-    let _k155 = -(_k92 * _k26);
-    let _k156 = _k27 * _k77;
-    let _k157 = _k155 + _k156 - 0.09465 * _k72;
-    let _k158 = _k143 + _k144 - 0.09465 * _k27 * _k51;
-    let _k159 = u_wrist_3_joint + _k94 + _k95;
-    let _k160 = 0.1879 * (-(_k28 * _k151) + _k154 * _k29 - u_wrist_3_joint * _k129)
-        - 0.1879 * (_k76 * _k157 + _k74 * _k158)
-        + 0.1879 * (_k129 * _k159 - _k133 * _k52);
-    let _k161 = _k160 * _k29;
-    let _k162 = 0.1879 * (_k29 * _k151 + u_wrist_3_joint * _k59 + _k154 * _k28)
-        + 0.1879 * (_k158 * _k130 + _k157 * _k135)
-        - 0.1879 * (-(_k101 * _k52) + _k59 * _k159);
-    let _k163 = _k28 * _k162;
-    let _k164 = _k155 + _k156;
-    let _k165 = 1.219 * (_k141 + _k142 + _k146) + _k161
-        + 1.219 * (-(_k52 * _k100) + _k58 * _k96) + _k163
-        - 1.219 * (_k164 * _k48 + _k145 * _k65);
-    let _k166 = _k26 * _k165;
-    let _k167 = _k98 + _k99;
-    let _k168 = -(1.219 * (_k121 * _k68 + _k51 * _k167));
-    let _k169 = _k86 + _k91;
-    let _k170 = 1.219 * (_k148 * _k87 + _k48 * _k169);
-    let _k171 = _k88 + _k89;
-    let _k172 = 0.56875 * _k171 + 0.191630813556 * _k23;
-    let _k173 = _k34 * _k61;
-    let _k174 = _k29 * _k162;
-    let _k175 = -(_k160 * _k28);
-    let _k176 = 1.219 * _k151;
-    let _k177 = _k164 * _k27;
-    let _k178 = 1.219 * (_k177 * _k51 + _k72 * _k145);
-    let _k179 = -(1.219 * (_k107 * _k96 - _k137 * _k52));
-    let _k180 = _k74 * _k135 + _k76 * _k130;
-    let _k181 = -(0.033822 * _k180);
-    let _k182 = _k27 * _k65;
-    let _k183 = _k51 * _k182 + _k72 * _k48;
-    let _k184 = _k107 * _k100 + _k58 * _k137;
-    let _k185 = 0.0171364731454 * _k153;
-    let _k186 = _k59 * _k133 + _k129 * _k101;
-    let _k187 = -(0.1879 * _k186);
-    let _k188 = 0.1879 * _k186;
-    let _k189 = 0.0171364731454 * _k180;
-    let _k190 = _k181 - 0.21942 * _k183 + 1.219 * _k184 + 0.09465 * (_k161 + _k163)
-        + _k185 + _k187 + _k188 + 0.111172755531 * _k153 + 0.111172755531 * _k183
-        - 1.219 * _k184 + _k189;
-    let _k191 = _k121 * _k77 + _k53 * _k167;
-    let _k192 = _k48 * _k70;
-    let _k193 = -(_k52 * _k130) + _k135 * _k159;
-    let _k194 = _k101 * _k158 + _k59 * _k157;
-    let _k195 = -(0.0171364731454 * _k193) + 0.0171364731454 * _k193 - 0.1879 * _k194
-        + 0.033822 * (u_wrist_3_joint * _k135 + _k29 * _k123 + _k105 * _k28)
-        + 0.1879 * _k194;
-    let _k196 = _k145 * _k100 + _k58 * _k164;
-    let _k197 = _k96 * _k48 - _k52 * _k65;
-    let _k198 = -(_k74 * _k52) + _k76 * _k159;
-    let _k199 = _k129 * _k157 + _k133 * _k158;
-    let _k200 = -(0.0171364731454 * _k198) - 0.1879 * _k199
-        + 0.0171364731454 * (-(u_wrist_3_joint * _k76) - _k123 * _k28 + _k105 * _k29)
-        + 0.1879 * _k199 + 0.033822 * _k198;
-    let _k201 = _k195 * _k28 + 1.219 * _k196 - 0.111172755531 * _k197 - 1.219 * _k196
-        + _k29 * _k200 + 0.21942 * _k197 - 0.09465 * (_k102 + _k128 + _k136)
-        + 0.111172755531 * _k105;
-    let _k202 = 0.093 * (_k174 + _k175 + _k176 + _k178 + _k179) - _k26 * _k190
-        - 1.219 * _k191 + 0.21942 * _k192 + 0.111172755531 * _k104 + 1.219 * _k191
-        - 0.111172755531 * _k192 + _k201 * _k27;
-    let _k203 = _k53 * _k169 + _k148 * _k77;
-    let _k204 = -(_k26 * _k139);
-    let _k205 = _k27 * _k165;
-    let _k206 = _k27 * _k96;
-    let _k207 = _k206 * _k51 - _k72 * _k52;
-    let _k208 = 0.111172755531 * _k207;
-    let _k209 = -(0.111172755531 * _k207);
-    let _k210 = _k145 * _k137 + _k107 * _k164;
-    let _k211 = -(1.219 * _k210);
-    let _k212 = -(_k28 * _k200);
-    let _k213 = _k70 * _k51;
-    let _k214 = 0.21942 * _k123;
-    let _k215 = 1.219 * _k210;
-    let _k216 = _k195 * _k29;
-    let _k217 = -(1.219 * _k203) - 0.093 * (_k204 + _k205) + _k208 + _k209 + _k211
-        + _k212 + 1.219 * _k203 - 0.111172755531 * _k213 + _k214 + _k214
-        + 0.111172755531 * _k213 + _k215 + _k216;
-    let _k218 = -(0.966875 * _k4) - 0.56875 * _k63;
-    let _k219 = -(0.56875 * _k47) - 0.966875 * _k11;
-    let _k220 = 0.191630813556 * _k22 + 0.004095 * _k16 * _k23
-        - 0.39225 * (_k25 + _k140 + _k166 + _k168 + _k170)
-        - (_k172 * _k16 + 0.56875 * _k173) - 0.966875 * (_k4 * _k40 + _k85 * _k11)
-        + _k202 * _k38 + _k217 * _k44 - (_k40 * _k218 + _k85 * _k219)
-        + 0.24171875 * _k18;
-    let _k221 = _k204 + 1.219 * _k121 * _k70 + 1.219 * (_k120 + _k122 + _k125) + _k205
-        - 1.219 * (_k53 * _k87 + _k48 * _k77);
-    let _k222 = 1.219 * (_k147 + _k149 + _k150) - 1.219 * _k70 * _k148 + _k174 + _k175
-        + _k176 + 1.219 * (_k51 * _k77 + _k53 * _k68) + _k178 + _k179;
-    let _k223 = _k63 * _k219 + _k42 * _k221 + 2.275 * _k124 + _k47 * _k218 + _k38 * _k222
-        - 2.275 * _k34 * _k23;
-    let _k224 = _k223 * _k13;
-    let _k225 = _k44 * _k222;
-    let _k226 = _k38 * _k221;
-    let _k227 = -(_k219 * _k61 + _k16 * _k218) + _k225 + 2.275 * _k40 * _k23 + _k226
-        + 2.275 * _k119;
-    let _k228 = _k227 * _k14;
-    let _k229 = _k224 + _k228;
-    let _k230 = 0.88490187591 * u_shoulder_lift_joint - 0.319252934 * _k9;
-    let _k231 = 0.24171875 * _k11 + 0.191630813556 * _k47;
-    let _k232 = 2.275 * _k171;
-    let _k233 = 0.56875 * _k23;
-    let _k234 = _k232 + _k233;
-    let _k235 = 0.004095 * _k103 + _k219 * _k171 + 0.56875 * _k63 * _k34 - _k231 * _k23
-        + _k217 * _k38 + 0.425 * (_k11 * _k234 + 2.275 * _k4 * _k34) + _k34 * _k218
-        + _k172 * _k47 + _k202 * _k42;
-    let _k236 = _k114 + _k17;
-    let _k237 = _k236 * _k14;
-    let _k238 = u_elbow_joint * _k63;
-    let _k239 = -_k110 + _k20;
-    let _k240 = _k239 * _k13;
-    let _k241 = _k237 + _k238 + _k240;
-    let _k242 = _k171 * _k218;
-    let _k243 = _k137 * _k100;
-    let _k244 = _k74 * _k130;
-    let _k245 = _k157 * _k130;
-    let _k246 = _k101 * _k159;
-    let _k247 = u_wrist_2_joint * _k164;
-    let _k248 = u_shoulder_lift_joint_dot + u_elbow_joint_dot;
-    let _k249 = 9.81 * _k8;
-    let _k250 = -(0.13585 * _k110);
-    let _k251 = -(0.13585 * u_shoulder_pan_joint_dot * _k79);
-    let _k252 = -(0.1197 * _k239) + _k249 + _k250 + _k251;
-    let _k253 = -(_k13 * _k252);
-    let _k254 = -(u_elbow_joint * _k85);
-    let _k255 = u_shoulder_lift_joint * _k80;
-    let _k256 = 0.13585 * _k255;
-    let _k257 = _k256 + _k115 + _k116
-        - (-(0.425 * u_shoulder_lift_joint_dot) - 0.1197 * _k236);
-    let _k258 = _k257 * _k14;
-    let _k259 = 0.39225 * _k248 + _k253 + _k254 + _k258;
-    let _k260 = _k38 * _k259;
-    let _k261 = _k257 * _k13;
-    let _k262 = u_elbow_joint * _k171;
-    let _k263 = _k14 * _k252;
-    let _k264 = _k261 + _k262 + _k263;
-    let _k265 = _k42 * _k264;
-    let _k266 = -(u_wrist_1_joint * _k167);
-    let _k267 = u_wrist_1_joint * _k68;
-    let _k268 = _k241 * _k38;
-    let _k269 = _k239 * _k14;
-    let _k270 = -(_k236 * _k13);
-    let _k271 = _k269 - u_elbow_joint * _k61 + _k270;
-    let _k272 = _k44 * _k271;
-    let _k273 = _k267 + _k268 + _k272;
-    let _k274 = _k260 + _k265 + _k266 - 0.093 * _k273;
-    let _k275 = _k27 * _k274;
-    let _k276 = -(0.39225 * _k271) - 0.425 * _k239;
-    let _k277 = _k276 * _k26;
-    let _k278 = _k241 * _k42;
-    let _k279 = _k271 * _k38;
-    let _k280 = _k278 + _k279 - u_wrist_1_joint * _k87;
-    let _k281 = -(_k26 * _k280);
-    let _k282 = -(u_wrist_2_joint * _k72);
-    let _k283 = u_shoulder_lift_joint_dot + u_elbow_joint_dot + u_wrist_1_joint_dot;
-    let _k284 = _k283 * _k27;
-    let _k285 = _k281 + _k282 + _k284;
-    let _k286 = _k247 + _k275 + _k277 + 0.09465 * _k285;
-    let _k287 = _k28 * _k286;
-    let _k288 = u_wrist_3_joint * _k101;
-    let _k289 = _k44 * _k259;
-    let _k290 = _k38 * _k264;
-    let _k291 = u_wrist_1_joint * _k169;
-    let _k292 = _k289 + 0.093 * _k280 + _k290 + _k291;
-    let _k293 = _k292 * _k29;
-    let _k294 = 0.1879 * _k245 - 0.1879 * _k246 + 0.1879 * (_k287 + _k288 + _k293);
-    let _k295 = _k294 * _k28;
-    let _k296 = -(_k292 * _k28);
-    let _k297 = _k29 * _k286;
-    let _k298 = -(0.1879 * _k74 * _k157)
-        + 0.1879 * (-(u_wrist_3_joint * _k133) + _k296 + _k297) + 0.1879 * _k133 * _k159;
-    let _k299 = _k29 * _k298;
-    let _k300 = _k133 * _k101;
-    let _k301 = _k72 * _k65;
-    let _k302 = 1.219 * _k243 + 0.0171364731454 * _k244 + 0.09465 * (_k295 + _k299)
-        - 0.033822 * _k244
-        + 0.0171364731454 * (u_wrist_3_joint_dot + _k281 + _k282 + _k284)
-        - 0.1879 * _k300 - 1.219 * _k243 + 0.111172755531 * _k285 + 0.1879 * _k300
-        + 0.111172755531 * _k301 - 0.21942 * _k301;
-    let _k303 = -(_k26 * _k302);
-    let _k304 = _k77 * _k167;
-    let _k305 = _k101 * _k157;
-    let _k306 = 0.1879 * _k305;
-    let _k307 = -(0.1879 * _k305);
-    let _k308 = u_wrist_3_joint * _k130;
-    let _k309 = u_wrist_2_joint * _k96;
-    let _k310 = _k283 * _k26;
-    let _k311 = _k280 * _k27;
-    let _k312 = _k309 + _k310 + _k311;
-    let _k313 = _k312 * _k28;
-    let _k314 = u_wrist_2_joint_dot + _k267 + _k268 + _k272;
-    let _k315 = _k314 * _k29;
-    let _k316 = _k130 * _k159;
-    let _k317 = -(0.0171364731454 * _k316);
-    let _k318 = _k306 + _k307 + 0.033822 * (_k308 + _k313 + _k315) + _k317
-        + 0.0171364731454 * _k316;
-    let _k319 = _k318 * _k28;
-    let _k320 = _k312 * _k29;
-    let _k321 = -(_k314 * _k28);
-    let _k322 = _k133 * _k157;
-    let _k323 = _k74 * _k159;
-    let _k324 = 0.0171364731454 * (_k320 + _k321 - u_wrist_3_joint * _k74)
-        - 0.1879 * _k322 + 0.1879 * _k322 - 0.0171364731454 * _k323 + 0.033822 * _k323;
-    let _k325 = _k29 * _k324;
-    let _k326 = _k164 * _k100;
-    let _k327 = -(1.219 * _k326);
-    let _k328 = _k96 * _k65;
-    let _k329 = 1.219 * _k326;
-    let _k330 = _k276 * _k27;
-    let _k331 = -(_k26 * _k274);
-    let _k332 = -(u_wrist_2_joint * _k137);
-    let _k333 = 0.1879 * (_k330 + _k331 + _k332 - 0.09465 * _k312);
-    let _k334 = 0.1879 * _k74 * _k101;
-    let _k335 = -(0.1879 * _k133 * _k130);
-    let _k336 = _k319 + _k325 + _k327 - 0.111172755531 * _k328 + 0.21942 * _k328 + _k329
-        - 0.09465 * (_k333 + _k334 + _k335) + 0.111172755531 * _k312;
-    let _k337 = _k336 * _k27;
-    let _k338 = -(_k28 * _k298);
-    let _k339 = 1.219 * _k72 * _k164;
-    let _k340 = _k294 * _k29;
-    let _k341 = 1.219 * _k292;
-    let _k342 = -(1.219 * _k96 * _k137);
-    let _k343 = _k70 * _k87;
-    let _k344 = _k303 - 1.219 * _k304 + 0.111172755531 * _k280 + _k337
-        + 0.093 * (_k338 + _k339 + _k340 + _k341 + _k342) + 0.21942 * _k343
-        - 0.111172755531 * _k343 + 1.219 * _k304;
-    let _k345 = _k344 * _k42;
-    let _k346 = _k63 * _k172;
-    let _k347 = _k333 - 1.219 * _k72 * _k100 + _k334 + 1.219 * _k137 * _k65
-        + 1.219 * (_k330 + _k331 + _k332) + _k335;
-    let _k348 = -(_k26 * _k347);
-    let _k349 = _k96 * _k100;
-    let _k350 = _k164 * _k65;
-    let _k351 = _k295 + 1.219 * (_k247 + _k275 + _k277) + 1.219 * _k349 - 1.219 * _k350
-        + _k299;
-    let _k352 = _k27 * _k351;
-    let _k353 = _k72 * _k96;
-    let _k354 = _k164 * _k137;
-    let _k355 = _k29 * _k318;
-    let _k356 = -(_k28 * _k324);
-    let _k357 = _k169 * _k77;
-    let _k358 = -(1.219 * _k357);
-    let _k359 = _k70 * _k68;
-    let _k360 = -(0.111172755531 * _k359);
-    let _k361 = 1.219 * _k357;
-    let _k362 = -(0.093 * (_k348 + _k352)) - 0.111172755531 * _k353 - 1.219 * _k354
-        + _k355 + _k356 + _k358 + _k360 + 0.111172755531 * _k353 + _k361
-        + 0.111172755531 * _k359 + 0.21942 * _k314 + 0.21942 * _k273 + 1.219 * _k354;
-    let _k363 = _k362 * _k38;
-    let _k364 = 0.191630813556 * _k63;
-    let _k365 = 0.24171875 * _k4;
-    let _k366 = _k364 + _k365;
-    let _k367 = 0.004095 * _k241 + _k242 + _k345 + _k346 + 0.425 * _k4 * _k234 + _k363
-        - _k366 * _k23;
-    let _k368 = _k14 * _k367;
-    let _k369 = _k4 * _k230;
-    let _k370 = 1.219 * _k169 * _k87;
-    let _k371 = _k27 * _k347;
-    let _k372 = _k26 * _k351;
-    let _k373 = -(1.219 * _k167 * _k68);
-    let _k374 = 1.219 * _k276;
-    let _k375 = 0.191630813556 * _k271
-        - 0.39225 * (_k370 + _k371 + _k372 + _k373 + _k374) - _k172 * _k61
-        - 0.966875 * _k4 * _k85 - _k85 * _k218 + _k344 * _k38 + 0.24171875 * _k239
-        + 0.004095 * _k61 * _k23 + _k362 * _k44;
-    let _k376 = -(_k375 * _k13);
-    let _k377 = _k9 * _k4;
-    let _k378 = _k63 * _k218;
-    let _k379 = _k348 + _k352 + 1.219 * _k70 * _k167 - 1.219 * _k77 * _k87
-        + 1.219 * (_k260 + _k265 + _k266);
-    let _k380 = _k379 * _k42;
-    let _k381 = _k70 * _k169;
-    let _k382 = _k77 * _k68;
-    let _k383 = _k338 + 1.219 * (_k289 + _k290 + _k291) + _k339 + _k340 + _k341
-        - 1.219 * _k381 + 1.219 * _k382 + _k342;
-    let _k384 = _k383 * _k38;
-    let _k385 = _k378 + 2.275 * _k264 - _k234 * _k23 + _k380 + _k384;
-    let _k386 = _k385 * _k13;
-    let _k387 = _k44 * _k383 + 2.275 * _k85 * _k23 + _k379 * _k38 + 0.56875 * _k248
-        + 2.275 * (_k253 + _k254 + _k258) - _k61 * _k218;
-    let _k388 = _k387 * _k14;
-    let _k389 = _k109 + _k111 + _k112;
-    let _k390 = -(1.14018905 * _k9);
-    let _k391 = 2.35004 * u_shoulder_lift_joint;
-    let _k392 = _k390 + _k391;
-    let _k393 = _k385 * _k14;
-    let _k394 = -(_k387 * _k13);
-    let _k395 = -(_k227 * _k13);
-    let _k396 = _k4 * _k11;
-    let _k397 = _k223 * _k14;
-    let _k398 = _k3
-        * (0.0151074 * _k17 + _k235 * _k13 + _k220 * _k14
-            - 0.425
-                * (_k25 + _k140 + _k166 + _k168 + _k170 + 2.275 * _k173 - 0.966875 * _k18
-                    - 2.275 * (_k85 * _k47 + _k63 * _k40) - 0.56875 * _k22
-                    + _k234 * _k16) - 0.1197 * (_k395 + _k397) + 0.88490187591 * _k18
-            - (_k369 - 0.319252934 * _k377) - 0.319252934 * (_k377 + _k11 * _k80));
-    let _k399 = _k4 * _k80;
-    let _k400 = _k13 * _k367;
-    let _k401 = _k375 * _k14;
-    let _k402 = (0.319252934 * _k12 - _k220 * _k13 + 0.1197 * _k229 + _k11 * _k230
-        - 0.319252934 * _k6 + _k235 * _k14 - 0.88490187591 * _k19 + 0.0151074 * _k21)
-        * _k8
-        + _k3
-            * (-(0.88490187591 * _k17) + _k368 + _k369 + _k376 + 0.319252934 * _k377
-                + 0.0151074 * _k236 + 0.1197 * (_k386 + _k388))
-        - 0.13585
-            * (_k8
-                * (-(1.14018905 * _k110) + _k224 + 8.393 * _k389 + 2.35004 * _k12
-                    + _k228)
-                + _k8
-                    * (-(u_shoulder_lift_joint * _k392) + _k393
-                        + 8.393 * (_k249 + _k250 + _k251) - 2.35004 * _k6 + _k394)
-                + (1.14018905 * _k17 + 8.393 * (_k115 + _k116 + _k117) + _k395
-                    - 2.35004 * (_k396 + _k396) + _k397) * _k79
-                + _k3
-                    * (8.393 * (_k256 + _k115 + _k116) - 1.14018905 * _k255 + _k386
-                        + _k388 + 2.35004 * u_shoulder_lift_joint_dot + 2.35004 * _k377))
-        + _k398
-        + (-(0.1197 * (_k393 + _k394)) - 0.319252934 * _k399 - _k9 * _k230 + _k400
-            + 0.0151074 * _k110 + _k401
-            - 0.425
-                * (_k370 + _k371 - 0.56875 * _k271 - 2.275 * _k63 * _k85
-                    - 0.966875 * _k239 + _k372 + _k234 * _k61 + _k373 + _k374)
-            + 0.88490187591 * _k239) * _k10;
-    let _k403 = -_k238 - _k237 - _k240;
-    let _k404 = -_k60 + _k46;
-    let _k405 = _k67 + _k44 * _k404;
-    let _k406 = -(0.093 * _k405);
-    let _k407 = -_k84 - _k82;
-    let _k408 = _k407 * _k38;
-    let _k409 = _k171 * _k42;
-    let _k410 = _k406 + _k408 + _k409;
-    let _k411 = -(_k410 * _k26);
-    let _k412 = -(0.39225 * _k27 * _k404);
-    let _k413 = _k411 + _k412;
-    let _k414 = _k171 * _k38;
-    let _k415 = _k63 * _k42;
-    let _k416 = _k38 * _k404 + _k415;
-    let _k417 = 0.093 * _k416;
-    let _k418 = _k44 * _k407;
-    let _k419 = _k414 + _k417 + _k418;
-    let _k420 = _k26 * _k416;
-    let _k421 = -(0.39225 * _k26 * _k404);
-    let _k422 = _k410 * _k27;
-    let _k423 = _k421 - 0.09465 * _k420 + _k422;
-    let _k424 = _k423 * _k28 + _k29 * _k419;
-    let _k425 = u_wrist_2_joint * _k413;
-    let _k426 = -(0.39225 * _k403 * _k26);
-    let _k427 = u_elbow_joint * _k404 + _k269 + _k270;
-    let _k428 = -(u_wrist_1_joint * _k405) + _k427 * _k42 + _k403 * _k38;
-    let _k429 = -(_k152 * _k416) - _k428 * _k26;
-    let _k430 = _k253 + _k258 + u_elbow_joint * _k407;
-    let _k431 = _k430 * _k42;
-    let _k432 = u_wrist_1_joint * _k416 + _k403 * _k44 + _k427 * _k38;
-    let _k433 = _k414 + _k418;
-    let _k434 = -(u_wrist_1_joint * _k433);
-    let _k435 = -_k261 - _k262 - _k263;
-    let _k436 = _k435 * _k38;
-    let _k437 = _k431 - 0.093 * _k432 + _k434 + _k436;
-    let _k438 = _k27 * _k437;
-    let _k439 = _k425 + _k426 + 0.09465 * _k429 + _k438;
-    let _k440 = _k408 + _k409;
-    let _k441 = u_wrist_1_joint * _k440;
-    let _k442 = _k430 * _k38;
-    let _k443 = _k435 * _k44;
-    let _k444 = _k441 + _k442 + 0.093 * _k428 + _k443;
-    let _k445 = _k27 * _k416;
-    let _k446 = _k411 + _k412 - 0.09465 * _k445;
-    let _k447 = _k29 * _k405;
-    let _k448 = _k75 * _k416 + _k447;
-    let _k449 = 0.1879 * (-(_k420 * _k133) + _k424 * _k159)
-        + 0.1879 * (-(u_wrist_3_joint * _k424) + _k439 * _k29 - _k28 * _k444)
-        - 0.1879 * (_k446 * _k74 + _k448 * _k157);
-    let _k450 = _k449 * _k29;
-    let _k451 = -(_k28 * _k405);
-    let _k452 = _k416 * _k134 + _k451;
-    let _k453 = -(_k28 * _k419) + _k423 * _k29;
-    let _k454 = 0.1879 * (_k452 * _k157 + _k446 * _k130)
-        + 0.1879 * (_k29 * _k444 + u_wrist_3_joint * _k453 + _k439 * _k28)
-        - 0.1879 * (-(_k420 * _k101) + _k453 * _k159);
-    let _k455 = _k454 * _k28;
-    let _k456 = -(1.219 * (_k65 * _k413 + _k164 * _k405))
-        + 1.219 * (_k96 * _k419 - _k420 * _k100) + _k450 + _k455
-        + 1.219 * (_k425 + _k426 + _k438);
-    let _k457 = _k26 * _k456;
-    let _k458 = -(1.219 * (_k433 * _k68 + _k416 * _k167));
-    let _k459 = -(0.47815275 * _k403);
-    let _k460 = -(_k26 * _k437);
-    let _k461 = -(0.39225 * _k403 * _k27);
-    let _k462 = _k421 + _k422;
-    let _k463 = -(u_wrist_2_joint * _k462);
-    let _k464 = -(u_wrist_2_joint * _k420) + _k428 * _k27;
-    let _k465 = 0.1879 * (_k460 + _k461 + _k463 - 0.09465 * _k464);
-    let _k466 = 0.1879 * (_k448 * _k101 + _k74 * _k453);
-    let _k467 = -(0.1879 * (_k424 * _k130 + _k133 * _k452));
-    let _k468 = 1.219 * (_k460 + _k461 + _k463) - 1.219 * (_k72 * _k419 + _k138 * _k416)
-        + 1.219 * (_k137 * _k405 + _k462 * _k65) + _k465 + _k466 + _k467;
-    let _k469 = _k27 * _k468;
-    let _k470 = 1.219 * (_k440 * _k87 + _k169 * _k405);
-    let _k471 = _k85 * _k404;
-    let _k472 = _k61 * _k407;
-    let _k473 = _k70 * _k405;
-    let _k474 = -(_k449 * _k28);
-    let _k475 = 1.219 * _k444;
-    let _k476 = _k454 * _k29;
-    let _k477 = 1.219 * (_k177 * _k416 + _k72 * _k413);
-    let _k478 = -(1.219 * (_k462 * _k96 - _k420 * _k137));
-    let _k479 = _k96 * _k405 - _k420 * _k65;
-    let _k480 = _k100 * _k413 + _k164 * _k419;
-    let _k481 = _k446 * _k101 + _k453 * _k157;
-    let _k482 = -(_k420 * _k130) + _k452 * _k159;
-    let _k483 = -(0.1879 * _k481) - 0.0171364731454 * _k482 + 0.1879 * _k481
-        + 0.033822 * (_k29 * _k432 + u_wrist_3_joint * _k452 + _k464 * _k28)
-        + 0.0171364731454 * _k482;
-    let _k484 = _k448 * _k159 - _k420 * _k74;
-    let _k485 = _k424 * _k157 + _k446 * _k133;
-    let _k486 = -(0.0171364731454 * _k484)
-        + 0.0171364731454 * (_k464 * _k29 - u_wrist_3_joint * _k448 - _k28 * _k432)
-        + 0.1879 * _k485 + 0.033822 * _k484 - 0.1879 * _k485;
-    let _k487 = 0.21942 * _k479 - 0.09465 * (_k465 + _k466 + _k467)
-        - 0.111172755531 * _k479 + 1.219 * _k480 + 0.111172755531 * _k464 - 1.219 * _k480
-        + _k483 * _k28 + _k486 * _k29;
-    let _k488 = _k182 * _k416 + _k72 * _k405;
-    let _k489 = _k133 * _k453 + _k424 * _k101;
-    let _k490 = -(0.1879 * _k489);
-    let _k491 = _k74 * _k452 + _k448 * _k130;
-    let _k492 = 0.0171364731454 * _k491;
-    let _k493 = _k137 * _k419 + _k462 * _k100;
-    let _k494 = -(0.033822 * _k491);
-    let _k495 = 0.0171364731454 * _k429;
-    let _k496 = 0.1879 * _k489;
-    let _k497 = 0.09465 * (_k450 + _k455) - 0.21942 * _k488 + _k490 + _k492
-        + 0.111172755531 * _k488 - 1.219 * _k493 + _k494 + _k495 + _k496
-        + 0.111172755531 * _k429 + 1.219 * _k493;
-    let _k498 = -(0.39225 * _k404 * _k167) + _k433 * _k77;
-    let _k499 = -(0.111172755531 * _k473)
-        + 0.093 * (_k474 + _k475 + _k476 + _k477 + _k478) + 0.111172755531 * _k428
-        + _k27 * _k487 - _k26 * _k497 + 0.21942 * _k473 - 1.219 * _k498 + 1.219 * _k498;
-    let _k500 = -(_k420 * _k72) + _k206 * _k416;
-    let _k501 = 0.111172755531 * _k500;
-    let _k502 = _k70 * _k416;
-    let _k503 = -(0.111172755531 * _k500);
-    let _k504 = -(_k486 * _k28);
-    let _k505 = -(0.39225 * _k169 * _k404) + _k440 * _k77;
-    let _k506 = _k137 * _k413 + _k164 * _k462;
-    let _k507 = 1.219 * _k506;
-    let _k508 = -(1.219 * _k506);
-    let _k509 = _k27 * _k456;
-    let _k510 = -(_k26 * _k468);
-    let _k511 = _k483 * _k29;
-    let _k512 = 0.21942 * _k432;
-    let _k513 = _k501 + 0.111172755531 * _k502 + _k503 - 0.111172755531 * _k502 + _k504
-        + 1.219 * _k505 + _k507 + _k508 - 0.093 * (_k509 + _k510) - 1.219 * _k505 + _k511
-        + _k512 + _k512;
-    let _k514 = -(0.191630813556 * _k23 * _k404) + _k172 * _k404 + _k407 * _k218
-        + _k499 * _k42 + 0.56875 * _k63 * _k407 + _k513 * _k38 - 0.56875 * _k171 * _k404
-        + 0.966875 * _k4 * _k407 + 0.004095 * _k427;
-    let _k515 = -(0.966875 * _k4 * _k171) + _k499 * _k38
-        - 0.39225 * (_k457 + _k458 + _k459 + _k469 + _k470) + 0.004095 * _k63 * _k23
-        + 0.191630813556 * _k403 - (-(0.56875 * _k471) + _k242) + _k513 * _k44
-        - (_k346 + 0.56875 * _k472);
-    let _k516 = _k509 + 1.219 * _k433 * _k70 + 1.219 * (_k431 + _k434 + _k436)
-        - 1.219 * (-(0.39225 * _k404 * _k87) + _k77 * _k405) + _k510;
-    let _k517 = 1.219 * (_k441 + _k442 + _k443)
-        + 1.219 * (_k77 * _k416 - 0.39225 * _k404 * _k68) + _k474 - 1.219 * _k70 * _k440
-        + _k475 + _k476 + _k477 + _k478;
-    let _k518 = _k218 * _k404 + _k42 * _k516 - 0.56875 * _k63 * _k404 + 2.275 * _k430
-        - 2.275 * _k407 * _k23 + _k517 * _k38;
-    let _k519 = _k44 * _k517;
-    let _k520 = _k38 * _k516;
-    let _k521 = _k61 * _k404;
-    let _k522 = _k519 + 2.275 * _k171 * _k23 + _k520 - (_k378 - 0.56875 * _k521)
-        + 2.275 * _k435;
-    let _k523 = -_k386 + _k14 * _k518 - (_k522 * _k13 + _k388);
-    let _k524 = _k13 * _k518 + _k393 + _k522 * _k14 + _k394;
-    let _k525 = _k3
-        * (-(0.425
-            * (-(0.56875 * _k403) + _k457 + _k458 + _k459 + _k469 + _k470
-                - 2.275 * (_k63 * _k171 + _k471) + _k63 * _k234 + 2.275 * _k472))
-            + _k514 * _k13 + _k515 * _k14 + _k368 + _k376 - 0.1197 * _k523)
-        + (-_k400 - (_k515 * _k13 + _k401) + _k514 * _k14 + 0.1197 * _k524) * _k8
-        - 0.13585 * (_k524 * _k8 + _k79 * _k523);
-    let _k526 = -_k37 + _k35;
-    let _k527 = _k526 * _k61 + _k415;
-    let _k528 = _k90 * _k42;
-    let _k529 = -(0.093 * _k68);
-    let _k530 = _k85 * _k526;
-    let _k531 = _k528 + _k529 + _k530;
-    let _k532 = _k531 * _k26;
-    let _k533 = -(0.09465 * _k27 * _k527) - _k532;
-    let _k534 = -(_k28 * _k68);
-    let _k535 = _k534 + _k134 * _k527;
-    let _k536 = _k26 * _k527;
-    let _k537 = -(0.09465 * _k536) + _k531 * _k27;
-    let _k538 = _k86 + _k91 + 0.093 * _k527;
-    let _k539 = _k537 * _k29 - _k28 * _k538;
-    let _k540 = -(u_wrist_2_joint * _k532);
-    let _k541 = _k241 * _k526 - _k267 + _k271 * _k42;
-    let _k542 = -(_k26 * _k541) - _k152 * _k527;
-    let _k543 = -_k291;
-    let _k544 = _k526 * _k264;
-    let _k545 = _k42 * _k259;
-    let _k546 = _k278 + u_wrist_1_joint * _k527 + _k279;
-    let _k547 = _k543 + _k544 + _k545 - 0.093 * _k546;
-    let _k548 = _k547 * _k27;
-    let _k549 = _k540 + 0.09465 * _k542 + _k548;
-    let _k550 = _k528 + _k530;
-    let _k551 = u_wrist_1_joint * _k550;
-    let _k552 = _k260 + _k265 + _k551 + 0.093 * _k541;
-    let _k553 = 0.1879 * (_k533 * _k130 + _k535 * _k157)
-        - 0.1879 * (-(_k101 * _k536) + _k539 * _k159)
-        + 0.1879 * (u_wrist_3_joint * _k539 + _k549 * _k28 + _k552 * _k29);
-    let _k554 = _k553 * _k29;
-    let _k555 = _k537 * _k28 + _k29 * _k538;
-    let _k556 = _k29 * _k68;
-    let _k557 = _k75 * _k527 + _k556;
-    let _k558 = 0.1879 * (_k555 * _k159 - _k133 * _k536)
-        - 0.1879 * (_k74 * _k533 + _k157 * _k557)
-        + 0.1879 * (_k549 * _k29 - u_wrist_3_joint * _k555 - _k552 * _k28);
-    let _k559 = -(_k558 * _k28);
-    let _k560 = -(1.219 * (-(_k137 * _k536) + _k531 * _k206));
-    let _k561 = 1.219 * (-(_k72 * _k532) + _k177 * _k527);
-    let _k562 = 1.219 * _k552;
-    let _k563 = _k182 * _k527 + _k72 * _k68;
-    let _k564 = _k101 * _k555 + _k539 * _k133;
-    let _k565 = 0.1879 * _k564;
-    let _k566 = _k29 * _k558;
-    let _k567 = _k553 * _k28;
-    let _k568 = -(0.1879 * _k564);
-    let _k569 = 0.0171364731454 * _k542;
-    let _k570 = _k531 * _k138 + _k137 * _k538;
-    let _k571 = _k74 * _k535 + _k557 * _k130;
-    let _k572 = 0.0171364731454 * _k571;
-    let _k573 = -(0.033822 * _k571);
-    let _k574 = -(0.21942 * _k563) + _k565 + 0.09465 * (_k566 + _k567) + _k568 + _k569
-        + 1.219 * _k570 + _k572 + _k573 + 0.111172755531 * _k542 + 0.111172755531 * _k563
-        - 1.219 * _k570;
-    let _k575 = -(_k547 * _k26);
-    let _k576 = -(_k531 * _k152);
-    let _k577 = -(u_wrist_2_joint * _k536) + _k27 * _k541;
-    let _k578 = 0.1879 * (_k575 + _k576 - 0.09465 * _k577);
-    let _k579 = -(0.1879 * (_k133 * _k535 + _k555 * _k130));
-    let _k580 = 0.1879 * (_k539 * _k74 + _k101 * _k557);
-    let _k581 = _k96 * _k68 - _k536 * _k65;
-    let _k582 = -(_k74 * _k536) + _k557 * _k159;
-    let _k583 = _k555 * _k157 + _k133 * _k533;
-    let _k584 = -(0.0171364731454 * _k582)
-        + 0.0171364731454 * (_k577 * _k29 - u_wrist_3_joint * _k557 - _k546 * _k28)
-        - 0.1879 * _k583 + 0.033822 * _k582 + 0.1879 * _k583;
-    let _k585 = -(_k532 * _k100) + _k164 * _k538;
-    let _k586 = -(_k536 * _k130) + _k535 * _k159;
-    let _k587 = _k539 * _k157 + _k533 * _k101;
-    let _k588 = -(0.0171364731454 * _k586) - 0.1879 * _k587 + 0.1879 * _k587
-        + 0.033822 * (_k577 * _k28 + _k29 * _k546 + u_wrist_3_joint * _k535)
-        + 0.0171364731454 * _k586;
-    let _k589 = -(0.09465 * (_k578 + _k579 + _k580)) + 0.21942 * _k581 + _k584 * _k29
-        - 1.219 * _k585 + 0.111172755531 * _k577 + 1.219 * _k585 - 0.111172755531 * _k581
-        + _k588 * _k28;
-    let _k590 = 0.093 * (_k554 + _k559 + _k560 + _k561 + _k562) + 0.21942 * _k359
-        + 0.111172755531 * _k541 + _k358 + _k360 + _k361 - _k574 * _k26 + _k27 * _k589;
-    let _k591 = _k531 * _k177 - _k137 * _k532;
-    let _k592 = -(1.219 * _k591);
-    let _k593 = _k550 * _k77;
-    let _k594 = 1.219 * _k591;
-    let _k595 = _k206 * _k527 - _k72 * _k536;
-    let _k596 = -(0.111172755531 * _k595);
-    let _k597 = 0.21942 * _k546;
-    let _k598 = 0.111172755531 * _k595;
-    let _k599 = 1.219 * (_k575 + _k576) + _k578 + _k579
-        + 1.219 * (_k531 * _k182 + _k137 * _k68) - 1.219 * (_k138 * _k527 + _k72 * _k538)
-        + _k580;
-    let _k600 = -(_k26 * _k599);
-    let _k601 = 1.219 * (-(_k536 * _k100) + _k96 * _k538)
-        - 1.219 * (-(_k532 * _k65) + _k164 * _k68) + _k566 + 1.219 * (_k540 + _k548)
-        + _k567;
-    let _k602 = _k601 * _k27;
-    let _k603 = -(_k584 * _k28);
-    let _k604 = _k70 * _k527;
-    let _k605 = _k588 * _k29;
-    let _k606 = _k592 + 1.219 * _k593 + _k594 - 1.219 * _k593 + _k596 + _k597 + _k597
-        + _k598 - 0.093 * (_k600 + _k602) + _k603 + 0.111172755531 * _k604
-        - 0.111172755531 * _k604 + _k605;
-    let _k607 = _k344 * _k526 + _k42 * _k590 + _k362 * _k42 + _k606 * _k38;
-    let _k608 = _k169 * _k68;
-    let _k609 = _k27 * _k599 + _k601 * _k26 + 1.219 * (_k550 * _k87 + _k608)
-        - 1.219 * (_k167 * _k527 + _k608);
-    let _k610 = _k44 * _k606 + _k345 - 0.39225 * _k609 + _k38 * _k590 + _k363;
-    let _k611 = 1.219 * (_k260 + _k265 + _k551) + _k554 + _k559 + 1.219 * _k77 * _k527
-        - 1.219 * _k70 * _k550 + _k560 + _k561 + _k562;
-    let _k612 = 1.219 * _k381 + 1.219 * (_k543 + _k544 + _k545) + _k600 + _k602
-        - 1.219 * _k382;
-    let _k613 = _k611 * _k44 + _k38 * _k612 + _k380 + _k384;
-    let _k614 = _k611 * _k38 + _k42 * _k612 + _k379 * _k526 + _k383 * _k42;
-    let _k615 = _k613 * _k14 + _k614 * _k13;
-    let _k616 = -(_k613 * _k13) + _k614 * _k14;
-    let _k617 = -_k69 - _k71;
-    let _k618 = _k155 + _k156 + 0.09465 * _k617;
-    let _k619 = _k29 * _k618;
-    let _k620 = -_k93;
-    let _k621 = -(0.09465 * _k96);
-    let _k622 = -_k78;
-    let _k623 = _k620 + _k621 + _k622;
-    let _k624 = _k96 * _k29;
-    let _k625 = _k620 + _k622;
-    let _k626 = u_wrist_2_joint * _k625;
-    let _k627 = -_k311 - _k310 - _k309;
-    let _k628 = _k626 + _k330 + _k331 + 0.09465 * _k627;
-    let _k629 = -(0.1879 * (_k101 * _k617 + _k619 * _k159))
-        + 0.1879 * (_k623 * _k130 + _k624 * _k157)
-        + 0.1879 * (u_wrist_3_joint * _k619 + _k628 * _k28);
-    let _k630 = _k618 * _k28;
-    let _k631 = _k96 * _k28;
-    let _k632 = 0.1879 * (_k133 * _k617 + _k159 * _k630)
-        - 0.1879 * (_k74 * _k623 + _k631 * _k157)
-        + 0.1879 * (-(u_wrist_3_joint * _k630) + _k29 * _k628);
-    let _k633 = _k164 * _k96;
-    let _k634 = _k629 * _k29 - _k632 * _k28 - 1.219 * (_k137 * _k617 + _k633)
-        + 1.219 * (_k72 * _k625 + _k633);
-    let _k635 = -(0.1879 * (_k133 * _k624 + _k130 * _k630));
-    let _k636 = -_k247;
-    let _k637 = -_k275;
-    let _k638 = -_k277;
-    let _k639 = u_wrist_2_joint * _k617 + _k281 + _k284;
-    let _k640 = 0.1879 * (-(0.09465 * _k639) + _k636 + _k637 + _k638);
-    let _k641 = 0.1879 * (_k101 * _k631 + _k74 * _k619);
-    let _k642 = _k635 + 1.219 * (_k636 + _k637 + _k638) + _k640 + _k641 - 1.219 * _k349
-        + 1.219 * _k350;
-    let _k643 = _k629 * _k28;
-    let _k644 = _k632 * _k29;
-    let _k645 = 1.219 * (_k626 + _k330 + _k331) - 1.219 * _k625 * _k65 + _k643 + _k644
-        + 1.219 * _k100 * _k617;
-    let _k646 = -(_k371 + _k26 * _k642) - _k372 + _k645 * _k27;
-    let _k647 = _k634 * _k38 + _k646 * _k42;
-    let _k648 = _k646 * _k38 + _k634 * _k44;
-    let _k649 = _k13 * _k647 + _k648 * _k14;
-    let _k650 = _k133 * _k619 + _k101 * _k630;
-    let _k651 = 0.1879 * _k650;
-    let _k652 = _k631 * _k130 + _k74 * _k624;
-    let _k653 = 0.0171364731454 * _k652;
-    let _k654 = -(0.033822 * _k652);
-    let _k655 = -(0.1879 * _k650);
-    let _k656 = 0.0171364731454 * _k627;
-    let _k657 = 0.111172755531 * _k328 + _k651 - 0.21942 * _k328 + _k327
-        + 0.09465 * (_k643 + _k644) + _k653 + 0.111172755531 * _k627 + _k654 + _k329
-        + _k655 + _k656;
-    let _k658 = _k617 * _k65;
-    let _k659 = _k619 * _k157 + _k101 * _k623;
-    let _k660 = _k617 * _k130 + _k624 * _k159;
-    let _k661 = 0.1879 * _k659 - 0.0171364731454 * _k660
-        + 0.033822 * (_k28 * _k639 + u_wrist_3_joint * _k624) - 0.1879 * _k659
-        + 0.0171364731454 * _k660;
-    let _k662 = _k625 * _k100;
-    let _k663 = _k133 * _k623 + _k157 * _k630;
-    let _k664 = _k631 * _k159 + _k74 * _k617;
-    let _k665 = -(0.1879 * _k663)
-        + 0.0171364731454 * (_k29 * _k639 - u_wrist_3_joint * _k631)
-        - 0.0171364731454 * _k664 + 0.033822 * _k664 + 0.1879 * _k663;
-    let _k666 = -(0.111172755531 * _k658) + 0.111172755531 * _k639 + _k661 * _k28
-        - 1.219 * _k662 + _k665 * _k29 - 0.09465 * (_k635 + _k640 + _k641)
-        + 0.21942 * _k658 + 1.219 * _k662;
-    let _k667 = -(_k336 * _k26) - (_k27 * _k302 + _k26 * _k657) + _k27 * _k666
-        + 0.093 * _k634;
-    let _k668 = _k348 + _k352 + _k27 * _k642 + _k645 * _k26;
-    let _k669 = _k164 * _k164 + _k137 * _k625;
-    let _k670 = 1.219 * _k669;
-    let _k671 = _k661 * _k29;
-    let _k672 = -(1.219 * _k669);
-    let _k673 = _k72 * _k617 + _k96 * _k96;
-    let _k674 = -(0.111172755531 * _k673);
-    let _k675 = -(_k665 * _k28);
-    let _k676 = 0.111172755531 * _k673;
-    let _k677 = _k670 + _k671 + _k672 + _k674 + _k675 + _k676 - 0.093 * _k646;
-    let _k678 = _k38 * _k667 - 0.39225 * _k668 + _k44 * _k677;
-    let _k679 = _k42 * _k667 + _k677 * _k38;
-    let _k680 = -(_k648 * _k13) + _k14 * _k647;
-    let _k681 = _k101 * _k130;
-    let _k682 = -_k131 - _k132;
-    let _k683 = -_k66 - _k73;
-    let _k684 = 0.1879 * (_k681 + _k74 * _k682) - 0.1879 * (_k133 * _k683 + _k681);
-    let _k685 = 0.1879 * (-_k287 - _k293 - _k288) - 0.1879 * _k245 + 0.1879 * _k246;
-    let _k686 = -(0.1879 * _k682 * _k159) + 0.1879 * _k157 * _k683
-        + 0.1879 * (_k296 + _k297 + u_wrist_3_joint * _k682);
-    let _k687 = _k338 + _k340 + _k29 * _k685 + _k686 * _k28;
-    let _k688 = -(_k684 * _k26) + _k27 * _k687;
-    let _k689 = -_k295 - (_k685 * _k28 + _k299) + _k29 * _k686;
-    let _k690 = _k688 * _k42 + _k689 * _k38;
-    let _k691 = _k688 * _k38 + _k44 * _k689;
-    let _k692 = _k14 * _k690 - _k691 * _k13;
-    let _k693 = _k691 * _k14 + _k13 * _k690;
-    let _k694 = _k306 + _k307 + 0.0171364731454 * (-_k313 - _k315 - _k308)
-        + 0.033822 * _k316 + _k317;
-    let _k695 = _k682 * _k157;
-    let _k696 = _k159 * _k683;
-    let _k697 = -(0.1879 * _k695) + 0.033822 * (u_wrist_3_joint * _k683 + _k320 + _k321)
-        - 0.0171364731454 * _k696 + 0.1879 * _k695 + 0.0171364731454 * _k696;
-    let _k698 = -(0.09465 * _k684) + _k694 * _k29 + _k355 + _k697 * _k28 + _k356;
-    let _k699 = _k130 * _k130 + _k74 * _k683;
-    let _k700 = 0.0171364731454 * _k699;
-    let _k701 = -(0.033822 * _k699);
-    let _k702 = _k101 * _k101 + _k133 * _k682;
-    let _k703 = 0.1879 * _k702;
-    let _k704 = -(0.1879 * _k702);
-    let _k705 = _k700 + _k701 + 0.09465 * _k687 + _k703 + _k704;
-    let _k706 = _k27 * _k698 + 0.093 * _k689 - _k705 * _k26;
-    let _k707 = -_k319;
-    let _k708 = -(_k694 * _k28 + _k325);
-    let _k709 = _k697 * _k29;
-    let _k710 = _k707 - 0.093 * _k688 + _k708 + _k709;
-    let _k711 = _k706 * _k42 + _k710 * _k38;
-    let _k712 = _k684 * _k27 + _k26 * _k687;
-    let _k713 = _k44 * _k710 + _k706 * _k38 - 0.39225 * _k712;
-    let _k714 = _k51 * _k87 + _k48 * _k68;
-    let _k715 = 0.111172755531 * _k714;
-    let _k716 = _k121 * _k169 + _k148 * _k167;
-    let _k717 = 1.219 * _k716;
-    let _k718 = -(1.219 * _k716);
-    let _k719 = _k27 * _k190;
-    let _k720 = _k201 * _k26;
-    let _k721 = _k231 * _k61;
-    let _k722 = _k40 * _k234;
-    let _k723 = _k85 * _k34;
-    let _k724 = 2.275 * _k723;
-    let _k725 = -(0.21942 * _k714);
-    let _k726 = 0.56875 * _k119;
-    let _k727 = _k9 * _k8;
-    let _k728 = -(0.004095 * (_k63 * _k16 + _k47 * _k61));
-    let _k729 = -(2.275 * (_k40 * _k171 + _k723));
-    let _k730 = _k366 * _k16;
-    let _k731 = 0.39225 * (_k225 + _k226);
-    let _k732 = _k63 * _k366;
-    let _k733 = _k416 * _k87 + _k405 * _k68;
-    let _k734 = -(0.21942 * _k733);
-    let _k735 = 0.111172755531 * _k733;
-    let _k736 = 0.39225 * (_k519 + _k520);
-    let _k737 = -(0.004095 * (_k521 + _k63 * _k63));
-    let _k738 = 0.191630813556 * _k521;
-    let _k739 = _k85 * _k407;
-    let _k740 = -(2.275 * (_k171 * _k171 + _k739));
-    let _k741 = _k440 * _k167 + _k433 * _k169;
-    let _k742 = 1.219 * _k741;
-    let _k743 = _k26 * _k487;
-    let _k744 = _k27 * _k497;
-    let _k745 = _k171 * _k234;
-    let _k746 = 2.275 * _k739;
-    let _k747 = 0.56875 * _k435;
-    let _k748 = -(1.219 * _k741);
-    let _k749 = _k68 * _k68 + _k87 * _k527;
-    let _k750 = 0.111172755531 * _k749;
-    let _k751 = _k26 * _k589;
-    let _k752 = _k574 * _k27;
-    let _k753 = _k550 * _k167 + _k169 * _k169;
-    let _k754 = 1.219 * _k753;
-    let _k755 = 0.39225 * _k613;
-    let _k756 = -(1.219 * _k753);
-    let _k757 = -(0.21942 * _k749);
-    let _k758 = _k27 * _k657;
-    let _k759 = 0.39225 * _k648;
-    let _k760 = _k26 * _k666;
-    let _k761 = _k705 * _k27;
-    let _k762 = 0.39225 * _k691;
-    let _k763 = _k26 * _k698;
-    let _k764 = u_shoulder_lift_joint * _k79;
-    let _k765 = u_shoulder_lift_joint * _k3;
-    let _k766 = 0.13585 * _k764 + 0.1197 * _k765;
-    let _k767 = u_shoulder_lift_joint * _k8;
-    let _k768 = 0.1197 * _k767 - 0.13585 * _k767;
-    let _k769 = 0.1197 * _k8 - 0.13585 * _k8;
-    let _k770 = -(0.1197 * _k3) - 0.13585 * _k79;
-    let _k771 = _k769 * _k13 + _k770 * _k14;
-    let _k772 = _k766 * _k14 - _k768 * _k13 - u_elbow_joint * _k771;
-    let _k773 = _k769 * _k14 - _k770 * _k13;
-    let _k774 = _k773 * _k44;
-    let _k775 = _k771 * _k38;
-    let _k776 = _k774 + _k775;
-    let _k777 = -(u_wrist_1_joint * _k776);
-    let _k778 = u_elbow_joint * _k773 + _k766 * _k13 + _k768 * _k14;
-    let _k779 = _k778 * _k42;
-    let _k780 = _k38 * _k772;
-    let _k781 = _k3 * _k13 + _k8 * _k14;
-    let _k782 = _k3 * _k14 - _k8 * _k13;
-    let _k783 = _k781 * _k38 + _k44 * _k782;
-    let _k784 = -(0.39225 * _k782) - 0.425 * _k3;
-    let _k785 = _k38 * _k782 + _k781 * _k42;
-    let _k786 = _k774 + 0.093 * _k785 + _k775;
-    let _k787 = _k771 * _k42;
-    let _k788 = _k773 * _k38;
-    let _k789 = _k787 - 0.093 * _k783 + _k788;
-    let _k790 = _k27 * _k789;
-    let _k791 = _k26 * _k785;
-    let _k792 = _k26 * _k784;
-    let _k793 = _k790 - 0.09465 * _k791 + _k792;
-    let _k794 = -(_k28 * _k786) + _k793 * _k29;
-    let _k795 = _k75 * _k785 + _k783 * _k29;
-    let _k796 = 0.1879 * (_k794 * _k74 + _k101 * _k795);
-    let _k797 = _k790 + _k792;
-    let _k798 = -(u_wrist_2_joint * _k797);
-    let _k799 = -(_k767 * _k14) - _k765 * _k13 - u_elbow_joint * _k781;
-    let _k800 = u_elbow_joint * _k782 + _k765 * _k14 - _k767 * _k13;
-    let _k801 = -(u_wrist_1_joint * _k783) + _k38 * _k799 + _k800 * _k42;
-    let _k802 = -(u_wrist_2_joint * _k791) + _k801 * _k27;
-    let _k803 = 0.425 * _k767 - 0.39225 * _k799;
-    let _k804 = _k803 * _k27;
-    let _k805 = _k44 * _k799 + _k800 * _k38 + u_wrist_1_joint * _k785;
-    let _k806 = _k777 + _k779 + _k780 - 0.093 * _k805;
-    let _k807 = -(_k26 * _k806);
-    let _k808 = 0.1879 * (_k798 - 0.09465 * _k802 + _k804 + _k807);
-    let _k809 = _k785 * _k134 - _k783 * _k28;
-    let _k810 = _k793 * _k28 + _k29 * _k786;
-    let _k811 = -(0.1879 * (_k133 * _k809 + _k810 * _k130));
-    let _k812 = _k796 + _k808 - 1.219 * (_k138 * _k785 + _k72 * _k786) + _k811
-        + 1.219 * (_k137 * _k783 + _k797 * _k65) + 1.219 * (_k798 + _k804 + _k807);
-    let _k813 = -(_k812 * _k26);
-    let _k814 = -(_k26 * _k789);
-    let _k815 = _k27 * _k784;
-    let _k816 = -(0.09465 * _k27 * _k785) + _k814 + _k815;
-    let _k817 = _k787 + _k788;
-    let _k818 = u_wrist_1_joint * _k817;
-    let _k819 = _k44 * _k772;
-    let _k820 = _k778 * _k38;
-    let _k821 = 0.093 * _k801 + _k818 + _k819 + _k820;
-    let _k822 = -(_k152 * _k785) - _k801 * _k26;
-    let _k823 = _k27 * _k806;
-    let _k824 = _k803 * _k26;
-    let _k825 = _k814 + _k815;
-    let _k826 = u_wrist_2_joint * _k825;
-    let _k827 = 0.09465 * _k822 + _k823 + _k824 + _k826;
-    let _k828 = -(0.1879 * (_k816 * _k74 + _k795 * _k157))
-        + 0.1879 * (-(_k133 * _k791) + _k810 * _k159)
-        + 0.1879 * (-(_k821 * _k28) + _k29 * _k827 - u_wrist_3_joint * _k810);
-    let _k829 = _k828 * _k29;
-    let _k830 = -(0.1879 * (-(_k791 * _k101) + _k794 * _k159))
-        + 0.1879 * (_k821 * _k29 + u_wrist_3_joint * _k794 + _k827 * _k28)
-        + 0.1879 * (_k809 * _k157 + _k816 * _k130);
-    let _k831 = _k830 * _k28;
-    let _k832 = _k829 - 1.219 * (_k825 * _k65 + _k164 * _k783) + _k831
-        + 1.219 * (_k823 + _k824 + _k826) + 1.219 * (-(_k791 * _k100) + _k96 * _k786);
-    let _k833 = _k27 * _k832;
-    let _k834 = 1.219 * _k776 * _k70 + 1.219 * (_k777 + _k779 + _k780)
-        - 1.219 * (_k783 * _k77 + _k784 * _k87) + _k813 + _k833;
-    let _k835 = _k834 * _k38;
-    let _k836 = -(1.219 * (_k797 * _k96 - _k791 * _k137));
-    let _k837 = -(_k828 * _k28);
-    let _k838 = _k830 * _k29;
-    let _k839 = 1.219 * _k821;
-    let _k840 = 1.219 * (_k177 * _k785 + _k72 * _k825);
-    let _k841 = _k836 + _k837 + _k838 + 1.219 * (_k784 * _k68 + _k77 * _k785) + _k839
-        + 1.219 * (_k818 + _k819 + _k820) - 1.219 * _k817 * _k70 + _k840;
-    let _k842 = _k841 * _k44;
-    let _k843 = -(0.56875 * _k782) - 0.966875 * _k3;
-    let _k844 = 2.275 * _k772 + _k835 + _k842 + 2.275 * _k771 * _k23
-        - (_k843 * _k61 + _k781 * _k218);
-    let _k845 = -(_k844 * _k13);
-    let _k846 = _k218 * _k782 - 2.275 * _k773 * _k23 + 2.275 * _k778 + _k63 * _k843
-        + _k834 * _k42 + _k841 * _k38;
-    let _k847 = _k14 * _k846;
-    let _k848 = _k13 * _k846;
-    let _k849 = _k4 * _k8;
-    let _k850 = _k849 + _k849;
-    let _k851 = _k844 * _k14;
-    let _k852 = _k812 * _k27;
-    let _k853 = 1.219 * _k803;
-    let _k854 = -(1.219 * (_k785 * _k167 + _k776 * _k68));
-    let _k855 = 1.219 * (_k817 * _k87 + _k783 * _k169);
-    let _k856 = _k26 * _k832;
-    let _k857 = _k773 * _k61;
-    let _k858 = _k70 * _k785;
-    let _k859 = _k169 * _k784 + _k817 * _k77;
-    let _k860 = _k825 * _k137 + _k797 * _k164;
-    let _k861 = -(1.219 * _k860);
-    let _k862 = 0.21942 * _k805;
-    let _k863 = _k794 * _k157 + _k816 * _k101;
-    let _k864 = _k809 * _k159 - _k791 * _k130;
-    let _k865 = -(0.1879 * _k863) + 0.0171364731454 * _k864
-        + 0.033822 * (_k29 * _k805 + u_wrist_3_joint * _k809 + _k802 * _k28)
-        - 0.0171364731454 * _k864 + 0.1879 * _k863;
-    let _k866 = _k29 * _k865;
-    let _k867 = _k206 * _k785 - _k72 * _k791;
-    let _k868 = -(0.111172755531 * _k867);
-    let _k869 = _k816 * _k133 + _k810 * _k157;
-    let _k870 = -(_k791 * _k74) + _k795 * _k159;
-    let _k871 = 0.1879 * _k869 - 0.1879 * _k869
-        + 0.0171364731454 * (-(u_wrist_3_joint * _k795) + _k802 * _k29 - _k805 * _k28)
-        + 0.033822 * _k870 - 0.0171364731454 * _k870;
-    let _k872 = -(_k871 * _k28);
-    let _k873 = 0.111172755531 * _k867;
-    let _k874 = 1.219 * _k860;
-    let _k875 = -(0.093 * (_k813 + _k833)) + 0.111172755531 * _k858 + 1.219 * _k859
-        - 0.111172755531 * _k858 + _k861 + _k862 + _k862 + _k866 + _k868 + _k872 + _k873
-        + _k874 - 1.219 * _k859;
-    let _k876 = _k784 * _k167 + _k776 * _k77;
-    let _k877 = _k164 * _k786 + _k825 * _k100;
-    let _k878 = _k96 * _k783 - _k791 * _k65;
-    let _k879 = -(1.219 * _k877) + _k871 * _k29 + 1.219 * _k877 + 0.21942 * _k878
-        + 0.111172755531 * _k802 - 0.09465 * (_k796 + _k808 + _k811)
-        - 0.111172755531 * _k878 + _k865 * _k28;
-    let _k880 = _k182 * _k785 + _k72 * _k783;
-    let _k881 = _k810 * _k101 + _k794 * _k133;
-    let _k882 = 0.1879 * _k881;
-    let _k883 = 0.0171364731454 * _k822;
-    let _k884 = _k797 * _k100 + _k137 * _k786;
-    let _k885 = _k74 * _k809 + _k795 * _k130;
-    let _k886 = 0.0171364731454 * _k885;
-    let _k887 = -(0.033822 * _k885);
-    let _k888 = -(0.1879 * _k881);
-    let _k889 = 0.09465 * (_k829 + _k831) + 0.111172755531 * _k880 - 0.21942 * _k880
-        + _k882 + _k883 - 1.219 * _k884 + _k886 + 1.219 * _k884 + _k887 + _k888
-        + 0.111172755531 * _k822;
-    let _k890 = _k783 * _k70;
-    let _k891 = -(1.219 * _k876) + _k27 * _k879 - _k26 * _k889 + 1.219 * _k876
-        - 0.111172755531 * _k890 + 0.093 * (_k836 + _k837 + _k838 + _k839 + _k840)
-        + 0.111172755531 * _k801 + 0.21942 * _k890;
-    let _k892 = -(0.56875 * _k857 + _k172 * _k781) + 0.191630813556 * _k799
-        - 0.966875 * (_k4 * _k771 + _k85 * _k3) - (_k85 * _k843 + _k771 * _k218)
-        + _k875 * _k44 + _k891 * _k38 - 0.39225 * (_k852 + _k853 + _k854 + _k855 + _k856)
-        + 0.004095 * _k781 * _k23 - 0.24171875 * _k767;
-    let _k893 = 0.191630813556 * _k782 + 0.24171875 * _k3;
-    let _k894 = _k875 * _k38 + _k171 * _k843 - _k893 * _k23 + 0.004095 * _k800
-        + 0.56875 * _k63 * _k773 + _k773 * _k218 + _k172 * _k782 + _k891 * _k42
-        + 0.425 * (2.275 * _k4 * _k773 + _k3 * _k234);
-    let _k895 = _k4 * _k79;
-    let _k896 = _k3
-        * (-(0.88490187591 * _k767) - 0.1197 * (_k845 + _k847)
-            - 0.425
-                * (-(0.56875 * _k799) + 0.966875 * _k767 + _k852 + _k234 * _k781 + _k853
-                    + _k854 + _k855 - 2.275 * (_k85 * _k782 + _k63 * _k771) + _k856
-                    + 2.275 * _k857) + _k892 * _k14 + _k894 * _k13
-            - (_k8 * _k230 - 0.319252934 * _k727) + 0.0151074 * _k767
-            - 0.319252934 * (_k895 + _k895));
-    let _k897 = _k848 + _k851;
-    let _k898 = 0.13585 * _k80 + _k30;
-    let _k899 = 0.1197 * _k9 + _k32;
-    let _k900 = _k13 * _k898 + _k14 * _k899 + 0.425 * u_elbow_joint * _k14;
-    let _k901 = _k26 * _k29;
-    let _k902 = _k901 * _k157;
-    let _k903 = 0.39225 + 0.425 * _k14;
-    let _k904 = _k13 * _k42;
-    let _k905 = _k903 * _k38 + 0.425 * _k904;
-    let _k906 = _k26 * _k905;
-    let _k907 = -(0.09465 * _k26);
-    let _k908 = -_k906 + _k907;
-    let _k909 = u_wrist_1_joint * _k905;
-    let _k910 = -(0.425 * u_elbow_joint * _k13) + _k14 * _k898 - _k13 * _k899;
-    let _k911 = _k44 * _k910;
-    let _k912 = _k900 * _k38;
-    let _k913 = _k909 + _k911 + _k417 + _k912;
-    let _k914 = _k38 * _k13;
-    let _k915 = _k44 * _k903 + 0.425 * _k914;
-    let _k916 = 0.09465 * _k27;
-    let _k917 = _k27 * _k905 + _k916;
-    let _k918 = -(_k915 * _k28) + _k917 * _k29;
-    let _k919 = -(u_wrist_2_joint * _k906);
-    let _k920 = -(u_wrist_2_joint * _k26);
-    let _k921 = -_k420 + _k920;
-    let _k922 = -(u_wrist_1_joint * _k915);
-    let _k923 = _k900 * _k42;
-    let _k924 = _k38 * _k910;
-    let _k925 = _k406 + _k922 + _k923 + _k924;
-    let _k926 = _k925 * _k27;
-    let _k927 = -(0.39225 * _k404) + 0.425 * _k9;
-    let _k928 = _k26 * _k927;
-    let _k929 = _k919 + 0.09465 * _k921 + _k926 + _k928;
-    let _k930 = _k101 * _k27;
-    let _k931 = 0.1879 * (_k902 + _k908 * _k130)
-        + 0.1879 * (_k29 * _k913 + u_wrist_3_joint * _k918 + _k929 * _k28)
-        - 0.1879 * (_k930 + _k918 * _k159);
-    let _k932 = _k931 * _k29;
-    let _k933 = _k27 * _k137;
-    let _k934 = -(1.219 * (_k933 + _k905 * _k206));
-    let _k935 = _k133 * _k27;
-    let _k936 = _k29 * _k915 + _k917 * _k28;
-    let _k937 = _k26 * _k28;
-    let _k938 = _k937 * _k157;
-    let _k939 = 0.1879 * (_k935 + _k936 * _k159)
-        + 0.1879 * (-(u_wrist_3_joint * _k936) + _k929 * _k29 - _k913 * _k28)
-        - 0.1879 * (_k938 + _k908 * _k74);
-    let _k940 = -(_k939 * _k28);
-    let _k941 = _k164 * _k26;
-    let _k942 = 1.219 * (-(_k72 * _k906) + _k941);
-    let _k943 = 1.219 * _k913;
-    let _k944 = _k932 + 1.219 * (_k909 + _k911 + _k912) + _k934
-        - 1.219 * (_k905 * _k70 + _k86 + _k91) + _k940 + _k942 + _k943;
-    let _k945 = _k931 * _k28;
-    let _k946 = _k939 * _k29;
-    let _k947 = _k945 + 1.219 * _k906 * _k65 + _k946 + 1.219 * (_k919 + _k926 + _k928)
-        + 1.219 * (_k96 * _k915 + _k138);
-    let _k948 = _k27 * _k947;
-    let _k949 = _k26 * _k100;
-    let _k950 = -(_k152 * _k905);
-    let _k951 = -(_k925 * _k26);
-    let _k952 = _k27 * _k927;
-    let _k953 = _k152 + _k445;
-    let _k954 = 0.1879 * (_k950 + _k951 + _k952 - 0.09465 * _k953);
-    let _k955 = _k937 * _k101;
-    let _k956 = 0.1879 * (_k918 * _k74 + _k955);
-    let _k957 = _k133 * _k901;
-    let _k958 = -(0.1879 * (_k957 + _k936 * _k130));
-    let _k959 = -(1.219 * (_k949 + _k72 * _k915)) + _k954 + _k956
-        + 1.219 * (_k950 + _k951 + _k952) + _k958 + 1.219 * _k905 * _k182;
-    let _k960 = -(_k26 * _k959);
-    let _k961 = _k948 + 1.219 * (_k922 + _k923 + _k924) + _k960
-        + 1.219 * (_k915 * _k70 + _k98 + _k99);
-    let _k962 = 0.56875 + 0.966875 * _k14;
-    let _k963 = 2.275 * _k900 + _k38 * _k944 + _k961 * _k42
-        - (_k232 + _k962 * _k23 + _k233);
-    let _k964 = _k963 * _k14;
-    let _k965 = _k961 * _k38;
-    let _k966 = _k44 * _k944;
-    let _k967 = 2.275 * (_k82 + _k84 + 0.425 * _k23 * _k13) + _k965 + 2.275 * _k910
-        + _k966;
-    let _k968 = -(_k967 * _k13);
-    let _k969 = _k963 * _k13;
-    let _k970 = _k967 * _k14;
-    let _k971 = 0.191630813556 + 0.24171875 * _k14;
-    let _k972 = 0.004095 * _k61;
-    let _k973 = -(1.219 * _k915 * _k68);
-    let _k974 = 1.219 * _k927;
-    let _k975 = _k26 * _k947;
-    let _k976 = _k27 * _k959;
-    let _k977 = 1.219 * _k905 * _k87;
-    let _k978 = _k915 * _k77;
-    let _k979 = -(0.111172755531 * _k87);
-    let _k980 = 0.21942 * _k182;
-    let _k981 = _k901 * _k159 + _k27 * _k130;
-    let _k982 = 0.0171364731454 * _k981;
-    let _k983 = _k908 * _k101 + _k918 * _k157;
-    let _k984 = u_wrist_3_joint * _k901;
-    let _k985 = -(0.0171364731454 * _k981);
-    let _k986 = _k982 - 0.1879 * _k983 + 0.033822 * (_k953 * _k28 + _k447 + _k984)
-        + _k985 + 0.1879 * _k983;
-    let _k987 = _k937 * _k159 + _k74 * _k27;
-    let _k988 = -(0.0171364731454 * _k987);
-    let _k989 = 0.033822 * _k987;
-    let _k990 = -(u_wrist_3_joint * _k937);
-    let _k991 = _k936 * _k157 + _k133 * _k908;
-    let _k992 = _k988 + _k989 + 0.0171364731454 * (_k953 * _k29 + _k990 + _k451)
-        - 0.1879 * _k991 + 0.1879 * _k991;
-    let _k993 = -(0.111172755531 * _k182);
-    let _k994 = _k164 * _k915 - _k906 * _k100;
-    let _k995 = -(0.09465 * (_k954 + _k956 + _k958)) + 0.111172755531 * _k953 + _k980
-        + _k986 * _k28 + _k992 * _k29 + _k993 + 1.219 * _k994 - 1.219 * _k994;
-    let _k996 = _k937 * _k130 + _k74 * _k901;
-    let _k997 = 0.0171364731454 * _k996;
-    let _k998 = _k26 * _k65;
-    let _k999 = 0.111172755531 * _k998;
-    let _k1000 = -(0.033822 * _k996);
-    let _k1001 = -(0.21942 * _k998);
-    let _k1002 = _k133 * _k918 + _k936 * _k101;
-    let _k1003 = 0.1879 * _k1002;
-    let _k1004 = 0.0171364731454 * _k921;
-    let _k1005 = -(0.1879 * _k1002);
-    let _k1006 = _k905 * _k138 + _k137 * _k915;
-    let _k1007 = _k997 + _k999 + 0.111172755531 * _k921 + 0.09465 * (_k945 + _k946)
-        + _k1000 + _k1001 + _k1003 + _k1004 + _k1005 - 1.219 * _k1006 + 1.219 * _k1006;
-    let _k1008 = 0.21942 * _k87;
-    let _k1009 = -(1.219 * _k978) + 1.219 * _k978 + _k979
-        + 0.093 * (_k932 + _k934 + _k940 + _k942 + _k943) + _k27 * _k995 - _k1007 * _k26
-        + _k1008 + 0.111172755531 * _k416;
-    let _k1010 = _k986 * _k29;
-    let _k1011 = -(_k137 * _k906) + _k905 * _k177;
-    let _k1012 = -(1.219 * _k1011);
-    let _k1013 = 0.111172755531 * _k68;
-    let _k1014 = _k905 * _k77;
-    let _k1015 = _k26 * _k96 + _k72 * _k27;
-    let _k1016 = 0.111172755531 * _k1015;
-    let _k1017 = -(_k992 * _k28);
-    let _k1018 = -(0.111172755531 * _k68);
-    let _k1019 = 1.219 * _k1011;
-    let _k1020 = -(0.111172755531 * _k1015);
-    let _k1021 = 0.21942 * _k405;
-    let _k1022 = -(0.093 * (_k948 + _k960)) + _k1010 + _k1012 + _k1013 - 1.219 * _k1014
-        + _k1016 + _k1017 + 1.219 * _k1014 + _k1018 + _k1019 + _k1020 + _k1021 + _k1021;
-    let _k1023 = -(_k971 * _k61) - 0.425 * _k13 * _k218 + _k972
-        - 0.39225 * (_k973 + _k974 + _k975 + _k976 + _k977) + _k1009 * _k38
-        - 0.410921875 * _k45 + 0.191630813556 * _k404 + _k1022 * _k44 - 0.24171875 * _k9;
-    let _k1024 = _k969 + _k970;
-    let _k1025 = 0.004095 * _k63;
-    let _k1026 = -_k366;
-    let _k1027 = 0.425 * _k14 * _k218 + _k1025 + _k63 * _k971 + _k1026 + _k1022 * _k38
-        + 0.425 * _k4 * _k962 + _k1009 * _k42;
-    let _k1028 = -(0.88490187591 * _k9);
-    let _k1029 = -(0.13585
-        * ((_k964 - (_k390 + _k391 + _k391) + _k390 + _k968) * _k79
-            + _k8 * (1.14018905 * _k80 + _k969 + _k970 - 1.14018905 * _k80)))
-        + (-(_k1023 * _k13) - 0.88490187591 * _k4 + 0.88490187591 * _k4 + 0.1197 * _k1024
-            + 0.0151074 * _k4 + _k1027 * _k14) * _k8
-        + (_k1023 * _k14 + 0.0151074 * _k9 + _k1027 * _k13 + _k1028 + _k1028
-            - 0.1197 * (_k964 + _k968)
-            - 0.425
-                * (-(0.966875 * _k63 * _k13) + _k973 + 0.966875 * _k9 + _k974 + _k975
-                    + _k976 + _k977 - 0.56875 * _k404 + _k962 * _k61)) * _k3;
-    let _k1030 = _k44 * _k77;
-    let _k1031 = _k26 * _k38;
-    let _k1032 = 0.39225 * _k164 * _k44 - 0.39225 * _k1031 * _k100;
-    let _k1033 = -_k62 + _k415;
-    let _k1034 = _k152 + _k27 * _k1033;
-    let _k1035 = _k67 - _k44 * _k61;
-    let _k1036 = 0.39225 * _k27 * _k38 + _k916;
-    let _k1037 = _k1036 * _k29 - 0.39225 * _k44 * _k28;
-    let _k1038 = -(0.39225 * _k1031) + _k907;
-    let _k1039 = _k1037 * _k157 + _k1038 * _k101;
-    let _k1040 = _k982 + 0.033822 * (_k1034 * _k28 + _k29 * _k1035 + _k984)
-        - 0.1879 * _k1039 + _k985 + 0.1879 * _k1039;
-    let _k1041 = 0.39225 * _k44 * _k29 + _k1036 * _k28;
-    let _k1042 = _k133 * _k1038 + _k1041 * _k157;
-    let _k1043 = _k988 + _k989 - 0.1879 * _k1042 + 0.1879 * _k1042
-        + 0.0171364731454 * (-(_k1035 * _k28) + _k29 * _k1034 + _k990);
-    let _k1044 = -(0.1879 * (_k957 + _k1041 * _k130));
-    let _k1045 = -(0.39225 * _k152 * _k38);
-    let _k1046 = 0.39225 * _k27 * _k61;
-    let _k1047 = -(0.39225 * u_wrist_1_joint * _k44);
-    let _k1048 = -_k99;
-    let _k1049 = _k1047 + _k1048 - 0.093 * _k1035 + _k409;
-    let _k1050 = -(_k1049 * _k26);
-    let _k1051 = 0.1879 * (_k1045 - 0.09465 * _k1034 + _k1046 + _k1050);
-    let _k1052 = 0.1879 * (_k955 + _k1037 * _k74);
-    let _k1053 = _k980 - 1.219 * _k1032 + _k1040 * _k28 + 1.219 * _k1032 + _k29 * _k1043
-        - 0.09465 * (_k1044 + _k1051 + _k1052) + 0.111172755531 * _k1034 + _k993;
-    let _k1054 = -(_k85 * _k44);
-    let _k1055 = 0.39225 * u_wrist_1_joint * _k38;
-    let _k1056 = 0.093 * _k1033 + _k1054 + _k414 + _k1055;
-    let _k1057 = -(0.39225 * u_wrist_2_joint * _k1031);
-    let _k1058 = _k1049 * _k27;
-    let _k1059 = _k920 - _k26 * _k1033;
-    let _k1060 = 0.39225 * _k26 * _k61;
-    let _k1061 = _k1057 + _k1058 + 0.09465 * _k1059 + _k1060;
-    let _k1062 = 0.1879 * (_k1056 * _k29 + u_wrist_3_joint * _k1037 + _k1061 * _k28)
-        + 0.1879 * (_k902 + _k1038 * _k130) - 0.1879 * (_k930 + _k1037 * _k159);
-    let _k1063 = _k1062 * _k29;
-    let _k1064 = 0.1879 * (_k935 + _k1041 * _k159)
-        + 0.1879 * (-(_k1056 * _k28) + _k1061 * _k29 - u_wrist_3_joint * _k1041)
-        - 0.1879 * (_k938 + _k74 * _k1038);
-    let _k1065 = -(_k1064 * _k28);
-    let _k1066 = -(1.219 * (0.39225 * _k206 * _k38 + _k933));
-    let _k1067 = 1.219 * _k1056;
-    let _k1068 = 1.219 * (_k941 - 0.39225 * _k72 * _k1031);
-    let _k1069 = _k133 * _k1037 + _k101 * _k1041;
-    let _k1070 = -(0.1879 * _k1069);
-    let _k1071 = 0.0171364731454 * _k1059;
-    let _k1072 = 0.39225 * _k44 * _k137 + 0.39225 * _k138 * _k38;
-    let _k1073 = 0.1879 * _k1069;
-    let _k1074 = _k1064 * _k29;
-    let _k1075 = _k1062 * _k28;
-    let _k1076 = _k1070 + _k1071 + _k997 + 1.219 * _k1072 + _k999 + _k1000
-        - 1.219 * _k1072 + _k1001 + _k1073 + 0.111172755531 * _k1059
-        + 0.09465 * (_k1074 + _k1075);
-    let _k1077 = -(0.47815275 * _k1030) + _k979 + _k1053 * _k27 + 0.47815275 * _k1030
-        + 0.111172755531 * _k1033 + 0.093 * (_k1063 + _k1065 + _k1066 + _k1067 + _k1068)
-        - _k26 * _k1076 + _k1008;
-    let _k1078 = _k38 * _k77;
-    let _k1079 = -(_k1043 * _k28);
-    let _k1080 = 0.21942 * _k1035;
-    let _k1081 = 0.39225 * _k177 * _k38 - 0.39225 * _k137 * _k1031;
-    let _k1082 = -(1.219 * _k1081);
-    let _k1083 = 1.219 * _k1081;
-    let _k1084 = 0.47815275 * _k38 * _k182 + 1.219 * (_k1045 + _k1046 + _k1050) + _k1044
-        - 1.219 * (_k949 + 0.39225 * _k72 * _k44) + _k1051 + _k1052;
-    let _k1085 = -(_k1084 * _k26);
-    let _k1086 = 1.219 * (0.39225 * _k96 * _k44 + _k138)
-        + 1.219 * (_k1057 + _k1058 + _k1060) + _k1074 + 0.47815275 * _k1031 * _k65
-        + _k1075;
-    let _k1087 = _k1086 * _k27;
-    let _k1088 = _k1040 * _k29;
-    let _k1089 = 0.47815275 * _k1078 + _k1079 + _k1080 + _k1080 + _k1082 + _k1013
-        + _k1083 - 0.093 * (_k1085 + _k1087) + _k1016 + _k1018 + _k1020 + _k1088
-        - 0.47815275 * _k1078;
-    let _k1090 = _k1025 + _k364 + _k1026 + _k365 + _k1077 * _k42 + _k1089 * _k38;
-    let _k1091 = -(0.191630813556 * _k61);
-    let _k1092 = _k1084 * _k27;
-    let _k1093 = 0.47815275 * _k61;
-    let _k1094 = 0.47815275 * _k38 * _k87;
-    let _k1095 = -(0.47815275 * _k44 * _k68);
-    let _k1096 = _k1086 * _k26;
-    let _k1097 = _k972 + _k1091 + _k1091 + _k1089 * _k44 + _k1077 * _k38
-        - 0.39225 * (_k1092 + _k1093 + _k1094 + _k1095 + _k1096);
-    let _k1098 = 1.219 * (0.39225 * _k44 * _k70 + _k98 + _k99) + _k1085
-        + 1.219 * (_k1047 + _k1048 + _k409) + _k1087;
-    let _k1099 = _k1063 + _k1065 + 1.219 * (_k1054 + _k414 + _k1055) + _k1066 + _k1067
-        - 1.219 * (_k86 + 0.39225 * _k70 * _k38 + _k91) + _k1068;
-    let _k1100 = -(_k232 + _k233 + _k233) + _k232 + _k1098 * _k42 + _k1099 * _k38;
-    let _k1101 = _k1099 * _k44;
-    let _k1102 = _k1098 * _k38;
-    let _k1103 = -(2.275 * _k85) + _k1101 + 2.275 * _k85 + _k1102;
-    let _k1104 = _k1100 * _k13 + _k1103 * _k14;
-    let _k1105 = -(_k1103 * _k13) + _k1100 * _k14;
-    let _k1106 = 0.56875 * _k61;
-    let _k1107 = -_k167 + _k529;
-    let _k1108 = _k1107 * _k26;
-    let _k1109 = 0.1879 * (_k955 + 0.09465 * _k74 * _k134);
-    let _k1110 = _k152 - _k27 * _k87;
-    let _k1111 = 0.1879 * (-(0.09465 * _k1110) - _k1108);
-    let _k1112 = -(0.1879 * (0.09465 * _k75 * _k130 + _k957));
-    let _k1113 = -(1.219 * _k1108) + _k1109 - 1.219 * _k949 + _k1111 + _k1112;
-    let _k1114 = -(_k1113 * _k26);
-    let _k1115 = _k920 + _k26 * _k87;
-    let _k1116 = _k1107 * _k27;
-    let _k1117 = 0.09465 * _k1115 + _k1116;
-    let _k1118 = 0.1879
-        * (-(_k92 * _k28) - 0.09465 * u_wrist_3_joint * _k75 + _k1117 * _k29)
-        - 0.1879 * (_k938 - 0.09465 * _k74 * _k26)
-        + 0.1879 * (_k935 + 0.09465 * _k75 * _k159);
-    let _k1119 = _k1118 * _k29;
-    let _k1120 = -(0.1879 * (_k930 + 0.09465 * _k159 * _k134))
-        + 0.1879 * (_k92 * _k29 + 0.09465 * u_wrist_3_joint * _k134 + _k1117 * _k28)
-        + 0.1879 * (_k902 - 0.09465 * _k26 * _k130);
-    let _k1121 = _k1120 * _k28;
-    let _k1122 = 1.219 * _k138 + _k1119 + 1.219 * _k1116 + _k1121;
-    let _k1123 = _k27 * _k1122;
-    let _k1124 = _k1114 - 1.219 * _k167 + _k1123 + 1.219 * _k167;
-    let _k1125 = _k1120 * _k29;
-    let _k1126 = 1.219 * _k92;
-    let _k1127 = -(1.219 * _k933);
-    let _k1128 = 1.219 * _k941;
-    let _k1129 = -(_k1118 * _k28);
-    let _k1130 = _k1125 + _k1126 + 1.219 * _k169 - 1.219 * _k169 + _k1127 + _k1128
-        + _k1129;
-    let _k1131 = _k1124 * _k38 + _k1130 * _k44;
-    let _k1132 = _k1130 * _k38 + _k1124 * _k42;
-    let _k1133 = -(_k1131 * _k13) + _k14 * _k1132;
-    let _k1134 = _k1131 * _k14 + _k13 * _k1132;
-    let _k1135 = _k1113 * _k27 + _k26 * _k1122;
-    let _k1136 = -(0.09465 * _k133 * _k26) + 0.09465 * _k75 * _k157;
-    let _k1137 = _k988 + _k989 + 0.0171364731454 * (_k534 + _k29 * _k1110 + _k990)
-        - 0.1879 * _k1136 + 0.1879 * _k1136;
-    let _k1138 = -(_k1137 * _k28);
-    let _k1139 = -(0.09465 * _k101 * _k26) + 0.09465 * _k157 * _k134;
-    let _k1140 = _k982 + _k985 + 0.033822 * (_k28 * _k1110 + _k556 + _k984)
-        + 0.1879 * _k1139 - 0.1879 * _k1139;
-    let _k1141 = _k29 * _k1140;
-    let _k1142 = 0.21942 * _k68;
-    let _k1143 = _k1138 + _k1013 + _k1016 + _k1018 + _k1020 + _k1141 + _k1142 + _k1142
-        - 0.093 * (_k1114 + _k1123);
-    let _k1144 = _k980 + _k29 * _k1137 - 0.09465 * (_k1109 + _k1111 + _k1112)
-        + _k1140 * _k28 + 0.111172755531 * _k1110 + _k993;
-    let _k1145 = 0.09465 * _k75 * _k101 + 0.09465 * _k133 * _k134;
-    let _k1146 = -(0.1879 * _k1145);
-    let _k1147 = 0.1879 * _k1145;
-    let _k1148 = 0.0171364731454 * _k1115;
-    let _k1149 = _k997 + _k999 + _k1000 + _k1001 + 0.111172755531 * _k1115 + _k1146
-        + _k1147 + _k1148 + 0.09465 * (_k1119 + _k1121);
-    let _k1150 = _k1144 * _k27 + _k979 + _k979 - _k1149 * _k26 + _k1008
-        + 0.093 * (_k1125 + _k1126 + _k1127 + _k1128 + _k1129);
-    let _k1151 = -(0.39225 * _k1135) + _k44 * _k1143 + _k1150 * _k38;
-    let _k1152 = _k1150 * _k42 + _k1143 * _k38;
-    let _k1153 = _k29 * _k130 - _k74 * _k28;
-    let _k1154 = -(0.033822 * _k1153);
-    let _k1155 = -(0.0171364731454 * _k72);
-    let _k1156 = _k29 * _k157;
-    let _k1157 = 0.1879 * _k1156 - 0.1879 * _k1156;
-    let _k1158 = _k1157 * _k29;
-    let _k1159 = _k157 * _k28;
-    let _k1160 = -(0.1879 * _k1159) + 0.1879 * _k1159;
-    let _k1161 = _k1160 * _k28;
-    let _k1162 = 0.0171364731454 * _k1153;
-    let _k1163 = _k1154 + _k1155 - 0.111172755531 * _k72 + 0.111172755531 * _k72
-        - 0.21942 * _k72 + 0.09465 * (_k1158 + _k1161) + _k1162;
-    let _k1164 = _k29 * _k159;
-    let _k1165 = 0.033822 * _k1164 - 0.0171364731454 * _k1164
-        + 0.0171364731454 * (-(u_wrist_3_joint * _k29) + _k624);
-    let _k1166 = 0.1879 * (-_k137 + _k621);
-    let _k1167 = 0.1879 * _k133 * _k28;
-    let _k1168 = 0.1879 * _k101 * _k29;
-    let _k1169 = _k28 * _k159;
-    let _k1170 = 0.033822 * (-(u_wrist_3_joint * _k28) + _k631)
-        - 0.0171364731454 * _k1169 + 0.0171364731454 * _k1169;
-    let _k1171 = _k1165 * _k29 - 0.09465 * (_k1166 + _k1167 + _k1168)
-        + 0.111172755531 * _k96 + _k1170 * _k28 + 0.21942 * _k96 - 0.111172755531 * _k96;
-    let _k1172 = -(_k1157 * _k28) + _k1160 * _k29;
-    let _k1173 = -(_k1163 * _k26) + _k27 * _k1171 + 0.093 * _k1172;
-    let _k1174 = -(_k1165 * _k28);
-    let _k1175 = 1.219 * _k164 + _k1158 + _k1161 - 1.219 * _k164;
-    let _k1176 = _k1166 + _k1167 + 1.219 * _k137 + _k1168 - 1.219 * _k137;
-    let _k1177 = _k1175 * _k27 - _k1176 * _k26;
-    let _k1178 = _k1170 * _k29;
-    let _k1179 = _k1174 - 0.093 * _k1177 + _k1178;
-    let _k1180 = _k1173 * _k42 + _k1179 * _k38;
-    let _k1181 = _k1175 * _k26 + _k1176 * _k27;
-    let _k1182 = -(0.39225 * _k1181) + _k1173 * _k38 + _k44 * _k1179;
-    let _k1183 = _k1177 * _k42 + _k38 * _k1172;
-    let _k1184 = _k44 * _k1172 + _k1177 * _k38;
-    let _k1185 = _k13 * _k1183 + _k1184 * _k14;
-    let _k1186 = -(_k1184 * _k13) + _k14 * _k1183;
-    let _k1187 = -(0.1879 * _k101) + 0.1879 * _k101;
-    let _k1188 = 0.1879 * _k133 - 0.1879 * _k133;
-    let _k1189 = _k1187 * _k29 - _k1188 * _k28;
-    let _k1190 = _k29 * _k1188 + _k1187 * _k28;
-    let _k1191 = _k27 * _k1190;
-    let _k1192 = _k1189 * _k44 + _k1191 * _k38;
-    let _k1193 = _k1189 * _k38 + _k1191 * _k42;
-    let _k1194 = _k14 * _k1192 + _k1193 * _k13;
-    let _k1195 = _k1193 * _k14 - _k13 * _k1192;
-    let _k1196 = -(0.0171364731454 * _k74);
-    let _k1197 = _k1196 + _k1196 + 0.033822 * _k74;
-    let _k1198 = 0.033822 * _k130 + 0.0171364731454 * _k130 - 0.0171364731454 * _k130;
-    let _k1199 = _k1197 * _k29 + _k1198 * _k28;
-    let _k1200 = _k26 * _k1190;
-    let _k1201 = _k27 * _k1199 - 0.09465 * _k1200 + 0.093 * _k1189;
-    let _k1202 = -(_k1197 * _k28);
-    let _k1203 = _k1198 * _k29;
-    let _k1204 = _k1202 + _k1203 - 0.093 * _k1191;
-    let _k1205 = _k1201 * _k42 + _k1204 * _k38;
-    let _k1206 = -(0.39225 * _k1200) + _k1204 * _k44 + _k1201 * _k38;
-    let _k1207 = _k9 * _k79;
-    let _k1208 = _k26 * _k879;
-    let _k1209 = _k893 * _k61;
-    let _k1210 = 0.39225 * (_k835 + _k842);
-    let _k1211 = 0.56875 * _k772;
-    let _k1212 = _k85 * _k773;
-    let _k1213 = -(2.275 * (_k1212 + _k771 * _k171));
-    let _k1214 = _k366 * _k781;
-    let _k1215 = 2.275 * _k1212;
-    let _k1216 = _k771 * _k234;
-    let _k1217 = _k776 * _k169 + _k817 * _k167;
-    let _k1218 = -(1.219 * _k1217);
-    let _k1219 = -(0.004095 * (_k61 * _k782 + _k63 * _k781));
-    let _k1220 = 1.219 * _k1217;
-    let _k1221 = _k783 * _k68 + _k785 * _k87;
-    let _k1222 = 0.111172755531 * _k1221;
-    let _k1223 = -(0.21942 * _k1221);
-    let _k1224 = _k27 * _k889;
-    let _k1225 = 0.425 * _k234 * _k13;
-    let _k1226 = _k905 * _k167 + _k915 * _k169;
-    let _k1227 = -(1.219 * _k1226);
-    let _k1228 = 1.219 * _k1226;
-    let _k1229 = 0.56875 * _k910;
-    let _k1230 = _k1007 * _k27;
-    let _k1231 = 0.39225 * (_k965 + _k966);
-    let _k1232 = _k26 * _k995;
-    let _k1233 = -(2.275 * (0.425 * _k85 * _k14 + 0.425 * _k171 * _k13));
-    let _k1234 = _k85 * _k962;
-    let _k1235 = 0.39225 * (_k1101 + _k1102);
-    let _k1236 = _k1053 * _k26;
-    let _k1237 = 0.56875 * _k85;
-    let _k1238 = -(0.56875 * _k85);
-    let _k1239 = 0.39225 * _k38 * _k167 + 0.39225 * _k44 * _k169;
-    let _k1240 = -(1.219 * _k1239);
-    let _k1241 = 1.219 * _k1239;
-    let _k1242 = _k27 * _k1076;
-    let _k1243 = 0.39225 * _k1131;
-    let _k1244 = _k1144 * _k26;
-    let _k1245 = _k1149 * _k27;
-    let _k1246 = _k26 * _k1171;
-    let _k1247 = _k1163 * _k27;
-    let _k1248 = 0.39225 * _k1184;
-    let _k1249 = 0.09465 * _k1191;
-    let _k1250 = 0.39225 * _k1192;
-    let _k1251 = _k26 * _k1199;
-    let _k1252 = _k29 * _k29;
-    let _k1253 = _k28 * _k28;
-    let _k1254 = 0.00168332516775 + 0.111172755531 + 0.0171364731454 * _k1252
-        + 0.033822 * _k1253;
-    let _k1255 = _k27 * _k1254;
-    let _k1256 = _k26 * _k26;
-    let _k1257 = 0.111172755531 + 0.0121682781 + _k27 * _k1255
-        + 0.12999255384415 * _k1256;
-    let _k1258 = _k29 * _k28;
-    let _k1259 = 0.033822 * _k1258 - 0.0171364731454 * _k1258;
-    let _k1260 = _k27 * _k1259;
-    let _k1261 = _k1260 * _k38;
-    let _k1262 = _k1257 * _k42 + _k1261;
-    let _k1263 = 0.033822 * _k1252;
-    let _k1264 = 0.0171364731454 * _k1253;
-    let _k1265 = 0.0121682781 + 0.21942 + 0.21942 + _k1263 + _k1264;
-    let _k1266 = _k1260 * _k42;
-    let _k1267 = _k1265 * _k38 + _k1266;
-    let _k1268 = -(0.00697606230375 * _k44);
-    let _k1269 = _k1262 * _k38 + _k1267 * _k44 + _k1268;
-    let _k1270 = _k1257 * _k38 + _k44 * _k1260;
-    let _k1271 = _k1265 * _k44 + _k1261;
-    let _k1272 = 0.0139521246075 * _k38;
-    let _k1273 = 0.191630813556 + 0.40402113811875 + _k38 * _k1270 + _k1271 * _k44
-        + _k1272;
-    let _k1274 = _k1269 * _k14 - _k1273 * _k13;
-    let _k1275 = -(0.00697606230375 * _k38);
-    let _k1276 = 0.004095 + _k1267 * _k38 + _k1272 + _k1275 + _k1275 + _k1262 * _k42;
-    let _k1277 = _k1271 * _k38 + _k1268 + _k1270 * _k42;
-    let _k1278 = _k1276 * _k14 - _k13 * _k1277;
-    let _k1279 = _k44 * _k14;
-    let _k1280 = 0.56875 + 1.030009275 + 0.017784735 * _k38;
-    let _k1281 = _k1280 * _k13;
-    let _k1282 = 0.017784735 * _k1279 + _k1281;
-    let _k1283 = -(0.425 * _k1282);
-    let _k1284 = _k1273 * _k14 + _k1269 * _k13;
-    let _k1285 = -(0.017784735 * _k44 * _k13);
-    let _k1286 = _k1280 * _k14;
-    let _k1287 = _k1285 + _k1286;
-    let _k1288 = 0.425 * _k1287;
-    let _k1289 = 2.0 * (-0.01566175149 + _k1288);
-    let _k1290 = _k1277 * _k14 + _k1276 * _k13;
-    let _k1291 = -(0.425 * _k1287);
-    let _k1292 = _k26 * _k1255 - 0.12999255384415 * _k26 * _k27;
-    let _k1293 = _k1292 * _k42;
-    let _k1294 = _k26 * _k1259;
-    let _k1295 = -0.001653980355 + _k1294;
-    let _k1296 = _k1295 * _k38;
-    let _k1297 = -0.051322656825 + _k1293 + _k1296;
-    let _k1298 = _k1297 * _k13;
-    let _k1299 = _k1295 * _k44 + _k1292 * _k38;
-    let _k1300 = _k1299 * _k14;
-    let _k1301 = 0.1197 * _k1287;
-    let _k1302 = -(_k1299 * _k13);
-    let _k1303 = _k1297 * _k14;
-    let _k1304 = -(0.13585
-        * (_k8 * (2.35004 + 2.0828825 + _k1285 + _k1286) - _k1282 * _k79))
-        + _k3 * (0.1197 * _k1282 + _k1298 + _k1300)
-        + (0.19371331275 + _k1301 + _k1302 + _k1303) * _k8;
-    let _k1305 = -_k1281 - 0.017784735 * _k1279;
-    let _k1306 = (_k1301 + _k1302 + _k1303) * _k8
-        + _k3 * (_k1298 - 0.1197 * _k1305 + _k1300)
-        - 0.13585 * (_k1287 * _k8 + _k1305 * _k79);
-    let _k1307 = 0.017784735 * _k904 + 0.017784735 * _k38 * _k14;
-    let _k1308 = -(0.017784735 * _k914) + 0.017784735 * _k14 * _k42;
-    let _k1309 = _k1293 + _k1296;
-    let _k1310 = -(0.13585 * (_k8 * _k1307 + _k79 * _k1308))
-        + _k3 * (-(0.1197 * _k1308) + _k13 * _k1309 + _k1300)
-        + _k8 * (_k14 * _k1309 + 0.1197 * _k1307 + _k1302);
-    let _k1311 = 0.21942 + _k1263 + _k1264;
-    let _k1312 = _k44 * _k1311 + _k1261;
-    let _k1313 = _k1311 * _k38 + _k1266;
-    let _k1314 = _k8 * (-(_k1312 * _k13) + _k1313 * _k14)
-        + _k3 * (_k1313 * _k13 + _k1312 * _k14);
-    let _k1315 = _k26 * _k42;
-    let _k1316 = _k3
-        * (-(0.0171364731454 * _k13 * _k1315) - 0.0171364731454 * _k1031 * _k14)
-        + _k8 * (0.0171364731454 * _k1031 * _k13 - 0.0171364731454 * _k14 * _k1315);
-    let _k1317 = _k1256 * _k1254;
-    let _k1318 = 0.12999255384415 * _k27 * _k27;
-    let _k1319 = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _k1317 + _k1288
-        + _k1318 + _k1272;
-    let _k1320 = 0.00697606230375 * _k38;
-    let _k1321 = 0.111172755531 + 0.425 * _k1307 + _k1320 + _k1317 + _k1318;
-    let _k1322 = 0.0171364731454 * _k27;
-    let _k1323 = 0.111172755531 + _k1320 + _k1317 + _k1318;
+    let _k3 = _k2 + _k1;
+    let (_k4, _k5) = ::libm::sincos(shoulder_pan_joint);
+    let _k6 = _k3 * _k4;
+    let (_k7, _k8) = ::libm::sincos(elbow_joint);
+    let _k9 = 4.896588860146748e-12 * _k1 - _k0;
+    let _k10 = _k9 * _k4;
+    let _k11 = _k6 * _k8 + _k7 * _k10;
+    let _k12 = 0.425 * _k6 - 0.1197 * _k5 + 0.13585 * _k5;
+    let _k13 = 0.56875 * _k11 + 2.275 * _k12;
+    let _k14 = _k5 * _k3;
+    let _k15 = -(0.13585 * _k4) + (0.425 * _k14 + 0.1197 * _k4);
+    let _k16 = _k12 * _k4 + _k15 * _k5;
+    let _k17 = _k5 * _k4;
+    let _k18 = -(0.13585 * _k17) + 0.13585 * _k17;
+    let _k19 = u_shoulder_lift_joint * _k18;
+    let _k20 = u_elbow_joint * _k16 + _k19;
+    let _k21 = _k13 * _k20;
+    let _k22 = 0.089159 + 0.425 * _k9;
+    let _k23 = -_k1 - _k2;
+    let _k24 = _k23 * _k7 + _k9 * _k8;
+    let _k25 = 2.275 * _k22 + 0.56875 * _k24;
+    let _k26 = u_shoulder_lift_joint * _k4;
+    let _k27 = _k22 * _k4;
+    let _k28 = -(0.089159 * _k26) - u_elbow_joint * _k27;
+    let _k29 = -(_k25 * _k28);
+    let _k30 = _k9 * _k5;
+    let _k31 = _k30 * _k7 + _k14 * _k8;
+    let _k32 = _k15 * _k31;
+    let _k33 = -(0.56875 * _k32);
+    let _k34 = _k15 * _k15;
+    let _k35 = _k12 * _k11;
+    let _k36 = _k24 * _k22;
+    let _k37 = 2.0 * (0.56875 * _k35 + 0.56875 * _k32 + 0.56875 * _k36);
+    let _k38 = _k4 * _k4;
+    let _k39 = _k30 * _k8 - _k14 * _k7;
+    let _k40 = _k12 * _k12;
+    let _k41 = _k22 * _k22;
+    let _k42 = 2.275 * (_k40 + _k34 + _k41);
+    let _k43 = _k33 + _k33 - 2.275 * _k34 + _k37 + 0.004095 * _k31 * _k31
+        + 0.191630813556 * _k38 + 0.191630813556 * _k39 * _k39 + _k42;
+    let _k44 = -(u_elbow_joint * _k4) - _k26;
+    let _k45 = _k43 * _k44;
+    let _k46 = _k23 * _k8 - _k9 * _k7;
+    let _k47 = -(0.56875 * _k15 * _k24) + 0.191630813556 * _k39 * _k46
+        + 0.004095 * _k31 * _k24 - 0.56875 * _k31 * _k22 - 2.275 * _k15 * _k22;
+    let _k48 = u_shoulder_pan_joint * _k47;
+    let _k49 = u_shoulder_lift_joint * _k5;
+    let _k50 = _k49 + u_elbow_joint * _k5;
+    let _k51 = _k8 * _k10 - _k6 * _k7;
+    let _k52 = -(0.56875 * _k15 * _k11) + 0.191630813556 * _k39 * _k51
+        + 0.004095 * _k11 * _k31 - 0.56875 * _k12 * _k31 - 0.191630813556 * _k17
+        - 2.275 * _k15 * _k12;
+    let _k53 = _k50 * _k52;
+    let _k54 = _k21 + _k29 + _k45 + _k48 + _k53;
+    let _k55 = -(0.56875 * _k36);
+    let _k56 = 0.004095 * _k24 * _k24 + _k55 + _k55 + _k37 - 2.275 * _k41 + _k42
+        + 0.191630813556 * _k46 * _k46;
+    let _k57 = -(_k56 * _k44);
+    let _k58 = -(0.56875 * _k35);
+    let _k59 = _k5 * _k5;
+    let _k60 = _k58 + _k58 + _k37 - 2.275 * _k40 + 0.004095 * _k11 * _k11
+        + 0.191630813556 * _k59 + _k42 + 0.191630813556 * _k51 * _k51;
+    let _k61 = _k44 * _k60;
+    let _k62 = -_k21;
+    let _k63 = -_k53;
+    let (_k64, _k65) = ::libm::sincos(wrist_2_joint);
+    let (_k66, _k67) = ::libm::sincos(wrist_1_joint);
+    let _k68 = 4.896588860146748e-12 * _k66;
+    let _k69 = -_k67 - _k68;
+    let _k70 = -_k66 + 4.896588860146748e-12 * _k67;
+    let _k71 = _k31 * _k69 + _k39 * _k70;
+    let _k72 = _k65 * _k71 - _k64 * _k4;
+    let (_k73, _k74) = ::libm::sincos(wrist_3_joint);
+    let _k75 = _k68 + _k67;
+    let _k76 = _k39 * _k75 + _k31 * _k70;
+    let _k77 = _k72 * _k73 + _k76 * _k74;
+    let _k78 = _k75 * _k51 + _k11 * _k70;
+    let _k79 = _k11 * _k69 + _k70 * _k51;
+    let _k80 = _k5 * _k64 + _k65 * _k79;
+    let _k81 = _k78 * _k74 + _k80 * _k73;
+    let _k82 = _k5 * _k65 - _k64 * _k79;
+    let _k83 = -(_k65 * _k4) - _k64 * _k71;
+    let _k84 = _k82 * _k83;
+    let _k85 = _k72 * _k74 - _k76 * _k73;
+    let _k86 = -(_k78 * _k73) + _k74 * _k80;
+    let _k87 = _k12 + 0.39225 * _k11;
+    let _k88 = _k87 + 0.093 * _k5;
+    let _k89 = _k88 + 0.09465 * _k78;
+    let _k90 = _k15 + 0.39225 * _k31;
+    let _k91 = _k90 - 0.093 * _k4;
+    let _k92 = _k91 + 0.09465 * _k76;
+    let _k93 = 0.033822 * _k77 * _k81 + 0.0171364731454 * _k84
+        + 0.0171364731454 * _k85 * _k86 - 0.1879 * _k89 * _k92;
+    let _k94 = u_wrist_1_joint * _k5;
+    let _k95 = _k94 + _k50;
+    let _k96 = u_wrist_2_joint * _k78;
+    let _k97 = _k95 + _k96;
+    let _k98 = u_wrist_3_joint * _k82;
+    let _k99 = _k97 + _k98;
+    let _k100 = _k93 * _k99;
+    let _k101 = -_k100;
+    let _k102 = _k82 * _k92;
+    let _k103 = _k83 * _k89;
+    let _k104 = _k102 - _k103;
+    let _k105 = u_wrist_3_joint * _k104;
+    let _k106 = _k91 * _k78 - _k88 * _k76;
+    let _k107 = u_wrist_2_joint * _k106;
+    let _k108 = _k87 * _k4 + _k90 * _k5;
+    let _k109 = u_wrist_1_joint * _k108;
+    let _k110 = _k20 + _k109;
+    let _k111 = _k107 + _k110;
+    let _k112 = _k105 + _k111;
+    let _k113 = _k89 * _k112;
+    let _k114 = 0.1879 * _k113;
+    let _k115 = _k83 * _k83;
+    let _k116 = 0.39225 * _k24 + _k22;
+    let _k117 = _k24 * _k70 + _k75 * _k46;
+    let _k118 = _k116 + 0.09465 * _k117;
+    let _k119 = _k118 * _k118;
+    let _k120 = _k89 * _k89;
+    let _k121 = _k92 * _k92;
+    let _k122 = 0.1879 * (_k119 + _k120 + _k121);
+    let _k123 = 0.0171364731454 * _k115 + 0.0171364731454 * _k85 * _k85 + _k122
+        + 0.033822 * _k77 * _k77 - 0.1879 * _k121;
+    let _k124 = u_wrist_1_joint * _k4;
+    let _k125 = -_k124 + _k44;
+    let _k126 = u_wrist_2_joint * _k76;
+    let _k127 = _k125 + _k126;
+    let _k128 = u_wrist_3_joint * _k83;
+    let _k129 = _k127 + _k128;
+    let _k130 = _k123 * _k129;
+    let _k131 = u_wrist_2_joint * _k117;
+    let _k132 = u_shoulder_pan_joint + _k131;
+    let _k133 = _k70 * _k46 + _k24 * _k69;
+    let _k134 = _k64 * _k133;
+    let _k135 = u_wrist_3_joint * _k134;
+    let _k136 = _k132 - _k135;
+    let _k137 = _k65 * _k133;
+    let _k138 = _k137 * _k73 + _k117 * _k74;
+    let _k139 = -(_k117 * _k73) + _k74 * _k137;
+    let _k140 = _k134 * _k83;
+    let _k141 = 0.033822 * _k77 * _k138 + 0.0171364731454 * _k85 * _k139
+        - 0.1879 * _k118 * _k92 - 0.0171364731454 * _k140;
+    let _k142 = _k136 * _k141;
+    let _k143 = _k116 * _k76 - _k91 * _k117;
+    let _k144 = u_wrist_2_joint * _k143;
+    let _k145 = _k116 * _k4;
+    let _k146 = u_wrist_1_joint * _k145;
+    let _k147 = -_k146 + _k28;
+    let _k148 = _k144 + _k147;
+    let _k149 = _k134 * _k92;
+    let _k150 = _k83 * _k118;
+    let _k151 = _k149 + _k150;
+    let _k152 = u_wrist_3_joint * _k151;
+    let _k153 = _k148 + _k152;
+    let _k154 = -(0.1879 * _k118 * _k153);
+    let _k155 = _k114 + _k130 + _k142 + _k154 + _k100;
+    let _k156 = _k134 * _k64 * _k133;
+    let _k157 = 0.033822 * _k138 * _k138 - 0.1879 * _k119
+        + 0.0171364731454 * _k139 * _k139 + _k122 + 0.0171364731454 * _k156;
+    let _k158 = -(_k129 * _k157);
+    let _k159 = -(0.1879 * _k113);
+    let _k160 = _k82 * _k82;
+    let _k161 = 0.0171364731454 * _k160 + 0.0171364731454 * _k86 * _k86 + _k122
+        + 0.033822 * _k81 * _k81 - 0.1879 * _k120;
+    let _k162 = _k129 * _k161;
+    let _k163 = _k101 - _k155 + _k158 + _k159 + _k162 + _k142 + _k154;
+    let _k164 = 0.21942 * _k76 * _k78;
+    let _k165 = 0.111172755531 * _k84 + _k164 + 0.111172755531 * _k72 * _k80
+        - 1.219 * _k88 * _k91;
+    let _k166 = _k97 * _k165;
+    let _k167 = -_k166;
+    let _k168 = _k88 * _k111;
+    let _k169 = 1.219 * _k168;
+    let _k170 = _k91 * _k91;
+    let _k171 = _k88 * _k88;
+    let _k172 = _k116 * _k116;
+    let _k173 = 1.219 * (_k170 + _k171 + _k172);
+    let _k174 = 0.21942 * _k76 * _k76;
+    let _k175 = 0.111172755531 * _k115 + _k173 + 0.111172755531 * _k72 * _k72
+        - 1.219 * _k170 + _k174;
+    let _k176 = _k127 * _k175;
+    let _k177 = 0.21942 * _k76 * _k117;
+    let _k178 = _k177 - 0.111172755531 * _k140 + 0.111172755531 * _k72 * _k137
+        - 1.219 * _k116 * _k91;
+    let _k179 = _k132 * _k178;
+    let _k180 = -(1.219 * _k116 * _k148);
+    let _k181 = _k169 + _k166 + _k176 + _k179 + _k180;
+    let _k182 = 0.21942 * _k78 * _k78;
+    let _k183 = 0.111172755531 * _k160 + _k173 + _k182 - 1.219 * _k171
+        + 0.111172755531 * _k80 * _k80;
+    let _k184 = _k127 * _k183;
+    let _k185 = 0.21942 * _k117 * _k117;
+    let _k186 = -(1.219 * _k172);
+    let _k187 = 0.111172755531 * _k156 + 0.111172755531 * _k65 * _k137 * _k133 + _k173
+        + _k185 + _k186;
+    let _k188 = -(_k187 * _k127);
+    let _k189 = -(1.219 * _k168);
+    let _k190 = _k163 + (_k167 - _k181 + _k179 + _k180 + _k184 + _k188 + _k189);
+    let _k191 = _k90 * _k90;
+    let _k192 = _k87 * _k87;
+    let _k193 = 1.219 * (_k191 + _k192 + _k172);
+    let _k194 = 0.111172755531 * _k71 * _k71 - 1.219 * _k191 + _k193 + _k174
+        + 0.111172755531 * _k38;
+    let _k195 = _k194 * _k125;
+    let _k196 = _k164 - 1.219 * _k87 * _k90 - 0.111172755531 * _k17
+        + 0.111172755531 * _k79 * _k71;
+    let _k197 = _k95 * _k196;
+    let _k198 = -(1.219 * _k116 * _k147);
+    let _k199 = _k87 * _k110;
+    let _k200 = 1.219 * _k199;
+    let _k201 = 0.111172755531 * _k71 * _k133 + _k177 - 1.219 * _k116 * _k90;
+    let _k202 = u_shoulder_pan_joint * _k201;
+    let _k203 = _k195 + _k197 + _k198 + _k200 + _k202;
+    let _k204 = -(1.219 * _k192) + _k193 + _k182 + 0.111172755531 * _k59
+        + 0.111172755531 * _k79 * _k79;
+    let _k205 = _k125 * _k204;
+    let _k206 = -_k197;
+    let _k207 = -(1.219 * _k199);
+    let _k208 = _k193 + _k185 + 0.111172755531 * _k133 * _k133 + _k186;
+    let _k209 = -(_k125 * _k208);
+    let _k210 = _k190 + (-_k203 + _k198 + _k205 + _k206 + _k207 + _k209 + _k202);
+    let _k211 = -_k54 + _k57 + _k61 + _k29 + _k62 + _k63 + _k48 + _k210;
+    let _k212 = _k5 * _k6;
+    let _k213 = -(0.319252934 * _k212);
+    let _k214 = 8.393 * (0.007949327281 + 0.0184552225 * _k38 + 0.0184552225 * _k59);
+    let _k215 = _k6 * _k4;
+    let _k216 = 0.319252934 * _k212;
+    let _k217 = 2.0 * (_k213 + 0.20952721636 * _k9 + _k216);
+    let _k218 = _k213 + _k213 + _k214 - 0.1548946824425 * _k59 + 0.0151074 * _k215 * _k3
+        + 0.88490187591 * _k59 + 0.88490187591 * _k9 * _k4 * _k10 + _k217;
+    let _k219 = -(_k218 * _k26);
+    let _k220 = 2.35004 * _k6 + 1.14018905 * _k5;
+    let _k221 = _k220 * _k19;
+    let _k222 = -_k221;
+    let _k223 = _k14 * _k5;
+    let _k224 = -(0.1548946824425 * _k38) + 0.88490187591 * _k30 * _k9 * _k5 + _k214
+        + 0.0151074 * _k3 * _k223 + _k216 + _k216 + 0.88490187591 * _k38 + _k217;
+    let _k225 = -(_k224 * _k26);
+    let _k226 = 0.748311487 + 2.35004 * _k9;
+    let _k227 = _k226 * _k26;
+    let _k228 = 0.089159 * _k227;
+    let _k229 = 0.319252934 * _k215 + 0.0151074 * _k14 * _k6 + 0.1548946824425 * _k17
+        + 0.88490187591 * _k30 * _k10 - 0.88490187591 * _k17 - 0.319252934 * _k223;
+    let _k230 = _k229 * _k49;
+    let _k231 = -(0.20952721636 * _k14) + 0.10165811550895 * _k4 + 0.319252934 * _k10
+        + 0.0151074 * _k30 * _k3 + 0.88490187591 * _k23 * _k30;
+    let _k232 = u_shoulder_pan_joint * _k231;
+    let _k233 = _k221 + _k225 + _k228 + _k230 + _k232;
+    let _k234 = -_k230;
+    let _k235 = -(0.20952721636 * _k9);
+    let _k236 = -0.066718703869433 + _k235 + _k235 + 0.0151074 * _k9 * _k9 + _k214
+        + _k217 + 0.88490187591 * _k23 * _k23;
+    let _k237 = _k26 * _k236;
+    let _k238 = _k211 + (_k219 + _k222 - _k233 + _k228 + _k234 + _k232 + _k237);
+    let _k239 = u_shoulder_pan_joint * _k4;
+    let _k240 = 0.56875 * _k31 + 2.275 * _k15;
+    let _k241 = 1.219 * _k91 + 0.1879 * _k92;
+    let _k242 = 1.219 * _k90 + _k241;
+    let _k243 = _k240 + _k242;
+    let _k244 = -(1.14018905 * _k4) + 2.35004 * _k14;
+    let _k245 = _k243 + _k244;
+    let _k246 = u_shoulder_pan_joint * _k239;
+    let _k247 = u_shoulder_pan_joint_dot * _k5;
+    let _k248 = 0.089159 * _k246 - 9.81 * _k4 - 0.089159 * _k247;
+    let _k249 = _k5 * _k22;
+    let _k250 = u_elbow_joint * _k49;
+    let _k251 = _k22 * _k239;
+    let _k252 = u_shoulder_lift_joint * _k239;
+    let _k253 = u_shoulder_lift_joint_dot * _k5;
+    let _k254 = 0.089159 * _k252 - 0.089159 * _k253;
+    let _k255 = -(u_elbow_joint_dot * _k249)
+        + (-(_k250 * _k18) + _k250 * _k16 + u_elbow_joint * _k251) + _k254;
+    let _k256 = _k250 * _k4;
+    let _k257 = u_shoulder_pan_joint_dot + (-_k256 + _k256);
+    let _k258 = -_k252 + _k253;
+    let _k259 = -(u_elbow_joint * _k239) + _k258 + u_elbow_joint_dot * _k5;
+    let _k260 = _k13 * _k44 - _k240 * _k50 + 2.275 * _k20;
+    let _k261 = 2.275 * _k28 - _k25 * _k44 + u_shoulder_pan_joint * _k240;
+    let _k262 = 1.219 * _k147 - 1.219 * _k116 * _k125
+        + 1.219 * u_shoulder_pan_joint * _k90;
+    let _k263 = _k257 + (_k94 * _k44 + _k50 * _k124);
+    let _k264 = _k259 - u_wrist_1_joint * _k239 + u_wrist_1_joint_dot * _k5;
+    let _k265 = -(1.219 * _k90 * _k95) + 1.219 * _k87 * _k125 + 1.219 * _k110;
+    let _k266 = _k116 * _k5;
+    let _k267 = u_wrist_1_joint * _k116;
+    let _k268 = -(u_wrist_1_joint_dot * _k266)
+        + (_k267 * _k239 + _k50 * _k109 - _k94 * _k20) + _k255;
+    let _k269 = _k82 * _k118;
+    let _k270 = _k134 * _k89;
+    let _k271 = -_k269 - _k270;
+    let _k272 = -(_k116 * _k78) + _k88 * _k117;
+    let _k273 = -(u_shoulder_pan_joint * _k144) + _k95 * _k107 - _k96 * _k110
+        + _k131 * _k147 + u_wrist_2_joint_dot * _k272 + _k268;
+    let _k274 = u_wrist_3_joint_dot * _k271 + _k273
+        + (-(_k111 * _k98) + _k105 * _k97 - _k132 * _k152 - _k148 * _k135);
+    let _k275 = u_wrist_2_joint_dot * _k117 + _k263 + (-(_k95 * _k126) + _k125 * _k96);
+    let _k276 = _k275 - u_wrist_3_joint_dot * _k134 + (-(_k97 * _k128) + _k127 * _k98);
+    let _k277 = 0.1879 * _k136 * _k92 - 0.1879 * _k118 * _k129 + 0.1879 * _k153;
+    let _k278 = -(0.1879 * _k99 * _k92) + 0.1879 * _k112 + 0.1879 * _k129 * _k89;
+    let _k279 = u_wrist_2_joint_dot * _k78 + _k264
+        + (-(_k131 * _k125) + u_shoulder_pan_joint * _k126);
+    let _k280 = _k279 + u_wrist_3_joint_dot * _k82 + (_k132 * _k128 + _k127 * _k135);
+    let _k281 = 0.1879 * _k274 - 0.1879 * _k276 * _k89 - _k136 * _k277 + _k99 * _k278
+        + 0.1879 * _k118 * _k280;
+    let _k282 = -(1.219 * _k91 * _k97) + 1.219 * _k111 + 1.219 * _k88 * _k127;
+    let _k283 = 1.219 * _k148 - 1.219 * _k116 * _k127 + 1.219 * _k132 * _k91;
+    let _k284 = _k281
+        + (-(1.219 * _k88 * _k275) + _k97 * _k282 + 1.219 * _k273 - _k132 * _k283
+            + 1.219 * _k116 * _k279);
+    let _k285 = -(u_shoulder_pan_joint * _k262) - 1.219 * _k87 * _k263
+        + 1.219 * _k116 * _k264 + _k95 * _k265 + 1.219 * _k268 + _k284;
+    let _k286 = 2.275 * _k255 - _k257 * _k13 + _k259 * _k25 + _k260 * _k50
+        - u_shoulder_pan_joint * _k261 + _k285;
+    let _k287 = u_shoulder_pan_joint * _k244 - 0.748311487 * _k26 + _k227;
+    let _k288 = _k220 * _k26;
+    let _k289 = _k49 * _k244;
+    let _k290 = -_k288 - _k289 + 8.393 * _k19;
+    let _k291 = _k290 * _k49;
+    let _k292 = -(_k244 * _k19);
+    let _k293 = 0.88490187591 * _k23 * _k10 - 0.319252934 * _k30 - 0.20952721636 * _k6
+        - 0.10165811550895 * _k5 + 0.0151074 * _k9 * _k6;
+    let _k294 = u_shoulder_pan_joint * _k293;
+    let _k295 = -_k294;
+    let _k296 = _k218 * _k49;
+    let _k297 = -(_k49 * _k224);
+    let _k298 = _k49 * _k236;
+    let _k299 = _k226 * _k49;
+    let _k300 = -(0.089159 * _k299);
+    let _k301 = -(_k229 * _k26);
+    let _k302 = 0.089159 * _k299;
+    let _k303 = _k82 * _k134;
+    let _k304 = -(0.1879 * _k118 * _k89) - 0.0171364731454 * _k303
+        + 0.033822 * _k81 * _k138 + 0.0171364731454 * _k86 * _k139;
+    let _k305 = _k136 * _k304;
+    let _k306 = _k93 * _k129;
+    let _k307 = -(0.089159 * _k49) - u_elbow_joint * _k249;
+    let _k308 = _k307 - u_wrist_1_joint * _k266;
+    let _k309 = u_wrist_2_joint * _k272;
+    let _k310 = _k308 + _k309;
+    let _k311 = u_wrist_3_joint * _k271;
+    let _k312 = _k310 + _k311;
+    let _k313 = _k118 * _k312;
+    let _k314 = 0.1879 * _k313;
+    let _k315 = _k99 * _k157;
+    let _k316 = -_k305;
+    let _k317 = -(0.1879 * _k313);
+    let _k318 = _k99 * _k161;
+    let _k319 = -(0.1879 * _k92 * _k112);
+    let _k320 = -(_k123 * _k99);
+    let _k321 = _k305 + _k306 + _k306 + _k314 + _k315 + _k316 + _k317 + _k318 + _k319
+        + _k319 + _k320;
+    let _k322 = _k116 * _k310;
+    let _k323 = 1.219 * _k322;
+    let _k324 = -(1.219 * _k91 * _k111);
+    let _k325 = -(_k97 * _k175);
+    let _k326 = _k127 * _k165;
+    let _k327 = _k97 * _k183;
+    let _k328 = -(1.219 * _k322);
+    let _k329 = 0.21942 * _k78 * _k117;
+    let _k330 = -(1.219 * _k116 * _k88) + 0.111172755531 * _k80 * _k137 + _k329
+        - 0.111172755531 * _k303;
+    let _k331 = _k132 * _k330;
+    let _k332 = -_k331;
+    let _k333 = _k97 * _k187;
+    let _k334 = _k321
+        + (_k323 + _k324 + _k324 + _k325 + _k326 + _k326 + _k327 + _k328 + _k331 + _k332
+            + _k333);
+    let _k335 = _k95 * _k208;
+    let _k336 = _k125 * _k196;
+    let _k337 = -(1.219 * _k90 * _k110);
+    let _k338 = _k116 * _k308;
+    let _k339 = -(1.219 * _k338);
+    let _k340 = -(1.219 * _k116 * _k87) + _k329 + 0.111172755531 * _k79 * _k133;
+    let _k341 = u_shoulder_pan_joint * _k340;
+    let _k342 = 1.219 * _k338;
+    let _k343 = _k95 * _k204;
+    let _k344 = -_k341;
+    let _k345 = -(_k194 * _k95);
+    let _k346 = _k334
+        + (_k335 + _k336 + _k336 + _k337 + _k337 + _k339 + _k341 + _k342 + _k343 + _k344
+            + _k345);
+    let _k347 = _k52 * _k44;
+    let _k348 = _k307 * _k25;
+    let _k349 = _k50 * _k60;
+    let _k350 = 0.191630813556 * _k51 * _k46 - 0.56875 * _k11 * _k22
+        + 0.004095 * _k11 * _k24 - 2.275 * _k12 * _k22 - 0.56875 * _k12 * _k24;
+    let _k351 = u_shoulder_pan_joint * _k350;
+    let _k352 = -_k351;
+    let _k353 = -(_k240 * _k20);
+    let _k354 = _k56 * _k50;
+    let _k355 = -_k348;
+    let _k356 = -(_k50 * _k43);
+    let _k357 = _k346
+        + (_k347 + _k347 + _k348 + _k349 + _k352 + _k353 + _k353 + _k354 + _k351 + _k355
+            + _k356);
+    let _k358 = _k292 + _k292 + _k294 + _k295 + _k296 + _k297 + _k298 + _k300 + _k301
+        + _k301 + _k302 + _k357;
+    let _k359 = u_shoulder_pan_joint * _k5;
+    let _k360 = -_k247;
+    let _k361 = _k246 + _k360;
+    let _k362 = _k141 + _k178;
+    let _k363 = _k362 + _k201;
+    let _k364 = _k47 + _k363;
+    let _k365 = _k231 + _k364;
+    let _k366 = u_shoulder_pan_joint * _k359;
+    let _k367 = -_k366;
+    let _k368 = u_shoulder_pan_joint_dot * _k4;
+    let _k369 = -_k368;
+    let _k370 = _k367 + _k369;
+    let _k371 = _k330 + _k304;
+    let _k372 = _k340 + _k371;
+    let _k373 = _k372 + _k350;
+    let _k374 = _k293 + _k373;
+    let _k375 = _k299 - u_shoulder_pan_joint * _k220 - 0.748311487 * _k49;
+    let _k376 = u_shoulder_lift_joint * _k359;
+    let _k377 = u_shoulder_lift_joint_dot * _k4;
+    let _k378 = -(0.089159 * _k376) - 0.089159 * _k377;
+    let _k379 = -_k376 - _k377;
+    let _k380 = _k290 * _k26;
+    let _k381 = u_elbow_joint * _k359;
+    let _k382 = u_elbow_joint * _k26;
+    let _k383 = -(u_elbow_joint_dot * _k27)
+        + (-(_k22 * _k381) + _k382 * _k16 - _k382 * _k18) + _k378;
+    let _k384 = -(_k44 * _k109) - _k267 * _k359 - _k20 * _k124
+        - u_wrist_1_joint_dot * _k145 + _k383;
+    let _k385 = _k379 - u_elbow_joint_dot * _k4 - _k381;
+    let _k386 = -(u_wrist_1_joint * _k359) + _k385 - u_wrist_1_joint_dot * _k4;
+    let _k387 = -(1.219 * u_shoulder_pan_joint * _k87) + 1.219 * _k116 * _k95
+        + 1.219 * _k308;
+    let _k388 = -(u_shoulder_pan_joint * _k96) + _k131 * _k95
+        + u_wrist_2_joint_dot * _k76 + _k386;
+    let _k389 = u_wrist_3_joint_dot * _k83 + _k388 + (-(_k97 * _k135) - _k132 * _k98);
+    let _k390 = 0.1879 * _k312 + 0.1879 * _k118 * _k99 - 0.1879 * _k136 * _k89;
+    let _k391 = u_wrist_2_joint_dot * _k143 + _k384
+        + (u_shoulder_pan_joint * _k309 - _k125 * _k107 - _k308 * _k131 + _k126 * _k110);
+    let _k392 = _k391 + u_wrist_3_joint_dot * _k151
+        + (_k132 * _k311 - _k105 * _k127 + _k111 * _k128 + _k310 * _k135);
+    let _k393 = -(0.1879 * _k118 * _k389) - _k129 * _k278 + _k390 * _k136
+        + 0.1879 * _k392 + 0.1879 * _k276 * _k92;
+    let _k394 = 1.219 * _k116 * _k97 + 1.219 * _k310 - 1.219 * _k88 * _k132;
+    let _k395 = _k393
+        + (_k132 * _k394 - _k127 * _k282 + 1.219 * _k91 * _k275 + 1.219 * _k391
+            - 1.219 * _k116 * _k388);
+    let _k396 = 1.219 * _k384 - 1.219 * _k116 * _k386 - _k125 * _k265
+        + 1.219 * _k90 * _k263 + u_shoulder_pan_joint * _k387 + _k395;
+    let _k397 = _k25 * _k50 + 2.275 * _k307 - u_shoulder_pan_joint * _k13;
+    let _k398 = _k396
+        + (2.275 * _k383 + _k257 * _k240 - _k260 * _k44 - _k25 * _k385
+            + u_shoulder_pan_joint * _k397);
+    let _k399 = _k266 * _k50;
+    let _k400 = 9.81 + u_shoulder_lift_joint_dot * _k18;
+    let _k401 = _k400 + u_elbow_joint_dot * _k16
+        + (_k250 * _k249 - 0.089159 * _k382 * _k4 - 0.089159 * _k250 * _k5
+            + _k27 * _k382);
+    let _k402 = u_wrist_1_joint * _k399 + _k124 * _k28 - _k44 * _k146 + _k94 * _k307
+        + u_wrist_1_joint_dot * _k108 + _k401;
+    let _k403 = _k402 + (_k308 * _k96 - _k95 * _k309 + _k144 * _k125 - _k126 * _k147)
+        + u_wrist_2_joint_dot * _k106;
+    let _k404 = _k91 * _k148;
+    let _k405 = 1.219 * _k404;
+    let _k406 = _k127 * _k178;
+    let _k407 = _k97 * _k330;
+    let _k408 = -(1.219 * _k88 * _k310);
+    let _k409 = _k132 * _k187;
+    let _k410 = _k405 + _k406 + _k407 + _k408 + _k409;
+    let _k411 = _k323 + _k324 + _k326 + _k327 + _k331;
+    let _k412 = -(_k128 * _k148) + _k127 * _k152 + _k310 * _k98 - _k97 * _k311 + _k403
+        + u_wrist_3_joint_dot * _k104;
+    let _k413 = _k136 * _k157;
+    let _k414 = _k99 * _k304;
+    let _k415 = _k153 * _k92;
+    let _k416 = 0.1879 * _k415;
+    let _k417 = -(0.1879 * _k312 * _k89);
+    let _k418 = _k129 * _k141;
+    let _k419 = _k413 + _k414 + _k416 + _k417 + _k418;
+    let _k420 = _k305 + _k306 + _k314 + _k318 + _k319;
+    let _k421 = 0.1879 * _k412 * _k89 + _k419 * _k99 + _k276 * _k141
+        - 0.1879 * _k118 * _k392 + _k123 * _k389 - _k277 * _k112 + _k93 * _k280
+        + _k153 * _k278 - _k136 * _k420;
+    let _k422 = 1.219 * _k88 * _k403 + _k97 * _k410 - 1.219 * _k116 * _k391
+        - _k111 * _k283 + _k148 * _k282 + _k275 * _k178 - _k132 * _k411 + _k175 * _k388
+        + _k279 * _k165 + _k421;
+    let _k423 = _k125 * _k201;
+    let _k424 = _k90 * _k147;
+    let _k425 = 1.219 * _k424;
+    let _k426 = -(1.219 * _k87 * _k308);
+    let _k427 = u_shoulder_pan_joint * _k208;
+    let _k428 = _k95 * _k340;
+    let _k429 = _k423 + _k425 + _k426 + _k427 + _k428;
+    let _k430 = _k336 + _k337 + _k341 + _k342 + _k343;
+    let _k431 = _k422
+        + (1.219 * _k87 * _k402 + _k95 * _k429 - _k110 * _k262 + _k263 * _k201
+            + _k147 * _k265 + _k196 * _k264 - u_shoulder_pan_joint * _k430
+            - 1.219 * _k116 * _k384 + _k194 * _k386);
+    let _k432 = _k347 + _k348 + _k349 + _k353 + _k351;
+    let _k433 = _k50 * _k350;
+    let _k434 = u_shoulder_pan_joint * _k56;
+    let _k435 = _k240 * _k28;
+    let _k436 = -(_k13 * _k307);
+    let _k437 = _k44 * _k47;
+    let _k438 = _k433 + _k434 + _k435 + _k436 + _k437;
+    let _k439 = _k431
+        + (-(_k261 * _k20) + _k385 * _k43 - _k25 * _k383 + _k259 * _k52 + _k260 * _k28
+            - u_shoulder_pan_joint * _k432 + _k50 * _k438 + _k257 * _k47 + _k13 * _k401);
+    let _k440 = 0.089159 * _k220 * _k49;
+    let _k441 = _k26 * _k244;
+    let _k442 = -(0.089159 * _k441);
+    let _k443 = _k26 * _k231;
+    let _k444 = -_k443;
+    let _k445 = u_shoulder_pan_joint * _k236;
+    let _k446 = _k293 * _k49;
+    let _k447 = _k440 + _k442 + _k444 + _k445 + _k446;
+    let _k448 = _k292 + _k294 + _k296 + _k300 + _k301;
+    let _k449 = -(0.1879 * _k412 * _k92) + _k390 * _k112 + _k93 * _k389 + _k155 * _k136
+        - _k312 * _k278 + _k280 * _k161 + _k276 * _k304 + 0.1879 * _k274 * _k118
+        - _k419 * _k129;
+    let _k450 = _k449
+        + (_k165 * _k388 + 1.219 * _k116 * _k273 + _k183 * _k279 - _k310 * _k282
+            + _k275 * _k330 + _k111 * _k394 + _k132 * _k181 - _k410 * _k127
+            - 1.219 * _k91 * _k403);
+    let _k451 = _k450
+        + (u_shoulder_pan_joint * _k203 + _k204 * _k264 + _k110 * _k387
+            - 1.219 * _k90 * _k402 - _k125 * _k429 + _k263 * _k340 + _k196 * _k386
+            - _k308 * _k265 + 1.219 * _k116 * _k268);
+    let _k452 = _k451
+        + (-(_k240 * _k401) - _k438 * _k44 - _k260 * _k307 + _k259 * _k60 + _k385 * _k52
+            + _k20 * _k397 + _k25 * _k255 + u_shoulder_pan_joint * _k54 + _k257 * _k350);
+    let _k453 = 0.1879 * _k89 + 1.219 * _k88;
+    let _k454 = _k453 + 1.219 * _k87;
+    let _k455 = _k454 + _k13;
+    let _k456 = _k455 + _k220;
+    let _k457 = -(9.81 * _k5) + 0.089159 * _k368 + 0.089159 * _k366;
+    let _k458 = -(_k238 * _k239) + _k245 * _k248
+        + 0.089159
+            * (_k286
+                + (8.393 * _k254 + _k226 * _k258 - u_shoulder_pan_joint * _k287
+                    - u_shoulder_pan_joint_dot * _k220 + _k291)) * _k4 - _k358 * _k359
+        + _k361 * _k365 + _k370 * _k374
+        - 0.089159 * _k5
+            * (u_shoulder_pan_joint * _k375 + u_shoulder_pan_joint_dot * _k244
+                + 8.393 * _k378 - _k379 * _k226 + _k380 + _k398)
+        - _k5
+            * (_k439
+                + (_k379 * _k224 - _k287 * _k19 - 0.089159 * _k380 + _k229 * _k258
+                    + _k447 * _k49 + _k400 * _k220 - _k378 * _k226
+                    + u_shoulder_pan_joint_dot * _k231 - u_shoulder_pan_joint * _k448))
+        - _k4
+            * (_k226 * _k254 + u_shoulder_pan_joint_dot * _k293 + _k447 * _k26
+                - _k400 * _k244 + 0.089159 * _k291 + _k379 * _k229
+                + u_shoulder_pan_joint * _k233 + _k218 * _k258 + _k375 * _k19 + _k452)
+        - _k456 * _k457;
+    let _k459 = _k49 * _k4;
+    let _k460 = -_k459;
+    let _k461 = _k459 + _k460;
+    let _k462 = _k26 * _k461;
+    let _k463 = _k367 + _k369 + _k462;
+    let _k464 = _k25 * _k20;
+    let _k465 = -_k464;
+    let _k466 = _k50 * _k47;
+    let _k467 = -_k466;
+    let _k468 = _k13 * _k28;
+    let _k469 = _k307 * _k240;
+    let _k470 = 2.0 * (_k468 + _k464 + _k469);
+    let _k471 = _k350 * _k44;
+    let _k472 = _k99 * _k141;
+    let _k473 = -_k472;
+    let _k474 = _k153 * _k89;
+    let _k475 = _k312 * _k92;
+    let _k476 = _k118 * _k112;
+    let _k477 = 2.0 * (0.1879 * _k474 + 0.1879 * _k475 + 0.1879 * _k476);
+    let _k478 = _k129 * _k304;
+    let _k479 = -(0.1879 * _k476);
+    let _k480 = _k473 + _k473 + _k477 + _k478 + _k478 + _k479 + _k479;
+    let _k481 = _k127 * _k330;
+    let _k482 = _k116 * _k111;
+    let _k483 = -(1.219 * _k482);
+    let _k484 = _k97 * _k178;
+    let _k485 = -_k484;
+    let _k486 = _k91 * _k310;
+    let _k487 = _k88 * _k148;
+    let _k488 = 2.0 * (1.219 * _k486 + 1.219 * _k482 + 1.219 * _k487);
+    let _k489 = _k480 + (_k481 + _k481 + _k483 + _k483 + _k485 + _k485 + _k488);
+    let _k490 = _k116 * _k110;
+    let _k491 = -(1.219 * _k490);
+    let _k492 = _k95 * _k201;
+    let _k493 = -_k492;
+    let _k494 = _k308 * _k90;
+    let _k495 = _k87 * _k147;
+    let _k496 = 2.0 * (1.219 * _k494 + 1.219 * _k490 + 1.219 * _k495);
+    let _k497 = _k125 * _k340;
+    let _k498 = _k489 + (_k491 + _k491 + _k493 + _k493 + _k496 + _k497 + _k497);
+    let _k499 = _k465 + _k465 + _k467 + _k467 + _k470 + _k471 + _k471 + _k498;
+    let _k500 = _k49 * _k18;
+    let _k501 = -_k500;
+    let _k502 = _k49 * _k16;
+    let _k503 = _k501 + _k502 + _k251;
+    let _k504 = _k49 * _k461;
+    let _k505 = _k5 * _k49;
+    let _k506 = -(0.089159 * _k505);
+    let _k507 = _k26 * _k4;
+    let _k508 = -(0.089159 * _k507);
+    let _k509 = _k49 * _k249;
+    let _k510 = _k27 * _k26;
+    let _k511 = _k506 + _k508 + _k509 + _k510;
+    let _k512 = -(_k359 * _k19) + u_shoulder_pan_joint * _k503 - _k379 * _k16
+        - _k400 * _k4 + 0.089159 * _k504 - u_shoulder_pan_joint_dot * _k249
+        + _k511 * _k26;
+    let _k513 = _k246 + _k360 + _k504;
+    let _k514 = _k187 + _k157;
+    let _k515 = _k514 + _k208;
+    let _k516 = _k515 + _k56;
+    let _k517 = _k26 * _k239 + _k379 * _k5 + _k4 * _k258 + _k359 * _k49;
+    let _k518 = _k26 * _k16;
+    let _k519 = _k26 * _k18;
+    let _k520 = -_k519;
+    let _k521 = -(_k359 * _k22);
+    let _k522 = _k518 + _k520 + _k521;
+    let _k523 = -(u_shoulder_pan_joint * _k522) + _k16 * _k258 + _k239 * _k19
+        - _k400 * _k5 + u_shoulder_pan_joint_dot * _k27 - 0.089159 * _k462
+        + _k511 * _k49;
+    let _k524 = _k5 * _k44;
+    let _k525 = _k50 * _k4;
+    let _k526 = _k524 + _k525;
+    let _k527 = _k116 * _k239;
+    let _k528 = -(_k5 * _k20);
+    let _k529 = _k50 * _k108;
+    let _k530 = _k527 + _k528 + _k529;
+    let _k531 = _k307 * _k5;
+    let _k532 = -(_k44 * _k145);
+    let _k533 = _k4 * _k28;
+    let _k534 = _k531 + _k532 + _k533 + _k399;
+    let _k535 = u_shoulder_pan_joint * _k530 - _k20 * _k359 - _k526 * _k307
+        - _k534 * _k44 - _k401 * _k4 - _k266 * _k257 - _k385 * _k108;
+    let _k536 = _k359 * _k50 + _k385 * _k5 - _k239 * _k44 + _k259 * _k4;
+    let _k537 = -(_k526 * _k44) - _k257 * _k4 + _k367;
+    let _k538 = _k246 + _k526 * _k50 - _k257 * _k5;
+    let _k539 = -(_k116 * _k359);
+    let _k540 = -(_k20 * _k4);
+    let _k541 = -(_k44 * _k108);
+    let _k542 = _k539 + _k540 + _k541;
+    let _k543 = -(_k5 * _k401) + _k257 * _k145 + _k259 * _k108
+        - u_shoulder_pan_joint * _k542 + _k50 * _k534 + _k526 * _k28 + _k20 * _k239;
+    let _k544 = u_shoulder_pan_joint * _k76;
+    let _k545 = -(_k125 * _k117);
+    let _k546 = _k544 + _k545;
+    let _k547 = -(_k76 * _k95);
+    let _k548 = _k78 * _k125;
+    let _k549 = _k547 + _k548;
+    let _k550 = -(_k76 * _k147);
+    let _k551 = _k143 * _k125;
+    let _k552 = _k308 * _k78;
+    let _k553 = -(_k272 * _k95);
+    let _k554 = _k550 + _k551 + _k552 + _k553;
+    let _k555 = -(_k308 * _k117);
+    let _k556 = _k76 * _k110;
+    let _k557 = u_shoulder_pan_joint * _k272;
+    let _k558 = -(_k106 * _k125);
+    let _k559 = _k555 + _k556 + _k557 + _k558;
+    let _k560 = -(_k143 * _k263) - _k546 * _k110 + _k384 * _k117 + _k106 * _k264
+        + _k549 * _k147 + _k95 * _k554 - u_shoulder_pan_joint * _k559 - _k78 * _k402;
+    let _k561 = -(_k453 * _k560);
+    let _k562 = _k95 * _k117;
+    let _k563 = -(u_shoulder_pan_joint * _k78);
+    let _k564 = _k562 + _k563;
+    let _k565 = -(_k117 * _k386) - _k125 * _k549 + u_shoulder_pan_joint * _k564
+        + _k76 * _k263;
+    let _k566 = _k565 * _k371;
+    let _k567 = _k334 * _k564;
+    let _k568 = _k190 * _k546;
+    let _k569 = -(u_shoulder_pan_joint * _k546) - _k78 * _k263 + _k95 * _k549
+        + _k117 * _k264;
+    let _k570 = _k362 * _k569;
+    let _k571 = _k117 * _k147;
+    let _k572 = -(u_shoulder_pan_joint * _k143);
+    let _k573 = -(_k78 * _k110);
+    let _k574 = _k106 * _k95;
+    let _k575 = _k571 + _k572 + _k573 + _k574;
+    let _k576 = -(_k106 * _k386) - _k117 * _k268 - _k125 * _k554 + _k76 * _k402
+        + u_shoulder_pan_joint * _k575 - _k308 * _k549 + _k564 * _k110 + _k272 * _k263;
+    let _k577 = _k576 * _k241;
+    let _k578 = _k489 * _k549;
+    let _k579 = -(_k76 * _k264) + _k78 * _k386 - _k95 * _k564 + _k125 * _k546;
+    let _k580 = _k579 * _k514;
+    let _k581 = _k82 * _k127;
+    let _k582 = -(_k97 * _k83);
+    let _k583 = _k581 + _k582;
+    let _k584 = -(_k97 * _k134);
+    let _k585 = -(_k132 * _k82);
+    let _k586 = _k584 + _k585;
+    let _k587 = _k83 * _k275 + _k134 * _k388 - _k583 * _k127 + _k586 * _k132;
+    let _k588 = _k587 * _k304;
+    let _k589 = _k134 * _k127;
+    let _k590 = _k132 * _k83;
+    let _k591 = _k589 + _k590;
+    let _k592 = _k591 * _k163;
+    let _k593 = _k82 * _k388 - _k83 * _k279 + _k591 * _k127 - _k586 * _k97;
+    let _k594 = _k593 * _k157;
+    let _k595 = _k583 * _k480;
+    let _k596 = _k586 * _k321;
+    let _k597 = -(_k97 * _k271);
+    let _k598 = _k82 * _k310;
+    let _k599 = _k127 * _k151;
+    let _k600 = -(_k83 * _k148);
+    let _k601 = _k597 + _k598 + _k599 + _k600;
+    let _k602 = _k83 * _k111;
+    let _k603 = _k134 * _k310;
+    let _k604 = _k132 * _k271;
+    let _k605 = -(_k127 * _k104);
+    let _k606 = _k602 + _k603 + _k604 + _k605;
+    let _k607 = -(_k591 * _k111) + _k601 * _k97 + _k279 * _k104 - _k82 * _k403
+        - _k391 * _k134 - _k275 * _k151 - _k132 * _k606 + _k583 * _k148;
+    let _k608 = -(0.1879 * _k89 * _k607);
+    let _k609 = _k97 * _k104;
+    let _k610 = -(_k134 * _k148);
+    let _k611 = -(_k132 * _k151);
+    let _k612 = -(_k82 * _k111);
+    let _k613 = _k609 + _k610 + _k611 + _k612;
+    let _k614 = _k275 * _k271 - _k583 * _k310 + _k132 * _k613 - _k388 * _k104
+        + _k83 * _k403 + _k586 * _k111 + _k273 * _k134 - _k601 * _k127;
+    let _k615 = 0.1879 * _k614 * _k92;
+    let _k616 = -(_k132 * _k591) - _k82 * _k275 - _k134 * _k279 + _k97 * _k583;
+    let _k617 = _k616 * _k141;
+    let _k618 = _k588 + _k592 + _k594 - _k82 * _k421 + _k595 - _k151 * _k281
+        + _k449 * _k83 + _k596 + _k608 + _k615 + _k393 * _k271 + _k617;
+    let _k619 = 1.219 * _k116;
+    let _k620 = 0.1879 * _k118 + _k619;
+    let _k621 = _k620 + _k619;
+    let _k622 = _k25 + _k621;
+    let _k623 = _k226 + _k622;
+    let _k624 = _k278 + _k282;
+    let _k625 = _k624 + _k265;
+    let _k626 = _k260 + _k625;
+    let _k627 = _k626 + _k290;
+    let _k628 = _k123 + _k175;
+    let _k629 = _k194 + _k628;
+    let _k630 = _k629 + _k43;
+    let _k631 = _k630 + _k224;
+    let _k632 = -(u_shoulder_pan_joint * _k218);
+    let _k633 = u_shoulder_pan_joint * _k224;
+    let _k634 = 0.089159 * _k441;
+    let _k635 = -(u_shoulder_pan_joint * _k60);
+    let _k636 = u_shoulder_pan_joint * _k43;
+    let _k637 = -_k437;
+    let _k638 = -_k435;
+    let _k639 = -(1.219 * _k424);
+    let _k640 = -_k423;
+    let _k641 = u_shoulder_pan_joint * _k194;
+    let _k642 = -(u_shoulder_pan_joint * _k204);
+    let _k643 = -(0.1879 * _k415);
+    let _k644 = -_k418;
+    let _k645 = _k123 * _k136;
+    let _k646 = -(_k136 * _k161);
+    let _k647 = _k643 + _k644 + _k645 + _k413 + _k414 + _k414 + _k416 + _k417 + _k417
+        + _k418 + _k646;
+    let _k648 = -_k406;
+    let _k649 = -(_k132 * _k183);
+    let _k650 = -(1.219 * _k404);
+    let _k651 = _k132 * _k175;
+    let _k652 = _k647
+        + (_k648 + _k405 + _k406 + _k649 + _k650 + _k407 + _k407 + _k408 + _k408 + _k409
+            + _k651);
+    let _k653 = _k639 + _k423 + _k640 + _k425 + _k426 + _k426 + _k427 + _k641 + _k428
+        + _k428 + _k642 + _k652;
+    let _k654 = _k433 + _k433 + _k635 + _k434 + _k435 + _k636 + _k637 + _k436 + _k436
+        + _k437 + _k638 + _k653;
+    let _k655 = _k440 + _k440 + _k442 + _k444 + _k443 + _k632 + _k633 + _k445 + _k634
+        + _k446 + _k446 + _k654;
+    let _k656 = _k93 + _k165;
+    let _k657 = _k656 + _k196;
+    let _k658 = _k52 + _k657;
+    let _k659 = _k658 + _k229;
+    let _k660 = 0.089159 * _k289;
+    let _k661 = u_shoulder_pan_joint * _k229;
+    let _k662 = -_k661;
+    let _k663 = _k49 * _k231;
+    let _k664 = _k226 * _k19;
+    let _k665 = 2.0 * (-(0.089159 * _k288) - 0.089159 * _k289 + _k664);
+    let _k666 = u_shoulder_pan_joint * _k52;
+    let _k667 = -_k666;
+    let _k668 = -_k469;
+    let _k669 = _k93 * _k136;
+    let _k670 = -_k669;
+    let _k671 = -(0.1879 * _k475);
+    let _k672 = _k670 + _k670 + _k477 + _k671 + _k671 + _k472 + _k472;
+    let _k673 = _k132 * _k165;
+    let _k674 = -_k673;
+    let _k675 = -(1.219 * _k486);
+    let _k676 = _k672 + (_k484 + _k484 + _k674 + _k674 + _k488 + _k675 + _k675);
+    let _k677 = -(1.219 * _k494);
+    let _k678 = u_shoulder_pan_joint * _k196;
+    let _k679 = -_k678;
+    let _k680 = _k676 + (_k677 + _k677 + _k496 + _k679 + _k679 + _k492 + _k492);
+    let _k681 = _k667 + _k667 + _k470 + _k466 + _k466 + _k668 + _k668 + _k680;
+    let _k682 = _k660 + _k660 + _k662 + _k662 + _k663 + _k663 + _k665 + _k681;
+    let _k683 = _k390 + _k394;
+    let _k684 = _k683 + _k387;
+    let _k685 = _k397 + _k684;
+    let _k686 = _k375 + _k685;
+    let _k687 = _k283 + _k277;
+    let _k688 = _k687 + _k262;
+    let _k689 = _k261 + _k688;
+    let _k690 = _k287 + _k689;
+    let _k691 = _k183 + _k161;
+    let _k692 = _k204 + _k691;
+    let _k693 = _k692 + _k60;
+    let _k694 = _k693 + _k218;
+    let _k695 = _k643 + _k644 + _k645 - _k419 + _k414 + _k417 + _k646;
+    let _k696 = _k695 + (_k648 + _k649 + _k650 + _k407 + _k408 - _k410 + _k651);
+    let _k697 = _k639 + _k640 + _k426 - _k429 + _k641 + _k428 + _k642 + _k696;
+    let _k698 = _k433 - _k438 + _k635 + _k636 + _k637 + _k436 + _k638 + _k697;
+    let _k699 = _k440 + _k443 + _k632 + _k633 - _k447 + _k634 + _k446 + _k698;
+    let _k700 = 0.089159 * _k288;
+    let _k701 = _k293 * _k26;
+    let _k702 = -(1.219 * _k495);
+    let _k703 = -_k497;
+    let _k704 = -(1.219 * _k487);
+    let _k705 = -_k481;
+    let _k706 = -_k478;
+    let _k707 = -(0.1879 * _k474);
+    let _k708 = _k669 + _k669 + _k706 + _k706 + _k477 + _k707 + _k707;
+    let _k709 = _k704 + _k704 + _k673 + _k673 + _k488 + _k705 + _k705 + _k708;
+    let _k710 = _k702 + _k702 + _k496 + _k678 + _k678 + _k703 + _k703 + _k709;
+    let _k711 = -_k471;
+    let _k712 = -_k468;
+    let _k713 = _k710 + (_k711 + _k711 + _k712 + _k712 + _k470 + _k666 + _k666);
+    let _k714 = _k700 + _k700 + _k701 + _k701 + _k661 + _k661 + _k665 + _k713;
+    let _k715 = -(_k513 * _k622);
+    let _k716 = 4.9009 * _k512;
+    let _k717 = -(2.0 * (-(_k359 * _k626) - _k461 * _k685));
+    let _k718 = -(0.1879 * _k280 * _k92) + 0.1879 * _k412 + 0.1879 * _k389 * _k89
+        - _k390 * _k99 + _k129 * _k277;
+    let _k719 = 1.219 * _k403 - 1.219 * _k91 * _k279 - _k97 * _k394
+        + 1.219 * _k88 * _k388 + _k127 * _k283 + _k718;
+    let _k720 = _k719
+        + (-(1.219 * _k90 * _k264) + 1.219 * _k402 + 1.219 * _k87 * _k386 + _k125 * _k262
+            - _k95 * _k387);
+    let _k721 = _k720
+        + (2.275 * _k401 - _k397 * _k50 - _k259 * _k240 + _k13 * _k385 + _k261 * _k44);
+    let _k722 = _k243 * _k517;
+    let _k723 = -(_k455 * _k517);
+    let _k724 = 4.9009 * _k523;
+    let _k725 = -(2.0 * (_k689 * _k461 + _k626 * _k239));
+    let _k726 = _k463 * _k622;
+    let _k727 = _k49 * _k239;
+    let _k728 = 0.089159 * _k727 + _k258 * _k249 - _k522 * _k26 - 0.089159 * _k727
+        - _k503 * _k49 + _k5 * _k254 + _k378 * _k4 - _k379 * _k27;
+    let _k729 = 4.9009 * _k728;
+    let _k730 = -(_k463 * _k243);
+    let _k731 = _k455 * _k513;
+    let _k732 = -(2.0 * (-(_k239 * _k685) + _k359 * _k689));
+    let _k733 = _k373 * _k517;
+    let _k734 = _k463 * _k693;
+    let _k735 = _k658 * _k513;
+    let _k736 = -(_k713 * _k239);
+    let _k737 = _k101 + _k114 + _k158 + _k130 + _k159 + _k162 + _k142 + _k142 + _k154
+        + _k154 + _k100;
+    let _k738 = _k737
+        + (_k167 + _k169 + _k166 + _k176 + _k179 + _k179 + _k180 + _k180 + _k184 + _k188
+            + _k189);
+    let _k739 = _k195 + _k197 + _k198 + _k198 + _k205 + _k206 + _k207 + _k200 + _k209
+        + _k202 + _k202 + _k738;
+    let _k740 = _k57 + _k21 + _k61 + _k29 + _k29 + _k45 + _k62 + _k63 + _k48 + _k48
+        + _k53 + _k739;
+    let _k741 = _k740 * _k461;
+    let _k742 = _k523 * _k622;
+    let _k743 = _k280 * _k304 + _k276 * _k157 - _k390 * _k153 + _k277 * _k312
+        - _k155 * _k99 + _k141 * _k389 + 0.1879 * _k92 * _k392 + _k129 * _k420
+        - 0.1879 * _k274 * _k89;
+    let _k744 = _k279 * _k330 + _k310 * _k283 - _k181 * _k97 - _k148 * _k394
+        + _k178 * _k388 - 1.219 * _k88 * _k273 + 1.219 * _k391 * _k91 + _k127 * _k411
+        + _k187 * _k275 + _k743;
+    let _k745 = _k340 * _k264 - 1.219 * _k87 * _k268 + _k263 * _k208 + _k386 * _k201
+        + _k308 * _k262 - _k95 * _k203 - _k147 * _k387 + 1.219 * _k90 * _k384
+        + _k430 * _k125 + _k744;
+    let _k746 = _k259 * _k350 - _k50 * _k54 + _k385 * _k47 + _k261 * _k307 - _k397 * _k28
+        - _k13 * _k255 + _k432 * _k44 + _k240 * _k383 + _k257 * _k56 + _k745;
+    let _k747 = -(_k359 * _k698);
+    let _k748 = -(_k243 * _k728);
+    let _k749 = -(_k654 * _k239);
+    let _k750 = _k517 * _k364;
+    let _k751 = _k513 * _k630;
+    let _k752 = -(_k359 * _k681);
+    let _k753 = _k306 + _k315 + _k316 + _k317 - _k420 + _k319 + _k320;
+    let _k754 = _k324 + _k325 + _k326 + _k328 - _k411 + _k332 + _k333 + _k753;
+    let _k755 = _k754 + (_k335 + _k336 + _k337 + _k339 + _k344 - _k430 + _k345);
+    let _k756 = _k755 + (_k347 + _k352 + _k353 + _k354 + _k355 - _k432 + _k356);
+    let _k757 = _k756 * _k461;
+    let _k758 = _k455 * _k728;
+    let _k759 = _k658 * _k463;
+    let _k760 = -(_k512 * _k622);
+    let _k761 = _k536 * _k242;
+    let _k762 = 2.6259 * _k535;
+    let _k763 = -(2.0 * (-(_k359 * _k625) - _k526 * _k684));
+    let _k764 = -(_k538 * _k621);
+    let _k765 = _k761 + _k762 + _k763 + _k764 + _k720 * _k4;
+    let _k766 = _k692 * _k537;
+    let _k767 = -(_k710 * _k239);
+    let _k768 = _k621 * _k543;
+    let _k769 = _k526 * _k739;
+    let _k770 = -(_k359 * _k697);
+    let _k771 = -(_k385 * _k145) + _k5 * _k255 + _k542 * _k44 + _k4 * _k383
+        - _k530 * _k50 + _k359 * _k28 - _k307 * _k239 + _k266 * _k259;
+    let _k772 = -(_k771 * _k242);
+    let _k773 = _k538 * _k657;
+    let _k774 = _k372 * _k536;
+    let _k775 = _k5
+        * (_k285 * _k108 + _k766 + _k767 + _k768 + _k745 * _k4 + _k720 * _k266 + _k769
+            + _k770 + _k772 + _k773 + _k774);
+    let _k776 = -(_k454 * _k536);
+    let _k777 = 2.6259 * _k543;
+    let _k778 = -(2.0 * (_k526 * _k688 + _k625 * _k239));
+    let _k779 = _k621 * _k537;
+    let _k780 = _k776 + _k777 + _k778 + _k720 * _k5 + _k779;
+    let _k781 = -(2.0 * (-(_k239 * _k684) + _k359 * _k688));
+    let _k782 = _k454 * _k538;
+    let _k783 = 2.6259 * _k771;
+    let _k784 = -(_k242 * _k537);
+    let _k785 = _k781 + _k782 + _k783 + _k784 - _k396 * _k4 - _k5 * _k285;
+    let _k786 = -(_k653 * _k239);
+    let _k787 = _k755 * _k526;
+    let _k788 = _k537 * _k657;
+    let _k789 = _k454 * _k771;
+    let _k790 = _k536 * _k363;
+    let _k791 = _k629 * _k538;
+    let _k792 = -(_k535 * _k621);
+    let _k793 = -(_k359 * _k680);
+    let _k794 = -((_k786 + _k787 + _k5 * _k745 + _k788 + _k789 + _k790 + _k791 + _k792
+        - _k720 * _k145 + _k793 - _k396 * _k108) * _k4);
+    let _k795 = _k549 * _k754;
+    let _k796 = _k579 * _k362;
+    let _k797 = _k652 * _k546;
+    let _k798 = _k565 * _k656;
+    let _k799 = _k628 * _k569;
+    let _k800 = _k676 * _k564;
+    let _k801 = -(_k620 * _k576);
+    let _k802 = -(_k95 * _k575) + _k125 * _k559 + _k143 * _k386 - _k272 * _k264
+        - _k564 * _k147 + _k78 * _k268 + _k308 * _k546 - _k76 * _k384;
+    let _k803 = _k453 * _k802;
+    let _k804 = -((_k795 + _k78 * _k744 - _k450 * _k117 + _k796 - _k395 * _k106 + _k797
+        + _k798 + _k799 + _k143 * _k719 + _k800 + _k801 + _k803) * _k4);
+    let _k805 = _k564 * _k696;
+    let _k806 = _k656 * _k569;
+    let _k807 = _k579 * _k371;
+    let _k808 = _k565 * _k691;
+    let _k809 = _k709 * _k546;
+    let _k810 = _k549 * _k738;
+    let _k811 = -(_k802 * _k241);
+    let _k812 = _k620 * _k560;
+    let _k813 = _k5
+        * (_k805 - _k76 * _k744 + _k806 + _k807 + _k117 * _k422 + _k808 - _k272 * _k719
+            + _k809 + _k810 + _k811 + _k812 + _k106 * _k284);
+    let _k814 = -(_k565 * _k241);
+    let _k815 = _k453 * _k569;
+    let _k816 = 1.4069 * _k802;
+    let _k817 = -(2.0 * (_k546 * _k683 - _k687 * _k564));
+    let _k818 = _k814 + _k395 * _k76 + _k815 + _k816 + _k817 - _k78 * _k284;
+    let _k819 = -(_k453 * _k579);
+    let _k820 = _k565 * _k620;
+    let _k821 = -(2.0 * (-(_k624 * _k546) + _k687 * _k549));
+    let _k822 = 1.4069 * _k560;
+    let _k823 = -(_k395 * _k117) + _k819 + _k820 + _k78 * _k719 + _k821 + _k822;
+    let _k824 = -(_k620 * _k569);
+    let _k825 = 1.4069 * _k576;
+    let _k826 = _k579 * _k241;
+    let _k827 = -(2.0 * (-(_k549 * _k683) + _k624 * _k564));
+    let _k828 = _k824 + _k825 + _k284 * _k117 - _k76 * _k719 + _k826 + _k827;
+    let _k829 = _k737 * _k583;
+    let _k830 = _k593 * _k304;
+    let _k831 = _k587 * _k161;
+    let _k832 = _k616 * _k93;
+    let _k833 = _k591 * _k708;
+    let _k834 = 0.1879 * _k118 * _k607;
+    let _k835 = -(_k586 * _k148) - _k97 * _k613 - _k279 * _k271 + _k591 * _k310
+        + _k273 * _k82 + _k127 * _k606 - _k391 * _k83 + _k151 * _k388;
+    let _k836 = -(0.1879 * _k835 * _k92);
+    let _k837 = _k586 * _k695;
+    let _k838 = _k829 + _k830 + _k831 - _k134 * _k421 + _k832 - _k83 * _k743 + _k833
+        + _k834 + _k836 - _k271 * _k718 + _k281 * _k104 + _k837;
+    let _k839 = _k838 * _k5;
+    let _k840 = _k616 * _k123;
+    let _k841 = _k586 * _k672;
+    let _k842 = _k583 * _k753;
+    let _k843 = -(0.1879 * _k118 * _k614);
+    let _k844 = _k593 * _k141;
+    let _k845 = _k93 * _k587;
+    let _k846 = 0.1879 * _k835 * _k89;
+    let _k847 = _k591 * _k647;
+    let _k848 = _k840 + _k82 * _k743 + _k449 * _k134 + _k841 + _k842 + _k151 * _k718
+        + _k843 + _k844 + _k845 + _k846 - _k393 * _k104 + _k847;
+    let _k849 = -(_k848 * _k4);
+    let _k850 = -(0.1879 * _k587 * _k92);
+    let _k851 = -(2.0 * (-(_k586 * _k277) + _k390 * _k591));
+    let _k852 = 0.1879 * _k616 * _k89;
+    let _k853 = 0.1879 * _k835;
+    let _k854 = _k850 + _k851 + _k393 * _k83 - _k82 * _k281 + _k852 + _k853;
+    let _k855 = -(2.0 * (_k586 * _k278 - _k390 * _k583));
+    let _k856 = -(0.1879 * _k616 * _k118);
+    let _k857 = 0.1879 * _k614;
+    let _k858 = 0.1879 * _k593 * _k92;
+    let _k859 = _k855 + _k856 + _k857 - _k83 * _k718 + _k858 - _k134 * _k281;
+    let _k860 = -(2.0 * (-(_k591 * _k278) + _k583 * _k277));
+    let _k861 = 0.1879 * _k607;
+    let _k862 = -(0.1879 * _k593 * _k89);
+    let _k863 = 0.1879 * _k118 * _k587;
+    let _k864 = _k860 + _k82 * _k718 + _k861 + _k393 * _k134 + _k862 + _k863;
+    let _k865 = _k5 * _k713;
+    let _k866 = 2.0 * (-(_k626 * _k249) - _k16 * _k685) + _k865 - _k654 * _k4;
+    let _k867 = -(_k681 * _k4);
+    let _k868 = 2.0 * (_k689 * _k16 + _k27 * _k626) + _k5 * _k698 + _k867;
+    let _k869 = _k658 * _k5 + _k455 * _k16 - _k630 * _k4 + _k27 * _k622;
+    let _k870 = _k5 * _k622 - 4.9009 * _k249;
+    let _k871 = _k693 * _k5 - _k243 * _k16 - _k249 * _k622 - _k658 * _k4;
+    let _k872 = -(4.9009 * _k27) + _k4 * _k622;
+    let _k873 = -(_k4 * _k657) - _k266 * _k621 - _k242 * _k108 + _k692 * _k5;
+    let _k874 = -(_k4 * _k680);
+    let _k875 = 2.0 * (_k625 * _k145 + _k688 * _k108) + _k874 + _k5 * _k697;
+    let _k876 = -(_k359 * _k875);
+    let _k877 = _k621 * _k4 - 2.6259 * _k145;
+    let _k878 = -(2.6259 * _k266) + _k5 * _k621;
+    let _k879 = -(_k629 * _k4) + _k454 * _k108 + _k5 * _k657 + _k621 * _k145;
+    let _k880 = _k5 * _k710;
+    let _k881 = _k880 + 2.0 * (-(_k266 * _k625) - _k108 * _k684) - _k653 * _k4;
+    let _k882 = -(_k881 * _k239);
+    let _k883 = 2.6259 * _k108 - _k454 * _k4 - _k5 * _k242;
+    let _k884 = -(_k242 * _k145) + _k372 * _k5 + _k266 * _k454 - _k4 * _k363;
+    let _k885 = -(_k755 * _k4) + 2.0 * (_k266 * _k688 - _k684 * _k145) + _k5 * _k739;
+    let _k886 = _k676 * _k76;
+    let _k887 = _k886 + _k78 * _k696 + _k334 * _k117
+        + 2.0 * (_k687 * _k106 - _k143 * _k624);
+    let _k888 = -(_k887 * _k359);
+    let _k889 = 1.4069 * _k143 + _k117 * _k241 - _k76 * _k620;
+    let _k890 = -(_k453 * _k117) + _k78 * _k620 + 1.4069 * _k272;
+    let _k891 = _k453 * _k106 - _k143 * _k620 + _k628 * _k76 + _k362 * _k117
+        + _k78 * _k656;
+    let _k892 = _k709 * _k78;
+    let _k893 = _k892 + _k190 * _k117 + 2.0 * (_k272 * _k624 - _k106 * _k683)
+        + _k76 * _k652;
+    let _k894 = -(_k893 * _k239);
+    let _k895 = _k76 * _k656 + _k272 * _k620 - _k106 * _k241 + _k117 * _k371
+        + _k78 * _k691;
+    let _k896 = -(_k78 * _k241) + _k453 * _k76 + 1.4069 * _k106;
+    let _k897 = _k489 * _k117;
+    let _k898 = _k897 + _k78 * _k738 + _k76 * _k754
+        + 2.0 * (_k143 * _k683 - _k272 * _k687);
+    let _k899 = _k117 * _k514 + _k76 * _k362 - _k453 * _k272 + _k78 * _k371
+        + _k143 * _k241;
+    let _k900 = _k82 * _k708;
+    let _k901 = 2.0 * (_k271 * _k278 - _k390 * _k104) + _k900 - _k134 * _k163
+        + _k83 * _k647;
+    let _k902 = -(_k901 * _k239);
+    let _k903 = _k82 * _k161 + _k83 * _k93 - 0.1879 * _k92 * _k104 - _k134 * _k304
+        + 0.1879 * _k118 * _k271;
+    let _k904 = 0.1879 * _k269 + 0.1879 * _k271 + 0.1879 * _k270;
+    let _k905 = 0.1879 * _k151 - 0.1879 * _k149 - 0.1879 * _k150;
+    let _k906 = _k83 * _k672;
+    let _k907 = _k906 + _k82 * _k695 - _k134 * _k321
+        + 2.0 * (-(_k151 * _k278) + _k277 * _k104);
+    let _k908 = -(_k359 * _k907);
+    let _k909 = 0.1879 * _k89 * _k104 - _k134 * _k141 + _k123 * _k83
+        - 0.1879 * _k151 * _k118 + _k82 * _k93;
+    let _k910 = 0.1879 * _k104 + 0.1879 * _k103 - 0.1879 * _k102;
+    let _k911 = -(_k134 * _k157) + _k83 * _k141 + 0.1879 * _k151 * _k92
+        - 0.1879 * _k271 * _k89 + _k82 * _k304;
+    let _k912 = -(_k134 * _k480);
+    let _k913 = _k82 * _k737 + _k912 + _k83 * _k753
+        + 2.0 * (_k390 * _k151 - _k271 * _k277);
+    let _k914 = -_k701;
+    let _k915 = -_k664;
+    let _k916 = -_k663;
+    let _k917 = -_k239;
+    let _k918 = _k917 + _k917;
+    let _k919 = -(0.089159 * _k359);
+    let _k920 = _k520 + _k519 + _k919 + _k919;
+    let _k921 = -_k359;
+    let _k922 = _k921 + _k921;
+    let _k923 = 0.089159 * _k239;
+    let _k924 = _k501 + _k500 + _k923 + _k923;
+    let _k925 = _k518 + _k520 + _k521 + _k521 + _k540 - _k16 * _k44;
+    let _k926 = _k524 + _k525 + _k459 + _k460;
+    let _k927 = _k501 + _k502 + _k528 + _k251 + _k251 + _k50 * _k16;
+    let _k928 = _k5 * _k125 + _k524 + _k525 + _k95 * _k4;
+    let _k929 = -(_k4 * _k110) - _k125 * _k108 + _k539 + _k539 + _k540 + _k541;
+    let _k930 = -(_k5 * _k110) + _k527 + _k527 + _k528 + _k529 + _k95 * _k108;
+    let _k931 = _k555 + _k111 * _k76 + _k556 - _k127 * _k106 - _k310 * _k117
+        + _k132 * _k272 + _k557 + _k558;
+    let _k932 = _k571 + _k572 + _k97 * _k106 + _k573 - _k132 * _k143 - _k111 * _k78
+        + _k148 * _k117 + _k574;
+    let _k933 = _k547 + _k548 - _k97 * _k76 + _k127 * _k78;
+    let _k934 = _k562 - _k132 * _k78 + _k97 * _k117 + _k563;
+    let _k935 = _k132 * _k76 + _k544 + _k545 - _k127 * _k117;
+    let _k936 = _k897 + _k931 * _k241 - _k453 * _k932 + _k190 * _k78 + _k933 * _k514
+        + _k934 * _k362 + _k935 * _k371 + _k334 * _k76;
+    let _k937 = -(_k83 * _k99) + _k581 + _k82 * _k129 + _k582;
+    let _k938 = _k602 + _k136 * _k271 - _k129 * _k104 + _k83 * _k112 + _k603
+        + _k134 * _k312 + _k604 + _k605;
+    let _k939 = _k134 * _k129 + _k589 + _k83 * _k136 + _k590;
+    let _k940 = -(_k134 * _k153) - _k82 * _k112 + _k609 - _k151 * _k136 + _k610 + _k611
+        + _k612 + _k99 * _k104;
+    let _k941 = _k584 - _k82 * _k136 + _k585 - _k134 * _k99;
+    let _k942 = _k82 * _k163 + _k937 * _k157 + _k83 * _k321 + 0.1879 * _k938 * _k92
+        + _k939 * _k304 - 0.1879 * _k940 * _k89 + _k912 + _k941 * _k141;
+    let _k943 = _k506 + _k508 + 0.089159 * _k507 + 0.089159 * _k505;
+    let _k944 = _k506 + _k508 + _k50 * _k249 + _k531 + _k509 - _k27 * _k44 + _k533
+        + _k510;
+    let _k945 = _k5
+        * (-(_k698 * _k4) + _k693 * _k918 + _k927 * _k622 + _k658 * _k922 - _k243 * _k944
+            + _k373 * _k926 + _k865);
+    let _k946 = _k243 * _k926 + 4.9009 * _k925 + 2.0 * _k626 * _k4 - _k922 * _k622;
+    let _k947 = -(2.0 * (_k5 * _k685 + _k689 * _k4)) - _k243 * _k918 + 4.9009 * _k944
+        + _k455 * _k922;
+    let _k948 = -((-(_k925 * _k622) + _k630 * _k922 + _k867 + _k658 * _k918
+        + _k455 * _k944 + _k926 * _k364 + _k5 * _k654) * _k4);
+    let _k949 = -(_k455 * _k926) + 4.9009 * _k927 + 2.0 * _k5 * _k626 + _k918 * _k622;
+    let _k950 = _k531 + _k532 + _k266 * _k95 + _k308 * _k5 - _k125 * _k145 + _k533
+        + _k147 * _k4 + _k399;
+    let _k951 = -((_k918 * _k657 + _k950 * _k454 + _k928 * _k363 + _k5 * _k653 + _k874
+        - _k929 * _k621 + _k629 * _k922) * _k4);
+    let _k952 = -(_k922 * _k621) + _k928 * _k242 + 2.6259 * _k929 + 2.0 * _k625 * _k4;
+    let _k953 = 2.0 * _k5 * _k625 + 2.6259 * _k930 - _k454 * _k928 + _k918 * _k621;
+    let _k954 = -(2.0 * (_k5 * _k684 + _k688 * _k4)) + 2.6259 * _k950 + _k454 * _k922
+        - _k918 * _k242;
+    let _k955 = (_k372 * _k928 + _k621 * _k930 + _k692 * _k918 + _k880 - _k697 * _k4
+        + _k922 * _k657 - _k950 * _k242) * _k5;
+    let _k956 = _k550 + _k551 - _k76 * _k148 + _k552 + _k310 * _k78 + _k553
+        + _k143 * _k127 - _k97 * _k272;
+    let _k957 = _k886 - _k620 * _k931 + _k656 * _k935 + _k933 * _k362 + _k117 * _k754
+        + _k78 * _k652 + _k628 * _k934 + _k453 * _k956;
+    let _k958 = -(_k957 * _k4);
+    let _k959 = 1.4069 * _k956 - 2.0 * (-(_k687 * _k76) + _k78 * _k683) - _k935 * _k241
+        + _k453 * _k934;
+    let _k960 = -(_k956 * _k241) + _k76 * _k696 + _k117 * _k738 + _k620 * _k932 + _k892
+        + _k934 * _k656 + _k933 * _k371 + _k935 * _k691;
+    let _k961 = _k960 * _k5;
+    let _k962 = 1.4069 * _k932 + _k620 * _k935 - 2.0 * (-(_k624 * _k78) + _k687 * _k117)
+        - _k453 * _k933;
+    let _k963 = -(_k934 * _k620) - 2.0 * (-(_k117 * _k683) + _k624 * _k76)
+        + 1.4069 * _k931 + _k933 * _k241;
+    let _k964 = 0.1879 * _k940 + 0.1879 * _k118 * _k939 - 0.1879 * _k937 * _k89
+        - 2.0 * (-(_k82 * _k278) - _k134 * _k277);
+    let _k965 = -(2.0 * (_k390 * _k134 + _k83 * _k278)) - 0.1879 * _k118 * _k941
+        + 0.1879 * _k938 + 0.1879 * _k937 * _k92;
+    let _k966 = _k151 * _k129 + _k597 + _k598 + _k599 + _k600 - _k83 * _k153
+        + _k82 * _k312 - _k99 * _k271;
+    let _k967 = 0.1879 * _k940 * _k118 + _k93 * _k941 + _k900 - _k737 * _k134
+        - 0.1879 * _k966 * _k92 + _k83 * _k695 + _k939 * _k161 + _k937 * _k304;
+    let _k968 = _k967 * _k5;
+    let _k969 = -(0.1879 * _k938 * _k118) + _k906 + _k82 * _k647 + 0.1879 * _k966 * _k89
+        + _k937 * _k141 + _k123 * _k941 + _k93 * _k939 - _k134 * _k753;
+    let _k970 = -(_k969 * _k4);
+    let _k971 = 0.1879 * _k941 * _k89 - 0.1879 * _k939 * _k92 + 0.1879 * _k966
+        - 2.0 * (-(_k83 * _k277) + _k390 * _k82);
+    let _k972 = _k881 * _k5;
+    let _k973 = _k922 * _k879;
+    let _k974 = -(_k875 * _k4);
+    let _k975 = _k918 * _k873;
+    let _k976 = _k893 * _k5;
+    let _k977 = _k918 * _k895;
+    let _k978 = _k922 * _k891;
+    let _k979 = -(_k887 * _k4);
+    let _k980 = -(_k4 * _k907);
+    let _k981 = _k918 * _k903;
+    let _k982 = _k909 * _k922;
+    let _k983 = _k901 * _k5;
+    let _k984 = _k74 * _k74;
+    let _k985 = _k73 * _k73;
+    let _k986 = 0.00168332516775 + 0.111172755531 + 0.0171364731454 * _k984
+        + 0.033822 * _k985;
+    let _k987 = _k65 * _k986;
+    let _k988 = _k64 * _k64;
+    let _k989 = 0.111172755531 + 0.0121682781 + _k65 * _k987 + 0.12999255384415 * _k988;
+    let _k990 = _k74 * _k73;
+    let _k991 = 0.033822 * _k990 - 0.0171364731454 * _k990;
+    let _k992 = _k65 * _k991;
+    let _k993 = _k992 * _k70;
+    let _k994 = _k989 * _k69 + _k993;
+    let _k995 = 0.033822 * _k984;
+    let _k996 = 0.0171364731454 * _k985;
+    let _k997 = 0.0121682781 + 0.21942 + 0.21942 + _k995 + _k996;
+    let _k998 = _k992 * _k69;
+    let _k999 = _k997 * _k70 + _k998;
+    let _k1000 = -(0.00697606230375 * _k75);
+    let _k1001 = _k994 * _k70 + _k999 * _k75 + _k1000;
+    let _k1002 = _k989 * _k70 + _k75 * _k992;
+    let _k1003 = _k997 * _k75 + _k993;
+    let _k1004 = 0.0139521246075 * _k70;
+    let _k1005 = 0.191630813556 + 0.40402113811875 + _k70 * _k1002 + _k1003 * _k75
+        + _k1004;
+    let _k1006 = _k1001 * _k8 - _k1005 * _k7;
+    let _k1007 = -(0.00697606230375 * _k70);
+    let _k1008 = 0.004095 + _k999 * _k70 + _k1004 + _k1007 + _k1007 + _k994 * _k69;
+    let _k1009 = _k1003 * _k70 + _k1000 + _k1002 * _k69;
+    let _k1010 = _k1008 * _k8 - _k7 * _k1009;
+    let _k1011 = _k75 * _k8;
+    let _k1012 = 0.56875 + 1.030009275 + 0.017784735 * _k70;
+    let _k1013 = _k1012 * _k7;
+    let _k1014 = 0.017784735 * _k1011 + _k1013;
+    let _k1015 = -(0.425 * _k1014);
+    let _k1016 = _k1005 * _k8 + _k1001 * _k7;
+    let _k1017 = -(0.017784735 * _k75 * _k7);
+    let _k1018 = _k1012 * _k8;
+    let _k1019 = _k1017 + _k1018;
+    let _k1020 = 0.425 * _k1019;
+    let _k1021 = 2.0 * (-0.01566175149 + _k1020);
+    let _k1022 = _k1009 * _k8 + _k1008 * _k7;
+    let _k1023 = -(0.425 * _k1019);
+    let _k1024 = _k64 * _k987 - 0.12999255384415 * _k64 * _k65;
+    let _k1025 = _k1024 * _k69;
+    let _k1026 = _k64 * _k991;
+    let _k1027 = -0.001653980355 + _k1026;
+    let _k1028 = _k1027 * _k70;
+    let _k1029 = -0.051322656825 + _k1025 + _k1028;
+    let _k1030 = _k1029 * _k7;
+    let _k1031 = _k1027 * _k75 + _k1024 * _k70;
+    let _k1032 = _k1031 * _k8;
+    let _k1033 = 0.1197 * _k1019;
+    let _k1034 = -(_k1031 * _k7);
+    let _k1035 = _k1029 * _k8;
+    let _k1036 = -(0.13585
+        * (_k9 * (2.35004 + 2.0828825 + _k1017 + _k1018) - _k1014 * _k3))
+        + _k23 * (0.1197 * _k1014 + _k1030 + _k1032)
+        + (0.19371331275 + _k1033 + _k1034 + _k1035) * _k9;
+    let _k1037 = -_k1013 - 0.017784735 * _k1011;
+    let _k1038 = (_k1033 + _k1034 + _k1035) * _k9
+        + _k23 * (_k1030 - 0.1197 * _k1037 + _k1032)
+        - 0.13585 * (_k1019 * _k9 + _k1037 * _k3);
+    let _k1039 = 0.017784735 * _k7 * _k69 + 0.017784735 * _k70 * _k8;
+    let _k1040 = -(0.017784735 * _k70 * _k7) + 0.017784735 * _k8 * _k69;
+    let _k1041 = _k1025 + _k1028;
+    let _k1042 = -(0.13585 * (_k9 * _k1039 + _k3 * _k1040))
+        + _k23 * (-(0.1197 * _k1040) + _k7 * _k1041 + _k1032)
+        + _k9 * (_k8 * _k1041 + 0.1197 * _k1039 + _k1034);
+    let _k1043 = 0.21942 + _k995 + _k996;
+    let _k1044 = _k75 * _k1043 + _k993;
+    let _k1045 = _k1043 * _k70 + _k998;
+    let _k1046 = _k9 * (-(_k1044 * _k7) + _k1045 * _k8)
+        + _k23 * (_k1045 * _k7 + _k1044 * _k8);
+    let _k1047 = _k64 * _k69;
+    let _k1048 = _k64 * _k70;
+    let _k1049 = _k23
+        * (-(0.0171364731454 * _k7 * _k1047) - 0.0171364731454 * _k1048 * _k8)
+        + _k9 * (0.0171364731454 * _k1048 * _k7 - 0.0171364731454 * _k8 * _k1047);
+    let _k1050 = _k988 * _k986;
+    let _k1051 = 0.12999255384415 * _k65 * _k65;
+    let _k1052 = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _k1050 + _k1020
+        + _k1051 + _k1004;
+    let _k1053 = 0.00697606230375 * _k70;
+    let _k1054 = 0.111172755531 + 0.425 * _k1039 + _k1053 + _k1050 + _k1051;
+    let _k1055 = 0.0171364731454 * _k65;
+    let _k1056 = 0.111172755531 + _k1053 + _k1050 + _k1051;
     _out[0] = 0.0;
-    _out[1] = _k402;
-    _out[2] = _k525;
-    _out[3] = _k8 * (_k607 * _k14 - _k610 * _k13 + 0.1197 * _k615)
-        + (_k610 * _k14 + _k13 * _k607 - 0.425 * _k609 - 0.1197 * _k616) * _k3
-        - 0.13585 * (_k79 * _k616 + _k8 * _k615);
-    _out[4] = _k8 * (0.1197 * _k649 - _k678 * _k13 + _k679 * _k14)
-        + _k3 * (-(0.425 * _k668) - 0.1197 * _k680 + _k679 * _k13 + _k678 * _k14)
-        - 0.13585 * (_k79 * _k680 + _k8 * _k649);
-    _out[5] = -(0.13585 * (_k79 * _k692 + _k8 * _k693))
-        + _k8 * (_k711 * _k14 + 0.1197 * _k693 - _k713 * _k13)
-        + _k3 * (_k713 * _k14 + _k711 * _k13 - 0.1197 * _k692 - 0.425 * _k712);
+    _out[1] = _k458;
+    _out[2] = -(_k211 * _k239) + _k463 * _k373 + _k499 * _k461 - _k439 * _k5
+        + _k512 * _k243 - _k359 * _k357 + _k513 * _k364 - _k452 * _k4 + _k516 * _k517
+        - _k455 * _k523 + _k286 * _k27 - _k398 * _k249;
+    _out[3] = _k526 * _k498 + _k535 * _k242 - _k210 * _k239 + _k515 * _k536 - _k5 * _k431
+        + _k372 * _k537 + _k538 * _k363 - _k454 * _k543 - _k266 * _k396 - _k451 * _k4
+        - _k359 * _k346 + _k285 * _k145;
+    _out[4] = _k561 + _k566 + _k567 + _k568 + _k570 - _k143 * _k284 + _k577
+        + _k450 * _k76 - _k78 * _k422 + _k578 + _k580 + _k395 * _k272;
+    _out[5] = _k618;
     _out[6] = 0.0;
-    _out[7] = (0.425 * _k229 + _k715 + _k717 + 2.35004 * _k389 + _k718
-        + 0.88490187591 * _k12 + _k719 - 0.13585 * (-(1.14018905 * _k399) + _k9 * _k392)
-        - 0.0151074 * _k12 + _k720 + _k721 + _k722 + _k724 + _k725 + _k726
-        - 0.1548946824425 * (_k399 + u_shoulder_pan_joint * _k727))
-        + (_k728 + _k729 + _k730 + _k731);
-    _out[8] = _k732 + _k734 + _k735 + _k736 + _k737 + _k738 + _k740 + _k742 + _k743
-        + _k744 + _k745 + _k746 + _k747 + _k748 + 0.425 * _k524;
-    _out[9] = _k750 + _k751 + _k752 + _k754 + _k755 + 0.425 * _k615 + _k756 + _k757;
-    _out[10] = _k303 + _k758 + _k337 + _k759 + _k760 + 0.425 * _k649;
-    _out[11] = _k761 + _k762 + 0.425 * _k693 + _k763;
+    _out[7] = -(0.089159 * (13.2939 * _k248 - _k361 * _k623 + 2.0 * _k359 * _k627) * _k4)
+        - _k4
+            * (_k631 * _k361 - _k655 * _k239 + _k370 * _k659 - _k359 * _k682
+                - _k623 * _k248)
+        - 0.089159 * (_k370 * _k623 - 2.0 * _k627 * _k239 + 13.2939 * _k457) * _k5
+        + _k18
+            * (-(_k370 * _k245) + _k456 * _k361
+                - 2.0 * (-(_k686 * _k239) + _k690 * _k359))
+        + (_k370 * _k694 + _k361 * _k659 - _k699 * _k359 + _k457 * _k623 - _k239 * _k714)
+            * _k5;
+    _out[8] = -(0.089159 * (_k715 + _k716 + _k717 + _k721 * _k4 + _k722) * _k4)
+        - 0.089159 * _k5 * (_k723 + _k724 + _k721 * _k5 + _k725 + _k726)
+        + (-(_k398 * _k4) + _k729 + _k730 + _k731 - _k286 * _k5 + _k732) * _k18
+        + (_k733 + _k734 + _k735 + _k736 + _k741 + _k721 * _k249 + _k742 + _k4 * _k746
+            + _k747 + _k286 * _k16 + _k748) * _k5
+        - (_k749 + _k5 * _k746 + _k750 - _k721 * _k27 - _k398 * _k16 + _k751 + _k752
+            + _k757 + _k758 + _k759 + _k760) * _k4;
+    _out[9] = -(0.089159 * _k765 * _k4) + _k775 - 0.089159 * _k5 * _k780 + _k785 * _k18
+        + _k794;
+    _out[10] = _k804 + _k813 + _k818 * _k18 - 0.089159 * _k823 * _k5
+        - 0.089159 * _k4 * _k828;
+    _out[11] = _k839 + _k849 + _k854 * _k18 - 0.089159 * _k859 * _k4
+        - 0.089159 * _k5 * _k864;
     _out[12] = 0.0;
-    _out[13] = _k715 + _k717 + _k718 + _k719 + _k720 + _k721 + _k722 + _k724 + _k725
-        + _k726 + _k728 + _k729 + _k730 + _k731;
-    _out[14] = _k732 + _k734 + _k735 + _k736 + _k737 + _k738 + _k740 + _k742 + _k743
-        + _k744 + _k745 + _k746 + _k747 + _k748;
-    _out[15] = _k750 + _k751 + _k752 + _k754 + _k755 + _k756 + _k757;
-    _out[16] = _k303 + _k758 + _k337 + _k759 + _k760;
-    _out[17] = _k761 + _k762 + _k763;
+    _out[13] = -(_k239 * _k866) - _k359 * _k868 + _k869 * _k361 + _k457 * _k870
+        + _k370 * _k871 + _k872 * _k248;
+    _out[14] = _k16 * (_k729 + _k730 + _k731 + _k732)
+        - _k4 * (_k749 + _k750 + _k751 + _k752 + _k757 + _k758 + _k759 + _k760)
+        - (_k723 + _k724 + _k725 + _k726) * _k249
+        - _k27 * (_k715 + _k716 + _k717 + _k722)
+        + _k5 * (_k733 + _k734 + _k735 + _k736 + _k741 + _k742 + _k747 + _k748);
+    _out[15] = _k775 + _k16 * _k785 - _k27 * _k765 - _k780 * _k249 + _k794;
+    _out[16] = _k804 + _k813 - _k823 * _k249 + _k818 * _k16 - _k27 * _k828;
+    _out[17] = _k839 - _k27 * _k859 + _k16 * _k854 + _k849 - _k864 * _k249;
     _out[18] = 0.0;
-    _out[19] = _k715 + _k717 + _k718 + _k719 + _k720 + _k725;
-    _out[20] = _k734 + _k735 + _k742 + _k743 + _k744 + _k748;
-    _out[21] = _k750 + _k751 + _k752 + _k754 + _k756 + _k757;
-    _out[22] = _k303 + _k758 + _k337 + _k760;
-    _out[23] = _k761 + _k763;
+    _out[19] = _k370 * _k873 + _k876 + _k877 * _k248 + _k878 * _k457 + _k361 * _k879
+        + _k882;
+    _out[20] = _k876 + _k878 * _k523 + _k883 * _k728 + _k884 * _k517 + _k463 * _k873
+        + _k885 * _k461 + _k512 * _k877 + _k513 * _k879 + _k882;
+    _out[21] = -((_k761 + _k762 + _k763 + _k764) * _k145)
+        - (_k786 + _k787 + _k788 + _k789 + _k790 + _k791 + _k792 + _k793) * _k4
+        + (_k781 + _k782 + _k783 + _k784) * _k108
+        - _k266 * (_k776 + _k777 + _k778 + _k779)
+        + _k5 * (_k766 + _k767 + _k768 + _k769 + _k770 + _k772 + _k773 + _k774);
+    _out[22] = -(_k828 * _k145) + _k804 + _k813 - _k266 * _k823 + _k818 * _k108;
+    _out[23] = _k839 - _k859 * _k145 + _k849 - _k266 * _k864 + _k854 * _k108;
     _out[24] = 0.0;
-    _out[25] = _k208 + _k209 + _k211 + _k212 + _k214 + _k215 + _k216;
-    _out[26] = _k501 + _k503 + _k504 + _k507 + _k508 + _k511 + _k512;
-    _out[27] = _k592 + _k594 + _k596 + _k597 + _k598 + _k603 + _k605;
-    _out[28] = _k670 + _k671 + _k672 + _k674 + _k675 + _k676;
-    _out[29] = _k707 + _k708 + _k709;
+    _out[25] = _k888 + _k889 * _k248 + _k890 * _k457 + _k361 * _k891 + _k894
+        + _k370 * _k895;
+    _out[26] = _k890 * _k523 + _k888 + _k896 * _k728 + _k898 * _k461 + _k894
+        + _k513 * _k891 + _k512 * _k889 + _k463 * _k895 + _k517 * _k899;
+    _out[27] = _k536 * _k899 + _k895 * _k537 + _k888 + _k535 * _k889 + _k890 * _k543
+        + _k526 * _k898 + _k894 + _k771 * _k896 + _k538 * _k891;
+    _out[28] = (_k795 + _k796 + _k797 + _k798 + _k799 + _k800 + _k801 + _k803) * _k76
+        + _k78 * (_k805 + _k806 + _k807 + _k808 + _k809 + _k810 + _k811 + _k812)
+        + _k117 * (_k561 + _k566 + _k567 + _k568 + _k570 + _k577 + _k578 + _k580)
+        + (_k814 + _k815 + _k816 + _k817) * _k106
+        + _k143 * (_k824 + _k825 + _k826 + _k827)
+        + (_k819 + _k820 + _k821 + _k822) * _k272;
+    _out[29] = _k106 * _k854 + _k143 * _k859 + _k76 * _k848 + _k272 * _k864
+        + _k838 * _k78 + _k618 * _k117;
     _out[30] = 0.0;
-    _out[31] = _k181 + _k185 + _k187 + _k188 + _k189;
-    _out[32] = _k490 + _k492 + _k494 + _k495 + _k496;
-    _out[33] = _k565 + _k568 + _k569 + _k572 + _k573;
-    _out[34] = _k651 + _k653 + _k654 + _k655 + _k656;
-    _out[35] = _k700 + _k701 + _k703 + _k704;
-    _out[36] = -(0.13585
-        * ((_k845 - 2.35004 * (_k5 + _k5) + 1.14018905 * _k767 - 1.14018905 * _k767
-            + _k847) * _k79
-            + (_k848 + 2.35004 * _k850 - 1.14018905 * _k764 + _k851 + 1.14018905 * _k764)
-                * _k8)) + _k896
-        + _k8
-            * (_k894 * _k14 + _k3 * _k230 + 0.319252934 * _k850 - 0.319252934 * _k849
-                - 0.88490187591 * _k765 + 0.1197 * _k897 + 0.0151074 * _k765
-                - _k892 * _k13);
-    _out[37] = _k1029;
-    _out[38] = _k8 * (_k14 * _k1090 - _k1097 * _k13 + 0.1197 * _k1104)
-        + _k3
-            * (_k13 * _k1090 - 0.1197 * _k1105 + _k1097 * _k14
-                - 0.425 * (_k1092 + _k1093 + _k1094 + _k1095 + _k1106 + _k1106 + _k1096))
-        - 0.13585 * (_k1105 * _k79 + _k8 * _k1104);
-    _out[39] = -(0.13585 * (_k1133 * _k79 + _k8 * _k1134))
-        + _k3 * (-(0.1197 * _k1133) - 0.425 * _k1135 + _k14 * _k1151 + _k1152 * _k13)
-        + _k8 * (0.1197 * _k1134 + _k1152 * _k14 - _k13 * _k1151);
-    _out[40] = _k8 * (_k1180 * _k14 - _k1182 * _k13 + 0.1197 * _k1185)
-        - 0.13585 * (_k8 * _k1185 + _k1186 * _k79)
-        + _k3 * (-(0.1197 * _k1186) - 0.425 * _k1181 + _k1180 * _k13 + _k1182 * _k14);
-    _out[41] = -(0.13585 * (_k8 * _k1194 + _k79 * _k1195))
-        + _k8 * (0.1197 * _k1194 + _k1205 * _k14 - _k1206 * _k13)
-        + _k3 * (_k1206 * _k14 - 0.425 * _k1200 + _k1205 * _k13 - 0.1197 * _k1195);
-    _out[42] = (0.88490187591 * _k850 - 0.1548946824425 * (_k1207 + _k1207) + _k1208
-        + 0.425 * _k897 + _k1209 + _k1210 + _k1211 - 0.0151074 * _k850 + _k1213
-        - 0.13585 * (-(1.14018905 * _k1207) + _k392 * _k79) + _k1214 + _k1215 + _k1216
-        + _k1218 + _k1219 + 0.319252934 * _k764) + (_k1220 + _k1222 + _k1223 + _k1224);
-    _out[43] = -(0.319252934 * _k80) + _k1225 + _k1227 + _k1228 + _k1229 + _k1230
-        + _k1231 + 0.319252934 * _k80 + _k1232 + _k1233 + 0.425 * _k1024 + _k1234;
-    _out[44] = _k1235 + _k1236 + _k1237 + 0.425 * _k1104 + _k1238 + _k1240 + _k1241
-        + _k1242;
-    _out[45] = _k1243 + _k1244 + 0.425 * _k1134 + _k1245;
-    _out[46] = 0.425 * _k1185 + _k1246 + _k1247 + _k1248;
-    _out[47] = 0.425 * _k1194 + _k1249 + _k1250 + _k1251;
-    _out[48] = _k1208 + _k1209 + _k1210 + _k1211 + _k1213 + _k1214 + _k1215 + _k1216
-        + _k1218 + _k1219 + _k1220 + _k1222 + _k1223 + _k1224;
-    _out[49] = _k1225 + _k1227 + _k1228 + _k1229 + _k1230 + _k1231 + _k1232 + _k1233
-        + _k1234;
-    _out[50] = _k1235 + _k1236 + _k1237 + _k1238 + _k1240 + _k1241 + _k1242;
-    _out[51] = _k1243 + _k1244 + _k1245;
-    _out[52] = _k1246 + _k1247 + _k1248;
-    _out[53] = _k1249 + _k1250 + _k1251;
-    _out[54] = _k1208 + _k1218 + _k1220 + _k1222 + _k1223 + _k1224;
-    _out[55] = _k1227 + _k1228 + _k1230 + _k1232;
-    _out[56] = _k1236 + _k1240 + _k1241 + _k1242;
-    _out[57] = _k1244 + _k1245;
-    _out[58] = _k1246 + _k1247;
-    _out[59] = _k1249 + _k1251;
-    _out[60] = _k861 + _k862 + _k866 + _k868 + _k872 + _k873 + _k874;
-    _out[61] = _k1010 + _k1012 + _k1016 + _k1017 + _k1019 + _k1020 + _k1021;
-    _out[62] = _k1079 + _k1080 + _k1082 + _k1083 + _k1016 + _k1020 + _k1088;
-    _out[63] = _k1138 + _k1016 + _k1020 + _k1141 + _k1142;
-    _out[64] = _k1174 + _k1178;
-    _out[65] = _k1202 + _k1203;
-    _out[66] = _k882 + _k883 + _k886 + _k887 + _k888;
-    _out[67] = _k997 + _k1000 + _k1003 + _k1004 + _k1005;
-    _out[68] = _k1070 + _k1071 + _k997 + _k1000 + _k1073;
-    _out[69] = _k997 + _k1000 + _k1146 + _k1147 + _k1148;
-    _out[70] = _k1154 + _k1155 + _k1162;
-    _out[71] = 0.0;
+    _out[31] = _k902 + _k370 * _k903 + _k457 * _k904 + _k248 * _k905 + _k908
+        + _k909 * _k361;
+    _out[32] = _k902 + _k463 * _k903 + _k513 * _k909 + _k910 * _k728 + _k911 * _k517
+        + _k512 * _k905 + _k908 + _k523 * _k904 + _k913 * _k461;
+    _out[33] = _k902 + _k911 * _k536 + _k909 * _k538 + _k526 * _k913 + _k904 * _k543
+        + _k771 * _k910 + _k908 + _k903 * _k537 + _k535 * _k905;
+    _out[34] = _k901 * _k546 + _k565 * _k903 + _k549 * _k913 + _k579 * _k911
+        + _k909 * _k569 + _k576 * _k905 + _k802 * _k910 + _k560 * _k904 + _k564 * _k907;
+    _out[35] = _k82 * (_k829 + _k830 + _k831 + _k832 + _k833 + _k834 + _k836 + _k837)
+        + _k83 * (_k840 + _k841 + _k842 + _k843 + _k844 + _k845 + _k846 + _k847)
+        - _k134 * (_k588 + _k592 + _k594 + _k595 + _k596 + _k608 + _k615 + _k617)
+        + (_k850 + _k851 + _k852 + _k853) * _k104
+        + (_k855 + _k856 + _k857 + _k858) * _k151
+        + _k271 * (_k860 + _k861 + _k862 + _k863);
+    _out[36] = _k499 + (_k914 + _k914 + _k915 + _k915 + _k665 + _k916 + _k916);
+    _out[37] = _k238 * _k5 + _k374 * _k918 + (_k516 + _k236) * _k461 - _k358 * _k4
+        + _k920 * _k245 + _k365 * _k922 - _k456 * _k924;
+    _out[38] = _k5 * _k211 + _k243 * _k925 + _k516 * _k926 + _k922 * _k364 - _k4 * _k357
+        + _k373 * _k918 - _k455 * _k927;
+    _out[39] = -(_k346 * _k4) + _k372 * _k918 + _k922 * _k363 + _k515 * _k928
+        + _k210 * _k5 + _k929 * _k242 - _k454 * _k930;
+    _out[40] = _k936;
+    _out[41] = _k942;
+    _out[42] = _k5
+        * (_k740
+            + (_k221 + _k225 + _k219 + _k222 + _k228 + _k228 + _k230 + _k234 + _k232
+                + _k232 + _k237))
+        + 2.0 * (-(0.089159 * _k686 * _k4) + 0.089159 * _k5 * _k690)
+        - (_k292 - _k448 + _k295 + _k297 + _k298 + _k301 + _k302 + _k756) * _k4;
+    _out[43] = -(0.089159 * _k5
+        * (2.0 * _k5 * _k627 + 13.2939 * _k924 - _k456 * _k461 + _k918 * _k623))
+        + (13.2939 * _k943 + _k456 * _k922 - _k918 * _k245
+            - 2.0 * (_k5 * _k686 + _k690 * _k4)) * _k18
+        + _k5
+            * (_k659 * _k922 - _k245 * _k943 - _k699 * _k4 + _k918 * _k694
+                + _k924 * _k623 + _k5 * _k714 + _k374 * _k461)
+        - 0.089159
+            * (13.2939 * _k920 - _k922 * _k623 + 2.0 * _k627 * _k4 + _k245 * _k461) * _k4
+        - (_k365 * _k461 + _k655 * _k5 - _k682 * _k4 + _k659 * _k918 + _k631 * _k922
+            + _k456 * _k943 - _k920 * _k623) * _k4;
+    _out[44] = _k945 - 0.089159 * _k946 * _k4 + _k947 * _k18 + _k948
+        - 0.089159 * _k5 * _k949;
+    _out[45] = _k951 - 0.089159 * _k4 * _k952 - 0.089159 * _k953 * _k5 + _k18 * _k954
+        + _k955;
+    _out[46] = _k958 + _k959 * _k18 + _k961 - 0.089159 * _k962 * _k5
+        - 0.089159 * _k963 * _k4;
+    _out[47] = -(0.089159 * _k5 * _k964) - 0.089159 * _k965 * _k4 + _k968 + _k970
+        + _k18 * _k971;
+    _out[48] = _k740 * _k5 - _k4 * _k756 + 2.0 * (-(_k27 * _k685) + _k689 * _k249);
+    _out[49] = _k943 * (-(_k243 * _k5) + 4.9009 * _k16 - _k455 * _k4) + _k871 * _k918
+        + _k872 * _k920
+        + (_k455 * _k249 - _k27 * _k243 + _k373 * _k5 - _k4 * _k364) * _k461
+        - _k868 * _k4 + _k869 * _k922 + _k870 * _k924 + _k5 * _k866;
+    _out[50] = _k945 - _k27 * _k946 - _k249 * _k949 + _k947 * _k16 + _k948;
+    _out[51] = _k16 * _k954 - _k953 * _k249 - _k27 * _k952 + _k951 + _k955;
+    _out[52] = -(_k963 * _k27) - _k962 * _k249 + _k958 + _k959 * _k16 + _k961;
+    _out[53] = -(_k27 * _k965) - _k964 * _k249 + _k968 + _k16 * _k971 + _k970;
+    _out[54] = _k885;
+    _out[55] = _k920 * _k877 + _k878 * _k924 + _k972 + _k973 + _k974 + _k975
+        + _k884 * _k461 + _k943 * _k883;
+    _out[56] = _k972 + _k925 * _k877 + _k973 + _k974 + _k975 + _k944 * _k883
+        + _k884 * _k926 + _k878 * _k927;
+    _out[57] = -(_k952 * _k145) - _k953 * _k266 + _k951 + _k955 + _k954 * _k108;
+    _out[58] = -(_k963 * _k145) + _k958 + _k961 - _k962 * _k266 + _k959 * _k108;
+    _out[59] = -(_k266 * _k964) + _k971 * _k108 - _k965 * _k145 + _k968 + _k970;
+    _out[60] = _k898;
+    _out[61] = _k890 * _k924 + _k976 + _k977 + _k899 * _k461 + _k889 * _k920 + _k978
+        + _k979 + _k896 * _k943;
+    _out[62] = _k976 + _k944 * _k896 + _k977 + _k890 * _k927 + _k926 * _k899 + _k978
+        + _k979 + _k889 * _k925;
+    _out[63] = _k890 * _k930 + _k929 * _k889 + _k976 + _k928 * _k899 + _k977 + _k978
+        + _k979 + _k950 * _k896;
+    _out[64] = _k76 * _k957 + _k936 * _k117 + _k960 * _k78 + _k962 * _k272
+        + _k963 * _k143 + _k959 * _k106;
+    _out[65] = _k106 * _k971 + _k76 * _k969 + _k967 * _k78 + _k117 * _k942
+        + _k143 * _k965 + _k272 * _k964;
+    _out[66] = _k913;
+    _out[67] = _k943 * _k910 + _k920 * _k905 + _k980 + _k981 + _k924 * _k904 + _k982
+        + _k983 + _k911 * _k461;
+    _out[68] = _k944 * _k910 + _k980 + _k981 + _k982 + _k911 * _k926 + _k925 * _k905
+        + _k983 + _k927 * _k904;
+    _out[69] = _k911 * _k928 + _k929 * _k905 + _k930 * _k904 + _k950 * _k910 + _k980
+        + _k981 + _k982 + _k983;
+    _out[70] = _k911 * _k933 + _k901 * _k78 + _k913 * _k117 + _k909 * _k934
+        + _k76 * _k907 + _k931 * _k905 + _k932 * _k904 + _k935 * _k903 + _k956 * _k910;
+    _out[71] = _k83 * _k969 + _k271 * _k964 + _k971 * _k104 + _k151 * _k965
+        + _k82 * _k967 - _k134 * _k942;
     _out[72] = 0.12150210104175 + 0.00666
-        + (_k8 * (_k1274 * _k14 + _k13 * _k1278 + _k1283)
-            + _k3
-                * (0.955445598781 + 0.88490187591 + _k1284 * _k14 + _k1289
-                    + _k1290 * _k13)) * _k3
-        + (_k3 * (-(_k1284 * _k13) + _k1290 * _k14 + _k1283)
-            + _k8
-                * (0.070220536281 + 0.0151074 + _k1278 * _k14 + _k1289 + _k1291 + _k1291
-                    - _k1274 * _k13)) * _k8;
-    _out[73] = _k1304;
-    _out[74] = _k1306;
-    _out[75] = _k1310;
-    _out[76] = _k1314;
-    _out[77] = _k1316;
-    _out[78] = _k1304;
+        + (_k9 * (_k1006 * _k8 + _k7 * _k1010 + _k1015)
+            + _k23
+                * (0.955445598781 + 0.88490187591 + _k1016 * _k8 + _k1021
+                    + _k1022 * _k7)) * _k23
+        + (_k23 * (-(_k1016 * _k7) + _k1022 * _k8 + _k1015)
+            + _k9
+                * (0.070220536281 + 0.0151074 + _k1010 * _k8 + _k1021 + _k1023 + _k1023
+                    - _k1006 * _k7)) * _k9;
+    _out[73] = _k1036;
+    _out[74] = _k1038;
+    _out[75] = _k1042;
+    _out[76] = _k1046;
+    _out[77] = _k1049;
+    _out[78] = _k1036;
     _out[79] = 0.191630813556 + 0.40402113811875 + 0.111172755531 + 0.91654856548
-        + 0.88490187591 + _k1289 + _k1317 + _k1318 + _k1272;
-    _out[80] = _k1319;
-    _out[81] = _k1321;
-    _out[82] = _k1294;
-    _out[83] = _k1322;
-    _out[84] = _k1306;
-    _out[85] = _k1319;
-    _out[86] = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _k1317 + _k1318
-        + _k1272;
-    _out[87] = _k1323;
-    _out[88] = _k1294;
-    _out[89] = _k1322;
-    _out[90] = _k1310;
-    _out[91] = _k1321;
-    _out[92] = _k1323;
-    _out[93] = 0.111172755531 + _k1317 + _k1318;
-    _out[94] = _k1294;
-    _out[95] = _k1322;
-    _out[96] = _k1314;
-    _out[97] = _k1294;
-    _out[98] = _k1294;
-    _out[99] = _k1294;
-    _out[100] = _k1311;
+        + 0.88490187591 + _k1021 + _k1050 + _k1051 + _k1004;
+    _out[80] = _k1052;
+    _out[81] = _k1054;
+    _out[82] = _k1026;
+    _out[83] = _k1055;
+    _out[84] = _k1038;
+    _out[85] = _k1052;
+    _out[86] = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _k1050 + _k1051
+        + _k1004;
+    _out[87] = _k1056;
+    _out[88] = _k1026;
+    _out[89] = _k1055;
+    _out[90] = _k1042;
+    _out[91] = _k1054;
+    _out[92] = _k1056;
+    _out[93] = 0.111172755531 + _k1050 + _k1051;
+    _out[94] = _k1026;
+    _out[95] = _k1055;
+    _out[96] = _k1046;
+    _out[97] = _k1026;
+    _out[98] = _k1026;
+    _out[99] = _k1026;
+    _out[100] = _k1043;
     _out[101] = 0.0;
-    _out[102] = _k1316;
-    _out[103] = _k1322;
-    _out[104] = _k1322;
-    _out[105] = _k1322;
+    _out[102] = _k1049;
+    _out[103] = _k1055;
+    _out[104] = _k1055;
+    _out[105] = _k1055;
     _out[106] = 0.0;
     _out[107] = 0.0171364731454;
     check_finite(&_out, "inverse_dynamics_derivatives")?;
@@ -3671,80 +3388,80 @@ pub fn inverse_dynamics_derivatives(
 /// `∂u'/∂w = M^{-1}`. `∂u'/∂q` is in the tangent space, as in [`inverse_dynamics_derivatives`]
 /// (Pinocchio's `computeABADerivatives`).
 ///
-/// First levels (755 named quantities left out; `ClosedForms` prints them all):
+/// First levels (661 named quantities left out; `ClosedForms` prints them all):
 ///
 /// - `du_shoulder_pan_joint'/dq[u_shoulder_pan_joint] = 0`
-/// - `du_shoulder_pan_joint'/dq[u_shoulder_lift_joint] = (-(-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops]*(-[1381 ops] + [1189 ops] - [1453 ops] + [1126 ops]) - ([4 ops]*[1368 ops] + [4 ops]*[1380 ops] + [4 ops]*[1604 ops] - (2717/20000)*([1350 ops] + [1223 ops] + [1221 ops] + [1350 ops]) + [4 ops]*[1588 ops]) + ([38 ops] + [38 ops])*(-(1219/1000)*[104 ops] + [105 ops] - (111172755531/1000000000000)*[52 ops] + [53 ops] + [1059 ops] + [2 more terms, 2274 ops])*1/[8 ops] - (-[1496 ops] - [1507 ops] - [1381 ops] + [1189 ops] + [1126 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*(-[1348 ops] + [1189 ops] + [1126 ops]) + (5000000000000/85682365727)*[32 ops]*[1125 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
-/// - `du_shoulder_pan_joint'/dq[u_elbow_joint] = (-1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([1103 ops] - [1328 ops] + [1167 ops]) + ([38 ops] + [38 ops])*([47 ops] + [1114 ops] + [1050 ops] - [1114 ops] - (111172755531/1000000000000)*[46 ops] + [2 more terms, 178 ops])*1/[8 ops] - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*([1103 ops] - [1432 ops] + [1167 ops] - [1361 ops])*1/[55 ops] - (-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops]*(-[1616 ops] + [1103 ops] - [1475 ops] + [1167 ops] - [1361 ops]) - ([4 ops]*[1849 ops] + [4 ops]*[1865 ops] - (2717/20000)*([1475 ops] + [1475 ops])) + (5000000000000/85682365727)*[1102 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
-/// - `du_shoulder_pan_joint'/dq[u_wrist_1_joint] = (-(-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*(-[1355 ops] + [1093 ops] - [1513 ops] + [1154 ops])*1/[55 ops] + ([38 ops] + [38 ops])*(-(111172755531/1000000000000)*[46 ops] - (1219/1000)*[79 ops] - [1101 ops] + [1049 ops] + [80 ops] + [2 more terms, 1150 ops])*1/[8 ops] - (-(2717/20000)*([1402 ops] + [1402 ops]) + [1705 ops]*[4 ops] + [4 ops]*[1707 ops]) + (5000000000000/85682365727)*[1092 ops]*[32 ops] - (-[1558 ops] - [1355 ops] - [1525 ops] + [1093 ops] + [1154 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] - ([1093 ops] - [1320 ops] + [1154 ops])*1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops]))*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
-/// - `du_shoulder_pan_joint'/dq[u_wrist_2_joint] = 1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])*(([38 ops] + [38 ops])*(-[1106 ops] + [70 ops] - (1219/1000)*[69 ops] + [1106 ops] + [42 ops] - (111172755531/1000000000000)*[41 ops])*1/[8 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([1100 ops] - [1407 ops] + [1147 ops]) - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*([1100 ops] - [1436 ops] + [1147 ops] - [1467 ops])*1/[55 ops] - (-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops]*([1100 ops] + [1147 ops] - [1436 ops] - [1504 ops] - [1475 ops]) + (5000000000000/85682365727)*[1099 ops]*[32 ops] - ([4 ops]*[1514 ops] + [4 ops]*[1512 ops] - (2717/20000)*([1292 ops] + [1292 ops])))`
-/// - `du_shoulder_pan_joint'/dq[u_wrist_3_joint] = (-1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([112 ops] + [1153 ops] - [1271 ops]) - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops]*([112 ops] - [1286 ops] - [1289 ops] + [1153 ops]) + ([38 ops] + [38 ops])*(-[1111 ops] - [1123 ops] + [1120 ops])*1/[8 ops] + (5000000000000/85682365727)*[111 ops]*[32 ops] - ([112 ops] - [1289 ops] - [1294 ops] - [1310 ops] + [1153 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] - ([4 ops]*[1319 ops] + [4 ops]*[1317 ops] - (2717/20000)*([1197 ops] + [1197 ops])))*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
+/// - `du_shoulder_pan_joint'/dq[u_shoulder_lift_joint] = (-(-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*([1704 ops] - [1973 ops] - [1935 ops] + [1500 ops])*1/[55 ops] + (5000000000000/85682365727)*[1499 ops]*[32 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([1704 ops] - [1751 ops] + [1500 ops]) - (-[2144 ops] + [1704 ops] - [2217 ops] + [1500 ops] - [1973 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] + ([38 ops] + [38 ops])*(-[519 ops] + [1240 ops] + [1091 ops] - [519 ops] + [1240 ops] + [1091 ops])*1/[8 ops] - (-[2293 ops]*[1 ops] + [149 ops]*[1032 ops] + (89159/1000000)*[1551 ops] + [1032 ops]*[149 ops] - [2293 ops]*[1 ops] + [5 more terms, 5018 ops]))*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
+/// - `du_shoulder_pan_joint'/dq[u_elbow_joint] = (-([1912 ops] + [1681 ops] - [2944 ops] - [2595 ops] - [2289 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] - (-u_shoulder_pan_joint*[530 ops]*[1 ops] - [1 ops]*[6 ops]*[1515 ops] - [2109 ops]*[1 ops] + [1105 ops]*[50 ops] + [1051 ops]*[175 ops] + [7 more terms, 7979 ops]) - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*(-[2029 ops] + [1912 ops] + [1681 ops]) - ([1912 ops] + [1681 ops] - [2245 ops] - [2289 ops])*(-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops] + ([38 ops] + [38 ops])*([1246 ops] + [1152 ops] + [1265 ops] - [519 ops] + [521 ops] + [4 more terms, 4079 ops])*1/[8 ops] + (5000000000000/85682365727)*[1680 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
+/// - `du_shoulder_pan_joint'/dq[u_wrist_1_joint] = (-(-[46 ops]*[1172 ops] - u_shoulder_pan_joint*[1 ops]*[421 ops] - u_shoulder_pan_joint*[421 ops]*[1 ops] + [119 ops]*[1048 ops] + [11 ops]*[321 ops] + [7 more terms, 10372 ops]) - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*(-[2640 ops] + [1732 ops] + [1963 ops] - [2334 ops])*1/[55 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*(-[2074 ops] + [1732 ops] + [1963 ops]) + (5000000000000/85682365727)*[1731 ops]*[32 ops] + ([38 ops] + [38 ops])*([1287 ops] + [1256 ops] - [519 ops] + [1224 ops] + [1256 ops] + [4 more terms, 3458 ops])*1/[8 ops] - (-[2334 ops] + [1732 ops] + [1963 ops] - [2931 ops] - [2640 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
+/// - `du_shoulder_pan_joint'/dq[u_wrist_2_joint] = 1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])*(([38 ops] + [38 ops])*([1409 ops] + [1754 ops] + [1754 ops] + [1417 ops] + [1754 ops] + [1417 ops])*1/[8 ops] - (-[2672 ops] + [2029 ops] - [2658 ops] + [1801 ops] - [2450 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*(-[2450 ops] + [2029 ops] + [1801 ops]) + (5000000000000/85682365727)*[1800 ops]*[32 ops] - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*(-[2658 ops] - [2450 ops] + [2029 ops] + [1801 ops])*1/[55 ops] - ([56 ops]*[1432 ops] + [290 ops]*[55 ops] + [44 ops]*[1293 ops] + [112 ops]*[1135 ops] + [1798 ops]*[28 ops] + [7 more terms, 7683 ops]))`
+/// - `du_shoulder_pan_joint'/dq[u_wrist_3_joint] = (-(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*(-[2228 ops] + [1890 ops] - [2242 ops] + [2170 ops] - [2119 ops])*1/[110 ops] + (5000000000000/85682365727)*[1889 ops]*[32 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([1890 ops] + [2170 ops] - [2119 ops]) + ([38 ops] + [38 ops])*([1633 ops] + [1960 ops] + [1623 ops] + [1633 ops] + [1960 ops] + [1960 ops])*1/[8 ops] - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*([1890 ops] - [2119 ops] + [2170 ops] - [2228 ops])*1/[55 ops] - ([100 ops]*[1191 ops] + (1879/10000)*[1402 ops] + [1377 ops]*[73 ops] + [34 ops]*[1619 ops] + [117 ops]*[1193 ops] + [7 more terms, 6466 ops]))*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
 /// - `du_shoulder_lift_joint'/dq[u_shoulder_pan_joint] = 0`
-/// - `du_shoulder_lift_joint'/dq[u_shoulder_lift_joint] = (-[81 ops]*[56 ops]*[1494 ops] - ([65 ops] - (10971/50000)*[47 ops] + [1064 ops] + [1034 ops] - (1219/1000)*[64 ops] + [15 more terms, 5453 ops]) - [34 ops]*[50 ops]*[1379 ops] + [1186 ops]*[1 ops]*[6 ops]*[9 ops] + [1 ops]*[1125 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) - (-[171 ops]*[56 ops]*[1494 ops] - ([1369 ops] + [1382 ops] + [1605 ops] - (2717/20000)*[1572 ops] + [1589 ops]) + [45 ops]*[1186 ops]*[9 ops] - [1569 ops]*[229 ops]*[111 ops] - [34 ops]*[117 ops]*[1379 ops] + (5000000000000/85682365727)*[1126 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
-/// - `du_shoulder_lift_joint'/dq[u_elbow_joint] = -(-[34 ops]*[117 ops]*[1359 ops] + [45 ops]*[1164 ops]*[9 ops] - [171 ops]*[1473 ops]*[56 ops] - [229 ops]*[111 ops]*[1678 ops] - ([1850 ops] + [1866 ops] - (2717/20000)*[1484 ops]) + (5000000000000/85682365727)*[1103 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])*(-([1475 ops] - (10971/50000)*[40 ops] + [1293 ops] + [41 ops] - (819/200000)*[22 ops] + [10 more terms, 3738 ops]) + [1 ops]*[1102 ops] - [81 ops]*[1473 ops]*[56 ops] + [1 ops]*[1164 ops]*[6 ops]*[9 ops] - [34 ops]*[1359 ops]*[50 ops])`
-/// - `du_shoulder_lift_joint'/dq[u_wrist_1_joint] = -(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*(-[171 ops]*[1556 ops]*[56 ops] + [45 ops]*[1151 ops]*[9 ops] - (-(2717/20000)*[1407 ops] + [1706 ops] + [1708 ops]) + (5000000000000/85682365727)*[1093 ops] - [1582 ops]*[229 ops]*[111 ops] - [1353 ops]*[34 ops]*[117 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + (-[81 ops]*[1556 ops]*[56 ops] - [1353 ops]*[34 ops]*[50 ops] - ([50 ops] + [1402 ops] + [1214 ops] + [1218 ops] + [1392 ops] + [3 more terms, 131 ops]) + [1 ops]*[1092 ops] + [1151 ops]*[1 ops]*[6 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
-/// - `du_shoulder_lift_joint'/dq[u_wrist_2_joint] = 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])*([1 ops]*[1099 ops] + [1 ops]*[1144 ops]*[6 ops]*[9 ops] - [34 ops]*[50 ops]*[1434 ops] - [81 ops]*[1502 ops]*[56 ops] - (-[1177 ops] + [1286 ops] + [1292 ops] + [1207 ops] + [1179 ops] + [1199 ops])) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])*([45 ops]*[1144 ops]*[9 ops] - [34 ops]*[117 ops]*[1434 ops] - [171 ops]*[1502 ops]*[56 ops] - [229 ops]*[111 ops]*[1522 ops] + (5000000000000/85682365727)*[1100 ops] - ([1515 ops] + [1513 ops] - (2717/20000)*[1297 ops]))`
-/// - `du_shoulder_lift_joint'/dq[u_wrist_3_joint] = -(-[34 ops]*[117 ops]*[1287 ops] - [171 ops]*[56 ops]*[1308 ops] + [45 ops]*[1150 ops]*[9 ops] + (5000000000000/85682365727)*[129 ops] - [1326 ops]*[229 ops]*[111 ops] - ([1320 ops] + [1318 ops] - (2717/20000)*[1202 ops]))*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + ([111 ops]*[1 ops] - [34 ops]*[1287 ops]*[50 ops] - ([1185 ops] + [1161 ops] + [1197 ops] + [1191 ops]) - [81 ops]*[56 ops]*[1308 ops] + [1 ops]*[1150 ops]*[6 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `du_shoulder_lift_joint'/dq[u_shoulder_lift_joint] = -(-[171 ops]*[2215 ops]*[56 ops] + (5000000000000/85682365727)*[1500 ops] - [34 ops]*[117 ops]*[1971 ops] - [2487 ops]*[229 ops]*[111 ops] + [45 ops]*[1701 ops]*[9 ops] - (-[2294 ops] + [1160 ops] + [1552 ops] + [1160 ops] - [2294 ops] + [5 more terms, 5018 ops]))*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + (-([1294 ops] - (89159/1000000)*[1225 ops] + [1873 ops] - (89159/1000000)*[1225 ops] - [1873 ops]) + [1 ops]*[1701 ops]*[6 ops]*[9 ops] - [81 ops]*[2215 ops]*[56 ops] + [1499 ops]*[1 ops] - [34 ops]*[1971 ops]*[50 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `du_shoulder_lift_joint'/dq[u_elbow_joint] = ([1 ops]*[1909 ops]*[6 ops]*[9 ops] + [1680 ops]*[1 ops] - ([1828 ops] - [2653 ops] + [2669 ops] - (89159/1000000)*[1667 ops] - (89159/1000000)*[1667 ops]) - [81 ops]*[2593 ops]*[56 ops] - [34 ops]*[2287 ops]*[50 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) - (-[3326 ops]*[229 ops]*[111 ops] - (-[532 ops] - [1517 ops] - [2110 ops] + [1134 ops] + [1205 ops] + [7 more terms, 7979 ops]) - [34 ops]*[117 ops]*[2287 ops] - [2593 ops]*[171 ops]*[56 ops] + [45 ops]*[1909 ops]*[9 ops] + (5000000000000/85682365727)*[1681 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `du_shoulder_lift_joint'/dq[u_wrist_1_joint] = -(-(-[1190 ops] - [423 ops] - [423 ops] + [1146 ops] + [325 ops] + [7 more terms, 10372 ops]) - [171 ops]*[2929 ops]*[56 ops] - [34 ops]*[117 ops]*[2332 ops] + (5000000000000/85682365727)*[1732 ops] + [45 ops]*[1960 ops]*[9 ops] - [2946 ops]*[229 ops]*[111 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + (-[34 ops]*[50 ops]*[2332 ops] + [1731 ops]*[1 ops] + [1 ops]*[1960 ops]*[6 ops]*[9 ops] - [81 ops]*[2929 ops]*[56 ops] - (-(89159/1000000)*[1617 ops] + [1765 ops] - (89159/1000000)*[1617 ops] + [2412 ops] - [2400 ops]))*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `du_shoulder_lift_joint'/dq[u_wrist_2_joint] = (-[81 ops]*[2670 ops]*[56 ops] + [2026 ops]*[1 ops]*[6 ops]*[9 ops] - [34 ops]*[50 ops]*[2656 ops] + [1800 ops]*[1 ops] - (-[2233 ops] - (89159/1000000)*[1712 ops] + [2233 ops] + [1700 ops] - (89159/1000000)*[1712 ops]))*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])*([45 ops]*[2026 ops]*[9 ops] - [2687 ops]*[229 ops]*[111 ops] - [34 ops]*[117 ops]*[2656 ops] + (5000000000000/85682365727)*[1801 ops] - [171 ops]*[2670 ops]*[56 ops] - ([1433 ops] + [294 ops] + [1299 ops] + [1204 ops] + [1799 ops] + [7 more terms, 7683 ops]))`
+/// - `du_shoulder_lift_joint'/dq[u_wrist_3_joint] = -(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*(-[229 ops]*[2257 ops]*[111 ops] + (5000000000000/85682365727)*[1890 ops] - [34 ops]*[117 ops]*[2226 ops] + [45 ops]*[2167 ops]*[9 ops] - [171 ops]*[2240 ops]*[56 ops] - ([1239 ops] + [1403 ops] + [1378 ops] + [1620 ops] + [1251 ops] + [7 more terms, 6466 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + (-[34 ops]*[50 ops]*[2226 ops] + [1 ops]*[1889 ops] - [81 ops]*[2240 ops]*[56 ops] + [2167 ops]*[1 ops]*[6 ops]*[9 ops] - (-(89159/1000000)*[1633 ops] - (89159/1000000)*[1633 ops] + [1623 ops] + [1960 ops] - [1960 ops]))*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
 /// - `du_elbow_joint'/dq[u_shoulder_pan_joint] = 0`
-/// - `du_elbow_joint'/dq[u_shoulder_lift_joint] = -(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*([1569 ops]*[111 ops] - [2166 ops]*[229 ops]*[355 ops]*[111 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) + 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[34 ops]*[39 ops]*[1379 ops] + [1186 ops]*[1 ops]*[6 ops]*[9 ops] - ([65 ops] - (10971/50000)*[47 ops] + [1064 ops] - (1219/1000)*[64 ops] + [1246 ops] + [9 more terms, 2799 ops]) + [1 ops]*[1125 ops]) - (-[171 ops]*[56 ops]*[1494 ops] - ([1369 ops] + [1382 ops] + [1605 ops] - (2717/20000)*[1572 ops] + [1589 ops]) + [45 ops]*[1186 ops]*[9 ops] - [1569 ops]*[229 ops]*[111 ops] - [34 ops]*[117 ops]*[1379 ops] + (5000000000000/85682365727)*[1126 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
-/// - `du_elbow_joint'/dq[u_elbow_joint] = -(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*(-[1992 ops]*[229 ops]*[355 ops]*[111 ops] + [111 ops]*[1678 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[34 ops]*[117 ops]*[1359 ops] + [45 ops]*[1164 ops]*[9 ops] - [171 ops]*[1473 ops]*[56 ops] - [229 ops]*[111 ops]*[1678 ops] - ([1850 ops] + [1866 ops] - (2717/20000)*[1484 ops]) + (5000000000000/85682365727)*[1103 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) + ([1 ops]*[1102 ops] - (-(10971/50000)*[40 ops] + [1293 ops] + [41 ops] - (819/200000)*[22 ops] + [1225 ops] + [9 more terms, 2512 ops]) + [1 ops]*[1164 ops]*[6 ops]*[9 ops] - [34 ops]*[1359 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])`
-/// - `du_elbow_joint'/dq[u_wrist_1_joint] = (-[1353 ops]*[34 ops]*[39 ops] + [1 ops]*[1092 ops] - ([50 ops] + [1214 ops] + [1218 ops] + [1392 ops] - (10971/50000)*[38 ops] + [2 more terms, 91 ops]) + [1151 ops]*[1 ops]*[6 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[229 ops]*[1799 ops]*[355 ops]*[111 ops] + [1582 ops]*[111 ops])*(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[171 ops]*[1556 ops]*[56 ops] + [45 ops]*[1151 ops]*[9 ops] - (-(2717/20000)*[1407 ops] + [1706 ops] + [1708 ops]) + (5000000000000/85682365727)*[1093 ops] - [1582 ops]*[229 ops]*[111 ops] - [1353 ops]*[34 ops]*[117 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
-/// - `du_elbow_joint'/dq[u_wrist_2_joint] = ([1 ops]*[1099 ops] - [34 ops]*[39 ops]*[1434 ops] + [1 ops]*[1144 ops]*[6 ops]*[9 ops] - (-[1177 ops] + [1286 ops] + [1207 ops] + [1179 ops] + [1199 ops]))*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*([111 ops]*[1522 ops] - [229 ops]*[355 ops]*[111 ops]*[1591 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([45 ops]*[1144 ops]*[9 ops] - [34 ops]*[117 ops]*[1434 ops] - [171 ops]*[1502 ops]*[56 ops] - [229 ops]*[111 ops]*[1522 ops] + (5000000000000/85682365727)*[1100 ops] - ([1515 ops] + [1513 ops] - (2717/20000)*[1297 ops]))`
-/// - `du_elbow_joint'/dq[u_wrist_3_joint] = 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*([111 ops]*[1 ops] - ([1185 ops] + [1161 ops] + [1191 ops]) - [34 ops]*[1287 ops]*[39 ops] + [1 ops]*[1150 ops]*[6 ops]*[9 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*(-[34 ops]*[117 ops]*[1287 ops] - [171 ops]*[56 ops]*[1308 ops] + [45 ops]*[1150 ops]*[9 ops] + (5000000000000/85682365727)*[129 ops] - [1326 ops]*[229 ops]*[111 ops] - ([1320 ops] + [1318 ops] - (2717/20000)*[1202 ops]))*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*(-[1384 ops]*[229 ops]*[355 ops]*[111 ops] + [1326 ops]*[111 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])`
+/// - `du_elbow_joint'/dq[u_shoulder_lift_joint] = -(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*(-[3456 ops]*[229 ops]*[355 ops]*[111 ops] + [2487 ops]*[111 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[171 ops]*[2215 ops]*[56 ops] + (5000000000000/85682365727)*[1500 ops] - [34 ops]*[117 ops]*[1971 ops] - [2487 ops]*[229 ops]*[111 ops] + [45 ops]*[1701 ops]*[9 ops] - (-[2294 ops] + [1160 ops] + [1552 ops] + [1160 ops] - [2294 ops] + [5 more terms, 5018 ops]))*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) + ([1 ops]*[1701 ops]*[6 ops]*[9 ops] - [34 ops]*[1971 ops]*[39 ops] - (-[734 ops] + [1064 ops] + [1284 ops] - [734 ops] + [1064 ops] + [1284 ops]) + [1499 ops]*[1 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])`
+/// - `du_elbow_joint'/dq[u_elbow_joint] = -(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*([3326 ops]*[111 ops] - [3575 ops]*[229 ops]*[355 ops]*[111 ops]) + ([1 ops]*[1909 ops]*[6 ops]*[9 ops] + [1680 ops]*[1 ops] - (-[1910 ops] - [1342 ops] + [1910 ops] - [1342 ops] + [1341 ops]) - [34 ops]*[2287 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[3326 ops]*[229 ops]*[111 ops] - (-[532 ops] - [1517 ops] - [2110 ops] + [1134 ops] + [1205 ops] + [7 more terms, 7979 ops]) - [34 ops]*[117 ops]*[2287 ops] - [2593 ops]*[171 ops]*[56 ops] + [45 ops]*[1909 ops]*[9 ops] + (5000000000000/85682365727)*[1681 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
+/// - `du_elbow_joint'/dq[u_wrist_1_joint] = -(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*(-(-[1190 ops] - [423 ops] - [423 ops] + [1146 ops] + [325 ops] + [7 more terms, 10372 ops]) - [171 ops]*[2929 ops]*[56 ops] - [34 ops]*[117 ops]*[2332 ops] + (5000000000000/85682365727)*[1732 ops] + [45 ops]*[1960 ops]*[9 ops] - [2946 ops]*[229 ops]*[111 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) + (-(-[1618 ops] - [1618 ops] + [1765 ops] + [2412 ops] - [2400 ops]) + [1731 ops]*[1 ops] + [1 ops]*[1960 ops]*[6 ops]*[9 ops] - [34 ops]*[39 ops]*[2332 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[3133 ops]*[229 ops]*[355 ops]*[111 ops] + [2946 ops]*[111 ops])*(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])`
+/// - `du_elbow_joint'/dq[u_wrist_2_joint] = (-[34 ops]*[39 ops]*[2656 ops] - (-[2233 ops] + [2233 ops] - [1713 ops] - [1713 ops] + [1700 ops]) + [2026 ops]*[1 ops]*[6 ops]*[9 ops] + [1800 ops]*[1 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([45 ops]*[2026 ops]*[9 ops] - [2687 ops]*[229 ops]*[111 ops] - [34 ops]*[117 ops]*[2656 ops] + (5000000000000/85682365727)*[1801 ops] - [171 ops]*[2670 ops]*[56 ops] - ([1433 ops] + [294 ops] + [1299 ops] + [1204 ops] + [1799 ops] + [7 more terms, 7683 ops])) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*([2687 ops]*[111 ops] - [229 ops]*[355 ops]*[111 ops]*[2717 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])`
+/// - `du_elbow_joint'/dq[u_wrist_3_joint] = ([1 ops]*[1889 ops] - ([1623 ops] + [1960 ops] - [1634 ops] - [1960 ops] - [1634 ops]) + [2167 ops]*[1 ops]*[6 ops]*[9 ops] - [34 ops]*[39 ops]*[2226 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[229 ops]*[2272 ops]*[355 ops]*[111 ops] + [2257 ops]*[111 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[229 ops]*[2257 ops]*[111 ops] + (5000000000000/85682365727)*[1890 ops] - [34 ops]*[117 ops]*[2226 ops] + [45 ops]*[2167 ops]*[9 ops] - [171 ops]*[2240 ops]*[56 ops] - ([1239 ops] + [1403 ops] + [1378 ops] + [1620 ops] + [1251 ops] + [7 more terms, 6466 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
 /// - `du_wrist_1_joint'/dq[u_shoulder_pan_joint] = 0`
-/// - `du_wrist_1_joint'/dq[u_shoulder_lift_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*(-[81 ops]*[2171 ops]*[56 ops] + [56 ops]*[1494 ops] - [2166 ops]*[171 ops]*[56 ops]*[355 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([1569 ops]*[111 ops] - [2166 ops]*[229 ops]*[355 ops]*[111 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops]) - (-[171 ops]*[56 ops]*[1494 ops] - ([1369 ops] + [1382 ops] + [1605 ops] - (2717/20000)*[1572 ops] + [1589 ops]) + [45 ops]*[1186 ops]*[9 ops] - [1569 ops]*[229 ops]*[111 ops] - [34 ops]*[117 ops]*[1379 ops] + (5000000000000/85682365727)*[1126 ops])*1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-([65 ops] - (10971/50000)*[47 ops] - (1219/1000)*[64 ops] + [1246 ops] + [1242 ops] + [48 ops]) + [1186 ops]*[1 ops]*[6 ops]*[9 ops] + [1 ops]*[1125 ops])`
-/// - `du_wrist_1_joint'/dq[u_elbow_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*(-[81 ops]*[1997 ops]*[56 ops] - [171 ops]*[56 ops]*[1992 ops]*[355 ops] + [1473 ops]*[56 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([1 ops]*[1102 ops] - (-(10971/50000)*[40 ops] + [41 ops] + [1225 ops] + [54 ops] + [1221 ops] - (1219/1000)*[53 ops]) + [1 ops]*[1164 ops]*[6 ops]*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*(-[1992 ops]*[229 ops]*[355 ops]*[111 ops] + [111 ops]*[1678 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-[34 ops]*[117 ops]*[1359 ops] + [45 ops]*[1164 ops]*[9 ops] - [171 ops]*[1473 ops]*[56 ops] - [229 ops]*[111 ops]*[1678 ops] - ([1850 ops] + [1866 ops] - (2717/20000)*[1484 ops]) + (5000000000000/85682365727)*[1103 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
-/// - `du_wrist_1_joint'/dq[u_wrist_1_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-[171 ops]*[1556 ops]*[56 ops] + [45 ops]*[1151 ops]*[9 ops] - (-(2717/20000)*[1407 ops] + [1706 ops] + [1708 ops]) + (5000000000000/85682365727)*[1093 ops] - [1582 ops]*[229 ops]*[111 ops] - [1353 ops]*[34 ops]*[117 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*([1556 ops]*[56 ops] - [1804 ops]*[81 ops]*[56 ops] - [171 ops]*[56 ops]*[1799 ops]*[355 ops]) - (-[229 ops]*[1799 ops]*[355 ops]*[111 ops] + [1582 ops]*[111 ops])*1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops]) + ([1 ops]*[1092 ops] - ([50 ops] + [1214 ops] + [1218 ops] - (10971/50000)*[38 ops] - (1219/1000)*[49 ops] + [39 ops]) + [1151 ops]*[1 ops]*[6 ops]*[9 ops])*1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])`
-/// - `du_wrist_1_joint'/dq[u_wrist_2_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*([1502 ops]*[56 ops] - [81 ops]*[1596 ops]*[56 ops] - [171 ops]*[56 ops]*[355 ops]*[1591 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([111 ops]*[1522 ops] - [229 ops]*[355 ops]*[111 ops]*[1591 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([45 ops]*[1144 ops]*[9 ops] - [34 ops]*[117 ops]*[1434 ops] - [171 ops]*[1502 ops]*[56 ops] - [229 ops]*[111 ops]*[1522 ops] + (5000000000000/85682365727)*[1100 ops] - ([1515 ops] + [1513 ops] - (2717/20000)*[1297 ops])) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([1 ops]*[1099 ops] - (-[1177 ops] + [1207 ops] + [1179 ops] + [1199 ops]) + [1 ops]*[1144 ops]*[6 ops]*[9 ops])`
-/// - `du_wrist_1_joint'/dq[u_wrist_3_joint] = -([56 ops]*[1308 ops] - [171 ops]*[1384 ops]*[56 ops]*[355 ops] - [81 ops]*[1389 ops]*[56 ops])*1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[1384 ops]*[229 ops]*[355 ops]*[111 ops] + [1326 ops]*[111 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([111 ops]*[1 ops] + [1 ops]*[1150 ops]*[6 ops]*[9 ops] - ([1185 ops] + [1161 ops])) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-[34 ops]*[117 ops]*[1287 ops] - [171 ops]*[56 ops]*[1308 ops] + [45 ops]*[1150 ops]*[9 ops] + (5000000000000/85682365727)*[129 ops] - [1326 ops]*[229 ops]*[111 ops] - ([1320 ops] + [1318 ops] - (2717/20000)*[1202 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
+/// - `du_wrist_1_joint'/dq[u_shoulder_lift_joint] = 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([1 ops]*[1701 ops]*[6 ops]*[9 ops] - ([1229 ops] + [1060 ops] + [1060 ops] + [1229 ops] - [581 ops] - [581 ops]) + [1499 ops]*[1 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[3456 ops]*[229 ops]*[355 ops]*[111 ops] + [2487 ops]*[111 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops]) - (-[171 ops]*[2215 ops]*[56 ops] + (5000000000000/85682365727)*[1500 ops] - [34 ops]*[117 ops]*[1971 ops] - [2487 ops]*[229 ops]*[111 ops] + [45 ops]*[1701 ops]*[9 ops] - (-[2294 ops] + [1160 ops] + [1552 ops] + [1160 ops] - [2294 ops] + [5 more terms, 5018 ops]))*1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*(-[81 ops]*[3461 ops]*[56 ops] - [3456 ops]*[171 ops]*[56 ops]*[355 ops] + [2215 ops]*[56 ops])`
+/// - `du_wrist_1_joint'/dq[u_elbow_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*([3326 ops]*[111 ops] - [3575 ops]*[229 ops]*[355 ops]*[111 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[81 ops]*[56 ops]*[3580 ops] + [2593 ops]*[56 ops] - [171 ops]*[56 ops]*[3575 ops]*[355 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-([1239 ops] + [1127 ops] + [590 ops] + [1162 ops] + [1235 ops] + [4 more terms, 3528 ops]) + [1 ops]*[1909 ops]*[6 ops]*[9 ops] + [1680 ops]*[1 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-[3326 ops]*[229 ops]*[111 ops] - (-[532 ops] - [1517 ops] - [2110 ops] + [1134 ops] + [1205 ops] + [7 more terms, 7979 ops]) - [34 ops]*[117 ops]*[2287 ops] - [2593 ops]*[171 ops]*[56 ops] + [45 ops]*[1909 ops]*[9 ops] + (5000000000000/85682365727)*[1681 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
+/// - `du_wrist_1_joint'/dq[u_wrist_1_joint] = 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-(-[1800 ops] + [1800 ops] - [1354 ops] - [1354 ops] + [1367 ops]) + [1731 ops]*[1 ops] + [1 ops]*[1960 ops]*[6 ops]*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[3133 ops]*[229 ops]*[355 ops]*[111 ops] + [2946 ops]*[111 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-(-[1190 ops] - [423 ops] - [423 ops] + [1146 ops] + [325 ops] + [7 more terms, 10372 ops]) - [171 ops]*[2929 ops]*[56 ops] - [34 ops]*[117 ops]*[2332 ops] + (5000000000000/85682365727)*[1732 ops] + [45 ops]*[1960 ops]*[9 ops] - [2946 ops]*[229 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[171 ops]*[3133 ops]*[56 ops]*[355 ops] + [2929 ops]*[56 ops] - [3138 ops]*[81 ops]*[56 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])`
+/// - `du_wrist_1_joint'/dq[u_wrist_2_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*([2687 ops]*[111 ops] - [229 ops]*[355 ops]*[111 ops]*[2717 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([45 ops]*[2026 ops]*[9 ops] - [2687 ops]*[229 ops]*[111 ops] - [34 ops]*[117 ops]*[2656 ops] + (5000000000000/85682365727)*[1801 ops] - [171 ops]*[2670 ops]*[56 ops] - ([1433 ops] + [294 ops] + [1299 ops] + [1204 ops] + [1799 ops] + [7 more terms, 7683 ops])) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*([2670 ops]*[56 ops] - [171 ops]*[56 ops]*[355 ops]*[2717 ops] - [81 ops]*[2722 ops]*[56 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-(-[2233 ops] + [2233 ops] + [1700 ops] - [1713 ops] - [1713 ops]) + [2026 ops]*[1 ops]*[6 ops]*[9 ops] + [1800 ops]*[1 ops])`
+/// - `du_wrist_1_joint'/dq[u_wrist_3_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-[229 ops]*[2257 ops]*[111 ops] + (5000000000000/85682365727)*[1890 ops] - [34 ops]*[117 ops]*[2226 ops] + [45 ops]*[2167 ops]*[9 ops] - [171 ops]*[2240 ops]*[56 ops] - ([1239 ops] + [1403 ops] + [1378 ops] + [1620 ops] + [1251 ops] + [7 more terms, 6466 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([1 ops]*[1889 ops] + [2167 ops]*[1 ops]*[6 ops]*[9 ops] - ([1623 ops] - [1634 ops] + [1960 ops] - [1634 ops] - [1960 ops])) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*(-[229 ops]*[2272 ops]*[355 ops]*[111 ops] + [2257 ops]*[111 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([2240 ops]*[56 ops] - [81 ops]*[56 ops]*[2277 ops] - [171 ops]*[56 ops]*[2272 ops]*[355 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])`
 /// - `du_wrist_2_joint'/dq[u_shoulder_pan_joint] = 0`
-/// - `du_wrist_2_joint'/dq[u_shoulder_lift_joint] = -sin(wrist_2_joint)*(-[34 ops]*[39 ops]*[2179 ops] - [34 ops]*[2171 ops]*[50 ops] - [2166 ops]*[34 ops]*[117 ops]*[355 ops] + [34 ops]*[1379 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-(1219/1000)*([96 ops] + [96 ops]) + (1219/1000)*[104 ops] - (111172755531/1000000000000)*([46 ops] - [46 ops]) + (111172755531/1000000000000)*[52 ops] + (10971/50000)*[1058 ops] + [2 more terms, 2274 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[171 ops]*[56 ops]*[1494 ops] - ([1369 ops] + [1382 ops] + [1605 ops] - (2717/20000)*[1572 ops] + [1589 ops]) + [45 ops]*[1186 ops]*[9 ops] - [1569 ops]*[229 ops]*[111 ops] - [34 ops]*[117 ops]*[1379 ops] + (5000000000000/85682365727)*[1126 ops])*([4 ops]*[33 ops] + [33 ops]*[4 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([1569 ops]*[111 ops] - [2166 ops]*[229 ops]*[355 ops]*[111 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[81 ops]*[2171 ops]*[56 ops] + [56 ops]*[1494 ops] - [2166 ops]*[171 ops]*[56 ops]*[355 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
-/// - `du_wrist_2_joint'/dq[u_elbow_joint] = -sin(wrist_2_joint)*(-[1992 ops]*[229 ops]*[355 ops]*[111 ops] + [111 ops]*[1678 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ((111172755531/1000000000000)*[46 ops] + [1 ops]*[1113 ops] + (10971/50000)*[1049 ops] - [1113 ops]*[1 ops] - (111172755531/1000000000000)*([40 ops] - [40 ops]) + [2 more terms, 178 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[34 ops]*[39 ops]*[2005 ops] + [34 ops]*[1359 ops] - [34 ops]*[50 ops]*[1997 ops] - [34 ops]*[117 ops]*[1992 ops]*[355 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-[34 ops]*[117 ops]*[1359 ops] + [45 ops]*[1164 ops]*[9 ops] - [171 ops]*[1473 ops]*[56 ops] - [229 ops]*[111 ops]*[1678 ops] - ([1850 ops] + [1866 ops] - (2717/20000)*[1484 ops]) + (5000000000000/85682365727)*[1103 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[81 ops]*[1997 ops]*[56 ops] - [171 ops]*[56 ops]*[1992 ops]*[355 ops] + [1473 ops]*[56 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
-/// - `du_wrist_2_joint'/dq[u_wrist_1_joint] = -(-[34 ops]*[117 ops]*[1799 ops]*[355 ops] - [34 ops]*[39 ops]*[1812 ops] - [1804 ops]*[34 ops]*[50 ops] + [1353 ops]*[34 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*([1556 ops]*[56 ops] - [1804 ops]*[81 ops]*[56 ops] - [171 ops]*[56 ops]*[1799 ops]*[355 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[229 ops]*[1799 ops]*[355 ops]*[111 ops] + [1582 ops]*[111 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-[171 ops]*[1556 ops]*[56 ops] + [45 ops]*[1151 ops]*[9 ops] - (-(2717/20000)*[1407 ops] + [1706 ops] + [1708 ops]) + (5000000000000/85682365727)*[1093 ops] - [1582 ops]*[229 ops]*[111 ops] - [1353 ops]*[34 ops]*[117 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-(111172755531/1000000000000)*(-[40 ops] + [40 ops]) - (1219/1000)*([73 ops] - [73 ops]) - [1100 ops]*[1 ops] + (10971/50000)*[1048 ops] + (1219/1000)*[79 ops] + [2 more terms, 1150 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
-/// - `du_wrist_2_joint'/dq[u_wrist_2_joint] = -([4 ops]*[33 ops] + [33 ops]*[4 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([45 ops]*[1144 ops]*[9 ops] - [34 ops]*[117 ops]*[1434 ops] - [171 ops]*[1502 ops]*[56 ops] - [229 ops]*[111 ops]*[1522 ops] + (5000000000000/85682365727)*[1100 ops] - ([1515 ops] + [1513 ops] - (2717/20000)*[1297 ops]))*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[34 ops]*[39 ops]*[1604 ops] - [34 ops]*[1596 ops]*[50 ops] - [34 ops]*[117 ops]*[355 ops]*[1591 ops] + [34 ops]*[1434 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[1 ops]*[1105 ops] + (1219/1000)*[69 ops] - (1219/1000)*([63 ops] + [64 ops]) + [1 ops]*[1105 ops] + (111172755531/1000000000000)*[41 ops] - (111172755531/1000000000000)*([36 ops] + [35 ops]))*1/(10971/50000 + [3 ops] + [3 ops]) - ([111 ops]*[1522 ops] - [229 ops]*[355 ops]*[111 ops]*[1591 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*([1502 ops]*[56 ops] - [81 ops]*[1596 ops]*[56 ops] - [171 ops]*[56 ops]*[355 ops]*[1591 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
-/// - `du_wrist_2_joint'/dq[u_wrist_3_joint] = -sin(wrist_2_joint)*(-[1397 ops]*[34 ops]*[39 ops] - [34 ops]*[1389 ops]*[50 ops] + [34 ops]*[1287 ops] - [34 ops]*[117 ops]*[1384 ops]*[355 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[1110 ops]*[1 ops] - ([1111 ops] + [1112 ops]) + [1119 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-[34 ops]*[117 ops]*[1287 ops] - [171 ops]*[56 ops]*[1308 ops] + [45 ops]*[1150 ops]*[9 ops] + (5000000000000/85682365727)*[129 ops] - [1326 ops]*[229 ops]*[111 ops] - ([1320 ops] + [1318 ops] - (2717/20000)*[1202 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[1384 ops]*[229 ops]*[355 ops]*[111 ops] + [1326 ops]*[111 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([56 ops]*[1308 ops] - [171 ops]*[1384 ops]*[56 ops]*[355 ops] - [81 ops]*[1389 ops]*[56 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_2_joint'/dq[u_shoulder_lift_joint] = -sin(wrist_2_joint)*([34 ops]*[1971 ops] - [34 ops]*[3461 ops]*[50 ops] - [3456 ops]*[34 ops]*[117 ops]*[355 ops] - [34 ops]*[39 ops]*[3469 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[81 ops]*[3461 ops]*[56 ops] - [3456 ops]*[171 ops]*[56 ops]*[355 ops] + [2215 ops]*[56 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[171 ops]*[2215 ops]*[56 ops] + (5000000000000/85682365727)*[1500 ops] - [34 ops]*[117 ops]*[1971 ops] - [2487 ops]*[229 ops]*[111 ops] + [45 ops]*[1701 ops]*[9 ops] - (-[2294 ops] + [1160 ops] + [1552 ops] + [1160 ops] - [2294 ops] + [5 more terms, 5018 ops]))*([4 ops]*[33 ops] + [33 ops]*[4 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[3456 ops]*[229 ops]*[355 ops]*[111 ops] + [2487 ops]*[111 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-u_shoulder_pan_joint*[517 ops]*[1 ops] + [1032 ops]*[229 ops] + [1036 ops]*[71 ops] - u_shoulder_pan_joint*[517 ops]*[1 ops] + [229 ops]*[1032 ops] + [71 ops]*[1036 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_2_joint'/dq[u_elbow_joint] = -sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*(-[34 ops]*[50 ops]*[3580 ops] - [34 ops]*[3588 ops]*[39 ops] + [34 ops]*[2287 ops] - [34 ops]*[117 ops]*[3575 ops]*[355 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[81 ops]*[56 ops]*[3580 ops] + [2593 ops]*[56 ops] - [171 ops]*[56 ops]*[3575 ops]*[355 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*([3326 ops]*[111 ops] - [3575 ops]*[229 ops]*[355 ops]*[111 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([1038 ops]*[229 ops] + [71 ops]*[1105 ops] + [1051 ops]*[235 ops] - u_shoulder_pan_joint*[517 ops]*[1 ops] + [5 ops]*[517 ops] + [4 more terms, 4079 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-[3326 ops]*[229 ops]*[111 ops] - (-[532 ops] - [1517 ops] - [2110 ops] + [1134 ops] + [1205 ops] + [7 more terms, 7979 ops]) - [34 ops]*[117 ops]*[2287 ops] - [2593 ops]*[171 ops]*[56 ops] + [45 ops]*[1909 ops]*[9 ops] + (5000000000000/85682365727)*[1681 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_2_joint'/dq[u_wrist_1_joint] = -(-[3133 ops]*[229 ops]*[355 ops]*[111 ops] + [2946 ops]*[111 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([34 ops]*[2332 ops] - [34 ops]*[3138 ops]*[50 ops] - [34 ops]*[117 ops]*[3133 ops]*[355 ops] - [34 ops]*[3146 ops]*[39 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-(-[1190 ops] - [423 ops] - [423 ops] + [1146 ops] + [325 ops] + [7 more terms, 10372 ops]) - [171 ops]*[2929 ops]*[56 ops] - [34 ops]*[117 ops]*[2332 ops] + (5000000000000/85682365727)*[1732 ops] + [45 ops]*[1960 ops]*[9 ops] - [2946 ops]*[229 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[171 ops]*[3133 ops]*[56 ops]*[355 ops] + [2929 ops]*[56 ops] - [3138 ops]*[81 ops]*[56 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([1073 ops]*[235 ops] + [229 ops]*[1048 ops] - u_shoulder_pan_joint*[517 ops]*[1 ops] + [1185 ops]*[80 ops] + [229 ops]*[1048 ops] + [4 more terms, 3458 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_2_joint'/dq[u_wrist_2_joint] = -sin(wrist_2_joint)*(-[34 ops]*[50 ops]*[2722 ops] - [34 ops]*[117 ops]*[355 ops]*[2717 ops] - [34 ops]*[39 ops]*[2730 ops] + [34 ops]*[2656 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*([2670 ops]*[56 ops] - [171 ops]*[56 ops]*[355 ops]*[2717 ops] - [81 ops]*[2722 ops]*[56 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*([2687 ops]*[111 ops] - [229 ops]*[355 ops]*[111 ops]*[2717 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([45 ops]*[2026 ops]*[9 ops] - [2687 ops]*[229 ops]*[111 ops] - [34 ops]*[117 ops]*[2656 ops] + (5000000000000/85682365727)*[1801 ops] - [171 ops]*[2670 ops]*[56 ops] - ([1433 ops] + [294 ops] + [1299 ops] + [1204 ops] + [1799 ops] + [7 more terms, 7683 ops]))*1/(10971/50000 + [3 ops] + [3 ops]) - ([1408 ops]*[65 ops] + [1753 ops]*[23 ops] + [28 ops]*[1753 ops] + [1416 ops]*[56 ops] + [1753 ops]*[28 ops] + [56 ops]*[1416 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_2_joint'/dq[u_wrist_3_joint] = -([1632 ops]*[56 ops] + [28 ops]*[1959 ops] + [1622 ops]*[65 ops] + [56 ops]*[1632 ops] + [1959 ops]*[28 ops] + [1959 ops]*[23 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([2240 ops]*[56 ops] - [81 ops]*[56 ops]*[2277 ops] - [171 ops]*[56 ops]*[2272 ops]*[355 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*(-[34 ops]*[117 ops]*[2272 ops]*[355 ops] + [34 ops]*[2226 ops] - [34 ops]*[50 ops]*[2277 ops] - [34 ops]*[2285 ops]*[39 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[229 ops]*[2272 ops]*[355 ops]*[111 ops] + [2257 ops]*[111 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-[229 ops]*[2257 ops]*[111 ops] + (5000000000000/85682365727)*[1890 ops] - [34 ops]*[117 ops]*[2226 ops] + [45 ops]*[2167 ops]*[9 ops] - [171 ops]*[2240 ops]*[56 ops] - ([1239 ops] + [1403 ops] + [1378 ops] + [1620 ops] + [1251 ops] + [7 more terms, 6466 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
 /// - `du_wrist_3_joint'/dq[u_shoulder_pan_joint] = 0`
-/// - `du_wrist_3_joint'/dq[u_shoulder_lift_joint] = -(5000000000000/85682365727)*((85682365727/5000000000000)*([62 ops] + [62 ops]) - (16911/500000)*([44 ops]*[38 ops] + [44 ops]*[38 ops]) + (85682365727/5000000000000)*(-[1059 ops] - [30 ops]) + (1879/10000)*([130 ops] + [130 ops]) - (1879/10000)*([73 ops]*[82 ops] + [82 ops]*[73 ops])) - ([1569 ops]*[111 ops] - [2166 ops]*[229 ops]*[355 ops]*[111 ops])*cos(wrist_2_joint) - cos(wrist_2_joint)*(-[81 ops]*[2171 ops]*[56 ops] + [56 ops]*[1494 ops] - [2166 ops]*[171 ops]*[56 ops]*[355 ops]) - cos(wrist_2_joint)*(-[34 ops]*[39 ops]*[2179 ops] - [34 ops]*[2171 ops]*[50 ops] - [2166 ops]*[34 ops]*[117 ops]*[355 ops] + [34 ops]*[1379 ops]) - (5000000000000/85682365727)*(-[171 ops]*[56 ops]*[1494 ops] - ([1369 ops] + [1382 ops] + [1605 ops] - (2717/20000)*[1572 ops] + [1589 ops]) + [45 ops]*[1186 ops]*[9 ops] - [1569 ops]*[229 ops]*[111 ops] - [34 ops]*[117 ops]*[1379 ops] + (5000000000000/85682365727)*[1126 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops])`
-/// - `du_wrist_3_joint'/dq[u_elbow_joint] = -cos(wrist_2_joint)*(-[1992 ops]*[229 ops]*[355 ops]*[111 ops] + [111 ops]*[1678 ops]) - cos(wrist_2_joint)*(-[81 ops]*[1997 ops]*[56 ops] - [171 ops]*[56 ops]*[1992 ops]*[355 ops] + [1473 ops]*[56 ops]) - (5000000000000/85682365727)*(-(16911/500000)*([38 ops]*[44 ops] + [38 ops]*[44 ops]) + (1879/10000)*([111 ops] + [111 ops]) - (1879/10000)*([82 ops]*[73 ops] + [82 ops]*[73 ops]) + (85682365727/5000000000000)*([55 ops] + [55 ops]) + (85682365727/5000000000000)*(-[30 ops] - [1049 ops])) - cos(wrist_2_joint)*(-[34 ops]*[39 ops]*[2005 ops] + [34 ops]*[1359 ops] - [34 ops]*[50 ops]*[1997 ops] - [34 ops]*[117 ops]*[1992 ops]*[355 ops]) - (5000000000000/85682365727)*(-[34 ops]*[117 ops]*[1359 ops] + [45 ops]*[1164 ops]*[9 ops] - [171 ops]*[1473 ops]*[56 ops] - [229 ops]*[111 ops]*[1678 ops] - ([1850 ops] + [1866 ops] - (2717/20000)*[1484 ops]) + (5000000000000/85682365727)*[1103 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops])`
-/// - `du_wrist_3_joint'/dq[u_wrist_1_joint] = -(-[34 ops]*[117 ops]*[1799 ops]*[355 ops] - [34 ops]*[39 ops]*[1812 ops] - [1804 ops]*[34 ops]*[50 ops] + [1353 ops]*[34 ops])*cos(wrist_2_joint) - cos(wrist_2_joint)*([1556 ops]*[56 ops] - [1804 ops]*[81 ops]*[56 ops] - [171 ops]*[56 ops]*[1799 ops]*[355 ops]) - (5000000000000/85682365727)*((85682365727/5000000000000)*(-[1045 ops] - [30 ops]) + (85682365727/5000000000000)*([53 ops] + [53 ops]) - (16911/500000)*([38 ops]*[44 ops] + [44 ops]*[38 ops]) + (1879/10000)*([102 ops] + [102 ops]) - (1879/10000)*([82 ops]*[73 ops] + [82 ops]*[73 ops])) - (-[229 ops]*[1799 ops]*[355 ops]*[111 ops] + [1582 ops]*[111 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*(-[171 ops]*[1556 ops]*[56 ops] + [45 ops]*[1151 ops]*[9 ops] - (-(2717/20000)*[1407 ops] + [1706 ops] + [1708 ops]) + (5000000000000/85682365727)*[1093 ops] - [1582 ops]*[229 ops]*[111 ops] - [1353 ops]*[34 ops]*[117 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops])`
-/// - `du_wrist_3_joint'/dq[u_wrist_2_joint] = -cos(wrist_2_joint)*(-[34 ops]*[39 ops]*[1604 ops] - [34 ops]*[1596 ops]*[50 ops] - [34 ops]*[117 ops]*[355 ops]*[1591 ops] + [34 ops]*[1434 ops]) - cos(wrist_2_joint)*([1502 ops]*[56 ops] - [81 ops]*[1596 ops]*[56 ops] - [171 ops]*[56 ops]*[355 ops]*[1591 ops]) - ([111 ops]*[1522 ops] - [229 ops]*[355 ops]*[111 ops]*[1591 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([45 ops]*[1144 ops]*[9 ops] - [34 ops]*[117 ops]*[1434 ops] - [171 ops]*[1502 ops]*[56 ops] - [229 ops]*[111 ops]*[1522 ops] + (5000000000000/85682365727)*[1100 ops] - ([1515 ops] + [1513 ops] - (2717/20000)*[1297 ops]))*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - (5000000000000/85682365727)*((1879/10000)*([92 ops] + [92 ops]) + (85682365727/5000000000000)*(-[35 ops] - [1055 ops] - [1044 ops]) + (85682365727/5000000000000)*([49 ops] + [49 ops]) - (16911/500000)*([44 ops]*[1 ops]*[34 ops] + [44 ops]*[1 ops]*[34 ops]) - (1879/10000)*([72 ops]*[82 ops]*[1 ops] + [82 ops]*[72 ops]*[1 ops]))`
-/// - `du_wrist_3_joint'/dq[u_wrist_3_joint] = -(5000000000000/85682365727)*(-[34 ops]*[117 ops]*[1287 ops] - [171 ops]*[56 ops]*[1308 ops] + [45 ops]*[1150 ops]*[9 ops] + (5000000000000/85682365727)*[129 ops] - [1326 ops]*[229 ops]*[111 ops] - ([1320 ops] + [1318 ops] - (2717/20000)*[1202 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - ([56 ops]*[1308 ops] - [171 ops]*[1384 ops]*[56 ops]*[355 ops] - [81 ops]*[1389 ops]*[56 ops])*cos(wrist_2_joint) - (-[1384 ops]*[229 ops]*[355 ops]*[111 ops] + [1326 ops]*[111 ops])*cos(wrist_2_joint) - cos(wrist_2_joint)*(-[1397 ops]*[34 ops]*[39 ops] - [34 ops]*[1389 ops]*[50 ops] + [34 ops]*[1287 ops] - [34 ops]*[117 ops]*[1384 ops]*[355 ops]) - (5000000000000/85682365727)*((1879/10000)*([83 ops] + [84 ops]) + (85682365727/5000000000000)*([45 ops] + [46 ops]) - (1879/10000)*([82 ops]^2 + [82 ops]*[82 ops]) - (16911/500000)*([44 ops]^2 + [44 ops]*[44 ops]))`
-/// - `du_shoulder_pan_joint'/du[u_shoulder_pan_joint] = (-([4 ops]*[689 ops] + [4 ops]*[668 ops] - (2717/20000)*([419 ops] + [419 ops])) - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*(-[488 ops] + [192 ops] - [531 ops] + [275 ops])*1/[55 ops] + ([38 ops] + [38 ops])*(-[203 ops] - (111172755531/1000000000000)*[51 ops] + [52 ops] + [203 ops] - (1219/1000)*[103 ops] + [2 more terms, 150 ops])*1/[8 ops] - 1/[33 ops]*([192 ops] - [419 ops] + [275 ops])*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops]) - (-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*(-[495 ops] - [653 ops] + [192 ops] - [586 ops] + [275 ops])*1/[110 ops] + (5000000000000/85682365727)*[191 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
-/// - `du_shoulder_pan_joint'/du[u_shoulder_lift_joint] = (-(-[468 ops] + [215 ops] - [560 ops] + [140 ops] - [424 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*(-[418 ops] + [215 ops] + [140 ops] - [441 ops])*1/[55 ops] - (-(2717/20000)*([338 ops] + [336 ops]) + [4 ops]*[549 ops] + [4 ops]*[563 ops]) + ([38 ops] + [38 ops])*(-(111172755531/1000000000000)*[40 ops] - [148 ops] + [77 ops] + [148 ops] + [28 ops] + [2 more terms, 120 ops])*1/[8 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([215 ops] - [349 ops] + [140 ops]) + (5000000000000/85682365727)*[139 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
-/// - `du_shoulder_pan_joint'/du[u_elbow_joint] = 1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])*(-(-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops]*(-[404 ops] - [415 ops] + [209 ops] + [131 ops]) + ([38 ops] + [38 ops])*(-(111172755531/1000000000000)*[40 ops] - [139 ops] - (1219/1000)*[72 ops] + [139 ops] + [73 ops] + [2 more terms, 71 ops])*1/[8 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*(-[333 ops] + [209 ops] + [131 ops]) - ([4 ops]*[504 ops] - (2717/20000)*([307 ops] + [307 ops]) + [4 ops]*[513 ops]) + (5000000000000/85682365727)*[130 ops]*[32 ops] - (-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*([209 ops] - [537 ops] + [131 ops] - [411 ops] - [434 ops])*1/[110 ops])`
-/// - `du_shoulder_pan_joint'/du[u_wrist_1_joint] = (-(-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*(-[337 ops] - [320 ops] + [121 ops] + [182 ops])*1/[55 ops] + (5000000000000/85682365727)*[32 ops]*[120 ops] + ([38 ops] + [38 ops])*(-(111172755531/1000000000000)*[40 ops] - [126 ops] + [28 ops] + [126 ops] + [41 ops])*1/[8 ops] - (-(2717/20000)*([227 ops] + [227 ops]) + [4 ops]*[371 ops] + [373 ops]*[4 ops]) - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*(-[277 ops] + [121 ops] + [182 ops]) - (-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops]*(-[429 ops] - [328 ops] + [121 ops] + [182 ops] - [344 ops]))*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
-/// - `du_shoulder_pan_joint'/du[u_wrist_2_joint] = (-([73 ops] - [228 ops] - [293 ops] + [56 ops] - [203 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops]*([73 ops] - [221 ops] + [56 ops] - [195 ops]) + (5000000000000/85682365727)*[55 ops]*[32 ops] + ([38 ops] + [38 ops])*1/[8 ops]*(-[48 ops] + [48 ops]) - (-(2717/20000)*([139 ops] + [139 ops]) + [224 ops]*[4 ops] + [4 ops]*[222 ops]) - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([73 ops] - [172 ops] + [56 ops]))*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
-/// - `du_shoulder_pan_joint'/du[u_wrist_3_joint] = (-1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*(-[121 ops] + [73 ops]) + ([38 ops] + [38 ops])*(-[49 ops] + [50 ops])*1/[8 ops] - ([4 ops]*[158 ops] + [156 ops]*[4 ops] - (2717/20000)*([109 ops] + [109 ops])) - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops]*([73 ops] - [130 ops] - [166 ops]) - (-[173 ops] - [223 ops] + [73 ops] - [139 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
-/// - `du_shoulder_lift_joint'/du[u_shoulder_pan_joint] = -(-([690 ops] + [669 ops] - (2717/20000)*[433 ops]) - [171 ops]*[608 ops]*[56 ops] + [45 ops]*[261 ops]*[9 ops] - [34 ops]*[461 ops]*[117 ops] - [229 ops]*[727 ops]*[111 ops] + (5000000000000/85682365727)*[209 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + (-[34 ops]*[461 ops]*[50 ops] - [81 ops]*[608 ops]*[56 ops] + [191 ops]*[1 ops] - ([33 ops] - (91/40)*[41 ops] - (61957872977/400000000000)*[9 ops] + [10 ops] + [34 ops] + [15 more terms, 1789 ops]) + [261 ops]*[1 ops]*[6 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
-/// - `du_shoulder_lift_joint'/du[u_shoulder_lift_joint] = (-(-(159626467/500000000)*[5 ops] + [29 ops] - (1219/1000)*[55 ops] + [56 ops] + [25 ops] + [7 more terms, 1207 ops]) + [1 ops]*[201 ops]*[6 ops]*[9 ops] - [81 ops]*[516 ops]*[56 ops] + [139 ops]*[1 ops] - [34 ops]*[391 ops]*[50 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) - (-[601 ops]*[229 ops]*[111 ops] - [171 ops]*[516 ops]*[56 ops] - (-(2717/20000)*[347 ops] + [550 ops] + [564 ops]) + [45 ops]*[201 ops]*[9 ops] - [34 ops]*[117 ops]*[391 ops] + (5000000000000/85682365727)*[157 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
-/// - `du_shoulder_lift_joint'/du[u_elbow_joint] = ([1 ops]*[195 ops]*[6 ops]*[9 ops] - [81 ops]*[56 ops]*[492 ops] + [130 ops]*[1 ops] - [34 ops]*[50 ops]*[377 ops] - ([227 ops] + [24 ops] - (91/160)*[23 ops] - (1219/1000)*[47 ops] + [225 ops] + [3 more terms, 649 ops]))*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])*(-[171 ops]*[56 ops]*[492 ops] + [45 ops]*[195 ops]*[9 ops] - [34 ops]*[117 ops]*[377 ops] - ([505 ops] - (2717/20000)*[312 ops] + [514 ops]) + (5000000000000/85682365727)*[148 ops] - [229 ops]*[568 ops]*[111 ops])`
-/// - `du_shoulder_lift_joint'/du[u_wrist_1_joint] = 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])*(-[81 ops]*[384 ops]*[56 ops] - ([227 ops] + [192 ops] + [190 ops] + [221 ops]) + [1 ops]*[120 ops] + [1 ops]*[6 ops]*[168 ops]*[9 ops] - [34 ops]*[50 ops]*[310 ops]) - (-[171 ops]*[384 ops]*[56 ops] + (5000000000000/85682365727)*[138 ops] + [45 ops]*[168 ops]*[9 ops] - (-(2717/20000)*[232 ops] + [372 ops] + [374 ops]) - [34 ops]*[117 ops]*[310 ops] - [229 ops]*[111 ops]*[445 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
-/// - `du_shoulder_lift_joint'/du[u_wrist_2_joint] = ([1 ops]*[6 ops]*[9 ops]*[59 ops] - [34 ops]*[50 ops]*[194 ops] - [81 ops]*[56 ops]*[248 ops] + [55 ops]*[1 ops] - ([139 ops] + [133 ops] + [110 ops] + [127 ops]))*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) - (-[309 ops]*[229 ops]*[111 ops] - [171 ops]*[56 ops]*[248 ops] + (5000000000000/85682365727)*[73 ops] + [45 ops]*[9 ops]*[59 ops] - (-(2717/20000)*[144 ops] + [225 ops] + [223 ops]) - [34 ops]*[117 ops]*[194 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
-/// - `du_shoulder_lift_joint'/du[u_wrist_3_joint] = -(-[34 ops]*[117 ops]*[139 ops] + [45 ops]*[59 ops]*[9 ops] - ([159 ops] + [157 ops] - (2717/20000)*[114 ops]) - [171 ops]*[56 ops]*[178 ops] - [239 ops]*[229 ops]*[111 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + (-[34 ops]*[50 ops]*[139 ops] - [81 ops]*[56 ops]*[178 ops] + [1 ops]*[59 ops]*[6 ops]*[9 ops] - ([102 ops] + [109 ops] + [96 ops] + [60 ops]))*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
-/// - `du_elbow_joint'/du[u_shoulder_pan_joint] = -(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[1089 ops]*[229 ops]*[355 ops]*[111 ops] + [727 ops]*[111 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*(-([690 ops] + [669 ops] - (2717/20000)*[433 ops]) - [171 ops]*[608 ops]*[56 ops] + [45 ops]*[261 ops]*[9 ops] - [34 ops]*[461 ops]*[117 ops] - [229 ops]*[727 ops]*[111 ops] + (5000000000000/85682365727)*[209 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) + (-[34 ops]*[461 ops]*[39 ops] + [191 ops]*[1 ops] - ([33 ops] - (91/40)*[41 ops] + [34 ops] + [37 ops] + [380 ops] + [9 more terms, 924 ops]) + [261 ops]*[1 ops]*[6 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])`
-/// - `du_elbow_joint'/du[u_shoulder_lift_joint] = (-[34 ops]*[391 ops]*[39 ops] + [1 ops]*[201 ops]*[6 ops]*[9 ops] + [139 ops]*[1 ops] - ([29 ops] - (1219/1000)*[55 ops] + [56 ops] + [25 ops] + [249 ops] + [4 more terms, 617 ops]))*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*(-[601 ops]*[229 ops]*[111 ops] - [171 ops]*[516 ops]*[56 ops] - (-(2717/20000)*[347 ops] + [550 ops] + [564 ops]) + [45 ops]*[201 ops]*[9 ops] - [34 ops]*[117 ops]*[391 ops] + (5000000000000/85682365727)*[157 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*([601 ops]*[111 ops] - [914 ops]*[229 ops]*[355 ops]*[111 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])`
-/// - `du_elbow_joint'/du[u_elbow_joint] = 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[34 ops]*[39 ops]*[377 ops] - ([227 ops] + [24 ops] - (91/160)*[23 ops] - (1219/1000)*[47 ops] + [225 ops] + [2 more terms, 341 ops]) + [1 ops]*[195 ops]*[6 ops]*[9 ops] + [130 ops]*[1 ops]) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*([568 ops]*[111 ops] - [229 ops]*[355 ops]*[111 ops]*[833 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*(-[171 ops]*[56 ops]*[492 ops] + [45 ops]*[195 ops]*[9 ops] - [34 ops]*[117 ops]*[377 ops] - ([505 ops] - (2717/20000)*[312 ops] + [514 ops]) + (5000000000000/85682365727)*[148 ops] - [229 ops]*[568 ops]*[111 ops])`
-/// - `du_elbow_joint'/du[u_wrist_1_joint] = (-[34 ops]*[39 ops]*[310 ops] - ([192 ops] + [190 ops] + [221 ops]) + [1 ops]*[120 ops] + [1 ops]*[6 ops]*[168 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[171 ops]*[384 ops]*[56 ops] + (5000000000000/85682365727)*[138 ops] + [45 ops]*[168 ops]*[9 ops] - (-(2717/20000)*[232 ops] + [372 ops] + [374 ops]) - [34 ops]*[117 ops]*[310 ops] - [229 ops]*[111 ops]*[445 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*([111 ops]*[445 ops] - [669 ops]*[229 ops]*[355 ops]*[111 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])`
-/// - `du_elbow_joint'/du[u_wrist_2_joint] = 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*([1 ops]*[6 ops]*[9 ops]*[59 ops] - [34 ops]*[39 ops]*[194 ops] + [55 ops]*[1 ops] - ([133 ops] + [110 ops] + [127 ops])) - ([309 ops]*[111 ops] - [515 ops]*[229 ops]*[355 ops]*[111 ops])*(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*(-[309 ops]*[229 ops]*[111 ops] - [171 ops]*[56 ops]*[248 ops] + (5000000000000/85682365727)*[73 ops] + [45 ops]*[9 ops]*[59 ops] - (-(2717/20000)*[144 ops] + [225 ops] + [223 ops]) - [34 ops]*[117 ops]*[194 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
-/// - `du_elbow_joint'/du[u_wrist_3_joint] = -(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*(-[440 ops]*[229 ops]*[355 ops]*[111 ops] + [239 ops]*[111 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*(-[34 ops]*[117 ops]*[139 ops] + [45 ops]*[59 ops]*[9 ops] - ([159 ops] + [157 ops] - (2717/20000)*[114 ops]) - [171 ops]*[56 ops]*[178 ops] - [239 ops]*[229 ops]*[111 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) + 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*([1 ops]*[59 ops]*[6 ops]*[9 ops] - ([102 ops] + [96 ops] + [60 ops]) - [34 ops]*[39 ops]*[139 ops])`
-/// - `du_wrist_1_joint'/du[u_shoulder_pan_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*(-[81 ops]*[56 ops]*[1201 ops] - [171 ops]*[1089 ops]*[56 ops]*[355 ops] + [608 ops]*[56 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([191 ops]*[1 ops] - (-(1219/1000)*[63 ops] + [64 ops] + [314 ops] + [47 ops] + [310 ops] - (10971/50000)*[46 ops]) + [261 ops]*[1 ops]*[6 ops]*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*(-[1089 ops]*[229 ops]*[355 ops]*[111 ops] + [727 ops]*[111 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-([690 ops] + [669 ops] - (2717/20000)*[433 ops]) - [171 ops]*[608 ops]*[56 ops] + [45 ops]*[261 ops]*[9 ops] - [34 ops]*[461 ops]*[117 ops] - [229 ops]*[727 ops]*[111 ops] + (5000000000000/85682365727)*[209 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
-/// - `du_wrist_1_joint'/du[u_shoulder_lift_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([601 ops]*[111 ops] - [914 ops]*[229 ops]*[355 ops]*[111 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-[601 ops]*[229 ops]*[111 ops] - [171 ops]*[516 ops]*[56 ops] - (-(2717/20000)*[347 ops] + [550 ops] + [564 ops]) + [45 ops]*[201 ops]*[9 ops] - [34 ops]*[117 ops]*[391 ops] + (5000000000000/85682365727)*[157 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*([516 ops]*[56 ops] - [171 ops]*[914 ops]*[56 ops]*[355 ops] - [81 ops]*[1026 ops]*[56 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([1 ops]*[201 ops]*[6 ops]*[9 ops] - (-(1219/1000)*[55 ops] + [56 ops] + [249 ops] + [248 ops]) + [139 ops]*[1 ops])`
-/// - `du_wrist_1_joint'/du[u_elbow_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*(-[171 ops]*[56 ops]*[492 ops] + [45 ops]*[195 ops]*[9 ops] - [34 ops]*[117 ops]*[377 ops] - ([505 ops] - (2717/20000)*[312 ops] + [514 ops]) + (5000000000000/85682365727)*[148 ops] - [229 ops]*[568 ops]*[111 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*([568 ops]*[111 ops] - [229 ops]*[355 ops]*[111 ops]*[833 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-([227 ops] - (1219/1000)*[47 ops] + [225 ops] + [48 ops]) + [1 ops]*[195 ops]*[6 ops]*[9 ops] + [130 ops]*[1 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*([56 ops]*[492 ops] - [81 ops]*[56 ops]*[945 ops] - [171 ops]*[56 ops]*[355 ops]*[833 ops])`
-/// - `du_wrist_1_joint'/du[u_wrist_1_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-[171 ops]*[384 ops]*[56 ops] + (5000000000000/85682365727)*[138 ops] + [45 ops]*[168 ops]*[9 ops] - (-(2717/20000)*[232 ops] + [372 ops] + [374 ops]) - [34 ops]*[117 ops]*[310 ops] - [229 ops]*[111 ops]*[445 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*([111 ops]*[445 ops] - [669 ops]*[229 ops]*[355 ops]*[111 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([384 ops]*[56 ops] - [171 ops]*[56 ops]*[669 ops]*[355 ops] - [81 ops]*[781 ops]*[56 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-([192 ops] + [190 ops]) + [1 ops]*[120 ops] + [1 ops]*[6 ops]*[168 ops]*[9 ops])`
-/// - `du_wrist_1_joint'/du[u_wrist_2_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-[309 ops]*[229 ops]*[111 ops] - [171 ops]*[56 ops]*[248 ops] + (5000000000000/85682365727)*[73 ops] + [45 ops]*[9 ops]*[59 ops] - (-(2717/20000)*[144 ops] + [225 ops] + [223 ops]) - [34 ops]*[117 ops]*[194 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*([56 ops]*[248 ops] - [627 ops]*[81 ops]*[56 ops] - [171 ops]*[515 ops]*[56 ops]*[355 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([1 ops]*[6 ops]*[9 ops]*[59 ops] - ([110 ops] + [127 ops]) + [55 ops]*[1 ops]) - ([309 ops]*[111 ops] - [515 ops]*[229 ops]*[355 ops]*[111 ops])*1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])`
-/// - `du_wrist_1_joint'/du[u_wrist_3_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[81 ops]*[552 ops]*[56 ops] - [171 ops]*[440 ops]*[56 ops]*[355 ops] + [56 ops]*[178 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-[34 ops]*[117 ops]*[139 ops] + [45 ops]*[59 ops]*[9 ops] - ([159 ops] + [157 ops] - (2717/20000)*[114 ops]) - [171 ops]*[56 ops]*[178 ops] - [239 ops]*[229 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-([96 ops] + [60 ops]) + [1 ops]*[59 ops]*[6 ops]*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[440 ops]*[229 ops]*[355 ops]*[111 ops] + [239 ops]*[111 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])`
-/// - `du_wrist_2_joint'/du[u_shoulder_pan_joint] = -(-[202 ops]*[1 ops] - (111172755531/1000000000000)*([45 ops] - [45 ops]) + (111172755531/1000000000000)*[51 ops] + [202 ops]*[1 ops] - (1219/1000)*([95 ops] + [95 ops]) + [2 more terms, 150 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[1089 ops]*[229 ops]*[355 ops]*[111 ops] + [727 ops]*[111 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[34 ops]*[39 ops]*[1209 ops] + [34 ops]*[461 ops] - [34 ops]*[50 ops]*[1201 ops] - [34 ops]*[117 ops]*[1089 ops]*[355 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-([690 ops] + [669 ops] - (2717/20000)*[433 ops]) - [171 ops]*[608 ops]*[56 ops] + [45 ops]*[261 ops]*[9 ops] - [34 ops]*[461 ops]*[117 ops] - [229 ops]*[727 ops]*[111 ops] + (5000000000000/85682365727)*[209 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[81 ops]*[56 ops]*[1201 ops] - [171 ops]*[1089 ops]*[56 ops]*[355 ops] + [608 ops]*[56 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
-/// - `du_wrist_2_joint'/du[u_shoulder_lift_joint] = -([601 ops]*[111 ops] - [914 ops]*[229 ops]*[355 ops]*[111 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-[601 ops]*[229 ops]*[111 ops] - [171 ops]*[516 ops]*[56 ops] - (-(2717/20000)*[347 ops] + [550 ops] + [564 ops]) + [45 ops]*[201 ops]*[9 ops] - [34 ops]*[117 ops]*[391 ops] + (5000000000000/85682365727)*[157 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-(111172755531/1000000000000)*([35 ops] + [35 ops]) - [147 ops]*[1 ops] + (1219/1000)*[76 ops] + [1 ops]*[147 ops] + (10971/50000)*[27 ops] + [2 more terms, 120 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*([516 ops]*[56 ops] - [171 ops]*[914 ops]*[56 ops]*[355 ops] - [81 ops]*[1026 ops]*[56 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[34 ops]*[1026 ops]*[50 ops] - [34 ops]*[117 ops]*[914 ops]*[355 ops] - [34 ops]*[39 ops]*[1034 ops] + [34 ops]*[391 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
-/// - `du_wrist_2_joint'/du[u_elbow_joint] = -(-[34 ops]*[117 ops]*[355 ops]*[833 ops] - [34 ops]*[50 ops]*[945 ops] + [34 ops]*[377 ops] - [34 ops]*[39 ops]*[953 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])*([568 ops]*[111 ops] - [229 ops]*[355 ops]*[111 ops]*[833 ops]) - sin(wrist_2_joint)*([56 ops]*[492 ops] - [81 ops]*[56 ops]*[945 ops] - [171 ops]*[56 ops]*[355 ops]*[833 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops])*(-[171 ops]*[56 ops]*[492 ops] + [45 ops]*[195 ops]*[9 ops] - [34 ops]*[117 ops]*[377 ops] - ([505 ops] - (2717/20000)*[312 ops] + [514 ops]) + (5000000000000/85682365727)*[148 ops] - [229 ops]*[568 ops]*[111 ops]) - (-(111172755531/1000000000000)*([35 ops] + [35 ops]) - [138 ops]*[1 ops] - (1219/1000)*(-(1569/4000)*[64 ops] + [65 ops]) + [138 ops]*[1 ops] + (1219/1000)*[72 ops] + [2 more terms, 71 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
-/// - `du_wrist_2_joint'/du[u_wrist_1_joint] = -([384 ops]*[56 ops] - [171 ops]*[56 ops]*[669 ops]*[355 ops] - [81 ops]*[781 ops]*[56 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[34 ops]*[117 ops]*[669 ops]*[355 ops] - [34 ops]*[50 ops]*[781 ops] - [34 ops]*[789 ops]*[39 ops] + [34 ops]*[310 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-[171 ops]*[384 ops]*[56 ops] + (5000000000000/85682365727)*[138 ops] + [45 ops]*[168 ops]*[9 ops] - (-(2717/20000)*[232 ops] + [372 ops] + [374 ops]) - [34 ops]*[117 ops]*[310 ops] - [229 ops]*[111 ops]*[445 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-(111172755531/1000000000000)*([35 ops] + [35 ops]) - [1 ops]*[125 ops] + (10971/50000)*[27 ops] + [125 ops]*[1 ops] + (111172755531/1000000000000)*[40 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*([111 ops]*[445 ops] - [669 ops]*[229 ops]*[355 ops]*[111 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
-/// - `du_wrist_2_joint'/du[u_wrist_2_joint] = -([309 ops]*[111 ops] - [515 ops]*[229 ops]*[355 ops]*[111 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*([56 ops]*[248 ops] - [627 ops]*[81 ops]*[56 ops] - [171 ops]*[515 ops]*[56 ops]*[355 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - 1/(10971/50000 + [3 ops] + [3 ops])*(-[46 ops]*[1 ops] + [1 ops]*[46 ops]) - sin(wrist_2_joint)*(-[34 ops]*[117 ops]*[515 ops]*[355 ops] - [34 ops]*[39 ops]*[635 ops] + [34 ops]*[194 ops] - [627 ops]*[34 ops]*[50 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-[309 ops]*[229 ops]*[111 ops] - [171 ops]*[56 ops]*[248 ops] + (5000000000000/85682365727)*[73 ops] + [45 ops]*[9 ops]*[59 ops] - (-(2717/20000)*[144 ops] + [225 ops] + [223 ops]) - [34 ops]*[117 ops]*[194 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
-/// - `du_wrist_2_joint'/du[u_wrist_3_joint] = -(-[440 ops]*[229 ops]*[355 ops]*[111 ops] + [239 ops]*[111 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[48 ops]*[1 ops] + [1 ops]*[49 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-[34 ops]*[117 ops]*[139 ops] + [45 ops]*[59 ops]*[9 ops] - ([159 ops] + [157 ops] - (2717/20000)*[114 ops]) - [171 ops]*[56 ops]*[178 ops] - [239 ops]*[229 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*(-[34 ops]*[560 ops]*[39 ops] - [34 ops]*[117 ops]*[440 ops]*[355 ops] + [34 ops]*[139 ops] - [34 ops]*[552 ops]*[50 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[81 ops]*[552 ops]*[56 ops] - [171 ops]*[440 ops]*[56 ops]*[355 ops] + [56 ops]*[178 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
-/// - `du_wrist_3_joint'/du[u_shoulder_pan_joint] = -(5000000000000/85682365727)*(-([690 ops] + [669 ops] - (2717/20000)*[433 ops]) - [171 ops]*[608 ops]*[56 ops] + [45 ops]*[261 ops]*[9 ops] - [34 ops]*[461 ops]*[117 ops] - [229 ops]*[727 ops]*[111 ops] + (5000000000000/85682365727)*[209 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - cos(wrist_2_joint)*(-[81 ops]*[56 ops]*[1201 ops] - [171 ops]*[1089 ops]*[56 ops]*[355 ops] + [608 ops]*[56 ops]) - cos(wrist_2_joint)*(-[1089 ops]*[229 ops]*[355 ops]*[111 ops] + [727 ops]*[111 ops]) - (5000000000000/85682365727)*(-(16911/500000)*([34 ops]*[44 ops] + [44 ops]*[34 ops]) - (1879/10000)*([66 ops]*[82 ops] + [66 ops]*[82 ops]) + (1879/10000)*([129 ops] + [129 ops]) + (85682365727/5000000000000)*(-[26 ops] - [45 ops]) + (85682365727/5000000000000)*([61 ops] + [61 ops])) - cos(wrist_2_joint)*(-[34 ops]*[39 ops]*[1209 ops] + [34 ops]*[461 ops] - [34 ops]*[50 ops]*[1201 ops] - [34 ops]*[117 ops]*[1089 ops]*[355 ops])`
-/// - `du_wrist_3_joint'/du[u_shoulder_lift_joint] = -(5000000000000/85682365727)*((85682365727/5000000000000)*([46 ops] + [46 ops]) - (16911/500000)*([44 ops]*[1 ops]*[1 ops] + [1 ops]*[44 ops]*[1 ops]) + (85682365727/5000000000000)*(-[29 ops] - [2 ops]) + (1879/10000)*([99 ops] + [99 ops]) - (1879/10000)*([28 ops]*[82 ops] + [28 ops]*[82 ops])) - cos(wrist_2_joint)*([516 ops]*[56 ops] - [171 ops]*[914 ops]*[56 ops]*[355 ops] - [81 ops]*[1026 ops]*[56 ops]) - ([601 ops]*[111 ops] - [914 ops]*[229 ops]*[355 ops]*[111 ops])*cos(wrist_2_joint) - (-[34 ops]*[1026 ops]*[50 ops] - [34 ops]*[117 ops]*[914 ops]*[355 ops] - [34 ops]*[39 ops]*[1034 ops] + [34 ops]*[391 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*(-[601 ops]*[229 ops]*[111 ops] - [171 ops]*[516 ops]*[56 ops] - (-(2717/20000)*[347 ops] + [550 ops] + [564 ops]) + [45 ops]*[201 ops]*[9 ops] - [34 ops]*[117 ops]*[391 ops] + (5000000000000/85682365727)*[157 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops])`
-/// - `du_wrist_3_joint'/du[u_elbow_joint] = -(5000000000000/85682365727)*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops])*(-[171 ops]*[56 ops]*[492 ops] + [45 ops]*[195 ops]*[9 ops] - [34 ops]*[117 ops]*[377 ops] - ([505 ops] - (2717/20000)*[312 ops] + [514 ops]) + (5000000000000/85682365727)*[148 ops] - [229 ops]*[568 ops]*[111 ops]) - (5000000000000/85682365727)*((1879/10000)*([91 ops] + [91 ops]) + (85682365727/5000000000000)*([46 ops] + [46 ops]) - (1879/10000)*([17 ops]*[82 ops] + [17 ops]*[82 ops]) - (16911/500000)*([44 ops]*[1 ops]*[1 ops] + [1 ops]*[44 ops]*[1 ops]) + (85682365727/5000000000000)*(-[2 ops] - [29 ops])) - cos(wrist_2_joint)*([568 ops]*[111 ops] - [229 ops]*[355 ops]*[111 ops]*[833 ops]) - cos(wrist_2_joint)*([56 ops]*[492 ops] - [81 ops]*[56 ops]*[945 ops] - [171 ops]*[56 ops]*[355 ops]*[833 ops]) - (-[34 ops]*[117 ops]*[355 ops]*[833 ops] - [34 ops]*[50 ops]*[945 ops] + [34 ops]*[377 ops] - [34 ops]*[39 ops]*[953 ops])*cos(wrist_2_joint)`
-/// - `du_wrist_3_joint'/du[u_wrist_1_joint] = -(5000000000000/85682365727)*(-[171 ops]*[384 ops]*[56 ops] + (5000000000000/85682365727)*[138 ops] + [45 ops]*[168 ops]*[9 ops] - (-(2717/20000)*[232 ops] + [372 ops] + [374 ops]) - [34 ops]*[117 ops]*[310 ops] - [229 ops]*[111 ops]*[445 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - (5000000000000/85682365727)*((85682365727/5000000000000)*([46 ops] + [46 ops]) + (1879/10000)*([85 ops] + [85 ops]) - (16911/500000)*([44 ops]*[1 ops]*[1 ops] + [1 ops]*[44 ops]*[1 ops]) - (1879/10000)*((1893/20000)*[84 ops] + (1893/20000)*[84 ops]) + (85682365727/5000000000000)*(-[2 ops] + [29 ops])) - cos(wrist_2_joint)*([111 ops]*[445 ops] - [669 ops]*[229 ops]*[355 ops]*[111 ops]) - ([384 ops]*[56 ops] - [171 ops]*[56 ops]*[669 ops]*[355 ops] - [81 ops]*[781 ops]*[56 ops])*cos(wrist_2_joint) - (-[34 ops]*[117 ops]*[669 ops]*[355 ops] - [34 ops]*[50 ops]*[781 ops] - [34 ops]*[789 ops]*[39 ops] + [34 ops]*[310 ops])*cos(wrist_2_joint)`
-/// - `du_wrist_3_joint'/du[u_wrist_2_joint] = -(5000000000000/85682365727)*(-(85682365727/5000000000000)*([1 ops]*[27 ops] + [1 ops]*[2 ops]) + (85682365727/5000000000000)*([45 ops] - [45 ops]) - (16911/500000)*([1 ops]*[44 ops] - [44 ops]*[1 ops])) - (5000000000000/85682365727)*(-[309 ops]*[229 ops]*[111 ops] - [171 ops]*[56 ops]*[248 ops] + (5000000000000/85682365727)*[73 ops] + [45 ops]*[9 ops]*[59 ops] - (-(2717/20000)*[144 ops] + [225 ops] + [223 ops]) - [34 ops]*[117 ops]*[194 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - cos(wrist_2_joint)*(-[34 ops]*[117 ops]*[515 ops]*[355 ops] - [34 ops]*[39 ops]*[635 ops] + [34 ops]*[194 ops] - [627 ops]*[34 ops]*[50 ops]) - ([309 ops]*[111 ops] - [515 ops]*[229 ops]*[355 ops]*[111 ops])*cos(wrist_2_joint) - cos(wrist_2_joint)*([56 ops]*[248 ops] - [627 ops]*[81 ops]*[56 ops] - [171 ops]*[515 ops]*[56 ops]*[355 ops])`
-/// - `du_wrist_3_joint'/du[u_wrist_3_joint] = -(-[440 ops]*[229 ops]*[355 ops]*[111 ops] + [239 ops]*[111 ops])*cos(wrist_2_joint) - cos(wrist_2_joint)*(-[34 ops]*[560 ops]*[39 ops] - [34 ops]*[117 ops]*[440 ops]*[355 ops] + [34 ops]*[139 ops] - [34 ops]*[552 ops]*[50 ops]) - (-[81 ops]*[552 ops]*[56 ops] - [171 ops]*[440 ops]*[56 ops]*[355 ops] + [56 ops]*[178 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*(-[34 ops]*[117 ops]*[139 ops] + [45 ops]*[59 ops]*[9 ops] - ([159 ops] + [157 ops] - (2717/20000)*[114 ops]) - [171 ops]*[56 ops]*[178 ops] - [239 ops]*[229 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops])`
+/// - `du_wrist_3_joint'/dq[u_shoulder_lift_joint] = -(5000000000000/85682365727)*(-[171 ops]*[2215 ops]*[56 ops] + (5000000000000/85682365727)*[1500 ops] - [34 ops]*[117 ops]*[1971 ops] - [2487 ops]*[229 ops]*[111 ops] + [45 ops]*[1701 ops]*[9 ops] - (-[2294 ops] + [1160 ops] + [1552 ops] + [1160 ops] - [2294 ops] + [5 more terms, 5018 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - cos(wrist_2_joint)*([34 ops]*[1971 ops] - [34 ops]*[3461 ops]*[50 ops] - [3456 ops]*[34 ops]*[117 ops]*[355 ops] - [34 ops]*[39 ops]*[3469 ops]) - cos(wrist_2_joint)*(-[3456 ops]*[229 ops]*[355 ops]*[111 ops] + [2487 ops]*[111 ops]) - (5000000000000/85682365727)*(-u_shoulder_pan_joint*sin(shoulder_pan_joint)*([273 ops] - [280 ops] + [184 ops] + [246 ops]) + (-(89159/1000000)*[1028 ops] + [4 ops] - (981/100)*[1 ops])*([74 ops] - (1879/10000)*[52 ops] - (1879/10000)*[55 ops]) + (-[1028 ops] + [3 ops])*(-(1879/10000)*[74 ops] + [113 ops] + [120 ops] + [86 ops] - [102 ops]) + ([1029 ops] - (981/100)*[1 ops] + [4 ops])*([56 ops] + [74 ops] + [53 ops]) + ([120 ops] + [113 ops] - (1879/10000)*[85 ops] + [75 ops] - [102 ops])*(-[3 ops] - [1028 ops]) - u_shoulder_pan_joint*cos(shoulder_pan_joint)*([184 ops] - [280 ops] + [246 ops] + [273 ops])) - cos(wrist_2_joint)*(-[81 ops]*[3461 ops]*[56 ops] - [3456 ops]*[171 ops]*[56 ops]*[355 ops] + [2215 ops]*[56 ops])`
+/// - `du_wrist_3_joint'/dq[u_elbow_joint] = -cos(wrist_2_joint)*([3326 ops]*[111 ops] - [3575 ops]*[229 ops]*[355 ops]*[111 ops]) - (5000000000000/85682365727)*((-[1052 ops] - [9 ops] - [1039 ops] + [8 ops] - [1031 ops] + [2 more terms, 65 ops])*([74 ops] - (1879/10000)*[52 ops] - (1879/10000)*[55 ops]) + ([120 ops] + [113 ops] - (1879/10000)*[85 ops] + [75 ops] - [102 ops])*(-[3 ops] + [7 ops] - [1028 ops]) - u_shoulder_pan_joint*sin(shoulder_pan_joint)*([273 ops] - [280 ops] + [184 ops] + [246 ops]) + (-(89159/1000000)*[7 ops] - [1039 ops] - [38 ops] + [1052 ops] + [1031 ops] + [2 more terms, 36 ops])*([56 ops] + [74 ops] + [53 ops]) + ([1037 ops] + [4 ops] + [4 ops] + [1037 ops])*(-(1879/10000)*[74 ops] + [101 ops] + [101 ops] + [75 ops] - [119 ops]) + [4 more terms, 3120 ops]) - (5000000000000/85682365727)*(-[3326 ops]*[229 ops]*[111 ops] - (-[532 ops] - [1517 ops] - [2110 ops] + [1134 ops] + [1205 ops] + [7 more terms, 7979 ops]) - [34 ops]*[117 ops]*[2287 ops] - [2593 ops]*[171 ops]*[56 ops] + [45 ops]*[1909 ops]*[9 ops] + (5000000000000/85682365727)*[1681 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - cos(wrist_2_joint)*(-[34 ops]*[50 ops]*[3580 ops] - [34 ops]*[3588 ops]*[39 ops] + [34 ops]*[2287 ops] - [34 ops]*[117 ops]*[3575 ops]*[355 ops]) - (-[81 ops]*[56 ops]*[3580 ops] + [2593 ops]*[56 ops] - [171 ops]*[56 ops]*[3575 ops]*[355 ops])*cos(wrist_2_joint)`
+/// - `du_wrist_3_joint'/dq[u_wrist_1_joint] = -(5000000000000/85682365727)*(([6 ops] + [6 ops])*([177 ops] - [251 ops] + [279 ops] + [279 ops]) + (-(1879/10000)*[74 ops] + [113 ops] + [120 ops] + [86 ops] - [102 ops])*([3 ops] + [12 ops] - [1034 ops]) - u_shoulder_pan_joint*sin(shoulder_pan_joint)*([273 ops] - [280 ops] + [184 ops] + [246 ops]) + ([120 ops] + [113 ops] - (1879/10000)*[85 ops] + [75 ops] - [102 ops])*(-[12 ops] - [3 ops] - [1034 ops]) + ([56 ops] + [74 ops] + [53 ops])*([41 ops] + [30 ops] - [67 ops] - [1086 ops] + [1079 ops] + [2 more terms, 1066 ops]) + [4 more terms, 4061 ops]) - ([34 ops]*[2332 ops] - [34 ops]*[3138 ops]*[50 ops] - [34 ops]*[117 ops]*[3133 ops]*[355 ops] - [34 ops]*[3146 ops]*[39 ops])*cos(wrist_2_joint) - (-[3133 ops]*[229 ops]*[355 ops]*[111 ops] + [2946 ops]*[111 ops])*cos(wrist_2_joint) - (-[171 ops]*[3133 ops]*[56 ops]*[355 ops] + [2929 ops]*[56 ops] - [3138 ops]*[81 ops]*[56 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*(-(-[1190 ops] - [423 ops] - [423 ops] + [1146 ops] + [325 ops] + [7 more terms, 10372 ops]) - [171 ops]*[2929 ops]*[56 ops] - [34 ops]*[117 ops]*[2332 ops] + (5000000000000/85682365727)*[1732 ops] + [45 ops]*[1960 ops]*[9 ops] - [2946 ops]*[229 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops])`
+/// - `du_wrist_3_joint'/dq[u_wrist_2_joint] = -cos(wrist_2_joint)*([2687 ops]*[111 ops] - [229 ops]*[355 ops]*[111 ops]*[2717 ops]) - cos(wrist_2_joint)*([2670 ops]*[56 ops] - [171 ops]*[56 ops]*[355 ops]*[2717 ops] - [81 ops]*[2722 ops]*[56 ops]) - (5000000000000/85682365727)*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops])*([45 ops]*[2026 ops]*[9 ops] - [2687 ops]*[229 ops]*[111 ops] - [34 ops]*[117 ops]*[2656 ops] + (5000000000000/85682365727)*[1801 ops] - [171 ops]*[2670 ops]*[56 ops] - ([1433 ops] + [294 ops] + [1299 ops] + [1204 ops] + [1799 ops] + [7 more terms, 7683 ops])) - (5000000000000/85682365727)*(([114 ops] + [1141 ops] + [1115 ops] - [1157 ops] + [71 ops] + [3 more terms, 1290 ops])*([56 ops] + [74 ops] + [53 ops]) + ([184 ops] - [280 ops] + [246 ops] + [273 ops])*([30 ops] - [29 ops]) + ([273 ops] - [280 ops] + [184 ops] + [246 ops])*(-[30 ops] + [29 ops]) + ([1157 ops] - [71 ops] - [114 ops] - [1141 ops] - [1115 ops] + [3 more terms, 1290 ops])*([74 ops] - (1879/10000)*[52 ops] - (1879/10000)*[55 ops]) + ([177 ops] - [251 ops] + [279 ops] + [279 ops])*([34 ops] - [34 ops]) + [4 more terms, 5116 ops]) - cos(wrist_2_joint)*(-[34 ops]*[50 ops]*[2722 ops] - [34 ops]*[117 ops]*[355 ops]*[2717 ops] - [34 ops]*[39 ops]*[2730 ops] + [34 ops]*[2656 ops])`
+/// - `du_wrist_3_joint'/dq[u_wrist_3_joint] = -(5000000000000/85682365727)*((-[3 ops] - [30 ops])*([277 ops] + [1248 ops] + [1394 ops] + [1241 ops] - (1879/10000)*[1402 ops] + [3 more terms, 1780 ops]) + (-[52 ops] - [55 ops])*(-2*[190 ops] + [1402 ops] + [1199 ops] - (1879/10000)*[1206 ops]) + (-2*[184 ops] + [1393 ops] + [1205 ops] - (1879/10000)*[1204 ops])*(-[61 ops] + [61 ops]) - ([1239 ops] + [1403 ops] + [1251 ops] + [1239 ops] + [283 ops] + [3 more terms, 1942 ops])*sin(wrist_2_joint)*([16 ops] + [16 ops]) + ([1207 ops] - (1879/10000)*[1198 ops] - 2*[190 ops] + [1402 ops])*([55 ops] + [52 ops]) + ([3 ops] - [30 ops])*(-(1879/10000)*[1393 ops] + [277 ops] + [1245 ops] + [1403 ops] + [1241 ops] + [3 more terms, 1783 ops])) - ([2240 ops]*[56 ops] - [81 ops]*[56 ops]*[2277 ops] - [171 ops]*[56 ops]*[2272 ops]*[355 ops])*cos(wrist_2_joint) - cos(wrist_2_joint)*(-[34 ops]*[117 ops]*[2272 ops]*[355 ops] + [34 ops]*[2226 ops] - [34 ops]*[50 ops]*[2277 ops] - [34 ops]*[2285 ops]*[39 ops]) - (5000000000000/85682365727)*(-[229 ops]*[2257 ops]*[111 ops] + (5000000000000/85682365727)*[1890 ops] - [34 ops]*[117 ops]*[2226 ops] + [45 ops]*[2167 ops]*[9 ops] - [171 ops]*[2240 ops]*[56 ops] - ([1239 ops] + [1403 ops] + [1378 ops] + [1620 ops] + [1251 ops] + [7 more terms, 6466 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - cos(wrist_2_joint)*(-[229 ops]*[2272 ops]*[355 ops]*[111 ops] + [2257 ops]*[111 ops])`
+/// - `du_shoulder_pan_joint'/du[u_shoulder_pan_joint] = 1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])*(-1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([531 ops] - [586 ops] + [372 ops]) - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops]*(-[688 ops] - [742 ops] + [531 ops] + [372 ops]) - (([126 ops] + [321 ops]) + (-[26 ops] - [26 ops] - [26 ops] - [26 ops] - [14 ops] + [2 more terms, 49 ops])) + (5000000000000/85682365727)*[371 ops]*[32 ops] - (-[695 ops] + [531 ops] + [372 ops] - [902 ops] - [918 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] + ([38 ops] + [38 ops])*1/[8 ops]*([359 ops] + [193 ops] + [359 ops] + [291 ops]))`
+/// - `du_shoulder_pan_joint'/du[u_shoulder_lift_joint] = (([232 ops] + [518 ops] + [239 ops] - [518 ops] + [83 ops] + [3 more terms, 410 ops])*([38 ops] + [38 ops])*1/[8 ops] + (5000000000000/85682365727)*[523 ops]*[32 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([524 ops] + [737 ops] - [776 ops]) - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops]*(-[962 ops] + [524 ops] + [737 ops] - [1068 ops]) - (-[1163 ops] - [1373 ops] + [524 ops] - [1075 ops] + [737 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] - (-[654 ops]*[1 ops] + [1 ops]*[653 ops] + [3 ops]*[149 ops] + [13 ops]*[54 ops] + [5 ops]*[202 ops] + [2 more terms, 220 ops]))*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
+/// - `du_shoulder_pan_joint'/du[u_elbow_joint] = (([122 ops] + [232 ops] + [249 ops] + [518 ops] - [518 ops] + [3 more terms, 443 ops])*([38 ops] + [38 ops])*1/[8 ops] - ([48 ops]*[50 ops] + [134 ops]*[3 ops] + [530 ops]*[1 ops] - [530 ops]*[1 ops] + [175 ops]*[15 ops] + [2 more terms, 224 ops]) + (5000000000000/85682365727)*[555 ops]*[32 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*(-[808 ops] + [556 ops] + [769 ops]) - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*(-[986 ops] - [1100 ops] + [556 ops] + [769 ops])*1/[55 ops] - (-[1107 ops] - [986 ops] - [1397 ops] + [556 ops] + [769 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
+/// - `du_shoulder_pan_joint'/du[u_wrist_1_joint] = (-1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([759 ops] - [790 ops] + [546 ops]) - ([46 ops]*[75 ops] + [1 ops]*[421 ops] + [119 ops]*[3 ops] + [119 ops]*[3 ops] - [421 ops]*[1 ops] + [2 more terms, 266 ops]) - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*(-[1082 ops] + [759 ops] - [790 ops] + [546 ops])*1/[55 ops] - (-[1089 ops] - [1139 ops] + [759 ops] - [790 ops] + [546 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] + (5000000000000/85682365727)*[545 ops]*[32 ops] + ([38 ops] + [38 ops])*([253 ops] + [232 ops] + [518 ops] + [116 ops] + [132 ops] + [3 more terms, 869 ops])*1/[8 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
+/// - `du_shoulder_pan_joint'/du[u_wrist_2_joint] = (-([358 ops]*[28 ops] + [28 ops]*[358 ops] + [112 ops]*[55 ops] + [136 ops]*[63 ops] + [55 ops]*[112 ops] + [3 more terms, 572 ops]) - (-[1038 ops] - [752 ops] + [839 ops] - [988 ops] + [600 ops])*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] - ([839 ops] + [600 ops] - [752 ops])*1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops]) + (5000000000000/85682365727)*[32 ops]*[599 ops] - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops]*(-[752 ops] + [839 ops] - [981 ops] + [600 ops]) + ([38 ops] + [38 ops])*([553 ops] + [553 ops] + [245 ops] + [238 ops] + [553 ops] + [245 ops])*1/[8 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
+/// - `du_shoulder_pan_joint'/du[u_wrist_3_joint] = (-(-[1 ops]*[249 ops]*[23 ops] + (1879/10000)*[176 ops] + [117 ops]*[82 ops] + [278 ops]*[34 ops] - (1879/10000)*[175 ops]*[41 ops] + [3 more terms, 568 ops]) + ([422 ops] + [422 ops] + [424 ops] + [222 ops] + [230 ops] + [230 ops])*([38 ops] + [38 ops])*1/[8 ops] - (-[676 ops] - [564 ops] + [611 ops] + [623 ops])*(-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops] + (5000000000000/85682365727)*[610 ops]*[32 ops] - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])*([611 ops] - [564 ops] + [623 ops]) - (-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*(-[683 ops] - [733 ops] - [564 ops] + [611 ops] + [623 ops])*1/[110 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
+/// - `du_shoulder_lift_joint'/du[u_shoulder_pan_joint] = -(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])*(-[34 ops]*[117 ops]*[661 ops] - [171 ops]*[56 ops]*[857 ops] - ([373 ops] + [72 ops]) + (5000000000000/85682365727)*[389 ops] - [1094 ops]*[229 ops]*[111 ops] + [45 ops]*[9 ops]*[517 ops]) + (-[34 ops]*[50 ops]*[661 ops] + [1 ops]*[6 ops]*[9 ops]*[517 ops] + [1 ops]*[371 ops] - [81 ops]*[56 ops]*[857 ops] - (-[655 ops] + [254 ops] + [654 ops]))*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `du_shoulder_lift_joint'/du[u_shoulder_lift_joint] = -([723 ops]*[45 ops]*[9 ops] + (5000000000000/85682365727)*[541 ops] - [34 ops]*[117 ops]*[1041 ops] - [171 ops]*[56 ops]*[1328 ops] - [1651 ops]*[229 ops]*[111 ops] - (-[655 ops] + [654 ops] + [152 ops] + [66 ops] + [206 ops] + [2 more terms, 220 ops]))*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + (-(-(89159/1000000)*[227 ops] - [890 ops] + [292 ops] - (89159/1000000)*[227 ops] + [890 ops]) - [81 ops]*[56 ops]*[1328 ops] + [523 ops]*[1 ops] - [34 ops]*[1041 ops]*[50 ops] + [723 ops]*[1 ops]*[6 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `du_shoulder_lift_joint'/du[u_elbow_joint] = -([755 ops]*[45 ops]*[9 ops] - ([85 ops] + [137 ops] + [531 ops] - [531 ops] + [189 ops] + [2 more terms, 224 ops]) + (5000000000000/85682365727)*[573 ops] - [34 ops]*[117 ops]*[1073 ops] - [171 ops]*[1352 ops]*[56 ops] - [1412 ops]*[229 ops]*[111 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) + (-[34 ops]*[1073 ops]*[50 ops] - (-(89159/1000000)*[220 ops] + [282 ops] - (89159/1000000)*[220 ops] + [748 ops] - [748 ops]) - [81 ops]*[1352 ops]*[56 ops] + [555 ops]*[1 ops] + [755 ops]*[1 ops]*[6 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `du_shoulder_lift_joint'/du[u_wrist_1_joint] = (-[34 ops]*[50 ops]*[1055 ops] - [81 ops]*[1094 ops]*[56 ops] + [1 ops]*[745 ops]*[6 ops]*[9 ops] - ([594 ops] - (89159/1000000)*[201 ops] + [253 ops] - (89159/1000000)*[201 ops] - [594 ops]) + [1 ops]*[545 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) - (-[34 ops]*[117 ops]*[1055 ops] - ([99 ops] + [422 ops] + [122 ops] + [122 ops] - [422 ops] + [2 more terms, 266 ops]) - [171 ops]*[1094 ops]*[56 ops] - [1154 ops]*[229 ops]*[111 ops] + (5000000000000/85682365727)*[563 ops] + [45 ops]*[745 ops]*[9 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `du_shoulder_lift_joint'/du[u_wrist_2_joint] = (-[81 ops]*[56 ops]*[993 ops] - (-(89159/1000000)*[242 ops] - [553 ops] - (89159/1000000)*[242 ops] + [553 ops] + [239 ops]) + [825 ops]*[1 ops]*[6 ops]*[9 ops] - [954 ops]*[34 ops]*[50 ops] + [1 ops]*[599 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) - (-([359 ops] + [359 ops] + [142 ops] + [158 ops] + [142 ops] + [3 more terms, 572 ops]) - [1053 ops]*[229 ops]*[111 ops] - [954 ops]*[34 ops]*[117 ops] + (5000000000000/85682365727)*[617 ops] - [171 ops]*[56 ops]*[993 ops] + [45 ops]*[825 ops]*[9 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `du_shoulder_lift_joint'/du[u_wrist_3_joint] = (-[34 ops]*[50 ops]*[649 ops] - [81 ops]*[688 ops]*[56 ops] - (-(89159/1000000)*[227 ops] + [223 ops] - [422 ops] + [422 ops] - (89159/1000000)*[227 ops]) + [610 ops]*[1 ops] + [609 ops]*[1 ops]*[6 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops]) - (-(-[251 ops] + [177 ops] + [155 ops] + [279 ops] - (1879/10000)*[176 ops] + [3 more terms, 568 ops]) + [609 ops]*[45 ops]*[9 ops] - [688 ops]*[171 ops]*[56 ops] + (5000000000000/85682365727)*[628 ops] - [34 ops]*[117 ops]*[649 ops] - [229 ops]*[748 ops]*[111 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
+/// - `du_elbow_joint'/du[u_shoulder_pan_joint] = -(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[229 ops]*[355 ops]*[111 ops]*[1314 ops] + [1094 ops]*[111 ops]) + 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[34 ops]*[39 ops]*[661 ops] - (-[531 ops] + [232 ops] + [531 ops]) + [1 ops]*[6 ops]*[9 ops]*[517 ops] + [1 ops]*[371 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*(-[34 ops]*[117 ops]*[661 ops] - [171 ops]*[56 ops]*[857 ops] - ([373 ops] + [72 ops]) + (5000000000000/85682365727)*[389 ops] - [1094 ops]*[229 ops]*[111 ops] + [45 ops]*[9 ops]*[517 ops])`
+/// - `du_elbow_joint'/du[u_shoulder_lift_joint] = -([723 ops]*[45 ops]*[9 ops] + (5000000000000/85682365727)*[541 ops] - [34 ops]*[117 ops]*[1041 ops] - [171 ops]*[56 ops]*[1328 ops] - [1651 ops]*[229 ops]*[111 ops] - (-[655 ops] + [654 ops] + [152 ops] + [66 ops] + [206 ops] + [2 more terms, 220 ops]))*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[1956 ops]*[229 ops]*[355 ops]*[111 ops] + [1651 ops]*[111 ops]) + 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-([276 ops] + [733 ops] + [55 ops] - [733 ops] + [251 ops] + [3 more terms, 438 ops]) + [523 ops]*[1 ops] + [723 ops]*[1 ops]*[6 ops]*[9 ops] - [34 ops]*[1041 ops]*[39 ops])`
+/// - `du_elbow_joint'/du[u_elbow_joint] = (-(-[221 ops] + [281 ops] + [748 ops] - [748 ops] - [221 ops]) - [34 ops]*[1073 ops]*[39 ops] + [555 ops]*[1 ops] + [755 ops]*[1 ops]*[6 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-[1669 ops]*[229 ops]*[355 ops]*[111 ops] + [1412 ops]*[111 ops]) - ([755 ops]*[45 ops]*[9 ops] - ([85 ops] + [137 ops] + [531 ops] - [531 ops] + [189 ops] + [2 more terms, 224 ops]) + (5000000000000/85682365727)*[573 ops] - [34 ops]*[117 ops]*[1073 ops] - [171 ops]*[1352 ops]*[56 ops] - [1412 ops]*[229 ops]*[111 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
+/// - `du_elbow_joint'/du[u_wrist_1_joint] = -(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*(-[34 ops]*[117 ops]*[1055 ops] - ([99 ops] + [422 ops] + [122 ops] + [122 ops] - [422 ops] + [2 more terms, 266 ops]) - [171 ops]*[1094 ops]*[56 ops] - [1154 ops]*[229 ops]*[111 ops] + (5000000000000/85682365727)*[563 ops] + [45 ops]*[745 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - (47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*([1154 ops]*[111 ops] - [1374 ops]*[229 ops]*[355 ops]*[111 ops]) + (-[34 ops]*[39 ops]*[1055 ops] + [1 ops]*[745 ops]*[6 ops]*[9 ops] - ([594 ops] - [202 ops] - [202 ops] + [252 ops] - [594 ops]) + [1 ops]*[545 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])`
+/// - `du_elbow_joint'/du[u_wrist_2_joint] = 1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-(-[553 ops] - [243 ops] + [238 ops] - [243 ops] + [553 ops]) + [825 ops]*[1 ops]*[6 ops]*[9 ops] - [954 ops]*[34 ops]*[39 ops] + [1 ops]*[599 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*(-([359 ops] + [359 ops] + [142 ops] + [158 ops] + [142 ops] + [3 more terms, 572 ops]) - [1053 ops]*[229 ops]*[111 ops] - [954 ops]*[34 ops]*[117 ops] + (5000000000000/85682365727)*[617 ops] - [171 ops]*[56 ops]*[993 ops] + [45 ops]*[825 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - ([1053 ops]*[111 ops] - [1217 ops]*[229 ops]*[355 ops]*[111 ops])*(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])`
+/// - `du_elbow_joint'/du[u_wrist_3_joint] = -(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[15 ops] + [5 more terms, 105 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*([748 ops]*[111 ops] - [912 ops]*[229 ops]*[355 ops]*[111 ops]) + (-[34 ops]*[39 ops]*[649 ops] - (-[422 ops] + [422 ops] - [228 ops] - [228 ops] + [222 ops]) + [610 ops]*[1 ops] + [609 ops]*[1 ops]*[6 ops]*[9 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops]) - (-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] + [4 ops]*[50 ops] - [1 ops]*[32 ops] - (2717/20000)*([20 ops] + [20 ops]) - [34 ops]*[117 ops]*[39 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] - [46 ops] + [4 more terms, 42 ops])*(-(-[251 ops] + [177 ops] + [155 ops] + [279 ops] - (1879/10000)*[176 ops] + [3 more terms, 568 ops]) + [609 ops]*[45 ops]*[9 ops] - [688 ops]*[171 ops]*[56 ops] + (5000000000000/85682365727)*[628 ops] - [34 ops]*[117 ops]*[649 ops] - [229 ops]*[748 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
+/// - `du_wrist_1_joint'/du[u_shoulder_pan_joint] = 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([1 ops]*[6 ops]*[9 ops]*[517 ops] - ([211 ops] + [422 ops] - [422 ops]) + [1 ops]*[371 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*(-[229 ops]*[355 ops]*[111 ops]*[1314 ops] + [1094 ops]*[111 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[81 ops]*[56 ops]*[1426 ops] + [56 ops]*[857 ops] - [171 ops]*[56 ops]*[355 ops]*[1314 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*(-[34 ops]*[117 ops]*[661 ops] - [171 ops]*[56 ops]*[857 ops] - ([373 ops] + [72 ops]) + (5000000000000/85682365727)*[389 ops] - [1094 ops]*[229 ops]*[111 ops] + [45 ops]*[9 ops]*[517 ops])`
+/// - `du_wrist_1_joint'/du[u_shoulder_lift_joint] = -1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*(-[1956 ops]*[229 ops]*[355 ops]*[111 ops] + [1651 ops]*[111 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([723 ops]*[45 ops]*[9 ops] + (5000000000000/85682365727)*[541 ops] - [34 ops]*[117 ops]*[1041 ops] - [171 ops]*[56 ops]*[1328 ops] - [1651 ops]*[229 ops]*[111 ops] - (-[655 ops] + [654 ops] + [152 ops] + [66 ops] + [206 ops] + [2 more terms, 220 ops]))*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([523 ops]*[1 ops] + [723 ops]*[1 ops]*[6 ops]*[9 ops] - ([580 ops] + [221 ops] + [213 ops] + [51 ops] + [51 ops] + [3 more terms, 900 ops])) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops])*(-[1956 ops]*[171 ops]*[56 ops]*[355 ops] - [81 ops]*[56 ops]*[2068 ops] + [56 ops]*[1328 ops])`
+/// - `du_wrist_1_joint'/du[u_elbow_joint] = 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-([580 ops] + [79 ops] + [221 ops] + [126 ops] + [223 ops] + [3 more terms, 883 ops]) + [555 ops]*[1 ops] + [755 ops]*[1 ops]*[6 ops]*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([755 ops]*[45 ops]*[9 ops] - ([85 ops] + [137 ops] + [531 ops] - [531 ops] + [189 ops] + [2 more terms, 224 ops]) + (5000000000000/85682365727)*[573 ops] - [34 ops]*[117 ops]*[1073 ops] - [171 ops]*[1352 ops]*[56 ops] - [1412 ops]*[229 ops]*[111 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([1352 ops]*[56 ops] - [81 ops]*[56 ops]*[1781 ops] - [1669 ops]*[171 ops]*[56 ops]*[355 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*(-[1669 ops]*[229 ops]*[355 ops]*[111 ops] + [1412 ops]*[111 ops])`
+/// - `du_wrist_1_joint'/du[u_wrist_1_joint] = -(-[171 ops]*[1374 ops]*[56 ops]*[355 ops] - [81 ops]*[56 ops]*[1486 ops] + [1094 ops]*[56 ops])*1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops]) + 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([1 ops]*[745 ops]*[6 ops]*[9 ops] - ([594 ops] + [252 ops] - [202 ops] - [594 ops] - [202 ops]) + [1 ops]*[545 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-[34 ops]*[117 ops]*[1055 ops] - ([99 ops] + [422 ops] + [122 ops] + [122 ops] - [422 ops] + [2 more terms, 266 ops]) - [171 ops]*[1094 ops]*[56 ops] - [1154 ops]*[229 ops]*[111 ops] + (5000000000000/85682365727)*[563 ops] + [45 ops]*[745 ops]*[9 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*([1154 ops]*[111 ops] - [1374 ops]*[229 ops]*[355 ops]*[111 ops])`
+/// - `du_wrist_1_joint'/du[u_wrist_2_joint] = ([825 ops]*[1 ops]*[6 ops]*[9 ops] + [1 ops]*[599 ops] - (-[553 ops] - [243 ops] + [553 ops] + [238 ops] - [243 ops]))*1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops]) - ([56 ops]*[993 ops] - [171 ops]*[1217 ops]*[56 ops]*[355 ops] - [1329 ops]*[81 ops]*[56 ops])*1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops]) - ([1053 ops]*[111 ops] - [1217 ops]*[229 ops]*[355 ops]*[111 ops])*1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-([359 ops] + [359 ops] + [142 ops] + [158 ops] + [142 ops] + [3 more terms, 572 ops]) - [1053 ops]*[229 ops]*[111 ops] - [954 ops]*[34 ops]*[117 ops] + (5000000000000/85682365727)*[617 ops] - [171 ops]*[56 ops]*[993 ops] + [45 ops]*[825 ops]*[9 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
+/// - `du_wrist_1_joint'/du[u_wrist_3_joint] = 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*([610 ops]*[1 ops] - (-[228 ops] - [228 ops] + [222 ops] - [422 ops] + [422 ops]) + [609 ops]*[1 ops]*[6 ops]*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (17/40)*[13 ops] + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [2 more terms, 32 ops])*([748 ops]*[111 ops] - [912 ops]*[229 ops]*[355 ops]*[111 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[81 ops]*[56 ops]*[1024 ops] + [688 ops]*[56 ops] - [171 ops]*[56 ops]*[912 ops]*[355 ops])*(111172755531/1000000000000 - (85682365727/5000000000000)*[1 ops]^2 + (5580849843/800000000000)*[4 ops] + (2599851076883/20000000000000)*[2 ops] + [1 ops]^2*[9 ops] - [1 ops]^2*[6 ops]^2*[9 ops]) - 1/(111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [3 ops] + [12 ops] - [18 ops])*(-[45 ops]*[1 ops]*[6 ops]*[9 ops] - (2717/20000)*([18 ops] + [18 ops]) + [4 ops]*[47 ops] + [4 ops]*[47 ops] - [1 ops]*[32 ops])*(-(-[251 ops] + [177 ops] + [155 ops] + [279 ops] - (1879/10000)*[176 ops] + [3 more terms, 568 ops]) + [609 ops]*[45 ops]*[9 ops] - [688 ops]*[171 ops]*[56 ops] + (5000000000000/85682365727)*[628 ops] - [34 ops]*[117 ops]*[649 ops] - [229 ops]*[748 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])`
+/// - `du_wrist_2_joint'/du[u_shoulder_pan_joint] = -1/(10971/50000 + [3 ops] + [3 ops])*([28 ops]*[358 ops] + 2*[192 ops] + [358 ops]*[28 ops] + [290 ops]*[23 ops]) - (-[81 ops]*[56 ops]*[1426 ops] + [56 ops]*[857 ops] - [171 ops]*[56 ops]*[355 ops]*[1314 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])*(-[229 ops]*[355 ops]*[111 ops]*[1314 ops] + [1094 ops]*[111 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*(-[34 ops]*[117 ops]*[661 ops] - [171 ops]*[56 ops]*[857 ops] - ([373 ops] + [72 ops]) + (5000000000000/85682365727)*[389 ops] - [1094 ops]*[229 ops]*[111 ops] + [45 ops]*[9 ops]*[517 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([34 ops]*[661 ops] - [34 ops]*[50 ops]*[1426 ops] - [34 ops]*[1434 ops]*[39 ops] - [34 ops]*[117 ops]*[355 ops]*[1314 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_2_joint'/du[u_shoulder_lift_joint] = -sin(wrist_2_joint)*(-[1956 ops]*[171 ops]*[56 ops]*[355 ops] - [81 ops]*[56 ops]*[2068 ops] + [56 ops]*[1328 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[34 ops]*[50 ops]*[2068 ops] - [34 ops]*[1956 ops]*[117 ops]*[355 ops] + [34 ops]*[1041 ops] - [34 ops]*[39 ops]*[2076 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*(-[1956 ops]*[229 ops]*[355 ops]*[111 ops] + [1651 ops]*[111 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([229 ops]*[3 ops] + [1 ops]*[517 ops] + [235 ops]*[5 ops] - [517 ops]*[1 ops] + [71 ops]*[13 ops] + [3 more terms, 410 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*([723 ops]*[45 ops]*[9 ops] + (5000000000000/85682365727)*[541 ops] - [34 ops]*[117 ops]*[1041 ops] - [171 ops]*[56 ops]*[1328 ops] - [1651 ops]*[229 ops]*[111 ops] - (-[655 ops] + [654 ops] + [152 ops] + [66 ops] + [206 ops] + [2 more terms, 220 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_2_joint'/du[u_elbow_joint] = -sin(wrist_2_joint)*(-[1669 ops]*[229 ops]*[355 ops]*[111 ops] + [1412 ops]*[111 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([47 ops]*[80 ops] + [229 ops]*[3 ops] + [235 ops]*[15 ops] + [1 ops]*[517 ops] - [517 ops]*[1 ops] + [3 more terms, 443 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([755 ops]*[45 ops]*[9 ops] - ([85 ops] + [137 ops] + [531 ops] - [531 ops] + [189 ops] + [2 more terms, 224 ops]) + (5000000000000/85682365727)*[573 ops] - [34 ops]*[117 ops]*[1073 ops] - [171 ops]*[1352 ops]*[56 ops] - [1412 ops]*[229 ops]*[111 ops])*([4 ops]*[33 ops] + [33 ops]*[4 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])*([34 ops]*[1073 ops] - [34 ops]*[1669 ops]*[117 ops]*[355 ops] - [34 ops]*[1789 ops]*[39 ops] - [34 ops]*[50 ops]*[1781 ops]) - ([1352 ops]*[56 ops] - [81 ops]*[56 ops]*[1781 ops] - [1669 ops]*[171 ops]*[56 ops]*[355 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_2_joint'/du[u_wrist_1_joint] = -sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])*([1154 ops]*[111 ops] - [1374 ops]*[229 ops]*[355 ops]*[111 ops]) - sin(wrist_2_joint)*(-[1494 ops]*[34 ops]*[39 ops] + [34 ops]*[1055 ops] - [34 ops]*[117 ops]*[1374 ops]*[355 ops] - [34 ops]*[50 ops]*[1486 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([19 ops]*[235 ops] + [229 ops]*[3 ops] + [1 ops]*[517 ops] + [71 ops]*[75 ops] + [80 ops]*[60 ops] + [3 more terms, 869 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[171 ops]*[1374 ops]*[56 ops]*[355 ops] - [81 ops]*[56 ops]*[1486 ops] + [1094 ops]*[56 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-[34 ops]*[117 ops]*[1055 ops] - ([99 ops] + [422 ops] + [122 ops] + [122 ops] - [422 ops] + [2 more terms, 266 ops]) - [171 ops]*[1094 ops]*[56 ops] - [1154 ops]*[229 ops]*[111 ops] + (5000000000000/85682365727)*[563 ops] + [45 ops]*[745 ops]*[9 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_2_joint'/du[u_wrist_2_joint] = -([23 ops]*[552 ops] + [552 ops]*[28 ops] + [241 ops]*[56 ops] + [234 ops]*[65 ops] + [28 ops]*[552 ops] + [56 ops]*[241 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-([359 ops] + [359 ops] + [142 ops] + [158 ops] + [142 ops] + [3 more terms, 572 ops]) - [1053 ops]*[229 ops]*[111 ops] - [954 ops]*[34 ops]*[117 ops] + (5000000000000/85682365727)*[617 ops] - [171 ops]*[56 ops]*[993 ops] + [45 ops]*[825 ops]*[9 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([1053 ops]*[111 ops] - [1217 ops]*[229 ops]*[355 ops]*[111 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([56 ops]*[993 ops] - [171 ops]*[1217 ops]*[56 ops]*[355 ops] - [1329 ops]*[81 ops]*[56 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([954 ops]*[34 ops] - [1337 ops]*[34 ops]*[39 ops] - [1329 ops]*[34 ops]*[50 ops] - [34 ops]*[117 ops]*[1217 ops]*[355 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_2_joint'/du[u_wrist_3_joint] = -([4 ops]*[33 ops] + [33 ops]*[4 ops])*(-(-[251 ops] + [177 ops] + [155 ops] + [279 ops] - (1879/10000)*[176 ops] + [3 more terms, 568 ops]) + [609 ops]*[45 ops]*[9 ops] - [688 ops]*[171 ops]*[56 ops] + (5000000000000/85682365727)*[628 ops] - [34 ops]*[117 ops]*[649 ops] - [229 ops]*[748 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - sin(wrist_2_joint)*([748 ops]*[111 ops] - [912 ops]*[229 ops]*[355 ops]*[111 ops])*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - (-[81 ops]*[56 ops]*[1024 ops] + [688 ops]*[56 ops] - [171 ops]*[56 ops]*[912 ops]*[355 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([34 ops]*[649 ops] - [34 ops]*[50 ops]*[1024 ops] - [34 ops]*[1032 ops]*[39 ops] - [34 ops]*[117 ops]*[912 ops]*[355 ops])*sin(wrist_2_joint)*((16911/500000)*[3 ops] - (85682365727/5000000000000)*[1 ops]*[1 ops])*1/(10971/50000 + [3 ops] + [3 ops]) - ([421 ops]*[28 ops] + [28 ops]*[421 ops] + [423 ops]*[23 ops] + [218 ops]*[65 ops] + [56 ops]*[226 ops] + [56 ops]*[226 ops])*1/(10971/50000 + [3 ops] + [3 ops])`
+/// - `du_wrist_3_joint'/du[u_shoulder_pan_joint] = -cos(wrist_2_joint)*(-[229 ops]*[355 ops]*[111 ops]*[1314 ops] + [1094 ops]*[111 ops]) - (-[81 ops]*[56 ops]*[1426 ops] + [56 ops]*[857 ops] - [171 ops]*[56 ops]*[355 ops]*[1314 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops])*(-[34 ops]*[117 ops]*[661 ops] - [171 ops]*[56 ops]*[857 ops] - ([373 ops] + [72 ops]) + (5000000000000/85682365727)*[389 ops] - [1094 ops]*[229 ops]*[111 ops] + [45 ops]*[9 ops]*[517 ops]) - (5000000000000/85682365727)*(2*(-[144 ops] + [144 ops]) - sin(wrist_2_joint)*(-[129 ops] - [129 ops] + [129 ops] + [129 ops] - (1879/10000)*[123 ops] + [2 more terms, 298 ops])*([16 ops] + [16 ops]) + ([3 ops] - [30 ops])*([106 ops] + [106 ops] - [133 ops] - [122 ops] - (1879/10000)*[107 ops] + [6 more terms, 680 ops]) + ([133 ops] - (1879/10000)*[89 ops] - [135 ops] - [106 ops] - [245 ops] + [2 more terms, 232 ops])*(-[3 ops] - [30 ops])) - ([34 ops]*[661 ops] - [34 ops]*[50 ops]*[1426 ops] - [34 ops]*[1434 ops]*[39 ops] - [34 ops]*[117 ops]*[355 ops]*[1314 ops])*cos(wrist_2_joint)`
+/// - `du_wrist_3_joint'/du[u_shoulder_lift_joint] = -cos(wrist_2_joint)*(-[1956 ops]*[229 ops]*[355 ops]*[111 ops] + [1651 ops]*[111 ops]) - (5000000000000/85682365727)*([723 ops]*[45 ops]*[9 ops] + (5000000000000/85682365727)*[541 ops] - [34 ops]*[117 ops]*[1041 ops] - [171 ops]*[56 ops]*[1328 ops] - [1651 ops]*[229 ops]*[111 ops] - (-[655 ops] + [654 ops] + [152 ops] + [66 ops] + [206 ops] + [2 more terms, 220 ops]))*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - cos(wrist_2_joint)*(-[1956 ops]*[171 ops]*[56 ops]*[355 ops] - [81 ops]*[56 ops]*[2068 ops] + [56 ops]*[1328 ops]) - (-[34 ops]*[50 ops]*[2068 ops] - [34 ops]*[1956 ops]*[117 ops]*[355 ops] + [34 ops]*[1041 ops] - [34 ops]*[39 ops]*[2076 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*((-(89159/1000000)*[3 ops] - (89159/1000000)*[3 ops] + [4 ops] + [4 ops])*([85 ops] + [62 ops] - (1879/10000)*[61 ops]) - ([184 ops] - [280 ops] + [246 ops] + [273 ops])*sin(shoulder_pan_joint) + ([8 ops] - (89159/1000000)*[2 ops] - (89159/1000000)*[2 ops] - [8 ops])*([74 ops] - (1879/10000)*[52 ops] - (1879/10000)*[55 ops]) + cos(shoulder_pan_joint)*([273 ops] - [280 ops] + [184 ops] + [246 ops]) + ([120 ops] + [113 ops] - (1879/10000)*[85 ops] + [75 ops] - [102 ops])*(-[2 ops] - [2 ops]) + [3 more terms, 478 ops])`
+/// - `du_wrist_3_joint'/du[u_elbow_joint] = -(5000000000000/85682365727)*((-[29 ops] - [25 ops] - [9 ops] - [9 ops] - [8 ops] + [23 ops])*([74 ops] - (1879/10000)*[52 ops] - (1879/10000)*[55 ops]) + ([56 ops] + [74 ops] + [53 ops])*([23 ops] - [8 ops] + [9 ops] + [9 ops] - [29 ops] + [25 ops]) - ([184 ops] - [280 ops] + [246 ops] + [273 ops])*sin(shoulder_pan_joint) + cos(shoulder_pan_joint)*([273 ops] - [280 ops] + [184 ops] + [246 ops]) + (-[4 ops] + [6 ops] + [6 ops] + [4 ops])*(-(1879/10000)*[74 ops] + [101 ops] + [101 ops] + [75 ops] - [119 ops]) + [3 more terms, 514 ops]) - cos(wrist_2_joint)*(-[1669 ops]*[229 ops]*[355 ops]*[111 ops] + [1412 ops]*[111 ops]) - ([1352 ops]*[56 ops] - [81 ops]*[56 ops]*[1781 ops] - [1669 ops]*[171 ops]*[56 ops]*[355 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*([755 ops]*[45 ops]*[9 ops] - ([85 ops] + [137 ops] + [531 ops] - [531 ops] + [189 ops] + [2 more terms, 224 ops]) + (5000000000000/85682365727)*[573 ops] - [34 ops]*[117 ops]*[1073 ops] - [171 ops]*[1352 ops]*[56 ops] - [1412 ops]*[229 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - cos(wrist_2_joint)*([34 ops]*[1073 ops] - [34 ops]*[1669 ops]*[117 ops]*[355 ops] - [34 ops]*[1789 ops]*[39 ops] - [34 ops]*[50 ops]*[1781 ops])`
+/// - `du_wrist_3_joint'/du[u_wrist_1_joint] = -(5000000000000/85682365727)*(-[34 ops]*[117 ops]*[1055 ops] - ([99 ops] + [422 ops] + [122 ops] + [122 ops] - [422 ops] + [2 more terms, 266 ops]) - [171 ops]*[1094 ops]*[56 ops] - [1154 ops]*[229 ops]*[111 ops] + (5000000000000/85682365727)*[563 ops] + [45 ops]*[745 ops]*[9 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - cos(wrist_2_joint)*(-[1494 ops]*[34 ops]*[39 ops] + [34 ops]*[1055 ops] - [34 ops]*[117 ops]*[1374 ops]*[355 ops] - [34 ops]*[50 ops]*[1486 ops]) - cos(wrist_2_joint)*([1154 ops]*[111 ops] - [1374 ops]*[229 ops]*[355 ops]*[111 ops]) - (5000000000000/85682365727)*(([85 ops] + [62 ops] - (1879/10000)*[61 ops])*([21 ops] + [13 ops] + [13 ops] - [23 ops] + [25 ops] + [3 more terms, 72 ops]) + (-[18 ops] - [18 ops] - [52 ops] - [43 ops] - [45 ops] - [29 ops])*([74 ops] - (1879/10000)*[52 ops] - (1879/10000)*[55 ops]) - ([184 ops] - [280 ops] + [246 ops] + [273 ops])*sin(shoulder_pan_joint) + ([56 ops] + [74 ops] + [53 ops])*([43 ops] + [18 ops] + [18 ops] - [29 ops] - [52 ops] + [45 ops]) + cos(shoulder_pan_joint)*([273 ops] - [280 ops] + [184 ops] + [246 ops]) + [3 more terms, 592 ops]) - (-[171 ops]*[1374 ops]*[56 ops]*[355 ops] - [81 ops]*[56 ops]*[1486 ops] + [1094 ops]*[56 ops])*cos(wrist_2_joint)`
+/// - `du_wrist_3_joint'/du[u_wrist_2_joint] = -([56 ops]*[993 ops] - [171 ops]*[1217 ops]*[56 ops]*[355 ops] - [1329 ops]*[81 ops]*[56 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*(([59 ops] - [37 ops] + [83 ops] + [57 ops] - [67 ops] + [3 more terms, 213 ops])*([74 ops] - (1879/10000)*[52 ops] - (1879/10000)*[55 ops]) + ([184 ops] - [280 ops] + [246 ops] + [273 ops])*([19 ops] + [19 ops]) + ([67 ops] - [64 ops] - [46 ops] + [62 ops] - [62 ops] + [3 more terms, 180 ops])*([85 ops] + [62 ops] - (1879/10000)*[61 ops]) + ([30 ops] + [47 ops] - [41 ops] - [29 ops])*(-(1879/10000)*[74 ops] + [113 ops] + [120 ops] + [86 ops] - [102 ops]) + (-(1879/10000)*[74 ops] + [101 ops] + [101 ops] + [75 ops] - [119 ops])*([34 ops] - [50 ops] - [34 ops] + [50 ops]) + [4 more terms, 1111 ops]) - ([954 ops]*[34 ops] - [1337 ops]*[34 ops]*[39 ops] - [1329 ops]*[34 ops]*[50 ops] - [34 ops]*[117 ops]*[1217 ops]*[355 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*(-([359 ops] + [359 ops] + [142 ops] + [158 ops] + [142 ops] + [3 more terms, 572 ops]) - [1053 ops]*[229 ops]*[111 ops] - [954 ops]*[34 ops]*[117 ops] + (5000000000000/85682365727)*[617 ops] - [171 ops]*[56 ops]*[993 ops] + [45 ops]*[825 ops]*[9 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - ([1053 ops]*[111 ops] - [1217 ops]*[229 ops]*[355 ops]*[111 ops])*cos(wrist_2_joint)`
+/// - `du_wrist_3_joint'/du[u_wrist_3_joint] = -([34 ops]*[649 ops] - [34 ops]*[50 ops]*[1024 ops] - [34 ops]*[1032 ops]*[39 ops] - [34 ops]*[117 ops]*[912 ops]*[355 ops])*cos(wrist_2_joint) - (5000000000000/85682365727)*(-(-[251 ops] + [177 ops] + [155 ops] + [279 ops] - (1879/10000)*[176 ops] + [3 more terms, 568 ops]) + [609 ops]*[45 ops]*[9 ops] - [688 ops]*[171 ops]*[56 ops] + (5000000000000/85682365727)*[628 ops] - [34 ops]*[117 ops]*[649 ops] - [229 ops]*[748 ops]*[111 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*([16 ops]*[4 ops] + [4 ops]*[16 ops]) - (5000000000000/85682365727)*(-(-[251 ops] + [177 ops] + [155 ops] + [279 ops] - (1879/10000)*[176 ops] + [3 more terms, 568 ops])*sin(wrist_2_joint)*([16 ops] + [16 ops]) + (-[52 ops] - [55 ops])*([176 ops] - 2*[184 ops] - (1879/10000)*[95 ops] + [82 ops]) + (-2*[176 ops] + [170 ops] + [88 ops] - (1879/10000)*[87 ops])*(-[61 ops] + [61 ops]) + ([152 ops] + [149 ops] - (1879/10000)*[176 ops] + [171 ops] + [145 ops] + [3 more terms, 802 ops])*(-[3 ops] - [30 ops]) + ([96 ops] - 2*[184 ops] + [176 ops] - (1879/10000)*[81 ops])*([55 ops] + [52 ops]) + ([152 ops] - (1879/10000)*[170 ops] + [177 ops] - [280 ops] + [273 ops] + [3 more terms, 543 ops])*([3 ops] - [30 ops])) - cos(wrist_2_joint)*([748 ops]*[111 ops] - [912 ops]*[229 ops]*[355 ops]*[111 ops]) - (-[81 ops]*[56 ops]*[1024 ops] + [688 ops]*[56 ops] - [171 ops]*[56 ops]*[912 ops]*[355 ops])*cos(wrist_2_joint)`
 /// - `du_shoulder_pan_joint'/dw[tau_shoulder_pan_joint] = 1/(486008404167/4000000000000 + 333/50000 + (-[1 ops] - [2 ops])*([102 ops] + [98 ops]) + ([98 ops] + [105 ops])*([2 ops] - [1 ops]) - 1/[33 ops]*(-[50 ops] - (2717/20000)*[27 ops] + [52 ops] + [52 ops] - [34 ops])^2 + [4 more terms, 521 ops])`
 /// - `du_shoulder_pan_joint'/dw[tau_shoulder_lift_joint] = -(-[45 ops]*[1 ops]*[6 ops]*[9 ops] + [4 ops]*[50 ops] - [81 ops]*[171 ops]*[56 ops] - (2717/20000)*([22 ops] - [20 ops]) - [34 ops]*[117 ops]*[50 ops] + [2 more terms, 92 ops])*1/(486008404167/4000000000000 + 333/50000 + [122 ops] + [125 ops] - [133 ops] + [4 more terms, 521 ops])*1/(47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 + 22913714137/25000000000 + 88490187591/100000000000 + [8 more terms, 218 ops])`
 /// - `du_shoulder_pan_joint'/dw[tau_elbow_joint] = ((47907703389/250000000000 + 64643382099/160000000000 + 111172755531/1000000000000 - (85682365727/5000000000000)*[2 ops] + [16 ops] + [5 more terms, 105 ops])*1/[55 ops]*(-[50 ops] + [55 ops] - [204 ops] - (2717/20000)*[30 ops] - [141 ops] + [2 more terms, 92 ops])*1/[110 ops] - (-[50 ops] + [55 ops] + [55 ops] - [34 ops] - (2717/20000)*[28 ops] - [139 ops])*1/[55 ops])*1/(486008404167/4000000000000 + 333/50000 + [4 ops]*[121 ops] + [124 ops]*[4 ops] - [34 ops]*[117 ops]^2 + [4 more terms, 521 ops])`
@@ -3809,6 +3526,7 @@ pub fn u_dot_derivatives(
     du_dw: &mut [f64; NU * NW],
 ) -> Result<(), EvalError> {
     let mut _out = [0.0; (NU * NU) + (NU * NU) + (NU * NW)];
+    let shoulder_pan_joint = q[0];
     let shoulder_lift_joint = q[1];
     let elbow_joint = q[2];
     let wrist_1_joint = q[3];
@@ -3826,2170 +3544,2186 @@ pub fn u_dot_derivatives(
     let tau_wrist_1_joint = w[3];
     let tau_wrist_2_joint = w[4];
     let tau_wrist_3_joint = w[5];
-    let (_k0, _k1) = ::libm::sincos(wrist_2_joint);
-    let _k2 = _k1 * _k1;
-    let _k3 = -(0.0171364731454 * _k2);
-    let (_k4, _k5) = ::libm::sincos(wrist_1_joint);
-    let _k6 = 4.896588860146748e-12 * _k5;
-    let _k7 = -_k4 + _k6;
-    let _k8 = 0.00697606230375 * _k7;
-    let _k9 = _k0 * _k0;
-    let (_k10, _k11) = ::libm::sincos(wrist_3_joint);
-    let _k12 = _k11 * _k11;
-    let _k13 = _k10 * _k10;
-    let _k14 = 0.00168332516775 + 0.111172755531 + 0.0171364731454 * _k12
-        + 0.033822 * _k13;
-    let _k15 = _k9 * _k14;
-    let _k16 = 0.12999255384415 * _k2;
-    let _k17 = _k11 * _k10;
-    let _k18 = 0.033822 * _k17 - 0.0171364731454 * _k17;
-    let _k19 = _k0 * _k18;
-    let _k20 = 0.033822 * _k12;
-    let _k21 = 0.0171364731454 * _k13;
-    let _k22 = 0.21942 + _k20 + _k21;
-    let _k23 = 1.0 / _k22;
-    let _k24 = _k19 * _k23;
-    let _k25 = -(_k24 * _k0 * _k18);
-    let _k26 = 0.111172755531 + _k3 + _k8 + _k15 + _k16 + _k25;
-    let _k27 = 1.0 / (0.111172755531 + _k3 + _k15 + _k16 + _k25);
-    let _k28 = _k27 * _k26;
-    let _k29 = 0.0139521246075 * _k7;
-    let _k30 = 1.0
-        / (0.191630813556 + 0.40402113811875 + 0.111172755531 + _k3 - _k26 * _k28 + _k15
-            + _k16 + _k25 + _k29);
-    let (_k31, _k32) = ::libm::sincos(shoulder_lift_joint);
-    let _k33 = 4.896588860146748e-12 * _k31;
-    let _k34 = -_k32 - _k33;
-    let (_k35, _k36) = ::libm::sincos(elbow_joint);
-    let _k37 = 4.896588860146748e-12 * _k4;
-    let _k38 = -_k5 - _k37;
-    let _k39 = _k0 * _k38;
-    let _k40 = _k0 * _k7;
-    let _k41 = 4.896588860146748e-12 * _k32;
-    let _k42 = _k41 - _k31;
-    let _k43 = _k34 * (-(0.0171364731454 * _k35 * _k39) - 0.0171364731454 * _k40 * _k36)
-        + _k42 * (0.0171364731454 * _k40 * _k35 - 0.0171364731454 * _k36 * _k39);
-    let _k44 = -(_k43 * _k1);
-    let _k45 = _k37 + _k5;
-    let _k46 = -(0.017784735 * _k45 * _k35);
-    let _k47 = 0.56875 + 1.030009275 + 0.017784735 * _k7;
-    let _k48 = _k47 * _k36;
-    let _k49 = _k46 + _k48;
-    let _k50 = 0.1197 * _k49;
-    let _k51 = -0.001653980355 + _k19;
-    let _k52 = _k1 * _k14;
-    let _k53 = _k0 * _k52 - 0.12999255384415 * _k0 * _k1;
-    let _k54 = _k51 * _k45 + _k53 * _k7;
-    let _k55 = -(_k54 * _k35);
-    let _k56 = _k53 * _k38;
-    let _k57 = _k51 * _k7;
-    let _k58 = -0.051322656825 + _k56 + _k57;
-    let _k59 = _k58 * _k36;
-    let _k60 = _k58 * _k35;
-    let _k61 = _k47 * _k35;
-    let _k62 = _k45 * _k36;
-    let _k63 = -_k61 - 0.017784735 * _k62;
-    let _k64 = _k54 * _k36;
-    let _k65 = _k35 * _k38;
-    let _k66 = 0.017784735 * _k65 + 0.017784735 * _k7 * _k36;
-    let _k67 = _k33 + _k32;
-    let _k68 = _k7 * _k35;
-    let _k69 = -(0.017784735 * _k68) + 0.017784735 * _k36 * _k38;
-    let _k70 = _k56 + _k57;
-    let _k71 = _k1 * _k18;
-    let _k72 = _k71 * _k7;
-    let _k73 = _k45 * _k22 + _k72;
-    let _k74 = _k71 * _k38;
-    let _k75 = _k22 * _k7 + _k74;
-    let _k76 = _k42 * (-(_k73 * _k35) + _k75 * _k36)
-        + _k34 * (_k75 * _k35 + _k73 * _k36);
-    let _k77 = -(_k24 * _k76);
-    let _k78 = -(0.13585 * (_k42 * _k66 + _k67 * _k69)) + _k44
-        + _k34 * (-(0.1197 * _k69) + _k35 * _k70 + _k64)
-        + _k42 * (_k36 * _k70 + 0.1197 * _k66 + _k55) + _k77;
-    let _k79 = _k44 + (_k50 + _k55 + _k59) * _k42 + _k34 * (_k60 - 0.1197 * _k63 + _k64)
-        - _k28 * _k78 + _k77 - 0.13585 * (_k49 * _k42 + _k63 * _k67);
-    let _k80 = _k30 * _k79;
-    let _k81 = u_shoulder_pan_joint * _k34;
-    let _k82 = u_shoulder_lift_joint * _k81;
-    let _k83 = _k27 * _k78;
-    let _k84 = u_shoulder_lift_joint * _k35;
-    let _k85 = u_shoulder_pan_joint * _k42;
-    let _k86 = u_shoulder_lift_joint * _k36;
-    let _k87 = _k85 * _k36;
-    let _k88 = _k81 * _k35;
-    let _k89 = _k87 + _k88;
-    let _k90 = -(u_elbow_joint * _k89);
-    let _k91 = -(_k81 * _k84) - _k85 * _k86 + _k90;
-    let _k92 = _k81 * _k36;
-    let _k93 = _k92 - _k85 * _k35;
-    let _k94 = u_elbow_joint * _k93;
-    let _k95 = -(_k85 * _k84) + _k94 + _k81 * _k86;
-    let _k96 = _k89 * _k7;
-    let _k97 = _k93 * _k45;
-    let _k98 = _k96 + _k97;
-    let _k99 = -(u_wrist_1_joint * _k98);
-    let _k100 = _k91 * _k7 + _k95 * _k38 + _k99;
-    let _k101 = _k93 * _k7;
-    let _k102 = _k89 * _k38 + _k101;
-    let _k103 = _k1 * _k102;
-    let _k104 = u_shoulder_lift_joint + u_elbow_joint + u_wrist_1_joint;
-    let _k105 = _k0 * _k104;
-    let _k106 = _k103 + _k105;
-    let _k107 = -(u_wrist_2_joint * _k106);
-    let _k108 = -(_k0 * _k100) + _k107;
-    let _k109 = 0.0171364731454 * _k108;
-    let _k110 = u_wrist_2_joint + _k96 + _k97;
-    let _k111 = _k11 * _k110;
-    let _k112 = _k106 * _k10;
-    let _k113 = _k111 + _k112;
-    let _k114 = -(_k10 * _k110) + _k106 * _k11;
-    let _k115 = _k113 * _k114;
-    let _k116 = 0.0171364731454 * _k115;
-    let _k117 = -(0.033822 * _k115);
-    let _k118 = -(0.39225 * _k93) - 0.425 * _k81;
-    let _k119 = _k0 * _k118;
-    let _k120 = u_shoulder_pan_joint * _k67;
-    let _k121 = -(0.1197 * _k81) - 0.13585 * _k120;
-    let _k122 = _k121 * _k36;
-    let _k123 = -(0.13585 * _k85);
-    let _k124 = _k123 - (-(0.1197 * _k85) - 0.425 * u_shoulder_lift_joint);
-    let _k125 = _k124 * _k35;
-    let _k126 = _k122 + _k125;
-    let _k127 = _k126 * _k38;
-    let _k128 = u_shoulder_lift_joint + u_elbow_joint;
-    let _k129 = -(_k121 * _k35);
-    let _k130 = _k124 * _k36;
-    let _k131 = 0.39225 * _k128 + _k129 + _k130;
-    let _k132 = _k131 * _k7;
-    let _k133 = _k127 - 0.093 * _k98 + _k132;
-    let _k134 = _k133 * _k1;
-    let _k135 = _k1 * _k104;
-    let _k136 = -(_k0 * _k102);
-    let _k137 = _k135 + _k136;
-    let _k138 = _k119 + _k134 + 0.09465 * _k137;
-    let _k139 = _k138 * _k10;
-    let _k140 = _k131 * _k45;
-    let _k141 = _k126 * _k7;
-    let _k142 = 0.093 * _k102 + _k140 + _k141;
-    let _k143 = _k11 * _k142;
-    let _k144 = _k139 + _k143;
-    let _k145 = _k11 * _k138 - _k142 * _k10;
-    let _k146 = _k144 * _k145;
-    let _k147 = -(0.1879 * _k146);
-    let _k148 = 0.1879 * _k146;
-    let _k149 = tau_wrist_3_joint - (_k109 + _k116 + _k117 + _k147 + _k148);
-    let _k150 = -(_k149 * _k1);
-    let _k151 = _k106 * _k137;
-    let _k152 = -(0.111172755531 * _k151);
-    let _k153 = -(_k133 * _k0);
-    let _k154 = _k1 * _k118;
-    let _k155 = _k153 + _k154;
-    let _k156 = _k119 + _k134;
-    let _k157 = _k155 * _k156;
-    let _k158 = -(1.219 * _k157);
-    let _k159 = u_wrist_1_joint * _k102;
-    let _k160 = _k95 * _k7 + _k159 + _k45 * _k91;
-    let _k161 = 0.21942 * _k160;
-    let _k162 = 0.111172755531 * _k151;
-    let _k163 = _k153 + _k154 - 0.09465 * _k106;
-    let _k164 = _k145 * _k163;
-    let _k165 = 0.1879 * _k164;
-    let _k166 = -(0.1879 * _k164);
-    let _k167 = u_wrist_3_joint * _k114;
-    let _k168 = u_wrist_2_joint * _k137;
-    let _k169 = _k168 + _k1 * _k100;
-    let _k170 = u_wrist_3_joint + _k135 + _k136;
-    let _k171 = _k114 * _k170;
-    let _k172 = -(0.0171364731454 * _k171);
-    let _k173 = 0.0171364731454 * _k171;
-    let _k174 = _k165 + _k166 + 0.033822 * (_k167 + _k11 * _k160 + _k169 * _k10) + _k172
-        + _k173;
-    let _k175 = _k174 * _k11;
-    let _k176 = -(u_wrist_3_joint * _k113);
-    let _k177 = _k144 * _k163;
-    let _k178 = -(0.1879 * _k177);
-    let _k179 = 0.1879 * _k177;
-    let _k180 = _k113 * _k170;
-    let _k181 = -(0.0171364731454 * _k180);
-    let _k182 = 0.033822 * _k180;
-    let _k183 = 0.0171364731454 * (_k176 - _k160 * _k10 + _k169 * _k11) + _k178 + _k179
-        + _k181 + _k182;
-    let _k184 = -(_k183 * _k10);
-    let _k185 = 1.219 * _k157;
-    let _k186 = tau_wrist_2_joint
-        - (_k152 + _k158 + _k161 + _k162 + _k175 + _k184 + _k185);
-    let _k187 = -(_k186 * _k24);
-    let _k188 = _k156 * _k142;
-    let _k189 = 1.219 * _k188;
-    let _k190 = _k163 * _k114;
-    let _k191 = 0.1879 * _k190;
-    let _k192 = _k145 * _k170;
-    let _k193 = -(0.1879 * _k192);
-    let _k194 = u_wrist_2_joint * _k155;
-    let _k195 = u_shoulder_lift_joint * _k85;
-    let _k196 = -(0.39225 * _k91) + 0.425 * _k195;
-    let _k197 = _k0 * _k196;
-    let _k198 = _k140 + _k141;
-    let _k199 = -(u_wrist_1_joint * _k198);
-    let _k200 = u_shoulder_lift_joint * _k120;
-    let _k201 = 0.13585 * _k200;
-    let _k202 = 9.81 * _k34;
-    let _k203 = _k201 + 0.1197 * _k82 + _k202;
-    let _k204 = 9.81 * _k42;
-    let _k205 = -(0.13585 * _k195);
-    let _k206 = 0.1197 * _k195 + _k204 + _k205;
-    let _k207 = _k129 + _k130;
-    let _k208 = u_elbow_joint * _k207;
-    let _k209 = _k203 * _k35 + _k206 * _k36 + _k208;
-    let _k210 = _k38 * _k209;
-    let _k211 = -(u_elbow_joint * _k126);
-    let _k212 = -(_k206 * _k35) + _k203 * _k36 + _k211;
-    let _k213 = _k212 * _k7;
-    let _k214 = _k199 + _k210 - 0.093 * _k160 + _k213;
-    let _k215 = _k214 * _k1;
-    let _k216 = 0.09465 * _k108 + _k194 + _k197 + _k215;
-    let _k217 = _k212 * _k45;
-    let _k218 = _k7 * _k209;
-    let _k219 = _k127 + _k132;
-    let _k220 = u_wrist_1_joint * _k219;
-    let _k221 = _k217 + _k218 + 0.093 * _k100 + _k220;
-    let _k222 = u_wrist_3_joint * _k145;
-    let _k223 = _k191 + _k193 + 0.1879 * (_k216 * _k10 + _k221 * _k11 + _k222);
-    let _k224 = _k223 * _k10;
-    let _k225 = -(0.1879 * _k113 * _k163);
-    let _k226 = -(u_wrist_3_joint * _k144);
-    let _k227 = 0.1879 * _k144 * _k170;
-    let _k228 = _k225 + 0.1879 * (_k226 - _k221 * _k10 + _k216 * _k11) + _k227;
-    let _k229 = _k228 * _k11;
-    let _k230 = -(1.219 * _k188);
-    let _k231 = _k106 * _k110;
-    let _k232 = 0.111172755531 * _k231;
-    let _k233 = -(0.21942 * _k231);
-    let _k234 = _k189 + _k109 + _k116 + _k117 + 0.09465 * (_k224 + _k229) + _k147
-        + 0.111172755531 * _k108 + _k230 + _k148 + _k232 + _k233;
-    let _k235 = _k234 * _k1;
-    let _k236 = _k155 * _k142;
-    let _k237 = -(1.219 * _k236);
-    let _k238 = _k137 * _k110;
-    let _k239 = -(0.111172755531 * _k238);
-    let _k240 = 0.21942 * _k238;
-    let _k241 = 1.219 * _k236;
-    let _k242 = -(_k214 * _k0);
-    let _k243 = -(u_wrist_2_joint * _k156);
-    let _k244 = _k1 * _k196;
-    let _k245 = 0.1879 * (_k242 + _k243 + _k244 - 0.09465 * _k169);
-    let _k246 = 0.1879 * _k113 * _k145;
-    let _k247 = -(0.1879 * _k144 * _k114);
-    let _k248 = _k183 * _k11 + _k237 + _k174 * _k10 + _k239 + _k240 + _k241
-        + 0.111172755531 * _k169 - 0.09465 * (_k245 + _k246 + _k247);
-    let _k249 = _k248 * _k0;
-    let _k250 = _k219 * _k198;
-    let _k251 = -(1.219 * _k250);
-    let _k252 = _k102 * _k98;
-    let _k253 = 0.111172755531 * _k252;
-    let _k254 = 1.219 * _k250;
-    let _k255 = -(0.21942 * _k252);
-    let _k256 = tau_wrist_1_joint + _k150 + _k187
-        - (_k235 + _k249 + _k251 + _k253 + _k254 + _k255);
-    let _k257 = 0.0151074 * _k82;
-    let _k258 = -(0.88490187591 * _k82);
-    let _k259 = -(1.219 * _k106 * _k142);
-    let _k260 = 1.219 * _k156 * _k110;
-    let _k261 = 1.219 * (_k242 + _k243 + _k244) + _k259 + _k245 + _k246 + _k260 + _k247;
-    let _k262 = -(_k261 * _k0);
-    let _k263 = _k137 * _k142;
-    let _k264 = 1.219 * _k263;
-    let _k265 = _k155 * _k110;
-    let _k266 = -(1.219 * _k265);
-    let _k267 = _k224 + 1.219 * (_k194 + _k197 + _k215) + _k264 + _k266 + _k229;
-    let _k268 = _k1 * _k267;
-    let _k269 = _k219 * _k118;
-    let _k270 = -(1.219 * _k269);
-    let _k271 = _k104 * _k102;
-    let _k272 = -(0.111172755531 * _k271);
-    let _k273 = 1.219 * _k269;
-    let _k274 = 0.111172755531 * _k271;
-    let _k275 = _k152 - 0.093 * (_k262 + _k268) + _k158 + _k161 + _k161 + _k270 + _k272
-        + _k162 + _k273 + _k274 + _k175 + _k184 + _k185;
-    let _k276 = -(0.966875 * _k81) - 0.56875 * _k93;
-    let _k277 = _k207 * _k276;
-    let _k278 = 1.219 * _k106 * _k155;
-    let _k279 = 1.219 * _k221;
-    let _k280 = -(1.219 * _k137 * _k156);
-    let _k281 = -(_k228 * _k10);
-    let _k282 = _k11 * _k223;
-    let _k283 = _k118 * _k198;
-    let _k284 = -(1.219 * _k283);
-    let _k285 = _k104 * _k98;
-    let _k286 = 0.21942 * _k285;
-    let _k287 = -(0.111172755531 * _k285);
-    let _k288 = 1.219 * _k283;
-    let _k289 = 0.093 * (_k278 + _k279 + _k280 + _k281 + _k282) - _k234 * _k0
-        + _k248 * _k1 + _k284 + 0.111172755531 * _k100 + _k286 + _k287 + _k288;
-    let _k290 = 0.56875 * _k207 + 0.191630813556 * _k128;
-    let _k291 = _k93 * _k290;
-    let _k292 = 2.275 * _k207;
-    let _k293 = 0.56875 * _k128;
-    let _k294 = _k292 + _k293;
-    let _k295 = 0.425 * _k81 * _k294;
-    let _k296 = 0.191630813556 * _k93;
-    let _k297 = 0.24171875 * _k81;
-    let _k298 = _k296 + _k297;
-    let _k299 = -(_k298 * _k128);
-    let _k300 = _k275 * _k7 + _k277 + _k289 * _k38 + 0.004095 * _k95 + _k291 + _k295
-        + _k299;
-    let _k301 = 1.219 * _k104 * _k198;
-    let _k302 = -(1.219 * _k118 * _k98);
-    let _k303 = _k262 + 1.219 * (_k199 + _k210 + _k213) + _k301 + _k302 + _k268;
-    let _k304 = _k303 * _k7;
-    let _k305 = 2.275 * _k126 * _k128;
-    let _k306 = -(_k89 * _k276);
-    let _k307 = _k104 * _k219;
-    let _k308 = -(1.219 * _k307);
-    let _k309 = _k118 * _k102;
-    let _k310 = 1.219 * _k309;
-    let _k311 = _k278 + 1.219 * (_k217 + _k218 + _k220) + _k308 + _k279 + _k310 + _k280
-        + _k281 + _k282;
-    let _k312 = _k45 * _k311;
-    let _k313 = _k304 + _k305 + _k306 + 2.275 * _k212 + _k312;
-    let _k314 = _k313 * _k36;
-    let _k315 = _k93 * _k276;
-    let _k316 = -(_k294 * _k128);
-    let _k317 = _k315 + _k311 * _k7 + 2.275 * _k209 + _k303 * _k38 + _k316;
-    let _k318 = _k35 * _k317;
-    let _k319 = _k314 + _k318;
-    let _k320 = 0.88490187591 * u_shoulder_lift_joint - 0.319252934 * _k85;
-    let _k321 = _k81 * _k320;
-    let _k322 = _k85 * _k81;
-    let _k323 = 0.319252934 * _k322;
-    let _k324 = 1.219 * _k219 * _k98;
-    let _k325 = _k261 * _k1;
-    let _k326 = 1.219 * _k196;
-    let _k327 = _k0 * _k267;
-    let _k328 = -(1.219 * _k198 * _k102);
-    let _k329 = -(_k290 * _k89);
-    let _k330 = -(0.966875 * _k81 * _k126);
-    let _k331 = -(_k126 * _k276);
-    let _k332 = 0.004095 * _k89 * _k128;
-    let _k333 = -(0.39225 * (_k324 + _k325 + _k326 + _k327 + _k328)) + _k329 + _k330
-        - 0.24171875 * _k195 + 0.191630813556 * _k91 + _k331 + _k45 * _k275 + _k332
-        + _k289 * _k7;
-    let _k334 = -(_k35 * _k313);
-    let _k335 = _k317 * _k36;
-    let _k336 = _k81 * _k120;
-    let _k337 = -(0.319252934 * _k336);
-    let _k338 = -(_k85 * _k320);
-    let _k339 = 0.0151074 * _k195;
-    let _k340 = -(2.275 * _k93 * _k126);
-    let _k341 = _k294 * _k89;
-    let _k342 = -(1.14018905 * _k85);
-    let _k343 = 2.35004 * u_shoulder_lift_joint;
-    let _k344 = _k342 + _k343;
-    let _k345 = -(u_shoulder_lift_joint * _k344);
-    let _k346 = _k81 * _k34;
-    let _k347 = u_shoulder_pan_joint * _k346;
-    let _k348 = -(2.35004 * _k347);
-    let _k349 = -(1.14018905 * _k200);
-    let _k350 = _k201 + _k202;
-    let _k351 = 2.35004 * _k322;
-    let _k352 = -(_k42
-        * (_k257 + _k258 + _k36 * _k300 + 0.1197 * _k319 + _k321 + _k323 - _k333 * _k35)
-        + _k34
-            * (-(0.1197 * (_k334 + _k335)) - 0.88490187591 * _k195 + _k337 + _k338
-                + _k333 * _k36 + _k339
+    let (_k0, _k1) = ::libm::sincos(shoulder_lift_joint);
+    let _k2 = 4.896588860146748e-12 * _k0;
+    let _k3 = _k2 + _k1;
+    let (_k4, _k5) = ::libm::sincos(shoulder_pan_joint);
+    let _k6 = _k3 * _k4;
+    let _k7 = 0.425 * _k6 - 0.1197 * _k5 + 0.13585 * _k5;
+    let (_k8, _k9) = ::libm::sincos(elbow_joint);
+    let _k10 = 4.896588860146748e-12 * _k1 - _k0;
+    let _k11 = _k10 * _k4;
+    let _k12 = _k6 * _k9 + _k8 * _k11;
+    let _k13 = _k7 + 0.39225 * _k12;
+    let _k14 = _k13 + 0.093 * _k5;
+    let (_k15, _k16) = ::libm::sincos(wrist_1_joint);
+    let _k17 = 4.896588860146748e-12 * _k15;
+    let _k18 = _k17 + _k16;
+    let _k19 = _k9 * _k11 - _k6 * _k8;
+    let _k20 = -_k15 + 4.896588860146748e-12 * _k16;
+    let _k21 = _k18 * _k19 + _k12 * _k20;
+    let _k22 = _k14 + 0.09465 * _k21;
+    let _k23 = 0.1879 * _k22 + 1.219 * _k14;
+    let _k24 = _k23 + 1.219 * _k13;
+    let _k25 = 0.56875 * _k12 + 2.275 * _k7;
+    let _k26 = _k24 + _k25;
+    let _k27 = 2.35004 * _k6 + 1.14018905 * _k5;
+    let _k28 = _k26 + _k27;
+    let _k29 = u_shoulder_pan_joint * _k4;
+    let _k30 = u_shoulder_pan_joint * _k29;
+    let (_k31, _k32) = ::libm::sincos(wrist_2_joint);
+    let (_k33, _k34) = ::libm::sincos(wrist_3_joint);
+    let _k35 = _k34 * _k33;
+    let _k36 = 0.033822 * _k35 - 0.0171364731454 * _k35;
+    let _k37 = _k31 * _k36;
+    let _k38 = _k34 * _k34;
+    let _k39 = 0.033822 * _k38;
+    let _k40 = _k33 * _k33;
+    let _k41 = 0.0171364731454 * _k40;
+    let _k42 = 0.21942 + _k39 + _k41;
+    let _k43 = 1.0 / _k42;
+    let _k44 = _k37 * _k43;
+    let _k45 = -_k1 - _k2;
+    let _k46 = u_shoulder_pan_joint * _k45;
+    let _k47 = u_shoulder_pan_joint * _k10;
+    let _k48 = _k46 * _k9 - _k47 * _k8;
+    let _k49 = -(0.39225 * _k48) - 0.425 * _k46;
+    let _k50 = _k31 * _k49;
+    let _k51 = u_shoulder_pan_joint * _k3;
+    let _k52 = -(0.1197 * _k46) - 0.13585 * _k51;
+    let _k53 = -(0.13585 * _k47) - (-(0.1197 * _k47) - 0.425 * u_shoulder_lift_joint);
+    let _k54 = _k52 * _k9 + _k53 * _k8;
+    let _k55 = -_k16 - _k17;
+    let _k56 = _k54 * _k55;
+    let _k57 = _k47 * _k9 + _k46 * _k8;
+    let _k58 = _k57 * _k20;
+    let _k59 = _k48 * _k18;
+    let _k60 = _k58 + _k59;
+    let _k61 = u_shoulder_lift_joint + u_elbow_joint;
+    let _k62 = -(_k52 * _k8);
+    let _k63 = _k53 * _k9;
+    let _k64 = 0.39225 * _k61 + _k62 + _k63;
+    let _k65 = _k64 * _k20;
+    let _k66 = _k56 - 0.093 * _k60 + _k65;
+    let _k67 = _k66 * _k32;
+    let _k68 = u_shoulder_lift_joint + u_elbow_joint + u_wrist_1_joint;
+    let _k69 = _k32 * _k68;
+    let _k70 = _k57 * _k55 + _k48 * _k20;
+    let _k71 = -(_k31 * _k70);
+    let _k72 = _k69 + _k71;
+    let _k73 = _k50 + _k67 + 0.09465 * _k72;
+    let _k74 = _k64 * _k18;
+    let _k75 = _k54 * _k20;
+    let _k76 = 0.093 * _k70 + _k74 + _k75;
+    let _k77 = _k73 * _k33 + _k34 * _k76;
+    let _k78 = -(_k66 * _k31);
+    let _k79 = _k32 * _k49;
+    let _k80 = _k32 * _k70 + _k31 * _k68;
+    let _k81 = _k78 + _k79 - 0.09465 * _k80;
+    let _k82 = _k77 * _k81;
+    let _k83 = u_wrist_2_joint + _k58 + _k59;
+    let _k84 = _k34 * _k83 + _k80 * _k33;
+    let _k85 = u_shoulder_lift_joint * _k46;
+    let _k86 = u_shoulder_lift_joint * _k47;
+    let _k87 = -(_k85 * _k8) - u_elbow_joint * _k57 - _k86 * _k9;
+    let _k88 = -(_k86 * _k8) + u_elbow_joint * _k48 + _k85 * _k9;
+    let _k89 = _k87 * _k20 + _k88 * _k55 - u_wrist_1_joint * _k60;
+    let _k90 = _k89 * _k32 + u_wrist_2_joint * _k72;
+    let _k91 = _k18 * _k87 + u_wrist_1_joint * _k70 + _k88 * _k20;
+    let _k92 = u_wrist_3_joint + _k69 + _k71;
+    let _k93 = _k84 * _k92;
+    let _k94 = -(0.1879 * _k82)
+        + 0.0171364731454 * (-(u_wrist_3_joint * _k84) + _k90 * _k34 - _k91 * _k33)
+        + 0.1879 * _k82 - 0.0171364731454 * _k93 + 0.033822 * _k93;
+    let _k95 = -(_k94 * _k33);
+    let _k96 = _k80 * _k72;
+    let _k97 = -(0.111172755531 * _k96);
+    let _k98 = _k34 * _k73 - _k76 * _k33;
+    let _k99 = _k98 * _k81;
+    let _k100 = -(_k33 * _k83) + _k80 * _k34;
+    let _k101 = _k100 * _k92;
+    let _k102 = 0.1879 * _k99 - 0.1879 * _k99 - 0.0171364731454 * _k101
+        + 0.0171364731454 * _k101
+        + 0.033822 * (u_wrist_3_joint * _k100 + _k90 * _k33 + _k34 * _k91);
+    let _k103 = _k102 * _k34;
+    let _k104 = _k78 + _k79;
+    let _k105 = _k50 + _k67;
+    let _k106 = _k104 * _k105;
+    let _k107 = -(1.219 * _k106);
+    let _k108 = 0.111172755531 * _k96;
+    let _k109 = 0.21942 * _k91;
+    let _k110 = 1.219 * _k106;
+    let _k111 = tau_wrist_2_joint
+        - (_k95 + _k97 + _k103 + _k107 + _k108 + _k109 + _k110);
+    let _k112 = -(_k44 * _k111);
+    let _k113 = _k84 * _k100;
+    let _k114 = 0.0171364731454 * _k113;
+    let _k115 = -(0.033822 * _k113);
+    let _k116 = -(u_wrist_2_joint * _k80) - _k89 * _k31;
+    let _k117 = 0.0171364731454 * _k116;
+    let _k118 = _k77 * _k98;
+    let _k119 = -(0.1879 * _k118);
+    let _k120 = 0.1879 * _k118;
+    let _k121 = tau_wrist_3_joint - (_k114 + _k115 + _k117 + _k119 + _k120);
+    let _k122 = -(_k121 * _k32);
+    let _k123 = _k105 * _k76;
+    let _k124 = -(0.39225 * _k87) + 0.425 * _k86;
+    let _k125 = _k124 * _k31;
+    let _k126 = u_wrist_2_joint * _k104;
+    let _k127 = _k74 + _k75;
+    let _k128 = -(u_wrist_1_joint * _k127);
+    let _k129 = u_shoulder_lift_joint * _k51;
+    let _k130 = 0.13585 * _k129;
+    let _k131 = 9.81 * _k45;
+    let _k132 = _k130 + 0.1197 * _k85 + _k131;
+    let _k133 = 9.81 * _k10;
+    let _k134 = -(0.13585 * _k86);
+    let _k135 = 0.1197 * _k86 + _k133 + _k134;
+    let _k136 = _k62 + _k63;
+    let _k137 = _k132 * _k8 + _k135 * _k9 + u_elbow_joint * _k136;
+    let _k138 = _k55 * _k137;
+    let _k139 = -(_k135 * _k8) + _k132 * _k9 - u_elbow_joint * _k54;
+    let _k140 = _k139 * _k20;
+    let _k141 = -(0.093 * _k91) + _k128 + _k138 + _k140;
+    let _k142 = _k141 * _k32;
+    let _k143 = 0.09465 * _k116 + _k125 + _k126 + _k142;
+    let _k144 = _k139 * _k18;
+    let _k145 = _k20 * _k137;
+    let _k146 = _k56 + _k65;
+    let _k147 = u_wrist_1_joint * _k146;
+    let _k148 = 0.093 * _k89 + _k144 + _k145 + _k147;
+    let _k149 = 0.1879 * (-(u_wrist_3_joint * _k77) + _k34 * _k143 - _k33 * _k148)
+        - 0.1879 * _k84 * _k81 + 0.1879 * _k77 * _k92;
+    let _k150 = _k149 * _k34;
+    let _k151 = 0.1879 * _k81 * _k100 - 0.1879 * _k98 * _k92
+        + 0.1879 * (_k33 * _k143 + _k34 * _k148 + u_wrist_3_joint * _k98);
+    let _k152 = _k151 * _k33;
+    let _k153 = _k80 * _k83;
+    let _k154 = 1.219 * _k123 + _k114 + _k115 + 0.09465 * (_k150 + _k152) + _k117 + _k119
+        - 1.219 * _k123 + 0.111172755531 * _k116 + _k120 + 0.111172755531 * _k153
+        - 0.21942 * _k153;
+    let _k155 = _k32 * _k154;
+    let _k156 = _k146 * _k127;
+    let _k157 = -(1.219 * _k156);
+    let _k158 = _k70 * _k60;
+    let _k159 = 0.111172755531 * _k158;
+    let _k160 = 1.219 * _k156;
+    let _k161 = _k104 * _k76;
+    let _k162 = _k124 * _k32;
+    let _k163 = -(_k141 * _k31);
+    let _k164 = -(u_wrist_2_joint * _k105);
+    let _k165 = 0.1879 * (_k162 + _k163 - 0.09465 * _k90 + _k164);
+    let _k166 = 0.1879 * _k84 * _k98;
+    let _k167 = -(0.1879 * _k77 * _k100);
+    let _k168 = _k72 * _k83;
+    let _k169 = 0.111172755531 * _k90 + _k102 * _k33 - 1.219 * _k161
+        - 0.09465 * (_k165 + _k166 + _k167) - 0.111172755531 * _k168 + _k34 * _k94
+        + 0.21942 * _k168 + 1.219 * _k161;
+    let _k170 = _k169 * _k31;
+    let _k171 = -(0.21942 * _k158);
+    let _k172 = tau_wrist_1_joint + _k112 + _k122
+        - (_k155 + _k157 + _k159 + _k160 + _k170 + _k171);
+    let _k173 = _k32 * _k32;
+    let _k174 = -(0.0171364731454 * _k173);
+    let _k175 = _k31 * _k31;
+    let _k176 = 0.00168332516775 + 0.111172755531 + 0.0171364731454 * _k38
+        + 0.033822 * _k40;
+    let _k177 = _k175 * _k176;
+    let _k178 = 0.12999255384415 * _k173;
+    let _k179 = -(_k44 * _k31 * _k36);
+    let _k180 = 1.0 / (0.111172755531 + _k174 + _k177 + _k178 + _k179);
+    let _k181 = 0.017784735 * _k8 * _k55 + 0.017784735 * _k20 * _k9;
+    let _k182 = -(0.017784735 * _k20 * _k8) + 0.017784735 * _k9 * _k55;
+    let _k183 = _k31 * _k55;
+    let _k184 = _k31 * _k20;
+    let _k185 = _k45 * (-(0.0171364731454 * _k8 * _k183) - 0.0171364731454 * _k184 * _k9)
+        + _k10 * (0.0171364731454 * _k184 * _k8 - 0.0171364731454 * _k9 * _k183);
+    let _k186 = -(_k185 * _k32);
+    let _k187 = _k32 * _k176;
+    let _k188 = _k31 * _k187 - 0.12999255384415 * _k31 * _k32;
+    let _k189 = _k188 * _k55;
+    let _k190 = -0.001653980355 + _k37;
+    let _k191 = _k190 * _k20;
+    let _k192 = _k189 + _k191;
+    let _k193 = _k190 * _k18 + _k188 * _k20;
+    let _k194 = _k193 * _k9;
+    let _k195 = -(_k193 * _k8);
+    let _k196 = _k32 * _k36;
+    let _k197 = _k196 * _k20;
+    let _k198 = _k18 * _k42 + _k197;
+    let _k199 = _k196 * _k55;
+    let _k200 = _k42 * _k20 + _k199;
+    let _k201 = _k10 * (-(_k198 * _k8) + _k200 * _k9)
+        + _k45 * (_k200 * _k8 + _k198 * _k9);
+    let _k202 = -(_k44 * _k201);
+    let _k203 = -(0.13585 * (_k10 * _k181 + _k3 * _k182)) + _k186
+        + _k45 * (-(0.1197 * _k182) + _k8 * _k192 + _k194)
+        + _k10 * (_k9 * _k192 + 0.1197 * _k181 + _k195) + _k202;
+    let _k204 = _k180 * _k203;
+    let _k205 = _k201 * _k43;
+    let _k206 = -(1.14018905 * _k47) + 2.35004 * u_shoulder_lift_joint;
+    let _k207 = 1.219 * _k80 * _k104;
+    let _k208 = -(_k149 * _k33);
+    let _k209 = -(1.219 * _k72 * _k105);
+    let _k210 = _k151 * _k34;
+    let _k211 = 1.219 * _k148;
+    let _k212 = _k207 + 1.219 * (_k144 + _k145 + _k147) + _k208 - 1.219 * _k68 * _k146
+        + 1.219 * _k49 * _k70 + _k209 + _k210 + _k211;
+    let _k213 = -(0.966875 * _k46) - 0.56875 * _k48;
+    let _k214 = _k165 - 1.219 * _k80 * _k76 + 1.219 * (_k162 + _k163 + _k164) + _k166
+        + 1.219 * _k105 * _k83 + _k167;
+    let _k215 = -(_k31 * _k214);
+    let _k216 = 1.219 * (_k125 + _k126 + _k142) + _k150 + _k152 + 1.219 * _k72 * _k76
+        - 1.219 * _k104 * _k83;
+    let _k217 = _k216 * _k32;
+    let _k218 = _k215 + 1.219 * (_k128 + _k138 + _k140) + 1.219 * _k68 * _k127
+        - 1.219 * _k49 * _k60 + _k217;
+    let _k219 = 2.275 * _k136 + 0.56875 * _k61;
+    let _k220 = _k212 * _k20 + _k48 * _k213 + _k218 * _k55 + 2.275 * _k137
+        - _k219 * _k61;
+    let _k221 = _k220 * _k9;
+    let _k222 = _k18 * _k212;
+    let _k223 = _k218 * _k20;
+    let _k224 = _k222 + 2.275 * _k54 * _k61 + _k223 - _k57 * _k213 + 2.275 * _k139;
+    let _k225 = -(_k224 * _k8);
+    let _k226 = _k224 * _k9;
+    let _k227 = _k130 + _k131;
+    let _k228 = _k220 * _k8;
+    let _k229 = _k47 * _k46;
+    let _k230 = _k226 + _k228;
+    let _k231 = _k146 * _k49;
+    let _k232 = _k68 * _k70;
+    let _k233 = _k95 + _k97 + _k103 + _k107 - 1.219 * _k231 - 0.111172755531 * _k232
+        + _k108 + 1.219 * _k231 + 0.111172755531 * _k232 + _k109 + _k109
+        - 0.093 * (_k215 + _k217) + _k110;
+    let _k234 = _k49 * _k127;
+    let _k235 = _k68 * _k60;
+    let _k236 = _k169 * _k32 + 0.111172755531 * _k89 - 1.219 * _k234 + 0.21942 * _k235
+        - 0.111172755531 * _k235 + 1.219 * _k234 - _k31 * _k154
+        + 0.093 * (_k207 + _k208 + _k209 + _k210 + _k211);
+    let _k237 = 0.56875 * _k136 + 0.191630813556 * _k61;
+    let _k238 = 0.191630813556 * _k48 + 0.24171875 * _k46;
+    let _k239 = _k233 * _k20 + _k136 * _k213 + _k236 * _k55 + _k48 * _k237
+        + 0.425 * _k46 * _k219 + 0.004095 * _k88 - _k238 * _k61;
+    let _k240 = 0.88490187591 * u_shoulder_lift_joint - 0.319252934 * _k47;
+    let _k241 = 1.219 * _k124;
+    let _k242 = 1.219 * _k146 * _k60;
+    let _k243 = _k32 * _k214;
+    let _k244 = _k216 * _k31;
+    let _k245 = -(1.219 * _k127 * _k70);
+    let _k246 = _k233 * _k18 - 0.39225 * (_k241 + _k242 + _k243 + _k244 + _k245)
+        - _k237 * _k57 - 0.966875 * _k46 * _k54 - 0.24171875 * _k86 - _k54 * _k213
+        + 0.004095 * _k57 * _k61 + 0.191630813556 * _k87 + _k236 * _k20;
+    let _k247 = -(0.13585
+        * ((-(u_shoulder_lift_joint * _k206) + 8.393 * (_k133 + _k134) + _k221 + _k225
+            - 2.35004 * u_shoulder_pan_joint * _k46 * _k45) * _k3
+            + _k10
+                * (_k226 - 1.14018905 * _k129 + 8.393 * _k227 + _k228
+                    + 2.35004 * _k229)))
+        + _k10
+            * (0.0151074 * _k85 - 0.88490187591 * _k85 + 0.1197 * _k230 + _k9 * _k239
+                + _k46 * _k240 - _k246 * _k8 + 0.319252934 * _k229)
+        + _k45
+            * (-(0.88490187591 * _k86) - 0.319252934 * _k46 * _k51 + _k246 * _k9
+                - _k47 * _k240 + _k8 * _k239 - 0.1197 * (_k221 + _k225)
+                + 0.0151074 * _k86
                 - 0.425
-                    * (_k324 + _k340 + _k325 + _k326 + _k327 + _k341 + 0.966875 * _k195
-                        - 0.56875 * _k91 + _k328) + _k35 * _k300)
-        - 0.13585
-            * (_k67 * (_k345 + 8.393 * (_k204 + _k205) + _k334 + _k348 + _k335)
-                + (_k349 + 8.393 * _k350 + _k314 + _k318 + _k351) * _k42));
-    let _k353 = 0.39225 * (_k304 + _k312);
-    let _k354 = _k126 * _k294;
-    let _k355 = 0.56875 * _k212;
-    let _k356 = -(0.004095 * _k93 * _k89);
-    let _k357 = -(2.275 * _k126 * _k207);
-    let _k358 = _k298 * _k89;
-    let _k359 = tau_elbow_joint - _k28 * _k256 + _k150 + _k187
-        - (_k353 + _k235 + _k249 + _k251 + _k354 + _k355 + _k356 + _k253 + _k254 + _k357
-            + _k255 + _k358);
-    let _k360 = 0.425 * _k49;
-    let _k361 = 0.111172755531 + _k3 + 0.425 * _k66 + _k8 + _k15 + _k16 + _k25;
-    let _k362 = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _k3 + _k15 + _k360
-        + _k16 + _k25 + _k29 - _k28 * _k361;
-    let _k363 = _k30 * _k362;
-    let _k364 = 0.017784735 * _k62 + _k61;
-    let _k365 = -(_k363 * _k79)
-        - 0.13585 * (_k42 * (2.35004 + 2.0828825 + _k46 + _k48) - _k364 * _k67) + _k44
-        - _k361 * _k83 + _k34 * (0.1197 * _k364 + _k60 + _k64)
-        + (0.19371331275 + _k50 + _k55 + _k59) * _k42 + _k77;
-    let _k366 = 2.0 * (-0.01566175149 + _k360);
-    let _k367 = _k27 * _k361;
-    let _k368 = 1.0
+                    * (_k241 + _k242 + _k243 - 2.275 * _k48 * _k54 - 0.56875 * _k87
+                        + _k244 + _k219 * _k57 + 0.966875 * _k86 + _k245));
+    let _k248 = 0.00697606230375 * _k20;
+    let _k249 = 0.111172755531 + _k174 + _k248 + _k177 + _k178 + _k179;
+    let _k250 = _k180 * _k249;
+    let _k251 = 0.0139521246075 * _k20;
+    let _k252 = 1.0
+        / (0.191630813556 + 0.40402113811875 + 0.111172755531 + _k174 - _k249 * _k250
+            + _k177 + _k178 + _k179 + _k251);
+    let _k253 = -(0.017784735 * _k18 * _k8);
+    let _k254 = 0.56875 + 1.030009275 + 0.017784735 * _k20;
+    let _k255 = _k254 * _k9;
+    let _k256 = _k253 + _k255;
+    let _k257 = 0.1197 * _k256;
+    let _k258 = -0.051322656825 + _k189 + _k191;
+    let _k259 = _k258 * _k9;
+    let _k260 = _k258 * _k8;
+    let _k261 = _k254 * _k8;
+    let _k262 = _k18 * _k9;
+    let _k263 = -_k261 - 0.017784735 * _k262;
+    let _k264 = _k186 + (_k257 + _k195 + _k259) * _k10
+        + _k45 * (_k260 - 0.1197 * _k263 + _k194) - _k250 * _k203 + _k202
+        - 0.13585 * (_k256 * _k10 + _k263 * _k3);
+    let _k265 = _k252 * _k264;
+    let _k266 = _k54 * _k219;
+    let _k267 = 0.56875 * _k139;
+    let _k268 = -(0.004095 * _k48 * _k57);
+    let _k269 = -(2.275 * _k54 * _k136);
+    let _k270 = 0.39225 * (_k222 + _k223);
+    let _k271 = _k238 * _k57;
+    let _k272 = tau_elbow_joint + _k112 + _k122
+        - (_k155 + _k157 + _k266 + _k267 + _k268 + _k159 + _k160 + _k170 + _k269 + _k270
+            + _k171 + _k271) - _k172 * _k250;
+    let _k273 = 0.111172755531 + _k174 + 0.425 * _k181 + _k248 + _k177 + _k178 + _k179;
+    let _k274 = _k180 * _k273;
+    let _k275 = 0.425 * _k256;
+    let _k276 = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _k174 + _k177
+        + _k275 + _k178 + _k179 + _k251 - _k250 * _k273;
+    let _k277 = _k252 * _k276;
+    let _k278 = tau_shoulder_lift_joint - _k172 * _k274 + _k112 + _k122
+        - ((_k155 + 0.425 * _k230 + _k157 + _k266 + _k267 + _k268 + _k159 + _k160 + _k170
+            + _k269 - 0.0151074 * _k229 - 0.13585 * _k206 * _k51 + _k270 + _k171
+            - 0.1548946824425 * _k47 * _k51 + 2.35004 * _k227)
+            + (0.88490187591 * _k229 + _k271)) - _k272 * _k277;
+    let _k279 = 0.017784735 * _k262 + _k261;
+    let _k280 = -(_k277 * _k264)
+        - 0.13585 * (_k10 * (2.35004 + 2.0828825 + _k253 + _k255) - _k279 * _k3) + _k186
+        - _k273 * _k204 + _k45 * (0.1197 * _k279 + _k260 + _k194)
+        + (0.19371331275 + _k257 + _k195 + _k259) * _k10 + _k202;
+    let _k281 = 2.0 * (-0.01566175149 + _k275);
+    let _k282 = 1.0
         / (0.191630813556 + 0.40402113811875 + 0.111172755531 + 0.91654856548
-            + 0.88490187591 + _k3 - _k362 * _k363 + _k366 + _k15 + _k16 + _k25 + _k29
-            - _k361 * _k367);
-    let _k369 = _k365 * _k368;
-    let _k370 = tau_shoulder_lift_joint + _k150
-        - ((0.425 * _k319 + _k353 + _k235 + _k249 + _k251 + _k354 + _k355 + _k356 + _k253
-            + _k254 + _k357 - 0.0151074 * _k322 - 0.13585 * _k344 * _k120 + _k255
-            - 0.1548946824425 * _k85 * _k120 + 2.35004 * _k350)
-            + (0.88490187591 * _k322 + _k358)) + _k187 - _k367 * _k256 - _k359 * _k363;
-    let _k371 = _k76 * _k23;
-    let _k372 = tau_shoulder_pan_joint - _k83 * _k256 + _k352 - _k80 * _k359
-        - _k369 * _k370 - 58.355064750790525 * _k43 * _k149 - _k186 * _k371;
-    let _k373 = 0.111172755531 + 0.0121682781 + _k1 * _k52 + 0.12999255384415 * _k9;
-    let _k374 = _k373 * _k38 + _k72;
-    let _k375 = 0.0121682781 + 0.21942 + 0.21942 + _k20 + _k21;
-    let _k376 = _k375 * _k7 + _k74;
-    let _k377 = -(0.00697606230375 * _k45);
-    let _k378 = _k374 * _k7 + _k376 * _k45 + _k377;
-    let _k379 = _k373 * _k7 + _k45 * _k71;
-    let _k380 = _k375 * _k45 + _k72;
-    let _k381 = 0.191630813556 + 0.40402113811875 + _k7 * _k379 + _k380 * _k45 + _k29;
-    let _k382 = _k378 * _k36 - _k381 * _k35;
-    let _k383 = -(0.00697606230375 * _k7);
-    let _k384 = 0.004095 + _k376 * _k7 + _k29 + _k383 + _k383 + _k374 * _k38;
-    let _k385 = _k380 * _k7 + _k377 + _k379 * _k38;
-    let _k386 = _k384 * _k36 - _k35 * _k385;
-    let _k387 = -(0.425 * _k364);
-    let _k388 = _k381 * _k36 + _k378 * _k35;
-    let _k389 = _k385 * _k36 + _k384 * _k35;
-    let _k390 = -(0.425 * _k49);
-    let _k391 = 0.12150210104175 + 0.00666 - _k365 * _k369 - _k76 * _k371
-        - 58.355064750790525 * _k43 * _k43
-        + (_k42 * (_k382 * _k36 + _k35 * _k386 + _k387)
-            + _k34
-                * (0.955445598781 + 0.88490187591 + _k388 * _k36 + _k366 + _k389 * _k35))
-            * _k34 - _k78 * _k83 - _k80 * _k79
-        + (_k34 * (-(_k388 * _k35) + _k389 * _k36 + _k387)
-            + _k42
-                * (0.070220536281 + 0.0151074 + _k386 * _k36 + _k366 + _k390 + _k390
-                    - _k382 * _k35)) * _k42;
-    let _k392 = 1.0 / _k391;
-    let _k393 = _k372 * _k392;
-    let _k394 = _k31 - _k41;
-    let _k395 = -_k82 + _k393 * _k394;
-    let _k396 = _k34 * _k393;
-    let _k397 = u_shoulder_pan_joint * _k394;
-    let _k398 = u_shoulder_lift_joint * _k397;
-    let _k399 = _k396 + _k398;
-    let _k400 = -_k88;
-    let _k401 = _k397 * _k36 + _k400;
-    let _k402 = _k395 * _k35 + _k399 * _k36 + u_elbow_joint * _k401;
-    let _k403 = _k92 + _k397 * _k35;
-    let _k404 = -(u_elbow_joint * _k403) + _k395 * _k36 - _k399 * _k35;
-    let _k405 = _k401 * _k7 + _k403 * _k38;
-    let _k406 = _k402 * _k7 + _k45 * _k404 + u_wrist_1_joint * _k405;
-    let _k407 = 0.21942 * _k406;
-    let _k408 = _k0 * _k405;
-    let _k409 = _k45 * _k401 + _k403 * _k7;
-    let _k410 = _k1 * _k10;
-    let _k411 = _k11 * _k409 + _k410 * _k405;
-    let _k412 = -(_k113 * _k408) + _k411 * _k170;
-    let _k413 = _k123 - 0.1197 * _k397;
-    let _k414 = 0.1197 * _k81;
-    let _k415 = -(0.13585 * _k81) + _k414;
-    let _k416 = _k413 * _k36 + _k415 * _k35;
-    let _k417 = _k416 * _k7;
-    let _k418 = _k415 * _k36 - _k413 * _k35;
-    let _k419 = _k45 * _k418;
-    let _k420 = 0.093 * _k405 + _k417 + _k419;
-    let _k421 = _k418 * _k7;
-    let _k422 = _k416 * _k38;
-    let _k423 = _k421 + _k422 - 0.093 * _k409;
-    let _k424 = _k1 * _k423;
-    let _k425 = -(0.425 * _k397) - 0.39225 * _k401;
-    let _k426 = _k425 * _k0;
-    let _k427 = _k424 - 0.09465 * _k408 + _k426;
-    let _k428 = _k420 * _k11 + _k10 * _k427;
-    let _k429 = -(_k0 * _k423);
-    let _k430 = _k425 * _k1;
-    let _k431 = _k429 + _k430 - 0.09465 * _k1 * _k405;
-    let _k432 = _k428 * _k163 + _k144 * _k431;
-    let _k433 = _k402 * _k38 - u_wrist_1_joint * _k409 + _k404 * _k7;
-    let _k434 = _k1 * _k433 - u_wrist_2_joint * _k408;
-    let _k435 = -(0.0171364731454 * _k412) - 0.1879 * _k432
-        + 0.0171364731454 * (-(u_wrist_3_joint * _k411) + _k11 * _k434 - _k10 * _k406)
-        + 0.1879 * _k432 + 0.033822 * _k412;
-    let _k436 = -(_k435 * _k10);
-    let _k437 = _k1 * _k137;
-    let _k438 = _k437 * _k405 - _k106 * _k408;
-    let _k439 = 0.111172755531 * _k438;
-    let _k440 = -(0.111172755531 * _k438);
-    let _k441 = _k429 + _k430;
-    let _k442 = _k424 + _k426;
-    let _k443 = _k441 * _k156 + _k442 * _k155;
-    let _k444 = -(1.219 * _k443);
-    let _k445 = _k1 * _k11;
-    let _k446 = _k405 * _k445 - _k409 * _k10;
-    let _k447 = -(_k408 * _k114) + _k446 * _k170;
-    let _k448 = _k11 * _k427 - _k420 * _k10;
-    let _k449 = _k145 * _k431 + _k448 * _k163;
-    let _k450 = -(0.0171364731454 * _k447) + 0.0171364731454 * _k447 - 0.1879 * _k449
-        + 0.033822 * (u_wrist_3_joint * _k446 + _k11 * _k406 + _k10 * _k434)
-        + 0.1879 * _k449;
-    let _k451 = _k450 * _k11;
-    let _k452 = 1.219 * _k443;
-    let _k453 = _k407 + _k436 + _k439 + _k440 + _k444 + _k451 + _k452;
-    let _k454 = _k24 * _k453;
-    let _k455 = _k113 * _k446 + _k411 * _k114;
-    let _k456 = -(0.033822 * _k455);
-    let _k457 = _k448 * _k144 + _k428 * _k145;
-    let _k458 = -(0.1879 * _k457);
-    let _k459 = 0.1879 * _k457;
-    let _k460 = u_wrist_2_joint * _k1;
-    let _k461 = -(_k460 * _k405) - _k0 * _k433;
-    let _k462 = 0.0171364731454 * _k461;
-    let _k463 = 0.0171364731454 * _k455;
-    let _k464 = _k456 + _k458 + _k459 + _k462 + _k463;
-    let _k465 = _k1 * _k464;
-    let _k466 = _k405 * _k98 + _k409 * _k102;
-    let _k467 = 0.111172755531 * _k466;
-    let _k468 = _k417 + _k419;
-    let _k469 = _k421 + _k422;
-    let _k470 = _k468 * _k219 + _k469 * _k198;
-    let _k471 = 1.219 * _k470;
-    let _k472 = -(1.219 * _k470);
-    let _k473 = _k441 * _k142 + _k420 * _k155;
-    let _k474 = _k137 * _k409 - _k408 * _k110;
-    let _k475 = 0.1879 * (_k448 * _k113 + _k411 * _k145);
-    let _k476 = _k42 * _k393;
-    let _k477 = -(0.13585 * _k476);
-    let _k478 = -(0.13585 * _k82);
-    let _k479 = _k477 + _k202 - 0.1197 * _k395 + _k478;
-    let _k480 = 9.81 * _k394;
-    let _k481 = -(0.13585 * _k396);
-    let _k482 = 0.13585 * _k195;
-    let _k483 = 0.1197 * _k399 + _k480 + _k481 + _k482;
-    let _k484 = _k479 * _k36 + u_elbow_joint * _k418 + _k483 * _k35;
-    let _k485 = _k484 * _k38;
-    let _k486 = _k483 * _k36 - u_elbow_joint * _k416 - _k479 * _k35;
-    let _k487 = _k486 * _k7;
-    let _k488 = -(u_wrist_1_joint * _k468);
-    let _k489 = _k485 + _k487 - 0.093 * _k406 + _k488;
-    let _k490 = -(_k0 * _k489);
-    let _k491 = -(u_wrist_2_joint * _k442);
-    let _k492 = -(0.425 * _k395) - 0.39225 * _k404;
-    let _k493 = _k492 * _k1;
-    let _k494 = 0.1879 * (_k490 + _k491 + _k493 - 0.09465 * _k434);
-    let _k495 = -(0.1879 * (_k428 * _k114 + _k144 * _k446));
-    let _k496 = 1.219 * _k473 + _k450 * _k10 - 0.111172755531 * _k474 + _k435 * _k11
-        - 1.219 * _k473 + 0.111172755531 * _k434 + 0.21942 * _k474
-        - 0.09465 * (_k475 + _k494 + _k495);
-    let _k497 = _k496 * _k0;
-    let _k498 = _k1 * _k110;
-    let _k499 = _k405 * _k498 + _k106 * _k409;
-    let _k500 = _k442 * _k142 + _k420 * _k156;
-    let _k501 = _k492 * _k0;
-    let _k502 = _k1 * _k489;
-    let _k503 = u_wrist_2_joint * _k441;
-    let _k504 = _k501 + _k502 + 0.09465 * _k461 + _k503;
-    let _k505 = _k486 * _k45;
-    let _k506 = u_wrist_1_joint * _k469;
-    let _k507 = _k484 * _k7;
-    let _k508 = _k505 + 0.093 * _k433 + _k506 + _k507;
-    let _k509 = 0.1879 * (_k504 * _k10 + u_wrist_3_joint * _k448 + _k11 * _k508)
-        + 0.1879 * (_k431 * _k114 + _k163 * _k446)
-        - 0.1879 * (-(_k145 * _k408) + _k448 * _k170);
-    let _k510 = _k509 * _k10;
-    let _k511 = -(0.1879 * (_k411 * _k163 + _k113 * _k431))
-        + 0.1879 * (-(_k10 * _k508) + _k504 * _k11 - u_wrist_3_joint * _k428)
-        + 0.1879 * (_k428 * _k170 - _k144 * _k408);
-    let _k512 = _k11 * _k511;
-    let _k513 = _k456 - 0.21942 * _k499 + 1.219 * _k500 + 0.09465 * (_k510 + _k512)
-        + _k458 + 0.111172755531 * _k461 + _k459 + 0.111172755531 * _k499 - 1.219 * _k500
-        + _k462 + _k463;
-    let _k514 = _k513 * _k1;
-    let _k515 = -(0.21942 * _k466);
-    let _k516 = _k454 + _k465 - (_k467 + _k471 + _k472 + _k497 + _k514 + _k515);
-    let _k517 = 0.24171875 * _k397 + 0.191630813556 * _k401;
-    let _k518 = _k517 * _k89;
-    let _k519 = 0.56875 * _k486;
-    let _k520 = _k416 * _k294;
-    let _k521 = _k126 * _k418;
-    let _k522 = 2.275 * _k521;
-    let _k523 = -(0.004095 * (_k93 * _k403 + _k401 * _k89));
-    let _k524 = -(2.275 * (_k416 * _k207 + _k521));
-    let _k525 = _k298 * _k403;
-    let _k526 = _k509 * _k11;
-    let _k527 = -(_k511 * _k10);
-    let _k528 = 1.219 * _k508;
-    let _k529 = _k155 * _k1;
-    let _k530 = 1.219 * (_k529 * _k405 + _k106 * _k441);
-    let _k531 = -(1.219 * (_k442 * _k137 - _k156 * _k408));
-    let _k532 = _k526 - 1.219 * _k104 * _k469 + _k527
-        + 1.219 * (_k405 * _k118 + _k425 * _k102) + _k528
-        + 1.219 * (_k505 + _k506 + _k507) + _k530 + _k531;
-    let _k533 = _k45 * _k532;
-    let _k534 = _k1 * _k142;
-    let _k535 = _k475 + _k494 + _k495 + 1.219 * (_k442 * _k110 + _k156 * _k409)
-        - 1.219 * (_k534 * _k405 + _k106 * _k420) + 1.219 * (_k490 + _k491 + _k493);
-    let _k536 = -(_k535 * _k0);
-    let _k537 = 1.219 * (-(_k408 * _k142) + _k420 * _k137) + _k510
-        + 1.219 * (_k501 + _k502 + _k503) + _k512
-        - 1.219 * (_k155 * _k409 + _k441 * _k110);
-    let _k538 = _k1 * _k537;
-    let _k539 = 1.219 * (_k485 + _k487 + _k488) + _k536 + 1.219 * _k468 * _k104 + _k538
-        - 1.219 * (_k425 * _k98 + _k409 * _k118);
-    let _k540 = _k539 * _k7;
-    let _k541 = 0.39225 * (_k533 + _k540);
-    let _k542 = -(_k516 * _k28) + _k454 + _k465
-        - (_k467 + _k471 + _k472 + _k497 + _k514 + _k518 + _k519 + _k520 + _k522 + _k515
-            + _k523 + _k524 + _k525 + _k541);
-    let _k543 = _k347 + _k85 * _k397;
-    let _k544 = _k480 + _k481 + _k482;
-    let _k545 = -(0.56875 * _k401) - 0.966875 * _k397;
-    let _k546 = -(_k545 * _k89 + _k403 * _k276) + _k533 + 2.275 * _k416 * _k128
-        + 2.275 * _k486 + _k540;
-    let _k547 = _k546 * _k36;
-    let _k548 = _k93 * _k545 + _k401 * _k276 + 2.275 * _k484 + _k539 * _k38
-        - 2.275 * _k418 * _k128 + _k532 * _k7;
-    let _k549 = _k548 * _k35;
-    let _k550 = _k547 + _k549;
-    let _k551 = _k85 * _k42;
-    let _k552 = _k454 + _k465 - _k516 * _k367 - _k363 * _k542
-        - ((_k467 + _k471 + _k472 + 0.88490187591 * _k543
-            - 0.13585 * (-(1.14018905 * _k336) + _k85 * _k344) - 0.0151074 * _k543
-            + 2.35004 * _k544 + 0.425 * _k550 + _k497 + _k514 + _k518 + _k519 + _k520
-            + _k522 + _k515 - 0.1548946824425 * (_k336 + u_shoulder_pan_joint * _k551))
-            + (_k523 + _k524 + _k525 + _k541));
-    let _k553 = _k425 * _k219 + _k469 * _k118;
-    let _k554 = _k104 * _k405;
-    let _k555 = _k407 + _k407 - 1.219 * _k553 + _k436 + _k439 + _k440 + _k444
-        + 1.219 * _k553 - 0.111172755531 * _k554 + 0.111172755531 * _k554
-        - 0.093 * (_k536 + _k538) + _k451 + _k452;
-    let _k556 = _k468 * _k118 + _k425 * _k198;
-    let _k557 = _k409 * _k104;
-    let _k558 = _k496 * _k1 + 0.093 * (_k526 + _k527 + _k528 + _k530 + _k531)
-        - 1.219 * _k556 + 0.111172755531 * _k433 + 0.21942 * _k557 + 1.219 * _k556
-        - 0.111172755531 * _k557 - _k513 * _k0;
-    let _k559 = _k555 * _k7 + 0.004095 * _k402 + _k545 * _k207 + 0.56875 * _k93 * _k418
-        - _k517 * _k128 + _k558 * _k38 + 0.425 * (_k397 * _k294 + 2.275 * _k81 * _k418)
-        + _k418 * _k276 + _k290 * _k401;
-    let _k560 = -(_k546 * _k35);
-    let _k561 = _k548 * _k36;
-    let _k562 = -(1.219 * (_k468 * _k102 + _k405 * _k198));
-    let _k563 = 1.219 * (_k469 * _k98 + _k409 * _k219);
-    let _k564 = _k0 * _k537;
-    let _k565 = _k535 * _k1;
-    let _k566 = 1.219 * _k492;
-    let _k567 = _k418 * _k89;
-    let _k568 = 0.004095 * _k403 * _k128 + _k45 * _k555
-        - 0.39225 * (_k562 + _k563 + _k564 + _k565 + _k566)
-        - (_k290 * _k403 + 0.56875 * _k567) + _k558 * _k7
-        - 0.966875 * (_k81 * _k416 + _k126 * _k397) + 0.191630813556 * _k404
-        - (_k416 * _k276 + _k126 * _k545) + 0.24171875 * _k395;
-    let _k569 = _k34
-        * (_k257 + _k559 * _k35 - 0.1197 * (_k560 + _k561) + 0.88490187591 * _k395
-            - (_k321 - 0.319252934 * _k322) + _k568 * _k36
-            - 0.319252934 * (_k322 + _k397 * _k120)
-            - 0.425
-                * (_k562 + _k563 + _k564 + _k565 - 0.966875 * _k395 + 2.275 * _k567
-                    - 0.56875 * _k404 - 2.275 * (_k126 * _k401 + _k93 * _k416)
-                    + _k294 * _k403 + _k566));
-    let _k570 = _k82 + _k476;
-    let _k571 = _k36 * _k570;
-    let _k572 = -_k195 + _k396;
-    let _k573 = _k572 * _k35;
-    let _k574 = _k94 + _k571 + _k573;
-    let _k575 = _k370 * _k368;
-    let _k576 = _k369 * _k392;
-    let _k577 = -(_k372 * _k576);
-    let _k578 = _k575 + _k577;
-    let _k579 = _k201 + _k477 + _k202 - (-(0.425 * _k578) - 0.1197 * _k570);
-    let _k580 = _k579 * _k36;
-    let _k581 = -(0.13585 * _k393 * _k67);
-    let _k582 = _k204 + _k581 + _k205 - 0.1197 * _k572;
-    let _k583 = -(_k582 * _k35);
-    let _k584 = _k80 * _k392;
-    let _k585 = -(_k372 * _k584);
-    let _k586 = _k359 * _k30;
-    let _k587 = -(_k363 * _k578);
-    let _k588 = _k585 + _k575 + _k586 + _k587 + _k577;
-    let _k589 = _k580 + _k583 + _k211 + 0.39225 * _k588;
-    let _k590 = _k589 * _k7;
-    let _k591 = _k582 * _k36;
-    let _k592 = _k579 * _k35;
-    let _k593 = _k591 + _k592 + _k208;
-    let _k594 = _k593 * _k38;
-    let _k595 = _k572 * _k36;
-    let _k596 = -(_k35 * _k570);
-    let _k597 = _k595 + _k596 + _k90;
-    let _k598 = _k597 * _k45;
-    let _k599 = _k574 * _k7;
-    let _k600 = _k598 + _k159 + _k599;
-    let _k601 = _k590 + _k199 + _k594 - 0.093 * _k600;
-    let _k602 = _k601 * _k1;
-    let _k603 = -(0.39225 * _k597) - 0.425 * _k572;
-    let _k604 = _k603 * _k0;
-    let _k605 = _k574 * _k38;
-    let _k606 = _k597 * _k7;
-    let _k607 = _k605 + _k606 + _k99;
-    let _k608 = _k593 * _k7;
-    let _k609 = _k589 * _k45;
-    let _k610 = 0.093 * _k607 + _k608 + _k609 + _k220;
-    let _k611 = -(_k610 * _k10);
-    let _k612 = -(_k607 * _k0);
-    let _k613 = _k83 * _k392;
-    let _k614 = -(_k372 * _k613);
-    let _k615 = -(_k367 * _k578);
-    let _k616 = _k27 * _k256;
-    let _k617 = _k585 + _k586 + _k587;
-    let _k618 = -(_k617 * _k28);
-    let _k619 = _k585 + _k614 + _k615 + _k575 + _k586 + _k587 + _k577 + _k616 + _k618;
-    let _k620 = _k619 * _k1;
-    let _k621 = _k612 + _k107 + _k620;
-    let _k622 = 0.09465 * _k621 + _k602 + _k194 + _k604;
-    let _k623 = _k622 * _k11;
-    let _k624 = _k225 + 0.1879 * (_k226 + _k611 + _k623) + _k227;
-    let _k625 = _k624 * _k11;
-    let _k626 = _k622 * _k10;
-    let _k627 = _k11 * _k610;
-    let _k628 = 0.1879 * (_k626 + _k627 + _k222) + _k191 + _k193;
-    let _k629 = _k628 * _k10;
-    let _k630 = 1.219 * (_k602 + _k194 + _k604) + _k625 + _k629 + _k264 + _k266;
-    let _k631 = _k630 * _k1;
-    let _k632 = -(_k601 * _k0);
-    let _k633 = _k603 * _k1;
-    let _k634 = _k619 * _k0;
-    let _k635 = _k607 * _k1;
-    let _k636 = _k168 + _k634 + _k635;
-    let _k637 = 0.1879 * (_k243 - 0.09465 * _k636 + _k632 + _k633);
-    let _k638 = 1.219 * (_k243 + _k632 + _k633) + _k637 + _k259 + _k246 + _k260 + _k247;
-    let _k639 = -(_k0 * _k638);
-    let _k640 = _k614 + _k615 + _k616 + _k618;
-    let _k641 = _k392 * _k371;
-    let _k642 = _k598 + _k186 * _k23 - _k24 * _k617 - _k24 * _k640 + _k159 + _k599
-        - _k24 * _k578 - _k641 * _k372;
-    let _k643 = _k642 * _k11;
-    let _k644 = _k636 * _k10;
-    let _k645 = _k165 + _k166 + 0.033822 * (_k167 + _k643 + _k644) + _k172 + _k173;
-    let _k646 = _k645 * _k11;
-    let _k647 = _k11 * _k636;
-    let _k648 = -(_k642 * _k10);
-    let _k649 = 0.0171364731454 * (_k647 + _k176 + _k648) + _k178 + _k179 + _k181
-        + _k182;
-    let _k650 = -(_k649 * _k10);
-    let _k651 = _k152 - 0.093 * (_k631 + _k639) + _k158 + 0.21942 * _k600 + _k270 + _k272
-        + _k162 + _k646 + _k273 + _k274 + _k650 + 0.21942 * _k642 + _k185;
-    let _k652 = _k7 * _k651;
-    let _k653 = -(_k624 * _k10);
-    let _k654 = 1.219 * _k610;
-    let _k655 = _k628 * _k11;
-    let _k656 = _k43 * _k392;
-    let _k657 = _k189
-        + 0.0171364731454
-            * (-(_k1 * _k578) + _k612 - _k1 * _k640 + 58.355064750790525 * _k149 + _k107
-                - _k617 * _k1 + _k620 - 58.355064750790525 * _k372 * _k656) + _k116
-        + _k117 + 0.09465 * (_k625 + _k629) + 0.111172755531 * _k621 + _k147 + _k230
-        + _k148 + _k232 + _k233;
-    let _k658 = -(_k0 * _k657);
-    let _k659 = _k649 * _k11;
-    let _k660 = _k645 * _k10;
-    let _k661 = _k659 + _k237 + _k239 + _k240 + _k241 + _k660
-        - 0.09465 * (_k637 + _k246 + _k247) + 0.111172755531 * _k636;
-    let _k662 = _k1 * _k661;
-    let _k663 = 0.093 * (_k653 + _k278 + _k280 + _k654 + _k655) + _k658 + _k662 + _k284
-        + _k286 + _k287 + _k288 + 0.111172755531 * _k607;
-    let _k664 = _k663 * _k38;
-    let _k665 = 0.004095 * _k574 + _k652 + _k277 + _k664 + _k291 + _k295 + _k299;
-    let _k666 = _k665 * _k35;
-    let _k667 = _k653 + _k278 + _k308 + _k310 + _k280 + _k654
-        + 1.219 * (_k608 + _k609 + _k220) + _k655;
-    let _k668 = _k7 * _k667;
-    let _k669 = _k631 + _k639 + _k301 + _k302 + 1.219 * (_k590 + _k199 + _k594);
-    let _k670 = _k669 * _k38;
-    let _k671 = _k315 + _k668 + _k316 + _k670 + 2.275 * _k593;
-    let _k672 = _k671 * _k36;
-    let _k673 = _k45 * _k667 + _k305 + 2.275 * (_k580 + _k583 + _k211) + _k669 * _k7
-        + _k306 + 0.56875 * _k588;
-    let _k674 = -(_k35 * _k673);
-    let _k675 = 1.219 * _k603;
-    let _k676 = _k1 * _k638;
-    let _k677 = _k630 * _k0;
-    let _k678 = _k45 * _k651 + 0.191630813556 * _k597 + _k663 * _k7 + _k329 + _k330
-        + _k331 + _k332 - 0.39225 * (_k675 + _k676 + _k324 + _k677 + _k328)
-        + 0.24171875 * _k572;
-    let _k679 = _k36 * _k678;
-    let _k680 = _k36 * _k673;
-    let _k681 = _k671 * _k35;
-    let _k682 = _k665 * _k36;
-    let _k683 = -(_k35 * _k678);
-    let _k684 = _k81 * _k397;
-    let _k685 = _k569
-        + (0.319252934 * _k543 + 0.0151074 * _k399 + _k397 * _k320 + 0.1197 * _k550
-            + _k559 * _k36 - _k568 * _k35 - 0.319252934 * _k347 - 0.88490187591 * _k398)
-            * _k42
-        + _k394
-            * (_k337 + _k666 + _k338 + 0.88490187591 * _k572 - 0.1197 * (_k672 + _k674)
-                - 0.425
-                    * (_k675 - 0.56875 * _k597 + _k676 + _k324 + _k677 + _k340
-                        - 0.966875 * _k572 + _k341 + _k328) + _k339 + _k679)
-        + (_k258 + 0.1197 * (_k680 + _k681) + 0.0151074 * _k570 + _k682 + _k683 + _k321
-            + _k323) * _k34
-        - 0.13585
-            * (_k34
-                * (_k680 + 8.393 * (_k201 + _k477 + _k202) + _k349 + 2.35004 * _k578
-                    + _k681 + _k351)
-                + _k42
-                    * (_k547 - 1.14018905 * _k195 + 8.393 * _k544 + 2.35004 * _k543
-                        + _k549)
-                + _k42
-                    * (_k345 + _k672 + 8.393 * (_k204 + _k581 + _k205) + _k348 + _k674)
-                + (1.14018905 * _k82 + 8.393 * (_k477 + _k202 + _k478) + _k560
-                    - 2.35004 * (_k684 + _k684) + _k561) * _k67);
-    let _k686 = -(_k80 * _k542) - _k369 * _k552 + _k453 * _k371 - _k516 * _k83 - _k685
-        + 58.355064750790525 * _k43 * _k464;
-    let _k687 = _k207 * _k7;
-    let _k688 = -_k87 + _k400;
-    let _k689 = _k93 * _k38;
-    let _k690 = _k7 * _k688 + _k689;
-    let _k691 = 0.093 * _k690;
-    let _k692 = -_k125 - _k122;
-    let _k693 = _k45 * _k692;
-    let _k694 = _k687 + _k691 + _k693;
-    let _k695 = -(0.39225 * _k0 * _k688);
-    let _k696 = _k0 * _k690;
-    let _k697 = _k101 + _k45 * _k688;
-    let _k698 = -(0.093 * _k697);
-    let _k699 = _k692 * _k7;
-    let _k700 = _k207 * _k38;
-    let _k701 = _k698 + _k699 + _k700;
-    let _k702 = _k701 * _k1;
-    let _k703 = _k695 - 0.09465 * _k696 + _k702;
-    let _k704 = -(_k10 * _k694) + _k703 * _k11;
-    let _k705 = _k703 * _k10 + _k11 * _k694;
-    let _k706 = _k144 * _k704 + _k705 * _k145;
-    let _k707 = -(0.1879 * _k706);
-    let _k708 = u_elbow_joint * _k688 + _k595 + _k596;
-    let _k709 = -_k573 - _k571 - _k94;
-    let _k710 = _k38 * _k708 - u_wrist_1_joint * _k697 + _k709 * _k7;
-    let _k711 = -(_k460 * _k690) - _k710 * _k0;
-    let _k712 = 0.0171364731454 * _k711;
-    let _k713 = -(_k10 * _k697);
-    let _k714 = _k690 * _k445 + _k713;
-    let _k715 = _k11 * _k697;
-    let _k716 = _k410 * _k690 + _k715;
-    let _k717 = _k113 * _k714 + _k716 * _k114;
-    let _k718 = 0.0171364731454 * _k717;
-    let _k719 = -(0.033822 * _k717);
-    let _k720 = 0.1879 * _k706;
-    let _k721 = _k707 + _k712 + _k718 + _k719 + _k720;
-    let _k722 = -(_k696 * _k106) + _k437 * _k690;
-    let _k723 = 0.111172755531 * _k722;
-    let _k724 = -(0.111172755531 * _k722);
-    let _k725 = _k709 * _k45 + u_wrist_1_joint * _k690 + _k7 * _k708;
-    let _k726 = 0.21942 * _k725;
-    let _k727 = -(u_wrist_2_joint * _k696) + _k710 * _k1;
-    let _k728 = _k716 * _k170 - _k696 * _k113;
-    let _k729 = -(_k701 * _k0);
-    let _k730 = -(0.39225 * _k1 * _k688);
-    let _k731 = _k1 * _k690;
-    let _k732 = _k729 + _k730 - 0.09465 * _k731;
-    let _k733 = _k705 * _k163 + _k732 * _k144;
-    let _k734 = 0.0171364731454
-        * (-(u_wrist_3_joint * _k716) - _k10 * _k725 + _k11 * _k727)
-        - 0.0171364731454 * _k728 + 0.1879 * _k733 + 0.033822 * _k728 - 0.1879 * _k733;
-    let _k735 = -(_k10 * _k734);
-    let _k736 = _k729 + _k730;
-    let _k737 = _k695 + _k702;
-    let _k738 = _k156 * _k736 + _k155 * _k737;
-    let _k739 = 1.219 * _k738;
-    let _k740 = -(1.219 * _k738);
-    let _k741 = _k732 * _k145 + _k704 * _k163;
-    let _k742 = -(_k696 * _k114) + _k714 * _k170;
-    let _k743 = -(0.1879 * _k741)
-        + 0.033822 * (_k727 * _k10 + u_wrist_3_joint * _k714 + _k11 * _k725)
-        - 0.0171364731454 * _k742 + 0.1879 * _k741 + 0.0171364731454 * _k742;
-    let _k744 = _k743 * _k11;
-    let _k745 = _k723 + _k724 + _k726 + _k735 + _k739 + _k740 + _k744;
-    let _k746 = 0.1879 * (_k716 * _k145 + _k113 * _k704);
-    let _k747 = -_k591 - _k208 - _k592;
-    let _k748 = _k747 * _k7;
-    let _k749 = _k580 + _k583 + u_elbow_joint * _k692;
-    let _k750 = _k749 * _k38;
-    let _k751 = _k687 + _k693;
-    let _k752 = -(u_wrist_1_joint * _k751);
-    let _k753 = -(0.093 * _k725) + _k748 + _k750 + _k752;
-    let _k754 = -(_k753 * _k0);
-    let _k755 = -(u_wrist_2_joint * _k737);
-    let _k756 = -(0.39225 * _k709 * _k1);
-    let _k757 = 0.1879 * (-(0.09465 * _k727) + _k754 + _k755 + _k756);
-    let _k758 = -(0.1879 * (_k705 * _k114 + _k144 * _k714));
-    let _k759 = -(1.219 * (_k106 * _k694 + _k534 * _k690))
-        + 1.219 * (_k156 * _k697 + _k737 * _k110) + _k746
-        + 1.219 * (_k754 + _k755 + _k756) + _k757 + _k758;
-    let _k760 = -(_k0 * _k759);
-    let _k761 = _k699 + _k700;
-    let _k762 = u_wrist_1_joint * _k761;
-    let _k763 = _k749 * _k7;
-    let _k764 = _k45 * _k747;
-    let _k765 = _k762 + _k763 + _k764 + 0.093 * _k710;
-    let _k766 = u_wrist_2_joint * _k736;
-    let _k767 = -(0.39225 * _k709 * _k0);
-    let _k768 = _k753 * _k1;
-    let _k769 = _k766 + _k767 + 0.09465 * _k711 + _k768;
-    let _k770 = 0.1879 * (_k714 * _k163 + _k732 * _k114)
-        - 0.1879 * (-(_k696 * _k145) + _k704 * _k170)
-        + 0.1879 * (_k765 * _k11 + _k769 * _k10 + u_wrist_3_joint * _k704);
-    let _k771 = _k770 * _k10;
-    let _k772 = 0.1879 * (-(_k696 * _k144) + _k705 * _k170)
-        + 0.1879 * (-(u_wrist_3_joint * _k705) + _k11 * _k769 - _k765 * _k10)
-        - 0.1879 * (_k732 * _k113 + _k716 * _k163);
-    let _k773 = _k11 * _k772;
-    let _k774 = -(1.219 * (_k110 * _k736 + _k155 * _k697))
-        + 1.219 * (_k137 * _k694 - _k696 * _k142) + _k771
-        + 1.219 * (_k766 + _k767 + _k768) + _k773;
-    let _k775 = _k774 * _k1;
-    let _k776 = _k104 * _k690;
-    let _k777 = -(0.39225 * _k219 * _k688) + _k761 * _k118;
-    let _k778 = -(0.093 * (_k760 + _k775)) + _k723 + 0.111172755531 * _k776 + _k724
-        - 0.111172755531 * _k776 + _k726 + _k726 + 1.219 * _k777 + _k735 + _k739 + _k740
-        + _k744 - 1.219 * _k777;
-    let _k779 = _k498 * _k690 + _k106 * _k697;
-    let _k780 = _k156 * _k694 + _k737 * _k142;
-    let _k781 = -(0.21942 * _k779) + _k707 + _k712 + 0.111172755531 * _k711 + _k718
-        + 0.111172755531 * _k779 - 1.219 * _k780 + _k719 + 0.09465 * (_k771 + _k773)
-        + _k720 + 1.219 * _k780;
-    let _k782 = _k104 * _k697;
-    let _k783 = _k137 * _k697 - _k696 * _k110;
-    let _k784 = _k142 * _k736 + _k155 * _k694;
-    let _k785 = _k743 * _k10 + 0.21942 * _k783 - 0.111172755531 * _k783 + 1.219 * _k784
-        - 1.219 * _k784 + _k11 * _k734 - 0.09465 * (_k746 + _k757 + _k758)
-        + 0.111172755531 * _k727;
-    let _k786 = -(0.39225 * _k688 * _k198) + _k751 * _k118;
-    let _k787 = _k770 * _k11;
-    let _k788 = -(_k772 * _k10);
-    let _k789 = 1.219 * (_k529 * _k690 + _k106 * _k736);
-    let _k790 = 1.219 * _k765;
-    let _k791 = -(1.219 * (_k737 * _k137 - _k696 * _k156));
-    let _k792 = -(_k781 * _k0) - 0.111172755531 * _k782 + _k1 * _k785 + 0.21942 * _k782
-        - 1.219 * _k786 + 0.093 * (_k787 + _k788 + _k789 + _k790 + _k791) + 1.219 * _k786
-        + 0.111172755531 * _k710;
-    let _k793 = _k126 * _k688;
-    let _k794 = _k89 * _k692;
-    let _k795 = -(1.219 * (_k751 * _k102 + _k690 * _k198));
-    let _k796 = _k1 * _k759;
-    let _k797 = -(0.47815275 * _k709);
-    let _k798 = 1.219 * (_k761 * _k98 + _k219 * _k697);
-    let _k799 = _k774 * _k0;
-    let _k800 = 0.191630813556 * _k709 - 0.966875 * _k81 * _k207 + _k45 * _k778
-        + _k792 * _k7 + 0.004095 * _k93 * _k128 - (-(0.56875 * _k793) + _k277)
-        - (_k291 + 0.56875 * _k794) - 0.39225 * (_k795 + _k796 + _k797 + _k798 + _k799);
-    let _k801 = -(0.191630813556 * _k128 * _k688) + _k290 * _k688 + _k692 * _k276
-        + _k778 * _k7 + 0.56875 * _k93 * _k692 + _k792 * _k38 - 0.56875 * _k207 * _k688
-        + 0.004095 * _k708 + 0.966875 * _k81 * _k692;
-    let _k802 = _k89 * _k688;
-    let _k803 = 1.219 * (_k118 * _k690 - 0.39225 * _k688 * _k102) + _k787
-        - 1.219 * _k104 * _k761 + _k788 + 1.219 * (_k762 + _k763 + _k764) + _k789 + _k790
-        + _k791;
-    let _k804 = _k803 * _k45;
-    let _k805 = 1.219 * _k751 * _k104 + _k760 + _k775
-        - 1.219 * (-(0.39225 * _k688 * _k98) + _k118 * _k697)
-        + 1.219 * (_k748 + _k750 + _k752);
-    let _k806 = _k805 * _k7;
-    let _k807 = 2.275 * _k207 * _k128 + 2.275 * _k747 - (_k315 - 0.56875 * _k802) + _k804
-        + _k806;
-    let _k808 = _k276 * _k688 + _k805 * _k38 + _k803 * _k7 - 0.56875 * _k93 * _k688
-        + 2.275 * _k749 - 2.275 * _k692 * _k128;
-    let _k809 = _k36 * _k807 + _k672 + _k808 * _k35 + _k674;
-    let _k810 = -_k681 + _k808 * _k36 - (_k680 + _k35 * _k807);
-    let _k811 = _k42 * (-_k666 - (_k800 * _k35 + _k679) + _k801 * _k36 + 0.1197 * _k809)
-        + _k34
-            * (-(0.425
-                * (_k795 + _k796 + _k797 + _k798 - 0.56875 * _k709 + _k799
-                    - 2.275 * (_k93 * _k207 + _k793) + _k93 * _k294 + 2.275 * _k794))
-                + _k800 * _k36 + _k682 + _k683 + _k801 * _k35 - 0.1197 * _k810)
-        - 0.13585 * (_k809 * _k42 + _k810 * _k67);
-    let _k812 = _k24 * _k745;
-    let _k813 = _k93 * _k298;
-    let _k814 = 0.56875 * _k747;
-    let _k815 = _k690 * _k98 + _k697 * _k102;
-    let _k816 = -(0.21942 * _k815);
-    let _k817 = 0.111172755531 * _k815;
-    let _k818 = -(0.004095 * (_k802 + _k93 * _k93));
-    let _k819 = _k781 * _k1;
-    let _k820 = 0.191630813556 * _k802;
-    let _k821 = _k126 * _k692;
-    let _k822 = -(2.275 * (_k207 * _k207 + _k821));
-    let _k823 = 0.39225 * (_k804 + _k806);
-    let _k824 = _k761 * _k198 + _k751 * _k219;
-    let _k825 = 1.219 * _k824;
-    let _k826 = _k207 * _k294;
-    let _k827 = 2.275 * _k821;
-    let _k828 = _k0 * _k785;
-    let _k829 = -(1.219 * _k824);
-    let _k830 = _k721 * _k1;
-    let _k831 = _k812 + _k830 - (_k816 + _k817 + _k819 + _k825 + _k828 + _k829);
-    let _k832 = _k812
-        - (_k813 + _k814 + _k816 + _k817 + _k818 + _k819 + _k820 + _k822 + _k823 + _k825
-            + _k826 + _k827 + _k828 + _k829) + _k830 - _k28 * _k831;
-    let _k833 = _k812
-        - (_k813 + _k814 + _k816 + _k817 + _k818 + _k819 + _k820 + _k822 + _k823 + _k825
-            + _k826 + _k827 + _k828 + _k829 + 0.425 * _k809) + _k830 - _k831 * _k367
-        - _k832 * _k363;
-    let _k834 = 58.355064750790525 * _k43 * _k721 + _k745 * _k371 - _k811 - _k80 * _k832
-        - _k831 * _k83 - _k833 * _k369;
-    let _k835 = -_k6 + _k4;
-    let _k836 = _k597 * _k38 + _k574 * _k835 - _k159;
-    let _k837 = _k835 * _k89 + _k689;
-    let _k838 = _k131 * _k38;
-    let _k839 = -(0.093 * _k102);
-    let _k840 = _k126 * _k835;
-    let _k841 = _k838 + _k839 + _k840;
-    let _k842 = _k841 * _k0;
-    let _k843 = -(0.09465 * _k1 * _k837) - _k842;
-    let _k844 = -(_k10 * _k102);
-    let _k845 = _k844 + _k445 * _k837;
-    let _k846 = _k0 * _k837;
-    let _k847 = -(0.09465 * _k846) + _k841 * _k1;
-    let _k848 = _k127 + _k132 + 0.093 * _k837;
-    let _k849 = _k847 * _k11 - _k10 * _k848;
-    let _k850 = -(u_wrist_2_joint * _k842);
-    let _k851 = -_k220;
-    let _k852 = _k589 * _k38;
-    let _k853 = _k605 + u_wrist_1_joint * _k837 + _k606;
-    let _k854 = _k593 * _k835;
-    let _k855 = _k851 + _k852 - 0.093 * _k853 + _k854;
-    let _k856 = _k1 * _k855;
-    let _k857 = -(_k0 * _k836) - _k460 * _k837;
-    let _k858 = _k850 + _k856 + 0.09465 * _k857;
-    let _k859 = _k838 + _k840;
-    let _k860 = u_wrist_1_joint * _k859;
-    let _k861 = _k590 + _k594 + _k860 + 0.093 * _k836;
-    let _k862 = 0.1879 * (_k843 * _k114 + _k845 * _k163)
-        - 0.1879 * (-(_k145 * _k846) + _k849 * _k170)
-        + 0.1879 * (u_wrist_3_joint * _k849 + _k858 * _k10 + _k861 * _k11);
-    let _k863 = _k862 * _k10;
-    let _k864 = _k847 * _k10 + _k11 * _k848;
-    let _k865 = _k11 * _k102;
-    let _k866 = _k410 * _k837 + _k865;
-    let _k867 = 0.1879 * (_k864 * _k170 - _k144 * _k846)
-        + 0.1879 * (_k858 * _k11 - u_wrist_3_joint * _k864 - _k861 * _k10)
-        - 0.1879 * (_k113 * _k843 + _k163 * _k866);
-    let _k868 = _k11 * _k867;
-    let _k869 = _k498 * _k837 + _k106 * _k102;
-    let _k870 = _k145 * _k864 + _k849 * _k144;
-    let _k871 = 0.1879 * _k870;
-    let _k872 = -(0.1879 * _k870);
-    let _k873 = _k841 * _k534 + _k156 * _k848;
-    let _k874 = _k113 * _k845 + _k866 * _k114;
-    let _k875 = 0.0171364731454 * _k874;
-    let _k876 = -(0.033822 * _k874);
-    let _k877 = 0.0171364731454 * _k857;
-    let _k878 = 0.09465 * (_k863 + _k868) + 0.111172755531 * _k857 - 0.21942 * _k869
-        + _k871 + _k872 + 1.219 * _k873 + _k875 + _k876 + 0.111172755531 * _k869
-        - 1.219 * _k873 + _k877;
-    let _k879 = -(_k846 * _k114) + _k845 * _k170;
-    let _k880 = _k849 * _k163 + _k843 * _k145;
-    let _k881 = _k1 * _k836 - u_wrist_2_joint * _k846;
-    let _k882 = -(0.0171364731454 * _k879) - 0.1879 * _k880
-        + 0.033822 * (_k11 * _k853 + _k881 * _k10 + u_wrist_3_joint * _k845)
-        + 0.1879 * _k880 + 0.0171364731454 * _k879;
-    let _k883 = _k137 * _k102 - _k846 * _k110;
-    let _k884 = -(_k842 * _k142) + _k155 * _k848;
-    let _k885 = -(_k113 * _k846) + _k866 * _k170;
-    let _k886 = _k864 * _k163 + _k144 * _k843;
-    let _k887 = -(0.0171364731454 * _k885) - 0.1879 * _k886 + 0.033822 * _k885
-        + 0.1879 * _k886
-        + 0.0171364731454 * (_k11 * _k881 - _k853 * _k10 - u_wrist_3_joint * _k866);
-    let _k888 = -(0.1879 * (_k144 * _k845 + _k864 * _k114));
-    let _k889 = -(_k0 * _k855);
-    let _k890 = -(_k841 * _k460);
-    let _k891 = 0.1879 * (-(0.09465 * _k881) + _k889 + _k890);
-    let _k892 = 0.1879 * (_k849 * _k113 + _k145 * _k866);
-    let _k893 = _k882 * _k10 + 0.21942 * _k883 - 1.219 * _k884 + 1.219 * _k884
-        + 0.111172755531 * _k881 + _k887 * _k11 - 0.111172755531 * _k883
-        - 0.09465 * (_k888 + _k891 + _k892);
-    let _k894 = _k862 * _k11;
-    let _k895 = 1.219 * _k861;
-    let _k896 = -(_k10 * _k867);
-    let _k897 = -(1.219 * (-(_k156 * _k846) + _k841 * _k437));
-    let _k898 = 1.219 * (-(_k106 * _k842) + _k529 * _k837);
-    let _k899 = 0.21942 * _k271 + 0.111172755531 * _k836 - _k878 * _k0 + _k270 + _k272
-        + _k273 + _k893 * _k1 + 0.093 * (_k894 + _k895 + _k896 + _k897 + _k898);
-    let _k900 = _k841 * _k529 - _k156 * _k842;
-    let _k901 = -(1.219 * _k900);
-    let _k902 = _k859 * _k118;
-    let _k903 = -(_k887 * _k10);
-    let _k904 = 1.219 * _k900;
-    let _k905 = _k437 * _k837 - _k106 * _k846;
-    let _k906 = -(0.111172755531 * _k905);
-    let _k907 = 0.111172755531 * _k905;
-    let _k908 = _k104 * _k837;
-    let _k909 = _k882 * _k11;
-    let _k910 = 0.21942 * _k853;
-    let _k911 = _k888 + _k891 + 1.219 * (_k841 * _k498 + _k156 * _k102)
-        - 1.219 * (_k534 * _k837 + _k106 * _k848) + _k892 + 1.219 * (_k889 + _k890);
-    let _k912 = -(_k0 * _k911);
-    let _k913 = _k863 + 1.219 * (-(_k846 * _k142) + _k137 * _k848)
-        - 1.219 * (-(_k842 * _k110) + _k155 * _k102) + _k868 + 1.219 * (_k850 + _k856);
-    let _k914 = _k913 * _k1;
-    let _k915 = _k901 + 1.219 * _k902 + _k903 + _k904 - 1.219 * _k902 + _k906 + _k907
-        + 0.111172755531 * _k908 + _k909 + _k910 + _k910 - 0.111172755531 * _k908
-        - 0.093 * (_k912 + _k914);
-    let _k916 = _k663 * _k835 + _k38 * _k899 + _k915 * _k7 + _k38 * _k651;
-    let _k917 = _k219 * _k102;
-    let _k918 = _k913 * _k0 + _k1 * _k911 + 1.219 * (_k859 * _k98 + _k917)
-        - 1.219 * (_k198 * _k837 + _k917);
-    let _k919 = -(0.39225 * _k918) + _k915 * _k45 + _k652 + _k7 * _k899 + _k664;
-    let _k920 = _k912 + 1.219 * _k307 + 1.219 * (_k851 + _k852 + _k854) + _k914
-        - 1.219 * _k309;
-    let _k921 = _k894 + _k895 + _k896 + 1.219 * _k118 * _k837 - 1.219 * _k104 * _k859
-        + _k897 + _k898 + 1.219 * (_k590 + _k594 + _k860);
-    let _k922 = _k668 + _k920 * _k7 + _k670 + _k921 * _k45;
-    let _k923 = _k669 * _k835 + _k920 * _k38 + _k667 * _k38 + _k921 * _k7;
-    let _k924 = _k922 * _k36 + _k923 * _k35;
-    let _k925 = -(_k922 * _k35) + _k923 * _k36;
-    let _k926 = _k871 + _k872 + _k875 + _k876 + _k877;
-    let _k927 = _k926 * _k1;
-    let _k928 = _k901 + _k903 + _k904 + _k906 + _k907 + _k909 + _k910;
-    let _k929 = _k24 * _k928;
-    let _k930 = _k102 * _k102 + _k98 * _k837;
-    let _k931 = 0.111172755531 * _k930;
-    let _k932 = _k859 * _k198 + _k219 * _k219;
-    let _k933 = 1.219 * _k932;
-    let _k934 = _k878 * _k1;
-    let _k935 = _k893 * _k0;
-    let _k936 = -(1.219 * _k932);
-    let _k937 = -(0.21942 * _k930);
-    let _k938 = _k927 + _k929 - (_k931 + _k933 + _k934 + _k935 + _k936 + _k937);
-    let _k939 = 0.39225 * _k922;
-    let _k940 = _k927 - _k938 * _k28 + _k929
-        - (_k931 + _k933 + _k934 + _k935 + _k936 + _k937 + _k939);
-    let _k941 = _k927 + _k929 - _k940 * _k363
-        - (_k931 + _k933 + 0.425 * _k924 + _k934 + _k935 + _k936 + _k937 + _k939)
-        - _k938 * _k367;
-    let _k942 = -((_k916 * _k36 - _k35 * _k919 + 0.1197 * _k924) * _k42
-        - 0.13585 * (_k925 * _k67 + _k42 * _k924)
-        + _k34 * (-(0.425 * _k918) - 0.1197 * _k925 + _k36 * _k919 + _k916 * _k35))
-        - _k938 * _k83 - _k941 * _k369 - _k80 * _k940 + 58.355064750790525 * _k43 * _k926
-        + _k928 * _k371;
-    let _k943 = -_k635 - _k168 - _k634;
-    let _k944 = 0.0171364731454 * _k943;
-    let _k945 = -_k103 - _k105;
-    let _k946 = _k153 + _k154 + 0.09465 * _k945;
-    let _k947 = _k11 * _k946;
-    let _k948 = _k946 * _k10;
-    let _k949 = _k144 * _k947 + _k145 * _k948;
-    let _k950 = 0.1879 * _k949;
-    let _k951 = _k137 * _k10;
-    let _k952 = _k137 * _k11;
-    let _k953 = _k951 * _k114 + _k113 * _k952;
-    let _k954 = 0.0171364731454 * _k953;
-    let _k955 = -(0.033822 * _k953);
-    let _k956 = -(0.1879 * _k949);
-    let _k957 = _k944 + _k950 + _k954 + _k955 + _k956;
-    let _k958 = _k1 * _k957;
-    let _k959 = -(0.1879 * (_k144 * _k952 + _k114 * _k948));
-    let _k960 = -_k602;
-    let _k961 = -_k194;
-    let _k962 = -_k604;
-    let _k963 = u_wrist_2_joint * _k945 + _k612 + _k620;
-    let _k964 = 0.1879 * (_k960 + _k961 + _k962 - 0.09465 * _k963);
-    let _k965 = 0.1879 * (_k145 * _k951 + _k113 * _k947);
-    let _k966 = _k959 + 1.219 * (_k960 + _k961 + _k962) + _k964 + _k965 - 1.219 * _k263
-        + 1.219 * _k265;
-    let _k967 = -_k134;
-    let _k968 = -_k119;
-    let _k969 = _k967 + _k968;
-    let _k970 = u_wrist_2_joint * _k969;
-    let _k971 = _k970 + 0.09465 * _k943 + _k632 + _k633;
-    let _k972 = -(0.09465 * _k137);
-    let _k973 = _k967 + _k972 + _k968;
-    let _k974 = 0.1879 * (_k144 * _k945 + _k170 * _k948)
-        + 0.1879 * (_k11 * _k971 - u_wrist_3_joint * _k948)
-        - 0.1879 * (_k113 * _k973 + _k951 * _k163);
-    let _k975 = _k974 * _k11;
-    let _k976 = -(0.1879 * (_k145 * _k945 + _k947 * _k170))
-        + 0.1879 * (u_wrist_3_joint * _k947 + _k971 * _k10)
-        + 0.1879 * (_k973 * _k114 + _k952 * _k163);
-    let _k977 = _k976 * _k10;
-    let _k978 = -(1.219 * _k969 * _k110) + _k975 + _k977 + 1.219 * _k142 * _k945
-        + 1.219 * (_k970 + _k632 + _k633);
-    let _k979 = -(_k676 + _k0 * _k966) - _k677 + _k978 * _k1;
-    let _k980 = _k155 * _k137;
-    let _k981 = -(_k974 * _k10) - 1.219 * (_k156 * _k945 + _k980)
-        + 1.219 * (_k106 * _k969 + _k980) + _k976 * _k11;
-    let _k982 = _k7 * _k979 + _k981 * _k45;
-    let _k983 = 0.39225 * _k982;
-    let _k984 = _k38 * _k979 + _k981 * _k7;
-    let _k985 = _k982 * _k36 + _k984 * _k35;
-    let _k986 = _k945 * _k110;
-    let _k987 = _k969 * _k142;
-    let _k988 = _k144 * _k973 + _k163 * _k948;
-    let _k989 = _k951 * _k170 + _k113 * _k945;
-    let _k990 = -(0.1879 * _k988) - 0.0171364731454 * _k989
-        + 0.0171364731454 * (_k963 * _k11 - u_wrist_3_joint * _k951) + 0.033822 * _k989
-        + 0.1879 * _k988;
-    let _k991 = _k947 * _k163 + _k145 * _k973;
-    let _k992 = _k945 * _k114 + _k952 * _k170;
-    let _k993 = 0.1879 * _k991 - 0.0171364731454 * _k992 - 0.1879 * _k991
-        + 0.033822 * (u_wrist_3_joint * _k952 + _k963 * _k10) + 0.0171364731454 * _k992;
-    let _k994 = -(0.111172755531 * _k986) + 0.111172755531 * _k963 - 1.219 * _k987
-        + _k990 * _k11 + 0.21942 * _k986 - 0.09465 * (_k959 + _k964 + _k965)
-        + _k993 * _k10 + 1.219 * _k987;
-    let _k995 = _k994 * _k0;
-    let _k996 = 0.09465 * (_k975 + _k977) + 0.111172755531 * _k238 + _k944
-        + 0.111172755531 * _k943 + _k950 - 0.21942 * _k238 + _k237 + _k954 + _k955
-        + _k241 + _k956;
-    let _k997 = _k1 * _k996;
-    let _k998 = _k155 * _k155 + _k156 * _k969;
-    let _k999 = 1.219 * _k998;
-    let _k1000 = -(1.219 * _k998);
-    let _k1001 = -(_k990 * _k10);
-    let _k1002 = _k106 * _k945 + _k137 * _k137;
-    let _k1003 = -(0.111172755531 * _k1002);
-    let _k1004 = 0.111172755531 * _k1002;
-    let _k1005 = _k993 * _k11;
-    let _k1006 = _k999 + _k1000 + _k1001 + _k1003 + _k1004 + _k1005;
-    let _k1007 = _k24 * _k1006;
-    let _k1008 = _k958 - (_k658 + _k662 + _k995 + _k997) + _k1007;
-    let _k1009 = -(_k983 + _k658 + _k662 + _k995 + _k997) + _k958 + _k1007
-        - _k1008 * _k28;
-    let _k1010 = _k958 - (_k983 + 0.425 * _k985 + _k658 + _k662 + _k995 + _k997)
-        - _k1009 * _k363 + _k1007 - _k1008 * _k367;
-    let _k1011 = -(_k0 * _k661) + _k994 * _k1 + 0.093 * _k981
-        - (_k1 * _k657 + _k0 * _k996);
-    let _k1012 = _k999 + _k1000 + _k1001 - 0.093 * _k979 + _k1003 + _k1004 + _k1005;
-    let _k1013 = _k1011 * _k38 + _k1012 * _k7;
-    let _k1014 = _k631 + _k1 * _k966 + _k639 + _k978 * _k0;
-    let _k1015 = _k1011 * _k7 - 0.39225 * _k1014 + _k45 * _k1012;
-    let _k1016 = _k984 * _k36 - _k982 * _k35;
-    let _k1017 = -(_k1010 * _k369) - _k80 * _k1009 - _k1008 * _k83 + _k371 * _k1006
-        - (_k42 * (0.1197 * _k985 + _k1013 * _k36 - _k35 * _k1015)
-            + (-(0.1197 * _k1016) + _k36 * _k1015 + _k1013 * _k35 - 0.425 * _k1014)
-                * _k34 - 0.13585 * (_k42 * _k985 + _k67 * _k1016))
-        + 58.355064750790525 * _k43 * _k957;
-    let _k1018 = -_k139 - _k143;
-    let _k1019 = _k1018 * _k163;
-    let _k1020 = -_k111 - _k112;
-    let _k1021 = _k170 * _k1020;
-    let _k1022 = -(0.1879 * _k1019)
-        + 0.033822 * (u_wrist_3_joint * _k1020 + _k647 + _k648)
-        - 0.0171364731454 * _k1021 + 0.1879 * _k1019 + 0.0171364731454 * _k1021;
-    let _k1023 = _k1022 * _k11;
-    let _k1024 = -_k660;
-    let _k1025 = _k165 + _k166 + 0.033822 * _k171
-        + 0.0171364731454 * (-_k643 - _k644 - _k167) + _k172;
-    let _k1026 = -(_k659 + _k10 * _k1025);
-    let _k1027 = _k1023 + _k1024 + _k1026;
-    let _k1028 = _k114 * _k114 + _k113 * _k1020;
-    let _k1029 = 0.0171364731454 * _k1028;
-    let _k1030 = -(0.033822 * _k1028);
-    let _k1031 = _k145 * _k145 + _k144 * _k1018;
-    let _k1032 = 0.1879 * _k1031;
-    let _k1033 = -(0.1879 * _k1031);
-    let _k1034 = _k1029 + _k1030 + _k1032 + _k1033;
-    let _k1035 = _k1 * _k1034;
-    let _k1036 = _k145 * _k114;
-    let _k1037 = 0.1879 * (_k1036 + _k113 * _k1018) - 0.1879 * (_k144 * _k1020 + _k1036);
-    let _k1038 = -(0.09465 * _k1037) + _k1022 * _k10 + _k646 + _k11 * _k1025 + _k650;
-    let _k1039 = _k0 * _k1038;
-    let _k1040 = -(0.1879 * _k1018 * _k170)
-        + 0.1879 * (_k611 + u_wrist_3_joint * _k1018 + _k623) + 0.1879 * _k163 * _k1020;
-    let _k1041 = -(0.1879 * _k190) + 0.1879 * (-_k627 - _k222 - _k626) + 0.1879 * _k192;
-    let _k1042 = _k653 + _k1040 * _k10 + _k11 * _k1041 + _k655;
-    let _k1043 = _k1029 + _k1030 + _k1032 + 0.09465 * _k1042 + _k1033;
-    let _k1044 = _k1 * _k1043;
-    let _k1045 = _k24 * _k1027;
-    let _k1046 = _k1035 - (_k1039 + _k1044) + _k1045;
-    let _k1047 = -(_k1037 * _k0) + _k1 * _k1042;
-    let _k1048 = _k1040 * _k11 - (_k1041 * _k10 + _k625) - _k629;
-    let _k1049 = _k1047 * _k7 + _k1048 * _k45;
-    let _k1050 = _k1047 * _k38 + _k1048 * _k7;
-    let _k1051 = _k36 * _k1049 + _k35 * _k1050;
-    let _k1052 = _k36 * _k1050 - _k35 * _k1049;
-    let _k1053 = _k1 * _k1038 - _k0 * _k1043 + 0.093 * _k1048;
-    let _k1054 = -(0.093 * _k1047) + _k1023 + _k1024 + _k1026;
-    let _k1055 = _k1053 * _k38 + _k1054 * _k7;
-    let _k1056 = _k1037 * _k1 + _k0 * _k1042;
-    let _k1057 = _k1053 * _k7 + _k1054 * _k45 - 0.39225 * _k1056;
-    let _k1058 = 0.39225 * _k1049;
-    let _k1059 = -(_k28 * _k1046) + _k1035 - (_k1039 + _k1058 + _k1044) + _k1045;
-    let _k1060 = -(_k1059 * _k363) - _k1046 * _k367
-        - (_k1039 + _k1058 + 0.425 * _k1051 + _k1044) + _k1035 + _k1045;
-    let _k1061 = _k1027 * _k371 + 58.355064750790525 * _k43 * _k1034 - _k1046 * _k83
-        - (-(0.13585 * (_k42 * _k1051 + _k1052 * _k67))
-            + _k42 * (0.1197 * _k1051 + _k1055 * _k36 - _k35 * _k1057)
-            + _k34
-                * (-(0.1197 * _k1052) - 0.425 * _k1056 + _k1055 * _k35 + _k36 * _k1057))
-        - _k80 * _k1059 - _k1060 * _k369;
-    let _k1062 = -(_k576 * _k686) + _k552 * _k368;
-    let _k1063 = _k833 * _k368 - _k834 * _k576;
-    let _k1064 = -(_k576 * _k942) + _k941 * _k368;
-    let _k1065 = _k1010 * _k368 - _k1017 * _k576;
-    let _k1066 = -(_k576 * _k1061) + _k1060 * _k368;
-    let _k1067 = -(_k686 * _k584) - _k363 * _k1062 + _k30 * _k542;
-    let _k1068 = -(_k834 * _k584) - _k363 * _k1063 + _k832 * _k30;
-    let _k1069 = _k30 * _k940 - _k942 * _k584 - _k1064 * _k363;
-    let _k1070 = -(_k1065 * _k363) + _k1009 * _k30 - _k1017 * _k584;
-    let _k1071 = -(_k1061 * _k584) + _k1059 * _k30 - _k363 * _k1066;
-    let _k1072 = _k27 * _k516 - _k686 * _k613 - _k367 * _k1062 - _k28 * _k1067;
-    let _k1073 = _k27 * _k831 - _k834 * _k613 - _k1068 * _k28 - _k367 * _k1063;
-    let _k1074 = -(_k1069 * _k28) - _k613 * _k942 - _k1064 * _k367 + _k27 * _k938;
-    let _k1075 = -(_k1017 * _k613) + _k27 * _k1008 - _k1070 * _k28 - _k1065 * _k367;
-    let _k1076 = -(_k1071 * _k28) - _k367 * _k1066 - _k1061 * _k613 + _k27 * _k1046;
-    let _k1077 = _k81 * _k42;
-    let _k1078 = _k1077 + _k1077;
-    let _k1079 = _k85 * _k67;
-    let _k1080 = _k34 * _k36 - _k42 * _k35;
-    let _k1081 = 0.191630813556 * _k1080 + 0.24171875 * _k34;
-    let _k1082 = _k1081 * _k89;
-    let _k1083 = 0.1197 * _k42 - 0.13585 * _k42;
-    let _k1084 = -(0.1197 * _k34) - 0.13585 * _k67;
-    let _k1085 = _k1083 * _k35 + _k1084 * _k36;
-    let _k1086 = _k1085 * _k38;
-    let _k1087 = _k1083 * _k36 - _k1084 * _k35;
-    let _k1088 = _k1087 * _k7;
-    let _k1089 = _k1086 + _k1088;
-    let _k1090 = u_wrist_1_joint * _k1089;
-    let _k1091 = u_shoulder_lift_joint * _k67;
-    let _k1092 = u_shoulder_lift_joint * _k34;
-    let _k1093 = 0.13585 * _k1091 + 0.1197 * _k1092;
-    let _k1094 = u_shoulder_lift_joint * _k42;
-    let _k1095 = 0.1197 * _k1094 - 0.13585 * _k1094;
-    let _k1096 = _k1093 * _k36 - _k1095 * _k35 - u_elbow_joint * _k1085;
-    let _k1097 = _k45 * _k1096;
-    let _k1098 = _k34 * _k35 + _k42 * _k36;
-    let _k1099 = _k1098 * _k7 + _k45 * _k1080;
-    let _k1100 = -(_k42 * _k86) - u_elbow_joint * _k1098 - _k34 * _k84;
-    let _k1101 = -(_k42 * _k84) + _k34 * _k86 + u_elbow_joint * _k1080;
-    let _k1102 = -(u_wrist_1_joint * _k1099) + _k1100 * _k7 + _k38 * _k1101;
-    let _k1103 = u_elbow_joint * _k1087 + _k1093 * _k35 + _k1095 * _k36;
-    let _k1104 = _k1103 * _k7;
-    let _k1105 = _k1090 + _k1097 + 0.093 * _k1102 + _k1104;
-    let _k1106 = 1.219 * _k1105;
-    let _k1107 = _k1086 - 0.093 * _k1099 + _k1088;
-    let _k1108 = _k1 * _k1107;
-    let _k1109 = -(0.39225 * _k1080) - 0.425 * _k34;
-    let _k1110 = _k0 * _k1109;
-    let _k1111 = _k1108 + _k1110;
-    let _k1112 = _k7 * _k1080 + _k1098 * _k38;
-    let _k1113 = _k0 * _k1112;
-    let _k1114 = -(1.219 * (_k1111 * _k137 - _k1113 * _k156));
-    let _k1115 = -(0.39225 * _k1100) + 0.425 * _k1094;
-    let _k1116 = _k1115 * _k0;
-    let _k1117 = _k1087 * _k45;
-    let _k1118 = _k1085 * _k7;
-    let _k1119 = _k1117 + _k1118;
-    let _k1120 = -(u_wrist_1_joint * _k1119);
-    let _k1121 = _k1103 * _k38;
-    let _k1122 = _k45 * _k1100 + _k7 * _k1101 + u_wrist_1_joint * _k1112;
-    let _k1123 = _k7 * _k1096;
-    let _k1124 = _k1120 + _k1121 - 0.093 * _k1122 + _k1123;
-    let _k1125 = _k1124 * _k1;
-    let _k1126 = -(_k460 * _k1112) - _k0 * _k1102;
-    let _k1127 = -(_k0 * _k1107);
-    let _k1128 = _k1 * _k1109;
-    let _k1129 = _k1127 + _k1128;
-    let _k1130 = u_wrist_2_joint * _k1129;
-    let _k1131 = _k1116 + _k1125 + 0.09465 * _k1126 + _k1130;
-    let _k1132 = _k1117 + 0.093 * _k1112 + _k1118;
-    let _k1133 = _k1108 - 0.09465 * _k1113 + _k1110;
-    let _k1134 = -(_k10 * _k1132) + _k1133 * _k11;
-    let _k1135 = _k1112 * _k445 - _k1099 * _k10;
-    let _k1136 = -(0.09465 * _k1 * _k1112) + _k1127 + _k1128;
-    let _k1137 = 0.1879 * (_k1105 * _k11 + _k1131 * _k10 + u_wrist_3_joint * _k1134)
-        - 0.1879 * (-(_k1113 * _k145) + _k1134 * _k170)
-        + 0.1879 * (_k1135 * _k163 + _k1136 * _k114);
-    let _k1138 = _k1137 * _k11;
-    let _k1139 = _k410 * _k1112 + _k1099 * _k11;
-    let _k1140 = _k1133 * _k10 + _k11 * _k1132;
-    let _k1141 = -(0.1879 * (_k1136 * _k113 + _k1139 * _k163))
-        + 0.1879 * (_k11 * _k1131 - u_wrist_3_joint * _k1140 - _k1105 * _k10)
-        + 0.1879 * (-(_k144 * _k1113) + _k1140 * _k170);
-    let _k1142 = -(_k1141 * _k10);
-    let _k1143 = 1.219 * (_k529 * _k1112 + _k106 * _k1129);
-    let _k1144 = _k1106 + _k1114 + 1.219 * (_k1109 * _k102 + _k118 * _k1112) + _k1138
-        + _k1142 + 1.219 * (_k1090 + _k1097 + _k1104) - 1.219 * _k1089 * _k104 + _k1143;
-    let _k1145 = -(0.56875 * _k1080) - 0.966875 * _k34;
-    let _k1146 = 0.1879 * (_k1134 * _k113 + _k145 * _k1139);
-    let _k1147 = -(u_wrist_2_joint * _k1111);
-    let _k1148 = -(_k1124 * _k0);
-    let _k1149 = _k1115 * _k1;
-    let _k1150 = -(u_wrist_2_joint * _k1113) + _k1 * _k1102;
-    let _k1151 = 0.1879 * (_k1147 + _k1148 + _k1149 - 0.09465 * _k1150);
-    let _k1152 = -(0.1879 * (_k144 * _k1135 + _k1140 * _k114));
-    let _k1153 = _k1146 + 1.219 * (_k1147 + _k1148 + _k1149) + _k1151
-        - 1.219 * (_k534 * _k1112 + _k106 * _k1132) + _k1152
-        + 1.219 * (_k156 * _k1099 + _k1111 * _k110);
-    let _k1154 = -(_k0 * _k1153);
-    let _k1155 = _k1137 * _k10;
-    let _k1156 = _k11 * _k1141;
-    let _k1157 = -(1.219 * (_k1129 * _k110 + _k155 * _k1099)) + _k1155
-        + 1.219 * (_k1116 + _k1125 + _k1130) + _k1156
-        + 1.219 * (-(_k1113 * _k142) + _k137 * _k1132);
-    let _k1158 = _k1157 * _k1;
-    let _k1159 = _k1154 + _k1158 + 1.219 * _k1119 * _k104
-        + 1.219 * (_k1120 + _k1121 + _k1123) - 1.219 * (_k1099 * _k118 + _k1109 * _k98);
-    let _k1160 = _k7 * _k1144 + _k276 * _k1080 - 2.275 * _k1087 * _k128 + 2.275 * _k1103
-        + _k93 * _k1145 + _k1159 * _k38;
-    let _k1161 = _k35 * _k1160;
-    let _k1162 = _k45 * _k1144;
-    let _k1163 = _k1159 * _k7;
-    let _k1164 = 2.275 * _k1096 + _k1162 + _k1163 + 2.275 * _k1085 * _k128
-        - (_k1145 * _k89 + _k1098 * _k276);
-    let _k1165 = _k1164 * _k36;
-    let _k1166 = _k1161 + _k1165;
-    let _k1167 = 0.56875 * _k1096;
-    let _k1168 = _k126 * _k1087;
-    let _k1169 = -(2.275 * (_k1168 + _k1085 * _k207));
-    let _k1170 = _k298 * _k1098;
-    let _k1171 = _k155 * _k1132 + _k1129 * _k142;
-    let _k1172 = _k137 * _k1099 - _k1113 * _k110;
-    let _k1173 = _k1136 * _k144 + _k1140 * _k163;
-    let _k1174 = -(_k1113 * _k113) + _k1139 * _k170;
-    let _k1175 = 0.1879 * _k1173 - 0.1879 * _k1173
-        + 0.0171364731454 * (_k11 * _k1150 - u_wrist_3_joint * _k1139 - _k1122 * _k10)
-        + 0.033822 * _k1174 - 0.0171364731454 * _k1174;
-    let _k1176 = _k1134 * _k163 + _k1136 * _k145;
-    let _k1177 = _k1135 * _k170 - _k1113 * _k114;
-    let _k1178 = -(0.1879 * _k1176)
-        + 0.033822 * (u_wrist_3_joint * _k1135 + _k1150 * _k10 + _k11 * _k1122)
-        + 0.0171364731454 * _k1177 - 0.0171364731454 * _k1177 + 0.1879 * _k1176;
-    let _k1179 = -(1.219 * _k1171) + 1.219 * _k1171 + 0.21942 * _k1172
-        - 0.09465 * (_k1146 + _k1151 + _k1152) + _k11 * _k1175 - 0.111172755531 * _k1172
-        + _k1178 * _k10 + 0.111172755531 * _k1150;
-    let _k1180 = _k1179 * _k0;
-    let _k1181 = 2.275 * _k1168;
-    let _k1182 = _k1085 * _k294;
-    let _k1183 = _k498 * _k1112 + _k106 * _k1099;
-    let _k1184 = _k1140 * _k145 + _k1134 * _k144;
-    let _k1185 = 0.1879 * _k1184;
-    let _k1186 = _k1111 * _k142 + _k156 * _k1132;
-    let _k1187 = _k113 * _k1135 + _k1139 * _k114;
-    let _k1188 = 0.0171364731454 * _k1187;
-    let _k1189 = -(0.033822 * _k1187);
-    let _k1190 = 0.0171364731454 * _k1126;
-    let _k1191 = -(0.1879 * _k1184);
-    let _k1192 = 0.111172755531 * _k1183 - 0.21942 * _k1183 + _k1185 - 1.219 * _k1186
-        + 0.09465 * (_k1155 + _k1156) + _k1188 + 1.219 * _k1186 + _k1189 + _k1190
-        + 0.111172755531 * _k1126 + _k1191;
-    let _k1193 = _k1192 * _k1;
-    let _k1194 = _k1119 * _k219 + _k1089 * _k198;
-    let _k1195 = -(1.219 * _k1194);
-    let _k1196 = -(0.004095 * (_k89 * _k1080 + _k93 * _k1098));
-    let _k1197 = 1.219 * _k1194;
-    let _k1198 = _k1099 * _k102 + _k1112 * _k98;
-    let _k1199 = 0.111172755531 * _k1198;
-    let _k1200 = 0.39225 * (_k1162 + _k1163);
-    let _k1201 = -(0.21942 * _k1198);
-    let _k1202 = _k1185 + _k1188 + _k1189 + _k1190 + _k1191;
-    let _k1203 = _k1 * _k1202;
-    let _k1204 = _k1129 * _k156 + _k1111 * _k155;
-    let _k1205 = -(1.219 * _k1204);
-    let _k1206 = 0.21942 * _k1122;
-    let _k1207 = _k437 * _k1112 - _k106 * _k1113;
-    let _k1208 = -(0.111172755531 * _k1207);
-    let _k1209 = _k1178 * _k11;
-    let _k1210 = 0.111172755531 * _k1207;
-    let _k1211 = -(_k1175 * _k10);
-    let _k1212 = 1.219 * _k1204;
-    let _k1213 = _k1205 + _k1206 + _k1208 + _k1209 + _k1210 + _k1211 + _k1212;
-    let _k1214 = _k24 * _k1213;
-    let _k1215 = _k1203 - (_k1180 + _k1193 + _k1195 + _k1197 + _k1199 + _k1201) + _k1214;
-    let _k1216 = _k1203 + _k1214 - _k1215 * _k28
-        - (_k1082 + _k1167 + _k1169 + _k1170 + _k1180 + _k1181 + _k1182 + _k1193 + _k1195
-            + _k1196 + _k1197 + _k1199 + _k1200 + _k1201);
-    let _k1217 = -((0.88490187591 * _k1078 - 0.1548946824425 * (_k1079 + _k1079) + _k1082
-        + 0.425 * _k1166 + _k1167 - 0.0151074 * _k1078 + _k1169
-        - 0.13585 * (-(1.14018905 * _k1079) + _k344 * _k67) + _k1170 + _k1180 + _k1181
-        + _k1182 + _k1193 + _k1195 + _k1196 + 0.319252934 * _k1091)
-        + (_k1197 + _k1199 + _k1200 + _k1201)) + _k1203 - _k1215 * _k367 + _k1214
-        - _k1216 * _k363;
-    let _k1218 = _k1109 * _k198 + _k1119 * _k118;
-    let _k1219 = _k1099 * _k104;
-    let _k1220 = 0.093 * (_k1106 + _k1114 + _k1138 + _k1142 + _k1143) - 1.219 * _k1218
-        - _k1192 * _k0 + 0.111172755531 * _k1102 + _k1179 * _k1 + 1.219 * _k1218
-        - 0.111172755531 * _k1219 + 0.21942 * _k1219;
-    let _k1221 = _k104 * _k1112;
-    let _k1222 = _k219 * _k1109 + _k1089 * _k118;
-    let _k1223 = 0.111172755531 * _k1221 + 1.219 * _k1222 - 0.111172755531 * _k1221
-        + _k1205 + _k1206 + _k1206 + _k1208 + _k1209 + _k1210 + _k1211
-        - 0.093 * (_k1154 + _k1158) + _k1212 - 1.219 * _k1222;
-    let _k1224 = _k207 * _k1145 - _k1081 * _k128 + _k1220 * _k38
-        + 0.56875 * _k93 * _k1087 + 0.004095 * _k1101 + _k1087 * _k276 + _k290 * _k1080
-        + 0.425 * (2.275 * _k81 * _k1087 + _k34 * _k294) + _k7 * _k1223;
-    let _k1225 = _k1 * _k1153;
-    let _k1226 = _k1157 * _k0;
-    let _k1227 = 1.219 * _k1115;
-    let _k1228 = -(1.219 * (_k1112 * _k198 + _k1119 * _k102));
-    let _k1229 = 1.219 * (_k1089 * _k98 + _k1099 * _k219);
-    let _k1230 = _k1087 * _k89;
-    let _k1231 = -(0.39225 * (_k1225 + _k1226 + _k1227 + _k1228 + _k1229))
-        + 0.191630813556 * _k1100 - (0.56875 * _k1230 + _k290 * _k1098)
-        - 0.966875 * (_k81 * _k1085 + _k126 * _k34) + _k1220 * _k7
-        - (_k126 * _k1145 + _k1085 * _k276) + 0.004095 * _k1098 * _k128
-        - 0.24171875 * _k1094 + _k45 * _k1223;
-    let _k1232 = _k1160 * _k36;
-    let _k1233 = -(_k1164 * _k35);
-    let _k1234 = _k81 * _k67;
-    let _k1235 = _k34
-        * (-(0.88490187591 * _k1094) + _k1231 * _k36 - 0.1197 * (_k1232 + _k1233)
-            - (_k42 * _k320 - 0.319252934 * _k551)
-            - 0.425
-                * (_k1225 + 0.966875 * _k1094 + _k1226 + _k294 * _k1098 + _k1227 + _k1228
-                    + _k1229 - 2.275 * (_k126 * _k1080 + _k93 * _k1085)
-                    - 0.56875 * _k1100 + 2.275 * _k1230) + 0.0151074 * _k1094
-            - 0.319252934 * (_k1234 + _k1234) + _k1224 * _k35);
-    let _k1236 = -(_k1217 * _k369) + 58.355064750790525 * _k43 * _k1202 - _k80 * _k1216
-        - _k1215 * _k83
-        - (_k42
-            * (_k34 * _k320 + 0.319252934 * _k1078 - 0.319252934 * _k1077
-                - 0.88490187591 * _k1092 + _k1224 * _k36 + 0.1197 * _k1166
-                + 0.0151074 * _k1092 - _k1231 * _k35)
-            - 0.13585
-                * (_k42
-                    * (2.35004 * _k1078 + _k1161 - 1.14018905 * _k1091
-                        + 1.14018905 * _k1091 + _k1165)
-                    + (_k1232 - 2.35004 * (_k346 + _k346) + 1.14018905 * _k1094
-                        - 1.14018905 * _k1094 + _k1233) * _k67) + _k1235)
-        + _k371 * _k1213;
-    let _k1237 = _k0 * _k11;
-    let _k1238 = _k1237 * _k170 + _k1 * _k114;
-    let _k1239 = 0.0171364731454 * _k1238;
-    let _k1240 = 0.39225 + 0.425 * _k36;
-    let _k1241 = _k1240 * _k7 + 0.425 * _k65;
-    let _k1242 = _k0 * _k1241;
-    let _k1243 = -(0.09465 * _k0);
-    let _k1244 = -_k1242 + _k1243;
-    let _k1245 = _k45 * _k1240 + 0.425 * _k68;
-    let _k1246 = 0.09465 * _k1;
-    let _k1247 = _k1 * _k1241 + _k1246;
-    let _k1248 = -(_k1245 * _k10) + _k1247 * _k11;
-    let _k1249 = _k1244 * _k145 + _k1248 * _k163;
-    let _k1250 = _k460 + _k731;
-    let _k1251 = u_wrist_3_joint * _k1237;
-    let _k1252 = -(0.0171364731454 * _k1238);
-    let _k1253 = _k1239 - 0.1879 * _k1249 + 0.033822 * (_k1250 * _k10 + _k715 + _k1251)
-        + _k1252 + 0.1879 * _k1249;
-    let _k1254 = _k1253 * _k11;
-    let _k1255 = -(_k156 * _k1242) + _k1241 * _k529;
-    let _k1256 = -(1.219 * _k1255);
-    let _k1257 = _k0 * _k137 + _k106 * _k1;
-    let _k1258 = 0.111172755531 * _k1257;
-    let _k1259 = _k0 * _k10;
-    let _k1260 = _k1259 * _k170 + _k113 * _k1;
-    let _k1261 = -(0.0171364731454 * _k1260);
-    let _k1262 = 0.033822 * _k1260;
-    let _k1263 = -(u_wrist_3_joint * _k1259);
-    let _k1264 = _k11 * _k1245 + _k1247 * _k10;
-    let _k1265 = _k1264 * _k163 + _k144 * _k1244;
-    let _k1266 = _k1261 + _k1262 + 0.0171364731454 * (_k1250 * _k11 + _k1263 + _k713)
-        - 0.1879 * _k1265 + 0.1879 * _k1265;
-    let _k1267 = -(_k1266 * _k10);
-    let _k1268 = 1.219 * _k1255;
-    let _k1269 = -(0.111172755531 * _k1257);
-    let _k1270 = 0.21942 * _k697;
-    let _k1271 = _k1254 + _k1256 + _k1258 + _k1267 + _k1268 + _k1269 + _k1270;
-    let _k1272 = _k1259 * _k114 + _k113 * _k1237;
-    let _k1273 = 0.0171364731454 * _k1272;
-    let _k1274 = -(0.033822 * _k1272);
-    let _k1275 = _k144 * _k1248 + _k1264 * _k145;
-    let _k1276 = 0.1879 * _k1275;
-    let _k1277 = -(u_wrist_2_joint * _k0);
-    let _k1278 = -_k696 + _k1277;
-    let _k1279 = 0.0171364731454 * _k1278;
-    let _k1280 = -(0.1879 * _k1275);
-    let _k1281 = _k1273 + _k1274 + _k1276 + _k1279 + _k1280;
-    let _k1282 = _k1 * _k1281;
-    let _k1283 = _k1241 * _k198 + _k1245 * _k219;
-    let _k1284 = -(1.219 * _k1283);
-    let _k1285 = 1.219 * _k1283;
-    let _k1286 = _k0 * _k110;
-    let _k1287 = 0.111172755531 * _k1286;
-    let _k1288 = _k1237 * _k163;
-    let _k1289 = u_wrist_1_joint * _k1241;
-    let _k1290 = 0.13585 * _k120 + _k414;
-    let _k1291 = 0.1197 * _k85 + _k123;
-    let _k1292 = -(0.425 * u_elbow_joint * _k35) + _k36 * _k1290 - _k35 * _k1291;
-    let _k1293 = _k45 * _k1292;
-    let _k1294 = _k35 * _k1290 + _k36 * _k1291 + 0.425 * u_elbow_joint * _k36;
-    let _k1295 = _k1294 * _k7;
-    let _k1296 = _k1289 + _k1293 + _k691 + _k1295;
-    let _k1297 = -(u_wrist_2_joint * _k1242);
-    let _k1298 = -(u_wrist_1_joint * _k1245);
-    let _k1299 = _k1294 * _k38;
-    let _k1300 = _k7 * _k1292;
-    let _k1301 = _k698 + _k1298 + _k1299 + _k1300;
-    let _k1302 = _k1301 * _k1;
-    let _k1303 = -(0.39225 * _k688) + 0.425 * _k85;
-    let _k1304 = _k0 * _k1303;
-    let _k1305 = _k1297 + 0.09465 * _k1278 + _k1302 + _k1304;
-    let _k1306 = _k145 * _k1;
-    let _k1307 = 0.1879 * (_k1288 + _k1244 * _k114)
-        + 0.1879 * (_k11 * _k1296 + u_wrist_3_joint * _k1248 + _k1305 * _k10)
-        - 0.1879 * (_k1306 + _k1248 * _k170);
-    let _k1308 = _k1307 * _k10;
-    let _k1309 = _k144 * _k1;
-    let _k1310 = _k1259 * _k163;
-    let _k1311 = 0.1879 * (_k1309 + _k1264 * _k170)
-        + 0.1879 * (-(u_wrist_3_joint * _k1264) + _k1305 * _k11 - _k1296 * _k10)
-        - 0.1879 * (_k1310 + _k1244 * _k113);
-    let _k1312 = _k1311 * _k11;
-    let _k1313 = -(0.21942 * _k1286);
-    let _k1314 = _k1241 * _k534 + _k156 * _k1245;
-    let _k1315 = _k1273 + _k1287 + 0.111172755531 * _k1278 + 0.09465 * (_k1308 + _k1312)
-        + _k1274 + _k1313 + _k1276 + _k1279 + _k1280 - 1.219 * _k1314 + 1.219 * _k1314;
-    let _k1316 = _k1315 * _k1;
-    let _k1317 = -(_k460 * _k1241);
-    let _k1318 = -(_k1301 * _k0);
-    let _k1319 = _k1 * _k1303;
-    let _k1320 = 0.1879 * (_k1317 + _k1318 + _k1319 - 0.09465 * _k1250);
-    let _k1321 = _k1259 * _k145;
-    let _k1322 = 0.1879 * (_k1248 * _k113 + _k1321);
-    let _k1323 = _k144 * _k1237;
-    let _k1324 = -(0.1879 * (_k1323 + _k1264 * _k114));
-    let _k1325 = 0.21942 * _k498;
-    let _k1326 = -(0.111172755531 * _k498);
-    let _k1327 = _k155 * _k1245 - _k1242 * _k142;
-    let _k1328 = -(0.09465 * (_k1320 + _k1322 + _k1324)) + 0.111172755531 * _k1250
-        + _k1325 + _k1253 * _k10 + _k1266 * _k11 + _k1326 + 1.219 * _k1327
-        - 1.219 * _k1327;
-    let _k1329 = _k0 * _k1328;
-    let _k1330 = _k24 * _k1271;
-    let _k1331 = _k1282 - (_k1284 + _k1285 + _k1316 + _k1329) + _k1330;
-    let _k1332 = 0.425 * _k294 * _k35;
-    let _k1333 = 0.56875 * _k1292;
-    let _k1334 = _k1308 + 1.219 * _k1242 * _k110 + _k1312
-        + 1.219 * (_k1297 + _k1302 + _k1304) + 1.219 * (_k137 * _k1245 + _k534);
-    let _k1335 = _k1 * _k1334;
-    let _k1336 = _k0 * _k142;
-    let _k1337 = -(1.219 * (_k1336 + _k106 * _k1245)) + _k1320 + _k1322
-        + 1.219 * (_k1317 + _k1318 + _k1319) + _k1324 + 1.219 * _k1241 * _k498;
-    let _k1338 = -(_k0 * _k1337);
-    let _k1339 = _k1335 + 1.219 * (_k1298 + _k1299 + _k1300) + _k1338
-        + 1.219 * (_k1245 * _k104 + _k140 + _k141);
-    let _k1340 = _k1339 * _k7;
-    let _k1341 = _k1307 * _k11;
-    let _k1342 = _k1 * _k156;
-    let _k1343 = -(1.219 * (_k1342 + _k1241 * _k437));
-    let _k1344 = -(_k1311 * _k10);
-    let _k1345 = _k155 * _k0;
-    let _k1346 = 1.219 * (-(_k106 * _k1242) + _k1345);
-    let _k1347 = 1.219 * _k1296;
-    let _k1348 = _k1341 + 1.219 * (_k1289 + _k1293 + _k1295) + _k1343
-        - 1.219 * (_k1241 * _k104 + _k127 + _k132) + _k1344 + _k1346 + _k1347;
-    let _k1349 = _k45 * _k1348;
-    let _k1350 = 0.39225 * (_k1340 + _k1349);
-    let _k1351 = -(2.275 * (0.425 * _k126 * _k36 + 0.425 * _k207 * _k35));
-    let _k1352 = 0.56875 + 0.966875 * _k36;
-    let _k1353 = _k126 * _k1352;
-    let _k1354 = _k1282 - _k28 * _k1331 + _k1330
-        - (_k1332 + _k1284 + _k1285 + _k1333 + _k1316 + _k1350 + _k1329 + _k1351
-            + _k1353);
-    let _k1355 = 2.275 * _k1294 + _k7 * _k1348 + _k1339 * _k38
-        - (_k292 + _k1352 * _k128 + _k293);
-    let _k1356 = _k1355 * _k35;
-    let _k1357 = 2.275 * (_k122 + _k125 + 0.425 * _k128 * _k35) + _k1340 + 2.275 * _k1292
-        + _k1349;
-    let _k1358 = _k1357 * _k36;
-    let _k1359 = _k1356 + _k1358;
-    let _k1360 = _k1282 - _k1354 * _k363 + _k1330 - _k1331 * _k367
-        - (-(0.319252934 * _k120) + _k1332 + _k1284 + _k1285 + _k1333 + _k1316 + _k1350
-            + 0.319252934 * _k120 + _k1329 + _k1351 + 0.425 * _k1359 + _k1353);
-    let _k1361 = _k1355 * _k36;
-    let _k1362 = -(_k1357 * _k35);
-    let _k1363 = 0.191630813556 + 0.24171875 * _k36;
-    let _k1364 = 0.004095 * _k89;
-    let _k1365 = -(1.219 * _k1245 * _k102);
-    let _k1366 = 1.219 * _k1303;
-    let _k1367 = _k0 * _k1334;
-    let _k1368 = _k1 * _k1337;
-    let _k1369 = 1.219 * _k1241 * _k98;
-    let _k1370 = _k1245 * _k118;
-    let _k1371 = -(0.111172755531 * _k98);
-    let _k1372 = 0.21942 * _k98;
-    let _k1373 = -(1.219 * _k1370) + 1.219 * _k1370 + _k1371
-        + 0.093 * (_k1341 + _k1343 + _k1344 + _k1346 + _k1347) + _k1 * _k1328
-        - _k1315 * _k0 + _k1372 + 0.111172755531 * _k690;
-    let _k1374 = 0.111172755531 * _k102;
-    let _k1375 = _k1241 * _k118;
-    let _k1376 = -(0.111172755531 * _k102);
-    let _k1377 = -(0.093 * (_k1335 + _k1338)) + _k1254 + _k1256 + _k1374 - 1.219 * _k1375
-        + _k1258 + _k1267 + 1.219 * _k1375 + _k1376 + _k1268 + _k1269 + _k1270 + _k1270;
-    let _k1378 = -(_k1363 * _k89) - 0.425 * _k35 * _k276 + _k1364
-        - 0.39225 * (_k1365 + _k1366 + _k1367 + _k1368 + _k1369) + _k1373 * _k7
-        - 0.410921875 * _k88 + 0.191630813556 * _k688 + _k1377 * _k45
-        - 0.24171875 * _k85;
-    let _k1379 = 0.004095 * _k93;
-    let _k1380 = -_k298;
-    let _k1381 = 0.425 * _k36 * _k276 + _k1379 + _k93 * _k1363 + _k1380 + _k1377 * _k7
-        + 0.425 * _k81 * _k1352 + _k1373 * _k38;
-    let _k1382 = -(0.88490187591 * _k85);
-    let _k1383 = -(0.13585
-        * ((_k1361 - (_k342 + _k343 + _k343) + _k342 + _k1362) * _k67
-            + _k42 * (1.14018905 * _k120 + _k1356 + _k1358 - 1.14018905 * _k120)))
-        + (-(_k1378 * _k35) - 0.88490187591 * _k81 + 0.88490187591 * _k81
-            + 0.1197 * _k1359 + 0.0151074 * _k81 + _k1381 * _k36) * _k42
-        + (_k1378 * _k36 + 0.0151074 * _k85 + _k1381 * _k35 + _k1382 + _k1382
-            - 0.1197 * (_k1361 + _k1362)
-            - 0.425
-                * (-(0.966875 * _k93 * _k35) + _k1365 + 0.966875 * _k85 + _k1366 + _k1367
-                    + _k1368 + _k1369 - 0.56875 * _k688 + _k1352 * _k89)) * _k34;
-    let _k1384 = _k1271 * _k371 - _k80 * _k1354 - _k1331 * _k83 - _k1360 * _k369 - _k1383
-        + 58.355064750790525 * _k43 * _k1281;
-    let _k1385 = -_k96 + _k689;
-    let _k1386 = -(_k126 * _k45);
-    let _k1387 = 0.39225 * u_wrist_1_joint * _k7;
-    let _k1388 = 0.093 * _k1385 + _k1386 + _k687 + _k1387;
-    let _k1389 = 0.39225 * _k1 * _k7 + _k1246;
-    let _k1390 = _k1389 * _k11 - 0.39225 * _k45 * _k10;
-    let _k1391 = -(0.39225 * u_wrist_2_joint * _k40);
-    let _k1392 = -(0.39225 * u_wrist_1_joint * _k45);
-    let _k1393 = -_k141;
-    let _k1394 = _k101 - _k45 * _k89;
-    let _k1395 = _k1392 + _k1393 - 0.093 * _k1394 + _k700;
-    let _k1396 = _k1395 * _k1;
-    let _k1397 = _k1277 - _k0 * _k1385;
-    let _k1398 = 0.39225 * _k0 * _k89;
-    let _k1399 = _k1391 + _k1396 + 0.09465 * _k1397 + _k1398;
-    let _k1400 = -(0.39225 * _k40) + _k1243;
-    let _k1401 = 0.1879 * (_k1388 * _k11 + u_wrist_3_joint * _k1390 + _k1399 * _k10)
-        + 0.1879 * (_k1288 + _k1400 * _k114) - 0.1879 * (_k1306 + _k1390 * _k170);
-    let _k1402 = _k1401 * _k11;
-    let _k1403 = 0.39225 * _k45 * _k11 + _k1389 * _k10;
-    let _k1404 = 0.1879 * (_k1309 + _k1403 * _k170)
-        + 0.1879 * (-(_k1388 * _k10) + _k1399 * _k11 - u_wrist_3_joint * _k1403)
-        - 0.1879 * (_k1310 + _k113 * _k1400);
-    let _k1405 = -(_k1404 * _k10);
-    let _k1406 = -(1.219 * (0.39225 * _k437 * _k7 + _k1342));
-    let _k1407 = 1.219 * _k1388;
-    let _k1408 = 1.219 * (_k1345 - 0.39225 * _k106 * _k40);
-    let _k1409 = _k1402 + _k1405 + 1.219 * (_k1386 + _k687 + _k1387) + _k1406 + _k1407
-        - 1.219 * (_k127 + 0.39225 * _k104 * _k7 + _k132) + _k1408;
-    let _k1410 = _k1409 * _k45;
-    let _k1411 = -(0.39225 * _k460 * _k7);
-    let _k1412 = 0.39225 * _k1 * _k89;
-    let _k1413 = -(_k1395 * _k0);
-    let _k1414 = -(0.1879 * (_k1323 + _k1403 * _k114));
-    let _k1415 = _k460 + _k1 * _k1385;
-    let _k1416 = 0.1879 * (_k1411 - 0.09465 * _k1415 + _k1412 + _k1413);
-    let _k1417 = 0.1879 * (_k1321 + _k1390 * _k113);
-    let _k1418 = 0.47815275 * _k7 * _k498 + 1.219 * (_k1411 + _k1412 + _k1413) + _k1414
-        - 1.219 * (_k1336 + 0.39225 * _k106 * _k45) + _k1416 + _k1417;
-    let _k1419 = -(_k1418 * _k0);
-    let _k1420 = _k1404 * _k11;
-    let _k1421 = _k1401 * _k10;
-    let _k1422 = 1.219 * (0.39225 * _k137 * _k45 + _k534)
-        + 1.219 * (_k1391 + _k1396 + _k1398) + _k1420 + 0.47815275 * _k40 * _k110
-        + _k1421;
-    let _k1423 = _k1422 * _k1;
-    let _k1424 = 1.219 * (0.39225 * _k45 * _k104 + _k140 + _k141) + _k1419
-        + 1.219 * (_k1392 + _k1393 + _k700) + _k1423;
-    let _k1425 = _k1424 * _k7;
-    let _k1426 = 0.39225 * (_k1410 + _k1425);
-    let _k1427 = 0.39225 * _k155 * _k45 - 0.39225 * _k40 * _k142;
-    let _k1428 = _k1390 * _k163 + _k1400 * _k145;
-    let _k1429 = _k1239 + 0.033822 * (_k1415 * _k10 + _k11 * _k1394 + _k1251)
-        - 0.1879 * _k1428 + _k1252 + 0.1879 * _k1428;
-    let _k1430 = _k144 * _k1400 + _k1403 * _k163;
-    let _k1431 = _k1261 + _k1262 - 0.1879 * _k1430 + 0.1879 * _k1430
-        + 0.0171364731454 * (-(_k1394 * _k10) + _k11 * _k1415 + _k1263);
-    let _k1432 = _k1325 - 1.219 * _k1427 + _k1429 * _k10 + 1.219 * _k1427 + _k11 * _k1431
-        - 0.09465 * (_k1414 + _k1416 + _k1417) + 0.111172755531 * _k1415 + _k1326;
-    let _k1433 = _k1432 * _k0;
-    let _k1434 = 0.56875 * _k126;
-    let _k1435 = -(_k292 + _k293 + _k293) + _k292 + _k1424 * _k38 + _k1409 * _k7;
-    let _k1436 = -(2.275 * _k126) + _k1410 + 2.275 * _k126 + _k1425;
-    let _k1437 = _k1435 * _k35 + _k1436 * _k36;
-    let _k1438 = -(0.56875 * _k126);
-    let _k1439 = 0.39225 * _k7 * _k198 + 0.39225 * _k45 * _k219;
-    let _k1440 = -(1.219 * _k1439);
-    let _k1441 = 1.219 * _k1439;
-    let _k1442 = _k144 * _k1390 + _k145 * _k1403;
-    let _k1443 = -(0.1879 * _k1442);
-    let _k1444 = 0.0171364731454 * _k1397;
-    let _k1445 = 0.39225 * _k45 * _k156 + 0.39225 * _k534 * _k7;
-    let _k1446 = 0.1879 * _k1442;
-    let _k1447 = _k1443 + _k1444 + _k1273 + 1.219 * _k1445 + _k1287 + _k1274
-        - 1.219 * _k1445 + _k1313 + _k1446 + 0.111172755531 * _k1397
-        + 0.09465 * (_k1420 + _k1421);
-    let _k1448 = _k1 * _k1447;
-    let _k1449 = -(_k1431 * _k10);
-    let _k1450 = 0.21942 * _k1394;
-    let _k1451 = 0.39225 * _k529 * _k7 - 0.39225 * _k156 * _k40;
-    let _k1452 = -(1.219 * _k1451);
-    let _k1453 = 1.219 * _k1451;
-    let _k1454 = _k1429 * _k11;
-    let _k1455 = _k1449 + _k1450 + _k1452 + _k1453 + _k1258 + _k1269 + _k1454;
-    let _k1456 = _k24 * _k1455;
-    let _k1457 = _k1443 + _k1444 + _k1273 + _k1274 + _k1446;
-    let _k1458 = _k1 * _k1457;
-    let _k1459 = _k1456 + _k1458 - (_k1433 + _k1440 + _k1441 + _k1448);
-    let _k1460 = -(_k1426 + _k1433 + _k1434 + _k1438 + _k1440 + _k1441 + _k1448) + _k1456
-        + _k1458 - _k1459 * _k28;
-    let _k1461 = -(_k1426 + _k1433 + _k1434 + 0.425 * _k1437 + _k1438 + _k1440 + _k1441
-        + _k1448) + _k1456 - _k363 * _k1460 + _k1458 - _k1459 * _k367;
-    let _k1462 = _k45 * _k118;
-    let _k1463 = -(0.47815275 * _k1462) + _k1371 + _k1432 * _k1 + 0.47815275 * _k1462
-        + 0.111172755531 * _k1385 + 0.093 * (_k1402 + _k1405 + _k1406 + _k1407 + _k1408)
-        - _k0 * _k1447 + _k1372;
-    let _k1464 = _k7 * _k118;
-    let _k1465 = 0.47815275 * _k1464 + _k1449 + _k1450 + _k1450 + _k1452 + _k1374
-        + _k1453 - 0.093 * (_k1419 + _k1423) + _k1258 + _k1376 + _k1269 + _k1454
-        - 0.47815275 * _k1464;
-    let _k1466 = _k1379 + _k296 + _k1380 + _k297 + _k1463 * _k38 + _k1465 * _k7;
-    let _k1467 = -(0.191630813556 * _k89);
-    let _k1468 = _k1418 * _k1;
-    let _k1469 = 0.47815275 * _k89;
-    let _k1470 = 0.47815275 * _k7 * _k98;
-    let _k1471 = -(0.47815275 * _k45 * _k102);
-    let _k1472 = _k1422 * _k0;
-    let _k1473 = _k1364 + _k1467 + _k1467 + _k1465 * _k45 + _k1463 * _k7
-        - 0.39225 * (_k1468 + _k1469 + _k1470 + _k1471 + _k1472);
-    let _k1474 = -(_k1436 * _k35) + _k1435 * _k36;
-    let _k1475 = 0.56875 * _k89;
-    let _k1476 = -(_k1461 * _k369)
-        - (_k42 * (_k36 * _k1466 - _k1473 * _k35 + 0.1197 * _k1437)
-            + _k34
-                * (_k35 * _k1466 - 0.1197 * _k1474 + _k1473 * _k36
-                    - 0.425
-                        * (_k1468 + _k1469 + _k1470 + _k1471 + _k1475 + _k1475 + _k1472))
-            - 0.13585 * (_k1474 * _k67 + _k42 * _k1437)) + _k371 * _k1455 - _k80 * _k1460
-        + 58.355064750790525 * _k43 * _k1457 - _k1459 * _k83;
-    let _k1477 = 0.09465 * _k410 * _k145 + 0.09465 * _k144 * _k445;
-    let _k1478 = -(0.1879 * _k1477);
-    let _k1479 = 0.1879 * _k1477;
-    let _k1480 = _k1277 + _k0 * _k98;
-    let _k1481 = 0.0171364731454 * _k1480;
-    let _k1482 = _k1273 + _k1274 + _k1478 + _k1479 + _k1481;
-    let _k1483 = _k1 * _k1482;
-    let _k1484 = _k460 - _k1 * _k98;
-    let _k1485 = -(0.09465 * _k144 * _k0) + 0.09465 * _k410 * _k163;
-    let _k1486 = _k1261 + _k1262 + 0.0171364731454 * (_k844 + _k11 * _k1484 + _k1263)
-        - 0.1879 * _k1485 + 0.1879 * _k1485;
-    let _k1487 = -(_k1486 * _k10);
-    let _k1488 = -(0.09465 * _k145 * _k0) + 0.09465 * _k163 * _k445;
-    let _k1489 = _k1239 + _k1252 + 0.033822 * (_k10 * _k1484 + _k865 + _k1251)
-        + 0.1879 * _k1488 - 0.1879 * _k1488;
-    let _k1490 = _k11 * _k1489;
-    let _k1491 = 0.21942 * _k102;
-    let _k1492 = _k1487 + _k1258 + _k1269 + _k1490 + _k1491;
-    let _k1493 = _k24 * _k1492;
-    let _k1494 = 0.1879 * (_k1321 + 0.09465 * _k113 * _k445);
-    let _k1495 = -_k198 + _k839;
-    let _k1496 = _k1495 * _k0;
-    let _k1497 = 0.1879 * (-(0.09465 * _k1484) - _k1496);
-    let _k1498 = -(0.1879 * (0.09465 * _k410 * _k114 + _k1323));
-    let _k1499 = _k1325 + _k11 * _k1486 - 0.09465 * (_k1494 + _k1497 + _k1498)
-        + _k1489 * _k10 + 0.111172755531 * _k1484 + _k1326;
-    let _k1500 = _k1499 * _k0;
-    let _k1501 = _k1495 * _k1;
-    let _k1502 = 0.09465 * _k1480 + _k1501;
-    let _k1503 = 0.1879
-        * (-(_k133 * _k10) - 0.09465 * u_wrist_3_joint * _k410 + _k1502 * _k11)
-        - 0.1879 * (_k1310 - 0.09465 * _k113 * _k0)
-        + 0.1879 * (_k1309 + 0.09465 * _k410 * _k170);
-    let _k1504 = _k1503 * _k11;
-    let _k1505 = -(0.1879 * (_k1306 + 0.09465 * _k170 * _k445))
-        + 0.1879 * (_k133 * _k11 + 0.09465 * u_wrist_3_joint * _k445 + _k1502 * _k10)
-        + 0.1879 * (_k1288 - 0.09465 * _k0 * _k114);
-    let _k1506 = _k1505 * _k10;
-    let _k1507 = _k1273 + _k1287 + _k1274 + _k1313 + 0.111172755531 * _k1480 + _k1478
-        + _k1479 + _k1481 + 0.09465 * (_k1504 + _k1506);
-    let _k1508 = _k1507 * _k1;
-    let _k1509 = _k1483 + _k1493 - (_k1500 + _k1508);
-    let _k1510 = -(1.219 * _k1496) + _k1494 - 1.219 * _k1336 + _k1497 + _k1498;
-    let _k1511 = -(_k1510 * _k0);
-    let _k1512 = 1.219 * _k534 + _k1504 + 1.219 * _k1501 + _k1506;
-    let _k1513 = _k1 * _k1512;
-    let _k1514 = _k1511 - 1.219 * _k198 + _k1513 + 1.219 * _k198;
-    let _k1515 = _k1505 * _k11;
-    let _k1516 = 1.219 * _k133;
-    let _k1517 = -(1.219 * _k1342);
-    let _k1518 = 1.219 * _k1345;
-    let _k1519 = -(_k1503 * _k10);
-    let _k1520 = _k1515 + _k1516 + 1.219 * _k219 - 1.219 * _k219 + _k1517 + _k1518
-        + _k1519;
-    let _k1521 = _k1514 * _k7 + _k1520 * _k45;
-    let _k1522 = 0.39225 * _k1521;
-    let _k1523 = _k1483 - (_k1522 + _k1500 + _k1508) + _k1493 - _k1509 * _k28;
-    let _k1524 = _k1520 * _k7 + _k1514 * _k38;
-    let _k1525 = _k1521 * _k36 + _k35 * _k1524;
-    let _k1526 = _k1483 - _k1523 * _k363 + _k1493
-        - (_k1522 + _k1500 + 0.425 * _k1525 + _k1508) - _k1509 * _k367;
-    let _k1527 = -(_k1521 * _k35) + _k36 * _k1524;
-    let _k1528 = _k1510 * _k1 + _k0 * _k1512;
-    let _k1529 = _k1487 + _k1374 + _k1258 + _k1376 + _k1269 + _k1490 + _k1491 + _k1491
-        - 0.093 * (_k1511 + _k1513);
-    let _k1530 = _k1499 * _k1 + _k1371 + _k1371 - _k1507 * _k0 + _k1372
-        + 0.093 * (_k1515 + _k1516 + _k1517 + _k1518 + _k1519);
-    let _k1531 = -(0.39225 * _k1528) + _k45 * _k1529 + _k1530 * _k7;
-    let _k1532 = _k1530 * _k38 + _k1529 * _k7;
-    let _k1533 = -(_k1509 * _k83) + 58.355064750790525 * _k43 * _k1482 - _k80 * _k1523
-        - _k1526 * _k369 + _k1492 * _k371
-        - (-(0.13585 * (_k1527 * _k67 + _k42 * _k1525))
-            + _k34
-                * (-(0.1197 * _k1527) - 0.425 * _k1528 + _k36 * _k1531 + _k1532 * _k35)
-            + _k42 * (0.1197 * _k1525 + _k1532 * _k36 - _k35 * _k1531));
-    let _k1534 = _k11 * _k170;
-    let _k1535 = 0.033822 * _k1534 - 0.0171364731454 * _k1534
-        + 0.0171364731454 * (-(u_wrist_3_joint * _k11) + _k952);
-    let _k1536 = 0.1879 * (-_k156 + _k972);
-    let _k1537 = 0.1879 * _k144 * _k10;
-    let _k1538 = 0.1879 * _k145 * _k11;
-    let _k1539 = _k10 * _k170;
-    let _k1540 = 0.033822 * (-(u_wrist_3_joint * _k10) + _k951)
-        - 0.0171364731454 * _k1539 + 0.0171364731454 * _k1539;
-    let _k1541 = _k1535 * _k11 - 0.09465 * (_k1536 + _k1537 + _k1538)
-        + 0.111172755531 * _k137 + _k1540 * _k10 + 0.21942 * _k137
-        - 0.111172755531 * _k137;
-    let _k1542 = _k0 * _k1541;
-    let _k1543 = _k11 * _k114 - _k113 * _k10;
-    let _k1544 = -(0.033822 * _k1543);
-    let _k1545 = -(0.0171364731454 * _k106);
-    let _k1546 = _k11 * _k163;
-    let _k1547 = 0.1879 * _k1546 - 0.1879 * _k1546;
-    let _k1548 = _k1547 * _k11;
-    let _k1549 = _k163 * _k10;
-    let _k1550 = -(0.1879 * _k1549) + 0.1879 * _k1549;
-    let _k1551 = _k1550 * _k10;
-    let _k1552 = 0.0171364731454 * _k1543;
-    let _k1553 = _k1544 + _k1545 - 0.111172755531 * _k106 + 0.111172755531 * _k106
-        - 0.21942 * _k106 + 0.09465 * (_k1548 + _k1551) + _k1552;
-    let _k1554 = _k1553 * _k1;
-    let _k1555 = _k1544 + _k1545 + _k1552;
-    let _k1556 = _k1 * _k1555;
-    let _k1557 = -(_k1535 * _k10);
-    let _k1558 = _k1540 * _k11;
-    let _k1559 = _k1557 + _k1558;
-    let _k1560 = _k24 * _k1559;
-    let _k1561 = -(_k1542 + _k1554) + _k1556 + _k1560;
-    let _k1562 = 1.219 * _k155 + _k1548 + _k1551 - 1.219 * _k155;
-    let _k1563 = _k1536 + _k1537 + 1.219 * _k156 + _k1538 - 1.219 * _k156;
-    let _k1564 = _k1562 * _k1 - _k1563 * _k0;
-    let _k1565 = -(_k1547 * _k10) + _k1550 * _k11;
-    let _k1566 = _k1564 * _k38 + _k7 * _k1565;
-    let _k1567 = _k45 * _k1565 + _k1564 * _k7;
-    let _k1568 = _k35 * _k1566 + _k1567 * _k36;
-    let _k1569 = 0.39225 * _k1567;
-    let _k1570 = -(_k28 * _k1561) - (_k1542 + _k1554 + _k1569) + _k1556 + _k1560;
-    let _k1571 = -(_k1561 * _k367) + _k1556 - (0.425 * _k1568 + _k1542 + _k1554 + _k1569)
-        - _k1570 * _k363 + _k1560;
-    let _k1572 = -(_k1553 * _k0) + _k1 * _k1541 + 0.093 * _k1565;
-    let _k1573 = _k1557 - 0.093 * _k1564 + _k1558;
-    let _k1574 = _k1572 * _k38 + _k1573 * _k7;
-    let _k1575 = _k1562 * _k0 + _k1563 * _k1;
-    let _k1576 = -(0.39225 * _k1575) + _k1572 * _k7 + _k45 * _k1573;
-    let _k1577 = -(_k1567 * _k35) + _k36 * _k1566;
-    let _k1578 = -(_k1571 * _k369) - _k1561 * _k83 + _k1559 * _k371
-        - (_k42 * (_k1574 * _k36 - _k1576 * _k35 + 0.1197 * _k1568)
-            - 0.13585 * (_k42 * _k1568 + _k1577 * _k67)
-            + _k34
-                * (-(0.1197 * _k1577) - 0.425 * _k1575 + _k1574 * _k35 + _k1576 * _k36))
-        - _k80 * _k1570 + 58.355064750790525 * _k43 * _k1555;
-    let _k1579 = -(0.1879 * _k145) + 0.1879 * _k145;
-    let _k1580 = 0.1879 * _k144 - 0.1879 * _k144;
-    let _k1581 = _k1579 * _k11 - _k1580 * _k10;
-    let _k1582 = _k11 * _k1580 + _k1579 * _k10;
-    let _k1583 = _k1 * _k1582;
-    let _k1584 = _k1581 * _k45 + _k1583 * _k7;
-    let _k1585 = _k1581 * _k7 + _k1583 * _k38;
-    let _k1586 = _k36 * _k1584 + _k1585 * _k35;
-    let _k1587 = _k1585 * _k36 - _k35 * _k1584;
-    let _k1588 = -(0.0171364731454 * _k113);
-    let _k1589 = _k1588 + _k1588 + 0.033822 * _k113;
-    let _k1590 = 0.033822 * _k114 + 0.0171364731454 * _k114 - 0.0171364731454 * _k114;
-    let _k1591 = _k1589 * _k11 + _k1590 * _k10;
-    let _k1592 = _k0 * _k1582;
-    let _k1593 = _k1 * _k1591 - 0.09465 * _k1592 + 0.093 * _k1581;
-    let _k1594 = -(_k1589 * _k10);
-    let _k1595 = _k1590 * _k11;
-    let _k1596 = _k1594 + _k1595 - 0.093 * _k1583;
-    let _k1597 = _k1593 * _k38 + _k1596 * _k7;
-    let _k1598 = -(0.39225 * _k1592) + _k1596 * _k45 + _k1593 * _k7;
-    let _k1599 = _k1594 + _k1595;
-    let _k1600 = _k24 * _k1599;
-    let _k1601 = 0.09465 * _k1583;
-    let _k1602 = _k0 * _k1591;
-    let _k1603 = _k1600 - (_k1601 + _k1602);
-    let _k1604 = 0.39225 * _k1584;
-    let _k1605 = _k1600 - _k1603 * _k28 - (_k1601 + _k1604 + _k1602);
-    let _k1606 = _k1600 - _k1603 * _k367 - (0.425 * _k1586 + _k1601 + _k1604 + _k1602)
-        - _k1605 * _k363;
-    let _k1607 = -(-(0.13585 * (_k42 * _k1586 + _k67 * _k1587))
-        + _k42 * (0.1197 * _k1586 + _k1597 * _k36 - _k1598 * _k35)
-        + _k34 * (_k1598 * _k36 - 0.425 * _k1592 + _k1597 * _k35 - 0.1197 * _k1587))
-        - _k1603 * _k83 + _k1599 * _k371 - _k1606 * _k369 - _k80 * _k1605;
-    let _k1608 = _k1217 * _k368 - _k1236 * _k576;
-    let _k1609 = _k1360 * _k368 - _k576 * _k1384;
-    let _k1610 = _k1461 * _k368 - _k1476 * _k576;
-    let _k1611 = -(_k576 * _k1533) + _k1526 * _k368;
-    let _k1612 = _k1571 * _k368 - _k1578 * _k576;
-    let _k1613 = _k1606 * _k368 - _k1607 * _k576;
-    let _k1614 = -(_k363 * _k1608) - _k1236 * _k584 + _k1216 * _k30;
-    let _k1615 = -(_k1384 * _k584) + _k30 * _k1354 - _k363 * _k1609;
-    let _k1616 = -(_k1610 * _k363) + _k30 * _k1460 - _k1476 * _k584;
-    let _k1617 = _k1523 * _k30 - _k363 * _k1611 - _k1533 * _k584;
-    let _k1618 = -(_k1578 * _k584) + _k1570 * _k30 - _k1612 * _k363;
-    let _k1619 = -(_k1613 * _k363) - _k1607 * _k584 + _k1605 * _k30;
-    let _k1620 = _k1215 * _k27 - _k1236 * _k613 - _k28 * _k1614 - _k367 * _k1608;
-    let _k1621 = -(_k367 * _k1609) - _k613 * _k1384 - _k28 * _k1615 + _k27 * _k1331;
-    let _k1622 = _k27 * _k1459 - _k1610 * _k367 - _k28 * _k1616 - _k1476 * _k613;
-    let _k1623 = -(_k367 * _k1611) + _k27 * _k1509 - _k1617 * _k28 - _k613 * _k1533;
-    let _k1624 = -(_k28 * _k1618) - _k1612 * _k367 + _k27 * _k1561 - _k1578 * _k613;
-    let _k1625 = _k1603 * _k27 - _k1607 * _k613 - _k1613 * _k367 - _k28 * _k1619;
-    let _k1626 = -_k576;
-    let _k1627 = -_k80 + _k369 * _k363;
-    let _k1628 = _k1627 * _k392;
-    let _k1629 = -_k367 + _k28 * _k363;
-    let _k1630 = _k80 * _k28 - _k1629 * _k369 - _k83;
-    let _k1631 = _k1630 * _k392;
-    let _k1632 = -_k24;
-    let _k1633 = _k1632 + _k24 * _k28;
-    let _k1634 = _k1632 + _k24 * _k367 - _k1633 * _k363;
-    let _k1635 = _k24 * _k83 - _k371 - _k369 * _k1634 - _k80 * _k1633;
-    let _k1636 = _k1635 * _k392;
-    let _k1637 = -_k1;
-    let _k1638 = _k1 * _k28 + _k1637;
-    let _k1639 = _k1 * _k367 + _k1637 - _k1638 * _k363;
-    let _k1640 = -(58.355064750790525 * _k43) + _k1 * _k83 - _k80 * _k1638
-        - _k1639 * _k369;
-    let _k1641 = _k1640 * _k392;
-    let _k1642 = -(_k363 * _k368) - _k576 * _k1627;
-    let _k1643 = _k1629 * _k368 - _k1630 * _k576;
-    let _k1644 = -(_k1635 * _k576) + _k1634 * _k368;
-    let _k1645 = -(_k576 * _k1640) + _k1639 * _k368;
-    let _k1646 = -(_k28 * _k30) - _k1643 * _k363 - _k1630 * _k584;
-    let _k1647 = -(_k363 * _k1644) + _k1633 * _k30 - _k1635 * _k584;
-    let _k1648 = -(_k1640 * _k584) - _k1645 * _k363 + _k1638 * _k30;
-    let _k1649 = -(_k1635 * _k613) - _k24 * _k27 - _k1647 * _k28 - _k367 * _k1644;
-    let _k1650 = -(_k27 * _k1) - _k1640 * _k613 - _k1645 * _k367 - _k1648 * _k28;
-    let _k1651 = -(_k24 * _k1648) - _k24 * _k1650 - _k24 * _k1645 - _k641 * _k1640;
+            + 0.88490187591 + _k174 - _k276 * _k277 + _k281 + _k177 + _k178 + _k179
+            + _k251 - _k273 * _k274);
+    let _k283 = _k280 * _k282;
+    let _k284 = tau_shoulder_pan_joint - _k172 * _k204 - _k111 * _k205
+        - 58.355064750790525 * _k185 * _k121 - _k247 - _k265 * _k272 - _k278 * _k283;
+    let _k285 = 0.111172755531 + 0.0121682781 + _k32 * _k187 + 0.12999255384415 * _k175;
+    let _k286 = _k285 * _k55 + _k197;
+    let _k287 = 0.0121682781 + 0.21942 + 0.21942 + _k39 + _k41;
+    let _k288 = _k287 * _k20 + _k199;
+    let _k289 = -(0.00697606230375 * _k18);
+    let _k290 = _k286 * _k20 + _k288 * _k18 + _k289;
+    let _k291 = _k285 * _k20 + _k18 * _k196;
+    let _k292 = _k287 * _k18 + _k197;
+    let _k293 = 0.191630813556 + 0.40402113811875 + _k20 * _k291 + _k292 * _k18 + _k251;
+    let _k294 = _k290 * _k9 - _k293 * _k8;
+    let _k295 = -(0.00697606230375 * _k20);
+    let _k296 = 0.004095 + _k288 * _k20 + _k251 + _k295 + _k295 + _k286 * _k55;
+    let _k297 = _k292 * _k20 + _k289 + _k291 * _k55;
+    let _k298 = _k296 * _k9 - _k8 * _k297;
+    let _k299 = -(0.425 * _k279);
+    let _k300 = _k293 * _k9 + _k290 * _k8;
+    let _k301 = _k297 * _k9 + _k296 * _k8;
+    let _k302 = -(0.425 * _k256);
+    let _k303 = 0.12150210104175 + 0.00666 - _k280 * _k283 - _k201 * _k205
+        - 58.355064750790525 * _k185 * _k185
+        + (_k10 * (_k294 * _k9 + _k8 * _k298 + _k299)
+            + _k45
+                * (0.955445598781 + 0.88490187591 + _k300 * _k9 + _k281 + _k301 * _k8))
+            * _k45 - _k203 * _k204 - _k265 * _k264
+        + (_k45 * (-(_k300 * _k8) + _k301 * _k9 + _k299)
+            + _k10
+                * (0.070220536281 + 0.0151074 + _k298 * _k9 + _k281 + _k302 + _k302
+                    - _k294 * _k8)) * _k10;
+    let _k304 = 1.0 / _k303;
+    let _k305 = _k284 * _k304;
+    let _k306 = _k305 * _k5;
+    let _k307 = -_k306;
+    let _k308 = _k30 + _k307;
+    let _k309 = 0.748311487 + 2.35004 * _k10;
+    let _k310 = u_shoulder_lift_joint * _k5;
+    let _k311 = _k309 * _k310;
+    let _k312 = _k311 - u_shoulder_pan_joint * _k27 - 0.748311487 * _k310;
+    let _k313 = 0.089159 + 0.425 * _k10;
+    let _k314 = _k45 * _k8 + _k10 * _k9;
+    let _k315 = 2.275 * _k313 + 0.56875 * _k314;
+    let _k316 = _k310 + u_elbow_joint * _k5;
+    let _k317 = _k5 * _k313;
+    let _k318 = -(0.089159 * _k310) - u_elbow_joint * _k317;
+    let _k319 = _k315 * _k316 + 2.275 * _k318 - u_shoulder_pan_joint * _k25;
+    let _k320 = 0.39225 * _k314 + _k313;
+    let _k321 = _k320 * _k5;
+    let _k322 = _k318 - u_wrist_1_joint * _k321;
+    let _k323 = _k45 * _k9 - _k10 * _k8;
+    let _k324 = _k314 * _k20 + _k18 * _k323;
+    let _k325 = -(_k320 * _k21) + _k14 * _k324;
+    let _k326 = u_wrist_2_joint * _k325;
+    let _k327 = _k322 + _k326;
+    let _k328 = _k12 * _k55 + _k20 * _k19;
+    let _k329 = _k5 * _k32 - _k31 * _k328;
+    let _k330 = _k320 + 0.09465 * _k324;
+    let _k331 = _k329 * _k330;
+    let _k332 = _k20 * _k323 + _k314 * _k55;
+    let _k333 = _k31 * _k332;
+    let _k334 = _k333 * _k22;
+    let _k335 = -_k331 - _k334;
+    let _k336 = u_wrist_3_joint * _k335;
+    let _k337 = _k327 + _k336;
+    let _k338 = u_wrist_1_joint * _k5;
+    let _k339 = _k338 + _k316;
+    let _k340 = u_wrist_2_joint * _k21;
+    let _k341 = _k339 + _k340;
+    let _k342 = u_wrist_3_joint * _k329;
+    let _k343 = _k341 + _k342;
+    let _k344 = u_wrist_2_joint * _k324;
+    let _k345 = u_shoulder_pan_joint + _k344;
+    let _k346 = u_wrist_3_joint * _k333;
+    let _k347 = _k345 - _k346;
+    let _k348 = 0.1879 * _k337 + 0.1879 * _k330 * _k343 - 0.1879 * _k347 * _k22;
+    let _k349 = 1.219 * _k320 * _k341 + 1.219 * _k327 - 1.219 * _k14 * _k345;
+    let _k350 = _k348 + _k349;
+    let _k351 = -(1.219 * u_shoulder_pan_joint * _k13) + 1.219 * _k320 * _k339
+        + 1.219 * _k322;
+    let _k352 = _k350 + _k351;
+    let _k353 = _k319 + _k352;
+    let _k354 = _k312 + _k353;
+    let _k355 = _k5 * _k3;
+    let _k356 = -(1.14018905 * _k4) + 2.35004 * _k355;
+    let _k357 = u_shoulder_lift_joint * _k4;
+    let _k358 = _k309 * _k357;
+    let _k359 = u_shoulder_pan_joint * _k356 - 0.748311487 * _k357 + _k358;
+    let _k360 = _k313 * _k4;
+    let _k361 = -(0.089159 * _k357) - u_elbow_joint * _k360;
+    let _k362 = -(u_elbow_joint * _k4) - _k357;
+    let _k363 = _k10 * _k5;
+    let _k364 = _k363 * _k8 + _k355 * _k9;
+    let _k365 = -(0.13585 * _k4) + (0.425 * _k355 + 0.1197 * _k4);
+    let _k366 = 0.56875 * _k364 + 2.275 * _k365;
+    let _k367 = 2.275 * _k361 - _k315 * _k362 + u_shoulder_pan_joint * _k366;
+    let _k368 = _k363 * _k9 - _k355 * _k8;
+    let _k369 = _k368 * _k18 + _k364 * _k20;
+    let _k370 = _k365 + 0.39225 * _k364;
+    let _k371 = _k370 - 0.093 * _k4;
+    let _k372 = _k320 * _k369 - _k371 * _k324;
+    let _k373 = u_wrist_2_joint * _k372;
+    let _k374 = _k320 * _k4;
+    let _k375 = u_wrist_1_joint * _k374;
+    let _k376 = -_k375 + _k361;
+    let _k377 = _k373 + _k376;
+    let _k378 = u_wrist_1_joint * _k4;
+    let _k379 = -_k378 + _k362;
+    let _k380 = u_wrist_2_joint * _k369;
+    let _k381 = _k379 + _k380;
+    let _k382 = 1.219 * _k377 - 1.219 * _k320 * _k381 + 1.219 * _k345 * _k371;
+    let _k383 = _k371 + 0.09465 * _k369;
+    let _k384 = _k364 * _k55 + _k368 * _k20;
+    let _k385 = -(_k32 * _k4) - _k31 * _k384;
+    let _k386 = u_wrist_3_joint * _k385;
+    let _k387 = _k381 + _k386;
+    let _k388 = _k333 * _k383;
+    let _k389 = _k385 * _k330;
+    let _k390 = _k388 + _k389;
+    let _k391 = u_wrist_3_joint * _k390;
+    let _k392 = _k377 + _k391;
+    let _k393 = 0.1879 * _k347 * _k383 - 0.1879 * _k330 * _k387 + 0.1879 * _k392;
+    let _k394 = _k382 + _k393;
+    let _k395 = 1.219 * _k376 - 1.219 * _k320 * _k379
+        + 1.219 * u_shoulder_pan_joint * _k370;
+    let _k396 = _k394 + _k395;
+    let _k397 = _k367 + _k396;
+    let _k398 = _k359 + _k397;
+    let _k399 = u_shoulder_pan_joint * _k5;
+    let _k400 = 1.219 * _k371 + 0.1879 * _k383;
+    let _k401 = 1.219 * _k370 + _k400;
+    let _k402 = _k366 + _k401;
+    let _k403 = _k402 + _k356;
+    let _k404 = u_shoulder_pan_joint * _k399;
+    let _k405 = -_k404;
+    let _k406 = _k305 * _k4;
+    let _k407 = -_k406;
+    let _k408 = _k405 + _k407;
+    let _k409 = _k5 * _k4;
+    let _k410 = -(0.13585 * _k409) + 0.13585 * _k409;
+    let _k411 = 0.089159 * _k406 - 9.81 * _k5 + 0.089159 * _k404;
+    let _k412 = 1.219 * _k320;
+    let _k413 = 0.1879 * _k330 + _k412;
+    let _k414 = _k413 + _k412;
+    let _k415 = _k315 + _k414;
+    let _k416 = _k309 + _k415;
+    let _k417 = _k7 * _k4 + _k365 * _k5;
+    let _k418 = u_shoulder_lift_joint * _k410;
+    let _k419 = u_elbow_joint * _k417 + _k418;
+    let _k420 = _k25 * _k362 - _k366 * _k316 + 2.275 * _k419;
+    let _k421 = _k329 * _k383;
+    let _k422 = _k385 * _k22;
+    let _k423 = _k421 - _k422;
+    let _k424 = u_wrist_3_joint * _k423;
+    let _k425 = _k371 * _k21 - _k14 * _k369;
+    let _k426 = u_wrist_2_joint * _k425;
+    let _k427 = _k13 * _k4 + _k370 * _k5;
+    let _k428 = u_wrist_1_joint * _k427;
+    let _k429 = _k419 + _k428;
+    let _k430 = _k426 + _k429;
+    let _k431 = _k424 + _k430;
+    let _k432 = -(0.1879 * _k343 * _k383) + 0.1879 * _k431 + 0.1879 * _k387 * _k22;
+    let _k433 = -(1.219 * _k371 * _k341) + 1.219 * _k430 + 1.219 * _k14 * _k381;
+    let _k434 = _k432 + _k433;
+    let _k435 = -(1.219 * _k370 * _k339) + 1.219 * _k13 * _k379 + 1.219 * _k429;
+    let _k436 = _k434 + _k435;
+    let _k437 = _k420 + _k436;
+    let _k438 = _k27 * _k357;
+    let _k439 = _k310 * _k356;
+    let _k440 = -_k438 - _k439 + 8.393 * _k418;
+    let _k441 = _k437 + _k440;
+    let _k442 = 0.089159 * _k27 * _k310;
+    let _k443 = -(0.20952721636 * _k355) + 0.10165811550895 * _k4 + 0.319252934 * _k11
+        + 0.0151074 * _k363 * _k3 + 0.88490187591 * _k45 * _k363;
+    let _k444 = _k357 * _k443;
+    let _k445 = _k5 * _k6;
+    let _k446 = -(0.319252934 * _k445);
+    let _k447 = _k4 * _k4;
+    let _k448 = _k5 * _k5;
+    let _k449 = 8.393 * (0.007949327281 + 0.0184552225 * _k447 + 0.0184552225 * _k448);
+    let _k450 = _k6 * _k4;
+    let _k451 = 0.319252934 * _k445;
+    let _k452 = 2.0 * (_k446 + 0.20952721636 * _k10 + _k451);
+    let _k453 = _k446 + _k446 + _k449 - 0.1548946824425 * _k448 + 0.0151074 * _k450 * _k3
+        + 0.88490187591 * _k448 + 0.88490187591 * _k10 * _k4 * _k11 + _k452;
+    let _k454 = -(u_shoulder_pan_joint * _k453);
+    let _k455 = _k355 * _k5;
+    let _k456 = -(0.1548946824425 * _k447) + 0.88490187591 * _k363 * _k10 * _k5 + _k449
+        + 0.0151074 * _k3 * _k455 + _k451 + _k451 + 0.88490187591 * _k447 + _k452;
+    let _k457 = u_shoulder_pan_joint * _k456;
+    let _k458 = _k357 * _k356;
+    let _k459 = -(0.089159 * _k458);
+    let _k460 = -_k444;
+    let _k461 = -(0.20952721636 * _k10);
+    let _k462 = -0.066718703869433 + _k461 + _k461 + 0.0151074 * _k10 * _k10 + _k449
+        + _k452 + 0.88490187591 * _k45 * _k45;
+    let _k463 = u_shoulder_pan_joint * _k462;
+    let _k464 = 0.88490187591 * _k45 * _k11 - 0.319252934 * _k363 - 0.20952721636 * _k6
+        - 0.10165811550895 * _k5 + 0.0151074 * _k10 * _k6;
+    let _k465 = _k464 * _k310;
+    let _k466 = _k442 + _k459 + _k460 + _k463 + _k465;
+    let _k467 = 0.089159 * _k458;
+    let _k468 = 0.191630813556 * _k19 * _k323 - 0.56875 * _k12 * _k313
+        + 0.004095 * _k12 * _k314 - 2.275 * _k7 * _k313 - 0.56875 * _k7 * _k314;
+    let _k469 = _k316 * _k468;
+    let _k470 = _k314 * _k313;
+    let _k471 = -(0.56875 * _k470);
+    let _k472 = _k7 * _k12;
+    let _k473 = _k365 * _k364;
+    let _k474 = 2.0 * (0.56875 * _k472 + 0.56875 * _k473 + 0.56875 * _k470);
+    let _k475 = _k313 * _k313;
+    let _k476 = _k7 * _k7;
+    let _k477 = _k365 * _k365;
+    let _k478 = 2.275 * (_k476 + _k477 + _k475);
+    let _k479 = 0.004095 * _k314 * _k314 + _k471 + _k471 + _k474 - 2.275 * _k475 + _k478
+        + 0.191630813556 * _k323 * _k323;
+    let _k480 = u_shoulder_pan_joint * _k479;
+    let _k481 = _k366 * _k361;
+    let _k482 = -(_k25 * _k318);
+    let _k483 = -(0.56875 * _k365 * _k314) + 0.191630813556 * _k368 * _k323
+        + 0.004095 * _k364 * _k314 - 0.56875 * _k364 * _k313 - 2.275 * _k365 * _k313;
+    let _k484 = _k362 * _k483;
+    let _k485 = _k469 + _k480 + _k481 + _k482 + _k484;
+    let _k486 = -(0.56875 * _k472);
+    let _k487 = _k486 + _k486 + _k474 - 2.275 * _k476 + 0.004095 * _k12 * _k12
+        + 0.191630813556 * _k448 + _k478 + 0.191630813556 * _k19 * _k19;
+    let _k488 = -(u_shoulder_pan_joint * _k487);
+    let _k489 = -(0.56875 * _k473);
+    let _k490 = _k489 + _k489 - 2.275 * _k477 + _k474 + 0.004095 * _k364 * _k364
+        + 0.191630813556 * _k447 + 0.191630813556 * _k368 * _k368 + _k478;
+    let _k491 = u_shoulder_pan_joint * _k490;
+    let _k492 = -_k484;
+    let _k493 = -_k481;
+    let _k494 = _k370 * _k376;
+    let _k495 = -(1.219 * _k494);
+    let _k496 = 0.21942 * _k369 * _k324;
+    let _k497 = 0.111172755531 * _k384 * _k332 + _k496 - 1.219 * _k320 * _k370;
+    let _k498 = _k379 * _k497;
+    let _k499 = -_k498;
+    let _k500 = -(1.219 * _k13 * _k322);
+    let _k501 = 1.219 * _k494;
+    let _k502 = _k370 * _k370;
+    let _k503 = _k13 * _k13;
+    let _k504 = _k320 * _k320;
+    let _k505 = 1.219 * (_k502 + _k503 + _k504);
+    let _k506 = 0.21942 * _k324 * _k324;
+    let _k507 = -(1.219 * _k504);
+    let _k508 = _k505 + _k506 + 0.111172755531 * _k332 * _k332 + _k507;
+    let _k509 = u_shoulder_pan_joint * _k508;
+    let _k510 = 0.21942 * _k21 * _k324;
+    let _k511 = -(1.219 * _k320 * _k13) + _k510 + 0.111172755531 * _k328 * _k332;
+    let _k512 = _k339 * _k511;
+    let _k513 = _k498 + _k501 + _k500 + _k509 + _k512;
+    let _k514 = 0.21942 * _k369 * _k369;
+    let _k515 = 0.111172755531 * _k384 * _k384 - 1.219 * _k502 + _k505 + _k514
+        + 0.111172755531 * _k447;
+    let _k516 = u_shoulder_pan_joint * _k515;
+    let _k517 = 0.21942 * _k21 * _k21;
+    let _k518 = -(1.219 * _k503) + _k505 + _k517 + 0.111172755531 * _k448
+        + 0.111172755531 * _k328 * _k328;
+    let _k519 = -(u_shoulder_pan_joint * _k518);
+    let _k520 = _k392 * _k383;
+    let _k521 = -(0.1879 * _k520);
+    let _k522 = _k32 * _k384 - _k31 * _k4;
+    let _k523 = _k522 * _k33 + _k369 * _k34;
+    let _k524 = _k32 * _k332;
+    let _k525 = _k524 * _k33 + _k324 * _k34;
+    let _k526 = _k522 * _k34 - _k369 * _k33;
+    let _k527 = -(_k324 * _k33) + _k34 * _k524;
+    let _k528 = _k333 * _k385;
+    let _k529 = 0.033822 * _k523 * _k525 + 0.0171364731454 * _k526 * _k527
+        - 0.1879 * _k330 * _k383 - 0.0171364731454 * _k528;
+    let _k530 = _k387 * _k529;
+    let _k531 = -_k530;
+    let _k532 = _k385 * _k385;
+    let _k533 = _k330 * _k330;
+    let _k534 = _k22 * _k22;
+    let _k535 = _k383 * _k383;
+    let _k536 = 0.1879 * (_k533 + _k534 + _k535);
+    let _k537 = 0.0171364731454 * _k532 + 0.0171364731454 * _k526 * _k526 + _k536
+        + 0.033822 * _k523 * _k523 - 0.1879 * _k535;
+    let _k538 = _k537 * _k347;
+    let _k539 = _k333 * _k31 * _k332;
+    let _k540 = 0.033822 * _k525 * _k525 - 0.1879 * _k533
+        + 0.0171364731454 * _k527 * _k527 + _k536 + 0.0171364731454 * _k539;
+    let _k541 = _k347 * _k540;
+    let _k542 = _k329 * _k333;
+    let _k543 = _k5 * _k31 + _k32 * _k328;
+    let _k544 = _k21 * _k34 + _k543 * _k33;
+    let _k545 = -(_k21 * _k33) + _k34 * _k543;
+    let _k546 = -(0.1879 * _k330 * _k22) - 0.0171364731454 * _k542
+        + 0.033822 * _k544 * _k525 + 0.0171364731454 * _k545 * _k527;
+    let _k547 = _k343 * _k546;
+    let _k548 = 0.1879 * _k520;
+    let _k549 = -(0.1879 * _k337 * _k22);
+    let _k550 = _k541 + _k547 + _k548 + _k549 + _k530;
+    let _k551 = _k329 * _k329;
+    let _k552 = 0.0171364731454 * _k551 + 0.0171364731454 * _k545 * _k545 + _k536
+        + 0.033822 * _k544 * _k544 - 0.1879 * _k534;
+    let _k553 = -(_k347 * _k552);
+    let _k554 = _k521 + _k531 + _k538 - _k550 + _k547 + _k549 + _k553;
+    let _k555 = _k496 - 0.111172755531 * _k528 + 0.111172755531 * _k522 * _k524
+        - 1.219 * _k320 * _k371;
+    let _k556 = _k381 * _k555;
+    let _k557 = -_k556;
+    let _k558 = _k371 * _k371;
+    let _k559 = _k14 * _k14;
+    let _k560 = 1.219 * (_k558 + _k559 + _k504);
+    let _k561 = 0.111172755531 * _k551 + _k560 + _k517 - 1.219 * _k559
+        + 0.111172755531 * _k543 * _k543;
+    let _k562 = -(_k345 * _k561);
+    let _k563 = _k371 * _k377;
+    let _k564 = -(1.219 * _k563);
+    let _k565 = -(1.219 * _k320 * _k14) + 0.111172755531 * _k543 * _k524 + _k510
+        - 0.111172755531 * _k542;
+    let _k566 = _k341 * _k565;
+    let _k567 = -(1.219 * _k14 * _k327);
+    let _k568 = 1.219 * _k563;
+    let _k569 = 0.111172755531 * _k539 + 0.111172755531 * _k32 * _k524 * _k332 + _k560
+        + _k506 + _k507;
+    let _k570 = _k345 * _k569;
+    let _k571 = _k568 + _k556 + _k566 + _k567 + _k570;
+    let _k572 = 0.111172755531 * _k532 + _k560 + 0.111172755531 * _k522 * _k522
+        - 1.219 * _k558 + _k514;
+    let _k573 = _k345 * _k572;
+    let _k574 = _k554 + (_k557 + _k562 + _k564 + _k566 + _k567 - _k571 + _k573);
+    let _k575 = _k495 + _k499 + _k500 - _k513 + _k516 + _k512 + _k519 + _k574;
+    let _k576 = _k469 - _k485 + _k488 + _k491 + _k492 + _k482 + _k493 + _k575;
+    let _k577 = _k442 + _k444 + _k454 + _k457 - _k466 + _k467 + _k465 + _k576;
+    let _k578 = -(0.56875 * _k365 * _k12) + 0.191630813556 * _k368 * _k19
+        + 0.004095 * _k12 * _k364 - 0.56875 * _k7 * _k364 - 0.191630813556 * _k409
+        - 2.275 * _k365 * _k7;
+    let _k579 = _k329 * _k385;
+    let _k580 = 0.033822 * _k523 * _k544 + 0.0171364731454 * _k579
+        + 0.0171364731454 * _k526 * _k545 - 0.1879 * _k22 * _k383;
+    let _k581 = 0.21942 * _k369 * _k21;
+    let _k582 = 0.111172755531 * _k579 + _k581 + 0.111172755531 * _k522 * _k543
+        - 1.219 * _k14 * _k371;
+    let _k583 = _k580 + _k582;
+    let _k584 = _k581 - 1.219 * _k13 * _k370 - 0.111172755531 * _k409
+        + 0.111172755531 * _k328 * _k384;
+    let _k585 = _k583 + _k584;
+    let _k586 = _k578 + _k585;
+    let _k587 = 0.319252934 * _k450 + 0.0151074 * _k355 * _k6 + 0.1548946824425 * _k409
+        + 0.88490187591 * _k363 * _k11 - 0.88490187591 * _k409 - 0.319252934 * _k455;
+    let _k588 = _k586 + _k587;
+    let _k589 = _k561 + _k552;
+    let _k590 = _k518 + _k589;
+    let _k591 = _k590 + _k487;
+    let _k592 = _k591 + _k453;
+    let _k593 = 0.089159 * _k438;
+    let _k594 = _k464 * _k357;
+    let _k595 = u_shoulder_pan_joint * _k587;
+    let _k596 = _k309 * _k418;
+    let _k597 = 2.0 * (-(0.089159 * _k438) - 0.089159 * _k439 + _k596);
+    let _k598 = _k13 * _k376;
+    let _k599 = -(1.219 * _k598);
+    let _k600 = _k322 * _k370;
+    let _k601 = _k320 * _k429;
+    let _k602 = 2.0 * (1.219 * _k600 + 1.219 * _k601 + 1.219 * _k598);
+    let _k603 = u_shoulder_pan_joint * _k584;
+    let _k604 = _k379 * _k511;
+    let _k605 = -_k604;
+    let _k606 = _k14 * _k377;
+    let _k607 = -(1.219 * _k606);
+    let _k608 = _k345 * _k582;
+    let _k609 = _k371 * _k327;
+    let _k610 = _k320 * _k430;
+    let _k611 = 2.0 * (1.219 * _k609 + 1.219 * _k610 + 1.219 * _k606);
+    let _k612 = _k381 * _k565;
+    let _k613 = -_k612;
+    let _k614 = _k580 * _k347;
+    let _k615 = _k387 * _k546;
+    let _k616 = -_k615;
+    let _k617 = _k392 * _k22;
+    let _k618 = _k337 * _k383;
+    let _k619 = _k330 * _k431;
+    let _k620 = 2.0 * (0.1879 * _k617 + 0.1879 * _k618 + 0.1879 * _k619);
+    let _k621 = -(0.1879 * _k617);
+    let _k622 = _k614 + _k614 + _k616 + _k616 + _k620 + _k621 + _k621;
+    let _k623 = _k607 + _k607 + _k608 + _k608 + _k611 + _k613 + _k613 + _k622;
+    let _k624 = _k599 + _k599 + _k602 + _k603 + _k603 + _k605 + _k605 + _k623;
+    let _k625 = _k468 * _k362;
+    let _k626 = -_k625;
+    let _k627 = _k25 * _k361;
+    let _k628 = -_k627;
+    let _k629 = _k315 * _k419;
+    let _k630 = _k318 * _k366;
+    let _k631 = 2.0 * (_k627 + _k629 + _k630);
+    let _k632 = u_shoulder_pan_joint * _k578;
+    let _k633 = _k624 + (_k626 + _k626 + _k628 + _k628 + _k631 + _k632 + _k632);
+    let _k634 = _k593 + _k593 + _k594 + _k594 + _k595 + _k595 + _k597 + _k633;
+    let _k635 = 0.089159 * _k30 - 0.089159 * _k306 - 9.81 * _k4;
+    let _k636 = _k521 + _k531 + _k538 + _k541 + _k547 + _k547 + _k548 + _k549 + _k549
+        + _k530 + _k553;
+    let _k637 = _k636
+        + (_k557 + _k568 + _k556 + _k562 + _k564 + _k566 + _k566 + _k567 + _k567 + _k570
+            + _k573);
+    let _k638 = _k495 + _k498 + _k499 + _k501 + _k500 + _k500 + _k509 + _k516 + _k512
+        + _k512 + _k519 + _k637;
+    let _k639 = _k469 + _k469 + _k488 + _k480 + _k481 + _k491 + _k492 + _k482 + _k482
+        + _k484 + _k493 + _k638;
+    let _k640 = _k442 + _k442 + _k459 + _k460 + _k444 + _k454 + _k457 + _k463 + _k467
+        + _k465 + _k465 + _k639;
+    let _k641 = 0.089159 * _k439;
+    let _k642 = -_k595;
+    let _k643 = _k310 * _k443;
+    let _k644 = -_k632;
+    let _k645 = _k316 * _k483;
+    let _k646 = -_k630;
+    let _k647 = -_k614;
+    let _k648 = -(0.1879 * _k618);
+    let _k649 = _k343 * _k529;
+    let _k650 = _k647 + _k647 + _k620 + _k648 + _k648 + _k649 + _k649;
+    let _k651 = _k341 * _k555;
+    let _k652 = -_k608;
+    let _k653 = -(1.219 * _k609);
+    let _k654 = _k650 + (_k651 + _k651 + _k652 + _k652 + _k611 + _k653 + _k653);
+    let _k655 = -(1.219 * _k600);
+    let _k656 = -_k603;
+    let _k657 = _k339 * _k497;
+    let _k658 = _k654 + (_k655 + _k655 + _k602 + _k656 + _k656 + _k657 + _k657);
+    let _k659 = _k644 + _k644 + _k631 + _k645 + _k645 + _k646 + _k646 + _k658;
+    let _k660 = _k641 + _k641 + _k642 + _k642 + _k643 + _k643 + _k597 + _k659;
+    let _k661 = _k537 + _k572;
+    let _k662 = _k515 + _k661;
+    let _k663 = _k662 + _k490;
+    let _k664 = _k663 + _k456;
+    let _k665 = _k586 * _k5 + _k26 * _k417 - _k663 * _k4 + _k360 * _k415;
+    let _k666 = -(4.9009 * _k360) + _k4 * _k415;
+    let _k667 = _k5 * _k415 - 4.9009 * _k317;
+    let _k668 = _k5 * _k633;
+    let _k669 = 2.0 * (-(_k437 * _k317) - _k417 * _k353) + _k668 - _k639 * _k4;
+    let _k670 = -(_k659 * _k4);
+    let _k671 = 2.0 * (_k397 * _k417 + _k360 * _k437) + _k5 * _k576 + _k670;
+    let _k672 = _k591 * _k5 - _k402 * _k417 - _k317 * _k415 - _k586 * _k4;
+    let _k673 = _k654 * _k369;
+    let _k674 = _k347 * _k546;
+    let _k675 = _k580 * _k387;
+    let _k676 = _k330 * _k337;
+    let _k677 = 0.1879 * _k676;
+    let _k678 = _k343 * _k540;
+    let _k679 = -_k674;
+    let _k680 = -(0.1879 * _k676);
+    let _k681 = _k343 * _k552;
+    let _k682 = -(0.1879 * _k383 * _k431);
+    let _k683 = -(_k537 * _k343);
+    let _k684 = _k674 + _k675 + _k675 + _k677 + _k678 + _k679 + _k680 + _k681 + _k682
+        + _k682 + _k683;
+    let _k685 = _k320 * _k327;
+    let _k686 = 1.219 * _k685;
+    let _k687 = -(1.219 * _k371 * _k430);
+    let _k688 = -(_k341 * _k572);
+    let _k689 = _k381 * _k582;
+    let _k690 = _k341 * _k561;
+    let _k691 = -(1.219 * _k685);
+    let _k692 = _k345 * _k565;
+    let _k693 = -_k692;
+    let _k694 = _k341 * _k569;
+    let _k695 = _k684
+        + (_k686 + _k687 + _k687 + _k688 + _k689 + _k689 + _k690 + _k691 + _k692 + _k693
+            + _k694);
+    let _k696 = _k673 + _k21 * _k574 + _k695 * _k324
+        + 2.0 * (_k394 * _k425 - _k372 * _k434);
+    let _k697 = -(_k696 * _k399);
+    let _k698 = 1.4069 * _k372 + _k324 * _k400 - _k369 * _k413;
+    let _k699 = _k565 + _k546;
+    let _k700 = _k369 * _k583 + _k325 * _k413 - _k425 * _k400 + _k324 * _k699
+        + _k21 * _k589;
+    let _k701 = -(_k23 * _k324) + _k21 * _k413 + 1.4069 * _k325;
+    let _k702 = _k623 * _k21;
+    let _k703 = _k580 * _k343;
+    let _k704 = -_k703;
+    let _k705 = _k22 * _k431;
+    let _k706 = 0.1879 * _k705;
+    let _k707 = _k537 * _k387;
+    let _k708 = _k347 * _k529;
+    let _k709 = -(0.1879 * _k330 * _k392);
+    let _k710 = _k706 + _k707 + _k708 + _k709 + _k703;
+    let _k711 = -(_k387 * _k540);
+    let _k712 = -(0.1879 * _k705);
+    let _k713 = _k387 * _k552;
+    let _k714 = _k704 - _k710 + _k711 + _k712 + _k713 + _k708 + _k709;
+    let _k715 = _k341 * _k582;
+    let _k716 = -_k715;
+    let _k717 = _k14 * _k430;
+    let _k718 = 1.219 * _k717;
+    let _k719 = _k381 * _k572;
+    let _k720 = _k345 * _k555;
+    let _k721 = -(1.219 * _k320 * _k377);
+    let _k722 = _k718 + _k715 + _k719 + _k720 + _k721;
+    let _k723 = _k381 * _k561;
+    let _k724 = -(_k569 * _k381);
+    let _k725 = -(1.219 * _k717);
+    let _k726 = _k714 + (_k716 - _k722 + _k720 + _k721 + _k723 + _k724 + _k725);
+    let _k727 = _k702 + _k726 * _k324 + 2.0 * (_k325 * _k434 - _k425 * _k350)
+        + _k369 * _k637;
+    let _k728 = -(_k727 * _k29);
+    let _k729 = _k529 + _k555;
+    let _k730 = _k23 * _k425 - _k372 * _k413 + _k661 * _k369 + _k729 * _k324
+        + _k21 * _k583;
+    let _k731 = _k697 + _k698 * _k635 + _k700 * _k408 + _k411 * _k701 + _k728
+        + _k308 * _k730;
+    let _k732 = _k44 * _k731;
+    let _k733 = 0.1879 * _k390 - 0.1879 * _k388 - 0.1879 * _k389;
+    let _k734 = _k329 * _k622;
+    let _k735 = 2.0 * (_k335 * _k432 - _k348 * _k423) + _k734 - _k333 * _k714
+        + _k385 * _k636;
+    let _k736 = -(_k735 * _k29);
+    let _k737 = _k329 * _k552 + _k385 * _k580 - 0.1879 * _k383 * _k423 - _k333 * _k546
+        + 0.1879 * _k330 * _k335;
+    let _k738 = 0.1879 * _k331 + 0.1879 * _k335 + 0.1879 * _k334;
+    let _k739 = _k385 * _k650;
+    let _k740 = _k739 + _k329 * _k554 - _k333 * _k684
+        + 2.0 * (-(_k390 * _k432) + _k393 * _k423);
+    let _k741 = -(_k399 * _k740);
+    let _k742 = 0.1879 * _k22 * _k423 - _k333 * _k529 + _k537 * _k385
+        - 0.1879 * _k390 * _k330 + _k329 * _k580;
+    let _k743 = _k635 * _k733 + _k736 + _k737 * _k408 + _k411 * _k738 + _k741
+        + _k742 * _k308;
+    let _k744 = _k743 * _k32;
+    let _k745 = -(_k4 * _k658);
+    let _k746 = 2.0 * (_k436 * _k374 + _k396 * _k427) + _k745 + _k5 * _k575;
+    let _k747 = -(_k399 * _k746);
+    let _k748 = -(2.6259 * _k321) + _k5 * _k414;
+    let _k749 = -(_k662 * _k4) + _k24 * _k427 + _k5 * _k585 + _k414 * _k374;
+    let _k750 = _k414 * _k4 - 2.6259 * _k374;
+    let _k751 = -(_k4 * _k585) - _k321 * _k414 - _k401 * _k427 + _k590 * _k5;
+    let _k752 = _k5 * _k624;
+    let _k753 = _k752 + 2.0 * (-(_k321 * _k436) - _k427 * _k352) - _k638 * _k4;
+    let _k754 = -(_k753 * _k29);
+    let _k755 = -(_k747 + _k411 * _k748 + _k749 * _k308 + _k635 * _k750 + _k751 * _k408
+        + _k754) + _k732 + _k744;
+    let _k756 = -(_k665 * _k308 + _k635 * _k666 + _k411 * _k667 - _k29 * _k669
+        - _k399 * _k671 + _k672 * _k408) + _k732 + _k744 - _k755 * _k250;
+    let _k757 = -((_k28 * _k308 - 2.0 * (-(_k354 * _k29) + _k398 * _k399)
+        - _k403 * _k408) * _k410
+        - 0.089159 * (13.2939 * _k411 + _k416 * _k408 - 2.0 * _k441 * _k29) * _k5
+        + _k5
+            * (-(_k577 * _k399) + _k411 * _k416 + _k588 * _k308 + _k592 * _k408
+                - _k29 * _k634)
+        - 0.089159 * (13.2939 * _k635 - _k416 * _k308 + 2.0 * _k399 * _k441) * _k4
+        - (-(_k640 * _k29) - _k399 * _k660 + _k588 * _k408 + _k664 * _k308
+            - _k635 * _k416) * _k4) - _k756 * _k277 + _k732 - _k755 * _k274 + _k744;
+    let _k758 = -(_k362 * _k428);
+    let _k759 = u_shoulder_pan_joint * _k326;
+    let _k760 = _k283 * _k304;
+    let _k761 = -(_k284 * _k760) + _k278 * _k282;
+    let _k762 = _k204 * _k304;
+    let _k763 = _k265 * _k304;
+    let _k764 = -(_k284 * _k763) + _k252 * _k272 - _k761 * _k277;
+    let _k765 = _k180 * _k172 - _k761 * _k274 - _k284 * _k762 - _k764 * _k250;
+    let _k766 = -(_k765 * _k374);
+    let _k767 = -(_k379 * _k426);
+    let _k768 = _k761 * _k4;
+    let _k769 = -(0.089159 * _k768);
+    let _k770 = u_shoulder_lift_joint * _k399;
+    let _k771 = -(0.089159 * _k770);
+    let _k772 = u_elbow_joint * _k399;
+    let _k773 = -(_k313 * _k772);
+    let _k774 = _k304 * _k205;
+    let _k775 = -(_k44 * _k761) + _k111 * _k43 - _k44 * _k765 - _k774 * _k284
+        - _k44 * _k764;
+    let _k776 = _k372 * _k775;
+    let _k777 = u_elbow_joint * _k357;
+    let _k778 = _k777 * _k417;
+    let _k779 = -(_k322 * _k344);
+    let _k780 = -(_k777 * _k410);
+    let _k781 = _k380 * _k429;
+    let _k782 = -(_k360 * _k764);
+    let _k783 = u_wrist_1_joint * _k320;
+    let _k784 = -(_k783 * _k399);
+    let _k785 = -(_k419 * _k378);
+    let _k786 = _k758 + _k759 + _k766 + _k767 + _k769 + _k771 + _k773 + _k776 + _k778
+        + _k779 + _k780 + _k781 + _k782 + _k784 + _k785;
+    let _k787 = -(1.219 * _k320 * _k786);
+    let _k788 = -(_k367 * _k419);
+    let _k789 = u_elbow_joint * _k310;
+    let _k790 = _k789 * _k317;
+    let _k791 = _k761 * _k410;
+    let _k792 = _k764 * _k417;
+    let _k793 = -(0.089159 * _k777 * _k4);
+    let _k794 = -(0.089159 * _k789 * _k5);
+    let _k795 = _k360 * _k777;
+    let _k796 = 9.81 + _k790 + _k791 + _k792 + _k793 + _k794 + _k795;
+    let _k797 = _k25 * _k796;
+    let _k798 = _k420 * _k361;
+    let _k799 = _k758 + _k766 + _k769 + _k771 + _k773 + _k778 + _k780 + _k782 + _k784
+        + _k785;
+    let _k800 = -(1.219 * _k320 * _k799);
+    let _k801 = _k578 * _k362;
+    let _k802 = _k318 * _k315;
+    let _k803 = _k316 * _k487;
+    let _k804 = -(_k366 * _k419);
+    let _k805 = u_shoulder_pan_joint * _k468;
+    let _k806 = _k801 + _k802 + _k803 + _k804 + _k805;
+    let _k807 = -(u_shoulder_pan_joint * _k806);
+    let _k808 = -(u_wrist_1_joint * _k399);
+    let _k809 = -_k770;
+    let _k810 = _k369 * _k775;
+    let _k811 = -(_k4 * _k765);
+    let _k812 = -(u_shoulder_pan_joint * _k340);
+    let _k813 = _k344 * _k339;
+    let _k814 = -_k768;
+    let _k815 = -(_k764 * _k4);
+    let _k816 = -_k772;
+    let _k817 = _k808 + _k809 + _k810 + _k811 + _k812 + _k813 + _k814 + _k815 + _k816;
+    let _k818 = _k572 * _k817;
+    let _k819 = _k440 * _k357;
+    let _k820 = 9.81 + _k791;
+    let _k821 = _k185 * _k304;
+    let _k822 = -(58.355064750790525 * _k284 * _k821) + 58.355064750790525 * _k121
+        - _k32 * _k761 - _k764 * _k32 - _k32 * _k765;
+    let _k823 = _k808 + _k809 + _k810 + _k811 + _k812 + _k813 - _k341 * _k346
+        - _k345 * _k342 + _k822 * _k385 + _k814 + _k815 + _k816;
+    let _k824 = _k823 * _k537;
+    let _k825 = _k341 * _k571;
+    let _k826 = _k322 * _k340;
+    let _k827 = _k321 * _k316;
+    let _k828 = u_wrist_1_joint * _k827;
+    let _k829 = -(_k339 * _k326);
+    let _k830 = _k378 * _k361;
+    let _k831 = _k373 * _k379;
+    let _k832 = -(_k362 * _k375);
+    let _k833 = _k338 * _k318;
+    let _k834 = -(_k380 * _k376);
+    let _k835 = _k775 * _k425;
+    let _k836 = _k765 * _k427;
+    let _k837 = (9.81 + _k826 + _k790 + _k828 + _k829 + _k791 + _k792 + _k830 + _k831
+        + _k832 + _k833 + _k834 + _k793 + _k794 + _k835 + _k836) + (_k795);
+    let _k838 = 1.219 * _k14 * _k837;
+    let _k839 = _k316 * _k485;
+    let _k840 = -(_k430 * _k382);
+    let _k841 = _k339 * _k513;
+    let _k842 = _k550 * _k343;
+    let _k843 = -(_k429 * _k395);
+    let _k844 = _k808 + _k809 + _k811 + _k814 + _k815 + _k816;
+    let _k845 = _k515 * _k844;
+    let _k846 = _k377 * _k433;
+    let _k847 = _k769 + _k771;
+    let _k848 = _k809 + _k814 + _k815 + _k816;
+    let _k849 = _k848 * _k490;
+    let _k850 = u_shoulder_lift_joint * _k29;
+    let _k851 = -_k850;
+    let _k852 = _k775 * _k21;
+    let _k853 = -(_k344 * _k379);
+    let _k854 = _k5 * _k761;
+    let _k855 = _k5 * _k765;
+    let _k856 = u_shoulder_pan_joint * _k380;
+    let _k857 = -(u_elbow_joint * _k29);
+    let _k858 = -(u_wrist_1_joint * _k29);
+    let _k859 = _k764 * _k5;
+    let _k860 = _k851 + _k852 + _k853 + _k854 + _k855 + _k856 + _k857 + _k858
+        + _k329 * _k822 + _k345 * _k386 + _k381 * _k346 + _k859;
+    let _k861 = _k860 * _k580;
+    let _k862 = _k769 + _k771 + _k773 + _k778 + _k780 + _k782;
+    let _k863 = -(_k862 * _k315);
+    let _k864 = _k851 + _k854 + _k855 + _k857 + _k858 + _k859;
+    let _k865 = _k864 * _k584;
+    let _k866 = -(_k393 * _k431);
+    let _k867 = _k851 + _k854 + _k857 + _k859;
+    let _k868 = _k867 * _k578;
+    let _k869 = _k851 + _k854;
+    let _k870 = _k789 * _k4;
+    let _k871 = -_k870;
+    let _k872 = _k338 * _k362;
+    let _k873 = _k316 * _k378;
+    let _k874 = _k305 + _k871 + _k870 + _k872 + _k873;
+    let _k875 = _k874 * _k497;
+    let _k876 = _k809 + _k814;
+    let _k877 = (_k758 + _k759 + _k345 * _k336 + _k766 + _k767 + _k769 + _k771
+        - _k424 * _k381 + _k773 + _k822 * _k390 + _k776 + _k430 * _k386 + _k778 + _k779
+        + _k780 + _k781) + (_k327 * _k346 + _k782 + _k784 + _k785);
+    let _k878 = -(0.1879 * _k330 * _k877);
+    let _k879 = _k376 * _k435;
+    let _k880 = _k851 + _k852 + _k853 + _k854 + _k855 + _k856 + _k857 + _k858 + _k859;
+    let _k881 = _k582 * _k880;
+    let _k882 = _k392 * _k432;
+    let _k883 = -(_k339 * _k380);
+    let _k884 = _k379 * _k340;
+    let _k885 = _k775 * _k324;
+    let _k886 = _k305 + _k871 + _k883 + _k870 - _k341 * _k386 + _k381 * _k342
+        - _k822 * _k333 + _k884 + _k885 + _k872 + _k873;
+    let _k887 = _k529 * _k886;
+    let _k888 = _k305 + _k871 + _k870;
+    let _k889 = _k888 * _k483;
+    let _k890 = _k379 * _k584;
+    let _k891 = -(1.219 * _k370 * _k429);
+    let _k892 = u_shoulder_pan_joint * _k511;
+    let _k893 = _k320 * _k322;
+    let _k894 = 1.219 * _k893;
+    let _k895 = _k339 * _k518;
+    let _k896 = _k890 + _k891 + _k892 + _k894 + _k895;
+    let _k897 = -(u_shoulder_pan_joint * _k896);
+    let _k898 = -(_k356 * _k418);
+    let _k899 = u_shoulder_pan_joint * _k464;
+    let _k900 = _k453 * _k310;
+    let _k901 = -(0.089159 * _k311);
+    let _k902 = -(_k587 * _k357);
+    let _k903 = _k898 + _k899 + _k900 + _k901 + _k902;
+    let _k904 = 9.81 + _k790 + _k828 + _k791 + _k792 + _k830 + _k832 + _k833 + _k793
+        + _k794 + _k836 + _k795;
+    let _k905 = 1.219 * _k13 * _k904;
+    let _k906 = _k674 + _k675 + _k677 + _k681 + _k682;
+    let _k907 = -(_k347 * _k906);
+    let _k908 = _k686 + _k687 + _k689 + _k690 + _k692;
+    let _k909 = -(_k345 * _k908);
+    let _k910 = _k305 + _k871 + _k883 + _k870 + _k884 + _k885 + _k872 + _k873;
+    let _k911 = _k910 * _k555;
+    let _k912 = (9.81 + _k826 + _k790 - _k386 * _k377 + _k828 + _k829 + _k791 + _k792
+        + _k830 + _k831 + _k832 + _k381 * _k391 + _k833 + _k834 + _k793 + _k327 * _k342)
+        + (_k794 + _k835 + _k836 - _k341 * _k336 + _k822 * _k423 + _k795);
+    let _k913 = 0.1879 * _k22 * _k912;
+    let _k914 = _k511 + _k699;
+    let _k915 = _k914 + _k468;
+    let _k916 = _k464 + _k915;
+    let _k917 = _k729 + _k497;
+    let _k918 = _k483 + _k917;
+    let _k919 = _k443 + _k918;
+    let _k920 = _k25 * _k419;
+    let _k921 = -(_k315 * _k361);
+    let _k922 = _k490 * _k362;
+    let _k923 = u_shoulder_pan_joint * _k483;
+    let _k924 = _k316 * _k578;
+    let _k925 = _k920 + _k921 + _k922 + _k923 + _k924;
+    let _k926 = -(_k479 * _k362);
+    let _k927 = _k362 * _k487;
+    let _k928 = -_k920;
+    let _k929 = -_k924;
+    let _k930 = _k515 * _k379;
+    let _k931 = _k339 * _k584;
+    let _k932 = -(1.219 * _k320 * _k376);
+    let _k933 = _k13 * _k429;
+    let _k934 = 1.219 * _k933;
+    let _k935 = u_shoulder_pan_joint * _k497;
+    let _k936 = _k930 + _k931 + _k932 + _k934 + _k935;
+    let _k937 = _k379 * _k518;
+    let _k938 = -_k931;
+    let _k939 = -(1.219 * _k933);
+    let _k940 = -(_k379 * _k508);
+    let _k941 = _k726 + (-_k936 + _k932 + _k937 + _k938 + _k939 + _k940 + _k935);
+    let _k942 = -_k925 + _k926 + _k927 + _k921 + _k928 + _k929 + _k923 + _k941;
+    let _k943 = -(_k453 * _k357);
+    let _k944 = _k27 * _k418;
+    let _k945 = -_k944;
+    let _k946 = -(_k456 * _k357);
+    let _k947 = 0.089159 * _k358;
+    let _k948 = _k587 * _k310;
+    let _k949 = u_shoulder_pan_joint * _k443;
+    let _k950 = _k944 + _k946 + _k947 + _k948 + _k949;
+    let _k951 = -_k948;
+    let _k952 = _k357 * _k462;
+    let _k953 = _k942 + (_k943 + _k945 - _k950 + _k947 + _k951 + _k949 + _k952);
+    let _k954 = -_k899;
+    let _k955 = -(_k310 * _k456);
+    let _k956 = _k310 * _k462;
+    let _k957 = 0.089159 * _k311;
+    let _k958 = _k339 * _k508;
+    let _k959 = -(1.219 * _k893);
+    let _k960 = -_k892;
+    let _k961 = -(_k515 * _k339);
+    let _k962 = _k695
+        + (_k958 + _k890 + _k890 + _k891 + _k891 + _k959 + _k892 + _k894 + _k895 + _k960
+            + _k961);
+    let _k963 = -_k805;
+    let _k964 = _k479 * _k316;
+    let _k965 = -_k802;
+    let _k966 = -(_k316 * _k490);
+    let _k967 = _k962
+        + (_k801 + _k801 + _k802 + _k803 + _k963 + _k804 + _k804 + _k964 + _k805 + _k965
+            + _k966);
+    let _k968 = _k898 + _k898 + _k899 + _k954 + _k900 + _k955 + _k956 + _k901 + _k902
+        + _k902 + _k957 + _k967;
+    let _k969 = 0.1879 * _k886 * _k383;
+    let _k970 = 0.1879 * _k877;
+    let _k971 = -(_k379 * _k435);
+    let _k972 = 1.219 * _k371 * _k910;
+    let _k973 = 2.275 * _k862;
+    let _k974 = -(_k387 * _k432);
+    let _k975 = _k345 * _k349;
+    let _k976 = 1.219 * _k799;
+    let _k977 = -(_k420 * _k362);
+    let _k978 = _k348 * _k347;
+    let _k979 = -(1.219 * _k320 * _k844);
+    let _k980 = -(1.219 * _k320 * _k817);
+    let _k981 = -(_k381 * _k433);
+    let _k982 = -(0.1879 * _k823 * _k330);
+    let _k983 = u_shoulder_pan_joint * _k351;
+    let _k984 = u_shoulder_pan_joint * _k319;
+    let _k985 = 1.219 * _k786;
+    let _k986 = -(_k848 * _k315);
+    let _k987 = _k366 * _k888;
+    let _k988 = 1.219 * _k370 * _k874;
+    let _k989 = -(u_shoulder_pan_joint * _k395);
+    let _k990 = 1.219 * _k320 * _k864;
+    let _k991 = -(_k789 * _k410);
+    let _k992 = 0.089159 * _k850;
+    let _k993 = _k789 * _k417;
+    let _k994 = -(_k764 * _k317);
+    let _k995 = _k313 * _k29;
+    let _k996 = u_elbow_joint * _k995;
+    let _k997 = -(0.089159 * _k854);
+    let _k998 = _k991 + _k992 + _k993 + _k994 + _k996 + _k997;
+    let _k999 = 2.275 * _k998;
+    let _k1000 = _k867 * _k315;
+    let _k1001 = _k783 * _k29;
+    let _k1002 = _k325 * _k775;
+    let _k1003 = _k316 * _k428;
+    let _k1004 = -(u_shoulder_pan_joint * _k373);
+    let _k1005 = _k339 * _k426;
+    let _k1006 = -(_k340 * _k429);
+    let _k1007 = -(_k338 * _k419);
+    let _k1008 = -(_k321 * _k765);
+    let _k1009 = _k344 * _k376;
+    let _k1010 = _k991 + _k992 + _k1001 + _k1002 + _k1003 + _k1004 + _k993 + _k994
+        + _k1005 + _k1006 + _k996 + _k1007 + _k1008 + _k1009 + _k997;
+    let _k1011 = 1.219 * _k1010;
+    let _k1012 = _k341 * _k433;
+    let _k1013 = -(1.219 * _k13 * _k874);
+    let _k1014 = -(1.219 * _k14 * _k910);
+    let _k1015 = _k991 + _k992 + _k1001 + _k1003 + _k993 + _k994 + _k996 + _k1007
+        + _k1008 + _k997;
+    let _k1016 = 1.219 * _k1015;
+    let _k1017 = _k339 * _k435;
+    let _k1018 = -(_k347 * _k393);
+    let _k1019 = -(_k25 * _k888);
+    let _k1020 = _k420 * _k316;
+    let _k1021 = -(u_shoulder_pan_joint * _k367);
+    let _k1022 = (_k991 - _k430 * _k342 + _k992 + _k1001 + _k1002 + _k822 * _k335
+        + _k1003 + _k1004 + _k424 * _k341 + _k993 + _k994 - _k345 * _k391 + _k1005
+        + _k1006 + _k996 + _k1007) + (_k1008 - _k377 * _k346 + _k1009 + _k997);
+    let _k1023 = 0.1879 * _k1022;
+    let _k1024 = _k343 * _k432;
+    let _k1025 = -(_k345 * _k382);
+    let _k1026 = 0.1879 * _k860 * _k330;
+    let _k1027 = 1.219 * _k320 * _k880;
+    let _k1028 = _k440 * _k310;
+    let _k1029 = -(0.1879 * _k22 * _k886);
+    let _k1030 = _k992 + _k997;
+    let _k1031 = _k546 * _k886;
+    let _k1032 = u_shoulder_pan_joint * _k936;
+    let _k1033 = _k860 * _k552;
+    let _k1034 = _k823 * _k580;
+    let _k1035 = _k315 * _k998;
+    let _k1036 = -(_k485 * _k362);
+    let _k1037 = -(0.1879 * _k383 * _k912);
+    let _k1038 = -(_k796 * _k366);
+    let _k1039 = -(_k420 * _k318);
+    let _k1040 = _k848 * _k578;
+    let _k1041 = _k348 * _k431;
+    let _k1042 = _k867 * _k487;
+    let _k1043 = _k710 * _k347;
+    let _k1044 = -(1.219 * _k370 * _k904);
+    let _k1045 = _k419 * _k319;
+    let _k1046 = 1.219 * _k320 * _k1010;
+    let _k1047 = _k429 * _k351;
+    let _k1048 = 1.219 * _k320 * _k1015;
+    let _k1049 = -(_k337 * _k432);
+    let _k1050 = u_shoulder_pan_joint * _k925;
+    let _k1051 = -(_k327 * _k433);
+    let _k1052 = _k864 * _k518;
+    let _k1053 = -(_k379 * _k513);
+    let _k1054 = -(1.219 * _k371 * _k837);
+    let _k1055 = _k584 * _k844;
+    let _k1056 = 0.1879 * _k330 * _k1022;
+    let _k1057 = _k565 * _k910;
+    let _k1058 = _k511 * _k874;
+    let _k1059 = _k430 * _k349;
+    let _k1060 = -(_k550 * _k387);
+    let _k1061 = -(_k322 * _k435);
+    let _k1062 = _k345 * _k722;
+    let _k1063 = -(_k571 * _k381);
+    let _k1064 = _k582 * _k817;
+    let _k1065 = _k561 * _k880;
+    let _k1066 = _k468 * _k888;
+    let _k1067 = -(((_k787 + _k788 + _k305 * _k443 + _k797 + _k798 + _k800
+        - _k359 * _k418 + _k807 + _k818 - 0.089159 * _k819 + _k27 * _k820 + _k824 + _k825
+        + _k466 * _k310 + _k838 + _k839)
+        + (_k840 + _k841 + _k842 + _k843 + _k845 + _k846 - _k847 * _k309 + _k849 + _k861
+            + _k863 + _k865 + _k866 + _k868 + _k869 * _k587 + _k875 + _k876 * _k456)
+        + (_k878 + _k879 + _k881 + _k882 + _k887 + _k889 + _k897
+            - u_shoulder_pan_joint * _k903 + _k905 + _k907 + _k909 + _k911 + _k913))
+        * _k5) + _k916 * _k408 + _k919 * _k308 - _k953 * _k29 - _k968 * _k399
+        - 0.089159
+            * ((_k969 + _k970 + u_shoulder_pan_joint * _k312 + _k971 + _k972
+                + _k305 * _k356 + _k973 + _k974 + _k975 + _k976 - _k876 * _k309
+                + 8.393 * _k847 + _k977 + _k978 + _k979 + _k980)
+                + (_k981 + _k982 + _k983 + _k984 + _k985 + _k986 + _k987 + _k819
+                    + _k988)) * _k5
+        + 0.089159
+            * ((_k989 + _k990 + _k999 + _k869 * _k309 + _k1000 + _k1011 - _k305 * _k27
+                + _k1012 + _k1013 + _k1014 + _k1016 + _k1017 + _k1018
+                - u_shoulder_pan_joint * _k359 + _k1019 + _k1020)
+                + (_k1021 + _k1023 + _k1024 + _k1025 + _k1026 + _k1027 + _k1028 + _k1029
+                    + 8.393 * _k1030)) * _k4
+        - _k4
+            * ((_k1031 + _k305 * _k464 + _k1032 + _k869 * _k453 + _k1033 + _k1034
+                + _k1035 + _k1036 + _k1037 + _k1038 + _k1039 + _k1040 + _k1041 + _k1042
+                + _k1043 + _k1044)
+                + (_k1045 + _k1046 + _k1047 + _k1048 + _k1049 + _k876 * _k587 + _k1050
+                    + _k1051 + _k1052 + _k1053 + _k466 * _k357 + _k1054
+                    + 0.089159 * _k1028 + _k1055 + _k1056 + _k1030 * _k309)
+                + (_k1057 + u_shoulder_pan_joint * _k950 + _k1058 + _k1059 + _k1060
+                    + _k1061 + _k312 * _k418 + _k1062 + _k1063 + _k1064 + _k1065
+                    - _k820 * _k356 + _k1066)) - _k28 * _k411 + _k635 * _k403;
+    let _k1068 = -(_k757 * _k283) - _k1067 + _k731 * _k205
+        + 58.355064750790525 * _k185 * _k743 - _k755 * _k204 - _k265 * _k756;
+    let _k1069 = _k310 * _k4;
+    let _k1070 = -_k1069;
+    let _k1071 = _k1069 + _k1070;
+    let _k1072 = -(2.0 * (-(_k399 * _k437) - _k1071 * _k353));
+    let _k1073 = -(0.1879 * _k860 * _k383);
+    let _k1074 = 1.219 * _k14 * _k817;
+    let _k1075 = -(1.219 * _k864 * _k370);
+    let _k1076 = _k379 * _k395;
+    let _k1077 = 1.219 * _k904;
+    let _k1078 = 1.219 * _k837;
+    let _k1079 = -(_k348 * _k343);
+    let _k1080 = _k387 * _k393;
+    let _k1081 = 1.219 * _k13 * _k844;
+    let _k1082 = 0.1879 * _k823 * _k22;
+    let _k1083 = -(_k339 * _k351);
+    let _k1084 = -(1.219 * _k371 * _k880);
+    let _k1085 = -(_k341 * _k349);
+    let _k1086 = _k381 * _k382;
+    let _k1087 = 0.1879 * _k912;
+    let _k1088 = (_k1073 + _k25 * _k848 + _k1074 + _k1075 - _k319 * _k316 + _k1076
+        + _k1077 + _k1078 + _k1079 + _k1080 + _k1081 + _k1082 + _k1083 + _k1084 + _k1085
+        + 2.275 * _k796) + (-(_k867 * _k366) + _k1086 + _k1087 + _k367 * _k362);
+    let _k1089 = _k310 * _k1071;
+    let _k1090 = _k30 + _k1089 + _k307;
+    let _k1091 = -(_k1090 * _k415);
+    let _k1092 = _k310 * _k410;
+    let _k1093 = -_k1092;
+    let _k1094 = _k310 * _k417;
+    let _k1095 = _k1093 + _k1094 + _k995;
+    let _k1096 = _k5 * _k310;
+    let _k1097 = -(0.089159 * _k1096);
+    let _k1098 = _k357 * _k4;
+    let _k1099 = -(0.089159 * _k1098);
+    let _k1100 = _k310 * _k317;
+    let _k1101 = _k360 * _k357;
+    let _k1102 = _k1097 + _k1099 + _k1100 + _k1101;
+    let _k1103 = -(_k399 * _k418) + u_shoulder_pan_joint * _k1095 - _k820 * _k4
+        + 0.089159 * _k1089 - _k876 * _k417 - _k305 * _k317 + _k1102 * _k357;
+    let _k1104 = 4.9009 * _k1103;
+    let _k1105 = _k357 * _k29 + _k876 * _k5 + _k399 * _k310 + _k869 * _k4;
+    let _k1106 = _k1105 * _k402;
+    let _k1107 = _k357 * _k1071;
+    let _k1108 = _k405 + _k1107 + _k407;
+    let _k1109 = _k1108 * _k415;
+    let _k1110 = -(_k26 * _k1105);
+    let _k1111 = _k357 * _k417;
+    let _k1112 = _k357 * _k410;
+    let _k1113 = -_k1112;
+    let _k1114 = -(_k399 * _k313);
+    let _k1115 = _k1111 + _k1113 + _k1114;
+    let _k1116 = _k305 * _k360 + _k869 * _k417 - u_shoulder_pan_joint * _k1115
+        + _k29 * _k418 - _k5 * _k820 - 0.089159 * _k1107 + _k1102 * _k310;
+    let _k1117 = 4.9009 * _k1116;
+    let _k1118 = -(2.0 * (_k397 * _k1071 + _k437 * _k29));
+    let _k1119 = (_k989 + _k990 + _k999 + _k1000 + _k1011 + _k1012 + _k1013 + _k1014
+        + _k1016 + _k1017 + _k1018 + _k1019 + _k1020 + _k1021 + _k1023 + _k1024)
+        + (_k1025 + _k1026 + _k1027 + _k1029);
+    let _k1120 = _k26 * _k1090;
+    let _k1121 = (_k969 + _k970 + _k971 + _k972 + _k973 + _k974 + _k975 + _k976 + _k977
+        + _k978 + _k979 + _k980 + _k981 + _k982 + _k983 + _k984)
+        + (_k985 + _k986 + _k987 + _k988);
+    let _k1122 = -(_k1108 * _k402);
+    let _k1123 = -(2.0 * (-(_k29 * _k353) + _k399 * _k397));
+    let _k1124 = _k310 * _k29;
+    let _k1125 = 0.089159 * _k1124 - _k1115 * _k357 - 0.089159 * _k1124 - _k1095 * _k310
+        + _k847 * _k4 + _k5 * _k1030 + _k869 * _k317 - _k360 * _k876;
+    let _k1126 = 4.9009 * _k1125;
+    let _k1127 = _k1108 * _k591;
+    let _k1128 = -(_k402 * _k1125);
+    let _k1129 = _k586 * _k1090;
+    let _k1130 = _k1105 * _k915;
+    let _k1131 = -(_k633 * _k29);
+    let _k1132 = _k704 + _k706 + _k711 + _k707 + _k712 + _k713 + _k708 + _k708 + _k709
+        + _k709 + _k703;
+    let _k1133 = _k1132
+        + (_k716 + _k718 + _k715 + _k719 + _k720 + _k720 + _k721 + _k721 + _k723 + _k724
+            + _k725);
+    let _k1134 = _k930 + _k931 + _k932 + _k932 + _k937 + _k938 + _k939 + _k934 + _k940
+        + _k935 + _k935 + _k1133;
+    let _k1135 = _k926 + _k920 + _k927 + _k921 + _k921 + _k922 + _k928 + _k929 + _k923
+        + _k923 + _k924 + _k1134;
+    let _k1136 = _k1135 * _k1071;
+    let _k1137 = _k565 * _k880;
+    let _k1138 = _k555 * _k817;
+    let _k1139 = _k860 * _k546;
+    let _k1140 = _k823 * _k529;
+    let _k1141 = 1.219 * _k371 * _k786;
+    let _k1142 = _k327 * _k382;
+    let _k1143 = -(_k722 * _k341);
+    let _k1144 = -(_k348 * _k392);
+    let _k1145 = _k393 * _k337;
+    let _k1146 = -(0.1879 * _k1022 * _k22);
+    let _k1147 = -(_k377 * _k349);
+    let _k1148 = -(_k710 * _k343);
+    let _k1149 = _k322 * _k395;
+    let _k1150 = -(_k339 * _k936);
+    let _k1151 = _k540 * _k886;
+    let _k1152 = 0.1879 * _k383 * _k877;
+    let _k1153 = _k864 * _k511;
+    let _k1154 = 1.219 * _k370 * _k799;
+    let _k1155 = _k874 * _k508;
+    let _k1156 = _k569 * _k910;
+    let _k1157 = _k497 * _k844;
+    let _k1158 = _k387 * _k906;
+    let _k1159 = -(1.219 * _k13 * _k1015);
+    let _k1160 = -(_k376 * _k351);
+    let _k1161 = _k381 * _k908;
+    let _k1162 = -(1.219 * _k14 * _k1010);
+    let _k1163 = _k896 * _k379;
+    let _k1164 = (_k1137 + _k867 * _k468 + _k1138 + _k1139 + _k1140 + _k1141 + _k1142
+        + _k1143 + _k1144 + _k1145 + _k1146 - _k316 * _k925 - _k25 * _k998 + _k1147
+        + _k1148 + _k1149)
+        + (_k1150 + _k848 * _k483 + _k1151 + _k479 * _k888 + _k1152 + _k367 * _k318
+            - _k319 * _k361 + _k1153 + _k806 * _k362 + _k1154 + _k1155 + _k1156 + _k1157
+            + _k1158 + _k1159 + _k1160) + (_k1161 + _k1162 + _k862 * _k366 + _k1163);
+    let _k1165 = _k1116 * _k415;
+    let _k1166 = -(_k399 * _k576);
+    let _k1167 = -(_k1103 * _k415);
+    let _k1168 = -(_k639 * _k29);
+    let _k1169 = _k26 * _k1125;
+    let _k1170 = _k1105 * _k918;
+    let _k1171 = _k1090 * _k663;
+    let _k1172 = -(_k399 * _k659);
+    let _k1173 = _k675 + _k678 + _k679 + _k680 - _k906 + _k682 + _k683;
+    let _k1174 = _k687 + _k688 + _k689 + _k691 - _k908 + _k693 + _k694 + _k1173;
+    let _k1175 = _k1174 + (_k958 + _k890 + _k891 + _k959 + _k960 - _k896 + _k961);
+    let _k1176 = _k1175 + (_k801 + _k963 + _k804 + _k964 + _k965 - _k806 + _k966);
+    let _k1177 = _k1176 * _k1071;
+    let _k1178 = _k586 * _k1108;
+    let _k1179 = 2.6259 * _k427 - _k24 * _k4 - _k5 * _k401;
+    let _k1180 = -(_k401 * _k374) + _k914 * _k5 + _k321 * _k24 - _k4 * _k917;
+    let _k1181 = -(_k1175 * _k4) + 2.0 * (_k321 * _k396 - _k352 * _k374) + _k5 * _k1134;
+    let _k1182 = 0.1879 * _k423 + 0.1879 * _k422 - 0.1879 * _k421;
+    let _k1183 = -(_k333 * _k540) + _k385 * _k529 + 0.1879 * _k390 * _k383
+        - 0.1879 * _k335 * _k22 + _k329 * _k546;
+    let _k1184 = -_k649;
+    let _k1185 = -(0.1879 * _k619);
+    let _k1186 = _k1184 + _k1184 + _k620 + _k615 + _k615 + _k1185 + _k1185;
+    let _k1187 = -(_k333 * _k1186);
+    let _k1188 = _k329 * _k1132 + _k1187 + _k385 * _k1173
+        + 2.0 * (_k348 * _k390 - _k335 * _k393);
+    let _k1189 = _k736 + _k742 * _k1090 + _k1108 * _k737 + _k1116 * _k738
+        + _k1103 * _k733 + _k1125 * _k1182 + _k741 + _k1105 * _k1183 + _k1188 * _k1071;
+    let _k1190 = _k32 * _k1189;
+    let _k1191 = _k569 + _k540;
+    let _k1192 = _k324 * _k1191 + _k369 * _k729 - _k23 * _k325 + _k21 * _k699
+        + _k372 * _k400;
+    let _k1193 = -(_k21 * _k400) + _k23 * _k369 + 1.4069 * _k425;
+    let _k1194 = -(1.219 * _k610);
+    let _k1195 = -_k651;
+    let _k1196 = _k1186 + (_k612 + _k612 + _k1194 + _k1194 + _k1195 + _k1195 + _k611);
+    let _k1197 = _k1196 * _k324;
+    let _k1198 = _k1197 + _k21 * _k1133 + _k369 * _k1174
+        + 2.0 * (_k372 * _k350 - _k325 * _k394);
+    let _k1199 = _k697 + _k1105 * _k1192 + _k1193 * _k1125 + _k1090 * _k730
+        + _k1198 * _k1071 + _k728 + _k698 * _k1103 + _k701 * _k1116 + _k1108 * _k700;
+    let _k1200 = _k44 * _k1199;
+    let _k1201 = -(_k747 + _k1125 * _k1179 + _k1105 * _k1180 + _k1181 * _k1071
+        + _k748 * _k1116 + _k1090 * _k749 + _k1108 * _k751 + _k1103 * _k750 + _k754)
+        + _k1190 + _k1200;
+    let _k1202 = -(_k250 * _k1201)
+        - (_k417 * (_k1120 + _k1122 + _k1123 + _k1126)
+            + (_k1127 + _k1128 + _k1129 + _k1130 + _k1131 + _k1136 + _k1165 + _k1166)
+                * _k5 - _k360 * (_k1072 + _k1091 + _k1104 + _k1106)
+            - (_k1167 + _k1168 + _k1169 + _k1170 + _k1171 + _k1172 + _k1177 + _k1178)
+                * _k4 - (_k1109 + _k1110 + _k1117 + _k1118) * _k317) + _k1190 + _k1200;
+    let _k1203 = -(-(0.089159 * (_k1072 + _k1088 * _k4 + _k1091 + _k1104 + _k1106) * _k4)
+        - 0.089159 * (_k1109 + _k1110 + _k1117 + _k1118 + _k1088 * _k5) * _k5
+        + _k410 * (-(_k5 * _k1119) + _k1120 - _k1121 * _k4 + _k1122 + _k1123 + _k1126)
+        + _k5
+            * (_k1127 + _k1128 + _k1129 + _k1130 + _k1131 + _k1136 + _k4 * _k1164
+                + _k1165 + _k1166 + _k1088 * _k317 + _k1119 * _k417)
+        - (_k1167 - _k1121 * _k417 + _k5 * _k1164 + _k1168 - _k1088 * _k360 + _k1169
+            + _k1170 + _k1171 + _k1172 + _k1177 + _k1178) * _k4) - _k1202 * _k277
+        - _k1201 * _k274 + _k1190 + _k1200;
+    let _k1204 = -_k629;
+    let _k1205 = -_k645;
+    let _k1206 = -(1.219 * _k601);
+    let _k1207 = -_k657;
+    let _k1208 = _k1196 + (_k1206 + _k1206 + _k1207 + _k1207 + _k602 + _k604 + _k604);
+    let _k1209 = _k1204 + _k1204 + _k1205 + _k1205 + _k631 + _k625 + _k625 + _k1208;
+    let _k1210 = _k1191 + _k508;
+    let _k1211 = _k1210 + _k479;
+    let _k1212 = -(((_k1031 + _k1032 + _k1033 + _k1034 + _k1035 + _k1036 + _k1037
+        + _k1038 + _k1039 + _k1040 + _k1041 + _k1042 + _k1043 + _k1044 + _k1045 + _k1046)
+        + (_k1047 + _k1048 + _k1049 + _k1050 + _k1051 + _k1052 + _k1053 + _k1054 + _k1055
+            + _k1056 + _k1057 + _k1058 + _k1059 + _k1060 + _k1061 + _k1062)
+        + (_k1063 + _k1064 + _k1065 + _k1066)) * _k4) - _k942 * _k29 + _k1209 * _k1071
+        - _k1121 * _k317 + _k1108 * _k915 - _k399 * _k967
+        - _k5
+            * ((_k787 + _k788 + _k797 + _k798 + _k800 + _k807 + _k818 + _k824 + _k825
+                + _k838 + _k839 + _k840 + _k841 + _k842 + _k843 + _k845)
+                + (_k846 + _k849 + _k861 + _k863 + _k865 + _k866 + _k868 + _k875 + _k878
+                    + _k879 + _k881 + _k882 + _k887 + _k889 + _k897 + _k905)
+                + (_k907 + _k909 + _k911 + _k913)) + _k402 * _k1103 + _k1090 * _k918
+        + _k360 * _k1119 - _k26 * _k1116 + _k1105 * _k1211;
+    let _k1213 = -(_k283 * _k1203) - _k1212 - _k265 * _k1202 + _k1199 * _k205
+        + 58.355064750790525 * _k185 * _k1189 - _k1201 * _k204;
+    let _k1214 = _k320 * _k29;
+    let _k1215 = -(_k5 * _k419);
+    let _k1216 = _k316 * _k427;
+    let _k1217 = _k1214 + _k1215 + _k1216;
+    let _k1218 = _k5 * _k362;
+    let _k1219 = _k316 * _k4;
+    let _k1220 = _k1218 + _k1219;
+    let _k1221 = _k318 * _k5;
+    let _k1222 = -(_k362 * _k374);
+    let _k1223 = _k4 * _k361;
+    let _k1224 = _k1221 + _k1222 + _k1223 + _k827;
+    let _k1225 = u_shoulder_pan_joint * _k1217 - _k419 * _k399 - _k796 * _k4
+        - _k1220 * _k318 - _k321 * _k888 - _k1224 * _k362 - _k848 * _k427;
+    let _k1226 = _k399 * _k316 + _k848 * _k5 - _k29 * _k362 + _k867 * _k4;
+    let _k1227 = -(_k320 * _k399);
+    let _k1228 = -(_k419 * _k4);
+    let _k1229 = -(_k362 * _k427);
+    let _k1230 = _k1227 + _k1228 + _k1229;
+    let _k1231 = _k867 * _k427 + _k888 * _k374 - u_shoulder_pan_joint * _k1230
+        + _k316 * _k1224 + _k1220 * _k361 + _k419 * _k29 - _k796 * _k5;
+    let _k1232 = -(_k5 * _k888) + _k30 + _k1220 * _k316;
+    let _k1233 = -(_k848 * _k374) + _k1230 * _k362 + _k5 * _k998 + _k867 * _k321
+        - _k1217 * _k316 + _k399 * _k361 + _k862 * _k4 - _k318 * _k29;
+    let _k1234 = -(_k1220 * _k362) - _k4 * _k888 + _k405;
+    let _k1235 = _k697 + _k698 * _k1225 + _k1220 * _k1198 + _k1226 * _k1192 + _k728
+        + _k701 * _k1231 + _k1232 * _k730 + _k1233 * _k1193 + _k700 * _k1234;
+    let _k1236 = _k44 * _k1235;
+    let _k1237 = _k1073 + _k1074 + _k1075 + _k1076 + _k1077 + _k1078 + _k1079 + _k1080
+        + _k1081 + _k1082 + _k1083 + _k1084 + _k1085 + _k1086 + _k1087;
+    let _k1238 = -(_k1226 * _k24);
+    let _k1239 = _k414 * _k1234;
+    let _k1240 = -(2.0 * (_k1220 * _k396 + _k436 * _k29));
+    let _k1241 = 2.6259 * _k1231;
+    let _k1242 = _k5 * _k1237 + _k1238 + _k1239 + _k1240 + _k1241;
+    let _k1243 = -(_k1232 * _k414);
+    let _k1244 = 2.6259 * _k1225;
+    let _k1245 = _k1226 * _k401;
+    let _k1246 = -(2.0 * (-(_k399 * _k436) - _k1220 * _k352));
+    let _k1247 = _k1243 + _k1237 * _k4 + _k1244 + _k1245 + _k1246;
+    let _k1248 = -(_k638 * _k29);
+    let _k1249 = _k1175 * _k1220;
+    let _k1250 = _k585 * _k1234;
+    let _k1251 = _k24 * _k1233;
+    let _k1252 = _k662 * _k1232;
+    let _k1253 = _k1226 * _k917;
+    let _k1254 = (_k1137 + _k1138 + _k1139 + _k1140 + _k1141 + _k1142 + _k1143 + _k1144
+        + _k1145 + _k1146 + _k1147 + _k1148 + _k1149 + _k1150 + _k1151 + _k1152)
+        + (_k1153 + _k1154 + _k1155 + _k1156 + _k1157 + _k1158 + _k1159 + _k1160 + _k1161
+            + _k1162 + _k1163);
+    let _k1255 = -(_k1225 * _k414);
+    let _k1256 = -(_k399 * _k658);
+    let _k1257 = _k969 + _k970 + _k971 + _k972 + _k974 + _k975 + _k976 + _k978 + _k979
+        + _k980 + _k981 + _k982 + _k983 + _k985 + _k988;
+    let _k1258 = -(_k4
+        * (_k1248 + _k1249 - _k1237 * _k374 + _k1250 + _k1251 + _k1252 + _k1253
+            + _k5 * _k1254 + _k1255 + _k1256 - _k1257 * _k427));
+    let _k1259 = -(2.0 * (-(_k29 * _k352) + _k399 * _k396));
+    let _k1260 = _k24 * _k1232;
+    let _k1261 = 2.6259 * _k1233;
+    let _k1262 = _k989 + _k990 + _k1011 + _k1012 + _k1013 + _k1014 + _k1016 + _k1017
+        + _k1018 + _k1023 + _k1024 + _k1025 + _k1026 + _k1027 + _k1029;
+    let _k1263 = -(_k401 * _k1234);
+    let _k1264 = _k1259 - _k1257 * _k4 + _k1260 + _k1261 - _k1262 * _k5 + _k1263;
+    let _k1265 = _k1226 * _k914;
+    let _k1266 = -(_k624 * _k29);
+    let _k1267 = _k1232 * _k585;
+    let _k1268 = _k1220 * _k1134;
+    let _k1269 = -(_k1233 * _k401);
+    let _k1270 = -(_k399 * _k575);
+    let _k1271 = _k590 * _k1234;
+    let _k1272 = _k414 * _k1231;
+    let _k1273 = (_k1254 * _k4 + _k1265 + _k1266 + _k1267 + _k1262 * _k427 + _k1268
+        + _k1269 + _k1270 + _k321 * _k1237 + _k1271 + _k1272) * _k5;
+    let _k1274 = _k736 + _k1225 * _k733 + _k738 * _k1231 + _k1220 * _k1188
+        + _k1233 * _k1182 + _k1226 * _k1183 + _k741 + _k737 * _k1234 + _k742 * _k1232;
+    let _k1275 = _k32 * _k1274;
+    let _k1276 = _k1236
+        - (-((_k1248 + _k1249 + _k1250 + _k1251 + _k1252 + _k1253 + _k1255 + _k1256)
+            * _k4) - (_k1243 + _k1244 + _k1245 + _k1246) * _k374
+            - _k321 * (_k1238 + _k1239 + _k1240 + _k1241)
+            + _k5
+                * (_k1265 + _k1266 + _k1267 + _k1268 + _k1269 + _k1270 + _k1271 + _k1272)
+            + (_k1259 + _k1260 + _k1261 + _k1263) * _k427) + _k1275;
+    let _k1277 = _k1236
+        - (-(_k1242 * _k317) - _k360 * _k1247 + _k1258 + _k1264 * _k417 + _k1273)
+        - _k250 * _k1276 + _k1275;
+    let _k1278 = _k1236 - _k1276 * _k274 - _k277 * _k1277 + _k1275
+        - (_k1264 * _k410 - 0.089159 * _k5 * _k1242 - 0.089159 * _k1247 * _k4 + _k1258
+            + _k1273);
+    let _k1279 = _k1220 * _k1208 + _k1232 * _k917 + _k1262 * _k374 + _k1226 * _k1210
+        - _k941 * _k29
+        - _k5
+            * ((_k787 + _k800 + _k818 + _k824 + _k825 + _k838 + _k840 + _k841 + _k842
+                + _k843 + _k845 + _k846 + _k861 + _k865 + _k866 + _k875)
+                + (_k878 + _k879 + _k881 + _k882 + _k887 + _k897 + _k905 + _k907 + _k909
+                    + _k911 + _k913))
+        - _k4
+            * ((_k1031 + _k1032 + _k1033 + _k1034 + _k1037 + _k1041 + _k1043 + _k1044
+                + _k1046 + _k1047 + _k1048 + _k1049 + _k1051 + _k1052 + _k1053 + _k1054)
+                + (_k1055 + _k1056 + _k1057 + _k1058 + _k1059 + _k1060 + _k1061 + _k1062
+                    + _k1063 + _k1064 + _k1065)) + _k914 * _k1234 + _k1225 * _k401
+        - _k1257 * _k321 - _k24 * _k1231 - _k399 * _k962;
+    let _k1280 = -(_k265 * _k1277) - _k1278 * _k283 + 58.355064750790525 * _k185 * _k1274
+        + _k1235 * _k205 - _k1279 - _k1276 * _k204;
+    let _k1281 = -(_k369 * _k339);
+    let _k1282 = _k21 * _k379;
+    let _k1283 = _k1281 + _k1282;
+    let _k1284 = _k339 * _k324;
+    let _k1285 = -(u_shoulder_pan_joint * _k21);
+    let _k1286 = _k1284 + _k1285;
+    let _k1287 = -(_k324 * _k844) - _k379 * _k1283 + u_shoulder_pan_joint * _k1286
+        + _k369 * _k874;
+    let _k1288 = _k1287 * _k583;
+    let _k1289 = _k1073 + _k1074 + _k1078 + _k1079 + _k1080 + _k1082 + _k1084 + _k1085
+        + _k1086 + _k1087;
+    let _k1290 = u_shoulder_pan_joint * _k369;
+    let _k1291 = -(_k379 * _k324);
+    let _k1292 = _k1290 + _k1291;
+    let _k1293 = -(u_shoulder_pan_joint * _k1292) - _k21 * _k874 + _k339 * _k1283
+        + _k864 * _k324;
+    let _k1294 = _k661 * _k1293;
+    let _k1295 = _k1283 * _k1174;
+    let _k1296 = _k324 * _k376;
+    let _k1297 = -(u_shoulder_pan_joint * _k372);
+    let _k1298 = -(_k21 * _k429);
+    let _k1299 = _k425 * _k339;
+    let _k1300 = _k1296 + _k1297 + _k1298 + _k1299;
+    let _k1301 = -(_k322 * _k324);
+    let _k1302 = _k369 * _k429;
+    let _k1303 = u_shoulder_pan_joint * _k325;
+    let _k1304 = -(_k425 * _k379);
+    let _k1305 = _k1301 + _k1302 + _k1303 + _k1304;
+    let _k1306 = -(_k339 * _k1300) + _k379 * _k1305 + _k372 * _k844 - _k1286 * _k376
+        - _k369 * _k799 + _k322 * _k1292 - _k864 * _k325 + _k1015 * _k21;
+    let _k1307 = _k23 * _k1306;
+    let _k1308 = -(_k369 * _k376);
+    let _k1309 = _k372 * _k379;
+    let _k1310 = _k322 * _k21;
+    let _k1311 = -(_k325 * _k339);
+    let _k1312 = _k1308 + _k1309 + _k1310 + _k1311;
+    let _k1313 = -(_k425 * _k844) - _k379 * _k1312 - _k1015 * _k324 + _k325 * _k874
+        + _k369 * _k904 + u_shoulder_pan_joint * _k1300 - _k322 * _k1283
+        + _k1286 * _k429;
+    let _k1314 = -(_k413 * _k1313);
+    let _k1315 = _k969 + _k970 + _k972 + _k974 + _k975 + _k978 + _k980 + _k981 + _k982
+        + _k985;
+    let _k1316 = -(_k864 * _k369) - _k339 * _k1286 + _k379 * _k1292 + _k21 * _k844;
+    let _k1317 = _k1316 * _k729;
+    let _k1318 = _k637 * _k1292;
+    let _k1319 = (_k1031 + _k1033 + _k1034 + _k1037 + _k1041 + _k1043 + _k1046 + _k1049
+        + _k1051 + _k1054 + _k1056 + _k1057 + _k1059 + _k1060 + _k1062 + _k1063)
+        + (_k1064 + _k1065);
+    let _k1320 = _k654 * _k1286;
+    let _k1321 = (_k1137 + _k1138 + _k1139 + _k1140 + _k1141 + _k1142 + _k1143 + _k1144
+        + _k1145 + _k1146 + _k1147 + _k1148 + _k1151 + _k1152 + _k1156 + _k1158)
+        + (_k1161 + _k1162);
+    let _k1322 = -(_k4
+        * (_k1288 + _k372 * _k1289 + _k1294 + _k1295 + _k1307 + _k1314 - _k425 * _k1315
+            + _k1317 + _k1318 - _k1319 * _k324 + _k1320 + _k21 * _k1321));
+    let _k1323 = _k1316 * _k699;
+    let _k1324 = _k1011 + _k1012 + _k1014 + _k1018 + _k1023 + _k1024 + _k1025 + _k1026
+        + _k1027 + _k1029;
+    let _k1325 = _k1286 * _k574;
+    let _k1326 = (_k787 + _k818 + _k824 + _k825 + _k838 + _k840 + _k842 + _k846 + _k861
+        + _k866 + _k878 + _k881 + _k882 + _k887 + _k907 + _k909) + (_k911 + _k913);
+    let _k1327 = _k1287 * _k589;
+    let _k1328 = _k1293 * _k583;
+    let _k1329 = -(_k21 * _k904) - _k1292 * _k429 + _k864 * _k425 - _k372 * _k874
+        + _k799 * _k324 + _k1283 * _k376 + _k339 * _k1312
+        - u_shoulder_pan_joint * _k1305;
+    let _k1330 = _k1329 * _k413;
+    let _k1331 = _k623 * _k1292;
+    let _k1332 = _k1283 * _k1133;
+    let _k1333 = -(_k1306 * _k400);
+    let _k1334 = _k5
+        * (_k1323 + _k425 * _k1324 - _k369 * _k1321 + _k1325 + _k1326 * _k324 + _k1327
+            + _k1328 + _k1330 + _k1331 + _k1332 - _k1289 * _k325 + _k1333);
+    let _k1335 = _k23 * _k1293;
+    let _k1336 = -(_k1287 * _k400);
+    let _k1337 = -(2.0 * (_k1292 * _k350 - _k394 * _k1286));
+    let _k1338 = 1.4069 * _k1306;
+    let _k1339 = _k1335 - _k21 * _k1324 + _k369 * _k1315 + _k1336 + _k1337 + _k1338;
+    let _k1340 = 1.4069 * _k1329;
+    let _k1341 = -(_k23 * _k1316);
+    let _k1342 = -(2.0 * (-(_k434 * _k1292) + _k394 * _k1283));
+    let _k1343 = _k413 * _k1287;
+    let _k1344 = _k1340 + _k1289 * _k21 + _k1341 - _k1315 * _k324 + _k1342 + _k1343;
+    let _k1345 = _k1316 * _k400;
+    let _k1346 = -(_k413 * _k1293);
+    let _k1347 = 1.4069 * _k1313;
+    let _k1348 = -(2.0 * (-(_k1283 * _k350) + _k434 * _k1286));
+    let _k1349 = _k1345 + _k1346 - _k1289 * _k369 + _k1347 + _k1324 * _k324 + _k1348;
+    let _k1350 = _k695 * _k1286;
+    let _k1351 = _k726 * _k1292;
+    let _k1352 = -(_k23 * _k1329);
+    let _k1353 = _k1313 * _k400;
+    let _k1354 = _k729 * _k1293;
+    let _k1355 = _k1287 * _k699;
+    let _k1356 = _k1196 * _k1283;
+    let _k1357 = _k1316 * _k1191;
+    let _k1358 = _k369
+        * (_k1288 + _k1294 + _k1295 + _k1307 + _k1314 + _k1317 + _k1318 + _k1320)
+        + _k425 * (_k1335 + _k1336 + _k1337 + _k1338)
+        + _k325 * (_k1340 + _k1341 + _k1342 + _k1343)
+        + (_k1350 + _k1351 + _k1352 + _k1353 + _k1354 + _k1355 + _k1356 + _k1357) * _k324
+        + (_k1323 + _k1325 + _k1327 + _k1328 + _k1330 + _k1331 + _k1332 + _k1333) * _k21
+        + _k372 * (_k1345 + _k1346 + _k1347 + _k1348);
+    let _k1359 = _k44 * _k1358;
+    let _k1360 = _k1313 * _k733 + _k1329 * _k738 + _k1183 * _k1316 + _k735 * _k1292
+        + _k742 * _k1293 + _k1283 * _k1188 + _k1306 * _k1182 + _k1287 * _k737
+        + _k1286 * _k740;
+    let _k1361 = _k1360 * _k32;
+    let _k1362 = -(_k1322 + _k1334 + _k1339 * _k427 - _k321 * _k1344 - _k1349 * _k374)
+        + _k1359 + _k1361;
+    let _k1363 = -(_k1322 + _k1334 - _k360 * _k1349 + _k1339 * _k417 - _k1344 * _k317)
+        + _k1359 - _k250 * _k1362 + _k1361;
+    let _k1364 = -(_k1362 * _k274) + _k1359 - _k277 * _k1363
+        - (-(0.089159 * _k4 * _k1349) - 0.089159 * _k5 * _k1344 + _k1322 + _k1334
+            + _k1339 * _k410) + _k1361;
+    let _k1365 = -(_k1362 * _k204) - _k265 * _k1363 + 58.355064750790525 * _k185 * _k1360
+        - (-(_k1326 * _k21) + _k1350 + _k1351 + _k325 * _k1315 - _k372 * _k1324 + _k1352
+            + _k1353 + _k1354 + _k1355 + _k1356 + _k369 * _k1319 + _k1357)
+        - _k1364 * _k283 + _k205 * _k1358;
+    let _k1366 = _k333 * _k381;
+    let _k1367 = _k345 * _k385;
+    let _k1368 = _k1366 + _k1367;
+    let _k1369 = -(_k341 * _k333);
+    let _k1370 = -(_k345 * _k329);
+    let _k1371 = _k1369 + _k1370;
+    let _k1372 = _k329 * _k817 - _k385 * _k880 + _k1368 * _k381 - _k1371 * _k341;
+    let _k1373 = 0.1879 * _k383 * _k1372;
+    let _k1374 = _k1073 + _k1079 + _k1080 + _k1082 + _k1087;
+    let _k1375 = _k329 * _k381;
+    let _k1376 = -(_k341 * _k385);
+    let _k1377 = _k1375 + _k1376;
+    let _k1378 = -(_k345 * _k1368) - _k333 * _k880 - _k329 * _k910 + _k341 * _k1377;
+    let _k1379 = -(0.1879 * _k1378 * _k330);
+    let _k1380 = -(2.0 * (_k1371 * _k432 - _k348 * _k1377));
+    let _k1381 = _k341 * _k423;
+    let _k1382 = -(_k333 * _k377);
+    let _k1383 = -(_k345 * _k390);
+    let _k1384 = -(_k329 * _k430);
+    let _k1385 = _k1381 + _k1382 + _k1383 + _k1384;
+    let _k1386 = -(_k341 * _k335);
+    let _k1387 = _k329 * _k327;
+    let _k1388 = _k381 * _k390;
+    let _k1389 = -(_k385 * _k377);
+    let _k1390 = _k1386 + _k1387 + _k1388 + _k1389;
+    let _k1391 = -(_k423 * _k817) + _k1010 * _k333 - _k1377 * _k327 + _k345 * _k1385
+        + _k910 * _k335 + _k385 * _k837 + _k1371 * _k430 - _k1390 * _k381;
+    let _k1392 = 0.1879 * _k1391;
+    let _k1393 = _k1018 + _k1023 + _k1024 + _k1026 + _k1029;
+    let _k1394 = _k1373 - _k1374 * _k385 + _k1379 + _k1380 + _k1392 - _k333 * _k1393;
+    let _k1395 = _k529 * _k1372;
+    let _k1396 = _k1031 + _k1033 + _k1034 + _k1037 + _k1041 + _k1043 + _k1049 + _k1056
+        + _k1060;
+    let _k1397 = _k385 * _k910 - _k1377 * _k381 + _k333 * _k817 + _k1371 * _k345;
+    let _k1398 = _k1397 * _k580;
+    let _k1399 = _k1378 * _k537;
+    let _k1400 = _k1371 * _k650;
+    let _k1401 = _k1377 * _k1173;
+    let _k1402 = -(0.1879 * _k330 * _k1391);
+    let _k1403 = _k1139 + _k1140 + _k1144 + _k1145 + _k1146 + _k1148 + _k1151 + _k1152
+        + _k1158;
+    let _k1404 = _k385 * _k430;
+    let _k1405 = _k333 * _k327;
+    let _k1406 = _k345 * _k335;
+    let _k1407 = -(_k381 * _k423);
+    let _k1408 = _k1404 + _k1405 + _k1406 + _k1407;
+    let _k1409 = -(_k1371 * _k377) + _k1010 * _k329 + _k390 * _k817 - _k341 * _k1385
+        - _k335 * _k880 + _k1368 * _k327 - _k385 * _k786 + _k381 * _k1408;
+    let _k1410 = 0.1879 * _k22 * _k1409;
+    let _k1411 = _k969 + _k970 + _k974 + _k978 + _k982;
+    let _k1412 = _k1368 * _k636;
+    let _k1413 = _k1395 + _k333 * _k1396 + _k1398 + _k1399 + _k1374 * _k390 + _k1400
+        + _k1401 + _k1402 + _k329 * _k1403 + _k1410 - _k1411 * _k423 + _k1412;
+    let _k1414 = -(_k4 * _k1413);
+    let _k1415 = _k1132 * _k1377;
+    let _k1416 = _k546 * _k1372;
+    let _k1417 = _k1378 * _k580;
+    let _k1418 = _k1368 * _k622;
+    let _k1419 = -(_k1368 * _k430) - _k390 * _k910 + _k1390 * _k341 - _k329 * _k837
+        + _k880 * _k423 - _k345 * _k1408 - _k333 * _k786 + _k1377 * _k377;
+    let _k1420 = 0.1879 * _k330 * _k1419;
+    let _k1421 = -(0.1879 * _k383 * _k1409);
+    let _k1422 = _k824 + _k842 + _k861 + _k866 + _k878 + _k882 + _k887 + _k907 + _k913;
+    let _k1423 = _k1397 * _k552;
+    let _k1424 = _k1371 * _k554;
+    let _k1425 = _k1415 + _k1416 + _k1417 + _k1418 - _k1374 * _k335 - _k385 * _k1403
+        + _k1420 + _k1421 + _k1393 * _k423 - _k333 * _k1422 + _k1423 + _k1424;
+    let _k1426 = _k5 * _k1425;
+    let _k1427 = -(2.0 * (-(_k1368 * _k432) + _k1377 * _k393));
+    let _k1428 = -(0.1879 * _k22 * _k1372);
+    let _k1429 = 0.1879 * _k1397 * _k330;
+    let _k1430 = 0.1879 * _k1419;
+    let _k1431 = _k1427 + _k1428 + _k333 * _k1411 + _k1429 + _k1430 + _k329 * _k1374;
+    let _k1432 = -(0.1879 * _k1397 * _k383);
+    let _k1433 = -(2.0 * (-(_k1371 * _k393) + _k348 * _k1368));
+    let _k1434 = 0.1879 * _k1378 * _k22;
+    let _k1435 = 0.1879 * _k1409;
+    let _k1436 = _k1432 + _k385 * _k1411 + _k1433 + _k1434 + _k1435 - _k329 * _k1393;
+    let _k1437 = 0.1879 * _k1391 * _k383;
+    let _k1438 = _k540 * _k1372;
+    let _k1439 = _k1368 * _k714;
+    let _k1440 = -(0.1879 * _k1419 * _k22);
+    let _k1441 = _k1377 * _k1186;
+    let _k1442 = _k1378 * _k529;
+    let _k1443 = _k1371 * _k684;
+    let _k1444 = _k1397 * _k546;
+    let _k1445 = -((_k1437 + _k1438 + _k1439 + _k1440 + _k1441 + _k1442 + _k1443
+        + _k1444) * _k333)
+        + _k329 * (_k1415 + _k1416 + _k1417 + _k1418 + _k1420 + _k1421 + _k1423 + _k1424)
+        + (_k1432 + _k1433 + _k1434 + _k1435) * _k423
+        + _k390 * (_k1373 + _k1379 + _k1380 + _k1392)
+        + (_k1427 + _k1428 + _k1429 + _k1430) * _k335
+        + _k385
+            * (_k1395 + _k1398 + _k1399 + _k1400 + _k1401 + _k1402 + _k1410 + _k1412);
+    let _k1446 = _k32 * _k1445;
+    let _k1447 = _k1411 * _k335 + _k1437 + _k1438 + _k385 * _k1396 + _k1439 + _k1440
+        - _k390 * _k1393 + _k1441 - _k329 * _k1422 + _k1442 + _k1443 + _k1444;
+    let _k1448 = _k1394 * _k372 + _k21 * _k1425 + _k1431 * _k325 + _k425 * _k1436
+        + _k1447 * _k324 + _k369 * _k1413;
+    let _k1449 = _k1448 * _k44;
+    let _k1450 = -(-(_k1394 * _k374) + _k1414 + _k1426 - _k321 * _k1431 + _k1436 * _k427)
+        + _k1446 + _k1449;
+    let _k1451 = -(_k1450 * _k250)
+        - (_k1414 + _k1426 - _k360 * _k1394 + _k1436 * _k417 - _k1431 * _k317) + _k1446
+        + _k1449;
+    let _k1452 = -(_k1450 * _k274)
+        - (_k1436 * _k410 + _k1414 - 0.089159 * _k1394 * _k4 + _k1426
+            - 0.089159 * _k1431 * _k5) - _k1451 * _k277 + _k1446 + _k1449;
+    let _k1453 = -(_k1452 * _k283) + _k1448 * _k205 - _k1447 - _k265 * _k1451
+        + 58.355064750790525 * _k185 * _k1445 - _k1450 * _k204;
+    let _k1454 = -(_k760 * _k1068) + _k757 * _k282;
+    let _k1455 = _k1203 * _k282 - _k760 * _k1213;
+    let _k1456 = -(_k760 * _k1280) + _k1278 * _k282;
+    let _k1457 = _k1364 * _k282 - _k760 * _k1365;
+    let _k1458 = _k1452 * _k282 - _k760 * _k1453;
+    let _k1459 = -(_k277 * _k1454) + _k756 * _k252 - _k1068 * _k763;
+    let _k1460 = -(_k1213 * _k763) - _k1455 * _k277 + _k1202 * _k252;
+    let _k1461 = _k252 * _k1277 - _k1280 * _k763 - _k1456 * _k277;
+    let _k1462 = -(_k1457 * _k277) + _k252 * _k1363 - _k1365 * _k763;
+    let _k1463 = _k1451 * _k252 - _k1458 * _k277 - _k1453 * _k763;
+    let _k1464 = _k180 * _k755 - _k274 * _k1454 - _k1068 * _k762 - _k1459 * _k250;
+    let _k1465 = _k180 * _k1201 - _k1455 * _k274 - _k762 * _k1213 - _k1460 * _k250;
+    let _k1466 = -(_k1456 * _k274) - _k1461 * _k250 + _k180 * _k1276 - _k1280 * _k762;
+    let _k1467 = _k180 * _k1362 - _k1462 * _k250 - _k1457 * _k274 - _k1365 * _k762;
+    let _k1468 = -(_k1453 * _k762) - _k250 * _k1463 + _k1450 * _k180 - _k1458 * _k274;
+    let _k1469 = _k44 * _k1198;
+    let _k1470 = _k32 * _k1188;
+    let _k1471 = _k1469 + _k1470 - _k1181;
+    let _k1472 = -(_k250 * _k1471) + _k1469 + _k1470
+        - (_k1135 * _k5 - _k4 * _k1176 + 2.0 * (-(_k360 * _k353) + _k397 * _k317));
+    let _k1473 = -_k594;
+    let _k1474 = -_k596;
+    let _k1475 = -_k643;
+    let _k1476 = -(_k5
+        * (_k1135
+            + (_k944 + _k946 + _k943 + _k945 + _k947 + _k947 + _k948 + _k951 + _k949
+                + _k949 + _k952))
+        + 2.0 * (-(0.089159 * _k354 * _k4) + 0.089159 * _k5 * _k398)
+        - (_k898 - _k903 + _k954 + _k955 + _k956 + _k902 + _k957 + _k1176) * _k4)
+        + _k1469 - _k1471 * _k274 - _k277 * _k1472 + _k1470;
+    let _k1477 = -(_k265 * _k1472) + 58.355064750790525 * _k185 * _k1188
+        - (_k1209 + (_k1473 + _k1473 + _k1474 + _k1474 + _k597 + _k1475 + _k1475))
+        - _k1476 * _k283 - _k1471 * _k204 + _k1198 * _k205;
+    let _k1478 = -_k29;
+    let _k1479 = _k1478 + _k1478;
+    let _k1480 = -(0.089159 * _k399);
+    let _k1481 = _k1113 + _k1112 + _k1480 + _k1480;
+    let _k1482 = -_k399;
+    let _k1483 = _k1482 + _k1482;
+    let _k1484 = 0.089159 * _k29;
+    let _k1485 = _k1093 + _k1092 + _k1484 + _k1484;
+    let _k1486 = _k1097 + _k1099 + 0.089159 * _k1098 + 0.089159 * _k1096;
+    let _k1487 = -(_k4 * _k740);
+    let _k1488 = _k1479 * _k737;
+    let _k1489 = _k742 * _k1483;
+    let _k1490 = _k735 * _k5;
+    let _k1491 = _k1486 * _k1182 + _k1481 * _k733 + _k1487 + _k1488 + _k1485 * _k738
+        + _k1489 + _k1490 + _k1183 * _k1071;
+    let _k1492 = _k753 * _k5;
+    let _k1493 = _k1483 * _k749;
+    let _k1494 = -(_k746 * _k4);
+    let _k1495 = _k1479 * _k751;
+    let _k1496 = _k32 * _k1491;
+    let _k1497 = _k727 * _k5;
+    let _k1498 = _k1479 * _k700;
+    let _k1499 = _k1483 * _k730;
+    let _k1500 = -(_k696 * _k4);
+    let _k1501 = _k701 * _k1485 + _k1497 + _k1498 + _k1192 * _k1071 + _k698 * _k1481
+        + _k1499 + _k1500 + _k1193 * _k1486;
+    let _k1502 = _k1501 * _k44;
+    let _k1503 = -(_k1481 * _k750 + _k748 * _k1485 + _k1492 + _k1493 + _k1494 + _k1495
+        + _k1180 * _k1071 + _k1486 * _k1179) + _k1496 + _k1502;
+    let _k1504 = -(_k250 * _k1503)
+        - (_k1486 * (-(_k402 * _k5) + 4.9009 * _k417 - _k26 * _k4) + _k672 * _k1479
+            + _k666 * _k1481
+            + (_k26 * _k317 - _k360 * _k402 + _k915 * _k5 - _k4 * _k918) * _k1071
+            - _k671 * _k4 + _k665 * _k1483 + _k667 * _k1485 + _k5 * _k669) + _k1496
+        + _k1502;
+    let _k1505 = -(-(0.089159 * _k5
+        * (2.0 * _k5 * _k441 + 13.2939 * _k1485 - _k28 * _k1071 + _k1479 * _k416))
+        + (13.2939 * _k1486 + _k28 * _k1483 - _k1479 * _k403
+            - 2.0 * (_k5 * _k354 + _k398 * _k4)) * _k410
+        + _k5
+            * (_k588 * _k1483 - _k403 * _k1486 - _k577 * _k4 + _k1479 * _k592
+                + _k1485 * _k416 + _k5 * _k634 + _k916 * _k1071)
+        - 0.089159
+            * (13.2939 * _k1481 - _k1483 * _k416 + 2.0 * _k441 * _k4 + _k403 * _k1071)
+            * _k4
+        - (_k919 * _k1071 + _k640 * _k5 - _k660 * _k4 + _k588 * _k1479 + _k664 * _k1483
+            + _k28 * _k1486 - _k1481 * _k416) * _k4) - _k1504 * _k277 + _k1496 + _k1502
+        - _k1503 * _k274;
+    let _k1506 = -(_k953 * _k5 + _k916 * _k1479 + (_k1211 + _k462) * _k1071 - _k968 * _k4
+        + _k1481 * _k403 + _k919 * _k1483 - _k28 * _k1485)
+        + 58.355064750790525 * _k185 * _k1491 - _k1503 * _k204 - _k265 * _k1504
+        + _k1501 * _k205 - _k1505 * _k283;
+    let _k1507 = _k1097 + _k1099 + _k316 * _k317 + _k1221 + _k1100 - _k360 * _k362
+        + _k1223 + _k1101;
+    let _k1508 = _k1093 + _k1094 + _k1215 + _k995 + _k995 + _k316 * _k417;
+    let _k1509 = _k1218 + _k1219 + _k1069 + _k1070;
+    let _k1510 = _k1111 + _k1113 + _k1114 + _k1114 + _k1228 - _k417 * _k362;
+    let _k1511 = _k1497 + _k1507 * _k1193 + _k1498 + _k701 * _k1508 + _k1509 * _k1192
+        + _k1499 + _k1500 + _k698 * _k1510;
+    let _k1512 = _k44 * _k1511;
+    let _k1513 = _k5
+        * (-(_k576 * _k4) + _k591 * _k1479 + _k1508 * _k415 + _k586 * _k1483
+            - _k402 * _k1507 + _k915 * _k1509 + _k668);
+    let _k1514 = _k402 * _k1509 + 4.9009 * _k1510 + 2.0 * _k437 * _k4 - _k1483 * _k415;
+    let _k1515 = -(_k26 * _k1509) + 4.9009 * _k1508 + 2.0 * _k5 * _k437 + _k1479 * _k415;
+    let _k1516 = -(2.0 * (_k5 * _k353 + _k397 * _k4)) - _k402 * _k1479 + 4.9009 * _k1507
+        + _k26 * _k1483;
+    let _k1517 = -((-(_k1510 * _k415) + _k663 * _k1483 + _k670 + _k586 * _k1479
+        + _k26 * _k1507 + _k1509 * _k918 + _k5 * _k639) * _k4);
+    let _k1518 = _k1507 * _k1182 + _k1487 + _k1488 + _k1489 + _k1183 * _k1509
+        + _k1510 * _k733 + _k1490 + _k1508 * _k738;
+    let _k1519 = _k32 * _k1518;
+    let _k1520 = _k1512 + _k1519
+        - (_k1492 + _k1510 * _k750 + _k1493 + _k1494 + _k1495 + _k1507 * _k1179
+            + _k1180 * _k1509 + _k748 * _k1508);
+    let _k1521 = _k1512
+        - (_k1513 - _k360 * _k1514 - _k317 * _k1515 + _k1516 * _k417 + _k1517) + _k1519
+        - _k250 * _k1520;
+    let _k1522 = -(_k1521 * _k277) - _k1520 * _k274
+        - (_k1513 - 0.089159 * _k1514 * _k4 + _k1516 * _k410 + _k1517
+            - 0.089159 * _k5 * _k1515) + _k1512 + _k1519;
+    let _k1523 = -(_k265 * _k1521)
+        - (_k5 * _k942 + _k402 * _k1510 + _k1211 * _k1509 + _k1483 * _k918 - _k4 * _k967
+            + _k915 * _k1479 - _k26 * _k1508) - _k283 * _k1522 - _k1520 * _k204
+        + 58.355064750790525 * _k185 * _k1518 + _k1511 * _k205;
+    let _k1524 = _k5 * _k379 + _k1218 + _k1219 + _k339 * _k4;
+    let _k1525 = -(_k4 * _k429) - _k379 * _k427 + _k1227 + _k1227 + _k1228 + _k1229;
+    let _k1526 = -(_k1483 * _k414) + _k1524 * _k401 + 2.6259 * _k1525
+        + 2.0 * _k436 * _k4;
+    let _k1527 = -(_k5 * _k429) + _k1214 + _k1214 + _k1215 + _k1216 + _k339 * _k427;
+    let _k1528 = 2.0 * _k5 * _k436 + 2.6259 * _k1527 - _k24 * _k1524 + _k1479 * _k414;
+    let _k1529 = _k1221 + _k1222 + _k321 * _k339 + _k322 * _k5 - _k379 * _k374 + _k1223
+        + _k376 * _k4 + _k827;
+    let _k1530 = -((_k1479 * _k585 + _k1529 * _k24 + _k1524 * _k917 + _k5 * _k638 + _k745
+        - _k1525 * _k414 + _k662 * _k1483) * _k4);
+    let _k1531 = (_k914 * _k1524 + _k414 * _k1527 + _k590 * _k1479 + _k752 - _k575 * _k4
+        + _k1483 * _k585 - _k1529 * _k401) * _k5;
+    let _k1532 = -(2.0 * (_k5 * _k352 + _k396 * _k4)) + 2.6259 * _k1529 + _k24 * _k1483
+        - _k1479 * _k401;
+    let _k1533 = _k701 * _k1527 + _k1525 * _k698 + _k1497 + _k1524 * _k1192 + _k1498
+        + _k1499 + _k1500 + _k1529 * _k1193;
+    let _k1534 = _k1533 * _k44;
+    let _k1535 = _k1183 * _k1524 + _k1525 * _k733 + _k1527 * _k738 + _k1529 * _k1182
+        + _k1487 + _k1488 + _k1489 + _k1490;
+    let _k1536 = _k1535 * _k32;
+    let _k1537 = -(-(_k1526 * _k374) - _k1528 * _k321 + _k1530 + _k1531 + _k1532 * _k427)
+        + _k1534 + _k1536;
+    let _k1538 = -(_k250 * _k1537)
+        - (_k417 * _k1532 - _k1528 * _k317 - _k360 * _k1526 + _k1530 + _k1531) + _k1534
+        + _k1536;
+    let _k1539 = -(_k1537 * _k274) + _k1534
+        - (_k1530 - 0.089159 * _k4 * _k1526 - 0.089159 * _k1528 * _k5 + _k410 * _k1532
+            + _k1531) + _k1536 - _k1538 * _k277;
+    let _k1540 = -(_k265 * _k1538) - _k1537 * _k204 - _k1539 * _k283
+        - (-(_k962 * _k4) + _k914 * _k1479 + _k1483 * _k917 + _k1210 * _k1524
+            + _k941 * _k5 + _k1525 * _k401 - _k24 * _k1527) + _k1533 * _k205
+        + 58.355064750790525 * _k185 * _k1535;
+    let _k1541 = _k1281 + _k1282 - _k341 * _k369 + _k381 * _k21;
+    let _k1542 = _k1284 - _k345 * _k21 + _k341 * _k324 + _k1285;
+    let _k1543 = _k1301 + _k430 * _k369 + _k1302 - _k381 * _k425 - _k327 * _k324
+        + _k345 * _k325 + _k1303 + _k1304;
+    let _k1544 = _k1296 + _k1297 + _k341 * _k425 + _k1298 - _k345 * _k372 - _k430 * _k21
+        + _k377 * _k324 + _k1299;
+    let _k1545 = _k345 * _k369 + _k1290 + _k1291 - _k381 * _k324;
+    let _k1546 = _k1308 + _k1309 - _k369 * _k377 + _k1310 + _k327 * _k21 + _k1311
+        + _k372 * _k381 - _k341 * _k325;
+    let _k1547 = _k1183 * _k1541 + _k735 * _k21 + _k1188 * _k324 + _k742 * _k1542
+        + _k369 * _k740 + _k1543 * _k733 + _k1544 * _k738 + _k1545 * _k737
+        + _k1546 * _k1182;
+    let _k1548 = _k1197 + _k1543 * _k400 - _k23 * _k1544 + _k726 * _k21 + _k1541 * _k1191
+        + _k1542 * _k729 + _k1545 * _k699 + _k695 * _k369;
+    let _k1549 = -(_k1542 * _k413) - 2.0 * (-(_k324 * _k350) + _k434 * _k369)
+        + 1.4069 * _k1543 + _k1541 * _k400;
+    let _k1550 = 1.4069 * _k1544 + _k413 * _k1545
+        - 2.0 * (-(_k434 * _k21) + _k394 * _k324) - _k23 * _k1541;
+    let _k1551 = _k673 - _k413 * _k1543 + _k583 * _k1545 + _k1541 * _k729
+        + _k324 * _k1174 + _k21 * _k637 + _k661 * _k1542 + _k23 * _k1546;
+    let _k1552 = -(_k1551 * _k4);
+    let _k1553 = 1.4069 * _k1546 - 2.0 * (-(_k394 * _k369) + _k21 * _k350)
+        - _k1545 * _k400 + _k23 * _k1542;
+    let _k1554 = -(_k1546 * _k400) + _k369 * _k574 + _k324 * _k1133 + _k413 * _k1544
+        + _k702 + _k1542 * _k583 + _k1541 * _k699 + _k1545 * _k589;
+    let _k1555 = _k1554 * _k5;
+    let _k1556 = _k1547 * _k32;
+    let _k1557 = _k369 * _k1551 + _k1548 * _k324 + _k1554 * _k21 + _k1550 * _k325
+        + _k1549 * _k372 + _k1553 * _k425;
+    let _k1558 = _k44 * _k1557;
+    let _k1559 = _k1556
+        - (-(_k1549 * _k374) + _k1552 + _k1555 - _k1550 * _k321 + _k1553 * _k427)
+        + _k1558;
+    let _k1560 = -(-(_k1549 * _k360) - _k1550 * _k317 + _k1552 + _k1553 * _k417 + _k1555)
+        - _k250 * _k1559 + _k1556 + _k1558;
+    let _k1561 = _k1556
+        - (_k1552 + _k1553 * _k410 + _k1555 - 0.089159 * _k1550 * _k5
+            - 0.089159 * _k1549 * _k4) - _k274 * _k1559 + _k1558 - _k277 * _k1560;
+    let _k1562 = 58.355064750790525 * _k185 * _k1547 - _k1548 - _k265 * _k1560
+        - _k204 * _k1559 + _k1557 * _k205 - _k1561 * _k283;
+    let _k1563 = _k1369 - _k329 * _k347 + _k1370 - _k333 * _k343;
+    let _k1564 = _k333 * _k387 + _k1366 + _k385 * _k347 + _k1367;
+    let _k1565 = _k390 * _k387 + _k1386 + _k1387 + _k1388 + _k1389 - _k385 * _k392
+        + _k329 * _k337 - _k343 * _k335;
+    let _k1566 = 0.1879 * _k1563 * _k22 - 0.1879 * _k1564 * _k383 + 0.1879 * _k1565
+        - 2.0 * (-(_k385 * _k393) + _k348 * _k329);
+    let _k1567 = _k1404 + _k347 * _k335 - _k387 * _k423 + _k385 * _k431 + _k1405
+        + _k333 * _k337 + _k1406 + _k1407;
+    let _k1568 = -(_k385 * _k343) + _k1375 + _k329 * _k387 + _k1376;
+    let _k1569 = -(0.1879 * _k1567 * _k330) + _k739 + _k329 * _k636
+        + 0.1879 * _k1565 * _k22 + _k1568 * _k529 + _k537 * _k1563 + _k580 * _k1564
+        - _k333 * _k1173;
+    let _k1570 = -(_k333 * _k392) - _k329 * _k431 + _k1381 - _k390 * _k347 + _k1382
+        + _k1383 + _k1384 + _k343 * _k423;
+    let _k1571 = 0.1879 * _k1570 * _k330 + _k580 * _k1563 + _k734 - _k1132 * _k333
+        - 0.1879 * _k1565 * _k383 + _k385 * _k554 + _k1564 * _k552 + _k1568 * _k546;
+    let _k1572 = _k329 * _k714 + _k1568 * _k540 + _k385 * _k684 + 0.1879 * _k1567 * _k383
+        + _k1564 * _k546 - 0.1879 * _k1570 * _k22 + _k1187 + _k1563 * _k529;
+    let _k1573 = -(2.0 * (_k348 * _k333 + _k385 * _k432)) - 0.1879 * _k330 * _k1563
+        + 0.1879 * _k1567 + 0.1879 * _k1568 * _k383;
+    let _k1574 = 0.1879 * _k1570 + 0.1879 * _k330 * _k1564 - 0.1879 * _k1568 * _k22
+        - 2.0 * (-(_k329 * _k432) - _k333 * _k393);
+    let _k1575 = _k425 * _k1566 + _k369 * _k1569 + _k1571 * _k21 + _k324 * _k1572
+        + _k372 * _k1573 + _k325 * _k1574;
+    let _k1576 = _k44 * _k1575;
+    let _k1577 = _k385 * _k1569 + _k335 * _k1574 + _k1566 * _k423 + _k390 * _k1573
+        + _k329 * _k1571 - _k333 * _k1572;
+    let _k1578 = _k32 * _k1577;
+    let _k1579 = _k1571 * _k5;
+    let _k1580 = -(_k1569 * _k4);
+    let _k1581 = _k1576 + _k1578
+        - (-(_k321 * _k1574) + _k1566 * _k427 - _k1573 * _k374 + _k1579 + _k1580);
+    let _k1582 = _k1576 + _k1578 - _k1581 * _k250
+        - (-(_k360 * _k1573) - _k1574 * _k317 + _k1579 + _k417 * _k1566 + _k1580);
+    let _k1583 = -(-(0.089159 * _k5 * _k1574) - 0.089159 * _k1573 * _k4 + _k1579 + _k1580
+        + _k410 * _k1566) + _k1576 + _k1578 - _k1581 * _k274 - _k1582 * _k277;
+    let _k1584 = -(_k265 * _k1582) + _k1575 * _k205 + 58.355064750790525 * _k185 * _k1577
+        - _k1572 - _k1581 * _k204 - _k1583 * _k283;
+    let _k1585 = -(_k760 * _k1477) + _k1476 * _k282;
+    let _k1586 = _k1505 * _k282 - _k760 * _k1506;
+    let _k1587 = _k1522 * _k282 - _k1523 * _k760;
+    let _k1588 = _k1539 * _k282 - _k1540 * _k760;
+    let _k1589 = -(_k1562 * _k760) + _k1561 * _k282;
+    let _k1590 = _k1583 * _k282 - _k1584 * _k760;
+    let _k1591 = -(_k1585 * _k277) + _k252 * _k1472 - _k1477 * _k763;
+    let _k1592 = -(_k277 * _k1586) + _k1504 * _k252 - _k1506 * _k763;
+    let _k1593 = _k1521 * _k252 - _k1587 * _k277 - _k1523 * _k763;
+    let _k1594 = _k1538 * _k252 - _k1588 * _k277 - _k1540 * _k763;
+    let _k1595 = -(_k277 * _k1589) + _k252 * _k1560 - _k1562 * _k763;
+    let _k1596 = _k1582 * _k252 - _k1590 * _k277 - _k1584 * _k763;
+    let _k1597 = -(_k1585 * _k274) - _k1591 * _k250 - _k762 * _k1477 + _k180 * _k1471;
+    let _k1598 = -(_k274 * _k1586) - _k250 * _k1592 - _k1506 * _k762 + _k180 * _k1503;
+    let _k1599 = -(_k250 * _k1593) + _k180 * _k1520 - _k1523 * _k762 - _k1587 * _k274;
+    let _k1600 = _k180 * _k1537 - _k1588 * _k274 - _k1594 * _k250 - _k1540 * _k762;
+    let _k1601 = _k180 * _k1559 - _k250 * _k1595 - _k274 * _k1589 - _k1562 * _k762;
+    let _k1602 = _k1581 * _k180 - _k1590 * _k274 - _k1596 * _k250 - _k1584 * _k762;
+    let _k1603 = -_k760;
+    let _k1604 = -_k265 + _k283 * _k277;
+    let _k1605 = _k1604 * _k304;
+    let _k1606 = -_k274 + _k250 * _k277;
+    let _k1607 = _k265 * _k250 - _k1606 * _k283 - _k204;
+    let _k1608 = _k1607 * _k304;
+    let _k1609 = -_k44;
+    let _k1610 = _k1609 + _k44 * _k250;
+    let _k1611 = _k1609 + _k44 * _k274 - _k1610 * _k277;
+    let _k1612 = _k44 * _k204 - _k205 - _k283 * _k1611 - _k265 * _k1610;
+    let _k1613 = _k1612 * _k304;
+    let _k1614 = -_k32;
+    let _k1615 = _k32 * _k250 + _k1614;
+    let _k1616 = _k32 * _k274 + _k1614 - _k1615 * _k277;
+    let _k1617 = -(58.355064750790525 * _k185) + _k32 * _k204 - _k265 * _k1615
+        - _k1616 * _k283;
+    let _k1618 = _k1617 * _k304;
+    let _k1619 = -(_k277 * _k282) - _k760 * _k1604;
+    let _k1620 = _k1606 * _k282 - _k1607 * _k760;
+    let _k1621 = -(_k1612 * _k760) + _k1611 * _k282;
+    let _k1622 = -(_k760 * _k1617) + _k1616 * _k282;
+    let _k1623 = -(_k250 * _k252) - _k1620 * _k277 - _k1607 * _k763;
+    let _k1624 = -(_k277 * _k1621) + _k1610 * _k252 - _k1612 * _k763;
+    let _k1625 = -(_k1617 * _k763) - _k1622 * _k277 + _k1615 * _k252;
+    let _k1626 = -(_k1612 * _k762) - _k44 * _k180 - _k1624 * _k250 - _k274 * _k1621;
+    let _k1627 = -(_k180 * _k32) - _k1617 * _k762 - _k1622 * _k274 - _k1625 * _k250;
+    let _k1628 = -(_k44 * _k1625) - _k44 * _k1627 - _k44 * _k1622 - _k774 * _k1617;
     _out[0] = 0.0;
-    _out[1] = _k686 * _k392;
-    _out[2] = _k834 * _k392;
-    _out[3] = _k392 * _k942;
-    _out[4] = _k1017 * _k392;
-    _out[5] = _k1061 * _k392;
+    _out[1] = _k1068 * _k304;
+    _out[2] = _k304 * _k1213;
+    _out[3] = _k1280 * _k304;
+    _out[4] = _k1365 * _k304;
+    _out[5] = _k1453 * _k304;
     _out[6] = 0.0;
-    _out[7] = _k1062;
-    _out[8] = _k1063;
-    _out[9] = _k1064;
-    _out[10] = _k1065;
-    _out[11] = _k1066;
+    _out[7] = _k1454;
+    _out[8] = _k1455;
+    _out[9] = _k1456;
+    _out[10] = _k1457;
+    _out[11] = _k1458;
     _out[12] = 0.0;
-    _out[13] = _k1067;
-    _out[14] = _k1068;
-    _out[15] = _k1069;
-    _out[16] = _k1070;
-    _out[17] = _k1071;
+    _out[13] = _k1459;
+    _out[14] = _k1460;
+    _out[15] = _k1461;
+    _out[16] = _k1462;
+    _out[17] = _k1463;
     _out[18] = 0.0;
-    _out[19] = _k1072;
-    _out[20] = _k1073;
-    _out[21] = _k1074;
-    _out[22] = _k1075;
-    _out[23] = _k1076;
+    _out[19] = _k1464;
+    _out[20] = _k1465;
+    _out[21] = _k1466;
+    _out[22] = _k1467;
+    _out[23] = _k1468;
     _out[24] = 0.0;
-    _out[25] = -(_k641 * _k686) - _k24 * _k1062 - _k453 * _k23 - _k24 * _k1067
-        - _k24 * _k1072;
-    _out[26] = -(_k24 * _k1063) - _k24 * _k1073 - _k745 * _k23 - _k24 * _k1068
-        - _k641 * _k834;
-    _out[27] = -(_k24 * _k1074) - _k641 * _k942 - _k24 * _k1064 - _k928 * _k23
-        - _k24 * _k1069;
-    _out[28] = -(_k24 * _k1075) - _k641 * _k1017 - _k24 * _k1065 - _k1006 * _k23
-        - _k1070 * _k24;
-    _out[29] = -(_k24 * _k1071) - _k1027 * _k23 - _k24 * _k1076 - _k24 * _k1066
-        - _k641 * _k1061;
+    _out[25] = -(_k44 * _k1454) - _k774 * _k1068 - _k44 * _k1459 - _k731 * _k43
+        - _k44 * _k1464;
+    _out[26] = -(_k44 * _k1460) - _k44 * _k1465 - _k774 * _k1213 - _k44 * _k1455
+        - _k1199 * _k43;
+    _out[27] = -(_k44 * _k1466) - _k774 * _k1280 - _k1235 * _k43 - _k44 * _k1456
+        - _k44 * _k1461;
+    _out[28] = -(_k44 * _k1462) - _k44 * _k1457 - _k43 * _k1358 - _k1467 * _k44
+        - _k774 * _k1365;
+    _out[29] = -(_k774 * _k1453) - _k44 * _k1468 - _k44 * _k1463 - _k44 * _k1458
+        - _k1448 * _k43;
     _out[30] = 0.0;
-    _out[31] = -(_k1 * _k1062) - _k1 * _k1067 - _k1072 * _k1 - 58.355064750790525 * _k464
-        - 58.355064750790525 * _k686 * _k656;
-    _out[32] = -(_k1 * _k1073) - 58.355064750790525 * _k721 - _k1 * _k1063
-        - 58.355064750790525 * _k834 * _k656 - _k1068 * _k1;
-    _out[33] = -(_k1064 * _k1) - 58.355064750790525 * _k926 - _k1069 * _k1
-        - 58.355064750790525 * _k656 * _k942 - _k1074 * _k1;
-    _out[34] = -(58.355064750790525 * _k957) - _k1 * _k1075 - _k1065 * _k1
-        - 58.355064750790525 * _k1017 * _k656 - _k1070 * _k1;
-    _out[35] = -(_k1 * _k1076) - _k1071 * _k1 - _k1 * _k1066
-        - 58.355064750790525 * _k1061 * _k656 - 58.355064750790525 * _k1034;
-    _out[36] = _k1236 * _k392;
-    _out[37] = _k1384 * _k392;
-    _out[38] = _k1476 * _k392;
-    _out[39] = _k392 * _k1533;
-    _out[40] = _k1578 * _k392;
-    _out[41] = _k1607 * _k392;
-    _out[42] = _k1608;
-    _out[43] = _k1609;
-    _out[44] = _k1610;
-    _out[45] = _k1611;
-    _out[46] = _k1612;
-    _out[47] = _k1613;
-    _out[48] = _k1614;
-    _out[49] = _k1615;
-    _out[50] = _k1616;
-    _out[51] = _k1617;
-    _out[52] = _k1618;
-    _out[53] = _k1619;
-    _out[54] = _k1620;
-    _out[55] = _k1621;
-    _out[56] = _k1622;
-    _out[57] = _k1623;
-    _out[58] = _k1624;
-    _out[59] = _k1625;
-    _out[60] = -(_k1213 * _k23) - _k641 * _k1236 - _k24 * _k1614 - _k1620 * _k24
-        - _k24 * _k1608;
-    _out[61] = -(_k24 * _k1621) - _k1271 * _k23 - _k24 * _k1609 - _k641 * _k1384
-        - _k24 * _k1615;
-    _out[62] = -(_k24 * _k1610) - _k24 * _k1622 - _k1455 * _k23 - _k641 * _k1476
-        - _k24 * _k1616;
-    _out[63] = -(_k24 * _k1617) - _k1492 * _k23 - _k24 * _k1623 - _k641 * _k1533
-        - _k24 * _k1611;
-    _out[64] = -(_k24 * _k1618) - _k1559 * _k23 - _k24 * _k1624 - _k641 * _k1578
-        - _k24 * _k1612;
-    _out[65] = -(_k641 * _k1607) - _k24 * _k1625 - _k24 * _k1619 - _k1599 * _k23
-        - _k24 * _k1613;
-    _out[66] = -(_k1 * _k1614) - _k1 * _k1608 - 58.355064750790525 * _k1202
-        - _k1620 * _k1 - 58.355064750790525 * _k1236 * _k656;
-    _out[67] = -(_k1 * _k1615) - 58.355064750790525 * _k1281 - _k1 * _k1609
-        - _k1 * _k1621 - 58.355064750790525 * _k1384 * _k656;
-    _out[68] = -(58.355064750790525 * _k1457) - _k1 * _k1616 - _k1 * _k1622
-        - _k1 * _k1610 - 58.355064750790525 * _k1476 * _k656;
-    _out[69] = -(_k1 * _k1623) - _k1 * _k1611 - 58.355064750790525 * _k656 * _k1533
-        - _k1617 * _k1 - 58.355064750790525 * _k1482;
-    _out[70] = -(_k1 * _k1618) - _k1612 * _k1 - _k1 * _k1624
-        - 58.355064750790525 * _k1578 * _k656 - 58.355064750790525 * _k1555;
-    _out[71] = -(_k1 * _k1619) - _k1 * _k1613 - _k1 * _k1625
-        - 58.355064750790525 * _k1607 * _k656;
-    _out[72] = _k392;
-    _out[73] = _k1626;
-    _out[74] = _k1628;
-    _out[75] = _k1631;
-    _out[76] = _k1636;
-    _out[77] = _k1641;
-    _out[78] = _k1626;
-    _out[79] = _k576 * _k365 * _k368 + _k368;
-    _out[80] = _k1642;
-    _out[81] = _k1643;
-    _out[82] = _k1644;
-    _out[83] = _k1645;
-    _out[84] = _k1628;
-    _out[85] = _k1642;
-    _out[86] = -(_k1642 * _k363) + _k30 - _k1627 * _k584;
-    _out[87] = _k1646;
-    _out[88] = _k1647;
-    _out[89] = _k1648;
-    _out[90] = _k1631;
-    _out[91] = _k1643;
-    _out[92] = _k1646;
-    _out[93] = _k27 - _k28 * _k1646 - _k367 * _k1643 - _k1630 * _k613;
-    _out[94] = _k1649;
-    _out[95] = _k1650;
-    _out[96] = _k1636;
-    _out[97] = _k1644;
-    _out[98] = _k1647;
-    _out[99] = _k1649;
-    _out[100] = -(_k24 * _k1647) - _k24 * _k1649 - _k641 * _k1635 - _k24 * _k1644 + _k23;
-    _out[101] = _k1651;
-    _out[102] = _k1641;
-    _out[103] = _k1645;
-    _out[104] = _k1648;
-    _out[105] = _k1650;
-    _out[106] = _k1651;
-    _out[107] = 58.355064750790525 - _k1 * _k1645 - _k1 * _k1650
-        - 58.355064750790525 * _k1640 * _k656 - _k1648 * _k1;
+    _out[31] = -(_k32 * _k1454) - 58.355064750790525 * _k1068 * _k821 - _k32 * _k1464
+        - _k1459 * _k32 - 58.355064750790525 * _k743;
+    _out[32] = -(_k1455 * _k32) - 58.355064750790525 * _k1189 - _k32 * _k1460
+        - 58.355064750790525 * _k821 * _k1213 - _k32 * _k1465;
+    _out[33] = -(_k1461 * _k32) - 58.355064750790525 * _k1280 * _k821
+        - 58.355064750790525 * _k1274 - _k1466 * _k32 - _k32 * _k1456;
+    _out[34] = -(_k1467 * _k32) - 58.355064750790525 * _k1365 * _k821
+        - 58.355064750790525 * _k1360 - _k1457 * _k32 - _k32 * _k1462;
+    _out[35] = -(58.355064750790525 * _k1453 * _k821) - _k1468 * _k32
+        - 58.355064750790525 * _k1445 - _k32 * _k1463 - _k32 * _k1458;
+    _out[36] = _k304 * _k1477;
+    _out[37] = _k1506 * _k304;
+    _out[38] = _k1523 * _k304;
+    _out[39] = _k1540 * _k304;
+    _out[40] = _k1562 * _k304;
+    _out[41] = _k1584 * _k304;
+    _out[42] = _k1585;
+    _out[43] = _k1586;
+    _out[44] = _k1587;
+    _out[45] = _k1588;
+    _out[46] = _k1589;
+    _out[47] = _k1590;
+    _out[48] = _k1591;
+    _out[49] = _k1592;
+    _out[50] = _k1593;
+    _out[51] = _k1594;
+    _out[52] = _k1595;
+    _out[53] = _k1596;
+    _out[54] = _k1597;
+    _out[55] = _k1598;
+    _out[56] = _k1599;
+    _out[57] = _k1600;
+    _out[58] = _k1601;
+    _out[59] = _k1602;
+    _out[60] = -(_k1198 * _k43) - _k44 * _k1591 - _k44 * _k1585 - _k44 * _k1597
+        - _k774 * _k1477;
+    _out[61] = -(_k44 * _k1598) - _k1501 * _k43 - _k44 * _k1586 - _k44 * _k1592
+        - _k774 * _k1506;
+    _out[62] = -(_k774 * _k1523) - _k1511 * _k43 - _k44 * _k1593 - _k44 * _k1587
+        - _k44 * _k1599;
+    _out[63] = -(_k1533 * _k43) - _k44 * _k1588 - _k44 * _k1600 - _k44 * _k1594
+        - _k774 * _k1540;
+    _out[64] = -(_k44 * _k1595) - _k44 * _k1601 - _k1557 * _k43 - _k774 * _k1562
+        - _k44 * _k1589;
+    _out[65] = -(_k774 * _k1584) - _k1575 * _k43 - _k44 * _k1596 - _k44 * _k1602
+        - _k44 * _k1590;
+    _out[66] = -(_k1591 * _k32) - _k1597 * _k32 - 58.355064750790525 * _k1188
+        - 58.355064750790525 * _k821 * _k1477 - _k1585 * _k32;
+    _out[67] = -(58.355064750790525 * _k1506 * _k821) - _k32 * _k1586 - _k32 * _k1598
+        - _k32 * _k1592 - 58.355064750790525 * _k1491;
+    _out[68] = -(_k1599 * _k32) - _k32 * _k1587 - 58.355064750790525 * _k1523 * _k821
+        - _k32 * _k1593 - 58.355064750790525 * _k1518;
+    _out[69] = -(58.355064750790525 * _k1540 * _k821) - _k32 * _k1588 - _k32 * _k1594
+        - _k1600 * _k32 - 58.355064750790525 * _k1535;
+    _out[70] = -(_k32 * _k1601) - _k32 * _k1595 - _k32 * _k1589
+        - 58.355064750790525 * _k1562 * _k821 - 58.355064750790525 * _k1547;
+    _out[71] = -(_k32 * _k1590) - 58.355064750790525 * _k1584 * _k821 - _k1602 * _k32
+        - 58.355064750790525 * _k1577 - _k1596 * _k32;
+    _out[72] = _k304;
+    _out[73] = _k1603;
+    _out[74] = _k1605;
+    _out[75] = _k1608;
+    _out[76] = _k1613;
+    _out[77] = _k1618;
+    _out[78] = _k1603;
+    _out[79] = _k760 * _k280 * _k282 + _k282;
+    _out[80] = _k1619;
+    _out[81] = _k1620;
+    _out[82] = _k1621;
+    _out[83] = _k1622;
+    _out[84] = _k1605;
+    _out[85] = _k1619;
+    _out[86] = -(_k1619 * _k277) + _k252 - _k1604 * _k763;
+    _out[87] = _k1623;
+    _out[88] = _k1624;
+    _out[89] = _k1625;
+    _out[90] = _k1608;
+    _out[91] = _k1620;
+    _out[92] = _k1623;
+    _out[93] = _k180 - _k250 * _k1623 - _k274 * _k1620 - _k1607 * _k762;
+    _out[94] = _k1626;
+    _out[95] = _k1627;
+    _out[96] = _k1613;
+    _out[97] = _k1621;
+    _out[98] = _k1624;
+    _out[99] = _k1626;
+    _out[100] = -(_k44 * _k1624) - _k44 * _k1626 - _k774 * _k1612 - _k44 * _k1621 + _k43;
+    _out[101] = _k1628;
+    _out[102] = _k1618;
+    _out[103] = _k1622;
+    _out[104] = _k1625;
+    _out[105] = _k1627;
+    _out[106] = _k1628;
+    _out[107] = 58.355064750790525 - _k32 * _k1622 - _k32 * _k1627
+        - 58.355064750790525 * _k1617 * _k821 - _k1625 * _k32;
     check_finite(&_out, "u_dot_derivatives")?;
     du_dq.copy_from_slice(&_out[0..36]);
     du_du.copy_from_slice(&_out[36..72]);

@@ -13,7 +13,7 @@
 //   energy: 94 adds, 143 muls, 0 divs, 5 sincos (242 total)
 //   impact: 475 adds, 438 muls, 4 divs, 6 sincos (923 total)
 //   contact_impulses: 535 adds, 515 muls, 7 divs, 6 sincos (1063 total)
-//   manifold_derivatives: 5808 adds, 5839 muls, 7 divs, 6 sincos (11660 total)
+//   manifold_derivatives: 5925 adds, 6065 muls, 7 divs, 6 sincos (12003 total)
 
 /// Model name.
 #[allow(dead_code)]
@@ -3661,44 +3661,44 @@ pub fn contact_impulses(
 /// speeds' change that keeps the contacts at rest added to a position direction). `q` and `u`
 /// must lie on the constraints.
 ///
-/// First levels (1414 named quantities left out; `ClosedForms` prints them all):
+/// First levels (1429 named quantities left out; `ClosedForms` prints them all):
 ///
-/// - `du_shoulder_lift_joint'/dq[u_shoulder_lift_joint] = (-[222 ops]*[4173 ops] + (-[4172 ops] + [3630 ops]) - [4173 ops]*[224 ops] - [4200 ops]*[501 ops]*[582 ops] - [220 ops]*[4173 ops] - [751 ops]*[4216 ops]*[637 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops]) + 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*(-[222 ops]*[3065 ops] - [4056 ops]*[501 ops]*[582 ops] - [3513 ops]*[220 ops] + (-[2735 ops] + [3291 ops]) - [751 ops]*[637 ops]*[4084 ops] - [224 ops]*[3946 ops])`
-/// - `du_shoulder_lift_joint'/dq[u_wrist_1_joint] = (-[222 ops]*[4060 ops] - [4087 ops]*[501 ops]*[582 ops] - [4060 ops]*[224 ops] + ([3597 ops] - [4059 ops]) - [220 ops]*[4060 ops] - [751 ops]*[4103 ops]*[637 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops]) + 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*((-[2718 ops] + [3278 ops]) - [3953 ops]*[501 ops]*[582 ops] - [3515 ops]*[220 ops] - [3841 ops]*[224 ops] - [3981 ops]*[751 ops]*[637 ops] - [222 ops]*[3046 ops])`
-/// - `du_shoulder_lift_joint'/dq[u_wrist_3_joint] = 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*(-[501 ops]*[3925 ops]*[582 ops] - [3953 ops]*[751 ops]*[637 ops] - [3475 ops]*[220 ops] - [224 ops]*[3814 ops] - [222 ops]*[3060 ops] + (-[2700 ops] + [3243 ops])) + (-[4075 ops]*[751 ops]*[637 ops] - [220 ops]*[4032 ops] + (-[4031 ops] + [3573 ops]) - [4032 ops]*[222 ops] - [4059 ops]*[501 ops]*[582 ops] - [224 ops]*[4032 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])`
-/// - `du_wrist_1_joint'/dq[u_shoulder_lift_joint] = (-(-[4174 ops] + [4173 ops] - [4174 ops] - [4202 ops] - [4174 ops] - [4218 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops] + (-[4174 ops] - [4174 ops] - [4202 ops] - [4174 ops] + [4173 ops])*1/[636 ops]) + (-(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops]*(-[3066 ops] - [4058 ops] - [3514 ops] + [3630 ops] - [4086 ops] - [3947 ops]) + 1/[636 ops]*(-[3514 ops] - [3947 ops] - [3066 ops] - [4058 ops] + [3380 ops]))`
-/// - `du_wrist_1_joint'/dq[u_wrist_1_joint] = ((-[3516 ops] - [3842 ops] - [3955 ops] - [3047 ops] + [3352 ops])*1/[636 ops] - (-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops]*([3597 ops] - [3955 ops] - [3516 ops] - [3842 ops] - [3983 ops] - [3047 ops])) + ((-[4061 ops] + [4060 ops] - [4061 ops] - [4089 ops] - [4061 ops])*1/[636 ops] - (-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*(-[4061 ops] - [4089 ops] - [4061 ops] + [4060 ops] - [4061 ops] - [4105 ops])*1/[793 ops]*1/[636 ops])`
-/// - `du_wrist_1_joint'/dq[u_wrist_3_joint] = (-(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*(-[3927 ops] - [3955 ops] - [3476 ops] - [3815 ops] - [3061 ops] + [3573 ops])*1/[636 ops] + (-[3815 ops] - [3061 ops] + [3338 ops] - [3927 ops] - [3476 ops])*1/[636 ops]) + (-(-[4077 ops] - [4033 ops] + [4032 ops] - [4033 ops] - [4061 ops] - [4033 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops] + (-[4061 ops] + [4032 ops] - [4033 ops] - [4033 ops] - [4033 ops])*1/[636 ops])`
-/// - `du_wrist_3_joint'/dq[u_shoulder_lift_joint] = ((-[3066 ops] + [3006 ops] - [3947 ops] - [3514 ops])*1/[500 ops] - 1/[500 ops]*(-[4156 ops] + [4085 ops])*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]) - 1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops])*(-[3066 ops] - [4058 ops] - [3514 ops] + [3630 ops] - [4086 ops] - [3947 ops])) + ((-[4174 ops] - [4174 ops] - [4174 ops] + [4173 ops])*1/[500 ops] - 1/[500 ops]*(-[4238 ops] + [4217 ops])*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]) - (-[4174 ops] + [4173 ops] - [4174 ops] - [4202 ops] - [4174 ops] - [4218 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]))`
-/// - `du_wrist_3_joint'/dq[u_wrist_1_joint] = (-1/[500 ops]*(-[4061 ops] - [4089 ops] - [4061 ops] + [4060 ops] - [4061 ops] - [4105 ops])*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) + (-[4061 ops] - [4061 ops] - [4061 ops] + [4060 ops])*1/[500 ops] - 1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops])*([4104 ops] - [4125 ops])) + (([2985 ops] - [3047 ops] - [3516 ops] - [3842 ops])*1/[500 ops] - 1/[500 ops]*([3982 ops] - [4043 ops])*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]) - 1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops])*([3597 ops] - [3955 ops] - [3516 ops] - [3842 ops] - [3983 ops] - [3047 ops]))`
-/// - `du_wrist_3_joint'/dq[u_wrist_3_joint] = (-(-[4015 ops] + [3954 ops])*1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]) + 1/[500 ops]*(-[3476 ops] - [3815 ops] + [2963 ops] - [3061 ops]) - 1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops])*(-[3927 ops] - [3955 ops] - [3476 ops] - [3815 ops] - [3061 ops] + [3573 ops])) + (-(-[4077 ops] - [4033 ops] + [4032 ops] - [4033 ops] - [4061 ops] - [4033 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) + (-[4033 ops] - [4033 ops] - [4033 ops] + [4032 ops])*1/[500 ops] - 1/[500 ops]*(-[4097 ops] + [4076 ops])*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]))`
-/// - `du_shoulder_pan_joint'/dq[u_shoulder_lift_joint] = -((-[4238 ops] + [4217 ops]) + (-[4156 ops] + [4085 ops]))*([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops]) - (([2027 ops] + [1397 ops])*([93 ops] - [93 ops])*1/[180 ops] - ([1939 ops] + [1392 ops])*([134 ops] - [124 ops])*1/[180 ops] + ([134 ops] - [124 ops])*([1939 ops] + [1392 ops])*1/[180 ops]) - ([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops])*([4235 ops]*[794 ops] + [794 ops]*[4153 ops]) - ([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*(([4057 ops] - [4160 ops] - [4156 ops]) + ([4201 ops] - [4242 ops] - [4238 ops]))`
-/// - `du_shoulder_pan_joint'/dq[u_wrist_1_joint] = -([4122 ops]*[794 ops] + [794 ops]*[4040 ops])*([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops]) - (-([134 ops] - [124 ops])*1/[180 ops]*([1375 ops] + [1924 ops]) + ([1924 ops] + [1375 ops])*([134 ops] - [124 ops])*1/[180 ops] + ([1380 ops] + [2020 ops])*([93 ops] - [93 ops])*1/[180 ops]) - ([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops])*(([3982 ops] - [4043 ops]) + ([4104 ops] - [4125 ops])) - ([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*((-[4125 ops] + [4088 ops] - [4129 ops]) + ([3954 ops] - [4047 ops] - [4043 ops]))`
-/// - `du_shoulder_pan_joint'/dq[u_wrist_3_joint] = -([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*((-[4019 ops] + [3926 ops] - [4015 ops]) + (-[4097 ops] + [4060 ops] - [4101 ops])) - (([1911 ops] + [1351 ops])*([134 ops] - [124 ops])*1/[180 ops] - ([134 ops] - [124 ops])*1/[180 ops]*([1911 ops] + [1351 ops]) + ([93 ops] - [93 ops])*([2007 ops] + [1356 ops])*1/[180 ops]) - ([794 ops]*[4012 ops] + [4094 ops]*[794 ops])*([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops]) - ([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops])*((-[4015 ops] + [3954 ops]) + (-[4097 ops] + [4076 ops]))`
-/// - `du_wrist_2_joint'/dq[u_shoulder_lift_joint] = -(-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([4235 ops]*[794 ops] + [794 ops]*[4153 ops]) - (-([2027 ops] + [1397 ops])*(-[78 ops] - [78 ops])*1/[180 ops] - ([1939 ops] + [1392 ops])*(-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*([1939 ops] + [1392 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]) - (([4057 ops] - [4160 ops] - [4156 ops]) + ([4201 ops] - [4242 ops] - [4238 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops]) - ((-[4238 ops] + [4217 ops]) + (-[4156 ops] + [4085 ops]))*(-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops])`
-/// - `du_wrist_2_joint'/dq[u_wrist_1_joint] = -(-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops])*(([3982 ops] - [4043 ops]) + ([4104 ops] - [4125 ops])) - (-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([4122 ops]*[794 ops] + [794 ops]*[4040 ops]) - ((-[4125 ops] + [4088 ops] - [4129 ops]) + ([3954 ops] - [4047 ops] - [4043 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops]) - (-(-[56 ops] - [56 ops])*([1924 ops] + [1375 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*([1375 ops] + [1924 ops]) - (-[78 ops] - [78 ops])*([1380 ops] + [2020 ops])*1/[180 ops])`
-/// - `du_wrist_2_joint'/dq[u_wrist_3_joint] = -(-(-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*([1911 ops] + [1351 ops]) - (-[78 ops] - [78 ops])*([2007 ops] + [1356 ops])*1/[180 ops] - ([1911 ops] + [1351 ops])*(-[56 ops] - [56 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]) - (-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([794 ops]*[4012 ops] + [4094 ops]*[794 ops]) - (-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops])*((-[4019 ops] + [3926 ops] - [4015 ops]) + (-[4097 ops] + [4060 ops] - [4101 ops])) - (-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops])*((-[4015 ops] + [3954 ops]) + (-[4097 ops] + [4076 ops]))`
-/// - `du_elbow_joint'/dq[u_shoulder_lift_joint] = -(([1939 ops] + [1392 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([1939 ops] + [1392 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([2027 ops] + [1397 ops])*(-[119 ops] - [119 ops])*1/[180 ops]) - ([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([4235 ops]*[794 ops] + [794 ops]*[4153 ops]) - ((-[4238 ops] + [4217 ops]) + (-[4156 ops] + [4085 ops]))*([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops]) - (([4057 ops] - [4160 ops] - [4156 ops]) + ([4201 ops] - [4242 ops] - [4238 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops])`
-/// - `du_elbow_joint'/dq[u_wrist_1_joint] = -([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops])*(([3982 ops] - [4043 ops]) + ([4104 ops] - [4125 ops])) - ((-[4125 ops] + [4088 ops] - [4129 ops]) + ([3954 ops] - [4047 ops] - [4043 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops]) - ([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([4122 ops]*[794 ops] + [794 ops]*[4040 ops]) - (([1924 ops] + [1375 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*(-[71 ops] + [71 ops])*([1375 ops] + [1924 ops]) + (-[119 ops] - [119 ops])*([1380 ops] + [2020 ops])*1/[180 ops])`
-/// - `du_elbow_joint'/dq[u_wrist_3_joint] = -([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops])*((-[4015 ops] + [3954 ops]) + (-[4097 ops] + [4076 ops])) - ([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([794 ops]*[4012 ops] + [4094 ops]*[794 ops]) - ([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops])*((-[4019 ops] + [3926 ops] - [4015 ops]) + (-[4097 ops] + [4060 ops] - [4101 ops])) - ((-[119 ops] - [119 ops])*([2007 ops] + [1356 ops])*1/[180 ops] + ([1911 ops] + [1351 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*(-[71 ops] + [71 ops])*([1911 ops] + [1351 ops]))`
-/// - `du_shoulder_lift_joint'/du[u_shoulder_lift_joint] = (-[1916 ops]*[224 ops] + ([1118 ops] - [1925 ops]) - [1943 ops]*[501 ops]*[582 ops] - [751 ops]*[1964 ops]*[637 ops] - [1916 ops]*[222 ops] - [220 ops]*[1916 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops]) + 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*(-[1728 ops]*[751 ops]*[637 ops] + (-[863 ops] - [741 ops]) - [222 ops]*[778 ops] - [224 ops]*[1386 ops] - [220 ops]*[1048 ops] - [501 ops]*[582 ops]*[1558 ops])`
-/// - `du_shoulder_lift_joint'/du[u_wrist_1_joint] = ((-[740 ops] - [872 ops]) - [1324 ops]*[224 ops] - [501 ops]*[582 ops]*[1496 ops] - [751 ops]*[637 ops]*[1609 ops] - [220 ops]*[995 ops] - [749 ops]*[222 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops]) + (-[224 ops]*[1856 ops] - [1904 ops]*[751 ops]*[637 ops] - [1883 ops]*[501 ops]*[582 ops] - [222 ops]*[1856 ops] - [1856 ops]*[220 ops] + ([1061 ops] - [1865 ops]))*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])`
-/// - `du_shoulder_lift_joint'/du[u_wrist_3_joint] = (-[1904 ops]*[751 ops]*[637 ops] - [1856 ops]*[220 ops] + ([1076 ops] - [1865 ops]) - [222 ops]*[1856 ops] - [1856 ops]*[224 ops] - [1883 ops]*[501 ops]*[582 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops]) + (-[224 ops]*[1339 ops] + (-[755 ops] - [885 ops]) - [764 ops]*[222 ops] - [501 ops]*[582 ops]*[1440 ops] - [1609 ops]*[751 ops]*[637 ops] - [1010 ops]*[220 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])`
-/// - `du_wrist_1_joint'/du[u_shoulder_lift_joint] = ((-[1711 ops] + [929 ops] - [1420 ops] - [1084 ops] - [814 ops])*1/[636 ops] - (-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*(-[1820 ops] + [1118 ops] - [779 ops] - [1387 ops] - [1049 ops] - [1646 ops])*1/[636 ops]) + (-(-[1917 ops] + [1926 ops] - [1945 ops] - [1966 ops] - [1917 ops] - [1917 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops] + (-[1917 ops] + [1921 ops] - [1917 ops] - [1917 ops] - [1945 ops])*1/[636 ops])`
-/// - `du_wrist_1_joint'/du[u_wrist_1_joint] = (-(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*([1061 ops] - [1359 ops] - [1642 ops] - [1759 ops] - [1032 ops] - [786 ops])*1/[793 ops]*1/[636 ops] + 1/[636 ops]*(-[996 ops] - [1592 ops] - [750 ops] + [874 ops] - [1325 ops])) + (-(-[1857 ops] - [1906 ops] - [1885 ops] - [1857 ops] - [1857 ops] + [1866 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops] + (-[1857 ops] - [1857 ops] - [1885 ops] - [1857 ops] + [1861 ops])*1/[636 ops])`
-/// - `du_wrist_1_joint'/du[u_wrist_3_joint] = (-(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*(-[1906 ops] - [1857 ops] + [1866 ops] - [1857 ops] - [1857 ops] - [1885 ops])*1/[793 ops]*1/[636 ops] + (-[1857 ops] - [1885 ops] - [1857 ops] - [1857 ops] + [1861 ops])*1/[636 ops]) + (-(-[1374 ops] + [1076 ops] - [801 ops] - [1585 ops] - [1759 ops] - [1047 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops] + (-[1592 ops] + [891 ops] - [1046 ops] - [1373 ops] - [800 ops])*1/[636 ops])`
-/// - `du_wrist_3_joint'/du[u_shoulder_lift_joint] = (-1/[500 ops]*(-[1996 ops] + [1965 ops])*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]) - (-[1917 ops] + [1926 ops] - [1945 ops] - [1966 ops] - [1917 ops] - [1917 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) + (-[1917 ops] + [1916 ops] - [1917 ops] - [1917 ops])*1/[500 ops]) + (1/[500 ops]*(-[1438 ops] - [832 ops] + [709 ops] - [1102 ops]) - ([1746 ops] - [1899 ops])*1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]) - 1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops])*(-[1820 ops] + [1118 ops] - [779 ops] - [1387 ops] - [1049 ops] - [1646 ops]))`
-/// - `du_wrist_3_joint'/du[u_wrist_1_joint] = (-1/[500 ops]*([1061 ops] - [1359 ops] - [1642 ops] - [1759 ops] - [1032 ops] - [786 ops])*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) + 1/[500 ops]*(-[803 ops] - [1049 ops] + [693 ops] - [1376 ops]) - (-[1839 ops] + [1627 ops])*1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops])) + ((-[1857 ops] - [1857 ops] - [1857 ops] + [1856 ops])*1/[500 ops] - 1/[500 ops]*(-[1936 ops] + [1905 ops])*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]) - (-[1857 ops] - [1906 ops] - [1885 ops] - [1857 ops] - [1857 ops] + [1866 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]))`
-/// - `du_wrist_3_joint'/du[u_wrist_3_joint] = (-1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops])*(-[1839 ops] + [1627 ops]) - (-[1374 ops] + [1076 ops] - [801 ops] - [1585 ops] - [1759 ops] - [1047 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) + 1/[500 ops]*(-[765 ops] - [1340 ops] - [1011 ops] + [708 ops])) + ((-[1857 ops] - [1857 ops] - [1857 ops] + [1856 ops])*1/[500 ops] - 1/[500 ops]*(-[1906 ops] - [1857 ops] + [1866 ops] - [1857 ops] - [1857 ops] - [1885 ops])*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) - (-[1936 ops] + [1905 ops])*1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]))`
-/// - `du_shoulder_pan_joint'/du[u_shoulder_lift_joint] = -([1993 ops]*[794 ops] + [794 ops]*[1870 ops])*([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops]) - ([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*((-[2000 ops] - [1996 ops] + [1944 ops]) + ([1591 ops] - [1903 ops] - [1899 ops])) - (([1746 ops] - [1899 ops]) + (-[1996 ops] + [1965 ops]))*([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops]) - (([134 ops] - [124 ops])*1/[180 ops]*([518 ops] + [552 ops] + [552 ops]) + ([93 ops] - [93 ops])*([550 ops] + [550 ops] - [519 ops])*1/[180 ops] - ([134 ops] - [124 ops])*([552 ops] + [518 ops] + [552 ops])*1/[180 ops])`
-/// - `du_shoulder_pan_joint'/du[u_wrist_1_joint] = -(([551 ops] + [551 ops] + [515 ops])*([134 ops] - [124 ops])*1/[180 ops] + ([549 ops] + [549 ops] - [516 ops])*([93 ops] - [93 ops])*1/[180 ops] - ([134 ops] - [124 ops])*([551 ops] + [551 ops] + [515 ops])*1/[180 ops]) - ([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*((-[1839 ops] + [1529 ops] - [1843 ops]) + ([1884 ops] - [1940 ops] - [1936 ops])) - ((-[1839 ops] + [1627 ops]) + (-[1936 ops] + [1905 ops]))*([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops]) - ([1810 ops]*[794 ops] + [1933 ops]*[794 ops])*([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops])`
-/// - `du_shoulder_pan_joint'/du[u_wrist_3_joint] = -([1933 ops]*[794 ops] + [1810 ops]*[794 ops])*([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops]) - (-([134 ops] - [124 ops])*1/[180 ops]*([562 ops] + [522 ops] + [562 ops]) + ([562 ops] + [562 ops] + [522 ops])*([134 ops] - [124 ops])*1/[180 ops] + ([560 ops] - [523 ops] + [560 ops])*([93 ops] - [93 ops])*1/[180 ops]) - ([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*((-[1843 ops] - [1839 ops] + [1472 ops]) + ([1884 ops] - [1936 ops] - [1940 ops])) - ((-[1936 ops] + [1905 ops]) + (-[1839 ops] + [1627 ops]))*([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops])`
-/// - `du_wrist_2_joint'/du[u_shoulder_lift_joint] = -(-(-[78 ops] - [78 ops])*([550 ops] + [550 ops] - [519 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*([518 ops] + [552 ops] + [552 ops]) - (-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*([552 ops] + [518 ops] + [552 ops])*1/[180 ops]) - (([1746 ops] - [1899 ops]) + (-[1996 ops] + [1965 ops]))*(-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops]) - ([1993 ops]*[794 ops] + [794 ops]*[1870 ops])*(-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops]) - ((-[2000 ops] - [1996 ops] + [1944 ops]) + ([1591 ops] - [1903 ops] - [1899 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops])`
-/// - `du_wrist_2_joint'/du[u_wrist_1_joint] = -(-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([1810 ops]*[794 ops] + [1933 ops]*[794 ops]) - ((-[1839 ops] + [1529 ops] - [1843 ops]) + ([1884 ops] - [1940 ops] - [1936 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops]) - ((-[1839 ops] + [1627 ops]) + (-[1936 ops] + [1905 ops]))*(-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops]) - (-([551 ops] + [551 ops] + [515 ops])*(-[56 ops] - [56 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops] - ([549 ops] + [549 ops] - [516 ops])*(-[78 ops] - [78 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*([551 ops] + [551 ops] + [515 ops])*1/[180 ops])`
-/// - `du_wrist_2_joint'/du[u_wrist_3_joint] = -((-[1936 ops] + [1905 ops]) + (-[1839 ops] + [1627 ops]))*(-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops]) - (-([560 ops] - [523 ops] + [560 ops])*(-[78 ops] - [78 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*([562 ops] + [562 ops] + [522 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*([562 ops] + [522 ops] + [562 ops])) - ((-[1843 ops] - [1839 ops] + [1472 ops]) + ([1884 ops] - [1936 ops] - [1940 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops]) - (-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([1933 ops]*[794 ops] + [1810 ops]*[794 ops])`
-/// - `du_elbow_joint'/du[u_shoulder_lift_joint] = -([1993 ops]*[794 ops] + [794 ops]*[1870 ops])*([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops]) - ((-[2000 ops] - [1996 ops] + [1944 ops]) + ([1591 ops] - [1903 ops] - [1899 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops]) - (([1746 ops] - [1899 ops]) + (-[1996 ops] + [1965 ops]))*([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops]) - ((-[119 ops] - [119 ops])*([550 ops] + [550 ops] - [519 ops])*1/[180 ops] + ([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*([552 ops] + [518 ops] + [552 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + (-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops])*([518 ops] + [552 ops] + [552 ops]))`
-/// - `du_elbow_joint'/du[u_wrist_1_joint] = -([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([1810 ops]*[794 ops] + [1933 ops]*[794 ops]) - ((-[1839 ops] + [1627 ops]) + (-[1936 ops] + [1905 ops]))*([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops]) - ((-[1839 ops] + [1529 ops] - [1843 ops]) + ([1884 ops] - [1940 ops] - [1936 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops]) - (([551 ops] + [551 ops] + [515 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*([551 ops] + [551 ops] + [515 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([549 ops] + [549 ops] - [516 ops])*(-[119 ops] - [119 ops])*1/[180 ops])`
-/// - `du_elbow_joint'/du[u_wrist_3_joint] = -([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([1933 ops]*[794 ops] + [1810 ops]*[794 ops]) - (([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*([562 ops] + [522 ops] + [562 ops])*(-[71 ops] + [71 ops]) + ([562 ops] + [562 ops] + [522 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([560 ops] - [523 ops] + [560 ops])*(-[119 ops] - [119 ops])*1/[180 ops]) - ((-[1936 ops] + [1905 ops]) + (-[1839 ops] + [1627 ops]))*([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops]) - ((-[1843 ops] - [1839 ops] + [1472 ops]) + ([1884 ops] - [1936 ops] - [1940 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops])`
+/// - `du_shoulder_lift_joint'/dq[u_shoulder_lift_joint] = 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*(-[220 ops]*[5012 ops] - [6182 ops]*[751 ops]*[637 ops] - [224 ops]*[4879 ops] + ([4875 ops] - [2735 ops]) - [4242 ops]*[222 ops] - [501 ops]*[582 ops]*[6024 ops]) + ((-[6508 ops] + [5402 ops]) - [220 ops]*[6509 ops] - [224 ops]*[6509 ops] - [501 ops]*[582 ops]*[6536 ops] - [222 ops]*[6509 ops] - [6552 ops]*[751 ops]*[637 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])`
+/// - `du_shoulder_lift_joint'/dq[u_wrist_1_joint] = 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*(([5425 ops] - [6457 ops]) - [6501 ops]*[751 ops]*[637 ops] - [220 ops]*[6458 ops] - [222 ops]*[6458 ops] - [6485 ops]*[501 ops]*[582 ops] - [224 ops]*[6458 ops]) + (-[222 ops]*[4303 ops] - [5951 ops]*[501 ops]*[582 ops] - [6134 ops]*[751 ops]*[637 ops] + (-[2718 ops] + [4895 ops]) - [220 ops]*[5175 ops] - [224 ops]*[4697 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])`
+/// - `du_shoulder_lift_joint'/dq[u_wrist_3_joint] = (-[751 ops]*[6112 ops]*[637 ops] - [220 ops]*[5129 ops] - [501 ops]*[5954 ops]*[582 ops] + ([4908 ops] - [2700 ops]) - [222 ops]*[4655 ops] - [4699 ops]*[224 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops]) + 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*(-[6511 ops]*[751 ops]*[637 ops] - [6495 ops]*[501 ops]*[582 ops] - [220 ops]*[6468 ops] - [222 ops]*[6468 ops] + (-[6467 ops] + [5439 ops]) - [224 ops]*[6468 ops])`
+/// - `du_wrist_1_joint'/dq[u_shoulder_lift_joint] = (-([6509 ops] - [6510 ops] - [6510 ops] - [6538 ops] - [6510 ops] - [6554 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops] + ([6509 ops] - [6510 ops] - [6510 ops] - [6510 ops] - [6538 ops])*1/[636 ops]) + (-(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*(-[5013 ops] - [6184 ops] - [4880 ops] + [5402 ops] - [4243 ops] - [6026 ops])*1/[636 ops] + (-[5013 ops] - [4243 ops] - [6026 ops] + [4694 ops] - [4880 ops])*1/[636 ops])`
+/// - `du_wrist_1_joint'/dq[u_wrist_1_joint] = ((-[4304 ops] - [5953 ops] - [5176 ops] + [4819 ops] - [4698 ops])*1/[636 ops] - (-[4304 ops] - [5953 ops] - [6136 ops] + [5425 ops] - [5176 ops] - [4698 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops]) + ((-[6459 ops] + [6458 ops] - [6487 ops] - [6459 ops] - [6459 ops])*1/[636 ops] - (-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*([6458 ops] - [6503 ops] - [6459 ops] - [6459 ops] - [6487 ops] - [6459 ops])*1/[636 ops])`
+/// - `du_wrist_1_joint'/dq[u_wrist_3_joint] = (([4855 ops] - [5130 ops] - [4700 ops] - [5956 ops] - [4656 ops])*1/[636 ops] - (-[6114 ops] - [5130 ops] - [5956 ops] + [5439 ops] - [4656 ops] - [4700 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops]) + ((-[6469 ops] + [6468 ops] - [6469 ops] - [6469 ops] - [6497 ops])*1/[636 ops] - (-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*(-[6513 ops] - [6497 ops] - [6469 ops] - [6469 ops] + [6468 ops] - [6469 ops])*1/[636 ops])`
+/// - `du_wrist_3_joint'/dq[u_shoulder_lift_joint] = (-1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops])*(-[6492 ops] + [6183 ops]) - 1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops])*(-[5013 ops] - [6184 ops] - [4880 ops] + [5402 ops] - [4243 ops] - [6026 ops]) + 1/[500 ops]*([3866 ops] - [5013 ops] - [4880 ops] - [4243 ops])) + (1/[500 ops]*([6509 ops] - [6510 ops] - [6510 ops] - [6510 ops]) - 1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops])*(-[6574 ops] + [6553 ops]) - ([6509 ops] - [6510 ops] - [6510 ops] - [6538 ops] - [6510 ops] - [6554 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]))`
+/// - `du_wrist_3_joint'/dq[u_wrist_1_joint] = (-1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops])*([6458 ops] - [6503 ops] - [6459 ops] - [6459 ops] - [6487 ops] - [6459 ops]) - 1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops])*([6502 ops] - [6523 ops]) + (-[6459 ops] + [6458 ops] - [6459 ops] - [6459 ops])*1/[500 ops]) + (-(-[4304 ops] - [5953 ops] - [6136 ops] + [5425 ops] - [5176 ops] - [4698 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) + ([3927 ops] - [5176 ops] - [4698 ops] - [4304 ops])*1/[500 ops] - ([6135 ops] - [6441 ops])*1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]))`
+/// - `du_wrist_3_joint'/dq[u_wrist_3_joint] = (1/[500 ops]*(-[5130 ops] - [4656 ops] + [4079 ops] - [4700 ops]) - (-[6114 ops] - [5130 ops] - [5956 ops] + [5439 ops] - [4656 ops] - [4700 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) - ([6113 ops] - [6451 ops])*1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops])) + (-1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops])*([6512 ops] - [6533 ops]) + ([6468 ops] - [6469 ops] - [6469 ops] - [6469 ops])*1/[500 ops] - 1/[500 ops]*1/[793 ops]*(-[6513 ops] - [6497 ops] - [6469 ops] - [6469 ops] + [6468 ops] - [6469 ops])*([262 ops] - [347 ops] - [390 ops] - [505 ops]))`
+/// - `du_shoulder_pan_joint'/dq[u_shoulder_lift_joint] = -([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops])*((-[6574 ops] + [6553 ops]) + (-[6492 ops] + [6183 ops])) - ([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops])*([794 ops]*[6489 ops] + [6571 ops]*[794 ops]) - (([2027 ops] + [1397 ops])*([93 ops] - [93 ops])*1/[180 ops] - ([1939 ops] + [1392 ops])*([134 ops] - [124 ops])*1/[180 ops] + ([134 ops] - [124 ops])*([1939 ops] + [1392 ops])*1/[180 ops]) - ([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*((-[6496 ops] - [6492 ops] + [6025 ops]) + ([6537 ops] - [6578 ops] - [6574 ops]))`
+/// - `du_shoulder_pan_joint'/dq[u_wrist_1_joint] = -(([6135 ops] - [6441 ops]) + ([6502 ops] - [6523 ops]))*([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops]) - (-([134 ops] - [124 ops])*1/[180 ops]*([1375 ops] + [1924 ops]) + ([1924 ops] + [1375 ops])*([134 ops] - [124 ops])*1/[180 ops] + ([1380 ops] + [2020 ops])*([93 ops] - [93 ops])*1/[180 ops]) - ([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops])*([794 ops]*[6520 ops] + [6438 ops]*[794 ops]) - ([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*((-[6523 ops] - [6527 ops] + [6486 ops]) + (-[6441 ops] + [5952 ops] - [6445 ops]))`
+/// - `du_shoulder_pan_joint'/dq[u_wrist_3_joint] = -(([1911 ops] + [1351 ops])*([134 ops] - [124 ops])*1/[180 ops] - ([134 ops] - [124 ops])*1/[180 ops]*([1911 ops] + [1351 ops]) + ([93 ops] - [93 ops])*([2007 ops] + [1356 ops])*1/[180 ops]) - (([6113 ops] - [6451 ops]) + ([6512 ops] - [6533 ops]))*([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops]) - ([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops])*([6448 ops]*[794 ops] + [794 ops]*[6530 ops]) - (([5955 ops] - [6451 ops] - [6455 ops]) + (-[6537 ops] + [6496 ops] - [6533 ops]))*([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])`
+/// - `du_wrist_2_joint'/dq[u_shoulder_lift_joint] = -(-([2027 ops] + [1397 ops])*(-[78 ops] - [78 ops])*1/[180 ops] - ([1939 ops] + [1392 ops])*(-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*([1939 ops] + [1392 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]) - (-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([794 ops]*[6489 ops] + [6571 ops]*[794 ops]) - (-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops])*((-[6574 ops] + [6553 ops]) + (-[6492 ops] + [6183 ops])) - ((-[6496 ops] - [6492 ops] + [6025 ops]) + ([6537 ops] - [6578 ops] - [6574 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops])`
+/// - `du_wrist_2_joint'/dq[u_wrist_1_joint] = -((-[6523 ops] - [6527 ops] + [6486 ops]) + (-[6441 ops] + [5952 ops] - [6445 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops]) - (([6135 ops] - [6441 ops]) + ([6502 ops] - [6523 ops]))*(-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops]) - (-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([794 ops]*[6520 ops] + [6438 ops]*[794 ops]) - (-(-[56 ops] - [56 ops])*([1924 ops] + [1375 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*([1375 ops] + [1924 ops]) - (-[78 ops] - [78 ops])*([1380 ops] + [2020 ops])*1/[180 ops])`
+/// - `du_wrist_2_joint'/dq[u_wrist_3_joint] = -(-(-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*([1911 ops] + [1351 ops]) - (-[78 ops] - [78 ops])*([2007 ops] + [1356 ops])*1/[180 ops] - ([1911 ops] + [1351 ops])*(-[56 ops] - [56 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]) - (-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops])*(([6113 ops] - [6451 ops]) + ([6512 ops] - [6533 ops])) - (-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([6448 ops]*[794 ops] + [794 ops]*[6530 ops]) - (([5955 ops] - [6451 ops] - [6455 ops]) + (-[6537 ops] + [6496 ops] - [6533 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops])`
+/// - `du_elbow_joint'/dq[u_shoulder_lift_joint] = -([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([794 ops]*[6489 ops] + [6571 ops]*[794 ops]) - ((-[6496 ops] - [6492 ops] + [6025 ops]) + ([6537 ops] - [6578 ops] - [6574 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops]) - (([1939 ops] + [1392 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([1939 ops] + [1392 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([2027 ops] + [1397 ops])*(-[119 ops] - [119 ops])*1/[180 ops]) - ([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops])*((-[6574 ops] + [6553 ops]) + (-[6492 ops] + [6183 ops]))`
+/// - `du_elbow_joint'/dq[u_wrist_1_joint] = -((-[6523 ops] - [6527 ops] + [6486 ops]) + (-[6441 ops] + [5952 ops] - [6445 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops]) - (([6135 ops] - [6441 ops]) + ([6502 ops] - [6523 ops]))*([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops]) - ([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([794 ops]*[6520 ops] + [6438 ops]*[794 ops]) - (([1924 ops] + [1375 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*(-[71 ops] + [71 ops])*([1375 ops] + [1924 ops]) + (-[119 ops] - [119 ops])*([1380 ops] + [2020 ops])*1/[180 ops])`
+/// - `du_elbow_joint'/dq[u_wrist_3_joint] = -(([5955 ops] - [6451 ops] - [6455 ops]) + (-[6537 ops] + [6496 ops] - [6533 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops]) - ([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops])*(([6113 ops] - [6451 ops]) + ([6512 ops] - [6533 ops])) - ([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([6448 ops]*[794 ops] + [794 ops]*[6530 ops]) - ((-[119 ops] - [119 ops])*([2007 ops] + [1356 ops])*1/[180 ops] + ([1911 ops] + [1351 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*(-[71 ops] + [71 ops])*([1911 ops] + [1351 ops]))`
+/// - `du_shoulder_lift_joint'/du[u_shoulder_lift_joint] = (-[220 ops]*[2002 ops] - [751 ops]*[3107 ops]*[637 ops] + (-[741 ops] - [1800 ops]) - [1830 ops]*[224 ops] - [222 ops]*[1585 ops] - [2835 ops]*[501 ops]*[582 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops]) + (-[224 ops]*[3450 ops] - [3450 ops]*[220 ops] - [751 ops]*[3498 ops]*[637 ops] + (-[3459 ops] + [2258 ops]) - [501 ops]*[582 ops]*[3477 ops] - [222 ops]*[3450 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])`
+/// - `du_shoulder_lift_joint'/du[u_wrist_1_joint] = (-[220 ops]*[2023 ops] - [501 ops]*[2721 ops]*[582 ops] - [2932 ops]*[751 ops]*[637 ops] - [224 ops]*[1710 ops] + (-[1747 ops] - [740 ops]) - [222 ops]*[1612 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops]) + 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*(-[3374 ops]*[751 ops]*[637 ops] - [501 ops]*[582 ops]*[3353 ops] - [220 ops]*[3326 ops] - [222 ops]*[3326 ops] + (-[3335 ops] + [2205 ops]) - [224 ops]*[3326 ops])`
+/// - `du_shoulder_lift_joint'/du[u_wrist_3_joint] = 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*(-[1764 ops]*[224 ops] + (-[755 ops] - [1815 ops]) - [2092 ops]*[220 ops] - [2990 ops]*[751 ops]*[637 ops] - [2721 ops]*[501 ops]*[582 ops] - [222 ops]*[1751 ops]) + (-[3384 ops]*[222 ops] - [3384 ops]*[224 ops] - [501 ops]*[3411 ops]*[582 ops] - [3432 ops]*[751 ops]*[637 ops] + (-[3393 ops] + [2274 ops]) - [220 ops]*[3384 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])`
+/// - `du_wrist_1_joint'/du[u_shoulder_lift_joint] = ((-[2038 ops] + [1726 ops] - [1621 ops] - [2988 ops] - [1864 ops])*1/[636 ops] - (-[2003 ops] - [3199 ops] + [2258 ops] - [1831 ops] - [1586 ops] - [2923 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops]) + ((-[3451 ops] - [3451 ops] - [3479 ops] + [3455 ops] - [3451 ops])*1/[636 ops] - (-[3451 ops] - [3451 ops] - [3500 ops] + [3460 ops] - [3479 ops] - [3451 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops])`
+/// - `du_wrist_1_joint'/du[u_wrist_1_joint] = ((-[3327 ops] - [3327 ops] + [3331 ops] - [3355 ops] - [3327 ops])*1/[636 ops] - (-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*(-[3376 ops] - [3355 ops] - [3327 ops] - [3327 ops] + [3336 ops] - [3327 ops])*1/[636 ops]) + (-(-[2060 ops] - [2867 ops] - [3082 ops] - [1745 ops] + [2205 ops] - [1649 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops] + (-[2024 ops] - [2817 ops] - [1711 ops] - [1613 ops] + [1803 ops])*1/[636 ops])`
+/// - `du_wrist_1_joint'/du[u_wrist_3_joint] = (-(-[3385 ops] - [3385 ops] - [3413 ops] - [3434 ops] + [3394 ops] - [3385 ops])*(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*1/[636 ops] + ([3389 ops] - [3385 ops] - [3385 ops] - [3385 ops] - [3413 ops])*1/[636 ops]) + (-(-[734 ops] + [330 ops] - [329 ops] - [372 ops] - [487 ops])*1/[793 ops]*(-[1799 ops] + [2274 ops] - [2129 ops] - [3140 ops] - [2866 ops] - [1788 ops])*1/[636 ops] + (-[2128 ops] + [1874 ops] - [1787 ops] - [1798 ops] - [2873 ops])*1/[636 ops])`
+/// - `du_wrist_3_joint'/du[u_shoulder_lift_joint] = (1/[500 ops]*(-[3451 ops] - [3451 ops] - [3451 ops] + [3450 ops]) - (-[3451 ops] - [3451 ops] - [3500 ops] + [3460 ops] - [3479 ops] - [3451 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) - 1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops])*([3499 ops] - [3530 ops])) + (-1/[500 ops]*([3125 ops] - [3433 ops])*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]) - (-[2003 ops] - [3199 ops] + [2258 ops] - [1831 ops] - [1586 ops] - [2923 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) + ([1268 ops] - [1882 ops] - [2056 ops] - [1639 ops])*1/[500 ops])`
+/// - `du_wrist_3_joint'/du[u_wrist_1_joint] = (1/[500 ops]*(-[2077 ops] - [1762 ops] + [1295 ops] - [1666 ops]) - (-[3309 ops] + [2950 ops])*1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]) - (-[2060 ops] - [2867 ops] - [3082 ops] - [1745 ops] + [2205 ops] - [1649 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops])) + (1/[500 ops]*(-[3327 ops] - [3327 ops] + [3326 ops] - [3327 ops]) - 1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops])*(-[3376 ops] - [3355 ops] - [3327 ops] - [3327 ops] + [3336 ops] - [3327 ops]) - ([3375 ops] - [3406 ops])*1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]))`
+/// - `du_wrist_3_joint'/du[u_wrist_3_joint] = (-(-[3385 ops] - [3385 ops] - [3413 ops] - [3434 ops] + [3394 ops] - [3385 ops])*1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops]) - (-[3464 ops] + [3433 ops])*1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops]) + 1/[500 ops]*(-[3385 ops] - [3385 ops] + [3384 ops] - [3385 ops])) + (-1/[500 ops]*(-[386 ops] - [514 ops] + [261 ops] - [346 ops])*(-[3367 ops] + [3008 ops]) + (-[1765 ops] - [1752 ops] + [1431 ops] - [2093 ops])*1/[500 ops] - 1/[500 ops]*1/[793 ops]*([262 ops] - [347 ops] - [390 ops] - [505 ops])*(-[1799 ops] + [2274 ops] - [2129 ops] - [3140 ops] - [2866 ops] - [1788 ops]))`
+/// - `du_shoulder_pan_joint'/du[u_shoulder_lift_joint] = -([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops])*([3404 ops]*[794 ops] + [3527 ops]*[794 ops]) - ([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*(([3478 ops] - [3530 ops] - [3534 ops]) + (-[3437 ops] - [3433 ops] + [2868 ops])) - (([3125 ops] - [3433 ops]) + ([3499 ops] - [3530 ops]))*([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops]) - (([134 ops] - [124 ops])*1/[180 ops]*([518 ops] + [552 ops] + [552 ops]) + ([93 ops] - [93 ops])*([550 ops] + [550 ops] - [519 ops])*1/[180 ops] - ([134 ops] - [124 ops])*([552 ops] + [518 ops] + [552 ops])*1/[180 ops])`
+/// - `du_shoulder_pan_joint'/du[u_wrist_1_joint] = -(([551 ops] + [551 ops] + [515 ops])*([134 ops] - [124 ops])*1/[180 ops] + ([549 ops] + [549 ops] - [516 ops])*([93 ops] - [93 ops])*1/[180 ops] - ([134 ops] - [124 ops])*([551 ops] + [551 ops] + [515 ops])*1/[180 ops]) - ([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops])*(([3375 ops] - [3406 ops]) + (-[3309 ops] + [2950 ops])) - ([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*(([2754 ops] - [3313 ops] - [3309 ops]) + ([3354 ops] - [3406 ops] - [3410 ops])) - ([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops])*([3280 ops]*[794 ops] + [794 ops]*[3403 ops])`
+/// - `du_shoulder_pan_joint'/du[u_wrist_3_joint] = -(-([134 ops] - [124 ops])*1/[180 ops]*([562 ops] + [522 ops] + [562 ops]) + ([562 ops] + [562 ops] + [522 ops])*([134 ops] - [124 ops])*1/[180 ops] + ([560 ops] - [523 ops] + [560 ops])*([93 ops] - [93 ops])*1/[180 ops]) - ((-[3464 ops] + [3433 ops]) + (-[3367 ops] + [3008 ops]))*([96 ops]*[137 ops]*[181 ops] - [157 ops]*[40 ops]*[181 ops]*[1 ops] + [1 ops]*[40 ops]*[157 ops]*[181 ops]) - ([137 ops]*[92 ops]*[181 ops] - [38 ops]*[157 ops]*[181 ops]*[1 ops] + [38 ops]*[1 ops]*[157 ops]*[181 ops])*([794 ops]*[3338 ops] + [3461 ops]*[794 ops]) - ([100 ops]*[137 ops]*[181 ops] - [88 ops]*[157 ops]*[181 ops] + [88 ops]*[157 ops]*[181 ops])*((-[3464 ops] - [3468 ops] + [3412 ops]) + (-[3371 ops] + [2753 ops] - [3367 ops]))`
+/// - `du_wrist_2_joint'/du[u_shoulder_lift_joint] = -(-(-[78 ops] - [78 ops])*([550 ops] + [550 ops] - [519 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*([518 ops] + [552 ops] + [552 ops]) - (-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*([552 ops] + [518 ops] + [552 ops])*1/[180 ops]) - (-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([3404 ops]*[794 ops] + [3527 ops]*[794 ops]) - (-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops])*(([3125 ops] - [3433 ops]) + ([3499 ops] - [3530 ops])) - (([3478 ops] - [3530 ops] - [3534 ops]) + (-[3437 ops] - [3433 ops] + [2868 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops])`
+/// - `du_wrist_2_joint'/du[u_wrist_1_joint] = -(([2754 ops] - [3313 ops] - [3309 ops]) + ([3354 ops] - [3406 ops] - [3410 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops]) - (-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([3280 ops]*[794 ops] + [794 ops]*[3403 ops]) - (-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops])*(([3375 ops] - [3406 ops]) + (-[3309 ops] + [2950 ops])) - (-([551 ops] + [551 ops] + [515 ops])*(-[56 ops] - [56 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops] - ([549 ops] + [549 ops] - [516 ops])*(-[78 ops] - [78 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*([551 ops] + [551 ops] + [515 ops])*1/[180 ops])`
+/// - `du_wrist_2_joint'/du[u_wrist_3_joint] = -(-([560 ops] - [523 ops] + [560 ops])*(-[78 ops] - [78 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*([562 ops] + [562 ops] + [522 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops] - (-[56 ops] - [56 ops])*([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*([562 ops] + [522 ops] + [562 ops])) - ((-[3464 ops] - [3468 ops] + [3412 ops]) + (-[3371 ops] + [2753 ops] - [3367 ops]))*(-[88 ops]*[94 ops]*[52 ops]*[181 ops] - [94 ops]*[88 ops]*[52 ops]*[181 ops] - [114 ops]*[100 ops]*[181 ops]) - (-[38 ops]*[94 ops]*[1 ops]*[52 ops]*[181 ops] - [114 ops]*[92 ops]*[181 ops] - [38 ops]*[94 ops]*[52 ops]*[181 ops]*[1 ops])*([794 ops]*[3338 ops] + [3461 ops]*[794 ops]) - ((-[3464 ops] + [3433 ops]) + (-[3367 ops] + [3008 ops]))*(-[94 ops]*[1 ops]*[40 ops]*[52 ops]*[181 ops] - [96 ops]*[114 ops]*[181 ops] - [94 ops]*[52 ops]*[40 ops]*[181 ops]*[1 ops])`
+/// - `du_elbow_joint'/du[u_shoulder_lift_joint] = -(([3478 ops] - [3530 ops] - [3534 ops]) + (-[3437 ops] - [3433 ops] + [2868 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops]) - ([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([3404 ops]*[794 ops] + [3527 ops]*[794 ops]) - ([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops])*(([3125 ops] - [3433 ops]) + ([3499 ops] - [3530 ops])) - ((-[119 ops] - [119 ops])*([550 ops] + [550 ops] - [519 ops])*1/[180 ops] + ([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*([552 ops] + [518 ops] + [552 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + (-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops])*([518 ops] + [552 ops] + [552 ops]))`
+/// - `du_elbow_joint'/du[u_wrist_1_joint] = -([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([3280 ops]*[794 ops] + [794 ops]*[3403 ops]) - ([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops])*(([2754 ops] - [3313 ops] - [3309 ops]) + ([3354 ops] - [3406 ops] - [3410 ops])) - (([551 ops] + [551 ops] + [515 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*([551 ops] + [551 ops] + [515 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([549 ops] + [549 ops] - [516 ops])*(-[119 ops] - [119 ops])*1/[180 ops]) - ([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops])*(([3375 ops] - [3406 ops]) + (-[3309 ops] + [2950 ops]))`
+/// - `du_elbow_joint'/du[u_wrist_3_joint] = -([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([794 ops]*[3338 ops] + [3461 ops]*[794 ops]) - ((-[3464 ops] - [3468 ops] + [3412 ops]) + (-[3371 ops] + [2753 ops] - [3367 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops]) - (([7 ops] - (1197/10000)*[1 ops] + [35 ops] + [2 ops] + [2 ops] + [2 more terms, 46 ops])*1/[180 ops]*([562 ops] + [522 ops] + [562 ops])*(-[71 ops] + [71 ops]) + ([562 ops] + [562 ops] + [522 ops])*(-(2717/20000)*[1 ops] + [7 ops] + [15 ops] + [35 ops] - (93/1000)*[1 ops] + [2 more terms, 33 ops])*1/[180 ops]*(-[71 ops] + [71 ops]) + ([560 ops] - [523 ops] + [560 ops])*(-[119 ops] - [119 ops])*1/[180 ops]) - ((-[3464 ops] + [3433 ops]) + (-[3367 ops] + [3008 ops]))*([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops])`
 /// - `du_shoulder_lift_joint'/dw[tau_shoulder_pan_joint] = (-[751 ops]*[623 ops]*[637 ops] - ([207 ops] - [193 ops] + [189 ops]) + [241 ops]*[501 ops]*[582 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops]) + 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*([822 ops]*[220 ops] - [751 ops]*[867 ops]*[637 ops] + [222 ops]*[822 ops] - [224 ops]*[823 ops] - [501 ops]*[582 ops]*[847 ops] - ([814 ops] + [805 ops] + [822 ops]))`
 /// - `du_shoulder_lift_joint'/dw[tau_shoulder_lift_joint] = ((1 - [818 ops]) + [808 ops]*[224 ops] + [220 ops]*[808 ops] - [835 ops]*[501 ops]*[582 ops] - [856 ops]*[751 ops]*[637 ops] + [222 ops]*[808 ops])*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops]) + 1/(([42 ops] - [230 ops] - [285 ops] - [249 ops]) - [222 ops]*[293 ops] - [501 ops]*[582 ops]^2 - [220 ops]*[336 ops] - [453 ops]*[224 ops] - [751 ops]^2*[637 ops])`
 /// - `du_shoulder_lift_joint'/dw[tau_elbow_joint] = 1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])*(-[623 ops]*[751 ops]*[637 ops] + [501 ops]*[582 ops]*[237 ops] - ([205 ops] + [190 ops] + [190 ops])) + (-[220 ops]*[823 ops] + [224 ops]*[822 ops] - [847 ops]*[501 ops]*[582 ops] + [222 ops]*[822 ops] - [751 ops]*[637 ops]*[867 ops] - ([805 ops] + [814 ops] + [822 ops]))*1/([345 ops] - [294 ops] - [615 ops] - [337 ops] - [454 ops] - [770 ops])`
@@ -3735,24 +3735,24 @@ pub fn contact_impulses(
 /// - `du_elbow_joint'/dw[tau_wrist_1_joint] = -([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*(-[751 ops]*[794 ops]*[637 ops] + [891 ops]*[794 ops]) - ([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops])*(([798 ops] + [637 ops]) + ([863 ops] - [894 ops])) - ((-[801 ops] + [798 ops]) + ([841 ops] - [894 ops] - [898 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops])`
 /// - `du_elbow_joint'/dw[tau_wrist_2_joint] = -(([848 ops] - [898 ops] - [902 ops]) + (-[502 ops] - [806 ops] - [810 ops]))*([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops]) - ((-[806 ops] + [641 ops]) + (-[898 ops] + [868 ops]))*([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops]) - ([777 ops]*[794 ops] + [794 ops]*[895 ops])*([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])`
 /// - `du_elbow_joint'/dw[tau_wrist_3_joint] = -(([864 ops] - [894 ops]) + (-[802 ops] - [639 ops]))*([1 ops]*[40 ops]*[52 ops]*[181 ops]*[98 ops] + [96 ops]*[141 ops]*[181 ops] + [52 ops]*[40 ops]*[181 ops]*[1 ops]*[98 ops]) - ([141 ops]*[92 ops]*[181 ops] + [38 ops]*[1 ops]*[52 ops]*[181 ops]*[98 ops] + [38 ops]*[52 ops]*[181 ops]*[1 ops]*[98 ops])*([891 ops]*[794 ops] + [794 ops]*[773 ops]) - ([88 ops]*[52 ops]*[181 ops]*[98 ops] + [100 ops]*[141 ops]*[181 ops] + [88 ops]*[52 ops]*[181 ops]*[98 ops])*((-[894 ops] + [844 ops] - [898 ops]) + (-[807 ops] + [501 ops] - [802 ops]))`
-/// - `dfx_tool0/dq[u_shoulder_lift_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(-([1 ops]*[40 ops]*[4255 ops] - [52 ops]*[4255 ops] + [85 ops]*[4255 ops] + [38 ops]*[1 ops]*[4255 ops] + [4255 ops]*[88 ops] + [1 ops]*[39 ops]*[4255 ops]) - ([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*(-[4304 ops] + [4294 ops]) + 1/[197 ops]*([4256 ops] + [4256 ops] + [4256 ops] + [4256 ops] + [4256 ops])*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops]))`
-/// - `dfx_tool0/dq[u_wrist_1_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(-([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*(-[4191 ops] + [4181 ops])*1/[287 ops] - ([4142 ops]*[85 ops] - [52 ops]*[4142 ops] + [38 ops]*[1 ops]*[4142 ops] + [1 ops]*[40 ops]*[4142 ops] + [1 ops]*[39 ops]*[4142 ops] + [4142 ops]*[88 ops]) + 1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops])*([4143 ops] + [4143 ops] + [4143 ops] + [4143 ops] + [4143 ops]))`
-/// - `dfx_tool0/dq[u_wrist_3_joint] = (([4115 ops] + [4115 ops] + [4115 ops] + [4115 ops] + [4115 ops])*1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops]) - ([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*(-[4163 ops] + [4153 ops]) - ([85 ops]*[4114 ops] + [4114 ops]*[1 ops]*[40 ops] + [88 ops]*[4114 ops] + [1 ops]*[4114 ops]*[39 ops] + [38 ops]*[1 ops]*[4114 ops] - [52 ops]*[4114 ops]))*1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])`
-/// - `dfy_tool0/dq[u_shoulder_lift_joint] = -([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-([4257 ops] - [4256 ops] + [4256 ops] + [4257 ops] + [4256 ops] + [4257 ops]) - [312 ops]*[288 ops]*[4316 ops] + [198 ops]*[4292 ops]*[251 ops]) + 1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*(-([4257 ops] + [4256 ops] + [4257 ops] + [4256 ops] + [4256 ops] + [4257 ops]) + [198 ops]*[251 ops]*[4292 ops])`
-/// - `dfy_tool0/dq[u_wrist_1_joint] = (-([4144 ops] + [4143 ops] + [4144 ops] + [4144 ops] + [4143 ops] + [4143 ops]) + [198 ops]*[251 ops]*[4179 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops]) - ([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-[312 ops]*[4203 ops]*[288 ops] - ([4143 ops] - [4143 ops] + [4144 ops] + [4144 ops] + [4144 ops] + [4143 ops]) + [198 ops]*[251 ops]*[4179 ops])`
-/// - `dfy_tool0/dq[u_wrist_3_joint] = 1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*(-([4116 ops] + [4116 ops] + [4115 ops] + [4115 ops] + [4116 ops] + [4115 ops]) + [4151 ops]*[198 ops]*[251 ops]) - ([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*([4151 ops]*[198 ops]*[251 ops] - [312 ops]*[288 ops]*[4175 ops] - ([4115 ops] + [4116 ops] + [4115 ops] + [4116 ops] + [4116 ops] - [4115 ops]))*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])`
-/// - `dfz_tool0/dq[u_shoulder_lift_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([4255 ops]*[98 ops] + [92 ops]*[4255 ops] + [96 ops]*[4255 ops] + [100 ops]*[4255 ops] + [94 ops]*[4255 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*(-[312 ops]*[288 ops]*[357 ops]*[4336 ops] + [288 ops]*[4316 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops])*(-([4257 ops] - [4256 ops] + [4256 ops] + [4257 ops] + [4256 ops] + [4257 ops]) - [312 ops]*[288 ops]*[4316 ops] + [198 ops]*[4292 ops]*[251 ops])`
-/// - `dfz_tool0/dq[u_wrist_1_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*([4203 ops]*[288 ops] - [312 ops]*[288 ops]*[357 ops]*[4223 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-[312 ops]*[4203 ops]*[288 ops] - ([4143 ops] - [4143 ops] + [4144 ops] + [4144 ops] + [4144 ops] + [4143 ops]) + [198 ops]*[251 ops]*[4179 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([4142 ops]*[98 ops] + [96 ops]*[4142 ops] + [94 ops]*[4142 ops] + [4142 ops]*[92 ops] + [4142 ops]*[100 ops])`
-/// - `dfz_tool0/dq[u_wrist_3_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([4151 ops]*[198 ops]*[251 ops] - [312 ops]*[288 ops]*[4175 ops] - ([4115 ops] + [4116 ops] + [4115 ops] + [4116 ops] + [4116 ops] - [4115 ops]))*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops]) - ([4114 ops]*[96 ops] + [92 ops]*[4114 ops] + [4114 ops]*[98 ops] + [94 ops]*[4114 ops] + [100 ops]*[4114 ops])*1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*([288 ops]*[4175 ops] - [312 ops]*[288 ops]*[4195 ops]*[357 ops])`
-/// - `dfx_tool0/du[u_shoulder_lift_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(-([88 ops]*[2013 ops] + [2013 ops]*[1 ops]*[39 ops] + [38 ops]*[2013 ops]*[1 ops] - [52 ops]*[2013 ops] + [1 ops]*[2013 ops]*[40 ops] + [85 ops]*[2013 ops]) - ([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*(-[2062 ops] + [2074 ops]) + 1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops])*([2014 ops] + [2014 ops] + [2014 ops] + [2014 ops] + [2014 ops]))`
-/// - `dfx_tool0/du[u_wrist_1_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(([1954 ops] + [1954 ops] + [1954 ops] + [1954 ops] + [1954 ops])*1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops]) - ([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*(-[2002 ops] + [2014 ops]) - ([1953 ops]*[88 ops] + [1953 ops]*[1 ops]*[39 ops] - [52 ops]*[1953 ops] + [38 ops]*[1 ops]*[1953 ops] + [1 ops]*[40 ops]*[1953 ops] + [1953 ops]*[85 ops]))`
-/// - `dfx_tool0/du[u_wrist_3_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(-([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*(-[2002 ops] + [2014 ops]) - ([1953 ops]*[1 ops]*[39 ops] + [38 ops]*[1 ops]*[1953 ops] + [1 ops]*[40 ops]*[1953 ops] + [1953 ops]*[88 ops] - [52 ops]*[1953 ops] + [85 ops]*[1953 ops]) + 1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops])*([1954 ops] + [1954 ops] + [1954 ops] + [1954 ops] + [1954 ops]))`
-/// - `dfy_tool0/du[u_shoulder_lift_joint] = -([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-([2014 ops] + [2015 ops] + [2015 ops] - [2014 ops] + [2015 ops] + [2014 ops]) - [312 ops]*[288 ops]*[2096 ops] + [198 ops]*[251 ops]*[2050 ops]) + 1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*(-([2014 ops] + [2014 ops] + [2015 ops] + [2015 ops] + [2014 ops] + [2015 ops]) + [198 ops]*[251 ops]*[2050 ops])`
-/// - `dfy_tool0/du[u_wrist_1_joint] = 1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*(-([1955 ops] + [1954 ops] + [1954 ops] + [1954 ops] + [1955 ops] + [1955 ops]) + [1990 ops]*[198 ops]*[251 ops]) - ([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([1990 ops]*[198 ops]*[251 ops] - [312 ops]*[288 ops]*[2036 ops] - ([1954 ops] + [1955 ops] - [1954 ops] + [1955 ops] + [1955 ops] + [1954 ops]))`
-/// - `dfy_tool0/du[u_wrist_3_joint] = 1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*(-([1954 ops] + [1954 ops] + [1955 ops] + [1954 ops] + [1955 ops] + [1955 ops]) + [198 ops]*[251 ops]*[1990 ops]) - ([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-[312 ops]*[288 ops]*[2036 ops] - ([1955 ops] + [1955 ops] + [1955 ops] + [1954 ops] - [1954 ops] + [1954 ops]) + [198 ops]*[251 ops]*[1990 ops])`
-/// - `dfz_tool0/du[u_shoulder_lift_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops])*(-([2014 ops] + [2015 ops] + [2015 ops] - [2014 ops] + [2015 ops] + [2014 ops]) - [312 ops]*[288 ops]*[2096 ops] + [198 ops]*[251 ops]*[2050 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*(-[312 ops]*[288 ops]*[357 ops]*[2169 ops] + [288 ops]*[2096 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[2013 ops] + [2013 ops]*[98 ops] + [94 ops]*[2013 ops] + [2013 ops]*[92 ops] + [100 ops]*[2013 ops])`
-/// - `dfz_tool0/du[u_wrist_1_joint] = -([1953 ops]*[98 ops] + [1953 ops]*[100 ops] + [1953 ops]*[92 ops] + [1953 ops]*[94 ops] + [96 ops]*[1953 ops])*1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*([288 ops]*[2036 ops] - [312 ops]*[288 ops]*[357 ops]*[2109 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops])*([1990 ops]*[198 ops]*[251 ops] - [312 ops]*[288 ops]*[2036 ops] - ([1954 ops] + [1955 ops] - [1954 ops] + [1955 ops] + [1955 ops] + [1954 ops]))`
-/// - `dfz_tool0/du[u_wrist_3_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops])*(-[312 ops]*[288 ops]*[2036 ops] - ([1955 ops] + [1955 ops] + [1955 ops] + [1954 ops] - [1954 ops] + [1954 ops]) + [198 ops]*[251 ops]*[1990 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*([288 ops]*[2036 ops] - [312 ops]*[288 ops]*[357 ops]*[2109 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([1953 ops]*[94 ops] + [1953 ops]*[98 ops] + [1953 ops]*[100 ops] + [92 ops]*[1953 ops] + [96 ops]*[1953 ops])`
+/// - `dfx_tool0/dq[u_shoulder_lift_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops])*([6592 ops] + [6592 ops] + [6592 ops] + [6592 ops] + [6592 ops]) - (-[52 ops]*[6591 ops] + [88 ops]*[6591 ops] + [38 ops]*[1 ops]*[6591 ops] + [1 ops]*[40 ops]*[6591 ops] + [85 ops]*[6591 ops] + [1 ops]*[39 ops]*[6591 ops]) - ([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*([6630 ops] - [6640 ops]))`
+/// - `dfx_tool0/dq[u_wrist_1_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(-([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*(-[6589 ops] + [6579 ops])*1/[287 ops] - ([38 ops]*[6540 ops]*[1 ops] + [1 ops]*[39 ops]*[6540 ops] - [52 ops]*[6540 ops] + [6540 ops]*[1 ops]*[40 ops] + [85 ops]*[6540 ops] + [88 ops]*[6540 ops]) + 1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops])*([6541 ops] + [6541 ops] + [6541 ops] + [6541 ops] + [6541 ops]))`
+/// - `dfx_tool0/dq[u_wrist_3_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(([6551 ops] + [6551 ops] + [6551 ops] + [6551 ops] + [6551 ops])*1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops]) - ([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*(-[6599 ops] + [6589 ops]) - ([38 ops]*[1 ops]*[6550 ops] - [6550 ops]*[52 ops] + [1 ops]*[40 ops]*[6550 ops] + [1 ops]*[39 ops]*[6550 ops] + [85 ops]*[6550 ops] + [88 ops]*[6550 ops]))`
+/// - `dfy_tool0/dq[u_shoulder_lift_joint] = 1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*([198 ops]*[251 ops]*[6628 ops] - ([6593 ops] + [6593 ops] + [6592 ops] + [6593 ops] + [6592 ops] + [6592 ops])) - ([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([198 ops]*[251 ops]*[6628 ops] - (-[6592 ops] + [6592 ops] + [6593 ops] + [6593 ops] + [6592 ops] + [6593 ops]) - [312 ops]*[288 ops]*[6652 ops])`
+/// - `dfy_tool0/dq[u_wrist_1_joint] = (-([6542 ops] + [6541 ops] + [6541 ops] + [6542 ops] + [6541 ops] + [6542 ops]) + [198 ops]*[251 ops]*[6577 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops]) - ([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-[312 ops]*[6601 ops]*[288 ops] - ([6542 ops] + [6542 ops] - [6541 ops] + [6542 ops] + [6541 ops] + [6541 ops]) + [198 ops]*[251 ops]*[6577 ops])`
+/// - `dfy_tool0/dq[u_wrist_3_joint] = -([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([6587 ops]*[198 ops]*[251 ops] - [312 ops]*[288 ops]*[6611 ops] - ([6552 ops] - [6551 ops] + [6552 ops] + [6552 ops] + [6551 ops] + [6551 ops])) + 1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*(-([6552 ops] + [6551 ops] + [6551 ops] + [6552 ops] + [6552 ops] + [6551 ops]) + [6587 ops]*[198 ops]*[251 ops])`
+/// - `dfz_tool0/dq[u_shoulder_lift_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*([288 ops]*[6652 ops] - [312 ops]*[288 ops]*[357 ops]*[6672 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops])*([198 ops]*[251 ops]*[6628 ops] - (-[6592 ops] + [6592 ops] + [6593 ops] + [6593 ops] + [6592 ops] + [6593 ops]) - [312 ops]*[288 ops]*[6652 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([94 ops]*[6591 ops] + [6591 ops]*[98 ops] + [96 ops]*[6591 ops] + [6591 ops]*[92 ops] + [100 ops]*[6591 ops])`
+/// - `dfz_tool0/dq[u_wrist_1_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([6540 ops]*[92 ops] + [6540 ops]*[98 ops] + [100 ops]*[6540 ops] + [94 ops]*[6540 ops] + [6540 ops]*[96 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops])*(-[312 ops]*[6601 ops]*[288 ops] - ([6542 ops] + [6542 ops] - [6541 ops] + [6542 ops] + [6541 ops] + [6541 ops]) + [198 ops]*[251 ops]*[6577 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*([6601 ops]*[288 ops] - [312 ops]*[288 ops]*[357 ops]*[6621 ops])`
+/// - `dfz_tool0/dq[u_wrist_3_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*(-[312 ops]*[288 ops]*[357 ops]*[6631 ops] + [288 ops]*[6611 ops]) - ([94 ops]*[6550 ops] + [96 ops]*[6550 ops] + [92 ops]*[6550 ops] + [6550 ops]*[98 ops] + [100 ops]*[6550 ops])*1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops])*([6587 ops]*[198 ops]*[251 ops] - [312 ops]*[288 ops]*[6611 ops] - ([6552 ops] - [6551 ops] + [6552 ops] + [6552 ops] + [6551 ops] + [6551 ops]))`
+/// - `dfx_tool0/du[u_shoulder_lift_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(-([38 ops]*[1 ops]*[3547 ops] + [85 ops]*[3547 ops] + [1 ops]*[40 ops]*[3547 ops] + [88 ops]*[3547 ops] + [3547 ops]*[1 ops]*[39 ops] - [52 ops]*[3547 ops]) - ([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*([3608 ops] - [3596 ops]) + 1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops])*([3548 ops] + [3548 ops] + [3548 ops] + [3548 ops] + [3548 ops]))`
+/// - `dfx_tool0/du[u_wrist_1_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(-([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*([3484 ops] - [3472 ops])*1/[287 ops] - ([88 ops]*[3423 ops] + [3423 ops]*[85 ops] + [3423 ops]*[1 ops]*[40 ops] + [1 ops]*[39 ops]*[3423 ops] - [52 ops]*[3423 ops] + [38 ops]*[1 ops]*[3423 ops]) + 1/[197 ops]*([3424 ops] + [3424 ops] + [3424 ops] + [3424 ops] + [3424 ops])*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops]))`
+/// - `dfx_tool0/du[u_wrist_3_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(-([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*([3542 ops] - [3530 ops]) - (-[52 ops]*[3481 ops] + [88 ops]*[3481 ops] + [85 ops]*[3481 ops] + [3481 ops]*[1 ops]*[40 ops] + [3481 ops]*[38 ops]*[1 ops] + [1 ops]*[3481 ops]*[39 ops]) + 1/[197 ops]*([3482 ops] + [3482 ops] + [3482 ops] + [3482 ops] + [3482 ops])*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops]))`
+/// - `dfy_tool0/du[u_shoulder_lift_joint] = 1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*([198 ops]*[251 ops]*[3584 ops] - ([3548 ops] + [3548 ops] + [3549 ops] + [3549 ops] + [3549 ops] + [3548 ops])) - ([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-([3549 ops] + [3548 ops] + [3549 ops] + [3548 ops] + [3549 ops] - [3548 ops]) - [312 ops]*[288 ops]*[3630 ops] + [198 ops]*[251 ops]*[3584 ops])`
+/// - `dfy_tool0/du[u_wrist_1_joint] = ([198 ops]*[251 ops]*[3460 ops] - ([3425 ops] + [3424 ops] + [3424 ops] + [3425 ops] + [3425 ops] + [3424 ops]))*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops]) - ([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-[312 ops]*[3506 ops]*[288 ops] - ([3424 ops] + [3424 ops] + [3425 ops] + [3425 ops] - [3424 ops] + [3425 ops]) + [198 ops]*[3460 ops]*[251 ops])`
+/// - `dfy_tool0/du[u_wrist_3_joint] = 1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*([198 ops]*[251 ops]*[3518 ops] - ([3483 ops] + [3483 ops] + [3482 ops] + [3482 ops] + [3482 ops] + [3483 ops])) - ([1 ops]*[39 ops]^2*[1 ops] + [38 ops]^2*[1 ops]*[1 ops] + [88 ops]*[88 ops] + [85 ops]*[85 ops] - [52 ops]*[52 ops] + [2 more terms, 329 ops])*1/([42 ops] + [53 ops] - [263 ops] + [43 ops] + [89 ops] + [2 more terms, 132 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-[312 ops]*[288 ops]*[3564 ops] - (-[3482 ops] + [3482 ops] + [3482 ops] + [3483 ops] + [3483 ops] + [3483 ops]) + [198 ops]*[3518 ops]*[251 ops])`
+/// - `dfz_tool0/du[u_shoulder_lift_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([288 ops]*[3630 ops] - [312 ops]*[288 ops]*[357 ops]*[3703 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([100 ops]*[3547 ops] + [3547 ops]*[98 ops] + [96 ops]*[3547 ops] + [3547 ops]*[92 ops] + [3547 ops]*[94 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-([3549 ops] + [3548 ops] + [3549 ops] + [3548 ops] + [3549 ops] - [3548 ops]) - [312 ops]*[288 ops]*[3630 ops] + [198 ops]*[251 ops]*[3584 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops])`
+/// - `dfz_tool0/du[u_wrist_1_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*([3506 ops]*[288 ops] - [312 ops]*[288 ops]*[357 ops]*[3579 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*(-[312 ops]*[3506 ops]*[288 ops] - ([3424 ops] + [3424 ops] + [3425 ops] + [3425 ops] - [3424 ops] + [3425 ops]) + [198 ops]*[3460 ops]*[251 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([3423 ops]*[96 ops] + [92 ops]*[3423 ops] + [3423 ops]*[98 ops] + [100 ops]*[3423 ops] + [94 ops]*[3423 ops])`
+/// - `dfz_tool0/du[u_wrist_3_joint] = -1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([3481 ops]*[92 ops] + [3481 ops]*[96 ops] + [98 ops]*[3481 ops] + [100 ops]*[3481 ops] + [94 ops]*[3481 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*([96 ops]*[40 ops]*[1 ops] + [85 ops]*[98 ops] + [88 ops]*[100 ops] + [38 ops]*[92 ops]*[1 ops] + [94 ops]*[39 ops]*[1 ops])*([288 ops]*[3564 ops] - [312 ops]*[288 ops]*[357 ops]*[3637 ops]) - 1/([95 ops] + [99 ops] + [97 ops] + [101 ops] + [93 ops])*1/(-[335 ops] + [53 ops] + [43 ops] + [42 ops] + [86 ops] + [3 more terms, 399 ops])*([38 ops]*[1 ops]*[92 ops] + [94 ops]*[1 ops]*[39 ops] + [96 ops]*[1 ops]*[40 ops] + [100 ops]*[88 ops] + [85 ops]*[98 ops])*(-[312 ops]*[288 ops]*[3564 ops] - (-[3482 ops] + [3482 ops] + [3482 ops] + [3483 ops] + [3483 ops] + [3483 ops]) + [198 ops]*[3518 ops]*[251 ops])`
 /// - `dfx_tool0/dw[tau_shoulder_pan_joint] = (-([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*([976 ops] - [964 ops]) - ([915 ops]*[1 ops]*[40 ops] + [38 ops]*[915 ops]*[1 ops] + [915 ops]*[88 ops] - [52 ops]*[915 ops] + [85 ops]*[915 ops] + [915 ops]*[1 ops]*[39 ops]) + 1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops])*([916 ops] + [916 ops] + [916 ops] + [916 ops] + [916 ops]))*1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])`
 /// - `dfx_tool0/dw[tau_shoulder_lift_joint] = (-([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*([967 ops] - [955 ops]) - ([906 ops]*[1 ops]*[40 ops] + [88 ops]*[906 ops] - [906 ops]*[52 ops] + [85 ops]*[906 ops] + [906 ops]*[1 ops]*[39 ops] + [38 ops]*[1 ops]*[906 ops]) + 1/[197 ops]*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops])*([907 ops] + [907 ops] + [907 ops] + [907 ops] + [907 ops]))*1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])`
 /// - `dfx_tool0/dw[tau_elbow_joint] = 1/(-[312 ops]^2*[288 ops] + [52 ops]^2 + [1 ops]^2*[39 ops]^2 + [38 ops]^2*[1 ops]^2 + [85 ops]^2 + [3 more terms, 399 ops])*(1/[197 ops]*([916 ops] + [916 ops] + [916 ops] + [916 ops] + [916 ops])*([117 ops] + [120 ops] + [123 ops] + [131 ops] + [127 ops]) - ([44 ops] + [43 ops] + [132 ops] + [127 ops] - [86 ops] + [2 more terms, 329 ops])*1/[287 ops]*([976 ops] - [964 ops]) - (-[915 ops]*[52 ops] + [915 ops]*[1 ops]*[40 ops] + [1 ops]*[39 ops]*[915 ops] + [915 ops]*[85 ops] + [915 ops]*[88 ops] + [38 ops]*[1 ops]*[915 ops]))`
@@ -3825,4005 +3825,4033 @@ pub fn manifold_derivatives(
     let tau_wrist_1_joint = w[3];
     let tau_wrist_2_joint = w[4];
     let tau_wrist_3_joint = w[5];
-    let mut _kk = [0.0; 2659];
-    (_kk[0], _kk[1]) = ::libm::sincos(shoulder_lift_joint);
-    _kk[2] = 4.896588860146748e-12 * _kk[0];
-    _kk[3] = -_kk[1] - _kk[2];
-    (_kk[4], _kk[5]) = ::libm::sincos(elbow_joint);
-    _kk[6] = _kk[3] * _kk[4];
-    _kk[7] = 4.896588860146748e-12 * _kk[1];
-    _kk[8] = _kk[7] - _kk[0];
-    _kk[9] = _kk[8] * _kk[5];
-    _kk[10] = _kk[6] + _kk[9];
-    _kk[11] = 0.39225 * _kk[10];
-    _kk[12] = 0.425 * _kk[8];
-    (_kk[13], _kk[14]) = ::libm::sincos(wrist_1_joint);
-    _kk[15] = 4.896588860146748e-12 * _kk[14];
-    _kk[16] = -_kk[13] + _kk[15];
-    _kk[17] = 4.896588860146748e-12 * _kk[13];
-    _kk[18] = _kk[17] + _kk[14];
-    _kk[19] = _kk[3] * _kk[5];
-    _kk[20] = _kk[8] * _kk[4];
-    _kk[21] = _kk[19] - _kk[20];
-    _kk[22] = _kk[10] * _kk[16] + _kk[18] * _kk[21];
-    _kk[23] = 0.09465 * _kk[22];
-    (_kk[24], _kk[25]) = ::libm::sincos(wrist_2_joint);
-    _kk[26] = _kk[16] * _kk[21];
-    _kk[27] = -_kk[14] - _kk[17];
-    _kk[28] = _kk[10] * _kk[27];
-    _kk[29] = _kk[26] + _kk[28];
-    _kk[30] = _kk[24] * _kk[29];
-    _kk[31] = -(0.0823 * _kk[30]);
-    _kk[32] = 0.089159 + _kk[11] - (0.089159 + _kk[12]) + _kk[12] + _kk[23] + _kk[31];
-    (_kk[33], _kk[34]) = ::libm::sincos(shoulder_pan_joint);
-    _kk[35] = _kk[32] * _kk[33];
-    _kk[36] = _kk[2] + _kk[1];
-    _kk[37] = _kk[36] * _kk[33];
-    _kk[38] = 0.425 * _kk[37];
-    _kk[39] = -(0.1197 * _kk[34]);
-    _kk[40] = _kk[37] * _kk[5];
-    _kk[41] = _kk[20] * _kk[33];
-    _kk[42] = _kk[40] + _kk[41];
-    _kk[43] = _kk[42] * _kk[27];
-    _kk[44] = _kk[9] * _kk[33];
-    _kk[45] = _kk[37] * _kk[4];
-    _kk[46] = _kk[44] - _kk[45];
-    _kk[47] = _kk[46] * _kk[16];
-    _kk[48] = _kk[43] + _kk[47];
-    _kk[49] = -(_kk[48] * _kk[24]) + _kk[34] * _kk[25];
-    _kk[50] = 0.0823 * _kk[49];
-    _kk[51] = 0.093 * _kk[34];
-    _kk[52] = 0.39225 * _kk[42];
-    _kk[53] = 0.13585 * _kk[34];
-    _kk[54] = _kk[46] * _kk[18] + _kk[42] * _kk[16];
-    _kk[55] = 0.09465 * _kk[54];
-    _kk[56] = _kk[38] + _kk[39] + _kk[50] + _kk[51] + _kk[52] + _kk[53] + _kk[55];
-    _kk[57] = -(0.13585 * _kk[33]);
-    _kk[58] = _kk[34] * _kk[36];
+    let mut _kk = [0.0; 2526];
+    (_kk[0], _kk[1]) = ::libm::sincos(shoulder_pan_joint);
+    _kk[2] = -(0.13585 * _kk[0]);
+    (_kk[3], _kk[4]) = ::libm::sincos(shoulder_lift_joint);
+    _kk[5] = 4.896588860146748e-12 * _kk[3];
+    _kk[6] = _kk[5] + _kk[4];
+    _kk[7] = _kk[1] * _kk[6];
+    _kk[8] = 0.425 * _kk[7];
+    (_kk[9], _kk[10]) = ::libm::sincos(elbow_joint);
+    _kk[11] = _kk[7] * _kk[10];
+    _kk[12] = 4.896588860146748e-12 * _kk[4];
+    _kk[13] = _kk[12] - _kk[3];
+    _kk[14] = _kk[13] * _kk[9];
+    _kk[15] = _kk[14] * _kk[1];
+    _kk[16] = _kk[11] + _kk[15];
+    (_kk[17], _kk[18]) = ::libm::sincos(wrist_1_joint);
+    _kk[19] = 4.896588860146748e-12 * _kk[18];
+    _kk[20] = -_kk[17] + _kk[19];
+    _kk[21] = 4.896588860146748e-12 * _kk[17];
+    _kk[22] = _kk[21] + _kk[18];
+    _kk[23] = _kk[13] * _kk[10];
+    _kk[24] = _kk[1] * _kk[23];
+    _kk[25] = _kk[7] * _kk[9];
+    _kk[26] = _kk[24] - _kk[25];
+    _kk[27] = _kk[16] * _kk[20] + _kk[22] * _kk[26];
+    _kk[28] = 0.09465 * _kk[27];
+    _kk[29] = -(0.093 * _kk[0]);
+    _kk[30] = 0.39225 * _kk[16];
+    (_kk[31], _kk[32]) = ::libm::sincos(wrist_2_joint);
+    _kk[33] = -_kk[18] - _kk[21];
+    _kk[34] = _kk[16] * _kk[33];
+    _kk[35] = _kk[20] * _kk[26];
+    _kk[36] = _kk[34] + _kk[35];
+    _kk[37] = -(_kk[31] * _kk[36]) - _kk[32] * _kk[0];
+    _kk[38] = 0.0823 * _kk[37];
+    _kk[39] = 0.1197 * _kk[0];
+    _kk[40] = _kk[2] + _kk[8] + _kk[28] + _kk[29] + _kk[30] + _kk[38] + _kk[39];
+    _kk[41] = -_kk[4] - _kk[5];
+    _kk[42] = _kk[41] * _kk[9];
+    _kk[43] = _kk[42] + _kk[23];
+    _kk[44] = 0.39225 * _kk[43];
+    _kk[45] = 0.425 * _kk[13];
+    _kk[46] = 0.089159 + _kk[45];
+    _kk[47] = _kk[41] * _kk[10];
+    _kk[48] = _kk[47] - _kk[14];
+    _kk[49] = _kk[43] * _kk[20] + _kk[22] * _kk[48];
+    _kk[50] = 0.09465 * _kk[49];
+    _kk[51] = _kk[20] * _kk[48];
+    _kk[52] = _kk[43] * _kk[33];
+    _kk[53] = _kk[51] + _kk[52];
+    _kk[54] = _kk[31] * _kk[53];
+    _kk[55] = -(0.0823 * _kk[54]);
+    _kk[56] = 0.089159 + _kk[44] - _kk[46] + _kk[45] + _kk[50] + _kk[55];
+    _kk[57] = _kk[56] * _kk[0];
+    _kk[58] = _kk[6] * _kk[0];
     _kk[59] = 0.425 * _kk[58];
-    _kk[60] = _kk[58] * _kk[5];
-    _kk[61] = _kk[20] * _kk[34];
-    _kk[62] = _kk[60] + _kk[61];
-    _kk[63] = _kk[34] * _kk[9];
-    _kk[64] = _kk[58] * _kk[4];
-    _kk[65] = _kk[63] - _kk[64];
-    _kk[66] = _kk[62] * _kk[16] + _kk[18] * _kk[65];
-    _kk[67] = 0.09465 * _kk[66];
-    _kk[68] = -(0.093 * _kk[33]);
-    _kk[69] = 0.39225 * _kk[62];
-    _kk[70] = _kk[62] * _kk[27];
-    _kk[71] = _kk[16] * _kk[65];
-    _kk[72] = _kk[70] + _kk[71];
-    _kk[73] = -(_kk[24] * _kk[72]) - _kk[25] * _kk[33];
-    _kk[74] = 0.0823 * _kk[73];
-    _kk[75] = 0.1197 * _kk[33];
-    _kk[76] = _kk[57] + _kk[59] + _kk[67] + _kk[68] + _kk[69] + _kk[74] + _kk[75];
-    _kk[77] = _kk[34] * _kk[32];
-    _kk[78] = _kk[76] * _kk[77];
-    _kk[79] = _kk[38] + _kk[39] + _kk[50] + _kk[51] + _kk[52] + _kk[53] + _kk[55]
-        - (_kk[38] + _kk[39] + _kk[51] + _kk[52] + _kk[53]);
-    _kk[80] = _kk[57] + _kk[59] + _kk[67] + _kk[68] + _kk[69] + _kk[74] + _kk[75]
-        - (_kk[57] + _kk[59] + _kk[68] + _kk[69] + _kk[75]);
-    _kk[81] = _kk[66] * _kk[79] - _kk[54] * _kk[80];
-    _kk[82] = 0.089159 + _kk[11] - (0.089159 + _kk[11] + _kk[12]) + _kk[12] + _kk[23]
-        + _kk[31];
-    _kk[83] = _kk[80] * _kk[22] - _kk[66] * _kk[82];
-    _kk[84] = _kk[38] + _kk[39] + _kk[50] - (_kk[38] + _kk[39] + _kk[53]) + _kk[51]
-        + _kk[52] + _kk[53] + _kk[55];
-    _kk[85] = _kk[57] + _kk[59] + _kk[67] - (_kk[57] + _kk[59] + _kk[75]) + _kk[68]
-        + _kk[69] + _kk[74] + _kk[75];
-    _kk[86] = -(_kk[84] * _kk[33]) - _kk[34] * _kk[85];
-    _kk[87] = -(_kk[35] * _kk[81]) + _kk[83] * _kk[86];
-    _kk[88] = _kk[82] * _kk[54] - _kk[79] * _kk[22];
-    _kk[89] = _kk[88] * _kk[86];
-    _kk[90] = 1.0 / (-(_kk[87] * _kk[56]) + _kk[78] * _kk[81] - _kk[76] * _kk[89]);
-    _kk[91] = (-(_kk[35] * _kk[56]) - _kk[78]) * _kk[90];
-    _kk[92] = _kk[57] + _kk[59] + 0.13585 * _kk[33] + _kk[67] + _kk[68] + _kk[69]
-        + _kk[74] + _kk[75];
-    _kk[93] = _kk[38] - 0.13585 * _kk[34] + _kk[39] + _kk[50] + _kk[51] + _kk[52]
-        + _kk[53] + _kk[55];
-    _kk[94] = -(_kk[34] * _kk[92]) - _kk[33] * _kk[93];
-    _kk[95] = -0.089159 + 0.089159 + _kk[11] + _kk[12] + _kk[23] + _kk[31];
-    _kk[96] = _kk[95] * _kk[33];
-    _kk[97] = _kk[86] * _kk[90];
-    _kk[98] = _kk[97] * _kk[56];
-    _kk[99] = _kk[76] * _kk[97];
-    _kk[100] = _kk[95] * _kk[34];
-    _kk[101] = -(_kk[91] * _kk[94]) - _kk[96] * _kk[98] - _kk[99] * _kk[100];
-    _kk[102] = _kk[90] * _kk[81];
-    _kk[103] = _kk[76] * _kk[102];
-    _kk[104] = _kk[56] * _kk[102];
-    _kk[105] = (-(_kk[76] * _kk[88]) - _kk[83] * _kk[56]) * _kk[90];
-    _kk[106] = _kk[103] * _kk[100] + _kk[96] * _kk[104] + _kk[105] * _kk[94];
-    (_kk[107], _kk[108]) = ::libm::sincos(wrist_3_joint);
-    _kk[109] = _kk[108] * _kk[107];
-    _kk[110] = 0.033822 * _kk[109] - 0.0171364731454 * _kk[109];
-    _kk[111] = _kk[24] * _kk[110];
-    _kk[112] = _kk[108] * _kk[108];
-    _kk[113] = 0.033822 * _kk[112];
-    _kk[114] = _kk[107] * _kk[107];
-    _kk[115] = 0.0171364731454 * _kk[114];
-    _kk[116] = 0.21942 + _kk[113] + _kk[115];
-    _kk[117] = _kk[25] * _kk[110];
-    _kk[118] = _kk[117] * _kk[16];
-    _kk[119] = _kk[18] * _kk[116] + _kk[118];
-    _kk[120] = _kk[117] * _kk[27];
-    _kk[121] = _kk[116] * _kk[16] + _kk[120];
-    _kk[122] = _kk[8] * (-(_kk[119] * _kk[4]) + _kk[121] * _kk[5])
-        + _kk[3] * (_kk[121] * _kk[4] + _kk[119] * _kk[5]);
-    _kk[123] = _kk[90] * (-(_kk[77] * _kk[81]) + _kk[89]);
-    _kk[124] = (-(_kk[77] * _kk[83]) + _kk[35] * _kk[88]) * _kk[90];
-    _kk[125] = _kk[87] * _kk[90];
-    _kk[126] = -(_kk[96] * _kk[123]) + _kk[124] * _kk[94] + _kk[125] * _kk[100];
-    _kk[127] = -(_kk[106] * _kk[111]) - _kk[122] * _kk[126] + _kk[111]
-        - _kk[116] * _kk[101];
-    _kk[128] = -(0.017784735 * _kk[18] * _kk[4]);
-    _kk[129] = 0.56875 + 1.030009275 + 0.017784735 * _kk[16];
-    _kk[130] = _kk[129] * _kk[5];
-    _kk[131] = _kk[128] + _kk[130];
-    _kk[132] = 0.1197 * _kk[131];
-    _kk[133] = -0.001653980355 + _kk[111];
-    _kk[134] = 0.00168332516775 + 0.111172755531 + 0.0171364731454 * _kk[112]
-        + 0.033822 * _kk[114];
-    _kk[135] = _kk[25] * _kk[134];
-    _kk[136] = _kk[24] * _kk[135] - 0.12999255384415 * _kk[24] * _kk[25];
-    _kk[137] = _kk[133] * _kk[18] + _kk[136] * _kk[16];
-    _kk[138] = -(_kk[137] * _kk[4]);
-    _kk[139] = _kk[136] * _kk[27];
-    _kk[140] = _kk[133] * _kk[16];
-    _kk[141] = -0.051322656825 + _kk[139] + _kk[140];
-    _kk[142] = _kk[141] * _kk[5];
-    _kk[143] = _kk[141] * _kk[4];
-    _kk[144] = _kk[129] * _kk[4];
-    _kk[145] = _kk[18] * _kk[5];
-    _kk[146] = -_kk[144] - 0.017784735 * _kk[145];
-    _kk[147] = _kk[137] * _kk[5];
-    _kk[148] = (_kk[132] + _kk[138] + _kk[142]) * _kk[8]
-        + _kk[3] * (_kk[143] - 0.1197 * _kk[146] + _kk[147])
-        - 0.13585 * (_kk[131] * _kk[8] + _kk[146] * _kk[36]);
-    _kk[149] = _kk[24] * _kk[24];
-    _kk[150] = 0.111172755531 + 0.0121682781 + _kk[25] * _kk[135]
-        + 0.12999255384415 * _kk[149];
-    _kk[151] = _kk[150] * _kk[27] + _kk[118];
-    _kk[152] = 0.0121682781 + 0.21942 + 0.21942 + _kk[113] + _kk[115];
-    _kk[153] = _kk[152] * _kk[16] + _kk[120];
-    _kk[154] = -(0.00697606230375 * _kk[18]);
-    _kk[155] = _kk[151] * _kk[16] + _kk[153] * _kk[18] + _kk[154];
-    _kk[156] = _kk[150] * _kk[16] + _kk[18] * _kk[117];
-    _kk[157] = _kk[152] * _kk[18] + _kk[118];
-    _kk[158] = 0.0139521246075 * _kk[16];
-    _kk[159] = 0.191630813556 + 0.40402113811875 + _kk[16] * _kk[156]
-        + _kk[157] * _kk[18] + _kk[158];
-    _kk[160] = _kk[155] * _kk[5] - _kk[159] * _kk[4];
-    _kk[161] = -(0.00697606230375 * _kk[16]);
-    _kk[162] = 0.004095 + _kk[153] * _kk[16] + _kk[158] + _kk[161] + _kk[161]
-        + _kk[151] * _kk[27];
-    _kk[163] = _kk[157] * _kk[16] + _kk[154] + _kk[156] * _kk[27];
-    _kk[164] = _kk[162] * _kk[5] - _kk[4] * _kk[163];
-    _kk[165] = 0.017784735 * _kk[145] + _kk[144];
-    _kk[166] = -(0.425 * _kk[165]);
-    _kk[167] = _kk[159] * _kk[5] + _kk[155] * _kk[4];
-    _kk[168] = 0.425 * _kk[131];
-    _kk[169] = 2.0 * (-0.01566175149 + _kk[168]);
-    _kk[170] = _kk[163] * _kk[5] + _kk[162] * _kk[4];
-    _kk[171] = -(0.425 * _kk[131]);
-    _kk[172] = 0.12150210104175 + 0.00666
-        + (_kk[8] * (_kk[160] * _kk[5] + _kk[4] * _kk[164] + _kk[166])
-            + _kk[3]
-                * (0.955445598781 + 0.88490187591 + _kk[167] * _kk[5] + _kk[169]
-                    + _kk[170] * _kk[4])) * _kk[3]
-        + (_kk[3] * (-(_kk[167] * _kk[4]) + _kk[170] * _kk[5] + _kk[166])
-            + _kk[8]
-                * (0.070220536281 + 0.0151074 + _kk[164] * _kk[5] + _kk[169] + _kk[171]
-                    + _kk[171] - _kk[160] * _kk[4])) * _kk[8];
-    _kk[173] = -(0.13585
-        * (_kk[8] * (2.35004 + 2.0828825 + _kk[128] + _kk[130]) - _kk[165] * _kk[36]))
-        + _kk[3] * (0.1197 * _kk[165] + _kk[143] + _kk[147])
-        + (0.19371331275 + _kk[132] + _kk[138] + _kk[142]) * _kk[8];
-    _kk[174] = -(_kk[106] * _kk[148]) - _kk[172] * _kk[126] + _kk[173]
-        - _kk[122] * _kk[101];
-    _kk[175] = 0.0171364731454 * _kk[25];
-    _kk[176] = _kk[149] * _kk[134];
-    _kk[177] = 0.12999255384415 * _kk[25] * _kk[25];
-    _kk[178] = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _kk[176] + _kk[177]
-        + _kk[158];
-    _kk[179] = _kk[38] + _kk[39] + _kk[50] + _kk[51] + _kk[52] + _kk[53] + _kk[55]
-        - (_kk[38] + _kk[39] + _kk[51] + _kk[52] + _kk[53] + _kk[55]);
-    _kk[180] = _kk[57] + _kk[59] + _kk[67] + _kk[68]
-        - (_kk[57] + _kk[59] + _kk[67] + _kk[68] + _kk[69] + _kk[75]) + _kk[69] + _kk[74]
-        + _kk[75];
-    _kk[181] = _kk[73] * _kk[179] - _kk[49] * _kk[180];
-    _kk[182] = 0.089159 + _kk[11] + _kk[12] - (0.089159 + _kk[11] + _kk[12] + _kk[23])
-        + _kk[23] + _kk[31];
-    _kk[183] = -(_kk[73] * _kk[182]) - _kk[30] * _kk[180];
-    _kk[184] = _kk[49] * _kk[182] + _kk[30] * _kk[179];
-    _kk[185] = _kk[105] * _kk[181] + _kk[104] * _kk[183] + _kk[103] * _kk[184];
-    _kk[186] = _kk[125] * _kk[184] + _kk[124] * _kk[181] - _kk[123] * _kk[183];
-    _kk[187] = -(_kk[98] * _kk[183]) - _kk[91] * _kk[181] - _kk[99] * _kk[184];
-    _kk[188] = _kk[24] * _kk[187];
-    _kk[189] = -(_kk[188] * _kk[110]);
-    _kk[190] = _kk[175] - _kk[178] * _kk[185] - _kk[186] * _kk[148] + _kk[189];
-    _kk[191] = _kk[24] * _kk[27];
-    _kk[192] = _kk[24] * _kk[16];
-    _kk[193] = _kk[3]
-        * (-(0.0171364731454 * _kk[4] * _kk[191]) - 0.0171364731454 * _kk[192] * _kk[5])
-        + _kk[8]
-            * (0.0171364731454 * _kk[192] * _kk[4]
-                - 0.0171364731454 * _kk[5] * _kk[191]);
-    _kk[194] = _kk[25] * _kk[185];
-    _kk[195] = 0.0171364731454 - _kk[193] * _kk[186] - 0.0171364731454 * _kk[194];
-    _kk[196] = _kk[193] - _kk[122] * _kk[187] - _kk[185] * _kk[148]
-        - _kk[172] * _kk[186];
-    _kk[197] = -(_kk[111] * _kk[185]) - _kk[116] * _kk[187] - _kk[122] * _kk[186];
-    _kk[198] = 1.0
-        / (-(_kk[190] * _kk[185]) + _kk[195] - _kk[186] * _kk[196]
-            - _kk[187] * _kk[197]);
-    _kk[199] = _kk[175] - 0.0171364731454 * _kk[106] * _kk[25] - _kk[193] * _kk[126];
-    _kk[200] = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _kk[176] + _kk[168]
-        + _kk[177] + _kk[158];
-    _kk[201] = _kk[24] * _kk[101];
-    _kk[202] = -(_kk[201] * _kk[110]);
-    _kk[203] = -(_kk[126] * _kk[148]) + _kk[200] - _kk[106] * _kk[178] + _kk[202];
-    _kk[204] = -(_kk[174] * _kk[186]) + _kk[199] - _kk[187] * _kk[127]
-        - _kk[203] * _kk[185];
-    _kk[205] = _kk[198] * _kk[204];
-    _kk[206] = _kk[82] * _kk[33];
-    _kk[207] = _kk[57] + _kk[59] + _kk[67] - (_kk[57] + _kk[59] + _kk[69] + _kk[75])
-        + _kk[68] + _kk[69] + _kk[74] + _kk[75];
-    _kk[208] = _kk[38] + _kk[39] + _kk[50] + _kk[51] + _kk[52]
-        - (_kk[38] + _kk[39] + _kk[52] + _kk[53]) + _kk[53] + _kk[55];
-    _kk[209] = -(_kk[207] * _kk[34]) - _kk[208] * _kk[33];
-    _kk[210] = _kk[34] * _kk[82];
-    _kk[211] = -(_kk[123] * _kk[206]) + _kk[124] * _kk[209] + _kk[125] * _kk[210];
-    _kk[212] = 0.017784735 * _kk[4] * _kk[27] + 0.017784735 * _kk[16] * _kk[5];
-    _kk[213] = -(0.017784735 * _kk[16] * _kk[4]) + 0.017784735 * _kk[5] * _kk[27];
-    _kk[214] = _kk[139] + _kk[140];
-    _kk[215] = -(0.13585 * (_kk[8] * _kk[212] + _kk[36] * _kk[213]))
-        + _kk[3] * (-(0.1197 * _kk[213]) + _kk[4] * _kk[214] + _kk[147])
-        + _kk[8] * (_kk[5] * _kk[214] + 0.1197 * _kk[212] + _kk[138]);
-    _kk[216] = _kk[103] * _kk[210] + _kk[105] * _kk[209] + _kk[104] * _kk[206];
-    _kk[217] = -(_kk[98] * _kk[206]) - _kk[99] * _kk[210] - _kk[91] * _kk[209];
-    _kk[218] = -(_kk[172] * _kk[211]) + _kk[215] - _kk[216] * _kk[148]
-        - _kk[122] * _kk[217];
-    _kk[219] = 0.00697606230375 * _kk[16];
-    _kk[220] = 0.111172755531 + _kk[219] + _kk[176] + _kk[177];
-    _kk[221] = _kk[24] * _kk[217];
-    _kk[222] = -(_kk[221] * _kk[110]);
-    _kk[223] = -(_kk[215] * _kk[211]) - _kk[216] * _kk[220]
-        + (0.111172755531 + _kk[176] + _kk[177]) + _kk[222];
-    _kk[224] = -(_kk[193] * _kk[211]) + _kk[175] - 0.0171364731454 * _kk[216] * _kk[25];
-    _kk[225] = -(_kk[122] * _kk[211]) - _kk[216] * _kk[111] + _kk[111]
-        - _kk[116] * _kk[217];
-    _kk[226] = -(_kk[216] * _kk[178]) + _kk[220] - _kk[211] * _kk[148] + _kk[222];
-    _kk[227] = _kk[224] - _kk[225] * _kk[187] - _kk[218] * _kk[186]
-        - _kk[226] * _kk[185];
-    _kk[228] = _kk[227] * _kk[198];
-    _kk[229] = 1.0
-        / (-(_kk[218] * _kk[211]) + _kk[223] - _kk[228] * _kk[227] - _kk[225] * _kk[217]
-            - _kk[216] * _kk[226]);
-    _kk[230] = 0.111172755531 + 0.425 * _kk[212] + _kk[219] + _kk[176] + _kk[177];
-    _kk[231] = -(_kk[215] * _kk[126]) + _kk[230] + _kk[202] - _kk[106] * _kk[220];
-    _kk[232] = -(_kk[174] * _kk[211]) - _kk[217] * _kk[127] + _kk[231]
-        - _kk[228] * _kk[204] - _kk[216] * _kk[203];
-    _kk[233] = _kk[229] * _kk[232];
-    _kk[234] = _kk[202] - _kk[126] * _kk[173] - _kk[200] * _kk[106]
+    _kk[60] = -(0.1197 * _kk[1]);
+    _kk[61] = _kk[58] * _kk[10];
+    _kk[62] = _kk[14] * _kk[0];
+    _kk[63] = _kk[61] + _kk[62];
+    _kk[64] = _kk[63] * _kk[33];
+    _kk[65] = _kk[23] * _kk[0];
+    _kk[66] = _kk[58] * _kk[9];
+    _kk[67] = _kk[65] - _kk[66];
+    _kk[68] = _kk[67] * _kk[20];
+    _kk[69] = _kk[64] + _kk[68];
+    _kk[70] = -(_kk[69] * _kk[31]) + _kk[1] * _kk[32];
+    _kk[71] = 0.0823 * _kk[70];
+    _kk[72] = 0.093 * _kk[1];
+    _kk[73] = 0.39225 * _kk[63];
+    _kk[74] = 0.13585 * _kk[1];
+    _kk[75] = _kk[67] * _kk[22] + _kk[63] * _kk[20];
+    _kk[76] = 0.09465 * _kk[75];
+    _kk[77] = _kk[59] + _kk[60] + _kk[71] + _kk[72] + _kk[73] + _kk[74] + _kk[76]
+        - (_kk[59] + _kk[60] + _kk[72] + _kk[73] + _kk[74]);
+    _kk[78] = _kk[2] + _kk[8] + _kk[28] + _kk[29] + _kk[30] + _kk[38] + _kk[39]
+        - (_kk[2] + _kk[8] + _kk[29] + _kk[30] + _kk[39]);
+    _kk[79] = _kk[27] * _kk[77] - _kk[75] * _kk[78];
+    _kk[80] = 0.089159 + _kk[44] - (0.089159 + _kk[44] + _kk[45]) + _kk[45] + _kk[50]
+        + _kk[55];
+    _kk[81] = _kk[78] * _kk[49] - _kk[27] * _kk[80];
+    _kk[82] = _kk[59] + _kk[60] + _kk[71] - (_kk[59] + _kk[60] + _kk[74]) + _kk[72]
+        + _kk[73] + _kk[74] + _kk[76];
+    _kk[83] = _kk[2] + _kk[8] + _kk[28] - (_kk[2] + _kk[8] + _kk[39]) + _kk[29] + _kk[30]
+        + _kk[38] + _kk[39];
+    _kk[84] = -(_kk[82] * _kk[0]) - _kk[1] * _kk[83];
+    _kk[85] = -(_kk[57] * _kk[79]) + _kk[81] * _kk[84];
+    _kk[86] = _kk[59] + _kk[60] + _kk[71] + _kk[72] + _kk[73] + _kk[74] + _kk[76];
+    _kk[87] = _kk[1] * _kk[56];
+    _kk[88] = _kk[40] * _kk[87];
+    _kk[89] = _kk[80] * _kk[75] - _kk[77] * _kk[49];
+    _kk[90] = _kk[89] * _kk[84];
+    _kk[91] = 1.0 / (-(_kk[85] * _kk[86]) + _kk[88] * _kk[79] - _kk[40] * _kk[90]);
+    _kk[92] = _kk[91] * _kk[79];
+    _kk[93] = _kk[40] * _kk[92];
+    _kk[94] = _kk[1] * _kk[80];
+    _kk[95] = (-(_kk[40] * _kk[89]) - _kk[81] * _kk[86]) * _kk[91];
+    _kk[96] = _kk[2] + _kk[8] + _kk[28] - (_kk[2] + _kk[8] + _kk[30] + _kk[39]) + _kk[29]
+        + _kk[30] + _kk[38] + _kk[39];
+    _kk[97] = _kk[59] + _kk[60] + _kk[71] + _kk[72] + _kk[73]
+        - (_kk[59] + _kk[60] + _kk[73] + _kk[74]) + _kk[74] + _kk[76];
+    _kk[98] = -(_kk[96] * _kk[1]) - _kk[97] * _kk[0];
+    _kk[99] = _kk[86] * _kk[92];
+    _kk[100] = _kk[80] * _kk[0];
+    _kk[101] = _kk[93] * _kk[94] + _kk[95] * _kk[98] + _kk[99] * _kk[100];
+    _kk[102] = -0.089159 + 0.089159 + _kk[44] + _kk[45] + _kk[50] + _kk[55];
+    _kk[103] = _kk[102] * _kk[1];
+    _kk[104] = _kk[102] * _kk[0];
+    _kk[105] = _kk[2] + _kk[8] + 0.13585 * _kk[0] + _kk[28] + _kk[29] + _kk[30] + _kk[38]
+        + _kk[39];
+    _kk[106] = _kk[59] - 0.13585 * _kk[1] + _kk[60] + _kk[71] + _kk[72] + _kk[73]
+        + _kk[74] + _kk[76];
+    _kk[107] = -(_kk[1] * _kk[105]) - _kk[0] * _kk[106];
+    _kk[108] = _kk[93] * _kk[103] + _kk[104] * _kk[99] + _kk[95] * _kk[107];
+    _kk[109] = _kk[91] * (-(_kk[87] * _kk[79]) + _kk[90]);
+    _kk[110] = (-(_kk[87] * _kk[81]) + _kk[57] * _kk[89]) * _kk[91];
+    _kk[111] = _kk[85] * _kk[91];
+    _kk[112] = -(_kk[104] * _kk[109]) + _kk[110] * _kk[107] + _kk[111] * _kk[103];
+    _kk[113] = -(0.017784735 * _kk[22] * _kk[9]);
+    _kk[114] = 0.56875 + 1.030009275 + 0.017784735 * _kk[20];
+    _kk[115] = _kk[114] * _kk[10];
+    _kk[116] = _kk[22] * _kk[10];
+    _kk[117] = _kk[114] * _kk[9];
+    _kk[118] = 0.017784735 * _kk[116] + _kk[117];
+    (_kk[119], _kk[120]) = ::libm::sincos(wrist_3_joint);
+    _kk[121] = _kk[120] * _kk[120];
+    _kk[122] = _kk[119] * _kk[119];
+    _kk[123] = 0.00168332516775 + 0.111172755531 + 0.0171364731454 * _kk[121]
+        + 0.033822 * _kk[122];
+    _kk[124] = _kk[32] * _kk[123];
+    _kk[125] = _kk[31] * _kk[124] - 0.12999255384415 * _kk[31] * _kk[32];
+    _kk[126] = _kk[125] * _kk[33];
+    _kk[127] = _kk[120] * _kk[119];
+    _kk[128] = 0.033822 * _kk[127] - 0.0171364731454 * _kk[127];
+    _kk[129] = _kk[31] * _kk[128];
+    _kk[130] = -0.001653980355 + _kk[129];
+    _kk[131] = _kk[130] * _kk[20];
+    _kk[132] = -0.051322656825 + _kk[126] + _kk[131];
+    _kk[133] = _kk[132] * _kk[9];
+    _kk[134] = _kk[130] * _kk[22] + _kk[125] * _kk[20];
+    _kk[135] = _kk[134] * _kk[10];
+    _kk[136] = _kk[113] + _kk[115];
+    _kk[137] = 0.1197 * _kk[136];
+    _kk[138] = -(_kk[134] * _kk[9]);
+    _kk[139] = _kk[132] * _kk[10];
+    _kk[140] = -(0.13585
+        * (_kk[13] * (2.35004 + 2.0828825 + _kk[113] + _kk[115]) - _kk[118] * _kk[6]))
+        + _kk[41] * (0.1197 * _kk[118] + _kk[133] + _kk[135])
+        + (0.19371331275 + _kk[137] + _kk[138] + _kk[139]) * _kk[13];
+    _kk[141] = _kk[31] * _kk[31];
+    _kk[142] = _kk[141] * _kk[123];
+    _kk[143] = 0.425 * _kk[136];
+    _kk[144] = 0.12999255384415 * _kk[32] * _kk[32];
+    _kk[145] = 0.0139521246075 * _kk[20];
+    _kk[146] = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _kk[142] + _kk[143]
+        + _kk[144] + _kk[145];
+    _kk[147] = (-(_kk[57] * _kk[86]) - _kk[88]) * _kk[91];
+    _kk[148] = _kk[84] * _kk[91];
+    _kk[149] = _kk[148] * _kk[86];
+    _kk[150] = _kk[40] * _kk[148];
+    _kk[151] = -(_kk[147] * _kk[107]) - _kk[104] * _kk[149] - _kk[150] * _kk[103];
+    _kk[152] = -(_kk[129] * _kk[151]);
+    _kk[153] = 2.0 * (-0.01566175149 + _kk[143]);
+    _kk[154] = -(_kk[112] * _kk[140]) - _kk[146] * _kk[108] + _kk[152]
         + (0.191630813556 + 0.40402113811875 + 0.111172755531 + 0.91654856548
-            + 0.88490187591 + _kk[169] + _kk[176] + _kk[177] + _kk[158]);
-    _kk[235] = 1.0
-        / (-(_kk[101] * _kk[127]) - _kk[174] * _kk[126] - _kk[205] * _kk[204]
-            - _kk[233] * _kk[232] - _kk[203] * _kk[106] + _kk[234]);
-    _kk[236] = u_shoulder_lift_joint + u_wrist_1_joint + u_elbow_joint;
-    _kk[237] = u_shoulder_pan_joint * _kk[3];
-    _kk[238] = _kk[237] * _kk[5];
-    _kk[239] = u_shoulder_pan_joint * _kk[20];
-    _kk[240] = _kk[238] - _kk[239];
-    _kk[241] = _kk[240] * _kk[16];
-    _kk[242] = _kk[237] * _kk[4];
-    _kk[243] = u_shoulder_pan_joint * _kk[9];
-    _kk[244] = _kk[242] + _kk[243];
-    _kk[245] = _kk[244] * _kk[27];
-    _kk[246] = _kk[241] + _kk[245];
-    _kk[247] = _kk[24] * _kk[236] + _kk[25] * _kk[246];
-    _kk[248] = _kk[108] * _kk[247];
-    _kk[249] = _kk[244] * _kk[16];
-    _kk[250] = _kk[18] * _kk[240];
-    _kk[251] = u_wrist_2_joint + _kk[249] + _kk[250];
-    _kk[252] = -(_kk[251] * _kk[107]);
-    _kk[253] = _kk[248] + _kk[252];
-    _kk[254] = -(0.425 * _kk[237]) - 0.39225 * _kk[240];
-    _kk[255] = _kk[254] * _kk[24];
-    _kk[256] = _kk[249] + _kk[250];
-    _kk[257] = u_shoulder_pan_joint * _kk[36];
-    _kk[258] = -(0.1197 * _kk[237]) - 0.13585 * _kk[257];
-    _kk[259] = u_shoulder_pan_joint * _kk[8];
-    _kk[260] = -(0.13585 * _kk[259])
-        - (-(0.1197 * _kk[259]) - 0.425 * u_shoulder_lift_joint);
-    _kk[261] = _kk[258] * _kk[5] + _kk[260] * _kk[4];
-    _kk[262] = _kk[261] * _kk[27];
-    _kk[263] = u_shoulder_lift_joint + u_elbow_joint;
-    _kk[264] = -(_kk[258] * _kk[4]);
-    _kk[265] = _kk[260] * _kk[5];
-    _kk[266] = 0.39225 * _kk[263] + _kk[264] + _kk[265];
-    _kk[267] = _kk[266] * _kk[16];
-    _kk[268] = -(0.093 * _kk[256]) + _kk[262] + _kk[267];
-    _kk[269] = _kk[25] * _kk[268];
-    _kk[270] = -(_kk[24] * _kk[246]);
-    _kk[271] = _kk[25] * _kk[236];
-    _kk[272] = _kk[270] + _kk[271];
-    _kk[273] = _kk[255] + _kk[269] + 0.09465 * _kk[272];
-    _kk[274] = _kk[273] * _kk[107];
-    _kk[275] = _kk[266] * _kk[18];
-    _kk[276] = _kk[261] * _kk[16];
-    _kk[277] = 0.093 * _kk[246] + _kk[275] + _kk[276];
-    _kk[278] = _kk[108] * _kk[277];
-    _kk[279] = _kk[274] + 0.0823 * _kk[253] + _kk[278];
-    _kk[280] = -(u_wrist_1_joint * _kk[256]);
-    _kk[281] = u_shoulder_lift_joint * _kk[20];
-    _kk[282] = u_shoulder_pan_joint * _kk[281];
-    _kk[283] = u_shoulder_lift_joint * _kk[237];
-    _kk[284] = _kk[283] * _kk[5];
-    _kk[285] = u_elbow_joint * _kk[240];
-    _kk[286] = -_kk[282] + _kk[284] + _kk[285];
-    _kk[287] = _kk[27] * _kk[286];
-    _kk[288] = -(u_elbow_joint * _kk[244]);
-    _kk[289] = _kk[283] * _kk[4];
-    _kk[290] = u_shoulder_lift_joint * _kk[9];
-    _kk[291] = u_shoulder_pan_joint * _kk[290];
-    _kk[292] = _kk[288] - _kk[289] - _kk[291];
-    _kk[293] = _kk[292] * _kk[16];
-    _kk[294] = _kk[280] + _kk[287] + _kk[293];
-    _kk[295] = u_wrist_2_joint * _kk[272];
-    _kk[296] = _kk[25] * _kk[294] + _kk[295];
-    _kk[297] = -(0.09465 * _kk[296]);
-    _kk[298] = _kk[247] * _kk[107];
-    _kk[299] = _kk[108] * _kk[251];
-    _kk[300] = _kk[298] + _kk[299];
-    _kk[301] = _kk[273] * _kk[108];
-    _kk[302] = -(_kk[277] * _kk[107]);
-    _kk[303] = -(0.0823 * _kk[300]) + _kk[301] + _kk[302];
-    _kk[304] = _kk[255] + _kk[269];
-    _kk[305] = -(u_wrist_2_joint * _kk[304]);
-    _kk[306] = u_shoulder_lift_joint * _kk[259];
-    _kk[307] = -(0.39225 * _kk[292]) + 0.425 * _kk[306];
-    _kk[308] = _kk[307] * _kk[25];
-    _kk[309] = _kk[275] + _kk[276];
-    _kk[310] = -(u_wrist_1_joint * _kk[309]);
-    _kk[311] = u_wrist_1_joint * _kk[246];
-    _kk[312] = _kk[311] + _kk[292] * _kk[18] + _kk[16] * _kk[286];
-    _kk[313] = -(0.093 * _kk[312]);
-    _kk[314] = -(u_elbow_joint * _kk[261]);
-    _kk[315] = u_shoulder_lift_joint * _kk[257];
-    _kk[316] = 0.13585 * _kk[315];
-    _kk[317] = 0.1197 * _kk[283];
-    _kk[318] = _kk[316] + _kk[317];
-    _kk[319] = 0.1197 * _kk[306];
-    _kk[320] = -(0.13585 * _kk[306]);
+            + 0.88490187591 + _kk[153] + _kk[142] + _kk[144] + _kk[145]);
+    _kk[155] = 0.033822 * _kk[121];
+    _kk[156] = 0.0171364731454 * _kk[122];
+    _kk[157] = 0.21942 + _kk[155] + _kk[156];
+    _kk[158] = _kk[32] * _kk[128];
+    _kk[159] = _kk[158] * _kk[20];
+    _kk[160] = _kk[22] * _kk[157] + _kk[159];
+    _kk[161] = _kk[158] * _kk[33];
+    _kk[162] = _kk[157] * _kk[20] + _kk[161];
+    _kk[163] = _kk[13] * (-(_kk[160] * _kk[9]) + _kk[162] * _kk[10])
+        + _kk[41] * (_kk[162] * _kk[9] + _kk[160] * _kk[10]);
+    _kk[164] = -(_kk[108] * _kk[129]) - _kk[163] * _kk[112] + _kk[129]
+        - _kk[157] * _kk[151];
+    _kk[165] = -_kk[117] - 0.017784735 * _kk[116];
+    _kk[166] = (_kk[137] + _kk[138] + _kk[139]) * _kk[13]
+        + _kk[41] * (_kk[133] - 0.1197 * _kk[165] + _kk[135])
+        - 0.13585 * (_kk[136] * _kk[13] + _kk[165] * _kk[6]);
+    _kk[167] = 0.191630813556 + 0.40402113811875 + 0.111172755531 + _kk[142] + _kk[144]
+        + _kk[145];
+    _kk[168] = -(_kk[112] * _kk[166]) + _kk[146] - _kk[108] * _kk[167] + _kk[152];
+    _kk[169] = 0.111172755531 + 0.0121682781 + _kk[32] * _kk[124]
+        + 0.12999255384415 * _kk[141];
+    _kk[170] = _kk[169] * _kk[33] + _kk[159];
+    _kk[171] = 0.0121682781 + 0.21942 + 0.21942 + _kk[155] + _kk[156];
+    _kk[172] = _kk[171] * _kk[20] + _kk[161];
+    _kk[173] = -(0.00697606230375 * _kk[22]);
+    _kk[174] = _kk[170] * _kk[20] + _kk[172] * _kk[22] + _kk[173];
+    _kk[175] = _kk[169] * _kk[20] + _kk[22] * _kk[158];
+    _kk[176] = _kk[171] * _kk[22] + _kk[159];
+    _kk[177] = 0.191630813556 + 0.40402113811875 + _kk[20] * _kk[175]
+        + _kk[176] * _kk[22] + _kk[145];
+    _kk[178] = _kk[174] * _kk[10] - _kk[177] * _kk[9];
+    _kk[179] = -(0.00697606230375 * _kk[20]);
+    _kk[180] = 0.004095 + _kk[172] * _kk[20] + _kk[145] + _kk[179] + _kk[179]
+        + _kk[170] * _kk[33];
+    _kk[181] = _kk[176] * _kk[20] + _kk[173] + _kk[175] * _kk[33];
+    _kk[182] = _kk[180] * _kk[10] - _kk[9] * _kk[181];
+    _kk[183] = -(0.425 * _kk[118]);
+    _kk[184] = _kk[177] * _kk[10] + _kk[174] * _kk[9];
+    _kk[185] = _kk[181] * _kk[10] + _kk[180] * _kk[9];
+    _kk[186] = -(0.425 * _kk[136]);
+    _kk[187] = 0.12150210104175 + 0.00666
+        + (_kk[13] * (_kk[178] * _kk[10] + _kk[9] * _kk[182] + _kk[183])
+            + _kk[41]
+                * (0.955445598781 + 0.88490187591 + _kk[184] * _kk[10] + _kk[153]
+                    + _kk[185] * _kk[9])) * _kk[41]
+        + (_kk[41] * (-(_kk[184] * _kk[9]) + _kk[185] * _kk[10] + _kk[183])
+            + _kk[13]
+                * (0.070220536281 + 0.0151074 + _kk[182] * _kk[10] + _kk[153] + _kk[186]
+                    + _kk[186] - _kk[178] * _kk[9])) * _kk[13];
+    _kk[188] = -(_kk[108] * _kk[166]) - _kk[187] * _kk[112] + _kk[140]
+        - _kk[163] * _kk[151];
+    _kk[189] = -(_kk[109] * _kk[100]) + _kk[110] * _kk[98] + _kk[111] * _kk[94];
+    _kk[190] = -(_kk[149] * _kk[100]) - _kk[150] * _kk[94] - _kk[147] * _kk[98];
+    _kk[191] = 0.017784735 * _kk[9] * _kk[33] + 0.017784735 * _kk[20] * _kk[10];
+    _kk[192] = -(0.017784735 * _kk[20] * _kk[9]) + 0.017784735 * _kk[10] * _kk[33];
+    _kk[193] = _kk[126] + _kk[131];
+    _kk[194] = -(0.13585 * (_kk[13] * _kk[191] + _kk[6] * _kk[192]))
+        + _kk[41] * (-(0.1197 * _kk[192]) + _kk[9] * _kk[193] + _kk[135])
+        + _kk[13] * (_kk[10] * _kk[193] + 0.1197 * _kk[191] + _kk[138]);
+    _kk[195] = 0.00697606230375 * _kk[20];
+    _kk[196] = 0.111172755531 + 0.425 * _kk[191] + _kk[195] + _kk[142] + _kk[144];
+    _kk[197] = 0.111172755531 + _kk[195] + _kk[142] + _kk[144];
+    _kk[198] = -(_kk[194] * _kk[112]) + _kk[196] + _kk[152] - _kk[108] * _kk[197];
+    _kk[199] = -(_kk[129] * _kk[190]);
+    _kk[200] = -(_kk[101] * _kk[167]) + _kk[197] - _kk[189] * _kk[166] + _kk[199];
+    _kk[201] = _kk[59] + _kk[60] + _kk[71] + _kk[72] + _kk[73] + _kk[74] + _kk[76]
+        - (_kk[59] + _kk[60] + _kk[72] + _kk[73] + _kk[74] + _kk[76]);
+    _kk[202] = _kk[2] + _kk[8] + _kk[28] + _kk[29]
+        - (_kk[2] + _kk[8] + _kk[28] + _kk[29] + _kk[30] + _kk[39]) + _kk[30] + _kk[38]
+        + _kk[39];
+    _kk[203] = _kk[37] * _kk[201] - _kk[70] * _kk[202];
+    _kk[204] = 0.089159 + _kk[44] + _kk[45] - (0.089159 + _kk[44] + _kk[45] + _kk[50])
+        + _kk[50] + _kk[55];
+    _kk[205] = -(_kk[37] * _kk[204]) - _kk[54] * _kk[202];
+    _kk[206] = _kk[70] * _kk[204] + _kk[54] * _kk[201];
+    _kk[207] = _kk[95] * _kk[203] + _kk[99] * _kk[205] + _kk[93] * _kk[206];
+    _kk[208] = _kk[31] * _kk[33];
+    _kk[209] = _kk[31] * _kk[20];
+    _kk[210] = _kk[41]
+        * (-(0.0171364731454 * _kk[9] * _kk[208]) - 0.0171364731454 * _kk[209] * _kk[10])
+        + _kk[13]
+            * (0.0171364731454 * _kk[209] * _kk[9]
+                - 0.0171364731454 * _kk[10] * _kk[208]);
+    _kk[211] = 0.0171364731454 * _kk[32];
+    _kk[212] = -(_kk[210] * _kk[189]) + _kk[211] - 0.0171364731454 * _kk[101] * _kk[32];
+    _kk[213] = -(_kk[163] * _kk[189]) - _kk[101] * _kk[129] + _kk[129]
+        - _kk[157] * _kk[190];
+    _kk[214] = -(_kk[149] * _kk[205]) - _kk[147] * _kk[203] - _kk[150] * _kk[206];
+    _kk[215] = -(_kk[187] * _kk[189]) + _kk[194] - _kk[101] * _kk[166]
+        - _kk[163] * _kk[190];
+    _kk[216] = _kk[111] * _kk[206] + _kk[110] * _kk[203] - _kk[109] * _kk[205];
+    _kk[217] = -(_kk[200] * _kk[207]) + _kk[212] - _kk[213] * _kk[214]
+        - _kk[215] * _kk[216];
+    _kk[218] = -(_kk[129] * _kk[214]);
+    _kk[219] = _kk[218] + _kk[211] - _kk[167] * _kk[207] - _kk[216] * _kk[166];
+    _kk[220] = _kk[32] * _kk[207];
+    _kk[221] = 0.0171364731454 - _kk[210] * _kk[216] - 0.0171364731454 * _kk[220];
+    _kk[222] = _kk[210] - _kk[163] * _kk[214] - _kk[207] * _kk[166]
+        - _kk[187] * _kk[216];
+    _kk[223] = -(_kk[129] * _kk[207]) - _kk[157] * _kk[214] - _kk[163] * _kk[216];
+    _kk[224] = 1.0
+        / (-(_kk[219] * _kk[207]) + _kk[221] - _kk[216] * _kk[222]
+            - _kk[214] * _kk[223]);
+    _kk[225] = _kk[217] * _kk[224];
+    _kk[226] = _kk[211] - 0.0171364731454 * _kk[108] * _kk[32] - _kk[210] * _kk[112];
+    _kk[227] = -(_kk[188] * _kk[216]) + _kk[226] - _kk[214] * _kk[164]
+        - _kk[168] * _kk[207];
+    _kk[228] = -(_kk[188] * _kk[189]) - _kk[190] * _kk[164] + _kk[198]
+        - _kk[101] * _kk[168] - _kk[225] * _kk[227];
+    _kk[229] = -(_kk[194] * _kk[189]) - _kk[101] * _kk[197]
+        + (0.111172755531 + _kk[142] + _kk[144]) + _kk[199];
+    _kk[230] = 1.0
+        / (-(_kk[215] * _kk[189]) - _kk[200] * _kk[101] - _kk[217] * _kk[225]
+            - _kk[213] * _kk[190] + _kk[229]);
+    _kk[231] = _kk[230] * _kk[228];
+    _kk[232] = _kk[227] * _kk[224];
+    _kk[233] = 1.0
+        / (_kk[154] - _kk[151] * _kk[164] - _kk[108] * _kk[168] - _kk[228] * _kk[231]
+            - _kk[188] * _kk[112] - _kk[227] * _kk[232]);
+    _kk[234] = -(_kk[49] * _kk[119]);
+    _kk[235] = _kk[32] * _kk[53];
+    _kk[236] = _kk[120] * _kk[235];
+    _kk[237] = _kk[234] + _kk[236];
+    _kk[238] = u_shoulder_lift_joint * u_shoulder_pan_joint;
+    _kk[239] = _kk[238] * _kk[13];
+    _kk[240] = -(0.13585 * _kk[239]);
+    _kk[241] = 0.1197 * _kk[239];
+    _kk[242] = _kk[240] + _kk[241];
+    _kk[243] = _kk[10] * _kk[242];
+    _kk[244] = _kk[238] * _kk[6];
+    _kk[245] = 0.13585 * _kk[244];
+    _kk[246] = u_shoulder_lift_joint * _kk[41];
+    _kk[247] = u_shoulder_pan_joint * _kk[246];
+    _kk[248] = 0.1197 * _kk[247];
+    _kk[249] = _kk[245] + _kk[248];
+    _kk[250] = u_shoulder_pan_joint * _kk[41];
+    _kk[251] = u_shoulder_pan_joint * _kk[6];
+    _kk[252] = -(0.1197 * _kk[250]) - 0.13585 * _kk[251];
+    _kk[253] = -(_kk[252] * _kk[9]);
+    _kk[254] = u_shoulder_pan_joint * _kk[13];
+    _kk[255] = -(0.13585 * _kk[254])
+        - (-(0.1197 * _kk[254]) - 0.425 * u_shoulder_lift_joint);
+    _kk[256] = _kk[255] * _kk[10];
+    _kk[257] = _kk[253] + _kk[256];
+    _kk[258] = u_elbow_joint * _kk[257];
+    _kk[259] = _kk[243] + _kk[249] * _kk[9] + _kk[258];
+    _kk[260] = _kk[252] * _kk[10];
+    _kk[261] = _kk[260] + _kk[255] * _kk[9];
+    _kk[262] = -(u_elbow_joint * _kk[261]);
+    _kk[263] = _kk[249] * _kk[10];
+    _kk[264] = -(_kk[9] * _kk[242]) + _kk[262] + _kk[263];
+    _kk[265] = _kk[261] * _kk[33];
+    _kk[266] = u_shoulder_lift_joint + u_elbow_joint;
+    _kk[267] = 0.39225 * _kk[266] + _kk[253] + _kk[256];
+    _kk[268] = _kk[267] * _kk[20];
+    _kk[269] = _kk[265] + _kk[268];
+    _kk[270] = u_wrist_1_joint * _kk[269];
+    _kk[271] = _kk[246] * _kk[10];
+    _kk[272] = u_shoulder_pan_joint * _kk[271];
+    _kk[273] = u_shoulder_pan_joint * _kk[14];
+    _kk[274] = u_shoulder_pan_joint * _kk[47];
+    _kk[275] = -_kk[273] + _kk[274];
+    _kk[276] = _kk[272] + u_elbow_joint * _kk[275] - _kk[238] * _kk[14];
+    _kk[277] = _kk[276] * _kk[33];
+    _kk[278] = u_shoulder_pan_joint * _kk[42];
+    _kk[279] = u_shoulder_pan_joint * _kk[23];
+    _kk[280] = _kk[278] + _kk[279];
+    _kk[281] = _kk[280] * _kk[20];
+    _kk[282] = _kk[22] * _kk[275];
+    _kk[283] = _kk[281] + _kk[282];
+    _kk[284] = _kk[246] * _kk[9];
+    _kk[285] = u_shoulder_pan_joint * _kk[284];
+    _kk[286] = -_kk[285] - u_elbow_joint * _kk[280] - _kk[238] * _kk[23];
+    _kk[287] = _kk[286] * _kk[20];
+    _kk[288] = _kk[277] - u_wrist_1_joint * _kk[283] + _kk[287];
+    _kk[289] = 0.093 * _kk[288];
+    _kk[290] = _kk[259] * _kk[20] + _kk[22] * _kk[264] + _kk[270] + _kk[289];
+    _kk[291] = -(_kk[290] * _kk[119]);
+    _kk[292] = _kk[20] * _kk[275];
+    _kk[293] = _kk[280] * _kk[33];
+    _kk[294] = _kk[292] + _kk[293];
+    _kk[295] = u_shoulder_lift_joint + u_wrist_1_joint + u_elbow_joint;
+    _kk[296] = _kk[294] * _kk[32] + _kk[31] * _kk[295];
+    _kk[297] = _kk[119] * _kk[296];
+    _kk[298] = u_wrist_2_joint + _kk[281] + _kk[282];
+    _kk[299] = _kk[120] * _kk[298];
+    _kk[300] = _kk[297] + _kk[299];
+    _kk[301] = _kk[265] - 0.093 * _kk[283] + _kk[268];
+    _kk[302] = -(_kk[301] * _kk[31]);
+    _kk[303] = -(0.39225 * _kk[275]) - 0.425 * _kk[250];
+    _kk[304] = _kk[32] * _kk[303];
+    _kk[305] = _kk[302] + _kk[304] - 0.09465 * _kk[296];
+    _kk[306] = _kk[300] * _kk[305];
+    _kk[307] = -(_kk[294] * _kk[31]);
+    _kk[308] = _kk[32] * _kk[295];
+    _kk[309] = u_wrist_3_joint + _kk[307] + _kk[308];
+    _kk[310] = _kk[31] * _kk[303];
+    _kk[311] = _kk[301] * _kk[32];
+    _kk[312] = _kk[307] + _kk[308];
+    _kk[313] = _kk[310] + _kk[311] + 0.09465 * _kk[312];
+    _kk[314] = _kk[313] * _kk[119];
+    _kk[315] = _kk[267] * _kk[22];
+    _kk[316] = _kk[261] * _kk[20];
+    _kk[317] = _kk[315] + 0.093 * _kk[294] + _kk[316];
+    _kk[318] = _kk[317] * _kk[120];
+    _kk[319] = _kk[120] * _kk[296];
+    _kk[320] = -(_kk[119] * _kk[298]);
     _kk[321] = _kk[319] + _kk[320];
-    _kk[322] = _kk[314] + _kk[318] * _kk[5] - _kk[4] * _kk[321];
-    _kk[323] = _kk[322] * _kk[16];
-    _kk[324] = _kk[264] + _kk[265];
-    _kk[325] = u_elbow_joint * _kk[324];
-    _kk[326] = _kk[5] * _kk[321] + _kk[318] * _kk[4] + _kk[325];
-    _kk[327] = _kk[326] * _kk[27];
-    _kk[328] = _kk[310] + _kk[313] + _kk[323] + _kk[327];
-    _kk[329] = -(_kk[253] * _kk[279]) + _kk[297] + _kk[303] * _kk[300] + _kk[305]
-        + _kk[308] - _kk[328] * _kk[24];
-    _kk[330] = _kk[25] * _kk[108];
-    _kk[331] = _kk[29] * _kk[330];
-    _kk[332] = -(_kk[22] * _kk[107]);
-    _kk[333] = _kk[331] + _kk[332];
-    _kk[334] = _kk[108] * _kk[312];
-    _kk[335] = u_wrist_3_joint * _kk[253];
-    _kk[336] = _kk[296] * _kk[107];
-    _kk[337] = _kk[334] + _kk[335] + _kk[336];
-    _kk[338] = u_wrist_3_joint + _kk[270] + _kk[271];
-    _kk[339] = _kk[254] * _kk[25];
-    _kk[340] = -(_kk[24] * _kk[268]);
-    _kk[341] = -(0.09465 * _kk[247]) + _kk[339] + _kk[340];
-    _kk[342] = _kk[300] * _kk[341];
-    _kk[343] = _kk[262] + _kk[267];
-    _kk[344] = u_wrist_1_joint * _kk[343];
-    _kk[345] = 0.093 * _kk[294];
-    _kk[346] = _kk[326] * _kk[16] + _kk[18] * _kk[322] + _kk[344] + _kk[345];
-    _kk[347] = -(_kk[346] * _kk[107]);
-    _kk[348] = _kk[307] * _kk[24];
-    _kk[349] = _kk[339] + _kk[340];
-    _kk[350] = u_wrist_2_joint * _kk[349];
-    _kk[351] = -(u_wrist_2_joint * _kk[247]);
-    _kk[352] = -(_kk[24] * _kk[294]) + _kk[351];
-    _kk[353] = 0.09465 * _kk[352];
-    _kk[354] = _kk[348] + _kk[350] + _kk[328] * _kk[25] + _kk[353];
-    _kk[355] = _kk[354] * _kk[108];
-    _kk[356] = _kk[274] + _kk[278];
-    _kk[357] = -(u_wrist_3_joint * _kk[356]);
-    _kk[358] = -(0.0823 * _kk[337]) + _kk[338] * _kk[279] - _kk[342] + _kk[347]
-        + _kk[355] + _kk[357];
-    _kk[359] = _kk[22] * _kk[108];
-    _kk[360] = _kk[107] * _kk[29];
-    _kk[361] = _kk[360] * _kk[25];
-    _kk[362] = _kk[359] + _kk[361];
-    _kk[363] = _kk[354] * _kk[107];
-    _kk[364] = -(_kk[107] * _kk[312]);
-    _kk[365] = _kk[296] * _kk[108];
-    _kk[366] = -(u_wrist_3_joint * _kk[300]);
-    _kk[367] = _kk[364] + _kk[365] + _kk[366];
-    _kk[368] = _kk[253] * _kk[341];
-    _kk[369] = _kk[301] + _kk[302];
-    _kk[370] = u_wrist_3_joint * _kk[369];
-    _kk[371] = _kk[108] * _kk[346];
-    _kk[372] = _kk[363] + 0.0823 * _kk[367] + _kk[368] - _kk[303] * _kk[338] + _kk[370]
-        + _kk[371];
-    _kk[373] = -(_kk[30] * _kk[329]) + _kk[333] * _kk[358] + _kk[362] * _kk[372];
-    _kk[374] = _kk[66] * _kk[108];
-    _kk[375] = -(_kk[24] * _kk[33]) + _kk[25] * _kk[72];
-    _kk[376] = _kk[375] * _kk[107];
+    _kk[322] = _kk[314] + _kk[318] + 0.0823 * _kk[321];
+    _kk[323] = _kk[302] + _kk[304];
+    _kk[324] = u_wrist_2_joint * _kk[323];
+    _kk[325] = _kk[259] * _kk[33];
+    _kk[326] = _kk[315] + _kk[316];
+    _kk[327] = -(u_wrist_1_joint * _kk[326]);
+    _kk[328] = _kk[276] * _kk[20] + u_wrist_1_joint * _kk[294] + _kk[286] * _kk[22];
+    _kk[329] = -(0.093 * _kk[328]);
+    _kk[330] = _kk[20] * _kk[264];
+    _kk[331] = _kk[325] + _kk[327] + _kk[329] + _kk[330];
+    _kk[332] = 0.425 * _kk[239] - 0.39225 * _kk[286];
+    _kk[333] = _kk[31] * _kk[332];
+    _kk[334] = -(u_wrist_2_joint * _kk[296]) - _kk[288] * _kk[31];
+    _kk[335] = 0.09465 * _kk[334];
+    _kk[336] = _kk[324] + _kk[32] * _kk[331] + _kk[333] + _kk[335];
+    _kk[337] = _kk[120] * _kk[336];
+    _kk[338] = _kk[288] * _kk[32] + u_wrist_2_joint * _kk[312];
+    _kk[339] = _kk[338] * _kk[119];
+    _kk[340] = _kk[328] * _kk[120];
+    _kk[341] = u_wrist_3_joint * _kk[321] + _kk[339] + _kk[340];
+    _kk[342] = _kk[314] + _kk[318];
+    _kk[343] = -(u_wrist_3_joint * _kk[342]);
+    _kk[344] = _kk[291] - _kk[306] + _kk[309] * _kk[322] + _kk[337] - 0.0823 * _kk[341]
+        + _kk[343];
+    _kk[345] = _kk[305] * _kk[321];
+    _kk[346] = _kk[120] * _kk[338];
+    _kk[347] = -(_kk[328] * _kk[119]);
+    _kk[348] = _kk[346] + _kk[347] - u_wrist_3_joint * _kk[300];
+    _kk[349] = -(_kk[317] * _kk[119]);
+    _kk[350] = _kk[313] * _kk[120];
+    _kk[351] = _kk[349] + _kk[350] - 0.0823 * _kk[300];
+    _kk[352] = _kk[120] * _kk[290];
+    _kk[353] = _kk[119] * _kk[336];
+    _kk[354] = _kk[349] + _kk[350];
+    _kk[355] = u_wrist_3_joint * _kk[354];
+    _kk[356] = _kk[345] + 0.0823 * _kk[348] - _kk[351] * _kk[309] + _kk[352] + _kk[353]
+        + _kk[355];
+    _kk[357] = _kk[235] * _kk[119];
+    _kk[358] = _kk[49] * _kk[120];
+    _kk[359] = _kk[357] + _kk[358];
+    _kk[360] = _kk[32] * _kk[332];
+    _kk[361] = _kk[310] + _kk[311];
+    _kk[362] = -(u_wrist_2_joint * _kk[361]);
+    _kk[363] = -(0.09465 * _kk[338]);
+    _kk[364] = _kk[360] - _kk[31] * _kk[331] + _kk[351] * _kk[300] + _kk[362] + _kk[363]
+        - _kk[322] * _kk[321];
+    _kk[365] = _kk[237] * _kk[344] + _kk[356] * _kk[359] - _kk[54] * _kk[364];
+    _kk[366] = -(_kk[27] * _kk[119]);
+    _kk[367] = -(_kk[31] * _kk[0]) + _kk[32] * _kk[36];
+    _kk[368] = _kk[367] * _kk[120];
+    _kk[369] = _kk[366] + _kk[368];
+    _kk[370] = _kk[27] * _kk[120];
+    _kk[371] = _kk[367] * _kk[119];
+    _kk[372] = _kk[370] + _kk[371];
+    _kk[373] = _kk[369] * _kk[344] + _kk[372] * _kk[356] + _kk[37] * _kk[364];
+    _kk[374] = -(_kk[75] * _kk[119]);
+    _kk[375] = _kk[1] * _kk[31] + _kk[69] * _kk[32];
+    _kk[376] = _kk[375] * _kk[120];
     _kk[377] = _kk[374] + _kk[376];
-    _kk[378] = -(_kk[66] * _kk[107]);
-    _kk[379] = _kk[375] * _kk[108];
+    _kk[378] = _kk[75] * _kk[120];
+    _kk[379] = _kk[375] * _kk[119];
     _kk[380] = _kk[378] + _kk[379];
-    _kk[381] = _kk[377] * _kk[372] + _kk[380] * _kk[358] + _kk[329] * _kk[73];
-    _kk[382] = _kk[54] * _kk[108];
-    _kk[383] = _kk[34] * _kk[24] + _kk[48] * _kk[25];
-    _kk[384] = _kk[383] * _kk[107];
-    _kk[385] = _kk[382] + _kk[384];
-    _kk[386] = -(_kk[54] * _kk[107]);
-    _kk[387] = _kk[383] * _kk[108];
-    _kk[388] = _kk[386] + _kk[387];
-    _kk[389] = _kk[329] * _kk[49] + _kk[385] * _kk[372] + _kk[388] * _kk[358];
-    _kk[390] = _kk[124] * _kk[373] + _kk[125] * _kk[381] - _kk[123] * _kk[389];
-    _kk[391] = -(_kk[389] * _kk[98]) - _kk[91] * _kk[373] - _kk[99] * _kk[381];
-    _kk[392] = _kk[105] * _kk[373] + _kk[104] * _kk[389] + _kk[103] * _kk[381];
-    _kk[393] = _kk[272] * _kk[247];
-    _kk[394] = -(0.111172755531 * _kk[393]);
-    _kk[395] = _kk[304] * _kk[349];
-    _kk[396] = -(1.219 * _kk[395]);
-    _kk[397] = 1.219 * _kk[395];
-    _kk[398] = _kk[369] * _kk[341];
-    _kk[399] = -(0.1879 * _kk[398]);
-    _kk[400] = _kk[253] * _kk[338];
-    _kk[401] = -(0.0171364731454 * _kk[400]);
-    _kk[402] = 0.0171364731454 * _kk[400];
-    _kk[403] = 0.1879 * _kk[398];
-    _kk[404] = _kk[399] + 0.033822 * _kk[337] + _kk[401] + _kk[402] + _kk[403];
-    _kk[405] = _kk[404] * _kk[108];
-    _kk[406] = _kk[338] * _kk[300];
-    _kk[407] = -(0.0171364731454 * _kk[406]);
-    _kk[408] = _kk[356] * _kk[341];
-    _kk[409] = 0.1879 * _kk[408];
-    _kk[410] = -(0.1879 * _kk[408]);
-    _kk[411] = 0.033822 * _kk[406];
-    _kk[412] = _kk[407] + 0.0171364731454 * _kk[367] + _kk[409] + _kk[410] + _kk[411];
-    _kk[413] = -(_kk[412] * _kk[107]);
-    _kk[414] = 0.111172755531 * _kk[393];
-    _kk[415] = 0.21942 * _kk[312];
-    _kk[416] = -(-(_kk[122] * _kk[390]) - _kk[391] * _kk[116] - _kk[111] * _kk[392])
+    _kk[381] = _kk[364] * _kk[70] + _kk[377] * _kk[344] + _kk[380] * _kk[356];
+    _kk[382] = _kk[365] * _kk[110] + _kk[111] * _kk[373] - _kk[381] * _kk[109];
+    _kk[383] = _kk[93] * _kk[373] + _kk[365] * _kk[95] + _kk[381] * _kk[99];
+    _kk[384] = -(_kk[150] * _kk[373]) - _kk[365] * _kk[147] - _kk[381] * _kk[149];
+    _kk[385] = 9.81 * _kk[41];
+    _kk[386] = _kk[385] + _kk[245] + _kk[248];
+    _kk[387] = 9.81 * _kk[13];
+    _kk[388] = _kk[240] + _kk[387] + _kk[241];
+    _kk[389] = _kk[386] * _kk[10] - _kk[9] * _kk[388] + _kk[262];
+    _kk[390] = _kk[389] * _kk[20];
+    _kk[391] = _kk[388] * _kk[10] + _kk[386] * _kk[9] + _kk[258];
+    _kk[392] = _kk[391] * _kk[33];
+    _kk[393] = _kk[390] + _kk[327] + _kk[329] + _kk[392];
+    _kk[394] = -(_kk[31] * _kk[393]);
+    _kk[395] = 0.1879 * _kk[300] * _kk[354];
+    _kk[396] = -(0.1879 * _kk[321] * _kk[342]);
+    _kk[397] = 0.1879 * (_kk[394] + _kk[360] + _kk[362] + _kk[363]);
+    _kk[398] = -(1.219 * _kk[317] * _kk[296]) + 1.219 * (_kk[394] + _kk[360] + _kk[362])
+        + _kk[395] + 1.219 * _kk[361] * _kk[298] + _kk[396] + _kk[397];
+    _kk[399] = _kk[398] * _kk[32];
+    _kk[400] = 1.219 * _kk[283] * _kk[269];
+    _kk[401] = 1.219 * _kk[332];
+    _kk[402] = -(1.219 * _kk[294] * _kk[326]);
+    _kk[403] = _kk[391] * _kk[20];
+    _kk[404] = _kk[389] * _kk[22];
+    _kk[405] = _kk[403] + _kk[270] + _kk[404] + _kk[289];
+    _kk[406] = _kk[32] * _kk[393];
+    _kk[407] = _kk[406] + _kk[324] + _kk[333] + _kk[335];
+    _kk[408] = -(0.1879 * _kk[309] * _kk[354]) + 0.1879 * _kk[345]
+        + 0.1879 * (_kk[120] * _kk[405] + _kk[407] * _kk[119] + _kk[355]);
+    _kk[409] = _kk[408] * _kk[119];
+    _kk[410] = -(0.1879 * _kk[306])
+        + 0.1879 * (_kk[407] * _kk[120] - _kk[119] * _kk[405] + _kk[343])
+        + 0.1879 * _kk[309] * _kk[342];
+    _kk[411] = _kk[410] * _kk[120];
+    _kk[412] = _kk[409] + _kk[411] + 1.219 * _kk[317] * _kk[312]
+        + 1.219 * (_kk[406] + _kk[324] + _kk[333]) - 1.219 * _kk[323] * _kk[298];
+    _kk[413] = _kk[31] * _kk[412];
+    _kk[414] = 2.275 * _kk[257] + 0.56875 * _kk[266];
+    _kk[415] = 0.88490187591 * u_shoulder_lift_joint - 0.319252934 * _kk[254];
+    _kk[416] = _kk[305] * _kk[342];
+    _kk[417] = _kk[309] * _kk[300];
+    _kk[418] = -(0.1879 * _kk[416]) + 0.033822 * _kk[417] + 0.1879 * _kk[416]
+        + 0.0171364731454 * _kk[348] - 0.0171364731454 * _kk[417];
+    _kk[419] = -(_kk[119] * _kk[418]);
+    _kk[420] = _kk[303] * _kk[269];
+    _kk[421] = _kk[323] * _kk[361];
+    _kk[422] = -(1.219 * _kk[421]);
+    _kk[423] = _kk[294] * _kk[295];
+    _kk[424] = 0.21942 * _kk[328];
+    _kk[425] = _kk[354] * _kk[305];
+    _kk[426] = _kk[309] * _kk[321];
+    _kk[427] = -(0.1879 * _kk[425]) + 0.0171364731454 * _kk[426] + 0.033822 * _kk[341]
+        + 0.1879 * _kk[425] - 0.0171364731454 * _kk[426];
+    _kk[428] = _kk[427] * _kk[120];
+    _kk[429] = 1.219 * _kk[421];
+    _kk[430] = _kk[312] * _kk[296];
+    _kk[431] = 0.111172755531 * _kk[430];
+    _kk[432] = -(0.111172755531 * _kk[430]);
+    _kk[433] = _kk[32] * _kk[412];
+    _kk[434] = -(_kk[398] * _kk[31]);
+    _kk[435] = _kk[419] + 1.219 * _kk[420] + _kk[422] - 0.111172755531 * _kk[423]
+        - 1.219 * _kk[420] + _kk[424] + _kk[424] + _kk[428] + _kk[429] + _kk[431]
+        + 0.111172755531 * _kk[423] + _kk[432] - 0.093 * (_kk[433] + _kk[434]);
+    _kk[436] = _kk[303] * _kk[326];
+    _kk[437] = 1.219 * _kk[323] * _kk[296];
+    _kk[438] = -(_kk[410] * _kk[119]);
+    _kk[439] = 1.219 * _kk[405];
+    _kk[440] = _kk[408] * _kk[120];
+    _kk[441] = -(1.219 * _kk[312] * _kk[361]);
+    _kk[442] = _kk[283] * _kk[295];
+    _kk[443] = _kk[312] * _kk[298];
+    _kk[444] = _kk[317] * _kk[323];
+    _kk[445] = 0.111172755531 * _kk[338] + 0.21942 * _kk[443]
+        - 0.09465 * (_kk[395] + _kk[396] + _kk[397]) + 1.219 * _kk[444]
+        - 0.111172755531 * _kk[443] + _kk[427] * _kk[119] - 1.219 * _kk[444]
+        + _kk[120] * _kk[418];
+    _kk[446] = _kk[298] * _kk[296];
+    _kk[447] = _kk[317] * _kk[361];
+    _kk[448] = _kk[300] * _kk[321];
+    _kk[449] = 0.0171364731454 * _kk[448];
+    _kk[450] = -(0.033822 * _kk[448]);
+    _kk[451] = 0.0171364731454 * _kk[334];
+    _kk[452] = _kk[354] * _kk[342];
+    _kk[453] = -(0.1879 * _kk[452]);
+    _kk[454] = 0.1879 * _kk[452];
+    _kk[455] = -(0.21942 * _kk[446]) + 1.219 * _kk[447] - 1.219 * _kk[447] + _kk[449]
+        + 0.111172755531 * _kk[446] + _kk[450] + 0.111172755531 * _kk[334] + _kk[451]
+        + 0.09465 * (_kk[409] + _kk[411]) + _kk[453] + _kk[454];
+    _kk[456] = 1.219 * _kk[436]
+        + 0.093 * (_kk[437] + _kk[438] + _kk[439] + _kk[440] + _kk[441])
+        - 0.111172755531 * _kk[442] + _kk[32] * _kk[445] - 1.219 * _kk[436]
+        + 0.21942 * _kk[442] + 0.111172755531 * _kk[288] - _kk[31] * _kk[455];
+    _kk[457] = -(0.966875 * _kk[250]) - 0.56875 * _kk[275];
+    _kk[458] = 0.56875 * _kk[257] + 0.191630813556 * _kk[266];
+    _kk[459] = 0.24171875 * _kk[250] + 0.191630813556 * _kk[275];
+    _kk[460] = _kk[435] * _kk[20] + 0.004095 * _kk[276] + _kk[456] * _kk[33]
+        + _kk[257] * _kk[457] + _kk[458] * _kk[275] - _kk[459] * _kk[266]
+        + 0.425 * _kk[250] * _kk[414];
+    _kk[461] = 0.191630813556 * _kk[286] + 0.004095 * _kk[280] * _kk[266]
+        + _kk[22] * _kk[435] - 0.966875 * _kk[250] * _kk[261] - _kk[458] * _kk[280]
+        - 0.24171875 * _kk[239]
+        - 0.39225 * (_kk[399] + _kk[400] + _kk[401] + _kk[402] + _kk[413])
+        - _kk[261] * _kk[457] + _kk[456] * _kk[20];
+    _kk[462] = _kk[437] + _kk[438] + _kk[439] - 1.219 * _kk[269] * _kk[295]
+        + 1.219 * (_kk[403] + _kk[270] + _kk[404]) + _kk[440]
+        + 1.219 * _kk[294] * _kk[303] + _kk[441];
+    _kk[463] = _kk[462] * _kk[22];
+    _kk[464] = 1.219 * _kk[326] * _kk[295] + _kk[433] - 1.219 * _kk[283] * _kk[303]
+        + _kk[434] + 1.219 * (_kk[390] + _kk[327] + _kk[392]);
+    _kk[465] = _kk[20] * _kk[464];
+    _kk[466] = 2.275 * _kk[389] + 2.275 * _kk[261] * _kk[266] - _kk[457] * _kk[280]
+        + _kk[463] + _kk[465];
+    _kk[467] = -(_kk[466] * _kk[9]);
+    _kk[468] = _kk[457] * _kk[275] + 2.275 * _kk[391] + _kk[33] * _kk[464]
+        - _kk[414] * _kk[266] + _kk[462] * _kk[20];
+    _kk[469] = _kk[468] * _kk[10];
+    _kk[470] = _kk[468] * _kk[9];
+    _kk[471] = _kk[466] * _kk[10];
+    _kk[472] = _kk[385] + _kk[245];
+    _kk[473] = _kk[254] * _kk[250];
+    _kk[474] = -(1.14018905 * _kk[254]) + 2.35004 * u_shoulder_lift_joint;
+    _kk[475] = _kk[470] + _kk[471];
+    _kk[476] = (-(0.425
+        * (_kk[399] + _kk[400] + _kk[401] - 0.56875 * _kk[286] + 0.966875 * _kk[239]
+            - 2.275 * _kk[261] * _kk[275] + _kk[402] + _kk[413] + _kk[414] * _kk[280]))
+        - 0.319252934 * _kk[250] * _kk[251] - _kk[254] * _kk[415] + _kk[460] * _kk[9]
+        - 0.88490187591 * _kk[239] + 0.0151074 * _kk[239] + _kk[10] * _kk[461]
+        - 0.1197 * (_kk[467] + _kk[469])) * _kk[41]
+        - 0.13585
+            * (_kk[13]
+                * (_kk[470] + _kk[471] - 1.14018905 * _kk[244] + 8.393 * _kk[472]
+                    + 2.35004 * _kk[473])
+                + _kk[6]
+                    * (8.393 * (_kk[240] + _kk[387]) - u_shoulder_lift_joint * _kk[474]
+                        - 2.35004 * u_shoulder_pan_joint * _kk[250] * _kk[41] + _kk[467]
+                        + _kk[469]))
+        + (_kk[460] * _kk[10] - 0.88490187591 * _kk[247] + 0.0151074 * _kk[247]
+            + _kk[250] * _kk[415] + 0.1197 * _kk[475] - _kk[9] * _kk[461]
+            + 0.319252934 * _kk[473]) * _kk[13];
+    _kk[477] = -(-(_kk[187] * _kk[382]) - _kk[383] * _kk[166] - _kk[384] * _kk[163])
+        + (tau_shoulder_pan_joint - _kk[476]);
+    _kk[478] = _kk[32] * _kk[455];
+    _kk[479] = 0.39225 * (_kk[463] + _kk[465]);
+    _kk[480] = _kk[269] * _kk[326];
+    _kk[481] = -(1.219 * _kk[480]);
+    _kk[482] = _kk[261] * _kk[414];
+    _kk[483] = _kk[283] * _kk[294];
+    _kk[484] = -(0.21942 * _kk[483]);
+    _kk[485] = -(0.004095 * _kk[280] * _kk[275]);
+    _kk[486] = 0.56875 * _kk[389];
+    _kk[487] = 1.219 * _kk[480];
+    _kk[488] = _kk[280] * _kk[459];
+    _kk[489] = -(2.275 * _kk[261] * _kk[257]);
+    _kk[490] = 0.111172755531 * _kk[483];
+    _kk[491] = _kk[31] * _kk[445];
+    _kk[492] = -(_kk[384] * _kk[129]);
+    _kk[493] = tau_elbow_joint
+        - (_kk[478] + _kk[479] + _kk[481] + _kk[482] + _kk[484] + _kk[485] + _kk[486]
+            + _kk[487] + _kk[488] + _kk[489] + _kk[490] + _kk[491])
+        - (-(_kk[382] * _kk[166]) - _kk[383] * _kk[167] + _kk[492]);
+    _kk[494] = -(-(_kk[384] * _kk[157]) - _kk[163] * _kk[382] - _kk[383] * _kk[129])
         + (tau_wrist_2_joint
-            - (_kk[394] + _kk[396] + _kk[397] + _kk[405] + _kk[413] + _kk[414]
-                + _kk[415]));
-    _kk[417] = _kk[356] * _kk[369];
-    _kk[418] = -(0.1879 * _kk[417]);
-    _kk[419] = 0.0171364731454 * _kk[352];
-    _kk[420] = _kk[253] * _kk[300];
-    _kk[421] = 0.0171364731454 * _kk[420];
-    _kk[422] = -(0.033822 * _kk[420]);
-    _kk[423] = 0.1879 * _kk[417];
-    _kk[424] = tau_wrist_3_joint - (_kk[418] + _kk[419] + _kk[421] + _kk[422] + _kk[423])
-        - (-(_kk[193] * _kk[390]) - 0.0171364731454 * _kk[25] * _kk[392]);
-    _kk[425] = -(0.966875 * _kk[237]) - 0.56875 * _kk[240];
-    _kk[426] = _kk[425] * _kk[240];
-    _kk[427] = 1.219 * _kk[309] * _kk[236];
-    _kk[428] = -(1.219 * _kk[254] * _kk[256]);
-    _kk[429] = 9.81 * _kk[3];
-    _kk[430] = _kk[316] + _kk[317] + _kk[429];
-    _kk[431] = 9.81 * _kk[8];
-    _kk[432] = _kk[319] + _kk[431] + _kk[320];
-    _kk[433] = _kk[430] * _kk[4] + _kk[432] * _kk[5] + _kk[325];
-    _kk[434] = _kk[27] * _kk[433];
-    _kk[435] = -(_kk[432] * _kk[4]) + _kk[430] * _kk[5] + _kk[314];
-    _kk[436] = _kk[435] * _kk[16];
-    _kk[437] = _kk[310] + _kk[313] + _kk[434] + _kk[436];
-    _kk[438] = -(_kk[24] * _kk[437]);
-    _kk[439] = 0.1879 * _kk[300] * _kk[369];
-    _kk[440] = 1.219 * _kk[304] * _kk[251];
-    _kk[441] = -(0.1879 * _kk[253] * _kk[356]);
-    _kk[442] = -(1.219 * _kk[277] * _kk[247]);
-    _kk[443] = 0.1879 * (_kk[297] + _kk[305] + _kk[308] + _kk[438]);
-    _kk[444] = 1.219 * (_kk[305] + _kk[308] + _kk[438]) + _kk[439] + _kk[440] + _kk[441]
-        + _kk[442] + _kk[443];
-    _kk[445] = -(_kk[24] * _kk[444]);
-    _kk[446] = -(1.219 * _kk[251] * _kk[349]);
-    _kk[447] = _kk[25] * _kk[437];
-    _kk[448] = -(0.1879 * _kk[342]);
-    _kk[449] = _kk[435] * _kk[18];
-    _kk[450] = _kk[16] * _kk[433];
-    _kk[451] = _kk[449] + _kk[450] + _kk[344] + _kk[345];
-    _kk[452] = _kk[348] + _kk[350] + _kk[447] + _kk[353];
-    _kk[453] = 0.1879 * _kk[356] * _kk[338];
-    _kk[454] = _kk[448]
-        + 0.1879 * (-(_kk[451] * _kk[107]) + _kk[452] * _kk[108] + _kk[357]) + _kk[453];
-    _kk[455] = _kk[108] * _kk[454];
-    _kk[456] = 1.219 * _kk[272] * _kk[277];
-    _kk[457] = -(0.1879 * _kk[338] * _kk[369]);
-    _kk[458] = 0.1879 * _kk[368];
-    _kk[459] = 0.1879 * (_kk[452] * _kk[107] + _kk[451] * _kk[108] + _kk[370]) + _kk[457]
-        + _kk[458];
-    _kk[460] = _kk[459] * _kk[107];
-    _kk[461] = _kk[446] + 1.219 * (_kk[348] + _kk[350] + _kk[447]) + _kk[455] + _kk[456]
-        + _kk[460];
-    _kk[462] = _kk[25] * _kk[461];
-    _kk[463] = _kk[427] + _kk[428] + 1.219 * (_kk[310] + _kk[434] + _kk[436]) + _kk[445]
-        + _kk[462];
-    _kk[464] = 2.275 * _kk[324] + 0.56875 * _kk[263];
-    _kk[465] = -(_kk[464] * _kk[263]);
-    _kk[466] = 1.219 * _kk[247] * _kk[349];
-    _kk[467] = 1.219 * _kk[451];
-    _kk[468] = -(_kk[454] * _kk[107]);
-    _kk[469] = -(1.219 * _kk[343] * _kk[236]);
-    _kk[470] = -(1.219 * _kk[272] * _kk[304]);
-    _kk[471] = _kk[459] * _kk[108];
-    _kk[472] = 1.219 * _kk[254] * _kk[246];
-    _kk[473] = 1.219 * (_kk[449] + _kk[450] + _kk[344]) + _kk[466] + _kk[467] + _kk[468]
-        + _kk[469] + _kk[470] + _kk[471] + _kk[472];
-    _kk[474] = _kk[426] + _kk[463] * _kk[27] + 2.275 * _kk[433] + _kk[465]
-        + _kk[16] * _kk[473];
-    _kk[475] = _kk[474] * _kk[5];
-    _kk[476] = _kk[18] * _kk[473];
-    _kk[477] = -(_kk[425] * _kk[244]);
-    _kk[478] = 2.275 * _kk[261] * _kk[263];
-    _kk[479] = _kk[463] * _kk[16];
-    _kk[480] = _kk[476] + _kk[477] + _kk[478] + _kk[479] + 2.275 * _kk[435];
-    _kk[481] = -(_kk[480] * _kk[4]);
-    _kk[482] = _kk[237] * _kk[257];
-    _kk[483] = -(0.319252934 * _kk[482]);
-    _kk[484] = 0.88490187591 * u_shoulder_lift_joint - 0.319252934 * _kk[259];
-    _kk[485] = -(_kk[259] * _kk[484]);
-    _kk[486] = 0.56875 * _kk[324] + 0.191630813556 * _kk[263];
-    _kk[487] = _kk[486] * _kk[240];
-    _kk[488] = _kk[254] * _kk[343];
-    _kk[489] = -(1.219 * _kk[488]);
-    _kk[490] = _kk[246] * _kk[236];
-    _kk[491] = 0.111172755531 * _kk[490];
-    _kk[492] = 1.219 * _kk[488];
-    _kk[493] = -(0.111172755531 * _kk[490]);
-    _kk[494] = _kk[489] + _kk[394] + _kk[396] + _kk[491] + _kk[397] + _kk[405] + _kk[413]
-        + _kk[492] - 0.093 * (_kk[445] + _kk[462]) + _kk[414] + _kk[493] + _kk[415]
-        + _kk[415];
-    _kk[495] = _kk[256] * _kk[236];
-    _kk[496] = 0.21942 * _kk[495];
-    _kk[497] = -(0.111172755531 * _kk[495]);
-    _kk[498] = _kk[254] * _kk[309];
-    _kk[499] = -(1.219 * _kk[498]);
-    _kk[500] = 1.219 * _kk[498];
-    _kk[501] = _kk[247] * _kk[251];
-    _kk[502] = -(0.21942 * _kk[501]);
-    _kk[503] = 0.111172755531 * _kk[501];
-    _kk[504] = _kk[304] * _kk[277];
-    _kk[505] = 1.219 * _kk[504];
-    _kk[506] = -(1.219 * _kk[504]);
-    _kk[507] = _kk[502] + _kk[503] + 0.111172755531 * _kk[352] + _kk[418] + _kk[505]
-        + _kk[419] + 0.09465 * (_kk[455] + _kk[460]) + _kk[506] + _kk[421] + _kk[422]
-        + _kk[423];
-    _kk[508] = _kk[272] * _kk[251];
-    _kk[509] = -(0.111172755531 * _kk[508]);
-    _kk[510] = _kk[277] * _kk[349];
-    _kk[511] = 1.219 * _kk[510];
-    _kk[512] = -(1.219 * _kk[510]);
-    _kk[513] = 0.21942 * _kk[508];
-    _kk[514] = _kk[509] - 0.09465 * (_kk[439] + _kk[441] + _kk[443]) + _kk[511]
-        + 0.111172755531 * _kk[296] + _kk[512] + _kk[513] + _kk[412] * _kk[108]
-        + _kk[404] * _kk[107];
-    _kk[515] = 0.111172755531 * _kk[294] + _kk[496]
-        + 0.093 * (_kk[466] + _kk[467] + _kk[468] + _kk[470] + _kk[471]) + _kk[497]
-        + _kk[499] + _kk[500] - _kk[507] * _kk[24] + _kk[514] * _kk[25];
-    _kk[516] = 0.191630813556 * _kk[240] + 0.24171875 * _kk[237];
-    _kk[517] = -(_kk[516] * _kk[263]);
-    _kk[518] = 0.425 * _kk[237] * _kk[464];
-    _kk[519] = _kk[425] * _kk[324];
-    _kk[520] = _kk[487] + 0.004095 * _kk[286] + _kk[494] * _kk[16] + _kk[515] * _kk[27]
-        + _kk[517] + _kk[518] + _kk[519];
-    _kk[521] = 0.004095 * _kk[244] * _kk[263];
-    _kk[522] = _kk[24] * _kk[461];
-    _kk[523] = 1.219 * _kk[307];
-    _kk[524] = 1.219 * _kk[256] * _kk[343];
-    _kk[525] = -(1.219 * _kk[246] * _kk[309]);
-    _kk[526] = _kk[25] * _kk[444];
-    _kk[527] = -(_kk[261] * _kk[425]);
-    _kk[528] = -(0.966875 * _kk[237] * _kk[261]);
-    _kk[529] = -(_kk[486] * _kk[244]);
-    _kk[530] = 0.191630813556 * _kk[292] + _kk[521] + _kk[515] * _kk[16]
-        - 0.39225 * (_kk[522] + _kk[523] + _kk[524] + _kk[525] + _kk[526]) + _kk[527]
-        + _kk[528] - 0.24171875 * _kk[306] + _kk[529] + _kk[18] * _kk[494];
-    _kk[531] = 0.0151074 * _kk[306];
-    _kk[532] = -(2.275 * _kk[261] * _kk[240]);
-    _kk[533] = _kk[464] * _kk[244];
-    _kk[534] = -(0.88490187591 * _kk[283]);
-    _kk[535] = _kk[237] * _kk[484];
-    _kk[536] = _kk[259] * _kk[237];
-    _kk[537] = 0.319252934 * _kk[536];
-    _kk[538] = _kk[480] * _kk[5];
-    _kk[539] = _kk[474] * _kk[4];
-    _kk[540] = _kk[538] + _kk[539];
-    _kk[541] = -(1.14018905 * _kk[315]);
-    _kk[542] = _kk[316] + _kk[429];
-    _kk[543] = 2.35004 * _kk[536];
-    _kk[544] = -(1.14018905 * _kk[259]);
-    _kk[545] = 2.35004 * u_shoulder_lift_joint;
-    _kk[546] = _kk[544] + _kk[545];
-    _kk[547] = -(u_shoulder_lift_joint * _kk[546]);
-    _kk[548] = _kk[237] * _kk[3];
-    _kk[549] = u_shoulder_pan_joint * _kk[548];
-    _kk[550] = -(2.35004 * _kk[549]);
-    _kk[551] = -((-(0.1197 * (_kk[475] + _kk[481])) - 0.88490187591 * _kk[306] + _kk[483]
-        + _kk[485] + _kk[520] * _kk[4] + _kk[530] * _kk[5] + _kk[531]
-        - 0.425
-            * (_kk[522] + _kk[523] + _kk[524] + _kk[525] + _kk[532] + _kk[533] + _kk[526]
-                - 0.56875 * _kk[292] + 0.966875 * _kk[306])) * _kk[3]
-        + _kk[8]
-            * (0.0151074 * _kk[283] + _kk[534] + _kk[520] * _kk[5] + _kk[535] + _kk[537]
-                - _kk[530] * _kk[4] + 0.1197 * _kk[540])
-        - 0.13585
-            * (_kk[8] * (_kk[538] + _kk[539] + _kk[541] + 8.393 * _kk[542] + _kk[543])
-                + (_kk[547] + 8.393 * (_kk[431] + _kk[320]) + _kk[475] + _kk[481]
-                    + _kk[550]) * _kk[36]));
-    _kk[552] = -(-(_kk[122] * _kk[391]) - _kk[172] * _kk[390] - _kk[392] * _kk[148])
-        + (tau_shoulder_pan_joint + _kk[551]);
-    _kk[553] = _kk[246] * _kk[256];
-    _kk[554] = -(0.21942 * _kk[553]);
-    _kk[555] = _kk[343] * _kk[309];
-    _kk[556] = -(1.219 * _kk[555]);
-    _kk[557] = _kk[261] * _kk[464];
-    _kk[558] = _kk[514] * _kk[24];
-    _kk[559] = -(0.004095 * _kk[240] * _kk[244]);
-    _kk[560] = 0.56875 * _kk[435];
-    _kk[561] = 1.219 * _kk[555];
-    _kk[562] = _kk[516] * _kk[244];
-    _kk[563] = -(2.275 * _kk[261] * _kk[324]);
-    _kk[564] = 0.39225 * (_kk[476] + _kk[479]);
-    _kk[565] = 0.111172755531 * _kk[553];
-    _kk[566] = _kk[507] * _kk[25];
-    _kk[567] = -(_kk[391] * _kk[111]);
-    _kk[568] = tau_elbow_joint
-        - (_kk[554] + _kk[556] + _kk[557] + _kk[558] + _kk[559] + _kk[560] + _kk[561]
-            + _kk[562] + _kk[563] + _kk[564] + _kk[565] + _kk[566])
-        - (-(_kk[178] * _kk[392]) - _kk[390] * _kk[148] + _kk[567]);
-    _kk[569] = -(_kk[416] * _kk[187]) + _kk[424] - _kk[186] * _kk[552]
-        - _kk[568] * _kk[185];
-    _kk[570] = -(-(_kk[215] * _kk[390]) - _kk[220] * _kk[392] + _kk[567])
-        + (tau_wrist_1_joint
-            - (_kk[554] + _kk[556] + _kk[558] + _kk[561] + _kk[565] + _kk[566]));
-    _kk[571] = -(_kk[228] * _kk[569]) + _kk[570] - _kk[211] * _kk[552]
-        - _kk[568] * _kk[216] - _kk[217] * _kk[416];
-    _kk[572] = -(-(_kk[200] * _kk[392]) - _kk[390] * _kk[173] + _kk[567])
+            - (_kk[419] + _kk[422] + _kk[424] + _kk[428] + _kk[429] + _kk[431]
+                + _kk[432]));
+    _kk[495] = tau_wrist_3_joint - (_kk[449] + _kk[450] + _kk[451] + _kk[453] + _kk[454])
+        - (-(0.0171364731454 * _kk[383] * _kk[32]) - _kk[210] * _kk[382]);
+    _kk[496] = -(_kk[493] * _kk[207]) - _kk[494] * _kk[214] + _kk[495]
+        - _kk[216] * _kk[477];
+    _kk[497] = tau_wrist_1_joint
+        - (_kk[478] + _kk[481] + _kk[484] + _kk[487] + _kk[490] + _kk[491])
+        - (_kk[492] - _kk[383] * _kk[197] - _kk[194] * _kk[382]);
+    _kk[498] = -(_kk[189] * _kk[477]) - _kk[225] * _kk[496] + _kk[497]
+        - _kk[494] * _kk[190] - _kk[101] * _kk[493];
+    _kk[499] = -(-(_kk[140] * _kk[382]) - _kk[146] * _kk[383] + _kk[492])
         + (tau_shoulder_lift_joint
-            - ((_kk[554] + _kk[556] + _kk[557] + _kk[558] + _kk[559] + _kk[560]
-                + _kk[561] + _kk[562] + _kk[563] - 0.0151074 * _kk[536]
-                - 0.13585 * _kk[546] * _kk[257] - 0.1548946824425 * _kk[259] * _kk[257]
-                + 2.35004 * _kk[542] + 0.425 * _kk[540] + _kk[564]
-                + 0.88490187591 * _kk[536]) + (_kk[565] + _kk[566])));
-    _kk[573] = -(_kk[233] * _kk[571]) + _kk[572] - _kk[101] * _kk[416]
-        - _kk[205] * _kk[569] - _kk[568] * _kk[106] - _kk[552] * _kk[126];
-    _kk[574] = _kk[573] * _kk[235];
-    _kk[575] = _kk[235] * _kk[233];
-    _kk[576] = _kk[229] * _kk[571] - _kk[573] * _kk[575];
-    _kk[577] = _kk[205] * _kk[235];
-    _kk[578] = -(_kk[228] * _kk[576]) + _kk[198] * _kk[569] - _kk[577] * _kk[573];
-    _kk[579] = _kk[235] * _kk[127];
-    _kk[580] = -(_kk[578] * _kk[197] + _kk[573] * _kk[579] + _kk[225] * _kk[576])
-        + _kk[416];
-    _kk[581] = _kk[174] * _kk[235];
-    _kk[582] = -(_kk[218] * _kk[576] + _kk[573] * _kk[581] + _kk[578] * _kk[196])
-        + _kk[552];
-    _kk[583] = _kk[203] * _kk[235];
-    _kk[584] = _kk[568]
-        - (_kk[576] * _kk[226] + _kk[578] * _kk[190] + _kk[573] * _kk[583]);
-    _kk[585] = _kk[199] * _kk[235];
-    _kk[586] = _kk[424]
-        - (_kk[576] * _kk[224] + _kk[195] * _kk[578] + _kk[573] * _kk[585]);
-    _kk[587] = -(_kk[185] * _kk[584]) - _kk[582] * _kk[186] + _kk[586]
-        - _kk[187] * _kk[580];
-    _kk[588] = _kk[175] - _kk[215] * _kk[186] - _kk[220] * _kk[185] + _kk[189];
-    _kk[589] = _kk[235] * _kk[231];
-    _kk[590] = _kk[570]
-        - (_kk[576] * _kk[223] + _kk[588] * _kk[578] + _kk[573] * _kk[589]);
-    _kk[591] = -(_kk[582] * _kk[211]) - _kk[228] * _kk[587] - _kk[217] * _kk[580]
-        - _kk[216] * _kk[584] + _kk[590];
-    _kk[592] = _kk[230] - _kk[200] * _kk[216] - _kk[211] * _kk[173] + _kk[222];
-    _kk[593] = _kk[175] - _kk[186] * _kk[173] - _kk[200] * _kk[185] + _kk[189];
-    _kk[594] = _kk[235] * _kk[234];
-    _kk[595] = _kk[572]
-        - (_kk[576] * _kk[592] + _kk[578] * _kk[593] + _kk[573] * _kk[594]);
-    _kk[596] = -(_kk[101] * _kk[580]) - _kk[582] * _kk[126] - _kk[205] * _kk[587]
-        - _kk[591] * _kk[233] + _kk[595] - _kk[106] * _kk[584];
-    _kk[597] = _kk[596] * _kk[235];
-    _kk[598] = _kk[574] + _kk[597];
-    _kk[599] = -(_kk[598] * _kk[101]);
-    _kk[600] = -_kk[391];
-    _kk[601] = _kk[591] * _kk[229] - _kk[596] * _kk[575];
-    _kk[602] = -(_kk[228] * _kk[601]) + _kk[587] * _kk[198] - _kk[596] * _kk[577];
-    _kk[603] = _kk[602] + _kk[578];
-    _kk[604] = -(_kk[603] * _kk[187]);
-    _kk[605] = _kk[576] + _kk[601];
-    _kk[606] = -(_kk[217] * _kk[605]);
-    _kk[607] = _kk[599] + _kk[600] + _kk[604] + _kk[606];
-    _kk[608] = _kk[34] * _kk[126];
-    _kk[609] = 0.13585 * _kk[608];
-    _kk[610] = 0.425 * (_kk[8] * _kk[34] + _kk[37] * _kk[126]);
-    _kk[611] = 0.093 * _kk[608];
-    _kk[612] = -(0.1197 * _kk[608]);
-    _kk[613] = _kk[126] * _kk[33];
-    _kk[614] = _kk[106] * _kk[4];
-    _kk[615] = _kk[20] * _kk[613] + _kk[63] - _kk[106] * _kk[63] + _kk[6] * _kk[34]
-        + _kk[58] * _kk[614] + _kk[40] * _kk[126];
-    _kk[616] = 0.39225 * _kk[615];
-    _kk[617] = _kk[25] * _kk[101];
-    _kk[618] = _kk[106] * _kk[5];
-    _kk[619] = _kk[20] * _kk[106];
-    _kk[620] = -(_kk[45] * _kk[126] - _kk[58] * _kk[618] + _kk[61]) + _kk[613] * _kk[9]
-        + _kk[19] * _kk[34] + _kk[619] * _kk[34];
-    _kk[621] = _kk[615] * _kk[27] + _kk[620] * _kk[16];
-    _kk[622] = -(_kk[201] * _kk[33] - _kk[608] * _kk[25])
-        - (-(_kk[72] * _kk[617]) + _kk[24] * _kk[621]);
-    _kk[623] = 0.0823 * _kk[622];
-    _kk[624] = _kk[615] * _kk[16] + _kk[620] * _kk[18];
-    _kk[625] = 0.09465 * _kk[624];
-    _kk[626] = _kk[609] + _kk[610] + _kk[611] + _kk[612]
-        - (_kk[609] + _kk[610] + _kk[611] + _kk[612] + _kk[616]) + _kk[623] + _kk[625]
-        + _kk[616];
-    _kk[627] = _kk[29] * _kk[617];
-    _kk[628] = _kk[0] - _kk[7];
-    _kk[629] = _kk[3] * _kk[614] - (_kk[6] - _kk[106] * _kk[9]) + _kk[628] * _kk[5];
-    _kk[630] = _kk[619] + _kk[19] - _kk[3] * _kk[618] + _kk[628] * _kk[4];
-    _kk[631] = _kk[629] * _kk[16] + _kk[27] * _kk[630];
-    _kk[632] = _kk[24] * _kk[631];
-    _kk[633] = -(0.0823 * (-_kk[627] + _kk[632]));
-    _kk[634] = _kk[16] * _kk[630] + _kk[629] * _kk[18];
-    _kk[635] = 0.09465 * _kk[634];
-    _kk[636] = 0.39225 * _kk[630];
-    _kk[637] = 0.425 * _kk[3];
-    _kk[638] = _kk[633] + _kk[635] - (_kk[636] + _kk[637]) + _kk[636] + _kk[637];
-    _kk[639] = _kk[22] * _kk[626] - (_kk[66] * _kk[638] + _kk[624] * _kk[82])
-        + _kk[80] * _kk[634];
-    _kk[640] = -(_kk[210] * _kk[126]) + _kk[33] * _kk[638];
-    _kk[641] = _kk[609] + _kk[610] + _kk[611] + _kk[612]
-        - (_kk[609] + _kk[610] + _kk[611] + _kk[612] + _kk[625] + _kk[616]) + _kk[623]
-        + _kk[625] + _kk[616];
-    _kk[642] = _kk[633] + _kk[635] - (_kk[635] + _kk[636] + _kk[637]) + _kk[636]
-        + _kk[637];
-    _kk[643] = -(_kk[30] * _kk[641] - _kk[627] * _kk[180] + _kk[180] * _kk[632])
-        - (_kk[73] * _kk[642] + _kk[622] * _kk[182]);
-    _kk[644] = -_kk[390] - _kk[186] * _kk[603] - _kk[211] * _kk[605]
-        - _kk[598] * _kk[126];
-    _kk[645] = _kk[609] + _kk[610] + _kk[611] + _kk[612] + _kk[623] + _kk[625]
-        + _kk[616];
-    _kk[646] = -_kk[392];
-    _kk[647] = -(_kk[603] * _kk[185]);
-    _kk[648] = -(_kk[598] * _kk[106]);
-    _kk[649] = -(_kk[216] * _kk[605]);
-    _kk[650] = _kk[646] + _kk[647] + _kk[648] + _kk[649];
-    _kk[651] = _kk[633] + _kk[635] + _kk[636] - 0.425 * _kk[3] + _kk[637];
-    _kk[652] = _kk[651] * _kk[33] - _kk[77] * _kk[126];
-    _kk[653] = _kk[633] + _kk[635] + _kk[636] + _kk[637];
-    _kk[654] = -(_kk[100] * _kk[126]) + _kk[653] * _kk[33];
-    _kk[655] = -(_kk[106] * _kk[44]) + _kk[6] * _kk[33] + _kk[37] * _kk[614]
-        - _kk[20] * _kk[608] + _kk[44] - _kk[60] * _kk[126];
-    _kk[656] = -(_kk[608] * _kk[9]) + _kk[619] * _kk[33] + _kk[19] * _kk[33]
-        - (-(_kk[126] * _kk[64]) + _kk[41] - _kk[37] * _kk[618]);
-    _kk[657] = _kk[655] * _kk[27] + _kk[656] * _kk[16];
-    _kk[658] = _kk[613] * _kk[25] + _kk[34] * _kk[201]
-        - (_kk[24] * _kk[657] - _kk[48] * _kk[617]);
-    _kk[659] = _kk[656] * _kk[18] + _kk[655] * _kk[16];
-    _kk[660] = 0.09465 * _kk[659];
-    _kk[661] = 0.13585 * _kk[613];
-    _kk[662] = 0.425 * (-(_kk[58] * _kk[126]) + _kk[8] * _kk[33]);
-    _kk[663] = 0.39225 * _kk[655];
-    _kk[664] = 0.093 * _kk[613];
-    _kk[665] = -(0.1197 * _kk[613]);
-    _kk[666] = 0.0823 * _kk[658];
-    _kk[667] = _kk[660] - (_kk[661] + _kk[662] + _kk[663] + _kk[664] + _kk[665])
-        + _kk[661] + _kk[666] + _kk[662] + _kk[663] + _kk[664] + _kk[665];
-    _kk[668] = _kk[624] * _kk[79] - (_kk[659] * _kk[80] + _kk[54] * _kk[626])
-        + _kk[66] * _kk[667];
-    _kk[669] = _kk[660]
-        - (_kk[660] + _kk[661] + _kk[662] + _kk[663] + _kk[664] + _kk[665]) + _kk[661]
-        + _kk[666] + _kk[662] + _kk[663] + _kk[664] + _kk[665];
-    _kk[670] = _kk[622] * _kk[179] + _kk[73] * _kk[669]
-        - (_kk[49] * _kk[641] + _kk[180] * _kk[658]);
-    _kk[671] = -(-(_kk[608] * _kk[84])
-        + _kk[33]
-            * (_kk[660] + _kk[661] + _kk[666] + _kk[662]
-                - (_kk[661] + _kk[662] + _kk[665]) + _kk[663] + _kk[664] + _kk[665]))
-        - (_kk[613] * _kk[85]
-            + _kk[34]
-                * (_kk[609] + _kk[610] + _kk[611] + _kk[612] + _kk[623] + _kk[625]
-                    - (_kk[609] + _kk[610] + _kk[612]) + _kk[616]));
-    _kk[672] = -((-(_kk[661] + _kk[662] + _kk[663] + _kk[665]) + _kk[660] + _kk[661]
-        + _kk[666] + _kk[662] + _kk[663] + _kk[664] + _kk[665]) * _kk[33]
-        - _kk[608] * _kk[208])
-        - (_kk[613] * _kk[207]
-            + _kk[34]
-                * (_kk[609] + _kk[610] + _kk[611] + _kk[612] + _kk[623] + _kk[625]
-                    + _kk[616] - (_kk[609] + _kk[610] + _kk[612] + _kk[616])));
-    _kk[673] = -(_kk[34]
-        * (_kk[609] + _kk[610] + _kk[611] + _kk[612] - 0.13585 * _kk[608] + _kk[623]
-            + _kk[625] + _kk[616]) + _kk[613] * _kk[92])
-        - (-(_kk[608] * _kk[93])
-            + (_kk[660] + _kk[661] + _kk[666] + _kk[662] + _kk[663] - 0.13585 * _kk[613]
-                + _kk[664] + _kk[665]) * _kk[33]);
-    _kk[674] = u_wrist_2_joint * _kk[668] + u_wrist_3_joint * _kk[670]
-        + u_elbow_joint * _kk[671] + u_wrist_1_joint * _kk[672]
-        + u_shoulder_lift_joint * _kk[673];
-    _kk[675] = u_shoulder_pan_joint * _kk[645] + u_shoulder_lift_joint * _kk[654]
-        + u_elbow_joint * _kk[652] + u_wrist_3_joint * _kk[643]
-        + u_wrist_2_joint * _kk[639] + u_wrist_1_joint * _kk[640];
-    _kk[676] = _kk[30] * _kk[669] + _kk[658] * _kk[182] - _kk[627] * _kk[179]
-        + _kk[642] * _kk[49] + _kk[179] * _kk[632];
-    _kk[677] = _kk[660] + _kk[661] + _kk[666] + _kk[662] + _kk[663] + _kk[664]
-        + _kk[665];
-    _kk[678] = _kk[659] * _kk[82] - (_kk[79] * _kk[634] + _kk[22] * _kk[667])
-        + _kk[54] * _kk[638];
-    _kk[679] = _kk[96] * _kk[126] + _kk[653] * _kk[34];
-    _kk[680] = _kk[34] * _kk[651] + _kk[35] * _kk[126];
-    _kk[681] = _kk[126] * _kk[206] + _kk[34] * _kk[638];
-    _kk[682] = u_wrist_3_joint * _kk[676] - u_shoulder_pan_joint * _kk[677]
-        + u_wrist_2_joint * _kk[678] + u_shoulder_lift_joint * _kk[679]
-        + u_elbow_joint * _kk[680] + u_wrist_1_joint * _kk[681];
-    _kk[683] = _kk[124] * _kk[674] - _kk[123] * _kk[675] + _kk[125] * _kk[682];
-    _kk[684] = _kk[237] - _kk[683] * _kk[8];
-    _kk[685] = 0.1197 * _kk[684] - 0.13585 * _kk[684];
-    _kk[686] = _kk[5] * _kk[685];
-    _kk[687] = u_shoulder_pan_joint * _kk[628];
-    _kk[688] = _kk[687] - _kk[3] * _kk[683];
-    _kk[689] = -(0.13585 * (_kk[259] - _kk[683] * _kk[36])) - 0.1197 * _kk[688];
-    _kk[690] = -(_kk[689] * _kk[4] - _kk[258] * _kk[618]);
-    _kk[691] = _kk[105] * _kk[674] + _kk[103] * _kk[682] + _kk[104] * _kk[675];
-    _kk[692] = _kk[260] * _kk[614];
-    _kk[693] = _kk[686] + _kk[690] - 0.39225 * _kk[691] + _kk[692];
-    _kk[694] = _kk[693] * _kk[18];
-    _kk[695] = _kk[689] * _kk[5] + _kk[4] * _kk[685] - _kk[260] * _kk[618]
-        + _kk[258] * _kk[614];
-    _kk[696] = _kk[695] * _kk[16];
-    _kk[697] = _kk[694] + _kk[696];
-    _kk[698] = -(u_wrist_1_joint * _kk[697]);
-    _kk[699] = u_shoulder_lift_joint * _kk[8];
-    _kk[700] = -(_kk[683] * _kk[699]) + _kk[283];
-    _kk[701] = -(0.13585 * _kk[700]);
-    _kk[702] = 0.1197 * _kk[700] + _kk[701];
-    _kk[703] = -(_kk[324] * _kk[691]);
-    _kk[704] = _kk[686] + _kk[690] + _kk[692];
-    _kk[705] = u_elbow_joint * _kk[704];
-    _kk[706] = u_shoulder_lift_joint * _kk[36];
-    _kk[707] = -(_kk[683] * _kk[706]) + _kk[306];
-    _kk[708] = 0.13585 * _kk[707];
-    _kk[709] = u_shoulder_lift_joint * _kk[3];
-    _kk[710] = -(_kk[683] * _kk[709]);
-    _kk[711] = u_shoulder_lift_joint * _kk[687];
-    _kk[712] = _kk[710] + _kk[711];
-    _kk[713] = _kk[708] + 0.1197 * _kk[712];
-    _kk[714] = _kk[702] * _kk[5] - _kk[318] * _kk[618] + _kk[703] + _kk[614] * _kk[321]
-        + _kk[705] + _kk[713] * _kk[4];
-    _kk[715] = -(_kk[261] * _kk[691]);
-    _kk[716] = -(u_elbow_joint * _kk[695] + _kk[715]);
-    _kk[717] = _kk[713] * _kk[5] - (-(_kk[618] * _kk[321]) + _kk[702] * _kk[4])
-        + _kk[318] * _kk[614] + _kk[716];
-    _kk[718] = u_shoulder_pan_joint * _kk[106];
-    _kk[719] = _kk[238] - _kk[237] * _kk[618] + _kk[687] * _kk[4] + _kk[20] * _kk[718]
-        - _kk[683] * _kk[6] - _kk[683] * _kk[9];
-    _kk[720] = -(-(_kk[20] * _kk[683]) - _kk[718] * _kk[9] + _kk[242])
-        + _kk[237] * _kk[614] + _kk[687] * _kk[5] - _kk[683] * _kk[19];
-    _kk[721] = _kk[719] * _kk[27] + _kk[16] * _kk[720];
-    _kk[722] = u_wrist_1_joint * _kk[721];
-    _kk[723] = _kk[709] * _kk[4];
-    _kk[724] = -(_kk[691] * _kk[244]);
-    _kk[725] = -(_kk[724] + u_elbow_joint * _kk[719]);
-    _kk[726] = -(_kk[281] * _kk[718] - _kk[683] * _kk[290] + _kk[284])
-        - (_kk[711] * _kk[4] - _kk[283] * _kk[618] - _kk[683] * _kk[723]) + _kk[725];
-    _kk[727] = _kk[709] * _kk[5];
-    _kk[728] = u_elbow_joint * _kk[720];
-    _kk[729] = -(_kk[691] * _kk[240]);
-    _kk[730] = -(-(_kk[718] * _kk[290]) - _kk[281] * _kk[683] + _kk[289])
-        + _kk[283] * _kk[614] - _kk[683] * _kk[727] + _kk[711] * _kk[5] + _kk[728]
-        + _kk[729];
-    _kk[731] = _kk[722] + _kk[726] * _kk[18] + _kk[730] * _kk[16];
-    _kk[732] = _kk[698] + _kk[27] * _kk[714] + _kk[717] * _kk[16] - 0.093 * _kk[731];
-    _kk[733] = -(0.39225 * _kk[726]) + 0.425 * _kk[700];
-    _kk[734] = _kk[719] * _kk[16];
-    _kk[735] = _kk[18] * _kk[720];
-    _kk[736] = _kk[734] + _kk[735];
-    _kk[737] = -(u_wrist_1_joint * _kk[736]);
-    _kk[738] = _kk[726] * _kk[16] + _kk[737] + _kk[730] * _kk[27];
-    _kk[739] = _kk[201] * _kk[236] - (-(_kk[246] * _kk[617]) + _kk[721] * _kk[24])
-        - _kk[25] * _kk[691];
-    _kk[740] = u_wrist_2_joint * _kk[739];
-    _kk[741] = -(_kk[99] * _kk[682]) - _kk[91] * _kk[674] - _kk[98] * _kk[675];
-    _kk[742] = -(_kk[272] * _kk[741]);
-    _kk[743] = _kk[201] * _kk[294] + _kk[25] * _kk[738] + _kk[740] + _kk[742];
-    _kk[744] = -_kk[741] + _kk[734] + _kk[735];
-    _kk[745] = _kk[201] * _kk[246] - _kk[24] * _kk[691] - _kk[617] * _kk[236]
-        + _kk[721] * _kk[25];
-    _kk[746] = -(_kk[744] * _kk[107]) + _kk[108] * _kk[745];
-    _kk[747] = _kk[695] * _kk[27];
-    _kk[748] = _kk[693] * _kk[16];
-    _kk[749] = -(0.093 * _kk[736]) + _kk[747] + _kk[748];
-    _kk[750] = _kk[749] * _kk[25];
-    _kk[751] = _kk[201] * _kk[268];
-    _kk[752] = -(_kk[254] * _kk[617]);
-    _kk[753] = -(0.39225 * _kk[720]) - 0.425 * _kk[688];
-    _kk[754] = _kk[24] * _kk[753];
-    _kk[755] = _kk[750] + _kk[751] + 0.09465 * _kk[739] + _kk[752] + _kk[754];
-    _kk[756] = _kk[107] * _kk[755];
-    _kk[757] = _kk[694] + _kk[696] + 0.093 * _kk[721];
-    _kk[758] = _kk[757] * _kk[108];
-    _kk[759] = _kk[756] + 0.0823 * _kk[746] + _kk[758];
-    _kk[760] = _kk[108] * _kk[755];
-    _kk[761] = _kk[745] * _kk[107] + _kk[744] * _kk[108];
-    _kk[762] = -(_kk[757] * _kk[107]);
-    _kk[763] = _kk[760] - 0.0823 * _kk[761] + _kk[762];
-    _kk[764] = _kk[750] + _kk[751] + _kk[752] + _kk[754];
-    _kk[765] = -(-(_kk[304] * _kk[741]) + u_wrist_2_joint * _kk[764]);
-    _kk[766] = -(-(_kk[328] * _kk[617]) + _kk[24] * _kk[732]) + _kk[307] * _kk[201]
-        + _kk[25] * _kk[733] - 0.09465 * _kk[743]
-        - (_kk[746] * _kk[279] + _kk[759] * _kk[253]) + _kk[763] * _kk[300] + _kk[765]
-        + _kk[303] * _kk[761];
-    _kk[767] = -(_kk[34] * _kk[617]) + _kk[48] * _kk[201] + _kk[613] * _kk[24]
-        + _kk[25] * _kk[657];
-    _kk[768] = _kk[254] * _kk[201];
-    _kk[769] = _kk[25] * _kk[753];
-    _kk[770] = -(_kk[749] * _kk[24] - _kk[268] * _kk[617]);
-    _kk[771] = _kk[768] + _kk[769] + _kk[770];
-    _kk[772] = u_wrist_2_joint * _kk[771];
-    _kk[773] = -(_kk[741] * _kk[349]);
-    _kk[774] = -(-(_kk[247] * _kk[741]) + u_wrist_2_joint * _kk[745]);
-    _kk[775] = _kk[24] * _kk[733] + _kk[772] + _kk[773]
-        + 0.09465 * (-(_kk[24] * _kk[738] - _kk[294] * _kk[617]) + _kk[774])
-        + _kk[25] * _kk[732] - _kk[307] * _kk[617] + _kk[328] * _kk[201];
-    _kk[776] = _kk[746] * _kk[341];
-    _kk[777] = _kk[747] + _kk[748];
-    _kk[778] = u_wrist_1_joint * _kk[777];
-    _kk[779] = _kk[16] * _kk[714] + _kk[717] * _kk[18] + _kk[778] + 0.093 * _kk[738];
-    _kk[780] = -(u_wrist_3_joint * _kk[761]);
-    _kk[781] = -(0.09465 * _kk[745]) + _kk[768] + _kk[769] + _kk[770];
-    _kk[782] = _kk[253] * _kk[781];
-    _kk[783] = _kk[760] + _kk[762];
-    _kk[784] = u_wrist_3_joint * _kk[783];
-    _kk[785] = _kk[107] * _kk[775] + _kk[776] + _kk[108] * _kk[779]
-        + 0.0823 * (_kk[743] * _kk[108] + _kk[780] - _kk[731] * _kk[107]) + _kk[782]
-        - (_kk[338] * _kk[763] + _kk[303] * _kk[739]) + _kk[784];
-    _kk[786] = u_wrist_3_joint * _kk[746];
-    _kk[787] = _kk[756] + _kk[758];
-    _kk[788] = -(u_wrist_3_joint * _kk[787]);
-    _kk[789] = _kk[341] * _kk[761] + _kk[781] * _kk[300];
-    _kk[790] = -(_kk[107] * _kk[779]) + _kk[739] * _kk[279]
-        - 0.0823 * (_kk[731] * _kk[108] + _kk[743] * _kk[107] + _kk[786])
-        + _kk[108] * _kk[775] + _kk[788] - _kk[789] + _kk[759] * _kk[338];
-    _kk[791] = _kk[607] * _kk[639] + _kk[640] * _kk[605] + _kk[643] * _kk[603]
-        + _kk[644] * _kk[645] + _kk[650] * _kk[652] + _kk[598] * _kk[654]
-        + (_kk[329] * _kk[658] + _kk[766] * _kk[49]
-            + (_kk[767] * _kk[107] + _kk[659] * _kk[108]) * _kk[372]
-            + _kk[358] * (_kk[108] * _kk[767] - _kk[659] * _kk[107])
-            + _kk[385] * _kk[785] + _kk[790] * _kk[388]);
-    _kk[792] = _kk[25] * _kk[107];
-    _kk[793] = _kk[108] * _kk[29];
-    _kk[794] = _kk[650] * _kk[671] + _kk[598] * _kk[673] + _kk[670] * _kk[603]
-        + _kk[672] * _kk[605] + _kk[668] * _kk[607]
-        + (_kk[790] * _kk[333] + _kk[362] * _kk[785]
-            + (_kk[792] * _kk[631] + _kk[634] * _kk[108] + _kk[360] * _kk[201])
-                * _kk[372]
-            - (_kk[766] * _kk[30] - _kk[329] * _kk[627] + _kk[329] * _kk[632])
-            + (-(_kk[634] * _kk[107]) + _kk[330] * _kk[631] + _kk[793] * _kk[201])
-                * _kk[358]);
-    _kk[795] = _kk[25] * _kk[621] + _kk[201] * _kk[72]
-        - (-(_kk[608] * _kk[24]) - _kk[33] * _kk[617]);
-    _kk[796] = _kk[329] * _kk[622] + _kk[766] * _kk[73]
-        + (_kk[795] * _kk[108] - _kk[624] * _kk[107]) * _kk[358] + _kk[377] * _kk[785]
-        + _kk[790] * _kk[380] + (_kk[624] * _kk[108] + _kk[795] * _kk[107]) * _kk[372]
-        + (-(_kk[644] * _kk[677]) + _kk[598] * _kk[679] + _kk[650] * _kk[680]
-            + _kk[676] * _kk[603] + _kk[681] * _kk[605] + _kk[607] * _kk[678]);
-    _kk[797] = -(_kk[123] * _kk[791]) + _kk[124] * _kk[794] + _kk[125] * _kk[796];
-    _kk[798] = _kk[104] * _kk[791] + _kk[103] * _kk[796] + _kk[105] * _kk[794];
-    _kk[799] = -(_kk[91] * _kk[794]) - _kk[99] * _kk[796] - _kk[791] * _kk[98];
-    _kk[800] = -(_kk[799] * _kk[111]);
-    _kk[801] = -(_kk[596] * _kk[589] + _kk[223] * _kk[601] + _kk[588] * _kk[602])
-        + _kk[590];
-    _kk[802] = -(_kk[226] * _kk[601] + _kk[596] * _kk[583] + _kk[602] * _kk[190])
-        + _kk[584];
-    _kk[803] = -(_kk[596] * _kk[579] + _kk[602] * _kk[197] + _kk[225] * _kk[601])
-        + _kk[580];
-    _kk[804] = _kk[582]
-        - (_kk[596] * _kk[581] + _kk[602] * _kk[196] + _kk[218] * _kk[601]);
-    _kk[805] = -(_kk[224] * _kk[601] + _kk[596] * _kk[585] + _kk[602] * _kk[195])
-        + _kk[586];
-    _kk[806] = -(_kk[592] * _kk[601] + _kk[596] * _kk[594] + _kk[602] * _kk[593])
-        + _kk[595];
-    _kk[807] = _kk[806] * _kk[94] + _kk[803] * _kk[81] + _kk[801] * _kk[209]
-        + _kk[802] * _kk[86] + _kk[181] * _kk[805];
-    _kk[808] = 1.0
-        / (_kk[209] * _kk[209] + _kk[81] * _kk[81] + _kk[86] * _kk[86]
-            + _kk[94] * _kk[94] + _kk[181] * _kk[181]);
-    _kk[809] = _kk[100] * _kk[94] + _kk[210] * _kk[209] + _kk[88] * _kk[81]
-        + _kk[77] * _kk[86] + _kk[181] * _kk[184];
-    _kk[810] = _kk[808] * _kk[809];
-    _kk[811] = _kk[35] * _kk[86] + _kk[209] * _kk[206] + _kk[83] * _kk[81]
-        + _kk[181] * _kk[183] + _kk[96] * _kk[94];
-    _kk[812] = _kk[811] * _kk[808];
-    _kk[813] = -(_kk[35] * _kk[802] + _kk[183] * _kk[805] + _kk[76] * _kk[804]
-        + _kk[801] * _kk[206] + _kk[83] * _kk[803] + _kk[96] * _kk[806])
-        + _kk[807] * _kk[812];
-    _kk[814] = _kk[83] * _kk[88] + _kk[210] * _kk[206] + _kk[184] * _kk[183]
-        - _kk[812] * _kk[809] + _kk[77] * _kk[35] + _kk[96] * _kk[100]
-        - _kk[76] * _kk[56];
-    _kk[815] = 1.0
-        / (_kk[96] * _kk[95] * _kk[33] + _kk[183] * _kk[183]
-            + _kk[82] * _kk[33] * _kk[206] + _kk[35] * _kk[32] * _kk[33]
-            - _kk[812] * _kk[811] + _kk[76] * _kk[76] + _kk[83] * _kk[83]);
-    _kk[816] = _kk[814] * _kk[815];
-    _kk[817] = 1.0
-        / (_kk[77] * _kk[34] * _kk[32] + _kk[210] * _kk[34] * _kk[82]
-            + _kk[184] * _kk[184] + _kk[95] * _kk[100] * _kk[34] + _kk[88] * _kk[88]
-            + _kk[56] * _kk[56] - _kk[814] * _kk[816] - _kk[810] * _kk[809]);
-    _kk[818] = (-(_kk[801] * _kk[210] + _kk[77] * _kk[802] + _kk[88] * _kk[803]
-        - _kk[804] * _kk[56] + _kk[184] * _kk[805] + _kk[100] * _kk[806])
-        + _kk[807] * _kk[810] - _kk[813] * _kk[816]) * _kk[817];
-    _kk[819] = _kk[813] * _kk[815] - _kk[818] * _kk[816];
-    _kk[820] = -(_kk[818] * _kk[810]) - _kk[807] * _kk[808] - _kk[812] * _kk[819];
-    _kk[821] = -(2.275 * (_kk[324] * _kk[695] + _kk[261] * _kk[704]));
-    _kk[822] = _kk[259] * _kk[36];
-    _kk[823] = -(_kk[683] * _kk[822]);
-    _kk[824] = _kk[259] * _kk[8];
-    _kk[825] = _kk[777] * _kk[309] + _kk[697] * _kk[343];
-    _kk[826] = 1.219 * _kk[825];
-    _kk[827] = -(0.56875 * _kk[691]) + 2.275 * _kk[704];
-    _kk[828] = _kk[261] * _kk[827];
-    _kk[829] = _kk[574] + _kk[646] + _kk[597] + _kk[647] + _kk[648] + _kk[649];
-    _kk[830] = _kk[3] * _kk[644];
-    _kk[831] = -_kk[306] + _kk[830];
-    _kk[832] = -(0.13585 * _kk[36] * _kk[644]);
-    _kk[833] = _kk[431] - 0.1197 * _kk[831] + _kk[320] + _kk[832];
-    _kk[834] = -(_kk[4] * _kk[833]);
-    _kk[835] = _kk[8] * _kk[644];
-    _kk[836] = -(0.13585 * _kk[835]);
-    _kk[837] = _kk[835] + _kk[283];
-    _kk[838] = _kk[316] + _kk[429] + _kk[836]
-        - (-(0.425 * _kk[598]) - 0.1197 * _kk[837]);
-    _kk[839] = _kk[838] * _kk[5];
-    _kk[840] = 0.39225 * _kk[829] + _kk[834] + _kk[314] + _kk[839];
-    _kk[841] = _kk[18] * _kk[840];
-    _kk[842] = _kk[831] * _kk[5] + _kk[288] - _kk[4] * _kk[837];
-    _kk[843] = _kk[16] * _kk[842];
-    _kk[844] = _kk[5] * _kk[837] + _kk[831] * _kk[4] + _kk[285];
-    _kk[845] = _kk[844] * _kk[27];
-    _kk[846] = _kk[280] + _kk[843] + _kk[845];
-    _kk[847] = _kk[325] + _kk[838] * _kk[4] + _kk[833] * _kk[5];
-    _kk[848] = _kk[847] * _kk[16];
-    _kk[849] = _kk[841] + 0.093 * _kk[846] + _kk[344] + _kk[848];
-    _kk[850] = -(_kk[849] * _kk[107]);
-    _kk[851] = _kk[847] * _kk[27];
-    _kk[852] = _kk[18] * _kk[842];
-    _kk[853] = _kk[844] * _kk[16];
-    _kk[854] = _kk[311] + _kk[852] + _kk[853];
-    _kk[855] = _kk[840] * _kk[16];
-    _kk[856] = _kk[310] + _kk[851] - 0.093 * _kk[854] + _kk[855];
-    _kk[857] = _kk[25] * _kk[856];
-    _kk[858] = _kk[574] + _kk[646] + _kk[576] + _kk[597] + _kk[647] + _kk[648] + _kk[649]
-        + _kk[601];
-    _kk[859] = _kk[858] * _kk[25];
-    _kk[860] = -(_kk[846] * _kk[24]);
-    _kk[861] = _kk[859] + _kk[860] + _kk[351];
-    _kk[862] = -(0.39225 * _kk[842]) - 0.425 * _kk[831];
-    _kk[863] = _kk[24] * _kk[862];
-    _kk[864] = _kk[350] + _kk[857] + 0.09465 * _kk[861] + _kk[863];
-    _kk[865] = _kk[108] * _kk[864];
-    _kk[866] = _kk[448] + _kk[453] + 0.1879 * (_kk[850] + _kk[865] + _kk[357]);
-    _kk[867] = -(_kk[866] * _kk[107]);
-    _kk[868] = 1.219 * _kk[849];
-    _kk[869] = _kk[108] * _kk[849];
-    _kk[870] = _kk[864] * _kk[107];
-    _kk[871] = _kk[457] + 0.1879 * (_kk[869] + _kk[370] + _kk[870]) + _kk[458];
-    _kk[872] = _kk[108] * _kk[871];
-    _kk[873] = _kk[466] + _kk[867] + _kk[469] + _kk[868] + _kk[470] + _kk[872]
-        + 1.219 * (_kk[841] + _kk[344] + _kk[848]) + _kk[472];
-    _kk[874] = _kk[295] + _kk[846] * _kk[25] + _kk[858] * _kk[24];
-    _kk[875] = _kk[862] * _kk[25];
-    _kk[876] = -(_kk[24] * _kk[856]);
-    _kk[877] = 0.1879 * (-(0.09465 * _kk[874]) + _kk[875] + _kk[876] + _kk[305]);
-    _kk[878] = _kk[877] + _kk[439] + _kk[440] + _kk[441] + _kk[442]
-        + 1.219 * (_kk[875] + _kk[876] + _kk[305]);
-    _kk[879] = -(_kk[24] * _kk[878]);
-    _kk[880] = _kk[107] * _kk[871];
-    _kk[881] = _kk[866] * _kk[108];
-    _kk[882] = 1.219 * (_kk[350] + _kk[857] + _kk[863]) + _kk[446] + _kk[880] + _kk[456]
-        + _kk[881];
-    _kk[883] = _kk[882] * _kk[25];
-    _kk[884] = _kk[427] + _kk[428] + _kk[879] + 1.219 * (_kk[310] + _kk[851] + _kk[855])
-        + _kk[883];
-    _kk[885] = _kk[873] * _kk[18] + 2.275 * (_kk[834] + _kk[314] + _kk[839]) + _kk[477]
-        + _kk[478] + _kk[884] * _kk[16] + 0.56875 * _kk[829];
-    _kk[886] = _kk[885] * _kk[614];
-    _kk[887] = _kk[628] * _kk[644] - _kk[700];
-    _kk[888] = -(0.1197 * _kk[887]) + _kk[701] + _kk[429] + _kk[836];
-    _kk[889] = -(0.13585 * _kk[830]);
-    _kk[890] = 9.81 * _kk[628];
-    _kk[891] = _kk[710] + _kk[830] + _kk[711];
-    _kk[892] = _kk[889] + _kk[890] + 0.1197 * _kk[891] + _kk[708];
-    _kk[893] = _kk[703] - _kk[838] * _kk[618] + _kk[705] + _kk[888] * _kk[5]
-        + _kk[833] * _kk[614] + _kk[892] * _kk[4];
-    _kk[894] = _kk[882] * _kk[201];
-    _kk[895] = _kk[893] * _kk[27];
-    _kk[896] = _kk[838] * _kk[614] + _kk[892] * _kk[5]
-        - (-(_kk[833] * _kk[618]) + _kk[888] * _kk[4]) + _kk[716];
-    _kk[897] = _kk[16] * _kk[896];
-    _kk[898] = _kk[18] * _kk[896];
-    _kk[899] = _kk[893] * _kk[16];
-    _kk[900] = _kk[614] * _kk[837] + _kk[891] * _kk[5] + _kk[887] * _kk[4] + _kk[728]
-        + _kk[729] - _kk[831] * _kk[618];
-    _kk[901] = -(_kk[891] * _kk[4] - _kk[837] * _kk[618]) + _kk[887] * _kk[5]
-        + _kk[831] * _kk[614] + _kk[725];
-    _kk[902] = _kk[27] * _kk[900] + _kk[737] + _kk[901] * _kk[16];
-    _kk[903] = _kk[898] + _kk[778] + _kk[899] + 0.093 * _kk[902];
-    _kk[904] = -(0.39225 * _kk[901]) - 0.425 * _kk[887];
-    _kk[905] = _kk[904] * _kk[24];
-    _kk[906] = -(_kk[862] * _kk[617]);
-    _kk[907] = _kk[201] * _kk[856];
-    _kk[908] = _kk[858] * _kk[201] - (_kk[24] * _kk[902] - _kk[846] * _kk[617])
-        + _kk[774];
-    _kk[909] = _kk[16] * _kk[900] + _kk[722] + _kk[901] * _kk[18];
-    _kk[910] = -(0.093 * _kk[909]) + _kk[698] + _kk[895] + _kk[897];
-    _kk[911] = _kk[25] * _kk[910];
-    _kk[912] = _kk[772] + _kk[905] + _kk[773] + _kk[906] + _kk[907] + 0.09465 * _kk[908]
-        + _kk[911];
-    _kk[913] = 0.1879 * (_kk[108] * _kk[903] + _kk[107] * _kk[912] + _kk[784])
-        - 0.1879 * (_kk[338] * _kk[783] + _kk[739] * _kk[369])
-        + 0.1879 * (_kk[776] + _kk[782]);
-    _kk[914] = _kk[913] * _kk[107];
-    _kk[915] = 0.1879 * (_kk[788] + _kk[108] * _kk[912] - _kk[903] * _kk[107])
-        - 0.1879 * _kk[789] + 0.1879 * (_kk[338] * _kk[787] + _kk[356] * _kk[739]);
-    _kk[916] = _kk[108] * _kk[915];
-    _kk[917] = _kk[914] + 1.219 * (_kk[272] * _kk[757] + _kk[739] * _kk[277])
-        - 1.219 * (_kk[744] * _kk[349] + _kk[771] * _kk[251]) + _kk[916]
-        + 1.219 * (_kk[772] + _kk[905] + _kk[773] + _kk[906] + _kk[907] + _kk[911]);
-    _kk[918] = _kk[917] * _kk[25];
-    _kk[919] = -(0.1879 * (_kk[746] * _kk[356] + _kk[253] * _kk[787]));
-    _kk[920] = _kk[904] * _kk[25];
-    _kk[921] = -(_kk[24] * _kk[910] - _kk[856] * _kk[617]);
-    _kk[922] = _kk[862] * _kk[201];
-    _kk[923] = 0.1879 * (_kk[369] * _kk[761] + _kk[300] * _kk[783]);
-    _kk[924] = _kk[846] * _kk[201] + _kk[740] + _kk[742] + _kk[25] * _kk[902]
-        - _kk[858] * _kk[617];
-    _kk[925] = 0.1879
-        * (-(0.09465 * _kk[924]) + _kk[920] + _kk[765] + _kk[921] + _kk[922]);
-    _kk[926] = _kk[919] + 1.219 * (_kk[920] + _kk[765] + _kk[921] + _kk[922])
-        + 1.219 * (_kk[744] * _kk[304] + _kk[251] * _kk[764])
-        - 1.219 * (_kk[757] * _kk[247] + _kk[745] * _kk[277]) + _kk[923] + _kk[925];
-    _kk[927] = -(-(_kk[878] * _kk[617]) + _kk[926] * _kk[24]);
-    _kk[928] = _kk[894] + 1.219 * (_kk[698] + _kk[895] + _kk[897]) + _kk[918] + _kk[927]
-        - 1.219 * (_kk[256] * _kk[753] + _kk[254] * _kk[736])
-        + 1.219 * (_kk[697] * _kk[236] - _kk[691] * _kk[309]);
-    _kk[929] = -(_kk[107] * _kk[915]);
-    _kk[930] = 1.219 * _kk[903];
-    _kk[931] = 1.219 * (_kk[771] * _kk[247] + _kk[745] * _kk[349]);
-    _kk[932] = -(1.219 * (_kk[272] * _kk[764] + _kk[304] * _kk[739]));
-    _kk[933] = _kk[913] * _kk[108];
-    _kk[934] = -(1.219 * (-(_kk[691] * _kk[343]) + _kk[777] * _kk[236])) + _kk[929]
-        + 1.219 * (_kk[898] + _kk[778] + _kk[899]) + _kk[930] + _kk[931] + _kk[932]
-        + 1.219 * (_kk[254] * _kk[721] + _kk[246] * _kk[753]) + _kk[933];
-    _kk[935] = -(0.966875 * _kk[688]) - 0.56875 * _kk[720];
-    _kk[936] = 2.275 * _kk[893] - (-(_kk[464] * _kk[691]) + _kk[827] * _kk[263])
-        + _kk[928] * _kk[27] + _kk[425] * _kk[720] + _kk[934] * _kk[16]
-        + _kk[935] * _kk[240];
-    _kk[937] = _kk[936] * _kk[4];
-    _kk[938] = _kk[873] * _kk[16];
-    _kk[939] = _kk[884] * _kk[27];
-    _kk[940] = _kk[426] + 2.275 * _kk[847] + _kk[938] + _kk[465] + _kk[939];
-    _kk[941] = -(_kk[940] * _kk[618]);
-    _kk[942] = _kk[18] * _kk[934];
-    _kk[943] = _kk[928] * _kk[16];
-    _kk[944] = 2.275 * (_kk[695] * _kk[263] + _kk[715]) + _kk[942] + 2.275 * _kk[896]
-        + _kk[943] - (_kk[935] * _kk[244] + _kk[425] * _kk[719]);
-    _kk[945] = _kk[5] * _kk[944];
-    _kk[946] = _kk[886] + _kk[937] + _kk[941] + _kk[945];
-    _kk[947] = _kk[311] + _kk[599] + _kk[600] + _kk[852] + _kk[604] + _kk[853]
-        + _kk[606];
-    _kk[948] = -(_kk[947] * _kk[107]);
-    _kk[949] = _kk[108] * _kk[874];
-    _kk[950] = _kk[407] + _kk[409] + _kk[410] + _kk[411]
-        + 0.0171364731454 * (_kk[948] + _kk[366] + _kk[949]);
-    _kk[951] = _kk[108] * _kk[950];
-    _kk[952] = _kk[107] * _kk[874];
-    _kk[953] = _kk[947] * _kk[108];
-    _kk[954] = _kk[399] + _kk[401] + _kk[402] + _kk[403]
-        + 0.033822 * (_kk[335] + _kk[952] + _kk[953]);
-    _kk[955] = _kk[954] * _kk[107];
-    _kk[956] = _kk[509] + _kk[511] + _kk[512] + _kk[513] + 0.111172755531 * _kk[874]
-        - 0.09465 * (_kk[877] + _kk[439] + _kk[441]) + _kk[951] + _kk[955];
-    _kk[957] = -(_kk[956] * _kk[617]);
-    _kk[958] = _kk[237] * _kk[8];
-    _kk[959] = -(_kk[683] * _kk[958]);
-    _kk[960] = _kk[549] + _kk[259] * _kk[687] + _kk[959] + _kk[959];
-    _kk[961] = 0.56875 * _kk[896];
-    _kk[962] = _kk[889] + _kk[890] + _kk[708];
-    _kk[963] = _kk[464] * _kk[695];
-    _kk[964] = _kk[502] + _kk[503] + _kk[418] + _kk[505]
-        + 0.0171364731454 * (_kk[859] + _kk[602] + _kk[860] + _kk[578] + _kk[351])
-        + 0.09465 * (_kk[880] + _kk[881]) + _kk[506] + _kk[421] + _kk[422] + _kk[423]
-        + 0.111172755531 * _kk[861];
-    _kk[965] = _kk[201] * _kk[964];
-    _kk[966] = _kk[719] * _kk[516];
-    _kk[967] = -(1.219 * _kk[825]);
-    _kk[968] = _kk[546] * _kk[36];
-    _kk[969] = _kk[744] * _kk[272] + _kk[739] * _kk[251];
-    _kk[970] = _kk[739] * _kk[300] + _kk[338] * _kk[761];
-    _kk[971] = _kk[787] * _kk[341] + _kk[356] * _kk[781];
-    _kk[972] = 0.033822 * _kk[970] - 0.1879 * _kk[971] + 0.1879 * _kk[971]
-        - 0.0171364731454 * _kk[970]
-        + 0.0171364731454 * (_kk[780] + _kk[924] * _kk[108] - _kk[909] * _kk[107]);
-    _kk[973] = _kk[781] * _kk[369] + _kk[341] * _kk[783];
-    _kk[974] = _kk[253] * _kk[739] + _kk[746] * _kk[338];
-    _kk[975] = 0.1879 * _kk[973] + 0.0171364731454 * _kk[974]
-        + 0.033822 * (_kk[924] * _kk[107] + _kk[108] * _kk[909] + _kk[786])
-        - 0.0171364731454 * _kk[974] - 0.1879 * _kk[973];
-    _kk[976] = _kk[757] * _kk[349] + _kk[771] * _kk[277];
-    _kk[977] = -(0.111172755531 * _kk[969]) + _kk[108] * _kk[972]
-        - 0.09465 * (_kk[919] + _kk[923] + _kk[925]) + _kk[975] * _kk[107]
-        - 1.219 * _kk[976] + 0.21942 * _kk[969] + 0.111172755531 * _kk[924]
-        + 1.219 * _kk[976];
-    _kk[978] = _kk[24] * _kk[977];
-    _kk[979] = _kk[736] * _kk[246] + _kk[721] * _kk[256];
-    _kk[980] = -(0.21942 * _kk[979]);
-    _kk[981] = 0.39225 * (_kk[942] + _kk[943]);
-    _kk[982] = 0.111172755531 * _kk[979];
-    _kk[983] = -(0.004095 * (_kk[244] * _kk[720] + _kk[719] * _kk[240]));
-    _kk[984] = _kk[787] * _kk[369] + _kk[356] * _kk[783];
-    _kk[985] = 0.1879 * _kk[984];
-    _kk[986] = _kk[746] * _kk[300] + _kk[253] * _kk[761];
-    _kk[987] = -(0.033822 * _kk[986]);
-    _kk[988] = _kk[744] * _kk[247] + _kk[745] * _kk[251];
-    _kk[989] = -(0.1879 * _kk[984]);
-    _kk[990] = _kk[277] * _kk[764] + _kk[757] * _kk[304];
-    _kk[991] = 0.0171364731454 * _kk[986];
-    _kk[992] = 0.0171364731454 * _kk[908];
-    _kk[993] = _kk[985] + _kk[987] + 0.111172755531 * _kk[988] - 0.21942 * _kk[988]
-        + 0.09465 * (_kk[914] + _kk[916]) + _kk[989] + 0.111172755531 * _kk[908]
-        + 1.219 * _kk[990] - 1.219 * _kk[990] + _kk[991] + _kk[992];
-    _kk[994] = _kk[993] * _kk[25];
-    _kk[995] = 0.191630813556 * _kk[720] + 0.24171875 * _kk[688];
-    _kk[996] = _kk[995] * _kk[244];
-    _kk[997] = _kk[679] * _kk[818] + _kk[820] * _kk[673] + _kk[819] * _kk[654]
-        - ((_kk[821]
-            - 0.1548946824425
-                * (_kk[823] + _kk[823] + _kk[482] + u_shoulder_pan_joint * _kk[824])
-            + _kk[826] + _kk[828] + 0.425 * _kk[946] + _kk[957]
-            + 0.88490187591 * _kk[960] + _kk[961] - 0.0151074 * _kk[960]
-            + 2.35004 * _kk[962] + _kk[963] + _kk[965] + _kk[966] + _kk[967]
-            - 0.13585
-                * (-(_kk[683] * _kk[968]) - 1.14018905 * _kk[684] * _kk[257]
-                    + _kk[259] * _kk[546]) + _kk[978])
-            + (_kk[980] + _kk[981] + _kk[982] + _kk[983] + _kk[994] + _kk[996]));
-    _kk[998] = -(-(_kk[797] * _kk[173]) - _kk[200] * _kk[798] + _kk[800]) + _kk[997];
-    _kk[999] = _kk[764] * _kk[349] + _kk[771] * _kk[304];
-    _kk[1000] = -(1.219 * _kk[999]);
-    _kk[1001] = 0.21942 * _kk[909];
-    _kk[1002] = -(_kk[972] * _kk[107]);
-    _kk[1003] = _kk[739] * _kk[247] + _kk[272] * _kk[745];
-    _kk[1004] = 0.111172755531 * _kk[1003];
-    _kk[1005] = _kk[975] * _kk[108];
-    _kk[1006] = -(0.111172755531 * _kk[1003]);
-    _kk[1007] = 1.219 * _kk[999];
-    _kk[1008] = -(_kk[1000] + _kk[1001] + _kk[1002] + _kk[1004] + _kk[1005] + _kk[1006]
-        + _kk[1007]) + _kk[639] * _kk[819] + _kk[668] * _kk[820] + _kk[818] * _kk[678]
-        - (-(_kk[122] * _kk[797]) - _kk[798] * _kk[111] - _kk[799] * _kk[116]);
-    _kk[1009] = -(-(_kk[798] * _kk[220]) + _kk[800] - _kk[215] * _kk[797])
-        + (_kk[681] * _kk[818] + _kk[640] * _kk[819]
-            - (_kk[826] + _kk[957] + _kk[965] + _kk[967] + _kk[978] + _kk[980] + _kk[982]
-                + _kk[994]) + _kk[672] * _kk[820]);
-    _kk[1010] = -(-(_kk[797] * _kk[148]) - _kk[798] * _kk[178] + _kk[800])
-        + (_kk[680] * _kk[818] + _kk[671] * _kk[820] + _kk[819] * _kk[652]
-            - (_kk[821] + _kk[826] + _kk[828] + _kk[957] + _kk[961] + _kk[963] + _kk[965]
-                + _kk[966] + _kk[967] + _kk[978] + _kk[980] + _kk[981] + _kk[982]
-                + _kk[983] + _kk[994] + _kk[996]));
-    _kk[1011] = _kk[885] * _kk[5];
-    _kk[1012] = _kk[940] * _kk[4];
-    _kk[1013] = _kk[108] * _kk[954];
-    _kk[1014] = -(_kk[950] * _kk[107]);
-    _kk[1015] = _kk[489] + _kk[394] + 0.21942 * _kk[947] + _kk[396] + _kk[491] + _kk[397]
-        + _kk[1013] - 0.093 * (_kk[879] + _kk[883]) + _kk[492] + _kk[414] + _kk[493]
-        + 0.21942 * _kk[854] + _kk[1014];
-    _kk[1016] = _kk[1015] * _kk[16];
-    _kk[1017] = 0.111172755531 * _kk[846]
-        + 0.093 * (_kk[466] + _kk[867] + _kk[868] + _kk[470] + _kk[872]) + _kk[496]
-        + _kk[497] + _kk[25] * _kk[956] - _kk[24] * _kk[964] + _kk[499] + _kk[500];
-    _kk[1018] = _kk[27] * _kk[1017];
-    _kk[1019] = _kk[1016] + _kk[487] + 0.004095 * _kk[844] + _kk[517] + _kk[1018]
-        + _kk[518] + _kk[519];
-    _kk[1020] = 1.219 * _kk[862];
-    _kk[1021] = _kk[882] * _kk[24];
-    _kk[1022] = _kk[25] * _kk[878];
-    _kk[1023] = _kk[521]
-        - 0.39225 * (_kk[1020] + _kk[524] + _kk[525] + _kk[1021] + _kk[1022])
-        + 0.191630813556 * _kk[842] + _kk[527] + _kk[528] + _kk[16] * _kk[1017]
-        + _kk[529] + _kk[18] * _kk[1015] + 0.24171875 * _kk[831];
-    _kk[1024] = _kk[940] * _kk[5];
-    _kk[1025] = -(_kk[885] * _kk[4]);
-    _kk[1026] = _kk[8] * _kk[484];
-    _kk[1027] = _kk[736] * _kk[236] - _kk[691] * _kk[256];
-    _kk[1028] = _kk[254] * _kk[697] + _kk[753] * _kk[309];
-    _kk[1029] = -(0.111172755531 * _kk[1027]) + 0.21942 * _kk[1027]
-        - (-(_kk[964] * _kk[617]) + _kk[993] * _kk[24]) + 1.219 * _kk[1028]
-        + 0.093 * (_kk[929] + _kk[930] + _kk[931] + _kk[932] + _kk[933])
-        - 1.219 * _kk[1028] + _kk[25] * _kk[977] + _kk[956] * _kk[201]
-        + 0.111172755531 * _kk[902];
-    _kk[1030] = _kk[3] * _kk[464];
-    _kk[1031] = _kk[343] * _kk[753] + _kk[254] * _kk[777];
-    _kk[1032] = _kk[721] * _kk[236] - _kk[691] * _kk[246];
-    _kk[1033] = -(0.093 * (_kk[894] + _kk[918] + _kk[927])) + _kk[1000] + _kk[1001]
-        + _kk[1001] + 1.219 * _kk[1031] - 1.219 * _kk[1031] + _kk[1002] + _kk[1004]
-        + _kk[1005] + 0.111172755531 * _kk[1032] + _kk[1006] - 0.111172755531 * _kk[1032]
-        + _kk[1007];
-    _kk[1034] = 0.56875 * _kk[704] - 0.191630813556 * _kk[691];
-    _kk[1035] = _kk[1029] * _kk[27] + 0.004095 * _kk[900]
-        - (-(_kk[516] * _kk[691]) + _kk[995] * _kk[263]) + _kk[324] * _kk[935]
-        + _kk[704] * _kk[425] + _kk[486] * _kk[720]
-        + 0.425 * (-(_kk[683] * _kk[1030]) + _kk[237] * _kk[827] + _kk[687] * _kk[464])
-        + _kk[16] * _kk[1033] + _kk[1034] * _kk[240];
-    _kk[1036] = -(-(_kk[885] * _kk[618]) + _kk[4] * _kk[944]);
-    _kk[1037] = _kk[936] * _kk[5];
-    _kk[1038] = _kk[940] * _kk[614];
-    _kk[1039] = _kk[261] * _kk[3];
-    _kk[1040] = -(_kk[882] * _kk[617]);
-    _kk[1041] = _kk[926] * _kk[25];
-    _kk[1042] = -(1.219 * (_kk[721] * _kk[309] + _kk[246] * _kk[697]));
-    _kk[1043] = 1.219 * _kk[904];
-    _kk[1044] = _kk[917] * _kk[24];
-    _kk[1045] = 1.219 * (_kk[736] * _kk[343] + _kk[777] * _kk[256]);
-    _kk[1046] = _kk[878] * _kk[201];
-    _kk[1047] = -(_kk[261] * _kk[935] + _kk[425] * _kk[695]) + _kk[1029] * _kk[16]
-        - (_kk[1034] * _kk[244] + _kk[486] * _kk[719])
-        - 0.966875 * (_kk[261] * _kk[687] - _kk[683] * _kk[1039] + _kk[237] * _kk[695])
-        + 0.004095 * (_kk[724] + _kk[719] * _kk[263]) + _kk[18] * _kk[1033]
-        + 0.24171875 * _kk[887]
-        - 0.39225
-            * (_kk[1040] + _kk[1041] + _kk[1042] + _kk[1043] + _kk[1044] + _kk[1045]
-                + _kk[1046]) + 0.191630813556 * _kk[901];
-    _kk[1048] = _kk[237] * _kk[36];
-    _kk[1049] = -(_kk[683] * _kk[1048]);
-    _kk[1050] = -(-(_kk[1026] * _kk[683]) - 0.319252934 * _kk[259] * _kk[684] + _kk[535])
-        + _kk[1035] * _kk[4] - 0.1197 * (_kk[1036] + _kk[1037] + _kk[1038])
-        - _kk[1019] * _kk[618] + _kk[5] * _kk[1047] + 0.0151074 * _kk[700]
-        + _kk[1023] * _kk[614]
-        - 0.425
-            * (_kk[1040] + _kk[827] * _kk[244] + _kk[1041] + _kk[1042]
-                - 2.275 * (_kk[695] * _kk[240] + _kk[261] * _kk[720]) + _kk[1043]
-                + _kk[1044] - 0.56875 * _kk[901] + _kk[1045] + _kk[464] * _kk[719]
-                - 0.966875 * _kk[887] + _kk[1046])
-        - 0.319252934 * (_kk[536] + _kk[687] * _kk[257] + _kk[1049] + _kk[1049])
-        + 0.88490187591 * _kk[887];
-    _kk[1051] = _kk[237] * _kk[687];
-    _kk[1052] = -(_kk[548] * _kk[683]);
-    _kk[1053] = _kk[3] * _kk[484];
-    _kk[1054] = _kk[3]
-        * (_kk[534] + 0.0151074 * _kk[837] + 0.1197 * (_kk[1011] + _kk[1012]) + _kk[535]
-            + _kk[1019] * _kk[5] - _kk[1023] * _kk[4] + _kk[537])
-        + _kk[628]
-            * (_kk[1023] * _kk[5] + _kk[483]
-                - 0.425
-                    * (_kk[1020] + _kk[524] + _kk[525] + _kk[532] - 0.966875 * _kk[831]
-                        + _kk[533] + _kk[1021] - 0.56875 * _kk[842] + _kk[1022])
-                + _kk[485] + 0.88490187591 * _kk[831] + _kk[531] + _kk[1019] * _kk[4]
-                - 0.1197 * (_kk[1024] + _kk[1025])) + _kk[3] * _kk[1050]
-        - 0.13585
-            * (_kk[3]
-                * (_kk[541] + 2.35004 * _kk[598] + _kk[1011]
-                    + 8.393 * (_kk[316] + _kk[429] + _kk[836]) + _kk[1012] + _kk[543])
-                + _kk[8]
-                    * (_kk[886] + _kk[937] - 1.14018905 * _kk[707] + 8.393 * _kk[962]
-                        + _kk[941] + 2.35004 * _kk[960] + _kk[945])
-                + _kk[8]
-                    * (_kk[547] + _kk[1024] + _kk[1025] + _kk[550]
-                        + 8.393 * (_kk[431] + _kk[320] + _kk[832]))
-                + _kk[36]
-                    * (-(2.35004 * (_kk[1051] + _kk[1051] + _kk[1052] + _kk[1052]))
-                        + _kk[1036] + _kk[1037] + _kk[1038]
-                        + 8.393 * (_kk[701] + _kk[429] + _kk[836])
-                        + 1.14018905 * u_shoulder_lift_joint * _kk[684]))
-        + _kk[8]
-            * (0.319252934 * _kk[960] + 0.1197 * _kk[946] - _kk[683] * _kk[1053]
-                + _kk[687] * _kk[484] + _kk[1019] * _kk[614] + _kk[1035] * _kk[5]
-                + 0.0151074 * _kk[891] - 0.88490187591 * _kk[712]
-                - 0.319252934 * _kk[237] * _kk[684]
-                - (-(_kk[1023] * _kk[618]) + _kk[4] * _kk[1047]));
-    _kk[1055] = -(_kk[818] * _kk[677]) - _kk[1054] + _kk[645] * _kk[819]
-        - (-(_kk[172] * _kk[797]) - _kk[798] * _kk[148] - _kk[122] * _kk[799]);
-    _kk[1056] = -(-(0.0171364731454 * _kk[798] * _kk[25]) - _kk[193] * _kk[797])
-        + (-(_kk[985] + _kk[987] + _kk[989] + _kk[991] + _kk[992]) + _kk[676] * _kk[818]
-            + _kk[643] * _kk[819] + _kk[670] * _kk[820]);
-    _kk[1057] = -(_kk[1008] * _kk[187]) - _kk[1010] * _kk[185] + _kk[1056]
-        - _kk[186] * _kk[1055];
-    _kk[1058] = -(_kk[1008] * _kk[217]) + _kk[1009] - _kk[216] * _kk[1010]
-        - _kk[211] * _kk[1055] - _kk[228] * _kk[1057];
-    _kk[1059] = -(_kk[1008] * _kk[101]) + _kk[998] - _kk[233] * _kk[1058]
-        - _kk[1055] * _kk[126] - _kk[205] * _kk[1057] - _kk[106] * _kk[1010];
-    _kk[1060] = -(_kk[1059] * _kk[575]) + _kk[229] * _kk[1058];
-    _kk[1061] = -(_kk[1059] * _kk[577]) + _kk[1057] * _kk[198] - _kk[228] * _kk[1060];
-    _kk[1062] = _kk[998]
-        - (_kk[592] * _kk[1060] + _kk[1059] * _kk[594] + _kk[1061] * _kk[593]);
-    _kk[1063] = -(_kk[226] * _kk[1060] + _kk[1061] * _kk[190] + _kk[1059] * _kk[583])
-        + _kk[1010];
-    _kk[1064] = -(_kk[1061] * _kk[197] + _kk[225] * _kk[1060] + _kk[1059] * _kk[579])
-        + _kk[1008];
-    _kk[1065] = -(_kk[1061] * _kk[195] + _kk[1060] * _kk[224] + _kk[1059] * _kk[585])
-        + _kk[1056];
-    _kk[1066] = -(_kk[218] * _kk[1060] + _kk[1059] * _kk[581] + _kk[1061] * _kk[196])
-        + _kk[1055];
-    _kk[1067] = -(_kk[1063] * _kk[185]) - _kk[1064] * _kk[187] + _kk[1065]
-        - _kk[1066] * _kk[186];
-    _kk[1068] = _kk[1009]
-        - (_kk[1061] * _kk[588] + _kk[223] * _kk[1060] + _kk[1059] * _kk[589]);
-    _kk[1069] = -(_kk[228] * _kk[1067]) - _kk[1064] * _kk[217] + _kk[1068]
-        - _kk[216] * _kk[1063] - _kk[211] * _kk[1066];
-    _kk[1070] = _kk[1062] - _kk[106] * _kk[1063] - _kk[233] * _kk[1069]
-        - _kk[1066] * _kk[126] - _kk[205] * _kk[1067] - _kk[101] * _kk[1064];
-    _kk[1071] = _kk[235] * _kk[1070] + _kk[1059] * _kk[235];
-    _kk[1072] = _kk[34] * _kk[211];
-    _kk[1073] = 0.13585 * _kk[1072];
-    _kk[1074] = _kk[211] * _kk[33];
-    _kk[1075] = _kk[216] * _kk[4];
-    _kk[1076] = -(_kk[216] * _kk[63]) + _kk[40] * _kk[211] + _kk[20] * _kk[1074]
-        + _kk[58] * _kk[1075];
-    _kk[1077] = 0.39225 * _kk[1076];
-    _kk[1078] = -(0.1197 * _kk[1072]);
-    _kk[1079] = _kk[216] * _kk[5];
-    _kk[1080] = _kk[20] * _kk[216];
-    _kk[1081] = -(_kk[45] * _kk[211] - _kk[58] * _kk[1079]) + _kk[34] * _kk[1080]
-        + _kk[9] * _kk[1074];
-    _kk[1082] = -_kk[15] + _kk[13];
-    _kk[1083] = _kk[1076] * _kk[27] + _kk[16] * _kk[1081] + _kk[65] * _kk[27]
-        + _kk[62] * _kk[1082];
-    _kk[1084] = _kk[25] * _kk[217];
-    _kk[1085] = -(_kk[221] * _kk[33] - _kk[1072] * _kk[25])
-        - (_kk[24] * _kk[1083] - _kk[72] * _kk[1084]);
-    _kk[1086] = 0.0823 * _kk[1085];
-    _kk[1087] = _kk[18] * _kk[1081] + _kk[70] + _kk[1076] * _kk[16] + _kk[71];
-    _kk[1088] = 0.09465 * _kk[1087];
-    _kk[1089] = 0.093 * _kk[1072];
-    _kk[1090] = 0.425 * _kk[211] * _kk[37];
-    _kk[1091] = _kk[1073] + _kk[1077] + _kk[1078] + _kk[1086] + _kk[1088] + _kk[1089]
-        + _kk[1090];
-    _kk[1092] = -(_kk[211] * _kk[60]) + _kk[37] * _kk[1075] - _kk[1072] * _kk[20]
-        - _kk[216] * _kk[44];
-    _kk[1093] = -(-(_kk[211] * _kk[64]) - _kk[1079] * _kk[37]) - _kk[1072] * _kk[9]
-        + _kk[33] * _kk[1080];
-    _kk[1094] = _kk[43] + _kk[1092] * _kk[16] + _kk[47] + _kk[1093] * _kk[18];
-    _kk[1095] = 0.09465 * _kk[1094];
-    _kk[1096] = 0.093 * _kk[1074];
-    _kk[1097] = 0.13585 * _kk[1074];
-    _kk[1098] = 0.39225 * _kk[1092];
-    _kk[1099] = _kk[42] * _kk[1082] + _kk[46] * _kk[27] + _kk[1093] * _kk[16]
-        + _kk[1092] * _kk[27];
-    _kk[1100] = -(_kk[1099] * _kk[24] - _kk[48] * _kk[1084]) + _kk[25] * _kk[1074]
-        + _kk[34] * _kk[221];
-    _kk[1101] = 0.0823 * _kk[1100];
-    _kk[1102] = -(0.1197 * _kk[1074]);
-    _kk[1103] = -(0.425 * _kk[58] * _kk[211]);
-    _kk[1104] = _kk[1095] + _kk[1096] + _kk[1097] + _kk[1098] + _kk[1101] + _kk[1102]
-        + _kk[1103];
-    _kk[1105] = _kk[216] * _kk[9] + _kk[3] * _kk[1075];
-    _kk[1106] = -(_kk[3] * _kk[1079]) + _kk[1080];
-    _kk[1107] = _kk[1105] * _kk[18] + _kk[1106] * _kk[16] + _kk[26] + _kk[28];
-    _kk[1108] = 0.09465 * _kk[1107];
-    _kk[1109] = _kk[10] * _kk[1082] + _kk[1106] * _kk[27] + _kk[27] * _kk[21]
-        + _kk[1105] * _kk[16];
-    _kk[1110] = _kk[24] * _kk[1109];
-    _kk[1111] = _kk[1084] * _kk[29];
-    _kk[1112] = -(0.0823 * (_kk[1110] - _kk[1111]));
-    _kk[1113] = 0.39225 * _kk[1106];
-    _kk[1114] = _kk[1108] + _kk[1112] + _kk[1113];
-    _kk[1115] = _kk[1114] * _kk[33];
-    _kk[1116] = -(_kk[100] * _kk[211]) + _kk[1115];
-    _kk[1117] = _kk[1073]
-        - (_kk[1073] + _kk[1077] + _kk[1078] + _kk[1088] + _kk[1089] + _kk[1090])
-        + _kk[1077] + _kk[1078] + _kk[1086] + _kk[1088] + _kk[1089] + _kk[1090];
-    _kk[1118] = _kk[1108] + _kk[1112] - (_kk[1108] + _kk[1113]) + _kk[1113];
-    _kk[1119] = -(_kk[30] * _kk[1117] + _kk[1110] * _kk[180] - _kk[1111] * _kk[180])
-        - (_kk[1085] * _kk[182] + _kk[73] * _kk[1118]);
-    _kk[1120] = -(_kk[77] * _kk[211]) + _kk[1115];
-    _kk[1121] = _kk[1073] + _kk[1077] + _kk[1078]
-        - (_kk[1073] + _kk[1077] + _kk[1078] + _kk[1089] + _kk[1090]) + _kk[1086]
-        + _kk[1088] + _kk[1089] + _kk[1090];
-    _kk[1122] = _kk[1108] - 0.39225 * _kk[1106] + _kk[1112] + _kk[1113];
-    _kk[1123] = _kk[1121] * _kk[22] - (_kk[82] * _kk[1087] + _kk[66] * _kk[1122])
-        + _kk[1107] * _kk[80];
-    _kk[1124] = -(_kk[210] * _kk[211]) + _kk[1122] * _kk[33];
-    _kk[1125] = u_shoulder_pan_joint * _kk[1091] + u_shoulder_lift_joint * _kk[1116]
-        + u_wrist_3_joint * _kk[1119] + u_elbow_joint * _kk[1120]
-        + u_wrist_2_joint * _kk[1123] + u_wrist_1_joint * _kk[1124];
-    _kk[1126] = _kk[1095] + _kk[1096] + _kk[1097] + _kk[1098] + _kk[1101] + _kk[1102]
-        + _kk[1103] - (_kk[1096] + _kk[1097] + _kk[1098] + _kk[1102] + _kk[1103]);
-    _kk[1127] = _kk[82] * _kk[1094] - (_kk[22] * _kk[1126] + _kk[1107] * _kk[79])
-        + _kk[1122] * _kk[54];
-    _kk[1128] = _kk[1122] * _kk[34] + _kk[211] * _kk[206];
-    _kk[1129] = _kk[1095]
-        - (_kk[1095] + _kk[1096] + _kk[1097] + _kk[1098] + _kk[1102] + _kk[1103])
-        + _kk[1096] + _kk[1097] + _kk[1098] + _kk[1101] + _kk[1102] + _kk[1103];
-    _kk[1130] = _kk[1110] * _kk[179] + _kk[1100] * _kk[182] - _kk[1111] * _kk[179]
-        + _kk[1129] * _kk[30] + _kk[49] * _kk[1118];
-    _kk[1131] = _kk[1114] * _kk[34];
-    _kk[1132] = _kk[1131] + _kk[96] * _kk[211];
-    _kk[1133] = _kk[1131] + _kk[35] * _kk[211];
-    _kk[1134] = -(u_shoulder_pan_joint * _kk[1104]) + u_wrist_2_joint * _kk[1127]
-        + u_wrist_1_joint * _kk[1128] + u_wrist_3_joint * _kk[1130]
-        + u_shoulder_lift_joint * _kk[1132] + u_elbow_joint * _kk[1133];
-    _kk[1135] = -(-(_kk[1072] * _kk[208])
-        + (_kk[1095] + _kk[1096] + _kk[1097] + _kk[1098] + _kk[1101] + _kk[1102]
-            + _kk[1103] - (_kk[1097] + _kk[1098] + _kk[1102] + _kk[1103])) * _kk[33])
-        - (_kk[207] * _kk[1074]
-            + _kk[34]
-                * (_kk[1073] + _kk[1077] + _kk[1078] + _kk[1086] + _kk[1088] + _kk[1089]
-                    + _kk[1090] - (_kk[1073] + _kk[1077] + _kk[1078] + _kk[1090])));
-    _kk[1136] = _kk[1085] * _kk[179] - (_kk[180] * _kk[1100] + _kk[49] * _kk[1117])
-        + _kk[1129] * _kk[73];
-    _kk[1137] = -(_kk[1074] * _kk[85]
-        + _kk[34]
-            * (_kk[1073] + _kk[1077] + _kk[1078] - (_kk[1073] + _kk[1078] + _kk[1090])
-                + _kk[1086] + _kk[1088] + _kk[1089] + _kk[1090]))
-        - (-(_kk[1072] * _kk[84])
-            + (_kk[1095] + _kk[1096] - (_kk[1097] + _kk[1102] + _kk[1103]) + _kk[1097]
-                + _kk[1098] + _kk[1101] + _kk[1102] + _kk[1103]) * _kk[33]);
-    _kk[1138] = _kk[79] * _kk[1087] - (_kk[1094] * _kk[80] + _kk[1121] * _kk[54])
-        + _kk[66] * _kk[1126];
-    _kk[1139] = -((_kk[1095] + _kk[1096] + _kk[1097] + _kk[1098] + _kk[1101] + _kk[1102]
-        + _kk[1103] - 0.13585 * _kk[1074]) * _kk[33] - _kk[1072] * _kk[93])
-        - (_kk[92] * _kk[1074]
-            + _kk[34]
-                * (_kk[1073] + _kk[1077] + _kk[1078] + _kk[1086] + _kk[1088]
-                    - 0.13585 * _kk[1072] + _kk[1089] + _kk[1090]));
-    _kk[1140] = u_wrist_1_joint * _kk[1135] + u_wrist_3_joint * _kk[1136]
-        + u_elbow_joint * _kk[1137] + u_wrist_2_joint * _kk[1138]
-        + u_shoulder_lift_joint * _kk[1139];
-    _kk[1141] = -(_kk[123] * _kk[1125]) + _kk[125] * _kk[1134] + _kk[124] * _kk[1140];
-    _kk[1142] = _kk[3] * _kk[1141];
-    _kk[1143] = _kk[237] * _kk[1075] - (-(_kk[216] * _kk[243]) - _kk[20] * _kk[1141])
-        - _kk[1141] * _kk[19];
-    _kk[1144] = 0.966875 * _kk[1142] - 0.56875 * _kk[1143];
-    _kk[1145] = 0.13585 * _kk[1141] * _kk[36] + 0.1197 * _kk[1142];
-    _kk[1146] = _kk[8] * _kk[1141];
-    _kk[1147] = -(0.1197 * _kk[1146]) + 0.13585 * _kk[1146];
-    _kk[1148] = -(_kk[1079] * _kk[260]) + _kk[1145] * _kk[5] + _kk[4] * _kk[1147]
-        + _kk[258] * _kk[1075];
-    _kk[1149] = _kk[1125] * _kk[104] + _kk[103] * _kk[1134] + _kk[105] * _kk[1140];
-    _kk[1150] = -(_kk[1149] * _kk[244]);
-    _kk[1151] = -(_kk[6] * _kk[1141]) - _kk[237] * _kk[1079]
-        + u_shoulder_pan_joint * _kk[1080] - _kk[1141] * _kk[9];
-    _kk[1152] = _kk[18] * _kk[1143];
-    _kk[1153] = _kk[1151] * _kk[16];
-    _kk[1154] = _kk[1152] + _kk[241] + _kk[1153] + _kk[245];
-    _kk[1155] = _kk[1154] * _kk[236] - _kk[1149] * _kk[256];
-    _kk[1156] = 0.425 * _kk[1142] - 0.39225 * _kk[1143];
-    _kk[1157] = _kk[1148] * _kk[16];
-    _kk[1158] = _kk[5] * _kk[1147];
-    _kk[1159] = -(_kk[1145] * _kk[4] - _kk[258] * _kk[1079]);
-    _kk[1160] = _kk[260] * _kk[1075];
-    _kk[1161] = _kk[1158] + _kk[1159] + _kk[1160] - 0.39225 * _kk[1149];
-    _kk[1162] = _kk[1161] * _kk[18];
-    _kk[1163] = _kk[262] + _kk[1157] + _kk[267] + _kk[1162];
-    _kk[1164] = _kk[1156] * _kk[309] + _kk[254] * _kk[1163];
-    _kk[1165] = -(_kk[91] * _kk[1140]) - _kk[99] * _kk[1134] - _kk[1125] * _kk[98];
-    _kk[1166] = _kk[1152] + _kk[241] - _kk[1165] + _kk[1153] + _kk[245];
-    _kk[1167] = _kk[1151] * _kk[27] + _kk[1082] * _kk[244] + _kk[240] * _kk[27]
-        + _kk[16] * _kk[1143];
-    _kk[1168] = -(_kk[1149] * _kk[25]) - (_kk[1167] * _kk[24] - _kk[246] * _kk[1084])
-        + _kk[221] * _kk[236];
-    _kk[1169] = _kk[272] * _kk[1166] + _kk[1168] * _kk[251];
-    _kk[1170] = u_wrist_2_joint * _kk[1168];
-    _kk[1171] = -(_kk[1165] * _kk[272]);
-    _kk[1172] = -(u_wrist_1_joint * _kk[1154]);
-    _kk[1173] = -(_kk[1141] * _kk[723]);
-    _kk[1174] = _kk[290] * _kk[1141];
-    _kk[1175] = -(u_elbow_joint * _kk[1151] + _kk[1150]);
-    _kk[1176] = -(-(_kk[1079] * _kk[837]) + _kk[1173]) + _kk[1174] + _kk[1175]
-        + _kk[831] * _kk[1075];
-    _kk[1177] = -(_kk[1149] * _kk[240]);
-    _kk[1178] = u_elbow_joint * _kk[1143];
-    _kk[1179] = -(_kk[1141] * _kk[727]);
-    _kk[1180] = _kk[281] * _kk[1141];
-    _kk[1181] = _kk[1177] + _kk[837] * _kk[1075] + _kk[1178] - _kk[1079] * _kk[831]
-        + _kk[1179] + _kk[1180];
-    _kk[1182] = _kk[1172] + _kk[1176] * _kk[16] + _kk[1181] * _kk[27]
-        + _kk[842] * _kk[27] + _kk[844] * _kk[1082];
-    _kk[1183] = _kk[1170] + _kk[846] * _kk[221] - _kk[858] * _kk[1084] + _kk[1171]
-        + _kk[25] * _kk[1182];
-    _kk[1184] = _kk[840] * _kk[27];
-    _kk[1185] = _kk[1158] + _kk[1159] + _kk[1160];
-    _kk[1186] = u_elbow_joint * _kk[1185];
-    _kk[1187] = _kk[1141] * _kk[706];
-    _kk[1188] = _kk[1141] * _kk[709];
-    _kk[1189] = -(0.13585 * _kk[1187]) - 0.1197 * _kk[1188];
-    _kk[1190] = _kk[1189] * _kk[4];
-    _kk[1191] = -(_kk[324] * _kk[1149]);
-    _kk[1192] = _kk[1141] * _kk[699];
-    _kk[1193] = -(0.1197 * _kk[1192]) + 0.13585 * _kk[1192];
-    _kk[1194] = _kk[1193] * _kk[5];
-    _kk[1195] = _kk[833] * _kk[1075] + _kk[1186] + _kk[1190] - _kk[838] * _kk[1079]
-        + _kk[1191] + _kk[1194];
-    _kk[1196] = _kk[1195] * _kk[27];
-    _kk[1197] = _kk[847] * _kk[1082];
-    _kk[1198] = u_wrist_1_joint * _kk[1167];
-    _kk[1199] = _kk[843] + _kk[1198] + _kk[1176] * _kk[18] + _kk[1181] * _kk[16]
-        + _kk[845];
-    _kk[1200] = _kk[1189] * _kk[5];
-    _kk[1201] = _kk[1193] * _kk[4];
-    _kk[1202] = -(_kk[261] * _kk[1149]);
-    _kk[1203] = -(u_elbow_joint * _kk[1148] + _kk[1202]);
-    _kk[1204] = _kk[1200] - (_kk[1201] - _kk[1079] * _kk[833]) + _kk[838] * _kk[1075]
-        + _kk[1203];
-    _kk[1205] = _kk[1204] * _kk[16];
-    _kk[1206] = -(u_wrist_1_joint * _kk[1163]);
-    _kk[1207] = _kk[1184] + _kk[1196] + _kk[1197] - 0.093 * _kk[1199] + _kk[1205]
-        + _kk[1206];
-    _kk[1208] = -(_kk[24] * _kk[1207] - _kk[1084] * _kk[856]);
-    _kk[1209] = _kk[862] * _kk[221];
-    _kk[1210] = -(0.425 * _kk[1192]);
-    _kk[1211] = -(0.39225 * _kk[1176]) + _kk[1210];
-    _kk[1212] = _kk[25] * _kk[1211];
-    _kk[1213] = _kk[24] * _kk[1156];
-    _kk[1214] = _kk[268] * _kk[221];
-    _kk[1215] = -(_kk[254] * _kk[1084]);
-    _kk[1216] = _kk[1161] * _kk[16];
-    _kk[1217] = _kk[266] * _kk[27];
-    _kk[1218] = _kk[1148] * _kk[27];
-    _kk[1219] = _kk[261] * _kk[1082];
-    _kk[1220] = _kk[1216] + _kk[1217] + _kk[1218] - 0.093 * _kk[1154] + _kk[1219];
-    _kk[1221] = _kk[1220] * _kk[25];
-    _kk[1222] = _kk[1213] + _kk[1214] + _kk[1215] + _kk[1221];
-    _kk[1223] = -(u_wrist_2_joint * _kk[1222] - _kk[1165] * _kk[304]);
-    _kk[1224] = 0.1879
-        * (_kk[1208] + _kk[1209] + _kk[1212] + _kk[1223] - 0.09465 * _kk[1183]);
-    _kk[1225] = _kk[1167] * _kk[25] + _kk[246] * _kk[221] - _kk[1149] * _kk[24]
-        - _kk[1084] * _kk[236];
-    _kk[1226] = _kk[108] * _kk[1225] - _kk[1166] * _kk[107];
-    _kk[1227] = _kk[262] + 0.093 * _kk[1167] + _kk[1157] + _kk[267] + _kk[1162];
-    _kk[1228] = _kk[108] * _kk[1227];
-    _kk[1229] = 0.09465 * _kk[1168] + _kk[1213] + _kk[1214] + _kk[1215] + _kk[1221];
-    _kk[1230] = _kk[1229] * _kk[107];
-    _kk[1231] = _kk[1228] + _kk[1230];
-    _kk[1232] = -(0.1879 * (_kk[1226] * _kk[356] + _kk[253] * _kk[1231]));
-    _kk[1233] = -(_kk[107] * _kk[1227]);
-    _kk[1234] = _kk[1229] * _kk[108];
-    _kk[1235] = _kk[1233] + _kk[1234];
-    _kk[1236] = _kk[107] * _kk[1225] + _kk[1166] * _kk[108];
-    _kk[1237] = 0.1879 * (_kk[1235] * _kk[300] + _kk[1236] * _kk[369]);
-    _kk[1238] = _kk[1226] * _kk[338] + _kk[1168] * _kk[253];
-    _kk[1239] = u_wrist_3_joint * _kk[1226];
-    _kk[1240] = _kk[25] * _kk[1156];
-    _kk[1241] = -(_kk[24] * _kk[1220] - _kk[268] * _kk[1084]);
-    _kk[1242] = _kk[254] * _kk[221];
-    _kk[1243] = _kk[1240] - 0.09465 * _kk[1225] + _kk[1241] + _kk[1242];
-    _kk[1244] = _kk[1243] * _kk[369] + _kk[1235] * _kk[341];
-    _kk[1245] = -(0.0171364731454 * _kk[1238])
-        + 0.033822 * (_kk[1239] + _kk[1183] * _kk[107] + _kk[1199] * _kk[108])
-        + 0.0171364731454 * _kk[1238] + 0.1879 * _kk[1244] - 0.1879 * _kk[1244];
-    _kk[1246] = _kk[1240] + _kk[1241] + _kk[1242];
-    _kk[1247] = _kk[1227] * _kk[349] + _kk[1246] * _kk[277];
-    _kk[1248] = _kk[1236] * _kk[338] + _kk[1168] * _kk[300];
-    _kk[1249] = -(u_wrist_3_joint * _kk[1236]);
-    _kk[1250] = _kk[1231] * _kk[341] + _kk[356] * _kk[1243];
-    _kk[1251] = -(0.0171364731454 * _kk[1248])
-        + 0.0171364731454 * (_kk[1249] - _kk[1199] * _kk[107] + _kk[108] * _kk[1183])
-        + 0.1879 * _kk[1250] + 0.033822 * _kk[1248] - 0.1879 * _kk[1250];
-    _kk[1252] = -(0.111172755531 * _kk[1169]) + 0.111172755531 * _kk[1183]
-        - 0.09465 * (_kk[1224] + _kk[1232] + _kk[1237]) + _kk[1245] * _kk[107]
-        + 0.21942 * _kk[1169] - 1.219 * _kk[1247] + 1.219 * _kk[1247]
-        + _kk[108] * _kk[1251];
-    _kk[1253] = _kk[1243] * _kk[300] + _kk[1236] * _kk[341];
-    _kk[1254] = _kk[1204] * _kk[18];
-    _kk[1255] = _kk[1195] * _kk[16];
-    _kk[1256] = _kk[1216] + _kk[1217] + _kk[1218] + _kk[1219];
-    _kk[1257] = u_wrist_1_joint * _kk[1256];
-    _kk[1258] = _kk[1254] + 0.093 * _kk[1182] + _kk[1255] + _kk[1257] + _kk[851]
-        + _kk[855];
-    _kk[1259] = u_wrist_2_joint * _kk[1246];
-    _kk[1260] = -(_kk[862] * _kk[1084]);
-    _kk[1261] = -(_kk[1165] * _kk[349]);
-    _kk[1262] = -(u_wrist_2_joint * _kk[1225] - _kk[1165] * _kk[247]);
-    _kk[1263] = _kk[858] * _kk[221] + _kk[1262]
-        - (_kk[24] * _kk[1182] - _kk[846] * _kk[1084]);
-    _kk[1264] = _kk[221] * _kk[856];
-    _kk[1265] = _kk[24] * _kk[1211];
-    _kk[1266] = _kk[25] * _kk[1207];
-    _kk[1267] = _kk[1259] + _kk[1260] + _kk[1261] + 0.09465 * _kk[1263] + _kk[1264]
-        + _kk[1265] + _kk[1266];
-    _kk[1268] = -(u_wrist_3_joint * _kk[1231]);
-    _kk[1269] = -(0.1879 * _kk[1253])
-        + 0.1879 * (-(_kk[1258] * _kk[107]) + _kk[108] * _kk[1267] + _kk[1268])
-        + 0.1879 * (_kk[1231] * _kk[338] + _kk[1168] * _kk[356]);
-    _kk[1270] = -(_kk[1269] * _kk[107]);
-    _kk[1271] = 1.219 * (_kk[1225] * _kk[349] + _kk[1246] * _kk[247]);
-    _kk[1272] = -(1.219 * (_kk[1168] * _kk[304] + _kk[272] * _kk[1222]));
-    _kk[1273] = _kk[1226] * _kk[341];
-    _kk[1274] = _kk[253] * _kk[1243];
-    _kk[1275] = u_wrist_3_joint * _kk[1235];
-    _kk[1276] = 0.1879 * (_kk[1273] + _kk[1274])
-        + 0.1879 * (_kk[107] * _kk[1267] + _kk[1258] * _kk[108] + _kk[1275])
-        - 0.1879 * (_kk[1235] * _kk[338] + _kk[1168] * _kk[369]);
-    _kk[1277] = _kk[108] * _kk[1276];
-    _kk[1278] = 1.219 * _kk[1258];
-    _kk[1279] = _kk[1231] * _kk[369] + _kk[356] * _kk[1235];
-    _kk[1280] = -(0.1879 * _kk[1279]);
-    _kk[1281] = _kk[1166] * _kk[247] + _kk[251] * _kk[1225];
-    _kk[1282] = _kk[304] * _kk[1227] + _kk[277] * _kk[1222];
-    _kk[1283] = _kk[1226] * _kk[300] + _kk[1236] * _kk[253];
-    _kk[1284] = 0.0171364731454 * _kk[1283];
-    _kk[1285] = 0.0171364731454 * _kk[1263];
-    _kk[1286] = 0.1879 * _kk[1279];
-    _kk[1287] = -(0.033822 * _kk[1283]);
-    _kk[1288] = _kk[1276] * _kk[107];
-    _kk[1289] = _kk[1269] * _kk[108];
-    _kk[1290] = _kk[1280] - 0.21942 * _kk[1281] - 1.219 * _kk[1282]
-        + 0.111172755531 * _kk[1281] + _kk[1284] + _kk[1285] + _kk[1286] + _kk[1287]
-        + 1.219 * _kk[1282] + 0.09465 * (_kk[1288] + _kk[1289])
-        + 0.111172755531 * _kk[1263];
-    _kk[1291] = 0.21942 * _kk[1155] - 0.111172755531 * _kk[1155] + 1.219 * _kk[1164]
-        + _kk[1252] * _kk[25] + _kk[956] * _kk[221]
-        + 0.093 * (_kk[1270] + _kk[1271] + _kk[1272] + _kk[1277] + _kk[1278])
-        - 1.219 * _kk[1164] - (_kk[1290] * _kk[24] - _kk[1084] * _kk[964])
-        + 0.111172755531 * _kk[1182];
-    _kk[1292] = 0.56875 * _kk[1185] - 0.191630813556 * _kk[1149];
-    _kk[1293] = _kk[1224] - 1.219 * (_kk[247] * _kk[1227] + _kk[277] * _kk[1225])
-        + _kk[1232] + 1.219 * (_kk[1208] + _kk[1209] + _kk[1212] + _kk[1223]) + _kk[1237]
-        + 1.219 * (_kk[251] * _kk[1222] + _kk[304] * _kk[1166]);
-    _kk[1294] = _kk[1293] * _kk[25];
-    _kk[1295] = -(_kk[882] * _kk[1084]);
-    _kk[1296] = _kk[878] * _kk[221];
-    _kk[1297] = -(1.219 * (_kk[1167] * _kk[309] + _kk[246] * _kk[1163]));
-    _kk[1298] = _kk[1288]
-        + 1.219 * (_kk[1259] + _kk[1260] + _kk[1261] + _kk[1264] + _kk[1265] + _kk[1266])
-        + 1.219 * (_kk[272] * _kk[1227] + _kk[1168] * _kk[277]) + _kk[1289]
-        - 1.219 * (_kk[1166] * _kk[349] + _kk[1246] * _kk[251]);
-    _kk[1299] = _kk[24] * _kk[1298];
-    _kk[1300] = 1.219 * _kk[1211];
-    _kk[1301] = 1.219 * (_kk[1256] * _kk[256] + _kk[343] * _kk[1154]);
-    _kk[1302] = _kk[304] * _kk[1246] + _kk[1222] * _kk[349];
-    _kk[1303] = -(1.219 * _kk[1302]);
-    _kk[1304] = 0.21942 * _kk[1199];
-    _kk[1305] = _kk[272] * _kk[1225] + _kk[1168] * _kk[247];
-    _kk[1306] = -(0.111172755531 * _kk[1305]);
-    _kk[1307] = _kk[1256] * _kk[254] + _kk[1156] * _kk[343];
-    _kk[1308] = _kk[25] * _kk[1298];
-    _kk[1309] = -(_kk[1293] * _kk[24] - _kk[878] * _kk[1084]);
-    _kk[1310] = _kk[882] * _kk[221];
-    _kk[1311] = 1.219 * _kk[1302];
-    _kk[1312] = 0.111172755531 * _kk[1305];
-    _kk[1313] = _kk[1167] * _kk[236] - _kk[1149] * _kk[246];
-    _kk[1314] = -(_kk[107] * _kk[1251]);
-    _kk[1315] = _kk[1245] * _kk[108];
-    _kk[1316] = _kk[1303] + _kk[1304] + _kk[1304] + _kk[1306] + 1.219 * _kk[1307]
-        - 1.219 * _kk[1307] - 0.093 * (_kk[1308] + _kk[1309] + _kk[1310]) + _kk[1311]
-        + _kk[1312] + 0.111172755531 * _kk[1313] - 0.111172755531 * _kk[1313] + _kk[1314]
-        + _kk[1315];
-    _kk[1317] = -(_kk[261] * _kk[1144] + _kk[425] * _kk[1148]) + _kk[1016]
-        + 0.004095 * (_kk[1150] + _kk[1151] * _kk[263])
-        - 0.966875 * (-(_kk[1141] * _kk[1039]) + _kk[237] * _kk[1148])
-        + _kk[1291] * _kk[16] + _kk[1018] + 0.24171875 * _kk[1192]
-        - (_kk[1151] * _kk[486] + _kk[244] * _kk[1292])
-        - 0.39225
-            * (_kk[1294] + _kk[1295] + _kk[1296] + _kk[1297] + _kk[1299] + _kk[1300]
-                + _kk[1301]) + 0.191630813556 * _kk[1176] + _kk[1316] * _kk[18];
-    _kk[1318] = _kk[1308] + _kk[1309]
-        + 1.219 * (_kk[1184] + _kk[1196] + _kk[1197] + _kk[1205] + _kk[1206])
-        + 1.219 * (-(_kk[1149] * _kk[309]) + _kk[1163] * _kk[236]) + _kk[1310]
-        - 1.219 * (_kk[256] * _kk[1156] + _kk[254] * _kk[1154]);
-    _kk[1319] = _kk[1318] * _kk[16];
-    _kk[1320] = 1.219 * (_kk[254] * _kk[1167] + _kk[246] * _kk[1156]) + _kk[1270]
-        + _kk[1271] - 1.219 * (_kk[1256] * _kk[236] - _kk[1149] * _kk[343]) + _kk[1272]
-        + 1.219 * (_kk[1254] + _kk[1255] + _kk[1257] + _kk[851] + _kk[855]) + _kk[1277]
-        + _kk[1278];
-    _kk[1321] = _kk[18] * _kk[1320];
-    _kk[1322] = _kk[1319] + 2.275 * _kk[1204] + _kk[938]
-        - (_kk[244] * _kk[1144] + _kk[425] * _kk[1151])
-        + 2.275 * (_kk[1148] * _kk[263] + _kk[1202]) + _kk[1321] + _kk[939];
-    _kk[1323] = _kk[5] * _kk[1322];
-    _kk[1324] = _kk[885] * _kk[1075];
-    _kk[1325] = 2.275 * _kk[1185] - 0.56875 * _kk[1149];
-    _kk[1326] = 2.275 * _kk[1195] + _kk[240] * _kk[1144] + _kk[1318] * _kk[27]
-        + _kk[16] * _kk[1320] - (_kk[1325] * _kk[263] - _kk[464] * _kk[1149])
-        + _kk[873] * _kk[27] + _kk[884] * _kk[1082] + _kk[425] * _kk[1143];
-    _kk[1327] = _kk[4] * _kk[1326];
-    _kk[1328] = -(_kk[1079] * _kk[940]);
-    _kk[1329] = _kk[1323] + _kk[1324] + _kk[1327] + _kk[1328];
-    _kk[1330] = -(0.24171875 * _kk[1142]) + 0.191630813556 * _kk[1143];
-    _kk[1331] = 0.425 * (_kk[237] * _kk[1325] - _kk[1141] * _kk[1030])
-        + _kk[324] * _kk[1144] + _kk[425] * _kk[1185]
-        - (_kk[1330] * _kk[263] - _kk[1149] * _kk[516]) + _kk[1082] * _kk[1017]
-        + _kk[240] * _kk[1292] + 0.004095 * _kk[1181] + _kk[1316] * _kk[16]
-        + _kk[486] * _kk[1143] + _kk[1291] * _kk[27] + _kk[1015] * _kk[27];
-    _kk[1332] = _kk[1141] * _kk[958];
-    _kk[1333] = -_kk[1332];
-    _kk[1334] = _kk[1333] + _kk[1333];
-    _kk[1335] = -(_kk[4] * _kk[1322] - _kk[885] * _kk[1079]);
-    _kk[1336] = _kk[1326] * _kk[5];
-    _kk[1337] = _kk[940] * _kk[1075];
-    _kk[1338] = -(_kk[1141] * _kk[1048]);
-    _kk[1339] = -(0.319252934 * _kk[1141] * _kk[824] - _kk[1026] * _kk[1141])
-        - 0.425
-            * (_kk[1151] * _kk[464] + _kk[1294] + _kk[1295] + _kk[1296] + _kk[1297]
-                + _kk[1325] * _kk[244] + _kk[1299] + _kk[1300] + _kk[1301]
-                - 0.56875 * _kk[1176] - 0.966875 * _kk[1192]
-                - 2.275 * (_kk[261] * _kk[1143] + _kk[240] * _kk[1148]))
-        + _kk[1331] * _kk[4] + _kk[1317] * _kk[5] + _kk[1023] * _kk[1075]
-        - 0.1197 * (_kk[1335] + _kk[1336] + _kk[1337])
-        - 0.319252934 * (_kk[1338] + _kk[1338]) - _kk[1079] * _kk[1019]
-        - 0.0151074 * _kk[1192] + 0.88490187591 * _kk[1192];
-    _kk[1340] = -(_kk[548] * _kk[1141]);
-    _kk[1341] = -(-_kk[1180] - _kk[216] * _kk[291]) + _kk[1177] + _kk[1178]
-        + _kk[283] * _kk[1075] + _kk[1179];
-    _kk[1342] = _kk[1175] - (_kk[216] * _kk[282] - _kk[1174])
-        - (-(_kk[1079] * _kk[283]) + _kk[1173]);
-    _kk[1343] = _kk[1341] * _kk[16] + _kk[287] + _kk[1198] + _kk[293]
-        + _kk[1342] * _kk[18];
-    _kk[1344] = _kk[318] * _kk[1075] + _kk[1200] - (_kk[1201] - _kk[1079] * _kk[321])
-        + _kk[1203];
-    _kk[1345] = _kk[1186] + _kk[1190] + _kk[321] * _kk[1075] - _kk[1079] * _kk[318]
-        + _kk[1191] + _kk[1194];
-    _kk[1346] = _kk[326] * _kk[1082] - 0.093 * _kk[1343] + _kk[322] * _kk[27]
-        + _kk[16] * _kk[1344] + _kk[1345] * _kk[27] + _kk[1206];
-    _kk[1347] = _kk[1082] * _kk[286] + _kk[1172] + _kk[292] * _kk[27]
-        + _kk[1342] * _kk[16] + _kk[1341] * _kk[27];
-    _kk[1348] = _kk[25] * _kk[1347] + _kk[1170] + _kk[221] * _kk[294] + _kk[1171];
-    _kk[1349] = _kk[1228] + 0.0823 * _kk[1226] + _kk[1230];
-    _kk[1350] = _kk[1233] + _kk[1234] - 0.0823 * _kk[1236];
-    _kk[1351] = -(0.39225 * _kk[1342]) + _kk[1210];
-    _kk[1352] = -(_kk[24] * _kk[1346] - _kk[328] * _kk[1084]) - 0.09465 * _kk[1348]
-        + _kk[303] * _kk[1236] - (_kk[253] * _kk[1349] + _kk[1226] * _kk[279])
-        + _kk[300] * _kk[1350] + _kk[307] * _kk[221] + _kk[1223] + _kk[1351] * _kk[25];
-    _kk[1353] = 0.09465 * (-(-(_kk[1084] * _kk[294]) + _kk[24] * _kk[1347]) + _kk[1262])
-        + _kk[1259] + _kk[328] * _kk[221] + _kk[25] * _kk[1346] + _kk[1261]
-        - _kk[307] * _kk[1084] + _kk[1351] * _kk[24];
-    _kk[1354] = 0.093 * _kk[1347] + _kk[1345] * _kk[16] + _kk[323] + _kk[1257]
-        + _kk[18] * _kk[1344] + _kk[327];
-    _kk[1355] = _kk[1353] * _kk[108] + _kk[338] * _kk[1349] - _kk[1354] * _kk[107]
-        - 0.0823 * (_kk[1239] + _kk[1348] * _kk[107] + _kk[108] * _kk[1343]) + _kk[1268]
-        + _kk[1168] * _kk[279] - _kk[1253];
-    _kk[1356] = _kk[1273] + _kk[108] * _kk[1354]
-        + 0.0823 * (_kk[1249] + _kk[108] * _kk[1348] - _kk[107] * _kk[1343])
-        + _kk[1353] * _kk[107] + _kk[1274] + _kk[1275]
-        - (_kk[303] * _kk[1168] + _kk[338] * _kk[1350]);
-    _kk[1357] = (_kk[1107] * _kk[108] + _kk[792] * _kk[1109] + _kk[360] * _kk[221])
-        * _kk[372] - (_kk[329] * _kk[1110] - _kk[1111] * _kk[329] + _kk[30] * _kk[1352])
-        + _kk[333] * _kk[1355]
-        + (_kk[1109] * _kk[330] - _kk[1107] * _kk[107] + _kk[793] * _kk[221]) * _kk[358]
-        + _kk[1356] * _kk[362]
-        + (_kk[1138] * _kk[607] + _kk[598] * _kk[1139] + _kk[1135] * _kk[605]
-            + _kk[603] * _kk[1136] + _kk[650] * _kk[1137]);
-    _kk[1358] = _kk[24] * _kk[1074] + _kk[48] * _kk[221] + _kk[1099] * _kk[25]
-        - _kk[34] * _kk[1084];
-    _kk[1359] = _kk[1120] * _kk[650] + _kk[644] * _kk[1091] + _kk[1123] * _kk[607]
-        + _kk[1124] * _kk[605] + _kk[603] * _kk[1119] + _kk[598] * _kk[1116]
-        + (_kk[388] * _kk[1355] + _kk[329] * _kk[1100] + _kk[1356] * _kk[385]
-            + (-(_kk[1094] * _kk[107]) + _kk[1358] * _kk[108]) * _kk[358]
-            + _kk[49] * _kk[1352]
-            + (_kk[1094] * _kk[108] + _kk[1358] * _kk[107]) * _kk[372]);
-    _kk[1360] = -(-(_kk[1084] * _kk[33]) - _kk[1072] * _kk[24]) + _kk[72] * _kk[221]
-        + _kk[25] * _kk[1083];
-    _kk[1361] = _kk[329] * _kk[1085] + _kk[1355] * _kk[380]
-        + _kk[358] * (-(_kk[1087] * _kk[107]) + _kk[108] * _kk[1360])
-        + _kk[1356] * _kk[377] + _kk[372] * (_kk[108] * _kk[1087] + _kk[1360] * _kk[107])
-        + _kk[73] * _kk[1352]
-        + (_kk[1130] * _kk[603] + _kk[598] * _kk[1132] + _kk[607] * _kk[1127]
-            - _kk[1104] * _kk[644] + _kk[650] * _kk[1133] + _kk[1128] * _kk[605]);
-    _kk[1362] = _kk[105] * _kk[1357] + _kk[1359] * _kk[104] + _kk[103] * _kk[1361];
-    _kk[1363] = _kk[124] * _kk[1357] + _kk[125] * _kk[1361] - _kk[123] * _kk[1359];
-    _kk[1364] = -(_kk[99] * _kk[1361]) - _kk[1359] * _kk[98] - _kk[91] * _kk[1357];
-    _kk[1365] = _kk[1091] * _kk[819] - _kk[1104] * _kk[818]
-        - (_kk[8]
-            * (-(_kk[1317] * _kk[4] - _kk[1079] * _kk[1023]) - _kk[1141] * _kk[1053]
-                + _kk[1019] * _kk[1075] + 0.1197 * _kk[1329] + _kk[1331] * _kk[5]
-                + 0.319252934 * _kk[1334] + 0.319252934 * _kk[1332]
-                + 0.88490187591 * _kk[1188] - 0.0151074 * _kk[1188]) + _kk[3] * _kk[1339]
-            - 0.13585
-                * (_kk[36]
-                    * (_kk[1335] + 1.14018905 * _kk[1192] - 1.14018905 * _kk[1192]
-                        + _kk[1336] - 2.35004 * (_kk[1340] + _kk[1340]) + _kk[1337])
-                    + _kk[8]
-                        * (-(1.14018905 * _kk[1187]) + 1.14018905 * _kk[1187] + _kk[1323]
-                            + _kk[1324] + _kk[1327] + _kk[1328] + 2.35004 * _kk[1334])))
-        - (-(_kk[1362] * _kk[148]) - _kk[172] * _kk[1363] - _kk[1364] * _kk[122]);
-    _kk[1366] = -(_kk[1364] * _kk[111]);
-    _kk[1367] = -(0.004095 * (_kk[1151] * _kk[240] + _kk[244] * _kk[1143]));
-    _kk[1368] = _kk[1141] * _kk[822];
-    _kk[1369] = _kk[464] * _kk[1148];
-    _kk[1370] = _kk[343] * _kk[1163] + _kk[1256] * _kk[309];
-    _kk[1371] = -(1.219 * _kk[1370]);
-    _kk[1372] = 1.219 * _kk[1370];
-    _kk[1373] = -(2.275 * (_kk[324] * _kk[1148] + _kk[261] * _kk[1185]));
-    _kk[1374] = -_kk[1368];
-    _kk[1375] = -(_kk[956] * _kk[1084]);
-    _kk[1376] = 0.39225 * (_kk[1319] + _kk[938] + _kk[1321] + _kk[939]);
-    _kk[1377] = _kk[1151] * _kk[516];
-    _kk[1378] = _kk[1167] * _kk[256] + _kk[246] * _kk[1154];
-    _kk[1379] = -(0.21942 * _kk[1378]);
-    _kk[1380] = 0.56875 * _kk[1204];
-    _kk[1381] = _kk[261] * _kk[1325];
-    _kk[1382] = _kk[1330] * _kk[244];
-    _kk[1383] = _kk[1290] * _kk[25];
-    _kk[1384] = _kk[1252] * _kk[24];
-    _kk[1385] = 0.111172755531 * _kk[1378];
-    _kk[1386] = _kk[221] * _kk[964];
-    _kk[1387] = -((_kk[1367] - 0.0151074 * _kk[1334]
-        - 0.13585 * (-(_kk[1141] * _kk[968]) + 1.14018905 * _kk[1368]) + _kk[1369]
-        + _kk[1371] + _kk[1372] + _kk[1373] - 0.1548946824425 * (_kk[1374] + _kk[1374])
-        + _kk[1375] + _kk[1376] - 0.319252934 * _kk[1187] + 0.425 * _kk[1329] + _kk[1377]
-        + _kk[1379] + _kk[1380] + _kk[1381])
-        + (0.88490187591 * _kk[1334] + _kk[1382] + _kk[1383] + _kk[1384] + _kk[1385]
-            + _kk[1386])) + _kk[818] * _kk[1132] + _kk[1116] * _kk[819]
-        + _kk[1139] * _kk[820];
-    _kk[1388] = -(-(_kk[200] * _kk[1362]) - _kk[1363] * _kk[173] + _kk[1366])
-        + _kk[1387];
-    _kk[1389] = -(-(_kk[1363] * _kk[148]) - _kk[1362] * _kk[178] + _kk[1366])
-        + (_kk[1133] * _kk[818]
-            - (_kk[1367] + _kk[1369] + _kk[1371] + _kk[1372] + _kk[1373] + _kk[1375]
-                + _kk[1376] + _kk[1377] + _kk[1379] + _kk[1380] + _kk[1381] + _kk[1382]
-                + _kk[1383] + _kk[1384] + _kk[1385] + _kk[1386]) + _kk[820] * _kk[1137]
-            + _kk[1120] * _kk[819]);
-    _kk[1390] = -(-(_kk[122] * _kk[1363]) - _kk[1362] * _kk[111] - _kk[1364] * _kk[116])
-        + (_kk[1138] * _kk[820] + _kk[1123] * _kk[819] + _kk[818] * _kk[1127]
-            - (_kk[1303] + _kk[1304] + _kk[1306] + _kk[1311] + _kk[1312] + _kk[1314]
-                + _kk[1315]));
-    _kk[1391] = _kk[1130] * _kk[818] + _kk[819] * _kk[1119] + _kk[820] * _kk[1136]
-        - (_kk[1280] + _kk[1284] + _kk[1285] + _kk[1286] + _kk[1287])
-        - (-(_kk[193] * _kk[1363]) - 0.0171364731454 * _kk[1362] * _kk[25]);
-    _kk[1392] = -(_kk[185] * _kk[1389]) - _kk[1390] * _kk[187] + _kk[1391]
-        - _kk[1365] * _kk[186];
-    _kk[1393] = -(_kk[1366] - _kk[215] * _kk[1363] - _kk[1362] * _kk[220])
-        + (_kk[1135] * _kk[820] + _kk[1128] * _kk[818] + _kk[1124] * _kk[819]
-            - (_kk[1371] + _kk[1372] + _kk[1375] + _kk[1379] + _kk[1383] + _kk[1384]
-                + _kk[1385] + _kk[1386]));
-    _kk[1394] = -(_kk[216] * _kk[1389]) - _kk[217] * _kk[1390] - _kk[228] * _kk[1392]
-        - _kk[1365] * _kk[211] + _kk[1393];
-    _kk[1395] = -(_kk[1365] * _kk[126]) + _kk[1388] - _kk[106] * _kk[1389]
-        - _kk[101] * _kk[1390] - _kk[205] * _kk[1392] - _kk[233] * _kk[1394];
-    _kk[1396] = _kk[229] * _kk[1394] - _kk[1395] * _kk[575];
-    _kk[1397] = -(_kk[1395] * _kk[577]) - _kk[228] * _kk[1396] + _kk[198] * _kk[1392];
-    _kk[1398] = _kk[1365]
-        - (_kk[1395] * _kk[581] + _kk[218] * _kk[1396] + _kk[1397] * _kk[196]);
-    _kk[1399] = -(_kk[226] * _kk[1396] + _kk[1395] * _kk[583] + _kk[1397] * _kk[190])
-        + _kk[1389];
-    _kk[1400] = _kk[1391]
-        - (_kk[224] * _kk[1396] + _kk[1397] * _kk[195] + _kk[1395] * _kk[585]);
-    _kk[1401] = -(_kk[1397] * _kk[197] + _kk[225] * _kk[1396] + _kk[1395] * _kk[579])
-        + _kk[1390];
-    _kk[1402] = -(_kk[1398] * _kk[186]) - _kk[1399] * _kk[185] + _kk[1400]
-        - _kk[1401] * _kk[187];
-    _kk[1403] = -(_kk[1397] * _kk[588] + _kk[1395] * _kk[589] + _kk[223] * _kk[1396])
-        + _kk[1393];
-    _kk[1404] = -(_kk[228] * _kk[1402]) - _kk[1398] * _kk[211] + _kk[1403]
-        - _kk[216] * _kk[1399] - _kk[1401] * _kk[217];
-    _kk[1405] = _kk[1388]
-        - (_kk[1395] * _kk[594] + _kk[1397] * _kk[593] + _kk[592] * _kk[1396]);
-    _kk[1406] = -(_kk[205] * _kk[1402]) - _kk[1398] * _kk[126] - _kk[1404] * _kk[233]
-        - _kk[1401] * _kk[101] - _kk[106] * _kk[1399] + _kk[1405];
-    _kk[1407] = _kk[1395] * _kk[235] + _kk[1406] * _kk[235];
-    _kk[1408] = _kk[25] * _kk[187];
-    _kk[1409] = _kk[4] * _kk[185];
-    _kk[1410] = _kk[186] * _kk[33];
-    _kk[1411] = _kk[58] * _kk[1409] - _kk[63] * _kk[185] + _kk[20] * _kk[1410]
-        + _kk[40] * _kk[186];
-    _kk[1412] = _kk[5] * _kk[185];
-    _kk[1413] = _kk[20] * _kk[185];
-    _kk[1414] = _kk[1410] * _kk[9] - (_kk[45] * _kk[186] - _kk[58] * _kk[1412])
-        + _kk[34] * _kk[1413];
-    _kk[1415] = _kk[1411] * _kk[27] + _kk[1414] * _kk[16];
-    _kk[1416] = _kk[34] * _kk[186];
-    _kk[1417] = -(-(_kk[1408] * _kk[72]) + _kk[1415] * _kk[24])
-        - (-(_kk[25] * _kk[1416]) + _kk[188] * _kk[33]);
-    _kk[1418] = 0.0823 * _kk[1417];
-    _kk[1419] = -(0.1197 * _kk[1416]);
-    _kk[1420] = _kk[1411] * _kk[16] + _kk[1414] * _kk[18];
-    _kk[1421] = 0.09465 * _kk[1420];
-    _kk[1422] = 0.13585 * _kk[1416];
-    _kk[1423] = 0.39225 * _kk[1411];
-    _kk[1424] = 0.425 * _kk[37] * _kk[186];
-    _kk[1425] = 0.093 * _kk[1416];
-    _kk[1426] = _kk[1418] + _kk[1419] + _kk[1421] + _kk[1422] + _kk[1423]
-        - (_kk[1419] + _kk[1422] + _kk[1423] + _kk[1424] + _kk[1425]) + _kk[1424]
-        + _kk[1425];
-    _kk[1427] = _kk[3] * _kk[1409] + _kk[9] * _kk[185];
-    _kk[1428] = -(_kk[3] * _kk[1412]) + _kk[1413];
-    _kk[1429] = _kk[1427] * _kk[18] + _kk[1428] * _kk[16];
-    _kk[1430] = 0.09465 * _kk[1429];
-    _kk[1431] = 0.39225 * _kk[1428];
-    _kk[1432] = _kk[1428] * _kk[27] + _kk[1427] * _kk[16];
-    _kk[1433] = _kk[1432] * _kk[24];
-    _kk[1434] = _kk[1408] * _kk[29];
-    _kk[1435] = -(0.0823 * (_kk[1433] - _kk[1434]));
-    _kk[1436] = _kk[1430] + _kk[1431] - 0.39225 * _kk[1428] + _kk[1435];
-    _kk[1437] = _kk[1426] * _kk[22] - (_kk[82] * _kk[1420] + _kk[66] * _kk[1436])
-        + _kk[1429] * _kk[80];
-    _kk[1438] = _kk[1436] * _kk[33] - _kk[210] * _kk[186];
-    _kk[1439] = _kk[1430] + _kk[1431] + _kk[1435] - (_kk[1430] + _kk[1431]);
-    _kk[1440] = _kk[1418] + _kk[1419] + _kk[1421] + _kk[1422] + _kk[1423]
-        - (_kk[1419] + _kk[1421] + _kk[1422] + _kk[1423] + _kk[1424] + _kk[1425])
-        + _kk[1424] + _kk[1425];
-    _kk[1441] = -(_kk[1417] * _kk[182] + _kk[73] * _kk[1439])
-        - (-(_kk[180] * _kk[1434]) + _kk[180] * _kk[1433] + _kk[30] * _kk[1440]);
-    _kk[1442] = _kk[1418] + _kk[1419] + _kk[1421] + _kk[1422] + _kk[1423] + _kk[1424]
-        + _kk[1425];
-    _kk[1443] = _kk[1430] + _kk[1431] + _kk[1435];
-    _kk[1444] = _kk[1443] * _kk[33];
-    _kk[1445] = _kk[1444] - _kk[77] * _kk[186];
-    _kk[1446] = _kk[1444] - _kk[100] * _kk[186];
-    _kk[1447] = u_wrist_2_joint * _kk[1437] + u_wrist_1_joint * _kk[1438]
-        + u_wrist_3_joint * _kk[1441] + u_shoulder_pan_joint * _kk[1442]
-        + u_elbow_joint * _kk[1445] + u_shoulder_lift_joint * _kk[1446];
-    _kk[1448] = 0.093 * _kk[1410];
-    _kk[1449] = -(0.425 * _kk[58] * _kk[186]);
-    _kk[1450] = -(0.1197 * _kk[1410]);
-    _kk[1451] = _kk[37] * _kk[1409] - _kk[20] * _kk[1416] - _kk[44] * _kk[185]
-        - _kk[60] * _kk[186];
-    _kk[1452] = 0.39225 * _kk[1451];
-    _kk[1453] = -(_kk[1416] * _kk[9]) - (-(_kk[1412] * _kk[37]) - _kk[186] * _kk[64])
-        + _kk[1413] * _kk[33];
-    _kk[1454] = _kk[18] * _kk[1453] + _kk[1451] * _kk[16];
-    _kk[1455] = 0.09465 * _kk[1454];
-    _kk[1456] = _kk[16] * _kk[1453] + _kk[1451] * _kk[27];
-    _kk[1457] = _kk[34] * _kk[188] + _kk[1410] * _kk[25]
-        - (_kk[24] * _kk[1456] - _kk[1408] * _kk[48]);
-    _kk[1458] = 0.0823 * _kk[1457];
-    _kk[1459] = 0.13585 * _kk[1410];
-    _kk[1460] = -((-(_kk[1419] + _kk[1422] + _kk[1423] + _kk[1424]) + _kk[1418]
-        + _kk[1419] + _kk[1421] + _kk[1422] + _kk[1423] + _kk[1424] + _kk[1425])
-        * _kk[34] + _kk[207] * _kk[1410])
-        - (-(_kk[208] * _kk[1416])
-            + _kk[33]
-                * (_kk[1448] + _kk[1449] + _kk[1450] + _kk[1452] + _kk[1455] + _kk[1458]
-                    + _kk[1459] - (_kk[1449] + _kk[1450] + _kk[1452] + _kk[1459])));
-    _kk[1461] = -(_kk[1410] * _kk[92]
-        + _kk[34]
-            * (_kk[1418] + _kk[1419] - 0.13585 * _kk[1416] + _kk[1421] + _kk[1422]
-                + _kk[1423] + _kk[1424] + _kk[1425]))
-        - ((_kk[1448] + _kk[1449] - 0.13585 * _kk[1410] + _kk[1450] + _kk[1452]
-            + _kk[1455] + _kk[1458] + _kk[1459]) * _kk[33] - _kk[1416] * _kk[93]);
-    _kk[1462] = _kk[1448] + _kk[1449]
-        - (_kk[1448] + _kk[1449] + _kk[1450] + _kk[1452] + _kk[1459]) + _kk[1450]
-        + _kk[1452] + _kk[1455] + _kk[1458] + _kk[1459];
-    _kk[1463] = _kk[1462] * _kk[66] - (_kk[1454] * _kk[80] + _kk[1426] * _kk[54])
-        + _kk[79] * _kk[1420];
-    _kk[1464] = _kk[1448] + _kk[1449]
-        - (_kk[1448] + _kk[1449] + _kk[1450] + _kk[1452] + _kk[1455] + _kk[1459])
-        + _kk[1450] + _kk[1452] + _kk[1455] + _kk[1458] + _kk[1459];
-    _kk[1465] = -(_kk[1457] * _kk[180] + _kk[49] * _kk[1440]) + _kk[1417] * _kk[179]
-        + _kk[73] * _kk[1464];
-    _kk[1466] = -((_kk[1418] + _kk[1419] + _kk[1421] + _kk[1422] + _kk[1423]
-        - (_kk[1419] + _kk[1422] + _kk[1424]) + _kk[1424] + _kk[1425]) * _kk[34]
-        + _kk[1410] * _kk[85])
-        - (-(_kk[84] * _kk[1416])
-            + (_kk[1448] + _kk[1449] - (_kk[1449] + _kk[1450] + _kk[1459]) + _kk[1450]
-                + _kk[1452] + _kk[1455] + _kk[1458] + _kk[1459]) * _kk[33]);
-    _kk[1467] = u_wrist_1_joint * _kk[1460] + u_shoulder_lift_joint * _kk[1461]
-        + u_wrist_2_joint * _kk[1463] + u_wrist_3_joint * _kk[1465]
-        + u_elbow_joint * _kk[1466];
-    _kk[1468] = _kk[30] * _kk[1464] + _kk[179] * _kk[1433] + _kk[1457] * _kk[182]
-        - _kk[179] * _kk[1434] + _kk[49] * _kk[1439];
-    _kk[1469] = _kk[34] * _kk[1443];
-    _kk[1470] = _kk[96] * _kk[186] + _kk[1469];
-    _kk[1471] = _kk[1469] + _kk[35] * _kk[186];
-    _kk[1472] = _kk[186] * _kk[206] + _kk[34] * _kk[1436];
-    _kk[1473] = -(_kk[1429] * _kk[79] + _kk[1462] * _kk[22]) + _kk[1454] * _kk[82]
-        + _kk[54] * _kk[1436];
-    _kk[1474] = _kk[1448] + _kk[1449] + _kk[1450] + _kk[1452] + _kk[1455] + _kk[1458]
-        + _kk[1459];
-    _kk[1475] = u_wrist_3_joint * _kk[1468] + u_shoulder_lift_joint * _kk[1470]
-        + u_elbow_joint * _kk[1471] + u_wrist_1_joint * _kk[1472]
-        + u_wrist_2_joint * _kk[1473] - u_shoulder_pan_joint * _kk[1474];
-    _kk[1476] = -(_kk[1447] * _kk[123]) + _kk[124] * _kk[1467] + _kk[1475] * _kk[125];
-    _kk[1477] = _kk[1476] * _kk[706];
-    _kk[1478] = _kk[1476] * _kk[709];
-    _kk[1479] = -(0.13585 * _kk[1477]) - 0.1197 * _kk[1478];
-    _kk[1480] = _kk[1479] * _kk[5];
-    _kk[1481] = _kk[1476] * _kk[699];
-    _kk[1482] = -(0.1197 * _kk[1481]) + 0.13585 * _kk[1481];
-    _kk[1483] = _kk[4] * _kk[1482];
-    _kk[1484] = _kk[1447] * _kk[104] + _kk[105] * _kk[1467] + _kk[1475] * _kk[103];
-    _kk[1485] = -(_kk[261] * _kk[1484]);
-    _kk[1486] = _kk[1476] * _kk[8];
-    _kk[1487] = -(0.1197 * _kk[1486]) + 0.13585 * _kk[1486];
-    _kk[1488] = _kk[1476] * _kk[3];
-    _kk[1489] = 0.13585 * _kk[1476] * _kk[36] + 0.1197 * _kk[1488];
-    _kk[1490] = _kk[4] * _kk[1487] - _kk[1412] * _kk[260] + _kk[1489] * _kk[5]
-        + _kk[258] * _kk[1409];
-    _kk[1491] = -(_kk[1485] + u_elbow_joint * _kk[1490]);
-    _kk[1492] = _kk[1480] - (_kk[1483] - _kk[1412] * _kk[833]) + _kk[838] * _kk[1409]
-        + _kk[1491];
-    _kk[1493] = 0.56875 * _kk[1492];
-    _kk[1494] = _kk[1490] * _kk[464];
-    _kk[1495] = _kk[1476] * _kk[958];
-    _kk[1496] = -_kk[1495];
-    _kk[1497] = _kk[1496] + _kk[1496];
-    _kk[1498] = _kk[188] * _kk[964];
-    _kk[1499] = -(_kk[1476] * _kk[727]);
-    _kk[1500] = _kk[1476] * _kk[281];
-    _kk[1501] = -(_kk[240] * _kk[1484]);
-    _kk[1502] = -(-(_kk[243] * _kk[185]) - _kk[20] * _kk[1476]) + _kk[237] * _kk[1409]
-        - _kk[1476] * _kk[19];
-    _kk[1503] = u_elbow_joint * _kk[1502];
-    _kk[1504] = _kk[1499] + _kk[1500] - _kk[1412] * _kk[831] + _kk[1409] * _kk[837]
-        + _kk[1501] + _kk[1503];
-    _kk[1505] = _kk[1476] * _kk[290];
-    _kk[1506] = -(_kk[1476] * _kk[6]) - _kk[1476] * _kk[9] - _kk[237] * _kk[1412]
-        + u_shoulder_pan_joint * _kk[1413];
-    _kk[1507] = -(_kk[1484] * _kk[244]);
-    _kk[1508] = -(u_elbow_joint * _kk[1506] + _kk[1507]);
-    _kk[1509] = -(_kk[1476] * _kk[723]);
-    _kk[1510] = _kk[1505] + _kk[1508] - (-(_kk[1412] * _kk[837]) + _kk[1509])
-        + _kk[831] * _kk[1409];
-    _kk[1511] = _kk[18] * _kk[1502];
-    _kk[1512] = _kk[1506] * _kk[16];
-    _kk[1513] = _kk[1511] + _kk[1512];
-    _kk[1514] = -(u_wrist_1_joint * _kk[1513]);
-    _kk[1515] = _kk[1504] * _kk[27] + _kk[16] * _kk[1510] + _kk[1514];
-    _kk[1516] = _kk[1502] * _kk[16] + _kk[1506] * _kk[27];
-    _kk[1517] = -(_kk[1408] * _kk[236]) - _kk[24] * _kk[1484] + _kk[1516] * _kk[25]
-        + _kk[246] * _kk[188];
-    _kk[1518] = -(_kk[91] * _kk[1467]) - _kk[99] * _kk[1475] - _kk[1447] * _kk[98];
-    _kk[1519] = -(u_wrist_2_joint * _kk[1517] - _kk[1518] * _kk[247]);
-    _kk[1520] = -(-(_kk[1408] * _kk[846]) + _kk[24] * _kk[1515]) + _kk[1519]
-        + _kk[858] * _kk[188];
-    _kk[1521] = 0.0171364731454 * _kk[1520];
-    _kk[1522] = _kk[268] * _kk[188];
-    _kk[1523] = -(0.39225 * _kk[1502]) + 0.425 * _kk[1488];
-    _kk[1524] = _kk[24] * _kk[1523];
-    _kk[1525] = -(_kk[1489] * _kk[4] - _kk[258] * _kk[1412]);
-    _kk[1526] = _kk[260] * _kk[1409];
-    _kk[1527] = _kk[5] * _kk[1487];
-    _kk[1528] = -(0.39225 * _kk[1484]) + _kk[1525] + _kk[1526] + _kk[1527];
-    _kk[1529] = _kk[1528] * _kk[16];
-    _kk[1530] = _kk[1490] * _kk[27];
-    _kk[1531] = _kk[1529] + _kk[1530] - 0.093 * _kk[1513];
-    _kk[1532] = _kk[25] * _kk[1531];
-    _kk[1533] = -(_kk[1408] * _kk[254]);
-    _kk[1534] = -(_kk[1516] * _kk[24] - _kk[1408] * _kk[246]) - _kk[25] * _kk[1484]
-        + _kk[188] * _kk[236];
-    _kk[1535] = _kk[1522] + _kk[1524] + _kk[1532] + _kk[1533] + 0.09465 * _kk[1534];
-    _kk[1536] = _kk[108] * _kk[1535];
-    _kk[1537] = _kk[1490] * _kk[16];
-    _kk[1538] = _kk[1528] * _kk[18];
-    _kk[1539] = _kk[1537] + _kk[1538] + 0.093 * _kk[1516];
-    _kk[1540] = -(_kk[1539] * _kk[107] + _kk[278]);
-    _kk[1541] = -_kk[274];
-    _kk[1542] = _kk[1536] + _kk[1540] + _kk[1541];
-    _kk[1543] = u_wrist_3_joint * _kk[1542];
-    _kk[1544] = _kk[1529] + _kk[1530];
-    _kk[1545] = u_wrist_1_joint * _kk[1544];
-    _kk[1546] = _kk[1525] + _kk[1526] + _kk[1527];
-    _kk[1547] = u_elbow_joint * _kk[1546];
-    _kk[1548] = -(_kk[324] * _kk[1484]);
-    _kk[1549] = _kk[1479] * _kk[4];
-    _kk[1550] = _kk[5] * _kk[1482];
-    _kk[1551] = _kk[1547] + _kk[1548] + _kk[1549] - _kk[838] * _kk[1412] + _kk[1550]
-        + _kk[1409] * _kk[833];
-    _kk[1552] = _kk[1551] * _kk[16];
-    _kk[1553] = _kk[1492] * _kk[18];
-    _kk[1554] = _kk[1545] + 0.093 * _kk[1515] + _kk[1552] + _kk[1553];
-    _kk[1555] = _kk[188] * _kk[856];
-    _kk[1556] = u_wrist_1_joint * _kk[1516];
-    _kk[1557] = _kk[1504] * _kk[16] + _kk[1556] + _kk[18] * _kk[1510];
-    _kk[1558] = _kk[1551] * _kk[27];
-    _kk[1559] = _kk[1537] + _kk[1538];
-    _kk[1560] = -(u_wrist_1_joint * _kk[1559]);
-    _kk[1561] = _kk[1492] * _kk[16];
-    _kk[1562] = -(0.093 * _kk[1557]) + _kk[1558] + _kk[1560] + _kk[1561];
-    _kk[1563] = _kk[1562] * _kk[25];
-    _kk[1564] = -(_kk[1408] * _kk[862]);
-    _kk[1565] = -(_kk[1518] * _kk[349]);
-    _kk[1566] = -(0.425 * _kk[1481]);
-    _kk[1567] = _kk[1566] - 0.39225 * _kk[1510];
-    _kk[1568] = _kk[1567] * _kk[24];
-    _kk[1569] = _kk[25] * _kk[1523];
-    _kk[1570] = _kk[254] * _kk[188];
-    _kk[1571] = -(_kk[24] * _kk[1531] - _kk[1408] * _kk[268]);
-    _kk[1572] = _kk[1569] + _kk[1570] + _kk[1571];
-    _kk[1573] = u_wrist_2_joint * _kk[1572];
-    _kk[1574] = _kk[1555] + _kk[1563] + _kk[1564] + 0.09465 * _kk[1520] + _kk[1565]
-        + _kk[1568] + _kk[1573];
-    _kk[1575] = _kk[1511] - _kk[1518] + _kk[1512];
-    _kk[1576] = -(_kk[299] + _kk[1575] * _kk[107]) - _kk[298] + _kk[1517] * _kk[108];
-    _kk[1577] = _kk[1576] * _kk[341];
-    _kk[1578] = _kk[1569] - 0.09465 * _kk[1517] + _kk[1570] + _kk[1571];
-    _kk[1579] = _kk[253] * _kk[1578];
-    _kk[1580] = 0.1879
-        * (_kk[850] + _kk[865] + _kk[1543] + _kk[1554] * _kk[108] + _kk[1574] * _kk[107])
-        + 0.1879 * (_kk[1577] + _kk[1579])
-        - 0.1879 * (_kk[1534] * _kk[369] + _kk[338] * _kk[1542]);
-    _kk[1581] = _kk[107] * _kk[1580];
-    _kk[1582] = _kk[248] + _kk[1517] * _kk[107] + _kk[108] * _kk[1575] + _kk[252];
-    _kk[1583] = _kk[1582] * _kk[341] + _kk[300] * _kk[1578];
-    _kk[1584] = _kk[1535] * _kk[107];
-    _kk[1585] = _kk[108] * _kk[1539];
-    _kk[1586] = _kk[1584] + _kk[1585] + _kk[301] + _kk[302];
-    _kk[1587] = -(u_wrist_3_joint * _kk[1586]);
-    _kk[1588] = -(0.1879 * _kk[1583])
-        + 0.1879 * (_kk[1534] * _kk[356] + _kk[338] * _kk[1586])
-        + 0.1879
-            * (-_kk[870] - (_kk[869] + _kk[1554] * _kk[107]) + _kk[1574] * _kk[108]
-                + _kk[1587]);
-    _kk[1589] = _kk[108] * _kk[1588];
-    _kk[1590] = _kk[369] * _kk[1586] + _kk[356] * _kk[1542];
-    _kk[1591] = 0.1879 * _kk[1590];
-    _kk[1592] = _kk[1576] * _kk[300] + _kk[253] * _kk[1582];
-    _kk[1593] = 0.0171364731454 * _kk[1592];
-    _kk[1594] = _kk[1522] + _kk[1524] + _kk[1532] + _kk[1533];
-    _kk[1595] = _kk[1594] * _kk[277] + _kk[304] * _kk[1539];
-    _kk[1596] = -(0.033822 * _kk[1592]);
-    _kk[1597] = -(0.1879 * _kk[1590]);
-    _kk[1598] = _kk[247] * _kk[1575] + _kk[1517] * _kk[251];
-    _kk[1599] = _kk[1521] + 0.09465 * (_kk[867] + _kk[1581] + _kk[872] + _kk[1589])
-        + _kk[1591] + _kk[1593] + 1.219 * _kk[1595] + _kk[1596]
-        + 0.111172755531 * _kk[1520] + _kk[1597] - 0.21942 * _kk[1598]
-        + 0.111172755531 * _kk[1598] - 1.219 * _kk[1595];
-    _kk[1600] = _kk[1599] * _kk[25];
-    _kk[1601] = -(0.004095 * (_kk[1506] * _kk[240] + _kk[1502] * _kk[244]));
-    _kk[1602] = -(_kk[1408] * _kk[956]);
-    _kk[1603] = 2.275 * _kk[1546] - 0.56875 * _kk[1484];
-    _kk[1604] = _kk[261] * _kk[1603];
-    _kk[1605] = _kk[1539] * _kk[349] + _kk[1572] * _kk[277];
-    _kk[1606] = u_wrist_3_joint * _kk[1576];
-    _kk[1607] = -(_kk[272] * _kk[1518]);
-    _kk[1608] = u_wrist_2_joint * _kk[1534];
-    _kk[1609] = _kk[1607] - _kk[858] * _kk[1408] + _kk[846] * _kk[188] + _kk[1608]
-        + _kk[25] * _kk[1515];
-    _kk[1610] = _kk[1576] * _kk[338] + _kk[1534] * _kk[253];
-    _kk[1611] = _kk[369] * _kk[1578] + _kk[1542] * _kk[341];
-    _kk[1612] = 0.033822
-        * (_kk[948] + _kk[1606] + _kk[1609] * _kk[107] + _kk[1557] * _kk[108] + _kk[949])
-        + 0.0171364731454 * _kk[1610] - 0.0171364731454 * _kk[1610] + 0.1879 * _kk[1611]
-        - 0.1879 * _kk[1611];
-    _kk[1613] = _kk[1534] * _kk[251] + _kk[272] * _kk[1575];
-    _kk[1614] = 0.1879 * (_kk[300] * _kk[1542] + _kk[1582] * _kk[369]);
-    _kk[1615] = -(0.1879 * (_kk[1576] * _kk[356] + _kk[253] * _kk[1586]));
-    _kk[1616] = _kk[862] * _kk[188];
-    _kk[1617] = -(-(_kk[1408] * _kk[856]) + _kk[1562] * _kk[24]);
-    _kk[1618] = -(-(_kk[304] * _kk[1518]) + u_wrist_2_joint * _kk[1594]);
-    _kk[1619] = _kk[1567] * _kk[25];
-    _kk[1620] = 0.1879
-        * (_kk[1616] + _kk[1617] + _kk[1618] - 0.09465 * _kk[1609] + _kk[1619]);
-    _kk[1621] = -(u_wrist_3_joint * _kk[1582]);
-    _kk[1622] = _kk[1534] * _kk[300] + _kk[1582] * _kk[338];
-    _kk[1623] = _kk[356] * _kk[1578] + _kk[341] * _kk[1586];
-    _kk[1624] = 0.0171364731454
-        * (_kk[1621] - _kk[952] + _kk[1609] * _kk[108]
-            - (_kk[1557] * _kk[107] + _kk[953])) - 0.0171364731454 * _kk[1622]
-        - 0.1879 * _kk[1623] + 0.033822 * _kk[1622] + 0.1879 * _kk[1623];
-    _kk[1625] = -(1.219 * _kk[1605]) + _kk[1612] * _kk[107] + 0.111172755531 * _kk[1609]
-        - 0.111172755531 * _kk[1613] + 0.21942 * _kk[1613] + _kk[1013]
-        - 0.09465 * (_kk[1614] + _kk[1615] + _kk[1620]) + _kk[1624] * _kk[108]
-        + 1.219 * _kk[1605] + _kk[1014];
-    _kk[1626] = _kk[1625] * _kk[24];
-    _kk[1627] = _kk[246] * _kk[1513] + _kk[1516] * _kk[256];
-    _kk[1628] = 0.111172755531 * _kk[1627];
-    _kk[1629] = -(0.21942 * _kk[1627]);
-    _kk[1630] = _kk[1544] * _kk[309] + _kk[343] * _kk[1559];
-    _kk[1631] = 1.219 * _kk[1630];
-    _kk[1632] = _kk[1506] * _kk[516];
-    _kk[1633] = _kk[1476] * _kk[822];
-    _kk[1634] = -_kk[1633];
-    _kk[1635] = -(1.219 * _kk[1630]);
-    _kk[1636] = -(_kk[1588] * _kk[107] + _kk[881]);
-    _kk[1637] = _kk[108] * _kk[1580];
-    _kk[1638] = -_kk[880];
-    _kk[1639] = 1.219 * _kk[1554];
-    _kk[1640] = -(1.219 * (_kk[1534] * _kk[304] + _kk[272] * _kk[1594]));
-    _kk[1641] = 1.219 * (_kk[1572] * _kk[247] + _kk[1517] * _kk[349]);
-    _kk[1642] = _kk[1636] + _kk[1637]
-        - 1.219 * (_kk[1544] * _kk[236] - _kk[1484] * _kk[343])
-        + 1.219 * (_kk[1545] + _kk[1552] + _kk[1553]) + _kk[1638]
-        + 1.219 * (_kk[1523] * _kk[246] + _kk[1516] * _kk[254]) + _kk[1639] + _kk[1640]
-        + _kk[1641];
-    _kk[1643] = _kk[18] * _kk[1642];
-    _kk[1644] = _kk[882] * _kk[188];
-    _kk[1645] = 1.219 * (_kk[304] * _kk[1575] + _kk[1594] * _kk[251])
-        - 1.219 * (_kk[1517] * _kk[277] + _kk[1539] * _kk[247]) + _kk[1614] + _kk[1615]
-        + _kk[1620] + 1.219 * (_kk[1616] + _kk[1617] + _kk[1618] + _kk[1619]);
-    _kk[1646] = -(-(_kk[1408] * _kk[878]) + _kk[24] * _kk[1645]);
-    _kk[1647] = 1.219 * (_kk[1534] * _kk[277] + _kk[272] * _kk[1539]) + _kk[867]
-        - 1.219 * (_kk[1575] * _kk[349] + _kk[1572] * _kk[251]) + _kk[1581] + _kk[872]
-        + _kk[1589]
-        + 1.219
-            * (_kk[1555] + _kk[1563] + _kk[1564] + _kk[1565] + _kk[1568] + _kk[1573]);
-    _kk[1648] = _kk[25] * _kk[1647];
-    _kk[1649] = 1.219 * (_kk[1559] * _kk[236] - _kk[1484] * _kk[309]) + _kk[1644]
-        + 1.219 * (_kk[1558] + _kk[1560] + _kk[1561])
-        - 1.219 * (_kk[1523] * _kk[256] + _kk[254] * _kk[1513]) + _kk[1646] + _kk[1648];
-    _kk[1650] = _kk[1649] * _kk[16];
-    _kk[1651] = 0.39225 * (_kk[1643] + _kk[1650]);
-    _kk[1652] = 0.191630813556 * _kk[1502] - 0.24171875 * _kk[1488];
-    _kk[1653] = _kk[1652] * _kk[244];
-    _kk[1654] = -(2.275 * (_kk[261] * _kk[1546] + _kk[1490] * _kk[324]));
-    _kk[1655] = _kk[885] * _kk[1409];
-    _kk[1656] = 0.966875 * _kk[1488] - 0.56875 * _kk[1502];
-    _kk[1657] = _kk[425] * _kk[1502] + _kk[1642] * _kk[16]
-        - (_kk[1603] * _kk[263] - _kk[464] * _kk[1484]) + _kk[240] * _kk[1656]
-        + _kk[1649] * _kk[27] + 2.275 * _kk[1551];
-    _kk[1658] = _kk[1657] * _kk[4];
-    _kk[1659] = -(_kk[1412] * _kk[940]);
-    _kk[1660] = 2.275 * _kk[1492] + _kk[1643] + _kk[1650]
-        + 2.275 * (_kk[1490] * _kk[263] + _kk[1485])
-        - (_kk[244] * _kk[1656] + _kk[425] * _kk[1506]);
-    _kk[1661] = _kk[1660] * _kk[5];
-    _kk[1662] = _kk[1655] + _kk[1658] + _kk[1659] + _kk[1661];
-    _kk[1663] = -((_kk[1493] + _kk[1494] + 0.88490187591 * _kk[1497] + _kk[1498]
-        + _kk[1600] + _kk[1601] + _kk[1602] + _kk[1604] + _kk[1626]
-        - 0.319252934 * _kk[1477] + _kk[1628] + _kk[1629] + _kk[1631] + _kk[1632]
-        - 0.1548946824425 * (_kk[1634] + _kk[1634]) + _kk[1635])
-        + (-(0.13585 * (-(_kk[1476] * _kk[968]) + 1.14018905 * _kk[1633])) + _kk[1651]
-            + _kk[1653] + _kk[1654] - 0.0151074 * _kk[1497] + 0.425 * _kk[1662]))
-        + _kk[820] * _kk[1461] + _kk[1470] * _kk[818] + _kk[1446] * _kk[819];
-    _kk[1664] = _kk[1415] * _kk[25] - (-(_kk[24] * _kk[1416]) - _kk[1408] * _kk[33])
-        + _kk[72] * _kk[188];
-    _kk[1665] = -(_kk[1509] - _kk[1412] * _kk[283]) + _kk[1508]
-        - (_kk[282] * _kk[185] - _kk[1505]);
-    _kk[1666] = _kk[283] * _kk[1409] + _kk[1499] - (-(_kk[291] * _kk[185]) - _kk[1500])
-        + _kk[1501] + _kk[1503];
-    _kk[1667] = _kk[18] * _kk[1665] + _kk[1556] + _kk[1666] * _kk[16];
-    _kk[1668] = _kk[1480] + _kk[1409] * _kk[318] + _kk[1491]
-        - (-(_kk[1412] * _kk[321]) + _kk[1483]);
-    _kk[1669] = -(_kk[1412] * _kk[318]) + _kk[1547] + _kk[1548] + _kk[1409] * _kk[321]
-        + _kk[1549] + _kk[1550];
-    _kk[1670] = _kk[1560] - 0.093 * _kk[1667] + _kk[1668] * _kk[16]
-        + _kk[27] * _kk[1669];
-    _kk[1671] = _kk[1666] * _kk[27] + _kk[1514] + _kk[16] * _kk[1665];
-    _kk[1672] = _kk[25] * _kk[1671] + _kk[1607] + _kk[1608] + _kk[188] * _kk[294];
-    _kk[1673] = _kk[1566] - 0.39225 * _kk[1665];
-    _kk[1674] = _kk[1536] + _kk[1540] - 0.0823 * _kk[1582] + _kk[1541];
-    _kk[1675] = _kk[1584] + 0.0823 * _kk[1576] + _kk[1585] + _kk[301] + _kk[302];
-    _kk[1676] = -(-(_kk[1408] * _kk[328]) + _kk[24] * _kk[1670]) - 0.09465 * _kk[1672]
-        + _kk[25] * _kk[1673] + _kk[307] * _kk[188] + _kk[303] * _kk[1582] + _kk[1618]
-        + _kk[1674] * _kk[300] - (_kk[1576] * _kk[279] + _kk[253] * _kk[1675]);
-    _kk[1677] = _kk[1545] + _kk[16] * _kk[1669] + 0.093 * _kk[1671]
-        + _kk[18] * _kk[1668];
-    _kk[1678] = _kk[25] * _kk[1670] - _kk[307] * _kk[1408] + _kk[24] * _kk[1673]
-        + _kk[1565] + _kk[328] * _kk[188] + _kk[1573]
-        + 0.09465 * (_kk[1519] - (-(_kk[1408] * _kk[294]) + _kk[24] * _kk[1671]));
-    _kk[1679] = _kk[108] * _kk[1677] + _kk[347] + _kk[355]
+            - ((_kk[478] + _kk[479] + 0.425 * _kk[475] + _kk[481] + _kk[482] + _kk[484]
+                + _kk[485] + _kk[486] + 2.35004 * _kk[472] + _kk[487] + _kk[488]
+                + _kk[489] - 0.0151074 * _kk[473] + _kk[490]
+                - 0.13585 * _kk[474] * _kk[251] - 0.1548946824425 * _kk[254] * _kk[251])
+                + (0.88490187591 * _kk[473] + _kk[491])));
+    _kk[500] = -(_kk[112] * _kk[477]) - _kk[498] * _kk[231] - _kk[232] * _kk[496]
+        - _kk[494] * _kk[151] - _kk[493] * _kk[108] + _kk[499];
+    _kk[501] = _kk[233] * _kk[168];
+    _kk[502] = _kk[233] * _kk[231];
+    _kk[503] = -(_kk[500] * _kk[502]) + _kk[230] * _kk[498];
+    _kk[504] = _kk[232] * _kk[233];
+    _kk[505] = -(_kk[225] * _kk[503]) - _kk[504] * _kk[500] + _kk[496] * _kk[224];
+    _kk[506] = _kk[493]
+        - (_kk[500] * _kk[501] + _kk[219] * _kk[505] + _kk[200] * _kk[503]);
+    _kk[507] = _kk[233] * _kk[164];
+    _kk[508] = _kk[494]
+        - (_kk[507] * _kk[500] + _kk[213] * _kk[503] + _kk[505] * _kk[223]);
+    _kk[509] = _kk[226] * _kk[233];
+    _kk[510] = -(_kk[212] * _kk[503] + _kk[509] * _kk[500] + _kk[221] * _kk[505])
+        + _kk[495];
+    _kk[511] = _kk[188] * _kk[233];
+    _kk[512] = -(_kk[505] * _kk[222] + _kk[500] * _kk[511] + _kk[215] * _kk[503])
+        + _kk[477];
+    _kk[513] = -(_kk[506] * _kk[207]) - _kk[508] * _kk[214] + _kk[510]
+        - _kk[216] * _kk[512];
+    _kk[514] = _kk[198] * _kk[233];
+    _kk[515] = _kk[218] + _kk[211] - _kk[194] * _kk[216] - _kk[197] * _kk[207];
+    _kk[516] = -(_kk[514] * _kk[500] + _kk[229] * _kk[503] + _kk[505] * _kk[515])
+        + _kk[497];
+    _kk[517] = -(_kk[189] * _kk[512]) - _kk[508] * _kk[190] - _kk[225] * _kk[513]
+        - _kk[101] * _kk[506] + _kk[516];
+    _kk[518] = _kk[218] + _kk[211] - _kk[216] * _kk[140] - _kk[146] * _kk[207];
+    _kk[519] = _kk[154] * _kk[233];
+    _kk[520] = _kk[196] - _kk[146] * _kk[101] - _kk[189] * _kk[140] + _kk[199];
+    _kk[521] = -(_kk[518] * _kk[505] + _kk[519] * _kk[500] + _kk[520] * _kk[503])
+        + _kk[499];
+    _kk[522] = -(_kk[232] * _kk[513]) - _kk[112] * _kk[512] - _kk[508] * _kk[151]
+        - _kk[517] * _kk[231] + _kk[521] - _kk[108] * _kk[506];
+    _kk[523] = _kk[233] * _kk[500] + _kk[522] * _kk[233];
+    _kk[524] = -(_kk[522] * _kk[502]) + _kk[230] * _kk[517];
+    _kk[525] = _kk[524] + _kk[503];
+    _kk[526] = -(_kk[522] * _kk[504]) - _kk[225] * _kk[524] + _kk[513] * _kk[224];
+    _kk[527] = _kk[526] + _kk[505];
+    _kk[528] = -(_kk[108] * _kk[523]) - _kk[383] - _kk[101] * _kk[525]
+        - _kk[207] * _kk[527];
+    _kk[529] = _kk[112] * _kk[0];
+    _kk[530] = _kk[1] * _kk[112];
+    _kk[531] = 0.13585 * _kk[530];
+    _kk[532] = _kk[13] * _kk[1];
+    _kk[533] = 0.425 * (_kk[532] + _kk[58] * _kk[112]);
+    _kk[534] = 0.093 * _kk[530];
+    _kk[535] = -(0.1197 * _kk[530]);
+    _kk[536] = _kk[108] * _kk[23];
+    _kk[537] = _kk[108] * _kk[25] - _kk[1] * _kk[536] + _kk[14] * _kk[529] + _kk[24]
+        + _kk[42] * _kk[1] + _kk[61] * _kk[112];
+    _kk[538] = _kk[14] * _kk[108];
+    _kk[539] = -(_kk[66] * _kk[112] - _kk[108] * _kk[11] + _kk[15]) + _kk[529] * _kk[23]
+        + _kk[47] * _kk[1] + _kk[538] * _kk[1];
+    _kk[540] = _kk[537] * _kk[33] + _kk[539] * _kk[20];
+    _kk[541] = _kk[32] * _kk[151];
+    _kk[542] = _kk[31] * _kk[151];
+    _kk[543] = -(_kk[31] * _kk[540] - _kk[36] * _kk[541])
+        - (_kk[542] * _kk[0] - _kk[530] * _kk[32]);
+    _kk[544] = 0.0823 * _kk[543];
+    _kk[545] = _kk[539] * _kk[22] + _kk[537] * _kk[20];
+    _kk[546] = 0.09465 * _kk[545];
+    _kk[547] = 0.39225 * _kk[537];
+    _kk[548] = -(_kk[536] * _kk[0]) + _kk[42] * _kk[0] - _kk[14] * _kk[530] + _kk[65]
+        - _kk[11] * _kk[112] + _kk[66] * _kk[108];
+    _kk[549] = 0.39225 * _kk[548];
+    _kk[550] = 0.13585 * _kk[529];
+    _kk[551] = _kk[13] * _kk[0];
+    _kk[552] = 0.425 * (-(_kk[7] * _kk[112]) + _kk[551]);
+    _kk[553] = -(_kk[530] * _kk[23]) + _kk[538] * _kk[0]
+        - (-(_kk[112] * _kk[25]) + _kk[62] - _kk[61] * _kk[108]) + _kk[47] * _kk[0];
+    _kk[554] = _kk[548] * _kk[33] + _kk[553] * _kk[20];
+    _kk[555] = -(_kk[31] * _kk[554] - _kk[69] * _kk[541]) + _kk[529] * _kk[32]
+        + _kk[1] * _kk[542];
+    _kk[556] = 0.0823 * _kk[555];
+    _kk[557] = _kk[548] * _kk[20] + _kk[22] * _kk[553];
+    _kk[558] = 0.09465 * _kk[557];
+    _kk[559] = -(0.1197 * _kk[529]);
+    _kk[560] = 0.093 * _kk[529];
+    _kk[561] = -(_kk[529] * _kk[83]
+        + _kk[1]
+            * (_kk[531] + _kk[533] + _kk[534] + _kk[535] + _kk[544] + _kk[546] + _kk[547]
+                - (_kk[531] + _kk[533] + _kk[535])))
+        - ((_kk[549] + _kk[550] + _kk[552] + _kk[556] + _kk[558]
+            - (_kk[550] + _kk[552] + _kk[559]) + _kk[560] + _kk[559]) * _kk[0]
+            - _kk[530] * _kk[82]);
+    _kk[562] = -(_kk[1]
+        * (_kk[531] + _kk[533] + _kk[534] + _kk[535] + _kk[544] + _kk[546] + _kk[547]
+            - (_kk[531] + _kk[533] + _kk[535] + _kk[547])) + _kk[529] * _kk[96])
+        - (_kk[0]
+            * (_kk[549] + _kk[550] + _kk[552]
+                - (_kk[549] + _kk[550] + _kk[552] + _kk[559]) + _kk[556] + _kk[558]
+                + _kk[560] + _kk[559]) - _kk[530] * _kk[97]);
+    _kk[563] = -(_kk[190] * _kk[525]) - _kk[214] * _kk[527] - _kk[384]
+        - _kk[523] * _kk[151];
+    _kk[564] = _kk[549] + _kk[550]
+        - (_kk[549] + _kk[550] + _kk[552] + _kk[560] + _kk[559]) + _kk[552] + _kk[556]
+        + _kk[558] + _kk[560] + _kk[559];
+    _kk[565] = _kk[531] + _kk[533] + _kk[534] + _kk[535]
+        - (_kk[531] + _kk[533] + _kk[534] + _kk[535] + _kk[547]) + _kk[544] + _kk[546]
+        + _kk[547];
+    _kk[566] = _kk[545] * _kk[77] + _kk[27] * _kk[564]
+        - (_kk[78] * _kk[557] + _kk[75] * _kk[565]);
+    _kk[567] = _kk[531] + _kk[533] + _kk[534] + _kk[535] + _kk[544] + _kk[546] + _kk[547]
+        - (_kk[531] + _kk[533] + _kk[534] + _kk[535] + _kk[546] + _kk[547]);
+    _kk[568] = _kk[549]
+        - (_kk[549] + _kk[550] + _kk[552] + _kk[558] + _kk[560] + _kk[559]) + _kk[550]
+        + _kk[552] + _kk[556] + _kk[558] + _kk[560] + _kk[559];
+    _kk[569] = -(_kk[70] * _kk[567] + _kk[202] * _kk[555]) + _kk[37] * _kk[568]
+        + _kk[201] * _kk[543];
+    _kk[570] = -(-(_kk[530] * _kk[106])
+        + (_kk[549] + _kk[550] + _kk[552] + _kk[556] + _kk[558] - 0.13585 * _kk[529]
+            + _kk[560] + _kk[559]) * _kk[0])
+        - ((_kk[531] + _kk[533] + _kk[534] + _kk[535] - 0.13585 * _kk[530] + _kk[544]
+            + _kk[546] + _kk[547]) * _kk[1] + _kk[529] * _kk[105]);
+    _kk[571] = _kk[108] * _kk[9];
+    _kk[572] = u_wrist_3_joint * _kk[569] + u_elbow_joint * _kk[561]
+        + u_shoulder_lift_joint * _kk[570] + u_wrist_2_joint * _kk[566]
+        + u_wrist_1_joint * _kk[562];
+    _kk[573] = _kk[235] * _kk[151];
+    _kk[574] = _kk[3] - _kk[12];
+    _kk[575] = _kk[574] * _kk[9];
+    _kk[576] = _kk[538] - _kk[47] * _kk[108] + _kk[47] + _kk[575];
+    _kk[577] = _kk[574] * _kk[10];
+    _kk[578] = _kk[42] * _kk[108] - (_kk[42] - _kk[536]) + _kk[577];
+    _kk[579] = _kk[576] * _kk[33] + _kk[20] * _kk[578];
+    _kk[580] = _kk[579] * _kk[31];
+    _kk[581] = -(0.0823 * (-_kk[573] + _kk[580]));
+    _kk[582] = 0.39225 * _kk[576];
+    _kk[583] = _kk[576] * _kk[20] + _kk[22] * _kk[578];
+    _kk[584] = 0.09465 * _kk[583];
+    _kk[585] = 0.425 * _kk[41];
+    _kk[586] = _kk[581] + _kk[582] - 0.425 * _kk[41] + _kk[584] + _kk[585];
+    _kk[587] = _kk[57] * _kk[112] + _kk[586] * _kk[1];
+    _kk[588] = _kk[581] + _kk[582] + _kk[584] - (_kk[582] + _kk[584] + _kk[585])
+        + _kk[585];
+    _kk[589] = _kk[54] * _kk[568] - _kk[573] * _kk[201] + _kk[588] * _kk[70]
+        + _kk[580] * _kk[201] + _kk[555] * _kk[204];
+    _kk[590] = _kk[581] + _kk[582] + _kk[584] + _kk[585] - (_kk[582] + _kk[585]);
+    _kk[591] = _kk[80] * _kk[557] - (_kk[583] * _kk[77] + _kk[564] * _kk[49])
+        + _kk[590] * _kk[75];
+    _kk[592] = _kk[549] + _kk[550] + _kk[552] + _kk[556] + _kk[558] + _kk[560]
+        + _kk[559];
+    _kk[593] = _kk[590] * _kk[1] + _kk[112] * _kk[100];
+    _kk[594] = _kk[581] + _kk[582] + _kk[584] + _kk[585];
+    _kk[595] = _kk[104] * _kk[112] + _kk[1] * _kk[594];
+    _kk[596] = u_elbow_joint * _kk[587] + u_wrist_3_joint * _kk[589]
+        + u_wrist_2_joint * _kk[591] - u_shoulder_pan_joint * _kk[592]
+        + u_wrist_1_joint * _kk[593] + u_shoulder_lift_joint * _kk[595];
+    _kk[597] = -(_kk[54] * _kk[567] + _kk[580] * _kk[202] - _kk[202] * _kk[573])
+        - (_kk[543] * _kk[204] + _kk[588] * _kk[37]);
+    _kk[598] = _kk[531] + _kk[533] + _kk[534] + _kk[535] + _kk[544] + _kk[546]
+        + _kk[547];
+    _kk[599] = -(_kk[94] * _kk[112]) + _kk[590] * _kk[0];
+    _kk[600] = _kk[49] * _kk[565] - (_kk[27] * _kk[590] + _kk[545] * _kk[80])
+        + _kk[583] * _kk[78];
+    _kk[601] = _kk[586] * _kk[0] - _kk[87] * _kk[112];
+    _kk[602] = -(_kk[103] * _kk[112]) + _kk[0] * _kk[594];
+    _kk[603] = u_wrist_3_joint * _kk[597] + u_shoulder_pan_joint * _kk[598]
+        + u_wrist_1_joint * _kk[599] + u_wrist_2_joint * _kk[600]
+        + u_elbow_joint * _kk[601] + u_shoulder_lift_joint * _kk[602];
+    _kk[604] = _kk[110] * _kk[572] + _kk[111] * _kk[596] - _kk[603] * _kk[109];
+    _kk[605] = u_shoulder_lift_joint * _kk[13];
+    _kk[606] = _kk[247] - _kk[604] * _kk[605];
+    _kk[607] = 0.1197 * _kk[606] - 0.13585 * _kk[606];
+    _kk[608] = _kk[250] - _kk[604] * _kk[13];
+    _kk[609] = -(0.13585 * _kk[608]) + 0.1197 * _kk[608];
+    _kk[610] = u_shoulder_pan_joint * _kk[574] - _kk[41] * _kk[604];
+    _kk[611] = -(0.1197 * _kk[610]) - 0.13585 * (-(_kk[604] * _kk[6]) + _kk[254]);
+    _kk[612] = _kk[9] * _kk[609] + _kk[611] * _kk[10] + _kk[252] * _kk[571]
+        - _kk[256] * _kk[108];
+    _kk[613] = _kk[95] * _kk[572] + _kk[603] * _kk[99] + _kk[93] * _kk[596];
+    _kk[614] = u_shoulder_lift_joint * _kk[6];
+    _kk[615] = 0.1197 * (_kk[238] * _kk[574] - _kk[604] * _kk[246])
+        + 0.13585 * (-(_kk[604] * _kk[614]) + _kk[239]);
+    _kk[616] = _kk[249] * _kk[571] - (-(_kk[243] * _kk[108]) + _kk[607] * _kk[9])
+        - (u_elbow_joint * _kk[612] - _kk[261] * _kk[613]) + _kk[615] * _kk[10];
+    _kk[617] = u_shoulder_lift_joint * _kk[23];
+    _kk[618] = u_shoulder_pan_joint * _kk[108];
+    _kk[619] = u_shoulder_pan_joint * _kk[575] - _kk[618] * _kk[47] + _kk[274]
+        + _kk[14] * _kk[618] - _kk[604] * _kk[23] - _kk[604] * _kk[42];
+    _kk[620] = -(_kk[238] * _kk[538] + _kk[272] - _kk[604] * _kk[617])
+        - (u_elbow_joint * _kk[619] - _kk[613] * _kk[280])
+        - (-(_kk[618] * _kk[271]) - _kk[604] * _kk[284] + _kk[238] * _kk[575]);
+    _kk[621] = -(_kk[278] - _kk[618] * _kk[23] - _kk[14] * _kk[604]) - _kk[604] * _kk[47]
+        + _kk[618] * _kk[42] + u_shoulder_pan_joint * _kk[577];
+    _kk[622] = _kk[621] * _kk[22];
+    _kk[623] = _kk[619] * _kk[20];
+    _kk[624] = _kk[622] + _kk[623];
+    _kk[625] = u_shoulder_lift_joint * _kk[14];
+    _kk[626] = _kk[618] * _kk[284] - _kk[604] * _kk[271] + u_elbow_joint * _kk[621]
+        - _kk[613] * _kk[275] - (_kk[285] - _kk[238] * _kk[536] - _kk[625] * _kk[604])
+        + _kk[238] * _kk[577];
+    _kk[627] = _kk[620] * _kk[20] - u_wrist_1_joint * _kk[624] + _kk[33] * _kk[626];
+    _kk[628] = -(-(_kk[260] * _kk[108]) + _kk[611] * _kk[9]);
+    _kk[629] = _kk[609] * _kk[10];
+    _kk[630] = _kk[255] * _kk[571];
+    _kk[631] = _kk[628] - 0.39225 * _kk[613] + _kk[629] + _kk[630];
+    _kk[632] = _kk[631] * _kk[20];
+    _kk[633] = _kk[612] * _kk[33];
+    _kk[634] = -(_kk[613] * _kk[257]) + _kk[615] * _kk[9]
+        + u_elbow_joint * (_kk[628] + _kk[629] + _kk[630]) - _kk[108] * _kk[263]
+        + _kk[571] * _kk[242] + _kk[607] * _kk[10];
+    _kk[635] = _kk[616] * _kk[22] + 0.093 * _kk[627]
+        + u_wrist_1_joint * (_kk[632] + _kk[633]) + _kk[634] * _kk[20];
+    _kk[636] = -(_kk[150] * _kk[596]) - _kk[603] * _kk[149] - _kk[147] * _kk[572];
+    _kk[637] = _kk[622] + _kk[623] - _kk[636];
+    _kk[638] = _kk[619] * _kk[33] + _kk[621] * _kk[20];
+    _kk[639] = _kk[32] * _kk[638] - _kk[541] * _kk[295] - _kk[613] * _kk[31]
+        + _kk[294] * _kk[542];
+    _kk[640] = -(_kk[637] * _kk[119]) + _kk[639] * _kk[120];
+    _kk[641] = -(_kk[31] * _kk[638] - _kk[294] * _kk[541]) + _kk[542] * _kk[295]
+        - _kk[613] * _kk[32];
+    _kk[642] = _kk[612] * _kk[20];
+    _kk[643] = _kk[631] * _kk[22];
+    _kk[644] = _kk[642] + 0.093 * _kk[638] + _kk[643];
+    _kk[645] = -(_kk[644] * _kk[119]);
+    _kk[646] = _kk[632] + _kk[633] - 0.093 * _kk[624];
+    _kk[647] = _kk[646] * _kk[32];
+    _kk[648] = -(_kk[303] * _kk[541]);
+    _kk[649] = _kk[301] * _kk[542];
+    _kk[650] = -(0.425 * _kk[610]) - 0.39225 * _kk[621];
+    _kk[651] = _kk[650] * _kk[31];
+    _kk[652] = _kk[647] + 0.09465 * _kk[641] + _kk[648] + _kk[649] + _kk[651];
+    _kk[653] = _kk[120] * _kk[652];
+    _kk[654] = _kk[639] * _kk[119] + _kk[637] * _kk[120];
+    _kk[655] = _kk[645] + _kk[653] - 0.0823 * _kk[654];
+    _kk[656] = -(-(_kk[301] * _kk[541]) + _kk[646] * _kk[31]);
+    _kk[657] = _kk[650] * _kk[32];
+    _kk[658] = _kk[303] * _kk[542];
+    _kk[659] = -(0.09465 * _kk[639]) + _kk[656] + _kk[657] + _kk[658];
+    _kk[660] = 0.425 * _kk[606] - 0.39225 * _kk[620];
+    _kk[661] = _kk[20] * _kk[626] + _kk[620] * _kk[22] + u_wrist_1_joint * _kk[638];
+    _kk[662] = -(0.093 * _kk[661]) + _kk[634] * _kk[33]
+        - u_wrist_1_joint * (_kk[642] + _kk[643]) + _kk[616] * _kk[20];
+    _kk[663] = _kk[31] * _kk[660] + u_wrist_2_joint * (_kk[656] + _kk[657] + _kk[658])
+        + 0.09465
+            * (-(-(_kk[288] * _kk[541]) + _kk[31] * _kk[627])
+                - (u_wrist_2_joint * _kk[639] - _kk[636] * _kk[296]))
+        - _kk[332] * _kk[541] - _kk[323] * _kk[636] + _kk[662] * _kk[32]
+        + _kk[542] * _kk[331];
+    _kk[664] = u_wrist_2_joint * _kk[641] + _kk[32] * _kk[627] - _kk[636] * _kk[312]
+        + _kk[288] * _kk[542];
+    _kk[665] = _kk[120] * _kk[635] + _kk[640] * _kk[305]
+        - (_kk[351] * _kk[641] + _kk[309] * _kk[655]) + _kk[321] * _kk[659]
+        + _kk[663] * _kk[119]
         + 0.0823
-            * (_kk[1621] + _kk[1672] * _kk[108] - _kk[336]
-                - (_kk[334] + _kk[1667] * _kk[107])) + _kk[1577] + _kk[1543] + _kk[1579]
-        - (_kk[1674] * _kk[338] + _kk[303] * _kk[1534]) + _kk[1678] * _kk[107];
-    _kk[1680] = -(_kk[371] + _kk[1677] * _kk[107]) + _kk[1534] * _kk[279] - _kk[1583]
+            * (-(u_wrist_3_joint * _kk[654]) - _kk[119] * _kk[661] + _kk[120] * _kk[664])
+        + u_wrist_3_joint * (_kk[645] + _kk[653]);
+    _kk[666] = _kk[54] * _kk[119];
+    _kk[667] = _kk[32] * _kk[119];
+    _kk[668] = _kk[32] * _kk[120];
+    _kk[669] = _kk[54] * _kk[120];
+    _kk[670] = _kk[644] * _kk[120];
+    _kk[671] = _kk[119] * _kk[652];
+    _kk[672] = 0.0823 * _kk[640] + _kk[670] + _kk[671];
+    _kk[673] = -(0.09465 * _kk[664])
+        - (-(_kk[636] * _kk[361])
+            + u_wrist_2_joint * (_kk[647] + _kk[648] + _kk[649] + _kk[651]))
+        - (_kk[640] * _kk[322] + _kk[672] * _kk[321]) + _kk[351] * _kk[654]
+        + _kk[300] * _kk[655] + _kk[32] * _kk[660] + _kk[332] * _kk[542]
+        - (_kk[662] * _kk[31] - _kk[331] * _kk[541]);
+    _kk[674] = _kk[309] * _kk[672] - (_kk[300] * _kk[659] + _kk[305] * _kk[654])
         - 0.0823
-            * (_kk[1606] + _kk[1667] * _kk[108] + _kk[364] + _kk[365]
-                + _kk[1672] * _kk[107]) + _kk[1678] * _kk[108] + _kk[1587]
-        + _kk[1675] * _kk[338] - _kk[363];
-    _kk[1681] = (_kk[378] + _kk[108] * _kk[1420] + _kk[107] * _kk[1664] + _kk[379])
-        * _kk[372]
-        + (-_kk[376] - (_kk[374] + _kk[1420] * _kk[107]) + _kk[108] * _kk[1664])
-            * _kk[358] + _kk[1676] * _kk[73] + _kk[1679] * _kk[377]
-        + _kk[1680] * _kk[380] + _kk[329] * _kk[1417]
-        + (_kk[1473] * _kk[607] + _kk[1472] * _kk[605] + _kk[650] * _kk[1471]
-            + _kk[1468] * _kk[603] - _kk[644] * _kk[1474] + _kk[598] * _kk[1470]);
-    _kk[1682] = _kk[48] * _kk[188] + _kk[25] * _kk[1456] - _kk[1408] * _kk[34]
-        + _kk[1410] * _kk[24];
-    _kk[1683] = _kk[598] * _kk[1446] + _kk[1437] * _kk[607] + _kk[1438] * _kk[605]
-        + _kk[1445] * _kk[650] + _kk[1441] * _kk[603] + _kk[1442] * _kk[644]
-        + (_kk[372] * (_kk[1454] * _kk[108] + _kk[386] + _kk[1682] * _kk[107] + _kk[387])
-            + _kk[1676] * _kk[49] + _kk[1457] * _kk[329] + _kk[1680] * _kk[388]
-            + _kk[385] * _kk[1679]
-            + (-(_kk[382] + _kk[1454] * _kk[107]) - _kk[384] + _kk[1682] * _kk[108])
-                * _kk[358]);
-    _kk[1684] = (_kk[793] * _kk[188] + _kk[1432] * _kk[330]
-        - (_kk[1429] * _kk[107] + _kk[359]) - _kk[361]) * _kk[358] + _kk[1680] * _kk[333]
-        - (-(_kk[329] * _kk[1434]) + _kk[329] * _kk[1433] + _kk[1676] * _kk[30])
-        + _kk[372]
-            * (_kk[1429] * _kk[108] + _kk[792] * _kk[1432] + _kk[331]
-                + _kk[360] * _kk[188] + _kk[332]) + _kk[1679] * _kk[362]
-        + (_kk[1460] * _kk[605] + _kk[650] * _kk[1466] + _kk[598] * _kk[1461]
-            + _kk[1465] * _kk[603] + _kk[1463] * _kk[607]);
-    _kk[1685] = _kk[125] * _kk[1681] - _kk[123] * _kk[1683] + _kk[124] * _kk[1684];
-    _kk[1686] = -(_kk[99] * _kk[1681]) - _kk[91] * _kk[1684] - _kk[1683] * _kk[98];
-    _kk[1687] = -(_kk[1686] * _kk[111]);
-    _kk[1688] = _kk[1683] * _kk[104] + _kk[105] * _kk[1684] + _kk[103] * _kk[1681];
-    _kk[1689] = _kk[1663] - (-(_kk[1685] * _kk[173]) + _kk[1687] - _kk[1688] * _kk[200]);
-    _kk[1690] = _kk[1657] * _kk[5];
-    _kk[1691] = -(-(_kk[885] * _kk[1412]) + _kk[4] * _kk[1660]);
-    _kk[1692] = _kk[940] * _kk[1409];
-    _kk[1693] = _kk[1517] * _kk[272] + _kk[1534] * _kk[247];
-    _kk[1694] = 0.111172755531 * _kk[1693];
-    _kk[1695] = -(0.111172755531 * _kk[1693]);
-    _kk[1696] = -(_kk[1624] * _kk[107] + _kk[951]);
-    _kk[1697] = _kk[108] * _kk[1612];
-    _kk[1698] = _kk[254] * _kk[1544] + _kk[1523] * _kk[343];
-    _kk[1699] = 0.21942 * _kk[1557];
-    _kk[1700] = _kk[1594] * _kk[349] + _kk[1572] * _kk[304];
-    _kk[1701] = 1.219 * _kk[1700];
-    _kk[1702] = -(_kk[1484] * _kk[246]) + _kk[1516] * _kk[236];
-    _kk[1703] = -(1.219 * _kk[1700]);
-    _kk[1704] = -_kk[955];
-    _kk[1705] = _kk[1694] + _kk[1695] + _kk[1696]
-        - 0.093 * (_kk[1644] + _kk[1646] + _kk[1648]) + _kk[1697] + 1.219 * _kk[1698]
-        + _kk[1699] + _kk[1699] + _kk[1701] - 1.219 * _kk[1698]
-        + 0.111172755531 * _kk[1702] + _kk[1703] - 0.111172755531 * _kk[1702]
-        + _kk[1704];
-    _kk[1706] = _kk[878] * _kk[188];
-    _kk[1707] = _kk[25] * _kk[1645];
-    _kk[1708] = -(1.219 * (_kk[1516] * _kk[309] + _kk[246] * _kk[1559]));
-    _kk[1709] = 1.219 * _kk[1567];
-    _kk[1710] = _kk[24] * _kk[1647];
-    _kk[1711] = 1.219 * (_kk[1513] * _kk[343] + _kk[1544] * _kk[256]);
-    _kk[1712] = -(_kk[1408] * _kk[882]);
-    _kk[1713] = -(0.191630813556 * _kk[1484]) + 0.56875 * _kk[1546];
-    _kk[1714] = -(_kk[1484] * _kk[256]) + _kk[1513] * _kk[236];
-    _kk[1715] = _kk[1523] * _kk[309] + _kk[254] * _kk[1559];
-    _kk[1716] = _kk[956] * _kk[188] - 0.111172755531 * _kk[1714] + _kk[1625] * _kk[25]
-        + 0.21942 * _kk[1714] + 1.219 * _kk[1715]
-        + 0.093 * (_kk[1636] + _kk[1637] + _kk[1638] + _kk[1639] + _kk[1640] + _kk[1641])
-        - 1.219 * _kk[1715] - (-(_kk[1408] * _kk[964]) + _kk[1599] * _kk[24])
-        + 0.111172755531 * _kk[1515];
-    _kk[1717] = 0.004095 * (_kk[1506] * _kk[263] + _kk[1507]) + _kk[18] * _kk[1705]
-        - 0.39225
-            * (_kk[1706] + _kk[1707] + _kk[1708] + _kk[1709] + _kk[1710] + _kk[1711]
-                + _kk[1712]) - (_kk[1490] * _kk[425] + _kk[261] * _kk[1656])
-        - 0.966875 * (-(_kk[1476] * _kk[1039]) + _kk[1490] * _kk[237])
-        - (_kk[1713] * _kk[244] + _kk[486] * _kk[1506]) + 0.191630813556 * _kk[1510]
-        + 0.24171875 * _kk[1481] + _kk[1716] * _kk[16];
-    _kk[1718] = -(_kk[1652] * _kk[263] - _kk[516] * _kk[1484]) + _kk[1716] * _kk[27]
-        + _kk[16] * _kk[1705] + _kk[1713] * _kk[240] + _kk[324] * _kk[1656]
-        + _kk[425] * _kk[1546] + 0.425 * (_kk[237] * _kk[1603] - _kk[1476] * _kk[1030])
-        + 0.004095 * _kk[1504] + _kk[486] * _kk[1502];
-    _kk[1719] = -(_kk[1476] * _kk[1048]);
-    _kk[1720] = -(0.1197 * (_kk[1690] + _kk[1691] + _kk[1692])) + _kk[5] * _kk[1717]
-        - 0.425
-            * (_kk[1706] - 2.275 * (_kk[261] * _kk[1502] + _kk[1490] * _kk[240])
-                + _kk[1603] * _kk[244] + _kk[1707] - 0.56875 * _kk[1510] + _kk[1708]
-                + _kk[1709] - 0.966875 * _kk[1481] + _kk[1710] + _kk[1711] + _kk[1712]
-                + _kk[464] * _kk[1506]) + 0.88490187591 * _kk[1481]
-        - _kk[1412] * _kk[1019] + _kk[1718] * _kk[4] - 0.0151074 * _kk[1481]
-        + _kk[1023] * _kk[1409]
-        - (-(_kk[1476] * _kk[1026]) + 0.319252934 * _kk[1476] * _kk[824])
-        - 0.319252934 * (_kk[1719] + _kk[1719]);
-    _kk[1721] = -(_kk[548] * _kk[1476]);
-    _kk[1722] = -(-(_kk[1688] * _kk[148]) - _kk[1686] * _kk[122] - _kk[172] * _kk[1685])
-        + (_kk[1442] * _kk[819]
-            - (_kk[3] * _kk[1720]
-                - 0.13585
-                    * (_kk[8]
-                        * (-(1.14018905 * _kk[1477]) + _kk[1655] + _kk[1658] + _kk[1659]
-                            + 1.14018905 * _kk[1477] + _kk[1661] + 2.35004 * _kk[1497])
-                        + (_kk[1690] + 1.14018905 * _kk[1481] + _kk[1691] + _kk[1692]
-                            - 1.14018905 * _kk[1481] - 2.35004 * (_kk[1721] + _kk[1721]))
-                            * _kk[36])
-                + _kk[8]
-                    * (0.1197 * _kk[1662] + 0.319252934 * _kk[1497] + _kk[1718] * _kk[5]
-                        - (_kk[4] * _kk[1717] - _kk[1412] * _kk[1023])
-                        + 0.88490187591 * _kk[1478] - 0.0151074 * _kk[1478]
-                        - _kk[1476] * _kk[1053] + 0.319252934 * _kk[1495]
-                        + _kk[1019] * _kk[1409])) - _kk[1474] * _kk[818]);
-    _kk[1723] = _kk[1437] * _kk[819]
-        - (_kk[1694] + _kk[1695] + _kk[1696] + _kk[1697] + _kk[1699] + _kk[1701]
-            + _kk[1703] + _kk[1704]) + _kk[1473] * _kk[818] + _kk[1463] * _kk[820]
-        - (-(_kk[1688] * _kk[111]) - _kk[122] * _kk[1685] - _kk[1686] * _kk[116]);
-    _kk[1724] = _kk[1466] * _kk[820] + _kk[1471] * _kk[818]
-        - (_kk[1493] + _kk[1494] + _kk[1498] + _kk[1600] + _kk[1601] + _kk[1602]
-            + _kk[1604] + _kk[1626] + _kk[1628] + _kk[1629] + _kk[1631] + _kk[1632]
-            + _kk[1635] + _kk[1651] + _kk[1653] + _kk[1654]) + _kk[1445] * _kk[819]
-        - (-(_kk[1685] * _kk[148]) + _kk[1687] - _kk[1688] * _kk[178]);
-    _kk[1725] = _kk[1441] * _kk[819]
-        - (_kk[1521] + _kk[1591] + _kk[1593] + _kk[1596] + _kk[1597])
-        + _kk[1465] * _kk[820] + _kk[1468] * _kk[818]
-        - (-(0.0171364731454 * _kk[1688] * _kk[25]) - _kk[193] * _kk[1685]);
-    _kk[1726] = -(_kk[1723] * _kk[187]) + _kk[1725] - _kk[1722] * _kk[186]
-        - _kk[1724] * _kk[185];
-    _kk[1727] = _kk[1472] * _kk[818] + _kk[1438] * _kk[819] + _kk[1460] * _kk[820]
-        - (_kk[1498] + _kk[1600] + _kk[1602] + _kk[1626] + _kk[1628] + _kk[1629]
-            + _kk[1631] + _kk[1635])
-        - (-(_kk[215] * _kk[1685]) + _kk[1687] - _kk[1688] * _kk[220]);
-    _kk[1728] = -(_kk[216] * _kk[1724]) - _kk[228] * _kk[1726] - _kk[1722] * _kk[211]
-        + _kk[1727] - _kk[1723] * _kk[217];
-    _kk[1729] = _kk[1689] - _kk[1722] * _kk[126] - _kk[1723] * _kk[101]
-        - _kk[233] * _kk[1728] - _kk[205] * _kk[1726] - _kk[1724] * _kk[106];
-    _kk[1730] = _kk[229] * _kk[1728] - _kk[575] * _kk[1729];
-    _kk[1731] = -(_kk[228] * _kk[1730]) + _kk[198] * _kk[1726] - _kk[577] * _kk[1729];
-    _kk[1732] = _kk[1689]
-        - (_kk[1730] * _kk[592] + _kk[593] * _kk[1731] + _kk[1729] * _kk[594]);
-    _kk[1733] = _kk[1724]
-        - (_kk[1729] * _kk[583] + _kk[226] * _kk[1730] + _kk[190] * _kk[1731]);
-    _kk[1734] = _kk[1722]
-        - (_kk[1731] * _kk[196] + _kk[1729] * _kk[581] + _kk[218] * _kk[1730]);
-    _kk[1735] = _kk[1723]
-        - (_kk[225] * _kk[1730] + _kk[1729] * _kk[579] + _kk[1731] * _kk[197]);
-    _kk[1736] = -(_kk[588] * _kk[1731] + _kk[1729] * _kk[589] + _kk[1730] * _kk[223])
-        + _kk[1727];
-    _kk[1737] = _kk[1725]
-        - (_kk[195] * _kk[1731] + _kk[585] * _kk[1729] + _kk[1730] * _kk[224]);
-    _kk[1738] = -(_kk[1735] * _kk[187]) - _kk[1733] * _kk[185] + _kk[1737]
-        - _kk[1734] * _kk[186];
-    _kk[1739] = _kk[1736] - _kk[1735] * _kk[217] - _kk[228] * _kk[1738]
-        - _kk[216] * _kk[1733] - _kk[1734] * _kk[211];
-    _kk[1740] = _kk[1732] - _kk[106] * _kk[1733] - _kk[1734] * _kk[126]
-        - _kk[1735] * _kk[101] - _kk[233] * _kk[1739] - _kk[1738] * _kk[205];
-    _kk[1741] = _kk[235] * _kk[1729] + _kk[1740] * _kk[235];
-    _kk[1742] = _kk[229] * _kk[1069] - _kk[575] * _kk[1070];
-    _kk[1743] = _kk[1742] + _kk[1060];
-    _kk[1744] = _kk[1404] * _kk[229] - _kk[1406] * _kk[575];
-    _kk[1745] = _kk[1396] + _kk[1744];
-    _kk[1746] = _kk[229] * _kk[1739] - _kk[1740] * _kk[575];
-    _kk[1747] = _kk[1730] + _kk[1746];
-    _kk[1748] = -(_kk[577] * _kk[1070]) - _kk[228] * _kk[1742] + _kk[198] * _kk[1067];
-    _kk[1749] = _kk[1061] + _kk[1748];
-    _kk[1750] = -(_kk[228] * _kk[1744]) - _kk[1406] * _kk[577] + _kk[198] * _kk[1402];
-    _kk[1751] = _kk[1397] + _kk[1750];
-    _kk[1752] = -(_kk[1740] * _kk[577]) + _kk[1738] * _kk[198] - _kk[228] * _kk[1746];
-    _kk[1753] = _kk[1752] + _kk[1731];
-    _kk[1754] = _kk[8] * _kk[126];
-    _kk[1755] = -(-0.425 + 0.1197 * _kk[1754]) + 0.13585 * _kk[1754];
-    _kk[1756] = _kk[3] * _kk[126];
-    _kk[1757] = 0.1197 * _kk[1756] + 0.13585 * _kk[36] * _kk[126];
-    _kk[1758] = _kk[1755] * _kk[4] + _kk[1757] * _kk[5];
-    _kk[1759] = _kk[237] - _kk[709] * _kk[126];
-    _kk[1760] = -(_kk[706] * _kk[126]) + _kk[257];
-    _kk[1761] = 0.1197 * _kk[1759] + 0.13585 * _kk[1760];
-    _kk[1762] = _kk[259] - _kk[699] * _kk[126];
-    _kk[1763] = 0.1197 * _kk[1762] - 0.13585 * _kk[1762];
-    _kk[1764] = -(-(_kk[261] * _kk[106]) + u_elbow_joint * _kk[1758])
-        + _kk[1761] * _kk[5] - _kk[1763] * _kk[4];
-    _kk[1765] = 0.56875 * _kk[1764];
-    _kk[1766] = -(_kk[1757] * _kk[4]);
-    _kk[1767] = _kk[1755] * _kk[5];
-    _kk[1768] = _kk[1766] + _kk[1767];
-    _kk[1769] = -_kk[106];
-    _kk[1770] = 1.0 + _kk[1769];
-    _kk[1771] = 2.275 * _kk[1768] + 0.56875 * _kk[1770];
-    _kk[1772] = _kk[261] * _kk[1771];
-    _kk[1773] = -(_kk[19] * _kk[126]) + _kk[20] * _kk[126];
-    _kk[1774] = 0.191630813556 * _kk[1773] - 0.24171875 * _kk[1756];
-    _kk[1775] = _kk[244] * _kk[1774];
-    _kk[1776] = _kk[1758] * _kk[27];
-    _kk[1777] = 0.39225 * _kk[1770] + _kk[1766] + _kk[1767];
-    _kk[1778] = _kk[1777] * _kk[16];
-    _kk[1779] = _kk[1776] + _kk[1778];
-    _kk[1780] = _kk[1758] * _kk[16];
-    _kk[1781] = _kk[1777] * _kk[18];
-    _kk[1782] = _kk[1780] + _kk[1781];
-    _kk[1783] = _kk[1779] * _kk[309] + _kk[1782] * _kk[343];
-    _kk[1784] = 1.219 * _kk[1783];
-    _kk[1785] = -(_kk[6] * _kk[126]) - _kk[9] * _kk[126];
-    _kk[1786] = _kk[16] * _kk[1773] + _kk[1785] * _kk[27];
-    _kk[1787] = _kk[1770] * _kk[24] + _kk[25] * _kk[1786];
-    _kk[1788] = -(-(_kk[247] * _kk[101]) + u_wrist_2_joint * _kk[1787]);
-    _kk[1789] = _kk[18] * _kk[1773];
-    _kk[1790] = _kk[1785] * _kk[16];
-    _kk[1791] = _kk[1789] + _kk[1790];
-    _kk[1792] = -(u_wrist_1_joint * _kk[1791]);
-    _kk[1793] = u_elbow_joint * _kk[1773];
-    _kk[1794] = -(_kk[106] * _kk[240]);
-    _kk[1795] = _kk[1793] - _kk[1762] * _kk[4] + _kk[1794] + _kk[5] * _kk[1759];
-    _kk[1796] = -(-(_kk[106] * _kk[244]) + u_elbow_joint * _kk[1785]);
-    _kk[1797] = _kk[1796] - _kk[4] * _kk[1759] - _kk[1762] * _kk[5];
-    _kk[1798] = _kk[1792] + _kk[1795] * _kk[27] + _kk[1797] * _kk[16];
-    _kk[1799] = _kk[1788] - _kk[24] * _kk[1798];
-    _kk[1800] = 0.0171364731454 * _kk[1799];
-    _kk[1801] = -_kk[101];
-    _kk[1802] = _kk[1789] + _kk[1790] + _kk[1801];
-    _kk[1803] = _kk[1802] * _kk[108] + _kk[1787] * _kk[107];
-    _kk[1804] = _kk[1787] * _kk[108] - _kk[1802] * _kk[107];
-    _kk[1805] = _kk[253] * _kk[1803] + _kk[1804] * _kk[300];
-    _kk[1806] = 0.0171364731454 * _kk[1805];
-    _kk[1807] = -(0.033822 * _kk[1805]);
-    _kk[1808] = _kk[1780] + 0.093 * _kk[1786] + _kk[1781];
-    _kk[1809] = _kk[1776] + _kk[1778] - 0.093 * _kk[1791];
-    _kk[1810] = _kk[25] * _kk[1809];
-    _kk[1811] = 0.425 * _kk[1756] - 0.39225 * _kk[1773];
-    _kk[1812] = _kk[24] * _kk[1811];
-    _kk[1813] = _kk[1810] + _kk[1812];
-    _kk[1814] = _kk[304] * _kk[1808] + _kk[1813] * _kk[277];
-    _kk[1815] = -(_kk[1808] * _kk[107]);
-    _kk[1816] = -(_kk[24] * _kk[1786]) + _kk[1770] * _kk[25];
-    _kk[1817] = _kk[1810] + 0.09465 * _kk[1816] + _kk[1812];
-    _kk[1818] = _kk[1817] * _kk[108];
-    _kk[1819] = _kk[1815] + _kk[1818];
-    _kk[1820] = _kk[108] * _kk[1808];
-    _kk[1821] = _kk[1817] * _kk[107];
-    _kk[1822] = _kk[1820] + _kk[1821];
-    _kk[1823] = _kk[356] * _kk[1819] + _kk[1822] * _kk[369];
-    _kk[1824] = 0.1879 * _kk[1823];
-    _kk[1825] = _kk[1787] * _kk[251] + _kk[1802] * _kk[247];
-    _kk[1826] = -(_kk[24] * _kk[1809]);
-    _kk[1827] = _kk[25] * _kk[1811];
-    _kk[1828] = _kk[1826] + _kk[1827] - 0.09465 * _kk[1787];
-    _kk[1829] = _kk[341] * _kk[1803] + _kk[300] * _kk[1828];
-    _kk[1830] = u_wrist_1_joint * _kk[1779];
-    _kk[1831] = _kk[18] * _kk[1764];
-    _kk[1832] = _kk[1761] * _kk[4] + _kk[1763] * _kk[5] + u_elbow_joint * _kk[1768]
-        - _kk[324] * _kk[106];
-    _kk[1833] = _kk[1832] * _kk[16];
-    _kk[1834] = _kk[1830] + _kk[1831] + 0.093 * _kk[1798] + _kk[1833];
-    _kk[1835] = -(u_wrist_3_joint * _kk[1822]);
-    _kk[1836] = -(_kk[101] * _kk[349]);
-    _kk[1837] = -(u_wrist_1_joint * _kk[1782]);
-    _kk[1838] = _kk[1832] * _kk[27];
-    _kk[1839] = u_wrist_1_joint * _kk[1786];
-    _kk[1840] = _kk[1839] + _kk[18] * _kk[1797] + _kk[1795] * _kk[16];
-    _kk[1841] = _kk[1764] * _kk[16];
-    _kk[1842] = _kk[1837] + _kk[1838] - 0.093 * _kk[1840] + _kk[1841];
-    _kk[1843] = _kk[25] * _kk[1842];
-    _kk[1844] = 0.425 * _kk[1762];
-    _kk[1845] = -(0.39225 * _kk[1797]) + _kk[1844];
-    _kk[1846] = _kk[24] * _kk[1845];
-    _kk[1847] = _kk[1826] + _kk[1827];
-    _kk[1848] = u_wrist_2_joint * _kk[1847];
-    _kk[1849] = 0.09465 * _kk[1799] + _kk[1836] + _kk[1843] + _kk[1846] + _kk[1848];
-    _kk[1850] = -(0.1879 * _kk[1829])
-        + 0.1879 * (_kk[356] * _kk[1816] + _kk[338] * _kk[1822])
-        + 0.1879 * (-(_kk[1834] * _kk[107]) + _kk[1835] + _kk[108] * _kk[1849]);
-    _kk[1851] = _kk[108] * _kk[1850];
-    _kk[1852] = _kk[1804] * _kk[341];
-    _kk[1853] = _kk[253] * _kk[1828];
-    _kk[1854] = u_wrist_3_joint * _kk[1819];
-    _kk[1855] = 0.1879 * (_kk[1852] + _kk[1853])
-        - 0.1879 * (_kk[369] * _kk[1816] + _kk[338] * _kk[1819])
-        + 0.1879 * (_kk[1854] + _kk[108] * _kk[1834] + _kk[1849] * _kk[107]);
-    _kk[1856] = _kk[107] * _kk[1855];
-    _kk[1857] = -(0.1879 * _kk[1823]);
-    _kk[1858] = _kk[1800] + _kk[1806] + _kk[1807] + 1.219 * _kk[1814] + _kk[1824]
-        + 0.111172755531 * _kk[1825] - 1.219 * _kk[1814] - 0.21942 * _kk[1825]
-        + 0.09465 * (_kk[1851] + _kk[1856]) + 0.111172755531 * _kk[1799] + _kk[1857];
-    _kk[1859] = _kk[1858] * _kk[25];
-    _kk[1860] = _kk[246] * _kk[1791] + _kk[256] * _kk[1786];
-    _kk[1861] = 0.111172755531 * _kk[1860];
-    _kk[1862] = -(0.21942 * _kk[1860]);
-    _kk[1863] = 1.219 * (_kk[1836] + _kk[1843] + _kk[1846] + _kk[1848])
-        - 1.219 * (_kk[1847] * _kk[251] + _kk[1802] * _kk[349]) + _kk[1851]
-        + 1.219 * (_kk[277] * _kk[1816] + _kk[272] * _kk[1808]) + _kk[1856];
-    _kk[1864] = _kk[25] * _kk[1863];
-    _kk[1865] = -(0.1879 * (_kk[253] * _kk[1822] + _kk[356] * _kk[1804]));
-    _kk[1866] = -(u_wrist_2_joint * _kk[1813] - _kk[304] * _kk[101]);
-    _kk[1867] = _kk[25] * _kk[1845];
-    _kk[1868] = -(_kk[24] * _kk[1842]);
-    _kk[1869] = 0.1879 * (_kk[1819] * _kk[300] + _kk[369] * _kk[1803]);
-    _kk[1870] = -(_kk[272] * _kk[101]);
-    _kk[1871] = u_wrist_2_joint * _kk[1816];
-    _kk[1872] = _kk[1870] + _kk[25] * _kk[1798] + _kk[1871];
-    _kk[1873] = 0.1879 * (_kk[1866] + _kk[1867] - 0.09465 * _kk[1872] + _kk[1868]);
-    _kk[1874] = _kk[1865] - 1.219 * (_kk[247] * _kk[1808] + _kk[1787] * _kk[277])
-        + 1.219 * (_kk[1866] + _kk[1867] + _kk[1868]) + _kk[1869]
-        + 1.219 * (_kk[1802] * _kk[304] + _kk[1813] * _kk[251]) + _kk[1873];
-    _kk[1875] = -(_kk[1874] * _kk[24]);
-    _kk[1876] = _kk[1864] - 1.219 * (_kk[254] * _kk[1791] + _kk[256] * _kk[1811])
-        + 1.219 * (_kk[1837] + _kk[1838] + _kk[1841])
-        + 1.219 * (_kk[1782] * _kk[236] + _kk[1770] * _kk[309]) + _kk[1875];
-    _kk[1877] = _kk[1876] * _kk[16];
-    _kk[1878] = _kk[108] * _kk[1855];
-    _kk[1879] = -(_kk[107] * _kk[1850]);
-    _kk[1880] = 1.219 * _kk[1834];
-    _kk[1881] = 1.219 * (_kk[1787] * _kk[349] + _kk[1847] * _kk[247]);
-    _kk[1882] = -(1.219 * (_kk[272] * _kk[1813] + _kk[304] * _kk[1816]));
-    _kk[1883] = -(1.219 * (_kk[1779] * _kk[236] + _kk[1770] * _kk[343]))
-        + 1.219 * (_kk[1830] + _kk[1831] + _kk[1833])
-        + 1.219 * (_kk[246] * _kk[1811] + _kk[254] * _kk[1786]) + _kk[1878] + _kk[1879]
-        + _kk[1880] + _kk[1881] + _kk[1882];
-    _kk[1884] = _kk[1883] * _kk[18];
-    _kk[1885] = 0.39225 * (_kk[1877] + _kk[1884]);
-    _kk[1886] = u_wrist_3_joint * _kk[1804];
-    _kk[1887] = _kk[253] * _kk[1816] + _kk[338] * _kk[1804];
-    _kk[1888] = _kk[1819] * _kk[341] + _kk[369] * _kk[1828];
-    _kk[1889] = 0.033822 * (_kk[1886] + _kk[108] * _kk[1840] + _kk[107] * _kk[1872])
-        + 0.0171364731454 * _kk[1887] - 0.0171364731454 * _kk[1887] - 0.1879 * _kk[1888]
-        + 0.1879 * _kk[1888];
-    _kk[1890] = _kk[251] * _kk[1816] + _kk[272] * _kk[1802];
-    _kk[1891] = -(u_wrist_3_joint * _kk[1803]);
-    _kk[1892] = _kk[300] * _kk[1816] + _kk[338] * _kk[1803];
-    _kk[1893] = _kk[1822] * _kk[341] + _kk[356] * _kk[1828];
-    _kk[1894] = 0.0171364731454
-        * (_kk[108] * _kk[1872] + _kk[1891] - _kk[107] * _kk[1840])
-        - 0.0171364731454 * _kk[1892] + 0.1879 * _kk[1893] - 0.1879 * _kk[1893]
-        + 0.033822 * _kk[1892];
-    _kk[1895] = _kk[1847] * _kk[277] + _kk[1808] * _kk[349];
-    _kk[1896] = 0.111172755531 * _kk[1872] + _kk[1889] * _kk[107] + 0.21942 * _kk[1890]
-        + _kk[1894] * _kk[108] - 0.111172755531 * _kk[1890]
-        - 0.09465 * (_kk[1865] + _kk[1869] + _kk[1873]) + 1.219 * _kk[1895]
-        - 1.219 * _kk[1895];
-    _kk[1897] = _kk[1896] * _kk[24];
-    _kk[1898] = _kk[1758] * _kk[464];
-    _kk[1899] = -(0.004095 * (_kk[240] * _kk[1785] + _kk[244] * _kk[1773]));
-    _kk[1900] = -(2.275 * (_kk[1758] * _kk[324] + _kk[261] * _kk[1768]));
-    _kk[1901] = _kk[516] * _kk[1785];
-    _kk[1902] = -(1.219 * _kk[1783]);
-    _kk[1903] = _kk[238] - _kk[727] * _kk[126] + _kk[1793] + _kk[1794]
-        - (-(_kk[281] * _kk[126]) + _kk[239]);
-    _kk[1904] = -(-(_kk[290] * _kk[126]) + _kk[243]) + _kk[1796]
-        - (_kk[242] - _kk[723] * _kk[126]);
-    _kk[1905] = _kk[1903] * _kk[16] + _kk[1839] + _kk[1904] * _kk[18];
-    _kk[1906] = _kk[1837] + _kk[1838] + _kk[1841] - 0.093 * _kk[1905];
-    _kk[1907] = -(0.39225 * _kk[1904]) + _kk[1844];
-    _kk[1908] = _kk[1792] + _kk[1904] * _kk[16] + _kk[1903] * _kk[27];
-    _kk[1909] = _kk[1870] + _kk[1908] * _kk[25] + _kk[1871];
-    _kk[1910] = 0.0823 * _kk[1804] + _kk[1820] + _kk[1821];
-    _kk[1911] = -(0.0823 * _kk[1803]) + _kk[1815] + _kk[1818];
-    _kk[1912] = _kk[1866] - _kk[24] * _kk[1906] + _kk[25] * _kk[1907]
-        - 0.09465 * _kk[1909] + _kk[303] * _kk[1803]
-        - (_kk[1804] * _kk[279] + _kk[1910] * _kk[253]) + _kk[1911] * _kk[300];
-    _kk[1913] = _kk[1836] + _kk[24] * _kk[1907]
-        + 0.09465 * (_kk[1788] - _kk[1908] * _kk[24]) + _kk[25] * _kk[1906] + _kk[1848];
-    _kk[1914] = _kk[1830] + _kk[1831] + _kk[1833] + 0.093 * _kk[1908];
-    _kk[1915] = _kk[1854] - (_kk[1911] * _kk[338] + _kk[303] * _kk[1816]) + _kk[1852]
-        + _kk[1853] + _kk[107] * _kk[1913] + _kk[1914] * _kk[108]
-        + 0.0823 * (-(_kk[1905] * _kk[107]) + _kk[1891] + _kk[108] * _kk[1909]);
-    _kk[1916] = _kk[1816] * _kk[279] - _kk[1914] * _kk[107] + _kk[1910] * _kk[338]
-        + _kk[1835] - 0.0823 * (_kk[1886] + _kk[1909] * _kk[107] + _kk[1905] * _kk[108])
-        + _kk[108] * _kk[1913] - _kk[1829];
-    _kk[1917] = _kk[49] * _kk[1912] + _kk[385] * _kk[1915] + _kk[388] * _kk[1916];
-    _kk[1918] = _kk[333] * _kk[1916] - _kk[30] * _kk[1912] + _kk[362] * _kk[1915];
-    _kk[1919] = _kk[73] * _kk[1912] + _kk[1916] * _kk[380] + _kk[377] * _kk[1915];
-    _kk[1920] = -(_kk[123] * _kk[1917]) + _kk[124] * _kk[1918] + _kk[125] * _kk[1919];
-    _kk[1921] = _kk[103] * _kk[1919] + _kk[105] * _kk[1918] + _kk[1917] * _kk[104];
-    _kk[1922] = -(_kk[1917] * _kk[98]) - _kk[91] * _kk[1918] - _kk[99] * _kk[1919];
-    _kk[1923] = -(_kk[111] * _kk[1922]);
-    _kk[1924] = -(_kk[1765] + _kk[1772] + _kk[1775] + _kk[1784] + _kk[1859] + _kk[1861]
-        + _kk[1862] + _kk[1885] + _kk[1897] + _kk[1898] + _kk[1899] + _kk[1900]
-        + _kk[1901] + _kk[1902])
-        - (-(_kk[1920] * _kk[148]) - _kk[178] * _kk[1921] + _kk[1923]);
-    _kk[1925] = -(-(0.0171364731454 * _kk[25] * _kk[1921]) - _kk[193] * _kk[1920])
-        - (_kk[1800] + _kk[1806] + _kk[1807] + _kk[1824] + _kk[1857]);
-    _kk[1926] = -(0.56875 * _kk[1773]) + 0.966875 * _kk[1756];
-    _kk[1927] = -(_kk[1771] * _kk[263] + _kk[1770] * _kk[464]) + 2.275 * _kk[1832]
-        + _kk[1883] * _kk[16] + _kk[1876] * _kk[27] + _kk[425] * _kk[1773]
-        + _kk[1926] * _kk[240];
-    _kk[1928] = _kk[1927] * _kk[5];
-    _kk[1929] = -(_kk[548] * _kk[126]);
-    _kk[1930] = 2.35004 + 1.14018905 * _kk[1754];
-    _kk[1931] = -(_kk[1926] * _kk[244] + _kk[425] * _kk[1785]) + _kk[1877]
-        + 2.275 * (_kk[1758] * _kk[263] + _kk[261] * _kk[1770]) + _kk[1884]
-        + 2.275 * _kk[1764];
-    _kk[1932] = -(_kk[1931] * _kk[4]);
-    _kk[1933] = -(_kk[126] * _kk[958]);
-    _kk[1934] = _kk[1933] + _kk[1933];
-    _kk[1935] = _kk[1927] * _kk[4];
-    _kk[1936] = _kk[1931] * _kk[5];
-    _kk[1937] = 1.219 * (_kk[256] * _kk[1779] + _kk[343] * _kk[1791]);
-    _kk[1938] = _kk[24] * _kk[1863];
-    _kk[1939] = -(1.219 * (_kk[1782] * _kk[246] + _kk[309] * _kk[1786]));
-    _kk[1940] = 1.219 * _kk[1845];
-    _kk[1941] = _kk[1874] * _kk[25];
-    _kk[1942] = 0.56875 * _kk[1768] + 0.191630813556 * _kk[1770];
-    _kk[1943] = _kk[1791] * _kk[236] + _kk[1770] * _kk[256];
-    _kk[1944] = _kk[1811] * _kk[309] + _kk[1782] * _kk[254];
-    _kk[1945] = -(_kk[1858] * _kk[24])
-        + 0.093 * (_kk[1878] + _kk[1879] + _kk[1880] + _kk[1881] + _kk[1882])
-        + 0.21942 * _kk[1943] + _kk[1896] * _kk[25] - 1.219 * _kk[1944]
-        + 1.219 * _kk[1944] + 0.111172755531 * _kk[1798] - 0.111172755531 * _kk[1943];
-    _kk[1946] = -(_kk[1894] * _kk[107]);
-    _kk[1947] = _kk[108] * _kk[1889];
-    _kk[1948] = _kk[236] * _kk[1786] + _kk[1770] * _kk[246];
-    _kk[1949] = _kk[1813] * _kk[349] + _kk[304] * _kk[1847];
-    _kk[1950] = 1.219 * _kk[1949];
-    _kk[1951] = _kk[247] * _kk[1816] + _kk[272] * _kk[1787];
-    _kk[1952] = -(0.111172755531 * _kk[1951]);
-    _kk[1953] = -(1.219 * _kk[1949]);
-    _kk[1954] = _kk[254] * _kk[1779] + _kk[1811] * _kk[343];
-    _kk[1955] = 0.21942 * _kk[1840];
-    _kk[1956] = 0.111172755531 * _kk[1951];
-    _kk[1957] = _kk[1946] + _kk[1947] + 0.111172755531 * _kk[1948] + _kk[1950]
-        - 0.093 * (_kk[1864] + _kk[1875]) + _kk[1952] + _kk[1953] + 1.219 * _kk[1954]
-        - 1.219 * _kk[1954] + _kk[1955] + _kk[1955] + _kk[1956]
-        - 0.111172755531 * _kk[1948];
-    _kk[1958] = -(_kk[263] * _kk[1774] + _kk[1770] * _kk[516]) + _kk[425] * _kk[1768]
-        + _kk[1942] * _kk[240] + _kk[27] * _kk[1945] + 0.004095 * _kk[1795]
-        + _kk[324] * _kk[1926] + 0.425 * (_kk[237] * _kk[1771] - _kk[1030] * _kk[126])
-        + _kk[486] * _kk[1773] + _kk[1957] * _kk[16];
-    _kk[1959] = -(_kk[1048] * _kk[126]);
-    _kk[1960] = _kk[16] * _kk[1945]
-        - 0.966875 * (-(_kk[1039] * _kk[126]) + _kk[237] * _kk[1758])
-        + 0.191630813556 * _kk[1797]
-        + 0.004095 * (_kk[1770] * _kk[244] + _kk[1785] * _kk[263]) + _kk[1957] * _kk[18]
-        - (_kk[486] * _kk[1785] + _kk[1942] * _kk[244])
-        - (_kk[261] * _kk[1926] + _kk[425] * _kk[1758])
-        - 0.39225 * (_kk[1937] + _kk[1938] + _kk[1939] + _kk[1940] + _kk[1941])
-        - 0.24171875 * _kk[1762];
-    _kk[1961] = 0.88490187591 + 0.319252934 * _kk[1754];
-    _kk[1962] = _kk[3]
-        * (0.0151074 * _kk[1762]
-            - 0.425
-                * (_kk[1937] + _kk[1938] - 0.56875 * _kk[1797] + _kk[1939] + _kk[1940]
-                    + _kk[1941] + 0.966875 * _kk[1762] + _kk[1771] * _kk[244]
-                    + _kk[464] * _kk[1785]
-                    - 2.275 * (_kk[261] * _kk[1773] + _kk[1758] * _kk[240]))
-            + _kk[4] * _kk[1958] - 0.88490187591 * _kk[1762]
-            - 0.319252934 * (_kk[1959] + _kk[1959]) + _kk[1960] * _kk[5]
-            - (_kk[259] * _kk[1961] - _kk[1026] * _kk[126])
-            - 0.1197 * (_kk[1928] + _kk[1932]));
-    _kk[1963] = _kk[1935] + _kk[1936];
-    _kk[1964] = -(-(0.13585
-        * (_kk[36]
-            * (_kk[1928] - 2.35004 * (_kk[1929] + _kk[1929])
-                - (u_shoulder_lift_joint * _kk[1930] + _kk[544] + _kk[545])
-                - 1.14018905 * _kk[1762] + _kk[1932])
-            + _kk[8]
-                * (2.35004 * _kk[1934] + 1.14018905 * _kk[1760] + _kk[1935] + _kk[1936]
-                    - 1.14018905 * _kk[1760]))) + _kk[1962]
-        + _kk[8]
-            * (-(_kk[1053] * _kk[126]) + _kk[237] * _kk[1961] + _kk[5] * _kk[1958]
-                + 0.319252934 * _kk[1934] - _kk[1960] * _kk[4] + 0.0151074 * _kk[1759]
-                + 0.1197 * _kk[1963] - 0.88490187591 * _kk[1759]))
-        - (-(_kk[122] * _kk[1922]) - _kk[172] * _kk[1920] - _kk[1921] * _kk[148]);
-    _kk[1965] = -(_kk[1946] + _kk[1947] + _kk[1950] + _kk[1952] + _kk[1953] + _kk[1955]
-        + _kk[1956])
-        - (-(_kk[122] * _kk[1920]) - _kk[116] * _kk[1922] - _kk[1921] * _kk[111]);
-    _kk[1966] = -(_kk[1924] * _kk[185]) + _kk[1925] - _kk[1964] * _kk[186]
-        - _kk[1965] * _kk[187];
-    _kk[1967] = -(-(_kk[220] * _kk[1921]) + _kk[1923] - _kk[215] * _kk[1920])
-        - (_kk[1784] + _kk[1859] + _kk[1861] + _kk[1862] + _kk[1897] + _kk[1902]);
-    _kk[1968] = _kk[1967] - _kk[1964] * _kk[211] - _kk[228] * _kk[1966]
-        - _kk[1965] * _kk[217] - _kk[216] * _kk[1924];
-    _kk[1969] = -(_kk[822] * _kk[126]);
-    _kk[1970] = -((_kk[1765] + _kk[1772] + _kk[1775] + _kk[1784] + _kk[1859] + _kk[1861]
-        + _kk[1862] + 0.425 * _kk[1963] - 0.1548946824425 * (_kk[1969] + _kk[1969])
-        - 0.0151074 * _kk[1934] + _kk[1885] + _kk[1897] + _kk[1898] + _kk[1899]
-        + _kk[1900] + _kk[1901])
-        + (_kk[1902] + 0.88490187591 * _kk[1934] + 0.319252934 * _kk[1760]
-            - 0.13585 * (_kk[1930] * _kk[257] - _kk[126] * _kk[968])))
-        - (-(_kk[1920] * _kk[173]) - _kk[200] * _kk[1921] + _kk[1923]);
-    _kk[1971] = -(_kk[1966] * _kk[205]) - _kk[1964] * _kk[126] - _kk[1965] * _kk[101]
-        - _kk[1968] * _kk[233] - _kk[106] * _kk[1924] + _kk[1970];
-    _kk[1972] = _kk[1968] * _kk[229] - _kk[575] * _kk[1971];
-    _kk[1973] = _kk[1966] * _kk[198] - _kk[577] * _kk[1971] - _kk[228] * _kk[1972];
-    _kk[1974] = _kk[1965]
-        - (_kk[1973] * _kk[197] + _kk[579] * _kk[1971] + _kk[225] * _kk[1972]);
-    _kk[1975] = -(_kk[226] * _kk[1972] + _kk[190] * _kk[1973] + _kk[583] * _kk[1971])
-        + _kk[1924];
-    _kk[1976] = _kk[1964]
-        - (_kk[1973] * _kk[196] + _kk[218] * _kk[1972] + _kk[581] * _kk[1971]);
-    _kk[1977] = -(_kk[195] * _kk[1973] + _kk[224] * _kk[1972] + _kk[585] * _kk[1971])
-        + _kk[1925];
-    _kk[1978] = _kk[1977] - _kk[1974] * _kk[187] - _kk[1976] * _kk[186]
-        - _kk[1975] * _kk[185];
-    _kk[1979] = -(_kk[592] * _kk[1972] + _kk[594] * _kk[1971] + _kk[593] * _kk[1973])
-        + _kk[1970];
-    _kk[1980] = _kk[1967]
-        - (_kk[589] * _kk[1971] + _kk[588] * _kk[1973] + _kk[223] * _kk[1972]);
-    _kk[1981] = -(_kk[1976] * _kk[211]) - _kk[216] * _kk[1975] + _kk[1980]
-        - _kk[228] * _kk[1978] - _kk[1974] * _kk[217];
-    _kk[1982] = -(_kk[1974] * _kk[101]) - _kk[106] * _kk[1975] - _kk[1976] * _kk[126]
-        - _kk[205] * _kk[1978] + _kk[1979] - _kk[1981] * _kk[233];
-    _kk[1983] = _kk[235] * _kk[1971] + _kk[1982] * _kk[235];
-    _kk[1984] = _kk[8] * _kk[211];
-    _kk[1985] = -(0.1197 * _kk[1984]) + 0.13585 * _kk[1984];
-    _kk[1986] = _kk[3] * _kk[211];
-    _kk[1987] = 0.13585 * _kk[211] * _kk[36] + 0.1197 * _kk[1986];
-    _kk[1988] = _kk[4] * _kk[1985] + _kk[1987] * _kk[5];
-    _kk[1989] = -(_kk[261] * _kk[216]);
-    _kk[1990] = _kk[706] * _kk[211];
-    _kk[1991] = _kk[709] * _kk[211];
-    _kk[1992] = -(0.13585 * _kk[1990]) - 0.1197 * _kk[1991];
-    _kk[1993] = _kk[699] * _kk[211];
-    _kk[1994] = -(0.1197 * _kk[1993]) + 0.13585 * _kk[1993];
-    _kk[1995] = -(u_elbow_joint * _kk[1988] + _kk[1989]) + _kk[5] * _kk[1992]
-        - _kk[1994] * _kk[4];
-    _kk[1996] = _kk[1995] * _kk[16];
-    _kk[1997] = _kk[20] * _kk[211] - _kk[19] * _kk[211];
-    _kk[1998] = -(_kk[6] * _kk[211]) - _kk[211] * _kk[9];
-    _kk[1999] = _kk[1997] * _kk[16] + _kk[1998] * _kk[27];
-    _kk[2000] = -(_kk[216] * _kk[244]);
-    _kk[2001] = _kk[290] * _kk[211] - (u_elbow_joint * _kk[1998] + _kk[2000])
-        + _kk[211] * _kk[723];
-    _kk[2002] = -(_kk[211] * _kk[727]) - _kk[216] * _kk[240] + _kk[281] * _kk[211]
-        + u_elbow_joint * _kk[1997];
-    _kk[2003] = u_wrist_1_joint * _kk[1999] + _kk[241] + _kk[2001] * _kk[18] + _kk[245]
-        + _kk[2002] * _kk[16];
-    _kk[2004] = -(_kk[1987] * _kk[4]);
-    _kk[2005] = _kk[5] * _kk[1985];
-    _kk[2006] = _kk[2004] + _kk[2005];
-    _kk[2007] = -(_kk[216] * _kk[324]) + _kk[1994] * _kk[5] + u_elbow_joint * _kk[2006]
-        + _kk[4] * _kk[1992];
-    _kk[2008] = _kk[2007] * _kk[27];
-    _kk[2009] = _kk[2004] + _kk[2005] - 0.39225 * _kk[216];
-    _kk[2010] = _kk[2009] * _kk[18];
-    _kk[2011] = _kk[16] * _kk[1988];
-    _kk[2012] = _kk[2010] + _kk[2011];
-    _kk[2013] = -(u_wrist_1_joint * _kk[2012] + _kk[275] + _kk[276]);
-    _kk[2014] = _kk[1996] - 0.093 * _kk[2003] + _kk[2008] + _kk[2013];
-    _kk[2015] = -(_kk[2014] * _kk[24]);
-    _kk[2016] = _kk[1998] * _kk[16];
-    _kk[2017] = -_kk[217];
-    _kk[2018] = _kk[1997] * _kk[18];
-    _kk[2019] = _kk[2016] + _kk[2017] + _kk[2018];
-    _kk[2020] = -_kk[216];
-    _kk[2021] = 1.0 + _kk[2020];
-    _kk[2022] = _kk[1999] * _kk[25] + _kk[24] * _kk[2021];
-    _kk[2023] = -(_kk[2019] * _kk[107]) + _kk[2022] * _kk[108];
-    _kk[2024] = _kk[2009] * _kk[16];
-    _kk[2025] = _kk[27] * _kk[1988];
-    _kk[2026] = _kk[2016] + _kk[2018];
-    _kk[2027] = _kk[2024] + _kk[2025] - 0.093 * _kk[2026];
-    _kk[2028] = _kk[2027] * _kk[25];
-    _kk[2029] = 0.425 * _kk[1986] - 0.39225 * _kk[1997];
-    _kk[2030] = _kk[24] * _kk[2029];
-    _kk[2031] = -(_kk[1999] * _kk[24]) + _kk[25] * _kk[2021];
-    _kk[2032] = _kk[2028] + _kk[2030] + 0.09465 * _kk[2031];
-    _kk[2033] = _kk[2032] * _kk[107];
-    _kk[2034] = _kk[2010] + _kk[2011] + 0.093 * _kk[1999];
-    _kk[2035] = _kk[108] * _kk[2034];
-    _kk[2036] = 0.0823 * _kk[2023] + _kk[2033] + _kk[2035];
-    _kk[2037] = _kk[2028] + _kk[2030];
-    _kk[2038] = -(-(_kk[304] * _kk[217]) + u_wrist_2_joint * _kk[2037]);
-    _kk[2039] = -(u_wrist_1_joint * _kk[2026] + _kk[249] + _kk[250])
-        + _kk[2002] * _kk[27] + _kk[2001] * _kk[16];
-    _kk[2040] = _kk[2039] * _kk[25] + u_wrist_2_joint * _kk[2031] - _kk[272] * _kk[217];
-    _kk[2041] = -(0.09465 * _kk[2040]);
-    _kk[2042] = -(0.39225 * _kk[2001]) - 0.425 * _kk[1993];
-    _kk[2043] = _kk[25] * _kk[2042];
-    _kk[2044] = _kk[2022] * _kk[107] + _kk[2019] * _kk[108];
-    _kk[2045] = -(_kk[2034] * _kk[107]);
-    _kk[2046] = _kk[2032] * _kk[108];
-    _kk[2047] = _kk[2045] - 0.0823 * _kk[2044] + _kk[2046];
-    _kk[2048] = _kk[2015] - (_kk[253] * _kk[2036] + _kk[2023] * _kk[279]) + _kk[2038]
-        + _kk[2041] + _kk[2043] + _kk[303] * _kk[2044] + _kk[300] * _kk[2047];
-    _kk[2049] = _kk[2040] * _kk[107] + u_wrist_3_joint * _kk[2023]
-        + _kk[108] * _kk[2003];
-    _kk[2050] = -(_kk[2027] * _kk[24]);
-    _kk[2051] = _kk[25] * _kk[2029];
-    _kk[2052] = _kk[2050] - 0.09465 * _kk[2022] + _kk[2051];
-    _kk[2053] = _kk[300] * _kk[2052] + _kk[2044] * _kk[341];
-    _kk[2054] = _kk[2014] * _kk[25];
-    _kk[2055] = _kk[24] * _kk[2042];
-    _kk[2056] = -(_kk[217] * _kk[349]);
-    _kk[2057] = -(-(_kk[247] * _kk[217]) + u_wrist_2_joint * _kk[2022])
-        - _kk[2039] * _kk[24];
-    _kk[2058] = _kk[2050] + _kk[2051];
-    _kk[2059] = u_wrist_2_joint * _kk[2058];
-    _kk[2060] = _kk[2054] + _kk[2055] + _kk[2056] + 0.09465 * _kk[2057] + _kk[2059];
-    _kk[2061] = _kk[2060] * _kk[108];
-    _kk[2062] = _kk[2033] + _kk[2035];
-    _kk[2063] = -(u_wrist_3_joint * _kk[2062]);
-    _kk[2064] = _kk[16] * _kk[2007];
-    _kk[2065] = _kk[1995] * _kk[18];
-    _kk[2066] = _kk[2024] + _kk[2025];
-    _kk[2067] = u_wrist_1_joint * _kk[2066];
-    _kk[2068] = 0.093 * _kk[2039] + _kk[262] + _kk[2064] + _kk[2065] + _kk[267]
-        + _kk[2067];
-    _kk[2069] = -(_kk[2068] * _kk[107]);
-    _kk[2070] = -(0.0823 * _kk[2049]) + _kk[2031] * _kk[279] - _kk[2053]
-        + _kk[338] * _kk[2036] + _kk[2061] + _kk[2063] + _kk[2069];
-    _kk[2071] = _kk[2060] * _kk[107];
-    _kk[2072] = _kk[2068] * _kk[108];
-    _kk[2073] = _kk[2045] + _kk[2046];
-    _kk[2074] = u_wrist_3_joint * _kk[2073];
-    _kk[2075] = _kk[2040] * _kk[108] - u_wrist_3_joint * _kk[2044]
-        - _kk[107] * _kk[2003];
-    _kk[2076] = _kk[253] * _kk[2052];
-    _kk[2077] = _kk[2023] * _kk[341];
-    _kk[2078] = -(_kk[338] * _kk[2047] + _kk[303] * _kk[2031]) + _kk[2071] + _kk[2072]
-        + _kk[2074] + 0.0823 * _kk[2075] + _kk[2076] + _kk[2077];
-    _kk[2079] = _kk[2048] * _kk[49] + _kk[388] * _kk[2070] + _kk[385] * _kk[2078];
-    _kk[2080] = -(_kk[2048] * _kk[30]) + _kk[362] * _kk[2078] + _kk[333] * _kk[2070];
-    _kk[2081] = _kk[377] * _kk[2078] + _kk[2048] * _kk[73] + _kk[2070] * _kk[380];
-    _kk[2082] = -(_kk[2079] * _kk[98]) - _kk[2080] * _kk[91] - _kk[99] * _kk[2081];
-    _kk[2083] = _kk[2080] * _kk[105] + _kk[103] * _kk[2081] + _kk[2079] * _kk[104];
-    _kk[2084] = -(_kk[2079] * _kk[123]) + _kk[2080] * _kk[124] + _kk[125] * _kk[2081];
-    _kk[2085] = -(0.1879 * (_kk[356] * _kk[2023] + _kk[253] * _kk[2062]));
-    _kk[2086] = 0.1879 * (_kk[2015] + _kk[2038] + _kk[2041] + _kk[2043]);
-    _kk[2087] = 0.1879 * (_kk[2044] * _kk[369] + _kk[300] * _kk[2073]);
-    _kk[2088] = -(1.219 * (_kk[2022] * _kk[277] + _kk[247] * _kk[2034]))
-        + 1.219 * (_kk[2037] * _kk[251] + _kk[2019] * _kk[304]) + _kk[2085] + _kk[2086]
-        + 1.219 * (_kk[2015] + _kk[2038] + _kk[2043]) + _kk[2087];
-    _kk[2089] = -(_kk[2088] * _kk[24]);
-    _kk[2090] = -(0.1879 * (_kk[338] * _kk[2073] + _kk[2031] * _kk[369]))
-        + 0.1879 * (_kk[2071] + _kk[2072] + _kk[2074])
-        + 0.1879 * (_kk[2076] + _kk[2077]);
-    _kk[2091] = _kk[2090] * _kk[107];
-    _kk[2092] = 0.1879 * (_kk[2061] + _kk[2063] + _kk[2069])
-        + 0.1879 * (_kk[2062] * _kk[338] + _kk[356] * _kk[2031]) - 0.1879 * _kk[2053];
-    _kk[2093] = _kk[2092] * _kk[108];
-    _kk[2094] = _kk[2091] + 1.219 * (_kk[2054] + _kk[2055] + _kk[2056] + _kk[2059])
-        - 1.219 * (_kk[2019] * _kk[349] + _kk[2058] * _kk[251])
-        + 1.219 * (_kk[272] * _kk[2034] + _kk[2031] * _kk[277]) + _kk[2093];
-    _kk[2095] = _kk[25] * _kk[2094];
-    _kk[2096] = _kk[2089] + 1.219 * (_kk[1996] + _kk[2008] + _kk[2013]) + _kk[2095]
-        - 1.219 * (_kk[2026] * _kk[254] + _kk[2029] * _kk[256])
-        + 1.219 * (_kk[2021] * _kk[309] + _kk[2012] * _kk[236]);
-    _kk[2097] = _kk[16] * _kk[2096];
-    _kk[2098] = 1.219 * (_kk[247] * _kk[2058] + _kk[2022] * _kk[349]);
-    _kk[2099] = 1.219 * _kk[2068];
-    _kk[2100] = -(_kk[2092] * _kk[107]);
-    _kk[2101] = -(1.219 * (_kk[272] * _kk[2037] + _kk[2031] * _kk[304]));
-    _kk[2102] = _kk[2090] * _kk[108];
-    _kk[2103] = _kk[2098] + _kk[2099] + _kk[2100]
-        - 1.219 * (_kk[2066] * _kk[236] + _kk[2021] * _kk[343]) + _kk[2101]
-        + 1.219 * (_kk[262] + _kk[2064] + _kk[2065] + _kk[267] + _kk[2067])
-        + 1.219 * (_kk[2029] * _kk[246] + _kk[254] * _kk[1999]) + _kk[2102];
-    _kk[2104] = _kk[18] * _kk[2103];
-    _kk[2105] = 0.966875 * _kk[1986] - 0.56875 * _kk[1997];
-    _kk[2106] = _kk[2097] + 2.275 * _kk[1995]
-        + 2.275 * (_kk[263] * _kk[1988] + _kk[1989]) + _kk[2104]
-        - (_kk[244] * _kk[2105] + _kk[425] * _kk[1998]);
-    _kk[2107] = _kk[2106] * _kk[5];
-    _kk[2108] = -(0.56875 * _kk[216]) + 2.275 * _kk[2006];
-    _kk[2109] = _kk[16] * _kk[2103] - (-(_kk[216] * _kk[464]) + _kk[2108] * _kk[263])
-        + _kk[425] * _kk[1997] + _kk[240] * _kk[2105] + _kk[27] * _kk[2096]
-        + 2.275 * _kk[2007];
-    _kk[2110] = _kk[2109] * _kk[4];
-    _kk[2111] = _kk[2107] + _kk[2110];
-    _kk[2112] = _kk[211] * _kk[958];
-    _kk[2113] = -(1.219 * (_kk[1999] * _kk[309] + _kk[246] * _kk[2012]));
-    _kk[2114] = 1.219 * (_kk[256] * _kk[2066] + _kk[2026] * _kk[343]);
-    _kk[2115] = _kk[24] * _kk[2094];
-    _kk[2116] = 1.219 * _kk[2042];
-    _kk[2117] = _kk[2088] * _kk[25];
-    _kk[2118] = -(0.191630813556 * _kk[216]) + 0.56875 * _kk[2006];
-    _kk[2119] = _kk[2029] * _kk[343] + _kk[254] * _kk[2066];
-    _kk[2120] = 0.21942 * _kk[2003];
-    _kk[2121] = _kk[2044] * _kk[338] + _kk[2031] * _kk[300];
-    _kk[2122] = _kk[356] * _kk[2052] + _kk[2062] * _kk[341];
-    _kk[2123] = 0.033822 * _kk[2121] + 0.1879 * _kk[2122] + 0.0171364731454 * _kk[2075]
-        - 0.0171364731454 * _kk[2121] - 0.1879 * _kk[2122];
-    _kk[2124] = -(_kk[2123] * _kk[107]);
-    _kk[2125] = _kk[2021] * _kk[246] + _kk[1999] * _kk[236];
-    _kk[2126] = _kk[2037] * _kk[349] + _kk[304] * _kk[2058];
-    _kk[2127] = 1.219 * _kk[2126];
-    _kk[2128] = _kk[272] * _kk[2022] + _kk[2031] * _kk[247];
-    _kk[2129] = -(0.111172755531 * _kk[2128]);
-    _kk[2130] = _kk[253] * _kk[2031] + _kk[2023] * _kk[338];
-    _kk[2131] = _kk[369] * _kk[2052] + _kk[341] * _kk[2073];
-    _kk[2132] = -(0.0171364731454 * _kk[2130]) + 0.033822 * _kk[2049]
-        + 0.0171364731454 * _kk[2130] + 0.1879 * _kk[2131] - 0.1879 * _kk[2131];
-    _kk[2133] = _kk[2132] * _kk[108];
-    _kk[2134] = -(1.219 * _kk[2126]);
-    _kk[2135] = 0.111172755531 * _kk[2128];
-    _kk[2136] = 1.219 * _kk[2119] - 1.219 * _kk[2119] + _kk[2120] + _kk[2120] + _kk[2124]
-        + 0.111172755531 * _kk[2125] + _kk[2127] + _kk[2129] + _kk[2133] + _kk[2134]
-        - 0.093 * (_kk[2089] + _kk[2095]) + _kk[2135] - 0.111172755531 * _kk[2125];
-    _kk[2137] = _kk[2029] * _kk[309] + _kk[254] * _kk[2012];
-    _kk[2138] = _kk[2037] * _kk[277] + _kk[304] * _kk[2034];
-    _kk[2139] = _kk[2022] * _kk[251] + _kk[2019] * _kk[247];
-    _kk[2140] = _kk[2023] * _kk[300] + _kk[2044] * _kk[253];
-    _kk[2141] = 0.0171364731454 * _kk[2140];
-    _kk[2142] = 0.0171364731454 * _kk[2057];
-    _kk[2143] = _kk[2062] * _kk[369] + _kk[356] * _kk[2073];
-    _kk[2144] = -(0.1879 * _kk[2143]);
-    _kk[2145] = -(0.033822 * _kk[2140]);
-    _kk[2146] = 0.1879 * _kk[2143];
-    _kk[2147] = -(1.219 * _kk[2138]) + 1.219 * _kk[2138] - 0.21942 * _kk[2139]
-        + 0.111172755531 * _kk[2057] + _kk[2141] + _kk[2142] + _kk[2144] + _kk[2145]
-        + 0.09465 * (_kk[2091] + _kk[2093]) + _kk[2146] + 0.111172755531 * _kk[2139];
-    _kk[2148] = _kk[2021] * _kk[256] + _kk[2026] * _kk[236];
-    _kk[2149] = _kk[272] * _kk[2019] + _kk[2031] * _kk[251];
-    _kk[2150] = _kk[2034] * _kk[349] + _kk[277] * _kk[2058];
-    _kk[2151] = -(0.111172755531 * _kk[2149]) - 1.219 * _kk[2150] + _kk[2132] * _kk[107]
-        + 1.219 * _kk[2150] + 0.21942 * _kk[2149] + _kk[2123] * _kk[108]
-        - 0.09465 * (_kk[2085] + _kk[2086] + _kk[2087]) + 0.111172755531 * _kk[2040];
-    _kk[2152] = 1.219 * _kk[2137] - 1.219 * _kk[2137]
-        + 0.093 * (_kk[2098] + _kk[2099] + _kk[2100] + _kk[2101] + _kk[2102])
-        - _kk[24] * _kk[2147] - 0.111172755531 * _kk[2148] + 0.21942 * _kk[2148]
-        + _kk[25] * _kk[2151] + 0.111172755531 * _kk[2039];
-    _kk[2153] = -(0.39225 * (_kk[2113] + _kk[2114] + _kk[2115] + _kk[2116] + _kk[2117]))
-        + 0.004095 * (_kk[1998] * _kk[263] + _kk[2000])
-        - (_kk[425] * _kk[1988] + _kk[261] * _kk[2105])
-        - 0.966875 * (_kk[237] * _kk[1988] - _kk[211] * _kk[1039])
-        - (_kk[1998] * _kk[486] + _kk[244] * _kk[2118]) + _kk[18] * _kk[2136]
-        + 0.191630813556 * _kk[2001] + _kk[16] * _kk[2152] + 0.24171875 * _kk[1993];
-    _kk[2154] = 0.191630813556 * _kk[1997] - 0.24171875 * _kk[1986];
-    _kk[2155] = _kk[240] * _kk[2118] + _kk[27] * _kk[2152] + _kk[324] * _kk[2105]
-        - (_kk[263] * _kk[2154] - _kk[216] * _kk[516]) + 0.004095 * _kk[2002]
-        + _kk[425] * _kk[2006] + _kk[1997] * _kk[486] + _kk[16] * _kk[2136]
-        + 0.425 * (_kk[2108] * _kk[237] - _kk[211] * _kk[1030]);
-    _kk[2156] = -_kk[2112];
-    _kk[2157] = _kk[2156] + _kk[2156];
-    _kk[2158] = -(_kk[548] * _kk[211]);
-    _kk[2159] = _kk[2109] * _kk[5];
-    _kk[2160] = -(_kk[2106] * _kk[4]);
-    _kk[2161] = -(_kk[211] * _kk[1048]);
-    _kk[2162] = _kk[3]
-        * (0.88490187591 * _kk[1993] + _kk[2155] * _kk[4] + _kk[2153] * _kk[5]
-            - 0.0151074 * _kk[1993] - 0.319252934 * (_kk[2161] + _kk[2161])
-            - 0.425
-                * (-(0.966875 * _kk[1993]) + _kk[1998] * _kk[464]
-                    - 2.275 * (_kk[240] * _kk[1988] + _kk[261] * _kk[1997]) + _kk[2113]
-                    + _kk[2114] - 0.56875 * _kk[2001] + _kk[2115] + _kk[2116] + _kk[2117]
-                    + _kk[2108] * _kk[244])
-            - (0.319252934 * _kk[824] * _kk[211] - _kk[1026] * _kk[211])
-            - 0.1197 * (_kk[2159] + _kk[2160]));
-    _kk[2163] = -(-(_kk[2082] * _kk[122]) - _kk[2083] * _kk[148] - _kk[172] * _kk[2084])
-        - (_kk[8]
-            * (0.1197 * _kk[2111] + 0.319252934 * _kk[2112] - 0.0151074 * _kk[1991]
-                - _kk[2153] * _kk[4] - _kk[1053] * _kk[211] + _kk[2155] * _kk[5]
-                + 0.88490187591 * _kk[1991] + 0.319252934 * _kk[2157])
-            - 0.13585
-                * (_kk[8]
-                    * (2.35004 * _kk[2157] + _kk[2107] + _kk[2110]
-                        + 1.14018905 * _kk[1990] - 1.14018905 * _kk[1990])
-                    + _kk[36]
-                        * (1.14018905 * _kk[1993] - 2.35004 * (_kk[2158] + _kk[2158])
-                            + _kk[2159] + _kk[2160] - 1.14018905 * _kk[1993]))
-            + _kk[2162]);
-    _kk[2164] = -(_kk[2082] * _kk[111]);
-    _kk[2165] = 0.39225 * (_kk[2097] + _kk[2104]);
-    _kk[2166] = _kk[1999] * _kk[256] + _kk[2026] * _kk[246];
-    _kk[2167] = -(0.21942 * _kk[2166]);
-    _kk[2168] = -(0.004095 * (_kk[1998] * _kk[240] + _kk[1997] * _kk[244]));
-    _kk[2169] = _kk[24] * _kk[2151];
-    _kk[2170] = _kk[25] * _kk[2147];
-    _kk[2171] = 0.111172755531 * _kk[2166];
-    _kk[2172] = -(2.275 * (_kk[261] * _kk[2006] + _kk[324] * _kk[1988]));
-    _kk[2173] = 0.56875 * _kk[1995];
-    _kk[2174] = _kk[464] * _kk[1988];
-    _kk[2175] = _kk[2066] * _kk[309] + _kk[2012] * _kk[343];
-    _kk[2176] = 1.219 * _kk[2175];
-    _kk[2177] = _kk[2108] * _kk[261];
-    _kk[2178] = _kk[244] * _kk[2154];
-    _kk[2179] = _kk[1998] * _kk[516];
-    _kk[2180] = -(1.219 * _kk[2175]);
-    _kk[2181] = -(-(_kk[2084] * _kk[148]) - _kk[2083] * _kk[178] + _kk[2164])
-        - (_kk[2165] + _kk[2167] + _kk[2168] + _kk[2169] + _kk[2170] + _kk[2171]
-            + _kk[2172] + _kk[2173] + _kk[2174] + _kk[2176] + _kk[2177] + _kk[2178]
-            + _kk[2179] + _kk[2180]);
-    _kk[2182] = -(-(_kk[122] * _kk[2084]) - _kk[2083] * _kk[111] - _kk[2082] * _kk[116])
-        - (_kk[2120] + _kk[2124] + _kk[2127] + _kk[2129] + _kk[2133] + _kk[2134]
-            + _kk[2135]);
-    _kk[2183] = -(_kk[2141] + _kk[2142] + _kk[2144] + _kk[2145] + _kk[2146])
-        - (-(0.0171364731454 * _kk[2083] * _kk[25]) - _kk[193] * _kk[2084]);
-    _kk[2184] = _kk[2183] - _kk[2182] * _kk[187] - _kk[2163] * _kk[186]
-        - _kk[2181] * _kk[185];
-    _kk[2185] = -(-(_kk[2083] * _kk[220]) - _kk[215] * _kk[2084] + _kk[2164])
-        - (_kk[2167] + _kk[2169] + _kk[2170] + _kk[2171] + _kk[2176] + _kk[2180]);
-    _kk[2186] = -(_kk[2163] * _kk[211]) - _kk[216] * _kk[2181] - _kk[2182] * _kk[217]
-        - _kk[228] * _kk[2184] + _kk[2185];
-    _kk[2187] = _kk[822] * _kk[211];
-    _kk[2188] = -_kk[2187];
-    _kk[2189] = -((_kk[2165] - 0.0151074 * _kk[2157] + 0.425 * _kk[2111] + _kk[2167]
-        + _kk[2168] + 0.88490187591 * _kk[2157] + _kk[2169]
-        - 0.13585 * (-(_kk[211] * _kk[968]) + 1.14018905 * _kk[2187]) + _kk[2170]
-        + _kk[2171] + _kk[2172] + _kk[2173] + _kk[2174] + _kk[2176] + _kk[2177]
-        + _kk[2178])
-        + (_kk[2179] - 0.1548946824425 * (_kk[2188] + _kk[2188])
-            - 0.319252934 * _kk[1990] + _kk[2180]))
-        - (-(_kk[2083] * _kk[200]) - _kk[2084] * _kk[173] + _kk[2164]);
-    _kk[2190] = -(_kk[2186] * _kk[233]) - _kk[2181] * _kk[106] - _kk[2182] * _kk[101]
-        + _kk[2189] - _kk[205] * _kk[2184] - _kk[2163] * _kk[126];
-    _kk[2191] = -(_kk[2190] * _kk[575]) + _kk[2186] * _kk[229];
-    _kk[2192] = _kk[198] * _kk[2184] - _kk[2190] * _kk[577] - _kk[228] * _kk[2191];
-    _kk[2193] = _kk[2182]
-        - (_kk[225] * _kk[2191] + _kk[2192] * _kk[197] + _kk[2190] * _kk[579]);
-    _kk[2194] = -(_kk[223] * _kk[2191] + _kk[588] * _kk[2192] + _kk[2190] * _kk[589])
-        + _kk[2185];
-    _kk[2195] = _kk[2163]
-        - (_kk[2190] * _kk[581] + _kk[218] * _kk[2191] + _kk[2192] * _kk[196]);
-    _kk[2196] = _kk[2183]
-        - (_kk[195] * _kk[2192] + _kk[224] * _kk[2191] + _kk[2190] * _kk[585]);
-    _kk[2197] = -(_kk[2192] * _kk[190] + _kk[2190] * _kk[583] + _kk[226] * _kk[2191])
-        + _kk[2181];
-    _kk[2198] = -(_kk[2195] * _kk[186]) + _kk[2196] - _kk[185] * _kk[2197]
-        - _kk[2193] * _kk[187];
-    _kk[2199] = _kk[2194] - _kk[228] * _kk[2198] - _kk[2193] * _kk[217]
-        - _kk[211] * _kk[2195] - _kk[216] * _kk[2197];
-    _kk[2200] = _kk[2189]
-        - (_kk[2192] * _kk[593] + _kk[2190] * _kk[594] + _kk[592] * _kk[2191]);
-    _kk[2201] = -(_kk[2193] * _kk[101]) - _kk[2199] * _kk[233] - _kk[2195] * _kk[126]
-        - _kk[106] * _kk[2197] + _kk[2200] - _kk[205] * _kk[2198];
-    _kk[2202] = _kk[2190] * _kk[235] + _kk[235] * _kk[2201];
-    _kk[2203] = _kk[20] * _kk[186] - _kk[19] * _kk[186];
-    _kk[2204] = -(_kk[9] * _kk[186]) - _kk[6] * _kk[186];
-    _kk[2205] = _kk[2203] * _kk[16] + _kk[2204] * _kk[27];
-    _kk[2206] = -(_kk[244] * _kk[185]);
-    _kk[2207] = _kk[186] * _kk[723] - (u_elbow_joint * _kk[2204] + _kk[2206])
-        + _kk[290] * _kk[186];
-    _kk[2208] = _kk[281] * _kk[186] + u_elbow_joint * _kk[2203] - _kk[727] * _kk[186]
-        - _kk[240] * _kk[185];
-    _kk[2209] = u_wrist_1_joint * _kk[2205] + _kk[18] * _kk[2207] + _kk[16] * _kk[2208];
-    _kk[2210] = _kk[2204] * _kk[16];
-    _kk[2211] = _kk[18] * _kk[2203];
-    _kk[2212] = _kk[2210] - _kk[187] + _kk[2211];
-    _kk[2213] = -(_kk[24] * _kk[185]) + _kk[2205] * _kk[25];
-    _kk[2214] = _kk[2212] * _kk[108] + _kk[2213] * _kk[107];
-    _kk[2215] = _kk[2210] + _kk[2211];
-    _kk[2216] = _kk[2208] * _kk[27] + _kk[2207] * _kk[16] - u_wrist_1_joint * _kk[2215];
-    _kk[2217] = -(_kk[2205] * _kk[24]);
-    _kk[2218] = -_kk[194];
-    _kk[2219] = _kk[2217] + _kk[2218];
-    _kk[2220] = _kk[25] * _kk[2216] + u_wrist_2_joint * _kk[2219] - _kk[272] * _kk[187];
-    _kk[2221] = -(_kk[107] * _kk[2209])
-        - (_kk[298] + u_wrist_3_joint * _kk[2214] + _kk[299]) + _kk[108] * _kk[2220];
-    _kk[2222] = _kk[709] * _kk[186];
-    _kk[2223] = _kk[706] * _kk[186];
-    _kk[2224] = -(0.1197 * _kk[2222]) - 0.13585 * _kk[2223];
-    _kk[2225] = _kk[699] * _kk[186];
-    _kk[2226] = 0.13585 * _kk[2225] - 0.1197 * _kk[2225];
-    _kk[2227] = _kk[8] * _kk[186];
-    _kk[2228] = -(0.1197 * _kk[2227]) + 0.13585 * _kk[2227];
-    _kk[2229] = _kk[3] * _kk[186];
-    _kk[2230] = 0.1197 * _kk[2229] + 0.13585 * _kk[36] * _kk[186];
-    _kk[2231] = _kk[2228] * _kk[4] + _kk[2230] * _kk[5];
-    _kk[2232] = -(_kk[261] * _kk[185]);
-    _kk[2233] = _kk[5] * _kk[2224] - _kk[2226] * _kk[4]
-        - (u_elbow_joint * _kk[2231] + _kk[2232]);
-    _kk[2234] = _kk[2233] * _kk[18];
-    _kk[2235] = -(_kk[2230] * _kk[4]);
-    _kk[2236] = _kk[2228] * _kk[5];
-    _kk[2237] = _kk[2235] + _kk[2236];
-    _kk[2238] = _kk[4] * _kk[2224] + u_elbow_joint * _kk[2237] - _kk[324] * _kk[185]
-        + _kk[2226] * _kk[5];
-    _kk[2239] = _kk[2238] * _kk[16];
-    _kk[2240] = -(0.39225 * _kk[185]) + _kk[2235] + _kk[2236];
-    _kk[2241] = _kk[2240] * _kk[16];
-    _kk[2242] = _kk[2231] * _kk[27];
-    _kk[2243] = _kk[2241] + _kk[2242];
-    _kk[2244] = u_wrist_1_joint * _kk[2243];
-    _kk[2245] = 0.093 * _kk[2216] + _kk[2234] + _kk[2239] + _kk[2244];
-    _kk[2246] = _kk[108] * _kk[2245];
-    _kk[2247] = -(_kk[2212] * _kk[107]) + _kk[2213] * _kk[108];
-    _kk[2248] = _kk[2247] * _kk[341];
-    _kk[2249] = _kk[2231] * _kk[16];
-    _kk[2250] = _kk[2240] * _kk[18];
-    _kk[2251] = _kk[2249] + 0.093 * _kk[2205] + _kk[2250];
-    _kk[2252] = -(_kk[2251] * _kk[107]);
-    _kk[2253] = -(0.093 * _kk[2215]) + _kk[2241] + _kk[2242];
-    _kk[2254] = _kk[2253] * _kk[25];
-    _kk[2255] = -(0.39225 * _kk[2203]) + 0.425 * _kk[2229];
-    _kk[2256] = _kk[2255] * _kk[24];
-    _kk[2257] = 0.09465 * _kk[2219] + _kk[2254] + _kk[2256];
-    _kk[2258] = _kk[108] * _kk[2257];
-    _kk[2259] = _kk[2252] + _kk[2258];
-    _kk[2260] = u_wrist_3_joint * _kk[2259];
-    _kk[2261] = -(_kk[2253] * _kk[24]);
-    _kk[2262] = _kk[2255] * _kk[25];
-    _kk[2263] = _kk[2261] + _kk[2262];
-    _kk[2264] = u_wrist_2_joint * _kk[2263];
-    _kk[2265] = -(0.425 * _kk[2225]) - 0.39225 * _kk[2207];
-    _kk[2266] = _kk[24] * _kk[2265];
-    _kk[2267] = -(_kk[24] * _kk[2216])
-        - (-(_kk[247] * _kk[187]) + u_wrist_2_joint * _kk[2213]);
-    _kk[2268] = _kk[2233] * _kk[16];
-    _kk[2269] = _kk[2238] * _kk[27];
-    _kk[2270] = _kk[2249] + _kk[2250];
-    _kk[2271] = -(u_wrist_1_joint * _kk[2270]);
-    _kk[2272] = _kk[2268] + _kk[2269] + _kk[2271] - 0.093 * _kk[2209];
-    _kk[2273] = _kk[25] * _kk[2272];
-    _kk[2274] = -(_kk[187] * _kk[349]);
-    _kk[2275] = _kk[2264] + _kk[2266] + 0.09465 * _kk[2267] + _kk[2273] + _kk[2274];
-    _kk[2276] = _kk[2275] * _kk[107];
-    _kk[2277] = _kk[2252] + _kk[2258] - 0.0823 * _kk[2214];
-    _kk[2278] = 1.0 + _kk[2217] + _kk[2218];
-    _kk[2279] = _kk[2261] - 0.09465 * _kk[2213] + _kk[2262];
-    _kk[2280] = _kk[2279] * _kk[253];
-    _kk[2281] = 0.0823 * _kk[2221] + _kk[2246] + _kk[2248] + _kk[2260] + _kk[2276]
-        - (_kk[338] * _kk[2277] + _kk[303] * _kk[2278]) + _kk[301] + _kk[302]
-        + _kk[2280];
-    _kk[2282] = _kk[2275] * _kk[108];
-    _kk[2283] = _kk[2220] * _kk[107] + _kk[248] + _kk[108] * _kk[2209] + _kk[252]
-        + u_wrist_3_joint * _kk[2247];
-    _kk[2284] = _kk[2257] * _kk[107];
-    _kk[2285] = _kk[2251] * _kk[108];
-    _kk[2286] = _kk[2284] + 0.0823 * _kk[2247] + _kk[2285];
-    _kk[2287] = _kk[2279] * _kk[300] + _kk[341] * _kk[2214];
-    _kk[2288] = _kk[2284] + _kk[2285];
-    _kk[2289] = -(u_wrist_3_joint * _kk[2288] + _kk[274] + _kk[278]);
-    _kk[2290] = -(_kk[2245] * _kk[107]);
-    _kk[2291] = _kk[2278] * _kk[279] + _kk[2282] - 0.0823 * _kk[2283]
-        + _kk[338] * _kk[2286] - _kk[2287] + _kk[2289] + _kk[2290];
-    _kk[2292] = -(0.09465 * _kk[2220]);
-    _kk[2293] = _kk[25] * _kk[2265];
-    _kk[2294] = -(_kk[24] * _kk[2272]);
-    _kk[2295] = _kk[2254] + _kk[2256];
-    _kk[2296] = -(u_wrist_2_joint * _kk[2295] - _kk[304] * _kk[187]);
-    _kk[2297] = _kk[300] * _kk[2277] + _kk[303] * _kk[2214] + _kk[2292] + _kk[2293]
-        + _kk[2294] - (_kk[253] * _kk[2286] + _kk[2247] * _kk[279]) + _kk[2296];
-    _kk[2298] = _kk[377] * _kk[2281] + _kk[2291] * _kk[380] + _kk[2297] * _kk[73];
-    _kk[2299] = _kk[385] * _kk[2281] + _kk[2291] * _kk[388] + _kk[2297] * _kk[49];
-    _kk[2300] = _kk[362] * _kk[2281] - _kk[2297] * _kk[30] + _kk[2291] * _kk[333];
-    _kk[2301] = -(_kk[99] * _kk[2298]) - _kk[2299] * _kk[98] - _kk[91] * _kk[2300];
-    _kk[2302] = _kk[124] * _kk[2300] - _kk[123] * _kk[2299] + _kk[125] * _kk[2298];
-    _kk[2303] = _kk[2299] * _kk[104] + _kk[105] * _kk[2300] + _kk[103] * _kk[2298];
-    _kk[2304] = _kk[272] * _kk[2213] + _kk[2219] * _kk[247];
-    _kk[2305] = -(0.111172755531 * _kk[2304]);
-    _kk[2306] = _kk[2263] * _kk[304] + _kk[2295] * _kk[349];
-    _kk[2307] = 1.219 * _kk[2306];
-    _kk[2308] = 0.111172755531 * _kk[2304];
-    _kk[2309] = _kk[341] * _kk[2259] + _kk[2279] * _kk[369];
-    _kk[2310] = _kk[253] * _kk[2278] + _kk[2247] * _kk[338];
-    _kk[2311] = 0.1879 * _kk[2309] - 0.1879 * _kk[2309] + 0.033822 * _kk[2283]
-        + 0.0171364731454 * _kk[2310] - 0.0171364731454 * _kk[2310];
-    _kk[2312] = _kk[2311] * _kk[108];
-    _kk[2313] = -(1.219 * _kk[2306]);
-    _kk[2314] = _kk[300] * _kk[2278] + _kk[338] * _kk[2214];
-    _kk[2315] = _kk[2288] * _kk[341] + _kk[2279] * _kk[356];
-    _kk[2316] = 0.0171364731454 * _kk[2221] - 0.0171364731454 * _kk[2314]
-        + 0.1879 * _kk[2315] - 0.1879 * _kk[2315] + 0.033822 * _kk[2314];
-    _kk[2317] = -(_kk[2316] * _kk[107]);
-    _kk[2318] = 0.21942 * _kk[2209];
-    _kk[2319] = -(-(_kk[2301] * _kk[116]) - _kk[2302] * _kk[122] - _kk[2303] * _kk[111])
-        - (_kk[2305] + _kk[2307] + _kk[2308] + _kk[2312] + _kk[2313] + _kk[2317]
-            + _kk[2318]);
-    _kk[2320] = _kk[2247] * _kk[300] + _kk[253] * _kk[2214];
-    _kk[2321] = 0.0171364731454 * _kk[2320];
-    _kk[2322] = -(0.033822 * _kk[2320]);
-    _kk[2323] = 0.0171364731454 * _kk[2267];
-    _kk[2324] = _kk[356] * _kk[2259] + _kk[2288] * _kk[369];
-    _kk[2325] = 0.1879 * _kk[2324];
-    _kk[2326] = -(0.1879 * _kk[2324]);
-    _kk[2327] = -(-(_kk[193] * _kk[2302]) - 0.0171364731454 * _kk[2303] * _kk[25])
-        - (_kk[2321] + _kk[2322] + _kk[2323] + _kk[2325] + _kk[2326]);
-    _kk[2328] = -(_kk[2301] * _kk[111]);
-    _kk[2329] = _kk[2243] * _kk[309] + _kk[343] * _kk[2270];
-    _kk[2330] = -(1.219 * _kk[2329]);
-    _kk[2331] = -(0.24171875 * _kk[2229]) + 0.191630813556 * _kk[2203];
-    _kk[2332] = _kk[2331] * _kk[244];
-    _kk[2333] = -(0.004095 * (_kk[2204] * _kk[240] + _kk[244] * _kk[2203]));
-    _kk[2334] = 1.219 * _kk[2329];
-    _kk[2335] = 1.219 * (_kk[2263] * _kk[247] + _kk[2213] * _kk[349]);
-    _kk[2336] = 0.1879 * (_kk[2282] + _kk[2289] + _kk[2290])
-        + 0.1879 * (_kk[356] * _kk[2278] + _kk[338] * _kk[2288]) - 0.1879 * _kk[2287];
-    _kk[2337] = -(_kk[2336] * _kk[107]);
-    _kk[2338] = -(0.1879 * (_kk[369] * _kk[2278] + _kk[338] * _kk[2259]))
-        + 0.1879 * (_kk[2248] + _kk[2280])
-        + 0.1879 * (_kk[2246] + _kk[2260] + _kk[2276] + _kk[301] + _kk[302]);
-    _kk[2339] = _kk[2338] * _kk[108];
-    _kk[2340] = -(1.219 * (_kk[272] * _kk[2295] + _kk[2219] * _kk[304]));
-    _kk[2341] = 1.219 * _kk[2245];
-    _kk[2342] = 1.219 * (_kk[2255] * _kk[246] + _kk[254] * _kk[2205])
-        - 1.219 * (-(_kk[343] * _kk[185]) + _kk[2243] * _kk[236]) + _kk[2335] + _kk[2337]
-        + 1.219 * (_kk[2234] + _kk[2239] + _kk[2244]) + _kk[2339] + _kk[2340]
-        + _kk[2341];
-    _kk[2343] = _kk[18] * _kk[2342];
-    _kk[2344] = _kk[2338] * _kk[107];
-    _kk[2345] = _kk[2336] * _kk[108];
-    _kk[2346] = -(1.219 * (_kk[2212] * _kk[349] + _kk[2263] * _kk[251]))
-        + 1.219 * (_kk[2264] + _kk[2266] + _kk[2273] + _kk[2274])
-        + 1.219 * (_kk[272] * _kk[2251] + _kk[2219] * _kk[277]) + _kk[2344] + _kk[2345];
-    _kk[2347] = _kk[25] * _kk[2346];
-    _kk[2348] = -(0.1879 * (_kk[253] * _kk[2288] + _kk[356] * _kk[2247]));
-    _kk[2349] = 0.1879 * (_kk[2292] + _kk[2293] + _kk[2294] + _kk[2296]);
-    _kk[2350] = 0.1879 * (_kk[369] * _kk[2214] + _kk[300] * _kk[2259]);
-    _kk[2351] = -(1.219 * (_kk[2251] * _kk[247] + _kk[2213] * _kk[277]))
-        + 1.219 * (_kk[251] * _kk[2295] + _kk[2212] * _kk[304]) + _kk[2348] + _kk[2349]
-        + 1.219 * (_kk[2293] + _kk[2294] + _kk[2296]) + _kk[2350];
-    _kk[2352] = -(_kk[24] * _kk[2351]);
-    _kk[2353] = 1.219 * (_kk[2268] + _kk[2269] + _kk[2271])
-        - 1.219 * (_kk[2255] * _kk[256] + _kk[254] * _kk[2215])
-        + 1.219 * (-(_kk[309] * _kk[185]) + _kk[2270] * _kk[236]) + _kk[2347]
-        + _kk[2352];
-    _kk[2354] = _kk[16] * _kk[2353];
-    _kk[2355] = 0.39225 * (_kk[2343] + _kk[2354]);
-    _kk[2356] = 2.275 * _kk[2237] - 0.56875 * _kk[185];
-    _kk[2357] = _kk[261] * _kk[2356];
-    _kk[2358] = _kk[277] * _kk[2295] + _kk[304] * _kk[2251];
-    _kk[2359] = _kk[2213] * _kk[251] + _kk[2212] * _kk[247];
-    _kk[2360] = _kk[2321] + 0.111172755531 * _kk[2267] + _kk[2322] + _kk[2323]
-        - 1.219 * _kk[2358] + 0.111172755531 * _kk[2359] + 1.219 * _kk[2358] + _kk[2325]
-        - 0.21942 * _kk[2359] + 0.09465 * (_kk[2344] + _kk[2345]) + _kk[2326];
-    _kk[2361] = _kk[2360] * _kk[25];
-    _kk[2362] = _kk[2204] * _kk[516];
-    _kk[2363] = -(2.275 * (_kk[261] * _kk[2237] + _kk[324] * _kk[2231]));
-    _kk[2364] = _kk[246] * _kk[2215] + _kk[2205] * _kk[256];
-    _kk[2365] = 0.111172755531 * _kk[2364];
-    _kk[2366] = -(0.21942 * _kk[2364]);
-    _kk[2367] = _kk[2251] * _kk[349] + _kk[2263] * _kk[277];
-    _kk[2368] = _kk[2219] * _kk[251] + _kk[272] * _kk[2212];
-    _kk[2369] = -(1.219 * _kk[2367]) + _kk[2311] * _kk[107] - 0.111172755531 * _kk[2368]
-        - 0.09465 * (_kk[2348] + _kk[2349] + _kk[2350]) + 0.111172755531 * _kk[2220]
-        + 0.21942 * _kk[2368] + _kk[2316] * _kk[108] + 1.219 * _kk[2367];
-    _kk[2370] = _kk[24] * _kk[2369];
-    _kk[2371] = _kk[464] * _kk[2231];
-    _kk[2372] = 0.56875 * _kk[2233];
-    _kk[2373] = -(_kk[2328] - _kk[2303] * _kk[178] - _kk[2302] * _kk[148])
-        - (_kk[2330] + _kk[2332] + _kk[2333] + _kk[2334] + _kk[2355] + _kk[2357]
-            + _kk[2361] + _kk[2362] + _kk[2363] + _kk[2365] + _kk[2366] + _kk[2370]
-            + _kk[2371] + _kk[2372]);
-    _kk[2374] = _kk[2215] * _kk[236] - _kk[256] * _kk[185];
-    _kk[2375] = _kk[254] * _kk[2270] + _kk[2255] * _kk[309];
-    _kk[2376] = _kk[25] * _kk[2369]
-        + 0.093 * (_kk[2335] + _kk[2337] + _kk[2339] + _kk[2340] + _kk[2341])
-        - 0.111172755531 * _kk[2374] + 0.21942 * _kk[2374] + 0.111172755531 * _kk[2216]
-        + 1.219 * _kk[2375] - 1.219 * _kk[2375] - _kk[2360] * _kk[24];
-    _kk[2377] = 0.56875 * _kk[2237] - 0.191630813556 * _kk[185];
-    _kk[2378] = 0.966875 * _kk[2229] - 0.56875 * _kk[2203];
-    _kk[2379] = _kk[2205] * _kk[236] - _kk[246] * _kk[185];
-    _kk[2380] = _kk[2243] * _kk[254] + _kk[2255] * _kk[343];
-    _kk[2381] = _kk[2305] + _kk[2307] - 0.111172755531 * _kk[2379] + _kk[2308]
-        + _kk[2312] + _kk[2313] + 0.111172755531 * _kk[2379] + _kk[2317]
-        + 1.219 * _kk[2380] - 0.093 * (_kk[2347] + _kk[2352]) - 1.219 * _kk[2380]
-        + _kk[2318] + _kk[2318];
-    _kk[2382] = _kk[486] * _kk[2203] + _kk[2376] * _kk[27] + _kk[2377] * _kk[240]
-        - (-(_kk[516] * _kk[185]) + _kk[2331] * _kk[263]) + 0.004095 * _kk[2208]
-        + 0.425 * (-(_kk[1030] * _kk[186]) + _kk[237] * _kk[2356]) + _kk[425] * _kk[2237]
-        + _kk[324] * _kk[2378] + _kk[16] * _kk[2381];
-    _kk[2383] = 1.219 * _kk[2265];
-    _kk[2384] = -(1.219 * (_kk[2205] * _kk[309] + _kk[246] * _kk[2270]));
-    _kk[2385] = _kk[25] * _kk[2351];
-    _kk[2386] = _kk[24] * _kk[2346];
-    _kk[2387] = 1.219 * (_kk[343] * _kk[2215] + _kk[2243] * _kk[256]);
-    _kk[2388] = -(0.966875 * (_kk[237] * _kk[2231] - _kk[1039] * _kk[186]))
-        - 0.39225 * (_kk[2383] + _kk[2384] + _kk[2385] + _kk[2386] + _kk[2387])
-        + 0.191630813556 * _kk[2207] + _kk[18] * _kk[2381]
-        - (_kk[2377] * _kk[244] + _kk[2204] * _kk[486])
-        - (_kk[425] * _kk[2231] + _kk[261] * _kk[2378]) + 0.24171875 * _kk[2225]
-        + 0.004095 * (_kk[2206] + _kk[2204] * _kk[263]) + _kk[2376] * _kk[16];
-    _kk[2389] = _kk[2343] + 2.275 * (_kk[2231] * _kk[263] + _kk[2232])
-        - (_kk[425] * _kk[2204] + _kk[2378] * _kk[244]) + _kk[2354] + 2.275 * _kk[2233];
-    _kk[2390] = -(_kk[4] * _kk[2389]);
-    _kk[2391] = -(-(_kk[464] * _kk[185]) + _kk[2356] * _kk[263]) + _kk[425] * _kk[2203]
-        + _kk[2378] * _kk[240] + _kk[2342] * _kk[16] + _kk[27] * _kk[2353]
-        + 2.275 * _kk[2238];
-    _kk[2392] = _kk[2391] * _kk[5];
-    _kk[2393] = -(_kk[186] * _kk[1048]);
-    _kk[2394] = _kk[3]
-        * (_kk[4] * _kk[2382]
-            - (-(_kk[1026] * _kk[186]) + 0.319252934 * _kk[824] * _kk[186])
-            - 0.425
-                * (-(0.966875 * _kk[2225]) + _kk[2383] + _kk[2384]
-                    - 2.275 * (_kk[240] * _kk[2231] + _kk[261] * _kk[2203]) + _kk[2385]
-                    - 0.56875 * _kk[2207] + _kk[2386] + _kk[2356] * _kk[244] + _kk[2387]
-                    + _kk[2204] * _kk[464]) + 0.88490187591 * _kk[2225]
-            + _kk[2388] * _kk[5] - 0.0151074 * _kk[2225]
-            - 0.1197 * (_kk[2390] + _kk[2392]) - 0.319252934 * (_kk[2393] + _kk[2393]));
-    _kk[2395] = _kk[186] * _kk[958];
-    _kk[2396] = -_kk[2395];
-    _kk[2397] = _kk[2396] + _kk[2396];
-    _kk[2398] = _kk[2391] * _kk[4];
-    _kk[2399] = _kk[5] * _kk[2389];
-    _kk[2400] = _kk[2398] + _kk[2399];
-    _kk[2401] = -(_kk[548] * _kk[186]);
-    _kk[2402] = -(_kk[2394]
-        + _kk[8]
-            * (0.88490187591 * _kk[2222] + 0.319252934 * _kk[2397] - _kk[2388] * _kk[4]
-                - 0.0151074 * _kk[2222] - _kk[1053] * _kk[186] + 0.1197 * _kk[2400]
-                + _kk[5] * _kk[2382] + 0.319252934 * _kk[2395])
-        - 0.13585
-            * (_kk[36]
-                * (1.14018905 * _kk[2225] + _kk[2390] - 1.14018905 * _kk[2225]
-                    + _kk[2392] - 2.35004 * (_kk[2401] + _kk[2401]))
-                + _kk[8]
-                    * (_kk[2398] - 1.14018905 * _kk[2223] + 2.35004 * _kk[2397]
-                        + 1.14018905 * _kk[2223] + _kk[2399])))
-        - (-(_kk[2303] * _kk[148]) - _kk[2301] * _kk[122] - _kk[2302] * _kk[172]);
-    _kk[2403] = -(_kk[2319] * _kk[187]) + _kk[2327] - _kk[2373] * _kk[185]
-        - _kk[186] * _kk[2402];
-    _kk[2404] = -(_kk[2330] + _kk[2334] + _kk[2361] + _kk[2365] + _kk[2366] + _kk[2370])
-        - (_kk[2328] - _kk[2303] * _kk[220] - _kk[2302] * _kk[215]);
-    _kk[2405] = -(_kk[228] * _kk[2403]) - _kk[211] * _kk[2402] + _kk[2404]
-        - _kk[216] * _kk[2373] - _kk[2319] * _kk[217];
-    _kk[2406] = _kk[822] * _kk[186];
-    _kk[2407] = -_kk[2406];
-    _kk[2408] = -(_kk[2328] - _kk[2302] * _kk[173] - _kk[200] * _kk[2303])
-        - ((_kk[2330] + _kk[2332] + _kk[2333] + _kk[2334] + _kk[2355] + _kk[2357]
-            + _kk[2361] + 0.425 * _kk[2400] + _kk[2362] + 0.88490187591 * _kk[2397]
-            + _kk[2363] - 0.1548946824425 * (_kk[2407] + _kk[2407])
-            - 0.13585 * (1.14018905 * _kk[2406] - _kk[186] * _kk[968]) + _kk[2365]
-            + _kk[2366] + _kk[2370])
-            + (_kk[2371] - 0.0151074 * _kk[2397] + _kk[2372] - 0.319252934 * _kk[2223]));
-    _kk[2409] = -(_kk[2405] * _kk[233]) - _kk[2319] * _kk[101] - _kk[205] * _kk[2403]
-        - _kk[106] * _kk[2373] + _kk[2408] - _kk[126] * _kk[2402];
-    _kk[2410] = _kk[2405] * _kk[229] - _kk[575] * _kk[2409];
-    _kk[2411] = -(_kk[228] * _kk[2410]) - _kk[577] * _kk[2409] + _kk[198] * _kk[2403];
-    _kk[2412] = -(_kk[2411] * _kk[196] + _kk[218] * _kk[2410] + _kk[2409] * _kk[581])
-        + _kk[2402];
-    _kk[2413] = -(_kk[2409] * _kk[579] + _kk[2411] * _kk[197] + _kk[225] * _kk[2410])
-        + _kk[2319];
-    _kk[2414] = -(_kk[2411] * _kk[190] + _kk[226] * _kk[2410] + _kk[2409] * _kk[583])
-        + _kk[2373];
-    _kk[2415] = _kk[2408]
-        - (_kk[2411] * _kk[593] + _kk[2409] * _kk[594] + _kk[592] * _kk[2410]);
-    _kk[2416] = -(_kk[2409] * _kk[589] + _kk[223] * _kk[2410] + _kk[588] * _kk[2411])
-        + _kk[2404];
-    _kk[2417] = _kk[2327]
-        - (_kk[585] * _kk[2409] + _kk[224] * _kk[2410] + _kk[2411] * _kk[195]);
-    _kk[2418] = -(_kk[2414] * _kk[185]) - _kk[187] * _kk[2413] - _kk[186] * _kk[2412]
-        + _kk[2417];
-    _kk[2419] = -(_kk[2414] * _kk[216]) + _kk[2416] - _kk[228] * _kk[2418]
-        - _kk[217] * _kk[2413] - _kk[211] * _kk[2412];
-    _kk[2420] = -(_kk[126] * _kk[2412]) - _kk[101] * _kk[2413] - _kk[2414] * _kk[106]
-        + _kk[2415] - _kk[233] * _kk[2419] - _kk[205] * _kk[2418];
-    _kk[2421] = _kk[235] * _kk[2420] + _kk[235] * _kk[2409];
-    _kk[2422] = _kk[1981] * _kk[229] - _kk[1982] * _kk[575];
-    _kk[2423] = _kk[1972] + _kk[2422];
-    _kk[2424] = _kk[2199] * _kk[229] - _kk[575] * _kk[2201];
-    _kk[2425] = _kk[2424] + _kk[2191];
-    _kk[2426] = -(_kk[575] * _kk[2420]) + _kk[229] * _kk[2419];
-    _kk[2427] = _kk[2426] + _kk[2410];
-    _kk[2428] = _kk[198] * _kk[1978] - _kk[228] * _kk[2422] - _kk[1982] * _kk[577];
-    _kk[2429] = _kk[1973] + _kk[2428];
-    _kk[2430] = -(_kk[577] * _kk[2201]) - _kk[228] * _kk[2424] + _kk[198] * _kk[2198];
-    _kk[2431] = _kk[2192] + _kk[2430];
-    _kk[2432] = _kk[2418] * _kk[198] - _kk[228] * _kk[2426] - _kk[577] * _kk[2420];
-    _kk[2433] = _kk[2432] + _kk[2411];
-    _kk[2434] = -_kk[211] + _kk[228] * _kk[186];
-    _kk[2435] = -(_kk[2434] * _kk[233]) - _kk[126] + _kk[205] * _kk[186];
-    _kk[2436] = _kk[2434] * _kk[229] - _kk[575] * _kk[2435];
-    _kk[2437] = -(_kk[198] * _kk[186]) - _kk[577] * _kk[2435] - _kk[228] * _kk[2436];
-    _kk[2438] = _kk[190] * _kk[2437] + _kk[226] * _kk[2436] + _kk[2435] * _kk[583];
-    _kk[2439] = 1.0
-        - (_kk[2435] * _kk[581] + _kk[218] * _kk[2436] + _kk[196] * _kk[2437]);
-    _kk[2440] = _kk[2435] * _kk[579] + _kk[197] * _kk[2437] + _kk[225] * _kk[2436];
-    _kk[2441] = -(_kk[585] * _kk[2435] + _kk[195] * _kk[2437] + _kk[224] * _kk[2436]);
-    _kk[2442] = _kk[2438] * _kk[185] - _kk[2439] * _kk[186] + _kk[2440] * _kk[187]
-        + _kk[2441];
-    _kk[2443] = -(_kk[2435] * _kk[594] + _kk[593] * _kk[2437] + _kk[592] * _kk[2436]);
-    _kk[2444] = -(_kk[589] * _kk[2435] + _kk[588] * _kk[2437] + _kk[223] * _kk[2436]);
-    _kk[2445] = _kk[2440] * _kk[217] - _kk[228] * _kk[2442] + _kk[2444]
-        + _kk[216] * _kk[2438] - _kk[2439] * _kk[211];
-    _kk[2446] = -(_kk[205] * _kk[2442]) + _kk[2438] * _kk[106] - _kk[2439] * _kk[126]
-        + _kk[2443] - _kk[233] * _kk[2445] + _kk[2440] * _kk[101];
-    _kk[2447] = _kk[235] * _kk[2446] + _kk[235] * _kk[2435];
-    _kk[2448] = _kk[228] * _kk[575] - _kk[577];
-    _kk[2449] = _kk[190] * _kk[2448] - _kk[575] * _kk[226] + _kk[583];
-    _kk[2450] = 1.0 - (_kk[2448] * _kk[593] + _kk[594] - _kk[575] * _kk[592]);
-    _kk[2451] = _kk[2448] * _kk[197] - _kk[225] * _kk[575] + _kk[579];
-    _kk[2452] = -(_kk[218] * _kk[575]) + _kk[581] + _kk[2448] * _kk[196];
-    _kk[2453] = -(_kk[585] - _kk[575] * _kk[224] + _kk[195] * _kk[2448]);
-    _kk[2454] = _kk[2451] * _kk[187] + _kk[2449] * _kk[185] + _kk[2452] * _kk[186]
-        + _kk[2453];
-    _kk[2455] = -(_kk[588] * _kk[2448] + _kk[589] - _kk[575] * _kk[223]);
-    _kk[2456] = _kk[216] * _kk[2449] - _kk[228] * _kk[2454] + _kk[2452] * _kk[211]
-        + _kk[2455] + _kk[2451] * _kk[217];
-    _kk[2457] = _kk[106] * _kk[2449] + _kk[2450] + _kk[2451] * _kk[101]
-        + _kk[2452] * _kk[126] - _kk[233] * _kk[2456] - _kk[205] * _kk[2454];
-    _kk[2458] = _kk[235] + _kk[235] * _kk[2457];
-    _kk[2459] = _kk[228] * _kk[185] + _kk[2020];
-    _kk[2460] = -(_kk[2459] * _kk[233]) + _kk[1769] + _kk[205] * _kk[185];
-    _kk[2461] = -(_kk[575] * _kk[2460]) + _kk[2459] * _kk[229];
-    _kk[2462] = -(_kk[2461] * _kk[228]) - _kk[198] * _kk[185] - _kk[577] * _kk[2460];
-    _kk[2463] = -(_kk[2461] * _kk[223] + _kk[589] * _kk[2460] + _kk[588] * _kk[2462]);
-    _kk[2464] = -(_kk[195] * _kk[2462] + _kk[2461] * _kk[224] + _kk[585] * _kk[2460]);
-    _kk[2465] = 1.0
-        - (_kk[2461] * _kk[226] + _kk[2462] * _kk[190] + _kk[583] * _kk[2460]);
-    _kk[2466] = _kk[581] * _kk[2460] + _kk[2462] * _kk[196] + _kk[2461] * _kk[218];
-    _kk[2467] = _kk[2462] * _kk[197] + _kk[579] * _kk[2460] + _kk[2461] * _kk[225];
-    _kk[2468] = _kk[2464] - _kk[2465] * _kk[185] + _kk[186] * _kk[2466]
-        + _kk[2467] * _kk[187];
-    _kk[2469] = _kk[2463] - _kk[228] * _kk[2468] + _kk[211] * _kk[2466]
-        - _kk[216] * _kk[2465] + _kk[2467] * _kk[217];
-    _kk[2470] = -(_kk[2461] * _kk[592] + _kk[2460] * _kk[594] + _kk[2462] * _kk[593]);
-    _kk[2471] = -(_kk[2469] * _kk[233]) - _kk[106] * _kk[2465] + _kk[2470]
-        + _kk[126] * _kk[2466] - _kk[205] * _kk[2468] + _kk[2467] * _kk[101];
-    _kk[2472] = _kk[235] * _kk[2460] + _kk[2471] * _kk[235];
-    _kk[2473] = _kk[229] + _kk[575] * _kk[229] * _kk[232];
-    _kk[2474] = -(_kk[228] * _kk[2473]) + _kk[205] * _kk[575];
-    _kk[2475] = -(_kk[2474] * _kk[593] - _kk[575] * _kk[234] + _kk[2473] * _kk[592]);
-    _kk[2476] = _kk[2474] * _kk[190] - _kk[575] * _kk[203] + _kk[2473] * _kk[226];
-    _kk[2477] = _kk[2474] * _kk[196] + _kk[2473] * _kk[218] - _kk[174] * _kk[575];
-    _kk[2478] = 1.0
-        - (_kk[2474] * _kk[588] + _kk[2473] * _kk[223] - _kk[575] * _kk[231]);
-    _kk[2479] = -(_kk[575] * _kk[127]) + _kk[2474] * _kk[197] + _kk[2473] * _kk[225];
-    _kk[2480] = -(-(_kk[199] * _kk[575]) + _kk[2473] * _kk[224] + _kk[2474] * _kk[195]);
-    _kk[2481] = _kk[2477] * _kk[186] + _kk[2480] + _kk[185] * _kk[2476]
-        + _kk[2479] * _kk[187];
-    _kk[2482] = _kk[216] * _kk[2476] + _kk[2478] + _kk[2479] * _kk[217]
-        - _kk[228] * _kk[2481] + _kk[2477] * _kk[211];
-    _kk[2483] = _kk[2475] + _kk[106] * _kk[2476] + _kk[2477] * _kk[126]
-        - _kk[2482] * _kk[233] - _kk[205] * _kk[2481] + _kk[2479] * _kk[101];
-    _kk[2484] = -_kk[575];
-    _kk[2485] = _kk[235] * _kk[2483] + _kk[2484];
-    _kk[2486] = _kk[2017] + _kk[228] * _kk[187];
-    _kk[2487] = _kk[205] * _kk[187] - _kk[233] * _kk[2486] + _kk[1801];
-    _kk[2488] = -(_kk[575] * _kk[2487]) + _kk[229] * _kk[2486];
-    _kk[2489] = -(_kk[2488] * _kk[228]) - _kk[577] * _kk[2487] - _kk[198] * _kk[187];
-    _kk[2490] = _kk[2488] * _kk[218] + _kk[2487] * _kk[581] + _kk[2489] * _kk[196];
-    _kk[2491] = 1.0
-        - (_kk[2489] * _kk[197] + _kk[2487] * _kk[579] + _kk[2488] * _kk[225]);
-    _kk[2492] = -(_kk[585] * _kk[2487] + _kk[2488] * _kk[224] + _kk[195] * _kk[2489]);
-    _kk[2493] = _kk[190] * _kk[2489] + _kk[583] * _kk[2487] + _kk[2488] * _kk[226];
-    _kk[2494] = _kk[2492] + _kk[2490] * _kk[186] + _kk[2493] * _kk[185]
-        - _kk[2491] * _kk[187];
-    _kk[2495] = -(_kk[588] * _kk[2489] + _kk[2488] * _kk[223] + _kk[589] * _kk[2487]);
-    _kk[2496] = -(_kk[2491] * _kk[217]) - _kk[228] * _kk[2494] + _kk[211] * _kk[2490]
-        + _kk[2493] * _kk[216] + _kk[2495];
-    _kk[2497] = -(_kk[2488] * _kk[592] + _kk[593] * _kk[2489] + _kk[2487] * _kk[594]);
-    _kk[2498] = _kk[2490] * _kk[126] - _kk[2496] * _kk[233] - _kk[205] * _kk[2494]
-        - _kk[2491] * _kk[101] + _kk[2497] + _kk[2493] * _kk[106];
-    _kk[2499] = _kk[235] * _kk[2498] + _kk[235] * _kk[2487];
-    _kk[2500] = _kk[228] * _kk[233] - _kk[205];
-    _kk[2501] = -(_kk[228] * _kk[229]) - _kk[575] * _kk[2500];
-    _kk[2502] = _kk[198] - _kk[228] * _kk[2501] - _kk[577] * _kk[2500];
-    _kk[2503] = _kk[218] * _kk[2501] + _kk[2500] * _kk[581] + _kk[2502] * _kk[196];
-    _kk[2504] = _kk[2500] * _kk[579] + _kk[2502] * _kk[197] + _kk[225] * _kk[2501];
-    _kk[2505] = _kk[2500] * _kk[583] + _kk[226] * _kk[2501] + _kk[2502] * _kk[190];
-    _kk[2506] = 1.0
-        - (_kk[224] * _kk[2501] + _kk[585] * _kk[2500] + _kk[2502] * _kk[195]);
-    _kk[2507] = _kk[2504] * _kk[187] + _kk[186] * _kk[2503] + _kk[2505] * _kk[185]
-        + _kk[2506];
-    _kk[2508] = -(_kk[223] * _kk[2501] + _kk[588] * _kk[2502] + _kk[2500] * _kk[589]);
-    _kk[2509] = _kk[211] * _kk[2503] - _kk[228] * _kk[2507] + _kk[2508]
-        + _kk[216] * _kk[2505] + _kk[2504] * _kk[217];
-    _kk[2510] = -(_kk[2502] * _kk[593] + _kk[2500] * _kk[594] + _kk[592] * _kk[2501]);
-    _kk[2511] = -(_kk[233] * _kk[2509]) + _kk[106] * _kk[2505] - _kk[205] * _kk[2507]
-        + _kk[101] * _kk[2504] + _kk[2503] * _kk[126] + _kk[2510];
-    _kk[2512] = _kk[2511] * _kk[235] + _kk[235] * _kk[2500];
-    _kk[2513] = _kk[229] * _kk[2445] - _kk[575] * _kk[2446];
-    _kk[2514] = _kk[2513] + _kk[2436];
-    _kk[2515] = _kk[229] * _kk[2456] - _kk[575] * _kk[2457];
-    _kk[2516] = _kk[2515] + _kk[2484];
-    _kk[2517] = -(_kk[2471] * _kk[575]) + _kk[2469] * _kk[229];
-    _kk[2518] = _kk[2461] + _kk[2517];
-    _kk[2519] = _kk[2482] * _kk[229] - _kk[575] * _kk[2483];
-    _kk[2520] = _kk[2519] + _kk[2473];
-    _kk[2521] = _kk[2496] * _kk[229] - _kk[575] * _kk[2498];
-    _kk[2522] = _kk[2521] + _kk[2488];
-    _kk[2523] = -(_kk[2511] * _kk[575]) + _kk[229] * _kk[2509];
-    _kk[2524] = _kk[2523] + _kk[2501];
-    _kk[2525] = -(_kk[228] * _kk[2513]) + _kk[198] * _kk[2442] - _kk[577] * _kk[2446];
-    _kk[2526] = _kk[2525] + _kk[2437];
-    _kk[2527] = -(_kk[228] * _kk[2515]) + _kk[198] * _kk[2454] - _kk[577] * _kk[2457];
-    _kk[2528] = _kk[2527] + _kk[2448];
-    _kk[2529] = -(_kk[228] * _kk[2517]) + _kk[2468] * _kk[198] - _kk[2471] * _kk[577];
-    _kk[2530] = _kk[2462] + _kk[2529];
-    _kk[2531] = -(_kk[2519] * _kk[228]) + _kk[198] * _kk[2481] - _kk[577] * _kk[2483];
-    _kk[2532] = _kk[2474] + _kk[2531];
-    _kk[2533] = -(_kk[2521] * _kk[228]) + _kk[198] * _kk[2494] - _kk[577] * _kk[2498];
-    _kk[2534] = _kk[2533] + _kk[2489];
-    _kk[2535] = -(_kk[2511] * _kk[577]) - _kk[2523] * _kk[228] + _kk[2507] * _kk[198];
-    _kk[2536] = _kk[2502] + _kk[2535];
-    _kk[2537] = -(_kk[1742] * _kk[223] + _kk[1070] * _kk[589] + _kk[1748] * _kk[588])
-        + _kk[1068];
-    _kk[2538] = _kk[1063]
-        - (_kk[1070] * _kk[583] + _kk[1748] * _kk[190] + _kk[1742] * _kk[226]);
-    _kk[2539] = -(_kk[1070] * _kk[594] + _kk[1748] * _kk[593] + _kk[1742] * _kk[592])
-        + _kk[1062];
-    _kk[2540] = -(_kk[1070] * _kk[581] + _kk[218] * _kk[1742] + _kk[1748] * _kk[196])
-        + _kk[1066];
-    _kk[2541] = -(_kk[1748] * _kk[197] + _kk[1070] * _kk[579] + _kk[225] * _kk[1742])
-        + _kk[1064];
-    _kk[2542] = -(_kk[1748] * _kk[195] + _kk[1742] * _kk[224] + _kk[585] * _kk[1070])
-        + _kk[1065];
-    _kk[2543] = _kk[209] * _kk[2537] + _kk[2541] * _kk[81] + _kk[2542] * _kk[181]
-        + _kk[86] * _kk[2538] + _kk[2539] * _kk[94];
-    _kk[2544] = -(_kk[2537] * _kk[206] + _kk[35] * _kk[2538] + _kk[96] * _kk[2539]
-        + _kk[76] * _kk[2540] + _kk[83] * _kk[2541] + _kk[2542] * _kk[183])
-        + _kk[812] * _kk[2543];
-    _kk[2545] = -(_kk[2544] * _kk[816])
-        - (_kk[100] * _kk[2539] + _kk[210] * _kk[2537] + _kk[77] * _kk[2538]
-            + _kk[2542] * _kk[184] - _kk[56] * _kk[2540] + _kk[88] * _kk[2541])
-        + _kk[2543] * _kk[810];
-    _kk[2546] = _kk[1403]
-        - (_kk[588] * _kk[1750] + _kk[223] * _kk[1744] + _kk[1406] * _kk[589]);
-    _kk[2547] = -(_kk[1750] * _kk[197] + _kk[1406] * _kk[579] + _kk[225] * _kk[1744])
-        + _kk[1401];
-    _kk[2548] = _kk[1400]
-        - (_kk[224] * _kk[1744] + _kk[195] * _kk[1750] + _kk[1406] * _kk[585]);
-    _kk[2549] = -(_kk[1406] * _kk[594] + _kk[592] * _kk[1744] + _kk[593] * _kk[1750])
-        + _kk[1405];
-    _kk[2550] = -(_kk[226] * _kk[1744] + _kk[190] * _kk[1750] + _kk[1406] * _kk[583])
-        + _kk[1399];
-    _kk[2551] = _kk[1398]
-        - (_kk[1750] * _kk[196] + _kk[218] * _kk[1744] + _kk[1406] * _kk[581]);
-    _kk[2552] = _kk[181] * _kk[2548] + _kk[2549] * _kk[94] + _kk[2546] * _kk[209]
-        + _kk[2547] * _kk[81] + _kk[86] * _kk[2550];
-    _kk[2553] = -(_kk[2547] * _kk[83] + _kk[96] * _kk[2549] + _kk[76] * _kk[2551]
-        + _kk[183] * _kk[2548] + _kk[2546] * _kk[206] + _kk[35] * _kk[2550])
-        + _kk[812] * _kk[2552];
-    _kk[2554] = -(_kk[2546] * _kk[210] + _kk[2547] * _kk[88] + _kk[184] * _kk[2548]
-        + _kk[100] * _kk[2549] + _kk[77] * _kk[2550] - _kk[2551] * _kk[56])
-        - _kk[2553] * _kk[816] + _kk[810] * _kk[2552];
-    _kk[2555] = _kk[1735]
-        - (_kk[1740] * _kk[579] + _kk[1752] * _kk[197] + _kk[225] * _kk[1746]);
-    _kk[2556] = -(_kk[224] * _kk[1746] + _kk[1740] * _kk[585] + _kk[1752] * _kk[195])
+            * (_kk[664] * _kk[119] + u_wrist_3_joint * _kk[640] + _kk[120] * _kk[661])
+        - _kk[635] * _kk[119] + _kk[322] * _kk[641] + _kk[663] * _kk[120]
+        - u_wrist_3_joint * (_kk[670] + _kk[671]);
+    _kk[675] = _kk[528] * _kk[561] + _kk[562] * _kk[525] + _kk[563] * _kk[566]
+        + _kk[569] * _kk[527] + _kk[570] * _kk[523]
+        + (_kk[665] * _kk[359]
+            + (_kk[583] * _kk[120] + _kk[666] * _kk[151] + _kk[579] * _kk[667])
+                * _kk[356]
+            + (_kk[579] * _kk[668] - _kk[583] * _kk[119] + _kk[669] * _kk[151])
+                * _kk[344]
+            - (-(_kk[364] * _kk[573]) + _kk[54] * _kk[673] + _kk[580] * _kk[364])
+            + _kk[237] * _kk[674]);
+    _kk[676] = -(_kk[1] * _kk[541]) + _kk[69] * _kk[542] + _kk[529] * _kk[31]
+        + _kk[32] * _kk[554];
+    _kk[677] = -(_kk[216] * _kk[527]) - _kk[523] * _kk[112] - _kk[382]
+        - _kk[189] * _kk[525];
+    _kk[678] = _kk[673] * _kk[70] + _kk[380] * _kk[665]
+        + _kk[344] * (_kk[120] * _kk[676] - _kk[557] * _kk[119]) + _kk[364] * _kk[555]
+        + (_kk[676] * _kk[119] + _kk[120] * _kk[557]) * _kk[356] + _kk[377] * _kk[674]
+        + (_kk[597] * _kk[527] + _kk[528] * _kk[601] + _kk[598] * _kk[677]
+            + _kk[600] * _kk[563] + _kk[599] * _kk[525] + _kk[523] * _kk[602]);
+    _kk[679] = _kk[542] * _kk[36] - (-(_kk[530] * _kk[31]) - _kk[0] * _kk[541])
+        + _kk[32] * _kk[540];
+    _kk[680] = (_kk[545] * _kk[120] + _kk[679] * _kk[119]) * _kk[356]
+        + (-(_kk[545] * _kk[119]) + _kk[679] * _kk[120]) * _kk[344] + _kk[673] * _kk[37]
+        + _kk[364] * _kk[543] + _kk[369] * _kk[674] + _kk[372] * _kk[665]
+        + (_kk[563] * _kk[591] + _kk[593] * _kk[525] + _kk[528] * _kk[587]
+            + _kk[595] * _kk[523] + _kk[589] * _kk[527] - _kk[592] * _kk[677]);
+    _kk[681] = _kk[675] * _kk[110] - _kk[109] * _kk[678] + _kk[111] * _kk[680];
+    _kk[682] = _kk[93] * _kk[680] + _kk[675] * _kk[95] + _kk[678] * _kk[99];
+    _kk[683] = -(_kk[675] * _kk[147]) - _kk[678] * _kk[149] - _kk[150] * _kk[680];
+    _kk[684] = -(_kk[129] * _kk[683]);
+    _kk[685] = _kk[44] + _kk[46];
+    _kk[686] = _kk[685] + _kk[50];
+    _kk[687] = _kk[2] + (_kk[8] + _kk[39]);
+    _kk[688] = _kk[687] + _kk[30];
+    _kk[689] = _kk[29] + _kk[688];
+    _kk[690] = _kk[28] + _kk[689];
+    _kk[691] = _kk[54] * _kk[37];
+    _kk[692] = -(0.1879 * _kk[686] * _kk[690]) - 0.0171364731454 * _kk[691]
+        + 0.033822 * _kk[372] * _kk[359] + 0.0171364731454 * _kk[237] * _kk[369];
+    _kk[693] = 0.21942 * _kk[27] * _kk[49];
+    _kk[694] = -(1.219 * _kk[685] * _kk[689]) + 0.111172755531 * _kk[367] * _kk[235]
+        + _kk[693] - 0.111172755531 * _kk[691];
+    _kk[695] = _kk[692] + _kk[694];
+    _kk[696] = u_shoulder_pan_joint * _kk[0];
+    _kk[697] = u_shoulder_lift_joint * _kk[696];
+    _kk[698] = _kk[1] * _kk[523];
+    _kk[699] = -_kk[697] + _kk[698];
+    _kk[700] = _kk[1] * _kk[528] - u_elbow_joint * _kk[696] + _kk[699];
+    _kk[701] = _kk[700] + _kk[1] * _kk[525] - u_wrist_1_joint * _kk[696];
+    _kk[702] = u_shoulder_pan_joint * _kk[27];
+    _kk[703] = u_wrist_1_joint * _kk[0];
+    _kk[704] = u_shoulder_lift_joint * _kk[0];
+    _kk[705] = -(u_elbow_joint * _kk[0]) - _kk[704];
+    _kk[706] = -_kk[703] + _kk[705];
+    _kk[707] = -(_kk[706] * _kk[49]);
+    _kk[708] = _kk[702] + _kk[707];
+    _kk[709] = u_wrist_1_joint * _kk[1];
+    _kk[710] = u_shoulder_lift_joint * _kk[1];
+    _kk[711] = _kk[710] + u_elbow_joint * _kk[1];
+    _kk[712] = _kk[709] + _kk[711];
+    _kk[713] = _kk[712] * _kk[49];
+    _kk[714] = -(u_shoulder_pan_joint * _kk[75]);
+    _kk[715] = _kk[713] + _kk[714];
+    _kk[716] = u_shoulder_pan_joint * _kk[1];
+    _kk[717] = u_shoulder_lift_joint * _kk[716];
+    _kk[718] = _kk[523] * _kk[0];
+    _kk[719] = -_kk[717] - _kk[718];
+    _kk[720] = u_elbow_joint * _kk[716];
+    _kk[721] = -(_kk[528] * _kk[0]) + _kk[719] - _kk[720];
+    _kk[722] = -(u_wrist_1_joint * _kk[716]) + _kk[721] - _kk[0] * _kk[525];
+    _kk[723] = -(_kk[27] * _kk[701]) + _kk[708] * _kk[706] - _kk[712] * _kk[715]
+        + _kk[722] * _kk[75];
+    _kk[724] = _kk[695] * _kk[723];
+    _kk[725] = 1.219 * _kk[685];
+    _kk[726] = 0.1879 * _kk[686] + _kk[725];
+    _kk[727] = u_elbow_joint * _kk[710];
+    _kk[728] = _kk[727] * _kk[0];
+    _kk[729] = -_kk[728] + _kk[728] + _kk[677];
+    _kk[730] = _kk[709] * _kk[705] + _kk[711] * _kk[703] + _kk[729];
+    _kk[731] = _kk[59] + _kk[60] + _kk[74];
+    _kk[732] = _kk[731] + _kk[73];
+    _kk[733] = _kk[72] + _kk[732];
+    _kk[734] = -(_kk[685] * _kk[75]) + _kk[49] * _kk[733];
+    _kk[735] = _kk[689] * _kk[75] - _kk[27] * _kk[733];
+    _kk[736] = _kk[706] * _kk[75];
+    _kk[737] = -(_kk[27] * _kk[712]);
+    _kk[738] = _kk[736] + _kk[737];
+    _kk[739] = _kk[1] * _kk[46];
+    _kk[740] = -(0.089159 * _kk[710]) - u_elbow_joint * _kk[739];
+    _kk[741] = _kk[685] * _kk[1];
+    _kk[742] = _kk[740] - u_wrist_1_joint * _kk[741];
+    _kk[743] = _kk[732] * _kk[0] + _kk[1] * _kk[688];
+    _kk[744] = u_wrist_1_joint * _kk[743];
+    _kk[745] = _kk[731] * _kk[0] + _kk[687] * _kk[1];
+    _kk[746] = _kk[1] * _kk[0];
+    _kk[747] = -(0.13585 * _kk[746]) + 0.13585 * _kk[746];
+    _kk[748] = u_shoulder_lift_joint * _kk[747];
+    _kk[749] = u_elbow_joint * _kk[745] + _kk[748];
+    _kk[750] = _kk[744] + _kk[749];
+    _kk[751] = 9.81 + _kk[523] * _kk[747];
+    _kk[752] = u_elbow_joint * _kk[704];
+    _kk[753] = _kk[46] * _kk[0];
+    _kk[754] = _kk[528] * _kk[745] + _kk[751]
+        + (_kk[727] * _kk[739] - 0.089159 * _kk[752] * _kk[0]
+            - 0.089159 * _kk[727] * _kk[1] + _kk[753] * _kk[752]);
+    _kk[755] = _kk[741] * _kk[711];
+    _kk[756] = -(0.089159 * _kk[704]) - u_elbow_joint * _kk[753];
+    _kk[757] = _kk[685] * _kk[0];
+    _kk[758] = u_wrist_1_joint * _kk[757];
+    _kk[759] = _kk[754]
+        + (u_wrist_1_joint * _kk[755] + _kk[703] * _kk[756] - _kk[705] * _kk[758]
+            + _kk[709] * _kk[740]) + _kk[525] * _kk[743];
+    _kk[760] = -_kk[758] + _kk[756];
+    _kk[761] = _kk[49] * _kk[760];
+    _kk[762] = _kk[735] * _kk[712];
+    _kk[763] = _kk[685] * _kk[27] - _kk[689] * _kk[49];
+    _kk[764] = -(u_shoulder_pan_joint * _kk[763]);
+    _kk[765] = -(_kk[75] * _kk[750]);
+    _kk[766] = _kk[761] + _kk[762] + _kk[764] + _kk[765];
+    _kk[767] = u_wrist_1_joint * _kk[685];
+    _kk[768] = _kk[46] * _kk[696];
+    _kk[769] = 0.089159 * _kk[697] - 0.089159 * _kk[698];
+    _kk[770] = -(_kk[727] * _kk[747]) + _kk[727] * _kk[745] + u_elbow_joint * _kk[768]
+        - _kk[528] * _kk[739] + _kk[769];
+    _kk[771] = _kk[767] * _kk[696] - _kk[709] * _kk[749] + _kk[744] * _kk[711] + _kk[770]
+        - _kk[741] * _kk[525];
+    _kk[772] = _kk[742] * _kk[75];
+    _kk[773] = _kk[763] * _kk[706];
+    _kk[774] = -(_kk[712] * _kk[734]);
+    _kk[775] = -(_kk[27] * _kk[760]);
+    _kk[776] = _kk[772] + _kk[773] + _kk[774] + _kk[775];
+    _kk[777] = _kk[730] * _kk[734] - _kk[722] * _kk[735] - _kk[738] * _kk[742]
+        + _kk[750] * _kk[715] + _kk[27] * _kk[759] + u_shoulder_pan_joint * _kk[766]
+        - _kk[771] * _kk[49] - _kk[706] * _kk[776];
+    _kk[778] = -(_kk[726] * _kk[777]);
+    _kk[779] = 0.21942 * _kk[27] * _kk[27];
+    _kk[780] = _kk[37] * _kk[37];
+    _kk[781] = _kk[733] * _kk[733];
+    _kk[782] = _kk[689] * _kk[689];
+    _kk[783] = _kk[685] * _kk[685];
+    _kk[784] = 1.219 * (_kk[781] + _kk[782] + _kk[783]);
+    _kk[785] = _kk[779] + 0.111172755531 * _kk[367] * _kk[367]
+        + 0.111172755531 * _kk[780] + _kk[784] - 1.219 * _kk[782];
+    _kk[786] = _kk[690] * _kk[690];
+    _kk[787] = _kk[686] * _kk[686];
+    _kk[788] = _kk[733] + _kk[76];
+    _kk[789] = _kk[788] * _kk[788];
+    _kk[790] = 0.1879 * (_kk[787] + _kk[786] + _kk[789]);
+    _kk[791] = -(0.1879 * _kk[786]) + _kk[790] + 0.033822 * _kk[372] * _kk[372]
+        + 0.0171364731454 * _kk[369] * _kk[369] + 0.0171364731454 * _kk[780];
+    _kk[792] = _kk[785] + _kk[791];
+    _kk[793] = -(_kk[75] * _kk[730]) - u_shoulder_pan_joint * _kk[708]
+        + _kk[49] * _kk[701] + _kk[738] * _kk[712];
+    _kk[794] = _kk[792] * _kk[793];
+    _kk[795] = -(0.089159 * _kk[718]) - 0.089159 * _kk[717];
+    _kk[796] = -(_kk[46] * _kk[720]) + _kk[752] * _kk[745] - _kk[752] * _kk[747]
+        + _kk[795] - _kk[753] * _kk[528];
+    _kk[797] = -(_kk[525] * _kk[757]) + _kk[796]
+        + (-(_kk[744] * _kk[705]) - _kk[767] * _kk[716] - _kk[749] * _kk[703]);
+    _kk[798] = -(_kk[742] * _kk[49]);
+    _kk[799] = u_shoulder_pan_joint * _kk[734];
+    _kk[800] = -(_kk[735] * _kk[706]);
+    _kk[801] = _kk[27] * _kk[750];
+    _kk[802] = _kk[798] + _kk[799] + _kk[800] + _kk[801];
+    _kk[803] = _kk[771] * _kk[75] - _kk[734] * _kk[701] + _kk[708] * _kk[742]
+        - _kk[712] * _kk[766] + _kk[722] * _kk[763] - _kk[27] * _kk[797]
+        + _kk[802] * _kk[706] - _kk[760] * _kk[715];
+    _kk[804] = 1.219 * _kk[733] + 0.1879 * _kk[788];
+    _kk[805] = _kk[803] * _kk[804];
+    _kk[806] = u_wrist_2_joint * _kk[734];
+    _kk[807] = _kk[742] + _kk[806];
+    _kk[808] = _kk[686] * _kk[70];
+    _kk[809] = _kk[54] * _kk[788];
+    _kk[810] = -_kk[808] - _kk[809];
+    _kk[811] = u_wrist_3_joint * _kk[810];
+    _kk[812] = _kk[807] + _kk[811];
+    _kk[813] = u_wrist_3_joint * _kk[70];
+    _kk[814] = u_wrist_2_joint * _kk[75];
+    _kk[815] = _kk[814] + _kk[712];
+    _kk[816] = _kk[813] + _kk[815];
+    _kk[817] = u_wrist_2_joint * _kk[49];
+    _kk[818] = u_shoulder_pan_joint + _kk[817];
+    _kk[819] = u_wrist_3_joint * _kk[54];
+    _kk[820] = _kk[818] - _kk[819];
+    _kk[821] = 0.1879 * _kk[812] + 0.1879 * _kk[686] * _kk[816]
+        - 0.1879 * _kk[788] * _kk[820];
+    _kk[822] = u_wrist_2_joint * _kk[27];
+    _kk[823] = _kk[75] * _kk[563]
+        + (-(_kk[817] * _kk[706]) + u_shoulder_pan_joint * _kk[822]) + _kk[701];
+    _kk[824] = _kk[706] + _kk[822];
+    _kk[825] = u_wrist_3_joint * _kk[37];
+    _kk[826] = _kk[823] + _kk[70] * _kk[527]
+        + (_kk[824] * _kk[819] + _kk[818] * _kk[825]);
+    _kk[827] = _kk[722] + _kk[27] * _kk[563]
+        + (-(u_shoulder_pan_joint * _kk[814]) + _kk[817] * _kk[712]);
+    _kk[828] = _kk[37] * _kk[527] + (-(_kk[815] * _kk[819]) - _kk[818] * _kk[813])
+        + _kk[827];
+    _kk[829] = u_wrist_2_joint * _kk[763];
+    _kk[830] = _kk[759]
+        + (_kk[742] * _kk[814] - _kk[712] * _kk[806] + _kk[706] * _kk[829]
+            - _kk[822] * _kk[760]) + _kk[735] * _kk[563];
+    _kk[831] = _kk[37] * _kk[788];
+    _kk[832] = _kk[70] * _kk[690];
+    _kk[833] = -_kk[831] + _kk[832];
+    _kk[834] = _kk[760] + _kk[829];
+    _kk[835] = _kk[37] * _kk[686];
+    _kk[836] = _kk[54] * _kk[690];
+    _kk[837] = _kk[835] + _kk[836];
+    _kk[838] = u_wrist_3_joint * _kk[837];
+    _kk[839] = _kk[830] + _kk[833] * _kk[527]
+        + (-(_kk[825] * _kk[834]) + _kk[813] * _kk[807] + _kk[824] * _kk[838]
+            - _kk[811] * _kk[815]);
+    _kk[840] = _kk[824] + _kk[825];
+    _kk[841] = _kk[838] + _kk[834];
+    _kk[842] = -(0.1879 * _kk[686] * _kk[840]) + 0.1879 * _kk[820] * _kk[690]
+        + 0.1879 * _kk[841];
+    _kk[843] = -(_kk[821] * _kk[816]) - 0.1879 * _kk[690] * _kk[826]
+        + 0.1879 * _kk[828] * _kk[788] + 0.1879 * _kk[839] + _kk[842] * _kk[840];
+    _kk[844] = 1.219 * _kk[818] * _kk[689] + 1.219 * _kk[834]
+        - 1.219 * _kk[685] * _kk[824];
+    _kk[845] = 1.219 * _kk[807] + 1.219 * _kk[685] * _kk[815]
+        - 1.219 * _kk[818] * _kk[733];
+    _kk[846] = _kk[843]
+        + (_kk[824] * _kk[844] + 1.219 * _kk[733] * _kk[827]
+            - 1.219 * _kk[689] * _kk[823] + 1.219 * _kk[830] - _kk[845] * _kk[815]);
+    _kk[847] = _kk[54] * _kk[70];
+    _kk[848] = 0.0171364731454 * _kk[377] * _kk[237] - 0.0171364731454 * _kk[847]
+        + 0.033822 * _kk[380] * _kk[359] - 0.1879 * _kk[686] * _kk[788];
+    _kk[849] = _kk[820] * _kk[848];
+    _kk[850] = -_kk[849];
+    _kk[851] = -(_kk[791] * _kk[816]);
+    _kk[852] = _kk[37] * _kk[70];
+    _kk[853] = 0.0171364731454 * _kk[377] * _kk[369] - 0.1879 * _kk[788] * _kk[690]
+        + 0.0171364731454 * _kk[852] + 0.033822 * _kk[380] * _kk[372];
+    _kk[854] = _kk[840] * _kk[853];
+    _kk[855] = u_wrist_3_joint * _kk[833];
+    _kk[856] = u_wrist_2_joint * _kk[735];
+    _kk[857] = _kk[856] + _kk[750];
+    _kk[858] = _kk[855] + _kk[857];
+    _kk[859] = -(0.1879 * _kk[690] * _kk[858]);
+    _kk[860] = _kk[70] * _kk[70];
+    _kk[861] = _kk[790] - 0.1879 * _kk[789] + 0.0171364731454 * _kk[377] * _kk[377]
+        + 0.0171364731454 * _kk[860] + 0.033822 * _kk[380] * _kk[380];
+    _kk[862] = _kk[861] * _kk[816];
+    _kk[863] = _kk[812] * _kk[686];
+    _kk[864] = 0.1879 * _kk[863];
+    _kk[865] = _kk[854] + _kk[859] + _kk[862] + _kk[864] + _kk[849];
+    _kk[866] = _kk[54] * _kk[31] * _kk[53];
+    _kk[867] = 0.033822 * _kk[359] * _kk[359] - 0.1879 * _kk[787] + _kk[790]
+        + 0.0171364731454 * _kk[237] * _kk[237] + 0.0171364731454 * _kk[866];
+    _kk[868] = _kk[867] * _kk[816];
+    _kk[869] = -(0.1879 * _kk[863]);
+    _kk[870] = _kk[850] + _kk[851] + _kk[854] + _kk[859] - _kk[865] + _kk[868]
+        + _kk[869];
+    _kk[871] = 0.21942 * _kk[49] * _kk[49];
+    _kk[872] = -(1.219 * _kk[783]);
+    _kk[873] = 0.111172755531 * _kk[866] + 0.111172755531 * _kk[32] * _kk[235] * _kk[53]
+        + _kk[871] + _kk[784] + _kk[872];
+    _kk[874] = _kk[873] * _kk[815];
+    _kk[875] = -(_kk[785] * _kk[815]);
+    _kk[876] = 0.21942 * _kk[75] * _kk[49];
+    _kk[877] = -(0.111172755531 * _kk[847]) - 1.219 * _kk[685] * _kk[733]
+        + 0.111172755531 * _kk[375] * _kk[235] + _kk[876];
+    _kk[878] = _kk[818] * _kk[877];
+    _kk[879] = -_kk[878];
+    _kk[880] = _kk[685] * _kk[807];
+    _kk[881] = -(1.219 * _kk[880]);
+    _kk[882] = -(1.219 * _kk[689] * _kk[857]);
+    _kk[883] = 0.21942 * _kk[75] * _kk[75];
+    _kk[884] = -(1.219 * _kk[781]) + 0.111172755531 * _kk[375] * _kk[375]
+        + 0.111172755531 * _kk[860] + _kk[883] + _kk[784];
+    _kk[885] = _kk[884] * _kk[815];
+    _kk[886] = 1.219 * _kk[880];
+    _kk[887] = 0.21942 * _kk[27] * _kk[75];
+    _kk[888] = -(1.219 * _kk[689] * _kk[733]) + 0.111172755531 * _kk[375] * _kk[367]
+        + _kk[887] + 0.111172755531 * _kk[852];
+    _kk[889] = _kk[824] * _kk[888];
+    _kk[890] = _kk[885] + _kk[878] + _kk[882] + _kk[886] + _kk[889];
+    _kk[891] = _kk[870]
+        + (_kk[874] + _kk[875] + _kk[879] + _kk[881] + _kk[882] - _kk[890] + _kk[889]);
+    _kk[892] = _kk[738] * _kk[891];
+    _kk[893] = -(_kk[722] * _kk[49]) + u_shoulder_pan_joint * _kk[715]
+        + _kk[27] * _kk[730] - _kk[738] * _kk[706];
+    _kk[894] = _kk[888] + _kk[853];
+    _kk[895] = _kk[893] * _kk[894];
+    _kk[896] = -(0.1879 * _kk[690] * _kk[816]) + 0.1879 * _kk[858]
+        + 0.1879 * _kk[788] * _kk[840];
+    _kk[897] = _kk[814] * _kk[706] - _kk[712] * _kk[822] + _kk[49] * _kk[563] + _kk[730];
+    _kk[898] = _kk[824] * _kk[813] - _kk[815] * _kk[825] - _kk[54] * _kk[527] + _kk[897];
+    _kk[899] = _kk[763] * _kk[563] + _kk[797]
+        + (-(_kk[856] * _kk[706]) + _kk[822] * _kk[750] + u_shoulder_pan_joint * _kk[806]
+            - _kk[742] * _kk[817]);
+    _kk[900] = _kk[837] * _kk[527] + _kk[899]
+        + (_kk[818] * _kk[811] - _kk[824] * _kk[855] + _kk[825] * _kk[857]
+            + _kk[807] * _kk[819]);
+    _kk[901] = _kk[821] * _kk[820] - _kk[840] * _kk[896] + 0.1879 * _kk[690] * _kk[898]
+        - 0.1879 * _kk[828] * _kk[686] + 0.1879 * _kk[900];
+    _kk[902] = 1.219 * _kk[824] * _kk[733] + 1.219 * _kk[857]
+        - 1.219 * _kk[689] * _kk[815];
+    _kk[903] = _kk[901]
+        + (1.219 * _kk[899] - _kk[824] * _kk[902] - 1.219 * _kk[685] * _kk[827]
+            + _kk[818] * _kk[845] + 1.219 * _kk[689] * _kk[897]);
+    _kk[904] = -(1.219 * _kk[685] * _kk[834]);
+    _kk[905] = _kk[733] * _kk[857];
+    _kk[906] = 1.219 * _kk[905];
+    _kk[907] = _kk[888] * _kk[815];
+    _kk[908] = _kk[824] * _kk[785];
+    _kk[909] = _kk[818] * _kk[694];
+    _kk[910] = _kk[904] + _kk[906] + _kk[907] + _kk[908] + _kk[909];
+    _kk[911] = _kk[771]
+        + (_kk[856] * _kk[712] - _kk[814] * _kk[750] - u_shoulder_pan_joint * _kk[829]
+            + _kk[817] * _kk[760]) + _kk[734] * _kk[563];
+    _kk[912] = _kk[824] * _kk[694];
+    _kk[913] = -(1.219 * _kk[807] * _kk[733]);
+    _kk[914] = _kk[818] * _kk[873];
+    _kk[915] = _kk[689] * _kk[834];
+    _kk[916] = 1.219 * _kk[915];
+    _kk[917] = _kk[877] * _kk[815];
+    _kk[918] = _kk[912] + _kk[913] + _kk[914] + _kk[916] + _kk[917];
+    _kk[919] = _kk[690] * _kk[841];
+    _kk[920] = 0.1879 * _kk[919];
+    _kk[921] = _kk[820] * _kk[867];
+    _kk[922] = -(0.1879 * _kk[812] * _kk[788]);
+    _kk[923] = _kk[692] * _kk[840];
+    _kk[924] = _kk[848] * _kk[816];
+    _kk[925] = _kk[920] + _kk[921] + _kk[922] + _kk[923] + _kk[924];
+    _kk[926] = _kk[788] * _kk[858];
+    _kk[927] = 0.1879 * _kk[926];
+    _kk[928] = _kk[853] * _kk[816];
+    _kk[929] = -(0.1879 * _kk[686] * _kk[841]);
+    _kk[930] = _kk[692] * _kk[820];
+    _kk[931] = _kk[791] * _kk[840];
+    _kk[932] = _kk[927] + _kk[928] + _kk[929] + _kk[930] + _kk[931];
+    _kk[933] = _kk[810] * _kk[527]
+        + (-(_kk[818] * _kk[838]) - _kk[819] * _kk[834] + _kk[855] * _kk[815]
+            - _kk[813] * _kk[857]) + _kk[911];
+    _kk[934] = -(_kk[925] * _kk[840]) + _kk[898] * _kk[848] + _kk[932] * _kk[820]
+        + _kk[826] * _kk[861] - _kk[812] * _kk[896] + _kk[828] * _kk[853]
+        + _kk[821] * _kk[858] + 0.1879 * _kk[933] * _kk[686]
+        - 0.1879 * _kk[839] * _kk[690];
+    _kk[935] = -(_kk[807] * _kk[902]) + _kk[818] * _kk[910] + _kk[877] * _kk[897]
+        - 1.219 * _kk[830] * _kk[689] + 1.219 * _kk[685] * _kk[911] + _kk[884] * _kk[823]
+        - _kk[824] * _kk[918] + _kk[845] * _kk[857] + _kk[888] * _kk[827] + _kk[934];
+    _kk[936] = 0.1879 * _kk[900] * _kk[690] - _kk[932] * _kk[816] - _kk[821] * _kk[841]
+        + _kk[867] * _kk[898] + _kk[826] * _kk[848] + _kk[840] * _kk[865]
+        + _kk[842] * _kk[812] + _kk[692] * _kk[828] - 0.1879 * _kk[933] * _kk[788];
+    _kk[937] = 1.219 * _kk[899] * _kk[689] + _kk[877] * _kk[823]
+        - 1.219 * _kk[911] * _kk[733] + _kk[824] * _kk[890] - _kk[910] * _kk[815]
+        + _kk[873] * _kk[897] - _kk[845] * _kk[834] + _kk[807] * _kk[844]
+        + _kk[694] * _kk[827] + _kk[936];
+    _kk[938] = _kk[692] * _kk[816];
+    _kk[939] = _kk[788] * _kk[841];
+    _kk[940] = _kk[812] * _kk[690];
+    _kk[941] = _kk[686] * _kk[858];
+    _kk[942] = 2.0 * (0.1879 * _kk[939] + 0.1879 * _kk[940] + 0.1879 * _kk[941]);
+    _kk[943] = -(0.1879 * _kk[940]);
+    _kk[944] = _kk[820] * _kk[853];
+    _kk[945] = -_kk[944];
+    _kk[946] = _kk[938] + _kk[938] + _kk[942] + _kk[943] + _kk[943] + _kk[945]
+        + _kk[945];
+    _kk[947] = _kk[818] * _kk[888];
+    _kk[948] = -_kk[947];
+    _kk[949] = _kk[689] * _kk[807];
+    _kk[950] = -(1.219 * _kk[949]);
+    _kk[951] = _kk[685] * _kk[857];
+    _kk[952] = _kk[733] * _kk[834];
+    _kk[953] = 2.0 * (1.219 * _kk[949] + 1.219 * _kk[951] + 1.219 * _kk[952]);
+    _kk[954] = _kk[815] * _kk[694];
+    _kk[955] = _kk[946]
+        + (_kk[948] + _kk[948] + _kk[950] + _kk[950] + _kk[953] + _kk[954] + _kk[954]);
+    _kk[956] = _kk[955] * _kk[715];
+    _kk[957] = _kk[818] * _kk[785];
+    _kk[958] = -(1.219 * _kk[915]);
+    _kk[959] = -_kk[912];
+    _kk[960] = -(_kk[818] * _kk[884]);
+    _kk[961] = -(_kk[820] * _kk[861]);
+    _kk[962] = -_kk[923];
+    _kk[963] = _kk[820] * _kk[791];
+    _kk[964] = -(0.1879 * _kk[919]);
+    _kk[965] = _kk[920] + _kk[961] + _kk[962] + _kk[921] + _kk[963] + _kk[922] + _kk[922]
+        + _kk[923] + _kk[964] + _kk[924] + _kk[924];
+    _kk[966] = _kk[957] + _kk[912] + _kk[913] + _kk[913] + _kk[958] + _kk[914] + _kk[916]
+        + _kk[959] + _kk[917] + _kk[917] + _kk[960] + _kk[965];
+    _kk[967] = _kk[708] * _kk[966];
+    _kk[968] = -((_kk[724] + _kk[778] + _kk[794] + _kk[805] + _kk[763] * _kk[846]
+        + _kk[892] + _kk[895] - _kk[735] * _kk[903] - _kk[935] * _kk[49]
+        + _kk[937] * _kk[75] + _kk[956] + _kk[967]) * _kk[0]);
+    _kk[969] = _kk[824] * _kk[877];
+    _kk[970] = -_kk[969];
+    _kk[971] = -(1.219 * _kk[952]);
+    _kk[972] = -(0.1879 * _kk[939]);
+    _kk[973] = _kk[840] * _kk[848];
+    _kk[974] = -_kk[973];
+    _kk[975] = _kk[942] + _kk[944] + _kk[944] + _kk[972] + _kk[972] + _kk[974]
+        + _kk[974];
+    _kk[976] = _kk[947] + _kk[947] + _kk[970] + _kk[970] + _kk[971] + _kk[971] + _kk[953]
+        + _kk[975];
+    _kk[977] = _kk[708] * _kk[976];
+    _kk[978] = _kk[896] * _kk[841] + _kk[692] * _kk[898] + _kk[828] * _kk[791]
+        + _kk[826] * _kk[853] + 0.1879 * _kk[839] * _kk[788]
+        - 0.1879 * _kk[900] * _kk[686] - _kk[842] * _kk[858] + _kk[925] * _kk[816]
+        - _kk[820] * _kk[865];
+    _kk[979] = _kk[978]
+        + (-(_kk[844] * _kk[857]) - _kk[818] * _kk[890] + _kk[897] * _kk[694]
+            - 1.219 * _kk[685] * _kk[899] + _kk[785] * _kk[827]
+            + 1.219 * _kk[830] * _kk[733] + _kk[888] * _kk[823] + _kk[902] * _kk[834]
+            + _kk[918] * _kk[815]);
+    _kk[980] = _kk[894] * _kk[793];
+    _kk[981] = _kk[738] * _kk[760] - _kk[759] * _kk[75] - _kk[763] * _kk[730]
+        + _kk[712] * _kk[776] + _kk[735] * _kk[701] - _kk[708] * _kk[750]
+        + _kk[49] * _kk[797] - u_shoulder_pan_joint * _kk[802];
+    _kk[982] = _kk[726] * _kk[981];
+    _kk[983] = _kk[877] + _kk[848];
+    _kk[984] = _kk[983] * _kk[723];
+    _kk[985] = -(0.1879 * _kk[926]);
+    _kk[986] = -(_kk[867] * _kk[840]);
+    _kk[987] = _kk[840] * _kk[861];
+    _kk[988] = -_kk[928];
+    _kk[989] = _kk[927] + _kk[985] + _kk[928] + _kk[986] + _kk[929] + _kk[929] + _kk[987]
+        + _kk[930] + _kk[930] + _kk[988] + _kk[931];
+    _kk[990] = -(1.219 * _kk[905]);
+    _kk[991] = _kk[824] * _kk[884];
+    _kk[992] = -_kk[907];
+    _kk[993] = -(_kk[824] * _kk[873]);
+    _kk[994] = _kk[989]
+        + (_kk[904] + _kk[904] + _kk[906] + _kk[907] + _kk[908] + _kk[990] + _kk[991]
+            + _kk[909] + _kk[909] + _kk[992] + _kk[993]);
+    _kk[995] = _kk[738] * _kk[994];
+    _kk[996] = 0.1879 * _kk[690] + 1.219 * _kk[689];
+    _kk[997] = -(_kk[803] * _kk[996]);
+    _kk[998] = _kk[884] + _kk[861];
+    _kk[999] = _kk[893] * _kk[998];
+    _kk[1000] = -_kk[925] + _kk[961] + _kk[962] + _kk[963] + _kk[922] + _kk[964]
+        + _kk[924];
+    _kk[1001] = _kk[1000]
+        + (_kk[957] + _kk[913] + _kk[958] - _kk[918] + _kk[959] + _kk[917] + _kk[960]);
+    _kk[1002] = _kk[1001] * _kk[715];
+    _kk[1003] = -(_kk[842] * _kk[820]) + 0.1879 * _kk[686] * _kk[826] + 0.1879 * _kk[933]
+        - 0.1879 * _kk[788] * _kk[898] + _kk[896] * _kk[816];
+    _kk[1004] = -(1.219 * _kk[897] * _kk[733]) + _kk[902] * _kk[815]
+        - _kk[818] * _kk[844] + 1.219 * _kk[685] * _kk[823] + 1.219 * _kk[911]
+        + _kk[1003];
+    _kk[1005] = (_kk[977] + _kk[49] * _kk[979] + _kk[980] + _kk[982] - _kk[27] * _kk[937]
+        - _kk[846] * _kk[734] + _kk[984] + _kk[995] + _kk[997] + _kk[999] + _kk[1002]
+        + _kk[735] * _kk[1004]) * _kk[1];
+    _kk[1006] = _kk[793] * _kk[804];
+    _kk[1007] = -(_kk[893] * _kk[996]);
+    _kk[1008] = 1.4069 * _kk[803];
+    _kk[1009] = _kk[821] + _kk[845];
+    _kk[1010] = _kk[842] + _kk[844];
+    _kk[1011] = -(2.0 * (_kk[708] * _kk[1009] - _kk[1010] * _kk[715]));
+    _kk[1012] = _kk[1006] - _kk[75] * _kk[1004] + _kk[1007] + _kk[1008] + _kk[1011]
+        + _kk[27] * _kk[903];
+    _kk[1013] = 1.4069 * _kk[981];
+    _kk[1014] = _kk[893] * _kk[726];
+    _kk[1015] = _kk[902] + _kk[896];
+    _kk[1016] = -(2.0 * (-(_kk[708] * _kk[1015]) + _kk[738] * _kk[1010]));
+    _kk[1017] = -(_kk[723] * _kk[804]);
+    _kk[1018] = _kk[1013] + _kk[75] * _kk[846] + _kk[1014] - _kk[49] * _kk[903]
+        + _kk[1016] + _kk[1017];
+    _kk[1019] = -(_kk[726] * _kk[793]);
+    _kk[1020] = 1.4069 * _kk[777];
+    _kk[1021] = _kk[723] * _kk[996];
+    _kk[1022] = -(2.0 * (_kk[715] * _kk[1015] - _kk[738] * _kk[1009]));
+    _kk[1023] = -(_kk[27] * _kk[846]) + _kk[1019] + _kk[49] * _kk[1004] + _kk[1020]
+        + _kk[1021] + _kk[1022];
+    _kk[1024] = _kk[968] + _kk[1005] + _kk[1012] * _kk[745] - _kk[1018] * _kk[739]
+        - _kk[753] * _kk[1023];
+    _kk[1025] = 0.56875 * _kk[63] + 2.275 * _kk[731];
+    _kk[1026] = _kk[1025] * _kk[756];
+    _kk[1027] = 2.275 * _kk[687] + 0.56875 * _kk[16];
+    _kk[1028] = _kk[740] * _kk[1027];
+    _kk[1029] = 2.275 * _kk[46] + 0.56875 * _kk[43];
+    _kk[1030] = _kk[1029] * _kk[749];
+    _kk[1031] = 2.0 * (_kk[1026] + _kk[1028] + _kk[1030]);
+    _kk[1032] = 0.191630813556 * _kk[67] * _kk[26] - 0.56875 * _kk[687] * _kk[63]
+        - 0.56875 * _kk[731] * _kk[16] - 0.191630813556 * _kk[746]
+        + 0.004095 * _kk[63] * _kk[16] - 2.275 * _kk[687] * _kk[731];
+    _kk[1033] = u_shoulder_pan_joint * _kk[1032];
+    _kk[1034] = -(0.56875 * _kk[63] * _kk[46]) + 0.004095 * _kk[63] * _kk[43]
+        - 2.275 * _kk[731] * _kk[46] + 0.191630813556 * _kk[67] * _kk[48]
+        - 0.56875 * _kk[731] * _kk[43];
+    _kk[1035] = _kk[705] * _kk[1034];
+    _kk[1036] = -_kk[1035];
+    _kk[1037] = -_kk[1026];
+    _kk[1038] = -(1.219 * _kk[685] * _kk[732]) + 0.111172755531 * _kk[69] * _kk[53]
+        + _kk[876];
+    _kk[1039] = _kk[1038] * _kk[706];
+    _kk[1040] = -_kk[1039];
+    _kk[1041] = _kk[760] * _kk[732];
+    _kk[1042] = _kk[685] * _kk[750];
+    _kk[1043] = _kk[742] * _kk[688];
+    _kk[1044] = 2.0 * (1.219 * _kk[1041] + 1.219 * _kk[1042] + 1.219 * _kk[1043]);
+    _kk[1045] = -(1.219 * _kk[1041]);
+    _kk[1046] = 0.111172755531 * _kk[69] * _kk[36] - 0.111172755531 * _kk[746] + _kk[887]
+        - 1.219 * _kk[688] * _kk[732];
+    _kk[1047] = u_shoulder_pan_joint * _kk[1046];
+    _kk[1048] = _kk[1040] + _kk[1040] + _kk[1044] + _kk[1045] + _kk[1045] + _kk[1047]
+        + _kk[1047] + _kk[976];
+    _kk[1049] = _kk[1031] + _kk[1033] + _kk[1033] + _kk[1036] + _kk[1036] + _kk[1037]
+        + _kk[1037] + _kk[1048];
+    _kk[1050] = _kk[1] * _kk[1049];
+    _kk[1051] = -(_kk[1025] * _kk[740]);
+    _kk[1052] = 0.191630813556 * _kk[26] * _kk[48] - 0.56875 * _kk[687] * _kk[43]
+        - 0.56875 * _kk[16] * _kk[46] + 0.004095 * _kk[16] * _kk[43]
+        - 2.275 * _kk[687] * _kk[46];
+    _kk[1053] = _kk[1052] * _kk[705];
+    _kk[1054] = -_kk[1053];
+    _kk[1055] = _kk[1027] * _kk[756];
+    _kk[1056] = _kk[43] * _kk[46];
+    _kk[1057] = -(0.56875 * _kk[1056]);
+    _kk[1058] = _kk[46] * _kk[46];
+    _kk[1059] = _kk[63] * _kk[731];
+    _kk[1060] = _kk[687] * _kk[16];
+    _kk[1061] = 2.0 * (0.56875 * _kk[1056] + 0.56875 * _kk[1059] + 0.56875 * _kk[1060]);
+    _kk[1062] = _kk[731] * _kk[731];
+    _kk[1063] = _kk[687] * _kk[687];
+    _kk[1064] = 2.275 * (_kk[1062] + _kk[1063] + _kk[1058]);
+    _kk[1065] = 0.004095 * _kk[43] * _kk[43] + _kk[1057] + _kk[1057] - 2.275 * _kk[1058]
+        + _kk[1061] + _kk[1064] + 0.191630813556 * _kk[48] * _kk[48];
+    _kk[1066] = u_shoulder_pan_joint * _kk[1065];
+    _kk[1067] = _kk[1] * _kk[1];
+    _kk[1068] = -(0.56875 * _kk[1059]);
+    _kk[1069] = -(2.275 * _kk[1062]) + 0.191630813556 * _kk[67] * _kk[67]
+        + 0.191630813556 * _kk[1067] + 0.004095 * _kk[63] * _kk[63] + _kk[1061]
+        + _kk[1068] + _kk[1068] + _kk[1064];
+    _kk[1070] = -(u_shoulder_pan_joint * _kk[1069]);
+    _kk[1071] = -(0.56875 * _kk[1060]);
+    _kk[1072] = _kk[0] * _kk[0];
+    _kk[1073] = -(2.275 * _kk[1063]) + 0.191630813556 * _kk[26] * _kk[26] + _kk[1071]
+        + _kk[1071] + 0.191630813556 * _kk[1072] + _kk[1061]
+        + 0.004095 * _kk[16] * _kk[16] + _kk[1064];
+    _kk[1074] = u_shoulder_pan_joint * _kk[1073];
+    _kk[1075] = -_kk[1055];
+    _kk[1076] = _kk[711] * _kk[1034];
+    _kk[1077] = _kk[688] * _kk[688];
+    _kk[1078] = _kk[732] * _kk[732];
+    _kk[1079] = 1.219 * (_kk[1077] + _kk[1078] + _kk[783]);
+    _kk[1080] = _kk[871] + _kk[1079] + 0.111172755531 * _kk[53] * _kk[53] + _kk[872];
+    _kk[1081] = u_shoulder_pan_joint * _kk[1080];
+    _kk[1082] = -(1.219 * _kk[685] * _kk[688]) + 0.111172755531 * _kk[36] * _kk[53]
+        + _kk[693];
+    _kk[1083] = _kk[1082] * _kk[706];
+    _kk[1084] = _kk[779] + _kk[1079] - 1.219 * _kk[1077]
+        + 0.111172755531 * _kk[36] * _kk[36] + 0.111172755531 * _kk[1072];
+    _kk[1085] = u_shoulder_pan_joint * _kk[1084];
+    _kk[1086] = 0.111172755531 * _kk[69] * _kk[69] + 0.111172755531 * _kk[1067]
+        + _kk[1079] + _kk[883] - 1.219 * _kk[1078];
+    _kk[1087] = -(u_shoulder_pan_joint * _kk[1086]);
+    _kk[1088] = -_kk[1083];
+    _kk[1089] = _kk[688] * _kk[760];
+    _kk[1090] = -(1.219 * _kk[1089]);
+    _kk[1091] = _kk[1038] * _kk[712];
+    _kk[1092] = 1.219 * _kk[1089];
+    _kk[1093] = -(1.219 * _kk[742] * _kk[732]);
+    _kk[1094] = _kk[966]
+        + (_kk[1081] + _kk[1083] + _kk[1085] + _kk[1087] + _kk[1088] + _kk[1090]
+            + _kk[1091] + _kk[1091] + _kk[1092] + _kk[1093] + _kk[1093]);
+    _kk[1095] = _kk[1051] + _kk[1051] + _kk[1054] + _kk[1055] + _kk[1066] + _kk[1070]
+        + _kk[1074] + _kk[1075] + _kk[1076] + _kk[1076] + _kk[1053] + _kk[1094];
+    _kk[1096] = 1.219 * _kk[750] - 1.219 * _kk[712] * _kk[688]
+        + 1.219 * _kk[706] * _kk[732];
+    _kk[1097] = _kk[1096] + _kk[1015];
+    _kk[1098] = -(_kk[1027] * _kk[711]) + _kk[1025] * _kk[705] + 2.275 * _kk[749];
+    _kk[1099] = _kk[1097] + _kk[1098];
+    _kk[1100] = _kk[1029] * _kk[711] + 2.275 * _kk[740]
+        - u_shoulder_pan_joint * _kk[1025];
+    _kk[1101] = -(1.219 * u_shoulder_pan_joint * _kk[732]) + 1.219 * _kk[685] * _kk[712]
+        + 1.219 * _kk[742];
+    _kk[1102] = _kk[1101] + _kk[1009];
+    _kk[1103] = _kk[1100] + _kk[1102];
+    _kk[1104] = _kk[1050] - _kk[1095] * _kk[0]
+        + 2.0 * (-(_kk[1099] * _kk[739]) - _kk[1103] * _kk[745]);
+    _kk[1105] = _kk[1] * _kk[677];
+    _kk[1106] = -_kk[1105];
+    _kk[1107] = u_shoulder_pan_joint * _kk[696];
+    _kk[1108] = _kk[1106] + _kk[1107];
+    _kk[1109] = _kk[792] + _kk[1084];
+    _kk[1110] = _kk[1073] + _kk[1109];
+    _kk[1111] = _kk[1046] + _kk[894];
+    _kk[1112] = _kk[1032] + _kk[1111];
+    _kk[1113] = 1.219 * _kk[732] + _kk[804];
+    _kk[1114] = _kk[1113] + _kk[1025];
+    _kk[1115] = _kk[726] + _kk[725];
+    _kk[1116] = _kk[1029] + _kk[1115];
+    _kk[1117] = -(_kk[1110] * _kk[0]) + _kk[1112] * _kk[1] + _kk[1114] * _kk[745]
+        + _kk[753] * _kk[1116];
+    _kk[1118] = _kk[1082] * _kk[712];
+    _kk[1119] = -(1.219 * _kk[1043]);
+    _kk[1120] = -_kk[1047];
+    _kk[1121] = _kk[955]
+        + (_kk[1044] + _kk[1118] + _kk[1118] + _kk[1119] + _kk[1119] + _kk[1120]
+            + _kk[1120]);
+    _kk[1122] = _kk[1052] * _kk[711];
+    _kk[1123] = -_kk[1028];
+    _kk[1124] = -_kk[1033];
+    _kk[1125] = _kk[1121]
+        + (_kk[1031] + _kk[1122] + _kk[1122] + _kk[1123] + _kk[1123] + _kk[1124]
+            + _kk[1124]);
+    _kk[1126] = -(_kk[1125] * _kk[0]);
+    _kk[1127] = _kk[1051] + _kk[1055] + _kk[1066] + _kk[1076] + _kk[1053];
+    _kk[1128] = _kk[1081] + _kk[1083] + _kk[1091] + _kk[1092] + _kk[1093];
+    _kk[1129] = _kk[1001]
+        + (_kk[1085] + _kk[1087] - _kk[1128] + _kk[1088] + _kk[1090] + _kk[1091]
+            + _kk[1093]);
+    _kk[1130] = _kk[1051] + _kk[1054] - _kk[1127] + _kk[1070] + _kk[1074] + _kk[1075]
+        + _kk[1076] + _kk[1129];
+    _kk[1131] = u_shoulder_pan_joint * _kk[1027] + 2.275 * _kk[756]
+        - _kk[1029] * _kk[705];
+    _kk[1132] = 1.219 * u_shoulder_pan_joint * _kk[688] + 1.219 * _kk[760]
+        - 1.219 * _kk[685] * _kk[706];
+    _kk[1133] = _kk[1132] + _kk[1010];
+    _kk[1134] = _kk[1131] + _kk[1133];
+    _kk[1135] = _kk[1126] + _kk[1130] * _kk[1]
+        + 2.0 * (_kk[753] * _kk[1099] + _kk[1134] * _kk[745]);
+    _kk[1136] = _kk[0] * _kk[677];
+    _kk[1137] = u_shoulder_pan_joint * _kk[716];
+    _kk[1138] = -(9.81 * _kk[1]) + 0.089159 * _kk[1136] + 0.089159 * _kk[1137];
+    _kk[1139] = _kk[1] * _kk[1116] - 4.9009 * _kk[739];
+    _kk[1140] = 1.219 * _kk[688] + _kk[996];
+    _kk[1141] = _kk[1140] + _kk[1027];
+    _kk[1142] = _kk[1086] + _kk[998];
+    _kk[1143] = _kk[1069] + _kk[1142];
+    _kk[1144] = -(_kk[1141] * _kk[745]) - _kk[1112] * _kk[0] + _kk[1] * _kk[1143]
+        - _kk[739] * _kk[1116];
+    _kk[1145] = -_kk[1136];
+    _kk[1146] = -_kk[1137];
+    _kk[1147] = _kk[1145] + _kk[1146];
+    _kk[1148] = 0.089159 * _kk[1107] - 9.81 * _kk[0] - 0.089159 * _kk[1105];
+    _kk[1149] = -(4.9009 * _kk[753]) + _kk[0] * _kk[1116];
+    _kk[1150] = _kk[710] * _kk[747];
+    _kk[1151] = -_kk[1150];
+    _kk[1152] = _kk[710] * _kk[745];
+    _kk[1153] = -(_kk[1] * _kk[749]);
+    _kk[1154] = _kk[1151] + _kk[1152] + _kk[1153] + _kk[768] + _kk[768]
+        + _kk[711] * _kk[745];
+    _kk[1155] = -_kk[696];
+    _kk[1156] = _kk[1155] + _kk[1155];
+    _kk[1157] = _kk[1] * _kk[705];
+    _kk[1158] = _kk[711] * _kk[0];
+    _kk[1159] = _kk[710] * _kk[0];
+    _kk[1160] = -_kk[1159];
+    _kk[1161] = _kk[1157] + _kk[1158] + _kk[1159] + _kk[1160];
+    _kk[1162] = 2.0 * _kk[1] * _kk[1099] + 4.9009 * _kk[1154] + _kk[1156] * _kk[1116]
+        - _kk[1114] * _kk[1161];
+    _kk[1163] = _kk[704] * _kk[745];
+    _kk[1164] = _kk[704] * _kk[747];
+    _kk[1165] = -_kk[1164];
+    _kk[1166] = -(_kk[716] * _kk[46]);
+    _kk[1167] = -(_kk[749] * _kk[0]);
+    _kk[1168] = _kk[1163] + _kk[1165] + _kk[1166] + _kk[1166] + _kk[1167]
+        - _kk[745] * _kk[705];
+    _kk[1169] = _kk[695] + _kk[1082];
+    _kk[1170] = _kk[1052] + _kk[1169];
+    _kk[1171] = -_kk[716];
+    _kk[1172] = _kk[1171] + _kk[1171];
+    _kk[1173] = _kk[1] * _kk[710];
+    _kk[1174] = -(0.089159 * _kk[1173]);
+    _kk[1175] = _kk[704] * _kk[0];
+    _kk[1176] = -(0.089159 * _kk[1175]);
+    _kk[1177] = _kk[740] * _kk[1];
+    _kk[1178] = _kk[710] * _kk[739];
+    _kk[1179] = _kk[0] * _kk[756];
+    _kk[1180] = _kk[753] * _kk[704];
+    _kk[1181] = _kk[1174] + _kk[1176] + _kk[711] * _kk[739] + _kk[1177] + _kk[1178]
+        - _kk[753] * _kk[705] + _kk[1179] + _kk[1180];
+    _kk[1182] = -((-(_kk[1168] * _kk[1116]) + _kk[1] * _kk[1095] + _kk[1112] * _kk[1156]
+        + _kk[1126] + _kk[1161] * _kk[1170] + _kk[1110] * _kk[1172]
+        + _kk[1114] * _kk[1181]) * _kk[0]);
+    _kk[1183] = 4.9009 * _kk[1181] - 2.0 * (_kk[1134] * _kk[0] + _kk[1103] * _kk[1])
+        - _kk[1141] * _kk[1156] + _kk[1114] * _kk[1172];
+    _kk[1184] = _kk[1038] + _kk[983];
+    _kk[1185] = _kk[1034] + _kk[1184];
+    _kk[1186] = _kk[1]
+        * (_kk[1050] + _kk[1154] * _kk[1116] + _kk[1156] * _kk[1143]
+            + _kk[1112] * _kk[1172] - _kk[1141] * _kk[1181] - _kk[1130] * _kk[0]
+            + _kk[1161] * _kk[1185]);
+    _kk[1187] = 4.9009 * _kk[1168] + _kk[1141] * _kk[1161] - _kk[1172] * _kk[1116]
+        + 2.0 * _kk[0] * _kk[1099];
+    _kk[1188] = -(_kk[1162] * _kk[739]) + _kk[1182] + _kk[1183] * _kk[745] + _kk[1186]
+        - _kk[753] * _kk[1187];
+    _kk[1189] = _kk[1159] + _kk[1160];
+    _kk[1190] = _kk[710] * _kk[1189];
+    _kk[1191] = _kk[1106] + _kk[1107] + _kk[1190];
+    _kk[1192] = -(_kk[1191] * _kk[1116]);
+    _kk[1193] = _kk[1151] + _kk[1152] + _kk[768];
+    _kk[1194] = _kk[1174] + _kk[1176] + _kk[1178] + _kk[1180];
+    _kk[1195] = -(_kk[0] * _kk[751]) - _kk[677] * _kk[739] - _kk[716] * _kk[748]
+        + u_shoulder_pan_joint * _kk[1193] - _kk[719] * _kk[745] + 0.089159 * _kk[1190]
+        + _kk[1194] * _kk[704];
+    _kk[1196] = 4.9009 * _kk[1195];
+    _kk[1197] = -(2.0 * (-(_kk[716] * _kk[1099]) - _kk[1103] * _kk[1189]));
+    _kk[1198] = _kk[704] * _kk[696] + _kk[719] * _kk[1] + _kk[716] * _kk[710]
+        + _kk[0] * _kk[699];
+    _kk[1199] = _kk[1198] * _kk[1141];
+    _kk[1200] = -(_kk[1114] * _kk[1198]);
+    _kk[1201] = _kk[704] * _kk[1189];
+    _kk[1202] = _kk[1145] + _kk[1146] + _kk[1201];
+    _kk[1203] = _kk[1202] * _kk[1116];
+    _kk[1204] = -(2.0 * (_kk[696] * _kk[1099] + _kk[1134] * _kk[1189]));
+    _kk[1205] = _kk[1163] + _kk[1165] + _kk[1166];
+    _kk[1206] = -(u_shoulder_pan_joint * _kk[1205]) + _kk[696] * _kk[748]
+        + _kk[699] * _kk[745] + _kk[753] * _kk[677] - _kk[1] * _kk[751]
+        - 0.089159 * _kk[1201] + _kk[1194] * _kk[710];
+    _kk[1207] = 4.9009 * _kk[1206];
+    _kk[1208] = -(_kk[1141] * _kk[1202]);
+    _kk[1209] = -(2.0 * (-(_kk[1103] * _kk[696]) + _kk[1134] * _kk[716]));
+    _kk[1210] = _kk[710] * _kk[696];
+    _kk[1211] = 0.089159 * _kk[1210] + _kk[699] * _kk[739] - _kk[1205] * _kk[704]
+        + _kk[795] * _kk[0] - 0.089159 * _kk[1210] - _kk[1193] * _kk[710]
+        + _kk[1] * _kk[769] - _kk[753] * _kk[719];
+    _kk[1212] = 4.9009 * _kk[1211];
+    _kk[1213] = _kk[1114] * _kk[1191];
+    _kk[1214] = _kk[1112] * _kk[1202];
+    _kk[1215] = -(_kk[1095] * _kk[696]);
+    _kk[1216] = _kk[1046] * _kk[706];
+    _kk[1217] = _kk[685] * _kk[742];
+    _kk[1218] = -(1.219 * _kk[1217]);
+    _kk[1219] = -(1.219 * _kk[750] * _kk[688]);
+    _kk[1220] = 1.219 * _kk[1217];
+    _kk[1221] = u_shoulder_pan_joint * _kk[1038];
+    _kk[1222] = _kk[1086] * _kk[712];
+    _kk[1223] = _kk[1216] + _kk[1219] + _kk[1220] + _kk[1221] + _kk[1222];
+    _kk[1224] = -_kk[1221];
+    _kk[1225] = _kk[1080] * _kk[712];
+    _kk[1226] = -(_kk[712] * _kk[1084]);
+    _kk[1227] = _kk[1216] + _kk[1218] - _kk[1223] + _kk[1219] + _kk[1224] + _kk[1225]
+        + _kk[1226] + _kk[891];
+    _kk[1228] = -(_kk[1073] * _kk[711]);
+    _kk[1229] = _kk[1032] * _kk[705];
+    _kk[1230] = -(_kk[749] * _kk[1027]);
+    _kk[1231] = _kk[740] * _kk[1029];
+    _kk[1232] = -_kk[1231];
+    _kk[1233] = u_shoulder_pan_joint * _kk[1034];
+    _kk[1234] = -_kk[1233];
+    _kk[1235] = _kk[711] * _kk[1065];
+    _kk[1236] = _kk[1069] * _kk[711];
+    _kk[1237] = _kk[1236] + _kk[1231] + _kk[1229] + _kk[1230] + _kk[1233];
+    _kk[1238] = _kk[1227]
+        + (_kk[1228] + _kk[1229] + _kk[1230] + _kk[1232] + _kk[1234] + _kk[1235]
+            - _kk[1237]);
+    _kk[1239] = _kk[1238] * _kk[1189];
+    _kk[1240] = -(_kk[1195] * _kk[1116]);
+    _kk[1241] = _kk[1114] * _kk[1211];
+    _kk[1242] = -(_kk[1125] * _kk[716]);
+    _kk[1243] = _kk[1198] * _kk[1170];
+    _kk[1244] = _kk[1110] * _kk[1191];
+    _kk[1245] = -(_kk[1141] * _kk[1211]);
+    _kk[1246] = _kk[1202] * _kk[1143];
+    _kk[1247] = _kk[1206] * _kk[1116];
+    _kk[1248] = -(_kk[1130] * _kk[716]);
+    _kk[1249] = u_shoulder_pan_joint * _kk[1082];
+    _kk[1250] = -(_kk[1080] * _kk[706]);
+    _kk[1251] = _kk[706] * _kk[1084];
+    _kk[1252] = -(1.219 * _kk[685] * _kk[760]);
+    _kk[1253] = _kk[1086] * _kk[706];
+    _kk[1254] = _kk[1046] * _kk[712];
+    _kk[1255] = -_kk[1254];
+    _kk[1256] = _kk[750] * _kk[732];
+    _kk[1257] = -(1.219 * _kk[1256]);
+    _kk[1258] = 1.219 * _kk[1256];
+    _kk[1259] = _kk[994]
+        + (_kk[1249] + _kk[1249] + _kk[1250] + _kk[1251] + _kk[1252] + _kk[1252]
+            + _kk[1253] + _kk[1255] + _kk[1254] + _kk[1257] + _kk[1258]);
+    _kk[1260] = _kk[1073] * _kk[705];
+    _kk[1261] = _kk[1032] * _kk[711];
+    _kk[1262] = -_kk[1261];
+    _kk[1263] = _kk[1069] * _kk[705];
+    _kk[1264] = -(_kk[1029] * _kk[756]);
+    _kk[1265] = -(_kk[1065] * _kk[705]);
+    _kk[1266] = u_shoulder_pan_joint * _kk[1052];
+    _kk[1267] = _kk[1025] * _kk[749];
+    _kk[1268] = -_kk[1267];
+    _kk[1269] = _kk[1259]
+        + (_kk[1260] + _kk[1262] + _kk[1263] + _kk[1264] + _kk[1264] + _kk[1265]
+            + _kk[1266] + _kk[1266] + _kk[1267] + _kk[1261] + _kk[1268]);
+    _kk[1270] = _kk[1269] * _kk[1189];
+    _kk[1271] = _kk[1198] * _kk[1185];
+    _kk[1272] = -(_kk[1049] * _kk[696]);
+    _kk[1273] = _kk[1191] * _kk[1112];
+    _kk[1274] = -(_kk[753] * (_kk[1192] + _kk[1196] + _kk[1197] + _kk[1199]))
+        - (_kk[1200] + _kk[1203] + _kk[1204] + _kk[1207]) * _kk[739]
+        + (_kk[1208] + _kk[1209] + _kk[1212] + _kk[1213]) * _kk[745]
+        - _kk[0]
+            * (_kk[1214] + _kk[1215] + _kk[1239] + _kk[1240] + _kk[1241] + _kk[1242]
+                + _kk[1243] + _kk[1244])
+        + (_kk[1245] + _kk[1246] + _kk[1247] + _kk[1248] + _kk[1270] + _kk[1271]
+            + _kk[1272] + _kk[1273]) * _kk[1];
+    _kk[1275] = -(_kk[0] * _kk[1238])
+        + 2.0 * (-(_kk[753] * _kk[1103]) + _kk[1134] * _kk[739]) + _kk[1269] * _kk[1];
+    _kk[1276] = _kk[761] + _kk[49] * _kk[834] + _kk[762] - _kk[818] * _kk[763]
+        - _kk[75] * _kk[857] + _kk[735] * _kk[815] + _kk[764] + _kk[765];
+    _kk[1277] = _kk[736] + _kk[737] + _kk[824] * _kk[75] - _kk[27] * _kk[815];
+    _kk[1278] = _kk[702] - _kk[824] * _kk[49] + _kk[707] + _kk[818] * _kk[27];
+    _kk[1279] = 1.4069 * _kk[1276] - 2.0 * (_kk[1010] * _kk[49] - _kk[75] * _kk[1015])
+        - _kk[1277] * _kk[804] + _kk[1278] * _kk[726];
+    _kk[1280] = _kk[49] * _kk[815] + _kk[713] + _kk[714] - _kk[818] * _kk[75];
+    _kk[1281] = _kk[798] + _kk[799] - _kk[807] * _kk[49] + _kk[818] * _kk[734]
+        + _kk[27] * _kk[857] - _kk[824] * _kk[735] + _kk[800] + _kk[801];
+    _kk[1282] = -(2.0 * (-(_kk[49] * _kk[1009]) + _kk[27] * _kk[1015]))
+        - _kk[726] * _kk[1280] + _kk[1277] * _kk[996] + 1.4069 * _kk[1281];
+    _kk[1283] = -(_kk[27] * _kk[834]) + _kk[807] * _kk[75] + _kk[772] + _kk[773]
+        + _kk[824] * _kk[763] + _kk[774] - _kk[815] * _kk[734] + _kk[775];
+    _kk[1284] = _kk[75] * _kk[976];
+    _kk[1285] = _kk[894] * _kk[1280] + _kk[1276] * _kk[726] + _kk[1278] * _kk[998]
+        + _kk[994] * _kk[49] - _kk[1283] * _kk[996] + _kk[1284] + _kk[1277] * _kk[983]
+        + _kk[27] * _kk[1001];
+    _kk[1286] = _kk[1] * _kk[1285];
+    _kk[1287] = -(_kk[1278] * _kk[996]) + _kk[1280] * _kk[804]
+        - 2.0 * (-(_kk[27] * _kk[1010]) + _kk[75] * _kk[1009]) + 1.4069 * _kk[1283];
+    _kk[1288] = _kk[27] * _kk[955];
+    _kk[1289] = _kk[49] * _kk[891] + _kk[792] * _kk[1280] + _kk[1283] * _kk[804]
+        + _kk[1288] - _kk[726] * _kk[1281] + _kk[695] * _kk[1277] + _kk[1278] * _kk[894]
+        + _kk[966] * _kk[75];
+    _kk[1290] = -(_kk[0] * _kk[1289]);
+    _kk[1291] = -(_kk[1279] * _kk[739]) - _kk[753] * _kk[1282] + _kk[1286]
+        + _kk[1287] * _kk[745] + _kk[1290];
+    _kk[1292] = _kk[57] * _kk[84] + _kk[98] * _kk[100] + _kk[81] * _kk[79]
+        + _kk[203] * _kk[205] + _kk[104] * _kk[107];
+    _kk[1293] = 1.0
+        / (_kk[98] * _kk[98] + _kk[79] * _kk[79] + _kk[84] * _kk[84]
+            + _kk[107] * _kk[107] + _kk[203] * _kk[203]);
+    _kk[1294] = _kk[1292] * _kk[1293];
+    _kk[1295] = -(_kk[518] * _kk[526] + _kk[522] * _kk[519] + _kk[520] * _kk[524])
+        + _kk[521];
+    _kk[1296] = _kk[510]
+        - (_kk[221] * _kk[526] + _kk[522] * _kk[509] + _kk[524] * _kk[212]);
+    _kk[1297] = -(_kk[213] * _kk[524] + _kk[526] * _kk[223] + _kk[522] * _kk[507])
+        + _kk[508];
+    _kk[1298] = -(_kk[524] * _kk[229] + _kk[526] * _kk[515] + _kk[522] * _kk[514])
+        + _kk[516];
+    _kk[1299] = -(_kk[522] * _kk[501] + _kk[219] * _kk[526] + _kk[200] * _kk[524])
+        + _kk[506];
+    _kk[1300] = -(_kk[215] * _kk[524] + _kk[522] * _kk[511] + _kk[526] * _kk[222])
+        + _kk[512];
+    _kk[1301] = _kk[1297] * _kk[79] + _kk[84] * _kk[1299] + _kk[98] * _kk[1298]
+        + _kk[1295] * _kk[107] + _kk[203] * _kk[1296];
+    _kk[1302] = -(_kk[104] * _kk[1295] + _kk[1296] * _kk[205] + _kk[81] * _kk[1297]
+        + _kk[1298] * _kk[100] + _kk[57] * _kk[1299] + _kk[40] * _kk[1300])
+        + _kk[1294] * _kk[1301];
+    _kk[1303] = 1.0
+        / (_kk[104] * _kk[102] * _kk[0] + _kk[205] * _kk[205]
+            + _kk[80] * _kk[0] * _kk[100] + _kk[57] * _kk[56] * _kk[0]
+            - _kk[1294] * _kk[1292] + _kk[40] * _kk[40] + _kk[81] * _kk[81]);
+    _kk[1304] = _kk[103] * _kk[107] + _kk[94] * _kk[98] + _kk[89] * _kk[79]
+        + _kk[87] * _kk[84] + _kk[203] * _kk[206];
+    _kk[1305] = _kk[81] * _kk[89] + _kk[94] * _kk[100] + _kk[206] * _kk[205]
+        - _kk[1294] * _kk[1304] + _kk[87] * _kk[57] + _kk[104] * _kk[103]
+        - _kk[40] * _kk[86];
+    _kk[1306] = _kk[1305] * _kk[1303];
+    _kk[1307] = _kk[1293] * _kk[1304];
+    _kk[1308] = 1.0
+        / (_kk[87] * _kk[1] * _kk[56] + _kk[94] * _kk[1] * _kk[80] + _kk[206] * _kk[206]
+            + _kk[102] * _kk[103] * _kk[1] + _kk[89] * _kk[89] + _kk[86] * _kk[86]
+            - _kk[1305] * _kk[1306] - _kk[1307] * _kk[1304]);
+    _kk[1309] = (-(_kk[1302] * _kk[1306]) + _kk[1301] * _kk[1307]
+        - (_kk[89] * _kk[1297] + _kk[94] * _kk[1298] + _kk[1295] * _kk[103]
+            + _kk[87] * _kk[1299] + _kk[1296] * _kk[206] - _kk[1300] * _kk[86]))
+        * _kk[1308];
+    _kk[1310] = _kk[1302] * _kk[1303] - _kk[1309] * _kk[1306];
+    _kk[1311] = -(_kk[1294] * _kk[1310]) - _kk[1301] * _kk[1293] - _kk[1309] * _kk[1307];
+    _kk[1312] = -(-(_kk[681] * _kk[166]) - _kk[682] * _kk[167] + _kk[684])
+        + (-(-(_kk[1024] * _kk[151])
+            + (-(_kk[1104] * _kk[696]) + _kk[1108] * _kk[1117] - _kk[716] * _kk[1135]
+                + _kk[1138] * _kk[1139] + _kk[1144] * _kk[1147] + _kk[1148] * _kk[1149])
+            - _kk[613] * _kk[1188] - _kk[1274] * _kk[108] - _kk[604] * _kk[1275]
+            - _kk[636] * _kk[1291]) + _kk[561] * _kk[1311] + _kk[601] * _kk[1310]
+            + _kk[1309] * _kk[587]);
+    _kk[1313] = _kk[850] + _kk[851] + _kk[854] + _kk[854] + _kk[859] + _kk[859]
+        + _kk[862] + _kk[868] + _kk[869] + _kk[864] + _kk[849];
+    _kk[1314] = _kk[885] + _kk[874] + _kk[875] + _kk[879] + _kk[878] + _kk[881]
+        + _kk[882] + _kk[882] + _kk[886] + _kk[889] + _kk[889] + _kk[1313];
+    _kk[1315] = -_kk[932] + _kk[985] + _kk[986] + _kk[929] + _kk[987] + _kk[930]
+        + _kk[988];
+    _kk[1316] = _kk[904] - _kk[910] + _kk[990] + _kk[991] + _kk[909] + _kk[992]
+        + _kk[993] + _kk[1315];
+    _kk[1317] = _kk[873] + _kk[867];
+    _kk[1318] = -_kk[938];
+    _kk[1319] = -(0.1879 * _kk[941]);
+    _kk[1320] = _kk[942] + _kk[973] + _kk[973] + _kk[1318] + _kk[1318] + _kk[1319]
+        + _kk[1319];
+    _kk[1321] = -_kk[954];
+    _kk[1322] = -(1.219 * _kk[951]);
+    _kk[1323] = _kk[1320]
+        + (_kk[969] + _kk[969] + _kk[1321] + _kk[1321] + _kk[1322] + _kk[1322]
+            + _kk[953]);
+    _kk[1324] = _kk[1323] * _kk[49];
+    _kk[1325] = _kk[996] * _kk[1281] + _kk[27] * _kk[1314] + _kk[1278] * _kk[983]
+        + _kk[1316] * _kk[75] + _kk[695] * _kk[1280] + _kk[1317] * _kk[1277] + _kk[1324]
+        - _kk[1276] * _kk[804];
+    _kk[1326] = _kk[1004]
+        + (1.219 * _kk[685] * _kk[701] + 1.219 * _kk[771] - 1.219 * _kk[732] * _kk[730]
+            + _kk[712] * _kk[1096] - u_shoulder_pan_joint * _kk[1132]);
+    _kk[1327] = _kk[1326]
+        + (2.275 * _kk[770] + _kk[711] * _kk[1098] - u_shoulder_pan_joint * _kk[1131]
+            + _kk[1029] * _kk[700] - _kk[1025] * _kk[729]);
+    _kk[1328] = 0.748311487 + 2.35004 * _kk[13];
+    _kk[1329] = -(1.14018905 * _kk[0]) + 2.35004 * _kk[7];
+    _kk[1330] = _kk[1328] * _kk[704];
+    _kk[1331] = u_shoulder_pan_joint * _kk[1329] - 0.748311487 * _kk[704] + _kk[1330];
+    _kk[1332] = 2.35004 * _kk[58] + 1.14018905 * _kk[1];
+    _kk[1333] = _kk[1332] * _kk[704];
+    _kk[1334] = _kk[710] * _kk[1329];
+    _kk[1335] = -_kk[1333] - _kk[1334] + 8.393 * _kk[748];
+    _kk[1336] = _kk[1335] * _kk[710];
+    _kk[1337] = _kk[1328] * _kk[710];
+    _kk[1338] = _kk[1337] - u_shoulder_pan_joint * _kk[1332] - 0.748311487 * _kk[710];
+    _kk[1339] = _kk[1335] * _kk[704];
+    _kk[1340] = -(_kk[706] * _kk[1096]) + 1.219 * _kk[688] * _kk[730] + 1.219 * _kk[797]
+        - 1.219 * _kk[685] * _kk[722] + u_shoulder_pan_joint * _kk[1101] + _kk[903];
+    _kk[1341] = _kk[1340]
+        + (-(_kk[1098] * _kk[705]) + u_shoulder_pan_joint * _kk[1100] + 2.275 * _kk[796]
+            + _kk[729] * _kk[1027] - _kk[721] * _kk[1029]);
+    _kk[1342] = 0.88490187591 * _kk[41] * _kk[551] - 0.319252934 * _kk[532]
+        - 0.20952721636 * _kk[58] - 0.10165811550895 * _kk[1]
+        + 0.0151074 * _kk[13] * _kk[58];
+    _kk[1343] = _kk[1342] + _kk[1185];
+    _kk[1344] = _kk[1] * _kk[58];
+    _kk[1345] = -(0.319252934 * _kk[1344]);
+    _kk[1346] = 8.393
+        * (0.007949327281 + 0.0184552225 * _kk[1072] + 0.0184552225 * _kk[1067]);
+    _kk[1347] = _kk[58] * _kk[0];
+    _kk[1348] = 0.319252934 * _kk[1344];
+    _kk[1349] = 2.0 * (_kk[1345] + 0.20952721636 * _kk[13] + _kk[1348]);
+    _kk[1350] = _kk[1345] + _kk[1345] + _kk[1346] - 0.1548946824425 * _kk[1067]
+        + 0.0151074 * _kk[1347] * _kk[6] + 0.88490187591 * _kk[1067]
+        + 0.88490187591 * _kk[13] * _kk[0] * _kk[551] + _kk[1349];
+    _kk[1351] = -(_kk[1350] * _kk[704]);
+    _kk[1352] = _kk[1332] * _kk[748];
+    _kk[1353] = -_kk[1352];
+    _kk[1354] = 0.089159 * _kk[1330];
+    _kk[1355] = _kk[7] * _kk[1];
+    _kk[1356] = 0.319252934 * _kk[1347] + 0.0151074 * _kk[7] * _kk[58]
+        + 0.1548946824425 * _kk[746] + 0.88490187591 * _kk[532] * _kk[551]
+        - 0.88490187591 * _kk[746] - 0.319252934 * _kk[1355];
+    _kk[1357] = _kk[1356] * _kk[710];
+    _kk[1358] = -_kk[1357];
+    _kk[1359] = -(0.20952721636 * _kk[7]) + 0.10165811550895 * _kk[0]
+        + 0.319252934 * _kk[551] + 0.0151074 * _kk[7] * _kk[13]
+        + 0.88490187591 * _kk[41] * _kk[532];
+    _kk[1360] = u_shoulder_pan_joint * _kk[1359];
+    _kk[1361] = -(0.20952721636 * _kk[13]);
+    _kk[1362] = -0.066718703869433 + _kk[1361] + _kk[1361]
+        + 0.0151074 * _kk[13] * _kk[13] + _kk[1346] + _kk[1349]
+        + 0.88490187591 * _kk[41] * _kk[41];
+    _kk[1363] = _kk[704] * _kk[1362];
+    _kk[1364] = -(0.1548946824425 * _kk[1072])
+        + 0.88490187591 * _kk[532] * _kk[13] * _kk[1] + _kk[1346]
+        + 0.0151074 * _kk[6] * _kk[1355] + _kk[1348] + _kk[1348]
+        + 0.88490187591 * _kk[1072] + _kk[1349];
+    _kk[1365] = -(_kk[1364] * _kk[704]);
+    _kk[1366] = _kk[1352] + _kk[1365] + _kk[1354] + _kk[1357] + _kk[1360];
+    _kk[1367] = _kk[1260] + _kk[1264] + _kk[1266] + _kk[1267] + _kk[1261];
+    _kk[1368] = _kk[1249] + _kk[1251] + _kk[1252] + _kk[1254] + _kk[1258];
+    _kk[1369] = _kk[1316]
+        + (_kk[1249] + _kk[1250] - _kk[1368] + _kk[1252] + _kk[1253] + _kk[1255]
+            + _kk[1257]);
+    _kk[1370] = _kk[1262] + _kk[1263] + _kk[1264] + _kk[1265] + _kk[1266] - _kk[1367]
+        + _kk[1268] + _kk[1369];
+    _kk[1371] = _kk[1351] + _kk[1353] + _kk[1354] + _kk[1358] + _kk[1360] + _kk[1363]
+        - _kk[1366] + _kk[1370];
+    _kk[1372] = _kk[1170] + _kk[1359];
+    _kk[1373] = -(_kk[1329] * _kk[748]);
+    _kk[1374] = u_shoulder_pan_joint * _kk[1342];
+    _kk[1375] = -_kk[1374];
+    _kk[1376] = _kk[1350] * _kk[710];
+    _kk[1377] = -(_kk[710] * _kk[1364]);
+    _kk[1378] = _kk[710] * _kk[1362];
+    _kk[1379] = -(0.089159 * _kk[1337]);
+    _kk[1380] = -(_kk[1356] * _kk[704]);
+    _kk[1381] = 0.089159 * _kk[1337];
+    _kk[1382] = _kk[1314]
+        + (_kk[1216] + _kk[1216] + _kk[1218] + _kk[1219] + _kk[1219] + _kk[1220]
+            + _kk[1221] + _kk[1222] + _kk[1224] + _kk[1225] + _kk[1226]);
+    _kk[1383] = _kk[1382]
+        + (_kk[1228] + _kk[1236] + _kk[1231] + _kk[1229] + _kk[1229] + _kk[1230]
+            + _kk[1230] + _kk[1232] + _kk[1233] + _kk[1234] + _kk[1235]);
+    _kk[1384] = _kk[1373] + _kk[1373] + _kk[1374] + _kk[1375] + _kk[1376] + _kk[1377]
+        + _kk[1378] + _kk[1379] + _kk[1380] + _kk[1380] + _kk[1381] + _kk[1383];
+    _kk[1385] = _kk[1114] + _kk[1332];
+    _kk[1386] = _kk[935]
+        + (_kk[1086] * _kk[701] + u_shoulder_pan_joint * _kk[1368] + _kk[722] * _kk[1046]
+            - _kk[1128] * _kk[706] - 1.219 * _kk[759] * _kk[688] + _kk[1101] * _kk[750]
+            + _kk[1038] * _kk[730] - _kk[742] * _kk[1096] + 1.219 * _kk[685] * _kk[771]);
+    _kk[1387] = _kk[1386]
+        + (_kk[721] * _kk[1032] + _kk[700] * _kk[1069] - _kk[1127] * _kk[705]
+            + u_shoulder_pan_joint * _kk[1367] + _kk[1029] * _kk[770]
+            + _kk[729] * _kk[1034] - _kk[754] * _kk[1027] - _kk[740] * _kk[1098]
+            + _kk[1100] * _kk[749]);
+    _kk[1388] = 0.089159 * _kk[1332] * _kk[710];
+    _kk[1389] = _kk[704] * _kk[1329];
+    _kk[1390] = -(0.089159 * _kk[1389]);
+    _kk[1391] = _kk[704] * _kk[1359];
+    _kk[1392] = -_kk[1391];
+    _kk[1393] = u_shoulder_pan_joint * _kk[1362];
+    _kk[1394] = _kk[1342] * _kk[710];
+    _kk[1395] = _kk[1388] + _kk[1390] + _kk[1392] + _kk[1393] + _kk[1394];
+    _kk[1396] = _kk[1141] + _kk[1329];
+    _kk[1397] = _kk[1046] * _kk[701] - _kk[1132] * _kk[750]
+        - u_shoulder_pan_joint * _kk[1223] + 1.219 * _kk[759] * _kk[732]
+        + _kk[1128] * _kk[712] - 1.219 * _kk[685] * _kk[797] + _kk[1082] * _kk[730]
+        + _kk[722] * _kk[1084] + _kk[1096] * _kk[760] + _kk[979];
+    _kk[1398] = _kk[1098] * _kk[756] + _kk[754] * _kk[1025] + _kk[1052] * _kk[729]
+        - _kk[1131] * _kk[749] - _kk[1029] * _kk[796] + _kk[711] * _kk[1127]
+        - u_shoulder_pan_joint * _kk[1237] + _kk[721] * _kk[1073] + _kk[1032] * _kk[700]
+        + _kk[1397];
+    _kk[1399] = _kk[1373] + _kk[1374] + _kk[1376] + _kk[1379] + _kk[1380];
+    _kk[1400] = 0.089159
+        * (_kk[1327]
+            + (_kk[1328] * _kk[699] + 8.393 * _kk[769] - u_shoulder_pan_joint * _kk[1331]
+                - _kk[1332] * _kk[677] + _kk[1336])) * _kk[0]
+        - 0.089159 * _kk[1]
+            * (u_shoulder_pan_joint * _kk[1338] + _kk[1329] * _kk[677] + 8.393 * _kk[795]
+                - _kk[719] * _kk[1328] + _kk[1339] + _kk[1341]) + _kk[1343] * _kk[1147]
+        - _kk[1371] * _kk[696] + _kk[1108] * _kk[1372] - _kk[716] * _kk[1384]
+        - _kk[1138] * _kk[1385]
+        - (_kk[1387]
+            + (u_shoulder_pan_joint * _kk[1366] + _kk[1342] * _kk[677]
+                + _kk[1350] * _kk[699] + _kk[719] * _kk[1356] + 0.089159 * _kk[1336]
+                - _kk[1329] * _kk[751] + _kk[1395] * _kk[704] + _kk[1328] * _kk[769]
+                + _kk[1338] * _kk[748])) * _kk[0] + _kk[1396] * _kk[1148]
+        - (_kk[1398]
+            + (_kk[1395] * _kk[710] - _kk[1331] * _kk[748] + _kk[1332] * _kk[751]
+                - 0.089159 * _kk[1339] + _kk[719] * _kk[1364] - _kk[795] * _kk[1328]
+                + _kk[1359] * _kk[677] + _kk[1356] * _kk[699]
+                - u_shoulder_pan_joint * _kk[1399])) * _kk[1];
+    _kk[1401] = _kk[1317] + _kk[1080];
+    _kk[1402] = _kk[1065] + _kk[1401];
+    _kk[1403] = _kk[1156] * _kk[1185] - _kk[1114] * _kk[1154] + _kk[1172] * _kk[1170]
+        + _kk[1] * _kk[1370] + _kk[1402] * _kk[1161] + _kk[1141] * _kk[1168]
+        - _kk[1383] * _kk[0];
+    _kk[1404] = -(_kk[981] * _kk[804]);
+    _kk[1405] = _kk[1314] * _kk[715];
+    _kk[1406] = _kk[893] * _kk[983];
+    _kk[1407] = _kk[996] * _kk[777];
+    _kk[1408] = _kk[708] * _kk[1316];
+    _kk[1409] = _kk[738] * _kk[1323];
+    _kk[1410] = _kk[1317] * _kk[723];
+    _kk[1411] = _kk[695] * _kk[793];
+    _kk[1412] = _kk[1404] + _kk[1405] + _kk[1406] + _kk[1407] + _kk[1408]
+        + _kk[935] * _kk[27] + _kk[1409] - _kk[75] * _kk[979] + _kk[1410]
+        + _kk[734] * _kk[903] - _kk[763] * _kk[1004] + _kk[1411];
+    _kk[1413] = -_kk[1030];
+    _kk[1414] = -_kk[1122];
+    _kk[1415] = -(1.219 * _kk[1042]);
+    _kk[1416] = -_kk[1118];
+    _kk[1417] = _kk[1323]
+        + (_kk[1415] + _kk[1415] + _kk[1044] + _kk[1039] + _kk[1039] + _kk[1416]
+            + _kk[1416]);
+    _kk[1418] = _kk[1031] + _kk[1413] + _kk[1413] + _kk[1035] + _kk[1035] + _kk[1414]
+        + _kk[1414] + _kk[1417];
+    _kk[1419] = _kk[1327] * _kk[753] + _kk[1195] * _kk[1141] + _kk[1198] * _kk[1402]
+        + _kk[1418] * _kk[1189] - _kk[1] * _kk[1398] - _kk[1387] * _kk[0]
+        - _kk[1114] * _kk[1206] - _kk[739] * _kk[1341] - _kk[1383] * _kk[716]
+        + _kk[1202] * _kk[1185] + _kk[1191] * _kk[1170] - _kk[1370] * _kk[696];
+    _kk[1420] = _kk[710] * _kk[1359];
+    _kk[1421] = -_kk[1420];
+    _kk[1422] = _kk[1342] * _kk[704];
+    _kk[1423] = -_kk[1422];
+    _kk[1424] = _kk[1328] * _kk[748];
+    _kk[1425] = -_kk[1424];
+    _kk[1426] = 2.0 * (-(0.089159 * _kk[1333]) - 0.089159 * _kk[1334] + _kk[1424]);
+    _kk[1427] = _kk[1418]
+        + (_kk[1421] + _kk[1421] + _kk[1423] + _kk[1423] + _kk[1425] + _kk[1425]
+            + _kk[1426]);
+    _kk[1428] = -(-(_kk[682] * _kk[166]) - _kk[163] * _kk[683] - _kk[187] * _kk[681])
+        + (-(_kk[1309] * _kk[592]) + _kk[598] * _kk[1310]
+            - (-(_kk[1325] * _kk[636]) + _kk[1400] - _kk[613] * _kk[1403]
+                - _kk[151] * _kk[1412] - _kk[1419] * _kk[108] - _kk[604] * _kk[1427]));
+    _kk[1429] = _kk[1325] * _kk[49] + _kk[75] * _kk[1285] + _kk[1279] * _kk[734]
+        + _kk[763] * _kk[1282] + _kk[735] * _kk[1287] + _kk[27] * _kk[1289];
+    _kk[1430] = -(_kk[75] * _kk[996]) + _kk[27] * _kk[804] + 1.4069 * _kk[735];
+    _kk[1431] = _kk[1317] * _kk[49] - _kk[734] * _kk[804] + _kk[27] * _kk[695]
+        + _kk[763] * _kk[996] + _kk[75] * _kk[983];
+    _kk[1432] = _kk[49] * _kk[996] + 1.4069 * _kk[763] - _kk[27] * _kk[726];
+    _kk[1433] = _kk[994] * _kk[75] + _kk[1324]
+        + 2.0 * (-(_kk[1010] * _kk[734]) + _kk[763] * _kk[1009]) + _kk[27] * _kk[891];
+    _kk[1434] = _kk[735] * _kk[804] + _kk[75] * _kk[894] - _kk[726] * _kk[763]
+        + _kk[792] * _kk[27] + _kk[695] * _kk[49];
+    _kk[1435] = _kk[1316] * _kk[49] + _kk[27] * _kk[966] + _kk[1284]
+        + 2.0 * (-(_kk[735] * _kk[1009]) + _kk[734] * _kk[1015]);
+    _kk[1436] = -(_kk[1435] * _kk[696]);
+    _kk[1437] = _kk[1001] * _kk[75] + 2.0 * (_kk[1010] * _kk[735] - _kk[763] * _kk[1015])
+        + _kk[1314] * _kk[49] + _kk[1288];
+    _kk[1438] = -(_kk[716] * _kk[1437]);
+    _kk[1439] = _kk[75] * _kk[998] - _kk[735] * _kk[996] + _kk[49] * _kk[983]
+        + _kk[27] * _kk[894] + _kk[726] * _kk[734];
+    _kk[1440] = 1.4069 * _kk[734] + _kk[726] * _kk[75] - _kk[49] * _kk[804];
+    _kk[1441] = _kk[1430] * _kk[1211] + _kk[1431] * _kk[1198] + _kk[1195] * _kk[1432]
+        + _kk[1433] * _kk[1189] + _kk[1191] * _kk[1434] + _kk[1436] + _kk[1438]
+        + _kk[1202] * _kk[1439] + _kk[1206] * _kk[1440];
+    _kk[1442] = -(_kk[0] * _kk[1437]);
+    _kk[1443] = _kk[1] * _kk[1435];
+    _kk[1444] = _kk[1156] * _kk[1439];
+    _kk[1445] = _kk[1434] * _kk[1172];
+    _kk[1446] = _kk[1168] * _kk[1432] + _kk[1442] + _kk[1431] * _kk[1161] + _kk[1443]
+        + _kk[1181] * _kk[1430] + _kk[1154] * _kk[1440] + _kk[1444] + _kk[1445];
+    _kk[1447] = (_kk[1006] + _kk[1007] + _kk[1008] + _kk[1011]) * _kk[735]
+        + (_kk[1013] + _kk[1014] + _kk[1016] + _kk[1017]) * _kk[734]
+        + (_kk[1019] + _kk[1020] + _kk[1021] + _kk[1022]) * _kk[763]
+        + (_kk[1404] + _kk[1405] + _kk[1406] + _kk[1407] + _kk[1408] + _kk[1409]
+            + _kk[1410] + _kk[1411]) * _kk[49]
+        + _kk[75]
+            * (_kk[977] + _kk[980] + _kk[982] + _kk[984] + _kk[995] + _kk[997] + _kk[999]
+                + _kk[1002])
+        + _kk[27]
+            * (_kk[724] + _kk[778] + _kk[794] + _kk[805] + _kk[892] + _kk[895] + _kk[956]
+                + _kk[967]);
+    _kk[1448] = -(-(_kk[163] * _kk[681]) - _kk[157] * _kk[683] - _kk[682] * _kk[129])
+        + (_kk[600] * _kk[1310] + _kk[1311] * _kk[566] + _kk[1309] * _kk[591]
+            - (-(_kk[1429] * _kk[636]) - _kk[1441] * _kk[108] - _kk[613] * _kk[1446]
+                - _kk[151] * _kk[1447] - _kk[604] * _kk[1433]
+                + (_kk[1108] * _kk[1434] + _kk[1148] * _kk[1432] + _kk[1147] * _kk[1439]
+                    + _kk[1436] + _kk[1438] + _kk[1138] * _kk[1440])));
+    _kk[1449] = _kk[70] * _kk[975];
+    _kk[1450] = _kk[37] * _kk[965] + _kk[1449] - _kk[1315] * _kk[54]
+        + 2.0 * (_kk[896] * _kk[810] - _kk[821] * _kk[833]);
+    _kk[1451] = _kk[70] * _kk[848] - _kk[54] * _kk[867] - 0.1879 * _kk[788] * _kk[810]
+        + 0.1879 * _kk[837] * _kk[690] + _kk[692] * _kk[37];
+    _kk[1452] = -(_kk[54] * _kk[1320]);
+    _kk[1453] = _kk[70] * _kk[989] + _kk[1452]
+        + 2.0 * (_kk[821] * _kk[837] - _kk[842] * _kk[810]) + _kk[37] * _kk[870];
+    _kk[1454] = _kk[946] * _kk[37];
+    _kk[1455] = 2.0 * (-(_kk[837] * _kk[896]) + _kk[833] * _kk[842]) + _kk[1454]
+        - _kk[54] * _kk[1313] + _kk[1000] * _kk[70];
+    _kk[1456] = 0.1879 * _kk[833] - 0.1879 * _kk[832] + 0.1879 * _kk[831];
+    _kk[1457] = _kk[70] * _kk[861] + _kk[37] * _kk[853] - 0.1879 * _kk[833] * _kk[690]
+        - _kk[54] * _kk[848] + 0.1879 * _kk[686] * _kk[810];
+    _kk[1458] = 0.1879 * _kk[837] - 0.1879 * _kk[836] - 0.1879 * _kk[835];
+    _kk[1459] = _kk[37] * _kk[791] - _kk[692] * _kk[54] + _kk[70] * _kk[853]
+        - 0.1879 * _kk[686] * _kk[837] + 0.1879 * _kk[833] * _kk[788];
+    _kk[1460] = 0.1879 * _kk[810] + 0.1879 * _kk[809] + 0.1879 * _kk[808];
+    _kk[1461] = _kk[708] * _kk[1450] + _kk[1451] * _kk[723] + _kk[738] * _kk[1453]
+        + _kk[1455] * _kk[715] + _kk[803] * _kk[1456] + _kk[893] * _kk[1457]
+        + _kk[1458] * _kk[777] + _kk[793] * _kk[1459] + _kk[1460] * _kk[981];
+    _kk[1462] = -(_kk[716] * _kk[1455]);
+    _kk[1463] = -(_kk[696] * _kk[1450]);
+    _kk[1464] = _kk[27] * _kk[1455] + _kk[1280] * _kk[1459] + _kk[1453] * _kk[49]
+        + _kk[1451] * _kk[1277] + _kk[1278] * _kk[1457] + _kk[1283] * _kk[1456]
+        + _kk[1276] * _kk[1460] + _kk[75] * _kk[1450] + _kk[1458] * _kk[1281];
+    _kk[1465] = _kk[1462] + _kk[1211] * _kk[1456] + _kk[1191] * _kk[1459]
+        + _kk[1453] * _kk[1189] + _kk[1463] + _kk[1202] * _kk[1457]
+        + _kk[1198] * _kk[1451] + _kk[1206] * _kk[1460] + _kk[1195] * _kk[1458];
+    _kk[1466] = -(_kk[1455] * _kk[0]);
+    _kk[1467] = _kk[1] * _kk[1450];
+    _kk[1468] = _kk[1156] * _kk[1457];
+    _kk[1469] = _kk[1172] * _kk[1459];
+    _kk[1470] = _kk[1451] * _kk[1161] + _kk[1181] * _kk[1456] + _kk[1466] + _kk[1467]
+        + _kk[1458] * _kk[1168] + _kk[1460] * _kk[1154] + _kk[1468] + _kk[1469];
+    _kk[1471] = _kk[569] * _kk[1311]
+        - (-(_kk[151] * _kk[1461]) - _kk[1453] * _kk[604]
+            + (_kk[1108] * _kk[1459] + _kk[1462] + _kk[1463] + _kk[1138] * _kk[1460]
+                + _kk[1147] * _kk[1457] + _kk[1458] * _kk[1148]) - _kk[636] * _kk[1464]
+            - _kk[108] * _kk[1465] - _kk[613] * _kk[1470]) + _kk[597] * _kk[1310]
+        + _kk[1309] * _kk[589]
+        - (-(_kk[210] * _kk[681]) - 0.0171364731454 * _kk[682] * _kk[32]);
+    _kk[1472] = -(_kk[1428] * _kk[216]) - _kk[1448] * _kk[214] - _kk[1312] * _kk[207]
+        + _kk[1471];
+    _kk[1473] = -(_kk[1282] * _kk[757]) + _kk[1286] - _kk[1279] * _kk[741] + _kk[1290]
+        + _kk[1287] * _kk[743];
+    _kk[1474] = -(2.6259 * _kk[741]) + _kk[1] * _kk[1115];
+    _kk[1475] = -(_kk[1121] * _kk[0]);
+    _kk[1476] = _kk[1] * _kk[1129] + _kk[1475]
+        + 2.0 * (_kk[1133] * _kk[743] + _kk[1097] * _kk[757]);
+    _kk[1477] = -(_kk[716] * _kk[1476]);
+    _kk[1478] = _kk[1115] * _kk[0] - 2.6259 * _kk[757];
+    _kk[1479] = -(_kk[1227] * _kk[0])
+        + 2.0 * (-(_kk[1102] * _kk[757]) + _kk[741] * _kk[1133]) + _kk[1] * _kk[1259];
+    _kk[1480] = -(_kk[0] * _kk[1109]) + _kk[1113] * _kk[743] + _kk[1] * _kk[1111]
+        + _kk[1115] * _kk[757];
+    _kk[1481] = _kk[1] * _kk[1048];
+    _kk[1482] = 2.0 * (-(_kk[1102] * _kk[743]) - _kk[1097] * _kk[741]) + _kk[1481]
+        - _kk[0] * _kk[1094];
+    _kk[1483] = -(_kk[1482] * _kk[696]);
+    _kk[1484] = -(_kk[1113] * _kk[0]) - _kk[1] * _kk[1140] + 2.6259 * _kk[743];
+    _kk[1485] = -(_kk[741] * _kk[1115]) + _kk[1] * _kk[1142] - _kk[0] * _kk[1111]
+        - _kk[1140] * _kk[743];
+    _kk[1486] = _kk[1113] * _kk[741] + _kk[1] * _kk[1184] - _kk[1140] * _kk[757]
+        - _kk[1169] * _kk[0];
+    _kk[1487] = _kk[1474] * _kk[1206] + _kk[1477] + _kk[1195] * _kk[1478]
+        + _kk[1479] * _kk[1189] + _kk[1191] * _kk[1480] + _kk[1483]
+        + _kk[1484] * _kk[1211] + _kk[1485] * _kk[1202] + _kk[1198] * _kk[1486];
+    _kk[1488] = _kk[968] + _kk[1005] + _kk[1012] * _kk[743] - _kk[1023] * _kk[757]
+        - _kk[741] * _kk[1018];
+    _kk[1489] = _kk[1172] * _kk[1480];
+    _kk[1490] = _kk[1482] * _kk[1];
+    _kk[1491] = _kk[1485] * _kk[1156];
+    _kk[1492] = -(_kk[1476] * _kk[0]);
+    _kk[1493] = _kk[1168] * _kk[1478] + _kk[1161] * _kk[1486] + _kk[1489]
+        + _kk[1484] * _kk[1181] + _kk[1490] + _kk[1491] + _kk[1474] * _kk[1154]
+        + _kk[1492];
+    _kk[1494] = -(-(_kk[194] * _kk[681]) + _kk[684] - _kk[682] * _kk[197])
+        + (_kk[562] * _kk[1311] + _kk[599] * _kk[1310]
+            - (-(_kk[636] * _kk[1473]) - _kk[108] * _kk[1487] - _kk[151] * _kk[1488]
+                - _kk[613] * _kk[1493] - _kk[604] * _kk[1479]
+                + (_kk[1138] * _kk[1474] + _kk[1477] + _kk[1108] * _kk[1480]
+                    + _kk[1485] * _kk[1147] + _kk[1483] + _kk[1148] * _kk[1478]))
+            + _kk[1309] * _kk[593]);
+    _kk[1495] = -(_kk[101] * _kk[1312]) - _kk[1472] * _kk[225] + _kk[1494]
+        - _kk[1428] * _kk[189] - _kk[1448] * _kk[190];
+    _kk[1496] = -(1.219 * _kk[688] * _kk[701]) - _kk[1101] * _kk[712]
+        + _kk[1132] * _kk[706] + 1.219 * _kk[722] * _kk[732] + 1.219 * _kk[759]
+        + _kk[846];
+    _kk[1497] = -(_kk[1100] * _kk[711]) + _kk[721] * _kk[1025] + 2.275 * _kk[754]
+        - _kk[700] * _kk[1027] + _kk[1131] * _kk[705] + _kk[1496];
+    _kk[1498] = -(_kk[1101] * _kk[760]) + _kk[1038] * _kk[701] + _kk[722] * _kk[1082]
+        + _kk[706] * _kk[1223] + 1.219 * _kk[688] * _kk[797] + _kk[1080] * _kk[730]
+        + _kk[1132] * _kk[742] - 1.219 * _kk[771] * _kk[732] - _kk[712] * _kk[1368]
+        + _kk[937];
+    _kk[1499] = _kk[1498]
+        + (-(_kk[1025] * _kk[770]) + _kk[721] * _kk[1052] + _kk[1131] * _kk[740]
+            + _kk[700] * _kk[1034] - _kk[1100] * _kk[756] + _kk[705] * _kk[1237]
+            + _kk[729] * _kk[1065] + _kk[1027] * _kk[796] - _kk[1367] * _kk[711]);
+    _kk[1500] = -(_kk[0]
+        * (-(_kk[745] * _kk[1341]) + _kk[1214] + _kk[1215] + _kk[1239] + _kk[1240]
+            + _kk[1241] + _kk[1242] - _kk[753] * _kk[1497] + _kk[1243]
+            + _kk[1499] * _kk[1] + _kk[1244]))
+        - 0.089159 * (_kk[1192] + _kk[1196] + _kk[1197] + _kk[1199] + _kk[1497] * _kk[0])
+            * _kk[0]
+        + (_kk[1245] + _kk[1327] * _kk[745] + _kk[1246] + _kk[1247] + _kk[1248]
+            + _kk[1497] * _kk[739] + _kk[1270] + _kk[1271] + _kk[1272] + _kk[1273]
+            + _kk[1499] * _kk[0]) * _kk[1]
+        - 0.089159 * _kk[1]
+            * (_kk[1200] + _kk[1497] * _kk[1] + _kk[1203] + _kk[1204] + _kk[1207])
+        + (-(_kk[1327] * _kk[1]) + _kk[1208] + _kk[1209] - _kk[0] * _kk[1341] + _kk[1212]
+            + _kk[1213]) * _kk[747];
+    _kk[1501] = _kk[1331] + _kk[1134];
+    _kk[1502] = _kk[1103] + _kk[1338];
+    _kk[1503] = -((_kk[1373] - _kk[1399] + _kk[1375] + _kk[1377] + _kk[1378] + _kk[1380]
+        + _kk[1381] + _kk[1238]) * _kk[0])
+        + _kk[1]
+            * (_kk[1352] + _kk[1365] + _kk[1351] + _kk[1353] + _kk[1354] + _kk[1354]
+                + _kk[1357] + _kk[1358] + _kk[1360] + _kk[1360] + _kk[1363] + _kk[1269])
+        + 2.0 * (0.089159 * _kk[1] * _kk[1501] - 0.089159 * _kk[0] * _kk[1502]);
+    _kk[1504] = _kk[1287] * _kk[747] - 0.089159 * _kk[1279] * _kk[1]
+        - 0.089159 * _kk[0] * _kk[1282] + _kk[1286] + _kk[1290];
+    _kk[1505] = 0.089159 * _kk[1334];
+    _kk[1506] = u_shoulder_pan_joint * _kk[1356];
+    _kk[1507] = -_kk[1506];
+    _kk[1508] = _kk[1125]
+        + (_kk[1505] + _kk[1505] + _kk[1507] + _kk[1507] + _kk[1420] + _kk[1420]
+            + _kk[1426]);
+    _kk[1509] = _kk[1356] + _kk[1112];
+    _kk[1510] = -(u_shoulder_pan_joint * _kk[1350]);
+    _kk[1511] = u_shoulder_pan_joint * _kk[1364];
+    _kk[1512] = 0.089159 * _kk[1389];
+    _kk[1513] = _kk[1388] + _kk[1388] + _kk[1390] + _kk[1391] + _kk[1392] + _kk[1510]
+        + _kk[1511] + _kk[1393] + _kk[1512] + _kk[1394] + _kk[1394] + _kk[1095];
+    _kk[1514] = _kk[1110] + _kk[1364];
+    _kk[1515] = _kk[1328] + _kk[1116];
+    _kk[1516] = _kk[1335] + _kk[1099];
+    _kk[1517] = 0.089159 * _kk[1333];
+    _kk[1518] = _kk[1049]
+        + (_kk[1517] + _kk[1517] + _kk[1422] + _kk[1422] + _kk[1506] + _kk[1506]
+            + _kk[1426]);
+    _kk[1519] = _kk[1350] + _kk[1143];
+    _kk[1520] = _kk[1388] + _kk[1391] + _kk[1510] + _kk[1511] + _kk[1512] + _kk[1394]
+        - _kk[1395] + _kk[1130];
+    _kk[1521] = _kk[1182] - 0.089159 * _kk[1187] * _kk[0] + _kk[1183] * _kk[747]
+        + _kk[1186] - 0.089159 * _kk[1162] * _kk[1];
+    _kk[1522] = _kk[968] + _kk[1005] - 0.089159 * _kk[0] * _kk[1023]
+        + _kk[1012] * _kk[747] - 0.089159 * _kk[1] * _kk[1018];
+    _kk[1523] = _kk[595] * _kk[1309]
+        - (-(_kk[1500] * _kk[108]) - _kk[1503] * _kk[604] - _kk[636] * _kk[1504]
+            + (-((-(_kk[716] * _kk[1508]) + _kk[1509] * _kk[1147] - _kk[1513] * _kk[696]
+                + _kk[1108] * _kk[1514] - _kk[1148] * _kk[1515]) * _kk[0])
+                - 0.089159
+                    * (_kk[1147] * _kk[1515] - 2.0 * _kk[1516] * _kk[696]
+                        + 13.2939 * _kk[1138]) * _kk[1]
+                - 0.089159
+                    * (-(_kk[1108] * _kk[1515]) + 2.0 * _kk[1516] * _kk[716]
+                        + 13.2939 * _kk[1148]) * _kk[0]
+                + _kk[747]
+                    * (-(_kk[1396] * _kk[1147])
+                        - 2.0 * (-(_kk[696] * _kk[1502]) + _kk[716] * _kk[1501])
+                        + _kk[1108] * _kk[1385])
+                + _kk[1]
+                    * (_kk[1138] * _kk[1515] - _kk[1518] * _kk[696]
+                        + _kk[1147] * _kk[1519] - _kk[1520] * _kk[716]
+                        + _kk[1108] * _kk[1509])) - _kk[613] * _kk[1521]
+            - _kk[1522] * _kk[151]) + _kk[602] * _kk[1310] + _kk[570] * _kk[1311];
+    _kk[1524] = _kk[1523] - (_kk[684] - _kk[681] * _kk[140] - _kk[682] * _kk[146]);
+    _kk[1525] = -(_kk[1495] * _kk[231]) - _kk[1472] * _kk[232] - _kk[1428] * _kk[112]
+        + _kk[1524] - _kk[1312] * _kk[108] - _kk[1448] * _kk[151];
+    _kk[1526] = _kk[230] * _kk[1495] - _kk[1525] * _kk[502];
+    _kk[1527] = -(_kk[1525] * _kk[504]) + _kk[1472] * _kk[224] - _kk[225] * _kk[1526];
+    _kk[1528] = -(_kk[1525] * _kk[509] + _kk[1526] * _kk[212] + _kk[1527] * _kk[221])
+        + _kk[1471];
+    _kk[1529] = -(_kk[1525] * _kk[511] + _kk[215] * _kk[1526] + _kk[1527] * _kk[222])
+        + _kk[1428];
+    _kk[1530] = -(_kk[1527] * _kk[219] + _kk[1525] * _kk[501] + _kk[200] * _kk[1526])
+        + _kk[1312];
+    _kk[1531] = _kk[1448]
+        - (_kk[1525] * _kk[507] + _kk[1527] * _kk[223] + _kk[213] * _kk[1526]);
+    _kk[1532] = _kk[1528] - _kk[1529] * _kk[216] - _kk[1530] * _kk[207]
+        - _kk[214] * _kk[1531];
+    _kk[1533] = _kk[1494]
+        - (_kk[514] * _kk[1525] + _kk[1526] * _kk[229] + _kk[1527] * _kk[515]);
+    _kk[1534] = -(_kk[225] * _kk[1532]) + _kk[1533] - _kk[190] * _kk[1531]
+        - _kk[1529] * _kk[189] - _kk[101] * _kk[1530];
+    _kk[1535] = _kk[1524]
+        - (_kk[520] * _kk[1526] + _kk[1527] * _kk[518] + _kk[1525] * _kk[519]);
+    _kk[1536] = -(_kk[232] * _kk[1532]) - _kk[151] * _kk[1531] - _kk[1530] * _kk[108]
+        - _kk[1529] * _kk[112] - _kk[1534] * _kk[231] + _kk[1535];
+    _kk[1537] = _kk[1525] * _kk[233] + _kk[1536] * _kk[233];
+    _kk[1538] = _kk[1] * _kk[189];
+    _kk[1539] = -_kk[19] + _kk[17];
+    _kk[1540] = _kk[14] * _kk[101];
+    _kk[1541] = -(-(_kk[189] * _kk[25]) - _kk[61] * _kk[101]) - _kk[1538] * _kk[23]
+        + _kk[0] * _kk[1540];
+    _kk[1542] = _kk[101] * _kk[23];
+    _kk[1543] = -(_kk[189] * _kk[11]) - _kk[1538] * _kk[14] - _kk[1542] * _kk[0]
+        + _kk[66] * _kk[101];
+    _kk[1544] = _kk[63] * _kk[1539] + _kk[1541] * _kk[20] + _kk[1543] * _kk[33]
+        + _kk[67] * _kk[33];
+    _kk[1545] = _kk[32] * _kk[190];
+    _kk[1546] = _kk[189] * _kk[0];
+    _kk[1547] = _kk[31] * _kk[190];
+    _kk[1548] = -(_kk[31] * _kk[1544] - _kk[69] * _kk[1545]) + _kk[32] * _kk[1546]
+        + _kk[1] * _kk[1547];
+    _kk[1549] = 0.0823 * _kk[1548];
+    _kk[1550] = 0.093 * _kk[1546];
+    _kk[1551] = 0.39225 * _kk[1543];
+    _kk[1552] = 0.13585 * _kk[1546];
+    _kk[1553] = -(0.1197 * _kk[1546]);
+    _kk[1554] = -(0.425 * _kk[7] * _kk[189]);
+    _kk[1555] = _kk[64] + _kk[20] * _kk[1543] + _kk[68] + _kk[22] * _kk[1541];
+    _kk[1556] = 0.09465 * _kk[1555];
+    _kk[1557] = _kk[61] * _kk[189] + _kk[14] * _kk[1546] + _kk[101] * _kk[25]
+        - _kk[1542] * _kk[1];
+    _kk[1558] = 0.39225 * _kk[1557];
+    _kk[1559] = _kk[1] * _kk[1540] - (_kk[66] * _kk[189] - _kk[101] * _kk[11])
+        + _kk[23] * _kk[1546];
+    _kk[1560] = _kk[1557] * _kk[33] + _kk[26] * _kk[33] + _kk[1559] * _kk[20]
+        + _kk[16] * _kk[1539];
+    _kk[1561] = -(_kk[1560] * _kk[31] - _kk[36] * _kk[1545])
+        - (_kk[1547] * _kk[0] - _kk[1538] * _kk[32]);
+    _kk[1562] = 0.0823 * _kk[1561];
+    _kk[1563] = 0.13585 * _kk[1538];
+    _kk[1564] = -(0.1197 * _kk[1538]);
+    _kk[1565] = _kk[34] + _kk[1557] * _kk[20] + _kk[35] + _kk[1559] * _kk[22];
+    _kk[1566] = 0.09465 * _kk[1565];
+    _kk[1567] = 0.093 * _kk[1538];
+    _kk[1568] = 0.425 * _kk[189] * _kk[58];
+    _kk[1569] = -(-(_kk[1538] * _kk[106])
+        + _kk[0]
+            * (_kk[1549] + _kk[1550] + _kk[1551] + _kk[1552] + _kk[1553] + _kk[1554]
+                + _kk[1556] - 0.13585 * _kk[1546]))
+        - ((_kk[1558] + _kk[1562] + _kk[1563] + _kk[1564] + _kk[1566]
+            - 0.13585 * _kk[1538] + _kk[1567] + _kk[1568]) * _kk[1]
+            + _kk[105] * _kk[1546]);
+    _kk[1570] = -(_kk[1558] + _kk[1563] + _kk[1564] + _kk[1566] + _kk[1567] + _kk[1568])
+        + _kk[1558] + _kk[1562] + _kk[1563] + _kk[1564] + _kk[1566] + _kk[1567]
+        + _kk[1568];
+    _kk[1571] = _kk[1549] + _kk[1550] + _kk[1551] + _kk[1552]
+        - (_kk[1550] + _kk[1551] + _kk[1552] + _kk[1553] + _kk[1554] + _kk[1556])
+        + _kk[1553] + _kk[1554] + _kk[1556];
+    _kk[1572] = _kk[201] * _kk[1561] - (_kk[1570] * _kk[70] + _kk[1548] * _kk[202])
+        + _kk[1571] * _kk[37];
+    _kk[1573] = -(_kk[1]
+        * (_kk[1558] + _kk[1562] + _kk[1563] + _kk[1564]
+            - (_kk[1563] + _kk[1564] + _kk[1568]) + _kk[1566] + _kk[1567] + _kk[1568])
+        + _kk[1546] * _kk[83])
+        - (-(_kk[1538] * _kk[82])
+            + (_kk[1549] + _kk[1550] - (_kk[1552] + _kk[1553] + _kk[1554]) + _kk[1551]
+                + _kk[1552] + _kk[1553] + _kk[1554] + _kk[1556]) * _kk[0]);
+    _kk[1574] = -(-(_kk[1538] * _kk[97])
+        + _kk[0]
+            * (_kk[1549] + _kk[1550] - (_kk[1551] + _kk[1552] + _kk[1553] + _kk[1554])
+                + _kk[1551] + _kk[1552] + _kk[1553] + _kk[1554] + _kk[1556]))
+        - (_kk[96] * _kk[1546]
+            + _kk[1]
+                * (_kk[1558] + _kk[1562] + _kk[1563] + _kk[1564]
+                    - (_kk[1558] + _kk[1563] + _kk[1564] + _kk[1568]) + _kk[1566]
+                    + _kk[1567] + _kk[1568]));
+    _kk[1575] = _kk[1549] + _kk[1550] + _kk[1551] + _kk[1552] + _kk[1553] + _kk[1554]
+        + _kk[1556] - (_kk[1550] + _kk[1551] + _kk[1552] + _kk[1553] + _kk[1554]);
+    _kk[1576] = _kk[1558] + _kk[1562] + _kk[1563] + _kk[1564] + _kk[1566]
+        - (_kk[1558] + _kk[1563] + _kk[1564] + _kk[1567] + _kk[1568]) + _kk[1567]
+        + _kk[1568];
+    _kk[1577] = _kk[1575] * _kk[27] - (_kk[1576] * _kk[75] + _kk[78] * _kk[1555])
+        + _kk[77] * _kk[1565];
+    _kk[1578] = u_shoulder_lift_joint * _kk[1569] + u_wrist_3_joint * _kk[1572]
+        + u_elbow_joint * _kk[1573] + u_wrist_1_joint * _kk[1574]
+        + u_wrist_2_joint * _kk[1577];
+    _kk[1579] = -(_kk[101] * _kk[47]) + _kk[1540];
+    _kk[1580] = 0.39225 * _kk[1579];
+    _kk[1581] = _kk[1542] + _kk[42] * _kk[101];
+    _kk[1582] = _kk[43] * _kk[1539] + _kk[33] * _kk[48] + _kk[1579] * _kk[33]
+        + _kk[20] * _kk[1581];
+    _kk[1583] = _kk[31] * _kk[1582];
+    _kk[1584] = _kk[235] * _kk[190];
+    _kk[1585] = -(0.0823 * (_kk[1583] - _kk[1584]));
+    _kk[1586] = _kk[1579] * _kk[20] + _kk[22] * _kk[1581] + _kk[51] + _kk[52];
+    _kk[1587] = 0.09465 * _kk[1586];
+    _kk[1588] = _kk[1580] + _kk[1585] + _kk[1587];
+    _kk[1589] = _kk[1588] * _kk[0];
+    _kk[1590] = -(_kk[87] * _kk[189]) + _kk[1589];
+    _kk[1591] = _kk[1558] + _kk[1562] + _kk[1563] + _kk[1564] + _kk[1566] + _kk[1567]
+        + _kk[1568];
+    _kk[1592] = _kk[1580] + _kk[1585] - 0.39225 * _kk[1579] + _kk[1587];
+    _kk[1593] = -(_kk[80] * _kk[1565] + _kk[27] * _kk[1592]) + _kk[1586] * _kk[78]
+        + _kk[1576] * _kk[49];
+    _kk[1594] = -(_kk[1580] + _kk[1587]) + _kk[1580] + _kk[1585] + _kk[1587];
+    _kk[1595] = -(_kk[1561] * _kk[204] + _kk[1594] * _kk[37])
+        - (-(_kk[202] * _kk[1584]) + _kk[54] * _kk[1570] + _kk[1583] * _kk[202]);
+    _kk[1596] = _kk[0] * _kk[1592] - _kk[94] * _kk[189];
+    _kk[1597] = -(_kk[103] * _kk[189]) + _kk[1589];
+    _kk[1598] = u_elbow_joint * _kk[1590] + u_shoulder_pan_joint * _kk[1591]
+        + u_wrist_2_joint * _kk[1593] + u_wrist_3_joint * _kk[1595]
+        + u_wrist_1_joint * _kk[1596] + u_shoulder_lift_joint * _kk[1597];
+    _kk[1599] = -(_kk[77] * _kk[1586] + _kk[1575] * _kk[49]) + _kk[75] * _kk[1592]
+        + _kk[80] * _kk[1555];
+    _kk[1600] = _kk[1] * _kk[1588];
+    _kk[1601] = _kk[1600] + _kk[57] * _kk[189];
+    _kk[1602] = _kk[1600] + _kk[104] * _kk[189];
+    _kk[1603] = -(_kk[1584] * _kk[201]) + _kk[1571] * _kk[54] + _kk[1583] * _kk[201]
+        + _kk[1548] * _kk[204] + _kk[1594] * _kk[70];
+    _kk[1604] = _kk[1549] + _kk[1550] + _kk[1551] + _kk[1552] + _kk[1553] + _kk[1554]
+        + _kk[1556];
+    _kk[1605] = _kk[189] * _kk[100] + _kk[1] * _kk[1592];
+    _kk[1606] = u_wrist_2_joint * _kk[1599] + u_elbow_joint * _kk[1601]
+        + u_shoulder_lift_joint * _kk[1602] + u_wrist_3_joint * _kk[1603]
+        - u_shoulder_pan_joint * _kk[1604] + u_wrist_1_joint * _kk[1605];
+    _kk[1607] = _kk[1578] * _kk[110] - _kk[109] * _kk[1598] + _kk[111] * _kk[1606];
+    _kk[1608] = -(_kk[147] * _kk[1578]) - _kk[150] * _kk[1606] - _kk[149] * _kk[1598];
+    _kk[1609] = _kk[1157] + _kk[1158];
+    _kk[1610] = -(_kk[729] * _kk[0]) - _kk[1609] * _kk[705] + _kk[1146];
+    _kk[1611] = _kk[1610] * _kk[1115];
+    _kk[1612] = -(_kk[705] * _kk[757]);
+    _kk[1613] = _kk[1177] + _kk[1612] + _kk[1179] + _kk[755];
+    _kk[1614] = -(_kk[705] * _kk[743]);
+    _kk[1615] = -(_kk[685] * _kk[716]);
+    _kk[1616] = _kk[1614] + _kk[1615] + _kk[1167];
+    _kk[1617] = _kk[729] * _kk[757] - _kk[754] * _kk[1] + _kk[711] * _kk[1613]
+        + _kk[1609] * _kk[756] - u_shoulder_pan_joint * _kk[1616] + _kk[700] * _kk[743]
+        + _kk[749] * _kk[696];
+    _kk[1618] = 2.6259 * _kk[1617];
+    _kk[1619] = _kk[716] * _kk[711] + _kk[700] * _kk[0] + _kk[721] * _kk[1]
+        - _kk[696] * _kk[705];
+    _kk[1620] = -(_kk[1113] * _kk[1619]);
+    _kk[1621] = -(2.0 * (_kk[1609] * _kk[1133] + _kk[1097] * _kk[696]));
+    _kk[1622] = _kk[1] * _kk[1496] + _kk[1611] + _kk[1618] + _kk[1620] + _kk[1621];
+    _kk[1623] = _kk[1619] * _kk[1140];
+    _kk[1624] = _kk[685] * _kk[696];
+    _kk[1625] = _kk[711] * _kk[743];
+    _kk[1626] = _kk[1624] + _kk[1153] + _kk[1625];
+    _kk[1627] = u_shoulder_pan_joint * _kk[1626] - _kk[749] * _kk[716]
+        - _kk[1609] * _kk[740] - _kk[721] * _kk[743] - _kk[754] * _kk[0]
+        - _kk[741] * _kk[729] - _kk[1613] * _kk[705];
+    _kk[1628] = 2.6259 * _kk[1627];
+    _kk[1629] = _kk[1107] - _kk[1] * _kk[729] + _kk[1609] * _kk[711];
+    _kk[1630] = -(_kk[1115] * _kk[1629]);
+    _kk[1631] = -(2.0 * (-(_kk[1609] * _kk[1102]) - _kk[1097] * _kk[716]));
+    _kk[1632] = _kk[1496] * _kk[0] + _kk[1623] + _kk[1628] + _kk[1630] + _kk[1631];
+    _kk[1633] = _kk[1113] * _kk[1629];
+    _kk[1634] = -(2.0 * (-(_kk[1102] * _kk[696]) + _kk[716] * _kk[1133]));
+    _kk[1635] = _kk[770] * _kk[1] + _kk[1616] * _kk[705] + _kk[741] * _kk[700]
+        + _kk[716] * _kk[756] - _kk[721] * _kk[757] - _kk[740] * _kk[696]
+        - _kk[711] * _kk[1626] + _kk[796] * _kk[0];
+    _kk[1636] = 2.6259 * _kk[1635];
+    _kk[1637] = -(_kk[1140] * _kk[1610]);
+    _kk[1638] = -(_kk[1] * _kk[1326]) + _kk[1633] - _kk[1340] * _kk[0] + _kk[1634]
+        + _kk[1636] + _kk[1637];
+    _kk[1639] = -(_kk[716] * _kk[1129]);
+    _kk[1640] = -(_kk[1635] * _kk[1140]);
+    _kk[1641] = _kk[1111] * _kk[1629];
+    _kk[1642] = _kk[1609] * _kk[1259];
+    _kk[1643] = -(_kk[1048] * _kk[696]);
+    _kk[1644] = _kk[1619] * _kk[1184];
+    _kk[1645] = _kk[1610] * _kk[1142];
+    _kk[1646] = _kk[1115] * _kk[1617];
+    _kk[1647] = _kk[1]
+        * (_kk[741] * _kk[1496] + _kk[1639] + _kk[1640] + _kk[1498] * _kk[0] + _kk[1641]
+            + _kk[1642] + _kk[1643] + _kk[1644] + _kk[1645] + _kk[1646]
+            + _kk[1326] * _kk[743]);
+    _kk[1648] = _kk[1109] * _kk[1629];
+    _kk[1649] = -(_kk[1121] * _kk[716]);
+    _kk[1650] = -(_kk[1627] * _kk[1115]);
+    _kk[1651] = _kk[1169] * _kk[1619];
+    _kk[1652] = _kk[1610] * _kk[1111];
+    _kk[1653] = -(_kk[696] * _kk[1094]);
+    _kk[1654] = _kk[1227] * _kk[1609];
+    _kk[1655] = _kk[1113] * _kk[1635];
+    _kk[1656] = -((_kk[1648] + _kk[1649] + _kk[1650] + _kk[1651] + _kk[1652]
+        + _kk[1498] * _kk[1] - _kk[1340] * _kk[743] + _kk[1653] + _kk[1654]
+        - _kk[1496] * _kk[757] + _kk[1655]) * _kk[0]);
+    _kk[1657] = _kk[99] * _kk[1598] + _kk[93] * _kk[1606] + _kk[95] * _kk[1578];
+    _kk[1658] = _kk[1560] * _kk[32] - (-(_kk[1545] * _kk[0]) - _kk[1538] * _kk[31])
+        + _kk[36] * _kk[1547];
+    _kk[1659] = _kk[1607] * _kk[13];
+    _kk[1660] = -(0.1197 * _kk[1659]) + 0.13585 * _kk[1659];
+    _kk[1661] = _kk[1660] * _kk[10];
+    _kk[1662] = _kk[101] * _kk[9];
+    _kk[1663] = _kk[255] * _kk[1662];
+    _kk[1664] = _kk[1607] * _kk[41];
+    _kk[1665] = 0.13585 * _kk[1607] * _kk[6] + 0.1197 * _kk[1664];
+    _kk[1666] = -(-(_kk[101] * _kk[260]) + _kk[1665] * _kk[9]);
+    _kk[1667] = -(0.39225 * _kk[1657]) + _kk[1661] + _kk[1663] + _kk[1666];
+    _kk[1668] = _kk[1667] * _kk[22];
+    _kk[1669] = _kk[252] * _kk[1662] + _kk[1665] * _kk[10] + _kk[1660] * _kk[9]
+        - _kk[101] * _kk[256];
+    _kk[1670] = _kk[20] * _kk[1669];
+    _kk[1671] = u_shoulder_pan_joint * _kk[101];
+    _kk[1672] = _kk[14] * _kk[1671] - _kk[47] * _kk[1671] - _kk[1607] * _kk[23]
+        - _kk[1607] * _kk[42];
+    _kk[1673] = -(_kk[1607] * _kk[47]) + _kk[42] * _kk[1671]
+        - (-(_kk[23] * _kk[1671]) - _kk[1607] * _kk[14]);
+    _kk[1674] = _kk[1672] * _kk[33] + _kk[33] * _kk[275] + _kk[1673] * _kk[20]
+        + _kk[280] * _kk[1539];
+    _kk[1675] = _kk[1668] + _kk[265] + _kk[268] + _kk[1670] + 0.093 * _kk[1674];
+    _kk[1676] = _kk[1675] * _kk[120];
+    _kk[1677] = -(0.39225 * _kk[1673]) + 0.425 * _kk[1664];
+    _kk[1678] = _kk[1677] * _kk[31];
+    _kk[1679] = -(_kk[303] * _kk[1545]);
+    _kk[1680] = _kk[301] * _kk[1547];
+    _kk[1681] = -(_kk[1657] * _kk[32]) + _kk[1547] * _kk[295]
+        - (_kk[1674] * _kk[31] - _kk[294] * _kk[1545]);
+    _kk[1682] = _kk[1672] * _kk[20];
+    _kk[1683] = _kk[22] * _kk[1673];
+    _kk[1684] = _kk[292] + _kk[293] + _kk[1682] + _kk[1683];
+    _kk[1685] = _kk[267] * _kk[33];
+    _kk[1686] = _kk[33] * _kk[1669];
+    _kk[1687] = _kk[1667] * _kk[20];
+    _kk[1688] = _kk[261] * _kk[1539];
+    _kk[1689] = -(0.093 * _kk[1684]) + _kk[1685] + _kk[1686] + _kk[1687] + _kk[1688];
+    _kk[1690] = _kk[1689] * _kk[32];
+    _kk[1691] = _kk[1678] + _kk[1679] + _kk[1680] + 0.09465 * _kk[1681] + _kk[1690];
+    _kk[1692] = _kk[1691] * _kk[119];
+    _kk[1693] = _kk[292] - _kk[1608] + _kk[293] + _kk[1682] + _kk[1683];
+    _kk[1694] = _kk[1674] * _kk[32] - _kk[1657] * _kk[31] + _kk[294] * _kk[1547]
+        - _kk[1545] * _kk[295];
+    _kk[1695] = -(_kk[1693] * _kk[119]) + _kk[120] * _kk[1694];
+    _kk[1696] = _kk[1676] + _kk[1692] + 0.0823 * _kk[1695];
+    _kk[1697] = -(0.1197 * _kk[1607] * _kk[246]) - 0.13585 * _kk[1607] * _kk[614];
+    _kk[1698] = _kk[1607] * _kk[605];
+    _kk[1699] = 0.13585 * _kk[1698] - 0.1197 * _kk[1698];
+    _kk[1700] = _kk[242] * _kk[1662]
+        + u_elbow_joint * (_kk[1661] + _kk[1663] + _kk[1666]) + _kk[1697] * _kk[9]
+        - _kk[1657] * _kk[257] - _kk[101] * _kk[263] + _kk[1699] * _kk[10];
+    _kk[1701] = -(-(_kk[101] * _kk[243]) + _kk[1699] * _kk[9]) + _kk[1697] * _kk[10]
+        + _kk[249] * _kk[1662] - (-(_kk[261] * _kk[1657]) + u_elbow_joint * _kk[1669]);
+    _kk[1702] = -(u_elbow_joint * _kk[1672] - _kk[1657] * _kk[280])
+        - (-(_kk[1607] * _kk[284]) - _kk[271] * _kk[1671])
+        - (_kk[238] * _kk[1540] - _kk[1607] * _kk[617]);
+    _kk[1703] = -(_kk[1607] * _kk[271]) + _kk[1671] * _kk[284]
+        - (-(_kk[1542] * _kk[238]) - _kk[1607] * _kk[625]) - _kk[1657] * _kk[275]
+        + u_elbow_joint * _kk[1673];
+    _kk[1704] = _kk[1702] * _kk[20] + _kk[1703] * _kk[33] + _kk[286] * _kk[33]
+        - u_wrist_1_joint * _kk[1684] + _kk[276] * _kk[1539];
+    _kk[1705] = _kk[20] * _kk[1700] + _kk[325] + _kk[1701] * _kk[22]
+        + u_wrist_1_joint * (_kk[1685] + _kk[1686] + _kk[1687] + _kk[1688])
+        + 0.093 * _kk[1704] + _kk[330];
+    _kk[1706] = _kk[277] + u_wrist_1_joint * _kk[1674] + _kk[22] * _kk[1702]
+        + _kk[1703] * _kk[20] + _kk[287];
+    _kk[1707] = u_wrist_2_joint * _kk[1681] - _kk[1608] * _kk[312] + _kk[1704] * _kk[32]
+        + _kk[288] * _kk[1547];
+    _kk[1708] = _kk[119] * _kk[1694] + _kk[1693] * _kk[120];
+    _kk[1709] = -(-(_kk[301] * _kk[1545]) + _kk[1689] * _kk[31]);
+    _kk[1710] = _kk[1677] * _kk[32];
+    _kk[1711] = _kk[303] * _kk[1547];
+    _kk[1712] = _kk[1709] - 0.09465 * _kk[1694] + _kk[1710] + _kk[1711];
+    _kk[1713] = _kk[33] * _kk[264] - 0.093 * _kk[1706] + _kk[33] * _kk[1700]
+        + _kk[259] * _kk[1539]
+        - u_wrist_1_joint * (_kk[1668] + _kk[265] + _kk[268] + _kk[1670])
+        + _kk[1701] * _kk[20];
+    _kk[1714] = -(0.39225 * _kk[1702]) - 0.425 * _kk[1698];
+    _kk[1715] = 0.09465
+        * (-(_kk[1704] * _kk[31] - _kk[288] * _kk[1545])
+            - (u_wrist_2_joint * _kk[1694] - _kk[1608] * _kk[296]))
+        + _kk[1547] * _kk[331] - _kk[323] * _kk[1608] - _kk[332] * _kk[1545]
+        + _kk[32] * _kk[1713] + u_wrist_2_joint * (_kk[1709] + _kk[1710] + _kk[1711])
+        + _kk[1714] * _kk[31];
+    _kk[1716] = _kk[1696] * _kk[309] - _kk[1705] * _kk[119]
+        - 0.0823
+            * (_kk[1706] * _kk[120] + _kk[1707] * _kk[119] + u_wrist_3_joint * _kk[1695])
+        + _kk[1681] * _kk[322] - (_kk[305] * _kk[1708] + _kk[1712] * _kk[300])
+        + _kk[1715] * _kk[120] - u_wrist_3_joint * (_kk[1676] + _kk[1692]);
+    _kk[1717] = -(_kk[1675] * _kk[119]);
+    _kk[1718] = _kk[1691] * _kk[120];
+    _kk[1719] = _kk[1717] + _kk[1718] - 0.0823 * _kk[1708];
+    _kk[1720] = _kk[332] * _kk[1547] + _kk[351] * _kk[1708]
+        - (-(_kk[1608] * _kk[361])
+            + u_wrist_2_joint * (_kk[1678] + _kk[1679] + _kk[1680] + _kk[1690]))
+        - (_kk[31] * _kk[1713] - _kk[1545] * _kk[331])
+        - (_kk[1695] * _kk[322] + _kk[1696] * _kk[321]) - 0.09465 * _kk[1707]
+        + _kk[300] * _kk[1719] + _kk[1714] * _kk[32];
+    _kk[1721] = _kk[1715] * _kk[119] + _kk[1695] * _kk[305]
+        + u_wrist_3_joint * (_kk[1717] + _kk[1718])
+        + 0.0823
+            * (_kk[1707] * _kk[120] - _kk[1706] * _kk[119] - u_wrist_3_joint * _kk[1708])
+        + _kk[1712] * _kk[321] + _kk[1705] * _kk[120]
+        - (_kk[309] * _kk[1719] + _kk[1681] * _kk[351]);
+    _kk[1722] = _kk[1605] * _kk[525] + _kk[1599] * _kk[563] + _kk[1603] * _kk[527]
+        - _kk[1604] * _kk[677] + _kk[1602] * _kk[523] + _kk[1601] * _kk[528]
+        + ((_kk[1658] * _kk[119] + _kk[120] * _kk[1565]) * _kk[356]
+            + _kk[1716] * _kk[369] + _kk[37] * _kk[1720] + _kk[1721] * _kk[372]
+            + (-(_kk[1565] * _kk[119]) + _kk[1658] * _kk[120]) * _kk[344]
+            + _kk[364] * _kk[1561]);
+    _kk[1723] = _kk[31] * _kk[1546] + _kk[69] * _kk[1547] + _kk[32] * _kk[1544]
+        - _kk[1] * _kk[1545];
+    _kk[1724] = _kk[1591] * _kk[677] + _kk[1593] * _kk[563] + _kk[523] * _kk[1597]
+        + _kk[1596] * _kk[525] + _kk[1590] * _kk[528] + _kk[1595] * _kk[527]
+        + (_kk[1716] * _kk[377] + _kk[70] * _kk[1720] + _kk[1548] * _kk[364]
+            + (_kk[1723] * _kk[119] + _kk[120] * _kk[1555]) * _kk[356]
+            + (_kk[1723] * _kk[120] - _kk[119] * _kk[1555]) * _kk[344]
+            + _kk[1721] * _kk[380]);
+    _kk[1725] = _kk[1577] * _kk[563] + _kk[1569] * _kk[523] + _kk[1572] * _kk[527]
+        + _kk[528] * _kk[1573] + _kk[1574] * _kk[525]
+        + ((-(_kk[1586] * _kk[119]) + _kk[1582] * _kk[668] + _kk[669] * _kk[190])
+            * _kk[344] + _kk[1721] * _kk[359]
+            + (_kk[666] * _kk[190] + _kk[667] * _kk[1582] + _kk[1586] * _kk[120])
+                * _kk[356]
+            - (-(_kk[364] * _kk[1584]) + _kk[54] * _kk[1720] + _kk[364] * _kk[1583])
+            + _kk[1716] * _kk[237]);
+    _kk[1726] = _kk[111] * _kk[1722] - _kk[109] * _kk[1724] + _kk[110] * _kk[1725];
+    _kk[1727] = _kk[1724] * _kk[99] + _kk[95] * _kk[1725] + _kk[93] * _kk[1722];
+    _kk[1728] = -(_kk[1724] * _kk[149]) - _kk[147] * _kk[1725] - _kk[150] * _kk[1722];
+    _kk[1729] = -(_kk[129] * _kk[1728]);
+    _kk[1730] = _kk[1569] * _kk[1311]
+        - (-(_kk[1607] * _kk[1503]) - _kk[1608] * _kk[1504] - _kk[1522] * _kk[190]
+            + (-(0.089159 * _kk[1622] * _kk[1]) - 0.089159 * _kk[1632] * _kk[0]
+                + _kk[1638] * _kk[747] + _kk[1647] + _kk[1656]) - _kk[1500] * _kk[101]
+            - _kk[1657] * _kk[1521]) + _kk[1309] * _kk[1602] + _kk[1597] * _kk[1310]
+        - (-(_kk[1726] * _kk[140]) - _kk[146] * _kk[1727] + _kk[1729]);
+    _kk[1731] = -(-(_kk[210] * _kk[1726]) - 0.0171364731454 * _kk[1727] * _kk[32])
+        + (-(_kk[1462] + _kk[1459] * _kk[1629] + _kk[1463] + _kk[1460] * _kk[1617]
+            + _kk[1458] * _kk[1627] + _kk[1451] * _kk[1619] + _kk[1610] * _kk[1457]
+            + _kk[1453] * _kk[1609] + _kk[1635] * _kk[1456] - _kk[101] * _kk[1465]
+            - _kk[1657] * _kk[1470] - _kk[1607] * _kk[1453] - _kk[1608] * _kk[1464]
+            - _kk[190] * _kk[1461]) + _kk[1572] * _kk[1311] + _kk[1595] * _kk[1310]
+            + _kk[1309] * _kk[1603]);
+    _kk[1732] = -(-(_kk[741] * _kk[1340]) - _kk[1113] * _kk[1617] - _kk[0] * _kk[1386]
+        + _kk[1326] * _kk[757] + _kk[1627] * _kk[1140] - _kk[1] * _kk[1397]
+        + _kk[1169] * _kk[1629] - _kk[696] * _kk[1369] + _kk[1610] * _kk[1184]
+        + _kk[1609] * _kk[1417] + _kk[1619] * _kk[1401] - _kk[716] * _kk[1382]
+        - _kk[1325] * _kk[1608] - _kk[1657] * _kk[1403] - _kk[190] * _kk[1412]
+        - _kk[1607] * _kk[1427] - _kk[101] * _kk[1419]) + _kk[1591] * _kk[1310]
+        - _kk[1309] * _kk[1604];
+    _kk[1733] = -(-(_kk[1727] * _kk[166]) - _kk[187] * _kk[1726] - _kk[163] * _kk[1728])
+        + _kk[1732];
+    _kk[1734] = -(-(_kk[1727] * _kk[129]) - _kk[163] * _kk[1726] - _kk[157] * _kk[1728])
+        + (_kk[1593] * _kk[1310] + _kk[1577] * _kk[1311] + _kk[1309] * _kk[1599]
+            - (-(_kk[1607] * _kk[1433]) - _kk[1447] * _kk[190]
+                + (_kk[1431] * _kk[1619] + _kk[1617] * _kk[1440] + _kk[1609] * _kk[1433]
+                    + _kk[1434] * _kk[1629] + _kk[1610] * _kk[1439] + _kk[1436]
+                    + _kk[1438] + _kk[1635] * _kk[1430] + _kk[1627] * _kk[1432])
+                - _kk[101] * _kk[1441] - _kk[1429] * _kk[1608] - _kk[1657] * _kk[1446]));
+    _kk[1735] = _kk[1590] * _kk[1310]
+        - (-(_kk[1657] * _kk[1188]) - _kk[1024] * _kk[190] - _kk[101] * _kk[1274]
+            - _kk[1608] * _kk[1291]
+            + (_kk[1638] * _kk[745] - _kk[753] * _kk[1632] - _kk[1622] * _kk[739]
+                + _kk[1647] + _kk[1656]) - _kk[1607] * _kk[1275]) + _kk[1309] * _kk[1601]
+        + _kk[1311] * _kk[1573]
+        - (-(_kk[1727] * _kk[167]) - _kk[1726] * _kk[166] + _kk[1729]);
+    _kk[1736] = _kk[1731] - _kk[216] * _kk[1733] - _kk[1734] * _kk[214]
+        - _kk[1735] * _kk[207];
+    _kk[1737] = _kk[1574] * _kk[1311]
+        - (-(_kk[741] * (_kk[1611] + _kk[1618] + _kk[1620] + _kk[1621]))
+            + (_kk[1633] + _kk[1634] + _kk[1636] + _kk[1637]) * _kk[743]
+            - (_kk[1648] + _kk[1649] + _kk[1650] + _kk[1651] + _kk[1652] + _kk[1653]
+                + _kk[1654] + _kk[1655]) * _kk[0]
+            - (_kk[1623] + _kk[1628] + _kk[1630] + _kk[1631]) * _kk[757]
+            + _kk[1]
+                * (_kk[1639] + _kk[1640] + _kk[1641] + _kk[1642] + _kk[1643] + _kk[1644]
+                    + _kk[1645] + _kk[1646]) - _kk[1607] * _kk[1479]
+            - _kk[1657] * _kk[1493] - _kk[101] * _kk[1487] - _kk[190] * _kk[1488]
+            - _kk[1608] * _kk[1473]) + _kk[1605] * _kk[1309] + _kk[1596] * _kk[1310];
+    _kk[1738] = -(-(_kk[1727] * _kk[197]) - _kk[194] * _kk[1726] + _kk[1729])
         + _kk[1737];
-    _kk[2557] = _kk[1732]
-        - (_kk[1740] * _kk[594] + _kk[1752] * _kk[593] + _kk[592] * _kk[1746]);
-    _kk[2558] = _kk[1736]
-        - (_kk[1740] * _kk[589] + _kk[588] * _kk[1752] + _kk[223] * _kk[1746]);
-    _kk[2559] = _kk[1733]
-        - (_kk[1740] * _kk[583] + _kk[1752] * _kk[190] + _kk[226] * _kk[1746]);
-    _kk[2560] = _kk[2555] * _kk[81] + _kk[2556] * _kk[181] + _kk[2557] * _kk[94]
-        + _kk[2558] * _kk[209] + _kk[86] * _kk[2559];
-    _kk[2561] = _kk[1734]
-        - (_kk[1740] * _kk[581] + _kk[218] * _kk[1746] + _kk[1752] * _kk[196]);
-    _kk[2562] = -(_kk[2558] * _kk[206] + _kk[76] * _kk[2561] + _kk[35] * _kk[2559]
-        + _kk[83] * _kk[2555] + _kk[96] * _kk[2557] + _kk[2556] * _kk[183])
-        + _kk[812] * _kk[2560];
-    _kk[2563] = _kk[2560] * _kk[810] - _kk[2562] * _kk[816]
-        - (_kk[100] * _kk[2557] + _kk[77] * _kk[2559] - _kk[56] * _kk[2561]
-            + _kk[88] * _kk[2555] + _kk[210] * _kk[2558] + _kk[2556] * _kk[184]);
-    _kk[2564] = _kk[817] * _kk[816];
-    _kk[2565] = _kk[2544] * _kk[815] - _kk[2564] * _kk[2545];
-    _kk[2566] = -(_kk[2554] * _kk[2564]) + _kk[2553] * _kk[815];
-    _kk[2567] = _kk[2562] * _kk[815] - _kk[2563] * _kk[2564];
-    _kk[2568] = _kk[810] * _kk[817];
-    _kk[2569] = -(_kk[593] * _kk[2428] + _kk[1982] * _kk[594] + _kk[592] * _kk[2422])
-        + _kk[1979];
-    _kk[2570] = _kk[1977]
-        - (_kk[1982] * _kk[585] + _kk[224] * _kk[2422] + _kk[195] * _kk[2428]);
-    _kk[2571] = _kk[1975]
-        - (_kk[226] * _kk[2422] + _kk[190] * _kk[2428] + _kk[1982] * _kk[583]);
-    _kk[2572] = -(_kk[1982] * _kk[579] + _kk[225] * _kk[2422] + _kk[2428] * _kk[197])
+    _kk[1739] = _kk[1738] - _kk[225] * _kk[1736] - _kk[1734] * _kk[190]
+        - _kk[101] * _kk[1735] - _kk[189] * _kk[1733];
+    _kk[1740] = _kk[1730] - _kk[232] * _kk[1736] - _kk[1739] * _kk[231]
+        - _kk[108] * _kk[1735] - _kk[1734] * _kk[151] - _kk[112] * _kk[1733];
+    _kk[1741] = -(_kk[502] * _kk[1740]) + _kk[230] * _kk[1739];
+    _kk[1742] = -(_kk[504] * _kk[1740]) - _kk[1741] * _kk[225] + _kk[1736] * _kk[224];
+    _kk[1743] = -(_kk[507] * _kk[1740] + _kk[1741] * _kk[213] + _kk[1742] * _kk[223])
+        + _kk[1734];
+    _kk[1744] = _kk[1731]
+        - (_kk[1741] * _kk[212] + _kk[221] * _kk[1742] + _kk[509] * _kk[1740]);
+    _kk[1745] = -(_kk[511] * _kk[1740] + _kk[1741] * _kk[215] + _kk[1742] * _kk[222])
+        + _kk[1733];
+    _kk[1746] = _kk[1735]
+        - (_kk[1741] * _kk[200] + _kk[501] * _kk[1740] + _kk[219] * _kk[1742]);
+    _kk[1747] = -(_kk[1743] * _kk[214]) + _kk[1744] - _kk[216] * _kk[1745]
+        - _kk[1746] * _kk[207];
+    _kk[1748] = _kk[1738]
+        - (_kk[1742] * _kk[515] + _kk[514] * _kk[1740] + _kk[1741] * _kk[229]);
+    _kk[1749] = -(_kk[1743] * _kk[190]) - _kk[189] * _kk[1745] - _kk[225] * _kk[1747]
+        - _kk[101] * _kk[1746] + _kk[1748];
+    _kk[1750] = _kk[1730]
+        - (_kk[519] * _kk[1740] + _kk[518] * _kk[1742] + _kk[1741] * _kk[520]);
+    _kk[1751] = -(_kk[232] * _kk[1747]) - _kk[1749] * _kk[231] - _kk[112] * _kk[1745]
+        - _kk[108] * _kk[1746] + _kk[1750] - _kk[1743] * _kk[151];
+    _kk[1752] = _kk[233] * _kk[1740] + _kk[1751] * _kk[233];
+    _kk[1753] = _kk[14] * _kk[207];
+    _kk[1754] = -(_kk[47] * _kk[207]) + _kk[1753];
+    _kk[1755] = _kk[23] * _kk[207];
+    _kk[1756] = _kk[42] * _kk[207] + _kk[1755];
+    _kk[1757] = _kk[1754] * _kk[33] + _kk[1756] * _kk[20];
+    _kk[1758] = _kk[1757] * _kk[31];
+    _kk[1759] = _kk[235] * _kk[214];
+    _kk[1760] = -(0.0823 * (_kk[1758] - _kk[1759]));
+    _kk[1761] = _kk[1754] * _kk[20] + _kk[1756] * _kk[22];
+    _kk[1762] = 0.09465 * _kk[1761];
+    _kk[1763] = 0.39225 * _kk[1754];
+    _kk[1764] = _kk[1760] + _kk[1762] + _kk[1763];
+    _kk[1765] = _kk[1] * _kk[1764];
+    _kk[1766] = _kk[1765] + _kk[57] * _kk[216];
+    _kk[1767] = _kk[104] * _kk[216] + _kk[1765];
+    _kk[1768] = _kk[216] * _kk[0];
+    _kk[1769] = 0.093 * _kk[1768];
+    _kk[1770] = -(0.425 * _kk[7] * _kk[216]);
+    _kk[1771] = -(0.1197 * _kk[1768]);
+    _kk[1772] = 0.13585 * _kk[1768];
+    _kk[1773] = _kk[1] * _kk[216];
+    _kk[1774] = _kk[66] * _kk[207] - _kk[0] * _kk[1755] - _kk[14] * _kk[1773]
+        - _kk[11] * _kk[216];
+    _kk[1775] = 0.39225 * _kk[1774];
+    _kk[1776] = -(-(_kk[216] * _kk[25]) - _kk[61] * _kk[207]) - _kk[1773] * _kk[23]
+        + _kk[1753] * _kk[0];
+    _kk[1777] = _kk[1774] * _kk[33] + _kk[1776] * _kk[20];
+    _kk[1778] = _kk[32] * _kk[214];
+    _kk[1779] = _kk[31] * _kk[214];
+    _kk[1780] = -(_kk[1777] * _kk[31] - _kk[1778] * _kk[69]) + _kk[1] * _kk[1779]
+        + _kk[1768] * _kk[32];
+    _kk[1781] = 0.0823 * _kk[1780];
+    _kk[1782] = _kk[1776] * _kk[22] + _kk[1774] * _kk[20];
+    _kk[1783] = 0.09465 * _kk[1782];
+    _kk[1784] = _kk[1769] + _kk[1770]
+        - (_kk[1769] + _kk[1770] + _kk[1771] + _kk[1772] + _kk[1775]) + _kk[1781]
+        + _kk[1771] + _kk[1783] + _kk[1772] + _kk[1775];
+    _kk[1785] = _kk[1760] + _kk[1762] - 0.39225 * _kk[1754] + _kk[1763];
+    _kk[1786] = -(_kk[49] * _kk[1784] + _kk[77] * _kk[1761]) + _kk[80] * _kk[1782]
+        + _kk[75] * _kk[1785];
+    _kk[1787] = _kk[1] * _kk[1785] + _kk[216] * _kk[100];
+    _kk[1788] = -(_kk[1762] + _kk[1763]) + _kk[1760] + _kk[1762] + _kk[1763];
+    _kk[1789] = _kk[1769] + _kk[1770]
+        - (_kk[1769] + _kk[1770] + _kk[1771] + _kk[1783] + _kk[1772] + _kk[1775])
+        + _kk[1781] + _kk[1771] + _kk[1783] + _kk[1772] + _kk[1775];
+    _kk[1790] = _kk[1758] * _kk[201] - _kk[1759] * _kk[201] + _kk[1780] * _kk[204]
+        + _kk[1788] * _kk[70] + _kk[54] * _kk[1789];
+    _kk[1791] = _kk[1769] + _kk[1770] + _kk[1781] + _kk[1771] + _kk[1783] + _kk[1772]
+        + _kk[1775];
+    _kk[1792] = -(_kk[66] * _kk[216] - _kk[11] * _kk[207]) + _kk[1768] * _kk[23]
+        + _kk[1] * _kk[1753];
+    _kk[1793] = -(_kk[1] * _kk[1755]) + _kk[25] * _kk[207] + _kk[14] * _kk[1768]
+        + _kk[61] * _kk[216];
+    _kk[1794] = _kk[20] * _kk[1792] + _kk[33] * _kk[1793];
+    _kk[1795] = _kk[32] * _kk[1794] - (-(_kk[31] * _kk[1773]) - _kk[1778] * _kk[0])
+        + _kk[36] * _kk[1779];
+    _kk[1796] = _kk[20] * _kk[1793] + _kk[22] * _kk[1792];
+    _kk[1797] = -(0.1197 * _kk[1773]);
+    _kk[1798] = 0.13585 * _kk[1773];
+    _kk[1799] = 0.39225 * _kk[1793];
+    _kk[1800] = 0.425 * _kk[58] * _kk[216];
+    _kk[1801] = 0.093 * _kk[1773];
+    _kk[1802] = -(-(_kk[32] * _kk[1773]) + _kk[1779] * _kk[0])
+        - (_kk[31] * _kk[1794] - _kk[1778] * _kk[36]);
+    _kk[1803] = 0.0823 * _kk[1802];
+    _kk[1804] = 0.09465 * _kk[1796];
+    _kk[1805] = _kk[1797] + _kk[1798]
+        - (_kk[1797] + _kk[1798] + _kk[1799] + _kk[1800] + _kk[1801]) + _kk[1803]
+        + _kk[1799] + _kk[1804] + _kk[1800] + _kk[1801];
+    _kk[1806] = _kk[49] * _kk[1805] - (_kk[1796] * _kk[80] + _kk[27] * _kk[1785])
+        + _kk[78] * _kk[1761];
+    _kk[1807] = _kk[0] * _kk[1764];
+    _kk[1808] = _kk[1807] - _kk[103] * _kk[216];
+    _kk[1809] = _kk[1785] * _kk[0] - _kk[94] * _kk[216];
+    _kk[1810] = _kk[1797] + _kk[1798] + _kk[1803] + _kk[1799]
+        - (_kk[1797] + _kk[1798] + _kk[1799] + _kk[1804] + _kk[1800] + _kk[1801])
+        + _kk[1804] + _kk[1800] + _kk[1801];
+    _kk[1811] = -(_kk[1758] * _kk[202] + _kk[54] * _kk[1810] - _kk[1759] * _kk[202])
+        - (_kk[204] * _kk[1802] + _kk[1788] * _kk[37]);
+    _kk[1812] = _kk[1797] + _kk[1798] + _kk[1803] + _kk[1799] + _kk[1804] + _kk[1800]
+        + _kk[1801];
+    _kk[1813] = _kk[1807] - _kk[87] * _kk[216];
+    _kk[1814] = u_wrist_2_joint * _kk[1806] + u_shoulder_lift_joint * _kk[1808]
+        + u_wrist_1_joint * _kk[1809] + u_wrist_3_joint * _kk[1811]
+        + u_shoulder_pan_joint * _kk[1812] + u_elbow_joint * _kk[1813];
+    _kk[1815] = -(_kk[75] * _kk[1805] + _kk[78] * _kk[1782]) + _kk[27] * _kk[1784]
+        + _kk[1796] * _kk[77];
+    _kk[1816] = -(_kk[1]
+        * (_kk[1797] + _kk[1798] + _kk[1803] + _kk[1799]
+            - (_kk[1797] + _kk[1798] + _kk[1800]) + _kk[1804] + _kk[1800] + _kk[1801])
+        + _kk[1768] * _kk[83])
+        - (-(_kk[82] * _kk[1773])
+            + (_kk[1769] + _kk[1770] - (_kk[1770] + _kk[1771] + _kk[1772]) + _kk[1781]
+                + _kk[1771] + _kk[1783] + _kk[1772] + _kk[1775]) * _kk[0]);
+    _kk[1817] = -((_kk[1797] - 0.13585 * _kk[1773] + _kk[1798] + _kk[1803] + _kk[1799]
+        + _kk[1804] + _kk[1800] + _kk[1801]) * _kk[1] + _kk[1768] * _kk[105])
+        - (-(_kk[1773] * _kk[106])
+            + (_kk[1769] + _kk[1770] - 0.13585 * _kk[1768] + _kk[1781] + _kk[1771]
+                + _kk[1783] + _kk[1772] + _kk[1775]) * _kk[0]);
+    _kk[1818] = _kk[201] * _kk[1802] - (_kk[1780] * _kk[202] + _kk[70] * _kk[1810])
+        + _kk[37] * _kk[1789];
+    _kk[1819] = -(-(_kk[97] * _kk[1773])
+        + (_kk[1769] + _kk[1770] + _kk[1781] + _kk[1771] + _kk[1783]
+            - (_kk[1770] + _kk[1771] + _kk[1772] + _kk[1775]) + _kk[1772] + _kk[1775])
+            * _kk[0])
+        - (_kk[96] * _kk[1768]
+            + (_kk[1797] + _kk[1798] + _kk[1803]
+                - (_kk[1797] + _kk[1798] + _kk[1799] + _kk[1800]) + _kk[1799] + _kk[1804]
+                + _kk[1800] + _kk[1801]) * _kk[1]);
+    _kk[1820] = u_wrist_2_joint * _kk[1815] + u_elbow_joint * _kk[1816]
+        + u_shoulder_lift_joint * _kk[1817] + u_wrist_3_joint * _kk[1818]
+        + u_wrist_1_joint * _kk[1819];
+    _kk[1821] = u_wrist_3_joint * _kk[1790] + u_shoulder_lift_joint * _kk[1767]
+        + u_wrist_1_joint * _kk[1787] - u_shoulder_pan_joint * _kk[1791]
+        + u_elbow_joint * _kk[1766] + u_wrist_2_joint * _kk[1786];
+    _kk[1822] = -(_kk[1814] * _kk[149]) - _kk[1820] * _kk[147] - _kk[150] * _kk[1821];
+    _kk[1823] = -(_kk[1778] * _kk[303]);
+    _kk[1824] = u_shoulder_pan_joint * _kk[207];
+    _kk[1825] = _kk[111] * _kk[1821] - _kk[109] * _kk[1814] + _kk[1820] * _kk[110];
+    _kk[1826] = -(_kk[47] * _kk[1824]) - _kk[42] * _kk[1825] - _kk[23] * _kk[1825]
+        + _kk[14] * _kk[1824];
+    _kk[1827] = _kk[1826] * _kk[20];
+    _kk[1828] = -(_kk[47] * _kk[1825]) + _kk[42] * _kk[1824]
+        - (-(_kk[23] * _kk[1824]) - _kk[14] * _kk[1825]);
+    _kk[1829] = _kk[1828] * _kk[22];
+    _kk[1830] = _kk[1827] + _kk[1829];
+    _kk[1831] = _kk[41] * _kk[1825];
+    _kk[1832] = 0.13585 * _kk[6] * _kk[1825] + 0.1197 * _kk[1831];
+    _kk[1833] = _kk[13] * _kk[1825];
+    _kk[1834] = -(0.1197 * _kk[1833]) + 0.13585 * _kk[1833];
+    _kk[1835] = _kk[9] * _kk[207];
+    _kk[1836] = _kk[1832] * _kk[10] + _kk[1834] * _kk[9] + _kk[252] * _kk[1835]
+        - _kk[256] * _kk[207];
+    _kk[1837] = _kk[1836] * _kk[33];
+    _kk[1838] = _kk[99] * _kk[1814] + _kk[93] * _kk[1821] + _kk[95] * _kk[1820];
+    _kk[1839] = _kk[1834] * _kk[10];
+    _kk[1840] = _kk[255] * _kk[1835];
+    _kk[1841] = -(-(_kk[260] * _kk[207]) + _kk[1832] * _kk[9]);
+    _kk[1842] = -(0.39225 * _kk[1838]) + _kk[1839] + _kk[1840] + _kk[1841];
+    _kk[1843] = _kk[1842] * _kk[20];
+    _kk[1844] = -(0.093 * _kk[1830]) + _kk[1837] + _kk[1843];
+    _kk[1845] = _kk[1844] * _kk[32];
+    _kk[1846] = 0.425 * _kk[1831] - 0.39225 * _kk[1828];
+    _kk[1847] = _kk[31] * _kk[1846];
+    _kk[1848] = _kk[301] * _kk[1779];
+    _kk[1849] = u_elbow_joint * _kk[1828] - _kk[1838] * _kk[275]
+        - (-(_kk[625] * _kk[1825]) - _kk[238] * _kk[1755]) + _kk[284] * _kk[1824]
+        - _kk[271] * _kk[1825];
+    _kk[1850] = _kk[1826] * _kk[33] + _kk[1828] * _kk[20];
+    _kk[1851] = -(u_elbow_joint * _kk[1826] - _kk[1838] * _kk[280])
+        - (-(_kk[271] * _kk[1824]) - _kk[284] * _kk[1825])
+        - (_kk[238] * _kk[1753] - _kk[617] * _kk[1825]);
+    _kk[1852] = _kk[1849] * _kk[20] + u_wrist_1_joint * _kk[1850] + _kk[22] * _kk[1851];
+    _kk[1853] = -(0.1197 * _kk[246] * _kk[1825]) - 0.13585 * _kk[614] * _kk[1825];
+    _kk[1854] = _kk[605] * _kk[1825];
+    _kk[1855] = -(0.1197 * _kk[1854]) + 0.13585 * _kk[1854];
+    _kk[1856] = -(_kk[207] * _kk[263]) - _kk[1838] * _kk[257] + _kk[9] * _kk[1853]
+        + u_elbow_joint * (_kk[1839] + _kk[1840] + _kk[1841]) + _kk[1835] * _kk[242]
+        + _kk[1855] * _kk[10];
+    _kk[1857] = -(_kk[1855] * _kk[9] - _kk[243] * _kk[207]) + _kk[249] * _kk[1835]
+        - (u_elbow_joint * _kk[1836] - _kk[261] * _kk[1838]) + _kk[10] * _kk[1853];
+    _kk[1858] = _kk[1842] * _kk[22];
+    _kk[1859] = _kk[1836] * _kk[20];
+    _kk[1860] = -(0.093 * _kk[1852]) + _kk[1856] * _kk[33] + _kk[1857] * _kk[20]
+        - u_wrist_1_joint * (_kk[1858] + _kk[1859]);
+    _kk[1861] = -(_kk[1838] * _kk[32]) - (-(_kk[1778] * _kk[294]) + _kk[31] * _kk[1850])
+        + _kk[1779] * _kk[295];
+    _kk[1862] = -(u_wrist_1_joint * _kk[1830]) + _kk[1851] * _kk[20]
+        + _kk[1849] * _kk[33];
+    _kk[1863] = _kk[288] * _kk[1779] - _kk[1822] * _kk[312] + u_wrist_2_joint * _kk[1861]
+        + _kk[1862] * _kk[32];
+    _kk[1864] = 0.093 * _kk[1850] + _kk[1858] + _kk[1859];
+    _kk[1865] = _kk[120] * _kk[1864];
+    _kk[1866] = _kk[1827] + _kk[1829] - _kk[1822];
+    _kk[1867] = -(_kk[1778] * _kk[295]) + _kk[32] * _kk[1850] - _kk[1838] * _kk[31]
+        + _kk[294] * _kk[1779];
+    _kk[1868] = -(_kk[299] + _kk[1866] * _kk[119]) + _kk[1867] * _kk[120] - _kk[297];
+    _kk[1869] = _kk[1823] + _kk[1845] + _kk[1847] + _kk[1848] + 0.09465 * _kk[1861];
+    _kk[1870] = _kk[1869] * _kk[119];
+    _kk[1871] = _kk[1865] + _kk[349] + _kk[350] + 0.0823 * _kk[1868] + _kk[1870];
+    _kk[1872] = _kk[1869] * _kk[120];
+    _kk[1873] = _kk[319] + _kk[1866] * _kk[120] + _kk[1867] * _kk[119] + _kk[320];
+    _kk[1874] = -_kk[314];
+    _kk[1875] = -(_kk[1864] * _kk[119] + _kk[318]);
+    _kk[1876] = _kk[1872] - 0.0823 * _kk[1873] + _kk[1874] + _kk[1875];
+    _kk[1877] = -(0.39225 * _kk[1851]) - 0.425 * _kk[1854];
+    _kk[1878] = -(-(_kk[1822] * _kk[361])
+        + u_wrist_2_joint * (_kk[1823] + _kk[1845] + _kk[1847] + _kk[1848]))
+        - (-(_kk[1778] * _kk[331]) + _kk[1860] * _kk[31]) - 0.09465 * _kk[1863]
+        - (_kk[1871] * _kk[321] + _kk[1868] * _kk[322]) + _kk[300] * _kk[1876]
+        + _kk[1873] * _kk[351] + _kk[32] * _kk[1877] + _kk[332] * _kk[1779];
+    _kk[1879] = _kk[1857] * _kk[22] + _kk[1856] * _kk[20] + 0.093 * _kk[1862]
+        + u_wrist_1_joint * (_kk[1837] + _kk[1843]);
+    _kk[1880] = _kk[32] * _kk[1846];
+    _kk[1881] = _kk[303] * _kk[1779];
+    _kk[1882] = -(-(_kk[1778] * _kk[301]) + _kk[1844] * _kk[31]);
+    _kk[1883] = _kk[1880] + _kk[1881] + _kk[1882] - 0.09465 * _kk[1867];
+    _kk[1884] = -(_kk[1778] * _kk[332]) + _kk[31] * _kk[1877] - _kk[1822] * _kk[323]
+        + u_wrist_2_joint * (_kk[1880] + _kk[1881] + _kk[1882])
+        + 0.09465
+            * (-(u_wrist_2_joint * _kk[1867] - _kk[1822] * _kk[296])
+                - (-(_kk[288] * _kk[1778]) + _kk[1862] * _kk[31])) + _kk[1779] * _kk[331]
+        + _kk[1860] * _kk[32];
+    _kk[1885] = _kk[291] + _kk[1879] * _kk[120] + _kk[1883] * _kk[321]
+        + u_wrist_3_joint * (_kk[1872] + _kk[1874] + _kk[1875])
+        + 0.0823
+            * (_kk[1863] * _kk[120] - _kk[339] - (_kk[1852] * _kk[119] + _kk[340])
+                - u_wrist_3_joint * _kk[1873])
+        - (_kk[309] * _kk[1876] + _kk[351] * _kk[1861]) + _kk[1868] * _kk[305] + _kk[337]
+        + _kk[1884] * _kk[119];
+    _kk[1886] = -(_kk[352] + _kk[1879] * _kk[119]) + _kk[1861] * _kk[322] - _kk[353]
+        - 0.0823
+            * (_kk[346] + u_wrist_3_joint * _kk[1868] + _kk[1863] * _kk[119]
+                + _kk[1852] * _kk[120] + _kk[347])
+        - (_kk[1873] * _kk[305] + _kk[300] * _kk[1883]) + _kk[309] * _kk[1871]
+        - u_wrist_3_joint * (_kk[1865] + _kk[349] + _kk[350] + _kk[1870])
+        + _kk[1884] * _kk[120];
+    _kk[1887] = _kk[1766] * _kk[528] + _kk[1767] * _kk[523] + _kk[1786] * _kk[563]
+        + _kk[1787] * _kk[525] + _kk[1790] * _kk[527] - _kk[1791] * _kk[677]
+        + (_kk[344]
+            * (-_kk[371] + _kk[120] * _kk[1795] - (_kk[370] + _kk[1796] * _kk[119]))
+            + _kk[37] * _kk[1878] + _kk[364] * _kk[1802] + _kk[1885] * _kk[372]
+            + (_kk[1796] * _kk[120] + _kk[366] + _kk[119] * _kk[1795] + _kk[368])
+                * _kk[356] + _kk[369] * _kk[1886]);
+    _kk[1888] = _kk[69] * _kk[1779] + _kk[1777] * _kk[32] - _kk[1778] * _kk[1]
+        + _kk[1768] * _kk[31];
+    _kk[1889] = _kk[70] * _kk[1878] + _kk[1885] * _kk[380] + _kk[1780] * _kk[364]
+        + (-(_kk[119] * _kk[1782] + _kk[378]) - _kk[379] + _kk[1888] * _kk[120])
+            * _kk[344]
+        + (_kk[374] + _kk[1888] * _kk[119] + _kk[376] + _kk[120] * _kk[1782]) * _kk[356]
+        + _kk[377] * _kk[1886]
+        + (_kk[528] * _kk[1813] + _kk[1811] * _kk[527] + _kk[1809] * _kk[525]
+            + _kk[523] * _kk[1808] + _kk[1806] * _kk[563] + _kk[1812] * _kk[677]);
+    _kk[1890] = _kk[1885] * _kk[359]
+        - (-(_kk[364] * _kk[1759]) + _kk[364] * _kk[1758] + _kk[54] * _kk[1878])
+        + _kk[237] * _kk[1886]
+        + (_kk[120] * _kk[1761] + _kk[234] + _kk[666] * _kk[214] + _kk[667] * _kk[1757]
+            + _kk[236]) * _kk[356]
+        + _kk[344]
+            * (_kk[1757] * _kk[668] + _kk[669] * _kk[214] - _kk[357]
+                - (_kk[358] + _kk[119] * _kk[1761]))
+        + (_kk[1815] * _kk[563] + _kk[523] * _kk[1817] + _kk[1819] * _kk[525]
+            + _kk[1816] * _kk[528] + _kk[1818] * _kk[527]);
+    _kk[1891] = -(_kk[150] * _kk[1887]) - _kk[1889] * _kk[149] - _kk[147] * _kk[1890];
+    _kk[1892] = _kk[95] * _kk[1890] + _kk[93] * _kk[1887] + _kk[1889] * _kk[99];
+    _kk[1893] = -(_kk[109] * _kk[1889]) + _kk[1890] * _kk[110] + _kk[111] * _kk[1887];
+    _kk[1894] = -(_kk[54] * _kk[815]);
+    _kk[1895] = -(_kk[818] * _kk[70]);
+    _kk[1896] = _kk[1894] + _kk[1895];
+    _kk[1897] = -(_kk[37] * _kk[815]);
+    _kk[1898] = _kk[824] * _kk[70];
+    _kk[1899] = _kk[1897] + _kk[1898];
+    _kk[1900] = _kk[37] * _kk[897] + _kk[818] * _kk[1896] + _kk[54] * _kk[827]
+        - _kk[1899] * _kk[824];
+    _kk[1901] = 0.1879 * _kk[686] * _kk[1900];
+    _kk[1902] = _kk[818] * _kk[37];
+    _kk[1903] = _kk[824] * _kk[54];
+    _kk[1904] = _kk[1902] + _kk[1903];
+    _kk[1905] = _kk[818] * _kk[810];
+    _kk[1906] = _kk[37] * _kk[857];
+    _kk[1907] = _kk[54] * _kk[807];
+    _kk[1908] = -(_kk[833] * _kk[824]);
+    _kk[1909] = _kk[1905] + _kk[1906] + _kk[1907] + _kk[1908];
+    _kk[1910] = -(_kk[815] * _kk[810]);
+    _kk[1911] = -(_kk[37] * _kk[834]);
+    _kk[1912] = _kk[824] * _kk[837];
+    _kk[1913] = _kk[70] * _kk[807];
+    _kk[1914] = _kk[1910] + _kk[1911] + _kk[1912] + _kk[1913];
+    _kk[1915] = -(_kk[1904] * _kk[857]) + _kk[1899] * _kk[834] + _kk[833] * _kk[823]
+        - _kk[54] * _kk[899] - _kk[830] * _kk[70] - _kk[818] * _kk[1909]
+        - _kk[837] * _kk[897] + _kk[815] * _kk[1914];
+    _kk[1916] = 0.1879 * _kk[1915];
+    _kk[1917] = -(_kk[37] * _kk[823]) + _kk[70] * _kk[827] - _kk[815] * _kk[1896]
+        + _kk[824] * _kk[1904];
+    _kk[1918] = -(0.1879 * _kk[1917] * _kk[788]);
+    _kk[1919] = -(2.0 * (_kk[1899] * _kk[842] - _kk[896] * _kk[1904]));
+    _kk[1920] = _kk[54] * _kk[901] + _kk[1901] + _kk[1916] + _kk[1918]
+        + _kk[70] * _kk[843] + _kk[1919];
+    _kk[1921] = -(2.0 * (-(_kk[1899] * _kk[821]) + _kk[896] * _kk[1896]));
+    _kk[1922] = 0.1879 * _kk[1917] * _kk[690];
+    _kk[1923] = -(_kk[70] * _kk[897]) - _kk[818] * _kk[1904] - _kk[54] * _kk[823]
+        + _kk[1899] * _kk[815];
+    _kk[1924] = -(0.1879 * _kk[686] * _kk[1923]);
+    _kk[1925] = _kk[833] * _kk[815];
+    _kk[1926] = -(_kk[818] * _kk[837]);
+    _kk[1927] = -(_kk[54] * _kk[834]);
+    _kk[1928] = -(_kk[70] * _kk[857]);
+    _kk[1929] = _kk[1925] + _kk[1926] + _kk[1927] + _kk[1928];
+    _kk[1930] = -(_kk[833] * _kk[827]) - _kk[1899] * _kk[807] + _kk[54] * _kk[911]
+        + _kk[830] * _kk[37] + _kk[1896] * _kk[857] + _kk[818] * _kk[1929]
+        + _kk[897] * _kk[810] - _kk[824] * _kk[1914];
+    _kk[1931] = 0.1879 * _kk[1930];
+    _kk[1932] = _kk[1921] + _kk[1922] + _kk[1924] - _kk[54] * _kk[1003] + _kk[1931]
+        - _kk[37] * _kk[843];
+    _kk[1933] = 0.1879 * _kk[788] * _kk[1923];
+    _kk[1934] = -(0.1879 * _kk[690] * _kk[1900]);
+    _kk[1935] = -(_kk[1896] * _kk[834]) + _kk[807] * _kk[1904] - _kk[1929] * _kk[815]
+        - _kk[823] * _kk[810] + _kk[70] * _kk[911] - _kk[37] * _kk[899]
+        + _kk[837] * _kk[827] + _kk[824] * _kk[1909];
+    _kk[1936] = 0.1879 * _kk[1935];
+    _kk[1937] = -(2.0 * (-(_kk[842] * _kk[1896]) + _kk[821] * _kk[1904]));
+    _kk[1938] = _kk[1933] + _kk[1934] + _kk[37] * _kk[901] + _kk[1936] + _kk[1937]
+        - _kk[70] * _kk[1003];
+    _kk[1939] = -(0.1879 * _kk[686] * _kk[1930]);
+    _kk[1940] = _kk[1899] * _kk[870];
+    _kk[1941] = _kk[1900] * _kk[853];
+    _kk[1942] = _kk[692] * _kk[1917];
+    _kk[1943] = 0.1879 * _kk[788] * _kk[1935];
+    _kk[1944] = _kk[946] * _kk[1896];
+    _kk[1945] = _kk[965] * _kk[1904];
+    _kk[1946] = _kk[791] * _kk[1923];
+    _kk[1947] = _kk[70] * _kk[936] - _kk[833] * _kk[901] + _kk[1939] + _kk[1940]
+        + _kk[54] * _kk[934] + _kk[837] * _kk[843] + _kk[1941] + _kk[1942] + _kk[1943]
+        + _kk[1944] + _kk[1945] + _kk[1946];
+    _kk[1948] = -(0.1879 * _kk[788] * _kk[1915]);
+    _kk[1949] = _kk[692] * _kk[1923];
+    _kk[1950] = _kk[1315] * _kk[1904];
+    _kk[1951] = _kk[1917] * _kk[867];
+    _kk[1952] = _kk[1900] * _kk[848];
+    _kk[1953] = _kk[1899] * _kk[1320];
+    _kk[1954] = 0.1879 * _kk[690] * _kk[1930];
+    _kk[1955] = _kk[1313] * _kk[1896];
+    _kk[1956] = _kk[1948] + _kk[1949] + _kk[1950] + _kk[1951] - _kk[837] * _kk[1003]
+        + _kk[1952] + _kk[1953] + _kk[901] * _kk[810] - _kk[978] * _kk[70]
+        + _kk[37] * _kk[934] + _kk[1954] + _kk[1955];
+    _kk[1957] = -(0.1879 * _kk[690] * _kk[1935]);
+    _kk[1958] = _kk[1917] * _kk[848];
+    _kk[1959] = _kk[1904] * _kk[975];
+    _kk[1960] = _kk[1000] * _kk[1896];
+    _kk[1961] = _kk[1923] * _kk[853];
+    _kk[1962] = _kk[1899] * _kk[989];
+    _kk[1963] = _kk[1900] * _kk[861];
+    _kk[1964] = 0.1879 * _kk[686] * _kk[1915];
+    _kk[1965] = _kk[1957] + _kk[1958] + _kk[1959] + _kk[1960] + _kk[1961]
+        - _kk[810] * _kk[843] + _kk[1962] + _kk[833] * _kk[1003] - _kk[54] * _kk[978]
+        - _kk[37] * _kk[936] + _kk[1963] + _kk[1964];
+    _kk[1966] = -(-(_kk[1891] * _kk[157]) - _kk[129] * _kk[1892] - _kk[1893] * _kk[163])
+        + (_kk[1786] * _kk[1309]
+            - (-(_kk[1838] * _kk[1446])
+                + (_kk[1920] * _kk[734] + _kk[763] * _kk[1932] + _kk[1938] * _kk[735]
+                    + _kk[27] * _kk[1947] + _kk[1956] * _kk[49] + _kk[75] * _kk[1965])
+                - _kk[1441] * _kk[207] - _kk[1447] * _kk[214] - _kk[1429] * _kk[1822]
+                - _kk[1433] * _kk[1825]) + _kk[1815] * _kk[1311]
+            + _kk[1806] * _kk[1310]);
+    _kk[1967] = -(_kk[1891] * _kk[129]);
+    _kk[1968] = -(_kk[0] * _kk[1947]);
+    _kk[1969] = _kk[1] * _kk[1965];
+    _kk[1970] = -(_kk[1967] - _kk[1893] * _kk[194] - _kk[197] * _kk[1892])
+        + (_kk[1809] * _kk[1310] + _kk[1309] * _kk[1787]
+            - (-(_kk[1822] * _kk[1473]) - _kk[1479] * _kk[1825] - _kk[1838] * _kk[1493]
+                - _kk[207] * _kk[1487] - _kk[1488] * _kk[214]
+                + (-(_kk[1932] * _kk[757]) - _kk[741] * _kk[1920] + _kk[1968] + _kk[1969]
+                    + _kk[1938] * _kk[743])) + _kk[1819] * _kk[1311]);
+    _kk[1971] = -(_kk[1956] - _kk[1838] * _kk[1403] - _kk[1419] * _kk[207]
+        - _kk[1325] * _kk[1822] - _kk[1427] * _kk[1825] - _kk[214] * _kk[1412])
+        - _kk[1309] * _kk[1791] + _kk[1812] * _kk[1310]
+        - (-(_kk[1893] * _kk[187]) - _kk[1892] * _kk[166] - _kk[163] * _kk[1891]);
+    _kk[1972] = -(_kk[1967] - _kk[1893] * _kk[166] - _kk[167] * _kk[1892])
+        + (_kk[1813] * _kk[1310]
+            - (-(_kk[1024] * _kk[214]) - _kk[1274] * _kk[207]
+                + (_kk[1968] - _kk[1920] * _kk[739] - _kk[753] * _kk[1932] + _kk[1969]
+                    + _kk[1938] * _kk[745]) - _kk[1275] * _kk[1825]
+                - _kk[1838] * _kk[1188] - _kk[1822] * _kk[1291]) + _kk[1816] * _kk[1311]
+            + _kk[1766] * _kk[1309]);
+    _kk[1973] = _kk[1811] * _kk[1310] + _kk[1818] * _kk[1311]
+        - (-(_kk[1822] * _kk[1464]) - _kk[1838] * _kk[1470] - _kk[1461] * _kk[214]
+            + (_kk[70]
+                * (_kk[1957] + _kk[1958] + _kk[1959] + _kk[1960] + _kk[1961] + _kk[1962]
+                    + _kk[1963] + _kk[1964])
+                + _kk[37]
+                    * (_kk[1939] + _kk[1940] + _kk[1941] + _kk[1942] + _kk[1943]
+                        + _kk[1944] + _kk[1945] + _kk[1946])
+                + _kk[833] * (_kk[1933] + _kk[1934] + _kk[1936] + _kk[1937])
+                - (_kk[1948] + _kk[1949] + _kk[1950] + _kk[1951] + _kk[1952] + _kk[1953]
+                    + _kk[1954] + _kk[1955]) * _kk[54]
+                + _kk[810] * (_kk[1901] + _kk[1916] + _kk[1918] + _kk[1919])
+                + _kk[837] * (_kk[1921] + _kk[1922] + _kk[1924] + _kk[1931]))
+            - _kk[1465] * _kk[207] - _kk[1453] * _kk[1825]) + _kk[1309] * _kk[1790];
+    _kk[1974] = -(-(0.0171364731454 * _kk[32] * _kk[1892]) - _kk[210] * _kk[1893])
+        + _kk[1973];
+    _kk[1975] = -(_kk[216] * _kk[1971]) - _kk[1972] * _kk[207] - _kk[1966] * _kk[214]
         + _kk[1974];
-    _kk[2573] = -(_kk[588] * _kk[2428] + _kk[1982] * _kk[589] + _kk[223] * _kk[2422])
-        + _kk[1980];
-    _kk[2574] = _kk[2569] * _kk[94] + _kk[181] * _kk[2570] + _kk[2571] * _kk[86]
-        + _kk[2572] * _kk[81] + _kk[2573] * _kk[209];
-    _kk[2575] = _kk[1976]
-        - (_kk[218] * _kk[2422] + _kk[2428] * _kk[196] + _kk[1982] * _kk[581]);
-    _kk[2576] = _kk[812] * _kk[2574]
-        - (_kk[2571] * _kk[35] + _kk[2573] * _kk[206] + _kk[2572] * _kk[83]
-            + _kk[96] * _kk[2569] + _kk[183] * _kk[2570] + _kk[76] * _kk[2575]);
-    _kk[2577] = _kk[2574] * _kk[810] - _kk[2576] * _kk[816]
-        - (_kk[2571] * _kk[77] + _kk[2572] * _kk[88] + _kk[184] * _kk[2570]
-            + _kk[210] * _kk[2573] - _kk[2575] * _kk[56] + _kk[100] * _kk[2569]);
-    _kk[2578] = -(_kk[592] * _kk[2424] + _kk[593] * _kk[2430] + _kk[2201] * _kk[594])
-        + _kk[2200];
-    _kk[2579] = -(_kk[223] * _kk[2424] + _kk[588] * _kk[2430] + _kk[2201] * _kk[589])
-        + _kk[2194];
-    _kk[2580] = -(_kk[190] * _kk[2430] + _kk[2201] * _kk[583] + _kk[226] * _kk[2424])
-        + _kk[2197];
-    _kk[2581] = -(_kk[2424] * _kk[224] + _kk[195] * _kk[2430] + _kk[585] * _kk[2201])
-        + _kk[2196];
-    _kk[2582] = _kk[2195]
-        - (_kk[218] * _kk[2424] + _kk[2201] * _kk[581] + _kk[2430] * _kk[196]);
-    _kk[2583] = _kk[2193]
-        - (_kk[2201] * _kk[579] + _kk[2430] * _kk[197] + _kk[225] * _kk[2424]);
-    _kk[2584] = _kk[2580] * _kk[86] + _kk[181] * _kk[2581] + _kk[209] * _kk[2579]
-        + _kk[2578] * _kk[94] + _kk[2583] * _kk[81];
-    _kk[2585] = -(_kk[96] * _kk[2578] + _kk[76] * _kk[2582] + _kk[2579] * _kk[206]
-        + _kk[2583] * _kk[83] + _kk[2581] * _kk[183] + _kk[2580] * _kk[35])
-        + _kk[812] * _kk[2584];
-    _kk[2586] = -(_kk[100] * _kk[2578] + _kk[210] * _kk[2579] + _kk[2580] * _kk[77]
-        + _kk[184] * _kk[2581] - _kk[2582] * _kk[56] + _kk[2583] * _kk[88])
-        + _kk[2584] * _kk[810] - _kk[2585] * _kk[816];
-    _kk[2587] = -(_kk[2426] * _kk[224] + _kk[585] * _kk[2420] + _kk[2432] * _kk[195])
-        + _kk[2417];
-    _kk[2588] = -(_kk[2432] * _kk[588] + _kk[2426] * _kk[223] + _kk[2420] * _kk[589])
-        + _kk[2416];
-    _kk[2589] = _kk[2414]
-        - (_kk[2420] * _kk[583] + _kk[226] * _kk[2426] + _kk[2432] * _kk[190]);
-    _kk[2590] = _kk[2415]
-        - (_kk[2432] * _kk[593] + _kk[2420] * _kk[594] + _kk[2426] * _kk[592]);
-    _kk[2591] = -(_kk[2420] * _kk[581] + _kk[218] * _kk[2426] + _kk[2432] * _kk[196])
-        + _kk[2412];
-    _kk[2592] = _kk[2413]
-        - (_kk[2420] * _kk[579] + _kk[2432] * _kk[197] + _kk[225] * _kk[2426]);
-    _kk[2593] = _kk[2588] * _kk[209] + _kk[2592] * _kk[81] + _kk[2587] * _kk[181]
-        + _kk[2589] * _kk[86] + _kk[2590] * _kk[94];
-    _kk[2594] = -(_kk[96] * _kk[2590] + _kk[76] * _kk[2591] + _kk[2588] * _kk[206]
-        + _kk[2587] * _kk[183] + _kk[2592] * _kk[83] + _kk[35] * _kk[2589])
-        + _kk[2593] * _kk[812];
-    _kk[2595] = -(_kk[2587] * _kk[184] + _kk[2588] * _kk[210] + _kk[77] * _kk[2589]
-        + _kk[100] * _kk[2590] - _kk[56] * _kk[2591] + _kk[2592] * _kk[88])
-        + _kk[2593] * _kk[810] - _kk[2594] * _kk[816];
-    _kk[2596] = _kk[2576] * _kk[815] - _kk[2564] * _kk[2577];
-    _kk[2597] = _kk[2585] * _kk[815] - _kk[2586] * _kk[2564];
-    _kk[2598] = -(_kk[2595] * _kk[2564]) + _kk[815] * _kk[2594];
-    _kk[2599] = -_kk[2438]
-        - (_kk[583] * _kk[2446] + _kk[2513] * _kk[226] + _kk[2525] * _kk[190]);
-    _kk[2600] = _kk[2443]
-        - (_kk[2513] * _kk[592] + _kk[2446] * _kk[594] + _kk[2525] * _kk[593]);
-    _kk[2601] = -(_kk[2525] * _kk[588] + _kk[589] * _kk[2446] + _kk[2513] * _kk[223])
-        + _kk[2444];
-    _kk[2602] = -(_kk[2525] * _kk[195] + _kk[2513] * _kk[224] + _kk[585] * _kk[2446])
-        + _kk[2441];
-    _kk[2603] = -(_kk[2525] * _kk[197] + _kk[2446] * _kk[579] + _kk[2513] * _kk[225])
-        - _kk[2440];
-    _kk[2604] = _kk[2599] * _kk[86] + _kk[2600] * _kk[94] + _kk[209] * _kk[2601]
-        + _kk[181] * _kk[2602] + _kk[2603] * _kk[81];
-    _kk[2605] = _kk[2439]
-        - (_kk[2513] * _kk[218] + _kk[2525] * _kk[196] + _kk[2446] * _kk[581]);
-    _kk[2606] = -(_kk[76] * _kk[2605] + _kk[2603] * _kk[83] + _kk[96] * _kk[2600]
-        + _kk[2601] * _kk[206] + _kk[2602] * _kk[183] + _kk[2599] * _kk[35])
-        + _kk[2604] * _kk[812];
-    _kk[2607] = _kk[2604] * _kk[810] - _kk[2606] * _kk[816]
-        - (_kk[2599] * _kk[77] + _kk[210] * _kk[2601] + _kk[100] * _kk[2600]
-            + _kk[184] * _kk[2602] - _kk[2605] * _kk[56] + _kk[2603] * _kk[88]);
-    _kk[2608] = _kk[2455]
-        - (_kk[2457] * _kk[589] + _kk[588] * _kk[2527] + _kk[223] * _kk[2515]);
-    _kk[2609] = -(_kk[225] * _kk[2515] + _kk[2457] * _kk[579] + _kk[2527] * _kk[197])
-        - _kk[2451];
-    _kk[2610] = -(_kk[585] * _kk[2457] + _kk[224] * _kk[2515] + _kk[195] * _kk[2527])
-        + _kk[2453];
-    _kk[2611] = -(_kk[2527] * _kk[196] + _kk[218] * _kk[2515] + _kk[2457] * _kk[581])
-        - _kk[2452];
-    _kk[2612] = _kk[2450]
-        - (_kk[592] * _kk[2515] + _kk[2527] * _kk[593] + _kk[2457] * _kk[594]);
-    _kk[2613] = -(_kk[190] * _kk[2527] + _kk[2457] * _kk[583] + _kk[226] * _kk[2515])
-        - _kk[2449];
-    _kk[2614] = _kk[2613] * _kk[86] + _kk[2609] * _kk[81] + _kk[209] * _kk[2608]
-        + _kk[181] * _kk[2610] + _kk[2612] * _kk[94];
-    _kk[2615] = _kk[812] * _kk[2614]
-        - (_kk[76] * _kk[2611] + _kk[83] * _kk[2609] + _kk[183] * _kk[2610]
-            + _kk[206] * _kk[2608] + _kk[2613] * _kk[35] + _kk[96] * _kk[2612]);
-    _kk[2616] = -(_kk[210] * _kk[2608] + _kk[2609] * _kk[88] + _kk[184] * _kk[2610]
-        - _kk[2611] * _kk[56] + _kk[100] * _kk[2612] + _kk[2613] * _kk[77])
-        - _kk[2615] * _kk[816] + _kk[2614] * _kk[810];
-    _kk[2617] = _kk[2465]
-        - (_kk[226] * _kk[2517] + _kk[190] * _kk[2529] + _kk[2471] * _kk[583]);
-    _kk[2618] = -(_kk[2517] * _kk[592] + _kk[2471] * _kk[594] + _kk[593] * _kk[2529])
-        + _kk[2470];
-    _kk[2619] = -_kk[2467]
-        - (_kk[225] * _kk[2517] + _kk[2471] * _kk[579] + _kk[2529] * _kk[197]);
-    _kk[2620] = -(_kk[2471] * _kk[585] + _kk[2517] * _kk[224] + _kk[195] * _kk[2529])
-        + _kk[2464];
-    _kk[2621] = -(_kk[2471] * _kk[589] + _kk[588] * _kk[2529] + _kk[2517] * _kk[223])
-        + _kk[2463];
-    _kk[2622] = _kk[2617] * _kk[86] + _kk[2618] * _kk[94] + _kk[2619] * _kk[81]
-        + _kk[2620] * _kk[181] + _kk[209] * _kk[2621];
-    _kk[2623] = -(_kk[2529] * _kk[196] + _kk[2471] * _kk[581] + _kk[218] * _kk[2517])
-        - _kk[2466];
-    _kk[2624] = _kk[812] * _kk[2622]
-        - (_kk[76] * _kk[2623] + _kk[2619] * _kk[83] + _kk[2620] * _kk[183]
-            + _kk[2621] * _kk[206] + _kk[96] * _kk[2618] + _kk[35] * _kk[2617]);
-    _kk[2625] = -(_kk[2624] * _kk[816]) + _kk[2622] * _kk[810]
-        - (_kk[2619] * _kk[88] - _kk[2623] * _kk[56] + _kk[100] * _kk[2618]
-            + _kk[77] * _kk[2617] + _kk[210] * _kk[2621] + _kk[2620] * _kk[184]);
-    _kk[2626] = -(_kk[2531] * _kk[196] + _kk[2519] * _kk[218] + _kk[2483] * _kk[581])
-        - _kk[2477];
-    _kk[2627] = -(_kk[2483] * _kk[589] + _kk[2519] * _kk[223] + _kk[588] * _kk[2531])
-        + _kk[2478];
-    _kk[2628] = -(_kk[2519] * _kk[224] + _kk[585] * _kk[2483] + _kk[195] * _kk[2531])
-        + _kk[2480];
-    _kk[2629] = -(_kk[2483] * _kk[579] + _kk[2519] * _kk[225] + _kk[2531] * _kk[197])
-        - _kk[2479];
-    _kk[2630] = -(_kk[190] * _kk[2531] + _kk[2519] * _kk[226] + _kk[2483] * _kk[583])
-        - _kk[2476];
-    _kk[2631] = _kk[2475]
-        - (_kk[593] * _kk[2531] + _kk[2519] * _kk[592] + _kk[2483] * _kk[594]);
-    _kk[2632] = _kk[2629] * _kk[81] + _kk[2627] * _kk[209] + _kk[181] * _kk[2628]
-        + _kk[94] * _kk[2631] + _kk[2630] * _kk[86];
-    _kk[2633] = _kk[2632] * _kk[812]
-        - (_kk[96] * _kk[2631] + _kk[2627] * _kk[206] + _kk[183] * _kk[2628]
-            + _kk[76] * _kk[2626] + _kk[83] * _kk[2629] + _kk[2630] * _kk[35]);
-    _kk[2634] = -(-(_kk[56] * _kk[2626]) + _kk[2627] * _kk[210] + _kk[184] * _kk[2628]
-        + _kk[88] * _kk[2629] + _kk[77] * _kk[2630] + _kk[100] * _kk[2631])
-        + _kk[2632] * _kk[810] - _kk[2633] * _kk[816];
-    _kk[2635] = -(_kk[2533] * _kk[588] + _kk[589] * _kk[2498] + _kk[2521] * _kk[223])
-        + _kk[2495];
-    _kk[2636] = _kk[2491]
-        - (_kk[2498] * _kk[579] + _kk[2533] * _kk[197] + _kk[2521] * _kk[225]);
-    _kk[2637] = -(_kk[2521] * _kk[224] + _kk[585] * _kk[2498] + _kk[2533] * _kk[195])
-        + _kk[2492];
-    _kk[2638] = -(_kk[2498] * _kk[594] + _kk[2521] * _kk[592] + _kk[2533] * _kk[593])
-        + _kk[2497];
-    _kk[2639] = -(_kk[2533] * _kk[190] + _kk[583] * _kk[2498] + _kk[2521] * _kk[226])
-        - _kk[2493];
-    _kk[2640] = _kk[209] * _kk[2635] + _kk[2636] * _kk[81] + _kk[181] * _kk[2637]
-        + _kk[2638] * _kk[94] + _kk[2639] * _kk[86];
-    _kk[2641] = -(_kk[2498] * _kk[581] + _kk[2521] * _kk[218] + _kk[2533] * _kk[196])
-        - _kk[2490];
-    _kk[2642] = _kk[2640] * _kk[812]
-        - (_kk[2639] * _kk[35] + _kk[2636] * _kk[83] + _kk[2637] * _kk[183]
-            + _kk[96] * _kk[2638] + _kk[206] * _kk[2635] + _kk[76] * _kk[2641]);
-    _kk[2643] = _kk[2640] * _kk[810] - _kk[2642] * _kk[816]
-        - (-(_kk[56] * _kk[2641]) + _kk[2639] * _kk[77] + _kk[2636] * _kk[88]
-            + _kk[184] * _kk[2637] + _kk[100] * _kk[2638] + _kk[210] * _kk[2635]);
-    _kk[2644] = -(_kk[2535] * _kk[593] + _kk[2511] * _kk[594] + _kk[2523] * _kk[592])
-        + _kk[2510];
-    _kk[2645] = -_kk[2505]
-        - (_kk[190] * _kk[2535] + _kk[2523] * _kk[226] + _kk[2511] * _kk[583]);
-    _kk[2646] = -(_kk[2523] * _kk[218] + _kk[2535] * _kk[196] + _kk[2511] * _kk[581])
-        - _kk[2503];
-    _kk[2647] = -(_kk[2523] * _kk[223] + _kk[588] * _kk[2535] + _kk[2511] * _kk[589])
-        + _kk[2508];
-    _kk[2648] = -_kk[2504]
-        - (_kk[2523] * _kk[225] + _kk[2511] * _kk[579] + _kk[2535] * _kk[197]);
-    _kk[2649] = -(_kk[2523] * _kk[224] + _kk[2511] * _kk[585] + _kk[195] * _kk[2535])
-        + _kk[2506];
-    _kk[2650] = _kk[2645] * _kk[86] + _kk[2648] * _kk[81] + _kk[209] * _kk[2647]
-        + _kk[181] * _kk[2649] + _kk[2644] * _kk[94];
-    _kk[2651] = -(_kk[83] * _kk[2648] + _kk[2647] * _kk[206] + _kk[2649] * _kk[183]
-        + _kk[96] * _kk[2644] + _kk[76] * _kk[2646] + _kk[35] * _kk[2645])
-        + _kk[812] * _kk[2650];
-    _kk[2652] = -(_kk[100] * _kk[2644] + _kk[77] * _kk[2645] - _kk[56] * _kk[2646]
-        + _kk[210] * _kk[2647] + _kk[88] * _kk[2648] + _kk[2649] * _kk[184])
-        - _kk[2651] * _kk[816] + _kk[2650] * _kk[810];
-    _kk[2653] = -(_kk[2607] * _kk[2564]) + _kk[2606] * _kk[815];
-    _kk[2654] = -(_kk[2616] * _kk[2564]) + _kk[2615] * _kk[815];
-    _kk[2655] = _kk[815] * _kk[2624] - _kk[2625] * _kk[2564];
-    _kk[2656] = -(_kk[2564] * _kk[2634]) + _kk[2633] * _kk[815];
-    _kk[2657] = _kk[815] * _kk[2642] - _kk[2643] * _kk[2564];
-    _kk[2658] = _kk[2651] * _kk[815] - _kk[2652] * _kk[2564];
-    _out[0] = _kk[1071];
-    _out[1] = _kk[1407];
-    _out[2] = _kk[1741];
-    _out[3] = _kk[1743];
-    _out[4] = _kk[1745];
-    _out[5] = _kk[1747];
-    _out[6] = _kk[1749];
-    _out[7] = _kk[1751];
-    _out[8] = _kk[1753];
-    _out[9] = -(_kk[1749] * _kk[186]) - _kk[1743] * _kk[211] - _kk[126] * _kk[1071]
-        - _kk[797];
-    _out[10] = -(_kk[186] * _kk[1751]) - _kk[211] * _kk[1745] - _kk[1363]
-        - _kk[1407] * _kk[126];
-    _out[11] = -(_kk[1747] * _kk[211]) - _kk[1685] - _kk[1753] * _kk[186]
-        - _kk[1741] * _kk[126];
-    _out[12] = -(_kk[1749] * _kk[187]) - _kk[1743] * _kk[217] - _kk[799]
-        - _kk[101] * _kk[1071];
-    _out[13] = -(_kk[1407] * _kk[101]) - _kk[1751] * _kk[187] - _kk[1745] * _kk[217]
-        - _kk[1364];
-    _out[14] = -(_kk[1741] * _kk[101]) - _kk[1747] * _kk[217] - _kk[1753] * _kk[187]
-        - _kk[1686];
-    _out[15] = -(_kk[216] * _kk[1743]) - _kk[106] * _kk[1071] - _kk[1749] * _kk[185]
-        - _kk[798];
-    _out[16] = -(_kk[1751] * _kk[185]) - _kk[216] * _kk[1745] - _kk[1362]
-        - _kk[106] * _kk[1407];
-    _out[17] = -(_kk[1753] * _kk[185]) - _kk[1688] - _kk[216] * _kk[1747]
-        - _kk[1741] * _kk[106];
-    _out[18] = _kk[1983];
-    _out[19] = _kk[2202];
-    _out[20] = _kk[2421];
-    _out[21] = _kk[2423];
-    _out[22] = _kk[2425];
-    _out[23] = _kk[2427];
-    _out[24] = _kk[2429];
-    _out[25] = _kk[2431];
-    _out[26] = _kk[2433];
-    _out[27] = -(_kk[2429] * _kk[186]) - _kk[211] * _kk[2423] - _kk[1920]
-        - _kk[1983] * _kk[126];
-    _out[28] = -(_kk[2431] * _kk[186]) - _kk[211] * _kk[2425] - _kk[2202] * _kk[126]
-        - _kk[2084];
-    _out[29] = -(_kk[2433] * _kk[186]) - _kk[211] * _kk[2427] - _kk[2421] * _kk[126]
-        - _kk[2302];
-    _out[30] = -(_kk[217] * _kk[2423]) - _kk[1922] - _kk[1983] * _kk[101]
-        - _kk[2429] * _kk[187];
-    _out[31] = -(_kk[2431] * _kk[187]) - _kk[2425] * _kk[217] - _kk[2082]
-        - _kk[2202] * _kk[101];
-    _out[32] = -(_kk[2433] * _kk[187]) - _kk[2301] - _kk[2427] * _kk[217]
-        - _kk[2421] * _kk[101];
-    _out[33] = -(_kk[1983] * _kk[106]) - _kk[216] * _kk[2423] - _kk[2429] * _kk[185]
-        - _kk[1921];
-    _out[34] = -(_kk[2202] * _kk[106]) - _kk[2431] * _kk[185] - _kk[216] * _kk[2425]
-        - _kk[2083];
-    _out[35] = -(_kk[2433] * _kk[185]) - _kk[2303] - _kk[216] * _kk[2427]
-        - _kk[2421] * _kk[106];
-    _out[36] = _kk[2447];
-    _out[37] = _kk[2458];
-    _out[38] = _kk[2472];
-    _out[39] = _kk[2485];
-    _out[40] = _kk[2499];
-    _out[41] = _kk[2512];
-    _out[42] = _kk[2514];
-    _out[43] = _kk[2516];
-    _out[44] = _kk[2518];
-    _out[45] = _kk[2520];
-    _out[46] = _kk[2522];
-    _out[47] = _kk[2524];
-    _out[48] = _kk[2526];
-    _out[49] = _kk[2528];
-    _out[50] = _kk[2530];
-    _out[51] = _kk[2532];
-    _out[52] = _kk[2534];
-    _out[53] = _kk[2536];
-    _out[54] = -(_kk[126] * _kk[2447]) - _kk[2526] * _kk[186] - _kk[211] * _kk[2514];
-    _out[55] = -(_kk[2516] * _kk[211]) - _kk[2458] * _kk[126] - _kk[2528] * _kk[186];
-    _out[56] = -(_kk[2472] * _kk[126]) - _kk[2530] * _kk[186] - _kk[2518] * _kk[211];
-    _out[57] = -(_kk[2532] * _kk[186]) - _kk[211] * _kk[2520] - _kk[2485] * _kk[126];
-    _out[58] = -(_kk[211] * _kk[2522]) - _kk[2534] * _kk[186] - _kk[2499] * _kk[126];
-    _out[59] = -(_kk[126] * _kk[2512]) - _kk[2536] * _kk[186] - _kk[2524] * _kk[211];
-    _out[60] = -(_kk[101] * _kk[2447]) - _kk[2526] * _kk[187] - _kk[217] * _kk[2514];
-    _out[61] = -(_kk[2528] * _kk[187]) - _kk[2516] * _kk[217] - _kk[2458] * _kk[101];
-    _out[62] = -(_kk[2472] * _kk[101]) - _kk[2530] * _kk[187] - _kk[2518] * _kk[217];
-    _out[63] = -(_kk[2520] * _kk[217]) - _kk[2532] * _kk[187] - _kk[2485] * _kk[101];
-    _out[64] = -(_kk[2499] * _kk[101]) - _kk[2522] * _kk[217] - _kk[2534] * _kk[187];
-    _out[65] = -(_kk[2524] * _kk[217]) - _kk[101] * _kk[2512] - _kk[2536] * _kk[187];
-    _out[66] = -(_kk[2526] * _kk[185]) - _kk[216] * _kk[2514] - _kk[106] * _kk[2447];
-    _out[67] = -(_kk[2528] * _kk[185]) - _kk[216] * _kk[2516] - _kk[106] * _kk[2458];
-    _out[68] = -(_kk[2530] * _kk[185]) - _kk[216] * _kk[2518] - _kk[2472] * _kk[106];
-    _out[69] = -(_kk[2532] * _kk[185]) - _kk[2485] * _kk[106] - _kk[216] * _kk[2520];
-    _out[70] = -(_kk[216] * _kk[2522]) - _kk[2499] * _kk[106] - _kk[2534] * _kk[185];
-    _out[71] = -(_kk[2536] * _kk[185]) - _kk[106] * _kk[2512] - _kk[216] * _kk[2524];
-    _out[72] = _kk[2545] * _kk[817];
-    _out[73] = _kk[2554] * _kk[817];
-    _out[74] = _kk[2563] * _kk[817];
-    _out[75] = _kk[2565];
-    _out[76] = _kk[2566];
-    _out[77] = _kk[2567];
-    _out[78] = -(_kk[812] * _kk[2565]) - _kk[2543] * _kk[808] - _kk[2568] * _kk[2545];
-    _out[79] = -(_kk[808] * _kk[2552]) - _kk[812] * _kk[2566] - _kk[2554] * _kk[2568];
-    _out[80] = -(_kk[2563] * _kk[2568]) - _kk[2560] * _kk[808] - _kk[2567] * _kk[812];
-    _out[81] = _kk[2577] * _kk[817];
-    _out[82] = _kk[2586] * _kk[817];
-    _out[83] = _kk[2595] * _kk[817];
-    _out[84] = _kk[2596];
-    _out[85] = _kk[2597];
-    _out[86] = _kk[2598];
-    _out[87] = -(_kk[2596] * _kk[812]) - _kk[2574] * _kk[808] - _kk[2568] * _kk[2577];
-    _out[88] = -(_kk[2584] * _kk[808]) - _kk[812] * _kk[2597] - _kk[2586] * _kk[2568];
-    _out[89] = -(_kk[812] * _kk[2598]) - _kk[2593] * _kk[808] - _kk[2595] * _kk[2568];
-    _out[90] = _kk[2607] * _kk[817];
-    _out[91] = _kk[2616] * _kk[817];
-    _out[92] = _kk[2625] * _kk[817];
-    _out[93] = _kk[2634] * _kk[817];
-    _out[94] = _kk[2643] * _kk[817];
-    _out[95] = _kk[2652] * _kk[817];
-    _out[96] = _kk[2653];
-    _out[97] = _kk[2654];
-    _out[98] = _kk[2655];
-    _out[99] = _kk[2656];
-    _out[100] = _kk[2657];
-    _out[101] = _kk[2658];
-    _out[102] = -(_kk[2607] * _kk[2568]) - _kk[2604] * _kk[808] - _kk[812] * _kk[2653];
-    _out[103] = -(_kk[812] * _kk[2654]) - _kk[2616] * _kk[2568] - _kk[808] * _kk[2614];
-    _out[104] = -(_kk[812] * _kk[2655]) - _kk[808] * _kk[2622] - _kk[2625] * _kk[2568];
-    _out[105] = -(_kk[2632] * _kk[808]) - _kk[2656] * _kk[812] - _kk[2568] * _kk[2634];
-    _out[106] = -(_kk[812] * _kk[2657]) - _kk[2643] * _kk[2568] - _kk[2640] * _kk[808];
-    _out[107] = -(_kk[2658] * _kk[812]) - _kk[2652] * _kk[2568] - _kk[808] * _kk[2650];
+    _kk[1976] = -(_kk[1966] * _kk[190]) + _kk[1970] - _kk[189] * _kk[1971]
+        - _kk[1975] * _kk[225] - _kk[1972] * _kk[101];
+    _kk[1977] = -(_kk[1967] - _kk[1893] * _kk[140] - _kk[146] * _kk[1892])
+        + (-(-(_kk[1822] * _kk[1504]) - _kk[1522] * _kk[214] - _kk[1503] * _kk[1825]
+            + (-(0.089159 * _kk[1] * _kk[1920]) + _kk[1938] * _kk[747]
+                - 0.089159 * _kk[1932] * _kk[0] + _kk[1968] + _kk[1969])
+            - _kk[1500] * _kk[207] - _kk[1838] * _kk[1521]) + _kk[1309] * _kk[1767]
+            + _kk[1311] * _kk[1817] + _kk[1808] * _kk[1310]);
+    _kk[1978] = -(_kk[1976] * _kk[231]) - _kk[1966] * _kk[151] + _kk[1977]
+        - _kk[1975] * _kk[232] - _kk[1972] * _kk[108] - _kk[112] * _kk[1971];
+    _kk[1979] = -(_kk[1978] * _kk[502]) + _kk[230] * _kk[1976];
+    _kk[1980] = -(_kk[1978] * _kk[504]) - _kk[225] * _kk[1979] + _kk[1975] * _kk[224];
+    _kk[1981] = -(_kk[1978] * _kk[511] + _kk[1980] * _kk[222] + _kk[215] * _kk[1979])
+        + _kk[1971];
+    _kk[1982] = -(_kk[1978] * _kk[501] + _kk[200] * _kk[1979] + _kk[1980] * _kk[219])
+        + _kk[1972];
+    _kk[1983] = -(_kk[1978] * _kk[519] + _kk[1980] * _kk[518] + _kk[1979] * _kk[520])
+        + _kk[1977];
+    _kk[1984] = _kk[1970]
+        - (_kk[514] * _kk[1978] + _kk[1980] * _kk[515] + _kk[1979] * _kk[229]);
+    _kk[1985] = _kk[1974]
+        - (_kk[1979] * _kk[212] + _kk[509] * _kk[1978] + _kk[1980] * _kk[221]);
+    _kk[1986] = _kk[1966]
+        - (_kk[213] * _kk[1979] + _kk[1980] * _kk[223] + _kk[507] * _kk[1978]);
+    _kk[1987] = -(_kk[1982] * _kk[207]) + _kk[1985] - _kk[1986] * _kk[214]
+        - _kk[1981] * _kk[216];
+    _kk[1988] = _kk[1984] - _kk[189] * _kk[1981] - _kk[101] * _kk[1982]
+        - _kk[225] * _kk[1987] - _kk[1986] * _kk[190];
+    _kk[1989] = -(_kk[1981] * _kk[112]) - _kk[1982] * _kk[108] + _kk[1983]
+        - _kk[1988] * _kk[231] - _kk[232] * _kk[1987] - _kk[1986] * _kk[151];
+    _kk[1990] = _kk[1978] * _kk[233] + _kk[1989] * _kk[233];
+    _kk[1991] = _kk[230] * _kk[1534] - _kk[1536] * _kk[502];
+    _kk[1992] = _kk[1526] + _kk[1991];
+    _kk[1993] = -(_kk[1751] * _kk[502]) + _kk[230] * _kk[1749];
+    _kk[1994] = _kk[1741] + _kk[1993];
+    _kk[1995] = _kk[230] * _kk[1988] - _kk[1989] * _kk[502];
+    _kk[1996] = _kk[1979] + _kk[1995];
+    _kk[1997] = -(_kk[225] * _kk[1991]) + _kk[1532] * _kk[224] - _kk[1536] * _kk[504];
+    _kk[1998] = _kk[1527] + _kk[1997];
+    _kk[1999] = _kk[1747] * _kk[224] - _kk[225] * _kk[1993] - _kk[504] * _kk[1751];
+    _kk[2000] = _kk[1999] + _kk[1742];
+    _kk[2001] = _kk[1987] * _kk[224] - _kk[225] * _kk[1995] - _kk[1989] * _kk[504];
+    _kk[2002] = _kk[1980] + _kk[2001];
+    _kk[2003] = -_kk[108];
+    _kk[2004] = 1.0 + _kk[2003];
+    _kk[2005] = -(_kk[47] * _kk[112]) + _kk[14] * _kk[112];
+    _kk[2006] = -(_kk[42] * _kk[112]) - _kk[23] * _kk[112];
+    _kk[2007] = _kk[20] * _kk[2005] + _kk[2006] * _kk[33];
+    _kk[2008] = _kk[2004] * _kk[31] + _kk[32] * _kk[2007];
+    _kk[2009] = _kk[22] * _kk[2005];
+    _kk[2010] = _kk[2006] * _kk[20];
+    _kk[2011] = -_kk[151];
+    _kk[2012] = _kk[2009] + _kk[2010] + _kk[2011];
+    _kk[2013] = _kk[2008] * _kk[120] - _kk[2012] * _kk[119];
+    _kk[2014] = _kk[13] * _kk[112];
+    _kk[2015] = -(-0.425 + 0.1197 * _kk[2014]) + 0.13585 * _kk[2014];
+    _kk[2016] = _kk[41] * _kk[112];
+    _kk[2017] = 0.1197 * _kk[2016] + 0.13585 * _kk[6] * _kk[112];
+    _kk[2018] = _kk[2015] * _kk[9] + _kk[2017] * _kk[10];
+    _kk[2019] = _kk[2018] * _kk[20];
+    _kk[2020] = -(_kk[2017] * _kk[9]);
+    _kk[2021] = _kk[2015] * _kk[10];
+    _kk[2022] = 0.39225 * _kk[2004] + _kk[2020] + _kk[2021];
+    _kk[2023] = _kk[2022] * _kk[22];
+    _kk[2024] = _kk[2019] + 0.093 * _kk[2007] + _kk[2023];
+    _kk[2025] = _kk[120] * _kk[2024];
+    _kk[2026] = _kk[2018] * _kk[33];
+    _kk[2027] = _kk[2022] * _kk[20];
+    _kk[2028] = _kk[2009] + _kk[2010];
+    _kk[2029] = _kk[2026] + _kk[2027] - 0.093 * _kk[2028];
+    _kk[2030] = _kk[32] * _kk[2029];
+    _kk[2031] = -(_kk[31] * _kk[2007]) + _kk[2004] * _kk[32];
+    _kk[2032] = 0.425 * _kk[2016] - 0.39225 * _kk[2005];
+    _kk[2033] = _kk[31] * _kk[2032];
+    _kk[2034] = _kk[2030] + 0.09465 * _kk[2031] + _kk[2033];
+    _kk[2035] = _kk[2034] * _kk[119];
+    _kk[2036] = 0.0823 * _kk[2013] + _kk[2025] + _kk[2035];
+    _kk[2037] = -(-(_kk[617] * _kk[112]) + _kk[279]) - (_kk[278] - _kk[284] * _kk[112])
+        - (-(_kk[108] * _kk[280]) + u_elbow_joint * _kk[2006]);
+    _kk[2038] = -(_kk[271] * _kk[112]) + u_elbow_joint * _kk[2005] - _kk[108] * _kk[275]
+        + _kk[274] - (-(_kk[625] * _kk[112]) + _kk[273]);
+    _kk[2039] = _kk[2037] * _kk[22] + _kk[2038] * _kk[20] + u_wrist_1_joint * _kk[2007];
+    _kk[2040] = 0.1197 * (_kk[250] - _kk[246] * _kk[112])
+        + 0.13585 * (-(_kk[614] * _kk[112]) + _kk[251]);
+    _kk[2041] = _kk[254] - _kk[605] * _kk[112];
+    _kk[2042] = 0.1197 * _kk[2041] - 0.13585 * _kk[2041];
+    _kk[2043] = _kk[2040] * _kk[9] + _kk[2042] * _kk[10]
+        + u_elbow_joint * (_kk[2020] + _kk[2021]) - _kk[257] * _kk[108];
+    _kk[2044] = -(-(_kk[261] * _kk[108]) + u_elbow_joint * _kk[2018])
+        + _kk[2040] * _kk[10] - _kk[2042] * _kk[9];
+    _kk[2045] = -(u_wrist_1_joint * (_kk[2019] + _kk[2023])) - 0.093 * _kk[2039]
+        + _kk[2043] * _kk[33] + _kk[2044] * _kk[20];
+    _kk[2046] = -(u_wrist_1_joint * _kk[2028]) + _kk[2038] * _kk[33]
+        + _kk[2037] * _kk[20];
+    _kk[2047] = _kk[32] * _kk[2046] + u_wrist_2_joint * _kk[2031] - _kk[312] * _kk[151];
+    _kk[2048] = _kk[2012] * _kk[120] + _kk[2008] * _kk[119];
+    _kk[2049] = -(0.39225 * _kk[2037]) + 0.425 * _kk[2041];
+    _kk[2050] = -(_kk[2024] * _kk[119]);
+    _kk[2051] = _kk[2034] * _kk[120];
+    _kk[2052] = -(0.0823 * _kk[2048]) + _kk[2050] + _kk[2051];
+    _kk[2053] = -(_kk[2036] * _kk[321] + _kk[2013] * _kk[322]) - _kk[31] * _kk[2045]
+        - 0.09465 * _kk[2047] + _kk[351] * _kk[2048] + _kk[32] * _kk[2049]
+        + _kk[2052] * _kk[300]
+        - (u_wrist_2_joint * (_kk[2030] + _kk[2033]) - _kk[361] * _kk[151]);
+    _kk[2054] = -(_kk[31] * _kk[2029]);
+    _kk[2055] = _kk[32] * _kk[2032];
+    _kk[2056] = _kk[32] * _kk[2045] + _kk[31] * _kk[2049]
+        + 0.09465
+            * (-(_kk[31] * _kk[2046])
+                - (-(_kk[151] * _kk[296]) + u_wrist_2_joint * _kk[2008]))
+        - _kk[323] * _kk[151] + u_wrist_2_joint * (_kk[2054] + _kk[2055]);
+    _kk[2057] = _kk[2054] + _kk[2055] - 0.09465 * _kk[2008];
+    _kk[2058] = u_wrist_1_joint * (_kk[2026] + _kk[2027]) + _kk[22] * _kk[2044]
+        + 0.093 * _kk[2046] + _kk[2043] * _kk[20];
+    _kk[2059] = _kk[2056] * _kk[120] - (_kk[300] * _kk[2057] + _kk[305] * _kk[2048])
+        - _kk[2058] * _kk[119] + _kk[2036] * _kk[309]
+        - 0.0823
+            * (_kk[120] * _kk[2039] + u_wrist_3_joint * _kk[2013] + _kk[2047] * _kk[119])
+        - u_wrist_3_joint * (_kk[2025] + _kk[2035]) + _kk[322] * _kk[2031];
+    _kk[2060] = u_wrist_3_joint * (_kk[2050] + _kk[2051])
+        - (_kk[351] * _kk[2031] + _kk[2052] * _kk[309]) + _kk[2013] * _kk[305]
+        + _kk[2056] * _kk[119] + _kk[321] * _kk[2057] + _kk[2058] * _kk[120]
+        + 0.0823
+            * (-(_kk[119] * _kk[2039]) - u_wrist_3_joint * _kk[2048]
+                + _kk[2047] * _kk[120]);
+    _kk[2061] = _kk[37] * _kk[2053] + _kk[2059] * _kk[369] + _kk[2060] * _kk[372];
+    _kk[2062] = _kk[2060] * _kk[380] + _kk[70] * _kk[2053] + _kk[2059] * _kk[377];
+    _kk[2063] = -(_kk[54] * _kk[2053]) + _kk[2060] * _kk[359] + _kk[2059] * _kk[237];
+    _kk[2064] = _kk[111] * _kk[2061] - _kk[109] * _kk[2062] + _kk[110] * _kk[2063];
+    _kk[2065] = _kk[99] * _kk[2062] + _kk[93] * _kk[2061] + _kk[95] * _kk[2063];
+    _kk[2066] = -(_kk[150] * _kk[2061]) - _kk[147] * _kk[2063] - _kk[2062] * _kk[149];
+    _kk[2067] = -(0.089159 * _kk[716]);
+    _kk[2068] = _kk[1165] + _kk[1164] + _kk[2067] + _kk[2067];
+    _kk[2069] = 0.089159 * _kk[696];
+    _kk[2070] = _kk[1151] + _kk[1150] + _kk[2069] + _kk[2069];
+    _kk[2071] = -(-(_kk[187] * _kk[2064]) - _kk[2065] * _kk[166] - _kk[163] * _kk[2066])
+        - (-(_kk[1403] * _kk[108]) - _kk[1427] * _kk[112]
+            + ((_kk[1402] + _kk[1362]) * _kk[1189] + _kk[1] * _kk[1371]
+                + _kk[1372] * _kk[1172] + _kk[1343] * _kk[1156] + _kk[1396] * _kk[2068]
+                - _kk[1385] * _kk[2070] - _kk[0] * _kk[1384]) - _kk[1325] * _kk[151]);
+    _kk[2072] = _kk[1174] + _kk[1176] + 0.089159 * _kk[1175] + 0.089159 * _kk[1173];
+    _kk[2073] = -(_kk[1430] * _kk[2072] + _kk[2068] * _kk[1432] + _kk[1442]
+        + _kk[2070] * _kk[1440] + _kk[1431] * _kk[1189] + _kk[1443] + _kk[1444]
+        + _kk[1445] - _kk[1429] * _kk[151] - _kk[108] * _kk[1446] - _kk[1433] * _kk[112])
+        - (-(_kk[2066] * _kk[157]) - _kk[163] * _kk[2064] - _kk[2065] * _kk[129]);
+    _kk[2074] = -(-(_kk[108] * _kk[1470]) - _kk[151] * _kk[1464] - _kk[1453] * _kk[112]
+        + (_kk[1466] + _kk[1467] + _kk[1458] * _kk[2068] + _kk[1460] * _kk[2070]
+            + _kk[2072] * _kk[1456] + _kk[1468] + _kk[1469] + _kk[1451] * _kk[1189]))
+        - (-(_kk[210] * _kk[2064]) - 0.0171364731454 * _kk[2065] * _kk[32]);
+    _kk[2075] = -(_kk[2066] * _kk[129]);
+    _kk[2076] = -(-(_kk[1291] * _kk[151])
+        + (_kk[1144] * _kk[1156]
+            + (-(_kk[753] * _kk[1141]) - _kk[0] * _kk[1170] + _kk[1114] * _kk[739]
+                + _kk[1] * _kk[1185]) * _kk[1189] + _kk[1104] * _kk[1]
+            + _kk[1149] * _kk[2068] + _kk[1172] * _kk[1117] + _kk[1139] * _kk[2070]
+            + (-(_kk[1114] * _kk[0]) - _kk[1141] * _kk[1] + 4.9009 * _kk[745])
+                * _kk[2072] - _kk[1135] * _kk[0]) - _kk[1275] * _kk[112]
+        - _kk[108] * _kk[1188])
+        - (-(_kk[2065] * _kk[167]) + _kk[2075] - _kk[2064] * _kk[166]);
+    _kk[2077] = -(_kk[216] * _kk[2071]) - _kk[214] * _kk[2073] + _kk[2074]
+        - _kk[2076] * _kk[207];
+    _kk[2078] = -(-(_kk[1473] * _kk[151])
+        + (_kk[2068] * _kk[1478] + _kk[1484] * _kk[2072] + _kk[1474] * _kk[2070]
+            + _kk[1486] * _kk[1189] + _kk[1489] + _kk[1490] + _kk[1491] + _kk[1492])
+        - _kk[1479] * _kk[112] - _kk[108] * _kk[1493])
+        - (-(_kk[194] * _kk[2064]) - _kk[2065] * _kk[197] + _kk[2075]);
+    _kk[2079] = -(_kk[225] * _kk[2077]) - _kk[190] * _kk[2073] - _kk[189] * _kk[2071]
+        + _kk[2078] - _kk[101] * _kk[2076];
+    _kk[2080] = -(-(_kk[1521] * _kk[108]) - _kk[1503] * _kk[112]
+        + (_kk[1]
+            * (_kk[1343] * _kk[1189] + _kk[1] * _kk[1518] - _kk[1520] * _kk[0]
+                + _kk[1156] * _kk[1519] + _kk[2070] * _kk[1515] - _kk[1396] * _kk[2072]
+                + _kk[1509] * _kk[1172])
+            + (13.2939 * _kk[2072] - _kk[1396] * _kk[1156] + _kk[1172] * _kk[1385]
+                - 2.0 * (_kk[1501] * _kk[0] + _kk[1] * _kk[1502])) * _kk[747]
+            - 0.089159
+                * (-(_kk[1385] * _kk[1189]) + 13.2939 * _kk[2070]
+                    + 2.0 * _kk[1516] * _kk[1] + _kk[1156] * _kk[1515]) * _kk[1]
+            - 0.089159
+                * (13.2939 * _kk[2068] - _kk[1172] * _kk[1515] + _kk[1396] * _kk[1189]
+                    + 2.0 * _kk[1516] * _kk[0]) * _kk[0]
+            - _kk[0]
+                * (_kk[1513] * _kk[1] + _kk[1172] * _kk[1514] - _kk[0] * _kk[1508]
+                    + _kk[1372] * _kk[1189] + _kk[1509] * _kk[1156]
+                    + _kk[1385] * _kk[2072] - _kk[2068] * _kk[1515]))
+        - _kk[1504] * _kk[151])
+        - (-(_kk[2065] * _kk[146]) + _kk[2075] - _kk[2064] * _kk[140]);
+    _kk[2081] = -(_kk[112] * _kk[2071]) - _kk[2079] * _kk[231] - _kk[108] * _kk[2076]
+        + _kk[2080] - _kk[151] * _kk[2073] - _kk[2077] * _kk[232];
+    _kk[2082] = _kk[2079] * _kk[230] - _kk[2081] * _kk[502];
+    _kk[2083] = -(_kk[2081] * _kk[504]) + _kk[2077] * _kk[224] - _kk[225] * _kk[2082];
+    _kk[2084] = -(_kk[2083] * _kk[222] + _kk[215] * _kk[2082] + _kk[2081] * _kk[511])
+        + _kk[2071];
+    _kk[2085] = -(_kk[2083] * _kk[219] + _kk[2081] * _kk[501] + _kk[200] * _kk[2082])
+        + _kk[2076];
+    _kk[2086] = -(_kk[2081] * _kk[507] + _kk[213] * _kk[2082] + _kk[2083] * _kk[223])
+        + _kk[2073];
+    _kk[2087] = -(_kk[2082] * _kk[212] + _kk[2083] * _kk[221] + _kk[2081] * _kk[509])
+        + _kk[2074];
+    _kk[2088] = -(_kk[2084] * _kk[216]) - _kk[2086] * _kk[214] - _kk[2085] * _kk[207]
+        + _kk[2087];
+    _kk[2089] = -(_kk[2082] * _kk[229] + _kk[2083] * _kk[515] + _kk[514] * _kk[2081])
+        + _kk[2078];
+    _kk[2090] = -(_kk[101] * _kk[2085]) - _kk[225] * _kk[2088] - _kk[2086] * _kk[190]
+        + _kk[2089] - _kk[2084] * _kk[189];
+    _kk[2091] = -(_kk[2081] * _kk[519] + _kk[2083] * _kk[518] + _kk[2082] * _kk[520])
+        + _kk[2080];
+    _kk[2092] = -(_kk[2084] * _kk[112]) - _kk[2090] * _kk[231] + _kk[2091]
+        - _kk[2086] * _kk[151] - _kk[108] * _kk[2085] - _kk[2088] * _kk[232];
+    _kk[2093] = _kk[2081] * _kk[233] + _kk[2092] * _kk[233];
+    _kk[2094] = _kk[14] * _kk[189] - _kk[47] * _kk[189];
+    _kk[2095] = -(_kk[42] * _kk[189]) - _kk[189] * _kk[23];
+    _kk[2096] = _kk[2094] * _kk[20] + _kk[2095] * _kk[33];
+    _kk[2097] = -_kk[101];
+    _kk[2098] = 1.0 + _kk[2097];
+    _kk[2099] = _kk[2096] * _kk[32] + _kk[31] * _kk[2098];
+    _kk[2100] = _kk[2095] * _kk[20];
+    _kk[2101] = -_kk[190];
+    _kk[2102] = _kk[2094] * _kk[22];
+    _kk[2103] = _kk[2100] + _kk[2101] + _kk[2102];
+    _kk[2104] = _kk[2099] * _kk[119] + _kk[2103] * _kk[120];
+    _kk[2105] = _kk[41] * _kk[189];
+    _kk[2106] = 0.13585 * _kk[189] * _kk[6] + 0.1197 * _kk[2105];
+    _kk[2107] = -(_kk[2106] * _kk[9]);
+    _kk[2108] = _kk[13] * _kk[189];
+    _kk[2109] = -(0.1197 * _kk[2108]) + 0.13585 * _kk[2108];
+    _kk[2110] = _kk[10] * _kk[2109];
+    _kk[2111] = _kk[2107] + _kk[2110] - 0.39225 * _kk[101];
+    _kk[2112] = _kk[2111] * _kk[20];
+    _kk[2113] = _kk[9] * _kk[2109] + _kk[2106] * _kk[10];
+    _kk[2114] = _kk[33] * _kk[2113];
+    _kk[2115] = _kk[2100] + _kk[2102];
+    _kk[2116] = _kk[2112] + _kk[2114] - 0.093 * _kk[2115];
+    _kk[2117] = _kk[2116] * _kk[32];
+    _kk[2118] = 0.425 * _kk[2105] - 0.39225 * _kk[2094];
+    _kk[2119] = _kk[31] * _kk[2118];
+    _kk[2120] = _kk[2111] * _kk[22];
+    _kk[2121] = _kk[20] * _kk[2113];
+    _kk[2122] = _kk[2120] + _kk[2121] + 0.093 * _kk[2096];
+    _kk[2123] = -(_kk[2122] * _kk[119]);
+    _kk[2124] = -(_kk[2096] * _kk[31]) + _kk[32] * _kk[2098];
+    _kk[2125] = _kk[2117] + _kk[2119] + 0.09465 * _kk[2124];
+    _kk[2126] = _kk[2125] * _kk[120];
+    _kk[2127] = _kk[2123] - 0.0823 * _kk[2104] + _kk[2126];
+    _kk[2128] = -(0.13585 * _kk[614] * _kk[189]) - 0.1197 * _kk[246] * _kk[189];
+    _kk[2129] = _kk[605] * _kk[189];
+    _kk[2130] = -(0.1197 * _kk[2129]) + 0.13585 * _kk[2129];
+    _kk[2131] = -(u_elbow_joint * _kk[2113] - _kk[261] * _kk[101]) + _kk[10] * _kk[2128]
+        - _kk[2130] * _kk[9];
+    _kk[2132] = -(-(_kk[101] * _kk[280]) + u_elbow_joint * _kk[2095])
+        + _kk[617] * _kk[189] + _kk[189] * _kk[284];
+    _kk[2133] = -(_kk[189] * _kk[271]) + _kk[625] * _kk[189] - _kk[101] * _kk[275]
+        + u_elbow_joint * _kk[2094];
+    _kk[2134] = _kk[292] + _kk[2132] * _kk[22] + u_wrist_1_joint * _kk[2096] + _kk[293]
+        + _kk[2133] * _kk[20];
+    _kk[2135] = -(_kk[101] * _kk[257]) + _kk[2130] * _kk[10]
+        + u_elbow_joint * (_kk[2107] + _kk[2110]) + _kk[9] * _kk[2128];
+    _kk[2136] = _kk[2131] * _kk[20] - 0.093 * _kk[2134] + _kk[2135] * _kk[33]
+        - (u_wrist_1_joint * (_kk[2120] + _kk[2121]) + _kk[315] + _kk[316]);
+    _kk[2137] = -(0.39225 * _kk[2132]) - 0.425 * _kk[2129];
+    _kk[2138] = -(_kk[2103] * _kk[119]) + _kk[2099] * _kk[120];
+    _kk[2139] = _kk[2125] * _kk[119];
+    _kk[2140] = _kk[120] * _kk[2122];
+    _kk[2141] = 0.0823 * _kk[2138] + _kk[2139] + _kk[2140];
+    _kk[2142] = _kk[2132] * _kk[20] - (_kk[281] + u_wrist_1_joint * _kk[2115] + _kk[282])
+        + _kk[2133] * _kk[33];
+    _kk[2143] = u_wrist_2_joint * _kk[2124] - _kk[312] * _kk[190] + _kk[32] * _kk[2142];
+    _kk[2144] = _kk[2104] * _kk[351]
+        - (u_wrist_2_joint * (_kk[2117] + _kk[2119]) - _kk[361] * _kk[190])
+        + _kk[300] * _kk[2127] - _kk[31] * _kk[2136] + _kk[32] * _kk[2137]
+        - (_kk[2138] * _kk[322] + _kk[321] * _kk[2141]) - 0.09465 * _kk[2143];
+    _kk[2145] = -(_kk[2116] * _kk[31]);
+    _kk[2146] = _kk[32] * _kk[2118];
+    _kk[2147] = _kk[2145] - 0.09465 * _kk[2099] + _kk[2146];
+    _kk[2148] = 0.093 * _kk[2142] + _kk[265] + _kk[20] * _kk[2135] + _kk[2131] * _kk[22]
+        + _kk[268] + u_wrist_1_joint * (_kk[2112] + _kk[2114]);
+    _kk[2149] = _kk[32] * _kk[2136]
+        + 0.09465
+            * (-(-(_kk[190] * _kk[296]) + u_wrist_2_joint * _kk[2099])
+                - _kk[31] * _kk[2142]) - _kk[323] * _kk[190]
+        + u_wrist_2_joint * (_kk[2145] + _kk[2146]) + _kk[31] * _kk[2137];
+    _kk[2150] = _kk[2124] * _kk[322] - (_kk[300] * _kk[2147] + _kk[2104] * _kk[305])
+        - _kk[119] * _kk[2148] + _kk[309] * _kk[2141]
+        - 0.0823
+            * (_kk[2134] * _kk[120] + u_wrist_3_joint * _kk[2138] + _kk[2143] * _kk[119])
+        + _kk[120] * _kk[2149] - u_wrist_3_joint * (_kk[2139] + _kk[2140]);
+    _kk[2151] = _kk[2147] * _kk[321] + _kk[2138] * _kk[305]
+        - (_kk[351] * _kk[2124] + _kk[309] * _kk[2127]) + _kk[120] * _kk[2148]
+        + _kk[119] * _kk[2149] + u_wrist_3_joint * (_kk[2123] + _kk[2126])
+        + 0.0823
+            * (-(_kk[2134] * _kk[119]) - u_wrist_3_joint * _kk[2104]
+                + _kk[2143] * _kk[120]);
+    _kk[2152] = _kk[2144] * _kk[70] + _kk[2150] * _kk[377] + _kk[380] * _kk[2151];
+    _kk[2153] = _kk[2150] * _kk[237] - _kk[2144] * _kk[54] + _kk[2151] * _kk[359];
+    _kk[2154] = _kk[372] * _kk[2151] + _kk[2144] * _kk[37] + _kk[2150] * _kk[369];
+    _kk[2155] = -(_kk[2152] * _kk[109]) + _kk[110] * _kk[2153] + _kk[111] * _kk[2154];
+    _kk[2156] = -(_kk[147] * _kk[2153]) - _kk[2152] * _kk[149] - _kk[150] * _kk[2154];
+    _kk[2157] = _kk[93] * _kk[2154] + _kk[2152] * _kk[99] + _kk[95] * _kk[2153];
+    _kk[2158] = _kk[1] * _kk[706] + _kk[1157] + _kk[1158] + _kk[712] * _kk[0];
+    _kk[2159] = -(_kk[1] * _kk[750]) + _kk[1624] + _kk[1624] + _kk[1153]
+        + _kk[712] * _kk[743] + _kk[1625];
+    _kk[2160] = _kk[1614] + _kk[1615] + _kk[1615] - _kk[750] * _kk[0] + _kk[1167]
+        - _kk[706] * _kk[743];
+    _kk[2161] = -(-(_kk[187] * _kk[2155]) - _kk[2156] * _kk[163] - _kk[2157] * _kk[166])
+        - (_kk[2158] * _kk[1401] - _kk[1113] * _kk[2159] - _kk[1382] * _kk[0]
+            + _kk[1140] * _kk[2160] + _kk[1156] * _kk[1184] + _kk[1] * _kk[1369]
+            + _kk[1169] * _kk[1172] - _kk[1427] * _kk[189] - _kk[1325] * _kk[190]
+            - _kk[1403] * _kk[101]);
+    _kk[2162] = _kk[1177] + _kk[1612] + _kk[741] * _kk[712] + _kk[742] * _kk[1]
+        - _kk[706] * _kk[757] + _kk[1179] + _kk[760] * _kk[0] + _kk[755];
+    _kk[2163] = -(-(_kk[2156] * _kk[157]) - _kk[129] * _kk[2157] - _kk[163] * _kk[2155])
+        - (-(_kk[1429] * _kk[190])
+            + (_kk[1431] * _kk[2158] + _kk[1442] + _kk[2160] * _kk[1432] + _kk[1443]
+                + _kk[2162] * _kk[1430] + _kk[2159] * _kk[1440] + _kk[1444] + _kk[1445])
+            - _kk[1433] * _kk[189] - _kk[101] * _kk[1446]);
+    _kk[2164] = -(-(0.0171364731454 * _kk[32] * _kk[2157]) - _kk[210] * _kk[2155])
+        - (_kk[1466] + _kk[1467] + _kk[2158] * _kk[1451] + _kk[2162] * _kk[1456]
+            + _kk[1468] + _kk[1458] * _kk[2160] + _kk[1460] * _kk[2159] + _kk[1469]
+            - _kk[190] * _kk[1464] - _kk[101] * _kk[1470] - _kk[1453] * _kk[189]);
+    _kk[2165] = _kk[1]
+        * (_kk[2159] * _kk[1115] + _kk[2158] * _kk[1184] + _kk[1172] * _kk[1111]
+            + _kk[1156] * _kk[1142] - _kk[2162] * _kk[1140] + _kk[1481]
+            - _kk[0] * _kk[1129]);
+    _kk[2166] = -(_kk[1172] * _kk[1115]) + 2.6259 * _kk[2160] + _kk[2158] * _kk[1140]
+        + 2.0 * _kk[1097] * _kk[0];
+    _kk[2167] = -(_kk[1140] * _kk[1156]) + 2.6259 * _kk[2162]
+        - 2.0 * (_kk[1133] * _kk[0] + _kk[1] * _kk[1102]) + _kk[1113] * _kk[1172];
+    _kk[2168] = 2.6259 * _kk[2159] + 2.0 * _kk[1097] * _kk[1] - _kk[1113] * _kk[2158]
+        + _kk[1156] * _kk[1115];
+    _kk[2169] = -((-(_kk[2160] * _kk[1115]) + _kk[1] * _kk[1094] + _kk[1475]
+        + _kk[1172] * _kk[1109] + _kk[2158] * _kk[1169] + _kk[2162] * _kk[1113]
+        + _kk[1156] * _kk[1111]) * _kk[0]);
+    _kk[2170] = -(_kk[2156] * _kk[129]);
+    _kk[2171] = -(_kk[2165] - _kk[753] * _kk[2166] + _kk[2167] * _kk[745]
+        - _kk[2168] * _kk[739] + _kk[2169] - _kk[1291] * _kk[190] - _kk[1275] * _kk[189]
+        - _kk[101] * _kk[1188])
+        - (_kk[2170] - _kk[167] * _kk[2157] - _kk[2155] * _kk[166]);
+    _kk[2172] = -(_kk[2161] * _kk[216]) - _kk[2163] * _kk[214] + _kk[2164]
+        - _kk[2171] * _kk[207];
+    _kk[2173] = -(_kk[2170] - _kk[197] * _kk[2157] - _kk[194] * _kk[2155])
+        - (-(_kk[189] * _kk[1479]) - _kk[101] * _kk[1493] - _kk[1473] * _kk[190]
+            + (_kk[2165] - _kk[741] * _kk[2168] + _kk[2167] * _kk[743]
+                - _kk[2166] * _kk[757] + _kk[2169]));
+    _kk[2174] = -(_kk[2172] * _kk[225]) - _kk[101] * _kk[2171] + _kk[2173]
+        - _kk[2163] * _kk[190] - _kk[189] * _kk[2161];
+    _kk[2175] = -(-(_kk[1504] * _kk[190])
+        + (_kk[2165] + _kk[2167] * _kk[747] - 0.089159 * _kk[1] * _kk[2168] + _kk[2169]
+            - 0.089159 * _kk[2166] * _kk[0]) - _kk[1503] * _kk[189]
+        - _kk[101] * _kk[1521])
+        - (_kk[2170] - _kk[146] * _kk[2157] - _kk[2155] * _kk[140]);
+    _kk[2176] = -(_kk[2174] * _kk[231]) - _kk[2163] * _kk[151] - _kk[108] * _kk[2171]
+        - _kk[2172] * _kk[232] - _kk[2161] * _kk[112] + _kk[2175];
+    _kk[2177] = _kk[230] * _kk[2174] - _kk[2176] * _kk[502];
+    _kk[2178] = -(_kk[2176] * _kk[504]) - _kk[225] * _kk[2177] + _kk[2172] * _kk[224];
+    _kk[2179] = -(_kk[520] * _kk[2177] + _kk[2176] * _kk[519] + _kk[518] * _kk[2178])
+        + _kk[2175];
+    _kk[2180] = -(_kk[219] * _kk[2178] + _kk[200] * _kk[2177] + _kk[2176] * _kk[501])
+        + _kk[2171];
+    _kk[2181] = -(_kk[509] * _kk[2176] + _kk[221] * _kk[2178] + _kk[212] * _kk[2177])
+        + _kk[2164];
+    _kk[2182] = -(_kk[2178] * _kk[223] + _kk[507] * _kk[2176] + _kk[213] * _kk[2177])
+        + _kk[2163];
+    _kk[2183] = -(_kk[215] * _kk[2177] + _kk[2176] * _kk[511] + _kk[2178] * _kk[222])
+        + _kk[2161];
+    _kk[2184] = -(_kk[2180] * _kk[207]) + _kk[2181] - _kk[2182] * _kk[214]
+        - _kk[2183] * _kk[216];
+    _kk[2185] = -(_kk[2178] * _kk[515] + _kk[514] * _kk[2176] + _kk[2177] * _kk[229])
+        + _kk[2173];
+    _kk[2186] = -(_kk[225] * _kk[2184]) - _kk[2180] * _kk[101] - _kk[189] * _kk[2183]
+        - _kk[2182] * _kk[190] + _kk[2185];
+    _kk[2187] = _kk[2179] - _kk[2186] * _kk[231] - _kk[232] * _kk[2184]
+        - _kk[2180] * _kk[108] - _kk[2183] * _kk[112] - _kk[2182] * _kk[151];
+    _kk[2188] = _kk[2187] * _kk[233] + _kk[2176] * _kk[233];
+    _kk[2189] = _kk[70] * _kk[840] + _kk[1897] - _kk[37] * _kk[816] + _kk[1898];
+    _kk[2190] = _kk[1925] - _kk[70] * _kk[858] + _kk[1926] + _kk[1927]
+        - _kk[54] * _kk[841] + _kk[833] * _kk[816] + _kk[1928] - _kk[837] * _kk[820];
+    _kk[2191] = _kk[54] * _kk[840] + _kk[1902] + _kk[1903] + _kk[37] * _kk[820];
+    _kk[2192] = -(0.1879 * _kk[788] * _kk[2189]) + 0.1879 * _kk[2190]
+        + 0.1879 * _kk[2191] * _kk[686]
+        - 2.0 * (-(_kk[842] * _kk[54]) - _kk[70] * _kk[896]);
+    _kk[2193] = _kk[820] * _kk[810] + _kk[1905] - _kk[833] * _kk[840]
+        + _kk[37] * _kk[858] + _kk[1906] + _kk[1907] + _kk[1908] + _kk[54] * _kk[812];
+    _kk[2194] = _kk[1910] + _kk[1911] - _kk[810] * _kk[816] + _kk[837] * _kk[840]
+        + _kk[812] * _kk[70] + _kk[1912] + _kk[1913] - _kk[37] * _kk[841];
+    _kk[2195] = _kk[1894] - _kk[70] * _kk[820] - _kk[54] * _kk[816] + _kk[1895];
+    _kk[2196] = _kk[2191] * _kk[853] + _kk[70] * _kk[965] - 0.1879 * _kk[686] * _kk[2193]
+        + 0.1879 * _kk[2194] * _kk[788] + _kk[692] * _kk[2189] + _kk[1454]
+        - _kk[54] * _kk[870] + _kk[791] * _kk[2195];
+    _kk[2197] = -(_kk[2196] * _kk[0]);
+    _kk[2198] = -(0.1879 * _kk[686] * _kk[2195])
+        - 2.0 * (_kk[821] * _kk[54] + _kk[37] * _kk[896]) + 0.1879 * _kk[2193]
+        + 0.1879 * _kk[690] * _kk[2189];
+    _kk[2199] = _kk[2195] * _kk[853] - _kk[54] * _kk[989] + _kk[2189] * _kk[848]
+        - 0.1879 * _kk[2194] * _kk[690] + 0.1879 * _kk[686] * _kk[2190]
+        + _kk[37] * _kk[1000] + _kk[1449] + _kk[2191] * _kk[861];
+    _kk[2200] = _kk[1] * _kk[2199];
+    _kk[2201] = -(2.0 * (-(_kk[842] * _kk[37]) + _kk[821] * _kk[70]))
+        + 0.1879 * _kk[788] * _kk[2195] - 0.1879 * _kk[2191] * _kk[690]
+        + 0.1879 * _kk[2194];
+    _kk[2202] = -(_kk[23] * _kk[216]) - _kk[42] * _kk[216];
+    _kk[2203] = _kk[2202] * _kk[20];
+    _kk[2204] = _kk[14] * _kk[216] - _kk[47] * _kk[216];
+    _kk[2205] = _kk[22] * _kk[2204];
+    _kk[2206] = _kk[2203] + _kk[2205];
+    _kk[2207] = _kk[41] * _kk[216];
+    _kk[2208] = 0.1197 * _kk[2207] + 0.13585 * _kk[6] * _kk[216];
+    _kk[2209] = -(_kk[2208] * _kk[9]);
+    _kk[2210] = _kk[13] * _kk[216];
+    _kk[2211] = -(0.1197 * _kk[2210]) + 0.13585 * _kk[2210];
+    _kk[2212] = _kk[2211] * _kk[10];
+    _kk[2213] = -(0.39225 * _kk[207]) + _kk[2209] + _kk[2212];
+    _kk[2214] = _kk[2213] * _kk[20];
+    _kk[2215] = _kk[2211] * _kk[9] + _kk[2208] * _kk[10];
+    _kk[2216] = _kk[2215] * _kk[33];
+    _kk[2217] = -(0.093 * _kk[2206]) + _kk[2214] + _kk[2216];
+    _kk[2218] = -(_kk[2217] * _kk[31]);
+    _kk[2219] = -(0.39225 * _kk[2204]) + 0.425 * _kk[2207];
+    _kk[2220] = _kk[2219] * _kk[32];
+    _kk[2221] = -(0.1197 * _kk[246] * _kk[216]) - 0.13585 * _kk[614] * _kk[216];
+    _kk[2222] = _kk[605] * _kk[216];
+    _kk[2223] = 0.13585 * _kk[2222] - 0.1197 * _kk[2222];
+    _kk[2224] = _kk[10] * _kk[2221] - _kk[2223] * _kk[9]
+        - (u_elbow_joint * _kk[2215] - _kk[261] * _kk[207]);
+    _kk[2225] = _kk[9] * _kk[2221] + u_elbow_joint * (_kk[2209] + _kk[2212])
+        - _kk[257] * _kk[207] + _kk[2223] * _kk[10];
+    _kk[2226] = _kk[2215] * _kk[20];
+    _kk[2227] = _kk[2213] * _kk[22];
+    _kk[2228] = _kk[2204] * _kk[20] + _kk[2202] * _kk[33];
+    _kk[2229] = _kk[216] * _kk[284] - (u_elbow_joint * _kk[2202] - _kk[280] * _kk[207])
+        + _kk[617] * _kk[216];
+    _kk[2230] = _kk[625] * _kk[216] - _kk[207] * _kk[275] + u_elbow_joint * _kk[2204]
+        - _kk[271] * _kk[216];
+    _kk[2231] = u_wrist_1_joint * _kk[2228] + _kk[2229] * _kk[22] + _kk[2230] * _kk[20];
+    _kk[2232] = _kk[2224] * _kk[20] + _kk[2225] * _kk[33]
+        - u_wrist_1_joint * (_kk[2226] + _kk[2227]) - 0.093 * _kk[2231];
+    _kk[2233] = -(0.39225 * _kk[2229]) - 0.425 * _kk[2222];
+    _kk[2234] = _kk[2229] * _kk[20] + _kk[2230] * _kk[33] - u_wrist_1_joint * _kk[2206];
+    _kk[2235] = -(_kk[31] * _kk[207]) + _kk[2228] * _kk[32];
+    _kk[2236] = u_wrist_2_joint * (_kk[2218] + _kk[2220]) + _kk[2232] * _kk[32]
+        - _kk[323] * _kk[214] + _kk[31] * _kk[2233]
+        + 0.09465
+            * (-(_kk[2234] * _kk[31])
+                - (-(_kk[214] * _kk[296]) + u_wrist_2_joint * _kk[2235]));
+    _kk[2237] = -(_kk[2228] * _kk[31]);
+    _kk[2238] = -_kk[220];
+    _kk[2239] = _kk[2237] + _kk[2238];
+    _kk[2240] = _kk[2217] * _kk[32];
+    _kk[2241] = _kk[2219] * _kk[31];
+    _kk[2242] = 0.09465 * _kk[2239] + _kk[2240] + _kk[2241];
+    _kk[2243] = _kk[2242] * _kk[119];
+    _kk[2244] = _kk[2226] + 0.093 * _kk[2228] + _kk[2227];
+    _kk[2245] = _kk[2244] * _kk[120];
+    _kk[2246] = _kk[2203] - _kk[214] + _kk[2205];
+    _kk[2247] = -(_kk[2246] * _kk[119]) + _kk[2235] * _kk[120];
+    _kk[2248] = _kk[2243] + 0.0823 * _kk[2247] + _kk[2245];
+    _kk[2249] = -(_kk[312] * _kk[214]) + u_wrist_2_joint * _kk[2239]
+        + _kk[2234] * _kk[32];
+    _kk[2250] = _kk[2246] * _kk[120] + _kk[2235] * _kk[119];
+    _kk[2251] = _kk[2218] - 0.09465 * _kk[2235] + _kk[2220];
+    _kk[2252] = 1.0 + _kk[2237] + _kk[2238];
+    _kk[2253] = _kk[2224] * _kk[22] + 0.093 * _kk[2234] + _kk[2225] * _kk[20]
+        + u_wrist_1_joint * (_kk[2214] + _kk[2216]);
+    _kk[2254] = _kk[120] * _kk[2236]
+        - (_kk[314] + _kk[318] + u_wrist_3_joint * (_kk[2243] + _kk[2245]))
+        + _kk[309] * _kk[2248]
+        - 0.0823
+            * (_kk[319] + _kk[2231] * _kk[120] + _kk[320] + _kk[2249] * _kk[119]
+                + u_wrist_3_joint * _kk[2247])
+        - (_kk[305] * _kk[2250] + _kk[2251] * _kk[300]) + _kk[322] * _kk[2252]
+        - _kk[2253] * _kk[119];
+    _kk[2255] = -(_kk[2244] * _kk[119]);
+    _kk[2256] = _kk[120] * _kk[2242];
+    _kk[2257] = _kk[2255] + _kk[2256] - 0.0823 * _kk[2250];
+    _kk[2258] = _kk[300] * _kk[2257]
+        - (u_wrist_2_joint * (_kk[2240] + _kk[2241]) - _kk[361] * _kk[214])
+        - (_kk[2248] * _kk[321] + _kk[2247] * _kk[322]) + _kk[351] * _kk[2250]
+        - 0.09465 * _kk[2249] + _kk[32] * _kk[2233] - _kk[2232] * _kk[31];
+    _kk[2259] = _kk[2236] * _kk[119] + _kk[2253] * _kk[120]
+        + 0.0823
+            * (-(_kk[2231] * _kk[119])
+                - (_kk[297] + u_wrist_3_joint * _kk[2250] + _kk[299])
+                + _kk[2249] * _kk[120]) + _kk[349] + _kk[350] + _kk[2251] * _kk[321]
+        + u_wrist_3_joint * (_kk[2255] + _kk[2256]) + _kk[2247] * _kk[305]
+        - (_kk[309] * _kk[2257] + _kk[351] * _kk[2252]);
+    _kk[2260] = _kk[369] * _kk[2254] + _kk[2258] * _kk[37] + _kk[2259] * _kk[372];
+    _kk[2261] = _kk[2259] * _kk[380] + _kk[377] * _kk[2254] + _kk[2258] * _kk[70];
+    _kk[2262] = -(_kk[54] * _kk[2258]) + _kk[2259] * _kk[359] + _kk[237] * _kk[2254];
+    _kk[2263] = _kk[111] * _kk[2260] - _kk[2261] * _kk[109] + _kk[2262] * _kk[110];
+    _kk[2264] = _kk[93] * _kk[2260] + _kk[2261] * _kk[99] + _kk[95] * _kk[2262];
+    _kk[2265] = -(_kk[2261] * _kk[149]) - _kk[150] * _kk[2260] - _kk[2262] * _kk[147];
+    _kk[2266] = -(_kk[129] * _kk[2265]);
+    _kk[2267] = -(-(_kk[1188] * _kk[207]) - _kk[1275] * _kk[216] - _kk[1291] * _kk[214]
+        + (-(_kk[2192] * _kk[739]) + _kk[2197] - _kk[753] * _kk[2198] + _kk[2200]
+            + _kk[2201] * _kk[745]))
+        - (-(_kk[2263] * _kk[166]) - _kk[2264] * _kk[167] + _kk[2266]);
+    _kk[2268] = _kk[692] * _kk[2195] + _kk[1452] + 0.1879 * _kk[690] * _kk[2193]
+        + _kk[37] * _kk[1313] - 0.1879 * _kk[788] * _kk[2190] + _kk[1315] * _kk[70]
+        + _kk[867] * _kk[2189] + _kk[2191] * _kk[848];
+    _kk[2269] = -(-(_kk[1325] * _kk[214]) - _kk[1427] * _kk[216] - _kk[1403] * _kk[207]
+        + _kk[2268])
+        - (-(_kk[2264] * _kk[166]) - _kk[187] * _kk[2263] - _kk[163] * _kk[2265]);
+    _kk[2270] = -(-(_kk[1470] * _kk[207])
+        + (-(_kk[54] * _kk[2268]) + _kk[2196] * _kk[37] + _kk[810] * _kk[2192]
+            + _kk[2201] * _kk[833] + _kk[2198] * _kk[837] + _kk[70] * _kk[2199])
+        - _kk[1453] * _kk[216] - _kk[1464] * _kk[214])
+        - (-(0.0171364731454 * _kk[2264] * _kk[32]) - _kk[210] * _kk[2263]);
+    _kk[2271] = -(-(_kk[1429] * _kk[214]) - _kk[1433] * _kk[216]
+        + (_kk[49] * _kk[2268] + _kk[27] * _kk[2196] + _kk[2201] * _kk[735]
+            + _kk[734] * _kk[2192] + _kk[2198] * _kk[763] + _kk[75] * _kk[2199])
+        - _kk[1446] * _kk[207])
+        - (-(_kk[2264] * _kk[129]) - _kk[163] * _kk[2263] - _kk[157] * _kk[2265]);
+    _kk[2272] = -(_kk[2267] * _kk[207]) - _kk[216] * _kk[2269] + _kk[2270]
+        - _kk[214] * _kk[2271];
+    _kk[2273] = -(_kk[2266] - _kk[2264] * _kk[197] - _kk[194] * _kk[2263])
+        - (-(_kk[216] * _kk[1479]) - _kk[1493] * _kk[207]
+            + (_kk[2201] * _kk[743] - _kk[2198] * _kk[757] + _kk[2197] + _kk[2200]
+                - _kk[741] * _kk[2192]) - _kk[1473] * _kk[214]);
+    _kk[2274] = -(_kk[189] * _kk[2269]) - _kk[225] * _kk[2272] + _kk[2273]
+        - _kk[190] * _kk[2271] - _kk[101] * _kk[2267];
+    _kk[2275] = -(-(_kk[2264] * _kk[146]) + _kk[2266] - _kk[2263] * _kk[140])
+        - (-(_kk[1504] * _kk[214])
+            + (-(0.089159 * _kk[1] * _kk[2192]) + _kk[2197]
+                - 0.089159 * _kk[2198] * _kk[0] + _kk[2201] * _kk[747] + _kk[2200])
+            - _kk[1503] * _kk[216] - _kk[1521] * _kk[207]);
+    _kk[2276] = -(_kk[2274] * _kk[231]) - _kk[112] * _kk[2269] - _kk[151] * _kk[2271]
+        - _kk[2267] * _kk[108] + _kk[2275] - _kk[232] * _kk[2272];
+    _kk[2277] = _kk[230] * _kk[2274] - _kk[2276] * _kk[502];
+    _kk[2278] = -(_kk[504] * _kk[2276]) + _kk[2272] * _kk[224] - _kk[225] * _kk[2277];
+    _kk[2279] = _kk[2267]
+        - (_kk[2278] * _kk[219] + _kk[200] * _kk[2277] + _kk[2276] * _kk[501]);
+    _kk[2280] = -(_kk[215] * _kk[2277] + _kk[2278] * _kk[222] + _kk[2276] * _kk[511])
+        + _kk[2269];
+    _kk[2281] = -(_kk[507] * _kk[2276] + _kk[2278] * _kk[223] + _kk[213] * _kk[2277])
+        + _kk[2271];
+    _kk[2282] = _kk[2270]
+        - (_kk[509] * _kk[2276] + _kk[2277] * _kk[212] + _kk[221] * _kk[2278]);
+    _kk[2283] = -(_kk[2280] * _kk[216]) - _kk[2279] * _kk[207] - _kk[2281] * _kk[214]
+        + _kk[2282];
+    _kk[2284] = -(_kk[2276] * _kk[519] + _kk[518] * _kk[2278] + _kk[520] * _kk[2277])
+        + _kk[2275];
+    _kk[2285] = _kk[2273]
+        - (_kk[514] * _kk[2276] + _kk[2277] * _kk[229] + _kk[2278] * _kk[515]);
+    _kk[2286] = -(_kk[189] * _kk[2280]) + _kk[2285] - _kk[2281] * _kk[190]
+        - _kk[225] * _kk[2283] - _kk[101] * _kk[2279];
+    _kk[2287] = -(_kk[108] * _kk[2279]) - _kk[2283] * _kk[232] + _kk[2284]
+        - _kk[2286] * _kk[231] - _kk[2280] * _kk[112] - _kk[2281] * _kk[151];
+    _kk[2288] = _kk[2287] * _kk[233] + _kk[2276] * _kk[233];
+    _kk[2289] = _kk[230] * _kk[2090] - _kk[2092] * _kk[502];
+    _kk[2290] = _kk[2289] + _kk[2082];
+    _kk[2291] = _kk[230] * _kk[2186] - _kk[2187] * _kk[502];
+    _kk[2292] = _kk[2177] + _kk[2291];
+    _kk[2293] = -(_kk[2287] * _kk[502]) + _kk[230] * _kk[2286];
+    _kk[2294] = _kk[2293] + _kk[2277];
+    _kk[2295] = -(_kk[2092] * _kk[504]) - _kk[225] * _kk[2289] + _kk[2088] * _kk[224];
+    _kk[2296] = _kk[2083] + _kk[2295];
+    _kk[2297] = -(_kk[504] * _kk[2187]) - _kk[225] * _kk[2291] + _kk[2184] * _kk[224];
+    _kk[2298] = _kk[2297] + _kk[2178];
+    _kk[2299] = _kk[2283] * _kk[224] - _kk[225] * _kk[2293] - _kk[504] * _kk[2287];
+    _kk[2300] = _kk[2278] + _kk[2299];
+    _kk[2301] = -_kk[189] + _kk[225] * _kk[216];
+    _kk[2302] = _kk[232] * _kk[216] - _kk[112] - _kk[2301] * _kk[231];
+    _kk[2303] = -(_kk[2302] * _kk[502]) + _kk[230] * _kk[2301];
+    _kk[2304] = -(_kk[2303] * _kk[225]) - _kk[216] * _kk[224] - _kk[504] * _kk[2302];
+    _kk[2305] = _kk[2302] * _kk[501] + _kk[2304] * _kk[219] + _kk[2303] * _kk[200];
+    _kk[2306] = -(_kk[2304] * _kk[221] + _kk[2303] * _kk[212] + _kk[509] * _kk[2302]);
+    _kk[2307] = 1.0
+        - (_kk[2303] * _kk[215] + _kk[2304] * _kk[222] + _kk[2302] * _kk[511]);
+    _kk[2308] = _kk[2304] * _kk[223] + _kk[2303] * _kk[213] + _kk[507] * _kk[2302];
+    _kk[2309] = _kk[2305] * _kk[207] + _kk[2306] - _kk[216] * _kk[2307]
+        + _kk[2308] * _kk[214];
+    _kk[2310] = -(_kk[514] * _kk[2302] + _kk[2304] * _kk[515] + _kk[2303] * _kk[229]);
+    _kk[2311] = _kk[2310] + _kk[101] * _kk[2305] - _kk[225] * _kk[2309]
+        - _kk[189] * _kk[2307] + _kk[2308] * _kk[190];
+    _kk[2312] = -(_kk[2302] * _kk[519] + _kk[2303] * _kk[520] + _kk[2304] * _kk[518]);
+    _kk[2313] = -(_kk[232] * _kk[2309]) + _kk[108] * _kk[2305] - _kk[2311] * _kk[231]
+        - _kk[112] * _kk[2307] + _kk[2312] + _kk[2308] * _kk[151];
+    _kk[2314] = _kk[2313] * _kk[233] + _kk[2302] * _kk[233];
+    _kk[2315] = -_kk[504] + _kk[225] * _kk[502];
+    _kk[2316] = _kk[2315] * _kk[219] - _kk[200] * _kk[502] + _kk[501];
+    _kk[2317] = 1.0 - (-(_kk[520] * _kk[502]) + _kk[2315] * _kk[518] + _kk[519]);
+    _kk[2318] = _kk[2315] * _kk[223] - _kk[213] * _kk[502] + _kk[507];
+    _kk[2319] = _kk[2315] * _kk[222] - _kk[215] * _kk[502] + _kk[511];
+    _kk[2320] = -(-(_kk[229] * _kk[502]) + _kk[514] + _kk[2315] * _kk[515]);
+    _kk[2321] = -(_kk[509] + _kk[221] * _kk[2315] - _kk[212] * _kk[502]);
+    _kk[2322] = _kk[2321] + _kk[2318] * _kk[214] + _kk[2319] * _kk[216]
+        + _kk[2316] * _kk[207];
+    _kk[2323] = _kk[101] * _kk[2316] + _kk[189] * _kk[2319] + _kk[2320]
+        - _kk[225] * _kk[2322] + _kk[2318] * _kk[190];
+    _kk[2324] = _kk[2316] * _kk[108] + _kk[2317] + _kk[2318] * _kk[151]
+        - _kk[2323] * _kk[231] - _kk[232] * _kk[2322] + _kk[2319] * _kk[112];
+    _kk[2325] = _kk[233] * _kk[2324] + _kk[233];
+    _kk[2326] = _kk[225] * _kk[207] + _kk[2097];
+    _kk[2327] = _kk[232] * _kk[207] + _kk[2003] - _kk[2326] * _kk[231];
+    _kk[2328] = _kk[230] * _kk[2326] - _kk[2327] * _kk[502];
+    _kk[2329] = -(_kk[2328] * _kk[225]) - _kk[207] * _kk[224] - _kk[2327] * _kk[504];
+    _kk[2330] = 1.0
+        - (_kk[2328] * _kk[200] + _kk[2329] * _kk[219] + _kk[2327] * _kk[501]);
+    _kk[2331] = -(_kk[2329] * _kk[515] + _kk[514] * _kk[2327] + _kk[2328] * _kk[229]);
+    _kk[2332] = -(_kk[509] * _kk[2327] + _kk[2328] * _kk[212] + _kk[2329] * _kk[221]);
+    _kk[2333] = _kk[2329] * _kk[222] + _kk[2327] * _kk[511] + _kk[2328] * _kk[215];
+    _kk[2334] = _kk[2328] * _kk[213] + _kk[507] * _kk[2327] + _kk[2329] * _kk[223];
+    _kk[2335] = _kk[2332] + _kk[216] * _kk[2333] + _kk[2334] * _kk[214]
+        - _kk[2330] * _kk[207];
+    _kk[2336] = _kk[2331] - _kk[101] * _kk[2330] - _kk[2335] * _kk[225]
+        + _kk[189] * _kk[2333] + _kk[2334] * _kk[190];
+    _kk[2337] = -(_kk[2329] * _kk[518] + _kk[2328] * _kk[520] + _kk[2327] * _kk[519]);
+    _kk[2338] = -(_kk[108] * _kk[2330]) - _kk[2336] * _kk[231] + _kk[2337]
+        - _kk[2335] * _kk[232] + _kk[112] * _kk[2333] + _kk[2334] * _kk[151];
+    _kk[2339] = _kk[2338] * _kk[233] + _kk[2327] * _kk[233];
+    _kk[2340] = -_kk[502];
+    _kk[2341] = _kk[230] + _kk[230] * _kk[228] * _kk[502];
+    _kk[2342] = -(_kk[225] * _kk[2341]) + _kk[232] * _kk[502];
+    _kk[2343] = _kk[2342] * _kk[222] - _kk[188] * _kk[502] + _kk[215] * _kk[2341];
+    _kk[2344] = _kk[213] * _kk[2341] + _kk[2342] * _kk[223] - _kk[502] * _kk[164];
+    _kk[2345] = 1.0
+        - (_kk[2342] * _kk[515] + _kk[2341] * _kk[229] - _kk[198] * _kk[502]);
+    _kk[2346] = _kk[200] * _kk[2341] + _kk[219] * _kk[2342] - _kk[502] * _kk[168];
+    _kk[2347] = -(-(_kk[226] * _kk[502]) + _kk[212] * _kk[2341] + _kk[221] * _kk[2342]);
+    _kk[2348] = _kk[2344] * _kk[214] + _kk[2343] * _kk[216] + _kk[2347]
+        + _kk[2346] * _kk[207];
+    _kk[2349] = _kk[189] * _kk[2343] + _kk[2344] * _kk[190] + _kk[2345]
+        + _kk[101] * _kk[2346] - _kk[225] * _kk[2348];
+    _kk[2350] = -(-(_kk[154] * _kk[502]) + _kk[518] * _kk[2342] + _kk[520] * _kk[2341]);
+    _kk[2351] = _kk[2343] * _kk[112] - _kk[2349] * _kk[231] + _kk[2350]
+        + _kk[2346] * _kk[108] + _kk[2344] * _kk[151] - _kk[232] * _kk[2348];
+    _kk[2352] = _kk[2340] + _kk[2351] * _kk[233];
+    _kk[2353] = _kk[225] * _kk[214] + _kk[2101];
+    _kk[2354] = _kk[232] * _kk[214] - _kk[2353] * _kk[231] + _kk[2011];
+    _kk[2355] = _kk[230] * _kk[2353] - _kk[502] * _kk[2354];
+    _kk[2356] = -(_kk[225] * _kk[2355]) - _kk[214] * _kk[224] - _kk[504] * _kk[2354];
+    _kk[2357] = _kk[219] * _kk[2356] + _kk[501] * _kk[2354] + _kk[200] * _kk[2355];
+    _kk[2358] = -(_kk[509] * _kk[2354] + _kk[221] * _kk[2356] + _kk[212] * _kk[2355]);
+    _kk[2359] = _kk[2356] * _kk[222] + _kk[511] * _kk[2354] + _kk[215] * _kk[2355];
+    _kk[2360] = 1.0
+        - (_kk[213] * _kk[2355] + _kk[2356] * _kk[223] + _kk[507] * _kk[2354]);
+    _kk[2361] = _kk[2358] + _kk[2357] * _kk[207] + _kk[216] * _kk[2359]
+        - _kk[2360] * _kk[214];
+    _kk[2362] = -(_kk[520] * _kk[2355] + _kk[519] * _kk[2354] + _kk[518] * _kk[2356]);
+    _kk[2363] = -(_kk[514] * _kk[2354] + _kk[2355] * _kk[229] + _kk[515] * _kk[2356]);
+    _kk[2364] = _kk[2363] - _kk[2360] * _kk[190] + _kk[189] * _kk[2359]
+        + _kk[2357] * _kk[101] - _kk[225] * _kk[2361];
+    _kk[2365] = _kk[2357] * _kk[108] - _kk[232] * _kk[2361] + _kk[2359] * _kk[112]
+        + _kk[2362] - _kk[2364] * _kk[231] - _kk[2360] * _kk[151];
+    _kk[2366] = _kk[2365] * _kk[233] + _kk[233] * _kk[2354];
+    _kk[2367] = -_kk[232] + _kk[225] * _kk[231];
+    _kk[2368] = -(_kk[230] * _kk[225]) - _kk[2367] * _kk[502];
+    _kk[2369] = -(_kk[504] * _kk[2367]) - _kk[225] * _kk[2368] + _kk[224];
+    _kk[2370] = _kk[2369] * _kk[222] + _kk[2368] * _kk[215] + _kk[511] * _kk[2367];
+    _kk[2371] = -(_kk[519] * _kk[2367] + _kk[2368] * _kk[520] + _kk[518] * _kk[2369]);
+    _kk[2372] = 1.0
+        - (_kk[2368] * _kk[212] + _kk[509] * _kk[2367] + _kk[221] * _kk[2369]);
+    _kk[2373] = _kk[2368] * _kk[213] + _kk[2369] * _kk[223] + _kk[507] * _kk[2367];
+    _kk[2374] = _kk[501] * _kk[2367] + _kk[219] * _kk[2369] + _kk[200] * _kk[2368];
+    _kk[2375] = _kk[216] * _kk[2370] + _kk[2372] + _kk[2373] * _kk[214]
+        + _kk[2374] * _kk[207];
+    _kk[2376] = -(_kk[2369] * _kk[515] + _kk[514] * _kk[2367] + _kk[2368] * _kk[229]);
+    _kk[2377] = _kk[2376] + _kk[2373] * _kk[190] - _kk[225] * _kk[2375]
+        + _kk[101] * _kk[2374] + _kk[189] * _kk[2370];
+    _kk[2378] = _kk[112] * _kk[2370] + _kk[2371] - _kk[2375] * _kk[232]
+        - _kk[2377] * _kk[231] + _kk[108] * _kk[2374] + _kk[2373] * _kk[151];
+    _kk[2379] = _kk[233] * _kk[2367] + _kk[2378] * _kk[233];
+    _kk[2380] = _kk[230] * _kk[2311] - _kk[2313] * _kk[502];
+    _kk[2381] = _kk[2303] + _kk[2380];
+    _kk[2382] = _kk[230] * _kk[2323] - _kk[502] * _kk[2324];
+    _kk[2383] = _kk[2340] + _kk[2382];
+    _kk[2384] = _kk[230] * _kk[2336] - _kk[2338] * _kk[502];
+    _kk[2385] = _kk[2328] + _kk[2384];
+    _kk[2386] = -(_kk[2351] * _kk[502]) + _kk[230] * _kk[2349];
+    _kk[2387] = _kk[2386] + _kk[2341];
+    _kk[2388] = _kk[230] * _kk[2364] - _kk[2365] * _kk[502];
+    _kk[2389] = _kk[2388] + _kk[2355];
+    _kk[2390] = _kk[230] * _kk[2377] - _kk[2378] * _kk[502];
+    _kk[2391] = _kk[2368] + _kk[2390];
+    _kk[2392] = -(_kk[504] * _kk[2313]) - _kk[225] * _kk[2380] + _kk[224] * _kk[2309];
+    _kk[2393] = _kk[2304] + _kk[2392];
+    _kk[2394] = -(_kk[504] * _kk[2324]) + _kk[2322] * _kk[224] - _kk[225] * _kk[2382];
+    _kk[2395] = _kk[2394] + _kk[2315];
+    _kk[2396] = -(_kk[225] * _kk[2384]) - _kk[2338] * _kk[504] + _kk[2335] * _kk[224];
+    _kk[2397] = _kk[2329] + _kk[2396];
+    _kk[2398] = _kk[2348] * _kk[224] - _kk[2386] * _kk[225] - _kk[2351] * _kk[504];
+    _kk[2399] = _kk[2342] + _kk[2398];
+    _kk[2400] = -(_kk[225] * _kk[2388]) + _kk[2361] * _kk[224] - _kk[2365] * _kk[504];
+    _kk[2401] = _kk[2400] + _kk[2356];
+    _kk[2402] = -(_kk[2378] * _kk[504]) + _kk[2375] * _kk[224] - _kk[225] * _kk[2390];
+    _kk[2403] = _kk[2402] + _kk[2369];
+    _kk[2404] = _kk[1533]
+        - (_kk[515] * _kk[1997] + _kk[1991] * _kk[229] + _kk[1536] * _kk[514]);
+    _kk[2405] = -(_kk[213] * _kk[1991] + _kk[1536] * _kk[507] + _kk[1997] * _kk[223])
+        + _kk[1531];
+    _kk[2406] = -(_kk[200] * _kk[1991] + _kk[1536] * _kk[501] + _kk[219] * _kk[1997])
+        + _kk[1530];
+    _kk[2407] = _kk[1528]
+        - (_kk[1536] * _kk[509] + _kk[221] * _kk[1997] + _kk[1991] * _kk[212]);
+    _kk[2408] = -(_kk[1536] * _kk[519] + _kk[520] * _kk[1991] + _kk[518] * _kk[1997])
+        + _kk[1535];
+    _kk[2409] = _kk[98] * _kk[2404] + _kk[79] * _kk[2405] + _kk[84] * _kk[2406]
+        + _kk[203] * _kk[2407] + _kk[2408] * _kk[107];
+    _kk[2410] = _kk[1529]
+        - (_kk[215] * _kk[1991] + _kk[1536] * _kk[511] + _kk[1997] * _kk[222]);
+    _kk[2411] = _kk[2409] * _kk[1294]
+        - (_kk[2407] * _kk[205] + _kk[57] * _kk[2406] + _kk[81] * _kk[2405]
+            + _kk[104] * _kk[2408] + _kk[2404] * _kk[100] + _kk[40] * _kk[2410]);
+    _kk[2412] = -(_kk[2411] * _kk[1306])
+        - (_kk[94] * _kk[2404] + _kk[89] * _kk[2405] - _kk[2410] * _kk[86]
+            + _kk[2407] * _kk[206] + _kk[87] * _kk[2406] + _kk[103] * _kk[2408])
+        + _kk[2409] * _kk[1307];
+    _kk[2413] = -(_kk[518] * _kk[1999] + _kk[520] * _kk[1993] + _kk[1751] * _kk[519])
+        + _kk[1750];
+    _kk[2414] = _kk[1743]
+        - (_kk[1999] * _kk[223] + _kk[213] * _kk[1993] + _kk[507] * _kk[1751]);
+    _kk[2415] = -(_kk[1751] * _kk[501] + _kk[200] * _kk[1993] + _kk[219] * _kk[1999])
+        + _kk[1746];
+    _kk[2416] = -(_kk[1999] * _kk[515] + _kk[514] * _kk[1751] + _kk[229] * _kk[1993])
+        + _kk[1748];
+    _kk[2417] = -(_kk[509] * _kk[1751] + _kk[221] * _kk[1999] + _kk[212] * _kk[1993])
+        + _kk[1744];
+    _kk[2418] = _kk[2413] * _kk[107] + _kk[2414] * _kk[79] + _kk[84] * _kk[2415]
+        + _kk[98] * _kk[2416] + _kk[203] * _kk[2417];
+    _kk[2419] = -(_kk[1751] * _kk[511] + _kk[215] * _kk[1993] + _kk[1999] * _kk[222])
+        + _kk[1745];
+    _kk[2420] = _kk[2418] * _kk[1294]
+        - (_kk[104] * _kk[2413] + _kk[40] * _kk[2419] + _kk[2417] * _kk[205]
+            + _kk[2416] * _kk[100] + _kk[2414] * _kk[81] + _kk[57] * _kk[2415]);
+    _kk[2421] = _kk[2418] * _kk[1307] - _kk[2420] * _kk[1306]
+        - (_kk[2414] * _kk[89] + _kk[103] * _kk[2413] + _kk[94] * _kk[2416]
+            - _kk[2419] * _kk[86] + _kk[206] * _kk[2417] + _kk[87] * _kk[2415]);
+    _kk[2422] = _kk[1984]
+        - (_kk[2001] * _kk[515] + _kk[1989] * _kk[514] + _kk[1995] * _kk[229]);
+    _kk[2423] = -(_kk[213] * _kk[1995] + _kk[2001] * _kk[223] + _kk[1989] * _kk[507])
+        + _kk[1986];
+    _kk[2424] = -(_kk[1995] * _kk[212] + _kk[2001] * _kk[221] + _kk[1989] * _kk[509])
+        + _kk[1985];
+    _kk[2425] = _kk[1982]
+        - (_kk[200] * _kk[1995] + _kk[1989] * _kk[501] + _kk[2001] * _kk[219]);
+    _kk[2426] = -(_kk[520] * _kk[1995] + _kk[1989] * _kk[519] + _kk[2001] * _kk[518])
+        + _kk[1983];
+    _kk[2427] = -(_kk[1989] * _kk[511] + _kk[215] * _kk[1995] + _kk[2001] * _kk[222])
+        + _kk[1981];
+    _kk[2428] = _kk[98] * _kk[2422] + _kk[203] * _kk[2424] + _kk[2423] * _kk[79]
+        + _kk[84] * _kk[2425] + _kk[2426] * _kk[107];
+    _kk[2429] = _kk[2428] * _kk[1294]
+        - (_kk[81] * _kk[2423] + _kk[2424] * _kk[205] + _kk[40] * _kk[2427]
+            + _kk[104] * _kk[2426] + _kk[2422] * _kk[100] + _kk[57] * _kk[2425]);
+    _kk[2430] = -(_kk[94] * _kk[2422] + _kk[2423] * _kk[89] + _kk[206] * _kk[2424]
+        + _kk[87] * _kk[2425] + _kk[103] * _kk[2426] - _kk[86] * _kk[2427])
+        - _kk[2429] * _kk[1306] + _kk[2428] * _kk[1307];
+    _kk[2431] = _kk[1308] * _kk[1306];
+    _kk[2432] = _kk[1303] * _kk[2411] - _kk[2412] * _kk[2431];
+    _kk[2433] = _kk[2420] * _kk[1303] - _kk[2421] * _kk[2431];
+    _kk[2434] = -(_kk[2430] * _kk[2431]) + _kk[1303] * _kk[2429];
+    _kk[2435] = _kk[1307] * _kk[1308];
+    _kk[2436] = _kk[2085]
+        - (_kk[2092] * _kk[501] + _kk[200] * _kk[2289] + _kk[219] * _kk[2295]);
+    _kk[2437] = _kk[2086]
+        - (_kk[213] * _kk[2289] + _kk[2092] * _kk[507] + _kk[2295] * _kk[223]);
+    _kk[2438] = -(_kk[2289] * _kk[229] + _kk[515] * _kk[2295] + _kk[514] * _kk[2092])
+        + _kk[2089];
+    _kk[2439] = -(_kk[509] * _kk[2092] + _kk[221] * _kk[2295] + _kk[2289] * _kk[212])
+        + _kk[2087];
+    _kk[2440] = -(_kk[2289] * _kk[520] + _kk[2092] * _kk[519] + _kk[518] * _kk[2295])
+        + _kk[2091];
+    _kk[2441] = _kk[2436] * _kk[84] + _kk[2437] * _kk[79] + _kk[2438] * _kk[98]
+        + _kk[203] * _kk[2439] + _kk[2440] * _kk[107];
+    _kk[2442] = -(_kk[2295] * _kk[222] + _kk[215] * _kk[2289] + _kk[2092] * _kk[511])
+        + _kk[2084];
+    _kk[2443] = _kk[2441] * _kk[1294]
+        - (_kk[81] * _kk[2437] + _kk[104] * _kk[2440] + _kk[40] * _kk[2442]
+            + _kk[2439] * _kk[205] + _kk[2438] * _kk[100] + _kk[2436] * _kk[57]);
+    _kk[2444] = -(_kk[2443] * _kk[1306])
+        - (_kk[94] * _kk[2438] + _kk[103] * _kk[2440] + _kk[89] * _kk[2437]
+            - _kk[86] * _kk[2442] + _kk[2436] * _kk[87] + _kk[2439] * _kk[206])
+        + _kk[2441] * _kk[1307];
+    _kk[2445] = -(_kk[2297] * _kk[221] + _kk[212] * _kk[2291] + _kk[509] * _kk[2187])
+        + _kk[2181];
+    _kk[2446] = -(_kk[215] * _kk[2291] + _kk[2297] * _kk[222] + _kk[2187] * _kk[511])
+        + _kk[2183];
+    _kk[2447] = _kk[2179]
+        - (_kk[2187] * _kk[519] + _kk[2297] * _kk[518] + _kk[520] * _kk[2291]);
+    _kk[2448] = -(_kk[2297] * _kk[223] + _kk[213] * _kk[2291] + _kk[507] * _kk[2187])
+        + _kk[2182];
+    _kk[2449] = _kk[2180]
+        - (_kk[2187] * _kk[501] + _kk[200] * _kk[2291] + _kk[2297] * _kk[219]);
+    _kk[2450] = -(_kk[2291] * _kk[229] + _kk[514] * _kk[2187] + _kk[2297] * _kk[515])
+        + _kk[2185];
+    _kk[2451] = _kk[203] * _kk[2445] + _kk[2448] * _kk[79] + _kk[2449] * _kk[84]
+        + _kk[107] * _kk[2447] + _kk[98] * _kk[2450];
+    _kk[2452] = -(_kk[2450] * _kk[100] + _kk[2445] * _kk[205] + _kk[40] * _kk[2446]
+        + _kk[104] * _kk[2447] + _kk[57] * _kk[2449] + _kk[81] * _kk[2448])
+        + _kk[1294] * _kk[2451];
+    _kk[2453] = -(_kk[206] * _kk[2445] - _kk[86] * _kk[2446] + _kk[103] * _kk[2447]
+        + _kk[89] * _kk[2448] + _kk[87] * _kk[2449] + _kk[94] * _kk[2450])
+        - _kk[2452] * _kk[1306] + _kk[1307] * _kk[2451];
+    _kk[2454] = -(_kk[2293] * _kk[212] + _kk[221] * _kk[2299] + _kk[509] * _kk[2287])
+        + _kk[2282];
+    _kk[2455] = -(_kk[200] * _kk[2293] + _kk[219] * _kk[2299] + _kk[2287] * _kk[501])
+        + _kk[2279];
+    _kk[2456] = _kk[2285]
+        - (_kk[515] * _kk[2299] + _kk[2293] * _kk[229] + _kk[514] * _kk[2287]);
+    _kk[2457] = _kk[2280]
+        - (_kk[2287] * _kk[511] + _kk[222] * _kk[2299] + _kk[2293] * _kk[215]);
+    _kk[2458] = _kk[2284]
+        - (_kk[2287] * _kk[519] + _kk[2293] * _kk[520] + _kk[518] * _kk[2299]);
+    _kk[2459] = _kk[2281]
+        - (_kk[507] * _kk[2287] + _kk[223] * _kk[2299] + _kk[2293] * _kk[213]);
+    _kk[2460] = _kk[2459] * _kk[79] + _kk[2454] * _kk[203] + _kk[98] * _kk[2456]
+        + _kk[2458] * _kk[107] + _kk[84] * _kk[2455];
+    _kk[2461] = -(_kk[104] * _kk[2458] + _kk[57] * _kk[2455] + _kk[2454] * _kk[205]
+        + _kk[81] * _kk[2459] + _kk[2456] * _kk[100] + _kk[40] * _kk[2457])
+        + _kk[2460] * _kk[1294];
+    _kk[2462] = -(_kk[2454] * _kk[206] + _kk[87] * _kk[2455] + _kk[94] * _kk[2456]
+        - _kk[86] * _kk[2457] + _kk[103] * _kk[2458] + _kk[2459] * _kk[89])
+        + _kk[2460] * _kk[1307] - _kk[2461] * _kk[1306];
+    _kk[2463] = -(_kk[2444] * _kk[2431]) + _kk[2443] * _kk[1303];
+    _kk[2464] = _kk[2452] * _kk[1303] - _kk[2431] * _kk[2453];
+    _kk[2465] = -(_kk[2462] * _kk[2431]) + _kk[2461] * _kk[1303];
+    _kk[2466] = -(_kk[518] * _kk[2392] + _kk[520] * _kk[2380] + _kk[2313] * _kk[519])
+        + _kk[2312];
+    _kk[2467] = _kk[2310]
+        - (_kk[2392] * _kk[515] + _kk[2380] * _kk[229] + _kk[514] * _kk[2313]);
+    _kk[2468] = -(_kk[2313] * _kk[501] + _kk[200] * _kk[2380] + _kk[2392] * _kk[219])
+        - _kk[2305];
+    _kk[2469] = -(_kk[2392] * _kk[223] + _kk[213] * _kk[2380] + _kk[507] * _kk[2313])
+        - _kk[2308];
+    _kk[2470] = -(_kk[2313] * _kk[511] + _kk[215] * _kk[2380] + _kk[2392] * _kk[222])
+        + _kk[2307];
+    _kk[2471] = _kk[2306]
+        - (_kk[509] * _kk[2313] + _kk[2380] * _kk[212] + _kk[221] * _kk[2392]);
+    _kk[2472] = _kk[203] * _kk[2471] + _kk[2467] * _kk[98] + _kk[107] * _kk[2466]
+        + _kk[84] * _kk[2468] + _kk[79] * _kk[2469];
+    _kk[2473] = -(_kk[104] * _kk[2466] + _kk[2467] * _kk[100] + _kk[57] * _kk[2468]
+        + _kk[81] * _kk[2469] + _kk[40] * _kk[2470] + _kk[2471] * _kk[205])
+        + _kk[1294] * _kk[2472];
+    _kk[2474] = -(_kk[2473] * _kk[1306]) + _kk[2472] * _kk[1307]
+        - (_kk[206] * _kk[2471] + _kk[87] * _kk[2468] - _kk[86] * _kk[2470]
+            + _kk[103] * _kk[2466] + _kk[89] * _kk[2469] + _kk[2467] * _kk[94]);
+    _kk[2475] = _kk[2321]
+        - (_kk[509] * _kk[2324] + _kk[2394] * _kk[221] + _kk[2382] * _kk[212]);
+    _kk[2476] = -_kk[2318]
+        - (_kk[2394] * _kk[223] + _kk[213] * _kk[2382] + _kk[507] * _kk[2324]);
+    _kk[2477] = -(_kk[2382] * _kk[229] + _kk[2394] * _kk[515] + _kk[514] * _kk[2324])
+        + _kk[2320];
+    _kk[2478] = -(_kk[501] * _kk[2324] + _kk[2394] * _kk[219] + _kk[200] * _kk[2382])
+        - _kk[2316];
+    _kk[2479] = _kk[2317]
+        - (_kk[520] * _kk[2382] + _kk[519] * _kk[2324] + _kk[2394] * _kk[518]);
+    _kk[2480] = _kk[2475] * _kk[203] + _kk[2476] * _kk[79] + _kk[98] * _kk[2477]
+        + _kk[2478] * _kk[84] + _kk[2479] * _kk[107];
+    _kk[2481] = -(_kk[2394] * _kk[222] + _kk[215] * _kk[2382] + _kk[511] * _kk[2324])
+        - _kk[2319];
+    _kk[2482] = -(_kk[104] * _kk[2479] + _kk[2475] * _kk[205] + _kk[2477] * _kk[100]
+        + _kk[2478] * _kk[57] + _kk[81] * _kk[2476] + _kk[40] * _kk[2481])
+        + _kk[1294] * _kk[2480];
+    _kk[2483] = _kk[1307] * _kk[2480]
+        - (_kk[103] * _kk[2479] - _kk[86] * _kk[2481] + _kk[89] * _kk[2476]
+            + _kk[94] * _kk[2477] + _kk[2478] * _kk[87] + _kk[2475] * _kk[206])
+        - _kk[2482] * _kk[1306];
+    _kk[2484] = _kk[2332]
+        - (_kk[509] * _kk[2338] + _kk[212] * _kk[2384] + _kk[221] * _kk[2396]);
+    _kk[2485] = -(_kk[2338] * _kk[519] + _kk[518] * _kk[2396] + _kk[520] * _kk[2384])
+        + _kk[2337];
+    _kk[2486] = -(_kk[213] * _kk[2384] + _kk[507] * _kk[2338] + _kk[2396] * _kk[223])
+        - _kk[2334];
+    _kk[2487] = -_kk[2333]
+        - (_kk[2396] * _kk[222] + _kk[2338] * _kk[511] + _kk[215] * _kk[2384]);
+    _kk[2488] = _kk[2330]
+        - (_kk[200] * _kk[2384] + _kk[2338] * _kk[501] + _kk[219] * _kk[2396]);
+    _kk[2489] = _kk[2331]
+        - (_kk[514] * _kk[2338] + _kk[515] * _kk[2396] + _kk[229] * _kk[2384]);
+    _kk[2490] = _kk[203] * _kk[2484] + _kk[98] * _kk[2489] + _kk[2485] * _kk[107]
+        + _kk[79] * _kk[2486] + _kk[2488] * _kk[84];
+    _kk[2491] = -(_kk[205] * _kk[2484] + _kk[104] * _kk[2485] + _kk[81] * _kk[2486]
+        + _kk[40] * _kk[2487] + _kk[57] * _kk[2488] + _kk[2489] * _kk[100])
+        + _kk[1294] * _kk[2490];
+    _kk[2492] = -(_kk[2491] * _kk[1306]) + _kk[1307] * _kk[2490]
+        - (_kk[89] * _kk[2486] + _kk[206] * _kk[2484] + _kk[87] * _kk[2488]
+            + _kk[94] * _kk[2489] + _kk[2485] * _kk[103] - _kk[2487] * _kk[86]);
+    _kk[2493] = -(_kk[221] * _kk[2398] + _kk[509] * _kk[2351] + _kk[2386] * _kk[212])
+        + _kk[2347];
+    _kk[2494] = _kk[2345]
+        - (_kk[2386] * _kk[229] + _kk[514] * _kk[2351] + _kk[515] * _kk[2398]);
+    _kk[2495] = -_kk[2343]
+        - (_kk[222] * _kk[2398] + _kk[2351] * _kk[511] + _kk[2386] * _kk[215]);
+    _kk[2496] = -(_kk[518] * _kk[2398] + _kk[2386] * _kk[520] + _kk[2351] * _kk[519])
+        + _kk[2350];
+    _kk[2497] = -(_kk[219] * _kk[2398] + _kk[2351] * _kk[501] + _kk[2386] * _kk[200])
+        - _kk[2346];
+    _kk[2498] = -_kk[2344]
+        - (_kk[2386] * _kk[213] + _kk[507] * _kk[2351] + _kk[223] * _kk[2398]);
+    _kk[2499] = _kk[203] * _kk[2493] + _kk[98] * _kk[2494] + _kk[2496] * _kk[107]
+        + _kk[2497] * _kk[84] + _kk[2498] * _kk[79];
+    _kk[2500] = -(_kk[2493] * _kk[205] + _kk[2494] * _kk[100] + _kk[40] * _kk[2495]
+        + _kk[104] * _kk[2496] + _kk[57] * _kk[2497] + _kk[81] * _kk[2498])
+        + _kk[1294] * _kk[2499];
+    _kk[2501] = -(_kk[2500] * _kk[1306]) + _kk[1307] * _kk[2499]
+        - (-(_kk[2495] * _kk[86]) + _kk[94] * _kk[2494] + _kk[89] * _kk[2498]
+            + _kk[103] * _kk[2496] + _kk[206] * _kk[2493] + _kk[87] * _kk[2497]);
+    _kk[2502] = -(_kk[2365] * _kk[519] + _kk[520] * _kk[2388] + _kk[518] * _kk[2400])
+        + _kk[2362];
+    _kk[2503] = -_kk[2359]
+        - (_kk[215] * _kk[2388] + _kk[2365] * _kk[511] + _kk[2400] * _kk[222]);
+    _kk[2504] = -_kk[2357]
+        - (_kk[2365] * _kk[501] + _kk[200] * _kk[2388] + _kk[2400] * _kk[219]);
+    _kk[2505] = _kk[2360]
+        - (_kk[2365] * _kk[507] + _kk[2400] * _kk[223] + _kk[213] * _kk[2388]);
+    _kk[2506] = -(_kk[2400] * _kk[515] + _kk[514] * _kk[2365] + _kk[2388] * _kk[229])
+        + _kk[2363];
+    _kk[2507] = _kk[2358]
+        - (_kk[2388] * _kk[212] + _kk[2365] * _kk[509] + _kk[221] * _kk[2400]);
+    _kk[2508] = _kk[2505] * _kk[79] + _kk[2502] * _kk[107] + _kk[84] * _kk[2504]
+        + _kk[98] * _kk[2506] + _kk[2507] * _kk[203];
+    _kk[2509] = -(_kk[57] * _kk[2504] + _kk[2506] * _kk[100] + _kk[2507] * _kk[205]
+        + _kk[81] * _kk[2505] + _kk[40] * _kk[2503] + _kk[104] * _kk[2502])
+        + _kk[2508] * _kk[1294];
+    _kk[2510] = -(_kk[103] * _kk[2502] - _kk[2503] * _kk[86] + _kk[87] * _kk[2504]
+        + _kk[89] * _kk[2505] + _kk[94] * _kk[2506] + _kk[2507] * _kk[206])
+        - _kk[2509] * _kk[1306] + _kk[2508] * _kk[1307];
+    _kk[2511] = _kk[2376]
+        - (_kk[229] * _kk[2390] + _kk[2402] * _kk[515] + _kk[514] * _kk[2378]);
+    _kk[2512] = _kk[2371]
+        - (_kk[2378] * _kk[519] + _kk[2402] * _kk[518] + _kk[520] * _kk[2390]);
+    _kk[2513] = -_kk[2374]
+        - (_kk[2378] * _kk[501] + _kk[200] * _kk[2390] + _kk[2402] * _kk[219]);
+    _kk[2514] = _kk[2372]
+        - (_kk[509] * _kk[2378] + _kk[2402] * _kk[221] + _kk[212] * _kk[2390]);
+    _kk[2515] = -(_kk[507] * _kk[2378] + _kk[2402] * _kk[223] + _kk[213] * _kk[2390])
+        - _kk[2373];
+    _kk[2516] = _kk[2511] * _kk[98] + _kk[2512] * _kk[107] + _kk[2513] * _kk[84]
+        + _kk[203] * _kk[2514] + _kk[2515] * _kk[79];
+    _kk[2517] = -(_kk[2378] * _kk[511] + _kk[215] * _kk[2390] + _kk[2402] * _kk[222])
+        - _kk[2370];
+    _kk[2518] = _kk[1294] * _kk[2516]
+        - (_kk[2514] * _kk[205] + _kk[2511] * _kk[100] + _kk[57] * _kk[2513]
+            + _kk[104] * _kk[2512] + _kk[40] * _kk[2517] + _kk[81] * _kk[2515]);
+    _kk[2519] = -(_kk[2518] * _kk[1306]) + _kk[2516] * _kk[1307]
+        - (_kk[103] * _kk[2512] + _kk[2511] * _kk[94] + _kk[2514] * _kk[206]
+            - _kk[2517] * _kk[86] + _kk[89] * _kk[2515] + _kk[87] * _kk[2513]);
+    _kk[2520] = -(_kk[2474] * _kk[2431]) + _kk[1303] * _kk[2473];
+    _kk[2521] = -(_kk[2483] * _kk[2431]) + _kk[1303] * _kk[2482];
+    _kk[2522] = _kk[2491] * _kk[1303] - _kk[2492] * _kk[2431];
+    _kk[2523] = _kk[2500] * _kk[1303] - _kk[2501] * _kk[2431];
+    _kk[2524] = -(_kk[2510] * _kk[2431]) + _kk[1303] * _kk[2509];
+    _kk[2525] = _kk[2518] * _kk[1303] - _kk[2519] * _kk[2431];
+    _out[0] = _kk[1537];
+    _out[1] = _kk[1752];
+    _out[2] = _kk[1990];
+    _out[3] = _kk[1992];
+    _out[4] = _kk[1994];
+    _out[5] = _kk[1996];
+    _out[6] = _kk[1998];
+    _out[7] = _kk[2000];
+    _out[8] = _kk[2002];
+    _out[9] = -(_kk[216] * _kk[1998]) - _kk[189] * _kk[1992] - _kk[681]
+        - _kk[1537] * _kk[112];
+    _out[10] = -(_kk[1752] * _kk[112]) - _kk[2000] * _kk[216] - _kk[189] * _kk[1994]
+        - _kk[1726];
+    _out[11] = -(_kk[1996] * _kk[189]) - _kk[2002] * _kk[216] - _kk[1990] * _kk[112]
+        - _kk[1893];
+    _out[12] = -(_kk[214] * _kk[1998]) - _kk[1992] * _kk[190] - _kk[683]
+        - _kk[1537] * _kk[151];
+    _out[13] = -(_kk[2000] * _kk[214]) - _kk[1752] * _kk[151] - _kk[190] * _kk[1994]
+        - _kk[1728];
+    _out[14] = -(_kk[2002] * _kk[214]) - _kk[1990] * _kk[151] - _kk[1891]
+        - _kk[1996] * _kk[190];
+    _out[15] = -(_kk[101] * _kk[1992]) - _kk[682] - _kk[108] * _kk[1537]
+        - _kk[1998] * _kk[207];
+    _out[16] = -(_kk[2000] * _kk[207]) - _kk[1752] * _kk[108] - _kk[1727]
+        - _kk[101] * _kk[1994];
+    _out[17] = -(_kk[1990] * _kk[108]) - _kk[101] * _kk[1996] - _kk[1892]
+        - _kk[2002] * _kk[207];
+    _out[18] = _kk[2093];
+    _out[19] = _kk[2188];
+    _out[20] = _kk[2288];
+    _out[21] = _kk[2290];
+    _out[22] = _kk[2292];
+    _out[23] = _kk[2294];
+    _out[24] = _kk[2296];
+    _out[25] = _kk[2298];
+    _out[26] = _kk[2300];
+    _out[27] = -(_kk[2093] * _kk[112]) - _kk[2064] - _kk[2296] * _kk[216]
+        - _kk[189] * _kk[2290];
+    _out[28] = -(_kk[2292] * _kk[189]) - _kk[2188] * _kk[112] - _kk[2155]
+        - _kk[216] * _kk[2298];
+    _out[29] = -(_kk[2288] * _kk[112]) - _kk[2263] - _kk[2300] * _kk[216]
+        - _kk[2294] * _kk[189];
+    _out[30] = -(_kk[2093] * _kk[151]) - _kk[2296] * _kk[214] - _kk[2066]
+        - _kk[190] * _kk[2290];
+    _out[31] = -_kk[2156] - _kk[2188] * _kk[151] - _kk[2298] * _kk[214]
+        - _kk[2292] * _kk[190];
+    _out[32] = -(_kk[2300] * _kk[214]) - _kk[2294] * _kk[190] - _kk[2265]
+        - _kk[2288] * _kk[151];
+    _out[33] = -_kk[2065] - _kk[2093] * _kk[108] - _kk[101] * _kk[2290]
+        - _kk[2296] * _kk[207];
+    _out[34] = -_kk[2157] - _kk[2292] * _kk[101] - _kk[108] * _kk[2188]
+        - _kk[2298] * _kk[207];
+    _out[35] = -(_kk[101] * _kk[2294]) - _kk[2264] - _kk[2300] * _kk[207]
+        - _kk[2288] * _kk[108];
+    _out[36] = _kk[2314];
+    _out[37] = _kk[2325];
+    _out[38] = _kk[2339];
+    _out[39] = _kk[2352];
+    _out[40] = _kk[2366];
+    _out[41] = _kk[2379];
+    _out[42] = _kk[2381];
+    _out[43] = _kk[2383];
+    _out[44] = _kk[2385];
+    _out[45] = _kk[2387];
+    _out[46] = _kk[2389];
+    _out[47] = _kk[2391];
+    _out[48] = _kk[2393];
+    _out[49] = _kk[2395];
+    _out[50] = _kk[2397];
+    _out[51] = _kk[2399];
+    _out[52] = _kk[2401];
+    _out[53] = _kk[2403];
+    _out[54] = -(_kk[2314] * _kk[112]) - _kk[2393] * _kk[216] - _kk[189] * _kk[2381];
+    _out[55] = -(_kk[2325] * _kk[112]) - _kk[2383] * _kk[189] - _kk[216] * _kk[2395];
+    _out[56] = -(_kk[189] * _kk[2385]) - _kk[2339] * _kk[112] - _kk[216] * _kk[2397];
+    _out[57] = -(_kk[112] * _kk[2352]) - _kk[189] * _kk[2387] - _kk[216] * _kk[2399];
+    _out[58] = -(_kk[216] * _kk[2401]) - _kk[2389] * _kk[189] - _kk[2366] * _kk[112];
+    _out[59] = -(_kk[112] * _kk[2379]) - _kk[216] * _kk[2403] - _kk[189] * _kk[2391];
+    _out[60] = -(_kk[2393] * _kk[214]) - _kk[2381] * _kk[190] - _kk[2314] * _kk[151];
+    _out[61] = -(_kk[2325] * _kk[151]) - _kk[2383] * _kk[190] - _kk[2395] * _kk[214];
+    _out[62] = -(_kk[214] * _kk[2397]) - _kk[2339] * _kk[151] - _kk[190] * _kk[2385];
+    _out[63] = -(_kk[151] * _kk[2352]) - _kk[2399] * _kk[214] - _kk[190] * _kk[2387];
+    _out[64] = -(_kk[2401] * _kk[214]) - _kk[2389] * _kk[190] - _kk[2366] * _kk[151];
+    _out[65] = -(_kk[214] * _kk[2403]) - _kk[151] * _kk[2379] - _kk[2391] * _kk[190];
+    _out[66] = -(_kk[2393] * _kk[207]) - _kk[108] * _kk[2314] - _kk[101] * _kk[2381];
+    _out[67] = -(_kk[2395] * _kk[207]) - _kk[101] * _kk[2383] - _kk[108] * _kk[2325];
+    _out[68] = -(_kk[2339] * _kk[108]) - _kk[2397] * _kk[207] - _kk[101] * _kk[2385];
+    _out[69] = -(_kk[108] * _kk[2352]) - _kk[2399] * _kk[207] - _kk[101] * _kk[2387];
+    _out[70] = -(_kk[2366] * _kk[108]) - _kk[2401] * _kk[207] - _kk[2389] * _kk[101];
+    _out[71] = -(_kk[108] * _kk[2379]) - _kk[101] * _kk[2391] - _kk[207] * _kk[2403];
+    _out[72] = _kk[2412] * _kk[1308];
+    _out[73] = _kk[2421] * _kk[1308];
+    _out[74] = _kk[2430] * _kk[1308];
+    _out[75] = _kk[2432];
+    _out[76] = _kk[2433];
+    _out[77] = _kk[2434];
+    _out[78] = -(_kk[2409] * _kk[1293]) - _kk[1294] * _kk[2432] - _kk[2412] * _kk[2435];
+    _out[79] = -(_kk[1294] * _kk[2433]) - _kk[2418] * _kk[1293] - _kk[2421] * _kk[2435];
+    _out[80] = -(_kk[2434] * _kk[1294]) - _kk[2430] * _kk[2435] - _kk[2428] * _kk[1293];
+    _out[81] = _kk[2444] * _kk[1308];
+    _out[82] = _kk[2453] * _kk[1308];
+    _out[83] = _kk[2462] * _kk[1308];
+    _out[84] = _kk[2463];
+    _out[85] = _kk[2464];
+    _out[86] = _kk[2465];
+    _out[87] = -(_kk[2444] * _kk[2435]) - _kk[2441] * _kk[1293] - _kk[1294] * _kk[2463];
+    _out[88] = -(_kk[1294] * _kk[2464]) - _kk[1293] * _kk[2451] - _kk[2435] * _kk[2453];
+    _out[89] = -(_kk[2460] * _kk[1293]) - _kk[1294] * _kk[2465] - _kk[2462] * _kk[2435];
+    _out[90] = _kk[2474] * _kk[1308];
+    _out[91] = _kk[2483] * _kk[1308];
+    _out[92] = _kk[2492] * _kk[1308];
+    _out[93] = _kk[2501] * _kk[1308];
+    _out[94] = _kk[2510] * _kk[1308];
+    _out[95] = _kk[2519] * _kk[1308];
+    _out[96] = _kk[2520];
+    _out[97] = _kk[2521];
+    _out[98] = _kk[2522];
+    _out[99] = _kk[2523];
+    _out[100] = _kk[2524];
+    _out[101] = _kk[2525];
+    _out[102] = -(_kk[1294] * _kk[2520]) - _kk[2435] * _kk[2474] - _kk[2472] * _kk[1293];
+    _out[103] = -(_kk[1294] * _kk[2521]) - _kk[2483] * _kk[2435] - _kk[1293] * _kk[2480];
+    _out[104] = -(_kk[1293] * _kk[2490]) - _kk[2492] * _kk[2435] - _kk[1294] * _kk[2522];
+    _out[105] = -(_kk[2501] * _kk[2435]) - _kk[2523] * _kk[1294] - _kk[1293] * _kk[2499];
+    _out[106] = -(_kk[2508] * _kk[1293]) - _kk[1294] * _kk[2524] - _kk[2510] * _kk[2435];
+    _out[107] = -(_kk[2435] * _kk[2519]) - _kk[2516] * _kk[1293] - _kk[2525] * _kk[1294];
     check_finite(&_out, "manifold_derivatives")?;
     du_dq.copy_from_slice(&_out[0..18]);
     du_du.copy_from_slice(&_out[18..36]);

@@ -26,9 +26,9 @@ pub(crate) struct Body {
     /// defines and reads (by number; `reads` has one entry more, the roots'), and the roots
     /// read theirs from the array.
     pub array: bool,
-    /// Computed by parts (more than [`MAX_IN_ONE`] temporaries); otherwise a large body's
-    /// temporaries are assigned in the array (`kk[3] = ..;`) in one function.
-    pub parts: bool,
+    /// Computed by parts (more than [`MAX_IN_ONE`] temporaries), laid out so; otherwise a
+    /// large body's temporaries are assigned in the array (`kk[3] = ..;`) in one function.
+    pub layout: Option<super::parts::Layout>,
     pub defines: Vec<Vec<usize>>,
     pub reads: Vec<Vec<usize>>,
     /// Number of temporaries (a `sincos` pair binds two in one `let`).
@@ -145,21 +145,32 @@ pub(crate) fn body(
             reads.push(std::mem::take(&mut p.read));
         }
     }
-    if parts {
-        for (node, &t) in &p.numbers {
-            p.temps.insert(*node, ast::index(ast::ident(TEMP_ARRAY), t));
+    // By parts, the roots read what they use from the array, each temporary at its slot: a
+    // first printing of the roots (its counts dropped) finds what they read.
+    let layout = if parts {
+        let counted = p.counts.clone();
+        p.read.clear();
+        for r in roots {
+            p.expr(*r)?;
         }
-    }
-    p.read.clear();
+        reads.push(std::mem::take(&mut p.read));
+        p.counts = counted;
+        let layout = super::parts::layout(n_temps, &defines, &reads);
+        for (node, &t) in &p.numbers {
+            if let Some(slot) = layout.slot[t] {
+                p.temps.insert(*node, ast::index(ast::ident(TEMP_ARRAY), slot));
+            }
+        }
+        Some(layout)
+    } else {
+        None
+    };
     let mut out = Vec::new();
     for r in roots {
         out.push(p.expr(*r)?.0);
     }
-    if parts {
-        reads.push(std::mem::take(&mut p.read));
-    }
     let vars = graph.vars_used(roots);
-    Ok(Body { lets, array, parts, defines, reads, n_temps, roots: out, counts: p.counts, vars })
+    Ok(Body { lets, array, layout, defines, reads, n_temps, roots: out, counts: p.counts, vars })
 }
 
 /// How often each node is used over the sub-DAG the roots reach (a root counts once), and

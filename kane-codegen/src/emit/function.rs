@@ -3,6 +3,7 @@
 
 use super::ast::{self, Splices};
 use super::expr::{Body, body};
+use super::parts::{Layout, PART, part_of};
 use super::{Config, EmitError};
 use crate::equations::Equations;
 use crate::ir::{Graph, NodeId, Var, VarKind};
@@ -16,9 +17,6 @@ const TEMP_PREFIX: &str = "_k";
 
 /// The array of a large body's variables, which its parts read ([`Function::parts`]).
 const VARS_ARRAY: &str = "_kv";
-
-/// The most statements of a large body computed in one function ([`Function::parts`]).
-const PART: usize = 250;
 
 /// An unsuffixed integer literal (`3`, not `3usize`).
 pub(super) fn lit(n: usize) -> proc_macro2::Literal {
@@ -79,30 +77,29 @@ impl Function {
         }
         if self.body.array {
             let arr = format_ident!("{}", super::expr::TEMP_ARRAY);
-            let n = lit(self.body.n_temps);
+            let n = lit(self.body.layout.as_ref().map_or(self.body.n_temps, |l| l.n_slots));
             ts.extend(quote!(let mut #arr = [0.0; #n];));
         }
         let lets = std::mem::take(&mut self.body.lets);
-        if self.body.parts {
-            ts.extend(self.parts(ctx, lets));
-        } else {
-            ts.extend(ctx.splices.hold(lets));
+        match &self.body.layout {
+            Some(layout) => ts.extend(self.parts(ctx, layout, lets)),
+            None => ts.extend(ctx.splices.hold(lets)),
         }
         ts
     }
 
     /// A very large body's temporaries computed by parts (past [`super::expr::MAX_IN_ONE`]):
-    /// each [`PART`] statements a function of
-    /// its own (`_part0`, `_part1`, .. nested in the body, never inlined), its temporaries
-    /// `let` bindings, reading the body's variables from one array (`_kv`) and the
-    /// temporaries of earlier parts from the temporaries' array, and storing there those a
-    /// later part or a root reads. The compiler's optimizer takes time faster than linear in
-    /// a function's length (the bicycle's 19 000-statement Jacobian in one function took
-    /// minutes); parts of a bounded length take time linear in the body's.
-    fn parts(&self, ctx: &Context<'_>, lets: Vec<syn::Stmt>) -> TokenStream {
+    /// each [`PART`] statements a function of its own (`_part0`, `_part1`, .. nested in the
+    /// body, never inlined), its temporaries `let` bindings, reading the body's variables
+    /// from one array (`_kv`) and the temporaries of earlier parts from the temporaries'
+    /// array, and storing there, at the slots of `layout`, those a later part or a root
+    /// reads. The compiler's optimizer takes time faster than linear in a function's length
+    /// (the bicycle's 19 000-statement Jacobian in one function took minutes); parts of a
+    /// bounded length take time linear in the body's.
+    fn parts(&self, ctx: &Context<'_>, layout: &Layout, lets: Vec<syn::Stmt>) -> TokenStream {
         let ty = &ctx.ty;
         let (arr, kv) = (format_ident!("{}", super::expr::TEMP_ARRAY), format_ident!("{}", VARS_ARRAY));
-        let (n, nv) = (lit(self.body.n_temps), lit(self.body.vars.len()));
+        let (n, nv) = (lit(layout.n_slots), lit(self.body.vars.len()));
         let names: Vec<Ident> = self.body.vars.iter().map(|v| format_ident!("{}", ctx.idents[v])).collect();
         let mut ts = quote!(let #kv: [#ty; #nv] = [#(#names),*];);
         let variables: Vec<TokenStream> = names
@@ -114,17 +111,12 @@ impl Function {
             })
             .collect();
         let (defines, reads) = (&self.body.defines, &self.body.reads);
-        let part_of = |statement: usize| statement / PART;
         let mut defined_in = vec![0; self.body.n_temps];
         for (k, temps) in defines.iter().enumerate() {
             temps.iter().for_each(|&t| defined_in[t] = part_of(k));
         }
-        // A temporary is stored if a later part, or a root (the last entry of `reads`), reads it.
-        let mut stored = vec![false; self.body.n_temps];
-        for (k, temps) in reads.iter().enumerate() {
-            temps.iter().filter(|&&t| k == lets.len() || defined_in[t] < part_of(k)).for_each(|&t| stored[t] = true);
-        }
         let temp = |t: usize| format_ident!("{}{}", TEMP_PREFIX, t);
+        let at = |t: usize| lit(layout.slot[t].expect("a temporary read by a later part has a slot"));
         let mut lets = lets.into_iter().enumerate().peekable();
         let mut k = 0usize;
         while lets.peek().is_some() {
@@ -135,11 +127,11 @@ impl Function {
             earlier.sort_unstable();
             earlier.dedup();
             let loads = earlier.iter().map(|&t| {
-                let (name, i) = (temp(t), lit(t));
+                let (name, i) = (temp(t), at(t));
                 quote!(let #name = #arr[#i];)
             });
-            let stores = defines[range].iter().flatten().filter(|&&t| stored[t]).map(|&t| {
-                let (name, i) = (temp(t), lit(t));
+            let stores = defines[range].iter().flatten().filter(|&&t| layout.slot[t].is_some()).map(|&t| {
+                let (name, i) = (temp(t), at(t));
                 quote!(#arr[#i] = #name;)
             });
             let part = format_ident!("_part{}", k);

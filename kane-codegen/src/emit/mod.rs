@@ -14,6 +14,7 @@ mod function;
 mod linearize;
 mod model_impl;
 mod module;
+mod parts;
 mod solve;
 mod table;
 mod typed_impl;

@@ -44,6 +44,7 @@ use super::model::Tree;
 use super::quaternion::q_dot;
 use super::recursive::declare;
 use super::rnea::rnea;
+use super::rnea_derivatives::rnea_derivatives;
 use crate::error::{KaneError, Result};
 use crate::generate::{Derived, Options};
 use crate::inversion::Inversion;
@@ -181,6 +182,8 @@ impl Tree {
         let q_dot = q_dot(&mut g, &bodies, &kin, &vars.q, &vars.u);
         if options.manifold_derivatives {
             stage(Stage::Derivatives);
+            let at_solution: Vec<NodeId> = position.iter().map(|&k| u_dot[k]).collect();
+            let jacobians = rnea_derivatives(&mut g, &bodies, &kin, &vars.u, &at_solution)?;
             let manifold = super::manifold::Manifold {
                 vars: &vars,
                 q_dot: &q_dot,
@@ -188,7 +191,7 @@ impl Tree {
                 rows: &rows,
                 rates: &rates,
                 jd_inverse: &jd_inverse,
-                inverse_dynamics: &id,
+                jacobians: &jacobians,
                 u_dot: &u_dot,
                 lambda: &lambda,
                 position: &position,

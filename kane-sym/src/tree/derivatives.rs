@@ -3,7 +3,8 @@
 //! functions.
 //!
 //! - **Inverse dynamics** `τ(q, u, u')` (the recursive Newton–Euler sums, `rnea.rs`):
-//!   `∂τ/∂u` by forward mode on the graph, one column per speed; `∂τ/∂u' = M` (the
+//!   `∂τ/∂q` and `∂τ/∂u` by the analytic recursions, every column in one forward and one
+//!   backward pass (`rnea_derivatives.rs`); `∂τ/∂u' = M` (the
 //!   composite inertias); `∂τ/∂q` in the **tangent space**: column `k` is the derivative
 //!   along `q' = C(q) u` with `u = e_k`, `Σ_i ∂τ/∂q_i C_ik`. For joints `C = I`; for a free
 //!   base it is the base's local perturbation `q ⊕ δ` (`p + R δ_v`, `Q ⊗ (1, δ_ω / 2)`, `δ`
@@ -16,19 +17,19 @@
 //!   built too; each column is one more solve by the tree's `L^T D L` factors, which `u'`
 //!   already has on the graph.
 //!
-//! Forward mode builds a column's nodes only where they read its variable: a joint's column
-//! touches the bodies beyond the joint on the way down and their ancestors on the way up,
-//! so the work is bounded by the number of speeds times the tree's own, never an expansion.
+//! The analytic recursions replaced forward mode over `rnea`'s graph (a pass per column over
+//! the bodies beyond its joint and their ancestors): `∂τ` in 37-58 % fewer operations on the
+//! floating robots and the arms (panda 15,340 to 8,567, talos_reduced floating 98,792 to
+//! 41,274), 18 % more on the fixed solo12, whose legs are three joints deep (BENCHMARKS.md).
 
 use super::bodies::Bodies;
 use super::local::Local;
 use super::ltdl::{tree_factor, tree_solve_factored};
 use super::recursive::Vars;
-use super::rnea::rnea;
+use super::rnea_derivatives::rnea_derivatives;
 use crate::derivatives::{array, inverse_columns, mass_matrix_inverse, pairs_by, row_major, several};
 use crate::error::Result;
 use crate::joint_space::JointSpace;
-use crate::progress::Count;
 use kane_codegen::{Graph, Node, NodeId, Output, Reads, Var};
 
 const MASS_MATRIX_INVERSE_DOC: &str = "The inverse of the mass matrix, `M(q)^{-1}`, row-major over [`SPEEDS`] (symmetric): `∂u'/∂w`\nfor joint efforts, by the tree's `L^T D L` factors (Pinocchio's `computeMinverse`).";
@@ -36,7 +37,7 @@ const INVERSE_DYNAMICS_DERIVATIVES_DOC: &str = "The inverse dynamics' Jacobians 
 const U_DOT_DERIVATIVES_DOC: &str = "The forward dynamics' Jacobians at `(q, u, w)`: `∂u'/∂q` and `∂u'/∂u` (`NU × NU`) and `∂u'/∂w`\n(`NU × NW`), row-major (row: the acceleration, in the order of [`SPEEDS`]; column: the speed or the\ninput). From `τ(q, u, u') = w`: `∂u'/∂q = -M^{-1} ∂τ/∂q`, `∂u'/∂u = -M^{-1} ∂τ/∂u`,\n`∂u'/∂w = M^{-1}`. `∂u'/∂q` is in the tangent space, as in [`inverse_dynamics_derivatives`]\n(Pinocchio's `computeABADerivatives`).";
 
 /// What the derivatives are built from: the tree's variables and local quantities, and the
-/// mass matrix, `u'` and `q'` already on the graph.
+/// mass matrix and `u'` already on the graph.
 pub(super) struct Parts<'a> {
     pub(super) bodies: &'a Bodies,
     pub(super) kin: &'a Local,
@@ -44,7 +45,6 @@ pub(super) struct Parts<'a> {
     pub(super) parents: &'a [Option<usize>],
     pub(super) mass: &'a [NodeId],
     pub(super) u_dot: &'a [NodeId],
-    pub(super) q_dot: &'a [NodeId],
 }
 
 /// The derivative functions `wanted` asks for, in the order `mass_matrix_inverse`,
@@ -59,8 +59,7 @@ pub(super) fn outputs(g: &mut Graph, wanted: JointSpace, x: &Parts) -> Result<Ve
     if wanted.mass_matrix_inverse {
         out.push(mass_matrix_inverse(&inverse, &x.vars.speeds, MASS_MATRIX_INVERSE_DOC));
     }
-    let tau = rnea(g, x.bodies, x.kin, &x.vars.u, &x.vars.u_dot)?;
-    let columns = columns(g, &tau, x)?;
+    let columns = columns(g, x)?;
     let (dq, du) = (&columns.dq, &columns.du);
     if wanted.inverse_dynamics_derivatives {
         let arrays = [("dtau_dq", &dq), ("dtau_du", &du)].map(|(name, cols)| (name, row_major(cols, n)));
@@ -138,20 +137,13 @@ fn u_dot_derivatives(g: &mut Graph, x: &Parts, columns: &Columns, inverse: &[Vec
     several("u_dot_derivatives", U_DOT_DERIVATIVES_DOC, reads, entries, names, arrays)
 }
 
-/// `∂τ/∂q` (tangent space) and `∂τ/∂u`, column by column: by forward mode, but for a free
-/// base's orientation and linear velocity, whose columns need no pass over the tree
-/// ([`base_columns`]).
-fn columns(g: &mut Graph, tau: &[NodeId], x: &Parts) -> Result<Columns> {
+/// `∂τ/∂q` (tangent space) and `∂τ/∂u`, all columns by the analytic recursions
+/// ([`super::rnea_derivatives`]), but for a free base's orientation and linear velocity,
+/// whose columns are `M [shift; 0]` ([`base_columns`]) and cheaper so.
+fn columns(g: &mut Graph, x: &Parts) -> Result<Columns> {
     let n = x.vars.u.len();
-    let base = super::quaternion::BASE_QUATERNION;
-    let quaternion = |i: usize| x.bodies.floating && (base..base + 4).contains(&i);
-    let mut count = Count::of(x.vars.q.len() + n);
-    let mut out = Columns {
-        dq: tangent_columns(g, tau, x, &quaternion, &mut count),
-        du: speed_columns(g, tau, &x.vars.u, x.bodies.floating, &mut count),
-        shift_q: vec![None; n],
-        shift_u: vec![None; n],
-    };
+    let jacobians = rnea_derivatives(g, x.bodies, x.kin, &x.vars.u, &x.vars.u_dot)?;
+    let mut out = Columns { dq: jacobians.dq, du: jacobians.du, shift_q: vec![None; n], shift_u: vec![None; n] };
     if x.bodies.floating {
         let zero = vec![g.int(0); n];
         let (velocity, acceleration) = super::rnea::root_motion(g, x.bodies, x.kin, &x.vars.u, &zero)?;
@@ -199,52 +191,6 @@ fn base_columns(g: &mut Graph, mass: &[NodeId], c: [NodeId; 3]) -> [(Vec<NodeId>
             .collect();
         (column, shift)
     })
-}
-
-/// `∂f/∂q` along each speed's tangent direction: column `k` is `Σ_i ∂f/∂q_i C_ik` with
-/// `C_ik = ∂q'_i/∂u_k` (the kinematic equations are linear in the speeds). Coordinates
-/// `skip` names are left out (their columns are made otherwise: [`columns`]). Each
-/// coordinate is one item of `count`.
-fn tangent_columns(
-    g: &mut Graph,
-    f: &[NodeId],
-    x: &Parts,
-    skip: &dyn Fn(usize) -> bool,
-    count: &mut Count,
-) -> Vec<Vec<NodeId>> {
-    let coordinates: Vec<Var> = x.vars.q.iter().map(|q| var_of(g, *q)).collect();
-    let zero = vec![g.int(0); f.len()];
-    let by_coordinate: Vec<Vec<NodeId>> = coordinates
-        .into_iter()
-        .enumerate()
-        .map(|(i, v)| {
-            count.next();
-            if skip(i) { zero.clone() } else { g.derivatives(f, v) }
-        })
-        .collect();
-    let mut columns = vec![];
-    for u in &x.vars.u {
-        let c = g.derivatives(x.q_dot, var_of(g, *u));
-        let column = (0..f.len())
-            .map(|r| {
-                let terms: Vec<NodeId> = (0..c.len()).map(|i| g.mul([by_coordinate[i][r], c[i]])).collect();
-                g.add(terms)
-            })
-            .collect();
-        columns.push(column);
-    }
-    columns
-}
-
-/// `∂f/∂u`, one column per speed (a free base's linear speeds left empty when `skip_base`:
-/// [`columns`] makes them). Each speed is one item of `count`.
-fn speed_columns(g: &mut Graph, f: &[NodeId], u: &[NodeId], skip_base: bool, count: &mut Count) -> Vec<Vec<NodeId>> {
-    let speeds: Vec<Var> = u.iter().map(|u| var_of(g, *u)).collect();
-    let column = |(k, v): (usize, Var)| {
-        count.next();
-        if skip_base && k < 3 { vec![] } else { g.derivatives(f, v) }
-    };
-    speeds.into_iter().enumerate().map(column).collect()
 }
 
 /// The variable a node of [`Vars`] is.

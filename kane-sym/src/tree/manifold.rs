@@ -29,9 +29,11 @@
 //! the same system as `u'`'s with another right-hand side, so `δu'` is the set's own reduced
 //! solve ([`super::reduced`], its factors shared) of `f~` and `e~ = -J_D^{-1} ((δJ) u' +
 //! δ(J' u))`, and `δλ = (J J^T)^{-1} J (M δu' - f~)` as `λ` is formed, from the solve's
-//! residual. The passes are over the inverse dynamics' and the contact rows' graphs along one
-//! seeded direction each ([`kane_codegen::Graph::directional`]), never through the solve: a
-//! direction costs about a pass of the tree's recursive sums and one reduced solve.
+//! residual. `∂τ/∂x δx` is the inverse dynamics' Jacobians ([`super::rnea_derivatives`], all
+//! columns in two passes, at the solution's `u'`) times the direction; the contact rows and
+//! their rates are differentiated by a pass over their graphs along each seeded direction
+//! ([`kane_codegen::Graph::directional`]), never through the solve: a direction costs a
+//! product with the Jacobians, a pass over the rows and one reduced solve.
 //!
 //! **Why these match Pinocchio's `computeConstraintDynamicsDerivatives`** (the KKT solution's
 //! derivatives in `q` and `v`, off the manifold too): on the manifold the two accelerations
@@ -45,16 +47,17 @@ use super::constrained::dot;
 use super::derivatives::var_of;
 use super::recursive::Vars;
 use super::reduced::Reduction;
+use super::rnea_derivatives::Jacobians;
 use crate::derivatives::{array, pairs_by, row_major, several};
-use kane_codegen::{Graph, NodeId, Output, Reads, Var, VarKind};
+use kane_codegen::{Graph, NodeId, Output, Reads, Var};
 
 const DOC: &str = "The derivatives of `u'` and of the contact forces along the set's constraint manifold (what a\ncontroller linearizes about a stance), in its independent directions, each matrix row-major\n(row: the acceleration, in the order of [`SPEEDS`], or the force component, in the order of\n[`contact_forces`]; column: the direction):\n\n- `du_dq`, `dforce_dq` (`NU × N_INDEPENDENT`, `N_CONTACT_FORCES × N_INDEPENDENT`): along the\n  configurations the contacts allow, column `k` the tangent direction `δ = [e_k; A e_k]` (the\n  motion of unit independent speed `k`, [`constraint_matrix`]'s `A`; a free base's part in its\n  own axes, Pinocchio's `integrate` convention), the independent speeds held and the dependent\n  ones following (`u_D = A u_I` at every configuration);\n- `du_du`, `dforce_du`: by the independent speeds, the dependent ones following;\n- `du_dw`, `dforce_dw` (`NU × NW`, `N_CONTACT_FORCES × NW`): by the inputs.\n\nThey equal Pinocchio's `computeConstraintDynamicsDerivatives` along the same directions (the\nspeeds' change that keeps the contacts at rest added to a position direction). `q` and `u`\nmust lie on the constraints.";
 
 /// What the derivatives are built from: the tree's variables and `q'` (linear in the speeds),
 /// the set's reduction (`M`, `A`, the independent and dependent speeds), its kept contact rows
-/// `J` (by tree speed) with their rates `J' u` and `J_D^{-1}`, the inverse dynamics `τ(q, u,
-/// u')` in the acceleration variables, and the solution: `u'` (the module's order) and `λ` (the
-/// kept rows').
+/// `J` (by tree speed) with their rates `J' u` and `J_D^{-1}`, the inverse dynamics' Jacobians
+/// at the solution's `u'` ([`super::rnea_derivatives`], every column in two passes), and the
+/// solution: `u'` (the module's order) and `λ` (the kept rows').
 pub(super) struct Manifold<'a> {
     pub(super) vars: &'a Vars,
     pub(super) q_dot: &'a [NodeId],
@@ -62,7 +65,7 @@ pub(super) struct Manifold<'a> {
     pub(super) rows: &'a [Vec<NodeId>],
     pub(super) rates: &'a [NodeId],
     pub(super) jd_inverse: &'a [Vec<NodeId>],
-    pub(super) inverse_dynamics: &'a [NodeId],
+    pub(super) jacobians: &'a Jacobians,
     pub(super) u_dot: &'a [NodeId],
     pub(super) lambda: &'a [NodeId],
     /// Where the tree's speed `k` stands in the module's `u`.
@@ -154,31 +157,55 @@ impl Manifold<'_> {
             rates[d] = g.neg(r);
         }
         seeds.extend(self.speed_seeds(g, &rates));
-        self.change(g, &seeds, &d_rows, None)
+        let d_tau = self.tau_along(g, Some(&delta), &rates);
+        self.change(g, &seeds, &d_tau, &d_rows, None)
     }
 
     /// Speed direction `k`: `u_I` by `e_k`, `u_D` by `A e_k` (the rows do not change).
     fn along_speed(&self, g: &mut Graph, k: usize) -> Change {
         let delta = self.direction(g, k);
         let seeds = self.speed_seeds(g, &delta);
-        let still = self.still_rows(g);
-        self.change(g, &seeds, &still, None)
+        let (still, d_tau) = (self.still_rows(g), self.tau_along(g, None, &delta));
+        self.change(g, &seeds, &d_tau, &still, None)
     }
 
     /// Input `j`: its speed's generalized force by one (one input per speed, the tree's order).
     fn along_input(&self, g: &mut Graph, j: usize) -> Change {
         let still = self.still_rows(g);
-        self.change(g, &[], &still, Some(j))
+        let d_tau = vec![g.int(0); self.vars.u.len()];
+        self.change(g, &[], &d_tau, &still, Some(j))
     }
 
-    /// `δu'` and `δλ` along the direction `seeds` (and input `input` by one), the contact rows
-    /// changing by `d_rows` along it: the module doc's system, solved by the set's reduction.
-    fn change(&self, g: &mut Graph, seeds: &[(Var, NodeId)], d_rows: &[Vec<NodeId>], input: Option<usize>) -> Change {
+    /// `∂τ/∂x δx` at the solution's `u'`: the Jacobians' columns along the tangent direction
+    /// `delta` (none: `q` held) and the speeds' change `rates`, both by tree speed.
+    fn tau_along(&self, g: &mut Graph, delta: Option<&[NodeId]>, rates: &[NodeId]) -> Vec<NodeId> {
+        let n = self.vars.u.len();
+        let mut moving: Vec<(&Vec<NodeId>, NodeId)> = vec![];
+        for (columns, by) in [(&self.jacobians.dq, delta), (&self.jacobians.du, Some(rates))] {
+            let Some(by) = by else { continue };
+            moving.extend(columns.iter().zip(by.iter().copied()).filter(|&(_, r)| !super::inverse::is_zero(g, r)));
+        }
+        (0..n)
+            .map(|i| {
+                let terms: Vec<NodeId> = moving.iter().map(|&(column, r)| g.mul([column[i], r])).collect();
+                g.add_kept(terms)
+            })
+            .collect()
+    }
+
+    /// `δu'` and `δλ` along the direction `seeds`, the inverse dynamics changing by `d_tau`
+    /// (`∂τ/∂x δx`, `u'` held) and the contact rows by `d_rows` along it (and input `input` by
+    /// one): the module doc's system, solved by the set's reduction.
+    fn change(
+        &self,
+        g: &mut Graph,
+        seeds: &[(Var, NodeId)],
+        d_tau: &[NodeId],
+        d_rows: &[Vec<NodeId>],
+        input: Option<usize>,
+    ) -> Change {
         let n = self.vars.u.len();
         let u_dot = &self.u_dot;
-        let at_solution = |v: Var| (v.kind == VarKind::Acceleration).then(|| u_dot[v.index]);
-        let d_tau = g.directional(self.inverse_dynamics, seeds);
-        let d_tau = g.substitute(&d_tau, &at_solution);
         // f~ = δw + (δJ)^T λ - ∂τ/∂x δx.
         let f: Vec<NodeId> = (0..n)
             .map(|i| {

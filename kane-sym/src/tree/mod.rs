@@ -48,6 +48,7 @@ mod quaternion;
 mod recursive;
 mod reduced;
 mod rnea;
+mod rnea_derivatives;
 pub(crate) mod spatial;
 mod verdict;
 
