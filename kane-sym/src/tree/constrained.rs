@@ -192,6 +192,7 @@ impl Tree {
                 rates: &rates,
                 jd_inverse: &jd_inverse,
                 jacobians: &jacobians,
+                inverse_dynamics: &id,
                 u_dot: &u_dot,
                 lambda: &lambda,
                 position: &position,

@@ -30,10 +30,12 @@
 //! solve ([`super::reduced`], its factors shared) of `f~` and `e~ = -J_D^{-1} ((δJ) u' +
 //! δ(J' u))`, and `δλ = (J J^T)^{-1} J (M δu' - f~)` as `λ` is formed, from the solve's
 //! residual. `∂τ/∂x δx` is the inverse dynamics' Jacobians ([`super::rnea_derivatives`], all
-//! columns in two passes, at the solution's `u'`) times the direction; the contact rows and
-//! their rates are differentiated by a pass over their graphs along each seeded direction
-//! ([`kane_codegen::Graph::directional`]), never through the solve: a direction costs a
-//! product with the Jacobians, a pass over the rows and one reduced solve.
+//! columns in two passes, at the solution's `u'`) times the direction, or a pass over the
+//! inverse dynamics' graph along the direction, whichever the graph counts fewer operations
+//! for (the Jacobians pay off with many directions on a long or floating tree: solo12 on four
+//! feet, talos on two soles; the passes with few on a short arm: the panda's held hand). The
+//! contact rows and their rates are differentiated by a pass over their graphs along each
+//! seeded direction ([`kane_codegen::Graph::directional`]), never through the solve.
 //!
 //! **Why these match Pinocchio's `computeConstraintDynamicsDerivatives`** (the KKT solution's
 //! derivatives in `q` and `v`, off the manifold too): on the manifold the two accelerations
@@ -49,15 +51,15 @@ use super::recursive::Vars;
 use super::reduced::Reduction;
 use super::rnea_derivatives::Jacobians;
 use crate::derivatives::{array, pairs_by, row_major, several};
-use kane_codegen::{Graph, NodeId, Output, Reads, Var};
+use kane_codegen::{Graph, NodeId, Output, Reads, Var, VarKind};
 
 const DOC: &str = "The derivatives of `u'` and of the contact forces along the set's constraint manifold (what a\ncontroller linearizes about a stance), in its independent directions, each matrix row-major\n(row: the acceleration, in the order of [`SPEEDS`], or the force component, in the order of\n[`contact_forces`]; column: the direction):\n\n- `du_dq`, `dforce_dq` (`NU × N_INDEPENDENT`, `N_CONTACT_FORCES × N_INDEPENDENT`): along the\n  configurations the contacts allow, column `k` the tangent direction `δ = [e_k; A e_k]` (the\n  motion of unit independent speed `k`, [`constraint_matrix`]'s `A`; a free base's part in its\n  own axes, Pinocchio's `integrate` convention), the independent speeds held and the dependent\n  ones following (`u_D = A u_I` at every configuration);\n- `du_du`, `dforce_du`: by the independent speeds, the dependent ones following;\n- `du_dw`, `dforce_dw` (`NU × NW`, `N_CONTACT_FORCES × NW`): by the inputs.\n\nThey equal Pinocchio's `computeConstraintDynamicsDerivatives` along the same directions (the\nspeeds' change that keeps the contacts at rest added to a position direction). `q` and `u`\nmust lie on the constraints.";
 
 /// What the derivatives are built from: the tree's variables and `q'` (linear in the speeds),
 /// the set's reduction (`M`, `A`, the independent and dependent speeds), its kept contact rows
-/// `J` (by tree speed) with their rates `J' u` and `J_D^{-1}`, the inverse dynamics' Jacobians
-/// at the solution's `u'` ([`super::rnea_derivatives`], every column in two passes), and the
-/// solution: `u'` (the module's order) and `λ` (the kept rows').
+/// `J` (by tree speed) with their rates `J' u` and `J_D^{-1}`, the inverse dynamics `τ(q, u,
+/// u')` in the acceleration variables and its Jacobians at the solution's `u'`
+/// ([`super::rnea_derivatives`], every column in two passes), and the solution: `u'` (the module's order) and `λ` (the kept rows').
 pub(super) struct Manifold<'a> {
     pub(super) vars: &'a Vars,
     pub(super) q_dot: &'a [NodeId],
@@ -66,11 +68,26 @@ pub(super) struct Manifold<'a> {
     pub(super) rates: &'a [NodeId],
     pub(super) jd_inverse: &'a [Vec<NodeId>],
     pub(super) jacobians: &'a Jacobians,
+    pub(super) inverse_dynamics: &'a [NodeId],
     pub(super) u_dot: &'a [NodeId],
     pub(super) lambda: &'a [NodeId],
     /// Where the tree's speed `k` stands in the module's `u`.
     pub(super) position: &'a [usize],
 }
+
+/// One position or speed direction: the variables' rates along it (`seeds`), the contact rows'
+/// change, the tangent direction by tree speed (a position direction's) and the speeds' change.
+struct Direction {
+    seeds: Vec<(Var, NodeId)>,
+    rows: Vec<Vec<NodeId>>,
+    tangent: Option<Vec<NodeId>>,
+    rates: Vec<NodeId>,
+}
+
+/// The largest tree whose `∂τ/∂x δx` is formed both ways and the cheaper kept
+/// ([`Manifold::tau_changes`]): building both costs a small tree little (solo12, 18 speeds,
+/// 0.3 s), and past it the Jacobians won on every set measured (BENCHMARKS.md).
+const BOTH_UP_TO: usize = 20;
 
 /// `δu'` (the module's order) and `δλ` (the kept rows') along one direction.
 struct Change {
@@ -89,21 +106,28 @@ pub(super) fn output(
 ) -> Output {
     let p = x.reduction.independent.len();
     let nw = x.vars.w.len();
-    let mut directions = crate::progress::Count::of(2 * p + nw);
-    let mut columns = |g: &mut Graph, change: &dyn Fn(&mut Graph, usize) -> Change, count: usize| {
-        let changes: Vec<Change> = (0..count)
-            .map(|k| {
-                directions.next();
-                change(g, k)
-            })
-            .collect();
-        let accelerations: Vec<Vec<NodeId>> = changes.iter().map(|c| c.u_dot.clone()).collect();
-        let forces: Vec<Vec<NodeId>> = changes.into_iter().map(|c| lay_out(g, c.lambda)).collect();
-        (accelerations, forces)
-    };
-    let (uq, fq) = columns(g, &|g, k| x.along_position(g, k), p);
-    let (uu, fu) = columns(g, &|g, k| x.along_speed(g, k), p);
-    let (uw, fw) = columns(g, &|g, j| x.along_input(g, j), nw);
+    let mut count = crate::progress::Count::of(2 * p + nw);
+    let mut directions: Vec<Direction> = (0..p).map(|k| x.along_position(g, k)).collect();
+    directions.extend((0..p).map(|k| x.along_speed(g, k)));
+    let d_tau = x.tau_changes(g, &directions);
+    let mut changes: Vec<Change> = directions
+        .iter()
+        .zip(&d_tau)
+        .map(|(d, d_tau)| {
+            count.next();
+            x.change(g, &d.seeds, d_tau, &d.rows, None)
+        })
+        .collect();
+    let (still, zero) = (x.still_rows(g), vec![g.int(0); x.vars.u.len()]);
+    changes.extend((0..nw).map(|j| {
+        count.next();
+        x.change(g, &[], &zero, &still, Some(j))
+    }));
+    let accelerations: Vec<Vec<NodeId>> = changes.iter().map(|c| c.u_dot.clone()).collect();
+    let forces: Vec<Vec<NodeId>> = changes.into_iter().map(|c| lay_out(g, c.lambda)).collect();
+    let by = |m: &[Vec<NodeId>], from: usize, to: usize| m[from..to].to_vec();
+    let (uq, uu, uw) = (by(&accelerations, 0, p), by(&accelerations, p, 2 * p), by(&accelerations, 2 * p, 2 * p + nw));
+    let (fq, fu, fw) = (by(&forces, 0, p), by(&forces, p, 2 * p), by(&forces, 2 * p, 2 * p + nw));
     let (n, nf) = (x.u_dot.len(), force_names.len());
     let entries = [
         row_major(&uq, n),
@@ -140,7 +164,7 @@ pub(super) fn output(
 
 impl Manifold<'_> {
     /// Position direction `k`: `q` at `q' = C(q) δ`, `u_I` held, `δu_D = -J_D^{-1} (δJ) u`.
-    fn along_position(&self, g: &mut Graph, k: usize) -> Change {
+    fn along_position(&self, g: &mut Graph, k: usize) -> Direction {
         let delta = self.direction(g, k);
         let speed_vars: Vec<Var> = self.vars.u.iter().map(|&u| var_of(g, u)).collect();
         let rate = |v: Var| speed_vars.iter().position(|s| *s == v).map(|k| delta[k]);
@@ -149,34 +173,54 @@ impl Manifold<'_> {
         let mut seeds: Vec<(Var, NodeId)> =
             coordinates.zip(q_rates).filter(|&(_, r)| !super::inverse::is_zero(g, r)).collect();
         // The rows read `q` only: their change along the coordinates' seeds is all of it.
-        let d_rows = self.rows_along(g, &seeds);
-        let moved: Vec<NodeId> = d_rows.iter().map(|row| dot(g, row, &self.vars.u)).collect();
+        let rows = self.rows_along(g, &seeds);
+        let moved: Vec<NodeId> = rows.iter().map(|row| dot(g, row, &self.vars.u)).collect();
         let followed = self.jd_solve(g, &moved);
         let mut rates = vec![g.int(0); self.vars.u.len()];
         for (&d, r) in self.reduction.dependent.iter().zip(followed) {
             rates[d] = g.neg(r);
         }
         seeds.extend(self.speed_seeds(g, &rates));
-        let d_tau = self.tau_along(g, Some(&delta), &rates);
-        self.change(g, &seeds, &d_tau, &d_rows, None)
+        Direction { seeds, rows, tangent: Some(delta), rates }
     }
 
     /// Speed direction `k`: `u_I` by `e_k`, `u_D` by `A e_k` (the rows do not change).
-    fn along_speed(&self, g: &mut Graph, k: usize) -> Change {
+    fn along_speed(&self, g: &mut Graph, k: usize) -> Direction {
         let delta = self.direction(g, k);
         let seeds = self.speed_seeds(g, &delta);
-        let (still, d_tau) = (self.still_rows(g), self.tau_along(g, None, &delta));
-        self.change(g, &seeds, &d_tau, &still, None)
+        Direction { seeds, rows: self.still_rows(g), tangent: None, rates: delta }
     }
 
-    /// Input `j`: its speed's generalized force by one (one input per speed, the tree's order).
-    fn along_input(&self, g: &mut Graph, j: usize) -> Change {
-        let still = self.still_rows(g);
-        let d_tau = vec![g.int(0); self.vars.u.len()];
-        self.change(g, &[], &d_tau, &still, Some(j))
+    /// `∂τ/∂x δx` at the solution's `u'` along each direction, whichever way costs fewer
+    /// operations: the Jacobians' columns times the direction (the Jacobians once, then
+    /// `n` products per moving speed), or a pass over the inverse dynamics' graph along each
+    /// direction. Both are built for a tree of up to [`BOTH_UP_TO`] speeds and counted
+    /// (`Graph::cost`, beyond what `u'` and `λ` take anyway); a larger tree takes the
+    /// Jacobians (module doc).
+    fn tau_changes(&self, g: &mut Graph, directions: &[Direction]) -> Vec<Vec<NodeId>> {
+        let by_jacobians: Vec<Vec<NodeId>> =
+            directions.iter().map(|d| self.tau_along(g, d.tangent.as_deref(), &d.rates)).collect();
+        if self.vars.u.len() > BOTH_UP_TO {
+            return by_jacobians;
+        }
+        let u_dot = self.u_dot;
+        let at_solution = |v: Var| (v.kind == VarKind::Acceleration).then(|| u_dot[v.index]);
+        let by_passes: Vec<Vec<NodeId>> = directions
+            .iter()
+            .map(|d| {
+                let d_tau = g.directional(self.inverse_dynamics, &d.seeds);
+                g.substitute(&d_tau, &at_solution)
+            })
+            .collect();
+        let base: Vec<NodeId> = self.u_dot.iter().chain(self.lambda).copied().collect();
+        let extra = |g: &Graph, ways: &[Vec<NodeId>]| {
+            let with: Vec<NodeId> = base.iter().chain(ways.iter().flatten()).copied().collect();
+            g.cost(&with)
+        };
+        if extra(g, &by_passes) < extra(g, &by_jacobians) { by_passes } else { by_jacobians }
     }
 
-    /// `∂τ/∂x δx` at the solution's `u'`: the Jacobians' columns along the tangent direction
+    /// `∂τ/∂x δx` at the solution's `u'` by the Jacobians' columns: along the tangent direction
     /// `delta` (none: `q` held) and the speeds' change `rates`, both by tree speed.
     fn tau_along(&self, g: &mut Graph, delta: Option<&[NodeId]>, rates: &[NodeId]) -> Vec<NodeId> {
         let n = self.vars.u.len();
