@@ -125,10 +125,10 @@ fn options_carrying_an_observer_stay_unwind_safe() {
 }
 
 #[test]
-fn a_trees_derivatives_are_one_uncounted_stage() {
-    // A double pendulum's `∂u'/∂x`: a tree's derivatives are two passes for every column at
-    // once (`tree/rnea_derivatives.rs`), no pass per direction, so the stage has no count:
-    // the next report is the next stage.
+fn a_trees_derivatives_count_their_directions() {
+    // A double pendulum: two coordinates and two speeds, a column of `∂τ/∂q` and of `∂τ/∂u`
+    // each, four directions in all (a tree this small is also derived by forward mode, a pass
+    // per direction, beside the analytic recursions, which are one uncounted pass for all).
     let mut tree = Tree::new("double", "ground").unwrap();
     let upper =
         tree.joint("shoulder", JointType::Revolute, tree.root(), Origin::identity(), [0, 1, 0], "upper").unwrap();
@@ -143,7 +143,7 @@ fn a_trees_derivatives_are_one_uncounted_stage() {
     tree.derive(Form::Recursive, &options).unwrap();
     let heard = reports(&log);
     let at = heard.iter().position(|r| r == "derivatives").expect("a derivatives stage");
-    assert!(heard.get(at + 1).is_none_or(|r| !r.contains('/')), "a count after the derivatives stage: {heard:?}");
+    assert_eq!(heard[at + 1..at + 5], ["0/4", "1/4", "2/4", "3/4"]);
 }
 
 #[test]

@@ -3,11 +3,11 @@
 //! run, and counts where a stage has them: the candidate forms of [`crate::tree::Form::Auto`],
 //! the bodies and loads of a dense derivation's [`Stage::Forces`] (Kane's sums, the part that
 //! takes the CAS's time), the directions of [`Stage::Derivatives`] where a derivative takes
-//! one pass over the graph per direction (a `System`'s, a contact set's along its manifold)
-//! and the functions of [`Stage::Emitting`]. A tree's own passes go uncounted: each is one
-//! walk over the bodies on the code generator's graph, milliseconds for a humanoid, its
-//! inverse dynamics' derivatives included (one forward and one backward pass for every
-//! column at once).
+//! one pass over the graph per direction (a `System`'s, a small tree's forward mode, a
+//! contact set's along its manifold) and the functions of [`Stage::Emitting`]. A tree's own
+//! passes go uncounted: each is one walk over the bodies on the code generator's graph,
+//! milliseconds for a humanoid, the analytic recursions of its derivatives included (one
+//! forward and one backward pass for every column at once).
 //!
 //! An [`Observer`] is carried by [`crate::generate::Options::progress`]; the default carries
 //! none, and then reporting costs one thread-local read per stage (a handful per derivation).
@@ -70,7 +70,7 @@ pub enum Stage {
     JointSpace,
     /// Derivatives of `u'`, of the inverse dynamics or along a contact set's constraints,
     /// counted by direction (a coordinate, a speed, an input) where each takes a pass of its
-    /// own (a `System`'s, a contact set's; a tree's take two passes for all).
+    /// own (a `System`'s, a small tree's forward mode, a contact set's).
     Derivatives,
     /// Lowering the expressions to the code generator's graph.
     Lowering,

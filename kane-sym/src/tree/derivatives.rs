@@ -17,19 +17,24 @@
 //!   built too; each column is one more solve by the tree's `L^T D L` factors, which `u'`
 //!   already has on the graph.
 //!
-//! The analytic recursions replaced forward mode over `rnea`'s graph (a pass per column over
-//! the bodies beyond its joint and their ancestors): `∂τ` in 37-58 % fewer operations on the
-//! floating robots and the arms (panda 15,340 to 8,567, talos_reduced floating 98,792 to
-//! 41,274), 18 % more on the fixed solo12, whose legs are three joints deep (BENCHMARKS.md).
+//! The analytic recursions are the form for every tree; a tree of up to [`COMPARED_UP_TO`]
+//! speeds is also derived by forward mode over `rnea`'s graph (a pass per column over the
+//! bodies beyond its joint and their ancestors), and each function keeps the form of fewer
+//! operations: forward mode's passes are short on a small tree. The recursions took `∂τ` to
+//! 37-61 % fewer operations on the floating robots and the long arms (panda 15,340 to 8,567,
+//! talos_reduced floating 98,792 to 41,274); forward mode stays on the UR5's and the fixed
+//! solo12's `u_dot_derivatives` (BENCHMARKS.md).
 
 use super::bodies::Bodies;
 use super::local::Local;
 use super::ltdl::{tree_factor, tree_solve_factored};
 use super::recursive::Vars;
+use super::rnea::rnea;
 use super::rnea_derivatives::rnea_derivatives;
 use crate::derivatives::{array, inverse_columns, mass_matrix_inverse, pairs_by, row_major, several};
 use crate::error::Result;
 use crate::joint_space::JointSpace;
+use crate::progress::Count;
 use kane_codegen::{Graph, Node, NodeId, Output, Reads, Var};
 
 const MASS_MATRIX_INVERSE_DOC: &str = "The inverse of the mass matrix, `M(q)^{-1}`, row-major over [`SPEEDS`] (symmetric): `∂u'/∂w`\nfor joint efforts, by the tree's `L^T D L` factors (Pinocchio's `computeMinverse`).";
@@ -37,7 +42,7 @@ const INVERSE_DYNAMICS_DERIVATIVES_DOC: &str = "The inverse dynamics' Jacobians 
 const U_DOT_DERIVATIVES_DOC: &str = "The forward dynamics' Jacobians at `(q, u, w)`: `∂u'/∂q` and `∂u'/∂u` (`NU × NU`) and `∂u'/∂w`\n(`NU × NW`), row-major (row: the acceleration, in the order of [`SPEEDS`]; column: the speed or the\ninput). From `τ(q, u, u') = w`: `∂u'/∂q = -M^{-1} ∂τ/∂q`, `∂u'/∂u = -M^{-1} ∂τ/∂u`,\n`∂u'/∂w = M^{-1}`. `∂u'/∂q` is in the tangent space, as in [`inverse_dynamics_derivatives`]\n(Pinocchio's `computeABADerivatives`).";
 
 /// What the derivatives are built from: the tree's variables and local quantities, and the
-/// mass matrix and `u'` already on the graph.
+/// mass matrix, `u'` and `q'` already on the graph.
 pub(super) struct Parts<'a> {
     pub(super) bodies: &'a Bodies,
     pub(super) kin: &'a Local,
@@ -45,6 +50,7 @@ pub(super) struct Parts<'a> {
     pub(super) parents: &'a [Option<usize>],
     pub(super) mass: &'a [NodeId],
     pub(super) u_dot: &'a [NodeId],
+    pub(super) q_dot: &'a [NodeId],
 }
 
 /// The derivative functions `wanted` asks for, in the order `mass_matrix_inverse`,
@@ -59,36 +65,43 @@ pub(super) fn outputs(g: &mut Graph, wanted: JointSpace, x: &Parts) -> Result<Ve
     if wanted.mass_matrix_inverse {
         out.push(mass_matrix_inverse(&inverse, &x.vars.speeds, MASS_MATRIX_INVERSE_DOC));
     }
-    let columns = columns(g, x)?;
-    let (dq, du) = (&columns.dq, &columns.du);
+    // The candidates: the analytic recursions, and forward mode where the tree is small
+    // enough for both (`COMPARED_UP_TO`); each function keeps the one of fewer operations.
+    let mut candidates = vec![columns(g, x, Method::Analytic)?];
+    if n <= COMPARED_UP_TO {
+        candidates.push(columns(g, x, Method::Forward)?);
+    }
     if wanted.inverse_dynamics_derivatives {
-        let arrays = [("dtau_dq", &dq), ("dtau_du", &du)].map(|(name, cols)| (name, row_major(cols, n)));
-        let mut entries: Vec<NodeId> = arrays.iter().flat_map(|(_, e)| e.iter().copied()).collect();
-        entries.extend_from_slice(x.mass);
-        let rows = &x.vars.inputs;
-        let names = [("dtau_dq", "q"), ("dtau_du", "u"), ("dtau_da", "u_dot")]
-            .iter()
-            .flat_map(|(_, by)| pairs_by(rows, &x.vars.speeds, by))
-            .collect();
-        let arrays = vec![
-            array("dtau_dq", "NU * NU", n * n, "`∂τ/∂q` (tangent space)"),
-            array("dtau_du", "NU * NU", n * n, "`∂τ/∂u`"),
-            array("dtau_da", "NU * NU", n * n, "`∂τ/∂u'`, the mass matrix"),
-        ];
-        let reads = Reads { u: true, u_dot: true, w: false };
-        out.push(several(
-            "inverse_dynamics_derivatives",
-            INVERSE_DYNAMICS_DERIVATIVES_DOC,
-            reads,
-            entries,
-            names,
-            arrays,
-        ));
+        let built: Vec<Output> = candidates.iter().map(|c| inverse_dynamics_derivatives(x, c)).collect();
+        out.push(cheapest(g, built));
     }
     if wanted.u_dot_derivatives {
-        out.push(u_dot_derivatives(g, x, &columns, &inverse));
+        let built: Vec<Output> = candidates.iter().map(|c| u_dot_derivatives(g, x, c, &inverse)).collect();
+        out.push(cheapest(g, built));
     }
     Ok(out)
+}
+
+/// The output of `built` whose entries cost the fewest operations (`Graph::cost`).
+fn cheapest(g: &Graph, built: Vec<Output>) -> Output {
+    built.into_iter().min_by_key(|o| g.cost(&o.entries)).expect("at least one candidate")
+}
+
+/// `inverse_dynamics_derivatives` from `columns`: `∂τ/∂q`, `∂τ/∂u` and `M`.
+fn inverse_dynamics_derivatives(x: &Parts, columns: &Columns) -> Output {
+    let n = x.vars.u.len();
+    let arrays = [&columns.dq, &columns.du].map(|cols| row_major(cols, n));
+    let mut entries: Vec<NodeId> = arrays.iter().flatten().copied().collect();
+    entries.extend_from_slice(x.mass);
+    let rows = &x.vars.inputs;
+    let names = ["q", "u", "u_dot"].iter().flat_map(|by| pairs_by(rows, &x.vars.speeds, by)).collect();
+    let arrays = vec![
+        array("dtau_dq", "NU * NU", n * n, "`∂τ/∂q` (tangent space)"),
+        array("dtau_du", "NU * NU", n * n, "`∂τ/∂u`"),
+        array("dtau_da", "NU * NU", n * n, "`∂τ/∂u'`, the mass matrix"),
+    ];
+    let reads = Reads { u: true, u_dot: true, w: false };
+    several("inverse_dynamics_derivatives", INVERSE_DYNAMICS_DERIVATIVES_DOC, reads, entries, names, arrays)
 }
 
 /// `u_dot_derivatives`: `-M^{-1}` times the inverse dynamics' columns at `u' = u'(q, u, w)`,
@@ -137,13 +150,43 @@ fn u_dot_derivatives(g: &mut Graph, x: &Parts, columns: &Columns, inverse: &[Vec
     several("u_dot_derivatives", U_DOT_DERIVATIVES_DOC, reads, entries, names, arrays)
 }
 
-/// `∂τ/∂q` (tangent space) and `∂τ/∂u`, all columns by the analytic recursions
-/// ([`super::rnea_derivatives`]), but for a free base's orientation and linear velocity,
-/// whose columns are `M [shift; 0]` ([`base_columns`]) and cheaper so.
-fn columns(g: &mut Graph, x: &Parts) -> Result<Columns> {
+/// The largest tree whose derivatives are built both ways, the analytic recursions and
+/// forward mode, each function keeping the cheaper: forward mode's pass per column is short on
+/// a small tree (the UR5's `u_dot_derivatives` 6,265 operations against 6,526, 1,561 against
+/// 1,760 ns; the fixed solo12's 6,485 against 8,058), and building it costs such a tree little
+/// (0.1 s); above, the recursions won on every robot measured (BENCHMARKS.md, "Derivatives:
+/// operations per call"), by 37-61 % on the floating ones, where forward mode's passes are
+/// long. A contact set's `manifold_derivatives` compares its two ways up to the same size.
+pub(crate) const COMPARED_UP_TO: usize = 20;
+
+/// How `∂τ/∂q` and `∂τ/∂u` are formed.
+#[derive(Clone, Copy)]
+enum Method {
+    /// The analytic recursions ([`super::rnea_derivatives`]): two passes for every column.
+    Analytic,
+    /// Forward mode on `rnea`'s graph: a pass per column over the bodies it reaches.
+    Forward,
+}
+
+/// `∂τ/∂q` (tangent space) and `∂τ/∂u` by `method`, but for a free base's orientation and
+/// linear velocity, whose columns are `M [shift; 0]` ([`base_columns`]) and cheaper so.
+fn columns(g: &mut Graph, x: &Parts, method: Method) -> Result<Columns> {
     let n = x.vars.u.len();
-    let jacobians = rnea_derivatives(g, x.bodies, x.kin, &x.vars.u, &x.vars.u_dot)?;
-    let mut out = Columns { dq: jacobians.dq, du: jacobians.du, shift_q: vec![None; n], shift_u: vec![None; n] };
+    let (dq, du) = match method {
+        Method::Analytic => {
+            let jacobians = rnea_derivatives(g, x.bodies, x.kin, &x.vars.u, &x.vars.u_dot)?;
+            (jacobians.dq, jacobians.du)
+        }
+        Method::Forward => {
+            let tau = rnea(g, x.bodies, x.kin, &x.vars.u, &x.vars.u_dot)?;
+            let base = super::quaternion::BASE_QUATERNION;
+            let quaternion = |i: usize| x.bodies.floating && (base..base + 4).contains(&i);
+            let mut count = Count::of(x.vars.q.len() + n);
+            let dq = tangent_columns(g, &tau, x, &quaternion, &mut count);
+            (dq, speed_columns(g, &tau, &x.vars.u, x.bodies.floating, &mut count))
+        }
+    };
+    let mut out = Columns { dq, du, shift_q: vec![None; n], shift_u: vec![None; n] };
     if x.bodies.floating {
         let zero = vec![g.int(0); n];
         let (velocity, acceleration) = super::rnea::root_motion(g, x.bodies, x.kin, &x.vars.u, &zero)?;
@@ -191,6 +234,52 @@ fn base_columns(g: &mut Graph, mass: &[NodeId], c: [NodeId; 3]) -> [(Vec<NodeId>
             .collect();
         (column, shift)
     })
+}
+
+/// `∂f/∂q` along each speed's tangent direction (forward mode): column `k` is
+/// `Σ_i ∂f/∂q_i C_ik` with `C_ik = ∂q'_i/∂u_k` (the kinematic equations are linear in the
+/// speeds). Coordinates `skip` names are left out (their columns are made otherwise:
+/// [`columns`]). Each coordinate is one item of `count`.
+fn tangent_columns(
+    g: &mut Graph,
+    f: &[NodeId],
+    x: &Parts,
+    skip: &dyn Fn(usize) -> bool,
+    count: &mut Count,
+) -> Vec<Vec<NodeId>> {
+    let coordinates: Vec<Var> = x.vars.q.iter().map(|q| var_of(g, *q)).collect();
+    let zero = vec![g.int(0); f.len()];
+    let by_coordinate: Vec<Vec<NodeId>> = coordinates
+        .into_iter()
+        .enumerate()
+        .map(|(i, v)| {
+            count.next();
+            if skip(i) { zero.clone() } else { g.derivatives(f, v) }
+        })
+        .collect();
+    let mut columns = vec![];
+    for u in &x.vars.u {
+        let c = g.derivatives(x.q_dot, var_of(g, *u));
+        let column = (0..f.len())
+            .map(|r| {
+                let terms: Vec<NodeId> = (0..c.len()).map(|i| g.mul([by_coordinate[i][r], c[i]])).collect();
+                g.add(terms)
+            })
+            .collect();
+        columns.push(column);
+    }
+    columns
+}
+
+/// `∂f/∂u`, one column per speed (forward mode; a free base's linear speeds left empty when
+/// `skip_base`: [`columns`] makes them). Each speed is one item of `count`.
+fn speed_columns(g: &mut Graph, f: &[NodeId], u: &[NodeId], skip_base: bool, count: &mut Count) -> Vec<Vec<NodeId>> {
+    let speeds: Vec<Var> = u.iter().map(|u| var_of(g, *u)).collect();
+    let column = |(k, v): (usize, Var)| {
+        count.next();
+        if skip_base && k < 3 { vec![] } else { g.derivatives(f, v) }
+    };
+    speeds.into_iter().enumerate().map(column).collect()
 }
 
 /// The variable a node of [`Vars`] is.

@@ -46,7 +46,7 @@
 //! do their derivatives across it, which a motion on the set never sees.
 
 use super::constrained::dot;
-use super::derivatives::var_of;
+use super::derivatives::{COMPARED_UP_TO, var_of};
 use super::recursive::Vars;
 use super::reduced::Reduction;
 use super::rnea_derivatives::Jacobians;
@@ -83,11 +83,6 @@ struct Direction {
     tangent: Option<Vec<NodeId>>,
     rates: Vec<NodeId>,
 }
-
-/// The largest tree whose `∂τ/∂x δx` is formed both ways and the cheaper kept
-/// ([`Manifold::tau_changes`]): building both costs a small tree little (solo12, 18 speeds,
-/// 0.3 s), and past it the Jacobians won on every set measured (BENCHMARKS.md).
-const BOTH_UP_TO: usize = 20;
 
 /// `δu'` (the module's order) and `δλ` (the kept rows') along one direction.
 struct Change {
@@ -194,13 +189,13 @@ impl Manifold<'_> {
     /// `∂τ/∂x δx` at the solution's `u'` along each direction, whichever way costs fewer
     /// operations: the Jacobians' columns times the direction (the Jacobians once, then
     /// `n` products per moving speed), or a pass over the inverse dynamics' graph along each
-    /// direction. Both are built for a tree of up to [`BOTH_UP_TO`] speeds and counted
+    /// direction. Both are built for a tree of up to [`COMPARED_UP_TO`] speeds and counted
     /// (`Graph::cost`, beyond what `u'` and `λ` take anyway); a larger tree takes the
     /// Jacobians (module doc).
     fn tau_changes(&self, g: &mut Graph, directions: &[Direction]) -> Vec<Vec<NodeId>> {
         let by_jacobians: Vec<Vec<NodeId>> =
             directions.iter().map(|d| self.tau_along(g, d.tangent.as_deref(), &d.rates)).collect();
-        if self.vars.u.len() > BOTH_UP_TO {
+        if self.vars.u.len() > COMPARED_UP_TO {
             return by_jacobians;
         }
         let u_dot = self.u_dot;

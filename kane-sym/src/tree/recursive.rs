@@ -119,7 +119,15 @@ impl Tree {
             dynamics.iter().map(|e| crate::joint_space::output(&mut g, e, &q_dot, n)).collect();
         if let Some(mass) = mass.as_deref().filter(|_| wanted.any_derivative()) {
             stage(Stage::Derivatives);
-            let parts = Parts { bodies: &bodies, kin: &kin, vars: &vars, parents: &parents, mass, u_dot: &u_dot };
+            let parts = Parts {
+                bodies: &bodies,
+                kin: &kin,
+                vars: &vars,
+                parents: &parents,
+                mass,
+                u_dot: &u_dot,
+                q_dot: &q_dot,
+            };
             outputs.extend(super::derivatives::outputs(&mut g, wanted, &parts)?);
         }
         let frames: Vec<String> = bodies.links.iter().map(|l| l.0.clone()).collect();
