@@ -339,4 +339,79 @@ mod tests {
             }
         }
     }
+
+    /// The analytic recursions against forward mode, two formulations of the same Jacobians,
+    /// on a tree with every kind of speed: a free base, a revolute joint with damping off the
+    /// base's axes, a prismatic one, a ball joint and a revolute joint beyond it, at a state
+    /// with every coordinate, speed and acceleration nonzero (the quaternion of unit norm).
+    /// Both are exact derivatives evaluated in `f64` over a few thousand operations: rounding
+    /// is about `1e-14` of the largest entry; `1e-11` of it is the bound, three orders above
+    /// that and far below any wrong term (dropping one term of the recursions, the subtree
+    /// wrench carried by a column's axis, misses by 18 on an entry of 0.2).
+    #[test]
+    fn the_analytic_recursions_equal_forward_mode() {
+        use super::super::bodies::Bodies;
+        use super::super::crba::mass_matrix;
+        use super::super::local::local;
+        use super::super::quaternion::q_dot;
+        use super::super::recursive::declare;
+        use super::{Method, Parts, columns};
+        let mut tree = Tree::new("mixed", "torso").unwrap();
+        tree.float_root(true);
+        let o = |x: f64, z: f64| Origin::xyz_rpy([x, 0.1, z], [0.3, -0.2, 0.5]).unwrap();
+        let inertial = |m: i64| Inertial::new(m, o(0.05, -0.1), [0.3, 0.01, 0.02, 0.25, -0.03, 0.2]).unwrap();
+        let torso = tree.root();
+        tree.inertial(torso, inertial(4)).unwrap();
+        let arm = tree.joint("shoulder", JointType::Revolute, torso, o(0.2, 0.1), [0, 1, 0], "arm").unwrap();
+        tree.inertial(arm, inertial(2)).unwrap().damping(arm, 0.5).unwrap();
+        let slide = tree.joint("slide", JointType::Prismatic, arm, o(0.0, -0.4), [1, 0, 0], "sleeve").unwrap();
+        tree.inertial(slide, inertial(1)).unwrap();
+        let ball = tree.spherical("hip", torso, o(-0.1, -0.3), "thigh").unwrap();
+        tree.inertial(ball, inertial(3)).unwrap();
+        let knee = tree.joint("knee", JointType::Revolute, ball, o(0.0, -0.5), [0, 1, 1], "shin").unwrap();
+        tree.inertial(knee, inertial(2)).unwrap();
+        let bodies: Bodies = tree.bodies();
+        let mut g = kane_codegen::Graph::new();
+        let vars = declare(&mut g, &bodies, &[], None);
+        let kin = local(&mut g, &bodies, &vars.q, &vars.parameters).unwrap();
+        let mass = mass_matrix(&mut g, &bodies, &kin);
+        let q_dot = q_dot(&mut g, &bodies, &kin, &vars.q, &vars.u);
+        let parents = super::super::ltdl::parents(&bodies);
+        let parts = Parts {
+            bodies: &bodies,
+            kin: &kin,
+            vars: &vars,
+            parents: &parents,
+            mass: &mass,
+            u_dot: &[],
+            q_dot: &q_dot,
+        };
+        let (analytic, forward) =
+            (columns(&mut g, &parts, Method::Analytic).unwrap(), columns(&mut g, &parts, Method::Forward).unwrap());
+        let (nq, nu) = (vars.q.len(), vars.u.len());
+        // The base's quaternion and the ball's (each four coordinates, `x y z w`), unit norm.
+        let quaternions: Vec<usize> = (0..nq).filter(|&i| vars.coordinates[i].ends_with("_qx")).collect();
+        let value = move |v: Var| {
+            let k = v.index as f64;
+            match v.kind {
+                VarKind::Coordinate => {
+                    let at = quaternions.iter().find(|&&s| (s..s + 4).contains(&v.index));
+                    at.map_or(0.3 + 0.17 * k, |&s| [0.1, -0.5, 0.7, 0.5][v.index - s])
+                }
+                VarKind::Speed => 0.9 - 0.23 * k,
+                VarKind::Acceleration => -0.4 + 0.31 * k,
+                _ => 0.0,
+            }
+        };
+        for (name, a, f) in [("dq", &analytic.dq, &forward.dq), ("du", &analytic.du, &forward.du)] {
+            let (a, f): (Vec<_>, Vec<_>) =
+                (a.iter().flatten().copied().collect(), f.iter().flatten().copied().collect());
+            let (a, f) = (g.eval(&a, &value), g.eval(&f, &value));
+            let scale = f.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(scale > 1.0, "{name}: the state exercises the terms (largest entry {scale})");
+            for (k, (x, y)) in a.iter().zip(&f).enumerate() {
+                assert!((x - y).abs() <= 1e-11 * scale, "{name}[{}][{}]: {x} vs {y}", k / nu, k % nu);
+            }
+        }
+    }
 }
