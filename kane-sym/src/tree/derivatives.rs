@@ -341,9 +341,11 @@ mod tests {
     }
 
     /// The analytic recursions against forward mode, two formulations of the same Jacobians,
-    /// on a tree with every kind of speed: a free base, a revolute joint with damping off the
+    /// on a tree with every kind of speed: a free base, a damped revolute joint placed off the
     /// base's axes, a prismatic one, a ball joint and a revolute joint beyond it, at a state
-    /// with every coordinate, speed and acceleration nonzero (the quaternion of unit norm).
+    /// with every coordinate, speed and acceleration nonzero (the quaternions of unit norm).
+    /// A free base's orientation and linear-velocity columns are `base_columns`' in both, so
+    /// they are not compared here (`tests/derivatives.rs` checks them against Pinocchio).
     /// Both are exact derivatives evaluated in `f64` over a few thousand operations: rounding
     /// is about `1e-14` of the largest entry; `1e-11` of it is the bound, three orders above
     /// that and far below any wrong term (dropping one term of the recursions, the subtree
